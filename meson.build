@@ -1,0 +1,27 @@
+project('strapsim', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>=1.0.0',
+  default_options : ['c_std=c17', 'warning_level=2', 'buildtype=release', 'b_ndebug=if-release'])
+
+cc = meson.get_compiler('c')
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+
+# Why each dependency is here: see README.md, "Dependencies".
+m_dep = cc.find_library('m', required : true)
+threads_dep = dependency('threads')
+fftw_dep = dependency('fftw3')          # FFT shaping of 1/f noise (ins/)
+yaml_dep = dependency('yaml-0.1')       # scene files (montecarlo/)
+gsl_dep = dependency('gsl')             # chi-square quantiles for confidence intervals
+if not cc.has_header('Random123/philox.h')
+  error('Random123 headers not found: install librandom123-dev')
+endif
+cmocka_dep = dependency('cmocka', required : get_option('tests'))
+
+subdir('ins')
+subdir('trajectories')
+subdir('montecarlo')
+subdir('scenarios')
+if get_option('tests')
+  subdir('tests')
+endif

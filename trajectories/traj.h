@@ -1,0 +1,114 @@
+/*
+ * traj.h - ground-truth trajectories: the type, the CSV reader/writer with
+ * validation, and the maneuver generator (DESIGN.md "Trajectory file").
+ *
+ * Columns (SI units, one row per IMU sample at a uniform rate):
+ *   t_s, p_n_m, p_e_m, p_d_m, v_n_mps, v_e_mps, v_d_mps, roll_rad,
+ *   pitch_rad, yaw_rad, gyro_x_radps, gyro_y_radps, gyro_z_radps,
+ *   acc_x_mps2, acc_y_mps2, acc_z_mps2, grav_x_mps2, grav_y_mps2, grav_z_mps2
+ * acc = non-gravitational acceleration in body axes, grav = gravity vector in
+ * body axes; the accelerometer's specific force is acc − grav.
+ * '#' lines before the header are metadata "# key: value".
+ */
+#ifndef TRAJ_H
+#define TRAJ_H
+
+#include <stddef.h>
+
+#include "ins_status.h"
+
+#define TRAJ_N_COLUMNS 19
+#define TRAJ_TEXT_BYTES 256
+#define TRAJ_NOTES_BYTES 2048
+
+/* A trajectory: n samples, struct-of-arrays, each vector array holds 3n
+ * values (sample k at [3k..3k+2]). Owned by the traj (traj_free). */
+typedef struct traj {
+    size_t n;            /* number of samples, >= 2 */
+    double dt_s;         /* uniform sample interval (s) */
+    double *t_s;         /* [n] time (s) */
+    double *p_n_m;       /* [3n] position N, E, D (m) */
+    double *v_n_mps;     /* [3n] velocity N, E, D (m/s) */
+    double *att_rad;     /* [3n] roll, pitch, yaw (rad) */
+    double *gyro_radps;  /* [3n] body angular rate ω_b (rad/s) */
+    double *acc_mps2;    /* [3n] non-gravitational acceleration a_b (m/s²) */
+    double *grav_mps2;   /* [3n] gravity in body axes g_b (m/s²) */
+    /* metadata */
+    double gravity_mps2; /* magnitude of g used by the file (m/s²), default 9.81 */
+    int has_origin;      /* 1 when origin_lat/lon/h were given */
+    double origin_lat_deg, origin_lon_deg, origin_h_m;
+    char generator[TRAJ_TEXT_BYTES]; /* "# generator:" text, "" if absent */
+    char source[TRAJ_TEXT_BYTES];    /* path it was read from, "" if made in memory */
+    /* further metadata lines without "# ", each ended by '\n' (e.g. the
+     * generator's parameters "pitch_gradient_deg_per_g: 1.5"); written after
+     * the known keys; the reader keeps unknown keys and comments here while
+     * they fit (they are not interpreted); "" if none */
+    char notes[TRAJ_NOTES_BYTES];
+} traj;
+
+/* Column names in file order (TRAJ_N_COLUMNS entries). */
+extern const char *const traj_column_names[TRAJ_N_COLUMNS];
+
+/*
+ * traj_alloc - a zeroed trajectory of n samples (gravity_mps2 = 9.81).
+ * Returns NULL when n < 2 or memory is short.
+ */
+traj *traj_alloc(size_t n);
+
+/* traj_free - release; traj_free(NULL) does nothing. */
+void traj_free(traj *tr);
+
+/*
+ * traj_read_csv - read and validate a trajectory file.
+ * Checks: header names and count, every field a finite number, rows complete,
+ * at least 2 rows, time strictly increasing and uniform (relative deviation of
+ * each step from the mean step below 1e-6), metadata values numeric where they
+ * must be. Returns INS_OK and *out, or INS_ERR_INPUT / INS_ERR_IO /
+ * INS_ERR_NOMEM with "path:line: what is wrong (expected ...)" in err and
+ * *out untouched.
+ */
+ins_status traj_read_csv(const char *path, traj **out, ins_err *err);
+
+/*
+ * traj_write_csv - write tr to path (metadata lines, header, rows with 17
+ * significant digits so that reading gives back the same doubles). Written to
+ * a temporary file in the same directory and renamed: a reader never sees half
+ * a file. Returns INS_OK, INS_ERR_IO (message in err), or INS_ERR_INPUT when
+ * tr cannot be written as a valid file (non-finite value, text with a line
+ * break, a known key in notes).
+ */
+ins_status traj_write_csv(const traj *tr, const char *path, ins_err *err);
+
+/*
+ * traj_specific_force - f_b = acc − grav for sample k into f[3].
+ */
+void traj_specific_force(const traj *tr, size_t k, double f_mps2[3]);
+
+/* Parameters of a straight-line braking stop (the in-lane emergency stop). */
+typedef struct traj_stop_params {
+    double fs_hz;                  /* sample rate (Hz) */
+    double v0_mps;                 /* initial speed (m/s) */
+    double t_stop_s;               /* time of standstill = end of file (s) */
+    double onset_s;                /* duration of the jerk-limited deceleration onset (s) */
+    double release_s;              /* duration of the release before standstill (s) */
+    double heading_rad;            /* constant heading (yaw) (rad), 0 = north */
+    double pitch_gradient_rad_per_mps2; /* body pitch per longitudinal acceleration
+                                      (rad per m/s²); dive: θ = k·a_long (a_long < 0) */
+    double g_mps2;                 /* gravity magnitude (m/s²) */
+} traj_stop_params;
+
+/*
+ * traj_stop_params_in_lane - the seed's aggressive in-lane stop: 130 km/h to
+ * standstill at 10 s, 200 Hz, heading north, documented onset/release and
+ * pitch gradient (see traj_gen.c).
+ */
+void traj_stop_params_in_lane(traj_stop_params *p);
+
+/*
+ * traj_generate_stop - generate a kinematically consistent straight braking
+ * trajectory. Returns INS_OK and *out, or INS_ERR_INPUT for impossible
+ * parameters (message in err).
+ */
+ins_status traj_generate_stop(const traj_stop_params *p, traj **out, ins_err *err);
+
+#endif
