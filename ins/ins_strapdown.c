@@ -1,0 +1,193 @@
+/*
+ * ins_strapdown.c - Euler-angle strap-down mechanism, RK4 per sample
+ * interval with linearly interpolated inputs (see ins_strapdown.h).
+ */
+#include "ins_strapdown.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "ins_units.h"
+
+void ins_strapdown_cfg_init(ins_strapdown_cfg *cfg, double dt_s, double g_mps2)
+{
+    cfg->dt_s = dt_s;
+    cfg->g_n_mps2[0] = 0.0;
+    cfg->g_n_mps2[1] = 0.0;
+    cfg->g_n_mps2[2] = g_mps2;
+    cfg->cos_pitch_min = INS_EULER_COS_PITCH_MIN;
+    cfg->t0_s = 0.0;
+}
+
+void ins_dcm_from_euler(const double att_rad[3], double c[3][3])
+{
+    const double sf = sin(att_rad[0]), cf = cos(att_rad[0]);
+    const double st = sin(att_rad[1]), ct = cos(att_rad[1]);
+    const double sp = sin(att_rad[2]), cp = cos(att_rad[2]);
+    c[0][0] = ct * cp;
+    c[0][1] = sf * st * cp - cf * sp;
+    c[0][2] = cf * st * cp + sf * sp;
+    c[1][0] = ct * sp;
+    c[1][1] = sf * st * sp + cf * cp;
+    c[1][2] = cf * st * sp - sf * cp;
+    c[2][0] = -st;
+    c[2][1] = sf * ct;
+    c[2][2] = cf * ct;
+}
+
+ins_status ins_euler_rates(const double att_rad[3], const double omega_b_radps[3], double cos_min,
+                           double rates_radps[3])
+{
+    const double sf = sin(att_rad[0]), cf = cos(att_rad[0]);
+    const double ct = cos(att_rad[1]);
+    if (!(fabs(ct) >= cos_min)) {
+        return INS_ERR_NUMERIC;
+    }
+    const double p = omega_b_radps[0], q = omega_b_radps[1], r = omega_b_radps[2];
+    const double qr = q * sf + r * cf;
+    rates_radps[0] = p + qr * tan(att_rad[1]);
+    rates_radps[1] = q * cf - r * sf;
+    rates_radps[2] = qr / ct;
+    return INS_OK;
+}
+
+/* Time derivative of the 9-element state [p, v, att] for inputs (ω, f). */
+typedef struct deriv9 {
+    double d[9];
+} deriv9;
+
+static ins_status state_derivative(const ins_strapdown_cfg *cfg, const double x[9],
+                                   const double omega[3], const double fsp[3], deriv9 *dx)
+{
+    double c[3][3];
+    ins_dcm_from_euler(x + 6, c);
+    for (int i = 0; i < 3; ++i) {
+        dx->d[i] = x[3 + i];
+        dx->d[3 + i] = c[i][0] * fsp[0] + c[i][1] * fsp[1] + c[i][2] * fsp[2] + cfg->g_n_mps2[i];
+    }
+    return ins_euler_rates(x + 6, omega, cfg->cos_pitch_min, dx->d + 6);
+}
+
+static void state_pack(const ins_nav_state *s, double x[9])
+{
+    memcpy(x, s->p_n_m, sizeof s->p_n_m);
+    memcpy(x + 3, s->v_n_mps, sizeof s->v_n_mps);
+    memcpy(x + 6, s->att_rad, sizeof s->att_rad);
+}
+
+static void state_unpack(const double x[9], ins_nav_state *s)
+{
+    memcpy(s->p_n_m, x, sizeof s->p_n_m);
+    memcpy(s->v_n_mps, x + 3, sizeof s->v_n_mps);
+    memcpy(s->att_rad, x + 6, sizeof s->att_rad);
+}
+
+/* x_out = x + h·dx */
+static void axpy9(const double x[9], double h, const deriv9 *dx, double out[9])
+{
+    for (int i = 0; i < 9; ++i) {
+        out[i] = x[i] + h * dx->d[i];
+    }
+}
+
+/*
+ * One RK4 step over [t_k, t_k+dt] with inputs (w0,f0) at t_k and (w1,f1) at
+ * t_k+dt, linearly interpolated (midpoint stages use the mean).
+ */
+typedef enum step_result { STEP_OK = 0, STEP_SINGULAR, STEP_NONFINITE } step_result;
+
+static step_result rk4_step(const ins_strapdown_cfg *cfg, double x[9], const double w0[3],
+                            const double f0[3], const double w1[3], const double f1[3])
+{
+    const double h = cfg->dt_s;
+    double wm[3], fm[3], xs[9];
+    for (int i = 0; i < 3; ++i) {
+        wm[i] = 0.5 * (w0[i] + w1[i]);
+        fm[i] = 0.5 * (f0[i] + f1[i]);
+    }
+    deriv9 k1, k2, k3, k4;
+    ins_status st = state_derivative(cfg, x, w0, f0, &k1);
+    if (st == INS_OK) {
+        axpy9(x, 0.5 * h, &k1, xs);
+        st = state_derivative(cfg, xs, wm, fm, &k2);
+    }
+    if (st == INS_OK) {
+        axpy9(x, 0.5 * h, &k2, xs);
+        st = state_derivative(cfg, xs, wm, fm, &k3);
+    }
+    if (st == INS_OK) {
+        axpy9(x, h, &k3, xs);
+        st = state_derivative(cfg, xs, w1, f1, &k4);
+    }
+    if (st != INS_OK) {
+        return STEP_SINGULAR;
+    }
+    int finite = 1;
+    for (int i = 0; i < 9; ++i) {
+        x[i] += h / 6.0 * (k1.d[i] + 2.0 * k2.d[i] + 2.0 * k3.d[i] + k4.d[i]);
+        finite &= isfinite(x[i]) != 0;
+    }
+    return finite ? STEP_OK : STEP_NONFINITE;
+}
+
+static void report_failure(const ins_strapdown_cfg *cfg, size_t k, const double x[9],
+                           step_result why, ins_err *err)
+{
+    const double t_s = cfg->t0_s + (double)k * cfg->dt_s;
+    if (why == STEP_SINGULAR) {
+        ins_err_set(err,
+                    "Euler mechanism singular at t = %.6g s: pitch %.6g deg reaches within %.3g "
+                    "deg of +-90 deg in the next step (|cos(pitch)| < %.3g)",
+                    t_s, x[7] / INS_RAD_PER_DEG, 90.0 - acos(cfg->cos_pitch_min) / INS_RAD_PER_DEG,
+                    cfg->cos_pitch_min);
+    } else {
+        ins_err_set(err, "strapdown state turned non-finite at t = %.6g s", t_s);
+    }
+}
+
+ins_status ins_strapdown_euler_run(const ins_strapdown_cfg *cfg, const ins_nav_state *x0, size_t n,
+                                   const double *gyro_radps, const double *fsp_mps2,
+                                   ins_nav_state *out, ins_nav_state *last, ins_step_fn on_step,
+                                   void *ctx, ins_err *err)
+{
+    double x[9];
+    state_pack(x0, x);
+    if (n == 0) {
+        ins_err_set(err, "strapdown needs at least one sample");
+        return INS_ERR_INPUT;
+    }
+    if (!(fabs(cos(x[7])) >= cfg->cos_pitch_min)) {
+        report_failure(cfg, 0, x, STEP_SINGULAR, err);
+        return INS_ERR_NUMERIC;
+    }
+    if (out != NULL) {
+        out[0] = *x0;
+    }
+    if (on_step != NULL) {
+        on_step(ctx, 0, x0);
+    }
+    for (size_t k = 0; k + 1 < n; ++k) {
+        const double *w0 = gyro_radps + 3 * k, *f0 = fsp_mps2 + 3 * k;
+        step_result st = rk4_step(cfg, x, w0, f0, w0 + 3, f0 + 3);
+        if (st != STEP_OK) {
+            /* x is the state at sample k (a failing stage leaves it), or
+             * the non-finite state at k+1 */
+            report_failure(cfg, st == STEP_SINGULAR ? k : k + 1, x, st, err);
+            return INS_ERR_NUMERIC;
+        }
+        if (out != NULL || on_step != NULL) {
+            ins_nav_state s;
+            state_unpack(x, &s);
+            if (out != NULL) {
+                out[k + 1] = s;
+            }
+            if (on_step != NULL) {
+                on_step(ctx, k + 1, &s);
+            }
+        }
+    }
+    if (last != NULL) {
+        state_unpack(x, last);
+    }
+    return INS_OK;
+}

@@ -1,0 +1,354 @@
+/*
+ * test_strapdown.c - the Euler-angle strap-down mechanism.
+ *
+ * Expected values come from constructions independent of ins_strapdown.c:
+ * C_b^n composed from elementary rotation matrices and from a quaternion
+ * product; Euler rates checked by inverting the textbook relation
+ * ω_b = E(φ,θ)·[φ̇,θ̇,ψ̇] and by differentiating C_b^n numerically; the
+ * integrator against an analytic trajectory whose IMU samples are computed
+ * from closed-form derivatives.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "ins_strapdown.h"
+#include "ins_units.h"
+#include "test_util.h"
+
+#define G 9.81
+
+/* ---- independent rotation constructions ---- */
+
+static void mat_mul(const double a[3][3], const double b[3][3], double c[3][3])
+{
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            c[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+        }
+    }
+}
+
+/* Elementary right-handed rotations (active, vector components from b to n). */
+static void rot_x(double a, double r[3][3])
+{
+    const double m[3][3] = {{1, 0, 0}, {0, cos(a), -sin(a)}, {0, sin(a), cos(a)}};
+    memcpy(r, m, sizeof m);
+}
+static void rot_y(double a, double r[3][3])
+{
+    const double m[3][3] = {{cos(a), 0, sin(a)}, {0, 1, 0}, {-sin(a), 0, cos(a)}};
+    memcpy(r, m, sizeof m);
+}
+static void rot_z(double a, double r[3][3])
+{
+    const double m[3][3] = {{cos(a), -sin(a), 0}, {sin(a), cos(a), 0}, {0, 0, 1}};
+    memcpy(r, m, sizeof m);
+}
+
+typedef struct quat {
+    double w, x, y, z;
+} quat;
+
+static quat quat_mul(quat a, quat b)
+{
+    return (quat){a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
+                  a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+                  a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+                  a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+
+static void quat_to_dcm(quat q, double c[3][3])
+{
+    c[0][0] = 1 - 2 * (q.y * q.y + q.z * q.z);
+    c[0][1] = 2 * (q.x * q.y - q.w * q.z);
+    c[0][2] = 2 * (q.x * q.z + q.w * q.y);
+    c[1][0] = 2 * (q.x * q.y + q.w * q.z);
+    c[1][1] = 1 - 2 * (q.x * q.x + q.z * q.z);
+    c[1][2] = 2 * (q.y * q.z - q.w * q.x);
+    c[2][0] = 2 * (q.x * q.z - q.w * q.y);
+    c[2][1] = 2 * (q.y * q.z + q.w * q.x);
+    c[2][2] = 1 - 2 * (q.x * q.x + q.y * q.y);
+}
+
+/* A fixed spread of attitudes (rad) away from the singularity. */
+static const double attitudes[][3] = {
+    {0.0, 0.0, 0.0},    {0.3, -0.2, 1.1}, {-1.2, 0.9, -2.8}, {2.9, -1.3, 0.4},
+    {-0.01, 0.02, 3.1}, {1.5, 1.4, -1.5}, {-3.0, -0.7, 2.0},
+};
+#define N_ATT (sizeof attitudes / sizeof attitudes[0])
+
+/* C_b^n = Rz(ψ)·Ry(θ)·Rx(φ) against the composed elementary rotations and the
+ * quaternion qz⊗qy⊗qx. Tolerance 4 ulp of 1 (entries are products of three
+ * trig values; the constructions round differently). */
+static void test_dcm_independent(void **state)
+{
+    (void)state;
+    for (size_t i = 0; i < N_ATT; ++i) {
+        const double *a = attitudes[i];
+        double c[3][3], rx[3][3], ry[3][3], rz[3][3], t[3][3], ref[3][3], cq[3][3];
+        ins_dcm_from_euler(a, c);
+        rot_x(a[0], rx);
+        rot_y(a[1], ry);
+        rot_z(a[2], rz);
+        mat_mul(ry, rx, t);
+        mat_mul(rz, t, ref);
+        quat qx = {cos(a[0] / 2), sin(a[0] / 2), 0, 0};
+        quat qy = {cos(a[1] / 2), 0, sin(a[1] / 2), 0};
+        quat qz = {cos(a[2] / 2), 0, 0, sin(a[2] / 2)};
+        quat_to_dcm(quat_mul(qz, quat_mul(qy, qx)), cq);
+        for (int r = 0; r < 3; ++r) {
+            for (int k = 0; k < 3; ++k) {
+                assert_close(c[r][k], ref[r][k], 4 * 2.2e-16);
+                assert_close(c[r][k], cq[r][k], 8 * 2.2e-16);
+            }
+        }
+    }
+}
+
+/* Body rates from Euler rates, the inverse relation (Groves 2013 eq 2.56 in
+ * ZYX form): p = φ̇ − ψ̇ sinθ, q = θ̇ cosφ + ψ̇ cosθ sinφ, r = −θ̇ sinφ + ψ̇ cosθ cosφ. */
+static void body_rates(const double att[3], const double er[3], double w[3])
+{
+    const double sf = sin(att[0]), cf = cos(att[0]), st = sin(att[1]), ct = cos(att[1]);
+    w[0] = er[0] - er[2] * st;
+    w[1] = er[1] * cf + er[2] * ct * sf;
+    w[2] = -er[1] * sf + er[2] * ct * cf;
+}
+
+/* ins_euler_rates inverts body_rates (tolerance: 1e-13 rad/s for rates of
+ * order 1 rad/s through 1/cosθ ≤ 6). */
+static void test_euler_rates_inverse(void **state)
+{
+    (void)state;
+    const double er_ref[3] = {0.7, -0.4, 1.3};
+    for (size_t i = 0; i < N_ATT; ++i) {
+        double w[3], er[3];
+        body_rates(attitudes[i], er_ref, w);
+        assert_int_equal(ins_euler_rates(attitudes[i], w, INS_EULER_COS_PITCH_MIN, er), INS_OK);
+        for (int k = 0; k < 3; ++k) {
+            assert_close(er[k], er_ref[k], 1e-13);
+        }
+    }
+}
+
+/* C^T·Ċ = [ω×] (Groves eq 2.46): differentiate C numerically along the Euler
+ * rates that ins_euler_rates gives for ω. Central difference, h = 1e-5 s:
+ * truncation error ~h²·|C'''| ≈ 1e-10, rounding ~ε/h ≈ 2e-11. */
+static void test_euler_rates_dcm_derivative(void **state)
+{
+    (void)state;
+    const double w[3] = {0.3, -1.1, 0.8};
+    const double h = 1e-5;
+    for (size_t i = 0; i < N_ATT; ++i) {
+        const double *a = attitudes[i];
+        double er[3], ap[3], am[3], cp[3][3], cm[3][3], c[3][3];
+        assert_int_equal(ins_euler_rates(a, w, INS_EULER_COS_PITCH_MIN, er), INS_OK);
+        for (int k = 0; k < 3; ++k) {
+            ap[k] = a[k] + h * er[k];
+            am[k] = a[k] - h * er[k];
+        }
+        ins_dcm_from_euler(a, c);
+        ins_dcm_from_euler(ap, cp);
+        ins_dcm_from_euler(am, cm);
+        double om[3][3];
+        for (int r = 0; r < 3; ++r) {
+            for (int k = 0; k < 3; ++k) {
+                double s = 0;
+                for (int m = 0; m < 3; ++m) {
+                    s += c[m][r] * (cp[m][k] - cm[m][k]) / (2 * h);
+                }
+                om[r][k] = s;
+            }
+        }
+        assert_close(om[2][1], w[0], 1e-8);
+        assert_close(om[0][2], w[1], 1e-8);
+        assert_close(om[1][0], w[2], 1e-8);
+        assert_close(om[1][2], -w[0], 1e-8);
+    }
+}
+
+/* ---- analytic trajectory for the integrator ---- */
+
+/* Attitude: roll 0.3 sin(1.1t), pitch 0.2 sin(0.7t + 0.3), yaw 0.5t + 0.1 sin(2t).
+ * Position: p = [20t + 2 sin(0.5t), 3 sin(0.8t) + 0.5 t², -0.2 sin(1.3t)]. */
+static void analytic(double t, double att[3], double er[3], double p[3], double v[3], double a[3])
+{
+    att[0] = 0.3 * sin(1.1 * t);
+    att[1] = 0.2 * sin(0.7 * t + 0.3);
+    att[2] = 0.5 * t + 0.1 * sin(2 * t);
+    er[0] = 0.33 * cos(1.1 * t);
+    er[1] = 0.14 * cos(0.7 * t + 0.3);
+    er[2] = 0.5 + 0.2 * cos(2 * t);
+    p[0] = 20 * t + 2 * sin(0.5 * t);
+    p[1] = 3 * sin(0.8 * t) + 0.5 * t * t;
+    p[2] = -0.2 * sin(1.3 * t);
+    v[0] = 20 + cos(0.5 * t);
+    v[1] = 2.4 * cos(0.8 * t) + t;
+    v[2] = -0.26 * cos(1.3 * t);
+    a[0] = -0.5 * sin(0.5 * t);
+    a[1] = -1.92 * sin(0.8 * t) + 1;
+    a[2] = 0.338 * sin(1.3 * t);
+}
+
+/* IMU samples of the analytic trajectory at dt over [0, T]; f_b = C^T (a − g_n). */
+static size_t make_imu(double dt, double t_end, double **gyro, double **fsp)
+{
+    const size_t n = (size_t)llround(t_end / dt) + 1;
+    *gyro = malloc(3 * n * sizeof(double));
+    *fsp = malloc(3 * n * sizeof(double));
+    assert_non_null(*gyro);
+    assert_non_null(*fsp);
+    for (size_t k = 0; k < n; ++k) {
+        double att[3], er[3], p[3], v[3], a[3], c[3][3];
+        analytic((double)k * dt, att, er, p, v, a);
+        body_rates(att, er, *gyro + 3 * k);
+        ins_dcm_from_euler(att, c);
+        a[2] -= G;
+        for (int i = 0; i < 3; ++i) {
+            (*fsp)[3 * k + i] = c[0][i] * a[0] + c[1][i] * a[1] + c[2][i] * a[2];
+        }
+    }
+    return n;
+}
+
+/* Final position and attitude error of the mechanism on the analytic trajectory. */
+static void run_analytic(double dt, double t_end, double *pos_err_m, double *att_err_rad)
+{
+    double *gyro, *fsp, er[3], tv[3], ta[3];
+    const size_t n = make_imu(dt, t_end, &gyro, &fsp);
+    ins_nav_state x0, last;
+    analytic(0.0, x0.att_rad, er, x0.p_n_m, x0.v_n_mps, ta);
+    ins_strapdown_cfg cfg;
+    ins_strapdown_cfg_init(&cfg, dt, G);
+    ins_err e;
+    assert_int_equal(ins_strapdown_euler_run(&cfg, &x0, n, gyro, fsp, NULL, &last, NULL, NULL, &e),
+                     INS_OK);
+    double att[3], p[3];
+    analytic((double)(n - 1) * dt, att, er, p, tv, ta);
+    double dp = 0, da = 0;
+    for (int i = 0; i < 3; ++i) {
+        dp = fmax(dp, fabs(last.p_n_m[i] - p[i]));
+        da = fmax(da, fabs(last.att_rad[i] - att[i]));
+    }
+    *pos_err_m = dp;
+    *att_err_rad = da;
+    free(gyro);
+    free(fsp);
+}
+
+/* Observed order from step halving: log2(e(dt)/e(dt/2)). The scheme is
+ * second order in the sample interval (linear input interpolation), so the
+ * observed order must lie within [1.8, 2.3] for both position and attitude
+ * on three successive halvings (a first-order slip would give ≈ 1). */
+static void test_integrator_order(void **state)
+{
+    (void)state;
+    double ep[4], ea[4];
+    const double dt0 = 0.04, t_end = 20.0;
+    for (int i = 0; i < 4; ++i) {
+        run_analytic(dt0 / pow(2.0, i), t_end, &ep[i], &ea[i]);
+    }
+    for (int i = 0; i + 1 < 4; ++i) {
+        const double op = log2(ep[i] / ep[i + 1]);
+        const double oa = log2(ea[i] / ea[i + 1]);
+        print_message("dt %.4g s: position error %.3e m, attitude error %.3e rad, orders %.3f "
+                      "%.3f\n",
+                      dt0 / pow(2.0, i), ep[i], ea[i], op, oa);
+        assert_true(op > 1.8 && op < 2.3);
+        assert_true(oa > 1.8 && oa < 2.3);
+    }
+}
+
+/* Level and at rest: f_b = [0, 0, −g] with gravity on, or f_b = 0 with gravity
+ * off, must stay at rest exactly (every derivative is exactly zero). */
+static void test_rest_is_exact(void **state)
+{
+    (void)state;
+    enum { N = 2001 };
+    static double gyro[3 * N], fsp[3 * N];
+    for (size_t k = 0; k < N; ++k) {
+        fsp[3 * k + 2] = -G;
+    }
+    ins_nav_state x0 = {{1, 2, 3}, {0, 0, 0}, {0, 0, 0.7}}, last;
+    ins_strapdown_cfg cfg;
+    ins_strapdown_cfg_init(&cfg, 0.005, G);
+    assert_int_equal(
+        ins_strapdown_euler_run(&cfg, &x0, N, gyro, fsp, NULL, &last, NULL, NULL, NULL), INS_OK);
+    assert_memory_equal(&x0, &last, sizeof x0);
+    memset(fsp, 0, sizeof fsp);
+    ins_strapdown_cfg_init(&cfg, 0.005, 0.0);
+    assert_int_equal(
+        ins_strapdown_euler_run(&cfg, &x0, N, gyro, fsp, NULL, &last, NULL, NULL, NULL), INS_OK);
+    assert_memory_equal(&x0, &last, sizeof x0);
+}
+
+/* Constant velocity, gravity off: p(T) = p0 + v·T exactly up to rounding of
+ * n additions (tolerance 1e-9 m over 200 m). */
+static void test_constant_velocity(void **state)
+{
+    (void)state;
+    enum { N = 1001 };
+    static double gyro[3 * N], fsp[3 * N];
+    ins_nav_state x0 = {{0, 0, 0}, {20, -5, 1}, {0.1, 0.2, 0.3}}, last;
+    ins_strapdown_cfg cfg;
+    ins_strapdown_cfg_init(&cfg, 0.01, 0.0);
+    assert_int_equal(
+        ins_strapdown_euler_run(&cfg, &x0, N, gyro, fsp, NULL, &last, NULL, NULL, NULL), INS_OK);
+    assert_close(last.p_n_m[0], 200.0, 1e-9);
+    assert_close(last.p_n_m[1], -50.0, 1e-9);
+    assert_close(last.p_n_m[2], 10.0, 1e-9);
+}
+
+/* Pitching up at 1 rad/s from 80°: the mechanism must stop with
+ * INS_ERR_NUMERIC and name the time and the angle, not emit NaN. The bound
+ * |cosθ| < 1e-3 is crossed at θ = 89.943°, i.e. after ≈ 0.1735 s. */
+static void test_singularity_refused(void **state)
+{
+    (void)state;
+    enum { N = 401 };
+    static double gyro[3 * N], fsp[3 * N];
+    static ins_nav_state out[N];
+    for (size_t k = 0; k < N; ++k) {
+        gyro[3 * k + 1] = 1.0;
+    }
+    ins_nav_state x0 = {{0, 0, 0}, {0, 0, 0}, {0, 80 * INS_RAD_PER_DEG, 0}};
+    ins_strapdown_cfg cfg;
+    ins_strapdown_cfg_init(&cfg, 0.001, 0.0);
+    ins_err e = {{0}};
+    ins_nav_state last = {{-1, -1, -1}, {0, 0, 0}, {0, 0, 0}};
+    assert_int_equal(ins_strapdown_euler_run(&cfg, &x0, N, gyro, fsp, out, &last, NULL, NULL, &e),
+                     INS_ERR_NUMERIC);
+    print_message("%s\n", e.msg);
+    assert_non_null(strstr(e.msg, "singular at t = 0.17"));
+    assert_non_null(strstr(e.msg, "pitch 89.9"));
+    assert_close(last.p_n_m[0], -1, 0); /* untouched on failure */
+    for (size_t k = 0; k < 170; ++k) {
+        assert_true(isfinite(out[k].att_rad[1]));
+    }
+    /* A start inside the bound is refused at once. */
+    x0.att_rad[1] = 89.99 * INS_RAD_PER_DEG;
+    assert_int_equal(ins_strapdown_euler_run(&cfg, &x0, N, gyro, fsp, NULL, NULL, NULL, NULL, &e),
+                     INS_ERR_NUMERIC);
+    assert_non_null(strstr(e.msg, "singular at t = 0 s"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dcm_independent),
+        cmocka_unit_test(test_euler_rates_inverse),
+        cmocka_unit_test(test_euler_rates_dcm_derivative),
+        cmocka_unit_test(test_integrator_order),
+        cmocka_unit_test(test_rest_is_exact),
+        cmocka_unit_test(test_constant_velocity),
+        cmocka_unit_test(test_singularity_refused),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
