@@ -1,0 +1,69 @@
+/* ins_closed_form.c - closed-form 1σ predictions (see ins_closed_form.h). */
+#include "ins_closed_form.h"
+
+#include <math.h>
+
+#include "ins_units.h"
+
+double ins_cf_arw_angle(double q_rad_rts, double t_s)
+{
+    return q_rad_rts * sqrt(t_s);
+}
+
+double ins_cf_arw_position(double q_rad_rts, double g_mps2, double t_s, double tau0_s)
+{
+    const double t = t_s, u = tau0_s;
+    const double t2 = t * t, t3 = t2 * t;
+    const double v = t3 * t2 / 20.0 + u * t2 * t2 / 4.0 + 5.0 * u * u * t3 / 12.0 +
+                     u * u * u * t2 / 4.0 + u * u * u * u * t / 30.0;
+    return q_rad_rts * g_mps2 * sqrt(v);
+}
+
+double ins_cf_bis_angle(double bis_floor_radps, double t_s)
+{
+    return bis_floor_radps / INS_BIS_FLOOR_PER_B * t_s;
+}
+
+double ins_cf_bis_position(double bis_floor_radps, double g_mps2, double t_s)
+{
+    return bis_floor_radps / INS_BIS_FLOOR_PER_B * g_mps2 * t_s * t_s * t_s / 6.0;
+}
+
+double ins_cf_vrw_position(double n_mps_rts, double t_s)
+{
+    return n_mps_rts * sqrt(t_s * t_s * t_s / 3.0);
+}
+
+double ins_cf_accel_bis_position(double bis_floor_mps2, double t_s)
+{
+    return bis_floor_mps2 / INS_BIS_FLOOR_PER_B * t_s * t_s / 2.0;
+}
+
+double ins_cf_white_offset_sigma(double q_per_rts, double t_pre_s)
+{
+    return t_pre_s > 0.0 ? q_per_rts / sqrt(t_pre_s) : 0.0;
+}
+
+/* Variance of the horizontal position error from one gyro axis. */
+static double gyro_var(const ins_imu_spec *s, int axis, double g, double t, double tau0)
+{
+    const double a = ins_cf_arw_position(s->gyro_arw_rad_rts[axis], g, t, tau0);
+    const double b = ins_cf_bis_position(s->gyro_bis_radps[axis], g, t);
+    return a * a + b * b;
+}
+
+/* Variance of the position error from one accelerometer axis. */
+static double accel_var(const ins_imu_spec *s, int axis, double t)
+{
+    const double a = ins_cf_vrw_position(s->accel_vrw_mps_rts[axis], t);
+    const double b = ins_cf_accel_bis_position(s->accel_bis_mps2[axis], t);
+    return a * a + b * b;
+}
+
+void ins_cf_position_sigma(const ins_imu_spec *spec, double g_mps2, double t_s, double tau0_s,
+                           double sigma_m[3])
+{
+    sigma_m[0] = sqrt(gyro_var(spec, 1, g_mps2, t_s, tau0_s) + accel_var(spec, 0, t_s));
+    sigma_m[1] = sqrt(gyro_var(spec, 0, g_mps2, t_s, tau0_s) + accel_var(spec, 1, t_s));
+    sigma_m[2] = sqrt(accel_var(spec, 2, t_s));
+}

@@ -1,0 +1,72 @@
+/*
+ * ins_closed_form.h - closed-form 1σ error predictions (seed eqs 2.21-2.23,
+ * A.1-A.3, A.42; DESIGN.md "Closed forms").
+ *
+ * Assumptions of every formula here: small angles, a level vehicle, errors
+ * coupled through gravity only (a tilt error δ gives a horizontal specific
+ * force error g·δ), zero initial error, independent sources (add variances).
+ * They are rough by design; the exact linear prediction is what a Monte Carlo
+ * must match. Angles in rad, rates in rad/s, positions in m.
+ */
+#ifndef INS_CLOSED_FORM_H
+#define INS_CLOSED_FORM_H
+
+/* Per-axis sensor noise in SI, body axes x, y, z; 0 = term off. */
+typedef struct ins_imu_spec {
+    double gyro_arw_rad_rts[3];  /* ARW density Q (rad/s/√Hz = rad/√s) */
+    double gyro_bis_radps[3];    /* bias-instability Allan floor σ_BIS (rad/s) */
+    double accel_vrw_mps_rts[3]; /* VRW density N (m/s²/√Hz = m/s/√s) */
+    double accel_bis_mps2[3];    /* bias-instability Allan floor σ_BIS (m/s²) */
+} ins_imu_spec;
+
+/* ins_cf_arw_angle - σ of the angle from ARW density q after t: q·√t (eq 2.21). */
+double ins_cf_arw_angle(double q_rad_rts, double t_s);
+
+/*
+ * ins_cf_arw_position - σ of horizontal position from gyro ARW q, gravity g,
+ * after t, discrete form with sample time τ0 (eq 2.23 / A.1-A.3):
+ *   q·g·√(t⁵/20 + τ0·t⁴/4 + 5τ0²·t³/12 + τ0³·t²/4 + τ0⁴·t/30).
+ * tau0_s = 0 gives the continuous q·g·√(t⁵/20).
+ */
+double ins_cf_arw_position(double q_rad_rts, double g_mps2, double t_s, double tau0_s);
+
+/*
+ * ins_cf_bis_angle - rough σ of the angle from bias instability after t:
+ * B·t with B = σ_BIS/0.664 (eqs 2.21, A.42).
+ */
+double ins_cf_bis_angle(double bis_floor_radps, double t_s);
+
+/* ins_cf_bis_position - rough σ of horizontal position from gyro BIS: B·g·t³/6 (eq 2.22). */
+double ins_cf_bis_position(double bis_floor_radps, double g_mps2, double t_s);
+
+/* ins_cf_vrw_position - σ of position from accel VRW density n: n·√(t³/3). */
+double ins_cf_vrw_position(double n_mps_rts, double t_s);
+
+/*
+ * ins_cf_accel_bis_position - rough σ of position from accel bias
+ * instability: B·t²/2 with B = σ_BIS/0.664 (the accelerometer analogue of
+ * eq 2.22: a bias integrated twice).
+ */
+double ins_cf_accel_bis_position(double bis_floor_mps2, double t_s);
+
+/*
+ * ins_cf_white_offset_sigma - σ of the offset left after subtracting the mean
+ * of a pre-period of length t_pre of white noise of density q: q/√t_pre
+ * (the mean of t_pre·fs samples of σ q·√fs). Returns 0 for t_pre <= 0
+ * (no subtraction, no offset error from it).
+ */
+double ins_cf_white_offset_sigma(double q_per_rts, double t_pre_s);
+
+/*
+ * ins_cf_position_sigma - the closed-form σ of along-track, cross-track and
+ * down position error after t for a vehicle heading along body x, as in the
+ * table of DESIGN.md: along ← gyro y (ARW eq 2.23 with τ0 terms, BIS eq 2.22)
+ * and accel x (VRW, BIS); cross ← gyro x and accel y; down ← accel z. Sources
+ * add as the root of the sum of squares. g = 0 (gravity off) removes the gyro
+ * terms. The pre-period terms are not included (the table's form).
+ * Returned: sigma_m[0..2] = along, cross, down (m).
+ */
+void ins_cf_position_sigma(const ins_imu_spec *spec, double g_mps2, double t_s, double tau0_s,
+                           double sigma_m[3]);
+
+#endif
