@@ -1,0 +1,120 @@
+/* mc_stats.c - streaming per-step statistics (see mc_stats.h). */
+#include "mc_stats.h"
+
+#include <gsl/gsl_cdf.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+struct mc_acc {
+    size_t n_steps, n_chan, n_values;
+    long count;
+    double *mean; /* [n_values] */
+    double *m2;   /* [n_values] sum of squared deviations from the mean */
+};
+
+mc_acc *mc_acc_new(size_t n_steps, size_t n_chan)
+{
+    if (n_steps == 0 || n_chan == 0 || n_steps > SIZE_MAX / n_chan / sizeof(double) / 2) {
+        return NULL;
+    }
+    mc_acc *acc = calloc(1, sizeof *acc);
+    if (acc == NULL) {
+        return NULL;
+    }
+    acc->n_steps = n_steps;
+    acc->n_chan = n_chan;
+    acc->n_values = n_steps * n_chan;
+    acc->mean = calloc(acc->n_values, sizeof(double));
+    acc->m2 = calloc(acc->n_values, sizeof(double));
+    if (acc->mean == NULL || acc->m2 == NULL) {
+        mc_acc_free(acc);
+        return NULL;
+    }
+    return acc;
+}
+
+void mc_acc_free(mc_acc *acc)
+{
+    if (acc == NULL) {
+        return;
+    }
+    free(acc->mean);
+    free(acc->m2);
+    free(acc);
+}
+
+void mc_acc_reset(mc_acc *acc)
+{
+    acc->count = 0;
+    for (size_t i = 0; i < acc->n_values; ++i) {
+        acc->mean[i] = 0.0;
+        acc->m2[i] = 0.0;
+    }
+}
+
+void mc_acc_add(mc_acc *acc, const double *x)
+{
+    acc->count += 1;
+    const double inv_n = 1.0 / (double)acc->count;
+    double *restrict mean = acc->mean;
+    double *restrict m2 = acc->m2;
+    for (size_t i = 0; i < acc->n_values; ++i) {
+        const double d = x[i] - mean[i];
+        mean[i] += d * inv_n;
+        m2[i] += d * (x[i] - mean[i]);
+    }
+}
+
+void mc_acc_merge(mc_acc *into, const mc_acc *from)
+{
+    if (from->count == 0) {
+        return;
+    }
+    if (into->count == 0) {
+        into->count = from->count;
+        for (size_t i = 0; i < into->n_values; ++i) {
+            into->mean[i] = from->mean[i];
+            into->m2[i] = from->m2[i];
+        }
+        return;
+    }
+    const double na = (double)into->count, nb = (double)from->count, n = na + nb;
+    for (size_t i = 0; i < into->n_values; ++i) {
+        const double d = from->mean[i] - into->mean[i];
+        into->mean[i] += d * (nb / n);
+        into->m2[i] += from->m2[i] + d * d * (na * nb / n);
+    }
+    into->count += from->count;
+}
+
+long mc_acc_count(const mc_acc *acc)
+{
+    return acc->count;
+}
+
+double mc_acc_mean(const mc_acc *acc, size_t step, size_t chan)
+{
+    return acc->mean[step * acc->n_chan + chan];
+}
+
+double mc_acc_sigma(const mc_acc *acc, size_t step, size_t chan)
+{
+    if (acc->count < 2) {
+        return 0.0;
+    }
+    return sqrt(acc->m2[step * acc->n_chan + chan] / (double)(acc->count - 1));
+}
+
+void mc_sigma_ci(double sigma, long n, double level, double *lo, double *hi)
+{
+    if (n < 2) {
+        *lo = 0.0;
+        *hi = INFINITY;
+        return;
+    }
+    const double dof = (double)(n - 1);
+    const double alpha = 1.0 - level;
+    *lo = sigma * sqrt(dof / gsl_cdf_chisq_Pinv(1.0 - alpha / 2.0, dof));
+    *hi = sigma * sqrt(dof / gsl_cdf_chisq_Pinv(alpha / 2.0, dof));
+}

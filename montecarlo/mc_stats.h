@@ -1,0 +1,59 @@
+/*
+ * mc_stats.h - streaming statistics per time step and channel.
+ *
+ * An accumulator holds, for n_steps × n_chan values, the count, mean and sum
+ * of squared deviations (Welford 1962; merge of two accumulators by Chan,
+ * Golub & LeVeque 1979). Memory is fixed at creation: it does not grow with
+ * the number of iterations added. Adding and merging are deterministic: the
+ * same sequence of operations gives the same bits.
+ */
+#ifndef MC_STATS_H
+#define MC_STATS_H
+
+#include <stddef.h>
+
+typedef struct mc_acc mc_acc;
+
+/* mc_acc_new - an empty accumulator; NULL when memory is short or sizes overflow. */
+mc_acc *mc_acc_new(size_t n_steps, size_t n_chan);
+
+/* mc_acc_free - release; _free(NULL) does nothing. */
+void mc_acc_free(mc_acc *acc);
+
+/* mc_acc_reset - back to empty (count 0). */
+void mc_acc_reset(mc_acc *acc);
+
+/*
+ * mc_acc_add - add one iteration: x[step·n_chan + chan] for all steps and
+ * channels (Welford's update).
+ */
+void mc_acc_add(mc_acc *acc, const double *x);
+
+/*
+ * mc_acc_merge - into ← into ∪ from (Chan et al.'s pairwise update). Both
+ * must have the same shape. Merging in a fixed order gives fixed bits.
+ */
+void mc_acc_merge(mc_acc *into, const mc_acc *from);
+
+/* mc_acc_count - number of iterations added. */
+long mc_acc_count(const mc_acc *acc);
+
+/* mc_acc_mean - sample mean at (step, chan). */
+double mc_acc_mean(const mc_acc *acc, size_t step, size_t chan);
+
+/*
+ * mc_acc_sigma - sample standard deviation at (step, chan), with the n−1
+ * divisor; 0 when count < 2.
+ */
+double mc_acc_sigma(const mc_acc *acc, size_t step, size_t chan);
+
+/*
+ * mc_sigma_ci - two-sided confidence interval of a Gaussian standard
+ * deviation estimated as sigma from n samples (n−1 degrees of freedom):
+ *   [σ̂·√((n−1)/χ²_{1−α/2}), σ̂·√((n−1)/χ²_{α/2})],  α = 1 − level
+ * (χ² quantiles from GSL). Exact for Gaussian errors, which the position
+ * errors are to first order (linear in Gaussian noise). n < 2 gives [0, inf].
+ */
+void mc_sigma_ci(double sigma, long n, double level, double *lo, double *hi);
+
+#endif
