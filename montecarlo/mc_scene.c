@@ -1,0 +1,962 @@
+/*
+ * mc_scene.c - scene files (YAML), read with libyaml's document API.
+ *
+ * The schema is a tree of const key tables (key_desc): each key names the
+ * handler that parses its value, the field it fills (an offset into a private
+ * working copy) and, for numbers in the units of the field, the factor to SI
+ * (ins_units.h). A nested mapping is a key whose handler walks a sub-table.
+ * Everything is parsed into a working copy; the caller's scene is written
+ * only when the whole file is valid.
+ */
+#include "mc_scene.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <yaml.h>
+
+#include "ins_units.h"
+
+/* Largest scene file accepted (bytes); scenes are a few hundred bytes. */
+#define SCENE_MAX_BYTES (1024u * 1024u)
+/* Most keys in any one mapping of the schema. */
+#define SCENE_MAX_KEYS 16
+/* Longest dotted key path ("imu.accel.vrw_ug_rthz") kept for messages. */
+#define SCENE_KEY_PATH_BYTES 96
+/* Room for "one of: a, b, c" lists in messages. */
+#define SCENE_LIST_BYTES 256
+/* Characters of a file's text quoted in a message. */
+#define SCENE_QUOTE_CHARS 40
+
+/* Defaults (mc_scene.h). */
+#define SCENE_DEFAULT_ITERATIONS 1000L
+#define SCENE_DEFAULT_SEED 1u
+#define SCENE_DEFAULT_RECORD_S 540.0
+#define SCENE_DEFAULT_PRE_PERIOD_S 180.0
+/* Largest iteration count accepted. */
+#define SCENE_MAX_ITERATIONS 1000000000L
+
+/* Strap-down mechanisms a scene may name; only one exists for now. */
+enum { SCENE_MECHANISM_EULER = 0 };
+
+/* The scene being built, plus the values mc_scene does not (yet) carry. */
+typedef struct scene_work {
+    mc_scene scene;
+    int pink;      /* mc_pink_kind */
+    int mechanism; /* SCENE_MECHANISM_* */
+} scene_work;
+
+/* What every handler needs: where messages point and where values go. */
+typedef struct parse_ctx {
+    const char *path;
+    yaml_document_t *doc;
+    scene_work *work;
+    ins_err *err;
+} parse_ctx;
+
+/* One name of an enumeration (gravity, mechanism, pink, outputs). */
+typedef struct name_value {
+    const char *name;
+    int value;
+} name_value;
+
+typedef struct key_desc key_desc;
+
+/* Parses the value of key d (dotted path key_path) into c->work. */
+typedef ins_status (*value_fn)(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               yaml_node_t *value);
+
+/*
+ * Cross-checks a whole mapping once its keys are parsed: lines[i] is the
+ * 1-based line of d->sub[i] or 0 when the key is absent.
+ */
+typedef ins_status (*check_fn)(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               const yaml_node_t *map, const unsigned long *lines);
+
+struct key_desc {
+    const char *name;
+    value_fn parse;
+    size_t offset;       /* field in scene_work (not used by maps) */
+    double factor;       /* field unit -> SI, for noise values */
+    const key_desc *sub; /* nested mapping: its keys */
+    size_t n_sub;
+    check_fn check;          /* nested mapping: optional cross-check */
+    const name_value *names; /* enumerations: the accepted names */
+    size_t n_names;
+    const char *expected; /* what a valid value looks like, for messages */
+};
+
+/* ---- messages ---------------------------------------------------------- */
+
+static unsigned long node_line(const yaml_node_t *node)
+{
+    return (unsigned long)node->start_mark.line + 1u;
+}
+
+/* Formats "path:line: message" into c->err and returns INS_ERR_INPUT. */
+static ins_status fail_at(const parse_ctx *c, unsigned long line, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static ins_status fail_at(const parse_ctx *c, unsigned long line, const char *fmt, ...)
+{
+    char what[INS_ERR_MSG_BYTES];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    ins_err_set(c->err, "%s:%lu: %s", c->path, line, what);
+    return INS_ERR_INPUT;
+}
+
+/* Appends ", name" (or "name" first) to the list in buf, bounded by size. */
+static void list_add(char *buf, size_t size, const char *name)
+{
+    size_t used = strlen(buf);
+    if (used < size) {
+        snprintf(buf + used, size - used, "%s%s", used ? ", " : "", name);
+    }
+}
+
+/* Writes "a, b, c" (the keys of a table) into buf. */
+static void list_keys(const key_desc *keys, size_t n, char *buf, size_t size)
+{
+    buf[0] = '\0';
+    for (size_t i = 0; i < n; i++) {
+        list_add(buf, size, keys[i].name);
+    }
+}
+
+/* Writes "a, b, c" (the names of an enumeration) into buf. */
+static void list_names(const name_value *names, size_t n, char *buf, size_t size)
+{
+    buf[0] = '\0';
+    for (size_t i = 0; i < n; i++) {
+        list_add(buf, size, names[i].name);
+    }
+}
+
+/* "a list", "a mapping" or "text": what a node is, for type errors. */
+static const char *node_kind(const yaml_node_t *node)
+{
+    switch (node->type) {
+    case YAML_SEQUENCE_NODE:
+        return "a list";
+    case YAML_MAPPING_NODE:
+        return "a mapping";
+    case YAML_SCALAR_NODE:
+    case YAML_NO_NODE:
+        break;
+    }
+    return "text";
+}
+
+/* ---- scalars ----------------------------------------------------------- */
+
+static const char *scalar_text(const yaml_node_t *node)
+{
+    return (const char *)node->data.scalar.value;
+}
+
+/* An empty value, "~" or "null" (YAML's null), or an explicit !!null. */
+static int scalar_is_null(const yaml_node_t *node)
+{
+    const char *tag = (const char *)node->tag;
+    if (tag != NULL && strcmp(tag, YAML_NULL_TAG) == 0) {
+        return 1;
+    }
+    if (node->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) {
+        return 0;
+    }
+    const char *s = scalar_text(node);
+    return s[0] == '\0' || strcmp(s, "~") == 0 || strcmp(s, "null") == 0 ||
+           strcmp(s, "Null") == 0 || strcmp(s, "NULL") == 0;
+}
+
+/* Requires node to be a non-null scalar; reports key_path otherwise. */
+static ins_status need_scalar(const parse_ctx *c, const key_desc *d, const char *key_path,
+                              const yaml_node_t *node)
+{
+    if (node->type != YAML_SCALAR_NODE) {
+        return fail_at(c, node_line(node), "%s: got %s (expected %s)", key_path, node_kind(node),
+                       d->expected);
+    }
+    if (scalar_is_null(node)) {
+        return fail_at(c, node_line(node), "%s: no value (expected %s)", key_path, d->expected);
+    }
+    return INS_OK;
+}
+
+/*
+ * Text of a string value: non-empty, no control characters, shorter than
+ * size bytes. Returns the text in *out (owned by the document).
+ */
+static ins_status get_text(const parse_ctx *c, const key_desc *d, const char *key_path,
+                           const yaml_node_t *node, size_t size, const char **out)
+{
+    ins_status st = need_scalar(c, d, key_path, node);
+    if (st != INS_OK) {
+        return st;
+    }
+    const char *s = scalar_text(node);
+    size_t len = node->data.scalar.length;
+    if (len == 0) {
+        return fail_at(c, node_line(node), "%s: empty (expected %s)", key_path, d->expected);
+    }
+    if (len >= size) {
+        return fail_at(c, node_line(node),
+                       "%s: too long, %zu bytes (expected %s of at most %zu bytes)", key_path, len,
+                       d->expected, size - 1);
+    }
+    for (size_t i = 0; i < len; i++) {
+        unsigned char ch = (unsigned char)s[i];
+        if (ch < 0x20u || ch == 0x7fu) {
+            return fail_at(c, node_line(node),
+                           "%s: contains a line break or control character (expected %s)", key_path,
+                           d->expected);
+        }
+    }
+    *out = s;
+    return INS_OK;
+}
+
+/* 1 for "nan", "inf", "infinity", YAML's ".nan", ".inf", any sign or case. */
+static int spells_nonfinite(const char *s)
+{
+    if (*s == '+' || *s == '-') {
+        s++;
+    }
+    if (*s == '.') {
+        s++;
+    }
+    static const char *const words[] = {"nan", "inf", "infinity"};
+    for (size_t i = 0; i < sizeof words / sizeof words[0]; i++) {
+        size_t k = 0;
+        while (words[i][k] != '\0' && (s[k] | 0x20) == words[i][k]) {
+            k++;
+        }
+        if (words[i][k] == '\0' && s[k] == '\0') {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* 1 when s is a decimal number: digits, sign, point and exponent only. */
+static int decimal_chars(const char *s)
+{
+    int digit = 0;
+    for (; *s != '\0'; s++) {
+        if (*s >= '0' && *s <= '9') {
+            digit = 1;
+        } else if (strchr("+-.eE", *s) == NULL) {
+            return 0;
+        }
+    }
+    return digit;
+}
+
+/* A finite decimal number, fully consumed (strtod). */
+static ins_status get_number(const parse_ctx *c, const key_desc *d, const char *key_path,
+                             const yaml_node_t *node, double *out)
+{
+    ins_status st = need_scalar(c, d, key_path, node);
+    if (st != INS_OK) {
+        return st;
+    }
+    const char *s = scalar_text(node);
+    unsigned long line = node_line(node);
+    if (node->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) {
+        return fail_at(c, line, "%s: quoted text '%.*s' (expected %s, unquoted)", key_path,
+                       SCENE_QUOTE_CHARS, s, d->expected);
+    }
+    if (spells_nonfinite(s)) {
+        return fail_at(c, line, "%s: '%s' is not finite (expected %s)", key_path, s, d->expected);
+    }
+    char *end = NULL;
+    errno = 0;
+    double x = decimal_chars(s) ? strtod(s, &end) : 0.0;
+    if (end == NULL || end == s || *end != '\0') {
+        return fail_at(c, line, "%s: '%.*s' is not a number (expected %s)", key_path,
+                       SCENE_QUOTE_CHARS, s, d->expected);
+    }
+    if (!isfinite(x)) {
+        return fail_at(c, line, "%s: '%.*s' is out of range (expected %s)", key_path,
+                       SCENE_QUOTE_CHARS, s, d->expected);
+    }
+    *out = x == 0.0 ? 0.0 : x; /* no -0 */
+    return INS_OK;
+}
+
+/*
+ * A decimal integer, fully consumed (strtoull), with its sign apart:
+ * *negative is 1 for a leading '-'. Fractions and exponents are rejected.
+ */
+static ins_status get_integer(const parse_ctx *c, const key_desc *d, const char *key_path,
+                              const yaml_node_t *node, uint64_t *out, int *negative)
+{
+    double as_real = 0.0;
+    ins_status st = get_number(c, d, key_path, node, &as_real);
+    if (st != INS_OK) {
+        return st;
+    }
+    const char *s = scalar_text(node);
+    unsigned long line = node_line(node);
+    int neg = s[0] == '-';
+    const char *digits = (s[0] == '-' || s[0] == '+') ? s + 1 : s;
+    if (digits[strspn(digits, "0123456789")] != '\0' || digits[0] == '\0') {
+        return fail_at(c, line, "%s: '%.*s' is not a whole number (expected %s)", key_path,
+                       SCENE_QUOTE_CHARS, s, d->expected);
+    }
+    errno = 0;
+    char *end = NULL;
+    unsigned long long v = strtoull(digits, &end, 10);
+    if (errno == ERANGE || *end != '\0') {
+        return fail_at(c, line, "%s: '%.*s' is too large (expected %s)", key_path,
+                       SCENE_QUOTE_CHARS, s, d->expected);
+    }
+    *out = (uint64_t)v;
+    *negative = neg && v != 0;
+    return INS_OK;
+}
+
+static void *field(const parse_ctx *c, const key_desc *d)
+{
+    return (char *)c->work + d->offset;
+}
+
+/* ---- value handlers ---------------------------------------------------- */
+
+static ins_status parse_name(const parse_ctx *c, const key_desc *d, const char *key_path,
+                             yaml_node_t *value)
+{
+    const char *s = NULL;
+    ins_status st = get_text(c, d, key_path, value, MC_SCENE_NAME_BYTES, &s);
+    if (st == INS_OK) {
+        memcpy(c->work->scene.name, s, strlen(s) + 1);
+    }
+    return st;
+}
+
+/* The trajectory path, resolved against the scene file's directory. */
+static ins_status parse_trajectory(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                   yaml_node_t *value)
+{
+    const char *s = NULL;
+    ins_status st = get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
+    if (st != INS_OK) {
+        return st;
+    }
+    const char *slash = strrchr(c->path, '/');
+    size_t dir_len = (s[0] == '/' || slash == NULL) ? 0 : (size_t)(slash - c->path) + 1;
+    size_t len = dir_len + strlen(s);
+    if (len >= MC_SCENE_PATH_BYTES) {
+        return fail_at(c, node_line(value),
+                       "%s: resolved path too long, %zu bytes (expected at most %d)", key_path, len,
+                       MC_SCENE_PATH_BYTES - 1);
+    }
+    char *out = c->work->scene.trajectory_path;
+    memcpy(out, c->path, dir_len);
+    memcpy(out + dir_len, s, strlen(s) + 1);
+    return INS_OK;
+}
+
+static ins_status parse_iterations(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                   yaml_node_t *value)
+{
+    uint64_t v = 0;
+    int negative = 0;
+    ins_status st = get_integer(c, d, key_path, value, &v, &negative);
+    if (st != INS_OK) {
+        return st;
+    }
+    if (negative || v < 1u || v > (uint64_t)SCENE_MAX_ITERATIONS) {
+        return fail_at(c, node_line(value), "%s: %s%llu is out of range (expected %s)", key_path,
+                       negative ? "-" : "", (unsigned long long)v, d->expected);
+    }
+    *(long *)field(c, d) = (long)v;
+    return INS_OK;
+}
+
+static ins_status parse_seed(const parse_ctx *c, const key_desc *d, const char *key_path,
+                             yaml_node_t *value)
+{
+    uint64_t v = 0;
+    int negative = 0;
+    ins_status st = get_integer(c, d, key_path, value, &v, &negative);
+    if (st != INS_OK) {
+        return st;
+    }
+    if (negative) {
+        return fail_at(c, node_line(value), "%s: -%llu is negative (expected %s)", key_path,
+                       (unsigned long long)v, d->expected);
+    }
+    *(uint64_t *)field(c, d) = v;
+    return INS_OK;
+}
+
+/* One name of d->names; stores its value as an int. */
+static ins_status lookup_name(const parse_ctx *c, const key_desc *d, const char *key_path,
+                              const yaml_node_t *node, int *out)
+{
+    ins_status st = need_scalar(c, d, key_path, node);
+    if (st != INS_OK) {
+        return st;
+    }
+    const char *s = scalar_text(node);
+    for (size_t i = 0; i < d->n_names; i++) {
+        if (strcmp(s, d->names[i].name) == 0) {
+            *out = d->names[i].value;
+            return INS_OK;
+        }
+    }
+    char list[SCENE_LIST_BYTES];
+    list_names(d->names, d->n_names, list, sizeof list);
+    return fail_at(c, node_line(node), "%s: unknown value '%.*s' (expected one of: %s)", key_path,
+                   SCENE_QUOTE_CHARS, s, list);
+}
+
+static ins_status parse_enum(const parse_ctx *c, const key_desc *d, const char *key_path,
+                             yaml_node_t *value)
+{
+    return lookup_name(c, d, key_path, value, (int *)field(c, d));
+}
+
+/* A list of names, each at most once, OR-ed into an unsigned bit mask. */
+static ins_status parse_flags(const parse_ctx *c, const key_desc *d, const char *key_path,
+                              yaml_node_t *value)
+{
+    if (value->type != YAML_SEQUENCE_NODE) {
+        return fail_at(c, node_line(value), "%s: got %s (expected %s)", key_path,
+                       value->type == YAML_SCALAR_NODE && scalar_is_null(value) ? "no value"
+                                                                                : node_kind(value),
+                       d->expected);
+    }
+    unsigned mask = 0;
+    for (yaml_node_item_t *it = value->data.sequence.items.start;
+         it < value->data.sequence.items.top; it++) {
+        yaml_node_t *item = yaml_document_get_node(c->doc, *it);
+        int bit = 0;
+        ins_status st = lookup_name(c, d, key_path, item, &bit);
+        if (st != INS_OK) {
+            return st;
+        }
+        if (mask & (unsigned)bit) {
+            return fail_at(c, node_line(item), "%s: '%s' listed twice (expected each at most once)",
+                           key_path, scalar_text(item));
+        }
+        mask |= (unsigned)bit;
+    }
+    *(unsigned *)field(c, d) = mask;
+    return INS_OK;
+}
+
+/* A noise value: [x, y, z] or one number for all axes, each >= 0, to SI. */
+static ins_status parse_triplet(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                yaml_node_t *value)
+{
+    double v[3] = {0.0, 0.0, 0.0};
+    yaml_node_t *items[3] = {value, value, value};
+    if (value->type == YAML_SEQUENCE_NODE) {
+        ptrdiff_t n = value->data.sequence.items.top - value->data.sequence.items.start;
+        if (n != 3) {
+            return fail_at(c, node_line(value), "%s: list of %td values (expected %s)", key_path, n,
+                           d->expected);
+        }
+        for (int i = 0; i < 3; i++) {
+            items[i] = yaml_document_get_node(c->doc, value->data.sequence.items.start[i]);
+        }
+    }
+    for (int i = 0; i < 3; i++) {
+        ins_status st = get_number(c, d, key_path, items[i], &v[i]);
+        if (st != INS_OK) {
+            return st;
+        }
+        if (v[i] < 0.0) {
+            return fail_at(c, node_line(items[i]), "%s: %s is negative (expected %s)", key_path,
+                           scalar_text(items[i]), d->expected);
+        }
+    }
+    double *out = field(c, d);
+    for (int i = 0; i < 3; i++) {
+        out[i] = v[i] * d->factor;
+    }
+    return INS_OK;
+}
+
+static ins_status parse_record(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               yaml_node_t *value)
+{
+    double x = 0.0;
+    ins_status st = get_number(c, d, key_path, value, &x);
+    if (st == INS_OK && !(x > 0.0)) {
+        st = fail_at(c, node_line(value), "%s: %s is not positive (expected %s)", key_path,
+                     scalar_text(value), d->expected);
+    }
+    if (st == INS_OK) {
+        *(double *)field(c, d) = x;
+    }
+    return st;
+}
+
+static ins_status parse_pre_period(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                   yaml_node_t *value)
+{
+    double x = 0.0;
+    ins_status st = get_number(c, d, key_path, value, &x);
+    if (st == INS_OK && x < 0.0) {
+        st = fail_at(c, node_line(value), "%s: %s is negative (expected %s)", key_path,
+                     scalar_text(value), d->expected);
+    }
+    if (st == INS_OK) {
+        *(double *)field(c, d) = x;
+    }
+    return st;
+}
+
+/* ---- mappings ---------------------------------------------------------- */
+
+/* Index of key name in keys, or -1. */
+static int find_key(const key_desc *keys, size_t n, const char *name)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (strcmp(keys[i].name, name) == 0) {
+            return (int)i;
+        }
+    }
+    return -1;
+}
+
+/*
+ * Walks a mapping against d->sub: every key must be a known scalar given at
+ * most once; each value goes to its key's handler; then d->check runs.
+ * key_path is the dotted path of the mapping ("" at the top).
+ */
+static ins_status walk_map(const parse_ctx *c, const key_desc *d, const char *key_path,
+                           yaml_node_t *map)
+{
+    if (map->type != YAML_MAPPING_NODE) {
+        const char *got =
+            map->type == YAML_SCALAR_NODE && scalar_is_null(map) ? "no value" : node_kind(map);
+        if (key_path[0] == '\0') {
+            return fail_at(c, node_line(map), "the scene is %s, not a mapping (expected %s)", got,
+                           d->expected);
+        }
+        return fail_at(c, node_line(map), "%s: got %s (expected %s)", key_path, got, d->expected);
+    }
+    unsigned long lines[SCENE_MAX_KEYS] = {0};
+    char list[SCENE_LIST_BYTES];
+    for (yaml_node_pair_t *p = map->data.mapping.pairs.start; p < map->data.mapping.pairs.top;
+         p++) {
+        yaml_node_t *key = yaml_document_get_node(c->doc, p->key);
+        yaml_node_t *value = yaml_document_get_node(c->doc, p->value);
+        unsigned long line = node_line(key);
+        const char *in = key_path[0] != '\0' ? key_path : "the scene";
+        if (key->type != YAML_SCALAR_NODE) {
+            list_keys(d->sub, d->n_sub, list, sizeof list);
+            return fail_at(c, line, "%s: a key is %s (expected one of: %s)", in, node_kind(key),
+                           list);
+        }
+        const char *name = scalar_text(key);
+        int i = find_key(d->sub, d->n_sub, name);
+        if (i < 0) {
+            list_keys(d->sub, d->n_sub, list, sizeof list);
+            return fail_at(c, line, "unknown key '%.*s' in %s (expected one of: %s)",
+                           SCENE_QUOTE_CHARS, name, in, list);
+        }
+        if (lines[i] != 0) {
+            return fail_at(c, line, "duplicate key '%s' in %s (first given at line %lu)", name, in,
+                           lines[i]);
+        }
+        lines[i] = line;
+        char sub_path[SCENE_KEY_PATH_BYTES];
+        snprintf(sub_path, sizeof sub_path, "%s%s%s", key_path, key_path[0] ? "." : "", name);
+        ins_status st = d->sub[i].parse(c, &d->sub[i], sub_path, value);
+        if (st != INS_OK) {
+            return st;
+        }
+    }
+    return d->check != NULL ? d->check(c, d, key_path, map, lines) : INS_OK;
+}
+
+/* Line of key name in a walked mapping (0 when absent). */
+static unsigned long line_of(const key_desc *d, const unsigned long *lines, const char *name)
+{
+    int i = find_key(d->sub, d->n_sub, name);
+    return i < 0 ? 0 : lines[i];
+}
+
+/* noise: the pre-period must be shorter than the record (defaults count). */
+static ins_status check_noise(const parse_ctx *c, const key_desc *d, const char *key_path,
+                              const yaml_node_t *map, const unsigned long *lines)
+{
+    const mc_scene *s = &c->work->scene;
+    if (s->pre_period_s < s->record_s) {
+        return INS_OK;
+    }
+    unsigned long line = line_of(d, lines, "pre_period_s");
+    if (line == 0) {
+        line = line_of(d, lines, "record_s");
+    }
+    return fail_at(c, line != 0 ? line : node_line(map),
+                   "%s: pre_period_s %g s%s is not shorter than record_s %g s%s (expected "
+                   "0 <= pre_period_s < record_s)",
+                   key_path, s->pre_period_s, line_of(d, lines, "pre_period_s") ? "" : " (default)",
+                   s->record_s, line_of(d, lines, "record_s") ? "" : " (default)");
+}
+
+/* The top level: a trajectory is required. */
+static ins_status check_top(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            const yaml_node_t *map, const unsigned long *lines)
+{
+    (void)key_path;
+    if (line_of(d, lines, "trajectory") == 0) {
+        return fail_at(c, node_line(map),
+                       "missing key 'trajectory' (expected trajectory: the path of a "
+                       "trajectory CSV)");
+    }
+    return INS_OK;
+}
+
+static ins_status parse_map(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            yaml_node_t *value)
+{
+    return walk_map(c, d, key_path, value);
+}
+
+/* ---- the schema -------------------------------------------------------- */
+
+#define FIELD(member) offsetof(scene_work, member)
+#define COUNT(array) (sizeof(array) / sizeof((array)[0]))
+#define NOISE_EXPECTED(unit)                                                                       \
+    "[x, y, z] of non-negative numbers in " unit ", or one number for all axes"
+
+static const name_value gravity_names[] = {{"on", 1}, {"off", 0}, {"true", 1}, {"false", 0}};
+static const name_value mechanism_names[] = {{"euler", SCENE_MECHANISM_EULER}};
+static const name_value pink_names[] = {{"fft", MC_PINK_FFT}};
+static const name_value output_names[] = {{"error_vs_time", MC_OUT_ERROR_VS_TIME},
+                                          {"summary", MC_OUT_SUMMARY}};
+
+static const key_desc gyro_keys[] = {
+    {.name = "arw_mdps_rthz",
+     .parse = parse_triplet,
+     .offset = FIELD(scene.gyro_arw_rad_rts),
+     .factor = INS_RAD_RTS_PER_MDPS_RTHZ,
+     .expected = NOISE_EXPECTED("mdps/rtHz")},
+    {.name = "bis_dph",
+     .parse = parse_triplet,
+     .offset = FIELD(scene.gyro_bis_radps),
+     .factor = INS_RADPS_PER_DPH,
+     .expected = NOISE_EXPECTED("deg/h")},
+};
+
+static const key_desc accel_keys[] = {
+    {.name = "vrw_ug_rthz",
+     .parse = parse_triplet,
+     .offset = FIELD(scene.accel_vrw_mps_rts),
+     .factor = INS_MPS_RTS_PER_UG_RTHZ,
+     .expected = NOISE_EXPECTED("ug/rtHz")},
+    {.name = "bis_ug",
+     .parse = parse_triplet,
+     .offset = FIELD(scene.accel_bis_mps2),
+     .factor = INS_MPS2_PER_UG,
+     .expected = NOISE_EXPECTED("ug")},
+};
+
+static const key_desc imu_keys[] = {
+    {.name = "gyro",
+     .parse = parse_map,
+     .sub = gyro_keys,
+     .n_sub = COUNT(gyro_keys),
+     .expected = "a mapping of arw_mdps_rthz, bis_dph"},
+    {.name = "accel",
+     .parse = parse_map,
+     .sub = accel_keys,
+     .n_sub = COUNT(accel_keys),
+     .expected = "a mapping of vrw_ug_rthz, bis_ug"},
+};
+
+static const key_desc noise_keys[] = {
+    {.name = "record_s",
+     .parse = parse_record,
+     .offset = FIELD(scene.record_s),
+     .expected = "a positive finite number of seconds"},
+    {.name = "pre_period_s",
+     .parse = parse_pre_period,
+     .offset = FIELD(scene.pre_period_s),
+     .expected = "a non-negative number of seconds shorter than record_s"},
+    {.name = "pink",
+     .parse = parse_enum,
+     .offset = FIELD(pink),
+     .names = pink_names,
+     .n_names = COUNT(pink_names),
+     .expected = "fft"},
+};
+
+static const key_desc top_keys[] = {
+    {.name = "name", .parse = parse_name, .expected = "a one-line text"},
+    {.name = "trajectory", .parse = parse_trajectory, .expected = "the path of a trajectory CSV"},
+    {.name = "iterations",
+     .parse = parse_iterations,
+     .offset = FIELD(scene.iterations),
+     .expected = "a whole number from 1 to 1000000000"},
+    {.name = "seed",
+     .parse = parse_seed,
+     .offset = FIELD(scene.seed),
+     .expected = "a whole number from 0 to 18446744073709551615"},
+    {.name = "gravity",
+     .parse = parse_enum,
+     .offset = FIELD(scene.gravity_on),
+     .names = gravity_names,
+     .n_names = COUNT(gravity_names),
+     .expected = "on, off, true or false"},
+    {.name = "mechanism",
+     .parse = parse_enum,
+     .offset = FIELD(mechanism),
+     .names = mechanism_names,
+     .n_names = COUNT(mechanism_names),
+     .expected = "euler"},
+    {.name = "imu",
+     .parse = parse_map,
+     .sub = imu_keys,
+     .n_sub = COUNT(imu_keys),
+     .expected = "a mapping of gyro, accel"},
+    {.name = "noise",
+     .parse = parse_map,
+     .sub = noise_keys,
+     .n_sub = COUNT(noise_keys),
+     .check = check_noise,
+     .expected = "a mapping of record_s, pre_period_s, pink"},
+    {.name = "outputs",
+     .parse = parse_flags,
+     .offset = FIELD(scene.outputs),
+     .names = output_names,
+     .n_names = COUNT(output_names),
+     .expected = "a list of error_vs_time, summary"},
+};
+
+static const key_desc scene_root = {
+    .name = "",
+    .parse = parse_map,
+    .sub = top_keys,
+    .n_sub = COUNT(top_keys),
+    .check = check_top,
+    .expected = "key: value lines such as 'trajectory: file.csv'",
+};
+
+_Static_assert(COUNT(top_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
+_Static_assert(COUNT(noise_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
+
+/* ---- the file ---------------------------------------------------------- */
+
+/* Reads the whole file into *buf (caller frees); I/O errors are INS_ERR_IO. */
+static ins_status read_file(const char *path, unsigned char **buf, size_t *len, ins_err *err)
+{
+    char why[128];
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        int e = errno;
+        if (strerror_r(e, why, sizeof why) != 0) {
+            snprintf(why, sizeof why, "error %d", e);
+        }
+        ins_err_set(err, "%s: cannot open the scene file (%s)", path, why);
+        return INS_ERR_IO;
+    }
+    struct stat sb;
+    if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        fclose(f);
+        ins_err_set(err, "%s: is a directory (expected a scene file)", path);
+        return INS_ERR_IO;
+    }
+    unsigned char *b = malloc(SCENE_MAX_BYTES + 1u);
+    if (b == NULL) {
+        fclose(f);
+        ins_err_set(err, "%s: out of memory reading the scene file", path);
+        return INS_ERR_NOMEM;
+    }
+    size_t n = fread(b, 1, SCENE_MAX_BYTES + 1u, f);
+    int bad = ferror(f);
+    int e = errno;
+    fclose(f);
+    if (bad) {
+        free(b);
+        if (strerror_r(e, why, sizeof why) != 0) {
+            snprintf(why, sizeof why, "error %d", e);
+        }
+        ins_err_set(err, "%s: cannot read the scene file (%s)", path, why);
+        return INS_ERR_IO;
+    }
+    if (n > SCENE_MAX_BYTES) {
+        free(b);
+        ins_err_set(err, "%s: larger than %u bytes (expected a short scene file)", path,
+                    SCENE_MAX_BYTES);
+        return INS_ERR_INPUT;
+    }
+    *buf = b;
+    *len = n;
+    return INS_OK;
+}
+
+/* 1-based line of byte offset in buf. */
+static unsigned long offset_line(const unsigned char *buf, size_t len, size_t offset)
+{
+    unsigned long line = 1;
+    for (size_t i = 0; i < offset && i < len; i++) {
+        line += buf[i] == '\n';
+    }
+    return line;
+}
+
+/* Reports libyaml's error as "path:line: YAML syntax error ...". */
+static ins_status yaml_failure(const parse_ctx *c, const yaml_parser_t *p, const unsigned char *buf,
+                               size_t len)
+{
+    const char *problem = p->problem != NULL ? p->problem : "unknown problem";
+    switch (p->error) {
+    case YAML_MEMORY_ERROR:
+        ins_err_set(c->err, "%s: out of memory parsing the scene file", c->path);
+        return INS_ERR_NOMEM;
+    case YAML_READER_ERROR:
+        return fail_at(c, offset_line(buf, len, p->problem_offset),
+                       "YAML syntax error at byte %zu: %s (expected UTF-8 text)", p->problem_offset,
+                       problem);
+    default:
+        break;
+    }
+    if (p->context != NULL) {
+        return fail_at(c, (unsigned long)p->problem_mark.line + 1u,
+                       "YAML syntax error at column %lu: %s (%s at line %lu)",
+                       (unsigned long)p->problem_mark.column + 1u, problem, p->context,
+                       (unsigned long)p->context_mark.line + 1u);
+    }
+    return fail_at(c, (unsigned long)p->problem_mark.line + 1u,
+                   "YAML syntax error at column %lu: %s",
+                   (unsigned long)p->problem_mark.column + 1u, problem);
+}
+
+/* Copies the file stem of path (no directory, no last extension) into out. */
+static void file_stem(const char *path, char *out, size_t size)
+{
+    const char *base = strrchr(path, '/');
+    base = base != NULL ? base + 1 : path;
+    const char *dot = strrchr(base, '.');
+    size_t len = (dot != NULL && dot != base) ? (size_t)(dot - base) : strlen(base);
+    if (len >= size) {
+        len = size - 1;
+        while (len > 0 && ((unsigned char)base[len] & 0xC0u) == 0x80u) {
+            len--; /* do not cut a UTF-8 sequence */
+        }
+    }
+    memcpy(out, base, len);
+    out[len] = '\0';
+}
+
+static void scene_defaults(scene_work *w, const char *path)
+{
+    memset(w, 0, sizeof *w);
+    memcpy(w->scene.path, path, strlen(path) + 1);
+    file_stem(path, w->scene.name, sizeof w->scene.name);
+    w->scene.iterations = SCENE_DEFAULT_ITERATIONS;
+    w->scene.seed = SCENE_DEFAULT_SEED;
+    w->scene.gravity_on = 1;
+    w->scene.record_s = SCENE_DEFAULT_RECORD_S;
+    w->scene.pre_period_s = SCENE_DEFAULT_PRE_PERIOD_S;
+    w->pink = MC_PINK_FFT;
+    w->mechanism = SCENE_MECHANISM_EULER;
+    w->scene.outputs = 0;
+}
+
+/* Parses buf (one YAML document holding one mapping) into c->work. */
+static ins_status parse_buffer(const parse_ctx *c, const unsigned char *buf, size_t len)
+{
+    if (len == 0) {
+        return fail_at(c, 1, "empty scene file (expected %s)", scene_root.expected);
+    }
+    yaml_parser_t parser;
+    if (!yaml_parser_initialize(&parser)) {
+        ins_err_set(c->err, "%s: out of memory parsing the scene file", c->path);
+        return INS_ERR_NOMEM;
+    }
+    yaml_parser_set_input_string(&parser, buf, len);
+    yaml_document_t doc;
+    ins_status st = INS_OK;
+    if (!yaml_parser_load(&parser, &doc)) {
+        st = yaml_failure(c, &parser, buf, len);
+        yaml_parser_delete(&parser);
+        return st;
+    }
+    parse_ctx cd = *c;
+    cd.doc = &doc;
+    yaml_node_t *root = yaml_document_get_root_node(&doc);
+    if (root == NULL) {
+        st = fail_at(c, 1, "scene file has no keys (expected %s)", scene_root.expected);
+    } else {
+        st = walk_map(&cd, &scene_root, "", root);
+    }
+    if (st == INS_OK) {
+        yaml_document_t next;
+        if (!yaml_parser_load(&parser, &next)) {
+            st = yaml_failure(c, &parser, buf, len);
+        } else {
+            yaml_node_t *extra = yaml_document_get_root_node(&next);
+            if (extra != NULL) {
+                st = fail_at(c, node_line(extra),
+                             "a second YAML document (expected one scene per file)");
+            }
+            yaml_document_delete(&next);
+        }
+    }
+    yaml_document_delete(&doc);
+    yaml_parser_delete(&parser);
+    return st;
+}
+
+ins_status mc_scene_read(const char *path, mc_scene *scene, ins_err *err)
+{
+    if (path == NULL || scene == NULL) {
+        ins_err_set(err, "mc_scene_read: no %s given", path == NULL ? "path" : "scene");
+        return INS_ERR_INPUT;
+    }
+    if (strlen(path) >= MC_SCENE_PATH_BYTES) {
+        ins_err_set(err, "%.64s...: scene path too long, %zu bytes (expected at most %d)", path,
+                    strlen(path), MC_SCENE_PATH_BYTES - 1);
+        return INS_ERR_INPUT;
+    }
+    unsigned char *buf = NULL;
+    size_t len = 0;
+    ins_status st = read_file(path, &buf, &len, err);
+    if (st != INS_OK) {
+        return st;
+    }
+    scene_work *w = malloc(sizeof *w);
+    if (w == NULL) {
+        free(buf);
+        ins_err_set(err, "%s: out of memory reading the scene file", path);
+        return INS_ERR_NOMEM;
+    }
+    scene_defaults(w, path);
+    parse_ctx c = {.path = path, .doc = NULL, .work = w, .err = err};
+    st = parse_buffer(&c, buf, len);
+    if (st == INS_OK) {
+        w->scene.pink = (mc_pink_kind)w->pink;
+        *scene = w->scene;
+    }
+    free(w);
+    free(buf);
+    return st;
+}
+
+int mc_scene_has_pink(const mc_scene *scene)
+{
+    for (int i = 0; i < 3; i++) {
+        if (scene->gyro_bis_radps[i] > 0.0 || scene->accel_bis_mps2[i] > 0.0) {
+            return 1;
+        }
+    }
+    return 0;
+}

@@ -1,0 +1,1 @@
+# Only comments: no keys at all.

@@ -1,0 +1,2 @@
+trajectory: t.csv
+name: {first: a, second: b}

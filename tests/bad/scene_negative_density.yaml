@@ -1,0 +1,6 @@
+trajectory: t.csv
+imu:
+  accel:
+    vrw_ug_rthz: [200,
+                  -1,
+                  200]

@@ -1,0 +1,3 @@
+# The document is a list, not key: value lines.
+- trajectory: t.csv
+- iterations: 10

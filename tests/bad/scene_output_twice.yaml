@@ -1,0 +1,2 @@
+trajectory: t.csv
+outputs: [summary, error_vs_time, summary]

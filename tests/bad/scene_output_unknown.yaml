@@ -1,0 +1,4 @@
+trajectory: t.csv
+outputs:
+  - summary
+  - budget

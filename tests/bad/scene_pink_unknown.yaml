@@ -1,0 +1,2 @@
+trajectory: t.csv
+noise: {pink: ar1}

@@ -1,0 +1,4 @@
+trajectory: t.csv
+noise:
+  record_s: 540
+  pre_period_s: -1

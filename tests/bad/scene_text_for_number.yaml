@@ -1,0 +1,3 @@
+trajectory: t.csv
+noise:
+  record_s: long

@@ -1,0 +1,3 @@
+name: no trajectory value
+trajectory:
+iterations: 10

@@ -1,0 +1,2 @@
+name: no trajectory key
+iterations: 10

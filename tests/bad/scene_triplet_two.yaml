@@ -1,0 +1,4 @@
+trajectory: t.csv
+imu:
+  accel:
+    bis_ug: [50, 50]

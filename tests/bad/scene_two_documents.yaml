@@ -1,0 +1,3 @@
+trajectory: t.csv
+---
+trajectory: u.csv

@@ -1,0 +1,170 @@
+#!/bin/sh
+# test_cli_bad.sh - end-to-end: strapsim refuses bad input cleanly.
+#
+#   sh tests/test_cli_bad.sh STRAPSIM_EXE SOURCE_ROOT
+#
+# The contract (montecarlo/main.c): on bad input strapsim prints
+# "strapsim: error: <message>" to stderr and exits 2 without creating the
+# output directory; usage errors exit 2 with a usage message; --help exits 0.
+#
+# Cases:
+#   - every row of tests/bad/expected_scene.tsv (file<TAB>substring): the
+#     malformed scene is run as given;
+#   - every row of tests/bad/expected_traj.tsv (same format, bad trajectory
+#     CSVs), skipped while that file does not exist: a valid scene pointing
+#     at the CSV by absolute path is run;
+#   - a missing scene, a directory as the scene, bad option values, and usage
+#     errors (no arguments, unknown command or option, a missing value).
+#     ("run" without SCENE is not a usage error: SCENE defaults to the
+#     default scene.)
+# Prints "ok NAME" or "FAIL NAME: why" per case, then "N passed, M failed";
+# exits 1 if any case failed.
+
+set -u
+
+if [ $# -ne 2 ]; then
+    echo "usage: sh $0 STRAPSIM_EXE SOURCE_ROOT" >&2
+    exit 2
+fi
+
+case $1 in
+/*) exe=$1 ;;
+*) exe=$(pwd)/$1 ;;
+esac
+root=$(cd "$2" && pwd) || exit 1
+if [ ! -x "$exe" ]; then
+    echo "FAIL setup: $exe is not an executable"
+    echo "0 passed, 1 failed"
+    exit 1
+fi
+
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/strapsim-bad.XXXXXX") || exit 1
+trap 'rm -rf "$tmp"' EXIT
+trap 'exit 1' HUP INT TERM
+
+cd "$root" || exit 1
+
+tab=$(printf '\t')
+cr=$(printf '\r')
+passed=0
+failed=0
+n=0
+
+ok() {
+    echo "ok $1"
+    passed=$((passed + 1))
+}
+
+not_ok() {
+    echo "FAIL $1: $2"
+    failed=$((failed + 1))
+}
+
+# First 300 bytes of a file on one line, for FAIL lines.
+excerpt() {
+    dd bs=300 count=1 <"$1" 2>/dev/null | tr '\n' ' '
+}
+
+# run_case NAME RC PREFIX WANT OUT CMD...
+#   Runs CMD; passes when it exits with RC, its stderr contains PREFIX and
+#   WANT (fixed strings; "" skips a check) and OUT (if given) does not exist.
+run_case() {
+    name=$1 want_rc=$2 prefix=$3 want=$4 out=$5
+    shift 5
+    "$@" >"$tmp/stdout" 2>"$tmp/stderr" </dev/null
+    rc=$?
+    if [ "$rc" -ne "$want_rc" ]; then
+        not_ok "$name" "exit $rc, want $want_rc (stderr: $(excerpt "$tmp/stderr"))"
+    elif [ -n "$prefix" ] && ! grep -F -q -e "$prefix" "$tmp/stderr"; then
+        not_ok "$name" "stderr lacks '$prefix' (stderr: $(excerpt "$tmp/stderr"))"
+    elif [ -n "$want" ] && ! grep -F -q -e "$want" "$tmp/stderr"; then
+        not_ok "$name" "stderr lacks '$want' (stderr: $(excerpt "$tmp/stderr"))"
+    elif [ -n "$out" ] && [ -e "$out" ]; then
+        not_ok "$name" "created $out"
+    else
+        ok "$name"
+    fi
+}
+
+# usage_case NAME RC CMD...: exits RC and prints a usage message (any stream).
+usage_case() {
+    name=$1 want_rc=$2
+    shift 2
+    "$@" >"$tmp/stdout" 2>"$tmp/stderr" </dev/null
+    rc=$?
+    if [ "$rc" -ne "$want_rc" ]; then
+        not_ok "$name" "exit $rc, want $want_rc (stderr: $(excerpt "$tmp/stderr"))"
+    elif ! cat "$tmp/stdout" "$tmp/stderr" | grep -i -q 'usage'; then
+        not_ok "$name" "no usage message (stderr: $(excerpt "$tmp/stderr"))"
+    else
+        ok "$name"
+    fi
+}
+
+# A scene file in single-quoted YAML form: ' is written as ''.
+yaml_quote() {
+    printf "'%s'" "$(printf '%s' "$1" | sed "s/'/''/g")"
+}
+
+# ---- malformed scenes ----------------------------------------------------
+scene_tsv=tests/bad/expected_scene.tsv
+if [ -f "$scene_tsv" ]; then
+    while IFS=$tab read -r file want || [ -n "$file" ]; do
+        case $file in '' | '#'*) continue ;; esac
+        want=${want%"$cr"}
+        n=$((n + 1))
+        run_case "scene $file" 2 "strapsim: error:" "$want" "$tmp/out-$n" \
+            "$exe" run "tests/bad/$file" -o "$tmp/out-$n"
+    done <"$scene_tsv"
+else
+    not_ok "scene catalogue" "$scene_tsv is missing"
+fi
+
+# ---- malformed trajectories, through a valid scene -----------------------
+traj_tsv=tests/bad/expected_traj.tsv
+if [ -f "$traj_tsv" ]; then
+    while IFS=$tab read -r file want || [ -n "$file" ]; do
+        case $file in '' | '#'*) continue ;; esac
+        want=${want%"$cr"}
+        n=$((n + 1))
+        scene=$tmp/traj-$n.yaml
+        {
+            echo "name: bad trajectory $file"
+            echo "trajectory: $(yaml_quote "$root/tests/bad/$file")"
+            echo "iterations: 2"
+            echo "imu: {gyro: {arw_mdps_rthz: 5}}"
+        } >"$scene"
+        run_case "trajectory $file" 2 "strapsim: error:" "$want" "$tmp/out-$n" \
+            "$exe" run "$scene" -o "$tmp/out-$n"
+    done <"$traj_tsv"
+else
+    echo "# skip bad trajectories: $traj_tsv does not exist yet"
+fi
+
+# ---- files that are not there or not files -------------------------------
+good=scenarios/aggressive_in_lane_stop.yaml
+run_case "missing scene" 2 "strapsim: error:" "no_such_scene.yaml" "$tmp/out-missing" \
+    "$exe" run "$tmp/no_such_scene.yaml" -o "$tmp/out-missing"
+run_case "scene is a directory" 2 "strapsim: error:" "tests/bad: is a directory" \
+    "$tmp/out-dir" "$exe" run tests/bad -o "$tmp/out-dir"
+
+# ---- bad option values: no run, no output directory ----------------------
+run_case "--iterations abc" 2 "" "iterations" "$tmp/out-it1" \
+    "$exe" run "$good" -o "$tmp/out-it1" --iterations abc
+run_case "--iterations 0" 2 "" "iterations" "$tmp/out-it0" \
+    "$exe" run "$good" -o "$tmp/out-it0" --iterations 0
+run_case "--seed -1" 2 "" "seed" "$tmp/out-seed" \
+    "$exe" run "$good" -o "$tmp/out-seed" --seed -1
+
+# ---- usage ---------------------------------------------------------------
+usage_case "no arguments" 2 "$exe"
+usage_case "unknown command" 2 "$exe" frobnicate
+usage_case "unknown option" 2 "$exe" run "$good" --bogus -o "$tmp/out-bogus"
+if [ -e "$tmp/out-bogus" ]; then
+    not_ok "unknown option leaves no output" "created $tmp/out-bogus"
+fi
+usage_case "-o without a directory" 2 "$exe" run "$good" -o
+usage_case "--help" 0 "$exe" --help
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

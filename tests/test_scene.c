@@ -1,0 +1,404 @@
+/*
+ * test_scene.c - scene files (montecarlo/mc_scene.h).
+ *
+ * Expected SI values are computed here from the unit definitions in
+ * DESIGN.md ("Frames, units, conventions"), not from ins_units.h:
+ *   1 mdps/√Hz = 1e-3·π/180 rad/s/√Hz, 1 dph = π/180/3600 rad/s,
+ *   1 µg = 9.80665e-6 m/s².
+ * The reader multiplies by a precomputed factor while the test multiplies in
+ * a different order, so the two may differ by rounding: the tolerance is
+ * 4 ulp (relative 4·DBL_EPSILON), far below any unit mistake (a factor of
+ * 1000 or 60).
+ *
+ * The bad-input catalogue is tests/bad/expected_scene.tsv: one row per
+ * malformed scene, "file<TAB>substring of the message".
+ */
+#include <float.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "mc_scene.h"
+
+#ifndef SOURCE_ROOT
+#error "SOURCE_ROOT must be defined by the build"
+#endif
+
+/* π to double precision, and standard gravity (DESIGN.md). */
+#define TEST_PI 3.141592653589793
+#define TEST_G0_MPS2 9.80665
+
+/* Relative tolerance: 4 ulp (see the header comment). */
+#define TEST_REL_TOL (4.0 * DBL_EPSILON)
+
+/* Fewest malformed scenes the catalogue must hold. */
+#define TEST_MIN_BAD_SCENES 14
+
+#define TEST_PATH_BYTES 4096
+
+static void assert_close(double got, double want, const char *what)
+{
+    if (!(fabs(got - want) <= TEST_REL_TOL * fabs(want))) {
+        fail_msg("%s: got %.17g, want %.17g", what, got, want);
+    }
+}
+
+static void assert_close3(const double got[3], double x, double y, double z, const char *what)
+{
+    const double want[3] = {x, y, z};
+    for (int i = 0; i < 3; i++) {
+        if (!(fabs(got[i] - want[i]) <= TEST_REL_TOL * fabs(want[i]))) {
+            fail_msg("%s[%d]: got %.17g, want %.17g", what, i, got[i], want[i]);
+        }
+    }
+}
+
+/* out = a/b, which must fit. */
+static void join(char *out, size_t size, const char *a, const char *b)
+{
+    size_t na = strlen(a), nb = strlen(b);
+    assert_true(na + 1 + nb < size);
+    memmove(out, a, na);
+    out[na] = '/';
+    memcpy(out + na + 1, b, nb + 1);
+}
+
+/* A fresh temporary directory per test, removed afterwards. */
+typedef struct tmp_dir {
+    char path[TEST_PATH_BYTES];
+    char files[8][TEST_PATH_BYTES];
+    int n_files;
+    char dirs[4][TEST_PATH_BYTES];
+    int n_dirs;
+} tmp_dir;
+
+static int tmp_setup(void **state)
+{
+    tmp_dir *t = calloc(1, sizeof *t);
+    if (t == NULL) {
+        return -1;
+    }
+    const char *base = getenv("TMPDIR");
+    int n = snprintf(t->path, sizeof t->path, "%s/test_scene.XXXXXX", base != NULL ? base : "/tmp");
+    if (n <= 0 || (size_t)n >= sizeof t->path) {
+        free(t);
+        return -1;
+    }
+    if (mkdtemp(t->path) == NULL) {
+        free(t);
+        return -1;
+    }
+    *state = t;
+    return 0;
+}
+
+static int tmp_teardown(void **state)
+{
+    tmp_dir *t = *state;
+    for (int i = 0; i < t->n_files; i++) {
+        remove(t->files[i]);
+    }
+    for (int i = t->n_dirs - 1; i >= 0; i--) {
+        rmdir(t->dirs[i]);
+    }
+    rmdir(t->path);
+    free(t);
+    return 0;
+}
+
+/* Creates t->path/sub (once). */
+static void tmp_mkdir(tmp_dir *t, const char *sub)
+{
+    assert_true(t->n_dirs < 4);
+    char *d = t->dirs[t->n_dirs++];
+    join(d, TEST_PATH_BYTES, t->path, sub);
+    assert_int_equal(mkdir(d, 0700), 0);
+}
+
+/* Writes text to t->path/name and returns the full path (owned by t). */
+static const char *tmp_write(tmp_dir *t, const char *name, const char *text)
+{
+    assert_true(t->n_files < 8);
+    char *p = t->files[t->n_files++];
+    join(p, TEST_PATH_BYTES, t->path, name);
+    FILE *f = fopen(p, "w");
+    assert_non_null(f);
+    assert_int_equal(fputs(text, f) >= 0, 1);
+    assert_int_equal(fclose(f), 0);
+    return p;
+}
+
+/* Reads a scene that must be valid; fails the test with the message if not. */
+static void read_ok(const char *path, mc_scene *s)
+{
+    ins_err err = {{0}};
+    ins_status st = mc_scene_read(path, s, &err);
+    if (st != INS_OK) {
+        fail_msg("%s: status %d: %s", path, (int)st, err.msg);
+    }
+}
+
+/* Reads a scene that must be rejected with a message containing want. */
+static void read_bad(const char *path, ins_status want_status, const char *want)
+{
+    mc_scene s, before;
+    memset(&s, 0xA5, sizeof s);
+    memcpy(&before, &s, sizeof s);
+    ins_err err = {{0}};
+    ins_status st = mc_scene_read(path, &s, &err);
+    if (st != want_status) {
+        fail_msg("%s: status %d, want %d (%s)", path, (int)st, (int)want_status, err.msg);
+    }
+    if (strstr(err.msg, want) == NULL) {
+        fail_msg("%s: message '%s' lacks '%s'", path, err.msg, want);
+    }
+    assert_memory_equal(&s, &before, sizeof s); /* untouched on failure */
+}
+
+/* The shipped default scene: every value and its SI conversion. */
+static void test_shipped_scene(void **state)
+{
+    (void)state;
+    mc_scene s;
+    read_ok(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", &s);
+    assert_string_equal(s.path, SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml");
+    assert_string_equal(s.name, "aggressive in-lane stop");
+    assert_string_equal(s.trajectory_path,
+                        SOURCE_ROOT "/scenarios/../trajectories/aggressive_in_lane_stop_10s.csv");
+    assert_int_equal(s.iterations, 3000);
+    assert_true(s.seed == 1u);
+    assert_int_equal(s.gravity_on, 1);
+    /* 5 mdps/√Hz = 5e-3 °/s/√Hz */
+    double arw = 5.0 * 1e-3 * TEST_PI / 180.0;
+    assert_close3(s.gyro_arw_rad_rts, arw, arw, arw, "gyro_arw_rad_rts");
+    /* 5 °/h = 5/3600 °/s */
+    double bis = 5.0 * TEST_PI / (180.0 * 3600.0);
+    assert_close3(s.gyro_bis_radps, bis, bis, bis, "gyro_bis_radps");
+    /* 200 µg/√Hz, 50 µg */
+    double vrw = 200.0 * TEST_G0_MPS2 / 1e6;
+    assert_close3(s.accel_vrw_mps_rts, vrw, vrw, vrw, "accel_vrw_mps_rts");
+    double bisa = 50.0 * TEST_G0_MPS2 / 1e6;
+    assert_close3(s.accel_bis_mps2, bisa, bisa, bisa, "accel_bis_mps2");
+    assert_close(s.record_s, 540.0, "record_s");
+    assert_close(s.pre_period_s, 180.0, "pre_period_s");
+    assert_int_equal(s.pink, MC_PINK_FFT);
+    assert_int_equal(s.outputs, MC_OUT_ERROR_VS_TIME | MC_OUT_SUMMARY);
+    assert_int_equal(mc_scene_has_pink(&s), 1);
+}
+
+/* One number stands for all three axes; a list keeps x, y, z in order. */
+static void test_scalar_and_list_forms(void **state)
+{
+    tmp_dir *t = *state;
+    const char *p = tmp_write(t, "forms.yaml",
+                              "trajectory: t.csv\n"
+                              "imu:\n"
+                              "  gyro: {arw_mdps_rthz: 5, bis_dph: [1, 2.5, 3e1]}\n"
+                              "  accel:\n"
+                              "    vrw_ug_rthz: 200\n"
+                              "    bis_ug:\n"
+                              "      - 0\n"
+                              "      - +0.5\n"
+                              "      - 1000\n");
+    mc_scene s;
+    read_ok(p, &s);
+    double arw = 5.0 * 1e-3 * TEST_PI / 180.0;
+    assert_close3(s.gyro_arw_rad_rts, arw, arw, arw, "gyro_arw_rad_rts (scalar)");
+    double dph = TEST_PI / (180.0 * 3600.0);
+    assert_close3(s.gyro_bis_radps, 1.0 * dph, 2.5 * dph, 30.0 * dph, "gyro_bis_radps (list)");
+    double vrw = 200.0 * TEST_G0_MPS2 / 1e6;
+    assert_close3(s.accel_vrw_mps_rts, vrw, vrw, vrw, "accel_vrw_mps_rts (scalar)");
+    double ug = TEST_G0_MPS2 / 1e6;
+    assert_true(s.accel_bis_mps2[0] == 0.0);
+    assert_close(s.accel_bis_mps2[1], 0.5 * ug, "accel_bis_mps2[1]");
+    assert_close(s.accel_bis_mps2[2], 1000.0 * ug, "accel_bis_mps2[2]");
+}
+
+/* A scene with only a trajectory: every documented default (mc_scene.h). */
+static void test_defaults(void **state)
+{
+    tmp_dir *t = *state;
+    const char *p = tmp_write(t, "minimal.scene.yaml", "trajectory: t.csv\n");
+    mc_scene s;
+    read_ok(p, &s);
+    assert_string_equal(s.name, "minimal.scene"); /* file stem: last extension off */
+    assert_int_equal(s.iterations, 1000);
+    assert_true(s.seed == 1u);
+    assert_int_equal(s.gravity_on, 1);
+    for (int i = 0; i < 3; i++) {
+        assert_true(s.gyro_arw_rad_rts[i] == 0.0);
+        assert_true(s.gyro_bis_radps[i] == 0.0);
+        assert_true(s.accel_vrw_mps_rts[i] == 0.0);
+        assert_true(s.accel_bis_mps2[i] == 0.0);
+    }
+    assert_true(s.record_s == 540.0);
+    assert_true(s.pre_period_s == 180.0);
+    assert_int_equal(s.pink, MC_PINK_FFT);
+    assert_int_equal(s.outputs, 0);
+    assert_int_equal(mc_scene_has_pink(&s), 0);
+}
+
+/* gravity spellings, outputs forms, and the edges of every numeric range. */
+static void test_accepted_edges(void **state)
+{
+    tmp_dir *t = *state;
+    mc_scene s;
+    read_ok(tmp_write(t, "a.yaml",
+                      "trajectory: t.csv\ngravity: off\niterations: 1\nseed: 0\n"
+                      "noise: {record_s: 0.001, pre_period_s: 0}\noutputs: []\n"),
+            &s);
+    assert_int_equal(s.gravity_on, 0);
+    assert_int_equal(s.iterations, 1);
+    assert_true(s.seed == 0u);
+    assert_true(s.record_s == 0.001);
+    assert_true(s.pre_period_s == 0.0);
+    assert_int_equal(s.outputs, 0);
+    read_ok(tmp_write(t, "b.yaml",
+                      "trajectory: t.csv\ngravity: false\niterations: 1000000000\n"
+                      "seed: 18446744073709551615\nmechanism: euler\n"
+                      "noise: {record_s: 10, pre_period_s: 9.5, pink: fft}\n"
+                      "outputs:\n  - summary\n"),
+            &s);
+    assert_int_equal(s.gravity_on, 0);
+    assert_int_equal(s.iterations, 1000000000L);
+    assert_true(s.seed == UINT64_MAX);
+    assert_true(s.pre_period_s == 9.5);
+    assert_int_equal(s.outputs, MC_OUT_SUMMARY);
+    read_ok(tmp_write(t, "c.yaml",
+                      "name: \"quoted: name\"\ntrajectory: t.csv\ngravity: true\n"
+                      "outputs: [error_vs_time]\n"
+                      "imu: {accel: {bis_ug: [0, 0, 1]}}\n"),
+            &s);
+    assert_string_equal(s.name, "quoted: name");
+    assert_int_equal(s.gravity_on, 1);
+    assert_int_equal(s.outputs, MC_OUT_ERROR_VS_TIME);
+    assert_int_equal(mc_scene_has_pink(&s), 1); /* accelerometer BIS alone counts */
+}
+
+/* The longest name fits; one byte more is reported. */
+static void test_name_length(void **state)
+{
+    tmp_dir *t = *state;
+    char text[MC_SCENE_NAME_BYTES + 64];
+    char name[MC_SCENE_NAME_BYTES + 1];
+    memset(name, 'n', sizeof name);
+    name[MC_SCENE_NAME_BYTES - 1] = '\0';
+    snprintf(text, sizeof text, "trajectory: t.csv\nname: %s\n", name);
+    mc_scene s;
+    read_ok(tmp_write(t, "fits.yaml", text), &s);
+    assert_string_equal(s.name, name);
+    name[MC_SCENE_NAME_BYTES - 1] = 'n';
+    name[MC_SCENE_NAME_BYTES] = '\0';
+    snprintf(text, sizeof text, "trajectory: t.csv\nname: %s\n", name);
+    read_bad(tmp_write(t, "long.yaml", text), INS_ERR_INPUT, "long.yaml:2: name: too long");
+}
+
+/* trajectory is resolved against the scene's directory; absolute kept. */
+static void test_relative_path(void **state)
+{
+    tmp_dir *t = *state;
+    tmp_mkdir(t, "sub");
+    mc_scene s;
+    char want[TEST_PATH_BYTES];
+    read_ok(tmp_write(t, "sub/rel.yaml", "trajectory: ../t.csv\n"), &s);
+    join(want, sizeof want, t->path, "sub/../t.csv");
+    assert_string_equal(s.trajectory_path, want);
+    assert_string_equal(s.name, "rel");
+
+    read_ok(tmp_write(t, "sub/abs.yaml", "trajectory: /data/t.csv\n"), &s);
+    assert_string_equal(s.trajectory_path, "/data/t.csv");
+
+    /* A scene path without a directory: relative to the current one. */
+    char cwd[TEST_PATH_BYTES];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    char sub[TEST_PATH_BYTES];
+    join(sub, sizeof sub, t->path, "sub");
+    assert_int_equal(chdir(sub), 0);
+    ins_err err = {{0}};
+    ins_status st = mc_scene_read("rel.yaml", &s, &err);
+    assert_int_equal(chdir(cwd), 0);
+    assert_int_equal(st, INS_OK);
+    assert_string_equal(s.trajectory_path, "../t.csv");
+}
+
+/* Every row of tests/bad/expected_scene.tsv; all rows reported, then fail. */
+static void test_bad_catalogue(void **state)
+{
+    (void)state;
+    FILE *f = fopen(SOURCE_ROOT "/tests/bad/expected_scene.tsv", "r");
+    assert_non_null(f);
+    char line[2048];
+    int rows = 0, failed = 0;
+    while (fgets(line, sizeof line, f) != NULL) {
+        line[strcspn(line, "\r\n")] = '\0';
+        char *tab = strchr(line, '\t');
+        if (line[0] == '\0' || line[0] == '#' || tab == NULL) {
+            continue;
+        }
+        *tab = '\0';
+        const char *file = line, *want = tab + 1;
+        char path[TEST_PATH_BYTES];
+        join(path, sizeof path, SOURCE_ROOT "/tests/bad", file);
+        mc_scene s, before;
+        memset(&s, 0x5A, sizeof s);
+        memcpy(&before, &s, sizeof s);
+        ins_err err = {{0}};
+        ins_status st = mc_scene_read(path, &s, &err);
+        rows++;
+        if (st != INS_ERR_INPUT && st != INS_ERR_IO) {
+            print_error("%s: status %d (%s)\n", file, (int)st, err.msg);
+            failed++;
+        } else if (strstr(err.msg, want) == NULL) {
+            print_error("%s: message '%s' lacks '%s'\n", file, err.msg, want);
+            failed++;
+        } else if (memcmp(&s, &before, sizeof s) != 0) {
+            print_error("%s: scene written on failure\n", file);
+            failed++;
+        }
+        /* A NULL carrier drops the message but not the status. */
+        if (mc_scene_read(path, &s, NULL) != st) {
+            print_error("%s: status differs without an error carrier\n", file);
+            failed++;
+        }
+    }
+    fclose(f);
+    assert_true(rows >= TEST_MIN_BAD_SCENES);
+    assert_int_equal(failed, 0);
+}
+
+/* A missing file and a directory are I/O errors, scene untouched. */
+static void test_io_errors(void **state)
+{
+    (void)state;
+    read_bad(SOURCE_ROOT "/tests/bad/no_such_scene.yaml", INS_ERR_IO,
+             "no_such_scene.yaml: cannot open");
+    read_bad(SOURCE_ROOT "/tests/bad", INS_ERR_IO, "bad: is a directory");
+    char longpath[MC_SCENE_PATH_BYTES + 8];
+    memset(longpath, 'p', sizeof longpath - 1);
+    longpath[sizeof longpath - 1] = '\0';
+    read_bad(longpath, INS_ERR_INPUT, "scene path too long");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_shipped_scene),
+        cmocka_unit_test_setup_teardown(test_scalar_and_list_forms, tmp_setup, tmp_teardown),
+        cmocka_unit_test_setup_teardown(test_defaults, tmp_setup, tmp_teardown),
+        cmocka_unit_test_setup_teardown(test_accepted_edges, tmp_setup, tmp_teardown),
+        cmocka_unit_test_setup_teardown(test_name_length, tmp_setup, tmp_teardown),
+        cmocka_unit_test_setup_teardown(test_relative_path, tmp_setup, tmp_teardown),
+        cmocka_unit_test(test_bad_catalogue),
+        cmocka_unit_test(test_io_errors),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
