@@ -1,0 +1,47 @@
+/*
+ * mc_report.h - what a run writes: error_vs_time.csv, summary.csv, run.json
+ * and the table on stdout (DESIGN.md "Outputs").
+ *
+ * Files are written to temporary names in the output directory, checked
+ * (every write, flush and close), and renamed only when all of them were
+ * written: a reader never sees half a file, and a failed run leaves none.
+ */
+#ifndef MC_REPORT_H
+#define MC_REPORT_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "ins_status.h"
+#include "mc_run.h"
+
+/* Everything a report shows. */
+typedef struct mc_report_in {
+    const mc_scene *scene;
+    const traj *tr;
+    const mc_result *res;
+    uint64_t seed;
+    const char *version; /* strapsim version string */
+} mc_report_in;
+
+/*
+ * mc_report_write - write the files the scene asks for (error_vs_time.csv,
+ * summary.csv) and run.json into dir, creating dir (and parents) if needed.
+ * Returns INS_OK or INS_ERR_IO with the file and the reason in err; on
+ * failure no file of this run is left in dir.
+ */
+ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err);
+
+/* mc_report_print - the readable final-time table (1σ, 3σ, CI, closed form). */
+void mc_report_print(FILE *out, const mc_report_in *in);
+
+/*
+ * mc_report_closed_form - closed-form σ (m) per channel at sample k (time
+ * t_k − t_0 since the start): along, cross, down from ins_cf_position_sigma;
+ * north and east by projecting along/cross with the true heading ψ_k
+ * (σ_N² = cos²ψ·σ_a² + sin²ψ·σ_c², σ_E² = sin²ψ·σ_a² + cos²ψ·σ_c²).
+ */
+void mc_report_closed_form(const mc_scene *scene, const traj *tr, size_t k,
+                           double sigma_m[MC_N_CHAN]);
+
+#endif
