@@ -1,0 +1,837 @@
+/*
+ * traj_csv.c - the trajectory type, its CSV reader with validation and its
+ * writer (DESIGN.md "Trajectory file (CSV)").
+ *
+ * File layout:
+ *   # key: value          metadata lines (only before the header)
+ *   t_s,p_n_m,...         one header row, the 19 columns of traj.h in order
+ *   0,0,...               one row per sample, 19 finite numbers each
+ *
+ * Numbers are parsed with strtod (the C locale's decimal point: a program
+ * that calls setlocale must keep LC_NUMERIC = "C").
+ */
+#include "traj.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <unistd.h>
+
+const char *const traj_column_names[TRAJ_N_COLUMNS] = {
+    "t_s",          "p_n_m",        "p_e_m",        "p_d_m",       "v_n_mps",
+    "v_e_mps",      "v_d_mps",      "roll_rad",     "pitch_rad",   "yaw_rad",
+    "gyro_x_radps", "gyro_y_radps", "gyro_z_radps", "acc_x_mps2",  "acc_y_mps2",
+    "acc_z_mps2",   "grav_x_mps2",  "grav_y_mps2",  "grav_z_mps2",
+};
+
+/* Default gravity magnitude of a trajectory (m/s², DESIGN.md). */
+#define TRAJ_DEFAULT_G_MPS2 9.81
+
+/* Relative tolerance of the uniform time base: |step − mean| ≤ this·mean. */
+#define TRAJ_UNIFORM_REL_TOL 1e-6
+
+/* Longest excerpt of a bad field quoted in a message (bytes). */
+#define TRAJ_QUOTE_BYTES 40
+
+/* Upper bound on samples, so that 19·n doubles never overflow size_t. */
+#define TRAJ_MAX_SAMPLES (SIZE_MAX / (TRAJ_N_COLUMNS * sizeof(double)) / 2)
+
+/* ------------------------------------------------------------------------ */
+/* The type                                                                 */
+/* ------------------------------------------------------------------------ */
+
+/*
+ * traj_alloc - a zeroed trajectory of n samples.
+ * Given n (samples, >= 2). Returned: the trajectory with every array zeroed,
+ * gravity_mps2 = 9.81, no origin, empty texts; NULL when n < 2, when the
+ * sizes would overflow or when memory is short (nothing is leaked then).
+ */
+traj *traj_alloc(size_t n)
+{
+    if (n < 2 || n > TRAJ_MAX_SAMPLES) {
+        return NULL;
+    }
+    traj *tr = calloc(1, sizeof *tr);
+    if (tr == NULL) {
+        return NULL;
+    }
+    tr->n = n;
+    tr->gravity_mps2 = TRAJ_DEFAULT_G_MPS2;
+    tr->t_s = calloc(n, sizeof(double));
+    tr->p_n_m = calloc(3 * n, sizeof(double));
+    tr->v_n_mps = calloc(3 * n, sizeof(double));
+    tr->att_rad = calloc(3 * n, sizeof(double));
+    tr->gyro_radps = calloc(3 * n, sizeof(double));
+    tr->acc_mps2 = calloc(3 * n, sizeof(double));
+    tr->grav_mps2 = calloc(3 * n, sizeof(double));
+    if (tr->t_s == NULL || tr->p_n_m == NULL || tr->v_n_mps == NULL || tr->att_rad == NULL ||
+        tr->gyro_radps == NULL || tr->acc_mps2 == NULL || tr->grav_mps2 == NULL) {
+        traj_free(tr);
+        return NULL;
+    }
+    return tr;
+}
+
+/*
+ * traj_free - release a trajectory and its arrays; traj_free(NULL) does
+ * nothing.
+ */
+void traj_free(traj *tr)
+{
+    if (tr == NULL) {
+        return;
+    }
+    free(tr->t_s);
+    free(tr->p_n_m);
+    free(tr->v_n_mps);
+    free(tr->att_rad);
+    free(tr->gyro_radps);
+    free(tr->acc_mps2);
+    free(tr->grav_mps2);
+    free(tr);
+}
+
+/*
+ * traj_specific_force - the accelerometer's ideal output at sample k:
+ * f_b = a_b − g_b (m/s²), i.e. acc − grav (DESIGN.md). k must be < tr->n.
+ */
+void traj_specific_force(const traj *tr, size_t k, double f_mps2[3])
+{
+    for (int i = 0; i < 3; i++) {
+        f_mps2[i] = tr->acc_mps2[3 * k + i] - tr->grav_mps2[3 * k + i];
+    }
+}
+
+/* The sample-k value of column c (0 ≤ c < TRAJ_N_COLUMNS), as in the file. */
+static double *column_slot(const traj *tr, size_t k, int c)
+{
+    if (c == 0) {
+        return &tr->t_s[k];
+    }
+    double *const arrays[6] = {tr->p_n_m,      tr->v_n_mps,  tr->att_rad,
+                               tr->gyro_radps, tr->acc_mps2, tr->grav_mps2};
+    return &arrays[(c - 1) / 3][3 * k + (size_t)((c - 1) % 3)];
+}
+
+/* ------------------------------------------------------------------------ */
+/* Text helpers                                                             */
+/* ------------------------------------------------------------------------ */
+
+/* Strip leading and trailing blanks (space, tab) in place; returns the start. */
+static char *trim_blanks(char *s)
+{
+    while (*s == ' ' || *s == '\t') {
+        s++;
+    }
+    size_t len = strlen(s);
+    while (len > 0 && (s[len - 1] == ' ' || s[len - 1] == '\t')) {
+        s[--len] = '\0';
+    }
+    return s;
+}
+
+/*
+ * Split line at commas in place. Up to max_fields field starts (blank
+ * trimmed) go to fields[]; returns the total number of fields on the line,
+ * which may exceed max_fields.
+ */
+static size_t split_fields(char *line, char **fields, size_t max_fields)
+{
+    size_t count = 0;
+    char *start = line;
+    for (;;) {
+        char *comma = strchr(start, ',');
+        if (comma != NULL) {
+            *comma = '\0';
+        }
+        if (count < max_fields) {
+            fields[count] = trim_blanks(start);
+        }
+        count++;
+        if (comma == NULL) {
+            return count;
+        }
+        start = comma + 1;
+    }
+}
+
+/*
+ * Parse s as one finite double (strtod, the whole text must be consumed).
+ * Returns 0 and *x, 1 for empty, 2 for not a number, 3 for NaN/Inf/overflow.
+ */
+static int parse_finite(const char *s, double *x)
+{
+    if (*s == '\0') {
+        return 1;
+    }
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0') {
+        return 2;
+    }
+    if (!isfinite(v)) {
+        return 3;
+    }
+    *x = v;
+    return 0;
+}
+
+/* Index of name among the column names, or -1. */
+static int column_index(const char *name)
+{
+    for (int c = 0; c < TRAJ_N_COLUMNS; c++) {
+        if (strcmp(name, traj_column_names[c]) == 0) {
+            return c;
+        }
+    }
+    return -1;
+}
+
+/* Metadata keys the reader interprets (everything else is a comment). */
+static const char *const known_meta_keys[] = {
+    "origin_lat_deg", "origin_lon_deg", "origin_h_m", "gravity_mps2", "generator",
+};
+#define N_KNOWN_META (sizeof known_meta_keys / sizeof known_meta_keys[0])
+
+/*
+ * Split a metadata text "key: value" in place. Returns the index into
+ * known_meta_keys and *value (blank trimmed), or -1 when the line is not a
+ * known key (a comment).
+ */
+static int meta_known_key(char *text, char **value)
+{
+    while (*text == ' ' || *text == '\t') {
+        text++;
+    }
+    char *colon = strchr(text, ':');
+    if (colon == NULL) {
+        return -1;
+    }
+    size_t klen = (size_t)(colon - text);
+    while (klen > 0 && (text[klen - 1] == ' ' || text[klen - 1] == '\t')) {
+        klen--;
+    }
+    for (size_t i = 0; i < N_KNOWN_META; i++) {
+        if (strlen(known_meta_keys[i]) == klen && strncmp(text, known_meta_keys[i], klen) == 0) {
+            if (value != NULL) {
+                *value = trim_blanks(colon + 1);
+            }
+            return (int)i;
+        }
+    }
+    return -1;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Reader                                                                   */
+/* ------------------------------------------------------------------------ */
+
+/* Everything the reader holds while it goes through a file. */
+typedef struct reader {
+    const char *path;
+    FILE *fp;
+    char *line; /* getline buffer */
+    size_t line_cap;
+    size_t lineno; /* 1-based number of the current line */
+    double *rows;  /* row-major, TRAJ_N_COLUMNS per row */
+    size_t n_rows, cap_rows;
+    size_t first_data_line; /* line number of row 0 */
+    size_t blank_line;      /* first blank line after the data began, 0 if none */
+    /* metadata */
+    int have_meta[N_KNOWN_META];
+    double meta_num[N_KNOWN_META];
+    char generator[TRAJ_TEXT_BYTES];
+    char notes[TRAJ_NOTES_BYTES];
+    size_t notes_len;
+} reader;
+
+/* Units of the numeric metadata keys, for messages (index as known_meta_keys). */
+static const char *const meta_units[N_KNOWN_META] = {"deg", "deg", "m", "m/s²", ""};
+
+/* Handle one '#' line before the header (text = after '#'). */
+static ins_status read_meta(reader *rd, char *text, ins_err *err)
+{
+    if (*text == ' ') {
+        text++;
+    }
+    size_t text_len = strlen(text);
+    /* meta_known_key edits the text only when it finds a known key */
+    char *value = NULL;
+    int key = meta_known_key(text, &value);
+    if (key < 0) {
+        /* a comment or an unknown key: kept verbatim while it fits */
+        if (rd->notes_len + text_len + 2 <= sizeof rd->notes) {
+            memcpy(rd->notes + rd->notes_len, text, text_len);
+            rd->notes_len += text_len;
+            rd->notes[rd->notes_len++] = '\n';
+            rd->notes[rd->notes_len] = '\0';
+        }
+        return INS_OK;
+    }
+    const char *name = known_meta_keys[key];
+    if (rd->have_meta[key]) {
+        ins_err_set(err, "%s:%zu: duplicate metadata key '%s' (expected each key at most once)",
+                    rd->path, rd->lineno, name);
+        return INS_ERR_INPUT;
+    }
+    rd->have_meta[key] = 1;
+    if (strcmp(name, "generator") == 0) {
+        size_t len = strlen(value);
+        if (len >= sizeof rd->generator) {
+            ins_err_set(err, "%s:%zu: generator text of %zu bytes (expected at most %d)", rd->path,
+                        rd->lineno, len, TRAJ_TEXT_BYTES - 1);
+            return INS_ERR_INPUT;
+        }
+        memcpy(rd->generator, value, len + 1);
+        return INS_OK;
+    }
+    double x = 0.0;
+    int bad = parse_finite(value, &x);
+    if (bad == 1) {
+        ins_err_set(err, "%s:%zu: metadata %s is empty (expected a finite number in %s)", rd->path,
+                    rd->lineno, name, meta_units[key]);
+        return INS_ERR_INPUT;
+    }
+    if (bad != 0) {
+        ins_err_set(err, "%s:%zu: metadata %s: '%.*s' %s (expected a finite number in %s)",
+                    rd->path, rd->lineno, name, TRAJ_QUOTE_BYTES, value,
+                    bad == 2 ? "is not a number" : "is not finite", meta_units[key]);
+        return INS_ERR_INPUT;
+    }
+    const char *range = NULL;
+    if (strcmp(name, "origin_lat_deg") == 0 && fabs(x) > 90.0) {
+        range = "a latitude in [-90, 90] deg";
+    } else if (strcmp(name, "origin_lon_deg") == 0 && fabs(x) > 360.0) {
+        range = "a longitude in [-360, 360] deg";
+    } else if (strcmp(name, "gravity_mps2") == 0 && !(x > 0.0)) {
+        range = "a gravity magnitude > 0 m/s²";
+    }
+    if (range != NULL) {
+        ins_err_set(err, "%s:%zu: metadata %s: %.15g is out of range (expected %s)", rd->path,
+                    rd->lineno, name, x, range);
+        return INS_ERR_INPUT;
+    }
+    rd->meta_num[key] = x;
+    return INS_OK;
+}
+
+/* Check the header row (line is the raw text, edited in place). */
+static ins_status read_header(reader *rd, char *line, ins_err *err)
+{
+    char *f[TRAJ_N_COLUMNS + 1];
+    size_t count = split_fields(line, f, TRAJ_N_COLUMNS + 1);
+    size_t shown = count < TRAJ_N_COLUMNS + 1 ? count : TRAJ_N_COLUMNS + 1;
+    double x = 0.0;
+    if (parse_finite(f[0], &x) == 0) {
+        ins_err_set(err,
+                    "%s:%zu: missing header row, found numbers (expected the %d column names "
+                    "t_s,p_n_m,...,grav_z_mps2)",
+                    rd->path, rd->lineno, TRAJ_N_COLUMNS);
+        return INS_ERR_INPUT;
+    }
+    /* an empty name (e.g. a trailing comma) */
+    for (size_t j = 0; j < shown; j++) {
+        if (f[j][0] == '\0' && j < TRAJ_N_COLUMNS) {
+            ins_err_set(err, "%s:%zu: empty column name at position %zu (expected '%s')", rd->path,
+                        rd->lineno, j + 1, traj_column_names[j]);
+            return INS_ERR_INPUT;
+        }
+        if (f[j][0] == '\0') {
+            ins_err_set(err,
+                        "%s:%zu: empty column name at position %zu (expected %d columns, the "
+                        "last grav_z_mps2; a trailing comma?)",
+                        rd->path, rd->lineno, j + 1, TRAJ_N_COLUMNS);
+            return INS_ERR_INPUT;
+        }
+    }
+    /* a name given twice */
+    for (size_t j = 1; j < shown; j++) {
+        for (size_t i = 0; i < j; i++) {
+            if (strcmp(f[i], f[j]) == 0) {
+                ins_err_set(err,
+                            "%s:%zu: duplicate column '%.*s' at positions %zu and %zu (expected "
+                            "'%s' at position %zu)",
+                            rd->path, rd->lineno, TRAJ_QUOTE_BYTES, f[j], i + 1, j + 1,
+                            j < TRAJ_N_COLUMNS ? traj_column_names[j] : "nothing", j + 1);
+                return INS_ERR_INPUT;
+            }
+        }
+    }
+    /* position by position */
+    for (size_t i = 0; i < shown && i < TRAJ_N_COLUMNS; i++) {
+        if (strcmp(f[i], traj_column_names[i]) == 0) {
+            continue;
+        }
+        int known = column_index(f[i]);
+        int expected_present = 0;
+        for (size_t j = 0; j < shown; j++) {
+            expected_present |= strcmp(f[j], traj_column_names[i]) == 0;
+        }
+        if (!expected_present && (count < TRAJ_N_COLUMNS || known >= 0)) {
+            ins_err_set(err, "%s:%zu: missing column '%s' (expected at position %zu)", rd->path,
+                        rd->lineno, traj_column_names[i], i + 1);
+        } else if (known >= 0) {
+            ins_err_set(err,
+                        "%s:%zu: column %zu is '%s' (expected '%s': the columns must come in the "
+                        "order of DESIGN.md)",
+                        rd->path, rd->lineno, i + 1, f[i], traj_column_names[i]);
+        } else {
+            ins_err_set(err, "%s:%zu: unknown column '%.*s' at position %zu (expected '%s')",
+                        rd->path, rd->lineno, TRAJ_QUOTE_BYTES, f[i], i + 1, traj_column_names[i]);
+        }
+        return INS_ERR_INPUT;
+    }
+    if (count < TRAJ_N_COLUMNS) {
+        ins_err_set(err, "%s:%zu: missing column '%s' (expected at position %zu)", rd->path,
+                    rd->lineno, traj_column_names[count], count + 1);
+        return INS_ERR_INPUT;
+    }
+    if (count > TRAJ_N_COLUMNS) {
+        ins_err_set(err, "%s:%zu: unexpected column '%.*s' at position %d (expected %d columns)",
+                    rd->path, rd->lineno, TRAJ_QUOTE_BYTES, f[TRAJ_N_COLUMNS], TRAJ_N_COLUMNS + 1,
+                    TRAJ_N_COLUMNS);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
+/* Parse one data row (line edited in place) and append it. */
+static ins_status read_row(reader *rd, char *line, ins_err *err)
+{
+    if (line[0] == '#') {
+        ins_err_set(err,
+                    "%s:%zu: '#' line after the header (expected metadata before the header "
+                    "only, then %d numbers per row)",
+                    rd->path, rd->lineno, TRAJ_N_COLUMNS);
+        return INS_ERR_INPUT;
+    }
+    char *f[TRAJ_N_COLUMNS];
+    size_t count = split_fields(line, f, TRAJ_N_COLUMNS);
+    if (count != TRAJ_N_COLUMNS) {
+        ins_err_set(err, "%s:%zu: %zu fields (expected %d)", rd->path, rd->lineno, count,
+                    TRAJ_N_COLUMNS);
+        return INS_ERR_INPUT;
+    }
+    if (rd->n_rows == rd->cap_rows) {
+        size_t cap = rd->cap_rows == 0 ? 1024 : 2 * rd->cap_rows;
+        if (cap > TRAJ_MAX_SAMPLES) {
+            ins_err_set(err, "%s:%zu: too many rows (expected at most %zu)", rd->path, rd->lineno,
+                        (size_t)TRAJ_MAX_SAMPLES);
+            return INS_ERR_NOMEM;
+        }
+        double *rows = realloc(rd->rows, cap * TRAJ_N_COLUMNS * sizeof(double));
+        if (rows == NULL) {
+            ins_err_set(err, "%s:%zu: out of memory after %zu rows", rd->path, rd->lineno,
+                        rd->n_rows);
+            return INS_ERR_NOMEM;
+        }
+        rd->rows = rows;
+        rd->cap_rows = cap;
+    }
+    double *row = rd->rows + rd->n_rows * TRAJ_N_COLUMNS;
+    for (int c = 0; c < TRAJ_N_COLUMNS; c++) {
+        int bad = parse_finite(f[c], &row[c]);
+        if (bad == 1) {
+            ins_err_set(err, "%s:%zu: column %s (field %d) is empty (expected a finite number)",
+                        rd->path, rd->lineno, traj_column_names[c], c + 1);
+            return INS_ERR_INPUT;
+        }
+        if (bad != 0) {
+            ins_err_set(err,
+                        "%s:%zu: column %s (field %d): '%.*s' is %s (expected a finite number)",
+                        rd->path, rd->lineno, traj_column_names[c], c + 1, TRAJ_QUOTE_BYTES, f[c],
+                        bad == 2 ? "not a number" : "not finite");
+            return INS_ERR_INPUT;
+        }
+    }
+    if (rd->n_rows > 0) {
+        double t_prev = rd->rows[(rd->n_rows - 1) * TRAJ_N_COLUMNS];
+        if (!(row[0] > t_prev)) {
+            ins_err_set(err,
+                        "%s:%zu: time %.15g s is not after the previous row's %.15g s (expected "
+                        "strictly increasing t_s)",
+                        rd->path, rd->lineno, row[0], t_prev);
+            return INS_ERR_INPUT;
+        }
+    } else {
+        rd->first_data_line = rd->lineno;
+    }
+    rd->n_rows++;
+    return INS_OK;
+}
+
+/* Checks on the whole set of rows: count and a uniform time base. */
+static ins_status check_rows(reader *rd, int have_header, ins_err *err)
+{
+    if (!have_header) {
+        ins_err_set(err, "%s:%zu: no header row (expected the %d column names t_s,p_n_m,...)",
+                    rd->path, rd->lineno, TRAJ_N_COLUMNS);
+        return INS_ERR_INPUT;
+    }
+    if (rd->n_rows < 2) {
+        ins_err_set(err, "%s:%zu: %zu data row%s (expected at least 2)", rd->path, rd->lineno,
+                    rd->n_rows, rd->n_rows == 1 ? "" : "s");
+        return INS_ERR_INPUT;
+    }
+    const double t0 = rd->rows[0];
+    const double t_end = rd->rows[(rd->n_rows - 1) * TRAJ_N_COLUMNS];
+    const double mean = (t_end - t0) / (double)(rd->n_rows - 1);
+    if (!(mean > 0.0) || !isfinite(mean)) {
+        ins_err_set(err, "%s:%zu: time span %.15g s to %.15g s has no finite mean step", rd->path,
+                    rd->first_data_line, t0, t_end);
+        return INS_ERR_INPUT;
+    }
+    for (size_t k = 1; k < rd->n_rows; k++) {
+        double step = rd->rows[k * TRAJ_N_COLUMNS] - rd->rows[(k - 1) * TRAJ_N_COLUMNS];
+        if (fabs(step - mean) > TRAJ_UNIFORM_REL_TOL * mean) {
+            ins_err_set(err,
+                        "%s:%zu: time step %.15g s differs from the mean step %.15g s by %.3g "
+                        "relative (expected a uniform rate within %g)",
+                        rd->path, rd->first_data_line + k, step, mean, fabs(step - mean) / mean,
+                        TRAJ_UNIFORM_REL_TOL);
+            return INS_ERR_INPUT;
+        }
+    }
+    /* origin: all three keys or none */
+    int n_origin = rd->have_meta[0] + rd->have_meta[1] + rd->have_meta[2];
+    if (n_origin != 0 && n_origin != 3) {
+        ins_err_set(err,
+                    "%s: incomplete origin (expected origin_lat_deg, origin_lon_deg and "
+                    "origin_h_m together)",
+                    rd->path);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
+/* Read the whole file into rd; returns the status of the first problem. */
+static ins_status read_all(reader *rd, ins_err *err)
+{
+    int have_header = 0;
+    for (;;) {
+        errno = 0;
+        ssize_t got = getline(&rd->line, &rd->line_cap, rd->fp);
+        if (got < 0) {
+            if (ferror(rd->fp)) {
+                const int e = errno != 0 ? errno : EIO;
+                ins_err_set(err, "%s:%zu: read error: %s", rd->path, rd->lineno + 1, strerror(e));
+                return e == ENOMEM ? INS_ERR_NOMEM : INS_ERR_IO;
+            }
+            break;
+        }
+        rd->lineno++;
+        size_t len = (size_t)got;
+        if (strlen(rd->line) != len) {
+            ins_err_set(err, "%s:%zu: NUL byte in the line (expected text)", rd->path, rd->lineno);
+            return INS_ERR_INPUT;
+        }
+        if (len > 0 && rd->line[len - 1] == '\n') {
+            rd->line[--len] = '\0';
+        }
+        if (len > 0 && rd->line[len - 1] == '\r') {
+            rd->line[--len] = '\0';
+        }
+        char *line = rd->line;
+        if (rd->lineno == 1 && strncmp(line, "\xEF\xBB\xBF", 3) == 0) {
+            line += 3; /* UTF-8 byte order mark */
+        }
+        line = trim_blanks(line);
+        int blank = line[0] == '\0';
+        if (!have_header) {
+            if (blank) {
+                continue;
+            }
+            ins_status st = INS_OK;
+            if (line[0] == '#') {
+                st = read_meta(rd, line + 1, err);
+            } else {
+                st = read_header(rd, line, err);
+                have_header = 1;
+            }
+            if (st != INS_OK) {
+                return st;
+            }
+            continue;
+        }
+        if (blank) {
+            if (rd->blank_line == 0) {
+                rd->blank_line = rd->lineno;
+            }
+            continue;
+        }
+        if (rd->blank_line != 0) {
+            ins_err_set(err,
+                        "%s:%zu: empty line inside the data (expected one row per line, empty "
+                        "lines only at the end)",
+                        rd->path, rd->blank_line);
+            return INS_ERR_INPUT;
+        }
+        ins_status st = read_row(rd, line, err);
+        if (st != INS_OK) {
+            return st;
+        }
+    }
+    if (rd->lineno == 0) {
+        ins_err_set(err, "%s: empty file (expected metadata, a header row and data rows)",
+                    rd->path);
+        return INS_ERR_INPUT;
+    }
+    return check_rows(rd, have_header, err);
+}
+
+/* Move the rows of rd into a new trajectory. */
+static ins_status build_traj(const reader *rd, traj **out, ins_err *err)
+{
+    traj *tr = traj_alloc(rd->n_rows);
+    if (tr == NULL) {
+        ins_err_set(err, "%s: out of memory for %zu samples", rd->path, rd->n_rows);
+        return INS_ERR_NOMEM;
+    }
+    for (size_t k = 0; k < rd->n_rows; k++) {
+        for (int c = 0; c < TRAJ_N_COLUMNS; c++) {
+            *column_slot(tr, k, c) = rd->rows[k * TRAJ_N_COLUMNS + (size_t)c];
+        }
+    }
+    tr->dt_s = (tr->t_s[tr->n - 1] - tr->t_s[0]) / (double)(tr->n - 1);
+    if (rd->have_meta[3]) {
+        tr->gravity_mps2 = rd->meta_num[3];
+    }
+    tr->has_origin = rd->have_meta[0];
+    if (tr->has_origin) {
+        tr->origin_lat_deg = rd->meta_num[0];
+        tr->origin_lon_deg = rd->meta_num[1];
+        tr->origin_h_m = rd->meta_num[2];
+    }
+    memcpy(tr->generator, rd->generator, sizeof tr->generator);
+    memcpy(tr->notes, rd->notes, sizeof tr->notes);
+    snprintf(tr->source, sizeof tr->source, "%s", rd->path);
+    *out = tr;
+    return INS_OK;
+}
+
+/*
+ * traj_read_csv - read and validate a trajectory file (DESIGN.md
+ * "Trajectory file (CSV)").
+ * Given: path of the file; out and err (err may be NULL).
+ * Returned: INS_OK and *out (free with traj_free), dt_s = mean time step.
+ * Otherwise INS_ERR_IO (cannot open/read, a directory), INS_ERR_INPUT (the
+ * contents, "path:line: what is wrong (expected ...)") or INS_ERR_NOMEM, with
+ * *out untouched and nothing allocated.
+ * Notes: accepts LF or CRLF line ends, a UTF-8 byte order mark, blanks around
+ * fields, empty lines before the header and at the end; lines of any length.
+ * Metadata: origin_lat_deg, origin_lon_deg, origin_h_m (all three or none),
+ * gravity_mps2 (> 0) must be finite numbers, generator is text; other '#'
+ * lines are comments, kept in notes while they fit.
+ */
+ins_status traj_read_csv(const char *path, traj **out, ins_err *err)
+{
+    reader rd;
+    memset(&rd, 0, sizeof rd);
+    rd.path = path;
+    rd.fp = fopen(path, "r");
+    if (rd.fp == NULL) {
+        ins_err_set(err, "%s: cannot open: %s", path, strerror(errno));
+        return INS_ERR_IO;
+    }
+    ins_status st = INS_OK;
+    struct stat sb;
+    if (fstat(fileno(rd.fp), &sb) != 0) {
+        ins_err_set(err, "%s: cannot stat: %s", path, strerror(errno));
+        st = INS_ERR_IO;
+    } else if (S_ISDIR(sb.st_mode)) {
+        ins_err_set(err, "%s: cannot read: is a directory (expected a trajectory CSV file)", path);
+        st = INS_ERR_IO;
+    } else {
+        st = read_all(&rd, err);
+    }
+    if (st == INS_OK) {
+        st = build_traj(&rd, out, err);
+    }
+    free(rd.line);
+    free(rd.rows);
+    fclose(rd.fp);
+    return st;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Writer                                                                   */
+/* ------------------------------------------------------------------------ */
+
+/* Refuse a trajectory that would not read back as a valid file. */
+static ins_status check_writable(const traj *tr, const char *path, ins_err *err)
+{
+    if (tr == NULL || tr->n < 2) {
+        ins_err_set(err, "%s: cannot write a trajectory of fewer than 2 samples", path);
+        return INS_ERR_INPUT;
+    }
+    for (size_t k = 0; k < tr->n; k++) {
+        for (int c = 0; c < TRAJ_N_COLUMNS; c++) {
+            if (!isfinite(*column_slot(tr, k, c))) {
+                ins_err_set(err,
+                            "%s: sample %zu column %s is not finite (expected a finite number)",
+                            path, k, traj_column_names[c]);
+                return INS_ERR_INPUT;
+            }
+        }
+    }
+    if (memchr(tr->generator, '\0', sizeof tr->generator) == NULL ||
+        strpbrk(tr->generator, "\r\n") != NULL) {
+        ins_err_set(err, "%s: generator text has a line break or no end (expected one line)", path);
+        return INS_ERR_INPUT;
+    }
+    if (memchr(tr->notes, '\0', sizeof tr->notes) == NULL || strchr(tr->notes, '\r') != NULL) {
+        ins_err_set(err, "%s: notes have a carriage return or no end (expected text lines)", path);
+        return INS_ERR_INPUT;
+    }
+    /* a note must not look like a known key: it would read back as one */
+    const char *s = tr->notes;
+    while (*s != '\0') {
+        const char *eol = strchr(s, '\n');
+        size_t len = eol != NULL ? (size_t)(eol - s) : strlen(s);
+        char buf[TRAJ_NOTES_BYTES];
+        memcpy(buf, s, len);
+        buf[len] = '\0';
+        if (meta_known_key(buf, NULL) >= 0) {
+            ins_err_set(err, "%s: note '%.*s' uses a known metadata key (expected it in its field)",
+                        path, TRAJ_QUOTE_BYTES, buf);
+            return INS_ERR_INPUT;
+        }
+        s += len + (eol != NULL);
+    }
+    if (!(tr->gravity_mps2 > 0.0) || !isfinite(tr->gravity_mps2) ||
+        (tr->has_origin && (!isfinite(tr->origin_lat_deg) || !isfinite(tr->origin_lon_deg) ||
+                            !isfinite(tr->origin_h_m)))) {
+        ins_err_set(err, "%s: gravity or origin not finite (expected finite metadata)", path);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
+/*
+ * Print x with the fewest significant digits (15, 16 or 17) that strtod
+ * reads back as the same double: "%.17g" always would, the shorter forms keep
+ * 0.005 from turning into 0.0050000000000000001. Returns fprintf's value.
+ */
+static int print_double(FILE *fp, double x, char sep)
+{
+    char buf[40];
+    for (int digits = 15; digits < 17; digits++) {
+        snprintf(buf, sizeof buf, "%.*g", digits, x);
+        double back = strtod(buf, NULL);
+        if (memcmp(&back, &x, sizeof x) == 0) {
+            return fprintf(fp, "%s%c", buf, sep);
+        }
+    }
+    return fprintf(fp, "%.17g%c", x, sep);
+}
+
+/* Write the file contents to fp; returns 0 on success, -1 on a failed write. */
+static int write_contents(const traj *tr, FILE *fp)
+{
+    if (tr->generator[0] != '\0' && fprintf(fp, "# generator: %s\n", tr->generator) < 0) {
+        return -1;
+    }
+    if (fputs("# gravity_mps2: ", fp) < 0 || print_double(fp, tr->gravity_mps2, '\n') < 0) {
+        return -1;
+    }
+    if (tr->has_origin &&
+        (fputs("# origin_lat_deg: ", fp) < 0 || print_double(fp, tr->origin_lat_deg, '\n') < 0 ||
+         fputs("# origin_lon_deg: ", fp) < 0 || print_double(fp, tr->origin_lon_deg, '\n') < 0 ||
+         fputs("# origin_h_m: ", fp) < 0 || print_double(fp, tr->origin_h_m, '\n') < 0)) {
+        return -1;
+    }
+    const char *s = tr->notes;
+    while (*s != '\0') {
+        const char *eol = strchr(s, '\n');
+        int len = (int)(eol != NULL ? (size_t)(eol - s) : strlen(s));
+        if (fprintf(fp, "# %.*s\n", len, s) < 0) {
+            return -1;
+        }
+        s += len + (eol != NULL);
+    }
+    for (int c = 0; c < TRAJ_N_COLUMNS; c++) {
+        if (fprintf(fp, "%s%c", traj_column_names[c], c + 1 < TRAJ_N_COLUMNS ? ',' : '\n') < 0) {
+            return -1;
+        }
+    }
+    for (size_t k = 0; k < tr->n; k++) {
+        for (int c = 0; c < TRAJ_N_COLUMNS; c++) {
+            if (print_double(fp, *column_slot(tr, k, c), c + 1 < TRAJ_N_COLUMNS ? ',' : '\n') < 0) {
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
+/*
+ * traj_write_csv - write tr to path: metadata (generator, gravity_mps2,
+ * origin if has_origin, notes), the header row, one row per sample; each
+ * number with the fewest of 15..17 significant digits that reads back as the
+ * same double (at most "%.17g", which always does): bit-exact round trip.
+ * Given: tr (n >= 2, every value finite), path, err (may be NULL).
+ * Returned: INS_OK; INS_ERR_INPUT when tr would not make a valid file;
+ * INS_ERR_IO when a temporary file cannot be made, a write, the close or the
+ * rename fails (the temporary is removed, an existing file at path stays).
+ * Notes: the file is written as "path.XXXXXX" (mkstemp, same directory) and
+ * renamed, so a reader sees the old file or the whole new one; mode 0644.
+ */
+ins_status traj_write_csv(const traj *tr, const char *path, ins_err *err)
+{
+    ins_status st = check_writable(tr, path, err);
+    if (st != INS_OK) {
+        return st;
+    }
+    size_t plen = strlen(path);
+    char *tmp = malloc(plen + 8);
+    if (tmp == NULL) {
+        ins_err_set(err, "%s: out of memory", path);
+        return INS_ERR_NOMEM;
+    }
+    memcpy(tmp, path, plen);
+    memcpy(tmp + plen, ".XXXXXX", 8);
+    int fd = mkstemp(tmp);
+    if (fd < 0) {
+        ins_err_set(err, "%s: cannot create a temporary file %s: %s", path, tmp, strerror(errno));
+        free(tmp);
+        return INS_ERR_IO;
+    }
+    FILE *fp = fdopen(fd, "w");
+    if (fp == NULL) {
+        ins_err_set(err, "%s: cannot open %s: %s", path, tmp, strerror(errno));
+        close(fd);
+        unlink(tmp);
+        free(tmp);
+        return INS_ERR_IO;
+    }
+    (void)fchmod(fd, 0644); /* mkstemp makes 0600; a failure only keeps that */
+    errno = 0;
+    int bad = write_contents(tr, fp);
+    int saved = errno;
+    if (fclose(fp) != 0 && bad == 0) {
+        bad = -1;
+        saved = errno;
+    }
+    if (bad == 0 && rename(tmp, path) != 0) {
+        bad = -2;
+        saved = errno;
+    }
+    if (bad != 0) {
+        ins_err_set(err, "%s: cannot %s: %s", path,
+                    bad == -2 ? "rename the temporary file" : "write",
+                    strerror(saved != 0 ? saved : EIO));
+        unlink(tmp);
+        free(tmp);
+        return INS_ERR_IO;
+    }
+    free(tmp);
+    return INS_OK;
+}

@@ -1,0 +1,550 @@
+/*
+ * traj_gen.c - the maneuver generator: continuous-time kinematics of a
+ * vehicle → a kinematically consistent, sampled trajectory (traj.h).
+ *
+ * Structure (one generator for every maneuver of the project):
+ *
+ *   1. A longitudinal profile (long_profile): acceleration along the path as
+ *      a chain of segments, each a ramp a0 → a1 of a given shape (linear,
+ *      raised cosine) or a hold (a0 = a1). Speed and jerk follow in closed
+ *      form from the shape's integrals (shape table below).
+ *   2. A maneuver model (gen_model_type): given t, returns velocity and
+ *      acceleration in n, the body's Euler angles and their rates, and says
+ *      where those are not smooth (breakpoints). The straight braking stop
+ *      (straight_model) is the one model so far: a level straight road,
+ *      constant heading, pitch from the quasi-static braking dive
+ *      θ = k·a_long. A bicycle model, lateral paths, grade and bank are
+ *      further models of the same table; the core does not change.
+ *   3. The core (gen_sample): for every sample it takes the model's state,
+ *      computes C_b^n = Rz(ψ)Ry(θ)Rx(φ) (ins_dcm_from_euler), the body rate
+ *      from the ZYX kinematics
+ *          p = φ̇ − ψ̇ sinθ,  q = θ̇ cosφ + ψ̇ cosθ sinφ,  r = −θ̇ sinφ + ψ̇ cosθ cosφ,
+ *      acc = C_n^b a_n, grav = C_n^b [0, 0, g], and integrates the position
+ *      p_n = ∫ v_n dt with 5-point Gauss–Legendre quadrature on each sample
+ *      interval, split at the model's breakpoints (exact for polynomials of
+ *      degree 9 on each smooth piece; for 5 ms steps the quadrature error is
+ *      far below the rounding of the sum, which is compensated).
+ *
+ * Because every column comes from the same continuous-time motion, a
+ * noise-free strap-down of gyro and acc − grav reproduces p_n, v_n and the
+ * attitude up to the strap-down's own discretisation error.
+ */
+#include "traj.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "ins_strapdown.h"
+#include "ins_units.h"
+
+/* ------------------------------------------------------------------------ */
+/* Ramp shapes: a(τ) = a0 + (a1 − a0)·w(u), u = τ/T ∈ [0, 1]                 */
+/* ------------------------------------------------------------------------ */
+
+/*
+ * A ramp shape: w(u) rises from w(0) = 0 to w(1) = 1; w1 = ∫₀ᵘ w, w2 = ∫₀ᵘ w1
+ * (so that speed and distance over the ramp are closed forms), dw = dw/du.
+ */
+typedef struct ramp_shape {
+    const char *name;
+    double (*w)(double u);
+    double (*w1)(double u);
+    double (*w2)(double u);
+    double (*dw)(double u);
+} ramp_shape;
+
+/* Linear ramp: constant jerk (unbounded jerk rate at its ends). */
+static double lin_w(double u)
+{
+    return u;
+}
+static double lin_w1(double u)
+{
+    return 0.5 * u * u;
+}
+static double lin_w2(double u)
+{
+    return u * u * u / 6.0;
+}
+static double lin_dw(double u)
+{
+    (void)u;
+    return 1.0;
+}
+
+/* Raised cosine w = (1 − cos πu)/2: jerk (1/2)·π·sin πu·Δa/T is bounded and
+ * zero at both ends, so acceleration and jerk are continuous. */
+static double cos_w(double u)
+{
+    return 0.5 * (1.0 - cos(INS_PI * u));
+}
+static double cos_w1(double u)
+{
+    return 0.5 * u - sin(INS_PI * u) / (2.0 * INS_PI);
+}
+static double cos_w2(double u)
+{
+    return 0.25 * u * u - (1.0 - cos(INS_PI * u)) / (2.0 * INS_PI * INS_PI);
+}
+static double cos_dw(double u)
+{
+    return 0.5 * INS_PI * sin(INS_PI * u);
+}
+
+static const ramp_shape shape_linear = {"linear", lin_w, lin_w1, lin_w2, lin_dw};
+static const ramp_shape shape_raised_cosine = {"raised cosine", cos_w, cos_w1, cos_w2, cos_dw};
+
+/* ------------------------------------------------------------------------ */
+/* Longitudinal profile                                                     */
+/* ------------------------------------------------------------------------ */
+
+#define LONG_MAX_SEGMENTS 16
+
+/* One segment of the longitudinal acceleration. */
+typedef struct long_segment {
+    double duration_s;       /* > 0 */
+    double a0_mps2, a1_mps2; /* acceleration at start and end (m/s²) */
+    const ramp_shape *shape;
+    /* filled by long_profile_finish */
+    double t_start_s;
+    double v_start_mps;
+    double v_end_mps; /* may be set exactly by a maneuver that ends at a known speed */
+    double s_start_m;
+} long_segment;
+
+/* Along-path motion: speed v(t), acceleration a(t), jerk j(t) from v0. */
+typedef struct long_profile {
+    double t0_s;   /* start time (s) */
+    double v0_mps; /* speed at t0 (m/s) */
+    size_t n_seg;
+    long_segment seg[LONG_MAX_SEGMENTS];
+} long_profile;
+
+/* Along-path state at one time. */
+typedef struct long_state {
+    double s_m;    /* distance since t0 (m) */
+    double v_mps;  /* speed (m/s) */
+    double a_mps2; /* acceleration (m/s²) */
+    double j_mps3; /* jerk (m/s³) */
+} long_state;
+
+/* Start an empty profile at t0 with speed v0. */
+static void long_profile_init(long_profile *lp, double t0_s, double v0_mps)
+{
+    memset(lp, 0, sizeof *lp);
+    lp->t0_s = t0_s;
+    lp->v0_mps = v0_mps;
+}
+
+/* Append a segment; returns 0, or -1 when the table is full. */
+static int long_profile_add(long_profile *lp, double duration_s, double a0_mps2, double a1_mps2,
+                            const ramp_shape *shape)
+{
+    if (lp->n_seg == LONG_MAX_SEGMENTS) {
+        return -1;
+    }
+    long_segment *sg = &lp->seg[lp->n_seg++];
+    sg->duration_s = duration_s;
+    sg->a0_mps2 = a0_mps2;
+    sg->a1_mps2 = a1_mps2;
+    sg->shape = shape;
+    return 0;
+}
+
+/*
+ * State within segment sg at τ = t − t_start (0 ≤ τ ≤ duration). The speed
+ * is taken from the nearer end of the segment (v_start + ∫a or v_end − ∫a),
+ * so that a speed set exactly at either end is met exactly there.
+ */
+static void long_segment_eval(const long_segment *sg, double tau_s, long_state *st)
+{
+    const double T = sg->duration_s;
+    const double u = tau_s / T;
+    const double da = sg->a1_mps2 - sg->a0_mps2;
+    st->a_mps2 = sg->a0_mps2 + da * sg->shape->w(u);
+    st->j_mps3 = da / T * sg->shape->dw(u);
+    if (u <= 0.5) {
+        st->v_mps = sg->v_start_mps + sg->a0_mps2 * tau_s + da * T * sg->shape->w1(u);
+    } else {
+        st->v_mps = sg->v_end_mps -
+                    (sg->a0_mps2 * (T - tau_s) + da * T * (sg->shape->w1(1.0) - sg->shape->w1(u)));
+    }
+    st->s_m = sg->s_start_m + sg->v_start_mps * tau_s + 0.5 * sg->a0_mps2 * tau_s * tau_s +
+              da * T * T * sg->shape->w2(u);
+}
+
+/* Fill each segment's start time, speed and distance (closed forms). */
+static void long_profile_finish(long_profile *lp)
+{
+    double t = lp->t0_s, v = lp->v0_mps, s = 0.0;
+    for (size_t i = 0; i < lp->n_seg; i++) {
+        long_segment *sg = &lp->seg[i];
+        sg->t_start_s = t;
+        sg->v_start_mps = v;
+        sg->s_start_m = s;
+        const double T = sg->duration_s, da = sg->a1_mps2 - sg->a0_mps2;
+        sg->v_end_mps = v + sg->a0_mps2 * T + da * T * sg->shape->w1(1.0);
+        long_state end;
+        long_segment_eval(sg, sg->duration_s, &end);
+        t += sg->duration_s;
+        v = sg->v_end_mps;
+        s = end.s_m;
+    }
+}
+
+/* End time of the profile (s). */
+static double long_profile_end(const long_profile *lp)
+{
+    const long_segment *last = &lp->seg[lp->n_seg - 1];
+    return last->t_start_s + last->duration_s;
+}
+
+/*
+ * State at time t. Before t0 and after the last segment the motion continues
+ * with the boundary acceleration held (zero jerk).
+ */
+static void long_profile_eval(const long_profile *lp, double t_s, long_state *st)
+{
+    size_t i = 0;
+    while (i + 1 < lp->n_seg && t_s >= lp->seg[i + 1].t_start_s) {
+        i++;
+    }
+    const long_segment *sg = &lp->seg[i];
+    double tau = t_s - sg->t_start_s;
+    if (tau < 0.0) {
+        long_segment_eval(sg, 0.0, st);
+        st->j_mps3 = 0.0;
+        st->s_m += st->v_mps * tau + 0.5 * st->a_mps2 * tau * tau;
+        st->v_mps += st->a_mps2 * tau;
+    } else if (tau > sg->duration_s) {
+        long_segment_eval(sg, sg->duration_s, st);
+        double extra = tau - sg->duration_s;
+        st->j_mps3 = 0.0;
+        st->s_m += st->v_mps * extra + 0.5 * st->a_mps2 * extra * extra;
+        st->v_mps += st->a_mps2 * extra;
+    } else {
+        long_segment_eval(sg, tau, st);
+    }
+}
+
+/* ------------------------------------------------------------------------ */
+/* Maneuver models                                                          */
+/* ------------------------------------------------------------------------ */
+
+/* What a maneuver model says about the vehicle at one time. */
+typedef struct gen_kin {
+    double v_n_mps[3];        /* velocity in n (m/s) */
+    double a_n_mps2[3];       /* dv_n/dt: non-gravitational acceleration in n (m/s²) */
+    double att_rad[3];        /* body roll φ, pitch θ, yaw ψ (rad) */
+    double att_rate_radps[3]; /* φ̇, θ̇, ψ̇ (rad/s) */
+} gen_kin;
+
+/*
+ * A maneuver model: eval gives the kinematics at t (s); breaks lists up to
+ * max times where they are not smooth (returns how many), so that the core's
+ * quadrature never straddles a kink.
+ */
+typedef struct gen_model_type {
+    const char *name;
+    void (*eval)(const void *model, double t_s, gen_kin *kin);
+    size_t (*breaks)(const void *model, double *t_s, size_t max);
+} gen_model_type;
+
+/*
+ * Straight level road at constant heading ψ0, speed from a longitudinal
+ * profile, body pitch from the quasi-static braking dive θ = k·a_long, roll 0.
+ * The tracked point (the body origin) moves on the road plane: heave and the
+ * lever-arm motion of pitching are neglected (mm scale).
+ */
+typedef struct straight_model {
+    long_profile lp;
+    double heading_rad;
+    double pitch_gradient_rad_per_mps2;
+} straight_model;
+
+static void straight_eval(const void *model, double t_s, gen_kin *kin)
+{
+    const straight_model *m = model;
+    long_state st;
+    long_profile_eval(&m->lp, t_s, &st);
+    const double c = cos(m->heading_rad), s = sin(m->heading_rad);
+    kin->v_n_mps[0] = st.v_mps * c;
+    kin->v_n_mps[1] = st.v_mps * s;
+    kin->v_n_mps[2] = 0.0;
+    kin->a_n_mps2[0] = st.a_mps2 * c;
+    kin->a_n_mps2[1] = st.a_mps2 * s;
+    kin->a_n_mps2[2] = 0.0;
+    kin->att_rad[0] = 0.0;
+    kin->att_rad[1] = m->pitch_gradient_rad_per_mps2 * st.a_mps2;
+    kin->att_rad[2] = m->heading_rad;
+    kin->att_rate_radps[0] = 0.0;
+    kin->att_rate_radps[1] = m->pitch_gradient_rad_per_mps2 * st.j_mps3;
+    kin->att_rate_radps[2] = 0.0;
+}
+
+static size_t straight_breaks(const void *model, double *t_s, size_t max)
+{
+    const straight_model *m = model;
+    size_t n = 0;
+    for (size_t i = 0; i <= m->lp.n_seg && n < max; i++) {
+        t_s[n++] = i < m->lp.n_seg ? m->lp.seg[i].t_start_s : long_profile_end(&m->lp);
+    }
+    return n;
+}
+
+static const gen_model_type model_straight = {"straight level road", straight_eval,
+                                              straight_breaks};
+
+/* ------------------------------------------------------------------------ */
+/* Core: model → sampled, consistent trajectory                             */
+/* ------------------------------------------------------------------------ */
+
+#define GEN_MAX_BREAKS (LONG_MAX_SEGMENTS + 1)
+
+/* 5-point Gauss–Legendre nodes and weights on [−1, 1] (Abramowitz & Stegun
+ * table 25.4). */
+static const double gl5_x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
+                                0.9061798459386640};
+static const double gl5_w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                                0.4786286704993665, 0.2369268850561891};
+
+/* ∫ v_n dt over [a, b] (one smooth piece) into dp[3] (m). */
+static void integrate_velocity(const gen_model_type *type, const void *model, double a, double b,
+                               double dp_m[3])
+{
+    const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
+    dp_m[0] = dp_m[1] = dp_m[2] = 0.0;
+    for (int q = 0; q < 5; q++) {
+        gen_kin kin;
+        type->eval(model, mid + half * gl5_x[q], &kin);
+        for (int i = 0; i < 3; i++) {
+            dp_m[i] += half * gl5_w[q] * kin.v_n_mps[i];
+        }
+    }
+}
+
+/*
+ * Sample model at t_k = t0 + k/fs, k = 0..n−1, into tr (n samples), starting
+ * from position p0 and with gravity magnitude g (m/s²) along n's down axis.
+ */
+static void gen_sample(const gen_model_type *type, const void *model, double t0_s, double fs_hz,
+                       const double p0_m[3], double g_mps2, traj *tr)
+{
+    double brk[GEN_MAX_BREAKS];
+    size_t n_brk = type->breaks(model, brk, GEN_MAX_BREAKS);
+    double p[3] = {p0_m[0], p0_m[1], p0_m[2]};
+    double comp[3] = {0.0, 0.0, 0.0}; /* Kahan compensation of the position sum */
+    for (size_t k = 0; k < tr->n; k++) {
+        const double t = t0_s + (double)k / fs_hz;
+        if (k > 0) {
+            /* p(t_k) = p(t_{k−1}) + ∫ v dt, the interval split at breakpoints */
+            const double t_prev = tr->t_s[k - 1];
+            double a = t_prev;
+            for (size_t b = 0; b <= n_brk; b++) {
+                double end = t;
+                if (b < n_brk) {
+                    if (!(brk[b] > a && brk[b] < t)) {
+                        continue;
+                    }
+                    end = brk[b];
+                }
+                double dp[3];
+                integrate_velocity(type, model, a, end, dp);
+                for (int i = 0; i < 3; i++) {
+                    double y = dp[i] - comp[i];
+                    double sum = p[i] + y;
+                    comp[i] = (sum - p[i]) - y;
+                    p[i] = sum;
+                }
+                a = end;
+            }
+        }
+        gen_kin kin;
+        type->eval(model, t, &kin);
+        double c[3][3];
+        ins_dcm_from_euler(kin.att_rad, c);
+        const double sphi = sin(kin.att_rad[0]), cphi = cos(kin.att_rad[0]);
+        const double sth = sin(kin.att_rad[1]), cth = cos(kin.att_rad[1]);
+        const double *rate = kin.att_rate_radps;
+        const double g_n[3] = {0.0, 0.0, g_mps2};
+        tr->t_s[k] = t;
+        double *gyro = &tr->gyro_radps[3 * k];
+        gyro[0] = rate[0] - rate[2] * sth;
+        gyro[1] = rate[1] * cphi + rate[2] * cth * sphi;
+        gyro[2] = -rate[1] * sphi + rate[2] * cth * cphi;
+        for (int i = 0; i < 3; i++) {
+            tr->p_n_m[3 * k + i] = p[i];
+            tr->v_n_mps[3 * k + i] = kin.v_n_mps[i];
+            tr->att_rad[3 * k + i] = kin.att_rad[i];
+            double acc = 0.0, grav = 0.0;
+            for (int j = 0; j < 3; j++) { /* C_n^b = (C_b^n)ᵀ */
+                acc += c[j][i] * kin.a_n_mps2[j];
+                grav += c[j][i] * g_n[j];
+            }
+            tr->acc_mps2[3 * k + i] = acc;
+            tr->grav_mps2[3 * k + i] = grav;
+        }
+    }
+    tr->dt_s = (tr->t_s[tr->n - 1] - tr->t_s[0]) / (double)(tr->n - 1);
+    tr->gravity_mps2 = g_mps2;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Public: the straight braking stop                                        */
+/* ------------------------------------------------------------------------ */
+
+/* The in-lane stop's design values (README.md "Generator"). */
+#define IN_LANE_V0_KMH 130.0
+#define IN_LANE_T_STOP_S 10.0
+#define IN_LANE_FS_HZ 200.0
+#define IN_LANE_ONSET_S 0.5
+#define IN_LANE_RELEASE_S 0.5
+#define IN_LANE_PITCH_DEG_PER_G 1.5
+#define IN_LANE_G_MPS2 9.81
+
+/* Largest |pitch| the generator accepts (rad): far from the Euler singularity
+ * and from any road vehicle's dive. */
+#define GEN_PITCH_MAX_RAD (INS_PI / 4.0)
+
+/* Largest number of samples the generator makes. */
+#define GEN_MAX_SAMPLES 100000000.0
+
+/*
+ * traj_stop_params_in_lane - the seed's aggressive in-lane stop (seed §2.2.3):
+ * 130 km/h (36.11 m/s) to standstill at t = 10 s, 200 Hz, heading north,
+ * raised-cosine onset and release of 0.5 s each (plateau deceleration
+ * v0/9.5 s = 3.80 m/s²), pitch gradient 1.5 °/g (g = 9.80665 m/s² as the
+ * unit g, i.e. 2.6696e-3 rad per m/s²), gravity 9.81 m/s².
+ * Given p; returned: *p filled.
+ */
+void traj_stop_params_in_lane(traj_stop_params *p)
+{
+    p->fs_hz = IN_LANE_FS_HZ;
+    p->v0_mps = IN_LANE_V0_KMH / 3.6;
+    p->t_stop_s = IN_LANE_T_STOP_S;
+    p->onset_s = IN_LANE_ONSET_S;
+    p->release_s = IN_LANE_RELEASE_S;
+    p->heading_rad = 0.0;
+    p->pitch_gradient_rad_per_mps2 = IN_LANE_PITCH_DEG_PER_G * INS_RAD_PER_DEG / INS_G0_MPS2;
+    p->g_mps2 = IN_LANE_G_MPS2;
+}
+
+/* Check the parameters; returns INS_OK and the sample count. */
+static ins_status check_stop_params(const traj_stop_params *p, size_t *n, ins_err *err)
+{
+    const char *what = NULL;
+    if (!(isfinite(p->fs_hz) && p->fs_hz > 0.0)) {
+        what = "fs_hz (expected a finite rate > 0 Hz)";
+    } else if (!(isfinite(p->v0_mps) && p->v0_mps >= 0.0)) {
+        what = "v0_mps (expected a finite speed >= 0 m/s)";
+    } else if (!(isfinite(p->t_stop_s) && p->t_stop_s > 0.0)) {
+        what = "t_stop_s (expected a finite time > 0 s)";
+    } else if (!(isfinite(p->onset_s) && p->onset_s > 0.0)) {
+        what = "onset_s (expected a finite duration > 0 s: the onset is jerk-limited)";
+    } else if (!(isfinite(p->release_s) && p->release_s > 0.0)) {
+        what = "release_s (expected a finite duration > 0 s: the release is jerk-limited)";
+    } else if (!(p->onset_s + p->release_s <= p->t_stop_s)) {
+        what = "onset_s + release_s (expected at most t_stop_s)";
+    } else if (!isfinite(p->heading_rad)) {
+        what = "heading_rad (expected a finite angle)";
+    } else if (!isfinite(p->pitch_gradient_rad_per_mps2)) {
+        what = "pitch_gradient_rad_per_mps2 (expected a finite gradient)";
+    } else if (!(isfinite(p->g_mps2) && p->g_mps2 > 0.0)) {
+        what = "g_mps2 (expected a finite gravity > 0 m/s²)";
+    }
+    if (what != NULL) {
+        ins_err_set(err, "traj_generate_stop: bad %s", what);
+        return INS_ERR_INPUT;
+    }
+    const double steps = p->t_stop_s * p->fs_hz;
+    const double steps_int = round(steps);
+    if (!(steps_int >= 1.0 && steps_int < GEN_MAX_SAMPLES) ||
+        fabs(steps - steps_int) > 1e-9 * steps_int) {
+        ins_err_set(err,
+                    "traj_generate_stop: t_stop_s·fs_hz = %.17g (expected a whole number of "
+                    "samples from 1 to %.0f)",
+                    steps, GEN_MAX_SAMPLES);
+        return INS_ERR_INPUT;
+    }
+    const double plateau = p->v0_mps / (p->t_stop_s - 0.5 * (p->onset_s + p->release_s));
+    if (!(fabs(p->pitch_gradient_rad_per_mps2 * plateau) <= GEN_PITCH_MAX_RAD)) {
+        ins_err_set(err,
+                    "traj_generate_stop: pitch %.6g rad at the plateau deceleration %.6g m/s² "
+                    "(expected |pitch| <= %.4g rad)",
+                    p->pitch_gradient_rad_per_mps2 * plateau, plateau, GEN_PITCH_MAX_RAD);
+        return INS_ERR_INPUT;
+    }
+    *n = (size_t)steps_int + 1;
+    return INS_OK;
+}
+
+/*
+ * traj_generate_stop - a kinematically consistent straight braking stop.
+ * Given p (traj_stop_params_in_lane gives the shipped one), err (may be NULL).
+ * Model: speed v0 at t = 0 with zero acceleration; the deceleration rises
+ * along a raised cosine over onset_s to the plateau D, holds, and falls along
+ * a raised cosine over release_s to zero at t_stop_s, where the speed is zero:
+ *     v0 = ∫ a = D·(t_stop − (onset + release)/2)  ⇒  D = v0 / (t_stop − (onset + release)/2),
+ * stop distance = ∫₀ᵀ t·(−a) dt (integration by parts with v(T) = 0)
+ *     = D·[T₁²/4 + T₁²/π² + ((T − T₂)² − T₁²)/2 + (T − T₂)·T₂/2 + T₂²/4 − T₂²/π²]
+ * (T₁ = onset, T₂ = release, T = t_stop; = v0·T/2 when T₁ = T₂). Pitch
+ * θ = k·a_long (dive when braking), roll 0, yaw = heading; start at p_n = 0.
+ * Samples t_k = k/fs_hz, k = 0..t_stop·fs_hz (inclusive).
+ * Returned: INS_OK and *out (metadata: generator text, gravity_mps2 = g, the
+ * parameters in notes); INS_ERR_INPUT for impossible parameters (message in
+ * err), INS_ERR_NOMEM; *out untouched on failure.
+ */
+ins_status traj_generate_stop(const traj_stop_params *p, traj **out, ins_err *err)
+{
+    size_t n = 0;
+    ins_status st = check_stop_params(p, &n, err);
+    if (st != INS_OK) {
+        return st;
+    }
+    const double decel = p->v0_mps / (p->t_stop_s - 0.5 * (p->onset_s + p->release_s));
+    const double hold_s = p->t_stop_s - p->onset_s - p->release_s;
+    straight_model m;
+    m.heading_rad = p->heading_rad;
+    m.pitch_gradient_rad_per_mps2 = p->pitch_gradient_rad_per_mps2;
+    long_profile_init(&m.lp, 0.0, p->v0_mps);
+    long_profile_add(&m.lp, p->onset_s, 0.0, -decel, &shape_raised_cosine);
+    if (hold_s > 0.0) {
+        long_profile_add(&m.lp, hold_s, -decel, -decel, &shape_linear);
+    }
+    long_profile_add(&m.lp, p->release_s, -decel, 0.0, &shape_raised_cosine);
+    long_profile_finish(&m.lp);
+    /* at rest at t_stop by the choice of D; the forward sum of the segments
+     * misses zero by rounding only (~1e-15 m/s), so the end speed is set */
+    m.lp.seg[m.lp.n_seg - 1].v_end_mps = 0.0;
+
+    traj *tr = traj_alloc(n);
+    if (tr == NULL) {
+        ins_err_set(err, "traj_generate_stop: out of memory for %zu samples", n);
+        return INS_ERR_NOMEM;
+    }
+    const double p0[3] = {0.0, 0.0, 0.0};
+    gen_sample(&model_straight, &m, 0.0, p->fs_hz, p0, p->g_mps2, tr);
+
+    snprintf(tr->generator, sizeof tr->generator,
+             "strapsim traj_generate_stop (%s, raised-cosine onset and release)",
+             model_straight.name);
+    snprintf(tr->notes, sizeof tr->notes,
+             "maneuver: straight braking stop to standstill\n"
+             "v0_mps: %.10g\n"
+             "t_stop_s: %.10g\n"
+             "fs_hz: %.10g\n"
+             "onset_s: %.10g\n"
+             "release_s: %.10g\n"
+             "plateau_decel_mps2: %.10g\n"
+             "mean_decel_mps2: %.10g\n"
+             "heading_deg: %.10g\n"
+             "pitch_gradient_deg_per_g: %.10g\n"
+             "pitch_gradient_note: quasi-static dive theta = k*a_long, g = 9.80665 m/s2 as unit; "
+             "see trajectories/README.md\n",
+             p->v0_mps, p->t_stop_s, p->fs_hz, p->onset_s, p->release_s, decel,
+             p->v0_mps / p->t_stop_s, p->heading_rad / INS_RAD_PER_DEG,
+             p->pitch_gradient_rad_per_mps2 * INS_G0_MPS2 / INS_RAD_PER_DEG);
+    *out = tr;
+    return INS_OK;
+}
