@@ -45,8 +45,8 @@ void ins_rng_init(ins_rng *rng, uint64_t seed, uint64_t iteration, uint64_t stre
 
 /*
  * ins_rng_gauss_fill - n independent standard normal variates into out[0..n).
- * Method: Philox4x64-10 gives 4×64 bits per block → 4 uniforms on (0,1)
- * (53-bit) → 2 Box–Muller pairs. The sequence for a stream does not depend
+ * Method: Philox4x64-10 gives 4×64 bits per block → 4 uniforms on (0,1]
+ * (53-bit, never 0, so the logarithm is finite) → 2 Box–Muller pairs. The sequence for a stream does not depend
  * on how it is split into calls.
  */
 void ins_rng_gauss_fill(ins_rng *rng, double *out, size_t n);

@@ -1,0 +1,368 @@
+/*
+ * ins_noise.c - white and 1/f sensor noise for one sensor axis, and the
+ * overlapping Allan deviation.
+ *
+ * The scaling of the FFT 1/f generator is derived in ins/NOISE.md; the short
+ * version: bin k (1 <= k < M/2) of the c2r input gets X_k = a + ib with a, b
+ * independent N(0, v_k/4), which FFTW's unnormalised c2r turns into
+ * 2(a cos − b sin)(2πjk/M) of variance v_k; the Nyquist bin (M even) is real,
+ * N(0, v_{M/2}), and appears as X·(−1)^j of variance v_{M/2}. The variance
+ * v_k = S1(f_k)·fs/M = B²/(π k) (half of that at Nyquist).
+ *
+ * Random-number order (the reproducibility contract):
+ *   white: [pre-period mean, if n_pre > 0] then the n_nav window samples;
+ *   pink:  M − 1 normals: Re X_1, Im X_1, Re X_2, ..., and for even M the
+ *          last one is Re X_{M/2} (Im of the Nyquist bin does not exist).
+ */
+#include "ins_noise.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <fftw3.h>
+
+#define INS_NOISE_PI 3.14159265358979323846
+
+/*
+ * Largest record accepted (samples): 2^53, so that every sample count is an
+ * exact double, and at most SIZE_MAX/16, so that every buffer size computed
+ * from it (at most 16 bytes per sample) fits into size_t.
+ */
+#define INS_NOISE_MAX_SAMPLES                                                                      \
+    (9007199254740992.0 < (double)(SIZE_MAX / 16) ? 9007199254740992.0 : (double)(SIZE_MAX / 16))
+
+struct ins_noise_gen {
+    ins_noise_cfg cfg;
+    double *white;      /* nav_samples normals for the white-noise window */
+    int pink;           /* 1 when the 1/f buffers and plan below exist */
+    fftw_complex *spec; /* M/2+1 bins, c2r input (destroyed by each execute) */
+    double *rec;        /* M samples, c2r output: the 1/f record */
+    double *bin_sd;     /* M/2+1 standard deviations of Re, Im of each bin for B = 1 */
+    fftw_plan plan;     /* c2r, M points, spec -> rec */
+};
+
+/*
+ * ins_noise_cfg_init - fill cfg from times in seconds (see ins_noise.h).
+ * record_samples = round(record_s·fs), pre_samples = round(pre_period_s·fs)
+ * (round half away from zero). Every error names the offending value.
+ */
+ins_status ins_noise_cfg_init(ins_noise_cfg *cfg, double fs_hz, double record_s,
+                              double pre_period_s, size_t nav_samples, ins_err *err)
+{
+    if (cfg == NULL) {
+        ins_err_set(err, "noise configuration: no output structure given");
+        return INS_ERR_INPUT;
+    }
+    if (!isfinite(fs_hz) || fs_hz <= 0.0) {
+        ins_err_set(err, "noise sample rate %g Hz is not a finite positive number", fs_hz);
+        return INS_ERR_INPUT;
+    }
+    if (!isfinite(record_s) || record_s < 0.0) {
+        ins_err_set(err, "noise record length %g s is not a finite non-negative number", record_s);
+        return INS_ERR_INPUT;
+    }
+    if (!isfinite(pre_period_s) || pre_period_s < 0.0) {
+        ins_err_set(err, "pre-period %g s is not a finite non-negative number", pre_period_s);
+        return INS_ERR_INPUT;
+    }
+    if (nav_samples == 0) {
+        ins_err_set(err, "navigation window is empty (expected at least 1 sample)");
+        return INS_ERR_INPUT;
+    }
+    double record_d = round(record_s * fs_hz);
+    double pre_d = round(pre_period_s * fs_hz);
+    if (!(record_d <= INS_NOISE_MAX_SAMPLES)) {
+        ins_err_set(err,
+                    "noise record %g s at %g Hz is %g samples, too many (expected at most "
+                    "%g samples)",
+                    record_s, fs_hz, record_d, INS_NOISE_MAX_SAMPLES);
+        return INS_ERR_NOMEM;
+    }
+    if (!(pre_d <= INS_NOISE_MAX_SAMPLES)) {
+        ins_err_set(err,
+                    "pre-period %g s at %g Hz is %g samples, too many (expected at most "
+                    "%g samples)",
+                    pre_period_s, fs_hz, pre_d, INS_NOISE_MAX_SAMPLES);
+        return INS_ERR_NOMEM;
+    }
+    size_t record_n = (size_t)record_d;
+    size_t pre_n = (size_t)pre_d;
+    if (pre_n > record_n || nav_samples > record_n - pre_n) {
+        ins_err_set(err,
+                    "pre-period %g s + navigation window %g s exceed the noise record %g s "
+                    "(expected record_s >= pre_period_s + navigation time; at %g Hz: %zu + %zu "
+                    "> %zu samples)",
+                    pre_period_s, (double)nav_samples / fs_hz, record_s, fs_hz, pre_n, nav_samples,
+                    record_n);
+        return INS_ERR_INPUT;
+    }
+    cfg->fs_hz = fs_hz;
+    cfg->record_samples = record_n;
+    cfg->pre_samples = pre_n;
+    cfg->nav_samples = nav_samples;
+    return INS_OK;
+}
+
+/*
+ * ins_noise_pink_bin_variance - variance carried by bin k of the reference
+ * 1/f generator: S1(f_k)·fs/M with S1(f) = B²/(π f), f_k = k·fs/M, which is
+ * B²/(π k); the Nyquist bin of an even M carries half. Notes: k = 0 returns
+ * 0 (the generator puts nothing at DC); k > M/2 returns NaN (no such bin).
+ */
+double ins_noise_pink_bin_variance(const ins_noise_cfg *cfg, double b, size_t k)
+{
+    size_t m = cfg->record_samples;
+    if (k == 0) {
+        return 0.0;
+    }
+    if (k > m / 2) {
+        return NAN;
+    }
+    double v = b * b / (INS_NOISE_PI * (double)k);
+    if (m % 2 == 0 && k == m / 2) {
+        v *= 0.5;
+    }
+    return v;
+}
+
+/*
+ * gen_free_buffers - release whatever of gen's buffers and plan exist.
+ * Notes: FFTW's planner is not thread-safe: the caller serialises this with
+ * other planner calls (ins_noise.h).
+ */
+static void gen_free_buffers(ins_noise_gen *gen)
+{
+    if (gen->plan != NULL) {
+        fftw_destroy_plan(gen->plan);
+    }
+    fftw_free(gen->spec);
+    fftw_free(gen->rec);
+    fftw_free(gen->bin_sd);
+    fftw_free(gen->white);
+}
+
+/*
+ * ins_noise_gen_new - allocate a generator for cfg (see ins_noise.h).
+ * Returns NULL with a message when cfg is inconsistent (a hand-made cfg that
+ * ins_noise_cfg_init would have refused), when the 1/f record is too long for
+ * FFTW's int-sized transforms, or on allocation failure.
+ */
+ins_noise_gen *ins_noise_gen_new(const ins_noise_cfg *cfg, int need_pink, ins_err *err)
+{
+    if (cfg == NULL || !isfinite(cfg->fs_hz) || cfg->fs_hz <= 0.0 || cfg->nav_samples == 0 ||
+        cfg->pre_samples > cfg->record_samples ||
+        cfg->nav_samples > cfg->record_samples - cfg->pre_samples ||
+        (double)cfg->record_samples > INS_NOISE_MAX_SAMPLES) {
+        ins_err_set(err, "noise generator: inconsistent configuration (expected one filled by "
+                         "ins_noise_cfg_init)");
+        return NULL;
+    }
+    size_t m = cfg->record_samples;
+    if (need_pink && m > (size_t)INT_MAX) {
+        ins_err_set(err,
+                    "1/f noise record of %zu samples is too long for one FFT (expected at most "
+                    "%d samples)",
+                    m, INT_MAX);
+        return NULL;
+    }
+
+    ins_noise_gen *gen = calloc(1, sizeof *gen);
+    if (gen == NULL) {
+        ins_err_set(err, "noise generator: out of memory");
+        return NULL;
+    }
+    gen->cfg = *cfg;
+    gen->white = fftw_malloc(cfg->nav_samples * sizeof *gen->white);
+    if (gen->white == NULL) {
+        goto nomem;
+    }
+    if (need_pink) {
+        size_t n_bins = m / 2 + 1;
+        gen->spec = fftw_malloc(n_bins * sizeof *gen->spec);
+        gen->rec = fftw_malloc(m * sizeof *gen->rec);
+        gen->bin_sd = fftw_malloc(n_bins * sizeof *gen->bin_sd);
+        if (gen->spec == NULL || gen->rec == NULL || gen->bin_sd == NULL) {
+            goto nomem;
+        }
+        /*
+         * FFTW_ESTIMATE, not FFTW_MEASURE: MEASURE picks among algorithms by
+         * timing them, so two runs (or two threads) could get different plans
+         * whose results differ in the last bits, which would break the
+         * byte-identical reproducibility of DESIGN.md. ESTIMATE chooses by a
+         * fixed heuristic (no wisdom is imported anywhere in strapsim, so
+         * none can override it). It also leaves the arrays untouched.
+         */
+        gen->plan = fftw_plan_dft_c2r_1d((int)m, gen->spec, gen->rec, FFTW_ESTIMATE);
+        if (gen->plan == NULL) {
+            goto nomem;
+        }
+        /*
+         * Standard deviation of Re and Im of bin k for B = 1 (NOISE.md):
+         * interior bins sqrt(v_k)/2 each, the real Nyquist bin sqrt(v_{M/2}).
+         */
+        gen->bin_sd[0] = 0.0;
+        for (size_t k = 1; k < n_bins; k++) {
+            double v = ins_noise_pink_bin_variance(cfg, 1.0, k);
+            int nyquist = (m % 2 == 0 && k == m / 2);
+            gen->bin_sd[k] = nyquist ? sqrt(v) : 0.5 * sqrt(v);
+        }
+        gen->pink = 1;
+    }
+    return gen;
+
+nomem:
+    ins_err_set(err, "noise generator for %zu samples: out of memory", m);
+    gen_free_buffers(gen);
+    free(gen);
+    return NULL;
+}
+
+/* ins_noise_gen_free - release gen; _free(NULL) does nothing. */
+void ins_noise_gen_free(ins_noise_gen *gen)
+{
+    if (gen == NULL) {
+        return;
+    }
+    gen_free_buffers(gen);
+    free(gen);
+}
+
+/*
+ * ins_noise_add_white - add white noise of density q (unit/√Hz) to
+ * out[0..nav_samples) (see ins_noise.h). Per-sample σ = q·√fs; with
+ * n_pre > 0 the pre-period mean m ~ N(0, q²·fs/n_pre) is drawn first (one
+ * variate) and subtracted from every window sample.
+ */
+void ins_noise_add_white(ins_noise_gen *gen, ins_rng *rng, double q, double *out)
+{
+    if (q == 0.0) {
+        return;
+    }
+    const ins_noise_cfg *cfg = &gen->cfg;
+    double sigma = q * sqrt(cfg->fs_hz);
+    double mean = 0.0;
+    if (cfg->pre_samples > 0) {
+        mean = sigma / sqrt((double)cfg->pre_samples) * ins_rng_gauss(rng);
+    }
+    size_t n = cfg->nav_samples;
+    double *z = gen->white;
+    ins_rng_gauss_fill(rng, z, n);
+    for (size_t i = 0; i < n; i++) {
+        out[i] += sigma * z[i] - mean;
+    }
+}
+
+/*
+ * pink_draw - one 1/f record of coefficient b into gen->rec: M − 1 normals
+ * into the bins 1..M/2 (order in the file comment), scaled per bin, DC and
+ * the Nyquist imaginary part zero, then the c2r transform.
+ */
+static void pink_draw(ins_noise_gen *gen, ins_rng *rng, double b)
+{
+    size_t m = gen->cfg.record_samples;
+    size_t n_bins = m / 2 + 1;
+    double *s = (double *)gen->spec; /* fftw_complex is double[2]: re, im */
+
+    s[0] = 0.0;
+    s[1] = 0.0;
+    if (m >= 2) {
+        ins_rng_gauss_fill(rng, s + 2, m - 1);
+    }
+    if (m % 2 == 0) {
+        s[2 * (n_bins - 1) + 1] = 0.0; /* Nyquist bin is real */
+    }
+    const double *sd = gen->bin_sd;
+    for (size_t k = 1; k < n_bins; k++) {
+        double a = b * sd[k];
+        s[2 * k] *= a;
+        s[2 * k + 1] *= a;
+    }
+    fftw_execute(gen->plan);
+}
+
+/*
+ * ins_noise_pink_record - one 1/f record (see ins_noise.h); draws M − 1
+ * normals from rng whatever b is (b = 0 gives a record of zeros).
+ */
+ins_status ins_noise_pink_record(ins_noise_gen *gen, ins_rng *rng, double b, double *record)
+{
+    if (!gen->pink) {
+        return INS_ERR_INPUT;
+    }
+    pink_draw(gen, rng, b);
+    memcpy(record, gen->rec, gen->cfg.record_samples * sizeof *record);
+    return INS_OK;
+}
+
+/*
+ * ins_noise_add_pink - add the navigation window of one 1/f record, less its
+ * pre-period mean (see ins_noise.h). The mean is the plain left-to-right sum
+ * of record[0..n_pre) divided by n_pre.
+ */
+ins_status ins_noise_add_pink(ins_noise_gen *gen, ins_rng *rng, double b, double *out)
+{
+    if (b == 0.0) {
+        return INS_OK;
+    }
+    if (!gen->pink) {
+        return INS_ERR_INPUT;
+    }
+    pink_draw(gen, rng, b);
+    const ins_noise_cfg *cfg = &gen->cfg;
+    const double *rec = gen->rec;
+    double mean = 0.0;
+    if (cfg->pre_samples > 0) {
+        double sum = 0.0;
+        for (size_t i = 0; i < cfg->pre_samples; i++) {
+            sum += rec[i];
+        }
+        mean = sum / (double)cfg->pre_samples;
+    }
+    const double *win = rec + cfg->pre_samples;
+    for (size_t i = 0; i < cfg->nav_samples; i++) {
+        out[i] += win[i] - mean;
+    }
+    return INS_OK;
+}
+
+/*
+ * ins_allan_overlapping - overlapping Allan deviation (seed eq 2.7).
+ * With A_j = Σ_{i=j}^{j+m-1} x_i and B_j = Σ_{i=j+m}^{j+2m-1} x_i,
+ * θ_{j+2m} − 2θ_{j+m} + θ_j = τ0·(B_j − A_j), so
+ *     σ²(τ) = Σ_{j=0}^{n-2m} (B_j − A_j)² / (2 m² (n − 2m + 1)),
+ * in which fs cancels. A_j and B_j slide by one sample per step and are
+ * recomputed from scratch every 8m steps, so rounding errors cannot
+ * accumulate over a long record.
+ * Returns NaN when m = 0, 2m > n, or fs is not finite and positive.
+ */
+double ins_allan_overlapping(const double *x, size_t n, double fs_hz, size_t m)
+{
+    if (m == 0 || m > n / 2 || !isfinite(fs_hz) || fs_hz <= 0.0) {
+        return NAN;
+    }
+    size_t n_terms = n - 2 * m + 1;
+    size_t resync = (m <= SIZE_MAX / 8) ? 8 * m : m;
+    double sum_sq = 0.0;
+    double a = 0.0;
+    double b = 0.0;
+    for (size_t j = 0; j < n_terms; j++) {
+        if (j % resync == 0) {
+            a = 0.0;
+            b = 0.0;
+            for (size_t i = 0; i < m; i++) {
+                a += x[j + i];
+                b += x[j + m + i];
+            }
+        } else {
+            a += x[j + m - 1] - x[j - 1];
+            b += x[j + 2 * m - 1] - x[j + m - 1];
+        }
+        double d = b - a;
+        sum_sq += d * d;
+    }
+    double md = (double)m;
+    return sqrt(sum_sq / (2.0 * md * md * (double)n_terms));
+}
