@@ -19,17 +19,17 @@
 typedef enum ins_sensor { INS_SENSOR_GYRO = 0, INS_SENSOR_ACCEL = 1 } ins_sensor;
 
 typedef enum ins_source {
-    INS_SOURCE_WHITE = 0, /* ARW (gyro) or VRW (accel) */
-    INS_SOURCE_BIS = 1,   /* 1/f bias instability */
+    INS_SOURCE_WHITE = 0,          /* ARW (gyro) or VRW (accel) */
+    INS_SOURCE_BIS = 1,            /* 1/f bias instability */
     INS_SOURCE_COUNT_RESERVED = 16 /* room for later sources (RRW, turn-on bias, ...) */
 } ins_source;
 
 typedef struct ins_rng {
-    uint64_t key[2];    /* (seed, iteration) */
-    uint64_t stream;    /* stream id, counter word 0 */
-    uint64_t block;     /* next block index, counter word 1 */
-    double spare[4];    /* unused normals of the last block */
-    unsigned n_spare;   /* how many of spare[] are unused */
+    uint64_t key[2];  /* (seed, iteration) */
+    uint64_t stream;  /* stream id, counter word 0 */
+    uint64_t block;   /* next block index, counter word 1 */
+    double spare[4];  /* unused normals of the last block */
+    unsigned n_spare; /* how many of spare[] are unused */
 } ins_rng;
 
 /*
@@ -46,8 +46,8 @@ void ins_rng_init(ins_rng *rng, uint64_t seed, uint64_t iteration, uint64_t stre
 /*
  * ins_rng_gauss_fill - n independent standard normal variates into out[0..n).
  * Method: Philox4x64-10 gives 4×64 bits per block → 4 uniforms on (0,1]
- * (53-bit, never 0, so the logarithm is finite) → 2 Box–Muller pairs. The sequence for a stream does not depend
- * on how it is split into calls.
+ * (53-bit, never 0, so the logarithm is finite) → 2 Box–Muller pairs. The sequence for a stream
+ * does not depend on how it is split into calls.
  */
 void ins_rng_gauss_fill(ins_rng *rng, double *out, size_t n);
 

@@ -36,10 +36,10 @@ typedef struct ins_nav_state {
 #define INS_EULER_COS_PITCH_MIN 1e-3
 
 typedef struct ins_strapdown_cfg {
-    double dt_s;            /* sample interval (s), > 0 */
-    double g_n_mps2[3];     /* gravity in n (m/s²): {0,0,g} or {0,0,0} */
-    double cos_pitch_min;   /* refuse |cos θ| below this (INS_EULER_COS_PITCH_MIN) */
-    double t0_s;            /* time of sample 0 (s), used in messages only */
+    double dt_s;          /* sample interval (s), > 0 */
+    double g_n_mps2[3];   /* gravity in n (m/s²): {0,0,g} or {0,0,0} */
+    double cos_pitch_min; /* refuse |cos θ| below this (INS_EULER_COS_PITCH_MIN) */
+    double t0_s;          /* time of sample 0 (s), used in messages only */
 } ins_strapdown_cfg;
 
 /*

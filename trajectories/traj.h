@@ -24,15 +24,15 @@
 /* A trajectory: n samples, struct-of-arrays, each vector array holds 3n
  * values (sample k at [3k..3k+2]). Owned by the traj (traj_free). */
 typedef struct traj {
-    size_t n;            /* number of samples, >= 2 */
-    double dt_s;         /* uniform sample interval (s) */
-    double *t_s;         /* [n] time (s) */
-    double *p_n_m;       /* [3n] position N, E, D (m) */
-    double *v_n_mps;     /* [3n] velocity N, E, D (m/s) */
-    double *att_rad;     /* [3n] roll, pitch, yaw (rad) */
-    double *gyro_radps;  /* [3n] body angular rate ω_b (rad/s) */
-    double *acc_mps2;    /* [3n] non-gravitational acceleration a_b (m/s²) */
-    double *grav_mps2;   /* [3n] gravity in body axes g_b (m/s²) */
+    size_t n;           /* number of samples, >= 2 */
+    double dt_s;        /* uniform sample interval (s) */
+    double *t_s;        /* [n] time (s) */
+    double *p_n_m;      /* [3n] position N, E, D (m) */
+    double *v_n_mps;    /* [3n] velocity N, E, D (m/s) */
+    double *att_rad;    /* [3n] roll, pitch, yaw (rad) */
+    double *gyro_radps; /* [3n] body angular rate ω_b (rad/s) */
+    double *acc_mps2;   /* [3n] non-gravitational acceleration a_b (m/s²) */
+    double *grav_mps2;  /* [3n] gravity in body axes g_b (m/s²) */
     /* metadata */
     double gravity_mps2; /* magnitude of g used by the file (m/s²), default 9.81 */
     int has_origin;      /* 1 when origin_lat/lon/h were given */
@@ -86,15 +86,15 @@ void traj_specific_force(const traj *tr, size_t k, double f_mps2[3]);
 
 /* Parameters of a straight-line braking stop (the in-lane emergency stop). */
 typedef struct traj_stop_params {
-    double fs_hz;                  /* sample rate (Hz) */
-    double v0_mps;                 /* initial speed (m/s) */
-    double t_stop_s;               /* time of standstill = end of file (s) */
-    double onset_s;                /* duration of the jerk-limited deceleration onset (s) */
-    double release_s;              /* duration of the release before standstill (s) */
-    double heading_rad;            /* constant heading (yaw) (rad), 0 = north */
+    double fs_hz;                       /* sample rate (Hz) */
+    double v0_mps;                      /* initial speed (m/s) */
+    double t_stop_s;                    /* time of standstill = end of file (s) */
+    double onset_s;                     /* duration of the jerk-limited deceleration onset (s) */
+    double release_s;                   /* duration of the release before standstill (s) */
+    double heading_rad;                 /* constant heading (yaw) (rad), 0 = north */
     double pitch_gradient_rad_per_mps2; /* body pitch per longitudinal acceleration
                                       (rad per m/s²); dive: θ = k·a_long (a_long < 0) */
-    double g_mps2;                 /* gravity magnitude (m/s²) */
+    double g_mps2;                      /* gravity magnitude (m/s²) */
 } traj_stop_params;
 
 /*
