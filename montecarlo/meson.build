@@ -1,14 +1,18 @@
 # montecarlo/: scene reader, iteration driver, statistics, reports, the CLI.
 mc_inc = include_directories('.')
+mc_args = ['-DSTRAPSIM_VERSION="' + meson.project_version() + '"',
+           '-DSTRAPSIM_SCENARIOS_DIR="' + meson.project_source_root() / 'scenarios' + '"']
 mc_lib = static_library('mc',
   'mc_scene.c',
   'mc_stats.c',
   'mc_run.c',
   'mc_report.c',
+  'mc_cli.c',
+  'cmd_run.c',
+  c_args : mc_args,
   dependencies : [traj_dep, yaml_dep, gsl_dep, threads_dep])
 mc_dep = declare_dependency(link_with : mc_lib, include_directories : mc_inc,
   dependencies : [traj_dep, yaml_dep, gsl_dep, threads_dep])
 
 strapsim = executable('strapsim', 'main.c', dependencies : [mc_dep], install : true,
-  c_args : ['-DSTRAPSIM_VERSION="' + meson.project_version() + '"',
-            '-DSTRAPSIM_SCENARIOS_DIR="' + meson.project_source_root() / 'scenarios' + '"'])
+  c_args : mc_args)

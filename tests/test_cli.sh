@@ -22,7 +22,7 @@ check "version exit 0" [ $? -eq 0 ]
 check "version text" grep -q '^strapsim [0-9]' "$tmp/v.out"
 "$exe" --help >"$tmp/h.out" 2>&1
 check "help exit 0" [ $? -eq 0 ]
-check "help names run" grep -q 'strapsim run' "$tmp/h.out"
+check "help names run" grep -q '^  run ' "$tmp/h.out"
 
 # A short run of the default scene (100 iterations, 1 thread).
 "$exe" run "$scene" -o "$tmp/a" --iterations 100 --threads 1 --quiet >"$tmp/a.out" 2>"$tmp/a.err"

@@ -1,0 +1,94 @@
+/* mc_cli.c - helpers shared by the strapsim subcommands (see mc_cli.h). */
+#include "mc_cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define DEFAULT_SCENE "aggressive_in_lane_stop.yaml"
+#define MAX_THREADS 256
+
+int mc_cli_usage_error(const char *cmd, const char *what)
+{
+    fprintf(stderr, "strapsim: error: %s\n", what);
+    if (cmd != NULL) {
+        fprintf(stderr, "usage: strapsim %s [ARGS] (see 'strapsim %s --help')\n", cmd, cmd);
+    } else {
+        fprintf(stderr, "usage: strapsim COMMAND [ARGS] (see 'strapsim --help')\n");
+    }
+    return MC_EXIT_BAD_INPUT;
+}
+
+int mc_cli_fail(ins_status st, const ins_err *e)
+{
+    fprintf(stderr, "strapsim: error: %s\n", e->msg);
+    return st == INS_ERR_INPUT ? MC_EXIT_BAD_INPUT : MC_EXIT_FAILURE;
+}
+
+int mc_cli_parse_long(const char *s, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno != 0 || end == s || *end != '\0' || v < lo || v > hi) {
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+int mc_cli_parse_u64(const char *s, unsigned long long *out)
+{
+    char *end;
+    if (*s == '-' || *s == '+' || *s == '\0' || *s == ' ') {
+        return 0;
+    }
+    errno = 0;
+    unsigned long long v = strtoull(s, &end, 10);
+    if (errno != 0 || *end != '\0') {
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+int mc_cli_parse_double(const char *s, double lo, double hi, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno != 0 || end == s || *end != '\0' || !isfinite(v) || v < lo || v > hi) {
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+const char *mc_cli_default_scene(char *buf, unsigned long size)
+{
+    struct stat sb;
+    snprintf(buf, size, "scenarios/%s", DEFAULT_SCENE);
+    if (stat(buf, &sb) != 0) {
+        snprintf(buf, size, "%s/%s", STRAPSIM_SCENARIOS_DIR, DEFAULT_SCENE);
+    }
+    return buf;
+}
+
+void mc_cli_default_outdir(const char *scene_path, char *buf, unsigned long size)
+{
+    const char *base = strrchr(scene_path, '/');
+    base = base ? base + 1 : scene_path;
+    const char *dot = strrchr(base, '.');
+    const int len = dot && dot != base ? (int)(dot - base) : (int)strlen(base);
+    snprintf(buf, size, "out/%.*s", len, base);
+}
+
+int mc_cli_threads_default(void)
+{
+    const long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    return ncpu < 1 ? 1 : ncpu > MAX_THREADS ? MAX_THREADS : (int)ncpu;
+}

@@ -1,0 +1,63 @@
+/*
+ * mc_cli.h - private to montecarlo/: the strapsim subcommands and the helpers
+ * they share. Each subcommand lives in its own cmd_*.c file and is one row
+ * of the command table in main.c.
+ *
+ * Exit codes of every command: 0 ok, 2 bad input or usage (nothing
+ * written), 1 any other failure.
+ */
+#ifndef MC_CLI_H
+#define MC_CLI_H
+
+#include "ins_status.h"
+
+#define MC_EXIT_OK 0
+#define MC_EXIT_FAILURE 1
+#define MC_EXIT_BAD_INPUT 2
+
+#ifndef STRAPSIM_VERSION
+#define STRAPSIM_VERSION "unknown"
+#endif
+#ifndef STRAPSIM_SCENARIOS_DIR
+#define STRAPSIM_SCENARIOS_DIR "scenarios"
+#endif
+
+/* A subcommand: argv[0] is the command name; returns an exit code. */
+typedef int (*mc_cmd_fn)(int argc, char **argv);
+
+typedef struct mc_command {
+    const char *name;    /* "run" */
+    mc_cmd_fn main;      /* its entry point */
+    const char *summary; /* one line for the usage text */
+} mc_command;
+
+/* The subcommands (cmd_*.c). */
+int mc_cmd_run(int argc, char **argv);
+
+/*
+ * mc_cli_usage_error - print "strapsim: error: WHAT" and the usage line of
+ * command `cmd` (NULL: the general usage) to stderr; returns MC_EXIT_BAD_INPUT.
+ */
+int mc_cli_usage_error(const char *cmd, const char *what);
+
+/* mc_cli_fail - print "strapsim: error: MSG"; returns 2 for INS_ERR_INPUT, else 1. */
+int mc_cli_fail(ins_status st, const ins_err *e);
+
+/* Strict number parsing of a whole argument: 1 on success, 0 otherwise. */
+int mc_cli_parse_long(const char *s, long lo, long hi, long *out);
+int mc_cli_parse_u64(const char *s, unsigned long long *out);
+int mc_cli_parse_double(const char *s, double lo, double hi, double *out);
+
+/*
+ * mc_cli_default_scene - the default scene path into buf:
+ * ./scenarios/aggressive_in_lane_stop.yaml, else the source tree's.
+ */
+const char *mc_cli_default_scene(char *buf, unsigned long size);
+
+/* mc_cli_default_outdir - "out/<stem of scene_path>" into buf. */
+void mc_cli_default_outdir(const char *scene_path, char *buf, unsigned long size);
+
+/* mc_cli_threads_default - the number of online cores, within 1..256. */
+int mc_cli_threads_default(void);
+
+#endif
