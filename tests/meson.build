@@ -26,3 +26,8 @@ test('cli', sh, args : [files('test_cli.sh'), strapsim.full_path(), meson.projec
 test('cli_bad_input', sh,
   args : [files('test_cli_bad.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+
+# Benchmarks print figures; they do not pass or fail:
+#   meson test -C build --benchmark -v
+bench_mc = executable('bench_mc', 'bench_mc.c', dependencies : [mc_dep])
+benchmark('mc_in_lane_stop', bench_mc, args : [meson.project_source_root()], timeout : 1200)
