@@ -15,7 +15,7 @@
  *      constant heading, pitch from the quasi-static braking dive
  *      θ = k·a_long. A bicycle model, lateral paths, grade and bank are
  *      further models of the same table; the core does not change.
- *   3. The core (gen_sample): for every sample it takes the model's state,
+ *   3. The core (traj_gen_sample, traj_gen_core.c): for every sample it takes the model's state,
  *      computes C_b^n = Rz(ψ)Ry(θ)Rx(φ) (ins_dcm_from_euler), the body rate
  *      from the ZYX kinematics
  *          p = φ̇ − ψ̇ sinθ,  q = θ̇ cosφ + ψ̇ cosθ sinφ,  r = −θ̇ sinφ + ψ̇ cosθ cosφ,
@@ -37,6 +37,7 @@
 
 #include "ins_strapdown.h"
 #include "ins_units.h"
+#include "traj_gen_core.h"
 
 /* ------------------------------------------------------------------------ */
 /* Ramp shapes: a(τ) = a0 + (a1 − a0)·w(u), u = τ/T ∈ [0, 1]                 */
@@ -232,25 +233,6 @@ static void long_profile_eval(const long_profile *lp, double t_s, long_state *st
 /* Maneuver models                                                          */
 /* ------------------------------------------------------------------------ */
 
-/* What a maneuver model says about the vehicle at one time. */
-typedef struct gen_kin {
-    double v_n_mps[3];        /* velocity in n (m/s) */
-    double a_n_mps2[3];       /* dv_n/dt: non-gravitational acceleration in n (m/s²) */
-    double att_rad[3];        /* body roll φ, pitch θ, yaw ψ (rad) */
-    double att_rate_radps[3]; /* φ̇, θ̇, ψ̇ (rad/s) */
-} gen_kin;
-
-/*
- * A maneuver model: eval gives the kinematics at t (s); breaks lists up to
- * max times where they are not smooth (returns how many), so that the core's
- * quadrature never straddles a kink.
- */
-typedef struct gen_model_type {
-    const char *name;
-    void (*eval)(const void *model, double t_s, gen_kin *kin);
-    size_t (*breaks)(const void *model, double *t_s, size_t max);
-} gen_model_type;
-
 /*
  * Straight level road at constant heading ψ0, speed from a longitudinal
  * profile, body pitch from the quasi-static braking dive θ = k·a_long, roll 0.
@@ -299,96 +281,6 @@ static const gen_model_type model_straight = {"straight level road", straight_ev
 /* ------------------------------------------------------------------------ */
 /* Core: model → sampled, consistent trajectory                             */
 /* ------------------------------------------------------------------------ */
-
-#define GEN_MAX_BREAKS (LONG_MAX_SEGMENTS + 1)
-
-/* 5-point Gauss–Legendre nodes and weights on [−1, 1] (Abramowitz & Stegun
- * table 25.4). */
-static const double gl5_x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
-                                0.9061798459386640};
-static const double gl5_w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
-                                0.4786286704993665, 0.2369268850561891};
-
-/* ∫ v_n dt over [a, b] (one smooth piece) into dp[3] (m). */
-static void integrate_velocity(const gen_model_type *type, const void *model, double a, double b,
-                               double dp_m[3])
-{
-    const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
-    dp_m[0] = dp_m[1] = dp_m[2] = 0.0;
-    for (int q = 0; q < 5; q++) {
-        gen_kin kin;
-        type->eval(model, mid + half * gl5_x[q], &kin);
-        for (int i = 0; i < 3; i++) {
-            dp_m[i] += half * gl5_w[q] * kin.v_n_mps[i];
-        }
-    }
-}
-
-/*
- * Sample model at t_k = t0 + k/fs, k = 0..n−1, into tr (n samples), starting
- * from position p0 and with gravity magnitude g (m/s²) along n's down axis.
- */
-static void gen_sample(const gen_model_type *type, const void *model, double t0_s, double fs_hz,
-                       const double p0_m[3], double g_mps2, traj *tr)
-{
-    double brk[GEN_MAX_BREAKS];
-    size_t n_brk = type->breaks(model, brk, GEN_MAX_BREAKS);
-    double p[3] = {p0_m[0], p0_m[1], p0_m[2]};
-    double comp[3] = {0.0, 0.0, 0.0}; /* Kahan compensation of the position sum */
-    for (size_t k = 0; k < tr->n; k++) {
-        const double t = t0_s + (double)k / fs_hz;
-        if (k > 0) {
-            /* p(t_k) = p(t_{k−1}) + ∫ v dt, the interval split at breakpoints */
-            const double t_prev = tr->t_s[k - 1];
-            double a = t_prev;
-            for (size_t b = 0; b <= n_brk; b++) {
-                double end = t;
-                if (b < n_brk) {
-                    if (!(brk[b] > a && brk[b] < t)) {
-                        continue;
-                    }
-                    end = brk[b];
-                }
-                double dp[3];
-                integrate_velocity(type, model, a, end, dp);
-                for (int i = 0; i < 3; i++) {
-                    double y = dp[i] - comp[i];
-                    double sum = p[i] + y;
-                    comp[i] = (sum - p[i]) - y;
-                    p[i] = sum;
-                }
-                a = end;
-            }
-        }
-        gen_kin kin;
-        type->eval(model, t, &kin);
-        double c[3][3];
-        ins_dcm_from_euler(kin.att_rad, c);
-        const double sphi = sin(kin.att_rad[0]), cphi = cos(kin.att_rad[0]);
-        const double sth = sin(kin.att_rad[1]), cth = cos(kin.att_rad[1]);
-        const double *rate = kin.att_rate_radps;
-        const double g_n[3] = {0.0, 0.0, g_mps2};
-        tr->t_s[k] = t;
-        double *gyro = &tr->gyro_radps[3 * k];
-        gyro[0] = rate[0] - rate[2] * sth;
-        gyro[1] = rate[1] * cphi + rate[2] * cth * sphi;
-        gyro[2] = -rate[1] * sphi + rate[2] * cth * cphi;
-        for (int i = 0; i < 3; i++) {
-            tr->p_n_m[3 * k + i] = p[i];
-            tr->v_n_mps[3 * k + i] = kin.v_n_mps[i];
-            tr->att_rad[3 * k + i] = kin.att_rad[i];
-            double acc = 0.0, grav = 0.0;
-            for (int j = 0; j < 3; j++) { /* C_n^b = (C_b^n)ᵀ */
-                acc += c[j][i] * kin.a_n_mps2[j];
-                grav += c[j][i] * g_n[j];
-            }
-            tr->acc_mps2[3 * k + i] = acc;
-            tr->grav_mps2[3 * k + i] = grav;
-        }
-    }
-    tr->dt_s = (tr->t_s[tr->n - 1] - tr->t_s[0]) / (double)(tr->n - 1);
-    tr->gravity_mps2 = g_mps2;
-}
 
 /* ------------------------------------------------------------------------ */
 /* Public: the straight braking stop                                        */
@@ -524,7 +416,7 @@ ins_status traj_generate_stop(const traj_stop_params *p, traj **out, ins_err *er
         return INS_ERR_NOMEM;
     }
     const double p0[3] = {0.0, 0.0, 0.0};
-    gen_sample(&model_straight, &m, 0.0, p->fs_hz, p0, p->g_mps2, tr);
+    traj_gen_sample(&model_straight, &m, 0.0, p->fs_hz, p0, p->g_mps2, tr);
 
     snprintf(tr->generator, sizeof tr->generator,
              "strapsim traj_generate_stop (%s, raised-cosine onset and release)",
