@@ -1,6 +1,6 @@
 /*
  * test_traj.c - the trajectories/ module: CSV reader/writer, validation, the
- * maneuver generator and the shipped trajectory file.
+ * quasi-static straight stop of the maneuver generator.
  *
  * Where the expected values come from:
  * - round trip: the doubles written are the reference, compared bit by bit;
@@ -10,7 +10,7 @@
  *   traj_gen.c and re-derived here independently (integration by parts),
  *   trapezoid relations between the columns with their error bounds, and
  *   the noise-free strap-down (ins_strapdown.h) as an independent integrator;
- * - shipped file: a fresh generation (golden file).
+ * - the shipped files (vehicle model): tests/test_maneuver.c.
  */
 #include <dirent.h>
 #include <errno.h>
@@ -37,7 +37,6 @@
 #endif
 
 #define BAD_DIR SOURCE_ROOT "/tests/bad"
-#define SHIPPED SOURCE_ROOT "/trajectories/aggressive_in_lane_stop_10s.csv"
 #define G_MPS2 9.81
 
 /* A pointer value no function of the module returns: "*out untouched". */
@@ -693,60 +692,8 @@ static void test_gen_bad_params(void **state)
 }
 
 /* ------------------------------------------------------------------------ */
-/* shipped file                                                             */
+/* strap-down consistency of the generated stop                            */
 /* ------------------------------------------------------------------------ */
-
-static void test_shipped_equals_generation(void **state)
-{
-    (void)state;
-    traj *file = sentinel;
-    ins_err err = {{0}};
-    ins_status st = traj_read_csv(SHIPPED, &file, &err);
-    if (st != INS_OK) {
-        fail_msg("%s (regenerate with traj_make trajectories/)", err.msg);
-    }
-    traj_stop_params p;
-    traj_stop_params_in_lane(&p);
-    traj *gen = generate(&p);
-    assert_int_equal(file->n, gen->n);
-    assert_true(file->dt_s == gen->dt_s);
-    assert_true(file->gravity_mps2 == gen->gravity_mps2);
-    assert_string_equal(file->generator, gen->generator);
-    assert_string_equal(file->notes, gen->notes);
-    /* Golden comparison: 1e-12 of each column's largest magnitude, so that a
-     * different libm (last-bit differences in sin/cos) passes while any change
-     * of the model or its parameters (≥ 1e-9 relative) fails. On one machine
-     * the write/read round trip is bit-exact, so the difference here is 0. */
-    double *cf[6], *cg[6];
-    const char *names[6];
-    vector_columns(file, cf, names);
-    vector_columns(gen, cg, names);
-    double worst = 0.0;
-    for (size_t k = 0; k < gen->n; k++) {
-        assert_close(file->t_s[k], gen->t_s[k], 1e-12 * 10.0);
-    }
-    for (int c = 0; c < 6; c++) {
-        for (int i = 0; i < 3; i++) {
-            double scale = 0.0;
-            for (size_t k = 0; k < gen->n; k++) {
-                scale = fmax(scale, fabs(cg[c][3 * k + i]));
-            }
-            for (size_t k = 0; k < gen->n; k++) {
-                double d = fabs(cf[c][3 * k + i] - cg[c][3 * k + i]);
-                if (scale > 0.0) {
-                    worst = fmax(worst, d / scale);
-                }
-                if (!(d <= 1e-12 * scale)) {
-                    fail_msg("%s[%d] sample %zu: file %.17g, generator %.17g", names[c], i, k,
-                             cf[c][3 * k + i], cg[c][3 * k + i]);
-                }
-            }
-        }
-    }
-    print_message("shipped file vs generation: largest relative difference %.3g\n", worst);
-    traj_free(gen);
-    traj_free(file);
-}
 
 /* Largest position and attitude errors along a strap-down run. */
 typedef struct track_err {
@@ -800,7 +747,11 @@ static void strapdown_errors(const traj *tr, double *pos_end_m, double *att_end_
 }
 
 /*
- * The shipped file's IMU columns integrate back to its own trajectory.
+ * The quasi-static stop's IMU columns (traj_generate_stop with the seed's
+ * in-lane parameters, 200 Hz) integrate back to its own trajectory. (The
+ * shipped aggressive_in_lane_stop_10s.csv now comes from the vehicle model
+ * and its maneuver file; tests/test_maneuver.c checks it and the rest of the
+ * library, golden and strap-down.)
  * Expected: errors from the strap-down's discretisation only. Its inputs are
  * linearly interpolated between samples, so the attitude behaves like the
  * trapezoid rule: pitch error ≈ h²/12·Δθ̈ = h²/12·k·Δjerk′ ≈ 8e-7 rad over the
@@ -812,29 +763,24 @@ static void strapdown_errors(const traj *tr, double *pos_end_m, double *att_end_
  * largest errors by about 4 (second order); a file inconsistency would not
  * shrink.
  */
-static void test_shipped_strapdown_consistency(void **state)
+static void test_gen_strapdown_consistency(void **state)
 {
     (void)state;
-    traj *tr = sentinel;
-    ins_err err = {{0}};
-    ins_status st = traj_read_csv(SHIPPED, &tr, &err);
-    if (st != INS_OK) {
-        fail_msg("%s", err.msg);
-    }
+    traj_stop_params p;
+    traj_stop_params_in_lane(&p);
+    traj *tr = generate(&p);
     double pos_end, att_end;
     track_err te;
     strapdown_errors(tr, &pos_end, &att_end, &te);
-    print_message("strap-down of %s: final position error %.3e m, attitude %.3e rad; "
-                  "largest along the run %.3e m, %.3e rad\n",
-                  SHIPPED, pos_end, att_end, te.pos_max_m, te.att_max_rad);
+    print_message("strap-down of the quasi-static stop: final position error %.3e m, attitude "
+                  "%.3e rad; largest along the run %.3e m, %.3e rad\n",
+                  pos_end, att_end, te.pos_max_m, te.att_max_rad);
     assert_true(pos_end < 1e-3);
     assert_true(att_end < 1e-6);
     assert_true(te.pos_max_m < 1e-3);
     assert_true(te.att_max_rad < 1e-6);
     traj_free(tr);
 
-    traj_stop_params p;
-    traj_stop_params_in_lane(&p);
     p.fs_hz = 400.0;
     traj *fine = generate(&p);
     double pos_end2, att_end2;
@@ -864,8 +810,7 @@ int main(void)
         cmocka_unit_test(test_gen_trapezoid_consistency),
         cmocka_unit_test(test_gen_asymmetric),
         cmocka_unit_test(test_gen_bad_params),
-        cmocka_unit_test(test_shipped_equals_generation),
-        cmocka_unit_test(test_shipped_strapdown_consistency),
+        cmocka_unit_test(test_gen_strapdown_consistency),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -36,6 +36,74 @@ typedef struct gen_model_type {
     size_t (*breaks)(const void *model, double *t_s, size_t max);
 } gen_model_type;
 
+/* ---- ramps and the chain-of-ramps profile (traj_gen_profile.c) ---------- */
+
+/*
+ * A ramp shape: w(u) rises from w(0) = 0 to w(1) = 1; w1 = ∫₀ᵘ w, w2 = ∫₀ᵘ w1
+ * (so that speed and distance over the ramp are closed forms), dw = dw/du.
+ */
+typedef struct ramp_shape {
+    const char *name;
+    double (*w)(double u);
+    double (*w1)(double u);
+    double (*w2)(double u);
+    double (*dw)(double u);
+} ramp_shape;
+
+#define LONG_MAX_SEGMENTS 16
+
+/* One segment of the longitudinal acceleration. */
+typedef struct long_segment {
+    double duration_s;       /* > 0 */
+    double a0_mps2, a1_mps2; /* acceleration at start and end (m/s²) */
+    const ramp_shape *shape;
+    /* filled by long_profile_finish */
+    double t_start_s;
+    double v_start_mps;
+    double v_end_mps; /* may be set exactly by a maneuver that ends at a known speed */
+    double s_start_m;
+} long_segment;
+
+/* Along-path motion: speed v(t), acceleration a(t), jerk j(t) from v0. */
+typedef struct long_profile {
+    double t0_s;   /* start time (s) */
+    double v0_mps; /* speed at t0 (m/s) */
+    size_t n_seg;
+    long_segment seg[LONG_MAX_SEGMENTS];
+} long_profile;
+
+/* Along-path state at one time. */
+typedef struct long_state {
+    double s_m;    /* distance since t0 (m) */
+    double v_mps;  /* speed (m/s) */
+    double a_mps2; /* acceleration (m/s²) */
+    double j_mps3; /* jerk (m/s³) */
+} long_state;
+
+/* The two ramp shapes: linear (constant jerk) and raised cosine
+ * w = (1 − cos πu)/2 (jerk continuous and zero at both ends). */
+extern const ramp_shape gen_shape_linear;
+extern const ramp_shape gen_shape_raised_cosine;
+
+/* long_profile_init - an empty profile starting at t0_s with speed v0_mps. */
+void long_profile_init(long_profile *lp, double t0_s, double v0_mps);
+
+/* long_profile_add - append a ramp a0 → a1 of duration_s; returns 0, or −1
+ * when the table (LONG_MAX_SEGMENTS) is full. */
+int long_profile_add(long_profile *lp, double duration_s, double a0_mps2, double a1_mps2,
+                     const ramp_shape *shape);
+
+/* long_profile_finish - fill each segment's start time, speed and distance
+ * (closed forms); call after the last long_profile_add. */
+void long_profile_finish(long_profile *lp);
+
+/* long_profile_end - end time of the last segment (s). */
+double long_profile_end(const long_profile *lp);
+
+/* long_profile_eval - distance, speed, acceleration and jerk at t_s; before
+ * t0 and after the last segment the boundary acceleration is held. */
+void long_profile_eval(const long_profile *lp, double t_s, long_state *st);
+
 /*
  * traj_gen_sample - sample model at t_k = t0 + k/fs, k = 0..tr->n−1, into tr,
  * starting from position p0_m (m) with gravity g_mps2 (m/s²) along n's down

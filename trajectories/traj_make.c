@@ -1,65 +1,73 @@
 /*
- * traj_make - write the shipped trajectory files from the generator.
+ * traj_make - write the shipped trajectory files from their maneuver files.
  *
- *   traj_make OUTDIR      e.g.  build/trajectories/traj_make trajectories/
+ *   traj_make TRAJ_DIR      e.g.  build/trajectories/traj_make trajectories/
  *
- * Writes each file of the table below into OUTDIR (temporary file + rename,
- * traj_write_csv) and prints its path. Exit status 0 on success, 1 on a
- * failure (message on stderr), 2 on wrong usage.
+ * For each entry of the library (traj_library, traj_maneuver.h) reads
+ * TRAJ_DIR/maneuvers/<maneuver>, generates it (traj_generate_maneuver) and
+ * writes TRAJ_DIR/<csv> (temporary file + rename, traj_write_csv), printing
+ * each path. `strapsim generate` writes the same file from one maneuver.
+ * Exit status 0 on success, 1 on a failure (message on stderr), 2 on wrong
+ * usage.
  */
 #include <stdio.h>
 #include <string.h>
 
 #include "traj.h"
+#include "traj_maneuver.h"
 
-/* One shipped file: its name and the parameters of the generator. */
-typedef struct shipped_file {
-    const char *name;
-    void (*params)(traj_stop_params *p);
-} shipped_file;
-
-static const shipped_file shipped[] = {
-    {"aggressive_in_lane_stop_10s.csv", traj_stop_params_in_lane},
-};
-
-/* Generate and write one shipped file into outdir; returns 0 or 1. */
-static int make_one(const shipped_file *sf, const char *outdir)
+/* dir + "/" + name into buf; returns 0, or 1 when it does not fit. */
+static int join(char *buf, size_t size, const char *dir, const char *name)
 {
-    char path[4096];
-    size_t len = strlen(outdir);
-    const char *sep = len > 0 && outdir[len - 1] == '/' ? "" : "/";
-    if (snprintf(path, sizeof path, "%s%s%s", outdir, sep, sf->name) >= (int)sizeof path) {
-        fprintf(stderr, "traj_make: %s%s%s: path too long\n", outdir, sep, sf->name);
+    size_t len = strlen(dir);
+    const char *sep = len > 0 && dir[len - 1] == '/' ? "" : "/";
+    if (snprintf(buf, size, "%s%s%s", dir, sep, name) >= (int)size) {
+        fprintf(stderr, "traj_make: %s%s%s: path too long\n", dir, sep, name);
         return 1;
     }
-    traj_stop_params p;
-    sf->params(&p);
+    return 0;
+}
+
+/* Generate and write one shipped file; returns 0 or 1. */
+static int make_one(const traj_library_entry *e, const char *dir)
+{
+    char man_dir[4096], man_path[4096], csv_path[4096];
+    if (join(man_dir, sizeof man_dir, dir, "maneuvers") ||
+        join(man_path, sizeof man_path, man_dir, e->maneuver) ||
+        join(csv_path, sizeof csv_path, dir, e->csv)) {
+        return 1;
+    }
+    traj_maneuver m;
     traj *tr = NULL;
     ins_err err = {{0}};
-    ins_status st = traj_generate_stop(&p, &tr, &err);
+    ins_status st = traj_maneuver_read(man_path, &m, &err);
     if (st == INS_OK) {
-        st = traj_write_csv(tr, path, &err);
+        st = traj_generate_maneuver(&m, &tr, &err);
+    }
+    if (st == INS_OK) {
+        st = traj_write_csv(tr, csv_path, &err);
     }
     traj_free(tr);
     if (st != INS_OK) {
         fprintf(stderr, "traj_make: %s (%s)\n", err.msg, ins_status_name(st));
         return 1;
     }
-    printf("%s\n", path);
+    printf("%s\n", csv_path);
     return 0;
 }
 
-/* main - traj_make OUTDIR. */
+/* main - traj_make TRAJ_DIR. */
 int main(int argc, char **argv)
 {
     if (argc != 2 || argv[1][0] == '\0') {
-        fprintf(stderr, "usage: traj_make OUTDIR\n"
-                        "  writes the shipped trajectory files into OUTDIR\n");
+        fprintf(stderr, "usage: traj_make TRAJ_DIR\n"
+                        "  writes TRAJ_DIR/<name>.csv from TRAJ_DIR/maneuvers/<name>.yaml for\n"
+                        "  every trajectory of the shipped library\n");
         return 2;
     }
     int failed = 0;
-    for (size_t i = 0; i < sizeof shipped / sizeof shipped[0]; i++) {
-        failed |= make_one(&shipped[i], argv[1]);
+    for (size_t i = 0; i < TRAJ_LIBRARY_COUNT; i++) {
+        failed |= make_one(&traj_library[i], argv[1]);
     }
     return failed;
 }

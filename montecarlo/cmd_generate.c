@@ -1,0 +1,98 @@
+/*
+ * cmd_generate.c - `strapsim generate`: a maneuver file → a trajectory file.
+ *
+ *   strapsim generate MANEUVER.yaml [-o FILE.csv]
+ *
+ * Reads and checks the maneuver (traj_maneuver_read), runs the vehicle
+ * model (traj_generate_maneuver) and writes the trajectory (traj_write_csv:
+ * temporary file + rename). Nothing is written when the input is bad.
+ */
+#include <getopt.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "mc_cli.h"
+#include "traj.h"
+#include "traj_maneuver.h"
+
+static const char generate_help[] =
+    "usage: strapsim generate MANEUVER.yaml [-o FILE.csv]\n"
+    "      Generates the trajectory of a maneuver (speed profile, lateral path or\n"
+    "      steering input, road) with the single-track vehicle model and its roll and\n"
+    "      pitch modes, and writes it as a trajectory CSV. Format of both files:\n"
+    "      trajectories/README.md.\n"
+    "\n"
+    "options:\n"
+    "  -o, --output FILE   trajectory file to write (default: <maneuver stem>.csv)\n"
+    "  -q, --quiet         do not print the summary line\n"
+    "  -h, --help          this text\n"
+    "\n"
+    "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
+
+/* "<stem of path>.csv" into buf. */
+static void default_output(const char *path, char *buf, size_t size)
+{
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    const char *dot = strrchr(base, '.');
+    const int len = dot && dot != base ? (int)(dot - base) : (int)strlen(base);
+    snprintf(buf, size, "%.*s.csv", len, base);
+}
+
+int mc_cmd_generate(int argc, char **argv)
+{
+    static const struct option opts[] = {{"output", required_argument, NULL, 'o'},
+                                         {"quiet", no_argument, NULL, 'q'},
+                                         {"help", no_argument, NULL, 'h'},
+                                         {NULL, 0, NULL, 0}};
+    const char *out_path = NULL;
+    int quiet = 0, c;
+    opterr = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, ":o:qh", opts, NULL)) != -1) {
+        switch (c) {
+        case 'o':
+            out_path = optarg;
+            break;
+        case 'q':
+            quiet = 1;
+            break;
+        case 'h':
+            fputs(generate_help, stdout);
+            return MC_EXIT_OK;
+        case ':':
+            return mc_cli_usage_error("generate", "an option is missing its value");
+        default:
+            return mc_cli_usage_error("generate", "unknown option");
+        }
+    }
+    if (optind >= argc) {
+        return mc_cli_usage_error("generate", "no maneuver file given");
+    }
+    if (optind + 1 < argc) {
+        return mc_cli_usage_error("generate", "more than one maneuver file given");
+    }
+    const char *man_path = argv[optind];
+    char buf[4096];
+    if (out_path == NULL) {
+        default_output(man_path, buf, sizeof buf);
+        out_path = buf;
+    }
+    traj_maneuver m;
+    ins_err e;
+    ins_status st = traj_maneuver_read(man_path, &m, &e);
+    if (st != INS_OK) {
+        return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
+    }
+    traj *tr = NULL;
+    st = traj_generate_maneuver(&m, &tr, &e);
+    if (st == INS_OK) {
+        st = traj_write_csv(tr, out_path, &e);
+    }
+    if (st == INS_OK && !quiet) {
+        printf("%s: %zu samples at %g Hz, %g s -> %s\n", m.name, tr->n, m.fs_hz, m.duration_s,
+               out_path);
+    }
+    traj_free(tr);
+    return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);
+}

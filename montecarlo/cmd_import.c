@@ -1,0 +1,142 @@
+/*
+ * cmd_import.c - `strapsim import`: a geodetic reference log → a trajectory.
+ *
+ *   strapsim import LOG.csv [-o FILE.csv] [--origin LAT,LON,H] [--smooth-s S]
+ *
+ * Reads and checks the log, converts it to the local NED frame of the origin
+ * with GeographicLib (traj_import.h), derives the missing body rates and
+ * accelerations by smooth differentiation and writes the trajectory
+ * (temporary file + rename). Nothing is written when the input is bad.
+ */
+#include <getopt.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "mc_cli.h"
+#include "traj.h"
+#include "traj_import.h"
+
+static const char import_help[] =
+    "usage: strapsim import LOG.csv [options]\n"
+    "      Converts a geodetic reference log (t_s, lat_deg, lon_deg, h_m, roll_deg,\n"
+    "      pitch_deg, yaw_deg, optionally the six gyro/acc columns) into a trajectory\n"
+    "      in the local NED frame of an origin (GeographicLib LocalCartesian). Missing\n"
+    "      body rates and accelerations are derived by local polynomial fits (degree 4)\n"
+    "      over +-S seconds of samples. Format: trajectories/README.md, \"Import\".\n"
+    "\n"
+    "options:\n"
+    "  -o, --output FILE       trajectory file to write (default: <log stem>_ned.csv)\n"
+    "      --origin LAT,LON,H  origin (deg, deg, m above the ellipsoid); default: the\n"
+    "                          log's # origin_* metadata, else its first sample\n"
+    "      --smooth-s S        half-width of the fit window in s (default 0.05)\n"
+    "      --gravity-mps2 G    gravity magnitude written into the file (default 9.81)\n"
+    "  -q, --quiet             do not print the summary line\n"
+    "  -h, --help              this text\n"
+    "\n"
+    "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
+
+/* "LAT,LON,H" into o; returns 1 when all three parse and are in range. */
+static int parse_origin(const char *s, traj_import_opts *o)
+{
+    char buf[256];
+    if (snprintf(buf, sizeof buf, "%s", s) >= (int)sizeof buf) {
+        return 0;
+    }
+    char *save = NULL;
+    char *f[3] = {strtok_r(buf, ",", &save), strtok_r(NULL, ",", &save),
+                  strtok_r(NULL, ",", &save)};
+    return f[0] && f[1] && f[2] && strtok_r(NULL, ",", &save) == NULL &&
+           mc_cli_parse_double(f[0], -90.0, 90.0, &o->origin_lat_deg) &&
+           mc_cli_parse_double(f[1], -180.0, 180.0, &o->origin_lon_deg) &&
+           mc_cli_parse_double(f[2], -1000.0, 1e5, &o->origin_h_m) && (o->has_origin = 1);
+}
+
+/* Parse the options; returns 0 to go on, −1 after --help, or an exit code. */
+static int parse_import_args(int argc, char **argv, traj_import_opts *o, const char **out,
+                             int *quiet)
+{
+    static const struct option opts[] = {{"output", required_argument, NULL, 'o'},
+                                         {"origin", required_argument, NULL, 'O'},
+                                         {"smooth-s", required_argument, NULL, 'S'},
+                                         {"gravity-mps2", required_argument, NULL, 'g'},
+                                         {"quiet", no_argument, NULL, 'q'},
+                                         {"help", no_argument, NULL, 'h'},
+                                         {NULL, 0, NULL, 0}};
+    int c;
+    opterr = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, ":o:qh", opts, NULL)) != -1) {
+        switch (c) {
+        case 'o':
+            *out = optarg;
+            break;
+        case 'O':
+            if (!parse_origin(optarg, o)) {
+                return mc_cli_usage_error("import", "--origin expects LAT,LON,H (deg, deg, m)");
+            }
+            break;
+        case 'S':
+            if (!mc_cli_parse_double(optarg, 1e-6, 100.0, &o->smooth_s)) {
+                return mc_cli_usage_error("import", "--smooth-s expects seconds in (0, 100]");
+            }
+            break;
+        case 'g':
+            if (!mc_cli_parse_double(optarg, 1.0, 30.0, &o->g_mps2)) {
+                return mc_cli_usage_error("import", "--gravity-mps2 expects 1 .. 30 m/s2");
+            }
+            break;
+        case 'q':
+            *quiet = 1;
+            break;
+        case 'h':
+            fputs(import_help, stdout);
+            return -1;
+        case ':':
+            return mc_cli_usage_error("import", "an option is missing its value");
+        default:
+            return mc_cli_usage_error("import", "unknown option");
+        }
+    }
+    if (optind >= argc) {
+        return mc_cli_usage_error("import", "no log file given");
+    }
+    if (optind + 1 < argc) {
+        return mc_cli_usage_error("import", "more than one log file given");
+    }
+    return 0;
+}
+
+int mc_cmd_import(int argc, char **argv)
+{
+    traj_import_opts o;
+    traj_import_opts_init(&o);
+    const char *out_path = NULL;
+    int quiet = 0;
+    int rc = parse_import_args(argc, argv, &o, &out_path, &quiet);
+    if (rc != 0) {
+        return rc < 0 ? MC_EXIT_OK : rc;
+    }
+    const char *log_path = argv[optind];
+    char buf[4096];
+    if (out_path == NULL) {
+        const char *base = strrchr(log_path, '/');
+        base = base ? base + 1 : log_path;
+        const char *dot = strrchr(base, '.');
+        const int len = dot && dot != base ? (int)(dot - base) : (int)strlen(base);
+        snprintf(buf, sizeof buf, "%.*s_ned.csv", len, base);
+        out_path = buf;
+    }
+    traj *tr = NULL;
+    ins_err e;
+    ins_status st = traj_import_geodetic(log_path, &o, &tr, &e);
+    if (st != INS_OK) {
+        return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
+    }
+    st = traj_write_csv(tr, out_path, &e);
+    if (st == INS_OK && !quiet) {
+        printf("%s: %zu samples, origin %.9f, %.9f, %.3f m -> %s\n", log_path, tr->n,
+               tr->origin_lat_deg, tr->origin_lon_deg, tr->origin_h_m, out_path);
+    }
+    traj_free(tr);
+    return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);
+}

@@ -1,0 +1,25 @@
+# Straight cruise at a constant 100 km/h for 20 s: a noise check with motion and
+# no dynamics.
+# Seed noise levels (Table 2.2), as the in-lane stop. Keys, units and
+# defaults: scenarios/README.md. Trajectory and maneuver: trajectories/README.md.
+name: straight cruise at 100 km/h
+# Relative to this file's directory. Written by traj_make (trajectories/)
+# from trajectories/maneuvers/straight_cruise.yaml.
+trajectory: ../trajectories/straight_cruise_100kmh_20s.csv
+# 3000 iterations as the seed (§2.2.3): 1σ to 1.3 % (relative standard error).
+iterations: 3000
+seed: 1
+gravity: on
+mechanism: euler
+imu:
+  gyro:
+    arw_mdps_rthz: [5, 5, 5]   # angle random walk, mdps/√Hz
+    bis_dph: [5, 5, 5]         # bias instability, °/h
+  accel:
+    vrw_ug_rthz: [200, 200, 200]  # velocity random walk, µg/√Hz
+    bis_ug: [50, 50, 50]          # bias instability, µg
+noise:
+  record_s: 540
+  pre_period_s: 180
+  pink: fft
+outputs: [error_vs_time, summary]

@@ -1,0 +1,4 @@
+name: x
+duration_s: 10
+speed: {v0_kmh: 50}
+road: {grade_pct: 80}

@@ -1,0 +1,3 @@
+name: x
+duration_s: -5
+speed: {v0_kmh: 50}

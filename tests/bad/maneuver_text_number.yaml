@@ -1,0 +1,3 @@
+name: x
+duration_s: 10
+speed: {v0_kmh: fast}

@@ -1,0 +1,4 @@
+name: x
+duration_s: 10
+speed: {v0_kmh: 50}
+wheels: 4

@@ -1,0 +1,558 @@
+/*
+ * traj_import.c - geodetic reference logs → trajectories (traj_import.h):
+ * the log reader with file:line errors, the conversion to the origin's NED
+ * frame (ins_geo.h), the local polynomial fits and the continuous-time
+ * model sampled by the generator's core.
+ */
+#include "traj_import.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ins_geo.h"
+#include "ins_strapdown.h"
+#include "ins_units.h"
+#include "traj_gen_core.h"
+
+#define IMP_N_BASE 7 /* t, lat, lon, h, roll, pitch, yaw */
+#define IMP_N_IMU 6  /* gyro x y z, acc x y z */
+#define IMP_MAX_COLS (IMP_N_BASE + IMP_N_IMU)
+#define IMP_UNIFORM_REL_TOL 1e-6
+#define IMP_MAX_SAMPLES 50000000u
+
+static const char *const imp_columns[IMP_MAX_COLS] = {
+    "t_s",        "lat_deg",    "lon_deg",      "h_m",          "roll_deg",
+    "pitch_deg",  "yaw_deg",    "gyro_x_radps", "gyro_y_radps", "gyro_z_radps",
+    "acc_x_mps2", "acc_y_mps2", "acc_z_mps2"};
+
+/* The log as read: n rows of n_cols numbers, origin metadata. */
+typedef struct imp_log {
+    size_t n, cap;
+    int n_cols;
+    double *v; /* [n][n_cols] */
+    int has_origin;
+    double origin[3];
+    unsigned long first_data_line;
+} imp_log;
+
+/* "path:line: what" into err; returns INS_ERR_INPUT. */
+static ins_status bad(ins_err *err, const char *path, unsigned long line, const char *what,
+                      const char *detail)
+{
+    ins_err_set(err, "%s:%lu: %s%s", path, line, what, detail);
+    return INS_ERR_INPUT;
+}
+
+/* A whole field as a finite number. */
+static int finite_field(const char *s, double *x)
+{
+    while (*s == ' ' || *s == '\t') {
+        s++;
+    }
+    char *end = NULL;
+    errno = 0;
+    *x = strtod(s, &end);
+    if (end == s) {
+        return 0;
+    }
+    while (*end == ' ' || *end == '\t' || *end == '\r' || *end == '\n') {
+        end++;
+    }
+    return *end == '\0' && isfinite(*x) && strpbrk(s, "nNiIxX") == NULL;
+}
+
+/* "# origin_xxx: value" metadata. */
+static ins_status read_meta(imp_log *lg, const char *path, unsigned long line, char *text,
+                            int *seen, ins_err *err)
+{
+    static const char *const keys[3] = {"origin_lat_deg", "origin_lon_deg", "origin_h_m"};
+    char *p = text + 1;
+    while (*p == ' ') {
+        p++;
+    }
+    for (int i = 0; i < 3; i++) {
+        size_t len = strlen(keys[i]);
+        if (strncmp(p, keys[i], len) == 0 && p[len] == ':') {
+            double x;
+            if (!finite_field(p + len + 1, &x)) {
+                return bad(err, path, line, keys[i], ": not a finite number");
+            }
+            if (seen[i]) {
+                return bad(err, path, line, keys[i], ": given twice");
+            }
+            seen[i] = 1;
+            lg->origin[i] = x;
+        }
+    }
+    return INS_OK; /* other comments are ignored */
+}
+
+/* The header: the 7 base columns, optionally the 6 IMU columns. */
+static ins_status read_header(imp_log *lg, const char *path, unsigned long line, char *text,
+                              ins_err *err)
+{
+    int n = 0;
+    char *save = NULL;
+    text[strcspn(text, "\r\n")] = '\0';
+    for (char *f = strtok_r(text, ",", &save); f != NULL; f = strtok_r(NULL, ",", &save)) {
+        while (*f == ' ') {
+            f++;
+        }
+        if (n == IMP_MAX_COLS || strcmp(f, imp_columns[n]) != 0) {
+            char detail[200];
+            snprintf(detail, sizeof detail, " '%.40s' (expected %s)", f,
+                     n == IMP_MAX_COLS ? "no more columns" : imp_columns[n]);
+            return bad(err, path, line, n == IMP_MAX_COLS ? "extra column" : "column", detail);
+        }
+        n++;
+    }
+    if (n != IMP_N_BASE && n != IMP_MAX_COLS) {
+        return bad(err, path, line, "header",
+                   " (expected t_s,lat_deg,lon_deg,h_m,roll_deg,pitch_deg,yaw_deg, optionally "
+                   "followed by gyro_x_radps .. acc_z_mps2, all six)");
+    }
+    lg->n_cols = n;
+    return INS_OK;
+}
+
+/* One data row. */
+static ins_status read_row(imp_log *lg, const char *path, unsigned long line, char *text,
+                           ins_err *err)
+{
+    if (lg->n == lg->cap) {
+        size_t cap = lg->cap ? 2 * lg->cap : 1024;
+        double *v =
+            cap <= IMP_MAX_SAMPLES ? realloc(lg->v, cap * IMP_MAX_COLS * sizeof(double)) : NULL;
+        if (v == NULL) {
+            ins_err_set(err, "%s:%lu: out of memory (or more than %u samples)", path, line,
+                        IMP_MAX_SAMPLES);
+            return INS_ERR_NOMEM;
+        }
+        lg->v = v;
+        lg->cap = cap;
+    }
+    double *row = &lg->v[lg->n * (size_t)lg->n_cols];
+    text[strcspn(text, "\r\n")] = '\0';
+    int n = 0;
+    char *p = text;
+    for (;;) {
+        char *comma = strchr(p, ',');
+        if (comma != NULL) {
+            *comma = '\0';
+        }
+        if (n == lg->n_cols) {
+            return bad(err, path, line, "too many fields", " (expected one per header column)");
+        }
+        if (!finite_field(p, &row[n])) {
+            char detail[160];
+            snprintf(detail, sizeof detail, " (field %d): '%.40s' is not a finite number", n + 1,
+                     p);
+            return bad(err, path, line, imp_columns[n], detail);
+        }
+        n++;
+        if (comma == NULL) {
+            break;
+        }
+        p = comma + 1;
+    }
+    if (n != lg->n_cols) {
+        return bad(err, path, line, "too few fields", " (expected one per header column)");
+    }
+    if (fabs(row[1]) > 90.0 || fabs(row[2]) > 360.0) {
+        return bad(err, path, line, "lat_deg/lon_deg", " out of range (expected |lat| <= 90)");
+    }
+    if (lg->n == 0) {
+        lg->first_data_line = line;
+    }
+    lg->n++;
+    return INS_OK;
+}
+
+/* Time base strictly increasing and uniform. */
+static ins_status check_times(const imp_log *lg, const char *path, ins_err *err)
+{
+    const size_t n = lg->n, w = (size_t)lg->n_cols;
+    const double mean = (lg->v[(n - 1) * w] - lg->v[0]) / (double)(n - 1);
+    for (size_t k = 1; k < n; k++) {
+        const double step = lg->v[k * w] - lg->v[(k - 1) * w];
+        if (!(step > 0.0) || fabs(step - mean) > IMP_UNIFORM_REL_TOL * mean) {
+            char detail[160];
+            snprintf(detail, sizeof detail,
+                     ": step %.10g s (expected strictly increasing, uniform steps of %.10g s)",
+                     step, mean);
+            return bad(err, path, lg->first_data_line + k, "t_s", detail);
+        }
+    }
+    return INS_OK;
+}
+
+static ins_status read_log(const char *path, imp_log *lg, ins_err *err)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL) {
+        ins_err_set(err, "%s: cannot open the log (%s)", path, strerror(errno));
+        return INS_ERR_IO;
+    }
+    char *text = NULL;
+    size_t size = 0;
+    unsigned long line = 0;
+    int header = 0, seen[3] = {0, 0, 0};
+    ins_status st = INS_OK;
+    while (st == INS_OK && getline(&text, &size, f) != -1) {
+        line++;
+        if (text[strspn(text, " \t\r\n")] == '\0') {
+            continue; /* blank */
+        }
+        if (text[0] == '#') {
+            st = header ? bad(err, path, line, "comment among the data",
+                              " (expected '#' lines only before the header)")
+                        : read_meta(lg, path, line, text, seen, err);
+        } else if (!header) {
+            st = read_header(lg, path, line, text, err);
+            header = 1;
+        } else {
+            st = read_row(lg, path, line, text, err);
+        }
+    }
+    const int io = ferror(f);
+    free(text);
+    fclose(f);
+    if (st != INS_OK) {
+        return st;
+    }
+    if (io) {
+        ins_err_set(err, "%s: read error", path);
+        return INS_ERR_IO;
+    }
+    if (!header) {
+        return bad(err, path, line ? line : 1, "no header",
+                   " (expected t_s,lat_deg,lon_deg,h_m,roll_deg,pitch_deg,yaw_deg)");
+    }
+    if (seen[0] + seen[1] + seen[2] != 0 && seen[0] + seen[1] + seen[2] != 3) {
+        return bad(err, path, 1, "origin metadata incomplete",
+                   " (expected all of origin_lat_deg, origin_lon_deg, origin_h_m, or none)");
+    }
+    lg->has_origin = seen[0];
+    if (lg->n < 2 * (TRAJ_IMPORT_DEGREE + 1)) {
+        char detail[96];
+        snprintf(detail, sizeof detail, ": %zu samples (expected at least %d for the fits)", lg->n,
+                 2 * (TRAJ_IMPORT_DEGREE + 1));
+        return bad(err, path, line, "too short", detail);
+    }
+    return check_times(lg, path, err);
+}
+
+/* ---- fits ---------------------------------------------------------------- */
+
+/*
+ * Weights of the least-squares polynomial of degree TRAJ_IMPORT_DEGREE
+ * through the samples lo..hi at offsets (k − c)·h: w[d][j] so that the d-th
+ * derivative at sample c is Σ_j w[d][j]·y[lo + j] (d = 0, 1, 2). Normal
+ * equations in the scaled variable u = (k − c)/m, solved by Gaussian
+ * elimination with partial pivoting (5 × 5, well conditioned for |u| ≤ 2).
+ */
+static void fit_weights(size_t lo, size_t hi, size_t c, double h, double m, double *w[3])
+{
+    enum { P = TRAJ_IMPORT_DEGREE + 1 };
+    const size_t len = hi - lo + 1;
+    double a[P][P] = {{0}}, inv[P][P] = {{0}};
+    for (size_t j = 0; j < len; j++) {
+        const double u = ((double)(lo + j) - (double)c) / m;
+        double pw[2 * P];
+        pw[0] = 1.0;
+        for (int i = 1; i < 2 * P; i++) {
+            pw[i] = pw[i - 1] * u;
+        }
+        for (int r = 0; r < P; r++) {
+            for (int q = 0; q < P; q++) {
+                a[r][q] += pw[r + q];
+            }
+        }
+    }
+    for (int i = 0; i < P; i++) {
+        inv[i][i] = 1.0;
+    }
+    for (int col = 0; col < P; col++) {
+        int piv = col;
+        for (int r = col + 1; r < P; r++) {
+            if (fabs(a[r][col]) > fabs(a[piv][col])) {
+                piv = r;
+            }
+        }
+        for (int q = 0; q < P; q++) {
+            double t = a[col][q];
+            a[col][q] = a[piv][q];
+            a[piv][q] = t;
+            t = inv[col][q];
+            inv[col][q] = inv[piv][q];
+            inv[piv][q] = t;
+        }
+        for (int r = 0; r < P; r++) {
+            if (r != col) {
+                const double f = a[r][col] / a[col][col];
+                for (int q = 0; q < P; q++) {
+                    a[r][q] -= f * a[col][q];
+                    inv[r][q] -= f * inv[col][q];
+                }
+            }
+        }
+    }
+    const double scale[3] = {1.0, 1.0 / (m * h), 2.0 / (m * h * m * h)}; /* d/dt = d/du/(m·h) */
+    for (int d = 0; d < 3; d++) {
+        for (size_t j = 0; j < len; j++) {
+            const double u = ((double)(lo + j) - (double)c) / m;
+            double s = 0.0, pw = 1.0;
+            for (int q = 0; q < P; q++) {
+                s += inv[d][q] / a[d][d] * pw;
+                pw *= u;
+            }
+            w[d][j] = s * scale[d];
+        }
+    }
+}
+
+/* ---- the continuous-time model ------------------------------------------ */
+
+enum { IMP_N_CH = 6 }; /* p_n, p_e, p_d, roll, pitch, yaw (unwrapped) */
+
+typedef struct imp_model {
+    size_t n;
+    double t0_s, h_s;
+    double *q; /* [n][IMP_N_CH][3]: value, d/dt, d²/dt² at the samples */
+} imp_model;
+
+/* Quintic Hermite value and derivatives (d/dt, d²/dt²) of channel ch at t. */
+static void imp_hermite(const imp_model *m, int ch, double t_s, double out[3])
+{
+    double u = (t_s - m->t0_s) / m->h_s;
+    size_t k = u <= 0.0 ? 0 : (size_t)u;
+    if (k > m->n - 2) {
+        k = m->n - 2;
+    }
+    u -= (double)k;
+    const double *q0 = &m->q[(k * IMP_N_CH + (size_t)ch) * 3];
+    const double *q1 = &m->q[((k + 1) * IMP_N_CH + (size_t)ch) * 3];
+    const double h = m->h_s, u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
+    const double c[6] = {q0[0], h * q0[1], h * h * q0[2], q1[0], h * q1[1], h * h * q1[2]};
+    const double H[3][6] = {{1 - 10 * u3 + 15 * u4 - 6 * u5, u - 6 * u3 + 8 * u4 - 3 * u5,
+                             0.5 * (u2 - 3 * u3 + 3 * u4 - u5), 10 * u3 - 15 * u4 + 6 * u5,
+                             -4 * u3 + 7 * u4 - 3 * u5, 0.5 * (u3 - 2 * u4 + u5)},
+                            {-30 * u2 + 60 * u3 - 30 * u4, 1 - 18 * u2 + 32 * u3 - 15 * u4,
+                             0.5 * (2 * u - 9 * u2 + 12 * u3 - 5 * u4), 30 * u2 - 60 * u3 + 30 * u4,
+                             -12 * u2 + 28 * u3 - 15 * u4, 0.5 * (3 * u2 - 8 * u3 + 5 * u4)},
+                            {-60 * u + 180 * u2 - 120 * u3, -36 * u + 96 * u2 - 60 * u3,
+                             0.5 * (2 - 18 * u + 36 * u2 - 20 * u3), 60 * u - 180 * u2 + 120 * u3,
+                             -24 * u + 84 * u2 - 60 * u3, 0.5 * (6 * u - 24 * u2 + 20 * u3)}};
+    for (int d = 0; d < 3; d++) {
+        out[d] = 0.0;
+        for (int i = 0; i < 6; i++) {
+            out[d] += H[d][i] * c[i];
+        }
+    }
+    out[1] /= h;
+    out[2] /= h * h;
+}
+
+static void imp_eval(const void *model, double t_s, gen_kin *kin)
+{
+    const imp_model *m = model;
+    for (int i = 0; i < 3; i++) {
+        double p[3], a[3];
+        imp_hermite(m, i, t_s, p);
+        imp_hermite(m, 3 + i, t_s, a);
+        kin->v_n_mps[i] = p[1];
+        kin->a_n_mps2[i] = p[2];
+        kin->att_rad[i] = a[0];
+        kin->att_rate_radps[i] = a[1];
+    }
+}
+
+static size_t imp_breaks(const void *model, double *t_s, size_t max)
+{
+    (void)model; /* C² at the samples, smooth between: quadrature needs no splits */
+    (void)t_s;
+    (void)max;
+    return 0;
+}
+
+static const gen_model_type model_imported = {"imported geodetic log, local polynomial fits",
+                                              imp_eval, imp_breaks};
+
+/* ---- conversion ------------------------------------------------------------ */
+
+/* NED positions and attitude in the origin's frame (yaw unwrapped) into
+ * y[k][IMP_N_CH]. */
+static ins_status to_origin_frame(const imp_log *lg, const ins_geo_origin *org, double *y,
+                                  ins_err *err)
+{
+    const size_t n = lg->n, w = (size_t)lg->n_cols;
+    double *lla = malloc(3 * n * sizeof(double)), *ned = malloc(3 * n * sizeof(double));
+    double *c = malloc(9 * n * sizeof(double));
+    ins_status st = lla && ned && c ? INS_OK : INS_ERR_NOMEM;
+    for (size_t k = 0; k < n && st == INS_OK; k++) {
+        memcpy(&lla[3 * k], &lg->v[k * w + 1], 3 * sizeof(double));
+    }
+    if (st == INS_OK) {
+        st = ins_geo_to_ned(org, n, lla, ned, c, err);
+    } else {
+        ins_err_set(err, "out of memory for %zu log samples", n);
+    }
+    for (size_t k = 0; k < n && st == INS_OK; k++) {
+        double att[3], cb[3][3], cn[3][3];
+        for (int i = 0; i < 3; i++) {
+            att[i] = lg->v[k * w + 4 + (size_t)i] * INS_RAD_PER_DEG;
+        }
+        ins_dcm_from_euler(att, cb);
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 3; j++) {
+                cn[i][j] = 0.0;
+                for (int l = 0; l < 3; l++) {
+                    cn[i][j] += c[9 * k + 3 * (size_t)i + (size_t)l] * cb[l][j];
+                }
+            }
+        }
+        double *yk = &y[k * IMP_N_CH];
+        memcpy(yk, &ned[3 * k], 3 * sizeof(double));
+        yk[3] = atan2(cn[2][1], cn[2][2]);
+        yk[4] = -asin(fmax(-1.0, fmin(1.0, cn[2][0])));
+        const double yaw = atan2(cn[1][0], cn[0][0]);
+        const double ref = k == 0 ? yaw : y[(k - 1) * IMP_N_CH + 5];
+        yk[5] = ref + remainder(yaw - ref, 2.0 * INS_PI);
+    }
+    free(lla);
+    free(ned);
+    free(c);
+    return st;
+}
+
+/* Local polynomial fits of every channel at every sample into m->q. */
+static ins_status fit_all(const double *y, size_t n, double h, double smooth_s, imp_model *m,
+                          ins_err *err)
+{
+    size_t half = (size_t)ceil(smooth_s / h - 1e-9);
+    if (half < TRAJ_IMPORT_DEGREE) {
+        half = TRAJ_IMPORT_DEGREE; /* at least degree + 1 samples on each side */
+    }
+    if (2 * half + 1 > n) {
+        half = (n - 1) / 2;
+    }
+    const size_t len = 2 * half + 1;
+    double *wbuf = malloc(3 * len * sizeof(double));
+    if (wbuf == NULL) {
+        ins_err_set(err, "out of memory for the fits");
+        return INS_ERR_NOMEM;
+    }
+    double *w[3] = {wbuf, wbuf + len, wbuf + 2 * len};
+    for (size_t c = 0; c < n; c++) {
+        size_t lo = c >= half ? c - half : 0;
+        if (lo + len > n) {
+            lo = n - len;
+        }
+        fit_weights(lo, lo + len - 1, c, h, (double)half, w);
+        for (int ch = 0; ch < IMP_N_CH; ch++) {
+            double *q = &m->q[(c * IMP_N_CH + (size_t)ch) * 3];
+            for (int d = 0; d < 3; d++) {
+                double s = 0.0;
+                for (size_t j = 0; j < len; j++) {
+                    s += w[d][j] * y[(lo + j) * IMP_N_CH + (size_t)ch];
+                }
+                q[d] = s;
+            }
+        }
+    }
+    free(wbuf);
+    return INS_OK;
+}
+
+void traj_import_opts_init(traj_import_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->smooth_s = TRAJ_IMPORT_SMOOTH_S;
+    o->g_mps2 = 9.81;
+}
+
+/* Sample the model into a trajectory; keep the log's IMU columns if any. */
+static ins_status build(const imp_log *lg, const ins_geo_origin *org, const imp_model *m,
+                        const traj_import_opts *o, const char *path, traj **out, ins_err *err)
+{
+    traj *tr = traj_alloc(lg->n);
+    if (tr == NULL) {
+        ins_err_set(err, "out of memory for %zu samples", lg->n);
+        return INS_ERR_NOMEM;
+    }
+    double p0[3];
+    for (int i = 0; i < 3; i++) {
+        p0[i] = m->q[(size_t)i * 3];
+    }
+    traj_gen_sample(&model_imported, m, m->t0_s, 1.0 / m->h_s, p0, o->g_mps2, tr);
+    if (lg->n_cols == IMP_MAX_COLS) {
+        for (size_t k = 0; k < lg->n; k++) {
+            for (int i = 0; i < 3; i++) {
+                tr->gyro_radps[3 * k + i] = lg->v[k * IMP_MAX_COLS + IMP_N_BASE + (size_t)i];
+                tr->acc_mps2[3 * k + i] = lg->v[k * IMP_MAX_COLS + IMP_N_BASE + 3 + (size_t)i];
+            }
+        }
+    }
+    tr->has_origin = 1;
+    tr->origin_lat_deg = org->lat_deg;
+    tr->origin_lon_deg = org->lon_deg;
+    tr->origin_h_m = org->h_m;
+    const char *base = strrchr(path, '/');
+    snprintf(tr->generator, sizeof tr->generator, "strapsim import (%s)", model_imported.name);
+    snprintf(tr->notes, sizeof tr->notes,
+             "import_log: %s\n"
+             "import_method: GeographicLib LocalCartesian; local least-squares polynomial of "
+             "degree %d over +-%.6g s per sample, quintic Hermite between samples\n"
+             "import_imu: %s\n",
+             base ? base + 1 : path, TRAJ_IMPORT_DEGREE, o->smooth_s,
+             lg->n_cols == IMP_MAX_COLS ? "gyro and acc columns of the log"
+                                        : "derived from positions and attitude");
+    *out = tr;
+    return INS_OK;
+}
+
+ins_status traj_import_geodetic(const char *path, const traj_import_opts *o, traj **out,
+                                ins_err *err)
+{
+    if (!(isfinite(o->smooth_s) && o->smooth_s > 0.0 && isfinite(o->g_mps2) && o->g_mps2 > 0.0)) {
+        ins_err_set(err, "traj_import_geodetic: smooth_s %g s, g %g m/s2 (expected > 0)",
+                    o->smooth_s, o->g_mps2);
+        return INS_ERR_INPUT;
+    }
+    imp_log lg = {0};
+    ins_status st = read_log(path, &lg, err);
+    imp_model m = {0};
+    double *y = NULL;
+    ins_geo_origin org = {0, 0, 0};
+    if (st == INS_OK) {
+        const size_t w = (size_t)lg.n_cols;
+        org = o->has_origin ? (ins_geo_origin){o->origin_lat_deg, o->origin_lon_deg, o->origin_h_m}
+              : lg.has_origin ? (ins_geo_origin){lg.origin[0], lg.origin[1], lg.origin[2]}
+                              : (ins_geo_origin){lg.v[1], lg.v[2], lg.v[3]};
+        m.n = lg.n;
+        m.t0_s = lg.v[0];
+        m.h_s = (lg.v[(lg.n - 1) * w] - lg.v[0]) / (double)(lg.n - 1);
+        y = malloc(lg.n * IMP_N_CH * sizeof(double));
+        m.q = malloc(lg.n * IMP_N_CH * 3 * sizeof(double));
+        if (y == NULL || m.q == NULL) {
+            ins_err_set(err, "%s: out of memory for %zu samples", path, lg.n);
+            st = INS_ERR_NOMEM;
+        }
+    }
+    if (st == INS_OK) {
+        st = to_origin_frame(&lg, &org, y, err);
+    }
+    if (st == INS_OK) {
+        st = fit_all(y, lg.n, m.h_s, o->smooth_s, &m, err);
+    }
+    if (st == INS_OK) {
+        st = build(&lg, &org, &m, o, path, out, err);
+    }
+    free(y);
+    free(m.q);
+    free(lg.v);
+    return st;
+}
