@@ -1,0 +1,818 @@
+/*
+ * ins_linear.c - tangent-linear model of the Euler strap-down mechanism and
+ * the exact linear error covariance (see ins_linear.h and ins/LINEAR.md).
+ */
+#include "ins_linear.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <fftw3.h>
+
+#define NX INS_LIN_NX
+#define NU INS_LIN_NU
+#define NT (NX + 2 * NU) /* tangent directions of one step: δx_k, δu_k, δu_{k+1} */
+
+struct ins_linear {
+    size_t n;
+    ins_nav_state *nom; /* [n] noise-free states */
+    double *a;          /* [(n−1)·81] A_k */
+    double *b0;         /* [(n−1)·54] B0_k */
+    double *b1;         /* [(n−1)·54] B1_k */
+    double *phi;        /* [n·81] Φ_k = ∂x_k/∂x_0 */
+    double *d; /* [n·54] D_j = Ψ_{j+1}B0_j + Ψ_j B1_{j−1} (j < n−1; row n−1 unused) */
+    double *f; /* [n·54] F_j = Ψ_j B1_{j−1} (F_0 = 0) */
+};
+
+/* ---- derivative of the mechanism and its Jacobians ---- */
+
+/* Elementary rotations and their derivatives: r[3][3] = R(angle), dr = R'(angle). */
+static void rot_x(double a, double r[3][3], double dr[3][3])
+{
+    const double s = sin(a), c = cos(a);
+    const double m[3][3] = {{1, 0, 0}, {0, c, -s}, {0, s, c}};
+    const double dm[3][3] = {{0, 0, 0}, {0, -s, -c}, {0, c, -s}};
+    memcpy(r, m, sizeof m);
+    memcpy(dr, dm, sizeof dm);
+}
+
+static void rot_y(double a, double r[3][3], double dr[3][3])
+{
+    const double s = sin(a), c = cos(a);
+    const double m[3][3] = {{c, 0, s}, {0, 1, 0}, {-s, 0, c}};
+    const double dm[3][3] = {{-s, 0, c}, {0, 0, 0}, {-c, 0, -s}};
+    memcpy(r, m, sizeof m);
+    memcpy(dr, dm, sizeof dm);
+}
+
+static void rot_z(double a, double r[3][3], double dr[3][3])
+{
+    const double s = sin(a), c = cos(a);
+    const double m[3][3] = {{c, -s, 0}, {s, c, 0}, {0, 0, 1}};
+    const double dm[3][3] = {{-s, -c, 0}, {c, -s, 0}, {0, 0, 0}};
+    memcpy(r, m, sizeof m);
+    memcpy(dr, dm, sizeof dm);
+}
+
+/* out = x·y·z (3×3) */
+static void mul3(const double x[3][3], const double y[3][3], const double z[3][3], double out[3][3])
+{
+    double xy[3][3];
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            xy[i][j] = x[i][0] * y[0][j] + x[i][1] * y[1][j] + x[i][2] * y[2][j];
+        }
+    }
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            out[i][j] = xy[i][0] * z[0][j] + xy[i][1] * z[1][j] + xy[i][2] * z[2][j];
+        }
+    }
+}
+
+/*
+ * Derivative f(x, ω, f_b) of the 9-state and its Jacobians jx[9·9], ju[9·6]
+ * (row-major) at that point. C_b^n = Rz(ψ)Ry(θ)Rx(φ), so ∂C/∂φ = Rz Ry Rx',
+ * ∂C/∂θ = Rz Ry' Rx, ∂C/∂ψ = Rz' Ry Rx (same product as ins_dcm_from_euler).
+ */
+static void deriv_jac(const double x[9], const double w[3], const double fb[3], const double g[3],
+                      double dx[9], double jx[81], double ju[54])
+{
+    double rx[3][3], drx[3][3], ry[3][3], dry[3][3], rz[3][3], drz[3][3];
+    rot_x(x[6], rx, drx);
+    rot_y(x[7], ry, dry);
+    rot_z(x[8], rz, drz);
+    double c[3][3], dc[3][3][3];
+    ins_dcm_from_euler(x + 6, c);
+    mul3(rz, ry, drx, dc[0]);
+    mul3(rz, dry, rx, dc[1]);
+    mul3(drz, ry, rx, dc[2]);
+    const double sf = sin(x[6]), cf = cos(x[6]), st = sin(x[7]), ct = cos(x[7]);
+    const double tt = st / ct;
+    const double p = w[0], q = w[1], r = w[2];
+    const double qr = q * sf + r * cf;  /* q sinφ + r cosφ */
+    const double qrd = q * cf - r * sf; /* its derivative by φ */
+    memset(jx, 0, 81 * sizeof *jx);
+    memset(ju, 0, 54 * sizeof *ju);
+    for (int i = 0; i < 3; ++i) {
+        dx[i] = x[3 + i];
+        dx[3 + i] = c[i][0] * fb[0] + c[i][1] * fb[1] + c[i][2] * fb[2] + g[i];
+        jx[9 * i + 3 + i] = 1.0;
+        for (int a = 0; a < 3; ++a) {
+            jx[9 * (3 + i) + 6 + a] =
+                dc[a][i][0] * fb[0] + dc[a][i][1] * fb[1] + dc[a][i][2] * fb[2];
+            ju[6 * (3 + i) + 3 + a] = c[i][a];
+        }
+    }
+    dx[6] = p + qr * tt;
+    dx[7] = q * cf - r * sf;
+    dx[8] = qr / ct;
+    jx[9 * 6 + 6] = qrd * tt;
+    jx[9 * 6 + 7] = qr / (ct * ct);
+    jx[9 * 7 + 6] = -q * sf - r * cf;
+    jx[9 * 8 + 6] = qrd / ct;
+    jx[9 * 8 + 7] = qr * st / (ct * ct);
+    const double e[3][3] = {{1, sf * tt, cf * tt}, {0, cf, -sf}, {0, sf / ct, cf / ct}};
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            ju[6 * (6 + i) + j] = e[i][j];
+        }
+    }
+}
+
+/* ---- one RK4 step and its tangent ---- */
+
+/* t_out[9·NT] = jx·t_x + ju·t_u (t_x: 9×NT, t_u: 6×NT) */
+static void tangent_stage(const double jx[81], const double ju[54], const double *t_x,
+                          const double *t_u, double *t_out)
+{
+    for (int i = 0; i < NX; ++i) {
+        for (int c = 0; c < NT; ++c) {
+            double s = 0.0;
+            for (int k = 0; k < NX; ++k) {
+                s += jx[9 * i + k] * t_x[NT * k + c];
+            }
+            for (int k = 0; k < NU; ++k) {
+                s += ju[6 * i + k] * t_u[NT * k + c];
+            }
+            t_out[NT * i + c] = s;
+        }
+    }
+}
+
+/*
+ * The step k → k+1 of ins_strapdown.c's rk4_step (same stages: inputs u0 at
+ * t_k, their mean at the midpoint stages, u1 at t_k + h), differentiated:
+ * returns the 9×NT Jacobian jac = ∂x_{k+1}/∂(x_k, u_k, u_{k+1}).
+ */
+static void step_jacobian(const ins_strapdown_cfg *cfg, const double x[9], const double *u0,
+                          const double *u1, double *jac)
+{
+    const double h = cfg->dt_s;
+    double um[6], uin[3][6];
+    for (int i = 0; i < 6; ++i) {
+        um[i] = 0.5 * (u0[i] + u1[i]);
+    }
+    memcpy(uin[0], u0, sizeof uin[0]);
+    memcpy(uin[1], um, sizeof uin[1]);
+    memcpy(uin[2], u1, sizeof uin[2]);
+    /* tangent seeds: X0 = [I 0 0], input tangents per stage */
+    double tx0[NX * NT] = {0}, tu[3][NU * NT] = {{0}};
+    for (int i = 0; i < NX; ++i) {
+        tx0[NT * i + i] = 1.0;
+    }
+    for (int i = 0; i < NU; ++i) {
+        tu[0][NT * i + NX + i] = 1.0;
+        tu[1][NT * i + NX + i] = 0.5;
+        tu[1][NT * i + NX + NU + i] = 0.5;
+        tu[2][NT * i + NX + NU + i] = 1.0;
+    }
+    static const double stage_h[4] = {0.0, 0.5, 0.5, 1.0}; /* offset of stage s from x_k */
+    static const int stage_u[4] = {0, 1, 1, 2};
+    static const double stage_w[4] = {1.0, 2.0, 2.0, 1.0};
+    double xs[9], dx[9], kprev[9] = {0}, tk[NX * NT] = {0}, ts[NX * NT];
+    double jx[81], ju[54];
+    for (int i = 0; i < NX * NT; ++i) {
+        jac[i] = tx0[i];
+    }
+    for (int s = 0; s < 4; ++s) {
+        for (int i = 0; i < NX; ++i) {
+            xs[i] = x[i] + stage_h[s] * h * kprev[i];
+        }
+        for (int i = 0; i < NX * NT; ++i) {
+            ts[i] = tx0[i] + stage_h[s] * h * tk[i];
+        }
+        deriv_jac(xs, uin[stage_u[s]], uin[stage_u[s]] + 3, cfg->g_n_mps2, dx, jx, ju);
+        tangent_stage(jx, ju, ts, tu[stage_u[s]], tk);
+        memcpy(kprev, dx, sizeof kprev);
+        for (int i = 0; i < NX * NT; ++i) {
+            jac[i] += h / 6.0 * stage_w[s] * tk[i];
+        }
+    }
+}
+
+/* ---- small dense algebra ---- */
+
+/* c[r×q] = a[r×p]·b[p×q] */
+static void matmul(const double *a, const double *b, double *c, int r, int p, int q)
+{
+    for (int i = 0; i < r; ++i) {
+        for (int j = 0; j < q; ++j) {
+            double s = 0.0;
+            for (int k = 0; k < p; ++k) {
+                s += a[p * i + k] * b[q * k + j];
+            }
+            c[q * i + j] = s;
+        }
+    }
+}
+
+/* inv = a⁻¹ (9×9) by Gauss–Jordan with partial pivoting; 0 when singular. */
+static int invert9(const double a[81], double inv[81])
+{
+    double m[9][18];
+    for (int i = 0; i < 9; ++i) {
+        for (int j = 0; j < 9; ++j) {
+            m[i][j] = a[9 * i + j];
+            m[i][9 + j] = (i == j) ? 1.0 : 0.0;
+        }
+    }
+    for (int c = 0; c < 9; ++c) {
+        int piv = c;
+        for (int i = c + 1; i < 9; ++i) {
+            if (fabs(m[i][c]) > fabs(m[piv][c])) {
+                piv = i;
+            }
+        }
+        if (!(fabs(m[piv][c]) > 0.0)) {
+            return 0;
+        }
+        if (piv != c) {
+            for (int j = 0; j < 18; ++j) {
+                const double t = m[c][j];
+                m[c][j] = m[piv][j];
+                m[piv][j] = t;
+            }
+        }
+        const double d = 1.0 / m[c][c];
+        for (int j = 0; j < 18; ++j) {
+            m[c][j] *= d;
+        }
+        for (int i = 0; i < 9; ++i) {
+            if (i != c && m[i][c] != 0.0) {
+                const double fct = m[i][c];
+                for (int j = 0; j < 18; ++j) {
+                    m[i][j] -= fct * m[c][j];
+                }
+            }
+        }
+    }
+    for (int i = 0; i < 9; ++i) {
+        memcpy(inv + 9 * i, &m[i][9], 9 * sizeof *inv);
+    }
+    return 1;
+}
+
+/* ---- the model ---- */
+
+void ins_linear_free(ins_linear *lin)
+{
+    if (lin == NULL) {
+        return;
+    }
+    free(lin->nom);
+    free(lin->a);
+    free(lin->b0);
+    free(lin->b1);
+    free(lin->phi);
+    free(lin->d);
+    free(lin->f);
+    free(lin);
+}
+
+static ins_linear *linear_alloc(size_t n)
+{
+    ins_linear *lin = calloc(1, sizeof *lin);
+    if (lin == NULL || n > SIZE_MAX / (81 * sizeof(double))) {
+        free(lin);
+        return NULL;
+    }
+    lin->n = n;
+    lin->nom = malloc(n * sizeof *lin->nom);
+    lin->a = malloc(n * 81 * sizeof(double));
+    lin->b0 = malloc(n * 54 * sizeof(double));
+    lin->b1 = malloc(n * 54 * sizeof(double));
+    lin->phi = malloc(n * 81 * sizeof(double));
+    lin->d = calloc(n * 54, sizeof(double));
+    lin->f = calloc(n * 54, sizeof(double));
+    if (lin->nom == NULL || lin->a == NULL || lin->b0 == NULL || lin->b1 == NULL ||
+        lin->phi == NULL || lin->d == NULL || lin->f == NULL) {
+        ins_linear_free(lin);
+        return NULL;
+    }
+    return lin;
+}
+
+/* Split the 9×NT step Jacobian into A (9×9), B0, B1 (9×6). */
+static void split_jacobian(const double *jac, double *a, double *b0, double *b1)
+{
+    for (int i = 0; i < NX; ++i) {
+        memcpy(a + 9 * i, jac + NT * i, 9 * sizeof *a);
+        memcpy(b0 + 6 * i, jac + NT * i + NX, 6 * sizeof *b0);
+        memcpy(b1 + 6 * i, jac + NT * i + NX + NU, 6 * sizeof *b1);
+    }
+}
+
+/* Φ, Ψ-scaled input factors D and F (see ins_linear_state_cov). */
+static int build_factors(ins_linear *lin)
+{
+    double psi[81] = {0}, psi_next[81], ainv[81], tmp[54];
+    for (int i = 0; i < 9; ++i) {
+        psi[10 * i] = 1.0;
+    }
+    memcpy(lin->phi, psi, sizeof psi);
+    for (size_t k = 0; k + 1 < lin->n; ++k) {
+        const double *a = lin->a + 81 * k;
+        matmul(a, lin->phi + 81 * k, lin->phi + 81 * (k + 1), 9, 9, 9);
+        if (!invert9(a, ainv)) {
+            return 0;
+        }
+        matmul(psi, ainv, psi_next, 9, 9, 9);
+        memcpy(psi, psi_next, sizeof psi);
+        /* G_k = Ψ_{k+1}B0_k adds to D_k; F_{k+1} = Ψ_{k+1}B1_k */
+        matmul(psi, lin->b0 + 54 * k, tmp, 9, 9, 6);
+        double *dk = lin->d + 54 * k, *fk1 = lin->f + 54 * (k + 1);
+        matmul(psi, lin->b1 + 54 * k, fk1, 9, 9, 6);
+        for (int i = 0; i < 54; ++i) {
+            dk[i] = lin->f[54 * k + i] + tmp[i];
+        }
+    }
+    return 1;
+}
+
+static void pack_state(const ins_nav_state *s, double x[9])
+{
+    memcpy(x, s->p_n_m, sizeof s->p_n_m);
+    memcpy(x + 3, s->v_n_mps, sizeof s->v_n_mps);
+    memcpy(x + 6, s->att_rad, sizeof s->att_rad);
+}
+
+ins_linear *ins_linear_new(const ins_strapdown_cfg *cfg, const ins_nav_state *x0, size_t n,
+                           const double *gyro_radps, const double *fsp_mps2, ins_err *err)
+{
+    if (n < 2) {
+        ins_err_set(err, "linear model needs at least 2 samples (got %zu)", n);
+        return NULL;
+    }
+    ins_linear *lin = linear_alloc(n);
+    if (lin == NULL) {
+        ins_err_set(err, "linear model of %zu samples: out of memory", n);
+        return NULL;
+    }
+    if (ins_strapdown_euler_run(cfg, x0, n, gyro_radps, fsp_mps2, lin->nom, NULL, NULL, NULL,
+                                err) != INS_OK) {
+        ins_linear_free(lin);
+        return NULL;
+    }
+    double jac[NX * NT];
+    for (size_t k = 0; k + 1 < n; ++k) {
+        double x[9], u0[6], u1[6];
+        pack_state(&lin->nom[k], x);
+        memcpy(u0, gyro_radps + 3 * k, 3 * sizeof(double));
+        memcpy(u0 + 3, fsp_mps2 + 3 * k, 3 * sizeof(double));
+        memcpy(u1, gyro_radps + 3 * (k + 1), 3 * sizeof(double));
+        memcpy(u1 + 3, fsp_mps2 + 3 * (k + 1), 3 * sizeof(double));
+        step_jacobian(cfg, x, u0, u1, jac);
+        split_jacobian(jac, lin->a + 81 * k, lin->b0 + 54 * k, lin->b1 + 54 * k);
+    }
+    if (!build_factors(lin)) {
+        ins_err_set(err, "linear model: a step Jacobian is singular");
+        ins_linear_free(lin);
+        return NULL;
+    }
+    return lin;
+}
+
+size_t ins_linear_samples(const ins_linear *lin)
+{
+    return lin->n;
+}
+
+void ins_linear_nominal(const ins_linear *lin, size_t k, ins_nav_state *x)
+{
+    *x = lin->nom[k];
+}
+
+void ins_linear_step(const ins_linear *lin, size_t k, double a[81], double b0[54], double b1[54])
+{
+    memcpy(a, lin->a + 81 * k, 81 * sizeof *a);
+    memcpy(b0, lin->b0 + 54 * k, 54 * sizeof *b0);
+    memcpy(b1, lin->b1 + 54 * k, 54 * sizeof *b1);
+}
+
+/* out[q] += Σ_i m[i·q + j]·v[i]  (out = mᵀv for an r×q matrix m) */
+static void add_mtv(const double *m, const double *v, int r, int q, double *out)
+{
+    for (int i = 0; i < r; ++i) {
+        for (int j = 0; j < q; ++j) {
+            out[j] += m[q * i + j] * v[i];
+        }
+    }
+}
+
+void ins_linear_adjoint(const ins_linear *lin, size_t k_out, const double h[9], double *w)
+{
+    double lam[9], next[9];
+    memcpy(lam, h, sizeof lam);
+    memset(w, 0, (k_out + 1) * NU * sizeof *w);
+    for (size_t j = k_out; j-- > 0;) {
+        add_mtv(lin->b1 + 54 * j, lam, 9, 6, w + NU * (j + 1));
+        add_mtv(lin->b0 + 54 * j, lam, 9, 6, w + NU * j);
+        memset(next, 0, sizeof next);
+        add_mtv(lin->a + 81 * j, lam, 9, 9, next);
+        memcpy(lam, next, sizeof lam);
+    }
+}
+
+/* ---- covariance over time ---- */
+
+/* Running sums of ins_linear_state_cov for one input column. */
+typedef struct cov_sums {
+    double qd[81]; /* Σ_{i,j<K} d_i d_jᵀ r(i−j) */
+    double sd[9];  /* Σ_{j<K} d_j */
+    double td[9];  /* Σ_{j<K} ρ_j d_j */
+} cov_sums;
+
+/* column u of a 9×6 factor as a 9-vector */
+static void column(const double *m54, unsigned u, double v[9])
+{
+    for (int i = 0; i < 9; ++i) {
+        v[i] = m54[6 * i + u];
+    }
+}
+
+/* q += α(x yᵀ + y xᵀ) */
+static void add_sym(double q[81], double alpha, const double x[9], const double y[9])
+{
+    for (int i = 0; i < 9; ++i) {
+        for (int j = 0; j < 9; ++j) {
+            q[9 * i + j] += alpha * (x[i] * y[j] + y[i] * x[j]);
+        }
+    }
+}
+
+/* c = Σ_{i<K} r(K−i) d_i over the stored lags */
+static void lag_sum(const ins_linear *lin, unsigned u, const ins_lin_noise_cov *cov, size_t k,
+                    double c[9])
+{
+    memset(c, 0, 9 * sizeof *c);
+    const size_t i0 = (k >= cov->n_r) ? k - cov->n_r + 1 : 0;
+    for (size_t i = i0; i < k; ++i) {
+        const double rl = cov->r[k - i];
+        const double *d = lin->d + 54 * i + u;
+        for (int a = 0; a < 9; ++a) {
+            c[a] += rl * d[6 * a];
+        }
+    }
+}
+
+/*
+ * Lags above which the lag sums c_K of every K come from one FFT
+ * convolution per state component (O(n log n)) instead of the direct
+ * O(n·n_r) sum.
+ */
+#define LAG_FFT_MIN 64
+
+/*
+ * c[K·9 + a] = Σ_{i<K} r(K−i)·d_i[a] for every K, by zero-padded real FFTs
+ * of length 2n (no wrap-around: a linear convolution). Returns NULL when
+ * memory or a plan is short.
+ */
+static double *lag_sums_fft(const ins_linear *lin, unsigned u, const ins_lin_noise_cov *cov)
+{
+    const size_t n = lin->n, len = 2 * n, nb = n + 1;
+    double *c = malloc(n * 9 * sizeof *c);
+    double *buf = fftw_malloc(len * sizeof *buf);
+    fftw_complex *rk = fftw_malloc(nb * sizeof *rk), *dk = fftw_malloc(nb * sizeof *dk);
+    fftw_plan fwd = NULL, bwd = NULL;
+    if (c != NULL && buf != NULL && rk != NULL && dk != NULL && len <= (size_t)INT_MAX) {
+        fwd = fftw_plan_dft_r2c_1d((int)len, buf, dk, FFTW_ESTIMATE);
+        bwd = fftw_plan_dft_c2r_1d((int)len, dk, buf, FFTW_ESTIMATE);
+    }
+    int ok = fwd != NULL && bwd != NULL;
+    if (ok) {
+        memset(buf, 0, len * sizeof *buf);
+        for (size_t l = 1; l < cov->n_r; ++l) {
+            buf[l] = cov->r[l];
+        }
+        fftw_execute_dft_r2c(fwd, buf, rk);
+        for (int a = 0; a < 9; ++a) {
+            memset(buf, 0, len * sizeof *buf);
+            for (size_t i = 0; i + 1 < n; ++i) {
+                buf[i] = lin->d[54 * i + 6 * a + u];
+            }
+            fftw_execute_dft_r2c(fwd, buf, dk);
+            for (size_t k = 0; k < nb; ++k) {
+                const double re = rk[k][0] * dk[k][0] - rk[k][1] * dk[k][1];
+                const double im = rk[k][0] * dk[k][1] + rk[k][1] * dk[k][0];
+                dk[k][0] = re / (double)len;
+                dk[k][1] = im / (double)len;
+            }
+            fftw_execute_dft_c2r(bwd, dk, buf);
+            for (size_t k = 0; k < n; ++k) {
+                c[9 * k + (size_t)a] = buf[k];
+            }
+        }
+    }
+    if (fwd != NULL) {
+        fftw_destroy_plan(fwd);
+    }
+    if (bwd != NULL) {
+        fftw_destroy_plan(bwd);
+    }
+    fftw_free(buf);
+    fftw_free(rk);
+    fftw_free(dk);
+    if (!ok) {
+        free(c);
+        return NULL;
+    }
+    return c;
+}
+
+/* z covariance at K (Ψ coordinates) into zc, from the sums before K and f_K. */
+static void z_cov(const cov_sums *s, const ins_lin_noise_cov *cov, const double c[9],
+                  const double f[9], double rho_k, double zc[81])
+{
+    double sk[9], tk[9];
+    memcpy(zc, s->qd, 81 * sizeof *zc);
+    add_sym(zc, 1.0, c, f);
+    add_sym(zc, 0.5 * cov->r[0], f, f);
+    for (int i = 0; i < 9; ++i) {
+        sk[i] = s->sd[i] + f[i];
+        tk[i] = s->td[i] + rho_k * f[i];
+    }
+    if (cov->n_pre > 0) {
+        const double np = (double)cov->n_pre;
+        add_sym(zc, -1.0 / np, sk, tk);
+        add_sym(zc, 0.5 * cov->pi / (np * np), sk, sk);
+    }
+}
+
+/* p = Φ zc Φᵀ */
+static void congruence(const double phi[81], const double zc[81], double p[81])
+{
+    double t[81], phit[81];
+    for (int i = 0; i < 9; ++i) {
+        for (int j = 0; j < 9; ++j) {
+            phit[9 * i + j] = phi[9 * j + i];
+        }
+    }
+    matmul(phi, zc, t, 9, 9, 9);
+    matmul(t, phit, p, 9, 9, 9);
+}
+
+ins_status ins_linear_state_cov(const ins_linear *lin, unsigned u, const ins_lin_noise_cov *cov,
+                                double *p, ins_err *err)
+{
+    if (u >= NU || cov->n != lin->n || cov->n_r == 0 || cov->n_r > cov->n) {
+        ins_err_set(err,
+                    "linear covariance: input column %u or noise length %zu does not fit "
+                    "(expected column < 6 and %zu samples)",
+                    u, cov->n, lin->n);
+        return INS_ERR_INPUT;
+    }
+    double *c_all = NULL;
+    if (cov->n_r > LAG_FFT_MIN) {
+        c_all = lag_sums_fft(lin, u, cov);
+        if (c_all == NULL) {
+            ins_err_set(err, "linear covariance of %zu samples: out of memory", lin->n);
+            return INS_ERR_NOMEM;
+        }
+    }
+    cov_sums s;
+    memset(&s, 0, sizeof s);
+    for (size_t k = 0; k < lin->n; ++k) {
+        double c[9], f[9], d[9], zc[81];
+        const double rho_k = cov->rho != NULL ? cov->rho[k] : 0.0;
+        if (c_all != NULL) {
+            memcpy(c, c_all + 9 * k, sizeof c);
+        } else {
+            lag_sum(lin, u, cov, k, c);
+        }
+        column(lin->f + 54 * k, u, f);
+        z_cov(&s, cov, c, f, rho_k, zc);
+        congruence(lin->phi + 81 * k, zc, p + 81 * k);
+        if (k + 1 < lin->n) {
+            column(lin->d + 54 * k, u, d);
+            add_sym(s.qd, 1.0, c, d);
+            add_sym(s.qd, 0.5 * cov->r[0], d, d);
+            for (int i = 0; i < 9; ++i) {
+                s.sd[i] += d[i];
+                s.td[i] += rho_k * d[i];
+            }
+        }
+    }
+    free(c_all);
+    return INS_OK;
+}
+
+/* ---- noise statistics ---- */
+
+void ins_lin_cov_free(ins_lin_noise_cov *cov)
+{
+    if (cov == NULL) {
+        return;
+    }
+    free(cov->r);
+    free(cov->rho);
+    cov->r = NULL;
+    cov->rho = NULL;
+}
+
+void ins_lin_cov_scale(ins_lin_noise_cov *cov, double s)
+{
+    for (size_t i = 0; i < cov->n_r; ++i) {
+        cov->r[i] *= s;
+    }
+    if (cov->rho != NULL) {
+        for (size_t i = 0; i < cov->n; ++i) {
+            cov->rho[i] *= s;
+        }
+    }
+    cov->pi *= s;
+}
+
+ins_status ins_lin_cov_white(const ins_noise_cfg *cfg, double q, ins_lin_noise_cov *cov,
+                             ins_err *err)
+{
+    double *r = malloc(sizeof *r);
+    if (r == NULL) {
+        ins_err_set(err, "white-noise statistics: out of memory");
+        return INS_ERR_NOMEM;
+    }
+    const double var = q * q * cfg->fs_hz;
+    r[0] = var;
+    *cov = (ins_lin_noise_cov){
+        cfg->nav_samples, cfg->pre_samples, 1, r, NULL, (double)cfg->pre_samples * var};
+    return INS_OK;
+}
+
+ins_status ins_lin_cov_turn_on(const ins_noise_cfg *cfg, double b, ins_lin_noise_cov *cov,
+                               ins_err *err)
+{
+    const size_t n = cfg->nav_samples, np = cfg->pre_samples;
+    double *r = malloc(n * sizeof *r), *rho = malloc(n * sizeof *rho);
+    if (r == NULL || rho == NULL) {
+        free(r);
+        free(rho);
+        ins_err_set(err, "turn-on bias statistics: out of memory");
+        return INS_ERR_NOMEM;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        r[i] = b * b;
+        rho[i] = (double)np * b * b;
+    }
+    *cov = (ins_lin_noise_cov){n, np, n, r, rho, (double)np * (double)np * b * b};
+    return INS_OK;
+}
+
+ins_status ins_lin_cov_quant(const ins_noise_cfg *cfg, double qn, ins_lin_noise_cov *cov,
+                             ins_err *err)
+{
+    const size_t n = cfg->nav_samples, np = cfg->pre_samples;
+    const size_t n_r = n < 2 ? n : 2;
+    double *r = malloc(n_r * sizeof *r), *rho = calloc(n, sizeof *rho);
+    if (r == NULL || rho == NULL) {
+        free(r);
+        free(rho);
+        ins_err_set(err, "quantization statistics: out of memory");
+        return INS_ERR_NOMEM;
+    }
+    const double v = qn * qn * cfg->fs_hz * cfg->fs_hz;
+    r[0] = 2.0 * v;
+    if (n_r > 1) {
+        r[1] = -v;
+    }
+    if (np > 0) {
+        rho[0] = -v;
+    }
+    *cov = (ins_lin_noise_cov){n, np, n_r, r, rho, np > 0 ? 2.0 * v : 0.0};
+    return INS_OK;
+}
+
+/* r[0..M) of the 1/f record: one c2r of X_k = v_k/2 (interior), v_{M/2} (Nyquist). */
+static ins_status pink_autocov(const ins_noise_cfg *cfg, double b, double *r, ins_err *err)
+{
+    const size_t m = cfg->record_samples;
+    fftw_complex *x = fftw_malloc((m / 2 + 1) * sizeof *x);
+    if (x == NULL) {
+        ins_err_set(err, "1/f statistics of %zu samples: out of memory", m);
+        return INS_ERR_NOMEM;
+    }
+    fftw_plan plan = fftw_plan_dft_c2r_1d((int)m, x, r, FFTW_ESTIMATE);
+    if (plan == NULL) {
+        fftw_free(x);
+        ins_err_set(err, "1/f statistics: no FFT plan for %zu samples", m);
+        return INS_ERR_NOMEM;
+    }
+    x[0][0] = x[0][1] = 0.0;
+    for (size_t k = 1; k <= m / 2; ++k) {
+        const int nyquist = (m % 2 == 0 && k == m / 2);
+        const double v = ins_noise_pink_bin_variance(cfg, b, k);
+        x[k][0] = nyquist ? v : 0.5 * v;
+        x[k][1] = 0.0;
+    }
+    fftw_execute(plan);
+    fftw_destroy_plan(plan);
+    fftw_free(x);
+    return INS_OK;
+}
+
+/* rho_j = Σ_{ℓ=j+1}^{j+n_pre} r(ℓ), π = n_pre r0 + 2Σ_{ℓ=1}^{n_pre−1}(n_pre−ℓ) r(ℓ). */
+static void pre_sums(const double *r, size_t n_pre, size_t n, double *rho, double *pi)
+{
+    double acc = 0.0;
+    for (size_t l = 1; l <= n_pre; ++l) {
+        acc += r[l];
+    }
+    for (size_t j = 0; j < n; ++j) {
+        rho[j] = acc;
+        acc += r[j + n_pre + 1] - r[j + 1];
+    }
+    double p = (double)n_pre * r[0];
+    for (size_t l = 1; l < n_pre; ++l) {
+        p += 2.0 * (double)(n_pre - l) * r[l];
+    }
+    *pi = p;
+}
+
+ins_status ins_lin_cov_pink(const ins_noise_cfg *cfg, double b, ins_lin_noise_cov *cov,
+                            ins_err *err)
+{
+    const size_t m = cfg->record_samples, n = cfg->nav_samples, np = cfg->pre_samples;
+    if (m > (size_t)INT_MAX || np + n > m) {
+        ins_err_set(err, "1/f statistics: record of %zu samples does not fit an FFT or the window",
+                    m);
+        return INS_ERR_INPUT;
+    }
+    /* + 1: pre_sums reads r[n + n_pre] (circular: r[M] = r[0]) */
+    double *full = fftw_malloc((m + 1) * sizeof *full);
+    double *rho = malloc(n * sizeof *rho);
+    double *r = malloc(n * sizeof *r);
+    ins_status st = (full == NULL || rho == NULL || r == NULL) ? INS_ERR_NOMEM : INS_OK;
+    if (st != INS_OK) {
+        ins_err_set(err, "1/f statistics of %zu samples: out of memory", m);
+    } else {
+        st = pink_autocov(cfg, b, full, err);
+    }
+    if (st == INS_OK) {
+        full[m] = full[0];
+        memcpy(r, full, n * sizeof *r);
+        double pi = 0.0;
+        pre_sums(full, np, n, rho, &pi);
+        *cov = (ins_lin_noise_cov){n, np, n, r, rho, pi};
+        r = NULL;
+        rho = NULL;
+    }
+    fftw_free(full);
+    free(rho);
+    free(r);
+    return st;
+}
+
+/* ---- variance of given weights ---- */
+
+double ins_linear_var_white_weights(const double *w, size_t len, size_t stride, double var_sample,
+                                    size_t n_pre)
+{
+    double ss = 0.0, s = 0.0;
+    for (size_t j = 0; j < len; ++j) {
+        ss += w[j * stride] * w[j * stride];
+        s += w[j * stride];
+    }
+    double v = ss * var_sample;
+    if (n_pre > 0) {
+        v += s * s * var_sample / (double)n_pre;
+    }
+    return v;
+}
+
+double ins_linear_var_pink_spectral(const ins_noise_cfg *cfg, double b, const double *w, size_t len,
+                                    size_t stride)
+{
+    const size_t m = cfg->record_samples, np = cfg->pre_samples;
+    if (m > (size_t)INT_MAX || np + len > m) {
+        return NAN;
+    }
+    double *rec = fftw_malloc(m * sizeof *rec);
+    fftw_complex *spec = fftw_malloc((m / 2 + 1) * sizeof *spec);
+    fftw_plan plan = NULL;
+    if (rec != NULL && spec != NULL) {
+        plan = fftw_plan_dft_r2c_1d((int)m, rec, spec, FFTW_ESTIMATE);
+    }
+    double var = NAN;
+    if (plan != NULL) {
+        memset(rec, 0, m * sizeof *rec);
+        double s = 0.0;
+        for (size_t j = 0; j < len; ++j) {
+            rec[np + j] = w[j * stride];
+            s += w[j * stride];
+        }
+        for (size_t i = 0; i < np; ++i) {
+            rec[i] = -s / (double)np;
+        }
+        fftw_execute(plan);
+        var = 0.0;
+        for (size_t k = 1; k <= m / 2; ++k) {
+            const double p2 = spec[k][0] * spec[k][0] + spec[k][1] * spec[k][1];
+            var += ins_noise_pink_bin_variance(cfg, b, k) * p2;
+        }
+        fftw_destroy_plan(plan);
+    }
+    fftw_free(rec);
+    fftw_free(spec);
+    return var;
+}

@@ -1,0 +1,190 @@
+/*
+ * ins_linear.h - exact linear error prediction for the Euler strap-down
+ * mechanism (DESIGN.md "Exact linear prediction"; derivation in
+ * ins/LINEAR.md).
+ *
+ * The model is the tangent-linear model of the actual discrete mechanism
+ * (ins_strapdown.h: RK4 per sample interval with linearly interpolated
+ * inputs), linearised about the noise-free run of the trajectory's own IMU
+ * samples. One RK4 step k → k+1 linearises to
+ *
+ *     δx_{k+1} = A_k δx_k + B0_k δu_k + B1_k δu_{k+1}
+ *
+ * with δx = [δp_n (m), δv_n (m/s), δ(φ,θ,ψ) (rad)] (INS_LIN_NX = 9) and
+ * δu = [δω_b x,y,z (rad/s), δf_b x,y,z (m/s²)] (INS_LIN_NU = 6, the input
+ * columns INS_LIN_GYRO_X .. INS_LIN_ACCEL_Z). The Jacobians are analytic
+ * (∂C_b^n/∂angles, ∂(Euler rates)/∂angles, C_b^n, the Euler rate matrix)
+ * chained through the four stages, so the model agrees with the mechanism
+ * to second order in the noise: the Monte Carlo must match it within its
+ * statistical error.
+ *
+ * A noise sequence enters one input column. Its statistics over the
+ * navigation window, including the pre-period mean subtraction of
+ * ins_noise.h, are given by an ins_lin_noise_cov (raw-record covariance at
+ * each lag, and its sums over the pre-period); ins_lin_cov_white and
+ * ins_lin_cov_pink fill it for the two seed sources, any other stationary
+ * source with a pre-period subtraction can be described the same way.
+ */
+#ifndef INS_LINEAR_H
+#define INS_LINEAR_H
+
+#include <stddef.h>
+
+#include "ins_noise.h"
+#include "ins_status.h"
+#include "ins_strapdown.h"
+
+enum { INS_LIN_NX = 9, INS_LIN_NU = 6 };
+
+/* Input columns of δu. */
+enum {
+    INS_LIN_GYRO_X = 0,
+    INS_LIN_GYRO_Y,
+    INS_LIN_GYRO_Z,
+    INS_LIN_ACCEL_X,
+    INS_LIN_ACCEL_Y,
+    INS_LIN_ACCEL_Z
+};
+
+/*
+ * Second-order statistics of one noise sequence u_j = x_{n_pre+j} − m
+ * (j = 0..n−1) where x is a stationary raw record and m the mean of its
+ * first n_pre samples (m = 0 when n_pre = 0):
+ *   r[ℓ]   = Cov(x_a, x_{a+ℓ}) for ℓ = 0..n_r−1 (n_r <= n; lags >= n_r are 0),
+ *   rho[j] = Σ_{i<n_pre} Cov(x_{n_pre+j}, x_i), j = 0..n−1 (NULL = all 0),
+ *   pi     = Σ_{i,i'<n_pre} Cov(x_i, x_i'),
+ * so Cov(u_i, u_j) = r[|i−j|] − (rho[i] + rho[j])/n_pre + pi/n_pre².
+ * Owned arrays; free with ins_lin_cov_free.
+ */
+typedef struct ins_lin_noise_cov {
+    size_t n;     /* navigation samples */
+    size_t n_pre; /* pre-period samples, 0 = no subtraction */
+    size_t n_r;   /* lags stored in r */
+    double *r;    /* [n_r] (unit²) */
+    double *rho;  /* [n] or NULL (unit²) */
+    double pi;    /* (unit²) */
+} ins_lin_noise_cov;
+
+/*
+ * ins_lin_cov_white - white noise of density q (unit/√Hz) as ins_noise.h
+ * draws it: per-sample variance q²·fs, an independent pre-period mean of
+ * variance q²·fs/n_pre (r = [q²fs], rho = 0, pi = n_pre·q²·fs).
+ * Returns INS_OK or INS_ERR_NOMEM; cov is untouched on failure.
+ */
+ins_status ins_lin_cov_white(const ins_noise_cfg *cfg, double q, ins_lin_noise_cov *cov,
+                             ins_err *err);
+
+/*
+ * ins_lin_cov_pink - FFT-shaped 1/f noise of PSD coefficient b
+ * (ins_noise_pink_record): the record is circularly stationary with
+ *   r[ℓ] = Σ_{k=1}^{M/2} v_k·cos(2πkℓ/M),  v_k = ins_noise_pink_bin_variance,
+ * computed by one inverse real FFT of the bin variances (O(M log M));
+ * rho and pi from prefix sums of r (NOISE.md, LINEAR.md).
+ * Returns INS_OK, INS_ERR_NOMEM, or INS_ERR_INPUT (record too long for FFTW).
+ * Notes: makes an FFTW plan; FFTW's planner is not thread-safe.
+ */
+ins_status ins_lin_cov_pink(const ins_noise_cfg *cfg, double b, ins_lin_noise_cov *cov,
+                            ins_err *err);
+
+/*
+ * ins_lin_cov_turn_on - a constant bias b·z, z ~ N(0,1) (ins_noise_add_turn_on):
+ * every record sample has covariance b² with every other (r[ℓ] = b² for all
+ * lags, rho = n_pre·b², pi = n_pre²·b²), so with n_pre > 0 the subtraction
+ * removes it exactly (Cov(u_i,u_j) = 0). Returns INS_OK or INS_ERR_NOMEM.
+ */
+ins_status ins_lin_cov_turn_on(const ins_noise_cfg *cfg, double b, ins_lin_noise_cov *cov,
+                               ins_err *err);
+
+/*
+ * ins_lin_cov_quant - quantization noise of coefficient qn
+ * (ins_noise_add_quant): x_j = (e_{j+1} − e_j)·fs with e white of σ qn, an
+ * MA(1) sequence: r[0] = 2qn²fs², r[1] = −qn²fs²; rho[0] = −qn²fs² (the
+ * last pre-period sample shares e_{n_pre} with the first window sample),
+ * pi = 2qn²fs² (the pre-period sum telescopes to (e_{n_pre} − e_0)·fs).
+ * Returns INS_OK or INS_ERR_NOMEM.
+ */
+ins_status ins_lin_cov_quant(const ins_noise_cfg *cfg, double qn, ins_lin_noise_cov *cov,
+                             ins_err *err);
+
+/* ins_lin_cov_scale - multiply every entry by s (a change of level: s = ratio²). */
+void ins_lin_cov_scale(ins_lin_noise_cov *cov, double s);
+
+/* ins_lin_cov_free - release the arrays; NULL and a zeroed struct are fine. */
+void ins_lin_cov_free(ins_lin_noise_cov *cov);
+
+/* Tangent-linear model along one trajectory (opaque, immutable once made). */
+typedef struct ins_linear ins_linear;
+
+/*
+ * ins_linear_new - linearise the mechanism about its noise-free run.
+ * Given: cfg, x0 (true initial state), n >= 2 samples of gyro_radps[3n]
+ * (ω_b) and fsp_mps2[3n] (f_b), as ins_strapdown_euler_run takes them.
+ * Returned: the model (free with ins_linear_free), or NULL with a message
+ * (INS_ERR_NUMERIC of the nominal run, e.g. the Euler singularity, or out
+ * of memory). Cost: O(n) 9×21 matrix products; memory ≈ 3 kB per sample.
+ */
+ins_linear *ins_linear_new(const ins_strapdown_cfg *cfg, const ins_nav_state *x0, size_t n,
+                           const double *gyro_radps, const double *fsp_mps2, ins_err *err);
+
+/* ins_linear_free - release; _free(NULL) does nothing. */
+void ins_linear_free(ins_linear *lin);
+
+/* ins_linear_samples - n of ins_linear_new. */
+size_t ins_linear_samples(const ins_linear *lin);
+
+/*
+ * ins_linear_nominal - the noise-free state at sample k (< n) the model is
+ * linearised about.
+ */
+void ins_linear_nominal(const ins_linear *lin, size_t k, ins_nav_state *x);
+
+/*
+ * ins_linear_step - Jacobians of step k → k+1 (k < n−1), row-major:
+ * a[9·9] = ∂x_{k+1}/∂x_k, b0[9·6] = ∂x_{k+1}/∂u_k, b1[9·6] = ∂x_{k+1}/∂u_{k+1}.
+ */
+void ins_linear_step(const ins_linear *lin, size_t k, double a[81], double b0[54], double b1[54]);
+
+/*
+ * ins_linear_adjoint - the weights of the scalar output y = h·δx_K on every
+ * input sample, by one backward (adjoint) pass: λ_K = h,
+ * w_{j+1} += B1_jᵀλ_{j+1}, w_j += B0_jᵀλ_{j+1}, λ_j = A_jᵀλ_{j+1}.
+ * Given: k_out = K < n, h[9]. Returned: w[(K+1)·6], w[j·6 + u] = ∂y/∂u_j
+ * (unit of y per unit of input column u). Cost O(K).
+ */
+void ins_linear_adjoint(const ins_linear *lin, size_t k_out, const double h[9], double *w);
+
+/*
+ * ins_linear_state_cov - covariance of δx_K (9×9, row-major) at every sample
+ * K = 0..n−1 for one noise sequence with statistics cov on input column u.
+ * Method (LINEAR.md): with Φ_K = ∂x_K/∂x_0 and Ψ_j = Φ_j⁻¹ the weights are
+ * rank 9, ∂δx_K/∂u_j = Φ_K·D_j (j < K), Φ_K·F_K (j = K), with D_j, F_j
+ * independent of K, so running sums give every K in one forward pass.
+ * Cost O(n) for short lag ranges (white, quantization); for long ones
+ * (1/f, turn-on bias: n_r = n) the lag sums come from 9 FFT convolutions of
+ * length 2n, O(n log n) (makes FFTW plans: not thread-safe).
+ * Returned: p[K·81 + 9·i + j]. Returns INS_OK, or INS_ERR_INPUT when
+ * cov->n differs from n or u is out of range.
+ */
+ins_status ins_linear_state_cov(const ins_linear *lin, unsigned u, const ins_lin_noise_cov *cov,
+                                double *p, ins_err *err);
+
+/*
+ * ins_linear_var_white_weights - Σ_j w_j²·σ² + (Σ_j w_j)²·σ²/n_pre for
+ * weights w[j·stride], j = 0..len−1 (white noise with the pre-period mean
+ * of ins_noise_add_white; σ² = q²·fs per sample). n_pre = 0: no mean.
+ */
+double ins_linear_var_white_weights(const double *w, size_t len, size_t stride, double var_sample,
+                                    size_t n_pre);
+
+/*
+ * ins_linear_var_pink_spectral - variance of Σ_j w_j·u_j for FFT-shaped 1/f
+ * noise of coefficient b (ins_noise_add_pink), from the record's spectrum:
+ * full-record weights (w_j at record index n_pre+j, −Σw/n_pre on each
+ * pre-period sample), W = their DFT, Var = Σ_{k=1}^{M/2} v_k·|W_k|²
+ * (DESIGN.md). Cost O(M log M) per call; makes an FFTW plan (not
+ * thread-safe). Returns NaN when memory is short.
+ */
+double ins_linear_var_pink_spectral(const ins_noise_cfg *cfg, double b, const double *w, size_t len,
+                                    size_t stride);
+
+#endif

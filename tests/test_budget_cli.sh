@@ -1,0 +1,103 @@
+#!/bin/sh
+# End-to-end test of strapsim budget, predict and tradeoff, and of the exact
+# linear columns that run adds to error_vs_time.csv.
+#   sh tests/test_budget_cli.sh STRAPSIM_EXE SOURCE_ROOT
+# Prints "ok NAME" / "FAIL NAME: why" per case and "N passed, M failed".
+exe=$1
+root=$(cd "$2" && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+check() { # NAME CONDITION-COMMAND...
+  name=$1
+  shift
+  if "$@"; then ok "$name"; else bad "$name" "$*"; fi
+}
+scene="$root/scenarios/aggressive_in_lane_stop.yaml"
+
+# predict: every scene of the library prints a budget with an "all" row.
+for s in "$root"/scenarios/*.yaml; do
+  n=$(basename "$s")
+  "$exe" predict "$s" >"$tmp/p.out" 2>"$tmp/p.err"
+  rc=$?
+  # a scene the exact prediction cannot cover (not the Euler mechanism) must say why
+  if [ $rc -eq 0 ]; then
+    check "predict $n all row" grep -q '^  all ' "$tmp/p.out"
+  else
+    check "predict $n explains exit $rc" grep -q 'strapsim: error:' "$tmp/p.err"
+  fi
+done
+"$exe" predict "$scene" >"$tmp/p.out" 2>&1
+check "predict default exit 0" [ $? -eq 0 ]
+check "predict 12 terms" grep -q '12 terms' "$tmp/p.out"
+"$exe" predict "$root/tests/bad/scene_negative_density.yaml" >"$tmp/pb.out" 2>"$tmp/pb.err"
+check "predict bad scene exit 2" [ $? -eq 2 ]
+check "predict bad scene names the line" grep -q 'scene_negative_density.yaml:' "$tmp/pb.err"
+
+# budget: 100 iterations per term, all three files, no temporaries.
+"$exe" budget "$scene" -o "$tmp/b" -n 100 -t 2 -q >"$tmp/b.out" 2>"$tmp/b.err"
+check "budget exit 0" [ $? -eq 0 ]
+for f in budget.csv budget_vs_time.csv convergence.csv; do
+  check "budget wrote $f" [ -s "$tmp/b/$f" ]
+done
+check "budget no temporary files" [ -z "$(ls -A "$tmp/b" | grep '^\.')" ]
+check "budget.csv 12 terms + all + header" [ "$(wc -l <"$tmp/b/budget.csv")" -eq 14 ]
+check "budget.csv all row" grep -q '^all,10,100,' "$tmp/b/budget.csv"
+check "budget_vs_time rows" [ "$(wc -l <"$tmp/b/budget_vs_time.csv")" -eq $((13 * 2001 + 1)) ]
+check "convergence rows" [ "$(wc -l <"$tmp/b/convergence.csv")" -eq $((13 * 10 + 1)) ]
+check "convergence last tenth is 100 iterations" grep -q '^all,10,1.0,100,' "$tmp/b/convergence.csv"
+check "budget stdout sorted table" grep -q 'sorted by share' "$tmp/b.out"
+# the shares of the exact variance add up to 1 (cross_share, column 48 of budget.csv)
+# (each share printed to 6 digits: the sum is 1 within 12 x 5e-7)
+sum=$(awk -F, 'NR > 1 && $1 != "all" { s += $48 } END { d = s - 1; if (d < 0) d = -d; print (d < 1e-5) }' "$tmp/b/budget.csv")
+check "budget cross shares sum to 1" [ "$sum" = "1" ]
+"$exe" budget "$root/tests/bad/scene_negative_density.yaml" -o "$tmp/bb" -n 10 -q \
+  >"$tmp/bb.out" 2>"$tmp/bb.err"
+check "budget bad scene exit 2" [ $? -eq 2 ]
+check "budget bad scene writes nothing" [ ! -e "$tmp/bb" ]
+"$exe" budget --iterations 0 >"$tmp/bu.out" 2>&1
+check "budget bad option exit 2" [ $? -eq 2 ]
+
+# a scene the Euler tangent cannot follow (a loop through 90 deg on the quaternion
+# mechanism): the budget runs without the exact column and says why
+loop="$root/scenarios/stress/loop_quaternion.yaml"
+if [ -f "$loop" ]; then
+  "$exe" budget "$loop" -o "$tmp/lq" -n 50 -t 2 -q >"$tmp/lq.out" 2>"$tmp/lq.err"
+  check "budget quaternion loop exit 0" [ $? -eq 0 ]
+  check "budget quaternion loop notes the missing prediction" grep -q 'no exact linear prediction' "$tmp/lq.err"
+fi
+
+# run: error_vs_time.csv carries the exact linear sigma, equal to predict's.
+printf 'trajectory: %s\nimu:\n  gyro: {arw_mdps_rthz: [5, 5, 5]}\noutputs: [error_vs_time]\n' \
+  "$root/trajectories/aggressive_in_lane_stop_10s.csv" >"$tmp/arw.yaml"
+"$exe" run "$tmp/arw.yaml" -o "$tmp/r" -n 50 -t 1 -q >/dev/null 2>"$tmp/r.err"
+check "run exit 0" [ $? -eq 0 ]
+check "error_vs_time lin columns" grep -q 'north_lin_sigma_m,east_lin_sigma_m,down_lin_sigma_m,along_lin_sigma_m,cross_lin_sigma_m$' "$tmp/r/error_vs_time.csv"
+lin=$(tail -1 "$tmp/r/error_vs_time.csv" | awk -F, '{ printf "%.4f", $NF }')
+"$exe" predict "$tmp/arw.yaml" >"$tmp/pa.out"
+pred=$(awk '$1 == "all" { print $6 }' "$tmp/pa.out")
+check "run lin sigma $lin = predict $pred" [ "$lin" = "$pred" ]
+
+# tradeoff: every point of the frontier is on the limit.
+"$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 10 -o "$tmp/t" \
+  >"$tmp/t.out" 2>"$tmp/t.err"
+check "tradeoff exit 0" [ $? -eq 0 ]
+check "tradeoff header" grep -q '^gyro_arw_mdps_rthz,gyro_bis_dph,cross_3sigma_m$' "$tmp/t.out"
+check "tradeoff 21 points" [ "$(wc -l <"$tmp/t.out")" -eq 22 ]
+off=$(awk -F, 'NR > 1 { d = $3 - 0.3; if (d < 0) d = -d; if (d > m) m = d } END { print (m < 1e-6) }' "$tmp/t.out")
+check "tradeoff points on the limit" [ "$off" = "1" ]
+check "tradeoff.csv written" cmp -s "$tmp/t.out" "$tmp/t/tradeoff.csv"
+"$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.01 --at-s 10 >"$tmp/ti.out" 2>"$tmp/ti.err"
+check "tradeoff infeasible exit 1" [ $? -eq 1 ]
+check "tradeoff infeasible says why" grep -q 'cannot be met' "$tmp/ti.err"
+"$exe" tradeoff "$scene" --axis sideways --sigma 3 --limit-m 0.3 --at-s 10 >/dev/null 2>&1
+check "tradeoff bad axis exit 2" [ $? -eq 2 ]
+"$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 99 -o "$tmp/tl" >/dev/null 2>&1
+check "tradeoff time beyond the trajectory exit 2" [ $? -eq 2 ]
+check "tradeoff bad input writes nothing" [ ! -e "$tmp/tl" ]
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
