@@ -1,0 +1,80 @@
+/*
+ * ins_noise_terms.c - rate random walk, turn-on bias, quantization and the
+ * temperature ramp for one sensor axis (see ins_noise_terms.h).
+ */
+#include "ins_noise_terms.h"
+
+#include <math.h>
+
+/* ins_noise_add_rrw - random-walk rate with exact pre-period offset (see .h). */
+void ins_noise_add_rrw(ins_noise_gen *gen, ins_rng *rng, double k, double *out)
+{
+    if (k == 0.0) {
+        return;
+    }
+    const ins_noise_cfg *cfg = ins_noise_gen_cfg(gen);
+    double sigma_step = k / sqrt(cfg->fs_hz);
+    double r = 0.0;
+    if (cfg->pre_samples > 0) {
+        double n = (double)cfg->pre_samples;
+        double var_d = sigma_step * sigma_step * (n - 1.0) * (2.0 * n - 1.0) / (6.0 * n);
+        r = sqrt(var_d) * ins_rng_gauss(rng);
+    }
+    for (size_t i = 0; i < cfg->nav_samples; i++) {
+        r += sigma_step * ins_rng_gauss(rng);
+        out[i] += r;
+    }
+}
+
+/* ins_noise_add_turn_on - constant bias, removed by a pre-period (see .h). */
+void ins_noise_add_turn_on(ins_noise_gen *gen, ins_rng *rng, double b, double *out)
+{
+    if (b == 0.0) {
+        return;
+    }
+    const ins_noise_cfg *cfg = ins_noise_gen_cfg(gen);
+    double bias = b * ins_rng_gauss(rng);
+    if (cfg->pre_samples > 0) {
+        return; /* bias − mean of the pre-period bias = 0 exactly */
+    }
+    for (size_t i = 0; i < cfg->nav_samples; i++) {
+        out[i] += bias;
+    }
+}
+
+/* ins_noise_add_quant - differenced white angle error (see .h). */
+void ins_noise_add_quant(ins_noise_gen *gen, ins_rng *rng, double qn, double *out)
+{
+    if (qn == 0.0) {
+        return;
+    }
+    const ins_noise_cfg *cfg = ins_noise_gen_cfg(gen);
+    double fs = cfg->fs_hz;
+    double mean = 0.0;
+    double e_prev;
+    if (cfg->pre_samples > 0) {
+        double e0 = qn * ins_rng_gauss(rng);
+        e_prev = qn * ins_rng_gauss(rng); /* e_{n_pre} */
+        mean = (e_prev - e0) * fs / (double)cfg->pre_samples;
+    } else {
+        e_prev = qn * ins_rng_gauss(rng); /* e_0 */
+    }
+    for (size_t i = 0; i < cfg->nav_samples; i++) {
+        double e = qn * ins_rng_gauss(rng);
+        out[i] += (e - e_prev) * fs - mean;
+        e_prev = e;
+    }
+}
+
+/* ins_noise_add_ramp - slope·t from the window start (see .h). */
+void ins_noise_add_ramp(ins_noise_gen *gen, ins_rng *rng, double slope, double *out)
+{
+    (void)rng;
+    if (slope == 0.0) {
+        return;
+    }
+    const ins_noise_cfg *cfg = ins_noise_gen_cfg(gen);
+    for (size_t i = 0; i < cfg->nav_samples; i++) {
+        out[i] += slope * (double)i / cfg->fs_hz;
+    }
+}

@@ -1,0 +1,60 @@
+/*
+ * ins_noise_terms.h - the wider noise library for one sensor axis: rate
+ * random walk, constant turn-on bias, quantization and the linear
+ * temperature drift (seed eqs 2.13-2.14, A.62; DESIGN.md "Physics").
+ *
+ * Each function adds its term to out[0..nav_samples) of the record geometry
+ * of gen (ins_noise.h): record index n_pre + i is navigation sample i, and
+ * the pre-period mean of the same term is subtracted (none with n_pre = 0).
+ * They draw from rng (advance it) in the order stated, allocate nothing and
+ * are safe to call on different generators from different threads. A level
+ * of 0 adds nothing and draws nothing. Derivations: ins/NOISE_TERMS.md.
+ */
+#ifndef INS_NOISE_TERMS_H
+#define INS_NOISE_TERMS_H
+
+#include "ins_noise.h"
+#include "ins_rng.h"
+
+/*
+ * ins_noise_add_rrw - rate random walk of coefficient k (unit/√s; two-sided
+ * PSD K²/(2πf)², Allan K·√(τ/3), eqs 2.13-2.14): the rate is a random walk
+ * with increments N(0, k²·τ0) per sample, starting at 0 at record index 0.
+ * With n_pre > 0 the window holds D + (walk from the end of the pre-period),
+ * where D = r[n_pre−1] − mean(r[0..n_pre)) is drawn first as one variate of
+ * variance k²τ0·(n_pre−1)(2n_pre−1)/(6 n_pre) (exact: D is independent of
+ * the later increments). Draws: [D], then nav_samples increments.
+ */
+void ins_noise_add_rrw(ins_noise_gen *gen, ins_rng *rng, double k, double *out);
+
+/*
+ * ins_noise_add_turn_on - a constant turn-on bias b·z, z ~ N(0, 1) (b in
+ * unit, 1σ over power-ups). Draws one variate always; the pre-period mean
+ * is the bias itself, so with n_pre > 0 it is removed exactly and nothing is
+ * added; with n_pre = 0 every window sample gets b·z.
+ */
+void ins_noise_add_turn_on(ins_noise_gen *gen, ins_rng *rng, double b, double *out);
+
+/*
+ * ins_noise_add_quant - quantization noise of coefficient qn (unit·s: rad
+ * for a gyro, m/s for an accelerometer; IEEE 952 "Q", Allan √3·qn/τ): the
+ * integrated signal carries a white error e_j of standard deviation qn
+ * (Gaussian stand-in for the uniform quantization error of variance
+ * Δ²/12 = qn²; the Allan deviation and PSD depend on its variance only), so
+ * the rate sample j is (e_{j+1} − e_j)·fs. The pre-period mean of those
+ * telescopes to (e_{n_pre} − e_0)·fs/n_pre. Draws: [e_0], then e_{n_pre} ..
+ * e_{n_pre+n_nav} (the other e_j do not appear).
+ */
+void ins_noise_add_quant(ins_noise_gen *gen, ins_rng *rng, double qn, double *out);
+
+/*
+ * ins_noise_add_ramp - the linear temperature drift of seed eq A.62,
+ * Ω_T(t) = k_T·ΔT·t/T_end, as slope = k_T·ΔT/T_end (unit/s) times
+ * t = i/fs since the start of the navigation window (zero offset at t = 0;
+ * the pre-period does not see it: the seed's assumption that everything
+ * before the inertial-only phase was estimated). Deterministic: draws
+ * nothing (rng may be NULL).
+ */
+void ins_noise_add_ramp(ins_noise_gen *gen, ins_rng *rng, double slope, double *out);
+
+#endif

@@ -1,0 +1,627 @@
+/*
+ * cmd_allan.c - `strapsim allan`: Allan deviation and PSD of a scene's
+ * sensor noise, or of a recorded IMU log, with the fit of Q, σ_BIS and K.
+ *
+ *   strapsim allan [SCENE] [-o DIR] [--duration-s T] [--rate-hz F] [--save-log FILE.csv]
+ *   strapsim allan --log FILE.csv [-o DIR] [--write-scene FILE.yaml]
+ *
+ * Scene mode: for every sensor axis with noise, one record of T seconds at
+ * F Hz (default 10 h at 100 Hz, as the seed's figures 2.2-2.5) of the
+ * axis's stochastic terms (white, FFT 1/f over the whole record, rate random
+ * walk, quantization; a turn-on bias is a constant and does not show; the
+ * temperature ramp is deterministic and left out), no pre-period. N
+ * redundant sensors are drawn as one at the levels /√N (the same
+ * distribution as the average of N independent ones, seed §A.6).
+ * Outputs allan.csv and psd.csv (SI units) with the theory lines of each term
+ * and the combined curve (seed eq 2.15), and prints specified against
+ * fitted values in the units of the scene keys.
+ */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ins_allan.h"
+#include "ins_noise.h"
+#include "ins_noise_terms.h"
+#include "ins_rng.h"
+#include "ins_units.h"
+#include "mc_cli.h"
+#include "mc_log.h"
+#include "mc_outfile.h"
+#include "mc_scene.h"
+
+#define ALLAN_DEFAULT_DURATION_S 36000.0
+#define ALLAN_DEFAULT_RATE_HZ 100.0
+/* Confidence level of the Allan intervals (1σ-equivalent). */
+#define ALLAN_CI_LEVEL 0.683
+/* Least number of non-overlapping clusters at the longest τ. */
+#define ALLAN_MIN_CLUSTERS 8
+#define ALLAN_MAX_POINTS 64
+/* Welch segment: the largest power of two at most this and at most n/8. */
+#define ALLAN_PSD_SEG_MAX 65536u
+/* PSD output: bins grouped geometrically, this factor wide. */
+#define ALLAN_PSD_GROUP 1.05
+
+/* The levels of one sensor axis, SI. */
+typedef struct axis_levels {
+    double q;   /* white density (unit/√Hz) */
+    double bis; /* 1/f Allan floor σ_BIS (unit) */
+    double k;   /* rate random walk (unit/√s) */
+    double qn;  /* quantization (unit·s) */
+} axis_levels;
+
+/* Units of a sensor for printing: SI -> scene key units. */
+typedef struct sensor_units {
+    const char *name;  /* "gyro" */
+    const char *si;    /* "rad/s" */
+    const char *q_key; /* "arw_mdps_rthz" */
+    double q_factor;   /* SI per key unit */
+    const char *bis_key;
+    double bis_factor;
+    const char *k_key;
+    double k_factor;
+} sensor_units;
+
+static const sensor_units units_of[2] = {
+    {"gyro", "rad/s", "arw_mdps_rthz", INS_RAD_RTS_PER_MDPS_RTHZ, "bis_dph", INS_RADPS_PER_DPH,
+     "rrw_dph_rth", INS_RADPS_PER_DPH / 60.0},
+    {"accel", "m/s^2", "vrw_ug_rthz", INS_MPS_RTS_PER_UG_RTHZ, "bis_ug", INS_MPS2_PER_UG,
+     "rrw_ug_rth", INS_MPS2_PER_UG / 60.0},
+};
+
+static const char allan_help[] =
+    "usage: strapsim allan [SCENE] [options]\n"
+    "       strapsim allan --log FILE.csv [options]\n"
+    "      Allan deviation (overlapping, octave cluster times, 68.3 % confidence\n"
+    "      intervals from the equivalent degrees of freedom) and Welch PSD (Blackman\n"
+    "      window) of every noisy sensor axis of SCENE, simulated at rest, or of a\n"
+    "      recorded log; fits Q (white), sigma_BIS (1/f floor) and K (rate random walk)\n"
+    "      and prints them beside the scene's values.\n"
+    "\n"
+    "options:\n"
+    "  -o, --output DIR        output directory (default: out/<scene or log stem>)\n"
+    "  -d, --duration-s T      simulated record length (s), default 36000 (10 h)\n"
+    "  -r, --rate-hz F         simulated sample rate (Hz), default 100\n"
+    "  -l, --log FILE.csv      analyse a recorded log (format: strapsim imu --help)\n"
+    "  -S, --save-log FILE.csv with SCENE: also save the simulated at-rest records of all six\n"
+    "                          axes as a log (10 significant digits; axes without noise are 0),\n"
+    "                          for a round trip through --log FILE.csv --write-scene\n"
+    "  -w, --write-scene FILE  with --log: write an imu: section with the fitted values\n"
+    "  -n, --non-overlapping   the non-overlapping estimator (for week-long logs)\n"
+    "  -h, --help              this text\n"
+    "\n"
+    "outputs:\n"
+    "  allan.csv  sensor, axis, tau_s, adev, its interval, edf, noise type, the theory\n"
+    "             lines (white, bis, rrw, quantization, total eq 2.15) and the fitted total\n"
+    "  psd.csv    sensor, axis, f_hz, two-sided PSD (unit^2/Hz; one-sided = 2x) and theory\n"
+    "\n"
+    "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
+
+typedef struct allan_args {
+    const char *scene_path;
+    const char *log_path;
+    const char *out_dir;
+    const char *write_scene;
+    const char *save_log; /* scene mode: the records as a log, or NULL */
+    double duration_s;
+    double rate_hz;
+    int overlapping;
+} allan_args;
+
+static int parse_allan_args(int argc, char **argv, allan_args *a)
+{
+    static const struct option opts[] = {{"output", required_argument, NULL, 'o'},
+                                         {"duration-s", required_argument, NULL, 'd'},
+                                         {"rate-hz", required_argument, NULL, 'r'},
+                                         {"log", required_argument, NULL, 'l'},
+                                         {"write-scene", required_argument, NULL, 'w'},
+                                         {"save-log", required_argument, NULL, 'S'},
+                                         {"non-overlapping", no_argument, NULL, 'n'},
+                                         {"help", no_argument, NULL, 'h'},
+                                         {NULL, 0, NULL, 0}};
+    int c;
+    opterr = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, ":o:d:r:l:w:S:nh", opts, NULL)) != -1) {
+        switch (c) {
+        case 'o':
+            a->out_dir = optarg;
+            break;
+        case 'd':
+            if (!mc_cli_parse_double(optarg, 1.0, 1e7, &a->duration_s)) {
+                return mc_cli_usage_error("allan", "--duration-s expects seconds from 1 to 1e7");
+            }
+            break;
+        case 'r':
+            if (!mc_cli_parse_double(optarg, 1.0, 1e5, &a->rate_hz)) {
+                return mc_cli_usage_error("allan", "--rate-hz expects a rate from 1 to 1e5 Hz");
+            }
+            break;
+        case 'l':
+            a->log_path = optarg;
+            break;
+        case 'w':
+            a->write_scene = optarg;
+            break;
+        case 'S':
+            a->save_log = optarg;
+            break;
+        case 'n':
+            a->overlapping = 0;
+            break;
+        case 'h':
+            fputs(allan_help, stdout);
+            return -1;
+        case ':':
+            return mc_cli_usage_error("allan", "an option is missing its value");
+        default:
+            return mc_cli_usage_error("allan", "unknown option");
+        }
+    }
+    if (optind < argc) {
+        a->scene_path = argv[optind++];
+    }
+    if (optind < argc) {
+        return mc_cli_usage_error("allan", "more than one scene given");
+    }
+    if (a->log_path != NULL && a->scene_path != NULL) {
+        return mc_cli_usage_error("allan", "give a SCENE or --log FILE, not both");
+    }
+    if (a->save_log != NULL && (a->log_path != NULL || a->save_log[0] == '\0')) {
+        return mc_cli_usage_error("allan", "--save-log FILE needs a SCENE (not --log)");
+    }
+    if (a->write_scene != NULL && a->log_path == NULL) {
+        return mc_cli_usage_error("allan", "--write-scene needs --log FILE");
+    }
+    return 0;
+}
+
+/* ---- theory (seed eqs 2.10, 2.12, 2.14, 2.15; IEEE 952 quantization) ---- */
+
+static void theory_adev(const axis_levels *lv, double tau_s, double out[5])
+{
+    out[0] = lv->q / sqrt(tau_s);
+    out[1] = lv->bis;
+    out[2] = lv->k * sqrt(tau_s / 3.0);
+    out[3] = sqrt(3.0) * lv->qn / tau_s;
+    out[4] = sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3]);
+}
+
+/* Two-sided PSDs: Q², B²/(2πf), K²/(2πf)², 4qn²fs·sin²(πf/fs); total. */
+static void theory_psd(const axis_levels *lv, double f_hz, double fs_hz, double out[5])
+{
+    double b = lv->bis / INS_BIS_FLOOR_PER_B;
+    double w = 2.0 * INS_PI * f_hz;
+    double s = sin(INS_PI * f_hz / fs_hz);
+    out[0] = lv->q * lv->q;
+    out[1] = f_hz > 0.0 ? b * b / w : 0.0;
+    out[2] = f_hz > 0.0 ? lv->k * lv->k / (w * w) : 0.0;
+    out[3] = 4.0 * lv->qn * lv->qn * fs_hz * s * s;
+    out[4] = out[0] + out[1] + out[2] + out[3];
+}
+
+/* ---- one axis: curve, fit, rows ---- */
+
+/* What an axis's analysis produced. */
+typedef struct axis_result {
+    ins_allan_point pts[ALLAN_MAX_POINTS];
+    size_t n_pts;
+    ins_allan_fit_result fit;
+    int fit_ok;
+} axis_result;
+
+static ins_status analyse_axis(const double *x, size_t n, double fs, int overlapping,
+                               axis_result *r, ins_err *err)
+{
+    size_t m[ALLAN_MAX_POINTS];
+    r->n_pts = ins_allan_octaves(n, ALLAN_MIN_CLUSTERS, m, ALLAN_MAX_POINTS);
+    if (r->n_pts < 3) {
+        ins_err_set(err, "%zu samples are too few for an Allan curve (expected at least %d)", n,
+                    4 * ALLAN_MIN_CLUSTERS);
+        return INS_ERR_INPUT;
+    }
+    ins_status st =
+        ins_allan_curve(x, n, fs, m, r->n_pts, overlapping, ALLAN_CI_LEVEL, r->pts, err);
+    if (st != INS_OK) {
+        return st;
+    }
+    ins_err fe;
+    r->fit_ok = ins_allan_fit(r->pts, r->n_pts, &r->fit, &fe) == INS_OK;
+    return INS_OK;
+}
+
+static const char *noise_name(ins_allan_noise k)
+{
+    switch (k) {
+    case INS_ALLAN_WHITE_ANGLE:
+        return "quantization";
+    case INS_ALLAN_WHITE_RATE:
+        return "white";
+    case INS_ALLAN_FLICKER:
+        return "flicker";
+    case INS_ALLAN_RANDOM_WALK:
+        return "random_walk";
+    }
+    return "?";
+}
+
+static void write_allan_rows(mc_outfile *o, int sensor, int axis, const axis_result *r,
+                             const axis_levels *spec)
+{
+    axis_levels fit = {r->fit.q, r->fit.bis, r->fit.k, 0.0};
+    for (size_t i = 0; i < r->n_pts; i++) {
+        const ins_allan_point *p = &r->pts[i];
+        double th[5], tf[5];
+        theory_adev(spec, p->tau_s, th);
+        theory_adev(&fit, p->tau_s, tf);
+        mc_outfile_printf(o, "%s,%c,%s,%.9g,%.9g,%.9g,%.9g,%.4g,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                          units_of[sensor].name, "xyz"[axis], units_of[sensor].si, p->tau_s,
+                          p->adev, p->ci_lo, p->ci_hi, p->edf, noise_name(p->noise), th[0], th[1],
+                          th[2], th[3], th[4], r->fit_ok ? tf[4] : NAN);
+    }
+}
+
+static ins_status write_psd_rows(mc_outfile *o, int sensor, int axis, const double *x, size_t n,
+                                 double fs, const axis_levels *spec, ins_err *err)
+{
+    size_t seg = 8;
+    while (seg * 2 <= ALLAN_PSD_SEG_MAX && seg * 2 <= n / 8) {
+        seg *= 2;
+    }
+    size_t n_bins = seg / 2 + 1;
+    double *psd = malloc(n_bins * sizeof *psd);
+    if (psd == NULL) {
+        ins_err_set(err, "out of memory for the PSD");
+        return INS_ERR_NOMEM;
+    }
+    ins_status st = ins_psd_welch(x, n, fs, seg, NULL, psd, err);
+    /* groups of bins [k0, k1), k1 ≈ 1.05·k0: averages of the estimate and of the theory */
+    for (size_t k0 = 1; st == INS_OK && k0 < n_bins - 1;) {
+        size_t k1 = (size_t)ceil((double)k0 * ALLAN_PSD_GROUP);
+        k1 = k1 <= k0 ? k0 + 1 : k1;
+        k1 = k1 > n_bins - 1 ? n_bins - 1 : k1;
+        double est = 0.0, f_mean = 0.0, th_sum[5] = {0};
+        for (size_t k = k0; k < k1; k++) {
+            double f = (double)k * fs / (double)seg, th[5];
+            theory_psd(spec, f, fs, th);
+            est += 0.5 * psd[k];
+            f_mean += f;
+            for (int j = 0; j < 5; j++) {
+                th_sum[j] += th[j];
+            }
+        }
+        double c = (double)(k1 - k0);
+        mc_outfile_printf(o, "%s,%c,%s,%.9g,%.9g,%zu,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                          units_of[sensor].name, "xyz"[axis], units_of[sensor].si, f_mean / c,
+                          est / c, k1 - k0, th_sum[0] / c, th_sum[1] / c, th_sum[2] / c,
+                          th_sum[3] / c, th_sum[4] / c);
+        k0 = k1;
+    }
+    free(psd);
+    return st;
+}
+
+/* ---- the record of a scene axis ---- */
+
+static void scene_levels(const mc_scene *sc, int sensor, int axis, axis_levels *lv)
+{
+    double red = sqrt((double)(sc->redundancy >= 1 ? sc->redundancy : 1));
+    if (sensor == 0) {
+        *lv = (axis_levels){sc->gyro_arw_rad_rts[axis], sc->gyro_bis_radps[axis],
+                            sc->gyro_rrw_radps_rts[axis], sc->gyro_qnt_rad[axis]};
+    } else {
+        *lv = (axis_levels){sc->accel_vrw_mps_rts[axis], sc->accel_bis_mps2[axis],
+                            sc->accel_rrw_mps2_rts[axis], sc->accel_qnt_mps[axis]};
+    }
+    lv->q /= red;
+    lv->bis /= red;
+    lv->k /= red;
+    lv->qn /= red;
+}
+
+/* The axis's record into x (gen made for the whole record, no pre-period). */
+static ins_status scene_record(ins_noise_gen *gen, uint64_t seed, int sensor, int axis,
+                               const axis_levels *lv, double *x, size_t n)
+{
+    ins_sensor s = sensor == 0 ? INS_SENSOR_GYRO : INS_SENSOR_ACCEL;
+    ins_rng rng;
+    memset(x, 0, n * sizeof *x);
+    ins_rng_init(&rng, seed, 0, ins_rng_stream_id(s, (unsigned)axis, INS_SOURCE_WHITE));
+    ins_noise_add_white(gen, &rng, lv->q, x);
+    ins_rng_init(&rng, seed, 0, ins_rng_stream_id(s, (unsigned)axis, INS_SOURCE_BIS));
+    ins_status st = ins_noise_add_pink(gen, &rng, lv->bis / INS_BIS_FLOOR_PER_B, x);
+    ins_rng_init(&rng, seed, 0, ins_rng_stream_id(s, (unsigned)axis, INS_SOURCE_RRW));
+    ins_noise_add_rrw(gen, &rng, lv->k, x);
+    ins_rng_init(&rng, seed, 0, ins_rng_stream_id(s, (unsigned)axis, INS_SOURCE_QUANT));
+    ins_noise_add_quant(gen, &rng, lv->qn, x);
+    return st;
+}
+
+/* ---- printing ---- */
+
+static void print_axis(int sensor, int axis, const axis_levels *spec, const axis_result *r)
+{
+    const sensor_units *u = &units_of[sensor];
+    const ins_allan_fit_result *f = &r->fit;
+    printf("  %-5s %c  %s %9.4g -> %9.4g +- %-9.2g  %s %9.4g -> %9.4g +- %-9.2g  %s %9.4g -> "
+           "%9.4g +- %.2g\n",
+           u->name, "xyz"[axis], u -> q_key, spec -> q / u -> q_factor, f -> q / u -> q_factor,
+           f -> q_se / u -> q_factor, u -> bis_key, spec -> bis / u -> bis_factor,
+           f -> bis / u -> bis_factor, f -> bis_se / u -> bis_factor, u -> k_key,
+           spec -> k / u -> k_factor, f -> k / u -> k_factor, f -> k_se / u -> k_factor);
+}
+
+/* ---- the two modes ---- */
+
+static const char allan_header[] =
+    "sensor,axis,unit,tau_s,adev,adev_ci_lo,adev_ci_hi,edf,noise,theory_white,theory_bis,"
+    "theory_rrw,theory_qnt,theory_total,fit_total\n";
+static const char psd_header[] = "sensor,axis,unit,f_hz,psd2_per_hz,bins,theory_white,theory_bis,"
+                                 "theory_rrw,theory_qnt,theory_total\n";
+
+/* Open allan.csv and psd.csv in dir (created). */
+static ins_status open_outputs(const char *dir, mc_outfile *oa, mc_outfile *op, ins_err *e)
+{
+    ins_status st = mc_mkdir_p(dir, e);
+    if (st == INS_OK) {
+        st = mc_outfile_open(oa, dir, "allan.csv", e);
+    }
+    if (st == INS_OK) {
+        st = mc_outfile_open(op, dir, "psd.csv", e);
+        if (st != INS_OK) {
+            mc_outfile_discard(oa);
+        }
+    }
+    if (st == INS_OK) {
+        mc_outfile_printf(oa, "%s", allan_header);
+        mc_outfile_printf(op, "%s", psd_header);
+    }
+    return st;
+}
+
+/* Close and rename both, or discard both. */
+static ins_status finish_outputs(mc_outfile *oa, mc_outfile *op, ins_status st, ins_err *e)
+{
+    if (st == INS_OK) {
+        st = mc_outfile_close(oa, e);
+    }
+    if (st == INS_OK) {
+        st = mc_outfile_close(op, e);
+    }
+    if (st == INS_OK) {
+        st = mc_outfile_commit(oa, e);
+    }
+    if (st == INS_OK) {
+        st = mc_outfile_commit(op, e);
+    }
+    mc_outfile_discard(oa);
+    mc_outfile_discard(op);
+    return st;
+}
+
+/* One analysed axis: rows into both files, a line on stdout. */
+static ins_status emit_axis(mc_outfile *oa, mc_outfile *op, int sensor, int axis, const double *x,
+                            size_t n, double fs, int overlapping, const axis_levels *spec,
+                            axis_result *r, ins_err *e)
+{
+    ins_status st = analyse_axis(x, n, fs, overlapping, r, e);
+    if (st == INS_OK) {
+        write_allan_rows(oa, sensor, axis, r, spec);
+        st = write_psd_rows(op, sensor, axis, x, n, fs, spec, e);
+    }
+    if (st == INS_OK) {
+        print_axis(sensor, axis, spec, r);
+    }
+    return st;
+}
+
+/*
+ * save_log - the six records keep[axis·n + i] (gyro x,y,z then accel x,y,z,
+ * SI) as a log of mc_log.h's format, t = i/fs, 10 significant digits (a
+ * relative rounding of 5e-11, far below every noise term the round trip
+ * recovers). Written under a temporary name; renamed only when complete.
+ */
+static ins_status save_log(const char *path, const mc_scene *sc, const double *keep, size_t n,
+                           double fs, ins_err *e)
+{
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    const char *base = slash ? slash + 1 : path;
+    if (*base == '\0') {
+        ins_err_set(e, "%s: not a file name (expected --save-log FILE.csv)", path);
+        return INS_ERR_INPUT;
+    }
+    snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - path) : 1, slash ? path : ".");
+    if (slash == path) {
+        snprintf(dir, sizeof dir, "/");
+    }
+    mc_outfile o;
+    ins_status st = mc_outfile_open(&o, dir, base, e);
+    if (st != INS_OK) {
+        return st;
+    }
+    mc_outfile_printf(&o, "# at-rest records of scene %s (strapsim allan --save-log), seed %llu\n",
+                      sc->path, (unsigned long long)sc->seed);
+    mc_outfile_printf(&o, "%s\n", MC_LOG_HEADER_SI);
+    for (size_t i = 0; i < n; i++) {
+        const double *k = keep + i;
+        mc_outfile_printf(&o, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", (double)i / fs, k[0],
+                          k[n], k[2 * n], k[3 * n], k[4 * n], k[5 * n]);
+    }
+    st = mc_outfile_close(&o, e);
+    if (st == INS_OK) {
+        st = mc_outfile_commit(&o, e);
+    }
+    mc_outfile_discard(&o);
+    return st;
+}
+
+static ins_status run_scene(const allan_args *a, const mc_scene *sc, const char *dir, ins_err *e)
+{
+    ins_noise_cfg cfg;
+    size_t n = (size_t)llround(a->duration_s * a->rate_hz);
+    ins_status st = ins_noise_cfg_init(&cfg, a->rate_hz, a->duration_s, 0.0, n, e);
+    if (st != INS_OK) {
+        return st;
+    }
+    ins_noise_gen *gen = ins_noise_gen_new(&cfg, mc_scene_has_pink(sc), e);
+    double *x = malloc(n * sizeof *x);
+    axis_result *r = malloc(sizeof *r);
+    double *keep = a->save_log != NULL ? calloc(6 * n, sizeof *keep) : NULL; /* [axis][n] */
+    mc_outfile oa, op;
+    if (gen == NULL || x == NULL || r == NULL || (a->save_log != NULL && keep == NULL)) {
+        st = INS_ERR_NOMEM;
+        ins_err_set(e, "out of memory for a record of %zu samples", n);
+    } else {
+        st = open_outputs(dir, &oa, &op, e);
+    }
+    if (st == INS_OK) {
+        printf("%s: %.0f s at %.6g Hz per axis, seed %llu; specified -> fitted +- 1 SE\n", sc->name,
+               a->duration_s, a->rate_hz, (unsigned long long)sc->seed);
+        for (int s = 0; s < 2 && st == INS_OK; s++) {
+            for (int ax = 0; ax < 3 && st == INS_OK; ax++) {
+                axis_levels lv;
+                scene_levels(sc, s, ax, &lv);
+                if (lv.q == 0.0 && lv.bis == 0.0 && lv.k == 0.0 && lv.qn == 0.0) {
+                    continue;
+                }
+                st = scene_record(gen, sc->seed, s, ax, &lv, x, n);
+                if (st == INS_OK && keep != NULL) {
+                    memcpy(keep + (size_t)(3 * s + ax) * n, x, n * sizeof *x);
+                }
+                if (st == INS_OK) {
+                    st = emit_axis(&oa, &op, s, ax, x, n, a->rate_hz, a->overlapping, &lv, r, e);
+                }
+            }
+        }
+        if (st == INS_OK && keep != NULL) {
+            st = save_log(a->save_log, sc, keep, n, a->rate_hz, e);
+        }
+        st = finish_outputs(&oa, &op, st, e);
+    }
+    free(keep);
+    free(r);
+    free(x);
+    ins_noise_gen_free(gen);
+    return st;
+}
+
+/* The imu: section of a scene from the six fits (key units, one value per axis). */
+static ins_status write_scene_file(const char *path, const char *log_path,
+                                   const ins_allan_fit_result fits[2][3], ins_err *e)
+{
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    const char *base = slash ? slash + 1 : path;
+    snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - path) : 1, slash ? path : ".");
+    if (slash == path) {
+        snprintf(dir, sizeof dir, "/");
+    }
+    mc_outfile o;
+    ins_status st = mc_outfile_open(&o, dir, base, e);
+    if (st != INS_OK) {
+        return st;
+    }
+    mc_outfile_printf(&o, "# imu: section fitted by strapsim allan --log %s\n", log_path);
+    mc_outfile_printf(&o, "# (Allan fit of Q, sigma_BIS, K; one value per body axis x, y, z)\n");
+    mc_outfile_printf(&o, "imu:\n");
+    for (int s = 0; s < 2; s++) {
+        const sensor_units *u = &units_of[s];
+        mc_outfile_printf(&o, "  %s:\n", u->name);
+        const char *keys[3] = {u->q_key, u->bis_key, u->k_key};
+        const double fac[3] = {u->q_factor, u->bis_factor, u->k_factor};
+        for (int t = 0; t < 3; t++) {
+            double v[3];
+            for (int ax = 0; ax < 3; ax++) {
+                const ins_allan_fit_result *f = &fits[s][ax];
+                v[ax] = (t == 0 ? f->q : t == 1 ? f->bis : f->k) / fac[t];
+            }
+            mc_outfile_printf(&o, "    %s: [%.6g, %.6g, %.6g]\n", keys[t], v[0], v[1], v[2]);
+        }
+    }
+    st = mc_outfile_close(&o, e);
+    if (st == INS_OK) {
+        st = mc_outfile_commit(&o, e);
+    }
+    mc_outfile_discard(&o);
+    return st;
+}
+
+static ins_status run_log(const allan_args *a, const mc_log *log, const char *dir, ins_err *e)
+{
+    axis_result *r = malloc(sizeof *r);
+    mc_outfile oa, op;
+    ins_status st = r == NULL ? INS_ERR_NOMEM : open_outputs(dir, &oa, &op, e);
+    if (r == NULL) {
+        ins_err_set(e, "out of memory");
+        return st;
+    }
+    ins_allan_fit_result fits[2][3];
+    memset(fits, 0, sizeof fits);
+    if (st == INS_OK) {
+        printf("%s: %zu samples at %.6g Hz (%.1f s); fitted +- 1 SE (no specification)\n",
+               a->log_path, log->n, log->fs_hz, (double)(log->n - 1) / log->fs_hz);
+        const axis_levels none = {0};
+        for (int s = 0; s < 2 && st == INS_OK; s++) {
+            for (int ax = 0; ax < 3 && st == INS_OK; ax++) {
+                const double *x = s == 0 ? log->gyro[ax] : log->accel[ax];
+                st = emit_axis(&oa, &op, s, ax, x, log->n, log->fs_hz, a->overlapping, &none, r, e);
+                fits[s][ax] = r->fit;
+            }
+        }
+        st = finish_outputs(&oa, &op, st, e);
+    }
+    if (st == INS_OK && a->write_scene != NULL) {
+        st = write_scene_file(a->write_scene, a->log_path, fits, e);
+        if (st == INS_OK) {
+            printf("imu: section in %s\n", a->write_scene);
+        }
+    }
+    free(r);
+    return st;
+}
+
+int mc_cmd_allan(int argc, char **argv)
+{
+    allan_args a = {
+        .duration_s = ALLAN_DEFAULT_DURATION_S, .rate_hz = ALLAN_DEFAULT_RATE_HZ, .overlapping = 1};
+    char scene_buf[4096], dir[4096];
+    int rc = parse_allan_args(argc, argv, &a);
+    if (rc != 0) {
+        return rc < 0 ? MC_EXIT_OK : rc;
+    }
+    ins_err e;
+    ins_status st;
+    const char *input = a.log_path;
+    if (input == NULL) {
+        input = a.scene_path ? a.scene_path : mc_cli_default_scene(scene_buf, sizeof scene_buf);
+    }
+    if (a.out_dir != NULL) {
+        snprintf(dir, sizeof dir, "%s", a.out_dir);
+    } else {
+        mc_cli_default_outdir(input, dir, sizeof dir);
+    }
+    if (a.log_path != NULL) {
+        mc_log log;
+        st = mc_log_read(a.log_path, &log, &e);
+        if (st != INS_OK) {
+            return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
+        }
+        st = run_log(&a, &log, dir, &e);
+        mc_log_free(&log);
+    } else {
+        mc_scene scene;
+        st = mc_scene_read(input, &scene, &e);
+        if (st != INS_OK) {
+            return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
+        }
+        st = run_scene(&a, &scene, dir, &e);
+    }
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
+    }
+    printf("outputs in %s/\n", dir);
+    return MC_EXIT_OK;
+}

@@ -1,0 +1,208 @@
+/*
+ * cmd_imu.c - `strapsim imu`: the noisy IMU samples of one iteration.
+ *
+ *   strapsim imu [SCENE] --iteration K -o FILE.csv [--seed S]
+ *
+ * Writes exactly the ω_b and f_b that iteration K of `strapsim run` feeds to
+ * its strapdown (mc_iteration_imu: same streams, same code), in the log
+ * format of mc_log.h (so `strapsim allan --log` reads it), with the truth
+ * beside in true_* columns. Numbers are printed with 17 significant digits,
+ * so reading them back gives the same doubles.
+ */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mc_cli.h"
+#include "mc_log.h"
+#include "mc_outfile.h"
+#include "mc_run.h"
+#include "mc_scene.h"
+#include "traj.h"
+
+static const char imu_help[] =
+    "usage: strapsim imu [SCENE] --iteration K -o FILE.csv [--seed S]\n"
+    "      Writes the noisy IMU samples of iteration K of the scene's Monte Carlo: exactly\n"
+    "      what that iteration's strap-down integrates (same seed, same numbers), in the\n"
+    "      log format `strapsim allan --log` reads:\n"
+    "        " MC_LOG_HEADER_SI ",\n"
+    "        true_gyro_{x,y,z}_radps, true_acc_{x,y,z}_mps2 (specific force, truth)\n"
+    "      SCENE defaults to the default scene.\n"
+    "\n"
+    "options:\n"
+    "  -k, --iteration K   iteration number, 0 .. 1e9-1 (required)\n"
+    "  -o, --output FILE   output CSV (required); written under a temporary name\n"
+    "  -s, --seed S        random seed (overrides the scene's)\n"
+    "  -h, --help          this text\n"
+    "\n"
+    "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
+
+typedef struct imu_args {
+    const char *scene_path;
+    const char *out_path;
+    long iteration; /* -1: not given */
+    int has_seed;
+    unsigned long long seed;
+} imu_args;
+
+/* Parse `imu` arguments; returns 0 to go on, -1 after --help, or an exit code. */
+static int parse_imu_args(int argc, char **argv, imu_args *a)
+{
+    static const struct option opts[] = {{"iteration", required_argument, NULL, 'k'},
+                                         {"output", required_argument, NULL, 'o'},
+                                         {"seed", required_argument, NULL, 's'},
+                                         {"help", no_argument, NULL, 'h'},
+                                         {NULL, 0, NULL, 0}};
+    int c;
+    opterr = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, ":k:o:s:h", opts, NULL)) != -1) {
+        switch (c) {
+        case 'k':
+            if (!mc_cli_parse_long(optarg, 0, 999999999L, &a->iteration)) {
+                return mc_cli_usage_error("imu",
+                                          "--iteration expects an integer from 0 to 999999999");
+            }
+            break;
+        case 'o':
+            a->out_path = optarg;
+            break;
+        case 's':
+            if (!mc_cli_parse_u64(optarg, &a->seed)) {
+                return mc_cli_usage_error("imu",
+                                          "--seed expects a non-negative integer below 2^64");
+            }
+            a->has_seed = 1;
+            break;
+        case 'h':
+            fputs(imu_help, stdout);
+            return -1;
+        case ':':
+            return mc_cli_usage_error("imu", "an option is missing its value");
+        default:
+            return mc_cli_usage_error("imu", "unknown option");
+        }
+    }
+    if (optind < argc) {
+        a->scene_path = argv[optind++];
+    }
+    if (optind < argc) {
+        return mc_cli_usage_error("imu", "more than one scene given");
+    }
+    if (a->iteration < 0) {
+        return mc_cli_usage_error("imu", "--iteration K is required");
+    }
+    if (a->out_path == NULL || a->out_path[0] == '\0') {
+        return mc_cli_usage_error("imu", "-o FILE.csv is required");
+    }
+    return 0;
+}
+
+/* Splits path into its directory ("." when none) and base name; 0 when there is no name. */
+static int split_path(const char *path, char *dir, size_t dir_size, const char **base)
+{
+    const char *slash = strrchr(path, '/');
+    *base = slash ? slash + 1 : path;
+    if (slash == NULL) {
+        snprintf(dir, dir_size, ".");
+    } else if (slash == path) {
+        snprintf(dir, dir_size, "/");
+    } else {
+        snprintf(dir, dir_size, "%.*s", (int)(slash - path), path);
+    }
+    return **base != '\0';
+}
+
+/* Writes the log rows of gyro/fsp and the truth into o. */
+static void write_rows(mc_outfile *o, const traj *tr, const double *fsp_true, const double *gyro,
+                       const double *fsp)
+{
+    mc_outfile_printf(o,
+                      "%s,true_gyro_x_radps,true_gyro_y_radps,true_gyro_z_radps,"
+                      "true_acc_x_mps2,true_acc_y_mps2,true_acc_z_mps2\n",
+                      MC_LOG_HEADER_SI);
+    for (size_t i = 0; i < tr->n; i++) {
+        const double *g = gyro + 3 * i, *f = fsp + 3 * i;
+        const double *tg = tr->gyro_radps + 3 * i, *tf = fsp_true + 3 * i;
+        mc_outfile_printf(o,
+                          "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+                          "%.17g,%.17g\n",
+                          tr->t_s[i], g[0], g[1], g[2], f[0], f[1], f[2], tg[0], tg[1], tg[2],
+                          tf[0], tf[1], tf[2]);
+    }
+}
+
+/* Computes the iteration's samples and writes them atomically. */
+static ins_status imu_write(const imu_args *a, const mc_scene *scene, const traj *tr, ins_err *e)
+{
+    mc_run_cfg cfg = {.scene = scene,
+                      .tr = tr,
+                      .iterations = a->iteration + 1,
+                      .seed = a->has_seed ? (uint64_t)a->seed : scene->seed,
+                      .threads = 1};
+    ins_status st = mc_run_check(&cfg, e);
+    if (st != INS_OK) {
+        return st;
+    }
+    double *buf = malloc(9 * tr->n * sizeof *buf);
+    if (buf == NULL) {
+        ins_err_set(e, "out of memory for %zu samples", tr->n);
+        return INS_ERR_NOMEM;
+    }
+    double *gyro = buf, *fsp = buf + 3 * tr->n, *fsp_true = buf + 6 * tr->n;
+    for (size_t i = 0; i < 3 * tr->n; i++) {
+        fsp_true[i] = tr->acc_mps2[i] - (scene->gravity_on ? tr->grav_mps2[i] : 0.0);
+    }
+    st = mc_iteration_imu(&cfg, a->iteration, gyro, fsp, e);
+    char dir[4096];
+    const char *base = NULL;
+    if (st == INS_OK && !split_path(a->out_path, dir, sizeof dir, &base)) {
+        ins_err_set(e, "%s: not a file name (expected -o FILE.csv)", a->out_path);
+        st = INS_ERR_INPUT;
+    }
+    mc_outfile o;
+    if (st == INS_OK && (st = mc_outfile_open(&o, dir, base, e)) == INS_OK) {
+        write_rows(&o, tr, fsp_true, gyro, fsp);
+        st = mc_outfile_close(&o, e);
+        if (st == INS_OK) {
+            st = mc_outfile_commit(&o, e);
+        }
+        mc_outfile_discard(&o);
+    }
+    free(buf);
+    return st;
+}
+
+int mc_cmd_imu(int argc, char **argv)
+{
+    imu_args a = {.iteration = -1};
+    char scene_buf[4096];
+    int rc = parse_imu_args(argc, argv, &a);
+    if (rc != 0) {
+        return rc < 0 ? MC_EXIT_OK : rc;
+    }
+    if (a.scene_path == NULL) {
+        a.scene_path = mc_cli_default_scene(scene_buf, sizeof scene_buf);
+    }
+    ins_err e;
+    mc_scene scene;
+    ins_status st = mc_scene_read(a.scene_path, &scene, &e);
+    if (st != INS_OK) {
+        return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
+    }
+    traj *tr = NULL;
+    st = traj_read_csv(scene.trajectory_path, &tr, &e);
+    if (st != INS_OK) {
+        fprintf(stderr, "strapsim: error: %s\n  (trajectory of scene %s)\n", e.msg, a.scene_path);
+        return st == INS_ERR_NOMEM ? MC_EXIT_FAILURE : MC_EXIT_BAD_INPUT;
+    }
+    st = imu_write(&a, &scene, tr, &e);
+    const size_t n = tr->n;
+    traj_free(tr);
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
+    }
+    printf("iteration %ld of %s: %zu samples in %s\n", a.iteration, a.scene_path, n, a.out_path);
+    return MC_EXIT_OK;
+}

@@ -1,0 +1,326 @@
+/*
+ * test_allan.c - tests of ins/ins_allan (Allan curves, EDF intervals, fits,
+ * Welch PSD) on records from ins_noise / ins_noise_terms.
+ *
+ * Where the expected values come from:
+ *  - hand-computed small examples of both estimators (the arithmetic is in
+ *    each test's comment);
+ *  - Allan levels Q/√τ (eq 2.10), σ_BIS (eq 2.12), K·√(τ/3) (eq 2.14);
+ *  - two-sided PSDs Q² (eq 2.9), B²/(2πf) (eq 2.11), and for the discrete
+ *    random walk K²τ0²/(4 sin²(πfτ0)) (the random walk's filter
+ *    1/(1 − z⁻¹) on increments of variance K²τ0), → K²/(2πf)² (eq 2.13);
+ *  - confidence intervals: their coverage over independent records against
+ *    the nominal 68.3 %, within 3 binomial standard errors.
+ * Fits are checked within a stated fraction that follows from the record
+ * length: the relative SE of an Allan point is ≈ 1/√(2·edf), and the fit
+ * is dominated by the few points where a term dominates (their EDF is
+ * stated at each test). The fit's own SEs treat the points as independent,
+ * which octave points of one record are not, so they are not used as
+ * tolerances.
+ * Seeds are fixed.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "ins_allan.h"
+#include "ins_noise.h"
+#include "ins_noise_terms.h"
+#include "ins_rng.h"
+#include "ins_units.h"
+#include "test_util.h"
+
+#define FS 100.0
+#define SEED 20240605u
+
+/* Seed levels (issue 5, seed Figs 2.2-2.5): Q = 5 mdps/√Hz, σ_BIS = 5 dph, K = 50 µdps/√s. */
+#define Q_SEED (5.0 * INS_RAD_RTS_PER_MDPS_RTHZ)
+#define BIS_SEED (5.0 * INS_RADPS_PER_DPH)
+#define K_SEED (50e-6 * INS_RAD_PER_DEG)
+
+/* A record of n samples at FS with the given levels (gyro x streams, iteration it). */
+static double *make_record(size_t n, double q, double bis, double k, uint64_t it)
+{
+    ins_noise_cfg cfg;
+    assert_int_equal(ins_noise_cfg_init(&cfg, FS, (double)n / FS, 0.0, n, NULL), INS_OK);
+    ins_noise_gen *gen = ins_noise_gen_new(&cfg, bis > 0.0, NULL);
+    assert_non_null(gen);
+    double *x = calloc(n, sizeof *x);
+    assert_non_null(x);
+    ins_rng rng;
+    ins_rng_init(&rng, SEED, it, ins_rng_stream_id(INS_SENSOR_GYRO, 0, INS_SOURCE_WHITE));
+    ins_noise_add_white(gen, &rng, q, x);
+    ins_rng_init(&rng, SEED, it, ins_rng_stream_id(INS_SENSOR_GYRO, 0, INS_SOURCE_BIS));
+    assert_int_equal(ins_noise_add_pink(gen, &rng, bis / INS_BIS_FLOOR_PER_B, x), INS_OK);
+    ins_rng_init(&rng, SEED, it, ins_rng_stream_id(INS_SENSOR_GYRO, 0, INS_SOURCE_RRW));
+    ins_noise_add_rrw(gen, &rng, k, x);
+    ins_noise_gen_free(gen);
+    return x;
+}
+
+/*
+ * x = [1, 0, 3, 0, 0, 2] at fs = 2 Hz.
+ * m = 1: differences −1, 3, −3, 0, 2 → Σ² = 23 → σ² = 23/(2·5) = 2.3 (both).
+ * m = 2 non-overlapping: means 0.5, 1.5, 1.0 → differences 1, −0.5 →
+ *   σ² = 1.25/(2·2) = 0.3125.
+ * m = 2 overlapping: A_j = x_j + x_{j+1} = 1, 3, 3; B_j = x_{j+2} + x_{j+3} =
+ *   3, 0, 2 → B − A = 2, −3, −1 → Σ² = 14 → σ² = 14/(2·m²·(n−2m+1)) = 14/24.
+ * Tolerance: a few ulp of the result (the sums are exact in binary).
+ */
+static void test_hand_example(void **state)
+{
+    (void)state;
+    const double x[6] = {1, 0, 3, 0, 0, 2};
+    assert_close(ins_allan_nonoverlapping(x, 6, 2.0, 1), sqrt(2.3), 4e-16);
+    assert_close(ins_allan_overlapping(x, 6, 2.0, 1), sqrt(2.3), 4e-16);
+    assert_close(ins_allan_nonoverlapping(x, 6, 2.0, 2), sqrt(0.3125), 4e-16);
+    assert_close(ins_allan_overlapping(x, 6, 2.0, 2), sqrt(14.0 / 24.0), 4e-16);
+    assert_true(isnan(ins_allan_nonoverlapping(x, 6, 2.0, 4)));
+    size_t m[8];
+    assert_int_equal(ins_allan_octaves(64, 8, m, 8), 4); /* 1, 2, 4, 8 */
+    assert_int_equal(m[3], 8);
+}
+
+/* Fitted slope of ln σ over ln τ of the points with τ in [lo, hi]. */
+static double slope(const ins_allan_point *p, size_t n, double lo, double hi)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int c = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (p[i].tau_s >= lo && p[i].tau_s <= hi) {
+            double X = log(p[i].tau_s), Y = log(p[i].adev);
+            sx += X, sy += Y, sxx += X * X, sxy += X * Y, c++;
+        }
+    }
+    return (c * sxy - sx * sy) / (c * sxx - sx * sx);
+}
+
+/* Curve at octaves, overlapping or not. */
+static size_t curve(const double *x, size_t n, int overlapping, ins_allan_point *p)
+{
+    size_t m[40];
+    size_t k = ins_allan_octaves(n, 8, m, 40);
+    assert_int_equal(ins_allan_curve(x, n, FS, m, k, overlapping, 0.683, p, NULL), INS_OK);
+    return k;
+}
+
+static void check_fit(const ins_allan_fit_result *f, double q, double bis, double k, double rel)
+{
+    print_message("fit Q %.4g (%.4g +- %.2g)  BIS %.4g (%.4g +- %.2g)  K %.4g (%.4g +- %.2g)\n", q,
+                  f->q, f->q_se, bis, f->bis, f->bis_se, k, f->k, f->k_se);
+    const double want[3] = {q, bis, k}, got[3] = {f->q, f->bis, f->k},
+                 se[3] = {f->q_se, f->bis_se, f->k_se};
+    for (int t = 0; t < 3; t++) {
+        if (want[t] > 0.0) {
+            assert_rel_close(got[t], want[t], rel);
+        } else {
+            /* an absent term must come out small against the others' levels at τ = 1 s */
+            assert_true(got[t] < 0.1 * (q + bis + k) + 4.0 * se[t]);
+        }
+    }
+}
+
+/*
+ * White noise, 2^20 samples (2.9 h): slope −1/2 over three decades
+ * (τ = 0.01 … 10 s; tolerance 0.02, the slope's scatter from EDFs > 1e4),
+ * overlapping and non-overlapping agree (within their 68 % intervals'
+ * combined half-width), fit Q within 1 % (points at τ <= 1 s have
+ * EDF > 1e5: relative SE < 0.3 %).
+ */
+static void test_white(void **state)
+{
+    (void)state;
+    size_t n = (size_t)1 << 20;
+    double *x = make_record(n, Q_SEED, 0, 0, 1);
+    ins_allan_point po[40], pn[40];
+    size_t k = curve(x, n, 1, po);
+    assert_int_equal(curve(x, n, 0, pn), k);
+    assert_close(slope(po, k, 0.01, 10.0), -0.5, 0.02);
+    for (size_t i = 0; i < k; i++) {
+        double half = (po[i].ci_hi - po[i].ci_lo) + (pn[i].ci_hi - pn[i].ci_lo);
+        assert_close(pn[i].adev, po[i].adev, half);
+        assert_close(po[i].adev, Q_SEED / sqrt(po[i].tau_s), 2.0 * (po[i].ci_hi - po[i].ci_lo));
+    }
+    ins_allan_fit_result f;
+    assert_int_equal(ins_allan_fit(po, k, &f, NULL), INS_OK);
+    check_fit(&f, Q_SEED, 0, 0, 0.01);
+
+    /* PSD: two-sided level Q² over f = 1 … 40 Hz; mean of ~1600 bins of 255-segment averages */
+    size_t seg = 4096, nb = seg / 2 + 1;
+    double *p = malloc(nb * sizeof *p), *fr = malloc(nb * sizeof *fr);
+    assert_int_equal(ins_psd_welch(x, n, FS, seg, fr, p, NULL), INS_OK);
+    double s = 0;
+    int c = 0;
+    for (size_t i = 0; i < nb; i++) {
+        if (fr[i] >= 1.0 && fr[i] <= 40.0) {
+            s += 0.5 * p[i], c++;
+        }
+    }
+    assert_rel_close(s / c, Q_SEED * Q_SEED, 0.02);
+    free(p);
+    free(fr);
+    free(x);
+}
+
+/*
+ * 1/f noise, 2^20 samples: slope 0 over τ = 0.04 … 40 s (tolerance 0.03),
+ * level σ_BIS within 3 % at τ = 1 s (EDF ~ 1e5 there; the band edges of a
+ * 2.9 h record are far), fit σ_BIS within 3 % (the 1/f points share the
+ * record's low-frequency content, so the curve moves as a whole: a 2^20
+ * record's floor scatters by ~1 %); PSD B²/(2πf) over
+ * 0.1 … 10 Hz within 3 % (mean of the ratio over ~400 bins).
+ */
+static void test_flicker(void **state)
+{
+    (void)state;
+    size_t n = (size_t)1 << 20;
+    double *x = make_record(n, 0, BIS_SEED, 0, 2);
+    ins_allan_point p[40];
+    size_t k = curve(x, n, 1, p);
+    assert_close(slope(p, k, 0.04, 40.0), 0.0, 0.03);
+    ins_allan_fit_result f;
+    assert_int_equal(ins_allan_fit(p, k, &f, NULL), INS_OK);
+    check_fit(&f, 0, BIS_SEED, 0, 0.03);
+    size_t seg = 8192, nb = seg / 2 + 1;
+    double *ps = malloc(nb * sizeof *ps), *fr = malloc(nb * sizeof *fr);
+    assert_int_equal(ins_psd_welch(x, n, FS, seg, fr, ps, NULL), INS_OK);
+    double b = BIS_SEED / INS_BIS_FLOOR_PER_B, s = 0;
+    int c = 0;
+    for (size_t i = 1; i < nb; i++) {
+        if (fr[i] >= 0.1 && fr[i] <= 10.0) {
+            s += 0.5 * ps[i] / (b * b / (2.0 * INS_PI * fr[i])), c++;
+        }
+    }
+    assert_rel_close(s / c, 1.0, 0.03);
+    free(ps);
+    free(fr);
+    free(x);
+}
+
+/*
+ * Rate random walk, 2^20 samples: slope +1/2 over τ = 1 … 1000 s (tolerance
+ * 0.05: few clusters at the long end), fit K within 15 % (the longest
+ * points, EDF ~ 10, carry it: relative SE ~ 20 % each); PSD
+ * against the discrete random walk's K²τ0²/(4 sin²(πfτ0)) over 0.05 … 5 Hz.
+ */
+static void test_rrw(void **state)
+{
+    (void)state;
+    size_t n = (size_t)1 << 20;
+    double *x = make_record(n, 0, 0, K_SEED, 3);
+    ins_allan_point p[40];
+    size_t k = curve(x, n, 1, p);
+    assert_close(slope(p, k, 1.0, 1000.0), 0.5, 0.05);
+    ins_allan_fit_result f;
+    assert_int_equal(ins_allan_fit(p, k, &f, NULL), INS_OK);
+    check_fit(&f, 0, 0, K_SEED, 0.15);
+    size_t seg = 8192, nb = seg / 2 + 1;
+    double *ps = malloc(nb * sizeof *ps), *fr = malloc(nb * sizeof *fr);
+    assert_int_equal(ins_psd_welch(x, n, FS, seg, fr, ps, NULL), INS_OK);
+    double s = 0;
+    int c = 0;
+    for (size_t i = 1; i < nb; i++) {
+        if (fr[i] >= 0.05 && fr[i] <= 5.0) {
+            double sn = sin(INS_PI * fr[i] / FS);
+            double th = K_SEED * K_SEED / (FS * FS) / (4.0 * sn * sn);
+            s += 0.5 * ps[i] / th, c++;
+        }
+    }
+    assert_rel_close(s / c, 1.0, 0.05);
+    free(ps);
+    free(fr);
+    free(x);
+}
+
+/*
+ * All three at the seed levels, 10 h at 100 Hz (the study's record): the
+ * fit recovers Q within 2 %, σ_BIS within 5 %, K within 25 %; K is the least
+ * determined (it dominates only above
+ * ~2300 s, where 10 h holds few clusters).
+ */
+static void test_all_together(void **state)
+{
+    (void)state;
+    size_t n = 3600000;
+    double *x = make_record(n, Q_SEED, BIS_SEED, K_SEED, 4);
+    ins_allan_point p[40];
+    size_t k = curve(x, n, 1, p);
+    ins_allan_fit_result f;
+    assert_int_equal(ins_allan_fit(p, k, &f, NULL), INS_OK);
+    print_message("seed levels, 10 h: Q %.4f mdps/rtHz, BIS %.3f dph, K %.2f udps/rts\n",
+                  f.q / INS_RAD_RTS_PER_MDPS_RTHZ, f.bis / INS_RADPS_PER_DPH,
+                  f.k / INS_RAD_PER_DEG * 1e6);
+    assert_rel_close(f.q, Q_SEED, 0.02);
+    assert_rel_close(f.bis, BIS_SEED, 0.05);
+    assert_rel_close(f.k, K_SEED, 0.25);
+    free(x);
+}
+
+/*
+ * Coverage of the EDF intervals: 400 independent records (white noise,
+ * 2^14 samples; 1/f, 2^14 samples) at m = 16 and 256; the fraction of 68.3 %
+ * intervals containing the true σ must be 0.683 within 3 binomial SE
+ * (3·√(0.683·0.317/400) = 0.070). For 1/f the true value is the exact
+ * expected Allan variance of the generator (ins/NOISE.md:
+ * Σ_k v_k·2 sin⁴(πkm/M)/(m² sin²(πk/M))), not the asymptote.
+ */
+static void test_ci_coverage(void **state)
+{
+    (void)state;
+    const size_t n = (size_t)1 << 14, ms[2] = {16, 256};
+    const int reps = 400;
+    for (int kind = 0; kind < 2; kind++) {
+        double truth[2];
+        for (int j = 0; j < 2; j++) {
+            if (kind == 0) {
+                truth[j] = Q_SEED / sqrt((double)ms[j] / FS);
+            } else {
+                ins_noise_cfg cfg;
+                ins_noise_cfg_init(&cfg, FS, (double)n / FS, 0.0, n, NULL);
+                double b = BIS_SEED / INS_BIS_FLOOR_PER_B, v = 0.0, md = (double)ms[j];
+                for (size_t kk = 1; kk <= n / 2; kk++) {
+                    double a = INS_PI * (double)kk / (double)n, s1 = sin(md * a), s0 = sin(a);
+                    v += ins_noise_pink_bin_variance(&cfg, b, kk) * 2.0 * s1 * s1 * s1 * s1 /
+                         (md * md * s0 * s0);
+                }
+                truth[j] = sqrt(v);
+            }
+        }
+        int hit[2] = {0, 0};
+        for (int r = 0; r < reps; r++) {
+            double *x = make_record(n, kind == 0 ? Q_SEED : 0, kind == 1 ? BIS_SEED : 0, 0,
+                                    100 + (uint64_t)r);
+            ins_allan_point p[2];
+            assert_int_equal(ins_allan_curve(x, n, FS, ms, 2, 1, 0.683, p, NULL), INS_OK);
+            for (int j = 0; j < 2; j++) {
+                hit[j] += p[j].ci_lo <= truth[j] && truth[j] <= p[j].ci_hi;
+            }
+            free(x);
+        }
+        for (int j = 0; j < 2; j++) {
+            print_message("%s m=%zu: coverage %.3f\n", kind ? "1/f" : "white", ms[j],
+                          hit[j] / (double)reps);
+            assert_close(hit[j] / (double)reps, 0.683, 0.070);
+        }
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_hand_example), cmocka_unit_test(test_white),
+        cmocka_unit_test(test_flicker),      cmocka_unit_test(test_rrw),
+        cmocka_unit_test(test_all_together), cmocka_unit_test(test_ci_coverage),
+    };
+    gsl_set_error_handler_off();
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

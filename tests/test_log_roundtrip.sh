@@ -1,0 +1,98 @@
+#!/bin/sh
+# test_log_roundtrip.sh - end-to-end: generate -> save as log -> fit -> scene.
+#
+#   sh tests/test_log_roundtrip.sh STRAPSIM_EXE SOURCE_ROOT
+#
+# `strapsim allan SCENE --save-log log.csv` simulates the scene's sensors at
+# rest (2 h at 20 Hz here; the study's 10 h at 100 Hz is a manual run, see
+# the closing note of issue 5) and saves the six records as a log; `allan
+# --log log.csv --write-scene fit.yaml` fits them; fit.yaml must read back as
+# a scene (`strapsim check`-free: it is fed to `allan` again) and recover the
+# scene's values. Expected values: the scene's own (seed Table 2.2 levels;
+# K raised to 32.4 dph/sqrt(h) = 150 udps/sqrt(s) so that the RRW slope shows
+# within 2 h). Tolerances, from the record length T = 7200 s (relative SE of
+# an Allan deviation from J independent clusters ~ 1/sqrt(2J)):
+#   - Q at tau ~ 1 s: J = 7200, SE 0.8 %: 3 SE -> 3 %;
+#   - sigma_BIS at the floor, tau ~ 30 s: J = 240, SE 4.6 %: 3 SE -> 15 %;
+#   - K at tau ~ 900 s (the longest, T/8): J = 8, SE 25 %: 2 SE -> 50 %
+#     (K is the weak term of a 2 h record; a 10 % error of K cannot show);
+# and exactly: the --log fit equals the scene-mode fit of the same records
+# (the log keeps 10 significant digits), and a bad combination exits 2
+# writing nothing.
+set -u
+exe=$1
+root=$(cd "$2" && pwd) || exit 1
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/strapsim-roundtrip.XXXXXX") || exit 1
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+ok() { echo "ok $1"; passed=$((passed + 1)); }
+not_ok() { echo "FAIL $1: $2"; failed=$((failed + 1)); }
+
+cat >"$tmp/scene.yaml" <<EOS
+name: log round trip
+trajectory: $root/trajectories/aggressive_in_lane_stop_10s.csv
+seed: 3
+imu:
+  gyro:  {arw_mdps_rthz: 5, bis_dph: 5, rrw_dph_rth: 32.4}
+  accel: {vrw_ug_rthz: 200, bis_ug: 50}
+EOS
+
+if "$exe" allan "$tmp/scene.yaml" -o "$tmp/sim" --duration-s 7200 --rate-hz 20 \
+    --save-log "$tmp/log.csv" >"$tmp/sim.txt" 2>"$tmp/err"; then
+    ok "allan SCENE --save-log"
+else
+    not_ok "allan SCENE --save-log" "exit $? ($(cat "$tmp/err"))"
+fi
+rows=$(grep -vc '^#' "$tmp/log.csv" 2>/dev/null || echo 0)
+[ "$rows" -eq 144001 ] && ok "log has 144000 samples" || not_ok "log rows" "$rows (expected 144001 with the header)"
+
+if "$exe" allan --log "$tmp/log.csv" -o "$tmp/fit" --write-scene "$tmp/fit.yaml" \
+    >"$tmp/fit.txt" 2>"$tmp/err"; then
+    ok "allan --log --write-scene"
+else
+    not_ok "allan --log --write-scene" "exit $? ($(cat "$tmp/err"))"
+fi
+
+# the fitted columns (after "->") of both runs: identical
+a=$(grep -E '^  (gyro|accel)' "$tmp/sim.txt" | awk '{print $6, $12, $18}')
+b=$(grep -E '^  (gyro|accel)' "$tmp/fit.txt" | awk '{print $6, $12, $18}')
+[ -n "$a" ] && [ "$a" = "$b" ] && ok "log fit = scene fit" || not_ok "log fit = scene fit" "'$a' vs '$b'"
+
+# fit.yaml's values against the scene's: key, spec, relative tolerance
+check() { # sensor key spec tol
+    line=$(awk -v s="  $1:" -v k="    $2:" '$0 == s {in_s = 1; next} /^  [a-z]/ {in_s = 0}
+        in_s && index($0, k) == 1 {print}' "$tmp/fit.yaml")
+    vals=$(echo "$line" | sed 's/.*\[//; s/\].*//; s/,/ /g')
+    bad=$(echo "$vals" | awk -v spec="$3" -v tol="$4" '{for (i = 1; i <= NF; i++) {
+        r = $i / spec - 1; if (r < 0) r = -r; if (!(r <= tol)) print $i}}')
+    if [ -n "$vals" ] && [ -z "$bad" ]; then
+        ok "$1 $2 = $3 within $4: $vals"
+    else
+        not_ok "$1 $2" "'$vals' not within $4 of $3"
+    fi
+}
+check gyro arw_mdps_rthz 5 0.03
+check gyro bis_dph 5 0.15
+check gyro rrw_dph_rth 32.4 0.5
+check accel vrw_ug_rthz 200 0.03
+check accel bis_ug 50 0.15
+
+# the fitted scene section is a scene's imu: section: simulate it again
+{ echo "trajectory: $root/trajectories/aggressive_in_lane_stop_10s.csv"; cat "$tmp/fit.yaml"; } \
+    >"$tmp/fitted_scene.yaml"
+if "$exe" allan "$tmp/fitted_scene.yaml" -o "$tmp/again" --duration-s 600 --rate-hz 20 \
+    >/dev/null 2>"$tmp/err"; then
+    ok "fitted section reads as a scene"
+else
+    not_ok "fitted section reads as a scene" "$(cat "$tmp/err")"
+fi
+
+# bad combinations: exit 2, nothing written
+"$exe" allan --log "$tmp/log.csv" --save-log "$tmp/no.csv" -o "$tmp/no" >/dev/null 2>&1
+rc=$?
+[ $rc -eq 2 ] && [ ! -e "$tmp/no.csv" ] && [ ! -e "$tmp/no" ] && ok "--save-log with --log: exit 2" \
+    || not_ok "--save-log with --log" "exit $rc"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
