@@ -96,37 +96,61 @@ static void axpy9(const double x[9], double h, const deriv9 *dx, double out[9])
  */
 typedef enum step_result { STEP_OK = 0, STEP_SINGULAR, STEP_NONFINITE } step_result;
 
+/*
+ * Derivative at the stage state xs. Singular when |cos θ| there is below the
+ * bound, or when θ is on the other side of ±90° than at the step's start
+ * (cos0 = cos θ_k): a stage can step over the narrow band |cos θ| < cos_min
+ * when the pitch moves more than the band's width per stage, and the Euler
+ * rates would then be integrated straight through the singularity. A
+ * non-finite stage pitch is a non-finite state, not a singularity.
+ */
+static step_result stage_derivative(const ins_strapdown_cfg *cfg, const double xs[9], double cos0,
+                                    const double w[3], const double f[3], deriv9 *dx)
+{
+    if (!isfinite(xs[7])) {
+        return STEP_NONFINITE;
+    }
+    if (!(cos(xs[7]) * cos0 > 0.0)) {
+        return STEP_SINGULAR;
+    }
+    return state_derivative(cfg, xs, w, f, dx) == INS_OK ? STEP_OK : STEP_SINGULAR;
+}
+
 static step_result rk4_step(const ins_strapdown_cfg *cfg, double x[9], const double w0[3],
                             const double f0[3], const double w1[3], const double f1[3])
 {
-    const double h = cfg->dt_s;
+    const double h = cfg->dt_s, cos0 = cos(x[7]);
     double wm[3], fm[3], xs[9];
     for (int i = 0; i < 3; ++i) {
         wm[i] = 0.5 * (w0[i] + w1[i]);
         fm[i] = 0.5 * (f0[i] + f1[i]);
     }
     deriv9 k1, k2, k3, k4;
-    ins_status st = state_derivative(cfg, x, w0, f0, &k1);
-    if (st == INS_OK) {
+    step_result st = stage_derivative(cfg, x, cos0, w0, f0, &k1);
+    if (st == STEP_OK) {
         axpy9(x, 0.5 * h, &k1, xs);
-        st = state_derivative(cfg, xs, wm, fm, &k2);
+        st = stage_derivative(cfg, xs, cos0, wm, fm, &k2);
     }
-    if (st == INS_OK) {
+    if (st == STEP_OK) {
         axpy9(x, 0.5 * h, &k2, xs);
-        st = state_derivative(cfg, xs, wm, fm, &k3);
+        st = stage_derivative(cfg, xs, cos0, wm, fm, &k3);
     }
-    if (st == INS_OK) {
+    if (st == STEP_OK) {
         axpy9(x, h, &k3, xs);
-        st = state_derivative(cfg, xs, w1, f1, &k4);
+        st = stage_derivative(cfg, xs, cos0, w1, f1, &k4);
     }
-    if (st != INS_OK) {
-        return STEP_SINGULAR;
+    if (st != STEP_OK) {
+        return st;
     }
     int finite = 1;
     for (int i = 0; i < 9; ++i) {
-        x[i] += h / 6.0 * (k1.d[i] + 2.0 * k2.d[i] + 2.0 * k3.d[i] + k4.d[i]);
-        finite &= isfinite(x[i]) != 0;
+        xs[i] = x[i] + h / 6.0 * (k1.d[i] + 2.0 * k2.d[i] + 2.0 * k3.d[i] + k4.d[i]);
+        finite &= isfinite(xs[i]) != 0;
     }
+    if (finite && !(cos(xs[7]) * cos0 > 0.0)) {
+        return STEP_SINGULAR; /* the step itself crossed ±90°; x stays at sample k */
+    }
+    memcpy(x, xs, sizeof xs);
     return finite ? STEP_OK : STEP_NONFINITE;
 }
 
@@ -137,7 +161,7 @@ static void report_failure(const ins_strapdown_cfg *cfg, size_t k, const double 
     if (why == STEP_SINGULAR) {
         ins_err_set(err,
                     "Euler mechanism singular at t = %.6g s: pitch %.6g deg reaches within %.3g "
-                    "deg of +-90 deg in the next step (|cos(pitch)| < %.3g)",
+                    "deg of +-90 deg, or crosses it, in the next step (|cos(pitch)| < %.3g)",
                     t_s, x[7] / INS_RAD_PER_DEG, 90.0 - acos(cfg->cos_pitch_min) / INS_RAD_PER_DEG,
                     cfg->cos_pitch_min);
     } else {

@@ -1,0 +1,129 @@
+/*
+ * cmd_check.c - `strapsim check`: the algorithmic error of a scene.
+ *
+ *   strapsim check [SCENE] [--iterations N] [--threads T]
+ *
+ * Runs the scene's mechanism without noise on its trajectory (and on every
+ * 2nd and 4th sample for the observed order), a short Monte Carlo for the
+ * noise 1σ, and prints the comparison with a verdict (mc_check.h). Writes
+ * no file.
+ */
+#include <getopt.h>
+#include <stdio.h>
+
+#include "mc_check.h"
+#include "mc_cli.h"
+#include "mc_scene.h"
+#include "traj.h"
+
+/* Default Monte-Carlo iterations for the noise 1σ: its relative standard
+ * error 1/√(2·200) = 5 % is ample for a verdict on thresholds a factor 10
+ * apart. */
+#define CHECK_DEFAULT_ITERATIONS 200L
+#define CHECK_MAX_ITERATIONS 1000000000L
+
+static const char check_help[] =
+    "usage: strapsim check [SCENE] [options]\n"
+    "      Algorithmic error of the scene: its mechanism integrates the trajectory's\n"
+    "      noise-free IMU samples; prints the position, velocity and attitude error at\n"
+    "      the end and its maximum, the observed order from step halving (every 2nd\n"
+    "      and 4th sample), the noise-induced 1 sigma from a short Monte Carlo, and a\n"
+    "      verdict on whether the sample rate suffices for the scene's dynamics.\n"
+    "      Writes no file.\n"
+    "\n"
+    "options:\n"
+    "  -n, --iterations N    Monte-Carlo iterations for the noise 1 sigma (default 200;\n"
+    "                        0 skips it), 0 .. 1e9\n"
+    "  -t, --threads T       worker threads (default: online cores), 1 .. 256\n"
+    "  -h, --help            this text\n"
+    "\n"
+    "exit status: 0 ok, 2 bad input or usage, 1 the noise-free run was refused (e.g. the\n"
+    "Euler singularity) or another failure\n";
+
+typedef struct check_args {
+    const char *scene_path;
+    long iterations;
+    int threads;
+} check_args;
+
+/* Parse `check` arguments; returns 0 to go on, -1 after --help, or an exit code. */
+static int parse_check_args(int argc, char **argv, check_args *a)
+{
+    static const struct option opts[] = {{"iterations", required_argument, NULL, 'n'},
+                                         {"threads", required_argument, NULL, 't'},
+                                         {"help", no_argument, NULL, 'h'},
+                                         {NULL, 0, NULL, 0}};
+    long v;
+    int c;
+    opterr = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, ":n:t:h", opts, NULL)) != -1) {
+        switch (c) {
+        case 'n':
+            if (!mc_cli_parse_long(optarg, 0, CHECK_MAX_ITERATIONS, &v)) {
+                return mc_cli_usage_error("check",
+                                          "--iterations expects an integer from 0 to 1000000000");
+            }
+            a->iterations = v;
+            break;
+        case 't':
+            if (!mc_cli_parse_long(optarg, 1, 256, &v)) {
+                return mc_cli_usage_error("check", "--threads expects an integer from 1 to 256");
+            }
+            a->threads = (int)v;
+            break;
+        case 'h':
+            fputs(check_help, stdout);
+            return -1;
+        case ':':
+            return mc_cli_usage_error("check", "an option is missing its value");
+        default:
+            return mc_cli_usage_error("check", "unknown option");
+        }
+    }
+    if (optind < argc) {
+        a->scene_path = argv[optind++];
+    }
+    if (optind < argc) {
+        return mc_cli_usage_error("check", "more than one scene given");
+    }
+    return 0;
+}
+
+int mc_cmd_check(int argc, char **argv)
+{
+    check_args a = {NULL, CHECK_DEFAULT_ITERATIONS, 0};
+    char scene_buf[4096];
+    int rc = parse_check_args(argc, argv, &a);
+    if (rc != 0) {
+        return rc < 0 ? MC_EXIT_OK : rc;
+    }
+    if (a.scene_path == NULL) {
+        a.scene_path = mc_cli_default_scene(scene_buf, sizeof scene_buf);
+    }
+    if (a.threads == 0) {
+        a.threads = mc_cli_threads_default();
+    }
+    ins_err e;
+    mc_scene scene;
+    ins_status st = mc_scene_read(a.scene_path, &scene, &e);
+    if (st != INS_OK) {
+        return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
+    }
+    traj *tr = NULL;
+    st = traj_read_csv(scene.trajectory_path, &tr, &e);
+    if (st != INS_OK) {
+        fprintf(stderr, "strapsim: error: %s\n  (trajectory of scene %s)\n", e.msg, a.scene_path);
+        return st == INS_ERR_NOMEM ? MC_EXIT_FAILURE : MC_EXIT_BAD_INPUT;
+    }
+    mc_check_report rep;
+    st = mc_check_run(&scene, tr, a.iterations, a.threads, &rep, &e);
+    if (st == INS_OK) {
+        mc_check_print(stdout, &scene, tr, &rep);
+    }
+    traj_free(tr);
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
+    }
+    return rep.full.ok ? MC_EXIT_OK : MC_EXIT_FAILURE;
+}

@@ -1,0 +1,345 @@
+/*
+ * mc_check.c - algorithmic error of a scene: noise-free runs, step halving,
+ * verdict (see mc_check.h).
+ */
+#include "mc_check.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ins_strapdown.h"
+#include "ins_units.h"
+#include "mc_stats.h"
+
+/* Verdict thresholds on algorithmic error / noise 1σ (both 3D, final time):
+ * at most 1 % the algorithm is invisible in a 3000-iteration Monte Carlo
+ * (whose σ has a 1.3 % standard error); at most 10 % it shifts 3σ by < 0.5 %
+ * when added in quadrature, beyond that it is part of the answer. */
+#define CHECK_RATIO_SUFFICIENT 0.01
+#define CHECK_RATIO_MARGINAL 0.1
+/* Observed orders in this band count as the second-order regime. */
+#define CHECK_ORDER_LO 1.7
+#define CHECK_ORDER_HI 2.4
+
+/* Per-sample comparison with the truth, as a step callback. */
+typedef struct err_ctx {
+    const traj *tr;
+    size_t stride;
+    mc_check_errors *out;
+} err_ctx;
+
+static double norm3(const double a[3])
+{
+    return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+}
+
+static void compare_step(void *vctx, size_t j, const ins_nav_state *x)
+{
+    err_ctx *c = vctx;
+    const size_t k = j * c->stride;
+    double dp[3], dv[3], ct[3][3], ce[3][3];
+    for (int i = 0; i < 3; ++i) {
+        dp[i] = x->p_n_m[i] - c->tr->p_n_m[3 * k + i];
+        dv[i] = x->v_n_mps[i] - c->tr->v_n_mps[3 * k + i];
+    }
+    ins_dcm_from_euler(c->tr->att_rad + 3 * k, ct);
+    ins_dcm_from_euler(x->att_rad, ce);
+    mc_check_errors *o = c->out;
+    o->pos_end_m = norm3(dp);
+    o->vel_end_mps = norm3(dv);
+    o->att_end_rad = ins_attitude_error_rad(ct, ce);
+    memcpy(o->pos_end_vec_m, dp, sizeof dp);
+    if (!(o->pos_end_m <= o->pos_max_m)) {
+        o->pos_max_m = o->pos_end_m;
+        o->t_pos_max_s = c->tr->t_s[k] - c->tr->t_s[0];
+    }
+    o->vel_max_mps = fmax(o->vel_max_mps, o->vel_end_mps);
+    o->att_max_rad = fmax(o->att_max_rad, o->att_end_rad);
+}
+
+/* Noise-free inputs of every stride-th sample: ω_b, f_b = acc − grav (grav
+ * only with gravity on), into gyro[3m], fsp[3m]. */
+static void decimated_inputs(const mc_scene *scene, const traj *tr, size_t stride, size_t m,
+                             double *gyro, double *fsp)
+{
+    for (size_t j = 0; j < m; ++j) {
+        const size_t k = j * stride;
+        for (int i = 0; i < 3; ++i) {
+            const double grav = scene->gravity_on ? tr->grav_mps2[3 * k + i] : 0.0;
+            gyro[3 * j + i] = tr->gyro_radps[3 * k + i];
+            fsp[3 * j + i] = tr->acc_mps2[3 * k + i] - grav;
+        }
+    }
+}
+
+ins_status mc_check_noise_free(const mc_scene *scene, const traj *tr, size_t stride, size_t n_used,
+                               mc_check_errors *out, ins_err *err)
+{
+    if (stride == 0 || n_used < 2 || n_used > tr->n || (n_used - 1) % stride != 0) {
+        ins_err_set(err, "check: %zu samples cannot be taken every %zu of %zu", n_used, stride,
+                    tr->n);
+        return INS_ERR_INPUT;
+    }
+    const size_t m = (n_used - 1) / stride + 1;
+    double *gyro = malloc(3 * m * sizeof(double)), *fsp = malloc(3 * m * sizeof(double));
+    if (gyro == NULL || fsp == NULL) {
+        free(gyro);
+        free(fsp);
+        ins_err_set(err, "check: out of memory for %zu samples", m);
+        return INS_ERR_NOMEM;
+    }
+    decimated_inputs(scene, tr, stride, m, gyro, fsp);
+    ins_strapdown_cfg cfg;
+    ins_strapdown_cfg_init(&cfg, tr->dt_s * (double)stride,
+                           scene->gravity_on ? tr->gravity_mps2 : 0.0);
+    cfg.t0_s = tr->t_s[0];
+    ins_nav_state x0;
+    memcpy(x0.p_n_m, tr->p_n_m, sizeof x0.p_n_m);
+    memcpy(x0.v_n_mps, tr->v_n_mps, sizeof x0.v_n_mps);
+    memcpy(x0.att_rad, tr->att_rad, sizeof x0.att_rad);
+    mc_check_errors e;
+    memset(&e, 0, sizeof e);
+    err_ctx ctx = {tr, stride, &e};
+    const ins_mechanism_type *mech = mc_mechanism_of(scene);
+    ins_status st = mech->run(&cfg, &x0, m, gyro, fsp, compare_step, &ctx, NULL, &e.info, &e.fail);
+    e.ok = st == INS_OK;
+    free(gyro);
+    free(fsp);
+    *out = e;
+    return INS_OK;
+}
+
+/* log2(coarse/fine), NaN when either is at rounding level or a run failed. */
+static double order_of(double coarse, double fine, double floor)
+{
+    if (!(fine >= floor && coarse >= floor)) {
+        return NAN;
+    }
+    return log2(coarse / fine);
+}
+
+static void compute_orders(mc_check_report *r)
+{
+    for (int i = 0; i < 2; ++i) {
+        const mc_check_errors *f = &r->halv[i], *c = &r->halv[i + 1];
+        const int ok = f->ok && c->ok;
+        r->order_pos[i] = ok ? order_of(c->pos_max_m, f->pos_max_m, MC_CHECK_POS_FLOOR_M) : NAN;
+        r->order_vel[i] =
+            ok ? order_of(c->vel_max_mps, f->vel_max_mps, MC_CHECK_VEL_FLOOR_MPS) : NAN;
+        r->order_att[i] =
+            ok ? order_of(c->att_max_rad, f->att_max_rad, MC_CHECK_ATT_FLOOR_RAD) : NAN;
+    }
+}
+
+static double max_rotation_per_sample(const traj *tr)
+{
+    double m = 0.0;
+    for (size_t k = 0; k < tr->n; ++k) {
+        m = fmax(m, norm3(tr->gyro_radps + 3 * k) * tr->dt_s);
+    }
+    return m;
+}
+
+/* The noise 1σ at the last sample from a short Monte Carlo. */
+static void noise_sigma(const mc_scene *scene, const traj *tr, long iterations, int threads,
+                        mc_check_report *r)
+{
+    mc_run_cfg cfg = {.scene = scene,
+                      .tr = tr,
+                      .iterations = iterations,
+                      .seed = scene->seed,
+                      .threads = threads,
+                      .progress = 0};
+    mc_result res;
+    memset(&res, 0, sizeof res);
+    r->noise_iterations = iterations;
+    if (mc_run(&cfg, &res, &r->noise_fail) != INS_OK) {
+        r->noise_ok = 0;
+        return;
+    }
+    const size_t k = tr->n - 1;
+    double s2 = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        r->noise_sigma_m[i] = mc_acc_sigma(res.acc, k, (size_t)(MC_CHAN_NORTH + i));
+        s2 += r->noise_sigma_m[i] * r->noise_sigma_m[i];
+    }
+    r->noise_sigma_3d_m = sqrt(s2);
+    r->noise_ok = 1;
+    mc_result_free(&res);
+}
+
+ins_status mc_check_run(const mc_scene *scene, const traj *tr, long noise_iterations, int threads,
+                        mc_check_report *rep, ins_err *err)
+{
+    mc_check_report r;
+    memset(&r, 0, sizeof r);
+    r.mech = mc_mechanism_of(scene);
+    ins_status st = mc_check_noise_free(scene, tr, 1, tr->n, &r.full, err);
+    r.n_shared = 4 * ((tr->n - 1) / 4) + 1;
+    for (int i = 0; i < 3 && st == INS_OK; ++i) {
+        if (r.n_shared >= 5) {
+            st = mc_check_noise_free(scene, tr, (size_t)1 << i, r.n_shared, &r.halv[i], err);
+        }
+    }
+    if (st != INS_OK) {
+        return st;
+    }
+    compute_orders(&r);
+    r.rot_per_sample_max_rad = max_rotation_per_sample(tr);
+    r.cf_tilt_3sigma_rad = mc_cf_tilt_3sigma_rad(scene, tr->t_s[tr->n - 1] - tr->t_s[0]);
+    if (noise_iterations > 0) {
+        noise_sigma(scene, tr, noise_iterations, threads, &r);
+    }
+    *rep = r;
+    return INS_OK;
+}
+
+double mc_cf_tilt_3sigma_rad(const mc_scene *scene, double t_s)
+{
+    double worst = 0.0;
+    for (int a = 0; a < 2; ++a) {
+        const double q = scene->gyro_arw_rad_rts[a];
+        const double b = scene->gyro_bis_radps[a] / INS_BIS_FLOOR_PER_B;
+        worst = fmax(worst, sqrt(q * q * t_s + b * b * t_s * t_s));
+    }
+    return 3.0 * worst;
+}
+
+/* ---- printing ---- */
+
+static void print_order(FILE *out, const char *what, const double o[2])
+{
+    fprintf(out, "  %-9s", what);
+    for (int i = 0; i < 2; ++i) {
+        if (isnan(o[i])) {
+            fprintf(out, " %8s", "n/a");
+        } else {
+            fprintf(out, " %8.3f", o[i]);
+        }
+    }
+    fprintf(out, "\n");
+}
+
+/* 1 when an order is in the second-order band; 0 outside; -1 when n/a. */
+static int order_regime(double o)
+{
+    if (isnan(o)) {
+        return -1;
+    }
+    return o >= CHECK_ORDER_LO && o <= CHECK_ORDER_HI;
+}
+
+static void print_errors(FILE *out, const mc_check_errors *e)
+{
+    fprintf(out, "  %-14s %12s %12s\n", "", "at the end", "max");
+    fprintf(out, "  %-14s %12.4g %12.4g   (max at t = %.6g s)\n", "position m", e->pos_end_m,
+            e->pos_max_m, e->t_pos_max_s);
+    fprintf(out, "  %-14s %12.4g %12.4g\n", "velocity m/s", e->vel_end_mps, e->vel_max_mps);
+    fprintf(out, "  %-14s %12.4g %12.4g\n", "attitude rad", e->att_end_rad, e->att_max_rad);
+    fprintf(out, "  position error at the end N, E, D (m): %.10g, %.10g, %.10g\n",
+            e->pos_end_vec_m[0], e->pos_end_vec_m[1], e->pos_end_vec_m[2]);
+}
+
+/* The verdict line (see the thresholds above). */
+static void print_verdict(FILE *out, const mc_check_report *r)
+{
+    if (!r->full.ok) {
+        fprintf(out, "verdict: refused: the noise-free run stopped: %s\n", r->full.fail.msg);
+        return;
+    }
+    /* both halvings must show second order where they are defined: a
+     * vibration at fs/4 is second order from h to 2h and aliased (at the
+     * Nyquist rate) from 2h to 4h */
+    int regime = order_regime(r->order_pos[0]);
+    const int coarse = order_regime(r->order_pos[1]);
+    if (regime == 1 && coarse == 0) {
+        regime = 0;
+    }
+    const char *order_note = regime == 1   ? "second-order regime"
+                             : regime == 0 ? "NOT in the second-order regime: the error does "
+                                             "not scale as h^2 (unresolved dynamics, non-smooth "
+                                             "inputs, or a truth with its own discretisation "
+                                             "error)"
+                                           : "errors at rounding level";
+    if (!r->noise_ok || r->noise_sigma_3d_m <= 0.0) {
+        fprintf(out,
+                "verdict: no noise 1 sigma to compare with; algorithmic position error %.4g m "
+                "is the whole error (%s)\n",
+                r->full.pos_end_m, order_note);
+        return;
+    }
+    const double ratio = r->full.pos_end_m / r->noise_sigma_3d_m;
+    const char *word = ratio <= CHECK_RATIO_SUFFICIENT ? "sufficient"
+                       : ratio <= CHECK_RATIO_MARGINAL ? "marginal"
+                                                       : "insufficient";
+    fprintf(out,
+            "verdict: sample rate %s: algorithmic position error is %.3g of the noise 1 sigma "
+            "(%.4g m vs %.4g m; %s)\n",
+            word, ratio, r->full.pos_end_m, r->noise_sigma_3d_m, order_note);
+}
+
+void mc_check_print(FILE *out, const mc_scene *scene, const traj *tr, const mc_check_report *r)
+{
+    const double dur = tr->t_s[tr->n - 1] - tr->t_s[0];
+    fprintf(out, "%s: check of %s\n", scene->name, scene->path);
+    fprintf(out, "trajectory: %zu samples at %.6g Hz, %.6g s; max rotation per sample %.3g rad\n",
+            tr->n, 1.0 / tr->dt_s, dur, r->rot_per_sample_max_rad);
+    fprintf(out, "mechanism: %s\n", r->mech->description);
+    fprintf(out, "algorithmic error (noise-free run against the truth, norms over N, E, D):\n");
+    if (!r->full.ok) {
+        fprintf(out, "  the run stopped: %s\n", r->full.fail.msg);
+    } else {
+        print_errors(out, &r->full);
+    }
+    if (r->full.info.handed_over) {
+        fprintf(out, "  euler mechanism handed over to quaternion at t = %.6g s (pitch %.6g deg)\n",
+                r->full.info.handover_t_s - tr->t_s[0],
+                r->full.info.handover_pitch_rad / INS_RAD_PER_DEG);
+    }
+    fprintf(out,
+            "observed order (max error over %zu shared samples; h = %.4g s):\n"
+            "  %-9s %8s %8s\n",
+            r->n_shared, tr->dt_s, "", "h/2h", "2h/4h");
+    print_order(out, "position", r->order_pos);
+    print_order(out, "velocity", r->order_vel);
+    print_order(out, "attitude", r->order_att);
+    if (r->noise_iterations > 0 && !r->noise_ok) {
+        fprintf(out, "noise 1 sigma: the Monte Carlo failed: %s\n", r->noise_fail.msg);
+    } else if (r->noise_iterations > 0) {
+        fprintf(out,
+                "noise 1 sigma at the end (%ld iterations, seed %llu): N %.4g, E %.4g, D %.4g, "
+                "3D %.4g m\n",
+                r->noise_iterations, (unsigned long long)scene->seed, r->noise_sigma_m[0],
+                r->noise_sigma_m[1], r->noise_sigma_m[2], r->noise_sigma_3d_m);
+    }
+    if (r->cf_tilt_3sigma_rad > MC_CF_TILT_3SIGMA_MAX_RAD) {
+        fprintf(out,
+                "closed forms out of their validity: 3 sigma tilt %.3g rad > %.3g rad (small "
+                "angles assumed)\n",
+                r->cf_tilt_3sigma_rad, MC_CF_TILT_3SIGMA_MAX_RAD);
+    }
+    print_verdict(out, r);
+}
+
+void mc_check_print_run_notes(FILE *out, const mc_scene *scene, const traj *tr,
+                              const mc_result *res)
+{
+    if (scene->mechanism == MC_MECH_EULER && scene->euler_handover) {
+        if (res->handovers > 0) {
+            fprintf(out,
+                    "euler mechanism handed over to quaternion in %ld of %ld iterations (first at "
+                    "t = %.6g s)\n",
+                    res->handovers, res->iterations, res->handover_first_t_s - tr->t_s[0]);
+        } else {
+            fprintf(out, "euler mechanism: no hand-over to quaternion was needed\n");
+        }
+    }
+    const double tilt = mc_cf_tilt_3sigma_rad(scene, tr->t_s[tr->n - 1] - tr->t_s[0]);
+    if (tilt > MC_CF_TILT_3SIGMA_MAX_RAD) {
+        fprintf(out,
+                "closed forms out of their validity: 3 sigma tilt %.3g rad > %.3g rad at the end "
+                "(small angles assumed); compare with the Monte Carlo only\n",
+                tilt, MC_CF_TILT_3SIGMA_MAX_RAD);
+    }
+}
