@@ -1,0 +1,72 @@
+/*
+ * cmd_plot.c - `strapsim plot OUTDIR`: the figures of a run's output
+ * directory, drawn with gnuplot from the CSV files there (mc_plot.h); and
+ * mc_cli_plot, which `run --plot` shares.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "mc_cli.h"
+#include "mc_plot.h"
+
+static const char plot_help[] =
+    "usage: strapsim plot OUTDIR\n"
+    "      Draws the figures of a run's output directory with gnuplot, from the CSV\n"
+    "      files already there; each figure as NAME.svg, NAME.png and the gnuplot\n"
+    "      script NAME.gp that draws it (restyle it and run `gnuplot NAME.gp` in OUTDIR).\n"
+    "      The title names the scene, iterations and seed (from run.json, else the\n"
+    "      directory).\n"
+    "\n"
+    "figures (each when its CSV is there):\n"
+    "  error_vs_time         1 sigma and 3 sigma bands of along-track, cross-track and\n"
+    "                        down error against time, closed form dashed (error_vs_time.csv)\n"
+    "  error_vs_time_loglog  1 sigma against time on log-log axes with t^3/2, t^5/2 and\n"
+    "                        t^3 guides (error_vs_time.csv)\n"
+    "  birdseye              bird's-eye view, north up, equal scales: truth, 50 iterations'\n"
+    "                        estimated paths and the 1 sigma cross-track bounds (samples.csv)\n"
+    "  budget                bars per noise term per navigation axis, 95% interval, closed\n"
+    "                        form and exact linear marks (budget.csv, strapsim budget)\n"
+    "  convergence           1 sigma of all terms against iterations with its 95% band\n"
+    "                        (convergence.csv, strapsim budget)\n"
+    "  allan                 Allan deviation with the theory lines, and the PSD beside it\n"
+    "                        (allan.csv, psd.csv, strapsim allan)\n"
+    "  tradeoff              gyro ARW against bias instability: the line of equal error\n"
+    "                        (tradeoff.csv, strapsim tradeoff -o DIR)\n"
+    "\n"
+    "options:\n"
+    "  -h, --help   this text\n"
+    "\n"
+    "Needs gnuplot on PATH (Debian: gnuplot-nox). Without it the scripts are still\n"
+    "written and the exit status is 1.\n"
+    "exit status: 0 ok, 2 bad input or usage, 1 other failure (gnuplot missing or failed)\n";
+
+int mc_cli_plot(const char *dir)
+{
+    ins_err e;
+    const mc_plot_opts opts = {NULL, stdout};
+    const ins_status st = mc_plot_dir(dir, &opts, &e);
+    fflush(stdout);
+    return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);
+}
+
+int mc_cmd_plot(int argc, char **argv)
+{
+    const char *dir = NULL;
+    for (int i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+            fputs(plot_help, stdout);
+            return MC_EXIT_OK;
+        }
+        if (argv[i][0] == '-' && argv[i][1] != '\0') {
+            return mc_cli_usage_error("plot", "unknown option");
+        }
+        if (dir != NULL) {
+            return mc_cli_usage_error("plot", "more than one output directory given");
+        }
+        dir = argv[i];
+    }
+    if (dir == NULL) {
+        return mc_cli_usage_error("plot", "no output directory given");
+    }
+    return mc_cli_plot(dir);
+}

@@ -1,0 +1,598 @@
+/* mc_plot_figs.c - the gnuplot scripts of the figures (see mc_plot_gp.h). */
+#include "mc_plot_gp.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef STRAPSIM_VERSION
+#define STRAPSIM_VERSION "unknown"
+#endif
+
+/* Per-iteration path columns of samples.csv looked for (mc_samples.h). */
+#define PLOT_MAX_PATHS 1000
+
+/* 1 when the header has the column name. */
+static int has_column(const mc_plot_ctx *c, const char *name)
+{
+    char pat[160];
+    snprintf(pat, sizeof pat, ",%s,", name);
+    return strstr(c->header, pat) != NULL;
+}
+
+/* 1 when the header has the column chan + suffix ("along" "_sigma_m"). */
+static int has_chan_column(const mc_plot_ctx *c, const char *chan, const char *suffix)
+{
+    char name[128];
+    snprintf(name, sizeof name, "%s%s", chan, suffix);
+    return has_column(c, name);
+}
+
+/* ---- the scripts ---- */
+
+/* Column of the exact linear 1σ prediction in error_vs_time.csv ("along" + this). */
+#define LIN_SUFFIX "_lin_sigma_m"
+
+/* One axis of a figure of error against time. */
+typedef struct chan_style {
+    const char *chan;  /* column prefix */
+    const char *name;  /* in words */
+    const char *label; /* axis label, with unit */
+    const char *color; /* line colour of the log–log figure */
+} chan_style;
+
+static const chan_style error_chans[] = {
+    {"along", "along-track", "along-track error (m)", "#1f77b4"},
+    {"cross", "cross-track", "cross-track error (m), > 0: right", "#d62728"},
+    {"down", "down", "down error (m)", "#2ca02c"},
+};
+#define N_ERROR_CHANS (sizeof error_chans / sizeof error_chans[0])
+
+/* Header of every script: comments, the output loop, the terminal. */
+static void gp_begin(mc_outfile *o, const mc_plot_ctx *c)
+{
+    const mc_plot_figure *f = c->fig;
+    mc_outfile_printf(
+        o,
+        "# %s.gp - drawn by strapsim %s from %s (strapsim plot DIR).\n"
+        "# Restyle freely, then run `gnuplot %s.gp` in this directory: it writes\n"
+        "# %s.svg and %s.png (gnuplot -e \"formats='png'\" %s.gp: the PNG only).\n"
+        "# Column names and units: README.md, \"Output files\".\n"
+        "if (!exists(\"out\")) out = \"%s\"\n"
+        "if (!exists(\"formats\")) formats = \"svg png\"\n"
+        "run_title = \"%s\"\n"
+        "do for [fmt in formats] {\n"
+        "if (fmt eq \"svg\") {\n"
+        "    set terminal svg size %d,%d enhanced font \"Sans,12\" background \"white\"\n"
+        "} else {\n"
+        "    set terminal pngcairo size %d,%d enhanced font \"Sans,12\" background "
+        "\"white\"\n"
+        "}\n"
+        "set output out . \".\" . fmt\n"
+        "reset\n"
+        "set encoding utf8\n"
+        "set datafile separator comma\n",
+        f->name, STRAPSIM_VERSION, f->csv, f->name, f->name, f->name, f->name, f->name, c->title,
+        f->width_px, f->height_px, f->width_px, f->height_px);
+}
+
+static void gp_end(mc_outfile *o)
+{
+    mc_outfile_printf(o, "unset output\n}\n");
+}
+
+/* ±k·column lines of one prediction: 4 series (+k, −k for k = 3, 1), one titled. */
+static void gp_pm_lines(mc_outfile *o, const char *col, const char *style, const char *title)
+{
+    static const char *const exprs[] = {"3*", "-3*", "", "-"};
+    for (int i = 0; i < 4; ++i) {
+        mc_outfile_printf(o, ", \\\n     \"\" using \"t_s\":(%scolumn(\"%s\")) with lines %s ",
+                          exprs[i], col, style);
+        if (i == 0) {
+            mc_outfile_printf(o, "title \"%s\"", title);
+        } else {
+            mc_outfile_printf(o, "notitle");
+        }
+    }
+}
+
+/* One panel of error_vs_time: 3σ and 1σ bands, mean, closed form (and exact linear). */
+static void gp_error_panel(mc_outfile *o, const mc_plot_ctx *c, const chan_style *s, int bottom)
+{
+    const char *ch = s->chan;
+    mc_outfile_printf(o, "set ylabel \"%s\"\n", s->label);
+    mc_outfile_printf(o, bottom ? "set xlabel \"time since the start (s)\"\n" : "unset xlabel\n");
+    mc_outfile_printf(o,
+                      "plot \"%s\" using \"t_s\":(column(\"%s_mean_m\")-column(\"%s_3sigma_m\")):"
+                      "(column(\"%s_mean_m\")+column(\"%s_3sigma_m\")) with filledcurves "
+                      "fc \"#c6dbef\" title \"Monte Carlo mean ± 3σ\", \\\n"
+                      "     \"\" using \"t_s\":(column(\"%s_mean_m\")-column(\"%s_sigma_m\")):"
+                      "(column(\"%s_mean_m\")+column(\"%s_sigma_m\")) with filledcurves "
+                      "fc \"#6baed6\" title \"Monte Carlo mean ± 1σ\", \\\n"
+                      "     \"\" using \"t_s\":\"%s_mean_m\" with lines lw 1.5 lc \"#08306b\" "
+                      "title \"Monte Carlo mean\"",
+                      c->fig->csv, ch, ch, ch, ch, ch, ch, ch, ch, ch);
+    char col[128];
+    snprintf(col, sizeof col, "%s_cf_sigma_m", ch);
+    gp_pm_lines(o, col, "dt 2 lw 2 lc \"black\"", "closed form ±1σ, ±3σ");
+    if (has_chan_column(c, ch, LIN_SUFFIX)) {
+        snprintf(col, sizeof col, "%s" LIN_SUFFIX, ch);
+        gp_pm_lines(o, col, "dt 3 lw 2 lc \"#e6550d\"", "exact linear ±1σ, ±3σ");
+    }
+    mc_outfile_printf(o, "\n");
+}
+
+/* Figure 1: error against time, three panels. */
+static void gp_error_vs_time(mc_outfile *o, const mc_plot_ctx *c)
+{
+    mc_outfile_printf(o, "set grid\n"
+                         "set key top left Left reverse box opaque samplen 2 font \",10\"\n"
+                         "set lmargin 12\n"
+                         "set multiplot layout 3,1 title run_title . \"\\nposition error against "
+                         "time\" noenhanced\n");
+    for (size_t i = 0; i < N_ERROR_CHANS; ++i) {
+        gp_error_panel(o, c, &error_chans[i], i + 1 == N_ERROR_CHANS);
+        mc_outfile_printf(o, "unset key\n"); /* the first panel's key serves all three */
+    }
+    mc_outfile_printf(o, "unset multiplot\n");
+}
+
+/* Figure 1b: 1σ against time on log–log axes, with slope guides. */
+static void gp_error_loglog(mc_outfile *o, const mc_plot_ctx *c)
+{
+    mc_outfile_printf(
+        o,
+        "# t_end: the last time; s_end: the along-track 1σ there (anchors the slope guides)\n"
+        "stats \"%s\" using (t_end = column(\"t_s\"), s_end = column(\"along_sigma_m\"), 0) "
+        "nooutput\n"
+        "guide(t, p) = s_end / 10 * (t / t_end)**p\n"
+        "set logscale xy\n"
+        "set format y \"10^{%%L}\"\n"
+        "set xrange [t_end / 100 : t_end]\n"
+        "set grid xtics ytics mxtics mytics\n"
+        "set key bottom right Left reverse box opaque samplen 3 font \",10\"\n"
+        "set title run_title . \"\\n1σ position error against time, log–log\" noenhanced\n"
+        "set xlabel \"time since the start (s)\"\n"
+        "set ylabel \"1σ position error (m)\"\n"
+        "plot ",
+        c->fig->csv);
+    const int lin = has_chan_column(c, "along", LIN_SUFFIX);
+    for (size_t i = 0; i < N_ERROR_CHANS; ++i) {
+        const chan_style *s = &error_chans[i];
+        const char *name = s->chan;
+        mc_outfile_printf(
+            o,
+            "\"%s\" using (column(\"t_s\") > 0 ? column(\"t_s\") : NaN):"
+            "\"%s_sigma_m\" with lines lw 2.5 lc \"%s\" title \"%s, Monte Carlo\", \\\n"
+            "     \"\" using \"t_s\":\"%s_cf_sigma_m\" with lines dt 2 lw 2 lc \"%s\" "
+            "title \"%s, closed form\", \\\n",
+            c->fig->csv, name, s->color, name, name, s->color, name);
+        if (lin) {
+            mc_outfile_printf(o,
+                              "     \"\" using \"t_s\":\"%s" LIN_SUFFIX "\" with lines dt 3 lw 2 "
+                              "lc \"%s\" title \"%s, exact linear\", \\\n",
+                              name, s->color, name);
+        }
+    }
+    mc_outfile_printf(o, "     guide(x, 1.5) with lines dt 4 lw 1.5 lc \"gray40\" title \"∝ "
+                         "t^{3/2} (accelerometer white noise)\", \\\n"
+                         "     guide(x, 2.5) with lines dt 5 lw 1.5 lc \"gray40\" title \"∝ "
+                         "t^{5/2} (gyro angle random walk)\", \\\n"
+                         "     guide(x, 3) with lines dt 1 lw 1.5 lc \"gray60\" title \"∝ t^3 "
+                         "(gyro bias instability)\"\n");
+}
+
+/* Iterations whose paths samples.csv holds (est0_n_m, est1_n_m, ...). */
+static int sample_paths(const mc_plot_ctx *c)
+{
+    int n = 0;
+    char col[64];
+    for (; n < PLOT_MAX_PATHS; ++n) {
+        snprintf(col, sizeof col, "est%d_n_m", n);
+        if (!has_column(c, col)) {
+            break;
+        }
+    }
+    return n;
+}
+
+/* The plot command of one bird's-eye panel: truth and its 1σ bounds (3 series); with
+ * paths, before them each iteration's estimated path, after them its end point (2n more;
+ * the paths are not told apart at the scale of the whole path). */
+static void gp_birdseye_plot(mc_outfile *o, const mc_plot_ctx *c, int paths)
+{
+    mc_outfile_printf(o, "plot ");
+    if (paths) {
+        mc_outfile_printf(
+            o,
+            "for [i=0:n_paths-1] \"%s\" using (column(sprintf(\"est%%d_e_m\", i))):"
+            "(column(sprintf(\"est%%d_n_m\", i))) with lines lw 1 lc rgb \"#603182bd\" "
+            "title (i == 0 ? sprintf(\"estimated, %%d iterations\", n_paths) : \"\"), \\\n     ",
+            c->fig->csv);
+    }
+    mc_outfile_printf(
+        o,
+        "\"%s\" using \"true_e_m\":\"true_n_m\" with lines lw 2.5 lc \"black\" "
+        "title \"truth\", \\\n"
+        "     \"\" using (bound_e(1)):(bound_n(1)) with lines dt 2 lw 2 lc \"black\" "
+        "title \"truth ± 1σ cross-track\", \\\n"
+        "     \"\" using (bound_e(-1)):(bound_n(-1)) with lines dt 2 lw 2 lc \"black\" notitle",
+        c->fig->csv);
+    if (paths) {
+        mc_outfile_printf(
+            o, ", \\\n"
+               "     for [i=0:n_paths-1] \"\" using (at_end(sprintf(\"est%%d_e_m\", i))):"
+               "(at_end(sprintf(\"est%%d_n_m\", i))) with points pt 7 ps 0.6 "
+               "lc rgb \"#08519c\" title (i == 0 ? \"where they stop\" : \"\")");
+    }
+    mc_outfile_printf(o, "\n");
+}
+
+/* Figure 2: bird's-eye view (seed Figure 2.13): whole path and the stop, equal scales. */
+static void gp_birdseye(mc_outfile *o, const mc_plot_ctx *c)
+{
+    mc_outfile_printf(
+        o,
+        "n_paths = %d\n"
+        "# the last row: true end position and the 1σ there\n"
+        "stats \"%s\" using (t_end = column(\"t_s\"), n_end = column(\"true_n_m\"), "
+        "e_end = column(\"true_e_m\"), "
+        "s_along = column(\"along_sigma_m\"), s_cross = column(\"cross_sigma_m\"), 0) nooutput\n"
+        "stats \"%s\" using \"true_n_m\" name \"N\" nooutput\n"
+        "stats \"%s\" using \"true_e_m\" name \"E\" nooutput\n"
+        "# 1σ cross-track bound: truth + s·σ_cross·(−sin ψ, cos ψ) in (N, E), s = ±1\n"
+        "bound_n(s) = column(\"true_n_m\") - s * column(\"cross_sigma_m\") * "
+        "sin(column(\"true_yaw_rad\"))\n"
+        "bound_e(s) = column(\"true_e_m\") + s * column(\"cross_sigma_m\") * "
+        "cos(column(\"true_yaw_rad\"))\n"
+        "at_end(col) = column(\"t_s\") >= t_end ? column(col) : NaN\n"
+        "max(a, b) = a > b ? a : b\n"
+        "span = 1.15 * max(max(N_max - N_min, E_max - E_min), 1)\n"
+        "zoom = max(4 * max(s_along, s_cross), 0.5)\n"
+        "set multiplot title run_title . \"\\nbird's-eye view, north up, equal scales\" "
+        "noenhanced\n"
+        "set grid\n"
+        "set xlabel \"east (m)\"\n"
+        "set ylabel \"north (m)\"\n"
+        "unset key\n"
+        "set size ratio -1 0.32, 0.62\n"
+        "set origin 0.0, 0.30\n"
+        "set xrange [(E_max + E_min) / 2 - span / 2 : (E_max + E_min) / 2 + span / 2]\n"
+        "set yrange [(N_max + N_min) / 2 - span / 2 : (N_max + N_min) / 2 + span / 2]\n"
+        "set title \"whole path\"\n"
+        "set xtics 10**floor(log10(span / 2))\n"
+        "set ytics 10**floor(log10(span / 2))\n",
+        sample_paths(c), c->fig->csv, c->fig->csv, c->fig->csv);
+    gp_birdseye_plot(o, c, 0);
+    mc_outfile_printf(
+        o, "set size ratio -1 0.70, 0.92\n"
+           "set xtics autofreq\n"
+           "set ytics autofreq\n"
+           "set origin 0.30, 0.0\n"
+           "set xrange [e_end - zoom : e_end + zoom]\n"
+           "set yrange [n_end - zoom : n_end + zoom]\n"
+           "set title sprintf(\"the end, magnified: ±%%.2g m around the true end point\", "
+           "zoom)\n"
+           "# the key goes under the whole-path panel\n"
+           "set key at screen 0.03, 0.28 left top Left reverse samplen 2 "
+           "font \",10\"\n");
+    gp_birdseye_plot(o, c, 1);
+    mc_outfile_printf(o, "unset multiplot\n");
+}
+
+/* ---- figures of the budget, convergence, trade-off and Allan outputs ---- */
+
+/* Index of column name in a header line "a,b,c" (no newline); -1 when absent. */
+static int column_index(const char *line, const char *name)
+{
+    const size_t len = strlen(name);
+    int i = 0;
+    for (const char *p = line;; ++i) {
+        const size_t w = strcspn(p, ",");
+        if (w == len && strncmp(p, name, len) == 0) {
+            return i;
+        }
+        if (p[w] == '\0') {
+            return -1;
+        }
+        p += w + 1;
+    }
+}
+
+/* Field i of a CSV line into out ("" when absent). */
+static void field_of(const char *line, int i, char *out, size_t size)
+{
+    const char *p = line;
+    for (int k = 0; k < i && p != NULL; ++k) {
+        p = strchr(p, ',');
+        p = p != NULL ? p + 1 : NULL;
+    }
+    const size_t w = p != NULL ? strcspn(p, ",\r\n") : 0;
+    snprintf(out, size, "%.*s", (int)w, p != NULL ? p : "");
+}
+
+/* 1 when field i of line reads want (want NULL: any). */
+static int field_is(const char *line, int i, const char *want)
+{
+    char v[128];
+    if (want == NULL) {
+        return 1;
+    }
+    field_of(line, i, v, sizeof v);
+    return strcmp(v, want) == 0;
+}
+
+/*
+ * 1 when a row of dir/csv (allan.csv, psd.csv: small files) of that sensor
+ * and axis (NULL: any axis) has a value > 0 in column col.
+ */
+static int any_positive(const char *dir, const char *csv, const char *sensor, const char *axis,
+                        const char *col)
+{
+    char path[MC_PLOT_PATH_BYTES], buf[4096], v[128];
+    snprintf(path, sizeof path, "%s/%s", dir, csv);
+    FILE *f = fopen(path, "r");
+    if (f == NULL) {
+        return 0;
+    }
+    int found = 0, is = -1, ia = -1, ic = -1;
+    if (fgets(buf, sizeof buf, f) != NULL) {
+        buf[strcspn(buf, "\r\n")] = '\0';
+        is = column_index(buf, "sensor");
+        ia = column_index(buf, "axis");
+        ic = column_index(buf, col);
+    }
+    while (!found && is >= 0 && ia >= 0 && ic >= 0 && fgets(buf, sizeof buf, f) != NULL) {
+        if (field_is(buf, is, sensor) && field_is(buf, ia, axis)) {
+            field_of(buf, ic, v, sizeof v);
+            found = strtod(v, NULL) > 0.0;
+        }
+    }
+    fclose(f);
+    return found;
+}
+
+/* Navigation axes of the budget bars (seed Figures 2.14/2.15: x_n, y_n, z_n). */
+static const char *const budget_chans[] = {"north", "east", "down"};
+
+/* Figure 3: budget bars, one panel per navigation axis. */
+static void gp_budget(mc_outfile *o, const mc_plot_ctx *c)
+{
+    mc_outfile_printf(
+        o, "# term labels: gyro_x_arw -> gyro x arw\n"
+           "spaced(s) = (p = strstrt(s, \"_\")) ? spaced(s[1:p-1] . \" \" . s[p+1:]) : s\n"
+           "# gyro terms (gravity-coupled) blue, the others gray, all together dark\n"
+           "bar_color(s) = s eq \"all\" ? 0x08306b : (s[1:4] eq \"gyro\" ? 0x3182bd : 0x969696)\n"
+           "set style fill solid 0.85 border lc \"black\"\n"
+           "set boxwidth 0.7\n"
+           "set grid ytics\n"
+           "set xrange [-0.6:*]\n"
+           "set yrange [0:*]\n"
+           "set xtics noenhanced rotate by -35 font \",10\"\n"
+           "set lmargin 12\n"
+           "set multiplot layout 3,1 title run_title . \"\\nerror budget at the final time: 1σ "
+           "per noise term\" noenhanced\n"
+           "set key top left Left reverse box opaque samplen 2 font \",10\"\n");
+    for (size_t i = 0; i < sizeof budget_chans / sizeof budget_chans[0]; ++i) {
+        const char *ch = budget_chans[i];
+        mc_outfile_printf(
+            o,
+            "set ylabel \"%s error 1σ (m)\"\n"
+            "plot \"%s\" using 0:\"%s_sigma_m\":(0.7):(bar_color(strcol(\"term\"))):"
+            "xtic(spaced(strcol(\"term\"))) with boxes lc rgb variable "
+            "title \"Monte Carlo (blue: gyro, gray: accelerometer)\", \\\n"
+            "     \"\" using 0:\"%s_sigma_m\":\"%s_sigma_ci95_lo_m\":\"%s_sigma_ci95_hi_m\" "
+            "with yerrorbars pt 0 lw 1.5 lc \"black\" title \"95%% confidence interval\", \\\n"
+            "     \"\" using ($0 - 0.35):\"%s_cf_sigma_m\":(0.7):(0) with vectors nohead dt 2 "
+            "lw 2.5 lc \"black\" title \"closed form\", \\\n"
+            "     \"\" using 0:\"%s_lin_sigma_m\" with points pt 13 ps 1.3 lc \"#e6550d\" "
+            "title \"exact linear\"\n"
+            "unset key\n",
+            ch, c->fig->csv, ch, ch, ch, ch, ch, ch);
+    }
+    mc_outfile_printf(o, "unset multiplot\n");
+}
+
+/* Figure 6: convergence of the all-terms σ with the iterations. */
+static void gp_convergence(mc_outfile *o, const mc_plot_ctx *c)
+{
+    mc_outfile_printf(
+        o, "# rows of the run with every term on (term \"all\")\n"
+           "all(col) = strcol(\"term\") eq \"all\" ? column(col) : NaN\n"
+           "set grid\n"
+           "set lmargin 12\n"
+           "set multiplot layout 3,1 title run_title . \"\\nconvergence: 1σ at the final time "
+           "against iterations, all terms\" noenhanced\n"
+           "set key bottom right Right box opaque samplen 2 font \",10\"\n");
+    for (size_t i = 0; i < N_ERROR_CHANS; ++i) {
+        const char *ch = error_chans[i].chan;
+        mc_outfile_printf(
+            o,
+            "set ylabel \"%s 1σ (m)\"\n"
+            "%s"
+            "plot \"%s\" using (all(\"iterations\")):(all(\"%s_sigma_m\") - "
+            "column(\"%s_ci95_half_m\")):(all(\"%s_sigma_m\") + column(\"%s_ci95_half_m\")) "
+            "with filledcurves fc \"#c6dbef\" title \"95%% confidence interval\", \\\n"
+            "     \"\" using (all(\"iterations\")):(all(\"%s_sigma_m\")) with linespoints pt 7 "
+            "lw 2 lc \"#08519c\" title \"Monte Carlo 1σ\", \\\n"
+            "     \"\" using (all(\"iterations\")):(all(\"%s_lin_sigma_m\")) with lines dt 3 lw 2 "
+            "lc \"#e6550d\" title \"exact linear\"\n"
+            "unset key\n",
+            error_chans[i].name, i + 1 == N_ERROR_CHANS ? "set xlabel \"iterations\"\n" : "",
+            c->fig->csv, ch, ch, ch, ch, ch, ch);
+    }
+    mc_outfile_printf(o, "unset multiplot\n");
+}
+
+/* "cross_3sigma_m" -> "3σ cross-track error" (tradeoff.csv's third column). */
+static void requirement_words(const char *col, char *out, size_t size)
+{
+    char axis[32] = "", k[32] = "";
+    const char *u = strchr(col, '_');
+    if (u == NULL || strstr(u, "sigma_m") == NULL) {
+        snprintf(out, size, "%s", col);
+        return;
+    }
+    snprintf(axis, sizeof axis, "%.*s", (int)(u - col), col);
+    snprintf(k, sizeof k, "%.*s", (int)(strstr(u, "sigma_m") - u - 1), u + 1);
+    for (size_t i = 0; i < N_ERROR_CHANS; ++i) {
+        if (strcmp(axis, error_chans[i].chan) == 0) {
+            snprintf(axis, sizeof axis, "%s", error_chans[i].name);
+        }
+    }
+    snprintf(out, size, "%sσ %s error", k, axis);
+}
+
+/* Figure 5: trade-off map, ARW against BIS with the line of equal error. */
+static void gp_tradeoff(mc_outfile *o, const mc_plot_ctx *c)
+{
+    /* the header is ",gyro_arw_mdps_rthz,gyro_bis_dph,AXIS_Ksigma_m," */
+    char req[128] = "", words[160];
+    const char *p = strstr(c->header, ",gyro_bis_dph,");
+    if (p != NULL) {
+        snprintf(req, sizeof req, "%.*s", (int)strcspn(p + 14, ","), p + 14);
+    }
+    requirement_words(req, words, sizeof words);
+    mc_outfile_printf(
+        o,
+        "# the requirement: the value of %s (m) on the frontier\n"
+        "stats \"%s\" using (limit_m = column(\"%s\"), 0) nooutput\n"
+        "set grid\n"
+        "set xrange [0:*]\n"
+        "set yrange [0:*]\n"
+        "set key top right box opaque samplen 2 font \",10\"\n"
+        "set title run_title . sprintf(\"\\ntrade-off: gyro noise pairs with %s = %%.3g m\", "
+        "limit_m) noenhanced\n"
+        "set xlabel \"gyro angle random walk (mdps/√Hz)\"\n"
+        "set ylabel \"gyro bias instability (°/h)\"\n"
+        "plot \"%s\" using \"gyro_arw_mdps_rthz\":\"gyro_bis_dph\" with filledcurves x1 "
+        "fc \"#c7e9c0\" title \"meets the requirement\", \\\n"
+        "     \"\" using \"gyro_arw_mdps_rthz\":\"gyro_bis_dph\" with lines lw 2.5 "
+        "lc \"#006d2c\" title sprintf(\"%s = %%.3g m\", limit_m)\n",
+        req, c->fig->csv, req, words, c->fig->csv, words);
+}
+
+/* A sensor of allan.csv / psd.csv: its name there, its plot unit and scale from SI. */
+typedef struct allan_sensor {
+    const char *name;       /* "gyro", "accel" */
+    const char *adev_label; /* axis label of the deviation, with its plot unit */
+    const char *psd_label;  /* axis label of the PSD, in that unit squared per Hz */
+    const char *scale;      /* gnuplot expression: plot unit per SI unit (rad/s, m/s²) */
+} allan_sensor;
+
+static const allan_sensor allan_sensors[] = {
+    {"gyro", "Allan deviation (°/h)", "PSD, two-sided ((°/h)²/Hz)", "180 / pi * 3600"},
+    {"accel", "Allan deviation (µg)", "PSD, two-sided (µg²/Hz)", "1 / 9.80665e-6"},
+};
+#define N_ALLAN_SENSORS (sizeof allan_sensors / sizeof allan_sensors[0])
+
+/* Theory columns of allan.csv / psd.csv other than the total, and their names. */
+static const char *const allan_terms[][2] = {
+    {"theory_white", "white noise"},
+    {"theory_bis", "bias instability"},
+    {"theory_rrw", "rate random walk"},
+    {"theory_qnt", "quantization"},
+};
+#define N_ALLAN_TERMS (sizeof allan_terms / sizeof allan_terms[0])
+
+/* One panel: measured curve and theory total per axis, the terms of axis x. */
+static void gp_allan_panel(mc_outfile *o, const mc_plot_ctx *c, const allan_sensor *s,
+                           const char *csv, int psd)
+{
+    static const char *const axes[] = {"x", "y", "z"};
+    static const char *const colors[] = {"#1f77b4", "#d62728", "#2ca02c"};
+    const char *xcol = psd ? "f_hz" : "tau_s", *ycol = psd ? "psd2_per_hz" : "adev";
+    const char *pw = psd ? "**2" : "";
+    if (!any_positive(c->dir, csv, s->name, NULL, ycol)) {
+        return; /* nothing of this sensor in csv: the panel stays empty */
+    }
+    mc_outfile_printf(o,
+                      "sc = %s\n"
+                      "on(ax, col) = strcol(\"sensor\") eq \"%s\" && strcol(\"axis\") eq ax ? "
+                      "column(col) * (sc)%s : NaN\n"
+                      "set xlabel \"%s\"\n"
+                      "set ylabel \"%s\"\n"
+                      "set title \"%s %s\"\n"
+                      "set key %s Left reverse box opaque samplen 2 font \",9\"\n"
+                      "plot ",
+                      s->scale, s->name, pw, psd ? "frequency (Hz)" : "cluster time τ (s)",
+                      psd ? s->psd_label : s->adev_label, s->name,
+                      psd ? "power spectral density" : "Allan deviation",
+                      psd ? "bottom left" : "top right");
+    int first = 1;
+    for (int a = 0; a < 3; ++a) {
+        if (!any_positive(c->dir, csv, s->name, axes[a], ycol)) {
+            continue;
+        }
+        mc_outfile_printf(
+            o,
+            "%s\"%s\" using \"%s\":(on(\"%s\", \"%s\")) with %s lw 1.5 lc \"%s\" "
+            "title \"%s axis\", \\\n"
+            "     \"\" using \"%s\":(on(\"%s\", \"theory_total\")) with lines dt 2 lw 2 "
+            "lc \"black\" %s",
+            first ? "" : ", \\\n     ", csv, xcol, axes[a], ycol,
+            psd ? "lines" : "linespoints pt 7 ps 0.5", colors[a], axes[a], xcol, axes[a],
+            first ? "title \"theory, all terms\"" : "notitle");
+        first = 0;
+    }
+    for (size_t t = 0; t < N_ALLAN_TERMS; ++t) {
+        if (any_positive(c->dir, csv, s->name, "x", allan_terms[t][0])) {
+            mc_outfile_printf(o,
+                              ", \\\n     \"%s\" using \"%s\":(on(\"x\", \"%s\")) with lines "
+                              "dt %zu lw 1.5 lc \"gray40\" title \"%s (x)\"",
+                              csv, xcol, allan_terms[t][0], t + 3, allan_terms[t][1]);
+        }
+    }
+    mc_outfile_printf(o, "\n");
+}
+
+/* Figure 4: Allan deviation and PSD beside it, one row per sensor. */
+static void gp_allan(mc_outfile *o, const mc_plot_ctx *c)
+{
+    unsigned rows = 0;
+    for (size_t i = 0; i < N_ALLAN_SENSORS; ++i) {
+        rows += any_positive(c->dir, c->fig->csv, allan_sensors[i].name, NULL, "adev");
+    }
+    mc_outfile_printf(o,
+                      "set logscale xy\n"
+                      "set format xy \"10^{%%L}\"\n"
+                      "set grid xtics ytics\n"
+                      "set multiplot layout %u,2 title run_title . \"\\nsensor noise: Allan "
+                      "deviation and spectral density\" noenhanced\n",
+                      rows ? rows : 1);
+    for (size_t i = 0; i < N_ALLAN_SENSORS; ++i) {
+        const allan_sensor *s = &allan_sensors[i];
+        if (!any_positive(c->dir, c->fig->csv, s->name, NULL, "adev")) {
+            continue;
+        }
+        gp_allan_panel(o, c, s, "allan.csv", 0);
+        gp_allan_panel(o, c, s, "psd.csv", 1);
+    }
+    mc_outfile_printf(o, "unset multiplot\n");
+}
+
+static const mc_plot_figure figures[] = {
+    {"error_vs_time", "error_vs_time.csv", "a run with outputs: [error_vs_time]", 800, 960,
+     gp_error_vs_time},
+    {"error_vs_time_loglog", "error_vs_time.csv", "a run with outputs: [error_vs_time]", 800, 600,
+     gp_error_loglog},
+    {"birdseye", "samples.csv", "a run with outputs: [samples]", 800, 640, gp_birdseye},
+    {"budget", "budget.csv", "strapsim budget", 800, 1000, gp_budget},
+    {"allan", "allan.csv", "strapsim allan", 800, 760, gp_allan},
+    {"tradeoff", "tradeoff.csv", "strapsim tradeoff -o DIR", 800, 600, gp_tradeoff},
+    {"convergence", "convergence.csv", "strapsim budget", 800, 900, gp_convergence},
+};
+#define N_FIGURES (sizeof figures / sizeof figures[0])
+
+const mc_plot_figure *mc_plot_figure_list(size_t *n)
+{
+    *n = N_FIGURES;
+    return figures;
+}
+
+void mc_plot_write_gp(mc_outfile *o, const mc_plot_ctx *c)
+{
+    gp_begin(o, c);
+    c->fig->body(o, c);
+    gp_end(o);
+}

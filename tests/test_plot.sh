@@ -1,0 +1,218 @@
+#!/bin/sh
+# End-to-end test of the figures: `strapsim run --plot` and `strapsim plot`.
+#   sh tests/test_plot.sh STRAPSIM_EXE PNG_SIZE_EXE SOURCE_ROOT PART
+# PART run: the figures of a run (error against time, bird's-eye view), run
+# --plot, a missing gnuplot, bad use. PART others: the figures of budget,
+# convergence, tradeoff and allan outputs.
+# Needs gnuplot and xmllint (.ci/setup installs gnuplot-nox and libxml2-utils).
+# Prints "ok NAME" / "FAIL NAME: why" per case and "N passed, M failed".
+exe=$1
+png_size=$2
+root=$3
+part=$4
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok $1"; }
+bad() { fail=$((fail + 1)); echo "FAIL $1: $2"; }
+check() { # NAME CONDITION-COMMAND...
+  name=$1
+  shift
+  if "$@"; then ok "$name"; else bad "$name" "$*"; fi
+}
+# series FILE.svg: the data series gnuplot drew. Each plotted element is one
+# <g id="gnuplot_plot_N[panel letter]">; an opaque key draws them again with
+# the same id, so distinct ids are counted.
+series() { grep -o 'id="gnuplot_plot_[0-9]*[a-z]*"' "$1" | sort -u | wc -l | tr -d ' '; }
+# has_column FILE.csv NAME: the CSV's header names the column.
+has_column() { head -n 1 "$1" | tr ',' '\n' | grep -qx "$2"; }
+
+for tool in gnuplot xmllint; do
+  if ! command -v "$tool" >/dev/null 2>&1; then
+    echo "FAIL $tool not on PATH: run bash .ci/setup"
+    echo "0 passed, 1 failed"
+    exit 1
+  fi
+done
+
+case $part in
+run | others) ;;
+*)
+  echo "FAIL unknown part '$part' (run or others)"
+  echo "0 passed, 1 failed"
+  exit 1
+  ;;
+esac
+
+# The in-lane stop with the seed's Table 2.2 noise, as in
+# scenarios/aggressive_in_lane_stop.yaml, also writing the sample paths.
+traj="$root/trajectories/aggressive_in_lane_stop_10s.csv"
+scene="$tmp/stop.yaml"
+cat >"$scene" <<EOF
+name: aggressive in-lane stop
+trajectory: $traj
+iterations: 3000
+seed: 1
+imu:
+  gyro: {arw_mdps_rthz: [5, 5, 5], bis_dph: [5, 5, 5]}
+  accel: {vrw_ug_rthz: [200, 200, 200], bis_ug: [50, 50, 50]}
+outputs: [error_vs_time, summary, samples]
+EOF
+
+if [ "$part" = run ]; then
+# A short run: 100 iterations (two blocks; the first 50 paths are kept), seed 7, --plot.
+out="$tmp/a"
+"$exe" run "$scene" -o "$out" --iterations 100 --seed 7 --threads 2 --quiet --plot \
+  >"$tmp/a.out" 2>"$tmp/a.err"
+check "run --plot exit 0" [ $? -eq 0 ]
+check "run --plot lists the figures" grep -q '^  birdseye .*birdseye.svg' "$tmp/a.out"
+
+# samples.csv: 50 paths, every 8th of 2001 samples (mc_samples.h: at most 251 rows)
+check "samples.csv rows" [ "$(wc -l <"$out/samples.csv")" -eq 252 ]
+check "samples.csv has path 49" has_column "$out/samples.csv" est49_e_m
+check "samples.csv has no path 50" sh -c "! head -n 1 '$out/samples.csv' | grep -q est50_"
+# column CSV NAME ROW: the field NAME of data row ROW (1 = first, $ = last).
+column() {
+  awk -F, -v name="$2" -v row="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next }
+    row == NR - 1 { v = $c } { last = $c } END { print (row == "$" ? last : v) }' "$1"
+}
+# Every iteration starts from the true state (DESIGN.md), so at t = 0 the
+# estimated position is the truth; the 1σ columns are those of error_vs_time.csv.
+check "samples: iteration 0 starts at the truth (north)" \
+  [ "$(column "$out/samples.csv" est0_n_m 1)" = "$(column "$out/samples.csv" true_n_m 1)" ]
+check "samples: iteration 49 starts at the truth (east)" \
+  [ "$(column "$out/samples.csv" est49_e_m 1)" = "$(column "$out/samples.csv" true_e_m 1)" ]
+check "samples: final cross-track 1σ as in error_vs_time.csv" \
+  [ "$(column "$out/samples.csv" cross_sigma_m '$')" = "$(column "$out/error_vs_time.csv" cross_sigma_m '$')" ]
+check "samples: final time 10 s" [ "$(column "$out/samples.csv" t_s '$')" = 10 ]
+"$exe" run "$scene" -o "$tmp/b" --iterations 100 --seed 7 --threads 1 --quiet >/dev/null 2>&1
+check "samples.csv identical on 1 and 2 threads" cmp -s "$out/samples.csv" "$tmp/b/samples.csv"
+
+# Expected data series per figure (the plot commands of montecarlo/mc_plot.c):
+#   error_vs_time: 3 panels × (3σ band, 1σ band, mean, closed form ±1σ ±3σ = 7,
+#                  + exact linear ±1σ ±3σ = 4 when error_vs_time.csv has it)
+#   error_vs_time_loglog: 3 axes × (Monte Carlo, closed form [, exact linear]) + 3 slope guides
+#   birdseye: whole path (truth, 2 bounds) + the stop (50 paths, truth, 2 bounds, 50 end points)
+lin=0
+if has_column "$out/error_vs_time.csv" along_lin_sigma_m; then lin=1; fi
+n_evt=$((3 * (7 + 4 * lin)))
+n_log=$((3 * (2 + lin) + 3))
+n_bird=$((3 + (50 + 3 + 50)))
+for fig in "error_vs_time 800 960 $n_evt" "error_vs_time_loglog 800 600 $n_log" \
+  "birdseye 800 640 $n_bird"; do
+  set -- $fig
+  f=$1 w=$2 h=$3 n=$4
+  for ext in gp svg png; do
+    check "$f.$ext written" [ -s "$out/$f.$ext" ]
+  done
+  check "$f.svg is well-formed XML" xmllint --noout "$out/$f.svg"
+  got=$(series "$out/$f.svg")
+  check "$f.svg has $n data series (got $got)" [ "$got" -eq "$n" ]
+  size=$("$png_size" "$out/$f.png")
+  check "$f.png is ${w}x$h (got $size)" [ "$size" = "$w $h" ]
+  check "$f title names scene, iterations, seed" \
+    grep -q 'aggressive in-lane stop — 100 iterations, seed 7' "$out/$f.svg"
+done
+check "axis label with unit" grep -q 'cross-track error (m)' "$out/error_vs_time.svg"
+check "bird's-eye axes with units" grep -q 'east (m)' "$out/birdseye.svg"
+check "no temporary files left" [ -z "$(ls -A "$out" | grep '^\.')" ]
+
+# A user re-renders a restyled script with gnuplot alone, in the directory.
+sed 's/lc "black"/lc "red"/' "$out/birdseye.gp" >"$out/mine.gp"
+(cd "$out" && gnuplot -e "out='mine'; formats='png'" mine.gp) >"$tmp/mine.err" 2>&1
+check "a .gp script runs on its own" [ "$("$png_size" "$out/mine.png")" = "800 640" ]
+
+# Without gnuplot: a clear message, exit 1, the CSVs and scripts written, no image.
+PATH=/nonexistent "$exe" run "$scene" -o "$tmp/c" --iterations 50 --quiet --plot \
+  >"$tmp/c.out" 2>"$tmp/c.err"
+check "no gnuplot: exit 1" [ $? -eq 1 ]
+check "no gnuplot: message" grep -q 'gnuplot not found' "$tmp/c.err"
+check "no gnuplot: message says how to get it" grep -q 'gnuplot-nox' "$tmp/c.err"
+for f in error_vs_time.csv summary.csv samples.csv run.json error_vs_time.gp birdseye.gp; do
+  check "no gnuplot: $f written" [ -s "$tmp/c/$f" ]
+done
+check "no gnuplot: no image" [ -z "$(ls "$tmp/c" | grep -E '\.(svg|png)$')" ]
+check "no gnuplot: table still printed" grep -q '^  cross ' "$tmp/c.out"
+PATH=/nonexistent "$exe" plot "$tmp/c" >/dev/null 2>"$tmp/c2.err"
+check "no gnuplot: plot exit 1" [ $? -eq 1 ]
+check "no gnuplot: plot message" grep -q 'gnuplot not found' "$tmp/c2.err"
+# With gnuplot back, `strapsim plot` renders that directory.
+"$exe" plot "$tmp/c" >"$tmp/c3.out" 2>&1
+check "plot exit 0" [ $? -eq 0 ]
+check "plot lists error_vs_time" grep -q '^  error_vs_time .*error_vs_time.png' "$tmp/c3.out"
+check "plot drew the bird's-eye view" [ "$("$png_size" "$tmp/c/birdseye.png")" = "800 640" ]
+
+# A run without samples: the bird's-eye view is left out, the rest drawn.
+sed -e 's#^outputs: .*#outputs: [error_vs_time]#' "$scene" >"$tmp/nosamples.yaml"
+"$exe" run "$tmp/nosamples.yaml" -o "$tmp/d" --iterations 50 --quiet --plot >"$tmp/d.out" 2>&1
+check "no samples: exit 0" [ $? -eq 0 ]
+check "no samples: bird's-eye left out" grep -q 'birdseye .*left out: no samples.csv' "$tmp/d.out"
+check "no samples: error_vs_time drawn" [ -s "$tmp/d/error_vs_time.png" ]
+
+fi
+
+if [ "$part" = others ]; then
+# Figures of the other commands' outputs, drawn by `strapsim plot DIR`.
+# figure DIR NAME W H SERIES TEXT: the three files, XML, series, PNG size, a text in the SVG.
+figure() {
+  for ext in gp svg png; do
+    check "$2.$ext written" [ -s "$1/$2.$ext" ]
+  done
+  check "$2.svg is well-formed XML" xmllint --noout "$1/$2.svg"
+  got=$(series "$1/$2.svg")
+  check "$2.svg has $5 data series (got $got)" [ "$got" -eq "$5" ]
+  size=$("$png_size" "$1/$2.png")
+  check "$2.png is ${3}x$4 (got $size)" [ "$size" = "$3 $4" ]
+  check "$2.svg shows '$6'" grep -q "$6" "$1/$2.svg"
+}
+# Trade-off (exact prediction, no Monte Carlo): frontier area and line = 2 series.
+"$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 10 -o "$tmp/t" >/dev/null 2>&1
+check "tradeoff exit 0" [ $? -eq 0 ]
+"$exe" plot "$tmp/t" >"$tmp/t.out" 2>&1
+check "plot tradeoff exit 0" [ $? -eq 0 ]
+figure "$tmp/t" tradeoff 800 600 2 '3σ cross-track error'
+# Budget of a three-term scene (gyro z ARW and BIS, accelerometer y VRW), 100
+# iterations per term: bars, CI, closed form, exact linear per axis = 3 × 4;
+# convergence: CI band, Monte Carlo, exact linear per axis = 3 × 3.
+cat >"$tmp/budget.yaml" <<EOF
+name: three terms
+trajectory: $traj
+seed: 1
+imu:
+  gyro: {arw_mdps_rthz: [0, 0, 5], bis_dph: [0, 0, 5]}
+  accel: {vrw_ug_rthz: [0, 200, 0]}
+outputs: [budget, convergence]
+EOF
+"$exe" budget "$tmp/budget.yaml" -o "$tmp/u" --iterations 100 --quiet >/dev/null 2>&1
+check "budget exit 0" [ $? -eq 0 ]
+"$exe" plot "$tmp/u" >"$tmp/u.out" 2>&1
+check "plot budget exit 0" [ $? -eq 0 ]
+figure "$tmp/u" budget 800 1000 12 'gyro z arw'
+figure "$tmp/u" convergence 800 900 9 'iterations'
+# Allan deviation and PSD of the in-lane stop's sensors (10 min at 100 Hz):
+# per sensor and panel, 3 axes × (measured, theory total) + white and 1/f terms
+# = 8; 2 sensors × 2 panels.
+"$exe" allan "$scene" -o "$tmp/v" --duration-s 600 --rate-hz 100 >/dev/null 2>&1
+check "allan exit 0" [ $? -eq 0 ]
+"$exe" plot "$tmp/v" >"$tmp/v.out" 2>&1
+check "plot allan exit 0" [ $? -eq 0 ]
+figure "$tmp/v" allan 800 760 32 'cluster time τ (s)'
+
+fi
+
+if [ "$part" = run ]; then
+# Bad use: not an output directory, no directory, two directories.
+mkdir "$tmp/empty"
+"$exe" plot "$tmp/empty" >/dev/null 2>"$tmp/e.err"
+check "plot on a directory without CSVs: exit 2" [ $? -eq 2 ]
+check "plot on a directory without CSVs: message" grep -q 'none of the files.*error_vs_time.csv' "$tmp/e.err"
+"$exe" plot >/dev/null 2>&1
+check "plot without a directory: exit 2" [ $? -eq 2 ]
+"$exe" plot "$tmp/a" "$tmp/b" >/dev/null 2>&1
+check "plot with two directories: exit 2" [ $? -eq 2 ]
+
+fi
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
