@@ -1,0 +1,518 @@
+/* mc_checkpoint.c - checkpoints of a Monte-Carlo run (see mc_checkpoint.h). */
+#define _XOPEN_SOURCE 700 /* realpath */
+#include "mc_checkpoint.h"
+
+#include <errno.h>
+#include <inttypes.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "mc_outfile.h"
+#include "mc_run.h"
+
+#ifndef STRAPSIM_VERSION
+#define STRAPSIM_VERSION "unknown"
+#endif
+
+#define CKPT_MAGIC "strapsim checkpoint 1"
+#define FNV1A64_PRIME 0x100000001b3ULL
+/* Largest scene file hashed (bytes), as the scene reader's limit. */
+#define CKPT_SCENE_MAX_BYTES (1024L * 1024L)
+/* Characters of a bad value quoted in a message. */
+#define CKPT_QUOTE_CHARS 40
+
+uint64_t mc_ckpt_fnv1a64(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; ++i) {
+        h ^= b[i];
+        h *= FNV1A64_PRIME;
+    }
+    return h;
+}
+
+uint64_t mc_ckpt_traj_hash(const traj *tr)
+{
+    const uint64_t n = tr->n;
+    uint64_t h = mc_ckpt_fnv1a64(MC_FNV1A64_OFFSET, &n, sizeof n);
+    h = mc_ckpt_fnv1a64(h, tr->t_s, tr->n * sizeof(double));
+    const double *vec[] = {tr->p_n_m,      tr->v_n_mps,  tr->att_rad,
+                           tr->gyro_radps, tr->acc_mps2, tr->grav_mps2};
+    for (size_t i = 0; i < sizeof vec / sizeof vec[0]; ++i) {
+        h = mc_ckpt_fnv1a64(h, vec[i], 3 * tr->n * sizeof(double));
+    }
+    return mc_ckpt_fnv1a64(h, &tr->gravity_mps2, sizeof tr->gravity_mps2);
+}
+
+/* Read a whole regular file of at most max bytes into *buf (NUL-terminated). */
+static ins_status slurp(const char *path, long max, char **buf, size_t *len, ins_err *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        ins_err_set(err, "%s: cannot open: %s", path, strerror(errno));
+        return INS_ERR_IO;
+    }
+    struct stat sb;
+    ins_status st = INS_OK;
+    if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
+        ins_err_set(err, "%s: not a regular file (expected a file)", path);
+        st = INS_ERR_IO;
+    } else if (sb.st_size > max) {
+        ins_err_set(err, "%s: %lld bytes, too large (expected at most %ld)", path,
+                    (long long)sb.st_size, max);
+        st = INS_ERR_INPUT;
+    }
+    char *b = st == INS_OK ? malloc((size_t)sb.st_size + 1) : NULL;
+    if (st == INS_OK && b == NULL) {
+        ins_err_set(err, "%s: out of memory for %lld bytes", path, (long long)sb.st_size);
+        st = INS_ERR_NOMEM;
+    }
+    size_t got = 0;
+    if (st == INS_OK) {
+        got = fread(b, 1, (size_t)sb.st_size, f);
+        if (ferror(f) || got != (size_t)sb.st_size) {
+            ins_err_set(err, "%s: read error (expected %lld bytes, got %zu)", path,
+                        (long long)sb.st_size, got);
+            st = INS_ERR_IO;
+        }
+    }
+    fclose(f);
+    if (st != INS_OK) {
+        free(b);
+        return st;
+    }
+    b[got] = '\0';
+    *buf = b;
+    *len = got;
+    return INS_OK;
+}
+
+ins_status mc_ckpt_info_init(mc_ckpt_info *info, const mc_scene *scene, const traj *tr,
+                             uint64_t seed, long iterations, ins_err *err)
+{
+    mc_ckpt_info w;
+    memset(&w, 0, sizeof w);
+    char *abs = realpath(scene->path, NULL);
+    if (abs == NULL || strlen(abs) >= sizeof w.scene_path) {
+        ins_err_set(err, "%s: cannot resolve the scene's path: %s", scene->path,
+                    abs == NULL ? strerror(errno) : "too long");
+        free(abs);
+        return INS_ERR_IO;
+    }
+    strcpy(w.scene_path, abs);
+    free(abs);
+    char *bytes = NULL;
+    size_t len = 0;
+    ins_status st = slurp(w.scene_path, CKPT_SCENE_MAX_BYTES, &bytes, &len, err);
+    if (st != INS_OK) {
+        return st;
+    }
+    w.scene_hash = mc_ckpt_fnv1a64(MC_FNV1A64_OFFSET, bytes, len);
+    free(bytes);
+    snprintf(w.version, sizeof w.version, "%s", STRAPSIM_VERSION);
+    w.traj_hash = mc_ckpt_traj_hash(tr);
+    w.seed = seed;
+    w.iterations = iterations;
+    *info = w;
+    return INS_OK;
+}
+
+ins_status mc_ckpt_info_match(const char *path, const mc_ckpt_info *saved, const mc_ckpt_info *now,
+                              ins_err *err)
+{
+    if (strcmp(saved->version, now->version) != 0) {
+        ins_err_set(err, "%s: written by strapsim %s (expected this version, %s)", path,
+                    saved->version, now->version);
+    } else if (saved->scene_hash != now->scene_hash) {
+        ins_err_set(err,
+                    "%s: the scene %s has changed since the checkpoint (expected the same "
+                    "file)",
+                    path, saved->scene_path);
+    } else if (saved->traj_hash != now->traj_hash) {
+        ins_err_set(err,
+                    "%s: the trajectory of scene %s has changed since the checkpoint "
+                    "(expected the same values)",
+                    path, saved->scene_path);
+    } else if (saved->seed != now->seed) {
+        ins_err_set(err,
+                    "%s: seed %" PRIu64 " differs from the checkpoint's %" PRIu64
+                    " (expected the same seed)",
+                    path, now->seed, saved->seed);
+    } else {
+        return INS_OK;
+    }
+    return INS_ERR_INPUT;
+}
+
+/* ---- writer ---- */
+
+/* The checkpoint text without its checksum line, in a memory stream. */
+static char *format_ckpt(const mc_ckpt_info *info, const mc_acc *acc, size_t *len)
+{
+    char *buf = NULL;
+    FILE *m = open_memstream(&buf, len);
+    if (m == NULL) {
+        return NULL;
+    }
+    size_t n_steps, n_chan;
+    mc_acc_shape(acc, &n_steps, &n_chan);
+    const double *mean, *m2;
+    mc_acc_moments(acc, &mean, &m2);
+    int bad = fprintf(m,
+                      CKPT_MAGIC "\nversion: %s\nscene_file: %s\nscene_fnv1a64: %016" PRIx64
+                                 "\ntrajectory_fnv1a64: %016" PRIx64 "\nseed: %" PRIu64
+                                 "\niterations: %ld\nblock_iterations: %d\nblocks: %ld\n"
+                                 "count: %ld\ndata: %zu %zu\n",
+                      info->version, info->scene_path, info->scene_hash, info->traj_hash,
+                      info->seed, info->iterations, MC_BLOCK_ITERATIONS, info->blocks,
+                      mc_acc_count(acc), n_steps, n_chan) < 0;
+    for (size_t k = 0; k < n_steps && !bad; ++k) {
+        for (size_t c = 0; c < n_chan && !bad; ++c) {
+            const size_t i = k * n_chan + c;
+            bad = fprintf(m, "%a %a%c", mean[i], m2[i], c + 1 < n_chan ? ' ' : '\n') < 0;
+        }
+    }
+    if (fclose(m) != 0 || bad) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
+}
+
+ins_status mc_ckpt_write(const char *dir, const mc_ckpt_info *info, const mc_acc *acc, ins_err *err)
+{
+    if (mc_acc_count(acc) != info->blocks * MC_BLOCK_ITERATIONS) {
+        ins_err_set(err, "%s/%s: %ld iterations are not %ld whole blocks", dir, MC_CKPT_FILE,
+                    mc_acc_count(acc), info->blocks);
+        return INS_ERR_INPUT;
+    }
+    size_t len = 0;
+    char *text = format_ckpt(info, acc, &len);
+    if (text == NULL) {
+        ins_err_set(err, "%s/%s: out of memory formatting the checkpoint", dir, MC_CKPT_FILE);
+        return INS_ERR_NOMEM;
+    }
+    mc_outfile o;
+    ins_status st = mc_outfile_open(&o, dir, MC_CKPT_FILE, err);
+    if (st == INS_OK) {
+        mc_outfile_printf(&o, "%s", text);
+        mc_outfile_printf(&o, "checksum: %016" PRIx64 "\n",
+                          mc_ckpt_fnv1a64(MC_FNV1A64_OFFSET, text, len));
+        st = mc_outfile_close(&o, err);
+        if (st == INS_OK) {
+            st = mc_outfile_commit(&o, err);
+        }
+        mc_outfile_discard(&o);
+    }
+    free(text);
+    return st;
+}
+
+ins_status mc_ckpt_callback(void *ctx, const mc_acc *total, long blocks, ins_err *err)
+{
+    (void)err; /* failures go to the sink: they must not stop the run */
+    mc_ckpt_sink *sink = ctx;
+    sink->status = mc_mkdir_p(sink->dir, &sink->err);
+    if (sink->status == INS_OK) {
+        sink->info.blocks = blocks;
+        sink->status = mc_ckpt_write(sink->dir, &sink->info, total, &sink->err);
+    }
+    return INS_OK;
+}
+
+/* ---- reader ---- */
+
+/* A cursor over the checkpoint text. */
+typedef struct ckpt_reader {
+    const char *path;
+    char *p;            /* next unread character */
+    unsigned long line; /* 1-based line of p */
+    ins_err *err;
+} ckpt_reader;
+
+static ins_status bad_at(const ckpt_reader *r, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
+static ins_status bad_at(const ckpt_reader *r, const char *fmt, ...)
+{
+    char what[INS_ERR_MSG_BYTES];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    ins_err_set(r->err, "%s:%lu: %s", r->path, r->line, what);
+    return INS_ERR_INPUT;
+}
+
+/* The next line (without '\n'), or NULL at the end of the text. */
+static char *next_line(ckpt_reader *r)
+{
+    if (*r->p == '\0') {
+        return NULL;
+    }
+    char *s = r->p;
+    char *nl = strchr(s, '\n');
+    if (nl != NULL) {
+        *nl = '\0';
+        r->p = nl + 1;
+    } else {
+        r->p = s + strlen(s);
+    }
+    return s;
+}
+
+/* The value of the next line, which must be "key: value". */
+static ins_status header_value(ckpt_reader *r, const char *key, char **value)
+{
+    r->line++;
+    char *s = next_line(r);
+    const size_t klen = strlen(key);
+    if (s == NULL || strncmp(s, key, klen) != 0 || s[klen] != ':' || s[klen + 1] != ' ') {
+        return bad_at(r, "'%.*s' (expected '%s: ...')", CKPT_QUOTE_CHARS, s ? s : "", key);
+    }
+    *value = s + klen + 2;
+    return INS_OK;
+}
+
+/* A whole decimal number of the line's value, within lo..hi. */
+static ins_status header_long(ckpt_reader *r, const char *key, long lo, long hi, long *out)
+{
+    char *v, *end;
+    ins_status st = header_value(r, key, &v);
+    if (st != INS_OK) {
+        return st;
+    }
+    errno = 0;
+    long x = strtol(v, &end, 10);
+    if (errno != 0 || end == v || *end != '\0' || x < lo || x > hi) {
+        return bad_at(r, "%s: '%.*s' (expected a whole number from %ld to %ld)", key,
+                      CKPT_QUOTE_CHARS, v, lo, hi);
+    }
+    *out = x;
+    return INS_OK;
+}
+
+/* A number of the line's value in the given base (10 or 16 with exactly 16 digits). */
+static ins_status header_u64(ckpt_reader *r, const char *key, int base, uint64_t *out)
+{
+    char *v, *end;
+    ins_status st = header_value(r, key, &v);
+    if (st != INS_OK) {
+        return st;
+    }
+    errno = 0;
+    unsigned long long x = strtoull(v, &end, base);
+    if (errno != 0 || end == v || *end != '\0' || v[0] == '-' || v[0] == '+' ||
+        (base == 16 && strlen(v) != 16)) {
+        return bad_at(r, "%s: '%.*s' (expected %s)", key, CKPT_QUOTE_CHARS, v,
+                      base == 16 ? "16 hexadecimal digits" : "a non-negative whole number");
+    }
+    *out = x;
+    return INS_OK;
+}
+
+/* A text value of at most size-1 bytes. */
+static ins_status header_text(ckpt_reader *r, const char *key, char *out, size_t size)
+{
+    char *v;
+    ins_status st = header_value(r, key, &v);
+    if (st == INS_OK && (v[0] == '\0' || strlen(v) >= size)) {
+        st = bad_at(r, "%s: %zu bytes (expected 1 to %zu)", key, strlen(v), size - 1);
+    }
+    if (st == INS_OK) {
+        strcpy(out, v);
+    }
+    return st;
+}
+
+/* Check and cut off the last line "checksum: <16 hex>"; the rest is hashed. */
+static ins_status check_checksum(const char *path, char *buf, size_t len, ins_err *err)
+{
+    static const char key[] = "checksum: ";
+    const size_t line_len = sizeof key - 1 + 16 + 1;
+    if (len < line_len || buf[len - 1] != '\n' ||
+        (len > line_len && buf[len - line_len - 1] != '\n') ||
+        strncmp(buf + len - line_len, key, sizeof key - 1) != 0) {
+        ins_err_set(err,
+                    "%s: no checksum line at the end (expected a complete checkpoint; "
+                    "the file is truncated or not a checkpoint)",
+                    path);
+        return INS_ERR_INPUT;
+    }
+    char *hex = buf + len - line_len + sizeof key - 1;
+    char *end;
+    errno = 0;
+    const unsigned long long want = strtoull(hex, &end, 16);
+    const uint64_t got = mc_ckpt_fnv1a64(MC_FNV1A64_OFFSET, buf, len - line_len);
+    if (errno != 0 || end != hex + 16 || want != got) {
+        ins_err_set(err,
+                    "%s: checksum %.16s does not match the contents (%016" PRIx64
+                    ") (expected an unchanged checkpoint)",
+                    path, hex, got);
+        return INS_ERR_INPUT;
+    }
+    buf[len - line_len] = '\0';
+    return INS_OK;
+}
+
+/* The header lines into *info; *count, data shape into the out arguments. */
+static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, size_t *n_steps,
+                              size_t *n_chan)
+{
+    char *s = next_line(r);
+    if (s == NULL || strcmp(s, CKPT_MAGIC) != 0) {
+        return bad_at(r, "'%.*s' (expected '%s')", CKPT_QUOTE_CHARS, s ? s : "", CKPT_MAGIC);
+    }
+    long block_iter = 0;
+    ins_status st = header_text(r, "version", info->version, sizeof info->version);
+    if (st == INS_OK) {
+        st = header_text(r, "scene_file", info->scene_path, sizeof info->scene_path);
+    }
+    if (st == INS_OK) {
+        st = header_u64(r, "scene_fnv1a64", 16, &info->scene_hash);
+    }
+    if (st == INS_OK) {
+        st = header_u64(r, "trajectory_fnv1a64", 16, &info->traj_hash);
+    }
+    if (st == INS_OK) {
+        st = header_u64(r, "seed", 10, &info->seed);
+    }
+    if (st == INS_OK) {
+        st = header_long(r, "iterations", 1, LONG_MAX / 2, &info->iterations);
+    }
+    if (st == INS_OK) {
+        st = header_long(r, "block_iterations", MC_BLOCK_ITERATIONS, MC_BLOCK_ITERATIONS,
+                         &block_iter);
+    }
+    if (st == INS_OK) {
+        st = header_long(r, "blocks", 0, LONG_MAX / MC_BLOCK_ITERATIONS, &info->blocks);
+    }
+    if (st == INS_OK) {
+        st = header_long(r, "count", info->blocks * MC_BLOCK_ITERATIONS,
+                         info->blocks * MC_BLOCK_ITERATIONS, count);
+    }
+    char *v;
+    if (st == INS_OK) {
+        st = header_value(r, "data", &v);
+    }
+    if (st == INS_OK) {
+        char tail;
+        if (sscanf(v, "%zu %zu%c", n_steps, n_chan, &tail) != 2 || *n_steps < 2 ||
+            *n_chan != MC_N_CHAN) {
+            st = bad_at(r,
+                        "data: '%.*s' (expected the number of samples, at least 2, and %d "
+                        "channels)",
+                        CKPT_QUOTE_CHARS, v, MC_N_CHAN);
+        }
+    }
+    return st;
+}
+
+/* One sample's line: n_chan pairs of mean and m2 into mean[], m2[]. */
+static ins_status read_sample(ckpt_reader *r, size_t n_chan, double *mean, double *m2)
+{
+    r->line++;
+    char *s = next_line(r);
+    if (s == NULL) {
+        return bad_at(r, "missing sample line (expected %zu pairs of numbers)", n_chan);
+    }
+    for (size_t c = 0; c < 2 * n_chan; ++c) {
+        char *end;
+        const double x = strtod(s, &end);
+        if (end == s || !isfinite(x) || (c % 2 == 1 && x < 0.0) || (*end != ' ' && *end != '\0') ||
+            (*end == '\0' && c + 1 < 2 * n_chan) || (*end == ' ' && c + 1 == 2 * n_chan)) {
+            return bad_at(r,
+                          "value %zu: '%.*s' (expected %zu finite numbers, every second one "
+                          "non-negative)",
+                          c + 1, CKPT_QUOTE_CHARS, s, 2 * n_chan);
+        }
+        (c % 2 == 0 ? mean : m2)[c / 2] = x;
+        s = end + (*end == ' ');
+    }
+    return INS_OK;
+}
+
+/* Parse the checked text into *info and a new accumulator. */
+static ins_status parse_ckpt(ckpt_reader *r, size_t len, mc_ckpt_info *info, mc_acc **out)
+{
+    long count = 0;
+    size_t n_steps = 0, n_chan = 0;
+    ins_status st = read_header(r, info, &count, &n_steps, &n_chan);
+    if (st != INS_OK) {
+        return st;
+    }
+    /* every value takes at least 2 characters ("0 "): refuse shapes the file cannot hold */
+    if (n_steps > len / (4 * n_chan)) {
+        return bad_at(r, "data: %zu samples do not fit in %zu bytes (expected the file's shape)",
+                      n_steps, len);
+    }
+    mc_acc *acc = mc_acc_new(n_steps, n_chan);
+    double *mean = malloc(2 * n_steps * n_chan * sizeof(double));
+    if (acc == NULL || mean == NULL) {
+        mc_acc_free(acc);
+        free(mean);
+        ins_err_set(r->err, "%s: out of memory for %zu samples", r->path, n_steps);
+        return INS_ERR_NOMEM;
+    }
+    double *m2 = mean + n_steps * n_chan;
+    for (size_t k = 0; k < n_steps && st == INS_OK; ++k) {
+        st = read_sample(r, n_chan, mean + k * n_chan, m2 + k * n_chan);
+    }
+    if (st == INS_OK && *r->p != '\0') {
+        r->line++;
+        st = bad_at(r, "text after the last sample (expected the checksum line)");
+    }
+    if (st == INS_OK) {
+        (void)mc_acc_restore(acc, count, mean, m2);
+        *out = acc;
+    } else {
+        mc_acc_free(acc);
+    }
+    free(mean);
+    return st;
+}
+
+ins_status mc_ckpt_read(const char *dir, mc_ckpt_info *info, mc_acc **acc, ins_err *err)
+{
+    char path[MC_OUTFILE_PATH_BYTES];
+    if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, MC_CKPT_FILE) >= sizeof path) {
+        ins_err_set(err, "%.64s...: path too long (expected at most %zu bytes)", dir,
+                    sizeof path - 1);
+        return INS_ERR_INPUT;
+    }
+    char *buf = NULL;
+    size_t len = 0;
+    ins_status st = slurp(path, MC_CKPT_MAX_BYTES, &buf, &len, err);
+    if (st == INS_ERR_IO) {
+        char why[INS_ERR_MSG_BYTES];
+        snprintf(why, sizeof why, "%s", err != NULL ? err->msg : "");
+        ins_err_set(err, "%s (expected the output directory of a run, holding %s)", why,
+                    MC_CKPT_FILE);
+        return INS_ERR_INPUT;
+    }
+    if (st != INS_OK) {
+        return st;
+    }
+    if (strlen(buf) != len) {
+        ins_err_set(err, "%s: NUL byte in the file (expected text)", path);
+        st = INS_ERR_INPUT;
+    } else {
+        st = check_checksum(path, buf, len, err);
+    }
+    mc_ckpt_info w;
+    memset(&w, 0, sizeof w);
+    if (st == INS_OK) {
+        ckpt_reader r = {path, buf, 1, err};
+        st = parse_ckpt(&r, len, &w, acc);
+    }
+    if (st == INS_OK) {
+        *info = w;
+    }
+    free(buf);
+    return st;
+}

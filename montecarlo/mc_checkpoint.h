@@ -1,0 +1,131 @@
+/*
+ * mc_checkpoint.h - checkpoints of a Monte-Carlo run, for resuming and
+ * extending it (`strapsim run --resume DIR`).
+ *
+ * A checkpoint is the merged statistics of the first `blocks` whole blocks
+ * of MC_BLOCK_ITERATIONS iterations (mc_run.h), saved bit for bit, with what
+ * is needed to refuse resuming a different run: the strapsim version, the
+ * scene file (absolute path and a hash of its bytes), a hash of the
+ * trajectory's values, the seed and the iteration target. Because the driver
+ * merges blocks strictly in block order, merging blocks [blocks, n) into the
+ * saved total gives the same bits as an uninterrupted run.
+ *
+ * File DIR/strapsim.ckpt, text, written to a temporary name and renamed
+ * (mc_outfile.h):
+ *
+ *   strapsim checkpoint 1
+ *   version: 0.1.0
+ *   scene_file: /abs/path/scene.yaml
+ *   scene_fnv1a64: 0123456789abcdef      FNV-1a 64 of the scene file's bytes
+ *   trajectory_fnv1a64: 0123456789abcdef mc_ckpt_traj_hash
+ *   seed: 1
+ *   iterations: 3000                     the run's target
+ *   block_iterations: 50
+ *   blocks: 20                           merged whole blocks
+ *   count: 1000                          = blocks · block_iterations
+ *   data: 2001 5                         samples, channels; then one line per
+ *   0x0p+0 0x0p+0 ...                    sample: mean, m2 per channel (C99 %a)
+ *   checksum: 0123456789abcdef           FNV-1a 64 of every byte before this line
+ *
+ * Hexadecimal floating point is exact: strtod reads back the same bits.
+ */
+#ifndef MC_CHECKPOINT_H
+#define MC_CHECKPOINT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "ins_status.h"
+#include "mc_scene.h"
+#include "mc_stats.h"
+#include "traj.h"
+
+/* File name of the checkpoint inside the output directory. */
+#define MC_CKPT_FILE "strapsim.ckpt"
+
+/* Largest checkpoint file read (bytes): 2^30, about 20 million values. */
+#define MC_CKPT_MAX_BYTES (1024L * 1024L * 1024L)
+
+/* What identifies the run a checkpoint belongs to. */
+typedef struct mc_ckpt_info {
+    char version[64];                     /* strapsim version that wrote it */
+    char scene_path[MC_SCENE_PATH_BYTES]; /* absolute path of the scene file */
+    uint64_t scene_hash;                  /* FNV-1a 64 of the scene file's bytes */
+    uint64_t traj_hash;                   /* mc_ckpt_traj_hash of its trajectory */
+    uint64_t seed;                        /* random seed of the run */
+    long iterations;                      /* iteration target of the run */
+    long blocks;                          /* merged whole blocks (set by the writer) */
+} mc_ckpt_info;
+
+/* Where the checkpoints of a running run go: the context of mc_ckpt_callback. */
+typedef struct mc_ckpt_sink {
+    const char *dir;   /* output directory (created when the first checkpoint is written) */
+    mc_ckpt_info info; /* the run's identity; blocks is filled per checkpoint */
+    ins_status status; /* of the latest checkpoint: INS_OK, or why it was not written */
+    ins_err err;       /* its message when status is not INS_OK */
+} mc_ckpt_sink;
+
+/*
+ * mc_ckpt_fnv1a64 - continue the 64-bit FNV-1a hash h over n bytes at p
+ * (start with MC_FNV1A64_OFFSET). Fowler, Noll, Vo: offset basis
+ * 0xcbf29ce484222325, prime 0x100000001b3. Not cryptographic: it detects
+ * accidental change, not tampering.
+ */
+#define MC_FNV1A64_OFFSET 0xcbf29ce484222325ULL
+uint64_t mc_ckpt_fnv1a64(uint64_t h, const void *p, size_t n);
+
+/*
+ * mc_ckpt_traj_hash - FNV-1a 64 of a trajectory's sample count and the bits
+ * of every value the run uses (times, positions, velocities, attitudes, body
+ * rates, accelerations, gravity vectors and magnitude).
+ */
+uint64_t mc_ckpt_traj_hash(const traj *tr);
+
+/*
+ * mc_ckpt_info_init - the identity of the run of scene (read from
+ * scene->path) and tr with seed and iterations: version STRAPSIM_VERSION,
+ * the scene's absolute path and hashes; blocks 0. Returns INS_OK, or
+ * INS_ERR_IO when the scene file cannot be resolved or read again.
+ */
+ins_status mc_ckpt_info_init(mc_ckpt_info *info, const mc_scene *scene, const traj *tr,
+                             uint64_t seed, long iterations, ins_err *err);
+
+/*
+ * mc_ckpt_info_match - check that a checkpoint (saved, read from path) can
+ * be resumed by the run now: same version, scene bytes, trajectory values
+ * and seed. Returns INS_OK or INS_ERR_INPUT naming what differs.
+ */
+ins_status mc_ckpt_info_match(const char *path, const mc_ckpt_info *saved, const mc_ckpt_info *now,
+                              ins_err *err);
+
+/*
+ * mc_ckpt_write - write DIR/strapsim.ckpt for info (blocks as given) and
+ * acc, whose count must be blocks · MC_BLOCK_ITERATIONS. Temporary + rename:
+ * an existing checkpoint is replaced only by a complete one. DIR must exist.
+ * Returns INS_OK, INS_ERR_INPUT (count does not match blocks) or INS_ERR_IO
+ * (with the path and the reason, e.g. "No space left on device").
+ */
+ins_status mc_ckpt_write(const char *dir, const mc_ckpt_info *info, const mc_acc *acc,
+                         ins_err *err);
+
+/*
+ * mc_ckpt_read - read and check DIR/strapsim.ckpt: the checksum first, then
+ * every header line, the sizes (at most MC_CKPT_MAX_BYTES, the data's shape
+ * against the file's size) and every value (finite; m2 >= 0). Returns INS_OK
+ * with *info and *acc (free with mc_acc_free), or INS_ERR_INPUT ("path:line:
+ * what is wrong (expected ...)"; a missing file or a directory is bad input
+ * too) or INS_ERR_NOMEM, with *info and *acc untouched.
+ */
+ins_status mc_ckpt_read(const char *dir, mc_ckpt_info *info, mc_acc **acc, ins_err *err);
+
+/*
+ * mc_ckpt_callback - an mc_checkpoint_fn (mc_run.h) for ctx = mc_ckpt_sink:
+ * creates the directory when needed and writes the checkpoint of blocks.
+ * A failed write does not stop the run (what is computed is kept in memory
+ * for the outputs): it is recorded in sink->status and sink->err, and
+ * INS_OK is returned; a later checkpoint that succeeds clears it. The caller
+ * checks sink->status after the run.
+ */
+ins_status mc_ckpt_callback(void *ctx, const mc_acc *total, long blocks, ins_err *err);
+
+#endif

@@ -1,0 +1,63 @@
+/* mc_limits.c - limits checked before a run (see mc_limits.h). */
+#include "mc_limits.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <unistd.h>
+
+/* Doubles per sample: per worker (gyro 3, fsp 3, tmp 1, err 5, block mean+m2 10). */
+#define WORKER_DOUBLES_PER_SAMPLE 22.0
+/* Doubles per sample, once: trajectory 19, true specific force 3, total mean+m2 10. */
+#define SHARED_DOUBLES_PER_SAMPLE 32.0
+/* Bytes per 1/f record sample: record 8, complex bins 16·(1/2), their σ 8·(1/2). */
+#define PINK_BYTES_PER_RECORD_SAMPLE 20.0
+
+/* Physical memory (bytes), or 0 when unknown. */
+static double physical_bytes(void)
+{
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    return pages > 0 && page > 0 ? (double)pages * (double)page : 0.0;
+}
+
+/* The estimate in double precision (no overflow). */
+static double run_bytes(const mc_run_cfg *cfg, double *record_samples)
+{
+    const double n = (double)cfg->tr->n;
+    const double fs = 1.0 / cfg->tr->dt_s;
+    *record_samples = mc_scene_has_pink(cfg->scene) ? ceil(cfg->scene->record_s * fs) : 0.0;
+    const double worker =
+        WORKER_DOUBLES_PER_SAMPLE * 8.0 * n + PINK_BYTES_PER_RECORD_SAMPLE * *record_samples;
+    return (double)cfg->threads * worker + SHARED_DOUBLES_PER_SAMPLE * 8.0 * n;
+}
+
+size_t mc_limits_run_bytes(const mc_run_cfg *cfg)
+{
+    double m;
+    const double b = run_bytes(cfg, &m);
+    return b >= (double)SIZE_MAX ? SIZE_MAX : (size_t)b;
+}
+
+ins_status mc_limits_check(const mc_run_cfg *cfg, ins_err *err)
+{
+    const double fs = 1.0 / cfg->tr->dt_s;
+    if (!(fs >= MC_MIN_SAMPLE_RATE_HZ && fs <= MC_MAX_SAMPLE_RATE_HZ)) {
+        ins_err_set(err,
+                    "%s: sample rate %.6g Hz (time step %.6g s) is out of range (expected an IMU "
+                    "rate from %g Hz to %g kHz)",
+                    cfg->scene->trajectory_path, fs, cfg->tr->dt_s, MC_MIN_SAMPLE_RATE_HZ,
+                    MC_MAX_SAMPLE_RATE_HZ / 1e3);
+        return INS_ERR_INPUT;
+    }
+    double m;
+    const double need = run_bytes(cfg, &m);
+    const double have = physical_bytes();
+    if (have > 0.0 && need > have) {
+        ins_err_set(err,
+                    "%s: the run needs about %.3g GB (%d threads, %.0f trajectory samples, 1/f "
+                    "record of %.0f samples), more than the %.3g GB of memory (expected fewer "
+                    "threads, a shorter noise.record_s or a lower sample rate)",
+                    cfg->scene->path, need / 1e9, cfg->threads, (double)cfg->tr->n, m, have / 1e9);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}

@@ -1,0 +1,38 @@
+/*
+ * mc_limits.h - limits a run is checked against before its first iteration
+ * (issue 9): sample rates no IMU has, and sizes that would exhaust memory.
+ */
+#ifndef MC_LIMITS_H
+#define MC_LIMITS_H
+
+#include <stddef.h>
+
+#include "ins_status.h"
+#include "mc_run.h"
+
+/* Range of trajectory sample rates accepted (Hz): automotive and tactical
+ * IMUs output 50 Hz .. a few kHz; below 1 Hz the strap-down integration of a
+ * vehicle's motion and the 1/f band 1/T_rec .. fs/2 lose their meaning. */
+#define MC_MIN_SAMPLE_RATE_HZ 1.0
+#define MC_MAX_SAMPLE_RATE_HZ 1e5
+
+/*
+ * mc_limits_run_bytes - estimate of the memory a run of cfg needs (bytes):
+ * per worker thread the noisy IMU arrays, the errors and the block
+ * statistics (22 doubles per sample) and, when the scene has 1/f noise, the
+ * FFT record (m doubles, m/2+1 complex bins and their σ: about 20·m bytes
+ * for a record of m samples); once, the trajectory (19 doubles per sample),
+ * the true specific force and the total statistics (13 per sample).
+ * Saturates at SIZE_MAX instead of overflowing.
+ */
+size_t mc_limits_run_bytes(const mc_run_cfg *cfg);
+
+/*
+ * mc_limits_check - refuse a run whose trajectory's sample rate is outside
+ * MC_MIN_SAMPLE_RATE_HZ .. MC_MAX_SAMPLE_RATE_HZ, or whose memory estimate
+ * exceeds the machine's physical memory. Call after mc_run_check. Returns
+ * INS_OK or INS_ERR_INPUT naming the file, the size and what is expected.
+ */
+ins_status mc_limits_check(const mc_run_cfg *cfg, ins_err *err);
+
+#endif

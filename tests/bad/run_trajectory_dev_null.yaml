@@ -1,0 +1,3 @@
+# the trajectory is an empty device
+trajectory: /dev/null
+iterations: 2

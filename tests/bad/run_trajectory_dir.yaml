@@ -1,0 +1,3 @@
+# the trajectory is a directory
+trajectory: .
+iterations: 2

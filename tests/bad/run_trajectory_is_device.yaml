@@ -1,0 +1,3 @@
+# the trajectory is a device that never ends (/dev/zero: NUL bytes)
+trajectory: /dev/zero
+iterations: 2

@@ -1,0 +1,2 @@
+trajectory: x.csv
+iterations: -5

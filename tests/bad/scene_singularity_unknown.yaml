@@ -1,0 +1,2 @@
+trajectory: t.csv
+euler_singularity: ignore

@@ -1,0 +1,3 @@
+trajectory: t.csv
+mechanism: quaternion
+euler_singularity: handover

@@ -1,0 +1,84 @@
+#!/bin/sh
+# test_bad_run.sh - end-to-end: runs refused before the first iteration
+# (issue 9). The scenes of tests/bad/expected_run.tsv are valid scene files
+# (so they are not in expected_scene.tsv, which the scene reader's unit test
+# also reads); what is wrong is their trajectory file (a directory, a device,
+# missing, not a CSV), its sample rate, or the size of the run.
+#
+#   sh tests/test_bad_run.sh STRAPSIM_EXE SOURCE_ROOT
+#
+# Each row "file<TAB>substring": strapsim run tests/bad/FILE must exit 2, print
+# "strapsim: error:" and the substring on stderr, and create no output
+# directory. Also: a scene file over the reader's 1 MiB limit (made here,
+# too big to ship), and a bad run whose output directory exists keeps it
+# empty. Prints "ok NAME" / "FAIL NAME: why", then "N passed, M failed".
+set -u
+if [ $# -ne 2 ]; then
+    echo "usage: sh $0 STRAPSIM_EXE SOURCE_ROOT" >&2
+    exit 2
+fi
+case $1 in
+/*) exe=$1 ;;
+*) exe=$(pwd)/$1 ;;
+esac
+root=$(cd "$2" && pwd) || exit 1
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/strapsim-badrun.XXXXXX") || exit 1
+trap 'rm -rf "$tmp"' EXIT
+trap 'exit 1' HUP INT TERM
+cd "$root" || exit 1
+tab=$(printf '\t')
+cr=$(printf '\r')
+passed=0
+failed=0
+n=0
+ok() {
+    echo "ok $1"
+    passed=$((passed + 1))
+}
+not_ok() {
+    echo "FAIL $1: $2"
+    failed=$((failed + 1))
+}
+# refused NAME WANT OUT ARGS...: exit 2, stderr has the prefix and WANT, OUT not created
+refused() {
+    name=$1 want=$2 out=$3
+    shift 3
+    timeout 60 "$exe" run "$@" -o "$out" --quiet >"$tmp/out" 2>"$tmp/err" </dev/null
+    rc=$?
+    if [ $rc -ne 2 ]; then
+        not_ok "$name" "exit $rc, want 2 ($(head -c 300 "$tmp/err"))"
+    elif ! grep -F -q -e "strapsim: error:" "$tmp/err" || ! grep -F -q -e "$want" "$tmp/err"; then
+        not_ok "$name" "stderr lacks '$want' ($(head -c 300 "$tmp/err"))"
+    elif [ -e "$out" ] && [ -n "$(ls -A "$out")" ]; then
+        not_ok "$name" "wrote into $out"
+    elif [ -e "$out" ] && [ "${keep_dir:-0}" -eq 0 ]; then
+        not_ok "$name" "created $out"
+    else
+        ok "$name"
+    fi
+}
+
+tsv=tests/bad/expected_run.tsv
+while IFS=$tab read -r file want || [ -n "$file" ]; do
+    case $file in '' | '#'*) continue ;; esac
+    want=${want%"$cr"}
+    n=$((n + 1))
+    refused "run $file" "$want" "$tmp/out-$n" "tests/bad/$file"
+done <"$tsv"
+[ $n -ge 10 ] || not_ok "catalogue" "only $n rows in $tsv"
+
+# a scene of 1 MiB + 1 byte of comments (the reader's limit is 1 MiB)
+big=$tmp/big.yaml
+{
+    echo "trajectory: x.csv"
+    head -c 1048576 /dev/zero | tr '\0' '#'
+} >"$big"
+refused "scene over 1 MiB" "larger than 1048576 bytes" "$tmp/out-big" "$big"
+
+# an existing, empty output directory stays empty
+mkdir "$tmp/existing"
+keep_dir=1 refused "existing output directory stays empty" "sample rate 1e+06 Hz" \
+    "$tmp/existing" tests/bad/run_rate_high.yaml
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
