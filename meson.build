@@ -1,8 +1,8 @@
-project('strapsim', 'c',
+project('strapsim', 'c', 'cpp',
   version : '0.1.0',
   license : 'MIT',
   meson_version : '>=1.0.0',
-  default_options : ['c_std=c17', 'warning_level=2', 'buildtype=release', 'b_ndebug=if-release'])
+  default_options : ['c_std=c17', 'cpp_std=c++17', 'warning_level=2', 'buildtype=release', 'b_ndebug=if-release'])
 
 cc = meson.get_compiler('c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
@@ -13,6 +13,7 @@ threads_dep = dependency('threads')
 fftw_dep = dependency('fftw3')          # FFT shaping of 1/f noise (ins/)
 yaml_dep = dependency('yaml-0.1')       # scene files (montecarlo/)
 gsl_dep = dependency('gsl')             # chi-square quantiles for confidence intervals
+geographiclib_dep = dependency('geographiclib') # LocalCartesian, NormalGravity (ins/ins_geo.cpp)
 if not cc.has_header('Random123/philox.h')
   error('Random123 headers not found: install librandom123-dev')
 endif

@@ -230,6 +230,12 @@ void ins_noise_gen_free(ins_noise_gen *gen)
     free(gen);
 }
 
+/* ins_noise_gen_cfg - the record geometry of gen (see ins_noise.h). */
+const ins_noise_cfg *ins_noise_gen_cfg(const ins_noise_gen *gen)
+{
+    return &gen->cfg;
+}
+
 /*
  * ins_noise_add_white - add white noise of density q (unit/√Hz) to
  * out[0..nav_samples) (see ins_noise.h). Per-sample σ = q·√fs; with

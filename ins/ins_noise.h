@@ -55,6 +55,9 @@ ins_noise_gen *ins_noise_gen_new(const ins_noise_cfg *cfg, int need_pink, ins_er
 /* ins_noise_gen_free - release; _free(NULL) does nothing. */
 void ins_noise_gen_free(ins_noise_gen *gen);
 
+/* ins_noise_gen_cfg - the record geometry gen was made for. */
+const ins_noise_cfg *ins_noise_gen_cfg(const ins_noise_gen *gen);
+
 /*
  * ins_noise_add_white - add white noise of density q to out[0..nav_samples).
  * Given: q = noise density in unit/√Hz (rad/s/√Hz = rad/√s for ARW, m/s²/√Hz

@@ -67,6 +67,12 @@ uint64_t ins_rng_stream_id(ins_sensor sensor, unsigned axis, ins_source source)
            (uint64_t)(uint32_t)source;
 }
 
+/* ins_rng_stream_id_copy - the stream of redundant copy `copy` (see ins_rng.h). */
+uint64_t ins_rng_stream_id_copy(ins_sensor sensor, unsigned axis, ins_source source, unsigned copy)
+{
+    return ins_rng_stream_id(sensor, axis, source) | ((uint64_t)(copy & 0xffffu) << 16);
+}
+
 /*
  * ins_rng_init - position rng at block 0 of stream `stream` under the key
  * (seed, iteration), with no spare normals.

@@ -21,7 +21,11 @@ typedef enum ins_sensor { INS_SENSOR_GYRO = 0, INS_SENSOR_ACCEL = 1 } ins_sensor
 typedef enum ins_source {
     INS_SOURCE_WHITE = 0,          /* ARW (gyro) or VRW (accel) */
     INS_SOURCE_BIS = 1,            /* 1/f bias instability */
-    INS_SOURCE_COUNT_RESERVED = 16 /* room for later sources (RRW, turn-on bias, ...) */
+    INS_SOURCE_RRW = 2,            /* rate random walk (ins_noise_terms.h) */
+    INS_SOURCE_TURN_ON = 3,        /* constant turn-on bias */
+    INS_SOURCE_QUANT = 4,          /* quantization (white angle error) */
+    INS_SOURCE_TEMP_RAMP = 5,      /* temperature ramp (deterministic: draws nothing) */
+    INS_SOURCE_COUNT_RESERVED = 16 /* room for later sources */
 } ins_source;
 
 typedef struct ins_rng {
@@ -37,6 +41,15 @@ typedef struct ins_rng {
  * Returns a distinct id for every distinct triple.
  */
 uint64_t ins_rng_stream_id(ins_sensor sensor, unsigned axis, ins_source source);
+
+/*
+ * ins_rng_stream_id_copy - the stream id of (sensor, axis, source) of
+ * redundant sensor number `copy` (seed §A.6: N identical sensors averaged).
+ * Copy 0 is ins_rng_stream_id's stream; copies 1..65535 put the copy number
+ * in bits 16..31 (sources stay below 2^16), so every copy has its own
+ * numbers and adding copies leaves copy 0's numbers unchanged.
+ */
+uint64_t ins_rng_stream_id_copy(ins_sensor sensor, unsigned axis, ins_source source, unsigned copy);
 
 /*
  * ins_rng_init - position rng at the start of stream `stream` of (seed, iteration).

@@ -2,32 +2,61 @@
  * cmd_run.c - `strapsim run`: the Monte Carlo of one scene.
  *
  *   strapsim run [SCENE] [-o DIR] [--iterations N] [--seed S] [--threads T]
+ *   strapsim run --resume DIR [--iterations N] [--threads T]
  *
  * Every input is read and checked before the first iteration; nothing is
- * written when the input is bad.
+ * written when the input is bad. A run checkpoints its merged statistics
+ * into DIR (mc_checkpoint.h) at intervals, at the end and on SIGINT/SIGTERM;
+ * --resume continues it, or extends a finished one to more iterations.
  */
+#include <errno.h>
 #include <getopt.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "mc_budget.h"
+#include "mc_check.h"
+#include "mc_checkpoint.h"
 #include "mc_cli.h"
+#include "mc_limits.h"
+#include "mc_geo.h"
 #include "mc_report.h"
 #include "mc_run.h"
+#include "mc_samples.h"
 #include "mc_scene.h"
 #include "traj.h"
 
 #define DEFAULT_SCENE "aggressive_in_lane_stop.yaml"
 #define MAX_THREADS 256 /* as mc_cli_threads_default */
 #define MAX_ITERATIONS 1000000000L
+#define DEFAULT_CHECKPOINT_S 60.0
+#define MAX_CHECKPOINT_S 1e6
+
+/* The signal that asked the run to stop (0: none); set only by on_stop_signal. */
+static volatile sig_atomic_t stop_signal;
+
+/* SIGINT/SIGTERM: ask the driver to stop after the blocks under way; a second
+ * signal ends the process at once (the last checkpoint stays intact). */
+static void on_stop_signal(int sig)
+{
+    if (stop_signal != 0) {
+        signal(sig, SIG_DFL);
+        raise(sig);
+        return;
+    }
+    stop_signal = sig;
+}
 
 static const char run_help[] =
     "usage: strapsim run [SCENE] [options]\n"
     "      Monte Carlo of the scene: noisy IMU samples of the scene's trajectory are\n"
-    "      integrated by the Euler-angle strap-down mechanism; prints the final 1 sigma /\n"
-    "      3 sigma position error per axis beside the closed-form predictions and writes\n"
-    "      the scene's outputs into DIR. SCENE defaults to " DEFAULT_SCENE "\n"
+    "      integrated by the scene's strap-down mechanism (euler or quaternion); prints\n"
+    "      the final 1 sigma / 3 sigma position error per axis beside the closed-form\n"
+    "      predictions and writes the scene's outputs into DIR. SCENE defaults to\n"
+    "      " DEFAULT_SCENE "\n"
     "      (looked up in ./scenarios, then in the source tree's scenarios/).\n"
     "\n"
     "options:\n"
@@ -36,16 +65,28 @@ static const char run_help[] =
     "  -s, --seed S          random seed (overrides the scene), 0 .. 2^64-1\n"
     "  -t, --threads T       worker threads (default: online cores), 1 .. 256\n"
     "  -q, --quiet           no progress line on stderr\n"
+    "      --plot            then draw the figures into DIR (see strapsim plot --help)\n"
+    "  -r, --resume DIR      continue the run whose outputs are in DIR from its\n"
+    "                        checkpoint (scene, seed and iterations from there;\n"
+    "                        --iterations may raise the count of a finished run)\n"
+    "      --checkpoint-s S  least seconds between checkpoints (default 60; 0: after\n"
+    "                        every block of 50 iterations), 0 .. 1e6\n"
     "  -h, --help            this text\n"
     "\n"
     "outputs (as the scene's `outputs:` list asks):\n"
     "  error_vs_time.csv  per sample: mean, 1 sigma, 3 sigma and closed-form 1 sigma (m)\n"
     "                     of north, east, down, along-track and cross-track error\n"
+    "                     and the exact linear 1 sigma (see strapsim predict --help)\n"
     "  summary.csv        final time: 1 sigma, 3 sigma, their 95% confidence intervals,\n"
     "                     the closed form and the ratio MC / closed form\n"
+    "  samples.csv        the true path and the first 50 iterations' estimated paths\n"
+    "                     (for the bird's-eye view of strapsim plot)\n"
     "  run.json           always: scene, seed, iterations, threads, wall time, version\n"
+    "  strapsim.ckpt      always: the checkpoint, for --resume (at intervals, at the end\n"
+    "                     and on SIGINT/SIGTERM, when the run stops and writes nothing else)\n"
     "\n"
-    "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
+    "exit status: 0 ok, 2 bad input or usage, 1 other failure, 128 + signal number\n"
+    "when interrupted by SIGINT or SIGTERM (a checkpoint is written first)\n";
 
 /* Parsed command line. */
 typedef struct cli_args {
@@ -56,23 +97,26 @@ typedef struct cli_args {
     unsigned long long seed;
     int threads;
     int quiet;
+    int plot;               /* --plot: draw the figures afterwards (mc_plot.h) */
+    const char *resume_dir; /* --resume DIR, or NULL */
+    double checkpoint_s;    /* least seconds between checkpoints */
 } cli_args;
 
 /* Parse `run` arguments; returns 0 to go on, or an exit code. */
 static int parse_run_args(int argc, char **argv, cli_args *a)
 {
-    static const struct option opts[] = {{"output", required_argument, NULL, 'o'},
-                                         {"iterations", required_argument, NULL, 'n'},
-                                         {"seed", required_argument, NULL, 's'},
-                                         {"threads", required_argument, NULL, 't'},
-                                         {"quiet", no_argument, NULL, 'q'},
-                                         {"help", no_argument, NULL, 'h'},
-                                         {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {
+        {"output", required_argument, NULL, 'o'}, {"iterations", required_argument, NULL, 'n'},
+        {"seed", required_argument, NULL, 's'},   {"threads", required_argument, NULL, 't'},
+        {"quiet", no_argument, NULL, 'q'},        {"plot", no_argument, NULL, 'P'},
+        {"resume", required_argument, NULL, 'r'}, {"checkpoint-s", required_argument, NULL, 'C'},
+        {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
     long v;
     int c;
     opterr = 0;
     optind = 1;
-    while ((c = getopt_long(argc, argv, ":o:n:s:t:qh", opts, NULL)) != -1) {
+    a->checkpoint_s = DEFAULT_CHECKPOINT_S;
+    while ((c = getopt_long(argc, argv, ":o:n:s:t:qr:h", opts, NULL)) != -1) {
         switch (c) {
         case 'o':
             a->out_dir = optarg;
@@ -100,6 +144,17 @@ static int parse_run_args(int argc, char **argv, cli_args *a)
         case 'q':
             a->quiet = 1;
             break;
+        case 'P':
+            a->plot = 1;
+            break;
+        case 'r':
+            a->resume_dir = optarg;
+            break;
+        case 'C':
+            if (!mc_cli_parse_double(optarg, 0.0, MAX_CHECKPOINT_S, &a->checkpoint_s)) {
+                return mc_cli_usage_error("run", "--checkpoint-s expects seconds from 0 to 1e6");
+            }
+            break;
         case 'h':
             fputs(run_help, stdout);
             return -1;
@@ -115,7 +170,119 @@ static int parse_run_args(int argc, char **argv, cli_args *a)
     if (optind < argc) {
         return mc_cli_usage_error("run", "more than one scene given");
     }
+    if (a->resume_dir != NULL && (a->scene_path != NULL || a->out_dir != NULL)) {
+        return mc_cli_usage_error("run", "--resume DIR takes the scene from DIR's checkpoint and "
+                                         "writes into DIR (expected no SCENE and no -o)");
+    }
     return 0;
+}
+
+/* A resumed run: the checkpoint's statistics and identity (start NULL: a new run). */
+typedef struct resume_state {
+    mc_acc *start;
+    mc_ckpt_info saved;
+} resume_state;
+
+/* --resume: read DIR's checkpoint; the scene and output directory come from it. */
+static int resume_prepare(cli_args *a, resume_state *rs)
+{
+    ins_err e;
+    ins_status st = mc_ckpt_read(a->resume_dir, &rs->saved, &rs->start, &e);
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
+    }
+    a->scene_path = rs->saved.scene_path;
+    a->out_dir = a->resume_dir;
+    return 0;
+}
+
+/* Check that the run now may continue the checkpoint (same inputs and seed, enough iterations). */
+static ins_status resume_check(const resume_state *rs, const mc_ckpt_info *now, const char *dir,
+                               ins_err *e)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, MC_CKPT_FILE);
+    ins_status st = mc_ckpt_info_match(path, &rs->saved, now, e);
+    if (st == INS_OK && rs->saved.blocks * MC_BLOCK_ITERATIONS > now->iterations) {
+        ins_err_set(e,
+                    "%s: holds %ld iterations, more than the %ld asked for (expected --iterations "
+                    "of at least %ld)",
+                    path, rs->saved.blocks * MC_BLOCK_ITERATIONS, now->iterations,
+                    rs->saved.blocks * MC_BLOCK_ITERATIONS);
+        st = INS_ERR_INPUT;
+    }
+    return st;
+}
+
+/*
+ * Run with checkpoints into dir, stopping on SIGINT/SIGTERM. Returns the
+ * driver's status; *interrupted_by the signal that stopped it, or 0. A
+ * checkpoint that could not be written fails an interrupted run (its work
+ * is lost) and only sets *ckpt_failed, with a warning, for a complete one.
+ */
+static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, const resume_state *rs,
+                                   const char *dir, mc_result *res, int *interrupted_by,
+                                   int *ckpt_failed, ins_err *e)
+{
+    mc_ckpt_sink sink = {.dir = dir};
+    ins_status st =
+        mc_ckpt_info_init(&sink.info, cfg->scene, cfg->tr, cfg->seed, cfg->iterations, e);
+    if (st == INS_OK && rs->start != NULL) {
+        st = resume_check(rs, &sink.info, dir, e);
+    }
+    if (st != INS_OK) {
+        return st;
+    }
+    mc_run_resume r = {
+        .start_acc = rs->start,
+        .start_block = rs->start != NULL ? rs->saved.blocks : 0,
+        .cancel = &stop_signal,
+        .checkpoint = mc_ckpt_callback,
+        .checkpoint_ctx = &sink,
+        .checkpoint_interval_s = a->checkpoint_s,
+    };
+    struct sigaction sa = {0}, old_int, old_term;
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    stop_signal = 0;
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+    st = mc_run_resumable(cfg, &r, res, e);
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
+    *interrupted_by = st == INS_OK && res->interrupted ? (int)stop_signal : 0;
+    if (st == INS_OK && sink.status != INS_OK) {
+        if (res->interrupted) {
+            *e = sink.err;
+            return sink.status;
+        }
+        fprintf(stderr, "strapsim: warning: %s (the run cannot be resumed or extended)\n",
+                sink.err.msg);
+        *ckpt_failed = 1;
+    }
+    return st;
+}
+
+/*
+ * The exact linear 1σ of all terms at every sample (mc_budget.h), for the
+ * error_vs_time.csv columns; NULL (with a note on stderr) when it cannot be
+ * computed, and the run goes on without them.
+ */
+static double *run_lin_sigma(const mc_scene *scene, const traj *tr)
+{
+    mc_predict p;
+    ins_err e;
+    double *sigma = NULL;
+    if (mc_predict_run(scene, tr, &p, &e) != INS_OK) {
+        fprintf(stderr, "strapsim: note: no exact linear prediction: %s\n", e.msg);
+        return NULL;
+    }
+    sigma = malloc(tr->n * MC_N_CHAN * sizeof *sigma);
+    if (sigma != NULL) {
+        mc_predict_sigma_series(&p, sigma);
+    }
+    mc_predict_free(&p);
+    return sigma;
 }
 
 int mc_cmd_run(int argc, char **argv)
@@ -132,46 +299,104 @@ int mc_cmd_run(int argc, char **argv)
     if (a.threads == 0) {
         a.threads = mc_cli_threads_default();
     }
+    resume_state resume = {0};
+    if (a.resume_dir != NULL && (rc = resume_prepare(&a, &resume)) != 0) {
+        return rc;
+    }
     ins_err e;
     mc_scene scene;
     ins_status st = mc_scene_read(a.scene_path, &scene, &e);
     if (st != INS_OK) {
+        mc_acc_free(resume.start);
         /* a scene that cannot be opened is bad input too */
         return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
     }
     traj *tr = NULL;
     st = traj_read_csv(scene.trajectory_path, &tr, &e);
     if (st != INS_OK) {
+        mc_acc_free(resume.start);
         fprintf(stderr, "strapsim: error: %s\n  (trajectory of scene %s)\n", e.msg, a.scene_path);
         return st == INS_ERR_NOMEM ? MC_EXIT_FAILURE : MC_EXIT_BAD_INPUT;
     }
+    st = mc_geo_prepare(&scene, tr, &e); /* gravity: wgs84, outputs: export (mc_geo.h) */
+    if (st != INS_OK) {
+        mc_acc_free(resume.start);
+        traj_free(tr);
+        return mc_cli_fail(st, &e);
+    }
+    /* a resumed run keeps the iterations and seed of its checkpoint unless told otherwise */
+    const long scene_iterations = resume.start != NULL ? resume.saved.iterations : scene.iterations;
+    const uint64_t scene_seed = resume.start != NULL ? resume.saved.seed : scene.seed;
     mc_run_cfg cfg = {
         .scene = &scene,
         .tr = tr,
-        .iterations = a.iterations ? a.iterations : scene.iterations,
-        .seed = a.has_seed ? (uint64_t)a.seed : scene.seed,
+        .iterations = a.iterations ? a.iterations : scene_iterations,
+        .seed = a.has_seed ? (uint64_t)a.seed : scene_seed,
         .threads = a.threads,
         .progress = !a.quiet && isatty(STDERR_FILENO),
     };
     mc_result res = {0};
+    mc_samples samples = {0};
+    const int want_samples = (scene.outputs & MC_OUT_SAMPLES) != 0;
+    if (a.out_dir != NULL) {
+        snprintf(dir_buf, sizeof dir_buf, "%s", a.out_dir);
+    } else {
+        mc_cli_default_outdir(a.scene_path, dir_buf, sizeof dir_buf);
+    }
+    int interrupted_by = 0, ckpt_failed = 0;
     st = mc_run_check(&cfg, &e);
     if (st == INS_OK) {
-        st = mc_run(&cfg, &res, &e);
+        st = mc_limits_check(&cfg, &e);
     }
     if (st == INS_OK) {
-        if (a.out_dir != NULL) {
-            snprintf(dir_buf, sizeof dir_buf, "%s", a.out_dir);
-        } else {
-            mc_cli_default_outdir(a.scene_path, dir_buf, sizeof dir_buf);
-        }
-        mc_report_in in = {&scene, tr, &res, cfg.seed, STRAPSIM_VERSION};
+        st = run_checkpointed(&cfg, &a, &resume, dir_buf, &res, &interrupted_by, &ckpt_failed, &e);
+    }
+    mc_acc_free(resume.start);
+    if (st == INS_OK && interrupted_by != 0) {
+        fprintf(stderr,
+                "%sstrapsim: interrupted by signal %d after %ld of %ld iterations; checkpoint "
+                "in %s/%s\n  continue with: strapsim run --resume %s\n",
+                cfg.progress ? "\n" : "", interrupted_by, res.iterations, cfg.iterations, dir_buf,
+                MC_CKPT_FILE, dir_buf);
+        mc_result_free(&res);
+        traj_free(tr);
+        return 128 + interrupted_by;
+    }
+    if (st == INS_OK && want_samples) {
+        st = mc_samples_compute(&cfg, &samples, &e);
+    }
+    double *lin_sigma = NULL; /* exact linear σ(t) for error_vs_time.csv (mc_budget.h) */
+    if (st == INS_OK && (scene.outputs & MC_OUT_ERROR_VS_TIME)) {
+        lin_sigma = run_lin_sigma(&scene, tr);
+    }
+    if (st == INS_OK) {
+        mc_report_in in = {
+            &scene,   tr, &res, cfg.seed, STRAPSIM_VERSION, want_samples ? &samples : NULL,
+            lin_sigma};
         st = mc_report_write(dir_buf, &in, &e);
+        if (st == INS_OK && (scene.outputs & MC_OUT_EXPORT)) {
+            st = mc_geo_export(dir_buf, &cfg, &res, &e);
+        }
         mc_report_print(stdout, &in);
+        mc_check_print_run_notes(stdout, &scene, tr, &res);
         if (st == INS_OK) {
             printf("outputs in %s/\n", dir_buf);
         }
+        if (st == INS_OK && (fflush(stdout) != 0 || ferror(stdout))) {
+            /* e.g. stdout on a full disk: the table is lost, say so */
+            ins_err_set(&e, "standard output: write failed: %s", strerror(errno));
+            st = INS_ERR_IO;
+        }
     }
+    free(lin_sigma);
+    mc_samples_free(&samples);
     mc_result_free(&res);
     traj_free(tr);
-    return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
+    }
+    if (ckpt_failed) {
+        return MC_EXIT_FAILURE; /* the outputs are complete, the checkpoint is not */
+    }
+    return a.plot ? mc_cli_plot(dir_buf) : MC_EXIT_OK;
 }

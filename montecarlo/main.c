@@ -14,6 +14,18 @@
 
 static const mc_command commands[] = {
     {"run", mc_cmd_run, "Monte Carlo of a scene: 1 sigma / 3 sigma position error vs closed forms"},
+    {"budget", mc_cmd_budget,
+     "error budget: one Monte Carlo per noise term, exact linear, closed form"},
+    {"predict", mc_cmd_predict,
+     "error budget from the exact linear prediction alone (no Monte Carlo)"},
+    {"tradeoff", mc_cmd_tradeoff, "gyro ARW / bias-instability pairs that meet a position limit"},
+    {"generate", mc_cmd_generate, "a maneuver file -> a trajectory file (vehicle model)"},
+    {"import", mc_cmd_import, "a geodetic reference log -> a trajectory file in local NED"},
+    {"allan", mc_cmd_allan, "Allan deviation and PSD of a scene or IMU log, fitted Q, B, K"},
+    {"imu", mc_cmd_imu, "the noisy IMU samples of one iteration, as a log CSV with the truth"},
+    {"plot", mc_cmd_plot, "figures of an output directory (SVG, PNG, gnuplot script)"},
+    {"check", mc_cmd_check,
+     "algorithmic error of a scene: noise-free run, order, sample-rate verdict"},
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
 

@@ -33,6 +33,18 @@ typedef struct mc_command {
 
 /* The subcommands (cmd_*.c). */
 int mc_cmd_run(int argc, char **argv);
+int mc_cmd_check(int argc, char **argv);
+int mc_cmd_budget(int argc, char **argv);
+int mc_cmd_predict(int argc, char **argv);
+int mc_cmd_tradeoff(int argc, char **argv);
+int mc_cmd_generate(int argc, char **argv);
+int mc_cmd_import(int argc, char **argv);
+int mc_cmd_imu(int argc, char **argv);
+int mc_cmd_allan(int argc, char **argv);
+int mc_cmd_plot(int argc, char **argv);
+
+/* mc_cli_plot - draw the figures of output directory dir (mc_plot.h); an exit code. */
+int mc_cli_plot(const char *dir);
 
 /*
  * mc_cli_usage_error - print "strapsim: error: WHAT" and the usage line of
@@ -56,6 +68,14 @@ const char *mc_cli_default_scene(char *buf, unsigned long size);
 
 /* mc_cli_default_outdir - "out/<stem of scene_path>" into buf. */
 void mc_cli_default_outdir(const char *scene_path, char *buf, unsigned long size);
+
+/*
+ * mc_cli_load_inputs - read and check the scene and its trajectory (cmd_budget.c).
+ * Returns 0, or an exit code after printing the error (nothing else done).
+ */
+struct mc_scene;
+struct traj;
+int mc_cli_load_inputs(const char *scene_path, struct mc_scene *scene, struct traj **tr);
 
 /* mc_cli_threads_default - the number of online cores, within 1..256. */
 int mc_cli_threads_default(void);

@@ -3,13 +3,11 @@
 
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "ins_closed_form.h"
+#include "mc_outfile.h"
 
 /* Confidence level of the reported σ intervals. */
 #define MC_CI_LEVEL 0.95
@@ -32,134 +30,38 @@ void mc_report_closed_form(const mc_scene *scene, const traj *tr, size_t k,
     sigma_m[MC_CHAN_CROSS] = acd[1];
 }
 
-/* ---- atomic output files ---- */
-
-/* One output file being written under a temporary name. */
-typedef struct out_file {
-    char final_path[4200];
-    char tmp_path[4200];
-    FILE *f;
-    int failed; /* a write failed */
-} out_file;
-
-static ins_status out_open(out_file *o, const char *dir, const char *name, ins_err *err)
-{
-    memset(o, 0, sizeof *o);
-    if ((size_t)snprintf(o->final_path, sizeof o->final_path, "%s/%s", dir, name) >=
-            sizeof o->final_path ||
-        (size_t)snprintf(o->tmp_path, sizeof o->tmp_path, "%s/.%s.XXXXXX", dir, name) >=
-            sizeof o->tmp_path) {
-        ins_err_set(err, "%s/%s: output path too long", dir, name);
-        return INS_ERR_IO;
-    }
-    int fd = mkstemp(o->tmp_path);
-    if (fd < 0) {
-        ins_err_set(err, "%s: cannot create: %s", o->final_path, strerror(errno));
-        return INS_ERR_IO;
-    }
-    o->f = fdopen(fd, "w");
-    if (o->f == NULL) {
-        ins_err_set(err, "%s: cannot open: %s", o->final_path, strerror(errno));
-        close(fd);
-        unlink(o->tmp_path);
-        return INS_ERR_IO;
-    }
-    return INS_OK;
-}
-
-static void out_printf(out_file *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-
-static void out_printf(out_file *o, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    if (vfprintf(o->f, fmt, ap) < 0) {
-        o->failed = 1;
-    }
-    va_end(ap);
-}
-
-/* Flush and close; returns INS_OK when every byte reached the file. */
-static ins_status out_close(out_file *o, ins_err *err)
-{
-    int bad = o->failed || fflush(o->f) != 0 || ferror(o->f);
-    const int saved = errno;
-    if (fclose(o->f) != 0) {
-        bad = 1;
-    }
-    o->f = NULL;
-    if (bad) {
-        ins_err_set(err, "%s: write failed: %s", o->final_path, strerror(saved ? saved : errno));
-        unlink(o->tmp_path);
-        o->tmp_path[0] = '\0';
-        return INS_ERR_IO;
-    }
-    return INS_OK;
-}
-
-static void out_discard(out_file *o)
-{
-    if (o->f != NULL) {
-        fclose(o->f);
-        o->f = NULL;
-    }
-    if (o->tmp_path[0] != '\0') {
-        unlink(o->tmp_path);
-        o->tmp_path[0] = '\0';
-    }
-}
-
-static ins_status mkdir_p(const char *dir, ins_err *err)
-{
-    char buf[4096];
-    if (strlen(dir) >= sizeof buf) {
-        ins_err_set(err, "%s: output directory path too long", dir);
-        return INS_ERR_IO;
-    }
-    strcpy(buf, dir);
-    for (char *p = buf + 1; *p != '\0'; ++p) {
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-                ins_err_set(err, "%s: cannot create directory: %s", buf, strerror(errno));
-                return INS_ERR_IO;
-            }
-            *p = '/';
-        }
-    }
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-        ins_err_set(err, "%s: cannot create directory: %s", buf, strerror(errno));
-        return INS_ERR_IO;
-    }
-    struct stat sb;
-    if (stat(buf, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
-        ins_err_set(err, "%s: not a directory", buf);
-        return INS_ERR_IO;
-    }
-    return INS_OK;
-}
-
 /* ---- file contents ---- */
 
-static void write_error_vs_time(out_file *o, const mc_report_in *in)
+static void write_error_vs_time(mc_outfile *o, const mc_report_in *in)
 {
     const mc_acc *acc = in->res->acc;
-    out_printf(o, "t_s");
+    mc_outfile_printf(o, "t_s");
     for (int c = 0; c < MC_N_CHAN; ++c) {
         const char *nm = mc_chan_names[c];
-        out_printf(o, ",%s_mean_m,%s_sigma_m,%s_3sigma_m,%s_cf_sigma_m", nm, nm, nm, nm);
+        mc_outfile_printf(o, ",%s_mean_m,%s_sigma_m,%s_3sigma_m,%s_cf_sigma_m", nm, nm, nm, nm);
     }
-    out_printf(o, "\n");
+    for (int c = 0; in->lin_sigma_m != NULL && c < MC_N_CHAN; ++c) {
+        mc_outfile_printf(o, ",%s_lin_sigma_m", mc_chan_names[c]);
+    }
+    mc_outfile_printf(o, "\n");
     for (size_t k = 0; k < in->tr->n; ++k) {
         double cf[MC_N_CHAN];
         mc_report_closed_form(in->scene, in->tr, k, cf);
-        out_printf(o, "%.10g", in->tr->t_s[k] - in->tr->t_s[0]);
+        mc_outfile_printf(o, "%.10g", in->tr->t_s[k] - in->tr->t_s[0]);
         for (int c = 0; c < MC_N_CHAN; ++c) {
             const double s = mc_acc_sigma(acc, k, (size_t)c);
-            out_printf(o, ",%.10g,%.10g,%.10g,%.10g", mc_acc_mean(acc, k, (size_t)c), s, 3.0 * s,
-                       cf[c]);
+            mc_outfile_printf(o, ",%.10g,%.10g,%.10g,%.10g", mc_acc_mean(acc, k, (size_t)c), s,
+                              3.0 * s, cf[c]);
         }
-        out_printf(o, "\n");
+        for (int c = 0; in->lin_sigma_m != NULL && c < MC_N_CHAN; ++c) {
+            const double v = in->lin_sigma_m[k * MC_N_CHAN + (size_t)c];
+            if (isfinite(v)) {
+                mc_outfile_printf(o, ",%.10g", v);
+            } else {
+                mc_outfile_printf(o, ",");
+            }
+        }
+        mc_outfile_printf(o, "\n");
     }
 }
 
@@ -182,99 +84,112 @@ static final_stats final_of(const mc_report_in *in, int chan)
     return f;
 }
 
-static void write_summary(out_file *o, const mc_report_in *in)
+static void write_summary(mc_outfile *o, const mc_report_in *in)
 {
-    out_printf(o, "axis,t_s,iterations,mean_m,sigma_m,sigma_ci95_lo_m,sigma_ci95_hi_m,"
-                  "3sigma_m,3sigma_ci95_lo_m,3sigma_ci95_hi_m,cf_sigma_m,mc_over_cf\n");
+    mc_outfile_printf(o, "axis,t_s,iterations,mean_m,sigma_m,sigma_ci95_lo_m,sigma_ci95_hi_m,"
+                         "3sigma_m,3sigma_ci95_lo_m,3sigma_ci95_hi_m,cf_sigma_m,mc_over_cf\n");
     for (int c = 0; c < MC_N_CHAN; ++c) {
         const final_stats f = final_of(in, c);
-        out_printf(o, "%s,%.10g,%ld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,",
-                   mc_chan_names[c], f.t_s, in->res->iterations, f.mean, f.sigma, f.lo, f.hi,
-                   3 * f.sigma, 3 * f.lo, 3 * f.hi, f.cf);
+        mc_outfile_printf(o, "%s,%.10g,%ld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,",
+                          mc_chan_names[c], f.t_s, in->res->iterations, f.mean, f.sigma, f.lo, f.hi,
+                          3 * f.sigma, 3 * f.lo, 3 * f.hi, f.cf);
         if (f.cf > 0.0) {
-            out_printf(o, "%.6g\n", f.sigma / f.cf);
+            mc_outfile_printf(o, "%.6g\n", f.sigma / f.cf);
         } else {
-            out_printf(o, "\n");
+            mc_outfile_printf(o, "\n");
         }
     }
 }
 
 /* JSON string with the characters JSON requires escaped. */
-static void json_string(out_file *o, const char *s)
+static void json_string(mc_outfile *o, const char *s)
 {
-    out_printf(o, "\"");
+    mc_outfile_printf(o, "\"");
     for (const unsigned char *p = (const unsigned char *)s; *p != '\0'; ++p) {
         if (*p == '"' || *p == '\\') {
-            out_printf(o, "\\%c", *p);
+            mc_outfile_printf(o, "\\%c", *p);
         } else if (*p < 0x20) {
-            out_printf(o, "\\u%04x", *p);
+            mc_outfile_printf(o, "\\u%04x", *p);
         } else {
-            out_printf(o, "%c", *p);
+            mc_outfile_printf(o, "%c", *p);
         }
     }
-    out_printf(o, "\"");
+    mc_outfile_printf(o, "\"");
 }
 
-static void json_key_string(out_file *o, const char *key, const char *value, const char *tail)
+static void json_key_string(mc_outfile *o, const char *key, const char *value, const char *tail)
 {
-    out_printf(o, "  \"%s\": ", key);
+    mc_outfile_printf(o, "  \"%s\": ", key);
     json_string(o, value);
-    out_printf(o, "%s\n", tail);
+    mc_outfile_printf(o, "%s\n", tail);
 }
 
-static void write_run_json(out_file *o, const mc_report_in *in, const char *files)
+static void write_run_json(mc_outfile *o, const mc_report_in *in, const char *files)
 {
     const mc_scene *sc = in->scene;
-    out_printf(o, "{\n");
+    mc_outfile_printf(o, "{\n");
     json_key_string(o, "strapsim_version", in->version, ",");
     json_key_string(o, "scene_name", sc->name, ",");
     json_key_string(o, "scene_file", sc->path, ",");
     json_key_string(o, "trajectory_file", sc->trajectory_path, ",");
-    json_key_string(o, "mechanism", "euler (RK4, linearly interpolated inputs)", ",");
-    out_printf(o, "  \"seed\": %llu,\n", (unsigned long long)in->seed);
-    out_printf(o, "  \"iterations\": %ld,\n", in->res->iterations);
-    out_printf(o, "  \"threads\": %d,\n", in->res->threads);
-    out_printf(o, "  \"wall_time_s\": %.3f,\n", in->res->wall_s);
-    out_printf(o, "  \"samples\": %zu,\n", in->tr->n);
-    out_printf(o, "  \"sample_rate_hz\": %.10g,\n", 1.0 / in->tr->dt_s);
-    out_printf(o, "  \"duration_s\": %.10g,\n", in->tr->t_s[in->tr->n - 1] - in->tr->t_s[0]);
-    out_printf(o, "  \"gravity\": %s,\n", sc->gravity_on ? "true" : "false");
-    out_printf(o, "  \"noise_record_s\": %.10g,\n", sc->record_s);
-    out_printf(o, "  \"pre_period_s\": %.10g,\n", sc->pre_period_s);
-    out_printf(o, "  \"files\": [%s]\n", files);
-    out_printf(o, "}\n");
+    json_key_string(o, "mechanism", mc_mechanism_of(sc)->description, ",");
+    mc_outfile_printf(o, "  \"euler_handovers\": %ld,\n", in->res->handovers);
+    mc_outfile_printf(o, "  \"seed\": %llu,\n", (unsigned long long)in->seed);
+    mc_outfile_printf(o, "  \"iterations\": %ld,\n", in->res->iterations);
+    mc_outfile_printf(o, "  \"threads\": %d,\n", in->res->threads);
+    mc_outfile_printf(o, "  \"wall_time_s\": %.3f,\n", in->res->wall_s);
+    mc_outfile_printf(o, "  \"samples\": %zu,\n", in->tr->n);
+    mc_outfile_printf(o, "  \"sample_rate_hz\": %.10g,\n", 1.0 / in->tr->dt_s);
+    mc_outfile_printf(o, "  \"duration_s\": %.10g,\n", in->tr->t_s[in->tr->n - 1] - in->tr->t_s[0]);
+    mc_outfile_printf(o, "  \"gravity\": %s,\n", sc->gravity_on ? "true" : "false");
+    mc_outfile_printf(o, "  \"gravity_mps2\": %.10g,\n",
+                      sc->gravity_on ? in->tr->gravity_mps2 : 0.0);
+    mc_outfile_printf(o, "  \"noise_record_s\": %.10g,\n", sc->record_s);
+    mc_outfile_printf(o, "  \"pre_period_s\": %.10g,\n", sc->pre_period_s);
+    mc_outfile_printf(o, "  \"files\": [%s]\n", files);
+    mc_outfile_printf(o, "}\n");
+}
+
+static void write_samples(mc_outfile *o, const mc_report_in *in)
+{
+    mc_samples_write_csv(o, in->samples, in->tr, in->res->acc);
 }
 
 /* The files of a report: name, scene bit (0 = always), writer. */
 typedef struct report_file {
     const char *name;
     unsigned bit;
-    void (*write)(out_file *o, const mc_report_in *in);
+    void (*write)(mc_outfile *o, const mc_report_in *in);
 } report_file;
 
 static const report_file report_files[] = {
     {"error_vs_time.csv", MC_OUT_ERROR_VS_TIME, write_error_vs_time},
     {"summary.csv", MC_OUT_SUMMARY, write_summary},
+    {"samples.csv", MC_OUT_SAMPLES, write_samples},
 };
 #define N_REPORT_FILES (sizeof report_files / sizeof report_files[0])
 
 ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err)
 {
-    ins_status st = mkdir_p(dir, err);
+    if ((in->scene->outputs & MC_OUT_SAMPLES) && in->samples == NULL) {
+        ins_err_set(err, "samples.csv asked for but no sample paths computed (mc_samples_compute)");
+        return INS_ERR_INPUT;
+    }
+    ins_status st = mc_mkdir_p(dir, err);
     if (st != INS_OK) {
         return st;
     }
-    out_file outs[N_REPORT_FILES + 1];
+    mc_outfile outs[N_REPORT_FILES + 1];
     size_t n_open = 0;
     char files[512] = "";
     for (size_t i = 0; i < N_REPORT_FILES && st == INS_OK; ++i) {
         if ((in->scene->outputs & report_files[i].bit) == 0) {
             continue;
         }
-        st = out_open(&outs[n_open], dir, report_files[i].name, err);
+        st = mc_outfile_open(&outs[n_open], dir, report_files[i].name, err);
         if (st == INS_OK) {
             report_files[i].write(&outs[n_open], in);
-            st = out_close(&outs[n_open], err);
+            st = mc_outfile_close(&outs[n_open], err);
             ++n_open;
             size_t len = strlen(files);
             snprintf(files + len, sizeof files - len, "%s\"%s\"", len ? ", " : "",
@@ -282,10 +197,10 @@ ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err
         }
     }
     if (st == INS_OK) {
-        st = out_open(&outs[n_open], dir, "run.json", err);
+        st = mc_outfile_open(&outs[n_open], dir, "run.json", err);
         if (st == INS_OK) {
             write_run_json(&outs[n_open], in, files);
-            st = out_close(&outs[n_open], err);
+            st = mc_outfile_close(&outs[n_open], err);
             ++n_open;
         }
     }
@@ -299,7 +214,7 @@ ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err
         }
     }
     for (size_t i = 0; i < n_open; ++i) {
-        out_discard(&outs[i]);
+        mc_outfile_discard(&outs[i]);
     }
     return st;
 }

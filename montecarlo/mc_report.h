@@ -14,6 +14,7 @@
 
 #include "ins_status.h"
 #include "mc_run.h"
+#include "mc_samples.h"
 
 /* Everything a report shows. */
 typedef struct mc_report_in {
@@ -21,7 +22,10 @@ typedef struct mc_report_in {
     const traj *tr;
     const mc_result *res;
     uint64_t seed;
-    const char *version; /* strapsim version string */
+    const char *version;       /* strapsim version string */
+    const mc_samples *samples; /* sample paths; required when the scene asks for samples */
+    const double *lin_sigma_m; /* [n·MC_N_CHAN] exact linear 1σ (m, mc_budget.h), NaN where a
+                                  term has none; NULL: error_vs_time.csv has no such columns */
 } mc_report_in;
 
 /*

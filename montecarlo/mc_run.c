@@ -9,35 +9,93 @@
 #include <time.h>
 
 #include "ins_noise.h"
+#include "ins_noise_terms.h"
+#include "ins_pink_filter.h"
 #include "ins_rng.h"
 #include "ins_strapdown.h"
+#include "ins_strapdown_quat.h"
 #include "ins_units.h"
 
 const char *const mc_chan_names[MC_N_CHAN] = {"north", "east", "down", "along", "cross"};
 
 /* ---- noise terms: one row per (sensor, axis, source) the scene has ---- */
 
-typedef ins_status (*mc_noise_add_fn)(ins_noise_gen *gen, ins_rng *rng, double level, double *out);
+/* The generators a worker owns (NULL when the run needs none), handed to every kind. */
+typedef struct mc_noise_bufs {
+    ins_noise_gen *gen;           /* record geometry, white noise, FFT 1/f (ins_noise.h) */
+    ins_pink_filter *pink_filter; /* fast 1/f bank (ins_pink_filter.h), scene pink: filter */
+} mc_noise_bufs;
 
-static ins_status add_white(ins_noise_gen *gen, ins_rng *rng, double q, double *out)
+typedef ins_status (*mc_noise_add_fn)(const mc_noise_bufs *nb, ins_rng *rng, double level,
+                                      double *out);
+
+static ins_status add_white(const mc_noise_bufs *nb, ins_rng *rng, double q, double *out)
 {
-    ins_noise_add_white(gen, rng, q, out);
+    ins_noise_add_white(nb->gen, rng, q, out);
     return INS_OK;
 }
 
-static ins_status add_pink(ins_noise_gen *gen, ins_rng *rng, double b, double *out)
+static ins_status add_pink(const mc_noise_bufs *nb, ins_rng *rng, double b, double *out)
 {
-    return ins_noise_add_pink(gen, rng, b, out);
+    return ins_noise_add_pink(nb->gen, rng, b, out);
 }
 
-/* A noise source kind: how its level is given and how it is drawn. */
+static ins_status add_pink_filter(const mc_noise_bufs *nb, ins_rng *rng, double b, double *out)
+{
+    ins_pink_filter_add(nb->pink_filter, rng, b, out);
+    return INS_OK;
+}
+
+/* The wider noise library (ins_noise_terms.h) behind the same signature. */
+static ins_status add_rrw(const mc_noise_bufs *nb, ins_rng *rng, double k, double *out)
+{
+    ins_noise_add_rrw(nb->gen, rng, k, out);
+    return INS_OK;
+}
+
+static ins_status add_turn_on(const mc_noise_bufs *nb, ins_rng *rng, double b, double *out)
+{
+    ins_noise_add_turn_on(nb->gen, rng, b, out);
+    return INS_OK;
+}
+
+static ins_status add_quant(const mc_noise_bufs *nb, ins_rng *rng, double qn, double *out)
+{
+    ins_noise_add_quant(nb->gen, rng, qn, out);
+    return INS_OK;
+}
+
+static ins_status add_ramp(const mc_noise_bufs *nb, ins_rng *rng, double slope, double *out)
+{
+    ins_noise_add_ramp(nb->gen, rng, slope, out);
+    return INS_OK;
+}
+
+/*
+ * A noise source kind: how its level is given and how it is drawn.
+ * shared = 1: a deterministic effect common to all redundant sensors (the
+ * temperature ramp; seed §A.6 finds such correlations abundant), applied
+ * once; shared = 0: independent per sensor, averaged over the N copies.
+ */
 typedef struct mc_source_kind {
     ins_source source;
     mc_noise_add_fn add;
+    int shared;
 } mc_source_kind;
 
-static const mc_source_kind source_white = {INS_SOURCE_WHITE, add_white};
-static const mc_source_kind source_pink = {INS_SOURCE_BIS, add_pink};
+static const mc_source_kind source_white = {INS_SOURCE_WHITE, add_white, 0};
+static const mc_source_kind source_pink = {INS_SOURCE_BIS, add_pink, 0};
+static const mc_source_kind source_pink_filter = {INS_SOURCE_BIS, add_pink_filter, 0};
+static const mc_source_kind source_rrw = {INS_SOURCE_RRW, add_rrw, 0};
+static const mc_source_kind source_turn_on = {INS_SOURCE_TURN_ON, add_turn_on, 0};
+static const mc_source_kind source_quant = {INS_SOURCE_QUANT, add_quant, 0};
+static const mc_source_kind source_ramp = {INS_SOURCE_TEMP_RAMP, add_ramp, 1};
+
+/* The 1/f generators a scene selects (`noise: {pink: ...}`), by mc_pink_kind. */
+static const mc_source_kind *const pink_kinds[] = {
+    [MC_PINK_FFT] = &source_pink,
+    [MC_PINK_FILTER] = &source_pink_filter,
+};
 
 /* One active noise term. level: white density (unit/√Hz) or 1/f coefficient B. */
 typedef struct mc_term {
@@ -47,7 +105,7 @@ typedef struct mc_term {
     double level;
 } mc_term;
 
-#define MC_MAX_TERMS 12
+#define MC_MAX_TERMS 48
 
 /* Read-only data shared by all workers. */
 typedef struct mc_shared {
@@ -57,20 +115,36 @@ typedef struct mc_shared {
     ins_nav_state x0;        /* true initial state */
     ins_noise_cfg noise_cfg; /* record geometry */
     ins_strapdown_cfg sd_cfg;
+    const ins_mechanism_type *mech; /* the scene's mechanism (mc_mechanism_of) */
     mc_term terms[MC_MAX_TERMS];
     size_t n_terms;
-    int need_pink;
+    int need_pink;        /* an FFT 1/f term is active */
+    int need_pink_filter; /* a filter-bank 1/f term is active */
+    unsigned copies;      /* redundant sensors averaged (scene redundancy, >= 1) */
 } mc_shared;
 
 /* Per-thread scratch; no allocation happens inside the iteration loop. */
 typedef struct mc_worker {
-    ins_noise_gen *gen;
-    double *gyro; /* [3n] noisy ω_b */
-    double *fsp;  /* [3n] noisy f_b */
-    double *tmp;  /* [n] one axis's noise */
-    double *err;  /* [n·MC_N_CHAN] this iteration's errors */
-    mc_acc *acc;  /* this block's statistics */
+    mc_noise_bufs nb;          /* noise generators */
+    double *gyro;              /* [3n] noisy ω_b */
+    double *fsp;               /* [3n] noisy f_b */
+    double *tmp;               /* [n] one axis's noise */
+    double *err;               /* [n·MC_N_CHAN] this iteration's errors */
+    mc_acc *acc;               /* this block's statistics */
+    long handovers;            /* iterations whose Euler mechanism handed over */
+    double handover_first_t_s; /* earliest hand-over time among them (s) */
 } mc_worker;
+
+/* The mechanisms a scene selects: [mechanism][euler_handover]. */
+static const ins_mechanism_type *const mc_mechanisms[2][2] = {
+    [MC_MECH_EULER] = {&ins_mech_euler, &ins_mech_euler_handover},
+    [MC_MECH_QUATERNION] = {&ins_mech_quaternion, &ins_mech_quaternion},
+};
+
+const ins_mechanism_type *mc_mechanism_of(const mc_scene *scene)
+{
+    return mc_mechanisms[scene->mechanism == MC_MECH_QUATERNION][scene->euler_handover != 0];
+}
 
 void mc_imu_spec_from_scene(const mc_scene *scene, ins_imu_spec *spec)
 {
@@ -86,24 +160,43 @@ void mc_imu_spec_from_scene(const mc_scene *scene, ins_imu_spec *spec)
 static void add_term(mc_shared *sh, ins_sensor sensor, unsigned axis, const mc_source_kind *kind,
                      double level)
 {
-    if (level > 0.0) {
+    if (level != 0.0) {
         sh->terms[sh->n_terms++] = (mc_term){sensor, axis, kind, level};
     }
 }
 
 static void build_terms(mc_shared *sh, const mc_scene *sc)
 {
+    const size_t n_pink_kinds = sizeof pink_kinds / sizeof pink_kinds[0];
+    const mc_source_kind *source_bis =
+        (size_t)sc->pink < n_pink_kinds ? pink_kinds[sc->pink] : &source_pink;
     sh->n_terms = 0;
     for (unsigned a = 0; a < 3; ++a) {
         add_term(sh, INS_SENSOR_GYRO, a, &source_white, sc->gyro_arw_rad_rts[a]);
-        add_term(sh, INS_SENSOR_GYRO, a, &source_pink, sc->gyro_bis_radps[a] / INS_BIS_FLOOR_PER_B);
+        add_term(sh, INS_SENSOR_GYRO, a, source_bis, sc->gyro_bis_radps[a] / INS_BIS_FLOOR_PER_B);
         add_term(sh, INS_SENSOR_ACCEL, a, &source_white, sc->accel_vrw_mps_rts[a]);
-        add_term(sh, INS_SENSOR_ACCEL, a, &source_pink,
-                 sc->accel_bis_mps2[a] / INS_BIS_FLOOR_PER_B);
+        add_term(sh, INS_SENSOR_ACCEL, a, source_bis, sc->accel_bis_mps2[a] / INS_BIS_FLOOR_PER_B);
     }
+    /* the wider library after the seed's four, so their sums keep their order */
+    const traj *tr = sh->cfg->tr;
+    const double t_end_s = tr->t_s[tr->n - 1] - tr->t_s[0];
+    const double ramp = t_end_s > 0.0 ? sc->delta_temp_k / t_end_s : 0.0; /* ΔT/T_end, A.62 */
+    for (unsigned a = 0; a < 3; ++a) {
+        add_term(sh, INS_SENSOR_GYRO, a, &source_rrw, sc->gyro_rrw_radps_rts[a]);
+        add_term(sh, INS_SENSOR_GYRO, a, &source_turn_on, sc->gyro_turn_on_radps[a]);
+        add_term(sh, INS_SENSOR_GYRO, a, &source_quant, sc->gyro_qnt_rad[a]);
+        add_term(sh, INS_SENSOR_GYRO, a, &source_ramp, sc->gyro_tco_radps_per_k[a] * ramp);
+        add_term(sh, INS_SENSOR_ACCEL, a, &source_rrw, sc->accel_rrw_mps2_rts[a]);
+        add_term(sh, INS_SENSOR_ACCEL, a, &source_turn_on, sc->accel_turn_on_mps2[a]);
+        add_term(sh, INS_SENSOR_ACCEL, a, &source_quant, sc->accel_qnt_mps[a]);
+        add_term(sh, INS_SENSOR_ACCEL, a, &source_ramp, sc->accel_tco_mps2_per_k[a] * ramp);
+    }
+    sh->copies = sc->redundancy >= 1 ? (unsigned)sc->redundancy : 1u;
     sh->need_pink = 0;
+    sh->need_pink_filter = 0;
     for (size_t i = 0; i < sh->n_terms; ++i) {
         sh->need_pink |= sh->terms[i].kind == &source_pink;
+        sh->need_pink_filter |= sh->terms[i].kind == &source_pink_filter;
     }
 }
 
@@ -151,6 +244,7 @@ static ins_status shared_init(mc_shared *sh, const mc_run_cfg *cfg, ins_err *err
     const double g = cfg->scene->gravity_on ? tr->gravity_mps2 : 0.0;
     ins_strapdown_cfg_init(&sh->sd_cfg, tr->dt_s, g);
     sh->sd_cfg.t0_s = tr->t_s[0];
+    sh->mech = mc_mechanism_of(cfg->scene);
     sh->fsp_true = malloc(3 * tr->n * sizeof(double));
     if (sh->fsp_true == NULL) {
         ins_err_set(err, "out of memory for %zu trajectory samples", tr->n);
@@ -171,7 +265,8 @@ static ins_status shared_init(mc_shared *sh, const mc_run_cfg *cfg, ins_err *err
 
 static void worker_free(mc_worker *w)
 {
-    ins_noise_gen_free(w->gen);
+    ins_noise_gen_free(w->nb.gen);
+    ins_pink_filter_free(w->nb.pink_filter);
     free(w->gyro);
     free(w->fsp);
     free(w->tmp);
@@ -185,15 +280,22 @@ static ins_status worker_init(mc_worker *w, const mc_shared *sh, ins_err *err)
 {
     const size_t n = sh->n;
     memset(w, 0, sizeof *w);
-    w->gen = ins_noise_gen_new(&sh->noise_cfg, sh->need_pink, err);
+    w->nb.gen = ins_noise_gen_new(&sh->noise_cfg, sh->need_pink, err);
+    if (w->nb.gen != NULL && sh->need_pink_filter) {
+        w->nb.pink_filter = ins_pink_filter_new(&sh->noise_cfg, err);
+        if (w->nb.pink_filter == NULL) {
+            worker_free(w);
+            return INS_ERR_NOMEM;
+        }
+    }
     w->gyro = malloc(3 * n * sizeof(double));
     w->fsp = malloc(3 * n * sizeof(double));
     w->tmp = malloc(n * sizeof(double));
     w->err = malloc(MC_N_CHAN * n * sizeof(double));
     w->acc = mc_acc_new(n, MC_N_CHAN);
-    if (w->gen == NULL || w->gyro == NULL || w->fsp == NULL || w->tmp == NULL || w->err == NULL ||
-        w->acc == NULL) {
-        if (w->gen != NULL) {
+    if (w->nb.gen == NULL || w->gyro == NULL || w->fsp == NULL || w->tmp == NULL ||
+        w->err == NULL || w->acc == NULL) {
+        if (w->nb.gen != NULL) {
             ins_err_set(err, "out of memory for the workers of %zu samples", n);
         }
         worker_free(w);
@@ -223,16 +325,25 @@ static void record_error(void *vctx, size_t k, const ins_nav_state *x)
     e[MC_CHAN_CROSS] = -dn * sy + de * cy;
 }
 
-/* Draw term t of iteration k into the noisy IMU arrays. */
+/*
+ * Draw term t of iteration k into the noisy IMU arrays. With N redundant
+ * sensors (seed §A.6) an independent term is the mean of N copies, copy c
+ * drawn from its own stream (ins_rng_stream_id_copy; copy 0 is the single
+ * sensor's stream) at level/N; a shared term is applied once.
+ */
 static ins_status apply_term(const mc_shared *sh, mc_worker *w, const mc_term *t, long k)
 {
-    ins_rng rng;
-    ins_rng_init(&rng, sh->cfg->seed, (uint64_t)k,
-                 ins_rng_stream_id(t->sensor, t->axis, t->kind->source));
+    const unsigned copies = t->kind->shared ? 1u : sh->copies;
+    const double level = copies > 1 ? t->level / (double)copies : t->level;
     memset(w->tmp, 0, sh->n * sizeof(double));
-    ins_status st = t->kind->add(w->gen, &rng, t->level, w->tmp);
-    if (st != INS_OK) {
-        return st;
+    for (unsigned c = 0; c < copies; ++c) {
+        ins_rng rng;
+        ins_rng_init(&rng, sh->cfg->seed, (uint64_t)k,
+                     ins_rng_stream_id_copy(t->sensor, t->axis, t->kind->source, c));
+        ins_status st = t->kind->add(&w->nb, &rng, level, w->tmp);
+        if (st != INS_OK) {
+            return st;
+        }
     }
     double *dst = (t->sensor == INS_SENSOR_GYRO ? w->gyro : w->fsp) + t->axis;
     for (size_t i = 0; i < sh->n; ++i) {
@@ -241,8 +352,8 @@ static ins_status apply_term(const mc_shared *sh, mc_worker *w, const mc_term *t
     return INS_OK;
 }
 
-/* One iteration: noise, strapdown, errors into w->err. */
-static ins_status run_iteration(const mc_shared *sh, mc_worker *w, long k, ins_err *err)
+/* The noisy IMU samples of iteration k into w->gyro, w->fsp. */
+static ins_status make_imu(const mc_shared *sh, mc_worker *w, long k, ins_err *err)
 {
     const size_t n = sh->n;
     memcpy(w->gyro, sh->cfg->tr->gyro_radps, 3 * n * sizeof(double));
@@ -254,10 +365,28 @@ static ins_status run_iteration(const mc_shared *sh, mc_worker *w, long k, ins_e
             return st;
         }
     }
+    return INS_OK;
+}
+
+/* One iteration: noise, strapdown, errors into w->err. */
+static ins_status run_iteration(const mc_shared *sh, mc_worker *w, long k, ins_err *err)
+{
+    const size_t n = sh->n;
+    ins_status st0 = make_imu(sh, w, k, err);
+    if (st0 != INS_OK) {
+        return st0;
+    }
     step_ctx ctx = {sh->cfg->tr, w->err};
     ins_err e;
-    ins_status st = ins_strapdown_euler_run(&sh->sd_cfg, &sh->x0, n, w->gyro, w->fsp, NULL, NULL,
-                                            record_error, &ctx, &e);
+    ins_mech_info info;
+    ins_status st = sh->mech->run(&sh->sd_cfg, &sh->x0, n, w->gyro, w->fsp, record_error, &ctx,
+                                  NULL, &info, &e);
+    if (st == INS_OK && info.handed_over) {
+        if (w->handovers == 0 || info.handover_t_s < w->handover_first_t_s) {
+            w->handover_first_t_s = info.handover_t_s;
+        }
+        w->handovers++;
+    }
     if (st != INS_OK) {
         ins_err_set(err, "iteration %ld: %s", k, e.msg);
     }
@@ -275,6 +404,8 @@ typedef struct mc_ctrl {
     ins_err fail_err;
     mc_acc *total;
     double t_start_s, t_last_print_s;
+    const mc_run_resume *rs; /* NULL: no cancel, no checkpoints */
+    double t_last_ckpt_s;
 } mc_ctrl;
 
 typedef struct mc_thread_arg {
@@ -318,6 +449,49 @@ static void fail_locked(mc_ctrl *c, ins_status st, const ins_err *e)
     pthread_cond_broadcast(&c->cv);
 }
 
+static int cancel_requested(const mc_ctrl *c)
+{
+    return c->rs != NULL && c->rs->cancel != NULL && *c->rs->cancel;
+}
+
+/*
+ * Under the lock: checkpoint the total (whole blocks only) when forced or
+ * when the interval has passed; not while a cancel is pending (mc_run_resumable
+ * takes that one once the workers are done).
+ */
+static void checkpoint_locked(mc_ctrl *c, int force)
+{
+    const mc_run_resume *rs = c->rs;
+    if (rs == NULL || rs->checkpoint == NULL || c->failed) {
+        return;
+    }
+    if (!force && (cancel_requested(c) || now_s() - c->t_last_ckpt_s < rs->checkpoint_interval_s)) {
+        return;
+    }
+    ins_err e;
+    ins_status st = rs->checkpoint(rs->checkpoint_ctx, c->total, c->merged_blocks, &e);
+    c->t_last_ckpt_s = now_s();
+    if (st != INS_OK) {
+        fail_locked(c, st, &e);
+    }
+}
+
+/* Under the lock: merge the next block (of n_iter iterations) into the total. */
+static void merge_locked(const mc_shared *sh, mc_ctrl *c, const mc_acc *block, long n_iter)
+{
+    const int partial = n_iter < MC_BLOCK_ITERATIONS;
+    if (partial) {
+        checkpoint_locked(c, 1); /* whole blocks only: before the partial last one */
+    }
+    mc_acc_merge(c->total, block);
+    c->merged_blocks++;
+    if (!partial) {
+        checkpoint_locked(c, c->merged_blocks == c->n_blocks);
+    }
+    progress_locked(sh, c);
+    pthread_cond_broadcast(&c->cv);
+}
+
 static void *worker_main(void *varg)
 {
     mc_thread_arg *a = varg;
@@ -326,7 +500,7 @@ static void *worker_main(void *varg)
     ins_err e;
     for (;;) {
         pthread_mutex_lock(&c->mu);
-        const long b = c->failed ? c->n_blocks : c->next_block++;
+        const long b = c->failed || cancel_requested(c) ? c->n_blocks : c->next_block++;
         pthread_mutex_unlock(&c->mu);
         if (b >= c->n_blocks) {
             break;
@@ -352,10 +526,7 @@ static void *worker_main(void *varg)
             pthread_cond_wait(&c->cv, &c->mu);
         }
         if (!c->failed) {
-            mc_acc_merge(c->total, a->w->acc);
-            c->merged_blocks++;
-            progress_locked(sh, c);
-            pthread_cond_broadcast(&c->cv);
+            merge_locked(sh, c, a->w->acc, k1 - k0);
         }
         const int stop = c->failed;
         pthread_mutex_unlock(&c->mu);
@@ -395,25 +566,74 @@ static ins_status run_threads(const mc_shared *sh, mc_worker *w, int n_threads, 
     return INS_OK;
 }
 
+/* Check that rs's starting statistics fit the run: shape and whole blocks. */
+static ins_status check_resume(const mc_run_cfg *cfg, const mc_run_resume *rs, size_t n,
+                               ins_err *err)
+{
+    if (rs == NULL || (rs->start_acc == NULL && rs->start_block == 0)) {
+        return INS_OK;
+    }
+    size_t n_steps = 0, n_chan = 0;
+    if (rs->start_acc != NULL) {
+        mc_acc_shape(rs->start_acc, &n_steps, &n_chan);
+    }
+    const long want = rs->start_block * MC_BLOCK_ITERATIONS;
+    if (rs->start_acc == NULL || n_steps != n || n_chan != MC_N_CHAN ||
+        mc_acc_count(rs->start_acc) != want) {
+        ins_err_set(err,
+                    "resume: statistics of %zu samples x %zu channels, %ld iterations do not "
+                    "fit (expected %zu x %d, %ld iterations = %ld blocks)",
+                    n_steps, n_chan, rs->start_acc ? mc_acc_count(rs->start_acc) : 0, n, MC_N_CHAN,
+                    want, rs->start_block);
+        return INS_ERR_INPUT;
+    }
+    if (rs->start_block < 0 || want > cfg->iterations) {
+        ins_err_set(err,
+                    "resume: %ld iterations already done, more than the %ld asked for (expected "
+                    "at least as many iterations as the checkpoint holds)",
+                    want, cfg->iterations);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
 ins_status mc_run(const mc_run_cfg *cfg, mc_result *res, ins_err *err)
+{
+    return mc_run_resumable(cfg, NULL, res, err);
+}
+
+ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_result *res,
+                            ins_err *err)
 {
     mc_shared sh;
     ins_status st = shared_init(&sh, cfg, err);
+    if (st == INS_OK) {
+        st = check_resume(cfg, rs, sh.n, err);
+    }
     if (st != INS_OK) {
         shared_free(&sh);
         return st;
     }
     const long n_blocks = (cfg->iterations + MC_BLOCK_ITERATIONS - 1) / MC_BLOCK_ITERATIONS;
+    const long start = rs != NULL ? rs->start_block : 0;
     int n_threads = cfg->threads;
-    if (n_threads > n_blocks) {
-        n_threads = (int)n_blocks;
+    if (n_threads > n_blocks - start) {
+        n_threads = (int)(n_blocks - start);
     }
-    mc_worker *w = calloc((size_t)n_threads, sizeof *w);
-    mc_ctrl c = {.n_blocks = n_blocks, .total = mc_acc_new(sh.n, MC_N_CHAN)};
+    mc_worker *w = calloc((size_t)n_threads + 1, sizeof *w);
+    mc_ctrl c = {.n_blocks = n_blocks,
+                 .next_block = start,
+                 .merged_blocks = start,
+                 .total = mc_acc_new(sh.n, MC_N_CHAN),
+                 .rs = rs};
     int n_ready = 0;
     st = (w == NULL || c.total == NULL) ? INS_ERR_NOMEM : INS_OK;
     if (st != INS_OK) {
         ins_err_set(err, "out of memory for %d workers", n_threads);
+    } else if (start > 0) {
+        const double *mean, *m2;
+        mc_acc_moments(rs->start_acc, &mean, &m2);
+        (void)mc_acc_restore(c.total, mc_acc_count(rs->start_acc), mean, m2);
     }
     for (; st == INS_OK && n_ready < n_threads; ++n_ready) {
         st = worker_init(&w[n_ready], &sh, err);
@@ -422,11 +642,28 @@ ins_status mc_run(const mc_run_cfg *cfg, mc_result *res, ins_err *err)
         pthread_mutex_init(&c.mu, NULL);
         pthread_cond_init(&c.cv, NULL);
         c.t_start_s = now_s();
-        st = run_threads(&sh, w, n_threads, &c, err);
+        c.t_last_ckpt_s = c.t_start_s;
+        if (n_threads > 0) {
+            st = run_threads(&sh, w, n_threads, &c, err);
+        }
+        if (st == INS_OK && (c.merged_blocks < n_blocks || n_threads == 0)) {
+            checkpoint_locked(&c, 1); /* interrupted, or nothing left to run */
+            if (c.failed) {
+                ins_err_set(err, "%s", c.fail_err.msg);
+                st = c.fail_status;
+            }
+        }
         pthread_mutex_destroy(&c.mu);
         pthread_cond_destroy(&c.cv);
     }
+    long handovers = 0;
+    double handover_first_t_s = 0.0;
     for (int i = 0; i < n_ready; ++i) {
+        if (w[i].handovers > 0 &&
+            (handovers == 0 || w[i].handover_first_t_s < handover_first_t_s)) {
+            handover_first_t_s = w[i].handover_first_t_s;
+        }
+        handovers += w[i].handovers;
         worker_free(&w[i]);
     }
     free(w);
@@ -435,10 +672,13 @@ ins_status mc_run(const mc_run_cfg *cfg, mc_result *res, ins_err *err)
         mc_acc_free(c.total);
         return st;
     }
+    res->handovers = handovers;
+    res->handover_first_t_s = handover_first_t_s;
     res->acc = c.total;
     res->iterations = mc_acc_count(c.total);
     res->threads = n_threads;
     res->wall_s = now_s() - c.t_start_s;
+    res->interrupted = c.merged_blocks < n_blocks;
     return INS_OK;
 }
 
@@ -462,6 +702,27 @@ ins_status mc_iteration_errors(const mc_run_cfg *cfg, long k, double *err_out, i
             st = run_iteration(&sh, &w, k, err);
             if (st == INS_OK) {
                 memcpy(err_out, w.err, MC_N_CHAN * sh.n * sizeof(double));
+            }
+            worker_free(&w);
+        }
+    }
+    shared_free(&sh);
+    return st;
+}
+
+ins_status mc_iteration_imu(const mc_run_cfg *cfg, long k, double *gyro_out, double *fsp_out,
+                            ins_err *err)
+{
+    mc_shared sh;
+    mc_worker w;
+    ins_status st = shared_init(&sh, cfg, err);
+    if (st == INS_OK) {
+        st = worker_init(&w, &sh, err);
+        if (st == INS_OK) {
+            st = make_imu(&sh, &w, k, err);
+            if (st == INS_OK) {
+                memcpy(gyro_out, w.gyro, 3 * sh.n * sizeof(double));
+                memcpy(fsp_out, w.fsp, 3 * sh.n * sizeof(double));
             }
             worker_free(&w);
         }

@@ -17,9 +17,11 @@
 #ifndef MC_RUN_H
 #define MC_RUN_H
 
+#include <signal.h>
 #include <stdint.h>
 
 #include "ins_closed_form.h"
+#include "ins_strapdown_quat.h"
 #include "ins_status.h"
 #include "mc_scene.h"
 #include "mc_stats.h"
@@ -45,11 +47,43 @@ typedef struct mc_run_cfg {
 
 /* Result of a run. */
 typedef struct mc_result {
-    mc_acc *acc;     /* per sample × MC_N_CHAN statistics, owned */
-    long iterations; /* iterations accumulated */
-    int threads;     /* threads used */
-    double wall_s;   /* wall time of the iterations (s) */
+    mc_acc *acc;               /* per sample × MC_N_CHAN statistics, owned */
+    long iterations;           /* iterations accumulated */
+    int threads;               /* threads used */
+    double wall_s;             /* wall time of the iterations (s) */
+    int interrupted;           /* 1: stopped by mc_run_resume.cancel before the last block */
+    long handovers;            /* iterations of this call whose Euler mechanism handed over to the
+                                  quaternion one (scene euler_singularity: handover); a resumed run
+                                  counts only the iterations it ran itself */
+    double handover_first_t_s; /* earliest hand-over time among them (s), 0 if none */
 } mc_result;
+
+/*
+ * Checkpoint callback: total holds the merged statistics of blocks
+ * [0, blocks), all of them whole (blocks·MC_BLOCK_ITERATIONS iterations).
+ * Called with the driver's lock held, from a worker thread or from the thread
+ * of mc_run_resumable, never twice at once. A status other than INS_OK stops
+ * the run with that status and message.
+ */
+typedef ins_status (*mc_checkpoint_fn)(void *ctx, const mc_acc *total, long blocks, ins_err *err);
+
+/* Resume, interruption and checkpoints of a run (mc_run_resumable); zero = off. */
+typedef struct mc_run_resume {
+    const mc_acc *start_acc; /* statistics of blocks [0, start_block), or NULL (start_block 0) */
+    long start_block;        /* first block to run */
+    volatile sig_atomic_t *cancel; /* non-NULL and set: claim no more blocks, finish the
+                                      ones under way, checkpoint, return interrupted */
+    mc_checkpoint_fn checkpoint;   /* NULL: no checkpoints */
+    void *checkpoint_ctx;
+    double checkpoint_interval_s; /* least time between two checkpoints (s), 0: every block */
+} mc_run_resume;
+
+/*
+ * mc_mechanism_of - the strap-down mechanism a scene selects (mechanism:
+ * euler | quaternion, euler_singularity: stop | handover), one row of a const
+ * table of ins_mechanism_type (ins_strapdown_quat.h). Never NULL.
+ */
+const ins_mechanism_type *mc_mechanism_of(const mc_scene *scene);
 
 /*
  * mc_imu_spec_from_scene - the scene's noise as an ins_imu_spec (SI).
@@ -71,6 +105,23 @@ ins_status mc_run_check(const mc_run_cfg *cfg, ins_err *err);
  */
 ins_status mc_run(const mc_run_cfg *cfg, mc_result *res, ins_err *err);
 
+/*
+ * mc_run_resumable - mc_run that starts after start_block merged blocks and
+ * checkpoints. The merge sequence (blocks merged one by one in block order
+ * into the total) is the same whether a run goes straight through or is cut
+ * after whole blocks and resumed, so the result has the same bits. A
+ * checkpoint is taken: after a whole block when checkpoint_interval_s has
+ * passed since the last one; just before merging a partial last block (so
+ * that a checkpoint always holds whole blocks, and a run extended to more
+ * iterations recomputes that block in full); after the last block; and on
+ * interruption. rs NULL is mc_run. Returns as mc_run, plus INS_ERR_INPUT when
+ * start_acc does not fit (shape, count start_block·MC_BLOCK_ITERATIONS, more
+ * than cfg->iterations); an interrupted run returns INS_OK with
+ * res->interrupted = 1 and the statistics of the blocks merged so far.
+ */
+ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_result *res,
+                            ins_err *err);
+
 /* mc_result_free - release what mc_run allocated in res (not res itself). */
 void mc_result_free(mc_result *res);
 
@@ -80,5 +131,15 @@ void mc_result_free(mc_result *res);
  * sample-trajectory output; same numbers as iteration k of mc_run.
  */
 ins_status mc_iteration_errors(const mc_run_cfg *cfg, long k, double *err_out, ins_err *err);
+
+/*
+ * mc_iteration_imu - the noisy IMU samples iteration k's strapdown consumes:
+ * gyro_out[3·i + axis] = ω_b (rad/s) and fsp_out[3·i + axis] = f_b (m/s²,
+ * the specific force, gravity included when the scene has it on) for the
+ * trajectory's n samples. The same numbers as iteration k of mc_run (same
+ * streams, same code). Returns as mc_iteration_errors.
+ */
+ins_status mc_iteration_imu(const mc_run_cfg *cfg, long k, double *gyro_out, double *fsp_out,
+                            ins_err *err);
 
 #endif

@@ -41,15 +41,18 @@
 #define SCENE_DEFAULT_PRE_PERIOD_S 180.0
 /* Largest iteration count accepted. */
 #define SCENE_MAX_ITERATIONS 1000000000L
+/* Most redundant sensors averaged (imu.redundancy). */
+#define SCENE_MAX_REDUNDANCY 1000u
 
-/* Strap-down mechanisms a scene may name; only one exists for now. */
-enum { SCENE_MECHANISM_EULER = 0 };
+/* What the Euler mechanism does at its singularity (euler_singularity:). */
+enum { SCENE_SINGULAR_STOP = 0, SCENE_SINGULAR_HANDOVER = 1 };
 
 /* The scene being built, plus the values mc_scene does not (yet) carry. */
 typedef struct scene_work {
     mc_scene scene;
     int pink;      /* mc_pink_kind */
-    int mechanism; /* SCENE_MECHANISM_* */
+    int mechanism; /* mc_mechanism_kind */
+    int singular;  /* SCENE_SINGULAR_* */
 } scene_work;
 
 /* What every handler needs: where messages point and where values go. */
@@ -519,6 +522,36 @@ static ins_status parse_pre_period(const parse_ctx *c, const key_desc *d, const 
     return st;
 }
 
+/* Any finite number (a signed physical value such as a temperature change). */
+static ins_status parse_real(const parse_ctx *c, const key_desc *d, const char *key_path,
+                             yaml_node_t *value)
+{
+    double x = 0.0;
+    ins_status st = get_number(c, d, key_path, value, &x);
+    if (st == INS_OK) {
+        *(double *)field(c, d) = x;
+    }
+    return st;
+}
+
+/* The number of redundant sensors: a whole number 1 .. SCENE_MAX_REDUNDANCY. */
+static ins_status parse_redundancy(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                   yaml_node_t *value)
+{
+    uint64_t v = 0;
+    int negative = 0;
+    ins_status st = get_integer(c, d, key_path, value, &v, &negative);
+    if (st != INS_OK) {
+        return st;
+    }
+    if (negative || v < 1u || v > SCENE_MAX_REDUNDANCY) {
+        return fail_at(c, node_line(value), "%s: %s%llu is out of range (expected %s)", key_path,
+                       negative ? "-" : "", (unsigned long long)v, d->expected);
+    }
+    *(int *)field(c, d) = (int)v;
+    return INS_OK;
+}
+
 /* ---- mappings ---------------------------------------------------------- */
 
 /* Index of key name in keys, or -1. */
@@ -620,6 +653,12 @@ static ins_status check_top(const parse_ctx *c, const key_desc *d, const char *k
                        "missing key 'trajectory' (expected trajectory: the path of a "
                        "trajectory CSV)");
     }
+    const unsigned long sing_line = line_of(d, lines, "euler_singularity");
+    if (sing_line != 0 && c->work->mechanism != MC_MECH_EULER) {
+        return fail_at(c, sing_line,
+                       "euler_singularity: applies to the euler mechanism only (expected no "
+                       "euler_singularity with mechanism: quaternion)");
+    }
     return INS_OK;
 }
 
@@ -636,11 +675,20 @@ static ins_status parse_map(const parse_ctx *c, const key_desc *d, const char *k
 #define NOISE_EXPECTED(unit)                                                                       \
     "[x, y, z] of non-negative numbers in " unit ", or one number for all axes"
 
-static const name_value gravity_names[] = {{"on", 1}, {"off", 0}, {"true", 1}, {"false", 0}};
-static const name_value mechanism_names[] = {{"euler", SCENE_MECHANISM_EULER}};
-static const name_value pink_names[] = {{"fft", MC_PINK_FFT}};
+static const name_value gravity_names[] = {
+    {"on", 1}, {"off", 0}, {"true", 1}, {"false", 0}, {"wgs84", MC_GRAVITY_WGS84}};
+static const name_value mechanism_names[] = {{"euler", MC_MECH_EULER},
+                                             {"quaternion", MC_MECH_QUATERNION}};
+static const name_value singular_names[] = {{"stop", SCENE_SINGULAR_STOP},
+                                            {"handover", SCENE_SINGULAR_HANDOVER}};
+static const name_value pink_names[] = {{"fft", MC_PINK_FFT}, {"filter", MC_PINK_FILTER}};
 static const name_value output_names[] = {{"error_vs_time", MC_OUT_ERROR_VS_TIME},
-                                          {"summary", MC_OUT_SUMMARY}};
+                                          {"summary", MC_OUT_SUMMARY},
+                                          {"samples", MC_OUT_SAMPLES},
+                                          {"budget", MC_OUT_BUDGET},
+                                          {"budget_vs_time", MC_OUT_BUDGET_VS_TIME},
+                                          {"convergence", MC_OUT_CONVERGENCE},
+                                          {"export", MC_OUT_EXPORT}};
 
 static const key_desc gyro_keys[] = {
     {.name = "arw_mdps_rthz",
@@ -653,6 +701,26 @@ static const key_desc gyro_keys[] = {
      .offset = FIELD(scene.gyro_bis_radps),
      .factor = INS_RADPS_PER_DPH,
      .expected = NOISE_EXPECTED("deg/h")},
+    {.name = "rrw_dph_rth",
+     .parse = parse_triplet,
+     .offset = FIELD(scene.gyro_rrw_radps_rts),
+     .factor = INS_RADPS_PER_DPH / 60.0,
+     .expected = NOISE_EXPECTED("deg/h/rth")},
+    {.name = "turn_on_bias_dph",
+     .parse = parse_triplet,
+     .offset = FIELD(scene.gyro_turn_on_radps),
+     .factor = INS_RADPS_PER_DPH,
+     .expected = NOISE_EXPECTED("deg/h")},
+    {.name = "qnt_urad",
+     .parse = parse_triplet,
+     .offset = FIELD(scene.gyro_qnt_rad),
+     .factor = 1e-6,
+     .expected = NOISE_EXPECTED("urad")},
+    {.name = "tco_dps_per_k",
+     .parse = parse_triplet,
+     .offset = FIELD(scene.gyro_tco_radps_per_k),
+     .factor = INS_RAD_PER_DEG,
+     .expected = NOISE_EXPECTED("deg/s/K")},
 };
 
 static const key_desc accel_keys[] = {
@@ -666,6 +734,26 @@ static const key_desc accel_keys[] = {
      .offset = FIELD(scene.accel_bis_mps2),
      .factor = INS_MPS2_PER_UG,
      .expected = NOISE_EXPECTED("ug")},
+    {.name = "rrw_ug_rth",
+     .parse = parse_triplet,
+     .offset = FIELD(scene.accel_rrw_mps2_rts),
+     .factor = INS_MPS2_PER_UG / 60.0,
+     .expected = NOISE_EXPECTED("ug/rth")},
+    {.name = "turn_on_bias_ug",
+     .parse = parse_triplet,
+     .offset = FIELD(scene.accel_turn_on_mps2),
+     .factor = INS_MPS2_PER_UG,
+     .expected = NOISE_EXPECTED("ug")},
+    {.name = "qnt_mmps",
+     .parse = parse_triplet,
+     .offset = FIELD(scene.accel_qnt_mps),
+     .factor = 1e-3,
+     .expected = NOISE_EXPECTED("mm/s")},
+    {.name = "tco_ug_per_k",
+     .parse = parse_triplet,
+     .offset = FIELD(scene.accel_tco_mps2_per_k),
+     .factor = INS_MPS2_PER_UG,
+     .expected = NOISE_EXPECTED("ug/K")},
 };
 
 static const key_desc imu_keys[] = {
@@ -673,12 +761,22 @@ static const key_desc imu_keys[] = {
      .parse = parse_map,
      .sub = gyro_keys,
      .n_sub = COUNT(gyro_keys),
-     .expected = "a mapping of arw_mdps_rthz, bis_dph"},
+     .expected = "a mapping of arw_mdps_rthz, bis_dph, rrw_dph_rth, turn_on_bias_dph, "
+                 "qnt_urad, tco_dps_per_k"},
     {.name = "accel",
      .parse = parse_map,
      .sub = accel_keys,
      .n_sub = COUNT(accel_keys),
-     .expected = "a mapping of vrw_ug_rthz, bis_ug"},
+     .expected = "a mapping of vrw_ug_rthz, bis_ug, rrw_ug_rth, turn_on_bias_ug, qnt_mmps, "
+                 "tco_ug_per_k"},
+    {.name = "redundancy",
+     .parse = parse_redundancy,
+     .offset = FIELD(scene.redundancy),
+     .expected = "a whole number of identical sensors averaged, 1 to 1000"},
+    {.name = "delta_temp_k",
+     .parse = parse_real,
+     .offset = FIELD(scene.delta_temp_k),
+     .expected = "a finite number of kelvin (temperature change over the trajectory)"},
 };
 
 static const key_desc noise_keys[] = {
@@ -714,18 +812,24 @@ static const key_desc top_keys[] = {
      .offset = FIELD(scene.gravity_on),
      .names = gravity_names,
      .n_names = COUNT(gravity_names),
-     .expected = "on, off, true or false"},
+     .expected = "on, off, true, false or wgs84"},
     {.name = "mechanism",
      .parse = parse_enum,
      .offset = FIELD(mechanism),
      .names = mechanism_names,
      .n_names = COUNT(mechanism_names),
-     .expected = "euler"},
+     .expected = "euler or quaternion"},
+    {.name = "euler_singularity",
+     .parse = parse_enum,
+     .offset = FIELD(singular),
+     .names = singular_names,
+     .n_names = COUNT(singular_names),
+     .expected = "stop or handover"},
     {.name = "imu",
      .parse = parse_map,
      .sub = imu_keys,
      .n_sub = COUNT(imu_keys),
-     .expected = "a mapping of gyro, accel"},
+     .expected = "a mapping of gyro, accel, redundancy, delta_temp_k"},
     {.name = "noise",
      .parse = parse_map,
      .sub = noise_keys,
@@ -737,7 +841,8 @@ static const key_desc top_keys[] = {
      .offset = FIELD(scene.outputs),
      .names = output_names,
      .n_names = COUNT(output_names),
-     .expected = "a list of error_vs_time, summary"},
+     .expected = "a list of error_vs_time, summary, samples, budget, budget_vs_time, "
+                 "convergence, export"},
 };
 
 static const key_desc scene_root = {
@@ -866,8 +971,10 @@ static void scene_defaults(scene_work *w, const char *path)
     w->scene.gravity_on = 1;
     w->scene.record_s = SCENE_DEFAULT_RECORD_S;
     w->scene.pre_period_s = SCENE_DEFAULT_PRE_PERIOD_S;
+    w->scene.redundancy = 1;
     w->pink = MC_PINK_FFT;
-    w->mechanism = SCENE_MECHANISM_EULER;
+    w->mechanism = MC_MECH_EULER;
+    w->singular = SCENE_SINGULAR_STOP;
     w->scene.outputs = 0;
 }
 
@@ -944,6 +1051,8 @@ ins_status mc_scene_read(const char *path, mc_scene *scene, ins_err *err)
     st = parse_buffer(&c, buf, len);
     if (st == INS_OK) {
         w->scene.pink = (mc_pink_kind)w->pink;
+        w->scene.mechanism = (mc_mechanism_kind)w->mechanism;
+        w->scene.euler_handover = w->singular == SCENE_SINGULAR_HANDOVER;
         *scene = w->scene;
     }
     free(w);

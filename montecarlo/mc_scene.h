@@ -10,7 +10,8 @@
  *   iterations: 3000
  *   seed: 1
  *   gravity: on                # on | off
- *   mechanism: euler           # euler (only one for now)
+ *   mechanism: euler           # euler | quaternion
+ *   euler_singularity: stop    # stop | handover (euler only)
  *   imu:
  *     gyro:  {arw_mdps_rthz: [5, 5, 5], bis_dph: [5, 5, 5]}
  *     accel: {vrw_ug_rthz: [200, 200, 200], bis_ug: [50, 50, 50]}
@@ -31,11 +32,25 @@
 
 /* Output files a scene may request (bit mask). */
 enum {
-    MC_OUT_ERROR_VS_TIME = 1u << 0, /* error_vs_time.csv */
-    MC_OUT_SUMMARY = 1u << 1        /* summary.csv */
+    MC_OUT_ERROR_VS_TIME = 1u << 0,  /* error_vs_time.csv */
+    MC_OUT_SUMMARY = 1u << 1,        /* summary.csv */
+    MC_OUT_SAMPLES = 1u << 7,        /* samples.csv: paths of the first iterations (mc_samples.h) */
+    MC_OUT_BUDGET = 1u << 8,         /* budget.csv (strapsim budget, mc_budget.h) */
+    MC_OUT_BUDGET_VS_TIME = 1u << 9, /* budget_vs_time.csv (strapsim budget) */
+    MC_OUT_CONVERGENCE = 1u << 10,   /* convergence.csv (strapsim budget) */
+    MC_OUT_EXPORT = 1u << 14         /* track_1sigma/5sigma_left.csv, tracks.geojson (mc_geo.h) */
 };
 
-typedef enum mc_pink_kind { MC_PINK_FFT = 0 } mc_pink_kind;
+/* gravity_on value of `gravity: wgs84`: on, with the magnitude of WGS84
+ * normal gravity at the trajectory's origin (mc_geo_prepare). */
+#define MC_GRAVITY_WGS84 2
+
+/* 1/f generator of a scene (`noise: {pink: ...}`): the FFT reference (ins_noise.h) or the
+ * fast Gauss-Markov bank (ins_pink_filter.h). */
+typedef enum mc_pink_kind { MC_PINK_FFT = 0, MC_PINK_FILTER = 1 } mc_pink_kind;
+
+/* Strap-down mechanism of a scene (`mechanism:`), see ins_strapdown_quat.h. */
+typedef enum mc_mechanism_kind { MC_MECH_EULER = 0, MC_MECH_QUATERNION } mc_mechanism_kind;
 
 typedef struct mc_scene {
     char path[MC_SCENE_PATH_BYTES];            /* the scene file as given */
@@ -43,18 +58,31 @@ typedef struct mc_scene {
     char trajectory_path[MC_SCENE_PATH_BYTES]; /* resolved against the scene's dir */
     long iterations;                           /* >= 1, default 1000 */
     uint64_t seed;                             /* default 1 */
-    int gravity_on;                            /* 1 (default) or 0 */
+    int gravity_on; /* 1 (default: the trajectory's g), 0, or MC_GRAVITY_WGS84 */
     /* gyro, per body axis x,y,z; 0 = off */
     double gyro_arw_rad_rts[3]; /* angle random walk density (rad/s/√Hz = rad/√s) */
     double gyro_bis_radps[3];   /* bias instability Allan floor σ_BIS (rad/s) */
     /* accelerometer, per body axis; 0 = off */
     double accel_vrw_mps_rts[3]; /* velocity random walk density (m/s²/√Hz = m/s/√s) */
     double accel_bis_mps2[3];    /* bias instability Allan floor σ_BIS (m/s²) */
+    /* the wider noise library (ins_noise_terms.h), per body axis; 0 = off */
+    double gyro_rrw_radps_rts[3];   /* rate random walk K (rad/s/√s) */
+    double gyro_turn_on_radps[3];   /* turn-on bias, 1σ (rad/s) */
+    double gyro_qnt_rad[3];         /* angle quantization Qn (rad) */
+    double gyro_tco_radps_per_k[3]; /* temperature coefficient of offset k_T (rad/s/K) */
+    double accel_rrw_mps2_rts[3];   /* acceleration random walk K (m/s²/√s) */
+    double accel_turn_on_mps2[3];   /* turn-on bias, 1σ (m/s²) */
+    double accel_qnt_mps[3];        /* velocity quantization Qn (m/s) */
+    double accel_tco_mps2_per_k[3]; /* temperature coefficient of offset (m/s²/K) */
+    double delta_temp_k;            /* temperature change ΔT over the trajectory (K), A.62 */
+    int redundancy;                 /* N identical sensors averaged (§A.6), default 1 */
     /* noise record */
-    double record_s;     /* noise record length (s), default 540 */
-    double pre_period_s; /* offset-estimation pre-period (s), default 180; 0 = none */
-    mc_pink_kind pink;   /* 1/f generator, default MC_PINK_FFT */
-    unsigned outputs;    /* MC_OUT_* mask; default 0 (stdout and run.json only) */
+    double record_s;             /* noise record length (s), default 540 */
+    double pre_period_s;         /* offset-estimation pre-period (s), default 180; 0 = none */
+    mc_pink_kind pink;           /* 1/f generator, default MC_PINK_FFT */
+    mc_mechanism_kind mechanism; /* `mechanism:` euler (default) | quaternion */
+    int euler_handover; /* `euler_singularity:` 0 = stop (default), 1 = hand over to quaternion */
+    unsigned outputs;   /* MC_OUT_* mask; default 0 (stdout and run.json only) */
 } mc_scene;
 
 /*

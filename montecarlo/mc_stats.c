@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 struct mc_acc {
     size_t n_steps, n_chan, n_values;
@@ -91,6 +92,29 @@ void mc_acc_merge(mc_acc *into, const mc_acc *from)
 long mc_acc_count(const mc_acc *acc)
 {
     return acc->count;
+}
+
+void mc_acc_shape(const mc_acc *acc, size_t *n_steps, size_t *n_chan)
+{
+    *n_steps = acc->n_steps;
+    *n_chan = acc->n_chan;
+}
+
+void mc_acc_moments(const mc_acc *acc, const double **mean, const double **m2)
+{
+    *mean = acc->mean;
+    *m2 = acc->m2;
+}
+
+int mc_acc_restore(mc_acc *acc, long count, const double *mean, const double *m2)
+{
+    if (count < 0) {
+        return -1;
+    }
+    acc->count = count;
+    memcpy(acc->mean, mean, acc->n_values * sizeof(double));
+    memcpy(acc->m2, m2, acc->n_values * sizeof(double));
+    return 0;
 }
 
 double mc_acc_mean(const mc_acc *acc, size_t step, size_t chan)

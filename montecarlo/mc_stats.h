@@ -38,6 +38,25 @@ void mc_acc_merge(mc_acc *into, const mc_acc *from);
 /* mc_acc_count - number of iterations added. */
 long mc_acc_count(const mc_acc *acc);
 
+/* mc_acc_shape - the accumulator's n_steps and n_chan, as given to mc_acc_new. */
+void mc_acc_shape(const mc_acc *acc, size_t *n_steps, size_t *n_chan);
+
+/*
+ * mc_acc_moments - read-only views of the running mean and of the sum of
+ * squared deviations m2, n_steps·n_chan values each, value (step, chan) at
+ * [step·n_chan + chan]. For saving the exact state (mc_checkpoint.h).
+ */
+void mc_acc_moments(const mc_acc *acc, const double **mean, const double **m2);
+
+/*
+ * mc_acc_restore - set the state to count iterations with the given mean and
+ * m2 arrays (n_steps·n_chan values each, copied bit for bit): the inverse of
+ * mc_acc_count + mc_acc_moments, so that adding and merging afterwards give
+ * the same bits as on the accumulator that was saved. Returns 0, or -1 (acc
+ * unchanged) when count < 0.
+ */
+int mc_acc_restore(mc_acc *acc, long count, const double *mean, const double *m2);
+
 /* mc_acc_mean - sample mean at (step, chan). */
 double mc_acc_mean(const mc_acc *acc, size_t step, size_t chan);
 

@@ -29,4 +29,5 @@ noise:
   record_s: 540
   pre_period_s: 180
   pink: fft
-outputs: [error_vs_time, summary]
+# samples: the first 50 iterations' paths, for the bird's-eye view (strapsim plot).
+outputs: [error_vs_time, summary, samples]

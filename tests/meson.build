@@ -7,11 +7,23 @@ unit_tests = {
   'rng' : [ins_dep],
   'noise' : [ins_dep],
   'strapdown' : [ins_dep],
+  'quat' : [ins_dep],
   'closed_form' : [ins_dep],
+  'allan' : [ins_dep],
+  'noise_terms' : [mc_dep],
+  'pink_filter' : [ins_dep],
+  'imu_exact' : [mc_dep],
   'traj' : [traj_dep],
+  'maneuver' : [traj_dep],
+  'geo' : [mc_dep],
+  'import' : [traj_dep],
   'scene' : [mc_dep],
   'stats' : [mc_dep],
   'mc' : [mc_dep],
+  'checkpoint' : [mc_dep],
+  'write_errors' : [mc_dep],
+  'linear' : [ins_dep],
+  'budget' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',
@@ -23,11 +35,55 @@ endforeach
 sh = find_program('sh')
 test('cli', sh, args : [files('test_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 600)
+test('allan_cli', sh,
+  args : [files('test_allan_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+test('log_roundtrip', sh,
+  args : [files('test_log_roundtrip.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+test('budget_shoulder', executable('test_budget_shoulder', 'test_budget.c',
+    dependencies : [mc_dep, cmocka_dep],
+    c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']),
+  args : ['shoulder'], env : test_env, timeout : 600)
+test('budget_cli', sh,
+  args : [files('test_budget_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 600)
+test('library_cli', sh,
+  args : [files('test_library_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('cli_bad_input', sh,
   args : [files('test_cli_bad.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+# The stress scenes of scenarios/stress/ and their documented outcomes.
+test('stress', sh,
+  args : [files('test_stress.sh'), strapsim.full_path(), traj_make_stress.full_path(),
+          meson.project_source_root()],
+  depends : [strapsim, traj_make_stress], timeout : 600)
+# Figures (gnuplot, xmllint); png_size reads a PNG's IHDR width and height.
+png_size = executable('png_size', 'png_size.c')
+foreach part : ['run', 'others']
+  test('plot_' + part, sh,
+    args : [files('test_plot.sh'), strapsim.full_path(), png_size.full_path(),
+            meson.project_source_root(), part],
+    depends : [strapsim, png_size], timeout : 300)
+endforeach
+test('write_errors_cli', sh,
+  args : [files('test_write_errors.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
+test('bad_run', sh,
+  args : [files('test_bad_run.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
+test('resume', sh,
+  args : [files('test_resume.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+
+# Fuzz targets: their corpus and kept crash inputs replayed; libFuzzer builds with -Dfuzz=true.
+subdir('fuzz')
 
 # Benchmarks print figures; they do not pass or fail:
 #   meson test -C build --benchmark -v
 bench_mc = executable('bench_mc', 'bench_mc.c', dependencies : [mc_dep])
 benchmark('mc_in_lane_stop', bench_mc, args : [meson.project_source_root()], timeout : 1200)
+bench_budget = executable('bench_budget', 'bench_budget.c', dependencies : [mc_dep])
+benchmark('budget_in_lane_stop', bench_budget, args : [meson.project_source_root()],
+  timeout : 3600)

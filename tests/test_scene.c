@@ -191,7 +191,7 @@ static void test_shipped_scene(void **state)
     assert_close(s.record_s, 540.0, "record_s");
     assert_close(s.pre_period_s, 180.0, "pre_period_s");
     assert_int_equal(s.pink, MC_PINK_FFT);
-    assert_int_equal(s.outputs, MC_OUT_ERROR_VS_TIME | MC_OUT_SUMMARY);
+    assert_int_equal(s.outputs, MC_OUT_ERROR_VS_TIME | MC_OUT_SUMMARY | MC_OUT_SAMPLES);
     assert_int_equal(mc_scene_has_pink(&s), 1);
 }
 

@@ -63,7 +63,8 @@ void traj_free(traj *tr);
  * Checks: header names and count, every field a finite number, rows complete,
  * at least 2 rows, time strictly increasing and uniform (relative deviation of
  * each step from the mean step below 1e-6), metadata values numeric where they
- * must be. Returns INS_OK and *out, or INS_ERR_INPUT / INS_ERR_IO /
+ * must be; the file must be a regular file (not a device or pipe) of at most
+ * 1 GiB. Returns INS_OK and *out, or INS_ERR_INPUT / INS_ERR_IO /
  * INS_ERR_NOMEM with "path:line: what is wrong (expected ...)" in err and
  * *out untouched.
  */
@@ -83,6 +84,14 @@ ins_status traj_write_csv(const traj *tr, const char *path, ins_err *err);
  * traj_specific_force - f_b = acc − grav for sample k into f[3].
  */
 void traj_specific_force(const traj *tr, size_t k, double f_mps2[3]);
+
+/*
+ * traj_set_gravity - give tr the gravity magnitude g_mps2 (> 0): the grav
+ * columns are scaled by g_mps2/tr->gravity_mps2 (they are C_n^b·[0, 0, g],
+ * so this is exact) and gravity_mps2 set. Returns INS_OK, or INS_ERR_INPUT
+ * for a g that is not finite and positive (tr untouched).
+ */
+ins_status traj_set_gravity(traj *tr, double g_mps2, ins_err *err);
 
 /* Parameters of a straight-line braking stop (the in-lane emergency stop). */
 typedef struct traj_stop_params {
@@ -110,5 +119,42 @@ void traj_stop_params_in_lane(traj_stop_params *p);
  * parameters (message in err).
  */
 ins_status traj_generate_stop(const traj_stop_params *p, traj **out, ins_err *err);
+
+/* Analytic stress trajectories (traj_gen_stress.c), for scenarios/stress/. */
+typedef enum traj_stress_kind {
+    TRAJ_STRESS_PITCH_UP = 0, /* at rest; pitch 0 → angle_rad along a raised cosine over rise_s,
+                                 then held */
+    TRAJ_STRESS_LOOP,      /* vertical loop: speed_mps, pitch θ = rate_radps·t (through 90°) */
+    TRAJ_STRESS_ROLL_SPIN, /* at rest; roll = rate_radps·t, pitch angle_rad, yaw
+                              yaw_rate_radps·t (coning in the body) */
+    TRAJ_STRESS_VIBRATION, /* level at rest, east acceleration amplitude_mps2·sin(2π·freq_hz·t) */
+    TRAJ_STRESS_REST       /* level at rest */
+} traj_stress_kind;
+
+/* Parameters of a stress trajectory (SI; the kind says which are used). */
+typedef struct traj_stress_params {
+    traj_stress_kind kind;
+    double fs_hz;          /* sample rate (Hz) */
+    double duration_s;     /* samples t = 0 .. duration_s (whole number of samples) */
+    double g_mps2;         /* gravity magnitude (m/s²) */
+    double rate_radps;     /* loop: pitch rate; spin: roll rate (rad/s) */
+    double angle_rad;      /* pitch-up: final pitch; spin: pitch (rad) */
+    double rise_s;         /* pitch-up: duration of the rise (s) */
+    double speed_mps;      /* loop: speed (m/s) */
+    double yaw_rate_radps; /* spin: precession about the vertical (rad/s) */
+    double amplitude_mps2; /* vibration: acceleration amplitude (m/s²) */
+    double freq_hz;        /* vibration: frequency (Hz) */
+} traj_stress_params;
+
+/*
+ * traj_generate_stress - a kinematically consistent stress trajectory from
+ * the closed-form model of p->kind, sampled by the generator's core
+ * (traj_gen_sample: gyro from the ZYX kinematics, acc and grav rotated into
+ * b, position by Gauss–Legendre quadrature of v). Starts at p_n = 0.
+ * Returns INS_OK and *out (metadata: generator text, the parameters in
+ * notes), INS_ERR_INPUT for impossible parameters, INS_ERR_NOMEM; *out
+ * untouched on failure.
+ */
+ins_status traj_generate_stress(const traj_stress_params *p, traj **out, ins_err *err);
 
 #endif

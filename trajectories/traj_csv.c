@@ -40,6 +40,11 @@ const char *const traj_column_names[TRAJ_N_COLUMNS] = {
 /* Longest excerpt of a bad field quoted in a message (bytes). */
 #define TRAJ_QUOTE_BYTES 40
 
+/* Largest trajectory file read (bytes): 1 GiB, about 3 million rows of the
+ * shipped file's width (hours at 200 Hz), at most 28 million rows of 19
+ * one-digit fields, 4.3 GB of doubles. */
+#define TRAJ_MAX_FILE_BYTES (1ULL << 30)
+
 /* Upper bound on samples, so that 19·n doubles never overflow size_t. */
 #define TRAJ_MAX_SAMPLES (SIZE_MAX / (TRAJ_N_COLUMNS * sizeof(double)) / 2)
 
@@ -622,7 +627,8 @@ static ins_status build_traj(const reader *rd, traj **out, ins_err *err)
  * "Trajectory file (CSV)").
  * Given: path of the file; out and err (err may be NULL).
  * Returned: INS_OK and *out (free with traj_free), dt_s = mean time step.
- * Otherwise INS_ERR_IO (cannot open/read, a directory), INS_ERR_INPUT (the
+ * Otherwise INS_ERR_IO (cannot open/read, a directory, a device or pipe: not
+ * a regular file), INS_ERR_INPUT (larger than 1 GiB; the
  * contents, "path:line: what is wrong (expected ...)") or INS_ERR_NOMEM, with
  * *out untouched and nothing allocated.
  * Notes: accepts LF or CRLF line ends, a UTF-8 byte order mark, blanks around
@@ -649,6 +655,15 @@ ins_status traj_read_csv(const char *path, traj **out, ins_err *err)
     } else if (S_ISDIR(sb.st_mode)) {
         ins_err_set(err, "%s: cannot read: is a directory (expected a trajectory CSV file)", path);
         st = INS_ERR_IO;
+    } else if (!S_ISREG(sb.st_mode)) {
+        /* a device or pipe may never end (/dev/zero): memory would run out */
+        ins_err_set(err, "%s: cannot read: not a regular file (expected a trajectory CSV file)",
+                    path);
+        st = INS_ERR_IO;
+    } else if ((unsigned long long)sb.st_size > TRAJ_MAX_FILE_BYTES) {
+        ins_err_set(err, "%s: %lld bytes, too large (expected at most %llu bytes)", path,
+                    (long long)sb.st_size, TRAJ_MAX_FILE_BYTES);
+        st = INS_ERR_INPUT;
     } else {
         st = read_all(&rd, err);
     }
@@ -833,5 +848,19 @@ ins_status traj_write_csv(const traj *tr, const char *path, ins_err *err)
         return INS_ERR_IO;
     }
     free(tmp);
+    return INS_OK;
+}
+
+ins_status traj_set_gravity(traj *tr, double g_mps2, ins_err *err)
+{
+    if (!(isfinite(g_mps2) && g_mps2 > 0.0)) {
+        ins_err_set(err, "traj_set_gravity: %g m/s2 (expected a finite value > 0)", g_mps2);
+        return INS_ERR_INPUT;
+    }
+    const double scale = g_mps2 / tr->gravity_mps2;
+    for (size_t i = 0; i < 3 * tr->n; i++) {
+        tr->grav_mps2[i] *= scale;
+    }
+    tr->gravity_mps2 = g_mps2;
     return INS_OK;
 }

@@ -1,2 +1,2 @@
 trajectory: t.csv
-mechanism: quaternion
+mechanism: rk45

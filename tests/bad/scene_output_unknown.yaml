@@ -1,4 +1,4 @@
 trajectory: t.csv
 outputs:
   - summary
-  - budget
+  - histogram
