@@ -90,6 +90,7 @@ static const char allan_help[] =
     "                          for a round trip through --log FILE.csv --write-scene\n"
     "  -w, --write-scene FILE  with --log: write an imu: section with the fitted values\n"
     "  -n, --non-overlapping   the non-overlapping estimator (for week-long logs)\n"
+    "      --plot              then draw the Allan deviation and PSD figure into DIR\n"
     "  -h, --help              this text\n"
     "\n"
     "outputs:\n"
@@ -108,6 +109,7 @@ typedef struct allan_args {
     double duration_s;
     double rate_hz;
     int overlapping;
+    int plot; /* --plot: draw the figure afterwards (mc_plot.h) */
 } allan_args;
 
 static int parse_allan_args(int argc, char **argv, allan_args *a)
@@ -119,6 +121,7 @@ static int parse_allan_args(int argc, char **argv, allan_args *a)
                                          {"write-scene", required_argument, NULL, 'w'},
                                          {"save-log", required_argument, NULL, 'S'},
                                          {"non-overlapping", no_argument, NULL, 'n'},
+                                         {"plot", no_argument, NULL, 'P'},
                                          {"help", no_argument, NULL, 'h'},
                                          {NULL, 0, NULL, 0}};
     int c;
@@ -141,6 +144,9 @@ static int parse_allan_args(int argc, char **argv, allan_args *a)
             break;
         case 'l':
             a->log_path = optarg;
+            break;
+        case 'P':
+            a->plot = 1;
             break;
         case 'w':
             a->write_scene = optarg;
@@ -623,5 +629,5 @@ int mc_cmd_allan(int argc, char **argv)
         return mc_cli_fail(st, &e);
     }
     printf("outputs in %s/\n", dir);
-    return MC_EXIT_OK;
+    return a.plot ? mc_cli_plot(dir) : MC_EXIT_OK;
 }

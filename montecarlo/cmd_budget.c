@@ -32,6 +32,7 @@ static const char budget_help[] =
     "  -s, --seed S          random seed (overrides the scene), 0 .. 2^64-1\n"
     "  -t, --threads T       worker threads (default: online cores), 1 .. 256\n"
     "  -q, --quiet           no progress on stderr\n"
+    "      --plot            then draw the budget and convergence figures into DIR\n"
     "  -h, --help            this text\n"
     "\n"
     "outputs (all three unless the scene's `outputs:` names some of them):\n"
@@ -67,17 +68,16 @@ typedef struct budget_args {
     unsigned long long seed;
     int threads;
     int quiet;
+    int plot; /* --plot: draw the figures afterwards (mc_plot.h) */
 } budget_args;
 
 static int parse_budget_args(int argc, char **argv, budget_args *a)
 {
-    static const struct option opts[] = {{"output", required_argument, NULL, 'o'},
-                                         {"iterations", required_argument, NULL, 'n'},
-                                         {"seed", required_argument, NULL, 's'},
-                                         {"threads", required_argument, NULL, 't'},
-                                         {"quiet", no_argument, NULL, 'q'},
-                                         {"help", no_argument, NULL, 'h'},
-                                         {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {
+        {"output", required_argument, NULL, 'o'}, {"iterations", required_argument, NULL, 'n'},
+        {"seed", required_argument, NULL, 's'},   {"threads", required_argument, NULL, 't'},
+        {"quiet", no_argument, NULL, 'q'},        {"plot", no_argument, NULL, 'P'},
+        {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
     long v;
     int c;
     opterr = 0;
@@ -109,6 +109,9 @@ static int parse_budget_args(int argc, char **argv, budget_args *a)
             break;
         case 'q':
             a->quiet = 1;
+            break;
+        case 'P':
+            a->plot = 1;
             break;
         case 'h':
             fputs(budget_help, stdout);
@@ -173,5 +176,8 @@ int mc_cmd_budget(int argc, char **argv)
         mc_budget_free(&b);
     }
     traj_free(tr);
-    return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
+    }
+    return a.plot ? mc_cli_plot(dir_buf) : MC_EXIT_OK;
 }

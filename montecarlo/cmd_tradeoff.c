@@ -40,6 +40,7 @@ static const char tradeoff_help[] =
     "  --at-s T        time since the start (s), within the trajectory\n"
     "  --points N      points on the frontier, 2 .. 10000 (default 21)\n"
     "  -o, --output DIR  also write DIR/tradeoff.csv\n"
+    "  --plot          then draw the trade-off map into DIR (needs -o)\n"
     "  -h, --help      this text\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure (also: the requirement\n"
@@ -50,6 +51,7 @@ typedef struct tradeoff_args {
     int axis;
     double k_sigma, limit_m, at_s;
     long points;
+    int plot; /* --plot: draw the figure afterwards (mc_plot.h) */
 } tradeoff_args;
 
 static int parse_axis(const char *s)
@@ -64,11 +66,15 @@ static int parse_axis(const char *s)
 
 static int parse_tradeoff_args(int argc, char **argv, tradeoff_args *a)
 {
-    static const struct option opts[] = {
-        {"axis", required_argument, NULL, 'a'},    {"sigma", required_argument, NULL, 'k'},
-        {"limit-m", required_argument, NULL, 'l'}, {"at-s", required_argument, NULL, 'T'},
-        {"points", required_argument, NULL, 'p'},  {"output", required_argument, NULL, 'o'},
-        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {{"axis", required_argument, NULL, 'a'},
+                                         {"sigma", required_argument, NULL, 'k'},
+                                         {"limit-m", required_argument, NULL, 'l'},
+                                         {"at-s", required_argument, NULL, 'T'},
+                                         {"points", required_argument, NULL, 'p'},
+                                         {"output", required_argument, NULL, 'o'},
+                                         {"plot", no_argument, NULL, 'P'},
+                                         {"help", no_argument, NULL, 'h'},
+                                         {NULL, 0, NULL, 0}};
     int c;
     opterr = 0;
     optind = 1;
@@ -103,6 +109,9 @@ static int parse_tradeoff_args(int argc, char **argv, tradeoff_args *a)
         case 'o':
             a->out_dir = optarg;
             break;
+        case 'P':
+            a->plot = 1;
+            break;
         case 'h':
             fputs(tradeoff_help, stdout);
             return -1;
@@ -120,6 +129,9 @@ static int parse_tradeoff_args(int argc, char **argv, tradeoff_args *a)
     }
     if (a->axis < 0 || !(a->k_sigma > 0) || !(a->limit_m > 0) || a->at_s < 0) {
         return mc_cli_usage_error("tradeoff", "--axis, --sigma, --limit-m and --at-s are required");
+    }
+    if (a->plot && a->out_dir == NULL) {
+        return mc_cli_usage_error("tradeoff", "--plot needs -o DIR");
     }
     return 0;
 }
@@ -205,5 +217,8 @@ int mc_cmd_tradeoff(int argc, char **argv)
         }
     }
     traj_free(tr);
-    return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
+    }
+    return a.plot ? mc_cli_plot(a.out_dir) : MC_EXIT_OK;
 }

@@ -198,6 +198,19 @@ check "allan exit 0" [ $? -eq 0 ]
 "$exe" plot "$tmp/v" >"$tmp/v.out" 2>&1
 check "plot allan exit 0" [ $? -eq 0 ]
 figure "$tmp/v" allan 800 760 32 'cluster time τ (s)'
+# --plot on the commands that write these CSVs draws the same figures at once.
+"$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 10 -o "$tmp/tp" --plot >/dev/null 2>&1
+check "tradeoff --plot exit 0" [ $? -eq 0 ]
+check "tradeoff --plot drew the map" [ -s "$tmp/tp/tradeoff.svg" ]
+"$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 10 --plot >/dev/null 2>&1
+check "tradeoff --plot without -o exit 2" [ $? -eq 2 ]
+"$exe" budget "$tmp/budget.yaml" -o "$tmp/up" --iterations 100 --quiet --plot >/dev/null 2>&1
+check "budget --plot exit 0" [ $? -eq 0 ]
+check "budget --plot drew the bars" [ -s "$tmp/up/budget.svg" ]
+check "budget --plot drew the convergence" [ -s "$tmp/up/convergence.svg" ]
+"$exe" allan "$scene" -o "$tmp/vp" --duration-s 600 --rate-hz 100 --plot >/dev/null 2>&1
+check "allan --plot exit 0" [ $? -eq 0 ]
+check "allan --plot drew the figure" [ -s "$tmp/vp/allan.svg" ]
 
 fi
 
