@@ -68,6 +68,7 @@ static void write_error_vs_time(mc_outfile *o, const mc_report_in *in)
 /* Final-time statistics of one channel. */
 typedef struct final_stats {
     double t_s, mean, sigma, lo, hi, cf;
+    double lin; /* exact linear 1σ (m), NaN when the run has none */
 } final_stats;
 
 static final_stats final_of(const mc_report_in *in, int chan)
@@ -81,22 +82,31 @@ static final_stats final_of(const mc_report_in *in, int chan)
     f.sigma = mc_acc_sigma(in->res->acc, k, (size_t)chan);
     mc_sigma_ci(f.sigma, in->res->iterations, MC_CI_LEVEL, &f.lo, &f.hi);
     f.cf = cf[chan];
+    f.lin = in->lin_sigma_m != NULL ? in->lin_sigma_m[k * MC_N_CHAN + (size_t)chan] : NAN;
     return f;
 }
 
 static void write_summary(mc_outfile *o, const mc_report_in *in)
 {
     mc_outfile_printf(o, "axis,t_s,iterations,mean_m,sigma_m,sigma_ci95_lo_m,sigma_ci95_hi_m,"
-                         "3sigma_m,3sigma_ci95_lo_m,3sigma_ci95_hi_m,cf_sigma_m,mc_over_cf\n");
+                         "3sigma_m,3sigma_ci95_lo_m,3sigma_ci95_hi_m,cf_sigma_m,mc_over_cf,"
+                         "lin_sigma_m,mc_over_lin\n");
     for (int c = 0; c < MC_N_CHAN; ++c) {
         const final_stats f = final_of(in, c);
         mc_outfile_printf(o, "%s,%.10g,%ld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,",
                           mc_chan_names[c], f.t_s, in->res->iterations, f.mean, f.sigma, f.lo, f.hi,
                           3 * f.sigma, 3 * f.lo, 3 * f.hi, f.cf);
         if (f.cf > 0.0) {
-            mc_outfile_printf(o, "%.6g\n", f.sigma / f.cf);
-        } else {
+            mc_outfile_printf(o, "%.6g", f.sigma / f.cf);
+        }
+        if (isfinite(f.lin)) {
+            mc_outfile_printf(o, ",%.10g,", f.lin);
+            if (f.lin > 0.0) {
+                mc_outfile_printf(o, "%.6g", f.sigma / f.lin);
+            }
             mc_outfile_printf(o, "\n");
+        } else {
+            mc_outfile_printf(o, ",,\n");
         }
     }
 }
@@ -227,17 +237,26 @@ void mc_report_print(FILE *out, const mc_report_in *in)
             in->res->threads == 1 ? "" : "s", in->res->wall_s,
             in->res->wall_s > 0 ? (double)in->res->iterations / in->res->wall_s : 0.0);
     fprintf(out, "position error at t = %.3f s (m):\n", f0.t_s);
-    fprintf(out, "  %-6s %10s %10s %23s %10s %12s %7s\n", "axis", "mean", "1 sigma",
-            "95% CI of 1 sigma", "3 sigma", "closed form", "MC/CF");
+    fprintf(out, "  %-6s %10s %10s %23s %10s %12s %7s %12s %7s\n", "axis", "mean", "1 sigma",
+            "95% CI of 1 sigma", "3 sigma", "closed form", "MC/CF", "exact lin.", "MC/lin");
     for (int c = 0; c < MC_N_CHAN; ++c) {
         const final_stats f = final_of(in, c);
         char ratio[32] = "-";
         if (f.cf > 0.0) {
             snprintf(ratio, sizeof ratio, "%.3f", f.sigma / f.cf);
         }
-        fprintf(out, "  %-6s %10.4f %10.4f   [%9.4f, %9.4f] %10.4f %12.4f %7s\n", mc_chan_names[c],
-                f.mean, f.sigma, f.lo, f.hi, 3.0 * f.sigma, f.cf, ratio);
+        char lin[32] = "-", lin_ratio[32] = "-";
+        if (isfinite(f.lin)) {
+            snprintf(lin, sizeof lin, "%.4f", f.lin);
+            if (f.lin > 0.0) {
+                snprintf(lin_ratio, sizeof lin_ratio, "%.3f", f.sigma / f.lin);
+            }
+        }
+        fprintf(out, "  %-6s %10.4f %10.4f   [%9.4f, %9.4f] %10.4f %12.4f %7s %12s %7s\n",
+                mc_chan_names[c], f.mean, f.sigma, f.lo, f.hi, 3.0 * f.sigma, f.cf, ratio, lin,
+                lin_ratio);
     }
     fprintf(out, "closed form: 1 sigma of seed eqs 2.22/2.23 and the accelerometer terms "
-                 "(level vehicle, gravity coupling only)\n");
+                 "(level vehicle, gravity coupling only); exact lin.: the exact linear "
+                 "prediction (strapsim predict)\n");
 }

@@ -36,6 +36,11 @@ check "error_vs_time rows" [ "$(wc -l <"$tmp/a/error_vs_time.csv")" -eq 2002 ]
 check "error_vs_time header" grep -q '^t_s,north_mean_m,north_sigma_m,north_3sigma_m,north_cf_sigma_m,east_mean_m' "$tmp/a/error_vs_time.csv"
 check "summary rows" [ "$(wc -l <"$tmp/a/summary.csv")" -eq 6 ]
 check "summary has cross" grep -q '^cross,10,100,' "$tmp/a/summary.csv"
+check "summary header has the exact linear columns" grep -q ',cf_sigma_m,mc_over_cf,lin_sigma_m,mc_over_lin$' "$tmp/a/summary.csv"
+# summary's exact linear σ is error_vs_time's last cross_lin_sigma_m (same number, same format)
+lin_sum=$(awk -F, '$1 == "cross" {print $13}' "$tmp/a/summary.csv")
+lin_col=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "cross_lin_sigma_m") c = i} END {print $c}' "$tmp/a/error_vs_time.csv")
+check "summary lin = error_vs_time lin at the end ($lin_sum, $lin_col)" [ "${lin_sum:-none}" = "${lin_col:-missing}" ]
 check "stdout table" grep -q 'closed form' "$tmp/a.out"
 check "stdout cross row" grep -q '^  cross ' "$tmp/a.out"
 check "run.json iterations" grep -q '"iterations": 100,' "$tmp/a/run.json"
