@@ -11,6 +11,8 @@
 #define SHARED_DOUBLES_PER_SAMPLE 32.0
 /* Bytes per 1/f record sample: record 8, complex bins 16·(1/2), their σ 8·(1/2). */
 #define PINK_BYTES_PER_RECORD_SAMPLE 20.0
+/* Doubles per navigation sample of the filter bank's scratch (ins_pink_filter_new: n + 2). */
+#define PINK_FILTER_DOUBLES_PER_SAMPLE 1.0
 
 /* Physical memory (bytes), or 0 when unknown. */
 static double physical_bytes(void)
@@ -19,14 +21,21 @@ static double physical_bytes(void)
     return pages > 0 && page > 0 ? (double)pages * (double)page : 0.0;
 }
 
-/* The estimate in double precision (no overflow). */
+/*
+ * The estimate in double precision (no overflow); *record_samples is the FFT
+ * 1/f record a worker allocates (0 without 1/f noise and for `pink: filter`,
+ * whose bank holds only n + 2 doubles: mc_run.c's worker_init).
+ */
 static double run_bytes(const mc_run_cfg *cfg, double *record_samples)
 {
     const double n = (double)cfg->tr->n;
     const double fs = 1.0 / cfg->tr->dt_s;
-    *record_samples = mc_scene_has_pink(cfg->scene) ? ceil(cfg->scene->record_s * fs) : 0.0;
-    const double worker =
-        WORKER_DOUBLES_PER_SAMPLE * 8.0 * n + PINK_BYTES_PER_RECORD_SAMPLE * *record_samples;
+    const int pink = mc_scene_has_pink(cfg->scene);
+    const int filter = pink && cfg->scene->pink == MC_PINK_FILTER;
+    *record_samples = pink && !filter ? ceil(cfg->scene->record_s * fs) : 0.0;
+    const double bank_bytes = filter ? PINK_FILTER_DOUBLES_PER_SAMPLE * 8.0 * (n + 2.0) : 0.0;
+    const double worker = WORKER_DOUBLES_PER_SAMPLE * 8.0 * n +
+                          PINK_BYTES_PER_RECORD_SAMPLE * *record_samples + bank_bytes;
     return (double)cfg->threads * worker + SHARED_DOUBLES_PER_SAMPLE * 8.0 * n;
 }
 

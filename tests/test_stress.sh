@@ -191,6 +191,36 @@ for ax in north east down; do
   i=$((i + 1))
 done
 
+# ---- a 1/f band of eight decades through the filter bank (pink: filter) ----
+# The reference is the exact linear 1σ of the same scene with the FFT
+# generator and a 5400 s record (converged in the record length, see the
+# scene): 400 iterations give σ to 1/√800 = 3.5 %, so 3 SE = 10.6 %, plus
+# 2 % for bank against FFT (ins/PINK.md: within 1 %; measured +0.5..1.6 %).
+run pink_eight_decades 400
+check "8 decades: run exit 0" [ $rc -eq 0 ]
+check "8 decades: finite outputs" no_nonfinite "$tmp/out/pink_eight_decades"
+sed -e 's/record_s: 1000000/record_s: 5400/' -e 's/pink: filter/pink: fft/' \
+  "$tmp/sc/pink_eight_decades.yaml" >"$tmp/sc/pink_eight_decades_fft.yaml"
+"$exe" predict "$tmp/sc/pink_eight_decades_fft.yaml" >"$tmp/pink_fft.predict" 2>&1
+check "8 decades: predict of the FFT twin exit 0" [ $? -eq 0 ]
+i=2
+for ax in north east down; do
+  ref=$(awk -v c=$i '$1 == "all" { print $c }' "$tmp/pink_fft.predict")
+  check "8 decades: sigma $ax = FFT twin's exact $ref m within 13 %" rel_close \
+    "$(sigma_of "$tmp/out/pink_eight_decades/summary.csv" $ax)" "$ref" 0.13
+  i=$((i + 1))
+done
+# Limits count what the generator allocates: tests/bad/run_memory.yaml (a
+# 10^11-sample FFT record, refused) with pink: filter holds no record and runs.
+printf 'trajectory: %s\niterations: 2\nimu: {gyro: {bis_dph: 5}}\nnoise: {record_s: 1000000, pre_period_s: 0.01, pink: %s}\n' \
+  "$root/tests/bad/run_rate_100khz.csv" filter >"$tmp/sc/mem_filter.yaml"
+"$exe" run "$tmp/sc/mem_filter.yaml" -o "$tmp/out/mem_filter" --threads 2 --quiet >/dev/null 2>"$tmp/mem_filter.err"
+check "limits: 1e11-sample record with pink: filter runs" [ $? -eq 0 ]
+sed 's/pink: filter/pink: fft/' "$tmp/sc/mem_filter.yaml" >"$tmp/sc/mem_fft.yaml"
+"$exe" run "$tmp/sc/mem_fft.yaml" -o "$tmp/out/mem_fft" --threads 2 --quiet >/dev/null 2>"$tmp/mem_fft.err"
+check "limits: the same with pink: fft refused (exit 2)" [ $? -eq 2 ]
+check "limits: that names the FFT record" grep -q '1/f record of 100000000000 samples' "$tmp/mem_fft.err"
+
 # ---- strapsim check: usage and bad input exit 2 and print no report ----
 "$exe" check --help >"$tmp/ch.out" 2>&1
 check "check --help exit 0" [ $? -eq 0 ]
