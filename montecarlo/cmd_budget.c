@@ -14,6 +14,7 @@
 
 #include "mc_budget.h"
 #include "mc_cli.h"
+#include "mc_geo.h"
 #include "mc_scene.h"
 #include "traj.h"
 
@@ -56,6 +57,12 @@ int mc_cli_load_inputs(const char *scene_path, mc_scene *scene, traj **tr)
     if (st != INS_OK) {
         fprintf(stderr, "strapsim: error: %s\n  (trajectory of scene %s)\n", e.msg, scene_path);
         return st == INS_ERR_NOMEM ? MC_EXIT_FAILURE : MC_EXIT_BAD_INPUT;
+    }
+    st = mc_geo_apply_gravity(scene, *tr, &e); /* gravity: wgs84 (mc_geo.h) */
+    if (st != INS_OK) {
+        traj_free(*tr);
+        *tr = NULL;
+        return mc_cli_fail(st, &e);
     }
     return 0;
 }

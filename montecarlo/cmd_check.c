@@ -104,20 +104,15 @@ int mc_cmd_check(int argc, char **argv)
     if (a.threads == 0) {
         a.threads = mc_cli_threads_default();
     }
-    ins_err e;
     mc_scene scene;
-    ins_status st = mc_scene_read(a.scene_path, &scene, &e);
-    if (st != INS_OK) {
-        return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
-    }
     traj *tr = NULL;
-    st = traj_read_csv(scene.trajectory_path, &tr, &e);
-    if (st != INS_OK) {
-        fprintf(stderr, "strapsim: error: %s\n  (trajectory of scene %s)\n", e.msg, a.scene_path);
-        return st == INS_ERR_NOMEM ? MC_EXIT_FAILURE : MC_EXIT_BAD_INPUT;
+    rc = mc_cli_load_inputs(a.scene_path, &scene, &tr); /* with the scene's gravity */
+    if (rc != 0) {
+        return rc;
     }
+    ins_err e;
     mc_check_report rep;
-    st = mc_check_run(&scene, tr, a.iterations, a.threads, &rep, &e);
+    const ins_status st = mc_check_run(&scene, tr, a.iterations, a.threads, &rep, &e);
     if (st == INS_OK) {
         mc_check_print(stdout, &scene, tr, &rep);
     }

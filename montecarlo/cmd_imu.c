@@ -185,19 +185,14 @@ int mc_cmd_imu(int argc, char **argv)
     if (a.scene_path == NULL) {
         a.scene_path = mc_cli_default_scene(scene_buf, sizeof scene_buf);
     }
-    ins_err e;
     mc_scene scene;
-    ins_status st = mc_scene_read(a.scene_path, &scene, &e);
-    if (st != INS_OK) {
-        return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
-    }
     traj *tr = NULL;
-    st = traj_read_csv(scene.trajectory_path, &tr, &e);
-    if (st != INS_OK) {
-        fprintf(stderr, "strapsim: error: %s\n  (trajectory of scene %s)\n", e.msg, a.scene_path);
-        return st == INS_ERR_NOMEM ? MC_EXIT_FAILURE : MC_EXIT_BAD_INPUT;
+    rc = mc_cli_load_inputs(a.scene_path, &scene, &tr); /* with the scene's gravity */
+    if (rc != 0) {
+        return rc;
     }
-    st = imu_write(&a, &scene, tr, &e);
+    ins_err e;
+    const ins_status st = imu_write(&a, &scene, tr, &e);
     const size_t n = tr->n;
     traj_free(tr);
     if (st != INS_OK) {

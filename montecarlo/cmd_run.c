@@ -303,22 +303,15 @@ int mc_cmd_run(int argc, char **argv)
     if (a.resume_dir != NULL && (rc = resume_prepare(&a, &resume)) != 0) {
         return rc;
     }
-    ins_err e;
     mc_scene scene;
-    ins_status st = mc_scene_read(a.scene_path, &scene, &e);
-    if (st != INS_OK) {
-        mc_acc_free(resume.start);
-        /* a scene that cannot be opened is bad input too */
-        return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
-    }
     traj *tr = NULL;
-    st = traj_read_csv(scene.trajectory_path, &tr, &e);
-    if (st != INS_OK) {
+    rc = mc_cli_load_inputs(a.scene_path, &scene, &tr); /* with the scene's gravity */
+    if (rc != 0) {
         mc_acc_free(resume.start);
-        fprintf(stderr, "strapsim: error: %s\n  (trajectory of scene %s)\n", e.msg, a.scene_path);
-        return st == INS_ERR_NOMEM ? MC_EXIT_FAILURE : MC_EXIT_BAD_INPUT;
+        return rc;
     }
-    st = mc_geo_prepare(&scene, tr, &e); /* gravity: wgs84, outputs: export (mc_geo.h) */
+    ins_err e;
+    ins_status st = mc_geo_prepare(&scene, tr, &e); /* outputs: export (mc_geo.h) */
     if (st != INS_OK) {
         mc_acc_free(resume.start);
         traj_free(tr);

@@ -70,8 +70,11 @@ const char *mc_cli_default_scene(char *buf, unsigned long size);
 void mc_cli_default_outdir(const char *scene_path, char *buf, unsigned long size);
 
 /*
- * mc_cli_load_inputs - read and check the scene and its trajectory (cmd_budget.c).
- * Returns 0, or an exit code after printing the error (nothing else done).
+ * mc_cli_load_inputs - read and check the scene and its trajectory, and
+ * apply the scene's gravity to it (mc_geo_apply_gravity: `gravity: wgs84`),
+ * for every command that runs or predicts a scene (cmd_budget.c).
+ * Returns 0 with *tr to free, or an exit code after printing the error
+ * (*tr NULL, nothing else done).
  */
 struct mc_scene;
 struct traj;

@@ -16,30 +16,46 @@
 static const double track_sigmas[2] = {1.0, 5.0};
 static const char *const track_names[2] = {MC_GEO_TRACK1_CSV, MC_GEO_TRACK5_CSV};
 
-ins_status mc_geo_prepare(const mc_scene *scene, traj *tr, ins_err *err)
+/* The origin check of one scene feature that needs it (what names it). */
+static ins_status need_origin(const mc_scene *scene, const traj *tr, const char *what, ins_err *err)
 {
-    const int wgs84 = scene->gravity_on == MC_GRAVITY_WGS84;
-    const int export = (scene->outputs & MC_OUT_EXPORT) != 0;
-    if ((wgs84 || export) && !tr->has_origin) {
-        ins_err_set(err,
-                    "%s: %s needs the trajectory's origin (expected # origin_lat_deg, "
-                    "# origin_lon_deg, # origin_h_m in %s)",
-                    scene->path, wgs84 ? "gravity: wgs84" : "outputs: export",
-                    scene->trajectory_path);
-        return INS_ERR_INPUT;
-    }
-    if (!wgs84) {
+    if (tr->has_origin) {
         return INS_OK;
+    }
+    ins_err_set(err,
+                "%s: %s needs the trajectory's origin (expected # origin_lat_deg, "
+                "# origin_lon_deg, # origin_h_m in %s)",
+                scene->path, what, scene->trajectory_path);
+    return INS_ERR_INPUT;
+}
+
+ins_status mc_geo_apply_gravity(const mc_scene *scene, traj *tr, ins_err *err)
+{
+    if (scene->gravity_on != MC_GRAVITY_WGS84) {
+        return INS_OK;
+    }
+    ins_status st = need_origin(scene, tr, "gravity: wgs84", err);
+    if (st != INS_OK) {
+        return st;
     }
     double g = 0.0;
     ins_err e;
-    ins_status st = ins_geo_normal_gravity(tr->origin_lat_deg, tr->origin_h_m, &g, &e);
+    st = ins_geo_normal_gravity(tr->origin_lat_deg, tr->origin_h_m, &g, &e);
     if (st == INS_OK) {
         st = traj_set_gravity(tr, g, &e);
     }
     if (st != INS_OK) {
         ins_err_set(err, "%s: gravity: wgs84 at the origin of %s: %s", scene->path,
                     scene->trajectory_path, e.msg);
+    }
+    return st;
+}
+
+ins_status mc_geo_prepare(const mc_scene *scene, traj *tr, ins_err *err)
+{
+    ins_status st = mc_geo_apply_gravity(scene, tr, err);
+    if (st == INS_OK && (scene->outputs & MC_OUT_EXPORT) != 0) {
+        st = need_origin(scene, tr, "outputs: export", err);
     }
     return st;
 }

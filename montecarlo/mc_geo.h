@@ -32,11 +32,19 @@
 #define MC_GEO_GEOJSON "tracks.geojson"
 
 /*
- * mc_geo_prepare - make tr ready for scene before a run: with `gravity:
- * wgs84`, set its gravity to ins_geo_normal_gravity at its origin
- * (traj_set_gravity); check that `outputs: [export]` has an origin.
+ * mc_geo_apply_gravity - the scene's gravity for tr: with `gravity: wgs84`,
+ * set its gravity to ins_geo_normal_gravity at its origin (traj_set_gravity,
+ * so applying it twice changes nothing); otherwise leave tr as read. Every
+ * command that runs or predicts a scene calls it through mc_cli_load_inputs.
  * Returns INS_OK, or INS_ERR_INPUT naming the scene and the trajectory
  * ("... needs the trajectory's origin (expected # origin_lat_deg ...)").
+ */
+ins_status mc_geo_apply_gravity(const mc_scene *scene, traj *tr, ins_err *err);
+
+/*
+ * mc_geo_prepare - make tr ready for scene before a run: mc_geo_apply_gravity,
+ * then check that `outputs: [export]` has an origin. Returns as
+ * mc_geo_apply_gravity.
  */
 ins_status mc_geo_prepare(const mc_scene *scene, traj *tr, ins_err *err);
 

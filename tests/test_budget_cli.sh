@@ -37,6 +37,28 @@ check "predict 12 terms" grep -q '12 terms' "$tmp/p.out"
 check "predict bad scene exit 2" [ $? -eq 2 ]
 check "predict bad scene names the line" grep -q 'scene_negative_density.yaml:' "$tmp/pb.err"
 
+# predict applies the scene's gravity (mc_cli_load_inputs): `gravity: wgs84` on
+# the stationary trajectory (origin 48.7 deg, 300 m) scales the gyro tilt's
+# position error, linear in g, by g_WGS84/9.81. g_WGS84: Somigliana's formula
+# with the second-order free-air term (WGS84 constants; within 1e-9 of
+# GeographicLib's NormalGravity at 300 m). The effect is -1.4e-4; the sigmas
+# (~53 m) are printed to 1e-4 m, so the ratio is checked to 1e-5.
+for g in on wgs84; do
+  printf 'trajectory: %s\ngravity: %s\nimu:\n  gyro: {bis_dph: [500, 500, 500]}\n' \
+    "$root/trajectories/stationary_20s.csv" $g >"$tmp/g_$g.yaml"
+  "$exe" predict "$tmp/g_$g.yaml" >"$tmp/g_$g.out" 2>&1
+  check "predict gravity: $g exit 0" [ $? -eq 0 ]
+done
+g_on=$(awk '$1 == "all" { print $2 }' "$tmp/g_on.out")
+g_wgs=$(awk '$1 == "all" { print $2 }' "$tmp/g_wgs84.out")
+check "predict gravity: wgs84 differs from on ($g_wgs vs $g_on m)" [ -n "$g_on" -a "$g_on" != "$g_wgs" ]
+g_ratio=$(awk 'BEGIN { pi = atan2(0, -1); s2 = sin(48.7 * pi / 180)^2; a = 6378137; f = 1 / 298.257223563
+  m = 0.00344978650684; h = 300
+  g0 = 9.7803253359 * (1 + 0.00193185265241 * s2) / sqrt(1 - 0.00669437999013 * s2)
+  printf "%.10f", g0 * (1 - 2 * h / a * (1 + f + m - 2 * f * s2) + 3 * h * h / (a * a)) / 9.81 }')
+check "predict gravity: wgs84/on north sigma = g_WGS84/9.81 = $g_ratio within 1e-5" awk \
+  -v a="$g_wgs" -v b="$g_on" -v r="$g_ratio" 'BEGIN { d = a / b - r; exit !(b > 0 && (d < 0 ? -d : d) < 1e-5) }'
+
 # budget: 100 iterations per term, all three files, no temporaries.
 "$exe" budget "$scene" -o "$tmp/b" -n 100 -t 2 -q >"$tmp/b.out" 2>"$tmp/b.err"
 check "budget exit 0" [ $? -eq 0 ]
