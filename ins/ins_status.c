@@ -2,6 +2,10 @@
 
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
+
+/* Room kept for the closing "... and N more problems" line (bytes). */
+#define INS_PROBLEMS_MORE_BYTES 48
 
 void ins_err_set(ins_err *err, const char *fmt, ...)
 {
@@ -29,4 +33,46 @@ const char *ins_status_name(ins_status status)
         return "numerical failure";
     }
     return "unknown status";
+}
+
+void ins_problems_init(ins_problems *pl, ins_err *err)
+{
+    pl->err = err;
+    pl->first = INS_OK;
+    pl->n_found = 0;
+    pl->n_shown = 0;
+    pl->used = 0;
+}
+
+void ins_problems_add(ins_problems *pl, ins_status st, const char *msg)
+{
+    pl->n_found++;
+    if (pl->n_found == 1) {
+        pl->first = st;
+        pl->n_shown = 1;
+        if (pl->err != NULL) {
+            snprintf(pl->err->msg, sizeof pl->err->msg, "%s", msg);
+            pl->used = strlen(pl->err->msg);
+        }
+        return;
+    }
+    const size_t len = strlen(msg);
+    if (pl->err == NULL || pl->n_shown + 1 != pl->n_found || pl->n_shown >= INS_PROBLEMS_SHOWN ||
+        pl->used + 1 + len + INS_PROBLEMS_MORE_BYTES >= sizeof pl->err->msg) {
+        return;
+    }
+    pl->err->msg[pl->used++] = '\n';
+    memcpy(pl->err->msg + pl->used, msg, len + 1);
+    pl->used += len;
+    pl->n_shown++;
+}
+
+ins_status ins_problems_finish(ins_problems *pl)
+{
+    const size_t more = pl->n_found - pl->n_shown;
+    if (more > 0 && pl->err != NULL && pl->used + INS_PROBLEMS_MORE_BYTES <= sizeof pl->err->msg) {
+        snprintf(pl->err->msg + pl->used, sizeof pl->err->msg - pl->used,
+                 "\n... and %zu more problem%s", more, more == 1 ? "" : "s");
+    }
+    return pl->first;
 }

@@ -6,7 +6,9 @@
  * working copy) and, for numbers in the units of the field, the factor to SI
  * (ins_units.h). A nested mapping is a key whose handler walks a sub-table.
  * Everything is parsed into a working copy; the caller's scene is written
- * only when the whole file is valid.
+ * only when the whole file is valid. A bad value, an unknown or duplicate key
+ * is recorded and the walk goes on, so one message lists every problem of
+ * the tables (ins_problems); a YAML syntax error ends reading at once.
  */
 #include "mc_scene.h"
 
@@ -33,7 +35,6 @@
 #define SCENE_LIST_BYTES 256
 /* Characters of a file's text quoted in a message. */
 #define SCENE_QUOTE_CHARS 40
-
 /* Defaults (mc_scene.h). */
 #define SCENE_DEFAULT_ITERATIONS 1000L
 #define SCENE_DEFAULT_SEED 1u
@@ -60,7 +61,7 @@ typedef struct parse_ctx {
     const char *path;
     yaml_document_t *doc;
     scene_work *work;
-    ins_err *err;
+    ins_problems *problems; /* where problems are recorded */
 } parse_ctx;
 
 /* One name of an enumeration (gravity, mechanism, pink, outputs). */
@@ -77,10 +78,12 @@ typedef ins_status (*value_fn)(const parse_ctx *c, const key_desc *d, const char
 
 /*
  * Cross-checks a whole mapping once its keys are parsed: lines[i] is the
- * 1-based line of d->sub[i] or 0 when the key is absent.
+ * 1-based line of d->sub[i] or 0 when the key is absent; bad[i] is 1 when
+ * its value was refused (the field then holds its default).
  */
 typedef ins_status (*check_fn)(const parse_ctx *c, const key_desc *d, const char *key_path,
-                               const yaml_node_t *map, const unsigned long *lines);
+                               const yaml_node_t *map, const unsigned long *lines,
+                               const unsigned char *bad);
 
 struct key_desc {
     const char *name;
@@ -102,7 +105,16 @@ static unsigned long node_line(const yaml_node_t *node)
     return (unsigned long)node->start_mark.line + 1u;
 }
 
-/* Formats "path:line: message" into c->err and returns INS_ERR_INPUT. */
+/* Records "path: out of memory parsing the scene file"; returns INS_ERR_NOMEM. */
+static ins_status fail_nomem(const parse_ctx *c)
+{
+    ins_err one;
+    ins_err_set(&one, "%s: out of memory parsing the scene file", c->path);
+    ins_problems_add(c->problems, INS_ERR_NOMEM, one.msg);
+    return INS_ERR_NOMEM;
+}
+
+/* Records "path:line: message" as a problem and returns INS_ERR_INPUT. */
 static ins_status fail_at(const parse_ctx *c, unsigned long line, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
@@ -113,7 +125,9 @@ static ins_status fail_at(const parse_ctx *c, unsigned long line, const char *fm
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
-    ins_err_set(c->err, "%s:%lu: %s", c->path, line, what);
+    ins_err one;
+    ins_err_set(&one, "%s:%lu: %s", c->path, line, what);
+    ins_problems_add(c->problems, INS_ERR_INPUT, one.msg);
     return INS_ERR_INPUT;
 }
 
@@ -566,9 +580,43 @@ static int find_key(const key_desc *keys, size_t n, const char *name)
 }
 
 /*
+ * Checks the key of one pair of a mapping walked against d->sub (in: the
+ * mapping's name for messages; lines: the keys seen so far). Returns the
+ * key's index in d->sub, or -1 after recording why the pair is skipped (a
+ * key that is not text, unknown, or given twice).
+ */
+static int pair_key(const parse_ctx *c, const key_desc *d, const char *in, const yaml_node_t *key,
+                    const unsigned long *lines)
+{
+    char list[SCENE_LIST_BYTES];
+    unsigned long line = node_line(key);
+    if (key->type != YAML_SCALAR_NODE) {
+        list_keys(d->sub, d->n_sub, list, sizeof list);
+        fail_at(c, line, "%s: a key is %s (expected one of: %s)", in, node_kind(key), list);
+        return -1;
+    }
+    const char *name = scalar_text(key);
+    int i = find_key(d->sub, d->n_sub, name);
+    if (i < 0) {
+        list_keys(d->sub, d->n_sub, list, sizeof list);
+        fail_at(c, line, "unknown key '%.*s' in %s (expected one of: %s)", SCENE_QUOTE_CHARS, name,
+                in, list);
+        return -1;
+    }
+    if (lines[i] != 0) {
+        fail_at(c, line, "duplicate key '%s' in %s (first given at line %lu)", name, in, lines[i]);
+        return -1;
+    }
+    return i;
+}
+
+/*
  * Walks a mapping against d->sub: every key must be a known scalar given at
  * most once; each value goes to its key's handler; then d->check runs.
- * key_path is the dotted path of the mapping ("" at the top).
+ * key_path is the dotted path of the mapping ("" at the top). A bad key or
+ * value is recorded and the walk goes on with the next pair; returns
+ * INS_ERR_INPUT when anything in the mapping (or below) was wrong, or the
+ * status of a failed allocation.
  */
 static ins_status walk_map(const parse_ctx *c, const key_desc *d, const char *key_path,
                            yaml_node_t *map)
@@ -583,38 +631,33 @@ static ins_status walk_map(const parse_ctx *c, const key_desc *d, const char *ke
         return fail_at(c, node_line(map), "%s: got %s (expected %s)", key_path, got, d->expected);
     }
     unsigned long lines[SCENE_MAX_KEYS] = {0};
-    char list[SCENE_LIST_BYTES];
+    unsigned char bad[SCENE_MAX_KEYS] = {0};
+    ins_status result = INS_OK;
+    const char *in = key_path[0] != '\0' ? key_path : "the scene";
     for (yaml_node_pair_t *p = map->data.mapping.pairs.start; p < map->data.mapping.pairs.top;
          p++) {
         yaml_node_t *key = yaml_document_get_node(c->doc, p->key);
         yaml_node_t *value = yaml_document_get_node(c->doc, p->value);
-        unsigned long line = node_line(key);
-        const char *in = key_path[0] != '\0' ? key_path : "the scene";
-        if (key->type != YAML_SCALAR_NODE) {
-            list_keys(d->sub, d->n_sub, list, sizeof list);
-            return fail_at(c, line, "%s: a key is %s (expected one of: %s)", in, node_kind(key),
-                           list);
-        }
-        const char *name = scalar_text(key);
-        int i = find_key(d->sub, d->n_sub, name);
+        int i = pair_key(c, d, in, key, lines);
         if (i < 0) {
-            list_keys(d->sub, d->n_sub, list, sizeof list);
-            return fail_at(c, line, "unknown key '%.*s' in %s (expected one of: %s)",
-                           SCENE_QUOTE_CHARS, name, in, list);
+            result = INS_ERR_INPUT;
+            continue;
         }
-        if (lines[i] != 0) {
-            return fail_at(c, line, "duplicate key '%s' in %s (first given at line %lu)", name, in,
-                           lines[i]);
-        }
-        lines[i] = line;
+        lines[i] = node_line(key);
         char sub_path[SCENE_KEY_PATH_BYTES];
-        snprintf(sub_path, sizeof sub_path, "%s%s%s", key_path, key_path[0] ? "." : "", name);
+        snprintf(sub_path, sizeof sub_path, "%s%s%s", key_path, key_path[0] ? "." : "",
+                 d->sub[i].name);
         ins_status st = d->sub[i].parse(c, &d->sub[i], sub_path, value);
-        if (st != INS_OK) {
+        if (st == INS_ERR_NOMEM) {
             return st;
         }
+        if (st != INS_OK) {
+            bad[i] = 1;
+            result = st;
+        }
     }
-    return d->check != NULL ? d->check(c, d, key_path, map, lines) : INS_OK;
+    ins_status checked = d->check != NULL ? d->check(c, d, key_path, map, lines, bad) : INS_OK;
+    return result != INS_OK ? result : checked;
 }
 
 /* Line of key name in a walked mapping (0 when absent). */
@@ -624,12 +667,24 @@ static unsigned long line_of(const key_desc *d, const unsigned long *lines, cons
     return i < 0 ? 0 : lines[i];
 }
 
-/* noise: the pre-period must be shorter than the record (defaults count). */
+/* 1 when the value of key name in a walked mapping was refused. */
+static int bad_of(const key_desc *d, const unsigned char *bad, const char *name)
+{
+    int i = find_key(d->sub, d->n_sub, name);
+    return i >= 0 && bad[i];
+}
+
+/*
+ * noise: the pre-period must be shorter than the record (defaults count);
+ * not judged when either value was refused.
+ */
 static ins_status check_noise(const parse_ctx *c, const key_desc *d, const char *key_path,
-                              const yaml_node_t *map, const unsigned long *lines)
+                              const yaml_node_t *map, const unsigned long *lines,
+                              const unsigned char *bad)
 {
     const mc_scene *s = &c->work->scene;
-    if (s->pre_period_s < s->record_s) {
+    if (bad_of(d, bad, "record_s") || bad_of(d, bad, "pre_period_s") ||
+        s->pre_period_s < s->record_s) {
         return INS_OK;
     }
     unsigned long line = line_of(d, lines, "pre_period_s");
@@ -643,23 +698,29 @@ static ins_status check_noise(const parse_ctx *c, const key_desc *d, const char 
                    s->record_s, line_of(d, lines, "record_s") ? "" : " (default)");
 }
 
-/* The top level: a trajectory is required. */
+/*
+ * The top level: a trajectory is required; euler_singularity only with the
+ * euler mechanism (not judged when either value was refused).
+ */
 static ins_status check_top(const parse_ctx *c, const key_desc *d, const char *key_path,
-                            const yaml_node_t *map, const unsigned long *lines)
+                            const yaml_node_t *map, const unsigned long *lines,
+                            const unsigned char *bad)
 {
     (void)key_path;
+    ins_status st = INS_OK;
     if (line_of(d, lines, "trajectory") == 0) {
-        return fail_at(c, node_line(map),
-                       "missing key 'trajectory' (expected trajectory: the path of a "
-                       "trajectory CSV)");
+        st = fail_at(c, node_line(map),
+                     "missing key 'trajectory' (expected trajectory: the path of a "
+                     "trajectory CSV)");
     }
     const unsigned long sing_line = line_of(d, lines, "euler_singularity");
-    if (sing_line != 0 && c->work->mechanism != MC_MECH_EULER) {
-        return fail_at(c, sing_line,
-                       "euler_singularity: applies to the euler mechanism only (expected no "
-                       "euler_singularity with mechanism: quaternion)");
+    if (sing_line != 0 && c->work->mechanism != MC_MECH_EULER &&
+        !bad_of(d, bad, "euler_singularity") && !bad_of(d, bad, "mechanism")) {
+        st = fail_at(c, sing_line,
+                     "euler_singularity: applies to the euler mechanism only (expected no "
+                     "euler_singularity with mechanism: quaternion)");
     }
-    return INS_OK;
+    return st;
 }
 
 static ins_status parse_map(const parse_ctx *c, const key_desc *d, const char *key_path,
@@ -924,8 +985,7 @@ static ins_status yaml_failure(const parse_ctx *c, const yaml_parser_t *p, const
     const char *problem = p->problem != NULL ? p->problem : "unknown problem";
     switch (p->error) {
     case YAML_MEMORY_ERROR:
-        ins_err_set(c->err, "%s: out of memory parsing the scene file", c->path);
-        return INS_ERR_NOMEM;
+        return fail_nomem(c);
     case YAML_READER_ERROR:
         return fail_at(c, offset_line(buf, len, p->problem_offset),
                        "YAML syntax error at byte %zu: %s (expected UTF-8 text)", p->problem_offset,
@@ -978,7 +1038,10 @@ static void scene_defaults(scene_work *w, const char *path)
     w->scene.outputs = 0;
 }
 
-/* Parses buf (one YAML document holding one mapping) into c->work. */
+/*
+ * Parses buf (one YAML document holding one mapping) into c->work, recording
+ * every problem in c->problems; returns INS_OK when there was none.
+ */
 static ins_status parse_buffer(const parse_ctx *c, const unsigned char *buf, size_t len)
 {
     if (len == 0) {
@@ -986,8 +1049,7 @@ static ins_status parse_buffer(const parse_ctx *c, const unsigned char *buf, siz
     }
     yaml_parser_t parser;
     if (!yaml_parser_initialize(&parser)) {
-        ins_err_set(c->err, "%s: out of memory parsing the scene file", c->path);
-        return INS_ERR_NOMEM;
+        return fail_nomem(c);
     }
     yaml_parser_set_input_string(&parser, buf, len);
     yaml_document_t doc;
@@ -1005,15 +1067,18 @@ static ins_status parse_buffer(const parse_ctx *c, const unsigned char *buf, siz
     } else {
         st = walk_map(&cd, &scene_root, "", root);
     }
-    if (st == INS_OK) {
+    if (st == INS_OK || st == INS_ERR_INPUT) {
+        /* a second document is one more problem, even after bad values */
         yaml_document_t next;
         if (!yaml_parser_load(&parser, &next)) {
-            st = yaml_failure(c, &parser, buf, len);
+            ins_status yst = yaml_failure(c, &parser, buf, len);
+            st = st != INS_OK ? st : yst;
         } else {
             yaml_node_t *extra = yaml_document_get_root_node(&next);
             if (extra != NULL) {
-                st = fail_at(c, node_line(extra),
-                             "a second YAML document (expected one scene per file)");
+                ins_status xst = fail_at(c, node_line(extra),
+                                         "a second YAML document (expected one scene per file)");
+                st = st != INS_OK ? st : xst;
             }
             yaml_document_delete(&next);
         }
@@ -1023,6 +1088,12 @@ static ins_status parse_buffer(const parse_ctx *c, const unsigned char *buf, siz
     return st;
 }
 
+/*
+ * mc_scene_read - see mc_scene.h. Every problem of the key tables is
+ * collected into err, one "path:line: ..." per line in document order (the
+ * first line as the first problem alone would read), at most
+ * INS_PROBLEMS_SHOWN lines, then "... and N more problems".
+ */
 ins_status mc_scene_read(const char *path, mc_scene *scene, ins_err *err)
 {
     if (path == NULL || scene == NULL) {
@@ -1047,8 +1118,12 @@ ins_status mc_scene_read(const char *path, mc_scene *scene, ins_err *err)
         return INS_ERR_NOMEM;
     }
     scene_defaults(w, path);
-    parse_ctx c = {.path = path, .doc = NULL, .work = w, .err = err};
+    ins_problems problems;
+    ins_problems_init(&problems, err);
+    parse_ctx c = {.path = path, .doc = NULL, .work = w, .problems = &problems};
     st = parse_buffer(&c, buf, len);
+    const ins_status first = ins_problems_finish(&problems);
+    st = first != INS_OK ? first : st;
     if (st == INS_OK) {
         w->scene.pink = (mc_pink_kind)w->pink;
         w->scene.mechanism = (mc_mechanism_kind)w->mechanism;

@@ -94,7 +94,9 @@ typedef struct mc_scene {
  * not shorter than the record, unknown outputs or pink kinds, a missing
  * trajectory key, duplicate keys. Does not open the trajectory file.
  * Returns INS_OK and fills *scene, or INS_ERR_INPUT / INS_ERR_IO with *scene
- * untouched.
+ * untouched. Reading goes on after a bad key or value: err holds one problem
+ * per line (ins_problems in ins_status.h), the first line being the first
+ * problem; a YAML syntax error stops at once.
  */
 ins_status mc_scene_read(const char *path, mc_scene *scene, ins_err *err);
 

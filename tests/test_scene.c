@@ -11,7 +11,8 @@
  * 1000 or 60).
  *
  * The bad-input catalogue is tests/bad/expected_scene.tsv: one row per
- * malformed scene, "file<TAB>substring of the message".
+ * malformed scene, "file<TAB>substring of the message" (of its first line:
+ * a scene with several problems, scene_multi_*, lists one per line).
  */
 #include <float.h>
 #include <math.h>
@@ -375,6 +376,93 @@ static void test_bad_catalogue(void **state)
     assert_int_equal(failed, 0);
 }
 
+/*
+ * Splits a copy of msg at its line breaks: up to max line starts into
+ * lines[] (pointing into buf, size bytes); returns the number of lines.
+ */
+static size_t split_msg(const char *msg, char *buf, size_t size, char **lines, size_t max)
+{
+    snprintf(buf, size, "%s", msg);
+    size_t n = 0;
+    for (char *s = buf; s != NULL && n < max;) {
+        lines[n++] = s;
+        s = strchr(s, '\n');
+        if (s != NULL) {
+            *s++ = '\0';
+        }
+    }
+    return n;
+}
+
+/* Fails unless line starts with "path:lineno: ". */
+static void assert_at_line(const char *line, const char *path, int lineno)
+{
+    char want[TEST_PATH_BYTES + 32];
+    snprintf(want, sizeof want, "%s:%d: ", path, lineno);
+    if (strncmp(line, want, strlen(want)) != 0) {
+        fail_msg("line '%s' does not start with '%s'", line, want);
+    }
+}
+
+/* Three problems (an unknown key on line 3, a negative density on line 6, an
+ * unknown pink kind on line 8): all three, in order, the scene untouched; the
+ * first line exactly as a reader that stops at the first problem words it. */
+static void test_multi_problems(void **state)
+{
+    (void)state;
+    const char *path = SOURCE_ROOT "/tests/bad/scene_multi_three.yaml";
+    mc_scene s, before;
+    memset(&s, 0x5A, sizeof s);
+    memcpy(&before, &s, sizeof s);
+    ins_err err = {{0}};
+    assert_int_equal(mc_scene_read(path, &s, &err), INS_ERR_INPUT);
+    assert_memory_equal(&s, &before, sizeof s);
+    char buf[INS_ERR_MSG_BYTES];
+    char *lines[8];
+    assert_int_equal(split_msg(err.msg, buf, sizeof buf, lines, 8), 3);
+    char first[TEST_PATH_BYTES + 256];
+    snprintf(first, sizeof first,
+             "%s:3: unknown key 'iteration' in the scene (expected one of: name, trajectory, "
+             "iterations, seed, gravity, mechanism, euler_singularity, imu, noise, outputs)",
+             path);
+    assert_string_equal(lines[0], first);
+    assert_at_line(lines[1], path, 6);
+    assert_non_null(strstr(lines[1], "imu.gyro.bis_dph: -5 is negative"));
+    assert_at_line(lines[2], path, 8);
+    assert_non_null(strstr(lines[2], "noise.pink: unknown value 'pinkish'"));
+}
+
+/* Fifty unknown keys (lines 3..52): the first ten, then "... and 40 more". */
+static void test_multi_bound(void **state)
+{
+    (void)state;
+    const char *path = SOURCE_ROOT "/tests/bad/scene_multi_fifty.yaml";
+    mc_scene s;
+    ins_err err = {{0}};
+    assert_int_equal(mc_scene_read(path, &s, &err), INS_ERR_INPUT);
+    char buf[INS_ERR_MSG_BYTES];
+    char *lines[16];
+    assert_int_equal(split_msg(err.msg, buf, sizeof buf, lines, 16), 11);
+    for (int i = 0; i < 10; i++) {
+        assert_at_line(lines[i], path, 3 + i);
+        assert_non_null(strstr(lines[i], "unknown key 'unknown_"));
+    }
+    assert_string_equal(lines[10], "... and 40 more problems");
+}
+
+/* A refused value is not cross-checked: a bad record_s gives one problem,
+ * not also "pre_period_s is not shorter than record_s". */
+static void test_multi_no_follow_on(void **state)
+{
+    const char *path = tmp_write(*state, "s.yaml",
+                                 "trajectory: t.csv\nnoise: {record_s: -1, pre_period_s: 600}\n");
+    mc_scene s;
+    ins_err err = {{0}};
+    assert_int_equal(mc_scene_read(path, &s, &err), INS_ERR_INPUT);
+    assert_null(strchr(err.msg, '\n'));
+    assert_non_null(strstr(err.msg, "noise.record_s: -1 is not positive"));
+}
+
 /* A missing file and a directory are I/O errors, scene untouched. */
 static void test_io_errors(void **state)
 {
@@ -399,6 +487,9 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_relative_path, tmp_setup, tmp_teardown),
         cmocka_unit_test(test_bad_catalogue),
         cmocka_unit_test(test_io_errors),
+        cmocka_unit_test(test_multi_problems),
+        cmocka_unit_test(test_multi_bound),
+        cmocka_unit_test_setup_teardown(test_multi_no_follow_on, tmp_setup, tmp_teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

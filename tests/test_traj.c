@@ -5,7 +5,8 @@
  * Where the expected values come from:
  * - round trip: the doubles written are the reference, compared bit by bit;
  * - bad files: tests/bad/expected_traj.tsv (file, message substring), each
- *   file made by hand to break exactly one rule of DESIGN.md;
+ *   file made by hand to break exactly one rule of DESIGN.md (traj_multi_*:
+ *   several rows, all reported in one message, one problem per line);
  * - generator: the closed forms of the raised-cosine stop derived in
  *   traj_gen.c and re-derived here independently (integration by parts),
  *   trapezoid relations between the columns with their error bounds, and
@@ -486,6 +487,122 @@ static void test_bad_files(void **state)
     assert_int_equal(n_failed, 0);
 }
 
+/*
+ * Splits a copy of msg at its line breaks: up to max line starts into
+ * lines[] (pointing into buf, size bytes); returns the number of lines.
+ */
+static size_t split_msg(const char *msg, char *buf, size_t size, char **lines, size_t max)
+{
+    snprintf(buf, size, "%s", msg);
+    size_t n = 0;
+    for (char *s = buf; s != NULL && n < max;) {
+        lines[n++] = s;
+        s = strchr(s, '\n');
+        if (s != NULL) {
+            *s++ = '\0';
+        }
+    }
+    return n;
+}
+
+/* Fails unless line starts with "path:lineno: ". */
+static void assert_at_line(const char *line, const char *path, int lineno)
+{
+    char want[1024];
+    snprintf(want, sizeof want, "%s:%d: ", path, lineno);
+    if (strncmp(line, want, strlen(want)) != 0) {
+        fail_msg("line '%s' does not start with '%s'", line, want);
+    }
+}
+
+/* Three bad rows (lines 6, 9, 12): all three reported, in order, the first
+ * exactly as a reader that stops at the first problem words it. */
+static void test_multi_problems(void **state)
+{
+    (void)state;
+    const char *path = BAD_DIR "/traj_multi_three.csv";
+    traj *tr = sentinel;
+    ins_err err = {{0}};
+    assert_int_equal(traj_read_csv(path, &tr, &err), INS_ERR_INPUT);
+    assert_ptr_equal(tr, sentinel);
+    char buf[INS_ERR_MSG_BYTES];
+    char *lines[8];
+    assert_int_equal(split_msg(err.msg, buf, sizeof buf, lines, 8), 3);
+    char first[600];
+    snprintf(first, sizeof first,
+             "%s:6: column v_n_mps (field 5): 'nan' is not finite (expected a finite number)",
+             path);
+    assert_string_equal(lines[0], first);
+    assert_at_line(lines[1], path, 9);
+    assert_non_null(strstr(lines[1], "18 fields (expected 19)"));
+    assert_at_line(lines[2], path, 12);
+    assert_non_null(strstr(lines[2], "'north' is not a number"));
+}
+
+/* Fifty bad rows (lines 6..55): the first ten, then "... and 40 more". */
+static void test_multi_bound(void **state)
+{
+    (void)state;
+    const char *path = BAD_DIR "/traj_multi_fifty.csv";
+    traj *tr = sentinel;
+    ins_err err = {{0}};
+    assert_int_equal(traj_read_csv(path, &tr, &err), INS_ERR_INPUT);
+    assert_ptr_equal(tr, sentinel);
+    char buf[INS_ERR_MSG_BYTES];
+    char *lines[16];
+    assert_int_equal(split_msg(err.msg, buf, sizeof buf, lines, 16), 11);
+    for (int i = 0; i < 10; i++) {
+        assert_at_line(lines[i], path, 6 + i);
+    }
+    assert_string_equal(lines[10], "... and 40 more problems");
+}
+
+/* Long lines (a 500-byte path): fewer than ten fit; every line shown is
+ * whole and the count closes the list (shown + more = 50). */
+static void test_multi_truncated(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/strapsim-multi.XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char sub[400], path[800];
+    char name[241];
+    memset(name, 'd', sizeof name - 1);
+    name[sizeof name - 1] = '\0';
+    snprintf(sub, sizeof sub, "%s/%s", dir, name);
+    assert_int_equal(mkdir(sub, 0700), 0);
+    name[200] = '\0';
+    snprintf(path, sizeof path, "%s/%s.csv", sub, name);
+    FILE *in = fopen(BAD_DIR "/traj_multi_fifty.csv", "r");
+    FILE *out = fopen(path, "w");
+    assert_non_null(in);
+    assert_non_null(out);
+    int ch;
+    while ((ch = getc(in)) != EOF) {
+        putc(ch, out);
+    }
+    fclose(in);
+    assert_int_equal(fclose(out), 0);
+
+    traj *tr = sentinel;
+    ins_err err = {{0}};
+    assert_int_equal(traj_read_csv(path, &tr, &err), INS_ERR_INPUT);
+    assert_ptr_equal(tr, sentinel);
+    char buf[INS_ERR_MSG_BYTES];
+    char *lines[16];
+    size_t n = split_msg(err.msg, buf, sizeof buf, lines, 16);
+    assert_true(n >= 3 && n < 11);
+    for (size_t i = 0; i + 1 < n; i++) {
+        assert_at_line(lines[i], path, 6 + (int)i);
+        assert_non_null(strstr(lines[i], "(expected a finite number)"));
+    }
+    char more[64];
+    snprintf(more, sizeof more, "... and %zu more problems", 50 - (n - 1));
+    assert_string_equal(lines[n - 1], more);
+    assert_int_equal(unlink(path), 0);
+    assert_int_equal(rmdir(sub), 0);
+    assert_int_equal(rmdir(dir), 0);
+}
+
 /* ------------------------------------------------------------------------ */
 /* generator                                                                */
 /* ------------------------------------------------------------------------ */
@@ -806,6 +923,9 @@ int main(void)
         cmocka_unit_test(test_read_tolerated_forms),
         cmocka_unit_test(test_read_directory_and_missing),
         cmocka_unit_test(test_bad_files),
+        cmocka_unit_test(test_multi_problems),
+        cmocka_unit_test(test_multi_bound),
+        cmocka_unit_test(test_multi_truncated),
         cmocka_unit_test(test_gen_in_lane_values),
         cmocka_unit_test(test_gen_trapezoid_consistency),
         cmocka_unit_test(test_gen_asymmetric),

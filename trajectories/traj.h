@@ -66,7 +66,9 @@ void traj_free(traj *tr);
  * must be; the file must be a regular file (not a device or pipe) of at most
  * 1 GiB. Returns INS_OK and *out, or INS_ERR_INPUT / INS_ERR_IO /
  * INS_ERR_NOMEM with "path:line: what is wrong (expected ...)" in err and
- * *out untouched.
+ * *out untouched. Bad rows and metadata do not stop the reading: err holds
+ * one problem per line (ins_problems in ins_status.h), the first line being
+ * the first problem; a bad header stops at once.
  */
 ins_status traj_read_csv(const char *path, traj **out, ins_err *err);
 

@@ -236,6 +236,10 @@ static int meta_known_key(char *text, char **value)
 }
 
 /* ------------------------------------------------------------------------ */
+/* Problem list                                                             */
+/* ------------------------------------------------------------------------ */
+
+/* ------------------------------------------------------------------------ */
 /* Reader                                                                   */
 /* ------------------------------------------------------------------------ */
 
@@ -250,6 +254,9 @@ typedef struct reader {
     size_t n_rows, cap_rows;
     size_t first_data_line; /* line number of row 0 */
     size_t blank_line;      /* first blank line after the data began, 0 if none */
+    size_t n_rejected;      /* data lines refused (not in rows) */
+    int gap_in_data;        /* 1 when an empty line was found inside the data */
+    ins_problems problems;  /* what is wrong so far */
     /* metadata */
     int have_meta[N_KNOWN_META];
     double meta_num[N_KNOWN_META];
@@ -473,53 +480,119 @@ static ins_status read_row(reader *rd, char *line, ins_err *err)
     return INS_OK;
 }
 
-/* Checks on the whole set of rows: count and a uniform time base. */
-static ins_status check_rows(reader *rd, int have_header, ins_err *err)
+/* Record the problem whose message is in one (status st) in rd's list. */
+static void report(reader *rd, ins_status st, const ins_err *one)
 {
-    if (!have_header) {
-        ins_err_set(err, "%s:%zu: no header row (expected the %d column names t_s,p_n_m,...)",
-                    rd->path, rd->lineno, TRAJ_N_COLUMNS);
-        return INS_ERR_INPUT;
-    }
-    if (rd->n_rows < 2) {
-        ins_err_set(err, "%s:%zu: %zu data row%s (expected at least 2)", rd->path, rd->lineno,
-                    rd->n_rows, rd->n_rows == 1 ? "" : "s");
-        return INS_ERR_INPUT;
-    }
-    const double t0 = rd->rows[0];
-    const double t_end = rd->rows[(rd->n_rows - 1) * TRAJ_N_COLUMNS];
-    const double mean = (t_end - t0) / (double)(rd->n_rows - 1);
-    if (!(mean > 0.0) || !isfinite(mean)) {
-        ins_err_set(err, "%s:%zu: time span %.15g s to %.15g s has no finite mean step", rd->path,
-                    rd->first_data_line, t0, t_end);
-        return INS_ERR_INPUT;
-    }
+    ins_problems_add(&rd->problems, st, one->msg);
+}
+
+/*
+ * Each step that differs from the mean step by more than the tolerance is a
+ * problem; all of them are reported (the list bounds the message).
+ * Called only when every data line was a row, so row k is on line
+ * first_data_line + k.
+ */
+static void check_uniform(reader *rd, double mean, ins_err *one)
+{
     for (size_t k = 1; k < rd->n_rows; k++) {
         double step = rd->rows[k * TRAJ_N_COLUMNS] - rd->rows[(k - 1) * TRAJ_N_COLUMNS];
         if (fabs(step - mean) > TRAJ_UNIFORM_REL_TOL * mean) {
-            ins_err_set(err,
+            ins_err_set(one,
                         "%s:%zu: time step %.15g s differs from the mean step %.15g s by %.3g "
                         "relative (expected a uniform rate within %g)",
                         rd->path, rd->first_data_line + k, step, mean, fabs(step - mean) / mean,
                         TRAJ_UNIFORM_REL_TOL);
-            return INS_ERR_INPUT;
+            report(rd, INS_ERR_INPUT, one);
         }
+    }
+}
+
+/*
+ * Checks on the whole set of rows: count, a uniform time base, the origin
+ * keys. The time base is judged only when no data line was refused or
+ * misplaced (the mean step and the line numbers need every row); a file
+ * without a header or without a finite mean step ends the checks.
+ */
+static void check_rows(reader *rd, int have_header, ins_err *one)
+{
+    if (!have_header) {
+        ins_err_set(one, "%s:%zu: no header row (expected the %d column names t_s,p_n_m,...)",
+                    rd->path, rd->lineno, TRAJ_N_COLUMNS);
+        report(rd, INS_ERR_INPUT, one);
+        return;
+    }
+    const size_t n_lines = rd->n_rows + rd->n_rejected;
+    if (n_lines < 2) {
+        ins_err_set(one, "%s:%zu: %zu data row%s (expected at least 2)", rd->path, rd->lineno,
+                    n_lines, n_lines == 1 ? "" : "s");
+        report(rd, INS_ERR_INPUT, one);
+    } else if (rd->n_rejected == 0 && !rd->gap_in_data) {
+        const double t0 = rd->rows[0];
+        const double t_end = rd->rows[(rd->n_rows - 1) * TRAJ_N_COLUMNS];
+        const double mean = (t_end - t0) / (double)(rd->n_rows - 1);
+        if (!(mean > 0.0) || !isfinite(mean)) {
+            ins_err_set(one, "%s:%zu: time span %.15g s to %.15g s has no finite mean step",
+                        rd->path, rd->first_data_line, t0, t_end);
+            report(rd, INS_ERR_INPUT, one);
+            return;
+        }
+        check_uniform(rd, mean, one);
     }
     /* origin: all three keys or none */
     int n_origin = rd->have_meta[0] + rd->have_meta[1] + rd->have_meta[2];
     if (n_origin != 0 && n_origin != 3) {
-        ins_err_set(err,
+        ins_err_set(one,
                     "%s: incomplete origin (expected origin_lat_deg, origin_lon_deg and "
                     "origin_h_m together)",
                     rd->path);
-        return INS_ERR_INPUT;
+        report(rd, INS_ERR_INPUT, one);
     }
-    return INS_OK;
 }
 
-/* Read the whole file into rd; returns the status of the first problem. */
-static ins_status read_all(reader *rd, ins_err *err)
+/*
+ * One line after the header (blank trimmed, NUL-free). An empty line inside
+ * the data and a bad row are recorded and reading goes on; returns a status
+ * other than INS_OK only when reading must stop (memory).
+ */
+static ins_status data_line(reader *rd, char *line, ins_err *one)
 {
+    if (line[0] == '\0') {
+        if (rd->blank_line == 0) {
+            rd->blank_line = rd->lineno;
+        }
+        return INS_OK;
+    }
+    if (rd->blank_line != 0) {
+        ins_err_set(one,
+                    "%s:%zu: empty line inside the data (expected one row per line, empty "
+                    "lines only at the end)",
+                    rd->path, rd->blank_line);
+        report(rd, INS_ERR_INPUT, one);
+        rd->blank_line = 0;
+        rd->gap_in_data = 1;
+    }
+    ins_status st = read_row(rd, line, one);
+    if (st == INS_ERR_INPUT) {
+        report(rd, st, one);
+        rd->n_rejected++;
+        return INS_OK;
+    }
+    if (st != INS_OK) {
+        report(rd, st, one);
+    }
+    return st;
+}
+
+/*
+ * Read the whole file into rd, recording every problem in rd->problems.
+ * Metadata and row problems are recorded and reading goes on; a bad header
+ * row (the columns are unknown), a NUL byte before the header, a read error
+ * and a failed allocation stop at once. Returns the status of the first
+ * problem, INS_OK when there was none.
+ */
+static ins_status read_all(reader *rd)
+{
+    ins_err one; /* the message of the problem at hand */
     int have_header = 0;
     for (;;) {
         errno = 0;
@@ -527,16 +600,22 @@ static ins_status read_all(reader *rd, ins_err *err)
         if (got < 0) {
             if (ferror(rd->fp)) {
                 const int e = errno != 0 ? errno : EIO;
-                ins_err_set(err, "%s:%zu: read error: %s", rd->path, rd->lineno + 1, strerror(e));
-                return e == ENOMEM ? INS_ERR_NOMEM : INS_ERR_IO;
+                ins_err_set(&one, "%s:%zu: read error: %s", rd->path, rd->lineno + 1, strerror(e));
+                report(rd, e == ENOMEM ? INS_ERR_NOMEM : INS_ERR_IO, &one);
+                return ins_problems_finish(&rd->problems);
             }
             break;
         }
         rd->lineno++;
         size_t len = (size_t)got;
         if (strlen(rd->line) != len) {
-            ins_err_set(err, "%s:%zu: NUL byte in the line (expected text)", rd->path, rd->lineno);
-            return INS_ERR_INPUT;
+            ins_err_set(&one, "%s:%zu: NUL byte in the line (expected text)", rd->path, rd->lineno);
+            report(rd, INS_ERR_INPUT, &one);
+            if (!have_header) {
+                return ins_problems_finish(&rd->problems);
+            }
+            rd->n_rejected++;
+            continue;
         }
         if (len > 0 && rd->line[len - 1] == '\n') {
             rd->line[--len] = '\0';
@@ -549,47 +628,32 @@ static ins_status read_all(reader *rd, ins_err *err)
             line += 3; /* UTF-8 byte order mark */
         }
         line = trim_blanks(line);
-        int blank = line[0] == '\0';
-        if (!have_header) {
-            if (blank) {
-                continue;
+        if (have_header) {
+            if (data_line(rd, line, &one) != INS_OK) {
+                return ins_problems_finish(&rd->problems);
             }
-            ins_status st = INS_OK;
-            if (line[0] == '#') {
-                st = read_meta(rd, line + 1, err);
-            } else {
-                st = read_header(rd, line, err);
-                have_header = 1;
-            }
+        } else if (line[0] == '#') {
+            ins_status st = read_meta(rd, line + 1, &one);
             if (st != INS_OK) {
-                return st;
+                report(rd, st, &one);
             }
-            continue;
-        }
-        if (blank) {
-            if (rd->blank_line == 0) {
-                rd->blank_line = rd->lineno;
+        } else if (line[0] != '\0') {
+            have_header = 1;
+            ins_status st = read_header(rd, line, &one);
+            if (st != INS_OK) {
+                report(rd, st, &one);
+                return ins_problems_finish(&rd->problems);
             }
-            continue;
-        }
-        if (rd->blank_line != 0) {
-            ins_err_set(err,
-                        "%s:%zu: empty line inside the data (expected one row per line, empty "
-                        "lines only at the end)",
-                        rd->path, rd->blank_line);
-            return INS_ERR_INPUT;
-        }
-        ins_status st = read_row(rd, line, err);
-        if (st != INS_OK) {
-            return st;
         }
     }
     if (rd->lineno == 0) {
-        ins_err_set(err, "%s: empty file (expected metadata, a header row and data rows)",
+        ins_err_set(&one, "%s: empty file (expected metadata, a header row and data rows)",
                     rd->path);
-        return INS_ERR_INPUT;
+        report(rd, INS_ERR_INPUT, &one);
+        return ins_problems_finish(&rd->problems);
     }
-    return check_rows(rd, have_header, err);
+    check_rows(rd, have_header, &one);
+    return ins_problems_finish(&rd->problems);
 }
 
 /* Move the rows of rd into a new trajectory. */
@@ -631,6 +695,11 @@ static ins_status build_traj(const reader *rd, traj **out, ins_err *err)
  * a regular file), INS_ERR_INPUT (larger than 1 GiB; the
  * contents, "path:line: what is wrong (expected ...)") or INS_ERR_NOMEM, with
  * *out untouched and nothing allocated.
+ * Several problems: metadata and data-row problems (and the uniform-rate
+ * check, run when every data line was a good row) are all collected, one
+ * "path:line: ..." per line of err in the order found, the first line as the
+ * first problem alone would read; at most INS_PROBLEMS_SHOWN lines, then
+ * "... and N more problems". A bad header row stops at once.
  * Notes: accepts LF or CRLF line ends, a UTF-8 byte order mark, blanks around
  * fields, empty lines before the header and at the end; lines of any length.
  * Metadata: origin_lat_deg, origin_lon_deg, origin_h_m (all three or none),
@@ -665,7 +734,8 @@ ins_status traj_read_csv(const char *path, traj **out, ins_err *err)
                     (long long)sb.st_size, TRAJ_MAX_FILE_BYTES);
         st = INS_ERR_INPUT;
     } else {
-        st = read_all(&rd, err);
+        ins_problems_init(&rd.problems, err);
+        st = read_all(&rd);
     }
     if (st == INS_OK) {
         st = build_traj(&rd, out, err);
