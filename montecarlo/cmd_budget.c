@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "mc_budget.h"
+#include "mc_mpi.h"
 #include "mc_cli.h"
 #include "mc_geo.h"
 #include "mc_scene.h"
@@ -164,11 +165,16 @@ int mc_cmd_budget(int argc, char **argv)
         .iterations = a.iterations ? a.iterations : scene.iterations,
         .seed = scene.seed,
         .threads = a.threads ? a.threads : mc_cli_threads_default(),
-        .progress = !a.quiet && isatty(STDERR_FILENO),
+        .progress = !a.quiet && isatty(STDERR_FILENO) && mc_mpi_is_root(),
     };
     ins_err e;
     mc_budget b;
     ins_status st = mc_budget_run(&cfg, &b, &e);
+    if (st == INS_OK && !mc_mpi_is_root()) { /* mpirun: the outputs are rank 0's */
+        mc_budget_free(&b);
+        traj_free(tr);
+        return MC_EXIT_OK;
+    }
     if (st == INS_OK) {
         if (a.out_dir != NULL) {
             snprintf(dir_buf, sizeof dir_buf, "%s", a.out_dir);

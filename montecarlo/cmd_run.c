@@ -22,6 +22,7 @@
 #include "mc_checkpoint.h"
 #include "mc_cli.h"
 #include "mc_limits.h"
+#include "mc_mpi.h"
 #include "mc_geo.h"
 #include "mc_report.h"
 #include "mc_run.h"
@@ -326,7 +327,7 @@ int mc_cmd_run(int argc, char **argv)
         .iterations = a.iterations ? a.iterations : scene_iterations,
         .seed = a.has_seed ? (uint64_t)a.seed : scene_seed,
         .threads = a.threads,
-        .progress = !a.quiet && isatty(STDERR_FILENO),
+        .progress = !a.quiet && isatty(STDERR_FILENO) && mc_mpi_is_root(),
     };
     mc_result res = {0};
     mc_samples samples = {0};
@@ -345,6 +346,11 @@ int mc_cmd_run(int argc, char **argv)
         st = run_checkpointed(&cfg, &a, &resume, dir_buf, &res, &interrupted_by, &ckpt_failed, &e);
     }
     mc_acc_free(resume.start);
+    if (!mc_mpi_is_root()) { /* mpirun: the statistics, outputs and checkpoints are rank 0's */
+        mc_result_free(&res);
+        traj_free(tr);
+        return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);
+    }
     if (st == INS_OK && interrupted_by != 0) {
         fprintf(stderr,
                 "%sstrapsim: interrupted by signal %d after %ld of %ld iterations; checkpoint "

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "mc_cli.h"
+#include "mc_mpi.h"
 
 static const mc_command commands[] = {
     {"run", mc_cmd_run, "Monte Carlo of a scene: 1 sigma / 3 sigma position error vs closed forms"},
@@ -57,7 +58,17 @@ int main(int argc, char **argv)
     }
     for (size_t i = 0; i < N_COMMANDS; ++i) {
         if (strcmp(argv[1], commands[i].name) == 0) {
-            return commands[i].main(argc - 1, argv + 1);
+            /* under mpirun (mc_mpi.h): only rank 0 prints; run and budget share the blocks */
+            if (mc_mpi_init(&argc, &argv) != 0) {
+                fprintf(stderr, "strapsim: error: MPI_Init failed\n");
+                return MC_EXIT_FAILURE;
+            }
+            if (!mc_mpi_is_root() && freopen("/dev/null", "w", stdout) == NULL) {
+                fprintf(stderr, "strapsim: error: rank %d: cannot silence stdout\n", mc_mpi_rank());
+            }
+            const int rc = commands[i].main(argc - 1, argv + 1);
+            mc_mpi_finalize();
+            return rc;
         }
     }
     char msg[300];

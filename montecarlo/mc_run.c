@@ -15,6 +15,7 @@
 #include "ins_strapdown.h"
 #include "ins_strapdown_quat.h"
 #include "ins_units.h"
+#include "mc_mpi.h"
 
 const char *const mc_chan_names[MC_N_CHAN] = {"north", "east", "down", "along", "cross"};
 
@@ -566,6 +567,71 @@ static ins_status run_threads(const mc_shared *sh, mc_worker *w, int n_threads, 
     return INS_OK;
 }
 
+/* ---- MPI (mc_mpi.h): blocks spread over ranks, merged on rank 0 in block order ---- */
+
+/* Context of the MPI block callbacks: one worker per rank. */
+typedef struct mc_mpi_ctx {
+    const mc_shared *sh;
+    mc_worker *w;
+    mc_ctrl *ctrl;
+} mc_mpi_ctx;
+
+/* Block b's iterations into acc, as worker_main computes them. */
+static ins_status mpi_compute_block(void *vctx, long b, mc_acc *acc, ins_err *err)
+{
+    const mc_mpi_ctx *m = vctx;
+    const long k0 = b * MC_BLOCK_ITERATIONS;
+    long k1 = k0 + MC_BLOCK_ITERATIONS;
+    if (k1 > m->sh->cfg->iterations) {
+        k1 = m->sh->cfg->iterations;
+    }
+    for (long k = k0; k < k1; ++k) {
+        ins_status st = run_iteration(m->sh, m->w, k, err);
+        if (st != INS_OK) {
+            return st;
+        }
+        mc_acc_add(acc, m->w->err);
+    }
+    return INS_OK;
+}
+
+/* Rank 0: merge the next block, with the checkpoints and progress of merge_locked. */
+static void mpi_merge_block(void *vctx, const mc_acc *block, long n_iter)
+{
+    mc_mpi_ctx *m = vctx;
+    pthread_mutex_lock(&m->ctrl->mu);
+    merge_locked(m->sh, m->ctrl, block, n_iter);
+    pthread_mutex_unlock(&m->ctrl->mu);
+}
+
+/*
+ * The blocks of the run over the MPI ranks on worker w (one per rank); a
+ * cancel request is not honoured (the ranks could not agree on where to stop).
+ */
+static ins_status run_mpi(const mc_shared *sh, mc_worker *w, mc_ctrl *c, ins_err *err)
+{
+    mc_mpi_ctx m = {sh, w, c};
+    const mc_mpi_blocks job = {.start_block = c->next_block,
+                               .n_blocks = c->n_blocks,
+                               .n_steps = sh->n,
+                               .n_chan = MC_N_CHAN,
+                               .compute = mpi_compute_block,
+                               .merge = mpi_merge_block,
+                               .ctx = &m};
+    ins_status st = mc_mpi_run_blocks(&job, err);
+    if (st == INS_OK && c->failed) {
+        if (err != NULL) {
+            *err = c->fail_err;
+        }
+        st = c->fail_status;
+    }
+    mc_mpi_reduce_handovers(&w->handovers, &w->handover_first_t_s);
+    if (mc_mpi_rank() != 0) {
+        c->merged_blocks = c->n_blocks; /* merged on rank 0; this rank writes nothing */
+    }
+    return st;
+}
+
 /* Check that rs's starting statistics fit the run: shape and whole blocks. */
 static ins_status check_resume(const mc_run_cfg *cfg, const mc_run_resume *rs, size_t n,
                                ins_err *err)
@@ -617,6 +683,10 @@ ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_r
     const long n_blocks = (cfg->iterations + MC_BLOCK_ITERATIONS - 1) / MC_BLOCK_ITERATIONS;
     const long start = rs != NULL ? rs->start_block : 0;
     int n_threads = cfg->threads;
+    const int use_mpi = mc_mpi_size() > 1; /* mpirun -np N, N > 1: one worker per rank */
+    if (use_mpi) {
+        n_threads = 1;
+    }
     if (n_threads > n_blocks - start) {
         n_threads = (int)(n_blocks - start);
     }
@@ -644,9 +714,9 @@ ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_r
         c.t_start_s = now_s();
         c.t_last_ckpt_s = c.t_start_s;
         if (n_threads > 0) {
-            st = run_threads(&sh, w, n_threads, &c, err);
+            st = use_mpi ? run_mpi(&sh, w, &c, err) : run_threads(&sh, w, n_threads, &c, err);
         }
-        if (st == INS_OK && (c.merged_blocks < n_blocks || n_threads == 0)) {
+        if (st == INS_OK && (c.merged_blocks < n_blocks || n_threads == 0) && mc_mpi_is_root()) {
             checkpoint_locked(&c, 1); /* interrupted, or nothing left to run */
             if (c.failed) {
                 ins_err_set(err, "%s", c.fail_err.msg);

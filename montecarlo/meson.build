@@ -2,10 +2,16 @@
 mc_inc = include_directories('.')
 mc_args = ['-DSTRAPSIM_VERSION="' + meson.project_version() + '"',
            '-DSTRAPSIM_SCENARIOS_DIR="' + meson.project_source_root() / 'scenarios' + '"']
+mc_deps = [traj_dep, yaml_dep, gsl_dep, threads_dep]
+if mpi_dep.found()
+  mc_args += ['-DSTRAPSIM_MPI']
+  mc_deps += [mpi_dep]
+endif
 mc_lib = static_library('mc',
   'mc_scene.c',
   'mc_stats.c',
   'mc_run.c',
+  'mc_mpi.c',
   'mc_report.c',
   'mc_outfile.c',
   'mc_samples.c',
@@ -29,9 +35,9 @@ mc_lib = static_library('mc',
   'mc_plot_figs.c',
   'cmd_plot.c',
   c_args : mc_args,
-  dependencies : [traj_dep, yaml_dep, gsl_dep, threads_dep])
+  dependencies : mc_deps)
 mc_dep = declare_dependency(link_with : mc_lib, include_directories : mc_inc,
-  dependencies : [traj_dep, yaml_dep, gsl_dep, threads_dep])
+  dependencies : mc_deps)
 
 strapsim = executable('strapsim', 'main.c', dependencies : [mc_dep], install : true,
   c_args : mc_args)

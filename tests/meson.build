@@ -76,6 +76,12 @@ test('bad_run', sh,
 test('resume', sh,
   args : [files('test_resume.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+# MPI (-Dmpi=enabled only): mpirun -np 1/2/4 gives the threaded run's CSVs byte for byte.
+if mpi_dep.found()
+  test('mpi', sh,
+    args : [files('test_mpi.sh'), strapsim.full_path(), meson.project_source_root()],
+    depends : strapsim, timeout : 600, is_parallel : false)
+endif
 
 # Fuzz targets: their corpus and kept crash inputs replayed; libFuzzer builds with -Dfuzz=true.
 subdir('fuzz')
@@ -84,6 +90,8 @@ subdir('fuzz')
 #   meson test -C build --benchmark -v
 bench_mc = executable('bench_mc', 'bench_mc.c', dependencies : [mc_dep])
 benchmark('mc_in_lane_stop', bench_mc, args : [meson.project_source_root()], timeout : 1200)
+bench_scale = executable('bench_scale', 'bench_scale.c', dependencies : [mc_dep])
+benchmark('scale', bench_scale, args : [meson.project_source_root()], timeout : 1200)
 bench_budget = executable('bench_budget', 'bench_budget.c', dependencies : [mc_dep])
 benchmark('budget_in_lane_stop', bench_budget, args : [meson.project_source_root()],
   timeout : 3600)

@@ -1,0 +1,92 @@
+#!/bin/sh
+# test_mpi.sh - end-to-end: `mpirun -np N strapsim run|budget` writes the
+# CSVs of the threaded run byte for byte (issue 7; built with -Dmpi=enabled).
+#
+#   sh tests/test_mpi.sh STRAPSIM_EXE SOURCE_ROOT
+#
+# Expected values come from the threaded run of the same scene and seed: rank
+# 0 merges the blocks of 50 iterations strictly in block order, as the
+# threads do (montecarlo/mc_mpi.h), so the CSVs must be identical (cmp, no
+# tolerance). The scene is the in-lane stop with all twelve terms and the
+# filter 1/f generator; 310 iterations (a partial last block of 10) for run,
+# 60 per configuration (one whole, one partial block) for budget, so that
+# with 4 ranks some ranks have no block at all. Ranks: 1, 2 and 4
+# (--oversubscribe on a small machine; allowed as root).
+# Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
+
+set -u
+if [ $# -ne 2 ]; then
+    echo "usage: sh $0 STRAPSIM_EXE SOURCE_ROOT" >&2
+    exit 2
+fi
+exe=$1
+root=$(cd "$2" && pwd) || exit 1
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/strapsim-mpi.XXXXXX") || exit 1
+trap 'rm -rf "$tmp"' EXIT
+trap 'exit 1' HUP INT TERM
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_rmaps_base_oversubscribe=1
+
+passed=0
+failed=0
+ok() {
+    echo "ok $1"
+    passed=$((passed + 1))
+}
+not_ok() {
+    echo "FAIL $1: $2"
+    failed=$((failed + 1))
+}
+check() { # NAME COMMAND...: passes when COMMAND succeeds
+    name=$1
+    shift
+    if "$@"; then ok "$name"; else not_ok "$name" "$*"; fi
+}
+same() { # DIR_A DIR_B FILE...: the files identical byte for byte
+    a=$1
+    b=$2
+    shift 2
+    for f in "$@"; do
+        cmp "$a/$f" "$b/$f" || return 1
+    done
+}
+
+scene=$tmp/scene.yaml
+sed -e "s|^trajectory: .*|trajectory: '$root/trajectories/aggressive_in_lane_stop_10s.csv'|" \
+    -e 's|^  pink: fft|  pink: filter|' \
+    -e 's|^outputs: .*|outputs: [error_vs_time, summary, budget]|' \
+    "$root/scenarios/aggressive_in_lane_stop.yaml" >"$scene"
+grep -q '^  pink: filter' "$scene" || { echo "FAIL scene: no pink: filter"; exit 1; }
+
+mpirun_n() { # N ARGS...: strapsim ARGS on N ranks
+    n=$1
+    shift
+    mpirun --oversubscribe --allow-run-as-root -np "$n" "$exe" "$@" --quiet \
+        >"$tmp/last.out" 2>"$tmp/last.err" </dev/null
+}
+
+"$exe" run "$scene" -o "$tmp/ref_run" -n 310 -t 2 --quiet >"$tmp/ref.out" 2>&1 </dev/null
+check "threaded run exits 0" [ $? -eq 0 ]
+"$exe" budget "$scene" -o "$tmp/ref_budget" -n 60 -t 2 --quiet >"$tmp/refb.out" 2>&1 </dev/null
+check "threaded budget exits 0" [ $? -eq 0 ]
+
+for n in 1 2 4; do
+    mpirun_n "$n" run "$scene" -o "$tmp/run$n" -n 310
+    check "run on $n ranks exits 0" [ $? -eq 0 ]
+    check "run on $n ranks: CSVs identical" same "$tmp/ref_run" "$tmp/run$n" error_vs_time.csv \
+        summary.csv
+    check "run on $n ranks: printed once" [ "$(grep -c '^outputs in' "$tmp/last.out")" -eq 1 ]
+    mpirun_n "$n" budget "$scene" -o "$tmp/budget$n" -n 60
+    check "budget on $n ranks exits 0" [ $? -eq 0 ]
+    check "budget on $n ranks: budget.csv identical" same "$tmp/ref_budget" "$tmp/budget$n" \
+        budget.csv
+done
+# a run that resumes on 2 ranks from a threaded checkpoint (6 whole blocks)
+"$exe" run "$scene" -o "$tmp/res" -n 300 -t 2 --quiet >/dev/null 2>&1 </dev/null
+mpirun_n 2 run --resume "$tmp/res" -n 310
+check "resume on 2 ranks exits 0" [ $? -eq 0 ]
+check "resume on 2 ranks: CSVs identical" same "$tmp/ref_run" "$tmp/res" error_vs_time.csv \
+    summary.csv
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
