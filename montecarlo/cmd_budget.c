@@ -19,7 +19,6 @@
 #include "mc_scene.h"
 #include "traj.h"
 
-#define MAX_ITERATIONS 1000000000L
 
 static const char budget_help[] =
     "usage: strapsim budget [SCENE] [options]\n"
@@ -86,8 +85,7 @@ static int parse_budget_args(int argc, char **argv, budget_args *a)
         {"seed", required_argument, NULL, 's'},   {"threads", required_argument, NULL, 't'},
         {"quiet", no_argument, NULL, 'q'},        {"plot", no_argument, NULL, 'P'},
         {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
-    long v;
-    int c;
+    int c, rc;
     opterr = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, ":o:n:s:t:qh", opts, NULL)) != -1) {
@@ -96,24 +94,20 @@ static int parse_budget_args(int argc, char **argv, budget_args *a)
             a->out_dir = optarg;
             break;
         case 'n':
-            if (!mc_cli_parse_long(optarg, 1, MAX_ITERATIONS, &v)) {
-                return mc_cli_usage_error("budget",
-                                          "--iterations expects an integer from 1 to 1000000000");
+            if ((rc = mc_cli_opt_iterations("budget", optarg, 1, &a->iterations)) != 0) {
+                return rc;
             }
-            a->iterations = v;
             break;
         case 's':
-            if (!mc_cli_parse_u64(optarg, &a->seed)) {
-                return mc_cli_usage_error("budget",
-                                          "--seed expects a non-negative integer below 2^64");
+            if ((rc = mc_cli_opt_seed("budget", optarg, &a->seed)) != 0) {
+                return rc;
             }
             a->has_seed = 1;
             break;
         case 't':
-            if (!mc_cli_parse_long(optarg, 1, 256, &v)) {
-                return mc_cli_usage_error("budget", "--threads expects an integer from 1 to 256");
+            if ((rc = mc_cli_opt_threads("budget", optarg, &a->threads)) != 0) {
+                return rc;
             }
-            a->threads = (int)v;
             break;
         case 'q':
             a->quiet = 1;

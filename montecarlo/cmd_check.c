@@ -20,7 +20,6 @@
  * error 1/√(2·200) = 5 % is ample for a verdict on thresholds a factor 10
  * apart. */
 #define CHECK_DEFAULT_ITERATIONS 200L
-#define CHECK_MAX_ITERATIONS 1000000000L
 
 static const char check_help[] =
     "usage: strapsim check [SCENE] [options]\n"
@@ -53,24 +52,20 @@ static int parse_check_args(int argc, char **argv, check_args *a)
                                          {"threads", required_argument, NULL, 't'},
                                          {"help", no_argument, NULL, 'h'},
                                          {NULL, 0, NULL, 0}};
-    long v;
-    int c;
+    int c, rc;
     opterr = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, ":n:t:h", opts, NULL)) != -1) {
         switch (c) {
         case 'n':
-            if (!mc_cli_parse_long(optarg, 0, CHECK_MAX_ITERATIONS, &v)) {
-                return mc_cli_usage_error("check",
-                                          "--iterations expects an integer from 0 to 1000000000");
+            if ((rc = mc_cli_opt_iterations("check", optarg, 0, &a->iterations)) != 0) {
+                return rc;
             }
-            a->iterations = v;
             break;
         case 't':
-            if (!mc_cli_parse_long(optarg, 1, 256, &v)) {
-                return mc_cli_usage_error("check", "--threads expects an integer from 1 to 256");
+            if ((rc = mc_cli_opt_threads("check", optarg, &a->threads)) != 0) {
+                return rc;
             }
-            a->threads = (int)v;
             break;
         case 'h':
             fputs(check_help, stdout);

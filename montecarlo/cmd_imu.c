@@ -54,7 +54,7 @@ static int parse_imu_args(int argc, char **argv, imu_args *a)
                                          {"seed", required_argument, NULL, 's'},
                                          {"help", no_argument, NULL, 'h'},
                                          {NULL, 0, NULL, 0}};
-    int c;
+    int c, rc;
     opterr = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, ":k:o:s:h", opts, NULL)) != -1) {
@@ -69,9 +69,8 @@ static int parse_imu_args(int argc, char **argv, imu_args *a)
             a->out_path = optarg;
             break;
         case 's':
-            if (!mc_cli_parse_u64(optarg, &a->seed)) {
-                return mc_cli_usage_error("imu",
-                                          "--seed expects a non-negative integer below 2^64");
+            if ((rc = mc_cli_opt_seed("imu", optarg, &a->seed)) != 0) {
+                return rc;
             }
             a->has_seed = 1;
             break;

@@ -31,8 +31,6 @@
 #include "traj.h"
 
 #define DEFAULT_SCENE "aggressive_in_lane_stop.yaml"
-#define MAX_THREADS 256 /* as mc_cli_threads_default */
-#define MAX_ITERATIONS 1000000000L
 #define DEFAULT_CHECKPOINT_S 60.0
 #define MAX_CHECKPOINT_S 1e6
 
@@ -112,8 +110,7 @@ static int parse_run_args(int argc, char **argv, cli_args *a)
         {"quiet", no_argument, NULL, 'q'},        {"plot", no_argument, NULL, 'P'},
         {"resume", required_argument, NULL, 'r'}, {"checkpoint-s", required_argument, NULL, 'C'},
         {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
-    long v;
-    int c;
+    int c, rc;
     opterr = 0;
     optind = 1;
     a->checkpoint_s = DEFAULT_CHECKPOINT_S;
@@ -123,24 +120,20 @@ static int parse_run_args(int argc, char **argv, cli_args *a)
             a->out_dir = optarg;
             break;
         case 'n':
-            if (!mc_cli_parse_long(optarg, 1, MAX_ITERATIONS, &v)) {
-                return mc_cli_usage_error("run",
-                                          "--iterations expects an integer from 1 to 1000000000");
+            if ((rc = mc_cli_opt_iterations("run", optarg, 1, &a->iterations)) != 0) {
+                return rc;
             }
-            a->iterations = v;
             break;
         case 's':
-            if (!mc_cli_parse_u64(optarg, &a->seed)) {
-                return mc_cli_usage_error("run",
-                                          "--seed expects a non-negative integer below 2^64");
+            if ((rc = mc_cli_opt_seed("run", optarg, &a->seed)) != 0) {
+                return rc;
             }
             a->has_seed = 1;
             break;
         case 't':
-            if (!mc_cli_parse_long(optarg, 1, MAX_THREADS, &v)) {
-                return mc_cli_usage_error("run", "--threads expects an integer from 1 to 256");
+            if ((rc = mc_cli_opt_threads("run", optarg, &a->threads)) != 0) {
+                return rc;
             }
-            a->threads = (int)v;
             break;
         case 'q':
             a->quiet = 1;

@@ -92,3 +92,35 @@ int mc_cli_threads_default(void)
     const long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     return ncpu < 1 ? 1 : ncpu > MAX_THREADS ? MAX_THREADS : (int)ncpu;
 }
+
+/* Largest --iterations any command accepts. */
+#define MAX_ITERATIONS 1000000000L
+
+int mc_cli_opt_iterations(const char *cmd, const char *arg, long min_iterations, long *out)
+{
+    if (!mc_cli_parse_long(arg, min_iterations, MAX_ITERATIONS, out)) {
+        char msg[96];
+        snprintf(msg, sizeof msg, "--iterations expects an integer from %ld to %ld", min_iterations,
+                 MAX_ITERATIONS);
+        return mc_cli_usage_error(cmd, msg);
+    }
+    return 0;
+}
+
+int mc_cli_opt_seed(const char *cmd, const char *arg, unsigned long long *out)
+{
+    if (!mc_cli_parse_u64(arg, out)) {
+        return mc_cli_usage_error(cmd, "--seed expects a non-negative integer below 2^64");
+    }
+    return 0;
+}
+
+int mc_cli_opt_threads(const char *cmd, const char *arg, int *out)
+{
+    long v;
+    if (!mc_cli_parse_long(arg, 1, MAX_THREADS, &v)) {
+        return mc_cli_usage_error(cmd, "--threads expects an integer from 1 to 256");
+    }
+    *out = (int)v;
+    return 0;
+}
