@@ -6,6 +6,10 @@ project('strapsim', 'c', 'cpp',
 
 cc = meson.get_compiler('c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+# No FMA contraction anywhere (GCC's default under -std=c17, clang's is "on"):
+# the vectorised and CPU-specific copies of the hot loops (ins_rng.c,
+# ins_trig.h) must give the same bits as the scalar code on every machine.
+add_project_arguments(cc.get_supported_arguments('-ffp-contract=off'), language : 'c')
 
 # Why each dependency is here: see README.md, "Dependencies".
 m_dep = cc.find_library('m', required : true)

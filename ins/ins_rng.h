@@ -28,12 +28,19 @@ typedef enum ins_source {
     INS_SOURCE_COUNT_RESERVED = 16 /* room for later sources */
 } ins_source;
 
+/*
+ * Normals kept for later calls: ins_rng_gauss draws 8 blocks (32 normals) at
+ * a time, so that single draws go through the vectorised transform too
+ * (measured: 5.5 ns a draw, against 7.7 with 4 blocks and 10-13 with 1).
+ */
+#define INS_RNG_SPARE 32
+
 typedef struct ins_rng {
-    uint64_t key[2];  /* (seed, iteration) */
-    uint64_t stream;  /* stream id, counter word 0 */
-    uint64_t block;   /* next block index, counter word 1 */
-    double spare[4];  /* unused normals of the last block */
-    unsigned n_spare; /* how many of spare[] are unused */
+    uint64_t key[2];             /* (seed, iteration) */
+    uint64_t stream;             /* stream id, counter word 0 */
+    uint64_t block;              /* next block index, counter word 1 */
+    double spare[INS_RNG_SPARE]; /* unused normals of the last blocks drawn */
+    unsigned n_spare;            /* the unused ones: spare[INS_RNG_SPARE - n_spare ..) */
 } ins_rng;
 
 /*
@@ -59,12 +66,34 @@ void ins_rng_init(ins_rng *rng, uint64_t seed, uint64_t iteration, uint64_t stre
 /*
  * ins_rng_gauss_fill - n independent standard normal variates into out[0..n).
  * Method: Philox4x64-10 gives 4×64 bits per block → 4 uniforms on (0,1]
- * (53-bit, never 0, so the logarithm is finite) → 2 Box–Muller pairs. The sequence for a stream
- * does not depend on how it is split into calls.
+ * (53-bit, never 0, so the logarithm is finite) → 2 Box–Muller pairs,
+ * computed by ins_rng_box_muller with the library's own vectorised ln, cos
+ * and sin (within 6.5·2^-53 relative of the exact Box–Muller value,
+ * measured 3.98·2^-53; see ins_rng.c). The sequence for a stream does not
+ * depend on how it is split into calls (bit for bit, also against
+ * ins_rng_gauss), nor on which CPU-specific copy of the transform runs.
  */
 void ins_rng_gauss_fill(ins_rng *rng, double *out, size_t n);
 
 /* ins_rng_gauss - one standard normal variate (same sequence as _fill). */
 double ins_rng_gauss(ins_rng *rng);
+
+/*
+ * ins_rng_box_muller - the transform every block goes through, from Philox
+ * words to normals: for j < n_pairs, with the 53-bit uniforms
+ * u_r = ((w_radius[j] >> 11) + 1)·2^-53 and u_a = ((w_angle[j] >> 11) + 1)·2^-53,
+ *     z[2j]     = sqrt(-2 ln u_r) · cos(2π u_a)
+ *     z[2j + 1] = sqrt(-2 ln u_r) · sin(2π u_a)
+ * Given: the words (any 64-bit values). Returned: z[0 .. 2·n_pairs); z must
+ * not overlap the words. ln, cos and sin are the branch-free polynomial
+ * kernels described in ins_rng.c (fdlibm coefficients), not libm's: each z
+ * is within 6.5·2^-53 relative of the exact value (measured 3.98·2^-53).
+ * The same words give the same bits whatever n_pairs and whatever vector
+ * width the compiler chose.
+ * Exposed so that tests can reach edge uniforms (u = 2^-53, 1, quadrant
+ * boundaries) directly.
+ */
+void ins_rng_box_muller(const uint64_t *w_radius, const uint64_t *w_angle, size_t n_pairs,
+                        double *z);
 
 #endif

@@ -111,11 +111,37 @@ static void reference_normals(const uint64_t w[4], double z[4])
 }
 
 /*
+ * Error bound of the library's z against the exact value, relative, in
+ * units of u = 2^-53 (the unit roundoff; half an ulp is at most u·|z|):
+ *   r = sqrt(-2 ln u_r): the ln kernel is < 1 ulp (fdlibm e_log.c), at most
+ *     2u relative; sqrt halves that and adds its own rounding: <= 2u;
+ *   θ = fl(2π·2^-53)·W (W exact): fl(2π) is 0.35u off, the product rounds
+ *     by u: 1.35u, which moves sin θ by at most 1.35u relative and cos θ
+ *     by at most 1.35u·θ·tan θ <= 1.1u on |θ| <= π/4;
+ *   the sin/cos kernels are < 1 ulp (fdlibm k_sin.c, k_cos.c): 2u;
+ *   the product r·c rounds by u.
+ * Sum: 2 + 1.35 + 2 + 1 = 6.35u, so LIB_REL_BOUND = 6.5u.
+ */
+#define LIB_REL_BOUND (6.5 * DBL_EPSILON / 2.0)
+
+/*
+ * libm_tol - how far the library's z may be from reference_normals' z.
+ * The library reduces 2πu exactly (ins_rng.c); the libm formula first rounds
+ * θ = fl(2π)·u, which is off from 2π·u by up to half an ulp of θ (4.4e-16
+ * for θ < 8) plus u·|2π − fl(2π)| (2.45e-16): 6.9e-16 rad, an error of up to
+ * r·6.9e-16 in z. On top come the library's LIB_REL_BOUND and glibc's own
+ * roundings (log, cos/sin < 1 ulp, sqrt and the product: 5u), relative to |z|.
+ */
+static double libm_tol(double r, double z)
+{
+    return 6.9e-16 * r + (LIB_REL_BOUND + 5.0 * DBL_EPSILON / 2.0) * fabs(z) + DBL_MIN;
+}
+
+/*
  * The stream really is Philox keyed by (seed, iteration) with counter
  * (stream, block): key 0, stream 0, block 0 is the all-zero KAT vector, and
  * block 2 of another stream matches philox4x64_R(10, {s, 2, 0, 0}, {seed, it}).
- * Tolerance: 4 ulp of max(1, |z|) (same formula, libm may round sin/cos/log
- * differently only if inlined differently; in practice the values are equal).
+ * Tolerance: libm_tol (|z| <= r, so r = 8.6 bounds the r of every z).
  */
 static void test_stream_layout(void **state)
 {
@@ -128,7 +154,7 @@ static void test_stream_layout(void **state)
     ins_rng_gauss_fill(&rng, got, 4);
     reference_normals(kat_philox4x64_10[0].out, want);
     for (int i = 0; i < 4; i++) {
-        assert_near(got[i], want[i], 4.0 * DBL_EPSILON * fmax(1.0, fabs(want[i])));
+        assert_near(got[i], want[i], libm_tol(8.6, want[i]));
     }
 
     uint64_t seed = 12345, it = 678,
@@ -140,7 +166,7 @@ static void test_stream_layout(void **state)
     philox4x64_ctr_t w = philox4x64_R(10, c, k);
     reference_normals(w.v, want);
     for (int i = 0; i < 4; i++) {
-        assert_near(got[8 + i], want[i], 4.0 * DBL_EPSILON * fmax(1.0, fabs(want[i])));
+        assert_near(got[8 + i], want[i], libm_tol(8.6, want[i]));
     }
     assert_int_equal(rng.block, 3);
     assert_int_equal(rng.n_spare, 0);
@@ -206,6 +232,286 @@ static void test_reproducible_and_split(void **state)
     double x1 = ins_rng_gauss(&r1);
     double x3 = ins_rng_gauss(&r3);
     assert_memory_equal(&x1, &x3, sizeof x1);
+}
+
+/* The Philox word whose 53-bit uniform is K·2^-53 (K in [1, 2^53]; the low 11 bits are ignored). */
+static uint64_t word_of_k(uint64_t k, uint64_t low11)
+{
+    return ((k - 1) << 11) | (low11 & 0x7ffu);
+}
+
+/* The 53-bit uniform ((w >> 11) + 1)·2^-53 of a word, as reference_normals computes it. */
+static double uniform_of_word(uint64_t w)
+{
+    return (double)((w >> 11) + 1) / 9007199254740992.0;
+}
+
+/*
+ * Long double reference of one pair (x86-64: 64-bit significand, error of
+ * logl/sqrtl/cosl/sinl ~1e-19 relative). Independent of the library's
+ * kernels, but reduced exactly like it: u_a = q/4 + w with q = round(4u_a)
+ * and w exact in double, so cos 2πu_a and sin 2πu_a are ±cosl / ±sinl of
+ * 2π·w (the quadrant identities), accurate to ~1e-19 relative even next to
+ * the zeros of cos and sin, where cosl(2π·u_a) would only be accurate to
+ * ~5e-19 absolute.
+ */
+static void reference_ld(uint64_t w_r, uint64_t w_a, long double *z_c, long double *z_s)
+{
+    const long double two_pi = 6.28318530717958647692528676655900577L;
+    const double u_r = uniform_of_word(w_r);
+    const double u_a = uniform_of_word(w_a);
+    const double q = nearbyint(4.0 * u_a);
+    const double w = u_a - 0.25 * q; /* exact: |w| <= 1/8, a multiple of 2^-53 */
+    const long double c = cosl(two_pi * (long double)w);
+    const long double s = sinl(two_pi * (long double)w);
+    const long double r = sqrtl(-2.0L * logl((long double)u_r));
+    switch ((int)q & 3) {
+    case 0:
+        *z_c = r * c;
+        *z_s = r * s;
+        break;
+    case 1:
+        *z_c = -r * s;
+        *z_s = r * c;
+        break;
+    case 2:
+        *z_c = -r * c;
+        *z_s = -r * s;
+        break;
+    default:
+        *z_c = r * s;
+        *z_s = -r * c;
+        break;
+    }
+}
+
+/* |got − want| / |want|; 0 if both are 0, infinite if only want is 0. */
+static double rel_error(double got, long double want)
+{
+    if (want == 0.0L) {
+        return got == 0.0 ? 0.0 : INFINITY;
+    }
+    return (double)(fabsl((long double)got - want) / fabsl(want));
+}
+
+/* Streams × blocks of the accuracy test: 4 × 2^17 blocks = 2 097 152 normals. */
+#define N_ACC_STREAMS 4
+#define N_ACC_BLOCKS 131072
+
+/*
+ * Accuracy of the generator's own ln/cos/sin against libm, for 2·10^6
+ * normals of four streams drawn with ins_rng_gauss_fill (the production
+ * path), each compared with (a) the libm double formula of
+ * reference_normals on the same Philox words, within libm_tol, and (b) the
+ * long double reference, within LIB_REL_BOUND.
+ * Observed on x86-64 (gcc 12, glibc 2.36, AVX-512 copy of the transform):
+ * max |z − z_libm| = 3.1e-15, 0.99 of libm_tol: next to the zeros of cos
+ * and sin, where libm's rounding of 2π·u (bounded by 6.9e-16·r) is all of
+ * the difference; max relative error against long double 3.98u (bound 6.5u).
+ */
+static void test_accuracy_against_libm(void **state)
+{
+    (void)state;
+    const size_t n = 4u * N_ACC_BLOCKS;
+    double *z = malloc(n * sizeof *z);
+    assert_non_null(z);
+    const uint64_t streams[N_ACC_STREAMS] = {
+        ins_rng_stream_id(INS_SENSOR_GYRO, 0, INS_SOURCE_WHITE),
+        ins_rng_stream_id(INS_SENSOR_GYRO, 2, INS_SOURCE_BIS),
+        ins_rng_stream_id(INS_SENSOR_ACCEL, 1, INS_SOURCE_RRW),
+        ins_rng_stream_id_copy(INS_SENSOR_ACCEL, 2, INS_SOURCE_QUANT, 3),
+    };
+    double max_abs = 0.0, max_frac_tol = 0.0, max_rel = 0.0;
+    for (int k = 0; k < N_ACC_STREAMS; k++) {
+        ins_rng rng;
+        ins_rng_init(&rng, 20240611u + (uint64_t)k, (uint64_t)k * 1000u, streams[k]);
+        ins_rng_gauss_fill(&rng, z, n);
+        const philox4x64_key_t key = {{20240611u + (uint64_t)k, (uint64_t)k * 1000u}};
+        for (uint64_t b = 0; b < N_ACC_BLOCKS; b++) {
+            const philox4x64_ctr_t ctr = {{streams[k], b, 0, 0}};
+            const philox4x64_ctr_t w = philox4x64_R(10, ctr, key);
+            double want[4];
+            reference_normals(w.v, want);
+            const double *got = z + 4 * b;
+            for (int i = 0; i < 4; i++) {
+                const double r = sqrt(-2.0 * log(uniform_of_word(w.v[i & 2])));
+                const double d = fabs(got[i] - want[i]);
+                const double tol = libm_tol(r, want[i]);
+                if (!(d <= tol)) {
+                    print_error("stream %d block %llu z[%d] = %.17g, libm %.17g\n", k,
+                                (unsigned long long)b, i, got[i], want[i]);
+                }
+                assert_true(d <= tol);
+                max_abs = fmax(max_abs, d);
+                max_frac_tol = fmax(max_frac_tol, d / tol);
+            }
+#if LDBL_MANT_DIG >= 64
+            for (int p = 0; p < 2; p++) {
+                long double zc, zs;
+                reference_ld(w.v[2 * p], w.v[2 * p + 1], &zc, &zs);
+                const double e = fmax(rel_error(got[2 * p], zc), rel_error(got[2 * p + 1], zs));
+                if (!(e <= LIB_REL_BOUND)) {
+                    print_error("stream %d block %llu pair %d: relative error %.3g\n", k,
+                                (unsigned long long)b, p, e);
+                }
+                assert_true(e <= LIB_REL_BOUND);
+                max_rel = fmax(max_rel, e);
+            }
+#endif
+        }
+    }
+    printf("ins_rng accuracy: max |z - z_libm| = %.3g (%.2f of libm_tol), max relative error "
+           "%.2f u (u = 2^-53) from long double\n",
+           max_abs, max_frac_tol, max_rel / (DBL_EPSILON / 2.0));
+    free(z);
+}
+
+/*
+ * Edge uniforms through ins_rng_box_muller directly: u = 2^-53 (the
+ * smallest, |z| up to 8.57), u = 1 (r = 0), 1/2, the neighbours of the
+ * ln kernel's switch point sqrt(1/2) (at two exponents), and for the angle
+ * every multiple of 1/8 (quadrant boundaries and the ties of q = round(4u))
+ * with its neighbours ±2^-53. Checked against the long double reference
+ * (LIB_REL_BOUND), and exactly where the answer is exact: r = 0 at u_r = 1,
+ * and at u_a = 1/4, 1/2, 3/4, 1 the pair is (0, r), (−r, 0), (0, −r), (r, 0)
+ * with r the value at u_a = 1, whose cosine is exactly 1.
+ */
+static void test_box_muller_edges(void **state)
+{
+    (void)state;
+    const uint64_t p50 = UINT64_C(1) << 50, p52 = UINT64_C(1) << 52, p53 = UINT64_C(1) << 53;
+    /* K of sqrt(1/2) = 0x3fe6a09e667f3bcd: (2^52 + 0x6a09e667f3bcd)·2; halved: one binade lower. */
+    const uint64_t k_sqrt_half = (p52 + UINT64_C(0x6a09e667f3bcd)) * 2u;
+    const uint64_t k_radius[] = {1,
+                                 2,
+                                 3,
+                                 k_sqrt_half / 2 - 1,
+                                 k_sqrt_half / 2,
+                                 k_sqrt_half / 2 + 1,
+                                 k_sqrt_half - 2,
+                                 k_sqrt_half,
+                                 k_sqrt_half + 2,
+                                 p52 - 1,
+                                 p52,
+                                 p52 + 1,
+                                 p53 - 1,
+                                 p53};
+    enum { N_R = sizeof k_radius / sizeof k_radius[0] };
+    uint64_t k_angle[3 * 8 + 2];
+    size_t n_a = 0;
+    k_angle[n_a++] = 1;
+    k_angle[n_a++] = 2;
+    for (uint64_t e = 1; e <= 8; e++) { /* u_a = e/8 and its neighbours */
+        k_angle[n_a++] = e * p50 - 1;
+        k_angle[n_a++] = e * p50;
+        if (e < 8) {
+            k_angle[n_a++] = e * p50 + 1;
+        }
+    }
+    uint64_t w_r[N_R * 32], w_a[N_R * 32];
+    double z[2 * N_R * 32];
+    size_t n = 0;
+    for (size_t i = 0; i < N_R; i++) {
+        for (size_t j = 0; j < n_a; j++) {
+            w_r[n] = word_of_k(k_radius[i], 0x5a5u * (n + 1));
+            w_a[n] = word_of_k(k_angle[j], 0x3c3u * (n + 7));
+            n++;
+        }
+    }
+    assert_true(n <= N_R * 32);
+    ins_rng_box_muller(w_r, w_a, n, z);
+
+    double max_rel = 0.0;
+    for (size_t p = 0; p < n; p++) {
+        const uint64_t k_r = (w_r[p] >> 11) + 1, k_a = (w_a[p] >> 11) + 1;
+#if LDBL_MANT_DIG >= 64
+        long double zc, zs;
+        reference_ld(w_r[p], w_a[p], &zc, &zs);
+        const double e = fmax(rel_error(z[2 * p], zc), rel_error(z[2 * p + 1], zs));
+        if (!(e <= LIB_REL_BOUND)) {
+            print_error("K_r = %#llx, K_a = %#llx: z = (%.17g, %.17g), want (%.20Lg, %.20Lg)\n",
+                        (unsigned long long)k_r, (unsigned long long)k_a, z[2 * p], z[2 * p + 1],
+                        zc, zs);
+        }
+        assert_true(e <= LIB_REL_BOUND);
+        max_rel = fmax(max_rel, e);
+#endif
+        if (k_r == p53) { /* u_r = 1: r = 0 */
+            assert_true(z[2 * p] == 0.0 && z[2 * p + 1] == 0.0);
+        }
+    }
+    /* Exact quadrant points: rows of the table are consecutive angles of one radius. */
+    for (size_t i = 0; i < N_R; i++) {
+        const double *row = z + 2 * i * n_a;
+        const double r = row[2 * (n_a - 1)]; /* u_a = 1: (r·1, r·0) */
+        assert_true(row[2 * (n_a - 1) + 1] == 0.0);
+        for (size_t j = 0; j < n_a; j++) {
+            const uint64_t k = k_angle[j];
+            const double zc = row[2 * j], zs = row[2 * j + 1];
+            if (k == 2 * p50) {
+                assert_true(zc == 0.0 && zs == r);
+            } else if (k == 4 * p50) {
+                assert_true(zc == -r && zs == 0.0);
+            } else if (k == 6 * p50) {
+                assert_true(zc == 0.0 && zs == -r);
+            }
+        }
+        if (k_radius[i] == 1) {
+            /* u = 2^-53: r = sqrt(106 ln 2) = 8.571674348652905 (Python math). */
+            assert_near(r, 8.571674348652905, 8.6 * LIB_REL_BOUND);
+        }
+    }
+    printf("ins_rng edges: %zu pairs, max relative error %.2f u from long double\n", n,
+           max_rel / (DBL_EPSILON / 2.0));
+}
+
+/*
+ * Split invariance across batch boundaries (ins_rng_gauss_fill works in
+ * batches of 32 blocks = 128 normals): one fill of 2000, fills of sizes
+ * around 128 and 4·32·k + r, single draws, and the words' transform by
+ * ins_rng_box_muller in one call must all give the same bits.
+ */
+static void test_split_across_batches(void **state)
+{
+    (void)state;
+    enum { N = 2000 };
+    static double a[N], b[N], c[N], d[N];
+    const uint64_t stream = ins_rng_stream_id(INS_SENSOR_ACCEL, 1, INS_SOURCE_WHITE);
+    ins_rng r1, r2, r3;
+    ins_rng_init(&r1, 99, 3, stream);
+    ins_rng_init(&r2, 99, 3, stream);
+    ins_rng_init(&r3, 99, 3, stream);
+    ins_rng_gauss_fill(&r1, a, N);
+
+    static const size_t chunk[] = {127, 128, 129, 1, 131, 255, 256, 257, 3, 513, 64, 2};
+    size_t i = 0, ci = 0;
+    while (i < N) {
+        size_t len = chunk[ci++ % (sizeof chunk / sizeof chunk[0])];
+        if (len > N - i) {
+            len = N - i;
+        }
+        ins_rng_gauss_fill(&r2, b + i, len);
+        i += len;
+    }
+    for (size_t j = 0; j < N; j++) {
+        c[j] = ins_rng_gauss(&r3);
+    }
+    assert_memory_equal(a, b, sizeof a);
+    assert_memory_equal(a, c, sizeof a);
+
+    /* The same numbers from the words: the stream is Philox → ins_rng_box_muller. */
+    static uint64_t w_r[N / 2], w_a[N / 2];
+    const philox4x64_key_t key = {{99, 3}};
+    for (uint64_t blk = 0; blk < N / 4; blk++) {
+        const philox4x64_ctr_t ctr = {{stream, blk, 0, 0}};
+        const philox4x64_ctr_t w = philox4x64_R(10, ctr, key);
+        w_r[2 * blk] = w.v[0];
+        w_a[2 * blk] = w.v[1];
+        w_r[2 * blk + 1] = w.v[2];
+        w_a[2 * blk + 1] = w.v[3];
+    }
+    ins_rng_box_muller(w_r, w_a, N / 2, d);
+    assert_memory_equal(a, d, sizeof a);
 }
 
 /* Sample correlation of two sequences of length n. */
@@ -348,6 +654,9 @@ int main(void)
         cmocka_unit_test(test_stream_layout),
         cmocka_unit_test(test_stream_ids_distinct),
         cmocka_unit_test(test_reproducible_and_split),
+        cmocka_unit_test(test_accuracy_against_libm),
+        cmocka_unit_test(test_box_muller_edges),
+        cmocka_unit_test(test_split_across_batches),
         cmocka_unit_test(test_different_keys_differ),
         cmocka_unit_test(test_gauss_moments_and_tail),
         cmocka_unit_test(test_report_speed),
