@@ -12,10 +12,19 @@
  * The sums are taken by that recursion (positive terms, no cancellation even
  * for τ ≫ nτ0, where closed forms in 1 − a lose every digit), once per
  * generator; a^n, g_n and 1 − a^{2n} come from expm1.
+ *
+ * The window after its first sample: the Kalman innovations form of the
+ * bank as one state-space model (x' = A x + w, A = diag(a_i), Q = diag(c_i²),
+ * y = 1ᵀx, no measurement noise). Given the state at the window start,
+ *   y_j = 1ᵀA m_{j−1} + s_j·z_j,   m_j = A m_{j−1} + k_j·z_j   (m_0 = x at the start),
+ * with s_j² = 1ᵀP_j⁻1 and k_j = P_j⁻1/s_j from the Riccati recursion
+ *   P_1⁻ = Q,  P_j = P_j⁻ − (P_j⁻1)(P_j⁻1)ᵀ/s_j²,  P_{j+1}⁻ = A P_j A + Q,
+ * taken once per generator in long double (innovations_design).
  */
 #include "ins_pink_filter.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 
 #define PF_PI 3.14159265358979323846
@@ -37,7 +46,9 @@ struct ins_pink_filter {
     ins_noise_cfg cfg;
     size_t k;                                     /* sections */
     pf_section sec[INS_PINK_FILTER_MAX_SECTIONS]; /* constants */
-    double *z;                                    /* n_nav + 2 normals of one section */
+    double a[INS_PINK_FILTER_MAX_SECTIONS];       /* sec[i].a, contiguous for the window loop */
+    double *innov; /* row j = 1..n_nav−1 at j·(k + 1): s_j, k_j[0..k) per unit B; row 0 unused */
+    double *z;     /* the ins_pink_filter_variates normals of one record */
 };
 
 /*
@@ -92,8 +103,115 @@ static ins_status bank_design(ins_pink_filter *pf, ins_err *err)
         s->var = ln_r / PF_PI;
         s->c = sqrt(-s->var * expm1(-2.0 * tau0_s / s->tau_s));
         section_pre(s, tau0_s, cfg->pre_samples);
+        pf->a[i] = s->a;
     }
     return INS_OK;
+}
+
+/*
+ * above_half_q - 1 when p − q/2 (p k×k symmetric, q = diag) is positive
+ * definite, tested by a Cholesky factorisation into chol (k×k scratch).
+ * Applied to p = P_{j+1}⁻ = A P_j A + Q it says that the computed posterior
+ * P_j is positive semi-definite up to round-off far below the process noise
+ * (A P_j A ≻ −Q/2), which also keeps every s_j² above Σ c_i²/2 > 0.
+ */
+static int above_half_q(const long double *p, const long double *q, size_t k, long double *chol)
+{
+    for (size_t r = 0; r < k; r++) {
+        for (size_t c = 0; c <= r; c++) {
+            long double v = p[r * k + c] - (r == c ? 0.5L * q[r] : 0.0L);
+            for (size_t m = 0; m < c; m++) {
+                v -= chol[r * k + m] * chol[c * k + m];
+            }
+            if (r == c) {
+                if (!(v > 0.0L)) {
+                    return 0;
+                }
+                chol[r * k + r] = sqrtl(v);
+            } else {
+                chol[r * k + c] = v / chol[c * k + c];
+            }
+        }
+    }
+    return 1;
+}
+
+/*
+ * riccati_step - one step of the innovations recursion (file comment) on
+ * the prior p = P_j⁻ (k×k, symmetric, overwritten by P_{j+1}⁻): writes
+ * row[0] = s_j and row[1..k] = k_j (double), then the symmetric update
+ * P_j = P_j⁻ − v vᵀ/s_j² (v = P_j⁻1) and P_{j+1}⁻ = A P_j A + Q, both
+ * computed on the upper triangle and mirrored so p stays exactly symmetric.
+ */
+static void riccati_step(long double *p, const long double *a, const long double *q, size_t k,
+                         double *row)
+{
+    long double v[INS_PINK_FILTER_MAX_SECTIONS], s2 = 0.0L;
+    for (size_t r = 0; r < k; r++) {
+        v[r] = 0.0L;
+        for (size_t c = 0; c < k; c++) {
+            v[r] += p[r * k + c];
+        }
+        s2 += v[r];
+    }
+    const long double s = sqrtl(s2);
+    row[0] = (double)s;
+    for (size_t r = 0; r < k; r++) {
+        row[1 + r] = (double)(v[r] / s);
+    }
+    for (size_t r = 0; r < k; r++) {
+        for (size_t c = r; c < k; c++) {
+            const long double post = p[r * k + c] - v[r] * v[c] / s2;
+            p[r * k + c] = a[r] * a[c] * post + (r == c ? q[r] : 0.0L);
+            p[c * k + r] = p[r * k + c];
+        }
+    }
+}
+
+/*
+ * innovations_design - s_j and k_j for j = 1..n_nav−1 into pf->innov
+ * (file comment; ins/PINK.md). The model is the one ins_pink_filter_add
+ * runs: a_i = sec[i].a (the double coefficients) and c_i² = s_i²(1 − a_i²)
+ * (1 − a_i is exact in long double), so the stationary start and the
+ * window are one process. Fails with INS_ERR_NUMERIC when the recursion
+ * loses positive semi-definiteness (above_half_q), INS_ERR_NOMEM when out
+ * of memory.
+ */
+static ins_status innovations_design(ins_pink_filter *pf, ins_err *err)
+{
+    const size_t k = pf->k, n = pf->cfg.nav_samples;
+    long double a[INS_PINK_FILTER_MAX_SECTIONS], q[INS_PINK_FILTER_MAX_SECTIONS];
+    long double *p = calloc(2 * k * k, sizeof *p);
+    if (p == NULL) {
+        ins_err_set(err, "1/f filter bank: out of memory");
+        return INS_ERR_NOMEM;
+    }
+    long double *chol = p + k * k;
+    for (size_t i = 0; i < k; i++) {
+        a[i] = (long double)pf->sec[i].a;
+        q[i] = (long double)pf->sec[i].var * (1.0L - a[i]) * (1.0L + a[i]); /* c_i² */
+        p[i * k + i] = q[i];                                                /* P_1⁻ = Q */
+    }
+    for (size_t j = 1; j < n; j++) {
+        riccati_step(p, a, q, k, pf->innov + j * (k + 1));
+        if (!above_half_q(p, q, k, chol)) {
+            ins_err_set(err,
+                        "1/f filter bank: innovations covariance lost positive "
+                        "semi-definiteness at window sample %zu of %zu (%zu sections)",
+                        j, n, k);
+            free(p);
+            return INS_ERR_NUMERIC;
+        }
+    }
+    free(p);
+    return INS_OK;
+}
+
+/* ins_pink_filter_variates - see ins_pink_filter.h. */
+size_t ins_pink_filter_variates(const ins_pink_filter *pf)
+{
+    const size_t head = pf->cfg.pre_samples > 0 ? 3 : 1;
+    return head * pf->k + pf->cfg.nav_samples - 1;
 }
 
 /* ins_pink_filter_new - see ins_pink_filter.h. */
@@ -116,10 +234,18 @@ ins_pink_filter *ins_pink_filter_new(const ins_noise_cfg *cfg, ins_err *err)
         free(pf);
         return NULL;
     }
-    pf->z = malloc((cfg->nav_samples + 2) * sizeof *pf->z);
-    if (pf->z == NULL) {
+    const size_t row = pf->k + 1;
+    if (cfg->nav_samples <= SIZE_MAX / sizeof(double) / row) {
+        pf->innov = malloc(cfg->nav_samples * row * sizeof *pf->innov);
+        pf->z = malloc(ins_pink_filter_variates(pf) * sizeof *pf->z);
+    }
+    if (pf->innov == NULL || pf->z == NULL) {
         ins_err_set(err, "1/f filter bank for %zu samples: out of memory", cfg->nav_samples);
-        free(pf);
+        ins_pink_filter_free(pf);
+        return NULL;
+    }
+    if (innovations_design(pf, err) != INS_OK) {
+        ins_pink_filter_free(pf);
         return NULL;
     }
     return pf;
@@ -131,6 +257,7 @@ void ins_pink_filter_free(ins_pink_filter *pf)
     if (pf == NULL) {
         return;
     }
+    free(pf->innov);
     free(pf->z);
     free(pf);
 }
@@ -154,33 +281,60 @@ ins_status ins_pink_filter_section(const ins_pink_filter *pf, size_t i, double *
     return INS_OK;
 }
 
-/*
- * section_add - one section's window into out, scaled by b; returns its
- * pre-period sum (0 with n_pre = 0). Draws as ins_pink_filter_add states.
- */
-static double section_add(ins_pink_filter *pf, const pf_section *s, ins_rng *rng, double b,
-                          double *out)
+/* ins_pink_filter_innovation - see ins_pink_filter.h. */
+ins_status ins_pink_filter_innovation(const ins_pink_filter *pf, size_t j, double *s_per_b,
+                                      double *k_per_b)
 {
-    const size_t n_pre = pf->cfg.pre_samples, n_nav = pf->cfg.nav_samples;
-    const size_t head = n_pre > 0 ? 3 : 1;
-    double *z = pf->z;
-    ins_rng_gauss_fill(rng, z, head + n_nav - 1);
-    double x = b * sqrt(s->var) * z[0];
-    double sum_pre = 0.0;
-    if (n_pre > 0) {
-        const double e_x = b * s->l11 * z[1];
-        const double e_s = b * (s->l21 * z[1] + s->l22 * z[2]);
-        sum_pre = s->g_n * x + e_s;
-        x = s->a_n * x + e_x;
+    if (j == 0 || j >= pf->cfg.nav_samples) {
+        return INS_ERR_INPUT;
     }
-    const double *zi = z + head - 1; /* zi[j] drives the step to window sample j */
-    const double a = s->a, c = b * s->c;
-    out[0] += x;
-    for (size_t j = 1; j < n_nav; j++) {
-        x = a * x + c * zi[j];
-        out[j] += x;
+    const double *row = pf->innov + j * (pf->k + 1);
+    *s_per_b = row[0];
+    for (size_t i = 0; i < pf->k; i++) {
+        k_per_b[i] = row[1 + i];
     }
+    return INS_OK;
+}
+
+/*
+ * section_start - section s's state at the window start, scaled by b, into
+ * *x, from its variates z (z[0]: x_0; with a pre-period z[1], z[2]: e_x and
+ * e_S); returns its pre-period sum (0 with no pre-period).
+ */
+static double section_start(const pf_section *s, const double *z, double b, int pre, double *x)
+{
+    *x = b * sqrt(s->var) * z[0];
+    if (!pre) {
+        return 0.0;
+    }
+    const double e_x = b * s->l11 * z[1];
+    const double e_s = b * (s->l21 * z[1] + s->l22 * z[2]);
+    const double sum_pre = s->g_n * *x + e_s;
+    *x = s->a_n * *x + e_x;
     return sum_pre;
+}
+
+/*
+ * window_add - window samples 1..n_nav−1 into out by the innovations form
+ * (file comment): m (k entries, the state at the window start, scaled by b)
+ * is the filtered state, z the n_nav − 1 innovations' normals.
+ */
+static void window_add(const ins_pink_filter *pf, const double *restrict z, double b,
+                       double *restrict m, double *restrict out)
+{
+    const size_t k = pf->k, n = pf->cfg.nav_samples;
+    const double *restrict a = pf->a;
+    for (size_t j = 1; j < n; j++) {
+        const double *restrict row = pf->innov + j * (k + 1);
+        const double zj = b * z[j - 1];
+        double y = row[0] * zj;
+        for (size_t i = 0; i < k; i++) {
+            const double prior = a[i] * m[i];
+            y += prior;
+            m[i] = prior + row[1 + i] * zj;
+        }
+        out[j] += y;
+    }
 }
 
 /* ins_pink_filter_add - see ins_pink_filter.h. */
@@ -189,11 +343,17 @@ void ins_pink_filter_add(ins_pink_filter *pf, ins_rng *rng, double b, double *ou
     if (b == 0.0) {
         return;
     }
-    double sum_pre = 0.0;
-    for (size_t i = 0; i < pf->k; i++) {
-        sum_pre += section_add(pf, &pf->sec[i], rng, b, out);
+    const size_t k = pf->k, n_pre = pf->cfg.pre_samples;
+    const size_t head = n_pre > 0 ? 3 : 1;
+    double *z = pf->z;
+    ins_rng_gauss_fill(rng, z, ins_pink_filter_variates(pf));
+    double m[INS_PINK_FILTER_MAX_SECTIONS], sum_pre = 0.0, y0 = 0.0;
+    for (size_t i = 0; i < k; i++) {
+        sum_pre += section_start(&pf->sec[i], z + head * i, b, n_pre > 0, &m[i]);
+        y0 += m[i];
     }
-    const size_t n_pre = pf->cfg.pre_samples;
+    out[0] += y0;
+    window_add(pf, z + head * k, b, m, out);
     if (n_pre > 0) {
         const double mean = sum_pre / (double)n_pre;
         for (size_t j = 0; j < pf->cfg.nav_samples; j++) {

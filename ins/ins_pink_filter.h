@@ -16,15 +16,24 @@
  * pre-period [0, n_pre). Unlike the FFT generator it produces only the
  * window: each section starts in its stationary distribution, and its
  * pre-period sum and its state at the end of the pre-period are drawn
- * jointly from their exact Gaussian distribution (two variates), so the
- * cost per record is O(sections · n_nav), not O(M log M).
+ * jointly from their exact Gaussian distribution (two variates). The rest
+ * of the window, given that state, is drawn with ONE normal per sample by
+ * the Kalman innovations form of the whole bank (the sum of the sections
+ * as one K-state model observed without noise): y_j = 1ᵀA m_{j−1} +
+ * s_j·z_j, m_j = A m_{j−1} + k_j·z_j, with s_j and the K-vector k_j taken
+ * once per generator from the Riccati recursion (ins/PINK.md: an exact
+ * change of representation of the same Gaussian process, not an
+ * approximation). Cost per record: 3K + n_nav − 1 normals (K + n_nav − 1
+ * without a pre-period) and O(K·n_nav) flops, not O(M log M); memory
+ * n_nav·(K + 1) doubles of (s_j, k_j) plus the normals' scratch.
  *
  * Each section is discretised exactly (the sampled Gauss-Markov process is
  * the AR(1) recursion x' = a·x + σ√(1 − a²)·z, a = exp(−τ0/τ_i)), so a band
  * of many decades (τ_i ≫ τ0) loses nothing to the discretisation.
  *
- * An ins_pink_filter holds the section constants of one record geometry and
- * a scratch buffer: not thread-safe, make one per thread.
+ * An ins_pink_filter holds the section constants and the innovations of
+ * one record geometry and a scratch buffer: not thread-safe, make one per
+ * thread.
  */
 #ifndef INS_PINK_FILTER_H
 #define INS_PINK_FILTER_H
@@ -49,8 +58,12 @@ typedef struct ins_pink_filter ins_pink_filter;
  * ins_noise_cfg_init). Band: f_lo = INS_PINK_FILTER_LOW_EDGE/T_rec to
  * f_hi = fs/2, K = ⌈log10(f_hi/f_lo)·INS_PINK_FILTER_PER_DECADE⌉ sections,
  * ln r = ln(f_hi/f_lo)/K, corner i at f_lo·r^(i+1/2), τ_i = 1/(2π f_c,i).
- * Returns NULL with a message on a bad cfg (record shorter than 2 samples)
- * or when out of memory.
+ * Also takes the innovations s_j, k_j (j = 1..n_nav−1) by the Riccati
+ * recursion in long double (ins/PINK.md), O(K²·n_nav) once, and checks
+ * at every step that the covariance stays positive semi-definite (the
+ * prior P_{j+1}⁻ above Q/2).
+ * Returns NULL with a message on a bad cfg (record shorter than 2 samples),
+ * if that check fails, or when out of memory.
  */
 ins_pink_filter *ins_pink_filter_new(const ins_noise_cfg *cfg, ins_err *err);
 
@@ -71,14 +84,36 @@ ins_status ins_pink_filter_section(const ins_pink_filter *pf, size_t i, double *
                                    double *var_per_b2);
 
 /*
+ * ins_pink_filter_innovation - the innovations form's constants of window
+ * sample j = 1..n_nav−1, per unit B (ins/PINK.md): *s_per_b = s_j (the
+ * standard deviation of y_j given y_0..y_{j−1} and the window start) and
+ * k_per_b[0..K) = k_j (the filtered state's response to z_j). For tests:
+ * with m_0 the state at the window start, y_j = Σ_i a_i m_{j−1,i} + B s_j z_j
+ * and m_j = A m_{j−1} + B k_j z_j. Returns INS_ERR_INPUT (outputs
+ * untouched) when j = 0 or j >= n_nav.
+ */
+ins_status ins_pink_filter_innovation(const ins_pink_filter *pf, size_t j, double *s_per_b,
+                                      double *k_per_b);
+
+/*
+ * ins_pink_filter_variates - the standard normals ins_pink_filter_add draws
+ * per record with b ≠ 0: 3K + n_nav − 1 with a pre-period, K + n_nav − 1
+ * without (K sections).
+ */
+size_t ins_pink_filter_variates(const ins_pink_filter *pf);
+
+/*
  * ins_pink_filter_add - add 1/f noise of coefficient b (one-sided PSD
  * B²/(π f), as ins_noise_add_pink) to out[0..n_nav): the bank's values at
  * record indices n_pre .. n_pre+n_nav−1 less the mean of indices 0..n_pre−1
  * (none with n_pre = 0). b = 0 adds and draws nothing.
- * Draws, section by section (i = 0..K−1): x_0 ~ N(0, σ_i²); when n_pre > 0,
- * two variates giving (x_{n_pre}, Σ_{j<n_pre} x_j) given x_0; then n_nav − 1
- * innovations. The pre-period mean is the sum of the sections' sums over
- * n_pre, subtracted after all sections are added.
+ * Random-number order (ins_pink_filter_variates normals from rng, in one
+ * sequence): first every section's start variates, section by section
+ * (i = 0..K−1): x_0 ~ N(0, σ_i²) and, when n_pre > 0, two variates giving
+ * (x_{n_pre}, Σ_{j<n_pre} x_j) given x_0; then the n_nav − 1 innovations
+ * z_1..z_{n_nav−1} of window samples 1..n_nav−1 (ins_pink_filter_innovation).
+ * Window sample 0 is Σ_i x_{n_pre,i}. The pre-period mean is the sum of the
+ * sections' sums over n_pre, subtracted from every window sample.
  */
 void ins_pink_filter_add(ins_pink_filter *pf, ins_rng *rng, double b, double *out);
 

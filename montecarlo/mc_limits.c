@@ -1,6 +1,8 @@
 /* mc_limits.c - limits checked before a run (see mc_limits.h). */
 #include "mc_limits.h"
 
+#include "ins_pink_filter.h"
+
 #include <math.h>
 #include <stdint.h>
 #include <unistd.h>
@@ -11,8 +13,11 @@
 #define SHARED_DOUBLES_PER_SAMPLE 32.0
 /* Bytes per 1/f record sample: record 8, complex bins 16·(1/2), their σ 8·(1/2). */
 #define PINK_BYTES_PER_RECORD_SAMPLE 20.0
-/* Doubles per navigation sample of the filter bank's scratch (ins_pink_filter_new: n + 2). */
-#define PINK_FILTER_DOUBLES_PER_SAMPLE 1.0
+/*
+ * Doubles per navigation sample of the filter bank beyond K (ins_pink_filter_new:
+ * the innovations table n·(K + 1) plus the normals' scratch 3K + n − 1, about n·(K + 2)).
+ */
+#define PINK_FILTER_EXTRA_DOUBLES_PER_SAMPLE 2.0
 
 /* Physical memory (bytes), or 0 when unknown. */
 static double physical_bytes(void)
@@ -22,9 +27,23 @@ static double physical_bytes(void)
 }
 
 /*
+ * Doubles of the `pink: filter` bank for a window of n samples at fs_hz and
+ * a record of record_s seconds: n·(K + 2), K the section count of
+ * ins_pink_filter_new (ins_pink_filter.h: ⌈log10(fs/2 over
+ * INS_PINK_FILTER_LOW_EDGE/T_rec)·INS_PINK_FILTER_PER_DECADE⌉).
+ */
+static double pink_filter_doubles(double n, double fs_hz, double record_s)
+{
+    const double decades = log10(0.5 * fs_hz * record_s / INS_PINK_FILTER_LOW_EDGE);
+    const double k = fmax(1.0, ceil(decades * INS_PINK_FILTER_PER_DECADE));
+    return n * (k + PINK_FILTER_EXTRA_DOUBLES_PER_SAMPLE);
+}
+
+/*
  * The estimate in double precision (no overflow); *record_samples is the FFT
  * 1/f record a worker allocates (0 without 1/f noise and for `pink: filter`,
- * whose bank holds only n + 2 doubles: mc_run.c's worker_init).
+ * whose bank holds about n·(K + 2) doubles, whatever the record length
+ * beyond K: mc_run.c's worker_init, pink_filter_doubles).
  */
 static double run_bytes(const mc_run_cfg *cfg, double *record_samples)
 {
@@ -33,7 +52,7 @@ static double run_bytes(const mc_run_cfg *cfg, double *record_samples)
     const int pink = mc_scene_has_pink(cfg->scene);
     const int filter = pink && cfg->scene->pink == MC_PINK_FILTER;
     *record_samples = pink && !filter ? ceil(cfg->scene->record_s * fs) : 0.0;
-    const double bank_bytes = filter ? PINK_FILTER_DOUBLES_PER_SAMPLE * 8.0 * (n + 2.0) : 0.0;
+    const double bank_bytes = filter ? 8.0 * pink_filter_doubles(n, fs, cfg->scene->record_s) : 0.0;
     const double worker = WORKER_DOUBLES_PER_SAMPLE * 8.0 * n +
                           PINK_BYTES_PER_RECORD_SAMPLE * *record_samples + bank_bytes;
     return (double)cfg->threads * worker + SHARED_DOUBLES_PER_SAMPLE * 8.0 * n;

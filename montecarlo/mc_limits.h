@@ -22,9 +22,10 @@
  * statistics (22 doubles per sample) and, when the scene has 1/f noise,
  * what its generator allocates: for `pink: fft` the FFT record (m doubles,
  * m/2+1 complex bins and their σ: about 20·m bytes for a record of m
- * samples), for `pink: filter` the bank's scratch (n + 2 doubles, whatever
- * the record length); once, the trajectory (19 doubles per sample),
- * the true specific force and the total statistics (13 per sample).
+ * samples), for `pink: filter` the bank's innovations table and scratch
+ * (about n·(K + 2) doubles for K sections, ins_pink_filter.h); once, the
+ * trajectory (19 doubles per sample), the true specific force and the
+ * total statistics (13 per sample).
  * Saturates at SIZE_MAX instead of overflowing.
  */
 size_t mc_limits_run_bytes(const mc_run_cfg *cfg);

@@ -391,6 +391,178 @@ static void test_mc_wide_band(void **state)
     ins_pink_filter_free(pf);
 }
 
+/* ---- the innovations form of the window (ins/PINK.md) ---- */
+
+/*
+ * Exactness of the representation, deterministic (no statistics): at the
+ * reference rate and record (K from the design) with a short window
+ * (n_nav = 60), the window given its start state x⁰ is, by the innovations
+ * form, y_j = μ_j + Σ_{l≤j} L_jl z_l (j, l = 1..n−1) with, from the
+ * precomputed (s_j, k_j) of ins_pink_filter_innovation,
+ *   L_jj = s_j,   L_jl = Σ_i a_i^{j−l} k_{l,i} (l < j),   μ_j = Σ_i a_i^j x⁰_i.
+ * Checked against the original model's exact conditional moments, computed
+ * here independently from the sections alone (ins_pink_filter_section):
+ *  - L Lᵀ = Cov(y_j, y_l | x⁰) = Σ_i s_i²(a_i^|j−l| − a_i^{j+l}) (per unit B;
+ *    AR(1) with x_j = a^j x⁰ + e_j) to 1e-10 of √(C_jj C_ll): the
+ *    recursion is long double and the table double, so any error in s_j or
+ *    k_j beyond rounding (a wrong gain, a missing symmetric term, a
+ *    shifted index) fails by orders of magnitude;
+ *  - the generator's output through ins_pink_filter_add with a copy of its
+ *    stream: the normals in the documented order (3 per section, then the
+ *    n − 1 innovations), x⁰_i = a_i^{n_pre} s_i z_{3i} + s_i √(1 − a_i^{2n_pre})
+ *    z_{3i+1} (the exact AR(1) transition over the pre-period), and
+ *    y_j − y_0 = B(μ_j − Σ x⁰_i + (L z)_j) (the pre-period mean cancels) to
+ *    1e-12 of B·√Σs_i² (rounding of 60 steps).
+ */
+static void test_innovations_exact(void **state)
+{
+    (void)state;
+    enum { N = 60 };
+    ins_noise_cfg cfg = make_cfg(FS_HZ, T_REC_S, T_PRE_S, N);
+    ins_pink_filter *pf = ins_pink_filter_new(&cfg, NULL);
+    assert_non_null(pf);
+    const size_t k = ins_pink_filter_sections(pf), n_pre = cfg.pre_samples;
+    assert_true(k >= 2 && k <= INS_PINK_FILTER_MAX_SECTIONS);
+    assert_int_equal(ins_pink_filter_variates(pf), 3 * k + N - 1);
+    double a[INS_PINK_FILTER_MAX_SECTIONS], v[INS_PINK_FILTER_MAX_SECTIONS], tot = 0.0;
+    for (size_t i = 0; i < k; i++) {
+        double tau;
+        assert_int_equal(ins_pink_filter_section(pf, i, &a[i], &tau, &v[i]), INS_OK);
+        tot += v[i];
+    }
+    static double l[N][N], kj[N][INS_PINK_FILTER_MAX_SECTIONS];
+    memset(l, 0, sizeof l);
+    for (size_t j = 1; j < N; j++) {
+        assert_int_equal(ins_pink_filter_innovation(pf, j, &l[j][j], kj[j]), INS_OK);
+    }
+    for (size_t j = 2; j < N; j++) {
+        for (size_t c = 1; c < j; c++) {
+            for (size_t i = 0; i < k; i++) {
+                l[j][c] += pow(a[i], (double)(j - c)) * kj[c][i];
+            }
+        }
+    }
+    double worst = 0.0;
+    for (size_t j = 1; j < N; j++) {
+        for (size_t c = 1; c <= j; c++) {
+            double llt = 0.0, cov = 0.0, cjj = 0.0, ccc = 0.0;
+            for (size_t q = 1; q <= c; q++) {
+                llt += l[j][q] * l[c][q];
+            }
+            for (size_t i = 0; i < k; i++) {
+                cov += v[i] * (pow(a[i], (double)(j - c)) - pow(a[i], (double)(j + c)));
+                cjj += v[i] * (1.0 - pow(a[i], 2.0 * (double)j));
+                ccc += v[i] * (1.0 - pow(a[i], 2.0 * (double)c));
+            }
+            const double tol = 1e-10 * sqrt(cjj * ccc);
+            worst = fmax(worst, fabs(llt - cov) / sqrt(cjj * ccc));
+            assert_close(llt, cov, tol);
+        }
+    }
+    print_message("  innovations: max |L L^T - Cov| / sqrt(C_jj C_ll) = %.2g over %d samples, "
+                  "%zu sections\n",
+                  worst, N, k);
+
+    ins_rng rng, copy;
+    ins_rng_init(&rng, 11, 3, ins_rng_stream_id(INS_SENSOR_GYRO, 1, INS_SOURCE_BIS));
+    copy = rng;
+    double z[3 * INS_PINK_FILTER_MAX_SECTIONS + N], y[N] = {0}, x0[INS_PINK_FILTER_MAX_SECTIONS];
+    ins_rng_gauss_fill(&copy, z, 3 * k + N - 1);
+    ins_pink_filter_add(pf, &rng, B_RADPS, y);
+    double sum_x0 = 0.0;
+    for (size_t i = 0; i < k; i++) {
+        const double an = pow(a[i], (double)n_pre), sd = sqrt(v[i]);
+        x0[i] = an * sd * z[3 * i] + sd * sqrt(1.0 - an * an) * z[3 * i + 1];
+        sum_x0 += x0[i];
+    }
+    const double *zi = z + 3 * k - 1; /* zi[j] = z_j */
+    for (size_t j = 1; j < N; j++) {
+        double e = -sum_x0;
+        for (size_t i = 0; i < k; i++) {
+            e += pow(a[i], (double)j) * x0[i];
+        }
+        for (size_t c = 1; c <= j; c++) {
+            e += l[j][c] * zi[c];
+        }
+        assert_close(y[j] - y[0], B_RADPS * e, 1e-12 * B_RADPS * sqrt(tot));
+    }
+    ins_pink_filter_free(pf);
+}
+
+/*
+ * The innovations path over the full default geometry (200 Hz, 540 s
+ * record, 180 s pre-period, 10 s = 2000-sample window), R = 4000 records,
+ * against the bank's exact statistics (PINK.md, "bank:"):
+ *  - the integrated window θ = τ0 Σ_j y_j (pre-period mean removed, as the
+ *    generator returns it): sample variance within 3 SE, SE = var·√(2/(R−1))
+ *    (3 SE = 6.7 % in variance, so a 10 % error in σ, 21 % in variance, fails);
+ *  - the last window sample y_{n−1} (the innovations' end, 2000 steps from
+ *    the start): sample variance within 3 SE, same SE, exact value the bank
+ *    formula with w = 1 there and −1/n_pre over the pre-period;
+ *  - the mean squared first difference (1/(n−1)) Σ_j (y_j − y_{j−1})², whose
+ *    expectation is exactly 2B²Σ_i s_i²(1 − a_i) (stationary sections; the
+ *    pre-period mean cancels): within 3 sample SE (spread over the records)
+ *    -- this one is carried by the fast sections, i.e. by s_j and k_j.
+ */
+static void test_mc_window_innovations(void **state)
+{
+    (void)state;
+    enum { R = 4000 };
+    ins_noise_cfg cfg = make_cfg(FS_HZ, T_REC_S, T_PRE_S, (size_t)(10.0 * FS_HZ));
+    ins_pink_filter *pf = ins_pink_filter_new(&cfg, NULL);
+    assert_non_null(pf);
+    const size_t n = cfg.nav_samples, n_pre = cfg.pre_samples, span = n_pre + n;
+    assert_int_equal(ins_pink_filter_variates(pf), 3 * ins_pink_filter_sections(pf) + n - 1);
+    double *x = malloc(n * sizeof *x), *w = malloc(cfg.record_samples * sizeof *w);
+    assert_non_null(x);
+    assert_non_null(w);
+    double th_s = 0.0, th_ss = 0.0, yl_s = 0.0, yl_ss = 0.0, d_s = 0.0, d_ss = 0.0;
+    for (int r = 0; r < R; r++) {
+        ins_rng rng;
+        ins_rng_init(&rng, 12, (uint64_t)r, ins_rng_stream_id(INS_SENSOR_ACCEL, 0, INS_SOURCE_BIS));
+        memset(x, 0, n * sizeof *x);
+        ins_pink_filter_add(pf, &rng, B_RADPS, x);
+        double th = x[0] / FS_HZ, d2 = 0.0;
+        for (size_t j = 1; j < n; j++) {
+            th += x[j] / FS_HZ;
+            d2 += (x[j] - x[j - 1]) * (x[j] - x[j - 1]);
+        }
+        d2 /= (double)(n - 1);
+        th_s += th;
+        th_ss += th * th;
+        yl_s += x[n - 1];
+        yl_ss += x[n - 1] * x[n - 1];
+        d_s += d2;
+        d_ss += d2 * d2;
+    }
+    const double se_rel = sqrt(2.0 / (R - 1));
+    angle_weights(&cfg, n, w);
+    const double th_exact = bank_exact_var(pf, B_RADPS, w, span);
+    const double th_var = (th_ss - th_s * th_s / R) / (R - 1);
+    for (size_t j = 0; j < span; j++) {
+        w[j] = j < n_pre ? -1.0 / (double)n_pre : (j == span - 1 ? 1.0 : 0.0);
+    }
+    const double yl_exact = bank_exact_var(pf, B_RADPS, w, span);
+    const double yl_var = (yl_ss - yl_s * yl_s / R) / (R - 1);
+    double d_exact = 0.0;
+    for (size_t i = 0; i < ins_pink_filter_sections(pf); i++) {
+        double a, tau, s2;
+        assert_int_equal(ins_pink_filter_section(pf, i, &a, &tau, &s2), INS_OK);
+        d_exact += 2.0 * B_RADPS * B_RADPS * s2 * (1.0 - a);
+    }
+    const double d_mean = d_s / R, d_se = sqrt((d_ss / R - d_mean * d_mean) / (R - 1));
+    print_message("  window (innovations), %d records: Var theta MC %.5g, exact %.5g (3 SE %.1f "
+                  "%%); Var y_last MC %.5g, exact %.5g; E dy^2 MC %.5g, exact %.5g (SE %.2g %%)\n",
+                  R, th_var, th_exact, 300.0 * se_rel, yl_var, yl_exact, d_mean, d_exact,
+                  100.0 * d_se / d_exact);
+    assert_close(th_var, th_exact, 3.0 * se_rel * th_exact);
+    assert_close(yl_var, yl_exact, 3.0 * se_rel * yl_exact);
+    assert_close(d_mean, d_exact, 3.0 * d_se);
+    free(x);
+    free(w);
+    ins_pink_filter_free(pf);
+}
+
 /* Bad geometry → NULL with a message; b = 0 adds and draws nothing. */
 static void test_bad_and_zero(void **state)
 {
@@ -406,6 +578,12 @@ static void test_bad_and_zero(void **state)
     double a, tau, s2;
     assert_int_equal(ins_pink_filter_section(pf, ins_pink_filter_sections(pf), &a, &tau, &s2),
                      INS_ERR_INPUT);
+    double s_j = -1.0, k_j[INS_PINK_FILTER_MAX_SECTIONS] = {0};
+    assert_int_equal(ins_pink_filter_innovation(pf, 0, &s_j, k_j), INS_ERR_INPUT);
+    assert_int_equal(ins_pink_filter_innovation(pf, cfg.nav_samples, &s_j, k_j), INS_ERR_INPUT);
+    assert_true(s_j == -1.0 && k_j[0] == 0.0);
+    assert_int_equal(ins_pink_filter_innovation(pf, cfg.nav_samples - 1, &s_j, k_j), INS_OK);
+    assert_true(s_j > 0.0);
     double x[100] = {0};
     ins_rng rng, before;
     ins_rng_init(&rng, 1, 0, 0);
@@ -576,6 +754,8 @@ int main(void)
         cmocka_unit_test(test_mc_angle_and_speed),
         cmocka_unit_test(test_mc_allan_floor_and_record),
         cmocka_unit_test(test_mc_wide_band),
+        cmocka_unit_test(test_innovations_exact),
+        cmocka_unit_test(test_mc_window_innovations),
         cmocka_unit_test(test_bad_and_zero),
         cmocka_unit_test(test_a37_sweep),
         cmocka_unit_test(test_a61_integrated_angle),
