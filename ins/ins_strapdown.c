@@ -7,6 +7,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "ins_trig.h"
 #include "ins_units.h"
 
 void ins_strapdown_cfg_init(ins_strapdown_cfg *cfg, double dt_s, double g_mps2)
@@ -19,11 +20,35 @@ void ins_strapdown_cfg_init(ins_strapdown_cfg *cfg, double dt_s, double g_mps2)
     cfg->t0_s = 0.0;
 }
 
-void ins_dcm_from_euler(const double att_rad[3], double c[3][3])
+/*
+ * sin and cos of one angle (rad). Every trigonometric evaluation of the
+ * mechanism goes through here: ins_sincos (ins_trig.h), within 2 ulp of the
+ * exact values and several times cheaper than libm's sincos; libm is used for
+ * |angle| > 1e5 rad and for non-finite angles.
+ */
+static inline void sin_cos(double a_rad, double *sin_a, double *cos_a)
 {
-    const double sf = sin(att_rad[0]), cf = cos(att_rad[0]);
-    const double st = sin(att_rad[1]), ct = cos(att_rad[1]);
-    const double sp = sin(att_rad[2]), cp = cos(att_rad[2]);
+    ins_sincos(a_rad, sin_a, cos_a);
+}
+
+/* Sines and cosines of roll φ, pitch θ and yaw ψ, each evaluated once. */
+typedef struct euler_trig {
+    double sf, cf; /* sin φ, cos φ */
+    double st, ct; /* sin θ, cos θ */
+    double sp, cp; /* sin ψ, cos ψ */
+} euler_trig;
+
+static inline void euler_trig_of(const double att_rad[3], euler_trig *t)
+{
+    sin_cos(att_rad[0], &t->sf, &t->cf);
+    sin_cos(att_rad[1], &t->st, &t->ct);
+    sin_cos(att_rad[2], &t->sp, &t->cp);
+}
+
+/* C_b^n = Rz(ψ)·Ry(θ)·Rx(φ) from precomputed sines and cosines. */
+static inline void dcm_from_trig(const euler_trig *t, double c[3][3])
+{
+    const double sf = t->sf, cf = t->cf, st = t->st, ct = t->ct, sp = t->sp, cp = t->cp;
     c[0][0] = ct * cp;
     c[0][1] = sf * st * cp - cf * sp;
     c[0][2] = cf * st * cp + sf * sp;
@@ -35,20 +60,37 @@ void ins_dcm_from_euler(const double att_rad[3], double c[3][3])
     c[2][2] = cf * ct;
 }
 
-ins_status ins_euler_rates(const double att_rad[3], const double omega_b_radps[3], double cos_min,
-                           double rates_radps[3])
+/* ZYX Euler rates from precomputed sines and cosines of φ and θ (ψ unused);
+ * tan θ = sin θ / cos θ. INS_ERR_NUMERIC when |cos θ| < cos_min. */
+static inline ins_status rates_from_trig(const euler_trig *t, const double omega_b_radps[3],
+                                         double cos_min, double rates_radps[3])
 {
-    const double sf = sin(att_rad[0]), cf = cos(att_rad[0]);
-    const double ct = cos(att_rad[1]);
+    const double sf = t->sf, cf = t->cf, ct = t->ct;
     if (!(fabs(ct) >= cos_min)) {
         return INS_ERR_NUMERIC;
     }
     const double p = omega_b_radps[0], q = omega_b_radps[1], r = omega_b_radps[2];
     const double qr = q * sf + r * cf;
-    rates_radps[0] = p + qr * tan(att_rad[1]);
+    rates_radps[0] = p + qr * (t->st / ct);
     rates_radps[1] = q * cf - r * sf;
     rates_radps[2] = qr / ct;
     return INS_OK;
+}
+
+void ins_dcm_from_euler(const double att_rad[3], double c[3][3])
+{
+    euler_trig t;
+    euler_trig_of(att_rad, &t);
+    dcm_from_trig(&t, c);
+}
+
+ins_status ins_euler_rates(const double att_rad[3], const double omega_b_radps[3], double cos_min,
+                           double rates_radps[3])
+{
+    euler_trig t = {0};
+    sin_cos(att_rad[0], &t.sf, &t.cf);
+    sin_cos(att_rad[1], &t.st, &t.ct);
+    return rates_from_trig(&t, omega_b_radps, cos_min, rates_radps);
 }
 
 /* Time derivative of the 9-element state [p, v, att] for inputs (ω, f). */
@@ -57,15 +99,16 @@ typedef struct deriv9 {
 } deriv9;
 
 static ins_status state_derivative(const ins_strapdown_cfg *cfg, const double x[9],
-                                   const double omega[3], const double fsp[3], deriv9 *dx)
+                                   const euler_trig *t, const double omega[3], const double fsp[3],
+                                   deriv9 *dx)
 {
     double c[3][3];
-    ins_dcm_from_euler(x + 6, c);
+    dcm_from_trig(t, c);
     for (int i = 0; i < 3; ++i) {
         dx->d[i] = x[3 + i];
         dx->d[3 + i] = c[i][0] * fsp[0] + c[i][1] * fsp[1] + c[i][2] * fsp[2] + cfg->g_n_mps2[i];
     }
-    return ins_euler_rates(x + 6, omega, cfg->cos_pitch_min, dx->d + 6);
+    return rates_from_trig(t, omega, cfg->cos_pitch_min, dx->d + 6);
 }
 
 static void state_pack(const ins_nav_state *s, double x[9])
@@ -90,54 +133,73 @@ static void axpy9(const double x[9], double h, const deriv9 *dx, double out[9])
     }
 }
 
-/*
- * One RK4 step over [t_k, t_k+dt] with inputs (w0,f0) at t_k and (w1,f1) at
- * t_k+dt, linearly interpolated (midpoint stages use the mean).
- */
+/* Outcome of one RK4 step. */
 typedef enum step_result { STEP_OK = 0, STEP_SINGULAR, STEP_NONFINITE } step_result;
 
 /*
- * Derivative at the stage state xs. Singular when |cos θ| there is below the
- * bound, or when θ is on the other side of ±90° than at the step's start
- * (cos0 = cos θ_k): a stage can step over the narrow band |cos θ| < cos_min
- * when the pitch moves more than the band's width per stage, and the Euler
- * rates would then be integrated straight through the singularity. A
- * non-finite stage pitch is a non-finite state, not a singularity.
+ * Derivative at the stage state xs, t = the sines and cosines of its angles.
+ * Singular when |cos θ| there is below the bound, or when θ is on the other
+ * side of ±90° than at the step's start (cos0 = cos θ_k): a stage can step
+ * over the narrow band |cos θ| < cos_min when the pitch moves more than the
+ * band's width per stage, and the Euler rates would then be integrated
+ * straight through the singularity. A non-finite stage pitch is a non-finite
+ * state, not a singularity.
  */
-static step_result stage_derivative(const ins_strapdown_cfg *cfg, const double xs[9], double cos0,
-                                    const double w[3], const double f[3], deriv9 *dx)
+static step_result stage_derivative(const ins_strapdown_cfg *cfg, const double xs[9],
+                                    const euler_trig *t, double cos0, const double w[3],
+                                    const double f[3], deriv9 *dx)
 {
     if (!isfinite(xs[7])) {
         return STEP_NONFINITE;
     }
-    if (!(cos(xs[7]) * cos0 > 0.0)) {
+    if (!(t->ct * cos0 > 0.0)) {
         return STEP_SINGULAR;
     }
-    return state_derivative(cfg, xs, w, f, dx) == INS_OK ? STEP_OK : STEP_SINGULAR;
+    return state_derivative(cfg, xs, t, w, f, dx) == INS_OK ? STEP_OK : STEP_SINGULAR;
 }
 
-static step_result rk4_step(const ins_strapdown_cfg *cfg, double x[9], const double w0[3],
-                            const double f0[3], const double w1[3], const double f1[3])
+/* stage_derivative at xs = x + h·k: the angles' sines and cosines evaluated
+ * once (not at all for a non-finite pitch, which stage_derivative refuses). */
+static step_result stage_at(const ins_strapdown_cfg *cfg, const double x[9], double h,
+                            const deriv9 *k, double cos0, const double w[3], const double f[3],
+                            deriv9 *dx)
 {
-    const double h = cfg->dt_s, cos0 = cos(x[7]);
+    double xs[9];
+    euler_trig t = {0};
+    axpy9(x, h, k, xs);
+    if (isfinite(xs[7])) {
+        euler_trig_of(xs + 6, &t);
+    }
+    return stage_derivative(cfg, xs, &t, cos0, w, f, dx);
+}
+
+/*
+ * One RK4 step over [t_k, t_k+dt] with inputs (w0,f0) at t_k and (w1,f1) at
+ * t_k+dt, linearly interpolated (midpoint stages use the mean). tx = the
+ * sines and cosines of x's angles on entry (stage 1 and cos0 = cos θ_k use
+ * them, so each step evaluates them only for stages 2-4 and its end state). On STEP_OK x and tx
+ * hold the state at k+1 and its sines and cosines; on STEP_SINGULAR both stay at sample k.
+ */
+static step_result rk4_step(const ins_strapdown_cfg *cfg, double x[9], euler_trig *tx,
+                            const double w0[3], const double f0[3], const double w1[3],
+                            const double f1[3])
+{
+    const double h = cfg->dt_s, cos0 = tx->ct;
     double wm[3], fm[3], xs[9];
     for (int i = 0; i < 3; ++i) {
         wm[i] = 0.5 * (w0[i] + w1[i]);
         fm[i] = 0.5 * (f0[i] + f1[i]);
     }
     deriv9 k1, k2, k3, k4;
-    step_result st = stage_derivative(cfg, x, cos0, w0, f0, &k1);
+    step_result st = stage_derivative(cfg, x, tx, cos0, w0, f0, &k1);
     if (st == STEP_OK) {
-        axpy9(x, 0.5 * h, &k1, xs);
-        st = stage_derivative(cfg, xs, cos0, wm, fm, &k2);
+        st = stage_at(cfg, x, 0.5 * h, &k1, cos0, wm, fm, &k2);
     }
     if (st == STEP_OK) {
-        axpy9(x, 0.5 * h, &k2, xs);
-        st = stage_derivative(cfg, xs, cos0, wm, fm, &k3);
+        st = stage_at(cfg, x, 0.5 * h, &k2, cos0, wm, fm, &k3);
     }
     if (st == STEP_OK) {
-        axpy9(x, h, &k3, xs);
-        st = stage_derivative(cfg, xs, cos0, w1, f1, &k4);
+        st = stage_at(cfg, x, h, &k3, cos0, w1, f1, &k4);
     }
     if (st != STEP_OK) {
         return st;
@@ -147,8 +209,13 @@ static step_result rk4_step(const ins_strapdown_cfg *cfg, double x[9], const dou
         xs[i] = x[i] + h / 6.0 * (k1.d[i] + 2.0 * k2.d[i] + 2.0 * k3.d[i] + k4.d[i]);
         finite &= isfinite(xs[i]) != 0;
     }
-    if (finite && !(cos(xs[7]) * cos0 > 0.0)) {
-        return STEP_SINGULAR; /* the step itself crossed ±90°; x stays at sample k */
+    if (finite) {
+        euler_trig t1;
+        euler_trig_of(xs + 6, &t1); /* stage 1 of the next step uses them */
+        if (!(t1.ct * cos0 > 0.0)) {
+            return STEP_SINGULAR; /* the step itself crossed ±90°; x stays at sample k */
+        }
+        *tx = t1;
     }
     memcpy(x, xs, sizeof xs);
     return finite ? STEP_OK : STEP_NONFINITE;
@@ -180,7 +247,9 @@ ins_status ins_strapdown_euler_run(const ins_strapdown_cfg *cfg, const ins_nav_s
         ins_err_set(err, "strapdown needs at least one sample");
         return INS_ERR_INPUT;
     }
-    if (!(fabs(cos(x[7])) >= cfg->cos_pitch_min)) {
+    euler_trig tx;
+    euler_trig_of(x + 6, &tx);
+    if (!(fabs(tx.ct) >= cfg->cos_pitch_min)) {
         report_failure(cfg, 0, x, STEP_SINGULAR, err);
         return INS_ERR_NUMERIC;
     }
@@ -192,7 +261,7 @@ ins_status ins_strapdown_euler_run(const ins_strapdown_cfg *cfg, const ins_nav_s
     }
     for (size_t k = 0; k + 1 < n; ++k) {
         const double *w0 = gyro_radps + 3 * k, *f0 = fsp_mps2 + 3 * k;
-        step_result st = rk4_step(cfg, x, w0, f0, w0 + 3, f0 + 3);
+        step_result st = rk4_step(cfg, x, &tx, w0, f0, w0 + 3, f0 + 3);
         if (st != STEP_OK) {
             /* x is the state at sample k (a failing stage leaves it), or
              * the non-finite state at k+1 */

@@ -164,6 +164,28 @@ static void json_text(mc_outfile *o, const char *s)
     }
 }
 
+/* Where the sample iterations' paths go: line it of lines, names[it]. */
+typedef struct sample_ctx {
+    const traj *tr;
+    double *lines;
+    char (*names)[64];
+} sample_ctx;
+
+/* Iteration it's estimated path (truth + error, NED) and name into its line. */
+static void keep_sample_path(void *vctx, long it, const double *e)
+{
+    const sample_ctx *c = vctx;
+    const size_t n = c->tr->n;
+    const double *t = c->tr->p_n_m;
+    double *p = c->lines + 3 * n * (size_t)it;
+    for (size_t k = 0; k < n; k++) {
+        p[3 * k] = t[3 * k] + e[MC_N_CHAN * k + MC_CHAN_NORTH];
+        p[3 * k + 1] = t[3 * k + 1] + e[MC_N_CHAN * k + MC_CHAN_EAST];
+        p[3 * k + 2] = t[3 * k + 2] + e[MC_N_CHAN * k + MC_CHAN_DOWN];
+    }
+    snprintf(c->names[it], 64, "iteration %ld", it);
+}
+
 /* Truth, sample iterations and ±1σ/±5σ tracks as lines of NED points:
  * buf[line][3n]; names into names[line]. Returns the number of lines. */
 static ins_status geojson_paths(const mc_run_cfg *cfg, const mc_result *res, double *buf,
@@ -176,26 +198,12 @@ static ins_status geojson_paths(const mc_run_cfg *cfg, const mc_result *res, dou
     snprintf(names[line++], 64, "truth");
     const long n_iter =
         cfg->iterations < MC_GEO_SAMPLE_ITERATIONS ? cfg->iterations : MC_GEO_SAMPLE_ITERATIONS;
-    double *e = malloc(MC_N_CHAN * n * sizeof(double));
-    if (e == NULL) {
-        ins_err_set(err, "out of memory for the GeoJSON export");
-        return INS_ERR_NOMEM;
+    sample_ctx sc = {tr, buf + 3 * n * line, names + line};
+    ins_status st = mc_iterations_errors(cfg, 0, n_iter, keep_sample_path, &sc, err);
+    if (st != INS_OK) {
+        return st;
     }
-    for (long it = 0; it < n_iter; it++) {
-        ins_status st = mc_iteration_errors(cfg, it, e, err);
-        if (st != INS_OK) {
-            free(e);
-            return st;
-        }
-        double *p = &buf[3 * n * line];
-        for (size_t k = 0; k < n; k++) {
-            p[3 * k] = tr->p_n_m[3 * k] + e[MC_N_CHAN * k + MC_CHAN_NORTH];
-            p[3 * k + 1] = tr->p_n_m[3 * k + 1] + e[MC_N_CHAN * k + MC_CHAN_EAST];
-            p[3 * k + 2] = tr->p_n_m[3 * k + 2] + e[MC_N_CHAN * k + MC_CHAN_DOWN];
-        }
-        snprintf(names[line++], 64, "iteration %ld", it);
-    }
-    free(e);
+    line += (size_t)n_iter;
     for (int s = 0; s < 2; s++) {
         for (int side = -1; side <= 1; side += 2) { /* −1: left, +1: right */
             double *p = &buf[3 * n * line];

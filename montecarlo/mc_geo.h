@@ -52,10 +52,10 @@ ins_status mc_geo_prepare(const mc_scene *scene, traj *tr, ins_err *err);
  * mc_geo_export - write MC_GEO_TRACK1_CSV, MC_GEO_TRACK5_CSV and
  * MC_GEO_GEOJSON into dir (which exists) for the finished run res of cfg.
  * Cross-track σ per sample from res->acc (channel MC_CHAN_CROSS); the sample
- * iterations are recomputed with mc_iteration_errors (the same numbers as
+ * iterations are recomputed with mc_iterations_errors (the same numbers as
  * in the run). All three are written under temporary names and renamed when
  * all are complete. Returns INS_OK, INS_ERR_IO, INS_ERR_NOMEM, or the
- * error of mc_iteration_errors; on failure none of the three is left.
+ * error of mc_iterations_errors; on failure none of the three is left.
  */
 ins_status mc_geo_export(const char *dir, const mc_run_cfg *cfg, const mc_result *res,
                          ins_err *err);

@@ -113,6 +113,7 @@ typedef struct mc_shared {
     const mc_run_cfg *cfg;
     size_t n;                /* samples */
     double *fsp_true;        /* [3n] true specific force used by the mechanism */
+    double *yaw_cs_true;     /* [2n] cos ψ, sin ψ of the true yaw per sample (record_error) */
     ins_nav_state x0;        /* true initial state */
     ins_noise_cfg noise_cfg; /* record geometry */
     ins_strapdown_cfg sd_cfg;
@@ -227,7 +228,9 @@ ins_status mc_run_check(const mc_run_cfg *cfg, ins_err *err)
 static void shared_free(mc_shared *sh)
 {
     free(sh->fsp_true);
+    free(sh->yaw_cs_true);
     sh->fsp_true = NULL;
+    sh->yaw_cs_true = NULL;
 }
 
 static ins_status shared_init(mc_shared *sh, const mc_run_cfg *cfg, ins_err *err)
@@ -247,7 +250,8 @@ static ins_status shared_init(mc_shared *sh, const mc_run_cfg *cfg, ins_err *err
     sh->sd_cfg.t0_s = tr->t_s[0];
     sh->mech = mc_mechanism_of(cfg->scene);
     sh->fsp_true = malloc(3 * tr->n * sizeof(double));
-    if (sh->fsp_true == NULL) {
+    sh->yaw_cs_true = malloc(2 * tr->n * sizeof(double));
+    if (sh->fsp_true == NULL || sh->yaw_cs_true == NULL) {
         ins_err_set(err, "out of memory for %zu trajectory samples", tr->n);
         return INS_ERR_NOMEM;
     }
@@ -256,6 +260,9 @@ static ins_status shared_init(mc_shared *sh, const mc_run_cfg *cfg, ins_err *err
             const double grav = cfg->scene->gravity_on ? tr->grav_mps2[3 * k + i] : 0.0;
             sh->fsp_true[3 * k + i] = tr->acc_mps2[3 * k + i] - grav;
         }
+        const double yaw_rad = tr->att_rad[3 * k + 2];
+        sh->yaw_cs_true[2 * k] = cos(yaw_rad);
+        sh->yaw_cs_true[2 * k + 1] = sin(yaw_rad);
     }
     memcpy(sh->x0.p_n_m, tr->p_n_m, sizeof sh->x0.p_n_m);
     memcpy(sh->x0.v_n_mps, tr->v_n_mps, sizeof sh->x0.v_n_mps);
@@ -308,6 +315,7 @@ static ins_status worker_init(mc_worker *w, const mc_shared *sh, ins_err *err)
 /* Context of the per-step error callback. */
 typedef struct step_ctx {
     const traj *tr;
+    const double *yaw_cs; /* [2n] cos ψ, sin ψ of the true yaw (mc_shared) */
     double *err;
 } step_ctx;
 
@@ -316,8 +324,7 @@ static void record_error(void *vctx, size_t k, const ins_nav_state *x)
     const step_ctx *c = vctx;
     const double *p = c->tr->p_n_m + 3 * k;
     const double dn = x->p_n_m[0] - p[0], de = x->p_n_m[1] - p[1], dd = x->p_n_m[2] - p[2];
-    const double yaw = c->tr->att_rad[3 * k + 2];
-    const double cy = cos(yaw), sy = sin(yaw);
+    const double cy = c->yaw_cs[2 * k], sy = c->yaw_cs[2 * k + 1];
     double *e = c->err + MC_N_CHAN * k;
     e[MC_CHAN_NORTH] = dn;
     e[MC_CHAN_EAST] = de;
@@ -377,7 +384,7 @@ static ins_status run_iteration(const mc_shared *sh, mc_worker *w, long k, ins_e
     if (st0 != INS_OK) {
         return st0;
     }
-    step_ctx ctx = {sh->cfg->tr, w->err};
+    step_ctx ctx = {sh->cfg->tr, sh->yaw_cs_true, w->err};
     ins_err e;
     ins_mech_info info;
     ins_status st = sh->mech->run(&sh->sd_cfg, &sh->x0, n, w->gyro, w->fsp, record_error, &ctx,
@@ -761,7 +768,8 @@ void mc_result_free(mc_result *res)
     res->acc = NULL;
 }
 
-ins_status mc_iteration_errors(const mc_run_cfg *cfg, long k, double *err_out, ins_err *err)
+ins_status mc_iterations_errors(const mc_run_cfg *cfg, long k0, long count, mc_errors_fn on_errors,
+                                void *ctx, ins_err *err)
 {
     mc_shared sh;
     mc_worker w;
@@ -769,15 +777,36 @@ ins_status mc_iteration_errors(const mc_run_cfg *cfg, long k, double *err_out, i
     if (st == INS_OK) {
         st = worker_init(&w, &sh, err);
         if (st == INS_OK) {
-            st = run_iteration(&sh, &w, k, err);
-            if (st == INS_OK) {
-                memcpy(err_out, w.err, MC_N_CHAN * sh.n * sizeof(double));
+            for (long k = k0; k < k0 + count && st == INS_OK; ++k) {
+                st = run_iteration(&sh, &w, k, err);
+                if (st == INS_OK) {
+                    on_errors(ctx, k, w.err);
+                }
             }
             worker_free(&w);
         }
     }
     shared_free(&sh);
     return st;
+}
+
+/* Context of mc_iteration_errors: where the one iteration's errors go. */
+typedef struct copy_errors_ctx {
+    double *err_out;
+    size_t n_values;
+} copy_errors_ctx;
+
+static void copy_errors(void *vctx, long k, const double *err_m)
+{
+    const copy_errors_ctx *c = vctx;
+    (void)k;
+    memcpy(c->err_out, err_m, c->n_values * sizeof(double));
+}
+
+ins_status mc_iteration_errors(const mc_run_cfg *cfg, long k, double *err_out, ins_err *err)
+{
+    copy_errors_ctx c = {err_out, MC_N_CHAN * cfg->tr->n};
+    return mc_iterations_errors(cfg, k, 1, copy_errors, &c, err);
 }
 
 ins_status mc_iteration_imu(const mc_run_cfg *cfg, long k, double *gyro_out, double *fsp_out,

@@ -133,6 +133,19 @@ void mc_result_free(mc_result *res);
 ins_status mc_iteration_errors(const mc_run_cfg *cfg, long k, double *err_out, ins_err *err);
 
 /*
+ * mc_iterations_errors - iterations k0 .. k0+count−1 alone, one after the
+ * other on one worker that is set up once (the trajectory's derived arrays,
+ * the noise generators): after each, on_errors(ctx, k, err_m) with err_m as
+ * mc_iteration_errors writes it (valid during the call only). The same
+ * numbers as mc_iteration_errors(cfg, k) for each k, at the cost of the
+ * iterations alone. Returns as mc_iteration_errors, stopping at the first
+ * failing iteration (on_errors was called for the ones before it).
+ */
+typedef void (*mc_errors_fn)(void *ctx, long k, const double *err_m);
+ins_status mc_iterations_errors(const mc_run_cfg *cfg, long k0, long count, mc_errors_fn on_errors,
+                                void *ctx, ins_err *err);
+
+/*
  * mc_iteration_imu - the noisy IMU samples iteration k's strapdown consumes:
  * gyro_out[3·i + axis] = ω_b (rad/s) and fsp_out[3·i + axis] = f_b (m/s²,
  * the specific force, gravity included when the scene has it on) for the

@@ -36,6 +36,18 @@ static void keep_iteration(mc_samples *s, const traj *tr, long k, const double *
     }
 }
 
+/* Context of keep_errors: the samples being filled and the trajectory. */
+typedef struct keep_ctx {
+    mc_samples *s;
+    const traj *tr;
+} keep_ctx;
+
+static void keep_errors(void *vctx, long k, const double *err_m)
+{
+    const keep_ctx *c = vctx;
+    keep_iteration(c->s, c->tr, k, err_m);
+}
+
 ins_status mc_samples_compute(const mc_run_cfg *cfg, mc_samples *out, ins_err *err)
 {
     mc_samples s = {0};
@@ -43,21 +55,12 @@ ins_status mc_samples_compute(const mc_run_cfg *cfg, mc_samples *out, ins_err *e
     s.n_iter = cfg->iterations < MC_SAMPLES_ITERATIONS ? cfg->iterations : MC_SAMPLES_ITERATIONS;
     plan_rows(tr->n, &s);
     s.est_m = malloc((size_t)s.n_iter * s.n_rows * 3 * sizeof(double));
-    double *err_m = malloc(MC_N_CHAN * tr->n * sizeof(double));
-    if (s.est_m == NULL || err_m == NULL) {
-        free(s.est_m);
-        free(err_m);
+    if (s.est_m == NULL) {
         ins_err_set(err, "out of memory for %ld sample paths of %zu samples", s.n_iter, tr->n);
         return INS_ERR_NOMEM;
     }
-    ins_status st = INS_OK;
-    for (long k = 0; k < s.n_iter && st == INS_OK; ++k) {
-        st = mc_iteration_errors(cfg, k, err_m, err);
-        if (st == INS_OK) {
-            keep_iteration(&s, tr, k, err_m);
-        }
-    }
-    free(err_m);
+    keep_ctx c = {&s, tr};
+    ins_status st = mc_iterations_errors(cfg, 0, s.n_iter, keep_errors, &c, err);
     if (st != INS_OK) {
         free(s.est_m);
         return st;

@@ -3,10 +3,10 @@
  * first iterations of a run beside the truth (samples.csv, the scene output
  * `samples`), for the bird's-eye view (seed Figure 2.13).
  *
- * Iteration k's path is recomputed alone with mc_iteration_errors, which
+ * Iteration k's path is recomputed alone with mc_iterations_errors, which
  * draws exactly the numbers iteration k draws inside mc_run: the file is the
  * same bytes for any thread count. The cost is MC_SAMPLES_ITERATIONS extra
- * iterations on one thread.
+ * iterations on one thread (one worker set up once for all of them).
  *
  * samples.csv has one row per written sample: every `stride`-th trajectory
  * sample, plus the last, so that there are at most MC_SAMPLES_MAX_ROWS rows:

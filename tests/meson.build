@@ -5,6 +5,7 @@ test_env.set('STRAPSIM_SOURCE_ROOT', meson.project_source_root())
 
 unit_tests = {
   'rng' : [ins_dep],
+  'trig' : [ins_dep],
   'noise' : [ins_dep],
   'strapdown' : [ins_dep],
   'quat' : [ins_dep],
@@ -88,10 +89,7 @@ subdir('fuzz')
 
 # Benchmarks print figures; they do not pass or fail:
 #   meson test -C build --benchmark -v
-bench_mc = executable('bench_mc', 'bench_mc.c', dependencies : [mc_dep])
-benchmark('mc_in_lane_stop', bench_mc, args : [meson.project_source_root()], timeout : 1200)
+# bench_scale: all of issue 7's figures (about 275 s of CPU); a quick run:
+# build/tests/bench_scale SOURCE_ROOT 0.1
 bench_scale = executable('bench_scale', 'bench_scale.c', dependencies : [mc_dep])
-benchmark('scale', bench_scale, args : [meson.project_source_root()], timeout : 1200)
-bench_budget = executable('bench_budget', 'bench_budget.c', dependencies : [mc_dep])
-benchmark('budget_in_lane_stop', bench_budget, args : [meson.project_source_root()],
-  timeout : 3600)
+benchmark('scale', bench_scale, args : [meson.project_source_root()], timeout : 7200)

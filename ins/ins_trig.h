@@ -1,0 +1,127 @@
+/*
+ * ins_trig.h - sine and cosine for the mechanisms' hot loops, without a
+ * libm call.
+ *
+ * glibc's sincos costs about 24 ns here (it handles every argument to the
+ * last bit and sets errno); a strap-down step needs the sine and cosine of
+ * three Euler angles at each of four RK4 stages. ins_sincos evaluates both
+ * in a few nanoseconds, branch-free for |x| <= INS_TRIG_FAST_MAX, within
+ * 2 ulp of the exact values (tests/test_trig.c measures it against libm), and
+ * falls back to libm beyond (and for NaN and infinities).
+ *
+ * Method (Cody & Waite 1980; the three-part π/2 of fdlibm's __ieee754_rem_pio2):
+ *   n = round(x·2/π),  r = ((x − n·P1) − n·P2) − n·P3,   |r| <= π/4 (+ tiny)
+ * with P1, P2 the leading 33-bit pieces of π/2 (n·P1, n·P2 are exact for
+ * |n| < 2^20, and x − n·P1 is exact by Sterbenz's lemma) and P3 the 53-bit
+ * rest (computed from 80 digits of π in exact rational arithmetic); then
+ * Taylor polynomials of sin r to r^17 and cos r to r^18 (the first omitted
+ * terms, (π/4)^19/19! and (π/4)^20/20!, are below 1e-19) and the quadrant
+ * n mod 4. Plain IEEE additions and multiplications only: the result is the
+ * same on every machine and under every vectorisation (the project builds
+ * with -std=c17, so no FMA is contracted in).
+ */
+#ifndef INS_TRIG_H
+#define INS_TRIG_H
+
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+
+/* Largest |x| taken by the polynomial path (|n| <= 2^17, far inside 2^20). */
+#define INS_TRIG_FAST_MAX 1.0e5
+
+/* 2/π and π/2 = P1 + P2 + P3 (see the file comment). */
+#define INS_TRIG_2_OVER_PI 0x1.45f306dc9c883p-1
+#define INS_TRIG_PIO2_P1 0x1.921fb54400000p+0
+#define INS_TRIG_PIO2_P2 0x1.0b4611a600000p-34
+#define INS_TRIG_PIO2_P3 0x1.3198a2e037073p-69
+/* 1.5·2^52: adding and subtracting it rounds a double of magnitude < 2^51 to an integer. */
+#define INS_TRIG_SHIFTER 0x1.8p52
+
+/* ins_sin_kernel - sin r for |r| <= π/4: r + r·z·P(z), z = r², Taylor to r^17. */
+static inline double ins_sin_kernel(double r)
+{
+    const double z = r * r;
+    double p = -1.0 / 355687428096000.0; /* −1/17! */
+    p = p * z + 1.0 / 1307674368000.0;   /* 1/15! */
+    p = p * z - 1.0 / 6227020800.0;      /* −1/13! */
+    p = p * z + 1.0 / 39916800.0;        /* 1/11! */
+    p = p * z - 1.0 / 362880.0;          /* −1/9! */
+    p = p * z + 1.0 / 5040.0;            /* 1/7! */
+    p = p * z - 1.0 / 120.0;             /* −1/5! */
+    p = p * z + 1.0 / 6.0;               /* 1/3!: sin r = r − r·z·p */
+    return r - r * z * p;
+}
+
+/* ins_cos_kernel - cos r for |r| <= π/4: 1 − z/2 + z²·Q(z), z = r², Taylor to r^18. */
+static inline double ins_cos_kernel(double r)
+{
+    const double z = r * r;
+    double q = 1.0 / 6402373705728000.0; /* 1/18! */
+    q = q * z - 1.0 / 20922789888000.0;  /* −1/16! */
+    q = q * z + 1.0 / 87178291200.0;     /* 1/14! */
+    q = q * z - 1.0 / 479001600.0;       /* −1/12! */
+    q = q * z + 1.0 / 3628800.0;         /* 1/10! */
+    q = q * z - 1.0 / 40320.0;           /* −1/8! */
+    q = q * z + 1.0 / 720.0;             /* 1/6! */
+    q = q * z - 1.0 / 24.0;              /* −1/4!: cos r = 1 − z/2 − z²·q */
+    /* 1 − z/2 rounded once, its rounding error added back (fdlibm's __kernel_cos) */
+    const double hz = 0.5 * z, w = 1.0 - hz;
+    return w + (((1.0 - w) - hz) - z * z * q);
+}
+
+/*
+ * ins_sincos_poly - the polynomial path of ins_sincos alone: *s = sin x,
+ * *c = cos x. Only for |x| <= INS_TRIG_FAST_MAX, which the caller checks
+ * (beyond, the conversion of n to int32_t may overflow). Branch-free, so a
+ * loop over an array of arguments vectorises (ins_sincos_array).
+ */
+static inline void ins_sincos_poly(double x, double *s, double *c)
+{
+    /* round to nearest by the 1.5·2^52 shifter (|x·2/π| < 2^51; no libm call) */
+    const double n = (x * INS_TRIG_2_OVER_PI + INS_TRIG_SHIFTER) - INS_TRIG_SHIFTER;
+    const double r = ((x - n * INS_TRIG_PIO2_P1) - n * INS_TRIG_PIO2_P2) - n * INS_TRIG_PIO2_P3;
+    const double sr = ins_sin_kernel(r), cr = ins_cos_kernel(r);
+    /* n mod 4, also for n < 0 (|n| <= 2^17 fits int32_t, whose conversion vectorises) */
+    const int32_t quadrant = (int32_t)n & 3;
+    const double s_abs = (quadrant & 1) ? cr : sr, c_abs = (quadrant & 1) ? sr : cr;
+    *s = (quadrant & 2) ? -s_abs : s_abs;
+    *c = ((quadrant + 1) & 2) ? -c_abs : c_abs;
+}
+
+/*
+ * ins_sincos - *s = sin x, *c = cos x (see the file comment for method and
+ * accuracy). Any x: the polynomial path for |x| <= INS_TRIG_FAST_MAX, libm
+ * otherwise (NaN and ±inf give NaN, as libm's).
+ */
+static inline void ins_sincos(double x, double *s, double *c)
+{
+    if (!(fabs(x) <= INS_TRIG_FAST_MAX)) {
+        *s = sin(x);
+        *c = cos(x);
+        return;
+    }
+    ins_sincos_poly(x, s, c);
+}
+
+/*
+ * ins_sincos_array - s[i], c[i] = ins_sincos(x[i]) for i < count, bit for
+ * bit: the polynomial path for every element in one branch-free loop (an
+ * out-of-range argument replaced by 0 there), then libm for the elements
+ * beyond INS_TRIG_FAST_MAX or non-finite. x must not overlap s or c.
+ */
+static inline void ins_sincos_array(const double *x, double *s, double *c, size_t count)
+{
+    for (size_t i = 0; i < count; ++i) {
+        const double xi = fabs(x[i]) <= INS_TRIG_FAST_MAX ? x[i] : 0.0;
+        ins_sincos_poly(xi, &s[i], &c[i]);
+    }
+    for (size_t i = 0; i < count; ++i) {
+        if (!(fabs(x[i]) <= INS_TRIG_FAST_MAX)) {
+            s[i] = sin(x[i]);
+            c[i] = cos(x[i]);
+        }
+    }
+}
+
+#endif
