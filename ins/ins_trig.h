@@ -26,6 +26,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 /* Largest |x| taken by the polynomial path (|n| <= 2^17, far inside 2^20). */
 #define INS_TRIG_FAST_MAX 1.0e5
@@ -73,20 +74,33 @@ static inline double ins_cos_kernel(double r)
 /*
  * ins_sincos_poly - the polynomial path of ins_sincos alone: *s = sin x,
  * *c = cos x. Only for |x| <= INS_TRIG_FAST_MAX, which the caller checks
- * (beyond, the conversion of n to int32_t may overflow). Branch-free, so a
- * loop over an array of arguments vectorises (ins_sincos_array).
+ * (beyond, the values are meaningless). Branch-free, so a loop over an array
+ * of arguments vectorises (ins_sincos_array).
  */
 static inline void ins_sincos_poly(double x, double *s, double *c)
 {
-    /* round to nearest by the 1.5·2^52 shifter (|x·2/π| < 2^51; no libm call) */
-    const double n = (x * INS_TRIG_2_OVER_PI + INS_TRIG_SHIFTER) - INS_TRIG_SHIFTER;
+    /* round to nearest by the 1.5·2^52 shifter (|x·2/π| < 2^51; no libm call):
+     * t = 1.5·2^52 + n exactly, so the low bits of t's significand, 2^51 + n,
+     * give n mod 4 (also for n < 0) */
+    const double t = x * INS_TRIG_2_OVER_PI + INS_TRIG_SHIFTER;
+    const double n = t - INS_TRIG_SHIFTER;
     const double r = ((x - n * INS_TRIG_PIO2_P1) - n * INS_TRIG_PIO2_P2) - n * INS_TRIG_PIO2_P3;
     const double sr = ins_sin_kernel(r), cr = ins_cos_kernel(r);
-    /* n mod 4, also for n < 0 (|n| <= 2^17 fits int32_t, whose conversion vectorises) */
-    const int32_t quadrant = (int32_t)n & 3;
-    const double s_abs = (quadrant & 1) ? cr : sr, c_abs = (quadrant & 1) ? sr : cr;
-    *s = (quadrant & 2) ? -s_abs : s_abs;
-    *c = ((quadrant + 1) & 2) ? -c_abs : c_abs;
+    uint64_t t_bits, sr_bits, cr_bits;
+    memcpy(&t_bits, &t, sizeof t_bits);
+    memcpy(&sr_bits, &sr, sizeof sr_bits);
+    memcpy(&cr_bits, &cr, sizeof cr_bits);
+    /* quadrant n mod 4: odd swaps sine and cosine; the sign flips (negation,
+     * done on the sign bit) of sin for 2, 3 and of cos for 1, 2. Integer
+     * masks of the doubles' width, so a loop of this vectorises on SSE2 too. */
+    const uint64_t quadrant = t_bits & 3u;
+    const uint64_t swap = (uint64_t)0 - (quadrant & 1u);
+    const uint64_t s_abs = (cr_bits & swap) | (sr_bits & ~swap);
+    const uint64_t c_abs = (sr_bits & swap) | (cr_bits & ~swap);
+    const uint64_t s_bits = s_abs ^ ((quadrant & 2u) << 62);
+    const uint64_t c_bits = c_abs ^ (((quadrant + 1u) & 2u) << 62);
+    memcpy(s, &s_bits, sizeof s_bits);
+    memcpy(c, &c_bits, sizeof c_bits);
 }
 
 /*
@@ -113,7 +127,13 @@ static inline void ins_sincos(double x, double *s, double *c)
 static inline void ins_sincos_array(const double *x, double *s, double *c, size_t count)
 {
     for (size_t i = 0; i < count; ++i) {
-        const double xi = fabs(x[i]) <= INS_TRIG_FAST_MAX ? x[i] : 0.0;
+        /* x[i], or +0 beyond the polynomial path (a mask, not a branch) */
+        const uint64_t keep = (uint64_t)0 - (uint64_t)(fabs(x[i]) <= INS_TRIG_FAST_MAX);
+        uint64_t x_bits;
+        memcpy(&x_bits, &x[i], sizeof x_bits);
+        x_bits &= keep;
+        double xi;
+        memcpy(&xi, &x_bits, sizeof xi);
         ins_sincos_poly(xi, &s[i], &c[i]);
     }
     for (size_t i = 0; i < count; ++i) {

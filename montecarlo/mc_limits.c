@@ -7,8 +7,12 @@
 #include <stdint.h>
 #include <unistd.h>
 
-/* Doubles per sample: per worker (gyro 3, fsp 3, tmp 1, err 5, block mean+m2 10). */
-#define WORKER_DOUBLES_PER_SAMPLE 22.0
+/*
+ * Doubles per sample: per worker (gyro 3, fsp 3, tmp 1, err 5, block mean+m2
+ * 10, and for the batched Euler mechanism INS_SD_LANES = 8 lanes of gyro 3,
+ * fsp 3 and position 3: 72; counted for every mechanism, an upper bound).
+ */
+#define WORKER_DOUBLES_PER_SAMPLE 94.0
 /* Doubles per sample, once: trajectory 19, true specific force 3, total mean+m2 10. */
 #define SHARED_DOUBLES_PER_SAMPLE 32.0
 /* Bytes per 1/f record sample: record 8, complex bins 16·(1/2), their σ 8·(1/2). */

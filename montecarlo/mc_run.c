@@ -13,6 +13,7 @@
 #include "ins_pink_filter.h"
 #include "ins_rng.h"
 #include "ins_strapdown.h"
+#include "ins_strapdown_batch.h"
 #include "ins_strapdown_quat.h"
 #include "ins_units.h"
 #include "mc_mpi.h"
@@ -123,6 +124,7 @@ typedef struct mc_shared {
     int need_pink;        /* an FFT 1/f term is active */
     int need_pink_filter; /* a filter-bank 1/f term is active */
     unsigned copies;      /* redundant sensors averaged (scene redundancy, >= 1) */
+    int batch;            /* 1: plain Euler mechanism, run INS_SD_LANES iterations at once */
 } mc_shared;
 
 /* Per-thread scratch; no allocation happens inside the iteration loop. */
@@ -135,6 +137,11 @@ typedef struct mc_worker {
     mc_acc *acc;               /* this block's statistics */
     long handovers;            /* iterations whose Euler mechanism handed over */
     double handover_first_t_s; /* earliest hand-over time among them (s) */
+
+    /* sh->batch only (else NULL): per lane of ins_strapdown_euler_batch_run */
+    double *lane_gyro[INS_SD_LANES]; /* [3n] noisy ω_b */
+    double *lane_fsp[INS_SD_LANES];  /* [3n] noisy f_b */
+    double *lane_pos[INS_SD_LANES];  /* [3n] position N, E, D (m) per sample */
 } mc_worker;
 
 /* The mechanisms a scene selects: [mechanism][euler_handover]. */
@@ -249,6 +256,7 @@ static ins_status shared_init(mc_shared *sh, const mc_run_cfg *cfg, ins_err *err
     ins_strapdown_cfg_init(&sh->sd_cfg, tr->dt_s, g);
     sh->sd_cfg.t0_s = tr->t_s[0];
     sh->mech = mc_mechanism_of(cfg->scene);
+    sh->batch = sh->mech == &ins_mech_euler;
     sh->fsp_true = malloc(3 * tr->n * sizeof(double));
     sh->yaw_cs_true = malloc(2 * tr->n * sizeof(double));
     if (sh->fsp_true == NULL || sh->yaw_cs_true == NULL) {
@@ -279,6 +287,11 @@ static void worker_free(mc_worker *w)
     free(w->fsp);
     free(w->tmp);
     free(w->err);
+    for (int l = 0; l < INS_SD_LANES; ++l) {
+        free(w->lane_gyro[l]);
+        free(w->lane_fsp[l]);
+        free(w->lane_pos[l]);
+    }
     mc_acc_free(w->acc);
     memset(w, 0, sizeof *w);
 }
@@ -301,8 +314,15 @@ static ins_status worker_init(mc_worker *w, const mc_shared *sh, ins_err *err)
     w->tmp = malloc(n * sizeof(double));
     w->err = malloc(MC_N_CHAN * n * sizeof(double));
     w->acc = mc_acc_new(n, MC_N_CHAN);
+    int lanes_ok = 1;
+    for (int l = 0; l < INS_SD_LANES && sh->batch; ++l) {
+        w->lane_gyro[l] = malloc(3 * n * sizeof(double));
+        w->lane_fsp[l] = malloc(3 * n * sizeof(double));
+        w->lane_pos[l] = malloc(3 * n * sizeof(double));
+        lanes_ok &= w->lane_gyro[l] != NULL && w->lane_fsp[l] != NULL && w->lane_pos[l] != NULL;
+    }
     if (w->nb.gen == NULL || w->gyro == NULL || w->fsp == NULL || w->tmp == NULL ||
-        w->err == NULL || w->acc == NULL) {
+        w->err == NULL || w->acc == NULL || !lanes_ok) {
         if (w->nb.gen != NULL) {
             ins_err_set(err, "out of memory for the workers of %zu samples", n);
         }
@@ -319,11 +339,11 @@ typedef struct step_ctx {
     double *err;
 } step_ctx;
 
-static void record_error(void *vctx, size_t k, const ins_nav_state *x)
+/* The errors at sample k of the navigated position p_n_m (m) into c->err. */
+static void error_at(const step_ctx *c, size_t k, const double p_n_m[3])
 {
-    const step_ctx *c = vctx;
     const double *p = c->tr->p_n_m + 3 * k;
-    const double dn = x->p_n_m[0] - p[0], de = x->p_n_m[1] - p[1], dd = x->p_n_m[2] - p[2];
+    const double dn = p_n_m[0] - p[0], de = p_n_m[1] - p[1], dd = p_n_m[2] - p[2];
     const double cy = c->yaw_cs[2 * k], sy = c->yaw_cs[2 * k + 1];
     double *e = c->err + MC_N_CHAN * k;
     e[MC_CHAN_NORTH] = dn;
@@ -333,13 +353,19 @@ static void record_error(void *vctx, size_t k, const ins_nav_state *x)
     e[MC_CHAN_CROSS] = -dn * sy + de * cy;
 }
 
+static void record_error(void *vctx, size_t k, const ins_nav_state *x)
+{
+    error_at(vctx, k, x->p_n_m);
+}
+
 /*
  * Draw term t of iteration k into the noisy IMU arrays. With N redundant
  * sensors (seed §A.6) an independent term is the mean of N copies, copy c
  * drawn from its own stream (ins_rng_stream_id_copy; copy 0 is the single
  * sensor's stream) at level/N; a shared term is applied once.
  */
-static ins_status apply_term(const mc_shared *sh, mc_worker *w, const mc_term *t, long k)
+static ins_status apply_term(const mc_shared *sh, mc_worker *w, const mc_term *t, long k,
+                             double *gyro, double *fsp)
 {
     const unsigned copies = t->kind->shared ? 1u : sh->copies;
     const double level = copies > 1 ? t->level / (double)copies : t->level;
@@ -353,9 +379,26 @@ static ins_status apply_term(const mc_shared *sh, mc_worker *w, const mc_term *t
             return st;
         }
     }
-    double *dst = (t->sensor == INS_SENSOR_GYRO ? w->gyro : w->fsp) + t->axis;
+    double *dst = (t->sensor == INS_SENSOR_GYRO ? gyro : fsp) + t->axis;
     for (size_t i = 0; i < sh->n; ++i) {
         dst[3 * i] += w->tmp[i];
+    }
+    return INS_OK;
+}
+
+/* The noisy IMU samples of iteration k into gyro, fsp ([3n] each). */
+static ins_status make_imu_into(const mc_shared *sh, mc_worker *w, long k, double *gyro,
+                                double *fsp, ins_err *err)
+{
+    const size_t n = sh->n;
+    memcpy(gyro, sh->cfg->tr->gyro_radps, 3 * n * sizeof(double));
+    memcpy(fsp, sh->fsp_true, 3 * n * sizeof(double));
+    for (size_t i = 0; i < sh->n_terms; ++i) {
+        ins_status st = apply_term(sh, w, &sh->terms[i], k, gyro, fsp);
+        if (st != INS_OK) {
+            ins_err_set(err, "iteration %ld: noise generation failed", k);
+            return st;
+        }
     }
     return INS_OK;
 }
@@ -363,17 +406,7 @@ static ins_status apply_term(const mc_shared *sh, mc_worker *w, const mc_term *t
 /* The noisy IMU samples of iteration k into w->gyro, w->fsp. */
 static ins_status make_imu(const mc_shared *sh, mc_worker *w, long k, ins_err *err)
 {
-    const size_t n = sh->n;
-    memcpy(w->gyro, sh->cfg->tr->gyro_radps, 3 * n * sizeof(double));
-    memcpy(w->fsp, sh->fsp_true, 3 * n * sizeof(double));
-    for (size_t i = 0; i < sh->n_terms; ++i) {
-        ins_status st = apply_term(sh, w, &sh->terms[i], k);
-        if (st != INS_OK) {
-            ins_err_set(err, "iteration %ld: noise generation failed", k);
-            return st;
-        }
-    }
-    return INS_OK;
+    return make_imu_into(sh, w, k, w->gyro, w->fsp, err);
 }
 
 /* One iteration: noise, strapdown, errors into w->err. */
@@ -399,6 +432,82 @@ static ins_status run_iteration(const mc_shared *sh, mc_worker *w, long k, ins_e
         ins_err_set(err, "iteration %ld: %s", k, e.msg);
     }
     return st;
+}
+
+/* Iterations k0..k1-1 one by one (run_iteration), each added to acc in order. */
+static ins_status run_scalar(const mc_shared *sh, mc_worker *w, long k0, long k1, mc_acc *acc,
+                             ins_err *err)
+{
+    for (long k = k0; k < k1; ++k) {
+        ins_status st = run_iteration(sh, w, k, err);
+        if (st != INS_OK) {
+            return st;
+        }
+        mc_acc_add(acc, w->err);
+    }
+    return INS_OK;
+}
+
+/*
+ * Iterations k0..k0+lanes-1 (lanes <= INS_SD_LANES) through the batched
+ * Euler mechanism, with the statistics, the failures and their messages of
+ * run_scalar: the positions are bit for bit the scalar mechanism's
+ * (ins_strapdown_batch.h) and the errors are computed from them by
+ * error_at in iteration order; an iteration whose lane failed, and the
+ * whole group when the noise of one fails, are re-run by run_scalar.
+ */
+static ins_status run_group(const mc_shared *sh, mc_worker *w, long k0, size_t lanes, mc_acc *acc,
+                            ins_err *err)
+{
+    ins_nav_state x0[INS_SD_LANES];
+    for (size_t l = 0; l < lanes; ++l) {
+        ins_err e;
+        if (make_imu_into(sh, w, k0 + (long)l, w->lane_gyro[l], w->lane_fsp[l], &e) != INS_OK) {
+            return run_scalar(sh, w, k0, k0 + (long)lanes, acc, err);
+        }
+        x0[l] = sh->x0;
+    }
+    unsigned failed = 0;
+    ins_status st = ins_strapdown_euler_batch_run(
+        &sh->sd_cfg, lanes, x0, sh->n, (const double *const *)w->lane_gyro,
+        (const double *const *)w->lane_fsp, w->lane_pos, &failed, err);
+    if (st != INS_OK) {
+        return st;
+    }
+    const step_ctx ctx = {sh->cfg->tr, sh->yaw_cs_true, w->err};
+    for (size_t l = 0; l < lanes; ++l) {
+        const long k = k0 + (long)l;
+        if (failed & (1u << l)) {
+            st = run_scalar(sh, w, k, k + 1, acc, err);
+            if (st != INS_OK) {
+                return st;
+            }
+            continue;
+        }
+        for (size_t i = 0; i < sh->n; ++i) {
+            error_at(&ctx, i, w->lane_pos[l] + 3 * i);
+        }
+        mc_acc_add(acc, w->err);
+    }
+    return INS_OK;
+}
+
+/* Iterations k0..k1-1 into acc in order: batched when the scene allows (sh->batch). */
+static ins_status run_block(const mc_shared *sh, mc_worker *w, long k0, long k1, mc_acc *acc,
+                            ins_err *err)
+{
+    if (!sh->batch) {
+        return run_scalar(sh, w, k0, k1, acc, err);
+    }
+    for (long k = k0; k < k1; k += INS_SD_LANES) {
+        const long left = k1 - k;
+        const size_t lanes = left < INS_SD_LANES ? (size_t)left : INS_SD_LANES;
+        ins_status st = run_group(sh, w, k, lanes, acc, err);
+        if (st != INS_OK) {
+            return st;
+        }
+    }
+    return INS_OK;
 }
 
 /* ---- threads ---- */
@@ -519,13 +628,7 @@ static void *worker_main(void *varg)
         if (k1 > sh->cfg->iterations) {
             k1 = sh->cfg->iterations;
         }
-        ins_status st = INS_OK;
-        for (long k = k0; k < k1 && st == INS_OK; ++k) {
-            st = run_iteration(sh, a->w, k, &e);
-            if (st == INS_OK) {
-                mc_acc_add(a->w->acc, a->w->err);
-            }
-        }
+        ins_status st = run_block(sh, a->w, k0, k1, a->w->acc, &e);
         pthread_mutex_lock(&c->mu);
         if (st != INS_OK) {
             fail_locked(c, st, &e);
@@ -592,14 +695,7 @@ static ins_status mpi_compute_block(void *vctx, long b, mc_acc *acc, ins_err *er
     if (k1 > m->sh->cfg->iterations) {
         k1 = m->sh->cfg->iterations;
     }
-    for (long k = k0; k < k1; ++k) {
-        ins_status st = run_iteration(m->sh, m->w, k, err);
-        if (st != INS_OK) {
-            return st;
-        }
-        mc_acc_add(acc, m->w->err);
-    }
-    return INS_OK;
+    return run_block(m->sh, m->w, k0, k1, acc, err);
 }
 
 /* Rank 0: merge the next block, with the checkpoints and progress of merge_locked. */

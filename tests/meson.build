@@ -8,6 +8,7 @@ unit_tests = {
   'trig' : [ins_dep],
   'noise' : [ins_dep],
   'strapdown' : [ins_dep],
+  'strapdown_batch' : [ins_dep],
   'quat' : [ins_dep],
   'closed_form' : [ins_dep],
   'allan' : [ins_dep],
