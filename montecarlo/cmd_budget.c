@@ -19,7 +19,6 @@
 #include "mc_scene.h"
 #include "traj.h"
 
-
 static const char budget_help[] =
     "usage: strapsim budget [SCENE] [options]\n"
     "      Error budget of the scene: one Monte Carlo per noise term (sensor x axis x\n"
