@@ -64,6 +64,7 @@
  * of 2π·u (next to the zeros of cos and sin).
  */
 #include "ins_rng.h"
+#include "ins_trig.h"
 
 #include <math.h>
 #include <string.h>
@@ -111,21 +112,7 @@
 #define INS_RNG_LG6 1.531383769920937332e-01 /* 3FC39A09 D078C69F */
 #define INS_RNG_LG7 1.479819860511658591e-01 /* 3FC2F112 DF3E5244 */
 
-/* fdlibm k_sin.c: |sin x / x − (1 + S1 x² + ... + S6 x^12)| <= 2^-58 on |x| <= π/4. */
-#define INS_RNG_S1 -1.66666666666666324348e-01 /* 0xBFC55555, 0x55555549 */
-#define INS_RNG_S2 8.33333333332248946124e-03  /* 0x3F811111, 0x1110F8A6 */
-#define INS_RNG_S3 -1.98412698298579493134e-04 /* 0xBF2A01A0, 0x19C161D5 */
-#define INS_RNG_S4 2.75573137070700676789e-06  /* 0x3EC71DE3, 0x57B1FE7D */
-#define INS_RNG_S5 -2.50507602534068634195e-08 /* 0xBE5AE5E6, 0x8A2B9CEB */
-#define INS_RNG_S6 1.58969099521155010221e-10  /* 0x3DE5D93A, 0x5ACFD57C */
-
-/* fdlibm k_cos.c: |cos x − (1 − x²/2 + C1 x^4 + ... + C6 x^14)| <= 2^-58 on |x| <= π/4. */
-#define INS_RNG_C1 4.16666666666666019037e-02  /* 0x3FA55555, 0x5555554C */
-#define INS_RNG_C2 -1.38888888888741095749e-03 /* 0xBF56C16C, 0x16C15177 */
-#define INS_RNG_C3 2.48015872894767294178e-05  /* 0x3EFA01A0, 0x19CB1590 */
-#define INS_RNG_C4 -2.75573143513906633035e-07 /* 0xBE927E4F, 0x809C52AD */
-#define INS_RNG_C5 2.08757232129817482790e-09  /* 0x3E21EE9E, 0xBDB4B1C4 */
-#define INS_RNG_C6 -1.13596475577881948265e-11 /* 0xBDA8FAE9, 0xBE8838D4 */
+/* The sin/cos kernels on [−π/4, π/4]: fdlibm's, shared with the mechanisms (ins_trig.h). */
 
 /*
  * INS_RNG_CLONES - function multi-versioning of the transform (GCC >= 6,
@@ -229,16 +216,8 @@ static inline void rng_cos_sin_2pi(uint64_t w, double *cos_out, double *sin_out)
     const double x = (rng_from_bits(INS_RNG_ROUND_MAGIC_BITS + w_int) - INS_RNG_ROUND_MAGIC) *
                      INS_RNG_TWO_PI_2POW_M53;
 
-    const double z = x * x;
-    const double zz = z * z;
-    const double rs =
-        INS_RNG_S2 + z * (INS_RNG_S3 + z * INS_RNG_S4) + z * zz * (INS_RNG_S5 + z * INS_RNG_S6);
-    const double sn = x + z * x * (INS_RNG_S1 + z * rs);
-    const double rc = z * (INS_RNG_C1 + z * (INS_RNG_C2 + z * INS_RNG_C3)) +
-                      zz * zz * (INS_RNG_C4 + z * (INS_RNG_C5 + z * INS_RNG_C6));
-    const double hz = 0.5 * z;
-    const double one_m_hz = 1.0 - hz;
-    const double cs = one_m_hz + (((1.0 - one_m_hz) - hz) + z * rc);
+    const double sn = ins_sin_kernel(x);
+    const double cs = ins_cos_kernel(x);
 
     /* Odd quadrants swap cos and sin; the signs follow the table above. */
     const uint64_t swap = 0u - (q & 1u);

@@ -14,11 +14,10 @@
  * with P1, P2 the leading 33-bit pieces of π/2 (n·P1, n·P2 are exact for
  * |n| < 2^20, and x − n·P1 is exact by Sterbenz's lemma) and P3 the 53-bit
  * rest (computed from 80 digits of π in exact rational arithmetic); then
- * Taylor polynomials of sin r to r^17 and cos r to r^18 (the first omitted
- * terms, (π/4)^19/19! and (π/4)^20/20!, are below 1e-19) and the quadrant
+ * fdlibm's minimax kernels for sin r and cos r (below) and the quadrant
  * n mod 4. Plain IEEE additions and multiplications only: the result is the
  * same on every machine and under every vectorisation (the project builds
- * with -std=c17, so no FMA is contracted in).
+ * with -ffp-contract=off, so no FMA is contracted in).
  */
 #ifndef INS_TRIG_H
 #define INS_TRIG_H
@@ -39,36 +38,48 @@
 /* 1.5·2^52: adding and subtracting it rounds a double of magnitude < 2^51 to an integer. */
 #define INS_TRIG_SHIFTER 0x1.8p52
 
-/* ins_sin_kernel - sin r for |r| <= π/4: r + r·z·P(z), z = r², Taylor to r^17. */
+/*
+ * The kernels: fdlibm's k_sin.c and k_cos.c (Sun Microsystems 1993, as kept
+ * in FreeBSD's msun), with their minimax coefficients (hex in the comments,
+ * checked bit for bit), for |r| <= π/4 and no tail word:
+ *   |sin r / r − (1 + S1 r² + ... + S6 r^12)| <= 2^-58,
+ *   |cos r − (1 − r²/2 + C1 r^4 + ... + C6 r^14)| <= 2^-58.
+ * Shared by the mechanisms (ins_sincos) and the Box–Muller transform
+ * (ins_rng.c), which reduces its own argument 2π·u exactly.
+ */
+#define INS_TRIG_S1 -1.66666666666666324348e-01 /* 0xBFC55555, 0x55555549 */
+#define INS_TRIG_S2 8.33333333332248946124e-03  /* 0x3F811111, 0x1110F8A6 */
+#define INS_TRIG_S3 -1.98412698298579493134e-04 /* 0xBF2A01A0, 0x19C161D5 */
+#define INS_TRIG_S4 2.75573137070700676789e-06  /* 0x3EC71DE3, 0x57B1FE7D */
+#define INS_TRIG_S5 -2.50507602534068634195e-08 /* 0xBE5AE5E6, 0x8A2B9CEB */
+#define INS_TRIG_S6 1.58969099521155010221e-10  /* 0x3DE5D93A, 0x5ACFD57C */
+#define INS_TRIG_C1 4.16666666666666019037e-02  /* 0x3FA55555, 0x5555554C */
+#define INS_TRIG_C2 -1.38888888888741095749e-03 /* 0xBF56C16C, 0x16C15177 */
+#define INS_TRIG_C3 2.48015872894767294178e-05  /* 0x3EFA01A0, 0x19CB1590 */
+#define INS_TRIG_C4 -2.75573143513906633035e-07 /* 0xBE927E4F, 0x809C52AD */
+#define INS_TRIG_C5 2.08757232129817482790e-09  /* 0x3E21EE9E, 0xBDB4B1C4 */
+#define INS_TRIG_C6 -1.13596475577881948265e-11 /* 0xBDA8FAE9, 0xBE8838D4 */
+
+/* ins_sin_kernel - sin r for |r| <= π/4 (fdlibm __kernel_sin with y = 0). */
 static inline double ins_sin_kernel(double r)
 {
-    const double z = r * r;
-    double p = -1.0 / 355687428096000.0; /* −1/17! */
-    p = p * z + 1.0 / 1307674368000.0;   /* 1/15! */
-    p = p * z - 1.0 / 6227020800.0;      /* −1/13! */
-    p = p * z + 1.0 / 39916800.0;        /* 1/11! */
-    p = p * z - 1.0 / 362880.0;          /* −1/9! */
-    p = p * z + 1.0 / 5040.0;            /* 1/7! */
-    p = p * z - 1.0 / 120.0;             /* −1/5! */
-    p = p * z + 1.0 / 6.0;               /* 1/3!: sin r = r − r·z·p */
-    return r - r * z * p;
+    const double z = r * r, zz = z * z;
+    const double rs = INS_TRIG_S2 + z * (INS_TRIG_S3 + z * INS_TRIG_S4) +
+                      z * zz * (INS_TRIG_S5 + z * INS_TRIG_S6);
+    return r + z * r * (INS_TRIG_S1 + z * rs);
 }
 
-/* ins_cos_kernel - cos r for |r| <= π/4: 1 − z/2 + z²·Q(z), z = r², Taylor to r^18. */
+/*
+ * ins_cos_kernel - cos r for |r| <= π/4 (fdlibm __kernel_cos with y = 0):
+ * 1 − z/2 rounded once, its rounding error added back.
+ */
 static inline double ins_cos_kernel(double r)
 {
-    const double z = r * r;
-    double q = 1.0 / 6402373705728000.0; /* 1/18! */
-    q = q * z - 1.0 / 20922789888000.0;  /* −1/16! */
-    q = q * z + 1.0 / 87178291200.0;     /* 1/14! */
-    q = q * z - 1.0 / 479001600.0;       /* −1/12! */
-    q = q * z + 1.0 / 3628800.0;         /* 1/10! */
-    q = q * z - 1.0 / 40320.0;           /* −1/8! */
-    q = q * z + 1.0 / 720.0;             /* 1/6! */
-    q = q * z - 1.0 / 24.0;              /* −1/4!: cos r = 1 − z/2 − z²·q */
-    /* 1 − z/2 rounded once, its rounding error added back (fdlibm's __kernel_cos) */
+    const double z = r * r, zz = z * z;
+    const double rc = z * (INS_TRIG_C1 + z * (INS_TRIG_C2 + z * INS_TRIG_C3)) +
+                      zz * zz * (INS_TRIG_C4 + z * (INS_TRIG_C5 + z * INS_TRIG_C6));
     const double hz = 0.5 * z, w = 1.0 - hz;
-    return w + (((1.0 - w) - hz) - z * z * q);
+    return w + (((1.0 - w) - hz) + z * rc);
 }
 
 /*
