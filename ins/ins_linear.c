@@ -3,6 +3,7 @@
  * the exact linear error covariance (see ins_linear.h and ins/LINEAR.md).
  */
 #include "ins_linear.h"
+#include "ins_pink_filter.h"
 
 #include <limits.h>
 #include <math.h>
@@ -758,6 +759,56 @@ ins_status ins_lin_cov_pink(const ins_noise_cfg *cfg, double b, ins_lin_noise_co
         rho = NULL;
     }
     fftw_free(full);
+    free(rho);
+    free(r);
+    return st;
+}
+
+/*
+ * bank_autocov - r[ℓ] = b²·Σ_i σ_i²·a_i^ℓ for ℓ = 0..len−1 of the sections
+ * of pf, each power by repeated multiplication (a_i^ℓ > 0, no cancellation).
+ */
+static void bank_autocov(const ins_pink_filter *pf, double b, double *r, size_t len)
+{
+    memset(r, 0, len * sizeof *r);
+    for (size_t i = 0; i < ins_pink_filter_sections(pf); ++i) {
+        double a, tau_s, var;
+        (void)ins_pink_filter_section(pf, i, &a, &tau_s, &var);
+        double term = b * b * var;
+        for (size_t l = 0; l < len; ++l) {
+            r[l] += term;
+            term *= a;
+        }
+    }
+}
+
+ins_status ins_lin_cov_pink_filter(const ins_noise_cfg *cfg, double b, ins_lin_noise_cov *cov,
+                                   ins_err *err)
+{
+    const size_t n = cfg->nav_samples, np = cfg->pre_samples;
+    ins_pink_filter *pf = ins_pink_filter_new(cfg, err);
+    if (pf == NULL) {
+        return INS_ERR_INPUT;
+    }
+    /* + 1: pre_sums reads r[n + n_pre] */
+    double *full = malloc((n + np + 1) * sizeof *full);
+    double *rho = malloc(n * sizeof *rho);
+    double *r = malloc(n * sizeof *r);
+    ins_status st = INS_OK;
+    if (full == NULL || rho == NULL || r == NULL) {
+        ins_err_set(err, "1/f filter statistics of %zu samples: out of memory", n + np);
+        st = INS_ERR_NOMEM;
+    } else {
+        bank_autocov(pf, b, full, n + np + 1);
+        memcpy(r, full, n * sizeof *r);
+        double pi = 0.0;
+        pre_sums(full, np, n, rho, &pi);
+        *cov = (ins_lin_noise_cov){n, np, n, r, rho, pi};
+        r = NULL;
+        rho = NULL;
+    }
+    ins_pink_filter_free(pf);
+    free(full);
     free(rho);
     free(r);
     return st;

@@ -87,6 +87,20 @@ ins_status ins_lin_cov_pink(const ins_noise_cfg *cfg, double b, ins_lin_noise_co
                             ins_err *err);
 
 /*
+ * ins_lin_cov_pink_filter - 1/f noise of PSD coefficient b from the fast
+ * generator (ins_pink_filter.h, scene `pink: filter`): the bank is a sum of
+ * stationary first-order Gauss–Markov sections, so
+ *   r[ℓ] = b²·Σ_i σ_i²·a_i^ℓ   (σ_i², a_i from ins_pink_filter_section),
+ * exactly (not circular), for ℓ = 0..n + n_pre; rho and pi from prefix sums
+ * of r as for ins_lin_cov_pink. Its innovations form (PINK.md) draws the same
+ * process, so this is the exact statistics of what the generator produces.
+ * Returns INS_OK, INS_ERR_NOMEM, or the bank's own error (INS_ERR_INPUT,
+ * INS_ERR_NUMERIC) with its message.
+ */
+ins_status ins_lin_cov_pink_filter(const ins_noise_cfg *cfg, double b, ins_lin_noise_cov *cov,
+                                   ins_err *err);
+
+/*
  * ins_lin_cov_turn_on - a constant bias b·z, z ~ N(0,1) (ins_noise_add_turn_on):
  * every record sample has covariance b² with every other (r[ℓ] = b² for all
  * lags, rho = n_pre·b², pi = n_pre²·b²), so with n_pre > 0 the subtraction

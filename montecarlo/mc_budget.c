@@ -23,6 +23,21 @@ static ins_status cov_pink(const ins_noise_cfg *cfg, double b, ins_lin_noise_cov
     return ins_lin_cov_pink(cfg, b, cov, err);
 }
 
+static ins_status cov_pink_filter(const ins_noise_cfg *cfg, double b, ins_lin_noise_cov *cov,
+                                  ins_err *err)
+{
+    return ins_lin_cov_pink_filter(cfg, b, cov, err);
+}
+
+/* The statistics of 1/f noise by the scene's generator (`noise: {pink: ...}`). */
+static mc_cov_fn cov_of_kind(const mc_term_kind *kind, mc_pink_kind pink)
+{
+    if (kind->cov == cov_pink && pink == MC_PINK_FILTER) {
+        return cov_pink_filter;
+    }
+    return kind->cov;
+}
+
 static ins_status cov_turn_on(const ins_noise_cfg *cfg, double b, ins_lin_noise_cov *cov,
                               ins_err *err)
 {
@@ -194,15 +209,16 @@ static ins_status term_vars(const ins_linear *lin, const ins_noise_cfg *nc, cons
                             cov_cache *cc, double *p, double *var, ins_err *err)
 {
     const size_t ki = (size_t)(t->kind - term_kinds), n = tr->n;
-    /* the 1/f statistics are those of the FFT generator; another has none here */
-    if (t->kind->cov == NULL || (t->kind->cov == cov_pink && pink != MC_PINK_FFT)) {
+    /* the 1/f statistics are those of the scene's generator (FFT record or filter bank) */
+    const mc_cov_fn cov = cov_of_kind(t->kind, pink);
+    if (cov == NULL) {
         for (size_t i = 0; i < n * MC_N_CHAN; ++i) {
             var[i] = NAN;
         }
         return INS_OK;
     }
     if (!cc->made[ki]) {
-        ins_status st = t->kind->cov(nc, 1.0, &cc->cov[ki], err);
+        ins_status st = cov(nc, 1.0, &cc->cov[ki], err);
         if (st != INS_OK) {
             return st;
         }

@@ -47,6 +47,10 @@ test('budget_shoulder', executable('test_budget_shoulder', 'test_budget.c',
     dependencies : [mc_dep, cmocka_dep],
     c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']),
   args : ['shoulder'], env : test_env, timeout : 600)
+test('budget_filter', executable('test_budget_filter', 'test_budget.c',
+    dependencies : [mc_dep, cmocka_dep],
+    c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']),
+  args : ['filter'], env : test_env, timeout : 600)
 test('budget_cli', sh,
   args : [files('test_budget_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 600)

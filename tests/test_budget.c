@@ -54,10 +54,11 @@ typedef struct case_cfg {
     const char *stem;
     long iterations;
     uint64_t seed;
-    int tradeoff; /* 1: also the trade-off point (its limit is for the in-lane stop) */
+    int tradeoff;      /* 1: also the trade-off point (its limit is for the in-lane stop) */
+    mc_pink_kind pink; /* the 1/f generator (the scenes say fft) */
 } case_cfg;
 
-static case_cfg the_case = {"aggressive_in_lane_stop", 2000, SEED_IN_LANE, 1};
+static case_cfg the_case = {"aggressive_in_lane_stop", 2000, SEED_IN_LANE, 1, MC_PINK_FFT};
 
 typedef struct fixture {
     mc_scene scene;
@@ -83,6 +84,7 @@ static int setup(void **state)
     f->scene.record_s = 60.0;
     f->scene.pre_period_s = 30.0;
     f->scene.seed = the_case.seed;
+    f->scene.pink = the_case.pink;
     mc_run_cfg cfg = {&f->scene, f->tr, the_case.iterations, f->scene.seed, 2, 0};
     if (mc_budget_run(&cfg, &f->b, &e) != INS_OK) {
         print_error("%s\n", e.msg);
@@ -354,16 +356,21 @@ static void test_wide_library(void **state)
 }
 
 /*
- * test_budget [shoulder]: without arguments the in-lane stop (2000
- * iterations, seed 2); with "shoulder" the seed's conservative shoulder stop
+ * test_budget [shoulder|filter]: without arguments the in-lane stop (2000
+ * iterations, seed 1); with "shoulder" the seed's conservative shoulder stop
  * (20 s, a lane change to the shoulder while braking: the yaw gyro couples
  * through the turn), 1000 iterations to stay near 30 s (3 SE = 6.7 %), the
- * scene's seed 1, no trade-off point.
+ * scene's seed 1, no trade-off point; with "filter" the in-lane stop with the
+ * fast 1/f generator (`pink: filter`: its bias-instability terms against the
+ * exact statistics of the filter bank, ins_lin_cov_pink_filter), 2000
+ * iterations, seed 1.
  */
 int main(int argc, char **argv)
 {
     if (argc > 1 && strcmp(argv[1], "shoulder") == 0) {
-        the_case = (case_cfg){"conservative_shoulder_stop", 1000, 1, 0};
+        the_case = (case_cfg){"conservative_shoulder_stop", 1000, 1, 0, MC_PINK_FFT};
+    } else if (argc > 1 && strcmp(argv[1], "filter") == 0) {
+        the_case = (case_cfg){"aggressive_in_lane_stop", 2000, SEED_IN_LANE, 1, MC_PINK_FILTER};
     }
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_terms_against_exact), cmocka_unit_test(test_terms_add_up),
