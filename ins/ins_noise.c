@@ -303,10 +303,37 @@ ins_status ins_noise_pink_record(ins_noise_gen *gen, ins_rng *rng, double b, dou
     return INS_OK;
 }
 
+/* Partial sums of pre_sum (a power of two: the tree below combines them pairwise). */
+#define INS_NOISE_SUM_LANES 8
+
+/*
+ * pre_sum - Σ x[0..n) in INS_NOISE_SUM_LANES interleaved partial sums
+ * (x[i] into sum i mod 8) combined pairwise at the end: the same value on
+ * every machine, and a loop without a chain of n dependent additions, which
+ * the compiler vectorises (the plain left-to-right sum of 36 000 samples
+ * cost 48 µs per record, a tenth of an FFT iteration's non-random work).
+ * Rounding error at most that of the plain sum (n/8 terms per chain).
+ */
+static double pre_sum(const double *x, size_t n)
+{
+    double part[INS_NOISE_SUM_LANES] = {0.0};
+    size_t i = 0;
+    for (; i + INS_NOISE_SUM_LANES <= n; i += INS_NOISE_SUM_LANES) {
+        for (size_t l = 0; l < INS_NOISE_SUM_LANES; l++) {
+            part[l] += x[i + l];
+        }
+    }
+    for (size_t l = 0; i < n; i++, l++) {
+        part[l] += x[i];
+    }
+    return ((part[0] + part[1]) + (part[2] + part[3])) +
+           ((part[4] + part[5]) + (part[6] + part[7]));
+}
+
 /*
  * ins_noise_add_pink - add the navigation window of one 1/f record, less its
- * pre-period mean (see ins_noise.h). The mean is the plain left-to-right sum
- * of record[0..n_pre) divided by n_pre.
+ * pre-period mean (see ins_noise.h). The mean is pre_sum of record[0..n_pre)
+ * divided by n_pre.
  */
 ins_status ins_noise_add_pink(ins_noise_gen *gen, ins_rng *rng, double b, double *out)
 {
@@ -321,11 +348,7 @@ ins_status ins_noise_add_pink(ins_noise_gen *gen, ins_rng *rng, double b, double
     const double *rec = gen->rec;
     double mean = 0.0;
     if (cfg->pre_samples > 0) {
-        double sum = 0.0;
-        for (size_t i = 0; i < cfg->pre_samples; i++) {
-            sum += rec[i];
-        }
-        mean = sum / (double)cfg->pre_samples;
+        mean = pre_sum(rec, cfg->pre_samples) / (double)cfg->pre_samples;
     }
     const double *win = rec + cfg->pre_samples;
     for (size_t i = 0; i < cfg->nav_samples; i++) {

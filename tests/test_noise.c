@@ -648,10 +648,11 @@ static void test_pink_allan_floor(void **state)
 }
 
 /*
- * ins_noise_add_pink adds exactly the record's window [n_pre, n_pre+n_nav)
- * minus the left-to-right mean of record[0..n_pre), from the same rng
- * position, and leaves the rng where ins_noise_pink_record does (exact
- * equality: the same arithmetic in the same order). Also with n_pre = 0.
+ * ins_noise_add_pink adds the record's window [n_pre, n_pre+n_nav) minus the
+ * mean of record[0..n_pre) (to the rounding of the summation order, bound
+ * below), from the same rng position, and leaves the rng where
+ * ins_noise_pink_record does (exact equality). Also with n_pre = 0 (then the
+ * window itself, exactly).
  */
 static void check_add_pink_window(double pre_s)
 {
@@ -674,16 +675,25 @@ static void check_add_pink_window(double pre_s)
     assert_int_equal(ins_noise_add_pink(gen, &r2, b, out), INS_OK);
     assert_memory_equal(&r1, &r2, sizeof r1);
 
-    double mean = 0.0;
+    /*
+     * The generator sums the pre-period in another order (8 partial sums);
+     * two orders of summing n terms differ by at most 2(n − 1)·ε·Σ|x_i|
+     * (Higham, Accuracy and Stability, §4.2), so the means by that over n,
+     * plus one rounding of each window difference.
+     */
+    double mean = 0.0, mean_bound = 0.0;
     if (n_pre > 0) {
-        double sum = 0.0;
+        double sum = 0.0, sum_abs = 0.0;
         for (size_t i = 0; i < n_pre; i++) {
             sum += rec[i];
+            sum_abs += fabs(rec[i]);
         }
         mean = sum / (double)n_pre;
+        mean_bound = 2.0 * (double)n_pre * DBL_EPSILON * sum_abs / (double)n_pre;
     }
     for (size_t i = 0; i < n_nav; i++) {
-        assert_true(out[i] == rec[n_pre + i] - mean);
+        const double want = rec[n_pre + i] - mean;
+        assert_true(fabs(out[i] - want) <= mean_bound + 2.0 * DBL_EPSILON * fabs(want));
     }
     free(rec);
     free(out);
