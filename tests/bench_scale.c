@@ -18,10 +18,10 @@
  *     cost), with the wall time of each run. Measured first, while the
  *     parent is still small (a child starts with the parent's resident pages);
  *   - per scene and 1/f generator (`pink: fft` reference, `pink: filter`
- *     fast): time per iteration per core (1 thread), the limit (time to draw
+ *     fast): time per iteration per core (1 thread, best of 3 runs), the limit (time to draw
  *     just that iteration's Gaussian variates with ins_rng_gauss_fill, the
  *     fastest of 20 draws), the variates, the ratio of the two,
- *     iterations/s on 2 threads and the speed-up of 2 threads over 1;
+ *     iterations/s on 2 threads (best of 3) and the speed-up of 2 threads over 1;
  *   - the full budget of both scenes (mc_budget_run: 13 Monte Carlos ×
  *     3000·SCALE iterations, 2 threads) per generator, with the prediction
  *     alone (mc_predict_run, best of 3) beside it, the sum over the two scenes
@@ -30,9 +30,9 @@
  *     navigation time (10, 20, 60, 600 s; the stationary trajectory
  *     stretched in memory, record extended as needed) and record length
  *     (300 .. 2160 s), the last two for both generators.
- * SCALE 1 is about 275 s of CPU (the 300 000-iteration memory run and the
- * FFT budget are most of it): 11 min wall measured with 0.4 of the 2 cores
- * free, a few minutes on two idle cores; SCALE 0.1 about a tenth of that.
+ * SCALE 1 is about 200 s of CPU (the 300 000-iteration memory run and the
+ * FFT budget are most of it): under 2 min wall on two idle cores of the
+ * 2-core development machine; SCALE 0.1 about a tenth of that.
  * The last line gives the wall and CPU time and the cores the run had.
  */
 #define _DEFAULT_SOURCE /* wait4: glibc declares it only beside _POSIX_C_SOURCE with this */
@@ -289,11 +289,14 @@ static void bench_scene(const char *root, const char *file, double scale)
            "variates", "ratio", "it/s 2thr", "speed-up");
     for (int p = MC_PINK_FFT; p <= MC_PINK_FILTER; ++p) {
         sc.pink = (mc_pink_kind)p;
-        long it = scaled(p == MC_PINK_FFT ? 100 : 400, scale);
+        long it = scaled(p == MC_PINK_FFT ? 200 : 4000, scale); /* about 1 s each on 1 thread */
         it = it > MIN_SPEEDUP_ITERATIONS ? it : MIN_SPEEDUP_ITERATIONS;
         time_run(&sc, tr, MIN_ITERATIONS, 1); /* warm-up (FFTW plans, caches) */
-        const double t1 = time_run(&sc, tr, it, 1);
-        const double t2 = time_run(&sc, tr, it, 2);
+        double t1 = HUGE_VAL, t2 = HUGE_VAL;  /* best of 3: other tenants only slow a run */
+        for (int r = 0; r < 3; ++r) {
+            t1 = fmin(t1, time_run(&sc, tr, it, 1));
+            t2 = fmin(t2, time_run(&sc, tr, it, 2));
+        }
         const size_t nv = variates_per_iteration(&sc, tr);
         const double tv = time_variates(nv, 20);
         const double per_it = t1 / (double)it;
