@@ -53,7 +53,9 @@ ins_status mc_outfile_close(mc_outfile *o, ins_err *err)
         ins_err_set(err, "%s: not open", o->final_path);
         return INS_ERR_IO;
     }
-    int bad = o->failed || fflush(o->f) != 0 || ferror(o->f);
+    /* fsync: the data on the disk before mc_outfile_commit renames it into
+     * place, so a power cut leaves the old file or the whole new one */
+    int bad = o->failed || fflush(o->f) != 0 || ferror(o->f) || fsync(fileno(o->f)) != 0;
     const int saved = errno;
     if (fclose(o->f) != 0) {
         bad = 1;
