@@ -901,6 +901,11 @@ ins_status traj_write_csv(const traj *tr, const char *path, ins_err *err)
     errno = 0;
     int bad = write_contents(tr, fp);
     int saved = errno;
+    /* on the disk before the rename: a power cut leaves the old file or the new one */
+    if (bad == 0 && (fflush(fp) != 0 || fsync(fd) != 0)) {
+        bad = -1;
+        saved = errno;
+    }
     if (fclose(fp) != 0 && bad == 0) {
         bad = -1;
         saved = errno;
