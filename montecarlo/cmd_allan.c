@@ -124,7 +124,7 @@ static int parse_allan_args(int argc, char **argv, allan_args *a)
                                          {"plot", no_argument, NULL, 'P'},
                                          {"help", no_argument, NULL, 'h'},
                                          {NULL, 0, NULL, 0}};
-    int c;
+    int c, rc;
     opterr = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, ":o:d:r:l:w:S:nh", opts, NULL)) != -1) {
@@ -160,17 +160,12 @@ static int parse_allan_args(int argc, char **argv, allan_args *a)
         case 'h':
             fputs(allan_help, stdout);
             return -1;
-        case ':':
-            return mc_cli_usage_error("allan", "an option is missing its value");
         default:
-            return mc_cli_usage_error("allan", "unknown option");
+            return mc_cli_opt_bad("allan", c);
         }
     }
-    if (optind < argc) {
-        a->scene_path = argv[optind++];
-    }
-    if (optind < argc) {
-        return mc_cli_usage_error("allan", "more than one scene given");
+    if ((rc = mc_cli_one_positional("allan", argc, argv, "scene", &a->scene_path)) != 0) {
+        return rc;
     }
     if (a->log_path != NULL && a->scene_path != NULL) {
         return mc_cli_usage_error("allan", "give a SCENE or --log FILE, not both");

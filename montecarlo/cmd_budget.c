@@ -117,17 +117,12 @@ static int parse_budget_args(int argc, char **argv, budget_args *a)
         case 'h':
             fputs(budget_help, stdout);
             return -1;
-        case ':':
-            return mc_cli_usage_error("budget", "an option is missing its value");
         default:
-            return mc_cli_usage_error("budget", "unknown option");
+            return mc_cli_opt_bad("budget", c);
         }
     }
-    if (optind < argc) {
-        a->scene_path = argv[optind++];
-    }
-    if (optind < argc) {
-        return mc_cli_usage_error("budget", "more than one scene given");
+    if ((rc = mc_cli_one_positional("budget", argc, argv, "scene", &a->scene_path)) != 0) {
+        return rc;
     }
     return 0;
 }

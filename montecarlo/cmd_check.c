@@ -70,17 +70,12 @@ static int parse_check_args(int argc, char **argv, check_args *a)
         case 'h':
             fputs(check_help, stdout);
             return -1;
-        case ':':
-            return mc_cli_usage_error("check", "an option is missing its value");
         default:
-            return mc_cli_usage_error("check", "unknown option");
+            return mc_cli_opt_bad("check", c);
         }
     }
-    if (optind < argc) {
-        a->scene_path = argv[optind++];
-    }
-    if (optind < argc) {
-        return mc_cli_usage_error("check", "more than one scene given");
+    if ((rc = mc_cli_one_positional("check", argc, argv, "scene", &a->scene_path)) != 0) {
+        return rc;
     }
     return 0;
 }

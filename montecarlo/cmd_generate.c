@@ -60,10 +60,8 @@ int mc_cmd_generate(int argc, char **argv)
         case 'h':
             fputs(generate_help, stdout);
             return MC_EXIT_OK;
-        case ':':
-            return mc_cli_usage_error("generate", "an option is missing its value");
         default:
-            return mc_cli_usage_error("generate", "unknown option");
+            return mc_cli_opt_bad("generate", c);
         }
     }
     if (optind >= argc) {

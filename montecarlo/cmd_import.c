@@ -91,10 +91,8 @@ static int parse_import_args(int argc, char **argv, traj_import_opts *o, const c
         case 'h':
             fputs(import_help, stdout);
             return -1;
-        case ':':
-            return mc_cli_usage_error("import", "an option is missing its value");
         default:
-            return mc_cli_usage_error("import", "unknown option");
+            return mc_cli_opt_bad("import", c);
         }
     }
     if (optind >= argc) {

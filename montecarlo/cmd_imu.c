@@ -77,17 +77,12 @@ static int parse_imu_args(int argc, char **argv, imu_args *a)
         case 'h':
             fputs(imu_help, stdout);
             return -1;
-        case ':':
-            return mc_cli_usage_error("imu", "an option is missing its value");
         default:
-            return mc_cli_usage_error("imu", "unknown option");
+            return mc_cli_opt_bad("imu", c);
         }
     }
-    if (optind < argc) {
-        a->scene_path = argv[optind++];
-    }
-    if (optind < argc) {
-        return mc_cli_usage_error("imu", "more than one scene given");
+    if ((rc = mc_cli_one_positional("imu", argc, argv, "scene", &a->scene_path)) != 0) {
+        return rc;
     }
     if (a->iteration < 0) {
         return mc_cli_usage_error("imu", "--iteration K is required");

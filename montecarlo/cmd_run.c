@@ -152,17 +152,12 @@ static int parse_run_args(int argc, char **argv, cli_args *a)
         case 'h':
             fputs(run_help, stdout);
             return -1;
-        case ':':
-            return mc_cli_usage_error("run", "an option is missing its value");
         default:
-            return mc_cli_usage_error("run", "unknown option");
+            return mc_cli_opt_bad("run", c);
         }
     }
-    if (optind < argc) {
-        a->scene_path = argv[optind++];
-    }
-    if (optind < argc) {
-        return mc_cli_usage_error("run", "more than one scene given");
+    if ((rc = mc_cli_one_positional("run", argc, argv, "scene", &a->scene_path)) != 0) {
+        return rc;
     }
     if (a->resume_dir != NULL && (a->scene_path != NULL || a->out_dir != NULL)) {
         return mc_cli_usage_error("run", "--resume DIR takes the scene from DIR's checkpoint and "

@@ -75,7 +75,7 @@ static int parse_tradeoff_args(int argc, char **argv, tradeoff_args *a)
                                          {"plot", no_argument, NULL, 'P'},
                                          {"help", no_argument, NULL, 'h'},
                                          {NULL, 0, NULL, 0}};
-    int c;
+    int c, rc;
     opterr = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, ":o:h", opts, NULL)) != -1) {
@@ -115,17 +115,12 @@ static int parse_tradeoff_args(int argc, char **argv, tradeoff_args *a)
         case 'h':
             fputs(tradeoff_help, stdout);
             return -1;
-        case ':':
-            return mc_cli_usage_error("tradeoff", "an option is missing its value");
         default:
-            return mc_cli_usage_error("tradeoff", "unknown option");
+            return mc_cli_opt_bad("tradeoff", c);
         }
     }
-    if (optind < argc) {
-        a->scene_path = argv[optind++];
-    }
-    if (optind < argc) {
-        return mc_cli_usage_error("tradeoff", "more than one scene given");
+    if ((rc = mc_cli_one_positional("tradeoff", argc, argv, "scene", &a->scene_path)) != 0) {
+        return rc;
     }
     if (a->axis < 0 || !(a->k_sigma > 0) || !(a->limit_m > 0) || a->at_s < 0) {
         return mc_cli_usage_error("tradeoff", "--axis, --sigma, --limit-m and --at-s are required");

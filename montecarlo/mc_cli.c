@@ -2,6 +2,7 @@
 #include "mc_cli.h"
 
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -122,5 +123,24 @@ int mc_cli_opt_threads(const char *cmd, const char *arg, int *out)
         return mc_cli_usage_error(cmd, "--threads expects an integer from 1 to 256");
     }
     *out = (int)v;
+    return 0;
+}
+
+int mc_cli_opt_bad(const char *cmd, int c)
+{
+    return mc_cli_usage_error(cmd, c == ':' ? "an option is missing its value" : "unknown option");
+}
+
+int mc_cli_one_positional(const char *cmd, int argc, char **argv, const char *what,
+                          const char **out)
+{
+    if (optind < argc) {
+        *out = argv[optind++];
+    }
+    if (optind < argc) {
+        char msg[128];
+        snprintf(msg, sizeof msg, "more than one %s given", what);
+        return mc_cli_usage_error(cmd, msg);
+    }
     return 0;
 }

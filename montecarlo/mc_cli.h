@@ -73,6 +73,22 @@ int mc_cli_opt_seed(const char *cmd, const char *arg, unsigned long long *out);
 int mc_cli_opt_threads(const char *cmd, const char *arg, int *out);
 
 /*
+ * mc_cli_opt_bad - the usage error of command cmd for what getopt_long
+ * returned outside the command's options: ':' (an option is missing its
+ * value; the option string starts with ':') or anything else (unknown
+ * option). Returns MC_EXIT_BAD_INPUT.
+ */
+int mc_cli_opt_bad(const char *cmd, int c);
+
+/*
+ * mc_cli_one_positional - after getopt_long: at most one positional
+ * argument (`what`, e.g. "scene"), stored in *out (left as it is when there
+ * is none). Returns 0, or the usage error "more than one WHAT given".
+ */
+int mc_cli_one_positional(const char *cmd, int argc, char **argv, const char *what,
+                          const char **out);
+
+/*
  * mc_cli_default_scene - the default scene path into buf:
  * ./scenarios/aggressive_in_lane_stop.yaml, else the source tree's.
  */
