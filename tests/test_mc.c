@@ -24,41 +24,12 @@
 #include "ins_noise.h"
 #include "ins_units.h"
 #include "mc_run.h"
+#include "test_mc_fixture.h"
 #include "test_util.h"
 
-#define FS_HZ 200.0
-#define T_NAV_S 10.0
-#define G 9.81
-
-/* A level vehicle at rest for T_NAV_S at FS_HZ, heading north. */
-static traj *stationary(void)
-{
-    const size_t n = (size_t)llround(T_NAV_S * FS_HZ) + 1;
-    traj *tr = traj_alloc(n);
-    assert_non_null(tr);
-    tr->dt_s = 1.0 / FS_HZ;
-    tr->gravity_mps2 = G;
-    for (size_t k = 0; k < n; ++k) {
-        tr->t_s[k] = (double)k / FS_HZ;
-        tr->grav_mps2[3 * k + 2] = G;
-    }
-    return tr;
-}
-
-/* A scene with no noise, the seed's record (540 s) and pre-period (180 s). */
 static mc_scene quiet_scene(void)
 {
-    mc_scene s;
-    memset(&s, 0, sizeof s);
-    strcpy(s.path, "test_mc");
-    strcpy(s.name, "test_mc");
-    s.iterations = 3000;
-    s.seed = 12345;
-    s.gravity_on = 1;
-    s.record_s = 540.0;
-    s.pre_period_s = 180.0;
-    s.pink = MC_PINK_FFT;
-    return s;
+    return quiet_scene_named("test_mc", 3000, 12345);
 }
 
 static mc_result run(const mc_scene *s, const traj *tr, long iterations, int threads)

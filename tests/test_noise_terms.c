@@ -33,6 +33,7 @@
 #include "ins_noise_terms.h"
 #include "ins_units.h"
 #include "mc_run.h"
+#include "test_mc_fixture.h"
 #include "test_util.h"
 
 #define SEED 777u
@@ -151,37 +152,9 @@ static void test_ramp(void **state)
 
 /* ---- Monte Carlo ---- */
 
-#define FS_HZ 200.0
-#define T_NAV_S 10.0
-#define G 9.81
-
-static traj *stationary(void)
-{
-    const size_t n = (size_t)llround(T_NAV_S * FS_HZ) + 1;
-    traj *tr = traj_alloc(n);
-    assert_non_null(tr);
-    tr->dt_s = 1.0 / FS_HZ;
-    tr->gravity_mps2 = G;
-    for (size_t k = 0; k < n; ++k) {
-        tr->t_s[k] = (double)k / FS_HZ;
-        tr->grav_mps2[3 * k + 2] = G;
-    }
-    return tr;
-}
-
 static mc_scene quiet_scene(void)
 {
-    mc_scene s;
-    memset(&s, 0, sizeof s);
-    strcpy(s.path, "test_noise_terms");
-    strcpy(s.name, "test_noise_terms");
-    s.iterations = 1;
-    s.seed = 99;
-    s.gravity_on = 1;
-    s.record_s = 540.0;
-    s.pre_period_s = 180.0;
-    s.redundancy = 1;
-    return s;
+    return quiet_scene_named("test_noise_terms", 1, 99);
 }
 
 /* σ of channel ch at the last sample from an MC of `it` iterations. */

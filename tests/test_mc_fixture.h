@@ -1,0 +1,55 @@
+/*
+ * test_mc_fixture.h - the Monte-Carlo fixtures shared by test_mc.c and
+ * test_noise_terms.c. Include after <cmocka.h>.
+ */
+#ifndef STRAPSIM_TEST_MC_FIXTURE_H
+#define STRAPSIM_TEST_MC_FIXTURE_H
+
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "mc_run.h"
+#include "mc_scene.h"
+#include "traj.h"
+
+#define FS_HZ 200.0
+#define T_NAV_S 10.0
+#define G 9.81
+
+/* A level vehicle at rest for T_NAV_S at FS_HZ, heading north, gravity G. */
+static inline traj *stationary(void)
+{
+    const size_t n = (size_t)llround(T_NAV_S * FS_HZ) + 1;
+    traj *tr = traj_alloc(n);
+    assert_non_null(tr);
+    tr->dt_s = 1.0 / FS_HZ;
+    tr->gravity_mps2 = G;
+    for (size_t k = 0; k < n; ++k) {
+        tr->t_s[k] = (double)k / FS_HZ;
+        tr->grav_mps2[3 * k + 2] = G;
+    }
+    return tr;
+}
+
+/*
+ * A scene named `name` with no noise, the seed's record (540 s) and
+ * pre-period (180 s), gravity on, one sensor, the FFT 1/f generator.
+ */
+static inline mc_scene quiet_scene_named(const char *name, long iterations, uint64_t seed)
+{
+    mc_scene s;
+    memset(&s, 0, sizeof s);
+    snprintf(s.path, sizeof s.path, "%s", name);
+    snprintf(s.name, sizeof s.name, "%s", name);
+    s.iterations = iterations;
+    s.seed = seed;
+    s.gravity_on = 1;
+    s.record_s = 540.0;
+    s.pre_period_s = 180.0;
+    s.redundancy = 1;
+    s.pink = MC_PINK_FFT;
+    return s;
+}
+
+#endif
