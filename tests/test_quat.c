@@ -5,7 +5,7 @@
  * Expected values come from constructions independent of the code under
  * test: elementary rotations, a fixed-axis spin whose attitude and velocity
  * are closed forms, and analytic trajectories (a coning motion and the smooth
- * manoeuvre of test_strapdown.c) whose IMU samples are computed from
+ * manoeuvre of test_analytic.h) whose IMU samples are computed from
  * closed-form derivatives with the textbook body-rate relation.
  */
 #include <math.h>
@@ -24,17 +24,9 @@
 #include "test_util.h"
 
 #define G 9.81
-#define EPS 2.220446049250313e-16
 
-/* Body rates from Euler rates (Groves 2013 eq 2.56, ZYX):
- * p = φ̇ − ψ̇ sinθ, q = θ̇ cosφ + ψ̇ cosθ sinφ, r = −θ̇ sinφ + ψ̇ cosθ cosφ. */
-static void body_rates(const double att[3], const double er[3], double w[3])
-{
-    const double sf = sin(att[0]), cf = cos(att[0]), st = sin(att[1]), ct = cos(att[1]);
-    w[0] = er[0] - er[2] * st;
-    w[1] = er[1] * cf + er[2] * ct * sf;
-    w[2] = -er[1] * sf + er[2] * ct * cf;
-}
+#include "test_analytic.h"
+#define EPS 2.220446049250313e-16
 
 /* ---- kernels ---- */
 
@@ -151,11 +143,6 @@ static void test_fixed_axis_spin(void **state)
 
 /* ---- analytic trajectories ---- */
 
-/* One analytic trajectory: attitude, Euler rates, position, velocity and
- * acceleration in n at time t. */
-typedef void (*analytic_fn)(double t, double att[3], double er[3], double p[3], double v[3],
-                            double a[3]);
-
 /* Coning: a spin Ω = 10 rad/s about body x with the x axis pitched 0.3 rad
  * and precessing about the vertical at 0.8 rad/s: the body rates q, r
  * oscillate at Ω (a cone swept by ω in the body). The vehicle moves on a
@@ -179,47 +166,6 @@ static void coning(double t, double att[3], double er[3], double p[3], double v[
     a[2] = 0.3 * sin(t);
 }
 
-/* The smooth manoeuvre of test_strapdown.c (roll, pitch, yaw all moving). */
-static void manoeuvre(double t, double att[3], double er[3], double p[3], double v[3], double a[3])
-{
-    att[0] = 0.3 * sin(1.1 * t);
-    att[1] = 0.2 * sin(0.7 * t + 0.3);
-    att[2] = 0.5 * t + 0.1 * sin(2 * t);
-    er[0] = 0.33 * cos(1.1 * t);
-    er[1] = 0.14 * cos(0.7 * t + 0.3);
-    er[2] = 0.5 + 0.2 * cos(2 * t);
-    p[0] = 20 * t + 2 * sin(0.5 * t);
-    p[1] = 3 * sin(0.8 * t) + 0.5 * t * t;
-    p[2] = -0.2 * sin(1.3 * t);
-    v[0] = 20 + cos(0.5 * t);
-    v[1] = 2.4 * cos(0.8 * t) + t;
-    v[2] = -0.26 * cos(1.3 * t);
-    a[0] = -0.5 * sin(0.5 * t);
-    a[1] = -1.92 * sin(0.8 * t) + 1;
-    a[2] = 0.338 * sin(1.3 * t);
-}
-
-/* IMU samples of f at dt over [0, T]; f_b = C_n^b·(a − g_n). */
-static size_t make_imu(analytic_fn f, double dt, double t_end, double **gyro, double **fsp)
-{
-    const size_t n = (size_t)llround(t_end / dt) + 1;
-    *gyro = malloc(3 * n * sizeof(double));
-    *fsp = malloc(3 * n * sizeof(double));
-    assert_non_null(*gyro);
-    assert_non_null(*fsp);
-    for (size_t k = 0; k < n; ++k) {
-        double att[3], er[3], p[3], v[3], a[3], c[3][3];
-        f((double)k * dt, att, er, p, v, a);
-        body_rates(att, er, *gyro + 3 * k);
-        ins_dcm_from_euler(att, c);
-        a[2] -= G;
-        for (int i = 0; i < 3; ++i) {
-            (*fsp)[3 * k + i] = c[0][i] * a[0] + c[1][i] * a[1] + c[2][i] * a[2];
-        }
-    }
-    return n;
-}
-
 /* Final errors of one mechanism on an analytic trajectory. */
 typedef struct final_err {
     double pos_m, vel_mps, att_rad;
@@ -230,7 +176,7 @@ static final_err run_analytic(const ins_mechanism_type *mech, analytic_fn f, dou
                               double t_end)
 {
     double *gyro, *fsp, er[3], ta[3], att[3], p[3], v[3];
-    const size_t n = make_imu(f, dt, t_end, &gyro, &fsp);
+    const size_t n = make_analytic_imu(f, dt, t_end, &gyro, &fsp);
     ins_nav_state x0;
     f(0.0, x0.att_rad, er, x0.p_n_m, x0.v_n_mps, ta);
     ins_strapdown_cfg cfg;

@@ -25,6 +25,8 @@
 
 #define G 9.81
 
+#include "test_analytic.h"
+
 /* ---- independent rotation constructions ---- */
 
 static void mat_mul(const double a[3][3], const double b[3][3], double c[3][3])
@@ -113,16 +115,6 @@ static void test_dcm_independent(void **state)
     }
 }
 
-/* Body rates from Euler rates, the inverse relation (Groves 2013 eq 2.56 in
- * ZYX form): p = φ̇ − ψ̇ sinθ, q = θ̇ cosφ + ψ̇ cosθ sinφ, r = −θ̇ sinφ + ψ̇ cosθ cosφ. */
-static void body_rates(const double att[3], const double er[3], double w[3])
-{
-    const double sf = sin(att[0]), cf = cos(att[0]), st = sin(att[1]), ct = cos(att[1]);
-    w[0] = er[0] - er[2] * st;
-    w[1] = er[1] * cf + er[2] * ct * sf;
-    w[2] = -er[1] * sf + er[2] * ct * cf;
-}
-
 /* ins_euler_rates inverts body_rates (tolerance: 1e-13 rad/s for rates of
  * order 1 rad/s through 1/cosθ ≤ 6). */
 static void test_euler_rates_inverse(void **state)
@@ -177,46 +169,16 @@ static void test_euler_rates_dcm_derivative(void **state)
 
 /* ---- analytic trajectory for the integrator ---- */
 
-/* Attitude: roll 0.3 sin(1.1t), pitch 0.2 sin(0.7t + 0.3), yaw 0.5t + 0.1 sin(2t).
- * Position: p = [20t + 2 sin(0.5t), 3 sin(0.8t) + 0.5 t², -0.2 sin(1.3t)]. */
+/* The analytic trajectory of these tests: test_analytic.h's manoeuvre. */
 static void analytic(double t, double att[3], double er[3], double p[3], double v[3], double a[3])
 {
-    att[0] = 0.3 * sin(1.1 * t);
-    att[1] = 0.2 * sin(0.7 * t + 0.3);
-    att[2] = 0.5 * t + 0.1 * sin(2 * t);
-    er[0] = 0.33 * cos(1.1 * t);
-    er[1] = 0.14 * cos(0.7 * t + 0.3);
-    er[2] = 0.5 + 0.2 * cos(2 * t);
-    p[0] = 20 * t + 2 * sin(0.5 * t);
-    p[1] = 3 * sin(0.8 * t) + 0.5 * t * t;
-    p[2] = -0.2 * sin(1.3 * t);
-    v[0] = 20 + cos(0.5 * t);
-    v[1] = 2.4 * cos(0.8 * t) + t;
-    v[2] = -0.26 * cos(1.3 * t);
-    a[0] = -0.5 * sin(0.5 * t);
-    a[1] = -1.92 * sin(0.8 * t) + 1;
-    a[2] = 0.338 * sin(1.3 * t);
+    manoeuvre(t, att, er, p, v, a);
 }
 
-/* IMU samples of the analytic trajectory at dt over [0, T]; f_b = C^T (a − g_n). */
+/* IMU samples of the analytic trajectory at dt over [0, T]. */
 static size_t make_imu(double dt, double t_end, double **gyro, double **fsp)
 {
-    const size_t n = (size_t)llround(t_end / dt) + 1;
-    *gyro = malloc(3 * n * sizeof(double));
-    *fsp = malloc(3 * n * sizeof(double));
-    assert_non_null(*gyro);
-    assert_non_null(*fsp);
-    for (size_t k = 0; k < n; ++k) {
-        double att[3], er[3], p[3], v[3], a[3], c[3][3];
-        analytic((double)k * dt, att, er, p, v, a);
-        body_rates(att, er, *gyro + 3 * k);
-        ins_dcm_from_euler(att, c);
-        a[2] -= G;
-        for (int i = 0; i < 3; ++i) {
-            (*fsp)[3 * k + i] = c[0][i] * a[0] + c[1][i] * a[1] + c[2][i] * a[2];
-        }
-    }
-    return n;
+    return make_analytic_imu(analytic, dt, t_end, gyro, fsp);
 }
 
 /* Final position and attitude error of the mechanism on the analytic trajectory. */
