@@ -730,6 +730,29 @@ static void pre_sums(const double *r, size_t n_pre, size_t n, double *rho, doubl
     *pi = p;
 }
 
+/*
+ * cov_from_autocov - *cov of a stationary record whose autocovariance is
+ * full[0..n + n_pre] (what pre_sums reads): r = full[0..n), rho and pi by
+ * pre_sums. Returns INS_OK or INS_ERR_NOMEM (cov untouched).
+ */
+static ins_status cov_from_autocov(const double *full, size_t n, size_t np, ins_lin_noise_cov *cov,
+                                   ins_err *err)
+{
+    double *rho = malloc(n * sizeof *rho);
+    double *r = malloc(n * sizeof *r);
+    if (rho == NULL || r == NULL) {
+        ins_err_set(err, "noise statistics of %zu samples: out of memory", n);
+        free(rho);
+        free(r);
+        return INS_ERR_NOMEM;
+    }
+    memcpy(r, full, n * sizeof *r);
+    double pi = 0.0;
+    pre_sums(full, np, n, rho, &pi);
+    *cov = (ins_lin_noise_cov){n, np, n, r, rho, pi};
+    return INS_OK;
+}
+
 ins_status ins_lin_cov_pink(const ins_noise_cfg *cfg, double b, ins_lin_noise_cov *cov,
                             ins_err *err)
 {
@@ -741,26 +764,16 @@ ins_status ins_lin_cov_pink(const ins_noise_cfg *cfg, double b, ins_lin_noise_co
     }
     /* + 1: pre_sums reads r[n + n_pre] (circular: r[M] = r[0]) */
     double *full = fftw_malloc((m + 1) * sizeof *full);
-    double *rho = malloc(n * sizeof *rho);
-    double *r = malloc(n * sizeof *r);
-    ins_status st = (full == NULL || rho == NULL || r == NULL) ? INS_ERR_NOMEM : INS_OK;
-    if (st != INS_OK) {
+    if (full == NULL) {
         ins_err_set(err, "1/f statistics of %zu samples: out of memory", m);
-    } else {
-        st = pink_autocov(cfg, b, full, err);
+        return INS_ERR_NOMEM;
     }
+    ins_status st = pink_autocov(cfg, b, full, err);
     if (st == INS_OK) {
         full[m] = full[0];
-        memcpy(r, full, n * sizeof *r);
-        double pi = 0.0;
-        pre_sums(full, np, n, rho, &pi);
-        *cov = (ins_lin_noise_cov){n, np, n, r, rho, pi};
-        r = NULL;
-        rho = NULL;
+        st = cov_from_autocov(full, n, np, cov, err);
     }
     fftw_free(full);
-    free(rho);
-    free(r);
     return st;
 }
 
@@ -792,25 +805,15 @@ ins_status ins_lin_cov_pink_filter(const ins_noise_cfg *cfg, double b, ins_lin_n
     }
     /* + 1: pre_sums reads r[n + n_pre] */
     double *full = malloc((n + np + 1) * sizeof *full);
-    double *rho = malloc(n * sizeof *rho);
-    double *r = malloc(n * sizeof *r);
-    ins_status st = INS_OK;
-    if (full == NULL || rho == NULL || r == NULL) {
+    ins_status st = INS_ERR_NOMEM;
+    if (full == NULL) {
         ins_err_set(err, "1/f filter statistics of %zu samples: out of memory", n + np);
-        st = INS_ERR_NOMEM;
     } else {
         bank_autocov(pf, b, full, n + np + 1);
-        memcpy(r, full, n * sizeof *r);
-        double pi = 0.0;
-        pre_sums(full, np, n, rho, &pi);
-        *cov = (ins_lin_noise_cov){n, np, n, r, rho, pi};
-        r = NULL;
-        rho = NULL;
+        st = cov_from_autocov(full, n, np, cov, err);
     }
     ins_pink_filter_free(pf);
     free(full);
-    free(rho);
-    free(r);
     return st;
 }
 

@@ -94,8 +94,8 @@ ins_status ins_lin_cov_pink(const ins_noise_cfg *cfg, double b, ins_lin_noise_co
  * exactly (not circular), for ℓ = 0..n + n_pre; rho and pi from prefix sums
  * of r as for ins_lin_cov_pink. Its innovations form (PINK.md) draws the same
  * process, so this is the exact statistics of what the generator produces.
- * Returns INS_OK, INS_ERR_NOMEM, or the bank's own error (INS_ERR_INPUT,
- * INS_ERR_NUMERIC) with its message.
+ * Returns INS_OK, INS_ERR_NOMEM, or INS_ERR_INPUT with the bank's message
+ * when ins_pink_filter_new cannot make the bank for cfg.
  */
 ins_status ins_lin_cov_pink_filter(const ins_noise_cfg *cfg, double b, ins_lin_noise_cov *cov,
                                    ins_err *err);
