@@ -25,10 +25,29 @@ cmocka_dep = dependency('cmocka', required : get_option('tests'))
 # MPI (optional, -Dmpi=enabled): run/budget blocks over ranks (montecarlo/engine/mc_mpi.c)
 mpi_dep = dependency('mpi', language : 'c', required : get_option('mpi'))
 
+# The shipped scenes, trajectories and IMU files: installed under
+# DATADIR/strapsim/, where an installed strapsim finds its default scene
+# (montecarlo/api/mc_load.h); the build tree's strapsim uses the source tree.
+strapsim_data_dir = get_option('prefix') / get_option('datadir') / 'strapsim'
+
 subdir('ins')
 subdir('trajectories')
 subdir('montecarlo')
 subdir('scenarios')
+install_subdir('scenarios', install_dir : strapsim_data_dir, exclude_files : ['meson.build'])
+install_subdir('trajectories/maneuvers', install_dir : strapsim_data_dir / 'trajectories')
+install_subdir('trajectories/stress', install_dir : strapsim_data_dir / 'trajectories')
+install_data('trajectories/README.md',
+  'trajectories/aggressive_in_lane_stop_10s.csv',
+  'trajectories/conservative_shoulder_stop_20s.csv',
+  'trajectories/iso3888_double_lane_change_80kmh.csv',
+  'trajectories/stationary_20s.csv',
+  'trajectories/steering_ramp_80kmh.csv',
+  'trajectories/straight_cruise_100kmh_20s.csv',
+  install_dir : strapsim_data_dir / 'trajectories')
+python3 = import('python').find_installation(pure : true) # Debian's python3: meson's own
+subdir('doc/man')
+subdir('python')
 if get_option('tests')
   subdir('tests')
 endif

@@ -4,13 +4,20 @@
 # that points upward does not compile:
 #
 #   cli/       the command line: main, option helpers, one cmd_*.c per command
+#   api/       the loader (mc_load.h) and the public C API (strapsim.h) of
+#              libstrapsim, over everything below cli/
 #   analysis/  budget, predict, tradeoff, check: analyses built on the engine
 #   report/    tables, CSVs, figures (gnuplot), GeoJSON/track export
 #   engine/    the Monte-Carlo driver: run, statistics, MPI, checkpoint,
 #              limits, sample paths
 #   scene/     the input files: scene (YAML) and IMU-log readers
 mc_args = ['-DSTRAPSIM_VERSION="' + meson.project_version() + '"',
-           '-DSTRAPSIM_SCENARIOS_DIR="' + meson.project_source_root() / 'scenarios' + '"']
+           '-DSTRAPSIM_SCENARIOS_DIR="' + meson.project_source_root() / 'scenarios' + '"',
+           # where the shipped scenes are (mc_load.h): installed, and in the source tree for the
+           # executable of the build tree
+           '-DSTRAPSIM_DATA_DIR="' + strapsim_data_dir + '"',
+           '-DSTRAPSIM_SOURCE_ROOT="' + meson.project_source_root() + '"',
+           '-DSTRAPSIM_BUILD_EXE_DIR="' + meson.current_build_dir() + '"']
 mc_ext_deps = [yaml_dep, gsl_dep, threads_dep]
 if mpi_dep.found()
   mc_args += ['-DSTRAPSIM_MPI']
@@ -55,6 +62,12 @@ analysis_lib = static_library('mc_analysis',
 analysis_dep = declare_dependency(link_with : analysis_lib, include_directories : analysis_inc,
   dependencies : [report_dep])
 
+api_inc = include_directories('api')
+api_lib = static_library('mc_api', 'api/mc_load.c', 'api/strapsim.c',
+  c_args : mc_args, dependencies : [analysis_dep])
+api_dep = declare_dependency(link_with : api_lib, include_directories : api_inc,
+  dependencies : [analysis_dep])
+
 cli_inc = include_directories('cli')
 cli_lib = static_library('mc_cli',
   'cli/mc_cli.c',
@@ -69,10 +82,29 @@ cli_lib = static_library('mc_cli',
   'cli/cmd_imu.c',
   'cli/cmd_allan.c',
   'cli/cmd_plot.c',
-  c_args : mc_args, dependencies : [analysis_dep])
+  c_args : mc_args, dependencies : [api_dep])
 # Everything above trajectories/: what the tests and the fuzz targets link.
 mc_dep = declare_dependency(link_with : cli_lib, include_directories : cli_inc,
-  dependencies : [analysis_dep])
+  dependencies : [api_dep])
 
 strapsim = executable('strapsim', 'cli/main.c', dependencies : [mc_dep], install : true,
   c_args : mc_args)
+
+# libstrapsim (shared and static): the public API of api/strapsim.h over every
+# library below cli/; the shared one exports strapsim_* alone (libstrapsim.map).
+# The static sub-libraries are position-independent (meson's b_staticpic, on
+# by default), so their objects go into the shared library whole.
+libstrapsim_map = meson.current_source_dir() / 'api' / 'libstrapsim.map'
+libstrapsim = both_libraries('strapsim',
+  link_whole : [api_lib, analysis_lib, report_lib, engine_lib, scene_lib, traj_lib, ins_lib],
+  dependencies : [m_dep, fftw_dep, gsl_dep, geographiclib_dep] + mc_ext_deps,
+  link_args : cc.get_supported_link_arguments('-Wl,--version-script=' + libstrapsim_map),
+  link_depends : libstrapsim_map,
+  version : meson.project_version(), soversion : '0',
+  install : true)
+libstrapsim_dep = declare_dependency(link_with : libstrapsim.get_shared_lib(),
+  include_directories : api_inc)
+install_headers('api/strapsim.h')
+import('pkgconfig').generate(libstrapsim,
+  name : 'strapsim',
+  description : 'strap-down inertial navigation error simulator: scenes, Monte Carlo, predictions')

@@ -1,6 +1,7 @@
 /* mc_cli.c - helpers shared by the strapsim subcommands (see mc_cli.h). */
 #include "mc_cli.h"
 #include "ins_outfile.h"
+#include "mc_load.h"
 #include "mc_mpi.h"
 
 #include <errno.h>
@@ -12,7 +13,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#define DEFAULT_SCENE "aggressive_in_lane_stop.yaml"
 #define MAX_THREADS 256
 
 int mc_cli_usage_error(const char *cmd, const char *what)
@@ -73,12 +73,7 @@ int mc_cli_parse_double(const char *s, double lo, double hi, double *out)
 
 const char *mc_cli_default_scene(char *buf, unsigned long size)
 {
-    struct stat sb;
-    snprintf(buf, size, "scenarios/%s", DEFAULT_SCENE);
-    if (stat(buf, &sb) != 0) {
-        snprintf(buf, size, "%s/%s", STRAPSIM_SCENARIOS_DIR, DEFAULT_SCENE);
-    }
-    return buf;
+    return mc_default_scene(buf, size); /* ./scenarios/, else the data folder (mc_load.h) */
 }
 
 void mc_cli_default_outdir(const char *scene_path, char *buf, unsigned long size)

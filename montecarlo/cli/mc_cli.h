@@ -93,7 +93,7 @@ int mc_cli_one_positional(const char *cmd, int argc, char **argv, const char *wh
 
 /*
  * mc_cli_default_scene - the default scene path into buf:
- * ./scenarios/aggressive_in_lane_stop.yaml, else the source tree's.
+ * ./scenarios/aggressive_in_lane_stop.yaml, else the data folder's (mc_load.h).
  */
 const char *mc_cli_default_scene(char *buf, unsigned long size);
 

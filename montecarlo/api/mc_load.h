@@ -1,0 +1,50 @@
+/*
+ * mc_load.h - private to montecarlo/: the one loader of a scene and its
+ * inputs, and where the shipped scenes are. Used by the command line
+ * (cli/mc_inputs.c) and by the public API (strapsim.h); prints nothing.
+ */
+#ifndef MC_LOAD_H
+#define MC_LOAD_H
+
+#include <stddef.h>
+
+#include "ins_status.h"
+#include "mc_scene.h"
+#include "traj.h"
+#include "traj_nav.h"
+
+/* The scene run when none is given, a file of DATA_DIR/scenarios/. */
+#define MC_DEFAULT_SCENE "aggressive_in_lane_stop.yaml"
+
+/*
+ * mc_load_inputs - read the scene at scene_path, its trajectory with the
+ * scene's gravity applied once (traj_geo.h) and, when nav is not NULL, the
+ * prepared navigation input (traj_nav.h).
+ * Returns INS_OK with *scene, *tr (free with traj_free) and *nav (free with
+ * traj_nav_input_free), or: INS_ERR_INPUT for a scene or trajectory file that
+ * cannot be read or is wrong (the reader's "file:line: ..." message; a
+ * trajectory's is followed by "\n  (trajectory of scene PATH)"),
+ * INS_ERR_NOMEM, or the status of the gravity or the prepared input (the
+ * gravity's message is prefixed by the scene file). Nothing to free then.
+ */
+ins_status mc_load_inputs(const char *scene_path, mc_scene *scene, traj **tr, traj_nav_input *nav,
+                          ins_err *err);
+
+/*
+ * mc_data_dir - the folder that holds the shipped scenarios/ and
+ * trajectories/, into buf (size bytes): $STRAPSIM_DATA_DIR when set and not
+ * empty; else, for the executable of the build tree, the source tree; else
+ * the installed one (DATADIR/strapsim, fixed at configuration) when it has
+ * scenarios/; else the source tree when it is there (a program linked
+ * against the uninstalled library); else the installed one. Returns buf.
+ */
+const char *mc_data_dir(char *buf, size_t size);
+
+/*
+ * mc_default_scene - the default scene's path into buf: scenarios/
+ * MC_DEFAULT_SCENE of the working directory when it is there (relative, as
+ * strapsim always printed it), else mc_data_dir's. Returns buf.
+ */
+const char *mc_default_scene(char *buf, size_t size);
+
+#endif

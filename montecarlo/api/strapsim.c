@@ -1,0 +1,373 @@
+/*
+ * strapsim.c - the public API (strapsim.h) over the loader (mc_load.h), the
+ * engine (mc_run.h), the report (mc_report.h) and the analyses (mc_predict.h,
+ * mc_budget.h): what the commands run, without their printing.
+ */
+#include "strapsim.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "mc_budget.h"
+#include "mc_export.h"
+#include "mc_limits.h"
+#include "mc_load.h"
+#include "mc_predict.h"
+#include "mc_report.h"
+#include "mc_run.h"
+#include "mc_samples.h"
+
+#ifndef STRAPSIM_VERSION
+#define STRAPSIM_VERSION "unknown"
+#endif
+
+_Static_assert(STRAPSIM_N_AXES == MC_N_CHAN, "one result per channel");
+_Static_assert((int)STRAPSIM_CROSS == (int)MC_CHAN_CROSS &&
+                   (int)STRAPSIM_NORTH == (int)MC_CHAN_NORTH,
+               "the axes are the engine's channels");
+_Static_assert(STRAPSIM_ERR_NUMERIC == (int)INS_ERR_NUMERIC && STRAPSIM_ERR_IO == (int)INS_ERR_IO,
+               "strapsim_status holds the ins_status values");
+_Static_assert(STRAPSIM_MESSAGE_BYTES == INS_ERR_MSG_BYTES, "a message fits");
+
+/* The limits of `strapsim run`'s --iterations and --threads (montecarlo/cli/mc_cli.c). */
+#define MAX_ITERATIONS 1000000000L
+#define MAX_THREADS 256
+
+struct strapsim_scene {
+    mc_scene scene;
+    traj *tr;
+    traj_nav_input nav;
+};
+
+/* Fail with st and message msg (an ins_err's text). */
+static strapsim_status fail(strapsim_error *err, ins_status st, const ins_err *e)
+{
+    if (err != NULL) {
+        err->status = (int)st;
+        memcpy(err->message, e->msg, sizeof err->message);
+        err->message[sizeof err->message - 1] = '\0';
+    }
+    return (strapsim_status)st;
+}
+
+const char *strapsim_version(void)
+{
+    return STRAPSIM_VERSION;
+}
+
+int strapsim_api_version(void)
+{
+    return STRAPSIM_API_VERSION;
+}
+
+const char *strapsim_axis_name(int axis)
+{
+    return axis >= 0 && axis < MC_N_CHAN ? mc_chan_names[axis] : NULL;
+}
+
+/* The path in buf's length, -1 when it was cut. */
+static int path_length(const char *buf, size_t size)
+{
+    const size_t n = strlen(buf);
+    return n + 1 >= size ? -1 : (int)n;
+}
+
+int strapsim_data_dir(char *buf, size_t size)
+{
+    if (buf == NULL || size == 0) {
+        return -1;
+    }
+    return path_length(mc_data_dir(buf, size), size);
+}
+
+int strapsim_default_scene(char *buf, size_t size)
+{
+    if (buf == NULL || size == 0) {
+        return -1;
+    }
+    return path_length(mc_default_scene(buf, size), size);
+}
+
+strapsim_status strapsim_scene_open(const char *path, strapsim_scene **out, strapsim_error *err)
+{
+    ins_err e;
+    strapsim_scene *s = calloc(1, sizeof *s);
+    if (s == NULL) {
+        ins_err_set(&e, "scene %s: out of memory", path);
+        return fail(err, INS_ERR_NOMEM, &e);
+    }
+    ins_status st = mc_load_inputs(path, &s->scene, &s->tr, &s->nav, &e);
+    if (st != INS_OK) {
+        free(s);
+        return fail(err, st, &e);
+    }
+    *out = s;
+    return STRAPSIM_OK;
+}
+
+void strapsim_scene_free(strapsim_scene *scene)
+{
+    if (scene != NULL) {
+        traj_nav_input_free(&scene->nav);
+        traj_free(scene->tr);
+        free(scene);
+    }
+}
+
+const char *strapsim_scene_name(const strapsim_scene *scene)
+{
+    return scene->scene.name;
+}
+
+const char *strapsim_scene_path(const strapsim_scene *scene)
+{
+    return scene->scene.path;
+}
+
+size_t strapsim_scene_samples(const strapsim_scene *scene)
+{
+    return scene->tr->n;
+}
+
+double strapsim_scene_duration_s(const strapsim_scene *scene)
+{
+    return scene->tr->t_s[scene->tr->n - 1] - scene->tr->t_s[0];
+}
+
+long strapsim_scene_iterations(const strapsim_scene *scene)
+{
+    return scene->scene.iterations;
+}
+
+unsigned long long strapsim_scene_seed(const strapsim_scene *scene)
+{
+    return scene->scene.seed;
+}
+
+/* The run configuration of opt (NULL: defaults), checked; INS_ERR_INPUT names the option. */
+static ins_status run_cfg_of(const strapsim_scene *s, const strapsim_run_options *opt,
+                             mc_run_cfg *cfg, ins_err *e)
+{
+    const strapsim_run_options none = {0};
+    if (opt == NULL) {
+        opt = &none;
+    }
+    if (opt->iterations < 0 || opt->iterations > MAX_ITERATIONS) {
+        ins_err_set(e, "iterations: %ld (expected 0 for the scene's, or 1 to %ld)", opt->iterations,
+                    MAX_ITERATIONS);
+        return INS_ERR_INPUT;
+    }
+    if (opt->threads < 0 || opt->threads > MAX_THREADS) {
+        ins_err_set(e, "threads: %d (expected 0 for one per CPU, or 1 to %d)", opt->threads,
+                    MAX_THREADS);
+        return INS_ERR_INPUT;
+    }
+    const long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    *cfg = (mc_run_cfg){
+        .scene = &s->scene,
+        .tr = s->tr,
+        .iterations = opt->iterations ? opt->iterations : s->scene.iterations,
+        .seed = opt->use_seed ? (uint64_t)opt->seed : s->scene.seed,
+        .threads = opt->threads         ? opt->threads
+                   : ncpu < 1           ? 1
+                   : ncpu > MAX_THREADS ? MAX_THREADS
+                                        : (int)ncpu,
+        .progress = 0,
+        .nav = &s->nav,
+    };
+    ins_status st = mc_run_check(cfg, e);
+    return st == INS_OK ? mc_limits_check(cfg, e) : st;
+}
+
+/* The exact linear 1σ of all terms at every sample, NULL when there is none (as cmd_run.c). */
+static double *lin_sigma_series(const mc_scene *scene, const traj *tr)
+{
+    mc_predict p;
+    ins_err e;
+    double *sigma = NULL;
+    if (mc_predict_run(scene, tr, &p, &e) != INS_OK) {
+        return NULL;
+    }
+    sigma = malloc(tr->n * MC_N_CHAN * sizeof *sigma);
+    if (sigma != NULL) {
+        mc_predict_sigma_series(&p, sigma);
+    }
+    mc_predict_free(&p);
+    return sigma;
+}
+
+/* The files of `strapsim run -o dir` (cmd_run.c's run_outputs without its printing). */
+static ins_status write_outputs(const mc_run_cfg *cfg, const mc_result *res, const double *lin,
+                                const char *dir, ins_err *e)
+{
+    const mc_scene *scene = cfg->scene;
+    mc_samples samples = {0};
+    const int want_samples = (scene->outputs & MC_OUT_SAMPLES) != 0;
+    ins_status st = want_samples ? mc_samples_compute(cfg, &samples, e) : INS_OK;
+    if (st == INS_OK) {
+        const int lin_cols = (scene->outputs & MC_OUT_ERROR_VS_TIME) != 0;
+        mc_report_in in = {scene,
+                           cfg->tr,
+                           res,
+                           cfg->seed,
+                           STRAPSIM_VERSION,
+                           want_samples ? &samples : NULL,
+                           lin_cols ? lin : NULL};
+        st = mc_report_write(dir, &in, e);
+        if (st == INS_OK && (scene->outputs & MC_OUT_EXPORT)) {
+            st = mc_export_tracks(dir, cfg, res, e);
+        }
+    }
+    mc_samples_free(&samples);
+    return st;
+}
+
+/* *out from the run's statistics at the last sample. */
+static void run_result_of(const mc_run_cfg *cfg, const mc_result *res, const double *lin,
+                          strapsim_run_result *out)
+{
+    const size_t k = cfg->tr->n - 1;
+    double cf[MC_N_CHAN];
+    mc_report_closed_form(cfg->scene, cfg->tr, k, cf);
+    out->iterations = res->iterations;
+    out->seed = cfg->seed;
+    out->threads = res->threads;
+    out->wall_s = res->wall_s;
+    out->t_s = cfg->tr->t_s[k] - cfg->tr->t_s[0];
+    for (int c = 0; c < MC_N_CHAN; ++c) {
+        out->mean_m[c] = mc_acc_mean(res->acc, k, (size_t)c);
+        out->sigma_m[c] = mc_acc_sigma(res->acc, k, (size_t)c);
+        mc_sigma_ci(out->sigma_m[c], res->iterations, 0.95, &out->sigma_ci95_lo_m[c],
+                    &out->sigma_ci95_hi_m[c]);
+        out->cf_sigma_m[c] = cf[c];
+        out->lin_sigma_m[c] = lin != NULL ? lin[k * MC_N_CHAN + (size_t)c] : NAN;
+    }
+}
+
+strapsim_status strapsim_run(const strapsim_scene *scene, const strapsim_run_options *opt,
+                             strapsim_run_result *out, strapsim_error *err)
+{
+    ins_err e;
+    mc_run_cfg cfg;
+    ins_status st = run_cfg_of(scene, opt, &cfg, &e);
+    if (st != INS_OK) {
+        return fail(err, st, &e);
+    }
+    mc_result res = {0};
+    if ((st = mc_run(&cfg, &res, &e)) != INS_OK) {
+        return fail(err, st, &e);
+    }
+    double *lin = lin_sigma_series(&scene->scene, scene->tr);
+    if (opt != NULL && opt->output_dir != NULL) {
+        st = write_outputs(&cfg, &res, lin, opt->output_dir, &e);
+    }
+    if (st == INS_OK) {
+        run_result_of(&cfg, &res, lin, out);
+    }
+    free(lin);
+    mc_result_free(&res);
+    return st == INS_OK ? STRAPSIM_OK : fail(err, st, &e);
+}
+
+/* Row t named name, label, its sigmas NaN until known. */
+static void term_of(strapsim_term *t, const char *name, const char *label)
+{
+    snprintf(t->name, sizeof t->name, "%s", name);
+    snprintf(t->label, sizeof t->label, "%s", label);
+    for (int c = 0; c < MC_N_CHAN; ++c) {
+        t->lin_sigma_m[c] = NAN;
+        t->mc_sigma_m[c] = NAN;
+    }
+}
+
+/* *out's rows from prediction p (and budget b's Monte Carlos when not NULL). */
+static ins_status budget_of(const mc_predict *p, const mc_budget *b, const traj *tr,
+                            strapsim_budget *out, ins_err *e)
+{
+    strapsim_budget r = {0};
+    r.terms = calloc(p->n_terms + 1, sizeof *r.terms);
+    if (r.terms == NULL) {
+        ins_err_set(e, "budget: out of memory for %zu terms", p->n_terms + 1);
+        return INS_ERR_NOMEM;
+    }
+    const size_t k = tr->n - 1;
+    r.n_terms = p->n_terms;
+    r.t_s = tr->t_s[k] - tr->t_s[0];
+    for (size_t i = 0; i <= p->n_terms; ++i) {
+        const int all = i == p->n_terms;
+        strapsim_term *t = &r.terms[i];
+        term_of(t, all ? "all" : p->terms[i].name, all ? "all" : p->terms[i].label);
+        for (int c = 0; c < MC_N_CHAN; ++c) {
+            if (p->var_m2 != NULL) {
+                t->lin_sigma_m[c] =
+                    all ? mc_predict_sigma_total(p, k, c) : sqrt(mc_predict_var(p, i, k, c));
+            }
+            if (b != NULL) {
+                t->mc_sigma_m[c] = mc_acc_sigma(b->rows[i].res.acc, k, (size_t)c);
+            }
+        }
+    }
+    snprintf(r.note, sizeof r.note, "%s", p->note);
+    *out = r;
+    return INS_OK;
+}
+
+strapsim_status strapsim_predict(const strapsim_scene *scene, strapsim_budget *out,
+                                 strapsim_error *err)
+{
+    mc_predict p;
+    ins_err e;
+    ins_status st = mc_predict_run(&scene->scene, scene->tr, &p, &e);
+    if (st != INS_OK) {
+        return fail(err, st, &e);
+    }
+    st = budget_of(&p, NULL, scene->tr, out, &e);
+    if (st == INS_OK) {
+        out->wall_s = p.wall_s;
+    }
+    mc_predict_free(&p);
+    return st == INS_OK ? STRAPSIM_OK : fail(err, st, &e);
+}
+
+strapsim_status strapsim_budget_run(const strapsim_scene *scene, const strapsim_run_options *opt,
+                                    strapsim_budget *out, strapsim_error *err)
+{
+    ins_err e;
+    mc_run_cfg cfg;
+    ins_status st = run_cfg_of(scene, opt, &cfg, &e);
+    mc_budget *b = st == INS_OK ? calloc(1, sizeof *b) : NULL;
+    if (st == INS_OK && b == NULL) {
+        ins_err_set(&e, "budget: out of memory");
+        st = INS_ERR_NOMEM;
+    }
+    if (st == INS_OK && (st = mc_budget_run(&cfg, b, &e)) == INS_OK) { /* else *b freed */
+        if (opt != NULL && opt->output_dir != NULL) {
+            st = mc_budget_write(opt->output_dir, b, &scene->scene, scene->tr, &e);
+        }
+        if (st == INS_OK) {
+            st = budget_of(&b->pred, b, scene->tr, out, &e);
+        }
+        if (st == INS_OK) {
+            out->iterations = cfg.iterations;
+            out->wall_s = b->wall_s;
+            if (b->note[0] != '\0') {
+                snprintf(out->note, sizeof out->note, "%.255s", b->note);
+            }
+        }
+        mc_budget_free(b);
+    }
+    free(b);
+    return st == INS_OK ? STRAPSIM_OK : fail(err, st, &e);
+}
+
+void strapsim_budget_free(strapsim_budget *b)
+{
+    if (b != NULL) {
+        free(b->terms);
+        b->terms = NULL;
+        b->n_terms = 0;
+    }
+}

@@ -1,0 +1,190 @@
+/*
+ * strapsim.h - the public C API of libstrapsim (pkg-config strapsim): open a
+ * scene, run its Monte Carlo, predict it exactly, make its error budget.
+ *
+ *   strapsim_scene *s;
+ *   strapsim_error err;
+ *   if (strapsim_scene_open("scene.yaml", &s, &err) != STRAPSIM_OK) {
+ *       fprintf(stderr, "%s\n", err.message);   // "scene.yaml:12: ... (expected ...)"
+ *   }
+ *   strapsim_run_options opt = {.iterations = 200};
+ *   strapsim_run_result r;
+ *   strapsim_run(s, &opt, &r, &err);          // r.sigma_m[STRAPSIM_CROSS] ...
+ *   strapsim_scene_free(s);
+ *
+ * Stable: this header is the whole published interface (the library's other
+ * symbols are hidden); a change that breaks a program raises the soname.
+ * Every function returns a strapsim_status and, on failure, fills the
+ * caller's strapsim_error with the message strapsim's command line prints
+ * ("file:line: what is wrong (expected ...)"); outputs are untouched then.
+ * The library never prints and never ends the process. The functions may be
+ * called from several threads at once on different scenes, or on the same
+ * scene (it is only read).
+ *
+ * Positions are in metres in the local North-East-Down frame of the
+ * trajectory; along and cross are the horizontal error in the frame of the
+ * true heading (cross > 0: right of the path); all at the trajectory's last
+ * sample (t_s since its start). The method and the columns: doc/DESIGN.md
+ * and doc/api.md.
+ */
+#ifndef STRAPSIM_H
+#define STRAPSIM_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Version of this interface: what strapsim_api_version() returns. */
+#define STRAPSIM_API_VERSION 1
+
+/* Outcome of a call; the values of the library's ins_status. */
+typedef enum strapsim_status {
+    STRAPSIM_OK = 0,
+    STRAPSIM_ERR_INPUT = 1,  /* bad input: a file's contents, an option (the CLI's exit 2) */
+    STRAPSIM_ERR_NOMEM = 2,  /* out of memory, or sizes that would overflow */
+    STRAPSIM_ERR_IO = 3,     /* a file could not be read or written */
+    STRAPSIM_ERR_NUMERIC = 4 /* a numerical failure (a singularity, a non-finite result) */
+} strapsim_status;
+
+/* Room for a message, NUL included (several "file:line: ..." lines). */
+#define STRAPSIM_MESSAGE_BYTES 4096
+
+/* Caller-allocated: the status and the message of a failed call. */
+typedef struct strapsim_error {
+    int status; /* a strapsim_status */
+    char message[STRAPSIM_MESSAGE_BYTES];
+} strapsim_error;
+
+/* The five error channels, the index of every per-axis array. */
+enum { STRAPSIM_NORTH = 0, STRAPSIM_EAST, STRAPSIM_DOWN, STRAPSIM_ALONG, STRAPSIM_CROSS };
+#define STRAPSIM_N_AXES 5
+
+/* strapsim_version - "0.1.0", the library's version. */
+const char *strapsim_version(void);
+
+/* strapsim_api_version - STRAPSIM_API_VERSION of the library that is loaded. */
+int strapsim_api_version(void);
+
+/* strapsim_axis_name - "north", "east", "down", "along", "cross"; NULL outside [0, 5). */
+const char *strapsim_axis_name(int axis);
+
+/*
+ * strapsim_data_dir, strapsim_default_scene - the folder of the shipped
+ * scenarios/ and trajectories/ (the installed DATADIR/strapsim, or
+ * $STRAPSIM_DATA_DIR when set; the source tree for an uninstalled build),
+ * and the scene `strapsim run` runs when given none, into buf (size bytes).
+ * Return the length of the path, or -1 when it does not fit (buf is then
+ * cut and NUL-terminated).
+ */
+int strapsim_data_dir(char *buf, size_t size);
+int strapsim_default_scene(char *buf, size_t size);
+
+/* A scene, its trajectory and prepared input: opaque. */
+typedef struct strapsim_scene strapsim_scene;
+
+/*
+ * strapsim_scene_open - read the scene file at path (YAML, scenarios/README.md)
+ * and its trajectory. Returns STRAPSIM_OK and *out (free with
+ * strapsim_scene_free), or STRAPSIM_ERR_INPUT (the reader's message),
+ * STRAPSIM_ERR_NOMEM, STRAPSIM_ERR_NUMERIC.
+ */
+strapsim_status strapsim_scene_open(const char *path, strapsim_scene **out, strapsim_error *err);
+
+/* strapsim_scene_free - release; NULL does nothing. */
+void strapsim_scene_free(strapsim_scene *scene);
+
+/* The scene's name (its name: key, else the file stem) and file as given. */
+const char *strapsim_scene_name(const strapsim_scene *scene);
+const char *strapsim_scene_path(const strapsim_scene *scene);
+
+/* The trajectory's samples, its duration (s, last minus first time), the scene's iterations
+ * and seed (its iterations:, seed: keys). */
+size_t strapsim_scene_samples(const strapsim_scene *scene);
+double strapsim_scene_duration_s(const strapsim_scene *scene);
+long strapsim_scene_iterations(const strapsim_scene *scene);
+unsigned long long strapsim_scene_seed(const strapsim_scene *scene);
+
+/* How to run; all zero = the scene's iterations and seed, one thread per CPU, no files. */
+typedef struct strapsim_run_options {
+    long iterations;         /* 0: the scene's; else 1 .. 1e9 */
+    int use_seed;            /* 0: the scene's seed; 1: seed below */
+    unsigned long long seed; /* the Philox key of the run */
+    int threads;             /* 0: one per CPU (at most 256); else 1 .. 256 */
+    const char *output_dir;  /* NULL: write nothing; else the files of `strapsim run -o DIR`
+                                (the scene's outputs: and run.json; no checkpoint), created */
+} strapsim_run_options;
+
+/* Per axis at the last sample, as `strapsim run` prints them and summary.csv holds them. */
+typedef struct strapsim_run_result {
+    long iterations;
+    unsigned long long seed;
+    int threads;
+    double wall_s;                           /* wall time of the iterations (s) */
+    double t_s;                              /* time of the last sample since the first (s) */
+    double mean_m[STRAPSIM_N_AXES];          /* mean error (m) */
+    double sigma_m[STRAPSIM_N_AXES];         /* 1 sigma over the iterations (n−1 divisor) */
+    double sigma_ci95_lo_m[STRAPSIM_N_AXES]; /* its 95 % chi-square confidence interval */
+    double sigma_ci95_hi_m[STRAPSIM_N_AXES];
+    double cf_sigma_m[STRAPSIM_N_AXES];  /* the closed form's 1 sigma */
+    double lin_sigma_m[STRAPSIM_N_AXES]; /* the exact linear 1 sigma, NaN where none */
+} strapsim_run_result;
+
+/*
+ * strapsim_run - the Monte Carlo of the scene (`strapsim run`): the same
+ * numbers, bit for bit, for the same iterations and seed at any thread
+ * count. Returns STRAPSIM_OK and *out, or STRAPSIM_ERR_INPUT (options, a
+ * scene that does not fit its trajectory or the machine's limits),
+ * STRAPSIM_ERR_NOMEM, STRAPSIM_ERR_NUMERIC, STRAPSIM_ERR_IO (output_dir).
+ * opt NULL: all defaults.
+ */
+strapsim_status strapsim_run(const strapsim_scene *scene, const strapsim_run_options *opt,
+                             strapsim_run_result *out, strapsim_error *err);
+
+/* One term of a budget (a noise kind on one sensor axis, or an initial error), or all. */
+typedef struct strapsim_term {
+    char name[32];                       /* "gyro x ARW"; "all" for the last row */
+    char label[32];                      /* "gyro_x_arw"; "all" */
+    double lin_sigma_m[STRAPSIM_N_AXES]; /* exact linear 1 sigma (m) at the last sample, NaN:
+                                            none (a mechanism or source it does not cover) */
+    double mc_sigma_m[STRAPSIM_N_AXES];  /* the Monte Carlo of this term alone (budget), NaN in a
+                                            prediction */
+} strapsim_term;
+
+/* A prediction or budget: n_terms terms then one row of all terms (terms[n_terms]). */
+typedef struct strapsim_budget {
+    double t_s;           /* time of the last sample since the first (s) */
+    size_t n_terms;       /* terms, without the all row */
+    strapsim_term *terms; /* [n_terms + 1], owned */
+    long iterations;      /* per Monte Carlo (budget), 0 in a prediction */
+    double wall_s;        /* wall time (s) */
+    char note[256];       /* "" or a note: e.g. the scene runs a mechanism other than the one
+                             linearised */
+} strapsim_budget;
+
+/*
+ * strapsim_predict - the exact linear prediction of every term (`strapsim
+ * predict`; no Monte Carlo). Returns STRAPSIM_OK and *out (free with
+ * strapsim_budget_free), or an error.
+ */
+strapsim_status strapsim_predict(const strapsim_scene *scene, strapsim_budget *out,
+                                 strapsim_error *err);
+
+/*
+ * strapsim_budget_run - the error budget (`strapsim budget`): the prediction
+ * and one Monte Carlo per term and one with all, each with opt's
+ * iterations, seed and threads; with opt->output_dir, budget.csv and the
+ * others there. Returns as strapsim_predict.
+ */
+strapsim_status strapsim_budget_run(const strapsim_scene *scene, const strapsim_run_options *opt,
+                                    strapsim_budget *out, strapsim_error *err);
+
+/* strapsim_budget_free - release what a prediction or budget holds; a zeroed struct is fine. */
+void strapsim_budget_free(strapsim_budget *b);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
