@@ -107,4 +107,5 @@ libstrapsim_dep = declare_dependency(link_with : libstrapsim.get_shared_lib(),
 install_headers('api/strapsim.h')
 import('pkgconfig').generate(libstrapsim,
   name : 'strapsim',
-  description : 'strap-down inertial navigation error simulator: scenes, Monte Carlo, predictions')
+  description : 'strap-down inertial navigation error simulator: scenes, Monte Carlo, predictions',
+  libraries_private : ['-lstdc++']) # GeographicLib is C++ (ins/ins_geo.cpp): for static links

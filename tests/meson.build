@@ -112,3 +112,22 @@ test('golden', sh, args : [files('test_golden.sh'), strapsim.full_path(), meson.
 # ins/NOISE.md, ...); the self-test plants missing ones in a scratch tree.
 test('cited_files', sh, args : [files('test_cited_files.sh'), meson.project_source_root()])
 test('cited_files_selftest', sh, args : [files('test_cited_files.sh'), '--self-test'])
+
+# The man pages (doc/man/), generated from --help: every option in its page.
+test('man', python3, args : [files('test_man.py'), strapsim.full_path(),
+    meson.project_build_root() / 'doc' / 'man'], depends : [strapsim] + man_pages)
+test('man_selftest', python3, args : [files('test_man.py'), '--self-test'])
+# The Python module (python/strapsim) over the build tree's libstrapsim.so.
+python_env = environment()
+python_env.set('STRAPSIM_LIB', libstrapsim.get_shared_lib().full_path())
+python_env.set('PYTHONPATH', meson.project_source_root() / 'python')
+test('python', python3, args : [files('test_python.py'), strapsim.full_path(),
+    meson.project_source_root()], env : python_env,
+  depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
+# meson install into a temporary DESTDIR: the files, the default scene found
+# from another directory, the C example (pkg-config) and the Python block.
+test('install', sh, args : [files('test_install.sh'), meson.project_build_root(),
+    meson.project_source_root(), get_option('prefix'), get_option('libdir'),
+    python3.get_install_dir(), python3.full_path()],
+  depends : [strapsim, libstrapsim.get_shared_lib(), libstrapsim.get_static_lib()] + man_pages,
+  timeout : 300, is_parallel : false)

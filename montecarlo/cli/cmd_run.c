@@ -65,7 +65,7 @@ static const char run_help[] =
     "      the final 1 sigma / 3 sigma position error per axis beside the closed-form\n"
     "      predictions and writes the scene's outputs into DIR. SCENE defaults to\n"
     "      " DEFAULT_SCENE "\n"
-    "      (looked up in ./scenarios, then in the source tree's scenarios/).\n"
+    "      (looked up in ./scenarios, then in the installed share/strapsim/scenarios/).\n"
     "\n"
     "options:\n"
     "  -o, --output DIR      output directory (default: out/<scene file stem>)\n"

@@ -1,0 +1,153 @@
+#!/usr/bin/env python3
+"""test_python.py - the Python module (python/strapsim) over libstrapsim.
+
+    STRAPSIM_LIB=.../libstrapsim.so.0 PYTHONPATH=SRC/python \\
+        python3 tests/test_python.py STRAPSIM SOURCE_ROOT
+    python3 tests/test_python.py --snippet-only SOURCE_ROOT   (the doc's block alone:
+                                                               an installed module)
+
+What each check compares with, and why the tolerance:
+  - the library's run against `strapsim run` of the same scene, iterations and
+    seed (the command line is the reference): summary.csv holds %.10g, so a
+    relative 1e-9 covers its rounding (5e-10) and nothing else; the library
+    runs 1 thread, the command 2 (the result does not depend on threads);
+  - the budget's all-terms Monte Carlo against the run: the same streams, so
+    equal bits (mc_budget.h); predict's all-terms 1 sigma against the run's
+    exact linear column: the same computation, equal bits;
+  - the Monte-Carlo 1 sigma against the exact linear one (an independent
+    prediction, ins/ins_linear.h): within 3 standard errors, the relative
+    standard error of a sample 1 sigma from N Gaussian errors being 1/sqrt(2N);
+  - every bad scene of the catalogue (tests/bad/expected_scene.tsv,
+    expected_run.tsv: the messages the command line prints) raises
+    StrapsimError with status 1 and that message;
+  - the Python block of doc/python.md runs as it stands.
+"""
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+failures = []
+
+
+def expect(cond, what):
+    print(("ok: " if cond else "FAIL: ") + what)
+    if not cond:
+        failures.append(what)
+
+
+def doc_snippet(root):
+    """The ```python block of doc/python.md's "An example" section."""
+    with open(os.path.join(root, "doc", "python.md"), encoding="utf-8") as f:
+        text = f.read()
+    m = re.search(r"## An example\n.*?```python\n(.*?)```", text, re.S)
+    if m is None:
+        raise SystemExit("FAIL: doc/python.md has no ```python block under 'An example'")
+    return m.group(1)
+
+
+def run_snippet(root):
+    code = doc_snippet(root)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       cwd=tempfile.mkdtemp())
+    sys.stdout.write(r.stdout)
+    expect(r.returncode == 0 and "cross-track 1 sigma" in r.stdout
+           and "error: no_such_scene.yaml" in r.stdout,
+           "the block of doc/python.md runs (from another directory) and prints its result"
+           + ("" if r.returncode == 0 else ": " + r.stderr[-2000:]))
+
+
+def rel(a, b):
+    return abs(a - b) / abs(b) if b != 0 else abs(a)
+
+
+def check_against_cli(strapsim, exe, root):
+    scene_path = os.path.join(root, "scenarios", "stationary.yaml")
+    n, seed = 50, 7
+    out = tempfile.mkdtemp()
+    subprocess.run([exe, "run", scene_path, "-n", str(n), "-s", str(seed), "-t", "2", "-q",
+                    "-o", os.path.join(out, "cli")], check=True, capture_output=True)
+    cli = strapsim.read_output(os.path.join(out, "cli"))
+    rows = cli["summary"]
+    if not isinstance(rows, list):  # pandas
+        rows = rows.to_dict("records")
+    with strapsim.Scene(scene_path) as scene:
+        r = scene.run(iterations=n, seed=seed, threads=1, output_dir=os.path.join(out, "lib"))
+        lib_rows = strapsim.read_output(os.path.join(out, "lib"))["summary"]
+        if not isinstance(lib_rows, list):
+            lib_rows = lib_rows.to_dict("records")
+        worst = max(rel(r["sigma_m"][row["axis"]], row["sigma_m"]) for row in rows)
+        expect(r["iterations"] == n and r["seed"] == seed and worst < 1e-9,
+               "run = strapsim run -n %d -s %d (summary.csv sigma_m, worst rel. %.1e)"
+               % (n, seed, worst))
+        expect(lib_rows == rows, "run(output_dir=) writes the summary.csv of strapsim run -o")
+        p = scene.predict()
+        expect(all(p["all"]["lin_sigma_m"][a] == r["lin_sigma_m"][a] for a in strapsim.AXES),
+               "predict's all-terms 1 sigma = the run's exact linear column (same bits)")
+        b = scene.budget(iterations=n, seed=seed, threads=2)
+        expect(all(b["all"]["mc_sigma_m"][a] == r["sigma_m"][a] for a in strapsim.AXES)
+               and len(b["terms"]) == len(p["terms"]) and b["iterations"] == n,
+               "budget's all-terms Monte Carlo = the run (same streams, same bits)")
+        tol = 3 / math.sqrt(2 * n)
+        worst = max(rel(r["sigma_m"][a], r["lin_sigma_m"][a]) for a in ("north", "east", "down"))
+        expect(worst < tol, "Monte-Carlo 1 sigma within 3 standard errors (%.3f) of the exact "
+               "linear one: worst %.3f" % (tol, worst))
+        try:
+            scene.run(iterations=-1)
+            expect(False, "iterations=-1 is refused")
+        except strapsim.StrapsimError as e:
+            expect(e.status == 1 and "iterations: -1" in e.message,
+                   "iterations=-1 is refused: " + e.message)
+
+
+def catalogue(root, name):
+    rows = []
+    with open(os.path.join(root, "tests", "bad", name), encoding="utf-8") as f:
+        for line in f:
+            if line.strip() and not line.startswith("#"):
+                file, substring = line.rstrip("\n").split("\t", 1)
+                rows.append((file, substring))
+    return rows
+
+
+def check_bad_inputs(strapsim, root):
+    bad = []
+    rows = catalogue(root, "expected_scene.tsv") + catalogue(root, "expected_run.tsv")
+    for file, substring in rows:
+        path = file if file.startswith("tests/") else os.path.join("tests", "bad", file)
+        path = os.path.join(root, path)
+        try:
+            with strapsim.Scene(path) as s:
+                s.run(iterations=1, threads=1)
+            bad.append("%s: no error" % file)
+        except strapsim.StrapsimError as e:
+            if e.status != 1 or substring not in e.message:
+                bad.append("%s: status %d, %r" % (file, e.status, e.message[:300]))
+    for b in bad:
+        print("  " + b)
+    expect(not bad, "%d bad scenes of the catalogue raise StrapsimError(1) with the "
+           "command line's message" % len(rows))
+
+
+def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--snippet-only":
+        run_snippet(sys.argv[2])
+        return 1 if failures else 0
+    if len(sys.argv) != 3:
+        sys.stderr.write("usage: test_python.py STRAPSIM SOURCE_ROOT | --snippet-only ROOT\n")
+        return 2
+    exe, root = sys.argv[1:]
+    import strapsim
+    expect(os.path.isfile(strapsim.default_scene()), "the default scene is found: "
+           + strapsim.default_scene())
+    check_against_cli(strapsim, exe, root)
+    check_bad_inputs(strapsim, root)
+    run_snippet(root)
+    print("%d failed" % len(failures))
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
