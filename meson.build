@@ -11,7 +11,7 @@ add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
 # ins_trig.h) must give the same bits as the scalar code on every machine.
 add_project_arguments(cc.get_supported_arguments('-ffp-contract=off'), language : 'c')
 
-# Why each dependency is here: see README.md, "Dependencies".
+# Why each dependency is here: see doc/development.md, "Dependencies".
 m_dep = cc.find_library('m', required : true)
 threads_dep = dependency('threads')
 fftw_dep = dependency('fftw3')          # FFT shaping of 1/f noise (ins/)

@@ -117,7 +117,11 @@ test('cited_files_selftest', sh, args : [files('test_cited_files.sh'), '--self-t
 test('man', python3, args : [files('test_man.py'), strapsim.full_path(),
     meson.project_build_root() / 'doc' / 'man'], depends : [strapsim] + man_pages)
 test('man_selftest', python3, args : [files('test_man.py'), '--self-test'])
-# The Python module (python/strapsim) over the build tree's libstrapsim.so.
+# The Python module (python/strapsim) over the build tree's libstrapsim.so,
+# and the install: not in a sanitizer build (python3 cannot load a library
+# built with ASan unless the runtime is preloaded; the C example would link
+# without it), where the release build of .ci/run has run them.
+if get_option('b_sanitize') == 'none'
 python_env = environment()
 python_env.set('STRAPSIM_LIB', libstrapsim.get_shared_lib().full_path())
 python_env.set('PYTHONPATH', meson.project_source_root() / 'python')
@@ -131,3 +135,4 @@ test('install', sh, args : [files('test_install.sh'), meson.project_build_root()
     python3.get_install_dir(), python3.full_path()],
   depends : [strapsim, libstrapsim.get_shared_lib(), libstrapsim.get_static_lib()] + man_pages,
   timeout : 300, is_parallel : false)
+endif

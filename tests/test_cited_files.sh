@@ -14,9 +14,11 @@
 #     folder of the tree) and ends in a file name with an extension
 #     ("ins/LINEAR.md", "montecarlo/cli/cmd_run.c"), or in "/" (a folder);
 #     resolved against SOURCE_ROOT;
-#   - in a .md file, a Markdown link or image "](target)" that is not a URL
-#     or an anchor; resolved against the citing file's folder (an "#anchor"
-#     part is dropped).
+#   - in a .md file, a Markdown link or image "](target)" that is not a URL;
+#     resolved against the citing file's folder; its "#anchor" part (or a
+#     link "#anchor" within the file) must be a heading of the target .md
+#     file, as GitHub makes anchors: lower case, punctuation other than - and
+#     _ dropped, spaces to hyphens, -1, -2 for a repeated heading.
 # Not citations: bare file names without a folder ("mc_run.c", "DESIGN.md":
 # they name a sibling, or nothing; write "doc/DESIGN.md"), paths inside
 # another path ("build/tests/x", "../trajectories/x.csv" in a scene), words
@@ -82,11 +84,33 @@ check() {
             if (!is_dir && part[n] !~ /[^.]\.[A-Za-z0-9]+$/) return
             missing(norm(tok), tok)
         }
-        function md_link(tok, file) {
-            sub(/#.*/, "", tok)
-            if (tok == "" || tok ~ /^[A-Za-z][A-Za-z0-9+.-]*:/) return
-            if (tok ~ /^\//) missing(norm(tok), tok)
-            else missing(norm(dir_of(file) "/" tok), tok)
+        function md_link(tok, file,    anchor, target) {
+            if (tok ~ /^[A-Za-z][A-Za-z0-9+.-]*:/) return
+            anchor = ""
+            if (tok ~ /#/) {
+                anchor = substr(tok, index(tok, "#") + 1)
+                sub(/#.*/, "", tok)
+            }
+            if (tok == "") target = file
+            else if (tok ~ /^\//) target = norm(tok)
+            else target = norm(dir_of(file) "/" tok)
+            if (tok != "") missing(target, tok)
+            if (anchor != "" && target ~ /\.md$/) {
+                # checked in END, when every file'"'"'s headings are known
+                n_anchor++
+                a_target[n_anchor] = target
+                a_name[n_anchor] = anchor
+                a_where[n_anchor] = FILENAME ":" FNR
+                a_shown[n_anchor] = (tok == "" ? "" : tok) "#" anchor
+            }
+        }
+        # GitHub'"'"'s anchor of a heading: lower case, ASCII punctuation but - and _
+        # dropped, spaces to hyphens; a repeated one gets -1, -2, ...
+        function slug(h,    s) {
+            s = tolower(h)
+            gsub(punct, "", s)
+            gsub(/ /, "-", s)
+            return s
         }
         BEGIN {
             while ((getline line < scanfile) > 0) ARGV[ARGC++] = line
@@ -105,6 +129,7 @@ check() {
             for (d in top) if (d != "") alt = alt (alt == "" ? "" : "|") d
             gsub(/\./, "\\.", alt)
             path_re = "(^|[^A-Za-z0-9_./-])(" alt ")/[A-Za-z0-9_./+*-]*"
+            punct = "[][!\"#$%&\047()*+,./:;<=>?@\\\\^`{|}~]"
         }
         {
             s = $0
@@ -115,6 +140,16 @@ check() {
                 repo_path(tok)
             }
             if (FILENAME ~ /\.md$/) {
+                if (FNR == 1) fence = 0
+                if ($0 ~ /^(```|~~~)/) fence = !fence
+                if (!fence && $0 ~ /^#+ /) {
+                    h = $0
+                    sub(/^#+ +/, "", h)
+                    sub(/ +#* *$/, "", h)
+                    a = slug(h)
+                    if ((FILENAME "#" a) in heading) a = a "-" (++dup[FILENAME "#" a])
+                    heading[FILENAME "#" a] = 1
+                }
                 s = $0
                 while (match(s, /\]\([^) ]+/)) {
                     tok = substr(s, RSTART + 2, RLENGTH - 2)
@@ -125,6 +160,13 @@ check() {
             }
         }
         END {
+            for (i = 1; i <= n_anchor; i++) {
+                checked++
+                if (!((a_target[i] "#" a_name[i]) in heading)) {
+                    printf "%s: cites %s, a heading that does not exist\n", a_where[i], a_shown[i]
+                    bad++
+                }
+            }
             printf "%d citations checked, %d missing\n", checked, bad
             exit (bad > 0 || checked == 0) ? 1 : 0
         }' </dev/null)
@@ -146,12 +188,15 @@ self_test() {
     printf '# d\n\nSee [n](../%s/NOTE.md), [g](../%s/GONE.md), [w](https://x.org/a.md),\n' $i $i \
         >"$t/$d/D.md"
     printf '[a](#anchor) and %s/ and tests/*.sh and %s/ins_x.c.\n' $i $i >>"$t/$d/D.md"
+    printf '[b](#d) and [c](../%s/NOTE.md#x).\n' $i >>"$t/$d/D.md"
     out=$(check "$t" | LC_ALL=C sort)
     st=$(check "$t" >/dev/null; echo $?)
     rm -rf "$t"
-    expect="6 citations checked, 3 missing
+    expect="10 citations checked, 5 missing
 $d/D.md:3: cites ../$i/GONE.md, which does not exist
+$d/D.md:4: cites #anchor, a heading that does not exist
 $d/D.md:4: cites $i/ins_x.c, which does not exist
+$d/D.md:5: cites ../$i/NOTE.md#x, a heading that does not exist
 $i/a.c:1: cites $d/GONE.md, which does not exist"
     if [ "$st" -eq 1 ] && [ "$out" = "$expect" ]; then
         echo "ok: the check names every missing citation and fails"

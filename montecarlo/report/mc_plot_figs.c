@@ -57,7 +57,7 @@ static void gp_begin(ins_outfile *o, const mc_plot_ctx *c)
         "# %s.gp - drawn by strapsim %s from %s (strapsim plot DIR).\n"
         "# Restyle freely, then run `gnuplot %s.gp` in this directory: it writes\n"
         "# %s.svg and %s.png (gnuplot -e \"formats='png'\" %s.gp: the PNG only).\n"
-        "# Column names and units: README.md, \"Output files\".\n"
+        "# Column names and units: doc/formats.md, \"Output files\".\n"
         "if (!exists(\"out\")) out = \"%s\"\n"
         "if (!exists(\"formats\")) formats = \"svg png\"\n"
         "run_title = \"%s\"\n"
