@@ -8,7 +8,7 @@
 #     (STRAPSIM_DATA_DIR points it there: a DESTDIR is not the prefix it was
 #     built for; the .deb test of .ci/run checks the built-in path);
 #   - examples/c builds with pkg-config against the install and runs;
-#   - the Python block of doc/python.md runs against the installed module.
+#   - the Python blocks of doc/python.md and README.md run against the installed module.
 #
 #   sh tests/test_install.sh BUILD SOURCE PREFIX LIBDIR PYTHON_DIR PYTHON
 set -u
@@ -103,8 +103,9 @@ export LD_LIBRARY_PATH="$lib" PYTHONPATH="$py" STRAPSIM_DATA_DIR="$data"
 unset STRAPSIM_LIB
 where=$("$python" -c 'import strapsim; print(strapsim.__file__)' 2>&1)
 "$python" "$src/tests/test_python.py" --snippet-only "$src" >py.txt 2>&1
-if [ "$where" = "$py/strapsim/__init__.py" ] && grep -q "^ok: the block of doc/python.md" py.txt; then
-    ok "the Python block of doc/python.md runs against the install"
+st=$?
+if [ "$where" = "$py/strapsim/__init__.py" ] && [ "$st" -eq 0 ] && ! grep -q "^FAIL" py.txt; then
+    ok "the Python blocks of doc/python.md and README.md run against the install"
 else
     echo "$where"
     cat py.txt

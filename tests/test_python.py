@@ -20,7 +20,10 @@ What each check compares with, and why the tolerance:
   - every bad scene of the catalogue (tests/bad/expected_scene.tsv,
     expected_run.tsv: the messages the command line prints) raises
     StrapsimError with status 1 and that message;
-  - the Python block of doc/python.md runs as it stands.
+  - the Python blocks of doc/python.md and README.md run as they stand (the
+    README's prints the cross-track 1 sigma of 100 iterations of the default
+    scene: between 0.05 and 0.5 m holds it, exact linear 0.115 m, for any
+    seed: 3 standard errors at N = 100 are 21 %).
 """
 import math
 import os
@@ -38,25 +41,34 @@ def expect(cond, what):
         failures.append(what)
 
 
-def doc_snippet(root):
-    """The ```python block of doc/python.md's "An example" section."""
-    with open(os.path.join(root, "doc", "python.md"), encoding="utf-8") as f:
+def doc_snippet(root, name, after=""):
+    """The first ```python block of file name (relative to root) after the line `after`."""
+    with open(os.path.join(root, name), encoding="utf-8") as f:
         text = f.read()
-    m = re.search(r"## An example\n.*?```python\n(.*?)```", text, re.S)
+    m = re.search(re.escape(after) + r".*?```python\n(.*?)```", text, re.S)
     if m is None:
-        raise SystemExit("FAIL: doc/python.md has no ```python block under 'An example'")
+        raise SystemExit("FAIL: %s has no ```python block after %r" % (name, after))
     return m.group(1)
 
 
-def run_snippet(root):
-    code = doc_snippet(root)
+def run_block(code):
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                        cwd=tempfile.mkdtemp())
     sys.stdout.write(r.stdout)
+    return r
+
+
+def run_snippet(root):
+    r = run_block(doc_snippet(root, os.path.join("doc", "python.md"), "## An example\n"))
     expect(r.returncode == 0 and "cross-track 1 sigma" in r.stdout
            and "error: no_such_scene.yaml" in r.stdout,
            "the block of doc/python.md runs (from another directory) and prints its result"
            + ("" if r.returncode == 0 else ": " + r.stderr[-2000:]))
+    r = run_block(doc_snippet(root, "README.md"))
+    expect(r.returncode == 0 and 0.05 < float(r.stdout.strip() or "nan") < 0.5,
+           "the block of README.md runs and prints a cross-track 1 sigma (m) of the in-lane "
+           "stop's order (0.115 m exact linear)" + ("" if r.returncode == 0 else ": "
+                                                     + r.stderr[-2000:]))
 
 
 def rel(a, b):
