@@ -56,11 +56,6 @@ double ins_allan_overlapping(const double *x, size_t n, double fs_hz, size_t m)
     return sqrt(sum_sq / (2.0 * md * md * (double)n_terms));
 }
 
-/* Passes of the iteratively re-weighted fit. */
-#define ALLAN_FIT_PASSES 6
-/* Terms of the fit model: Q²/τ, σ_BIS², K²τ/3. */
-#define ALLAN_FIT_TERMS 3
-
 /* ins_allan_octaves - m = 1, 2, 4, ... with at least min_clusters clusters. */
 size_t ins_allan_octaves(size_t n, size_t min_clusters, size_t *m_out, size_t cap)
 {
@@ -250,22 +245,35 @@ ins_status ins_allan_curve(const double *x, size_t n, double fs_hz, const size_t
     return INS_OK;
 }
 
-/* The three basis functions of the fit at τ: 1/τ, 1, τ/3. */
-static void fit_basis(double tau_s, double g[ALLAN_FIT_TERMS])
+/* The basis functions of the fit at τ: 1/τ, 1, τ/3, τ²/2, 1/τ². */
+static void fit_basis(double tau_s, double g[INS_ALLAN_N_TERMS])
 {
-    g[0] = 1.0 / tau_s;
-    g[1] = 1.0;
-    g[2] = tau_s / 3.0;
+    g[INS_ALLAN_TERM_S] = 1.0 / (tau_s * tau_s);
+    g[INS_ALLAN_TERM_Q] = 1.0 / tau_s;
+    g[INS_ALLAN_TERM_BIS] = 1.0;
+    g[INS_ALLAN_TERM_K] = tau_s / 3.0;
+    g[INS_ALLAN_TERM_R] = tau_s * tau_s / 2.0;
+}
+
+/* Model Allan variance Σ c_t g_t(τ). */
+static double model_var(const double *coef, double tau_s)
+{
+    double g[INS_ALLAN_N_TERMS], v = 0.0;
+    fit_basis(tau_s, g);
+    for (int t = 0; t < INS_ALLAN_N_TERMS; t++) {
+        v += coef[t] * g[t];
+    }
+    return v;
 }
 
 /*
- * solve_sym - solve the n×n symmetric positive system a·x = b (n <= 3) by
+ * solve_sym - solve the n×n symmetric positive system a·x = b (n <= 5) by
  * Gauss–Jordan with partial pivoting; also returns a⁻¹ in inv. Returns 0
  * when the matrix is singular.
  */
-static int solve_sym(int n, double a[3][3], const double b[3], double x[3], double inv[3][3])
+static int solve_sym(int n, double a[5][5], const double b[5], double x[5], double inv[5][5])
 {
-    double m[3][6];
+    double m[5][10];
     for (int i = 0; i < n; i++) {
         for (int j = 0; j < n; j++) {
             m[i][j] = a[i][j];
@@ -279,7 +287,7 @@ static int solve_sym(int n, double a[3][3], const double b[3], double x[3], doub
                 piv = r;
             }
         }
-        if (!(fabs(m[piv][c]) > 0.0)) {
+        if (!(fabs(m[piv][c]) > 1e-300)) {
             return 0;
         }
         for (int j = 0; j < 2 * n; j++) {
@@ -313,54 +321,67 @@ static int solve_sym(int n, double a[3][3], const double b[3], double x[3], doub
 /* A fit of one subset of the terms under fixed weights. */
 typedef struct subset_fit {
     int ok;
-    double coef[ALLAN_FIT_TERMS]; /* Q², σ_BIS², K² (0 when not in the subset) */
-    double var[ALLAN_FIT_TERMS];  /* their variances */
+    double coef[INS_ALLAN_N_TERMS]; /* Q², σ_BIS², K², R², S (0 when not in the subset) */
+    double var[INS_ALLAN_N_TERMS];  /* their nominal variances (inverse normal matrix) */
     double chi2;
+    size_t used;
 } subset_fit;
 
-/* Weighted least squares of σ̂² on the terms of `mask` with weights w. */
-static subset_fit fit_subset(const ins_allan_point *pts, size_t n_pts, const double *w,
-                             unsigned mask)
+/*
+ * Weighted least squares of σ̂² on the terms of `mask` over points [a, b)
+ * with weights w (scaled per term so the normal matrix is well conditioned).
+ * With nonneg, a negative coefficient makes the subset infeasible.
+ */
+static subset_fit fit_subset(const ins_allan_point *pts, size_t a_i, size_t b_i, const double *w,
+                             unsigned mask, int nonneg)
 {
     subset_fit r = {0};
-    int idx[ALLAN_FIT_TERMS];
+    int idx[INS_ALLAN_N_TERMS];
     int n = 0;
-    for (int t = 0; t < ALLAN_FIT_TERMS; t++) {
+    for (int t = 0; t < INS_ALLAN_N_TERMS; t++) {
         if (mask & (1u << t)) {
             idx[n++] = t;
         }
     }
-    double a[3][3] = {{0}}, b[3] = {0}, x[3], inv[3][3];
-    for (size_t i = 0; i < n_pts; i++) {
+    double a[5][5] = {{0}}, b[5] = {0}, x[5], inv[5][5], sc[5] = {0};
+    for (size_t i = a_i; i < b_i; i++) { /* column scales: the largest |g| seen */
+        double g[INS_ALLAN_N_TERMS];
+        fit_basis(pts[i].tau_s, g);
+        for (int p = 0; p < n; p++) {
+            sc[p] = fmax(sc[p], g[idx[p]] * pts[i].adev * pts[i].adev > 0.0 ? g[idx[p]] : 0.0);
+        }
+    }
+    for (int p = 0; p < n; p++) {
+        sc[p] = sc[p] > 0.0 ? 1.0 / sc[p] : 1.0;
+    }
+    for (size_t i = a_i; i < b_i; i++) {
         if (!(w[i] > 0.0)) {
             continue;
         }
-        double g[ALLAN_FIT_TERMS];
+        double g[INS_ALLAN_N_TERMS];
         fit_basis(pts[i].tau_s, g);
         double y = pts[i].adev * pts[i].adev;
+        r.used++;
         for (int p = 0; p < n; p++) {
-            b[p] += w[i] * g[idx[p]] * y;
+            b[p] += w[i] * g[idx[p]] * sc[p] * y;
             for (int q = 0; q < n; q++) {
-                a[p][q] += w[i] * g[idx[p]] * g[idx[q]];
+                a[p][q] += w[i] * g[idx[p]] * sc[p] * g[idx[q]] * sc[q];
             }
         }
     }
-    if (!solve_sym(n, a, b, x, inv)) {
+    if (r.used < (size_t)n || !solve_sym(n, a, b, x, inv)) {
         return r;
     }
     for (int p = 0; p < n; p++) {
-        if (x[p] < 0.0) {
+        if (nonneg && x[p] < 0.0 && idx[p] != INS_ALLAN_TERM_S) {
             return r;
         }
-        r.coef[idx[p]] = x[p];
-        r.var[idx[p]] = inv[p][p];
+        r.coef[idx[p]] = x[p] * sc[p];
+        r.var[idx[p]] = inv[p][p] * sc[p] * sc[p];
     }
-    for (size_t i = 0; i < n_pts; i++) {
+    for (size_t i = a_i; i < b_i; i++) {
         if (w[i] > 0.0) {
-            double g[ALLAN_FIT_TERMS];
-            fit_basis(pts[i].tau_s, g);
-            double model = r.coef[0] * g[0] + r.coef[1] * g[1] + r.coef[2] * g[2];
-            double d = pts[i].adev * pts[i].adev - model;
+            double d = pts[i].adev * pts[i].adev - model_var(r.coef, pts[i].tau_s);
             r.chi2 += w[i] * d * d;
         }
     }
@@ -368,13 +389,17 @@ static subset_fit fit_subset(const ins_allan_point *pts, size_t n_pts, const dou
     return r;
 }
 
-/* The feasible subset of least χ² under weights w; its mask in *mask. */
-static subset_fit fit_best(const ins_allan_point *pts, size_t n_pts, const double *w,
-                           unsigned *mask)
+/* The feasible subset of `allowed` of least χ² under weights w. */
+static subset_fit fit_best(const ins_allan_point *pts, size_t a, size_t b, const double *w,
+                           unsigned allowed, unsigned *mask)
 {
     subset_fit best = {0};
-    for (unsigned s = 1; s < (1u << ALLAN_FIT_TERMS); s++) {
-        subset_fit f = fit_subset(pts, n_pts, w, s);
+    *mask = 0;
+    for (unsigned s = 1; s < (1u << INS_ALLAN_N_TERMS); s++) {
+        if ((s & ~allowed) != 0) {
+            continue;
+        }
+        subset_fit f = fit_subset(pts, a, b, w, s, 1);
         if (f.ok && (!best.ok || f.chi2 < best.chi2)) {
             best = f;
             *mask = s;
@@ -383,66 +408,404 @@ static subset_fit fit_best(const ins_allan_point *pts, size_t n_pts, const doubl
     return best;
 }
 
-/* Weights edf/(2·v²) with v the model variance (or the data's when v <= 0). */
-static void fit_weights(const ins_allan_point *pts, size_t n_pts, const double *coef, double *w)
+/* Record length in samples behind point p (from its count of squared differences). */
+static size_t record_n(const ins_allan_point *p, const ins_allan_fit_opts *o)
 {
-    for (size_t i = 0; i < n_pts; i++) {
-        double v = pts[i].adev * pts[i].adev;
-        if (coef != NULL) {
-            double g[ALLAN_FIT_TERMS];
-            fit_basis(pts[i].tau_s, g);
-            double model = coef[0] * g[0] + coef[1] * g[1] + coef[2] * g[2];
-            if (model > 0.0) {
-                v = model;
-            }
+    if (o->n > 0) {
+        return o->n;
+    }
+    return o->overlapping ? p->n_terms + 2 * p->m - 1 : (p->n_terms + 1) * p->m;
+}
+
+/*
+ * EDF of point p under the model coef: each term's Table 5 EDF ν_t (its
+ * noise type; the ramp as a random walk), combined as
+ * 1/√ν = Σ_t f_t/√ν_t with f_t = c_t g_t/σ² (Var σ̂² = 2σ⁴/ν, the cross terms
+ * of independent processes bounded by Cauchy–Schwarz). With coef = NULL:
+ * white-noise EDF (the first pass). Falls back to the point's own EDF.
+ */
+static double model_edf(const ins_allan_point *p, const double *coef, const ins_allan_fit_opts *o)
+{
+    static const ins_allan_noise type[INS_ALLAN_N_TERMS] = {
+        INS_ALLAN_WHITE_RATE, INS_ALLAN_FLICKER, INS_ALLAN_RANDOM_WALK, INS_ALLAN_RANDOM_WALK,
+        INS_ALLAN_WHITE_ANGLE};
+    size_t n = record_n(p, o);
+    if (o->n == 0) {
+        return p->edf; /* pooled points: their own EDF */
+    }
+    if (coef == NULL) {
+        double e = ins_allan_edf(INS_ALLAN_WHITE_RATE, n, p->m, o->overlapping);
+        return isfinite(e) ? e : p->edf;
+    }
+    double g[INS_ALLAN_N_TERMS], v = model_var(coef, p->tau_s), s = 0.0;
+    fit_basis(p->tau_s, g);
+    for (int t = 0; t < INS_ALLAN_N_TERMS && v > 0.0; t++) {
+        if (coef[t] != 0.0) {
+            double e = ins_allan_edf(type[t], n, p->m, o->overlapping);
+            e = isfinite(e) ? e : (double)p->n_terms;
+            s += fabs(coef[t]) * g[t] / v / sqrt(e);
         }
-        int usable = isfinite(pts[i].adev) && pts[i].adev > 0.0 && pts[i].edf > 0.0 &&
-                     pts[i].tau_s > 0.0 && v > 0.0;
-        w[i] = usable ? pts[i].edf / (2.0 * v * v) : 0.0;
+    }
+    return s > 0.0 ? 1.0 / (s * s) : p->edf;
+}
+
+/* Weights ν/(2·v²) with v the model variance (the data's when coef is NULL or v <= 0). */
+static void fit_weights(const ins_allan_point *pts, size_t a, size_t b, const double *coef,
+                        const ins_allan_fit_opts *o, double *w)
+{
+    for (size_t i = a; i < b; i++) {
+        double v = pts[i].adev * pts[i].adev;
+        const double *c = coef;
+        if (coef != NULL && model_var(coef, pts[i].tau_s) > 0.0) {
+            v = model_var(coef, pts[i].tau_s);
+        } else {
+            c = NULL;
+        }
+        double edf = model_edf(&pts[i], c, o);
+        int usable = isfinite(pts[i].adev) && pts[i].adev > 0.0 && edf > 0.0 &&
+                     pts[i].tau_s > 0.0 && v > 0.0 && isfinite(v);
+        w[i] = usable ? edf / (2.0 * v * v) : 0.0;
     }
 }
 
-/* ins_allan_fit - Q, σ_BIS, K from Allan points (see ins_allan.h). */
-ins_status ins_allan_fit(const ins_allan_point *pts, size_t n_pts, ins_allan_fit_result *fit,
-                         ins_err *err)
+/* Passes of the iteratively re-weighted fit. */
+#define ALLAN_FIT_PASSES 8
+/* Variance inflation of the SEs for the correlation of neighbouring octave points, (1+ρ)/(1−ρ), ρ =
+ * 0.5. */
+#define ALLAN_FIT_INFLATION 3.0
+
+/* One re-weighted fit over [a, b) of the terms in `allowed`; weights left in w. */
+static subset_fit fit_irls(const ins_allan_point *pts, size_t a, size_t b, unsigned allowed,
+                           const ins_allan_fit_opts *o, double *w, unsigned *mask)
+{
+    fit_weights(pts, a, b, NULL, o, w);
+    subset_fit best = fit_best(pts, a, b, w, allowed, mask);
+    for (int pass = 1; pass < ALLAN_FIT_PASSES && best.ok; pass++) {
+        fit_weights(pts, a, b, best.coef, o, w);
+        best = fit_best(pts, a, b, w, allowed, mask);
+    }
+    if (best.ok) {
+        fit_weights(pts, a, b, best.coef, o, w); /* the weights of the final model */
+    }
+    return best;
+}
+
+static unsigned popcount4(unsigned m)
+{
+    unsigned c = 0;
+    for (; m != 0; m >>= 1) {
+        c += m & 1u;
+    }
+    return c;
+}
+
+/* Variance factor of the nominal covariance: max(1, χ²/dof) × the correlation inflation. */
+static double var_scale(const subset_fit *f, unsigned mask)
+{
+    size_t k = popcount4(mask);
+    double s = f->used > k ? f->chi2 / (double)(f->used - k) : 1.0;
+    return (s > 1.0 ? s : 1.0) * ALLAN_FIT_INFLATION;
+}
+
+/*
+ * The fit over [a, b) with insignificant terms dropped (least significant
+ * first, while c_t < z·se(c_t)).
+ */
+static subset_fit fit_significant(const ins_allan_point *pts, size_t a, size_t b,
+                                  const ins_allan_fit_opts *o, double z, unsigned allowed,
+                                  double *w, unsigned *mask)
+{
+    for (;;) {
+        subset_fit f = fit_irls(pts, a, b, allowed, o, w, mask);
+        if (!f.ok) {
+            return f;
+        }
+        double sc = var_scale(&f, *mask), worst = INFINITY;
+        int drop = -1;
+        for (int t = 0; t < INS_ALLAN_N_TERMS; t++) {
+            if ((*mask & (1u << t)) == 0 || t == INS_ALLAN_TERM_S) {
+                continue; /* S is a nuisance term: kept wherever the subset search keeps it */
+            }
+            double zt = fabs(f.coef[t]) / sqrt(f.var[t] * sc);
+            if (zt < z && zt < worst && popcount4(*mask) > 1) {
+                worst = zt;
+                drop = t;
+            }
+        }
+        if (drop < 0) {
+            return f;
+        }
+        allowed = *mask & ~(1u << drop);
+    }
+}
+
+/* Is the model σ at point p inside p's interval at level `level` (from the model's EDF)? */
+static double gof_excess(const ins_allan_point *p, const double *coef, const ins_allan_fit_opts *o,
+                         double level)
+{
+    double edf = model_edf(p, coef, o), lo, hi;
+    double sm = sqrt(fmax(model_var(coef, p->tau_s), 0.0));
+    if (ins_allan_ci(p->adev, edf, level, &lo, &hi) != INS_OK || !(sm > 0.0)) {
+        return INFINITY;
+    }
+    /* > 1 outside: the log distance to σ̂ over the half-width on that side */
+    double d = log(sm / p->adev);
+    return d >= 0.0 ? d / log(hi / p->adev) : d / log(lo / p->adev);
+}
+
+/* Local slope d ln σ/d ln τ at i from its neighbours (one octave either side where they exist). */
+static double slope_at(const ins_allan_point *pts, size_t a, size_t n_pts, size_t i)
+{
+    size_t lo = i > a ? i - 1 : i, hi = i + 1 < n_pts ? i + 1 : i;
+    if (lo == hi || !(pts[lo].adev > 0.0) || !(pts[hi].adev > 0.0)) {
+        return NAN;
+    }
+    return log(pts[hi].adev / pts[lo].adev) / log(pts[hi].tau_s / pts[lo].tau_s);
+}
+
+/* IEEE Std 952 readings from the points [a, n): the ±½ slope lines and the floor. */
+static void ieee_readings(const ins_allan_point *pts, size_t a, size_t n_pts,
+                          ins_allan_fit_result *fit)
+{
+    double sn = 0.0, sk = 0.0, floor_v = INFINITY;
+    int cn = 0, ck = 0;
+    for (size_t i = a; i < n_pts; i++) {
+        if (!(pts[i].adev > 0.0)) {
+            continue;
+        }
+        floor_v = fmin(floor_v, pts[i].adev);
+        double mu = slope_at(pts, a, n_pts, i);
+        if (fabs(mu + 0.5) <= 0.05) { /* on the −½ line: σ = N/√τ, N = σ(1 s) */
+            sn += log(pts[i].adev * sqrt(pts[i].tau_s));
+            cn++;
+        }
+        if (fabs(mu - 0.5) <= 0.1) { /* on the +½ line: σ = K√(τ/3), K = σ(3 s) */
+            sk += log(pts[i].adev * sqrt(3.0 / pts[i].tau_s));
+            ck++;
+        }
+    }
+    fit->ieee_n = cn > 0 ? exp(sn / cn) : NAN;
+    fit->ieee_k = ck > 0 ? exp(sk / ck) : NAN;
+    fit->ieee_bis = isfinite(floor_v) ? floor_v : NAN;
+}
+
+/* Values, intervals, bounds and pinning of the final fit over [a, b). */
+static void fit_report(const ins_allan_point *pts, size_t a, size_t b, const subset_fit *f,
+                       unsigned mask, const double *w, ins_allan_fit_result *fit)
+{
+    double sc = var_scale(f, mask);
+    for (int t = 0; t < INS_ALLAN_N_TERMS; t++) {
+        double c = f->coef[t], se_c = sqrt(f->var[t] * sc);
+        if (t == INS_ALLAN_TERM_S) { /* signed: the coefficient itself, no bound */
+            fit->val[t] = (mask & (1u << t)) ? c : 0.0;
+            fit->se[t] = (mask & (1u << t)) ? se_c : 0.0;
+            fit->lo[t] = fit->val[t] - fit->se[t];
+            fit->hi[t] = fit->val[t] + fit->se[t];
+            continue;
+        }
+        if (mask & (1u << t)) {
+            fit->val[t] = sqrt(c);
+            fit->se[t] = c > 0.0 ? se_c / (2.0 * sqrt(c)) : 0.0;
+            fit->lo[t] = sqrt(fmax(0.0, c - se_c));
+            fit->hi[t] = sqrt(c + se_c);
+            continue;
+        }
+        /* absent: the term added to the model, unconstrained, under the same weights */
+        subset_fit g = fit_subset(pts, a, b, w, mask | (1u << t), 0);
+        double gs = g.ok ? var_scale(&g, mask | (1u << t)) : NAN;
+        fit->bound[t] = g.ok ? sqrt(fmax(g.coef[t], 0.0) + 2.0 * sqrt(g.var[t] * gs)) : NAN;
+        fit->hi[t] = fit->bound[t];
+    }
+    for (size_t i = a; i < b; i++) {
+        double g[INS_ALLAN_N_TERMS], big = 0.0;
+        int arg = -1;
+        fit_basis(pts[i].tau_s, g);
+        for (int t = 0; t < INS_ALLAN_N_TERMS; t++) {
+            if (w[i] > 0.0 && f->coef[t] * g[t] > big) {
+                big = f->coef[t] * g[t];
+                arg = t;
+            }
+        }
+        if (arg >= 0) {
+            fit->pinned[arg]++;
+        }
+    }
+    double g[INS_ALLAN_N_TERMS];
+    fit_basis(pts[b - 1].tau_s, g);
+    const double v_end = model_var(f->coef, pts[b - 1].tau_s);
+    for (int t = INS_ALLAN_TERM_Q; t <= INS_ALLAN_TERM_K; t++) {
+        int present = (mask & (1u << t)) != 0;
+        if ((present && fit->pinned[t] < 2) ||
+            (!present && !(fit->bound[t] * fit->bound[t] * g[t] <= 0.25 * v_end))) {
+            fit->unpinned |= 1u << t;
+        }
+    }
+}
+
+/* The goodness-of-fit count over [a, b). */
+static void fit_gof(const ins_allan_point *pts, size_t a, size_t b, const double *coef,
+                    const ins_allan_fit_opts *o, double level, ins_allan_fit_result *fit)
+{
+    double worst = 0.0;
+    for (size_t i = a; i < b; i++) {
+        double e = gof_excess(&pts[i], coef, o, level);
+        if (e > 1.0) {
+            fit->gof_outside++;
+            if (e > worst) {
+                worst = e;
+                fit->gof_worst_tau_s = pts[i].tau_s;
+            }
+        }
+    }
+}
+
+/*
+ * Whether the short-τ term is within its expansion at point p: |S|/τ² at
+ * most ALLAN_S_SHARE of the other terms (for a low-pass, 1.5·T/τ <= 0.1,
+ * τ >= 15 T, where the neglected e^{−τ/T} is below 1e-6).
+ */
+#define ALLAN_S_SHARE 0.1
+static int short_ok(const ins_allan_point *p, const double *coef)
+{
+    double c[INS_ALLAN_N_TERMS];
+    memcpy(c, coef, sizeof c);
+    c[INS_ALLAN_TERM_S] = 0.0;
+    double rest = model_var(c, p->tau_s);
+    return fabs(coef[INS_ALLAN_TERM_S]) / (p->tau_s * p->tau_s) <= ALLAN_S_SHARE * rest;
+}
+
+/* ins_allan_fit - Q, σ_BIS, K, R from Allan points (see ins_allan.h). */
+ins_status ins_allan_fit(const ins_allan_point *pts, size_t n_pts, const ins_allan_fit_opts *opts,
+                         ins_allan_fit_result *fit, ins_err *err)
 {
     if (n_pts < 3 || n_pts > 4096) {
         ins_err_set(err, "Allan fit: %zu points (expected 3 to 4096)", n_pts);
         return INS_ERR_INPUT;
     }
+    ins_allan_fit_opts o = opts != NULL ? *opts : (ins_allan_fit_opts){.overlapping = 1};
+    const double z = o.z_keep > 0.0 ? o.z_keep : 2.0;
+    const double level = o.p_gof > 0.0 && o.p_gof < 1.0 ? o.p_gof : 0.9973;
+    size_t a = 0;
+    while (o.tau_min_s > 0.0 && a < n_pts && pts[a].tau_s < o.tau_min_s * (1.0 - 1e-9)) {
+        a++;
+    }
+    if (n_pts - a < 3) {
+        ins_err_set(err, "Allan fit: %zu points at tau >= %g s (expected at least 3)", n_pts - a,
+                    o.tau_min_s);
+        return INS_ERR_INPUT;
+    }
     double w[4096];
-    fit_weights(pts, n_pts, NULL, w);
     unsigned mask = 0;
-    subset_fit best = fit_best(pts, n_pts, w, &mask);
-    for (int pass = 1; pass < ALLAN_FIT_PASSES && best.ok; pass++) {
-        fit_weights(pts, n_pts, best.coef, w);
-        best = fit_best(pts, n_pts, w, &mask);
+    unsigned allowed = ((1u << INS_ALLAN_N_TERMS) - 1u) & ~(1u << INS_ALLAN_TERM_S);
+    subset_fit best = fit_significant(pts, a, n_pts, &o, z, allowed, w, &mask);
+    /*
+     * automatic short-τ limit: where the model misses the shortest point, first admit S
+     * (the curve is not white there), then drop the shortest while the model misses it or
+     * leans on S beyond its expansion, up to half of the points
+     */
+    while (o.tau_min_s <= 0.0 && best.ok && n_pts - a - 1 >= 3 && a + 1 <= n_pts / 2) {
+        int miss = gof_excess(&pts[a], best.coef, &o, level) > 1.0;
+        if (miss && (allowed & (1u << INS_ALLAN_TERM_S)) == 0) {
+            allowed |= 1u << INS_ALLAN_TERM_S;
+        } else if (miss || !short_ok(&pts[a], best.coef)) {
+            a++;
+        } else {
+            break;
+        }
+        best = fit_significant(pts, a, n_pts, &o, z, allowed, w, &mask);
     }
     if (!best.ok) {
         ins_err_set(err, "Allan fit: no usable points (expected finite positive deviations)");
         return INS_ERR_INPUT;
     }
-    size_t used = 0;
-    for (size_t i = 0; i < n_pts; i++) {
-        used += w[i] > 0.0;
-    }
-    unsigned n_terms = (mask & 1u) + ((mask >> 1) & 1u) + ((mask >> 2) & 1u);
-    double sd[ALLAN_FIT_TERMS], val[ALLAN_FIT_TERMS];
-    for (int t = 0; t < ALLAN_FIT_TERMS; t++) {
-        val[t] = sqrt(best.coef[t]);
-        /* delta method: se(√c) = se(c)/(2√c); for c = 0 report √se(c) */
-        sd[t] = val[t] > 0.0 ? sqrt(best.var[t]) / (2.0 * val[t]) : 0.0;
-    }
     memset(fit, 0, sizeof *fit);
-    fit->q = val[0];
-    fit->bis = val[1];
-    fit->k = val[2];
-    fit->q_se = sd[0];
-    fit->bis_se = sd[1];
-    fit->k_se = sd[2];
+    fit_report(pts, a, n_pts, &best, mask, w, fit);
+    fit_gof(pts, a, n_pts, best.coef, &o, level, fit);
+    ieee_readings(pts, a, n_pts, fit);
+    fit->q = fit->val[INS_ALLAN_TERM_Q];
+    fit->bis = fit->val[INS_ALLAN_TERM_BIS];
+    fit->k = fit->val[INS_ALLAN_TERM_K];
+    fit->q_se = fit->se[INS_ALLAN_TERM_Q];
+    fit->bis_se = fit->se[INS_ALLAN_TERM_BIS];
+    fit->k_se = fit->se[INS_ALLAN_TERM_K];
     fit->terms = mask;
-    fit->chi2_per_dof = used > n_terms ? best.chi2 / (double)(used - n_terms) : NAN;
+    fit->first = a;
+    fit->used = best.used;
+    fit->tau_min_s = pts[a].tau_s;
+    size_t k = popcount4(mask);
+    fit->chi2_per_dof = best.used > k ? best.chi2 / (double)(best.used - k) : NAN;
     return INS_OK;
+}
+
+/* ins_allan_fit_model - the model's deviation at τ (see ins_allan.h). */
+double ins_allan_fit_model(const ins_allan_fit_result *fit, double tau_s, double *term)
+{
+    double g[INS_ALLAN_N_TERMS], v = 0.0;
+    fit_basis(tau_s, g);
+    for (int t = 0; t < INS_ALLAN_N_TERMS; t++) {
+        double c = t == INS_ALLAN_TERM_S ? fit->val[t] * g[t] : fit->val[t] * fit->val[t] * g[t];
+        v += c;
+        if (term != NULL) {
+            term[t] = c < 0.0 ? -sqrt(-c) : sqrt(c);
+        }
+    }
+    return sqrt(fmax(v, 0.0));
+}
+
+/* ins_allan_pool - segments' points combined by their counts (see ins_allan.h). */
+void ins_allan_pool(const ins_allan_point *const *seg_pts, size_t n_seg, size_t n_pts, double p,
+                    ins_allan_point *out)
+{
+    for (size_t i = 0; i < n_pts; i++) {
+        double sum = 0.0, edf = 0.0;
+        size_t cnt = 0;
+        ins_allan_point *o = &out[i];
+        memset(o, 0, sizeof *o);
+        for (size_t s = 0; s < n_seg; s++) {
+            const ins_allan_point *q = &seg_pts[s][i];
+            if (q->n_terms == 0 || !isfinite(q->adev)) {
+                continue;
+            }
+            sum += q->adev * q->adev * (double)q->n_terms;
+            cnt += q->n_terms;
+            edf += q->edf;
+            o->m = q->m;
+            o->tau_s = q->tau_s;
+            o->noise = q->noise;
+        }
+        o->n_terms = cnt;
+        o->adev = cnt > 0 ? sqrt(sum / (double)cnt) : NAN;
+        o->edf = edf;
+        if (cnt == 0 || ins_allan_ci(o->adev, edf, p, &o->ci_lo, &o->ci_hi) != INS_OK) {
+            o->ci_lo = NAN;
+            o->ci_hi = NAN;
+        }
+    }
+}
+
+/* ins_detrend - least squares on [1, u] removed (see ins_allan.h). */
+void ins_detrend(double *x, size_t n, const double *u, double *slope)
+{
+    double mu = 0.0, mx = 0.0;
+    for (size_t j = 0; j < n; j++) {
+        mu += u != NULL ? u[j] : (double)j;
+        mx += x[j];
+    }
+    mu /= (double)(n ? n : 1);
+    mx /= (double)(n ? n : 1);
+    double suu = 0.0, sux = 0.0;
+    for (size_t j = 0; j < n; j++) {
+        double du = (u != NULL ? u[j] : (double)j) - mu;
+        suu += du * du;
+        sux += du * (x[j] - mx);
+    }
+    double b = suu > 0.0 ? sux / suu : 0.0;
+    for (size_t j = 0; j < n; j++) {
+        x[j] -= mx + b * ((u != NULL ? u[j] : (double)j) - mu);
+    }
+    if (slope != NULL) {
+        *slope = b;
+    }
 }
 
 /* Blackman window of length seg, periodic form is not used: symmetric, as Welch's papers. */
@@ -453,8 +816,8 @@ static double blackman(size_t j, size_t seg)
 }
 
 /* ins_psd_welch - Welch PSD with a Blackman window (see ins_allan.h). */
-ins_status ins_psd_welch(const double *x, size_t n, double fs_hz, size_t seg, double *f_out,
-                         double *psd_out, ins_err *err)
+ins_status ins_psd_welch(const double *x, size_t n, double fs_hz, size_t seg, int detrend,
+                         double *f_out, double *psd_out, ins_err *err)
 {
     if (seg < 8 || seg % 2 != 0 || seg > n || seg > (size_t)1 << 30 || !isfinite(fs_hz) ||
         fs_hz <= 0.0) {
@@ -491,7 +854,13 @@ ins_status ins_psd_welch(const double *x, size_t n, double fs_hz, size_t seg, do
     size_t n_seg = 0;
     for (size_t start = 0; start + seg <= n; start += hop, n_seg++) {
         for (size_t j = 0; j < seg; j++) {
-            buf[j] = win[j] * x[start + j];
+            buf[j] = x[start + j];
+        }
+        if (detrend) {
+            ins_detrend(buf, seg, NULL, NULL);
+        }
+        for (size_t j = 0; j < seg; j++) {
+            buf[j] *= win[j];
         }
         fftw_execute(plan);
         for (size_t k = 0; k < n_bins; k++) {

@@ -82,37 +82,120 @@ ins_status ins_allan_ci(double adev, double edf, double p, double *lo, double *h
 ins_status ins_allan_curve(const double *x, size_t n, double fs_hz, const size_t *m, size_t n_m,
                            int overlapping, double p, ins_allan_point *out, ins_err *err);
 
-/* Result of ins_allan_fit; 0 for a term the fit left out. */
+/* Terms of the Allan fit, their bit in ins_allan_fit_result.terms. */
+enum {
+    INS_ALLAN_TERM_Q = 0,   /* white rate, σ² = Q²/τ (eq 2.10) */
+    INS_ALLAN_TERM_BIS = 1, /* 1/f floor, σ² = σ_BIS² (eq 2.12) */
+    INS_ALLAN_TERM_K = 2,   /* rate random walk, σ² = K²τ/3 (eq 2.14) */
+    INS_ALLAN_TERM_R = 3,   /* rate ramp, σ² = R²τ²/2 (IEEE Std 952 Annex C) */
+    INS_ALLAN_TERM_S = 4,   /* short-τ, σ² = S/τ², S signed (see ins_allan_fit) */
+    INS_ALLAN_N_TERMS = 5,
+};
+
+/* Options of ins_allan_fit; {0} gives the defaults. */
+typedef struct ins_allan_fit_opts {
+    size_t n;         /* samples of the record (for the model's EDF); 0: from the points' n_terms */
+    int overlapping;  /* the estimator of the points (1 overlapping, 0 not) */
+    double tau_min_s; /* shortest τ used; 0: automatic (see ins_allan_fit) */
+    double z_keep;    /* a term is kept when its value exceeds z_keep SE; 0: 2 */
+    double p_gof;     /* level of the goodness-of-fit interval; 0: 0.9973 (3σ-equivalent) */
+} ins_allan_fit_opts;
+
+/*
+ * Result of ins_allan_fit. Values in the unit of x: Q unit/√Hz, σ_BIS unit,
+ * K unit/√s, R unit/s; S (unit·s)², signed, is the coefficient itself.
+ */
 typedef struct ins_allan_fit_result {
-    double q;    /* white-rate density Q (unit/√Hz): σ = Q/√τ */
-    double bis;  /* 1/f Allan floor σ_BIS (unit of x); B = σ_BIS/0.664 */
-    double k;    /* rate random walk K (unit/√s): σ = K·√(τ/3) */
-    double q_se; /* standard errors of q, bis, k from the fit's covariance */
+    double q;    /* white-rate density Q (unit/√Hz): σ = Q/√τ; 0 when absent */
+    double bis;  /* 1/f Allan floor σ_BIS (unit of x); B = σ_BIS/0.664; 0 when absent */
+    double k;    /* rate random walk K (unit/√s): σ = K·√(τ/3); 0 when absent */
+    double q_se; /* standard errors of q, bis, k (see ins_allan_fit); 0 when absent */
     double bis_se;
     double k_se;
-    unsigned terms;      /* bit 0: Q, bit 1: σ_BIS, bit 2: K present */
+    unsigned terms;      /* bit t set: term t (INS_ALLAN_TERM_*) present */
     double chi2_per_dof; /* weighted residual sum over degrees of freedom */
+    /* all four terms, indexed by INS_ALLAN_TERM_*: */
+    double val[INS_ALLAN_N_TERMS];   /* fitted value (0 when absent) */
+    double se[INS_ALLAN_N_TERMS];    /* its standard error, inflated (0 when absent) */
+    double lo[INS_ALLAN_N_TERMS];    /* 68.3 % interval: √max(0, c − se_c) .. √(c + se_c) */
+    double hi[INS_ALLAN_N_TERMS];    /* (for an absent term lo = 0, hi = the upper bound) */
+    double bound[INS_ALLAN_N_TERMS]; /* absent term: upper bound √(max(c,0) + 2 se_c); else 0 */
+    int pinned[INS_ALLAN_N_TERMS];   /* used points where the term is the largest of the model */
+    unsigned unpinned;      /* bits of Q, σ_BIS, K the log is too short to pin: present with
+                             * pinned < 2, or absent with a bound whose σ at the longest τ used
+                             * exceeds half the model's there (it could matter unseen) */
+    size_t first, used;     /* points[first .. first + used) entered the fit */
+    double tau_min_s;       /* τ of the first point used */
+    size_t gof_outside;     /* used points whose model σ is outside the p_gof interval */
+    double gof_worst_tau_s; /* τ of the worst of them (largest |ln σ_model/σ̂|/half-width) */
+    /* IEEE Std 952 slope readings (unit of x); NaN where the curve has no such slope */
+    double ieee_n;   /* σ(1 s) on the −½ line through the points of local slope −½ ± 0.05 */
+    double ieee_k;   /* σ(3 s) on the +½ line through the points of local slope +½ ± 0.1 */
+    double ieee_bis; /* the curve's minimum (the floor, 0.664·B) */
 } ins_allan_fit_result;
 
 /*
- * ins_allan_fit - fit σ²(τ) = Q²/τ + σ_BIS² + K²·τ/3 (seed eq 2.15 with
- * 2.10, 2.12, 2.14) to Allan points by weighted least squares in σ²: each
- * point's variance is 2σ⁴/edf (χ² with edf degrees of freedom), σ from the
- * model of the previous pass (iterated 6 times, starting from the data).
- * Coefficients are kept non-negative by fitting every subset of the three
- * terms and keeping the feasible one of least χ². The standard errors come
- * from the inverse normal matrix, by the delta method (se(Q) = se(Q²)/(2Q));
- * they treat the points as independent, which octave points of one record
- * are not, so they are nominal (too small, most for 1/f noise).
- * Returns INS_ERR_INPUT when fewer than 3 points are given or none is finite.
+ * ins_allan_fit - fit σ²(τ) = Q²/τ + σ_BIS² + K²·τ/3 + R²τ²/2 + S/τ² (seed
+ * eq 2.15 with 2.10, 2.12, 2.14, IEEE Std 952's rate ramp, and a short-τ
+ * term S of either sign: S = 3·Qn² > 0 for quantization of the angle, S =
+ * −3Q²T/2 < 0 for white noise through a first-order anti-alias filter of
+ * time constant T, the τ ≫ T expansion of its Allan variance) to Allan
+ * points by weighted least squares in σ², the weights from the model
+ * (doc/DESIGN.md, "Allan fit"):
+ *  - the variance of each σ̂² is 2σ⁴/ν with σ² the model of the previous pass
+ *    and ν the model's EDF: the Table 5 EDF of each term's noise type,
+ *    combined as 1/√ν = Σ_t (c_t g_t/σ²)/√ν_t (a Cauchy–Schwarz bound on the
+ *    cross terms); 8 passes from the data's own σ̂² and white-noise EDFs;
+ *  - non-negative terms (S excepted): every subset is fitted, the feasible one of least χ²
+ *    kept; then a term is dropped while its value c_t is below z_keep·se(c_t)
+ *    (the least significant first), and reported as an upper bound;
+ *  - short-τ limit: the points below tau_min_s, or automatically the
+ *    shortest points while the fitted model lies outside the point's p_gof
+ *    interval there or |S|/τ² exceeds 10 % of the other terms (a log is not
+ *    white below its anti-alias filter: the expansion needs τ >= 15 T), at
+ *    most half of the points;
+ *  - standard errors: from the inverse normal matrix scaled by
+ *    max(1, χ²/dof) and by 3 (the variance inflation (1+ρ)/(1−ρ) of octave
+ *    points correlated by ρ = 0.5 between neighbours; tests/test_allan.c
+ *    checks the coverage over independent records);
+ *  - goodness of fit: the points whose model σ lies outside their p_gof
+ *    interval (computed from the model's EDF).
+ * Returns INS_ERR_INPUT when fewer than 3 points are given or usable.
  */
-ins_status ins_allan_fit(const ins_allan_point *pts, size_t n_pts, ins_allan_fit_result *fit,
-                         ins_err *err);
+ins_status ins_allan_fit(const ins_allan_point *pts, size_t n_pts, const ins_allan_fit_opts *opts,
+                         ins_allan_fit_result *fit, ins_err *err);
+
+/*
+ * ins_allan_fit_model - the fitted model's Allan deviation at τ (sum of the
+ * present terms), and each term's into term[INS_ALLAN_N_TERMS] (may be NULL).
+ */
+double ins_allan_fit_model(const ins_allan_fit_result *fit, double tau_s, double *term);
+
+/*
+ * ins_allan_pool - combine the Allan points of segments of one log (gaps
+ * split it): at each cluster size present in every segment, the σ̂² of the
+ * segments weighted by their squared-difference counts n_terms (pooled by
+ * cluster counts), EDFs added, the interval recomputed at level p. seg_pts
+ * is n_seg arrays of n_pts points each (the same m at each index; a point
+ * with n_terms 0 is missing there). Writes n_pts points into out.
+ */
+void ins_allan_pool(const ins_allan_point *const *seg_pts, size_t n_seg, size_t n_pts, double p,
+                    ins_allan_point *out);
+
+/*
+ * ins_detrend - remove from x[0..n) its least-squares fit on [1, u] (u = NULL:
+ * on [1, j], a linear trend over the index), returning the slope per unit of u
+ * (per sample for u = NULL) in *slope (may be NULL). For the temperature fit
+ * of a log (u = temperature) and the PSD's segments. n < 2: mean only.
+ */
+void ins_detrend(double *x, size_t n, const double *u, double *slope);
 
 /*
  * ins_psd_welch - Welch estimate of the one-sided PSD of x (unit²/Hz) with a
  * Blackman window of `seg` samples (seg even, >= 8, <= n), 50 % overlap,
- * segments' means not removed (the signals are zero-mean noise):
+ * each segment's mean and linear trend removed before the window when
+ * detrend is non-zero (a bias or a slow drift otherwise leaks into the
+ * lowest bins through the window's side lobes):
  *     P(f_k) = 2·⟨|Σ_j w_j x_j e^{−2πijk/seg}|²⟩ / (fs·Σ_j w_j²),  f_k = k·fs/seg,
  * k = 0..seg/2 (DC and Nyquist not doubled). The two-sided density of
  * doc/DESIGN.md is P/2 for 0 < f < fs/2. psd_out has seg/2 + 1 entries; f_out
@@ -120,8 +203,8 @@ ins_status ins_allan_fit(const ins_allan_point *pts, size_t n_pts, ins_allan_fit
  * thread-safe: serialise calls). Returns INS_ERR_INPUT for a bad seg,
  * INS_ERR_NOMEM on allocation failure.
  */
-ins_status ins_psd_welch(const double *x, size_t n, double fs_hz, size_t seg, double *f_out,
-                         double *psd_out, ins_err *err);
+ins_status ins_psd_welch(const double *x, size_t n, double fs_hz, size_t seg, int detrend,
+                         double *f_out, double *psd_out, ins_err *err);
 
 /*
  * ins_allan_overlapping - overlapping Allan deviation of a rate record x[0..n)

@@ -129,6 +129,22 @@ static void check_fit(const ins_allan_fit_result *f, double q, double bis, doubl
     }
 }
 
+/* The fit's four terms, their intervals or bounds, the points used and the IEEE readings. */
+static void print_fit(const ins_allan_fit_result *f, const ins_allan_point *p)
+{
+    static const char *const name[INS_ALLAN_N_TERMS] = {"Q", "BIS", "K", "R", "S"};
+    for (int t = 0; t < INS_ALLAN_N_TERMS; t++) {
+        print_message("  %-3s %s %.4g [%.4g, %.4g] bound %.4g pinned %d\n", name[t],
+                      (f->terms >> t) & 1u ? "present" : "absent ", f->val[t], f->lo[t], f->hi[t],
+                      f->bound[t], f->pinned[t]);
+    }
+    print_message("  unpinned 0x%x\n", f->unpinned);
+    print_message("  tau >= %g s (%zu points), chi2/dof %.3g, gof outside %zu (worst at %g s); "
+                  "IEEE N %.4g K %.4g floor %.4g\n",
+                  p[f->first].tau_s, f->used, f->chi2_per_dof, f->gof_outside, f->gof_worst_tau_s,
+                  f->ieee_n, f->ieee_k, f->ieee_bis);
+}
+
 /*
  * White noise, 2^20 samples (2.9 h): slope −1/2 over three decades
  * (τ = 0.01 … 10 s; tolerance 0.02, the slope's scatter from EDFs > 1e4),
@@ -151,13 +167,14 @@ static void test_white(void **state)
         assert_close(po[i].adev, Q_SEED / sqrt(po[i].tau_s), 2.0 * (po[i].ci_hi - po[i].ci_lo));
     }
     ins_allan_fit_result f;
-    assert_int_equal(ins_allan_fit(po, k, &f, NULL), INS_OK);
+    const ins_allan_fit_opts fit_opts = {.n = n, .overlapping = 1};
+    assert_int_equal(ins_allan_fit(po, k, &fit_opts, &f, NULL), INS_OK);
     check_fit(&f, Q_SEED, 0, 0, 0.01);
 
     /* PSD: two-sided level Q² over f = 1 … 40 Hz; mean of ~1600 bins of 255-segment averages */
     size_t seg = 4096, nb = seg / 2 + 1;
     double *p = malloc(nb * sizeof *p), *fr = malloc(nb * sizeof *fr);
-    assert_int_equal(ins_psd_welch(x, n, FS, seg, fr, p, NULL), INS_OK);
+    assert_int_equal(ins_psd_welch(x, n, FS, seg, 0, fr, p, NULL), INS_OK);
     double s = 0;
     int c = 0;
     for (size_t i = 0; i < nb; i++) {
@@ -188,11 +205,12 @@ static void test_flicker(void **state)
     size_t k = curve(x, n, 1, p);
     assert_close(slope(p, k, 0.04, 40.0), 0.0, 0.03);
     ins_allan_fit_result f;
-    assert_int_equal(ins_allan_fit(p, k, &f, NULL), INS_OK);
+    const ins_allan_fit_opts fit_opts = {.n = n, .overlapping = 1};
+    assert_int_equal(ins_allan_fit(p, k, &fit_opts, &f, NULL), INS_OK);
     check_fit(&f, 0, BIS_SEED, 0, 0.03);
     size_t seg = 8192, nb = seg / 2 + 1;
     double *ps = malloc(nb * sizeof *ps), *fr = malloc(nb * sizeof *fr);
-    assert_int_equal(ins_psd_welch(x, n, FS, seg, fr, ps, NULL), INS_OK);
+    assert_int_equal(ins_psd_welch(x, n, FS, seg, 0, fr, ps, NULL), INS_OK);
     double b = BIS_SEED / INS_BIS_FLOOR_PER_B, s = 0;
     int c = 0;
     for (size_t i = 1; i < nb; i++) {
@@ -221,11 +239,12 @@ static void test_rrw(void **state)
     size_t k = curve(x, n, 1, p);
     assert_close(slope(p, k, 1.0, 1000.0), 0.5, 0.05);
     ins_allan_fit_result f;
-    assert_int_equal(ins_allan_fit(p, k, &f, NULL), INS_OK);
+    const ins_allan_fit_opts fit_opts = {.n = n, .overlapping = 1};
+    assert_int_equal(ins_allan_fit(p, k, &fit_opts, &f, NULL), INS_OK);
     check_fit(&f, 0, 0, K_SEED, 0.15);
     size_t seg = 8192, nb = seg / 2 + 1;
     double *ps = malloc(nb * sizeof *ps), *fr = malloc(nb * sizeof *fr);
-    assert_int_equal(ins_psd_welch(x, n, FS, seg, fr, ps, NULL), INS_OK);
+    assert_int_equal(ins_psd_welch(x, n, FS, seg, 0, fr, ps, NULL), INS_OK);
     double s = 0;
     int c = 0;
     for (size_t i = 1; i < nb; i++) {
@@ -255,13 +274,232 @@ static void test_all_together(void **state)
     ins_allan_point p[40];
     size_t k = curve(x, n, 1, p);
     ins_allan_fit_result f;
-    assert_int_equal(ins_allan_fit(p, k, &f, NULL), INS_OK);
+    const ins_allan_fit_opts fit_opts = {.n = n, .overlapping = 1};
+    assert_int_equal(ins_allan_fit(p, k, &fit_opts, &f, NULL), INS_OK);
     print_message("seed levels, 10 h: Q %.4f mdps/rtHz, BIS %.3f dph, K %.2f udps/rts\n",
                   f.q / INS_RAD_RTS_PER_MDPS_RTHZ, f.bis / INS_RADPS_PER_DPH,
                   f.k / INS_RAD_PER_DEG * 1e6);
+    print_fit(&f, p);
     assert_rel_close(f.q, Q_SEED, 0.02);
     assert_rel_close(f.bis, BIS_SEED, 0.05);
-    assert_rel_close(f.k, K_SEED, 0.25);
+    /* K dominates only above ~2300 s, where 10 h holds 8-16 clusters (EDF 3-6, relative SE of
+     * σ̂ 30-40 %): the fit may find it (then within 35 %) or leave it absent, with an upper
+     * bound that covers the truth */
+    if (f.terms & (1u << INS_ALLAN_TERM_K)) {
+        assert_rel_close(f.k, K_SEED, 0.35);
+    } else {
+        assert_true(f.bound[INS_ALLAN_TERM_K] >= K_SEED);
+    }
+    free(x);
+}
+
+/*
+ * Coverage of the fit's intervals: 60 independent records (Q and σ_BIS at
+ * the seed levels, 2^18 samples = 44 min) fitted; the fraction whose 68.3 %
+ * interval [lo, hi] holds the truth must not fall below 0.683 by more than
+ * 3 binomial SE (3·√(0.683·0.317/60) = 0.18): the intervals account for the
+ * correlation of the octave points (without the inflation, σ_BIS's
+ * interval held the truth in about a third of the records).
+ */
+static void test_fit_coverage(void **state)
+{
+    (void)state;
+    const size_t n = (size_t)1 << 18;
+    const int reps = 60;
+    int hit[2] = {0, 0};
+    double z2[2] = {0, 0};
+    const double truth[2] = {Q_SEED, BIS_SEED};
+    for (int r = 0; r < reps; r++) {
+        double *x = make_record(n, Q_SEED, BIS_SEED, 0.0, 500 + (uint64_t)r);
+        ins_allan_point p[40];
+        size_t k = curve(x, n, 1, p);
+        ins_allan_fit_result f;
+        const ins_allan_fit_opts o = {.n = n, .overlapping = 1};
+        assert_int_equal(ins_allan_fit(p, k, &o, &f, NULL), INS_OK);
+        for (int t = 0; t < 2; t++) {
+            hit[t] += f.lo[t] <= truth[t] && truth[t] <= f.hi[t];
+            double z = f.se[t] > 0.0 ? (f.val[t] - truth[t]) / f.se[t] : 10.0;
+            z2[t] += z * z;
+        }
+        free(x);
+    }
+    for (int t = 0; t < 2; t++) {
+        print_message("%s: coverage %.3f, rms z %.3f\n", t ? "BIS" : "Q", hit[t] / (double)reps,
+                      sqrt(z2[t] / reps));
+        assert_true(hit[t] / (double)reps >= 0.683 - 0.18);
+    }
+}
+
+/*
+ * A 20 s log (the issue's case: "258 ± 17 °/h" without a warning): at the
+ * seed levels σ_BIS equals the white term only at τ_c = Q²/σ_BIS² = 13 s,
+ * beyond the 2.5 s that 8 clusters of 20 s reach. The fit must flag σ_BIS
+ * as not pinned (absent with a bound that could dominate at 2.5 s, or
+ * present but dominant at fewer than 2 points).
+ */
+static void test_short_log(void **state)
+{
+    (void)state;
+    const size_t n = 2000;
+    double *x = make_record(n, Q_SEED, BIS_SEED, 0.0, 11);
+    ins_allan_point p[40];
+    size_t k = curve(x, n, 1, p);
+    ins_allan_fit_result f;
+    const ins_allan_fit_opts o = {.n = n, .overlapping = 1};
+    assert_int_equal(ins_allan_fit(p, k, &o, &f, NULL), INS_OK);
+    print_fit(&f, p);
+    assert_true((f.unpinned & (1u << INS_ALLAN_TERM_BIS)) != 0);
+    /* Q is pinned (white EDF > 100 at τ <= 0.16 s: within 3·0.07 of the truth) */
+    assert_rel_close(f.q, Q_SEED, 0.2);
+    free(x);
+}
+
+/* ---- logs that look real (issue 17) ---- */
+
+/* Levels of the real-looking log: the seed's Q and σ_BIS, no K. */
+#define RL_FC_HZ 10.0          /* first-order anti-alias filter corner */
+#define RL_DRIFT_DPH_PER_K 1.0 /* temperature coefficient of the rate */
+#define RL_TEMP_K_PER_H 4.0    /* a slow temperature ramp (warm-up) */
+
+/*
+ * A real-looking gyro record of n samples at FS: white Q through a
+ * first-order low-pass (corner RL_FC_HZ, DC gain 1: y_j = a·y_{j−1} +
+ * (1 − a)·x_j, a = exp(−2π fc/fs)), plus 1/f of floor σ_BIS, plus a
+ * temperature drift c·T(t) with T a ramp of RL_TEMP_K_PER_H and a 1 K, 20 min
+ * cycle (a room's air conditioning), rounded to an
+ * LSB equal to the filtered white noise's σ per sample, σ_x·√((1−a)/(1+a)).
+ * The rounding error is then uniform and white to a good approximation
+ * (Widrow: the characteristic function of the signal at 2π/LSB is
+ * exp(−2π²σ²/LSB²) < 1e-8 with the 1/f part added), so it adds LSB²/12 per
+ * sample to the white level: Q_eff² = Q² + LSB²/(12 fs). temp_out (may be
+ * NULL) gets T(t) in K.
+ */
+static double *make_real_log(size_t n, double q, double bis, uint64_t it, double *temp_out,
+                             double *q_eff)
+{
+    double *x = make_record(n, q, 0.0, 0.0, it);
+    double *p = make_record(n, 0.0, bis, 0.0, it + 1000);
+    const double a = exp(-2.0 * INS_PI * RL_FC_HZ / FS);
+    const double lsb = q * sqrt(FS) * sqrt((1.0 - a) / (1.0 + a));
+    double y = 0.0;
+    for (size_t j = 0; j < n; j++) {
+        y = a * y + (1.0 - a) * x[j];
+        double t_s = (double)j / FS;
+        double temp_k = 20.0 + RL_TEMP_K_PER_H * t_s / 3600.0 + sin(2.0 * INS_PI * t_s / 1200.0);
+        if (temp_out != NULL) {
+            temp_out[j] = temp_k;
+        }
+        double v = y + p[j] + RL_DRIFT_DPH_PER_K * INS_RADPS_PER_DPH * temp_k;
+        x[j] = lsb * nearbyint(v / lsb);
+    }
+    free(p);
+    *q_eff = sqrt(q * q + lsb * lsb / (12.0 * FS));
+    return x;
+}
+
+/*
+ * The terms of a fit of the real-looking log: Q_eff and σ_BIS each within 3
+ * of the fit's SEs (the intervals' calibration is test_fit_coverage's) and
+ * within 3 % and 12 % (Q trades against σ_BIS where both matter, near
+ * τ_c = Q²/σ_BIS² = 13 s; flicker EDF there 5N/(4m) ≈ 1000, relative SE of
+ * σ̂ 2.2 %, 3 SE ≈ 7 % in σ̂², shared between the two terms; σ_BIS is pinned
+ * by the 1/f octaves 10 … 300 s which move together: 12 % is 3 SE of the
+ * floor's scatter over records of this length, test_fit_coverage); K absent
+ * with an upper bound below the issue's false 19.6 °/h/√h (5.7e-6 rad/s/√s).
+ */
+static void check_real_fit(const ins_allan_fit_result *f, double q_eff)
+{
+    assert_close(f->q, q_eff, 3.0 * f->q_se);
+    assert_rel_close(f->q, q_eff, 0.03);
+    assert_close(f->bis, BIS_SEED, 3.0 * f->bis_se);
+    assert_rel_close(f->bis, BIS_SEED, 0.12);
+    assert_true((f->terms & (1u << INS_ALLAN_TERM_K)) == 0);
+    assert_true(f->bound[INS_ALLAN_TERM_K] > 0.0 && f->bound[INS_ALLAN_TERM_K] < 5.7e-6);
+}
+
+/*
+ * The real-looking log, 2^20 samples (2.9 h, as the issue's 2.8 h log), its
+ * temperature known and removed (ins_detrend on T): the fit
+ *  - trims the short τ where the filter makes the curve non-white (the
+ *    first point used is above 1/(2π fc) = 16 ms);
+ *  - recovers Q_eff and σ_BIS (check_real_fit);
+ *  - reports K absent, its upper bound below the issue's false 19.6 °/h/√h;
+ *  - its curve lies in the 99.73 % interval at every τ used;
+ *  - the same record decimated to 1 Hz (block means of 100 samples) gives
+ *    Q and σ_BIS within 2 combined SE of the 100 Hz values.
+ * Without the temperature removed, the drift is a rate ramp R = c·dT/dt
+ * (IEEE Std 952: σ = Rτ/√2) too small to pin here; K stays absent.
+ */
+static void test_real_log(void **state)
+{
+    (void)state;
+    const size_t n = (size_t)1 << 20;
+    double *temp = malloc(n * sizeof *temp), q_eff = 0.0;
+    assert_non_null(temp);
+    double *x = make_real_log(n, Q_SEED, BIS_SEED, 7, temp, &q_eff);
+    double *raw = malloc(n * sizeof *raw);
+    assert_non_null(raw);
+    memcpy(raw, x, n * sizeof *x);
+    double coef = 0.0;
+    ins_detrend(x, n, temp, &coef);
+    ins_allan_point p[40];
+    size_t k = curve(x, n, 1, p);
+    ins_allan_fit_result f;
+    const ins_allan_fit_opts o = {.n = n, .overlapping = 1};
+    assert_int_equal(ins_allan_fit(p, k, &o, &f, NULL), INS_OK);
+    print_message("real log, temperature removed (coefficient %.4g dph/K, truth %.4g):\n",
+                  coef / INS_RADPS_PER_DPH, RL_DRIFT_DPH_PER_K);
+    print_message("  truth Q_eff %.4g BIS %.4g\n", q_eff, BIS_SEED);
+    print_fit(&f, p);
+    assert_true(f.tau_min_s > 1.0 / (2.0 * INS_PI * RL_FC_HZ));
+    check_real_fit(&f, q_eff);
+    assert_int_equal(f.gof_outside, 0);
+    /* temperature coefficient: the 1/f's own drift over the record (about √2·σ_BIS ≈ 7 °/h)
+     * leans on the ramp part of T (11.6 K): within 0.5 °/h/K */
+    assert_close(coef / INS_RADPS_PER_DPH, RL_DRIFT_DPH_PER_K, 0.5);
+
+    /* decimated to 1 Hz */
+    const size_t dec = 100, n1 = n / dec;
+    double *x1 = malloc(n1 * sizeof *x1);
+    assert_non_null(x1);
+    for (size_t j = 0; j < n1; j++) {
+        double s = 0.0;
+        for (size_t i = 0; i < dec; i++) {
+            s += x[j * dec + i];
+        }
+        x1[j] = s / (double)dec;
+    }
+    ins_allan_point p1[40];
+    size_t m1[40];
+    size_t k1 = ins_allan_octaves(n1, 8, m1, 40);
+    assert_int_equal(ins_allan_curve(x1, n1, FS / (double)dec, m1, k1, 1, 0.683, p1, NULL), INS_OK);
+    ins_allan_fit_result f1;
+    const ins_allan_fit_opts o1 = {.n = n1, .overlapping = 1};
+    assert_int_equal(ins_allan_fit(p1, k1, &o1, &f1, NULL), INS_OK);
+    print_message("decimated to 1 Hz:\n");
+    print_fit(&f1, p1);
+    for (int t = 0; t < 2; t++) {
+        double tol = 2.0 * hypot(f.se[t], f1.se[t]);
+        assert_close(f1.val[t], f.val[t], tol);
+    }
+
+    /* the drift left in: a rate ramp, no K */
+    k = curve(raw, n, 1, p);
+    assert_int_equal(ins_allan_fit(p, k, &o, &f, NULL), INS_OK);
+    double r_true = RL_DRIFT_DPH_PER_K * INS_RADPS_PER_DPH * RL_TEMP_K_PER_H / 3600.0;
+    print_message("real log, drift left in (R truth %.4g):\n", r_true);
+    print_fit(&f, p);
+    check_real_fit(&f, q_eff);
+    /* R·τ/√2 reaches 1 °/h only at the longest τ (1300 s), a fifth of the floor: the fit
+     * may leave it absent, then with an upper bound that covers the truth */
+    if (f.terms & (1u << INS_ALLAN_TERM_R)) {
+        assert_rel_close(f.val[INS_ALLAN_TERM_R], r_true, 0.5);
+    } else {
+        assert_true(f.bound[INS_ALLAN_TERM_R] >= r_true);
+    }
+    free(x1);
+    free(raw);
+    free(temp);
     free(x);
 }
 
@@ -320,6 +558,8 @@ int main(void)
         cmocka_unit_test(test_hand_example), cmocka_unit_test(test_white),
         cmocka_unit_test(test_flicker),      cmocka_unit_test(test_rrw),
         cmocka_unit_test(test_all_together), cmocka_unit_test(test_ci_coverage),
+        cmocka_unit_test(test_real_log),     cmocka_unit_test(test_fit_coverage),
+        cmocka_unit_test(test_short_log),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests(tests, NULL, NULL);

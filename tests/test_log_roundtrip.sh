@@ -15,7 +15,8 @@
 #   - Q at tau ~ 1 s: J = 7200, SE 0.8 %: 3 SE -> 3 %;
 #   - sigma_BIS at the floor, tau ~ 30 s: J = 240, SE 4.6 %: 3 SE -> 15 %;
 #   - K at tau ~ 900 s (the longest, T/8): J = 8, SE 25 %: 2 SE -> 50 %
-#     (K is the weak term of a 2 h record; a 10 % error of K cannot show);
+#     (K is the weak term of a 2 h record; a 10 % error of K cannot show),
+#     or absent (not significant at 2 SE) with an upper bound >= the truth;
 # and exactly: the --log fit equals the scene-mode fit of the same records
 # (the log keeps 10 significant digits), and a bad combination exits 2
 # writing nothing.
@@ -70,7 +71,22 @@ check() { # sensor key spec tol
 }
 check gyro arw_mdps_rthz 5 0.03
 check gyro bis_dph 5 0.15
-check gyro rrw_dph_rth 32.4 0.5
+# K: on an axis where the fit keeps it (significant at 2 SE), within 50 %; where it leaves it
+# absent (fit.yaml writes 0), the printed upper bound must cover the truth
+check_k() {
+    vals=$(awk '$0 == "  gyro:" {g = 1; next} /^  [a-z]/ {g = 0}
+        g && index($0, "    rrw_dph_rth:") == 1 {print}' "$tmp/fit.yaml" | sed 's/.*\[//; s/\].*//; s/,/ /g')
+    bounds=$(sed -n 's/^ *rrw_dph_rth absent: < \([0-9.e+-]*\).*/\1/p' "$tmp/fit.txt" | head -3)
+    bad=$(echo "$vals" | awk -v spec=32.4 '{for (i = 1; i <= NF; i++) if ($i != 0) {
+        r = $i / spec - 1; if (r < 0) r = -r; if (!(r <= 0.5)) print $i}}')
+    lowb=$(echo "$bounds" | awk '$1 < 32.4 {print}')
+    if [ -n "$vals" ] && [ -z "$bad" ] && [ -z "$lowb" ]; then
+        ok "gyro rrw_dph_rth = 32.4 within 0.5 or absent with bound >= 32.4: $vals (bounds $(echo $bounds))"
+    else
+        not_ok "gyro rrw_dph_rth" "'$vals' (bounds '$bounds') not within 0.5 of 32.4"
+    fi
+}
+check_k
 check accel vrw_ug_rthz 200 0.03
 check accel bis_ug 50 0.15
 

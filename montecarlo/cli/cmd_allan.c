@@ -72,7 +72,11 @@ static const char allan_help[] =
     "  -o, --output DIR        output directory (default: out/<scene or log stem>)\n"
     "  -d, --duration-s T      simulated record length (s), default 36000 (10 h)\n"
     "  -r, --rate-hz F         simulated sample rate (Hz), default 100\n"
-    "  -l, --log FILE.csv      analyse a recorded log (format: strapsim imu --help)\n"
+    "  -l, --log FILE.csv      analyse a recorded log (columns by header name, units in the\n"
+    "                          names, gaps split it; scenarios/README.md \"IMU logs\");\n"
+    "                          with --rate-hz F: a log without time stamps sampled at F\n"
+    "      --tau-min S         fit only cluster times >= S s (default: automatic, where\n"
+    "                          the curve is white: above the anti-alias filter)\n"
     "  -S, --save-log FILE.csv with SCENE: also save the simulated at-rest records of all six\n"
     "                          axes as a log (10 significant digits; axes without noise are 0),\n"
     "                          for a round trip through --log FILE.csv --write-scene\n"
@@ -83,7 +87,8 @@ static const char allan_help[] =
     "\n"
     "outputs:\n"
     "  allan.csv  sensor, axis, tau_s, adev, its interval, edf, noise type, the theory\n"
-    "             lines (white, bis, rrw, quantization, total eq 2.15) and the fitted total\n"
+    "             lines (white, bis, rrw, quantization, total eq 2.15), the fitted total\n"
+    "             and the fitted terms (white, bis, rrw, ramp; 0 where absent), fit_used\n"
     "  psd.csv    sensor, axis, f_hz, two-sided PSD (unit^2/Hz; one-sided = 2x) and theory\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
@@ -95,8 +100,13 @@ typedef struct allan_args {
     const char *save_log; /* scene mode: the records as a log, or NULL */
     double duration_s;
     double rate_hz;
+    int rate_given;   /* --rate-hz on the command line (with --log: a log without time) */
+    double tau_min_s; /* --tau-min, 0: automatic */
     int overlapping;
 } allan_args;
+
+/* getopt code of --tau-min (long only). */
+#define OPT_TAU_MIN 1000
 
 static int allan_opt(void *ctx, int c, const char *arg)
 {
@@ -110,6 +120,12 @@ static int allan_opt(void *ctx, int c, const char *arg)
     case 'r':
         if (!mc_cli_parse_double(arg, 1.0, 1e5, &a->rate_hz)) {
             return mc_cli_usage_error("allan", "--rate-hz expects a rate from 1 to 1e5 Hz");
+        }
+        a->rate_given = 1;
+        return 0;
+    case OPT_TAU_MIN:
+        if (!mc_cli_parse_double(arg, 1e-6, 1e7, &a->tau_min_s)) {
+            return mc_cli_usage_error("allan", "--tau-min expects seconds from 1e-6 to 1e7");
         }
         return 0;
     case 'l':
@@ -136,6 +152,7 @@ static const struct option allan_opts[] = {MC_CLI_OPT_OUTPUT,
                                            {"write-scene", required_argument, NULL, 'w'},
                                            {"save-log", required_argument, NULL, 'S'},
                                            {"non-overlapping", no_argument, NULL, 'n'},
+                                           {"tau-min", required_argument, NULL, OPT_TAU_MIN},
                                            MC_CLI_OPT_PLOT,
                                            MC_CLI_OPT_HELP,
                                            MC_CLI_OPT_END};
@@ -175,25 +192,90 @@ typedef struct axis_result {
     size_t n_pts;
     ins_allan_fit_result fit;
     int fit_ok;
+    int constant; /* the record is constant: Allan deviation 0 at every τ, no terms */
 } axis_result;
 
-static ins_status analyse_axis(const double *x, size_t n, double fs, int overlapping,
-                               axis_result *r, ins_err *err)
+/* A record to analyse: samples, rate, segments between gaps, the estimator, the fit's τ limit. */
+typedef struct axis_input {
+    const double *x;
+    size_t n;
+    double fs;
+    size_t n_seg; /* 1: one record */
+    const size_t *seg_start;
+    int overlapping;
+    double tau_min_s;
+} axis_input;
+
+/* The pooled curve of a log split by gaps: each segment's points at the octaves of the longest. */
+static ins_status pooled_curve(const axis_input *in, axis_result *r, ins_err *err)
 {
-    size_t m[ALLAN_MAX_POINTS];
-    r->n_pts = ins_allan_octaves(n, ALLAN_MIN_CLUSTERS, m, ALLAN_MAX_POINTS);
+    size_t longest = 0, m[ALLAN_MAX_POINTS];
+    for (size_t s = 0; s < in->n_seg; s++) {
+        size_t len = in->seg_start[s + 1] - in->seg_start[s];
+        longest = len > longest ? len : longest;
+    }
+    r->n_pts = ins_allan_octaves(longest, ALLAN_MIN_CLUSTERS, m, ALLAN_MAX_POINTS);
     if (r->n_pts < 3) {
-        ins_err_set(err, "%zu samples are too few for an Allan curve (expected at least %d)", n,
-                    4 * ALLAN_MIN_CLUSTERS);
+        ins_err_set(err,
+                    "the longest segment of %zu samples is too short for an Allan curve "
+                    "(expected at least %d samples)",
+                    longest, 4 * ALLAN_MIN_CLUSTERS);
         return INS_ERR_INPUT;
     }
-    ins_status st =
-        ins_allan_curve(x, n, fs, m, r->n_pts, overlapping, ALLAN_CI_LEVEL, r->pts, err);
+    ins_allan_point(*seg)[ALLAN_MAX_POINTS] = calloc(in->n_seg, sizeof *seg);
+    const ins_allan_point **ptr = calloc(in->n_seg, sizeof *ptr);
+    ins_status st = seg != NULL && ptr != NULL ? INS_OK : INS_ERR_NOMEM;
+    for (size_t s = 0; st == INS_OK && s < in->n_seg; s++) {
+        size_t a = in->seg_start[s], len = in->seg_start[s + 1] - a, k = 0;
+        while (k < r->n_pts && m[k] <= len / ALLAN_MIN_CLUSTERS) {
+            k++;
+        }
+        st = ins_allan_curve(in->x + a, len, in->fs, m, k, in->overlapping, ALLAN_CI_LEVEL, seg[s],
+                             err);
+        ptr[s] = seg[s];
+    }
+    if (st == INS_OK) {
+        ins_allan_pool(ptr, in->n_seg, r->n_pts, ALLAN_CI_LEVEL, r->pts);
+    } else if (st == INS_ERR_NOMEM) {
+        ins_err_set(err, "out of memory for the segments' Allan curves");
+    }
+    free(seg);
+    free(ptr);
+    return st;
+}
+
+static ins_status analyse_axis(const axis_input *in, axis_result *r, ins_err *err)
+{
+    size_t m[ALLAN_MAX_POINTS];
+    ins_status st = INS_OK;
+    if (in->n_seg > 1) {
+        st = pooled_curve(in, r, err);
+    } else {
+        r->n_pts = ins_allan_octaves(in->n, ALLAN_MIN_CLUSTERS, m, ALLAN_MAX_POINTS);
+        if (r->n_pts < 3) {
+            ins_err_set(err, "%zu samples are too few for an Allan curve (expected at least %d)",
+                        in->n, 4 * ALLAN_MIN_CLUSTERS);
+            return INS_ERR_INPUT;
+        }
+        st = ins_allan_curve(in->x, in->n, in->fs, m, r->n_pts, in->overlapping, ALLAN_CI_LEVEL,
+                             r->pts, err);
+    }
     if (st != INS_OK) {
         return st;
     }
+    r->constant = 1;
+    for (size_t i = 0; i < r->n_pts; i++) {
+        r->constant &= r->pts[i].adev == 0.0;
+    }
+    memset(&r->fit, 0, sizeof r->fit);
+    if (r->constant) {
+        r->fit_ok = 1; /* no noise: every term 0 */
+        return INS_OK;
+    }
+    const ins_allan_fit_opts o = {
+        .n = in->n_seg > 1 ? 0 : in->n, .overlapping = in->overlapping, .tau_min_s = in->tau_min_s};
     ins_err fe;
-    r->fit_ok = ins_allan_fit(r->pts, r->n_pts, &r->fit, &fe) == INS_OK;
+    r->fit_ok = ins_allan_fit(r->pts, r->n_pts, &o, &r->fit, &fe) == INS_OK;
     return INS_OK;
 }
 
@@ -224,14 +306,11 @@ static void fit_levels(const ins_allan_fit_result *f, axis_levels *lv)
 static void write_allan_rows(ins_outfile *o, int sensor, int axis, const axis_result *r,
                              const axis_levels *spec)
 {
-    axis_levels fit;
-    fit_levels(&r->fit, &fit);
     const int nt = ins_noise_kinds_n_theory();
     for (size_t i = 0; i < r->n_pts; i++) {
         const ins_allan_point *p = &r->pts[i];
-        double th[INS_N_KINDS + 1], tf[INS_N_KINDS + 1];
+        double th[INS_N_KINDS + 1];
         ins_noise_kinds_adev(spec->v, p->tau_s, th);
-        ins_noise_kinds_adev(fit.v, p->tau_s, tf);
         ins_outfile_printf(o, "%s,%c,%s,%.9g,%.9g,%.9g,%.9g,%.4g,%s",
                            ins_sensor_name((ins_sensor)sensor), "xyz"[axis], si_unit_of[sensor],
                            p -> tau_s, p -> adev, p -> ci_lo, p -> ci_hi, p -> edf,
@@ -239,15 +318,63 @@ static void write_allan_rows(ins_outfile *o, int sensor, int axis, const axis_re
         for (int j = 0; j <= nt; j++) {
             ins_outfile_printf(o, ",%.9g", th[j]);
         }
-        ins_outfile_printf(o, ",%.9g\n", r->fit_ok ? tf[nt] : NAN);
+        double term[INS_ALLAN_N_TERMS];
+        double total = r->fit_ok ? ins_allan_fit_model(&r->fit, p->tau_s, term) : NAN;
+        ins_outfile_printf(o, ",%.9g", total);
+        for (int t = INS_ALLAN_TERM_Q; t <= INS_ALLAN_TERM_R; t++) {
+            ins_outfile_printf(o, ",%.9g", r->fit_ok ? term[t] : NAN);
+        }
+        int used = r->fit_ok && !r->constant && i >= r->fit.first;
+        ins_outfile_printf(o, ",%d\n", used);
     }
 }
 
-static ins_status write_psd_rows(ins_outfile *o, int sensor, int axis, const double *x, size_t n,
-                                 double fs, const axis_levels *spec, ins_err *err)
+/*
+ * Welch PSD of the record's segments (each segment's mean and trend removed
+ * per Welch segment), averaged with weights of their Welch segment counts.
+ */
+static ins_status segments_psd(const axis_input *in, size_t seg, double *psd, ins_err *err)
 {
+    size_t n_bins = seg / 2 + 1, total = 0;
+    double *one = malloc(n_bins * sizeof *one);
+    if (one == NULL) {
+        ins_err_set(err, "out of memory for the PSD");
+        return INS_ERR_NOMEM;
+    }
+    memset(psd, 0, n_bins * sizeof *psd);
+    ins_status st = INS_OK;
+    for (size_t s = 0; st == INS_OK && s < in->n_seg; s++) {
+        size_t a = in->seg_start[s], len = in->seg_start[s + 1] - a;
+        if (len < seg) {
+            continue;
+        }
+        size_t count = (len - seg) / (seg / 2) + 1;
+        st = ins_psd_welch(in->x + a, len, in->fs, seg, 1, NULL, in->n_seg > 1 ? one : psd, err);
+        if (in->n_seg > 1) {
+            for (size_t k = 0; k < n_bins; k++) {
+                psd[k] += one[k] * (double)count;
+            }
+        }
+        total += count;
+    }
+    for (size_t k = 0; in->n_seg > 1 && k < n_bins; k++) {
+        psd[k] /= (double)total;
+    }
+    free(one);
+    return st;
+}
+
+static ins_status write_psd_rows(ins_outfile *o, int sensor, int axis, const axis_input *in,
+                                 const axis_levels *spec, ins_err *err)
+{
+    size_t longest = 0;
+    for (size_t s = 0; s < in->n_seg; s++) {
+        size_t len = in->seg_start[s + 1] - in->seg_start[s];
+        longest = len > longest ? len : longest;
+    }
+    const double fs = in->fs;
     size_t seg = 8;
-    while (seg * 2 <= ALLAN_PSD_SEG_MAX && seg * 2 <= n / 8) {
+    while (seg * 2 <= ALLAN_PSD_SEG_MAX && seg * 2 <= longest / 8) {
         seg *= 2;
     }
     size_t n_bins = seg / 2 + 1;
@@ -257,7 +384,7 @@ static ins_status write_psd_rows(ins_outfile *o, int sensor, int axis, const dou
         return INS_ERR_NOMEM;
     }
     const int nt = ins_noise_kinds_n_theory();
-    ins_status st = ins_psd_welch(x, n, fs, seg, NULL, psd, err);
+    ins_status st = segments_psd(in, seg, psd, err);
     /* groups of bins [k0, k1), k1 ≈ 1.05·k0: averages of the estimate and of the theory */
     for (size_t k0 = 1; st == INS_OK && k0 < n_bins - 1;) {
         size_t k1 = (size_t)ceil((double)k0 * ALLAN_PSD_GROUP);
@@ -333,6 +460,69 @@ static ins_status scene_record(ins_noise_gen *gen, const mc_scene *sc, int senso
 
 /* ---- printing ---- */
 
+/* The key of fitted kind i of sensor, its unit's factor to SI. */
+static double fitted_key(int sensor, int i, char *key, size_t cap)
+{
+    const ins_kind_sensor *u = &ins_noise_kinds[fitted_kinds[i]].sensor[sensor];
+    ins_kind_sensor_key(u, 0, key, cap);
+    return ins_kind_sensor_unit(u, 0)->si_per_unit;
+}
+
+/* The fit's details under an axis's line: τ used, goodness of fit, bounds, IEEE readings. */
+static void print_fit_details(int sensor, int axis, const axis_result *r)
+{
+    const ins_allan_fit_result *f = &r->fit;
+    if (r->constant) {
+        printf("        constant record: Allan deviation 0 at every tau, no noise terms\n");
+        return;
+    }
+    if (!r->fit_ok) {
+        printf("        no fit (too few usable points)\n");
+        return;
+    }
+    printf("        fit over tau >= %.4g s (%zu of %zu points): ", f->tau_min_s, f->used, r->n_pts);
+    if (f->gof_outside == 0) {
+        printf("model within the 99.73 %% interval at every tau used\n");
+    } else {
+        printf("model OUTSIDE the 99.73 %% interval at %zu tau (worst %.4g s)\n", f->gof_outside,
+               f->gof_worst_tau_s);
+    }
+    const double ieee[3] = {f->ieee_n, f->ieee_bis, f->ieee_k};
+    printf("        IEEE 952 readings:");
+    for (int i = 0; i < 3; i++) {
+        char key[64];
+        double u = fitted_key(sensor, i, key, sizeof key);
+        printf(isfinite(ieee[i]) ? "  %s %.4g" : "  %s -", key, ieee[i] / u);
+    }
+    printf("   (N at 1 s on the -1/2 line, floor = 0.664 B, K at 3 s on the +1/2 line)\n");
+    for (int i = 0; i < 3; i++) {
+        char key[64];
+        double u = fitted_key(sensor, i, key, sizeof key);
+        if ((f->terms & (1u << i)) == 0) {
+            printf("        %s absent: < %.4g (upper bound, 2 SE)\n", key, f->bound[i] / u);
+        } else {
+            printf("        %s %.4g, 68.3 %% interval %.4g .. %.4g\n", key, f->val[i] / u,
+                   f->lo[i] / u, f->hi[i] / u);
+        }
+    }
+    if (f->terms & (1u << INS_ALLAN_TERM_R)) {
+        printf("        rate ramp R = %.4g %s/s^2 (a drift: not a scene key)\n",
+               f->val[INS_ALLAN_TERM_R], sensor == 0 ? "rad" : "m");
+    }
+    for (int i = 0; i < 3; i++) {
+        char key[64];
+        fitted_key(sensor, i, key, sizeof key);
+        if (f->unpinned & (1u << i)) {
+            fprintf(stderr,
+                    "strapsim: warning: %s %c: the record is too short to pin %s (%s; its "
+                    "value is an upper bound at most)\n",
+                    ins_sensor_name((ins_sensor)sensor), "xyz"[axis], key,
+                    (f->terms & (1u << i)) ? "it dominates fewer than 2 cluster times"
+                                           : "it could matter at the longest cluster times");
+        }
+    }
+}
+
 static void print_axis(int sensor, int axis, const axis_levels *spec, const axis_result *r)
 {
     axis_levels fit;
@@ -340,13 +530,13 @@ static void print_axis(int sensor, int axis, const axis_levels *spec, const axis
     const double se[3] = {r->fit.q_se, r->fit.bis_se, r->fit.k_se};
     printf("  %-5s %c", ins_sensor_name((ins_sensor)sensor), "xyz"[axis]);
     for (int i = 0; i < 3; i++) {
-        const ins_kind_sensor *u = &ins_noise_kinds[fitted_kinds[i]].sensor[sensor];
         const ins_kind k = fitted_kinds[i];
-        const double f = ins_kind_sensor_unit(u, 0)->si_per_unit;
         char key[64];
-        printf(i < 2 ? "  %s %9.4g -> %9.4g +- %-9.2g" : "  %s %9.4g -> %9.4g +- %.2g\n",
-               ins_kind_sensor_key(u, 0, key, sizeof key), spec->v[k] / f, fit.v[k] / f, se[i] / f);
+        const double f = fitted_key(sensor, i, key, sizeof key);
+        printf(i < 2 ? "  %s %9.4g -> %9.4g +- %-9.2g" : "  %s %9.4g -> %9.4g +- %.2g\n", key,
+               spec->v[k] / f, fit.v[k] / f, se[i] / f);
     }
+    print_fit_details(sensor, axis, r);
 }
 
 /* ---- the two modes ---- */
@@ -378,7 +568,7 @@ static ins_status open_outputs(const char *dir, ins_outfile *oa, ins_outfile *op
     if (st == INS_OK) {
         ins_outfile_printf(oa, "sensor,axis,unit,tau_s,adev,adev_ci_lo,adev_ci_hi,edf,noise,");
         theory_header(oa);
-        ins_outfile_printf(oa, ",fit_total\n");
+        ins_outfile_printf(oa, ",fit_total,fit_white,fit_bis,fit_rrw,fit_ramp,fit_used\n");
         ins_outfile_printf(op, "sensor,axis,unit,f_hz,psd2_per_hz,bins,");
         theory_header(op);
         ins_outfile_printf(op, "\n");
@@ -407,14 +597,14 @@ static ins_status finish_outputs(ins_outfile *oa, ins_outfile *op, ins_status st
 }
 
 /* One analysed axis: rows into both files, a line on stdout. */
-static ins_status emit_axis(ins_outfile *oa, ins_outfile *op, int sensor, int axis, const double *x,
-                            size_t n, double fs, int overlapping, const axis_levels *spec,
-                            axis_result *r, ins_err *e)
+static ins_status emit_axis(ins_outfile *oa, ins_outfile *op, int sensor, int axis,
+                            const axis_input *in, const axis_levels *spec, axis_result *r,
+                            ins_err *e)
 {
-    ins_status st = analyse_axis(x, n, fs, overlapping, r, e);
+    ins_status st = analyse_axis(in, r, e);
     if (st == INS_OK) {
         write_allan_rows(oa, sensor, axis, r, spec);
-        st = write_psd_rows(op, sensor, axis, x, n, fs, spec, e);
+        st = write_psd_rows(op, sensor, axis, in, spec, e);
     }
     if (st == INS_OK) {
         print_axis(sensor, axis, spec, r);
@@ -486,7 +676,10 @@ static ins_status run_scene(const allan_args *a, const mc_scene *sc, const char 
                     memcpy(keep + (size_t)(3 * s + ax) * n, x, n * sizeof *x);
                 }
                 if (st == INS_OK) {
-                    st = emit_axis(&oa, &op, s, ax, x, n, a->rate_hz, a->overlapping, &lv, r, e);
+                    const size_t one_seg[2] = {0, n};
+                    const axis_input in = {x,           n, a->rate_hz, 1, one_seg, a->overlapping,
+                                           a->tau_min_s};
+                    st = emit_axis(&oa, &op, s, ax, &in, &lv, r, e);
                 }
             }
         }
@@ -502,10 +695,48 @@ static ins_status run_scene(const allan_args *a, const mc_scene *sc, const char 
     return st;
 }
 
-/* The imu: section of a scene from the six fits (key units, one value per axis). */
-static ins_status write_scene_file(const char *path, const char *log_path,
-                                   const ins_allan_fit_result fits[2][3], ins_err *e)
+/*
+ * The fitted values of sensor s in key units into v[3][3] (kind, axis);
+ * 0 when a value is not finite, negative or above the kind's max_si (a log
+ * of absurd values must not write an absurd scene).
+ */
+static int scene_values(const ins_allan_fit_result fits[2][3], int s, double v[3][3], char *bad_key,
+                        size_t key_cap, double *bad_v)
 {
+    for (int t = 0; t < 3; t++) {
+        const ins_kind_sensor *ks = &ins_noise_kinds[fitted_kinds[t]].sensor[s];
+        const double unit_si = ins_kind_sensor_unit(ks, 0)->si_per_unit;
+        for (int ax = 0; ax < 3; ax++) {
+            const ins_allan_fit_result *f = &fits[s][ax];
+            double si = t == 0 ? f->q : t == 1 ? f->bis : f->k;
+            if (!(si >= 0.0 && si <= ks->max_si)) {
+                ins_kind_sensor_key(ks, 0, bad_key, key_cap);
+                *bad_v = si;
+                return 0;
+            }
+            v[t][ax] = si / unit_si;
+        }
+    }
+    return 1;
+}
+
+/* The imu: section of a scene from the fits (key units, one value per axis), complete sensors. */
+static ins_status write_scene_file(const char *path, const char *log_path,
+                                   const ins_allan_fit_result fits[2][3], const int have[2],
+                                   ins_err *e)
+{
+    double v[2][3][3];
+    for (int s = 0; s < 2; s++) {
+        char bad_key[64] = "";
+        double bad_v = 0.0;
+        if (have[s] && !scene_values(fits, s, v[s], bad_key, sizeof bad_key, &bad_v)) {
+            ins_err_set(e,
+                        "%s: fitted %s %s = %g (SI) is not a valid scene value (expected a "
+                        "finite value from 0 to the key's bound); no scene written",
+                        log_path, ins_sensor_name((ins_sensor)s), bad_key, bad_v);
+            return INS_ERR_INPUT;
+        }
+    }
     char dir[4096];
     const char *base;
     mc_cli_split_path(path, dir, sizeof dir, &base); /* no name: ins_outfile_open says so */
@@ -518,53 +749,110 @@ static ins_status write_scene_file(const char *path, const char *log_path,
     ins_outfile_printf(&o, "# (Allan fit of Q, sigma_BIS, K; one value per body axis x, y, z)\n");
     ins_outfile_printf(&o, "imu:\n");
     for (int s = 0; s < 2; s++) {
+        if (!have[s]) {
+            continue;
+        }
         ins_outfile_printf(&o, "  %s:\n", ins_sensor_name((ins_sensor)s));
         for (int t = 0; t < 3; t++) {
             const ins_kind_sensor *u = &ins_noise_kinds[fitted_kinds[t]].sensor[s];
-            const double unit_si = ins_kind_sensor_unit(u, 0)->si_per_unit;
-            double v[3];
-            for (int ax = 0; ax < 3; ax++) {
-                const ins_allan_fit_result *f = &fits[s][ax];
-                v[ax] = (t == 0 ? f->q : t == 1 ? f->bis : f->k) / unit_si;
-            }
             char key[64];
             ins_outfile_printf(&o, "    %s: [%.6g, %.6g, %.6g]\n",
-                               ins_kind_sensor_key(u, 0, key, sizeof key), v[0], v[1], v[2]);
+                               ins_kind_sensor_key(u, 0, key, sizeof key), v[s][t][0], v[s][t][1],
+                               v[s][t][2]);
         }
     }
     return mc_cli_outfile_finish(&o, e);
 }
 
+/* The log's gaps and segments on stdout. */
+static void print_gaps(const char *path, const mc_log *log)
+{
+    for (size_t g = 0; g + 1 < log->n_seg; g++) {
+        printf("%s:%lu: time gap of %.6g s (%.1f samples): the log is split there\n", path,
+               log->gap_line[g], log->gap_s[g], log->gap_s[g] * log->fs_hz - 1.0);
+    }
+    if (log->n_seg > 1) {
+        printf("%s: %zu segments; their Allan estimates pooled by cluster counts\n", path,
+               log->n_seg);
+    }
+}
+
+/*
+ * The record of a log axis into x: a copy, with its least-squares fit on the
+ * temperature removed when the log has one (the coefficient printed).
+ */
+static void log_record(const mc_log *log, int s, int ax, double *x)
+{
+    const double *src = s == 0 ? log->gyro[ax] : log->accel[ax];
+    memcpy(x, src, log->n * sizeof *x);
+    if (log->temp_k == NULL) {
+        return;
+    }
+    double slope = 0.0;
+    ins_detrend(x, log->n, log->temp_k, &slope);
+    char key[64];
+    const ins_kind_sensor *u = &ins_noise_kinds[INS_KIND_BIS].sensor[s];
+    const double f = ins_kind_sensor_unit(u, 0)->si_per_unit;
+    ins_kind_sensor_key(u, 0, key, sizeof key);
+    printf("  %-5s %c  temperature fit: %.4g %s/K removed (the bias's unit of %s)\n",
+           ins_sensor_name((ins_sensor)s), "xyz"[ax], slope / f, ins_kind_sensor_unit(u, 0)->text,
+           key);
+}
+
 static ins_status run_log(const allan_args *a, const mc_log *log, const char *dir, ins_err *e)
 {
+    size_t longest = 0;
+    for (size_t s = 0; s < log->n_seg; s++) {
+        size_t len = log->seg_start[s + 1] - log->seg_start[s];
+        longest = len > longest ? len : longest;
+    }
+    if (longest < 4 * ALLAN_MIN_CLUSTERS) { /* before anything is created */
+        ins_err_set(e, "%s: %zu samples%s are too few for an Allan curve (expected at least %d)",
+                    a->log_path, longest, log->n_seg > 1 ? " in the longest segment" : "",
+                    4 * ALLAN_MIN_CLUSTERS);
+        return INS_ERR_INPUT;
+    }
     axis_result *r = malloc(sizeof *r);
+    double *x = malloc(log->n * sizeof *x);
     ins_outfile oa, op;
-    ins_status st = r == NULL ? INS_ERR_NOMEM : open_outputs(dir, &oa, &op, e);
-    if (r == NULL) {
+    ins_status st = r == NULL || x == NULL ? INS_ERR_NOMEM : open_outputs(dir, &oa, &op, e);
+    if (r == NULL || x == NULL) {
         ins_err_set(e, "out of memory");
+        free(r);
+        free(x);
         return st;
     }
     ins_allan_fit_result fits[2][3];
     memset(fits, 0, sizeof fits);
+    int have[2] = {1, 1};
     if (st == INS_OK) {
         printf("%s: %zu samples at %.6g Hz (%.1f s); fitted +- 1 SE (no specification)\n",
                a->log_path, log->n, log->fs_hz, (double)(log->n - 1) / log->fs_hz);
+        print_gaps(a->log_path, log);
         const axis_levels none = {0};
         for (int s = 0; s < 2 && st == INS_OK; s++) {
             for (int ax = 0; ax < 3 && st == INS_OK; ax++) {
-                const double *x = s == 0 ? log->gyro[ax] : log->accel[ax];
-                st = emit_axis(&oa, &op, s, ax, x, log->n, log->fs_hz, a->overlapping, &none, r, e);
+                if ((s == 0 ? log->gyro[ax] : log->accel[ax]) == NULL) {
+                    have[s] = 0;
+                    continue;
+                }
+                log_record(log, s, ax, x);
+                const axis_input in = {x,           log->n,         log->fs_hz,
+                                       log->n_seg,  log->seg_start, a->overlapping,
+                                       a->tau_min_s};
+                st = emit_axis(&oa, &op, s, ax, &in, &none, r, e);
                 fits[s][ax] = r->fit;
             }
         }
         st = finish_outputs(&oa, &op, st, e);
     }
     if (st == INS_OK && a->write_scene != NULL) {
-        st = write_scene_file(a->write_scene, a->log_path, fits, e);
+        st = write_scene_file(a->write_scene, a->log_path, fits, have, e);
         if (st == INS_OK) {
             printf("imu: section in %s\n", a->write_scene);
         }
     }
+    free(x);
     free(r);
     return st;
 }
@@ -584,7 +872,8 @@ int mc_cmd_allan(int argc, char **argv)
     const char *dir = mc_cli_out_dir(&co, input);
     if (a.log_path != NULL) {
         mc_log log;
-        st = mc_log_read(a.log_path, &log, &e);
+        const mc_log_opts lo = {.rate_hz = a.rate_given ? a.rate_hz : 0.0};
+        st = mc_log_read_opts(a.log_path, &lo, &log, &e);
         if (st != INS_OK) {
             return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
         }
