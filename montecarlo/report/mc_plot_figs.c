@@ -497,6 +497,47 @@ static const char *const allan_terms[][2] = {
 };
 #define N_ALLAN_TERMS (sizeof allan_terms / sizeof allan_terms[0])
 
+/* Fitted columns of allan.csv (strapsim allan: the fit's terms and their sum). */
+static const char *const allan_fit_terms[][2] = {
+    {"fit_white", "white"},
+    {"fit_bis", "bias instability"},
+    {"fit_rrw", "rate random walk"},
+    {"fit_ramp", "rate ramp"},
+};
+#define N_ALLAN_FIT_TERMS (sizeof allan_fit_terms / sizeof allan_fit_terms[0])
+
+/*
+ * The fit on the Allan panel: its sum per axis (dash-dot, the axis's colour,
+ * over the cluster times the fit used: fit_used = 1) and the fitted terms of
+ * axis x (thin, the colour of axis x).
+ */
+static void gp_allan_fit(ins_outfile *o, const mc_plot_ctx *c, const allan_sensor *s,
+                         const char *csv, const char *const *colors)
+{
+    static const char *const axes[] = {"x", "y", "z"};
+    int first = 1;
+    for (int a = 0; a < 3; ++a) {
+        if (!any_positive(c->dir, csv, s->name, axes[a], "fit_total")) {
+            continue;
+        }
+        ins_outfile_printf(o,
+                           ", \\\n     \"%s\" using \"tau_s\":(column(\"fit_used\") > 0 ? "
+                           "on(\"%s\", \"fit_total\") : NaN) with lines dt 4 lw 2.5 lc \"%s\" "
+                           "%s",
+                           csv, axes[a], colors[a],
+                           first ? "title \"fit, sum of terms\"" : "notitle");
+        first = 0;
+    }
+    for (size_t t = 0; t < N_ALLAN_FIT_TERMS; ++t) {
+        if (any_positive(c->dir, csv, s->name, "x", allan_fit_terms[t][0])) {
+            ins_outfile_printf(o,
+                               ", \\\n     \"%s\" using \"tau_s\":(on(\"x\", \"%s\")) with lines "
+                               "dt %zu lw 1 lc \"%s\" title \"fit: %s (x)\"",
+                               csv, allan_fit_terms[t][0], t + 2, colors[0], allan_fit_terms[t][1]);
+        }
+    }
+}
+
 /* One panel: measured curve and theory total per axis, the terms of axis x. */
 static void gp_allan_panel(ins_outfile *o, const mc_plot_ctx *c, const allan_sensor *s,
                            const char *csv, int psd)
@@ -544,6 +585,9 @@ static void gp_allan_panel(ins_outfile *o, const mc_plot_ctx *c, const allan_sen
                                "dt %zu lw 1.5 lc \"gray40\" title \"%s (x)\"",
                                csv, xcol, allan_terms[t][0], t + 3, allan_terms[t][1]);
         }
+    }
+    if (!psd) {
+        gp_allan_fit(o, c, s, csv, colors);
     }
     ins_outfile_printf(o, "\n");
 }
