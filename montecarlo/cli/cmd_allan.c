@@ -794,7 +794,7 @@ static void log_record(const mc_log *log, int s, int ax, double *x)
     const ins_kind_sensor *u = &ins_noise_kinds[INS_KIND_BIS].sensor[s];
     const double f = ins_kind_sensor_unit(u, 0)->si_per_unit;
     ins_kind_sensor_key(u, 0, key, sizeof key);
-    printf("  %-5s %c  temperature fit: %.4g %s/K removed (the bias's unit of %s)\n",
+    printf("  temperature fit of %s %c: %.4g %s/K removed (the unit of %s)\n",
            ins_sensor_name((ins_sensor)s), "xyz"[ax], slope / f, ins_kind_sensor_unit(u, 0)->text,
            key);
 }
