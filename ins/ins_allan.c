@@ -660,9 +660,10 @@ static void fit_gof(const ins_allan_point *pts, size_t a, size_t b, const double
 }
 
 /*
- * Whether the short-τ term is within its expansion at point p: |S|/τ² at
- * most ALLAN_S_SHARE of the other terms (for a low-pass, 1.5·T/τ <= 0.1,
- * τ >= 15 T, where the neglected e^{−τ/T} is below 1e-6).
+ * Whether the short-τ term is within its expansion at point p: S >= 0
+ * (quantization: exact), or −S/τ² at most ALLAN_S_SHARE of the other terms
+ * (a low-pass: 1.5·T/τ <= 0.1, τ >= 15 T, where the neglected e^{−τ/T} is
+ * below 1e-6).
  */
 #define ALLAN_S_SHARE 0.1
 static int short_ok(const ins_allan_point *p, const double *coef)
@@ -671,7 +672,8 @@ static int short_ok(const ins_allan_point *p, const double *coef)
     memcpy(c, coef, sizeof c);
     c[INS_ALLAN_TERM_S] = 0.0;
     double rest = model_var(c, p->tau_s);
-    return fabs(coef[INS_ALLAN_TERM_S]) / (p->tau_s * p->tau_s) <= ALLAN_S_SHARE * rest;
+    return coef[INS_ALLAN_TERM_S] >= 0.0 ||
+           -coef[INS_ALLAN_TERM_S] / (p->tau_s * p->tau_s) <= ALLAN_S_SHARE * rest;
 }
 
 /* ins_allan_fit - Q, σ_BIS, K, R from Allan points (see ins_allan.h). */

@@ -151,9 +151,9 @@ typedef struct ins_allan_fit_result {
  *    (the least significant first), and reported as an upper bound;
  *  - short-τ limit: the points below tau_min_s, or automatically the
  *    shortest points while the fitted model lies outside the point's p_gof
- *    interval there or |S|/τ² exceeds 10 % of the other terms (a log is not
- *    white below its anti-alias filter: the expansion needs τ >= 15 T), at
- *    most half of the points;
+ *    interval there (then S is admitted first) or a negative S/τ² exceeds
+ *    10 % of the other terms (a log is not white below its anti-alias
+ *    filter: the expansion needs τ >= 15 T), at most half of the points;
  *  - standard errors: from the inverse normal matrix scaled by
  *    max(1, χ²/dof) and by 3 (the variance inflation (1+ρ)/(1−ρ) of octave
  *    points correlated by ρ = 0.5 between neighbours; tests/test_allan.c
