@@ -8,6 +8,7 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <fftw3.h>
@@ -676,9 +677,80 @@ static int short_ok(const ins_allan_point *p, const double *coef)
            -coef[INS_ALLAN_TERM_S] / (p->tau_s * p->tau_s) <= ALLAN_S_SHARE * rest;
 }
 
-/* ins_allan_fit - Q, σ_BIS, K, R from Allan points (see ins_allan.h). */
+/* The fit on points of order 1 (ins_allan_fit scales them). */
+static ins_status fit_scaled(const ins_allan_point *pts, size_t n_pts,
+                             const ins_allan_fit_opts *opts, ins_allan_fit_result *fit,
+                             ins_err *err);
+
+/*
+ * The result of a fit of the points scaled by 2^−e back in their unit:
+ * deviations × 2^e, S × 2^2e (powers of two: exact).
+ */
+static void fit_unscale(ins_allan_fit_result *f, int e)
+{
+    for (int t = 0; t < INS_ALLAN_N_TERMS; t++) {
+        int k = t == INS_ALLAN_TERM_S ? 2 * e : e;
+        f->val[t] = ldexp(f->val[t], k);
+        f->se[t] = ldexp(f->se[t], k);
+        f->lo[t] = ldexp(f->lo[t], k);
+        f->hi[t] = ldexp(f->hi[t], k);
+        f->bound[t] = ldexp(f->bound[t], k);
+    }
+    f->q = ldexp(f->q, e);
+    f->bis = ldexp(f->bis, e);
+    f->k = ldexp(f->k, e);
+    f->q_se = ldexp(f->q_se, e);
+    f->bis_se = ldexp(f->bis_se, e);
+    f->k_se = ldexp(f->k_se, e);
+    f->ieee_n = ldexp(f->ieee_n, e);
+    f->ieee_k = ldexp(f->ieee_k, e);
+    f->ieee_bis = ldexp(f->ieee_bis, e);
+}
+
+/*
+ * ins_allan_fit - Q, σ_BIS, K, R from Allan points (see ins_allan.h). The
+ * points are scaled by a power of two 2^−e that brings the largest
+ * deviation to [0.5, 1) (exact: the same bits as unscaled for ordinary
+ * levels), so that σ⁴ in the weights neither underflows nor overflows for a
+ * log of tiny or huge values.
+ */
 ins_status ins_allan_fit(const ins_allan_point *pts, size_t n_pts, const ins_allan_fit_opts *opts,
                          ins_allan_fit_result *fit, ins_err *err)
+{
+    if (n_pts < 3 || n_pts > 4096) {
+        ins_err_set(err, "Allan fit: %zu points (expected 3 to 4096)", n_pts);
+        return INS_ERR_INPUT;
+    }
+    double big = 0.0;
+    for (size_t i = 0; i < n_pts; i++) {
+        big = isfinite(pts[i].adev) ? fmax(big, fabs(pts[i].adev)) : big;
+    }
+    int e = 0;
+    if (big > 0.0) {
+        frexp(big, &e);
+    }
+    ins_allan_point *sp = malloc(n_pts * sizeof *sp);
+    if (sp == NULL) {
+        ins_err_set(err, "Allan fit: out of memory for %zu points", n_pts);
+        return INS_ERR_NOMEM;
+    }
+    for (size_t i = 0; i < n_pts; i++) {
+        sp[i] = pts[i];
+        sp[i].adev = ldexp(pts[i].adev, -e);
+        sp[i].ci_lo = ldexp(pts[i].ci_lo, -e);
+        sp[i].ci_hi = ldexp(pts[i].ci_hi, -e);
+    }
+    ins_status st = fit_scaled(sp, n_pts, opts, fit, err);
+    free(sp);
+    if (st == INS_OK) {
+        fit_unscale(fit, e);
+    }
+    return st;
+}
+
+static ins_status fit_scaled(const ins_allan_point *pts, size_t n_pts,
+                             const ins_allan_fit_opts *opts, ins_allan_fit_result *fit,
+                             ins_err *err)
 {
     if (n_pts < 3 || n_pts > 4096) {
         ins_err_set(err, "Allan fit: %zu points (expected 3 to 4096)", n_pts);

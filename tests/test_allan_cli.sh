@@ -149,6 +149,18 @@ if "$exe" allan --log "$tmp/const.csv" -o "$tmp/const.out" >"$tmp/const.txt" 2>&
 else
     not_ok "constant log" "$(cat "$tmp/const.txt"; grep -i nan "$tmp/const.out/allan.csv" | head -2)"
 fi
+# a log of tiny values (1e-160 rad/s): the fit is finite, the scene refused (exit 2, not written)
+awk 'BEGIN {srand(3); print "t_s,gyro_x_radps,gyro_y_radps,gyro_z_radps"
+    for (i = 0; i < 2000; i++) printf "%g,%g,%g,%g\n", i / 100, (rand() - 0.5) * 1e-160, (rand() - 0.5) * 1e-160, (rand() - 0.5) * 1e-160}' \
+    >"$tmp/tiny.csv"
+"$exe" allan --log "$tmp/tiny.csv" -o "$tmp/tiny.out" --write-scene "$tmp/tiny.yaml" >"$tmp/tiny.txt" 2>&1
+rc=$?
+if [ $rc -eq 2 ] && [ ! -e "$tmp/tiny.yaml" ] && grep -q 'is not a valid scene value' "$tmp/tiny.txt" &&
+    ! grep -qi nan "$tmp/tiny.txt"; then
+    ok "tiny log: finite fit, no scene"
+else
+    not_ok "tiny log" "exit $rc: $(tail -2 "$tmp/tiny.txt")"
+fi
 # a 20 s log: the warning
 grep -v '^#' "$tmp/base.csv" | head -1001 >"$tmp/short.csv"
 "$exe" allan --log "$tmp/short.csv" -o "$tmp/short.out" >/dev/null 2>"$tmp/short.err"

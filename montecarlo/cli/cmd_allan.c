@@ -697,8 +697,9 @@ static ins_status run_scene(const allan_args *a, const mc_scene *sc, const char 
 
 /*
  * The fitted values of sensor s in key units into v[3][3] (kind, axis);
- * 0 when a value is not finite, negative or above the kind's max_si (a log
- * of absurd values must not write an absurd scene).
+ * 0 when a value is not finite, negative, above the kind's max_si or
+ * non-zero below 1e-9 of the key's unit (a log of absurd values must not
+ * write an absurd scene).
  */
 static int scene_values(const ins_allan_fit_result fits[2][3], int s, double v[3][3], char *bad_key,
                         size_t key_cap, double *bad_v)
@@ -709,7 +710,7 @@ static int scene_values(const ins_allan_fit_result fits[2][3], int s, double v[3
         for (int ax = 0; ax < 3; ax++) {
             const ins_allan_fit_result *f = &fits[s][ax];
             double si = t == 0 ? f->q : t == 1 ? f->bis : f->k;
-            if (!(si >= 0.0 && si <= ks->max_si)) {
+            if (!(si >= 0.0 && si <= ks->max_si) || (si > 0.0 && si < 1e-9 * unit_si)) {
                 ins_kind_sensor_key(ks, 0, bad_key, key_cap);
                 *bad_v = si;
                 return 0;
@@ -731,8 +732,8 @@ static ins_status write_scene_file(const char *path, const char *log_path,
         double bad_v = 0.0;
         if (have[s] && !scene_values(fits, s, v[s], bad_key, sizeof bad_key, &bad_v)) {
             ins_err_set(e,
-                        "%s: fitted %s %s = %g (SI) is not a valid scene value (expected a "
-                        "finite value from 0 to the key's bound); no scene written",
+                        "%s: fitted %s %s = %g (SI) is not a valid scene value (expected 0 or "
+                        "1e-9 to the key's bound in its unit); no scene written",
                         log_path, ins_sensor_name((ins_sensor)s), bad_key, bad_v);
             return INS_ERR_INPUT;
         }
