@@ -183,12 +183,19 @@ figure "$tmp/u" budget 800 1000 12 'gyro z arw'
 figure "$tmp/u" convergence 800 900 9 'iterations'
 # Allan deviation and PSD of the in-lane stop's sensors (10 min at 100 Hz):
 # per sensor and panel, 3 axes × (measured, theory total) + white and 1/f terms
-# = 8; 2 sensors × 2 panels.
+# = 8; 2 sensors × 2 panels; plus on each Allan panel the fit's sum per axis
+# with a positive fit_total and the fitted terms of axis x that are present
+# (fit_white, fit_bis, fit_rrw, fit_ramp > 0 in allan.csv: the fit decides).
 "$exe" allan "$scene" -o "$tmp/v" --duration-s 600 --rate-hz 100 >/dev/null 2>&1
 check "allan exit 0" [ $? -eq 0 ]
 "$exe" plot "$tmp/v" >"$tmp/v.out" 2>&1
 check "plot allan exit 0" [ $? -eq 0 ]
-figure "$tmp/v" allan 800 760 32 'cluster time τ (s)'
+n_fit=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) c[$i] = i; next}
+    { k = $1 "," $2; if ($c["fit_total"] > 0) tot[$1 "," $2] = 1
+      if ($2 == "x") for (t = 0; t < 4; t++) { n = c["fit_" (t == 0 ? "white" : t == 1 ? "bis" : t == 2 ? "rrw" : "ramp")]
+          if ($n > 0) term[$1 "," t] = 1 } }
+    END {for (k in tot) s++; for (k in term) s++; print s + 0}' "$tmp/v/allan.csv")
+figure "$tmp/v" allan 800 760 $((32 + n_fit)) 'cluster time τ (s)'
 # --plot on the commands that write these CSVs draws the same figures at once.
 "$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 10 -o "$tmp/tp" --plot >/dev/null 2>&1
 check "tradeoff --plot exit 0" [ $? -eq 0 ]
