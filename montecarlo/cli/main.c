@@ -6,6 +6,8 @@
  *
  * Exit codes: 0 ok, 2 bad input or usage, 1 any other failure.
  */
+#include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -41,7 +43,36 @@ static void print_help(void)
     printf("\nexit status: 0 ok, 2 bad input or usage, 1 other failure\n");
 }
 
+/*
+ * Standard output flushed and closed; a failure (e.g. stdout on a full disk)
+ * turns exit code 0 into 1 with a message: no command loses its output
+ * unreported (a command that failed has reported its own error already).
+ */
+static int finish_stdout(int rc)
+{
+    errno = 0;
+    const int bad = fflush(stdout) != 0 || ferror(stdout);
+    const int saved = errno;
+    if ((fclose(stdout) != 0 || bad) && rc == MC_EXIT_OK) {
+        const int why = saved != 0 ? saved : errno != 0 ? errno : EIO;
+        fprintf(stderr, "strapsim: error: standard output: write failed: %s\n", strerror(why));
+        return MC_EXIT_FAILURE;
+    }
+    return rc;
+}
+
+static int dispatch(int argc, char **argv);
+
 int main(int argc, char **argv)
+{
+    /* a file-size limit (ulimit -f) makes write() fail with EFBIG instead of
+     * killing the process, so the checked writes report it (doc/robustness.md) */
+    signal(SIGXFSZ, SIG_IGN);
+    return finish_stdout(dispatch(argc, argv));
+}
+
+/* The command of argv[1]; its exit code. */
+static int dispatch(int argc, char **argv)
 {
     if (argc < 2) {
         return mc_cli_usage_error(NULL, "no command given");
