@@ -6,7 +6,8 @@
  *
  * Every input is read and checked before the first iteration; nothing is
  * written when the input is bad. A run checkpoints its merged statistics
- * into DIR (mc_checkpoint.h) at intervals, at the end and on SIGINT/SIGTERM;
+ * into DIR (mc_checkpoint.h) after its first block, at intervals, at the end
+ * and on SIGINT/SIGTERM/SIGHUP/SIGQUIT;
  * --resume continues it, or extends a finished one to more iterations.
  */
 #include <errno.h>
@@ -39,7 +40,13 @@
 /* The signal that asked the run to stop (0: none); set only by on_stop_signal. */
 static volatile sig_atomic_t stop_signal;
 
-/* SIGINT/SIGTERM: ask the driver to stop after the blocks under way; a second
+/* The signals that stop a run with a checkpoint: Ctrl-C, kill, a closed
+ * terminal (SIGHUP), Ctrl-\ (SIGQUIT). SIGXFSZ is ignored (main.c): a file
+ * too large fails the write, which is reported. */
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+#define N_STOP_SIGNALS (sizeof stop_signals / sizeof stop_signals[0])
+
+/* A stop signal: ask the driver to stop after the blocks under way; a second
  * signal ends the process at once (the last checkpoint stays intact). */
 static void on_stop_signal(int sig)
 {
@@ -90,11 +97,12 @@ static const char run_help[] =
     "  samples.csv        the true path and the first 50 iterations' estimated paths\n"
     "                     (for the bird's-eye view of strapsim plot)\n"
     "  run.json           always: scene, seed, iterations, threads, wall time, version\n"
-    "  strapsim.ckpt      always: the checkpoint, for --resume (at intervals, at the end\n"
-    "                     and on SIGINT/SIGTERM, when the run stops and writes nothing else)\n"
+    "  strapsim.ckpt      always: the checkpoint, for --resume (after the first block, at\n"
+    "                     intervals, at the end and on SIGINT/SIGTERM/SIGHUP/SIGQUIT, when\n"
+    "                     the run stops and writes nothing else)\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure, 128 + signal number\n"
-    "when interrupted by SIGINT or SIGTERM (a checkpoint is written first)\n";
+    "when interrupted by SIGINT, SIGTERM, SIGHUP or SIGQUIT (a checkpoint is written first)\n";
 
 /* The options of `run` beyond the shared ones. */
 typedef struct cli_args {
@@ -193,7 +201,7 @@ static ins_status resume_check(const resume_state *rs, const mc_ckpt_info *now, 
 }
 
 /*
- * Run with checkpoints into dir, stopping on SIGINT/SIGTERM. Returns the
+ * Run with checkpoints into dir, stopping on a stop signal. Returns the
  * driver's status; *interrupted_by the signal that stopped it, or 0. A
  * checkpoint that could not be written fails an interrupted run (its work
  * is lost) and only sets *ckpt_failed, with a warning, for a complete one.
@@ -219,15 +227,17 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
         .checkpoint_ctx = &sink,
         .checkpoint_interval_s = a->checkpoint_s,
     };
-    struct sigaction sa = {0}, old_int, old_term;
+    struct sigaction sa = {0}, old[N_STOP_SIGNALS];
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
     stop_signal = 0;
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
+    for (size_t i = 0; i < N_STOP_SIGNALS; ++i) {
+        sigaction(stop_signals[i], &sa, &old[i]);
+    }
     st = mc_run_resumable(cfg, &r, res, e);
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
+    for (size_t i = 0; i < N_STOP_SIGNALS; ++i) {
+        sigaction(stop_signals[i], &old[i], NULL);
+    }
     *interrupted_by = st == INS_OK && res->interrupted ? (int)stop_signal : 0;
     if (st == INS_OK && sink.status != INS_OK) {
         if (res->interrupted) {

@@ -900,7 +900,9 @@ static ins_status drive(const mc_shared *sh, mc_worker *w, int n_threads, int us
     pthread_mutex_init(&c->mu, NULL);
     pthread_cond_init(&c->cv, NULL);
     c->t_start_s = now_s();
-    c->t_last_ckpt_s = c->t_start_s;
+    /* the first whole block checkpoints at once: a run killed before the
+     * interval has passed keeps its work (doc/robustness.md) */
+    c->t_last_ckpt_s = -INFINITY;
     if (n_threads > 0) {
         st = use_mpi ? run_mpi(sh, w, c, err) : run_threads(sh, w, n_threads, c, err);
     }
