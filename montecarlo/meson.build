@@ -59,6 +59,7 @@ cli_inc = include_directories('cli')
 cli_lib = static_library('mc_cli',
   'cli/mc_cli.c',
   'cli/mc_inputs.c',
+  'cli/mc_outdir.c',
   'cli/cmd_run.c',
   'cli/cmd_check.c',
   'cli/cmd_generate.c',

@@ -28,6 +28,7 @@
 #include "ins_noise_kinds.h"
 #include "ins_units.h"
 #include "mc_cli.h"
+#include "mc_outdir.h"
 #include "mc_log.h"
 #include "ins_outfile.h"
 #include "mc_scene.h"
@@ -582,13 +583,25 @@ int mc_cmd_allan(int argc, char **argv)
     ins_status st;
     const char *input = a.log_path != NULL ? a.log_path : mc_cli_scene_path(&co);
     const char *dir = mc_cli_out_dir(&co, input);
+    mc_outdir od; /* checked and locked; what it created is removed on failure (mc_outdir.h) */
+    mc_outdir_none(&od, dir);
     if (a.log_path != NULL) {
         mc_log log;
         st = mc_log_read(a.log_path, &log, &e);
         if (st != INS_OK) {
             return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
         }
-        st = run_log(&a, &log, dir, &e);
+        const char *inputs[] = {a.log_path};
+        st = mc_outdir_no_input_inside(&od, inputs, 1, &e); /* inputs are never outputs */
+        if (st == INS_OK && a.write_scene != NULL) {
+            st = mc_outdir_not_input(a.write_scene, inputs, 1, &e);
+        }
+        if (st == INS_OK) {
+            st = mc_outdir_open(&od, dir, 0u, &e);
+        }
+        if (st == INS_OK) {
+            st = run_log(&a, &log, dir, &e);
+        }
         mc_log_free(&log);
     } else {
         mc_scene scene;
@@ -596,11 +609,21 @@ int mc_cmd_allan(int argc, char **argv)
         if (st != INS_OK) {
             return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
         }
-        st = run_scene(&a, &scene, dir, &e);
+        const char *inputs[] = {scene.path};
+        st = mc_outdir_no_input_inside(&od, inputs, 1, &e); /* inputs are never outputs */
+        if (st == INS_OK) {
+            st = mc_outdir_open(&od, dir, 0u, &e);
+        }
+        if (st == INS_OK) {
+            st = run_scene(&a, &scene, dir, &e);
+        }
     }
     if (st != INS_OK) {
+        mc_outdir_close(&od, 0);
         return mc_cli_fail(st, &e);
     }
     printf("outputs in %s/\n", dir);
-    return co.plot ? mc_cli_plot(dir) : MC_EXIT_OK;
+    rc = co.plot ? mc_cli_plot(dir) : MC_EXIT_OK;
+    mc_outdir_close(&od, 1);
+    return rc;
 }

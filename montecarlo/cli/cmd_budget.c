@@ -13,6 +13,7 @@
 #include "mc_budget.h"
 #include "mc_mpi.h"
 #include "mc_cli.h"
+#include "mc_outdir.h"
 #include "mc_scene.h"
 #include "traj.h"
 #include "traj_nav.h"
@@ -87,7 +88,18 @@ int mc_cmd_budget(int argc, char **argv)
     const mc_run_cfg cfg = mc_cli_run_cfg(&a, &in, in.scene.iterations, in.scene.seed);
     ins_err e;
     mc_budget b;
-    ins_status st = mc_budget_predict(&cfg, &b, &e);
+    mc_outdir od; /* checked and locked before the first iteration (mc_outdir.h) */
+    mc_outdir_none(&od, mc_cli_out_dir(&a, a.scene_path));
+    const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
+    ins_status st = mc_outdir_no_input_inside(&od, inputs, 2, &e); /* inputs are never outputs */
+    if (st == INS_OK && mc_mpi_is_root()) {
+        st = mc_outdir_open(&od, od.dir, 0u, &e);
+    }
+    if (st != INS_OK) {
+        mc_cli_inputs_free(&in);
+        return mc_cli_fail(st, &e);
+    }
+    st = mc_budget_predict(&cfg, &b, &e);
     if (st == INS_OK) {
         fputs(b.note, stderr);
         st = mc_budget_monte_carlo(&cfg, &b, &e);
@@ -99,7 +111,10 @@ int mc_cmd_budget(int argc, char **argv)
     }
     mc_cli_inputs_free(&in);
     if (st != INS_OK) {
+        mc_outdir_close(&od, 0);
         return mc_cli_fail(st, &e);
     }
-    return a.plot && mc_mpi_is_root() ? mc_cli_plot(a.dir_buf) : MC_EXIT_OK;
+    rc = a.plot && mc_mpi_is_root() ? mc_cli_plot(a.dir_buf) : MC_EXIT_OK;
+    mc_outdir_close(&od, 1);
+    return rc;
 }

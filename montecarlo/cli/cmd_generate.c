@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "mc_cli.h"
+#include "mc_outdir.h"
 #include "traj.h"
 #include "traj_maneuver.h"
 
@@ -67,7 +68,11 @@ int mc_cmd_generate(int argc, char **argv)
     }
     traj_maneuver m;
     ins_err e;
-    ins_status st = traj_maneuver_read(man_path, &m, &e);
+    ins_status st = mc_outdir_not_input(out_path, &man_path, 1, &e); /* never the input */
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
+    }
+    st = traj_maneuver_read(man_path, &m, &e);
     if (st != INS_OK) {
         return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
     }

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "mc_cli.h"
+#include "mc_outdir.h"
 #include "traj.h"
 #include "traj_import.h"
 
@@ -129,7 +130,11 @@ int mc_cmd_import(int argc, char **argv)
     }
     traj *tr = NULL;
     ins_err e;
-    ins_status st = traj_import_geodetic(log_path, &o, &tr, &e);
+    ins_status st = mc_outdir_not_input(out_path, &log_path, 1, &e); /* never the input */
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
+    }
+    st = traj_import_geodetic(log_path, &o, &tr, &e);
     if (st != INS_OK) {
         return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
     }

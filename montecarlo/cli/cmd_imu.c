@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "mc_cli.h"
+#include "mc_outdir.h"
 #include "mc_log.h"
 #include "ins_outfile.h"
 #include "mc_run.h"
@@ -156,7 +157,11 @@ int mc_cmd_imu(int argc, char **argv)
         return rc;
     }
     ins_err e;
-    const ins_status st = imu_write(&co, &a, &in.scene, &in.nav, &e);
+    const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
+    ins_status st = mc_outdir_not_input(co.out, inputs, 2, &e); /* inputs are never outputs */
+    if (st == INS_OK) {
+        st = imu_write(&co, &a, &in.scene, &in.nav, &e);
+    }
     const size_t n = in.tr->n;
     mc_cli_inputs_free(&in);
     if (st != INS_OK) {

@@ -5,8 +5,10 @@
  */
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "mc_cli.h"
+#include "mc_outdir.h"
 #include "mc_plot.h"
 
 static const char plot_help[] =
@@ -68,5 +70,19 @@ int mc_cmd_plot(int argc, char **argv)
     if (dir == NULL) {
         return mc_cli_usage_error("plot", "no output directory given");
     }
-    return mc_cli_plot(dir);
+    /* an existing directory is locked while the figures are written (mc_outdir.h);
+     * a missing one is not created (mc_plot_dir says so) */
+    struct stat sb;
+    mc_outdir od;
+    mc_outdir_none(&od, dir);
+    if (stat(dir, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        ins_err e;
+        const ins_status st = mc_outdir_open(&od, dir, 0u, &e);
+        if (st != INS_OK) {
+            return mc_cli_fail(st, &e);
+        }
+    }
+    const int rc = mc_cli_plot(dir);
+    mc_outdir_close(&od, 1);
+    return rc;
 }

@@ -25,6 +25,7 @@
 #include "mc_limits.h"
 #include "mc_mpi.h"
 #include "mc_export.h"
+#include "mc_outdir.h"
 #include "mc_report.h"
 #include "mc_run.h"
 #include "mc_samples.h"
@@ -324,10 +325,11 @@ static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const c
     return 128 + sig;
 }
 
-/* The finished run's outputs into dir (as the scene asks), its table and notes on stdout. */
-static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, const char *dir,
+/* The finished run's outputs into od (as the scene asks), its table and notes on stdout. */
+static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_outdir *od,
                               ins_err *e)
 {
+    const char *dir = od->write_dir;
     const mc_scene *scene = cfg->scene;
     const traj *tr = cfg->tr;
     mc_samples samples = {0};
@@ -344,10 +346,13 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, const
         if (st == INS_OK && (scene->outputs & MC_OUT_EXPORT)) {
             st = mc_export_tracks(dir, cfg, res, e);
         }
+        if (st == INS_OK) {
+            st = mc_outdir_commit(od, e); /* a new run over an earlier one: swap */
+        }
         mc_report_print(stdout, &in);
         mc_check_print_run_notes(stdout, scene, tr, res);
         if (st == INS_OK) {
-            printf("outputs in %s/\n", dir);
+            printf("outputs in %s/\n", od->dir);
         }
         if (st == INS_OK && (fflush(stdout) != 0 || ferror(stdout))) {
             /* e.g. stdout on a full disk: the table is lost, say so */
@@ -382,30 +387,50 @@ int mc_cmd_run(int argc, char **argv)
     ins_err e;
     mc_result res = {0};
     int interrupted_by = 0, ckpt_failed = 0;
+    mc_outdir od;
+    mc_outdir_none(&od, dir);
     ins_status st = mc_run_check(&cfg, &e);
     if (st == INS_OK) {
         st = mc_limits_check(&cfg, &e);
     }
+    const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
     if (st == INS_OK) {
-        st = run_checkpointed(&cfg, &a, &resume, dir, &res, &interrupted_by, &ckpt_failed, &e);
+        st = mc_outdir_no_input_inside(&od, inputs, 2, &e); /* inputs are never outputs */
+    }
+    if (st == INS_OK && mc_mpi_is_root()) {
+        /* checked and locked before the first iteration; a new run over an earlier one
+         * is staged (mc_outdir.h) */
+        st = mc_outdir_open(&od, dir, a.resume_dir != NULL ? 0u : MC_OUTDIR_STAGE, &e);
+    }
+    if (st == INS_OK) {
+        st = run_checkpointed(&cfg, &a, &resume, od.write_dir, &res, &interrupted_by, &ckpt_failed,
+                              &e);
     }
     mc_acc_free(resume.start);
     /* mpirun: the statistics, outputs and checkpoints are rank 0's */
     if (st == INS_OK && interrupted_by != 0 && mc_mpi_is_root()) {
-        rc = interrupted_exit(&cfg, &res, dir, interrupted_by);
+        st = mc_outdir_commit(&od, &e); /* the interrupted new run replaces the earlier one */
+        if (st == INS_OK) {
+            rc = interrupted_exit(&cfg, &res, dir, interrupted_by);
+        }
     } else if (st == INS_OK && mc_mpi_is_root()) {
-        st = run_outputs(&cfg, &res, dir, &e);
+        st = run_outputs(&cfg, &res, &od, &e);
     }
     mc_result_free(&res);
     mc_cli_inputs_free(&in);
     if (st != INS_OK) {
+        mc_outdir_close(&od, 0);
         return mc_cli_fail(st, &e);
     }
+    if (rc == 0 && !ckpt_failed && co.plot && mc_mpi_is_root()) {
+        rc = mc_cli_plot(dir); /* under the lock */
+    }
+    mc_outdir_close(&od, 1);
     if (rc != 0 || !mc_mpi_is_root()) {
         return rc; /* interrupted, or not the rank that writes */
     }
     if (ckpt_failed) {
         return MC_EXIT_FAILURE; /* the outputs are complete, the checkpoint is not */
     }
-    return co.plot ? mc_cli_plot(dir) : MC_EXIT_OK;
+    return rc;
 }

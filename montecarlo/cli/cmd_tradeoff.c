@@ -21,6 +21,7 @@
 #include "ins_units.h"
 #include "mc_tradeoff.h"
 #include "mc_cli.h"
+#include "mc_outdir.h"
 #include "ins_outfile.h"
 #include "mc_scene.h"
 #include "traj.h"
@@ -148,10 +149,7 @@ static ins_status write_csv(const char *dir, const tradeoff_args *a, const mc_tr
                             double q_max, ins_err *err)
 {
     ins_outfile o;
-    ins_status st = ins_outfile_mkdir_p(dir, err);
-    if (st == INS_OK) {
-        st = ins_outfile_open(&o, dir, "tradeoff.csv", err);
-    }
+    ins_status st = ins_outfile_open(&o, dir, "tradeoff.csv", err);
     if (st != INS_OK) {
         return st;
     }
@@ -193,6 +191,16 @@ int mc_cmd_tradeoff(int argc, char **argv)
                     a.k_sigma * sqrt(tv.v_rest));
         st = INS_ERR_NUMERIC;
     }
+    mc_outdir od; /* -o DIR: checked, locked, created only now (mc_outdir.h) */
+    mc_outdir_none(&od, "");
+    if (st == INS_OK && co.out != NULL) {
+        mc_outdir_none(&od, co.out);
+        const char *inputs[] = {scene.path, scene.trajectory_path};
+        st = mc_outdir_no_input_inside(&od, inputs, 2, &e); /* inputs are never outputs */
+    }
+    if (st == INS_OK && co.out != NULL) {
+        st = mc_outdir_open(&od, co.out, 0u, &e);
+    }
     if (st == INS_OK) {
         const double q_max = sqrt((l2 - tv.v_rest) / tv.v_arw);
         if (co.out != NULL) {
@@ -204,7 +212,10 @@ int mc_cmd_tradeoff(int argc, char **argv)
     }
     traj_free(tr);
     if (st != INS_OK) {
+        mc_outdir_close(&od, 0);
         return mc_cli_fail(st, &e);
     }
-    return co.plot ? mc_cli_plot(co.out) : MC_EXIT_OK;
+    rc = co.plot ? mc_cli_plot(co.out) : MC_EXIT_OK;
+    mc_outdir_close(&od, 1);
+    return rc;
 }

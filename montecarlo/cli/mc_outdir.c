@@ -1,0 +1,358 @@
+/* mc_outdir.c - checked, locked and staged output directories (see mc_outdir.h). */
+#include "mc_outdir.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* The files a run writes into its directory (mc_report.c, mc_export.h,
+ * mc_plot_figs.c's run figures, mc_checkpoint.h): what a new run replaces.
+ * The checkpoint is last: mc_outdir_commit moves it in after the others. */
+static const char *const run_files[] = {
+    "error_vs_time.csv",
+    "summary.csv",
+    "samples.csv",
+    "track_1sigma_left.csv",
+    "track_5sigma_left.csv",
+    "tracks.geojson",
+    "error_vs_time.gp",
+    "error_vs_time.svg",
+    "error_vs_time.png",
+    "error_vs_time_loglog.gp",
+    "error_vs_time_loglog.svg",
+    "error_vs_time_loglog.png",
+    "birdseye.gp",
+    "birdseye.svg",
+    "birdseye.png",
+    "run.json",
+    "strapsim.ckpt",
+};
+#define N_RUN_FILES (sizeof run_files / sizeof run_files[0])
+
+/* Further names strapsim writes into directories (budget, allan, tradeoff and
+ * their figures): their stray temporaries are removed too. */
+static const char *const other_files[] = {
+    "budget.csv",     "budget_vs_time.csv", "convergence.csv", "allan.csv",    "psd.csv",
+    "tradeoff.csv",   "budget.gp",          "budget.svg",      "budget.png",   "allan.gp",
+    "allan.svg",      "allan.png",          "tradeoff.gp",     "tradeoff.svg", "tradeoff.png",
+    "convergence.gp", "convergence.svg",    "convergence.png",
+};
+#define N_OTHER_FILES (sizeof other_files / sizeof other_files[0])
+
+/* "a/b" into buf; 0 when it does not fit. */
+static int join(char *buf, size_t size, const char *a, const char *b)
+{
+    return (size_t)snprintf(buf, size, "%s/%s", a, b) < size;
+}
+
+/* 1 when path exists (as anything). */
+static int exists(const char *path)
+{
+    struct stat sb;
+    return lstat(path, &sb) == 0;
+}
+
+/* Create dir and its parents; the top-most one created into created ("" when none). */
+static ins_status mkdir_created(const char *dir, char *created, size_t size, ins_err *err)
+{
+    char buf[MC_OUTDIR_PATH_BYTES];
+    created[0] = '\0';
+    snprintf(buf, sizeof buf, "%s", dir);
+    const size_t len = strlen(buf);
+    for (size_t i = 1; i <= len; ++i) {
+        if (buf[i] != '/' && buf[i] != '\0') {
+            continue;
+        }
+        const char c = buf[i];
+        buf[i] = '\0';
+        if (mkdir(buf, 0777) == 0) {
+            if (created[0] == '\0') {
+                snprintf(created, size, "%s", buf);
+            }
+        } else if (errno != EEXIST) {
+            ins_err_set(err, "%s: cannot create directory: %s", buf, strerror(errno));
+            return INS_ERR_IO;
+        }
+        buf[i] = c;
+    }
+    return INS_OK;
+}
+
+/* Exists and is a writable directory, or can be created (then is). */
+static ins_status check_dir(mc_outdir *od, ins_err *err)
+{
+    struct stat sb;
+    if (od->dir[0] == '\0') {
+        ins_err_set(err, "output directory: empty path (expected a directory to write into)");
+        return INS_ERR_INPUT;
+    }
+    if (stat(od->dir, &sb) != 0) {
+        if (errno != ENOENT) {
+            ins_err_set(err, "%s: cannot use as output directory: %s", od->dir, strerror(errno));
+            return INS_ERR_IO;
+        }
+        ins_status st = mkdir_created(od->dir, od->created, sizeof od->created, err);
+        if (st != INS_OK || stat(od->dir, &sb) != 0) {
+            if (st == INS_OK) {
+                ins_err_set(err, "%s: cannot create directory: %s", od->dir, strerror(errno));
+            }
+            return INS_ERR_IO;
+        }
+    }
+    if (!S_ISDIR(sb.st_mode)) {
+        ins_err_set(err, "%s: exists and is not a directory (expected a directory to write into)",
+                    od->dir);
+        return INS_ERR_INPUT;
+    }
+    if (access(od->dir, W_OK | X_OK) != 0) {
+        ins_err_set(err, "%s: output directory not writable: %s", od->dir, strerror(errno));
+        return INS_ERR_IO;
+    }
+    return INS_OK;
+}
+
+/* The lock on path, not waiting; retried when the file was replaced meanwhile. */
+static ins_status take_lock(mc_outdir *od, const char *path, ins_err *err)
+{
+    for (int attempt = 0; attempt < 8; ++attempt) {
+        const int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (fd < 0) {
+            ins_err_set(err, "%s: cannot create the lock file: %s", path, strerror(errno));
+            return INS_ERR_IO;
+        }
+        struct flock fl = {.l_type = F_WRLCK, .l_whence = SEEK_SET};
+        if (fcntl(fd, F_SETLK, &fl) != 0) {
+            const int why = errno;
+            close(fd);
+            if (why == EACCES || why == EAGAIN) {
+                ins_err_set(err,
+                            "%s: another strapsim command is writing into this directory "
+                            "(expected one at a time: wait for it, or choose another -o)",
+                            od->dir);
+            } else {
+                ins_err_set(err, "%s: cannot lock: %s", path, strerror(why));
+            }
+            return INS_ERR_IO;
+        }
+        /* the holder before us removes the file as it lets go: ours must be the one there */
+        struct stat a, b;
+        if (fstat(fd, &a) == 0 && stat(path, &b) == 0 && a.st_dev == b.st_dev &&
+            a.st_ino == b.st_ino) {
+            od->lock_fd = fd;
+            return INS_OK;
+        }
+        close(fd);
+    }
+    ins_err_set(err, "%s: the lock file keeps changing (expected one strapsim at a time)", path);
+    return INS_ERR_IO;
+}
+
+/* Remove the temporaries ".NAME.XXXXXX" (ins_outfile.h) of every name in names. */
+static void remove_temporaries(const char *dir, const char *const *names, size_t n)
+{
+    DIR *d = opendir(dir);
+    if (d == NULL) {
+        return;
+    }
+    const struct dirent *ent;
+    while ((ent = readdir(d)) != NULL) {
+        const char *s = ent->d_name;
+        const size_t len = strlen(s);
+        for (size_t i = 0; i < n && s[0] == '.'; ++i) {
+            const size_t nl = strlen(names[i]);
+            if (len == 1 + nl + 7 && strncmp(s + 1, names[i], nl) == 0 && s[1 + nl] == '.') {
+                char path[INS_OUTFILE_PATH_BYTES];
+                if (join(path, sizeof path, dir, s)) {
+                    (void)unlink(path);
+                }
+                break;
+            }
+        }
+    }
+    closedir(d);
+}
+
+/* Remove the staging directory: its files (strapsim's names and their temporaries), then it. */
+static void remove_staging(const char *dir)
+{
+    char st[INS_OUTFILE_PATH_BYTES], path[INS_OUTFILE_PATH_BYTES];
+    if (!join(st, sizeof st, dir, MC_OUTDIR_STAGING) || !exists(st)) {
+        return;
+    }
+    remove_temporaries(st, run_files, N_RUN_FILES);
+    for (size_t i = 0; i < N_RUN_FILES; ++i) {
+        if (join(path, sizeof path, st, run_files[i])) {
+            (void)unlink(path);
+        }
+    }
+    (void)rmdir(st);
+}
+
+/* 1 when dir holds a file of a run. */
+static int holds_run(const char *dir)
+{
+    char path[INS_OUTFILE_PATH_BYTES];
+    for (size_t i = 0; i < N_RUN_FILES; ++i) {
+        if (join(path, sizeof path, dir, run_files[i]) && exists(path)) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+void mc_outdir_none(mc_outdir *od, const char *dir)
+{
+    memset(od, 0, sizeof *od);
+    od->lock_fd = -1;
+    snprintf(od->dir, sizeof od->dir, "%s", dir);
+    snprintf(od->write_dir, sizeof od->write_dir, "%s", dir);
+}
+
+ins_status mc_outdir_open(mc_outdir *od, const char *dir, unsigned flags, ins_err *err)
+{
+    char lock[INS_OUTFILE_PATH_BYTES];
+    mc_outdir_none(od, "");
+    if (strlen(dir) >= sizeof od->dir) {
+        ins_err_set(err, "%.64s...: output directory path too long (expected at most %zu bytes)",
+                    dir, sizeof od->dir - 1);
+        return INS_ERR_INPUT;
+    }
+    mc_outdir_none(od, dir);
+    ins_status st = check_dir(od, err);
+    if (st == INS_OK) {
+        join(lock, sizeof lock, od->dir, MC_OUTDIR_LOCK);
+        st = take_lock(od, lock, err);
+    }
+    if (st != INS_OK) {
+        mc_outdir_close(od, 0);
+        return st;
+    }
+    remove_temporaries(od->dir, run_files, N_RUN_FILES);
+    remove_temporaries(od->dir, other_files, N_OTHER_FILES);
+    remove_staging(od->dir);
+    if ((flags & MC_OUTDIR_STAGE) && holds_run(od->dir)) {
+        join(od->write_dir, sizeof od->write_dir, od->dir, MC_OUTDIR_STAGING);
+        if (mkdir(od->write_dir, 0777) != 0) {
+            ins_err_set(err, "%s: cannot create the staging directory: %s", od->write_dir,
+                        strerror(errno));
+            mc_outdir_close(od, 0);
+            return INS_ERR_IO;
+        }
+        od->staging = 1;
+    }
+    return INS_OK;
+}
+
+ins_status mc_outdir_commit(mc_outdir *od, ins_err *err)
+{
+    if (!od->staging) {
+        return INS_OK;
+    }
+    char from[INS_OUTFILE_PATH_BYTES], to[INS_OUTFILE_PATH_BYTES];
+    /* first the earlier run's files the new run does not replace, so no mix remains */
+    for (size_t i = 0; i < N_RUN_FILES; ++i) {
+        join(from, sizeof from, od->write_dir, run_files[i]);
+        join(to, sizeof to, od->dir, run_files[i]);
+        if (!exists(from) && unlink(to) != 0 && errno != ENOENT) {
+            ins_err_set(err, "%s: cannot remove the earlier run's file: %s", to, strerror(errno));
+            return INS_ERR_IO;
+        }
+    }
+    for (size_t i = 0; i < N_RUN_FILES; ++i) {
+        join(from, sizeof from, od->write_dir, run_files[i]);
+        join(to, sizeof to, od->dir, run_files[i]);
+        if (exists(from) && rename(from, to) != 0) {
+            ins_err_set(err, "%s: cannot rename into place: %s", to, strerror(errno));
+            return INS_ERR_IO;
+        }
+    }
+    (void)rmdir(od->write_dir);
+    od->staging = 0;
+    snprintf(od->write_dir, sizeof od->write_dir, "%s", od->dir);
+    return INS_OK;
+}
+
+/* Remove the directories open created, from dir up to the top-most one, when empty. */
+static void remove_created(const mc_outdir *od)
+{
+    char buf[MC_OUTDIR_PATH_BYTES];
+    snprintf(buf, sizeof buf, "%s", od->dir);
+    const size_t top = strlen(od->created);
+    while (strlen(buf) >= top && rmdir(buf) == 0) {
+        char *slash = strrchr(buf, '/');
+        if (slash == NULL || strlen(buf) == top) {
+            break;
+        }
+        *slash = '\0';
+    }
+}
+
+void mc_outdir_close(mc_outdir *od, int ok)
+{
+    if (!ok && od->staging) {
+        remove_staging(od->dir);
+        od->staging = 0;
+    }
+    if (od->lock_fd >= 0) {
+        char lock[INS_OUTFILE_PATH_BYTES];
+        if (join(lock, sizeof lock, od->dir, MC_OUTDIR_LOCK)) {
+            (void)unlink(lock); /* before letting go: see take_lock */
+        }
+        close(od->lock_fd);
+        od->lock_fd = -1;
+    }
+    if (!ok && od->created[0] != '\0') {
+        remove_created(od);
+    }
+    od->created[0] = '\0';
+}
+
+/* 1 when a and b name the same existing file. */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
+}
+
+ins_status mc_outdir_not_input(const char *out, const char *const *inputs, size_t n, ins_err *err)
+{
+    for (size_t i = 0; i < n; ++i) {
+        if (inputs[i] != NULL && same_file(out, inputs[i])) {
+            ins_err_set(err,
+                        "%s: the output is the input file %s (expected an output path that is "
+                        "not an input: it would be overwritten)",
+                        out, inputs[i]);
+            return INS_ERR_INPUT;
+        }
+    }
+    return INS_OK;
+}
+
+/* mc_outdir_not_input for DIR/NAME of every name in names. */
+static ins_status names_not_input(const char *dir, const char *const *names, size_t n_names,
+                                  const char *const *inputs, size_t n, ins_err *err)
+{
+    char path[INS_OUTFILE_PATH_BYTES];
+    for (size_t k = 0; k < n_names; ++k) {
+        if (join(path, sizeof path, dir, names[k]) &&
+            mc_outdir_not_input(path, inputs, n, err) != INS_OK) {
+            return INS_ERR_INPUT;
+        }
+    }
+    return INS_OK;
+}
+
+ins_status mc_outdir_no_input_inside(const mc_outdir *od, const char *const *inputs, size_t n,
+                                     ins_err *err)
+{
+    ins_status st = names_not_input(od->dir, run_files, N_RUN_FILES, inputs, n, err);
+    if (st == INS_OK) {
+        st = names_not_input(od->dir, other_files, N_OTHER_FILES, inputs, n, err);
+    }
+    return st;
+}
