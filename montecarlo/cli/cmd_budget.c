@@ -89,11 +89,12 @@ int mc_cmd_budget(int argc, char **argv)
     ins_err e;
     mc_budget b;
     mc_outdir od; /* checked and locked before the first iteration (mc_outdir.h) */
-    mc_outdir_none(&od, mc_cli_out_dir(&a, a.scene_path));
+    const char *dir = mc_cli_out_dir(&a, a.scene_path);
+    mc_outdir_none(&od, dir);
     const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
     ins_status st = mc_outdir_no_input_inside(&od, inputs, 2, &e); /* inputs are never outputs */
     if (st == INS_OK && mc_mpi_is_root()) {
-        st = mc_outdir_open(&od, od.dir, 0u, &e);
+        st = mc_outdir_open(&od, dir, 0u, &e);
     }
     if (st != INS_OK) {
         mc_cli_inputs_free(&in);
