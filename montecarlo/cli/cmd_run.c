@@ -183,6 +183,26 @@ static int resume_prepare(mc_cli_common *co, const cli_args *a, resume_state *rs
     return 0;
 }
 
+/*
+ * A resumed run's seed is the scene's, unless --seed names the checkpoint's
+ * (a run started with --seed): a checkpoint whose seed was edited to
+ * another value is refused (issue 20). INS_OK for a new run.
+ */
+static ins_status resume_seed_check(const mc_cli_common *co, const resume_state *rs,
+                                    const mc_scene *scene, const char *dir, ins_err *e)
+{
+    if (rs->start == NULL || co->has_seed || rs->saved.seed == scene->seed) {
+        return INS_OK;
+    }
+    ins_err_set(e,
+                "%s/%s: seed: %llu differs from the scene's %llu (expected the scene's seed; a "
+                "run started with --seed %llu resumes with --resume %s --seed %llu)",
+                dir, MC_CKPT_FILE, (unsigned long long)rs->saved.seed,
+                (unsigned long long)scene->seed, (unsigned long long)rs->saved.seed, dir,
+                (unsigned long long)rs->saved.seed);
+    return INS_ERR_INPUT;
+}
+
 /* Check that the run now may continue the checkpoint (same inputs and seed, enough iterations). */
 static ins_status resume_check(const resume_state *rs, const mc_ckpt_info *now, const char *dir,
                                ins_err *e)
@@ -317,11 +337,15 @@ static mc_run_cfg run_cfg_of(const mc_cli_common *co, const resume_state *rs,
 /* A run stopped by signal sig: where its checkpoint is; returns the exit code 128 + sig. */
 static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const char *dir, int sig)
 {
+    char seed[48] = ""; /* a seed other than the scene's is named again (resume_seed_check) */
+    if (cfg->seed != cfg->scene->seed) {
+        snprintf(seed, sizeof seed, " --seed %llu", (unsigned long long)cfg->seed);
+    }
     fprintf(stderr,
             "%sstrapsim: interrupted by signal %d after %ld of %ld iterations; checkpoint "
-            "in %s/%s\n  continue with: strapsim run --resume %s\n",
+            "in %s/%s\n  continue with: strapsim run --resume %s%s\n",
             cfg->progress ? "\n" : "", sig, res->iterations, cfg->iterations, dir, MC_CKPT_FILE,
-            dir);
+            dir, seed);
     return 128 + sig;
 }
 
@@ -389,7 +413,10 @@ int mc_cmd_run(int argc, char **argv)
     int interrupted_by = 0, ckpt_failed = 0;
     mc_outdir od;
     mc_outdir_none(&od, dir);
-    ins_status st = mc_run_check(&cfg, &e);
+    ins_status st = resume_seed_check(&co, &resume, &in.scene, dir, &e);
+    if (st == INS_OK) {
+        st = mc_run_check(&cfg, &e);
+    }
     if (st == INS_OK) {
         st = mc_limits_check(&cfg, &e);
     }

@@ -92,6 +92,30 @@ static ins_status slurp(const char *path, long max, char **buf, size_t *len, ins
     return INS_OK;
 }
 
+/* Refuse at start what the reader could not read back (mc_ckpt_info_init). */
+static ins_status check_writable(const char *scene_path, const traj *tr, ins_err *err)
+{
+    if (strpbrk(scene_path, "\n\r") != NULL) {
+        ins_err_set(err,
+                    "%s: the scene's path holds a line break (expected a path without one: the "
+                    "checkpoint keeps it on one line)",
+                    scene_path);
+        return INS_ERR_INPUT;
+    }
+    const double bytes = (double)MC_CKPT_HEADER_BYTES +
+                         (double)tr->n * 2.0 * MC_N_CHAN * (double)MC_CKPT_VALUE_BYTES;
+    if (bytes > (double)MC_CKPT_MAX_BYTES) {
+        const long most =
+            (MC_CKPT_MAX_BYTES - MC_CKPT_HEADER_BYTES) / (2L * MC_N_CHAN * MC_CKPT_VALUE_BYTES);
+        ins_err_set(err,
+                    "%s: %zu samples: the run's checkpoint could take %.3g GB, more than the %.3g "
+                    "GB it can read back (expected at most %ld samples)",
+                    scene_path, tr->n, bytes / 1e9, (double)MC_CKPT_MAX_BYTES / 1e9, most);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
 ins_status mc_ckpt_info_init(mc_ckpt_info *info, const mc_scene *scene, const traj *tr,
                              uint64_t seed, long iterations, ins_err *err)
 {
@@ -108,7 +132,11 @@ ins_status mc_ckpt_info_init(mc_ckpt_info *info, const mc_scene *scene, const tr
     free(abs);
     char *bytes = NULL;
     size_t len = 0;
-    ins_status st = slurp(w.scene_path, CKPT_SCENE_MAX_BYTES, &bytes, &len, err);
+    ins_status st = check_writable(w.scene_path, tr, err);
+    if (st != INS_OK) {
+        return st;
+    }
+    st = slurp(w.scene_path, CKPT_SCENE_MAX_BYTES, &bytes, &len, err);
     if (st != INS_OK) {
         return st;
     }
@@ -437,12 +465,39 @@ static ins_status read_sample(ckpt_reader *r, size_t n_chan, double *mean, doubl
     return INS_OK;
 }
 
+/*
+ * The header's fields against each other and the limits (issue 20: an edited
+ * and re-checksummed checkpoint): iterations at most MC_CKPT_MAX_ITERATIONS,
+ * blocks at most the ⌊iterations / block_iterations⌋ whole blocks of the
+ * run (a checkpoint holds whole blocks only, count ≤ iterations).
+ */
+static ins_status check_ranges(const ckpt_reader *r, const mc_ckpt_info *info)
+{
+    if (info->iterations > MC_CKPT_MAX_ITERATIONS) {
+        ins_err_set(r->err, "%s: iterations: %ld (expected at most %ld, the --iterations limit)",
+                    r->path, info->iterations, MC_CKPT_MAX_ITERATIONS);
+        return INS_ERR_INPUT;
+    }
+    const long most = info->iterations / MC_BLOCK_ITERATIONS;
+    if (info->blocks > most) {
+        ins_err_set(r->err,
+                    "%s: blocks: %ld (expected at most %ld, the whole blocks of %d in the run's "
+                    "%ld iterations)",
+                    r->path, info->blocks, most, MC_BLOCK_ITERATIONS, info->iterations);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
 /* Parse the checked text into *info and a new accumulator. */
 static ins_status parse_ckpt(ckpt_reader *r, size_t len, mc_ckpt_info *info, mc_acc **out)
 {
     long count = 0;
     size_t n_steps = 0, n_chan = 0;
     ins_status st = read_header(r, info, &count, &n_steps, &n_chan);
+    if (st == INS_OK) {
+        st = check_ranges(r, info);
+    }
     if (st != INS_OK) {
         return st;
     }

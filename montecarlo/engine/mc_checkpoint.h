@@ -46,6 +46,20 @@
 /* Largest checkpoint file read (bytes): 2^30, about 20 million values. */
 #define MC_CKPT_MAX_BYTES (1024L * 1024L * 1024L)
 
+/* Largest iteration target of a checkpoint: the --iterations limit (mc_cli.c). */
+#define MC_CKPT_MAX_ITERATIONS 1000000000L
+
+/*
+ * Bytes a checkpoint takes at most: MC_CKPT_HEADER_BYTES for the header
+ * (the scene's path is at most MC_SCENE_PATH_BYTES) and the checksum, and
+ * per sample 2·MC_N_CHAN values of at most 25 characters ("%a" of a double:
+ * "-0x1.fffffffffffffp-1022" and a separator). A run whose trajectory makes
+ * the bound exceed MC_CKPT_MAX_BYTES is refused at start (mc_ckpt_info_init):
+ * about 4.29 million samples.
+ */
+#define MC_CKPT_HEADER_BYTES (MC_SCENE_PATH_BYTES + 1024L)
+#define MC_CKPT_VALUE_BYTES 25L
+
 /* What identifies the run a checkpoint belongs to. */
 typedef struct mc_ckpt_info {
     char version[64];                     /* strapsim version that wrote it */
@@ -85,7 +99,10 @@ uint64_t mc_ckpt_traj_hash(const traj *tr);
  * mc_ckpt_info_init - the identity of the run of scene (read from
  * scene->path) and tr with seed and iterations: version STRAPSIM_VERSION,
  * the scene's absolute path and hashes; blocks 0. Returns INS_OK, or
- * INS_ERR_IO when the scene file cannot be resolved or read again.
+ * INS_ERR_IO when the scene file cannot be resolved or read again, or
+ * INS_ERR_INPUT when the checkpoint could not be read back: a scene path
+ * holding a line break, a trajectory whose checkpoint could exceed
+ * MC_CKPT_MAX_BYTES.
  */
 ins_status mc_ckpt_info_init(mc_ckpt_info *info, const mc_scene *scene, const traj *tr,
                              uint64_t seed, long iterations, ins_err *err);
@@ -110,8 +127,10 @@ ins_status mc_ckpt_write(const char *dir, const mc_ckpt_info *info, const mc_acc
 
 /*
  * mc_ckpt_read - read and check DIR/strapsim.ckpt: the checksum first, then
- * every header line, the sizes (at most MC_CKPT_MAX_BYTES, the data's shape
- * against the file's size) and every value (finite; m2 >= 0). Returns INS_OK
+ * every header line, the ranges of the fields (iterations at most
+ * MC_CKPT_MAX_ITERATIONS, blocks at most ⌊iterations / block_iterations⌋),
+ * the sizes (at most MC_CKPT_MAX_BYTES, the data's shape against the file's
+ * size) and every value (finite; m2 >= 0). Returns INS_OK
  * with *info and *acc (free with mc_acc_free), or INS_ERR_INPUT ("path:line:
  * what is wrong (expected ...)"; a missing file or a directory is bad input
  * too) or INS_ERR_NOMEM, with *info and *acc untouched.
