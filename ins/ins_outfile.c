@@ -2,7 +2,10 @@
 #include "ins_outfile.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -60,14 +63,260 @@ ins_status ins_outfile_open_path(ins_outfile *o, const char *path, ins_err *err)
     return open_temp(o, err);
 }
 
-void ins_outfile_printf(ins_outfile *o, const char *fmt, ...)
+/* Write n bytes at p; follow the line and field, keep the first line. */
+static void put(ins_outfile *o, const char *p, size_t n)
 {
-    va_list ap;
-    va_start(ap, fmt);
-    if (o->f == NULL || vfprintf(o->f, fmt, ap) < 0) {
+    if (n > 0 && fwrite(p, 1, n, o->f) != n) {
         o->failed = 1;
     }
+    for (size_t i = 0; i < n; ++i) {
+        if (o->line == 1 && o->head_len + 1 < sizeof o->head) {
+            o->head[o->head_len++] = p[i];
+        }
+        if (p[i] == '\n') {
+            o->line++;
+            o->field = 0;
+        } else if (p[i] == ',') {
+            o->field++;
+        }
+    }
+}
+
+/* One conversion's text, formatted with snprintf's rules into buf (or a larger block). */
+#define PUTF(...)                                                                                  \
+    do {                                                                                           \
+        char buf_[512];                                                                            \
+        const int n_ = snprintf(buf_, sizeof buf_, __VA_ARGS__);                                   \
+        if (n_ < 0) {                                                                              \
+            o->failed = 1;                                                                         \
+        } else if ((size_t)n_ < sizeof buf_) {                                                     \
+            put(o, buf_, (size_t)n_);                                                              \
+        } else {                                                                                   \
+            char *big_ = malloc((size_t)n_ + 1);                                                   \
+            if (big_ == NULL) {                                                                    \
+                o->failed = 1;                                                                     \
+            } else {                                                                               \
+                snprintf(big_, (size_t)n_ + 1, __VA_ARGS__);                                       \
+                put(o, big_, (size_t)n_);                                                          \
+                free(big_);                                                                        \
+            }                                                                                      \
+        }                                                                                          \
+    } while (0)
+
+/* The value of a conversion with 0, 1 or 2 '*' arguments before it. */
+#define PUT_STARS(spec, n_star, stars, value)                                                      \
+    do {                                                                                           \
+        if ((n_star) == 0) {                                                                       \
+            PUTF(spec, value);                                                                     \
+        } else if ((n_star) == 1) {                                                                \
+            PUTF(spec, (stars)[0], value);                                                         \
+        } else {                                                                                   \
+            PUTF(spec, (stars)[0], (stars)[1], value);                                             \
+        }                                                                                          \
+    } while (0)
+
+/* A conversion specification: "%" flags width precision length, and its letter. */
+typedef struct conv_spec {
+    char text[40];
+    int n_star;
+    char len[3]; /* "", "hh", "h", "l", "ll", "L", "z", "j", "t" */
+    char conv;
+} conv_spec;
+
+/* Parse the specification at fmt (just after '%'); returns the characters read, 0 if unknown. */
+static size_t parse_spec(const char *fmt, conv_spec *c)
+{
+    size_t i = strspn(fmt, "-+ #0");
+    for (int part = 0; part < 2; ++part) {
+        if (part == 1 && fmt[i] != '.') {
+            break;
+        }
+        i += part; /* the '.' */
+        if (fmt[i] == '*') {
+            c->n_star++;
+            i++;
+        } else {
+            i += strspn(fmt + i, "0123456789");
+        }
+    }
+    const size_t len_at = i;
+    if ((fmt[i] == 'h' || fmt[i] == 'l') && fmt[i + 1] == fmt[i]) {
+        i += 2;
+    } else if (strchr("hlLzjt", fmt[i]) != NULL && fmt[i] != '\0') {
+        i += 1;
+    }
+    if (fmt[i] == '\0' || strchr("diouxXcspfFeEgGaA", fmt[i]) == NULL || i + 2 > sizeof c->text) {
+        return 0;
+    }
+    memcpy(c->len, fmt + len_at, i - len_at);
+    c->len[i - len_at] = '\0';
+    c->conv = fmt[i];
+    c->text[0] = '%';
+    memcpy(c->text + 1, fmt, i + 1);
+    c->text[i + 2] = '\0';
+    return i + 1;
+}
+
+/* Remember the first non-finite value x and where it goes. */
+static void note_nonfinite(ins_outfile *o, double x)
+{
+    if (o->bad_line == 0) {
+        o->bad_line = o->line;
+        o->bad_field = o->field;
+        snprintf(o->bad_text, sizeof o->bad_text, "%s%s", signbit(x) ? "-" : "",
+                 isnan(x) ? "nan" : "inf");
+    }
+    o->failed = 1;
+}
+
+/* PUT_STARS of the next argument of ap, of type T (fetched once). */
+#define PUT_NEXT(o, c, stars, ap, T)                                                               \
+    do {                                                                                           \
+        const T v_ = va_arg(*(ap), T);                                                             \
+        PUT_STARS((c)->text, (c)->n_star, stars, v_);                                              \
+    } while (0)
+
+/* An integer conversion of c with its length modifier. */
+static void put_integer(ins_outfile *o, const conv_spec *c, const int *stars, va_list *ap)
+{
+    const int is_signed = c->conv == 'd' || c->conv == 'i';
+    const char *l = c->len;
+    if (strcmp(l, "l") == 0) {
+        if (is_signed) {
+            PUT_NEXT(o, c, stars, ap, long);
+        } else {
+            PUT_NEXT(o, c, stars, ap, unsigned long);
+        }
+    } else if (strcmp(l, "ll") == 0) {
+        if (is_signed) {
+            PUT_NEXT(o, c, stars, ap, long long);
+        } else {
+            PUT_NEXT(o, c, stars, ap, unsigned long long);
+        }
+    } else if (strcmp(l, "z") == 0) {
+        PUT_NEXT(o, c, stars, ap, size_t);
+    } else if (strcmp(l, "j") == 0) {
+        PUT_NEXT(o, c, stars, ap, intmax_t);
+    } else if (strcmp(l, "t") == 0) {
+        PUT_NEXT(o, c, stars, ap, ptrdiff_t);
+    } else if (is_signed) { /* int, and hh/h (promoted to int) */
+        PUT_NEXT(o, c, stars, ap, int);
+    } else {
+        PUT_NEXT(o, c, stars, ap, unsigned);
+    }
+}
+
+/* One conversion c, its arguments from *ap. */
+static void put_conversion(ins_outfile *o, const conv_spec *c, va_list *ap)
+{
+    int stars[2] = {0, 0};
+    for (int k = 0; k < c->n_star; ++k) {
+        stars[k] = va_arg(*ap, int);
+    }
+    if (strchr("fFeEgGaA", c->conv) != NULL) {
+        if (c->len[0] == 'L') {
+            const long double x = va_arg(*ap, long double);
+            if (!isfinite(x)) {
+                note_nonfinite(o, (double)x);
+            }
+            PUT_STARS(c->text, c->n_star, stars, x);
+        } else {
+            const double x = va_arg(*ap, double);
+            if (!isfinite(x)) {
+                note_nonfinite(o, x);
+            }
+            PUT_STARS(c->text, c->n_star, stars, x);
+        }
+    } else if (c->conv == 's' && strcmp(c->text, "%s") == 0) {
+        const char *str = va_arg(*ap, const char *);
+        put(o, str, strlen(str)); /* as is: a checkpoint's text may be large */
+    } else if (c->conv == 's') {
+        PUT_NEXT(o, c, stars, ap, char *);
+    } else if (c->conv == 'c') {
+        PUT_NEXT(o, c, stars, ap, int);
+    } else if (c->conv == 'p') {
+        PUT_NEXT(o, c, stars, ap, void *);
+    } else {
+        put_integer(o, c, stars, ap);
+    }
+}
+
+/* The format's literal text and conversions, in order. */
+static void put_format(ins_outfile *o, const char *fmt, va_list *ap)
+{
+    while (*fmt != '\0' && !o->failed) {
+        const char *pct = strchr(fmt, '%');
+        const size_t lit = pct ? (size_t)(pct - fmt) : strlen(fmt);
+        put(o, fmt, lit);
+        fmt += lit;
+        if (*fmt == '\0') {
+            break;
+        }
+        if (fmt[1] == '%') {
+            put(o, "%", 1);
+            fmt += 2;
+            continue;
+        }
+        conv_spec c = {0};
+        const size_t n = parse_spec(fmt + 1, &c);
+        if (n == 0) {
+            o->failed = 1; /* %n or a malformed specification: not written */
+            break;
+        }
+        put_conversion(o, &c, ap);
+        fmt += 1 + n;
+    }
+}
+
+void ins_outfile_printf(ins_outfile *o, const char *fmt, ...)
+{
+    if (o->f == NULL) {
+        o->failed = 1;
+        return;
+    }
+    if (o->line == 0) {
+        o->line = 1;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    put_format(o, fmt, &ap);
     va_end(ap);
+}
+
+void ins_outfile_optional(ins_outfile *o, const char *prefix, const char *fmt, double x)
+{
+    ins_outfile_printf(o, "%s", prefix);
+    if (!isnan(x)) {
+        conv_spec c = {0};
+        const char *pct = strchr(fmt, '%');
+        if (pct == NULL || parse_spec(pct + 1, &c) == 0 || strchr("fFeEgGaA", c.conv) == NULL ||
+            c.n_star != 0 || c.len[0] != '\0') {
+            o->failed = 1; /* not one double conversion */
+            return;
+        }
+        ins_outfile_printf(o, fmt, x);
+    }
+}
+
+/* The name of column field of o's first line into out ("" when there is none). */
+static void column_name(const ins_outfile *o, unsigned long field, char *out, size_t size)
+{
+    out[0] = '\0';
+    if (o->bad_line < 2) {
+        return;
+    }
+    const char *p = o->head, *end = o->head + o->head_len;
+    for (unsigned long k = 0; k < field && p < end; ++k) {
+        const char *comma = memchr(p, ',', (size_t)(end - p));
+        p = comma ? comma + 1 : end;
+    }
+    size_t n = 0;
+    while (p + n < end && p[n] != ',' && p[n] != '\n' && p[n] != '\r') {
+        ++n;
+    }
+    if (n > 0) {
+        snprintf(out, size, " in column %.*s", (int)(n < 200 ? n : 200), p);
+    }
 }
 
 ins_status ins_outfile_close(ins_outfile *o, ins_err *err)
@@ -85,6 +334,18 @@ ins_status ins_outfile_close(ins_outfile *o, ins_err *err)
         bad = 1;
     }
     o->f = NULL;
+    if (o->bad_line != 0) {
+        char col[256];
+        column_name(o, o->bad_field, col, sizeof col);
+        o->errnum = EDOM;
+        ins_err_set(err,
+                    "%s:%lu: non-finite value %s%s, not written (expected finite numbers: an "
+                    "input value is out of the range the model holds for)",
+                    o->final_path, o->bad_line, o->bad_text, col);
+        unlink(o->tmp_path);
+        o->tmp_path[0] = '\0';
+        return INS_ERR_NUMERIC;
+    }
     if (bad) {
         o->errnum = saved ? saved : errno ? errno : EIO;
         ins_err_set(err, "%s: write failed: %s", o->final_path, strerror(saved ? saved : errno));

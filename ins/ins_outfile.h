@@ -26,14 +26,24 @@
 /* Capacity of an output path in bytes. */
 #define INS_OUTFILE_PATH_BYTES 4200
 
+/* Bytes of a file's first line kept to name the column of a non-finite value. */
+#define INS_OUTFILE_HEAD_BYTES 2048
+
 /* One output file being written under a temporary name. */
 typedef struct ins_outfile {
     char final_path[INS_OUTFILE_PATH_BYTES];
     char tmp_path[INS_OUTFILE_PATH_BYTES]; /* "" once renamed or removed */
     FILE *f;                               /* NULL once closed */
     int failed;                            /* a write failed */
-    int errnum; /* errno of the step that failed (0 while none): for callers
-                 * that word their own messages */
+    int errnum;          /* errno of the step that failed (0 while none): for callers
+                          * that word their own messages */
+    unsigned long line;  /* 1-based line being written */
+    unsigned long field; /* 0-based comma-separated field of that line */
+    unsigned long bad_line,
+        bad_field;     /* where the first non-finite value went (bad_line 0: none) */
+    char bad_text[16]; /* how it was printed ("inf", "-nan") */
+    char head[INS_OUTFILE_HEAD_BYTES]; /* the first line (a CSV's column names), cut */
+    size_t head_len;
 } ins_outfile;
 
 /*
@@ -49,12 +59,28 @@ ins_status ins_outfile_open(ins_outfile *o, const char *dir, const char *name, i
  */
 ins_status ins_outfile_open_path(ins_outfile *o, const char *path, ins_err *err);
 
-/* ins_outfile_printf - formatted write; a failure is remembered for _close. */
+/*
+ * ins_outfile_printf - formatted write; a failure is remembered for _close.
+ * The final guard of every output file (issue 20): a floating-point argument
+ * (%e %f %g %a, with any flags, width, precision) that is not finite fails
+ * the file, and _close names where it went ("PATH:LINE: non-finite value inf
+ * in column NAME", NAME from the file's first line). The conversions of C17
+ * 7.21.6.1 without %n are understood; the bytes are those of vfprintf.
+ */
 void ins_outfile_printf(ins_outfile *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /*
+ * ins_outfile_optional - prefix, then x in format fmt (one double
+ * conversion) unless x is NaN, which marks a value that does not exist (a
+ * term without an exact prediction or closed form): an empty field, as in
+ * every CSV of strapsim. An infinite x still fails the file.
+ */
+void ins_outfile_optional(ins_outfile *o, const char *prefix, const char *fmt, double x);
+
+/*
  * ins_outfile_close - flush and close. Returns INS_OK when every byte reached
- * the temporary; else INS_ERR_IO (the temporary is removed).
+ * the temporary; else INS_ERR_IO, or INS_ERR_NUMERIC when a non-finite value
+ * was printed (errnum EDOM), and the temporary is removed.
  */
 ins_status ins_outfile_close(ins_outfile *o, ins_err *err);
 

@@ -230,8 +230,12 @@ static void write_budget_csv(ins_outfile *o, const mc_budget *b, const mc_scene 
                            r->res.iterations);
         for (int c = 0; c < MC_N_CHAN; ++c) {
             const row_final f = final_of(b, r, sc, tr, c);
-            ins_outfile_printf(o, ",%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.6g", f.sigma,
-                               f.lo, f.hi, 3 * f.sigma, 3 * f.lo, 3 * f.hi, f.lin, f.cf, f.share);
+            ins_outfile_printf(o, ",%.10g,%.10g,%.10g,%.10g,%.10g,%.10g", f.sigma, f.lo, f.hi,
+                               3 * f.sigma, 3 * f.lo, 3 * f.hi);
+            /* NaN: no exact prediction, closed form or share for this term (empty) */
+            ins_outfile_optional(o, ",", "%.10g", f.lin);
+            ins_outfile_optional(o, ",", "%.10g", f.cf);
+            ins_outfile_optional(o, ",", "%.6g", f.share);
         }
         ins_outfile_printf(o, "\n");
     }
@@ -251,8 +255,8 @@ static void write_budget_vs_time(ins_outfile *o, const mc_budget *b, const mc_sc
         for (size_t k = 0; k < tr->n; ++k) {
             ins_outfile_printf(o, "%s,%.10g", row_label(b, r), tr->t_s[k] - tr->t_s[0]);
             for (int c = 0; c < MC_N_CHAN; ++c) {
-                ins_outfile_printf(o, ",%.10g,%.10g", mc_acc_sigma(r->res.acc, k, (size_t)c),
-                                   sqrt(row_lin_var(&b->pred, r, k, c)));
+                ins_outfile_printf(o, ",%.10g", mc_acc_sigma(r->res.acc, k, (size_t)c));
+                ins_outfile_optional(o, ",", "%.10g", sqrt(row_lin_var(&b->pred, r, k, c)));
             }
             ins_outfile_printf(o, "\n");
         }
@@ -276,9 +280,9 @@ static void write_convergence(ins_outfile *o, const mc_budget *b, const mc_scene
                                tr->t_s[tr->n - 1] - tr->t_s[0], (t + 1) / 10.0,
                                r->conv.iterations[t], r->conv.wall_s[t]);
             for (int c = 0; c < MC_N_CHAN; ++c) {
-                ins_outfile_printf(o, ",%.10g,%.10g,%.10g", r->conv.sigma_m[t][c],
-                                   r->conv.ci_half_m[t][c],
-                                   sqrt(row_lin_var(&b->pred, r, tr->n - 1, c)));
+                ins_outfile_printf(o, ",%.10g,%.10g", r->conv.sigma_m[t][c],
+                                   r->conv.ci_half_m[t][c]);
+                ins_outfile_optional(o, ",", "%.10g", sqrt(row_lin_var(&b->pred, r, tr->n - 1, c)));
             }
             ins_outfile_printf(o, "\n");
         }
