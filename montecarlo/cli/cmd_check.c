@@ -73,5 +73,11 @@ int mc_cmd_check(int argc, char **argv)
     if (st != INS_OK) {
         return mc_cli_fail(st, &e);
     }
+    if (rep.noise_iterations > 0 && !rep.noise_ok) {
+        /* its own Monte Carlo failed: the verdict lacks the noise comparison (issue 20) */
+        fprintf(stderr, "strapsim: error: %s: the noise Monte Carlo failed: %s\n", a.scene_path,
+                rep.noise_fail.msg);
+        return MC_EXIT_FAILURE;
+    }
     return rep.full.ok ? MC_EXIT_OK : MC_EXIT_FAILURE;
 }

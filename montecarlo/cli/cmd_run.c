@@ -288,24 +288,40 @@ static ins_status export_check(const mc_scene *scene, const traj *tr, ins_err *e
 
 /*
  * The exact linear 1σ of all terms at every sample (mc_budget.h), for the
- * error_vs_time.csv columns; NULL (with a note on stderr) when it cannot be
- * computed, and the run goes on without them.
+ * error_vs_time.csv columns, into *sigma, before the first iteration; NULL
+ * (with a note on stderr) when the scene has none, and the run goes on
+ * without them. Memory running out is a failure (INS_ERR_NOMEM), not a
+ * note: the CSV's bytes never depend on the memory limit (issue 20).
  */
-static double *run_lin_sigma(const mc_scene *scene, const traj *tr)
+static ins_status run_lin_sigma(const mc_scene *scene, const traj *tr, double **sigma, ins_err *e)
 {
-    mc_predict p;
-    ins_err e;
-    double *sigma = NULL;
-    if (mc_predict_run(scene, tr, &p, &e) != INS_OK) {
-        fprintf(stderr, "strapsim: note: no exact linear prediction: %s\n", e.msg);
-        return NULL;
+    *sigma = NULL;
+    if ((scene->outputs & MC_OUT_ERROR_VS_TIME) == 0 || !mc_mpi_is_root()) {
+        return INS_OK;
     }
-    sigma = malloc(tr->n * MC_N_CHAN * sizeof *sigma);
-    if (sigma != NULL) {
-        mc_predict_sigma_series(&p, sigma);
+    mc_predict p;
+    ins_err why;
+    ins_status st = mc_predict_run(scene, tr, &p, &why);
+    if (st == INS_ERR_NOMEM) {
+        ins_err_set(e, "%s: out of memory for the exact linear prediction: %s", scene->path,
+                    why.msg);
+        return st;
+    }
+    if (st != INS_OK) {
+        fprintf(stderr, "strapsim: note: no exact linear prediction: %s\n", why.msg);
+        return INS_OK;
+    }
+    *sigma = malloc(tr->n * MC_N_CHAN * sizeof **sigma);
+    if (*sigma != NULL) {
+        mc_predict_sigma_series(&p, *sigma);
     }
     mc_predict_free(&p);
-    return sigma;
+    if (*sigma == NULL) {
+        ins_err_set(e, "%s: out of memory for the exact linear 1 sigma of %zu samples", scene->path,
+                    tr->n);
+        return INS_ERR_NOMEM;
+    }
+    return INS_OK;
 }
 
 /* Read the inputs (mc_cli_load_inputs) and check the export's origin; 0 or an exit code. */
@@ -351,7 +367,7 @@ static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const c
 
 /* The finished run's outputs into od (as the scene asks), its table and notes on stdout. */
 static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_outdir *od,
-                              ins_err *e)
+                              const double *lin_sigma, ins_err *e)
 {
     const char *dir = od->write_dir;
     const mc_scene *scene = cfg->scene;
@@ -359,10 +375,6 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
     mc_samples samples = {0};
     const int want_samples = (scene->outputs & MC_OUT_SAMPLES) != 0;
     ins_status st = want_samples ? mc_samples_compute(cfg, &samples, e) : INS_OK;
-    double *lin_sigma = NULL; /* exact linear σ(t) for error_vs_time.csv (mc_budget.h) */
-    if (st == INS_OK && (scene->outputs & MC_OUT_ERROR_VS_TIME)) {
-        lin_sigma = run_lin_sigma(scene, tr);
-    }
     if (st == INS_OK) {
         mc_report_in in = {
             scene, tr, res, cfg->seed, STRAPSIM_VERSION, want_samples ? &samples : NULL, lin_sigma};
@@ -384,7 +396,6 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
             st = INS_ERR_IO;
         }
     }
-    free(lin_sigma);
     mc_samples_free(&samples);
     return st;
 }
@@ -420,6 +431,10 @@ int mc_cmd_run(int argc, char **argv)
     if (st == INS_OK) {
         st = mc_limits_check(&cfg, &e);
     }
+    double *lin_sigma = NULL; /* exact linear σ(t) for error_vs_time.csv (mc_budget.h) */
+    if (st == INS_OK) {
+        st = run_lin_sigma(&in.scene, in.tr, &lin_sigma, &e);
+    }
     const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
     if (st == INS_OK) {
         st = mc_outdir_no_input_inside(&od, inputs, 2, &e); /* inputs are never outputs */
@@ -441,8 +456,9 @@ int mc_cmd_run(int argc, char **argv)
             rc = interrupted_exit(&cfg, &res, dir, interrupted_by);
         }
     } else if (st == INS_OK && mc_mpi_is_root()) {
-        st = run_outputs(&cfg, &res, &od, &e);
+        st = run_outputs(&cfg, &res, &od, lin_sigma, &e);
     }
+    free(lin_sigma);
     mc_result_free(&res);
     mc_cli_inputs_free(&in);
     if (st != INS_OK) {

@@ -4,6 +4,8 @@
 #include "ins_pink_filter.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 /*
@@ -27,6 +29,45 @@ static double physical_bytes(void)
 {
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
     return pages > 0 && page > 0 ? (double)pages * (double)page : 0.0;
+}
+
+/* Address space a thread stack takes (bytes): glibc's default, RLIMIT_STACK's 8 MiB. */
+#define THREAD_STACK_BYTES (8.0 * 1024.0 * 1024.0)
+
+/* Address space in use now (bytes, /proc/self/statm's size), or 0 when unknown. */
+static double used_bytes(void)
+{
+    FILE *f = fopen("/proc/self/statm", "r");
+    unsigned long pages = 0;
+    const int ok = f != NULL && fscanf(f, "%lu", &pages) == 1;
+    if (f != NULL) {
+        fclose(f);
+    }
+    const long page = sysconf(_SC_PAGESIZE);
+    return ok && page > 0 ? (double)pages * (double)page : 0.0;
+}
+
+/*
+ * What the process may still allocate under its limits (bytes): the least
+ * soft limit of RLIMIT_AS and RLIMIT_DATA (ulimit -v, -d) less the address
+ * space in use now; 0 when neither is set. *which names the limit.
+ */
+static double limit_bytes(const char **which)
+{
+    static const struct {
+        int resource;
+        const char *name;
+    } limits[] = {{RLIMIT_AS, "RLIMIT_AS, ulimit -v"}, {RLIMIT_DATA, "RLIMIT_DATA, ulimit -d"}};
+    double least = 0.0;
+    for (size_t i = 0; i < sizeof limits / sizeof limits[0]; ++i) {
+        struct rlimit rl;
+        if (getrlimit(limits[i].resource, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY &&
+            (least == 0.0 || (double)rl.rlim_cur < least)) {
+            least = (double)rl.rlim_cur;
+            *which = limits[i].name;
+        }
+    }
+    return least > 0.0 ? fmax(least - used_bytes(), 1.0) : 0.0;
 }
 
 /*
@@ -75,6 +116,19 @@ ins_status mc_limits_check(const mc_run_cfg *cfg, ins_err *err)
     double m;
     const double need = run_bytes(cfg, &m);
     const double have = physical_bytes();
+    const char *which = "";
+    const double may = limit_bytes(&which);
+    const double need_as = need + (double)cfg->threads * THREAD_STACK_BYTES;
+    if (may > 0.0 && need_as > may) {
+        ins_err_set(err,
+                    "%s: the run needs about %.3g GB of address space (%d threads, %.0f trajectory "
+                    "samples, 1/f record of %.0f samples), more than the %.3g GB the process may "
+                    "still use (%s; expected a higher limit, fewer threads, a shorter "
+                    "noise.record_s or a lower sample rate)",
+                    cfg->scene->path, need_as / 1e9, cfg->threads, (double)cfg->tr->n, m, may / 1e9,
+                    which);
+        return INS_ERR_INPUT;
+    }
     if (have > 0.0 && need > have) {
         ins_err_set(err,
                     "%s: the run needs about %.3g GB (%d threads, %.0f trajectory samples, 1/f "

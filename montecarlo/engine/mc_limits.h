@@ -17,7 +17,9 @@
 /*
  * mc_limits_check - refuse a run whose trajectory's sample rate is outside
  * MC_MIN_SAMPLE_RATE_HZ .. MC_MAX_SAMPLE_RATE_HZ, or whose memory estimate
- * exceeds the machine's physical memory. Call after mc_run_check. Returns
+ * exceeds the machine's physical memory, or (with 8 MiB of stack per
+ * thread) what the process limits RLIMIT_AS / RLIMIT_DATA (ulimit -v, -d)
+ * leave beyond the address space already in use. Call after mc_run_check. Returns
  * INS_OK or INS_ERR_INPUT naming the file, the size and what is expected.
  * The memory estimate (bytes) counts, per worker thread, the noisy IMU
  * arrays, the errors and the block statistics (22 doubles per sample) and,
