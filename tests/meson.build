@@ -23,6 +23,7 @@ unit_tests = {
   'stats' : [mc_dep],
   'mc' : [mc_dep],
   'checkpoint' : [mc_dep],
+  'outfile' : [mc_dep],
   'write_errors' : [mc_dep],
   'linear' : [ins_dep],
   'budget' : [mc_dep],
