@@ -84,6 +84,10 @@ endforeach
 test('write_errors_cli', sh,
   args : [files('test_write_errors.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 120)
+# Issue 20, outputs: inputs never outputs, locks, staging, signals, /dev/full, limits.
+test('outputs', sh,
+  args : [files('test_outputs.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('bad_run', sh,
   args : [files('test_bad_run.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 120)
