@@ -17,7 +17,8 @@
 #     does not write; a re-run interrupted leaves only its own checkpoint;
 #   - SIGHUP mid-run: exit 129 and a checkpoint; --resume gives the CSVs and
 #     checkpoint of an uninterrupted run byte for byte; SIGQUIT: exit 131
-#     [killed, nothing saved]; a run killed (-9) after its first block under
+#     [killed, nothing saved]; --resume removes a stray .NAME.XXXXXX
+#     temporary [never removed]; a run killed (-9) after its first block under
 #     the default 60 s interval has a checkpoint [none];
 #   - a run started with --seed resumes only with that --seed (the interrupt
 #     message says so); the checkpoint's seed must be the scene's otherwise;
@@ -186,8 +187,11 @@ wait $pid
 check "SIGHUP: exit 129" [ $? -eq 129 ]
 check "SIGHUP: the message" grep -q 'interrupted by signal 1' "$tmp/hup.err"
 check "SIGHUP: no temporary left" no_dot "$tmp/hup"
+# a temporary left by a process killed while writing (ins_outfile.h's name)
+echo partial >"$tmp/hup/.error_vs_time.csv.Ab12Cd"
 "$exe" run --resume "$tmp/hup" -t 2 --quiet >/dev/null 2>&1 </dev/null
 check "SIGHUP then --resume: exit 0" [ $? -eq 0 ]
+check "--resume removes a stray temporary" [ ! -e "$tmp/hup/.error_vs_time.csv.Ab12Cd" ]
 check "SIGHUP then --resume: CSVs and checkpoint of the uninterrupted run" \
     same_files "$tmp/ref" "$tmp/hup" error_vs_time.csv summary.csv strapsim.ckpt
 "$exe" run "$scene" -o "$tmp/quit" -n 3000 -t 1 --quiet >/dev/null 2>&1 </dev/null &
