@@ -174,8 +174,8 @@ check "resume without the run's --seed: names the field" \
 check "resume with --seed 4: exit 0" [ $? -eq 0 ]
 
 # ---- signals ------------------------------------------------------------------
-"$exe" run "$scene" -o "$tmp/ref" -n 600 -t 2 --quiet >/dev/null 2>&1 </dev/null
-"$exe" run "$scene" -o "$tmp/hup" -n 600 -t 1 --quiet >/dev/null 2>"$tmp/hup.err" </dev/null &
+"$exe" run "$scene" -o "$tmp/ref" -n 3000 -t 2 --quiet >/dev/null 2>&1 </dev/null
+"$exe" run "$scene" -o "$tmp/hup" -n 3000 -t 1 --quiet >/dev/null 2>"$tmp/hup.err" </dev/null &
 pid=$!
 i=0
 while [ ! -e "$tmp/hup/strapsim.ckpt" ] && kill -0 $pid 2>/dev/null && [ $i -lt 3000 ]; do
