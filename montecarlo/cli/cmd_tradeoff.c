@@ -131,17 +131,38 @@ static int parse_tradeoff_args(int argc, char **argv, mc_cli_common *co, tradeof
     return 0;
 }
 
+/* Point i of the frontier: ARW q, bias instability s and the k-sigma error e_m. */
+static void frontier_point(const tradeoff_args *a, const mc_tradeoff_vars *tv, double q_max, long i,
+                           double *q, double *s, double *e_m)
+{
+    *q = q_max * (double)i / (double)(a->points - 1);
+    const double s_raw = mc_tradeoff_bis_dph(tv, a->k_sigma, a->limit_m, *q);
+    *s = isfinite(s_raw) ? s_raw : 0.0; /* the end point, to rounding */
+    *e_m = a->k_sigma * sqrt(*q * *q * tv->v_arw + *s * *s * tv->v_bis + tv->v_rest);
+}
+
 static void print_frontier(FILE *f, const tradeoff_args *a, const mc_tradeoff_vars *tv,
                            double q_max)
 {
     fprintf(f, "gyro_arw_mdps_rthz,gyro_bis_dph,%s_%gsigma_m\n", mc_chan_names[a->axis],
             a->k_sigma);
     for (long i = 0; i < a->points; ++i) {
-        const double q = q_max * (double)i / (double)(a->points - 1);
-        const double s_raw = mc_tradeoff_bis_dph(tv, a->k_sigma, a->limit_m, q);
-        const double s = isfinite(s_raw) ? s_raw : 0.0; /* the end point, to rounding */
-        const double sig = sqrt(q * q * tv->v_arw + s * s * tv->v_bis + tv->v_rest);
-        fprintf(f, "%.8g,%.8g,%.8g\n", q, s, a->k_sigma * sig);
+        double q, s, e_m;
+        frontier_point(a, tv, q_max, i, &q, &s, &e_m);
+        fprintf(f, "%.8g,%.8g,%.8g\n", q, s, e_m);
+    }
+}
+
+/* The frontier into tradeoff.csv, through the writer's non-finite guard (ins_outfile.h). */
+static void write_frontier(ins_outfile *o, const tradeoff_args *a, const mc_tradeoff_vars *tv,
+                           double q_max)
+{
+    ins_outfile_printf(o, "gyro_arw_mdps_rthz,gyro_bis_dph,%s_%gsigma_m\n", mc_chan_names[a->axis],
+                       a->k_sigma);
+    for (long i = 0; i < a->points; ++i) {
+        double q, s, e_m;
+        frontier_point(a, tv, q_max, i, &q, &s, &e_m);
+        ins_outfile_printf(o, "%.8g,%.8g,%.8g\n", q, s, e_m);
     }
 }
 
@@ -153,7 +174,7 @@ static ins_status write_csv(const char *dir, const tradeoff_args *a, const mc_tr
     if (st != INS_OK) {
         return st;
     }
-    print_frontier(o.f, a, tv, q_max);
+    write_frontier(&o, a, tv, q_max);
     return mc_cli_outfile_finish(&o, err);
 }
 
