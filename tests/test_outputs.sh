@@ -13,7 +13,7 @@
 #   - a failed re-run (ulimit -f, SIGXFSZ at its default) over an earlier run:
 #     exit 1 "File too large", the earlier run's CSVs and checkpoint byte for
 #     byte, no temporary [killed by SIGXFSZ, 153; old CSVs beside the new
-#     checkpoint]; a re-run that succeeds removes the earlier run's files it
+#     checkpoint]; imu and generate likewise [153, a temporary left]; a re-run that succeeds removes the earlier run's files it
 #     does not write; a re-run interrupted leaves only its own checkpoint;
 #   - SIGHUP mid-run: exit 129 and a checkpoint; --resume gives the CSVs and
 #     checkpoint of an uninterrupted run byte for byte; SIGQUIT: exit 131
@@ -142,6 +142,15 @@ check "ulimit -f: no temporary or staging left" no_dot "$tmp/old"
 check "ulimit -f into a new directory: exit 1" [ $? -eq 1 ]
 check "ulimit -f into a new directory: no temporary left" \
     sh -c "[ ! -e '$tmp/fsz_new' ] || [ -z \"\$(ls -A '$tmp/fsz_new' | grep '^\\.')\" ]"
+mkdir "$tmp/fsz_files"
+(ulimit -f 8 && exec "$exe" imu "$scene" --iteration 0 -o "$tmp/fsz_files/imu.csv" \
+    >/dev/null 2>"$tmp/fsz_imu.err" </dev/null)
+check "ulimit -f, imu: exit 1, File too large" \
+    sh -c "[ $? -eq 1 ] && grep -q 'File too large' '$tmp/fsz_imu.err'"
+(ulimit -f 8 && exec "$exe" generate "$tmp/m.yaml" -o "$tmp/fsz_files/gen.csv" -q \
+    >/dev/null 2>&1 </dev/null)
+check "ulimit -f, generate: exit 1" [ $? -eq 1 ]
+check "ulimit -f, imu and generate: no file, no temporary" [ -z "$(ls -A "$tmp/fsz_files")" ]
 # a re-run that succeeds and writes fewer files: the earlier run's others go
 sed 's/^outputs: .*/outputs: [summary]/' "$scene" >"$tmp/scene_summary.yaml"
 "$exe" run "$tmp/scene_summary.yaml" -o "$tmp/old" --seed 3 --quiet >/dev/null 2>&1 </dev/null
