@@ -6,7 +6,8 @@
  *
  * Every input is read and checked before the first iteration; nothing is
  * written when the input is bad. A run checkpoints its merged statistics
- * into DIR (mc_checkpoint.h) at intervals, at the end and on SIGINT/SIGTERM;
+ * into DIR (mc_checkpoint.h) after its first block, at intervals, at the end
+ * and on SIGINT/SIGTERM/SIGHUP/SIGQUIT;
  * --resume continues it, or extends a finished one to more iterations.
  */
 #include <errno.h>
@@ -24,6 +25,7 @@
 #include "mc_limits.h"
 #include "mc_mpi.h"
 #include "mc_export.h"
+#include "mc_outdir.h"
 #include "mc_report.h"
 #include "mc_run.h"
 #include "mc_samples.h"
@@ -39,7 +41,13 @@
 /* The signal that asked the run to stop (0: none); set only by on_stop_signal. */
 static volatile sig_atomic_t stop_signal;
 
-/* SIGINT/SIGTERM: ask the driver to stop after the blocks under way; a second
+/* The signals that stop a run with a checkpoint: Ctrl-C, kill, a closed
+ * terminal (SIGHUP), Ctrl-\ (SIGQUIT). SIGXFSZ is ignored (main.c): a file
+ * too large fails the write, which is reported. */
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+#define N_STOP_SIGNALS (sizeof stop_signals / sizeof stop_signals[0])
+
+/* A stop signal: ask the driver to stop after the blocks under way; a second
  * signal ends the process at once (the last checkpoint stays intact). */
 static void on_stop_signal(int sig)
 {
@@ -90,11 +98,12 @@ static const char run_help[] =
     "  samples.csv        the true path and the first 50 iterations' estimated paths\n"
     "                     (for the bird's-eye view of strapsim plot)\n"
     "  run.json           always: scene, seed, iterations, threads, wall time, version\n"
-    "  strapsim.ckpt      always: the checkpoint, for --resume (at intervals, at the end\n"
-    "                     and on SIGINT/SIGTERM, when the run stops and writes nothing else)\n"
+    "  strapsim.ckpt      always: the checkpoint, for --resume (after the first block, at\n"
+    "                     intervals, at the end and on SIGINT/SIGTERM/SIGHUP/SIGQUIT, when\n"
+    "                     the run stops and writes nothing else)\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure, 128 + signal number\n"
-    "when interrupted by SIGINT or SIGTERM (a checkpoint is written first)\n";
+    "when interrupted by SIGINT, SIGTERM, SIGHUP or SIGQUIT (a checkpoint is written first)\n";
 
 /* The options of `run` beyond the shared ones. */
 typedef struct cli_args {
@@ -174,6 +183,26 @@ static int resume_prepare(mc_cli_common *co, const cli_args *a, resume_state *rs
     return 0;
 }
 
+/*
+ * A resumed run's seed is the scene's, unless --seed names the checkpoint's
+ * (a run started with --seed): a checkpoint whose seed was edited to
+ * another value is refused (issue 20). INS_OK for a new run.
+ */
+static ins_status resume_seed_check(const mc_cli_common *co, const resume_state *rs,
+                                    const mc_scene *scene, const char *dir, ins_err *e)
+{
+    if (rs->start == NULL || co->has_seed || rs->saved.seed == scene->seed) {
+        return INS_OK;
+    }
+    ins_err_set(e,
+                "%s/%s: seed: %llu differs from the scene's %llu (expected the scene's seed; a "
+                "run started with --seed %llu resumes with --resume %s --seed %llu)",
+                dir, MC_CKPT_FILE, (unsigned long long)rs->saved.seed,
+                (unsigned long long)scene->seed, (unsigned long long)rs->saved.seed, dir,
+                (unsigned long long)rs->saved.seed);
+    return INS_ERR_INPUT;
+}
+
 /* Check that the run now may continue the checkpoint (same inputs and seed, enough iterations). */
 static ins_status resume_check(const resume_state *rs, const mc_ckpt_info *now, const char *dir,
                                ins_err *e)
@@ -193,7 +222,7 @@ static ins_status resume_check(const resume_state *rs, const mc_ckpt_info *now, 
 }
 
 /*
- * Run with checkpoints into dir, stopping on SIGINT/SIGTERM. Returns the
+ * Run with checkpoints into dir, stopping on a stop signal. Returns the
  * driver's status; *interrupted_by the signal that stopped it, or 0. A
  * checkpoint that could not be written fails an interrupted run (its work
  * is lost) and only sets *ckpt_failed, with a warning, for a complete one.
@@ -219,15 +248,17 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
         .checkpoint_ctx = &sink,
         .checkpoint_interval_s = a->checkpoint_s,
     };
-    struct sigaction sa = {0}, old_int, old_term;
+    struct sigaction sa = {0}, old[N_STOP_SIGNALS];
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
     stop_signal = 0;
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
+    for (size_t i = 0; i < N_STOP_SIGNALS; ++i) {
+        sigaction(stop_signals[i], &sa, &old[i]);
+    }
     st = mc_run_resumable(cfg, &r, res, e);
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
+    for (size_t i = 0; i < N_STOP_SIGNALS; ++i) {
+        sigaction(stop_signals[i], &old[i], NULL);
+    }
     *interrupted_by = st == INS_OK && res->interrupted ? (int)stop_signal : 0;
     if (st == INS_OK && sink.status != INS_OK) {
         if (res->interrupted) {
@@ -257,24 +288,40 @@ static ins_status export_check(const mc_scene *scene, const traj *tr, ins_err *e
 
 /*
  * The exact linear 1σ of all terms at every sample (mc_budget.h), for the
- * error_vs_time.csv columns; NULL (with a note on stderr) when it cannot be
- * computed, and the run goes on without them.
+ * error_vs_time.csv columns, into *sigma, before the first iteration; NULL
+ * (with a note on stderr) when the scene has none, and the run goes on
+ * without them. Memory running out is a failure (INS_ERR_NOMEM), not a
+ * note: the CSV's bytes never depend on the memory limit (issue 20).
  */
-static double *run_lin_sigma(const mc_scene *scene, const traj *tr)
+static ins_status run_lin_sigma(const mc_scene *scene, const traj *tr, double **sigma, ins_err *e)
 {
-    mc_predict p;
-    ins_err e;
-    double *sigma = NULL;
-    if (mc_predict_run(scene, tr, &p, &e) != INS_OK) {
-        fprintf(stderr, "strapsim: note: no exact linear prediction: %s\n", e.msg);
-        return NULL;
+    *sigma = NULL;
+    if ((scene->outputs & MC_OUT_ERROR_VS_TIME) == 0 || !mc_mpi_is_root()) {
+        return INS_OK;
     }
-    sigma = malloc(tr->n * MC_N_CHAN * sizeof *sigma);
-    if (sigma != NULL) {
-        mc_predict_sigma_series(&p, sigma);
+    mc_predict p;
+    ins_err why;
+    ins_status st = mc_predict_run(scene, tr, &p, &why);
+    if (st == INS_ERR_NOMEM) {
+        ins_err_set(e, "%s: out of memory for the exact linear prediction: %s", scene->path,
+                    why.msg);
+        return st;
+    }
+    if (st != INS_OK) {
+        fprintf(stderr, "strapsim: note: no exact linear prediction: %s\n", why.msg);
+        return INS_OK;
+    }
+    *sigma = malloc(tr->n * MC_N_CHAN * sizeof **sigma);
+    if (*sigma != NULL) {
+        mc_predict_sigma_series(&p, *sigma);
     }
     mc_predict_free(&p);
-    return sigma;
+    if (*sigma == NULL) {
+        ins_err_set(e, "%s: out of memory for the exact linear 1 sigma of %zu samples", scene->path,
+                    tr->n);
+        return INS_ERR_NOMEM;
+    }
+    return INS_OK;
 }
 
 /* Read the inputs (mc_cli_load_inputs) and check the export's origin; 0 or an exit code. */
@@ -306,27 +353,28 @@ static mc_run_cfg run_cfg_of(const mc_cli_common *co, const resume_state *rs,
 /* A run stopped by signal sig: where its checkpoint is; returns the exit code 128 + sig. */
 static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const char *dir, int sig)
 {
+    char seed[48] = ""; /* a seed other than the scene's is named again (resume_seed_check) */
+    if (cfg->seed != cfg->scene->seed) {
+        snprintf(seed, sizeof seed, " --seed %llu", (unsigned long long)cfg->seed);
+    }
     fprintf(stderr,
             "%sstrapsim: interrupted by signal %d after %ld of %ld iterations; checkpoint "
-            "in %s/%s\n  continue with: strapsim run --resume %s\n",
+            "in %s/%s\n  continue with: strapsim run --resume %s%s\n",
             cfg->progress ? "\n" : "", sig, res->iterations, cfg->iterations, dir, MC_CKPT_FILE,
-            dir);
+            dir, seed);
     return 128 + sig;
 }
 
-/* The finished run's outputs into dir (as the scene asks), its table and notes on stdout. */
-static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, const char *dir,
-                              ins_err *e)
+/* The finished run's outputs into od (as the scene asks), its table and notes on stdout. */
+static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_outdir *od,
+                              const double *lin_sigma, ins_err *e)
 {
+    const char *dir = od->write_dir;
     const mc_scene *scene = cfg->scene;
     const traj *tr = cfg->tr;
     mc_samples samples = {0};
     const int want_samples = (scene->outputs & MC_OUT_SAMPLES) != 0;
     ins_status st = want_samples ? mc_samples_compute(cfg, &samples, e) : INS_OK;
-    double *lin_sigma = NULL; /* exact linear σ(t) for error_vs_time.csv (mc_budget.h) */
-    if (st == INS_OK && (scene->outputs & MC_OUT_ERROR_VS_TIME)) {
-        lin_sigma = run_lin_sigma(scene, tr);
-    }
     if (st == INS_OK) {
         mc_report_in in = {
             scene, tr, res, cfg->seed, STRAPSIM_VERSION, want_samples ? &samples : NULL, lin_sigma};
@@ -334,10 +382,13 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, const
         if (st == INS_OK && (scene->outputs & MC_OUT_EXPORT)) {
             st = mc_export_tracks(dir, cfg, res, e);
         }
+        if (st == INS_OK) {
+            st = mc_outdir_commit(od, e); /* a new run over an earlier one: swap */
+        }
         mc_report_print(stdout, &in);
         mc_check_print_run_notes(stdout, scene, tr, res);
         if (st == INS_OK) {
-            printf("outputs in %s/\n", dir);
+            printf("outputs in %s/\n", od->dir);
         }
         if (st == INS_OK && (fflush(stdout) != 0 || ferror(stdout))) {
             /* e.g. stdout on a full disk: the table is lost, say so */
@@ -345,7 +396,6 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, const
             st = INS_ERR_IO;
         }
     }
-    free(lin_sigma);
     mc_samples_free(&samples);
     return st;
 }
@@ -372,30 +422,58 @@ int mc_cmd_run(int argc, char **argv)
     ins_err e;
     mc_result res = {0};
     int interrupted_by = 0, ckpt_failed = 0;
-    ins_status st = mc_run_check(&cfg, &e);
+    mc_outdir od;
+    mc_outdir_none(&od, dir);
+    ins_status st = resume_seed_check(&co, &resume, &in.scene, dir, &e);
+    if (st == INS_OK) {
+        st = mc_run_check(&cfg, &e);
+    }
     if (st == INS_OK) {
         st = mc_limits_check(&cfg, &e);
     }
+    double *lin_sigma = NULL; /* exact linear σ(t) for error_vs_time.csv (mc_budget.h) */
     if (st == INS_OK) {
-        st = run_checkpointed(&cfg, &a, &resume, dir, &res, &interrupted_by, &ckpt_failed, &e);
+        st = run_lin_sigma(&in.scene, in.tr, &lin_sigma, &e);
+    }
+    const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
+    if (st == INS_OK) {
+        st = mc_outdir_no_input_inside(&od, inputs, 2, &e); /* inputs are never outputs */
+    }
+    if (st == INS_OK && mc_mpi_is_root()) {
+        /* checked and locked before the first iteration; a new run over an earlier one
+         * is staged (mc_outdir.h) */
+        st = mc_outdir_open(&od, dir, a.resume_dir != NULL ? 0u : MC_OUTDIR_STAGE, &e);
+    }
+    if (st == INS_OK) {
+        st = run_checkpointed(&cfg, &a, &resume, od.write_dir, &res, &interrupted_by, &ckpt_failed,
+                              &e);
     }
     mc_acc_free(resume.start);
     /* mpirun: the statistics, outputs and checkpoints are rank 0's */
     if (st == INS_OK && interrupted_by != 0 && mc_mpi_is_root()) {
-        rc = interrupted_exit(&cfg, &res, dir, interrupted_by);
+        st = mc_outdir_commit(&od, &e); /* the interrupted new run replaces the earlier one */
+        if (st == INS_OK) {
+            rc = interrupted_exit(&cfg, &res, dir, interrupted_by);
+        }
     } else if (st == INS_OK && mc_mpi_is_root()) {
-        st = run_outputs(&cfg, &res, dir, &e);
+        st = run_outputs(&cfg, &res, &od, lin_sigma, &e);
     }
+    free(lin_sigma);
     mc_result_free(&res);
     mc_cli_inputs_free(&in);
     if (st != INS_OK) {
+        mc_outdir_close(&od, 0);
         return mc_cli_fail(st, &e);
     }
+    if (rc == 0 && !ckpt_failed && co.plot && mc_mpi_is_root()) {
+        rc = mc_cli_plot(dir); /* under the lock */
+    }
+    mc_outdir_close(&od, 1);
     if (rc != 0 || !mc_mpi_is_root()) {
         return rc; /* interrupted, or not the rank that writes */
     }
     if (ckpt_failed) {
         return MC_EXIT_FAILURE; /* the outputs are complete, the checkpoint is not */
     }
-    return co.plot ? mc_cli_plot(dir) : MC_EXIT_OK;
+    return rc;
 }

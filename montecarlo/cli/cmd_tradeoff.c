@@ -21,6 +21,7 @@
 #include "ins_units.h"
 #include "mc_tradeoff.h"
 #include "mc_cli.h"
+#include "mc_outdir.h"
 #include "ins_outfile.h"
 #include "mc_scene.h"
 #include "traj.h"
@@ -130,17 +131,38 @@ static int parse_tradeoff_args(int argc, char **argv, mc_cli_common *co, tradeof
     return 0;
 }
 
+/* Point i of the frontier: ARW q, bias instability s and the k-sigma error e_m. */
+static void frontier_point(const tradeoff_args *a, const mc_tradeoff_vars *tv, double q_max, long i,
+                           double *q, double *s, double *e_m)
+{
+    *q = q_max * (double)i / (double)(a->points - 1);
+    const double s_raw = mc_tradeoff_bis_dph(tv, a->k_sigma, a->limit_m, *q);
+    *s = isfinite(s_raw) ? s_raw : 0.0; /* the end point, to rounding */
+    *e_m = a->k_sigma * sqrt(*q * *q * tv->v_arw + *s * *s * tv->v_bis + tv->v_rest);
+}
+
 static void print_frontier(FILE *f, const tradeoff_args *a, const mc_tradeoff_vars *tv,
                            double q_max)
 {
     fprintf(f, "gyro_arw_mdps_rthz,gyro_bis_dph,%s_%gsigma_m\n", mc_chan_names[a->axis],
             a->k_sigma);
     for (long i = 0; i < a->points; ++i) {
-        const double q = q_max * (double)i / (double)(a->points - 1);
-        const double s_raw = mc_tradeoff_bis_dph(tv, a->k_sigma, a->limit_m, q);
-        const double s = isfinite(s_raw) ? s_raw : 0.0; /* the end point, to rounding */
-        const double sig = sqrt(q * q * tv->v_arw + s * s * tv->v_bis + tv->v_rest);
-        fprintf(f, "%.8g,%.8g,%.8g\n", q, s, a->k_sigma * sig);
+        double q, s, e_m;
+        frontier_point(a, tv, q_max, i, &q, &s, &e_m);
+        fprintf(f, "%.8g,%.8g,%.8g\n", q, s, e_m);
+    }
+}
+
+/* The frontier into tradeoff.csv, through the writer's non-finite guard (ins_outfile.h). */
+static void write_frontier(ins_outfile *o, const tradeoff_args *a, const mc_tradeoff_vars *tv,
+                           double q_max)
+{
+    ins_outfile_printf(o, "gyro_arw_mdps_rthz,gyro_bis_dph,%s_%gsigma_m\n", mc_chan_names[a->axis],
+                       a->k_sigma);
+    for (long i = 0; i < a->points; ++i) {
+        double q, s, e_m;
+        frontier_point(a, tv, q_max, i, &q, &s, &e_m);
+        ins_outfile_printf(o, "%.8g,%.8g,%.8g\n", q, s, e_m);
     }
 }
 
@@ -148,14 +170,11 @@ static ins_status write_csv(const char *dir, const tradeoff_args *a, const mc_tr
                             double q_max, ins_err *err)
 {
     ins_outfile o;
-    ins_status st = ins_outfile_mkdir_p(dir, err);
-    if (st == INS_OK) {
-        st = ins_outfile_open(&o, dir, "tradeoff.csv", err);
-    }
+    ins_status st = ins_outfile_open(&o, dir, "tradeoff.csv", err);
     if (st != INS_OK) {
         return st;
     }
-    print_frontier(o.f, a, tv, q_max);
+    write_frontier(&o, a, tv, q_max);
     return mc_cli_outfile_finish(&o, err);
 }
 
@@ -193,6 +212,16 @@ int mc_cmd_tradeoff(int argc, char **argv)
                     a.k_sigma * sqrt(tv.v_rest));
         st = INS_ERR_NUMERIC;
     }
+    mc_outdir od; /* -o DIR: checked, locked, created only now (mc_outdir.h) */
+    mc_outdir_none(&od, "");
+    if (st == INS_OK && co.out != NULL) {
+        mc_outdir_none(&od, co.out);
+        const char *inputs[] = {scene.path, scene.trajectory_path};
+        st = mc_outdir_no_input_inside(&od, inputs, 2, &e); /* inputs are never outputs */
+    }
+    if (st == INS_OK && co.out != NULL) {
+        st = mc_outdir_open(&od, co.out, 0u, &e);
+    }
     if (st == INS_OK) {
         const double q_max = sqrt((l2 - tv.v_rest) / tv.v_arw);
         if (co.out != NULL) {
@@ -204,7 +233,10 @@ int mc_cmd_tradeoff(int argc, char **argv)
     }
     traj_free(tr);
     if (st != INS_OK) {
+        mc_outdir_close(&od, 0);
         return mc_cli_fail(st, &e);
     }
-    return co.plot ? mc_cli_plot(co.out) : MC_EXIT_OK;
+    rc = co.plot ? mc_cli_plot(co.out) : MC_EXIT_OK;
+    mc_outdir_close(&od, 1);
+    return rc;
 }
