@@ -383,6 +383,14 @@ void ins_linear_step(const ins_linear *lin, size_t k, double a[81], double b0[54
     memcpy(b1, lin->b1 + 54 * k, 54 * sizeof *b1);
 }
 
+void ins_linear_step_view(const ins_linear *lin, size_t k, const double **a, const double **b0,
+                          const double **b1)
+{
+    *a = lin->a + 81 * k;
+    *b0 = lin->b0 + 54 * k;
+    *b1 = lin->b1 + 54 * k;
+}
+
 /* out[q] += Σ_i m[i·q + j]·v[i]  (out = mᵀv for an r×q matrix m) */
 static void add_mtv(const double *m, const double *v, int r, int q, double *out)
 {

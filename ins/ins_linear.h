@@ -164,6 +164,14 @@ void ins_linear_free(ins_linear *lin);
 void ins_linear_step(const ins_linear *lin, size_t k, double a[81], double b0[54], double b1[54]);
 
 /*
+ * ins_linear_step_view - the same Jacobians of step k → k+1 (k < n−1) as
+ * ins_linear_step, as read-only views into the model (no copy): for a
+ * forward pass per Monte-Carlo iteration (the control variate, mc_run.c).
+ */
+void ins_linear_step_view(const ins_linear *lin, size_t k, const double **a, const double **b0,
+                          const double **b1);
+
+/*
  * ins_linear_adjoint - the weights of the scalar output y = h·δx_K on every
  * input sample, by one backward (adjoint) pass: λ_K = h,
  * w_{j+1} += B1_jᵀλ_{j+1}, w_j += B0_jᵀλ_{j+1}, λ_j = A_jᵀλ_{j+1}.

@@ -85,3 +85,33 @@ ins_status mc_limits_check(const mc_run_cfg *cfg, ins_err *err)
     }
     return INS_OK;
 }
+
+/* Doubles per sample of the control variate: the model once, and per worker (mc_limits.h). */
+#define CV_MODEL_DOUBLES_PER_SAMPLE 400.0
+#define CV_WORKER_DOUBLES_PER_SAMPLE 104.0
+
+ins_status mc_limits_check_stats(const mc_run_cfg *cfg, const mc_run_stats *st, ins_err *err)
+{
+    const double n = (double)cfg->tr->n;
+    const double pct = st->percentiles ? (double)cfg->iterations * (double)mc_run_n_report(st) *
+                                             MC_PCT_N_CHAN * 8.0
+                                       : 0.0;
+    const double cv = st->cv ? 8.0 * n *
+                                   (CV_MODEL_DOUBLES_PER_SAMPLE +
+                                    (double)cfg->threads * CV_WORKER_DOUBLES_PER_SAMPLE)
+                             : 0.0;
+    double m;
+    const double need = run_bytes(cfg, &m) + pct + cv;
+    const double have = physical_bytes();
+    if (have > 0.0 && need > have) {
+        ins_err_set(err,
+                    "%s: the run needs about %.3g GB with its statistics (percentiles %.3g GB: "
+                    "%ld iterations x %zu report times x %d channels x 8 bytes; control variate "
+                    "%.3g GB), more than the %.3g GB of memory (expected fewer iterations, "
+                    "--no-percentiles or --no-cv)",
+                    cfg->scene->path, need / 1e9, pct / 1e9, cfg->iterations, mc_run_n_report(st),
+                    MC_PCT_N_CHAN, cv / 1e9, have / 1e9);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}

@@ -31,4 +31,15 @@
  */
 ins_status mc_limits_check(const mc_run_cfg *cfg, ins_err *err);
 
+/*
+ * mc_limits_check_stats - refuse a run whose statistics (doc/statistics.md)
+ * need more memory than the machine has, beside mc_limits_check's estimate:
+ * the percentiles keep iterations × report times × 4 channels × 8 bytes;
+ * the control variate the tangent-linear model once (about 400 doubles per
+ * sample, ins_linear.h) and per worker thread 15 more accumulator channels
+ * (30 doubles per sample), the row (20) and the linear input (6, and 6 per
+ * lane of the batched mechanism: 48). Returns INS_OK or INS_ERR_INPUT.
+ */
+ins_status mc_limits_check_stats(const mc_run_cfg *cfg, const mc_run_stats *st, ins_err *err);
+
 #endif

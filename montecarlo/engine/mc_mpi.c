@@ -89,11 +89,41 @@ static void pack(const mc_acc *acc, size_t n_values, double *buf)
     memcpy(buf + 1 + n_values, m2, n_values * sizeof(double));
 }
 
+/* The extra values of block b's iterations (job->extra): offset and length. */
+static void extra_rows(const mc_mpi_blocks *job, long b, size_t *off, size_t *len)
+{
+    const long k0 = b * job->block_iterations;
+    const long k1 =
+        k0 + job->block_iterations < job->iterations ? k0 + job->block_iterations : job->iterations;
+    *off = (size_t)k0 * job->extra_per_iteration;
+    *len = (size_t)(k1 - k0) * job->extra_per_iteration;
+}
+
+static void extra_pack(const mc_mpi_blocks *job, long b, double *buf)
+{
+    size_t off, len;
+    if (job->extra != NULL) {
+        extra_rows(job, b, &off, &len);
+        memcpy(buf, job->extra + off, len * sizeof(double));
+    }
+}
+
+static void extra_unpack(const mc_mpi_blocks *job, long b, const double *buf)
+{
+    size_t off, len;
+    if (job->extra != NULL) {
+        extra_rows(job, b, &off, &len);
+        memcpy(job->extra + off, buf, len * sizeof(double));
+    }
+}
+
 ins_status mc_mpi_run_blocks(const mc_mpi_blocks *job, ins_err *err)
 {
     const int size = mc_mpi_size(), rank = mc_mpi_rank();
     const size_t n_values = job->n_steps * job->n_chan;
-    const size_t n_msg = 1 + 2 * n_values;
+    const size_t n_extra =
+        job->extra != NULL ? (size_t)job->block_iterations * job->extra_per_iteration : 0;
+    const size_t n_msg = 1 + 2 * n_values + n_extra;
     if (n_msg > (size_t)0x7fffffff) {
         ins_err_set(err, "MPI: a block of %zu values is too large for one message", n_values);
         return INS_ERR_NOMEM;
@@ -122,6 +152,7 @@ ins_status mc_mpi_run_blocks(const mc_mpi_blocks *job, ins_err *err)
             }
             if (rank != 0) {
                 pack(block, n_values, buf);
+                extra_pack(job, b, buf + 1 + 2 * n_values);
                 MPI_Send(buf, (int)n_msg, MPI_DOUBLE, 0, TAG_BLOCK, MPI_COMM_WORLD);
                 continue;
             }
@@ -129,6 +160,7 @@ ins_status mc_mpi_run_blocks(const mc_mpi_blocks *job, ins_err *err)
             MPI_Recv(buf, (int)n_msg, MPI_DOUBLE, owner, TAG_BLOCK, MPI_COMM_WORLD,
                      MPI_STATUS_IGNORE);
             (void)mc_acc_restore(block, (long)buf[0], buf + 1, buf + 1 + n_values);
+            extra_unpack(job, b, buf + 1 + 2 * n_values);
         }
         job->merge(job->ctx, block, mc_acc_count(block));
     }

@@ -46,6 +46,13 @@ typedef void (*mc_mpi_merge_fn)(void *ctx, const mc_acc *block, long n_iter);
 typedef struct mc_mpi_blocks {
     long start_block, n_blocks;
     size_t n_steps, n_chan; /* shape of a block accumulator */
+    double *extra;          /* NULL, or per-iteration values that travel with their block:
+                               iteration k's extra_per_iteration values at
+                               extra[k·extra_per_iteration], written by compute on the rank
+                               that computes the block and sent to rank 0 (percentiles) */
+    size_t extra_per_iteration;
+    long iterations;       /* the run's iterations (the last block may be partial) */
+    long block_iterations; /* iterations per block (MC_BLOCK_ITERATIONS) */
     mc_mpi_block_fn compute;
     mc_mpi_merge_fn merge;
     void *ctx;

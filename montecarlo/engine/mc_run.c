@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "ins_initial.h"
+#include "ins_linear.h"
 #include "ins_noise.h"
 #include "ins_noise_kinds.h"
 #include "ins_noise_terms.h"
@@ -54,10 +55,16 @@ typedef struct mc_shared {
     int init_on;          /* 1: the scene has initial state errors (scene initial:) */
     double init_f[81];    /* then δx0 = init_f·z (ins_init_factor at the true initial heading) */
     int output_stage;     /* 1: a range or a resolution is set (apply_output_stage) */
-    double range[INS_N_SENSORS][3];     /* ±range per sensor axis (SI), 0: unlimited */
-    double lsb[INS_N_SENSORS][3];       /* resolution per sensor axis (SI), 0: none */
-    int vibration;                      /* 1: the scene's vibration is on (make_vibration) */
-    const double *truth[INS_N_SENSORS]; /* true ω_b, f_b [3n] (what the signals point into) */
+    double range[INS_N_SENSORS][3];      /* ±range per sensor axis (SI), 0: unlimited */
+    double lsb[INS_N_SENSORS][3];        /* resolution per sensor axis (SI), 0: none */
+    int vibration;                       /* 1: the scene's vibration is on (make_vibration) */
+    const double *truth[INS_N_SENSORS];  /* true ω_b, f_b [3n] (what the signals point into) */
+    mc_run_stats st;                     /* the run's statistics options (zero: plain) */
+    size_t n_chan;                       /* accumulator channels (mc_run_n_chan) */
+    ins_linear *lin;                     /* cfg->cv: the tangent-linear model (else NULL) */
+    unsigned char cv_term[MC_MAX_TERMS]; /* cfg->cv: 1 when the prediction covers term i */
+    size_t n_rep;                        /* report times (mc_run_n_report) */
+    double *pct; /* cfg->percentiles: [k·n_rep + r]·MC_PCT_N_CHAN + c (mc_result.pct), or NULL */
 } mc_shared;
 
 /* Per-thread scratch; no allocation happens inside the iteration loop. */
@@ -79,6 +86,11 @@ typedef struct mc_worker {
     double *lane_pos[INS_SD_LANES];           /* [3n] position N, E, D (m) per sample */
     mc_clip_count lane_clipped[INS_SD_LANES]; /* clipped samples per lane */
     double *tv[INS_N_SENSORS]; /* sh->vibration only: truth + this iteration's vibration [3n] */
+    /* sh->lin only (else NULL): the covered noise per input column, the accumulated row */
+    double *du;                    /* [6n] δu of ins_linear.h */
+    double *lane_du[INS_SD_LANES]; /* [6n] per lane (sh->batch) */
+    double dx0[INS_SD_LANES][9];   /* the initial error δx0 per lane (lane 0: scalar) */
+    double *row;                   /* [n·MC_CV_N_CHAN] e, d, r, d·r */
 } mc_worker;
 
 /* The mechanisms a scene selects: [mechanism][euler_handover]. */
@@ -149,6 +161,7 @@ static void build_terms(mc_shared *sh, const mc_scene *sc)
     sh->need_pink = 0;
     sh->need_pink_filter = 0;
     for (size_t i = 0; i < sh->n_terms; ++i) {
+        sh->cv_term[i] = sh->terms[i].kind->cov != NULL; /* what mc_predict_run covers */
         sh->need_pink |= sh->terms[i].kind->uses_pink && sc->pink != MC_PINK_FILTER;
         sh->need_pink_filter |= sh->terms[i].kind->uses_pink && sc->pink == MC_PINK_FILTER;
     }
@@ -236,16 +249,22 @@ static ins_status check_vibration(const mc_scene *sc, const traj *tr, ins_err *e
 
 static void shared_free(mc_shared *sh)
 {
+    ins_linear_free(sh->lin);
+    sh->lin = NULL;
     traj_nav_input_free(&sh->own_nav);
     free(sh->yaw_cs_true);
     sh->yaw_cs_true = NULL;
 }
 
-static ins_status shared_init(mc_shared *sh, const mc_run_cfg *cfg, ins_err *err)
+static ins_status shared_init(mc_shared *sh, const mc_run_cfg *cfg, const mc_run_stats *stats,
+                              ins_err *err)
 {
     const traj *tr = cfg->tr;
     memset(sh, 0, sizeof *sh);
     sh->cfg = cfg;
+    if (stats != NULL) {
+        sh->st = *stats;
+    }
     sh->n = tr->n;
     ins_status st = mc_run_check(cfg, err);
     if (st != INS_OK) {
@@ -282,6 +301,15 @@ static ins_status shared_init(mc_shared *sh, const mc_run_cfg *cfg, ins_err *err
         sh->yaw_cs_true[2 * k + 1] = sin(yaw_rad);
     }
     build_terms(sh, cfg->scene);
+    sh->n_chan = mc_run_n_chan(&sh->st);
+    sh->n_rep = mc_run_n_report(&sh->st);
+    if (sh->st.cv) { /* the model of mc_predict_run: the Euler mechanism about the true input */
+        sh->lin = ins_linear_new(&sh->sd_cfg, &sh->nav->x0, tr->n, tr->gyro_radps,
+                                 sh->nav->f_b_mps2, err);
+        if (sh->lin == NULL) {
+            return INS_ERR_NUMERIC;
+        }
+    }
     sh->init_on = cfg->scene->initial.on;
     if (sh->init_on) {
         return ins_init_factor(&cfg->scene->initial, sh->nav->x0.att_rad[2], sh->init_f, err);
@@ -303,7 +331,10 @@ static void worker_free(mc_worker *w)
         free(w->lane_gyro[l]);
         free(w->lane_fsp[l]);
         free(w->lane_pos[l]);
+        free(w->lane_du[l]);
     }
+    free(w->du);
+    free(w->row);
     mc_acc_free(w->acc);
     memset(w, 0, sizeof *w);
 }
@@ -325,8 +356,17 @@ static ins_status worker_init(mc_worker *w, const mc_shared *sh, ins_err *err)
     w->fsp = malloc(3 * n * sizeof(double));
     w->tmp = malloc(n * sizeof(double));
     w->err = malloc(MC_N_CHAN * n * sizeof(double));
-    w->acc = mc_acc_new(n, MC_N_CHAN);
+    w->acc = mc_acc_new(n, sh->n_chan);
     int lanes_ok = 1;
+    if (sh->lin != NULL) {
+        w->du = malloc(6 * n * sizeof(double));
+        w->row = malloc(MC_CV_N_CHAN * n * sizeof(double));
+        lanes_ok &= w->du != NULL && w->row != NULL;
+        for (int l = 0; l < INS_SD_LANES && sh->batch; ++l) {
+            w->lane_du[l] = malloc(6 * n * sizeof(double));
+            lanes_ok &= w->lane_du[l] != NULL;
+        }
+    }
     for (int s = 0; s < INS_N_SENSORS && sh->vibration; ++s) {
         w->tv[s] = malloc(3 * n * sizeof(double));
         lanes_ok &= w->tv[s] != NULL;
@@ -374,9 +414,39 @@ static void record_error(void *vctx, size_t k, const ins_nav_state *x)
     error_at(vctx, k, x->p_n_m);
 }
 
-/* Draw term t of iteration k into the noisy IMU arrays (redundancy: ins_noise_kind_draw). */
+/*
+ * Term t's draw of iteration k (in w->tmp) into the tangent-linear input du
+ * (column linear_input + axis, as mc_predict_run): with the noise-free
+ * signal the prediction models, so a signal kind is drawn again from its
+ * streams when the vibration moved the signal.
+ */
+static ins_status add_linear_input(const mc_shared *sh, mc_worker *w, const mc_term *t, long k,
+                                   double *du)
+{
+    if (sh->vibration && t->signal.x != NULL) {
+        memset(w->tmp, 0, sh->n * sizeof(double));
+        ins_noise_ctx ctx = w->nb;
+        ctx.signal = t->signal;
+        ins_status st = ins_noise_kind_draw(t->kind, &ctx, sh->cfg->seed, (uint64_t)k, t->sensor,
+                                            t->axis, t->level, sh->copies, w->tmp);
+        if (st != INS_OK) {
+            return st;
+        }
+    }
+    const unsigned u = t->kind->sensor[t->sensor].linear_input + t->axis;
+    for (size_t i = 0; i < sh->n; ++i) {
+        du[INS_LIN_NU * i + u] += w->tmp[i];
+    }
+    return INS_OK;
+}
+
+/*
+ * Draw term t of iteration k into the noisy IMU arrays (redundancy:
+ * ins_noise_kind_draw) and, when du is not NULL and the prediction covers
+ * the term, into du.
+ */
 static ins_status apply_term(const mc_shared *sh, mc_worker *w, const mc_term *t, long k,
-                             double *gyro, double *fsp)
+                             double *gyro, double *fsp, double *du)
 {
     memset(w->tmp, 0, sh->n * sizeof(double));
     ins_noise_ctx ctx = w->nb;
@@ -393,6 +463,9 @@ static ins_status apply_term(const mc_shared *sh, mc_worker *w, const mc_term *t
     double *dst = (t->sensor == INS_SENSOR_GYRO ? gyro : fsp) + t->axis;
     for (size_t i = 0; i < sh->n; ++i) {
         dst[3 * i] += w->tmp[i];
+    }
+    if (du != NULL && sh->cv_term[t - sh->terms]) {
+        return add_linear_input(sh, w, t, k, du);
     }
     return INS_OK;
 }
@@ -466,9 +539,10 @@ static void make_vibration(const mc_shared *sh, mc_worker *w, long k)
     }
 }
 
-/* The noisy IMU samples of iteration k into gyro, fsp ([3n] each). */
+/* The noisy IMU samples of iteration k into gyro, fsp ([3n] each); the covered noise into du
+ * ([6n], NULL: none). */
 static ins_status make_imu_into(const mc_shared *sh, mc_worker *w, long k, double *gyro,
-                                double *fsp, ins_err *err)
+                                double *fsp, double *du, ins_err *err)
 {
     const size_t n = sh->n;
     if (sh->vibration) {
@@ -476,8 +550,11 @@ static ins_status make_imu_into(const mc_shared *sh, mc_worker *w, long k, doubl
     }
     memcpy(gyro, sh->vibration ? w->tv[0] : sh->cfg->tr->gyro_radps, 3 * n * sizeof(double));
     memcpy(fsp, sh->vibration ? w->tv[1] : sh->nav->f_b_mps2, 3 * n * sizeof(double));
+    if (du != NULL) {
+        memset(du, 0, INS_LIN_NU * n * sizeof(double));
+    }
     for (size_t i = 0; i < sh->n_terms; ++i) {
-        ins_status st = apply_term(sh, w, &sh->terms[i], k, gyro, fsp);
+        ins_status st = apply_term(sh, w, &sh->terms[i], k, gyro, fsp, du);
         if (st != INS_OK) {
             ins_err_set(err, "iteration %ld: noise generation failed", k);
             return st;
@@ -492,7 +569,7 @@ static ins_status make_imu_into(const mc_shared *sh, mc_worker *w, long k, doubl
 /* The noisy IMU samples of iteration k into w->gyro, w->fsp. */
 static ins_status make_imu(const mc_shared *sh, mc_worker *w, long k, ins_err *err)
 {
-    return make_imu_into(sh, w, k, w->gyro, w->fsp, err);
+    return make_imu_into(sh, w, k, w->gyro, w->fsp, w->du, err);
 }
 
 /*
@@ -508,6 +585,88 @@ static const ins_nav_state *initial_state(const mc_shared *sh, long k, ins_nav_s
     return own;
 }
 
+/* The initial error x0k − x0 in the state order of ins_linear.h (angles wrapped to ±π). */
+static void initial_error(const mc_shared *sh, const ins_nav_state *x0k, double dx0[9])
+{
+    const ins_nav_state *x0 = &sh->nav->x0;
+    for (int i = 0; i < 3; ++i) {
+        dx0[i] = x0k->p_n_m[i] - x0->p_n_m[i];
+        dx0[3 + i] = x0k->v_n_mps[i] - x0->v_n_mps[i];
+        dx0[6 + i] = remainder(x0k->att_rad[i] - x0->att_rad[i], 2.0 * INS_PI);
+    }
+}
+
+/*
+ * The tangent-linear error l of one iteration (δx_{k+1} = A_k δx_k +
+ * B0_k δu_k + B1_k δu_{k+1} from δx0, ins_linear.h) beside its errors
+ * w->err, into the accumulated row w->row: e, d = e² − l² (as r·(e + l)),
+ * r = e − l, d·r per channel (MC_CV_*).
+ */
+static void cv_row(const mc_shared *sh, mc_worker *w, const double *du, const double dx0[9])
+{
+    double x[9], nx[9];
+    memcpy(x, dx0, sizeof x);
+    for (size_t k = 0; k < sh->n; ++k) {
+        if (k > 0) {
+            const double *a, *b0, *b1;
+            ins_linear_step_view(sh->lin, k - 1, &a, &b0, &b1);
+            const double *u0 = du + INS_LIN_NU * (k - 1), *u1 = du + INS_LIN_NU * k;
+            for (int i = 0; i < 9; ++i) {
+                double v = 0.0;
+                for (int j = 0; j < 9; ++j) {
+                    v += a[9 * i + j] * x[j];
+                }
+                for (int j = 0; j < INS_LIN_NU; ++j) {
+                    v += b0[INS_LIN_NU * i + j] * u0[j] + b1[INS_LIN_NU * i + j] * u1[j];
+                }
+                nx[i] = v;
+            }
+            memcpy(x, nx, sizeof x);
+        }
+        const double cy = sh->yaw_cs_true[2 * k], sy = sh->yaw_cs_true[2 * k + 1];
+        const double l[MC_N_CHAN] = {x[0], x[1], x[2], x[0] * cy + x[1] * sy,
+                                     -x[0] * sy + x[1] * cy};
+        const double *e = w->err + MC_N_CHAN * k;
+        double *row = w->row + MC_CV_N_CHAN * k;
+        for (int c = 0; c < MC_N_CHAN; ++c) {
+            const double r = e[c] - l[c], d = r * (e[c] + l[c]);
+            row[c] = e[c];
+            row[MC_CV_D + c] = d;
+            row[MC_CV_R + c] = r;
+            row[MC_CV_DR + c] = d * r;
+        }
+    }
+}
+
+/* Iteration k's |along|, |cross|, |down| and radial error at the report steps into sh->pct. */
+static void store_pct(const mc_shared *sh, long k, const double *err_m)
+{
+    for (size_t r = 0; r < sh->n_rep; ++r) {
+        const double *e = err_m + MC_N_CHAN * mc_run_report_step(&sh->st, sh->n, r);
+        double *p = sh->pct + ((size_t)k * sh->n_rep + r) * MC_PCT_N_CHAN;
+        p[MC_PCT_ALONG] = fabs(e[MC_CHAN_ALONG]);
+        p[MC_PCT_CROSS] = fabs(e[MC_CHAN_CROSS]);
+        p[MC_PCT_DOWN] = fabs(e[MC_CHAN_DOWN]);
+        p[MC_PCT_RADIAL] =
+            sqrt(e[MC_CHAN_NORTH] * e[MC_CHAN_NORTH] + e[MC_CHAN_EAST] * e[MC_CHAN_EAST]);
+    }
+}
+
+/* Iteration k's errors (w->err; with the control variate its du, dx0) into acc. */
+static void accumulate(const mc_shared *sh, mc_worker *w, long k, const double *du,
+                       const double dx0[9], mc_acc *acc)
+{
+    if (sh->pct != NULL) {
+        store_pct(sh, k, w->err);
+    }
+    if (sh->lin == NULL) {
+        mc_acc_add(acc, w->err);
+        return;
+    }
+    cv_row(sh, w, du, dx0);
+    mc_acc_add(acc, w->row);
+}
+
 /* One iteration: noise, strapdown, errors into w->err. */
 static ins_status run_iteration(const mc_shared *sh, mc_worker *w, long k, ins_err *err)
 {
@@ -520,8 +679,12 @@ static ins_status run_iteration(const mc_shared *sh, mc_worker *w, long k, ins_e
     ins_err e;
     ins_mech_info info;
     ins_nav_state x0_own;
-    ins_status st = sh->mech->run(&sh->sd_cfg, initial_state(sh, k, &x0_own), n, w->gyro, w->fsp,
-                                  record_error, &ctx, NULL, &info, &e);
+    const ins_nav_state *x0k = initial_state(sh, k, &x0_own);
+    if (sh->lin != NULL) {
+        initial_error(sh, x0k, w->dx0[0]);
+    }
+    ins_status st =
+        sh->mech->run(&sh->sd_cfg, x0k, n, w->gyro, w->fsp, record_error, &ctx, NULL, &info, &e);
     if (st == INS_OK && info.handed_over) {
         if (w->handovers == 0 || info.handover_t_s < w->handover_first_t_s) {
             w->handover_first_t_s = info.handover_t_s;
@@ -543,7 +706,7 @@ static ins_status run_scalar(const mc_shared *sh, mc_worker *w, long k0, long k1
         if (st != INS_OK) {
             return st;
         }
-        mc_acc_add(acc, w->err);
+        accumulate(sh, w, k, w->du, w->dx0[0], acc);
         clip_add(&w->clipped, &w->iter_clipped);
     }
     return INS_OK;
@@ -563,12 +726,16 @@ static ins_status run_group(const mc_shared *sh, mc_worker *w, long k0, size_t l
     ins_nav_state x0[INS_SD_LANES];
     for (size_t l = 0; l < lanes; ++l) {
         ins_err e;
-        if (make_imu_into(sh, w, k0 + (long)l, w->lane_gyro[l], w->lane_fsp[l], &e) != INS_OK) {
+        if (make_imu_into(sh, w, k0 + (long)l, w->lane_gyro[l], w->lane_fsp[l], w->lane_du[l],
+                          &e) != INS_OK) {
             return run_scalar(sh, w, k0, k0 + (long)lanes, acc, err);
         }
         w->lane_clipped[l] = w->iter_clipped;
         ins_nav_state x0_own;
         x0[l] = *initial_state(sh, k0 + (long)l, &x0_own);
+        if (sh->lin != NULL) {
+            initial_error(sh, &x0[l], w->dx0[l]);
+        }
     }
     unsigned failed = 0;
     ins_status st = ins_strapdown_euler_batch_run(
@@ -590,7 +757,7 @@ static ins_status run_group(const mc_shared *sh, mc_worker *w, long k0, size_t l
         for (size_t i = 0; i < sh->n; ++i) {
             error_at(&ctx, i, w->lane_pos[l] + 3 * i);
         }
-        mc_acc_add(acc, w->err);
+        accumulate(sh, w, k, w->lane_du[l], w->dx0[l], acc);
         clip_add(&w->clipped, &w->lane_clipped[l]);
     }
     return INS_OK;
@@ -627,6 +794,7 @@ typedef struct mc_ctrl {
     double t_start_s, t_last_print_s;
     const mc_run_resume *rs; /* NULL: no cancel, no checkpoints */
     double t_last_ckpt_s;
+    int precision_met; /* cfg->precision reached: n_blocks cut to the blocks merged */
 } mc_ctrl;
 
 typedef struct mc_thread_arg {
@@ -697,15 +865,64 @@ static void checkpoint_locked(mc_ctrl *c, int force)
     }
 }
 
+/* Least iterations before cfg->precision is tested: the intervals need a few hundred. */
+#define MC_PRECISION_MIN_ITERATIONS (4 * MC_BLOCK_ITERATIONS)
+
+/*
+ * 1 when every 95 % half-width of 1σ along, cross and down at the report
+ * steps is at most cfg->precision·σ: the control-variate interval with
+ * cfg->cv (mc_cv_estimate), else the χ² one (mc_sigma_ci).
+ */
+static int precision_reached(const mc_shared *sh, const mc_acc *total)
+{
+    static const int chans[3] = {MC_CHAN_ALONG, MC_CHAN_CROSS, MC_CHAN_DOWN};
+    const mc_run_stats *cfg = &sh->st;
+    const long n = mc_acc_count(total);
+    if (n < MC_PRECISION_MIN_ITERATIONS) {
+        return 0;
+    }
+    for (size_t r = 0; r < sh->n_rep; ++r) {
+        const size_t k = mc_run_report_step(cfg, sh->n, r);
+        for (int j = 0; j < 3; ++j) {
+            const size_t ch = (size_t)chans[j], i = k * MC_N_CHAN + ch;
+            double sigma, lo, hi;
+            if (sh->lin != NULL && cfg->cv_lin_var_m2 != NULL) {
+                mc_cv_est e;
+                mc_cv_estimate(total, k, MC_CV_D + ch, MC_CV_R + ch, MC_CV_DR + ch,
+                               cfg->cv_lin_var_m2[i],
+                               cfg->cv_lin_mean_m != NULL ? cfg->cv_lin_mean_m[i] : 0.0, 0.95, &e);
+                sigma = e.sigma;
+                lo = e.sigma - (e.hi - e.sigma);
+                hi = e.hi;
+            } else {
+                sigma = mc_acc_sigma(total, k, ch);
+                mc_sigma_ci(sigma, n, 0.95, &lo, &hi);
+            }
+            if (!(0.5 * (hi - lo) <= cfg->precision * sigma)) {
+                return 0;
+            }
+        }
+    }
+    return 1;
+}
+
 /* Under the lock: merge the next block (of n_iter iterations) into the total. */
 static void merge_locked(const mc_shared *sh, mc_ctrl *c, const mc_acc *block, long n_iter)
 {
     const int partial = n_iter < MC_BLOCK_ITERATIONS;
+    if (c->precision_met) {
+        return; /* MPI: the ranks compute to the maximum; rank 0 merges up to the stop */
+    }
     if (partial) {
         checkpoint_locked(c, 1); /* whole blocks only: before the partial last one */
     }
     mc_acc_merge(c->total, block);
     c->merged_blocks++;
+    if (!partial && sh->st.precision > 0.0 && c->merged_blocks < c->n_blocks &&
+        precision_reached(sh, c->total)) {
+        c->precision_met = 1;
+        c->n_blocks = c->merged_blocks; /* no block after this one is merged */
+    }
     if (!partial) {
         checkpoint_locked(c, c->merged_blocks == c->n_blocks);
     }
@@ -722,8 +939,9 @@ static void *worker_main(void *varg)
     for (;;) {
         pthread_mutex_lock(&c->mu);
         const long b = c->failed || cancel_requested(c) ? c->n_blocks : c->next_block++;
+        const int none = b >= c->n_blocks;
         pthread_mutex_unlock(&c->mu);
-        if (b >= c->n_blocks) {
+        if (none) {
             break;
         }
         mc_acc_reset(a->w->acc);
@@ -737,10 +955,10 @@ static void *worker_main(void *varg)
         if (st != INS_OK) {
             fail_locked(c, st, &e);
         }
-        while (!c->failed && c->merged_blocks != b) {
+        while (!c->failed && c->merged_blocks != b && b < c->n_blocks) {
             pthread_cond_wait(&c->cv, &c->mu);
         }
-        if (!c->failed) {
+        if (!c->failed && b < c->n_blocks) { /* a precision stop cuts n_blocks */
             merge_locked(sh, c, a->w->acc, k1 - k0);
         }
         const int stop = c->failed;
@@ -821,7 +1039,11 @@ static ins_status run_mpi(const mc_shared *sh, mc_worker *w, mc_ctrl *c, ins_err
     const mc_mpi_blocks job = {.start_block = c->next_block,
                                .n_blocks = c->n_blocks,
                                .n_steps = sh->n,
-                               .n_chan = MC_N_CHAN,
+                               .n_chan = sh->n_chan,
+                               .extra = sh->pct,
+                               .extra_per_iteration = sh->n_rep * MC_PCT_N_CHAN,
+                               .iterations = sh->cfg->iterations,
+                               .block_iterations = MC_BLOCK_ITERATIONS,
                                .compute = mpi_compute_block,
                                .merge = mpi_merge_block,
                                .ctx = &m};
@@ -844,7 +1066,7 @@ static ins_status run_mpi(const mc_shared *sh, mc_worker *w, mc_ctrl *c, ins_err
 
 /* Check that rs's starting statistics fit the run: shape and whole blocks. */
 static ins_status check_resume(const mc_run_cfg *cfg, const mc_run_resume *rs, size_t n,
-                               ins_err *err)
+                               size_t n_chan_run, ins_err *err)
 {
     if (rs == NULL || (rs->start_acc == NULL && rs->start_block == 0)) {
         return INS_OK;
@@ -854,13 +1076,14 @@ static ins_status check_resume(const mc_run_cfg *cfg, const mc_run_resume *rs, s
         mc_acc_shape(rs->start_acc, &n_steps, &n_chan);
     }
     const long want = rs->start_block * MC_BLOCK_ITERATIONS;
-    if (rs->start_acc == NULL || n_steps != n || n_chan != MC_N_CHAN ||
+    if (rs->start_acc == NULL || n_steps != n || n_chan != n_chan_run ||
         mc_acc_count(rs->start_acc) != want) {
         ins_err_set(err,
                     "resume: statistics of %zu samples x %zu channels, %ld iterations do not "
-                    "fit (expected %zu x %d, %ld iterations = %ld blocks)",
-                    n_steps, n_chan, rs->start_acc ? mc_acc_count(rs->start_acc) : 0, n, MC_N_CHAN,
-                    want, rs->start_block);
+                    "fit (expected %zu x %zu, %ld iterations = %ld blocks; %d channels: with the "
+                    "control variate, %d: without)",
+                    n_steps, n_chan, rs->start_acc ? mc_acc_count(rs->start_acc) : 0, n, n_chan_run,
+                    want, rs->start_block, MC_CV_N_CHAN, MC_N_CHAN);
         return INS_ERR_INPUT;
     }
     if (rs->start_block < 0 || want > cfg->iterations) {
@@ -940,9 +1163,9 @@ ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_r
                             ins_err *err)
 {
     mc_shared sh;
-    ins_status st = shared_init(&sh, cfg, err);
+    ins_status st = shared_init(&sh, cfg, rs != NULL ? rs->stats : NULL, err);
     if (st == INS_OK) {
-        st = check_resume(cfg, rs, sh.n, err);
+        st = check_resume(cfg, rs, sh.n, sh.n_chan, err);
     }
     if (st != INS_OK) {
         shared_free(&sh);
@@ -956,10 +1179,14 @@ ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_r
     mc_ctrl c = {.n_blocks = n_blocks,
                  .next_block = start,
                  .merged_blocks = start,
-                 .total = mc_acc_new(sh.n, MC_N_CHAN),
+                 .total = mc_acc_new(sh.n, sh.n_chan),
                  .rs = rs};
     int n_ready = 0;
-    st = (w == NULL || c.total == NULL) ? INS_ERR_NOMEM : INS_OK;
+    if (sh.st.percentiles && start == 0) { /* a resumed run has no samples of the first blocks */
+        sh.pct = calloc((size_t)cfg->iterations * sh.n_rep * MC_PCT_N_CHAN, sizeof(double));
+        st = sh.pct == NULL ? INS_ERR_NOMEM : INS_OK;
+    }
+    st = (w == NULL || c.total == NULL || st != INS_OK) ? INS_ERR_NOMEM : INS_OK;
     if (st != INS_OK) {
         ins_err_set(err, "out of memory for %d workers", n_threads);
     } else if (start > 0) {
@@ -978,13 +1205,17 @@ ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_r
     shared_free(&sh);
     if (st != INS_OK) {
         mc_acc_free(c.total);
+        free(sh.pct);
         return st;
     }
     out.acc = c.total;
+    out.pct = sh.pct;
+    out.stats = sh.st;
+    out.precision_met = c.precision_met;
     out.iterations = mc_acc_count(c.total);
     out.threads = n_threads;
     out.wall_s = now_s() - c.t_start_s;
-    out.interrupted = c.merged_blocks < n_blocks;
+    out.interrupted = c.merged_blocks < c.n_blocks;
     *res = out;
     return INS_OK;
 }
@@ -996,6 +1227,23 @@ void mc_result_free(mc_result *res)
     }
     mc_acc_free(res->acc);
     res->acc = NULL;
+    free(res->pct);
+    res->pct = NULL;
+}
+
+size_t mc_run_n_chan(const mc_run_stats *st)
+{
+    return st != NULL && st->cv ? MC_CV_N_CHAN : MC_N_CHAN;
+}
+
+size_t mc_run_n_report(const mc_run_stats *st)
+{
+    return st != NULL && st->n_report > 0 ? st->n_report : 1;
+}
+
+size_t mc_run_report_step(const mc_run_stats *st, size_t n, size_t r)
+{
+    return st != NULL && st->n_report > 0 ? st->report_steps[r] : n - 1;
 }
 
 ins_status mc_iterations_errors(const mc_run_cfg *cfg, long k0, long count, mc_errors_fn on_errors,
@@ -1003,7 +1251,7 @@ ins_status mc_iterations_errors(const mc_run_cfg *cfg, long k0, long count, mc_e
 {
     mc_shared sh;
     mc_worker w;
-    ins_status st = shared_init(&sh, cfg, err);
+    ins_status st = shared_init(&sh, cfg, NULL, err);
     if (st == INS_OK) {
         st = worker_init(&w, &sh, err);
         if (st == INS_OK) {
@@ -1044,7 +1292,7 @@ ins_status mc_iteration_imu(const mc_run_cfg *cfg, long k, double *gyro_out, dou
 {
     mc_shared sh;
     mc_worker w;
-    ins_status st = shared_init(&sh, cfg, err);
+    ins_status st = shared_init(&sh, cfg, NULL, err);
     if (st == INS_OK) {
         st = worker_init(&w, &sh, err);
         if (st == INS_OK) {

@@ -33,6 +33,19 @@ enum { MC_CHAN_NORTH = 0, MC_CHAN_EAST, MC_CHAN_DOWN, MC_CHAN_ALONG, MC_CHAN_CRO
 /* Iterations per block: fixes the merge tree, so it must not depend on threads. */
 #define MC_BLOCK_ITERATIONS 50
 
+/*
+ * Control variate (cfg->cv, doc/statistics.md): beside the errors e, the
+ * accumulator holds per sample and channel c, at c + MC_CV_D, MC_CV_R,
+ * MC_CV_DR: d = e² − l², r = e − l and d·r, l the tangent-linear error of
+ * the same iteration (ins_linear.h) driven by the terms the exact prediction
+ * covers. MC_CV_N_CHAN channels in all (MC_N_CHAN without it).
+ */
+enum { MC_CV_D = MC_N_CHAN, MC_CV_R = 2 * MC_N_CHAN, MC_CV_DR = 3 * MC_N_CHAN };
+#define MC_CV_N_CHAN (4 * MC_N_CHAN)
+
+/* Percentile channels per report time (cfg->percentiles): |along|, |cross|, |down|, radial. */
+enum { MC_PCT_ALONG = 0, MC_PCT_CROSS, MC_PCT_DOWN, MC_PCT_RADIAL, MC_PCT_N_CHAN };
+
 /* Channel names as used in file headers ("north", "east", ...). */
 extern const char *const mc_chan_names[MC_N_CHAN];
 
@@ -48,6 +61,23 @@ typedef struct mc_run_cfg {
                                   scene's gravity: f_b, g, x0), or NULL: made from tr and
                                   scene->gravity_on by the run itself */
 } mc_run_cfg;
+
+/* What a run accumulates beyond the plain moments (doc/statistics.md); zero = off. */
+typedef struct mc_run_stats {
+    int cv;                      /* 1: control variate (MC_CV_*), one tangent-linear pass per
+                                    iteration; needs the scene's Euler model (ins_linear_new) */
+    const double *cv_lin_var_m2; /* cv with precision: exact linear variance of the covered terms
+                                    [n·MC_N_CHAN] (mc_predict), and their mean (NULL: 0) */
+    const double *cv_lin_mean_m;
+    double precision;           /* > 0: stop after the first whole block at which every 95 %
+                                   half-width of 1σ along, cross, down at the report steps is at
+                                   most precision·σ (decided in merge order); iterations is the
+                                   maximum */
+    const size_t *report_steps; /* the report times' sample indices, the last sample included */
+    size_t n_report;            /* their number; 0: the last sample only */
+    int percentiles;            /* 1: keep |along|, |cross|, |down| and the radial error at the
+                                   report steps of every iteration (mc_result.pct) */
+} mc_run_stats;
 
 /* Samples clipped by the range (imu range_dps / range_g) per sensor and body axis. */
 typedef struct mc_clip_count {
@@ -67,6 +97,12 @@ typedef struct mc_result {
     double handover_first_t_s; /* earliest hand-over time among them (s), 0 if none */
     mc_clip_count clipped;     /* navigation-window samples clipped to ±range, summed over the
                                   iterations of this call (as handovers; not across MPI ranks) */
+    mc_run_stats stats;        /* the statistics options of the run (mc_run_resume.stats; its
+                                  arrays are the caller's); zero: plain */
+    int precision_met;         /* 1: stats.precision reached: stopped before cfg->iterations */
+    double *pct;               /* cfg->percentiles and a run from the start: [iteration ·
+                                  n_report + r] · MC_PCT_N_CHAN + channel, iterations rows, owned;
+                                  NULL otherwise (a resumed run: the checkpoint has no samples) */
 } mc_result;
 
 /*
@@ -89,6 +125,7 @@ typedef struct mc_run_resume {
     mc_checkpoint_fn checkpoint;   /* NULL: no checkpoints */
     void *checkpoint_ctx;
     double checkpoint_interval_s; /* least time between two checkpoints (s), 0: every block */
+    const mc_run_stats *stats;    /* NULL: the plain moments only, at the last sample */
 } mc_run_resume;
 
 /*
@@ -129,6 +166,15 @@ ins_status mc_run(const mc_run_cfg *cfg, mc_result *res, ins_err *err);
  */
 ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_result *res,
                             ins_err *err);
+
+/* mc_run_n_chan - the accumulator channels: MC_CV_N_CHAN with st->cv, else MC_N_CHAN (st NULL). */
+size_t mc_run_n_chan(const mc_run_stats *st);
+
+/* mc_run_n_report - the number of report times of st (n_report, or 1: the last sample). */
+size_t mc_run_n_report(const mc_run_stats *st);
+
+/* mc_run_report_step - the sample index of report time r < mc_run_n_report(st) of n samples. */
+size_t mc_run_report_step(const mc_run_stats *st, size_t n, size_t r);
 
 /* mc_result_free - release what mc_run allocated in res (not res itself). */
 void mc_result_free(mc_result *res);

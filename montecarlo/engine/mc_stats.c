@@ -145,3 +145,70 @@ void mc_sigma_ci(double sigma, long n, double level, double *lo, double *hi)
     *lo = sigma * sqrt(dof / gsl_cdf_chisq_Pinv(1.0 - alpha / 2.0, dof));
     *hi = sigma * sqrt(dof / gsl_cdf_chisq_Pinv(alpha / 2.0, dof));
 }
+
+void mc_cv_estimate(const mc_acc *acc, size_t step, size_t ch_d, size_t ch_r, size_t ch_dr,
+                    double lin_var, double lin_mean, double level, mc_cv_est *out)
+{
+    const long n = acc->count;
+    if (n < 2) {
+        *out = (mc_cv_est){NAN, NAN, NAN, NAN, NAN, NAN, NAN};
+        return;
+    }
+    const size_t base = step * acc->n_chan;
+    const double nn = (double)n, dof = (double)(n - 1);
+    const double m_d = acc->mean[base + ch_d], m_r = acc->mean[base + ch_r];
+    const double s_d2 = acc->m2[base + ch_d] / dof, s_r2 = acc->m2[base + ch_r] / dof;
+    const double s_dr = (acc->mean[base + ch_dr] - m_d * m_r) * (nn / dof);
+    ins_gsl_errors_returned();
+    const double z = gsl_cdf_ugaussian_Pinv(1.0 - (1.0 - level) / 2.0);
+    const double mu = lin_mean + m_r;
+    const double var = lin_var + lin_mean * lin_mean + m_d - mu * mu + s_r2 / nn;
+    const double var_var = fmax(0.0, (s_d2 - 4.0 * mu * s_dr + 4.0 * mu * mu * s_r2) / nn);
+    out->mean = mu;
+    out->mean_lo = mu - z * sqrt(s_r2 / nn);
+    out->mean_hi = mu + z * sqrt(s_r2 / nn);
+    out->sigma = var > 0.0 ? sqrt(var) : 0.0;
+    const double half = out->sigma > 0.0 ? z * sqrt(var_var) / (2.0 * out->sigma) : INFINITY;
+    out->lo = fmax(0.0, out->sigma - half);
+    out->hi = out->sigma + half;
+    out->resid_sigma = sqrt(s_r2);
+}
+
+/* P(B <= j - 1) for B ~ Binomial(n, p); 0 for j < 1. */
+static double binom_below(long j, double p, size_t n)
+{
+    return j < 1 ? 0.0 : gsl_cdf_binomial_P((unsigned)(j - 1), p, (unsigned)n);
+}
+
+void mc_quantile_ci(const double *x, size_t n, double p, double level, double *q, double *lo,
+                    double *hi)
+{
+    if (n == 0) {
+        *q = *lo = *hi = NAN;
+        return;
+    }
+    ins_gsl_errors_returned();
+    const double a2 = (1.0 - level) / 2.0, nd = (double)n;
+    long j = (long)ceil(nd * p);
+    j = j < 1 ? 1 : (j > (long)n ? (long)n : j);
+    *q = x[j - 1];
+    /* start at the normal approximation, then step to the exact binomial bounds */
+    const double sd = sqrt(nd * p * (1.0 - p));
+    long l = (long)floor(nd * p - 3.0 * sd) - 1, u = (long)ceil(nd * p + 3.0 * sd) + 2;
+    l = l < 0 ? 0 : l;
+    while (l + 1 <= (long)n + 1 && binom_below(l + 1, p, n) <= a2) {
+        ++l;
+    }
+    while (l > 0 && binom_below(l, p, n) > a2) {
+        --l;
+    }
+    u = u > (long)n + 1 ? (long)n + 1 : u;
+    while (u > 1 && binom_below(u - 1, p, n) >= 1.0 - a2) {
+        --u;
+    }
+    while (u <= (long)n && binom_below(u, p, n) < 1.0 - a2) {
+        ++u;
+    }
+    *lo = l >= 1 ? x[l - 1] : -INFINITY;
+    *hi = u <= (long)n ? x[u - 1] : INFINITY;
+}

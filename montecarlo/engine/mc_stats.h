@@ -75,4 +75,36 @@ double mc_acc_sigma(const mc_acc *acc, size_t step, size_t chan);
  */
 void mc_sigma_ci(double sigma, long n, double level, double *lo, double *hi);
 
+/*
+ * The control-variate estimate of one channel at one step (doc/statistics.md):
+ * from the accumulator's means and m2 of d = e² − l², r = e − l and d·r
+ * (count N) and the exact E[l] = lin_mean, Var(l) = lin_var:
+ *   μ_cv  = lin_mean + mean(r)
+ *   σ²_cv = lin_var + lin_mean² + mean(d) − μ_cv² + s_r²/N   (unbiased)
+ *   Var(σ²_cv) ≈ (s_d² − 4μ_cv·s_dr + 4μ_cv²·s_r²)/N          (delta method)
+ * σ_cv = √σ²_cv with the interval σ_cv ± z·√Var(σ²_cv)/(2σ_cv), z the
+ * two-sided normal quantile of level; the mean's interval μ_cv ± z·s_r/√N;
+ * resid_sigma = s_r, the residual's own σ. N < 2: NaN.
+ */
+typedef struct mc_cv_est {
+    double mean, mean_lo, mean_hi;
+    double sigma, lo, hi;
+    double resid_sigma;
+} mc_cv_est;
+
+void mc_cv_estimate(const mc_acc *acc, size_t step, size_t ch_d, size_t ch_r, size_t ch_dr,
+                    double lin_var, double lin_mean, double level, mc_cv_est *out);
+
+/*
+ * mc_quantile_ci - the p-quantile of n values sorted ascending, x[0..n): the
+ * order statistic x_(j), j = ⌈n·p⌉ (1-based), and the distribution-free
+ * interval [x_(l), x_(u)] with B ~ Binomial(n, p) and
+ *   l = the largest j with P(B ≤ j − 1) ≤ α/2,  u = the smallest j with
+ *   P(B ≤ j − 1) ≥ 1 − α/2,
+ * so P(x_(l) ≤ ξ_p < x_(u)) = P(l ≤ B ≤ u − 1) ≥ level (α = 1 − level).
+ * l < 1: *lo = −inf; u > n: *hi = +inf. n = 0: all NaN.
+ */
+void mc_quantile_ci(const double *x, size_t n, double p, double level, double *q, double *lo,
+                    double *hi);
+
 #endif
