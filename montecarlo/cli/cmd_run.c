@@ -28,6 +28,7 @@
 #include "mc_run.h"
 #include "mc_samples.h"
 #include "mc_scene.h"
+#include "mc_stats_opts.h"
 #include "traj.h"
 #include "traj_geo.h"
 #include "traj_nav.h"
@@ -79,6 +80,16 @@ static const char run_help[] =
     "                        --iterations may raise the count of a finished run)\n"
     "      --checkpoint-s S  least seconds between checkpoints (default 60; 0: after\n"
     "                        every block of 50 iterations), 0 .. 1e6\n"
+    "      --precision P%    stop once every 95% interval of 1 sigma along, cross and\n"
+    "                        down at the report times is within +-P % (0.01 .. 50;\n"
+    "                        checked after each block of 50 from 200 iterations on,\n"
+    "                        the same iteration for any thread or rank count); -n is\n"
+    "                        the maximum\n"
+    "      --report-times T  also report at these times (s from the start, comma-\n"
+    "                        separated, at most 15); the final time always\n"
+    "      --no-cv           no control variate (by default each iteration also runs\n"
+    "                        the tangent-linear model on its noise: doc/statistics.md)\n"
+    "      --no-percentiles  no percentiles (they keep 32 bytes per iteration and time)\n"
     "  -h, --help            this text\n"
     "\n"
     "outputs (as the scene's `outputs:` list asks):\n"
@@ -86,7 +97,10 @@ static const char run_help[] =
     "                     of north, east, down, along-track and cross-track error\n"
     "                     and the exact linear 1 sigma (see strapsim predict --help)\n"
     "  summary.csv        final time: 1 sigma, 3 sigma, their 95% confidence intervals,\n"
-    "                     the closed form and the ratio MC / closed form\n"
+    "                     the closed form and the ratio MC / closed form; the control-\n"
+    "                     variate 1 sigma with its interval; the percentiles 50, 95,\n"
+    "                     99, 99.73 % of |along|, |cross|, |down| and the radial error\n"
+    "                     with their intervals; the same rows per report time\n"
     "  samples.csv        the true path and the first 50 iterations' estimated paths\n"
     "                     (for the bird's-eye view of strapsim plot)\n"
     "  run.json           always: scene, seed, iterations, threads, wall time, version\n"
@@ -100,7 +114,29 @@ static const char run_help[] =
 typedef struct cli_args {
     const char *resume_dir; /* --resume DIR, or NULL */
     double checkpoint_s;    /* least seconds between checkpoints */
+    /* statistics (doc/statistics.md) */
+    int no_cv, no_pct;         /* --no-cv, --no-percentiles */
+    double precision;          /* --precision P% as a fraction, 0: off */
+    const char *report_times;  /* --report-times text, or NULL */
+    const mc_run_stats *stats; /* what the run accumulates (run_stats_prepare) */
 } cli_args;
+
+/* --precision P% (the % optional): a fraction from 1e-4 to 0.5. */
+static int parse_precision(const char *arg, double *out)
+{
+    char text[64];
+    const size_t len = strlen(arg);
+    double p = 0.0;
+    if (len > 0 && len < sizeof text) {
+        memcpy(text, arg, len + 1);
+        text[len - 1] = text[len - 1] == '%' ? '\0' : text[len - 1];
+    }
+    if (len == 0 || len >= sizeof text || !mc_cli_parse_double(text, 0.01, 50.0, &p)) {
+        return mc_cli_usage_error("run", "--precision expects a percentage from 0.01% to 50%");
+    }
+    *out = p / 100.0;
+    return 0;
+}
 
 static int run_opt(void *ctx, int c, const char *arg)
 {
@@ -113,6 +149,17 @@ static int run_opt(void *ctx, int c, const char *arg)
         if (!mc_cli_parse_double(arg, 0.0, MAX_CHECKPOINT_S, &a->checkpoint_s)) {
             return mc_cli_usage_error("run", "--checkpoint-s expects seconds from 0 to 1e6");
         }
+        return 0;
+    case 'P':
+        return parse_precision(arg, &a->precision);
+    case 'T':
+        a->report_times = arg;
+        return 0;
+    case 'V':
+        a->no_cv = 1;
+        return 0;
+    case 'Q':
+        a->no_pct = 1;
         return 0;
     default:
         return MC_CLI_NOT_MINE;
@@ -127,6 +174,10 @@ static const struct option run_opts[] = {MC_CLI_OPT_OUTPUT,
                                          MC_CLI_OPT_PLOT,
                                          {"resume", required_argument, NULL, 'r'},
                                          {"checkpoint-s", required_argument, NULL, 'C'},
+                                         {"precision", required_argument, NULL, 'P'},
+                                         {"report-times", required_argument, NULL, 'T'},
+                                         {"no-cv", no_argument, NULL, 'V'},
+                                         {"no-percentiles", no_argument, NULL, 'Q'},
                                          MC_CLI_OPT_HELP,
                                          MC_CLI_OPT_END};
 
@@ -218,6 +269,7 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
         .checkpoint = mc_ckpt_callback,
         .checkpoint_ctx = &sink,
         .checkpoint_interval_s = a->checkpoint_s,
+        .stats = a->stats,
     };
     struct sigaction sa = {0}, old_int, old_term;
     sa.sa_handler = on_stop_signal;
@@ -373,6 +425,21 @@ int mc_cmd_run(int argc, char **argv)
     mc_result res = {0};
     int interrupted_by = 0, ckpt_failed = 0;
     ins_status st = mc_run_check(&cfg, &e);
+    mc_stats_opts so = {0};
+    size_t ckpt_steps = 0, ckpt_chan = 0;
+    if (resume.start != NULL) {
+        mc_acc_shape(resume.start, &ckpt_steps, &ckpt_chan);
+    }
+    if (st == INS_OK && (rc = mc_stats_opts_make(&so, &cfg, a.no_cv, a.no_pct, a.precision,
+                                                 a.report_times, ckpt_chan)) != 0) {
+        mc_acc_free(resume.start);
+        mc_cli_inputs_free(&in);
+        return rc;
+    }
+    a.stats = &so.stats;
+    if (st == INS_OK) {
+        st = mc_limits_check_stats(&cfg, &so.stats, &e);
+    }
     if (st == INS_OK) {
         st = mc_limits_check(&cfg, &e);
     }
@@ -387,6 +454,7 @@ int mc_cmd_run(int argc, char **argv)
         st = run_outputs(&cfg, &res, dir, &e);
     }
     mc_result_free(&res);
+    mc_stats_opts_free(&so);
     mc_cli_inputs_free(&in);
     if (st != INS_OK) {
         return mc_cli_fail(st, &e);

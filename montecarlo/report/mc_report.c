@@ -145,10 +145,17 @@ typedef struct final_stats {
     double lin; /* exact linear 1σ (m), NaN when the run has none */
 } final_stats;
 
+static final_stats stats_at(const mc_report_in *in, size_t k, int chan);
+
 static final_stats final_of(const mc_report_in *in, int chan)
 {
+    return stats_at(in, in->tr->n - 1, chan);
+}
+
+/* The statistics of one channel at sample k. */
+static final_stats stats_at(const mc_report_in *in, size_t k, int chan)
+{
     final_stats f;
-    const size_t k = in->tr->n - 1;
     double cf[MC_N_CHAN];
     mc_report_closed_form(in->scene, in->tr, k, cf);
     f.t_s = in->tr->t_s[k] - in->tr->t_s[0];
@@ -158,6 +165,60 @@ static final_stats final_of(const mc_report_in *in, int chan)
     f.cf = cf[chan];
     f.lin = in->lin_sigma_m != NULL ? in->lin_sigma_m[k * MC_N_CHAN + (size_t)chan] : NAN;
     return f;
+}
+
+/* ---- control variate and percentiles (doc/statistics.md) ---- */
+
+/* The percentile levels of summary.csv and the table (CEP = radial 50 %, R95 = radial 95 %). */
+static const double pct_levels[] = {0.50, 0.95, 0.99, 0.9973};
+#define N_PCT_LEVELS 4
+
+/* The control-variate estimate at sample k, channel chan; 0 when the run has none. */
+static int cv_at(const mc_report_in *in, size_t k, int chan, mc_cv_est *e)
+{
+    const mc_run_stats *st = &in->res->stats;
+    if (!st->cv || st->cv_lin_var_m2 == NULL) {
+        return 0;
+    }
+    const size_t i = k * MC_N_CHAN + (size_t)chan, c = (size_t)chan;
+    mc_cv_estimate(in->res->acc, k, MC_CV_D + c, MC_CV_R + c, MC_CV_DR + c, st->cv_lin_var_m2[i],
+                   st->cv_lin_mean_m != NULL ? st->cv_lin_mean_m[i] : 0.0, MC_CI_LEVEL, e);
+    return 1;
+}
+
+/* Ascending compare of doubles for qsort. */
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/*
+ * The percentiles (q, lo, hi per level) of percentile channel pc at report
+ * time r: the iterations' values sorted (mc_quantile_ci); 0 when the run
+ * has no percentiles or memory is short.
+ */
+static int pct_at(const mc_report_in *in, size_t r, int pc, double q[N_PCT_LEVELS][3])
+{
+    const mc_result *res = in->res;
+    const size_t n_rep = mc_run_n_report(&res->stats);
+    if (res->pct == NULL || pc < 0 || res->iterations < 1 || r >= n_rep) {
+        return 0;
+    }
+    const size_t n = (size_t)res->iterations;
+    double *x = malloc(n * sizeof *x);
+    if (x == NULL) {
+        return 0;
+    }
+    for (size_t k = 0; k < n; ++k) {
+        x[k] = res->pct[(k * n_rep + r) * MC_PCT_N_CHAN + (size_t)pc];
+    }
+    qsort(x, n, sizeof *x, cmp_double);
+    for (int j = 0; j < N_PCT_LEVELS; ++j) {
+        mc_quantile_ci(x, n, pct_levels[j], MC_CI_LEVEL, &q[j][0], &q[j][1], &q[j][2]);
+    }
+    free(x);
+    return 1;
 }
 
 static void write_summary(ins_outfile *o, const mc_report_in *in)
@@ -324,6 +385,59 @@ ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err
     return st;
 }
 
+/* The plain and the control-variate 1σ with their 95 % half-widths at sample k. */
+static void print_cv(FILE *out, const mc_report_in *in, size_t k)
+{
+    mc_cv_est e;
+    if (!cv_at(in, k, 0, &e)) {
+        return;
+    }
+    fprintf(out,
+            "control variate at t = %.3f s (m): 1 sigma = exact linear + mean(e^2 - l^2) "
+            "(doc/statistics.md):\n",
+            in->tr->t_s[k] - in->tr->t_s[0]);
+    fprintf(out, "  %-6s %10s %9s %10s %9s %10s %12s\n", "axis", "plain", "+-95%", "CV", "+-95%",
+            "CV mean", "resid sigma");
+    for (int c = 0; c < MC_N_CHAN; ++c) {
+        const final_stats f = stats_at(in, k, c);
+        (void)cv_at(in, k, c, &e);
+        fprintf(out, "  %-6s %10.4f %8.3f%% %10.4f %8.3f%% %10.4f %12.4g\n", mc_chan_names[c],
+                f.sigma, f.sigma > 0 ? 50.0 * (f.hi - f.lo) / f.sigma : NAN, e.sigma,
+                e.sigma > 0 ? 100.0 * (e.hi - e.sigma) / e.sigma : NAN, e.mean, e.resid_sigma);
+    }
+}
+
+/* The percentiles of |along|, |cross|, |down| and the radial error at report time r (sample k). */
+static void print_pct(FILE *out, const mc_report_in *in, size_t r, size_t k)
+{
+    static const char *const names[MC_PCT_N_CHAN] = {"along", "cross", "down", "radial"};
+    static const int chans[MC_PCT_N_CHAN] = {MC_CHAN_ALONG, MC_CHAN_CROSS, MC_CHAN_DOWN, -1};
+    double q[N_PCT_LEVELS][3];
+    if (!pct_at(in, r, 0, q)) {
+        return;
+    }
+    fprintf(out,
+            "percentiles of |error| at t = %.3f s (m) [95%% order-statistic CI]; "
+            "CEP = radial 50 %%, R95 = radial 95 %%:\n",
+            in->tr->t_s[k] - in->tr->t_s[0]);
+    fprintf(out, "  %-6s %26s %26s %26s %26s %8s\n", "", "50 %", "95 %", "99 %", "99.73 %",
+            "3 sigma");
+    for (int pc = 0; pc < MC_PCT_N_CHAN; ++pc) {
+        (void)pct_at(in, r, pc, q);
+        fprintf(out, "  %-6s", names[pc]);
+        for (int j = 0; j < N_PCT_LEVELS; ++j) {
+            char cell[64];
+            snprintf(cell, sizeof cell, "%.4f [%.4f, %.4f]", q[j][0], q[j][1], q[j][2]);
+            fprintf(out, " %26s", cell);
+        }
+        if (chans[pc] >= 0) {
+            fprintf(out, " %8.4f\n", 3.0 * stats_at(in, k, chans[pc]).sigma);
+        } else {
+            fprintf(out, " %8s\n", "-");
+        }
+    }
+}
+
 void mc_report_print(FILE *out, const mc_report_in *in)
 {
     const final_stats f0 = final_of(in, 0);
@@ -354,4 +468,16 @@ void mc_report_print(FILE *out, const mc_report_in *in)
     fprintf(out, "closed form: 1 sigma of seed eqs 2.22/2.23 and the accelerometer terms "
                  "(level vehicle, gravity coupling only); exact lin.: the exact linear "
                  "prediction (strapsim predict)\n");
+    const mc_run_stats *st = &in->res->stats;
+    for (size_t r = 0; r < mc_run_n_report(st); ++r) {
+        const size_t k = mc_run_report_step(st, in->tr->n, r);
+        print_cv(out, in, k);
+        print_pct(out, in, r, k);
+    }
+    if (in->res->precision_met) {
+        fprintf(out,
+                "precision: every 95%% half-width of 1 sigma along, cross, down at the report "
+                "times is within %.3g %% after %ld iterations\n",
+                100.0 * st->precision, in->res->iterations);
+    }
 }

@@ -1,0 +1,120 @@
+/* mc_stats_opts.c - the statistics options of `strapsim run` (see mc_stats_opts.h). */
+#include "mc_stats_opts.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mc_cli.h"
+#include "mc_predict.h"
+
+/* Parse "T[,T...]" into steps of tr (nearest sample); the last sample appended. 0 or exit 2. */
+static int parse_times(const char *text, const traj *tr, size_t *steps, size_t *n_out)
+{
+    size_t n = 0;
+    const double t_end_s = tr->t_s[tr->n - 1] - tr->t_s[0];
+    char buf[32];
+    for (const char *p = text; p != NULL && *p != '\0';) {
+        const char *comma = strchr(p, ',');
+        const size_t len = comma != NULL ? (size_t)(comma - p) : strlen(p);
+        double t = 0.0;
+        if (len == 0 || len >= sizeof buf || n >= MC_MAX_REPORT_TIMES) {
+            return mc_cli_usage_error("run", "--report-times expects at most 15 comma-separated "
+                                             "times in seconds");
+        }
+        memcpy(buf, p, len);
+        buf[len] = '\0';
+        if (!mc_cli_parse_double(buf, 0.0, t_end_s, &t)) {
+            char msg[160];
+            snprintf(msg, sizeof msg,
+                     "--report-times: '%s' is not a time of the trajectory (expected 0 to %.6g s)",
+                     buf, t_end_s);
+            return mc_cli_usage_error("run", msg);
+        }
+        steps[n++] =
+            (size_t)lround(t / tr->dt_s) < tr->n ? (size_t)lround(t / tr->dt_s) : tr->n - 1;
+        p = comma != NULL ? comma + 1 : NULL;
+        if (comma != NULL && *p == '\0') {
+            return mc_cli_usage_error("run", "--report-times: a time after the last comma");
+        }
+    }
+    int has_last = 0;
+    for (size_t i = 0; i < n; ++i) {
+        has_last |= steps[i] == tr->n - 1;
+    }
+    if (!has_last) {
+        steps[n++] = tr->n - 1;
+    }
+    *n_out = n;
+    return 0;
+}
+
+/*
+ * The exact linear variance and mean of the terms the prediction covers
+ * (a term without a prediction, NaN, is left out: it stays in the residual).
+ */
+static int lin_moments(mc_stats_opts *o, const mc_run_cfg *cfg)
+{
+    mc_predict p;
+    ins_err e;
+    if (mc_predict_run(cfg->scene, cfg->tr, &p, &e) != INS_OK) {
+        fprintf(stderr, "strapsim: note: no control variate (no exact linear prediction: %s)\n",
+                e.msg);
+        return 0;
+    }
+    const size_t len = cfg->tr->n * MC_N_CHAN;
+    o->lin_var_m2 = calloc(len, sizeof(double));
+    o->lin_mean_m = calloc(len, sizeof(double));
+    for (size_t i = 0; i < p.n_terms && o->lin_var_m2 != NULL && o->lin_mean_m != NULL; ++i) {
+        for (size_t k = 0; k < cfg->tr->n; ++k) {
+            for (int c = 0; c < MC_N_CHAN; ++c) {
+                const double v = mc_predict_var(&p, i, k, c), m = mc_predict_mean(&p, i, k, c);
+                if (isfinite(v) && isfinite(m)) {
+                    o->lin_var_m2[k * MC_N_CHAN + (size_t)c] += v;
+                    o->lin_mean_m[k * MC_N_CHAN + (size_t)c] += m;
+                }
+            }
+        }
+    }
+    mc_predict_free(&p);
+    if (o->lin_var_m2 == NULL || o->lin_mean_m == NULL) {
+        fprintf(stderr, "strapsim: note: no control variate (out of memory)\n");
+        mc_stats_opts_free(o);
+        return 0;
+    }
+    return 1;
+}
+
+int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int no_pct,
+                       double precision, const char *report_times, size_t ckpt_n_chan)
+{
+    memset(o, 0, sizeof *o);
+    size_t n = 0;
+    int rc = parse_times(report_times, cfg->tr, o->steps, &n);
+    if (rc != 0) {
+        return rc;
+    }
+    /* a resumed run accumulates what its checkpoint holds */
+    const int want_cv = ckpt_n_chan != 0 ? ckpt_n_chan == MC_CV_N_CHAN : !no_cv;
+    o->stats.cv = want_cv && lin_moments(o, cfg);
+    if (want_cv && !o->stats.cv && ckpt_n_chan == MC_CV_N_CHAN) {
+        return mc_cli_usage_error("run", "the checkpoint has control-variate channels but the "
+                                         "exact linear prediction failed");
+    }
+    o->stats.cv_lin_var_m2 = o->lin_var_m2;
+    o->stats.cv_lin_mean_m = o->lin_mean_m;
+    o->stats.precision = precision;
+    o->stats.report_steps = o->steps;
+    o->stats.n_report = n;
+    o->stats.percentiles = !no_pct;
+    return 0;
+}
+
+void mc_stats_opts_free(mc_stats_opts *o)
+{
+    free(o->lin_var_m2);
+    free(o->lin_mean_m);
+    o->lin_var_m2 = NULL;
+    o->lin_mean_m = NULL;
+}
