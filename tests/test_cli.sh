@@ -25,9 +25,9 @@ check "no temporary files left" [ -z "$(ls -A "$tmp/a" | grep '^\.')" ]
 # 2001 samples (0..10 s at 200 Hz) + header
 check "error_vs_time rows" [ "$(wc -l <"$tmp/a/error_vs_time.csv")" -eq 2002 ]
 check "error_vs_time header" grep -q '^t_s,north_mean_m,north_sigma_m,north_3sigma_m,north_cf_sigma_m,east_mean_m' "$tmp/a/error_vs_time.csv"
-check "summary rows" [ "$(wc -l <"$tmp/a/summary.csv")" -eq 6 ]
+check "summary rows (5 axes, radial)" [ "$(wc -l <"$tmp/a/summary.csv")" -eq 7 ]
 check "summary has cross" grep -q '^cross,10,100,' "$tmp/a/summary.csv"
-check "summary header has the exact linear columns" grep -q ',cf_sigma_m,mc_over_cf,lin_sigma_m,mc_over_lin$' "$tmp/a/summary.csv"
+check "summary header has the exact linear columns" grep -q ',cf_sigma_m,mc_over_cf,lin_sigma_m,mc_over_lin,cv_mean_m,' "$tmp/a/summary.csv"
 # summary's exact linear σ is error_vs_time's last cross_lin_sigma_m (same number, same format)
 lin_sum=$(awk -F, '$1 == "cross" {print $13}' "$tmp/a/summary.csv")
 lin_col=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "cross_lin_sigma_m") c = i} END {print $c}' "$tmp/a/error_vs_time.csv")

@@ -171,7 +171,17 @@ static final_stats stats_at(const mc_report_in *in, size_t k, int chan)
 
 /* The percentile levels of summary.csv and the table (CEP = radial 50 %, R95 = radial 95 %). */
 static const double pct_levels[] = {0.50, 0.95, 0.99, 0.9973};
+static const char *const pct_names[] = {"p50", "p95", "p99", "p99.73"};
 #define N_PCT_LEVELS 4
+
+/* The percentile channel of an error channel (|along|, |cross|, |down|), or -1. */
+static int pct_chan_of(int chan)
+{
+    return chan == MC_CHAN_ALONG   ? MC_PCT_ALONG
+           : chan == MC_CHAN_CROSS ? MC_PCT_CROSS
+           : chan == MC_CHAN_DOWN  ? MC_PCT_DOWN
+                                   : -1;
+}
 
 /* The control-variate estimate at sample k, channel chan; 0 when the run has none. */
 static int cv_at(const mc_report_in *in, size_t k, int chan, mc_cv_est *e)
@@ -221,11 +231,73 @@ static int pct_at(const mc_report_in *in, size_t r, int pc, double q[N_PCT_LEVEL
     return 1;
 }
 
+/* A number of summary.csv, or nothing for a value that is not finite (an open interval end). */
+static void csv_num(ins_outfile *o, double v)
+{
+    if (isfinite(v)) {
+        ins_outfile_printf(o, ",%.10g", v);
+    } else {
+        ins_outfile_printf(o, ",");
+    }
+}
+
+/* The new columns of a summary row: the control variate, then the percentiles. */
+static void summary_tail(ins_outfile *o, const mc_report_in *in, size_t r, size_t k, int chan,
+                         int pc)
+{
+    mc_cv_est e;
+    const int has_cv = chan >= 0 && cv_at(in, k, chan, &e);
+    const double cv[5] = {has_cv ? e.mean : NAN, has_cv ? e.sigma : NAN, has_cv ? e.lo : NAN,
+                          has_cv ? e.hi : NAN, has_cv ? e.resid_sigma : NAN};
+    for (int j = 0; j < 5; ++j) {
+        csv_num(o, cv[j]);
+    }
+    double q[N_PCT_LEVELS][3];
+    const int has_pct = pct_at(in, r, pc, q);
+    for (int j = 0; j < N_PCT_LEVELS; ++j) {
+        for (int m = 0; m < 3; ++m) {
+            csv_num(o, has_pct ? q[j][m] : NAN);
+        }
+    }
+    ins_outfile_printf(o, "\n");
+}
+
+/* The rows of report time r (sample k) after the final time's: every channel, then radial. */
+static void summary_rows_at(ins_outfile *o, const mc_report_in *in, size_t r, size_t k)
+{
+    for (int c = 0; c < MC_N_CHAN && k != in->tr->n - 1; ++c) {
+        const final_stats f = stats_at(in, k, c);
+        ins_outfile_printf(o, "%s,%.10g,%ld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,",
+                           mc_chan_names[c], in->tr->t_s[k] - in->tr->t_s[0], in->res->iterations,
+                           f.mean, f.sigma, f.lo, f.hi, 3 * f.sigma, 3 * f.lo, 3 * f.hi, f.cf);
+        if (f.cf > 0.0) {
+            ins_outfile_printf(o, "%.6g", f.sigma / f.cf);
+        }
+        ins_outfile_printf(o, ",,"); /* the exact linear σ: the final time's only */
+        summary_tail(o, in, r, k, c, pct_chan_of(c));
+    }
+    ins_outfile_printf(o, "radial,%.10g,%ld,,,,,,,,,,,", in->tr->t_s[k] - in->tr->t_s[0],
+                       in->res->iterations);
+    summary_tail(o, in, r, k, -1, MC_PCT_RADIAL);
+}
+
 static void write_summary(ins_outfile *o, const mc_report_in *in)
 {
     ins_outfile_printf(o, "axis,t_s,iterations,mean_m,sigma_m,sigma_ci95_lo_m,sigma_ci95_hi_m,"
                           "3sigma_m,3sigma_ci95_lo_m,3sigma_ci95_hi_m,cf_sigma_m,mc_over_cf,"
-                          "lin_sigma_m,mc_over_lin\n");
+                          "lin_sigma_m,mc_over_lin,cv_mean_m,cv_sigma_m,cv_sigma_ci95_lo_m,"
+                          "cv_sigma_ci95_hi_m,resid_sigma_m");
+    for (int j = 0; j < N_PCT_LEVELS; ++j) {
+        ins_outfile_printf(o, ",%s_m,%s_ci95_lo_m,%s_ci95_hi_m", pct_names[j], pct_names[j],
+                           pct_names[j]);
+    }
+    ins_outfile_printf(o, "\n");
+    const mc_run_stats *st = &in->res->stats;
+    const size_t n_rep = mc_run_n_report(st), last = in->tr->n - 1;
+    size_t r_last = n_rep; /* the report time of the last sample (n_rep: none) */
+    for (size_t r = 0; r < n_rep; ++r) {
+        r_last = mc_run_report_step(st, in->tr->n, r) == last ? r : r_last;
+    }
     for (int c = 0; c < MC_N_CHAN; ++c) {
         const final_stats f = final_of(in, c);
         ins_outfile_printf(o, "%s,%.10g,%ld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,",
@@ -239,9 +311,15 @@ static void write_summary(ins_outfile *o, const mc_report_in *in)
             if (f.lin > 0.0) {
                 ins_outfile_printf(o, "%.6g", f.sigma / f.lin);
             }
-            ins_outfile_printf(o, "\n");
         } else {
-            ins_outfile_printf(o, ",,\n");
+            ins_outfile_printf(o, ",,");
+        }
+        summary_tail(o, in, r_last, last, c, pct_chan_of(c));
+    }
+    summary_rows_at(o, in, r_last, last);
+    for (size_t r = 0; r < n_rep; ++r) {
+        if (r != r_last) {
+            summary_rows_at(o, in, r, mc_run_report_step(st, in->tr->n, r));
         }
     }
 }
