@@ -30,6 +30,7 @@ unit_tests = {
   'datasheet' : [mc_dep],
   'initial' : [mc_dep],
   'deterministic' : [mc_dep],
+  'cv' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',

@@ -55,13 +55,14 @@ typedef struct mc_shared {
     int init_on;          /* 1: the scene has initial state errors (scene initial:) */
     double init_f[81];    /* then δx0 = init_f·z (ins_init_factor at the true initial heading) */
     int output_stage;     /* 1: a range or a resolution is set (apply_output_stage) */
-    double range[INS_N_SENSORS][3];      /* ±range per sensor axis (SI), 0: unlimited */
-    double lsb[INS_N_SENSORS][3];        /* resolution per sensor axis (SI), 0: none */
-    int vibration;                       /* 1: the scene's vibration is on (make_vibration) */
-    const double *truth[INS_N_SENSORS];  /* true ω_b, f_b [3n] (what the signals point into) */
-    mc_run_stats st;                     /* the run's statistics options (zero: plain) */
-    size_t n_chan;                       /* accumulator channels (mc_run_n_chan) */
-    ins_linear *lin;                     /* cfg->cv: the tangent-linear model (else NULL) */
+    double range[INS_N_SENSORS][3];     /* ±range per sensor axis (SI), 0: unlimited */
+    double lsb[INS_N_SENSORS][3];       /* resolution per sensor axis (SI), 0: none */
+    int vibration;                      /* 1: the scene's vibration is on (make_vibration) */
+    const double *truth[INS_N_SENSORS]; /* true ω_b, f_b [3n] (what the signals point into) */
+    mc_run_stats st;                    /* the run's statistics options (zero: plain) */
+    size_t n_chan;                      /* accumulator channels (mc_run_n_chan) */
+    ins_linear *lin;                    /* cfg->cv: the tangent-linear model (else NULL) */
+    double *nominal; /* cfg->cv: [n·MC_N_CHAN] the errors of the noise-free run (mc_result) */
     unsigned char cv_term[MC_MAX_TERMS]; /* cfg->cv: 1 when the prediction covers term i */
     size_t n_rep;                        /* report times (mc_run_n_report) */
     double *pct; /* cfg->percentiles: [k·n_rep + r]·MC_PCT_N_CHAN + c (mc_result.pct), or NULL */
@@ -251,10 +252,14 @@ static void shared_free(mc_shared *sh)
 {
     ins_linear_free(sh->lin);
     sh->lin = NULL;
+    free(sh->nominal);
+    sh->nominal = NULL;
     traj_nav_input_free(&sh->own_nav);
     free(sh->yaw_cs_true);
     sh->yaw_cs_true = NULL;
 }
+
+static ins_status nominal_errors(mc_shared *sh, ins_err *err);
 
 static ins_status shared_init(mc_shared *sh, const mc_run_cfg *cfg, const mc_run_stats *stats,
                               ins_err *err)
@@ -308,6 +313,10 @@ static ins_status shared_init(mc_shared *sh, const mc_run_cfg *cfg, const mc_run
                                  sh->nav->f_b_mps2, err);
         if (sh->lin == NULL) {
             return INS_ERR_NUMERIC;
+        }
+        st = nominal_errors(sh, err);
+        if (st != INS_OK) {
+            return st;
         }
     }
     sh->init_on = cfg->scene->initial.on;
@@ -412,6 +421,30 @@ static void error_at(const step_ctx *c, size_t k, const double p_n_m[3])
 static void record_error(void *vctx, size_t k, const ins_nav_state *x)
 {
     error_at(vctx, k, x->p_n_m);
+}
+
+/*
+ * The errors of the scene's mechanism on the noise-free input from the true
+ * x0 into sh->nominal: the point the tangent-linear model is linearised
+ * about, so the control variate is l = nominal + δx (its mean known
+ * exactly: nominal + the prediction's mean).
+ */
+static ins_status nominal_errors(mc_shared *sh, ins_err *err)
+{
+    sh->nominal = malloc(MC_N_CHAN * sh->n * sizeof(double));
+    if (sh->nominal == NULL) {
+        ins_err_set(err, "out of memory for %zu trajectory samples", sh->n);
+        return INS_ERR_NOMEM;
+    }
+    step_ctx ctx = {sh->cfg->tr, sh->yaw_cs_true, sh->nominal};
+    ins_mech_info info;
+    ins_err e;
+    ins_status st = sh->mech->run(&sh->sd_cfg, &sh->nav->x0, sh->n, sh->cfg->tr->gyro_radps,
+                                  sh->nav->f_b_mps2, record_error, &ctx, NULL, &info, &e);
+    if (st != INS_OK) {
+        ins_err_set(err, "control variate: the noise-free run: %s", e.msg);
+    }
+    return st;
 }
 
 /*
@@ -624,8 +657,10 @@ static void cv_row(const mc_shared *sh, mc_worker *w, const double *du, const do
             memcpy(x, nx, sizeof x);
         }
         const double cy = sh->yaw_cs_true[2 * k], sy = sh->yaw_cs_true[2 * k + 1];
-        const double l[MC_N_CHAN] = {x[0], x[1], x[2], x[0] * cy + x[1] * sy,
-                                     -x[0] * sy + x[1] * cy};
+        const double *nom = sh->nominal + MC_N_CHAN * k;
+        const double l[MC_N_CHAN] = {nom[0] + x[0], nom[1] + x[1], nom[2] + x[2],
+                                     nom[3] + x[0] * cy + x[1] * sy,
+                                     nom[4] - x[0] * sy + x[1] * cy};
         const double *e = w->err + MC_N_CHAN * k;
         double *row = w->row + MC_CV_N_CHAN * k;
         for (int c = 0; c < MC_N_CHAN; ++c) {
@@ -888,9 +923,10 @@ static int precision_reached(const mc_shared *sh, const mc_acc *total)
             double sigma, lo, hi;
             if (sh->lin != NULL && cfg->cv_lin_var_m2 != NULL) {
                 mc_cv_est e;
-                mc_cv_estimate(total, k, MC_CV_D + ch, MC_CV_R + ch, MC_CV_DR + ch,
-                               cfg->cv_lin_var_m2[i],
-                               cfg->cv_lin_mean_m != NULL ? cfg->cv_lin_mean_m[i] : 0.0, 0.95, &e);
+                mc_cv_estimate(
+                    total, k, MC_CV_D + ch, MC_CV_R + ch, MC_CV_DR + ch, cfg->cv_lin_var_m2[i],
+                    sh->nominal[i] + (cfg->cv_lin_mean_m != NULL ? cfg->cv_lin_mean_m[i] : 0.0),
+                    0.95, &e);
                 sigma = e.sigma;
                 lo = e.sigma - (e.hi - e.sigma);
                 hi = e.hi;
@@ -1202,10 +1238,13 @@ ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_r
     }
     mc_result out = {0};
     workers_finish(w, n_ready, &out);
+    out.cv_nominal_m = sh.nominal;
+    sh.nominal = NULL; /* the result's */
     shared_free(&sh);
     if (st != INS_OK) {
         mc_acc_free(c.total);
         free(sh.pct);
+        free(out.cv_nominal_m);
         return st;
     }
     out.acc = c.total;
@@ -1229,6 +1268,8 @@ void mc_result_free(mc_result *res)
     res->acc = NULL;
     free(res->pct);
     res->pct = NULL;
+    free(res->cv_nominal_m);
+    res->cv_nominal_m = NULL;
 }
 
 size_t mc_run_n_chan(const mc_run_stats *st)

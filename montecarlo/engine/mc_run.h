@@ -100,6 +100,8 @@ typedef struct mc_result {
     mc_run_stats stats;        /* the statistics options of the run (mc_run_resume.stats; its
                                   arrays are the caller's); zero: plain */
     int precision_met;         /* 1: stats.precision reached: stopped before cfg->iterations */
+    double *cv_nominal_m;      /* stats.cv: [n·MC_N_CHAN] errors of the noise-free run (the
+                                  linearisation point: E[l] = this + the prediction's mean), owned */
     double *pct;               /* cfg->percentiles and a run from the start: [iteration ·
                                   n_report + r] · MC_PCT_N_CHAN + channel, iterations rows, owned;
                                   NULL otherwise (a resumed run: the checkpoint has no samples) */

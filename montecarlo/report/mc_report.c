@@ -191,8 +191,10 @@ static int cv_at(const mc_report_in *in, size_t k, int chan, mc_cv_est *e)
         return 0;
     }
     const size_t i = k * MC_N_CHAN + (size_t)chan, c = (size_t)chan;
+    const double nominal = in->res->cv_nominal_m != NULL ? in->res->cv_nominal_m[i] : 0.0;
     mc_cv_estimate(in->res->acc, k, MC_CV_D + c, MC_CV_R + c, MC_CV_DR + c, st->cv_lin_var_m2[i],
-                   st->cv_lin_mean_m != NULL ? st->cv_lin_mean_m[i] : 0.0, MC_CI_LEVEL, e);
+                   nominal + (st->cv_lin_mean_m != NULL ? st->cv_lin_mean_m[i] : 0.0), MC_CI_LEVEL,
+                   e);
     return 1;
 }
 
