@@ -23,6 +23,7 @@
 #include "mc_cli.h"
 #include "mc_limits.h"
 #include "mc_mpi.h"
+#include "mc_pct_file.h"
 #include "mc_export.h"
 #include "mc_report.h"
 #include "mc_run.h"
@@ -262,12 +263,13 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
     if (st != INS_OK) {
         return st;
     }
+    mc_pct_sink psink = {&sink, a->stats}; /* percentile rows, then the checkpoint */
     mc_run_resume r = {
         .start_acc = rs->start,
         .start_block = rs->start != NULL ? rs->saved.blocks : 0,
         .should_stop = stop_requested,
-        .checkpoint = mc_ckpt_callback,
-        .checkpoint_ctx = &sink,
+        .checkpoint = mc_pct_checkpoint,
+        .checkpoint_ctx = &psink,
         .checkpoint_interval_s = a->checkpoint_s,
         .stats = a->stats,
     };
@@ -430,8 +432,9 @@ int mc_cmd_run(int argc, char **argv)
     if (resume.start != NULL) {
         mc_acc_shape(resume.start, &ckpt_steps, &ckpt_chan);
     }
-    if (st == INS_OK && (rc = mc_stats_opts_make(&so, &cfg, a.no_cv, a.no_pct, a.precision,
-                                                 a.report_times, ckpt_chan)) != 0) {
+    if (st == INS_OK &&
+        (rc = mc_stats_opts_make(&so, &cfg, a.no_cv, a.no_pct, a.precision, a.report_times,
+                                 ckpt_chan, resume.start ? &resume.saved : NULL, dir)) != 0) {
         mc_acc_free(resume.start);
         mc_cli_inputs_free(&in);
         return rc;

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "mc_cli.h"
+#include "mc_pct_file.h"
 #include "mc_predict.h"
 
 /* Parse "T[,T...]" into steps of tr (nearest sample); the last sample appended. 0 or exit 2. */
@@ -86,8 +87,30 @@ static int lin_moments(mc_stats_opts *o, const mc_run_cfg *cfg)
     return 1;
 }
 
+/* The percentile rows of the run (a resumed run: the checkpointed ones read); 1, or 0: none. */
+static int pct_rows(mc_stats_opts *o, const mc_run_cfg *cfg, const mc_ckpt_info *saved,
+                    const char *dir)
+{
+    const size_t n_rep = mc_run_n_report(&o->stats);
+    o->pct = calloc((size_t)cfg->iterations * n_rep * MC_PCT_N_CHAN, sizeof(double));
+    if (o->pct == NULL) {
+        fprintf(stderr, "strapsim: note: no percentiles (out of memory)\n");
+        return 0;
+    }
+    ins_err e;
+    if (saved != NULL && saved->blocks > 0 &&
+        mc_pct_read(dir, saved, o->steps, n_rep, o->pct, &e) != INS_OK) {
+        fprintf(stderr, "strapsim: note: no percentiles for this resumed run: %s\n", e.msg);
+        free(o->pct);
+        o->pct = NULL;
+        return 0;
+    }
+    return 1;
+}
+
 int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int no_pct,
-                       double precision, const char *report_times, size_t ckpt_n_chan)
+                       double precision, const char *report_times, size_t ckpt_n_chan,
+                       const mc_ckpt_info *saved, const char *dir)
 {
     memset(o, 0, sizeof *o);
     size_t n = 0;
@@ -107,7 +130,8 @@ int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int n
     o->stats.precision = precision;
     o->stats.report_steps = o->steps;
     o->stats.n_report = n;
-    o->stats.percentiles = !no_pct;
+    o->stats.percentiles = !no_pct && pct_rows(o, cfg, saved, dir);
+    o->stats.pct_buf = o->pct;
     return 0;
 }
 
@@ -115,6 +139,8 @@ void mc_stats_opts_free(mc_stats_opts *o)
 {
     free(o->lin_var_m2);
     free(o->lin_mean_m);
+    free(o->pct);
+    o->pct = NULL;
     o->lin_var_m2 = NULL;
     o->lin_mean_m = NULL;
 }

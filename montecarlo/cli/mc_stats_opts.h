@@ -7,6 +7,7 @@
 #ifndef MC_STATS_OPTS_H
 #define MC_STATS_OPTS_H
 
+#include "mc_checkpoint.h"
 #include "mc_run.h"
 
 /* Report times beyond the final one (--report-times). */
@@ -18,6 +19,7 @@ typedef struct mc_stats_opts {
     size_t steps[MC_MAX_REPORT_TIMES + 1];
     double *lin_var_m2; /* [n·MC_N_CHAN] exact variance of the terms the prediction covers */
     double *lin_mean_m; /* [n·MC_N_CHAN] their mean (fixed terms) */
+    double *pct;        /* percentiles: [iterations · steps · MC_PCT_N_CHAN] (stats.pct_buf) */
 } mc_stats_opts;
 
 /*
@@ -26,12 +28,16 @@ typedef struct mc_stats_opts {
  * report steps (each time rounded to the nearest sample, the last sample
  * appended when absent), the exact linear moments of the covered terms
  * (mc_predict_run; without a prediction the control variate is off, with a
- * note on stderr). ckpt_n_chan: the channels of a resumed checkpoint (0: a
- * new run), which decide the control variate. Returns 0, or exit status 2
- * after a usage message.
+ * note on stderr), the percentile rows (a resumed run: those of the
+ * checkpointed blocks from DIR/strapsim.pct, mc_pct_file.h; without them
+ * no percentiles, with a note). ckpt_n_chan: the channels of a resumed
+ * checkpoint (0: a new run), which decide the control variate; saved and
+ * dir: its identity and directory (NULL: a new run). Returns 0, or exit
+ * status 2 after a usage message.
  */
 int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int no_pct,
-                       double precision, const char *report_times, size_t ckpt_n_chan);
+                       double precision, const char *report_times, size_t ckpt_n_chan,
+                       const mc_ckpt_info *saved, const char *dir);
 
 /* mc_stats_opts_free - release the arrays; a zeroed struct is fine. */
 void mc_stats_opts_free(mc_stats_opts *o);

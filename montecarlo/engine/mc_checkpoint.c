@@ -403,11 +403,11 @@ static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, s
     if (st == INS_OK) {
         char tail;
         if (sscanf(v, "%zu %zu%c", n_steps, n_chan, &tail) != 2 || *n_steps < 2 ||
-            *n_chan != MC_N_CHAN) {
+            (*n_chan != MC_N_CHAN && *n_chan != MC_CV_N_CHAN)) {
             st = bad_at(r,
                         "data: '%.*s' (expected the number of samples, at least 2, and %d "
-                        "channels)",
-                        CKPT_QUOTE_CHARS, v, MC_N_CHAN);
+                        "channels, or %d with the control variate)",
+                        CKPT_QUOTE_CHARS, v, MC_N_CHAN, MC_CV_N_CHAN);
         }
     }
     return st;

@@ -1218,9 +1218,13 @@ ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_r
                  .total = mc_acc_new(sh.n, sh.n_chan),
                  .rs = rs};
     int n_ready = 0;
-    if (sh.st.percentiles && start == 0) { /* a resumed run has no samples of the first blocks */
+    int pct_owned = 0;
+    if (sh.st.percentiles && sh.st.pct_buf != NULL) {
+        sh.pct = sh.st.pct_buf;
+    } else if (sh.st.percentiles && start == 0) { /* resumed: the caller's rows or none */
         sh.pct = calloc((size_t)cfg->iterations * sh.n_rep * MC_PCT_N_CHAN, sizeof(double));
         st = sh.pct == NULL ? INS_ERR_NOMEM : INS_OK;
+        pct_owned = 1;
     }
     st = (w == NULL || c.total == NULL || st != INS_OK) ? INS_ERR_NOMEM : INS_OK;
     if (st != INS_OK) {
@@ -1243,12 +1247,15 @@ ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_r
     shared_free(&sh);
     if (st != INS_OK) {
         mc_acc_free(c.total);
-        free(sh.pct);
+        if (pct_owned) {
+            free(sh.pct);
+        }
         free(out.cv_nominal_m);
         return st;
     }
     out.acc = c.total;
     out.pct = sh.pct;
+    out.pct_owned = pct_owned;
     out.stats = sh.st;
     out.precision_met = c.precision_met;
     out.iterations = mc_acc_count(c.total);
@@ -1266,7 +1273,9 @@ void mc_result_free(mc_result *res)
     }
     mc_acc_free(res->acc);
     res->acc = NULL;
-    free(res->pct);
+    if (res->pct_owned) {
+        free(res->pct);
+    }
     res->pct = NULL;
     free(res->cv_nominal_m);
     res->cv_nominal_m = NULL;

@@ -77,6 +77,10 @@ typedef struct mc_run_stats {
     size_t n_report;            /* their number; 0: the last sample only */
     int percentiles;            /* 1: keep |along|, |cross|, |down| and the radial error at the
                                    report steps of every iteration (mc_result.pct) */
+    double *pct_buf;            /* percentiles: the caller's array of cfg->iterations rows
+                                   (mc_result.pct layout) with the rows of the resumed blocks
+                                   filled (a resumed run), or NULL: the driver allocates it, for
+                                   a run from the start only */
 } mc_run_stats;
 
 /* Samples clipped by the range (imu range_dps / range_g) per sensor and body axis. */
@@ -100,6 +104,7 @@ typedef struct mc_result {
     mc_run_stats stats;        /* the statistics options of the run (mc_run_resume.stats; its
                                   arrays are the caller's); zero: plain */
     int precision_met;         /* 1: stats.precision reached: stopped before cfg->iterations */
+    int pct_owned;             /* 1: pct is the driver's (freed by mc_result_free), 0: pct_buf */
     double *cv_nominal_m;      /* stats.cv: [n·MC_N_CHAN] errors of the noise-free run (the
                                   linearisation point: E[l] = this + the prediction's mean), owned */
     double *pct;               /* cfg->percentiles and a run from the start: [iteration ·
