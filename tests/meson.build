@@ -90,6 +90,9 @@ test('bad_run', sh,
 test('resume', sh,
   args : [files('test_resume.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('stats_cli', sh,
+  args : [files('test_stats_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 # MPI (-Dmpi=enabled only): mpirun -np 1/2/4 gives the threaded run's CSVs byte for byte.
 if mpi_dep.found()
   test('mpi', sh,
@@ -113,3 +116,8 @@ test('golden', sh, args : [files('test_golden.sh'), strapsim.full_path(), meson.
 # ins/NOISE.md, ...); the self-test plants missing ones in a scratch tree.
 test('cited_files', sh, args : [files('test_cited_files.sh'), meson.project_source_root()])
 test('cited_files_selftest', sh, args : [files('test_cited_files.sh'), '--self-test'])
+# bench_cv: issue 19's figures (control variate: cost per iteration, time to a
+# 0.5 % interval on 1 sigma cross, plain vs CV, both seed scenes and 1/f
+# generators); about 3 minutes of CPU: build/tests/bench_cv SOURCE_ROOT [ITERATIONS]
+bench_cv = executable('bench_cv', 'bench_cv.c', dependencies : [mc_dep])
+benchmark('cv', bench_cv, args : [meson.project_source_root()], timeout : 3600)
