@@ -107,6 +107,7 @@ static const char run_help[] =
     "  run.json           always: scene, seed, iterations, threads, wall time, version\n"
     "  strapsim.ckpt      always: the checkpoint, for --resume (at intervals, at the end\n"
     "                     and on SIGINT/SIGTERM, when the run stops and writes nothing else)\n"
+    "  strapsim.pct       with percentiles: their samples of the checkpointed blocks\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure, 128 + signal number\n"
     "when interrupted by SIGINT or SIGTERM (a checkpoint is written first)\n";
