@@ -61,11 +61,11 @@ typedef struct mc_shared {
     const double *truth[INS_N_SENSORS]; /* true ω_b, f_b [3n] (what the signals point into) */
     mc_run_stats st;                    /* the run's statistics options (zero: plain) */
     size_t n_chan;                      /* accumulator channels (mc_run_n_chan) */
-    ins_linear *lin;                    /* cfg->cv: the tangent-linear model (else NULL) */
-    double *nominal; /* cfg->cv: [n·MC_N_CHAN] the errors of the noise-free run (mc_result) */
-    unsigned char cv_term[MC_MAX_TERMS]; /* cfg->cv: 1 when the prediction covers term i */
+    ins_linear *lin;                    /* st.cv: the tangent-linear model (else NULL) */
+    double *nominal; /* st.cv: [n·MC_N_CHAN] the errors of the noise-free run (mc_result) */
+    unsigned char cv_term[MC_MAX_TERMS]; /* st.cv: 1 when the prediction covers term i */
     size_t n_rep;                        /* report times (mc_run_n_report) */
-    double *pct; /* cfg->percentiles: [k·n_rep + r]·MC_PCT_N_CHAN + c (mc_result.pct), or NULL */
+    double *pct; /* st.percentiles: [k·n_rep + r]·MC_PCT_N_CHAN + c (mc_result.pct), or NULL */
 } mc_shared;
 
 /* Per-thread scratch; no allocation happens inside the iteration loop. */
@@ -829,7 +829,7 @@ typedef struct mc_ctrl {
     double t_start_s, t_last_print_s;
     const mc_run_resume *rs; /* NULL: no cancel, no checkpoints */
     double t_last_ckpt_s;
-    int precision_met; /* cfg->precision reached: n_blocks cut to the blocks merged */
+    int precision_met; /* st.precision reached: n_blocks cut to the blocks merged */
 } mc_ctrl;
 
 typedef struct mc_thread_arg {
@@ -900,13 +900,13 @@ static void checkpoint_locked(mc_ctrl *c, int force)
     }
 }
 
-/* Least iterations before cfg->precision is tested: the intervals need a few hundred. */
+/* Least iterations before st.precision is tested: the intervals need a few hundred. */
 #define MC_PRECISION_MIN_ITERATIONS (4 * MC_BLOCK_ITERATIONS)
 
 /*
  * 1 when every 95 % half-width of 1σ along, cross and down at the report
- * steps is at most cfg->precision·σ: the control-variate interval with
- * cfg->cv (mc_cv_estimate), else the χ² one (mc_sigma_ci).
+ * steps is at most st.precision·σ: the control-variate interval with
+ * st.cv (mc_cv_estimate), else the χ² one (mc_sigma_ci).
  */
 static int precision_reached(const mc_shared *sh, const mc_acc *total)
 {

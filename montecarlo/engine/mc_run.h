@@ -34,7 +34,7 @@ enum { MC_CHAN_NORTH = 0, MC_CHAN_EAST, MC_CHAN_DOWN, MC_CHAN_ALONG, MC_CHAN_CRO
 #define MC_BLOCK_ITERATIONS 50
 
 /*
- * Control variate (cfg->cv, doc/statistics.md): beside the errors e, the
+ * Control variate (mc_run_stats.cv, doc/statistics.md): beside the errors e, the
  * accumulator holds per sample and channel c, at c + MC_CV_D, MC_CV_R,
  * MC_CV_DR: d = e² − l², r = e − l and d·r, l the tangent-linear error of
  * the same iteration (ins_linear.h) driven by the terms the exact prediction
@@ -43,7 +43,8 @@ enum { MC_CHAN_NORTH = 0, MC_CHAN_EAST, MC_CHAN_DOWN, MC_CHAN_ALONG, MC_CHAN_CRO
 enum { MC_CV_D = MC_N_CHAN, MC_CV_R = 2 * MC_N_CHAN, MC_CV_DR = 3 * MC_N_CHAN };
 #define MC_CV_N_CHAN (4 * MC_N_CHAN)
 
-/* Percentile channels per report time (cfg->percentiles): |along|, |cross|, |down|, radial. */
+/* Percentile channels per report time (mc_run_stats.percentiles): |along|, |cross|, |down|, radial.
+ */
 enum { MC_PCT_ALONG = 0, MC_PCT_CROSS, MC_PCT_DOWN, MC_PCT_RADIAL, MC_PCT_N_CHAN };
 
 /* Channel names as used in file headers ("north", "east", ...). */
@@ -107,9 +108,9 @@ typedef struct mc_result {
     int pct_owned;             /* 1: pct is the driver's (freed by mc_result_free), 0: pct_buf */
     double *cv_nominal_m;      /* stats.cv: [n·MC_N_CHAN] errors of the noise-free run (the
                                   linearisation point: E[l] = this + the prediction's mean), owned */
-    double *pct;               /* cfg->percentiles and a run from the start: [iteration ·
-                                  n_report + r] · MC_PCT_N_CHAN + channel, iterations rows, owned;
-                                  NULL otherwise (a resumed run: the checkpoint has no samples) */
+    double *pct;               /* stats.percentiles: [iteration · n_report + r] · MC_PCT_N_CHAN +
+                                  channel, iterations rows: stats.pct_buf, or the driver's own
+                                  for a run from the start (pct_owned); NULL otherwise */
 } mc_result;
 
 /*
