@@ -18,7 +18,9 @@
  *     --precision tests; the time to 0.5 % = those iterations × the time per
  *     iteration (+ the prediction, mc_predict_run, for the CV), and the ratio
  *     plain / CV.
- * The prediction's wall time is measured once per scene and generator.
+ * Times are CPU times of the process (CLOCK_PROCESS_CPUTIME_ID: the run has
+ * 1 worker thread), so other load on the machine does not enter them; the
+ * prediction's is measured once per scene and generator.
  */
 #include <math.h>
 #include <stdio.h>
@@ -38,6 +40,14 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* CPU time of the process (s): on a loaded machine the figure that does not depend on the load. */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static void die(const char *msg)
 {
     fprintf(stderr, "bench_cv: %s\n", msg);
@@ -49,11 +59,11 @@ static double predict(const mc_scene *sc, const traj *tr, double *var, double *m
 {
     mc_predict p;
     ins_err e;
-    const double t0 = now_s();
+    const double t0 = cpu_s();
     if (mc_predict_run(sc, tr, &p, &e) != INS_OK) {
         die(e.msg);
     }
-    const double dt = now_s() - t0;
+    const double dt = cpu_s() - t0;
     for (size_t i = 0; i < tr->n * MC_N_CHAN; ++i) {
         var[i] = mean[i] = 0.0;
     }
@@ -80,11 +90,11 @@ static double time_run(const mc_scene *sc, const traj *tr, long n_it, const mc_r
     mc_run_resume rs = {.stats = st};
     mc_result res = {0};
     ins_err e;
-    const double t0 = now_s();
+    const double t0 = cpu_s();
     if (mc_run_resumable(&cfg, &rs, &res, &e) != INS_OK) {
         die(e.msg);
     }
-    const double dt = now_s() - t0;
+    const double dt = cpu_s() - t0;
     const size_t k = tr->n - 1, c = MC_CHAN_CROSS, i = k * MC_N_CHAN + c;
     if (st != NULL) {
         mc_cv_est cv;
@@ -169,7 +179,7 @@ int main(int argc, char **argv)
         bench(argv[1], scenes[s], MC_PINK_FILTER, n_it);
     }
     printf("(+-: relative 95 %% half-width of 1 sigma cross at the end after the run; N: "
-           "iterations to 0.5 %%, extrapolated as 1/sqrt(N); t: N x time per iteration, the CV "
+           "iterations to 0.5 %%, extrapolated as 1/sqrt(N); t: N x CPU time per iteration, the CV "
            "with its prediction; ratio = t plain / t CV)\nwall %.1f s\n",
            now_s() - t0);
     return 0;

@@ -123,6 +123,9 @@ typedef struct cli_args {
     const mc_run_stats *stats; /* what the run accumulates (run_stats_prepare) */
 } cli_args;
 
+/* Codes of the statistics options (long only, beyond any short option letter). */
+enum { OPT_PREC = 0x1900, OPT_TIMES, OPT_NOCV, OPT_NOPCT };
+
 /* --precision P% (the % optional): a fraction from 1e-4 to 0.5. */
 static int parse_precision(const char *arg, double *out)
 {
@@ -152,15 +155,15 @@ static int run_opt(void *ctx, int c, const char *arg)
             return mc_cli_usage_error("run", "--checkpoint-s expects seconds from 0 to 1e6");
         }
         return 0;
-    case 'P':
+    case OPT_PREC:
         return parse_precision(arg, &a->precision);
-    case 'T':
+    case OPT_TIMES:
         a->report_times = arg;
         return 0;
-    case 'V':
+    case OPT_NOCV:
         a->no_cv = 1;
         return 0;
-    case 'Q':
+    case OPT_NOPCT:
         a->no_pct = 1;
         return 0;
     default:
@@ -176,10 +179,10 @@ static const struct option run_opts[] = {MC_CLI_OPT_OUTPUT,
                                          MC_CLI_OPT_PLOT,
                                          {"resume", required_argument, NULL, 'r'},
                                          {"checkpoint-s", required_argument, NULL, 'C'},
-                                         {"precision", required_argument, NULL, 'P'},
-                                         {"report-times", required_argument, NULL, 'T'},
-                                         {"no-cv", no_argument, NULL, 'V'},
-                                         {"no-percentiles", no_argument, NULL, 'Q'},
+                                         {"precision", required_argument, NULL, OPT_PREC},
+                                         {"report-times", required_argument, NULL, OPT_TIMES},
+                                         {"no-cv", no_argument, NULL, OPT_NOCV},
+                                         {"no-percentiles", no_argument, NULL, OPT_NOPCT},
                                          MC_CLI_OPT_HELP,
                                          MC_CLI_OPT_END};
 
@@ -428,6 +431,9 @@ int mc_cmd_run(int argc, char **argv)
     mc_result res = {0};
     int interrupted_by = 0, ckpt_failed = 0;
     ins_status st = mc_run_check(&cfg, &e);
+    if (st == INS_OK) {
+        st = mc_limits_check(&cfg, &e); /* before the prediction: it may be the huge part */
+    }
     mc_stats_opts so = {0};
     size_t ckpt_steps = 0, ckpt_chan = 0;
     if (resume.start != NULL) {
@@ -441,12 +447,6 @@ int mc_cmd_run(int argc, char **argv)
         return rc;
     }
     a.stats = &so.stats;
-    if (st == INS_OK) {
-        st = mc_limits_check_stats(&cfg, &so.stats, &e);
-    }
-    if (st == INS_OK) {
-        st = mc_limits_check(&cfg, &e);
-    }
     if (st == INS_OK) {
         st = run_checkpointed(&cfg, &a, &resume, dir, &res, &interrupted_by, &ckpt_failed, &e);
     }

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "mc_cli.h"
+#include "mc_limits.h"
 #include "mc_pct_file.h"
 #include "mc_predict.h"
 
@@ -130,6 +131,12 @@ int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int n
     o->stats.precision = precision;
     o->stats.report_steps = o->steps;
     o->stats.n_report = n;
+    o->stats.percentiles = !no_pct;
+    ins_err e;
+    ins_status st = mc_limits_check_stats(cfg, &o->stats, &e); /* before the samples' memory */
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
+    }
     o->stats.percentiles = !no_pct && pct_rows(o, cfg, saved, dir);
     o->stats.pct_buf = o->pct;
     return 0;

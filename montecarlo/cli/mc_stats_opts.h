@@ -32,8 +32,10 @@ typedef struct mc_stats_opts {
  * checkpointed blocks from DIR/strapsim.pct, mc_pct_file.h; without them
  * no percentiles, with a note). ckpt_n_chan: the channels of a resumed
  * checkpoint (0: a new run), which decide the control variate; saved and
- * dir: its identity and directory (NULL: a new run). Returns 0, or exit
- * status 2 after a usage message.
+ * dir: its identity and directory (NULL: a new run). The memory of the
+ * statistics is checked (mc_limits_check_stats) before the samples are
+ * allocated. Returns 0, or an exit status after the message (2: a usage
+ * error or a run too large for the memory).
  */
 int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int no_pct,
                        double precision, const char *report_times, size_t ckpt_n_chan,
