@@ -10,8 +10,8 @@
  *   - the time per iteration of the plain run and of the run with the
  *     control variate (best of 2 each), their ratio: the cost of the extra
  *     tangent-linear pass (and of the nominal run and the model, once);
- *   - the relative 95 % half-width of 1σ cross at the final time (10 s and
- *     20 s) of both estimates after ITERATIONS; the iterations to 0.5 %
+ *   - the relative 95 % half-width of 1σ cross at 10 s of both estimates
+ *     after ITERATIONS; the iterations to 0.5 %
  *     extrapolated with half-width ∝ 1/√N (plain: 1.96/√(2(N−1)), exact
  *     for a Gaussian σ; CV: the delta-method interval, whose sampling
  *     variance also falls as 1/N), at least the 200 iterations before
@@ -82,7 +82,14 @@ static double predict(const mc_scene *sc, const traj *tr, double *var, double *m
     return dt;
 }
 
-/* One run (1 thread): wall time, and the relative half-width of 1σ cross at the end. */
+/* The sample at 10 s from the start (the last one of a shorter trajectory). */
+static size_t step_at_10s(const traj *tr)
+{
+    const size_t k = (size_t)lround(10.0 / tr->dt_s);
+    return k < tr->n ? k : tr->n - 1;
+}
+
+/* One run (1 thread): CPU time, and the relative half-width of 1σ cross at 10 s. */
 static double time_run(const mc_scene *sc, const traj *tr, long n_it, const mc_run_stats *st,
                        double *rel_half)
 {
@@ -95,7 +102,7 @@ static double time_run(const mc_scene *sc, const traj *tr, long n_it, const mc_r
         die(e.msg);
     }
     const double dt = cpu_s() - t0;
-    const size_t k = tr->n - 1, c = MC_CHAN_CROSS, i = k * MC_N_CHAN + c;
+    const size_t k = step_at_10s(tr), c = MC_CHAN_CROSS, i = k * MC_N_CHAN + c;
     if (st != NULL) {
         mc_cv_est cv;
         mc_cv_estimate(res.acc, k, MC_CV_D + c, MC_CV_R + c, MC_CV_DR + c, st->cv_lin_var_m2[i],
@@ -178,7 +185,7 @@ int main(int argc, char **argv)
         bench(argv[1], scenes[s], MC_PINK_FFT, n_it);
         bench(argv[1], scenes[s], MC_PINK_FILTER, n_it);
     }
-    printf("(+-: relative 95 %% half-width of 1 sigma cross at the end after the run; N: "
+    printf("(+-: relative 95 %% half-width of 1 sigma cross at 10 s after the run; N: "
            "iterations to 0.5 %%, extrapolated as 1/sqrt(N); t: N x CPU time per iteration, the CV "
            "with its prediction; ratio = t plain / t CV)\nwall %.1f s\n",
            now_s() - t0);
