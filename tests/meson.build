@@ -31,6 +31,7 @@ unit_tests = {
   'datasheet' : [mc_dep],
   'initial' : [mc_dep],
   'deterministic' : [mc_dep],
+  'cv' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',
@@ -94,6 +95,9 @@ test('bad_run', sh,
 test('resume', sh,
   args : [files('test_resume.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('stats_cli', sh,
+  args : [files('test_stats_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 # MPI (-Dmpi=enabled only): mpirun -np 1/2/4 gives the threaded run's CSVs byte for byte.
 if mpi_dep.found()
   test('mpi', sh,
@@ -141,3 +145,8 @@ test('install', sh, args : [files('test_install.sh'), meson.project_build_root()
   depends : [strapsim, libstrapsim.get_shared_lib(), libstrapsim.get_static_lib()] + man_pages,
   timeout : 300, is_parallel : false)
 endif
+# bench_cv: issue 19's figures (control variate: cost per iteration, time to a
+# 0.5 % interval on 1 sigma cross, plain vs CV, both seed scenes and 1/f
+# generators); about 3 minutes of CPU: build/tests/bench_cv SOURCE_ROOT [ITERATIONS]
+bench_cv = executable('bench_cv', 'bench_cv.c', dependencies : [mc_dep])
+benchmark('cv', bench_cv, args : [meson.project_source_root()], timeout : 3600)

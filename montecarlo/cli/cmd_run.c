@@ -24,12 +24,14 @@
 #include "mc_cli.h"
 #include "mc_limits.h"
 #include "mc_mpi.h"
+#include "mc_pct_file.h"
 #include "mc_export.h"
 #include "mc_outdir.h"
 #include "mc_report.h"
 #include "mc_run.h"
 #include "mc_samples.h"
 #include "mc_scene.h"
+#include "mc_stats_opts.h"
 #include "traj.h"
 #include "traj_geo.h"
 #include "traj_nav.h"
@@ -87,6 +89,16 @@ static const char run_help[] =
     "                        --iterations may raise the count of a finished run)\n"
     "      --checkpoint-s S  least seconds between checkpoints (default 60; 0: after\n"
     "                        every block of 50 iterations), 0 .. 1e6\n"
+    "      --precision P%    stop once every 95% interval of 1 sigma along, cross and\n"
+    "                        down at the report times is within +-P % (0.01 .. 50;\n"
+    "                        checked after each block of 50 from 200 iterations on,\n"
+    "                        the same iteration for any thread or rank count); -n is\n"
+    "                        the maximum\n"
+    "      --report-times T  also report at these times (s from the start, comma-\n"
+    "                        separated, at most 15); the final time always\n"
+    "      --no-cv           no control variate (by default each iteration also runs\n"
+    "                        the tangent-linear model on its noise: doc/statistics.md)\n"
+    "      --no-percentiles  no percentiles (they keep 32 bytes per iteration and time)\n"
     "  -h, --help            this text\n"
     "\n"
     "outputs (as the scene's `outputs:` list asks):\n"
@@ -94,13 +106,17 @@ static const char run_help[] =
     "                     of north, east, down, along-track and cross-track error\n"
     "                     and the exact linear 1 sigma (see strapsim predict --help)\n"
     "  summary.csv        final time: 1 sigma, 3 sigma, their 95% confidence intervals,\n"
-    "                     the closed form and the ratio MC / closed form\n"
+    "                     the closed form and the ratio MC / closed form; the control-\n"
+    "                     variate 1 sigma with its interval; the percentiles 50, 95,\n"
+    "                     99, 99.73 % of |along|, |cross|, |down| and the radial error\n"
+    "                     with their intervals; the same rows per report time\n"
     "  samples.csv        the true path and the first 50 iterations' estimated paths\n"
     "                     (for the bird's-eye view of strapsim plot)\n"
     "  run.json           always: scene, seed, iterations, threads, wall time, version\n"
     "  strapsim.ckpt      always: the checkpoint, for --resume (after the first block, at\n"
     "                     intervals, at the end and on SIGINT/SIGTERM/SIGHUP/SIGQUIT, when\n"
     "                     the run stops and writes nothing else)\n"
+    "  strapsim.pct       with percentiles: their samples of the checkpointed blocks\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure, 128 + signal number\n"
     "when interrupted by SIGINT, SIGTERM, SIGHUP or SIGQUIT (a checkpoint is written first)\n";
@@ -109,7 +125,32 @@ static const char run_help[] =
 typedef struct cli_args {
     const char *resume_dir; /* --resume DIR, or NULL */
     double checkpoint_s;    /* least seconds between checkpoints */
+    /* statistics (doc/statistics.md) */
+    int no_cv, no_pct;         /* --no-cv, --no-percentiles */
+    double precision;          /* --precision P% as a fraction, 0: off */
+    const char *report_times;  /* --report-times text, or NULL */
+    const mc_run_stats *stats; /* what the run accumulates (run_stats_prepare) */
 } cli_args;
+
+/* Codes of the statistics options (long only, beyond any short option letter). */
+enum { OPT_PREC = 0x1900, OPT_TIMES, OPT_NOCV, OPT_NOPCT };
+
+/* --precision P% (the % optional): a fraction from 1e-4 to 0.5. */
+static int parse_precision(const char *arg, double *out)
+{
+    char text[64];
+    const size_t len = strlen(arg);
+    double p = 0.0;
+    if (len > 0 && len < sizeof text) {
+        memcpy(text, arg, len + 1);
+        text[len - 1] = text[len - 1] == '%' ? '\0' : text[len - 1];
+    }
+    if (len == 0 || len >= sizeof text || !mc_cli_parse_double(text, 0.01, 50.0, &p)) {
+        return mc_cli_usage_error("run", "--precision expects a percentage from 0.01% to 50%");
+    }
+    *out = p / 100.0;
+    return 0;
+}
 
 static int run_opt(void *ctx, int c, const char *arg)
 {
@@ -122,6 +163,17 @@ static int run_opt(void *ctx, int c, const char *arg)
         if (!mc_cli_parse_double(arg, 0.0, MAX_CHECKPOINT_S, &a->checkpoint_s)) {
             return mc_cli_usage_error("run", "--checkpoint-s expects seconds from 0 to 1e6");
         }
+        return 0;
+    case OPT_PREC:
+        return parse_precision(arg, &a->precision);
+    case OPT_TIMES:
+        a->report_times = arg;
+        return 0;
+    case OPT_NOCV:
+        a->no_cv = 1;
+        return 0;
+    case OPT_NOPCT:
+        a->no_pct = 1;
         return 0;
     default:
         return MC_CLI_NOT_MINE;
@@ -136,6 +188,10 @@ static const struct option run_opts[] = {MC_CLI_OPT_OUTPUT,
                                          MC_CLI_OPT_PLOT,
                                          {"resume", required_argument, NULL, 'r'},
                                          {"checkpoint-s", required_argument, NULL, 'C'},
+                                         {"precision", required_argument, NULL, OPT_PREC},
+                                         {"report-times", required_argument, NULL, OPT_TIMES},
+                                         {"no-cv", no_argument, NULL, OPT_NOCV},
+                                         {"no-percentiles", no_argument, NULL, OPT_NOPCT},
                                          MC_CLI_OPT_HELP,
                                          MC_CLI_OPT_END};
 
@@ -240,13 +296,15 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
     if (st != INS_OK) {
         return st;
     }
+    mc_pct_sink psink = {&sink, a->stats}; /* percentile rows, then the checkpoint */
     mc_run_resume r = {
         .start_acc = rs->start,
         .start_block = rs->start != NULL ? rs->saved.blocks : 0,
         .should_stop = stop_requested,
-        .checkpoint = mc_ckpt_callback,
-        .checkpoint_ctx = &sink,
+        .checkpoint = mc_pct_checkpoint,
+        .checkpoint_ctx = &psink,
         .checkpoint_interval_s = a->checkpoint_s,
+        .stats = a->stats,
     };
     struct sigaction sa = {0}, old[N_STOP_SIGNALS];
     sa.sa_handler = on_stop_signal;
@@ -429,9 +487,22 @@ int mc_cmd_run(int argc, char **argv)
         st = mc_run_check(&cfg, &e);
     }
     if (st == INS_OK) {
-        st = mc_limits_check(&cfg, &e);
+        st = mc_limits_check(&cfg, &e); /* before the prediction: it may be the huge part */
     }
     double *lin_sigma = NULL; /* exact linear σ(t) for error_vs_time.csv (mc_budget.h) */
+    mc_stats_opts so = {0};
+    size_t ckpt_steps = 0, ckpt_chan = 0;
+    if (resume.start != NULL) {
+        mc_acc_shape(resume.start, &ckpt_steps, &ckpt_chan);
+    }
+    if (st == INS_OK &&
+        (rc = mc_stats_opts_make(&so, &cfg, a.no_cv, a.no_pct, a.precision, a.report_times,
+                                 ckpt_chan, resume.start ? &resume.saved : NULL, dir)) != 0) {
+        mc_acc_free(resume.start);
+        mc_cli_inputs_free(&in);
+        return rc;
+    }
+    a.stats = &so.stats;
     if (st == INS_OK) {
         st = run_lin_sigma(&in.scene, in.tr, &lin_sigma, &e);
     }
@@ -460,6 +531,7 @@ int mc_cmd_run(int argc, char **argv)
     }
     free(lin_sigma);
     mc_result_free(&res);
+    mc_stats_opts_free(&so);
     mc_cli_inputs_free(&in);
     if (st != INS_OK) {
         mc_outdir_close(&od, 0);
