@@ -64,6 +64,9 @@ test('library_cli', sh,
 test('imu_library', sh,
   args : [files('test_imu_library.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('set_cli', sh,
+  args : [files('test_set_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('cli_bad_input', sh,
   args : [files('test_cli_bad.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

@@ -369,7 +369,7 @@ static void test_prepared_input(void **state)
     mc_scene sc;
     traj *tr = NULL;
     traj_nav_input nav;
-    assert_int_equal(mc_cli_load_inputs(scene_path, &sc, &tr, &nav), 0);
+    assert_int_equal(mc_cli_load_inputs(scene_path, NULL, &sc, &tr, &nav), 0);
     assert_true(nav.tr == tr);
     assert_true(tr->gravity_mps2 == g_ref);
     assert_true(nav.g_mps2 == g_ref);
@@ -392,7 +392,7 @@ static void test_prepared_input(void **state)
     traj_free(tr);
 
     scene_file(scene_path, csv, "off", "summary");
-    assert_int_equal(mc_cli_load_inputs(scene_path, &sc, &tr, &nav), 0);
+    assert_int_equal(mc_cli_load_inputs(scene_path, NULL, &sc, &tr, &nav), 0);
     assert_true(nav.g_mps2 == 0.0);
     for (size_t j = 0; j < 3 * raw->n; j++) {
         assert_true(nav.f_b_mps2[j] == raw->acc_mps2[j]);

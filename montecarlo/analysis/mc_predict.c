@@ -1,5 +1,6 @@
 /* mc_predict.c - the exact linear prediction of a scene's terms (see mc_predict.h). */
 #include "mc_predict.h"
+#include "ins_outfile.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -509,6 +510,50 @@ static void print_means(FILE *out, const mc_predict *p, size_t k)
                  "means\n");
 }
 
+/* Row i (a term) or the total (all) at sample k, without its closed form. */
+static void row_values(const mc_predict *p, size_t i, int all, size_t k, mc_predict_row *r)
+{
+    r->name = all ? "all" : p->terms[i].name;
+    r->label = all ? "all" : p->terms[i].label;
+    r->fixed = !all && p->terms[i].kind != NULL && p->terms[i].kind->fixed;
+    for (int c = 0; c < MC_N_CHAN; ++c) {
+        const double tot = mc_predict_sigma_total(p, k, c);
+        const double s = all ? tot : r->fixed ? 0.0 : sqrt(mc_predict_var(p, i, k, c));
+        r->sigma_m[c] = s;
+        r->mean_m[c] = all ? mc_predict_mean_total(p, k, c) : mc_predict_mean(p, i, k, c);
+        r->share[c] = !r->fixed && tot > 0.0 ? s * s / (tot * tot) : NAN;
+    }
+}
+
+size_t mc_predict_rows(const mc_predict *p, const mc_scene *sc, const traj *tr, size_t k,
+                       mc_predict_row *rows)
+{
+    sort_item items[MC_PREDICT_MAX_TERMS];
+    for (size_t i = 0; i < p->n_terms; ++i) {
+        const double v = mc_predict_var(p, i, k, MC_CHAN_CROSS);
+        items[i] = (sort_item){i, isfinite(v) ? v : -1.0};
+    }
+    qsort(items, p->n_terms, sizeof items[0], by_key_desc);
+    for (size_t j = 0; j <= p->n_terms; ++j) {
+        const int all = (j == p->n_terms);
+        const size_t i = all ? 0 : items[j].row;
+        mc_predict_row *r = &rows[j];
+        row_values(p, i, all, k, r);
+        mc_scene single;
+        if (!all) {
+            mc_predict_single_scene(sc, &p->terms[i], &single);
+        }
+        mc_report_closed_form(all ? sc : &single, tr, k, r->cf_sigma_m);
+        const int has_cf =
+            all || p->terms[i].kind == NULL ||
+            mc_report_has_closed_form(p->terms[i].kind, p->terms[i].sensor, p->terms[i].axis);
+        for (int c = 0; c < MC_N_CHAN && !has_cf; ++c) {
+            r->cf_sigma_m[c] = NAN;
+        }
+    }
+    return p->n_terms + 1;
+}
+
 void mc_predict_print(FILE *out, const mc_predict *p, const mc_scene *sc, const traj *tr)
 {
     const size_t k = tr->n - 1;
@@ -518,46 +563,134 @@ void mc_predict_print(FILE *out, const mc_predict *p, const mc_scene *sc, const 
             tr->t_s[k] - tr->t_s[0]);
     fprintf(out, "  %-16s %8s %8s %8s %8s %8s %8s %6s %8s\n", "term", "north", "east", "down",
             "along", "cross", "3s cross", "share", "cf cross");
-    sort_item items[MC_PREDICT_MAX_TERMS];
-    const double tot = mc_predict_sigma_total(p, k, MC_CHAN_CROSS);
-    for (size_t i = 0; i < p->n_terms; ++i) {
-        const double v = mc_predict_var(p, i, k, MC_CHAN_CROSS);
-        items[i] = (sort_item){i, isfinite(v) ? v : -1.0};
-    }
-    qsort(items, p->n_terms, sizeof items[0], by_key_desc);
-    for (size_t j = 0; j <= p->n_terms; ++j) {
-        const int all = (j == p->n_terms);
-        const size_t i = all ? 0 : items[j].row;
-        double cf[MC_N_CHAN];
-        mc_scene single;
-        if (!all) {
-            mc_predict_single_scene(sc, &p->terms[i], &single);
-        }
-        mc_report_closed_form(all ? sc : &single, tr, k, cf);
-        const int fixed =
-            !all && p->terms[i].kind != NULL && p->terms[i].kind->fixed; /* its mean, not a 1σ */
-        fprintf(out, "  %-16s", all ? "all" : p->terms[i].name);
+    mc_predict_row rows[MC_PREDICT_MAX_TERMS + 1];
+    const size_t n = mc_predict_rows(p, sc, tr, k, rows);
+    for (size_t j = 0; j < n; ++j) {
+        const mc_predict_row *r = &rows[j];
+        fprintf(out, "  %-16s", r->name);
         for (int c = 0; c < MC_N_CHAN; ++c) {
-            print_num(out,
-                      all     ? mc_predict_sigma_total(p, k, c)
-                      : fixed ? mc_predict_mean(p, i, k, c)
-                              : sqrt(mc_predict_var(p, i, k, c)),
-                      8);
+            print_num(out, r->fixed ? r->mean_m[c] : r->sigma_m[c], 8);
         }
-        const double sc_ = all ? tot : sqrt(mc_predict_var(p, i, k, MC_CHAN_CROSS));
-        print_num(out, fixed ? NAN : 3.0 * sc_, 8);
-        print_num(out, !fixed && tot > 0.0 ? sc_ * sc_ / (tot * tot) : NAN, 6);
-        print_num(
-            out,
-            (all || p->terms[i].kind == NULL ||
-             mc_report_has_closed_form(p->terms[i].kind, p->terms[i].sensor, p->terms[i].axis))
-                ? cf[MC_CHAN_CROSS]
-                : NAN,
-            8);
+        print_num(out, r->fixed ? NAN : 3.0 * r->sigma_m[MC_CHAN_CROSS], 8);
+        print_num(out, r->share[MC_CHAN_CROSS], 6);
+        print_num(out, r->cf_sigma_m[MC_CHAN_CROSS], 8);
         fprintf(out, "\n");
     }
     fprintf(out, "exact: linearised mechanism along the trajectory, pre-period subtraction and "
                  "the record's spectrum included; '-': no exact prediction for that source\n");
     print_means(out, p, k);
     print_output_stage(out, sc);
+}
+
+/* ",v" with %.10g, or "," alone for a value that is not finite. */
+static void csv_num(ins_outfile *o, double v)
+{
+    if (isfinite(v)) {
+        ins_outfile_printf(o, ",%.10g", v);
+    } else {
+        ins_outfile_printf(o, ",");
+    }
+}
+
+ins_status mc_predict_write_csv(const char *dir, const mc_predict *p, const mc_scene *sc,
+                                const traj *tr, ins_err *err)
+{
+    const size_t k = tr->n - 1;
+    mc_predict_row rows[MC_PREDICT_MAX_TERMS + 1];
+    const size_t n = mc_predict_rows(p, sc, tr, k, rows);
+    ins_outfile o;
+    ins_status st = ins_outfile_mkdir_p(dir, err);
+    if (st == INS_OK) {
+        st = ins_outfile_open(&o, dir, "prediction.csv", err);
+    }
+    if (st != INS_OK) {
+        return st;
+    }
+    ins_outfile_printf(&o, "term,t_s,fixed");
+    for (int c = 0; c < MC_N_CHAN; ++c) {
+        const char *ch = mc_chan_names[c];
+        ins_outfile_printf(&o,
+                           ",%s_lin_sigma_m,%s_lin_3sigma_m,%s_lin_mean_m,%s_cf_sigma_m,%s_share",
+                           ch, ch, ch, ch, ch);
+    }
+    ins_outfile_printf(&o, "\n");
+    for (size_t j = 0; j < n; ++j) {
+        const mc_predict_row *r = &rows[j];
+        ins_outfile_printf(&o, "%s,%.10g,%d", r->label, tr->t_s[k] - tr->t_s[0], r->fixed);
+        for (int c = 0; c < MC_N_CHAN; ++c) {
+            csv_num(&o, r->sigma_m[c]);
+            csv_num(&o, 3.0 * r->sigma_m[c]);
+            csv_num(&o, r->mean_m[c]);
+            csv_num(&o, r->cf_sigma_m[c]);
+            csv_num(&o, r->share[c]);
+        }
+        ins_outfile_printf(&o, "\n");
+    }
+    st = ins_outfile_close(&o, err);
+    if (st == INS_OK) {
+        st = ins_outfile_commit(&o, err);
+    }
+    ins_outfile_discard(&o);
+    return st;
+}
+
+/* "key": v with %.10g, or null for a value that is not finite. */
+static void json_num(FILE *out, const char *key, double v, const char *after)
+{
+    if (isfinite(v)) {
+        fprintf(out, "\"%s\": %.10g%s", key, v, after);
+    } else {
+        fprintf(out, "\"%s\": null%s", key, after);
+    }
+}
+
+/* A JSON string of s (quotes, backslashes and control characters escaped). */
+static void json_str(FILE *out, const char *s)
+{
+    fputc('"', out);
+    for (const unsigned char *c = (const unsigned char *)s; *c != '\0'; ++c) {
+        if (*c == '"' || *c == '\\') {
+            fprintf(out, "\\%c", *c);
+        } else if (*c < 0x20) {
+            fprintf(out, "\\u%04x", *c);
+        } else {
+            fputc(*c, out);
+        }
+    }
+    fputc('"', out);
+}
+
+static void json_row(FILE *out, const mc_predict_row *r)
+{
+    fprintf(out, "{\"term\": ");
+    json_str(out, r->label);
+    fprintf(out, ", \"name\": ");
+    json_str(out, r->name);
+    fprintf(out, ", \"fixed\": %s", r->fixed ? "true" : "false");
+    for (int c = 0; c < MC_N_CHAN; ++c) {
+        fprintf(out, ", \"%s\": {", mc_chan_names[c]);
+        json_num(out, "sigma_m", r->sigma_m[c], ", ");
+        json_num(out, "3sigma_m", 3.0 * r->sigma_m[c], ", ");
+        json_num(out, "mean_m", r->mean_m[c], ", ");
+        json_num(out, "cf_sigma_m", r->cf_sigma_m[c], ", ");
+        json_num(out, "share", r->share[c], "}");
+    }
+    fprintf(out, "}");
+}
+
+void mc_predict_print_json(FILE *out, const mc_predict *p, const mc_scene *sc, const traj *tr)
+{
+    const size_t k = tr->n - 1;
+    mc_predict_row rows[MC_PREDICT_MAX_TERMS + 1];
+    const size_t n = mc_predict_rows(p, sc, tr, k, rows);
+    fprintf(out, "{\"scene\": ");
+    json_str(out, sc->name);
+    fprintf(out, ", \"t_s\": %.10g, \"terms\": [", tr->t_s[k] - tr->t_s[0]);
+    for (size_t j = 0; j + 1 < n; ++j) {
+        fprintf(out, "%s\n  ", j == 0 ? "" : ",");
+        json_row(out, &rows[j]);
+    }
+    fprintf(out, "],\n \"all\": ");
+    json_row(out, &rows[n - 1]);
+    fprintf(out, "}\n");
 }

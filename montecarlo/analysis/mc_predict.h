@@ -123,4 +123,42 @@ void mc_predict_print(FILE *out, const mc_predict *p, const mc_scene *scene, con
  */
 void mc_predict_sigma_series(const mc_predict *p, double *sigma);
 
+/* One row of the prediction's table at one sample: a term, or "all". */
+typedef struct mc_predict_row {
+    const char *name;             /* "gyro x ARW", "all" */
+    const char *label;            /* "gyro_x_arw", "all" (CSV and JSON) */
+    int fixed;                    /* a fixed term: mean holds its signed error, sigma is 0 */
+    double sigma_m[MC_N_CHAN];    /* 1σ (m) per channel; NaN: no exact prediction */
+    double mean_m[MC_N_CHAN];     /* mean error (m): a fixed term's, "all": their sum */
+    double share[MC_N_CHAN];      /* share of the channel's total variance; NaN for fixed */
+    double cf_sigma_m[MC_N_CHAN]; /* the closed form's 1σ (m); NaN: none for this term */
+} mc_predict_row;
+
+/*
+ * mc_predict_rows - the table's rows at sample k into rows[0..n_terms]: the
+ * terms sorted by share of the cross-track variance (largest first, as
+ * mc_predict_print prints them), then "all". Returns n_terms + 1.
+ */
+size_t mc_predict_rows(const mc_predict *p, const mc_scene *sc, const traj *tr, size_t k,
+                       mc_predict_row *rows);
+
+/*
+ * mc_predict_write_csv - DIR/prediction.csv: one line per row of
+ * mc_predict_rows at the last sample: term, t_s, fixed (0/1), then per
+ * channel (north, east, down, along, cross) <c>_lin_sigma_m,
+ * <c>_lin_3sigma_m, <c>_lin_mean_m, <c>_cf_sigma_m, <c>_share (the
+ * column names of budget.csv; empty where there is no value). DIR is
+ * created. INS_OK or INS_ERR_IO.
+ */
+ins_status mc_predict_write_csv(const char *dir, const mc_predict *p, const mc_scene *sc,
+                                const traj *tr, ins_err *err);
+
+/*
+ * mc_predict_print_json - the same rows as one JSON object on out:
+ * {"scene", "t_s", "terms": [...], "all": {...}}, each row with "term",
+ * "name", "fixed" and per channel {"sigma_m", "3sigma_m", "mean_m",
+ * "cf_sigma_m", "share"} (null where there is no value).
+ */
+void mc_predict_print_json(FILE *out, const mc_predict *p, const mc_scene *sc, const traj *tr);
+
 #endif

@@ -79,6 +79,8 @@ static const char allan_help[] =
     "  -w, --write-scene FILE  with --log: write an imu: section with the fitted values\n"
     "  -n, --non-overlapping   the non-overlapping estimator (for week-long logs)\n"
     "      --plot              then draw the Allan deviation and PSD figure into DIR\n"
+    "      --set KEY=VALUE     override a scene key, as if the file held it (repeatable;\n"
+    "                          e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
     "  -h, --help              this text\n"
     "\n"
     "outputs:\n"
@@ -137,6 +139,7 @@ static const struct option allan_opts[] = {MC_CLI_OPT_OUTPUT,
                                            {"save-log", required_argument, NULL, 'S'},
                                            {"non-overlapping", no_argument, NULL, 'n'},
                                            MC_CLI_OPT_PLOT,
+                                           MC_CLI_OPT_SET,
                                            MC_CLI_OPT_HELP,
                                            MC_CLI_OPT_END};
 
@@ -592,7 +595,7 @@ int mc_cmd_allan(int argc, char **argv)
         mc_log_free(&log);
     } else {
         mc_scene scene;
-        st = mc_scene_read(input, &scene, &e);
+        st = mc_scene_read_set(input, &co.sets, &scene, &e);
         if (st != INS_OK) {
             return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
         }

@@ -31,6 +31,8 @@ static const char budget_help[] =
     "  -t, --threads T       worker threads (default: online cores), 1 .. 256\n"
     "  -q, --quiet           no progress on stderr\n"
     "      --plot            then draw the budget and convergence figures into DIR\n"
+    "      --set KEY=VALUE   override a scene key, as if the file held it (repeatable;\n"
+    "                        e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
     "  -h, --help            this text\n"
     "\n"
     "outputs (all three unless the scene's `outputs:` names some of them):\n"
@@ -44,8 +46,8 @@ static const char budget_help[] =
     "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
 
 static const struct option budget_opts[] = {
-    MC_CLI_OPT_OUTPUT, MC_CLI_OPT_ITERATIONS, MC_CLI_OPT_SEED, MC_CLI_OPT_THREADS,
-    MC_CLI_OPT_QUIET,  MC_CLI_OPT_PLOT,       MC_CLI_OPT_HELP, MC_CLI_OPT_END};
+    MC_CLI_OPT_OUTPUT, MC_CLI_OPT_ITERATIONS, MC_CLI_OPT_SEED, MC_CLI_OPT_THREADS, MC_CLI_OPT_QUIET,
+    MC_CLI_OPT_PLOT,   MC_CLI_OPT_SET,        MC_CLI_OPT_HELP, MC_CLI_OPT_END};
 
 static const mc_cli_spec budget_spec = {
     .cmd = "budget",

@@ -35,13 +35,15 @@ static const char check_help[] =
     "  -n, --iterations N    Monte-Carlo iterations for the noise 1 sigma (default 200;\n"
     "                        0 skips it), 0 .. 1e9\n"
     "  -t, --threads T       worker threads (default: online cores), 1 .. 256\n"
+    "      --set KEY=VALUE   override a scene key, as if the file held it (repeatable;\n"
+    "                        e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
     "  -h, --help            this text\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 the noise-free run was refused (e.g. the\n"
     "Euler singularity) or another failure\n";
 
 static const struct option check_opts[] = {MC_CLI_OPT_ITERATIONS, MC_CLI_OPT_THREADS,
-                                           MC_CLI_OPT_HELP, MC_CLI_OPT_END};
+                                           MC_CLI_OPT_SET, MC_CLI_OPT_HELP, MC_CLI_OPT_END};
 
 static const mc_cli_spec check_spec = {
     .cmd = "check",

@@ -35,6 +35,8 @@ static const char imu_help[] =
     "  -k, --iteration K   iteration number, 0 .. 1e9-1 (required)\n"
     "  -o, --output FILE   output CSV (required); written under a temporary name\n"
     "  -s, --seed S        random seed (overrides the scene's)\n"
+    "      --set KEY=VALUE override a scene key, as if the file held it (repeatable;\n"
+    "                      e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
     "  -h, --help          this text\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
@@ -59,6 +61,7 @@ static int imu_opt(void *ctx, int c, const char *arg)
 static const struct option imu_opts[] = {{"iteration", required_argument, NULL, 'k'},
                                          MC_CLI_OPT_OUTPUT,
                                          MC_CLI_OPT_SEED,
+                                         MC_CLI_OPT_SET,
                                          MC_CLI_OPT_HELP,
                                          MC_CLI_OPT_END};
 

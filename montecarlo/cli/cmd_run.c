@@ -79,6 +79,8 @@ static const char run_help[] =
     "                        --iterations may raise the count of a finished run)\n"
     "      --checkpoint-s S  least seconds between checkpoints (default 60; 0: after\n"
     "                        every block of 50 iterations), 0 .. 1e6\n"
+    "      --set KEY=VALUE   override a scene key, as if the file held it (repeatable;\n"
+    "                        e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
     "  -h, --help            this text\n"
     "\n"
     "outputs (as the scene's `outputs:` list asks):\n"
@@ -127,6 +129,7 @@ static const struct option run_opts[] = {MC_CLI_OPT_OUTPUT,
                                          MC_CLI_OPT_PLOT,
                                          {"resume", required_argument, NULL, 'r'},
                                          {"checkpoint-s", required_argument, NULL, 'C'},
+                                         MC_CLI_OPT_SET,
                                          MC_CLI_OPT_HELP,
                                          MC_CLI_OPT_END};
 
@@ -148,9 +151,10 @@ static int parse_run_args(int argc, char **argv, mc_cli_common *co, cli_args *a)
     if (rc != 0) {
         return rc;
     }
-    if (a->resume_dir != NULL && (co->scene_path != NULL || co->out != NULL)) {
-        return mc_cli_usage_error("run", "--resume DIR takes the scene from DIR's checkpoint and "
-                                         "writes into DIR (expected no SCENE and no -o)");
+    if (a->resume_dir != NULL && (co->scene_path != NULL || co->out != NULL || co->sets.n > 0)) {
+        return mc_cli_usage_error("run", "--resume DIR takes the scene (and its --set overrides) "
+                                         "from DIR's checkpoint and writes into DIR (expected no "
+                                         "SCENE, no -o and no --set)");
     }
     return 0;
 }
@@ -159,7 +163,20 @@ static int parse_run_args(int argc, char **argv, mc_cli_common *co, cli_args *a)
 typedef struct resume_state {
     mc_acc *start;
     mc_ckpt_info saved;
+    char sets[MC_SCENE_SETS_BYTES]; /* saved.sets cut into the texts of co->sets */
 } resume_state;
+
+/* The checkpoint's --set overrides as the options now (pointers into rs->sets). */
+static void resume_sets(mc_cli_common *co, resume_state *rs)
+{
+    memcpy(rs->sets, rs->saved.sets, sizeof rs->sets);
+    co->sets.n = 0;
+    for (char *p = rs->sets, *nl; (nl = strchr(p, '\n')) != NULL && co->sets.n < MC_SCENE_SETS_MAX;
+         p = nl + 1) {
+        *nl = '\0';
+        co->sets.kv[co->sets.n++] = p;
+    }
+}
 
 /* --resume: read DIR's checkpoint; the scene and output directory come from it. */
 static int resume_prepare(mc_cli_common *co, const cli_args *a, resume_state *rs)
@@ -171,6 +188,7 @@ static int resume_prepare(mc_cli_common *co, const cli_args *a, resume_state *rs
     }
     co->scene_path = rs->saved.scene_path;
     co->out = a->resume_dir;
+    resume_sets(co, rs);
     return 0;
 }
 

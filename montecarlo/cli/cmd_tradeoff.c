@@ -41,6 +41,8 @@ static const char tradeoff_help[] =
     "  --points N      points on the frontier, 2 .. 10000 (default 21)\n"
     "  -o, --output DIR  also write DIR/tradeoff.csv\n"
     "  --plot          then draw the trade-off map into DIR (needs -o)\n"
+    "      --set KEY=VALUE override a scene key, as if the file held it (repeatable;\n"
+    "                  e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
     "  -h, --help      this text\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure (also: the requirement\n"
@@ -103,6 +105,7 @@ static const struct option tradeoff_opts[] = {{"axis", required_argument, NULL, 
                                               {"points", required_argument, NULL, 'p'},
                                               MC_CLI_OPT_OUTPUT,
                                               MC_CLI_OPT_PLOT,
+                                              MC_CLI_OPT_SET,
                                               MC_CLI_OPT_HELP,
                                               MC_CLI_OPT_END};
 
@@ -169,7 +172,7 @@ int mc_cmd_tradeoff(int argc, char **argv)
     }
     mc_scene scene;
     traj *tr = NULL;
-    if ((rc = mc_cli_load_inputs(mc_cli_scene_path(&co), &scene, &tr, NULL)) != 0) {
+    if ((rc = mc_cli_load_inputs(mc_cli_scene_path(&co), &co.sets, &scene, &tr, NULL)) != 0) {
         return rc;
     }
     ins_err e;

@@ -170,6 +170,12 @@ static int common_opt(const mc_cli_spec *spec, mc_cli_common *co, int c, const c
     case 'h':
         fputs(spec->help, stdout);
         return -1;
+    case MC_CLI_SET:
+        if (co->sets.n == MC_SCENE_SETS_MAX) {
+            return mc_cli_usage_error(spec->cmd, "--set given more than 32 times");
+        }
+        co->sets.kv[co->sets.n++] = arg;
+        return 0;
     default:
         return MC_CLI_NOT_MINE;
     }

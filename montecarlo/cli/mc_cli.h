@@ -102,7 +102,8 @@ void mc_cli_default_outdir(const char *scene_path, char *buf, unsigned long size
 
 /*
  * mc_cli_load_inputs - the one input path (mc_inputs.c) of every command
- * that runs, checks or predicts a scene: read and check the scene and its
+ * that runs, checks or predicts a scene: read and check the scene (with the
+ * --set overrides sets, NULL for none: mc_scene_read_set) and its
  * trajectory, apply the scene's gravity to it once (traj_apply_gravity:
  * `gravity: wgs84`), and, when nav is not NULL, prepare its navigation
  * input (traj_nav_input_make: f_b, g, x0) into *nav.
@@ -112,8 +113,8 @@ void mc_cli_default_outdir(const char *scene_path, char *buf, unsigned long size
 struct mc_scene;
 struct traj;
 struct traj_nav_input;
-int mc_cli_load_inputs(const char *scene_path, struct mc_scene *scene, struct traj **tr,
-                       struct traj_nav_input *nav);
+int mc_cli_load_inputs(const char *scene_path, const mc_scene_sets *sets, struct mc_scene *scene,
+                       struct traj **tr, struct traj_nav_input *nav);
 
 /* mc_cli_threads_default - the number of online cores, within 1..256. */
 int mc_cli_threads_default(void);
@@ -134,8 +135,12 @@ int mc_cli_threads_default(void);
 #define MC_CLI_OPT_QUIET      {"quiet", no_argument, NULL, 'q'}
 #define MC_CLI_OPT_PLOT       {"plot", no_argument, NULL, 'P'}
 #define MC_CLI_OPT_HELP       {"help", no_argument, NULL, 'h'}
+#define MC_CLI_OPT_SET        {"set", required_argument, NULL, MC_CLI_SET}
 #define MC_CLI_OPT_END        {NULL, 0, NULL, 0}
 // clang-format on
+
+/* getopt_long's value of --set KEY=VALUE (no letter). */
+#define MC_CLI_SET 0x100
 
 /* What a command's own option handler returns for a letter it does not own. */
 #define MC_CLI_NOT_MINE (-2)
@@ -168,9 +173,10 @@ typedef struct mc_cli_common {
     long iterations;        /* -n, --iterations; 0: the scene's */
     int has_seed;           /* -s, --seed given */
     unsigned long long seed;
-    int threads; /* -t, --threads; after mc_cli_parse, the online cores if not given */
-    int quiet;   /* -q, --quiet */
-    int plot;    /* --plot: draw the figures afterwards (mc_plot.h) */
+    int threads;        /* -t, --threads; after mc_cli_parse, the online cores if not given */
+    int quiet;          /* -q, --quiet */
+    int plot;           /* --plot: draw the figures afterwards (mc_plot.h) */
+    mc_scene_sets sets; /* --set KEY=VALUE, in order (pointers into argv) */
     char scene_buf[4096], dir_buf[4096];
 } mc_cli_common;
 

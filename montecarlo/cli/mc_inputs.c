@@ -36,10 +36,11 @@ static int load_trajectory(const char *scene_path, const mc_scene *scene, traj *
     return 0;
 }
 
-int mc_cli_load_inputs(const char *scene_path, mc_scene *scene, traj **tr, traj_nav_input *nav)
+int mc_cli_load_inputs(const char *scene_path, const mc_scene_sets *sets, mc_scene *scene,
+                       traj **tr, traj_nav_input *nav)
 {
     ins_err e;
-    ins_status st = mc_scene_read(scene_path, scene, &e);
+    ins_status st = mc_scene_read_set(scene_path, sets, scene, &e);
     if (st != INS_OK) {
         return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
     }
@@ -59,7 +60,7 @@ int mc_cli_load_inputs(const char *scene_path, mc_scene *scene, traj **tr, traj_
 int mc_cli_open_scene(mc_cli_common *co, mc_cli_inputs *in)
 {
     in->tr = NULL;
-    return mc_cli_load_inputs(mc_cli_scene_path(co), &in->scene, &in->tr, &in->nav);
+    return mc_cli_load_inputs(mc_cli_scene_path(co), &co->sets, &in->scene, &in->tr, &in->nav);
 }
 
 void mc_cli_inputs_free(mc_cli_inputs *in)

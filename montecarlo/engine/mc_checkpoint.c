@@ -114,6 +114,7 @@ ins_status mc_ckpt_info_init(mc_ckpt_info *info, const mc_scene *scene, const tr
     }
     w.scene_hash = mc_ckpt_fnv1a64(MC_FNV1A64_OFFSET, bytes, len);
     free(bytes);
+    snprintf(w.sets, sizeof w.sets, "%s", scene->sets);
     snprintf(w.version, sizeof w.version, "%s", STRAPSIM_VERSION);
     w.traj_hash = mc_ckpt_traj_hash(tr);
     w.seed = seed;
@@ -133,6 +134,9 @@ ins_status mc_ckpt_info_match(const char *path, const mc_ckpt_info *saved, const
                     "%s: the scene %s has changed since the checkpoint (expected the same "
                     "file)",
                     path, saved->scene_path);
+    } else if (strcmp(saved->sets, now->sets) != 0) {
+        ins_err_set(err, "%s: the --set overrides differ from the checkpoint's (expected the same)",
+                    path);
     } else if (saved->traj_hash != now->traj_hash) {
         ins_err_set(err,
                     "%s: the trajectory of scene %s has changed since the checkpoint "
@@ -163,14 +167,19 @@ static char *format_ckpt(const mc_ckpt_info *info, const mc_acc *acc, size_t *le
     mc_acc_shape(acc, &n_steps, &n_chan);
     const double *mean, *m2;
     mc_acc_moments(acc, &mean, &m2);
-    int bad = fprintf(m,
-                      CKPT_MAGIC "\nversion: %s\nscene_file: %s\nscene_fnv1a64: %016" PRIx64
-                                 "\ntrajectory_fnv1a64: %016" PRIx64 "\nseed: %" PRIu64
-                                 "\niterations: %ld\nblock_iterations: %d\nblocks: %ld\n"
-                                 "count: %ld\ndata: %zu %zu\n",
-                      info->version, info->scene_path, info->scene_hash, info->traj_hash,
-                      info->seed, info->iterations, MC_BLOCK_ITERATIONS, info->blocks,
-                      mc_acc_count(acc), n_steps, n_chan) < 0;
+    int bad =
+        fprintf(m, CKPT_MAGIC "\nversion: %s\nscene_file: %s\nscene_fnv1a64: %016" PRIx64 "\n",
+                info->version, info->scene_path, info->scene_hash) < 0;
+    const char *set = info->sets;
+    for (const char *nl; !bad && (nl = strchr(set, '\n')) != NULL; set = nl + 1) {
+        bad = fprintf(m, "scene_set: %.*s\n", (int)(nl - set), set) < 0;
+    }
+    bad = bad || fprintf(m,
+                         "trajectory_fnv1a64: %016" PRIx64 "\nseed: %" PRIu64
+                         "\niterations: %ld\nblock_iterations: %d\nblocks: %ld\n"
+                         "count: %ld\ndata: %zu %zu\n",
+                         info->traj_hash, info->seed, info->iterations, MC_BLOCK_ITERATIONS,
+                         info->blocks, mc_acc_count(acc), n_steps, n_chan) < 0;
     for (size_t k = 0; k < n_steps && !bad; ++k) {
         for (size_t c = 0; c < n_chan && !bad; ++c) {
             const size_t i = k * n_chan + c;
@@ -330,6 +339,24 @@ static ins_status header_text(ckpt_reader *r, const char *key, char *out, size_t
     return st;
 }
 
+/* Zero or more "scene_set: KEY=VALUE" lines into sets, one "KEY=VALUE\n" each. */
+static ins_status header_sets(ckpt_reader *r, char *sets, size_t size)
+{
+    static const char key[] = "scene_set: ";
+    size_t at = 0;
+    sets[0] = '\0';
+    while (strncmp(r->p, key, sizeof key - 1) == 0) {
+        r->line++;
+        const char *v = next_line(r) + sizeof key - 1;
+        if (v[0] == '\0' || strchr(v, '=') == NULL || at + strlen(v) + 2 > size) {
+            return bad_at(r, "scene_set: '%.*s' (expected KEY=VALUE, at most %zu bytes in all)",
+                          CKPT_QUOTE_CHARS, v, size - 1);
+        }
+        at += (size_t)snprintf(sets + at, size - at, "%s\n", v);
+    }
+    return INS_OK;
+}
+
 /* Check and cut off the last line "checksum: <16 hex>"; the rest is hashed. */
 static ins_status check_checksum(const char *path, char *buf, size_t len, ins_err *err)
 {
@@ -375,6 +402,9 @@ static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, s
     }
     if (st == INS_OK) {
         st = header_u64(r, "scene_fnv1a64", 16, &info->scene_hash);
+    }
+    if (st == INS_OK) {
+        st = header_sets(r, info->sets, sizeof info->sets);
     }
     if (st == INS_OK) {
         st = header_u64(r, "trajectory_fnv1a64", 16, &info->traj_hash);

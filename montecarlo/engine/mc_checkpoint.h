@@ -17,6 +17,8 @@
  *   version: 0.1.0
  *   scene_file: /abs/path/scene.yaml
  *   scene_fnv1a64: 0123456789abcdef      FNV-1a 64 of the scene file's bytes
+ *   scene_set: imu.gyro.bis_dph=5        one line per --set override, in order (none
+ *                                        without overrides)
  *   trajectory_fnv1a64: 0123456789abcdef mc_ckpt_traj_hash
  *   seed: 1
  *   iterations: 3000                     the run's target
@@ -51,6 +53,7 @@ typedef struct mc_ckpt_info {
     char version[64];                     /* strapsim version that wrote it */
     char scene_path[MC_SCENE_PATH_BYTES]; /* absolute path of the scene file */
     uint64_t scene_hash;                  /* FNV-1a 64 of the scene file's bytes */
+    char sets[MC_SCENE_SETS_BYTES];       /* the --set overrides (mc_scene.sets), "" none */
     uint64_t traj_hash;                   /* mc_ckpt_traj_hash of its trajectory */
     uint64_t seed;                        /* random seed of the run */
     long iterations;                      /* iteration target of the run */

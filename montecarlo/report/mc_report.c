@@ -227,6 +227,23 @@ static void write_clipped_json(ins_outfile *o, const mc_report_in *in)
                        n[0][0], n[0][1], n[0][2], n[1][0], n[1][1], n[1][2]);
 }
 
+/* With --set: "set": ["KEY=VALUE", ...] in the order applied (mc_scene.sets). */
+static void write_sets_json(ins_outfile *o, const mc_scene *sc)
+{
+    if (sc->sets[0] == '\0') {
+        return;
+    }
+    ins_outfile_printf(o, "  \"set\": [");
+    char line[MC_SCENE_SETS_BYTES];
+    const char *p = sc->sets;
+    for (const char *nl; (nl = strchr(p, '\n')) != NULL; p = nl + 1) {
+        snprintf(line, sizeof line, "%.*s", (int)(nl - p), p);
+        ins_outfile_printf(o, "%s", p == sc->sets ? "" : ", ");
+        json_string(o, line);
+    }
+    ins_outfile_printf(o, "],\n");
+}
+
 static void write_run_json(ins_outfile *o, const mc_report_in *in, const char *files)
 {
     const mc_scene *sc = in->scene;
@@ -234,6 +251,7 @@ static void write_run_json(ins_outfile *o, const mc_report_in *in, const char *f
     json_key_string(o, "strapsim_version", in->version, ",");
     json_key_string(o, "scene_name", sc->name, ",");
     json_key_string(o, "scene_file", sc->path, ",");
+    write_sets_json(o, sc);
     json_key_string(o, "trajectory_file", sc->trajectory_path, ",");
     json_key_string(o, "mechanism", mc_mechanism_of(sc)->description, ",");
     ins_outfile_printf(o, "  \"euler_handovers\": %ld,\n", in->res->handovers);

@@ -13,6 +13,7 @@
  * the tables (ins_problems); a YAML syntax error ends reading at once.
  */
 #include "mc_scene.h"
+#include "mc_yaml_set.h"
 
 #include <errno.h>
 #include <math.h>
@@ -68,7 +69,8 @@ typedef struct scene_work {
      * scene.imu by check_imu; [0] accel noise, [1] accel random walk, [2] gyro
      * noise, [3] gyro random walk */
     double kalibr[4];
-    double init_sigma[SCENE_INIT_SIGMA_KEYS]; /* initial: 1σ of each key (SI), 0 when absent */
+    double init_sigma[SCENE_INIT_SIGMA_KEYS];  /* initial: 1σ of each key (SI), 0 when absent */
+    unsigned char set_used[MC_SCENE_SETS_MAX]; /* --set i has been applied (or refused) */
 } scene_work;
 
 /* What every handler needs: where messages point and where values go. */
@@ -76,8 +78,9 @@ typedef struct parse_ctx {
     const char *path;
     yaml_document_t *doc;
     scene_work *work;
-    ins_problems *problems; /* where problems are recorded */
-    const char *from;       /* an included file: "scene.yaml:7", where; NULL: the scene */
+    ins_problems *problems;    /* where problems are recorded */
+    const char *from;          /* an included file: "scene.yaml:7", where; NULL: the scene */
+    const mc_scene_sets *sets; /* the --set overrides, or NULL */
 } parse_ctx;
 
 /* One name of an enumeration (gravity, mechanism, pink, outputs). */
@@ -119,9 +122,28 @@ struct key_desc {
 
 /* ---- messages ---------------------------------------------------------- */
 
+/*
+ * Nodes made by `--set` carry the line SET_LINE_BASE + i + 1 (1-based) for
+ * override i, far above any line of a file of SCENE_MAX_BYTES; messages at
+ * such a line name the override instead ("--set KEY:").
+ */
+#define SET_LINE_BASE (1ul << 30)
+
 static unsigned long node_line(const yaml_node_t *node)
 {
     return (unsigned long)node->start_mark.line + 1u;
+}
+
+/* Where a message at line points: "path:line", or "--set KEY" for an override's line. */
+static void place_text(const parse_ctx *c, unsigned long line, char *out, size_t size)
+{
+    const unsigned long i = line - SET_LINE_BASE - 1u;
+    if (line > SET_LINE_BASE && c->sets != NULL && i < c->sets->n) {
+        const char *kv = c->sets->kv[i];
+        snprintf(out, size, "--set %.*s", (int)strcspn(kv, "="), kv);
+    } else {
+        snprintf(out, size, "%s:%lu", c->path, line);
+    }
 }
 
 /* Records "path: out of memory parsing the scene file"; returns INS_ERR_NOMEM. */
@@ -145,10 +167,12 @@ static ins_status fail_at(const parse_ctx *c, unsigned long line, const char *fm
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
     ins_err one;
-    if (c->from != NULL) {
-        ins_err_set(&one, "%s:%lu: %s (in the file included at %s)", c->path, line, what, c->from);
+    char place[MC_SCENE_PATH_BYTES + 32];
+    place_text(c, line, place, sizeof place);
+    if (c->from != NULL && line <= SET_LINE_BASE) {
+        ins_err_set(&one, "%s: %s (in the file included at %s)", place, what, c->from);
     } else {
-        ins_err_set(&one, "%s:%lu: %s", c->path, line, what);
+        ins_err_set(&one, "%s: %s", place, what);
     }
     ins_problems_add(c->problems, INS_ERR_INPUT, one.msg);
     return INS_ERR_INPUT;
@@ -1303,8 +1327,8 @@ static ins_status parse_included(const parse_ctx *c, const key_desc *d, const ch
     }
     memcpy(path, c->path, dir_len);
     memcpy(path + dir_len, s, strlen(s) + 1);
-    char from[MC_SCENE_PATH_BYTES + 24];
-    snprintf(from, sizeof from, "%s:%lu", c->path, node_line(value));
+    char from[MC_SCENE_PATH_BYTES + 32];
+    place_text(c, node_line(value), from, sizeof from);
     unsigned char *buf = NULL;
     size_t len = 0;
     ins_err err;
@@ -2067,6 +2091,42 @@ static void scene_defaults(scene_work *w, const char *path)
 }
 
 /*
+ * The --set overrides whose key lies under key_path ("" for the scene, "imu"
+ * for an included IMU file) grafted into doc (mc_yaml_set.h); each one is
+ * marked used once applied or refused, so that one reaching into an
+ * included file is applied there.
+ */
+static ins_status apply_sets(const parse_ctx *c, yaml_document_t *doc, const char *key_path)
+{
+    const size_t plen = strlen(key_path);
+    ins_status st = INS_OK;
+    for (size_t i = 0; c->sets != NULL && i < c->sets->n; i++) {
+        const char *kv = c->sets->kv[i], *eq = strchr(kv, '=');
+        const char *key = kv;
+        size_t klen = (size_t)(eq - kv);
+        if (c->work->set_used[i] ||
+            (plen > 0 && (klen <= plen || strncmp(key, key_path, plen) != 0 || key[plen] != '.'))) {
+            continue;
+        }
+        if (plen > 0) {
+            key += plen + 1;
+            klen -= plen + 1;
+        }
+        char why[256];
+        const mc_yaml_set_result r =
+            mc_yaml_set(doc, key, klen, eq + 1, SET_LINE_BASE + i, why, sizeof why);
+        if (r == MC_YAML_SET_NOMEM) {
+            return fail_nomem(c);
+        }
+        if (r == MC_YAML_SET_BAD) {
+            st = fail_at(c, SET_LINE_BASE + i + 1u, "%s", why);
+        }
+        c->work->set_used[i] = r != MC_YAML_SET_DEFERRED;
+    }
+    return st;
+}
+
+/*
  * Parses buf (one YAML document) into c->work: its root goes to
  * section(c, d, key_path, root); every problem is recorded in c->problems
  * (the file called noun, "scene file"); returns INS_OK when there was none.
@@ -2092,8 +2152,11 @@ static ins_status parse_document(const parse_ctx *c, const unsigned char *buf, s
     }
     parse_ctx cd = *c;
     cd.doc = &doc;
+    st = apply_sets(&cd, &doc, key_path);
     yaml_node_t *root = yaml_document_get_root_node(&doc);
-    if (root == NULL) {
+    if (st != INS_OK) {
+        /* an override that cannot be applied: the document is not walked */
+    } else if (root == NULL) {
         st = fail_at(c, 1, "%s has no keys (expected %s)", noun, d->expected);
     } else {
         st = section(&cd, d, key_path, root);
@@ -2126,8 +2189,79 @@ static ins_status parse_document(const parse_ctx *c, const unsigned char *buf, s
  * first line as the first problem alone would read), at most
  * INS_PROBLEMS_SHOWN lines, then "... and N more problems".
  */
+/*
+ * The overrides' form (KEY=VALUE, dotted key, one line, within the limits);
+ * INS_OK or INS_ERR_INPUT with the message.
+ */
+static ins_status check_sets(const mc_scene_sets *sets, ins_err *err)
+{
+    if (sets == NULL) {
+        return INS_OK;
+    }
+    if (sets->n > MC_SCENE_SETS_MAX) {
+        ins_err_set(err, "--set given %zu times (expected at most %d)", sets->n, MC_SCENE_SETS_MAX);
+        return INS_ERR_INPUT;
+    }
+    size_t total = 0;
+    for (size_t i = 0; i < sets->n; i++) {
+        const char *kv = sets->kv[i], *eq = strchr(kv, '=');
+        const int klen = eq != NULL ? (int)(eq - kv) : (int)strlen(kv);
+        const char *why = NULL;
+        if (eq == NULL) {
+            why = "no '=' (expected KEY=VALUE, e.g. imu.gyro.bis_dph=10)";
+        } else if (!mc_yaml_set_check_key(kv, (size_t)klen)) {
+            why = "not a key (expected dotted names of letters, digits and '_', e.g. "
+                  "imu.gyro.bis_dph)";
+        } else if (eq[1] == '\0') {
+            why = "no value after '=' (expected KEY=VALUE)";
+        } else if (strpbrk(kv, "\n\r") != NULL) {
+            why = "a line break (expected one line)";
+        }
+        total += strlen(kv) + 1;
+        if (why == NULL && total >= MC_SCENE_SETS_BYTES) {
+            why = "the overrides are too long together (expected at most 4095 bytes)";
+        }
+        if (why != NULL) {
+            ins_err_set(err, "--set %.*s: %s", klen > 0 ? klen : 1, klen > 0 ? kv : "?", why);
+            return INS_ERR_INPUT;
+        }
+    }
+    return INS_OK;
+}
+
+/* Problems for overrides no document took: a key under a text that names no file. */
+static void sets_unused(const parse_ctx *c)
+{
+    for (size_t i = 0; c->sets != NULL && i < c->sets->n; i++) {
+        if (!c->work->set_used[i]) {
+            fail_at(c, SET_LINE_BASE + i + 1u,
+                    "a key on the way holds a value, not a section (expected a key of a section "
+                    "or of an included file)");
+        }
+    }
+}
+
+/* scene->sets: the overrides, one "KEY=VALUE\n" each (their lengths are checked). */
+static void sets_record(const mc_scene_sets *sets, mc_scene *scene)
+{
+    size_t at = 0;
+    scene->sets[0] = '\0';
+    for (size_t i = 0; sets != NULL && i < sets->n; i++) {
+        at += (size_t)snprintf(scene->sets + at, sizeof scene->sets - at, "%s\n", sets->kv[i]);
+    }
+}
+
 ins_status mc_scene_read(const char *path, mc_scene *scene, ins_err *err)
 {
+    return mc_scene_read_set(path, NULL, scene, err);
+}
+
+ins_status mc_scene_read_set(const char *path, const mc_scene_sets *sets, mc_scene *scene,
+                             ins_err *err)
+{
+    if (check_sets(sets, err) != INS_OK) {
+        return INS_ERR_INPUT;
+    }
     if (path == NULL || scene == NULL) {
         ins_err_set(err, "mc_scene_read: no %s given", path == NULL ? "path" : "scene");
         return INS_ERR_INPUT;
@@ -2152,14 +2286,19 @@ ins_status mc_scene_read(const char *path, mc_scene *scene, ins_err *err)
     scene_defaults(w, path);
     ins_problems problems;
     ins_problems_init(&problems, err);
-    parse_ctx c = {.path = path, .doc = NULL, .work = w, .problems = &problems, .from = NULL};
+    parse_ctx c = {
+        .path = path, .doc = NULL, .work = w, .problems = &problems, .from = NULL, .sets = sets};
     st = parse_document(&c, buf, len, &scene_root, "", walk_map, "scene file");
+    if (st == INS_OK) {
+        sets_unused(&c);
+    }
     const ins_status first = ins_problems_finish(&problems);
     st = first != INS_OK ? first : st;
     if (st == INS_OK) {
         w->scene.pink = (mc_pink_kind)w->pink;
         w->scene.mechanism = (mc_mechanism_kind)w->mechanism;
         w->scene.euler_handover = w->singular == SCENE_SINGULAR_HANDOVER;
+        sets_record(sets, &w->scene);
         *scene = w->scene;
     }
     free(w);

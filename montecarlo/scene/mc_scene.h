@@ -32,6 +32,20 @@
 #define MC_SCENE_PATH_BYTES 4096
 #define MC_SCENE_NAME_BYTES 256
 
+/*
+ * `--set KEY=VALUE` overrides (mc_scene_read_set): at most MC_SCENE_SETS_MAX
+ * of them, together at most MC_SCENE_SETS_BYTES - 1 bytes with one newline
+ * after each.
+ */
+#define MC_SCENE_SETS_MAX 32
+#define MC_SCENE_SETS_BYTES 4096
+
+/* The overrides of one read: n texts "imu.gyro.bis_dph=[10, 10, 20]". */
+typedef struct mc_scene_sets {
+    size_t n;
+    const char *kv[MC_SCENE_SETS_MAX];
+} mc_scene_sets;
+
 /* Output files a scene may request (bit mask). */
 enum {
     MC_OUT_ERROR_VS_TIME = 1u << 0,  /* error_vs_time.csv */
@@ -94,6 +108,8 @@ typedef struct mc_scene {
     ins_init_model initial; /* `initial:` state errors at the start (ins_initial.h); off (.on = 0)
                                by default */
     mc_vibration vibration; /* `vibration:`, default all zero (off) */
+    char sets[MC_SCENE_SETS_BYTES]; /* the --set overrides applied, "KEY=VALUE\n" each, in
+                                       order; "" when none (mc_scene_read_set) */
 } mc_scene;
 
 /*
@@ -110,6 +126,23 @@ typedef struct mc_scene {
  * problem; a YAML syntax error stops at once.
  */
 ins_status mc_scene_read(const char *path, mc_scene *scene, ins_err *err);
+
+/*
+ * mc_scene_read_set - mc_scene_read with overrides (NULL or none: the same).
+ * Each "KEY=VALUE" sets the dotted KEY (`imu.gyro.bis_dph`, `iterations`)
+ * to VALUE, a YAML value (`20`, `[10, 10, 20]`, `'text'`) as if the file
+ * held it there: the key is added where the file has none, replaces the
+ * file's value where it has one, and reaches into an included file
+ * (`imu: FILE`). The value is then checked exactly as the file's values,
+ * and its problems read "--set KEY: what is wrong (expected ...)" instead
+ * of "path:line:". Also refused: a text without '=', an empty key or value,
+ * a key that is not dotted names of letters, digits and '_', a key under a
+ * value that is not a section (`name.x`), more than MC_SCENE_SETS_MAX, and
+ * overrides longer than MC_SCENE_SETS_BYTES in all. scene->sets records
+ * what was applied.
+ */
+ins_status mc_scene_read_set(const char *path, const mc_scene_sets *sets, mc_scene *scene,
+                             ins_err *err);
 
 /* mc_scene_has_pink - 1 when any axis has a bias-instability term. */
 int mc_scene_has_pink(const mc_scene *scene);
