@@ -67,6 +67,9 @@ test('imu_library', sh,
 test('set_cli', sh,
   args : [files('test_set_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('compare_cli', sh,
+  args : [files('test_compare_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('cli_bad_input', sh,
   args : [files('test_cli_bad.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

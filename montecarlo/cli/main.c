@@ -18,6 +18,7 @@ static const mc_command commands[] = {
      "error budget: one Monte Carlo per noise term, exact linear, closed form"},
     {"predict", mc_cmd_predict,
      "error budget from the exact linear prediction alone (no Monte Carlo)"},
+    {"compare", mc_cmd_compare, "candidate IMUs or scenes side by side: 1/3 sigma at chosen times"},
     {"tradeoff", mc_cmd_tradeoff, "gyro ARW / bias-instability pairs that meet a position limit"},
     {"generate", mc_cmd_generate, "a maneuver file -> a trajectory file (vehicle model)"},
     {"import", mc_cmd_import, "a geodetic reference log -> a trajectory file in local NED"},

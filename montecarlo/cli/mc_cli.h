@@ -39,6 +39,7 @@ int mc_cmd_run(int argc, char **argv);
 int mc_cmd_check(int argc, char **argv);
 int mc_cmd_budget(int argc, char **argv);
 int mc_cmd_predict(int argc, char **argv);
+int mc_cmd_compare(int argc, char **argv);
 int mc_cmd_tradeoff(int argc, char **argv);
 int mc_cmd_generate(int argc, char **argv);
 int mc_cmd_import(int argc, char **argv);
