@@ -70,6 +70,8 @@ test('set_cli', sh,
 test('compare_cli', sh,
   args : [files('test_compare_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('options', sh, args : [files('test_options.sh'), strapsim.full_path()], depends : strapsim,
+  timeout : 120)
 test('cli_bad_input', sh,
   args : [files('test_cli_bad.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

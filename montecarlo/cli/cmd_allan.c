@@ -59,6 +59,9 @@ static const char *const si_unit_of[INS_N_SENSORS] = {"rad/s", "m/s^2"};
 /* The kinds the fit gives (Q, σ_BIS, K), in the order of the printed columns and fitted keys. */
 static const ins_kind fitted_kinds[3] = {INS_KIND_WHITE, INS_KIND_BIS, INS_KIND_RRW};
 
+/* Long-only options (no letter: -n and -r mean --iterations and --resume elsewhere). */
+enum { ALLAN_OPT_RATE = 0x200, ALLAN_OPT_NON_OVERLAPPING };
+
 static const char allan_help[] =
     "usage: strapsim allan [SCENE] [options]\n"
     "       strapsim allan --log FILE.csv [options]\n"
@@ -71,13 +74,13 @@ static const char allan_help[] =
     "options:\n"
     "  -o, --output DIR        output directory (default: out/<scene or log stem>)\n"
     "  -d, --duration-s T      simulated record length (s), default 36000 (10 h)\n"
-    "  -r, --rate-hz F         simulated sample rate (Hz), default 100\n"
+    "      --rate-hz F         simulated sample rate (Hz), default 100\n"
     "  -l, --log FILE.csv      analyse a recorded log (format: strapsim imu --help)\n"
     "  -S, --save-log FILE.csv with SCENE: also save the simulated at-rest records of all six\n"
     "                          axes as a log (10 significant digits; axes without noise are 0),\n"
     "                          for a round trip through --log FILE.csv --write-scene\n"
     "  -w, --write-scene FILE  with --log: write an imu: section with the fitted values\n"
-    "  -n, --non-overlapping   the non-overlapping estimator (for week-long logs)\n"
+    "      --non-overlapping   the non-overlapping estimator (for week-long logs)\n"
     "      --plot              then draw the Allan deviation and PSD figure into DIR\n"
     "      --set KEY=VALUE     override a scene key, as if the file held it (repeatable;\n"
     "                          e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
@@ -109,7 +112,7 @@ static int allan_opt(void *ctx, int c, const char *arg)
             return mc_cli_usage_error("allan", "--duration-s expects seconds from 1 to 1e7");
         }
         return 0;
-    case 'r':
+    case ALLAN_OPT_RATE:
         if (!mc_cli_parse_double(arg, 1.0, 1e5, &a->rate_hz)) {
             return mc_cli_usage_error("allan", "--rate-hz expects a rate from 1 to 1e5 Hz");
         }
@@ -123,7 +126,7 @@ static int allan_opt(void *ctx, int c, const char *arg)
     case 'S':
         a->save_log = arg;
         return 0;
-    case 'n': /* -n here: --non-overlapping (allan has no --iterations) */
+    case ALLAN_OPT_NON_OVERLAPPING:
         a->overlapping = 0;
         return 0;
     default:
@@ -131,22 +134,23 @@ static int allan_opt(void *ctx, int c, const char *arg)
     }
 }
 
-static const struct option allan_opts[] = {MC_CLI_OPT_OUTPUT,
-                                           {"duration-s", required_argument, NULL, 'd'},
-                                           {"rate-hz", required_argument, NULL, 'r'},
-                                           {"log", required_argument, NULL, 'l'},
-                                           {"write-scene", required_argument, NULL, 'w'},
-                                           {"save-log", required_argument, NULL, 'S'},
-                                           {"non-overlapping", no_argument, NULL, 'n'},
-                                           MC_CLI_OPT_PLOT,
-                                           MC_CLI_OPT_SET,
-                                           MC_CLI_OPT_HELP,
-                                           MC_CLI_OPT_END};
+static const struct option allan_opts[] = {
+    MC_CLI_OPT_OUTPUT,
+    {"duration-s", required_argument, NULL, 'd'},
+    {"rate-hz", required_argument, NULL, ALLAN_OPT_RATE},
+    {"log", required_argument, NULL, 'l'},
+    {"write-scene", required_argument, NULL, 'w'},
+    {"save-log", required_argument, NULL, 'S'},
+    {"non-overlapping", no_argument, NULL, ALLAN_OPT_NON_OVERLAPPING},
+    MC_CLI_OPT_PLOT,
+    MC_CLI_OPT_SET,
+    MC_CLI_OPT_HELP,
+    MC_CLI_OPT_END};
 
 static const mc_cli_spec allan_spec = {
     .cmd = "allan",
     .help = allan_help,
-    .shorts = ":o:d:r:l:w:S:nh",
+    .shorts = ":o:d:l:w:S:h",
     .opts = allan_opts,
     .own = allan_opt,
     .positional = "scene",

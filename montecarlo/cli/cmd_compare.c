@@ -43,12 +43,12 @@ static const char compare_help[] =
     "      --scene FILE      a candidate scene (repeatable)\n"
     "      --variant SETS    a candidate: SCENE with the overrides KEY=VALUE separated\n"
     "                        by ';' (repeatable), e.g. 'imu.gyro.bis_dph=2;seed=3'\n"
-    "  -T, --at-s T          a report time (s from the trajectory's start; repeatable,\n"
+    "      --at-s T          a report time (s from the trajectory's start; repeatable,\n"
     "                        at most 8; default its end)\n"
-    "  -m, --mc N            also run N Monte-Carlo iterations per candidate\n"
-    "  -l, --limit-m M       a requirement: 3 sigma of --axis at most M metres; the\n"
+    "      --mc N            also run N Monte-Carlo iterations per candidate\n"
+    "      --limit-m M       a requirement: 3 sigma of --axis at most M metres; the\n"
     "                        table and CSV say which candidates meet it\n"
-    "  -a, --axis AXIS       the axis of --limit-m: along, cross (default) or down\n"
+    "      --axis AXIS       the axis of --limit-m: along, cross (default) or down\n"
     "  -o, --output DIR      write DIR/compare.csv\n"
     "  -s, --seed N          the Monte Carlo's seed (default: each scene's)\n"
     "  -t, --threads N       Monte-Carlo threads (default: all online cores)\n"
@@ -166,7 +166,7 @@ static const struct option compare_opts[] = {{"imu", required_argument, NULL, 'I
 static const mc_cli_spec compare_spec = {
     .cmd = "compare",
     .help = compare_help,
-    .shorts = ":T:m:l:a:o:s:t:qh",
+    .shorts = ":o:s:t:qh",
     .opts = compare_opts,
     .own = compare_opt,
     .positional = "scene",

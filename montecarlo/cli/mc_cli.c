@@ -128,9 +128,21 @@ int mc_cli_opt_threads(const char *cmd, const char *arg, int *out)
     return 0;
 }
 
-int mc_cli_opt_bad(const char *cmd, int c)
+int mc_cli_opt_bad(const char *cmd, int c, char **argv)
 {
-    return mc_cli_usage_error(cmd, c == ':' ? "an option is missing its value" : "unknown option");
+    /* getopt_long: optopt is 0 for an unknown long option, the letter (or the value) of an
+     * option missing its value; a long option is the argument just passed, less "=value" */
+    char opt[64], msg[128];
+    const char *arg = optind > 0 ? argv[optind - 1] : "?";
+    const int is_long = strncmp(arg, "--", 2) == 0 && (c == ':' || optopt == 0);
+    if (!is_long && optopt > ' ' && optopt < 0x7f) {
+        snprintf(opt, sizeof opt, "-%c", optopt);
+    } else {
+        snprintf(opt, sizeof opt, "%.*s", (int)strcspn(arg, "="), arg);
+    }
+    snprintf(msg, sizeof msg, c == ':' ? "option '%s' is missing its value" : "unknown option '%s'",
+             opt);
+    return mc_cli_usage_error(cmd, msg);
 }
 
 int mc_cli_one_positional(const char *cmd, int argc, char **argv, const char *what,
@@ -192,7 +204,7 @@ int mc_cli_parse(const mc_cli_spec *spec, int argc, char **argv, mc_cli_common *
             rc = common_opt(spec, co, c, optarg);
         }
         if (rc == MC_CLI_NOT_MINE) {
-            return mc_cli_opt_bad(spec->cmd, c);
+            return mc_cli_opt_bad(spec->cmd, c, argv);
         }
         if (rc != 0) {
             return rc;

@@ -80,9 +80,10 @@ int mc_cli_opt_threads(const char *cmd, const char *arg, int *out);
  * mc_cli_opt_bad - the usage error of command cmd for what getopt_long
  * returned outside the command's options: ':' (an option is missing its
  * value; the option string starts with ':') or anything else (unknown
- * option). Returns MC_EXIT_BAD_INPUT.
+ * option), naming the option ("-x", "--bogus"; from getopt's optopt, else
+ * argv[optind - 1]). Returns MC_EXIT_BAD_INPUT.
  */
-int mc_cli_opt_bad(const char *cmd, int c);
+int mc_cli_opt_bad(const char *cmd, int c, char **argv);
 
 /*
  * mc_cli_one_positional - after getopt_long: at most one positional
@@ -124,9 +125,9 @@ int mc_cli_threads_default(void);
  * The options several commands share, one meaning per letter (the value
  * getopt_long returns): rows for a command's option table. A command lists
  * the rows it accepts (and their letters in its option string); its own
- * options use other letters. One exception, kept for compatibility: allan's
- * -n is --non-overlapping (allan has no --iterations; its own handler sees
- * -n first).
+ * options use other letters, and no letter means two things in two
+ * commands (doc/workflows.md lists them); options without a letter of their
+ * own are long only.
  */
 // clang-format off
 #define MC_CLI_OPT_OUTPUT     {"output", required_argument, NULL, 'o'}

@@ -258,7 +258,9 @@ static void write_run_json(ins_outfile *o, const mc_report_in *in, const char *f
     write_clipped_json(o, in);
     ins_outfile_printf(o, "  \"seed\": %llu,\n", (unsigned long long)in->seed);
     ins_outfile_printf(o, "  \"iterations\": %ld,\n", in->res->iterations);
-    ins_outfile_printf(o, "  \"threads\": %d,\n", in->res->threads);
+    if (in->res->threads > 0) { /* 0: nothing ran (every iteration from the checkpoint) */
+        ins_outfile_printf(o, "  \"threads\": %d,\n", in->res->threads);
+    }
     ins_outfile_printf(o, "  \"wall_time_s\": %.3f,\n", in->res->wall_s);
     ins_outfile_printf(o, "  \"samples\": %zu,\n", in->tr->n);
     ins_outfile_printf(o, "  \"sample_rate_hz\": %.10g,\n", 1.0 / in->tr->dt_s);
@@ -345,10 +347,16 @@ ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err
 void mc_report_print(FILE *out, const mc_report_in *in)
 {
     const final_stats f0 = final_of(in, 0);
-    fprintf(out, "%s: %ld iterations, seed %llu, %d thread%s, %.2f s (%.0f iterations/s)\n",
-            in->scene->name, in->res->iterations, (unsigned long long)in->seed, in->res->threads,
-            in->res->threads == 1 ? "" : "s", in->res->wall_s,
-            in->res->wall_s > 0 ? (double)in->res->iterations / in->res->wall_s : 0.0);
+    if (in->res->threads == 0) { /* a resumed run whose checkpoint held every iteration */
+        fprintf(out,
+                "%s: %ld iterations, seed %llu, all from the checkpoint (nothing left to run)\n",
+                in->scene->name, in->res->iterations, (unsigned long long)in->seed);
+    } else {
+        fprintf(out, "%s: %ld iterations, seed %llu, %d thread%s, %.2f s (%.0f iterations/s)\n",
+                in->scene->name, in->res->iterations, (unsigned long long)in->seed,
+                in->res->threads, in->res->threads == 1 ? "" : "s", in->res->wall_s,
+                in->res->wall_s > 0 ? (double)in->res->iterations / in->res->wall_s : 0.0);
+    }
     fprintf(out, "position error at t = %.3f s (m):\n", f0.t_s);
     fprintf(out, "  %-6s %10s %10s %23s %10s %12s %7s %12s %7s\n", "axis", "mean", "1 sigma",
             "95% CI of 1 sigma", "3 sigma", "closed form", "MC/CF", "exact lin.", "MC/lin");
