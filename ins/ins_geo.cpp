@@ -44,6 +44,11 @@ void enu_to_ned(const double enu[3], double ned[3])
 
 } // namespace
 
+extern "C" const char *ins_geo_version(void)
+{
+    return GEOGRAPHICLIB_VERSION_STRING;
+}
+
 extern "C" ins_status ins_geo_to_ned(const ins_geo_origin *o, size_t n, const double *lla,
                                      double *ned_m, double *c_ned, ins_err *err)
 {

@@ -20,6 +20,9 @@
 extern "C" {
 #endif
 
+/* ins_geo_version - GeographicLib's version string (its headers', at build time). */
+const char *ins_geo_version(void);
+
 /* The origin of a local NED frame. */
 typedef struct ins_geo_origin {
     double lat_deg; /* geodetic latitude, [−90, 90] */

@@ -33,6 +33,7 @@ ins_lib = static_library('ins',
   'ins_initial.c',
   'ins_geo.cpp',
   'ins_gsl.c',
+  'ins_versions.c',
   objects : [ins_rng_lib.extract_all_objects(recursive : false),
     ins_sd_batch_lib.extract_all_objects(recursive : false)],
   dependencies : [m_dep, fftw_dep, gsl_dep, geographiclib_dep, threads_dep])

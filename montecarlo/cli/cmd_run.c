@@ -342,12 +342,14 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, const
     const int want_samples = (scene->outputs & MC_OUT_SAMPLES) != 0;
     ins_status st = want_samples ? mc_samples_compute(cfg, &samples, e) : INS_OK;
     double *lin_sigma = NULL; /* exact linear σ(t) for error_vs_time.csv (mc_budget.h) */
-    if (st == INS_OK && (scene->outputs & MC_OUT_ERROR_VS_TIME)) {
+    if (st == INS_OK) { /* always: the table's exact linear column, summary.csv's lin_sigma_m */
         lin_sigma = run_lin_sigma(scene, tr);
     }
     if (st == INS_OK) {
+        static const char *const ckpt_file[] = {MC_CKPT_FILE, NULL};
         mc_report_in in = {
-            scene, tr, res, cfg->seed, STRAPSIM_VERSION, want_samples ? &samples : NULL, lin_sigma};
+            scene,     tr,       res, cfg->seed, STRAPSIM_VERSION, want_samples ? &samples : NULL,
+            lin_sigma, ckpt_file};
         st = mc_report_write(dir, &in, e);
         if (st == INS_OK && (scene->outputs & MC_OUT_EXPORT)) {
             st = mc_export_tracks(dir, cfg, res, e);

@@ -10,6 +10,10 @@
 #include "ins_initial.h"
 #include "ins_noise_kinds.h"
 #include "ins_outfile.h"
+#include "ins_versions.h"
+#include "mc_export.h"
+
+#include <yaml.h>
 
 /* Confidence level of the reported σ intervals. */
 #define MC_CI_LEVEL 0.95
@@ -244,11 +248,101 @@ static void write_sets_json(ins_outfile *o, const mc_scene *sc)
     ins_outfile_printf(o, "],\n");
 }
 
+/* "versions": strapsim and each library as it reports itself at run time. */
+static void write_versions_json(ins_outfile *o, const mc_report_in *in)
+{
+    ins_outfile_printf(o, "  \"versions\": {\"strapsim\": ");
+    json_string(o, in->version);
+    ins_outfile_printf(o, ", \"libyaml\": ");
+    json_string(o, yaml_get_version_string());
+    ins_outfile_printf(o, ", \"fftw\": ");
+    json_string(o, ins_version_fftw());
+    ins_outfile_printf(o, ", \"gsl\": ");
+    json_string(o, ins_version_gsl());
+    ins_outfile_printf(o, ", \"geographiclib\": ");
+    json_string(o, ins_version_geographiclib());
+    /* Random123 is header-only and its headers carry no version */
+    ins_outfile_printf(o, ", \"random123\": null},\n");
+}
+
+/* The n values v (times scale) as a JSON list with %.10g. */
+static void json_list(ins_outfile *o, const double *v, int n, double scale)
+{
+    for (int i = 0; i < n; ++i) {
+        ins_outfile_printf(o, "%s%.10g", i == 0 ? "[" : ", ", v[i] * scale);
+    }
+    ins_outfile_printf(o, "]");
+}
+
+/*
+ * The values of kind k of sensor s as its key lists them: [x, y, z], or, for
+ * a row whose partner (the next row, without a key of its own) shares its key,
+ * the six misalignments [xy, xz, yx, yz, zx, zy] (row k: b = a+1, partner: b = a+2).
+ * Returns how many.
+ */
+static int key_values(const ins_imu_model *imu, ins_sensor s, int k, double *v)
+{
+    const double *a = imu->value[s][k];
+    if (k + 1 < INS_N_KINDS && ins_noise_kinds[k + 1].sensor[s].quantity == NULL) {
+        const double *b = imu->value[s][k + 1];
+        const double six[6] = {a[0], b[0], b[1], a[1], a[2], b[2]};
+        memcpy(v, six, sizeof six);
+        return 6;
+    }
+    memcpy(v, a, 3 * sizeof *v);
+    return 3;
+}
+
+/* One sensor's terms: {"<key>": {"value": [..], "si": [..]}, ...} in the canonical units. */
+static void write_sensor_json(ins_outfile *o, const ins_imu_model *imu, ins_sensor s)
+{
+    ins_outfile_printf(o, "{");
+    int first = 1;
+    for (int k = 0; k < INS_N_KINDS; ++k) {
+        const ins_kind_sensor *ks = &ins_noise_kinds[k].sensor[s];
+        double v[6];
+        const int n = ks->quantity != NULL ? key_values(imu, s, k, v) : 0;
+        int any = 0;
+        for (int i = 0; i < n; ++i) {
+            any |= v[i] != 0.0;
+        }
+        if (!any) {
+            continue;
+        }
+        const ins_unit *u = &ins_unit_table[ks->units[0]];
+        ins_outfile_printf(o, "%s\"%s_%s\": {\"value\": ", first ? "" : ", ", ks->quantity,
+                           u->suffix);
+        json_list(o, v, n, 1.0 / u->si_per_unit);
+        ins_outfile_printf(o, ", \"si\": ");
+        json_list(o, v, n, 1.0);
+        ins_outfile_printf(o, "}");
+        first = 0;
+    }
+    ins_outfile_printf(o, "}");
+}
+
+/*
+ * "imu": the scene's sensor model as run (after --set): per sensor, each term
+ * under its canonical scene key (ins_noise_kinds.h) with the values in that
+ * key's unit and in SI; the redundancy and the temperature change.
+ */
+static void write_imu_json(ins_outfile *o, const ins_imu_model *imu)
+{
+    ins_outfile_printf(o, "  \"imu\": {\"redundancy\": %d, \"delta_temp_k\": %.10g,\n",
+                       imu->redundancy, imu->delta_temp_k);
+    ins_outfile_printf(o, "          \"gyro\": ");
+    write_sensor_json(o, imu, INS_SENSOR_GYRO);
+    ins_outfile_printf(o, ",\n          \"accel\": ");
+    write_sensor_json(o, imu, INS_SENSOR_ACCEL);
+    ins_outfile_printf(o, "},\n");
+}
+
 static void write_run_json(ins_outfile *o, const mc_report_in *in, const char *files)
 {
     const mc_scene *sc = in->scene;
     ins_outfile_printf(o, "{\n");
     json_key_string(o, "strapsim_version", in->version, ",");
+    write_versions_json(o, in);
     json_key_string(o, "scene_name", sc->name, ",");
     json_key_string(o, "scene_file", sc->path, ",");
     write_sets_json(o, sc);
@@ -271,6 +365,7 @@ static void write_run_json(ins_outfile *o, const mc_report_in *in, const char *f
                        sc->gravity_on ? in->tr->gravity_mps2 : 0.0);
     ins_outfile_printf(o, "  \"noise_record_s\": %.10g,\n", sc->record_s);
     ins_outfile_printf(o, "  \"pre_period_s\": %.10g,\n", sc->pre_period_s);
+    write_imu_json(o, &sc->imu);
     ins_outfile_printf(o, "  \"files\": [%s]\n", files);
     ins_outfile_printf(o, "}\n");
 }
@@ -293,6 +388,21 @@ static const report_file report_files[] = {
     {"samples.csv", MC_OUT_SAMPLES, write_samples},
 };
 #define N_REPORT_FILES (sizeof report_files / sizeof report_files[0])
+
+/* Appends to the list the files written beside the report: the export's, the caller's. */
+static void list_other_files(const mc_report_in *in, char *files, size_t size)
+{
+    static const char *const export_files[] = {MC_EXPORT_TRACK1_CSV, MC_EXPORT_TRACK5_CSV,
+                                               MC_EXPORT_GEOJSON, NULL};
+    const char *const *lists[2] = {(in->scene->outputs & MC_OUT_EXPORT) ? export_files : NULL,
+                                   in->other_files};
+    for (int l = 0; l < 2; ++l) {
+        for (const char *const *f = lists[l]; f != NULL && *f != NULL; ++f) {
+            size_t len = strlen(files);
+            snprintf(files + len, size - len, "%s\"%s\"", len ? ", " : "", *f);
+        }
+    }
+}
 
 ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err)
 {
@@ -321,6 +431,7 @@ ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err
                      report_files[i].name);
         }
     }
+    list_other_files(in, files, sizeof files);
     if (st == INS_OK) {
         st = ins_outfile_open(&outs[n_open], dir, "run.json", err);
         if (st == INS_OK) {

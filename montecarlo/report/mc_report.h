@@ -22,10 +22,12 @@ typedef struct mc_report_in {
     const traj *tr;
     const mc_result *res;
     uint64_t seed;
-    const char *version;       /* strapsim version string */
-    const mc_samples *samples; /* sample paths; required when the scene asks for samples */
-    const double *lin_sigma_m; /* [n·MC_N_CHAN] exact linear 1σ (m, mc_budget.h), NaN where a
-                                  term has none; NULL: error_vs_time.csv has no such columns */
+    const char *version;            /* strapsim version string */
+    const mc_samples *samples;      /* sample paths; required when the scene asks for samples */
+    const double *lin_sigma_m;      /* [n·MC_N_CHAN] exact linear 1σ (m, mc_budget.h), NaN where a
+                                       term has none; NULL: error_vs_time.csv has no such columns */
+    const char *const *other_files; /* NULL-terminated names of the files the caller writes
+                                       into the directory too (run.json lists them), or NULL */
 } mc_report_in;
 
 /*
