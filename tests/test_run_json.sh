@@ -53,6 +53,34 @@ else
     not_ok "summary.csv has the exact linear column without error_vs_time" "$(head -3 ex/summary.csv)"
 fi
 
+# --json: run's and budget's results parsed, against the CSVs they wrote (one double,
+# printed with %.10g in both).
+"$S" run "$root/scenarios/aggressive_in_lane_stop.yaml" -n 50 -q -o jr --json >run.json.out 2>jr.err
+"$S" budget "$root/tests/golden/scenes/inlane.yaml" -n 50 -q -o jb --json >budget.json.out 2>>jr.err
+if python3 - jr/summary.csv run.json.out jb/budget.csv budget.json.out <<'PY'; then
+import csv, json, sys
+rows = {r["axis"]: r for r in csv.DictReader(open(sys.argv[1]))}
+d = json.load(open(sys.argv[2]))
+assert d["iterations"] == 50 and d["output_dir"] == "jr", d
+keys = {"mean_m": "mean_m", "sigma_m": "sigma_m", "sigma_ci95_lo_m": "sigma_ci95_lo_m",
+        "sigma_ci95_hi_m": "sigma_ci95_hi_m", "cf_sigma_m": "cf_sigma_m", "lin_sigma_m": "lin_sigma_m"}
+for ch, r in rows.items():
+    for k, col in keys.items():
+        assert float(r[col]) == d["channels"][ch][k], (ch, k)
+brows = list(csv.DictReader(open(sys.argv[3])))
+b = json.load(open(sys.argv[4]))
+assert [r["term"] for r in brows] == [r["term"] for r in b["rows"]], "rows"
+for r, j in zip(brows, b["rows"]):
+    assert int(r["iterations"]) == j["iterations"]
+    for ch in ("north", "east", "down", "along", "cross"):
+        for k in ("sigma_m", "sigma_ci95_lo_m", "sigma_ci95_hi_m", "lin_sigma_m"):
+            assert float(r[ch + "_" + k]) == j[ch][k], (r["term"], ch, k)
+PY
+    ok "run --json and budget --json match their CSVs"
+else
+    not_ok "run --json and budget --json match their CSVs" "$(cat jr.err)"
+fi
+
 # sets_of RUN.JSON: the imu object as --set arguments, one per line.
 sets_of() {
     python3 - "$1" <<'PY'

@@ -9,6 +9,7 @@
 
 #include "ins_units.h"
 #include "ins_outfile.h"
+#include "mc_json.h"
 #include "mc_report.h"
 
 #define CI_LEVEL 0.95
@@ -449,4 +450,33 @@ void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *sc, const tr
             "mechanism along the trajectory (ins_linear.h);\nclosed: seed eqs 2.22/2.23 "
             "(level vehicle, gravity coupling only); share: of the exact total variance (of the\n"
             "Monte-Carlo all-terms variance when a term has no exact prediction)\n");
+}
+
+void mc_budget_print_json(FILE *out, const mc_budget *b, const mc_scene *sc, const traj *tr)
+{
+    fprintf(out, "{\"scene\": ");
+    mc_json_string(out, sc->name);
+    fprintf(out, ", ");
+    mc_json_key_number(out, "t_s", tr->t_s[tr->n - 1] - tr->t_s[0], ", \"rows\": [");
+    for (size_t i = 0; i < b->n_rows; ++i) {
+        const mc_budget_row *r = &b->rows[i];
+        fprintf(out, "%s{\"term\": ", i == 0 ? "\n  " : ",\n  ");
+        mc_json_string(out, row_label(b, r));
+        fprintf(out, ", \"name\": ");
+        mc_json_string(out, row_name(b, r));
+        fprintf(out, ", \"iterations\": %ld", r->res.iterations);
+        for (int c = 0; c < MC_N_CHAN; ++c) {
+            const row_final f = final_of(b, r, sc, tr, c);
+            fprintf(out, ", \"%s\": {", mc_chan_names[c]);
+            mc_json_key_number(out, "sigma_m", f.sigma, ", ");
+            mc_json_key_number(out, "sigma_ci95_lo_m", f.lo, ", ");
+            mc_json_key_number(out, "sigma_ci95_hi_m", f.hi, ", ");
+            mc_json_key_number(out, "3sigma_m", 3.0 * f.sigma, ", ");
+            mc_json_key_number(out, "lin_sigma_m", f.lin, ", ");
+            mc_json_key_number(out, "cf_sigma_m", f.cf, ", ");
+            mc_json_key_number(out, "share", f.share, "}");
+        }
+        fprintf(out, "}");
+    }
+    fprintf(out, "]}\n");
 }

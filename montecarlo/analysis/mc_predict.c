@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "mc_json.h"
 #include "mc_report.h"
 #include "traj_nav.h"
 
@@ -634,46 +635,20 @@ ins_status mc_predict_write_csv(const char *dir, const mc_predict *p, const mc_s
     return st;
 }
 
-/* "key": v with %.10g, or null for a value that is not finite. */
-static void json_num(FILE *out, const char *key, double v, const char *after)
-{
-    if (isfinite(v)) {
-        fprintf(out, "\"%s\": %.10g%s", key, v, after);
-    } else {
-        fprintf(out, "\"%s\": null%s", key, after);
-    }
-}
-
-/* A JSON string of s (quotes, backslashes and control characters escaped). */
-static void json_str(FILE *out, const char *s)
-{
-    fputc('"', out);
-    for (const unsigned char *c = (const unsigned char *)s; *c != '\0'; ++c) {
-        if (*c == '"' || *c == '\\') {
-            fprintf(out, "\\%c", *c);
-        } else if (*c < 0x20) {
-            fprintf(out, "\\u%04x", *c);
-        } else {
-            fputc(*c, out);
-        }
-    }
-    fputc('"', out);
-}
-
 static void json_row(FILE *out, const mc_predict_row *r)
 {
     fprintf(out, "{\"term\": ");
-    json_str(out, r->label);
+    mc_json_string(out, r->label);
     fprintf(out, ", \"name\": ");
-    json_str(out, r->name);
+    mc_json_string(out, r->name);
     fprintf(out, ", \"fixed\": %s", r->fixed ? "true" : "false");
     for (int c = 0; c < MC_N_CHAN; ++c) {
         fprintf(out, ", \"%s\": {", mc_chan_names[c]);
-        json_num(out, "sigma_m", r->sigma_m[c], ", ");
-        json_num(out, "3sigma_m", 3.0 * r->sigma_m[c], ", ");
-        json_num(out, "mean_m", r->mean_m[c], ", ");
-        json_num(out, "cf_sigma_m", r->cf_sigma_m[c], ", ");
-        json_num(out, "share", r->share[c], "}");
+        mc_json_key_number(out, "sigma_m", r->sigma_m[c], ", ");
+        mc_json_key_number(out, "3sigma_m", 3.0 * r->sigma_m[c], ", ");
+        mc_json_key_number(out, "mean_m", r->mean_m[c], ", ");
+        mc_json_key_number(out, "cf_sigma_m", r->cf_sigma_m[c], ", ");
+        mc_json_key_number(out, "share", r->share[c], "}");
     }
     fprintf(out, "}");
 }
@@ -684,7 +659,7 @@ void mc_predict_print_json(FILE *out, const mc_predict *p, const mc_scene *sc, c
     mc_predict_row rows[MC_PREDICT_MAX_TERMS + 1];
     const size_t n = mc_predict_rows(p, sc, tr, k, rows);
     fprintf(out, "{\"scene\": ");
-    json_str(out, sc->name);
+    mc_json_string(out, sc->name);
     fprintf(out, ", \"t_s\": %.10g, \"terms\": [", tr->t_s[k] - tr->t_s[0]);
     for (size_t j = 0; j + 1 < n; ++j) {
         fprintf(out, "%s\n  ", j == 0 ? "" : ",");

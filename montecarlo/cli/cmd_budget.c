@@ -33,6 +33,7 @@ static const char budget_help[] =
     "      --plot            then draw the budget and convergence figures into DIR\n"
     "      --set KEY=VALUE   override a scene key, as if the file held it (repeatable;\n"
     "                        e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
+    "  -j, --json            print the budget as one JSON object instead of the table\n"
     "  -h, --help            this text\n"
     "\n"
     "outputs (all three unless the scene's `outputs:` names some of them):\n"
@@ -47,12 +48,12 @@ static const char budget_help[] =
 
 static const struct option budget_opts[] = {
     MC_CLI_OPT_OUTPUT, MC_CLI_OPT_ITERATIONS, MC_CLI_OPT_SEED, MC_CLI_OPT_THREADS, MC_CLI_OPT_QUIET,
-    MC_CLI_OPT_PLOT,   MC_CLI_OPT_SET,        MC_CLI_OPT_HELP, MC_CLI_OPT_END};
+    MC_CLI_OPT_PLOT,   MC_CLI_OPT_SET,        MC_CLI_OPT_JSON, MC_CLI_OPT_HELP,    MC_CLI_OPT_END};
 
 static const mc_cli_spec budget_spec = {
     .cmd = "budget",
     .help = budget_help,
-    .shorts = ":o:n:s:t:qh",
+    .shorts = ":o:n:s:t:qjh",
     .opts = budget_opts,
     .min_iterations = 1,
     .positional = "scene",
@@ -64,6 +65,10 @@ static ins_status budget_outputs(mc_cli_common *a, mc_budget *b, const mc_cli_in
 {
     const char *dir = mc_cli_out_dir(a, a->scene_path);
     ins_status st = mc_budget_write(dir, b, &in->scene, in->tr, e);
+    if (a->json) {
+        mc_budget_print_json(stdout, b, &in->scene, in->tr);
+        return st;
+    }
     mc_budget_print(stdout, b, &in->scene, in->tr);
     fputs(b->pred.note, stdout);
     if (st == INS_OK) {

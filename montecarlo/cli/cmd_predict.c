@@ -31,40 +31,26 @@ static const char predict_help[] =
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
 
-static int predict_opt(void *ctx, int c, const char *arg)
-{
-    (void)arg;
-    if (c == 'j') {
-        *(int *)ctx = 1;
-        return 0;
-    }
-    return MC_CLI_NOT_MINE;
-}
-
-static const struct option predict_opts[] = {MC_CLI_OPT_OUTPUT,
-                                             {"json", no_argument, NULL, 'j'},
-                                             MC_CLI_OPT_SET,
-                                             MC_CLI_OPT_HELP,
-                                             MC_CLI_OPT_END};
+static const struct option predict_opts[] = {MC_CLI_OPT_OUTPUT, MC_CLI_OPT_JSON, MC_CLI_OPT_SET,
+                                             MC_CLI_OPT_HELP, MC_CLI_OPT_END};
 
 static const mc_cli_spec predict_spec = {
     .cmd = "predict",
     .help = predict_help,
     .shorts = ":o:jh",
     .opts = predict_opts,
-    .own = predict_opt,
     .positional = "scene",
 };
 
 /* The table (or JSON) on stdout and, with -o, prediction.csv. */
-static ins_status predict_outputs(const mc_cli_common *co, int json, const mc_predict *p,
+static ins_status predict_outputs(const mc_cli_common *co, const mc_predict *p,
                                   const mc_scene *scene, const traj *tr, ins_err *e)
 {
     ins_status st = co->out != NULL ? mc_predict_write_csv(co->out, p, scene, tr, e) : INS_OK;
     if (st != INS_OK) {
         return st;
     }
-    if (json) {
+    if (co->json) {
         mc_predict_print_json(stdout, p, scene, tr);
     } else {
         mc_predict_print(stdout, p, scene, tr);
@@ -79,8 +65,7 @@ static ins_status predict_outputs(const mc_cli_common *co, int json, const mc_pr
 int mc_cmd_predict(int argc, char **argv)
 {
     mc_cli_common co = {0};
-    int json = 0;
-    int rc = mc_cli_parse(&predict_spec, argc, argv, &co, &json);
+    int rc = mc_cli_parse(&predict_spec, argc, argv, &co, NULL);
     if (rc != 0) {
         return rc < 0 ? MC_EXIT_OK : rc;
     }
@@ -94,7 +79,7 @@ int mc_cmd_predict(int argc, char **argv)
     ins_err e;
     ins_status st = mc_predict_run(&scene, tr, &p, &e);
     if (st == INS_OK) {
-        st = predict_outputs(&co, json, &p, &scene, tr, &e);
+        st = predict_outputs(&co, &p, &scene, tr, &e);
         mc_predict_free(&p);
     }
     traj_free(tr);

@@ -81,6 +81,7 @@ static const char run_help[] =
     "                        every block of 50 iterations), 0 .. 1e6\n"
     "      --set KEY=VALUE   override a scene key, as if the file held it (repeatable;\n"
     "                        e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
+    "  -j, --json            print the result as one JSON object instead of the table\n"
     "  -h, --help            this text\n"
     "\n"
     "outputs (as the scene's `outputs:` list asks):\n"
@@ -130,13 +131,14 @@ static const struct option run_opts[] = {MC_CLI_OPT_OUTPUT,
                                          {"resume", required_argument, NULL, 'r'},
                                          {"checkpoint-s", required_argument, NULL, 'C'},
                                          MC_CLI_OPT_SET,
+                                         MC_CLI_OPT_JSON,
                                          MC_CLI_OPT_HELP,
                                          MC_CLI_OPT_END};
 
 static const mc_cli_spec run_spec = {
     .cmd = "run",
     .help = run_help,
-    .shorts = ":o:n:s:t:qr:h",
+    .shorts = ":o:n:s:t:qr:jh",
     .opts = run_opts,
     .own = run_opt,
     .min_iterations = 1,
@@ -334,7 +336,7 @@ static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const c
 
 /* The finished run's outputs into dir (as the scene asks), its table and notes on stdout. */
 static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, const char *dir,
-                              ins_err *e)
+                              int json, ins_err *e)
 {
     const mc_scene *scene = cfg->scene;
     const traj *tr = cfg->tr;
@@ -354,10 +356,14 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, const
         if (st == INS_OK && (scene->outputs & MC_OUT_EXPORT)) {
             st = mc_export_tracks(dir, cfg, res, e);
         }
-        mc_report_print(stdout, &in);
-        mc_check_print_run_notes(stdout, scene, tr, res);
-        if (st == INS_OK) {
-            printf("outputs in %s/\n", dir);
+        if (json) {
+            mc_report_print_json(stdout, &in, dir);
+        } else {
+            mc_report_print(stdout, &in);
+            mc_check_print_run_notes(stdout, scene, tr, res);
+            if (st == INS_OK) {
+                printf("outputs in %s/\n", dir);
+            }
         }
         if (st == INS_OK && (fflush(stdout) != 0 || ferror(stdout))) {
             /* e.g. stdout on a full disk: the table is lost, say so */
@@ -404,7 +410,7 @@ int mc_cmd_run(int argc, char **argv)
     if (st == INS_OK && interrupted_by != 0 && mc_mpi_is_root()) {
         rc = interrupted_exit(&cfg, &res, dir, interrupted_by);
     } else if (st == INS_OK && mc_mpi_is_root()) {
-        st = run_outputs(&cfg, &res, dir, &e);
+        st = run_outputs(&cfg, &res, dir, co.json, &e);
     }
     mc_result_free(&res);
     mc_cli_inputs_free(&in);

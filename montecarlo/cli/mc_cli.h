@@ -138,6 +138,7 @@ int mc_cli_threads_default(void);
 #define MC_CLI_OPT_PLOT       {"plot", no_argument, NULL, 'P'}
 #define MC_CLI_OPT_HELP       {"help", no_argument, NULL, 'h'}
 #define MC_CLI_OPT_SET        {"set", required_argument, NULL, MC_CLI_SET}
+#define MC_CLI_OPT_JSON       {"json", no_argument, NULL, 'j'}
 #define MC_CLI_OPT_END        {NULL, 0, NULL, 0}
 // clang-format on
 
@@ -178,6 +179,7 @@ typedef struct mc_cli_common {
     int threads;        /* -t, --threads; after mc_cli_parse, the online cores if not given */
     int quiet;          /* -q, --quiet */
     int plot;           /* --plot: draw the figures afterwards (mc_plot.h) */
+    int json;           /* -j, --json: the result as one JSON object on stdout, not the table */
     mc_scene_sets sets; /* --set KEY=VALUE, in order (pointers into argv) */
     char scene_buf[4096], dir_buf[4096];
 } mc_cli_common;

@@ -12,6 +12,7 @@
 #include "ins_outfile.h"
 #include "ins_versions.h"
 #include "mc_export.h"
+#include "mc_json.h"
 
 #include <yaml.h>
 
@@ -491,4 +492,27 @@ void mc_report_print(FILE *out, const mc_report_in *in)
     fprintf(out, "closed form: 1 sigma of seed eqs 2.22/2.23 and the accelerometer terms "
                  "(level vehicle, gravity coupling only); exact lin.: the exact linear "
                  "prediction (strapsim predict)\n");
+}
+
+void mc_report_print_json(FILE *out, const mc_report_in *in, const char *dir)
+{
+    fprintf(out, "{\"scene\": ");
+    mc_json_string(out, in->scene->name);
+    fprintf(out, ", \"iterations\": %ld, \"seed\": %llu, ", in->res->iterations,
+            (unsigned long long)in->seed);
+    mc_json_key_number(out, "t_s", final_of(in, 0).t_s, ",\n \"channels\": {");
+    for (int c = 0; c < MC_N_CHAN; ++c) {
+        const final_stats f = final_of(in, c);
+        fprintf(out, "%s\"%s\": {", c == 0 ? "" : ",\n  ", mc_chan_names[c]);
+        mc_json_key_number(out, "mean_m", f.mean, ", ");
+        mc_json_key_number(out, "sigma_m", f.sigma, ", ");
+        mc_json_key_number(out, "sigma_ci95_lo_m", f.lo, ", ");
+        mc_json_key_number(out, "sigma_ci95_hi_m", f.hi, ", ");
+        mc_json_key_number(out, "3sigma_m", 3.0 * f.sigma, ", ");
+        mc_json_key_number(out, "cf_sigma_m", f.cf, ", ");
+        mc_json_key_number(out, "lin_sigma_m", f.lin, "}");
+    }
+    fprintf(out, "},\n \"output_dir\": ");
+    mc_json_string(out, dir);
+    fprintf(out, "}\n");
 }

@@ -42,6 +42,14 @@ ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err
 void mc_report_print(FILE *out, const mc_report_in *in);
 
 /*
+ * mc_report_print_json - the same as one JSON object (`run --json`):
+ * {"scene", "iterations", "seed", "t_s", "channels": {"north": {"mean_m",
+ * "sigma_m", "sigma_ci95_lo_m", "sigma_ci95_hi_m", "3sigma_m", "cf_sigma_m",
+ * "lin_sigma_m"}, ...}, "output_dir"}; null where there is no value.
+ */
+void mc_report_print_json(FILE *out, const mc_report_in *in, const char *dir);
+
+/*
  * mc_report_has_closed_form - 1 when mc_report_closed_form has a formula for
  * kind on sensor s, body axis: the kind's own (gravity coupling, seed eqs
  * 2.22/2.23) or a braking closed form (ins_cf_braking_*: accelerometer x
