@@ -22,7 +22,7 @@ for i in $imus; do
     "$S" predict "$lane" --json --set "imu=imu/$i.yaml" >"pred_$i.json" 2>>pred.err
 done
 # shellcheck disable=SC2086 # the option list
-"$S" compare "$lane" $args --variant 'imu.gyro.bis_dph=2;seed=3' -l 0.3 -o five >five.txt 2>five.err
+"$S" compare "$lane" $args --variant 'imu.gyro.bis_dph=2;seed=3' --limit-m 0.3 -o five >five.txt 2>five.err
 rc=$?
 "$S" predict "$lane" --json --set imu.gyro.bis_dph=2 --set seed=3 >pred_variant.json 2>>pred.err
 if [ $rc -eq 0 ] && python3 - five/compare.csv $imus <<'PY'; then
@@ -56,7 +56,7 @@ fi
 
 # With a Monte Carlo at two times.
 n=400
-"$S" compare "$lane" --imu imu/seed_automotive_mems.yaml -T 5 -T 10 --mc $n -t 2 -o mc \
+"$S" compare "$lane" --imu imu/seed_automotive_mems.yaml --at-s 5 --at-s 10 --mc $n -t 2 -o mc \
     >mc.txt 2>mc.err
 rc=$?
 if [ $rc -eq 0 ] && python3 - mc/compare.csv $n <<'PY'; then
@@ -92,9 +92,9 @@ bad() { # NAME EXPECTED ARGS...
     fi
 }
 bad "missing IMU file" "(candidate nope)" --imu imu/seed_automotive_mems.yaml --imu nope.yaml
-bad "time beyond the trajectory" "--at-s 50 s is beyond the trajectory's 10 s" -T 50
+bad "time beyond the trajectory" "--at-s 50 s is beyond the trajectory's 10 s" --at-s 50
 bad "bad variant" "--set imu.gyro.bis_dph: imu.gyro.bis_dph: -2 is negative" \
     --variant 'imu.gyro.bis_dph=-2'
-bad "bad axis" "--axis expects along, cross or down" -a up -l 1
-bad "repeated axis" "--axis given twice" -a along -a cross -l 1
+bad "bad axis" "--axis expects along, cross or down" --axis up --limit-m 1
+bad "repeated axis" "--axis given twice" --axis along --axis cross --limit-m 1
 t_done
