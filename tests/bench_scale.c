@@ -88,7 +88,13 @@ static void die(const char *msg)
 /* Wall time of one Monte Carlo of `iterations` on `threads` (exits on failure). */
 static double time_run(const mc_scene *sc, const traj *tr, long iterations, int threads)
 {
-    mc_run_cfg cfg = {sc, tr, iterations, sc->seed, threads, 0, NULL};
+    mc_run_cfg cfg = {.scene = sc,
+                      .tr = tr,
+                      .iterations = iterations,
+                      .seed = sc->seed,
+                      .threads = threads,
+                      .progress = 0,
+                      .nav = NULL};
     mc_result res = {0};
     ins_err e;
     const double t0 = now_s();
@@ -343,7 +349,13 @@ static void bench_budget(const char *root, double scale)
             }
             long its = scaled(sc.iterations, scale);
             its = its > MIN_SPEEDUP_ITERATIONS ? its : MIN_SPEEDUP_ITERATIONS;
-            mc_run_cfg cfg = {&sc, tr, its, sc.seed, threads, 0, NULL};
+            mc_run_cfg cfg = {.scene = &sc,
+                              .tr = tr,
+                              .iterations = its,
+                              .seed = sc.seed,
+                              .threads = threads,
+                              .progress = 0,
+                              .nav = NULL};
             const double t0 = now_s();
             if (mc_budget_run(&cfg, b, &e) != INS_OK) {
                 die(e.msg);

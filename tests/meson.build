@@ -75,6 +75,9 @@ test('options', sh, args : [files('test_options.sh'), strapsim.full_path()], dep
 test('run_json', sh,
   args : [files('test_run_json.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('progress', sh,
+  args : [files('test_progress.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('cli_bad_input', sh,
   args : [files('test_cli_bad.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

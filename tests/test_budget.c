@@ -86,7 +86,13 @@ static int setup(void **state)
     f->scene.pre_period_s = 30.0;
     f->scene.seed = the_case.seed;
     f->scene.pink = the_case.pink;
-    mc_run_cfg cfg = {&f->scene, f->tr, the_case.iterations, f->scene.seed, 2, 0, NULL};
+    mc_run_cfg cfg = {.scene = &f->scene,
+                      .tr = f->tr,
+                      .iterations = the_case.iterations,
+                      .seed = f->scene.seed,
+                      .threads = 2,
+                      .progress = 0,
+                      .nav = NULL};
     if (mc_budget_run(&cfg, &f->b, &e) != INS_OK) {
         print_error("%s\n", e.msg);
         traj_free(f->tr);
@@ -270,7 +276,13 @@ static void test_tradeoff_point(void **state)
         sc.imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][a] = q * INS_RAD_RTS_PER_MDPS_RTHZ;
         sc.imu.value[INS_SENSOR_GYRO][INS_KIND_BIS][a] = s * INS_RADPS_PER_DPH;
     }
-    mc_run_cfg cfg = {&sc, f->tr, the_case.iterations, sc.seed + 7, 2, 0, NULL};
+    mc_run_cfg cfg = {.scene = &sc,
+                      .tr = f->tr,
+                      .iterations = the_case.iterations,
+                      .seed = sc.seed + 7,
+                      .threads = 2,
+                      .progress = 0,
+                      .nav = NULL};
     mc_result res = {0};
     assert_int_equal(mc_run(&cfg, &res, &e), INS_OK);
     const double sig = mc_acc_sigma(res.acc, k, MC_CHAN_CROSS);
@@ -314,7 +326,13 @@ static void test_wide_library(void **state)
     w.record_s = 30.0;
     w.pre_period_s = 0.0;
     const long n_it = 1000;
-    mc_run_cfg cfg = {&w, f->tr, n_it, w.seed, 2, 0, NULL};
+    mc_run_cfg cfg = {.scene = &w,
+                      .tr = f->tr,
+                      .iterations = n_it,
+                      .seed = w.seed,
+                      .threads = 2,
+                      .progress = 0,
+                      .nav = NULL};
     mc_budget b;
     ins_err e;
     assert_int_equal(mc_budget_run(&cfg, &b, &e), INS_OK);

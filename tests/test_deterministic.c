@@ -208,7 +208,13 @@ static void predict(const mc_scene *sc, const traj *tr, mc_predict *p)
 
 static void run(const mc_scene *sc, const traj *tr, long iters, mc_result *res)
 {
-    mc_run_cfg cfg = {sc, tr, iters, SEED, 2, 0, NULL};
+    mc_run_cfg cfg = {.scene = sc,
+                      .tr = tr,
+                      .iterations = iters,
+                      .seed = SEED,
+                      .threads = 2,
+                      .progress = 0,
+                      .nav = NULL};
     ins_err e;
     if (mc_run(&cfg, res, &e) != INS_OK) {
         print_error("%s\n", e.msg);
@@ -398,7 +404,13 @@ static void test_saturation_count(void **state)
     mc_result_free(&res);
     double *g = malloc(3 * tr->n * sizeof *g), *fs = malloc(3 * tr->n * sizeof *fs);
     assert_true(g != NULL && fs != NULL);
-    mc_run_cfg cfg = {&sc, tr, 1, SEED, 1, 0, NULL};
+    mc_run_cfg cfg = {.scene = &sc,
+                      .tr = tr,
+                      .iterations = 1,
+                      .seed = SEED,
+                      .threads = 1,
+                      .progress = 0,
+                      .nav = NULL};
     ins_err e;
     assert_int_equal(mc_iteration_imu(&cfg, 0, g, fs, &e), INS_OK);
     for (size_t k = 0; k < tr->n; ++k) {
@@ -428,7 +440,13 @@ static void test_resolution(void **state)
     }
     double *out[2] = {malloc(3 * tr->n * sizeof(double)), malloc(3 * tr->n * sizeof(double))};
     assert_true(out[0] != NULL && out[1] != NULL);
-    mc_run_cfg cfg = {&sc, tr, 1, SEED, 1, 0, NULL};
+    mc_run_cfg cfg = {.scene = &sc,
+                      .tr = tr,
+                      .iterations = 1,
+                      .seed = SEED,
+                      .threads = 1,
+                      .progress = 0,
+                      .nav = NULL};
     ins_err e;
     assert_int_equal(mc_iteration_imu(&cfg, 3, out[0], out[1], &e), INS_OK);
     double worst = 0.0;
@@ -464,7 +482,13 @@ static void test_nonlinearity(void **state)
     }
     double *g = malloc(3 * tr->n * sizeof *g), *fs = malloc(3 * tr->n * sizeof *fs);
     assert_true(g != NULL && fs != NULL);
-    mc_run_cfg cfg = {&sc, tr, 1, SEED, 1, 0, NULL};
+    mc_run_cfg cfg = {.scene = &sc,
+                      .tr = tr,
+                      .iterations = 1,
+                      .seed = SEED,
+                      .threads = 1,
+                      .progress = 0,
+                      .nav = NULL};
     ins_err e;
     assert_int_equal(mc_iteration_imu(&cfg, 0, g, fs, &e), INS_OK);
     double peak = 0.0;
@@ -482,7 +506,13 @@ static void test_nonlinearity(void **state)
 /* out[s] − truth of iteration k: the vibration alone (a scene without error terms). */
 static void vibration_of(const mc_scene *sc, const traj *tr, long k, double *out[2])
 {
-    mc_run_cfg cfg = {sc, tr, 1, SEED, 1, 0, NULL};
+    mc_run_cfg cfg = {.scene = sc,
+                      .tr = tr,
+                      .iterations = 1,
+                      .seed = SEED,
+                      .threads = 1,
+                      .progress = 0,
+                      .nav = NULL};
     ins_err e;
     traj_nav_input nav;
     assert_int_equal(traj_nav_input_make(tr, (traj_gravity)sc->gravity_on, &nav, &e), INS_OK);

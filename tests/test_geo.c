@@ -257,7 +257,13 @@ static void test_export_tracks(void **state)
     traj *tr = NULL;
     assert_int_equal(traj_read_csv(sc.trajectory_path, &tr, &e), INS_OK);
     assert_int_equal(traj_need_origin(tr, "outputs: export", &e), INS_OK);
-    mc_run_cfg cfg = {&sc, tr, sc.iterations, sc.seed, 1, 0, NULL};
+    mc_run_cfg cfg = {.scene = &sc,
+                      .tr = tr,
+                      .iterations = sc.iterations,
+                      .seed = sc.seed,
+                      .threads = 1,
+                      .progress = 0,
+                      .nav = NULL};
     mc_result res = {0};
     if (mc_run(&cfg, &res, &e) != INS_OK) {
         fail_msg("%s", e.msg);

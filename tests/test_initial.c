@@ -337,7 +337,13 @@ static void test_file_equals_keys(void **state)
 /* Monte-Carlo σ̂ (iterations N, seed MC_SEED) of scene s at sample k, channel c. */
 static double mc_sigma(const mc_scene *s, const traj *tr, size_t k, int c)
 {
-    mc_run_cfg cfg = {s, tr, MC_ITERATIONS, MC_SEED, 2, 0, NULL};
+    mc_run_cfg cfg = {.scene = s,
+                      .tr = tr,
+                      .iterations = MC_ITERATIONS,
+                      .seed = MC_SEED,
+                      .threads = 2,
+                      .progress = 0,
+                      .nav = NULL};
     mc_result r;
     ins_err e;
     if (mc_run(&cfg, &r, &e) != INS_OK) {
@@ -404,7 +410,13 @@ static void test_components_monte_carlo(void **state)
     snprintf(text, sizeof text, "initial: %s/scenarios/initial/handover_typical.yaml\n",
              SOURCE_ROOT);
     scene_with(f, "typical.yaml", text, &s);
-    mc_run_cfg cfg = {&s, f->tr, MC_ITERATIONS, MC_SEED, 2, 0, NULL};
+    mc_run_cfg cfg = {.scene = &s,
+                      .tr = f->tr,
+                      .iterations = MC_ITERATIONS,
+                      .seed = MC_SEED,
+                      .threads = 2,
+                      .progress = 0,
+                      .nav = NULL};
     mc_budget b;
     ins_err e;
     if (mc_budget_run(&cfg, &b, &e) != INS_OK) {
@@ -464,7 +476,13 @@ static void test_engine_paths(void **state)
              SOURCE_ROOT);
     scene_with(f, "paths.yaml", text, &s);
     const long iters = 20;
-    mc_run_cfg cfg = {&s, f->tr, iters, MC_SEED, 1, 0, NULL};
+    mc_run_cfg cfg = {.scene = &s,
+                      .tr = f->tr,
+                      .iterations = iters,
+                      .seed = MC_SEED,
+                      .threads = 1,
+                      .progress = 0,
+                      .nav = NULL};
     mc_result r;
     assert_int_equal(mc_run(&cfg, &r, NULL), INS_OK);
     const size_t n = f->tr->n, kn = n - 1;

@@ -160,7 +160,13 @@ static mc_scene quiet_scene(void)
 /* σ of channel ch at the last sample from an MC of `it` iterations. */
 static double mc_sigma(const mc_scene *s, const traj *tr, long it, int ch, double *mean)
 {
-    mc_run_cfg cfg = {s, tr, it, s->seed, 2, 0, NULL};
+    mc_run_cfg cfg = {.scene = s,
+                      .tr = tr,
+                      .iterations = it,
+                      .seed = s->seed,
+                      .threads = 2,
+                      .progress = 0,
+                      .nav = NULL};
     mc_result res = {0};
     ins_err e;
     assert_int_equal(mc_run(&cfg, &res, &e), INS_OK);
@@ -188,7 +194,13 @@ static void test_temperature_drift(void **state)
     s.imu.value[INS_SENSOR_GYRO][INS_KIND_TEMP][0] = 0.001 * INS_RAD_PER_DEG;
     s.imu.delta_temp_k = 5.0;
     double *err = malloc(tr->n * MC_N_CHAN * sizeof *err);
-    mc_run_cfg cfg = {&s, tr, 1, s.seed, 1, 0, NULL};
+    mc_run_cfg cfg = {.scene = &s,
+                      .tr = tr,
+                      .iterations = 1,
+                      .seed = s.seed,
+                      .threads = 1,
+                      .progress = 0,
+                      .nav = NULL};
     assert_int_equal(mc_iteration_errors(&cfg, 0, err, NULL), INS_OK);
     double want = ins_cf_temp_drift_position(s.imu.value[INS_SENSOR_GYRO][INS_KIND_TEMP][0], 5.0,
                                              T_NAV_S, G, T_NAV_S);

@@ -146,7 +146,13 @@ static void test_one_term(void **state)
 static void test_monte_carlo(void **state)
 {
     const fixture *f = *state;
-    mc_run_cfg cfg = {&f->scene, f->tr, N_ITER, SEED, 2, 0, NULL};
+    mc_run_cfg cfg = {.scene = &f->scene,
+                      .tr = f->tr,
+                      .iterations = N_ITER,
+                      .seed = SEED,
+                      .threads = 2,
+                      .progress = 0,
+                      .nav = NULL};
     mc_result res;
     ins_err e;
     assert_int_equal(mc_run(&cfg, &res, &e), INS_OK);

@@ -130,13 +130,13 @@ ins_status mc_budget_monte_carlo(const mc_run_cfg *cfg, mc_budget *b, ins_err *e
         mc_scene single;
         if (!row->all) {
             mc_predict_single_scene(cfg->scene, &b->pred.terms[i], &single);
-            if (cfg->progress) {
-                fprintf(stderr, "budget: %s\n", b->pred.terms[i].name);
-            }
-        } else if (cfg->progress) {
-            fprintf(stderr, "budget: all terms\n");
         }
-        st = run_row(cfg, row->all ? cfg->scene : &single, row, err);
+        char label[80]; /* the progress line says which configuration runs */
+        snprintf(label, sizeof label, "budget %zu/%zu %s", i + 1, b->pred.n_terms + 1,
+                 row->all ? "all terms" : b->pred.terms[i].name);
+        mc_run_cfg row_cfg = *cfg;
+        row_cfg.progress_label = label;
+        st = run_row(&row_cfg, row->all ? cfg->scene : &single, row, err);
         if (st == INS_OK) {
             b->n_rows++;
         }

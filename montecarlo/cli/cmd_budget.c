@@ -29,7 +29,9 @@ static const char budget_help[] =
     "  -n, --iterations N    iterations per Monte Carlo (overrides the scene), 1 .. 1e9\n"
     "  -s, --seed S          random seed (overrides the scene), 0 .. 2^64-1\n"
     "  -t, --threads T       worker threads (default: online cores), 1 .. 256\n"
-    "  -q, --quiet           no progress on stderr\n"
+    "  -q, --quiet           no progress on stderr (iterations, elapsed time, time left)\n"
+    "      --progress-s S    when stderr is not a terminal (a log file): a progress line\n"
+    "                        every S seconds (default 10; 0: none)\n"
     "      --plot            then draw the budget and convergence figures into DIR\n"
     "      --set KEY=VALUE   override a scene key, as if the file held it (repeatable;\n"
     "                        e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
@@ -47,8 +49,9 @@ static const char budget_help[] =
     "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
 
 static const struct option budget_opts[] = {
-    MC_CLI_OPT_OUTPUT, MC_CLI_OPT_ITERATIONS, MC_CLI_OPT_SEED, MC_CLI_OPT_THREADS, MC_CLI_OPT_QUIET,
-    MC_CLI_OPT_PLOT,   MC_CLI_OPT_SET,        MC_CLI_OPT_JSON, MC_CLI_OPT_HELP,    MC_CLI_OPT_END};
+    MC_CLI_OPT_OUTPUT,   MC_CLI_OPT_ITERATIONS, MC_CLI_OPT_SEED, MC_CLI_OPT_THREADS,
+    MC_CLI_OPT_QUIET,    MC_CLI_OPT_PLOT,       MC_CLI_OPT_SET,  MC_CLI_OPT_JSON,
+    MC_CLI_OPT_PROGRESS, MC_CLI_OPT_HELP,       MC_CLI_OPT_END};
 
 static const mc_cli_spec budget_spec = {
     .cmd = "budget",

@@ -72,7 +72,9 @@ static const char run_help[] =
     "  -n, --iterations N    iterations (overrides the scene), 1 .. 1e9\n"
     "  -s, --seed S          random seed (overrides the scene), 0 .. 2^64-1\n"
     "  -t, --threads T       worker threads (default: online cores), 1 .. 256\n"
-    "  -q, --quiet           no progress line on stderr\n"
+    "  -q, --quiet           no progress on stderr (iterations, elapsed time, time left)\n"
+    "      --progress-s S    when stderr is not a terminal (a log file): a progress line\n"
+    "                        every S seconds (default 10; 0: none)\n"
     "      --plot            then draw the figures into DIR (see strapsim plot --help)\n"
     "  -r, --resume DIR      continue the run whose outputs are in DIR from its\n"
     "                        checkpoint (scene, seed and iterations from there;\n"
@@ -132,6 +134,7 @@ static const struct option run_opts[] = {MC_CLI_OPT_OUTPUT,
                                          {"checkpoint-s", required_argument, NULL, 'C'},
                                          MC_CLI_OPT_SET,
                                          MC_CLI_OPT_JSON,
+                                         MC_CLI_OPT_PROGRESS,
                                          MC_CLI_OPT_HELP,
                                          MC_CLI_OPT_END};
 

@@ -185,6 +185,11 @@ static int common_opt(const mc_cli_spec *spec, mc_cli_common *co, int c, const c
     case 'h':
         fputs(spec->help, stdout);
         return -1;
+    case MC_CLI_PROGRESS:
+        if (!mc_cli_parse_double(arg, 0.0, 86400.0, &co->progress_s)) {
+            return mc_cli_usage_error(spec->cmd, "--progress-s expects seconds from 0 to 86400");
+        }
+        return 0;
     case MC_CLI_SET:
         if (co->sets.n == MC_SCENE_SETS_MAX) {
             return mc_cli_usage_error(spec->cmd, "--set given more than 32 times");
@@ -201,6 +206,7 @@ int mc_cli_parse(const mc_cli_spec *spec, int argc, char **argv, mc_cli_common *
     int c, rc;
     opterr = 0;
     optind = 1;
+    co->progress_s = -1.0;
     while ((c = getopt_long(argc, argv, spec->shorts, spec->opts, NULL)) != -1) {
         rc = spec->own != NULL ? spec->own(ctx, c, optarg) : MC_CLI_NOT_MINE;
         if (rc == MC_CLI_NOT_MINE) {
@@ -249,7 +255,11 @@ mc_run_cfg mc_cli_run_cfg(const mc_cli_common *co, const mc_cli_inputs *in, long
         .iterations = co->iterations ? co->iterations : scene_iterations,
         .seed = co->has_seed ? (uint64_t)co->seed : scene_seed,
         .threads = co->threads,
-        .progress = !co->quiet && isatty(STDERR_FILENO) && mc_mpi_is_root(),
+        .progress =
+            !co->quiet && mc_mpi_is_root() && (isatty(STDERR_FILENO) || co->progress_s != 0.0),
+        .progress_line_s = isatty(STDERR_FILENO)  ? 0.0
+                           : co->progress_s < 0.0 ? MC_CLI_PROGRESS_S
+                                                  : co->progress_s,
         .nav = &in->nav,
     };
 }

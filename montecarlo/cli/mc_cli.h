@@ -139,11 +139,16 @@ int mc_cli_threads_default(void);
 #define MC_CLI_OPT_HELP       {"help", no_argument, NULL, 'h'}
 #define MC_CLI_OPT_SET        {"set", required_argument, NULL, MC_CLI_SET}
 #define MC_CLI_OPT_JSON       {"json", no_argument, NULL, 'j'}
+#define MC_CLI_OPT_PROGRESS   {"progress-s", required_argument, NULL, MC_CLI_PROGRESS}
 #define MC_CLI_OPT_END        {NULL, 0, NULL, 0}
 // clang-format on
 
-/* getopt_long's value of --set KEY=VALUE (no letter). */
+/* getopt_long's values of --set KEY=VALUE and --progress-s S (no letters). */
 #define MC_CLI_SET 0x100
+#define MC_CLI_PROGRESS 0x101
+
+/* Seconds between progress lines when stderr is not a terminal, by default. */
+#define MC_CLI_PROGRESS_S 10.0
 
 /* What a command's own option handler returns for a letter it does not own. */
 #define MC_CLI_NOT_MINE (-2)
@@ -180,6 +185,8 @@ typedef struct mc_cli_common {
     int quiet;          /* -q, --quiet */
     int plot;           /* --plot: draw the figures afterwards (mc_plot.h) */
     int json;           /* -j, --json: the result as one JSON object on stdout, not the table */
+    double progress_s;  /* --progress-s: seconds between progress lines when stderr is not a
+                           terminal (0: none); < 0 until given (then MC_CLI_PROGRESS_S) */
     mc_scene_sets sets; /* --set KEY=VALUE, in order (pointers into argv) */
     char scene_buf[4096], dir_buf[4096];
 } mc_cli_common;
@@ -215,8 +222,8 @@ void mc_cli_inputs_free(mc_cli_inputs *in);
 
 /*
  * mc_cli_run_cfg - the Monte Carlo of in as the shared options ask: -n
- * else scene_iterations, -s else scene_seed, the threads, progress on a
- * terminal unless -q (rank 0 only).
+ * else scene_iterations, -s else scene_seed, the threads, progress unless
+ * -q (rank 0 only): in place on a terminal, else a line every --progress-s.
  */
 mc_run_cfg mc_cli_run_cfg(const mc_cli_common *co, const mc_cli_inputs *in, long scene_iterations,
                           uint64_t scene_seed);

@@ -625,6 +625,8 @@ typedef struct mc_ctrl {
     ins_err fail_err;
     mc_acc *total;
     double t_start_s, t_last_print_s;
+    long count_start;        /* iterations in total before this call (a resumed run's) */
+    int printed;             /* a progress line has been printed */
     const mc_run_resume *rs; /* NULL: no cancel, no checkpoints */
     double t_last_ckpt_s;
 } mc_ctrl;
@@ -642,21 +644,40 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Under the lock: print progress at most 5 times a second, and at the end. */
+/*
+ * Under the lock: print progress (iterations, elapsed time, and the time
+ * left at the rate of this call's iterations) on a terminal at most 5 times
+ * a second and at the end; in line mode every progress_line_s, and at the
+ * end only after an earlier line.
+ */
 static void progress_locked(const mc_shared *sh, mc_ctrl *c)
 {
-    if (!sh->cfg->progress) {
+    const mc_run_cfg *cfg = sh->cfg;
+    if (!cfg->progress) {
         return;
     }
     const double t = now_s();
     const int done = c->merged_blocks == c->n_blocks;
-    if (!done && t - c->t_last_print_s < 0.2) {
+    const int lines = cfg->progress_line_s > 0.0;
+    const double gap_s = lines ? cfg->progress_line_s : 0.2;
+    const double since_s = t - (c->printed || !lines ? c->t_last_print_s : c->t_start_s);
+    if ((!done && since_s < gap_s) || (done && lines && !c->printed)) {
         return;
     }
     c->t_last_print_s = t;
-    const long it = mc_acc_count(c->total);
-    fprintf(stderr, "\r  %ld/%ld iterations (%3.0f %%), %.1f s%s", it, sh->cfg->iterations,
-            100.0 * (double)it / (double)sh->cfg->iterations, t - c->t_start_s, done ? "\n" : "");
+    c->printed = 1;
+    const long it = mc_acc_count(c->total), ran = it - c->count_start;
+    const double elapsed_s = t - c->t_start_s;
+    char eta[48] = "";
+    if (!done && ran > 0) {
+        snprintf(eta, sizeof eta, ", about %.0f s left",
+                 elapsed_s * (double)(cfg->iterations - it) / (double)ran);
+    }
+    fprintf(stderr, "%s  %s%s%ld/%ld iterations (%3.0f %%), %.1f s%-*s%s", lines ? "" : "\r",
+            cfg->progress_label != NULL ? cfg->progress_label : "",
+            cfg->progress_label != NULL ? ": " : "", it, cfg->iterations,
+            100.0 * (double)it / (double)cfg->iterations, elapsed_s, lines ? 0 : 24, eta,
+            done || lines ? "\n" : ""); /* padded in place: a shorter ETA leaves no tail */
     fflush(stderr);
 }
 
@@ -901,6 +922,7 @@ static ins_status drive(const mc_shared *sh, mc_worker *w, int n_threads, int us
     pthread_cond_init(&c->cv, NULL);
     c->t_start_s = now_s();
     c->t_last_ckpt_s = c->t_start_s;
+    c->count_start = mc_acc_count(c->total);
     if (n_threads > 0) {
         st = use_mpi ? run_mpi(sh, w, c, err) : run_threads(sh, w, n_threads, c, err);
     }

@@ -42,11 +42,16 @@ typedef struct mc_run_cfg {
     const traj *tr;        /* ground truth */
     long iterations;       /* >= 1 */
     uint64_t seed;
-    int threads;               /* >= 1 */
-    int progress;              /* 1: progress line on stderr */
-    const traj_nav_input *nav; /* the prepared input of tr (traj_nav_input_make with the
-                                  scene's gravity: f_b, g, x0), or NULL: made from tr and
-                                  scene->gravity_on by the run itself */
+    int threads;                /* >= 1 */
+    int progress;               /* 1: progress on stderr (iterations, elapsed, ETA) */
+    double progress_line_s;     /* with progress: 0: one line rewritten in place (a terminal);
+                                   > 0: a new line every progress_line_s seconds and one at the
+                                   end if any was printed (a log file: Slurm, nohup) */
+    const char *progress_label; /* with progress: what is running ("term 3/13 gyro x BIS"),
+                                   printed first; NULL: nothing */
+    const traj_nav_input *nav;  /* the prepared input of tr (traj_nav_input_make with the
+                                   scene's gravity: f_b, g, x0), or NULL: made from tr and
+                                   scene->gravity_on by the run itself */
 } mc_run_cfg;
 
 /* Samples clipped by the range (imu range_dps / range_g) per sensor and body axis. */
