@@ -263,6 +263,71 @@ static ins_status parse_driver(const man_ctx *c, const yaml_node_t *n)
     return num_map(c, "driver", n, keys, sizeof keys / sizeof keys[0]);
 }
 
+/* Speed at the end of the acceleration segments seg[0..k) from v0 (each ramp's mean: the
+ * average of its end values, for the raised cosine and the line alike). */
+static double speed_after(double v0_mps, const traj_segment *seg, size_t k)
+{
+    double v = v0_mps, a = 0.0;
+    for (size_t i = 0; i < k; i++) {
+        v += 0.5 * (a + seg[i].to) * seg[i].duration_s;
+        a = seg[i].to;
+    }
+    return v;
+}
+
+/*
+ * `until: stop` on the braking segment seg[k-1] (its ramp to D < 0 just
+ * parsed): a hold at D and a raised-cosine release over release_s to zero
+ * acceleration at standstill, v1 + D·h + D·release/2 = 0 with v1 the speed
+ * after the ramp. Appended to seg (*k grows by 2, or 1 when h is 0).
+ */
+static ins_status until_stop(const man_ctx *c, const yaml_node_t *e, const char *sub,
+                             double release_s, traj_segment *seg, size_t *k)
+{
+    const double d = seg[*k - 1].to;
+    const double v1 = speed_after(c->m->v0_mps, seg, *k);
+    if (!(d < 0.0) || !(v1 > 0.0)) {
+        return fail(c, e,
+                    "%s: until: stop needs a braking ramp (to_mps2 < 0) that ends while the car "
+                    "still moves (speed after it %.4g m/s, to_mps2 %.4g)",
+                    sub, v1, d);
+    }
+    const double hold_s = -v1 / d - 0.5 * release_s;
+    if (hold_s < 0.0) {
+        return fail(c, e,
+                    "%s: release_s %.4g s is too long: the car stops %.4g s after the ramp at "
+                    "%.4g m/s^2 (expected release_s at most %.4g s)",
+                    sub, release_s, -v1 / d, -d, -2.0 * v1 / d);
+    }
+    if (*k + 2 > TRAJ_MAN_MAX_SEGMENTS) {
+        return fail(c, e, "%s: more than %d segments with the stop's hold and release", sub,
+                    TRAJ_MAN_MAX_SEGMENTS);
+    }
+    if (hold_s > 0.0) {
+        seg[(*k)++] = (traj_segment){hold_s, d, TRAJ_SHAPE_LINEAR};
+    }
+    seg[(*k)++] = (traj_segment){release_s, 0.0, TRAJ_SHAPE_RAISED_COSINE};
+    return INS_OK;
+}
+
+/* until: stop and its release_s (speed segments only): 1 in *until when given. */
+static ins_status parse_until(const man_ctx *c, const char *sub, yaml_node_t *until,
+                              yaml_node_t *release, int *on, double *release_s)
+{
+    *on = 0;
+    *release_s = 0.5;
+    if (until == NULL) {
+        return release == NULL ? INS_OK
+                               : fail(c, release, "%s: release_s without until: stop", sub);
+    }
+    if (until->type != YAML_SCALAR_NODE || strcmp(text(until), "stop") != 0) {
+        return fail(c, until, "%s.until: '%.40s' (expected stop)", sub,
+                    until->type == YAML_SCALAR_NODE ? text(until) : "a list or a mapping");
+    }
+    *on = 1;
+    return release != NULL ? get_num(c, "release_s", release, 1e-3, 1e3, release_s) : INS_OK;
+}
+
 /* A list of segments {duration_s, <to_key>, shape} into seg[], *count. */
 static ins_status parse_segments(const man_ctx *c, const char *where, const yaml_node_t *n,
                                  const char *to_key, double to_lim, double factor,
@@ -280,16 +345,18 @@ static ins_status parse_segments(const man_ctx *c, const char *where, const yaml
         if (k == TRAJ_MAN_MAX_SEGMENTS) {
             return fail(c, e, "%s: more than %d segments", where, TRAJ_MAN_MAX_SEGMENTS);
         }
-        const char *names[] = {"duration_s", to_key, "shape"};
-        unsigned long lines[3];
-        yaml_node_t *values[3];
+        /* speed segments also take until: stop (and its release_s) */
+        const char *names[] = {"duration_s", to_key, "shape", "until", "release_s"};
+        const size_t n_names = strcmp(to_key, "to_mps2") == 0 ? 5 : 3;
+        unsigned long lines[5] = {0};
+        yaml_node_t *values[5] = {NULL};
         char sub[64];
         snprintf(sub, sizeof sub, "%s[%zu]", where, k - *count);
         char what[96];
         snprintf(what, sizeof what, "duration_s, %s, shape", to_key);
         ins_status st = need_map(c, sub, e, what);
         if (st == INS_OK) {
-            st = walk(c, sub, e, names, 3, lines, values);
+            st = walk(c, sub, e, names, n_names, lines, values);
         }
         if (st == INS_OK && (!lines[0] || !lines[1])) {
             return fail(c, e, "%s: missing %s (expected duration_s and %s)", sub,
@@ -314,10 +381,21 @@ static ins_status parse_segments(const man_ctx *c, const char *where, const yaml
                             sub, s);
             }
         }
+        int until = 0;
+        double release_s = 0.0;
+        if (st == INS_OK) {
+            st = parse_until(c, sub, values[3], values[4], &until, &release_s);
+        }
         if (st != INS_OK) {
             return st;
         }
         seg[k++] = (traj_segment){d, to * factor, shape};
+        if (until && it + 1 < n->data.sequence.items.top) {
+            return fail(c, e, "%s: until: stop must be the last segment", sub);
+        }
+        if (until && (st = until_stop(c, e, sub, release_s, seg, &k)) != INS_OK) {
+            return st;
+        }
     }
     *count = k;
     return INS_OK;
@@ -366,6 +444,12 @@ static ins_status parse_speed(const man_ctx *c, const yaml_node_t *n)
     if (st == INS_OK && values[1] != NULL) {
         st = parse_segments(c, "speed.segments", values[1], "to_mps2", 30.0, 1.0, c->m->accel,
                             &c->m->n_accel);
+    }
+    if (st == INS_OK && values[2] != NULL && c->m->n_accel > 0 &&
+        speed_after(c->m->v0_mps, c->m->accel, c->m->n_accel) <= 0.0) {
+        return fail(c, values[2],
+                    "speed.stop: the segments already end at standstill (until: stop; expected "
+                    "one of the two)");
     }
     if (st == INS_OK && values[2] != NULL) {
         st = parse_stop(c, values[2]); /* after the segments */

@@ -13,7 +13,9 @@
 
 #include "mc_cli.h"
 #include "traj.h"
+#include "ins_units.h"
 #include "traj_maneuver.h"
+#include "traj_stats.h"
 
 static const char generate_help[] =
     "usage: strapsim generate MANEUVER.yaml [-o FILE.csv]\n"
@@ -44,6 +46,23 @@ static const struct option generate_opts[] = {MC_CLI_OPT_OUTPUT, MC_CLI_OPT_QUIE
 
 static const mc_cli_spec generate_spec = {
     .cmd = "generate", .help = generate_help, .shorts = ":o:qh", .opts = generate_opts};
+
+/* What the trajectory asks of the car (traj_stats.h). */
+static void print_drive_stats(const traj *tr)
+{
+    traj_drive_stats s;
+    traj_drive_stats_of(tr, &s);
+    printf("  peak acceleration: longitudinal %.3f m/s^2 (%.3f g), lateral %.3f m/s^2 (%.3f g)\n",
+           s.peak_long_mps2, s.peak_long_mps2 / INS_G0_MPS2, s.peak_lat_mps2,
+           s.peak_lat_mps2 / INS_G0_MPS2);
+    printf("  peak jerk: longitudinal %.3f m/s^3, lateral %.3f m/s^3\n", s.peak_jerk_long_mps3,
+           s.peak_jerk_lat_mps3);
+    if (s.stop_t_s >= 0.0) {
+        printf("  standstill at t = %.3f s after %.3f m\n", s.stop_t_s, s.stop_distance_m);
+    } else {
+        printf("  no standstill: %.3f m travelled\n", s.distance_m);
+    }
+}
 
 int mc_cmd_generate(int argc, char **argv)
 {
@@ -79,6 +98,7 @@ int mc_cmd_generate(int argc, char **argv)
     if (st == INS_OK && !co.quiet) {
         printf("%s: %zu samples at %g Hz, %g s -> %s\n", m.name, tr->n, m.fs_hz, m.duration_s,
                out_path);
+        print_drive_stats(tr);
     }
     traj_free(tr);
     return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);
