@@ -202,6 +202,27 @@ check "budget --plot drew the convergence" [ -s "$tmp/up/convergence.svg" ]
 "$exe" allan "$scene" -o "$tmp/vp" --duration-s 600 --rate-hz 100 --plot >/dev/null 2>&1
 check "allan --plot exit 0" [ $? -eq 0 ]
 check "allan --plot drew the figure" [ -s "$tmp/vp/allan.svg" ]
+# Titles name the scene for every command (run.json, mc_report_write_meta), not the directory.
+check "budget title names the scene" grep -q 'three terms — 100 iterations, seed 1' "$tmp/u/budget.svg"
+check "tradeoff title names the scene and the command" grep -q 'strapsim tradeoff' "$tmp/t/tradeoff.svg"
+check "no title says no run.json" sh -c '! grep -l "no run.json" "$1"/*.svg "$2"/*.svg' - "$tmp/u" "$tmp/t"
+# The budget bars are along, cross, down (the lane's axes), not north, east, down.
+check "budget panels along, cross, down" sh -c 'grep -q "along error 1σ" "$1" && grep -q "cross error 1σ" "$1" && ! grep -q "north error" "$1"' - "$tmp/u/budget.svg"
+# plot --limit-m, --lane-m: the requirement and the lane edges on error_vs_time (cross
+# panel: 2 lines each) and on both bird's-eye panels (2 lines each per panel).
+"$exe" run "$scene" -o "$tmp/r" --iterations 50 --quiet >/dev/null 2>&1
+"$exe" plot "$tmp/r" >/dev/null 2>&1
+base_e=$(series "$tmp/r/error_vs_time.svg")
+base_b=$(series "$tmp/r/birdseye.svg")
+"$exe" plot "$tmp/r" --limit-m 0.5 --lane-m 3.5 >/dev/null 2>&1
+check "plot --limit-m --lane-m exit 0" [ $? -eq 0 ]
+check "error_vs_time: requirement and lane edges (+4 series)" [ "$(series "$tmp/r/error_vs_time.svg")" -eq $((base_e + 4)) ]
+check "birdseye: requirement and lane edges (+8 series)" [ "$(series "$tmp/r/birdseye.svg")" -eq $((base_b + 8)) ]
+check "error_vs_time key names the requirement" grep -q 'requirement: 3σ within ±0.5 m' "$tmp/r/error_vs_time.svg"
+check "birdseye key names the lane" grep -q 'lane edges (lane 3.5 m)' "$tmp/r/birdseye.svg"
+"$exe" plot "$tmp/r" --limit-m -1 >/dev/null 2>"$tmp/r.err"
+check "plot --limit-m -1: exit 2" [ $? -eq 2 ]
+check "plot --limit-m -1: message" grep -q -- '--limit-m expects metres' "$tmp/r.err"
 
 fi
 

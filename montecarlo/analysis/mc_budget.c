@@ -326,6 +326,20 @@ ins_status mc_budget_write(const char *dir, const mc_budget *b, const mc_scene *
     for (size_t i = 0; i < n_open; ++i) {
         ins_outfile_discard(&outs[i]);
     }
+    if (st == INS_OK) { /* run.json: the scene behind the files (and the figures' titles) */
+        const char *names[N_BUDGET_FILES + 1] = {NULL};
+        for (size_t i = 0, k = 0; i < N_BUDGET_FILES; ++i) {
+            if (want & budget_files[i].bit) {
+                names[k++] = budget_files[i].name;
+            }
+        }
+        const mc_report_meta m = {.command = "budget",
+                                  .scene = scene,
+                                  .iterations = b->rows[b->n_rows - 1].res.iterations,
+                                  .seed = scene->seed,
+                                  .files = names};
+        st = mc_report_write_meta(dir, &m, err);
+    }
     return st;
 }
 

@@ -10,7 +10,7 @@
 #include "mc_plot.h"
 
 static const char plot_help[] =
-    "usage: strapsim plot OUTDIR\n"
+    "usage: strapsim plot OUTDIR [--limit-m M] [--lane-m W]\n"
     "      Draws the figures of a run's output directory with gnuplot, from the CSV\n"
     "      files already there; each figure as NAME.svg, NAME.png and the gnuplot\n"
     "      script NAME.gp that draws it (restyle it and run `gnuplot NAME.gp` in OUTDIR).\n"
@@ -34,6 +34,9 @@ static const char plot_help[] =
     "                        (tradeoff.csv, strapsim tradeoff -o DIR)\n"
     "\n"
     "options:\n"
+    "  --limit-m M  a requirement: 3 sigma cross-track within M metres, drawn as +-M on\n"
+    "               error_vs_time's cross panel and beside the true path on birdseye\n"
+    "  --lane-m W   the lane width: its edges, +-W/2 from the true path, on the same figures\n"
     "  -h, --help   this text\n"
     "\n"
     "Needs gnuplot on PATH (Debian: gnuplot-nox). Without it the scripts are still\n"
@@ -42,23 +45,52 @@ static const char plot_help[] =
 
 int mc_cli_plot(const char *dir)
 {
+    return mc_cli_plot_with(dir, 0.0, 0.0);
+}
+
+int mc_cli_plot_with(const char *dir, double limit_m, double lane_m)
+{
     ins_err e;
-    const mc_plot_opts opts = {NULL, stdout};
+    const mc_plot_opts opts = {
+        .gnuplot = NULL, .log = stdout, .limit_m = limit_m, .lane_m = lane_m};
     const ins_status st = mc_plot_dir(dir, &opts, &e);
     fflush(stdout);
     return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);
 }
 
+/* --limit-m M / --lane-m W: metres, > 0 (the option named in the message). */
+static int plot_metres(const char *opt, const char *arg, double *out)
+{
+    if (arg == NULL || !mc_cli_parse_double(arg, 1e-6, 1e6, out)) {
+        char msg[96];
+        snprintf(msg, sizeof msg, "%s expects metres from 1e-6 to 1e6", opt);
+        return mc_cli_usage_error("plot", msg);
+    }
+    return 0;
+}
+
 int mc_cmd_plot(int argc, char **argv)
 {
     const char *dir = NULL;
+    double limit_m = 0.0, lane_m = 0.0;
     for (int i = 1; i < argc; ++i) {
+        int rc = 0;
         if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
             fputs(plot_help, stdout);
             return MC_EXIT_OK;
         }
+        if (strcmp(argv[i], "--limit-m") == 0 || strcmp(argv[i], "--lane-m") == 0) {
+            rc = plot_metres(argv[i], argv[i + 1], strcmp(argv[i], "--limit-m") == 0 ? &limit_m : &lane_m);
+            if (rc != 0) {
+                return rc;
+            }
+            ++i;
+            continue;
+        }
         if (argv[i][0] == '-' && argv[i][1] != '\0') {
-            return mc_cli_usage_error("plot", "unknown option");
+            char msg[160];
+            snprintf(msg, sizeof msg, "unknown option '%.100s'", argv[i]);
+            return mc_cli_usage_error("plot", msg);
         }
         if (dir != NULL) {
             return mc_cli_usage_error("plot", "more than one output directory given");
@@ -68,5 +100,5 @@ int mc_cmd_plot(int argc, char **argv)
     if (dir == NULL) {
         return mc_cli_usage_error("plot", "no output directory given");
     }
-    return mc_cli_plot(dir);
+    return mc_cli_plot_with(dir, limit_m, lane_m);
 }

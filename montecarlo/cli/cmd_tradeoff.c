@@ -22,6 +22,7 @@
 #include "mc_tradeoff.h"
 #include "mc_cli.h"
 #include "ins_outfile.h"
+#include "mc_report.h"
 #include "mc_scene.h"
 #include "traj.h"
 
@@ -147,8 +148,8 @@ static void print_frontier(FILE *f, const tradeoff_args *a, const mc_tradeoff_va
     }
 }
 
-static ins_status write_csv(const char *dir, const tradeoff_args *a, const mc_tradeoff_vars *tv,
-                            double q_max, ins_err *err)
+static ins_status write_csv(const char *dir, const mc_scene *scene, const tradeoff_args *a,
+                            const mc_tradeoff_vars *tv, double q_max, ins_err *err)
 {
     ins_outfile o;
     ins_status st = ins_outfile_mkdir_p(dir, err);
@@ -159,7 +160,10 @@ static ins_status write_csv(const char *dir, const tradeoff_args *a, const mc_tr
         return st;
     }
     print_frontier(o.f, a, tv, q_max);
-    return mc_cli_outfile_finish(&o, err);
+    st = mc_cli_outfile_finish(&o, err);
+    static const char *const files[] = {"tradeoff.csv", NULL};
+    const mc_report_meta m = {.command = "tradeoff", .scene = scene, .files = files};
+    return st == INS_OK ? mc_report_write_meta(dir, &m, err) : st;
 }
 
 int mc_cmd_tradeoff(int argc, char **argv)
@@ -199,7 +203,7 @@ int mc_cmd_tradeoff(int argc, char **argv)
     if (st == INS_OK) {
         const double q_max = sqrt((l2 - tv.v_rest) / tv.v_arw);
         if (co.out != NULL) {
-            st = write_csv(co.out, &a, &tv, q_max, &e);
+            st = write_csv(co.out, &scene, &a, &tv, q_max, &e);
         }
         if (st == INS_OK) {
             print_frontier(stdout, &a, &tv, q_max);

@@ -49,6 +49,8 @@ int mc_cmd_plot(int argc, char **argv);
 
 /* mc_cli_plot - draw the figures of output directory dir (mc_plot.h); an exit code. */
 int mc_cli_plot(const char *dir);
+/* mc_cli_plot_with - the same with a requirement and a lane width drawn (m; 0: none). */
+int mc_cli_plot_with(const char *dir, double limit_m, double lane_m);
 
 /*
  * mc_cli_usage_error - print "strapsim: error: WHAT" and the usage line of

@@ -99,8 +99,9 @@ static void gp_escape(const char *s, char *out, size_t size)
     out[n] = '\0';
 }
 
-/* The run title from dir/run.json; the directory's name when there is none
- * (budget, allan and tradeoff write no run.json). */
+/* The run title from dir/run.json (every command that writes a directory writes one;
+ * mc_report.h): the scene, and its iterations and seed when it ran a Monte Carlo, else
+ * the command; the directory's name when there is none. */
 static void read_title(const char *dir, char *title, size_t size)
 {
     char *json = read_head(dir, "run.json", 0);
@@ -110,13 +111,19 @@ static void read_title(const char *dir, char *title, size_t size)
         gp_escape(text, title, size);
         return;
     }
-    char name[256], iterations[32], seed[32], text[400];
+    char name[256], iterations[32], seed[32], command[32], text[400];
     json_string_of(json, "scene_name", name, sizeof name);
     json_number_of(json, "iterations", iterations, sizeof iterations);
     json_number_of(json, "seed", seed, sizeof seed);
+    json_string_of(json, "command", command, sizeof command);
     free(json);
-    snprintf(text, sizeof text, "%s — %s iterations, seed %s", name[0] ? name : "(unnamed scene)",
-             iterations, seed);
+    if (strcmp(iterations, "?") != 0) {
+        snprintf(text, sizeof text, "%s — %s iterations, seed %s",
+                 name[0] ? name : "(unnamed scene)", iterations, seed);
+    } else {
+        snprintf(text, sizeof text, "%s — strapsim %s", name[0] ? name : "(unnamed scene)",
+                 command[0] ? command : "run");
+    }
     gp_escape(text, title, size);
 }
 
@@ -269,9 +276,10 @@ static ins_status render(const char *exe, const char *dir, const mc_plot_ctx *c,
 
 /* Script (and, when exe is non-NULL, render) figure i; logs one line. */
 static ins_status plot_one(const char *dir, const char *exe, const mc_plot_figure *fig,
-                           const char *title, FILE *log, ins_err *err)
+                           const char *title, const mc_plot_opts *opts, ins_err *err)
 {
-    mc_plot_ctx c = {.dir = dir, .fig = fig};
+    FILE *log = opts->log;
+    mc_plot_ctx c = {.dir = dir, .fig = fig, .limit_m = opts->limit_m, .lane_m = opts->lane_m};
     snprintf(c.title, sizeof c.title, "%s", title);
     c.header = read_header(dir, c.fig->csv);
     if (c.header == NULL) {
@@ -313,7 +321,7 @@ static unsigned figures_present(const char *dir)
 
 ins_status mc_plot_dir(const char *dir, const mc_plot_opts *opts, ins_err *err)
 {
-    const mc_plot_opts defaults = {NULL, NULL};
+    const mc_plot_opts defaults = {.gnuplot = NULL, .log = NULL};
     if (opts == NULL) {
         opts = &defaults;
     }
@@ -338,7 +346,7 @@ ins_status mc_plot_dir(const char *dir, const mc_plot_opts *opts, ins_err *err)
         fprintf(opts->log, "figures in %s/:\n", dir);
     }
     for (size_t i = 0; i < n_figures && st == INS_OK; ++i) {
-        st = plot_one(dir, found ? exe : NULL, &figures[i], title, opts->log, err);
+        st = plot_one(dir, found ? exe : NULL, &figures[i], title, opts, err);
     }
     if (st == INS_OK && !found) {
         ins_err_set(err,

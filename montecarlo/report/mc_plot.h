@@ -32,6 +32,11 @@ typedef struct mc_plot_opts {
     const char *gnuplot; /* gnuplot executable: a path with '/', or a name looked up on
                             PATH; NULL = MC_PLOT_GNUPLOT */
     FILE *log;           /* one line per figure drawn or left out; NULL = quiet */
+    double limit_m;      /* > 0: a requirement on the 3σ cross-track error (m), drawn as
+                            ±limit_m on error_vs_time's cross panel and about the truth on
+                            the bird's-eye view; 0: none */
+    double lane_m;       /* > 0: the lane width (m): its edges, ±lane_m/2 from the true path,
+                            on the same figures; 0: none */
 } mc_plot_opts;
 
 /*

@@ -39,12 +39,18 @@ typedef struct chan_style {
     const char *name;  /* in words */
     const char *label; /* axis label, with unit */
     const char *color; /* line colour of the log–log figure */
+    /* the Monte-Carlo line there: width, and points every 40 samples, so that curves of
+       nearly equal σ (along and cross of a straight stop) are told apart: along wide
+       under the others */
+    const char *width;
+    const char *points;
 } chan_style;
 
 static const chan_style error_chans[] = {
-    {"along", "along-track", "along-track error (m)", "#1f77b4"},
-    {"cross", "cross-track", "cross-track error (m), > 0: right", "#d62728"},
-    {"down", "down", "down error (m)", "#2ca02c"},
+    {"along", "along-track", "along-track error (m)", "#1f77b4", "lw 6", "pt 6 pi 40 ps 1.2"},
+    {"cross", "cross-track", "cross-track error (m), > 0: right", "#d62728", "lw 2.5",
+     "pt 2 pi 40 ps 1.2"},
+    {"down", "down", "down error (m)", "#2ca02c", "lw 2.5", "pt 8 pi 40 ps 1.2"},
 };
 #define N_ERROR_CHANS (sizeof error_chans / sizeof error_chans[0])
 
@@ -96,6 +102,26 @@ static void gp_pm_lines(ins_outfile *o, const char *col, const char *style, cons
     }
 }
 
+/* On the cross panel: the requirement ±limit_m and the lane edges ±lane_m/2 (plot --limit-m,
+ * --lane-m), as horizontal lines. */
+static void gp_cross_limits(ins_outfile *o, const mc_plot_ctx *c)
+{
+    if (c->limit_m > 0.0) {
+        ins_outfile_printf(o,
+                           ", \\\n     %.10g with lines lw 2 lc \"#a50f15\" title \"requirement: "
+                           "3σ within ±%g m\", \\\n     %.10g with lines lw 2 lc \"#a50f15\" "
+                           "notitle",
+                           c->limit_m, c->limit_m, -c->limit_m);
+    }
+    if (c->lane_m > 0.0) {
+        ins_outfile_printf(o,
+                           ", \\\n     %.10g with lines dt 4 lw 2 lc \"#54278f\" title \"lane "
+                           "edges (lane %g m, from its centre)\", \\\n     %.10g with lines "
+                           "dt 4 lw 2 lc \"#54278f\" notitle",
+                           c->lane_m / 2, c->lane_m, -c->lane_m / 2);
+    }
+}
+
 /* One panel of error_vs_time: 3σ and 1σ bands, mean, closed form (and exact linear). */
 static void gp_error_panel(ins_outfile *o, const mc_plot_ctx *c, const chan_style *s, int bottom)
 {
@@ -118,6 +144,9 @@ static void gp_error_panel(ins_outfile *o, const mc_plot_ctx *c, const chan_styl
     if (has_chan_column(c, ch, LIN_SUFFIX)) {
         snprintf(col, sizeof col, "%s" LIN_SUFFIX, ch);
         gp_pm_lines(o, col, "dt 3 lw 2 lc \"#e6550d\"", "exact linear ±1σ, ±3σ");
+    }
+    if (strcmp(ch, "cross") == 0) {
+        gp_cross_limits(o, c);
     }
     ins_outfile_printf(o, "\n");
 }
@@ -163,10 +192,10 @@ static void gp_error_loglog(ins_outfile *o, const mc_plot_ctx *c)
         ins_outfile_printf(
             o,
             "\"%s\" using (column(\"t_s\") > 0 ? column(\"t_s\") : NaN):"
-            "\"%s_sigma_m\" with lines lw 2.5 lc \"%s\" title \"%s, Monte Carlo\", \\\n"
+            "\"%s_sigma_m\" with linespoints %s %s lc \"%s\" title \"%s, Monte Carlo\", \\\n"
             "     \"\" using \"t_s\":\"%s_cf_sigma_m\" with lines dt 2 lw 2 lc \"%s\" "
             "title \"%s, closed form\", \\\n",
-            c->fig->csv, name, s->color, name, name, s->color, name);
+            c->fig->csv, name, s->width, s->points, s->color, name, name, s->color, name);
         if (lin) {
             ins_outfile_printf(o,
                                "     \"\" using \"t_s\":\"%s" LIN_SUFFIX "\" with lines dt 3 lw 2 "
@@ -196,6 +225,28 @@ static int sample_paths(const mc_plot_ctx *c)
     return n;
 }
 
+/* Lines beside the truth at a fixed cross-track distance: the requirement (±limit_m) and
+ * the lane edges (±lane_m/2), as plot --limit-m, --lane-m ask. */
+static void gp_birdseye_offsets(ins_outfile *o, const mc_plot_ctx *c)
+{
+    static const char *const fmt =
+        ", \\\n     \"\" using (offset_e(%.10g)):(offset_n(%.10g)) with lines %s title \"%s\""
+        ", \\\n     \"\" using (offset_e(%.10g)):(offset_n(%.10g)) with lines %s notitle";
+    char title[96];
+    if (c->limit_m > 0.0) {
+        const double d = c->limit_m;
+        snprintf(title, sizeof title, "requirement: ±%g m cross-track", d);
+        ins_outfile_printf(o, fmt, d, d, "lw 2 lc \"#a50f15\"", title, -d, -d,
+                           "lw 2 lc \"#a50f15\"");
+    }
+    if (c->lane_m > 0.0) {
+        const double d = c->lane_m / 2;
+        snprintf(title, sizeof title, "lane edges (lane %g m)", c->lane_m);
+        ins_outfile_printf(o, fmt, d, d, "dt 4 lw 2 lc \"#54278f\"", title, -d, -d,
+                           "dt 4 lw 2 lc \"#54278f\"");
+    }
+}
+
 /* The plot command of one bird's-eye panel: truth and its 1σ bounds (3 series); with
  * paths, before them each iteration's estimated path, after them its end point (2n more;
  * the paths are not told apart at the scale of the whole path). */
@@ -218,6 +269,7 @@ static void gp_birdseye_plot(ins_outfile *o, const mc_plot_ctx *c, int paths)
         "title \"truth ± 1σ cross-track\", \\\n"
         "     \"\" using (bound_e(-1)):(bound_n(-1)) with lines dt 2 lw 2 lc \"black\" notitle",
         c->fig->csv);
+    gp_birdseye_offsets(o, c);
     if (paths) {
         ins_outfile_printf(
             o, ", \\\n"
@@ -245,10 +297,13 @@ static void gp_birdseye(ins_outfile *o, const mc_plot_ctx *c)
         "sin(column(\"true_yaw_rad\"))\n"
         "bound_e(s) = column(\"true_e_m\") + s * column(\"cross_sigma_m\") * "
         "cos(column(\"true_yaw_rad\"))\n"
+        "# a line beside the truth at cross-track distance d (requirement, lane edges)\n"
+        "offset_n(d) = column(\"true_n_m\") - d * sin(column(\"true_yaw_rad\"))\n"
+        "offset_e(d) = column(\"true_e_m\") + d * cos(column(\"true_yaw_rad\"))\n"
         "at_end(col) = column(\"t_s\") >= t_end ? column(col) : NaN\n"
         "max(a, b) = a > b ? a : b\n"
         "span = 1.15 * max(max(N_max - N_min, E_max - E_min), 1)\n"
-        "zoom = max(4 * max(s_along, s_cross), 0.5)\n"
+        "zoom = max(max(4 * max(s_along, s_cross), 0.5), %.10g)\n"
         "set multiplot title run_title . \"\\nbird's-eye view, north up, equal scales\" "
         "noenhanced\n"
         "set grid\n"
@@ -262,7 +317,8 @@ static void gp_birdseye(ins_outfile *o, const mc_plot_ctx *c)
         "set title \"whole path\"\n"
         "set xtics 10**floor(log10(span / 2))\n"
         "set ytics 10**floor(log10(span / 2))\n",
-        sample_paths(c), c->fig->csv, c->fig->csv, c->fig->csv);
+        sample_paths(c), c->fig->csv, c->fig->csv, c->fig->csv,
+        1.2 * (c->limit_m > c->lane_m / 2 ? c->limit_m : c->lane_m / 2));
     gp_birdseye_plot(o, c, 0);
     ins_outfile_printf(
         o, "set size ratio -1 0.70, 0.92\n"
@@ -352,8 +408,9 @@ static int any_positive(const char *dir, const char *csv, const char *sensor, co
     return found;
 }
 
-/* Navigation axes of the budget bars (seed Figures 2.14/2.15: x_n, y_n, z_n). */
-static const char *const budget_chans[] = {"north", "east", "down"};
+/* Axes of the budget bars: along, cross, down (the lane's; budget.csv's rows come sorted
+ * by share of the cross-track variance, largest first, "all" last). */
+static const char *const budget_chans[] = {"along", "cross", "down"};
 
 /* Figure 3: budget bars, one panel per navigation axis. */
 static void gp_budget(ins_outfile *o, const mc_plot_ctx *c)
@@ -373,7 +430,7 @@ static void gp_budget(ins_outfile *o, const mc_plot_ctx *c)
            "set xtics noenhanced rotate by -35 font \",10\"\n"
            "set lmargin 12\n"
            "set multiplot layout 3,1 title run_title . \"\\nerror budget at the final time: 1σ "
-           "per noise term\" noenhanced\n"
+           "per noise term, by share of the cross-track variance\" noenhanced\n"
            "set key top left Left reverse box opaque samplen 2 font \",10\"\n");
     for (size_t i = 0; i < sizeof budget_chans / sizeof budget_chans[0]; ++i) {
         const char *ch = budget_chans[i];

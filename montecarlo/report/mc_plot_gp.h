@@ -33,6 +33,8 @@ struct mc_plot_ctx {
     const mc_plot_figure *fig;
     char title[1200]; /* "scene — N iterations, seed S", escaped for a gnuplot "string" */
     char *header;     /* ",col1,col2,...,": the CSV's first line between commas, owned */
+    double limit_m;   /* mc_plot_opts.limit_m: 0 none */
+    double lane_m;    /* mc_plot_opts.lane_m: 0 none */
 };
 
 /* mc_plot_figure_list - the figures strapsim draws; *n receives their number. */

@@ -250,10 +250,10 @@ static void write_sets_json(ins_outfile *o, const mc_scene *sc)
 }
 
 /* "versions": strapsim and each library as it reports itself at run time. */
-static void write_versions_json(ins_outfile *o, const mc_report_in *in)
+static void write_versions_json(ins_outfile *o, const char *version)
 {
     ins_outfile_printf(o, "  \"versions\": {\"strapsim\": ");
-    json_string(o, in->version);
+    json_string(o, version);
     ins_outfile_printf(o, ", \"libyaml\": ");
     json_string(o, yaml_get_version_string());
     ins_outfile_printf(o, ", \"fftw\": ");
@@ -343,7 +343,7 @@ static void write_run_json(ins_outfile *o, const mc_report_in *in, const char *f
     const mc_scene *sc = in->scene;
     ins_outfile_printf(o, "{\n");
     json_key_string(o, "strapsim_version", in->version, ",");
-    write_versions_json(o, in);
+    write_versions_json(o, in->version);
     json_key_string(o, "scene_name", sc->name, ",");
     json_key_string(o, "scene_file", sc->path, ",");
     write_sets_json(o, sc);
@@ -515,4 +515,56 @@ void mc_report_print_json(FILE *out, const mc_report_in *in, const char *dir)
     fprintf(out, "},\n \"output_dir\": ");
     mc_json_string(out, dir);
     fprintf(out, "}\n");
+}
+
+/* The names as a JSON list's items ("a", "b"). */
+static void json_names(ins_outfile *o, const char *const *names)
+{
+    for (const char *const *f = names; f != NULL && *f != NULL; ++f) {
+        ins_outfile_printf(o, "%s", f == names ? "" : ", ");
+        json_string(o, *f);
+    }
+}
+
+static void write_meta_json(ins_outfile *o, const mc_report_meta *m)
+{
+    const mc_scene *sc = m->scene;
+    ins_outfile_printf(o, "{\n");
+    json_key_string(o, "strapsim_version", STRAPSIM_VERSION, ",");
+    write_versions_json(o, STRAPSIM_VERSION);
+    json_key_string(o, "command", m->command, ",");
+    json_key_string(o, "scene_name", sc != NULL ? sc->name : m->name != NULL ? m->name : "", ",");
+    if (sc != NULL) {
+        json_key_string(o, "scene_file", sc->path, ",");
+        write_sets_json(o, sc);
+    }
+    if (m->iterations > 0) {
+        ins_outfile_printf(o, "  \"iterations\": %ld,\n", m->iterations);
+        ins_outfile_printf(o, "  \"seed\": %llu,\n", (unsigned long long)m->seed);
+    }
+    if (sc != NULL) {
+        write_imu_json(o, &sc->imu);
+    }
+    ins_outfile_printf(o, "  \"files\": [");
+    json_names(o, m->files);
+    ins_outfile_printf(o, "]\n}\n");
+}
+
+ins_status mc_report_write_meta(const char *dir, const mc_report_meta *m, ins_err *err)
+{
+    ins_outfile o;
+    ins_status st = ins_outfile_mkdir_p(dir, err);
+    if (st == INS_OK) {
+        st = ins_outfile_open(&o, dir, "run.json", err);
+    }
+    if (st != INS_OK) {
+        return st;
+    }
+    write_meta_json(&o, m);
+    st = ins_outfile_close(&o, err);
+    if (st == INS_OK) {
+        st = ins_outfile_commit(&o, err);
+    }
+    ins_outfile_discard(&o);
+    return st;
 }

@@ -38,6 +38,24 @@ typedef struct mc_report_in {
  */
 ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err);
 
+/* What run.json says of a command other than `run` (budget, tradeoff, allan). */
+typedef struct mc_report_meta {
+    const char *command;      /* "budget" */
+    const mc_scene *scene;    /* its scene (name, file, --set, IMU), or NULL */
+    const char *name;         /* without a scene: what was analysed (a log's stem) */
+    long iterations;          /* per Monte Carlo, 0: none */
+    uint64_t seed;            /* with iterations */
+    const char *const *files; /* NULL-terminated names written beside run.json */
+} mc_report_meta;
+
+/*
+ * mc_report_write_meta - dir/run.json for a command other than run:
+ * strapsim_version, versions, command, scene_name (or name), scene_file,
+ * set, iterations and seed (when there are), imu, files. It names the
+ * scene in the figures' titles (mc_plot.h). INS_OK or INS_ERR_IO.
+ */
+ins_status mc_report_write_meta(const char *dir, const mc_report_meta *m, ins_err *err);
+
 /* mc_report_print - the readable final-time table (1σ, 3σ, CI, closed form). */
 void mc_report_print(FILE *out, const mc_report_in *in);
 
