@@ -213,6 +213,40 @@ static row_final final_of(const mc_budget *b, const mc_budget_row *r, const mc_s
     return f;
 }
 
+/* Row order of the table, budget.csv and the JSON: by share of the cross-track variance,
+ * largest first (ties by term order), "all" last. */
+typedef struct sort_item {
+    size_t row;
+    double key;
+} sort_item;
+
+static int by_key_desc(const void *a, const void *b)
+{
+    const sort_item *x = a, *y = b;
+    if (x->key != y->key) {
+        return (x->key < y->key) - (x->key > y->key);
+    }
+    return (x->row > y->row) - (x->row < y->row);
+}
+
+/* order[0 .. n_rows): the rows in that order. */
+static void share_order(const mc_budget *b, const traj *tr, size_t *order)
+{
+    sort_item items[MC_PREDICT_MAX_TERMS + 1];
+    const size_t n_terms = b->n_rows - 1;
+    for (size_t i = 0; i < n_terms; ++i) {
+        items[i] = (sort_item){i, row_share(b, &b->rows[i], tr->n - 1, MC_CHAN_CROSS)};
+        if (!isfinite(items[i].key)) {
+            items[i].key = -1.0;
+        }
+    }
+    qsort(items, n_terms, sizeof items[0], by_key_desc);
+    for (size_t i = 0; i < n_terms; ++i) {
+        order[i] = items[i].row;
+    }
+    order[n_terms] = n_terms;
+}
+
 static void write_budget_csv(ins_outfile *o, const mc_budget *b, const mc_scene *sc, const traj *tr)
 {
     ins_outfile_printf(o, "term,t_s,iterations");
@@ -225,8 +259,10 @@ static void write_budget_csv(ins_outfile *o, const mc_budget *b, const mc_scene 
                            nm, nm, nm, nm, nm, nm, nm, nm, nm);
     }
     ins_outfile_printf(o, "\n");
+    size_t order[MC_PREDICT_MAX_TERMS + 1];
+    share_order(b, tr, order);
     for (size_t i = 0; i < b->n_rows; ++i) {
-        const mc_budget_row *r = &b->rows[i];
+        const mc_budget_row *r = &b->rows[order[i]];
         ins_outfile_printf(o, "%s,%.10g,%ld", row_label(b, r), tr->t_s[tr->n - 1] - tr->t_s[0],
                            r->res.iterations);
         for (int c = 0; c < MC_N_CHAN; ++c) {
@@ -343,18 +379,6 @@ ins_status mc_budget_write(const char *dir, const mc_budget *b, const mc_scene *
     return st;
 }
 
-/* Row order for printing: by share of the cross-track variance, largest first. */
-typedef struct sort_item {
-    size_t row;
-    double key;
-} sort_item;
-
-static int by_key_desc(const void *a, const void *b)
-{
-    const double x = ((const sort_item *)a)->key, y = ((const sort_item *)b)->key;
-    return (x < y) - (x > y);
-}
-
 static void print_num(FILE *out, double v, int width)
 {
     if (isfinite(v)) {
@@ -430,18 +454,10 @@ void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *sc, const tr
             tr->t_s[tr->n - 1] - tr->t_s[0]);
     fprintf(out, "  %-16s %8s %21s %8s %8s %6s | %8s %8s %8s %6s\n", "term", "cross MC", "95% CI",
             "exact", "closed", "share", "along MC", "exact", "closed", "share");
-    sort_item items[MC_PREDICT_MAX_TERMS + 1];
-    const size_t n_terms = b->n_rows - 1;
-    for (size_t i = 0; i < n_terms; ++i) {
-        items[i] = (sort_item){i, row_share(b, &b->rows[i], tr->n - 1, MC_CHAN_CROSS)};
-        if (!isfinite(items[i].key)) {
-            items[i].key = -1.0;
-        }
-    }
-    qsort(items, n_terms, sizeof items[0], by_key_desc);
-    items[n_terms] = (sort_item){n_terms, 0.0};
-    for (size_t j = 0; j <= n_terms; ++j) {
-        const mc_budget_row *r = &b->rows[items[j].row];
+    size_t order[MC_PREDICT_MAX_TERMS + 1];
+    share_order(b, tr, order);
+    for (size_t j = 0; j < b->n_rows; ++j) {
+        const mc_budget_row *r = &b->rows[order[j]];
         const row_final c = final_of(b, r, sc, tr, MC_CHAN_CROSS);
         const row_final a = final_of(b, r, sc, tr, MC_CHAN_ALONG);
         fprintf(out, "  %-16s", row_name(b, r));
@@ -472,8 +488,10 @@ void mc_budget_print_json(FILE *out, const mc_budget *b, const mc_scene *sc, con
     mc_json_string(out, sc->name);
     fprintf(out, ", ");
     mc_json_key_number(out, "t_s", tr->t_s[tr->n - 1] - tr->t_s[0], ", \"rows\": [");
+    size_t order[MC_PREDICT_MAX_TERMS + 1];
+    share_order(b, tr, order);
     for (size_t i = 0; i < b->n_rows; ++i) {
-        const mc_budget_row *r = &b->rows[i];
+        const mc_budget_row *r = &b->rows[order[i]];
         fprintf(out, "%s{\"term\": ", i == 0 ? "\n  " : ",\n  ");
         mc_json_string(out, row_label(b, r));
         fprintf(out, ", \"name\": ");
