@@ -267,7 +267,8 @@ static void test_tradeoff_point(void **state)
     const double k_sigma = 3.0, limit_m = 0.3;
     mc_tradeoff_vars tv;
     ins_err e;
-    assert_int_equal(mc_tradeoff_split(&f->scene, f->tr, k, MC_CHAN_CROSS, &tv, &e), INS_OK);
+    assert_int_equal(
+        mc_tradeoff_split(&f->scene, f->tr, INS_SENSOR_GYRO, k, MC_CHAN_CROSS, &tv, &e), INS_OK);
     const double q_end = sqrt(((limit_m / k_sigma) * (limit_m / k_sigma) - tv.v_rest) / tv.v_arw);
     const double q = 0.5 * q_end, s = mc_tradeoff_bis_dph(&tv, k_sigma, limit_m, q);
     assert_true(isfinite(s) && s > 0.0);

@@ -98,8 +98,8 @@ check "run lin sigma $lin = predict $pred" [ "$lin" = "$pred" ]
 "$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 10 -o "$tmp/t" \
   >"$tmp/t.out" 2>"$tmp/t.err"
 check "tradeoff exit 0" [ $? -eq 0 ]
-check "tradeoff header" grep -q '^gyro_arw_mdps_rthz,gyro_bis_dph,cross_3sigma_m$' "$tmp/t.out"
-check "tradeoff 21 points" [ "$(wc -l <"$tmp/t.out")" -eq 22 ]
+check "tradeoff header" grep -q '^gyro_arw_mdps_rthz,gyro_bis_dph,cross_3sigma_m,t_s$' "$tmp/t.out"
+check "tradeoff 41 points" [ "$(wc -l <"$tmp/t.out")" -eq 42 ]
 off=$(awk -F, 'NR > 1 { d = $3 - 0.3; if (d < 0) d = -d; if (d > m) m = d } END { print (m < 1e-6) }' "$tmp/t.out")
 check "tradeoff points on the limit" [ "$off" = "1" ]
 check "tradeoff.csv written" cmp -s "$tmp/t.out" "$tmp/t/tradeoff.csv"
@@ -111,5 +111,35 @@ check "tradeoff bad axis exit 2" [ $? -eq 2 ]
 "$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 99 -o "$tmp/tl" >/dev/null 2>&1
 check "tradeoff time beyond the trajectory exit 2" [ $? -eq 2 ]
 check "tradeoff bad input writes nothing" [ ! -e "$tmp/tl" ]
+
+# tradeoff --sensor accel at two times, 3 sigma cross <= 0.5 m (the gyro alone gives 0.30 m
+# at 10 s): each frontier point, put into the scene with
+# --set (every axis at that VRW and BIS), gives 3 sigma cross = the limit in an
+# independent prediction (predict --json; 8 printed digits: within 1e-6 relative).
+# Both ends are on the axes (equal angle steps: the first point has no BIS, the
+# last no VRW), and the scene's own IMU is marked in tradeoff_scene.csv.
+"$exe" tradeoff "$scene" --sensor accel --axis cross --sigma 3 --limit-m 0.5 --at-s 6 \
+  --at-s 10 --points 5 -o "$tmp/ta" >"$tmp/ta.out" 2>"$tmp/ta.err"
+check "tradeoff accel exit 0" [ $? -eq 0 ]
+check "tradeoff accel header" grep -q '^accel_vrw_ug_rthz,accel_bis_ug,cross_3sigma_m,t_s$' "$tmp/ta.out"
+check "tradeoff accel: 2 times x 5 points" [ "$(wc -l <"$tmp/ta.out")" -eq 11 ]
+ok_pts=0
+rows=$(tail -n +2 "$tmp/ta.out" | awk -F, 'NR == 1 || NR == 5 || NR == 8 { print $1 "," $2 "," $4 }')
+for r in $rows; do
+  q=${r%%,*}; rest=${r#*,}; s=${rest%%,*}; t=${rest#*,}
+  # the prediction at t: a copy of the trajectory cut at t (rows with t_s <= t)
+  awk -F, -v t="$t" '/^#/ || /^t_s/ || $1 + 0 <= t + 1e-9' \
+    "$root/trajectories/aggressive_in_lane_stop_10s.csv" >"$tmp/cut.csv"
+  "$exe" predict "$scene" --json --set "imu.accel.vrw_ug_rthz=$q" --set "imu.accel.bis_ug=$s" \
+    --set "trajectory=$tmp/cut.csv" >"$tmp/p.json" 2>>"$tmp/ta.err"
+  if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); s=3*d["all"]["cross"]["sigma_m"]; sys.exit(abs(s-0.5) > 1e-6*0.5)' "$tmp/p.json"; then
+    ok_pts=$((ok_pts + 1))
+  fi
+done
+check "tradeoff accel points on the limit by predict ($ok_pts of 3)" [ "$ok_pts" -eq 3 ]
+check "tradeoff accel: first point has no BIS, last no VRW" sh -c \
+  'awk -F, "NR == 2 && \$2 != 0 { exit 1 } NR == 6 && \$1 != 0 { exit 1 }" "$1"' - "$tmp/ta.out"
+check "tradeoff_scene.csv: the scene's IMU at both times" [ "$(wc -l <"$tmp/ta/tradeoff_scene.csv")" -eq 3 ]
+check "tradeoff prints the scene's IMU against the requirement" grep -q "scene's IMU (accel_vrw_ug_rthz 200, accel_bis_ug 50)" "$tmp/ta.err"
 
 t_done

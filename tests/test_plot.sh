@@ -157,12 +157,13 @@ figure() {
   check "$2.png is ${3}x$4 (got $size)" [ "$size" = "$3 $4" ]
   check "$2.svg shows '$6'" grep -q "$6" "$1/$2.svg"
 }
-# Trade-off (exact prediction, no Monte Carlo): frontier area and line = 2 series.
+# Trade-off (exact prediction, no Monte Carlo): frontier area and line, and the
+# scene's IMU (tradeoff_scene.csv) = 3 series.
 "$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 10 -o "$tmp/t" >/dev/null 2>&1
 check "tradeoff exit 0" [ $? -eq 0 ]
 "$exe" plot "$tmp/t" >"$tmp/t.out" 2>&1
 check "plot tradeoff exit 0" [ $? -eq 0 ]
-figure "$tmp/t" tradeoff 800 600 2 '3σ cross-track error'
+figure "$tmp/t" tradeoff 800 600 3 '3σ cross-track error'
 # Budget of a three-term scene (gyro z ARW and BIS, accelerometer y VRW), 100
 # iterations per term: bars, CI, closed form, exact linear per axis = 3 × 4;
 # convergence: CI band, Monte Carlo, exact linear per axis = 3 × 3.

@@ -1,4 +1,4 @@
-/* mc_tradeoff.c - gyro ARW against gyro bias instability (see mc_tradeoff.h). */
+/* mc_tradeoff.c - white noise against bias instability of one sensor (see mc_tradeoff.h). */
 #include "mc_tradeoff.h"
 
 #include <math.h>
@@ -8,13 +8,24 @@
 #include "ins_units.h"
 #include "mc_predict.h"
 
-ins_status mc_tradeoff_split(const mc_scene *sc, const traj *tr, size_t k, int chan,
-                             mc_tradeoff_vars *tv, ins_err *err)
+mc_tradeoff_units mc_tradeoff_units_of(ins_sensor s)
 {
+    if (s == INS_SENSOR_GYRO) {
+        return (mc_tradeoff_units){INS_RAD_RTS_PER_MDPS_RTHZ, INS_RADPS_PER_DPH,
+                                   "gyro_arw_mdps_rthz", "gyro_bis_dph"};
+    }
+    return (mc_tradeoff_units){INS_MPS_RTS_PER_UG_RTHZ, INS_MPS2_PER_UG, "accel_vrw_ug_rthz",
+                               "accel_bis_ug"};
+}
+
+ins_status mc_tradeoff_split(const mc_scene *sc, const traj *tr, ins_sensor sensor, size_t k,
+                             int chan, mc_tradeoff_vars *tv, ins_err *err)
+{
+    const mc_tradeoff_units u = mc_tradeoff_units_of(sensor);
     mc_scene unit = *sc;
     for (int i = 0; i < 3; ++i) {
-        unit.imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][i] = INS_RAD_RTS_PER_MDPS_RTHZ;
-        unit.imu.value[INS_SENSOR_GYRO][INS_KIND_BIS][i] = INS_RADPS_PER_DPH;
+        unit.imu.value[sensor][INS_KIND_WHITE][i] = u.white_si;
+        unit.imu.value[sensor][INS_KIND_BIS][i] = u.bis_si;
     }
     mc_predict p;
     ins_status st = mc_predict_run(&unit, tr, &p, err);
@@ -31,10 +42,9 @@ ins_status mc_tradeoff_split(const mc_scene *sc, const traj *tr, size_t k, int c
                         "linear prediction covers)",
                         sc->path, t->name);
             st = INS_ERR_INPUT;
-        } else if (t->kind != NULL && t->sensor == INS_SENSOR_GYRO &&
-                   t->kind->id == INS_KIND_WHITE) {
+        } else if (t->kind != NULL && t->sensor == sensor && t->kind->id == INS_KIND_WHITE) {
             tv->v_arw += v;
-        } else if (t->kind != NULL && t->sensor == INS_SENSOR_GYRO && t->kind->id == INS_KIND_BIS) {
+        } else if (t->kind != NULL && t->sensor == sensor && t->kind->id == INS_KIND_BIS) {
             tv->v_bis += v;
         } else {
             tv->v_rest += v;
@@ -50,4 +60,17 @@ double mc_tradeoff_bis_dph(const mc_tradeoff_vars *tv, double k_sigma, double li
     const double l2 = (limit_m / k_sigma) * (limit_m / k_sigma);
     const double rem = l2 - tv->v_rest - arw_mdps_rthz * arw_mdps_rthz * tv->v_arw;
     return rem >= 0.0 && tv->v_bis > 0.0 ? sqrt(rem / tv->v_bis) : NAN;
+}
+
+int mc_tradeoff_point(const mc_tradeoff_vars *tv, double k_sigma, double limit_m, long i, long n,
+                      double *q, double *s)
+{
+    const double r = (limit_m / k_sigma) * (limit_m / k_sigma) - tv->v_rest;
+    if (!(r > 0.0 && tv->v_arw > 0.0 && tv->v_bis > 0.0)) {
+        return 0;
+    }
+    const double th = 0.5 * INS_PI * (double)i / (double)(n - 1);
+    *q = i == n - 1 ? 0.0 : sqrt(r / tv->v_arw) * cos(th); /* exactly 0 at the BIS end */
+    *s = sqrt(r / tv->v_bis) * sin(th);
+    return 1;
 }

@@ -1,8 +1,9 @@
 /*
- * mc_tradeoff.h - gyro ARW against gyro bias instability (strapsim tradeoff):
- * the exact variance at one sample and channel is linear in each term's
- * variance, so with every gyro axis at ARW Q (mdps/√Hz) and BIS S (°/h)
- * and the scene's other terms unchanged,
+ * mc_tradeoff.h - white noise against bias instability of one sensor
+ * (strapsim tradeoff): the exact variance at one sample and channel is
+ * linear in each term's variance, so with every axis of the sensor at white
+ * density Q and bias instability S (gyro: mdps/√Hz and °/h; accelerometer:
+ * µg/√Hz and µg) and the scene's other terms unchanged,
  *     Var(Q, S) = Q²·v_arw + S²·v_bis + v_rest.
  */
 #ifndef MC_TRADEOFF_H
@@ -16,25 +17,44 @@
 #include "traj.h"
 
 typedef struct mc_tradeoff_vars {
-    double v_arw;  /* m² per (mdps/√Hz)², all three gyro axes */
-    double v_bis;  /* m² per (°/h)², all three gyro axes */
+    double v_arw;  /* m² per unit² of the white density, all three axes of the sensor */
+    double v_bis;  /* m² per unit² of the bias instability, all three axes */
     double v_rest; /* m², every other term of the scene */
 } mc_tradeoff_vars;
 
+/* The units of the two axes of sensor s's map: white density and bias instability (SI per
+ * unit) and their column names ("gyro_arw_mdps_rthz", "gyro_bis_dph"). */
+typedef struct mc_tradeoff_units {
+    double white_si, bis_si;
+    const char *white_col, *bis_col;
+} mc_tradeoff_units;
+mc_tradeoff_units mc_tradeoff_units_of(ins_sensor s);
+
 /*
- * mc_tradeoff_split - the three coefficients at sample k, channel chan.
+ * mc_tradeoff_split - the three coefficients of sensor s at sample k, channel chan.
  * Returns INS_OK, INS_ERR_INPUT when a term of the scene has no exact
  * prediction, or an error of mc_predict_run.
  */
-ins_status mc_tradeoff_split(const mc_scene *scene, const traj *tr, size_t k, int chan,
-                             mc_tradeoff_vars *tv, ins_err *err);
+ins_status mc_tradeoff_split(const mc_scene *scene, const traj *tr, ins_sensor s, size_t k,
+                             int chan, mc_tradeoff_vars *tv, ins_err *err);
 
 /*
- * mc_tradeoff_bis_dph - the BIS (°/h) on the frontier k_sigma·σ = limit_m
- * for gyro ARW arw_mdps_rthz: √((L²/k² − v_rest − Q²·v_arw)/v_bis); NaN
+ * mc_tradeoff_bis_dph - the BIS (map units) on the frontier k_sigma·σ = limit_m
+ * for white density arw (map units): √((L²/k² − v_rest − Q²·v_arw)/v_bis); NaN
  * beyond the frontier's end.
  */
 double mc_tradeoff_bis_dph(const mc_tradeoff_vars *tv, double k_sigma, double limit_m,
                            double arw_mdps_rthz);
+
+/*
+ * mc_tradeoff_point - point i of n (n >= 2) on the frontier, the quarter
+ * ellipse Q²·v_arw + S²·v_bis = L²/k² − v_rest, at equal steps of its angle:
+ * Q = Q_max·cos θ, S = S_max·sin θ, θ = (π/2)·i/(n−1). Equal steps in Q
+ * crowd the BIS end and leave the white end jagged (S ∝ √(Q_max − Q)
+ * there); equal angles resolve both. Returns 0 when the requirement cannot
+ * be met (L²/k² <= v_rest or a coefficient is 0).
+ */
+int mc_tradeoff_point(const mc_tradeoff_vars *tv, double k_sigma, double limit_m, long i, long n,
+                      double *q, double *s);
 
 #endif

@@ -1,58 +1,71 @@
 /*
- * cmd_tradeoff.c - `strapsim tradeoff`: the frontier of gyro ARW and bias
- * instability pairs that meet a position requirement (the seed's lines of
- * equal error), from the exact linear prediction.
+ * cmd_tradeoff.c - `strapsim tradeoff`: the frontier of white-noise and
+ * bias-instability pairs of one sensor that meet a position requirement
+ * (the seed's lines of equal error, Figure 2.12), from the exact linear
+ * prediction, at one or several times.
  *
  *   strapsim tradeoff [SCENE] --axis cross --sigma 3 --limit-m 0.3 --at-s 10
- *                     [--points N] [-o DIR]
+ *                     [--at-s 5 ...] [--sensor gyro|accel] [--points N] [-o DIR]
  *
  * Method: the exact variance is linear in the variance of each term, so with
- * every gyro axis at ARW Q (mdps/√Hz) and BIS S (°/h) and the scene's other
- * terms unchanged, Var(Q, S) = Q²·V_Q + S²·V_S + V_rest, where V_Q and V_S
- * are the predictions for 1 mdps/√Hz and 1 °/h on all three axes. The
- * frontier k·√Var = L is S(Q) = √((L²/k² − V_rest − Q²·V_Q)/V_S) for
- * Q in [0, Q_max], Q_max = √((L²/k² − V_rest)/V_Q).
+ * every axis of the sensor at white density Q and bias instability S and
+ * the scene's other terms unchanged, Var(Q, S) = Q²·V_Q + S²·V_S + V_rest,
+ * where V_Q and V_S are the predictions for one unit on all three axes
+ * (mc_tradeoff.h). The frontier k·√Var = L is the quarter ellipse
+ * Q²·V_Q + S²·V_S = L²/k² − V_rest, drawn at equal steps of its angle.
  */
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "ins_units.h"
-#include "mc_tradeoff.h"
-#include "mc_cli.h"
 #include "ins_outfile.h"
+#include "ins_units.h"
+#include "mc_cli.h"
 #include "mc_report.h"
 #include "mc_scene.h"
+#include "mc_tradeoff.h"
 #include "traj.h"
+
+#define MAX_TIMES 8
 
 static const char tradeoff_help[] =
     "usage: strapsim tradeoff [SCENE] --axis AXIS --sigma K --limit-m L --at-s T [options]\n"
-    "      The frontier of gyro ARW / bias-instability pairs (the same on all three gyro\n"
-    "      axes, the scene's other noise terms unchanged) for which K sigma of the AXIS\n"
-    "      position error at time T equals L, from the exact linear prediction. Prints\n"
-    "      CSV: gyro_arw_mdps_rthz, gyro_bis_dph, AXIS_Ksigma_m; pairs below the line meet\n"
-    "      the requirement.\n"
+    "      The frontier of white-noise / bias-instability pairs of one sensor (the same\n"
+    "      on its three axes, the scene's other noise terms unchanged) for which K sigma\n"
+    "      of the AXIS position error at time T equals L, from the exact linear\n"
+    "      prediction; one frontier per --at-s. Prints CSV: the white density, the bias\n"
+    "      instability, AXIS_Ksigma_m, t_s; pairs below a line meet the requirement at\n"
+    "      that time. Then the scene's own IMU against each: its K sigma and whether it\n"
+    "      meets the requirement.\n"
     "\n"
     "options:\n"
     "  --axis AXIS     north, east, down, along or cross\n"
     "  --sigma K       multiple of sigma, > 0 (e.g. 3)\n"
     "  --limit-m L     the limit (m), > 0\n"
-    "  --at-s T        time since the start (s), within the trajectory\n"
-    "  --points N      points on the frontier, 2 .. 10000 (default 21)\n"
-    "  -o, --output DIR  also write DIR/tradeoff.csv\n"
+    "  --at-s T        time since the start (s), within the trajectory (repeatable, up to 8)\n"
+    "  --sensor S      gyro (default: ARW mdps/rtHz against BIS deg/h) or accel (VRW\n"
+    "                  ug/rtHz against BIS ug)\n"
+    "  --points N      points on each frontier, 2 .. 10000 (default 41), at equal steps of\n"
+    "                  the ellipse's angle (both ends resolved)\n"
+    "  -o, --output DIR  also write DIR/tradeoff.csv and DIR/tradeoff_scene.csv (the scene's\n"
+    "                  IMU: its values and its K sigma at each time)\n"
     "  --plot          then draw the trade-off map into DIR (needs -o)\n"
     "      --set KEY=VALUE override a scene key, as if the file held it (repeatable;\n"
     "                  e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
     "  -h, --help      this text\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure (also: the requirement\n"
-    "cannot be met even by a noise-free gyro)\n";
+    "cannot be met at a time even by a noise-free sensor)\n";
 
 /* The options of `tradeoff` beyond the shared ones (-o DIR, --plot). */
 typedef struct tradeoff_args {
     int axis;
-    double k_sigma, limit_m, at_s;
+    double k_sigma, limit_m;
+    double at_s[MAX_TIMES];
+    size_t n_times;
+    int sensor; /* ins_sensor */
+    int sensor_given;
     long points;
 } tradeoff_args;
 
@@ -88,7 +101,19 @@ static int tradeoff_opt(void *ctx, int c, const char *arg)
         return tradeoff_number(arg, 1e-12, 1e12, &a->limit_m,
                                "--limit-m expects a positive number (m)");
     case 'T':
-        return tradeoff_number(arg, 0.0, 1e9, &a->at_s, "--at-s expects a non-negative time (s)");
+        if (a->n_times == MAX_TIMES) {
+            return mc_cli_usage_error("tradeoff", "--at-s given more than 8 times");
+        }
+        return tradeoff_number(arg, 0.0, 1e9, &a->at_s[a->n_times++],
+                               "--at-s expects a non-negative time (s)");
+    case 'S':
+        if (a->sensor_given++ || (strcmp(arg, "gyro") != 0 && strcmp(arg, "accel") != 0)) {
+            return mc_cli_usage_error("tradeoff", a->sensor_given > 1
+                                                      ? "--sensor given twice"
+                                                      : "--sensor expects gyro or accel");
+        }
+        a->sensor = strcmp(arg, "gyro") == 0 ? INS_SENSOR_GYRO : INS_SENSOR_ACCEL;
+        return 0;
     case 'p':
         if (!mc_cli_parse_long(arg, 2, 10000, &a->points)) {
             return mc_cli_usage_error("tradeoff", "--points expects an integer 2 .. 10000");
@@ -104,6 +129,7 @@ static const struct option tradeoff_opts[] = {{"axis", required_argument, NULL, 
                                               {"limit-m", required_argument, NULL, 'l'},
                                               {"at-s", required_argument, NULL, 'T'},
                                               {"points", required_argument, NULL, 'p'},
+                                              {"sensor", required_argument, NULL, 'S'},
                                               MC_CLI_OPT_OUTPUT,
                                               MC_CLI_OPT_PLOT,
                                               MC_CLI_OPT_SET,
@@ -125,7 +151,7 @@ static int parse_tradeoff_args(int argc, char **argv, mc_cli_common *co, tradeof
     if (rc != 0) {
         return rc;
     }
-    if (a->axis < 0 || !(a->k_sigma > 0) || !(a->limit_m > 0) || a->at_s < 0) {
+    if (a->axis < 0 || !(a->k_sigma > 0) || !(a->limit_m > 0) || a->n_times == 0) {
         return mc_cli_usage_error("tradeoff", "--axis, --sigma, --limit-m and --at-s are required");
     }
     if (co->plot && co->out == NULL) {
@@ -134,42 +160,135 @@ static int parse_tradeoff_args(int argc, char **argv, mc_cli_common *co, tradeof
     return 0;
 }
 
-static void print_frontier(FILE *f, const tradeoff_args *a, const mc_tradeoff_vars *tv,
-                           double q_max)
+/* One time's frontier: the coefficients there. */
+typedef struct tradeoff_time {
+    double t_s;
+    mc_tradeoff_vars tv;
+} tradeoff_time;
+
+static void print_frontier(FILE *f, const tradeoff_args *a, const tradeoff_time *tt)
 {
-    fprintf(f, "gyro_arw_mdps_rthz,gyro_bis_dph,%s_%gsigma_m\n", mc_chan_names[a->axis],
+    const mc_tradeoff_units u = mc_tradeoff_units_of((ins_sensor)a->sensor);
+    fprintf(f, "%s,%s,%s_%gsigma_m,t_s\n", u.white_col, u.bis_col, mc_chan_names[a->axis],
             a->k_sigma);
-    for (long i = 0; i < a->points; ++i) {
-        const double q = q_max * (double)i / (double)(a->points - 1);
-        const double s_raw = mc_tradeoff_bis_dph(tv, a->k_sigma, a->limit_m, q);
-        const double s = isfinite(s_raw) ? s_raw : 0.0; /* the end point, to rounding */
-        const double sig = sqrt(q * q * tv->v_arw + s * s * tv->v_bis + tv->v_rest);
-        fprintf(f, "%.8g,%.8g,%.8g\n", q, s, a->k_sigma * sig);
+    for (size_t j = 0; j < a->n_times; ++j) {
+        const mc_tradeoff_vars *tv = &tt[j].tv;
+        for (long i = 0; i < a->points; ++i) {
+            double q = 0.0, s = 0.0;
+            (void)mc_tradeoff_point(tv, a->k_sigma, a->limit_m, i, a->points, &q, &s);
+            const double sig = sqrt(q * q * tv->v_arw + s * s * tv->v_bis + tv->v_rest);
+            fprintf(f, "%.8g,%.8g,%.8g,%.10g\n", q, s, a->k_sigma * sig, tt[j].t_s);
+        }
     }
 }
 
-static ins_status write_csv(const char *dir, const mc_scene *scene, const tradeoff_args *a,
-                            const mc_tradeoff_vars *tv, double q_max, ins_err *err)
+/* The scene's own values on the map's axes: the RMS over the three axes (what the same
+ * variance on every axis gives). */
+static void scene_point(const mc_scene *sc, int sensor, double *q, double *s)
+{
+    const mc_tradeoff_units u = mc_tradeoff_units_of((ins_sensor)sensor);
+    double qq = 0.0, ss = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const double w = sc->imu.value[sensor][INS_KIND_WHITE][i] / u.white_si;
+        const double b = sc->imu.value[sensor][INS_KIND_BIS][i] / u.bis_si;
+        qq += w * w / 3.0;
+        ss += b * b / 3.0;
+    }
+    *q = sqrt(qq);
+    *s = sqrt(ss);
+}
+
+/* The scene's IMU against each time's requirement: CSV (tradeoff_scene.csv) or the summary. */
+static void print_scene(FILE *f, int csv, const mc_scene *sc, const tradeoff_args *a,
+                        const tradeoff_time *tt)
+{
+    const mc_tradeoff_units u = mc_tradeoff_units_of((ins_sensor)a->sensor);
+    double q, s;
+    scene_point(sc, a->sensor, &q, &s);
+    if (csv) {
+        fprintf(f, "%s,%s,%s_%gsigma_m,t_s,meets\n", u.white_col, u.bis_col, mc_chan_names[a->axis],
+                a->k_sigma);
+    }
+    for (size_t j = 0; j < a->n_times; ++j) {
+        const mc_tradeoff_vars *tv = &tt[j].tv;
+        const double ks = a->k_sigma * sqrt(q * q * tv->v_arw + s * s * tv->v_bis + tv->v_rest);
+        const int meets = ks <= a->limit_m;
+        if (csv) {
+            fprintf(f, "%.8g,%.8g,%.8g,%.10g,%d\n", q, s, ks, tt[j].t_s, meets);
+        } else {
+            fprintf(f, "scene's IMU (%s %.4g, %s %.4g): %g sigma %s = %.4g m at %g s: %s\n",
+                    u.white_col, q, u.bis_col, s, a->k_sigma, mc_chan_names[a->axis], ks, tt[j].t_s,
+                    meets ? "meets the requirement" : "does not meet it");
+        }
+    }
+}
+
+/* One CSV of the output directory, written by print (tradeoff.csv, tradeoff_scene.csv). */
+static ins_status write_one(const char *dir, const char *name, const mc_scene *sc,
+                            const tradeoff_args *a, const tradeoff_time *tt, int scene_rows,
+                            ins_err *err)
 {
     ins_outfile o;
-    ins_status st = ins_outfile_mkdir_p(dir, err);
-    if (st == INS_OK) {
-        st = ins_outfile_open(&o, dir, "tradeoff.csv", err);
-    }
+    ins_status st = ins_outfile_open(&o, dir, name, err);
     if (st != INS_OK) {
         return st;
     }
-    print_frontier(o.f, a, tv, q_max);
-    st = mc_cli_outfile_finish(&o, err);
-    static const char *const files[] = {"tradeoff.csv", NULL};
+    if (scene_rows) {
+        print_scene(o.f, 1, sc, a, tt);
+    } else {
+        print_frontier(o.f, a, tt);
+    }
+    return mc_cli_outfile_finish(&o, err);
+}
+
+static ins_status write_csv(const char *dir, const mc_scene *scene, const tradeoff_args *a,
+                            const tradeoff_time *tt, ins_err *err)
+{
+    ins_status st = ins_outfile_mkdir_p(dir, err);
+    if (st == INS_OK) {
+        st = write_one(dir, "tradeoff.csv", scene, a, tt, 0, err);
+    }
+    if (st == INS_OK) {
+        st = write_one(dir, "tradeoff_scene.csv", scene, a, tt, 1, err);
+    }
+    static const char *const files[] = {"tradeoff.csv", "tradeoff_scene.csv", NULL};
     const mc_report_meta m = {.command = "tradeoff", .scene = scene, .files = files};
     return st == INS_OK ? mc_report_write_meta(dir, &m, err) : st;
+}
+
+/* The coefficients at each --at-s, each checked: INS_OK or the error. */
+static ins_status split_times(const mc_scene *scene, const traj *tr, const tradeoff_args *a,
+                              tradeoff_time *tt, ins_err *e)
+{
+    ins_status st = INS_OK;
+    for (size_t j = 0; j < a->n_times && st == INS_OK; ++j) {
+        const double k_d = round(a->at_s[j] / tr->dt_s);
+        if (!(k_d <= (double)(tr->n - 1))) {
+            ins_err_set(e, "--at-s %g s is beyond the trajectory's %g s", a->at_s[j],
+                        tr->t_s[tr->n - 1] - tr->t_s[0]);
+            return INS_ERR_INPUT;
+        }
+        tt[j].t_s = tr->t_s[(size_t)k_d] - tr->t_s[0];
+        st =
+            mc_tradeoff_split(scene, tr, (ins_sensor)a->sensor, (size_t)k_d, a->axis, &tt[j].tv, e);
+        double q, s;
+        if (st == INS_OK && !mc_tradeoff_point(&tt[j].tv, a->k_sigma, a->limit_m, 0, 2, &q, &s)) {
+            ins_err_set(e,
+                        "the requirement %g sigma %s <= %g m at %g s cannot be met by any %s: "
+                        "the other terms alone give %g sigma = %.4g m",
+                        a->k_sigma, mc_chan_names[a->axis], a->limit_m, a->at_s[j],
+                        a->sensor == INS_SENSOR_GYRO ? "gyro" : "accelerometer", a->k_sigma,
+                        a->k_sigma * sqrt(tt[j].tv.v_rest));
+            st = INS_ERR_NUMERIC;
+        }
+    }
+    return st;
 }
 
 int mc_cmd_tradeoff(int argc, char **argv)
 {
     mc_cli_common co = {0};
-    tradeoff_args a = {.axis = -1, .points = 21};
+    tradeoff_args a = {.axis = -1, .points = 41, .sensor = INS_SENSOR_GYRO};
     int rc = parse_tradeoff_args(argc, argv, &co, &a);
     if (rc != 0) {
         return rc < 0 ? MC_EXIT_OK : rc;
@@ -180,34 +299,14 @@ int mc_cmd_tradeoff(int argc, char **argv)
         return rc;
     }
     ins_err e;
-    ins_status st = INS_OK;
-    const double k_d = round(a.at_s / tr->dt_s);
-    if (!(k_d <= (double)(tr->n - 1))) {
-        ins_err_set(&e, "--at-s %g s is beyond the trajectory's %g s", a.at_s,
-                    tr->t_s[tr->n - 1] - tr->t_s[0]);
-        st = INS_ERR_INPUT;
-    }
-    mc_tradeoff_vars tv;
-    if (st == INS_OK) {
-        st = mc_tradeoff_split(&scene, tr, (size_t)k_d, a.axis, &tv, &e);
-    }
-    const double l2 = (a.limit_m / a.k_sigma) * (a.limit_m / a.k_sigma);
-    if (st == INS_OK && !(l2 > tv.v_rest && tv.v_arw > 0.0 && tv.v_bis > 0.0)) {
-        ins_err_set(&e,
-                    "the requirement %g sigma %s <= %g m at %g s cannot be met by any gyro: the "
-                    "other terms alone give %g sigma = %.4g m",
-                    a.k_sigma, mc_chan_names[a.axis], a.limit_m, a.at_s, a.k_sigma,
-                    a.k_sigma * sqrt(tv.v_rest));
-        st = INS_ERR_NUMERIC;
+    tradeoff_time tt[MAX_TIMES];
+    ins_status st = split_times(&scene, tr, &a, tt, &e);
+    if (st == INS_OK && co.out != NULL) {
+        st = write_csv(co.out, &scene, &a, tt, &e);
     }
     if (st == INS_OK) {
-        const double q_max = sqrt((l2 - tv.v_rest) / tv.v_arw);
-        if (co.out != NULL) {
-            st = write_csv(co.out, &scene, &a, &tv, q_max, &e);
-        }
-        if (st == INS_OK) {
-            print_frontier(stdout, &a, &tv, q_max);
-        }
+        print_frontier(stdout, &a, tt);
+        print_scene(stderr, 0, &scene, &a, tt); /* stdout stays one CSV */
     }
     traj_free(tr);
     if (st != INS_OK) {

@@ -502,33 +502,99 @@ static void requirement_words(const char *col, char *out, size_t size)
     snprintf(out, size, "%sσ %s error", k, axis);
 }
 
-/* Figure 5: trade-off map, ARW against BIS with the line of equal error. */
+/* Field i (0-based) of the CSV header ",a,b,c," into out. */
+static void header_field(const char *header, int i, char *out, size_t size)
+{
+    field_of(header + 1, i, out, size);
+}
+
+/* The distinct t_s values (column 3) of dir/tradeoff.csv in file order, as printed. */
+static int tradeoff_times(const mc_plot_ctx *c, char times[][32], int max)
+{
+    char path[MC_PLOT_PATH_BYTES], line[512], t[32];
+    snprintf(path, sizeof path, "%s/%s", c->dir, c->fig->csv);
+    FILE *f = fopen(path, "r");
+    int n = 0;
+    if (f == NULL || fgets(line, sizeof line, f) == NULL) {
+        if (f != NULL) {
+            fclose(f);
+        }
+        return 0;
+    }
+    while (fgets(line, sizeof line, f) != NULL) {
+        field_of(line, 3, t, sizeof t);
+        if (t[0] != '\0' && (n == 0 || strcmp(times[n - 1], t) != 0) && n < max) {
+            snprintf(times[n++], 32, "%s", t);
+        }
+    }
+    fclose(f);
+    return n;
+}
+
+/* Axis label of a map column ("gyro_bis_dph" -> "gyro bias instability (°/h)"). */
+static const char *tradeoff_label(const char *col)
+{
+    static const char *const labels[][2] = {
+        {"gyro_arw_mdps_rthz", "gyro angle random walk (mdps/√Hz)"},
+        {"gyro_bis_dph", "gyro bias instability (°/h)"},
+        {"accel_vrw_ug_rthz", "accelerometer velocity random walk (µg/√Hz)"},
+        {"accel_bis_ug", "accelerometer bias instability (µg)"}};
+    for (size_t i = 0; i < sizeof labels / sizeof labels[0]; ++i) {
+        if (strcmp(col, labels[i][0]) == 0) {
+            return labels[i][1];
+        }
+    }
+    return col;
+}
+
+/* Figure 5: trade-off map, white noise against bias instability, one frontier per time, and
+ * the scene's own IMU (tradeoff_scene.csv) when it is there. */
 static void gp_tradeoff(ins_outfile *o, const mc_plot_ctx *c)
 {
-    /* the header is ",gyro_arw_mdps_rthz,gyro_bis_dph,AXIS_Ksigma_m," */
-    char req[128] = "", words[160];
-    const char *p = strstr(c->header, ",gyro_bis_dph,");
-    if (p != NULL) {
-        snprintf(req, sizeof req, "%.*s", (int)strcspn(p + 14, ","), p + 14);
-    }
+    static const char *const colors[] = {"#006d2c", "#08519c", "#a63603", "#54278f",
+                                         "#a50f15", "#252525", "#7f2704", "#3f007d"};
+    char xcol[64], ycol[64], req[64], words[160], times[8][32];
+    header_field(c->header, 0, xcol, sizeof xcol);
+    header_field(c->header, 1, ycol, sizeof ycol);
+    header_field(c->header, 2, req, sizeof req);
     requirement_words(req, words, sizeof words);
-    ins_outfile_printf(
-        o,
-        "# the requirement: the value of %s (m) on the frontier\n"
-        "stats \"%s\" using (limit_m = column(\"%s\"), 0) nooutput\n"
-        "set grid\n"
-        "set xrange [0:*]\n"
-        "set yrange [0:*]\n"
-        "set key top right box opaque samplen 2 font \",10\"\n"
-        "set title run_title . sprintf(\"\\ntrade-off: gyro noise pairs with %s = %%.3g m\", "
-        "limit_m) noenhanced\n"
-        "set xlabel \"gyro angle random walk (mdps/√Hz)\"\n"
-        "set ylabel \"gyro bias instability (°/h)\"\n"
-        "plot \"%s\" using \"gyro_arw_mdps_rthz\":\"gyro_bis_dph\" with filledcurves x1 "
-        "fc \"#c7e9c0\" title \"meets the requirement\", \\\n"
-        "     \"\" using \"gyro_arw_mdps_rthz\":\"gyro_bis_dph\" with lines lw 2.5 "
-        "lc \"#006d2c\" title sprintf(\"%s = %%.3g m\", limit_m)\n",
-        req, c->fig->csv, req, words, c->fig->csv, words);
+    const int n_times = tradeoff_times(c, times, 8);
+    ins_outfile_printf(o,
+                       "# the requirement: the value of %s (m) on the frontiers\n"
+                       "stats \"%s\" using (limit_m = column(\"%s\"), 0) nooutput\n"
+                       "at(t, col) = column(\"t_s\") == t ? column(col) : NaN\n"
+                       "set grid\n"
+                       "set xrange [0:*]\n"
+                       "set yrange [0:*]\n"
+                       "set key top right box opaque samplen 2 font \",10\"\n"
+                       "set title run_title . sprintf(\"\\ntrade-off: pairs with %s = %%.3g m "
+                       "(below a line: met at that time)\", limit_m) noenhanced\n"
+                       "set xlabel \"%s\"\n"
+                       "set ylabel \"%s\"\n"
+                       "set style fill transparent solid 0.12 noborder\n"
+                       "plot ",
+                       req, c->fig->csv, req, words, tradeoff_label(xcol), tradeoff_label(ycol));
+    for (int j = 0; j < n_times; ++j) {
+        const char *col = colors[j % 8];
+        ins_outfile_printf(o,
+                           "%s\"%s\" using (at(%s, \"%s\")):(at(%s, \"%s\")) with filledcurves "
+                           "x1 fc \"%s\" notitle, \\\n"
+                           "     \"\" using (at(%s, \"%s\")):(at(%s, \"%s\")) with lines lw 2.5 "
+                           "lc \"%s\" title \"t = %s s\"",
+                           j == 0 ? "" : ", \\\n     ", c->fig->csv, times[j], xcol, times[j], ycol,
+                           col, times[j], xcol, times[j], ycol, col, times[j]);
+    }
+    char scene_csv[MC_PLOT_PATH_BYTES];
+    snprintf(scene_csv, sizeof scene_csv, "%s/tradeoff_scene.csv", c->dir);
+    FILE *f = fopen(scene_csv, "r");
+    if (f != NULL) {
+        fclose(f);
+        ins_outfile_printf(o,
+                           ", \\\n     \"tradeoff_scene.csv\" every ::0::0 using \"%s\":\"%s\" "
+                           "with points pt 7 ps 2 lc \"black\" title \"this scene's IMU\"",
+                           xcol, ycol);
+    }
+    ins_outfile_printf(o, "\n");
 }
 
 /* A sensor of allan.csv / psd.csv: its name there, its plot unit and scale from SI. */
