@@ -25,7 +25,7 @@ if mpi_dep.found()
 endif
 
 scene_inc = include_directories('scene')
-scene_lib = static_library('mc_scene', 'scene/mc_scene.c', 'scene/mc_log.c', 'scene/mc_initial.c',
+scene_lib = static_library('mc_scene', 'scene/mc_scene.c', 'scene/mc_yaml_set.c', 'scene/mc_log.c', 'scene/mc_initial.c',
   c_args : mc_args, dependencies : [traj_dep] + mc_ext_deps)
 scene_dep = declare_dependency(link_with : scene_lib, include_directories : scene_inc,
   dependencies : [traj_dep] + mc_ext_deps)
@@ -45,6 +45,7 @@ engine_dep = declare_dependency(link_with : engine_lib, include_directories : en
 report_inc = include_directories('report')
 report_lib = static_library('mc_report',
   'report/mc_report.c',
+  'report/mc_json.c',
   'report/mc_export.c',
   'report/mc_plot.c',
   'report/mc_plot_figs.c',
@@ -81,6 +82,7 @@ cli_lib = static_library('mc_cli',
   'cli/cmd_import.c',
   'cli/cmd_budget.c',
   'cli/cmd_predict.c',
+  'cli/cmd_compare.c',
   'cli/cmd_tradeoff.c',
   'cli/cmd_imu.c',
   'cli/cmd_allan.c',

@@ -66,6 +66,22 @@ test('library_cli', sh,
 test('imu_library', sh,
   args : [files('test_imu_library.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('set_cli', sh,
+  args : [files('test_set_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+test('compare_cli', sh,
+  args : [files('test_compare_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+test('options', sh, args : [files('test_options.sh'), strapsim.full_path()], depends : strapsim,
+  timeout : 120)
+test('run_json', sh,
+  args : [files('test_run_json.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+test('progress', sh,
+  args : [files('test_progress.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+test('generate_cli', sh, args : [files('test_generate_cli.sh'), strapsim.full_path()],
+  depends : strapsim, timeout : 120)
 test('cli_bad_input', sh,
   args : [files('test_cli_bad.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

@@ -257,7 +257,13 @@ static void test_export_tracks(void **state)
     traj *tr = NULL;
     assert_int_equal(traj_read_csv(sc.trajectory_path, &tr, &e), INS_OK);
     assert_int_equal(traj_need_origin(tr, "outputs: export", &e), INS_OK);
-    mc_run_cfg cfg = {&sc, tr, sc.iterations, sc.seed, 1, 0, NULL};
+    mc_run_cfg cfg = {.scene = &sc,
+                      .tr = tr,
+                      .iterations = sc.iterations,
+                      .seed = sc.seed,
+                      .threads = 1,
+                      .progress = 0,
+                      .nav = NULL};
     mc_result res = {0};
     if (mc_run(&cfg, &res, &e) != INS_OK) {
         fail_msg("%s", e.msg);
@@ -320,7 +326,7 @@ static void run_json_gravity(const mc_scene *sc, const traj *tr, const traj_nav_
     if (mc_run(&cfg, &res, &e) != INS_OK) {
         fail_msg("%s", e.msg);
     }
-    const mc_report_in in = {sc, tr, &res, 1, "test", NULL, NULL};
+    const mc_report_in in = {sc, tr, &res, 1, "test", NULL, NULL, NULL};
     if (mc_report_write(dir, &in, &e) != INS_OK) {
         fail_msg("%s", e.msg);
     }
@@ -369,7 +375,7 @@ static void test_prepared_input(void **state)
     mc_scene sc;
     traj *tr = NULL;
     traj_nav_input nav;
-    assert_int_equal(mc_cli_load_inputs(scene_path, &sc, &tr, &nav), 0);
+    assert_int_equal(mc_cli_load_inputs(scene_path, NULL, &sc, &tr, &nav), 0);
     assert_true(nav.tr == tr);
     assert_true(tr->gravity_mps2 == g_ref);
     assert_true(nav.g_mps2 == g_ref);
@@ -392,7 +398,7 @@ static void test_prepared_input(void **state)
     traj_free(tr);
 
     scene_file(scene_path, csv, "off", "summary");
-    assert_int_equal(mc_cli_load_inputs(scene_path, &sc, &tr, &nav), 0);
+    assert_int_equal(mc_cli_load_inputs(scene_path, NULL, &sc, &tr, &nav), 0);
     assert_true(nav.g_mps2 == 0.0);
     for (size_t j = 0; j < 3 * raw->n; j++) {
         assert_true(nav.f_b_mps2[j] == raw->acc_mps2[j]);

@@ -157,12 +157,13 @@ figure() {
   check "$2.png is ${3}x$4 (got $size)" [ "$size" = "$3 $4" ]
   check "$2.svg shows '$6'" grep -q "$6" "$1/$2.svg"
 }
-# Trade-off (exact prediction, no Monte Carlo): frontier area and line = 2 series.
+# Trade-off (exact prediction, no Monte Carlo): frontier area and line, and the
+# scene's IMU (tradeoff_scene.csv) = 3 series.
 "$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 10 -o "$tmp/t" >/dev/null 2>&1
 check "tradeoff exit 0" [ $? -eq 0 ]
 "$exe" plot "$tmp/t" >"$tmp/t.out" 2>&1
 check "plot tradeoff exit 0" [ $? -eq 0 ]
-figure "$tmp/t" tradeoff 800 600 2 '3σ cross-track error'
+figure "$tmp/t" tradeoff 800 600 3 '3σ cross-track error'
 # Budget of a three-term scene (gyro z ARW and BIS, accelerometer y VRW), 100
 # iterations per term: bars, CI, closed form, exact linear per axis = 3 × 4;
 # convergence: CI band, Monte Carlo, exact linear per axis = 3 × 3.
@@ -209,6 +210,27 @@ check "budget --plot drew the convergence" [ -s "$tmp/up/convergence.svg" ]
 "$exe" allan "$scene" -o "$tmp/vp" --duration-s 600 --rate-hz 100 --plot >/dev/null 2>&1
 check "allan --plot exit 0" [ $? -eq 0 ]
 check "allan --plot drew the figure" [ -s "$tmp/vp/allan.svg" ]
+# Titles name the scene for every command (run.json, mc_report_write_meta), not the directory.
+check "budget title names the scene" grep -q 'three terms — 100 iterations, seed 1' "$tmp/u/budget.svg"
+check "tradeoff title names the scene and the command" grep -q 'strapsim tradeoff' "$tmp/t/tradeoff.svg"
+check "no title says no run.json" sh -c '! grep -l "no run.json" "$1"/*.svg "$2"/*.svg' - "$tmp/u" "$tmp/t"
+# The budget bars are along, cross, down (the lane's axes), not north, east, down.
+check "budget panels along, cross, down" sh -c 'grep -q "along error 1σ" "$1" && grep -q "cross error 1σ" "$1" && ! grep -q "north error" "$1"' - "$tmp/u/budget.svg"
+# plot --limit-m, --lane-m: the requirement and the lane edges on error_vs_time (cross
+# panel: 2 lines each) and on both bird's-eye panels (2 lines each per panel).
+"$exe" run "$scene" -o "$tmp/r" --iterations 50 --quiet >/dev/null 2>&1
+"$exe" plot "$tmp/r" >/dev/null 2>&1
+base_e=$(series "$tmp/r/error_vs_time.svg")
+base_b=$(series "$tmp/r/birdseye.svg")
+"$exe" plot "$tmp/r" --limit-m 0.5 --lane-m 3.5 >/dev/null 2>&1
+check "plot --limit-m --lane-m exit 0" [ $? -eq 0 ]
+check "error_vs_time: requirement and lane edges (+4 series)" [ "$(series "$tmp/r/error_vs_time.svg")" -eq $((base_e + 4)) ]
+check "birdseye: requirement and lane edges (+8 series)" [ "$(series "$tmp/r/birdseye.svg")" -eq $((base_b + 8)) ]
+check "error_vs_time key names the requirement" grep -q 'requirement: 3σ within ±0.5 m' "$tmp/r/error_vs_time.svg"
+check "birdseye key names the lane" grep -q 'lane edges (lane 3.5 m)' "$tmp/r/birdseye.svg"
+"$exe" plot "$tmp/r" --limit-m -1 >/dev/null 2>"$tmp/r.err"
+check "plot --limit-m -1: exit 2" [ $? -eq 2 ]
+check "plot --limit-m -1: message" grep -q -- '--limit-m expects metres' "$tmp/r.err"
 
 fi
 

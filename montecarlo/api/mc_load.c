@@ -48,11 +48,11 @@ static ins_status load_trajectory(const char *scene_path, const mc_scene *scene,
     return st;
 }
 
-ins_status mc_load_inputs(const char *scene_path, mc_scene *scene, traj **tr, traj_nav_input *nav,
-                          ins_err *err)
+ins_status mc_load_inputs(const char *scene_path, const mc_scene_sets *sets, mc_scene *scene,
+                          traj **tr, traj_nav_input *nav, ins_err *err)
 {
     *tr = NULL;
-    ins_status st = mc_scene_read(scene_path, scene, err);
+    ins_status st = mc_scene_read_set(scene_path, sets, scene, err);
     if (st != INS_OK) {
         return st == INS_ERR_NOMEM ? st : INS_ERR_INPUT;
     }

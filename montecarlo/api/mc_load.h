@@ -17,7 +17,8 @@
 #define MC_DEFAULT_SCENE "aggressive_in_lane_stop.yaml"
 
 /*
- * mc_load_inputs - read the scene at scene_path, its trajectory with the
+ * mc_load_inputs - read the scene at scene_path (with the --set overrides
+ * sets, NULL for none: mc_scene_read_set), its trajectory with the
  * scene's gravity applied once (traj_geo.h) and, when nav is not NULL, the
  * prepared navigation input (traj_nav.h).
  * Returns INS_OK with *scene, *tr (free with traj_free) and *nav (free with
@@ -27,8 +28,8 @@
  * INS_ERR_NOMEM, or the status of the gravity or the prepared input (the
  * gravity's message is prefixed by the scene file). Nothing to free then.
  */
-ins_status mc_load_inputs(const char *scene_path, mc_scene *scene, traj **tr, traj_nav_input *nav,
-                          ins_err *err);
+ins_status mc_load_inputs(const char *scene_path, const mc_scene_sets *sets, mc_scene *scene,
+                          traj **tr, traj_nav_input *nav, ins_err *err);
 
 /*
  * mc_data_dir - the folder that holds the shipped scenarios/ and

@@ -99,7 +99,7 @@ strapsim_status strapsim_scene_open(const char *path, strapsim_scene **out, stra
         ins_err_set(&e, "scene %s: out of memory", path);
         return fail(err, INS_ERR_NOMEM, &e);
     }
-    ins_status st = mc_load_inputs(path, &s->scene, &s->tr, &s->nav, &e);
+    ins_status st = mc_load_inputs(path, NULL, &s->scene, &s->tr, &s->nav, &e);
     if (st != INS_OK) {
         free(s);
         return fail(err, st, &e);
@@ -215,7 +215,8 @@ static ins_status write_outputs(const mc_run_cfg *cfg, const mc_result *res, con
                            cfg->seed,
                            STRAPSIM_VERSION,
                            want_samples ? &samples : NULL,
-                           lin_cols ? lin : NULL};
+                           lin_cols ? lin : NULL,
+                           NULL};
         st = mc_report_write(dir, &in, e);
         if (st == INS_OK && (scene->outputs & MC_OUT_EXPORT)) {
             st = mc_export_tracks(dir, cfg, res, e);

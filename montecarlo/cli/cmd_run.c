@@ -82,7 +82,9 @@ static const char run_help[] =
     "  -n, --iterations N    iterations (overrides the scene), 1 .. 1e9\n"
     "  -s, --seed S          random seed (overrides the scene), 0 .. 2^64-1\n"
     "  -t, --threads T       worker threads (default: online cores), 1 .. 256\n"
-    "  -q, --quiet           no progress line on stderr\n"
+    "  -q, --quiet           no progress on stderr (iterations, elapsed time, time left)\n"
+    "      --progress-s S    when stderr is not a terminal (a log file): a progress line\n"
+    "                        every S seconds (default 10; 0: none)\n"
     "      --plot            then draw the figures into DIR (see strapsim plot --help)\n"
     "  -r, --resume DIR      continue the run whose outputs are in DIR from its\n"
     "                        checkpoint (scene, seed and iterations from there;\n"
@@ -99,6 +101,9 @@ static const char run_help[] =
     "      --no-cv           no control variate (by default each iteration also runs\n"
     "                        the tangent-linear model on its noise: doc/statistics.md)\n"
     "      --no-percentiles  no percentiles (they keep 32 bytes per iteration and time)\n"
+    "      --set KEY=VALUE   override a scene key, as if the file held it (repeatable;\n"
+    "                        e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
+    "  -j, --json            print the result as one JSON object instead of the table\n"
     "  -h, --help            this text\n"
     "\n"
     "outputs (as the scene's `outputs:` list asks):\n"
@@ -192,13 +197,16 @@ static const struct option run_opts[] = {MC_CLI_OPT_OUTPUT,
                                          {"report-times", required_argument, NULL, OPT_TIMES},
                                          {"no-cv", no_argument, NULL, OPT_NOCV},
                                          {"no-percentiles", no_argument, NULL, OPT_NOPCT},
+                                         MC_CLI_OPT_SET,
+                                         MC_CLI_OPT_JSON,
+                                         MC_CLI_OPT_PROGRESS,
                                          MC_CLI_OPT_HELP,
                                          MC_CLI_OPT_END};
 
 static const mc_cli_spec run_spec = {
     .cmd = "run",
     .help = run_help,
-    .shorts = ":o:n:s:t:qr:h",
+    .shorts = ":o:n:s:t:qr:jh",
     .opts = run_opts,
     .own = run_opt,
     .min_iterations = 1,
@@ -213,9 +221,10 @@ static int parse_run_args(int argc, char **argv, mc_cli_common *co, cli_args *a)
     if (rc != 0) {
         return rc;
     }
-    if (a->resume_dir != NULL && (co->scene_path != NULL || co->out != NULL)) {
-        return mc_cli_usage_error("run", "--resume DIR takes the scene from DIR's checkpoint and "
-                                         "writes into DIR (expected no SCENE and no -o)");
+    if (a->resume_dir != NULL && (co->scene_path != NULL || co->out != NULL || co->sets.n > 0)) {
+        return mc_cli_usage_error("run", "--resume DIR takes the scene (and its --set overrides) "
+                                         "from DIR's checkpoint and writes into DIR (expected no "
+                                         "SCENE, no -o and no --set)");
     }
     return 0;
 }
@@ -224,7 +233,20 @@ static int parse_run_args(int argc, char **argv, mc_cli_common *co, cli_args *a)
 typedef struct resume_state {
     mc_acc *start;
     mc_ckpt_info saved;
+    char sets[MC_SCENE_SETS_BYTES]; /* saved.sets cut into the texts of co->sets */
 } resume_state;
+
+/* The checkpoint's --set overrides as the options now (pointers into rs->sets). */
+static void resume_sets(mc_cli_common *co, resume_state *rs)
+{
+    memcpy(rs->sets, rs->saved.sets, sizeof rs->sets);
+    co->sets.n = 0;
+    for (char *p = rs->sets, *nl; (nl = strchr(p, '\n')) != NULL && co->sets.n < MC_SCENE_SETS_MAX;
+         p = nl + 1) {
+        *nl = '\0';
+        co->sets.kv[co->sets.n++] = p;
+    }
+}
 
 /* --resume: read DIR's checkpoint; the scene and output directory come from it. */
 static int resume_prepare(mc_cli_common *co, const cli_args *a, resume_state *rs)
@@ -236,6 +258,7 @@ static int resume_prepare(mc_cli_common *co, const cli_args *a, resume_state *rs
     }
     co->scene_path = rs->saved.scene_path;
     co->out = a->resume_dir;
+    resume_sets(co, rs);
     return 0;
 }
 
@@ -423,9 +446,10 @@ static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const c
     return 128 + sig;
 }
 
-/* The finished run's outputs into od (as the scene asks), its table and notes on stdout. */
+/* The finished run's outputs into od (as the scene asks), its table (or with json its
+ * JSON) and notes on stdout. */
 static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_outdir *od,
-                              const double *lin_sigma, ins_err *e)
+                              const double *lin_sigma, int json, ins_err *e)
 {
     const char *dir = od->write_dir;
     const mc_scene *scene = cfg->scene;
@@ -434,8 +458,10 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
     const int want_samples = (scene->outputs & MC_OUT_SAMPLES) != 0;
     ins_status st = want_samples ? mc_samples_compute(cfg, &samples, e) : INS_OK;
     if (st == INS_OK) {
+        static const char *const ckpt_file[] = {MC_CKPT_FILE, NULL};
         mc_report_in in = {
-            scene, tr, res, cfg->seed, STRAPSIM_VERSION, want_samples ? &samples : NULL, lin_sigma};
+            scene,     tr,       res, cfg->seed, STRAPSIM_VERSION, want_samples ? &samples : NULL,
+            lin_sigma, ckpt_file};
         st = mc_report_write(dir, &in, e);
         if (st == INS_OK && (scene->outputs & MC_OUT_EXPORT)) {
             st = mc_export_tracks(dir, cfg, res, e);
@@ -443,10 +469,14 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
         if (st == INS_OK) {
             st = mc_outdir_commit(od, e); /* a new run over an earlier one: swap */
         }
-        mc_report_print(stdout, &in);
-        mc_check_print_run_notes(stdout, scene, tr, res);
-        if (st == INS_OK) {
-            printf("outputs in %s/\n", od->dir);
+        if (json) {
+            mc_report_print_json(stdout, &in, od->dir);
+        } else {
+            mc_report_print(stdout, &in);
+            mc_check_print_run_notes(stdout, scene, tr, res);
+            if (st == INS_OK) {
+                printf("outputs in %s/\n", od->dir);
+            }
         }
         if (st == INS_OK && (fflush(stdout) != 0 || ferror(stdout))) {
             /* e.g. stdout on a full disk: the table is lost, say so */
@@ -527,7 +557,7 @@ int mc_cmd_run(int argc, char **argv)
             rc = interrupted_exit(&cfg, &res, dir, interrupted_by);
         }
     } else if (st == INS_OK && mc_mpi_is_root()) {
-        st = run_outputs(&cfg, &res, &od, lin_sigma, &e);
+        st = run_outputs(&cfg, &res, &od, lin_sigma, co.json, &e);
     }
     free(lin_sigma);
     mc_result_free(&res);

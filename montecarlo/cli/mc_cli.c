@@ -123,9 +123,21 @@ int mc_cli_opt_threads(const char *cmd, const char *arg, int *out)
     return 0;
 }
 
-int mc_cli_opt_bad(const char *cmd, int c)
+int mc_cli_opt_bad(const char *cmd, int c, char **argv)
 {
-    return mc_cli_usage_error(cmd, c == ':' ? "an option is missing its value" : "unknown option");
+    /* getopt_long: optopt is 0 for an unknown long option, the letter (or the value) of an
+     * option missing its value; a long option is the argument just passed, less "=value" */
+    char opt[64], msg[128];
+    const char *arg = optind > 0 ? argv[optind - 1] : "?";
+    const int is_long = strncmp(arg, "--", 2) == 0 && (c == ':' || optopt == 0);
+    if (!is_long && optopt > ' ' && optopt < 0x7f) {
+        snprintf(opt, sizeof opt, "-%c", optopt);
+    } else {
+        snprintf(opt, sizeof opt, "%.*s", (int)strcspn(arg, "="), arg);
+    }
+    snprintf(msg, sizeof msg, c == ':' ? "option '%s' is missing its value" : "unknown option '%s'",
+             opt);
+    return mc_cli_usage_error(cmd, msg);
 }
 
 int mc_cli_one_positional(const char *cmd, int argc, char **argv, const char *what,
@@ -162,9 +174,23 @@ static int common_opt(const mc_cli_spec *spec, mc_cli_common *co, int c, const c
     case 'P':
         co->plot = 1;
         return 0;
+    case 'j':
+        co->json = 1;
+        return 0;
     case 'h':
         fputs(spec->help, stdout);
         return -1;
+    case MC_CLI_PROGRESS:
+        if (!mc_cli_parse_double(arg, 0.0, 86400.0, &co->progress_s)) {
+            return mc_cli_usage_error(spec->cmd, "--progress-s expects seconds from 0 to 86400");
+        }
+        return 0;
+    case MC_CLI_SET:
+        if (co->sets.n == MC_SCENE_SETS_MAX) {
+            return mc_cli_usage_error(spec->cmd, "--set given more than 32 times");
+        }
+        co->sets.kv[co->sets.n++] = arg;
+        return 0;
     default:
         return MC_CLI_NOT_MINE;
     }
@@ -175,13 +201,14 @@ int mc_cli_parse(const mc_cli_spec *spec, int argc, char **argv, mc_cli_common *
     int c, rc;
     opterr = 0;
     optind = 1;
+    co->progress_s = -1.0;
     while ((c = getopt_long(argc, argv, spec->shorts, spec->opts, NULL)) != -1) {
         rc = spec->own != NULL ? spec->own(ctx, c, optarg) : MC_CLI_NOT_MINE;
         if (rc == MC_CLI_NOT_MINE) {
             rc = common_opt(spec, co, c, optarg);
         }
         if (rc == MC_CLI_NOT_MINE) {
-            return mc_cli_opt_bad(spec->cmd, c);
+            return mc_cli_opt_bad(spec->cmd, c, argv);
         }
         if (rc != 0) {
             return rc;
@@ -223,7 +250,11 @@ mc_run_cfg mc_cli_run_cfg(const mc_cli_common *co, const mc_cli_inputs *in, long
         .iterations = co->iterations ? co->iterations : scene_iterations,
         .seed = co->has_seed ? (uint64_t)co->seed : scene_seed,
         .threads = co->threads,
-        .progress = !co->quiet && isatty(STDERR_FILENO) && mc_mpi_is_root(),
+        .progress =
+            !co->quiet && mc_mpi_is_root() && (isatty(STDERR_FILENO) || co->progress_s != 0.0),
+        .progress_line_s = isatty(STDERR_FILENO)  ? 0.0
+                           : co->progress_s < 0.0 ? MC_CLI_PROGRESS_S
+                                                  : co->progress_s,
         .nav = &in->nav,
     };
 }

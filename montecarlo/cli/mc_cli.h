@@ -39,6 +39,7 @@ int mc_cmd_run(int argc, char **argv);
 int mc_cmd_check(int argc, char **argv);
 int mc_cmd_budget(int argc, char **argv);
 int mc_cmd_predict(int argc, char **argv);
+int mc_cmd_compare(int argc, char **argv);
 int mc_cmd_tradeoff(int argc, char **argv);
 int mc_cmd_generate(int argc, char **argv);
 int mc_cmd_import(int argc, char **argv);
@@ -48,6 +49,8 @@ int mc_cmd_plot(int argc, char **argv);
 
 /* mc_cli_plot - draw the figures of output directory dir (mc_plot.h); an exit code. */
 int mc_cli_plot(const char *dir);
+/* mc_cli_plot_with - the same with a requirement and a lane width drawn (m; 0: none). */
+int mc_cli_plot_with(const char *dir, double limit_m, double lane_m);
 
 /*
  * mc_cli_usage_error - print "strapsim: error: WHAT" and the usage line of
@@ -79,9 +82,10 @@ int mc_cli_opt_threads(const char *cmd, const char *arg, int *out);
  * mc_cli_opt_bad - the usage error of command cmd for what getopt_long
  * returned outside the command's options: ':' (an option is missing its
  * value; the option string starts with ':') or anything else (unknown
- * option). Returns MC_EXIT_BAD_INPUT.
+ * option), naming the option ("-x", "--bogus"; from getopt's optopt, else
+ * argv[optind - 1]). Returns MC_EXIT_BAD_INPUT.
  */
-int mc_cli_opt_bad(const char *cmd, int c);
+int mc_cli_opt_bad(const char *cmd, int c, char **argv);
 
 /*
  * mc_cli_one_positional - after getopt_long: at most one positional
@@ -102,7 +106,8 @@ void mc_cli_default_outdir(const char *scene_path, char *buf, unsigned long size
 
 /*
  * mc_cli_load_inputs - the one input path (mc_inputs.c) of every command
- * that runs, checks or predicts a scene: read and check the scene and its
+ * that runs, checks or predicts a scene: read and check the scene (with the
+ * --set overrides sets, NULL for none: mc_scene_read_set) and its
  * trajectory, apply the scene's gravity to it once (traj_apply_gravity:
  * `gravity: wgs84`), and, when nav is not NULL, prepare its navigation
  * input (traj_nav_input_make: f_b, g, x0) into *nav.
@@ -112,8 +117,8 @@ void mc_cli_default_outdir(const char *scene_path, char *buf, unsigned long size
 struct mc_scene;
 struct traj;
 struct traj_nav_input;
-int mc_cli_load_inputs(const char *scene_path, struct mc_scene *scene, struct traj **tr,
-                       struct traj_nav_input *nav);
+int mc_cli_load_inputs(const char *scene_path, const mc_scene_sets *sets, struct mc_scene *scene,
+                       struct traj **tr, struct traj_nav_input *nav);
 
 /* mc_cli_threads_default - the number of online cores, within 1..256. */
 int mc_cli_threads_default(void);
@@ -122,9 +127,9 @@ int mc_cli_threads_default(void);
  * The options several commands share, one meaning per letter (the value
  * getopt_long returns): rows for a command's option table. A command lists
  * the rows it accepts (and their letters in its option string); its own
- * options use other letters. One exception, kept for compatibility: allan's
- * -n is --non-overlapping (allan has no --iterations; its own handler sees
- * -n first).
+ * options use other letters, and no letter means two things in two
+ * commands (doc/workflows.md lists them); options without a letter of their
+ * own are long only.
  */
 // clang-format off
 #define MC_CLI_OPT_OUTPUT     {"output", required_argument, NULL, 'o'}
@@ -134,8 +139,18 @@ int mc_cli_threads_default(void);
 #define MC_CLI_OPT_QUIET      {"quiet", no_argument, NULL, 'q'}
 #define MC_CLI_OPT_PLOT       {"plot", no_argument, NULL, 'P'}
 #define MC_CLI_OPT_HELP       {"help", no_argument, NULL, 'h'}
+#define MC_CLI_OPT_SET        {"set", required_argument, NULL, MC_CLI_SET}
+#define MC_CLI_OPT_JSON       {"json", no_argument, NULL, 'j'}
+#define MC_CLI_OPT_PROGRESS   {"progress-s", required_argument, NULL, MC_CLI_PROGRESS}
 #define MC_CLI_OPT_END        {NULL, 0, NULL, 0}
 // clang-format on
+
+/* getopt_long's values of --set KEY=VALUE and --progress-s S (no letters). */
+#define MC_CLI_SET 0x100
+#define MC_CLI_PROGRESS 0x101
+
+/* Seconds between progress lines when stderr is not a terminal, by default. */
+#define MC_CLI_PROGRESS_S 10.0
 
 /* What a command's own option handler returns for a letter it does not own. */
 #define MC_CLI_NOT_MINE (-2)
@@ -168,9 +183,13 @@ typedef struct mc_cli_common {
     long iterations;        /* -n, --iterations; 0: the scene's */
     int has_seed;           /* -s, --seed given */
     unsigned long long seed;
-    int threads; /* -t, --threads; after mc_cli_parse, the online cores if not given */
-    int quiet;   /* -q, --quiet */
-    int plot;    /* --plot: draw the figures afterwards (mc_plot.h) */
+    int threads;        /* -t, --threads; after mc_cli_parse, the online cores if not given */
+    int quiet;          /* -q, --quiet */
+    int plot;           /* --plot: draw the figures afterwards (mc_plot.h) */
+    int json;           /* -j, --json: the result as one JSON object on stdout, not the table */
+    double progress_s;  /* --progress-s: seconds between progress lines when stderr is not a
+                           terminal (0: none); < 0 until given (then MC_CLI_PROGRESS_S) */
+    mc_scene_sets sets; /* --set KEY=VALUE, in order (pointers into argv) */
     char scene_buf[4096], dir_buf[4096];
 } mc_cli_common;
 
@@ -205,8 +224,8 @@ void mc_cli_inputs_free(mc_cli_inputs *in);
 
 /*
  * mc_cli_run_cfg - the Monte Carlo of in as the shared options ask: -n
- * else scene_iterations, -s else scene_seed, the threads, progress on a
- * terminal unless -q (rank 0 only).
+ * else scene_iterations, -s else scene_seed, the threads, progress unless
+ * -q (rank 0 only): in place on a terminal, else a line every --progress-s.
  */
 mc_run_cfg mc_cli_run_cfg(const mc_cli_common *co, const mc_cli_inputs *in, long scene_iterations,
                           uint64_t scene_seed);

@@ -7,17 +7,18 @@
 #include "mc_cli.h"
 #include "mc_load.h"
 
-int mc_cli_load_inputs(const char *scene_path, mc_scene *scene, traj **tr, traj_nav_input *nav)
+int mc_cli_load_inputs(const char *scene_path, const mc_scene_sets *sets, mc_scene *scene,
+                       traj **tr, traj_nav_input *nav)
 {
     ins_err e;
-    const ins_status st = mc_load_inputs(scene_path, scene, tr, nav, &e);
+    const ins_status st = mc_load_inputs(scene_path, sets, scene, tr, nav, &e);
     return st == INS_OK ? 0 : mc_cli_fail(st, &e);
 }
 
 int mc_cli_open_scene(mc_cli_common *co, mc_cli_inputs *in)
 {
     in->tr = NULL;
-    return mc_cli_load_inputs(mc_cli_scene_path(co), &in->scene, &in->tr, &in->nav);
+    return mc_cli_load_inputs(mc_cli_scene_path(co), &co->sets, &in->scene, &in->tr, &in->nav);
 }
 
 void mc_cli_inputs_free(mc_cli_inputs *in)

@@ -10,6 +10,11 @@
 #include "ins_initial.h"
 #include "ins_noise_kinds.h"
 #include "ins_outfile.h"
+#include "ins_versions.h"
+#include "mc_export.h"
+#include "mc_json.h"
+
+#include <yaml.h>
 
 /* Confidence level of the reported σ intervals. */
 #define MC_CI_LEVEL 0.95
@@ -407,20 +412,130 @@ static void write_clipped_json(ins_outfile *o, const mc_report_in *in)
                        n[0][0], n[0][1], n[0][2], n[1][0], n[1][1], n[1][2]);
 }
 
+/* With --set: "set": ["KEY=VALUE", ...] in the order applied (mc_scene.sets). */
+static void write_sets_json(ins_outfile *o, const mc_scene *sc)
+{
+    if (sc->sets[0] == '\0') {
+        return;
+    }
+    ins_outfile_printf(o, "  \"set\": [");
+    char line[MC_SCENE_SETS_BYTES];
+    const char *p = sc->sets;
+    for (const char *nl; (nl = strchr(p, '\n')) != NULL; p = nl + 1) {
+        snprintf(line, sizeof line, "%.*s", (int)(nl - p), p);
+        ins_outfile_printf(o, "%s", p == sc->sets ? "" : ", ");
+        json_string(o, line);
+    }
+    ins_outfile_printf(o, "],\n");
+}
+
+/* "versions": strapsim and each library as it reports itself at run time. */
+static void write_versions_json(ins_outfile *o, const char *version)
+{
+    ins_outfile_printf(o, "  \"versions\": {\"strapsim\": ");
+    json_string(o, version);
+    ins_outfile_printf(o, ", \"libyaml\": ");
+    json_string(o, yaml_get_version_string());
+    ins_outfile_printf(o, ", \"fftw\": ");
+    json_string(o, ins_version_fftw());
+    ins_outfile_printf(o, ", \"gsl\": ");
+    json_string(o, ins_version_gsl());
+    ins_outfile_printf(o, ", \"geographiclib\": ");
+    json_string(o, ins_version_geographiclib());
+    /* Random123 is header-only and its headers carry no version */
+    ins_outfile_printf(o, ", \"random123\": null},\n");
+}
+
+/* The n values v (times scale) as a JSON list with %.10g. */
+static void json_list(ins_outfile *o, const double *v, int n, double scale)
+{
+    for (int i = 0; i < n; ++i) {
+        ins_outfile_printf(o, "%s%.10g", i == 0 ? "[" : ", ", v[i] * scale);
+    }
+    ins_outfile_printf(o, "]");
+}
+
+/*
+ * The values of kind k of sensor s as its key lists them: [x, y, z], or, for
+ * a row whose partner (the next row, without a key of its own) shares its key,
+ * the six misalignments [xy, xz, yx, yz, zx, zy] (row k: b = a+1, partner: b = a+2).
+ * Returns how many.
+ */
+static int key_values(const ins_imu_model *imu, ins_sensor s, int k, double *v)
+{
+    const double *a = imu->value[s][k];
+    if (k + 1 < INS_N_KINDS && ins_noise_kinds[k + 1].sensor[s].quantity == NULL) {
+        const double *b = imu->value[s][k + 1];
+        const double six[6] = {a[0], b[0], b[1], a[1], a[2], b[2]};
+        memcpy(v, six, sizeof six);
+        return 6;
+    }
+    memcpy(v, a, 3 * sizeof *v);
+    return 3;
+}
+
+/* One sensor's terms: {"<key>": {"value": [..], "si": [..]}, ...} in the canonical units. */
+static void write_sensor_json(ins_outfile *o, const ins_imu_model *imu, ins_sensor s)
+{
+    ins_outfile_printf(o, "{");
+    int first = 1;
+    for (int k = 0; k < INS_N_KINDS; ++k) {
+        const ins_kind_sensor *ks = &ins_noise_kinds[k].sensor[s];
+        double v[6];
+        const int n = ks->quantity != NULL ? key_values(imu, s, k, v) : 0;
+        int any = 0;
+        for (int i = 0; i < n; ++i) {
+            any |= v[i] != 0.0;
+        }
+        if (!any) {
+            continue;
+        }
+        const ins_unit *u = &ins_unit_table[ks->units[0]];
+        ins_outfile_printf(o, "%s\"%s_%s\": {\"value\": ", first ? "" : ", ", ks->quantity,
+                           u->suffix);
+        json_list(o, v, n, 1.0 / u->si_per_unit);
+        ins_outfile_printf(o, ", \"si\": ");
+        json_list(o, v, n, 1.0);
+        ins_outfile_printf(o, "}");
+        first = 0;
+    }
+    ins_outfile_printf(o, "}");
+}
+
+/*
+ * "imu": the scene's sensor model as run (after --set): per sensor, each term
+ * under its canonical scene key (ins_noise_kinds.h) with the values in that
+ * key's unit and in SI; the redundancy and the temperature change.
+ */
+static void write_imu_json(ins_outfile *o, const ins_imu_model *imu)
+{
+    ins_outfile_printf(o, "  \"imu\": {\"redundancy\": %d, \"delta_temp_k\": %.10g,\n",
+                       imu->redundancy, imu->delta_temp_k);
+    ins_outfile_printf(o, "          \"gyro\": ");
+    write_sensor_json(o, imu, INS_SENSOR_GYRO);
+    ins_outfile_printf(o, ",\n          \"accel\": ");
+    write_sensor_json(o, imu, INS_SENSOR_ACCEL);
+    ins_outfile_printf(o, "},\n");
+}
+
 static void write_run_json(ins_outfile *o, const mc_report_in *in, const char *files)
 {
     const mc_scene *sc = in->scene;
     ins_outfile_printf(o, "{\n");
     json_key_string(o, "strapsim_version", in->version, ",");
+    write_versions_json(o, in->version);
     json_key_string(o, "scene_name", sc->name, ",");
     json_key_string(o, "scene_file", sc->path, ",");
+    write_sets_json(o, sc);
     json_key_string(o, "trajectory_file", sc->trajectory_path, ",");
     json_key_string(o, "mechanism", mc_mechanism_of(sc)->description, ",");
     ins_outfile_printf(o, "  \"euler_handovers\": %ld,\n", in->res->handovers);
     write_clipped_json(o, in);
     ins_outfile_printf(o, "  \"seed\": %llu,\n", (unsigned long long)in->seed);
     ins_outfile_printf(o, "  \"iterations\": %ld,\n", in->res->iterations);
-    ins_outfile_printf(o, "  \"threads\": %d,\n", in->res->threads);
+    if (in->res->threads > 0) { /* 0: nothing ran (every iteration from the checkpoint) */
+        ins_outfile_printf(o, "  \"threads\": %d,\n", in->res->threads);
+    }
     ins_outfile_printf(o, "  \"wall_time_s\": %.3f,\n", in->res->wall_s);
     ins_outfile_printf(o, "  \"samples\": %zu,\n", in->tr->n);
     ins_outfile_printf(o, "  \"sample_rate_hz\": %.10g,\n", 1.0 / in->tr->dt_s);
@@ -431,6 +546,7 @@ static void write_run_json(ins_outfile *o, const mc_report_in *in, const char *f
                        sc->gravity_on ? in->tr->gravity_mps2 : 0.0);
     ins_outfile_printf(o, "  \"noise_record_s\": %.10g,\n", sc->record_s);
     ins_outfile_printf(o, "  \"pre_period_s\": %.10g,\n", sc->pre_period_s);
+    write_imu_json(o, &sc->imu);
     ins_outfile_printf(o, "  \"files\": [%s]\n", files);
     ins_outfile_printf(o, "}\n");
 }
@@ -453,6 +569,21 @@ static const report_file report_files[] = {
     {"samples.csv", MC_OUT_SAMPLES, write_samples},
 };
 #define N_REPORT_FILES (sizeof report_files / sizeof report_files[0])
+
+/* Appends to the list the files written beside the report: the export's, the caller's. */
+static void list_other_files(const mc_report_in *in, char *files, size_t size)
+{
+    static const char *const export_files[] = {MC_EXPORT_TRACK1_CSV, MC_EXPORT_TRACK5_CSV,
+                                               MC_EXPORT_GEOJSON, NULL};
+    const char *const *lists[2] = {(in->scene->outputs & MC_OUT_EXPORT) ? export_files : NULL,
+                                   in->other_files};
+    for (int l = 0; l < 2; ++l) {
+        for (const char *const *f = lists[l]; f != NULL && *f != NULL; ++f) {
+            size_t len = strlen(files);
+            snprintf(files + len, size - len, "%s\"%s\"", len ? ", " : "", *f);
+        }
+    }
+}
 
 ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err)
 {
@@ -481,6 +612,7 @@ ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err
                      report_files[i].name);
         }
     }
+    list_other_files(in, files, sizeof files);
     if (st == INS_OK) {
         st = ins_outfile_open(&outs[n_open], dir, "run.json", err);
         if (st == INS_OK) {
@@ -560,10 +692,16 @@ static void print_pct(FILE *out, const mc_report_in *in, size_t r, size_t k)
 void mc_report_print(FILE *out, const mc_report_in *in)
 {
     const final_stats f0 = final_of(in, 0);
-    fprintf(out, "%s: %ld iterations, seed %llu, %d thread%s, %.2f s (%.0f iterations/s)\n",
-            in->scene->name, in->res->iterations, (unsigned long long)in->seed, in->res->threads,
-            in->res->threads == 1 ? "" : "s", in->res->wall_s,
-            in->res->wall_s > 0 ? (double)in->res->iterations / in->res->wall_s : 0.0);
+    if (in->res->threads == 0) { /* a resumed run whose checkpoint held every iteration */
+        fprintf(out,
+                "%s: %ld iterations, seed %llu, all from the checkpoint (nothing left to run)\n",
+                in->scene->name, in->res->iterations, (unsigned long long)in->seed);
+    } else {
+        fprintf(out, "%s: %ld iterations, seed %llu, %d thread%s, %.2f s (%.0f iterations/s)\n",
+                in->scene->name, in->res->iterations, (unsigned long long)in->seed,
+                in->res->threads, in->res->threads == 1 ? "" : "s", in->res->wall_s,
+                in->res->wall_s > 0 ? (double)in->res->iterations / in->res->wall_s : 0.0);
+    }
     fprintf(out, "position error at t = %.3f s (m):\n", f0.t_s);
     fprintf(out, "  %-6s %10s %10s %23s %10s %12s %7s %12s %7s\n", "axis", "mean", "1 sigma",
             "95% CI of 1 sigma", "3 sigma", "closed form", "MC/CF", "exact lin.", "MC/lin");
@@ -599,4 +737,79 @@ void mc_report_print(FILE *out, const mc_report_in *in)
                 "times is within %.3g %% after %ld iterations\n",
                 100.0 * st->precision, in->res->iterations);
     }
+}
+
+void mc_report_print_json(FILE *out, const mc_report_in *in, const char *dir)
+{
+    fprintf(out, "{\"scene\": ");
+    mc_json_string(out, in->scene->name);
+    fprintf(out, ", \"iterations\": %ld, \"seed\": %llu, ", in->res->iterations,
+            (unsigned long long)in->seed);
+    mc_json_key_number(out, "t_s", final_of(in, 0).t_s, ",\n \"channels\": {");
+    for (int c = 0; c < MC_N_CHAN; ++c) {
+        const final_stats f = final_of(in, c);
+        fprintf(out, "%s\"%s\": {", c == 0 ? "" : ",\n  ", mc_chan_names[c]);
+        mc_json_key_number(out, "mean_m", f.mean, ", ");
+        mc_json_key_number(out, "sigma_m", f.sigma, ", ");
+        mc_json_key_number(out, "sigma_ci95_lo_m", f.lo, ", ");
+        mc_json_key_number(out, "sigma_ci95_hi_m", f.hi, ", ");
+        mc_json_key_number(out, "3sigma_m", 3.0 * f.sigma, ", ");
+        mc_json_key_number(out, "cf_sigma_m", f.cf, ", ");
+        mc_json_key_number(out, "lin_sigma_m", f.lin, "}");
+    }
+    fprintf(out, "},\n \"output_dir\": ");
+    mc_json_string(out, dir);
+    fprintf(out, "}\n");
+}
+
+/* The names as a JSON list's items ("a", "b"). */
+static void json_names(ins_outfile *o, const char *const *names)
+{
+    for (const char *const *f = names; f != NULL && *f != NULL; ++f) {
+        ins_outfile_printf(o, "%s", f == names ? "" : ", ");
+        json_string(o, *f);
+    }
+}
+
+static void write_meta_json(ins_outfile *o, const mc_report_meta *m)
+{
+    const mc_scene *sc = m->scene;
+    ins_outfile_printf(o, "{\n");
+    json_key_string(o, "strapsim_version", STRAPSIM_VERSION, ",");
+    write_versions_json(o, STRAPSIM_VERSION);
+    json_key_string(o, "command", m->command, ",");
+    json_key_string(o, "scene_name", sc != NULL ? sc->name : m->name != NULL ? m->name : "", ",");
+    if (sc != NULL) {
+        json_key_string(o, "scene_file", sc->path, ",");
+        write_sets_json(o, sc);
+    }
+    if (m->iterations > 0) {
+        ins_outfile_printf(o, "  \"iterations\": %ld,\n", m->iterations);
+        ins_outfile_printf(o, "  \"seed\": %llu,\n", (unsigned long long)m->seed);
+    }
+    if (sc != NULL) {
+        write_imu_json(o, &sc->imu);
+    }
+    ins_outfile_printf(o, "  \"files\": [");
+    json_names(o, m->files);
+    ins_outfile_printf(o, "]\n}\n");
+}
+
+ins_status mc_report_write_meta(const char *dir, const mc_report_meta *m, ins_err *err)
+{
+    ins_outfile o;
+    ins_status st = ins_outfile_mkdir_p(dir, err);
+    if (st == INS_OK) {
+        st = ins_outfile_open(&o, dir, "run.json", err);
+    }
+    if (st != INS_OK) {
+        return st;
+    }
+    write_meta_json(&o, m);
+    st = ins_outfile_close(&o, err);
+    if (st == INS_OK) {
+        st = ins_outfile_commit(&o, err);
+    }
+    ins_outfile_discard(&o);
+    return st;
 }

@@ -22,10 +22,12 @@ typedef struct mc_report_in {
     const traj *tr;
     const mc_result *res;
     uint64_t seed;
-    const char *version;       /* strapsim version string */
-    const mc_samples *samples; /* sample paths; required when the scene asks for samples */
-    const double *lin_sigma_m; /* [n·MC_N_CHAN] exact linear 1σ (m, mc_budget.h), NaN where a
-                                  term has none; NULL: error_vs_time.csv has no such columns */
+    const char *version;            /* strapsim version string */
+    const mc_samples *samples;      /* sample paths; required when the scene asks for samples */
+    const double *lin_sigma_m;      /* [n·MC_N_CHAN] exact linear 1σ (m, mc_budget.h), NaN where a
+                                       term has none; NULL: error_vs_time.csv has no such columns */
+    const char *const *other_files; /* NULL-terminated names of the files the caller writes
+                                       into the directory too (run.json lists them), or NULL */
 } mc_report_in;
 
 /*
@@ -36,8 +38,34 @@ typedef struct mc_report_in {
  */
 ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err);
 
+/* What run.json says of a command other than `run` (budget, tradeoff, allan). */
+typedef struct mc_report_meta {
+    const char *command;      /* "budget" */
+    const mc_scene *scene;    /* its scene (name, file, --set, IMU), or NULL */
+    const char *name;         /* without a scene: what was analysed (a log's stem) */
+    long iterations;          /* per Monte Carlo, 0: none */
+    uint64_t seed;            /* with iterations */
+    const char *const *files; /* NULL-terminated names written beside run.json */
+} mc_report_meta;
+
+/*
+ * mc_report_write_meta - dir/run.json for a command other than run:
+ * strapsim_version, versions, command, scene_name (or name), scene_file,
+ * set, iterations and seed (when there are), imu, files. It names the
+ * scene in the figures' titles (mc_plot.h). INS_OK or INS_ERR_IO.
+ */
+ins_status mc_report_write_meta(const char *dir, const mc_report_meta *m, ins_err *err);
+
 /* mc_report_print - the readable final-time table (1σ, 3σ, CI, closed form). */
 void mc_report_print(FILE *out, const mc_report_in *in);
+
+/*
+ * mc_report_print_json - the same as one JSON object (`run --json`):
+ * {"scene", "iterations", "seed", "t_s", "channels": {"north": {"mean_m",
+ * "sigma_m", "sigma_ci95_lo_m", "sigma_ci95_hi_m", "3sigma_m", "cf_sigma_m",
+ * "lin_sigma_m"}, ...}, "output_dir"}; null where there is no value.
+ */
+void mc_report_print_json(FILE *out, const mc_report_in *in, const char *dir);
 
 /*
  * mc_report_has_closed_form - 1 when mc_report_closed_form has a formula for
