@@ -121,7 +121,7 @@ fi
 good=scenarios/aggressive_in_lane_stop.yaml
 run_case "missing scene" 2 "strapsim: error:" "no_such_scene.yaml" "$tmp/out-missing" \
     "$exe" run "$tmp/no_such_scene.yaml" -o "$tmp/out-missing"
-run_case "scene is a directory" 2 "strapsim: error:" "tests/bad: is a directory" \
+run_case "scene is a directory" 2 "strapsim: error:" "tests/bad: the scene file is a directory" \
     "$tmp/out-dir" "$exe" run tests/bad -o "$tmp/out-dir"
 
 # ---- bad option values: no run, no output directory ----------------------

@@ -511,7 +511,7 @@ static void test_io_errors(void **state)
     (void)state;
     read_bad(SOURCE_ROOT "/tests/bad/no_such_scene.yaml", INS_ERR_IO,
              "no_such_scene.yaml: cannot open");
-    read_bad(SOURCE_ROOT "/tests/bad", INS_ERR_IO, "bad: is a directory");
+    read_bad(SOURCE_ROOT "/tests/bad", INS_ERR_IO, "bad: the scene file is a directory");
     char longpath[MC_SCENE_PATH_BYTES + 8];
     memset(longpath, 'p', sizeof longpath - 1);
     longpath[sizeof longpath - 1] = '\0';

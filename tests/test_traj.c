@@ -409,12 +409,13 @@ static void test_read_directory_and_missing(void **state)
     traj *tr = sentinel;
     ins_err err = {{0}};
     assert_int_equal(traj_read_csv(BAD_DIR, &tr, &err), INS_ERR_IO);
-    assert_non_null(strstr(err.msg, BAD_DIR ": cannot read: is a directory"));
+    assert_non_null(strstr(err.msg, BAD_DIR
+                           ": the trajectory CSV file is a directory (expected a regular file)"));
     assert_ptr_equal(tr, sentinel);
     assert_int_equal(traj_read_csv(BAD_DIR "/no_such_file.csv", &tr, &err), INS_ERR_IO);
     char expect[256];
-    snprintf(expect, sizeof expect, "%s: cannot open: %s", BAD_DIR "/no_such_file.csv",
-             strerror(ENOENT));
+    snprintf(expect, sizeof expect, "%s: cannot open the trajectory CSV file (%s)",
+             BAD_DIR "/no_such_file.csv", strerror(ENOENT));
     assert_string_equal(err.msg, expect);
     assert_ptr_equal(tr, sentinel);
     /* err may be NULL */

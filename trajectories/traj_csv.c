@@ -22,6 +22,7 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
+#include "ins_infile.h"
 #include "ins_outfile.h"
 
 const char *const traj_column_names[TRAJ_N_COLUMNS] = {
@@ -789,32 +790,13 @@ ins_status traj_read_csv(const char *path, traj **out, ins_err *err)
     reader rd;
     memset(&rd, 0, sizeof rd);
     rd.path = path;
-    rd.fp = fopen(path, "r");
-    if (rd.fp == NULL) {
-        ins_err_set(err, "%s: cannot open: %s", path, strerror(errno));
-        return INS_ERR_IO;
+    ins_status st = ins_infile_open(path, "trajectory CSV file", TRAJ_MAX_FILE_BYTES, &rd.fp, NULL,
+                                    err);
+    if (st != INS_OK) {
+        return st;
     }
-    ins_status st = INS_OK;
-    struct stat sb;
-    if (fstat(fileno(rd.fp), &sb) != 0) {
-        ins_err_set(err, "%s: cannot stat: %s", path, strerror(errno));
-        st = INS_ERR_IO;
-    } else if (S_ISDIR(sb.st_mode)) {
-        ins_err_set(err, "%s: cannot read: is a directory (expected a trajectory CSV file)", path);
-        st = INS_ERR_IO;
-    } else if (!S_ISREG(sb.st_mode)) {
-        /* a device or pipe may never end (/dev/zero): memory would run out */
-        ins_err_set(err, "%s: cannot read: not a regular file (expected a trajectory CSV file)",
-                    path);
-        st = INS_ERR_IO;
-    } else if ((unsigned long long)sb.st_size > TRAJ_MAX_FILE_BYTES) {
-        ins_err_set(err, "%s: %lld bytes, too large (expected at most %llu bytes)", path,
-                    (long long)sb.st_size, TRAJ_MAX_FILE_BYTES);
-        st = INS_ERR_INPUT;
-    } else {
-        ins_problems_init(&rd.problems, err);
-        st = read_all(&rd);
-    }
+    ins_problems_init(&rd.problems, err);
+    st = read_all(&rd);
     if (st == INS_OK) {
         st = build_traj(&rd, out, err);
     }

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "ins_geo.h"
+#include "ins_infile.h"
 #include "ins_strapdown.h"
 #include "ins_units.h"
 #include "traj_gen_core.h"
@@ -191,10 +192,10 @@ static ins_status check_times(const imp_log *lg, const char *path, ins_err *err)
 
 static ins_status read_log(const char *path, imp_log *lg, ins_err *err)
 {
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
-        ins_err_set(err, "%s: cannot open the log (%s)", path, strerror(errno));
-        return INS_ERR_IO;
+    FILE *f = NULL;
+    ins_status opened = ins_infile_open(path, "geodetic log", 0, &f, NULL, err);
+    if (opened != INS_OK) {
+        return opened;
     }
     char *text = NULL;
     size_t size = 0;

@@ -14,6 +14,7 @@
 
 #include <yaml.h>
 
+#include "ins_infile.h"
 #include "ins_units.h"
 
 /* Largest maneuver file accepted (bytes). */
@@ -504,10 +505,10 @@ static ins_status parse_top(const man_ctx *c, const yaml_node_t *root)
 /* Whole file into a buffer. */
 static ins_status slurp(const char *path, unsigned char **buf, size_t *len, ins_err *err)
 {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        ins_err_set(err, "%s: cannot open the maneuver file (%s)", path, strerror(errno));
-        return INS_ERR_IO;
+    FILE *f = NULL;
+    ins_status opened = ins_infile_open(path, "maneuver file", 0, &f, NULL, err);
+    if (opened != INS_OK) {
+        return opened;
     }
     unsigned char *b = malloc(MAN_MAX_BYTES + 1u);
     size_t n = b != NULL ? fread(b, 1, MAN_MAX_BYTES + 1u, f) : 0;

@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "ins_infile.h"
 #include "ins_outfile.h"
 #include "mc_run.h"
 
@@ -52,10 +53,10 @@ uint64_t mc_ckpt_traj_hash(const traj *tr)
 /* Read a whole regular file of at most max bytes into *buf (NUL-terminated). */
 static ins_status slurp(const char *path, long max, char **buf, size_t *len, ins_err *err)
 {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        ins_err_set(err, "%s: cannot open: %s", path, strerror(errno));
-        return INS_ERR_IO;
+    FILE *f = NULL;
+    ins_status opened = ins_infile_open(path, "file", 0, &f, NULL, err);
+    if (opened != INS_OK) {
+        return opened;
     }
     struct stat sb;
     ins_status st = INS_OK;

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "ins_infile.h"
 #include "ins_outfile.h"
 #include "mc_plot_gp.h"
 
@@ -26,8 +27,8 @@ static char *read_head(const char *dir, const char *name, int first_line)
     if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, name) >= sizeof path) {
         return NULL;
     }
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
+    FILE *f = NULL;
+    if (ins_infile_open(path, "file", 0, &f, NULL, NULL) != INS_OK) {
         return NULL;
     }
     char *buf = malloc(PLOT_READ_BYTES + 1);

@@ -1,5 +1,6 @@
 /* mc_plot_figs.c - the gnuplot scripts of the figures (see mc_plot_gp.h). */
 #include "mc_plot_gp.h"
+#include "ins_infile.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -331,8 +332,8 @@ static int any_positive(const char *dir, const char *csv, const char *sensor, co
 {
     char path[MC_PLOT_PATH_BYTES], buf[4096], v[128];
     snprintf(path, sizeof path, "%s/%s", dir, csv);
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
+    FILE *f = NULL;
+    if (ins_infile_open(path, "file", 0, &f, NULL, NULL) != INS_OK) {
         return 0;
     }
     int found = 0, is = -1, ia = -1, ic = -1;

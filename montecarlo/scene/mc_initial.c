@@ -9,6 +9,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "ins_infile.h"
 #include "ins_initial.h"
 
 /* Longest line accepted (bytes); 9 numbers of 25 characters need 240. */
@@ -135,10 +136,10 @@ static ins_status read_lines(cov_reader *r, FILE *f, unsigned long *last, ins_er
 
 ins_status mc_initial_read_cov(const char *path, double cov[81], ins_err *err)
 {
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
-        ins_err_set(err, "%s: cannot open the covariance file (%s)", path, strerror(errno));
-        return INS_ERR_IO;
+    FILE *f = NULL;
+    ins_status opened = ins_infile_open(path, "covariance file", 0, &f, NULL, err);
+    if (opened != INS_OK) {
+        return opened;
     }
     cov_reader r;
     memset(&r, 0, sizeof r);

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ins_infile.h"
 #include "ins_units.h"
 
 /* Longest line accepted (bytes). */
@@ -301,10 +302,10 @@ static ins_status read_rows(FILE *fp, const char *path, log_cols *c, unsigned lo
 
 ins_status mc_log_read(const char *path, mc_log *log, ins_err *err)
 {
-    FILE *fp = fopen(path, "r");
-    if (fp == NULL) {
-        ins_err_set(err, "%s: cannot open the log (%s)", path, strerror(errno));
-        return INS_ERR_IO;
+    FILE *fp = NULL;
+    ins_status opened = ins_infile_open(path, "IMU log", 0, &fp, NULL, err);
+    if (opened != INS_OK) {
+        return opened;
     }
     log_cols c = {0};
     unsigned long *row_line = NULL;

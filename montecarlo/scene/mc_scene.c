@@ -25,6 +25,7 @@
 
 #include <yaml.h>
 
+#include "ins_infile.h"
 #include "ins_units.h"
 #include "mc_initial.h"
 
@@ -1952,20 +1953,10 @@ static ins_status read_file(const char *path, const char *noun, unsigned char **
                             ins_err *err)
 {
     char why[128];
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        int e = errno;
-        if (strerror_r(e, why, sizeof why) != 0) {
-            snprintf(why, sizeof why, "error %d", e);
-        }
-        ins_err_set(err, "%s: cannot open the %s (%s)", path, noun, why);
-        return INS_ERR_IO;
-    }
-    struct stat sb;
-    if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
-        fclose(f);
-        ins_err_set(err, "%s: is a directory (expected a %s)", path, noun);
-        return INS_ERR_IO;
+    FILE *f = NULL;
+    ins_status opened = ins_infile_open(path, noun, 0, &f, NULL, err);
+    if (opened != INS_OK) {
+        return opened;
     }
     unsigned char *b = malloc(SCENE_MAX_BYTES + 1u);
     if (b == NULL) {

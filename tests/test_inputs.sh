@@ -1,0 +1,82 @@
+#!/bin/sh
+# test_inputs.sh - end-to-end: every input is opened safely and limited
+# (issue 20, the input half; doc/robustness.md "Inputs").
+#
+#   sh tests/test_inputs.sh STRAPSIM_EXE SOURCE_ROOT
+#
+# Cases (each failed before its fix: a FIFO blocked forever, a deep YAML
+# document took 50 s, lenient numbers were accepted):
+#   - a FIFO with no writer as every input a command reads (trajectory,
+#     scene, included imu: and initial: files, covariance file, geodetic log,
+#     IMU log, maneuver, checkpoint, a checkpoint's scene file): exit 2 within
+#     the 10 s timeout, "the ... is a FIFO";
+# Prints "ok NAME" or "FAIL NAME: why" per case, then "N passed, M failed".
+
+set -u
+
+. "$(dirname "$0")/lib.sh"
+t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
+
+exe=$(t_abs "$1")
+root=$(cd "$2" && pwd) || exit 1
+t_tmpdir inputs
+cd "$tmp" || exit 1
+
+# refused NAME WANT OUT CMD...: exit 2 within 10 s (timeout's 124 otherwise),
+# stderr holds "strapsim: error:" and WANT, OUT (if given) not created.
+refused() {
+    name=$1 want=$2 out=$3
+    shift 3
+    timeout 10 "$@" >"$tmp/stdout" 2>"$tmp/stderr" </dev/null
+    rc=$?
+    if [ "$rc" -ne 2 ]; then
+        not_ok "$name" "exit $rc, want 2 ($(head -c 300 "$tmp/stderr"))"
+    elif ! grep -F -q -e "strapsim: error:" "$tmp/stderr"; then
+        not_ok "$name" "no 'strapsim: error:' ($(head -c 300 "$tmp/stderr"))"
+    elif ! grep -F -q -e "$want" "$tmp/stderr"; then
+        not_ok "$name" "stderr lacks '$want' ($(head -c 300 "$tmp/stderr"))"
+    elif [ -n "$out" ] && [ -e "$out" ]; then
+        not_ok "$name" "created $out"
+    else
+        ok "$name"
+    fi
+}
+
+traj=$root/trajectories/stationary_20s.csv
+
+# ---- FIFOs: refused at once, not read --------------------------------------
+mkfifo "$tmp/fifo" || exit 1
+printf 'trajectory: %s\niterations: 2\n' "$tmp/fifo" >"$tmp/traj_fifo.yaml"
+refused "FIFO trajectory" "fifo: the trajectory CSV file is a FIFO (expected a regular file)" \
+    "$tmp/o1" "$exe" run "$tmp/traj_fifo.yaml" -o "$tmp/o1"
+refused "FIFO scene" "fifo: the scene file is a FIFO" "$tmp/o2" "$exe" run "$tmp/fifo" -o "$tmp/o2"
+printf 'trajectory: %s\niterations: 2\nimu: fifo\n' "$traj" >"$tmp/imu_fifo.yaml"
+refused "FIFO imu: file" "fifo: the IMU file is a FIFO" "$tmp/o3" \
+    "$exe" run "$tmp/imu_fifo.yaml" -o "$tmp/o3"
+printf 'trajectory: %s\niterations: 2\ninitial: fifo\n' "$traj" >"$tmp/initial_fifo.yaml"
+refused "FIFO initial: file" "fifo: the initial-error file is a FIFO" "$tmp/o4" \
+    "$exe" run "$tmp/initial_fifo.yaml" -o "$tmp/o4"
+printf 'trajectory: %s\niterations: 2\ninitial:\n  covariance_file: fifo\n' "$traj" \
+    >"$tmp/cov_fifo.yaml"
+refused "FIFO covariance file" "fifo: the covariance file is a FIFO" "$tmp/o5" \
+    "$exe" run "$tmp/cov_fifo.yaml" -o "$tmp/o5"
+refused "FIFO geodetic log" "fifo: the geodetic log is a FIFO" "$tmp/o6.csv" \
+    "$exe" import "$tmp/fifo" -o "$tmp/o6.csv"
+refused "FIFO IMU log" "fifo: the IMU log is a FIFO" "$tmp/o7" \
+    "$exe" allan --log "$tmp/fifo" -o "$tmp/o7"
+refused "FIFO maneuver" "fifo: the maneuver file is a FIFO" "$tmp/o8.csv" \
+    "$exe" generate "$tmp/fifo" -o "$tmp/o8.csv"
+mkdir "$tmp/ck" && mkfifo "$tmp/ck/strapsim.ckpt"
+refused "FIFO checkpoint" "strapsim.ckpt: the file is a FIFO" "$tmp/ck/summary.csv" \
+    "$exe" run --resume "$tmp/ck"
+# a finished run's checkpoint whose scene file was replaced by a FIFO
+printf 'trajectory: %s\niterations: 4\noutputs: [summary]\n' "$traj" >"$tmp/s.yaml"
+if "$exe" run "$tmp/s.yaml" -o "$tmp/run" -q >/dev/null 2>&1; then
+    rm "$tmp/s.yaml" && mkfifo "$tmp/s.yaml"
+    refused "FIFO scene of a checkpoint" "s.yaml: the scene file is a FIFO" "" \
+        "$exe" run --resume "$tmp/run" --iterations 8
+else
+    not_ok "FIFO scene of a checkpoint" "the first run failed"
+fi
+
+t_done
