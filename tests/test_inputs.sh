@@ -79,4 +79,33 @@ else
     not_ok "FIFO scene of a checkpoint" "the first run failed"
 fi
 
+# ---- YAML depth and size limits: refused in under 1 s ----------------------
+# fast NAME WANT CMD...: refused (as above) and done in under 1 s of wall time.
+fast() {
+    name=$1 want=$2
+    shift 2
+    t0=$(date +%s%N)
+    refused "$name" "$want" "" "$@"
+    t1=$(date +%s%N)
+    ms=$(((t1 - t0) / 1000000))
+    echo "# $name: $ms ms"
+    check "$name: under 1 s ($ms ms)" [ "$ms" -lt 1000 ]
+}
+awk 'BEGIN { printf "a: "; for (i = 0; i < 100000; i++) printf "["; for (i = 0; i < 100000; i++) printf "]"; print "" }' >"$tmp/deep_seq.yaml"
+awk 'BEGIN { printf "a: "; for (i = 0; i < 100000; i++) printf "{a: "; print "" }' >"$tmp/deep_map.yaml"
+awk 'BEGIN { printf "a: "; for (i = 0; i < 1048000; i++) printf "["; print "" }' >"$tmp/open_seq.yaml"
+awk 'BEGIN { printf "a: ["; for (i = 0; i < 349000; i++) printf "1, "; print "" }' >"$tmp/open_items.yaml"
+for f in deep_seq deep_map open_seq; do
+    fast "scene $f" "$f.yaml:1: YAML nesting deeper than 64 levels" "$exe" run "$tmp/$f.yaml" -o "$tmp/od"
+done
+fast "scene open_items" "open_items.yaml:1: more than 100000 YAML nodes" \
+    "$exe" run "$tmp/open_items.yaml" -o "$tmp/od"
+# the maneuver reader's own limit is 256 KiB: a shorter deep file
+awk 'BEGIN { printf "name: "; for (i = 0; i < 100000; i++) printf "["; print "" }' >"$tmp/m_deep.yaml"
+fast "maneuver deep" "m_deep.yaml:1: YAML nesting deeper than 64 levels" \
+    "$exe" generate "$tmp/m_deep.yaml" -o "$tmp/m.csv"
+awk 'BEGIN { printf "name: ["; for (i = 0; i < 110000; i++) printf "1,"; print "" }' >"$tmp/m_items.yaml"
+fast "maneuver open_items" "m_items.yaml:1: more than 100000 YAML nodes" \
+    "$exe" generate "$tmp/m_items.yaml" -o "$tmp/m.csv"
+
 t_done

@@ -12,6 +12,7 @@ traj_lib = static_library('traj',
   'traj_import.c',
   'traj_geo.c',
   'traj_nav.c',
+  'traj_yaml_guard.c',
   dependencies : [ins_dep, yaml_dep])
 traj_dep = declare_dependency(link_with : traj_lib, include_directories : traj_inc,
   dependencies : [ins_dep, yaml_dep])

@@ -16,6 +16,7 @@
 
 #include "ins_infile.h"
 #include "ins_units.h"
+#include "traj_yaml_guard.h"
 
 /* Largest maneuver file accepted (bytes). */
 #define MAN_MAX_BYTES (256u * 1024u)
@@ -537,6 +538,18 @@ ins_status traj_maneuver_read(const char *path, traj_maneuver *out, ins_err *err
     size_t len = 0;
     ins_status st = slurp(path, &buf, &len, err);
     if (st != INS_OK) {
+        return st;
+    }
+    unsigned long guard_line = 1;
+    char guard_why[128];
+    st = traj_yaml_guard(buf, len, &guard_line, guard_why, sizeof guard_why);
+    if (st != INS_OK) {
+        free(buf);
+        if (st == INS_ERR_NOMEM) {
+            ins_err_set(err, "%s: out of memory", path);
+        } else {
+            ins_err_set(err, "%s:%lu: %s", path, guard_line, guard_why);
+        }
         return st;
     }
     traj_maneuver *m = malloc(sizeof *m);

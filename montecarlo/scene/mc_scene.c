@@ -28,6 +28,7 @@
 #include "ins_infile.h"
 #include "ins_units.h"
 #include "mc_initial.h"
+#include "traj_yaml_guard.h"
 
 /* Largest scene file accepted (bytes); scenes are a few hundred bytes. */
 #define SCENE_MAX_BYTES (1024u * 1024u)
@@ -2068,6 +2069,15 @@ static ins_status parse_document(const parse_ctx *c, const unsigned char *buf, s
 {
     if (len == 0) {
         return fail_at(c, 1, "empty %s (expected %s)", noun, d->expected);
+    }
+    unsigned long guard_line = 1;
+    char guard_why[128];
+    ins_status gst = traj_yaml_guard(buf, len, &guard_line, guard_why, sizeof guard_why);
+    if (gst == INS_ERR_NOMEM) {
+        return fail_nomem(c);
+    }
+    if (gst != INS_OK) {
+        return fail_at(c, guard_line, "%s", guard_why);
     }
     yaml_parser_t parser;
     if (!yaml_parser_initialize(&parser)) {
