@@ -77,7 +77,10 @@ static ins_status get_num(const man_ctx *c, const char *key, const yaml_node_t *
     char *end = NULL;
     errno = 0;
     double x = strtod(s, &end);
-    const int plain = n->data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
+    /* plain, and no tag or anchor (`!!str 60`): libyaml marks the node from
+     * its property, so a tagged one-line value spans more than its text */
+    const int plain = n->data.scalar.style == YAML_PLAIN_SCALAR_STYLE &&
+                      n->end_mark.index - n->start_mark.index == n->data.scalar.length;
     if (!plain || end == s || *end != '\0' || strpbrk(s, "xXnNiI") != NULL) {
         return fail(c, n, "%s: '%.40s' is not a number (expected a number from %g to %g)", key, s,
                     lo, hi);

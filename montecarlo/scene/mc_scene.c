@@ -248,6 +248,19 @@ static int scalar_is_null(const yaml_node_t *node)
            strcmp(s, "Null") == 0 || strcmp(s, "NULL") == 0;
 }
 
+/*
+ * 1 when a scalar carries a node property, a tag (`!!str 60`, `!!float 60`)
+ * or an anchor: its source text then starts before the value (libyaml marks
+ * the node from the property), so it spans more bytes than the value. A
+ * number is one line, so its plain text spans exactly its value. A tagged
+ * number is refused as the quoted '60' is: !!str makes it text, and any
+ * other tag would overrule the key's own type.
+ */
+static int scalar_has_property(const yaml_node_t *node)
+{
+    return node->end_mark.index - node->start_mark.index != node->data.scalar.length;
+}
+
 /* Requires node to be a non-null scalar; reports key_path otherwise. */
 static ins_status need_scalar(const parse_ctx *c, const key_desc *d, const char *key_path,
                               const yaml_node_t *node)
@@ -344,6 +357,10 @@ static ins_status get_number(const parse_ctx *c, const key_desc *d, const char *
     if (node->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) {
         return fail_at(c, line, "%s: quoted text '%.*s' (expected %s, unquoted)", key_path,
                        SCENE_QUOTE_CHARS, s, d->expected);
+    }
+    if (scalar_has_property(node)) {
+        return fail_at(c, line, "%s: '%.*s' has a YAML tag or anchor (expected %s, untagged)",
+                       key_path, SCENE_QUOTE_CHARS, s, d->expected);
     }
     if (spells_nonfinite(s)) {
         return fail_at(c, line, "%s: '%s' is not finite (expected %s)", key_path, s, d->expected);
