@@ -10,6 +10,10 @@
 #     scene, included imu: and initial: files, covariance file, geodetic log,
 #     IMU log, maneuver, checkpoint, a checkpoint's scene file): exit 2 within
 #     the 10 s timeout, "the ... is a FIFO";
+#   - strict numbers on the command line (montecarlo/cli/mc_cli.c): a blank,
+#     '+', hexadecimal or exponent in an integer option refused, as the scene
+#     reader refuses them; a repeated option with a value (--axis, -o)
+#     refused naming it (it silently took the last);
 # Prints "ok NAME" or "FAIL NAME: why" per case, then "N passed, M failed".
 
 set -u
@@ -78,6 +82,27 @@ if "$exe" run "$tmp/s.yaml" -o "$tmp/run" -q >/dev/null 2>&1; then
 else
     not_ok "FIFO scene of a checkpoint" "the first run failed"
 fi
+
+# ---- strict numbers and single options on the command line ----------------
+tab=$(printf '\t')
+printf 'trajectory: %s\niterations: 2\noutputs: [summary]\n' "$traj" >"$tmp/ok.yaml"
+for bad in "--seed=${tab}5" "--seed= 5" "--seed=+5" "--seed=0x10" "--iterations= +60" \
+    "--iterations=+60" "--iterations=6e1" "--iterations=0x3c" "--checkpoint-s=0x10" \
+    "--checkpoint-s= 10" "--checkpoint-s=+10" "--checkpoint-s=inf" "--checkpoint-s=1e"; do
+    refused "run $bad" "expects" "$tmp/oc" "$exe" run "$tmp/ok.yaml" -o "$tmp/oc" "$bad"
+done
+refused "import --origin with blanks" "--origin expects" "$tmp/oi.csv" \
+    "$exe" import "$tmp/fifo" --origin " 48.7, 9.1, 300" -o "$tmp/oi.csv"
+refused "tradeoff --axis twice" "--axis given more than once" "" \
+    "$exe" tradeoff "$tmp/ok.yaml" --axis along --axis cross
+refused "run -o twice" "--output given more than once" "$tmp/oa" \
+    "$exe" run "$tmp/ok.yaml" -o "$tmp/oa" -o "$tmp/ob"
+refused "run --seed twice" "--seed given more than once" "$tmp/oa" \
+    "$exe" run "$tmp/ok.yaml" -o "$tmp/oa" --seed 1 --seed 2
+# the plain forms still work: -n 2, --seed 5, --checkpoint-s 1.5e1
+quiet() { "$@" >/dev/null 2>&1; }
+check "run with plain numbers" quiet "$exe" run "$tmp/ok.yaml" -o "$tmp/good" -q -n 2 --seed 5 \
+    --checkpoint-s 1.5e1
 
 # ---- YAML depth and size limits: refused in under 1 s ----------------------
 # fast NAME WANT CMD...: refused (as above) and done in under 1 s of wall time.

@@ -32,9 +32,42 @@ int mc_cli_fail(ins_status st, const ins_err *e)
     return st == INS_ERR_INPUT ? MC_EXIT_BAD_INPUT : MC_EXIT_FAILURE;
 }
 
+/*
+ * 1 when s is a plain decimal number and nothing else: an optional '-' (when
+ * sign), digits, and when real a fraction and an exponent ("-1.5e-3"). No
+ * blank, '+', hexadecimal, inf or nan: what strtod/strtol would also take
+ * (" +60", "0x10", "\t5") is refused, as the scene reader refuses it.
+ */
+static int plain_decimal(const char *s, int sign, int real)
+{
+    size_t i = (sign && s[0] == '-') ? 1 : 0;
+    size_t digits = strspn(s + i, "0123456789");
+    i += digits;
+    if (real && s[i] == '.') {
+        size_t frac = strspn(s + i + 1, "0123456789");
+        digits += frac;
+        i += 1 + frac;
+    }
+    if (digits == 0) {
+        return 0;
+    }
+    if (real && (s[i] == 'e' || s[i] == 'E')) {
+        i += 1 + (s[i + 1] == '-' || s[i + 1] == '+');
+        size_t exp = strspn(s + i, "0123456789");
+        if (exp == 0) {
+            return 0;
+        }
+        i += exp;
+    }
+    return s[i] == '\0';
+}
+
 int mc_cli_parse_long(const char *s, long lo, long hi, long *out)
 {
     char *end;
+    if (!plain_decimal(s, 1, 0)) {
+        return 0;
+    }
     errno = 0;
     long v = strtol(s, &end, 10);
     if (errno != 0 || end == s || *end != '\0' || v < lo || v > hi) {
@@ -47,7 +80,7 @@ int mc_cli_parse_long(const char *s, long lo, long hi, long *out)
 int mc_cli_parse_u64(const char *s, unsigned long long *out)
 {
     char *end;
-    if (*s == '-' || *s == '+' || *s == '\0' || *s == ' ') {
+    if (!plain_decimal(s, 0, 0)) {
         return 0;
     }
     errno = 0;
@@ -62,6 +95,9 @@ int mc_cli_parse_u64(const char *s, unsigned long long *out)
 int mc_cli_parse_double(const char *s, double lo, double hi, double *out)
 {
     char *end;
+    if (!plain_decimal(s, 1, 1)) {
+        return 0;
+    }
     errno = 0;
     double v = strtod(s, &end);
     if (errno != 0 || end == s || *end != '\0' || !isfinite(v) || v < lo || v > hi) {
@@ -175,12 +211,52 @@ static int common_opt(const mc_cli_spec *spec, mc_cli_common *co, int c, const c
     }
 }
 
+/* 1 when option letter c takes a value (a ':' after it in shorts, or a
+ * long option of that letter with required_argument). */
+static int takes_value(const mc_cli_spec *spec, int c)
+{
+    const char *p = c > 0 && c != ':' ? strchr(spec->shorts, c) : NULL;
+    if (p != NULL && p[1] == ':') {
+        return 1;
+    }
+    for (const struct option *o = spec->opts; o != NULL && o->name != NULL; o++) {
+        if (o->val == c && o->has_arg == required_argument) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* A repeated option with a value: refused, naming it (a second --axis
+ * silently replaced the first). */
+static int repeated_option(const mc_cli_spec *spec, int c)
+{
+    char msg[128];
+    const char *name = NULL;
+    for (const struct option *o = spec->opts; o != NULL && o->name != NULL; o++) {
+        if (o->val == c) {
+            name = o->name;
+            break;
+        }
+    }
+    if (name != NULL) {
+        snprintf(msg, sizeof msg, "--%s given more than once (expected it at most once)", name);
+    } else {
+        snprintf(msg, sizeof msg, "-%c given more than once (expected it at most once)", c);
+    }
+    return mc_cli_usage_error(spec->cmd, msg);
+}
+
 int mc_cli_parse(const mc_cli_spec *spec, int argc, char **argv, mc_cli_common *co, void *ctx)
 {
     int c, rc;
+    unsigned char seen[256] = {0};
     opterr = 0;
     optind = 1;
     while ((c = getopt_long(argc, argv, spec->shorts, spec->opts, NULL)) != -1) {
+        if (c > 0 && c < 256 && takes_value(spec, c) && seen[c]++) {
+            return repeated_option(spec, c);
+        }
         rc = spec->own != NULL ? spec->own(ctx, c, optarg) : MC_CLI_NOT_MINE;
         if (rc == MC_CLI_NOT_MINE) {
             rc = common_opt(spec, co, c, optarg);
