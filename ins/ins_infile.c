@@ -93,3 +93,25 @@ ins_status ins_infile_open(const char *path, const char *noun, unsigned long lon
     }
     return INS_OK;
 }
+
+const char *ins_infile_line(char *line, size_t got, unsigned long lineno, char **start)
+{
+    *start = line;
+    if (strlen(line) != got) {
+        return "NUL byte in the line (expected text)";
+    }
+    size_t len = got;
+    if (len > 0 && line[len - 1] == '\n') {
+        line[--len] = '\0';
+    }
+    if (len > 0 && line[len - 1] == '\r') {
+        line[--len] = '\0';
+    }
+    if (memchr(line, '\r', len) != NULL) {
+        return "carriage return inside the line (expected LF or CRLF line ends, not CR alone)";
+    }
+    if (lineno == 1 && strncmp(line, "\xEF\xBB\xBF", 3) == 0) {
+        *start = line + 3; /* UTF-8 byte order mark */
+    }
+    return NULL;
+}

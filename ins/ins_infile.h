@@ -31,6 +31,18 @@ ins_status ins_infile_open(const char *path, const char *noun, unsigned long lon
                            FILE **out, unsigned long long *size_bytes, ins_err *err);
 
 /*
+ * ins_infile_line - one line of a text input as getline(3) returned it (got
+ * bytes, its '\n' included), the same for every line reader: strips the LF
+ * or CRLF end and, on line 1 (lineno == 1), a UTF-8 byte order mark; *start
+ * is then the first character. Returns NULL, or what is wrong with the line:
+ * "NUL byte in the line (expected text)", or "carriage return inside the
+ * line (expected LF or CRLF line ends, not CR alone)": a file of CR-only
+ * line ends (classic Mac OS) is one long line, refused here in these words
+ * by every reader instead of as whatever its first "line" looks like.
+ */
+const char *ins_infile_line(char *line, size_t got, unsigned long lineno, char **start);
+
+/*
  * ins_infile_kind - "a FIFO", "a directory", "a character device", "a block
  * device", "a socket", "a regular file" or "not a regular file" for a
  * st_mode value.

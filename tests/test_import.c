@@ -259,11 +259,59 @@ static void test_bad_logs(void **state)
     assert_true(rows >= 8);
 }
 
+/*
+ * A UTF-8 byte order mark is read as the trajectory reader reads it: the
+ * log with a BOM imports to the same samples, bit for bit, as without
+ * (geo_bom_ok.csv: 20 samples of a vehicle at rest, with the BOM; the same
+ * reader and fits run on the same numbers, so equality is exact). It was
+ * refused with "column '\xEF\xBB\xBFt_s' (expected t_s)".
+ */
+static void test_bom_accepted(void **state)
+{
+    (void)state;
+    const char *bom_path = SOURCE_ROOT "/tests/bad/geo_bom_ok.csv";
+    char plain_path[] = "/tmp/strapsim-geo-plain.XXXXXX";
+    int fd = mkstemp(plain_path);
+    assert_true(fd >= 0);
+    FILE *in = fopen(bom_path, "rb"), *out = fdopen(fd, "wb");
+    assert_non_null(in);
+    assert_non_null(out);
+    unsigned char bom[3];
+    assert_int_equal(fread(bom, 1, 3, in), 3);
+    assert_memory_equal(bom, "\xEF\xBB\xBF", 3);
+    int ch;
+    while ((ch = fgetc(in)) != EOF) {
+        fputc(ch, out);
+    }
+    fclose(in);
+    assert_int_equal(fclose(out), 0);
+    traj_import_opts o;
+    traj_import_opts_init(&o);
+    o.has_origin = 1;
+    o.origin_lat_deg = 48.7;
+    o.origin_lon_deg = 9.1;
+    o.origin_h_m = 300.0;
+    traj *a = NULL, *b = NULL;
+    ins_err e = {{0}};
+    ins_status st = traj_import_geodetic(bom_path, &o, &a, &e);
+    if (st != INS_OK) {
+        fail_msg("%s: %s", bom_path, e.msg);
+    }
+    assert_int_equal(traj_import_geodetic(plain_path, &o, &b, &e), INS_OK);
+    assert_int_equal(a->n, b->n);
+    assert_memory_equal(a->p_n_m, b->p_n_m, 3 * a->n * sizeof(double));
+    assert_memory_equal(a->acc_mps2, b->acc_mps2, 3 * a->n * sizeof(double));
+    traj_free(a);
+    traj_free(b);
+    unlink(plain_path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_import_analytic),
         cmocka_unit_test(test_bad_logs),
+        cmocka_unit_test(test_bom_accepted),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -13,6 +13,7 @@ traj_lib = static_library('traj',
   'traj_geo.c',
   'traj_nav.c',
   'traj_yaml_guard.c',
+  'traj_steps.c',
   dependencies : [ins_dep, yaml_dep])
 traj_dep = declare_dependency(link_with : traj_lib, include_directories : traj_inc,
   dependencies : [ins_dep, yaml_dep])

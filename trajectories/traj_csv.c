@@ -24,6 +24,7 @@
 
 #include "ins_infile.h"
 #include "ins_outfile.h"
+#include "traj_steps.h"
 
 const char *const traj_column_names[TRAJ_N_COLUMNS] = {
     "t_s",          "p_n_m",        "p_e_m",        "p_d_m",       "v_n_mps",
@@ -464,6 +465,38 @@ static ins_status read_header(reader *rd, char *line, ins_err *err)
     return INS_OK;
 }
 
+/*
+ * Physical bounds on the columns (|value| at most; doc/robustness.md
+ * "Inputs"): far above any vehicle, well below where a number stops
+ * meaning anything (a 1e300 acceleration made the mean error 9.8e298 m).
+ */
+static const struct column_bound {
+    double max;         /* |value| at most, in the column's unit */
+    const char *reason; /* for the message */
+} column_bounds[] = {
+    {1e8, "s, 3 years"},                                     /* t_s */
+    {2e7, "m, half the Earth's circumference"},              /* p_n_m, p_e_m, p_d_m */
+    {2e7, "m, half the Earth's circumference"},              /* */
+    {2e7, "m, half the Earth's circumference"},              /* */
+    {1e3, "m/s, Mach 3"},                                    /* v_n_mps, v_e_mps, v_d_mps */
+    {1e3, "m/s, Mach 3"},                                    /* */
+    {1e3, "m/s, Mach 3"},                                    /* */
+    {1e6, "rad, unwrapped turns"},                           /* roll_rad, pitch_rad, yaw_rad */
+    {1e6, "rad, unwrapped turns"},                           /* */
+    {1e6, "rad, unwrapped turns"},                           /* */
+    {100.0, "rad/s, above the 4000 deg/s of any gyro"},      /* gyro_*_radps */
+    {100.0, "rad/s, above the 4000 deg/s of any gyro"},      /* */
+    {100.0, "rad/s, above the 4000 deg/s of any gyro"},      /* */
+    {2000.0, "m/s^2, above the 200 g of any accelerometer"}, /* acc_*_mps2 */
+    {2000.0, "m/s^2, above the 200 g of any accelerometer"}, /* */
+    {2000.0, "m/s^2, above the 200 g of any accelerometer"}, /* */
+    {20.0, "m/s^2, twice the Earth's gravity"},              /* grav_*_mps2 */
+    {20.0, "m/s^2, twice the Earth's gravity"},              /* */
+    {20.0, "m/s^2, twice the Earth's gravity"},              /* */
+};
+_Static_assert(sizeof column_bounds / sizeof column_bounds[0] == TRAJ_N_COLUMNS,
+               "one bound per column");
+
 /* Parse one data row (line edited in place) and append it. */
 static ins_status read_row(reader *rd, char *line, ins_err *err)
 {
@@ -512,6 +545,14 @@ static ins_status read_row(reader *rd, char *line, ins_err *err)
                         bad == 2 ? "not a number" : "not finite");
             return INS_ERR_INPUT;
         }
+        if (fabs(row[c]) > column_bounds[c].max) {
+            ins_err_set(err,
+                        "%s:%zu: column %s (field %d): %.6g is out of range (expected |value| <= "
+                        "%g %s)",
+                        rd->path, rd->lineno, traj_column_names[c], c + 1, row[c],
+                        column_bounds[c].max, column_bounds[c].reason);
+            return INS_ERR_INPUT;
+        }
     }
     if (rd->n_rows > 0) {
         double t_prev = rd->rows[(rd->n_rows - 1) * TRAJ_N_COLUMNS];
@@ -536,23 +577,35 @@ static void report(reader *rd, ins_status st, const ins_err *one)
 }
 
 /*
- * Each step that differs from the mean step by more than the tolerance is a
- * problem; all of them are reported (the list bounds the message).
- * Called only when every data line was a row, so row k is on line
+ * Each step that differs from the typical (median) step by more than the
+ * tolerance is a problem, named at its line: a step of m + 1 typical steps
+ * as m missing samples. All of them are reported (the list bounds the
+ * message). Called only when every data line was a row, so row k is on line
  * first_data_line + k.
  */
 static void check_uniform(reader *rd, double mean, ins_err *one)
 {
+    const double typical = traj_median_step(rd->rows, rd->n_rows, TRAJ_N_COLUMNS, mean);
     for (size_t k = 1; k < rd->n_rows; k++) {
         double step = rd->rows[k * TRAJ_N_COLUMNS] - rd->rows[(k - 1) * TRAJ_N_COLUMNS];
-        if (fabs(step - mean) > TRAJ_UNIFORM_REL_TOL * mean) {
-            ins_err_set(one,
-                        "%s:%zu: time step %.15g s differs from the mean step %.15g s by %.3g "
-                        "relative (expected a uniform rate within %g)",
-                        rd->path, rd->first_data_line + k, step, mean, fabs(step - mean) / mean,
-                        TRAJ_UNIFORM_REL_TOL);
-            report(rd, INS_ERR_INPUT, one);
+        if (!(fabs(step - typical) > TRAJ_UNIFORM_REL_TOL * typical)) {
+            continue;
         }
+        long missing = traj_missing_samples(step, typical, TRAJ_UNIFORM_REL_TOL);
+        if (missing > 0) {
+            ins_err_set(one,
+                        "%s:%zu: time step %.10g s is %ld steps of %.10g s: %ld sample%s missing "
+                        "before this line (expected a uniform rate, one row per step)",
+                        rd->path, rd->first_data_line + k, step, missing + 1, typical, missing,
+                        missing == 1 ? "" : "s");
+        } else {
+            ins_err_set(one,
+                        "%s:%zu: time step %.15g s differs from the typical step %.15g s by "
+                        "%.3g relative (expected a uniform rate within %g)",
+                        rd->path, rd->first_data_line + k, step, typical,
+                        fabs(step - typical) / typical, TRAJ_UNIFORM_REL_TOL);
+        }
+        report(rd, INS_ERR_INPUT, one);
     }
 }
 
@@ -638,7 +691,7 @@ enum { LINE_OK, LINE_EOF, LINE_NUL, LINE_STOP };
 /*
  * The next line of the file into *line, without its end of line, a UTF-8
  * byte order mark (first line) and the surrounding blanks. LINE_NUL: the
- * line holds a NUL byte, LINE_STOP: a read error (both recorded);
+ * line holds a NUL byte or a bare CR (ins_infile_line), LINE_STOP: a read error (both recorded);
  * LINE_EOF at the end.
  */
 static int next_line(reader *rd, char **line, ins_err *one)
@@ -655,21 +708,12 @@ static int next_line(reader *rd, char **line, ins_err *one)
         return LINE_EOF;
     }
     rd->lineno++;
-    size_t len = (size_t)got;
-    if (strlen(rd->line) != len) {
-        ins_err_set(one, "%s:%zu: NUL byte in the line (expected text)", rd->path, rd->lineno);
+    char *l;
+    const char *wrong = ins_infile_line(rd->line, (size_t)got, rd->lineno, &l);
+    if (wrong != NULL) {
+        ins_err_set(one, "%s:%zu: %s", rd->path, rd->lineno, wrong);
         report(rd, INS_ERR_INPUT, one);
         return LINE_NUL;
-    }
-    if (len > 0 && rd->line[len - 1] == '\n') {
-        rd->line[--len] = '\0';
-    }
-    if (len > 0 && rd->line[len - 1] == '\r') {
-        rd->line[--len] = '\0';
-    }
-    char *l = rd->line;
-    if (rd->lineno == 1 && strncmp(l, "\xEF\xBB\xBF", 3) == 0) {
-        l += 3; /* UTF-8 byte order mark */
     }
     *line = trim_blanks(l);
     return LINE_OK;
@@ -790,8 +834,8 @@ ins_status traj_read_csv(const char *path, traj **out, ins_err *err)
     reader rd;
     memset(&rd, 0, sizeof rd);
     rd.path = path;
-    ins_status st = ins_infile_open(path, "trajectory CSV file", TRAJ_MAX_FILE_BYTES, &rd.fp, NULL,
-                                    err);
+    ins_status st =
+        ins_infile_open(path, "trajectory CSV file", TRAJ_MAX_FILE_BYTES, &rd.fp, NULL, err);
     if (st != INS_OK) {
         return st;
     }
@@ -823,6 +867,14 @@ static ins_status check_writable(const traj *tr, const char *path, ins_err *err)
                 ins_err_set(err,
                             "%s: sample %zu column %s is not finite (expected a finite number)",
                             path, k, traj_column_names[c]);
+                return INS_ERR_INPUT;
+            }
+            if (fabs(*column_slot(tr, k, c)) > column_bounds[c].max) {
+                ins_err_set(
+                    err,
+                    "%s: sample %zu column %s: %.6g is out of range (expected |value| <= %g %s)",
+                    path, k, traj_column_names[c], *column_slot(tr, k, c), column_bounds[c].max,
+                    column_bounds[c].reason);
                 return INS_ERR_INPUT;
             }
         }

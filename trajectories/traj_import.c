@@ -17,6 +17,7 @@
 #include "ins_strapdown.h"
 #include "ins_units.h"
 #include "traj_gen_core.h"
+#include "traj_steps.h"
 
 #define IMP_N_BASE 7 /* t, lat, lon, h, roll, pitch, yaw */
 #define IMP_N_IMU 6  /* gyro x y z, acc x y z */
@@ -28,6 +29,23 @@ static const char *const imp_columns[IMP_MAX_COLS] = {
     "t_s",        "lat_deg",    "lon_deg",      "h_m",          "roll_deg",
     "pitch_deg",  "yaw_deg",    "gyro_x_radps", "gyro_y_radps", "gyro_z_radps",
     "acc_x_mps2", "acc_y_mps2", "acc_z_mps2"};
+
+/*
+ * Physical bounds on the geodetic columns (doc/robustness.md "Inputs"); a
+ * height of 1e300 m ran with exit 0, a longitude error said "|lat| <= 90".
+ */
+static const struct {
+    double lo, hi;
+    const char *reason;
+} imp_bounds[IMP_N_BASE] = {
+    {0.0, 0.0, ""},                                           /* t_s: its own checks */
+    {-90.0, 90.0, "deg"},                                     /* lat_deg */
+    {-180.0, 360.0, "deg, either convention"},                /* lon_deg */
+    {-1000.0, 1e5, "m, as --origin: the Dead Sea to 100 km"}, /* h_m */
+    {-1e6, 1e6, "deg, unwrapped turns"},                      /* roll_deg */
+    {-90.0, 90.0, "deg"},                                     /* pitch_deg */
+    {-1e6, 1e6, "deg, unwrapped turns"},                      /* yaw_deg */
+};
 
 /* The log as read: n rows of n_cols numbers, origin metadata. */
 typedef struct imp_log {
@@ -162,8 +180,13 @@ static ins_status read_row(imp_log *lg, const char *path, unsigned long line, ch
     if (n != lg->n_cols) {
         return bad(err, path, line, "too few fields", " (expected one per header column)");
     }
-    if (fabs(row[1]) > 90.0 || fabs(row[2]) > 360.0) {
-        return bad(err, path, line, "lat_deg/lon_deg", " out of range (expected |lat| <= 90)");
+    for (int c = 1; c < IMP_N_BASE; c++) {
+        if (row[c] < imp_bounds[c].lo || row[c] > imp_bounds[c].hi) {
+            char detail[200];
+            snprintf(detail, sizeof detail, ": %.6g is out of range (expected %g to %g %s)", row[c],
+                     imp_bounds[c].lo, imp_bounds[c].hi, imp_bounds[c].reason);
+            return bad(err, path, line, imp_columns[c], detail);
+        }
     }
     if (lg->n == 0) {
         lg->first_data_line = line;
@@ -177,13 +200,23 @@ static ins_status check_times(const imp_log *lg, const char *path, ins_err *err)
 {
     const size_t n = lg->n, w = (size_t)lg->n_cols;
     const double mean = (lg->v[(n - 1) * w] - lg->v[0]) / (double)(n - 1);
+    /* judged against the median step: a gap is named at its own line */
+    const double typical = traj_median_step(lg->v, n, w, mean);
     for (size_t k = 1; k < n; k++) {
         const double step = lg->v[k * w] - lg->v[(k - 1) * w];
-        if (!(step > 0.0) || fabs(step - mean) > IMP_UNIFORM_REL_TOL * mean) {
-            char detail[160];
-            snprintf(detail, sizeof detail,
-                     ": step %.10g s (expected strictly increasing, uniform steps of %.10g s)",
-                     step, mean);
+        if (!(step > 0.0) || fabs(step - typical) > IMP_UNIFORM_REL_TOL * typical) {
+            char detail[200];
+            const long missing = traj_missing_samples(step, typical, IMP_UNIFORM_REL_TOL);
+            if (missing > 0) {
+                snprintf(detail, sizeof detail,
+                         ": step %.10g s is %ld steps of %.10g s: %ld sample%s missing before "
+                         "this line (expected uniform steps)",
+                         step, missing + 1, typical, missing, missing == 1 ? "" : "s");
+            } else {
+                snprintf(detail, sizeof detail,
+                         ": step %.10g s (expected strictly increasing, uniform steps of %.10g s)",
+                         step, typical);
+            }
             return bad(err, path, lg->first_data_line + k, "t_s", detail);
         }
     }
@@ -202,8 +235,18 @@ static ins_status read_log(const char *path, imp_log *lg, ins_err *err)
     unsigned long line = 0;
     int header = 0, seen[3] = {0, 0, 0};
     ins_status st = INS_OK;
-    while (st == INS_OK && getline(&text, &size, f) != -1) {
+    ssize_t got;
+    while (st == INS_OK && (got = getline(&text, &size, f)) != -1) {
         line++;
+        char *start;
+        const char *wrong = ins_infile_line(text, (size_t)got, line, &start);
+        if (wrong != NULL) {
+            st = bad(err, path, line, wrong, "");
+            break;
+        }
+        if (start != text) {
+            memmove(text, start, strlen(start) + 1); /* the byte order mark */
+        }
         if (text[strspn(text, " \t\r\n")] == '\0') {
             continue; /* blank */
         }

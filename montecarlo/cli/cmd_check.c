@@ -60,7 +60,8 @@ int mc_cmd_check(int argc, char **argv)
         return rc < 0 ? MC_EXIT_OK : rc;
     }
     mc_cli_inputs in;
-    if ((rc = mc_cli_open_scene(&a, &in)) != 0) { /* with the scene's gravity */
+    in.tr = NULL; /* with the scene's gravity; no consistency refusal: check reports it */
+    if ((rc = mc_cli_load_inputs_ex(mc_cli_scene_path(&a), &in.scene, &in.tr, &in.nav, 0)) != 0) {
         return rc;
     }
     ins_err e;

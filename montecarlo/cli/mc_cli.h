@@ -115,6 +115,22 @@ struct traj_nav_input;
 int mc_cli_load_inputs(const char *scene_path, struct mc_scene *scene, struct traj **tr,
                        struct traj_nav_input *nav);
 
+/*
+ * Load-time checks of the trajectory (mc_inputs.c; doc/robustness.md
+ * "Inputs"): its sample rate within MC_MIN_SAMPLE_RATE_HZ ..
+ * MC_MAX_SAMPLE_RATE_HZ (mc_limits.h) before anything else is judged (a
+ * 0.2 Hz file of time stamps in milliseconds blamed the noise record), and
+ * its IMU columns against its positions: the scene's mechanism without
+ * noise (mc_check_noise_free, as `strapsim check` runs it) may drift at
+ * most MC_CLI_TRAJ_CONSISTENT_M from the trajectory's own positions, else
+ * the trajectory is refused (exit 2; it reported a 180 m mean error
+ * without a word). `strapsim check` loads without that refusal
+ * (consistency 0): reporting that drift is its purpose.
+ */
+#define MC_CLI_TRAJ_CONSISTENT_M 1.0
+int mc_cli_load_inputs_ex(const char *scene_path, struct mc_scene *scene, struct traj **tr,
+                          struct traj_nav_input *nav, int consistency);
+
 /* mc_cli_threads_default - the number of online cores, within 1..256. */
 int mc_cli_threads_default(void);
 
