@@ -30,6 +30,7 @@
 #include "ins_initial.h"
 #include "ins_units.h"
 #include "mc_budget.h"
+#include "mc_initial.h"
 #include "mc_predict.h"
 #include "mc_run.h"
 #include "mc_scene.h"
@@ -497,10 +498,29 @@ static void test_engine_paths(void **state)
     assert_rel_close(mc, lin, 3.0 / sqrt(2.0 * (double)(MC_ITERATIONS - 1)));
 }
 
+/*
+ * A UTF-8 byte order mark before the covariance file's first line reads as
+ * without it (ins_infile_line, as the trajectory reader): initial_bom_ok.csv
+ * is initial_ok.csv with the three BOM bytes first, so the two covariances
+ * are the same numbers, bit for bit.
+ */
+static void test_cov_bom(void **state)
+{
+    (void)state;
+    double a[81], b[81];
+    ins_err e = {{0}};
+    if (mc_initial_read_cov(SOURCE_ROOT "/tests/bad/initial_ok.csv", a, &e) != INS_OK ||
+        mc_initial_read_cov(SOURCE_ROOT "/tests/bad/initial_bom_ok.csv", b, &e) != INS_OK) {
+        fail_msg("%s", e.msg);
+    }
+    assert_memory_equal(a, b, sizeof a);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sqrt),
+        cmocka_unit_test(test_cov_bom),
         cmocka_unit_test(test_heading_closed_form),
         cmocka_unit_test(test_tilt_closed_form),
         cmocka_unit_test(test_velocity_position_closed_form),

@@ -107,31 +107,31 @@ static ins_status read_row(cov_reader *r, unsigned long line, char *text, ins_er
 /* The lines of f into r; returns the last line's number in *last. */
 static ins_status read_lines(cov_reader *r, FILE *f, unsigned long *last, ins_err *err)
 {
-    char buf[COV_LINE_BYTES];
+    char *buf = NULL;
+    size_t cap = 0;
     unsigned long line = 0;
-    while (fgets(buf, sizeof buf, f) != NULL) {
+    ssize_t got;
+    ins_status st = INS_OK;
+    while (st == INS_OK && (got = getline(&buf, &cap, f)) != -1) {
         ++line;
-        const size_t len = strlen(buf);
-        if (len == sizeof buf - 1 && buf[len - 1] != '\n' && !feof(f)) {
+        char *start;
+        /* NUL, a bare CR, the BOM: as every line reader (ins_infile_line) */
+        const char *wrong = ins_infile_line(buf, (size_t)got, line, &start);
+        if (wrong != NULL) {
+            ins_err_set(err, "%s:%lu: %s", r->path, line, wrong);
+            st = INS_ERR_INPUT;
+        } else if ((size_t)got > COV_LINE_BYTES) {
             ins_err_set(err, "%s:%lu: line longer than %d bytes (expected %s)", r->path, line,
                         COV_LINE_BYTES - 2, COV_EXPECTED);
-            return INS_ERR_INPUT;
-        }
-        if (memchr(buf, '\0', len) != NULL && strlen(buf) != len) {
-            ins_err_set(err, "%s:%lu: a NUL byte (expected text)", r->path, line);
-            return INS_ERR_INPUT;
-        }
-        char *text = strip(buf);
-        if (text[0] == '\0') {
-            continue;
-        }
-        ins_status st = read_row(r, line, text, err);
-        if (st != INS_OK) {
-            return st;
+            st = INS_ERR_INPUT;
+        } else {
+            char *text = strip(start);
+            st = text[0] == '\0' ? INS_OK : read_row(r, line, text, err);
         }
     }
+    free(buf);
     *last = line;
-    return INS_OK;
+    return st;
 }
 
 ins_status mc_initial_read_cov(const char *path, double cov[81], ins_err *err)
