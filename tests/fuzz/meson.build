@@ -8,12 +8,16 @@ fuzz_targets = {
   'traj' : [traj_dep],
   'scene' : [mc_dep],
   'ckpt' : [mc_dep],
+  'maneuver' : [traj_dep],
+  'geo' : [traj_dep],
 }
 # Shipped files that seed each target (besides corpus/NAME).
 fuzz_shipped = {
   'traj' : [],
   'scene' : [meson.project_source_root() / 'scenarios' / 'aggressive_in_lane_stop.yaml'],
   'ckpt' : [],
+  'maneuver' : [meson.project_source_root() / 'trajectories' / 'maneuvers'],
+  'geo' : [],
 }
 fuzz_dir = meson.current_source_dir()
 foreach name, deps : fuzz_targets

@@ -4,7 +4,8 @@
 #   sh tests/fuzz/run.sh [SECONDS] [TARGET...]     (default 60 s; all targets)
 #
 # Targets: traj (trajectory CSV reader), scene (scene YAML reader), ckpt
-# (checkpoint reader). Builds them with clang/clang++ (-Dfuzz=true, ASan +
+# (checkpoint reader), maneuver (maneuver YAML reader), geo (geodetic log of
+# import). Builds them with clang/clang++ (-Dfuzz=true, ASan +
 # UBSan, -fsanitize=fuzzer-no-link on every library) in $FUZZ_BUILD (default
 # build-fuzz; a directory configured before with another compiler must be
 # removed first), then runs each for SECONDS on a scratch corpus seeded from
@@ -22,7 +23,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 secs=${1:-60}
 [ $# -gt 0 ] && shift
-targets=${*:-traj scene ckpt}
+targets=${*:-traj scene ckpt maneuver geo}
 build=${FUZZ_BUILD:-$root/build-fuzz}
 case $secs in '' | *[!0-9]*)
     echo "usage: sh $0 [SECONDS] [TARGET...]" >&2
@@ -67,6 +68,8 @@ seed() {
         done
         ;;
     scene) cp "$root"/scenarios/*.yaml "$root"/tests/bad/scene_*.yaml "$root"/tests/bad/run_*.yaml "$2/" ;;
+    maneuver) cp "$root"/trajectories/maneuvers/*.yaml "$root"/tests/bad/maneuver_*.yaml "$2/" ;;
+    geo) cp "$root"/tests/bad/geo_*.csv "$2/" ;;
     esac
     return 0
 }
