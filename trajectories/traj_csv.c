@@ -474,25 +474,25 @@ static const struct column_bound {
     double max;         /* |value| at most, in the column's unit */
     const char *reason; /* for the message */
 } column_bounds[] = {
-    {1e8, "s, 3 years"},                                     /* t_s */
-    {2e7, "m, half the Earth's circumference"},              /* p_n_m, p_e_m, p_d_m */
-    {2e7, "m, half the Earth's circumference"},              /* */
-    {2e7, "m, half the Earth's circumference"},              /* */
-    {1e3, "m/s, Mach 3"},                                    /* v_n_mps, v_e_mps, v_d_mps */
-    {1e3, "m/s, Mach 3"},                                    /* */
-    {1e3, "m/s, Mach 3"},                                    /* */
-    {1e6, "rad, unwrapped turns"},                           /* roll_rad, pitch_rad, yaw_rad */
-    {1e6, "rad, unwrapped turns"},                           /* */
-    {1e6, "rad, unwrapped turns"},                           /* */
-    {100.0, "rad/s, above the 4000 deg/s of any gyro"},      /* gyro_*_radps */
-    {100.0, "rad/s, above the 4000 deg/s of any gyro"},      /* */
-    {100.0, "rad/s, above the 4000 deg/s of any gyro"},      /* */
-    {2000.0, "m/s^2, above the 200 g of any accelerometer"}, /* acc_*_mps2 */
-    {2000.0, "m/s^2, above the 200 g of any accelerometer"}, /* */
-    {2000.0, "m/s^2, above the 200 g of any accelerometer"}, /* */
-    {20.0, "m/s^2, twice the Earth's gravity"},              /* grav_*_mps2 */
-    {20.0, "m/s^2, twice the Earth's gravity"},              /* */
-    {20.0, "m/s^2, twice the Earth's gravity"},              /* */
+    {1e8, "s, 3 years"},                        /* t_s */
+    {2e7, "m, half the Earth's circumference"}, /* p_n_m, p_e_m, p_d_m */
+    {2e7, "m, half the Earth's circumference"}, /* */
+    {2e7, "m, half the Earth's circumference"}, /* */
+    {1e3, "m/s, Mach 3"},                       /* v_n_mps, v_e_mps, v_d_mps */
+    {1e3, "m/s, Mach 3"},                       /* */
+    {1e3, "m/s, Mach 3"},                       /* */
+    {1e6, "rad, unwrapped turns"},              /* roll_rad, pitch_rad, yaw_rad */
+    {1e6, "rad, unwrapped turns"},              /* */
+    {1e6, "rad, unwrapped turns"},              /* */
+    {7000.0, "rad/s, the 400000 deg/s bound of imu.gyro.range_dps"}, /* gyro_*_radps */
+    {7000.0, "rad/s, the 400000 deg/s bound of imu.gyro.range_dps"}, /* */
+    {7000.0, "rad/s, the 400000 deg/s bound of imu.gyro.range_dps"}, /* */
+    {1e4, "m/s^2, the 1000 g bound of imu.accel.range_g"},           /* acc_*_mps2 */
+    {1e4, "m/s^2, the 1000 g bound of imu.accel.range_g"},           /* */
+    {1e4, "m/s^2, the 1000 g bound of imu.accel.range_g"},           /* */
+    {20.0, "m/s^2, twice the Earth's gravity"},                      /* grav_*_mps2 */
+    {20.0, "m/s^2, twice the Earth's gravity"},                      /* */
+    {20.0, "m/s^2, twice the Earth's gravity"},                      /* */
 };
 _Static_assert(sizeof column_bounds / sizeof column_bounds[0] == TRAJ_N_COLUMNS,
                "one bound per column");
