@@ -14,6 +14,13 @@
 #     '+', hexadecimal or exponent in an integer option refused, as the scene
 #     reader refuses them; a repeated option with a value (--axis, -o)
 #     refused naming it (it silently took the last);
+#   - import reports its algorithmic error (the noise-free mechanism over
+#     its result): below 1 nm for a log at rest (every derived rate and
+#     acceleration is 0 up to rounding; 1 nm is mc_check.h's rounding floor
+#     MC_CHECK_POS_FLOOR_M), and a warning above the 1 m at which a run refuses, for
+#     a 1 Hz log whose IMU columns say 2 m/s^2 forward while its positions
+#     stay put (0.5 * 2 * 19^2 = 361 m after 19 s, seed of the mechanism's
+#     exact integration of a constant acceleration);
 # Prints "ok NAME" or "FAIL NAME: why" per case, then "N passed, M failed".
 
 set -u
@@ -103,6 +110,25 @@ refused "run --seed twice" "--seed given more than once" "$tmp/oa" \
 quiet() { "$@" >/dev/null 2>&1; }
 check "run with plain numbers" quiet "$exe" run "$tmp/ok.yaml" -o "$tmp/good" -q -n 2 --seed 5 \
     --checkpoint-s 1.5e1
+
+# ---- import: the algorithmic error of every import -------------------------
+"$exe" import "$root/tests/fuzz/corpus/geo/rest_20.csv" -o "$tmp/rest.csv" >"$tmp/imp.out" 2>"$tmp/imp.err"
+check "import at rest: exit 0" [ $? -eq 0 ]
+drift=$(sed -n 's/^algorithmic error: the noise-free mechanism drifts \([^ ]*\) m.*/\1/p' "$tmp/imp.out")
+check "import at rest: drift $drift m below 1 nm" abs_below "$drift" 1e-9
+check "import at rest: no warning" [ ! -s "$tmp/imp.err" ]
+{
+    echo "t_s,lat_deg,lon_deg,h_m,roll_deg,pitch_deg,yaw_deg,gyro_x_radps,gyro_y_radps,gyro_z_radps,acc_x_mps2,acc_y_mps2,acc_z_mps2"
+    k=0
+    while [ $k -lt 20 ]; do
+        echo "$k,48.7,9.1,300,0,0,0,0,0,0,2,0,0"
+        k=$((k + 1))
+    done
+} >"$tmp/geo_contra.csv"
+"$exe" import "$tmp/geo_contra.csv" -o "$tmp/contra.csv" >"$tmp/imp.out" 2>"$tmp/imp.err"
+check "import contradicting IMU columns: exit 0" [ $? -eq 0 ]
+check "import contradicting IMU columns: drift 361 m" grep -q "drifts 361 m" "$tmp/imp.out"
+check "import contradicting IMU columns: warning" grep -q "strapsim: warning: .*above the 1 m" "$tmp/imp.err"
 
 # ---- YAML depth and size limits: refused in under 1 s ----------------------
 # fast NAME WANT CMD...: refused (as above) and done in under 1 s of wall time.

@@ -12,9 +12,13 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "mc_check.h"
 #include "mc_cli.h"
+#include "mc_scene.h"
 #include "traj.h"
+#include "traj_geo.h"
 #include "traj_import.h"
+#include "traj_nav.h"
 
 static const char import_help[] =
     "usage: strapsim import LOG.csv [options]\n"
@@ -91,6 +95,36 @@ static const mc_cli_spec import_spec = {
     .own = import_opt,
 };
 
+/*
+ * The algorithmic error of the imported trajectory: its IMU columns
+ * integrated without noise by the quaternion mechanism (no Euler
+ * singularity to refuse) against its positions, the full-rate run of
+ * `strapsim check` (mc_check_noise_free): the largest |δp| and its time.
+ */
+static ins_status import_drift(const traj *tr, double *drift_m, double *t_s, ins_err *e)
+{
+    mc_scene scene;
+    memset(&scene, 0, sizeof scene);
+    scene.mechanism = MC_MECH_QUATERNION;
+    traj_nav_input nav;
+    ins_status st = traj_nav_input_make(tr, TRAJ_GRAVITY_ON, &nav, e);
+    if (st != INS_OK) {
+        return st;
+    }
+    mc_check_errors ce;
+    st = mc_check_noise_free(&scene, &nav, 1, tr->n, &ce, e);
+    traj_nav_input_free(&nav);
+    if (st == INS_OK && !ce.ok) {
+        ins_err_set(e, "%s", ce.fail.msg);
+        st = INS_ERR_NUMERIC;
+    }
+    if (st == INS_OK) {
+        *drift_m = ce.pos_max_m;
+        *t_s = ce.t_pos_max_s;
+    }
+    return st;
+}
+
 /* Parse the options; returns 0 to go on, −1 after --help, or an exit code. */
 static int parse_import_args(int argc, char **argv, mc_cli_common *co, traj_import_opts *o)
 {
@@ -133,10 +167,25 @@ int mc_cmd_import(int argc, char **argv)
     if (st != INS_OK) {
         return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
     }
-    st = traj_write_csv(tr, out_path, &e);
+    double drift_m = 0.0, drift_t_s = 0.0;
+    st = import_drift(tr, &drift_m, &drift_t_s, &e);
+    if (st == INS_OK) {
+        st = traj_write_csv(tr, out_path, &e);
+    }
     if (st == INS_OK && !co.quiet) {
         printf("%s: %zu samples, origin %.9f, %.9f, %.3f m -> %s\n", log_path, tr->n,
                tr->origin_lat_deg, tr->origin_lon_deg, tr->origin_h_m, out_path);
+        printf("algorithmic error: the noise-free mechanism drifts %.4g m from the imported "
+               "positions (largest at t = %.6g s)\n",
+               drift_m, drift_t_s);
+    }
+    if (st == INS_OK && !(drift_m <= MC_CLI_TRAJ_CONSISTENT_M)) {
+        fprintf(stderr,
+                "strapsim: warning: %s: the noise-free mechanism drifts %.4g m from the "
+                "imported positions, above the %g m at which a run refuses the trajectory "
+                "(expected a log sampled fast enough for its motion, and IMU columns, if any, of "
+                "the same motion; see strapsim check)\n",
+                out_path, drift_m, MC_CLI_TRAJ_CONSISTENT_M);
     }
     traj_free(tr);
     return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);
