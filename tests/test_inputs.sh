@@ -21,6 +21,10 @@
 #     a 1 Hz log whose IMU columns say 2 m/s^2 forward while its positions
 #     stay put (0.5 * 2 * 19^2 = 361 m after 19 s, seed of the mechanism's
 #     exact integration of a constant acceleration);
+#   - the import's metadata states the smoothing the fits used: at 1 Hz the
+#     default +-0.05 s window holds no sample, so the fits widen it to
+#     degree-4 samples each side, +-4 s, and the file says so (it said
+#     +-0.05 s);
 # Prints "ok NAME" or "FAIL NAME: why" per case, then "N passed, M failed".
 
 set -u
@@ -129,6 +133,11 @@ check "import at rest: no warning" [ ! -s "$tmp/imp.err" ]
 check "import contradicting IMU columns: exit 0" [ $? -eq 0 ]
 check "import contradicting IMU columns: drift 361 m" grep -q "drifts 361 m" "$tmp/imp.out"
 check "import contradicting IMU columns: warning" grep -q "strapsim: warning: .*above the 1 m" "$tmp/imp.err"
+
+check "import at 1 Hz: the smoothing used is stated" \
+    grep -q "^# import_method: .* over +-4 s per sample (asked +-0.05 s" "$tmp/contra.csv"
+check "import at 100 Hz: the smoothing used is stated" \
+    grep -q "^# import_method: .* over +-0.05 s per sample (asked +-0.05 s" "$tmp/rest.csv"
 
 # ---- YAML depth and size limits: refused in under 1 s ----------------------
 # fast NAME WANT CMD...: refused (as above) and done in under 1 s of wall time.

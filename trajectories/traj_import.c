@@ -365,7 +365,8 @@ enum { IMP_N_CH = 6 }; /* p_n, p_e, p_d, roll, pitch, yaw (unwrapped) */
 typedef struct imp_model {
     size_t n;
     double t0_s, h_s;
-    double *q; /* [n][IMP_N_CH][3]: value, d/dt, d²/dt² at the samples */
+    double *q;            /* [n][IMP_N_CH][3]: value, d/dt, d²/dt² at the samples */
+    double smooth_used_s; /* the half-width the fits used (fit_all): half · h */
 } imp_model;
 
 /* Quintic Hermite value and derivatives (d/dt, d²/dt²) of channel ch at t. */
@@ -484,6 +485,7 @@ static ins_status fit_all(const double *y, size_t n, double h, double smooth_s, 
         half = (n - 1) / 2;
     }
     const size_t len = 2 * half + 1;
+    m->smooth_used_s = (double)half * h;
     double *wbuf = malloc(3 * len * sizeof(double));
     if (wbuf == NULL) {
         ins_err_set(err, "out of memory for the fits");
@@ -549,9 +551,11 @@ static ins_status build(const imp_log *lg, const ins_geo_origin *org, const imp_
     snprintf(tr->notes, sizeof tr->notes,
              "import_log: %s\n"
              "import_method: GeographicLib LocalCartesian; local least-squares polynomial of "
-             "degree %d over +-%.6g s per sample, quintic Hermite between samples\n"
+             "degree %d over +-%.6g s per sample (asked +-%.6g s; at least %d samples each "
+             "side), quintic Hermite between samples\n"
              "import_imu: %s\n",
-             base ? base + 1 : path, TRAJ_IMPORT_DEGREE, o->smooth_s,
+             base ? base + 1 : path, TRAJ_IMPORT_DEGREE, m->smooth_used_s, o->smooth_s,
+             TRAJ_IMPORT_DEGREE,
              lg->n_cols == IMP_MAX_COLS ? "gyro and acc columns of the log"
                                         : "derived from positions and attitude");
     *out = tr;
