@@ -25,6 +25,12 @@
 #     default +-0.05 s window holds no sample, so the fits widen it to
 #     degree-4 samples each side, +-4 s, and the file says so (it said
 #     +-0.05 s);
+#   - import --rate-hz: a 1 Hz log of a vehicle at 10 m/s plus a 2 m sine
+#     (period 12.6 s) sampled at 200 Hz through the smooth model: 20 s at
+#     200 Hz is 4001 rows, the metadata says so, and the algorithmic error
+#     falls by more than 100 (the mechanism is second order: h from 1 s to
+#     5 ms would give 40000; measured 0.58 m -> 2.2e-5 m); refused with the
+#     log's own gyro/acc columns (they cannot be resampled);
 # Prints "ok NAME" or "FAIL NAME: why" per case, then "N passed, M failed".
 
 set -u
@@ -138,6 +144,23 @@ check "import at 1 Hz: the smoothing used is stated" \
     grep -q "^# import_method: .* over +-4 s per sample (asked +-0.05 s" "$tmp/contra.csv"
 check "import at 100 Hz: the smoothing used is stated" \
     grep -q "^# import_method: .* over +-0.05 s per sample (asked +-0.05 s" "$tmp/rest.csv"
+
+awk 'BEGIN { print "t_s,lat_deg,lon_deg,h_m,roll_deg,pitch_deg,yaw_deg"
+    for (k = 0; k <= 20; k++) printf "%d,%.12f,9.1,300,0,0,0\n", k, 48.7 + (10 * k + 2 * sin(0.5 * k)) / 111132.9 }' \
+    >"$tmp/sine_1hz.csv"
+drift_of() { sed -n 's/^algorithmic error: the noise-free mechanism drifts \([^ ]*\) m.*/\1/p' "$1"; }
+"$exe" import "$tmp/sine_1hz.csv" -o "$tmp/s1.csv" >"$tmp/s1.out" 2>&1
+"$exe" import "$tmp/sine_1hz.csv" --rate-hz 200 -o "$tmp/s200.csv" >"$tmp/s200.out" 2>&1
+check "import --rate-hz 200: exit 0" [ $? -eq 0 ]
+check "import --rate-hz 200: 4001 rows" [ "$(grep -vc '^#' "$tmp/s200.csv")" -eq 4002 ]
+check "import --rate-hz 200: metadata" grep -q "^# import_rate_hz: 200 (the log's 1 Hz, resampled" "$tmp/s200.csv"
+d1=$(drift_of "$tmp/s1.out")
+d200=$(drift_of "$tmp/s200.out")
+echo "# import algorithmic error: 1 Hz $d1 m, --rate-hz 200 $d200 m"
+check "import --rate-hz 200: error $d200 m below 1/100 of the 1 Hz $d1 m" \
+    awk -v a="$d200" -v b="$d1" 'BEGIN { exit !(a != "" && b != "" && a * 100 < b) }'
+refused "import --rate-hz with the log's IMU columns" "gyro and acc columns cannot be resampled" \
+    "$tmp/gi.csv" "$exe" import "$tmp/geo_contra.csv" --rate-hz 200 -o "$tmp/gi.csv"
 
 # ---- YAML depth and size limits: refused in under 1 s ----------------------
 # fast NAME WANT CMD...: refused (as above) and done in under 1 s of wall time.

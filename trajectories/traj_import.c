@@ -524,16 +524,32 @@ void traj_import_opts_init(traj_import_opts *o)
 static ins_status build(const imp_log *lg, const ins_geo_origin *org, const imp_model *m,
                         const traj_import_opts *o, const char *path, traj **out, ins_err *err)
 {
-    traj *tr = traj_alloc(lg->n);
+    const double span_s = (double)(lg->n - 1) * m->h_s;
+    const double fs_hz = o->rate_hz > 0.0 ? o->rate_hz : 1.0 / m->h_s;
+    const double n_real = o->rate_hz > 0.0 ? floor(span_s * fs_hz + 1e-9) + 1.0 : (double)lg->n;
+    if (o->rate_hz > 0.0 && lg->n_cols == IMP_MAX_COLS) {
+        ins_err_set(err,
+                    "%s: --rate-hz resamples the smooth model of positions and attitude; the "
+                    "log's gyro and acc columns cannot be resampled (expected a log without "
+                    "them, or its own rate)",
+                    path);
+        return INS_ERR_INPUT;
+    }
+    if (!(n_real >= 2.0 && n_real <= (double)IMP_MAX_SAMPLES)) {
+        ins_err_set(err, "%s: %.6g s at %.6g Hz is %.6g samples (expected 2 to %u)", path, span_s,
+                    fs_hz, n_real, IMP_MAX_SAMPLES);
+        return INS_ERR_INPUT;
+    }
+    traj *tr = traj_alloc((size_t)n_real);
     if (tr == NULL) {
-        ins_err_set(err, "out of memory for %zu samples", lg->n);
+        ins_err_set(err, "out of memory for %.0f samples", n_real);
         return INS_ERR_NOMEM;
     }
     double p0[3];
     for (int i = 0; i < 3; i++) {
         p0[i] = m->q[(size_t)i * 3];
     }
-    traj_gen_sample(&model_imported, m, m->t0_s, 1.0 / m->h_s, p0, o->g_mps2, tr);
+    traj_gen_sample(&model_imported, m, m->t0_s, fs_hz, p0, o->g_mps2, tr);
     if (lg->n_cols == IMP_MAX_COLS) {
         for (size_t k = 0; k < lg->n; k++) {
             for (int i = 0; i < 3; i++) {
@@ -553,11 +569,13 @@ static ins_status build(const imp_log *lg, const ins_geo_origin *org, const imp_
              "import_method: GeographicLib LocalCartesian; local least-squares polynomial of "
              "degree %d over +-%.6g s per sample (asked +-%.6g s; at least %d samples each "
              "side), quintic Hermite between samples\n"
-             "import_imu: %s\n",
+             "import_imu: %s\n"
+             "import_rate_hz: %.10g (the log's %.10g Hz%s)\n",
              base ? base + 1 : path, TRAJ_IMPORT_DEGREE, m->smooth_used_s, o->smooth_s,
              TRAJ_IMPORT_DEGREE,
              lg->n_cols == IMP_MAX_COLS ? "gyro and acc columns of the log"
-                                        : "derived from positions and attitude");
+                                        : "derived from positions and attitude",
+             fs_hz, 1.0 / m->h_s, o->rate_hz > 0.0 ? ", resampled through the model" : "");
     *out = tr;
     return INS_OK;
 }

@@ -49,9 +49,12 @@ typedef struct traj_import_opts {
     double origin_lat_deg, origin_lon_deg, origin_h_m;
     double smooth_s; /* half-width of the fit window (s), > 0 */
     double g_mps2;   /* gravity magnitude written into the trajectory (m/s²) */
+    double rate_hz;  /* > 0: sample the smooth model at this rate (--rate-hz), from the
+                        log's first time for as long as the log; 0: the log's own rate */
 } traj_import_opts;
 
-/* traj_import_opts_init - no origin override, TRAJ_IMPORT_SMOOTH_S, g 9.81. */
+/* traj_import_opts_init - no origin override, TRAJ_IMPORT_SMOOTH_S, g 9.81,
+ * the log's own rate. */
 void traj_import_opts_init(traj_import_opts *o);
 
 /*

@@ -1,7 +1,7 @@
 /*
  * cmd_import.c - `strapsim import`: a geodetic reference log → a trajectory.
  *
- *   strapsim import LOG.csv [-o FILE.csv] [--origin LAT,LON,H] [--smooth-s S]
+ *   strapsim import LOG.csv [-o FILE.csv] [--origin LAT,LON,H] [--smooth-s S] [--rate-hz R]
  *
  * Reads and checks the log, converts it to the local NED frame of the origin
  * with GeographicLib (traj_import.h), derives the missing body rates and
@@ -34,6 +34,8 @@ static const char import_help[] =
     "                          log's # origin_* metadata, else its first sample\n"
     "      --smooth-s S        half-width of the fit window in s (default 0.05)\n"
     "      --gravity-mps2 G    gravity magnitude written into the file (default 9.81)\n"
+    "      --rate-hz R         sample the smooth model at R Hz, 1 .. 1e5 (default: the\n"
+    "                          log's rate); not with the log's own gyro/acc columns\n"
     "  -q, --quiet             do not print the summary line\n"
     "  -h, --help              this text\n"
     "\n"
@@ -69,6 +71,11 @@ static int import_opt(void *ctx, int c, const char *arg)
             return mc_cli_usage_error("import", "--smooth-s expects seconds in (0, 100]");
         }
         return 0;
+    case 'r':
+        if (!mc_cli_parse_double(arg, 1.0, 1e5, &o->rate_hz)) {
+            return mc_cli_usage_error("import", "--rate-hz expects a rate from 1 to 1e5 Hz");
+        }
+        return 0;
     case 'g':
         if (!mc_cli_parse_double(arg, 1.0, 30.0, &o->g_mps2)) {
             return mc_cli_usage_error("import", "--gravity-mps2 expects 1 .. 30 m/s2");
@@ -83,6 +90,7 @@ static const struct option import_opts[] = {MC_CLI_OPT_OUTPUT,
                                             {"origin", required_argument, NULL, 'O'},
                                             {"smooth-s", required_argument, NULL, 'S'},
                                             {"gravity-mps2", required_argument, NULL, 'g'},
+                                            {"rate-hz", required_argument, NULL, 'r'},
                                             MC_CLI_OPT_QUIET,
                                             MC_CLI_OPT_HELP,
                                             MC_CLI_OPT_END};
