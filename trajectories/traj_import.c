@@ -13,9 +13,11 @@
 #include <string.h>
 
 #include "ins_geo.h"
+#include "ins_infile.h"
 #include "ins_strapdown.h"
 #include "ins_units.h"
 #include "traj_gen_core.h"
+#include "traj_steps.h"
 
 #define IMP_N_BASE 7 /* t, lat, lon, h, roll, pitch, yaw */
 #define IMP_N_IMU 6  /* gyro x y z, acc x y z */
@@ -27,6 +29,23 @@ static const char *const imp_columns[IMP_MAX_COLS] = {
     "t_s",        "lat_deg",    "lon_deg",      "h_m",          "roll_deg",
     "pitch_deg",  "yaw_deg",    "gyro_x_radps", "gyro_y_radps", "gyro_z_radps",
     "acc_x_mps2", "acc_y_mps2", "acc_z_mps2"};
+
+/*
+ * Physical bounds on the geodetic columns (doc/robustness.md "Inputs"); a
+ * height of 1e300 m ran with exit 0, a longitude error said "|lat| <= 90".
+ */
+static const struct {
+    double lo, hi;
+    const char *reason;
+} imp_bounds[IMP_N_BASE] = {
+    {0.0, 0.0, ""},                                           /* t_s: its own checks */
+    {-90.0, 90.0, "deg"},                                     /* lat_deg */
+    {-180.0, 360.0, "deg, either convention"},                /* lon_deg */
+    {-1000.0, 1e5, "m, as --origin: the Dead Sea to 100 km"}, /* h_m */
+    {-1e6, 1e6, "deg, unwrapped turns"},                      /* roll_deg */
+    {-90.0, 90.0, "deg"},                                     /* pitch_deg */
+    {-1e6, 1e6, "deg, unwrapped turns"},                      /* yaw_deg */
+};
 
 /* The log as read: n rows of n_cols numbers, origin metadata. */
 typedef struct imp_log {
@@ -161,8 +180,13 @@ static ins_status read_row(imp_log *lg, const char *path, unsigned long line, ch
     if (n != lg->n_cols) {
         return bad(err, path, line, "too few fields", " (expected one per header column)");
     }
-    if (fabs(row[1]) > 90.0 || fabs(row[2]) > 360.0) {
-        return bad(err, path, line, "lat_deg/lon_deg", " out of range (expected |lat| <= 90)");
+    for (int c = 1; c < IMP_N_BASE; c++) {
+        if (row[c] < imp_bounds[c].lo || row[c] > imp_bounds[c].hi) {
+            char detail[200];
+            snprintf(detail, sizeof detail, ": %.6g is out of range (expected %g to %g %s)", row[c],
+                     imp_bounds[c].lo, imp_bounds[c].hi, imp_bounds[c].reason);
+            return bad(err, path, line, imp_columns[c], detail);
+        }
     }
     if (lg->n == 0) {
         lg->first_data_line = line;
@@ -176,13 +200,23 @@ static ins_status check_times(const imp_log *lg, const char *path, ins_err *err)
 {
     const size_t n = lg->n, w = (size_t)lg->n_cols;
     const double mean = (lg->v[(n - 1) * w] - lg->v[0]) / (double)(n - 1);
+    /* judged against the median step: a gap is named at its own line */
+    const double typical = traj_median_step(lg->v, n, w, mean);
     for (size_t k = 1; k < n; k++) {
         const double step = lg->v[k * w] - lg->v[(k - 1) * w];
-        if (!(step > 0.0) || fabs(step - mean) > IMP_UNIFORM_REL_TOL * mean) {
-            char detail[160];
-            snprintf(detail, sizeof detail,
-                     ": step %.10g s (expected strictly increasing, uniform steps of %.10g s)",
-                     step, mean);
+        if (!(step > 0.0) || fabs(step - typical) > IMP_UNIFORM_REL_TOL * typical) {
+            char detail[200];
+            const long missing = traj_missing_samples(step, typical, IMP_UNIFORM_REL_TOL);
+            if (missing > 0) {
+                snprintf(detail, sizeof detail,
+                         ": step %.10g s is %ld steps of %.10g s: %ld sample%s missing before "
+                         "this line (expected uniform steps)",
+                         step, missing + 1, typical, missing, missing == 1 ? "" : "s");
+            } else {
+                snprintf(detail, sizeof detail,
+                         ": step %.10g s (expected strictly increasing, uniform steps of %.10g s)",
+                         step, typical);
+            }
             return bad(err, path, lg->first_data_line + k, "t_s", detail);
         }
     }
@@ -191,18 +225,28 @@ static ins_status check_times(const imp_log *lg, const char *path, ins_err *err)
 
 static ins_status read_log(const char *path, imp_log *lg, ins_err *err)
 {
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
-        ins_err_set(err, "%s: cannot open the log (%s)", path, strerror(errno));
-        return INS_ERR_IO;
+    FILE *f = NULL;
+    ins_status opened = ins_infile_open(path, "geodetic log", 0, &f, NULL, err);
+    if (opened != INS_OK) {
+        return opened;
     }
     char *text = NULL;
     size_t size = 0;
     unsigned long line = 0;
     int header = 0, seen[3] = {0, 0, 0};
     ins_status st = INS_OK;
-    while (st == INS_OK && getline(&text, &size, f) != -1) {
+    ssize_t got;
+    while (st == INS_OK && (got = getline(&text, &size, f)) != -1) {
         line++;
+        char *start;
+        const char *wrong = ins_infile_line(text, (size_t)got, line, &start);
+        if (wrong != NULL) {
+            st = bad(err, path, line, wrong, "");
+            break;
+        }
+        if (start != text) {
+            memmove(text, start, strlen(start) + 1); /* the byte order mark */
+        }
         if (text[strspn(text, " \t\r\n")] == '\0') {
             continue; /* blank */
         }
@@ -321,7 +365,8 @@ enum { IMP_N_CH = 6 }; /* p_n, p_e, p_d, roll, pitch, yaw (unwrapped) */
 typedef struct imp_model {
     size_t n;
     double t0_s, h_s;
-    double *q; /* [n][IMP_N_CH][3]: value, d/dt, d²/dt² at the samples */
+    double *q;            /* [n][IMP_N_CH][3]: value, d/dt, d²/dt² at the samples */
+    double smooth_used_s; /* the half-width the fits used (fit_all): half · h */
 } imp_model;
 
 /* Quintic Hermite value and derivatives (d/dt, d²/dt²) of channel ch at t. */
@@ -440,6 +485,7 @@ static ins_status fit_all(const double *y, size_t n, double h, double smooth_s, 
         half = (n - 1) / 2;
     }
     const size_t len = 2 * half + 1;
+    m->smooth_used_s = (double)half * h;
     double *wbuf = malloc(3 * len * sizeof(double));
     if (wbuf == NULL) {
         ins_err_set(err, "out of memory for the fits");
@@ -478,16 +524,32 @@ void traj_import_opts_init(traj_import_opts *o)
 static ins_status build(const imp_log *lg, const ins_geo_origin *org, const imp_model *m,
                         const traj_import_opts *o, const char *path, traj **out, ins_err *err)
 {
-    traj *tr = traj_alloc(lg->n);
+    const double span_s = (double)(lg->n - 1) * m->h_s;
+    const double fs_hz = o->rate_hz > 0.0 ? o->rate_hz : 1.0 / m->h_s;
+    const double n_real = o->rate_hz > 0.0 ? floor(span_s * fs_hz + 1e-9) + 1.0 : (double)lg->n;
+    if (o->rate_hz > 0.0 && lg->n_cols == IMP_MAX_COLS) {
+        ins_err_set(err,
+                    "%s: --rate-hz resamples the smooth model of positions and attitude; the "
+                    "log's gyro and acc columns cannot be resampled (expected a log without "
+                    "them, or its own rate)",
+                    path);
+        return INS_ERR_INPUT;
+    }
+    if (!(n_real >= 2.0 && n_real <= (double)IMP_MAX_SAMPLES)) {
+        ins_err_set(err, "%s: %.6g s at %.6g Hz is %.6g samples (expected 2 to %u)", path, span_s,
+                    fs_hz, n_real, IMP_MAX_SAMPLES);
+        return INS_ERR_INPUT;
+    }
+    traj *tr = traj_alloc((size_t)n_real);
     if (tr == NULL) {
-        ins_err_set(err, "out of memory for %zu samples", lg->n);
+        ins_err_set(err, "out of memory for %.0f samples", n_real);
         return INS_ERR_NOMEM;
     }
     double p0[3];
     for (int i = 0; i < 3; i++) {
         p0[i] = m->q[(size_t)i * 3];
     }
-    traj_gen_sample(&model_imported, m, m->t0_s, 1.0 / m->h_s, p0, o->g_mps2, tr);
+    traj_gen_sample(&model_imported, m, m->t0_s, fs_hz, p0, o->g_mps2, tr);
     if (lg->n_cols == IMP_MAX_COLS) {
         for (size_t k = 0; k < lg->n; k++) {
             for (int i = 0; i < 3; i++) {
@@ -505,11 +567,15 @@ static ins_status build(const imp_log *lg, const ins_geo_origin *org, const imp_
     snprintf(tr->notes, sizeof tr->notes,
              "import_log: %s\n"
              "import_method: GeographicLib LocalCartesian; local least-squares polynomial of "
-             "degree %d over +-%.6g s per sample, quintic Hermite between samples\n"
-             "import_imu: %s\n",
-             base ? base + 1 : path, TRAJ_IMPORT_DEGREE, o->smooth_s,
+             "degree %d over +-%.6g s per sample (asked +-%.6g s; at least %d samples each "
+             "side), quintic Hermite between samples\n"
+             "import_imu: %s\n"
+             "import_rate_hz: %.10g (the log's %.10g Hz%s)\n",
+             base ? base + 1 : path, TRAJ_IMPORT_DEGREE, m->smooth_used_s, o->smooth_s,
+             TRAJ_IMPORT_DEGREE,
              lg->n_cols == IMP_MAX_COLS ? "gyro and acc columns of the log"
-                                        : "derived from positions and attitude");
+                                        : "derived from positions and attitude",
+             fs_hz, 1.0 / m->h_s, o->rate_hz > 0.0 ? ", resampled through the model" : "");
     *out = tr;
     return INS_OK;
 }

@@ -14,7 +14,9 @@
 
 #include <yaml.h>
 
+#include "ins_infile.h"
 #include "ins_units.h"
+#include "traj_yaml_guard.h"
 
 /* Largest maneuver file accepted (bytes). */
 #define MAN_MAX_BYTES (256u * 1024u)
@@ -75,7 +77,10 @@ static ins_status get_num(const man_ctx *c, const char *key, const yaml_node_t *
     char *end = NULL;
     errno = 0;
     double x = strtod(s, &end);
-    const int plain = n->data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
+    /* plain, and no tag or anchor (`!!str 60`): libyaml marks the node from
+     * its property, so a tagged one-line value spans more than its text */
+    const int plain = n->data.scalar.style == YAML_PLAIN_SCALAR_STYLE &&
+                      n->end_mark.index - n->start_mark.index == n->data.scalar.length;
     if (!plain || end == s || *end != '\0' || strpbrk(s, "xXnNiI") != NULL) {
         return fail(c, n, "%s: '%.40s' is not a number (expected a number from %g to %g)", key, s,
                     lo, hi);
@@ -588,10 +593,10 @@ static ins_status parse_top(const man_ctx *c, const yaml_node_t *root)
 /* Whole file into a buffer. */
 static ins_status slurp(const char *path, unsigned char **buf, size_t *len, ins_err *err)
 {
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        ins_err_set(err, "%s: cannot open the maneuver file (%s)", path, strerror(errno));
-        return INS_ERR_IO;
+    FILE *f = NULL;
+    ins_status opened = ins_infile_open(path, "maneuver file", 0, &f, NULL, err);
+    if (opened != INS_OK) {
+        return opened;
     }
     unsigned char *b = malloc(MAN_MAX_BYTES + 1u);
     size_t n = b != NULL ? fread(b, 1, MAN_MAX_BYTES + 1u, f) : 0;
@@ -620,6 +625,18 @@ ins_status traj_maneuver_read(const char *path, traj_maneuver *out, ins_err *err
     size_t len = 0;
     ins_status st = slurp(path, &buf, &len, err);
     if (st != INS_OK) {
+        return st;
+    }
+    unsigned long guard_line = 1;
+    char guard_why[128];
+    st = traj_yaml_guard(buf, len, &guard_line, guard_why, sizeof guard_why);
+    if (st != INS_OK) {
+        free(buf);
+        if (st == INS_ERR_NOMEM) {
+            ins_err_set(err, "%s: out of memory", path);
+        } else {
+            ins_err_set(err, "%s:%lu: %s", path, guard_line, guard_why);
+        }
         return st;
     }
     traj_maneuver *m = malloc(sizeof *m);

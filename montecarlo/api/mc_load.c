@@ -12,6 +12,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "mc_check.h"
+#include "mc_limits.h"
 #include "traj_geo.h"
 
 /* Fixed at configuration (montecarlo/meson.build); these defaults only for other builds. */
@@ -39,6 +41,22 @@ static ins_status load_trajectory(const char *scene_path, const mc_scene *scene,
         ins_err_set(err, "%s\n  (trajectory of scene %s)", e.msg, scene_path);
         return st == INS_ERR_NOMEM ? INS_ERR_NOMEM : INS_ERR_INPUT;
     }
+    const double fs = 1.0 / (*tr)->dt_s;
+    if (!(fs >= MC_MIN_SAMPLE_RATE_HZ && fs <= MC_MAX_SAMPLE_RATE_HZ)) {
+        /* the words of mc_limits_check, which judges it again before a run */
+        ins_err_set(err,
+                    "%s: sample rate %.6g Hz (time step %.6g s) is out of range (expected an "
+                    "IMU rate from %g Hz to %g kHz%s)\n  (trajectory of scene %s)",
+                    scene->trajectory_path, fs, (*tr)->dt_s, MC_MIN_SAMPLE_RATE_HZ,
+                    MC_MAX_SAMPLE_RATE_HZ / 1e3,
+                    fs < MC_MIN_SAMPLE_RATE_HZ && fs * 1e3 >= MC_MIN_SAMPLE_RATE_HZ
+                        ? "; t_s is in seconds: time stamps in milliseconds?"
+                        : "",
+                    scene_path);
+        traj_free(*tr);
+        *tr = NULL;
+        return INS_ERR_INPUT;
+    }
     st = traj_apply_gravity(*tr, (traj_gravity)scene->gravity_on, &e);
     if (st != INS_OK) {
         traj_free(*tr);
@@ -48,8 +66,32 @@ static ins_status load_trajectory(const char *scene_path, const mc_scene *scene,
     return st;
 }
 
-ins_status mc_load_inputs(const char *scene_path, const mc_scene_sets *sets, mc_scene *scene,
-                          traj **tr, traj_nav_input *nav, ins_err *err)
+/*
+ * The trajectory's IMU columns against its positions (mc_load.h): the
+ * largest position error of the noise-free mechanism over nav. A mechanism
+ * that refuses (the Euler singularity) is left to the run, which reports it
+ * in its own words.
+ */
+static ins_status check_consistent(const char *scene_path, const mc_scene *scene,
+                                   const traj_nav_input *nav, ins_err *err)
+{
+    mc_check_errors ce;
+    ins_status st = mc_check_noise_free(scene, nav, 1, nav->tr->n, &ce, err);
+    if (st == INS_OK && ce.ok && !(ce.pos_max_m <= MC_LOAD_TRAJ_CONSISTENT_M)) {
+        ins_err_set(err,
+                    "%s: the IMU columns contradict the positions: integrated without noise "
+                    "they drift %.4g m from them (largest at t = %.6g s; expected at most %g m: "
+                    "gyro_*/acc_* must be the body rates and specific force of the motion in "
+                    "p_*, v_*, roll/pitch/yaw; see strapsim check)\n  (trajectory of scene %s)",
+                    scene->trajectory_path, ce.pos_max_m, ce.t_pos_max_s, MC_LOAD_TRAJ_CONSISTENT_M,
+                    scene_path);
+        st = INS_ERR_INPUT;
+    }
+    return st;
+}
+
+ins_status mc_load_inputs_ex(const char *scene_path, const mc_scene_sets *sets, mc_scene *scene,
+                             traj **tr, traj_nav_input *nav, int consistency, ins_err *err)
 {
     *tr = NULL;
     ins_status st = mc_scene_read_set(scene_path, sets, scene, err);
@@ -57,15 +99,32 @@ ins_status mc_load_inputs(const char *scene_path, const mc_scene_sets *sets, mc_
         return st == INS_ERR_NOMEM ? st : INS_ERR_INPUT;
     }
     st = load_trajectory(scene_path, scene, tr, err);
-    if (st != INS_OK || nav == NULL) {
+    if (st != INS_OK || (nav == NULL && !consistency)) {
         return st;
     }
-    st = traj_nav_input_make(*tr, (traj_gravity)scene->gravity_on, nav, err);
+    traj_nav_input local;
+    traj_nav_input *use = nav != NULL ? nav : &local;
+    st = traj_nav_input_make(*tr, (traj_gravity)scene->gravity_on, use, err);
+    if (st != INS_OK) {
+        traj_free(*tr);
+        *tr = NULL;
+        return st;
+    }
+    st = consistency ? check_consistent(scene_path, scene, use, err) : INS_OK;
+    if (st != INS_OK || nav == NULL) {
+        traj_nav_input_free(use);
+    }
     if (st != INS_OK) {
         traj_free(*tr);
         *tr = NULL;
     }
     return st;
+}
+
+ins_status mc_load_inputs(const char *scene_path, const mc_scene_sets *sets, mc_scene *scene,
+                          traj **tr, traj_nav_input *nav, ins_err *err)
+{
+    return mc_load_inputs_ex(scene_path, sets, scene, tr, nav, 1, err);
 }
 
 static int is_dir(const char *path)

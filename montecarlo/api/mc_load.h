@@ -32,6 +32,22 @@ ins_status mc_load_inputs(const char *scene_path, const mc_scene_sets *sets, mc_
                           traj **tr, traj_nav_input *nav, ins_err *err);
 
 /*
+ * mc_load_inputs_ex - mc_load_inputs with the load-time checks of the
+ * trajectory spelled out: its sample rate is always checked
+ * (MC_MIN_SAMPLE_RATE_HZ .. MC_MAX_SAMPLE_RATE_HZ, mc_limits.h: a 0.2 Hz
+ * file of time stamps in milliseconds blamed the noise record), and with
+ * consistency its IMU columns against its positions: the scene's mechanism
+ * without noise (mc_check_noise_free, as `strapsim check` runs it) may
+ * drift at most MC_LOAD_TRAJ_CONSISTENT_M from the trajectory's own
+ * positions, else INS_ERR_INPUT (it reported a 180 m mean error without a
+ * word). `strapsim check` loads with consistency 0: reporting that drift is
+ * its purpose. mc_load_inputs is consistency 1.
+ */
+#define MC_LOAD_TRAJ_CONSISTENT_M 1.0
+ins_status mc_load_inputs_ex(const char *scene_path, const mc_scene_sets *sets, mc_scene *scene,
+                             traj **tr, traj_nav_input *nav, int consistency, ins_err *err);
+
+/*
  * mc_data_dir - the folder that holds the shipped scenarios/ and
  * trajectories/, into buf (size bytes): $STRAPSIM_DATA_DIR when set and not
  * empty; else, for the executable of the build tree, the source tree; else

@@ -1,7 +1,7 @@
 /*
  * cmd_import.c - `strapsim import`: a geodetic reference log → a trajectory.
  *
- *   strapsim import LOG.csv [-o FILE.csv] [--origin LAT,LON,H] [--smooth-s S]
+ *   strapsim import LOG.csv [-o FILE.csv] [--origin LAT,LON,H] [--smooth-s S] [--rate-hz R]
  *
  * Reads and checks the log, converts it to the local NED frame of the origin
  * with GeographicLib (traj_import.h), derives the missing body rates and
@@ -12,10 +12,15 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "mc_check.h"
 #include "mc_cli.h"
+#include "mc_load.h"
 #include "mc_outdir.h"
+#include "mc_scene.h"
 #include "traj.h"
+#include "traj_geo.h"
 #include "traj_import.h"
+#include "traj_nav.h"
 
 static const char import_help[] =
     "usage: strapsim import LOG.csv [options]\n"
@@ -31,6 +36,8 @@ static const char import_help[] =
     "                          log's # origin_* metadata, else its first sample\n"
     "      --smooth-s S        half-width of the fit window in s (default 0.05)\n"
     "      --gravity-mps2 G    gravity magnitude written into the file (default 9.81)\n"
+    "      --rate-hz R         sample the smooth model at R Hz, 1 .. 1e5 (default: the\n"
+    "                          log's rate); not with the log's own gyro/acc columns\n"
     "  -q, --quiet             do not print the summary line\n"
     "  -h, --help              this text\n"
     "\n"
@@ -66,6 +73,11 @@ static int import_opt(void *ctx, int c, const char *arg)
             return mc_cli_usage_error("import", "--smooth-s expects seconds in (0, 100]");
         }
         return 0;
+    case 'r':
+        if (!mc_cli_parse_double(arg, 1.0, 1e5, &o->rate_hz)) {
+            return mc_cli_usage_error("import", "--rate-hz expects a rate from 1 to 1e5 Hz");
+        }
+        return 0;
     case 'g':
         if (!mc_cli_parse_double(arg, 1.0, 30.0, &o->g_mps2)) {
             return mc_cli_usage_error("import", "--gravity-mps2 expects 1 .. 30 m/s2");
@@ -80,6 +92,7 @@ static const struct option import_opts[] = {MC_CLI_OPT_OUTPUT,
                                             {"origin", required_argument, NULL, 'O'},
                                             {"smooth-s", required_argument, NULL, 'S'},
                                             {"gravity-mps2", required_argument, NULL, 'g'},
+                                            {"rate-hz", required_argument, NULL, 'r'},
                                             MC_CLI_OPT_QUIET,
                                             MC_CLI_OPT_HELP,
                                             MC_CLI_OPT_END};
@@ -91,6 +104,36 @@ static const mc_cli_spec import_spec = {
     .opts = import_opts,
     .own = import_opt,
 };
+
+/*
+ * The algorithmic error of the imported trajectory: its IMU columns
+ * integrated without noise by the quaternion mechanism (no Euler
+ * singularity to refuse) against its positions, the full-rate run of
+ * `strapsim check` (mc_check_noise_free): the largest |δp| and its time.
+ */
+static ins_status import_drift(const traj *tr, double *drift_m, double *t_s, ins_err *e)
+{
+    mc_scene scene;
+    memset(&scene, 0, sizeof scene);
+    scene.mechanism = MC_MECH_QUATERNION;
+    traj_nav_input nav;
+    ins_status st = traj_nav_input_make(tr, TRAJ_GRAVITY_ON, &nav, e);
+    if (st != INS_OK) {
+        return st;
+    }
+    mc_check_errors ce;
+    st = mc_check_noise_free(&scene, &nav, 1, tr->n, &ce, e);
+    traj_nav_input_free(&nav);
+    if (st == INS_OK && !ce.ok) {
+        ins_err_set(e, "%s", ce.fail.msg);
+        st = INS_ERR_NUMERIC;
+    }
+    if (st == INS_OK) {
+        *drift_m = ce.pos_max_m;
+        *t_s = ce.t_pos_max_s;
+    }
+    return st;
+}
 
 /* Parse the options; returns 0 to go on, −1 after --help, or an exit code. */
 static int parse_import_args(int argc, char **argv, mc_cli_common *co, traj_import_opts *o)
@@ -138,10 +181,25 @@ int mc_cmd_import(int argc, char **argv)
     if (st != INS_OK) {
         return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
     }
-    st = traj_write_csv(tr, out_path, &e);
+    double drift_m = 0.0, drift_t_s = 0.0;
+    st = import_drift(tr, &drift_m, &drift_t_s, &e);
+    if (st == INS_OK) {
+        st = traj_write_csv(tr, out_path, &e);
+    }
     if (st == INS_OK && !co.quiet) {
         printf("%s: %zu samples, origin %.9f, %.9f, %.3f m -> %s\n", log_path, tr->n,
                tr->origin_lat_deg, tr->origin_lon_deg, tr->origin_h_m, out_path);
+        printf("algorithmic error: the noise-free mechanism drifts %.4g m from the imported "
+               "positions (largest at t = %.6g s)\n",
+               drift_m, drift_t_s);
+    }
+    if (st == INS_OK && !(drift_m <= MC_LOAD_TRAJ_CONSISTENT_M)) {
+        fprintf(stderr,
+                "strapsim: warning: %s: the noise-free mechanism drifts %.4g m from the "
+                "imported positions, above the %g m at which a run refuses the trajectory "
+                "(expected a log sampled fast enough for its motion, and IMU columns, if any, of "
+                "the same motion; see strapsim check)\n",
+                out_path, drift_m, MC_LOAD_TRAJ_CONSISTENT_M);
     }
     traj_free(tr);
     return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);

@@ -120,6 +120,17 @@ struct traj_nav_input;
 int mc_cli_load_inputs(const char *scene_path, const mc_scene_sets *sets, struct mc_scene *scene,
                        struct traj **tr, struct traj_nav_input *nav);
 
+/*
+ * mc_cli_load_inputs_ex - mc_cli_load_inputs with the load-time checks of
+ * the trajectory as mc_load_inputs_ex (mc_load.h; doc/robustness.md
+ * "Inputs") spells them out: the sample rate always, and with consistency
+ * the IMU columns against the positions (at most MC_LOAD_TRAJ_CONSISTENT_M
+ * of noise-free drift, else exit 2). `strapsim check` loads with
+ * consistency 0: reporting that drift is its purpose.
+ */
+int mc_cli_load_inputs_ex(const char *scene_path, const mc_scene_sets *sets, struct mc_scene *scene,
+                          struct traj **tr, struct traj_nav_input *nav, int consistency);
+
 /* mc_cli_threads_default - the number of online cores, within 1..256. */
 int mc_cli_threads_default(void);
 

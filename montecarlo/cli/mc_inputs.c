@@ -7,12 +7,18 @@
 #include "mc_cli.h"
 #include "mc_load.h"
 
+int mc_cli_load_inputs_ex(const char *scene_path, const mc_scene_sets *sets, mc_scene *scene,
+                          traj **tr, traj_nav_input *nav, int consistency)
+{
+    ins_err e;
+    const ins_status st = mc_load_inputs_ex(scene_path, sets, scene, tr, nav, consistency, &e);
+    return st == INS_OK ? 0 : mc_cli_fail(st, &e);
+}
+
 int mc_cli_load_inputs(const char *scene_path, const mc_scene_sets *sets, mc_scene *scene,
                        traj **tr, traj_nav_input *nav)
 {
-    ins_err e;
-    const ins_status st = mc_load_inputs(scene_path, sets, scene, tr, nav, &e);
-    return st == INS_OK ? 0 : mc_cli_fail(st, &e);
+    return mc_cli_load_inputs_ex(scene_path, sets, scene, tr, nav, 1);
 }
 
 int mc_cli_open_scene(mc_cli_common *co, mc_cli_inputs *in)

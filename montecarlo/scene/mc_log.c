@@ -8,6 +8,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "ins_infile.h"
 #include "ins_unit_table.h"
 #include "ins_units.h"
 
@@ -538,10 +539,10 @@ ins_status mc_log_read_opts(const char *path, const mc_log_opts *opts, mc_log *l
 {
     const mc_log_opts none = {0};
     const mc_log_opts *o = opts != NULL ? opts : &none;
-    FILE *fp = fopen(path, "r");
-    if (fp == NULL) {
-        ins_err_set(err, "%s: cannot open the log (%s)", path, strerror(errno));
-        return INS_ERR_IO;
+    FILE *fp = NULL;
+    ins_status opened = ins_infile_open(path, "IMU log", 0, &fp, NULL, err);
+    if (opened != INS_OK) {
+        return opened;
     }
     log_cols c = {0};
     log_header h;

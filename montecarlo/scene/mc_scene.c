@@ -26,8 +26,10 @@
 
 #include <yaml.h>
 
+#include "ins_infile.h"
 #include "ins_units.h"
 #include "mc_initial.h"
+#include "traj_yaml_guard.h"
 
 /* Largest scene file accepted (bytes); scenes are a few hundred bytes. */
 #define SCENE_MAX_BYTES (1024u * 1024u)
@@ -270,6 +272,19 @@ static int scalar_is_null(const yaml_node_t *node)
            strcmp(s, "Null") == 0 || strcmp(s, "NULL") == 0;
 }
 
+/*
+ * 1 when a scalar carries a node property, a tag (`!!str 60`, `!!float 60`)
+ * or an anchor: its source text then starts before the value (libyaml marks
+ * the node from the property), so it spans more bytes than the value. A
+ * number is one line, so its plain text spans exactly its value. A tagged
+ * number is refused as the quoted '60' is: !!str makes it text, and any
+ * other tag would overrule the key's own type.
+ */
+static int scalar_has_property(const yaml_node_t *node)
+{
+    return node->end_mark.index - node->start_mark.index != node->data.scalar.length;
+}
+
 /* Requires node to be a non-null scalar; reports key_path otherwise. */
 static ins_status need_scalar(const parse_ctx *c, const key_desc *d, const char *key_path,
                               const yaml_node_t *node)
@@ -366,6 +381,10 @@ static ins_status get_number(const parse_ctx *c, const key_desc *d, const char *
     if (node->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) {
         return fail_at(c, line, "%s: quoted text '%.*s' (expected %s, unquoted)", key_path,
                        SCENE_QUOTE_CHARS, s, d->expected);
+    }
+    if (scalar_has_property(node)) {
+        return fail_at(c, line, "%s: '%.*s' has a YAML tag or anchor (expected %s, untagged)",
+                       key_path, SCENE_QUOTE_CHARS, s, d->expected);
     }
     if (spells_nonfinite(s)) {
         return fail_at(c, line, "%s: '%s' is not finite (expected %s)", key_path, s, d->expected);
@@ -1976,20 +1995,10 @@ static ins_status read_file(const char *path, const char *noun, unsigned char **
                             ins_err *err)
 {
     char why[128];
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        int e = errno;
-        if (strerror_r(e, why, sizeof why) != 0) {
-            snprintf(why, sizeof why, "error %d", e);
-        }
-        ins_err_set(err, "%s: cannot open the %s (%s)", path, noun, why);
-        return INS_ERR_IO;
-    }
-    struct stat sb;
-    if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
-        fclose(f);
-        ins_err_set(err, "%s: is a directory (expected a %s)", path, noun);
-        return INS_ERR_IO;
+    FILE *f = NULL;
+    ins_status opened = ins_infile_open(path, noun, 0, &f, NULL, err);
+    if (opened != INS_OK) {
+        return opened;
     }
     unsigned char *b = malloc(SCENE_MAX_BYTES + 1u);
     if (b == NULL) {
@@ -2137,6 +2146,15 @@ static ins_status parse_document(const parse_ctx *c, const unsigned char *buf, s
 {
     if (len == 0) {
         return fail_at(c, 1, "empty %s (expected %s)", noun, d->expected);
+    }
+    unsigned long guard_line = 1;
+    char guard_why[128];
+    ins_status gst = traj_yaml_guard(buf, len, &guard_line, guard_why, sizeof guard_why);
+    if (gst == INS_ERR_NOMEM) {
+        return fail_nomem(c);
+    }
+    if (gst != INS_OK) {
+        return fail_at(c, guard_line, "%s", guard_why);
     }
     yaml_parser_t parser;
     if (!yaml_parser_initialize(&parser)) {

@@ -9,6 +9,8 @@ fuzz_targets = {
   'scene' : [mc_dep],
   'ckpt' : [mc_dep],
   'log' : [mc_dep],
+  'maneuver' : [traj_dep],
+  'geo' : [traj_dep],
 }
 # Shipped files that seed each target (besides corpus/NAME).
 fuzz_shipped = {
@@ -16,6 +18,8 @@ fuzz_shipped = {
   'scene' : [meson.project_source_root() / 'scenarios' / 'aggressive_in_lane_stop.yaml'],
   'ckpt' : [],
   'log' : [],
+  'maneuver' : [meson.project_source_root() / 'trajectories' / 'maneuvers'],
+  'geo' : [],
 }
 fuzz_dir = meson.current_source_dir()
 foreach name, deps : fuzz_targets
