@@ -96,5 +96,5 @@ bad "time beyond the trajectory" "--at-s 50 s is beyond the trajectory's 10 s" -
 bad "bad variant" "--set imu.gyro.bis_dph: imu.gyro.bis_dph: -2 is negative" \
     --variant 'imu.gyro.bis_dph=-2'
 bad "bad axis" "--axis expects along, cross or down" --axis up --limit-m 1
-bad "repeated axis" "--axis given twice" --axis along --axis cross --limit-m 1
+bad "repeated axis" "--axis given more than once" --axis along --axis cross --limit-m 1
 t_done

@@ -17,8 +17,14 @@ import subprocess
 import sys
 import tempfile
 
-COMMANDS = ["run", "budget", "predict", "tradeoff", "generate", "import", "allan", "imu",
-            "plot", "check"]
+
+
+def commands_of(exe):
+    """The commands `strapsim --help` lists (a new command without a page fails the check)."""
+    out = subprocess.run([exe, "--help"], capture_output=True, text=True, check=True).stdout
+    listed = out.split("commands:", 1)[1] if "commands:" in out else ""
+    return [m.group(1) for m in re.finditer(r"^  ([a-z]+)\s", listed, re.M)]
+
 OPTION = re.compile(r"^\s{2,8}((?:-[A-Za-z?], )?--[a-z][a-z0-9-]*|-[A-Za-z?])\b", re.M)
 
 
@@ -50,10 +56,16 @@ def render_warnings(page_path):
 def check(exe, mandir):
     bad = 0
     checked = 0
-    for cmd in ["strapsim"] + COMMANDS:
+    commands = commands_of(exe)
+    for cmd in ["strapsim"] + commands:
         argv = [exe, "--help"] if cmd == "strapsim" else [exe, cmd, "--help"]
         help_text = subprocess.run(argv, capture_output=True, text=True, check=True).stdout
         page = os.path.join(mandir, ("strapsim" if cmd == "strapsim" else "strapsim-" + cmd) + ".1")
+        if not os.path.exists(page):
+            print("%s: no page for `%s` (doc/man/meson.build, doc/man/%s.md)" %
+                  (page, cmd, os.path.basename(page)[:-2]))
+            bad += 1
+            continue
         with open(page, encoding="utf-8") as f:
             text = f.read()
         opts = options_of(help_text)
@@ -65,8 +77,8 @@ def check(exe, mandir):
         if w:
             print("%s: man warns: %s" % (page, w))
             bad += 1
-    print("%d options checked in %d pages, %d problems" % (checked, len(COMMANDS) + 1, bad))
-    return 1 if bad or checked < len(COMMANDS) else 0
+    print("%d options checked in %d pages, %d problems" % (checked, len(commands) + 1, bad))
+    return 1 if bad or len(commands) < 10 or checked < len(commands) else 0
 
 
 def self_test():

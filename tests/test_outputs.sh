@@ -121,7 +121,9 @@ check "concurrent runs: run.json and checkpoint of the first (seed 1)" \
 check "concurrent runs: no lock, temporary or staging left" no_dot "$tmp/lock"
 
 # ---- a failed re-run over an earlier run ------------------------------------
-"$exe" run "$scene" -o "$tmp/old" --quiet >/dev/null 2>&1 </dev/null
+# (without the control variate and percentiles: their sums and samples make the
+# checkpoint larger than error_vs_time.csv; doc/statistics.md)
+"$exe" run "$scene" -o "$tmp/old" --quiet --no-cv --no-percentiles >/dev/null 2>&1 </dev/null
 mkdir "$tmp/old.before" && cp "$tmp/old/"* "$tmp/old.before/"
 # a file-size limit that admits the checkpoint but not error_vs_time.csv (the
 # shell's ulimit -f block size measured: 512 or 1024 bytes)
@@ -131,8 +133,8 @@ evt=$(wc -c <"$tmp/old/error_vs_time.csv")
 blocks=$(((ck + 16384) / block + 1))
 check "limit between checkpoint ($ck B) and error_vs_time.csv ($evt B)" \
     [ $((blocks * block)) -lt "$evt" ]
-(ulimit -f $blocks && exec "$exe" run "$scene" -o "$tmp/old" --seed 2 --quiet \
-    >/dev/null 2>"$tmp/fsz.err" </dev/null)
+(ulimit -f $blocks && exec "$exe" run "$scene" -o "$tmp/old" --seed 2 --quiet --no-cv \
+    --no-percentiles >/dev/null 2>"$tmp/fsz.err" </dev/null)
 check "ulimit -f over an earlier run: exit 1 (not killed by SIGXFSZ)" [ $? -eq 1 ]
 check "ulimit -f: the message names the reason" grep -q 'File too large' "$tmp/fsz.err"
 check "ulimit -f: the earlier run's files byte for byte" \

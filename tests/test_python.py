@@ -79,8 +79,10 @@ def check_against_cli(strapsim, exe, root):
     scene_path = os.path.join(root, "scenarios", "stationary.yaml")
     n, seed = 50, 7
     out = tempfile.mkdtemp()
+    # the library's run has neither the control variate nor the percentiles (doc/api.md)
     subprocess.run([exe, "run", scene_path, "-n", str(n), "-s", str(seed), "-t", "2", "-q",
-                    "-o", os.path.join(out, "cli")], check=True, capture_output=True)
+                    "--no-cv", "--no-percentiles", "-o", os.path.join(out, "cli")], check=True,
+                   capture_output=True)
     cli = strapsim.read_output(os.path.join(out, "cli"))
     rows = cli["summary"]
     if not isinstance(rows, list):  # pandas
@@ -90,7 +92,8 @@ def check_against_cli(strapsim, exe, root):
         lib_rows = strapsim.read_output(os.path.join(out, "lib"))["summary"]
         if not isinstance(lib_rows, list):
             lib_rows = lib_rows.to_dict("records")
-        worst = max(rel(r["sigma_m"][row["axis"]], row["sigma_m"]) for row in rows)
+        worst = max(rel(r["sigma_m"][row["axis"]], row["sigma_m"]) for row in rows
+                    if row["axis"] in r["sigma_m"])
         expect(r["iterations"] == n and r["seed"] == seed and worst < 1e-9,
                "run = strapsim run -n %d -s %d (summary.csv sigma_m, worst rel. %.1e)"
                % (n, seed, worst))

@@ -42,7 +42,7 @@ fi
 "$S" predict "$root/scenarios/conservative_shoulder_stop.yaml" --json >ex.json 2>>ex.err
 if python3 - ex/summary.csv ex.json <<'PY'; then
 import csv, json, sys
-rows = {r["axis"]: r for r in csv.DictReader(open(sys.argv[1]))}
+rows = {r["axis"]: r for r in csv.DictReader(open(sys.argv[1]))}  # the final time's rows
 d = json.load(open(sys.argv[2]))["all"]
 for ch in ("north", "east", "down", "along", "cross"):
     x, y = float(rows[ch]["lin_sigma_m"]), d[ch]["sigma_m"]
@@ -65,6 +65,8 @@ assert d["iterations"] == 50 and d["output_dir"] == "jr", d
 keys = {"mean_m": "mean_m", "sigma_m": "sigma_m", "sigma_ci95_lo_m": "sigma_ci95_lo_m",
         "sigma_ci95_hi_m": "sigma_ci95_hi_m", "cf_sigma_m": "cf_sigma_m", "lin_sigma_m": "lin_sigma_m"}
 for ch, r in rows.items():
+    if ch not in d["channels"]:
+        continue  # the radial row of the percentiles (no 1 sigma of its own)
     for k, col in keys.items():
         assert float(r[col]) == d["channels"][ch][k], (ch, k)
 brows = list(csv.DictReader(open(sys.argv[3])))

@@ -90,6 +90,9 @@ bad "not a key" "--set a b: not a key (expected dotted names" --set 'a b=1'
 bad "empty value" "--set iterations: no value after '='" --set iterations=
 bad "not YAML" "--set iterations: the value is not YAML" --set 'iterations=[1'
 bad "a string for a number" "--set iterations: iterations:" --set "iterations='60'"
+# a tag in the value is judged as in the file (its marks span the tag: doc/robustness.md)
+bad "a tagged number" "--set iterations: iterations: '60' has a YAML tag or anchor" \
+    --set "iterations=!!int 60"
 bad "under a list" "--set outputs.x: 'outputs' holds a list" --set outputs.x=1
 i=0
 many=""

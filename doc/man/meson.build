@@ -3,7 +3,7 @@
 # status: so a new option is in the page at once) and the prose of
 # strapsim-COMMAND.md. tests/test_man.py checks every option of each --help
 # is in its page and that man renders it without a warning.
-man_commands = ['strapsim', 'run', 'budget', 'predict', 'tradeoff', 'generate', 'import',
+man_commands = ['strapsim', 'run', 'budget', 'predict', 'compare', 'tradeoff', 'generate', 'import',
   'allan', 'imu', 'plot', 'check']
 mkman = files('mkman.py')
 man_pages = []

@@ -81,7 +81,6 @@ typedef struct compare_args {
     long mc_iterations; /* 0: no Monte Carlo */
     double limit_m;     /* 0: none */
     int axis;           /* MC_CHAN_ALONG, _CROSS or _DOWN */
-    int axis_given;
 } compare_args;
 
 /* The channels compared, in column order. */
@@ -100,11 +99,7 @@ static int parse_axis(compare_args *a, const char *arg)
 {
     for (int i = 0; i < 3; ++i) {
         if (strcmp(arg, mc_chan_names[compare_chan[i]]) == 0) {
-            if (a->axis_given) {
-                return mc_cli_usage_error("compare", "--axis given twice");
-            }
-            a->axis = compare_chan[i];
-            a->axis_given = 1;
+            a->axis = compare_chan[i]; /* a second --axis is refused by mc_cli_parse */
             return 0;
         }
     }
@@ -170,6 +165,7 @@ static const mc_cli_spec compare_spec = {
     .opts = compare_opts,
     .own = compare_opt,
     .positional = "scene",
+    .repeatable = "ISVT",
 };
 
 /* The results of one candidate at each time. */

@@ -377,7 +377,7 @@ static ins_status export_check(const mc_scene *scene, const traj *tr, ins_err *e
 static ins_status run_lin_sigma(const mc_scene *scene, const traj *tr, double **sigma, ins_err *e)
 {
     *sigma = NULL;
-    if ((scene->outputs & MC_OUT_ERROR_VS_TIME) == 0 || !mc_mpi_is_root()) {
+    if (!mc_mpi_is_root()) { /* always: the table's exact linear column, summary.csv's too */
         return INS_OK;
     }
     mc_predict p;
@@ -458,10 +458,12 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
     const int want_samples = (scene->outputs & MC_OUT_SAMPLES) != 0;
     ins_status st = want_samples ? mc_samples_compute(cfg, &samples, e) : INS_OK;
     if (st == INS_OK) {
-        static const char *const ckpt_file[] = {MC_CKPT_FILE, NULL};
+        /* beside the report: the checkpoint and, with percentiles, their samples */
+        const char *const other_files[] = {MC_CKPT_FILE, res->pct != NULL ? MC_PCT_FILE : NULL,
+                                           NULL};
         mc_report_in in = {
             scene,     tr,       res, cfg->seed, STRAPSIM_VERSION, want_samples ? &samples : NULL,
-            lin_sigma, ckpt_file};
+            lin_sigma, other_files};
         st = mc_report_write(dir, &in, e);
         if (st == INS_OK && (scene->outputs & MC_OUT_EXPORT)) {
             st = mc_export_tracks(dir, cfg, res, e);

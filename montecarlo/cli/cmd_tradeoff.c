@@ -66,7 +66,6 @@ typedef struct tradeoff_args {
     double at_s[MAX_TIMES];
     size_t n_times;
     int sensor; /* ins_sensor */
-    int sensor_given;
     long points;
 } tradeoff_args;
 
@@ -108,10 +107,8 @@ static int tradeoff_opt(void *ctx, int c, const char *arg)
         return tradeoff_number(arg, 0.0, 1e9, &a->at_s[a->n_times++],
                                "--at-s expects a non-negative time (s)");
     case 'S':
-        if (a->sensor_given++ || (strcmp(arg, "gyro") != 0 && strcmp(arg, "accel") != 0)) {
-            return mc_cli_usage_error("tradeoff", a->sensor_given > 1
-                                                      ? "--sensor given twice"
-                                                      : "--sensor expects gyro or accel");
+        if (strcmp(arg, "gyro") != 0 && strcmp(arg, "accel") != 0) {
+            return mc_cli_usage_error("tradeoff", "--sensor expects gyro or accel");
         }
         a->sensor = strcmp(arg, "gyro") == 0 ? INS_SENSOR_GYRO : INS_SENSOR_ACCEL;
         return 0;
@@ -144,6 +141,7 @@ static const mc_cli_spec tradeoff_spec = {
     .opts = tradeoff_opts,
     .own = tradeoff_opt,
     .positional = "scene",
+    .repeatable = "T",
 };
 
 static int parse_tradeoff_args(int argc, char **argv, mc_cli_common *co, tradeoff_args *a)

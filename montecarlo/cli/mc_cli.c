@@ -276,7 +276,8 @@ int mc_cli_parse(const mc_cli_spec *spec, int argc, char **argv, mc_cli_common *
     optind = 1;
     co->progress_s = -1.0;
     while ((c = getopt_long(argc, argv, spec->shorts, spec->opts, NULL)) != -1) {
-        if (c > 0 && c < 256 && takes_value(spec, c) && seen[c]++) {
+        if (c > 0 && c < 256 && takes_value(spec, c) && seen[c]++ &&
+            (spec->repeatable == NULL || strchr(spec->repeatable, c) == NULL)) {
             return repeated_option(spec, c);
         }
         rc = spec->own != NULL ? spec->own(ctx, c, optarg) : MC_CLI_NOT_MINE;

@@ -184,6 +184,9 @@ typedef struct mc_cli_spec {
     long min_iterations;       /* least --iterations */
     const char *positional;    /* "scene": at most one, into scene_path; NULL: the
                                   command reads argv from optind itself */
+    const char *repeatable;    /* the values (letters) of the options with a value that may be
+                                  given more than once (compare's --imu); NULL: none, a second
+                                  one is refused */
 } mc_cli_spec;
 
 /* The values of the shared options (zero-initialise; a command may preset a default). */

@@ -29,6 +29,7 @@ static const char *const run_files[] = {
     "birdseye.svg",
     "birdseye.png",
     "run.json",
+    "strapsim.pct", /* the percentiles' samples of the checkpointed blocks (mc_pct_file.h) */
     "strapsim.ckpt",
 };
 #define N_RUN_FILES (sizeof run_files / sizeof run_files[0])
@@ -36,10 +37,12 @@ static const char *const run_files[] = {
 /* Further names strapsim writes into directories (budget, allan, tradeoff and
  * their figures): their stray temporaries are removed too. */
 static const char *const other_files[] = {
-    "budget.csv",     "budget_vs_time.csv", "convergence.csv", "allan.csv",    "psd.csv",
-    "tradeoff.csv",   "budget.gp",          "budget.svg",      "budget.png",   "allan.gp",
-    "allan.svg",      "allan.png",          "tradeoff.gp",     "tradeoff.svg", "tradeoff.png",
-    "convergence.gp", "convergence.svg",    "convergence.png",
+    "budget.csv",      "budget_vs_time.csv", "convergence.csv",    "allan.csv",
+    "psd.csv",         "tradeoff.csv",       "budget.gp",          "budget.svg",
+    "budget.png",      "allan.gp",           "allan.svg",          "allan.png",
+    "tradeoff.gp",     "tradeoff.svg",       "tradeoff.png",       "convergence.gp",
+    "convergence.svg", "convergence.png",    "tradeoff_scene.csv", "prediction.csv",
+    "compare.csv",
 };
 #define N_OTHER_FILES (sizeof other_files / sizeof other_files[0])
 

@@ -22,12 +22,26 @@ int mc_yaml_set_check_key(const char *key, size_t len)
     return in_name;
 }
 
-/* Node id's start mark set to line (ids stay valid when the node array grows). */
-static void mark(yaml_document_t *doc, int id, unsigned long line)
+/*
+ * Node id's marks: at line, spanning span bytes of the override's text (ids
+ * stay valid when the node array grows). The span is the source node's, so
+ * that a reader judging a scalar by its marks (a tag or an anchor makes the
+ * span longer than the value) sees what the text held.
+ */
+static void mark_span(yaml_document_t *doc, int id, unsigned long line, size_t start, size_t end)
 {
     yaml_node_t *n = yaml_document_get_node(doc, id);
     n->start_mark.line = line;
     n->end_mark.line = line;
+    n->start_mark.index = start;
+    n->end_mark.index = end;
+}
+
+/* A node made here (a key, a mapping): marked at line, its span its own text's. */
+static void mark(yaml_document_t *doc, int id, unsigned long line)
+{
+    const yaml_node_t *n = yaml_document_get_node(doc, id);
+    mark_span(doc, id, line, 0, n->type == YAML_SCALAR_NODE ? n->data.scalar.length : 0);
 }
 
 static int node_id(const yaml_document_t *doc, const yaml_node_t *n)
@@ -71,7 +85,7 @@ static int copy_node(yaml_document_t *dst, yaml_document_t *src, int id, unsigne
         break;
     }
     if (out != 0) {
-        mark(dst, out, line);
+        mark_span(dst, out, line, n->start_mark.index, n->end_mark.index);
     }
     return out;
 }
