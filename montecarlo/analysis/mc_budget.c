@@ -9,6 +9,7 @@
 
 #include "ins_units.h"
 #include "ins_outfile.h"
+#include "mc_budget_ckpt.h"
 #include "mc_json.h"
 #include "mc_report.h"
 
@@ -28,8 +29,11 @@ typedef struct conv_ctx {
     mc_convergence *conv;
     long iterations;
     double t0_s;
-    int next;       /* next tenth to record */
-    size_t k_final; /* the final sample */
+    int next;           /* next tenth to record */
+    size_t k_final;     /* the final sample */
+    mc_budget_ckpt *ck; /* NULL: no checkpoints (else ck->dir is set) */
+    const mc_budget *b; /* the budget, for the checkpoint's index */
+    size_t row;         /* the configuration running */
 } conv_ctx;
 
 static long tenth_threshold(long iterations, int i)
@@ -60,22 +64,57 @@ static ins_status conv_checkpoint(void *vctx, const mc_acc *total, long blocks, 
     (void)err;
     conv_ctx *c = vctx;
     conv_record(c, total, mc_acc_count(total));
+    mc_budget_ckpt *ck = c->ck;
+    if (ck != NULL) { /* at the last whole block, on a stop and after checkpoint_s */
+        const int stop = ck->should_stop != NULL && ck->should_stop(ck->stop_ctx);
+        if (stop || blocks == c->iterations / MC_BLOCK_ITERATIONS ||
+            now_s() - ck->t_last_s >= ck->checkpoint_s) {
+            mc_budget_ckpt_save(ck, c->b, c->row, c->next, c->iterations, total, blocks);
+            ck->t_last_s = now_s();
+        }
+    }
     return INS_OK;
 }
 
+/* A resumed configuration: its checkpointed statistics and convergence into rs and cc. */
+static ins_status resume_row(conv_ctx *cc, mc_run_resume *rs, mc_acc **start, ins_err *err)
+{
+    const mc_budget_ckpt *ck = cc->ck;
+    if (ck == NULL || ck->saved == NULL || cc->row >= ck->saved->n_rows) {
+        return INS_OK;
+    }
+    ins_status st = mc_budget_ckpt_load_row(ck, cc->row, start, err);
+    if (st == INS_OK) {
+        const mc_budget_saved_row *sr = &ck->saved->rows[cc->row];
+        *cc->conv = sr->conv;
+        cc->next = sr->tenths;
+        rs->start_acc = *start;
+        rs->start_block = sr->blocks;
+    }
+    return st;
+}
+
 static ins_status run_row(const mc_run_cfg *base, const mc_scene *sc, mc_budget_row *row,
-                          ins_err *err)
+                          conv_ctx *cc, ins_err *err)
 {
     mc_run_cfg cfg = *base;
     cfg.scene = sc;
-    conv_ctx cc = {&row->conv, cfg.iterations, now_s(), 0, cfg.tr->n - 1};
     mc_run_resume rs;
     memset(&rs, 0, sizeof rs);
     rs.checkpoint = conv_checkpoint;
-    rs.checkpoint_ctx = &cc;
-    ins_status st = mc_run_resumable(&cfg, &rs, &row->res, err);
+    rs.checkpoint_ctx = cc;
+    mc_acc *start = NULL;
+    ins_status st = resume_row(cc, &rs, &start, err);
+    if (st == INS_OK && cc->ck != NULL) {
+        rs.should_stop = cc->ck->should_stop;
+        rs.stop_ctx = cc->ck->stop_ctx;
+    }
     if (st == INS_OK) {
-        conv_record(&cc, row->res.acc, row->res.iterations);
+        st = mc_run_resumable(&cfg, &rs, &row->res, err);
+    }
+    mc_acc_free(start);
+    if (st == INS_OK) {
+        conv_record(cc, row->res.acc, row->res.iterations);
     }
     return st;
 }
@@ -120,9 +159,40 @@ ins_status mc_budget_run(const mc_run_cfg *cfg, mc_budget *b, ins_err *err)
 
 ins_status mc_budget_monte_carlo(const mc_run_cfg *cfg, mc_budget *b, ins_err *err)
 {
-    ins_status st = INS_OK;
+    return mc_budget_monte_carlo_ckpt(cfg, b, NULL, err);
+}
+
+/* A resume's checkpoint against the budget now: configurations and iterations. */
+static ins_status resume_fits(const mc_run_cfg *cfg, const mc_budget *b, const mc_budget_ckpt *ck,
+                              ins_err *err)
+{
+    const mc_budget_saved *s = ck != NULL ? ck->saved : NULL;
+    if (s == NULL) {
+        return INS_OK;
+    }
+    if (s->configurations != b->pred.n_terms + 1 || s->iterations != cfg->iterations) {
+        ins_err_set(err,
+                    "%s/%s: a budget of %zu configurations x %ld iterations (expected %zu x %ld: "
+                    "the same scene, --set and --iterations)",
+                    ck->dir, MC_BUDGET_CKPT_FILE, s->configurations, s->iterations,
+                    b->pred.n_terms + 1, cfg->iterations);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
+ins_status mc_budget_monte_carlo_ckpt(const mc_run_cfg *cfg, mc_budget *b, mc_budget_ckpt *ck,
+                                      ins_err *err)
+{
+    ins_status st = resume_fits(cfg, b, ck, err);
     const double t0 = now_s();
-    for (size_t i = 0; i <= b->pred.n_terms && st == INS_OK; ++i) {
+    if (ck != NULL) {
+        ck->status = INS_OK;
+        for (size_t i = 0; ck->saved != NULL && i < ck->saved->n_rows; ++i) {
+            ck->row_blocks[i] = ck->saved->rows[i].blocks;
+        }
+    }
+    for (size_t i = 0; i <= b->pred.n_terms && st == INS_OK && !b->interrupted; ++i) {
         mc_budget_row *row = &b->rows[b->n_rows];
         memset(row, 0, sizeof *row);
         row->all = (i == b->pred.n_terms);
@@ -136,8 +206,15 @@ ins_status mc_budget_monte_carlo(const mc_run_cfg *cfg, mc_budget *b, ins_err *e
                  row->all ? "all terms" : b->pred.terms[i].name);
         mc_run_cfg row_cfg = *cfg;
         row_cfg.progress_label = label;
-        st = run_row(&row_cfg, row->all ? cfg->scene : &single, row, err);
-        if (st == INS_OK) {
+        conv_ctx cc = {&row->conv, row_cfg.iterations, now_s(), 0, cfg->tr->n - 1, ck, b, i};
+        if (ck != NULL) {
+            ck->t_last_s = -INFINITY; /* a configuration's first block checkpoints at once */
+        }
+        st = run_row(&row_cfg, row->all ? cfg->scene : &single, row, &cc, err);
+        if (st == INS_OK && row->res.interrupted) {
+            mc_result_free(&row->res);
+            b->interrupted = 1;
+        } else if (st == INS_OK) {
             b->n_rows++;
         }
     }

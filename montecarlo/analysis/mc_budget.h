@@ -14,6 +14,7 @@
 #include <stdio.h>
 
 #include "ins_status.h"
+#include "mc_checkpoint.h"
 #include "mc_predict.h"
 #include "mc_run.h"
 #include "mc_scene.h"
@@ -43,7 +44,81 @@ typedef struct mc_budget {
     double wall_s;                /* wall time of all the Monte Carlos (s) */
     char note[INS_ERR_MSG_BYTES]; /* "" or why there is no exact column, for stderr:
                                      "strapsim: note: no exact linear prediction: ..." */
+    int interrupted;              /* 1: stopped by mc_budget_ckpt.should_stop (n_rows done) */
 } mc_budget;
+
+/*
+ * Checkpoints of a budget (`strapsim budget`, `budget --resume DIR`): one
+ * run checkpoint per configuration, DIR/budget_RR.ckpt (RR its 0-based
+ * index, two digits; the format of mc_checkpoint.h, whose identity lines
+ * are the whole scene's), and the index DIR/budget.ckpt, written after it:
+ *
+ *   strapsim budget checkpoint 1
+ *   configurations: 14            terms + 1 (the budget's rows)
+ *   iterations: 1000              per configuration
+ *   row: 0 20 10                  index, whole blocks in budget_00.ckpt, tenths recorded
+ *   tenth: 100 0x1p+0 0x... ...   per recorded tenth (mc_convergence): iterations, wall_s,
+ *   ...                           1 sigma and 95 % half-width per channel (C99 %a)
+ *   checksum: 0123456789abcdef    FNV-1a 64 of every byte before this line
+ *
+ * Rows 0 .. n-1 are listed: the first n-1 finished, the last the one under
+ * way (or finished too). Each configuration's blocks merge in block order
+ * (mc_run.h), so a budget resumed from its checkpoints gives the same bits
+ * as one run straight through (convergence.csv aside: its wall_s, and the
+ * tenths passed while an interrupted configuration stopped are recorded at
+ * the checkpoint's count).
+ */
+#define MC_BUDGET_CKPT_FILE "budget.ckpt"
+
+/* What budget.ckpt holds for one configuration. */
+typedef struct mc_budget_saved_row {
+    long blocks;         /* whole blocks in budget_RR.ckpt */
+    int tenths;          /* conv entries recorded, 0 .. MC_BUDGET_TENTHS */
+    mc_convergence conv; /* entries [0, tenths) */
+} mc_budget_saved_row;
+
+/* A budget's checkpoint as read back (mc_budget_ckpt_read). */
+typedef struct mc_budget_saved {
+    size_t configurations; /* rows of the budget */
+    long iterations;       /* per configuration */
+    size_t n_rows;         /* rows listed: 1 .. configurations */
+    mc_budget_saved_row rows[MC_PREDICT_MAX_TERMS + 1];
+    mc_ckpt_info info; /* identity, from budget_00.ckpt */
+} mc_budget_saved;
+
+/* Where and when a budget checkpoints, and whether it resumes (zero: none). */
+typedef struct mc_budget_ckpt {
+    const char *dir;                           /* output directory; NULL: no checkpoints */
+    mc_ckpt_info info;                         /* the budget's identity (mc_ckpt_info_init) */
+    double checkpoint_s;                       /* least time between two checkpoints (s) */
+    int (*should_stop)(void *ctx);             /* non-NULL and non-zero: stop (a signal) */
+    void *stop_ctx;                            /* its argument */
+    const mc_budget_saved *saved;              /* resume from these, or NULL */
+    ins_status status;                         /* of the latest checkpoint write */
+    ins_err err;                               /* its message */
+    long row_blocks[MC_PREDICT_MAX_TERMS + 1]; /* internal: blocks checkpointed per row */
+    double t_last_s;                           /* internal: time of the last write */
+} mc_budget_ckpt;
+
+/*
+ * mc_budget_monte_carlo_ckpt - mc_budget_monte_carlo with checkpoints into
+ * ck->dir and, with ck->saved, resumed from them: each configuration starts
+ * after its checkpointed blocks (budget_RR.ckpt, checked against ck->info).
+ * A checkpoint is written after a block when checkpoint_s has passed, at the
+ * last whole block of a configuration and when should_stop asks; a failed
+ * write is kept in ck->status (the budget goes on). Stopped: INS_OK with
+ * b->interrupted = 1 (and the rows done). Returns as mc_budget_monte_carlo,
+ * plus INS_ERR_INPUT for a checkpoint that does not fit.
+ */
+ins_status mc_budget_monte_carlo_ckpt(const mc_run_cfg *cfg, mc_budget *b, mc_budget_ckpt *ck,
+                                      ins_err *err);
+
+/*
+ * mc_budget_ckpt_read - read and check DIR/budget.ckpt (checksum, every
+ * line, ranges) and the identity of DIR/budget_00.ckpt. Returns INS_OK, or
+ * INS_ERR_INPUT ("path:line: what is wrong (expected ...)"), INS_ERR_NOMEM.
+ */
+ins_status mc_budget_ckpt_read(const char *dir, mc_budget_saved *saved, ins_err *err);
 
 /*
  * mc_budget_predict - the first half of mc_budget_run: checks cfg and makes

@@ -4,6 +4,11 @@
  * exact linear prediction and the closed forms (mc_budget.h).
  *
  *   strapsim budget [SCENE] [-o DIR] [--iterations N] [--seed S] [--threads T]
+ *   strapsim budget --resume DIR [--threads T]
+ *
+ * Each configuration checkpoints into DIR (mc_budget.h, "Checkpoints of a
+ * budget"); a stop signal checkpoints and exits 128 + its number, and
+ * --resume continues to the same files as a budget run straight through.
  */
 #include <getopt.h>
 #include <stdio.h>
@@ -14,6 +19,7 @@
 #include "mc_mpi.h"
 #include "mc_cli.h"
 #include "mc_outdir.h"
+#include "mc_stop.h"
 #include "mc_scene.h"
 #include "traj.h"
 #include "traj_nav.h"
@@ -37,6 +43,10 @@ static const char budget_help[] =
     "      --set KEY=VALUE   override a scene key, as if the file held it (repeatable;\n"
     "                        e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
     "  -j, --json            print the budget as one JSON object instead of the table\n"
+    "  -r, --resume DIR      continue the budget whose checkpoints are in DIR (after a\n"
+    "                        signal): its scene, --set overrides, iterations and seed\n"
+    "                        (a budget started with --seed S: give --seed S again);\n"
+    "                        the outputs are the same bytes as an uninterrupted budget's\n"
     "  -h, --help            this text\n"
     "\n"
     "outputs (all three unless the scene's `outputs:` names some of them):\n"
@@ -46,22 +56,123 @@ static const char budget_help[] =
     "  budget_vs_time.csv  per term and sample: Monte-Carlo and exact linear 1 sigma (m)\n"
     "  convergence.csv     per term, after each tenth of the iterations: 1 sigma, the\n"
     "                      half-width of its 95% CI, the wall time\n"
+    "  budget.ckpt, budget_RR.ckpt  always: the checkpoints, for --resume (one per\n"
+    "                      configuration RR and their index)\n"
     "\n"
-    "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
+    "exit status: 0 ok, 2 bad input or usage, 1 other failure, 128 + signal number\n"
+    "when interrupted by SIGINT, SIGTERM, SIGHUP or SIGQUIT (a checkpoint is written first)\n";
 
 static const struct option budget_opts[] = {
-    MC_CLI_OPT_OUTPUT,   MC_CLI_OPT_ITERATIONS, MC_CLI_OPT_SEED, MC_CLI_OPT_THREADS,
-    MC_CLI_OPT_QUIET,    MC_CLI_OPT_PLOT,       MC_CLI_OPT_SET,  MC_CLI_OPT_JSON,
-    MC_CLI_OPT_PROGRESS, MC_CLI_OPT_HELP,       MC_CLI_OPT_END};
+    MC_CLI_OPT_OUTPUT,   MC_CLI_OPT_ITERATIONS,
+    MC_CLI_OPT_SEED,     MC_CLI_OPT_THREADS,
+    MC_CLI_OPT_QUIET,    MC_CLI_OPT_PLOT,
+    MC_CLI_OPT_SET,      MC_CLI_OPT_JSON,
+    MC_CLI_OPT_PROGRESS, {"resume", required_argument, NULL, 'r'},
+    MC_CLI_OPT_HELP,     MC_CLI_OPT_END};
+
+/* Least time between two checkpoints of a configuration (s): run's default. */
+#define BUDGET_CHECKPOINT_S 60.0
+
+/* --resume DIR, and the checkpoint read from it. */
+typedef struct budget_args {
+    const char *resume_dir;         /* NULL: a new budget */
+    mc_budget_saved saved;          /* with resume_dir */
+    char sets[MC_SCENE_SETS_BYTES]; /* saved.info.sets cut into the texts of co->sets */
+} budget_args;
+
+static int budget_opt(void *ctx, int c, const char *arg)
+{
+    budget_args *ba = ctx;
+    if (c != 'r') {
+        return MC_CLI_NOT_MINE;
+    }
+    ba->resume_dir = arg;
+    return 0;
+}
 
 static const mc_cli_spec budget_spec = {
     .cmd = "budget",
     .help = budget_help,
-    .shorts = ":o:n:s:t:qjh",
+    .shorts = ":o:n:s:t:qr:jh",
     .opts = budget_opts,
+    .own = budget_opt,
     .min_iterations = 1,
     .positional = "scene",
 };
+
+/* --resume: the checkpoint's scene, --set overrides and output directory; 0 or an exit code. */
+static int budget_resume_prepare(mc_cli_common *a, budget_args *ba)
+{
+    if (a->scene_path != NULL || a->out != NULL || a->sets.n > 0) {
+        return mc_cli_usage_error("budget", "--resume DIR takes the scene (and its --set "
+                                            "overrides) from DIR's checkpoint and writes into "
+                                            "DIR (expected no SCENE, no -o and no --set)");
+    }
+    ins_err e;
+    ins_status st = mc_budget_ckpt_read(ba->resume_dir, &ba->saved, &e);
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
+    }
+    a->scene_path = ba->saved.info.scene_path;
+    a->out = ba->resume_dir;
+    memcpy(ba->sets, ba->saved.info.sets, sizeof ba->sets);
+    for (char *p = ba->sets, *nl; (nl = strchr(p, '\n')) != NULL && a->sets.n < MC_SCENE_SETS_MAX;
+         p = nl + 1) {
+        *nl = '\0';
+        a->sets.kv[a->sets.n++] = p;
+    }
+    return 0;
+}
+
+/* The Monte Carlos with checkpoints into dir, stopped by a stop signal (*sig). */
+static ins_status budget_checkpointed(const mc_run_cfg *cfg, mc_budget *b, const budget_args *ba,
+                                      const char *dir, int *sig, ins_err *e)
+{
+    mc_budget_ckpt ck = {.dir = dir,
+                         .checkpoint_s = BUDGET_CHECKPOINT_S,
+                         .should_stop = mc_stop_requested,
+                         .saved = ba->resume_dir != NULL ? &ba->saved : NULL};
+    ins_status st = mc_ckpt_info_init(&ck.info, cfg->scene, cfg->tr, cfg->seed, cfg->iterations, e);
+    if (st == INS_OK && ck.saved != NULL) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/%s", dir, MC_BUDGET_CKPT_FILE);
+        st = mc_ckpt_info_match(path, &ck.saved->info, &ck.info, e);
+    }
+    if (st != INS_OK) {
+        return st;
+    }
+    mc_stop_guard guard;
+    mc_stop_install(&guard);
+    st = mc_budget_monte_carlo_ckpt(cfg, b, &ck, e);
+    *sig = mc_stop_restore(&guard);
+    if (st == INS_OK && ck.status != INS_OK) {
+        if (b->interrupted) {
+            *e = ck.err;
+            mc_budget_free(b);
+            return ck.status;
+        }
+        fprintf(stderr, "strapsim: warning: %s (the budget cannot be resumed)\n", ck.err.msg);
+    }
+    if (st == INS_OK && !b->interrupted) {
+        *sig = 0;
+    }
+    return st;
+}
+
+/* A budget stopped by signal sig: where its checkpoint is; returns 128 + sig. */
+static int budget_interrupted(const mc_run_cfg *cfg, const mc_budget *b, const char *dir, int sig)
+{
+    char seed[48] = ""; /* a seed other than the scene's is named again */
+    if (cfg->seed != cfg->scene->seed) {
+        snprintf(seed, sizeof seed, " --seed %llu", (unsigned long long)cfg->seed);
+    }
+    fprintf(stderr,
+            "%sstrapsim: interrupted by signal %d after %zu of %zu configurations; checkpoint "
+            "in %s/%s\n  continue with: strapsim budget --resume %s%s\n",
+            cfg->progress ? "\n" : "", sig, b->n_rows, b->pred.n_terms + 1, dir,
+            MC_BUDGET_CKPT_FILE, dir, seed);
+    return 128 + sig;
+}
 
 /* The budget's outputs into the output directory, its table and notes on stdout. */
 static ins_status budget_outputs(mc_cli_common *a, mc_budget *b, const mc_cli_inputs *in,
@@ -84,9 +195,14 @@ static ins_status budget_outputs(mc_cli_common *a, mc_budget *b, const mc_cli_in
 int mc_cmd_budget(int argc, char **argv)
 {
     mc_cli_common a = {0};
-    int rc = mc_cli_parse(&budget_spec, argc, argv, &a, NULL);
+    static budget_args ba; /* large (the checkpoint's convergence); one budget per process */
+    memset(&ba, 0, sizeof ba);
+    int rc = mc_cli_parse(&budget_spec, argc, argv, &a, &ba);
     if (rc != 0) {
         return rc < 0 ? MC_EXIT_OK : rc;
+    }
+    if (ba.resume_dir != NULL && (rc = budget_resume_prepare(&a, &ba)) != 0) {
+        return rc;
     }
     mc_cli_inputs in;
     if ((rc = mc_cli_open_scene(&a, &in)) != 0) {
@@ -95,7 +211,8 @@ int mc_cmd_budget(int argc, char **argv)
     if (a.has_seed) {
         in.scene.seed = (uint64_t)a.seed;
     }
-    const mc_run_cfg cfg = mc_cli_run_cfg(&a, &in, in.scene.iterations, in.scene.seed);
+    const mc_run_cfg cfg = mc_cli_run_cfg(
+        &a, &in, ba.resume_dir != NULL ? ba.saved.iterations : in.scene.iterations, in.scene.seed);
     ins_err e;
     mc_budget b;
     mc_outdir od; /* checked and locked before the first iteration (mc_outdir.h) */
@@ -111,9 +228,17 @@ int mc_cmd_budget(int argc, char **argv)
         return mc_cli_fail(st, &e);
     }
     st = mc_budget_predict(&cfg, &b, &e);
+    int sig = 0;
     if (st == INS_OK) {
         fputs(b.note, stderr);
-        st = mc_budget_monte_carlo(&cfg, &b, &e);
+        st = budget_checkpointed(&cfg, &b, &ba, od.write_dir, &sig, &e);
+    }
+    if (st == INS_OK && sig != 0) {
+        rc = mc_mpi_is_root() ? budget_interrupted(&cfg, &b, dir, sig) : MC_EXIT_OK;
+        mc_budget_free(&b);
+        mc_cli_inputs_free(&in);
+        mc_outdir_close(&od, 1);
+        return rc;
     }
     if (st == INS_OK) {
         /* mpirun: the outputs are rank 0's */

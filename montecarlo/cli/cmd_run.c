@@ -27,6 +27,7 @@
 #include "mc_pct_file.h"
 #include "mc_export.h"
 #include "mc_outdir.h"
+#include "mc_stop.h"
 #include "mc_report.h"
 #include "mc_run.h"
 #include "mc_samples.h"
@@ -39,34 +40,6 @@
 #define DEFAULT_SCENE "aggressive_in_lane_stop.yaml"
 #define DEFAULT_CHECKPOINT_S 60.0
 #define MAX_CHECKPOINT_S 1e6
-
-/* The signal that asked the run to stop (0: none); set only by on_stop_signal. */
-static volatile sig_atomic_t stop_signal;
-
-/* The signals that stop a run with a checkpoint: Ctrl-C, kill, a closed
- * terminal (SIGHUP), Ctrl-\ (SIGQUIT). SIGXFSZ is ignored (main.c): a file
- * too large fails the write, which is reported. */
-static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
-#define N_STOP_SIGNALS (sizeof stop_signals / sizeof stop_signals[0])
-
-/* A stop signal: ask the driver to stop after the blocks under way; a second
- * signal ends the process at once (the last checkpoint stays intact). */
-static void on_stop_signal(int sig)
-{
-    if (stop_signal != 0) {
-        signal(sig, SIG_DFL);
-        raise(sig);
-        return;
-    }
-    stop_signal = sig;
-}
-
-/* The driver's stop request (mc_run_resume.should_stop): a signal has come. */
-static int stop_requested(void *ctx)
-{
-    (void)ctx;
-    return stop_signal != 0;
-}
 
 static const char run_help[] =
     "usage: strapsim run [SCENE] [options]\n"
@@ -323,24 +296,17 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
     mc_run_resume r = {
         .start_acc = rs->start,
         .start_block = rs->start != NULL ? rs->saved.blocks : 0,
-        .should_stop = stop_requested,
+        .should_stop = mc_stop_requested,
         .checkpoint = mc_pct_checkpoint,
         .checkpoint_ctx = &psink,
         .checkpoint_interval_s = a->checkpoint_s,
         .stats = a->stats,
     };
-    struct sigaction sa = {0}, old[N_STOP_SIGNALS];
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    stop_signal = 0;
-    for (size_t i = 0; i < N_STOP_SIGNALS; ++i) {
-        sigaction(stop_signals[i], &sa, &old[i]);
-    }
+    mc_stop_guard guard;
+    mc_stop_install(&guard);
     st = mc_run_resumable(cfg, &r, res, e);
-    for (size_t i = 0; i < N_STOP_SIGNALS; ++i) {
-        sigaction(stop_signals[i], &old[i], NULL);
-    }
-    *interrupted_by = st == INS_OK && res->interrupted ? (int)stop_signal : 0;
+    const int sig = mc_stop_restore(&guard);
+    *interrupted_by = st == INS_OK && res->interrupted ? sig : 0;
     if (st == INS_OK && sink.status != INS_OK) {
         if (res->interrupted) {
             *e = sink.err;

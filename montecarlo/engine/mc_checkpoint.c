@@ -222,21 +222,22 @@ static char *format_ckpt(const mc_ckpt_info *info, const mc_acc *acc, size_t *le
     return buf;
 }
 
-ins_status mc_ckpt_write(const char *dir, const mc_ckpt_info *info, const mc_acc *acc, ins_err *err)
+ins_status mc_ckpt_write_named(const char *dir, const char *name, const mc_ckpt_info *info,
+                               const mc_acc *acc, ins_err *err)
 {
     if (mc_acc_count(acc) != info->blocks * MC_BLOCK_ITERATIONS) {
-        ins_err_set(err, "%s/%s: %ld iterations are not %ld whole blocks", dir, MC_CKPT_FILE,
+        ins_err_set(err, "%s/%s: %ld iterations are not %ld whole blocks", dir, name,
                     mc_acc_count(acc), info->blocks);
         return INS_ERR_INPUT;
     }
     size_t len = 0;
     char *text = format_ckpt(info, acc, &len);
     if (text == NULL) {
-        ins_err_set(err, "%s/%s: out of memory formatting the checkpoint", dir, MC_CKPT_FILE);
+        ins_err_set(err, "%s/%s: out of memory formatting the checkpoint", dir, name);
         return INS_ERR_NOMEM;
     }
     ins_outfile o;
-    ins_status st = ins_outfile_open(&o, dir, MC_CKPT_FILE, err);
+    ins_status st = ins_outfile_open(&o, dir, name, err);
     if (st == INS_OK) {
         ins_outfile_printf(&o, "%s", text);
         ins_outfile_printf(&o, "checksum: %016" PRIx64 "\n",
@@ -249,6 +250,11 @@ ins_status mc_ckpt_write(const char *dir, const mc_ckpt_info *info, const mc_acc
     }
     free(text);
     return st;
+}
+
+ins_status mc_ckpt_write(const char *dir, const mc_ckpt_info *info, const mc_acc *acc, ins_err *err)
+{
+    return mc_ckpt_write_named(dir, MC_CKPT_FILE, info, acc, err);
 }
 
 ins_status mc_ckpt_callback(void *ctx, const mc_acc *total, long blocks, ins_err *err)
@@ -563,10 +569,11 @@ static ins_status parse_ckpt(ckpt_reader *r, size_t len, mc_ckpt_info *info, mc_
     return st;
 }
 
-ins_status mc_ckpt_read(const char *dir, mc_ckpt_info *info, mc_acc **acc, ins_err *err)
+ins_status mc_ckpt_read_named(const char *dir, const char *name, mc_ckpt_info *info, mc_acc **acc,
+                              ins_err *err)
 {
     char path[INS_OUTFILE_PATH_BYTES];
-    if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, MC_CKPT_FILE) >= sizeof path) {
+    if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, name) >= sizeof path) {
         ins_err_set(err, "%.64s...: path too long (expected at most %zu bytes)", dir,
                     sizeof path - 1);
         return INS_ERR_INPUT;
@@ -577,8 +584,7 @@ ins_status mc_ckpt_read(const char *dir, mc_ckpt_info *info, mc_acc **acc, ins_e
     if (st == INS_ERR_IO) {
         char why[INS_ERR_MSG_BYTES];
         snprintf(why, sizeof why, "%s", err != NULL ? err->msg : "");
-        ins_err_set(err, "%s (expected the output directory of a run, holding %s)", why,
-                    MC_CKPT_FILE);
+        ins_err_set(err, "%s (expected the output directory of a run, holding %s)", why, name);
         return INS_ERR_INPUT;
     }
     if (st != INS_OK) {
@@ -601,4 +607,9 @@ ins_status mc_ckpt_read(const char *dir, mc_ckpt_info *info, mc_acc **acc, ins_e
     }
     free(buf);
     return st;
+}
+
+ins_status mc_ckpt_read(const char *dir, mc_ckpt_info *info, mc_acc **acc, ins_err *err)
+{
+    return mc_ckpt_read_named(dir, MC_CKPT_FILE, info, acc, err);
 }

@@ -141,6 +141,16 @@ ins_status mc_ckpt_write(const char *dir, const mc_ckpt_info *info, const mc_acc
 ins_status mc_ckpt_read(const char *dir, mc_ckpt_info *info, mc_acc **acc, ins_err *err);
 
 /*
+ * mc_ckpt_write_named, mc_ckpt_read_named - mc_ckpt_write and mc_ckpt_read
+ * of DIR/NAME instead of DIR/strapsim.ckpt (a budget keeps one checkpoint per
+ * configuration, mc_budget.h).
+ */
+ins_status mc_ckpt_write_named(const char *dir, const char *name, const mc_ckpt_info *info,
+                               const mc_acc *acc, ins_err *err);
+ins_status mc_ckpt_read_named(const char *dir, const char *name, mc_ckpt_info *info, mc_acc **acc,
+                              ins_err *err);
+
+/*
  * mc_ckpt_callback - an mc_checkpoint_fn (mc_run.h) for ctx = mc_ckpt_sink:
  * creates the directory when needed and writes the checkpoint of blocks.
  * A failed write does not stop the run (what is computed is kept in memory
