@@ -164,6 +164,24 @@ check "tradeoff exit 0" [ $? -eq 0 ]
 "$exe" plot "$tmp/t" >"$tmp/t.out" 2>&1
 check "plot tradeoff exit 0" [ $? -eq 0 ]
 figure "$tmp/t" tradeoff 800 600 3 '3σ cross-track error'
+# compare --plot: 3σ bars along, cross, down of two candidates (the prediction's) and the
+# requirement line = 4 series; the title names the scene and the time. With --mc the bars
+# are the Monte Carlo's (the script reads its 3σ column) and, without --limit-m, 3 series.
+"$exe" compare "$scene" --variant 'imu.gyro.bis_dph=1' --variant 'imu.gyro.bis_dph=10' \
+  --limit-m 0.3 -o "$tmp/cmp" --plot >"$tmp/cmp.out" 2>&1
+check "compare --plot exit 0" [ $? -eq 0 ]
+figure "$tmp/cmp" compare 800 600 4 'requirement: 3σ within 0.3 m'
+check "compare title names the scene and time" \
+  grep -q 'aggressive in-lane stop — strapsim compare' "$tmp/cmp/compare.svg"
+check "compare title names the time" grep -q 'at t = 10 s' "$tmp/cmp/compare.svg"
+check "compare bars: the prediction's 3σ" grep -q '"cross_lin_3sigma_m"' "$tmp/cmp/compare.gp"
+"$exe" compare "$scene" --variant 'imu.gyro.bis_dph=1' --mc 50 --at-s 5 --at-s 10 \
+  -o "$tmp/cmpmc" --plot >/dev/null 2>&1
+check "compare --mc --plot exit 0" [ $? -eq 0 ]
+figure "$tmp/cmpmc" compare 800 600 3 'at t = 5, 10 s'
+check "compare --mc bars: the Monte Carlo's 3σ" grep -q '"cross_mc_3sigma_m"' "$tmp/cmpmc/compare.gp"
+"$exe" compare "$scene" --plot >/dev/null 2>&1
+check "compare --plot without -o exit 2" [ $? -eq 2 ]
 # Budget of a three-term scene (gyro z ARW and BIS, accelerometer y VRW), 100
 # iterations per term: bars, CI, closed form, exact linear per axis = 3 × 4;
 # convergence: CI band, Monte Carlo, exact linear per axis = 3 × 3.

@@ -22,6 +22,7 @@
 #include "ins_outfile.h"
 #include "mc_cli.h"
 #include "mc_predict.h"
+#include "mc_report.h"
 #include "mc_scene.h"
 #include "traj.h"
 
@@ -49,7 +50,10 @@ static const char compare_help[] =
     "      --limit-m M       a requirement: 3 sigma of --axis at most M metres; the\n"
     "                        table and CSV say which candidates meet it\n"
     "      --axis AXIS       the axis of --limit-m: along, cross (default) or down\n"
-    "  -o, --output DIR      write DIR/compare.csv\n"
+    "  -o, --output DIR      write DIR/compare.csv (and DIR/run.json)\n"
+    "      --plot            then draw DIR/compare.png: the candidates' 3 sigma along,\n"
+    "                        cross and down (the Monte Carlo's with --mc, else the\n"
+    "                        prediction's) against the --limit-m line\n"
     "  -s, --seed N          the Monte Carlo's seed (default: each scene's)\n"
     "  -t, --threads N       Monte-Carlo threads (default: all online cores)\n"
     "  -q, --quiet           no progress line\n"
@@ -155,6 +159,7 @@ static const struct option compare_opts[] = {{"imu", required_argument, NULL, 'I
                                              MC_CLI_OPT_THREADS,
                                              MC_CLI_OPT_QUIET,
                                              MC_CLI_OPT_SET,
+                                             MC_CLI_OPT_PLOT,
                                              MC_CLI_OPT_HELP,
                                              MC_CLI_OPT_END};
 
@@ -175,6 +180,7 @@ typedef struct cand_result {
     double lin[MAX_TIMES][3];                                    /* 1σ (m) */
     double mc[MAX_TIMES][3], lo[MAX_TIMES][3], hi[MAX_TIMES][3]; /* NaN without --mc */
     long iterations;
+    char scene_name[256]; /* its scene's name: the first one's titles the figure */
 } cand_result;
 
 /* The file stem of path (no directory, no extension) into out. */
@@ -290,6 +296,7 @@ static int run_candidate(mc_cli_common *co, const compare_args *a, const candida
         fprintf(stderr, "  (candidate %s)\n", r->label);
         return rc;
     }
+    snprintf(r->scene_name, sizeof r->scene_name, "%s", in.scene.name);
     ins_err e;
     size_t k[MAX_TIMES];
     ins_status st = INS_OK;
@@ -424,7 +431,11 @@ static ins_status write_csv(const char *dir, const compare_args *a, const cand_r
             csv_row(&o, a, &r[i], j);
         }
     }
-    return mc_cli_outfile_finish(&o, e);
+    st = mc_cli_outfile_finish(&o, e);
+    /* run.json: the first candidate's scene names the figure (mc_plot.h) */
+    static const char *const files[] = {"compare.csv", NULL};
+    const mc_report_meta m = {.command = "compare", .name = r[0].scene_name, .files = files};
+    return st == INS_OK ? mc_report_write_meta(dir, &m, e) : st;
 }
 
 int mc_cmd_compare(int argc, char **argv)
@@ -434,6 +445,9 @@ int mc_cmd_compare(int argc, char **argv)
     int rc = mc_cli_parse(&compare_spec, argc, argv, &co, &a);
     if (rc != 0) {
         return rc < 0 ? MC_EXIT_OK : rc;
+    }
+    if (co.plot && co.out == NULL) {
+        return mc_cli_usage_error("compare", "--plot needs -o DIR");
     }
     if (a.n_cand == 0) {
         add_candidate(&a, CAND_SCENE_ALONE, NULL);
@@ -458,6 +472,10 @@ int mc_cmd_compare(int argc, char **argv)
                 printf("wrote %s/compare.csv\n", co.out);
             }
         }
+    }
+    if (rc == 0 && co.plot && co.out != NULL) {
+        fflush(stdout);
+        rc = mc_cli_plot_with(co.out, a.limit_m, 0.0);
     }
     free(r);
     return rc;

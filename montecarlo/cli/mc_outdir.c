@@ -42,7 +42,7 @@ static const char *const other_files[] = {
     "budget.png",      "allan.gp",           "allan.svg",          "allan.png",
     "tradeoff.gp",     "tradeoff.svg",       "tradeoff.png",       "convergence.gp",
     "convergence.svg", "convergence.png",    "tradeoff_scene.csv", "prediction.csv",
-    "compare.csv",
+    "compare.csv",     "compare.gp",         "compare.svg",        "compare.png",
 };
 #define N_OTHER_FILES (sizeof other_files / sizeof other_files[0])
 

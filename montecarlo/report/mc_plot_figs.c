@@ -741,6 +741,110 @@ static void gp_allan(ins_outfile *o, const mc_plot_ctx *c)
     ins_outfile_printf(o, "unset multiplot\n");
 }
 
+/* The distinct t_s values (column 1) of dir/compare.csv, as printed; their number. */
+static int compare_times(const mc_plot_ctx *c, char times[][32], int max)
+{
+    char path[MC_PLOT_PATH_BYTES], line[4096], t[32];
+    snprintf(path, sizeof path, "%s/%s", c->dir, c->fig->csv);
+    FILE *f = NULL;
+    if (ins_infile_open(path, "file", 0, &f, NULL, NULL) != INS_OK) {
+        return 0;
+    }
+    int n = 0;
+    if (fgets(line, sizeof line, f) != NULL) {
+        while (fgets(line, sizeof line, f) != NULL) {
+            const char *p = line[0] == '"' ? strstr(line + 1, "\",") : NULL; /* the label */
+            field_of(p != NULL ? p + 2 : line, 0, t, sizeof t);
+            int seen = 0;
+            for (int i = 0; i < n; ++i) {
+                seen |= strcmp(times[i], t) == 0;
+            }
+            if (t[0] != '\0' && !seen && n < max) {
+                snprintf(times[n++], 32, "%s", t);
+            }
+        }
+    }
+    fclose(f);
+    return n;
+}
+
+/* 1 when the first data row of compare.csv has a Monte-Carlo 3σ (compare --mc). */
+static int compare_has_mc(const mc_plot_ctx *c)
+{
+    char path[MC_PLOT_PATH_BYTES], line[4096], v[64];
+    snprintf(path, sizeof path, "%s/%s", c->dir, c->fig->csv);
+    FILE *f = NULL;
+    if (ins_infile_open(path, "file", 0, &f, NULL, NULL) != INS_OK) {
+        return 0;
+    }
+    int has = 0;
+    if (fgets(line, sizeof line, f) != NULL) {
+        line[strcspn(line, "\r\n")] = '\0';
+        const int i = column_index(line, "along_mc_3sigma_m");
+        char row[4096];
+        if (i > 0 && fgets(row, sizeof row, f) != NULL) {
+            const char *p = row[0] == '"' ? strstr(row + 1, "\",") : NULL;
+            field_of(p != NULL ? p + 2 : row, i - 1, v, sizeof v); /* after the label */
+            has = v[0] != '\0';
+        }
+    }
+    fclose(f);
+    return has;
+}
+
+/*
+ * Figure 7: the candidates of `compare` side by side: 3σ along, cross and
+ * down per candidate (and time), the Monte Carlo's with --mc, else the exact
+ * linear prediction's, on a log scale, against the requirement line (compare
+ * --limit-m, or plot --limit-m).
+ */
+static void gp_compare(ins_outfile *o, const mc_plot_ctx *c)
+{
+    static const char *const colors[] = {"#1f77b4", "#d62728", "#2ca02c"};
+    char times[8][32], when[300] = "";
+    const int n_times = compare_times(c, times, 8);
+    for (int j = 0; j < n_times; ++j) {
+        const size_t len = strlen(when);
+        snprintf(when + len, sizeof when - len, "%s%s", j == 0 ? "" : ", ", times[j]);
+    }
+    const int mc = compare_has_mc(c);
+    const char *kind = mc ? "mc_3sigma_m" : "lin_3sigma_m";
+    ins_outfile_printf(o,
+                       "# bars: 3σ of each candidate (%s), three per candidate and time\n"
+                       "ntimes = %d\n"
+                       "label(s, t) = ntimes > 1 ? sprintf(\"%%s, %%g s\", s, t) : s\n"
+                       "set style fill solid 0.85 border lc \"black\"\n"
+                       "set boxwidth 0.8\n"
+                       "set logscale y\n"
+                       "set grid ytics mytics\n"
+                       "set xrange [-0.8:*]\n"
+                       "set xtics noenhanced rotate by 30 right font \",10\"\n"
+                       "set ylabel \"3σ position error (m)\"\n"
+                       "set bmargin 8\n"
+                       "set lmargin 14\n"
+                       "set key outside top center horizontal samplen 2 font \",10\"\n"
+                       "set title run_title . \"\\ncandidates: 3σ %s at t = %s s\" noenhanced\n"
+                       "plot ",
+                       mc ? "Monte Carlo" : "exact linear prediction", n_times,
+                       mc ? "(Monte Carlo)" : "(exact linear prediction)", when);
+    static const char *const chans[] = {"along", "cross", "down"};
+    for (int i = 0; i < 3; ++i) {
+        ins_outfile_printf(o,
+                           "%s\"%s\" using ($0 * 4 + %d):\"%s_%s\":(0.9)%s with boxes "
+                           "lc \"%s\" title \"%s%s\"",
+                           i == 0 ? "" : ", \\\n     ", c->fig->csv, i, chans[i], kind,
+                           i == 1 ? ":xtic(label(strcol(1), column(2)))" : "", colors[i], chans[i],
+                           i < 2 ? "-track" : "");
+    }
+    if (c->limit_m > 0.0) {
+        ins_outfile_printf(o,
+                           ", \\\n     %.10g with lines lw 2.5 lc \"#a50f15\" title "
+                           "\"requirement: 3σ within %g m\"",
+                           c->limit_m, c->limit_m);
+    }
+    ins_outfile_printf(o, "\n");
+}
+
 static const mc_plot_figure figures[] = {
     {"error_vs_time", "error_vs_time.csv", "a run with outputs: [error_vs_time]", 800, 960,
      gp_error_vs_time},
@@ -751,6 +855,7 @@ static const mc_plot_figure figures[] = {
     {"allan", "allan.csv", "strapsim allan", 800, 760, gp_allan},
     {"tradeoff", "tradeoff.csv", "strapsim tradeoff -o DIR", 800, 600, gp_tradeoff},
     {"convergence", "convergence.csv", "strapsim budget", 800, 900, gp_convergence},
+    {"compare", "compare.csv", "strapsim compare -o DIR", 800, 600, gp_compare},
 };
 #define N_FIGURES (sizeof figures / sizeof figures[0])
 
