@@ -99,6 +99,10 @@ static int pct_rows(mc_stats_opts *o, const mc_run_cfg *cfg, const mc_ckpt_info 
         return 0;
     }
     ins_err e;
+    if (saved != NULL && saved->blocks * MC_BLOCK_ITERATIONS > cfg->iterations) {
+        return 1; /* more rows than this run's: resume_check refuses the run (fewer
+                     iterations than the checkpoint holds); the buffer holds no more */
+    }
     if (saved != NULL && saved->blocks > 0 &&
         mc_pct_read(dir, saved, o->steps, n_rep, o->pct, &e) != INS_OK) {
         fprintf(stderr, "strapsim: note: no percentiles for this resumed run: %s\n", e.msg);
