@@ -114,6 +114,9 @@ test('inputs', sh,
 test('resume', sh,
   args : [files('test_resume.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('imu_export', sh,
+  args : [files('test_imu_export.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
 test('budget_resume', sh,
   args : [files('test_budget_resume.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

@@ -6,9 +6,14 @@
  * Writes exactly the ω_b and f_b that iteration K of `strapsim run` feeds to
  * its strapdown (mc_iteration_imu: same streams, same code), in the log
  * format of mc_log.h (so `strapsim allan --log` reads it), with the truth
- * beside in true_* columns. Numbers are printed with 17 significant digits,
- * so reading them back gives the same doubles.
+ * beside in true_* columns: the true rates and specific force, and the true
+ * position, velocity and attitude of the trajectory. The accelerometer's
+ * columns are f_* (specific force f = a − g, body axes), not acc_* (in a
+ * trajectory file the non-gravitational acceleration). Every number is
+ * printed in the fewest significant digits that read back as the same
+ * double (0.015, not 0.014999999999999999).
  */
+#include <math.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,8 +33,11 @@ static const char imu_help[] =
     "      Writes the noisy IMU samples of iteration K of the scene's Monte Carlo: exactly\n"
     "      what that iteration's strap-down integrates (same seed, same numbers), in the\n"
     "      log format `strapsim allan --log` reads:\n"
-    "        " MC_LOG_HEADER_SI ",\n"
-    "        true_gyro_{x,y,z}_radps, true_acc_{x,y,z}_mps2 (specific force, truth)\n"
+    "        t_s, gyro_{x,y,z}_radps, f_{x,y,z}_mps2 (specific force, body axes),\n"
+    "        true_gyro_{x,y,z}_radps, true_f_{x,y,z}_mps2 (the same, noise-free),\n"
+    "        true_p_{n,e,d}_m, true_v_{n,e,d}_mps, true_{roll,pitch,yaw}_rad (the\n"
+    "        trajectory's position, velocity and attitude)\n"
+    "      each number in the fewest digits that read back as the same double.\n"
     "      SCENE defaults to the default scene.\n"
     "\n"
     "options:\n"
@@ -91,22 +99,50 @@ static int parse_imu_args(int argc, char **argv, mc_cli_common *co, imu_args *a)
     return 0;
 }
 
+/* The export's header (the log columns of mc_log.h, f_* for the accelerometer). */
+#define IMU_EXPORT_HEADER                                                                          \
+    "t_s,gyro_x_radps,gyro_y_radps,gyro_z_radps,f_x_mps2,f_y_mps2,f_z_mps2,"                       \
+    "true_gyro_x_radps,true_gyro_y_radps,true_gyro_z_radps,true_f_x_mps2,true_f_y_mps2,"           \
+    "true_f_z_mps2,true_p_n_m,true_p_e_m,true_p_d_m,true_v_n_mps,true_v_e_mps,true_v_d_mps,"       \
+    "true_roll_rad,true_pitch_rad,true_yaw_rad"
+
+/* The fewest significant digits (15 .. 17) that read back as v: %.15g already holds every
+ * decimal of up to 15 digits exactly (DBL_DIG), so this is the shortest round trip. */
+static int shortest_digits(double v)
+{
+    char buf[40];
+    for (int p = 15; p < 17; ++p) {
+        snprintf(buf, sizeof buf, "%.*g", p, v);
+        if (strtod(buf, NULL) == v) {
+            return p;
+        }
+    }
+    return 17;
+}
+
+/* n values, each after a comma except the first of a row (first). */
+static void put_values(ins_outfile *o, const double *v, int n, int first)
+{
+    for (int i = 0; i < n; ++i) {
+        ins_outfile_printf(o, first && i == 0 ? "%.*g" : ",%.*g", shortest_digits(v[i]), v[i]);
+    }
+}
+
 /* Writes the log rows of gyro/fsp and the truth into o. */
 static void write_rows(ins_outfile *o, const traj *tr, const double *fsp_true, const double *gyro,
                        const double *fsp)
 {
-    ins_outfile_printf(o,
-                       "%s,true_gyro_x_radps,true_gyro_y_radps,true_gyro_z_radps,"
-                       "true_acc_x_mps2,true_acc_y_mps2,true_acc_z_mps2\n",
-                       MC_LOG_HEADER_SI);
+    ins_outfile_printf(o, IMU_EXPORT_HEADER "\n");
     for (size_t i = 0; i < tr->n; i++) {
-        const double *g = gyro + 3 * i, *f = fsp + 3 * i;
-        const double *tg = tr->gyro_radps + 3 * i, *tf = fsp_true + 3 * i;
-        ins_outfile_printf(o,
-                           "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                           "%.17g,%.17g\n",
-                           tr->t_s[i], g[0], g[1], g[2], f[0], f[1], f[2], tg[0], tg[1], tg[2],
-                           tf[0], tf[1], tf[2]);
+        put_values(o, &tr->t_s[i], 1, 1);
+        put_values(o, gyro + 3 * i, 3, 0);
+        put_values(o, fsp + 3 * i, 3, 0);
+        put_values(o, tr->gyro_radps + 3 * i, 3, 0);
+        put_values(o, fsp_true + 3 * i, 3, 0);
+        put_values(o, tr->p_n_m + 3 * i, 3, 0);
+        put_values(o, tr->v_n_mps + 3 * i, 3, 0);
+        put_values(o, tr->att_rad + 3 * i, 3, 0);
+        ins_outfile_printf(o, "\n");
     }
 }
 

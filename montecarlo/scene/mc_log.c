@@ -202,7 +202,7 @@ static int classify(const char *name, int *q, double *factor, double *offset, ch
 {
     static const char *const t_pre[] = {"t_", "time_", NULL};
     static const char *const g_pre[] = {"gyro_", "gyr_", NULL};
-    static const char *const a_pre[] = {"accel_", "acc_", NULL};
+    static const char *const a_pre[] = {"accel_", "acc_", "f_", NULL}; /* f_: strapsim imu */
     *q = -1;
     *offset = 0.0;
     const char *rest;

@@ -9,7 +9,8 @@
  *   time        t_U or time_U, U = s, ms, us, ns (optional: without it,
  *               the rate comes from mc_log_opts.rate_hz)
  *   gyro        gyro_A_U or gyr_A_U, A = x, y, z, U = radps, dps, mdps, dph
- *   accel       acc_A_U or accel_A_U, U = mps2, g, mg, ug
+ *   accel       acc_A_U, accel_A_U or f_A_U (specific force, as `strapsim imu`
+ *               writes it), U = mps2, g, mg, ug
  *   temperature temp_c, temperature_c (°C) or temp_k, temperature_k (K)
  *
  * the units those of ins/ins_unit_table, each column its own. Any sensor
