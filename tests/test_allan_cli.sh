@@ -7,7 +7,7 @@
 #   - every row of tests/bad/expected_log.tsv (file<TAB>substring): `allan
 #     --log` on the malformed log exits 2, prints the message, writes nothing;
 #   - `imu` on the default scene writes a log that `allan --log` reads, and
-#     --write-scene writes an imu: section with all six keys;
+#     --write-scene writes an IMU file (imu: FILE) with all six keys;
 #   - the imu file's noisy samples differ from the truth beside them (noise
 #     present) and two runs of the same iteration are identical, another
 #     iteration differs;

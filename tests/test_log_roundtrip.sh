@@ -6,8 +6,8 @@
 # `strapsim allan SCENE --save-log log.csv` simulates the scene's sensors at
 # rest (2 h at 20 Hz here; the study's 10 h at 100 Hz is a manual run, see
 # the closing note of issue 5) and saves the six records as a log; `allan
-# --log log.csv --write-scene fit.yaml` fits them; fit.yaml must read back as
-# a scene (`strapsim check`-free: it is fed to `allan` again) and recover the
+# --log log.csv --write-scene fit.yaml --trajectory T` fits them into a whole
+# scene; fit.yaml must read back as a scene (it is fed to `allan` again) and recover the
 # scene's values. Expected values: the scene's own (seed Table 2.2 levels;
 # K raised to 32.4 dph/sqrt(h) = 150 udps/sqrt(s) so that the RRW slope shows
 # within 2 h). Tolerances, from the record length T = 7200 s (relative SE of
@@ -45,7 +45,7 @@ rows=$(grep -vc '^#' "$tmp/log.csv" 2>/dev/null || echo 0)
 [ "$rows" -eq 144001 ] && ok "log has 144000 samples" || not_ok "log rows" "$rows (expected 144001 with the header)"
 
 if "$exe" allan --log "$tmp/log.csv" -o "$tmp/fit" --write-scene "$tmp/fit.yaml" \
-    >"$tmp/fit.txt" 2>"$tmp/err"; then
+    --trajectory "$root/trajectories/aggressive_in_lane_stop_10s.csv" >"$tmp/fit.txt" 2>"$tmp/err"; then
     ok "allan --log --write-scene"
 else
     not_ok "allan --log --write-scene" "exit $? ($(cat "$tmp/err"))"
@@ -90,9 +90,8 @@ check_k
 check accel vrw_ug_rthz 200 0.03
 check accel bis_ug 50 0.15
 
-# the fitted scene section is a scene's imu: section: simulate it again
-{ echo "trajectory: $root/trajectories/aggressive_in_lane_stop_10s.csv"; cat "$tmp/fit.yaml"; } \
-    >"$tmp/fitted_scene.yaml"
+# the fitted scene (allan --write-scene --trajectory) is a scene as it is: simulate it again
+cp "$tmp/fit.yaml" "$tmp/fitted_scene.yaml"
 if "$exe" allan "$tmp/fitted_scene.yaml" -o "$tmp/again" --duration-s 600 --rate-hz 20 \
     >/dev/null 2>"$tmp/err"; then
     ok "fitted section reads as a scene"

@@ -3,7 +3,7 @@
  * sensor noise, or of a recorded IMU log, with the fit of Q, σ_BIS and K.
  *
  *   strapsim allan [SCENE] [-o DIR] [--duration-s T] [--rate-hz F] [--save-log FILE.csv]
- *   strapsim allan --log FILE.csv [-o DIR] [--write-scene FILE.yaml]
+ *   strapsim allan --log FILE.csv [-o DIR] [--write-scene FILE.yaml [--trajectory TRAJ]]
  *
  * Scene mode: for every sensor axis with noise, one record of T seconds at
  * F Hz (default 10 h at 100 Hz, as the seed's figures 2.2-2.5) of the
@@ -17,7 +17,10 @@
  * and the combined curve (seed eq 2.15), and prints specified against
  * fitted values in the units of the scene keys.
  */
+#define _XOPEN_SOURCE 700 /* realpath */
+#include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -61,7 +64,7 @@ static const char *const si_unit_of[INS_N_SENSORS] = {"rad/s", "m/s^2"};
 static const ins_kind fitted_kinds[3] = {INS_KIND_WHITE, INS_KIND_BIS, INS_KIND_RRW};
 
 /* Long-only options (no letter: -n and -r mean --iterations and --resume elsewhere). */
-enum { ALLAN_OPT_RATE = 0x200, ALLAN_OPT_NON_OVERLAPPING };
+enum { ALLAN_OPT_RATE = 0x200, ALLAN_OPT_NON_OVERLAPPING, ALLAN_OPT_TRAJECTORY };
 
 static const char allan_help[] =
     "usage: strapsim allan [SCENE] [options]\n"
@@ -84,7 +87,12 @@ static const char allan_help[] =
     "  -S, --save-log FILE.csv with SCENE: also save the simulated at-rest records of all six\n"
     "                          axes as a log (10 significant digits; axes without noise are 0),\n"
     "                          for a round trip through --log FILE.csv --write-scene\n"
-    "  -w, --write-scene FILE  with --log: write an imu: section with the fitted values\n"
+    "  -w, --write-scene FILE  with --log: write the fitted values as an IMU file that a\n"
+    "                          scene includes (imu: FILE); absent terms 0, their upper\n"
+    "                          bound in a comment\n"
+    "      --trajectory TRAJ   with --write-scene: write a whole scene instead (trajectory:\n"
+    "                          TRAJ, its absolute path; the fitted imu: inline), which\n"
+    "                          strapsim run and predict accept as it is\n"
     "      --non-overlapping   the non-overlapping estimator (for week-long logs)\n"
     "      --plot              then draw the Allan deviation and PSD figure into DIR\n"
     "      --set KEY=VALUE     override a scene key, as if the file held it (repeatable;\n"
@@ -103,7 +111,9 @@ static const char allan_help[] =
 typedef struct allan_args {
     const char *log_path;
     const char *write_scene;
-    const char *save_log; /* scene mode: the records as a log, or NULL */
+    const char *trajectory;  /* --trajectory: --write-scene writes a whole scene, or NULL */
+    char traj_abs[PATH_MAX]; /* its absolute path (checked before anything is written) */
+    const char *save_log;    /* scene mode: the records as a log, or NULL */
     double duration_s;
     double rate_hz;
     int rate_given;   /* --rate-hz on the command line (with --log: a log without time) */
@@ -143,6 +153,9 @@ static int allan_opt(void *ctx, int c, const char *arg)
     case 'S':
         a->save_log = arg;
         return 0;
+    case ALLAN_OPT_TRAJECTORY:
+        a->trajectory = arg;
+        return 0;
     case ALLAN_OPT_NON_OVERLAPPING:
         a->overlapping = 0;
         return 0;
@@ -157,6 +170,7 @@ static const struct option allan_opts[] = {
     {"rate-hz", required_argument, NULL, ALLAN_OPT_RATE},
     {"log", required_argument, NULL, 'l'},
     {"write-scene", required_argument, NULL, 'w'},
+    {"trajectory", required_argument, NULL, ALLAN_OPT_TRAJECTORY},
     {"save-log", required_argument, NULL, 'S'},
     {"non-overlapping", no_argument, NULL, ALLAN_OPT_NON_OVERLAPPING},
     {"tau-min", required_argument, NULL, OPT_TAU_MIN},
@@ -188,6 +202,9 @@ static int parse_allan_args(int argc, char **argv, mc_cli_common *co, allan_args
     }
     if (a->write_scene != NULL && a->log_path == NULL) {
         return mc_cli_usage_error("allan", "--write-scene needs --log FILE");
+    }
+    if (a->trajectory != NULL && a->write_scene == NULL) {
+        return mc_cli_usage_error("allan", "--trajectory needs --write-scene FILE");
     }
     return 0;
 }
@@ -729,8 +746,45 @@ static int scene_values(const ins_allan_fit_result fits[2][3], int s, double v[3
     return 1;
 }
 
-/* The imu: section of a scene from the fits (key units, one value per axis), complete sensors. */
-static ins_status write_scene_file(const char *path, const char *log_path,
+/* A YAML single-quoted scalar of text ('' for '). */
+static void yaml_quoted(ins_outfile *o, const char *text)
+{
+    ins_outfile_printf(o, "'");
+    for (const char *p = text; *p != '\0'; ++p) {
+        ins_outfile_printf(o, *p == '\'' ? "''" : "%c", *p);
+    }
+    ins_outfile_printf(o, "'");
+}
+
+/* The fitted keys of sensor s (values v in key units) at indent, absent terms 0 with their
+ * upper bound in a comment. */
+static void write_sensor_keys(ins_outfile *o, const char *indent, int s, const double v[3][3],
+                              const ins_allan_fit_result fits[3])
+{
+    ins_outfile_printf(o, "%s%s:\n", indent, ins_sensor_name((ins_sensor)s));
+    for (int t = 0; t < 3; t++) {
+        const ins_kind_sensor *u = &ins_noise_kinds[fitted_kinds[t]].sensor[s];
+        const double unit_si = ins_kind_sensor_unit(u, 0)->si_per_unit;
+        char key[64];
+        ins_outfile_printf(o, "%s  %s: [%.6g, %.6g, %.6g]", indent,
+                           ins_kind_sensor_key(u, 0, key, sizeof key), v[t][0], v[t][1], v[t][2]);
+        const char *sep = "  # absent (written as 0), upper bound (2 SE):";
+        for (int ax = 0; ax < 3; ax++) {
+            if ((fits[ax].terms & (1u << t)) == 0 && fits[ax].bound[t] > 0.0) {
+                ins_outfile_printf(o, "%s %c < %.4g", sep, "xyz"[ax], fits[ax].bound[t] / unit_si);
+                sep = ",";
+            }
+        }
+        ins_outfile_printf(o, "\n");
+    }
+}
+
+/*
+ * The fits (key units, one value per axis; complete sensors only) as an IMU
+ * file a scene includes (imu: FILE; top-level gyro:, accel:), or with
+ * traj_abs a whole scene: name, trajectory and the imu: mapping inline.
+ */
+static ins_status write_scene_file(const char *path, const char *log_path, const char *traj_abs,
                                    const ins_allan_fit_result fits[2][3], const int have[2],
                                    ins_err *e)
 {
@@ -754,23 +808,43 @@ static ins_status write_scene_file(const char *path, const char *log_path,
     if (st != INS_OK) {
         return st;
     }
-    ins_outfile_printf(&o, "# imu: section fitted by strapsim allan --log %s\n", log_path);
+    ins_outfile_printf(&o, "# %s fitted by strapsim allan --log %s\n",
+                       traj_abs != NULL ? "scene" : "IMU", log_path);
     ins_outfile_printf(&o, "# (Allan fit of Q, sigma_BIS, K; one value per body axis x, y, z)\n");
-    ins_outfile_printf(&o, "imu:\n");
+    const char *indent = "";
+    if (traj_abs != NULL) {
+        const char *slash = strrchr(log_path, '/');
+        char name[300];
+        snprintf(name, sizeof name, "allan fit of %.256s", slash != NULL ? slash + 1 : log_path);
+        ins_outfile_printf(&o, "name: ");
+        yaml_quoted(&o, name);
+        ins_outfile_printf(&o, "\ntrajectory: ");
+        yaml_quoted(&o, traj_abs);
+        ins_outfile_printf(&o, "\nimu:\n");
+        indent = "  ";
+    } else {
+        ins_outfile_printf(&o,
+                           "# include it in a scene: imu: %s (relative to the scene's "
+                           "directory, or absolute)\n",
+                           base);
+    }
     for (int s = 0; s < 2; s++) {
-        if (!have[s]) {
-            continue;
-        }
-        ins_outfile_printf(&o, "  %s:\n", ins_sensor_name((ins_sensor)s));
-        for (int t = 0; t < 3; t++) {
-            const ins_kind_sensor *u = &ins_noise_kinds[fitted_kinds[t]].sensor[s];
-            char key[64];
-            ins_outfile_printf(&o, "    %s: [%.6g, %.6g, %.6g]\n",
-                               ins_kind_sensor_key(u, 0, key, sizeof key), v[s][t][0], v[s][t][1],
-                               v[s][t][2]);
+        if (have[s]) {
+            write_sensor_keys(&o, indent, s, v[s], fits[s]);
         }
     }
     return mc_cli_outfile_finish(&o, e);
+}
+
+/* --trajectory TRAJ as an absolute path into out (it must exist); INS_OK or bad input. */
+static ins_status trajectory_abs(const char *traj, char out[PATH_MAX], ins_err *e)
+{
+    if (traj != NULL && realpath(traj, out) == NULL) {
+        ins_err_set(e, "--trajectory %s: %s (expected an existing trajectory CSV)", traj,
+                    strerror(errno));
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
 }
 
 /* The log's gaps and segments on stdout. */
@@ -856,9 +930,10 @@ static ins_status run_log(const allan_args *a, const mc_log *log, const char *di
         st = finish_outputs(&oa, &op, st, e);
     }
     if (st == INS_OK && a->write_scene != NULL) {
-        st = write_scene_file(a->write_scene, a->log_path, fits, have, e);
+        st = write_scene_file(a->write_scene, a->log_path,
+                              a->trajectory != NULL ? a->traj_abs : NULL, fits, have, e);
         if (st == INS_OK) {
-            printf("imu: section in %s\n", a->write_scene);
+            printf("%s in %s\n", a->trajectory ? "scene" : "IMU file (imu: FILE)", a->write_scene);
         }
     }
     free(x);
@@ -892,6 +967,9 @@ int mc_cmd_allan(int argc, char **argv)
         st = mc_outdir_no_input_inside(&od, inputs, 1, &e); /* inputs are never outputs */
         if (st == INS_OK && a.write_scene != NULL) {
             st = mc_outdir_not_input(a.write_scene, inputs, 1, &e);
+        }
+        if (st == INS_OK) {
+            st = trajectory_abs(a.trajectory, a.traj_abs, &e);
         }
         if (st == INS_OK) {
             st = mc_outdir_open(&od, dir, 0u, &e);
