@@ -195,8 +195,7 @@ static ins_status budget_outputs(mc_cli_common *a, mc_budget *b, const mc_cli_in
 int mc_cmd_budget(int argc, char **argv)
 {
     mc_cli_common a = {0};
-    static budget_args ba; /* large (the checkpoint's convergence); one budget per process */
-    memset(&ba, 0, sizeof ba);
+    budget_args ba = {0}; /* about 100 KB (the checkpoint's convergence per configuration) */
     int rc = mc_cli_parse(&budget_spec, argc, argv, &a, &ba);
     if (rc != 0) {
         return rc < 0 ? MC_EXIT_OK : rc;

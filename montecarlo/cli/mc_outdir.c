@@ -43,6 +43,7 @@ static const char *const other_files[] = {
     "tradeoff.gp",     "tradeoff.svg",       "tradeoff.png",       "convergence.gp",
     "convergence.svg", "convergence.png",    "tradeoff_scene.csv", "prediction.csv",
     "compare.csv",     "compare.gp",         "compare.svg",        "compare.png",
+    "budget.ckpt",
 };
 #define N_OTHER_FILES (sizeof other_files / sizeof other_files[0])
 
