@@ -181,7 +181,9 @@ check "re-run interrupted: the message names --seed 4" grep -q -- '--resume .* -
 check "resume without the run's --seed: exit 2" [ $? -eq 2 ]
 check "resume without the run's --seed: names the field" \
     grep -q "seed: 4 differs from the scene's 1" "$tmp/seed.err"
-"$exe" run --resume "$tmp/old" --seed 4 -n 100 --quiet >/dev/null 2>&1 </dev/null
+# the run's own -n: the interrupt may land after any number of blocks, and a
+# resume with fewer iterations than the checkpoint holds is refused (exit 2)
+"$exe" run --resume "$tmp/old" --seed 4 -n 3000 --quiet >/dev/null 2>&1 </dev/null
 check "resume with --seed 4: exit 0" [ $? -eq 0 ]
 
 # ---- signals ------------------------------------------------------------------
