@@ -66,4 +66,23 @@ check "noisy f_x differs from true_f_x (got $bad rows)" [ "$bad" -gt 1000 ]
 check "allan --log reads the export (exit 0)" [ $? -eq 0 ]
 check "allan --log fitted the accelerometer from f_*" grep -q 'vrw_ug_rthz' "$tmp/fit.yaml"
 
+# --raw: the offsets stay in. A turn-on bias alone is one constant per axis over
+# the whole record, so the pre-period mean the default subtracts equals it:
+# the default export's gyro error is 0 up to rounding (values ~5e-3 rad/s,
+# their difference rounds within 1e-17; 1e-12 leaves room), while --raw keeps
+# the drawn constant: the same on every row (spread < 1e-15) and non-zero
+# (1σ 1000 deg/h = 4.8e-3 rad/s; |b| < 1e-9 has probability < 1e-6).
+sed 's/^  gyro: .*/  gyro: {turn_on_bias_dph: 1000}/; /^  accel:/d' "$scene" >"$tmp/tob.yaml"
+"$exe" imu "$tmp/tob.yaml" --iteration 1 -o "$tmp/tob.csv" >/dev/null 2>&1
+check "imu, turn-on bias only: exit 0" [ $? -eq 0 ]
+"$exe" imu "$tmp/tob.yaml" --iteration 1 --raw -o "$tmp/raw.csv" >/dev/null 2>&1
+check "imu --raw: exit 0" [ $? -eq 0 ]
+bad=$(awk -F, 'NR > 1 { d = $2 - $8; if (d < 0) d = -d; if (d > 1e-12) { print NR; exit } }' "$tmp/tob.csv")
+check "default: the pre-period offset removes the turn-on bias ${bad:+(row $bad)}" [ -z "$bad" ]
+spread=$(awk -F, 'NR > 1 { d = $2 - $8; if (NR == 2 || d < lo) lo = d; if (NR == 2 || d > hi) hi = d }
+    END { s = hi - lo; big = (lo > 1e-9 || lo < -1e-9); print (s < 1e-15 && big) ? "ok" : "bad " lo " " hi }' "$tmp/raw.csv")
+check "--raw: gyro x error one non-zero constant (the turn-on bias) ($spread)" [ "$spread" = ok ]
+"$exe" imu "$tmp/tob.yaml" --iteration 1 --set noise.pre_period_s=0 -o "$tmp/pre0.csv" >/dev/null 2>&1
+check "--raw = --set noise.pre_period_s=0, byte for byte" cmp -s "$tmp/raw.csv" "$tmp/pre0.csv"
+
 t_done

@@ -12,6 +12,10 @@
  * trajectory file the non-gravitational acceleration). Every number is
  * printed in the fewest significant digits that read back as the same
  * double (0.015, not 0.014999999999999999).
+ *
+ * --raw leaves the pre-period's offset in: the samples are drawn as with
+ * noise.pre_period_s: 0 (no offset estimated, none subtracted), so a filter fed
+ * with them has to find the biases itself, as it would on a real sensor.
  */
 #include <math.h>
 #include <getopt.h>
@@ -29,7 +33,7 @@
 #include "traj_nav.h"
 
 static const char imu_help[] =
-    "usage: strapsim imu [SCENE] --iteration K -o FILE.csv [--seed S]\n"
+    "usage: strapsim imu [SCENE] --iteration K -o FILE.csv [--seed S] [--raw]\n"
     "      Writes the noisy IMU samples of iteration K of the scene's Monte Carlo: exactly\n"
     "      what that iteration's strap-down integrates (same seed, same numbers), in the\n"
     "      log format `strapsim allan --log` reads:\n"
@@ -44,6 +48,9 @@ static const char imu_help[] =
     "  -k, --iteration K   iteration number, 0 .. 1e9-1 (required)\n"
     "  -o, --output FILE   output CSV (required); written under a temporary name\n"
     "  -s, --seed S        random seed (overrides the scene's)\n"
+    "      --raw           leave the offsets in: no pre-period offset is estimated or\n"
+    "                      subtracted (as --set noise.pre_period_s=0), so turn-on\n"
+    "                      biases and the bias-instability level stay in the samples\n"
     "      --set KEY=VALUE override a scene key, as if the file held it (repeatable;\n"
     "                      e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
     "  -h, --help          this text\n"
@@ -53,11 +60,18 @@ static const char imu_help[] =
 /* The options of `imu` beyond the shared ones. */
 typedef struct imu_args {
     long iteration; /* -1: not given */
+    int raw;        /* 1: --raw, no pre-period offset subtraction */
 } imu_args;
+
+#define IMU_OPT_RAW 1000
 
 static int imu_opt(void *ctx, int c, const char *arg)
 {
     imu_args *a = ctx;
+    if (c == IMU_OPT_RAW) {
+        a->raw = 1;
+        return 0;
+    }
     if (c != 'k') {
         return MC_CLI_NOT_MINE;
     }
@@ -68,6 +82,7 @@ static int imu_opt(void *ctx, int c, const char *arg)
 }
 
 static const struct option imu_opts[] = {{"iteration", required_argument, NULL, 'k'},
+                                         {"raw", no_argument, NULL, IMU_OPT_RAW},
                                          MC_CLI_OPT_OUTPUT,
                                          MC_CLI_OPT_SEED,
                                          MC_CLI_OPT_SET,
@@ -198,6 +213,9 @@ int mc_cmd_imu(int argc, char **argv)
     ins_err e;
     const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
     ins_status st = mc_outdir_not_input(co.out, inputs, 2, &e); /* inputs are never outputs */
+    if (a.raw) {
+        in.scene.pre_period_s = 0.0; /* the record then starts with the navigation window */
+    }
     if (st == INS_OK) {
         st = imu_write(&co, &a, &in.scene, &in.nav, &e);
     }
