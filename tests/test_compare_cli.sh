@@ -95,6 +95,9 @@ bad "missing IMU file" "(candidate nope)" --imu imu/seed_automotive_mems.yaml --
 bad "time beyond the trajectory" "--at-s 50 s is beyond the trajectory's 10 s" --at-s 50
 bad "bad variant" "--set imu.gyro.bis_dph: imu.gyro.bis_dph: -2 is negative" \
     --variant 'imu.gyro.bis_dph=-2'
+bad "empty variant piece" "--variant 'imu.gyro.bis_dph=2;': piece 2 is empty" \
+    --variant 'imu.gyro.bis_dph=2;'
+bad "empty variant piece in the middle" "--variant 'a=1;;b=2': piece 2 is empty" --variant 'a=1;;b=2'
 bad "bad axis" "--axis expects along, cross or down" --axis up --limit-m 1
 bad "repeated axis" "--axis given more than once" --axis along --axis cross --limit-m 1
 t_done

@@ -118,6 +118,28 @@ static int parse_time(compare_args *a, const char *arg)
     return 0;
 }
 
+/* A --variant whose ';'-separated pieces are all non-empty, else a usage error naming the piece. */
+static int check_variant(const char *arg)
+{
+    int piece = 1;
+    for (const char *p = arg;; ++piece) {
+        const char *semi = strchr(p, ';');
+        const size_t len = semi != NULL ? (size_t)(semi - p) : strlen(p);
+        if (len == 0) {
+            char what[256];
+            snprintf(what, sizeof what,
+                     "--variant '%.80s': piece %d is empty (expected KEY=VALUE pieces separated by "
+                     "';', none empty)",
+                     arg, piece);
+            return mc_cli_usage_error("compare", what);
+        }
+        if (semi == NULL) {
+            return 0;
+        }
+        p = semi + 1;
+    }
+}
+
 static int compare_opt(void *ctx, int c, const char *arg)
 {
     compare_args *a = ctx;
@@ -127,7 +149,7 @@ static int compare_opt(void *ctx, int c, const char *arg)
     case 'S':
         return add_candidate(a, CAND_SCENE, arg);
     case 'V':
-        return add_candidate(a, CAND_VARIANT, arg);
+        return check_variant(arg) != 0 ? MC_EXIT_BAD_INPUT : add_candidate(a, CAND_VARIANT, arg);
     case 'T':
         return parse_time(a, arg);
     case 'm':

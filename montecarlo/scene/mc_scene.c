@@ -2225,6 +2225,10 @@ static ins_status check_sets(const mc_scene_sets *sets, ins_err *err)
         const char *kv = sets->kv[i], *eq = strchr(kv, '=');
         const int klen = eq != NULL ? (int)(eq - kv) : (int)strlen(kv);
         const char *why = NULL;
+        if (kv[0] == '\0') {
+            ins_err_set(err, "--set number %zu is empty (expected KEY=VALUE)", i + 1);
+            return INS_ERR_INPUT;
+        }
         if (eq == NULL) {
             why = "no '=' (expected KEY=VALUE, e.g. imu.gyro.bis_dph=10)";
         } else if (!mc_yaml_set_check_key(kv, (size_t)klen)) {
