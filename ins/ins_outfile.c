@@ -8,8 +8,59 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/types.h>
 #include <unistd.h>
+
+/*
+ * 1 when entry is ".NAME.strapsim-PID.XXXXXX" (the temporary open_temp
+ * names) of a process other than this one that no longer exists; the PID
+ * in *pid. kill(PID, 0) failing with ESRCH is the test (POSIX): a live
+ * process, or one of another user (EPERM), keeps its temporary.
+ */
+static int stale_temporary(const char *entry, const char *name, long *pid)
+{
+    static const char mark[] = ".strapsim-";
+    const size_t nl = strlen(name), ml = sizeof mark - 1;
+    if (entry[0] != '.' || strncmp(entry + 1, name, nl) != 0 ||
+        strncmp(entry + 1 + nl, mark, ml) != 0) {
+        return 0;
+    }
+    const char *p = entry + 1 + nl + ml;
+    char *end = NULL;
+    errno = 0;
+    const long v = strtol(p, &end, 10);
+    if (errno != 0 || end == p || *p < '1' || *p > '9' || v <= 0 || end[0] != '.' ||
+        strlen(end + 1) != 6 || v == (long)getpid()) {
+        return 0;
+    }
+    *pid = v;
+    return kill((pid_t)v, 0) != 0 && errno == ESRCH;
+}
+
+/*
+ * Remove the stale temporaries of DIR/NAME: those a killed strapsim (kill -9,
+ * a power cut) left behind. Best effort: a failure leaves them.
+ */
+static void remove_stale(const char *dir, const char *name)
+{
+    DIR *d = opendir(dir);
+    if (d == NULL) {
+        return;
+    }
+    const struct dirent *ent;
+    while ((ent = readdir(d)) != NULL) {
+        long pid = 0;
+        char path[INS_OUTFILE_PATH_BYTES];
+        if (stale_temporary(ent->d_name, name, &pid) &&
+            (size_t)snprintf(path, sizeof path, "%s/%s", dir, ent->d_name) < sizeof path) {
+            (void)unlink(path);
+        }
+    }
+    closedir(d);
+}
 
 /* Create o->tmp_path (a mkstemp template) and open it for writing. */
 static ins_status open_temp(ins_outfile *o, ins_err *err)
@@ -34,33 +85,50 @@ static ins_status open_temp(ins_outfile *o, ins_err *err)
     return INS_OK;
 }
 
-ins_status ins_outfile_open(ins_outfile *o, const char *dir, const char *name, ins_err *err)
+/* Open the temporary of DIR/NAME, whose final path reads final in messages. */
+static ins_status open_at(ins_outfile *o, const char *dir, const char *name, const char *final,
+                          ins_err *err)
 {
     memset(o, 0, sizeof *o);
-    if ((size_t)snprintf(o->final_path, sizeof o->final_path, "%s/%s", dir, name) >=
+    if ((size_t)snprintf(o->final_path, sizeof o->final_path, "%s", final) >=
             sizeof o->final_path ||
-        (size_t)snprintf(o->tmp_path, sizeof o->tmp_path, "%s/.%s.XXXXXX", dir, name) >=
-            sizeof o->tmp_path) {
+        (size_t)snprintf(o->tmp_path, sizeof o->tmp_path, "%s/.%s.strapsim-%ld.XXXXXX", dir, name,
+                         (long)getpid()) >= sizeof o->tmp_path) {
         o->errnum = ENAMETOOLONG;
-        ins_err_set(err, "%s/%s: output path too long", dir, name);
+        ins_err_set(err, "%s: output path too long", final);
         o->tmp_path[0] = '\0';
         return INS_ERR_IO;
     }
+    remove_stale(dir, name);
     return open_temp(o, err);
+}
+
+ins_status ins_outfile_open(ins_outfile *o, const char *dir, const char *name, ins_err *err)
+{
+    char final[INS_OUTFILE_PATH_BYTES];
+    if ((size_t)snprintf(final, sizeof final, "%s/%s", dir, name) >= sizeof final) {
+        memset(o, 0, sizeof *o);
+        o->errnum = ENAMETOOLONG;
+        ins_err_set(err, "%s/%s: output path too long", dir, name);
+        return INS_ERR_IO;
+    }
+    return open_at(o, dir, name, final, err);
 }
 
 ins_status ins_outfile_open_path(ins_outfile *o, const char *path, ins_err *err)
 {
-    memset(o, 0, sizeof *o);
-    if ((size_t)snprintf(o->final_path, sizeof o->final_path, "%s", path) >= sizeof o->final_path ||
-        (size_t)snprintf(o->tmp_path, sizeof o->tmp_path, "%s.XXXXXX", path) >=
-            sizeof o->tmp_path) {
+    const char *slash = strrchr(path, '/');
+    const char *name = slash != NULL ? slash + 1 : path;
+    const int dir_len = slash == NULL || slash == path ? 1 : (int)(slash - path);
+    char dir[INS_OUTFILE_PATH_BYTES];
+    if ((size_t)snprintf(dir, sizeof dir, "%.*s", dir_len, slash != NULL ? path : ".") >=
+        sizeof dir) {
+        memset(o, 0, sizeof *o);
         o->errnum = ENAMETOOLONG;
         ins_err_set(err, "%s: output path too long", path);
-        o->tmp_path[0] = '\0';
         return INS_ERR_IO;
     }
-    return open_temp(o, err);
+    return open_at(o, dir, name, path, err);
 }
 
 /* Write n bytes at p; follow the line and field, keep the first line. */

@@ -10,11 +10,13 @@
  *       ins_outfile_discard(&o);              (removes the temporary, if any)
  *   }
  *
- * The temporary is "DIR/.NAME.XXXXXX" (mkstemp; "PATH.XXXXXX" for
- * ins_outfile_open_path), in the same directory as the final file, so the
- * rename is atomic. ins_outfile_close fsyncs the temporary before the rename,
- * so a power cut leaves the old file or the whole new one. Every output file
- * of strapsim (the montecarlo/ reports and traj_write_csv) goes through here.
+ * The temporary is "DIR/.NAME.strapsim-PID.XXXXXX" (mkstemp; PID this
+ * process's), in the same directory as the final file, so the rename is
+ * atomic. Opening DIR/NAME first removes the temporaries of DIR/NAME that a
+ * killed strapsim left (kill -9, a power cut): those whose PID is not a live
+ * process (kill(PID, 0) fails with ESRCH); a live one's stays. ins_outfile_close fsyncs the
+ * temporary before the rename, so a power cut leaves the old file or the whole new one. Every
+ * output file of strapsim (the montecarlo/ reports and traj_write_csv) goes through here.
  */
 #ifndef INS_OUTFILE_H
 #define INS_OUTFILE_H
@@ -55,7 +57,7 @@ ins_status ins_outfile_open(ins_outfile *o, const char *dir, const char *name, i
 
 /*
  * ins_outfile_open_path - as ins_outfile_open, for the final file PATH (its
- * directory must exist); the temporary is "PATH.XXXXXX".
+ * directory must exist; "NAME" alone is in "."), the temporary beside it.
  */
 ins_status ins_outfile_open_path(ins_outfile *o, const char *path, ins_err *err);
 

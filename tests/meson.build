@@ -105,6 +105,10 @@ test('write_errors_cli', sh,
 test('outputs', sh,
   args : [files('test_outputs.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+# Issue 20's leftovers: a huge trajectory under ulimit -v, stale temporaries, read-only dirs.
+test('robust_files', sh,
+  args : [files('test_robust_files.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
 test('bad_run', sh,
   args : [files('test_bad_run.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 120)

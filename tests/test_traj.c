@@ -423,6 +423,36 @@ static void test_read_directory_and_missing(void **state)
     assert_ptr_equal(tr, sentinel);
 }
 
+/*
+ * traj_csv_estimate_rows (the memory pre-check's estimate) against the rows
+ * each shipped trajectory reads to: exact (the files end with a line end,
+ * have no empty lines; the count is of line ends, so 0.5 decides).
+ */
+static void test_estimate_rows(void **state)
+{
+    (void)state;
+    static const char *const files[] = {"stationary_20s.csv", "aggressive_in_lane_stop_10s.csv",
+                                        "iso3888_double_lane_change_80kmh.csv",
+                                        "conservative_shoulder_stop_20s.csv"};
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/trajectories/%s", SOURCE_ROOT, files[i]);
+        traj *tr = NULL;
+        double rows = 0.0, size = 0.0;
+        assert_int_equal(traj_read_csv(path, &tr, NULL), INS_OK);
+        assert_int_equal(traj_csv_estimate_rows(path, &rows, &size, NULL), INS_OK);
+        assert_true(size > 0.0);
+        if (!(fabs(rows - (double)tr->n) <= 0.5)) {
+            fail_msg("%s: estimate %.1f rows, read %zu", files[i], rows, tr->n);
+        }
+        traj_free(tr);
+    }
+    double rows = 0.0, size = 0.0;
+    ins_err err = {{0}};
+    assert_int_equal(traj_csv_estimate_rows(BAD_DIR, &rows, &size, &err), INS_ERR_IO);
+    assert_non_null(strstr(err.msg, "is a directory"));
+}
+
 /* Every file of tests/bad/expected_traj.tsv fails with its message. */
 static void test_bad_files(void **state)
 {
@@ -874,6 +904,7 @@ int main(void)
         cmocka_unit_test(test_read_tolerated_forms),
         cmocka_unit_test(test_read_directory_and_missing),
         cmocka_unit_test(test_bad_files),
+        cmocka_unit_test(test_estimate_rows),
         cmocka_unit_test(test_multi_problems),
         cmocka_unit_test(test_multi_bound),
         cmocka_unit_test(test_multi_truncated),

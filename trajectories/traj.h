@@ -73,6 +73,18 @@ void traj_free(traj *tr);
 ins_status traj_read_csv(const char *path, traj **out, ins_err *err);
 
 /*
+ * traj_csv_estimate_rows - the number of data rows of the trajectory file
+ * path, counted before it is parsed (issue 20: a memory pre-check): its line
+ * ends after the header row (fread and memchr, about 1 GB/s from the page
+ * cache, against the parse's 30 s for 10 M rows), one more for a last line
+ * without its end. An upper bound of the rows (empty lines and bad rows
+ * counted). Returns INS_OK,
+ * *rows and *size_bytes; or the opener's INS_ERR_IO / INS_ERR_INPUT (a FIFO,
+ * a directory, over 1 GiB: traj_read_csv's words), nothing else read.
+ */
+ins_status traj_csv_estimate_rows(const char *path, double *rows, double *size_bytes, ins_err *err);
+
+/*
  * traj_write_csv - write tr to path (metadata lines, header, rows with 17
  * significant digits so that reading gives back the same doubles). Written to
  * a temporary file in the same directory and renamed: a reader never sees half

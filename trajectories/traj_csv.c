@@ -850,6 +850,72 @@ ins_status traj_read_csv(const char *path, traj **out, ins_err *err)
     return st;
 }
 
+/* Bytes read at a time by traj_csv_estimate_rows. */
+#define TRAJ_COUNT_BLOCK_BYTES (1u << 20)
+
+/*
+ * Line ends of fp (*ends), and those up to and with the end of the header,
+ * the first line that is not '#' metadata, a comment or empty
+ * (*before_data): the lines up to there are not rows; *open_end when the
+ * last byte is not a line end.
+ */
+static ins_status count_lines(FILE *fp, double *ends, double *before_data, int *open_end)
+{
+    char *buf = malloc(TRAJ_COUNT_BLOCK_BYTES);
+    if (buf == NULL) {
+        return INS_ERR_NOMEM;
+    }
+    double n = 0.0;
+    int at_start = 1, in_header = 0, header_done = 0;
+    size_t got;
+    *open_end = 0;
+    while ((got = fread(buf, 1, TRAJ_COUNT_BLOCK_BYTES, fp)) > 0) {
+        const char *p = buf, *end = buf + got;
+        *open_end = end[-1] != '\n';
+        for (; p < end && !header_done; ++p) { /* byte by byte to the header's end */
+            in_header = in_header || (at_start && *p != '#' && *p != '\n' && *p != '\r');
+            at_start = *p == '\n';
+            n += at_start;
+            if (in_header && at_start) {
+                *before_data = n;
+                header_done = 1;
+            }
+        }
+        for (; p < end && (p = memchr(p, '\n', (size_t)(end - p))) != NULL; ++p) {
+            n += 1.0;
+        }
+    }
+    free(buf);
+    *ends = n;
+    if (!header_done) {
+        *before_data = n;
+    }
+    return ferror(fp) ? INS_ERR_IO : INS_OK;
+}
+
+ins_status traj_csv_estimate_rows(const char *path, double *rows, double *size_bytes, ins_err *err)
+{
+    FILE *fp = NULL;
+    unsigned long long size = 0;
+    ins_status st =
+        ins_infile_open(path, "trajectory CSV file", TRAJ_MAX_FILE_BYTES, &fp, &size, err);
+    if (st != INS_OK) {
+        return st;
+    }
+    double ends = 0.0, before_data = 0.0;
+    int open_end = 0;
+    st = count_lines(fp, &ends, &before_data, &open_end);
+    if (st != INS_OK) {
+        ins_err_set(err, "%s: %s", path,
+                    st == INS_ERR_NOMEM ? "out of memory" : "cannot read the trajectory CSV file");
+    }
+    fclose(fp);
+    *size_bytes = (double)size;
+    /* the data lines (a last one without its line end counts one more) */
+    *rows = fmax(ends - before_data + (open_end ? 1.0 : 0.0), 0.0);
+    return st;
+}
+
 /* ------------------------------------------------------------------------ */
 /* Writer                                                                   */
 /* ------------------------------------------------------------------------ */
@@ -978,9 +1044,9 @@ static int write_contents(const traj *tr, FILE *fp)
  * Returned: INS_OK; INS_ERR_INPUT when tr would not make a valid file;
  * INS_ERR_IO when a temporary file cannot be made, a write, the close or the
  * rename fails (the temporary is removed, an existing file at path stays).
- * Notes: the file is written as "path.XXXXXX" (ins_outfile: mkstemp in the
- * same directory, fsync, rename), so a reader sees the old file or the whole
- * new one; mode 0644.
+ * Notes: the file is written as "DIR/.NAME.strapsim-PID.XXXXXX" (ins_outfile:
+ * mkstemp in the same directory, fsync, rename), so a reader sees the old
+ * file or the whole new one; mode 0644.
  */
 ins_status traj_write_csv(const traj *tr, const char *path, ins_err *err)
 {
@@ -991,7 +1057,7 @@ ins_status traj_write_csv(const traj *tr, const char *path, ins_err *err)
     ins_outfile o;
     ins_err why; /* ins_outfile's wording; this writer's messages name the step */
     if (ins_outfile_open_path(&o, path, &why) != INS_OK) {
-        ins_err_set(err, "%s: cannot create a temporary file %s.XXXXXX: %s", path, path,
+        ins_err_set(err, "%s: cannot create a temporary file beside it: %s", path,
                     strerror(o.errnum));
         return INS_ERR_IO;
     }

@@ -36,7 +36,14 @@ static ins_status load_trajectory(const char *scene_path, const mc_scene *scene,
                                   ins_err *err)
 {
     ins_err e;
-    ins_status st = traj_read_csv(scene->trajectory_path, tr, &e);
+    double rows = 0.0, size_bytes = 0.0;
+    ins_status st = traj_csv_estimate_rows(scene->trajectory_path, &rows, &size_bytes, &e);
+    if (st == INS_OK) {
+        st = mc_limits_check_rows(scene->trajectory_path, rows, size_bytes, &e);
+    }
+    if (st == INS_OK) {
+        st = traj_read_csv(scene->trajectory_path, tr, &e);
+    }
     if (st != INS_OK) {
         ins_err_set(err, "%s\n  (trajectory of scene %s)", e.msg, scene_path);
         return st == INS_ERR_NOMEM ? INS_ERR_NOMEM : INS_ERR_INPUT;

@@ -154,7 +154,10 @@ static ins_status take_lock(mc_outdir *od, const char *path, ins_err *err)
     return INS_ERR_IO;
 }
 
-/* Remove the temporaries ".NAME.XXXXXX" (ins_outfile.h) of every name in names. */
+/*
+ * Remove the temporaries ".NAME.strapsim-PID.XXXXXX" (ins_outfile.h), and the
+ * older ".NAME.XXXXXX", of every name in names.
+ */
 static void remove_temporaries(const char *dir, const char *const *names, size_t n)
 {
     DIR *d = opendir(dir);
@@ -167,7 +170,8 @@ static void remove_temporaries(const char *dir, const char *const *names, size_t
         const size_t len = strlen(s);
         for (size_t i = 0; i < n && s[0] == '.'; ++i) {
             const size_t nl = strlen(names[i]);
-            if (len == 1 + nl + 7 && strncmp(s + 1, names[i], nl) == 0 && s[1 + nl] == '.') {
+            if (len >= 1 + nl + 7 && strncmp(s + 1, names[i], nl) == 0 && s[1 + nl] == '.' &&
+                (len == 1 + nl + 7 || strncmp(s + 2 + nl, "strapsim-", 9) == 0)) {
                 char path[INS_OUTFILE_PATH_BYTES];
                 if (join(path, sizeof path, dir, s)) {
                     (void)unlink(path);

@@ -140,6 +140,35 @@ ins_status mc_limits_check(const mc_run_cfg *cfg, ins_err *err)
     return INS_OK;
 }
 
+/* The row estimate's allowance: refuse only above 1/0.9 of the limit (mc_limits.h). */
+#define ROWS_ESTIMATE_ALLOWANCE 0.9
+
+ins_status mc_limits_check_rows(const char *path, double rows, double size_bytes, ins_err *err)
+{
+    const double need = ROWS_ESTIMATE_ALLOWANCE * rows * 8.0 *
+                        (WORKER_DOUBLES_PER_SAMPLE + SHARED_DOUBLES_PER_SAMPLE);
+    const char *which = "";
+    const double may = limit_bytes(&which), have = physical_bytes();
+    const int over_limit = may > 0.0 && need > may;
+    if (over_limit) {
+        ins_err_set(err,
+                    "%s: %.0f rows (%.0f MB), whose run needs at least %.3g GB of address "
+                    "space, more than the %.3g GB the process may still use (%s; expected a higher "
+                    "limit, a shorter trajectory or a lower sample rate); not read",
+                    path, rows, size_bytes / 1e6, need / 1e9, may / 1e9, which);
+        return INS_ERR_INPUT;
+    }
+    if (have > 0.0 && need > have) {
+        ins_err_set(err,
+                    "%s: %.0f rows (%.0f MB), whose run needs at least %.3g GB, more than "
+                    "the %.3g GB of memory (expected a shorter trajectory or a lower sample "
+                    "rate); not read",
+                    path, rows, size_bytes / 1e6, need / 1e9, have / 1e9);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
 /* Doubles per sample of the control variate: the model once, and per worker (mc_limits.h). */
 #define CV_MODEL_DOUBLES_PER_SAMPLE 400.0
 #define CV_WORKER_DOUBLES_PER_SAMPLE 104.0

@@ -34,6 +34,19 @@
 ins_status mc_limits_check(const mc_run_cfg *cfg, ins_err *err);
 
 /*
+ * mc_limits_check_rows - before a trajectory file is read (issue 20): refuse
+ * one of about rows data rows (traj_csv_estimate_rows, from its size_bytes)
+ * whose run with one worker would need more than the process may still
+ * allocate (RLIMIT_AS, RLIMIT_DATA) or more than the physical memory: the
+ * per-sample arrays of mc_limits_check with threads = 1 and no 1/f noise,
+ * the least any command that loads a scene needs (every one runs the
+ * noise-free mechanism or the tangent-linear model, about 400 doubles per
+ * sample, over the trajectory). A 10 % allowance covers the estimate's
+ * error. Returns INS_OK or INS_ERR_INPUT naming path, the rows and the limit.
+ */
+ins_status mc_limits_check_rows(const char *path, double rows, double size_bytes, ins_err *err);
+
+/*
  * mc_limits_check_stats - refuse a run whose statistics (doc/statistics.md)
  * need more memory than the machine has, beside mc_limits_check's estimate:
  * the percentiles keep iterations × report times × 4 channels × 8 bytes;
