@@ -159,6 +159,21 @@ d200=$(drift_of "$tmp/s200.out")
 echo "# import algorithmic error: 1 Hz $d1 m, --rate-hz 200 $d200 m"
 check "import --rate-hz 200: error $d200 m below 1/100 of the 1 Hz $d1 m" \
     awk -v a="$d200" -v b="$d1" 'BEGIN { exit !(a != "" && b != "" && a * 100 < b) }'
+# the algorithmic error against the seed IMU's 1σ (cmd_import.c, IMPORT_SEED_FRACTION 0.1):
+# the line's fraction is its |δp| over its σ (to the 3 printed digits: 1 %); the 1 Hz
+# import (0.58 m, under the 1 m refusal) is bad against the seed's 0.05 m and warns;
+# --rate-hz 200 is far below (2e-4 measured) and does not
+frac_of() { sed -n 's/^algorithmic error against the seed IMU.s 1 sigma (Table 2.2): at most \([^ ]*\) of it (\([^ ]*\) m of \([^ ]*\) m.*/\1 \2 \3/p' "$1"; }
+f1=$(frac_of "$tmp/s1.out")
+f200=$(frac_of "$tmp/s200.out")
+echo "# import against the seed 1 sigma (fraction, error m, sigma m): 1 Hz $f1; --rate-hz 200 $f200"
+frac_ok() { echo "$1" | awk '{ exit !(NF == 3 && $3 > 0 && ($1 - $2 / $3) ^ 2 <= (0.01 * $1) ^ 2) }'; }
+check "import at 1 Hz: the fraction of the seed 1 sigma is |dp|/sigma ($f1)" frac_ok "$f1"
+check "import at 1 Hz: above 0.1 of the seed 1 sigma, a warning" \
+    sh -c "echo '$f1' | awk '{ exit !(\$1 > 0.1) }' && grep -q 'strapsim: warning: .*of the seed IMU.s 1 sigma.*above the 0.1' '$tmp/s1.out'"
+check "import --rate-hz 200: the fraction is |dp|/sigma ($f200)" frac_ok "$f200"
+check "import --rate-hz 200: below 0.1 of the seed 1 sigma, no warning" \
+    sh -c "echo '$f200' | awk '{ exit !(\$1 < 0.1) }' && ! grep -q 'strapsim: warning' '$tmp/s200.out'"
 refused "import --rate-hz with the log's IMU columns" "gyro and acc columns cannot be resampled" \
     "$tmp/gi.csv" "$exe" import "$tmp/geo_contra.csv" --rate-hz 200 -o "$tmp/gi.csv"
 

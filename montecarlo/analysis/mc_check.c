@@ -28,6 +28,7 @@ typedef struct err_ctx {
     const traj *tr;
     size_t stride;
     mc_check_errors *out;
+    double *pos_err_m; /* |δp| per used sample, or NULL */
 } err_ctx;
 
 static double norm3(const double a[3])
@@ -51,6 +52,9 @@ static void compare_step(void *vctx, size_t j, const ins_nav_state *x)
     o->vel_end_mps = norm3(dv);
     o->att_end_rad = ins_attitude_error_rad(ct, ce);
     memcpy(o->pos_end_vec_m, dp, sizeof dp);
+    if (c->pos_err_m != NULL) {
+        c->pos_err_m[j] = o->pos_end_m;
+    }
     if (!(o->pos_end_m <= o->pos_max_m)) {
         o->pos_max_m = o->pos_end_m;
         o->t_pos_max_s = c->tr->t_s[k] - c->tr->t_s[0];
@@ -73,8 +77,9 @@ static void decimated_inputs(const traj_nav_input *nav, size_t stride, size_t m,
     }
 }
 
-ins_status mc_check_noise_free(const mc_scene *scene, const traj_nav_input *nav, size_t stride,
-                               size_t n_used, mc_check_errors *out, ins_err *err)
+/* mc_check_noise_free, and |δp| per used sample into pos_err_m when not NULL. */
+static ins_status noise_free(const mc_scene *scene, const traj_nav_input *nav, size_t stride,
+                             size_t n_used, mc_check_errors *out, double *pos_err_m, ins_err *err)
 {
     const traj *tr = nav->tr;
     if (stride == 0 || n_used < 2 || n_used > tr->n || (n_used - 1) % stride != 0) {
@@ -95,7 +100,7 @@ ins_status mc_check_noise_free(const mc_scene *scene, const traj_nav_input *nav,
     traj_nav_strapdown_cfg(nav, stride, &cfg);
     mc_check_errors e;
     memset(&e, 0, sizeof e);
-    err_ctx ctx = {tr, stride, &e};
+    err_ctx ctx = {tr, stride, &e, pos_err_m};
     const ins_mechanism_type *mech = mc_mechanism_of(scene);
     ins_status st =
         mech->run(&cfg, &nav->x0, m, gyro, fsp, compare_step, &ctx, NULL, &e.info, &e.fail);
@@ -104,6 +109,18 @@ ins_status mc_check_noise_free(const mc_scene *scene, const traj_nav_input *nav,
     free(fsp);
     *out = e;
     return INS_OK;
+}
+
+ins_status mc_check_noise_free(const mc_scene *scene, const traj_nav_input *nav, size_t stride,
+                               size_t n_used, mc_check_errors *out, ins_err *err)
+{
+    return noise_free(scene, nav, stride, n_used, out, NULL, err);
+}
+
+ins_status mc_check_noise_free_series(const mc_scene *scene, const traj_nav_input *nav,
+                                      mc_check_errors *out, double *pos_err_m, ins_err *err)
+{
+    return noise_free(scene, nav, 1, nav->tr->n, out, pos_err_m, err);
 }
 
 /* log2(coarse/fine), NaN when either is at rounding level or a run failed. */

@@ -81,6 +81,14 @@ ins_status mc_check_noise_free(const mc_scene *scene, const traj_nav_input *nav,
                                size_t n_used, mc_check_errors *out, ins_err *err);
 
 /*
+ * mc_check_noise_free_series - mc_check_noise_free at every sample, and |δp|
+ * (m) of each sample k into pos_err_m[k] (nav->tr->n values; those after a
+ * refusal, out->ok = 0, untouched).
+ */
+ins_status mc_check_noise_free_series(const mc_scene *scene, const traj_nav_input *nav,
+                                      mc_check_errors *out, double *pos_err_m, ins_err *err);
+
+/*
  * mc_check_run - the whole check: full-rate run, the three halving runs,
  * orders, the largest rotation per sample, and (when the scene has noise and
  * noise_iterations > 0) a Monte Carlo of noise_iterations iterations on

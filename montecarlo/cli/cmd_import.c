@@ -9,13 +9,16 @@
  * (temporary file + rename). Nothing is written when the input is bad.
  */
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "mc_check.h"
 #include "mc_cli.h"
 #include "mc_load.h"
 #include "mc_outdir.h"
+#include "mc_predict.h"
 #include "mc_scene.h"
 #include "traj.h"
 #include "traj_geo.h"
@@ -106,33 +109,156 @@ static const mc_cli_spec import_spec = {
 };
 
 /*
+ * The import's algorithmic error is judged against the seed IMU (seed Table
+ * 2.2, the default scene's): a warning when the noise-free mechanism's
+ * |δp| exceeds this fraction of the seed noise's exact linear 3-D 1σ at any
+ * sample (doc/DESIGN.md "Imported logs").
+ */
+#define IMPORT_SEED_FRACTION 0.1
+/* The comparison is skipped (with a note) above these samples: the
+ * tangent-linear model keeps about 400 doubles per sample (ins_linear.h),
+ * 0.64 GB here, and takes about 10 s. */
+#define IMPORT_SEED_MAX_SAMPLES 200000
+
+/* What the import reports of its algorithmic error. */
+typedef struct import_drift_report {
+    double drift_m, t_s;               /* largest |δp| and its time from the start */
+    int seed_done;                     /* 1: the seed comparison below was made */
+    char seed_note[320];               /* why it was not ("" when it was) */
+    double ratio_max;                  /* max over samples of |δp| / σ_seed (σ_seed > 0) */
+    double ratio_t_s;                  /* its time from the start */
+    double ratio_err_m, ratio_sigma_m; /* |δp| and σ_seed there */
+} import_drift_report;
+
+/* The seed IMU's exact linear 3-D 1σ at every sample of tr into sigma_m[n]. */
+static ins_status seed_sigma(const traj *tr, double *sigma_m, char *note, size_t note_size)
+{
+    char path[4096];
+    mc_scene seed;
+    ins_err e;
+    ins_status st = mc_scene_read(mc_default_scene(path, sizeof path), &seed, &e);
+    mc_predict p;
+    memset(&p, 0, sizeof p);
+    if (st == INS_OK) {
+        st = mc_predict_run(&seed, tr, &p, &e);
+    }
+    if (st != INS_OK) {
+        snprintf(note, note_size, "the seed IMU's prediction failed: %.200s", e.msg);
+        return st;
+    }
+    for (size_t k = 0; k < tr->n; ++k) {
+        double v = 0.0;
+        for (int c = MC_CHAN_NORTH; c <= MC_CHAN_DOWN; ++c) {
+            const double s1 = mc_predict_sigma_total(&p, k, c);
+            v += s1 * s1;
+        }
+        sigma_m[k] = sqrt(v);
+    }
+    mc_predict_free(&p);
+    return INS_OK;
+}
+
+/* |δp| against the seed 1σ (import_drift_report); r->seed_note says why not. */
+static void seed_compare(const traj *tr, const double *err_m, import_drift_report *r)
+{
+    if (tr->n > IMPORT_SEED_MAX_SAMPLES) {
+        snprintf(r->seed_note, sizeof r->seed_note,
+                 "not compared with the seed IMU's 1 sigma: %zu samples, more than the %d the "
+                 "exact linear prediction is run for here (see strapsim check)",
+                 tr->n, IMPORT_SEED_MAX_SAMPLES);
+        return;
+    }
+    double *sigma_m = malloc(tr->n * sizeof *sigma_m);
+    if (sigma_m == NULL) {
+        snprintf(r->seed_note, sizeof r->seed_note, "not compared: out of memory");
+        return;
+    }
+    if (seed_sigma(tr, sigma_m, r->seed_note, sizeof r->seed_note) == INS_OK) {
+        r->seed_done = 1;
+        for (size_t k = 1; k < tr->n; ++k) {
+            if (sigma_m[k] > 0.0 && !(err_m[k] / sigma_m[k] <= r->ratio_max)) {
+                r->ratio_max = err_m[k] / sigma_m[k];
+                r->ratio_t_s = tr->t_s[k] - tr->t_s[0];
+                r->ratio_err_m = err_m[k];
+                r->ratio_sigma_m = sigma_m[k];
+            }
+        }
+    }
+    free(sigma_m);
+}
+
+/*
  * The algorithmic error of the imported trajectory: its IMU columns
  * integrated without noise by the quaternion mechanism (no Euler
  * singularity to refuse) against its positions, the full-rate run of
- * `strapsim check` (mc_check_noise_free): the largest |δp| and its time.
+ * `strapsim check` (mc_check_noise_free): the largest |δp| and its time,
+ * and at every sample against the seed IMU's 1σ (seed_compare).
  */
-static ins_status import_drift(const traj *tr, double *drift_m, double *t_s, ins_err *e)
+static ins_status import_drift(const traj *tr, import_drift_report *r, ins_err *e)
 {
+    memset(r, 0, sizeof *r);
     mc_scene scene;
     memset(&scene, 0, sizeof scene);
     scene.mechanism = MC_MECH_QUATERNION;
     traj_nav_input nav;
+    double *err_m = malloc(tr->n * sizeof *err_m);
+    if (err_m == NULL) {
+        ins_err_set(e, "import: out of memory for %zu samples", tr->n);
+        return INS_ERR_NOMEM;
+    }
     ins_status st = traj_nav_input_make(tr, TRAJ_GRAVITY_ON, &nav, e);
     if (st != INS_OK) {
+        free(err_m);
         return st;
     }
     mc_check_errors ce;
-    st = mc_check_noise_free(&scene, &nav, 1, tr->n, &ce, e);
+    st = mc_check_noise_free_series(&scene, &nav, &ce, err_m, e);
     traj_nav_input_free(&nav);
     if (st == INS_OK && !ce.ok) {
         ins_err_set(e, "%s", ce.fail.msg);
         st = INS_ERR_NUMERIC;
     }
     if (st == INS_OK) {
-        *drift_m = ce.pos_max_m;
-        *t_s = ce.t_pos_max_s;
+        r->drift_m = ce.pos_max_m;
+        r->t_s = ce.t_pos_max_s;
+        seed_compare(tr, err_m, r);
     }
+    free(err_m);
     return st;
+}
+
+/* The summary lines and the warnings of the algorithmic error. */
+static void print_drift(const char *out_path, const import_drift_report *r, int quiet)
+{
+    if (!quiet) {
+        printf("algorithmic error: the noise-free mechanism drifts %.4g m from the imported "
+               "positions (largest at t = %.6g s)\n",
+               r->drift_m, r->t_s);
+        if (r->seed_done) {
+            printf("algorithmic error against the seed IMU's 1 sigma (Table 2.2): at most %.3g "
+                   "of it (%.4g m of %.4g m at t = %.6g s; warning above %g)\n",
+                   r->ratio_max, r->ratio_err_m, r->ratio_sigma_m, r->ratio_t_s,
+                   IMPORT_SEED_FRACTION);
+        } else {
+            printf("algorithmic error: %s\n", r->seed_note);
+        }
+    }
+    if (!(r->drift_m <= MC_LOAD_TRAJ_CONSISTENT_M)) {
+        fprintf(stderr,
+                "strapsim: warning: %s: the noise-free mechanism drifts %.4g m from the "
+                "imported positions, above the %g m at which a run refuses the trajectory "
+                "(expected a log sampled fast enough for its motion, and IMU columns, if any, of "
+                "the same motion; see strapsim check)\n",
+                out_path, r->drift_m, MC_LOAD_TRAJ_CONSISTENT_M);
+    } else if (r->seed_done && !(r->ratio_max <= IMPORT_SEED_FRACTION)) {
+        fprintf(stderr,
+                "strapsim: warning: %s: the noise-free mechanism's error reaches %.3g of the "
+                "seed IMU's 1 sigma (%.4g m of %.4g m at t = %.6g s), above the %g at which it "
+                "is no longer negligible against sensor noise (expected a log sampled fast "
+                "enough for its motion, or import --rate-hz; see strapsim check)\n",
+                out_path, r->ratio_max, r->ratio_err_m, r->ratio_sigma_m, r->ratio_t_s,
+                IMPORT_SEED_FRACTION);
+    }
 }
 
 /* Parse the options; returns 0 to go on, −1 after --help, or an exit code. */
@@ -181,25 +307,17 @@ int mc_cmd_import(int argc, char **argv)
     if (st != INS_OK) {
         return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
     }
-    double drift_m = 0.0, drift_t_s = 0.0;
-    st = import_drift(tr, &drift_m, &drift_t_s, &e);
+    import_drift_report dr;
+    st = import_drift(tr, &dr, &e);
     if (st == INS_OK) {
         st = traj_write_csv(tr, out_path, &e);
     }
     if (st == INS_OK && !co.quiet) {
         printf("%s: %zu samples, origin %.9f, %.9f, %.3f m -> %s\n", log_path, tr->n,
                tr->origin_lat_deg, tr->origin_lon_deg, tr->origin_h_m, out_path);
-        printf("algorithmic error: the noise-free mechanism drifts %.4g m from the imported "
-               "positions (largest at t = %.6g s)\n",
-               drift_m, drift_t_s);
     }
-    if (st == INS_OK && !(drift_m <= MC_LOAD_TRAJ_CONSISTENT_M)) {
-        fprintf(stderr,
-                "strapsim: warning: %s: the noise-free mechanism drifts %.4g m from the "
-                "imported positions, above the %g m at which a run refuses the trajectory "
-                "(expected a log sampled fast enough for its motion, and IMU columns, if any, of "
-                "the same motion; see strapsim check)\n",
-                out_path, drift_m, MC_LOAD_TRAJ_CONSISTENT_M);
+    if (st == INS_OK) {
+        print_drift(out_path, &dr, co.quiet);
     }
     traj_free(tr);
     return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);
