@@ -74,6 +74,8 @@ done
 run loop_euler_stop 20
 check "loop stop: run exit 1" [ $rc -eq 1 ]
 check "loop stop: names time and angle" grep -q 'singular at t = 1.56 s: pitch 89.3' "$tmp/loop_euler_stop.run.err"
+check "loop stop: names the scene, its trajectory, the mechanism and the active keys" \
+  grep -q '^  (scene .*loop_euler_stop.yaml, trajectory .*loop_20mps_100hz.csv, mechanism euler; active: imu.gyro.arw_\*, imu.gyro.bis_\*, imu.accel.vrw_\*, imu.accel.bis_\*)$' "$tmp/loop_euler_stop.run.err"
 check "loop stop: nothing written" [ ! -e "$tmp/out/loop_euler_stop" ]
 chk loop_euler_stop 0
 check "loop stop: check exit 1" [ $rc -eq 1 ]

@@ -1199,6 +1199,46 @@ static ins_status drive(const mc_shared *sh, mc_worker *w, int n_threads, int us
     return st;
 }
 
+/*
+ * After a mechanism's failure (INS_ERR_NUMERIC: a non-finite state, the Euler
+ * singularity), the inputs behind it appended to err (issue 20): the scene,
+ * its trajectory, the mechanism, and the scene keys of the active terms and
+ * output stages ("imu.gyro.arw_*: x y z", "imu.accel.resolution_*"), so the
+ * message names the file and the key to look at.
+ */
+static void fail_context(const mc_shared *sh, ins_err *err)
+{
+    if (err == NULL) {
+        return;
+    }
+    char keys[1024] = "";
+    size_t len = 0;
+    int seen[INS_N_SENSORS][INS_N_KINDS] = {{0}};
+    for (size_t i = 0; i < sh->n_terms; ++i) {
+        const mc_term *t = &sh->terms[i];
+        seen[t->sensor][t->kind->id] = 1;
+    }
+    for (int sn = 0; sn < INS_N_SENSORS; ++sn) {
+        for (int a = 0; a < 3; ++a) {
+            seen[sn][INS_KIND_RANGE] |= sh->range[sn][a] > 0.0;
+            seen[sn][INS_KIND_RESOLUTION] |= sh->lsb[sn][a] > 0.0;
+        }
+        for (int k = 0; k < INS_N_KINDS; ++k) {
+            if (seen[sn][k] && len < sizeof keys) {
+                const int w = snprintf(keys + len, sizeof keys - len, "%simu.%s.%s_*",
+                                       len > 0 ? ", " : "", ins_sensor_name((ins_sensor)sn),
+                                       ins_noise_kinds[k].sensor[sn].quantity);
+                len += w > 0 ? (size_t)w : 0;
+            }
+        }
+    }
+    const mc_scene *sc = sh->cfg->scene;
+    const size_t used = strnlen(err->msg, sizeof err->msg);
+    (void)snprintf(err->msg + used, sizeof err->msg - used,
+                   "\n  (scene %s, trajectory %s, mechanism %s; active: %s)", sc->path,
+                   sc->trajectory_path, sh->mech->name, len > 0 ? keys : "no noise term");
+}
+
 /* Free the n_ready workers of w (and w), summing their hand-overs into res. */
 static void workers_finish(mc_worker *w, int n_ready, mc_result *res)
 {
@@ -1263,6 +1303,9 @@ ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_r
     }
     if (st == INS_OK) {
         st = drive(&sh, w, n_threads, use_mpi, &c, err);
+        if (st == INS_ERR_NUMERIC) {
+            fail_context(&sh, err);
+        }
     }
     mc_result out = {0};
     workers_finish(w, n_ready, &out);
