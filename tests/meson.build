@@ -25,6 +25,7 @@ unit_tests = {
   'checkpoint' : [mc_dep],
   'outfile' : [mc_dep],
   'write_errors' : [mc_dep],
+  'stdout' : [mc_dep],
   'linear' : [ins_dep],
   'budget' : [mc_dep],
   'scale_factor' : [mc_dep],

@@ -10,6 +10,7 @@
 #     `import` output (".NAME.strapsim-PID.XXXXXX") are removed by the next
 #     write to the same PATH when PID is not alive, and kept when it is (a
 #     planted one with this shell's PID);
+#   - the run table of 50 iterations prints its open percentile bounds as "-";
 #   - a read-only output directory, as an unprivileged user (setpriv or
 #     runuser to uid 65534; exit 77 skips when neither works): `run -o`,
 #     `imu -o` and `generate -o` exit 1 with a message naming the path and
@@ -59,6 +60,15 @@ check "imu after a kill -9: exit 0, the stale temporary removed" \
 # a temporary named as the writer names it while it runs (seen from a kill -9 mid-write)
 (ulimit -f 8 && exec "$S" generate "$man" -o gen/h.csv -q >/dev/null 2>&1)
 check "ulimit -f: no temporary of h.csv left" [ -z "$(ls -A gen | grep '^\.h\.csv')" ]
+
+# --- the tables on stdout print no nan or inf (mc_stdout.h): 50 iterations leave the
+# upper 95 % order-statistic bound of the 95 % (and higher) percentiles open (u > n,
+# mc_stats.h), printed "inf" before; now "-", as summary.csv leaves the field empty
+"$S" run "$scene" -n 50 -o out_pct --quiet >pct.out 2>pct.err
+check "run -n 50: exit 0" [ $? -eq 0 ]
+check "run -n 50: no nan or inf on stdout" sh -c "! grep -qwE -- '-?(nan|inf)' pct.out"
+check "run -n 50: the open bound printed as -" grep -qE '^  along .*\[[0-9.]+, -\]' pct.out
+check "run -n 50: summary.csv leaves it empty" grep -qE ',,|,$' out_pct/summary.csv
 
 # --- a read-only output directory as an unprivileged user
 as_nobody() {

@@ -13,6 +13,7 @@
 
 #include "mc_cli.h"
 #include "mc_mpi.h"
+#include "mc_stdout.h"
 
 static const mc_command commands[] = {
     {"run", mc_cmd_run, "Monte Carlo of a scene: 1 sigma / 3 sigma position error vs closed forms"},
@@ -31,6 +32,19 @@ static const mc_command commands[] = {
      "algorithmic error of a scene: noise-free run, order, sample-rate verdict"},
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
+
+/* The commands whose standard output is a table of numbers: held and checked (mc_stdout.h). */
+static int prints_table(const char *name)
+{
+    static const char *const tables[] = {"run",     "predict", "budget", "tradeoff",
+                                         "compare", "check",   "allan",  "import"};
+    for (size_t i = 0; i < sizeof tables / sizeof tables[0]; ++i) {
+        if (strcmp(name, tables[i]) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
 
 static void print_help(void)
 {
@@ -96,7 +110,15 @@ static int dispatch(int argc, char **argv)
             if (!mc_mpi_is_root() && freopen("/dev/null", "w", stdout) == NULL) {
                 fprintf(stderr, "strapsim: error: rank %d: cannot silence stdout\n", mc_mpi_rank());
             }
-            const int rc = commands[i].main(argc - 1, argv + 1);
+            mc_stdout_hold hold = {0};
+            const int held = mc_mpi_is_root() && prints_table(commands[i].name);
+            if (held) {
+                mc_stdout_begin(&hold);
+            }
+            int rc = commands[i].main(argc - 1, argv + 1);
+            if (held) {
+                rc = mc_stdout_end(&hold, commands[i].name, rc);
+            }
             if (rc != MC_EXIT_OK) {
                 mc_mpi_abort(rc); /* several ranks: the others may be waiting for this one */
             }

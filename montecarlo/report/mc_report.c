@@ -637,6 +637,21 @@ ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err
 }
 
 /* The plain and the control-variate 1σ with their 95 % half-widths at sample k. */
+/*
+ * v in format fmt (one double) into buf, or "-" when v is not finite (an
+ * open interval end, a ratio of nothing): the tables print no nan or inf
+ * (mc_stdout.h), as summary.csv leaves the field empty (csv_num).
+ */
+static const char *num_or_dash(char *buf, size_t size, const char *fmt, double v)
+{
+    if (isfinite(v)) {
+        snprintf(buf, size, fmt, v);
+    } else {
+        snprintf(buf, size, "-");
+    }
+    return buf;
+}
+
 static void print_cv(FILE *out, const mc_report_in *in, size_t k)
 {
     mc_cv_est e;
@@ -652,9 +667,16 @@ static void print_cv(FILE *out, const mc_report_in *in, size_t k)
     for (int c = 0; c < MC_N_CHAN; ++c) {
         const final_stats f = stats_at(in, k, c);
         (void)cv_at(in, k, c, &e);
-        fprintf(out, "  %-6s %10.4f %8.3f%% %10.4f %8.3f%% %10.4f %12.4g\n", mc_chan_names[c],
-                f.sigma, f.sigma > 0 ? 50.0 * (f.hi - f.lo) / f.sigma : NAN, e.sigma,
-                e.sigma > 0 ? 100.0 * (e.hi - e.sigma) / e.sigma : NAN, e.mean, e.resid_sigma);
+        char pm_plain[32], pm_cv[32], sd[32], sd_cv[32], mean[32], resid[32];
+        fprintf(out, "  %-6s %10s %9s %10s %9s %10s %12s\n", mc_chan_names[c],
+                num_or_dash(sd, sizeof sd, "%.4f", f.sigma),
+                num_or_dash(pm_plain, sizeof pm_plain, "%.3f%%",
+                            f.sigma > 0 ? 50.0 * (f.hi - f.lo) / f.sigma : NAN),
+                num_or_dash(sd_cv, sizeof sd_cv, "%.4f", e.sigma),
+                num_or_dash(pm_cv, sizeof pm_cv, "%.3f%%",
+                            e.sigma > 0 ? 100.0 * (e.hi - e.sigma) / e.sigma : NAN),
+                num_or_dash(mean, sizeof mean, "%.4f", e.mean),
+                num_or_dash(resid, sizeof resid, "%.4g", e.resid_sigma));
     }
 }
 
@@ -677,8 +699,10 @@ static void print_pct(FILE *out, const mc_report_in *in, size_t r, size_t k)
         (void)pct_at(in, r, pc, q);
         fprintf(out, "  %-6s", names[pc]);
         for (int j = 0; j < N_PCT_LEVELS; ++j) {
-            char cell[64];
-            snprintf(cell, sizeof cell, "%.4f [%.4f, %.4f]", q[j][0], q[j][1], q[j][2]);
+            char cell[96], b[3][24];
+            snprintf(cell, sizeof cell, "%s [%s, %s]", num_or_dash(b[0], 24, "%.4f", q[j][0]),
+                     num_or_dash(b[1], 24, "%.4f", q[j][1]),
+                     num_or_dash(b[2], 24, "%.4f", q[j][2]));
             fprintf(out, " %26s", cell);
         }
         if (chans[pc] >= 0) {
@@ -718,8 +742,10 @@ void mc_report_print(FILE *out, const mc_report_in *in)
                 snprintf(lin_ratio, sizeof lin_ratio, "%.3f", f.sigma / f.lin);
             }
         }
-        fprintf(out, "  %-6s %10.4f %10.4f   [%9.4f, %9.4f] %10.4f %12.4f %7s %12s %7s\n",
-                mc_chan_names[c], f.mean, f.sigma, f.lo, f.hi, 3.0 * f.sigma, f.cf, ratio, lin,
+        char lo[24], hi[24];
+        fprintf(out, "  %-6s %10.4f %10.4f   [%9s, %9s] %10.4f %12.4f %7s %12s %7s\n",
+                mc_chan_names[c], f.mean, f.sigma, num_or_dash(lo, sizeof lo, "%.4f", f.lo),
+                num_or_dash(hi, sizeof hi, "%.4f", f.hi), 3.0 * f.sigma, f.cf, ratio, lin,
                 lin_ratio);
     }
     fprintf(out, "closed form: 1 sigma of seed eqs 2.22/2.23 and the accelerometer terms "
