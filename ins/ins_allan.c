@@ -590,6 +590,33 @@ static void ieee_readings(const ins_allan_point *pts, size_t a, size_t n_pts,
     fit->ieee_bis = isfinite(floor_v) ? floor_v : NAN;
 }
 
+/*
+ * K is pinned when the longest τ used reaches INS_ALLAN_K_CROSS_MULTIPLE
+ * times τ_K, the τ where K's line K²τ/3 crosses the measured floor (the
+ * least σ̂² of the points used): τ_K = 3·floor²/K², with K the fitted value
+ * or, absent, its upper bound. Beyond that multiple a K of that size holds
+ * at least that multiple of the floor's variance at the longest τ, so the
+ * record sees it (present) or rules it out (absent, the bound); below it
+ * the K line stays under the floor within the record.
+ */
+static int k_pinned(const ins_allan_point *pts, size_t a, size_t b, ins_allan_fit_result *fit,
+                    int present)
+{
+    fit->k_cross_tau_s = NAN;
+    fit->tau_max_s = pts[b - 1].tau_s;
+    double floor_var = INFINITY;
+    for (size_t i = a; i < b; i++) {
+        floor_var = fmin(floor_var, pts[i].adev * pts[i].adev);
+    }
+    const double k = present ? fit->val[INS_ALLAN_TERM_K] : fit->bound[INS_ALLAN_TERM_K];
+    if (!(k > 0.0) || !(floor_var > 0.0) || !isfinite(floor_var)) {
+        return 0;
+    }
+    const double tau_k_s = 3.0 * floor_var / (k * k);
+    fit->k_cross_tau_s = tau_k_s;
+    return pts[b - 1].tau_s >= INS_ALLAN_K_CROSS_MULTIPLE * tau_k_s;
+}
+
 /* Values, intervals, bounds and pinning of the final fit over [a, b). */
 static void fit_report(const ins_allan_point *pts, size_t a, size_t b, const subset_fit *f,
                        unsigned mask, const double *w, ins_allan_fit_result *fit)
@@ -634,12 +661,15 @@ static void fit_report(const ins_allan_point *pts, size_t a, size_t b, const sub
     double g[INS_ALLAN_N_TERMS];
     fit_basis(pts[b - 1].tau_s, g);
     const double v_end = model_var(f->coef, pts[b - 1].tau_s);
-    for (int t = INS_ALLAN_TERM_Q; t <= INS_ALLAN_TERM_K; t++) {
+    for (int t = INS_ALLAN_TERM_Q; t < INS_ALLAN_TERM_K; t++) {
         int present = (mask & (1u << t)) != 0;
         if ((present && fit->pinned[t] < 2) ||
             (!present && !(fit->bound[t] * fit->bound[t] * g[t] <= 0.25 * v_end))) {
             fit->unpinned |= 1u << t;
         }
+    }
+    if (!k_pinned(pts, a, b, fit, (mask & (1u << INS_ALLAN_TERM_K)) != 0)) {
+        fit->unpinned |= 1u << INS_ALLAN_TERM_K;
     }
 }
 

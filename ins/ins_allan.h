@@ -105,6 +105,10 @@ typedef struct ins_allan_fit_opts {
  * Result of ins_allan_fit. Values in the unit of x: Q unit/√Hz, σ_BIS unit,
  * K unit/√s, R unit/s; S (unit·s)², signed, is the coefficient itself.
  */
+/* K is pinned when the longest τ reaches this multiple of the τ where K's line crosses the
+ * measured floor (ins_allan_fit_result.unpinned): there K²τ/3 is twice the floor's variance. */
+#define INS_ALLAN_K_CROSS_MULTIPLE 2.0
+
 typedef struct ins_allan_fit_result {
     double q;    /* white-rate density Q (unit/√Hz): σ = Q/√τ; 0 when absent */
     double bis;  /* 1/f Allan floor σ_BIS (unit of x); B = σ_BIS/0.664; 0 when absent */
@@ -121,12 +125,17 @@ typedef struct ins_allan_fit_result {
     double hi[INS_ALLAN_N_TERMS];    /* (for an absent term lo = 0, hi = the upper bound) */
     double bound[INS_ALLAN_N_TERMS]; /* absent term: upper bound √(max(c,0) + 2 se_c); else 0 */
     int pinned[INS_ALLAN_N_TERMS];   /* used points where the term is the largest of the model */
-    unsigned unpinned;      /* bits of Q, σ_BIS, K the log is too short to pin: present with
-                             * pinned < 2, or absent with a bound whose σ at the longest τ used
-                             * exceeds half the model's there (it could matter unseen) */
-    size_t first, used;     /* points[first .. first + used) entered the fit */
-    double tau_min_s;       /* τ of the first point used */
-    size_t gof_outside;     /* used points whose model σ is outside the p_gof interval */
+    unsigned unpinned;               /* bits of Q, σ_BIS, K the log is too short to pin: Q, σ_BIS
+                                      * present with pinned < 2, or absent with a bound whose σ at the
+                                      * longest τ used exceeds half the model's there (it could matter
+                                      * unseen); K (present: its value, absent: its bound) when the
+                                      * longest τ used is below INS_ALLAN_K_CROSS_MULTIPLE times the τ
+                                      * where K²τ/3 crosses the least σ̂² used */
+    double k_cross_tau_s;            /* that τ (s; NaN when K and its bound are 0) */
+    double tau_max_s;                /* τ of the last point used */
+    size_t first, used;              /* points[first .. first + used) entered the fit */
+    double tau_min_s;                /* τ of the first point used */
+    size_t gof_outside;              /* used points whose model σ is outside the p_gof interval */
     double gof_worst_tau_s; /* τ of the worst of them (largest |ln σ_model/σ̂|/half-width) */
     /* IEEE Std 952 slope readings (unit of x); NaN where the curve has no such slope */
     double ieee_n;   /* σ(1 s) on the −½ line through the points of local slope −½ ± 0.05 */

@@ -294,6 +294,43 @@ static void test_all_together(void **state)
 }
 
 /*
+ * The "too short to pin K" criterion (INS_ALLAN_K_CROSS_MULTIPLE): Q, σ_BIS
+ * at the seed levels and K = 4·K_SEED = 200e-6 °/s/√s: K crosses the
+ * measured floor (about σ_BIS = 5 °/h) at τ_K = 3·σ_BIS²/K² ≈ 160 s (218 s
+ * measured), well below the 2.9 h record's longest cluster time (1311 s,
+ * ins_allan_octaves with 8 clusters at least): no warning, and K found within
+ * 35 % (as test_all_together: its points carry EDF 3-10). The first 20 s of
+ * the same record: the fit leaves K absent with a bound whose τ_K (1.2 s)
+ * is above half the longest τ (1.28 s): the warning.
+ */
+static void test_k_pinning(void **state)
+{
+    (void)state;
+    const size_t n = (size_t)1 << 20;
+    double *x = make_record(n, Q_SEED, BIS_SEED, 4.0 * K_SEED, 8);
+    ins_allan_point p[40];
+    size_t k = curve(x, n, 1, p);
+    ins_allan_fit_result f;
+    const ins_allan_fit_opts fit_opts = {.n = n, .overlapping = 1};
+    assert_int_equal(ins_allan_fit(p, k, &fit_opts, &f, NULL), INS_OK);
+    print_message("2.9 h with K: K %.4g (truth %.4g), tau_K %.4g s, longest tau %.4g s\n", f.k,
+                  4.0 * K_SEED, f.k_cross_tau_s, f.tau_max_s);
+    assert_true(f.terms & (1u << INS_ALLAN_TERM_K));
+    assert_rel_close(f.k, 4.0 * K_SEED, 0.35);
+    assert_false(f.unpinned & (1u << INS_ALLAN_TERM_K));
+    assert_true(f.tau_max_s >= INS_ALLAN_K_CROSS_MULTIPLE * f.k_cross_tau_s);
+
+    const size_t n_short = 2000; /* 20 s at 100 Hz */
+    k = curve(x, n_short, 1, p);
+    const ins_allan_fit_opts short_opts = {.n = n_short, .overlapping = 1};
+    assert_int_equal(ins_allan_fit(p, k, &short_opts, &f, NULL), INS_OK);
+    print_message("20 s: K %.4g bound %.4g, tau_K %.4g s, longest tau %.4g s\n", f.k,
+                  f.bound[INS_ALLAN_TERM_K], f.k_cross_tau_s, f.tau_max_s);
+    assert_true(f.unpinned & (1u << INS_ALLAN_TERM_K));
+    free(x);
+}
+
+/*
  * Coverage of the fit's intervals: 60 independent records (Q and σ_BIS at
  * the seed levels, 2^18 samples = 44 min) fitted; the fraction whose 68.3 %
  * interval [lo, hi] holds the truth must not fall below 0.683 by more than
@@ -558,9 +595,9 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hand_example), cmocka_unit_test(test_white),
         cmocka_unit_test(test_flicker),      cmocka_unit_test(test_rrw),
-        cmocka_unit_test(test_all_together), cmocka_unit_test(test_ci_coverage),
-        cmocka_unit_test(test_real_log),     cmocka_unit_test(test_fit_coverage),
-        cmocka_unit_test(test_short_log),
+        cmocka_unit_test(test_k_pinning),    cmocka_unit_test(test_all_together),
+        cmocka_unit_test(test_ci_coverage),  cmocka_unit_test(test_real_log),
+        cmocka_unit_test(test_fit_coverage), cmocka_unit_test(test_short_log),
     };
     gsl_set_error_handler_off();
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -520,13 +520,23 @@ static void print_fit_details(int sensor, int axis, const axis_result *r)
     for (int i = 0; i < 3; i++) {
         char key[64];
         fitted_key(sensor, i, key, sizeof key);
+        char why[160];
+        if (i == INS_ALLAN_TERM_K) {
+            snprintf(why, sizeof why,
+                     "the longest cluster time %.4g s is below %g x the %.4g s where %s would "
+                     "cross the measured floor",
+                     f->tau_max_s, INS_ALLAN_K_CROSS_MULTIPLE, f->k_cross_tau_s,
+                     (f->terms & (1u << i)) ? "it" : "its bound");
+        } else {
+            snprintf(why, sizeof why, "%s",
+                     (f->terms & (1u << i)) ? "it dominates fewer than 2 cluster times"
+                                            : "it could matter at the longest cluster times");
+        }
         if (f->unpinned & (1u << i)) {
             fprintf(stderr,
                     "strapsim: warning: %s %c: the record is too short to pin %s (%s; its "
                     "value is an upper bound at most)\n",
-                    ins_sensor_name((ins_sensor)sensor), "xyz"[axis], key,
-                    (f->terms & (1u << i)) ? "it dominates fewer than 2 cluster times"
-                                           : "it could matter at the longest cluster times");
+                    ins_sensor_name((ins_sensor)sensor), "xyz"[axis], key, why);
         }
     }
 }
