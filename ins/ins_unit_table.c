@@ -8,6 +8,10 @@
  */
 #include "ins_unit_table.h"
 
+#include <stdio.h>
+#include <string.h>
+#include <strings.h>
+
 #include "ins_units.h"
 
 /* The international foot (m), exact by definition (1959). */
@@ -83,4 +87,25 @@ const ins_unit ins_unit_table[INS_N_UNITS] = {
     [INS_UNIT_DPS_PER_G] = {"dps_per_g", "deg/s/g", INS_RAD_PER_DEG / INS_G0_MPS2},
     /* 1 g = 9.80665 m/s² (standard gravity, CGPM 1901) */
     [INS_UNIT_G] = {"g", "g", INS_G0_MPS2},
+    /* km/h: 1000 m / 3600 s */
+    [INS_UNIT_KMH] = {"kmh", "km/h", 1000.0 / 3600.0},
 };
+
+double ins_unit_factor(const char *suffix, const ins_unit_id *ids)
+{
+    for (; *ids != INS_UNIT_NONE; ids++) {
+        if (strcasecmp(suffix, ins_unit_table[*ids].suffix) == 0) {
+            return ins_unit_table[*ids].si_per_unit;
+        }
+    }
+    return 0.0;
+}
+
+void ins_unit_list(const ins_unit_id *ids, char *out, size_t cap)
+{
+    out[0] = '\0';
+    for (; *ids != INS_UNIT_NONE; ids++) {
+        size_t l = strlen(out);
+        snprintf(out + l, cap - l, "%s%s", l ? ", " : "", ins_unit_table[*ids].suffix);
+    }
+}

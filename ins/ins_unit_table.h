@@ -12,6 +12,8 @@
 #ifndef INS_UNIT_TABLE_H
 #define INS_UNIT_TABLE_H
 
+#include <stddef.h>
+
 /* The units, in table order (ins_unit_table[]). INS_UNIT_NONE ends a list. */
 typedef enum ins_unit_id {
     INS_UNIT_NONE = 0,
@@ -70,7 +72,8 @@ typedef enum ins_unit_id {
     INS_UNIT_DPH_PER_G, /* °/h/g */
     INS_UNIT_DPS_PER_G, /* °/s/g */
     /* accelerometer range */
-    INS_UNIT_G, /* g (standard gravity) */
+    INS_UNIT_G,   /* g (standard gravity) */
+    INS_UNIT_KMH, /* km/h (velocity columns of an imported log) */
     INS_N_UNITS
 } ins_unit_id;
 
@@ -83,5 +86,17 @@ typedef struct ins_unit {
 
 /* The table, indexed by ins_unit_id (row INS_UNIT_NONE is empty). */
 extern const ins_unit ins_unit_table[INS_N_UNITS];
+
+/*
+ * ins_unit_factor - si_per_unit of the unit whose suffix is suffix
+ * (case-insensitive) among ids (a list ending at INS_UNIT_NONE), or 0 when
+ * none is: the unit logic of the log readers' column names ("gyro_x_dps",
+ * "roll_rad": the suffix after the quantity), scene/mc_log.c and
+ * trajectories/traj_import.c.
+ */
+double ins_unit_factor(const char *suffix, const ins_unit_id *ids);
+
+/* ins_unit_list - the suffixes of ids for messages, "radps, dps, mdps, dph", into out. */
+void ins_unit_list(const ins_unit_id *ids, char *out, size_t cap);
 
 #endif

@@ -174,6 +174,31 @@ check "import at 1 Hz: above 0.1 of the seed 1 sigma, a warning" \
 check "import --rate-hz 200: the fraction is |dp|/sigma ($f200)" frac_ok "$f200"
 check "import --rate-hz 200: below 0.1 of the seed 1 sigma, no warning" \
     sh -c "echo '$f200' | awk '{ exit !(\$1 < 0.1) }' && ! grep -q 'strapsim: warning' '$tmp/s200.out'"
+# velocity columns and radians (traj_import.h): the same 1 Hz sine log with its analytic
+# velocity v_n = 10 + cos(0.5 t) m/s (the derivative of its positions), in another column
+# order, angles in rad, an extra column: checked, RMS and largest below the 0.1 m/s warning
+# (measured 0.027 and 0.068 m/s: the fits over +-4 s of a 12.6 s sine at 1 Hz); the
+# trajectory equals the degree log's within 1e-6 (rad -> deg conversion rounding); v_e
+# off by 0.5 m/s warns with the largest difference near 0.5
+awk 'BEGIN { d = atan2(0, -1) / 180
+    print "yaw_rad,t_s,v_e_mps,lat_rad,lon_rad,h_m,roll_rad,pitch_rad,v_n_mps,v_d_mps,sats"
+    for (k = 0; k <= 20; k++) printf "0,%d,0,%.15f,%.15f,300,0,0,%.12f,0,9\n", k,
+        (48.7 + (10 * k + 2 * sin(0.5 * k)) / 111132.9) * d, 9.1 * d, 10 + cos(0.5 * k) }' \
+    >"$tmp/sine_rad.csv"
+"$exe" import "$tmp/sine_rad.csv" --rate-hz 200 -o "$tmp/srad.csv" >"$tmp/srad.out" 2>&1
+check "import of radians and velocity columns: exit 0" [ $? -eq 0 ]
+vel=$(sed -n 's/^velocity columns against the smooth model: RMS \([^ ]*\) m\/s, largest \([^ ]*\) m\/s.*/\1 \2/p' "$tmp/srad.out")
+echo "# import velocity check of the sine log (RMS, largest m/s): $vel"
+check "import velocity columns: RMS and largest below 0.1 m/s, no warning ($vel)" \
+    sh -c "echo '$vel' | awk '{ exit !(NF == 2 && \$2 < 0.1) }' && ! grep -q 'strapsim: warning' '$tmp/srad.out'"
+check "import in radians, columns reordered: the degree log's trajectory within 1e-6" \
+    awk -F, 'FNR == NR { if ($0 !~ /^#/ && FNR > 0) a[FNR] = $0; next }
+        $0 !~ /^#/ { split(a[FNR], x, ","); for (i = 2; i <= NF; i++) { d = $i - x[i]; if (d < 0) d = -d; if (d > m) m = d } n++ }
+        END { exit !(n == 4002 && m < 1e-6) }' "$tmp/s200.csv" "$tmp/srad.csv"
+awk -F, 'NR == 1 { print; next } { $3 = $3 + 0.5; print }' OFS=, "$tmp/sine_rad.csv" >"$tmp/sine_badv.csv"
+"$exe" import "$tmp/sine_badv.csv" -o "$tmp/sbadv.csv" >"$tmp/sbadv.out" 2>&1
+check "import velocity 0.5 m/s off: a warning with its largest difference near 0.5" \
+    sh -c "grep -q 'strapsim: warning: .*velocity columns differ from the derivative of its positions by up to 0.5' '$tmp/sbadv.out'"
 refused "import --rate-hz with the log's IMU columns" "gyro and acc columns cannot be resampled" \
     "$tmp/gi.csv" "$exe" import "$tmp/geo_contra.csv" --rate-hz 200 -o "$tmp/gi.csv"
 

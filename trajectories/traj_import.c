@@ -15,20 +15,50 @@
 #include "ins_geo.h"
 #include "ins_infile.h"
 #include "ins_strapdown.h"
+#include "ins_unit_table.h"
 #include "ins_units.h"
 #include "traj_gen_core.h"
 #include "traj_steps.h"
 
 #define IMP_N_BASE 7 /* t, lat, lon, h, roll, pitch, yaw */
 #define IMP_N_IMU 6  /* gyro x y z, acc x y z */
+#define IMP_N_VEL 3  /* v_n, v_e, v_d */
 #define IMP_MAX_COLS (IMP_N_BASE + IMP_N_IMU)
+#define IMP_ALL (IMP_MAX_COLS + IMP_N_VEL) /* the stored row: base, IMU, velocity */
+#define IMP_VEL 13                         /* first velocity column of the stored row */
+#define IMP_MAX_FIELDS 64                  /* header fields, other columns included */
 #define IMP_UNIFORM_REL_TOL 1e-6
 #define IMP_MAX_SAMPLES 50000000u
+#define IMP_MAX_SPEED_MPS 1000.0 /* the trajectory file's |v| bound (trajectories/README.md) */
 
-static const char *const imp_columns[IMP_MAX_COLS] = {
-    "t_s",        "lat_deg",    "lon_deg",      "h_m",          "roll_deg",
-    "pitch_deg",  "yaw_deg",    "gyro_x_radps", "gyro_y_radps", "gyro_z_radps",
-    "acc_x_mps2", "acc_y_mps2", "acc_z_mps2"};
+static const char *const imp_columns[IMP_ALL] = {
+    "t_s",        "lat_deg",      "lon_deg",      "h_m",          "roll_deg",   "pitch_deg",
+    "yaw_deg",    "gyro_x_radps", "gyro_y_radps", "gyro_z_radps", "acc_x_mps2", "acc_y_mps2",
+    "acc_z_mps2", "v_n_mps",      "v_e_mps",      "v_d_mps"};
+
+/*
+ * The columns by name, in any order, the unit in the name after the stem
+ * (the IMU-log reader's rule, scene/mc_log.c; the units of
+ * ins_unit_table.h): the stored row holds them in imp_columns' units.
+ */
+static const ins_unit_id imp_angle_units[] = {INS_UNIT_DEG, INS_UNIT_RAD, INS_UNIT_NONE};
+static const ins_unit_id imp_vel_units[] = {INS_UNIT_MPS, INS_UNIT_KMH, INS_UNIT_MMPS,
+                                            INS_UNIT_NONE};
+static const ins_unit_id imp_gyro_units[] = {INS_UNIT_RADPS, INS_UNIT_DPS, INS_UNIT_MDPS,
+                                             INS_UNIT_DPH, INS_UNIT_NONE};
+static const ins_unit_id imp_acc_units[] = {INS_UNIT_MPS2, INS_UNIT_G, INS_UNIT_MG, INS_UNIT_UG,
+                                            INS_UNIT_NONE};
+static const struct {
+    const char *stem; /* the name before "_UNIT" */
+    int col;          /* first stored column */
+    int n;            /* columns: stem, or stem_x/_y/_z, or v_n/_e/_d */
+    const ins_unit_id *units;
+} imp_stems[] = {
+    {"lat", 1, 1, imp_angle_units},  {"lon", 2, 1, imp_angle_units},
+    {"roll", 4, 1, imp_angle_units}, {"pitch", 5, 1, imp_angle_units},
+    {"yaw", 6, 1, imp_angle_units},  {"gyro", 7, 3, imp_gyro_units},
+    {"acc", 10, 3, imp_acc_units},   {"v", IMP_VEL, 3, imp_vel_units},
+};
 
 /*
  * Physical bounds on the geodetic columns (doc/robustness.md "Inputs"); a
@@ -47,11 +77,15 @@ static const struct {
     {-1e6, 1e6, "deg, unwrapped turns"},                      /* yaw_deg */
 };
 
-/* The log as read: n rows of n_cols numbers, origin metadata. */
+/* The log as read: n rows of IMP_ALL numbers, origin metadata. */
 typedef struct imp_log {
     size_t n, cap;
-    int n_cols;
-    double *v; /* [n][n_cols] */
+    int n_cols;                    /* IMP_MAX_COLS with the IMU columns, else IMP_N_BASE */
+    int has_vel;                   /* the v_n, v_e, v_d columns */
+    int n_fields;                  /* fields of a row */
+    int col_of[IMP_MAX_FIELDS];    /* stored column of each field, −1: another column */
+    double factor[IMP_MAX_FIELDS]; /* field × factor = the stored column's unit */
+    double *v;                     /* [n][IMP_ALL] */
     int has_origin;
     double origin[3];
     unsigned long first_data_line;
@@ -109,42 +143,117 @@ static ins_status read_meta(imp_log *lg, const char *path, unsigned long line, c
     return INS_OK; /* other comments are ignored */
 }
 
-/* The header: the 7 base columns, optionally the 6 IMU columns. */
+/*
+ * Which stored column header field f is (*col, −1: another column, ignored)
+ * and its factor to the stored unit; 0 with why for a known stem whose unit
+ * is not accepted.
+ */
+static int classify(const char *f, int *col, double *factor, char *why, size_t why_cap)
+{
+    *col = -1;
+    *factor = 1.0;
+    if (strcmp(f, "t_s") == 0 || strcmp(f, "h_m") == 0) {
+        *col = f[0] == 't' ? 0 : 3;
+        return 1;
+    }
+    for (size_t i = 0; i < sizeof imp_stems / sizeof imp_stems[0]; i++) {
+        const size_t l = strlen(imp_stems[i].stem);
+        if (strncmp(f, imp_stems[i].stem, l) != 0 || f[l] != '_') {
+            continue;
+        }
+        const char *rest = f + l + 1;
+        int axis = 0;
+        if (imp_stems[i].n == 3) {
+            const char *axes = imp_stems[i].col == IMP_VEL ? "ned" : "xyz";
+            const char *p = rest[0] != '\0' ? strchr(axes, rest[0]) : NULL;
+            if (p == NULL || rest[1] != '_') {
+                return 1; /* acc_norm, gyro_temp: not an axis, another column */
+            }
+            axis = (int)(p - axes);
+            rest += 2;
+        }
+        const double si = ins_unit_factor(rest, imp_stems[i].units);
+        if (si == 0.0) {
+            char list[100];
+            ins_unit_list(imp_stems[i].units, list, sizeof list);
+            snprintf(why, why_cap, "unit '%.20s' (expected %.100s)", rest, list);
+            return 0;
+        }
+        *col = imp_stems[i].col + axis;
+        /* the stored unit: deg for the angles, else SI */
+        *factor = imp_stems[i].units == imp_angle_units ? si / INS_RAD_PER_DEG : si;
+        return 1;
+    }
+    return 1;
+}
+
+/* The header: columns by name in any order (imp_stems); others ignored. */
 static ins_status read_header(imp_log *lg, const char *path, unsigned long line, char *text,
                               ins_err *err)
 {
-    int n = 0;
+    int n = 0, seen[IMP_ALL] = {0};
     char *save = NULL;
     text[strcspn(text, "\r\n")] = '\0';
     for (char *f = strtok_r(text, ",", &save); f != NULL; f = strtok_r(NULL, ",", &save)) {
         while (*f == ' ') {
             f++;
         }
-        if (n == IMP_MAX_COLS || strcmp(f, imp_columns[n]) != 0) {
-            char detail[200];
-            snprintf(detail, sizeof detail, " '%.40s' (expected %s)", f,
-                     n == IMP_MAX_COLS ? "no more columns" : imp_columns[n]);
-            return bad(err, path, line, n == IMP_MAX_COLS ? "extra column" : "column", detail);
+        f[strcspn(f, " \t")] = '\0';
+        if (n == IMP_MAX_FIELDS) {
+            return bad(err, path, line, "header", " (expected at most 64 columns)");
         }
-        n++;
+        char why[160], detail[240];
+        int col;
+        if (!classify(f, &col, &lg->factor[n], why, sizeof why)) {
+            snprintf(detail, sizeof detail, " %d '%.40s': %s", n + 1, f, why);
+            return bad(err, path, line, "column", detail);
+        }
+        if (col >= 0 && seen[col]) {
+            snprintf(detail, sizeof detail, " %d '%.40s' repeats %s (expected one column each)",
+                     n + 1, f, imp_columns[col]);
+            return bad(err, path, line, "column", detail);
+        }
+        if (col >= 0) {
+            seen[col] = 1;
+        }
+        lg->col_of[n++] = col;
     }
-    if (n != IMP_N_BASE && n != IMP_MAX_COLS) {
+    lg->n_fields = n;
+    for (int c = 0; c < IMP_N_BASE; c++) {
+        if (!seen[c]) {
+            char detail[200];
+            snprintf(detail, sizeof detail,
+                     " %s (expected t_s, lat_*, lon_*, h_m, roll_*, pitch_*, yaw_* in any order, "
+                     "angles in deg or rad)",
+                     imp_columns[c]);
+            return bad(err, path, line, "no column", detail);
+        }
+    }
+    int imu = 0, vel = 0;
+    for (int c = IMP_N_BASE; c < IMP_MAX_COLS; c++) {
+        imu += seen[c];
+    }
+    for (int c = IMP_VEL; c < IMP_ALL; c++) {
+        vel += seen[c];
+    }
+    if ((imu != 0 && imu != IMP_N_IMU) || (vel != 0 && vel != IMP_N_VEL)) {
         return bad(err, path, line, "header",
-                   " (expected t_s,lat_deg,lon_deg,h_m,roll_deg,pitch_deg,yaw_deg, optionally "
-                   "followed by gyro_x_radps .. acc_z_mps2, all six)");
+                   imu != 0 && imu != IMP_N_IMU
+                       ? " (expected the six gyro_x_radps .. acc_z_mps2 columns, all or none)"
+                       : " (expected the three v_n_mps, v_e_mps, v_d_mps columns, all or none)");
     }
-    lg->n_cols = n;
+    lg->n_cols = imu ? IMP_MAX_COLS : IMP_N_BASE;
+    lg->has_vel = vel != 0;
     return INS_OK;
 }
 
-/* One data row. */
+/* One data row, into the stored columns and units. */
 static ins_status read_row(imp_log *lg, const char *path, unsigned long line, char *text,
                            ins_err *err)
 {
     if (lg->n == lg->cap) {
         size_t cap = lg->cap ? 2 * lg->cap : 1024;
-        double *v =
-            cap <= IMP_MAX_SAMPLES ? realloc(lg->v, cap * IMP_MAX_COLS * sizeof(double)) : NULL;
+        double *v = cap <= IMP_MAX_SAMPLES ? realloc(lg->v, cap * IMP_ALL * sizeof(double)) : NULL;
         if (v == NULL) {
             ins_err_set(err, "%s:%lu: out of memory (or more than %u samples)", path, line,
                         IMP_MAX_SAMPLES);
@@ -153,7 +262,8 @@ static ins_status read_row(imp_log *lg, const char *path, unsigned long line, ch
         lg->v = v;
         lg->cap = cap;
     }
-    double *row = &lg->v[lg->n * (size_t)lg->n_cols];
+    double *row = &lg->v[lg->n * (size_t)IMP_ALL];
+    memset(row, 0, IMP_ALL * sizeof *row);
     text[strcspn(text, "\r\n")] = '\0';
     int n = 0;
     char *p = text;
@@ -162,14 +272,19 @@ static ins_status read_row(imp_log *lg, const char *path, unsigned long line, ch
         if (comma != NULL) {
             *comma = '\0';
         }
-        if (n == lg->n_cols) {
+        if (n == lg->n_fields) {
             return bad(err, path, line, "too many fields", " (expected one per header column)");
         }
-        if (!finite_field(p, &row[n])) {
+        const int col = lg->col_of[n];
+        double x = 0.0;
+        if (col >= 0 && !finite_field(p, &x)) {
             char detail[160];
             snprintf(detail, sizeof detail, " (field %d): '%.40s' is not a finite number", n + 1,
                      p);
-            return bad(err, path, line, imp_columns[n], detail);
+            return bad(err, path, line, imp_columns[col], detail);
+        }
+        if (col >= 0) {
+            row[col] = x * lg->factor[n];
         }
         n++;
         if (comma == NULL) {
@@ -177,7 +292,7 @@ static ins_status read_row(imp_log *lg, const char *path, unsigned long line, ch
         }
         p = comma + 1;
     }
-    if (n != lg->n_cols) {
+    if (n != lg->n_fields) {
         return bad(err, path, line, "too few fields", " (expected one per header column)");
     }
     for (int c = 1; c < IMP_N_BASE; c++) {
@@ -185,6 +300,15 @@ static ins_status read_row(imp_log *lg, const char *path, unsigned long line, ch
             char detail[200];
             snprintf(detail, sizeof detail, ": %.6g is out of range (expected %g to %g %s)", row[c],
                      imp_bounds[c].lo, imp_bounds[c].hi, imp_bounds[c].reason);
+            return bad(err, path, line, imp_columns[c], detail);
+        }
+    }
+    for (int c = IMP_VEL; c < IMP_ALL && lg->has_vel; c++) {
+        if (!(fabs(row[c]) <= IMP_MAX_SPEED_MPS)) {
+            char detail[200];
+            snprintf(detail, sizeof detail,
+                     ": %.6g m/s is out of range (expected |v| <= %g m/s, a trajectory's bound)",
+                     row[c], IMP_MAX_SPEED_MPS);
             return bad(err, path, line, imp_columns[c], detail);
         }
     }
@@ -198,7 +322,7 @@ static ins_status read_row(imp_log *lg, const char *path, unsigned long line, ch
 /* Time base strictly increasing and uniform. */
 static ins_status check_times(const imp_log *lg, const char *path, ins_err *err)
 {
-    const size_t n = lg->n, w = (size_t)lg->n_cols;
+    const size_t n = lg->n, w = (size_t)IMP_ALL;
     const double mean = (lg->v[(n - 1) * w] - lg->v[0]) / (double)(n - 1);
     /* judged against the median step: a gap is named at its own line */
     const double typical = traj_median_step(lg->v, n, w, mean);
@@ -431,9 +555,9 @@ static const gen_model_type model_imported = {"imported geodetic log, local poly
 /* NED positions and attitude in the origin's frame (yaw unwrapped) into
  * y[k][IMP_N_CH]. */
 static ins_status to_origin_frame(const imp_log *lg, const ins_geo_origin *org, double *y,
-                                  ins_err *err)
+                                  double *v0, ins_err *err)
 {
-    const size_t n = lg->n, w = (size_t)lg->n_cols;
+    const size_t n = lg->n, w = (size_t)IMP_ALL;
     double *lla = malloc(3 * n * sizeof(double)), *ned = malloc(3 * n * sizeof(double));
     double *c = malloc(9 * n * sizeof(double));
     ins_status st = lla && ned && c ? INS_OK : INS_ERR_NOMEM;
@@ -456,6 +580,15 @@ static ins_status to_origin_frame(const imp_log *lg, const ins_geo_origin *org, 
                 cn[i][j] = 0.0;
                 for (int l = 0; l < 3; l++) {
                     cn[i][j] += c[9 * k + 3 * (size_t)i + (size_t)l] * cb[l][j];
+                }
+            }
+        }
+        if (v0 != NULL) { /* the log's local-NED velocity in the origin's frame: C_n^n0·v_n */
+            for (int i = 0; i < 3; i++) {
+                v0[3 * k + (size_t)i] = 0.0;
+                for (int l = 0; l < 3; l++) {
+                    v0[3 * k + (size_t)i] +=
+                        c[9 * k + 3 * (size_t)i + (size_t)l] * lg->v[k * w + IMP_VEL + (size_t)l];
                 }
             }
         }
@@ -553,8 +686,8 @@ static ins_status build(const imp_log *lg, const ins_geo_origin *org, const imp_
     if (lg->n_cols == IMP_MAX_COLS) {
         for (size_t k = 0; k < lg->n; k++) {
             for (int i = 0; i < 3; i++) {
-                tr->gyro_radps[3 * k + i] = lg->v[k * IMP_MAX_COLS + IMP_N_BASE + (size_t)i];
-                tr->acc_mps2[3 * k + i] = lg->v[k * IMP_MAX_COLS + IMP_N_BASE + 3 + (size_t)i];
+                tr->gyro_radps[3 * k + i] = lg->v[k * IMP_ALL + IMP_N_BASE + (size_t)i];
+                tr->acc_mps2[3 * k + i] = lg->v[k * IMP_ALL + IMP_N_BASE + 3 + (size_t)i];
             }
         }
     }
@@ -580,9 +713,41 @@ static ins_status build(const imp_log *lg, const ins_geo_origin *org, const imp_
     return INS_OK;
 }
 
+/* The smooth model's velocity at the log's samples against the log's (traj_import_report). */
+static void velocity_check(const imp_model *m, const double *v0, size_t n, traj_import_report *rep)
+{
+    double sum2 = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        gen_kin kin;
+        memset(&kin, 0, sizeof kin);
+        imp_eval(m, m->t0_s + (double)k * m->h_s, &kin);
+        double d2 = 0.0;
+        for (int i = 0; i < 3; i++) {
+            const double d = kin.v_n_mps[i] - v0[3 * k + (size_t)i];
+            d2 += d * d;
+        }
+        sum2 += d2;
+        if (!(sqrt(d2) <= rep->vel_max_mps)) {
+            rep->vel_max_mps = sqrt(d2);
+            rep->vel_max_t_s = (double)k * m->h_s;
+        }
+    }
+    rep->has_velocity = 1;
+    rep->vel_rms_mps = sqrt(sum2 / (double)n);
+}
+
 ins_status traj_import_geodetic(const char *path, const traj_import_opts *o, traj **out,
                                 ins_err *err)
 {
+    return traj_import_geodetic_ex(path, o, out, NULL, err);
+}
+
+ins_status traj_import_geodetic_ex(const char *path, const traj_import_opts *o, traj **out,
+                                   traj_import_report *report, ins_err *err)
+{
+    traj_import_report rep_own;
+    traj_import_report *rep = report != NULL ? report : &rep_own;
+    memset(rep, 0, sizeof *rep);
     if (!(isfinite(o->smooth_s) && o->smooth_s > 0.0 && isfinite(o->g_mps2) && o->g_mps2 > 0.0)) {
         ins_err_set(err, "traj_import_geodetic: smooth_s %g s, g %g m/s2 (expected > 0)",
                     o->smooth_s, o->g_mps2);
@@ -591,10 +756,10 @@ ins_status traj_import_geodetic(const char *path, const traj_import_opts *o, tra
     imp_log lg = {0};
     ins_status st = read_log(path, &lg, err);
     imp_model m = {0};
-    double *y = NULL;
+    double *y = NULL, *v0 = NULL;
     ins_geo_origin org = {0, 0, 0};
     if (st == INS_OK) {
-        const size_t w = (size_t)lg.n_cols;
+        const size_t w = (size_t)IMP_ALL;
         org = o->has_origin ? (ins_geo_origin){o->origin_lat_deg, o->origin_lon_deg, o->origin_h_m}
               : lg.has_origin ? (ins_geo_origin){lg.origin[0], lg.origin[1], lg.origin[2]}
                               : (ins_geo_origin){lg.v[1], lg.v[2], lg.v[3]};
@@ -603,21 +768,26 @@ ins_status traj_import_geodetic(const char *path, const traj_import_opts *o, tra
         m.h_s = (lg.v[(lg.n - 1) * w] - lg.v[0]) / (double)(lg.n - 1);
         y = malloc(lg.n * IMP_N_CH * sizeof(double));
         m.q = malloc(lg.n * IMP_N_CH * 3 * sizeof(double));
-        if (y == NULL || m.q == NULL) {
+        v0 = lg.has_vel ? malloc(3 * lg.n * sizeof(double)) : NULL;
+        if (y == NULL || m.q == NULL || (lg.has_vel && v0 == NULL)) {
             ins_err_set(err, "%s: out of memory for %zu samples", path, lg.n);
             st = INS_ERR_NOMEM;
         }
     }
     if (st == INS_OK) {
-        st = to_origin_frame(&lg, &org, y, err);
+        st = to_origin_frame(&lg, &org, y, v0, err);
     }
     if (st == INS_OK) {
         st = fit_all(y, lg.n, m.h_s, o->smooth_s, &m, err);
+    }
+    if (st == INS_OK && v0 != NULL) {
+        velocity_check(&m, v0, lg.n, rep);
     }
     if (st == INS_OK) {
         st = build(&lg, &org, &m, o, path, out, err);
     }
     free(y);
+    free(v0);
     free(m.q);
     free(lg.v);
     return st;

@@ -3,7 +3,7 @@
  * post-processed GNSS/INS reference takes) → a strapsim trajectory in the
  * local NED frame of an origin.
  *
- * Log format (CSV, SI but for the angles):
+ * Log format (CSV):
  *
  *   # origin_lat_deg: 48.7          optional metadata before the header
  *   # origin_lon_deg: 9.1           (all three or none)
@@ -12,12 +12,17 @@
  *   0,48.7,9.1,300,0,0,0
  *   ...
  *
- * optionally followed by the six columns gyro_x_radps, gyro_y_radps,
- * gyro_z_radps, acc_x_mps2, acc_y_mps2, acc_z_mps2 (body rate and
- * non-gravitational acceleration in body axes, as in a trajectory file),
- * which are then kept. Heights are above the WGS84 ellipsoid; roll, pitch,
- * yaw are ZYX Euler angles of the body against the local NED frame at each
- * point; time strictly increasing and uniform.
+ * Columns are found by name in any order, the unit in the name (as the
+ * IMU-log reader, scene/mc_log.c; units of ins_unit_table.h): t_s, h_m;
+ * lat, lon, roll, pitch, yaw in _deg or _rad; optionally v_n, v_e, v_d in
+ * _mps, _kmh or _mmps (all three: the local NED velocity, checked against
+ * the smooth model, traj_import_report), and the six gyro_x .. gyro_z in
+ * _radps, _dps, _mdps, _dph and acc_x .. acc_z in _mps2, _g, _mg, _ug (body
+ * rate and non-gravitational acceleration in body axes, as in a trajectory
+ * file), which are then kept. Other columns are ignored; a known stem with
+ * another unit is refused naming the accepted ones. Heights are above the WGS84 ellipsoid; roll,
+ * pitch, yaw are ZYX Euler angles of the body against the local NED frame at each point; time
+ * strictly increasing and uniform.
  *
  * Method: positions by GeographicLib's LocalCartesian (ins_geo_to_ned), the
  * attitude carried into the origin's NED frame (C_b^n0 = C_n^n0·C_b^n).
@@ -67,5 +72,26 @@ void traj_import_opts_init(traj_import_opts *o);
  */
 ins_status traj_import_geodetic(const char *path, const traj_import_opts *o, traj **out,
                                 ins_err *err);
+
+/*
+ * What an import found beside the trajectory: with the log's velocity
+ * columns, the smooth model's velocity (the fits' first derivative of the
+ * positions, in the origin's NED frame) against the log's (rotated from its
+ * local NED at each point into the origin's, C_n^n0·v_n) at the log's
+ * samples: the RMS and the largest norm of the difference. The velocity is
+ * checked, not used: the trajectory stays the derivative of its positions
+ * (kinematically consistent); a log whose velocity disagrees with its
+ * positions (another antenna, a lever arm, a lag) is reported.
+ */
+typedef struct traj_import_report {
+    int has_velocity;   /* 1: the log has v_n, v_e, v_d and the values below are set */
+    double vel_rms_mps; /* RMS over the samples of |v_model − v_log| (m/s) */
+    double vel_max_mps; /* its largest (m/s) */
+    double vel_max_t_s; /* time of the largest from the log's start (s) */
+} traj_import_report;
+
+/* traj_import_geodetic_ex - traj_import_geodetic, and *report (may be NULL) filled. */
+ins_status traj_import_geodetic_ex(const char *path, const traj_import_opts *o, traj **out,
+                                   traj_import_report *report, ins_err *err);
 
 #endif

@@ -28,7 +28,9 @@
 static const char import_help[] =
     "usage: strapsim import LOG.csv [options]\n"
     "      Converts a geodetic reference log (t_s, lat_deg, lon_deg, h_m, roll_deg,\n"
-    "      pitch_deg, yaw_deg, optionally the six gyro/acc columns) into a trajectory\n"
+    "      pitch_deg, yaw_deg by name in any order, angles also _rad; optionally\n"
+    "      v_n/v_e/v_d_mps (or _kmh), checked against the model, and the six gyro/acc\n"
+    "      columns) into a trajectory\n"
     "      in the local NED frame of an origin (GeographicLib LocalCartesian). Missing\n"
     "      body rates and accelerations are derived by local polynomial fits (degree 4)\n"
     "      over +-S seconds of samples. Format: trajectories/README.md, \"Import\".\n"
@@ -115,6 +117,13 @@ static const mc_cli_spec import_spec = {
  * sample (doc/DESIGN.md "Imported logs").
  */
 #define IMPORT_SEED_FRACTION 0.1
+/*
+ * The log's velocity columns against the smooth model's velocity: a warning
+ * above this largest difference (m/s), several times a GNSS/INS reference's
+ * stated velocity accuracy (about 0.02 m/s): the log's velocity and
+ * positions then disagree (another antenna, a lever arm, a time lag).
+ */
+#define IMPORT_VEL_WARN_MPS 0.1
 /* The comparison is skipped (with a note) above these samples: the
  * tangent-linear model keeps about 400 doubles per sample (ins_linear.h),
  * 0.64 GB here, and takes about 10 s. */
@@ -261,6 +270,27 @@ static void print_drift(const char *out_path, const import_drift_report *r, int 
     }
 }
 
+/* The velocity columns against the smooth model (traj_import_report), and the warning. */
+static void print_velocity(const char *log_path, const traj_import_report *ir, int quiet)
+{
+    if (!ir->has_velocity) {
+        return;
+    }
+    if (!quiet) {
+        printf("velocity columns against the smooth model: RMS %.4g m/s, largest %.4g m/s at t = "
+               "%.6g s (warning above %g m/s)\n",
+               ir->vel_rms_mps, ir->vel_max_mps, ir->vel_max_t_s, IMPORT_VEL_WARN_MPS);
+    }
+    if (!(ir->vel_max_mps <= IMPORT_VEL_WARN_MPS)) {
+        fprintf(stderr,
+                "strapsim: warning: %s: its velocity columns differ from the derivative of its "
+                "positions by up to %.4g m/s (RMS %.4g m/s, largest at t = %.6g s), above %g m/s "
+                "(expected velocity and positions of the same point and time: an antenna, a "
+                "lever arm, a lag?); the trajectory keeps the positions' derivative\n",
+                log_path, ir->vel_max_mps, ir->vel_rms_mps, ir->vel_max_t_s, IMPORT_VEL_WARN_MPS);
+    }
+}
+
 /* Parse the options; returns 0 to go on, −1 after --help, or an exit code. */
 static int parse_import_args(int argc, char **argv, mc_cli_common *co, traj_import_opts *o)
 {
@@ -303,7 +333,8 @@ int mc_cmd_import(int argc, char **argv)
     if (st != INS_OK) {
         return mc_cli_fail(st, &e);
     }
-    st = traj_import_geodetic(log_path, &o, &tr, &e);
+    traj_import_report ir;
+    st = traj_import_geodetic_ex(log_path, &o, &tr, &ir, &e);
     if (st != INS_OK) {
         return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
     }
@@ -318,6 +349,7 @@ int mc_cmd_import(int argc, char **argv)
     }
     if (st == INS_OK) {
         print_drift(out_path, &dr, co.quiet);
+        print_velocity(log_path, &ir, co.quiet);
     }
     traj_free(tr);
     return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);

@@ -160,27 +160,6 @@ static int split_fields(char *line, char **f, int max)
     }
 }
 
-/* Factor of unit suffix u among ids[] (ins_unit_table), or 0. */
-static double table_unit(const char *u, const ins_unit_id *ids)
-{
-    for (; *ids != INS_UNIT_NONE; ids++) {
-        if (strcasecmp(u, ins_unit_table[*ids].suffix) == 0) {
-            return ins_unit_table[*ids].si_per_unit;
-        }
-    }
-    return 0.0;
-}
-
-/* The unit list of ids for messages: "radps, dps, mdps, dph". */
-static void unit_list(const ins_unit_id *ids, char *out, size_t cap)
-{
-    out[0] = '\0';
-    for (; *ids != INS_UNIT_NONE; ids++) {
-        size_t l = strlen(out);
-        snprintf(out + l, cap - l, "%s%s", l ? ", " : "", ins_unit_table[*ids].suffix);
-    }
-}
-
 /* Prefix match (case-insensitive) of name against the alternatives; returns the rest or NULL. */
 static const char *after_prefix(const char *name, const char *const *alts)
 {
@@ -237,11 +216,11 @@ static int classify(const char *name, int *q, double *factor, double *offset, ch
         return 1; /* gyro_temp, acc_norm, ...: not an axis, ignored */
     }
     const ins_unit_id *ids = sensor == 0 ? gyro_units : accel_units;
-    double f = table_unit(rest + 2, ids);
+    double f = ins_unit_factor(rest + 2, ids);
     if (f == 0.0) {
         char list[128];
-        unit_list(ids, list, sizeof list);
-        snprintf(why, why_cap, "unit '%.20s' (expected %s)", rest + 2, list);
+        ins_unit_list(ids, list, sizeof list);
+        snprintf(why, why_cap, "unit '%.20s' (expected %.100s)", rest + 2, list);
         return 0;
     }
     *q = (sensor == 0 ? Q_GYRO : Q_ACCEL) + axis;
