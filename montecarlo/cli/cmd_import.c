@@ -285,8 +285,9 @@ static void print_velocity(const char *log_path, const traj_import_report *ir, i
         fprintf(stderr,
                 "strapsim: warning: %s: its velocity columns differ from the derivative of its "
                 "positions by up to %.4g m/s (RMS %.4g m/s, largest at t = %.6g s), above %g m/s "
-                "(expected velocity and positions of the same point and time: an antenna, a "
-                "lever arm, a lag?); the trajectory keeps the positions' derivative\n",
+                "(expected velocity and positions of the same point and time, sampled fast "
+                "enough for the motion: a lever arm, a lag, or a rate too low for the fits?); "
+                "the trajectory keeps the positions' derivative\n",
                 log_path, ir->vel_max_mps, ir->vel_rms_mps, ir->vel_max_t_s, IMPORT_VEL_WARN_MPS);
     }
 }
