@@ -64,9 +64,11 @@ enum { SCENE_SINGULAR_STOP = 0, SCENE_SINGULAR_HANDOVER = 1 };
  * scene's enum fields once the whole file has been read without a problem. */
 typedef struct scene_work {
     mc_scene scene;
-    int pink;      /* mc_pink_kind */
-    int mechanism; /* mc_mechanism_kind */
-    int singular;  /* SCENE_SINGULAR_* */
+    int pink;                   /* mc_pink_kind */
+    int mechanism;              /* mc_mechanism_kind */
+    int singular;               /* SCENE_SINGULAR_* */
+    int nav_mode;               /* mc_nav_mode */
+    int odo_speed, odo_heading; /* ins_odo_speed, ins_odo_heading */
     /* imu.kalibr: the four densities of a Kalibr imu.yaml (SI), merged into
      * scene.imu by check_imu; [0] accel noise, [1] accel random walk, [2] gyro
      * noise, [3] gyro random walk */
@@ -1069,6 +1071,13 @@ static ins_status check_top(const parse_ctx *c, const key_desc *d, const char *k
                      "euler_singularity: applies to the euler mechanism only (expected no "
                      "euler_singularity with mechanism: quaternion)");
     }
+    const unsigned long odo_line = line_of(d, lines, "odometry");
+    if (odo_line != 0 && c->work->nav_mode == MC_NAV_FREE_INERTIAL &&
+        !bad_of(d, bad, "navigation")) {
+        st = fail_at(c, odo_line,
+                     "odometry: applies to an aided navigation mode only (expected navigation: "
+                     "{mode: dead_reckoning} beside it, or no odometry:)");
+    }
     return st;
 }
 
@@ -1907,6 +1916,162 @@ static const key_desc vibration_keys[] = {
                  "most 1000"},
 };
 
+/* ---- navigation: and odometry: (ins_odo.h, doc/odometry.md) ---- */
+
+static const name_value nav_mode_names[] = {{"free_inertial", MC_NAV_FREE_INERTIAL},
+                                            {"dead_reckoning", MC_NAV_DEAD_RECKONING},
+                                            {"ekf", MC_NAV_EKF}};
+static const name_value odo_speed_names[] = {{"rear", INS_ODO_SPEED_REAR},
+                                             {"mean", INS_ODO_SPEED_MEAN}};
+static const name_value odo_heading_names[] = {{"gyro", INS_ODO_HEADING_GYRO},
+                                               {"steering", INS_ODO_HEADING_STEERING}};
+
+/* The navigation mode; ekf is reserved for the Kalman filter and refused until it exists. */
+static ins_status parse_nav_mode(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                 yaml_node_t *value)
+{
+    int mode = 0;
+    ins_status st = lookup_name(c, d, key_path, value, &mode);
+    if (st == INS_OK && mode == MC_NAV_EKF) {
+        return fail_at(c, node_line(value),
+                       "%s: ekf is not available in this build yet (expected free_inertial or "
+                       "dead_reckoning)",
+                       key_path);
+    }
+    if (st == INS_OK) {
+        *(int *)field(c, d) = mode;
+    }
+    return st;
+}
+
+/* Range of one odometry number in its file unit: lo < x (lo_open) or lo <= x; x < hi (hi_open)
+ * or x <= hi. */
+typedef struct odo_bound {
+    const char *name;
+    double lo, hi;
+    int lo_open, hi_open;
+} odo_bound;
+
+static const odo_bound odo_bounds[] = {
+    {"radius_error_pct", 0.0, 100.0, 0, 1},
+    {"speed_noise_mps", 0.0, 10.0, 0, 0},
+    {"wheel_radius_m", 0.05, 2.0, 0, 0},
+    {"slip_stiffness", 0.0, 1000.0, 0, 0},
+    {"mu", 0.05, 2.0, 0, 0},
+    {"brake_front", 0.0, 1.0, 0, 0},
+    {"mass_kg", 100.0, 100000.0, 0, 0},
+    {"cg_height_m", 0.0, 5.0, 0, 0},
+    {"cg_to_front_m", 0.1, 10.0, 0, 0},
+    {"cg_to_rear_m", 0.1, 10.0, 0, 0},
+    {"steering_ratio", 1.0, 100.0, 0, 0},
+    {"steer_offset_deg", 0.0, 90.0, 0, 0},
+    {"steer_resolution_deg", 0.0, 10.0, 0, 0},
+    {"steer_ratio_error_pct", 0.0, 100.0, 0, 1},
+};
+
+/* A number of d's unit inside its odo_bounds row, stored times d->factor (SI). */
+static ins_status parse_odo_num(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                yaml_node_t *value)
+{
+    double x = 0.0;
+    ins_status st = get_number(c, d, key_path, value, &x);
+    if (st != INS_OK) {
+        return st;
+    }
+    for (size_t i = 0; i < sizeof odo_bounds / sizeof odo_bounds[0]; ++i) {
+        const odo_bound *b = &odo_bounds[i];
+        if (strcmp(b->name, d->name) != 0) {
+            continue;
+        }
+        const int low = b->lo_open ? !(x > b->lo) : !(x >= b->lo);
+        const int high = b->hi_open ? !(x < b->hi) : !(x <= b->hi);
+        if (low || high) {
+            return fail_at(c, node_line(value), "%s: %s is out of range (expected %s)", key_path,
+                           scalar_text(value), d->expected);
+        }
+    }
+    *(double *)field(c, d) = x * d->factor;
+    return INS_OK;
+}
+
+/* Ticks per wheel revolution: a whole number 1 .. 100000. */
+static ins_status parse_ticks(const parse_ctx *c, const key_desc *d, const char *key_path,
+                              yaml_node_t *value)
+{
+    uint64_t v = 0;
+    int negative = 0;
+    ins_status st = get_integer(c, d, key_path, value, &v, &negative);
+    if (st != INS_OK) {
+        return st;
+    }
+    if (negative || v < 1u || v > 100000u) {
+        return fail_at(c, node_line(value), "%s: %s%llu is out of range (expected %s)", key_path,
+                       negative ? "-" : "", (unsigned long long)v, d->expected);
+    }
+    *(unsigned *)field(c, d) = (unsigned)v;
+    return INS_OK;
+}
+
+static const key_desc navigation_keys[] = {
+    {.name = "mode",
+     .parse = parse_nav_mode,
+     .offset = FIELD(nav_mode),
+     .names = nav_mode_names,
+     .n_names = COUNT(nav_mode_names),
+     .expected = "free_inertial or dead_reckoning"},
+};
+
+#define ODO_NUM(key, member, si, text)                                                             \
+    {                                                                                              \
+        .name = key, .parse = parse_odo_num, .offset = FIELD(scene.odo.member), .factor = si,      \
+        .expected = text                                                                           \
+    }
+
+static const key_desc odometry_keys[] = {
+    ODO_NUM("radius_error_pct", radius_sigma, 0.01,
+            "a 1-sigma effective-radius error in %, 0 <= x < 100 (per axle per iteration)"),
+    {.name = "ticks_per_rev",
+     .parse = parse_ticks,
+     .offset = FIELD(scene.odo.ticks_per_rev),
+     .expected = "a whole number of ticks per wheel revolution, 1 to 100000"},
+    ODO_NUM("speed_noise_mps", speed_noise_mps, 1.0,
+            "a white speed-noise 1-sigma per sample interval in m/s, 0 to 10"),
+    ODO_NUM("wheel_radius_m", wheel_radius_m, 1.0, "an effective rolling radius in m, 0.05 to 2"),
+    ODO_NUM("slip_stiffness", slip_stiffness, 1.0,
+            "the tyre's longitudinal slip stiffness per unit load C_kappa/F_z, 0 (no slip) to "
+            "1000"),
+    ODO_NUM("mu", mu, 1.0, "a friction coefficient, 0.05 to 2"),
+    ODO_NUM("brake_front", brake_front, 1.0, "the front axle's share of the braking force, 0 to 1"),
+    ODO_NUM("mass_kg", mass_kg, 1.0, "the vehicle mass in kg, 100 to 100000"),
+    ODO_NUM("cg_height_m", cg_height_m, 1.0, "the centre-of-gravity height in m, 0 to 5"),
+    ODO_NUM("cg_to_front_m", cg_to_front_m, 1.0,
+            "the distance centre of gravity to front axle in m, 0.1 to 10"),
+    ODO_NUM("cg_to_rear_m", cg_to_rear_m, 1.0,
+            "the distance centre of gravity to rear axle in m, 0.1 to 10"),
+    ODO_NUM("steering_ratio", steering_ratio, 1.0,
+            "the steering ratio (steering-wheel per road-wheel angle), 1 to 100"),
+    ODO_NUM("steer_offset_deg", steer_offset_rad, INS_RAD_PER_DEG,
+            "a 1-sigma steering-angle offset in degrees, 0 to 90 (per iteration)"),
+    ODO_NUM("steer_resolution_deg", steer_resolution_rad, INS_RAD_PER_DEG,
+            "a steering-angle resolution in degrees, 0 (none) to 10"),
+    ODO_NUM("steer_ratio_error_pct", steer_ratio_sigma, 0.01,
+            "a 1-sigma steering-ratio error in %, 0 <= x < 100 (per iteration)"),
+    {.name = "speed_from",
+     .parse = parse_enum,
+     .offset = FIELD(odo_speed),
+     .names = odo_speed_names,
+     .n_names = COUNT(odo_speed_names),
+     .expected = "rear or mean"},
+    {.name = "heading_from",
+     .parse = parse_enum,
+     .offset = FIELD(odo_heading),
+     .names = odo_heading_names,
+     .n_names = COUNT(odo_heading_names),
+     .expected = "gyro or steering"},
+};
+
+_Static_assert(COUNT(odometry_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
+
 static const key_desc top_keys[] = {
     {.name = "name", .parse = parse_name, .expected = "a one-line text"},
     {.name = "trajectory", .parse = parse_trajectory, .expected = "the path of a trajectory CSV"},
@@ -1970,6 +2135,16 @@ static const key_desc top_keys[] = {
      .check = check_initial,
      .expected = "a mapping of initial 1-sigma keys (roll_deg, heading_deg, vel_along_mps, "
                  "pos_north_m, ...) or covariance_file, or the path of a YAML file holding it"},
+    {.name = "navigation",
+     .parse = parse_map,
+     .sub = navigation_keys,
+     .n_sub = COUNT(navigation_keys),
+     .expected = "a mapping of mode"},
+    {.name = "odometry",
+     .parse = parse_map,
+     .sub = odometry_keys,
+     .n_sub = COUNT(odometry_keys),
+     .expected = "a mapping of odometry parameters (radius_error_pct, ticks_per_rev, ...)"},
 };
 
 static const key_desc scene_root = {
@@ -2097,6 +2272,7 @@ static void scene_defaults(scene_work *w, const char *path)
     w->mechanism = MC_MECH_EULER;
     w->singular = SCENE_SINGULAR_STOP;
     w->scene.outputs = 0;
+    ins_odo_model_default(&w->scene.odo);
 }
 
 /*
@@ -2316,6 +2492,9 @@ ins_status mc_scene_read_set(const char *path, const mc_scene_sets *sets, mc_sce
         w->scene.pink = (mc_pink_kind)w->pink;
         w->scene.mechanism = (mc_mechanism_kind)w->mechanism;
         w->scene.euler_handover = w->singular == SCENE_SINGULAR_HANDOVER;
+        w->scene.nav_mode = (mc_nav_mode)w->nav_mode;
+        w->scene.odo.speed = (ins_odo_speed)w->odo_speed;
+        w->scene.odo.heading = (ins_odo_heading)w->odo_heading;
         sets_record(sets, &w->scene);
         *scene = w->scene;
     }

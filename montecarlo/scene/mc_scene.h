@@ -27,6 +27,7 @@
 
 #include "ins_initial.h"
 #include "ins_noise_kinds.h"
+#include "ins_odo.h"
 #include "ins_status.h"
 
 #define MC_SCENE_PATH_BYTES 4096
@@ -71,6 +72,14 @@ typedef enum mc_pink_kind {
 /* Strap-down mechanism of a scene (`mechanism:`), see ins_strapdown_quat.h. */
 typedef enum mc_mechanism_kind { MC_MECH_EULER = 0, MC_MECH_QUATERNION } mc_mechanism_kind;
 
+/* Navigation mode of a scene (`navigation: mode:`, doc/odometry.md); free_inertial (default):
+ * the strap-down run of mc_run, nothing of the odometry runs. ekf is reserved (refused). */
+typedef enum mc_nav_mode {
+    MC_NAV_FREE_INERTIAL = 0,
+    MC_NAV_DEAD_RECKONING = 1,
+    MC_NAV_EKF = 2
+} mc_nav_mode;
+
 /* Most sinusoids of a scene's vibration (engine and wheel orders). */
 #define MC_VIB_MAX_SINES 4
 
@@ -108,6 +117,9 @@ typedef struct mc_scene {
     ins_init_model initial; /* `initial:` state errors at the start (ins_initial.h); off (.on = 0)
                                by default */
     mc_vibration vibration; /* `vibration:`, default all zero (off) */
+    mc_nav_mode nav_mode;   /* `navigation: mode:`, default MC_NAV_FREE_INERTIAL */
+    ins_odo_model odo;      /* `odometry:` (SI), default ins_odo_model_default; used by the
+                               aided modes only */
     char sets[MC_SCENE_SETS_BYTES]; /* the --set overrides applied, "KEY=VALUE\n" each, in
                                        order; "" when none (mc_scene_read_set) */
 } mc_scene;

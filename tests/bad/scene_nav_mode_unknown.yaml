@@ -1,0 +1,3 @@
+trajectory: t.csv
+navigation:
+  mode: kalman

@@ -1,0 +1,5 @@
+trajectory: t.csv
+navigation:
+  mode: dead_reckoning
+odometry:
+  ticks_per_rev: 0
