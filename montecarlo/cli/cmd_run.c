@@ -18,6 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "mc_aided.h"
 #include "mc_budget.h"
 #include "mc_check.h"
 #include "mc_checkpoint.h"
@@ -462,7 +463,7 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
         const char *const other_files[] = {MC_CKPT_FILE, res->pct != NULL ? MC_PCT_FILE : NULL,
                                            NULL};
         mc_report_in in = {
-            scene,     tr,       res, cfg->seed, STRAPSIM_VERSION, want_samples ? &samples : NULL,
+            scene,     tr,         res, cfg->seed, STRAPSIM_VERSION, want_samples ? &samples : NULL,
             lin_sigma, other_files};
         st = mc_report_write(dir, &in, e);
         if (st == INS_OK && (scene->outputs & MC_OUT_EXPORT)) {
@@ -490,6 +491,84 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
     return st;
 }
 
+/* What the aided driver does not support yet (mc_aided.h), named, or NULL. */
+static const char *aided_unsupported(const cli_args *a, const mc_scene *scene)
+{
+    if (a->resume_dir != NULL) {
+        return "--resume (no checkpoints)";
+    }
+    if (a->precision > 0.0) {
+        return "--precision";
+    }
+    if (a->report_times != NULL) {
+        return "--report-times";
+    }
+    if (scene->outputs & (MC_OUT_SAMPLES | MC_OUT_EXPORT)) {
+        return "outputs samples and export";
+    }
+    if (mc_mpi_size() > 1) {
+        return "MPI";
+    }
+    return NULL;
+}
+
+/*
+ * An aided scene (navigation: mode: other than free_inertial): the aided driver, without
+ * control variate, percentiles or checkpoints; the same report. Frees in; returns the exit code.
+ */
+static int run_aided(const mc_cli_common *co, const cli_args *a, mc_cli_inputs *in,
+                     const mc_run_cfg *cfg, const char *dir)
+{
+    ins_err e;
+    ins_status st = INS_OK;
+    const char *what = aided_unsupported(a, &in->scene);
+    if (what != NULL) {
+        ins_err_set(&e,
+                    "%s: navigation mode %s: %s is not supported by the aided driver yet "
+                    "(expected a free_inertial scene for it)",
+                    in->scene.path, mc_aided_mode_of(in->scene.nav_mode)->name, what);
+        st = INS_ERR_INPUT;
+    }
+    if (st == INS_OK) {
+        st = mc_limits_check(cfg, &e);
+    }
+    double *lin_sigma = NULL;
+    mc_outdir od;
+    mc_outdir_none(&od, dir);
+    const char *inputs[] = {in->scene.path, in->scene.trajectory_path};
+    if (st == INS_OK) {
+        st = mc_outdir_no_input_inside(&od, inputs, 2, &e);
+    }
+    if (st == INS_OK) {
+        st = mc_outdir_open(&od, dir, MC_OUTDIR_STAGE, &e);
+    }
+    mc_result res = {0};
+    if (st == INS_OK) {
+        st = mc_aided_run(cfg, NULL, &res, &e);
+    }
+    if (st == INS_OK) {
+        st = run_outputs(cfg, &res, &od, lin_sigma, co->json, &e);
+    }
+    if (st == INS_OK && !co->json) {
+        printf("note: navigation mode %s (aided driver: no control variate, percentiles or "
+               "checkpoint; the closed-form column is the free-inertial one)\n",
+               mc_aided_mode_of(in->scene.nav_mode)->name);
+    }
+    free(lin_sigma);
+    mc_result_free(&res);
+    mc_cli_inputs_free(in);
+    if (st != INS_OK) {
+        mc_outdir_close(&od, 0);
+        return mc_cli_fail(st, &e);
+    }
+    int rc = 0;
+    if (co->plot) {
+        rc = mc_cli_plot(dir);
+    }
+    mc_outdir_close(&od, 1);
+    return rc;
+}
+
 int mc_cmd_run(int argc, char **argv)
 {
     mc_cli_common co = {0};
@@ -509,6 +588,10 @@ int mc_cmd_run(int argc, char **argv)
     }
     const mc_run_cfg cfg = run_cfg_of(&co, &resume, &in);
     const char *dir = mc_cli_out_dir(&co, co.scene_path);
+    if (in.scene.nav_mode != MC_NAV_FREE_INERTIAL) {
+        mc_acc_free(resume.start);
+        return run_aided(&co, &a, &in, &cfg, dir);
+    }
     ins_err e;
     mc_result res = {0};
     int interrupted_by = 0, ckpt_failed = 0;

@@ -1381,3 +1381,60 @@ ins_status mc_iteration_imu(const mc_run_cfg *cfg, long k, double *gyro_out, dou
     shared_free(&sh);
     return st;
 }
+
+/* ---- the noisy IMU of any iteration, for other drivers (mc_aided.h) ---- */
+
+struct mc_imu_gen {
+    mc_shared sh;
+    mc_worker w;
+};
+
+ins_status mc_imu_gen_new(const mc_run_cfg *cfg, unsigned axes, mc_imu_gen **out, ins_err *err)
+{
+    mc_imu_gen *g = malloc(sizeof *g);
+    if (g == NULL) {
+        ins_err_set(err, "out of memory for an IMU generator");
+        return INS_ERR_NOMEM;
+    }
+    ins_status st = shared_init(&g->sh, cfg, NULL, err);
+    if (st == INS_OK && axes != 0) { /* keep the terms of the axes asked for, in order */
+        size_t kept = 0;
+        for (size_t i = 0; i < g->sh.n_terms; ++i) {
+            const mc_term *t = &g->sh.terms[i];
+            if (axes & (1u << (3u * (unsigned)t->sensor + t->axis))) {
+                g->sh.terms[kept++] = *t;
+            }
+        }
+        g->sh.n_terms = kept;
+    }
+    if (st == INS_OK) {
+        st = worker_init(&g->w, &g->sh, err);
+    }
+    if (st != INS_OK) {
+        shared_free(&g->sh);
+        free(g);
+        return st;
+    }
+    *out = g;
+    return INS_OK;
+}
+
+ins_status mc_imu_gen_make(mc_imu_gen *g, long k, double *gyro, double *fsp, ins_nav_state *x0k,
+                           ins_err *err)
+{
+    ins_status st = make_imu_into(&g->sh, &g->w, k, gyro, fsp, NULL, err);
+    if (st == INS_OK && x0k != NULL) {
+        ins_nav_state own;
+        *x0k = *initial_state(&g->sh, k, &own);
+    }
+    return st;
+}
+
+void mc_imu_gen_free(mc_imu_gen *g)
+{
+    if (g != NULL) {
+        worker_free(&g->w);
+        shared_free(&g->sh);
+        free(g);
+    }
+}

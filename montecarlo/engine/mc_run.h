@@ -222,4 +222,20 @@ ins_status mc_iterations_errors(const mc_run_cfg *cfg, long k0, long count, mc_e
 ins_status mc_iteration_imu(const mc_run_cfg *cfg, long k, double *gyro_out, double *fsp_out,
                             ins_err *err);
 
+/*
+ * mc_imu_gen - mc_iteration_imu set up once for many iterations (the aided driver, mc_aided.h):
+ * _new prepares the noise terms and generators of cfg (which must outlive it; not thread-safe:
+ * FFTW's planner, so make one per thread from one thread), of the sensor axes whose bit
+ * 3·sensor + axis is set in axes (0: all; the others keep their true signal: every stream is
+ * its own, so the axes made have the same numbers either way); _make writes iteration k's noisy
+ * gyro_out[3n], fsp_out[3n] (the same numbers as mc_iteration_imu) and, x0k non-NULL, its
+ * initial state (the true x0, or with the scene's initial: the draw of iteration k); one
+ * generator serves one thread at a time.
+ */
+typedef struct mc_imu_gen mc_imu_gen;
+ins_status mc_imu_gen_new(const mc_run_cfg *cfg, unsigned axes, mc_imu_gen **out, ins_err *err);
+ins_status mc_imu_gen_make(mc_imu_gen *g, long k, double *gyro_out, double *fsp_out,
+                           ins_nav_state *x0k, ins_err *err);
+void mc_imu_gen_free(mc_imu_gen *g);
+
 #endif
