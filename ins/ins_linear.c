@@ -961,3 +961,27 @@ ins_status ins_linear_initial_cov(const ins_linear *lin, const double p0[81], do
     }
     return INS_OK;
 }
+
+ins_linear *ins_linear_new_steps(size_t n, const double *a, const double *b0, const double *b1,
+                                 ins_err *err)
+{
+    if (n < 2) {
+        ins_err_set(err, "linear model needs at least 2 samples (got %zu)", n);
+        return NULL;
+    }
+    ins_linear *lin = linear_alloc(n);
+    if (lin == NULL) {
+        ins_err_set(err, "linear model of %zu samples: out of memory", n);
+        return NULL;
+    }
+    memset(lin->nom, 0, n * sizeof *lin->nom);
+    memcpy(lin->a, a, (n - 1) * 81 * sizeof(double));
+    memcpy(lin->b0, b0, (n - 1) * 54 * sizeof(double));
+    memcpy(lin->b1, b1, (n - 1) * 54 * sizeof(double));
+    if (!build_factors(lin)) {
+        ins_err_set(err, "linear model: a step Jacobian is singular");
+        ins_linear_free(lin);
+        return NULL;
+    }
+    return lin;
+}

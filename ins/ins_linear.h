@@ -154,6 +154,15 @@ typedef struct ins_linear ins_linear;
 ins_linear *ins_linear_new(const ins_strapdown_cfg *cfg, const ins_nav_state *x0, size_t n,
                            const double *gyro_radps, const double *fsp_mps2, ins_err *err);
 
+/*
+ * ins_linear_new_steps - a model of the same form from given step Jacobians (another discrete
+ * mechanism linear in its errors: dead reckoning, ins_dr.h): a[(n−1)·81], b0, b1[(n−1)·54] as
+ * ins_linear_step returns them, copied. Returns the model, or NULL with a message (n < 2, a
+ * singular A_k, out of memory).
+ */
+ins_linear *ins_linear_new_steps(size_t n, const double *a, const double *b0, const double *b1,
+                                 ins_err *err);
+
 /* ins_linear_free - release; _free(NULL) does nothing. */
 void ins_linear_free(ins_linear *lin);
 
