@@ -1,6 +1,7 @@
 /* mc_budget.c - the error budget: a Monte Carlo per term beside the prediction (see mc_budget.h).
  */
 #include "mc_budget.h"
+#include "mc_aided.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -69,6 +70,15 @@ static ins_status run_row(const mc_run_cfg *base, const mc_scene *sc, mc_budget_
     mc_run_cfg cfg = *base;
     cfg.scene = sc;
     conv_ctx cc = {&row->conv, cfg.iterations, now_s(), 0, cfg.tr->n - 1};
+    if (sc->nav_mode != MC_NAV_FREE_INERTIAL) {
+        /* the aided driver has no checkpoints: the convergence holds the final tenth only */
+        cc.next = MC_BUDGET_TENTHS - 1;
+        ins_status st = mc_aided_run(&cfg, NULL, &row->res, err);
+        if (st == INS_OK) {
+            conv_record(&cc, row->res.acc, row->res.iterations);
+        }
+        return st;
+    }
     mc_run_resume rs;
     memset(&rs, 0, sizeof rs);
     rs.checkpoint = conv_checkpoint;

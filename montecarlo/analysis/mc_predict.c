@@ -1,5 +1,6 @@
 /* mc_predict.c - the exact linear prediction of a scene's terms (see mc_predict.h). */
 #include "mc_predict.h"
+#include "mc_predict_odo.h"
 #include "ins_outfile.h"
 
 #include <math.h>
@@ -98,14 +99,17 @@ size_t mc_predict_terms(const mc_scene *scene, mc_predict_term *terms, size_t ma
         n = group_terms(scene, 1, a, terms, n, max);
         n = group_terms(scene, 0, a, terms, n, max);
     }
-    return init_terms(scene, terms, n, max);
+    return mc_odo_terms(scene, terms, init_terms(scene, terms, n, max), max);
 }
 
 void mc_predict_single_scene(const mc_scene *scene, const mc_predict_term *t, mc_scene *out)
 {
     *out = *scene;
     memset(out->imu.value, 0, sizeof out->imu.value);
-    if (t->init_row == 0) {
+    mc_odo_single_odo(scene, t, out); /* a dead-reckoning scene: t's odometry error only */
+    if (t->odo_row != 0) {
+        memset(&out->initial, 0, sizeof out->initial);
+    } else if (t->init_row == 0) {
         memset(&out->initial, 0, sizeof out->initial);
         out->imu.value[t->sensor][t->kind->id][t->axis] = t->value;
     } else if (t->init_row <= INS_INIT_NX) {
@@ -360,10 +364,29 @@ static ins_status predict_alloc(mc_predict *p, ins_err *err)
     return INS_OK;
 }
 
-/* Every term's variances (and means) into p from the model lin about nav. */
+/* An odometry term's variances (NaN: quantization, no prediction) from the models odo. */
+static ins_status odo_vars(const mc_scene *scene, const mc_odo_models *odo, const traj *tr,
+                           const mc_predict_term *t, double *p, double *var, ins_err *err)
+{
+    ins_status st = mc_odo_term_state_cov(scene, odo, t, p, err);
+    for (size_t k = 0; k < tr->n; ++k) {
+        if (st == INS_OK) {
+            channel_vars(p + 81 * k, tr->att_rad[3 * k + 2], t->value * t->value,
+                         var + k * MC_N_CHAN);
+        } else {
+            for (int c = 0; c < MC_N_CHAN; ++c) {
+                var[k * MC_N_CHAN + (size_t)c] = NAN;
+            }
+        }
+    }
+    return st == INS_ERR_INPUT ? INS_OK : st;
+}
+
+/* Every term's variances (and means) into p from the model lin about nav (a dead-reckoning
+ * scene: odo's models, lin its IMU one). */
 static ins_status predict_terms(mc_predict *p, const mc_scene *scene, const traj *tr,
                                 const traj_nav_input *nav, const ins_linear *lin,
-                                const ins_noise_cfg *nc, ins_err *err)
+                                const mc_odo_models *odo, const ins_noise_cfg *nc, ins_err *err)
 {
     /* the true signals and what the pre-period sees at rest (signal kinds, ins_noise_kinds.h) */
     const double grav_n_mps2[3] = {0.0, 0.0, nav->g_mps2};
@@ -385,6 +408,10 @@ static ins_status predict_terms(mc_predict *p, const mc_scene *scene, const traj
         double *var = p->var_m2 + i * n * MC_N_CHAN;
         if (t->init_row != 0) {
             st = init_vars(lin, scene, tr, t, pc, var, err);
+            continue;
+        }
+        if (t->odo_row != 0) {
+            st = odo_vars(scene, odo, tr, t, pc, var, err);
             continue;
         }
         const ins_axis_signal sig = ins_noise_kind_signal(t->kind, t->sensor, t->axis, truth, rest);
@@ -420,19 +447,38 @@ ins_status mc_predict_run(const mc_scene *scene, const traj *tr, mc_predict *out
     if (st != INS_OK) {
         return st;
     }
-    ins_linear *lin = model_of(&nav, err);
-    st = lin == NULL ? INS_ERR_NUMERIC : predict_alloc(&p, err);
+    mc_odo_models odo;
+    memset(&odo, 0, sizeof odo);
+    const int dr = scene->nav_mode == MC_NAV_DEAD_RECKONING;
+    ins_linear *lin = NULL;
+    if (dr) { /* dead reckoning: its own recursion linearised (mc_predict_odo.h) */
+        st = mc_odo_models_make(scene, &nav, &odo, err);
+        lin = odo.imu;
+    } else {
+        lin = model_of(&nav, err);
+    }
+    st = lin == NULL ? (st != INS_OK ? st : INS_ERR_NUMERIC) : predict_alloc(&p, err);
     if (st == INS_OK) {
-        st = predict_terms(&p, scene, tr, &nav, lin, &nc, err);
+        st = predict_terms(&p, scene, tr, &nav, lin, &odo, &nc, err);
     }
     traj_nav_input_free(&nav);
-    ins_linear_free(lin);
+    if (dr) {
+        mc_odo_models_free(&odo);
+    } else {
+        ins_linear_free(lin);
+    }
     if (st != INS_OK) {
         mc_predict_free(&p);
         return st;
     }
     p.wall_s = now_s() - t0;
     mechanism_note(scene, p.note, sizeof p.note);
+    if (dr) {
+        snprintf(p.note, sizeof p.note,
+                 "note: dead reckoning: the exact prediction linearises its 2-D recursion about "
+                 "the noise-free run (tyre slip included, doc/odometry.md); tick and steering "
+                 "quantization approximately (uniform rounding)\n");
+    }
     *out = p;
     return INS_OK;
 }

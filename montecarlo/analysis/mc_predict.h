@@ -31,10 +31,12 @@ typedef struct mc_predict_term {
     /* 0: a noise term (kind); 1..9: initial error component init_row − 1 alone (ins_initial.h;
        kind NULL, value its 1σ); MC_PREDICT_INIT_COV: the whole covariance of a file (kind NULL) */
     unsigned init_row;
+    unsigned odo_row; /* 0, or an odometry term of a dead-reckoning scene (MC_ODO_TERM_*,
+                         mc_predict_odo.h; kind NULL, value its 1σ in SI) */
 } mc_predict_term;
 
 #define MC_PREDICT_INIT_COV (INS_INIT_NX + 1)
-#define MC_PREDICT_MAX_TERMS (INS_N_SENSORS * INS_N_KINDS * 3 + INS_INIT_NX)
+#define MC_PREDICT_MAX_TERMS (INS_N_SENSORS * INS_N_KINDS * 3 + INS_INIT_NX + 8)
 
 /*
  * mc_predict_terms - the terms the scene has (values > 0) into

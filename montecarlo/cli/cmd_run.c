@@ -533,6 +533,9 @@ static int run_aided(const mc_cli_common *co, const cli_args *a, mc_cli_inputs *
         st = mc_limits_check(cfg, &e);
     }
     double *lin_sigma = NULL;
+    if (st == INS_OK) {
+        st = run_lin_sigma(&in->scene, in->tr, &lin_sigma, &e); /* the mode's own prediction */
+    }
     mc_outdir od;
     mc_outdir_none(&od, dir);
     const char *inputs[] = {in->scene.path, in->scene.trajectory_path};
