@@ -32,6 +32,7 @@ unit_tests = {
   'initial' : [mc_dep],
   'deterministic' : [mc_dep],
   'cv' : [mc_dep],
+  'odo' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',

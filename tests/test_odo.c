@@ -1,0 +1,472 @@
+/*
+ * test_odo.c - odometry sensors (ins/ins_odo.h), dead reckoning (ins/ins_dr.h), its exact
+ * linear prediction (montecarlo/analysis/mc_predict_odo.h) and the aided driver
+ * (montecarlo/engine/mc_aided.h). Each expected value says where it comes from.
+ *
+ * Trajectories: the seed's in-lane stop made by the generator (traj_generate_stop: 130 km/h to
+ * standstill at 10 s, straight north, 200 Hz), and a constant-speed circle built here in closed
+ * form with the kinematic single-track's side slip (v_y = b·r at the centre of gravity).
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "ins_dr.h"
+#include "ins_odo.h"
+#include "ins_rng.h"
+#include "ins_units.h"
+#include "mc_aided.h"
+#include "mc_predict.h"
+#include "mc_run.h"
+#include "mc_scene.h"
+#include "traj.h"
+
+#include "test_mc_fixture.h"
+
+/* The generator's in-lane stop. */
+static traj *in_lane_stop(void)
+{
+    traj_stop_params p;
+    traj_stop_params_in_lane(&p);
+    traj *tr = NULL;
+    ins_err e;
+    assert_int_equal(traj_generate_stop(&p, &tr, &e), INS_OK);
+    return tr;
+}
+
+#define CIRCLE_V_MPS 20.0
+#define CIRCLE_R_RADPS 0.2
+#define CIRCLE_T_S 10.0
+
+/*
+ * A circle at constant v_x and yaw rate r from heading 0 at the origin: ψ = r·t, the centre of
+ * gravity's velocity R(ψ)·(v_x, b·r), so (integrating in closed form)
+ *   N = (v_x sin ψ − b r (1 − cos ψ))/r,  E = (v_x (1 − cos ψ) + b r sin ψ)/r.
+ */
+static traj *circle(double b_m)
+{
+    const size_t n = (size_t)llround(CIRCLE_T_S * FS_HZ) + 1;
+    traj *tr = traj_alloc(n);
+    assert_non_null(tr);
+    tr->dt_s = 1.0 / FS_HZ;
+    const double v = CIRCLE_V_MPS, r = CIRCLE_R_RADPS, vy = b_m * r;
+    for (size_t k = 0; k < n; ++k) {
+        const double t = (double)k / FS_HZ, psi = r * t, c = cos(psi), s = sin(psi);
+        tr->t_s[k] = t;
+        tr->p_n_m[3 * k] = (v * s - vy * (1.0 - c)) / r;
+        tr->p_n_m[3 * k + 1] = (v * (1.0 - c) + vy * s) / r;
+        tr->v_n_mps[3 * k] = v * c - vy * s;
+        tr->v_n_mps[3 * k + 1] = v * s + vy * c;
+        tr->att_rad[3 * k + 2] = psi;
+        tr->gyro_radps[3 * k + 2] = r;
+        tr->grav_mps2[3 * k + 2] = G;
+    }
+    return tr;
+}
+
+/* Measurements of one iteration (arrays owned by the struct's buffer). */
+typedef struct meas_buf {
+    double *buf;
+    ins_odo_meas m;
+} meas_buf;
+
+static void meas_alloc(meas_buf *mb, size_t n)
+{
+    mb->buf = calloc(3 * n, sizeof(double));
+    assert_non_null(mb->buf);
+    mb->m.interval_mps[INS_ODO_REAR] = mb->buf;
+    mb->m.interval_mps[INS_ODO_FRONT] = mb->buf + n;
+    mb->m.steer_wheel_rad = mb->buf + 2 * n;
+}
+
+/* The odometry model with every error and the slip off. */
+static ins_odo_model ideal_model(void)
+{
+    ins_odo_model m;
+    ins_odo_model_default(&m);
+    m.slip_stiffness = 0.0;
+    return m;
+}
+
+/* Truth and measurements of tr under m, iteration k. */
+static void measure(const ins_odo_model *m, const traj *tr, uint64_t k, ins_odo_truth *t,
+                    meas_buf *mb)
+{
+    ins_err e;
+    assert_int_equal(
+        ins_odo_truth_make(m, tr->n, tr->dt_s, tr->v_n_mps, tr->att_rad, tr->gyro_radps, t, &e),
+        INS_OK);
+    meas_alloc(mb, tr->n);
+    ins_odo_measure(m, t, G, 1, k, &mb->m);
+}
+
+/* Dead reckoning of tr with its true gyro from the true start into ne[2n]. */
+static void dead_reckon(const ins_odo_model *m, const traj *tr, const ins_odo_meas *meas,
+                        double *ne)
+{
+    ins_dr_run(m, tr->n, tr->dt_s, tr->gyro_radps, meas, tr->p_n_m, tr->att_rad[2], ne, NULL);
+}
+
+/*
+ * Zero noise, no slip, on the stop: DR = truth within the trapezoid rule's error. The DR
+ * distance is the trapezoid sum of the sampled v_x; its error over [0, T] is at most
+ * T·dt²/12·max|v''| (the trapezoid rule's remainder), v'' the jerk, taken from the samples'
+ * second differences (times 2 for the sampling of the maximum). Heading is exact (ω_z = 0).
+ */
+static void test_zero_noise_stop(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    ins_odo_model m = ideal_model();
+    ins_odo_truth t;
+    meas_buf mb;
+    measure(&m, tr, 0, &t, &mb);
+    double jerk = 0.0;
+    for (size_t k = 1; k + 1 < tr->n; ++k) {
+        const double d2 = (t.vx_mps[k + 1] - 2 * t.vx_mps[k] + t.vx_mps[k - 1]) * FS_HZ * FS_HZ;
+        jerk = fmax(jerk, fabs(d2));
+    }
+    const double bound = 2.0 * tr->t_s[tr->n - 1] * tr->dt_s * tr->dt_s / 12.0 * jerk + 1e-9;
+    double *ne = malloc(2 * tr->n * sizeof(double));
+    assert_non_null(ne);
+    dead_reckon(&m, tr, &mb.m, ne);
+    double worst = 0.0;
+    for (size_t k = 0; k < tr->n; ++k) {
+        worst =
+            fmax(worst, hypot(ne[2 * k] - tr->p_n_m[3 * k], ne[2 * k + 1] - tr->p_n_m[3 * k + 1]));
+    }
+    fprintf(stderr, "# stop: worst %.3g m, bound %.3g m\n", worst, bound);
+    assert_true(worst <= bound);
+    free(ne);
+    free(mb.buf);
+    ins_odo_truth_free(&t);
+    traj_free(tr);
+}
+
+/*
+ * Zero noise on the circle, heading from the yaw gyro and from the steering angle: DR = truth
+ * within the midpoint rule's chord error, per step |v|·dt·(r·dt)²/24 (the chord of a turn by
+ * r·dt is 2 sin(r dt/2)/r·|v|), summed over the steps, plus rounding (1e-9 m).
+ */
+static void test_zero_noise_circle(void **state)
+{
+    (void)state;
+    ins_odo_model m = ideal_model();
+    traj *tr = circle(m.cg_to_rear_m);
+    const double rdt = CIRCLE_R_RADPS * tr->dt_s;
+    const double speed = hypot(CIRCLE_V_MPS, m.cg_to_rear_m * CIRCLE_R_RADPS);
+    const double bound = (double)(tr->n - 1) * speed * tr->dt_s * rdt * rdt / 24.0 * 1.01 + 1e-9;
+    for (int heading = 0; heading < 2; ++heading) {
+        m.heading = heading ? INS_ODO_HEADING_STEERING : INS_ODO_HEADING_GYRO;
+        ins_odo_truth t;
+        meas_buf mb;
+        measure(&m, tr, 0, &t, &mb);
+        double *ne = malloc(2 * tr->n * sizeof(double));
+        assert_non_null(ne);
+        dead_reckon(&m, tr, &mb.m, ne);
+        const size_t k = tr->n - 1;
+        const double err =
+            hypot(ne[2 * k] - tr->p_n_m[3 * k], ne[2 * k + 1] - tr->p_n_m[3 * k + 1]);
+        fprintf(stderr, "# circle heading %d: error %.3g m, bound %.3g m\n", heading, err, bound);
+        if (!(err <= bound)) {
+            fail_msg("heading %d: error %.3g m above the bound %.3g m", heading, err, bound);
+        }
+        free(ne);
+        free(mb.buf);
+        ins_odo_truth_free(&t);
+    }
+    traj_free(tr);
+}
+
+/*
+ * Radius error s alone: the measured speeds are (1 + s)·v exactly, so on the straight stop the
+ * along error minus the error-free one is s·d(t), d(t) the DR's error-free distance. Tolerance
+ * 1e-9 relative (rounding of sums of 2000 terms).
+ */
+static void test_radius_scale(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    ins_odo_model m = ideal_model();
+    m.radius_sigma = 0.01;
+    ins_odo_draw d;
+    ins_odo_draw_make(&m, 1, 4, &d);
+    const double s = d.scale[INS_ODO_REAR];
+    assert_true(fabs(s) > 1e-4); /* a draw that moves the result */
+    ins_odo_truth t;
+    meas_buf mb, mb0;
+    measure(&m, tr, 4, &t, &mb);
+    ins_odo_model m0 = ideal_model();
+    meas_alloc(&mb0, tr->n);
+    ins_odo_measure(&m0, &t, G, 1, 4, &mb0.m);
+    double *ne = malloc(2 * tr->n * sizeof(double)), *ne0 = malloc(2 * tr->n * sizeof(double));
+    assert_non_null(ne);
+    assert_non_null(ne0);
+    dead_reckon(&m, tr, &mb.m, ne);
+    dead_reckon(&m0, tr, &mb0.m, ne0);
+    for (size_t k = 0; k < tr->n; k += 97) {
+        const double dist = ne0[2 * k] - tr->p_n_m[0]; /* heading north: distance = ΔN */
+        const double along = ne[2 * k] - ne0[2 * k];
+        assert_true(fabs(along - s * dist) <= 1e-9 * fabs(dist) + 1e-12);
+    }
+    free(ne);
+    free(ne0);
+    free(mb.buf);
+    free(mb0.buf);
+    ins_odo_truth_free(&t);
+    traj_free(tr);
+}
+
+/* The brush model's forward curve F_x(σ) = μF_z(1 − (1 − θ|σ|)³)·sign σ, θ = C_κ/(3μF_z)
+ * (Pacejka 2012 §3.2.2), written here independently of ins_odo_slip's inverse. */
+static double brush_force(double sigma, double fz, double k, double mu)
+{
+    const double theta = k * fz / (3.0 * mu * fz);
+    const double x = 1.0 - theta * fabs(sigma);
+    const double f = mu * fz * (1.0 - x * x * x);
+    return sigma < 0 ? -f : f;
+}
+
+/*
+ * Slip: during the stop's braking the rear wheel's measured interval speed over the true
+ * interval speed is 1 + κ, κ = σ/(1 − σ); the brush model's forward curve at that σ must give
+ * back the axle's braking force m·a_x·(1 − brake_front) on the axle load m(g·a + a_x·h)/L
+ * (relative 1e-6: a_x from central differences is the one the model used, and the interval is
+ * where the deceleration is constant, so the trapezoid ratio is exactly 1 + κ). Also the
+ * linear range: for a light braking force (|ρ| = |F_x|/(μF_z) = 0.032) the slip is F_x/C_κ
+ * within |ρ|/2 relative (the inverse's series is σ = F_x/C_κ·(1 + |ρ|/3 + O(ρ²))).
+ */
+static void test_slip_curve(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    ins_odo_model m;
+    ins_odo_model_default(&m);
+    ins_odo_truth t;
+    meas_buf mb;
+    measure(&m, tr, 0, &t, &mb);
+    const double wb = m.cg_to_front_m + m.cg_to_rear_m;
+    size_t checked = 0;
+    for (size_t k = 2; k + 2 < tr->n; ++k) {
+        const double ax = t.ax_mps2[k];
+        const int steady = fabs(t.ax_mps2[k - 1] - ax) < 1e-9 && fabs(t.ax_mps2[k + 1] - ax) < 1e-9;
+        if (!steady || ax > -1.0 || t.vx_mps[k] < 1.0) {
+            continue;
+        }
+        const double v_int = 0.5 * (t.vx_mps[k - 1] + t.vx_mps[k]);
+        const double kappa = mb.m.interval_mps[INS_ODO_REAR][k] / v_int - 1.0;
+        const double sigma = kappa / (1.0 + kappa);
+        const double fz = m.mass_kg * (G * m.cg_to_front_m + ax * m.cg_height_m) / wb;
+        const double fx = m.mass_kg * ax * (1.0 - m.brake_front);
+        const double back = brush_force(sigma, fz, m.slip_stiffness, m.mu);
+        assert_true(kappa < 0.0);
+        assert_true(fabs(back - fx) <= 1e-6 * fabs(fx));
+        checked++;
+    }
+    assert_true(checked > 100); /* the stop's plateau */
+    const double fz = 7000.0, fx = -0.5 * 1500.0 * 0.3;
+    const double lin = fx / (m.slip_stiffness * fz);
+    const double rho = fabs(fx) / (m.mu * fz);
+    const double got = ins_odo_slip(fx, fz, m.slip_stiffness, m.mu);
+    assert_true(fabs(got - lin) <= 0.5 * rho * fabs(lin));
+    assert_true(fabs(got - lin) >= 0.2 * rho * fabs(lin)); /* and the curve does bend */
+    free(mb.buf);
+    ins_odo_truth_free(&t);
+    traj_free(tr);
+}
+
+/*
+ * Ticks: the counted distance Σ u_k·dt never exceeds the true (scaled) wheel distance and
+ * lags it by less than one tick 2πR/N at every sample; so the speed from ticks over any
+ * interval errs by less than one tick per interval (the error of a sum is the difference of
+ * two bounded lags).
+ */
+static void test_ticks(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    ins_odo_model m = ideal_model();
+    m.ticks_per_rev = 48;
+    const double tick_m = 2.0 * INS_PI * m.wheel_radius_m / 48.0;
+    ins_odo_truth t;
+    meas_buf mb, mb0;
+    measure(&m, tr, 0, &t, &mb);
+    ins_odo_model m0 = ideal_model();
+    meas_alloc(&mb0, tr->n);
+    ins_odo_measure(&m0, &t, G, 1, 0, &mb0.m);
+    double counted = 0.0, exact = 0.0;
+    for (size_t k = 1; k < tr->n; ++k) {
+        counted += mb.m.interval_mps[INS_ODO_REAR][k] * tr->dt_s;
+        exact += mb0.m.interval_mps[INS_ODO_REAR][k] * tr->dt_s;
+        const double lag = exact - counted;
+        assert_true(lag > -1e-9 && lag < tick_m + 1e-9);
+        const double speed_err =
+            fabs(mb.m.interval_mps[INS_ODO_REAR][k] - mb0.m.interval_mps[INS_ODO_REAR][k]);
+        assert_true(speed_err * tr->dt_s < tick_m + 1e-9);
+    }
+    free(mb.buf);
+    free(mb0.buf);
+    ins_odo_truth_free(&t);
+    traj_free(tr);
+}
+
+/* A dead-reckoning scene on tr with gyro z ARW q (mdps/√Hz) and no pre-period. */
+static mc_scene dr_scene(double q_mdps, long iterations)
+{
+    mc_scene s = quiet_scene_named("dr test", iterations, 7);
+    s.pre_period_s = 0.0;
+    s.record_s = 20.0;
+    s.nav_mode = MC_NAV_DEAD_RECKONING;
+    ins_odo_model_default(&s.odo);
+    s.odo.slip_stiffness = 0.0;
+    s.imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][2] = q_mdps * INS_RAD_RTS_PER_MDPS_RTHZ;
+    return s;
+}
+
+/*
+ * Heading from yaw-gyro white noise of density q on the straight stop: the cross error is
+ * δE(T) = ∫_0^T (d(T) − d(s) + b)·w(s) ds (the heading error ∫w integrated along the path, and
+ * the kinematic side slip b·ω), so Var δE(T) = q²·∫_0^T (d(T) − d(s) + b)² ds, d the distance
+ * (quadrature over the samples). The Monte Carlo's σ (2000 iterations, fixed seed) must match
+ * within 3 standard errors σ/√(2(N−1)) plus 0.2 % for the discrete sum (dt/T = 5e-4 relative,
+ * with margin); the exact linear prediction (strapsim predict's, mc_predict_run) must match the
+ * closed form within 0.2 % (the same discretisation only).
+ */
+static void test_heading_white(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    const double q_mdps = 50.0, q = q_mdps * INS_RAD_RTS_PER_MDPS_RTHZ;
+    const long iters = 2000;
+    mc_scene sc = dr_scene(q_mdps, iters);
+    const size_t n = tr->n, K = n - 1;
+    double var = 0.0;
+    const double b = sc.odo.cg_to_rear_m, dT = tr->p_n_m[3 * K] - tr->p_n_m[0];
+    for (size_t k = 0; k < n; ++k) {
+        const double w = (k == 0 || k == K) ? 0.5 : 1.0;
+        const double l = dT - (tr->p_n_m[3 * k] - tr->p_n_m[0]) + b;
+        var += w * l * l * tr->dt_s;
+    }
+    const double sigma_cf = q * sqrt(var);
+    mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = iters, .seed = 7, .threads = 2};
+    mc_result res;
+    ins_err e;
+    assert_int_equal(mc_aided_run(&cfg, NULL, &res, &e), INS_OK);
+    const double sigma_mc = mc_acc_sigma(res.acc, K, MC_CHAN_CROSS);
+    const double tol = 3.0 * sigma_cf / sqrt(2.0 * (double)(iters - 1)) + 2e-3 * sigma_cf;
+    fprintf(stderr, "# cross sigma: MC %.6g, closed form %.6g, tol %.3g\n", sigma_mc, sigma_cf,
+            tol);
+    if (fabs(sigma_mc - sigma_cf) > tol) {
+        fail_msg("cross 1 sigma: MC %.6g m, closed form %.6g m (tolerance %.3g)", sigma_mc,
+                 sigma_cf, tol);
+    }
+    mc_predict p;
+    assert_int_equal(mc_predict_run(&sc, tr, &p, &e), INS_OK);
+    const double sigma_lin = mc_predict_sigma_total(&p, K, MC_CHAN_CROSS);
+    if (fabs(sigma_lin - sigma_cf) > 2e-3 * sigma_cf) {
+        fail_msg("cross 1 sigma: exact linear %.6g m, closed form %.6g m", sigma_lin, sigma_cf);
+    }
+    mc_predict_free(&p);
+    mc_result_free(&res);
+    traj_free(tr);
+}
+
+/*
+ * The radius term's exact prediction: the along σ is σ_s·d(T) (d: the error-free DR
+ * distance = the trapezoid sum of v_x), relative 1e-9.
+ */
+static void test_radius_prediction(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    mc_scene sc = dr_scene(0.0, 10);
+    sc.odo.radius_sigma = 0.005;
+    mc_predict p;
+    ins_err e;
+    assert_int_equal(mc_predict_run(&sc, tr, &p, &e), INS_OK);
+    assert_int_equal(p.n_terms, 1);
+    double d = 0.0;
+    for (size_t k = 1; k < tr->n; ++k) {
+        d += 0.5 * (tr->v_n_mps[3 * (k - 1)] + tr->v_n_mps[3 * k]) * tr->dt_s;
+    }
+    const double want = 0.005 * d, got = sqrt(mc_predict_var(&p, 0, tr->n - 1, MC_CHAN_ALONG));
+    assert_true(fabs(got - want) <= 1e-9 * want);
+    mc_predict_free(&p);
+    traj_free(tr);
+}
+
+/* The driver's result does not depend on the thread count (1 vs 3), bit for bit. */
+static void test_threads(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    mc_scene sc = dr_scene(5.0, 130);
+    sc.odo.radius_sigma = 0.005;
+    sc.odo.ticks_per_rev = 96;
+    sc.odo.speed_noise_mps = 0.05;
+    mc_result r1, r3;
+    ins_err e;
+    mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 130, .seed = 3, .threads = 1};
+    assert_int_equal(mc_aided_run(&cfg, NULL, &r1, &e), INS_OK);
+    cfg.threads = 3;
+    assert_int_equal(mc_aided_run(&cfg, NULL, &r3, &e), INS_OK);
+    const double *m1, *s1, *m3, *s3;
+    mc_acc_moments(r1.acc, &m1, &s1);
+    mc_acc_moments(r3.acc, &m3, &s3);
+    assert_int_equal(mc_acc_count(r1.acc), 130);
+    assert_memory_equal(m1, m3, tr->n * MC_N_CHAN * sizeof(double));
+    assert_memory_equal(s1, s3, tr->n * MC_N_CHAN * sizeof(double));
+    assert_true(mc_acc_sigma(r1.acc, tr->n - 1, MC_CHAN_ALONG) > 0.0);
+    mc_result_free(&r1);
+    mc_result_free(&r3);
+    traj_free(tr);
+}
+
+/* The free_inertial row gives iteration k's errors of mc_run (mc_iteration_errors), bit for bit:
+ * the same noisy IMU (mc_imu_gen) into the same mechanism. */
+static void test_free_inertial_row(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    mc_scene sc = quiet_scene_named("fi", 5, 9);
+    for (int a = 0; a < 3; ++a) {
+        sc.imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][a] = 5.0 * INS_RAD_RTS_PER_MDPS_RTHZ;
+        sc.imu.value[INS_SENSOR_ACCEL][INS_KIND_WHITE][a] = 200.0 * INS_MPS_RTS_PER_UG_RTHZ;
+    }
+    mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 5, .seed = 9, .threads = 1};
+    const size_t len = tr->n * MC_N_CHAN;
+    double *a = malloc(len * sizeof(double)), *b = malloc(len * sizeof(double));
+    assert_non_null(a);
+    assert_non_null(b);
+    ins_err e;
+    assert_int_equal(mc_iteration_errors(&cfg, 2, a, &e), INS_OK);
+    assert_int_equal(
+        mc_aided_iteration_errors(&cfg, mc_aided_mode_of(MC_NAV_FREE_INERTIAL), 2, b, &e), INS_OK);
+    assert_memory_equal(a, b, len * sizeof(double));
+    free(a);
+    free(b);
+    traj_free(tr);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_zero_noise_stop),
+        cmocka_unit_test(test_zero_noise_circle),
+        cmocka_unit_test(test_radius_scale),
+        cmocka_unit_test(test_slip_curve),
+        cmocka_unit_test(test_ticks),
+        cmocka_unit_test(test_heading_white),
+        cmocka_unit_test(test_radius_prediction),
+        cmocka_unit_test(test_threads),
+        cmocka_unit_test(test_free_inertial_row),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
