@@ -102,7 +102,7 @@ ins_status ins_odo_truth_make(const ins_odo_model *m, size_t n, double dt_s, con
 void ins_odo_truth_free(ins_odo_truth *t);
 
 /*
- * ins_odo_slip - the brush model's theoretical slip σ (Pacejka 2012 §3.2.2, parabolic pressure,
+ * ins_odo_slip - the brush model's theoretical slip σ (Pacejka 2012 §3.2, parabolic pressure,
  * pure longitudinal slip): F_x = μF_z·(1 − (1 − θ|σ|)³)·sign σ, θ = C_κ/(3μF_z), inverted:
  *   σ = sign(ρ)·3μ(1 − (1 − |ρ|)^{1/3})/k,  ρ = F_x/(μF_z) clipped to ±1, k = C_κ/F_z;
  * in the linear range σ ≈ F_x/C_κ. Returns σ (0 when k <= 0 or F_z <= 0).

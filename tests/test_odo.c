@@ -225,7 +225,7 @@ static void test_radius_scale(void **state)
 }
 
 /* The brush model's forward curve F_x(σ) = μF_z(1 − (1 − θ|σ|)³)·sign σ, θ = C_κ/(3μF_z)
- * (Pacejka 2012 §3.2.2), written here independently of ins_odo_slip's inverse. */
+ * (Pacejka 2012 §3.2), written here independently of ins_odo_slip's inverse. */
 static double brush_force(double sigma, double fz, double k, double mu)
 {
     const double theta = k * fz / (3.0 * mu * fz);
