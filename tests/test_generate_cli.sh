@@ -82,4 +82,38 @@ if grep -q "standstill at t = 10.000 s after 180.556 m" s.out &&
 else
     not_ok "stop: at_s reported as the standstill" "$(cat s.out)"
 fi
+# --odometry: the true odometry beside the trajectory (ins_odo.h). Known answers for a straight
+# stop heading north: the rear and front rolling speeds are v_N of the trajectory's row (the
+# heading-frame speed; rounding 1e-12 m/s), the road-wheel and steering angles 0, and the
+# trapezoid sum of the rear speed the README's 180.556 m (within 1e-3 m, the printed digits).
+"$S" generate s.yaml -o s2.csv --odometry s_odo.csv -q >s2.out 2>&1
+if [ -s s_odo.csv ] && cmp -s s.csv s2.csv && python3 - s2.csv s_odo.csv <<'PY'; then
+import csv, sys
+tr = [r for r in csv.reader(l for l in open(sys.argv[1]) if not l.startswith('#'))]
+od = list(csv.reader(open(sys.argv[2])))
+assert od[0] == ['t_s', 'wheel_rear_mps', 'wheel_front_mps', 'road_wheel_rad', 'steer_wheel_rad'], od[0]
+h = tr[0]
+tr, od = tr[1:], od[1:]
+assert len(tr) == len(od), (len(tr), len(od))
+vn = h.index('v_n_mps')
+d = 0.0
+for i, (a, b) in enumerate(zip(tr, od)):
+    assert float(a[0]) == float(b[0]), (a[0], b[0])
+    assert abs(float(b[1]) - float(a[vn])) < 1e-12 and abs(float(b[2]) - float(a[vn])) < 1e-12
+    assert float(b[3]) == 0.0 and float(b[4]) == 0.0
+    if i:
+        d += 0.5 * (float(b[1]) + float(od[i - 1][1])) * (float(b[0]) - float(od[i - 1][0]))
+assert abs(d - 180.556) < 1e-3, d
+PY
+    ok "generate --odometry: rolling speeds, angles and distance of a straight stop"
+else
+    not_ok "generate --odometry: rolling speeds, angles and distance of a straight stop" "$(cat s2.out)"
+fi
+"$S" generate s.yaml -o s3.csv --odometry s3.csv >s3.out 2>&1
+rc=$?
+if [ $rc -eq 2 ] && [ ! -e s3.csv ]; then
+    ok "generate --odometry onto the trajectory itself: exit 2, nothing written"
+else
+    not_ok "generate --odometry onto the trajectory itself: exit 2, nothing written" "exit $rc"
+fi
 t_done

@@ -1,7 +1,7 @@
 /*
  * cmd_generate.c - `strapsim generate`: a maneuver file → a trajectory file.
  *
- *   strapsim generate MANEUVER.yaml [-o FILE.csv]
+ *   strapsim generate MANEUVER.yaml [-o FILE.csv] [--odometry ODO.csv]
  *
  * Reads and checks the maneuver (traj_maneuver_read), runs the vehicle
  * model (traj_generate_maneuver) and writes the trajectory (traj_write_csv:
@@ -11,6 +11,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "ins_odo.h"
+#include "ins_outfile.h"
 #include "mc_cli.h"
 #include "mc_outdir.h"
 #include "traj.h"
@@ -19,7 +21,7 @@
 #include "traj_stats.h"
 
 static const char generate_help[] =
-    "usage: strapsim generate MANEUVER.yaml [-o FILE.csv]\n"
+    "usage: strapsim generate MANEUVER.yaml [-o FILE.csv] [--odometry ODO.csv]\n"
     "      Generates the trajectory of a maneuver (speed profile, lateral path or\n"
     "      steering input, road) with the single-track vehicle model and its roll and\n"
     "      pitch modes, and writes it as a trajectory CSV. Format of both files:\n"
@@ -27,6 +29,10 @@ static const char generate_help[] =
     "\n"
     "options:\n"
     "  -o, --output FILE   trajectory file to write (default: <maneuver stem>.csv)\n"
+    "      --odometry FILE also write the true odometry of the trajectory: t_s,\n"
+    "                      wheel_rear_mps, wheel_front_mps, road_wheel_rad,\n"
+    "                      steer_wheel_rad (kinematic single track of the maneuver's\n"
+    "                      vehicle; doc/odometry.md)\n"
     "  -q, --quiet         do not print the summary line\n"
     "  -h, --help          this text\n"
     "\n"
@@ -42,11 +48,69 @@ static void default_output(const char *path, char *buf, size_t size)
     snprintf(buf, size, "%.*s.csv", len, base);
 }
 
-static const struct option generate_opts[] = {MC_CLI_OPT_OUTPUT, MC_CLI_OPT_QUIET, MC_CLI_OPT_HELP,
+/* The options of `generate` beyond the shared ones. */
+enum { OPT_ODOMETRY = 0x1a00 };
+typedef struct generate_args {
+    const char *odometry; /* --odometry FILE, or NULL */
+} generate_args;
+
+static int generate_opt(void *ctx, int c, const char *arg)
+{
+    generate_args *a = ctx;
+    if (c == OPT_ODOMETRY) {
+        a->odometry = arg;
+        return 0;
+    }
+    return MC_CLI_NOT_MINE;
+}
+
+static const struct option generate_opts[] = {MC_CLI_OPT_OUTPUT,
+                                              MC_CLI_OPT_QUIET,
+                                              {"odometry", required_argument, NULL, OPT_ODOMETRY},
+                                              MC_CLI_OPT_HELP,
                                               MC_CLI_OPT_END};
 
-static const mc_cli_spec generate_spec = {
-    .cmd = "generate", .help = generate_help, .shorts = ":o:qh", .opts = generate_opts};
+static const mc_cli_spec generate_spec = {.cmd = "generate",
+                                          .help = generate_help,
+                                          .shorts = ":o:qh",
+                                          .opts = generate_opts,
+                                          .own = generate_opt};
+
+/* The true odometry of tr for vehicle v (ins_odo.h) into path (atomic, ins_outfile). */
+static ins_status write_odometry(const traj *tr, const traj_vehicle *v, const char *path,
+                                 ins_err *err)
+{
+    ins_odo_model m;
+    ins_odo_model_default(&m);
+    m.cg_to_front_m = v->cg_to_front_m;
+    m.cg_to_rear_m = v->cg_to_rear_m;
+    m.steering_ratio = v->steering_ratio;
+    m.mass_kg = v->mass_kg;
+    ins_odo_truth t;
+    ins_status st =
+        ins_odo_truth_make(&m, tr->n, tr->dt_s, tr->v_n_mps, tr->att_rad, tr->gyro_radps, &t, err);
+    if (st != INS_OK) {
+        return st;
+    }
+    ins_outfile o;
+    st = ins_outfile_open_path(&o, path, err);
+    if (st == INS_OK) {
+        ins_outfile_printf(&o,
+                           "t_s,wheel_rear_mps,wheel_front_mps,road_wheel_rad,steer_wheel_rad\n");
+        for (size_t k = 0; k < tr->n; ++k) {
+            ins_outfile_printf(&o, "%.17g,%.17g,%.17g,%.17g,%.17g\n", tr->t_s[k],
+                               t.wheel_mps[INS_ODO_REAR][k], t.wheel_mps[INS_ODO_FRONT][k],
+                               t.delta_rad[k], t.steer_wheel_rad[k]);
+        }
+        st = ins_outfile_close(&o, err);
+        if (st == INS_OK) {
+            st = ins_outfile_commit(&o, err);
+        }
+        ins_outfile_discard(&o);
+    }
+    ins_odo_truth_free(&t);
+    return st;
+}
 
 /* What the trajectory asks of the car (traj_stats.h). */
 static void print_drive_stats(const traj *tr)
@@ -68,7 +132,8 @@ static void print_drive_stats(const traj *tr)
 int mc_cmd_generate(int argc, char **argv)
 {
     mc_cli_common co = {0};
-    int rc = mc_cli_parse(&generate_spec, argc, argv, &co, NULL);
+    generate_args ga = {0};
+    int rc = mc_cli_parse(&generate_spec, argc, argv, &co, &ga);
     if (rc != 0) {
         return rc < 0 ? MC_EXIT_OK : rc;
     }
@@ -88,6 +153,14 @@ int mc_cmd_generate(int argc, char **argv)
     traj_maneuver m;
     ins_err e;
     ins_status st = mc_outdir_not_input(out_path, &man_path, 1, &e); /* never the input */
+    const char *both[2] = {man_path, out_path};
+    if (st == INS_OK && ga.odometry != NULL) {
+        st = mc_outdir_not_input(ga.odometry, both, 2, &e); /* nor the trajectory */
+        if (st == INS_OK && strcmp(ga.odometry, out_path) == 0) {
+            return mc_cli_usage_error("generate", "--odometry names the trajectory file itself "
+                                                  "(expected another file)");
+        }
+    }
     if (st != INS_OK) {
         return mc_cli_fail(st, &e);
     }
@@ -99,6 +172,9 @@ int mc_cmd_generate(int argc, char **argv)
     st = traj_generate_maneuver(&m, &tr, &e);
     if (st == INS_OK) {
         st = traj_write_csv(tr, out_path, &e);
+    }
+    if (st == INS_OK && ga.odometry != NULL) {
+        st = write_odometry(tr, &m.vehicle, ga.odometry, &e);
     }
     if (st == INS_OK && !co.quiet) {
         printf("%s: %zu samples at %g Hz, %g s -> %s\n", m.name, tr->n, m.fs_hz, m.duration_s,
