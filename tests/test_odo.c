@@ -455,6 +455,21 @@ static void test_free_inertial_row(void **state)
     traj_free(tr);
 }
 
+/* mc_run (compare, check, the library's run) refuses an aided scene instead of running it
+ * free-inertially. */
+static void test_mc_run_refuses_aided(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    mc_scene sc = dr_scene(5.0, 10);
+    mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 10, .seed = 1, .threads = 1};
+    mc_result res;
+    ins_err e;
+    assert_int_equal(mc_run(&cfg, &res, &e), INS_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "not free_inertial"));
+    traj_free(tr);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -467,6 +482,7 @@ int main(void)
         cmocka_unit_test(test_radius_prediction),
         cmocka_unit_test(test_threads),
         cmocka_unit_test(test_free_inertial_row),
+        cmocka_unit_test(test_mc_run_refuses_aided),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1222,6 +1222,14 @@ static void workers_finish(mc_worker *w, int n_ready, mc_result *res)
 ins_status mc_run_resumable(const mc_run_cfg *cfg, const mc_run_resume *rs, mc_result *res,
                             ins_err *err)
 {
+    if (cfg->scene->nav_mode != MC_NAV_FREE_INERTIAL) { /* never silently free-inertial */
+        ins_err_set(err,
+                    "%s: navigation: mode is not free_inertial: the aided modes run through "
+                    "strapsim run, predict and budget (mc_aided.h), not this strap-down Monte "
+                    "Carlo (expected a free_inertial scene here)",
+                    cfg->scene->path);
+        return INS_ERR_INPUT;
+    }
     mc_shared sh;
     ins_status st = shared_init(&sh, cfg, rs != NULL ? rs->stats : NULL, err);
     if (st == INS_OK) {

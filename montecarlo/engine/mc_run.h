@@ -158,7 +158,7 @@ ins_status mc_run_check(const mc_run_cfg *cfg, ins_err *err);
 /*
  * mc_run - run the Monte Carlo. Returns INS_OK and *res (free with
  * mc_result_free), or an error: INS_ERR_INPUT (scene and trajectory do not
- * fit), INS_ERR_NOMEM, INS_ERR_NUMERIC (an iteration failed: the message
+ * fit, or a scene whose navigation mode is not free_inertial: mc_aided_run), INS_ERR_NOMEM, INS_ERR_NUMERIC (an iteration failed: the message
  * names the iteration and time). *res untouched on failure.
  */
 ins_status mc_run(const mc_run_cfg *cfg, mc_result *res, ins_err *err);
