@@ -81,6 +81,9 @@ test('run_json', sh,
 test('progress', sh,
   args : [files('test_progress.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('odo_cli', sh,
+  args : [files('test_odo_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('generate_cli', sh, args : [files('test_generate_cli.sh'), strapsim.full_path()],
   depends : strapsim, timeout : 120)
 test('cli_bad_input', sh,

@@ -450,7 +450,7 @@ static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const c
 /* The finished run's outputs into od (as the scene asks), its table (or with json its
  * JSON) and notes on stdout. */
 static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_outdir *od,
-                              const double *lin_sigma, int json, ins_err *e)
+                              const double *lin_sigma, int json, const char *ckpt_file, ins_err *e)
 {
     const char *dir = od->write_dir;
     const mc_scene *scene = cfg->scene;
@@ -460,8 +460,7 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
     ins_status st = want_samples ? mc_samples_compute(cfg, &samples, e) : INS_OK;
     if (st == INS_OK) {
         /* beside the report: the checkpoint and, with percentiles, their samples */
-        const char *const other_files[] = {MC_CKPT_FILE, res->pct != NULL ? MC_PCT_FILE : NULL,
-                                           NULL};
+        const char *const other_files[] = {ckpt_file, res->pct != NULL ? MC_PCT_FILE : NULL, NULL};
         mc_report_in in = {
             scene,     tr,         res, cfg->seed, STRAPSIM_VERSION, want_samples ? &samples : NULL,
             lin_sigma, other_files};
@@ -550,7 +549,7 @@ static int run_aided(const mc_cli_common *co, const cli_args *a, mc_cli_inputs *
         st = mc_aided_run(cfg, NULL, &res, &e);
     }
     if (st == INS_OK) {
-        st = run_outputs(cfg, &res, &od, lin_sigma, co->json, &e);
+        st = run_outputs(cfg, &res, &od, lin_sigma, co->json, NULL, &e); /* no checkpoint */
     }
     if (st == INS_OK && !co->json) {
         printf("note: navigation mode %s (aided driver: no control variate, percentiles or "
@@ -645,7 +644,7 @@ int mc_cmd_run(int argc, char **argv)
             rc = interrupted_exit(&cfg, &res, dir, interrupted_by);
         }
     } else if (st == INS_OK && mc_mpi_is_root()) {
-        st = run_outputs(&cfg, &res, &od, lin_sigma, co.json, &e);
+        st = run_outputs(&cfg, &res, &od, lin_sigma, co.json, MC_CKPT_FILE, &e);
     }
     free(lin_sigma);
     mc_result_free(&res);
