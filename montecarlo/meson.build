@@ -38,6 +38,7 @@ engine_lib = static_library('mc_engine',
   'engine/mc_samples.c',
   'engine/mc_checkpoint.c',
   'engine/mc_limits.c',
+  'engine/mc_aided.c',
   c_args : mc_args, dependencies : [scene_dep])
 engine_dep = declare_dependency(link_with : engine_lib, include_directories : engine_inc,
   dependencies : [scene_dep])
@@ -56,6 +57,7 @@ report_dep = declare_dependency(link_with : report_lib, include_directories : re
 analysis_inc = include_directories('analysis')
 analysis_lib = static_library('mc_analysis',
   'analysis/mc_predict.c',
+  'analysis/mc_predict_odo.c',
   'analysis/mc_budget.c',
   'analysis/mc_budget_ckpt.c',
   'analysis/mc_tradeoff.c',

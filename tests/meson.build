@@ -33,6 +33,7 @@ unit_tests = {
   'initial' : [mc_dep],
   'deterministic' : [mc_dep],
   'cv' : [mc_dep],
+  'odo' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',
@@ -80,6 +81,9 @@ test('run_json', sh,
   depends : strapsim, timeout : 300)
 test('progress', sh,
   args : [files('test_progress.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+test('odo_cli', sh,
+  args : [files('test_odo_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
 test('generate_cli', sh, args : [files('test_generate_cli.sh'), strapsim.full_path()],
   depends : strapsim, timeout : 120)

@@ -128,6 +128,12 @@ static int budget_resume_prepare(mc_cli_common *a, budget_args *ba)
 static ins_status budget_checkpointed(const mc_run_cfg *cfg, mc_budget *b, const budget_args *ba,
                                       const char *dir, int *sig, ins_err *e)
 {
+    if (cfg->scene->nav_mode != MC_NAV_FREE_INERTIAL) {
+        /* the aided driver keeps no checkpoint: a stop signal ends the budget with
+         * nothing written (the output directory is staged) */
+        *sig = 0;
+        return mc_budget_monte_carlo(cfg, b, e);
+    }
     mc_budget_ckpt ck = {.dir = dir,
                          .checkpoint_s = BUDGET_CHECKPOINT_S,
                          .should_stop = mc_stop_requested,

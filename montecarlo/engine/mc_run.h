@@ -158,7 +158,7 @@ ins_status mc_run_check(const mc_run_cfg *cfg, ins_err *err);
 /*
  * mc_run - run the Monte Carlo. Returns INS_OK and *res (free with
  * mc_result_free), or an error: INS_ERR_INPUT (scene and trajectory do not
- * fit), INS_ERR_NOMEM, INS_ERR_NUMERIC (an iteration failed: the message
+ * fit, or a scene whose navigation mode is not free_inertial: mc_aided_run), INS_ERR_NOMEM, INS_ERR_NUMERIC (an iteration failed: the message
  * names the iteration and time). *res untouched on failure.
  */
 ins_status mc_run(const mc_run_cfg *cfg, mc_result *res, ins_err *err);
@@ -221,5 +221,21 @@ ins_status mc_iterations_errors(const mc_run_cfg *cfg, long k0, long count, mc_e
  */
 ins_status mc_iteration_imu(const mc_run_cfg *cfg, long k, double *gyro_out, double *fsp_out,
                             ins_err *err);
+
+/*
+ * mc_imu_gen - mc_iteration_imu set up once for many iterations (the aided driver, mc_aided.h):
+ * _new prepares the noise terms and generators of cfg (which must outlive it; not thread-safe:
+ * FFTW's planner, so make one per thread from one thread), of the sensor axes whose bit
+ * 3·sensor + axis is set in axes (0: all; the others keep their true signal: every stream is
+ * its own, so the axes made have the same numbers either way); _make writes iteration k's noisy
+ * gyro_out[3n], fsp_out[3n] (the same numbers as mc_iteration_imu) and, x0k non-NULL, its
+ * initial state (the true x0, or with the scene's initial: the draw of iteration k); one
+ * generator serves one thread at a time.
+ */
+typedef struct mc_imu_gen mc_imu_gen;
+ins_status mc_imu_gen_new(const mc_run_cfg *cfg, unsigned axes, mc_imu_gen **out, ins_err *err);
+ins_status mc_imu_gen_make(mc_imu_gen *g, long k, double *gyro_out, double *fsp_out,
+                           ins_nav_state *x0k, ins_err *err);
+void mc_imu_gen_free(mc_imu_gen *g);
 
 #endif
