@@ -1,0 +1,137 @@
+/*
+ * ins_ekf.h - error-state (indirect) extended Kalman filter of the Euler
+ * strap-down mechanism, aided by the wheel speed at the rear axle and the
+ * non-holonomic constraints (doc/ekf.md; doc/DESIGN.md "EKF-aided
+ * navigation"). Pure numerics: no I/O.
+ *
+ * Nominal state: ins_nav_state propagated by the project's own mechanism
+ * (ins_strapdown_euler_run, one sample interval at a time) from the IMU
+ * samples corrected by the estimated biases, plus the estimated gyro bias
+ * b_g (rad/s), accelerometer bias b_a (m/s²) and wheel-speed scale factor s.
+ *
+ * Error state e = truth − estimate (INS_EKF_NX = 16):
+ *   [δp_n (m) 0..2, δv_n (m/s) 3..5, δ(φ,θ,ψ) (rad) 6..8,
+ *    δb_g (rad/s) 9..11, δb_a (m/s²) 12..14, δs (1) 15].
+ * Its transition per sample interval is the tangent-linear model of the
+ * discrete mechanism (ins_linear_step_at, ins_linear.h) about the estimate:
+ *   e_nav,k+1 = A_k e_nav,k − (B0_k + B1_k)·[δb_g; δb_a] − (B0_k + B1_k)·w,
+ * with w the white IMU noise (per-sample variance q²·fs, q = ARW, VRW);
+ * biases are first-order Gauss–Markov (τ = INFINITY: random walk), the
+ * scale factor a random constant (plus an optional random walk).
+ *
+ * Measurements (vehicle frame = body frame b; rear-axle point P at lever
+ * arm l_b from the IMU): v_P,b = C_n^b v_n + ω_b × l_b, and
+ *   wheel speed:  z = (1 + s)·v_P,b,x + noise   (speed_meas_mps[k], NaN = none),
+ *   NHC:          0 = v_P,b,y + noise,  0 = v_P,b,z + noise.
+ * Joseph-form update (sequential scalar updates, R diagonal), P kept
+ * symmetric; the error estimate is injected additively and reset to 0.
+ */
+#ifndef INS_EKF_H
+#define INS_EKF_H
+
+#include <stddef.h>
+
+#include "ins_status.h"
+#include "ins_strapdown.h"
+
+enum { INS_EKF_NX = 16 };
+
+/* Indices of the error state. */
+enum {
+    INS_EKF_POS = 0, /* δp_n N, E, D (m) */
+    INS_EKF_VEL = 3, /* δv_n N, E, D (m/s) */
+    INS_EKF_ATT = 6, /* δφ, δθ, δψ (rad) */
+    INS_EKF_BG = 9,  /* gyro bias x, y, z (rad/s) */
+    INS_EKF_BA = 12, /* accelerometer bias x, y, z (m/s²) */
+    INS_EKF_SF = 15  /* wheel-speed scale factor (1) */
+};
+
+/* Tuning, SI units. ins_ekf_tuning_init fills defaults; every field is checked. */
+typedef struct ins_ekf_tuning {
+    /* process noise */
+    double gyro_arw_rad_rts[3];       /* gyro white noise density (rad/√s), >= 0 */
+    double accel_vrw_mps_rts[3];      /* accel white noise density (m/s/√s), >= 0 */
+    double gyro_bias_rw_radps_rts[3]; /* gyro bias driving density (rad/s/√s), >= 0 */
+    double accel_bias_rw_mps2_rts[3]; /* accel bias driving density (m/s²/√s), >= 0 */
+    double gyro_bias_tau_s;           /* Gauss–Markov time (s), > 0; INFINITY = random walk */
+    double accel_bias_tau_s;          /* likewise */
+    double sf_rw_rts;                 /* scale-factor random walk density (1/√s), >= 0 */
+    /* measurements */
+    double speed_sigma_mps;        /* wheel-speed noise 1σ (m/s), > 0 */
+    double nhc_sigma_mps;          /* NHC noise 1σ (m/s) of lateral and vertical, > 0 */
+    int use_speed;                 /* 1: update with speed_meas_mps, 0: ignore it */
+    int use_nhc;                   /* 1: apply the NHC, 0: not */
+    size_t update_stride;          /* update at samples k with k % stride == 0 (>= 1) */
+    double lever_rear_axle_b_m[3]; /* IMU → rear-axle point in b (m) */
+    /* initial covariance: diagonal from p0_sigma, or the full p0 when set */
+    double p0_sigma[INS_EKF_NX]; /* 1σ per error state (units above), > 0 */
+    const double *p0_full;       /* NULL, or [16·16] row-major, symmetric positive definite */
+    double sf0;                  /* initial scale-factor estimate (1), e.g. 0 */
+} ins_ekf_tuning;
+
+/*
+ * ins_ekf_tuning_init - defaults: all noise densities 0, τ = INFINITY,
+ * speed σ 0.05 m/s, NHC σ 0.1 m/s, both measurements on, stride 1, lever 0,
+ * p0_sigma: 0.1 m, 0.1 m/s, 1 mrad, 1e-4 rad/s, 1e-2 m/s², 1e-2; p0_full NULL.
+ */
+void ins_ekf_tuning_init(ins_ekf_tuning *t);
+
+/*
+ * ins_ekf_tuning_check - INS_OK, or INS_ERR_INPUT with a message naming the
+ * first bad parameter (negative or non-finite density, σ <= 0, stride 0,
+ * p0 not positive definite, τ <= 0).
+ */
+ins_status ins_ekf_tuning_check(const ins_ekf_tuning *t, ins_err *err);
+
+/* What the filter holds after sample k (passed to the per-sample callback). */
+typedef struct ins_ekf_sample {
+    ins_nav_state x;    /* estimated navigation state */
+    double bg_radps[3]; /* estimated gyro bias */
+    double ba_mps2[3];  /* estimated accel bias */
+    double sf;          /* estimated scale factor */
+    const double *p;    /* [16·16] row-major error covariance (read only, valid in the call) */
+    int updated;        /* 1 when a measurement update was made at k */
+} ins_ekf_sample;
+
+typedef void (*ins_ekf_sample_fn)(void *ctx, size_t k, const ins_ekf_sample *s);
+
+/* Optional outputs of a run; any pointer may be NULL. */
+typedef struct ins_ekf_out {
+    ins_nav_state *x_est;        /* [n] estimated navigation state per sample */
+    double *p_est_m;             /* [3n] estimated position N, E, D (m) */
+    double *p_diag;              /* [16n] diagonal of P per sample (units²) */
+    double *p_pos;               /* [9n] 3×3 position covariance per sample (m²), row-major */
+    double *aux_est;             /* [7n] b_g (3), b_a (3), s per sample */
+    ins_ekf_sample_fn on_sample; /* called after every sample k (after its update) */
+    void *ctx;
+} ins_ekf_out;
+
+/*
+ * ins_ekf_run - run the filter over n >= 2 samples in one go.
+ * Given: tuning t (checked first), cfg (the mechanism's: dt, gravity),
+ * x0_est (the initial estimate, e.g. truth + initial error), gyro_radps[3n]
+ * and fsp_mps2[3n] (measured ω_b, f_b, as ins_strapdown_euler_run takes
+ * them), speed_meas_mps[n] (wheel speed at the rear axle per sample, NaN =
+ * no measurement at k; NULL = none at all).
+ * Returned: the outputs requested in out, the estimate after the update at
+ * each sample (sample 0: updated with its measurement, no propagation).
+ * Returns INS_OK; INS_ERR_INPUT (bad tuning, n < 2); INS_ERR_NUMERIC (the
+ * mechanism's failure, or a non-finite/non-positive innovation variance,
+ * naming the time); outputs before the failing sample are valid.
+ * Cost per sample: one RK4 step and its Jacobian, two 16×16 products.
+ */
+ins_status ins_ekf_run(const ins_ekf_tuning *t, const ins_strapdown_cfg *cfg,
+                       const ins_nav_state *x0_est, size_t n, const double *gyro_radps,
+                       const double *fsp_mps2, const double *speed_meas_mps, const ins_ekf_out *out,
+                       ins_err *err);
+
+/*
+ * ins_ekf_nees - NEES eᵀ·P_s⁻¹·e of the d×d block P_s of the indices
+ * idx[0..d) of p (row-major, leading dimension ld: 16 for the full P, 3 for
+ * an out.p_pos block), e[i] the error of state idx[i] (truth − estimate or
+ * the reverse: it is quadratic). Returns NaN when the block is not positive
+ * definite or d is 0 or above 16.
+ */
+double ins_ekf_nees(const double *p, unsigned ld, const unsigned *idx, unsigned d, const double *e);
+
+#endif
