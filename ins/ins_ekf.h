@@ -126,6 +126,18 @@ ins_status ins_ekf_run(const ins_ekf_tuning *t, const ins_strapdown_cfg *cfg,
                        ins_err *err);
 
 /*
+ * ins_ekf_run_nhc - ins_ekf_run with the values of the NHC pseudo-measurements
+ * given: nhc_meas_mps[2n] = lateral, vertical rear-axle velocity "measured"
+ * at sample k (NULL: 0, the constraint, as ins_ekf_run). For a known side
+ * slip, or a consistency test whose pseudo-measurements carry the white
+ * noise the filter assumes (tests/test_ekf.c).
+ */
+ins_status ins_ekf_run_nhc(const ins_ekf_tuning *t, const ins_strapdown_cfg *cfg,
+                           const ins_nav_state *x0_est, size_t n, const double *gyro_radps,
+                           const double *fsp_mps2, const double *speed_meas_mps,
+                           const double *nhc_meas_mps, const ins_ekf_out *out, ins_err *err);
+
+/*
  * ins_ekf_nees - NEES eᵀ·P_s⁻¹·e of the d×d block P_s of the indices
  * idx[0..d) of p (row-major, leading dimension ld: 16 for the full P, 3 for
  * an out.p_pos block), e[i] the error of state idx[i] (truth − estimate or

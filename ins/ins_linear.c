@@ -376,6 +376,26 @@ ins_linear *ins_linear_new(const ins_strapdown_cfg *cfg, const ins_nav_state *x0
     return lin;
 }
 
+void ins_linear_step_at(const ins_strapdown_cfg *cfg, const ins_nav_state *x, const double u0[6],
+                        const double u1[6], double a[81], double b0[54], double b1[54])
+{
+    double xs[9], jac[NX * NT];
+    pack_state(x, xs);
+    step_jacobian(cfg, xs, u0, u1, jac);
+    split_jacobian(jac, a, b0, b1);
+}
+
+void ins_linear_dcm_partials(const double att_rad[3], double dc[3][3][3])
+{
+    double rx[3][3], drx[3][3], ry[3][3], dry[3][3], rz[3][3], drz[3][3];
+    rot_x(att_rad[0], rx, drx);
+    rot_y(att_rad[1], ry, dry);
+    rot_z(att_rad[2], rz, drz);
+    mul3(rz, ry, drx, dc[0]);
+    mul3(rz, dry, rx, dc[1]);
+    mul3(drz, ry, rx, dc[2]);
+}
+
 void ins_linear_step(const ins_linear *lin, size_t k, double a[81], double b0[54], double b1[54])
 {
     memcpy(a, lin->a + 81 * k, 81 * sizeof *a);

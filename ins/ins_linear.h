@@ -172,6 +172,22 @@ void ins_linear_step_view(const ins_linear *lin, size_t k, const double **a, con
                           const double **b1);
 
 /*
+ * ins_linear_step_at - the Jacobians of one mechanism step from any state x
+ * with inputs u0 (sample k) and u1 (sample k+1), u = [ω_b (rad/s), f_b
+ * (m/s²)], without a model: the same a[81], b0[54], b1[54] as
+ * ins_linear_step (for the EKF, ins_ekf.h, which linearises about its
+ * estimate).
+ */
+void ins_linear_step_at(const ins_strapdown_cfg *cfg, const ins_nav_state *x, const double u0[6],
+                        const double u1[6], double a[81], double b0[54], double b1[54]);
+
+/*
+ * ins_linear_dcm_partials - ∂C_b^n/∂φ, ∂C_b^n/∂θ, ∂C_b^n/∂ψ (dc[a][i][j],
+ * row-major as ins_dcm_from_euler) at att_rad.
+ */
+void ins_linear_dcm_partials(const double att_rad[3], double dc[3][3][3]);
+
+/*
  * ins_linear_adjoint - the weights of the scalar output y = h·δx_K on every
  * input sample, by one backward (adjoint) pass: λ_K = h,
  * w_{j+1} += B1_jᵀλ_{j+1}, w_j += B0_jᵀλ_{j+1}, λ_j = A_jᵀλ_{j+1}.

@@ -26,6 +26,7 @@ unit_tests = {
   'outfile' : [mc_dep],
   'write_errors' : [mc_dep],
   'linear' : [ins_dep],
+  'ekf' : [ins_dep],
   'budget' : [mc_dep],
   'scale_factor' : [mc_dep],
   'datasheet' : [mc_dep],

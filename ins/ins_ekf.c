@@ -1,0 +1,541 @@
+/*
+ * ins_ekf.c - error-state EKF of the Euler strap-down mechanism with wheel
+ * speed and non-holonomic constraints (see ins_ekf.h and doc/ekf.md).
+ */
+#include "ins_ekf.h"
+#include "ins_linear.h"
+
+#include <math.h>
+#include <string.h>
+
+#define NX INS_EKF_NX
+
+void ins_ekf_tuning_init(ins_ekf_tuning *t)
+{
+    memset(t, 0, sizeof *t);
+    t->gyro_bias_tau_s = INFINITY;
+    t->accel_bias_tau_s = INFINITY;
+    t->speed_sigma_mps = 0.05;
+    t->nhc_sigma_mps = 0.1;
+    t->use_speed = 1;
+    t->use_nhc = 1;
+    t->update_stride = 1;
+    static const double sig[5] = {0.1, 0.1, 1e-3, 1e-4, 1e-2};
+    for (int i = 0; i < 15; ++i) {
+        t->p0_sigma[i] = sig[i / 3];
+    }
+    t->p0_sigma[INS_EKF_SF] = 1e-2;
+    t->p0_full = NULL;
+    t->sf0 = 0.0;
+}
+
+/* ---- small dense algebra ---- */
+
+/* Cholesky of the n×n matrix a (leading dimension ld) into l (n×n); 0 when not PD. */
+static int cholesky(const double *a, int ld, int n, double *l)
+{
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j <= i; ++j) {
+            double s = a[ld * i + j];
+            for (int k = 0; k < j; ++k) {
+                s -= l[n * i + k] * l[n * j + k];
+            }
+            if (i == j) {
+                if (!(s > 0.0) || !isfinite(s)) {
+                    return 0;
+                }
+                l[n * i + i] = sqrt(s);
+            } else {
+                l[n * i + j] = s / l[n * j + j];
+            }
+        }
+        for (int j = i + 1; j < n; ++j) {
+            l[n * i + j] = 0.0;
+        }
+    }
+    return 1;
+}
+
+double ins_ekf_nees(const double *p, unsigned ld, const unsigned *idx, unsigned d, const double *e)
+{
+    if (d == 0 || d > NX) {
+        return NAN;
+    }
+    double blk[NX * NX], l[NX * NX], y[NX];
+    for (unsigned i = 0; i < d; ++i) {
+        for (unsigned j = 0; j < d; ++j) {
+            blk[d * i + j] = p[ld * idx[i] + idx[j]];
+        }
+    }
+    if (!cholesky(blk, (int)d, (int)d, l)) {
+        return NAN;
+    }
+    double q = 0.0;
+    for (unsigned i = 0; i < d; ++i) { /* L y = e: q = |y|² */
+        double s = e[i];
+        for (unsigned k = 0; k < i; ++k) {
+            s -= l[d * i + k] * y[k];
+        }
+        y[i] = s / l[d * i + i];
+        q += y[i] * y[i];
+    }
+    return q;
+}
+
+/* ---- tuning checks ---- */
+
+static int check_nonneg(const char *name, const double *v, int n, ins_err *err)
+{
+    for (int i = 0; i < n; ++i) {
+        if (!isfinite(v[i]) || v[i] < 0.0) {
+            ins_err_set(err, "ekf tuning: %s[%d] = %g (expected a finite value >= 0)", name, i,
+                        v[i]);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static int check_finite(const char *name, const double *v, int n, ins_err *err)
+{
+    for (int i = 0; i < n; ++i) {
+        if (!isfinite(v[i])) {
+            ins_err_set(err, "ekf tuning: %s[%d] = %g (expected a finite value)", name, i, v[i]);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static int check_positive(const char *name, double v, int allow_inf, ins_err *err)
+{
+    if (!(v > 0.0) || (!allow_inf && !isfinite(v))) {
+        ins_err_set(err, "ekf tuning: %s = %g (expected a %svalue > 0)", name, v,
+                    allow_inf ? "" : "finite ");
+        return 0;
+    }
+    return 1;
+}
+
+static int check_p0(const ins_ekf_tuning *t, ins_err *err)
+{
+    if (t->p0_full == NULL) {
+        for (int i = 0; i < NX; ++i) {
+            if (!(t->p0_sigma[i] > 0.0) || !isfinite(t->p0_sigma[i])) {
+                ins_err_set(err,
+                            "ekf tuning: p0_sigma[%d] = %g (expected a finite value > 0: "
+                            "P0 must be positive definite)",
+                            i, t->p0_sigma[i]);
+                return 0;
+            }
+        }
+        return 1;
+    }
+    double scale = 0.0, l[NX * NX];
+    for (int i = 0; i < NX * NX; ++i) {
+        scale = fmax(scale, fabs(t->p0_full[i]));
+    }
+    for (int i = 0; i < NX; ++i) {
+        for (int j = 0; j < i; ++j) {
+            /* symmetric to rounding of the numbers that made it */
+            if (fabs(t->p0_full[NX * i + j] - t->p0_full[NX * j + i]) > 1e-12 * scale) {
+                ins_err_set(err,
+                            "ekf tuning: p0_full is not symmetric at [%d][%d] (expected "
+                            "a symmetric positive definite matrix)",
+                            i, j);
+                return 0;
+            }
+        }
+    }
+    if (!cholesky(t->p0_full, NX, NX, l)) {
+        ins_err_set(err, "ekf tuning: p0_full is not positive definite (expected a symmetric "
+                         "positive definite matrix)");
+        return 0;
+    }
+    return 1;
+}
+
+ins_status ins_ekf_tuning_check(const ins_ekf_tuning *t, ins_err *err)
+{
+    const int ok = check_nonneg("gyro_arw_rad_rts", t->gyro_arw_rad_rts, 3, err) &&
+                   check_nonneg("accel_vrw_mps_rts", t->accel_vrw_mps_rts, 3, err) &&
+                   check_nonneg("gyro_bias_rw_radps_rts", t->gyro_bias_rw_radps_rts, 3, err) &&
+                   check_nonneg("accel_bias_rw_mps2_rts", t->accel_bias_rw_mps2_rts, 3, err) &&
+                   check_positive("gyro_bias_tau_s", t->gyro_bias_tau_s, 1, err) &&
+                   check_positive("accel_bias_tau_s", t->accel_bias_tau_s, 1, err) &&
+                   check_nonneg("sf_rw_rts", &t->sf_rw_rts, 1, err) &&
+                   check_positive("speed_sigma_mps", t->speed_sigma_mps, 0, err) &&
+                   check_positive("nhc_sigma_mps", t->nhc_sigma_mps, 0, err) &&
+                   check_finite("lever_rear_axle_b_m", t->lever_rear_axle_b_m, 3, err) &&
+                   check_p0(t, err);
+    if (!ok) {
+        return INS_ERR_INPUT;
+    }
+    if (t->update_stride == 0) {
+        ins_err_set(err, "ekf tuning: update_stride = 0 (expected >= 1 samples)");
+        return INS_ERR_INPUT;
+    }
+    if (!isfinite(t->sf0) || t->sf0 <= -1.0) {
+        ins_err_set(err, "ekf tuning: sf0 = %g (expected a finite value > -1)", t->sf0);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
+/* ---- the filter ---- */
+
+typedef struct ekf_state {
+    ins_nav_state x;
+    double bg[3], ba[3], sf;
+    double p[NX * NX];
+} ekf_state;
+
+static void symmetrize(double *p)
+{
+    for (int i = 0; i < NX; ++i) {
+        for (int j = 0; j < i; ++j) {
+            const double m = 0.5 * (p[NX * i + j] + p[NX * j + i]);
+            p[NX * i + j] = m;
+            p[NX * j + i] = m;
+        }
+    }
+}
+
+static void init_p(const ins_ekf_tuning *t, double *p)
+{
+    if (t->p0_full != NULL) {
+        memcpy(p, t->p0_full, NX * NX * sizeof *p);
+        symmetrize(p);
+        return;
+    }
+    memset(p, 0, NX * NX * sizeof *p);
+    for (int i = 0; i < NX; ++i) {
+        p[NX * i + i] = t->p0_sigma[i] * t->p0_sigma[i];
+    }
+}
+
+/* corrected input u = [ω − b_g, f − b_a] of sample k */
+static void corrected_input(const ekf_state *s, const double *gyro, const double *fsp, size_t k,
+                            double u[6])
+{
+    for (int i = 0; i < 3; ++i) {
+        u[i] = gyro[3 * k + i] - s->bg[i];
+        u[3 + i] = fsp[3 * k + i] - s->ba[i];
+    }
+}
+
+/* Gauss–Markov transition φ and driving variance per step of density q, time τ. */
+static void gauss_markov(double q, double tau_s, double dt_s, double *phi, double *var)
+{
+    if (isinf(tau_s)) {
+        *phi = 1.0;
+        *var = q * q * dt_s;
+        return;
+    }
+    *phi = exp(-dt_s / tau_s);
+    *var = q * q * 0.5 * tau_s * -expm1(-2.0 * dt_s / tau_s);
+}
+
+/* transition Φ (16×16) and process noise Q of one step from the mechanism's Jacobians */
+static void transition(const ins_ekf_tuning *t, double dt_s, const double a[81],
+                       const double b0[54], const double b1[54], double *phi, double *q)
+{
+    memset(phi, 0, NX * NX * sizeof *phi);
+    memset(q, 0, NX * NX * sizeof *q);
+    double g[54], w[6];
+    for (int i = 0; i < 54; ++i) {
+        g[i] = b0[i] + b1[i];
+    }
+    for (int j = 0; j < 3; ++j) { /* per-sample variance of white noise: q²·fs */
+        w[j] = t->gyro_arw_rad_rts[j] * t->gyro_arw_rad_rts[j] / dt_s;
+        w[3 + j] = t->accel_vrw_mps_rts[j] * t->accel_vrw_mps_rts[j] / dt_s;
+    }
+    for (int i = 0; i < 9; ++i) {
+        memcpy(phi + NX * i, a + 9 * i, 9 * sizeof *phi);
+        for (int j = 0; j < 6; ++j) {
+            phi[NX * i + 9 + j] = -g[6 * i + j];
+        }
+        for (int j = 0; j < 9; ++j) {
+            double s = 0.0;
+            for (int u = 0; u < 6; ++u) {
+                s += g[6 * i + u] * w[u] * g[6 * j + u];
+            }
+            q[NX * i + j] = s;
+        }
+    }
+    for (int j = 0; j < 3; ++j) {
+        double f, v;
+        gauss_markov(t->gyro_bias_rw_radps_rts[j], t->gyro_bias_tau_s, dt_s, &f, &v);
+        phi[NX * (9 + j) + 9 + j] = f;
+        q[NX * (9 + j) + 9 + j] = v;
+        gauss_markov(t->accel_bias_rw_mps2_rts[j], t->accel_bias_tau_s, dt_s, &f, &v);
+        phi[NX * (12 + j) + 12 + j] = f;
+        q[NX * (12 + j) + 12 + j] = v;
+    }
+    phi[NX * INS_EKF_SF + INS_EKF_SF] = 1.0;
+    q[NX * INS_EKF_SF + INS_EKF_SF] = t->sf_rw_rts * t->sf_rw_rts * dt_s;
+}
+
+/* P = Φ P Φᵀ + Q, exploiting nothing: 16×16 dense */
+static void propagate_cov(const double *phi, const double *q, double *p)
+{
+    double tmp[NX * NX];
+    for (int i = 0; i < NX; ++i) {
+        for (int j = 0; j < NX; ++j) {
+            double s = 0.0;
+            for (int k = 0; k < NX; ++k) {
+                s += phi[NX * i + k] * p[NX * k + j];
+            }
+            tmp[NX * i + j] = s;
+        }
+    }
+    for (int i = 0; i < NX; ++i) {
+        for (int j = 0; j <= i; ++j) {
+            double s = q[NX * i + j];
+            for (int k = 0; k < NX; ++k) {
+                s += tmp[NX * i + k] * phi[NX * j + k];
+            }
+            p[NX * i + j] = s;
+            p[NX * j + i] = s;
+        }
+    }
+}
+
+/*
+ * Velocity of the rear-axle point in b, v_P = C_n^b v_n + ω̂ × l, and its
+ * Jacobian rows h[3][16] with respect to e = truth − estimate.
+ */
+static void axle_velocity(const ekf_state *s, const double w_radps[3], const double l[3],
+                          double v_p[3], double h[3][NX])
+{
+    double c[3][3], dc[3][3][3];
+    ins_dcm_from_euler(s->x.att_rad, c);
+    ins_linear_dcm_partials(s->x.att_rad, dc);
+    const double *v = s->x.v_n_mps;
+    const double wxl[3] = {w_radps[1] * l[2] - w_radps[2] * l[1],
+                           w_radps[2] * l[0] - w_radps[0] * l[2],
+                           w_radps[0] * l[1] - w_radps[1] * l[0]};
+    /* [l]×: truth ω = ω̂ − δb_g, so ∂(ω × l)/∂δb_g = −(−[l]×) = [l]× */
+    const double lx[3][3] = {{0, -l[2], l[1]}, {l[2], 0, -l[0]}, {-l[1], l[0], 0}};
+    memset(h, 0, 3 * NX * sizeof h[0][0]);
+    for (int i = 0; i < 3; ++i) {
+        v_p[i] = c[0][i] * v[0] + c[1][i] * v[1] + c[2][i] * v[2] + wxl[i];
+        for (int j = 0; j < 3; ++j) {
+            h[i][INS_EKF_VEL + j] = c[j][i];
+            h[i][INS_EKF_ATT + j] = dc[j][0][i] * v[0] + dc[j][1][i] * v[1] + dc[j][2][i] * v[2];
+            h[i][INS_EKF_BG + j] = lx[i][j];
+        }
+    }
+}
+
+/*
+ * One scalar Joseph-form update: innovation y (already net of h·ê), row h,
+ * noise variance r. ê += K·y, P = (I − K hᵀ) P (I − K hᵀ)ᵀ + r K Kᵀ.
+ * Returns 0 when the innovation variance is not positive and finite.
+ */
+static int scalar_update(double *p, double *e_hat, const double h[NX], double y, double r)
+{
+    double ph[NX], k[NX], mh[NX];
+    double s = r;
+    for (int i = 0; i < NX; ++i) {
+        double a = 0.0;
+        for (int j = 0; j < NX; ++j) {
+            a += p[NX * i + j] * h[j];
+        }
+        ph[i] = a;
+    }
+    for (int i = 0; i < NX; ++i) {
+        s += h[i] * ph[i];
+    }
+    if (!(s > 0.0) || !isfinite(s)) {
+        return 0;
+    }
+    for (int i = 0; i < NX; ++i) {
+        k[i] = ph[i] / s;
+        e_hat[i] += k[i] * y;
+    }
+    /* M = P − K (P h)ᵀ; P' = M − (M h) Kᵀ + r K Kᵀ */
+    for (int i = 0; i < NX; ++i) {
+        for (int j = 0; j < NX; ++j) {
+            p[NX * i + j] -= k[i] * ph[j];
+        }
+    }
+    for (int i = 0; i < NX; ++i) {
+        double a = 0.0;
+        for (int j = 0; j < NX; ++j) {
+            a += p[NX * i + j] * h[j];
+        }
+        mh[i] = a;
+    }
+    for (int i = 0; i < NX; ++i) {
+        for (int j = 0; j < NX; ++j) {
+            p[NX * i + j] += -mh[i] * k[j] + r * k[i] * k[j];
+        }
+    }
+    symmetrize(p);
+    return 1;
+}
+
+static void inject(ekf_state *s, const double e_hat[NX])
+{
+    for (int i = 0; i < 3; ++i) {
+        s->x.p_n_m[i] += e_hat[INS_EKF_POS + i];
+        s->x.v_n_mps[i] += e_hat[INS_EKF_VEL + i];
+        s->x.att_rad[i] += e_hat[INS_EKF_ATT + i];
+        s->bg[i] += e_hat[INS_EKF_BG + i];
+        s->ba[i] += e_hat[INS_EKF_BA + i];
+    }
+    s->sf += e_hat[INS_EKF_SF];
+}
+
+/* the measurement update at sample k; returns 1 when one was made, −1 on failure */
+static int update(const ins_ekf_tuning *t, ekf_state *s, const double *gyro, size_t k,
+                  const double *speed, const double *nhc, double time_s, ins_err *err)
+{
+    const int have_speed = t->use_speed && speed != NULL && !isnan(speed[k]);
+    if (!have_speed && !t->use_nhc) {
+        return 0;
+    }
+    double w[3], v_p[3], h[3][NX], e_hat[NX] = {0};
+    for (int i = 0; i < 3; ++i) {
+        w[i] = gyro[3 * k + i] - s->bg[i];
+    }
+    axle_velocity(s, w, t->lever_rear_axle_b_m, v_p, h);
+    double rows[3][NX], z[3], zhat[3], r[3];
+    int m = 0;
+    if (have_speed) {
+        for (int j = 0; j < NX; ++j) {
+            rows[m][j] = (1.0 + s->sf) * h[0][j];
+        }
+        rows[m][INS_EKF_SF] = v_p[0];
+        z[m] = speed[k];
+        zhat[m] = (1.0 + s->sf) * v_p[0];
+        r[m++] = t->speed_sigma_mps * t->speed_sigma_mps;
+    }
+    if (t->use_nhc) {
+        for (int c = 1; c <= 2; ++c) {
+            memcpy(rows[m], h[c], sizeof rows[m]);
+            z[m] = nhc != NULL ? nhc[2 * k + c - 1] : 0.0;
+            zhat[m] = v_p[c];
+            r[m++] = t->nhc_sigma_mps * t->nhc_sigma_mps;
+        }
+    }
+    for (int i = 0; i < m; ++i) {
+        double y = z[i] - zhat[i];
+        for (int j = 0; j < NX; ++j) {
+            y -= rows[i][j] * e_hat[j];
+        }
+        if (!scalar_update(s->p, e_hat, rows[i], y, r[i])) {
+            ins_err_set(err, "ekf: innovation variance not positive and finite at t = %.6g s",
+                        time_s);
+            return -1;
+        }
+    }
+    inject(s, e_hat);
+    return 1;
+}
+
+static void emit(const ekf_state *s, size_t k, int updated, const ins_ekf_out *out)
+{
+    if (out == NULL) {
+        return;
+    }
+    if (out->x_est != NULL) {
+        out->x_est[k] = s->x;
+    }
+    if (out->p_est_m != NULL) {
+        memcpy(out->p_est_m + 3 * k, s->x.p_n_m, 3 * sizeof(double));
+    }
+    if (out->p_diag != NULL) {
+        for (int i = 0; i < NX; ++i) {
+            out->p_diag[NX * k + i] = s->p[NX * i + i];
+        }
+    }
+    if (out->p_pos != NULL) {
+        for (int i = 0; i < 3; ++i) {
+            memcpy(out->p_pos + 9 * k + 3 * i, s->p + NX * i, 3 * sizeof(double));
+        }
+    }
+    if (out->aux_est != NULL) {
+        double *a = out->aux_est + 7 * k;
+        memcpy(a, s->bg, 3 * sizeof *a);
+        memcpy(a + 3, s->ba, 3 * sizeof *a);
+        a[6] = s->sf;
+    }
+    if (out->on_sample != NULL) {
+        ins_ekf_sample smp = {.x = s->x, .sf = s->sf, .p = s->p, .updated = updated};
+        memcpy(smp.bg_radps, s->bg, sizeof smp.bg_radps);
+        memcpy(smp.ba_mps2, s->ba, sizeof smp.ba_mps2);
+        out->on_sample(out->ctx, k, &smp);
+    }
+}
+
+/* propagate the nominal state and P from sample k to k+1 */
+static ins_status predict(const ins_ekf_tuning *t, const ins_strapdown_cfg *cfg, ekf_state *s,
+                          const double *gyro, const double *fsp, size_t k, ins_err *err)
+{
+    double u0[6], u1[6], g2[6], f2[6];
+    corrected_input(s, gyro, fsp, k, u0);
+    corrected_input(s, gyro, fsp, k + 1, u1);
+    memcpy(g2, u0, 3 * sizeof *g2);
+    memcpy(g2 + 3, u1, 3 * sizeof *g2);
+    memcpy(f2, u0 + 3, 3 * sizeof *f2);
+    memcpy(f2 + 3, u1 + 3, 3 * sizeof *f2);
+    double a[81], b0[54], b1[54], phi[NX * NX], q[NX * NX];
+    ins_linear_step_at(cfg, &s->x, u0, u1, a, b0, b1);
+    ins_strapdown_cfg step_cfg = *cfg;
+    step_cfg.t0_s = cfg->t0_s + (double)k * cfg->dt_s;
+    ins_nav_state next;
+    const ins_status st =
+        ins_strapdown_euler_run(&step_cfg, &s->x, 2, g2, f2, NULL, &next, NULL, NULL, err);
+    if (st != INS_OK) {
+        return st;
+    }
+    s->x = next;
+    transition(t, cfg->dt_s, a, b0, b1, phi, q);
+    propagate_cov(phi, q, s->p);
+    return INS_OK;
+}
+
+ins_status ins_ekf_run(const ins_ekf_tuning *t, const ins_strapdown_cfg *cfg,
+                       const ins_nav_state *x0_est, size_t n, const double *gyro_radps,
+                       const double *fsp_mps2, const double *speed_meas_mps, const ins_ekf_out *out,
+                       ins_err *err)
+{
+    return ins_ekf_run_nhc(t, cfg, x0_est, n, gyro_radps, fsp_mps2, speed_meas_mps, NULL, out, err);
+}
+
+ins_status ins_ekf_run_nhc(const ins_ekf_tuning *t, const ins_strapdown_cfg *cfg,
+                           const ins_nav_state *x0_est, size_t n, const double *gyro_radps,
+                           const double *fsp_mps2, const double *speed_meas_mps,
+                           const double *nhc_meas_mps, const ins_ekf_out *out, ins_err *err)
+{
+    const ins_status tst = ins_ekf_tuning_check(t, err);
+    if (tst != INS_OK) {
+        return tst;
+    }
+    if (n < 2) {
+        ins_err_set(err, "ekf: needs at least 2 samples (got %zu)", n);
+        return INS_ERR_INPUT;
+    }
+    ekf_state s = {.x = *x0_est, .sf = t->sf0};
+    init_p(t, s.p);
+    for (size_t k = 0; k < n; ++k) {
+        if (k > 0) {
+            const ins_status st = predict(t, cfg, &s, gyro_radps, fsp_mps2, k - 1, err);
+            if (st != INS_OK) {
+                return st;
+            }
+        }
+        int upd = 0;
+        if (k % t->update_stride == 0) {
+            upd = update(t, &s, gyro_radps, k, speed_meas_mps, nhc_meas_mps,
+                         cfg->t0_s + (double)k * cfg->dt_s, err);
+            if (upd < 0) {
+                return INS_ERR_NUMERIC;
+            }
+        }
+        emit(&s, k, upd, out);
+    }
+    return INS_OK;
+}
