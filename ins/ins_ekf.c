@@ -171,6 +171,11 @@ ins_status ins_ekf_tuning_check(const ins_ekf_tuning *t, ins_err *err)
     if (!ok) {
         return INS_ERR_INPUT;
     }
+    if (t->frame != INS_EKF_FRAME_BODY && t->frame != INS_EKF_FRAME_HEADING) {
+        ins_err_set(err, "ekf tuning: frame = %d (expected INS_EKF_FRAME_BODY or _HEADING)",
+                    t->frame);
+        return INS_ERR_INPUT;
+    }
     if (t->update_stride == 0) {
         ins_err_set(err, "ekf tuning: update_stride = 0 (expected >= 1 samples)");
         return INS_ERR_INPUT;
@@ -305,6 +310,25 @@ static void propagate_cov(const double *phi, const double *q, double *p)
  * Velocity of the rear-axle point in b, v_P = C_n^b v_n + ω̂ × l, and its
  * Jacobian rows h[3][16] with respect to e = truth − estimate.
  */
+static void axle_velocity_heading(const ekf_state *s, const double w_radps[3], const double l[3],
+                                  double v_p[3], double h[3][NX])
+{
+    const double psi = s->x.att_rad[2], c = cos(psi), sn = sin(psi);
+    const double *v = s->x.v_n_mps;
+    const double rz[3][3] = {{c, -sn, 0}, {sn, c, 0}, {0, 0, 1}};
+    const double drz[3][3] = {{-sn, -c, 0}, {c, -sn, 0}, {0, 0, 0}};
+    const double lw[3] = {-l[1], l[0], 0.0}; /* ∂(ω_z × l)/∂ω_z, horizontal */
+    memset(h, 0, 3 * NX * sizeof h[0][0]);
+    for (int i = 0; i < 3; ++i) {
+        v_p[i] = rz[0][i] * v[0] + rz[1][i] * v[1] + rz[2][i] * v[2] + w_radps[2] * lw[i];
+        for (int j = 0; j < 3; ++j) {
+            h[i][INS_EKF_VEL + j] = rz[j][i];
+        }
+        h[i][INS_EKF_ATT + 2] = drz[0][i] * v[0] + drz[1][i] * v[1] + drz[2][i] * v[2];
+        h[i][INS_EKF_BG + 2] = -lw[i]; /* truth ω_z = ω̂_z − δb_gz */
+    }
+}
+
 static void axle_velocity(const ekf_state *s, const double w_radps[3], const double l[3],
                           double v_p[3], double h[3][NX])
 {
@@ -400,7 +424,11 @@ static int update(const ins_ekf_tuning *t, ekf_state *s, const double *gyro, siz
     for (int i = 0; i < 3; ++i) {
         w[i] = gyro[3 * k + i] - s->bg[i];
     }
-    axle_velocity(s, w, t->lever_rear_axle_b_m, v_p, h);
+    if (t->frame == INS_EKF_FRAME_HEADING) {
+        axle_velocity_heading(s, w, t->lever_rear_axle_b_m, v_p, h);
+    } else {
+        axle_velocity(s, w, t->lever_rear_axle_b_m, v_p, h);
+    }
     double rows[3][NX], z[3], zhat[3], r[3];
     int m = 0;
     if (have_speed) {

@@ -67,7 +67,17 @@ typedef struct ins_ekf_tuning {
     double p0_sigma[INS_EKF_NX]; /* 1σ per error state (units above), > 0 */
     const double *p0_full;       /* NULL, or [16·16] row-major, symmetric positive definite */
     double sf0;                  /* initial scale-factor estimate (1), e.g. 0 */
+    int frame; /* INS_EKF_FRAME_BODY (default) or INS_EKF_FRAME_HEADING: the frame of the
+                  wheel speed and the NHC (see below) */
 } ins_ekf_tuning;
+
+/*
+ * The measurement frame. BODY: v_P = C_n^b v_n + ω̂ × l_b (the wheels are fixed to the
+ * IMU's body). HEADING: the frame of the true heading only (a level road; the body's roll
+ * and pitch on its suspension do not tilt the wheels, ins/ins_odo.h):
+ * v_P = Rz(ψ)ᵀ v_n + ω̂_z·[−l_y, l_x, 0] (the lever turned by the yaw rate only).
+ */
+enum { INS_EKF_FRAME_BODY = 0, INS_EKF_FRAME_HEADING = 1 };
 
 /*
  * ins_ekf_tuning_init - defaults: all noise densities 0, τ = INFINITY,

@@ -130,6 +130,8 @@ static void tuning_for_test(ins_ekf_tuning *t)
  * 5 m/s the scale factor (2.5e-5). A filter that drifts, or gains that
  * amplify, exceeds these by orders.
  */
+static void zero_noise_frame(const scenario *sc, int frame);
+
 static void test_zero_noise(void **state)
 {
     (void)state;
@@ -146,8 +148,18 @@ static void test_zero_noise(void **state)
         max_nhc = fmax(max_nhc, fabs(vy));
     }
     assert_true(max_nhc < 1e-5);
+    for (int frame = INS_EKF_FRAME_BODY; frame <= INS_EKF_FRAME_HEADING; ++frame) {
+        zero_noise_frame(sc, frame);
+    }
+    free(sc);
+}
+
+/* one frame of test_zero_noise: the level motion has the body frame = the heading frame */
+static void zero_noise_frame(const scenario *sc, int frame)
+{
     ins_ekf_tuning t;
     tuning_for_test(&t);
+    t.frame = frame;
     ins_nav_state *est = malloc(N_SAMPLES * sizeof *est);
     double *aux = malloc(7 * N_SAMPLES * sizeof *aux);
     assert_non_null(est);
@@ -166,15 +178,15 @@ static void test_zero_noise(void **state)
         }
         dev[3] = fmax(dev[3], fabs(aux[7 * k + 6]));
     }
-    print_message("zero noise: max |dp| %.3g m, |dv| %.3g m/s, |datt| %.3g rad, |s| %.3g\n", dev[0],
-                  dev[1], dev[2], dev[3]);
+    print_message(
+        "zero noise, frame %d: max |dp| %.3g m, |dv| %.3g m/s, |datt| %.3g rad, |s| %.3g\n", frame,
+        dev[0], dev[1], dev[2], dev[3]);
     assert_true(dev[0] < 1.5e-3);
     assert_true(dev[1] < 1.25e-4);
     assert_true(dev[2] < 5e-6);
     assert_true(dev[3] < 2.5e-5);
     free(aux);
     free(est);
-    free(sc);
 }
 
 /* ---- the Monte Carlo ---- */

@@ -12,13 +12,17 @@
  */
 #include <errno.h>
 #include <getopt.h>
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include <gsl/gsl_cdf.h>
+
 #include "mc_aided.h"
+#include "mc_aided_ekf.h"
 #include "mc_budget.h"
 #include "mc_check.h"
 #include "mc_checkpoint.h"
@@ -516,6 +520,27 @@ static const char *aided_unsupported(const cli_args *a, const mc_scene *scene)
  * An aided scene (navigation: mode: other than free_inertial): the aided driver, without
  * control variate, percentiles or checkpoints; the same report. Frees in; returns the exit code.
  */
+/* The ekf's own σ beside the spread and its NEES (ekf_consistency.csv, doc/ekf.md). */
+static ins_status ekf_outputs(const mc_run_cfg *cfg, const mc_result *res, const char *dir,
+                              int json, ins_err *e)
+{
+    const ins_status st = mc_aided_ekf_write(res->acc, cfg->tr->t_s[0], cfg->tr->dt_s, dir, e);
+    if (st != INS_OK || json) {
+        return st;
+    }
+    size_t n = 0, nc = 0;
+    mc_acc_shape(res->acc, &n, &nc);
+    const double it = (double)mc_acc_count(res->acc);
+    printf("ekf: horizontal-position NEES at the end %.3f (95 %% band for %ld iterations "
+           "%.3f .. %.3f; d = 2), filter 1-sigma along %.3g m cross %.3g m "
+           "(ekf_consistency.csv)\n",
+           mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_NEES), (long)it,
+           gsl_cdf_chisq_Pinv(0.025, 2.0 * it) / it, gsl_cdf_chisq_Pinv(0.975, 2.0 * it) / it,
+           sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_ALONG)),
+           sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_CROSS)));
+    return INS_OK;
+}
+
 static int run_aided(const mc_cli_common *co, const cli_args *a, mc_cli_inputs *in,
                      const mc_run_cfg *cfg, const char *dir)
 {
@@ -548,6 +573,9 @@ static int run_aided(const mc_cli_common *co, const cli_args *a, mc_cli_inputs *
     }
     if (st == INS_OK) {
         st = run_outputs(cfg, &res, &od, lin_sigma, co->json, &e);
+    }
+    if (st == INS_OK && in->scene.nav_mode == MC_NAV_EKF) {
+        st = ekf_outputs(cfg, &res, od.write_dir, co->json, &e);
     }
     if (st == INS_OK && !co->json) {
         printf("note: navigation mode %s (aided driver: no control variate, percentiles or "

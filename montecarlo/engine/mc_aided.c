@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "ins_dr.h"
+#include "mc_aided_ekf.h"
 #include "ins_strapdown_quat.h"
 
 /* ---- the modes ---- */
@@ -75,6 +76,13 @@ const mc_aided_mode mc_aided_modes[] = {
      .init = dr_init,
      .run = dr_run,
      .fini = free_state},
+    {.name = "ekf",
+     .id = MC_NAV_EKF,
+     .needs = MC_AIDED_NEEDS_IMU | MC_AIDED_NEEDS_ODO,
+     .n_extra = MC_EKF_N_EXTRA,
+     .init = mc_aided_ekf_init,
+     .run = mc_aided_ekf_run,
+     .fini = mc_aided_ekf_fini},
 };
 const size_t mc_aided_n_modes = sizeof mc_aided_modes / sizeof mc_aided_modes[0];
 

@@ -1078,6 +1078,12 @@ static ins_status check_top(const parse_ctx *c, const key_desc *d, const char *k
                      "odometry: applies to an aided navigation mode only (expected navigation: "
                      "{mode: dead_reckoning} beside it, or no odometry:)");
     }
+    const unsigned long ekf_line = line_of(d, lines, "ekf");
+    if (ekf_line != 0 && c->work->nav_mode != MC_NAV_EKF && !bad_of(d, bad, "navigation")) {
+        st = fail_at(c, ekf_line,
+                     "ekf: applies to navigation mode ekf only (expected navigation: {mode: "
+                     "ekf} beside it, or no ekf:)");
+    }
     return st;
 }
 
@@ -1926,18 +1932,12 @@ static const name_value odo_speed_names[] = {{"rear", INS_ODO_SPEED_REAR},
 static const name_value odo_heading_names[] = {{"gyro", INS_ODO_HEADING_GYRO},
                                                {"steering", INS_ODO_HEADING_STEERING}};
 
-/* The navigation mode; ekf is reserved for the Kalman filter and refused until it exists. */
+/* The navigation mode. */
 static ins_status parse_nav_mode(const parse_ctx *c, const key_desc *d, const char *key_path,
                                  yaml_node_t *value)
 {
     int mode = 0;
     ins_status st = lookup_name(c, d, key_path, value, &mode);
-    if (st == INS_OK && mode == MC_NAV_EKF) {
-        return fail_at(c, node_line(value),
-                       "%s: ekf is not available in this build yet (expected free_inertial or "
-                       "dead_reckoning)",
-                       key_path);
-    }
     if (st == INS_OK) {
         *(int *)field(c, d) = mode;
     }
@@ -1967,6 +1967,16 @@ static const odo_bound odo_bounds[] = {
     {"steer_offset_deg", 0.0, 90.0, 0, 0},
     {"steer_resolution_deg", 0.0, 10.0, 0, 0},
     {"steer_ratio_error_pct", 0.0, 100.0, 0, 1},
+    /* ekf: (all > 0; 0 is the derived default, so not given) */
+    {"update_rate_hz", 0.0, 10000.0, 1, 0},
+    {"speed_sigma_mps", 0.0, 10.0, 1, 0},
+    {"nhc_sigma_mps", 0.0, 10.0, 1, 0},
+    {"gyro_bias_sigma_dph", 0.0, 1e6, 1, 0},
+    {"accel_bias_sigma_ug", 0.0, 1e6, 1, 0},
+    {"scale_sigma_pct", 0.0, 100.0, 1, 1},
+    {"p0_pos_m", 0.0, 1e4, 1, 0},
+    {"p0_vel_mps", 0.0, 100.0, 1, 0},
+    {"p0_att_deg", 0.0, 90.0, 1, 0},
 };
 
 /* A number of d's unit inside its odo_bounds row, stored times d->factor (SI). */
@@ -2018,7 +2028,7 @@ static const key_desc navigation_keys[] = {
      .offset = FIELD(nav_mode),
      .names = nav_mode_names,
      .n_names = COUNT(nav_mode_names),
-     .expected = "free_inertial or dead_reckoning"},
+     .expected = "free_inertial, dead_reckoning or ekf"},
 };
 
 #define ODO_NUM(key, member, si, text)                                                             \
@@ -2071,6 +2081,31 @@ static const key_desc odometry_keys[] = {
 };
 
 _Static_assert(COUNT(odometry_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
+
+#define EKF_NUM(key, member, si, text)                                                             \
+    {                                                                                              \
+        .name = key, .parse = parse_odo_num, .offset = FIELD(scene.ekf.member), .factor = si,      \
+        .expected = text                                                                           \
+    }
+
+static const key_desc ekf_keys[] = {
+    EKF_NUM("update_rate_hz", update_rate_hz, 1.0,
+            "wheel-speed and NHC updates per second, 0 < x <= 10000 (at most the IMU rate)"),
+    EKF_NUM("speed_sigma_mps", speed_sigma_mps, 1.0,
+            "the wheel-speed noise 1-sigma of one update in m/s, 0 < x <= 10"),
+    EKF_NUM("nhc_sigma_mps", nhc_sigma_mps, 1.0,
+            "the non-holonomic-constraint noise 1-sigma in m/s, 0 < x <= 10"),
+    EKF_NUM("gyro_bias_sigma_dph", gyro_bias_sigma_radps, INS_RAD_PER_DEG / 3600.0,
+            "an initial gyro-bias 1-sigma in deg/h, 0 < x <= 1e6"),
+    EKF_NUM("accel_bias_sigma_ug", accel_bias_sigma_mps2, INS_MPS2_PER_UG,
+            "an initial accelerometer-bias 1-sigma in ug, 0 < x <= 1e6"),
+    EKF_NUM("scale_sigma_pct", scale_sigma, 0.01,
+            "an initial wheel-speed scale-factor 1-sigma in %, 0 < x < 100"),
+    EKF_NUM("p0_pos_m", p0_pos_m, 1.0, "an initial position 1-sigma in m, 0 < x <= 1e4"),
+    EKF_NUM("p0_vel_mps", p0_vel_mps, 1.0, "an initial velocity 1-sigma in m/s, 0 < x <= 100"),
+    EKF_NUM("p0_att_deg", p0_att_rad, INS_RAD_PER_DEG,
+            "an initial attitude 1-sigma in degrees, 0 < x <= 90"),
+};
 
 static const key_desc top_keys[] = {
     {.name = "name", .parse = parse_name, .expected = "a one-line text"},
@@ -2145,6 +2180,11 @@ static const key_desc top_keys[] = {
      .sub = odometry_keys,
      .n_sub = COUNT(odometry_keys),
      .expected = "a mapping of odometry parameters (radius_error_pct, ticks_per_rev, ...)"},
+    {.name = "ekf",
+     .parse = parse_map,
+     .sub = ekf_keys,
+     .n_sub = COUNT(ekf_keys),
+     .expected = "a mapping of filter tuning keys (update_rate_hz, speed_sigma_mps, ...)"},
 };
 
 static const key_desc scene_root = {

@@ -73,7 +73,7 @@ typedef enum mc_pink_kind {
 typedef enum mc_mechanism_kind { MC_MECH_EULER = 0, MC_MECH_QUATERNION } mc_mechanism_kind;
 
 /* Navigation mode of a scene (`navigation: mode:`, doc/odometry.md); free_inertial (default):
- * the strap-down run of mc_run, nothing of the odometry runs. ekf is reserved (refused). */
+ * the strap-down run of mc_run, nothing of the odometry runs; ekf: the Kalman filter (doc/ekf.md). */
 typedef enum mc_nav_mode {
     MC_NAV_FREE_INERTIAL = 0,
     MC_NAV_DEAD_RECKONING = 1,
@@ -98,6 +98,20 @@ typedef struct mc_vibration {
     int n_amp[2];                            /* sine amplitude lists read per sensor */
 } mc_vibration;
 
+/*
+ * The `ekf:` section (navigation mode ekf, doc/ekf.md "Tuning"), SI; 0 = not given: the
+ * mode derives the default from the scene's IMU and odometry (mc_aided_ekf.h).
+ */
+typedef struct mc_ekf_keys {
+    double update_rate_hz;        /* wheel-speed and NHC updates per second */
+    double speed_sigma_mps;       /* wheel-speed noise of one update (m/s) */
+    double nhc_sigma_mps;         /* NHC noise (m/s) */
+    double gyro_bias_sigma_radps; /* initial gyro-bias 1σ (rad/s) */
+    double accel_bias_sigma_mps2; /* initial accel-bias 1σ (m/s²) */
+    double scale_sigma;           /* initial wheel-speed scale-factor 1σ (fraction) */
+    double p0_pos_m, p0_vel_mps, p0_att_rad; /* initial navigation 1σ */
+} mc_ekf_keys;
+
 typedef struct mc_scene {
     char path[MC_SCENE_PATH_BYTES];            /* the scene file as given */
     char name[MC_SCENE_NAME_BYTES];            /* "name:", default: file stem */
@@ -120,6 +134,7 @@ typedef struct mc_scene {
     mc_nav_mode nav_mode;   /* `navigation: mode:`, default MC_NAV_FREE_INERTIAL */
     ins_odo_model odo;      /* `odometry:` (SI), default ins_odo_model_default; used by the
                                aided modes only */
+    mc_ekf_keys ekf;        /* `ekf:` (SI), all 0 (derived defaults) unless given */
     char sets[MC_SCENE_SETS_BYTES]; /* the --set overrides applied, "KEY=VALUE\n" each, in
                                        order; "" when none (mc_scene_read_set) */
 } mc_scene;

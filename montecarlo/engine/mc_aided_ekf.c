@@ -1,0 +1,237 @@
+/* mc_aided_ekf.c - navigation mode ekf (see mc_aided_ekf.h and doc/ekf.md). */
+#include "mc_aided_ekf.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_cdf.h>
+
+#include "ins_initial.h"
+#include "ins_noise_kinds.h"
+#include "ins_outfile.h"
+#include "ins_units.h"
+
+/* given (> 0) or the default */
+static double or_default(double given, double dflt)
+{
+    return given > 0.0 ? given : dflt;
+}
+
+/* the largest of an IMU kind's three axes (SI) */
+static double max_axis(const mc_scene *sc, int sensor, int kind)
+{
+    const double *v = sc->imu.value[sensor][kind];
+    return fmax(v[0], fmax(v[1], v[2]));
+}
+
+/* P0: the scene's initial covariance plus a floor, or the keys where given, and the sensors */
+static void initial_cov(const mc_scene *scene, double yaw0_rad, const double key[3],
+                        const double sensors[7], double *p0)
+{
+    double pin[81] = {0};
+    if (scene->initial.on) {
+        ins_init_cov_lin(&scene->initial, yaw0_rad, pin);
+    }
+    static const double floor_sigma[3] = {1e-3, 1e-3, 1e-5};
+    memset(p0, 0, INS_EKF_NX * INS_EKF_NX * sizeof *p0);
+    for (int i = 0; i < 9; ++i) {
+        const int g = i / 3;
+        for (int j = 0; j < 9; ++j) {
+            p0[INS_EKF_NX * i + j] = key[g] > 0.0 ? 0.0 : pin[9 * i + j];
+        }
+        const double s = key[g] > 0.0 ? key[g] : floor_sigma[g];
+        p0[INS_EKF_NX * i + i] += s * s;
+    }
+    for (int i = 0; i < 7; ++i) {
+        p0[INS_EKF_NX * (9 + i) + 9 + i] = sensors[i] * sensors[i];
+    }
+}
+
+ins_status mc_aided_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
+                               double p0[INS_EKF_NX * INS_EKF_NX], ins_ekf_tuning *t, ins_err *err)
+{
+    const mc_ekf_keys *k = &scene->ekf;
+    const ins_odo_model *o = &scene->odo;
+    ins_ekf_tuning_init(t);
+    const double red = sqrt((double)(scene->imu.redundancy > 0 ? scene->imu.redundancy : 1));
+    for (int a = 0; a < 3; ++a) {
+        t->gyro_arw_rad_rts[a] = scene->imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][a] / red;
+        t->accel_vrw_mps_rts[a] = scene->imu.value[INS_SENSOR_ACCEL][INS_KIND_WHITE][a] / red;
+    }
+    const double rate_hz = or_default(k->update_rate_hz, 10.0);
+    if (rate_hz * dt_s > 1.0 + 1e-9) {
+        ins_err_set(err,
+                    "%s: ekf: update_rate_hz %g is above the trajectory's rate %g Hz (expected "
+                    "at most the IMU rate)",
+                    scene->path, rate_hz, 1.0 / dt_s);
+        return INS_ERR_INPUT;
+    }
+    /* an even number of samples per update: the interval speed is centred on the update */
+    size_t m = (size_t)floor(1.0 / (rate_hz * dt_s) + 0.5);
+    if (m > 1 && m % 2 != 0) {
+        --m;
+    }
+    t->update_stride = m < 1 ? 1 : m;
+    const double span_s = (double)t->update_stride * dt_s;
+    const double tick_m =
+        o->ticks_per_rev > 0 ? 2.0 * INS_PI * o->wheel_radius_m / o->ticks_per_rev : 0.0;
+    /* white per-interval noise averaged over the span, distance quantization of two counts
+     * (uniform, variance tick²/12 each) over the span, a 0.01 m/s floor */
+    const double sp2 = o->speed_noise_mps * o->speed_noise_mps / (double)t->update_stride +
+                       tick_m * tick_m / 6.0 / (span_s * span_s) + 1e-4;
+    t->speed_sigma_mps = or_default(k->speed_sigma_mps, sqrt(sp2));
+    t->nhc_sigma_mps = or_default(k->nhc_sigma_mps, 0.1);
+    /* 1/f bias instability over the window: a random constant of the Allan floor, 1e-7 of a
+     * unit floor when the scene has none (P0 must be positive definite) */
+    const double bg = or_default(k->gyro_bias_sigma_radps,
+                                 fmax(max_axis(scene, INS_SENSOR_GYRO, INS_KIND_BIS), 1e-7));
+    const double ba = or_default(k->accel_bias_sigma_mps2,
+                                 fmax(max_axis(scene, INS_SENSOR_ACCEL, INS_KIND_BIS), 1e-6));
+    /* radius error and an allowance of 2 % for the braking slip the state absorbs */
+    const double sf = or_default(k->scale_sigma, sqrt(o->radius_sigma * o->radius_sigma + 4e-4));
+    t->sf_rw_rts = 0.01; /* the slip changes with the braking force: 1 %/√s */
+    const double keys[3] = {k->p0_pos_m, k->p0_vel_mps, k->p0_att_rad};
+    const double sensors[7] = {bg, bg, bg, ba, ba, ba, sf};
+    initial_cov(scene, yaw0_rad, keys, sensors, p0);
+    t->p0_full = p0;
+    for (int i = 0; i < INS_EKF_NX; ++i) {
+        t->p0_sigma[i] = sqrt(p0[INS_EKF_NX * i + i]);
+    }
+    t->frame = INS_EKF_FRAME_HEADING;
+    t->lever_rear_axle_b_m[0] = -o->cg_to_rear_m;
+    t->lever_rear_axle_b_m[2] = o->cg_height_m - o->wheel_radius_m;
+    return ins_ekf_tuning_check(t, err);
+}
+
+typedef struct ekf_state {
+    ins_ekf_tuning tuning;
+    double p0[INS_EKF_NX * INS_EKF_NX];
+    double *speed; /* [n] */
+} ekf_state;
+
+ins_status mc_aided_ekf_init(const mc_aided_setup *s, void **state, ins_err *err)
+{
+    ekf_state *e = calloc(1, sizeof *e);
+    if (e != NULL) {
+        e->speed = malloc(s->nav->n * sizeof *e->speed);
+    }
+    if (e == NULL || e->speed == NULL) {
+        mc_aided_ekf_fini(e);
+        ins_err_set(err, "out of memory for the ekf of %zu samples", s->nav->n);
+        return INS_ERR_NOMEM;
+    }
+    const ins_status st =
+        mc_aided_ekf_tuning(s->scene, s->nav->dt_s, s->nav->x0.att_rad[2], e->p0, &e->tuning, err);
+    if (st != INS_OK) {
+        mc_aided_ekf_fini(e);
+        return st;
+    }
+    *state = e;
+    return INS_OK;
+}
+
+void mc_aided_ekf_fini(void *state)
+{
+    ekf_state *e = state;
+    if (e != NULL) {
+        free(e->speed);
+        free(e);
+    }
+}
+
+/*
+ * The rear wheel's interval speeds (i−1, i] averaged over the M intervals around each update
+ * sample j = m·M, (j − M/2, j + M/2]: the speed at j to second order in M·dt. NaN elsewhere and
+ * where the span leaves the window.
+ */
+static void update_speeds(const ins_odo_meas *odo, size_t n, size_t m, double *speed)
+{
+    const double *iv = odo->interval_mps[INS_ODO_REAR];
+    const size_t h = m / 2;
+    for (size_t j = 0; j < n; ++j) {
+        speed[j] = NAN;
+        if (m == 1) {
+            speed[j] = j > 0 ? iv[j] : NAN;
+            continue;
+        }
+        if (j % m != 0 || j < h || j + h >= n) {
+            continue;
+        }
+        double sum = 0.0;
+        for (size_t i = j - h + 1; i <= j + h; ++i) {
+            sum += iv[i];
+        }
+        speed[j] = sum / (double)m;
+    }
+}
+
+typedef struct sample_ctx {
+    const mc_aided_setup *s;
+    double *pos_n_m;
+    double *extra;
+} sample_ctx;
+
+static void on_sample(void *ctx, size_t k, const ins_ekf_sample *smp)
+{
+    const sample_ctx *c = ctx;
+    memcpy(c->pos_n_m + 3 * k, smp->x.p_n_m, 3 * sizeof(double));
+    const double *tp = c->s->tr->p_n_m + 3 * k;
+    const double e[2] = {smp->x.p_n_m[0] - tp[0], smp->x.p_n_m[1] - tp[1]};
+    const unsigned idx[2] = {INS_EKF_POS, INS_EKF_POS + 1};
+    const double *p = smp->p;
+    const double psi = c->s->tr->att_rad[3 * k + 2], cy = cos(psi), sy = sin(psi);
+    const double pnn = p[0], pne = p[1], pee = p[INS_EKF_NX + 1];
+    double *x = c->extra + MC_EKF_N_EXTRA * k;
+    x[MC_EKF_X_NEES] = ins_ekf_nees(p, INS_EKF_NX, idx, 2, e);
+    x[MC_EKF_X_VAR_ALONG] = cy * cy * pnn + 2.0 * cy * sy * pne + sy * sy * pee;
+    x[MC_EKF_X_VAR_CROSS] = sy * sy * pnn - 2.0 * cy * sy * pne + cy * cy * pee;
+}
+
+ins_status mc_aided_ekf_run(void *state, const mc_aided_setup *s, const mc_aided_iter *it,
+                            double *pos_n_m, double *extra, ins_err *err)
+{
+    ekf_state *e = state;
+    const size_t n = s->nav->n;
+    update_speeds(it->odo, n, e->tuning.update_stride, e->speed);
+    ins_strapdown_cfg cfg;
+    traj_nav_strapdown_cfg(s->nav, 1, &cfg);
+    sample_ctx c = {s, pos_n_m, extra};
+    const ins_ekf_out out = {.on_sample = on_sample, .ctx = &c};
+    return ins_ekf_run(&e->tuning, &cfg, it->x0, n, it->gyro_radps, it->fsp_mps2, e->speed, &out,
+                       err);
+}
+
+ins_status mc_aided_ekf_write(const mc_acc *acc, double t0_s, double dt_s, const char *dir,
+                              ins_err *err)
+{
+    size_t n = 0, nc = 0;
+    mc_acc_shape(acc, &n, &nc);
+    if (nc < MC_N_CHAN + MC_EKF_N_EXTRA) {
+        ins_err_set(err, "ekf_consistency.csv: the accumulator has no ekf channels");
+        return INS_ERR_INPUT;
+    }
+    const double iters = (double)mc_acc_count(acc);
+    const double lo = gsl_cdf_chisq_Pinv(0.025, 2.0 * iters) / iters;
+    const double hi = gsl_cdf_chisq_Pinv(0.975, 2.0 * iters) / iters;
+    ins_outfile o;
+    ins_status st = ins_outfile_open(&o, dir, "ekf_consistency.csv", err);
+    if (st != INS_OK) {
+        return st;
+    }
+    ins_outfile_printf(&o, "t_s,sigma_along_mc_m,sigma_cross_mc_m,sigma_along_ekf_m,"
+                           "sigma_cross_ekf_m,nees_h_mean,nees_h_lo95,nees_h_hi95\n");
+    for (size_t k = 0; k < n; ++k) {
+        ins_outfile_printf(&o, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t0_s + (double)k * dt_s,
+                           mc_acc_sigma(acc, k, MC_CHAN_ALONG), mc_acc_sigma(acc, k, MC_CHAN_CROSS),
+                           sqrt(mc_acc_mean(acc, k, MC_N_CHAN + MC_EKF_X_VAR_ALONG)),
+                           sqrt(mc_acc_mean(acc, k, MC_N_CHAN + MC_EKF_X_VAR_CROSS)),
+                           mc_acc_mean(acc, k, MC_N_CHAN + MC_EKF_X_NEES), lo, hi);
+    }
+    st = ins_outfile_close(&o, err);
+    if (st == INS_OK) {
+        st = ins_outfile_commit(&o, err);
+    }
+    ins_outfile_discard(&o);
+    return st;
+}
