@@ -1,0 +1,5 @@
+trajectory: t.csv
+navigation:
+  mode: ekf
+ekf:
+  p0_att_deg: 0

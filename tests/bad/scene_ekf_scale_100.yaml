@@ -1,0 +1,5 @@
+trajectory: t.csv
+navigation:
+  mode: ekf
+ekf:
+  scale_sigma_pct: 100

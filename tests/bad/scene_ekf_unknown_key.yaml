@@ -1,0 +1,5 @@
+trajectory: t.csv
+navigation:
+  mode: ekf
+ekf:
+  q_gyro: 1
