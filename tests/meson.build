@@ -34,6 +34,7 @@ unit_tests = {
   'deterministic' : [mc_dep],
   'cv' : [mc_dep],
   'odo' : [mc_dep],
+  'ekf_mode' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',

@@ -90,7 +90,7 @@ ins_status mc_aided_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_r
                                  fmax(max_axis(scene, INS_SENSOR_ACCEL, INS_KIND_BIS), 1e-6));
     /* radius error and an allowance of 2 % for the braking slip the state absorbs */
     const double sf = or_default(k->scale_sigma, sqrt(o->radius_sigma * o->radius_sigma + 4e-4));
-    t->sf_rw_rts = 0.01; /* the slip changes with the braking force: 1 %/√s */
+    t->sf_rw_rts = or_default(k->scale_rw_rts, 0.01); /* the slip follows the braking: 1 %/√s */
     const double keys[3] = {k->p0_pos_m, k->p0_vel_mps, k->p0_att_rad};
     const double sensors[7] = {bg, bg, bg, ba, ba, ba, sf};
     initial_cov(scene, yaw0_rad, keys, sensors, p0);

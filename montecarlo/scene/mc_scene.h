@@ -109,6 +109,7 @@ typedef struct mc_ekf_keys {
     double gyro_bias_sigma_radps; /* initial gyro-bias 1σ (rad/s) */
     double accel_bias_sigma_mps2; /* initial accel-bias 1σ (m/s²) */
     double scale_sigma;           /* initial wheel-speed scale-factor 1σ (fraction) */
+    double scale_rw_rts;          /* scale-factor random-walk density (1/√s) */
     double p0_pos_m, p0_vel_mps, p0_att_rad; /* initial navigation 1σ */
 } mc_ekf_keys;
 
