@@ -85,6 +85,9 @@ test('progress', sh,
   depends : strapsim, timeout : 300)
 test('generate_cli', sh, args : [files('test_generate_cli.sh'), strapsim.full_path()],
   depends : strapsim, timeout : 120)
+test('modes_cli', sh,
+  args : [files('test_modes_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('cli_bad_input', sh,
   args : [files('test_cli_bad.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

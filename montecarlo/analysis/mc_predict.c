@@ -429,6 +429,14 @@ static ins_status predict_terms(mc_predict *p, const mc_scene *scene, const traj
 
 ins_status mc_predict_run(const mc_scene *scene, const traj *tr, mc_predict *out, ins_err *err)
 {
+    if (scene->nav_mode == MC_NAV_EKF) { /* a filter is not linear in its inputs' errors */
+        ins_err_set(err,
+                    "%s: navigation mode ekf has no exact linear prediction (expected a "
+                    "free_inertial or dead_reckoning scene; the filter's own covariance is "
+                    "ekf_consistency.csv of strapsim run)",
+                    scene->path);
+        return INS_ERR_INPUT;
+    }
     const double t0 = now_s();
     ins_noise_cfg nc;
     ins_err e;

@@ -1,0 +1,47 @@
+#!/bin/sh
+# test_modes_cli.sh - end-to-end: strapsim modes (doc/man/strapsim-modes.md).
+#
+#   sh tests/test_modes_cli.sh STRAPSIM_EXE SOURCE_ROOT
+#
+# Expected values: the free-inertial curve of modes is the Monte Carlo of
+# strapsim run on the free-inertial scene with the same IMU, seed and
+# iterations (the aided driver's free_inertial row draws mc_run's streams:
+# tests/test_odo.c), so the final along/cross sigma agree to the printed
+# digits (relative 1e-8 for %.9g); the files and their shapes; bad input.
+set -u
+. "$(dirname "$0")/lib.sh"
+t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
+exe=$(t_abs "$1")
+root=$(cd "$2" && pwd) || exit 1
+t_tmpdir modes
+
+"$exe" modes "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" -n 6 -q -t 2 -o "$tmp/m" \
+  >"$tmp/m.out" 2>"$tmp/m.err"
+check "modes exit 0" [ $? -eq 0 ]
+check "modes.csv" [ -s "$tmp/m/modes.csv" ]
+check "modes_budget.csv" [ -s "$tmp/m/modes_budget.csv" ]
+check "modes.gp" grep -q "modes.csv" "$tmp/m/modes.gp"
+check "three modes printed" grep -q '^  ekf ' "$tmp/m.out"
+check "nine columns" awk -F, 'NR == 1 && NF != 9 { exit 1 }' "$tmp/m/modes.csv"
+check "rows = samples + header" [ "$(wc -l <"$tmp/m/modes.csv")" -eq 2002 ]
+check "budget has dead reckoning's wheel radius" grep -q '^dead_reckoning,wheel_radius,' \
+  "$tmp/m/modes_budget.csv"
+check "no non-finite" no_nonfinite "$tmp/m"
+
+"$exe" run "$root/scenarios/aggressive_in_lane_stop.yaml" -n 6 -q -t 2 --no-cv \
+  --no-percentiles -o "$tmp/r" >"$tmp/r.out" 2>"$tmp/r.err"
+check "run exit 0" [ $? -eq 0 ]
+a_m=$(tail -1 "$tmp/m/modes.csv" | cut -d, -f2)
+c_m=$(tail -1 "$tmp/m/modes.csv" | cut -d, -f3)
+hdr=$(head -1 "$tmp/r/error_vs_time.csv")
+col() { echo "$hdr" | tr ',' '\n' | grep -n -x "$1" | cut -d: -f1; }
+a_r=$(tail -1 "$tmp/r/error_vs_time.csv" | cut -d, -f"$(col along_sigma_m)")
+c_r=$(tail -1 "$tmp/r/error_vs_time.csv" | cut -d, -f"$(col cross_sigma_m)")
+check "free-inertial along = run's ($a_m, $a_r)" rel_close "$a_m" "$a_r" 1e-8
+check "free-inertial cross = run's ($c_m, $c_r)" rel_close "$c_m" "$c_r" 1e-8
+
+"$exe" modes "$root/tests/bad/scene_ekf_nhc_zero.yaml" -o "$tmp/bad" >/dev/null 2>"$tmp/b.err"
+check "bad scene exit 2" [ $? -eq 2 ]
+check "bad scene names the line" grep -q 'scene_ekf_nhc_zero.yaml:5:' "$tmp/b.err"
+check "bad scene writes nothing" [ ! -e "$tmp/bad" ]
+t_done
