@@ -27,6 +27,7 @@ unit_tests = {
   'write_errors' : [mc_dep],
   'stdout' : [mc_dep],
   'linear' : [ins_dep],
+  'ekf' : [ins_dep],
   'budget' : [mc_dep],
   'scale_factor' : [mc_dep],
   'datasheet' : [mc_dep],
@@ -34,6 +35,7 @@ unit_tests = {
   'deterministic' : [mc_dep],
   'cv' : [mc_dep],
   'odo' : [mc_dep],
+  'ekf_mode' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',
@@ -87,6 +89,9 @@ test('odo_cli', sh,
   depends : strapsim, timeout : 300)
 test('generate_cli', sh, args : [files('test_generate_cli.sh'), strapsim.full_path()],
   depends : strapsim, timeout : 120)
+test('modes_cli', sh,
+  args : [files('test_modes_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('cli_bad_input', sh,
   args : [files('test_cli_bad.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
