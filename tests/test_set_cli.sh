@@ -173,4 +173,18 @@ if [ $rc -eq 2 ] && grep -qF "unknown option" bad.err; then
 else
     not_ok "predict refuses an unknown option" "exit $rc: $(head -1 bad.err)"
 fi
+# A value at its bound is inside it (scenarios/README.md "at most 10000"): the
+# check compares in SI, where 10000·(unit factor) and the bound's own product
+# may round apart; just above it (by 1e-7 relative, far above the 1e-12 slack)
+# is refused naming the bound.
+"$S" predict "$lane" --set imu.gyro.arw_mdps_rthz=10000 >/dev/null 2>bound.err
+rc=$?
+if [ $rc -eq 0 ]; then ok "a value at its bound is accepted"; else not_ok "a value at its bound is accepted" "exit $rc: $(head -1 bound.err)"; fi
+"$S" predict "$lane" --set imu.gyro.arw_mdps_rthz=10000.001 >/dev/null 2>bound.err
+rc=$?
+if [ $rc -eq 2 ] && grep -qF "above the physical bound 10000" bound.err; then
+    ok "a value above its bound is refused"
+else
+    not_ok "a value above its bound is refused" "exit $rc: $(head -1 bound.err)"
+fi
 t_done

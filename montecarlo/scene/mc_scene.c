@@ -42,6 +42,10 @@
 #define SCENE_KEY_PATH_BYTES 96
 /* Room for "one of: a, b, c" lists in messages. */
 #define SCENE_LIST_BYTES 512
+/* A value at its bound passes: the bound is compared in SI, where the key's unit
+ * factor and the bound's own product may round apart by an ulp or two
+ * ("10000 mdps/sqrt(Hz) is above the physical bound 10000"). */
+#define MC_BOUND_SLACK (1.0 + 1e-12)
 /* Characters of a file's text quoted in a message. */
 #define SCENE_QUOTE_CHARS 40
 /* Defaults (mc_scene.h). */
@@ -594,7 +598,7 @@ static ins_status parse_triplet(const parse_ctx *c, const key_desc *d, const cha
             return fail_at(c, node_line(items[i]), "%s: %s is negative (expected %s)", key_path,
                            scalar_text(items[i]), d->expected);
         }
-        if (d->max > 0.0 && v[i] > d->max / d->factor) {
+        if (d->max > 0.0 && v[i] * d->factor > d->max * MC_BOUND_SLACK) {
             return fail_at(c, node_line(items[i]),
                            "%s: %s is above the physical bound %.6g (expected %s)", key_path,
                            scalar_text(items[i]), d->max / d->factor, d->expected);
@@ -1678,7 +1682,7 @@ static ins_status parse_sigma(const parse_ctx *c, const key_desc *d, const char 
         st = fail_at(c, node_line(value), "%s: %s is negative (expected %s)", key_path,
                      scalar_text(value), d->expected);
     }
-    if (st == INS_OK && x > d->max / d->factor) {
+    if (st == INS_OK && x * d->factor > d->max * MC_BOUND_SLACK) {
         st = fail_at(c, node_line(value), "%s: %s is above the physical bound %.6g (expected %s)",
                      key_path, scalar_text(value), d->max / d->factor, d->expected);
     }
