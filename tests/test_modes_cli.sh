@@ -20,7 +20,8 @@ t_tmpdir modes
 check "modes exit 0" [ $? -eq 0 ]
 check "modes.csv" [ -s "$tmp/m/modes.csv" ]
 check "modes_budget.csv" [ -s "$tmp/m/modes_budget.csv" ]
-check "modes.gp" grep -q "modes.csv" "$tmp/m/modes.gp"
+check "run.json names the command and the scene" \
+  sh -c "grep -q '\"command\": \"modes\"' '$tmp/m/run.json' && grep -q 'aggressive_in_lane_stop_ekf.yaml' '$tmp/m/run.json'"
 check "three modes printed" grep -q '^  ekf ' "$tmp/m.out"
 check "nine columns" awk -F, 'NR == 1 && NF != 9 { exit 1 }' "$tmp/m/modes.csv"
 check "rows = samples + header" [ "$(wc -l <"$tmp/m/modes.csv")" -eq 2002 ]

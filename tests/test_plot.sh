@@ -182,6 +182,15 @@ figure "$tmp/cmpmc" compare 800 600 3 'at t = 5, 10 s'
 check "compare --mc bars: the Monte Carlo's 3σ" grep -q '"cross_mc_3sigma_m"' "$tmp/cmpmc/compare.gp"
 "$exe" compare "$scene" --plot >/dev/null 2>&1
 check "compare --plot without -o exit 2" [ $? -eq 2 ]
+# modes --plot: two panels (along, cross), each the three modes' Monte-Carlo 3σ,
+# the EKF's own 3σ and the requirement line = 2 × 5 series; the title names the scene.
+"$exe" modes "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" -n 4 -q -t 2 -o "$tmp/modes" \
+  --plot --limit-m 0.5 >"$tmp/modes.out" 2>&1
+check "modes --plot exit 0" [ $? -eq 0 ]
+figure "$tmp/modes" modes 800 900 10 'requirement: 3σ within 0.5 m'
+check "modes title names the scene" grep -q 'aggressive in-lane stop, EKF-aided' "$tmp/modes/modes.svg"
+"$exe" modes "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" -n 4 --limit-m 0.5 >/dev/null 2>&1
+check "modes --limit-m without --plot exit 2" [ $? -eq 2 ]
 # Budget of a three-term scene (gyro z ARW and BIS, accelerometer y VRW), 100
 # iterations per term: bars, CI, closed form, exact linear per axis = 3 × 4;
 # convergence: CI band, Monte Carlo, exact linear per axis = 3 × 3.

@@ -16,11 +16,13 @@
 #include "mc_cli.h"
 #include "mc_outdir.h"
 #include "mc_predict.h"
+#include "mc_report.h"
 #include "mc_scene.h"
 #include "traj.h"
 
 static const char modes_help[] =
-    "usage: strapsim modes [SCENE] [-n N] [-s SEED] [-t T] [-q] [-o DIR] [--set KEY=VALUE ...]\n"
+    "usage: strapsim modes [SCENE] [-n N] [-s SEED] [-t T] [-q] [-o DIR] [--plot]\n"
+    "                      [--limit-m M] [--set KEY=VALUE ...]\n"
     "      Runs the scene's Monte Carlo three times through the aided driver: free inertial,\n"
     "      dead reckoning and the EKF (wheel speed and non-holonomic constraints), with the\n"
     "      scene's IMU, odometry: and ekf: sections (the scene's own navigation mode does not\n"
@@ -31,8 +33,11 @@ static const char modes_help[] =
     "options:\n"
     "  -o, --output DIR      write DIR/modes.csv (the sigma(t) curves of the three modes and\n"
     "                        the EKF's own sigma), DIR/modes_budget.csv (the per-term budgets\n"
-    "                        at the end) and DIR/modes.gp (gnuplot: modes.svg); default\n"
-    "                        out/<scene name>_modes\n"
+    "                        at the end) and DIR/run.json; default out/<scene name>_modes\n"
+    "  -P, --plot            then draw DIR/modes.png (and .svg, .gp): 3 sigma along and\n"
+    "                        cross against time, one colour per mode\n"
+    "      --limit-m M       with --plot: a requirement on the 3 sigma error (m), drawn as a\n"
+    "                        line\n"
     "  -n, --iterations N    iterations per mode (default: the scene's)\n"
     "  -s, --seed SEED       seed (default: the scene's)\n"
     "  -t, --threads T       worker threads (default: the online cores)\n"
@@ -42,15 +47,42 @@ static const char modes_help[] =
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
 
-static const struct option modes_opts[] = {
-    MC_CLI_OPT_OUTPUT, MC_CLI_OPT_ITERATIONS, MC_CLI_OPT_SEED, MC_CLI_OPT_THREADS,
-    MC_CLI_OPT_QUIET,  MC_CLI_OPT_SET,        MC_CLI_OPT_HELP, MC_CLI_OPT_END};
+#define MODES_OPT_LIMIT 1000
+
+/* The options of `modes` beyond the shared ones. */
+typedef struct modes_args {
+    double limit_m; /* --limit-m, 0: none */
+} modes_args;
+
+static int modes_opt(void *ctx, int c, const char *arg)
+{
+    modes_args *a = ctx;
+    if (c != MODES_OPT_LIMIT) {
+        return MC_CLI_NOT_MINE;
+    }
+    if (!mc_cli_parse_double(arg, 1e-9, 1e6, &a->limit_m)) {
+        return mc_cli_usage_error("modes", "--limit-m expects a length in m, 0 < M <= 1e6");
+    }
+    return 0;
+}
+
+static const struct option modes_opts[] = {MC_CLI_OPT_OUTPUT,
+                                           MC_CLI_OPT_ITERATIONS,
+                                           MC_CLI_OPT_SEED,
+                                           MC_CLI_OPT_THREADS,
+                                           MC_CLI_OPT_QUIET,
+                                           MC_CLI_OPT_PLOT,
+                                           {"limit-m", required_argument, NULL, MODES_OPT_LIMIT},
+                                           MC_CLI_OPT_SET,
+                                           MC_CLI_OPT_HELP,
+                                           MC_CLI_OPT_END};
 
 static const mc_cli_spec modes_spec = {
     .cmd = "modes",
     .help = modes_help,
-    .shorts = ":o:n:s:t:qh",
+    .shorts = ":o:n:s:t:qPh",
     .opts = modes_opts,
+    .own = modes_opt,
     .min_iterations = 2,
     .positional = "scene",
 };
@@ -133,31 +165,22 @@ static ins_status write_budgets(const char *dir, const mc_scene *sc, const traj 
     return mc_cli_outfile_finish(&o, e);
 }
 
-static ins_status write_gnuplot(const char *dir, ins_err *e)
+/* run.json (mc_report.h): the scene names the figure's title. */
+static ins_status write_meta(const char *dir, const mc_run_cfg *cfg, ins_err *e)
 {
-    ins_outfile o;
-    ins_status st = ins_outfile_open(&o, dir, "modes.gp", e);
-    if (st != INS_OK) {
-        return st;
-    }
-    ins_outfile_printf(
-        &o, "# gnuplot modes.gp: modes.svg, 3 sigma along and cross of the three modes\n"
-            "set terminal svg size 900,500 dynamic\nset output 'modes.svg'\n"
-            "set datafile separator ','\nset key autotitle columnhead left top\n"
-            "set xlabel 'time (s)'\nset ylabel '3 sigma position error (m)'\nset grid\n"
-            "plot 'modes.csv' using 1:(3*$2) with lines lw 2 title 'free inertial along', \\\n"
-            "     '' using 1:(3*$3) with lines dt 2 lw 2 title 'free inertial cross', \\\n"
-            "     '' using 1:(3*$4) with lines lw 2 title 'dead reckoning along', \\\n"
-            "     '' using 1:(3*$5) with lines dt 2 lw 2 title 'dead reckoning cross', \\\n"
-            "     '' using 1:(3*$6) with lines lw 2 title 'EKF along', \\\n"
-            "     '' using 1:(3*$7) with lines dt 2 lw 2 title 'EKF cross'\n");
-    return mc_cli_outfile_finish(&o, e);
+    static const char *const files[] = {"modes.csv", "modes_budget.csv", NULL};
+    const mc_report_meta m = {.command = "modes",
+                              .scene = cfg->scene,
+                              .iterations = cfg->iterations,
+                              .seed = cfg->seed,
+                              .files = files};
+    return mc_report_write_meta(dir, &m, e);
 }
 
 /* the term of the largest share of channel chan at the end, or "-" */
 static const char *dominant(const mc_predict *p, const mc_scene *sc, const traj *tr, int chan)
 {
-    static mc_predict_row rows[MC_PREDICT_MAX_TERMS + 1];
+    mc_predict_row rows[MC_PREDICT_MAX_TERMS + 1]; /* names point into p */
     const size_t nr = mc_predict_rows(p, sc, tr, tr->n - 1, rows);
     const char *best = "-";
     double share = -1.0;
@@ -209,9 +232,13 @@ static ins_status run_modes(const mc_run_cfg *cfg, mc_cli_inputs *in, modes_out 
 int mc_cmd_modes(int argc, char **argv)
 {
     mc_cli_common co = {0};
-    int rc = mc_cli_parse(&modes_spec, argc, argv, &co, NULL);
+    modes_args ma = {0};
+    int rc = mc_cli_parse(&modes_spec, argc, argv, &co, &ma);
     if (rc != 0) {
         return rc < 0 ? MC_EXIT_OK : rc;
+    }
+    if (ma.limit_m > 0.0 && !co.plot) {
+        return mc_cli_usage_error("modes", "--limit-m is drawn by --plot: give both");
     }
     mc_cli_inputs in;
     rc = mc_cli_open_scene(&co, &in);
@@ -246,11 +273,11 @@ int mc_cmd_modes(int argc, char **argv)
         st = write_budgets(od.write_dir, &in.scene, in.tr, &m, &e);
     }
     if (st == INS_OK) {
-        st = write_gnuplot(od.write_dir, &e);
+        st = write_meta(od.write_dir, &cfg, &e);
     }
     if (st == INS_OK) {
         print_table(&in.scene, in.tr, &m);
-        printf("outputs in %s/ (modes.csv, modes_budget.csv, modes.gp)\n", dir);
+        printf("outputs in %s/ (modes.csv, modes_budget.csv, run.json)\n", dir);
     }
     for (int i = 0; i < N_MODES; ++i) {
         mc_result_free(&m.res[i]);
@@ -262,5 +289,12 @@ int mc_cmd_modes(int argc, char **argv)
     }
     mc_cli_inputs_free(&in);
     mc_outdir_close(&od, st == INS_OK);
-    return st == INS_OK ? MC_EXIT_OK : mc_cli_fail(st, &e);
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
+    }
+    if (co.plot) {
+        fflush(stdout);
+        return mc_cli_plot_with(dir, ma.limit_m, 0.0);
+    }
+    return MC_EXIT_OK;
 }

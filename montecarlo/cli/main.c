@@ -38,8 +38,8 @@ static const mc_command commands[] = {
 /* The commands whose standard output is a table of numbers: held and checked (mc_stdout.h). */
 static int prints_table(const char *name)
 {
-    static const char *const tables[] = {"run",     "predict", "budget", "tradeoff",
-                                         "compare", "check",   "allan",  "import"};
+    static const char *const tables[] = {"run",   "predict", "budget", "tradeoff", "compare",
+                                         "check", "allan",   "import", "modes"};
     for (size_t i = 0; i < sizeof tables / sizeof tables[0]; ++i) {
         if (strcmp(name, tables[i]) == 0) {
             return 1;

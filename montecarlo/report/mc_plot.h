@@ -15,7 +15,8 @@
  * error_vs_time and error_vs_time_loglog (error_vs_time.csv), birdseye
  * (samples.csv), budget (budget.csv), convergence (convergence.csv), allan
  * (allan.csv and psd.csv), tradeoff (tradeoff.csv), compare (compare.csv:
- * the candidates' 3σ against limit_m). Each is legible at its
+ * the candidates' 3σ against limit_m), modes (modes.csv: the three
+ * navigation modes' 3σ along and cross). Each is legible at its
  * width of 800 px.
  */
 #ifndef MC_PLOT_H

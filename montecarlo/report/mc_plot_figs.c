@@ -845,6 +845,52 @@ static void gp_compare(ins_outfile *o, const mc_plot_ctx *c)
     ins_outfile_printf(o, "\n");
 }
 
+/*
+ * Figure 8: `strapsim modes`: 3σ along (top) and cross (bottom) against time
+ * of the three navigation modes, the EKF's own 3σ (its covariance) dashed
+ * beside its Monte Carlo, and the requirement line (modes --limit-m).
+ */
+static void gp_modes_panel(ins_outfile *o, const mc_plot_ctx *c, const char *chan, int bottom)
+{
+    static const char *const modes[][3] = {{"free_inertial", "free inertial", "#1f77b4"},
+                                           {"dead_reckoning", "dead reckoning", "#ff7f0e"},
+                                           {"ekf", "EKF", "#2ca02c"}};
+    ins_outfile_printf(o, "set ylabel \"3σ %s-track (m)\"\n%s", chan,
+                       bottom ? "set xlabel \"time (s)\"\n" : "unset xlabel\n");
+    ins_outfile_printf(o, "plot ");
+    for (int i = 0; i < 3; ++i) {
+        ins_outfile_printf(o,
+                           "%s\"%s\" using 1:(3*column(\"%s_%s_sigma_m\")) with lines lw 2.5 "
+                           "lc \"%s\" title \"%s (Monte Carlo)\"",
+                           i == 0 ? "" : ", \\\n     ", c->fig->csv, modes[i][0], chan, modes[i][2],
+                           modes[i][1]);
+    }
+    ins_outfile_printf(o,
+                       ", \\\n     \"%s\" using 1:(3*column(\"ekf_filter_%s_sigma_m\")) with "
+                       "lines lw 2 dt 2 lc \"#2ca02c\" title \"EKF (its own covariance)\"",
+                       c->fig->csv, chan);
+    if (c->limit_m > 0.0) {
+        ins_outfile_printf(o,
+                           ", \\\n     %.10g with lines lw 2.5 lc \"#a50f15\" title "
+                           "\"requirement: 3σ within %g m\"",
+                           c->limit_m, c->limit_m);
+    }
+    ins_outfile_printf(o, "\n");
+}
+
+static void gp_modes(ins_outfile *o, const mc_plot_ctx *c)
+{
+    ins_outfile_printf(o, "set grid\n"
+                          "set key top left Left reverse box opaque samplen 2 font \",10\"\n"
+                          "set lmargin 12\n"
+                          "set multiplot layout 2,1 title run_title . \"\\nfree inertial, dead "
+                          "reckoning and EKF-aided: 3σ position error\" noenhanced\n");
+    gp_modes_panel(o, c, "along", 0);
+    ins_outfile_printf(o, "unset key\n"); /* the first panel's key serves both */
+    gp_modes_panel(o, c, "cross", 1);
+    ins_outfile_printf(o, "unset multiplot\n");
+}
+
 static const mc_plot_figure figures[] = {
     {"error_vs_time", "error_vs_time.csv", "a run with outputs: [error_vs_time]", 800, 960,
      gp_error_vs_time},
@@ -856,6 +902,7 @@ static const mc_plot_figure figures[] = {
     {"tradeoff", "tradeoff.csv", "strapsim tradeoff -o DIR", 800, 600, gp_tradeoff},
     {"convergence", "convergence.csv", "strapsim budget", 800, 900, gp_convergence},
     {"compare", "compare.csv", "strapsim compare -o DIR", 800, 600, gp_compare},
+    {"modes", "modes.csv", "strapsim modes", 800, 900, gp_modes},
 };
 #define N_FIGURES (sizeof figures / sizeof figures[0])
 
