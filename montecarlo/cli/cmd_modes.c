@@ -145,7 +145,7 @@ static ins_status write_budgets(const char *dir, const mc_scene *sc, const traj 
         return st;
     }
     ins_outfile_printf(&o, "mode,term,along_sigma_m,cross_sigma_m,along_share,cross_share\n");
-    static mc_predict_row rows[MC_PREDICT_MAX_TERMS + 1];
+    mc_predict_row rows[MC_PREDICT_MAX_TERMS + 1]; /* names point into the predictions */
     for (int i = 0; i < 2; ++i) {
         if (!m->have_pred[i]) {
             continue;
