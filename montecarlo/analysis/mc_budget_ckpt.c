@@ -62,18 +62,7 @@ static ins_status write_index(const mc_budget_ckpt *ck, const mc_budget *b, size
                     MC_BUDGET_CKPT_FILE);
         return INS_ERR_NOMEM;
     }
-    ins_outfile o;
-    ins_status st = ins_outfile_open(&o, ck->dir, MC_BUDGET_CKPT_FILE, err);
-    if (st == INS_OK) {
-        ins_outfile_printf(&o, "%s", text);
-        ins_outfile_printf(&o, "checksum: %016" PRIx64 "\n",
-                           mc_ckpt_fnv1a64(MC_FNV1A64_OFFSET, text, len));
-        st = ins_outfile_close(&o, err);
-        if (st == INS_OK) {
-            st = ins_outfile_commit(&o, err);
-        }
-        ins_outfile_discard(&o);
-    }
+    ins_status st = mc_ckpt_write_text(ck->dir, MC_BUDGET_CKPT_FILE, text, len, err);
     free(text);
     return st;
 }

@@ -236,6 +236,14 @@ ins_status mc_ckpt_write_named(const char *dir, const char *name, const mc_ckpt_
         ins_err_set(err, "%s/%s: out of memory formatting the checkpoint", dir, name);
         return INS_ERR_NOMEM;
     }
+    ins_status st = mc_ckpt_write_text(dir, name, text, len, err);
+    free(text);
+    return st;
+}
+
+ins_status mc_ckpt_write_text(const char *dir, const char *name, const char *text, size_t len,
+                              ins_err *err)
+{
     ins_outfile o;
     ins_status st = ins_outfile_open(&o, dir, name, err);
     if (st == INS_OK) {
@@ -248,7 +256,6 @@ ins_status mc_ckpt_write_named(const char *dir, const char *name, const mc_ckpt_
         }
         ins_outfile_discard(&o);
     }
-    free(text);
     return st;
 }
 

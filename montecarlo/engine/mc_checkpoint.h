@@ -141,6 +141,15 @@ ins_status mc_ckpt_write(const char *dir, const mc_ckpt_info *info, const mc_acc
 ins_status mc_ckpt_read(const char *dir, mc_ckpt_info *info, mc_acc **acc, ins_err *err);
 
 /*
+ * mc_ckpt_write_text - write len bytes of text and the line "checksum: H"
+ * (H = mc_ckpt_fnv1a64 of the text, 16 hex digits) atomically to dir/name
+ * (ins_outfile: a temporary, then renamed). The run's and the budget's
+ * checkpoint files end so. INS_OK or INS_ERR_IO.
+ */
+ins_status mc_ckpt_write_text(const char *dir, const char *name, const char *text, size_t len,
+                              ins_err *err);
+
+/*
  * mc_ckpt_write_named, mc_ckpt_read_named - mc_ckpt_write and mc_ckpt_read
  * of DIR/NAME instead of DIR/strapsim.ckpt (a budget keeps one checkpoint per
  * configuration, mc_budget.h).
