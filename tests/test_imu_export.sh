@@ -66,23 +66,34 @@ check "noisy f_x differs from true_f_x (got $bad rows)" [ "$bad" -gt 1000 ]
 check "allan --log reads the export (exit 0)" [ $? -eq 0 ]
 check "allan --log fitted the accelerometer from f_*" grep -q 'vrw_ug_rthz' "$tmp/fit.yaml"
 
-# --raw: the offsets stay in. A turn-on bias alone is one constant per axis over
-# the whole record, so the pre-period mean the default subtracts equals it:
-# the default export's gyro error is 0 up to rounding (values ~5e-3 rad/s,
-# their difference rounds within 1e-17; 1e-12 leaves room), while --raw keeps
-# the drawn constant: the same on every row (spread < 1e-15) and non-zero
-# (1σ 1000 deg/h = 4.8e-3 rad/s; |b| < 1e-9 has probability < 1e-6).
+# --raw: the pre-period's rows too (t = -180 s .. 0 at 200 Hz: 36000 rows before
+# the trajectory's 2001), nothing subtracted. A turn-on bias alone is one constant
+# per axis over the whole record, so the pre-period mean the default subtracts
+# equals it: the default export's gyro error is 0 up to rounding (values ~5e-3
+# rad/s, their difference rounds within 1e-17; 1e-12 leaves room), while --raw
+# keeps the drawn constant on every row, pre-period included (spread < 1e-15)
+# and non-zero (1σ 1000 deg/h = 4.8e-3 rad/s; |b| < 1e-9 has probability
+# < 1e-6), and the mean of its pre-period errors (the offset a filter would
+# estimate) is that constant (the sum of 36000 terms rounds by up to n·ε·|sum|,
+# 4e-14 on the mean: 1e-13). The pre-period's truth is the initial state held:
+# gyro 0, v = v0, p = p0 + v0·t (t = -180: north -6500 m at 36.11 m/s).
 sed 's/^  gyro: .*/  gyro: {turn_on_bias_dph: 1000}/; /^  accel:/d' "$scene" >"$tmp/tob.yaml"
 "$exe" imu "$tmp/tob.yaml" --iteration 1 -o "$tmp/tob.csv" >/dev/null 2>&1
 check "imu, turn-on bias only: exit 0" [ $? -eq 0 ]
-"$exe" imu "$tmp/tob.yaml" --iteration 1 --raw -o "$tmp/raw.csv" >/dev/null 2>&1
+"$exe" imu "$tmp/tob.yaml" --iteration 1 --raw -o "$tmp/raw.csv" >"$tmp/raw.out" 2>&1
 check "imu --raw: exit 0" [ $? -eq 0 ]
+check "imu --raw: says the pre-period's rows" grep -q "after the raw pre-period's 36000" "$tmp/raw.out"
+check "--raw: 36000 pre-period rows + 2001 + header" [ "$(wc -l <"$tmp/raw.csv")" -eq 38002 ]
+check "--raw: the first row at t = -180" sh -c 'sed -n 2p "$1" | grep -q "^-180,"' - "$tmp/raw.csv"
 bad=$(awk -F, 'NR > 1 { d = $2 - $8; if (d < 0) d = -d; if (d > 1e-12) { print NR; exit } }' "$tmp/tob.csv")
 check "default: the pre-period offset removes the turn-on bias ${bad:+(row $bad)}" [ -z "$bad" ]
 spread=$(awk -F, 'NR > 1 { d = $2 - $8; if (NR == 2 || d < lo) lo = d; if (NR == 2 || d > hi) hi = d }
-    END { s = hi - lo; big = (lo > 1e-9 || lo < -1e-9); print (s < 1e-15 && big) ? "ok" : "bad " lo " " hi }' "$tmp/raw.csv")
-check "--raw: gyro x error one non-zero constant (the turn-on bias) ($spread)" [ "$spread" = ok ]
-"$exe" imu "$tmp/tob.yaml" --iteration 1 --set noise.pre_period_s=0 -o "$tmp/pre0.csv" >/dev/null 2>&1
-check "--raw = --set noise.pre_period_s=0, byte for byte" cmp -s "$tmp/raw.csv" "$tmp/pre0.csv"
+    NR > 1 && $1 < 0 { sum += d; n++ }
+    END { s = hi - lo; big = (lo > 1e-9 || lo < -1e-9); m = sum / n - lo; if (m < 0) m = -m
+          print (s < 1e-15 && big && m < 1e-13 && n == 36000) ? "ok" : "bad " lo " " hi " " m " " n }' "$tmp/raw.csv")
+check "--raw: gyro x error one non-zero constant, its pre-period mean ($spread)" [ "$spread" = ok ]
+bad=$(awk -F, 'NR > 1 && $1 < 0 { t = $1; pn = -6500 * (t / -180); dp = $14 - pn; if (dp < 0) dp = -dp
+    if ($8 != 0 || $9 != 0 || $10 != 0 || $17 != $17 + 0 || dp > 1e-9 || $17 - 36.11111111111111 > 1e-12) { print NR; exit } }' "$tmp/raw.csv")
+check "--raw: the pre-period's truth is the initial state held ${bad:+(row $bad)}" [ -z "$bad" ]
 
 t_done

@@ -13,9 +13,14 @@
  * printed in the fewest significant digits that read back as the same
  * double (0.015, not 0.014999999999999999).
  *
- * --raw leaves the pre-period's offset in: the samples are drawn as with
- * noise.pre_period_s: 0 (no offset estimated, none subtracted), so a filter fed
- * with them has to find the biases itself, as it would on a real sensor.
+ * --raw leaves the pre-period's offset in and writes the pre-period too: the
+ * rows t = -pre_period_s .. 0 (the vehicle straight and unaccelerated in the
+ * trajectory's initial state, the state the offset subtraction assumes: gyro
+ * 0, specific force -g_b of the initial attitude, position p0 + v0·t), then
+ * the navigation window, one noise record over both without any offset
+ * subtracted. A filter fed with them estimates the offsets itself, as it
+ * would on a real sensor: the mean of the pre-period's errors is the offset
+ * the run subtracts.
  */
 #include <math.h>
 #include <getopt.h>
@@ -48,9 +53,9 @@ static const char imu_help[] =
     "  -k, --iteration K   iteration number, 0 .. 1e9-1 (required)\n"
     "  -o, --output FILE   output CSV (required); written under a temporary name\n"
     "  -s, --seed S        random seed (overrides the scene's)\n"
-    "      --raw           leave the offsets in: no pre-period offset is estimated or\n"
-    "                      subtracted (as --set noise.pre_period_s=0), so turn-on\n"
-    "                      biases and the bias-instability level stay in the samples\n"
+    "      --raw           the raw pre-period too, and no offset subtracted: rows from\n"
+    "                      t = -noise.pre_period_s (the vehicle straight and unaccelerated\n"
+    "                      in the initial state) to the end, one noise record over both\n"
     "      --set KEY=VALUE override a scene key, as if the file held it (repeatable;\n"
     "                      e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
     "  -h, --help          this text\n"
@@ -161,6 +166,44 @@ static void write_rows(ins_outfile *o, const traj *tr, const double *fsp_true, c
     }
 }
 
+/* --raw: tr with the pre-period's n_pre samples before it, the vehicle straight and
+ * unaccelerated in tr's initial state (gyro 0, acc 0, grav of sample 0). */
+static ins_status with_pre_period(const traj *tr, size_t n_pre, traj **out, ins_err *e)
+{
+    traj *x = traj_alloc(tr->n + n_pre);
+    if (x == NULL) {
+        ins_err_set(e, "out of memory for %zu samples", tr->n + n_pre);
+        return INS_ERR_NOMEM;
+    }
+    x->dt_s = tr->dt_s;
+    x->gravity_mps2 = tr->gravity_mps2;
+    x->has_origin = tr->has_origin;
+    x->origin_lat_deg = tr->origin_lat_deg;
+    x->origin_lon_deg = tr->origin_lon_deg;
+    x->origin_h_m = tr->origin_h_m;
+    memcpy(x->source, tr->source, sizeof x->source);
+    for (size_t i = 0; i < n_pre; ++i) {
+        const double ago_s = (double)(n_pre - i) * tr->dt_s;
+        x->t_s[i] = tr->t_s[0] - ago_s;
+        for (int a = 0; a < 3; ++a) {
+            x->p_n_m[3 * i + a] = tr->p_n_m[a] - tr->v_n_mps[a] * ago_s;
+            x->v_n_mps[3 * i + a] = tr->v_n_mps[a];
+            x->att_rad[3 * i + a] = tr->att_rad[a];
+            x->grav_mps2[3 * i + a] = tr->grav_mps2[a]; /* gyro and acc stay 0 */
+        }
+    }
+    const size_t m = 3 * tr->n * sizeof(double);
+    memcpy(x->t_s + n_pre, tr->t_s, tr->n * sizeof(double));
+    memcpy(x->p_n_m + 3 * n_pre, tr->p_n_m, m);
+    memcpy(x->v_n_mps + 3 * n_pre, tr->v_n_mps, m);
+    memcpy(x->att_rad + 3 * n_pre, tr->att_rad, m);
+    memcpy(x->gyro_radps + 3 * n_pre, tr->gyro_radps, m);
+    memcpy(x->acc_mps2 + 3 * n_pre, tr->acc_mps2, m);
+    memcpy(x->grav_mps2 + 3 * n_pre, tr->grav_mps2, m);
+    *out = x;
+    return INS_OK;
+}
+
 /* Computes the iteration's samples and writes them atomically. */
 static ins_status imu_write(const mc_cli_common *co, const imu_args *a, const mc_scene *scene,
                             const traj_nav_input *nav, ins_err *e)
@@ -198,6 +241,28 @@ static ins_status imu_write(const mc_cli_common *co, const imu_args *a, const mc
     return st;
 }
 
+/* --raw: one record over the pre-period and the navigation window, nothing subtracted
+ * (the record holds both: the scene reader checks pre_period_s + duration <= record_s). */
+static ins_status imu_write_raw(const mc_cli_common *co, const imu_args *a, mc_cli_inputs *in,
+                                ins_err *e)
+{
+    const size_t n_pre = (size_t)llround(in->scene.pre_period_s / in->tr->dt_s);
+    traj *x = NULL;
+    ins_status st = with_pre_period(in->tr, n_pre, &x, e);
+    traj_nav_input nav;
+    if (st == INS_OK) {
+        st = traj_nav_input_make(x, (traj_gravity)in->scene.gravity_on, &nav, e);
+        if (st == INS_OK) {
+            mc_scene sc = in->scene;
+            sc.pre_period_s = 0.0;
+            st = imu_write(co, a, &sc, &nav, e);
+            traj_nav_input_free(&nav);
+        }
+    }
+    traj_free(x);
+    return st;
+}
+
 int mc_cmd_imu(int argc, char **argv)
 {
     mc_cli_common co = {0};
@@ -213,17 +278,18 @@ int mc_cmd_imu(int argc, char **argv)
     ins_err e;
     const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
     ins_status st = mc_outdir_not_input(co.out, inputs, 2, &e); /* inputs are never outputs */
-    if (a.raw) {
-        in.scene.pre_period_s = 0.0; /* the record then starts with the navigation window */
-    }
-    if (st == INS_OK) {
+    if (st == INS_OK && a.raw) {
+        st = imu_write_raw(&co, &a, &in, &e);
+    } else if (st == INS_OK) {
         st = imu_write(&co, &a, &in.scene, &in.nav, &e);
     }
     const size_t n = in.tr->n;
+    const size_t n_pre = a.raw ? (size_t)llround(in.scene.pre_period_s / in.tr->dt_s) : 0;
     mc_cli_inputs_free(&in);
     if (st != INS_OK) {
         return mc_cli_fail(st, &e);
     }
-    printf("iteration %ld of %s: %zu samples in %s\n", a.iteration, co.scene_path, n, co.out);
+    printf("iteration %ld of %s: %zu samples in %s", a.iteration, co.scene_path, n, co.out);
+    printf(a.raw ? ", after the raw pre-period's %zu (no offset subtracted)\n" : "\n", n_pre);
     return MC_EXIT_OK;
 }
