@@ -28,16 +28,22 @@ man=$root/trajectories/maneuvers/stationary.yaml
 cp "$root/trajectories/stationary_20s.csv" many.csv
 yes 0 | head -n 2000000 >>many.csv
 scene_copy "$scene" many.yaml -e "s#^trajectory: .*#trajectory: $tmp/many.csv#"
-start=$(date +%s)
-(ulimit -v 500000 && exec "$S" run many.yaml -o out_many -n 10 --quiet >/dev/null 2>many.err)
-rc=$?
-took=$(($(date +%s) - start))
-check "huge trajectory under ulimit -v: exit 2" [ $rc -eq 2 ]
-check "huge trajectory: the message names the file, its rows and the limit" \
-    grep -qF "$tmp/many.csv: 2004001 rows (4 MB), whose run needs at least 1.82 GB of address space, more than the" many.err
-check "huge trajectory: the limit named" grep -qF "(RLIMIT_AS, ulimit -v;" many.err
-check "huge trajectory: refused within 5 s (took ${took} s), nothing written" \
-    sh -c "[ $took -le 5 ] && [ ! -e out_many ]"
+# A sanitizer build reserves terabytes of shadow address space and cannot start
+# under any ulimit -v: there the case is skipped (the release build runs it).
+if (ulimit -v 500000 && exec "$S" --version >/dev/null 2>&1); then
+    start=$(date +%s)
+    (ulimit -v 500000 && exec "$S" run many.yaml -o out_many -n 10 --quiet >/dev/null 2>many.err)
+    rc=$?
+    took=$(($(date +%s) - start))
+    check "huge trajectory under ulimit -v: exit 2" [ $rc -eq 2 ]
+    check "huge trajectory: the message names the file, its rows and the limit" \
+        grep -qF "$tmp/many.csv: 2004001 rows (4 MB), whose run needs at least 1.82 GB of address space, more than the" many.err
+    check "huge trajectory: the limit named" grep -qF "(RLIMIT_AS, ulimit -v;" many.err
+    check "huge trajectory: refused within 5 s (took ${took} s), nothing written" \
+        sh -c "[ $took -le 5 ] && [ ! -e out_many ]"
+else
+    ok "huge trajectory under ulimit -v: skipped (this build cannot start under ulimit -v: a sanitizer's shadow memory)"
+fi
 
 # --- stale temporaries: a dead process's are removed, a live one's kept
 sh -c 'exit 0' &

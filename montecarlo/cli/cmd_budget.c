@@ -145,6 +145,7 @@ static ins_status budget_checkpointed(const mc_run_cfg *cfg, mc_budget *b, const
         st = mc_ckpt_info_match(path, &ck.saved->info, &ck.info, e);
     }
     if (st != INS_OK) {
+        mc_budget_free(b); /* as mc_budget_monte_carlo_ckpt does on failure */
         return st;
     }
     mc_stop_guard guard;
