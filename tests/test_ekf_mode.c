@@ -135,15 +135,18 @@ static void test_nees(void **state)
     traj_free(tr);
 }
 
-/* The ekf's result, extra channels included, does not depend on the thread count (1 vs 3). */
+/* The ekf's result, extra channels included, does not depend on the thread count (1 vs 3):
+ * 110 iterations are 3 blocks of MC_BLOCK_ITERATIONS (50, 50, 10), so the 3-thread run
+ * really uses 3 workers (the driver clamps the workers to the blocks). */
 static void test_threads(void **state)
 {
     (void)state;
     traj *tr = in_lane_stop();
-    mc_scene sc = ekf_scene(5.0, 200.0, 40);
+    mc_scene sc = ekf_scene(5.0, 200.0, 110);
     mc_result r1, r3;
     ins_err e;
-    mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 40, .seed = 3, .threads = 1};
+    assert_true(110 > 2 * MC_BLOCK_ITERATIONS);
+    mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 110, .seed = 3, .threads = 1};
     assert_int_equal(mc_aided_run(&cfg, NULL, &r1, &e), INS_OK);
     cfg.threads = 3;
     assert_int_equal(mc_aided_run(&cfg, NULL, &r3, &e), INS_OK);
@@ -155,6 +158,58 @@ static void test_threads(void **state)
     assert_memory_equal(s1, s3, len);
     mc_result_free(&r1);
     mc_result_free(&r3);
+    traj_free(tr);
+}
+
+/* A p0_pos_m key replaces the position rows and columns of an initial covariance
+ * that correlates position with attitude: P0 stays symmetric (it was refused as
+ * "p0_full is not symmetric" when only the rows were replaced). Known answer: the
+ * key's variance on the position diagonal, 0 where position meets the other groups,
+ * the file's value between attitude and velocity. */
+static void test_p0_key_replaces_group(void **state)
+{
+    (void)state;
+    mc_scene sc = ekf_scene(5.0, 200.0, 2);
+    sc.initial.on = 1;
+    sc.initial.from_file = 1;
+    for (int i = 0; i < INS_INIT_NX; ++i) {
+        sc.initial.cov[INS_INIT_NX * i + i] = 1e-4;
+    }
+    for (int i = 0; i < INS_INIT_NX; ++i) { /* every pair correlated 0.3 */
+        for (int j = 0; j < INS_INIT_NX; ++j) {
+            if (i != j) {
+                sc.initial.cov[INS_INIT_NX * i + j] = 0.3e-4;
+            }
+        }
+    }
+    sc.ekf.p0_pos_m = 2.0;
+    double p0[INS_EKF_NX * INS_EKF_NX];
+    ins_ekf_tuning t;
+    ins_err e;
+    assert_int_equal(mc_aided_ekf_tuning(&sc, 0.005, 0.0, p0, &t, &e), INS_OK);
+    for (int i = 0; i < INS_EKF_NX; ++i) {
+        for (int j = 0; j < INS_EKF_NX; ++j) {
+            assert_true(p0[INS_EKF_NX * i + j] == p0[INS_EKF_NX * j + i]);
+        }
+    }
+    int kept = 0; /* δp is states 0..2, δv 3..5, δatt 6..8 (ins_ekf.h) */
+    for (int i = 0; i < 3; ++i) {
+        assert_true(p0[INS_EKF_NX * i + i] == 4.0); /* (2 m)², nothing of the file */
+        for (int j = 3; j < 9; ++j) {
+            assert_true(p0[INS_EKF_NX * i + j] == 0.0);
+        }
+    }
+    for (int i = 3; i < 6; ++i) {
+        for (int j = 6; j < 9; ++j) {
+            kept += p0[INS_EKF_NX * i + j] != 0.0;
+        }
+    }
+    assert_true(kept > 0); /* the file's velocity–attitude correlation stays */
+    traj *tr = in_lane_stop();
+    mc_result r;
+    mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 2, .seed = 3, .threads = 1};
+    assert_int_equal(mc_aided_run(&cfg, NULL, &r, &e), INS_OK);
+    mc_result_free(&r);
     traj_free(tr);
 }
 
@@ -177,9 +232,8 @@ static void test_rate_refused(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_zero_noise),
-        cmocka_unit_test(test_nees),
-        cmocka_unit_test(test_threads),
+        cmocka_unit_test(test_zero_noise),   cmocka_unit_test(test_nees),
+        cmocka_unit_test(test_threads),      cmocka_unit_test(test_p0_key_replaces_group),
         cmocka_unit_test(test_rate_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -18,8 +18,9 @@ enum {
     MC_ODO_TERM_RADIUS_FRONT,    /* (reserved: the mean speed's radius term is one row) */
     MC_ODO_TERM_SPEED_NOISE,     /* white speed noise, 1σ (m/s) */
     MC_ODO_TERM_TICKS,           /* tick quantization, value tick/√12 (m): approximate */
-    MC_ODO_TERM_STEER_OFFSET,    /* steering offset, 1σ (rad) (heading_from: steering) */
-    MC_ODO_TERM_STEER_RATIO,     /* steering-ratio error, 1σ (fraction) (heading_from: steering) */
+    MC_ODO_TERM_STEER_OFFSET,    /* steering offset, 1σ (rad) (heading_from: steering, or
+                                    speed_from: mean, where it is predicted 0: doc/odometry.md) */
+    MC_ODO_TERM_STEER_RATIO,     /* steering-ratio error, 1σ (fraction) (the same) */
     MC_ODO_TERM_STEER_RES,       /* steering resolution, value LSB/√12 (rad): approximate */
     MC_ODO_N_TERMS = MC_ODO_TERM_STEER_RES
 };

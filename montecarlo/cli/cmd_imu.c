@@ -20,7 +20,9 @@
  * the navigation window, one noise record over both without any offset
  * subtracted. A filter fed with them estimates the offsets itself, as it
  * would on a real sensor: the mean of the pre-period's errors is the offset
- * the run subtracts.
+ * it would estimate. (The run draws the same offset for turn-on biases and
+ * the FFT 1/f record; for white noise, rate random walk and quantization it
+ * draws the pre-period mean as its own variate, so --raw is another draw.)
  */
 #include <math.h>
 #include <getopt.h>
@@ -56,6 +58,7 @@ static const char imu_help[] =
     "      --raw           the raw pre-period too, and no offset subtracted: rows from\n"
     "                      t = -noise.pre_period_s (the vehicle straight and unaccelerated\n"
     "                      in the initial state) to the end, one noise record over both\n"
+    "                      (another draw than the run's iteration K)\n"
     "      --set KEY=VALUE override a scene key, as if the file held it (repeatable;\n"
     "                      e.g. --set imu.gyro.bis_dph=5; see scenarios/README.md)\n"
     "  -h, --help          this text\n"

@@ -209,9 +209,14 @@ static void print_table(const mc_scene *sc, const traj *tr, const modes_out *m)
                hp ? dominant(&m->pred[i], sc, tr, MC_CHAN_ALONG) : "(no budget)",
                hp ? dominant(&m->pred[i], sc, tr, MC_CHAN_CROSS) : "(no budget)");
     }
-    printf("ekf: horizontal NEES at the end %.3f (consistent: about 2); its per-term budget is "
+    const double nees = mc_acc_mean(m->res[2].acc, k, MC_N_CHAN + MC_EKF_X_NEES);
+    char nees_text[32] = "- (not computed)"; /* NaN where the filter's P_NE was not invertible */
+    if (isfinite(nees)) {
+        snprintf(nees_text, sizeof nees_text, "%.3f", nees);
+    }
+    printf("ekf: horizontal NEES at the end %s (consistent: about 2); its per-term budget is "
            "not computed (a Monte Carlo per term)\n",
-           mc_acc_mean(m->res[2].acc, k, MC_N_CHAN + MC_EKF_X_NEES));
+           nees_text);
 }
 
 static ins_status run_modes(const mc_run_cfg *cfg, mc_cli_inputs *in, modes_out *m, ins_err *e)

@@ -38,7 +38,9 @@ static void initial_cov(const mc_scene *scene, double yaw0_rad, const double key
     for (int i = 0; i < 9; ++i) {
         const int g = i / 3;
         for (int j = 0; j < 9; ++j) {
-            p0[INS_EKF_NX * i + j] = key[g] > 0.0 ? 0.0 : pin[9 * i + j];
+            /* a group's key replaces its rows and columns, so P0 stays symmetric */
+            const int replaced = key[g] > 0.0 || key[j / 3] > 0.0;
+            p0[INS_EKF_NX * i + j] = replaced ? 0.0 : pin[9 * i + j];
         }
         const double s = key[g] > 0.0 ? key[g] : floor_sigma[g];
         p0[INS_EKF_NX * i + i] += s * s;

@@ -1082,6 +1082,16 @@ static ins_status check_top(const parse_ctx *c, const key_desc *d, const char *k
                      "odometry: applies to an aided navigation mode only (expected navigation: "
                      "{mode: dead_reckoning} beside it, or no odometry:)");
     }
+    const ins_odo_model *om = &c->work->scene.odo;
+    if (odo_line != 0 && om->slip_stiffness > 0.0 && !(om->slip_stiffness > 3.0 * om->mu) &&
+        !bad_of(d, bad, "odometry")) {
+        /* the brush model's slip 3·mu/k at full force must stay below 1 (ins_odo_slip) */
+        st = fail_at(c, odo_line,
+                     "odometry: slip_stiffness %g is not above 3 x mu = %g (expected 0, no "
+                     "slip, or above 3 x mu: the brush model's largest slip 3 mu/k must stay "
+                     "below 1)",
+                     om->slip_stiffness, 3.0 * om->mu);
+    }
     const unsigned long ekf_line = line_of(d, lines, "ekf");
     if (ekf_line != 0 && c->work->nav_mode != MC_NAV_EKF && !bad_of(d, bad, "navigation")) {
         st = fail_at(c, ekf_line,
