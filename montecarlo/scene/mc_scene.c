@@ -483,21 +483,31 @@ static ins_status parse_trajectory(const parse_ctx *c, const key_desc *d, const 
     return INS_OK;
 }
 
+/* A whole number lo .. hi (d->expected says so) into *v; a negative or larger one fails. */
+static ins_status get_count(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            yaml_node_t *value, uint64_t lo, uint64_t hi, uint64_t *v)
+{
+    int negative = 0;
+    ins_status st = get_integer(c, d, key_path, value, v, &negative);
+    if (st != INS_OK) {
+        return st;
+    }
+    if (negative || *v < lo || *v > hi) {
+        return fail_at(c, node_line(value), "%s: %s%llu is out of range (expected %s)", key_path,
+                       negative ? "-" : "", (unsigned long long)*v, d->expected);
+    }
+    return INS_OK;
+}
+
 static ins_status parse_iterations(const parse_ctx *c, const key_desc *d, const char *key_path,
                                    yaml_node_t *value)
 {
     uint64_t v = 0;
-    int negative = 0;
-    ins_status st = get_integer(c, d, key_path, value, &v, &negative);
-    if (st != INS_OK) {
-        return st;
+    ins_status st = get_count(c, d, key_path, value, 1u, (uint64_t)SCENE_MAX_ITERATIONS, &v);
+    if (st == INS_OK) {
+        *(long *)field(c, d) = (long)v;
     }
-    if (negative || v < 1u || v > (uint64_t)SCENE_MAX_ITERATIONS) {
-        return fail_at(c, node_line(value), "%s: %s%llu is out of range (expected %s)", key_path,
-                       negative ? "-" : "", (unsigned long long)v, d->expected);
-    }
-    *(long *)field(c, d) = (long)v;
-    return INS_OK;
+    return st;
 }
 
 static ins_status parse_seed(const parse_ctx *c, const key_desc *d, const char *key_path,
@@ -2024,17 +2034,11 @@ static ins_status parse_ticks(const parse_ctx *c, const key_desc *d, const char 
                               yaml_node_t *value)
 {
     uint64_t v = 0;
-    int negative = 0;
-    ins_status st = get_integer(c, d, key_path, value, &v, &negative);
-    if (st != INS_OK) {
-        return st;
+    ins_status st = get_count(c, d, key_path, value, 1u, 100000u, &v);
+    if (st == INS_OK) {
+        *(unsigned *)field(c, d) = (unsigned)v;
     }
-    if (negative || v < 1u || v > 100000u) {
-        return fail_at(c, node_line(value), "%s: %s%llu is out of range (expected %s)", key_path,
-                       negative ? "-" : "", (unsigned long long)v, d->expected);
-    }
-    *(unsigned *)field(c, d) = (unsigned)v;
-    return INS_OK;
+    return st;
 }
 
 static const key_desc navigation_keys[] = {
