@@ -29,7 +29,7 @@
 #   - allan --log of a two-row log: exit 2, no output directory [an empty one];
 #   - a scene path with a line break: exit 2, nothing created [a checkpoint
 #     that cannot be read back]; a non-UTF-8 scene path: run.json is UTF-8
-#     [invalid JSON];
+#     [invalid JSON]; a non-UTF-8 output directory: run --json is UTF-8 [invalid JSON];
 #   - under ulimit -v, no run exits 0 without the exact linear columns, and
 #     check exits 1 when its own Monte Carlo failed [exit 0].
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
@@ -302,6 +302,10 @@ check "non-UTF-8 scene path: exit 0" [ $? -eq 0 ]
 check "non-UTF-8 scene path: run.json is UTF-8" \
     sh -c "iconv -f UTF-8 -t UTF-8 '$tmp/latin1/run.json' >/dev/null"
 check "non-UTF-8 scene path: the byte as U+FFFD" grep -q 'sc\\ufffdne.yaml' "$tmp/latin1/run.json"
+latin1_dir=$(printf '%s/r\351s' "$tmp")
+"$exe" run "$scene" -o "$latin1_dir" -n 50 --quiet --json >"$tmp/latin1.json" 2>/dev/null </dev/null
+check "non-UTF-8 output directory: run --json on stdout is UTF-8" \
+    sh -c "iconv -f UTF-8 -t UTF-8 '$tmp/latin1.json' >/dev/null && grep -q 'r\\\\ufffds' '$tmp/latin1.json'"
 
 # ---- memory limits --------------------------------------------------------------
 lin_ok=1

@@ -3,19 +3,71 @@
 
 #include <math.h>
 
-void mc_json_string(FILE *f, const char *s)
+/* 1 when c is a UTF-8 continuation byte within lo..hi. */
+static int cont_in(unsigned char c, unsigned char lo, unsigned char hi)
 {
-    fputc('"', f);
-    for (const unsigned char *c = (const unsigned char *)s; *c != '\0'; ++c) {
-        if (*c == '"' || *c == '\\') {
-            fprintf(f, "\\%c", *c);
-        } else if (*c < 0x20) {
-            fprintf(f, "\\u%04x", *c);
+    return c >= lo && c <= hi;
+}
+
+/*
+ * Length of the well-formed UTF-8 sequence of a non-ASCII lead byte at p
+ * (2 to 4), or 0 (RFC 3629 section 4: no overlong forms, no surrogates,
+ * nothing above U+10FFFF).
+ */
+static int utf8_len(const unsigned char *p)
+{
+    const unsigned char c = p[0];
+    if (c >= 0xC2 && c <= 0xDF) {
+        return cont_in(p[1], 0x80, 0xBF) ? 2 : 0;
+    }
+    if (c >= 0xE0 && c <= 0xEF) {
+        const unsigned char lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+        return cont_in(p[1], lo, hi) && cont_in(p[2], 0x80, 0xBF) ? 3 : 0;
+    }
+    if (c >= 0xF0 && c <= 0xF4) {
+        const unsigned char lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+        return cont_in(p[1], lo, hi) && cont_in(p[2], 0x80, 0xBF) && cont_in(p[3], 0x80, 0xBF) ? 4
+                                                                                               : 0;
+    }
+    return 0;
+}
+
+void mc_json_escape(const char *s, mc_json_put put, void *ctx)
+{
+    char esc[8];
+    put(ctx, "\"", 1);
+    for (const unsigned char *p = (const unsigned char *)s; *p != '\0'; ++p) {
+        if (*p == '"' || *p == '\\') {
+            esc[0] = '\\';
+            esc[1] = (char)*p;
+            put(ctx, esc, 2);
+        } else if (*p < 0x20) {
+            snprintf(esc, sizeof esc, "\\u%04x", *p);
+            put(ctx, esc, 6);
+        } else if (*p < 0x80) {
+            put(ctx, (const char *)p, 1);
         } else {
-            fputc(*c, f);
+            const int n = utf8_len(p);
+            if (n == 0) {
+                put(ctx, "\\ufffd", 6);
+            } else {
+                put(ctx, (const char *)p, (size_t)n);
+                p += n - 1;
+            }
         }
     }
-    fputc('"', f);
+    put(ctx, "\"", 1);
+}
+
+/* mc_json_escape's sink for a stdio stream. */
+static void put_file(void *ctx, const char *bytes, size_t n)
+{
+    fwrite(bytes, 1, n, (FILE *)ctx);
+}
+
+void mc_json_string(FILE *f, const char *s)
+{
+    mc_json_escape(s, put_file, f);
 }
 
 void mc_json_number(FILE *f, double v)

@@ -7,9 +7,21 @@
 #ifndef MC_JSON_H
 #define MC_JSON_H
 
+#include <stddef.h>
 #include <stdio.h>
 
-/* mc_json_string - s as a JSON string: quotes, backslashes and control characters escaped. */
+/* A sink of bytes (a stdio stream, an ins_outfile, ...). */
+typedef void (*mc_json_put)(void *ctx, const char *bytes, size_t n);
+
+/*
+ * mc_json_escape - s as a JSON string into put: quotes, backslashes and control
+ * characters escaped; a byte that is not part of well-formed UTF-8 (a file name
+ * in another encoding) is written as U+FFFD, so the output stays valid JSON
+ * (RFC 8259 section 8.1). The one escaper of run.json and the --json outputs.
+ */
+void mc_json_escape(const char *s, mc_json_put put, void *ctx);
+
+/* mc_json_string - s as a JSON string on f (mc_json_escape). */
 void mc_json_string(FILE *f, const char *s);
 
 /* mc_json_number - v with %.10g, or null when v is not finite. */

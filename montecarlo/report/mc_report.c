@@ -331,59 +331,16 @@ static void write_summary(ins_outfile *o, const mc_report_in *in)
     }
 }
 
-/* 1 when c is a UTF-8 continuation byte within lo..hi. */
-static int cont_in(unsigned char c, unsigned char lo, unsigned char hi)
+/* mc_json_escape's sink for an ins_outfile. */
+static void put_outfile(void *ctx, const char *bytes, size_t n)
 {
-    return c >= lo && c <= hi;
+    ins_outfile_printf((ins_outfile *)ctx, "%.*s", (int)n, bytes);
 }
 
-/*
- * Length of the well-formed UTF-8 sequence of a non-ASCII lead byte at p
- * (2 to 4), or 0 (RFC 3629 section 4: no overlong forms, no surrogates,
- * nothing above U+10FFFF).
- */
-static int utf8_len(const unsigned char *p)
-{
-    const unsigned char c = p[0];
-    if (c >= 0xC2 && c <= 0xDF) {
-        return cont_in(p[1], 0x80, 0xBF) ? 2 : 0;
-    }
-    if (c >= 0xE0 && c <= 0xEF) {
-        const unsigned char lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
-        return cont_in(p[1], lo, hi) && cont_in(p[2], 0x80, 0xBF) ? 3 : 0;
-    }
-    if (c >= 0xF0 && c <= 0xF4) {
-        const unsigned char lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
-        return cont_in(p[1], lo, hi) && cont_in(p[2], 0x80, 0xBF) && cont_in(p[3], 0x80, 0xBF) ? 4
-                                                                                               : 0;
-    }
-    return 0;
-}
-
-/* JSON string with the characters JSON requires escaped; a byte that is not
- * part of well-formed UTF-8 (a file name in another encoding) is written as
- * U+FFFD, so run.json stays valid JSON (RFC 8259 section 8.1). */
+/* s as a JSON string (mc_json_escape: valid JSON whatever the bytes of a file name). */
 static void json_string(ins_outfile *o, const char *s)
 {
-    ins_outfile_printf(o, "\"");
-    for (const unsigned char *p = (const unsigned char *)s; *p != '\0'; ++p) {
-        if (*p == '"' || *p == '\\') {
-            ins_outfile_printf(o, "\\%c", *p);
-        } else if (*p < 0x20) {
-            ins_outfile_printf(o, "\\u%04x", *p);
-        } else if (*p < 0x80) {
-            ins_outfile_printf(o, "%c", *p);
-        } else {
-            const int n = utf8_len(p);
-            if (n == 0) {
-                ins_outfile_printf(o, "\\ufffd");
-            } else {
-                ins_outfile_printf(o, "%.*s", n, (const char *)p);
-                p += n - 1;
-            }
-        }
-    }
-    ins_outfile_printf(o, "\"");
+    mc_json_escape(s, put_outfile, o);
 }
 
 static void json_key_string(ins_outfile *o, const char *key, const char *value, const char *tail)
