@@ -63,6 +63,18 @@ check "generate: another file's temporary kept" [ -e "gen/.other.csv.strapsim-$d
 "$S" imu "$scene" --iteration 0 -o gen/imu.csv >/dev/null 2>imu.err
 check "imu after a kill -9: exit 0, the stale temporary removed" \
     sh -c "[ -s gen/imu.csv ] && [ ! -e 'gen/.imu.csv.strapsim-$dead.Mn78Op' ]"
+# an output directory: a killed budget's per-configuration checkpoint temporaries, and an
+# earlier ekf run's ekf_consistency.csv, which a new run does not write (a mix of two runs)
+mkdir rund
+: >"rund/.budget_03.ckpt.strapsim-$dead.Qr90St"
+: >"rund/.budget_117.ckpt.Uv12Wx"
+: >"rund/.budget_x.ckpt.strapsim-$dead.Yz34Ab"
+: >rund/ekf_consistency.csv
+"$S" run "$scene" -n 50 -o rund --quiet >/dev/null 2>run.err
+check "run over a killed budget: exit 0, its checkpoint temporaries removed" \
+    sh -c "[ ! -e 'rund/.budget_03.ckpt.strapsim-$dead.Qr90St' ] && [ ! -e rund/.budget_117.ckpt.Uv12Wx ]"
+check "run: a temporary of another name kept" [ -e "rund/.budget_x.ckpt.strapsim-$dead.Yz34Ab" ]
+check "run over an earlier ekf run: its ekf_consistency.csv removed" [ ! -e rund/ekf_consistency.csv ]
 # a temporary named as the writer names it while it runs (seen from a kill -9 mid-write)
 (ulimit -f 8 && exec "$S" generate "$man" -o gen/h.csv -q >/dev/null 2>&1)
 check "ulimit -f: no temporary of h.csv left" [ -z "$(ls -A gen | grep '^\.h\.csv')" ]

@@ -28,6 +28,7 @@ static const char *const run_files[] = {
     "birdseye.gp",
     "birdseye.svg",
     "birdseye.png",
+    "ekf_consistency.csv", /* navigation mode ekf (mc_aided_ekf.h) */
     "run.json",
     "strapsim.pct", /* the percentiles' samples of the checkpointed blocks (mc_pct_file.h) */
     "strapsim.ckpt",
@@ -43,7 +44,8 @@ static const char *const other_files[] = {
     "tradeoff.gp",     "tradeoff.svg",       "tradeoff.png",       "convergence.gp",
     "convergence.svg", "convergence.png",    "tradeoff_scene.csv", "prediction.csv",
     "compare.csv",     "compare.gp",         "compare.svg",        "compare.png",
-    "budget.ckpt",
+    "budget.ckpt",     "modes.csv",          "modes_budget.csv",   "modes.gp",
+    "modes.svg",       "modes.png",
 };
 #define N_OTHER_FILES (sizeof other_files / sizeof other_files[0])
 
@@ -155,9 +157,35 @@ static ins_status take_lock(mc_outdir *od, const char *path, ins_err *err)
     return INS_ERR_IO;
 }
 
+/* 1 when s is a temporary of name: ".NAME.strapsim-PID.XXXXXX" (ins_outfile.h) or the older
+ * ".NAME.XXXXXX". */
+static int temporary_of(const char *s, const char *name)
+{
+    const size_t len = strlen(s), nl = strlen(name);
+    return s[0] == '.' && len >= 1 + nl + 7 && strncmp(s + 1, name, nl) == 0 && s[1 + nl] == '.' &&
+           (len == 1 + nl + 7 || strncmp(s + 2 + nl, "strapsim-", 9) == 0);
+}
+
+/* 1 when s is a temporary of a budget configuration's checkpoint, budget_RR.ckpt
+ * (mc_budget.h: RR its two or more digits). */
+static int budget_ckpt_temporary(const char *s)
+{
+    if (strncmp(s, ".budget_", 8) != 0) {
+        return 0;
+    }
+    size_t digits = 0;
+    while (s[8 + digits] >= '0' && s[8 + digits] <= '9') {
+        ++digits;
+    }
+    char name[32];
+    return digits >= 2 && digits < 16 &&
+           snprintf(name, sizeof name, "%.*s.ckpt", (int)(7 + digits), s + 1) > 0 &&
+           temporary_of(s, name);
+}
+
 /*
- * Remove the temporaries ".NAME.strapsim-PID.XXXXXX" (ins_outfile.h), and the
- * older ".NAME.XXXXXX", of every name in names.
+ * Remove the temporaries (temporary_of) of every name in names, and those of the
+ * budget's per-configuration checkpoints.
  */
 static void remove_temporaries(const char *dir, const char *const *names, size_t n)
 {
@@ -168,17 +196,13 @@ static void remove_temporaries(const char *dir, const char *const *names, size_t
     const struct dirent *ent;
     while ((ent = readdir(d)) != NULL) {
         const char *s = ent->d_name;
-        const size_t len = strlen(s);
-        for (size_t i = 0; i < n && s[0] == '.'; ++i) {
-            const size_t nl = strlen(names[i]);
-            if (len >= 1 + nl + 7 && strncmp(s + 1, names[i], nl) == 0 && s[1 + nl] == '.' &&
-                (len == 1 + nl + 7 || strncmp(s + 2 + nl, "strapsim-", 9) == 0)) {
-                char path[INS_OUTFILE_PATH_BYTES];
-                if (join(path, sizeof path, dir, s)) {
-                    (void)unlink(path);
-                }
-                break;
-            }
+        int match = budget_ckpt_temporary(s);
+        for (size_t i = 0; i < n && s[0] == '.' && !match; ++i) {
+            match = temporary_of(s, names[i]);
+        }
+        char path[INS_OUTFILE_PATH_BYTES];
+        if (match && join(path, sizeof path, dir, s)) {
+            (void)unlink(path);
         }
     }
     closedir(d);
