@@ -100,6 +100,14 @@ static void dr_step(const ins_odo_model *m, double dt, const double *gyro, const
     if (in == INS_DR_IN_ODO) {
         b1[INS_DR_LIN_SPEED] += dt * c;
         b1[6 + INS_DR_LIN_SPEED] += dt * s;
+        if (m->speed == INS_ODO_SPEED_MEAN) { /* u = (u_r + u_f cos δ)/2 reads δ too */
+            const double du_dsw =
+                -0.25 * meas->interval_mps[INS_ODO_FRONT][k] * sin(delta) / m->steering_ratio;
+            for (int i = 0; i < 9; ++i) { /* δu's response (the column of INS_DR_LIN_SPEED) */
+                b0[6 * i + INS_DR_LIN_STEER] += du_dsw * b1[6 * i + INS_DR_LIN_SPEED];
+                b1[6 * i + INS_DR_LIN_STEER] += du_dsw * b1[6 * i + INS_DR_LIN_SPEED];
+            }
+        }
     }
 }
 

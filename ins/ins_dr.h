@@ -40,7 +40,9 @@ void ins_dr_run(const ins_odo_model *m, size_t n, double dt_s, const double *gyr
  *   δψ_k = δψ_k−1 + g_ψ δω̄,  δN_k = δN_k−1 − dt(u s + v_y c)δψ_k−1 + g_N δω̄ + dt·c·δu_k,
  *   δE_k = δE_k−1 + dt(u c − v_y s)δψ_k−1 + g_E δω̄ + dt·s·δu_k,
  *   δω̄ = (δω_z,k−1 + δω_z,k)/2 (gyro heading), or
- *       = tan δ̄/L·δu_k + u/(L cos²δ̄)·(δsw_k−1 + δsw_k)/(2 i_s) (steering heading).
+ *       = tan δ̄/L·δu_k + u/(L cos²δ̄)·(δsw_k−1 + δsw_k)/(2 i_s) (steering heading);
+ * with speed_from mean, u = (u_r + u_f cos δ̄)/2 reads the steering angle too: δu_k gains
+ * −u_f·sin δ̄/(4 i_s)·(δsw_k−1 + δsw_k) (its response that of δu_k).
  * Input columns: INS_DR_IN_IMU: the yaw gyro on INS_LIN_GYRO_Z (every other column 0, so an IMU
  * noise term on any other axis has no effect); INS_DR_IN_ODO: δu_k (the speed error of interval
  * k) on INS_DR_LIN_SPEED and δsw_k (the steering-wheel angle error) on INS_DR_LIN_STEER.

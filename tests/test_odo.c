@@ -19,6 +19,7 @@
 #include <cmocka.h>
 
 #include "ins_dr.h"
+#include "ins_initial.h"
 #include "ins_odo.h"
 #include "ins_rng.h"
 #include "ins_units.h"
@@ -402,6 +403,80 @@ static void test_radius_prediction(void **state)
     traj_free(tr);
 }
 
+/*
+ * speed_from mean with the gyro heading, on the circle (δ ≠ 0), a steering offset ε alone
+ * (1σ σ_ε per iteration): the mean speed u = (u_r + u_f cos(δ + ε/i_s))/2 is off by
+ * δu = −u_f sin δ·ε/(2 i_s) (first order), with u_f = v_x/cos δ (the front axle's rolling
+ * speed on the kinematic circle, tan δ = L r/v_x), so δu = −v_x tan δ·ε/(2 i_s). A constant speed
+ * error on a circle of yaw rate r moves the end point by δu ∫_0^T R(ψ(s)) ds: along the final
+ * heading δu·sin(rT)/r. The exact prediction must match that within 1e-3 (the second order
+ * (ε/i_s)²/tan δ = 1e-3 at 2°, and the trapezoid sums), and the Monte Carlo (2000 iterations) the
+ * prediction within 3 standard errors plus 1e-3. Before the ∂u/∂δ term the row was predicted 0.
+ */
+static void test_mean_speed_steer_offset(void **state)
+{
+    (void)state;
+    const long iters = 2000;
+    mc_scene sc = dr_scene(0.0, iters);
+    sc.odo.speed = INS_ODO_SPEED_MEAN;
+    sc.odo.steer_offset_rad = 2.0 * INS_RAD_PER_DEG;
+    traj *tr = circle(sc.odo.cg_to_rear_m);
+    const size_t K = tr->n - 1;
+    const double L = sc.odo.cg_to_front_m + sc.odo.cg_to_rear_m, r = CIRCLE_R_RADPS;
+    const double T = tr->t_s[K], tan_d = L * r / CIRCLE_V_MPS;
+    const double want = CIRCLE_V_MPS * tan_d * sc.odo.steer_offset_rad /
+                        (2.0 * sc.odo.steering_ratio) * sin(r * T) / r;
+    mc_predict p;
+    ins_err e;
+    assert_int_equal(mc_predict_run(&sc, tr, &p, &e), INS_OK);
+    const double lin = mc_predict_sigma_total(&p, K, MC_CHAN_ALONG);
+    mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = iters, .seed = 7, .threads = 2};
+    mc_result res;
+    assert_int_equal(mc_aided_run(&cfg, NULL, &res, &e), INS_OK);
+    const double mc = mc_acc_sigma(res.acc, K, MC_CHAN_ALONG);
+    const double tol_mc = 3.0 * lin / sqrt(2.0 * (double)(iters - 1)) + 1e-3 * lin;
+    fprintf(stderr, "# mean speed, steer offset: along MC %.6g, exact %.6g, closed form %.6g\n", mc,
+            lin, want);
+    if (fabs(lin - want) > 1e-3 * want) {
+        fail_msg("along 1 sigma: exact linear %.6g m, closed form %.6g m", lin, want);
+    }
+    if (fabs(mc - lin) > tol_mc) {
+        fail_msg("along 1 sigma: MC %.6g m, exact linear %.6g m (tolerance %.3g)", mc, lin, tol_mc);
+    }
+    mc_result_free(&res);
+    mc_predict_free(&p);
+    traj_free(tr);
+}
+
+/*
+ * Initial errors in dead reckoning: the height is held at the truth's (ins_dr.h), so an initial
+ * down-position σ predicts a down error 0 at every sample, as the Monte Carlo has it (it was held
+ * constant before); an initial north σ on the straight stop is carried unchanged (the recursion
+ * adds nothing to δN without heading or speed errors): along σ = 0.2 m at the end, 1e-12.
+ */
+static void test_initial_down_not_navigated(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    mc_scene sc = dr_scene(0.0, 10);
+    sc.initial.on = 1;
+    sc.initial.cov[INS_INIT_NX * INS_INIT_POS_DOWN + INS_INIT_POS_DOWN] = 0.5 * 0.5;
+    sc.initial.cov[INS_INIT_NX * INS_INIT_POS_X + INS_INIT_POS_X] = 0.2 * 0.2;
+    mc_predict p;
+    ins_err e;
+    assert_int_equal(mc_predict_run(&sc, tr, &p, &e), INS_OK);
+    double down_max = 0.0;
+    for (size_t k = 0; k < tr->n; ++k) {
+        down_max = fmax(down_max, mc_predict_sigma_total(&p, k, MC_CHAN_DOWN));
+    }
+    fprintf(stderr, "# DR initial errors: largest down sigma %.3g m\n", down_max);
+    assert_true(down_max == 0.0);
+    const double along = mc_predict_sigma_total(&p, tr->n - 1, MC_CHAN_ALONG);
+    assert_true(fabs(along - 0.2) <= 1e-12);
+    mc_predict_free(&p);
+    traj_free(tr);
+}
+
 /* The driver's result does not depend on the thread count (1 vs 3), bit for bit. */
 static void test_threads(void **state)
 {
@@ -480,6 +555,8 @@ int main(void)
         cmocka_unit_test(test_ticks),
         cmocka_unit_test(test_heading_white),
         cmocka_unit_test(test_radius_prediction),
+        cmocka_unit_test(test_mean_speed_steer_offset),
+        cmocka_unit_test(test_initial_down_not_navigated),
         cmocka_unit_test(test_threads),
         cmocka_unit_test(test_free_inertial_row),
         cmocka_unit_test(test_mc_run_refuses_aided),

@@ -338,6 +338,11 @@ static ins_status init_vars(const ins_linear *lin, const mc_scene *scene, const 
     mc_predict_single_scene(scene, t, &single);
     double p0[81];
     ins_init_cov_lin(&single.initial, tr->att_rad[2], p0);
+    if (scene->nav_mode == MC_NAV_DEAD_RECKONING) { /* its height is the truth's (ins_dr.h) */
+        for (int i = 0; i < 9; ++i) {
+            p0[9 * i + 2] = p0[9 * 2 + i] = 0.0;
+        }
+    }
     ins_status st = ins_linear_initial_cov(lin, p0, p, err);
     for (size_t k = 0; k < tr->n && st == INS_OK; ++k) {
         channel_vars(p + 81 * k, tr->att_rad[3 * k + 2], 1.0, var + k * MC_N_CHAN);
