@@ -477,6 +477,56 @@ static void test_initial_down_not_navigated(void **state)
     traj_free(tr);
 }
 
+/*
+ * The tyre slip as a fixed term (its mean error): on the straight stop (heading 0) the rear wheel
+ * reads v_x·(1 + κ_r(a_x)) (ins_odo_axle_slip, the brush model), so the along error at T is the
+ * trapezoid sum Σ (v_k−1·κ_k−1 + v_k·κ_k)/2·dt, computed here from the truth without the dead
+ * reckoning. The prediction's slip row (mean, σ 0) and the Monte Carlo's mean (every other
+ * error off: the slip is deterministic) must equal it within 1e-9 relative (sums of 2000 terms).
+ */
+static void test_slip_row(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    mc_scene sc = dr_scene(0.0, 20);
+    ins_odo_model def;
+    ins_odo_model_default(&def);
+    sc.odo.slip_stiffness = def.slip_stiffness;
+    ins_odo_truth t;
+    ins_err e;
+    assert_int_equal(ins_odo_truth_make(&sc.odo, tr->n, tr->dt_s, tr->v_n_mps, tr->att_rad,
+                                        tr->gyro_radps, &t, &e),
+                     INS_OK);
+    double want = 0.0, prev = 0.0;
+    for (size_t k = 0; k < tr->n; ++k) {
+        double kappa[INS_ODO_N_AXLES];
+        ins_odo_axle_slip(&sc.odo, t.ax_mps2[k], G, kappa);
+        const double vk = t.wheel_mps[INS_ODO_REAR][k] * kappa[INS_ODO_REAR];
+        want += k > 0 ? 0.5 * (prev + vk) * tr->dt_s : 0.0;
+        prev = vk;
+    }
+    mc_predict p;
+    assert_int_equal(mc_predict_run(&sc, tr, &p, &e), INS_OK);
+    assert_int_equal(p.n_terms, 1);
+    assert_true(mc_predict_term_fixed(&p.terms[0]));
+    const size_t K = tr->n - 1;
+    const double lin = mc_predict_mean(&p, 0, K, MC_CHAN_ALONG);
+    mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 20, .seed = 7, .threads = 1};
+    mc_result res;
+    assert_int_equal(mc_aided_run(&cfg, NULL, &res, &e), INS_OK);
+    const double mc = mc_acc_mean(res.acc, K, MC_CHAN_ALONG);
+    fprintf(stderr, "# slip: along mean predicted %.9g m, MC %.9g m, from the truth %.9g m\n", lin,
+            mc, want);
+    assert_true(want < -1.0); /* a hard stop: metres of slip */
+    assert_true(fabs(lin - want) <= 1e-9 * fabs(want));
+    assert_true(fabs(mc - want) <= 1e-9 * fabs(want));
+    assert_true(mc_predict_var(&p, 0, K, MC_CHAN_ALONG) == 0.0);
+    mc_result_free(&res);
+    mc_predict_free(&p);
+    ins_odo_truth_free(&t);
+    traj_free(tr);
+}
+
 /* The driver's result does not depend on the thread count (1 vs 3), bit for bit. */
 static void test_threads(void **state)
 {
@@ -557,6 +607,7 @@ int main(void)
         cmocka_unit_test(test_radius_prediction),
         cmocka_unit_test(test_mean_speed_steer_offset),
         cmocka_unit_test(test_initial_down_not_navigated),
+        cmocka_unit_test(test_slip_row),
         cmocka_unit_test(test_threads),
         cmocka_unit_test(test_free_inertial_row),
         cmocka_unit_test(test_mc_run_refuses_aided),

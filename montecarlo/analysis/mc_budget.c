@@ -523,7 +523,7 @@ static void print_means(FILE *out, const mc_budget *b, const traj *tr)
             "along MC", "SE", "exact");
     for (size_t i = 0; i + 1 < b->n_rows; ++i) {
         const mc_budget_row *r = &b->rows[i];
-        if (b->pred.terms[r->term].kind != NULL && b->pred.terms[r->term].kind->fixed) {
+        if (mc_predict_term_fixed(&b->pred.terms[r->term])) {
             print_mean_row(out, row_name(b, r), &r->res,
                            mc_predict_mean(&b->pred, r->term, k, MC_CHAN_CROSS),
                            mc_predict_mean(&b->pred, r->term, k, MC_CHAN_ALONG), k);

@@ -154,10 +154,15 @@ double mc_predict_mean_total(const mc_predict *p, size_t k, int chan)
     return m;
 }
 
+int mc_predict_term_fixed(const mc_predict_term *t)
+{
+    return (t->kind != NULL && t->kind->fixed) || t->odo_row == MC_ODO_TERM_SLIP;
+}
+
 int mc_predict_any_fixed(const mc_predict *p)
 {
     for (size_t i = 0; i < p->n_terms; ++i) {
-        if (p->terms[i].kind != NULL && p->terms[i].kind->fixed) {
+        if (mc_predict_term_fixed(&p->terms[i])) {
             return 1;
         }
     }
@@ -370,6 +375,21 @@ static ins_status predict_alloc(mc_predict *p, ins_err *err)
 }
 
 /* An odometry term's variances (NaN: quantization, no prediction) from the models odo. */
+/* The slip term: variance 0, mean the noise-free run's error (mc_odo_slip_error); ne scratch. */
+static ins_status slip_vars(const mc_scene *scene, const mc_odo_models *odo, const traj *tr,
+                            double yaw0_rad, double *ne, double *var, double *mean, ins_err *err)
+{
+    const ins_status st = mc_odo_slip_error(scene, odo, tr, yaw0_rad, ne, err);
+    for (size_t k = 0; k < tr->n && st == INS_OK; ++k) {
+        const double x[3] = {ne[2 * k], ne[2 * k + 1], 0.0}; /* down: the truth's */
+        channel_means(x, tr->att_rad[3 * k + 2], 1.0, mean + k * MC_N_CHAN);
+        for (int c = 0; c < MC_N_CHAN; ++c) {
+            var[k * MC_N_CHAN + (size_t)c] = 0.0;
+        }
+    }
+    return st;
+}
+
 static ins_status odo_vars(const mc_scene *scene, const mc_odo_models *odo, const traj *tr,
                            const mc_predict_term *t, double *p, double *var, ins_err *err)
 {
@@ -413,6 +433,11 @@ static ins_status predict_terms(mc_predict *p, const mc_scene *scene, const traj
         double *var = p->var_m2 + i * n * MC_N_CHAN;
         if (t->init_row != 0) {
             st = init_vars(lin, scene, tr, t, pc, var, err);
+            continue;
+        }
+        if (t->odo_row == MC_ODO_TERM_SLIP) {
+            st = slip_vars(scene, odo, tr, nav->x0.att_rad[2], pc, var,
+                           p->mean_m + i * n * MC_N_CHAN, err);
             continue;
         }
         if (t->odo_row != 0) {
@@ -575,7 +600,7 @@ static void row_values(const mc_predict *p, size_t i, int all, size_t k, mc_pred
 {
     r->name = all ? "all" : p->terms[i].name;
     r->label = all ? "all" : p->terms[i].label;
-    r->fixed = !all && p->terms[i].kind != NULL && p->terms[i].kind->fixed;
+    r->fixed = !all && mc_predict_term_fixed(&p->terms[i]);
     for (int c = 0; c < MC_N_CHAN; ++c) {
         const double tot = mc_predict_sigma_total(p, k, c);
         const double s = all ? tot : r->fixed ? 0.0 : sqrt(mc_predict_var(p, i, k, c));

@@ -47,7 +47,7 @@ size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, siz
         n = odo_term(terms, n, max, MC_ODO_TERM_STEER_RES, m->steer_resolution_rad / sqrt(12.0),
                      "steer resolution");
     }
-    return n;
+    return odo_term(terms, n, max, MC_ODO_TERM_SLIP, m->slip_stiffness, "tyre slip");
 }
 
 void mc_odo_single_odo(const mc_scene *scene, const mc_predict_term *t, mc_scene *out)
@@ -221,6 +221,22 @@ static ins_status term_cov(const mc_scene *scene, const mc_odo_models *m, const 
         ins_err_set(err, "%s: no linear prediction", t->name);
         return INS_ERR_INPUT;
     }
+}
+
+ins_status mc_odo_slip_error(const mc_scene *scene, const mc_odo_models *m, const traj *tr,
+                             double yaw0_rad, double *ne_m, ins_err *err)
+{
+    const size_t n = m->truth.n;
+    ins_odo_model nom;
+    ins_dr_nominal_model(&scene->odo, &nom);
+    const double p0_n_m[2] = {tr->p_n_m[0], tr->p_n_m[1]};
+    ins_dr_run(&nom, n, tr->dt_s, tr->gyro_radps, &m->nominal, p0_n_m, yaw0_rad, ne_m, NULL);
+    (void)err;
+    for (size_t k = 0; k < n; ++k) {
+        ne_m[2 * k] -= tr->p_n_m[3 * k];
+        ne_m[2 * k + 1] -= tr->p_n_m[3 * k + 1];
+    }
+    return INS_OK;
 }
 
 ins_status mc_odo_term_state_cov(const mc_scene *scene, const mc_odo_models *m,

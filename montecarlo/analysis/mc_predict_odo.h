@@ -22,7 +22,9 @@ enum {
                                     speed_from: mean, where it is predicted 0: doc/odometry.md) */
     MC_ODO_TERM_STEER_RATIO,     /* steering-ratio error, 1σ (fraction) (the same) */
     MC_ODO_TERM_STEER_RES,       /* steering resolution, value LSB/√12 (rad): approximate */
-    MC_ODO_N_TERMS = MC_ODO_TERM_STEER_RES
+    MC_ODO_TERM_SLIP,            /* the tyre's braking/driving slip: a fixed term (its mean error,
+                                    value the scene's slip_stiffness) */
+    MC_ODO_N_TERMS = MC_ODO_TERM_SLIP
 };
 
 /* mc_odo_terms - the dead-reckoning scene's odometry terms after terms[0..n); the new n. */
@@ -45,6 +47,15 @@ typedef struct mc_odo_models {
 ins_status mc_odo_models_make(const mc_scene *scene, const traj_nav_input *nav, mc_odo_models *m,
                               ins_err *err);
 void mc_odo_models_free(mc_odo_models *m);
+
+/*
+ * mc_odo_slip_error - the noise-free run's position error (the slip alone: every other error
+ * off, ins_dr_nominal_model), dead-reckoned from the true start with the true yaw rate: north,
+ * east into ne_m[2k], ne_m[2k + 1] for every sample (the slip term's mean; exact, not
+ * linearised). INS_OK or INS_ERR_NOMEM.
+ */
+ins_status mc_odo_slip_error(const mc_scene *scene, const mc_odo_models *m, const traj *tr,
+                             double yaw0_rad, double *ne_m, ins_err *err);
 
 /*
  * mc_odo_term_state_cov - the covariance of δx_K (9×9 at every sample, p[K·81 + 9i + j], as
