@@ -192,3 +192,8 @@ endif
 # generators); about 3 minutes of CPU: build/tests/bench_cv SOURCE_ROOT [ITERATIONS]
 bench_cv = executable('bench_cv', 'bench_cv.c', dependencies : [mc_dep])
 benchmark('cv', bench_cv, args : [meson.project_source_root()], timeout : 3600)
+# bench_modes: issue 18's figures (CPU ms per iteration of free inertial, dead reckoning and the
+# EKF on both shipped ekf scenes, against the strap-down driver; the DR prediction's time);
+# about 1 minute of CPU: build/tests/bench_modes SOURCE_ROOT [ITERATIONS]
+bench_modes = executable('bench_modes', 'bench_modes.c', dependencies : [mc_dep])
+benchmark('modes', bench_modes, args : [meson.project_source_root()], timeout : 3600)
