@@ -19,6 +19,8 @@ void ins_odo_model_default(ins_odo_model *m)
     m->slip_stiffness = 20.0; /* C_κ ≈ 20·F_z, passenger-car tyres (doc/odometry.md) */
     m->mu = 1.0;
     m->brake_front = 0.7;
+    m->abs_cycle_hz = 8.0; /* passenger-car ABS: 4-10 control cycles per second */
+    m->abs_amplitude = 0.5;
     m->speed = INS_ODO_SPEED_REAR;
     m->heading = INS_ODO_HEADING_GYRO;
 }
@@ -103,7 +105,15 @@ double ins_odo_slip(double fx_n, double fz_n, double k, double mu)
     return rho < 0.0 ? -mag : mag;
 }
 
-void ins_odo_axle_slip(const ins_odo_model *m, double ax_mps2, double g_mps2,
+/* The ABS cycle's theoretical slip at t (braking: negative), ins_odo_axle_slip. */
+static double abs_slip(const ins_odo_model *m, double t_s)
+{
+    const double ft = m->abs_cycle_hz * t_s;
+    const double saw = 2.0 * (ft - floor(ft)) - 1.0;
+    return -3.0 * m->mu / m->slip_stiffness * (1.0 + m->abs_amplitude * saw);
+}
+
+void ins_odo_axle_slip(const ins_odo_model *m, double ax_mps2, double g_mps2, double t_s,
                        double kappa[INS_ODO_N_AXLES])
 {
     const double wb = m->cg_to_front_m + m->cg_to_rear_m;
@@ -113,7 +123,11 @@ void ins_odo_axle_slip(const ins_odo_model *m, double ax_mps2, double g_mps2,
         m->mass_kg * (g_mps2 * m->cg_to_front_m + ax_mps2 * m->cg_height_m) / wb,
         m->mass_kg * (g_mps2 * m->cg_to_rear_m - ax_mps2 * m->cg_height_m) / wb};
     for (int ax = 0; ax < INS_ODO_N_AXLES; ++ax) {
-        const double sigma = ins_odo_slip(fx * share[ax], fz[ax], m->slip_stiffness, m->mu);
+        const double f = fx * share[ax];
+        const int abs = m->abs_threshold > 0.0 && m->slip_stiffness > 0.0 && fz[ax] > 0.0 &&
+                        f <= -m->abs_threshold * m->mu * fz[ax];
+        const double sigma =
+            abs ? abs_slip(m, t_s) : ins_odo_slip(f, fz[ax], m->slip_stiffness, m->mu);
         kappa[ax] = sigma / (1.0 - sigma);
     }
 }
@@ -144,7 +158,7 @@ static void measure_axle(const ins_odo_model *m, const ins_odo_truth *t, double 
     for (size_t k = 0; k < n; ++k) {
         double kappa[INS_ODO_N_AXLES] = {0.0, 0.0};
         if (m->slip_stiffness > 0.0) {
-            ins_odo_axle_slip(m, t->ax_mps2[k], g_mps2, kappa);
+            ins_odo_axle_slip(m, t->ax_mps2[k], g_mps2, (double)k * t->dt_s, kappa);
         }
         const double v = t->wheel_mps[axle][k] * (1.0 + kappa[axle]) * (1.0 + d->scale[axle]);
         if (k > 0) {

@@ -65,6 +65,12 @@ typedef struct ins_odo_model {
     double slip_stiffness;  /* C_κ/F_z per axle (per unit slip), 0: no slip */
     double mu;              /* friction coefficient μ of the brush model */
     double brake_front;     /* front axle's share of the longitudinal force */
+    /* ABS (anti-lock braking) slip cycle: engages on an axle whose braking utilisation
+       |F_x|/(μF_z) reaches abs_threshold; then the slip cycles about the brush model's peak
+       slip σ_p = 3μ/k as σ_p·(1 + A·(2·frac(f·t) − 1)), a sawtooth of frequency f */
+    double abs_threshold; /* utilisation at which ABS engages, 0 < x <= 1; 0: no ABS */
+    double abs_cycle_hz;  /* f, the cycle frequency (Hz) */
+    double abs_amplitude; /* A, the cycle's relative amplitude about σ_p, 0 <= A < 1 */
     /* steering-angle sensor */
     double steer_offset_rad;     /* 1σ offset per iteration */
     double steer_resolution_rad; /* LSB, 0: none */
@@ -75,7 +81,8 @@ typedef struct ins_odo_model {
 } ins_odo_model;
 
 /* ins_odo_model_default - the defaults (doc/odometry.md): mid-size car, R = 0.31 m, brush tyre
- * C_κ = 20·F_z, μ = 1, 70 % front braking, h = 0.55 m; every error 0 (off). */
+ * C_κ = 20·F_z, μ = 1, 70 % front braking, h = 0.55 m; every error 0 (off); no ABS (its cycle,
+ * when engaged: 8 Hz, amplitude 0.5). */
 void ins_odo_model_default(ins_odo_model *m);
 
 /* The truth of the odometry per sample (owned arrays of n, ins_odo_truth_free). */
@@ -110,11 +117,14 @@ void ins_odo_truth_free(ins_odo_truth *t);
 double ins_odo_slip(double fx_n, double fz_n, double k, double mu);
 
 /*
- * ins_odo_axle_slip - κ of each axle at longitudinal acceleration ax (m/s²) and gravity g:
- * F_x = m·ax·share (front brake_front, rear 1 − brake_front), F_z,f = m(g·b − ax·h)/L,
- * F_z,r = m(g·a + ax·h)/L, κ = σ/(1 − σ) (the practical slip: wheel speed = v·(1 + κ)).
+ * ins_odo_axle_slip - κ of each axle at longitudinal acceleration ax (m/s²) and gravity g, at
+ * time t_s (the ABS cycle's phase): F_x = m·ax·share (front brake_front, rear 1 − brake_front),
+ * F_z,f = m(g·b − ax·h)/L, F_z,r = m(g·a + ax·h)/L, σ the brush slip (ins_odo_slip) or, with
+ * ABS engaged on a braking axle (F_x/(μF_z) <= −abs_threshold), the cycle
+ * σ = −σ_p·(1 + A·(2·frac(f·t) − 1)), σ_p = 3μ/k; κ = σ/(1 − σ) (the practical slip: wheel
+ * speed = v·(1 + κ)).
  */
-void ins_odo_axle_slip(const ins_odo_model *m, double ax_mps2, double g_mps2,
+void ins_odo_axle_slip(const ins_odo_model *m, double ax_mps2, double g_mps2, double t_s,
                        double kappa[INS_ODO_N_AXLES]);
 
 /* The per-iteration constants of iteration k (one stream, four normals in this order). */

@@ -284,6 +284,70 @@ static void test_slip_curve(void **state)
 }
 
 /*
+ * ABS: on a slippery road (μ = 0.3) the stop's deceleration (3.6 m/s²) asks more than the
+ * tyres give (utilisation |F_x|/(μF_z) of the rear axle about 1.0, of the front 1.4), so with
+ * abs_threshold 0.9 both axles cycle. The rear wheel's measured interval speed must be the
+ * trapezoid of v_x·(1 + κ) with κ = σ/(1 − σ), σ = −(3μ/k)·(1 + A·(2·frac(f·t) − 1)) (the
+ * documented sawtooth about the brush model's peak slip, written here from doc/odometry.md)
+ * at both ends, to 1e-12 relative; the wheel's practical slip lies between κ(−2.25 %) and
+ * κ(−6.57 %) (A = 0.5, the peak slip 3μ/k = 4.5 %), to 1e-9.
+ */
+static void test_abs_cycle(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    ins_odo_model m;
+    ins_odo_model_default(&m);
+    m.mu = 0.3;
+    m.abs_threshold = 0.9;
+    ins_odo_truth t;
+    meas_buf mb;
+    measure(&m, tr, 0, &t, &mb);
+    const double wb = m.cg_to_front_m + m.cg_to_rear_m;
+    size_t checked = 0;
+    double lo = 0.0, hi = -1.0;
+    for (size_t k = 1; k < tr->n; ++k) {
+        double v[2];
+        int abs_on = 1;
+        for (size_t j = 0; j < 2; ++j) {
+            const size_t i = k - 1 + j;
+            const double ax = t.ax_mps2[i];
+            const double fz = m.mass_kg * (G * m.cg_to_front_m + ax * m.cg_height_m) / wb;
+            const double fx = m.mass_kg * ax * (1.0 - m.brake_front);
+            abs_on &= fx <= -m.abs_threshold * m.mu * fz;
+            const double ft = m.abs_cycle_hz * (double)i * tr->dt_s;
+            const double sigma = -3.0 * m.mu / m.slip_stiffness *
+                                 (1.0 + m.abs_amplitude * (2.0 * (ft - floor(ft)) - 1.0));
+            v[j] = t.vx_mps[i] * (1.0 + sigma / (1.0 - sigma));
+            if (abs_on && t.vx_mps[i] > 1.0) {
+                const double ratio = v[j] / t.vx_mps[i] - 1.0;
+                lo = fmin(lo, ratio);
+                hi = fmax(hi, ratio);
+            }
+        }
+        if (!abs_on) {
+            continue;
+        }
+        const double want = 0.5 * (v[0] + v[1]), got = mb.m.interval_mps[INS_ODO_REAR][k];
+        if (!(fabs(got - want) <= 1e-12 * fmax(fabs(want), 1.0))) {
+            fail_msg("sample %zu: rear interval speed %.15g, the ABS cycle gives %.15g", k, got,
+                     want);
+        }
+        checked++;
+    }
+    fprintf(stderr, "# ABS: %zu intervals cycling, rear wheel slip %.4f .. %.4f\n", checked, lo,
+            hi);
+    assert_true(checked > 1000); /* the stop's braking plateau, most of its 10 s */
+    /* the extremes: κ = σ/(1 − σ) at σ = −0.045·(1 + 0.5·saw), saw from −1 to 1 − 2/25 (25
+       samples per cycle at 200 Hz and 8 Hz: the sawtooth's top is not sampled) */
+    const double s_lo = -0.045 * (1.0 + 0.5 * (1.0 - 2.0 / 25.0)), s_hi = -0.045 * 0.5;
+    assert_true(fabs(lo - s_lo / (1.0 - s_lo)) < 1e-9 && fabs(hi - s_hi / (1.0 - s_hi)) < 1e-9);
+    free(mb.buf);
+    ins_odo_truth_free(&t);
+    traj_free(tr);
+}
+
+/*
  * Ticks: the counted distance Σ u_k·dt never exceeds the true (scaled) wheel distance and
  * lags it by less than one tick 2πR/N at every sample; so the speed from ticks over any
  * interval errs by less than one tick per interval (the error of a sum is the difference of
@@ -500,7 +564,7 @@ static void test_slip_row(void **state)
     double want = 0.0, prev = 0.0;
     for (size_t k = 0; k < tr->n; ++k) {
         double kappa[INS_ODO_N_AXLES];
-        ins_odo_axle_slip(&sc.odo, t.ax_mps2[k], G, kappa);
+        ins_odo_axle_slip(&sc.odo, t.ax_mps2[k], G, (double)k * tr->dt_s, kappa);
         const double vk = t.wheel_mps[INS_ODO_REAR][k] * kappa[INS_ODO_REAR];
         want += k > 0 ? 0.5 * (prev + vk) * tr->dt_s : 0.0;
         prev = vk;
@@ -602,6 +666,7 @@ int main(void)
         cmocka_unit_test(test_zero_noise_circle),
         cmocka_unit_test(test_radius_scale),
         cmocka_unit_test(test_slip_curve),
+        cmocka_unit_test(test_abs_cycle),
         cmocka_unit_test(test_ticks),
         cmocka_unit_test(test_heading_white),
         cmocka_unit_test(test_radius_prediction),

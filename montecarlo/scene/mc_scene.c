@@ -1102,6 +1102,16 @@ static ins_status check_top(const parse_ctx *c, const key_desc *d, const char *k
                      "below 1)",
                      om->slip_stiffness, 3.0 * om->mu);
     }
+    const double abs_top = 3.0 * om->mu * (1.0 + om->abs_amplitude); /* k·(largest ABS slip) */
+    if (odo_line != 0 && om->abs_threshold > 0.0 && !(om->slip_stiffness > abs_top) &&
+        !bad_of(d, bad, "odometry")) {
+        /* the ABS cycle's largest slip 3·mu·(1 + A)/k must stay below 1 (ins_odo_axle_slip) */
+        st = fail_at(c, odo_line,
+                     "odometry: abs_threshold needs slip_stiffness above 3 x mu x (1 + "
+                     "abs_amplitude) = %g (got %g; expected the ABS cycle's largest slip "
+                     "3 mu (1 + A)/k below 1)",
+                     abs_top, om->slip_stiffness);
+    }
     const unsigned long ekf_line = line_of(d, lines, "ekf");
     if (ekf_line != 0 && c->work->nav_mode != MC_NAV_EKF && !bad_of(d, bad, "navigation")) {
         st = fail_at(c, ekf_line,
@@ -1983,6 +1993,9 @@ static const odo_bound odo_bounds[] = {
     {"slip_stiffness", 0.0, 1000.0, 0, 0},
     {"mu", 0.05, 2.0, 0, 0},
     {"brake_front", 0.0, 1.0, 0, 0},
+    {"abs_threshold", 0.0, 1.0, 0, 0},
+    {"abs_cycle_hz", 0.5, 50.0, 0, 0},
+    {"abs_amplitude", 0.0, 1.0, 0, 1},
     {"mass_kg", 100.0, 100000.0, 0, 0},
     {"cg_height_m", 0.0, 5.0, 0, 0},
     {"cg_to_front_m", 0.1, 10.0, 0, 0},
@@ -2071,6 +2084,11 @@ static const key_desc odometry_keys[] = {
             "1000"),
     ODO_NUM("mu", mu, 1.0, "a friction coefficient, 0.05 to 2"),
     ODO_NUM("brake_front", brake_front, 1.0, "the front axle's share of the braking force, 0 to 1"),
+    ODO_NUM("abs_threshold", abs_threshold, 1.0,
+            "the braking utilisation |F_x|/(mu F_z) at which ABS engages, 0 (no ABS) to 1"),
+    ODO_NUM("abs_cycle_hz", abs_cycle_hz, 1.0, "the ABS slip cycle's frequency in Hz, 0.5 to 50"),
+    ODO_NUM("abs_amplitude", abs_amplitude, 1.0,
+            "the ABS slip cycle's amplitude relative to the peak slip, 0 <= x < 1"),
     ODO_NUM("mass_kg", mass_kg, 1.0, "the vehicle mass in kg, 100 to 100000"),
     ODO_NUM("cg_height_m", cg_height_m, 1.0, "the centre-of-gravity height in m, 0 to 5"),
     ODO_NUM("cg_to_front_m", cg_to_front_m, 1.0,

@@ -1,0 +1,5 @@
+trajectory: t.csv
+navigation:
+  mode: dead_reckoning
+odometry:
+  abs_cycle_hz: 0
