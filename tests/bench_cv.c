@@ -28,42 +28,22 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
 #include "mc_predict.h"
 #include "mc_run.h"
 #include "mc_scene.h"
 #include "traj.h"
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* CPU time of the process (s): on a loaded machine the figure that does not depend on the load. */
-static double cpu_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static void die(const char *msg)
-{
-    fprintf(stderr, "bench_cv: %s\n", msg);
-    exit(1);
-}
 
 /* The exact linear variance and mean of the covered terms (NaN terms left out). */
 static double predict(const mc_scene *sc, const traj *tr, double *var, double *mean)
 {
     mc_predict p;
     ins_err e;
-    const double t0 = cpu_s();
+    const double t0 = bench_cpu_s();
     if (mc_predict_run(sc, tr, &p, &e) != INS_OK) {
-        die(e.msg);
+        bench_die("bench_cv", e.msg);
     }
-    const double dt = cpu_s() - t0;
+    const double dt = bench_cpu_s() - t0;
     for (size_t i = 0; i < tr->n * MC_N_CHAN; ++i) {
         var[i] = mean[i] = 0.0;
     }
@@ -97,11 +77,11 @@ static double time_run(const mc_scene *sc, const traj *tr, long n_it, const mc_r
     mc_run_resume rs = {.stats = st};
     mc_result res = {0};
     ins_err e;
-    const double t0 = cpu_s();
+    const double t0 = bench_cpu_s();
     if (mc_run_resumable(&cfg, &rs, &res, &e) != INS_OK) {
-        die(e.msg);
+        bench_die("bench_cv", e.msg);
     }
-    const double dt = cpu_s() - t0;
+    const double dt = bench_cpu_s() - t0;
     const size_t k = step_at_10s(tr), c = MC_CHAN_CROSS, i = k * MC_N_CHAN + c;
     if (st != NULL) {
         mc_cv_est cv;
@@ -132,13 +112,13 @@ static void bench(const char *root, const char *file, mc_pink_kind pink, long n_
     traj *tr = NULL;
     snprintf(path, sizeof path, "%s/scenarios/%s", root, file);
     if (mc_scene_read(path, &sc, &e) != INS_OK || traj_read_csv(sc.trajectory_path, &tr, &e)) {
-        die(e.msg);
+        bench_die("bench_cv", e.msg);
     }
     sc.pink = pink;
     double *var = malloc(tr->n * MC_N_CHAN * sizeof *var);
     double *mean = malloc(tr->n * MC_N_CHAN * sizeof *mean);
     if (var == NULL || mean == NULL) {
-        die("out of memory");
+        bench_die("bench_cv", "out of memory");
     }
     const double t_pred = predict(&sc, tr, var, mean);
     const mc_run_stats st = {.cv = 1, .cv_lin_var_m2 = var, .cv_lin_mean_m = mean};
@@ -163,7 +143,7 @@ static void bench(const char *root, const char *file, mc_pink_kind pink, long n_
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        die("usage: bench_cv SOURCE_ROOT [ITERATIONS]");
+        bench_die("bench_cv", "usage: bench_cv SOURCE_ROOT [ITERATIONS]");
     }
     const long n_it = argc > 2 ? fmax(200.0, atof(argv[2])) : 400;
     double load[3] = {0};
@@ -174,7 +154,7 @@ int main(int argc, char **argv)
         }
         fclose(f);
     }
-    const double t0 = now_s();
+    const double t0 = bench_now_s();
     printf("bench_cv: %ld iterations per run, 1 thread, load average %.2f %.2f %.2f\n", n_it,
            load[0], load[1], load[2]);
     printf("%-32s %-6s %9s %9s %6s %9s %10s %9s %6s %9s %8s %8s\n", "scene", "pink", "ms/it",
@@ -188,6 +168,6 @@ int main(int argc, char **argv)
     printf("(+-: relative 95 %% half-width of 1 sigma cross at 10 s after the run; N: "
            "iterations to 0.5 %%, extrapolated as 1/sqrt(N); t: N x CPU time per iteration, the CV "
            "with its prediction; ratio = t plain / t CV)\nwall %.1f s\n",
-           now_s() - t0);
+           bench_now_s() - t0);
     return 0;
 }

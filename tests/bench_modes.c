@@ -23,26 +23,13 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
 #include "mc_aided.h"
 #include "mc_load.h"
 #include "mc_predict.h"
 #include "mc_run.h"
 #include "mc_scene.h"
 #include "traj.h"
-
-/* CPU time of the process (s). */
-static double cpu_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static void die(const char *msg)
-{
-    fprintf(stderr, "bench_modes: %s\n", msg);
-    exit(1);
-}
 
 /* The best of two runs' CPU time per iteration (ms) of scene sc in its mode; aided: mc_aided_run.
  */
@@ -53,11 +40,11 @@ static double ms_per_iteration(const mc_scene *sc, const traj *tr, long n_it, in
         mc_run_cfg cfg = {.scene = sc, .tr = tr, .iterations = n_it, .seed = 1, .threads = 1};
         mc_result res;
         ins_err e;
-        const double t0 = cpu_s();
+        const double t0 = bench_cpu_s();
         const ins_status st = aided ? mc_aided_run(&cfg, NULL, &res, &e) : mc_run(&cfg, &res, &e);
-        const double dt = cpu_s() - t0;
+        const double dt = bench_cpu_s() - t0;
         if (st != INS_OK) {
-            die(e.msg);
+            bench_die("bench_modes", e.msg);
         }
         mc_result_free(&res);
         best = dt < best ? dt : best;
@@ -70,11 +57,11 @@ static double predict_ms(const mc_scene *sc, const traj *tr)
 {
     mc_predict p;
     ins_err e;
-    const double t0 = cpu_s();
+    const double t0 = bench_cpu_s();
     if (mc_predict_run(sc, tr, &p, &e) != INS_OK) {
-        die(e.msg);
+        bench_die("bench_modes", e.msg);
     }
-    const double dt = cpu_s() - t0;
+    const double dt = bench_cpu_s() - t0;
     mc_predict_free(&p);
     return 1e3 * dt;
 }
@@ -87,7 +74,7 @@ static void bench_scene(const char *root, const char *name, long n_it)
     traj *tr = NULL;
     ins_err e;
     if (mc_load_inputs(path, NULL, &sc, &tr, NULL, &e) != INS_OK) {
-        die(e.msg);
+        bench_die("bench_modes", e.msg);
     }
     mc_scene fi = sc, dr = sc, ekf = sc;
     fi.nav_mode = MC_NAV_FREE_INERTIAL;
@@ -106,7 +93,7 @@ static void bench_scene(const char *root, const char *name, long n_it)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        die("usage: bench_modes SOURCE_ROOT [ITERATIONS]");
+        bench_die("bench_modes", "usage: bench_modes SOURCE_ROOT [ITERATIONS]");
     }
     long n_it = argc > 2 ? atol(argv[2]) : 100;
     n_it = n_it < 50 ? 50 : n_it;

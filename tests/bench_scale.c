@@ -47,6 +47,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_clock.h"
 #include "ins_noise.h"
 #include "ins_pink_filter.h"
 #include "ins_rng.h"
@@ -65,24 +66,11 @@
 
 static const char *const pink_names[] = {[MC_PINK_FFT] = "fft", [MC_PINK_FILTER] = "filter"};
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* n·scale rounded, at least MIN_ITERATIONS. */
 static long scaled(long n, double scale)
 {
     const long m = lround((double)n * scale);
     return m > MIN_ITERATIONS ? m : MIN_ITERATIONS;
-}
-
-static void die(const char *msg)
-{
-    fprintf(stderr, "bench_scale: %s\n", msg);
-    exit(1);
 }
 
 /* Wall time of one Monte Carlo of `iterations` on `threads` (exits on failure). */
@@ -97,11 +85,11 @@ static double time_run(const mc_scene *sc, const traj *tr, long iterations, int 
                       .nav = NULL};
     mc_result res = {0};
     ins_err e;
-    const double t0 = now_s();
+    const double t0 = bench_now_s();
     if (mc_run(&cfg, &res, &e) != INS_OK) {
-        die(e.msg);
+        bench_die("bench_scale", e.msg);
     }
-    const double dt = now_s() - t0;
+    const double dt = bench_now_s() - t0;
     mc_result_free(&res);
     return dt;
 }
@@ -145,15 +133,15 @@ static double time_variates(size_t n, int reps)
 {
     double *buf = malloc((n > 0 ? n : 1) * sizeof(double));
     if (buf == NULL) {
-        die("out of memory");
+        bench_die("bench_scale", "out of memory");
     }
     double sink = 0, dt = INFINITY;
     for (int r = 0; r < reps; ++r) {
         ins_rng rng;
-        const double t0 = now_s();
+        const double t0 = bench_now_s();
         ins_rng_init(&rng, 1, (uint64_t)r, 0);
         ins_rng_gauss_fill(&rng, buf, n);
-        const double t = now_s() - t0;
+        const double t = bench_now_s() - t0;
         dt = t < dt ? t : dt;
         sink += n > 0 ? buf[n / 2] : 0.0;
     }
@@ -171,7 +159,7 @@ static void load(const char *root, const char *file, mc_scene *sc, traj **tr)
     ins_err e;
     snprintf(path, sizeof path, "%s/scenarios/%s", root, file);
     if (mc_scene_read(path, sc, &e) != INS_OK || traj_read_csv(sc->trajectory_path, tr, &e)) {
-        die(e.msg);
+        bench_die("bench_scale", e.msg);
     }
 }
 
@@ -230,13 +218,13 @@ static void child_peak(const char *root, long iterations, double *maxrss_mib, do
 {
     int fd[2];
     if (pipe(fd) != 0) {
-        die("pipe failed");
+        bench_die("bench_scale", "pipe failed");
     }
     fflush(stdout);
     fflush(stderr);
     const pid_t pid = fork();
     if (pid < 0) {
-        die("fork failed");
+        bench_die("bench_scale", "fork failed");
     }
     if (pid == 0) {
         close(fd[0]);
@@ -260,7 +248,7 @@ static void child_peak(const char *root, long iterations, double *maxrss_mib, do
     struct rusage ru;
     memset(&ru, 0, sizeof ru);
     if (wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        die("memory child failed");
+        bench_die("bench_scale", "memory child failed");
     }
     *maxrss_mib = (double)ru.ru_maxrss / 1024.0; /* Linux: KiB */
     *wall_s = t;
@@ -326,7 +314,7 @@ static void bench_budget(const char *root, double scale)
            "budget s", "at 3000 its");
     mc_budget *b = malloc(sizeof *b);
     if (b == NULL) {
-        die("out of memory");
+        bench_die("bench_scale", "out of memory");
     }
     for (int p = MC_PINK_FFT; p <= MC_PINK_FILTER; ++p) {
         double sum_s = 0, sum_est_s = 0;
@@ -339,11 +327,11 @@ static void bench_budget(const char *root, double scale)
             double t_pred = INFINITY;
             for (int r = 0; r < 3; ++r) {
                 mc_predict pr;
-                const double t0 = now_s();
+                const double t0 = bench_now_s();
                 if (mc_predict_run(&sc, tr, &pr, &e) != INS_OK) {
-                    die(e.msg);
+                    bench_die("bench_scale", e.msg);
                 }
-                const double dt = now_s() - t0;
+                const double dt = bench_now_s() - t0;
                 t_pred = dt < t_pred ? dt : t_pred;
                 mc_predict_free(&pr);
             }
@@ -356,11 +344,11 @@ static void bench_budget(const char *root, double scale)
                               .threads = threads,
                               .progress = 0,
                               .nav = NULL};
-            const double t0 = now_s();
+            const double t0 = bench_now_s();
             if (mc_budget_run(&cfg, b, &e) != INS_OK) {
-                die(e.msg);
+                bench_die("bench_scale", e.msg);
             }
-            const double t = now_s() - t0;
+            const double t = bench_now_s() - t0;
             /* the Monte Carlos scale with iterations, the prediction inside does not */
             const double est = (t - b->wall_s) + b->wall_s * (double)sc.iterations / (double)its;
             printf("  %-6s %-28s %6ld %4zu %10.4f %10.2f %12.2f\n", pink_names[p], sc.name, its,
@@ -384,7 +372,7 @@ static traj *stretch_stationary(const traj *src, double duration_s)
     const size_t n = (size_t)(duration_s / src->dt_s + 0.5) + 1;
     traj *tr = traj_alloc(n);
     if (tr == NULL) {
-        die("out of memory");
+        bench_die("bench_scale", "out of memory");
     }
     tr->dt_s = src->dt_s;
     tr->gravity_mps2 = src->gravity_mps2;
@@ -469,7 +457,7 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    const double t0 = now_s();
+    const double t0 = bench_now_s();
     print_header(scale);
     bench_memory(root, scale); /* first: a child starts with the parent's resident pages */
     bench_scene(root, SCENE_IN_LANE, scale);
@@ -485,7 +473,7 @@ int main(int argc, char **argv)
         cpu_s += (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
                  (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
     }
-    const double wall_s = now_s() - t0;
+    const double wall_s = bench_now_s() - t0;
     printf("\nbenchmark: %.0f s wall, %.0f s CPU (memory children included): %.2f cores "
            "busy on average\n",
            wall_s, cpu_s, cpu_s / wall_s);
