@@ -166,6 +166,7 @@ ins_status ins_ekf_tuning_check(const ins_ekf_tuning *t, ins_err *err)
                    check_nonneg("sf_rw_rts", &t->sf_rw_rts, 1, err) &&
                    check_positive("speed_sigma_mps", t->speed_sigma_mps, 0, err) &&
                    check_positive("nhc_sigma_mps", t->nhc_sigma_mps, 0, err) &&
+                   check_nonneg("nhc_slip_gain_s2pm", &t->nhc_slip_gain_s2pm, 1, err) &&
                    check_finite("lever_rear_axle_b_m", t->lever_rear_axle_b_m, 3, err) &&
                    check_p0(t, err);
     if (!ok) {
@@ -412,6 +413,17 @@ static void inject(ekf_state *s, const double e_hat[NX])
     s->sf += e_hat[INS_EKF_SF];
 }
 
+/*
+ * The rear axle's side slip a linear single-track car has in a steady turn at the filter's own
+ * speed v̂_x and yaw rate ω̂_z: the rear lateral force m·a_y·a/L over the cornering stiffness C_r
+ * is the slip angle α_r, the lateral velocity α_r·v̂_x with a_y = v̂_x·ω̂_z (doc/ekf.md
+ * "Tuning"): c·v̂_x²·|ω̂_z|. 0 when the gain is 0.
+ */
+static double rear_side_slip_mps(const ins_ekf_tuning *t, double vx_mps, double wz_radps)
+{
+    return t->nhc_slip_gain_s2pm * vx_mps * vx_mps * fabs(wz_radps);
+}
+
 /* the measurement update at sample k; returns 1 when one was made, −1 on failure */
 static int update(const ins_ekf_tuning *t, ekf_state *s, const double *gyro, size_t k,
                   const double *speed, const double *nhc, double time_s, ins_err *err)
@@ -441,11 +453,12 @@ static int update(const ins_ekf_tuning *t, ekf_state *s, const double *gyro, siz
         r[m++] = t->speed_sigma_mps * t->speed_sigma_mps;
     }
     if (t->use_nhc) {
+        const double slip_mps = rear_side_slip_mps(t, v_p[0], w[2]);
         for (int c = 1; c <= 2; ++c) {
             memcpy(rows[m], h[c], sizeof rows[m]);
             z[m] = nhc != NULL ? nhc[2 * k + c - 1] : 0.0;
             zhat[m] = v_p[c];
-            r[m++] = t->nhc_sigma_mps * t->nhc_sigma_mps;
+            r[m++] = t->nhc_sigma_mps * t->nhc_sigma_mps + (c == 1 ? slip_mps * slip_mps : 0.0);
         }
     }
     for (int i = 0; i < m; ++i) {

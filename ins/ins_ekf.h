@@ -59,6 +59,8 @@ typedef struct ins_ekf_tuning {
     /* measurements */
     double speed_sigma_mps;        /* wheel-speed noise 1σ (m/s), > 0 */
     double nhc_sigma_mps;          /* NHC noise 1σ (m/s) of lateral and vertical, > 0 */
+    double nhc_slip_gain_s2pm;     /* rear side-slip gain c = m·a/(L·C_r) (s²/m), >= 0: the
+                                      lateral NHC σ² is nhc_sigma² + (c·v̂_x²·ω̂_z)² (0: off) */
     int use_speed;                 /* 1: update with speed_meas_mps, 0: ignore it */
     int use_nhc;                   /* 1: apply the NHC, 0: not */
     size_t update_stride;          /* update at samples k with k % stride == 0 (>= 1) */

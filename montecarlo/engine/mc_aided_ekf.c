@@ -11,6 +11,7 @@
 #include "ins_noise_kinds.h"
 #include "ins_outfile.h"
 #include "ins_units.h"
+#include "traj_maneuver.h"
 
 /* given (> 0) or the default */
 static double or_default(double given, double dflt)
@@ -50,6 +51,19 @@ static void initial_cov(const mc_scene *scene, double yaw0_rad, const double key
     }
 }
 
+/*
+ * The rear side-slip gain m·a/(L·C_r) of the linear single-track car (ins_ekf.h): the
+ * odometry's mass and geometry, the rear cornering stiffness of the shipped car
+ * (traj_vehicle_mid_size, the car the odometry's geometry defaults to).
+ */
+static double rear_slip_gain_s2pm(const ins_odo_model *o)
+{
+    traj_vehicle v;
+    traj_vehicle_mid_size(&v);
+    const double wheelbase_m = o->cg_to_front_m + o->cg_to_rear_m;
+    return o->mass_kg * o->cg_to_front_m / (wheelbase_m * v.cr_n_per_rad);
+}
+
 ins_status mc_aided_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
                                double p0[INS_EKF_NX * INS_EKF_NX], ins_ekf_tuning *t, ins_err *err)
 {
@@ -83,13 +97,18 @@ ins_status mc_aided_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_r
     const double sp2 = o->speed_noise_mps * o->speed_noise_mps / (double)t->update_stride +
                        tick_m * tick_m / 6.0 / (span_s * span_s) + 1e-4;
     t->speed_sigma_mps = or_default(k->speed_sigma_mps, sqrt(sp2));
-    t->nhc_sigma_mps = or_default(k->nhc_sigma_mps, 0.1);
-    /* 1/f bias instability over the window: a random constant of the Allan floor, 1e-7 of a
-     * unit floor when the scene has none (P0 must be positive definite) */
-    const double bg = or_default(k->gyro_bias_sigma_radps,
-                                 fmax(max_axis(scene, INS_SENSOR_GYRO, INS_KIND_BIS), 1e-7));
-    const double ba = or_default(k->accel_bias_sigma_mps2,
-                                 fmax(max_axis(scene, INS_SENSOR_ACCEL, INS_KIND_BIS), 1e-6));
+    /* the kinematic NHC is exact for the heading-frame model but for the rear side slip (its
+     * own term, rear_slip_gain_s2pm) and the white gyro noise through the lever arm: 2 cm/s */
+    t->nhc_sigma_mps = or_default(k->nhc_sigma_mps, 0.02);
+    /* 1/f bias instability over the window: a random constant of the 1/f coefficient
+     * B = σ_BIS/0.664 (seed eqs 2.21, A.42), 1e-7 of a unit floor when the scene has none
+     * (P0 must be positive definite) */
+    const double bg = or_default(
+        k->gyro_bias_sigma_radps,
+        fmax(max_axis(scene, INS_SENSOR_GYRO, INS_KIND_BIS) / INS_BIS_FLOOR_PER_B, 1e-7));
+    const double ba = or_default(
+        k->accel_bias_sigma_mps2,
+        fmax(max_axis(scene, INS_SENSOR_ACCEL, INS_KIND_BIS) / INS_BIS_FLOOR_PER_B, 1e-6));
     /* radius error and an allowance of 2 % for the braking slip the state absorbs */
     const double sf = or_default(k->scale_sigma, sqrt(o->radius_sigma * o->radius_sigma + 4e-4));
     t->sf_rw_rts = or_default(k->scale_rw_rts, 0.01); /* the slip follows the braking: 1 %/√s */
@@ -100,6 +119,7 @@ ins_status mc_aided_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_r
     for (int i = 0; i < INS_EKF_NX; ++i) {
         t->p0_sigma[i] = sqrt(p0[INS_EKF_NX * i + i]);
     }
+    t->nhc_slip_gain_s2pm = rear_slip_gain_s2pm(o);
     t->frame = INS_EKF_FRAME_HEADING;
     t->lever_rear_axle_b_m[0] = -o->cg_to_rear_m;
     t->lever_rear_axle_b_m[2] = o->cg_height_m - o->wheel_radius_m;
