@@ -429,6 +429,60 @@ static void test_threads(void **state)
     traj_free(tr);
 }
 
+/*
+ * The percentiles' samples at the report steps (mc_aided_run_stats): row k holds |along|,
+ * |cross|, |down| and √(N² + E²) of iteration k at each report step, the numbers of iteration k
+ * recomputed alone (mc_aided_iteration_errors), bit for bit, for 1 and 3 threads (rows are
+ * indexed by iteration, so the thread count cannot move them); 60 iterations: two blocks, the
+ * second partial. A control variate is refused (the aided driver has none).
+ */
+static void test_percentile_rows(void **state)
+{
+    (void)state;
+    traj *tr = in_lane_stop();
+    mc_scene sc = dr_scene(5.0, 60);
+    sc.odo.radius_sigma = 0.005;
+    const long iters = 60;
+    const size_t steps[2] = {400, tr->n - 1}, n_rep = 2;
+    double *pct1 = calloc((size_t)iters * n_rep * MC_PCT_N_CHAN, sizeof(double));
+    double *err_k = malloc(tr->n * MC_N_CHAN * sizeof(double));
+    assert_non_null(pct1);
+    assert_non_null(err_k);
+    mc_run_stats st = {.report_steps = steps, .n_report = n_rep, .percentiles = 1, .pct_buf = pct1};
+    mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = iters, .seed = 5, .threads = 1};
+    mc_result r1, r3;
+    ins_err e;
+    assert_int_equal(mc_aided_run_stats(&cfg, NULL, &st, &r1, &e), INS_OK);
+    assert_ptr_equal(r1.pct, pct1);
+    assert_int_equal(r1.stats.n_report, 2);
+    st.pct_buf = NULL; /* the driver's own array */
+    cfg.threads = 3;
+    assert_int_equal(mc_aided_run_stats(&cfg, NULL, &st, &r3, &e), INS_OK);
+    assert_non_null(r3.pct);
+    assert_memory_equal(pct1, r3.pct, (size_t)iters * n_rep * MC_PCT_N_CHAN * sizeof(double));
+    for (long k = 0; k < iters; k += 29) { /* 0, 29, 58: both blocks */
+        assert_int_equal(mc_aided_iteration_errors(&cfg, NULL, k, err_k, &e), INS_OK);
+        for (size_t r = 0; r < n_rep; ++r) {
+            const double *x = err_k + MC_N_CHAN * steps[r];
+            const double *p = pct1 + ((size_t)k * n_rep + r) * MC_PCT_N_CHAN;
+            assert_true(p[MC_PCT_ALONG] == fabs(x[MC_CHAN_ALONG]));
+            assert_true(p[MC_PCT_CROSS] == fabs(x[MC_CHAN_CROSS]));
+            assert_true(p[MC_PCT_DOWN] == 0.0); /* the height is held at the truth's */
+            assert_true(p[MC_PCT_RADIAL] == sqrt(x[MC_CHAN_NORTH] * x[MC_CHAN_NORTH] +
+                                                 x[MC_CHAN_EAST] * x[MC_CHAN_EAST]));
+            assert_true(p[MC_PCT_ALONG] > 0.0);
+        }
+    }
+    mc_result_free(&r1);
+    mc_result_free(&r3);
+    st.cv = 1;
+    assert_int_equal(mc_aided_run_stats(&cfg, NULL, &st, &r1, &e), INS_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "control variate"));
+    free(pct1);
+    free(err_k);
+    traj_free(tr);
+}
+
 /* The free_inertial row gives iteration k's errors of mc_run (mc_iteration_errors), bit for bit:
  * the same noisy IMU (mc_imu_gen) into the same mechanism. */
 static void test_free_inertial_row(void **state)
@@ -481,6 +535,7 @@ int main(void)
         cmocka_unit_test(test_heading_white),
         cmocka_unit_test(test_radius_prediction),
         cmocka_unit_test(test_threads),
+        cmocka_unit_test(test_percentile_rows),
         cmocka_unit_test(test_free_inertial_row),
         cmocka_unit_test(test_mc_run_refuses_aided),
     };

@@ -3,7 +3,8 @@
 # dead-reckoning scene (doc/odometry.md), end to end.
 #
 # Known answers: the run's files are those of a free-inertial run without the checkpoint
-# (run.json lists no strapsim.ckpt, none exists); the same bytes for 1 and 2 threads (blocks
+# (run.json lists no strapsim.ckpt, none exists) and run.json names the mode; the progress lines
+# and the report times' rows are a free-inertial run's; the same bytes for 1 and 2 threads (blocks
 # merged in block order); what the aided driver does not support is refused with exit 2 and
 # nothing written; predict's "wheel radius" row for radius_error_pct 1 on the in-lane stop
 # without slip (slip_stiffness 0: the slip shortens the wheels' distance, and the radius error
@@ -29,8 +30,56 @@ check "run: no checkpoint, and run.json names none" no_ckpt
 check "run: no non-finite value" no_nonfinite a
 "$S" run dr.yaml -o b -t 2 -q >b.out 2>&1
 check "run: the same bytes for 1 and 2 threads" cmp -s a/error_vs_time.csv b/error_vs_time.csv
+check "run.json records the navigation mode" grep -q '"navigation": "dead_reckoning",' a/run.json
 
-for opt in "--precision 5" "--report-times 5" "--resume a"; do
+# the progress lines of a free-inertial run (tests/test_progress.sh): whole blocks of 50, then
+# the total, the time left before the end only
+"$S" run dr.yaml -o p -t 2 --progress-s 0.001 >/dev/null 2>p.err
+if awk '
+    /^  [0-9]+\/120 iterations \( *[0-9]+ %\), [0-9.]+ s/ {
+        split($1, a, "/"); n = a[1]
+        if ((n % 50 != 0 && n != 120) || n < last) bad = 1
+        if (n < 120 && $0 !~ /about [0-9]+ s left$/) bad = 1
+        if (n == 120 && $0 ~ /left/) bad = 1
+        last = n; lines++; next }
+    { bad = 1 }
+    END { exit !(lines >= 2 && last == 120 && !bad) }' p.err; then
+    ok "run: progress lines as a free-inertial run's"
+else
+    not_ok "run: progress lines as a free-inertial run's" "$(cat p.err)"
+fi
+
+# --report-times and the percentiles: summary.csv's rows at 2 s and 5 s beside the final time,
+# the percentile columns filled (|down| 0: the height is held at the truth's), the same bytes
+# for 1 and 2 threads (the rows are indexed by iteration; tests/test_odo.c checks their values)
+"$S" run dr.yaml -o t1 -t 1 -q --report-times 2,5 >t1.out 2>t1.err
+"$S" run dr.yaml -o t2 -t 2 -q --report-times 2,5 >t2.out 2>&1
+check "report times: exit 0" [ -s t1/summary.csv ]
+check "report times: summary.csv the same bytes for 1 and 2 threads" cmp -s t1/summary.csv t2/summary.csv
+rows() {
+    awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
+        $1 == "along" && $col["p50_m"] > 0 && $col["p99.73_m"] >= $col["p50_m"] { n[$2]++ }
+        $1 == "down" && $col["p95_m"] == 0 && $col["p95_m"] != "" { d[$2]++ }
+        $1 == "radial" && $col["p50_m"] > 0 { r[$2]++ }
+        END { exit !(n[2] && n[5] && n[10] && d[2] && d[10] && r[5]) }' t1/summary.csv
+}
+check "report times: rows at 2, 5 and 10 s with percentiles" rows
+check "report times: the table's percentiles at 2 s" grep -q 'percentiles of |error| at t = 2.000 s' t1.out
+"$S" run dr.yaml -o np -t 1 -q --no-percentiles >/dev/null 2>&1
+nopct() { awk -F, '$1 == "along" && $20 != "" { bad = 1 } END { exit bad }' np/summary.csv; }
+check "--no-percentiles: the percentile columns empty" nopct
+
+# the ekf: its consistency file written with the report and listed in run.json
+"$S" run "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" -n 4 -o e -t 1 -q >e.out 2>e.err
+ekf_files() {
+    grep -q '"navigation": "ekf",' e/run.json && [ -s e/ekf_consistency.csv ] &&
+        python3 -c 'import json, os, sys
+d = json.load(open("e/run.json"))
+sys.exit(sorted(d["files"]) != sorted(f for f in os.listdir("e") if f != "run.json"))'
+}
+check "ekf: run.json records the mode and lists ekf_consistency.csv" ekf_files
+
+for opt in "--precision 5" "--resume a"; do
     # shellcheck disable=SC2086
     if [ "$opt" = "--resume a" ]; then "$S" run --resume a >r.out 2>r.err; else "$S" run dr.yaml -o c $opt >r.out 2>r.err; fi
     rc=$?

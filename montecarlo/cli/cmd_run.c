@@ -420,7 +420,8 @@ static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const c
 /* The finished run's outputs into od (as the scene asks), its table (or with json its
  * JSON) and notes on stdout. */
 static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_outdir *od,
-                              const double *lin_sigma, int json, const char *ckpt_file, ins_err *e)
+                              const double *lin_sigma, int json, const char *ckpt_file,
+                              const char *mode_file, ins_err *e)
 {
     const char *dir = od->write_dir;
     const mc_scene *scene = cfg->scene;
@@ -429,8 +430,14 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
     const int want_samples = (scene->outputs & MC_OUT_SAMPLES) != 0;
     ins_status st = want_samples ? mc_samples_compute(cfg, &samples, e) : INS_OK;
     if (st == INS_OK) {
-        /* beside the report: the checkpoint and, with percentiles, their samples */
-        const char *const other_files[] = {ckpt_file, res->pct != NULL ? MC_PCT_FILE : NULL, NULL};
+        /* beside the report: the checkpoint, with percentiles their samples, the mode's file */
+        const char *other_files[4] = {NULL}; /* the names written, NULL-terminated */
+        const char *const names[3] = {ckpt_file, res->pct != NULL ? MC_PCT_FILE : NULL, mode_file};
+        for (size_t i = 0, n = 0; i < 3; ++i) {
+            if (names[i] != NULL && (i != 1 || ckpt_file != NULL)) { /* .pct: with a checkpoint */
+                other_files[n++] = names[i];
+            }
+        }
         mc_report_in in = {
             scene,     tr,         res, cfg->seed, STRAPSIM_VERSION, want_samples ? &samples : NULL,
             lin_sigma, other_files};
@@ -469,9 +476,6 @@ static const char *aided_unsupported(const cli_args *a, const mc_scene *scene)
     if (a->precision > 0.0) {
         return "--precision";
     }
-    if (a->report_times != NULL) {
-        return "--report-times";
-    }
     if (scene->outputs & (MC_OUT_SAMPLES | MC_OUT_EXPORT)) {
         return "outputs samples and export";
     }
@@ -481,46 +485,56 @@ static const char *aided_unsupported(const cli_args *a, const mc_scene *scene)
     return NULL;
 }
 
-/*
- * An aided scene (navigation: mode: other than free_inertial): the aided driver, without
- * control variate, percentiles or checkpoints; the same report. Frees in; returns the exit code.
- */
 /* The ekf's own σ beside the spread and its NEES (ekf_consistency.csv, doc/ekf.md). */
-static ins_status ekf_outputs(const mc_run_cfg *cfg, const mc_result *res, const char *dir,
-                              int json, ins_err *e)
+#define EKF_FILE "ekf_consistency.csv"
+
+static void ekf_print(const mc_result *res)
 {
-    const ins_status st = mc_aided_ekf_write(res->acc, cfg->tr->t_s[0], cfg->tr->dt_s, dir, e);
-    if (st != INS_OK || json) {
-        return st;
-    }
     size_t n = 0, nc = 0;
     mc_acc_shape(res->acc, &n, &nc);
     const double it = (double)mc_acc_count(res->acc);
     printf("ekf: horizontal-position NEES at the end %.3f (95 %% band for %ld iterations "
            "%.3f .. %.3f; d = 2), filter 1-sigma along %.3g m cross %.3g m "
-           "(ekf_consistency.csv)\n",
+           "(" EKF_FILE ")\n",
            mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_NEES), (long)it,
            gsl_cdf_chisq_Pinv(0.025, 2.0 * it) / it, gsl_cdf_chisq_Pinv(0.975, 2.0 * it) / it,
            sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_ALONG)),
            sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_CROSS)));
-    return INS_OK;
 }
 
-static int run_aided(const mc_cli_common *co, const cli_args *a, mc_cli_inputs *in,
-                     const mc_run_cfg *cfg, const char *dir)
+/* The refusal of what the aided driver does not support (aided_unsupported), or INS_OK. */
+static ins_status aided_check(const cli_args *a, const mc_scene *scene, ins_err *e)
+{
+    const char *what = aided_unsupported(a, scene);
+    if (what == NULL) {
+        return INS_OK;
+    }
+    ins_err_set(e,
+                "%s: navigation mode %s: %s is not supported by the aided driver yet "
+                "(expected a free_inertial scene for it)",
+                scene->path, mc_aided_mode_of(scene->nav_mode)->name, what);
+    return INS_ERR_INPUT;
+}
+
+/*
+ * An aided scene (navigation: mode: other than free_inertial): the aided driver with the
+ * report times and percentiles, without control variate or checkpoints; the same report (the
+ * ekf's consistency file listed in run.json). Frees in; returns the exit code.
+ */
+static int run_aided(const mc_cli_common *co, cli_args *a, mc_cli_inputs *in, const mc_run_cfg *cfg,
+                     const char *dir)
 {
     ins_err e;
-    ins_status st = INS_OK;
-    const char *what = aided_unsupported(a, &in->scene);
-    if (what != NULL) {
-        ins_err_set(&e,
-                    "%s: navigation mode %s: %s is not supported by the aided driver yet "
-                    "(expected a free_inertial scene for it)",
-                    in->scene.path, mc_aided_mode_of(in->scene.nav_mode)->name, what);
-        st = INS_ERR_INPUT;
-    }
+    ins_status st = aided_check(a, &in->scene, &e);
     if (st == INS_OK) {
         st = mc_limits_check(cfg, &e);
+    }
+    mc_stats_opts so = {0};
+    int rc = 0;
+    if (st == INS_OK && (rc = mc_stats_opts_make(&so, cfg, 1, a->no_pct, 0.0, a->report_times, 0,
+                                                 NULL, dir)) != 0) {
+        mc_cli_inputs_free(in); /* the aided driver has no control variate: no_cv */
+        return rc;
     }
     double *lin_sigma = NULL;
     if (st == INS_OK) {
@@ -537,27 +551,31 @@ static int run_aided(const mc_cli_common *co, const cli_args *a, mc_cli_inputs *
     }
     mc_result res = {0};
     if (st == INS_OK) {
-        st = mc_aided_run(cfg, NULL, &res, &e);
+        st = mc_aided_run_stats(cfg, NULL, &so.stats, &res, &e);
+    }
+    const int ekf = in->scene.nav_mode == MC_NAV_EKF;
+    if (st == INS_OK && ekf) { /* before the commit of the directory, listed in run.json */
+        st = mc_aided_ekf_write(res.acc, cfg->tr->t_s[0], cfg->tr->dt_s, od.write_dir, &e);
     }
     if (st == INS_OK) {
-        st = run_outputs(cfg, &res, &od, lin_sigma, co->json, NULL, &e); /* no checkpoint */
-    }
-    if (st == INS_OK && in->scene.nav_mode == MC_NAV_EKF) {
-        st = ekf_outputs(cfg, &res, od.write_dir, co->json, &e);
+        st = run_outputs(cfg, &res, &od, lin_sigma, co->json, NULL, ekf ? EKF_FILE : NULL, &e);
     }
     if (st == INS_OK && !co->json) {
-        printf("note: navigation mode %s (aided driver: no control variate, percentiles or "
-               "checkpoint; the closed-form column is the free-inertial one)\n",
+        if (ekf) {
+            ekf_print(&res);
+        }
+        printf("note: navigation mode %s (aided driver: no control variate or checkpoint; the "
+               "closed-form column is the free-inertial one)\n",
                mc_aided_mode_of(in->scene.nav_mode)->name);
     }
     free(lin_sigma);
     mc_result_free(&res);
+    mc_stats_opts_free(&so);
     mc_cli_inputs_free(in);
     if (st != INS_OK) {
         mc_outdir_close(&od, 0);
         return mc_cli_fail(st, &e);
     }
-    int rc = 0;
     if (co->plot) {
         rc = mc_cli_plot(dir);
     }
@@ -638,7 +656,7 @@ int mc_cmd_run(int argc, char **argv)
             rc = interrupted_exit(&cfg, &res, dir, interrupted_by);
         }
     } else if (st == INS_OK && mc_mpi_is_root()) {
-        st = run_outputs(&cfg, &res, &od, lin_sigma, co.json, MC_CKPT_FILE, &e);
+        st = run_outputs(&cfg, &res, &od, lin_sigma, co.json, MC_CKPT_FILE, NULL, &e);
     }
     free(lin_sigma);
     mc_result_free(&res);

@@ -105,7 +105,10 @@ typedef struct aided_shared {
     traj_nav_input own_nav;
     ins_odo_truth odo_truth;
     mc_aided_setup setup;
-    double *yaw_cs; /* [2n] cos ψ, sin ψ of the true yaw */
+    double *yaw_cs;  /* [2n] cos ψ, sin ψ of the true yaw */
+    mc_run_stats st; /* the statistics options (zero: the moments only) */
+    size_t n_rep;    /* report times (mc_run_n_report) */
+    double *pct; /* st.percentiles: [k·n_rep + r]·MC_PCT_N_CHAN + c (mc_result.pct), or NULL */
 } aided_shared;
 
 typedef struct aided_worker {
@@ -225,6 +228,21 @@ static ins_status worker_make(const aided_shared *sh, aided_worker *w, ins_err *
     return INS_OK;
 }
 
+/* Iteration k's |along|, |cross|, |down| and radial error at the report steps into sh->pct
+ * (as mc_run's). */
+static void store_pct(const aided_shared *sh, long k, const double *row)
+{
+    for (size_t r = 0; r < sh->n_rep; ++r) {
+        const double *e = row + sh->n_chan * mc_run_report_step(&sh->st, sh->n, r);
+        double *p = sh->pct + ((size_t)k * sh->n_rep + r) * MC_PCT_N_CHAN;
+        p[MC_PCT_ALONG] = fabs(e[MC_CHAN_ALONG]);
+        p[MC_PCT_CROSS] = fabs(e[MC_CHAN_CROSS]);
+        p[MC_PCT_DOWN] = fabs(e[MC_CHAN_DOWN]);
+        p[MC_PCT_RADIAL] =
+            sqrt(e[MC_CHAN_NORTH] * e[MC_CHAN_NORTH] + e[MC_CHAN_EAST] * e[MC_CHAN_EAST]);
+    }
+}
+
 /* Iteration k's errors into w->row (n × n_chan; the extra channels filled by the mode). */
 static ins_status run_iteration(const aided_shared *sh, aided_worker *w, long k, ins_err *err)
 {
@@ -260,6 +278,9 @@ static ins_status run_iteration(const aided_shared *sh, aided_worker *w, long k,
         for (size_t j = 0; j < ne; ++j) {
             r[MC_N_CHAN + j] = w->extra[ne * i + j];
         }
+    }
+    if (sh->pct != NULL) {
+        store_pct(sh, k, w->row);
     }
     return INS_OK;
 }
@@ -327,6 +348,7 @@ static ins_status run_rounds(const aided_shared *sh, aided_worker *w, int n_w, m
     pthread_mutex_init(&c.lock, NULL);
     aided_job jobs[64];
     pthread_t tid[64];
+    mc_progress prog = {mc_progress_now_s(), 0.0, mc_acc_count(total), 0};
     while (c.next_block < blocks && c.status == INS_OK) {
         int started[64] = {0};
         for (int t = 0; t < n_w; ++t) {
@@ -349,6 +371,9 @@ static ins_status run_rounds(const aided_shared *sh, aided_worker *w, int n_w, m
                 }
             }
         }
+        if (c.status == INS_OK) {
+            mc_progress_print(sh->cfg, &prog, mc_acc_count(total), c.next_block == blocks);
+        }
     }
     pthread_mutex_destroy(&c.lock);
     if (c.status != INS_OK) {
@@ -364,16 +389,62 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* The statistics options of the run into sh (after shared_make): the report steps, the
+ * percentile rows (*pct_owned: the driver's own array). */
+static ins_status shared_stats(aided_shared *sh, const mc_run_stats *stats, int *pct_owned,
+                               ins_err *err)
+{
+    *pct_owned = 0;
+    if (stats == NULL) {
+        sh->n_rep = 1;
+        return INS_OK;
+    }
+    if (stats->cv || stats->precision > 0.0) {
+        ins_err_set(err,
+                    "%s: navigation mode %s: the aided driver has no %s (expected a "
+                    "free_inertial scene for it)",
+                    sh->cfg->scene->path, sh->mode->name,
+                    stats->cv ? "control variate" : "precision stop");
+        return INS_ERR_INPUT;
+    }
+    sh->st = *stats;
+    sh->n_rep = mc_run_n_report(stats);
+    if (!stats->percentiles) {
+        return INS_OK;
+    }
+    sh->pct = stats->pct_buf;
+    if (sh->pct == NULL) {
+        sh->pct = calloc((size_t)sh->cfg->iterations * sh->n_rep * MC_PCT_N_CHAN, sizeof(double));
+        if (sh->pct == NULL) {
+            ins_err_set(err, "out of memory for the percentiles of %ld iterations",
+                        sh->cfg->iterations);
+            return INS_ERR_NOMEM;
+        }
+        *pct_owned = 1;
+    }
+    return INS_OK;
+}
+
 ins_status mc_aided_run(const mc_run_cfg *cfg, const mc_aided_mode *mode, mc_result *res,
                         ins_err *err)
 {
+    return mc_aided_run_stats(cfg, mode, NULL, res, err);
+}
+
+ins_status mc_aided_run_stats(const mc_run_cfg *cfg, const mc_aided_mode *mode,
+                              const mc_run_stats *stats, mc_result *res, ins_err *err)
+{
     const double t0 = now_s();
     aided_shared sh;
+    int pct_owned = 0;
     ins_status st = mc_run_check(cfg, err);
     if (st == INS_OK) {
         st = shared_make(&sh, cfg, mode, err);
     } else {
         memset(&sh, 0, sizeof sh);
+    }
+    if (st == INS_OK) {
+        st = shared_stats(&sh, stats, &pct_owned, err);
     }
     const long blocks = (cfg->iterations + MC_BLOCK_ITERATIONS - 1) / MC_BLOCK_ITERATIONS;
     int n_w = cfg->threads < 1 ? 1 : (cfg->threads > 64 ? 64 : cfg->threads);
@@ -397,13 +468,21 @@ ins_status mc_aided_run(const mc_run_cfg *cfg, const mc_aided_mode *mode, mc_res
     for (int t = 0; t < made; ++t) {
         worker_fini(&sh, &w[t]);
     }
+    double *pct = sh.pct;
+    const mc_run_stats run_stats = sh.st;
     shared_fini(&sh);
     if (st != INS_OK) {
         mc_acc_free(total);
+        if (pct_owned) {
+            free(pct);
+        }
         return st;
     }
     memset(res, 0, sizeof *res);
     res->acc = total;
+    res->stats = run_stats;
+    res->pct = pct;
+    res->pct_owned = pct_owned;
     res->iterations = mc_acc_count(total);
     res->threads = n_w;
     res->wall_s = now_s() - t0;

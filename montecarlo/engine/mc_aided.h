@@ -9,8 +9,10 @@
  * along, cross (MC_CHAN_*, as mc_run) plus the mode's own extra channels in an mc_acc, in
  * blocks of MC_BLOCK_ITERATIONS merged in block order: the same bits for any thread count.
  *
- * Not supported here (refused by strapsim run for an aided scene): control variate,
- * percentiles, --precision, checkpoints and --resume, MPI, outputs samples and export.
+ * Progress on stderr as mc_run's (mc_progress_print, cfg->progress); the report times and
+ * the percentiles of mc_run_stats (mc_aided_run_stats). Not supported here (refused by
+ * strapsim run for an aided scene): control variate, --precision, checkpoints and --resume,
+ * MPI, outputs samples and export.
  */
 #ifndef MC_AIDED_H
 #define MC_AIDED_H
@@ -83,6 +85,17 @@ const mc_aided_mode *mc_aided_mode_of(mc_nav_mode id);
  */
 ins_status mc_aided_run(const mc_run_cfg *cfg, const mc_aided_mode *mode, mc_result *res,
                         ins_err *err);
+
+/*
+ * mc_aided_run_stats - mc_aided_run with the statistics of *stats beyond the moments (NULL or
+ * zero: mc_aided_run): the report steps and, with stats->percentiles, |along|, |cross|, |down|
+ * and the radial error at them per iteration in res->pct (mc_result.pct's layout; into
+ * stats->pct_buf, or the driver's own array when it is NULL); res->stats = *stats. The
+ * control variate and precision (stats->cv, stats->precision) are not supported:
+ * INS_ERR_INPUT.
+ */
+ins_status mc_aided_run_stats(const mc_run_cfg *cfg, const mc_aided_mode *mode,
+                              const mc_run_stats *stats, mc_result *res, ins_err *err);
 
 /*
  * mc_aided_iteration_errors - iteration k alone in mode (NULL: the scene's), its errors into

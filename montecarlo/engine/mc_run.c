@@ -847,30 +847,22 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/*
- * Under the lock: print progress (iterations, elapsed time, and the time
- * left at the rate of this call's iterations) on a terminal at most 5 times
- * a second and at the end; in line mode every progress_line_s, and at the
- * end only after an earlier line.
- */
-static void progress_locked(const mc_shared *sh, mc_ctrl *c)
+void mc_progress_print(const mc_run_cfg *cfg, mc_progress *p, long it, int done)
 {
-    const mc_run_cfg *cfg = sh->cfg;
     if (!cfg->progress) {
         return;
     }
     const double t = now_s();
-    const int done = c->merged_blocks == c->n_blocks;
     const int lines = cfg->progress_line_s > 0.0;
     const double gap_s = lines ? cfg->progress_line_s : 0.2;
-    const double since_s = t - (c->printed || !lines ? c->t_last_print_s : c->t_start_s);
-    if ((!done && since_s < gap_s) || (done && lines && !c->printed)) {
+    const double since_s = t - (p->printed || !lines ? p->t_last_print_s : p->t_start_s);
+    if ((!done && since_s < gap_s) || (done && lines && !p->printed)) {
         return;
     }
-    c->t_last_print_s = t;
-    c->printed = 1;
-    const long it = mc_acc_count(c->total), ran = it - c->count_start;
-    const double elapsed_s = t - c->t_start_s;
+    p->t_last_print_s = t;
+    p->printed = 1;
+    const long ran = it - p->count_start;
+    const double elapsed_s = t - p->t_start_s;
     char eta[48] = "";
     if (!done && ran > 0) {
         snprintf(eta, sizeof eta, ", about %.0f s left",
@@ -882,6 +874,20 @@ static void progress_locked(const mc_shared *sh, mc_ctrl *c)
             100.0 * (double)it / (double)cfg->iterations, elapsed_s, lines ? 0 : 24, eta,
             done || lines ? "\n" : ""); /* padded in place: a shorter ETA leaves no tail */
     fflush(stderr);
+}
+
+double mc_progress_now_s(void)
+{
+    return now_s();
+}
+
+/* Under the lock: the progress (mc_progress_print) after a merge. */
+static void progress_locked(const mc_shared *sh, mc_ctrl *c)
+{
+    mc_progress p = {c->t_start_s, c->t_last_print_s, c->count_start, c->printed};
+    mc_progress_print(sh->cfg, &p, mc_acc_count(c->total), c->merged_blocks == c->n_blocks);
+    c->t_last_print_s = p.t_last_print_s;
+    c->printed = p.printed;
 }
 
 static void fail_locked(mc_ctrl *c, ins_status st, const ins_err *e)

@@ -189,6 +189,25 @@ size_t mc_run_n_report(const mc_run_stats *st);
 /* mc_run_report_step - the sample index of report time r < mc_run_n_report(st) of n samples. */
 size_t mc_run_report_step(const mc_run_stats *st, size_t n, size_t r);
 
+/*
+ * Progress on stderr (mc_run_cfg.progress) of a driver that merges blocks in order, in
+ * mc_run's format: mc_progress_print after each merge with the iterations merged so far
+ * (it) and done = 1 at the last block; it prints on a terminal at most 5 times a second
+ * and at the end, in line mode every progress_line_s and at the end only after an earlier
+ * line. Start with p = {t_start_s = mc_progress_now_s(), t_last_print_s = 0, count_start =
+ * the iterations already merged (a resumed run), printed = 0}.
+ */
+typedef struct mc_progress {
+    double t_start_s, t_last_print_s; /* CLOCK_MONOTONIC seconds */
+    long count_start;                 /* iterations before this call (left out of the rate) */
+    int printed;                      /* a progress line has been printed */
+} mc_progress;
+
+void mc_progress_print(const mc_run_cfg *cfg, mc_progress *p, long it, int done);
+
+/* mc_progress_now_s - the CLOCK_MONOTONIC time (s) of mc_progress. */
+double mc_progress_now_s(void);
+
 /* mc_result_free - release what mc_run allocated in res (not res itself). */
 void mc_result_free(mc_result *res);
 
