@@ -79,6 +79,53 @@ sys.exit(sorted(d["files"]) != sorted(f for f in os.listdir("e") if f != "run.js
 }
 check "ekf: run.json records the mode and lists ekf_consistency.csv" ekf_files
 
+# The closed-form column (doc/odometry.md "The closed-form column"), a scene of the three terms
+# that have one: wheel radius 0.5 %, speed noise 0.2 m/s per interval, yaw-gyro white noise
+# 50 mdps/rtHz with the 180 s pre-period. Known answers: along = sqrt((0.005 d)^2 +
+# 0.2^2 dt T) with d = 180.556 m (trajectories/README.md), dt = 5 ms, T = 10 s, within 2e-4
+# relative (d to 1e-3 m and the trapezoid sum within 1e-3 m of it, tests/test_generate_cli.sh);
+# cross = the exact linear prediction's (an independent computation: the tangent model of the
+# discrete recursion) within 1e-3 relative (the closed form's continuous integral against the
+# trapezoid yaw rate: dt/T = 5e-4); the Monte Carlo within 3 standard errors of 1 sigma,
+# 3/sqrt(2 (N - 1)) = 0.106 for 400 iterations (seed fixed); speed_from: mean halves both along
+# variances (two independent axles): the prediction's within 1e-6; down 0 (not navigated).
+{
+    echo "name: dr closed form"
+    echo "trajectory: $root/trajectories/aggressive_in_lane_stop_10s.csv"
+    echo "iterations: 400"
+    echo "seed: 3"
+    echo "gravity: on"
+    echo "imu: {gyro: {arw_mdps_rthz: [0, 0, 50]}}"
+    echo "noise: {record_s: 540, pre_period_s: 180}"
+    echo "outputs: [error_vs_time, summary]"
+    echo "navigation: {mode: dead_reckoning}"
+    echo "odometry: {radius_error_pct: 0.5, speed_noise_mps: 0.2, slip_stiffness: 0}"
+} >cf.yaml
+"$S" run cf.yaml -o cf -t 2 -q >cf.out 2>cf.err
+"$S" run cf.yaml -o cfm -t 2 -q -n 50 --set odometry.speed_from=mean >cfm.out 2>cfm.err
+# summary.csv columns: 5 sigma_m, 11 cf_sigma_m, 13 lin_sigma_m; the final time's rows first
+col() { awk -F, -v a="$2" -v c="$3" '$1 == a && $2 == 10 { print $c; exit }' "$1/summary.csv"; }
+want=$(awk 'BEGIN { printf "%.9g", sqrt((0.005 * 180.556)^2 + 0.04 * 0.005 * 10) }')
+check "closed form: along = sqrt((sigma_s d)^2 + sigma_n^2 dt T)" \
+    rel_close "$(col cf along 11)" "$want" 2e-4
+check "closed form: cross = the exact linear yaw-gyro white noise" \
+    rel_close "$(col cf cross 11)" "$(col cf cross 13)" 1e-3
+check "closed form: along, Monte Carlo within 3 standard errors" \
+    rel_close "$(col cf along 5)" "$(col cf along 11)" 0.106
+check "closed form: cross, Monte Carlo within 3 standard errors" \
+    rel_close "$(col cf cross 5)" "$(col cf cross 11)" 0.106
+check "closed form: speed_from mean, along = the exact linear" \
+    rel_close "$(col cfm along 11)" "$(col cfm along 13)" 1e-6
+check "closed form: down 0 (not navigated)" [ "$(col cf down 11)" = 0 ]
+check "closed form: the table says what it is" grep -q "^closed form: 1 sigma of dead reckoning" cf.out
+# the ekf has none: "-" in the table, empty in the CSVs (no nan written)
+ekf_cf() {
+    awk '$1 == "along" && $(NF - 3) == "-" { f = 1 } END { exit !f }' e.out &&
+        awk -F, 'NR == 2 && $17 == "" { f = 1 } END { exit !f }' e/error_vs_time.csv &&
+        [ "$(col e along 11)" = "" ]
+}
+check "closed form: none for the ekf" ekf_cf
+
 for opt in "--precision 5" "--resume a"; do
     # shellcheck disable=SC2086
     if [ "$opt" = "--resume a" ]; then "$S" run --resume a >r.out 2>r.err; else "$S" run dr.yaml -o c $opt >r.out 2>r.err; fi

@@ -564,8 +564,7 @@ static int run_aided(const mc_cli_common *co, cli_args *a, mc_cli_inputs *in, co
         if (ekf) {
             ekf_print(&res);
         }
-        printf("note: navigation mode %s (aided driver: no control variate or checkpoint; the "
-               "closed-form column is the free-inertial one)\n",
+        printf("note: navigation mode %s (aided driver: no control variate or checkpoint)\n",
                mc_aided_mode_of(in->scene.nav_mode)->name);
     }
     free(lin_sigma);

@@ -110,6 +110,84 @@ void mc_report_closed_form(const mc_scene *scene, const traj *tr, size_t k,
     sigma_m[MC_CHAN_CROSS] = acd[1];
 }
 
+/* The true speed along the heading at sample i, v_x = v_N cos ψ + v_E sin ψ (doc/odometry.md). */
+static double heading_speed(const traj *tr, size_t i)
+{
+    const double *v = tr->v_n_mps + 3 * i, yaw = tr->att_rad[3 * i + 2];
+    return v[0] * cos(yaw) + v[1] * sin(yaw);
+}
+
+/* The true distance d(t_k): the trapezoid sum of v_x. */
+static double distance_to(const traj *tr, size_t k)
+{
+    double d = 0.0;
+    for (size_t i = 1; i <= k; ++i) {
+        d += 0.5 * (heading_speed(tr, i - 1) + heading_speed(tr, i)) * tr->dt_s;
+    }
+    return d;
+}
+
+/*
+ * Dead reckoning's closed forms at sample k (doc/odometry.md "The closed-form column"): a
+ * straight path, the slip neglected, d(t) the true distance, t = t_k − t_0:
+ *   along² = h·(σ_s·d(t))² + h·σ_n²·dt·t   (wheel radius σ_s, white speed noise σ_n per
+ *            interval; h = 1/2 with speed_from: mean, two independent axles averaged, else 1);
+ *   cross² = (q²/c)·(∫₀ᵗ L² ds + (∫₀ᵗ L ds)²/T_pre), L(s) = d(t) − d(s) + b   (yaw-gyro white
+ *            noise q of c redundant copies, the pre-period mean subtracted; heading_from: gyro);
+ *   down = 0 (not navigated). NaN in along or cross when none of its terms is on.
+ */
+static void dr_closed_form(const mc_scene *sc, const traj *tr, size_t k, double acd[3])
+{
+    const ins_odo_model *o = &sc->odo;
+    const double t = tr->t_s[k] - tr->t_s[0];
+    const double h = o->speed == INS_ODO_SPEED_MEAN ? 0.5 : 1.0;
+    const double d_t = distance_to(tr, k);
+    const double sa = o->radius_sigma * d_t;
+    const int along_on = o->radius_sigma > 0.0 || o->speed_noise_mps > 0.0;
+    acd[0] = along_on
+                 ? sqrt(h * sa * sa + h * o->speed_noise_mps * o->speed_noise_mps * tr->dt_s * t)
+                 : NAN;
+    const double q = sc->imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][2];
+    acd[1] = NAN;
+    if (o->heading == INS_ODO_HEADING_GYRO && q > 0.0) {
+        double i1 = 0.0, i2 = 0.0, d_s = 0.0; /* ∫L, ∫L² (trapezoid), d(s) */
+        for (size_t i = 0; i <= k; ++i) {
+            d_s += i > 0 ? 0.5 * (heading_speed(tr, i - 1) + heading_speed(tr, i)) * tr->dt_s : 0.0;
+            const double w = (i == 0 || i == k) ? 0.5 * tr->dt_s : tr->dt_s;
+            const double l = d_t - d_s + o->cg_to_rear_m;
+            i1 += k > 0 ? w * l : 0.0;
+            i2 += k > 0 ? w * l * l : 0.0;
+        }
+        const double copies = sc->imu.redundancy >= 1 ? (double)sc->imu.redundancy : 1.0;
+        const double pre = sc->pre_period_s > 0.0 ? i1 * i1 / sc->pre_period_s : 0.0;
+        acd[1] = q * sqrt((i2 + pre) / copies);
+    }
+    acd[2] = 0.0;
+}
+
+/* The run's closed-form σ per channel at sample k: the navigation mode's (free inertial:
+ * mc_report_closed_form; dead reckoning: dr_closed_form; the ekf: none, NaN). */
+static void run_closed_form(const mc_report_in *in, size_t k, double sigma_m[MC_N_CHAN])
+{
+    const mc_scene *sc = in->scene;
+    if (sc->nav_mode == MC_NAV_FREE_INERTIAL) {
+        mc_report_closed_form(sc, in->tr, k, sigma_m);
+        return;
+    }
+    double acd[3] = {NAN, NAN, NAN};
+    if (sc->nav_mode == MC_NAV_DEAD_RECKONING) {
+        dr_closed_form(sc, in->tr, k, acd);
+    }
+    const double yaw = in->tr->att_rad[3 * k + 2];
+    const double c2 = cos(yaw) * cos(yaw), s2 = sin(yaw) * sin(yaw);
+    const double va = acd[0] * acd[0], vc = acd[1] * acd[1];
+    sigma_m[MC_CHAN_NORTH] = sqrt(c2 * va + s2 * vc); /* NaN when either is: a part is missing */
+    sigma_m[MC_CHAN_EAST] = sqrt(s2 * va + c2 * vc);
+    sigma_m[MC_CHAN_DOWN] = acd[2];
+    sigma_m[MC_CHAN_ALONG] = acd[0];
+    sigma_m[MC_CHAN_CROSS] = acd[1];
+}
+
 /* ---- file contents ---- */
 
 static void write_error_vs_time(ins_outfile *o, const mc_report_in *in)
@@ -126,12 +204,16 @@ static void write_error_vs_time(ins_outfile *o, const mc_report_in *in)
     ins_outfile_printf(o, "\n");
     for (size_t k = 0; k < in->tr->n; ++k) {
         double cf[MC_N_CHAN];
-        mc_report_closed_form(in->scene, in->tr, k, cf);
+        run_closed_form(in, k, cf);
         ins_outfile_printf(o, "%.10g", in->tr->t_s[k] - in->tr->t_s[0]);
         for (int c = 0; c < MC_N_CHAN; ++c) {
             const double s = mc_acc_sigma(acc, k, (size_t)c);
-            ins_outfile_printf(o, ",%.10g,%.10g,%.10g,%.10g", mc_acc_mean(acc, k, (size_t)c), s,
-                               3.0 * s, cf[c]);
+            ins_outfile_printf(o, ",%.10g,%.10g,%.10g", mc_acc_mean(acc, k, (size_t)c), s, 3.0 * s);
+            if (isfinite(cf[c])) {
+                ins_outfile_printf(o, ",%.10g", cf[c]);
+            } else {
+                ins_outfile_printf(o, ","); /* no closed form (an aided mode) */
+            }
         }
         for (int c = 0; in->lin_sigma_m != NULL && c < MC_N_CHAN; ++c) {
             const double v = in->lin_sigma_m[k * MC_N_CHAN + (size_t)c];
@@ -163,7 +245,7 @@ static final_stats stats_at(const mc_report_in *in, size_t k, int chan)
 {
     final_stats f;
     double cf[MC_N_CHAN];
-    mc_report_closed_form(in->scene, in->tr, k, cf);
+    run_closed_form(in, k, cf);
     f.t_s = in->tr->t_s[k] - in->tr->t_s[0];
     f.mean = mc_acc_mean(in->res->acc, k, (size_t)chan);
     f.sigma = mc_acc_sigma(in->res->acc, k, (size_t)chan);
@@ -275,9 +357,11 @@ static void summary_rows_at(ins_outfile *o, const mc_report_in *in, size_t r, si
 {
     for (int c = 0; c < MC_N_CHAN && k != in->tr->n - 1; ++c) {
         const final_stats f = stats_at(in, k, c);
-        ins_outfile_printf(o, "%s,%.10g,%ld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,",
+        ins_outfile_printf(o, "%s,%.10g,%ld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g",
                            mc_chan_names[c], in->tr->t_s[k] - in->tr->t_s[0], in->res->iterations,
-                           f.mean, f.sigma, f.lo, f.hi, 3 * f.sigma, 3 * f.lo, 3 * f.hi, f.cf);
+                           f.mean, f.sigma, f.lo, f.hi, 3 * f.sigma, 3 * f.lo, 3 * f.hi);
+        csv_num(o, f.cf);
+        ins_outfile_printf(o, ",");
         if (f.cf > 0.0) {
             ins_outfile_printf(o, "%.6g", f.sigma / f.cf);
         }
@@ -308,9 +392,11 @@ static void write_summary(ins_outfile *o, const mc_report_in *in)
     }
     for (int c = 0; c < MC_N_CHAN; ++c) {
         const final_stats f = final_of(in, c);
-        ins_outfile_printf(o, "%s,%.10g,%ld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,",
+        ins_outfile_printf(o, "%s,%.10g,%ld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g",
                            mc_chan_names[c], f.t_s, in->res->iterations, f.mean, f.sigma, f.lo,
-                           f.hi, 3 * f.sigma, 3 * f.lo, 3 * f.hi, f.cf);
+                           f.hi, 3 * f.sigma, 3 * f.lo, 3 * f.hi);
+        csv_num(o, f.cf);
+        ins_outfile_printf(o, ",");
         if (f.cf > 0.0) {
             ins_outfile_printf(o, "%.6g", f.sigma / f.cf);
         }
@@ -715,6 +801,22 @@ static void print_pct(FILE *out, const mc_report_in *in, size_t r, size_t k)
     }
 }
 
+/* What the closed-form column of the navigation mode holds (run_closed_form). */
+static const char *closed_form_note(mc_nav_mode mode)
+{
+    switch (mode) {
+    case MC_NAV_DEAD_RECKONING:
+        return "1 sigma of dead reckoning's wheel radius and speed noise (along) and yaw-gyro "
+               "white noise (cross), straight path, slip neglected (doc/odometry.md); down not "
+               "navigated";
+    case MC_NAV_EKF:
+        return "none for the ekf (its own 1 sigma: ekf_consistency.csv)";
+    default:
+        return "1 sigma of seed eqs 2.22/2.23 and the accelerometer terms (level vehicle, gravity "
+               "coupling only)";
+    }
+}
+
 void mc_report_print(FILE *out, const mc_report_in *in)
 {
     const final_stats f0 = final_of(in, 0);
@@ -744,15 +846,14 @@ void mc_report_print(FILE *out, const mc_report_in *in)
                 snprintf(lin_ratio, sizeof lin_ratio, "%.3f", f.sigma / f.lin);
             }
         }
-        char lo[24], hi[24];
-        fprintf(out, "  %-6s %10.4f %10.4f   [%9s, %9s] %10.4f %12.4f %7s %12s %7s\n",
+        char lo[24], hi[24], cf[24];
+        fprintf(out, "  %-6s %10.4f %10.4f   [%9s, %9s] %10.4f %12s %7s %12s %7s\n",
                 mc_chan_names[c], f.mean, f.sigma, num_or_dash(lo, sizeof lo, "%.4f", f.lo),
-                num_or_dash(hi, sizeof hi, "%.4f", f.hi), 3.0 * f.sigma, f.cf, ratio, lin,
-                lin_ratio);
+                num_or_dash(hi, sizeof hi, "%.4f", f.hi), 3.0 * f.sigma,
+                num_or_dash(cf, sizeof cf, "%.4f", f.cf), ratio, lin, lin_ratio);
     }
-    fprintf(out, "closed form: 1 sigma of seed eqs 2.22/2.23 and the accelerometer terms "
-                 "(level vehicle, gravity coupling only); exact lin.: the exact linear "
-                 "prediction (strapsim predict)\n");
+    fprintf(out, "closed form: %s; exact lin.: the exact linear prediction (strapsim predict)\n",
+            closed_form_note(in->scene->nav_mode));
     const mc_run_stats *st = &in->res->stats;
     for (size_t r = 0; r < mc_run_n_report(st); ++r) {
         const size_t k = mc_run_report_step(st, in->tr->n, r);
