@@ -87,6 +87,9 @@ test('progress', sh,
 test('odo_cli', sh,
   args : [files('test_odo_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('aided_resume', sh,
+  args : [files('test_aided_resume.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('generate_cli', sh, args : [files('test_generate_cli.sh'), strapsim.full_path()],
   depends : strapsim, timeout : 120)
 test('modes_cli', sh,

@@ -2,8 +2,8 @@
 # tests/test_odo_cli.sh STRAPSIM SOURCE_ROOT - `strapsim run`, `predict` and `budget` on a
 # dead-reckoning scene (doc/odometry.md), end to end.
 #
-# Known answers: the run's files are those of a free-inertial run without the checkpoint
-# (run.json lists no strapsim.ckpt, none exists) and run.json names the mode; the progress lines
+# Known answers: the run's files are those of a free-inertial run (the checkpoint listed in
+# run.json; resume and precision: tests/test_aided_resume.sh) and run.json names the mode; the progress lines
 # and the report times' rows are a free-inertial run's; the same bytes for 1 and 2 threads (blocks
 # merged in block order); what the aided driver does not support is refused with exit 2 and
 # nothing written; predict's "wheel radius" row for radius_error_pct 1 on the in-lane stop
@@ -24,9 +24,9 @@ scene_copy "$root/scenarios/aggressive_in_lane_stop_dr.yaml" dr.yaml \
 rc=$?
 check "run exit 0" [ $rc -eq 0 ]
 has_outputs() { [ -s a/error_vs_time.csv ] && [ -s a/summary.csv ]; }
-no_ckpt() { [ ! -e a/strapsim.ckpt ] && [ -s a/run.json ] && ! grep -q ckpt a/run.json; }
+ckpt() { [ -s a/strapsim.ckpt ] && grep -q '"strapsim.ckpt"' a/run.json; }
 check "run: error_vs_time.csv and summary.csv" has_outputs
-check "run: no checkpoint, and run.json names none" no_ckpt
+check "run: a checkpoint, listed in run.json" ckpt
 check "run: no non-finite value" no_nonfinite a
 "$S" run dr.yaml -o b -t 2 -q >b.out 2>&1
 check "run: the same bytes for 1 and 2 threads" cmp -s a/error_vs_time.csv b/error_vs_time.csv
@@ -126,14 +126,14 @@ ekf_cf() {
 }
 check "closed form: none for the ekf" ekf_cf
 
-for opt in "--precision 5" "--resume a"; do
-    # shellcheck disable=SC2086
-    if [ "$opt" = "--resume a" ]; then "$S" run --resume a >r.out 2>r.err; else "$S" run dr.yaml -o c $opt >r.out 2>r.err; fi
+# what the aided driver does not support yet: refused with exit 2 and nothing written
+for out in samples export; do
+    "$S" run dr.yaml -o c --set "outputs=[summary, $out]" >r.out 2>r.err
     rc=$?
-    if [ $rc -eq 2 ] && [ ! -e c ] && grep -q "strapsim: error:" r.err; then
-        ok "run $opt refused, nothing written"
+    if [ $rc -eq 2 ] && [ ! -e c ] && grep -q "not supported by the aided driver yet" r.err; then
+        ok "run outputs: [$out] refused, nothing written"
     else
-        not_ok "run $opt refused, nothing written" "exit $rc: $(cat r.err)"
+        not_ok "run outputs: [$out] refused, nothing written" "exit $rc: $(cat r.err)"
     fi
 done
 

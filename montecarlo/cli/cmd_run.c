@@ -288,6 +288,7 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
                                    const char *dir, mc_result *res, int *interrupted_by,
                                    int *ckpt_failed, ins_err *e)
 {
+    const int aided = cfg->scene->nav_mode != MC_NAV_FREE_INERTIAL; /* mc_aided.h */
     mc_ckpt_sink sink = {.dir = dir};
     ins_status st =
         mc_ckpt_info_init(&sink.info, cfg->scene, cfg->tr, cfg->seed, cfg->iterations, e);
@@ -309,7 +310,7 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
     };
     mc_stop_guard guard;
     mc_stop_install(&guard);
-    st = mc_run_resumable(cfg, &r, res, e);
+    st = aided ? mc_aided_run_resumable(cfg, NULL, &r, res, e) : mc_run_resumable(cfg, &r, res, e);
     const int sig = mc_stop_restore(&guard);
     *interrupted_by = st == INS_OK && res->interrupted ? sig : 0;
     if (st == INS_OK && sink.status != INS_OK) {
@@ -468,14 +469,8 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
 }
 
 /* What the aided driver does not support yet (mc_aided.h), named, or NULL. */
-static const char *aided_unsupported(const cli_args *a, const mc_scene *scene)
+static const char *aided_unsupported(const mc_scene *scene)
 {
-    if (a->resume_dir != NULL) {
-        return "--resume (no checkpoints)";
-    }
-    if (a->precision > 0.0) {
-        return "--precision";
-    }
     if (scene->outputs & (MC_OUT_SAMPLES | MC_OUT_EXPORT)) {
         return "outputs samples and export";
     }
@@ -503,9 +498,9 @@ static void ekf_print(const mc_result *res)
 }
 
 /* The refusal of what the aided driver does not support (aided_unsupported), or INS_OK. */
-static ins_status aided_check(const cli_args *a, const mc_scene *scene, ins_err *e)
+static ins_status aided_check(const mc_scene *scene, ins_err *e)
 {
-    const char *what = aided_unsupported(a, scene);
+    const char *what = scene->nav_mode != MC_NAV_FREE_INERTIAL ? aided_unsupported(scene) : NULL;
     if (what == NULL) {
         return INS_OK;
     }
@@ -516,70 +511,37 @@ static ins_status aided_check(const cli_args *a, const mc_scene *scene, ins_err 
     return INS_ERR_INPUT;
 }
 
-/*
- * An aided scene (navigation: mode: other than free_inertial): the aided driver with the
- * report times and percentiles, without control variate or checkpoints; the same report (the
- * ekf's consistency file listed in run.json). Frees in; returns the exit code.
- */
-static int run_aided(const mc_cli_common *co, cli_args *a, mc_cli_inputs *in, const mc_run_cfg *cfg,
-                     const char *dir)
+/* After an aided run's table: the ekf's line and the mode's note. */
+static void aided_notes(const mc_scene *scene, const mc_result *res)
 {
-    ins_err e;
-    ins_status st = aided_check(a, &in->scene, &e);
-    if (st == INS_OK) {
-        st = mc_limits_check(cfg, &e);
+    if (scene->nav_mode == MC_NAV_EKF) {
+        ekf_print(res);
     }
-    mc_stats_opts so = {0};
-    int rc = 0;
-    if (st == INS_OK && (rc = mc_stats_opts_make(&so, cfg, 1, a->no_pct, 0.0, a->report_times, 0,
-                                                 NULL, dir)) != 0) {
-        mc_cli_inputs_free(in); /* the aided driver has no control variate: no_cv */
-        return rc;
-    }
-    double *lin_sigma = NULL;
-    if (st == INS_OK) {
-        st = run_lin_sigma(&in->scene, in->tr, &lin_sigma, &e); /* the mode's own prediction */
-    }
-    mc_outdir od;
-    mc_outdir_none(&od, dir);
-    const char *inputs[] = {in->scene.path, in->scene.trajectory_path};
-    if (st == INS_OK) {
-        st = mc_outdir_no_input_inside(&od, inputs, 2, &e);
-    }
-    if (st == INS_OK) {
-        st = mc_outdir_open(&od, dir, MC_OUTDIR_STAGE, &e);
-    }
-    mc_result res = {0};
-    if (st == INS_OK) {
-        st = mc_aided_run_stats(cfg, NULL, &so.stats, &res, &e);
-    }
-    const int ekf = in->scene.nav_mode == MC_NAV_EKF;
-    if (st == INS_OK && ekf) { /* before the commit of the directory, listed in run.json */
-        st = mc_aided_ekf_write(res.acc, cfg->tr->t_s[0], cfg->tr->dt_s, od.write_dir, &e);
+    printf("note: navigation mode %s (aided driver: no control variate)\n",
+           mc_aided_mode_of(scene->nav_mode)->name);
+}
+
+/*
+ * The files of a finished run (run_outputs) and, for an aided scene, first the mode's own
+ * (the ekf's ekf_consistency.csv: before the directory's commit, listed in run.json), after
+ * the table its notes.
+ */
+static ins_status finished_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_outdir *od,
+                                   const double *lin_sigma, int json, ins_err *e)
+{
+    const mc_scene *scene = cfg->scene;
+    const int ekf = scene->nav_mode == MC_NAV_EKF;
+    ins_status st = INS_OK;
+    if (ekf) {
+        st = mc_aided_ekf_write(res->acc, cfg->tr->t_s[0], cfg->tr->dt_s, od->write_dir, e);
     }
     if (st == INS_OK) {
-        st = run_outputs(cfg, &res, &od, lin_sigma, co->json, NULL, ekf ? EKF_FILE : NULL, &e);
+        st = run_outputs(cfg, res, od, lin_sigma, json, MC_CKPT_FILE, ekf ? EKF_FILE : NULL, e);
     }
-    if (st == INS_OK && !co->json) {
-        if (ekf) {
-            ekf_print(&res);
-        }
-        printf("note: navigation mode %s (aided driver: no control variate or checkpoint)\n",
-               mc_aided_mode_of(in->scene.nav_mode)->name);
+    if (st == INS_OK && !json && scene->nav_mode != MC_NAV_FREE_INERTIAL) {
+        aided_notes(scene, res);
     }
-    free(lin_sigma);
-    mc_result_free(&res);
-    mc_stats_opts_free(&so);
-    mc_cli_inputs_free(in);
-    if (st != INS_OK) {
-        mc_outdir_close(&od, 0);
-        return mc_cli_fail(st, &e);
-    }
-    if (co->plot) {
-        rc = mc_cli_plot(dir);
-    }
-    mc_outdir_close(&od, 1);
-    return rc;
+    return st;
 }
 
 int mc_cmd_run(int argc, char **argv)
@@ -601,16 +563,16 @@ int mc_cmd_run(int argc, char **argv)
     }
     const mc_run_cfg cfg = run_cfg_of(&co, &resume, &in);
     const char *dir = mc_cli_out_dir(&co, co.scene_path);
-    if (in.scene.nav_mode != MC_NAV_FREE_INERTIAL) {
-        mc_acc_free(resume.start);
-        return run_aided(&co, &a, &in, &cfg, dir);
-    }
     ins_err e;
     mc_result res = {0};
     int interrupted_by = 0, ckpt_failed = 0;
     mc_outdir od;
     mc_outdir_none(&od, dir);
-    ins_status st = resume_seed_check(&co, &resume, &in.scene, dir, &e);
+    const int aided = in.scene.nav_mode != MC_NAV_FREE_INERTIAL; /* the aided driver */
+    ins_status st = aided_check(&in.scene, &e);
+    if (st == INS_OK) {
+        st = resume_seed_check(&co, &resume, &in.scene, dir, &e);
+    }
     if (st == INS_OK) {
         st = mc_run_check(&cfg, &e);
     }
@@ -623,9 +585,9 @@ int mc_cmd_run(int argc, char **argv)
     if (resume.start != NULL) {
         mc_acc_shape(resume.start, &ckpt_steps, &ckpt_chan);
     }
-    if (st == INS_OK &&
-        (rc = mc_stats_opts_make(&so, &cfg, a.no_cv, a.no_pct, a.precision, a.report_times,
-                                 ckpt_chan, resume.start ? &resume.saved : NULL, dir)) != 0) {
+    if (st == INS_OK && (rc = mc_stats_opts_make(&so, &cfg, a.no_cv || aided, a.no_pct, a.precision,
+                                                 a.report_times, aided ? 0 : ckpt_chan,
+                                                 resume.start ? &resume.saved : NULL, dir)) != 0) {
         mc_acc_free(resume.start);
         mc_cli_inputs_free(&in);
         return rc;
@@ -655,7 +617,7 @@ int mc_cmd_run(int argc, char **argv)
             rc = interrupted_exit(&cfg, &res, dir, interrupted_by);
         }
     } else if (st == INS_OK && mc_mpi_is_root()) {
-        st = run_outputs(&cfg, &res, &od, lin_sigma, co.json, MC_CKPT_FILE, NULL, &e);
+        st = finished_outputs(&cfg, &res, &od, lin_sigma, co.json, &e);
     }
     free(lin_sigma);
     mc_result_free(&res);

@@ -339,17 +339,116 @@ static void *job_main(void *varg)
     return NULL;
 }
 
-/* Rounds of one block per worker, merged in block order after each round. */
-static ins_status run_rounds(const aided_shared *sh, aided_worker *w, int n_w, mc_acc *total,
+/* The merge side of a run: the total, the stop, the checkpoints and the precision rule. */
+typedef struct aided_merge {
+    const aided_shared *sh;
+    const mc_run_resume *rs; /* NULL: none of them */
+    mc_acc *total;
+    long merged_blocks, n_blocks; /* a precision stop cuts n_blocks to the blocks merged */
+    double t_last_ckpt_s;
+    int precision_met;
+    ins_status status; /* a checkpoint's failure (INS_OK: none) */
+    ins_err err;
+    mc_progress prog;
+} aided_merge;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int stop_requested(const mc_run_resume *rs)
+{
+    return rs != NULL && rs->should_stop != NULL && rs->should_stop(rs->stop_ctx);
+}
+
+/* The checkpoint of the merged whole blocks when forced or when the interval has passed (not
+ * while a stop is pending: the run takes that one at its end), as mc_run's. */
+static void merge_checkpoint(aided_merge *m, int force)
+{
+    const mc_run_resume *rs = m->rs;
+    if (rs == NULL || rs->checkpoint == NULL || m->status != INS_OK) {
+        return;
+    }
+    if (!force && (stop_requested(rs) || now_s() - m->t_last_ckpt_s < rs->checkpoint_interval_s)) {
+        return;
+    }
+    ins_err e;
+    const ins_status st = rs->checkpoint(rs->checkpoint_ctx, m->total, m->merged_blocks, &e);
+    m->t_last_ckpt_s = now_s();
+    if (st != INS_OK) {
+        m->status = st;
+        m->err = e;
+    }
+}
+
+/* Least iterations before the precision rule is tested (mc_run's: the intervals need a few
+ * hundred). */
+#define AIDED_PRECISION_MIN_ITERATIONS (4 * MC_BLOCK_ITERATIONS)
+
+/* 1 when every 95 % half-width of 1σ along, cross and down at the report steps (the χ²
+ * interval, mc_sigma_ci) is at most st.precision·σ: mc_run's rule without a control variate. */
+static int precision_reached(const aided_merge *m)
+{
+    static const int chans[3] = {MC_CHAN_ALONG, MC_CHAN_CROSS, MC_CHAN_DOWN};
+    const aided_shared *sh = m->sh;
+    const long n = mc_acc_count(m->total);
+    if (n < AIDED_PRECISION_MIN_ITERATIONS) {
+        return 0;
+    }
+    for (size_t r = 0; r < sh->n_rep; ++r) {
+        const size_t k = mc_run_report_step(&sh->st, sh->n, r);
+        for (int j = 0; j < 3; ++j) {
+            double lo, hi;
+            const double sigma = mc_acc_sigma(m->total, k, (size_t)chans[j]);
+            mc_sigma_ci(sigma, n, 0.95, &lo, &hi);
+            if (!(0.5 * (hi - lo) <= sh->st.precision * sigma)) {
+                return 0;
+            }
+        }
+    }
+    return 1;
+}
+
+/* Merge the next block (of n_iter iterations) into the total, as mc_run's merge: the
+ * checkpoint of whole blocks before a partial last one, the precision rule, progress. */
+static void merge_block(aided_merge *m, const mc_acc *block, long n_iter)
+{
+    const int partial = n_iter < MC_BLOCK_ITERATIONS;
+    if (m->precision_met) {
+        return;
+    }
+    if (partial) {
+        merge_checkpoint(m, 1);
+    }
+    mc_acc_merge(m->total, block);
+    m->merged_blocks++;
+    if (!partial && m->sh->st.precision > 0.0 && m->merged_blocks < m->n_blocks &&
+        precision_reached(m)) {
+        m->precision_met = 1;
+        m->n_blocks = m->merged_blocks;
+    }
+    if (!partial) {
+        merge_checkpoint(m, m->merged_blocks == m->n_blocks);
+    }
+    mc_progress_print(m->sh->cfg, &m->prog, mc_acc_count(m->total),
+                      m->merged_blocks == m->n_blocks);
+}
+
+/* Rounds of one block per worker from m->merged_blocks on, merged in block order after each
+ * round; no round starts after a stop request, a failure or the precision stop. */
+static ins_status run_rounds(const aided_shared *sh, aided_worker *w, int n_w, aided_merge *m,
                              ins_err *err)
 {
-    const long blocks = (sh->cfg->iterations + MC_BLOCK_ITERATIONS - 1) / MC_BLOCK_ITERATIONS;
-    aided_ctrl c = {.next_block = 0, .end_block = blocks, .status = INS_OK};
+    aided_ctrl c = {.next_block = m->merged_blocks, .end_block = m->n_blocks, .status = INS_OK};
     pthread_mutex_init(&c.lock, NULL);
     aided_job jobs[64];
     pthread_t tid[64];
-    mc_progress prog = {mc_progress_now_s(), 0.0, mc_acc_count(total), 0};
-    while (c.next_block < blocks && c.status == INS_OK) {
+    while (c.next_block < m->n_blocks && c.status == INS_OK && m->status == INS_OK &&
+           !stop_requested(m->rs)) {
+        const long first = c.next_block;
         int started[64] = {0};
         for (int t = 0; t < n_w; ++t) {
             jobs[t] = (aided_job){sh, &w[t], &c, -1};
@@ -364,15 +463,16 @@ static ins_status run_rounds(const aided_shared *sh, aided_worker *w, int n_w, m
             }
         }
         /* jobs took consecutive blocks in claim order; merge them by block index */
-        for (long b = 0; b < blocks && c.status == INS_OK; ++b) {
+        for (long b = first; b < c.next_block && c.status == INS_OK; ++b) {
             for (int t = 0; t < n_w; ++t) {
                 if (jobs[t].block == b) {
-                    mc_acc_merge(total, w[t].acc);
+                    const long k0 = b * MC_BLOCK_ITERATIONS;
+                    const long k1 = k0 + MC_BLOCK_ITERATIONS < sh->cfg->iterations
+                                        ? k0 + MC_BLOCK_ITERATIONS
+                                        : sh->cfg->iterations;
+                    merge_block(m, w[t].acc, k1 - k0);
                 }
             }
-        }
-        if (c.status == INS_OK) {
-            mc_progress_print(sh->cfg, &prog, mc_acc_count(total), c.next_block == blocks);
         }
     }
     pthread_mutex_destroy(&c.lock);
@@ -380,13 +480,6 @@ static ins_status run_rounds(const aided_shared *sh, aided_worker *w, int n_w, m
         *err = c.err;
     }
     return c.status;
-}
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* The statistics options of the run into sh (after shared_make): the report steps, the
@@ -399,12 +492,11 @@ static ins_status shared_stats(aided_shared *sh, const mc_run_stats *stats, int 
         sh->n_rep = 1;
         return INS_OK;
     }
-    if (stats->cv || stats->precision > 0.0) {
+    if (stats->cv) {
         ins_err_set(err,
-                    "%s: navigation mode %s: the aided driver has no %s (expected a "
+                    "%s: navigation mode %s: the aided driver has no control variate (expected a "
                     "free_inertial scene for it)",
-                    sh->cfg->scene->path, sh->mode->name,
-                    stats->cv ? "control variate" : "precision stop");
+                    sh->cfg->scene->path, sh->mode->name);
         return INS_ERR_INPUT;
     }
     sh->st = *stats;
@@ -425,14 +517,52 @@ static ins_status shared_stats(aided_shared *sh, const mc_run_stats *stats, int 
     return INS_OK;
 }
 
+/* Check that rs's starting statistics fit the run: shape and whole blocks (as mc_run's). */
+static ins_status check_resume(const aided_shared *sh, const mc_run_resume *rs, ins_err *err)
+{
+    if (rs == NULL || (rs->start_acc == NULL && rs->start_block == 0)) {
+        return INS_OK;
+    }
+    size_t n_steps = 0, n_chan = 0;
+    if (rs->start_acc != NULL) {
+        mc_acc_shape(rs->start_acc, &n_steps, &n_chan);
+    }
+    const long want = rs->start_block * MC_BLOCK_ITERATIONS;
+    if (rs->start_acc == NULL || rs->start_block < 0 || n_steps != sh->n || n_chan != sh->n_chan ||
+        mc_acc_count(rs->start_acc) != want || want > sh->cfg->iterations) {
+        ins_err_set(err,
+                    "resume: statistics of %zu samples x %zu channels, %ld iterations do not "
+                    "fit the %s run (expected %zu x %zu, %ld iterations = %ld blocks, at most "
+                    "%ld)",
+                    n_steps, n_chan, rs->start_acc ? mc_acc_count(rs->start_acc) : 0,
+                    sh->mode->name, sh->n, sh->n_chan, want, rs->start_block, sh->cfg->iterations);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
 ins_status mc_aided_run(const mc_run_cfg *cfg, const mc_aided_mode *mode, mc_result *res,
                         ins_err *err)
 {
-    return mc_aided_run_stats(cfg, mode, NULL, res, err);
+    return mc_aided_run_resumable(cfg, mode, NULL, res, err);
 }
 
 ins_status mc_aided_run_stats(const mc_run_cfg *cfg, const mc_aided_mode *mode,
                               const mc_run_stats *stats, mc_result *res, ins_err *err)
+{
+    const mc_run_resume rs = {.stats = stats};
+    return mc_aided_run_resumable(cfg, mode, &rs, res, err);
+}
+
+/* The workers for the blocks left (at most 64, at least one per block left). */
+static int workers_for(const mc_run_cfg *cfg, long blocks_left)
+{
+    int n_w = cfg->threads < 1 ? 1 : (cfg->threads > 64 ? 64 : cfg->threads);
+    return (long)n_w > blocks_left ? (int)blocks_left : n_w;
+}
+
+ins_status mc_aided_run_resumable(const mc_run_cfg *cfg, const mc_aided_mode *mode,
+                                  const mc_run_resume *rs, mc_result *res, ins_err *err)
 {
     const double t0 = now_s();
     aided_shared sh;
@@ -444,11 +574,14 @@ ins_status mc_aided_run_stats(const mc_run_cfg *cfg, const mc_aided_mode *mode,
         memset(&sh, 0, sizeof sh);
     }
     if (st == INS_OK) {
-        st = shared_stats(&sh, stats, &pct_owned, err);
+        st = shared_stats(&sh, rs != NULL ? rs->stats : NULL, &pct_owned, err);
+    }
+    if (st == INS_OK) {
+        st = check_resume(&sh, rs, err);
     }
     const long blocks = (cfg->iterations + MC_BLOCK_ITERATIONS - 1) / MC_BLOCK_ITERATIONS;
-    int n_w = cfg->threads < 1 ? 1 : (cfg->threads > 64 ? 64 : cfg->threads);
-    n_w = (long)n_w > blocks ? (int)blocks : n_w;
+    const long start = rs != NULL && rs->start_acc != NULL ? rs->start_block : 0;
+    const int n_w = workers_for(cfg, blocks - start);
     aided_worker w[64];
     int made = 0;
     for (; st == INS_OK && made < n_w; ++made) {
@@ -457,13 +590,32 @@ ins_status mc_aided_run_stats(const mc_run_cfg *cfg, const mc_aided_mode *mode,
             break;
         }
     }
-    mc_acc *total = st == INS_OK ? mc_acc_new(sh.n, sh.n_chan) : NULL;
-    if (st == INS_OK && total == NULL) {
+    aided_merge m = {.sh = &sh,
+                     .rs = rs,
+                     .total = st == INS_OK ? mc_acc_new(sh.n, sh.n_chan) : NULL,
+                     .merged_blocks = start,
+                     .n_blocks = blocks,
+                     .t_last_ckpt_s = -INFINITY, /* the first whole block checkpoints at once */
+                     .status = INS_OK,
+                     .prog = {t0, 0.0, start * MC_BLOCK_ITERATIONS, 0}};
+    if (st == INS_OK && m.total == NULL) {
         ins_err_set(err, "out of memory for the statistics of %zu samples", sh.n);
         st = INS_ERR_NOMEM;
     }
+    if (st == INS_OK && start > 0) {
+        const double *mean, *m2;
+        mc_acc_moments(rs->start_acc, &mean, &m2);
+        (void)mc_acc_restore(m.total, mc_acc_count(rs->start_acc), mean, m2);
+    }
     if (st == INS_OK) {
-        st = run_rounds(&sh, w, n_w, total, err);
+        st = run_rounds(&sh, w, n_w, &m, err);
+    }
+    if (st == INS_OK && (m.merged_blocks < m.n_blocks || n_w == 0)) {
+        merge_checkpoint(&m, 1); /* interrupted, or nothing left to run */
+    }
+    if (st == INS_OK && m.status != INS_OK) {
+        *err = m.err;
+        st = m.status;
     }
     for (int t = 0; t < made; ++t) {
         worker_fini(&sh, &w[t]);
@@ -472,20 +624,22 @@ ins_status mc_aided_run_stats(const mc_run_cfg *cfg, const mc_aided_mode *mode,
     const mc_run_stats run_stats = sh.st;
     shared_fini(&sh);
     if (st != INS_OK) {
-        mc_acc_free(total);
+        mc_acc_free(m.total);
         if (pct_owned) {
             free(pct);
         }
         return st;
     }
     memset(res, 0, sizeof *res);
-    res->acc = total;
+    res->acc = m.total;
     res->stats = run_stats;
     res->pct = pct;
     res->pct_owned = pct_owned;
-    res->iterations = mc_acc_count(total);
+    res->iterations = mc_acc_count(m.total);
     res->threads = n_w;
     res->wall_s = now_s() - t0;
+    res->interrupted = m.merged_blocks < m.n_blocks;
+    res->precision_met = m.precision_met;
     return INS_OK;
 }
 

@@ -9,10 +9,10 @@
  * along, cross (MC_CHAN_*, as mc_run) plus the mode's own extra channels in an mc_acc, in
  * blocks of MC_BLOCK_ITERATIONS merged in block order: the same bits for any thread count.
  *
- * Progress on stderr as mc_run's (mc_progress_print, cfg->progress); the report times and
- * the percentiles of mc_run_stats (mc_aided_run_stats). Not supported here (refused by
- * strapsim run for an aided scene): control variate, --precision, checkpoints and --resume,
- * MPI, outputs samples and export.
+ * Progress on stderr as mc_run's (mc_progress_print, cfg->progress); the report times, the
+ * percentiles and the precision stop of mc_run_stats (mc_aided_run_stats); checkpoints, stop
+ * and resume (mc_aided_run_resumable). Not supported here (refused by strapsim run for an
+ * aided scene): control variate, MPI, outputs samples and export.
  */
 #ifndef MC_AIDED_H
 #define MC_AIDED_H
@@ -90,12 +90,27 @@ ins_status mc_aided_run(const mc_run_cfg *cfg, const mc_aided_mode *mode, mc_res
  * mc_aided_run_stats - mc_aided_run with the statistics of *stats beyond the moments (NULL or
  * zero: mc_aided_run): the report steps and, with stats->percentiles, |along|, |cross|, |down|
  * and the radial error at them per iteration in res->pct (mc_result.pct's layout; into
- * stats->pct_buf, or the driver's own array when it is NULL); res->stats = *stats. The
- * control variate and precision (stats->cv, stats->precision) are not supported:
- * INS_ERR_INPUT.
+ * stats->pct_buf, or the driver's own array when it is NULL); with stats->precision the stop
+ * rule of mc_run (its χ² interval: no control variate) after each whole merged block from 200
+ * iterations on (res->precision_met); res->stats = *stats. The control variate (stats->cv) is
+ * not supported: INS_ERR_INPUT.
  */
 ins_status mc_aided_run_stats(const mc_run_cfg *cfg, const mc_aided_mode *mode,
                               const mc_run_stats *stats, mc_result *res, ins_err *err);
+
+/*
+ * mc_aided_run_resumable - mc_aided_run_stats (rs->stats) that starts after rs->start_block
+ * merged blocks (rs->start_acc: their statistics, of MC_N_CHAN + mode->n_extra channels) and
+ * checkpoints and stops as mc_run_resumable (mc_run.h): a checkpoint after a whole block when
+ * rs->checkpoint_interval_s has passed (the first at once), before a partial last block, after
+ * the last block and on a stop (rs->should_stop, polled between rounds of one block per worker:
+ * the blocks under way are finished and merged). The merge sequence is the same whether a run
+ * goes straight through or is cut after whole blocks and resumed: the same bits. rs NULL is
+ * mc_aided_run. Returns as mc_aided_run, plus INS_ERR_INPUT when start_acc does not fit; a
+ * stopped run returns INS_OK with res->interrupted = 1.
+ */
+ins_status mc_aided_run_resumable(const mc_run_cfg *cfg, const mc_aided_mode *mode,
+                                  const mc_run_resume *rs, mc_result *res, ins_err *err);
 
 /*
  * mc_aided_iteration_errors - iteration k alone in mode (NULL: the scene's), its errors into

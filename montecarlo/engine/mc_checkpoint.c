@@ -14,6 +14,7 @@
 
 #include "ins_infile.h"
 #include "ins_outfile.h"
+#include "mc_aided_ekf.h"
 #include "mc_run.h"
 
 #ifndef STRAPSIM_VERSION
@@ -475,11 +476,12 @@ static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, s
     if (st == INS_OK) {
         char tail;
         if (sscanf(v, "%zu %zu%c", n_steps, n_chan, &tail) != 2 || *n_steps < 2 ||
-            (*n_chan != MC_N_CHAN && *n_chan != MC_CV_N_CHAN)) {
+            (*n_chan != MC_N_CHAN && *n_chan != MC_CV_N_CHAN &&
+             *n_chan != MC_N_CHAN + MC_EKF_N_EXTRA)) {
             st = bad_at(r,
                         "data: '%.*s' (expected the number of samples, at least 2, and %d "
-                        "channels, or %d with the control variate)",
-                        CKPT_QUOTE_CHARS, v, MC_N_CHAN, MC_CV_N_CHAN);
+                        "channels, or %d with the control variate, %d of navigation mode ekf)",
+                        CKPT_QUOTE_CHARS, v, MC_N_CHAN, MC_CV_N_CHAN, MC_N_CHAN + MC_EKF_N_EXTRA);
         }
     }
     return st;

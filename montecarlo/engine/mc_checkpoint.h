@@ -25,7 +25,8 @@
  *   block_iterations: 50
  *   blocks: 20                           merged whole blocks
  *   count: 1000                          = blocks · block_iterations
- *   data: 2001 5                         samples, channels; then one line per
+ *   data: 2001 5                         samples, channels (5; 20 with the control
+ *                                        variate, 8 of an ekf run); then one line per
  *   0x0p+0 0x0p+0 ...                    sample: mean, m2 per channel (C99 %a)
  *   checksum: 0123456789abcdef           FNV-1a 64 of every byte before this line
  *
