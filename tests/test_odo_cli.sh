@@ -5,8 +5,7 @@
 # Known answers: the run's files are those of a free-inertial run (the checkpoint listed in
 # run.json; resume and precision: tests/test_aided_resume.sh) and run.json names the mode; the progress lines
 # and the report times' rows are a free-inertial run's; the same bytes for 1 and 2 threads (blocks
-# merged in block order); what the aided driver does not support is refused with exit 2 and
-# nothing written; predict's "wheel radius" row for radius_error_pct 1 on the in-lane stop
+# merged in block order); samples and export the mode's paths (below); predict's "wheel radius" row for radius_error_pct 1 on the in-lane stop
 # without slip (slip_stiffness 0: the slip shortens the wheels' distance, and the radius error
 # scales the measured one) is 1 % of the distance travelled, 180.556 m (trajectories/README.md): 1.8056 m printed to
 # 1e-4, checked to 2e-4 m (the dead-reckoning distance is the trapezoid sum, within 1e-3 m of
@@ -17,8 +16,10 @@ S=$(t_abs "$1")
 root=$(cd "$2" && pwd) || exit 1
 t_tmpdir odo_cli
 cd "$tmp" || exit 1
+# a 40 s record with a 20 s pre-period instead of 540 / 180 s: the 1/f records are the cost
 scene_copy "$root/scenarios/aggressive_in_lane_stop_dr.yaml" dr.yaml \
-    -e 's/^iterations: .*/iterations: 120/'
+    -e 's/^iterations: .*/iterations: 120/' -e 's/record_s: 540/record_s: 40/' \
+    -e 's/pre_period_s: 180/pre_period_s: 20/'
 
 "$S" run dr.yaml -o a -t 1 -q >a.out 2>a.err
 rc=$?
@@ -126,16 +127,36 @@ ekf_cf() {
 }
 check "closed form: none for the ekf" ekf_cf
 
-# what the aided driver does not support yet: refused with exit 2 and nothing written
-for out in samples export; do
-    "$S" run dr.yaml -o c --set "outputs=[summary, $out]" >r.out 2>r.err
-    rc=$?
-    if [ $rc -eq 2 ] && [ ! -e c ] && grep -q "not supported by the aided driver yet" r.err; then
-        ok "run outputs: [$out] refused, nothing written"
-    else
-        not_ok "run outputs: [$out] refused, nothing written" "exit $rc: $(cat r.err)"
-    fi
+# outputs samples and export: the sample paths are the mode's (mc_aided_iterations_errors).
+# Known answer: with 2 iterations the run's mean error at the end (summary.csv, the
+# accumulator) is the mean of the two sample paths' est - true (samples.csv, the iterations
+# recomputed alone), within 2e-7 m (positions of up to 200 m printed to 10 digits: 5e-8 each);
+# a free-inertial path would miss it by metres. The same bytes for 1 and 2 threads, and
+# run.json lists exactly the files written.
+"$S" run dr.yaml -n 2 -o s1 -t 1 -q --set 'outputs=[summary, samples, export]' >s1.out 2>&1
+"$S" run dr.yaml -n 2 -o s2 -t 2 -q --set 'outputs=[summary, samples, export]' >s2.out 2>&1
+path_mean() { # DIR COL_OFFSET (0: north, 1: east): mean over est0, est1 of est - true, last row
+    awk -F, -v o="$2" 'NR == 1 { for (i = 1; i <= NF; ++i) { if ($i == "est0_n_m") c = i
+        if ($i == "est1_n_m") d = i }; next } { l = $0 }
+        END { split(l, a, ","); printf "%.10g", (a[c + o] + a[d + o]) / 2 - a[2 + o] }' "$1/samples.csv"
+}
+for ax in north:0 east:1; do
+    mean=$(awk -F, -v a="${ax%:*}" '$1 == a && $2 == 10 { print $4; exit }' s1/summary.csv)
+    d=$(awk -v x="$(path_mean s1 "${ax#*:}")" -v y="$mean" 'BEGIN { print x - y }')
+    check "samples: the paths' mean ${ax%:*} error = the run's" abs_below "$d" 2e-7
 done
+same_out() {
+    for f in samples.csv summary.csv tracks.geojson track_1sigma_left.csv; do
+        cmp -s "s1/$f" "s2/$f" || return 1
+    done
+}
+check "samples and export: the same bytes for 1 and 2 threads" same_out
+files_listed() {
+    python3 -c 'import json, os, sys
+d = json.load(open("s1/run.json"))
+sys.exit(sorted(d["files"]) != sorted(f for f in os.listdir("s1") if f != "run.json"))'
+}
+check "samples and export: run.json lists the files written" files_listed
 
 scene_copy "$root/scenarios/aggressive_in_lane_stop_dr.yaml" r1.yaml \
     -e 's/^  radius_error_pct: .*/  radius_error_pct: 1.0\n  slip_stiffness: 0/'

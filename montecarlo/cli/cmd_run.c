@@ -471,9 +471,7 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
 /* What the aided driver does not support yet (mc_aided.h), named, or NULL. */
 static const char *aided_unsupported(const mc_scene *scene)
 {
-    if (scene->outputs & (MC_OUT_SAMPLES | MC_OUT_EXPORT)) {
-        return "outputs samples and export";
-    }
+    (void)scene;
     if (mc_mpi_size() > 1) {
         return "MPI";
     }

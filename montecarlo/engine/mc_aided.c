@@ -643,22 +643,55 @@ ins_status mc_aided_run_resumable(const mc_run_cfg *cfg, const mc_aided_mode *mo
     return INS_OK;
 }
 
-ins_status mc_aided_iteration_errors(const mc_run_cfg *cfg, const mc_aided_mode *mode, long k,
-                                     double *err_out, ins_err *err)
+ins_status mc_aided_iterations_errors(const mc_run_cfg *cfg, const mc_aided_mode *mode, long k0,
+                                      long count, mc_errors_fn on_errors, void *ctx, ins_err *err)
 {
     aided_shared sh;
     aided_worker w;
     ins_status st = shared_make(&sh, cfg, mode, err);
+    double *err_m = st == INS_OK ? malloc(sh.n * MC_N_CHAN * sizeof(double)) : NULL;
+    if (st == INS_OK && err_m == NULL) {
+        ins_err_set(err, "out of memory for the errors of %zu samples", sh.n);
+        st = INS_ERR_NOMEM;
+    }
+    int made = 0;
     if (st == INS_OK) {
         st = worker_make(&sh, &w, err);
+        made = st == INS_OK;
+    }
+    for (long k = k0; k < k0 + count && st == INS_OK; ++k) {
+        st = run_iteration(&sh, &w, k, err);
+        for (size_t i = 0; i < sh.n && st == INS_OK; ++i) {
+            memcpy(err_m + MC_N_CHAN * i, w.row + sh.n_chan * i, MC_N_CHAN * sizeof(double));
+        }
         if (st == INS_OK) {
-            st = run_iteration(&sh, &w, k, err);
-            for (size_t i = 0; i < sh.n && st == INS_OK; ++i) {
-                memcpy(err_out + MC_N_CHAN * i, w.row + sh.n_chan * i, MC_N_CHAN * sizeof(double));
-            }
-            worker_fini(&sh, &w);
+            on_errors(ctx, k, err_m);
         }
     }
+    if (made) {
+        worker_fini(&sh, &w);
+    }
+    free(err_m);
     shared_fini(&sh);
     return st;
+}
+
+/* Context of mc_aided_iteration_errors: where the one iteration's errors go. */
+typedef struct copy_ctx {
+    double *out;
+    size_t n_values;
+} copy_ctx;
+
+static void copy_errors(void *vctx, long k, const double *err_m)
+{
+    const copy_ctx *c = vctx;
+    (void)k;
+    memcpy(c->out, err_m, c->n_values * sizeof(double));
+}
+
+ins_status mc_aided_iteration_errors(const mc_run_cfg *cfg, const mc_aided_mode *mode, long k,
+                                     double *err_out, ins_err *err)
+{
+    copy_ctx c = {err_out, cfg->tr->n * MC_N_CHAN};
+    return mc_aided_iterations_errors(cfg, mode, k, 1, copy_errors, &c, err);
 }

@@ -12,7 +12,8 @@
  * Progress on stderr as mc_run's (mc_progress_print, cfg->progress); the report times, the
  * percentiles and the precision stop of mc_run_stats (mc_aided_run_stats); checkpoints, stop
  * and resume (mc_aided_run_resumable). Not supported here (refused by strapsim run for an
- * aided scene): control variate, MPI, outputs samples and export.
+ * aided scene): control variate, MPI; the sample paths of outputs samples and export come
+ * from mc_aided_iterations_errors.
  */
 #ifndef MC_AIDED_H
 #define MC_AIDED_H
@@ -111,6 +112,15 @@ ins_status mc_aided_run_stats(const mc_run_cfg *cfg, const mc_aided_mode *mode,
  */
 ins_status mc_aided_run_resumable(const mc_run_cfg *cfg, const mc_aided_mode *mode,
                                   const mc_run_resume *rs, mc_result *res, ins_err *err);
+
+/*
+ * mc_aided_iterations_errors - iterations k0 .. k0+count−1 in mode (NULL: the scene's) alone,
+ * one after the other on one worker set up once, on_errors(ctx, k, err_m) after each with
+ * err_m[n·MC_N_CHAN] the numbers iteration k of mc_aided_run accumulates (valid during the
+ * call only): mc_iterations_errors of an aided scene (mc_run.h; samples.csv, the export).
+ */
+ins_status mc_aided_iterations_errors(const mc_run_cfg *cfg, const mc_aided_mode *mode, long k0,
+                                      long count, mc_errors_fn on_errors, void *ctx, ins_err *err);
 
 /*
  * mc_aided_iteration_errors - iteration k alone in mode (NULL: the scene's), its errors into

@@ -19,6 +19,7 @@
 #include "ins_strapdown_batch.h"
 #include "ins_strapdown_quat.h"
 #include "ins_units.h"
+#include "mc_aided.h"
 #include "mc_mpi.h"
 
 const char *const mc_chan_names[MC_N_CHAN] = {"north", "east", "down", "along", "cross"};
@@ -1380,6 +1381,10 @@ size_t mc_run_report_step(const mc_run_stats *st, size_t n, size_t r)
 ins_status mc_iterations_errors(const mc_run_cfg *cfg, long k0, long count, mc_errors_fn on_errors,
                                 void *ctx, ins_err *err)
 {
+    if (cfg->scene->nav_mode != MC_NAV_FREE_INERTIAL) { /* the scene's mode, never silently
+                                                           free-inertial */
+        return mc_aided_iterations_errors(cfg, NULL, k0, count, on_errors, ctx, err);
+    }
     mc_shared sh;
     mc_worker w;
     ins_status st = shared_init(&sh, cfg, NULL, err);

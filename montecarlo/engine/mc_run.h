@@ -224,7 +224,8 @@ ins_status mc_iteration_errors(const mc_run_cfg *cfg, long k, double *err_out, i
  * the noise generators): after each, on_errors(ctx, k, err_m) with err_m as
  * mc_iteration_errors writes it (valid during the call only). The same
  * numbers as mc_iteration_errors(cfg, k) for each k, at the cost of the
- * iterations alone. Returns as mc_iteration_errors, stopping at the first
+ * iterations alone. An aided scene's (navigation mode not free_inertial)
+ * are its mode's: mc_aided_iterations_errors (mc_aided.h). Returns as mc_iteration_errors, stopping at the first
  * failing iteration (on_errors was called for the ones before it).
  */
 typedef void (*mc_errors_fn)(void *ctx, long k, const double *err_m);
