@@ -11,7 +11,9 @@
 # filter 1/f generator; 310 iterations (a partial last block of 10) for run,
 # 60 per configuration (one whole, one partial block) for budget, so that
 # with 4 ranks some ranks have no block at all. Ranks: 1, 2 and 4
-# (--oversubscribe on a small machine; allowed as root).
+# (--oversubscribe on a small machine; allowed as root). A dead-reckoning run too
+# (the aided driver, mc_aided.h): 210 iterations with percentiles at a report time,
+# identical on 1, 2 and 4 ranks and resumed on 2 ranks from a threaded checkpoint.
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
 
 set -u
@@ -65,5 +67,25 @@ mpirun_n 2 run --resume "$tmp/res" -n 310
 check "resume on 2 ranks exits 0" [ $? -eq 0 ]
 check "resume on 2 ranks: CSVs identical" same "$tmp/ref_run" "$tmp/res" error_vs_time.csv \
     summary.csv
+
+# an aided scene (dead reckoning, doc/odometry.md): the aided driver's blocks over the ranks,
+# merged on rank 0 in block order, percentiles at a report time travelling with their block:
+# the threaded run's CSVs (samples.csv too) on 1, 2 and 4 ranks, and a resume on 2 ranks
+dr=$tmp/dr.yaml
+scene_copy "$root/scenarios/aggressive_in_lane_stop_dr.yaml" "$dr" \
+    -e 's/record_s: 540/record_s: 40/' -e 's/pre_period_s: 180/pre_period_s: 20/' \
+    -e 's|^outputs: .*|outputs: [error_vs_time, summary, samples]|'
+"$exe" run "$dr" -o "$tmp/ref_dr" -n 210 -t 2 --report-times 5 --quiet >/dev/null 2>&1 </dev/null
+check "dead reckoning: threaded run exits 0" [ $? -eq 0 ]
+for n in 1 2 4; do
+    mpirun_n "$n" run "$dr" -o "$tmp/dr$n" -n 210 --report-times 5
+    check "dead reckoning on $n ranks exits 0" [ $? -eq 0 ]
+    check "dead reckoning on $n ranks: CSVs identical" same "$tmp/ref_dr" "$tmp/dr$n" \
+        error_vs_time.csv summary.csv samples.csv
+done
+"$exe" run "$dr" -o "$tmp/dr_res" -n 100 -t 2 --report-times 5 --quiet >/dev/null 2>&1 </dev/null
+mpirun_n 2 run --resume "$tmp/dr_res" -n 210 --report-times 5
+check "dead reckoning: resume on 2 ranks: CSVs identical" same "$tmp/ref_dr" "$tmp/dr_res" \
+    error_vs_time.csv summary.csv
 
 t_done

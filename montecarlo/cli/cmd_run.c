@@ -468,16 +468,6 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
     return st;
 }
 
-/* What the aided driver does not support yet (mc_aided.h), named, or NULL. */
-static const char *aided_unsupported(const mc_scene *scene)
-{
-    (void)scene;
-    if (mc_mpi_size() > 1) {
-        return "MPI";
-    }
-    return NULL;
-}
-
 /* The ekf's own σ beside the spread and its NEES (ekf_consistency.csv, doc/ekf.md). */
 #define EKF_FILE "ekf_consistency.csv"
 
@@ -493,20 +483,6 @@ static void ekf_print(const mc_result *res)
            gsl_cdf_chisq_Pinv(0.025, 2.0 * it) / it, gsl_cdf_chisq_Pinv(0.975, 2.0 * it) / it,
            sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_ALONG)),
            sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_CROSS)));
-}
-
-/* The refusal of what the aided driver does not support (aided_unsupported), or INS_OK. */
-static ins_status aided_check(const mc_scene *scene, ins_err *e)
-{
-    const char *what = scene->nav_mode != MC_NAV_FREE_INERTIAL ? aided_unsupported(scene) : NULL;
-    if (what == NULL) {
-        return INS_OK;
-    }
-    ins_err_set(e,
-                "%s: navigation mode %s: %s is not supported by the aided driver yet "
-                "(expected a free_inertial scene for it)",
-                scene->path, mc_aided_mode_of(scene->nav_mode)->name, what);
-    return INS_ERR_INPUT;
 }
 
 /* After an aided run's table: the ekf's line and the mode's note. */
@@ -567,10 +543,7 @@ int mc_cmd_run(int argc, char **argv)
     mc_outdir od;
     mc_outdir_none(&od, dir);
     const int aided = in.scene.nav_mode != MC_NAV_FREE_INERTIAL; /* the aided driver */
-    ins_status st = aided_check(&in.scene, &e);
-    if (st == INS_OK) {
-        st = resume_seed_check(&co, &resume, &in.scene, dir, &e);
-    }
+    ins_status st = resume_seed_check(&co, &resume, &in.scene, dir, &e);
     if (st == INS_OK) {
         st = mc_run_check(&cfg, &e);
     }

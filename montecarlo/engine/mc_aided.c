@@ -9,6 +9,7 @@
 
 #include "ins_dr.h"
 #include "mc_aided_ekf.h"
+#include "mc_mpi.h"
 #include "ins_strapdown_quat.h"
 
 /* ---- the modes ---- */
@@ -482,6 +483,60 @@ static ins_status run_rounds(const aided_shared *sh, aided_worker *w, int n_w, a
     return c.status;
 }
 
+/* ---- MPI (mc_mpi.h): blocks spread over ranks, merged on rank 0 in block order ---- */
+
+/* Context of the MPI block callbacks: one worker per rank. */
+typedef struct aided_mpi_ctx {
+    const aided_shared *sh;
+    aided_worker *w;
+    aided_merge *m;
+} aided_mpi_ctx;
+
+/* Block b's iterations into acc (empty on entry): the worker's block accumulator, copied. */
+static ins_status mpi_compute_block(void *vctx, long b, mc_acc *acc, ins_err *err)
+{
+    const aided_mpi_ctx *x = vctx;
+    const ins_status st = run_block(x->sh, x->w, b, err);
+    if (st == INS_OK) {
+        const double *mean, *m2;
+        mc_acc_moments(x->w->acc, &mean, &m2);
+        (void)mc_acc_restore(acc, mc_acc_count(x->w->acc), mean, m2);
+    }
+    return st;
+}
+
+static void mpi_merge_block(void *vctx, const mc_acc *block, long n_iter)
+{
+    aided_mpi_ctx *x = vctx;
+    merge_block(x->m, block, n_iter);
+}
+
+/*
+ * The blocks of the run over the MPI ranks on worker w (one per rank), as mc_run's: a stop
+ * request is not honoured (the ranks could not agree on where to stop); the ranks compute to
+ * the maximum, rank 0 merges up to a precision stop.
+ */
+static ins_status run_mpi(const aided_shared *sh, aided_worker *w, aided_merge *m, ins_err *err)
+{
+    aided_mpi_ctx x = {sh, w, m};
+    const mc_mpi_blocks job = {.start_block = m->merged_blocks,
+                               .n_blocks = m->n_blocks,
+                               .n_steps = sh->n,
+                               .n_chan = sh->n_chan,
+                               .extra = sh->pct,
+                               .extra_per_iteration = sh->n_rep * MC_PCT_N_CHAN,
+                               .iterations = sh->cfg->iterations,
+                               .block_iterations = MC_BLOCK_ITERATIONS,
+                               .compute = mpi_compute_block,
+                               .merge = mpi_merge_block,
+                               .ctx = &x};
+    const ins_status st = mc_mpi_run_blocks(&job, err);
+    if (st == INS_OK && mc_mpi_rank() != 0) {
+        m->merged_blocks = m->n_blocks; /* merged on rank 0; this rank writes nothing */
+    }
+    return st;
+}
+
 /* The statistics options of the run into sh (after shared_make): the report steps, the
  * percentile rows (*pct_owned: the driver's own array). */
 static ins_status shared_stats(aided_shared *sh, const mc_run_stats *stats, int *pct_owned,
@@ -554,10 +609,10 @@ ins_status mc_aided_run_stats(const mc_run_cfg *cfg, const mc_aided_mode *mode,
     return mc_aided_run_resumable(cfg, mode, &rs, res, err);
 }
 
-/* The workers for the blocks left (at most 64, at least one per block left). */
-static int workers_for(const mc_run_cfg *cfg, long blocks_left)
+/* The workers for the blocks left (at most 64, one with MPI, at most one per block left). */
+static int workers_for(const mc_run_cfg *cfg, long blocks_left, int use_mpi)
 {
-    int n_w = cfg->threads < 1 ? 1 : (cfg->threads > 64 ? 64 : cfg->threads);
+    int n_w = cfg->threads < 1 || use_mpi ? 1 : (cfg->threads > 64 ? 64 : cfg->threads);
     return (long)n_w > blocks_left ? (int)blocks_left : n_w;
 }
 
@@ -581,7 +636,8 @@ ins_status mc_aided_run_resumable(const mc_run_cfg *cfg, const mc_aided_mode *mo
     }
     const long blocks = (cfg->iterations + MC_BLOCK_ITERATIONS - 1) / MC_BLOCK_ITERATIONS;
     const long start = rs != NULL && rs->start_acc != NULL ? rs->start_block : 0;
-    const int n_w = workers_for(cfg, blocks - start);
+    const int use_mpi = mc_mpi_size() > 1; /* mpirun -np N, N > 1: one worker per rank */
+    const int n_w = workers_for(cfg, blocks - start, use_mpi);
     aided_worker w[64];
     int made = 0;
     for (; st == INS_OK && made < n_w; ++made) {
@@ -607,10 +663,10 @@ ins_status mc_aided_run_resumable(const mc_run_cfg *cfg, const mc_aided_mode *mo
         mc_acc_moments(rs->start_acc, &mean, &m2);
         (void)mc_acc_restore(m.total, mc_acc_count(rs->start_acc), mean, m2);
     }
-    if (st == INS_OK) {
-        st = run_rounds(&sh, w, n_w, &m, err);
+    if (st == INS_OK && n_w > 0) {
+        st = use_mpi ? run_mpi(&sh, w, &m, err) : run_rounds(&sh, w, n_w, &m, err);
     }
-    if (st == INS_OK && (m.merged_blocks < m.n_blocks || n_w == 0)) {
+    if (st == INS_OK && (m.merged_blocks < m.n_blocks || n_w == 0) && mc_mpi_is_root()) {
         merge_checkpoint(&m, 1); /* interrupted, or nothing left to run */
     }
     if (st == INS_OK && m.status != INS_OK) {

@@ -11,9 +11,8 @@
  *
  * Progress on stderr as mc_run's (mc_progress_print, cfg->progress); the report times, the
  * percentiles and the precision stop of mc_run_stats (mc_aided_run_stats); checkpoints, stop
- * and resume (mc_aided_run_resumable). Not supported here (refused by strapsim run for an
- * aided scene): control variate, MPI; the sample paths of outputs samples and export come
- * from mc_aided_iterations_errors.
+ * and resume, MPI ranks (mc_aided_run_resumable); the sample paths of outputs samples and
+ * export (mc_aided_iterations_errors). Not supported here: the control variate.
  */
 #ifndef MC_AIDED_H
 #define MC_AIDED_H
@@ -106,7 +105,10 @@ ins_status mc_aided_run_stats(const mc_run_cfg *cfg, const mc_aided_mode *mode,
  * rs->checkpoint_interval_s has passed (the first at once), before a partial last block, after
  * the last block and on a stop (rs->should_stop, polled between rounds of one block per worker:
  * the blocks under way are finished and merged). The merge sequence is the same whether a run
- * goes straight through or is cut after whole blocks and resumed: the same bits. rs NULL is
+ * goes straight through or is cut after whole blocks and resumed: the same bits. Under mpirun
+ * (mc_mpi_size() > 1) one worker per rank, the blocks spread over the ranks and merged on
+ * rank 0 (mc_mpi.h: the same bits for any rank count; no stop, rank 0 alone checkpoints and
+ * holds the total). rs NULL is
  * mc_aided_run. Returns as mc_aided_run, plus INS_ERR_INPUT when start_acc does not fit; a
  * stopped run returns INS_OK with res->interrupted = 1.
  */
