@@ -7,9 +7,9 @@
 # or stopped and resumed gives the same CSVs as a straight run, byte for byte (cmp, no
 # tolerance), the percentiles included (strapsim.pct); a dead-reckoning run of 120 extended to
 # 250, one stopped by SIGINT after >= 3 checkpointed blocks and resumed on another thread
-# count, an ekf run of 60 extended to 100. --precision P stops at the first whole block of
-# at least 200 iterations whose 95 % chi-square half-width of 1 sigma along, cross, down is
-# within P (down is 0: not navigated, within any P); that half-width relative to sigma depends
+# count, an ekf run of 50 extended to 60 (a partial last block). --precision P stops at the
+# first whole block of at least 200 iterations whose 95 % chi-square half-width of 1 sigma
+# along, cross, down is within P (down is 0: not navigated, within any P); that half-width relative to sigma depends
 # only on the count, about 1.96/sqrt(2(n - 1)): 11 % holds at 200 (0.099) and 6 % first at
 # 550 (0.0592; 500: 0.0620), margins of 1 % and more against the approximation's error.
 . "$(dirname "$0")/lib.sh"
@@ -56,12 +56,12 @@ check "SIGINT: no CSV written" [ ! -e int/summary.csv ]
 check "interrupted and resumed = straight 1000" same_csvs int ref1000
 
 # shellcheck disable=SC2086 # the --set options
-"$S" run "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" $short -o e60 -n 60 -t 2 -q >/dev/null 2>e1.err
-"$S" run --resume e60 -n 100 -t 1 -q >/dev/null 2>e2.err
+"$S" run "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" $short -o e50 -n 50 -t 2 -q >/dev/null 2>e1.err
+"$S" run --resume e50 -n 60 -t 1 -q >/dev/null 2>e2.err
 # shellcheck disable=SC2086
-"$S" run "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" $short -o e100 -n 100 -t 2 -q >/dev/null 2>e3.err
-check "ekf: 60 extended to 100 = straight 100 (ekf_consistency.csv too)" \
-    sh -c 'cmp -s e60/summary.csv e100/summary.csv && cmp -s e60/ekf_consistency.csv e100/ekf_consistency.csv'
+"$S" run "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" $short -o e60 -n 60 -t 2 -q >/dev/null 2>e3.err
+check "ekf: 50 extended to 60 = straight 60 (ekf_consistency.csv too)" \
+    sh -c 'cmp -s e50/summary.csv e60/summary.csv && cmp -s e50/ekf_consistency.csv e60/ekf_consistency.csv'
 
 its() { awk -F, '$1 == "along" { print $3; exit }' "$1/summary.csv"; }
 "$S" run dr.yaml -o p11 -n 1000 -t 2 -q --precision 11 >p11.out 2>&1
