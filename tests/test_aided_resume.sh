@@ -9,9 +9,10 @@
 # 250, one stopped by SIGINT after >= 3 checkpointed blocks and resumed on another thread
 # count, an ekf run of 50 extended to 60 (a partial last block). --precision P stops at the
 # first whole block of at least 200 iterations whose 95 % chi-square half-width of 1 sigma
-# along, cross, down is within P (down is 0: not navigated, within any P); that half-width relative to sigma depends
-# only on the count, about 1.96/sqrt(2(n - 1)): 11 % holds at 200 (0.099) and 6 % first at
-# 550 (0.0592; 500: 0.0620), margins of 1 % and more against the approximation's error.
+# along, cross, down is within P (down is 0: not navigated, within any P); that half-width
+# relative to sigma depends only on the count, about 1.96/sqrt(2(n - 1)): 11 % holds at 200
+# (0.099) and 6 % first at 550 (0.0592; 500: 0.0620), margins of 1 % and more against the
+# approximation's error.
 . "$(dirname "$0")/lib.sh"
 t_args 2 "STRAPSIM SOURCE_ROOT" "$@"
 S=$(t_abs "$1")
