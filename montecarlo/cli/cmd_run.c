@@ -288,6 +288,7 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
                                    const char *dir, mc_result *res, int *interrupted_by,
                                    int *ckpt_failed, ins_err *e)
 {
+    const int aided = cfg->scene->nav_mode != MC_NAV_FREE_INERTIAL; /* mc_aided.h */
     mc_ckpt_sink sink = {.dir = dir};
     ins_status st =
         mc_ckpt_info_init(&sink.info, cfg->scene, cfg->tr, cfg->seed, cfg->iterations, e);
@@ -309,7 +310,7 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
     };
     mc_stop_guard guard;
     mc_stop_install(&guard);
-    st = mc_run_resumable(cfg, &r, res, e);
+    st = aided ? mc_aided_run_resumable(cfg, NULL, &r, res, e) : mc_run_resumable(cfg, &r, res, e);
     const int sig = mc_stop_restore(&guard);
     *interrupted_by = st == INS_OK && res->interrupted ? sig : 0;
     if (st == INS_OK && sink.status != INS_OK) {
@@ -420,7 +421,8 @@ static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const c
 /* The finished run's outputs into od (as the scene asks), its table (or with json its
  * JSON) and notes on stdout. */
 static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_outdir *od,
-                              const double *lin_sigma, int json, const char *ckpt_file, ins_err *e)
+                              const double *lin_sigma, int json, const char *ckpt_file,
+                              const char *mode_file, ins_err *e)
 {
     const char *dir = od->write_dir;
     const mc_scene *scene = cfg->scene;
@@ -429,8 +431,14 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
     const int want_samples = (scene->outputs & MC_OUT_SAMPLES) != 0;
     ins_status st = want_samples ? mc_samples_compute(cfg, &samples, e) : INS_OK;
     if (st == INS_OK) {
-        /* beside the report: the checkpoint and, with percentiles, their samples */
-        const char *const other_files[] = {ckpt_file, res->pct != NULL ? MC_PCT_FILE : NULL, NULL};
+        /* beside the report: the checkpoint, with percentiles their samples, the mode's file */
+        const char *other_files[4] = {NULL}; /* the names written, NULL-terminated */
+        const char *const names[3] = {ckpt_file, res->pct != NULL ? MC_PCT_FILE : NULL, mode_file};
+        for (size_t i = 0, n = 0; i < 3; ++i) {
+            if (names[i] != NULL && (i != 1 || ckpt_file != NULL)) { /* .pct: with a checkpoint */
+                other_files[n++] = names[i];
+            }
+        }
         mc_report_in in = {
             scene,     tr,         res, cfg->seed, STRAPSIM_VERSION, want_samples ? &samples : NULL,
             lin_sigma, other_files};
@@ -460,109 +468,54 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
     return st;
 }
 
-/* What the aided driver does not support yet (mc_aided.h), named, or NULL. */
-static const char *aided_unsupported(const cli_args *a, const mc_scene *scene)
-{
-    if (a->resume_dir != NULL) {
-        return "--resume (no checkpoints)";
-    }
-    if (a->precision > 0.0) {
-        return "--precision";
-    }
-    if (a->report_times != NULL) {
-        return "--report-times";
-    }
-    if (scene->outputs & (MC_OUT_SAMPLES | MC_OUT_EXPORT)) {
-        return "outputs samples and export";
-    }
-    if (mc_mpi_size() > 1) {
-        return "MPI";
-    }
-    return NULL;
-}
-
-/*
- * An aided scene (navigation: mode: other than free_inertial): the aided driver, without
- * control variate, percentiles or checkpoints; the same report. Frees in; returns the exit code.
- */
 /* The ekf's own σ beside the spread and its NEES (ekf_consistency.csv, doc/ekf.md). */
-static ins_status ekf_outputs(const mc_run_cfg *cfg, const mc_result *res, const char *dir,
-                              int json, ins_err *e)
+#define EKF_FILE "ekf_consistency.csv"
+
+static void ekf_print(const mc_result *res)
 {
-    const ins_status st = mc_aided_ekf_write(res->acc, cfg->tr->t_s[0], cfg->tr->dt_s, dir, e);
-    if (st != INS_OK || json) {
-        return st;
-    }
     size_t n = 0, nc = 0;
     mc_acc_shape(res->acc, &n, &nc);
     const double it = (double)mc_acc_count(res->acc);
     printf("ekf: horizontal-position NEES at the end %.3f (95 %% band for %ld iterations "
            "%.3f .. %.3f; d = 2), filter 1-sigma along %.3g m cross %.3g m "
-           "(ekf_consistency.csv)\n",
+           "(" EKF_FILE ")\n",
            mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_NEES), (long)it,
            gsl_cdf_chisq_Pinv(0.025, 2.0 * it) / it, gsl_cdf_chisq_Pinv(0.975, 2.0 * it) / it,
            sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_ALONG)),
            sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_CROSS)));
-    return INS_OK;
 }
 
-static int run_aided(const mc_cli_common *co, const cli_args *a, mc_cli_inputs *in,
-                     const mc_run_cfg *cfg, const char *dir)
+/* After an aided run's table: the ekf's line and the mode's note. */
+static void aided_notes(const mc_scene *scene, const mc_result *res)
 {
-    ins_err e;
+    if (scene->nav_mode == MC_NAV_EKF) {
+        ekf_print(res);
+    }
+    printf("note: navigation mode %s (aided driver: no control variate)\n",
+           mc_aided_mode_of(scene->nav_mode)->name);
+}
+
+/*
+ * The files of a finished run (run_outputs) and, for an aided scene, first the mode's own
+ * (the ekf's ekf_consistency.csv: before the directory's commit, listed in run.json), after
+ * the table its notes.
+ */
+static ins_status finished_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_outdir *od,
+                                   const double *lin_sigma, int json, ins_err *e)
+{
+    const mc_scene *scene = cfg->scene;
+    const int ekf = scene->nav_mode == MC_NAV_EKF;
     ins_status st = INS_OK;
-    const char *what = aided_unsupported(a, &in->scene);
-    if (what != NULL) {
-        ins_err_set(&e,
-                    "%s: navigation mode %s: %s is not supported by the aided driver yet "
-                    "(expected a free_inertial scene for it)",
-                    in->scene.path, mc_aided_mode_of(in->scene.nav_mode)->name, what);
-        st = INS_ERR_INPUT;
+    if (ekf) {
+        st = mc_aided_ekf_write(res->acc, cfg->tr->t_s[0], cfg->tr->dt_s, od->write_dir, e);
     }
     if (st == INS_OK) {
-        st = mc_limits_check(cfg, &e);
+        st = run_outputs(cfg, res, od, lin_sigma, json, MC_CKPT_FILE, ekf ? EKF_FILE : NULL, e);
     }
-    double *lin_sigma = NULL;
-    if (st == INS_OK) {
-        st = run_lin_sigma(&in->scene, in->tr, &lin_sigma, &e); /* the mode's own prediction */
+    if (st == INS_OK && !json && scene->nav_mode != MC_NAV_FREE_INERTIAL) {
+        aided_notes(scene, res);
     }
-    mc_outdir od;
-    mc_outdir_none(&od, dir);
-    const char *inputs[] = {in->scene.path, in->scene.trajectory_path};
-    if (st == INS_OK) {
-        st = mc_outdir_no_input_inside(&od, inputs, 2, &e);
-    }
-    if (st == INS_OK) {
-        st = mc_outdir_open(&od, dir, MC_OUTDIR_STAGE, &e);
-    }
-    mc_result res = {0};
-    if (st == INS_OK) {
-        st = mc_aided_run(cfg, NULL, &res, &e);
-    }
-    if (st == INS_OK) {
-        st = run_outputs(cfg, &res, &od, lin_sigma, co->json, NULL, &e); /* no checkpoint */
-    }
-    if (st == INS_OK && in->scene.nav_mode == MC_NAV_EKF) {
-        st = ekf_outputs(cfg, &res, od.write_dir, co->json, &e);
-    }
-    if (st == INS_OK && !co->json) {
-        printf("note: navigation mode %s (aided driver: no control variate, percentiles or "
-               "checkpoint; the closed-form column is the free-inertial one)\n",
-               mc_aided_mode_of(in->scene.nav_mode)->name);
-    }
-    free(lin_sigma);
-    mc_result_free(&res);
-    mc_cli_inputs_free(in);
-    if (st != INS_OK) {
-        mc_outdir_close(&od, 0);
-        return mc_cli_fail(st, &e);
-    }
-    int rc = 0;
-    if (co->plot) {
-        rc = mc_cli_plot(dir);
-    }
-    mc_outdir_close(&od, 1);
-    return rc;
+    return st;
 }
 
 int mc_cmd_run(int argc, char **argv)
@@ -584,15 +537,12 @@ int mc_cmd_run(int argc, char **argv)
     }
     const mc_run_cfg cfg = run_cfg_of(&co, &resume, &in);
     const char *dir = mc_cli_out_dir(&co, co.scene_path);
-    if (in.scene.nav_mode != MC_NAV_FREE_INERTIAL) {
-        mc_acc_free(resume.start);
-        return run_aided(&co, &a, &in, &cfg, dir);
-    }
     ins_err e;
     mc_result res = {0};
     int interrupted_by = 0, ckpt_failed = 0;
     mc_outdir od;
     mc_outdir_none(&od, dir);
+    const int aided = in.scene.nav_mode != MC_NAV_FREE_INERTIAL; /* the aided driver */
     ins_status st = resume_seed_check(&co, &resume, &in.scene, dir, &e);
     if (st == INS_OK) {
         st = mc_run_check(&cfg, &e);
@@ -606,9 +556,9 @@ int mc_cmd_run(int argc, char **argv)
     if (resume.start != NULL) {
         mc_acc_shape(resume.start, &ckpt_steps, &ckpt_chan);
     }
-    if (st == INS_OK &&
-        (rc = mc_stats_opts_make(&so, &cfg, a.no_cv, a.no_pct, a.precision, a.report_times,
-                                 ckpt_chan, resume.start ? &resume.saved : NULL, dir)) != 0) {
+    if (st == INS_OK && (rc = mc_stats_opts_make(&so, &cfg, a.no_cv || aided, a.no_pct, a.precision,
+                                                 a.report_times, aided ? 0 : ckpt_chan,
+                                                 resume.start ? &resume.saved : NULL, dir)) != 0) {
         mc_acc_free(resume.start);
         mc_cli_inputs_free(&in);
         return rc;
@@ -638,7 +588,7 @@ int mc_cmd_run(int argc, char **argv)
             rc = interrupted_exit(&cfg, &res, dir, interrupted_by);
         }
     } else if (st == INS_OK && mc_mpi_is_root()) {
-        st = run_outputs(&cfg, &res, &od, lin_sigma, co.json, MC_CKPT_FILE, &e);
+        st = finished_outputs(&cfg, &res, &od, lin_sigma, co.json, &e);
     }
     free(lin_sigma);
     mc_result_free(&res);
