@@ -146,7 +146,10 @@ ins_status mc_budget_predict(const mc_run_cfg *cfg, mc_budget *b, ins_err *err)
 {
     memset(b, 0, sizeof *b);
     ins_status st = mc_run_check(cfg, err);
-    if (st == INS_OK) {
+    if (st == INS_OK && cfg->scene->nav_mode == MC_NAV_EKF) {
+        b->ekf = 1; /* a filter is not linear in its inputs' errors: the terms, no prediction */
+        st = mc_predict_none(cfg->scene, cfg->tr, &b->pred, err);
+    } else if (st == INS_OK) {
         st = mc_predict_run(cfg->scene, cfg->tr, &b->pred, err);
     }
     if (st == INS_ERR_NUMERIC) {
@@ -217,6 +220,9 @@ ins_status mc_budget_monte_carlo_ckpt(const mc_run_cfg *cfg, mc_budget *b, mc_bu
                  row->all ? "all terms" : b->pred.terms[i].name);
         mc_run_cfg row_cfg = *cfg;
         row_cfg.progress_label = label;
+        if (b->ekf && row_cfg.navigator_scene == NULL) {
+            row_cfg.navigator_scene = cfg->scene; /* tuned for every source, whichever is on */
+        }
         conv_ctx cc = {&row->conv, row_cfg.iterations, now_s(), 0, cfg->tr->n - 1, ck, b, i};
         if (ck != NULL) {
             ck->t_last_s = -INFINITY; /* a configuration's first block checkpoints at once */
@@ -253,6 +259,16 @@ static const char *row_label(const mc_budget *b, const mc_budget_row *r)
     return r->all ? "all" : b->pred.terms[r->term].label;
 }
 
+double mc_budget_row_sum_var(const mc_budget *b, size_t k, int c)
+{
+    double sum = 0.0;
+    for (size_t i = 0; i + 1 < b->n_rows; ++i) {
+        const double s = mc_acc_sigma(b->rows[i].res.acc, k, (size_t)c);
+        sum += s * s;
+    }
+    return b->n_rows > 1 ? sum : NAN;
+}
+
 /* Exact linear variance of a row at sample k (all: the sum over terms). */
 static double row_lin_var(const mc_predict *p, const mc_budget_row *r, size_t k, int c)
 {
@@ -270,6 +286,11 @@ static double row_lin_var(const mc_predict *p, const mc_budget_row *r, size_t k,
  */
 static double row_share(const mc_budget *b, const mc_budget_row *r, size_t k, int c)
 {
+    if (b->ekf) { /* of the sum of the rows' variances (all: the non-additivity, squared) */
+        const double sum = mc_budget_row_sum_var(b, k, c);
+        const double s = mc_acc_sigma(r->res.acc, k, (size_t)c);
+        return sum > 0.0 ? s * s / sum : NAN;
+    }
     const double tot = row_lin_var(&b->pred, &b->rows[b->n_rows - 1], k, c);
     if (isfinite(tot)) {
         return tot > 0.0 ? row_lin_var(&b->pred, r, k, c) / tot : NAN;
@@ -297,6 +318,9 @@ static row_final final_of(const mc_budget *b, const mc_budget_row *r, const mc_s
     f.cf = (t == NULL || t->kind == NULL || mc_report_has_closed_form(t->kind, t->sensor, t->axis))
                ? cf[c]
                : NAN;
+    if (b->ekf) {
+        f.cf = NAN; /* the closed forms are free inertial's */
+    }
     f.share = row_share(b, r, k, c);
     return f;
 }
@@ -335,6 +359,20 @@ static void share_order(const mc_budget *b, const traj *tr, size_t *order)
     order[n_terms] = n_terms;
 }
 
+/* The ekf budget's root sum of the rows in budget.csv: 1σ and 3σ, no CI, exact, closed form
+ * or share (empty). */
+static void write_root_sum_csv(ins_outfile *o, const mc_budget *b, const traj *tr)
+{
+    const size_t k = tr->n - 1;
+    ins_outfile_printf(o, "%s,%.10g,%ld", MC_BUDGET_ROOT_SUM, tr->t_s[k] - tr->t_s[0],
+                       b->rows[b->n_rows - 1].res.iterations);
+    for (int c = 0; c < MC_N_CHAN; ++c) {
+        const double s = sqrt(mc_budget_row_sum_var(b, k, c));
+        ins_outfile_printf(o, ",%.10g,,,%.10g,,,,,", s, 3 * s);
+    }
+    ins_outfile_printf(o, "\n");
+}
+
 static void write_budget_csv(ins_outfile *o, const mc_budget *b, const mc_scene *sc, const traj *tr)
 {
     ins_outfile_printf(o, "term,t_s,iterations");
@@ -351,6 +389,9 @@ static void write_budget_csv(ins_outfile *o, const mc_budget *b, const mc_scene 
     share_order(b, tr, order);
     for (size_t i = 0; i < b->n_rows; ++i) {
         const mc_budget_row *r = &b->rows[order[i]];
+        if (b->ekf && r->all) {
+            write_root_sum_csv(o, b, tr);
+        }
         ins_outfile_printf(o, "%s,%.10g,%ld", row_label(b, r), tr->t_s[tr->n - 1] - tr->t_s[0],
                            r->res.iterations);
         for (int c = 0; c < MC_N_CHAN; ++c) {
@@ -377,6 +418,13 @@ static void write_budget_vs_time(ins_outfile *o, const mc_budget *b, const mc_sc
     ins_outfile_printf(o, "\n");
     for (size_t i = 0; i < b->n_rows; ++i) {
         const mc_budget_row *r = &b->rows[i];
+        for (size_t k = 0; b->ekf && r->all && k < tr->n; ++k) { /* the root sum of the rows */
+            ins_outfile_printf(o, "%s,%.10g", MC_BUDGET_ROOT_SUM, tr->t_s[k] - tr->t_s[0]);
+            for (int c = 0; c < MC_N_CHAN; ++c) {
+                ins_outfile_printf(o, ",%.10g,", sqrt(mc_budget_row_sum_var(b, k, c)));
+            }
+            ins_outfile_printf(o, "\n");
+        }
         for (size_t k = 0; k < tr->n; ++k) {
             ins_outfile_printf(o, "%s,%.10g", row_label(b, r), tr->t_s[k] - tr->t_s[0]);
             for (int c = 0; c < MC_N_CHAN; ++c) {
@@ -534,6 +582,40 @@ static void print_means(FILE *out, const mc_budget *b, const traj *tr)
                    mc_predict_mean_total(&b->pred, k, MC_CHAN_ALONG), k);
 }
 
+/* The ekf budget's root sum of the rows as a table row (no CI, exact, closed form, share). */
+static void print_root_sum_row(FILE *out, const mc_budget *b, const traj *tr)
+{
+    const size_t k = tr->n - 1;
+    fprintf(out, "  %-16s", "root sum");
+    print_num(out, sqrt(mc_budget_row_sum_var(b, k, MC_CHAN_CROSS)), 8);
+    fprintf(out, " %21s %8s %8s %6s |", "", "-", "-", "-");
+    print_num(out, sqrt(mc_budget_row_sum_var(b, k, MC_CHAN_ALONG)), 8);
+    fprintf(out, " %8s %8s %6s\n", "-", "-", "-");
+}
+
+/* The ekf budget: the all-sources Monte Carlo over the root sum of the rows, and the legend. */
+static void print_ekf_ratio(FILE *out, const mc_budget *b, const traj *tr)
+{
+    const size_t k = tr->n - 1;
+    const mc_acc *all = b->rows[b->n_rows - 1].res.acc;
+    fprintf(out, "ekf: all sources / root sum of the rows at t = %.3f s:", tr->t_s[k] - tr->t_s[0]);
+    static const int chans[3] = {MC_CHAN_ALONG, MC_CHAN_CROSS, MC_CHAN_DOWN};
+    for (int j = 0; j < 3; ++j) {
+        const double rs = sqrt(mc_budget_row_sum_var(b, k, chans[j]));
+        const double sa = mc_acc_sigma(all, k, (size_t)chans[j]);
+        fprintf(out, " %s %.4f / %.4f = ", mc_chan_names[chans[j]], sa, rs);
+        if (rs > 0.0) {
+            fprintf(out, "%.3f%s", sa / rs, j < 2 ? "," : "\n");
+        } else {
+            fprintf(out, "-%s", j < 2 ? "," : "\n");
+        }
+    }
+    fprintf(out, "MC: sample 1 sigma with its 95%% chi-square interval, one Monte Carlo per source "
+                 "with the filter tuned\nfor all (doc/ekf.md \"Budget\"); no exact or closed form: "
+                 "the filter is not linear in its inputs' errors,\nso the rows need not add up; "
+                 "share: of the sum of the rows' variances (all: its variance over that sum)\n");
+}
+
 void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *sc, const traj *tr)
 {
     const mc_budget_row *all = &b->rows[b->n_rows - 1];
@@ -550,6 +632,9 @@ void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *sc, const tr
     share_order(b, tr, order);
     for (size_t j = 0; j < b->n_rows; ++j) {
         const mc_budget_row *r = &b->rows[order[j]];
+        if (b->ekf && r->all) {
+            print_root_sum_row(out, b, tr);
+        }
         const row_final c = final_of(b, r, sc, tr, MC_CHAN_CROSS);
         const row_final a = final_of(b, r, sc, tr, MC_CHAN_ALONG);
         fprintf(out, "  %-16s", row_name(b, r));
@@ -567,6 +652,10 @@ void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *sc, const tr
     }
     print_convergence(out, all, tr);
     print_means(out, b, tr);
+    if (b->ekf) {
+        print_ekf_ratio(out, b, tr);
+        return;
+    }
     fprintf(out,
             "MC: sample 1 sigma with its 95%% chi-square interval; exact: linearised "
             "mechanism along the trajectory (ins_linear.h);\nclosed: seed eqs 2.22/2.23 "
@@ -603,4 +692,44 @@ void mc_budget_print_json(FILE *out, const mc_budget *b, const mc_scene *sc, con
         fprintf(out, "}");
     }
     fprintf(out, "]}\n");
+}
+
+/* One Monte-Carlo row as a table row of the prediction's shape (exact, closed form: NaN). */
+static mc_predict_row mc_row_of(const mc_budget *b, const mc_budget_row *r, size_t k)
+{
+    mc_predict_row row;
+    row.name = row_name(b, r);
+    row.label = row_label(b, r);
+    row.fixed = 0;
+    for (int c = 0; c < MC_N_CHAN; ++c) {
+        row.sigma_m[c] = mc_acc_sigma(r->res.acc, k, (size_t)c);
+        row.mean_m[c] = mc_acc_mean(r->res.acc, k, (size_t)c);
+        row.share[c] = row_share(b, r, k, c);
+        row.cf_sigma_m[c] = NAN;
+    }
+    return row;
+}
+
+size_t mc_budget_mc_rows(const mc_budget *b, const traj *tr, size_t k, mc_predict_row *rows)
+{
+    if (b->n_rows == 0) {
+        return 0;
+    }
+    size_t order[MC_PREDICT_MAX_TERMS + 1];
+    share_order(b, tr, order);
+    size_t n = 0;
+    for (size_t i = 0; i + 1 < b->n_rows; ++i) {
+        rows[n++] = mc_row_of(b, &b->rows[order[i]], k);
+    }
+    mc_predict_row *rs = &rows[n++];
+    memset(rs, 0, sizeof *rs);
+    rs->name = "root sum";
+    rs->label = MC_BUDGET_ROOT_SUM;
+    for (int c = 0; c < MC_N_CHAN; ++c) {
+        rs->sigma_m[c] = sqrt(mc_budget_row_sum_var(b, k, c));
+        rs->share[c] = NAN;
+        rs->cf_sigma_m[c] = NAN;
+    }
+    rows[n++] = mc_row_of(b, &b->rows[b->n_rows - 1], k);
+    return n;
 }

@@ -45,7 +45,29 @@ typedef struct mc_budget {
     char note[INS_ERR_MSG_BYTES]; /* "" or why there is no exact column, for stderr:
                                      "strapsim: note: no exact linear prediction: ..." */
     int interrupted;              /* 1: stopped by mc_budget_ckpt.should_stop (n_rows done) */
+    int ekf; /* 1: an ekf scene (doc/ekf.md "Budget"): no exact or closed-form column, each row
+                run with the whole scene's filter tuning (mc_run_cfg.navigator_scene), shares of
+                the sum of the rows' Monte-Carlo variances, and the root sum of the rows
+                (MC_BUDGET_ROOT_SUM) beside "all" */
 } mc_budget;
+
+/* The label of the ekf budget's root sum of the rows (budget.csv, budget_vs_time.csv). */
+#define MC_BUDGET_ROOT_SUM "root_sum_rows"
+
+/*
+ * mc_budget_row_sum_var - Σ over the term rows of the Monte-Carlo variance (m²) at sample k,
+ * channel c (the square of the root sum of the rows; NaN when there is no term row).
+ */
+double mc_budget_row_sum_var(const mc_budget *b, size_t k, int c);
+
+/*
+ * mc_budget_mc_rows - the Monte-Carlo rows at sample k into rows[0 .. n_rows + 1) as the
+ * prediction's table rows (mc_predict_row): the terms by share of the cross-track variance
+ * (share: of the sum of the rows' variances), then MC_BUDGET_ROOT_SUM (share NaN), then
+ * "all" (share: its variance over the sum of the rows'); the exact and closed-form fields
+ * NaN. For an ekf budget (strapsim modes). Returns the number of rows written.
+ */
+size_t mc_budget_mc_rows(const mc_budget *b, const traj *tr, size_t k, mc_predict_row *rows);
 
 /*
  * Checkpoints of a budget (`strapsim budget`, `budget --resume DIR`): one
@@ -124,8 +146,9 @@ ins_status mc_budget_ckpt_read(const char *dir, mc_budget_saved *saved, ins_err 
  * mc_budget_predict - the first half of mc_budget_run: checks cfg and makes
  * the prediction into *b. When the prediction fails numerically (the Euler
  * singularity on a scene whose mechanism survives it) b->note says so and
- * the budget has no exact column (NaN). Returns INS_OK (free with
- * mc_budget_free) or the first error (*b freed).
+ * the budget has no exact column (NaN). An ekf scene has none either (the
+ * filter is not linear in its inputs' errors): its terms only, b->ekf = 1. Returns INS_OK (free
+ * with mc_budget_free) or the first error (*b freed).
  */
 ins_status mc_budget_predict(const mc_run_cfg *cfg, mc_budget *b, ins_err *err);
 

@@ -431,9 +431,10 @@ ins_status mc_predict_run(const mc_scene *scene, const traj *tr, mc_predict *out
 {
     if (scene->nav_mode == MC_NAV_EKF) { /* a filter is not linear in its inputs' errors */
         ins_err_set(err,
-                    "%s: navigation mode ekf has no exact linear prediction (expected a "
-                    "free_inertial or dead_reckoning scene; the filter's own covariance is "
-                    "ekf_consistency.csv of strapsim run)",
+                    "%s: navigation mode ekf has no exact linear prediction: the filter is not "
+                    "linear in its inputs' errors (expected a free_inertial or dead_reckoning "
+                    "scene; the ekf's per-term budget, a Monte Carlo per source, is strapsim "
+                    "budget; the filter's own covariance is ekf_consistency.csv of strapsim run)",
                     scene->path);
         return INS_ERR_INPUT;
     }

@@ -29,11 +29,14 @@ static size_t odo_term(mc_predict_term *terms, size_t n, size_t max, unsigned ro
 
 size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, size_t max)
 {
-    if (scene->nav_mode != MC_NAV_DEAD_RECKONING) {
+    const int ekf = scene->nav_mode == MC_NAV_EKF;
+    if (scene->nav_mode != MC_NAV_DEAD_RECKONING && !ekf) {
         return n;
     }
     const ins_odo_model *m = &scene->odo;
-    const int mean = m->speed == INS_ODO_SPEED_MEAN, steer = m->heading == INS_ODO_HEADING_STEERING;
+    /* the ekf reads the rear wheel speed only (doc/ekf.md): no steering rows */
+    const int mean = !ekf && m->speed == INS_ODO_SPEED_MEAN;
+    const int steer = !ekf && m->heading == INS_ODO_HEADING_STEERING;
     n = odo_term(terms, n, max, MC_ODO_TERM_RADIUS_REAR, m->radius_sigma, "wheel radius");
     n = odo_term(terms, n, max, MC_ODO_TERM_SPEED_NOISE, m->speed_noise_mps, "wheel speed noise");
     /* quantization: the 1σ of a uniform error of one tick (one LSB), sqrt(1/12) of it */

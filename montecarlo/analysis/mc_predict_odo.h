@@ -25,7 +25,8 @@ enum {
     MC_ODO_N_TERMS = MC_ODO_TERM_STEER_RES
 };
 
-/* mc_odo_terms - the dead-reckoning scene's odometry terms after terms[0..n); the new n. */
+/* mc_odo_terms - the odometry terms of a dead-reckoning scene (an ekf scene: the rear wheel
+ * speed's only, no steering rows) after terms[0..n); the new n. */
 size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, size_t max);
 
 /* mc_odo_single_odo - out->odo with every error off but term t's (odo_row 0: all off; the

@@ -4,6 +4,7 @@
  * doc/ekf.md, mc_aided.h).
  *
  *   strapsim modes [SCENE] [-n N] [-s SEED] [-t T] [-q] [-o DIR] [--set KEY=VALUE ...]
+ *                  [--ekf-budget-iterations N]
  */
 #include <getopt.h>
 #include <math.h>
@@ -13,6 +14,7 @@
 #include "ins_outfile.h"
 #include "mc_aided.h"
 #include "mc_aided_ekf.h"
+#include "mc_budget.h"
 #include "mc_cli.h"
 #include "mc_outdir.h"
 #include "mc_predict.h"
@@ -22,12 +24,13 @@
 
 static const char modes_help[] =
     "usage: strapsim modes [SCENE] [-n N] [-s SEED] [-t T] [-q] [-o DIR] [--plot]\n"
-    "                      [--limit-m M] [--set KEY=VALUE ...]\n"
+    "                      [--limit-m M] [--ekf-budget-iterations N] [--set KEY=VALUE ...]\n"
     "      Runs the scene's Monte Carlo three times through the aided driver: free inertial,\n"
     "      dead reckoning and the EKF (wheel speed and non-holonomic constraints), with the\n"
     "      scene's IMU, odometry: and ekf: sections (the scene's own navigation mode does not\n"
     "      matter). Prints 1 sigma and 3 sigma along and cross at the end per mode, with the\n"
-    "      dominant term of the exact linear budget (free inertial, dead reckoning) and the\n"
+    "      dominant term of the exact linear budget (free inertial, dead reckoning) or of the\n"
+    "      EKF's per-source Monte-Carlo budget (as strapsim budget of an ekf scene), and the\n"
     "      EKF's NEES.\n"
     "\n"
     "options:\n"
@@ -38,6 +41,10 @@ static const char modes_help[] =
     "                        cross against time, one colour per mode\n"
     "      --limit-m M       with --plot: a requirement on the 3 sigma error (m), drawn as a\n"
     "                        line\n"
+    "      --ekf-budget-iterations N  iterations of each Monte Carlo of the EKF's budget (one\n"
+    "                        per source, with the filter tuned for all, and one with all\n"
+    "                        sources), 0 .. 1e9; default 200 or -n N if fewer; 0: no EKF\n"
+    "                        budget\n"
     "  -n, --iterations N    iterations per mode (default: the scene's)\n"
     "  -s, --seed SEED       seed (default: the scene's)\n"
     "  -t, --threads T       worker threads (default: the online cores)\n"
@@ -48,15 +55,28 @@ static const char modes_help[] =
     "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
 
 #define MODES_OPT_LIMIT 1000
+#define MODES_OPT_EKF_BUDGET 1001
+
+/* Iterations of each Monte Carlo of the EKF's budget by default: 15 configurations on a
+ * shipped ekf scene, about 0.05 s of one core per iteration of its 10 s at 200 Hz. */
+#define MODES_EKF_BUDGET_ITERATIONS 200
 
 /* The options of `modes` beyond the shared ones. */
 typedef struct modes_args {
-    double limit_m; /* --limit-m, 0: none */
+    double limit_m;             /* --limit-m, 0: none */
+    long ekf_budget_iterations; /* --ekf-budget-iterations, 0: no EKF budget, -1: not given */
 } modes_args;
 
 static int modes_opt(void *ctx, int c, const char *arg)
 {
     modes_args *a = ctx;
+    if (c == MODES_OPT_EKF_BUDGET) {
+        if (!mc_cli_parse_long(arg, 0, 1000000000L, &a->ekf_budget_iterations)) {
+            return mc_cli_usage_error("modes", "--ekf-budget-iterations expects an integer, "
+                                               "0 <= N <= 1e9 (0: no EKF budget)");
+        }
+        return 0;
+    }
     if (c != MODES_OPT_LIMIT) {
         return MC_CLI_NOT_MINE;
     }
@@ -66,16 +86,18 @@ static int modes_opt(void *ctx, int c, const char *arg)
     return 0;
 }
 
-static const struct option modes_opts[] = {MC_CLI_OPT_OUTPUT,
-                                           MC_CLI_OPT_ITERATIONS,
-                                           MC_CLI_OPT_SEED,
-                                           MC_CLI_OPT_THREADS,
-                                           MC_CLI_OPT_QUIET,
-                                           MC_CLI_OPT_PLOT,
-                                           {"limit-m", required_argument, NULL, MODES_OPT_LIMIT},
-                                           MC_CLI_OPT_SET,
-                                           MC_CLI_OPT_HELP,
-                                           MC_CLI_OPT_END};
+static const struct option modes_opts[] = {
+    MC_CLI_OPT_OUTPUT,
+    MC_CLI_OPT_ITERATIONS,
+    MC_CLI_OPT_SEED,
+    MC_CLI_OPT_THREADS,
+    MC_CLI_OPT_QUIET,
+    MC_CLI_OPT_PLOT,
+    {"limit-m", required_argument, NULL, MODES_OPT_LIMIT},
+    {"ekf-budget-iterations", required_argument, NULL, MODES_OPT_EKF_BUDGET},
+    MC_CLI_OPT_SET,
+    MC_CLI_OPT_HELP,
+    MC_CLI_OPT_END};
 
 static const mc_cli_spec modes_spec = {
     .cmd = "modes",
@@ -95,7 +117,16 @@ typedef struct modes_out {
     mc_result res[N_MODES];
     mc_predict pred[2]; /* free inertial, dead reckoning */
     int have_pred[2];
+    mc_scene ekf_scene;   /* the scene in mode ekf, the budget's */
+    mc_budget ekf_budget; /* a Monte Carlo per source (mc_budget.h, b->ekf) */
+    int have_ekf_budget;
 } modes_out;
+
+/* The EKF budget's rows at the end: terms by share, root sum, all (names point into m). */
+static size_t ekf_rows(const modes_out *m, const traj *tr, mc_predict_row *rows)
+{
+    return m->have_ekf_budget ? mc_budget_mc_rows(&m->ekf_budget, tr, tr->n - 1, rows) : 0;
+}
 
 static ins_status write_curves(const char *dir, const traj *tr, const modes_out *m, ins_err *e)
 {
@@ -156,6 +187,12 @@ static ins_status write_budgets(const char *dir, const mc_scene *sc, const traj 
                        rows[r].share);
         }
     }
+    mc_predict_row erows[MC_PREDICT_MAX_TERMS + 2]; /* the EKF's: by Monte Carlo */
+    const size_t ne = ekf_rows(m, tr, erows);
+    for (size_t r = 0; r < ne; ++r) {
+        budget_row(&o, mc_aided_mode_of(MC_NAV_EKF)->name, erows[r].label, erows[r].sigma_m,
+                   erows[r].share);
+    }
     for (int i = 0; i < N_MODES; ++i) { /* the Monte Carlo's totals */
         double s[MC_N_CHAN] = {0};
         s[MC_CHAN_ALONG] = mc_acc_sigma(m->res[i].acc, tr->n - 1, MC_CHAN_ALONG);
@@ -177,20 +214,58 @@ static ins_status write_meta(const char *dir, const mc_run_cfg *cfg, ins_err *e)
     return mc_report_write_meta(dir, &m, e);
 }
 
-/* the term of the largest share of channel chan at the end, or "-" */
-static const char *dominant(const mc_predict *p, const mc_scene *sc, const traj *tr, int chan)
+/* the term row (not "all", not the root sum) of the largest share of channel chan, or "-" */
+static const char *dominant_of(const mc_predict_row *rows, size_t nr, int chan)
 {
-    mc_predict_row rows[MC_PREDICT_MAX_TERMS + 1]; /* names point into p */
-    const size_t nr = mc_predict_rows(p, sc, tr, tr->n - 1, rows);
     const char *best = "-";
     double share = -1.0;
-    for (size_t r = 0; r + 1 < nr; ++r) {
+    for (size_t r = 0; r < nr; ++r) {
+        if (strcmp(rows[r].label, "all") == 0 || strcmp(rows[r].label, MC_BUDGET_ROOT_SUM) == 0) {
+            continue;
+        }
         if (isfinite(rows[r].share[chan]) && rows[r].share[chan] > share) {
             share = rows[r].share[chan];
             best = rows[r].name;
         }
     }
     return best;
+}
+
+/* the term of the largest share of channel chan at the end of mode i's budget, or why none */
+static const char *dominant(const modes_out *m, int i, const mc_scene *sc, const traj *tr, int chan)
+{
+    mc_predict_row rows[MC_PREDICT_MAX_TERMS + 2]; /* names point into m, not into rows */
+    size_t nr = 0;
+    if (i < 2 && m->have_pred[i]) {
+        nr = mc_predict_rows(&m->pred[i], sc, tr, tr->n - 1, rows);
+    } else if (i == 2 && m->have_ekf_budget) {
+        nr = ekf_rows(m, tr, rows);
+    } else {
+        return "(no budget)";
+    }
+    return dominant_of(rows, nr, chan);
+}
+
+/* the EKF budget's line: its iterations, all sources against the root sum of the rows */
+static void print_ekf_budget(const modes_out *m, const traj *tr)
+{
+    if (!m->have_ekf_budget) {
+        printf("ekf: no per-source budget (--ekf-budget-iterations 0)\n");
+        return;
+    }
+    const mc_budget *b = &m->ekf_budget;
+    const size_t k = tr->n - 1;
+    const mc_acc *all = b->rows[b->n_rows - 1].res.acc;
+    printf("ekf: budget of %zu sources, a Monte Carlo of %ld iterations each (the filter tuned "
+           "for all);\n  all sources / root sum of the rows:",
+           b->n_rows - 1, b->rows[b->n_rows - 1].res.iterations);
+    static const int chans[2] = {MC_CHAN_ALONG, MC_CHAN_CROSS};
+    for (int j = 0; j < 2; ++j) {
+        const double sa = mc_acc_sigma(all, k, (size_t)chans[j]);
+        const double rs = sqrt(mc_budget_row_sum_var(b, k, chans[j]));
+        printf(" %s %.4f / %.4f m = %.3f%s", mc_chan_names[chans[j]], sa, rs,
+               rs > 0.0 ? sa / rs : NAN, j == 0 ? "," : " (the filter is not additive)\n");
+    }
 }
 
 static void print_table(const mc_scene *sc, const traj *tr, const modes_out *m)
@@ -203,27 +278,45 @@ static void print_table(const mc_scene *sc, const traj *tr, const modes_out *m)
     for (int i = 0; i < N_MODES; ++i) {
         const double a = mc_acc_sigma(m->res[i].acc, k, MC_CHAN_ALONG);
         const double c = mc_acc_sigma(m->res[i].acc, k, MC_CHAN_CROSS);
-        const int hp = i < 2 && m->have_pred[i];
         printf("  %-15s %9.4f %9.4f %9.4f %9.4f  %-22s %-22s\n",
                mc_aided_mode_of(mode_ids[i])->name, a, 3 * a, c, 3 * c,
-               hp ? dominant(&m->pred[i], sc, tr, MC_CHAN_ALONG) : "(no budget)",
-               hp ? dominant(&m->pred[i], sc, tr, MC_CHAN_CROSS) : "(no budget)");
+               dominant(m, i, sc, tr, MC_CHAN_ALONG), dominant(m, i, sc, tr, MC_CHAN_CROSS));
     }
     const double nees = mc_acc_mean(m->res[2].acc, k, MC_N_CHAN + MC_EKF_X_NEES);
     char nees_text[32] = "- (not computed)"; /* NaN where the filter's P_NE was not invertible */
     if (isfinite(nees)) {
         snprintf(nees_text, sizeof nees_text, "%.3f", nees);
     }
-    printf("ekf: horizontal NEES at the end %s (consistent: about 2); its per-term budget is "
-           "not computed (a Monte Carlo per term)\n",
-           nees_text);
+    printf("ekf: horizontal NEES at the end %s (consistent: about 2)\n", nees_text);
+    print_ekf_budget(m, tr);
 }
 
-static ins_status run_modes(const mc_run_cfg *cfg, mc_cli_inputs *in, modes_out *m, ins_err *e)
+/* The EKF's budget (mc_budget.h) of the scene in mode ekf, iterations per Monte Carlo. */
+static ins_status run_ekf_budget(const mc_run_cfg *cfg, long iterations, mc_cli_inputs *in,
+                                 modes_out *m, ins_err *e)
+{
+    m->ekf_scene = in->scene;
+    m->ekf_scene.nav_mode = MC_NAV_EKF;
+    mc_run_cfg bc = *cfg;
+    bc.scene = &m->ekf_scene;
+    bc.iterations = iterations;
+    ins_status st = mc_budget_predict(&bc, &m->ekf_budget, e);
+    if (st == INS_OK) {
+        st = mc_budget_monte_carlo(&bc, &m->ekf_budget, e); /* *b freed on failure */
+    }
+    m->have_ekf_budget = st == INS_OK;
+    return st;
+}
+
+static ins_status run_modes(const mc_run_cfg *cfg, long ekf_budget_iterations, mc_cli_inputs *in,
+                            modes_out *m, ins_err *e)
 {
     ins_status st = INS_OK;
     for (int i = 0; i < N_MODES && st == INS_OK; ++i) {
         st = mc_aided_run(cfg, mc_aided_mode_of(mode_ids[i]), &m->res[i], e);
+    }
+    if (st == INS_OK && ekf_budget_iterations > 0) {
+        st = run_ekf_budget(cfg, ekf_budget_iterations, in, m, e);
     }
     for (int i = 0; i < 2 && st == INS_OK; ++i) {
         mc_scene sc = in->scene;
@@ -237,7 +330,7 @@ static ins_status run_modes(const mc_run_cfg *cfg, mc_cli_inputs *in, modes_out 
 int mc_cmd_modes(int argc, char **argv)
 {
     mc_cli_common co = {0};
-    modes_args ma = {0};
+    modes_args ma = {0.0, -1};
     int rc = mc_cli_parse(&modes_spec, argc, argv, &co, &ma);
     if (rc != 0) {
         return rc < 0 ? MC_EXIT_OK : rc;
@@ -269,7 +362,11 @@ int mc_cmd_modes(int argc, char **argv)
         st = mc_outdir_open(&od, dir, MC_OUTDIR_STAGE, &e);
     }
     if (st == INS_OK) {
-        st = run_modes(&cfg, &in, &m, &e);
+        const long nb = ma.ekf_budget_iterations >= 0 ? ma.ekf_budget_iterations
+                        : cfg.iterations < MODES_EKF_BUDGET_ITERATIONS
+                            ? cfg.iterations
+                            : MODES_EKF_BUDGET_ITERATIONS;
+        st = run_modes(&cfg, nb, &in, &m, &e);
     }
     if (st == INS_OK) {
         st = write_curves(od.write_dir, in.tr, &m, &e);
@@ -291,6 +388,9 @@ int mc_cmd_modes(int argc, char **argv)
         if (m.have_pred[i]) {
             mc_predict_free(&m.pred[i]);
         }
+    }
+    if (m.have_ekf_budget) {
+        mc_budget_free(&m.ekf_budget);
     }
     mc_cli_inputs_free(&in);
     mc_outdir_close(&od, st == INS_OK);

@@ -159,7 +159,8 @@ static ins_status shared_make(aided_shared *sh, const mc_run_cfg *cfg, const mc_
         sh->yaw_cs[2 * k] = cos(tr->att_rad[3 * k + 2]);
         sh->yaw_cs[2 * k + 1] = sin(tr->att_rad[3 * k + 2]);
     }
-    sh->setup = (mc_aided_setup){cfg->scene, tr, nav, NULL};
+    const mc_scene *navigator = cfg->navigator_scene != NULL ? cfg->navigator_scene : cfg->scene;
+    sh->setup = (mc_aided_setup){navigator, tr, nav, NULL};
     if (sh->mode->needs & MC_AIDED_NEEDS_ODO) {
         ins_status st = ins_odo_truth_make(&cfg->scene->odo, sh->n, tr->dt_s, tr->v_n_mps,
                                            tr->att_rad, tr->gyro_radps, &sh->odo_truth, err);

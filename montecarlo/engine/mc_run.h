@@ -56,16 +56,21 @@ typedef struct mc_run_cfg {
     const traj *tr;        /* ground truth */
     long iterations;       /* >= 1 */
     uint64_t seed;
-    int threads;                /* >= 1 */
-    int progress;               /* 1: progress on stderr (iterations, elapsed, ETA) */
-    double progress_line_s;     /* with progress: 0: one line rewritten in place (a terminal);
-                                   > 0: a new line every progress_line_s seconds and one at the
-                                   end if any was printed (a log file: Slurm, nohup) */
-    const char *progress_label; /* with progress: what is running ("term 3/13 gyro x BIS"),
-                                   printed first; NULL: nothing */
-    const traj_nav_input *nav;  /* the prepared input of tr (traj_nav_input_make with the
-                                   scene's gravity: f_b, g, x0), or NULL: made from tr and
-                                   scene->gravity_on by the run itself */
+    int threads;                     /* >= 1 */
+    int progress;                    /* 1: progress on stderr (iterations, elapsed, ETA) */
+    double progress_line_s;          /* with progress: 0: one line rewritten in place (a terminal);
+                                        > 0: a new line every progress_line_s seconds and one at the
+                                        end if any was printed (a log file: Slurm, nohup) */
+    const char *progress_label;      /* with progress: what is running ("term 3/13 gyro x BIS"),
+                                        printed first; NULL: nothing */
+    const traj_nav_input *nav;       /* the prepared input of tr (traj_nav_input_make with the
+                                        scene's gravity: f_b, g, x0), or NULL: made from tr and
+                                        scene->gravity_on by the run itself */
+    const mc_scene *navigator_scene; /* the aided driver: the scene the mode's navigator takes
+                                        its model and tuning from (mc_aided_setup.scene), the
+                                        sensors' errors staying scene's; NULL: scene (an EKF
+                                        budget's single-source row: the whole scene, so the
+                                        filter stays tuned for every source, mc_budget.h) */
 } mc_run_cfg;
 
 /* What a run accumulates beyond the plain moments (doc/statistics.md); zero = off. */
@@ -158,8 +163,9 @@ ins_status mc_run_check(const mc_run_cfg *cfg, ins_err *err);
 /*
  * mc_run - run the Monte Carlo. Returns INS_OK and *res (free with
  * mc_result_free), or an error: INS_ERR_INPUT (scene and trajectory do not
- * fit, or a scene whose navigation mode is not free_inertial: mc_aided_run), INS_ERR_NOMEM, INS_ERR_NUMERIC (an iteration failed: the message
- * names the iteration and time). *res untouched on failure.
+ * fit, or a scene whose navigation mode is not free_inertial: mc_aided_run), INS_ERR_NOMEM,
+ * INS_ERR_NUMERIC (an iteration failed: the message names the iteration and time). *res untouched
+ * on failure.
  */
 ins_status mc_run(const mc_run_cfg *cfg, mc_result *res, ins_err *err);
 
