@@ -36,6 +36,7 @@ unit_tests = {
   'cv' : [mc_dep],
   'odo' : [mc_dep],
   'ekf_mode' : [mc_dep],
+  'ekf_budget' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',
@@ -91,6 +92,9 @@ test('generate_cli', sh, args : [files('test_generate_cli.sh'), strapsim.full_pa
   depends : strapsim, timeout : 120)
 test('modes_cli', sh,
   args : [files('test_modes_cli.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+test('ekf_budget_cli', sh,
+  args : [files('test_ekf_budget_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
 test('cli_bad_input', sh,
   args : [files('test_cli_bad.sh'), strapsim.full_path(), meson.project_source_root()],

@@ -131,6 +131,14 @@ run_case "--iterations 0" 2 "" "iterations" "$tmp/out-it0" \
     "$exe" run "$good" -o "$tmp/out-it0" --iterations 0
 run_case "--seed -1" 2 "" "seed" "$tmp/out-seed" \
     "$exe" run "$good" -o "$tmp/out-seed" --seed -1
+ekf=scenarios/aggressive_in_lane_stop_ekf.yaml
+run_case "modes --ekf-budget-iterations -1" 2 "" "--ekf-budget-iterations expects an integer" \
+    "$tmp/out-ekfb1" "$exe" modes "$ekf" -o "$tmp/out-ekfb1" --ekf-budget-iterations -1
+run_case "modes --ekf-budget-iterations abc" 2 "" "0 <= N <= 1e9" "$tmp/out-ekfb2" \
+    "$exe" modes "$ekf" -o "$tmp/out-ekfb2" --ekf-budget-iterations abc
+run_case "predict of an ekf scene" 2 "strapsim: error:" \
+    "the filter is not linear in its inputs' errors" "$tmp/out-ekfp" \
+    "$exe" predict "$ekf" -o "$tmp/out-ekfp"
 
 # ---- usage ---------------------------------------------------------------
 usage_case "no arguments" 2 "$exe"
