@@ -619,11 +619,19 @@ static void print_ekf_ratio(FILE *out, const mc_budget *b, const traj *tr)
 void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *sc, const traj *tr)
 {
     const mc_budget_row *all = &b->rows[b->n_rows - 1];
-    fprintf(out,
-            "%s: error budget, %zu terms, %ld iterations each, seed %llu; Monte Carlo %.2f s, "
-            "exact linear prediction %.3f s\n",
-            sc->name, b->pred.n_terms, all->res.iterations, (unsigned long long)sc->seed, b->wall_s,
-            b->pred.wall_s);
+    if (b->ekf) {
+        fprintf(out,
+                "%s: ekf error budget, %zu sources, %ld iterations each, seed %llu; Monte Carlo "
+                "%.2f s\n",
+                sc->name, b->pred.n_terms, all->res.iterations, (unsigned long long)sc->seed,
+                b->wall_s);
+    } else {
+        fprintf(out,
+                "%s: error budget, %zu terms, %ld iterations each, seed %llu; Monte Carlo %.2f s, "
+                "exact linear prediction %.3f s\n",
+                sc->name, b->pred.n_terms, all->res.iterations, (unsigned long long)sc->seed,
+                b->wall_s, b->pred.wall_s);
+    }
     fprintf(out, "1 sigma at t = %.3f s (m), sorted by share of the cross-track variance:\n",
             tr->t_s[tr->n - 1] - tr->t_s[0]);
     fprintf(out, "  %-16s %8s %21s %8s %8s %6s | %8s %8s %8s %6s\n", "term", "cross MC", "95% CI",
