@@ -99,8 +99,22 @@ static int same_tuning(const mc_scene *a, const mc_scene *b, const traj *tr)
     ins_ekf_tuning ta, tb;
     tuning_of(a, tr, pa, &ta);
     tuning_of(b, tr, pb, &tb);
-    ta.p0_full = tb.p0_full = NULL; /* the arrays are compared instead */
-    return memcmp(pa, pb, sizeof pa) == 0 && memcmp(&ta, &tb, sizeof ta) == 0;
+    /* field by field (a struct's padding need not compare); p0_full: the arrays instead */
+    int same =
+        memcmp(pa, pb, sizeof pa) == 0 && memcmp(ta.p0_sigma, tb.p0_sigma, sizeof ta.p0_sigma) == 0;
+    same = same && memcmp(ta.gyro_arw_rad_rts, tb.gyro_arw_rad_rts, sizeof(double[3])) == 0 &&
+           memcmp(ta.accel_vrw_mps_rts, tb.accel_vrw_mps_rts, sizeof(double[3])) == 0 &&
+           memcmp(ta.gyro_bias_rw_radps_rts, tb.gyro_bias_rw_radps_rts, sizeof(double[3])) == 0 &&
+           memcmp(ta.accel_bias_rw_mps2_rts, tb.accel_bias_rw_mps2_rts, sizeof(double[3])) == 0 &&
+           memcmp(ta.lever_rear_axle_b_m, tb.lever_rear_axle_b_m, sizeof(double[3])) == 0;
+    const double da[] = {ta.gyro_bias_tau_s, ta.accel_bias_tau_s, ta.sf_rw_rts,
+                         ta.speed_sigma_mps, ta.nhc_sigma_mps,    ta.sf0};
+    const double db[] = {tb.gyro_bias_tau_s, tb.accel_bias_tau_s, tb.sf_rw_rts,
+                         tb.speed_sigma_mps, tb.nhc_sigma_mps,    tb.sf0};
+    same = same && memcmp(da, db, sizeof da) == 0;
+    return same && ta.use_speed == tb.use_speed && ta.use_nhc == tb.use_nhc &&
+           ta.update_stride == tb.update_stride && ta.frame == tb.frame &&
+           (ta.p0_full == NULL) == (tb.p0_full == NULL);
 }
 
 /* The scene's derived tuning written as its `ekf:` keys (the white noise is 0: no key needed). */
