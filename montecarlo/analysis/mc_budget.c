@@ -529,11 +529,14 @@ static void print_num(FILE *out, double v, int width)
 }
 
 /* The all-terms run's cross-track σ after each tenth of the iterations. */
-static void print_convergence(FILE *out, const mc_budget_row *all, const traj *tr)
+static void print_convergence(FILE *out, const mc_budget_row *all, const traj *tr, int aided)
 {
     fprintf(out, "convergence of all terms, cross-track 1 sigma at t = %.3f s (m):\n ",
             tr->t_s[tr->n - 1] - tr->t_s[0]);
     for (int t = 0; t < MC_BUDGET_TENTHS; ++t) {
+        if (aided && all->conv.iterations[t] == 0) {
+            continue; /* the aided driver records the last tenth only */
+        }
         fprintf(out, " %ld: %.4f+-%.4f (%.1f s)%s", all->conv.iterations[t],
                 all->conv.sigma_m[t][MC_CHAN_CROSS], all->conv.ci_half_m[t][MC_CHAN_CROSS],
                 all->conv.wall_s[t], (t % 5 == 4 && t + 1 < MC_BUDGET_TENTHS) ? "\n " : "");
@@ -658,7 +661,7 @@ void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *sc, const tr
         print_num(out, a.share, 6);
         fprintf(out, "\n");
     }
-    print_convergence(out, all, tr);
+    print_convergence(out, all, tr, b->ekf);
     print_means(out, b, tr);
     if (b->ekf) {
         print_ekf_ratio(out, b, tr);
