@@ -8,6 +8,10 @@
  *   acc_x_mps2, acc_y_mps2, acc_z_mps2, grav_x_mps2, grav_y_mps2, grav_z_mps2
  * acc = non-gravitational acceleration in body axes, grav = gravity vector in
  * body axes; the accelerometer's specific force is acc − grav.
+ * Optionally four odometry columns after these (all four or none, in this
+ * order; trajectories/README.md "Odometry columns"): wheel_rear_mps,
+ * wheel_front_mps, road_wheel_rad, steer_wheel_rad, the true odometry of the
+ * vehicle (ins_odo.h's kinematic single track).
  * '#' lines before the header are metadata "# key: value".
  */
 #ifndef TRAJ_H
@@ -18,6 +22,8 @@
 #include "ins_status.h"
 
 #define TRAJ_N_COLUMNS 19
+#define TRAJ_N_ODO_COLUMNS 4
+#define TRAJ_MAX_COLUMNS (TRAJ_N_COLUMNS + TRAJ_N_ODO_COLUMNS)
 #define TRAJ_TEXT_BYTES 256
 #define TRAJ_NOTES_BYTES 2048
 
@@ -33,6 +39,11 @@ typedef struct traj {
     double *gyro_radps; /* [3n] body angular rate ω_b (rad/s) */
     double *acc_mps2;   /* [3n] non-gravitational acceleration a_b (m/s²) */
     double *grav_mps2;  /* [3n] gravity in body axes g_b (m/s²) */
+    /* the odometry columns, [n] each, all NULL when the trajectory has none
+     * (traj_alloc_odometry): rear and front wheel rolling speed (m/s), the
+     * road-wheel angle δ and the steering-wheel angle δ_sw (rad) */
+    double *wheel_rear_mps, *wheel_front_mps, *road_wheel_rad, *steer_wheel_rad;
+    size_t first_row_line; /* file line of sample 0 (sample k: + k), 0 if made in memory */
     /* metadata */
     double gravity_mps2; /* magnitude of g used by the file (m/s²), default 9.81 */
     int has_origin;      /* 1 when origin_lat/lon/h were given */
@@ -49,11 +60,23 @@ typedef struct traj {
 /* Column names in file order (TRAJ_N_COLUMNS entries). */
 extern const char *const traj_column_names[TRAJ_N_COLUMNS];
 
+/* The odometry columns' names in file order (after the 19). */
+extern const char *const traj_odo_column_names[TRAJ_N_ODO_COLUMNS];
+
 /*
  * traj_alloc - a zeroed trajectory of n samples (gravity_mps2 = 9.81).
  * Returns NULL when n < 2 or memory is short.
  */
 traj *traj_alloc(size_t n);
+
+/*
+ * traj_alloc_odometry - give tr the four odometry columns, zeroed (nothing
+ * when it has them). Returns INS_OK, INS_ERR_NOMEM (tr then has none).
+ */
+ins_status traj_alloc_odometry(traj *tr, ins_err *err);
+
+/* traj_has_odometry - 1 when tr carries the odometry columns. */
+int traj_has_odometry(const traj *tr);
 
 /* traj_free - release; traj_free(NULL) does nothing. */
 void traj_free(traj *tr);

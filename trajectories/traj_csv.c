@@ -4,8 +4,9 @@
  *
  * File layout:
  *   # key: value          metadata lines (only before the header)
- *   t_s,p_n_m,...         one header row, the 19 columns of traj.h in order
- *   0,0,...               one row per sample, 19 finite numbers each
+ *   t_s,p_n_m,...         one header row, the 19 columns of traj.h in order,
+ *                         optionally the 4 odometry columns after them
+ *   0,0,...               one row per sample, 19 (23) finite numbers each
  *
  * Numbers are parsed with strtod (the C locale's decimal point: a program
  * that calls setlocale must keep LC_NUMERIC = "C").
@@ -33,6 +34,9 @@ const char *const traj_column_names[TRAJ_N_COLUMNS] = {
     "acc_z_mps2",   "grav_x_mps2",  "grav_y_mps2",  "grav_z_mps2",
 };
 
+const char *const traj_odo_column_names[TRAJ_N_ODO_COLUMNS] = {"wheel_rear_mps", "wheel_front_mps",
+                                                               "road_wheel_rad", "steer_wheel_rad"};
+
 /* Default gravity magnitude of a trajectory (m/s², doc/DESIGN.md). */
 #define TRAJ_DEFAULT_G_MPS2 9.81
 
@@ -47,8 +51,8 @@ const char *const traj_column_names[TRAJ_N_COLUMNS] = {
  * one-digit fields, 4.3 GB of doubles. */
 #define TRAJ_MAX_FILE_BYTES (1ULL << 30)
 
-/* Upper bound on samples, so that 19·n doubles never overflow size_t. */
-#define TRAJ_MAX_SAMPLES (SIZE_MAX / (TRAJ_N_COLUMNS * sizeof(double)) / 2)
+/* Upper bound on samples, so that 23·n doubles never overflow size_t. */
+#define TRAJ_MAX_SAMPLES (SIZE_MAX / (TRAJ_MAX_COLUMNS * sizeof(double)) / 2)
 
 /* ------------------------------------------------------------------------ */
 /* The type                                                                 */
@@ -102,7 +106,39 @@ void traj_free(traj *tr)
     free(tr->gyro_radps);
     free(tr->acc_mps2);
     free(tr->grav_mps2);
+    free(tr->wheel_rear_mps);
+    free(tr->wheel_front_mps);
+    free(tr->road_wheel_rad);
+    free(tr->steer_wheel_rad);
     free(tr);
+}
+
+ins_status traj_alloc_odometry(traj *tr, ins_err *err)
+{
+    if (traj_has_odometry(tr)) {
+        return INS_OK;
+    }
+    double **cols[TRAJ_N_ODO_COLUMNS] = {&tr->wheel_rear_mps, &tr->wheel_front_mps,
+                                         &tr->road_wheel_rad, &tr->steer_wheel_rad};
+    int ok = 1;
+    for (int c = 0; c < TRAJ_N_ODO_COLUMNS; c++) {
+        *cols[c] = calloc(tr->n, sizeof(double));
+        ok &= *cols[c] != NULL;
+    }
+    if (!ok) {
+        for (int c = 0; c < TRAJ_N_ODO_COLUMNS; c++) {
+            free(*cols[c]);
+            *cols[c] = NULL;
+        }
+        ins_err_set(err, "odometry columns of %zu samples: out of memory", tr->n);
+        return INS_ERR_NOMEM;
+    }
+    return INS_OK;
+}
+
+int traj_has_odometry(const traj *tr)
+{
+    return tr->wheel_rear_mps != NULL;
 }
 
 /*
@@ -116,11 +152,17 @@ void traj_specific_force(const traj *tr, size_t k, double f_mps2[3])
     }
 }
 
-/* The sample-k value of column c (0 ≤ c < TRAJ_N_COLUMNS), as in the file. */
+/* The sample-k value of column c (0 ≤ c < TRAJ_MAX_COLUMNS; the odometry's
+ * only when tr has them), as in the file. */
 static double *column_slot(const traj *tr, size_t k, int c)
 {
     if (c == 0) {
         return &tr->t_s[k];
+    }
+    if (c >= TRAJ_N_COLUMNS) {
+        double *const odo[TRAJ_N_ODO_COLUMNS] = {tr->wheel_rear_mps, tr->wheel_front_mps,
+                                                 tr->road_wheel_rad, tr->steer_wheel_rad};
+        return &odo[c - TRAJ_N_COLUMNS][k];
     }
     double *const arrays[6] = {tr->p_n_m,      tr->v_n_mps,  tr->att_rad,
                                tr->gyro_radps, tr->acc_mps2, tr->grav_mps2};
@@ -202,6 +244,18 @@ static int column_index(const char *name)
     return -1;
 }
 
+/* The name of column c (0 ≤ c < TRAJ_MAX_COLUMNS). */
+static const char *column_name(int c)
+{
+    return c < TRAJ_N_COLUMNS ? traj_column_names[c] : traj_odo_column_names[c - TRAJ_N_COLUMNS];
+}
+
+/* The columns of tr in its file: 19, or 23 with the odometry. */
+static int traj_columns(const traj *tr)
+{
+    return traj_has_odometry(tr) ? TRAJ_MAX_COLUMNS : TRAJ_N_COLUMNS;
+}
+
 /* Metadata keys the reader interprets (everything else is a comment). */
 static const char *const known_meta_keys[] = {
     "origin_lat_deg", "origin_lon_deg", "origin_h_m", "gravity_mps2", "generator",
@@ -252,7 +306,8 @@ typedef struct reader {
     char *line; /* getline buffer */
     size_t line_cap;
     size_t lineno; /* 1-based number of the current line */
-    double *rows;  /* row-major, TRAJ_N_COLUMNS per row */
+    double *rows;  /* row-major, n_cols per row */
+    int n_cols;    /* TRAJ_N_COLUMNS, or TRAJ_MAX_COLUMNS with the odometry columns */
     size_t n_rows, cap_rows;
     size_t first_data_line; /* line number of row 0 */
     size_t blank_line;      /* first blank line after the data began, 0 if none */
@@ -427,11 +482,70 @@ static ins_status header_in_order(const reader *rd, char **f, size_t shown, size
     return INS_OK;
 }
 
+/* The index of name among the odometry columns, -1 if it is none of them. */
+static int odo_column_index(const char *name)
+{
+    for (int c = 0; c < TRAJ_N_ODO_COLUMNS; c++) {
+        if (strcmp(name, traj_odo_column_names[c]) == 0) {
+            return c;
+        }
+    }
+    return -1;
+}
+
+/*
+ * Header check of the fields after the 19 (e[0..m-1], m >= 1, the first an
+ * odometry column's name): all four odometry columns in their order, nothing
+ * after them (trajectories/README.md "Odometry columns").
+ */
+static ins_status header_odometry(const reader *rd, char **e, size_t m, ins_err *err)
+{
+    for (size_t i = 0; i < m; i++) {
+        const size_t pos = TRAJ_N_COLUMNS + i + 1;
+        if (i >= TRAJ_N_ODO_COLUMNS) {
+            ins_err_set(err,
+                        "%s:%zu: unexpected column '%.*s' at position %zu (expected %d columns, "
+                        "the last steer_wheel_rad)",
+                        rd->path, rd->lineno, TRAJ_QUOTE_BYTES, e[i], pos, TRAJ_MAX_COLUMNS);
+            return INS_ERR_INPUT;
+        }
+        if (strcmp(e[i], traj_odo_column_names[i]) == 0) {
+            continue;
+        }
+        if (odo_column_index(e[i]) >= 0 || column_index(e[i]) >= 0) {
+            ins_err_set(err,
+                        "%s:%zu: column %zu is '%.*s' (expected '%s': the odometry columns come "
+                        "in the order of trajectories/README.md)",
+                        rd->path, rd->lineno, pos, TRAJ_QUOTE_BYTES, e[i],
+                        traj_odo_column_names[i]);
+        } else {
+            ins_err_set(err, "%s:%zu: unknown column '%.*s' at position %zu (expected '%s')",
+                        rd->path, rd->lineno, TRAJ_QUOTE_BYTES, e[i], pos,
+                        traj_odo_column_names[i]);
+        }
+        return INS_ERR_INPUT;
+    }
+    if (m < TRAJ_N_ODO_COLUMNS) {
+        char missing[128] = "";
+        for (size_t i = m; i < TRAJ_N_ODO_COLUMNS; i++) {
+            strncat(missing, i > m ? ", " : "", sizeof missing - strlen(missing) - 1);
+            strncat(missing, traj_odo_column_names[i], sizeof missing - strlen(missing) - 1);
+        }
+        ins_err_set(err,
+                    "%s:%zu: partial odometry columns: %s missing (expected all four "
+                    "wheel_rear_mps, wheel_front_mps, road_wheel_rad, steer_wheel_rad after "
+                    "grav_z_mps2, or none; see trajectories/README.md)",
+                    rd->path, rd->lineno, missing);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
 /* Check the header row (line is the raw text, edited in place). */
 static ins_status read_header(reader *rd, char *line, ins_err *err)
 {
-    char *f[TRAJ_N_COLUMNS + 1];
-    size_t count = split_fields(line, f, TRAJ_N_COLUMNS + 1);
+    char *f[TRAJ_MAX_COLUMNS + 1];
+    size_t count = split_fields(line, f, TRAJ_MAX_COLUMNS + 1);
     size_t shown = count < TRAJ_N_COLUMNS + 1 ? count : TRAJ_N_COLUMNS + 1;
     double x = 0.0;
     if (parse_finite(f[0], &x) == 0) {
@@ -456,11 +570,21 @@ static ins_status read_header(reader *rd, char *line, ins_err *err)
                     rd->lineno, traj_column_names[count], count + 1);
         return INS_ERR_INPUT;
     }
-    if (count > TRAJ_N_COLUMNS) {
-        ins_err_set(err, "%s:%zu: unexpected column '%.*s' at position %d (expected %d columns)",
+    rd->n_cols = TRAJ_N_COLUMNS;
+    if (count > TRAJ_N_COLUMNS && odo_column_index(f[TRAJ_N_COLUMNS]) < 0) {
+        ins_err_set(err,
+                    "%s:%zu: unexpected column '%.*s' at position %d (expected %d columns, or "
+                    "%d with the odometry columns wheel_rear_mps,...,steer_wheel_rad)",
                     rd->path, rd->lineno, TRAJ_QUOTE_BYTES, f[TRAJ_N_COLUMNS], TRAJ_N_COLUMNS + 1,
-                    TRAJ_N_COLUMNS);
+                    TRAJ_N_COLUMNS, TRAJ_MAX_COLUMNS);
         return INS_ERR_INPUT;
+    }
+    if (count > TRAJ_N_COLUMNS) {
+        ins_status st_odo = header_odometry(rd, f + TRAJ_N_COLUMNS, count - TRAJ_N_COLUMNS, err);
+        if (st_odo != INS_OK) {
+            return st_odo;
+        }
+        rd->n_cols = TRAJ_MAX_COLUMNS;
     }
     return INS_OK;
 }
@@ -493,9 +617,19 @@ static const struct column_bound {
     {20.0, "m/s^2, twice the Earth's gravity"},                      /* grav_*_mps2 */
     {20.0, "m/s^2, twice the Earth's gravity"},                      /* */
     {20.0, "m/s^2, twice the Earth's gravity"},                      /* */
+    {1e3, "m/s, Mach 3"},                                            /* wheel_rear_mps */
+    {1e3, "m/s, Mach 3"},                                            /* wheel_front_mps */
+    {1.6, "rad, a road-wheel angle below 90 deg"},                   /* road_wheel_rad */
+    {100.0, "rad, 16 turns of the steering wheel"},                  /* steer_wheel_rad */
 };
-_Static_assert(sizeof column_bounds / sizeof column_bounds[0] == TRAJ_N_COLUMNS,
+_Static_assert(sizeof column_bounds / sizeof column_bounds[0] == TRAJ_MAX_COLUMNS,
                "one bound per column");
+
+/* A wheel speed column (c: the rear's or the front's) must not be negative. */
+static int wheel_speed_column(int c)
+{
+    return c == TRAJ_N_COLUMNS || c == TRAJ_N_COLUMNS + 1;
+}
 
 /* Parse one data row (line edited in place) and append it. */
 static ins_status read_row(reader *rd, char *line, ins_err *err)
@@ -504,14 +638,14 @@ static ins_status read_row(reader *rd, char *line, ins_err *err)
         ins_err_set(err,
                     "%s:%zu: '#' line after the header (expected metadata before the header "
                     "only, then %d numbers per row)",
-                    rd->path, rd->lineno, TRAJ_N_COLUMNS);
+                    rd->path, rd->lineno, rd->n_cols);
         return INS_ERR_INPUT;
     }
-    char *f[TRAJ_N_COLUMNS];
-    size_t count = split_fields(line, f, TRAJ_N_COLUMNS);
-    if (count != TRAJ_N_COLUMNS) {
-        ins_err_set(err, "%s:%zu: %zu fields (expected %d)", rd->path, rd->lineno, count,
-                    TRAJ_N_COLUMNS);
+    const int n_cols = rd->n_cols;
+    char *f[TRAJ_MAX_COLUMNS];
+    size_t count = split_fields(line, f, (size_t)n_cols);
+    if (count != (size_t)n_cols) {
+        ins_err_set(err, "%s:%zu: %zu fields (expected %d)", rd->path, rd->lineno, count, n_cols);
         return INS_ERR_INPUT;
     }
     if (rd->n_rows == rd->cap_rows) {
@@ -521,7 +655,7 @@ static ins_status read_row(reader *rd, char *line, ins_err *err)
                         (size_t)TRAJ_MAX_SAMPLES);
             return INS_ERR_NOMEM;
         }
-        double *rows = realloc(rd->rows, cap * TRAJ_N_COLUMNS * sizeof(double));
+        double *rows = realloc(rd->rows, cap * (size_t)n_cols * sizeof(double));
         if (rows == NULL) {
             ins_err_set(err, "%s:%zu: out of memory after %zu rows", rd->path, rd->lineno,
                         rd->n_rows);
@@ -530,18 +664,18 @@ static ins_status read_row(reader *rd, char *line, ins_err *err)
         rd->rows = rows;
         rd->cap_rows = cap;
     }
-    double *row = rd->rows + rd->n_rows * TRAJ_N_COLUMNS;
-    for (int c = 0; c < TRAJ_N_COLUMNS; c++) {
+    double *row = rd->rows + rd->n_rows * (size_t)n_cols;
+    for (int c = 0; c < n_cols; c++) {
         int bad = parse_finite(f[c], &row[c]);
         if (bad == 1) {
             ins_err_set(err, "%s:%zu: column %s (field %d) is empty (expected a finite number)",
-                        rd->path, rd->lineno, traj_column_names[c], c + 1);
+                        rd->path, rd->lineno, column_name(c), c + 1);
             return INS_ERR_INPUT;
         }
         if (bad != 0) {
             ins_err_set(err,
                         "%s:%zu: column %s (field %d): '%.*s' is %s (expected a finite number)",
-                        rd->path, rd->lineno, traj_column_names[c], c + 1, TRAJ_QUOTE_BYTES, f[c],
+                        rd->path, rd->lineno, column_name(c), c + 1, TRAJ_QUOTE_BYTES, f[c],
                         bad == 2 ? "not a number" : "not finite");
             return INS_ERR_INPUT;
         }
@@ -549,13 +683,20 @@ static ins_status read_row(reader *rd, char *line, ins_err *err)
             ins_err_set(err,
                         "%s:%zu: column %s (field %d): %.6g is out of range (expected |value| <= "
                         "%g %s)",
-                        rd->path, rd->lineno, traj_column_names[c], c + 1, row[c],
-                        column_bounds[c].max, column_bounds[c].reason);
+                        rd->path, rd->lineno, column_name(c), c + 1, row[c], column_bounds[c].max,
+                        column_bounds[c].reason);
+            return INS_ERR_INPUT;
+        }
+        if (wheel_speed_column(c) && row[c] < 0.0) {
+            ins_err_set(err,
+                        "%s:%zu: column %s (field %d): %.6g is negative (expected a rolling "
+                        "speed >= 0 m/s: the vehicle drives forwards)",
+                        rd->path, rd->lineno, column_name(c), c + 1, row[c]);
             return INS_ERR_INPUT;
         }
     }
     if (rd->n_rows > 0) {
-        double t_prev = rd->rows[(rd->n_rows - 1) * TRAJ_N_COLUMNS];
+        double t_prev = rd->rows[(rd->n_rows - 1) * (size_t)n_cols];
         if (!(row[0] > t_prev)) {
             ins_err_set(err,
                         "%s:%zu: time %.15g s is not after the previous row's %.15g s (expected "
@@ -585,9 +726,9 @@ static void report(reader *rd, ins_status st, const ins_err *one)
  */
 static void check_uniform(reader *rd, double mean, ins_err *one)
 {
-    const double typical = traj_median_step(rd->rows, rd->n_rows, TRAJ_N_COLUMNS, mean);
+    const double typical = traj_median_step(rd->rows, rd->n_rows, (size_t)rd->n_cols, mean);
     for (size_t k = 1; k < rd->n_rows; k++) {
-        double step = rd->rows[k * TRAJ_N_COLUMNS] - rd->rows[(k - 1) * TRAJ_N_COLUMNS];
+        double step = rd->rows[k * (size_t)rd->n_cols] - rd->rows[(k - 1) * (size_t)rd->n_cols];
         if (!(fabs(step - typical) > TRAJ_UNIFORM_REL_TOL * typical)) {
             continue;
         }
@@ -630,7 +771,7 @@ static void check_rows(reader *rd, int have_header, ins_err *one)
         report(rd, INS_ERR_INPUT, one);
     } else if (rd->n_rejected == 0 && !rd->gap_in_data) {
         const double t0 = rd->rows[0];
-        const double t_end = rd->rows[(rd->n_rows - 1) * TRAJ_N_COLUMNS];
+        const double t_end = rd->rows[(rd->n_rows - 1) * (size_t)rd->n_cols];
         const double mean = (t_end - t0) / (double)(rd->n_rows - 1);
         if (!(mean > 0.0) || !isfinite(mean)) {
             ins_err_set(one, "%s:%zu: time span %.15g s to %.15g s has no finite mean step",
@@ -787,11 +928,17 @@ static ins_status build_traj(const reader *rd, traj **out, ins_err *err)
         ins_err_set(err, "%s: out of memory for %zu samples", rd->path, rd->n_rows);
         return INS_ERR_NOMEM;
     }
+    if (rd->n_cols > TRAJ_N_COLUMNS && traj_alloc_odometry(tr, err) != INS_OK) {
+        traj_free(tr);
+        ins_err_set(err, "%s: out of memory for %zu samples", rd->path, rd->n_rows);
+        return INS_ERR_NOMEM;
+    }
     for (size_t k = 0; k < rd->n_rows; k++) {
-        for (int c = 0; c < TRAJ_N_COLUMNS; c++) {
-            *column_slot(tr, k, c) = rd->rows[k * TRAJ_N_COLUMNS + (size_t)c];
+        for (int c = 0; c < rd->n_cols; c++) {
+            *column_slot(tr, k, c) = rd->rows[k * (size_t)rd->n_cols + (size_t)c];
         }
     }
+    tr->first_row_line = rd->first_data_line;
     tr->dt_s = (tr->t_s[tr->n - 1] - tr->t_s[0]) / (double)(tr->n - 1);
     if (rd->have_meta[3]) {
         tr->gravity_mps2 = rd->meta_num[3];
@@ -834,6 +981,7 @@ ins_status traj_read_csv(const char *path, traj **out, ins_err *err)
     reader rd;
     memset(&rd, 0, sizeof rd);
     rd.path = path;
+    rd.n_cols = TRAJ_N_COLUMNS;
     ins_status st =
         ins_infile_open(path, "trajectory CSV file", TRAJ_MAX_FILE_BYTES, &rd.fp, NULL, err);
     if (st != INS_OK) {
@@ -927,20 +1075,26 @@ static ins_status check_writable(const traj *tr, const char *path, ins_err *err)
         ins_err_set(err, "%s: cannot write a trajectory of fewer than 2 samples", path);
         return INS_ERR_INPUT;
     }
+    const int n_cols = traj_columns(tr);
     for (size_t k = 0; k < tr->n; k++) {
-        for (int c = 0; c < TRAJ_N_COLUMNS; c++) {
+        for (int c = 0; c < n_cols; c++) {
             if (!isfinite(*column_slot(tr, k, c))) {
                 ins_err_set(err,
                             "%s: sample %zu column %s is not finite (expected a finite number)",
-                            path, k, traj_column_names[c]);
+                            path, k, column_name(c));
                 return INS_ERR_INPUT;
             }
             if (fabs(*column_slot(tr, k, c)) > column_bounds[c].max) {
                 ins_err_set(
                     err,
                     "%s: sample %zu column %s: %.6g is out of range (expected |value| <= %g %s)",
-                    path, k, traj_column_names[c], *column_slot(tr, k, c), column_bounds[c].max,
+                    path, k, column_name(c), *column_slot(tr, k, c), column_bounds[c].max,
                     column_bounds[c].reason);
+                return INS_ERR_INPUT;
+            }
+            if (wheel_speed_column(c) && *column_slot(tr, k, c) < 0.0) {
+                ins_err_set(err, "%s: sample %zu column %s: %.6g is negative (expected >= 0 m/s)",
+                            path, k, column_name(c), *column_slot(tr, k, c));
                 return INS_ERR_INPUT;
             }
         }
@@ -1020,14 +1174,15 @@ static int write_contents(const traj *tr, FILE *fp)
         }
         s += len + (eol != NULL);
     }
-    for (int c = 0; c < TRAJ_N_COLUMNS; c++) {
-        if (fprintf(fp, "%s%c", traj_column_names[c], c + 1 < TRAJ_N_COLUMNS ? ',' : '\n') < 0) {
+    const int n_cols = traj_columns(tr);
+    for (int c = 0; c < n_cols; c++) {
+        if (fprintf(fp, "%s%c", column_name(c), c + 1 < n_cols ? ',' : '\n') < 0) {
             return -1;
         }
     }
     for (size_t k = 0; k < tr->n; k++) {
-        for (int c = 0; c < TRAJ_N_COLUMNS; c++) {
-            if (print_double(fp, *column_slot(tr, k, c), c + 1 < TRAJ_N_COLUMNS ? ',' : '\n') < 0) {
+        for (int c = 0; c < n_cols; c++) {
+            if (print_double(fp, *column_slot(tr, k, c), c + 1 < n_cols ? ',' : '\n') < 0) {
                 return -1;
             }
         }
