@@ -86,6 +86,8 @@ fi
 # stop heading north: the rear and front rolling speeds are v_N of the trajectory's row (the
 # heading-frame speed; rounding 1e-12 m/s), the road-wheel and steering angles 0, and the
 # trapezoid sum of the rear speed the README's 180.556 m (within 1e-3 m, the printed digits).
+# The trajectory's own odometry columns (20-23) are the same doubles as the --odometry file's
+# (both written from one computation, each with a round-trip format: compared exactly).
 "$S" generate s.yaml -o s2.csv --odometry s_odo.csv -q >s2.out 2>&1
 if [ -s s_odo.csv ] && cmp -s s.csv s2.csv && python3 - s2.csv s_odo.csv <<'PY'; then
 import csv, sys
@@ -93,6 +95,7 @@ tr = [r for r in csv.reader(l for l in open(sys.argv[1]) if not l.startswith('#'
 od = list(csv.reader(open(sys.argv[2])))
 assert od[0] == ['t_s', 'wheel_rear_mps', 'wheel_front_mps', 'road_wheel_rad', 'steer_wheel_rad'], od[0]
 h = tr[0]
+assert h[19:] == od[0][1:], h[19:]
 tr, od = tr[1:], od[1:]
 assert len(tr) == len(od), (len(tr), len(od))
 vn = h.index('v_n_mps')
@@ -101,6 +104,7 @@ for i, (a, b) in enumerate(zip(tr, od)):
     assert float(a[0]) == float(b[0]), (a[0], b[0])
     assert abs(float(b[1]) - float(a[vn])) < 1e-12 and abs(float(b[2]) - float(a[vn])) < 1e-12
     assert float(b[3]) == 0.0 and float(b[4]) == 0.0
+    assert [float(x) for x in a[19:]] == [float(x) for x in b[1:]], (i, a[19:], b[1:])
     if i:
         d += 0.5 * (float(b[1]) + float(od[i - 1][1])) * (float(b[0]) - float(od[i - 1][0]))
 assert abs(d - 180.556) < 1e-3, d

@@ -14,7 +14,10 @@
  *   integrator of their IMU columns (issue 3: < 1 mm, < 1 µrad at the end);
  * - physical sanity: the maneuver's own design numbers (stop time, lane
  *   offset, ISO 3888-1 lane limits, 0.5 g), with the ranges stated per test;
- * - bad files: tests/bad/expected_maneuver.tsv (file, message substring).
+ * - bad files: tests/bad/expected_maneuver.tsv (file, message substring);
+ * - odometry columns: doc/odometry.md's kinematic single track recomputed
+ *   here from the trajectory's v_n, attitude and ω_b (its equations, not the
+ *   library's code), and the writer→reader round trip bit for bit.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -24,6 +27,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -31,6 +35,7 @@
 #include "ins_units.h"
 #include "traj.h"
 #include "traj_maneuver.h"
+#include "traj_odo.h"
 #include "test_util.h"
 #include "test_traj_util.h"
 
@@ -169,6 +174,24 @@ static void test_library_golden(void **state)
             double *c[7] = {t->p_n_m,    t->v_n_mps,   t->att_rad, t->gyro_radps,
                             t->acc_mps2, t->grav_mps2, t->t_s};
             memcpy(cols[w], c, sizeof c);
+        }
+        /* the odometry columns: the shipped ones were added to the shipped rows (traj_make
+         * --add-odometry), so they differ from a fresh generation by its rounding only */
+        assert_true(traj_has_odometry(file) && traj_has_odometry(gen));
+        const double *odo[2][TRAJ_N_ODO_COLUMNS] = {
+            {file->wheel_rear_mps, file->wheel_front_mps, file->road_wheel_rad,
+             file->steer_wheel_rad},
+            {gen->wheel_rear_mps, gen->wheel_front_mps, gen->road_wheel_rad, gen->steer_wheel_rad}};
+        for (int c = 0; c < TRAJ_N_ODO_COLUMNS; c++) {
+            for (size_t k = 0; k < gen->n; k++) {
+                /* 1e-12 of the speed (m/s) or of one radian: the 19 columns' own tolerance */
+                const double scale = c < 2 ? fmax(1.0, fabs(odo[1][c][k])) : 1.0;
+                if (!(fabs(odo[0][c][k] - odo[1][c][k]) <= 1e-12 * scale)) {
+                    fail_msg("%s: odometry column %s sample %zu: %.17g, generated %.17g",
+                             traj_library[i].csv, traj_odo_column_names[c], k, odo[0][c][k],
+                             odo[1][c][k]);
+                }
+            }
         }
         for (int c = 0; c < 7; c++) {
             const int width = c == 6 ? 1 : 3;
@@ -446,6 +469,101 @@ static void test_grade_and_bank(void **state)
     traj_free(tr);
 }
 
+/* ---- odometry columns ---------------------------------------------------- */
+
+/*
+ * The odometry columns of generated trajectories against doc/odometry.md "True wheel speeds and
+ * steering angle", recomputed here: v_x, v_y the horizontal velocity in the heading frame,
+ * r = (ω_y sin φ + ω_z cos φ)/cos θ, tan δ = L·r/v_x (0 below 0.5 m/s), v_r = v_x,
+ * v_f = v_x cos δ + (v_y + a·r) sin δ, δ_sw = i_s·δ, with the maneuver's vehicle. Tolerance
+ * 1e-12 (m/s or rad): the same formulas in another order of operations differ by a few ulp of
+ * values below 40 m/s and 10 rad (1e-14). The steering ramp turns (δ up to a few degrees) and
+ * the shoulder stop brakes to a standstill, so every term is exercised.
+ */
+static void test_odometry_columns(void **state)
+{
+    (void)state;
+    const char *names[] = {"steering_ramp.yaml", "conservative_shoulder_stop.yaml"};
+    for (size_t i = 0; i < 2; i++) {
+        traj_maneuver m;
+        read_maneuver_or_fail(names[i], &m);
+        traj *tr = generate_or_fail(&m);
+        assert_true(traj_has_odometry(tr));
+        const double a = m.vehicle.cg_to_front_m, L = a + m.vehicle.cg_to_rear_m;
+        double max_delta = 0.0;
+        for (size_t k = 0; k < tr->n; k++) {
+            const double *v = &tr->v_n_mps[3 * k], *att = &tr->att_rad[3 * k];
+            const double *w = &tr->gyro_radps[3 * k];
+            const double vx = v[0] * cos(att[2]) + v[1] * sin(att[2]);
+            const double vy = -v[0] * sin(att[2]) + v[1] * cos(att[2]);
+            const double r = (w[1] * sin(att[0]) + w[2] * cos(att[0])) / cos(att[1]);
+            const double delta = fabs(vx) >= 0.5 ? atan(L * r / vx) : 0.0;
+            const double vf = vx * cos(delta) + (vy + a * r) * sin(delta);
+            assert_true(fabs(tr->wheel_rear_mps[k] - fmax(vx, 0.0)) <= 1e-12);
+            assert_true(fabs(tr->wheel_front_mps[k] - fmax(vf, 0.0)) <= 1e-12);
+            assert_true(fabs(tr->road_wheel_rad[k] - delta) <= 1e-12);
+            assert_true(fabs(tr->steer_wheel_rad[k] - m.vehicle.steering_ratio * delta) <= 1e-12);
+            max_delta = fmax(max_delta, fabs(delta));
+        }
+        if (i == 0) {
+            assert_true(max_delta > 0.01); /* the ramp does turn: δ is not trivially 0 */
+        }
+        assert_non_null(strstr(tr->notes, "odometry_cg_to_front_m: 1.2\n"));
+        assert_non_null(strstr(tr->notes, "odometry_steering_ratio: 16\n"));
+        traj_free(tr);
+    }
+}
+
+/* The writer→reader round trip: the odometry columns, the notes and the 19 columns bit for bit;
+ * the line of sample 0 is counted; the same trajectory without them reads back without them. */
+static void test_odometry_round_trip(void **state)
+{
+    (void)state;
+    traj_maneuver m;
+    read_maneuver_or_fail("iso3888_double_lane_change.yaml", &m);
+    traj *tr = generate_or_fail(&m);
+    char path[] = "/tmp/test_maneuver_odo_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    ins_err err = {{0}};
+    assert_int_equal(traj_write_csv(tr, path, &err), INS_OK);
+    traj *back = read_csv_or_fail(path);
+    assert_true(traj_has_odometry(back));
+    assert_int_equal(back->n, tr->n);
+    assert_string_equal(back->notes, tr->notes);
+    const size_t bytes = tr->n * sizeof(double);
+    assert_memory_equal(back->wheel_rear_mps, tr->wheel_rear_mps, bytes);
+    assert_memory_equal(back->wheel_front_mps, tr->wheel_front_mps, bytes);
+    assert_memory_equal(back->road_wheel_rad, tr->road_wheel_rad, bytes);
+    assert_memory_equal(back->steer_wheel_rad, tr->steer_wheel_rad, bytes);
+    assert_memory_equal(back->gyro_radps, tr->gyro_radps, 3 * bytes);
+    /* metadata lines: generator, gravity, 3 origin, the notes' lines; then the header */
+    size_t note_lines = 0;
+    for (const char *c = tr->notes; *c != '\0'; c++) {
+        note_lines += *c == '\n';
+    }
+    assert_int_equal(back->first_row_line, 1 + 1 + 3 + note_lines + 1 + 1);
+    traj_free(back);
+    /* without the columns: the 19 read as before, no odometry */
+    free(tr->wheel_rear_mps);
+    free(tr->wheel_front_mps);
+    free(tr->road_wheel_rad);
+    free(tr->steer_wheel_rad);
+    tr->wheel_rear_mps = tr->wheel_front_mps = tr->road_wheel_rad = tr->steer_wheel_rad = NULL;
+    assert_int_equal(traj_write_csv(tr, path, &err), INS_OK);
+    back = read_csv_or_fail(path);
+    assert_false(traj_has_odometry(back));
+    assert_memory_equal(back->p_n_m, tr->p_n_m, 3 * bytes);
+    traj_free(back);
+    /* attaching twice is refused, the trajectory unchanged */
+    const traj_odo_geometry g = {1.2, 1.5, 16.0};
+    assert_int_equal(traj_odo_attach(tr, &g, &err), INS_OK);
+    assert_int_equal(traj_odo_attach(tr, &g, &err), INS_ERR_INPUT);
+    traj_free(tr);
+    unlink(path);
+}
+
 /* ---- bad maneuver files ------------------------------------------------ */
 
 /* Each row of tests/bad/expected_maneuver.tsv: the file is refused
@@ -498,6 +616,8 @@ int main(void)
         cmocka_unit_test(test_single_track_steady_state),
         cmocka_unit_test(test_grade_and_bank),
         cmocka_unit_test(test_bad_maneuvers),
+        cmocka_unit_test(test_odometry_columns),
+        cmocka_unit_test(test_odometry_round_trip),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -48,6 +48,7 @@
 #include "ins_strapdown.h"
 #include "ins_units.h"
 #include "traj_gen_core.h"
+#include "traj_odo.h"
 
 /* RK4 steps per sample interval (1 ms at 200 Hz). */
 #define VEH_GRID_PER_SAMPLE 5
@@ -613,6 +614,12 @@ ins_status traj_generate_maneuver(const traj_maneuver *m, traj **out, ins_err *e
         tr->origin_lat_deg = m->origin_lat_deg;
         tr->origin_lon_deg = m->origin_lon_deg;
         tr->origin_h_m = m->origin_h_m;
+        /* the maneuver has a vehicle: its true odometry as columns (traj_odo.h) */
+        const traj_odo_geometry g = {m->vehicle.cg_to_front_m, m->vehicle.cg_to_rear_m,
+                                     m->vehicle.steering_ratio};
+        st = traj_odo_attach(tr, &g, err);
+    }
+    if (st == INS_OK) {
         *out = tr;
     } else {
         traj_free(tr);

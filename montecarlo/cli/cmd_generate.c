@@ -11,7 +11,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "ins_odo.h"
 #include "ins_outfile.h"
 #include "mc_cli.h"
 #include "mc_outdir.h"
@@ -24,15 +23,17 @@ static const char generate_help[] =
     "usage: strapsim generate MANEUVER.yaml [-o FILE.csv] [--odometry ODO.csv]\n"
     "      Generates the trajectory of a maneuver (speed profile, lateral path or\n"
     "      steering input, road) with the single-track vehicle model and its roll and\n"
-    "      pitch modes, and writes it as a trajectory CSV. Format of both files:\n"
-    "      trajectories/README.md.\n"
+    "      pitch modes, and writes it as a trajectory CSV with the odometry columns\n"
+    "      of the maneuver's vehicle (wheel_rear_mps, wheel_front_mps, road_wheel_rad,\n"
+    "      steer_wheel_rad after the 19). Format of both files: trajectories/README.md.\n"
     "\n"
     "options:\n"
     "  -o, --output FILE   trajectory file to write (default: <maneuver stem>.csv)\n"
-    "      --odometry FILE also write the true odometry of the trajectory: t_s,\n"
+    "      --odometry FILE also write the odometry columns alone: t_s,\n"
     "                      wheel_rear_mps, wheel_front_mps, road_wheel_rad,\n"
-    "                      steer_wheel_rad (kinematic single track of the maneuver's\n"
-    "                      vehicle; doc/odometry.md)\n"
+    "                      steer_wheel_rad, the same numbers as the trajectory's\n"
+    "                      (kinematic single track of the maneuver's vehicle;\n"
+    "                      doc/odometry.md)\n"
     "  -q, --quiet         do not print the summary line\n"
     "  -h, --help          this text\n"
     "\n"
@@ -76,31 +77,18 @@ static const mc_cli_spec generate_spec = {.cmd = "generate",
                                           .opts = generate_opts,
                                           .own = generate_opt};
 
-/* The true odometry of tr for vehicle v (ins_odo.h) into path (atomic, ins_outfile). */
-static ins_status write_odometry(const traj *tr, const traj_vehicle *v, const char *path,
-                                 ins_err *err)
+/* The odometry columns of tr (traj_odo.h) alone into path (atomic, ins_outfile). */
+static ins_status write_odometry(const traj *tr, const char *path, ins_err *err)
 {
-    ins_odo_model m;
-    ins_odo_model_default(&m);
-    m.cg_to_front_m = v->cg_to_front_m;
-    m.cg_to_rear_m = v->cg_to_rear_m;
-    m.steering_ratio = v->steering_ratio;
-    m.mass_kg = v->mass_kg;
-    ins_odo_truth t;
-    ins_status st =
-        ins_odo_truth_make(&m, tr->n, tr->dt_s, tr->v_n_mps, tr->att_rad, tr->gyro_radps, &t, err);
-    if (st != INS_OK) {
-        return st;
-    }
     ins_outfile o;
-    st = ins_outfile_open_path(&o, path, err);
+    ins_status st = ins_outfile_open_path(&o, path, err);
     if (st == INS_OK) {
         ins_outfile_printf(&o,
                            "t_s,wheel_rear_mps,wheel_front_mps,road_wheel_rad,steer_wheel_rad\n");
         for (size_t k = 0; k < tr->n; ++k) {
             ins_outfile_printf(&o, "%.17g,%.17g,%.17g,%.17g,%.17g\n", tr->t_s[k],
-                               t.wheel_mps[INS_ODO_REAR][k], t.wheel_mps[INS_ODO_FRONT][k],
-                               t.delta_rad[k], t.steer_wheel_rad[k]);
+                               tr->wheel_rear_mps[k], tr->wheel_front_mps[k], tr->road_wheel_rad[k],
+                               tr->steer_wheel_rad[k]);
         }
         st = ins_outfile_close(&o, err);
         if (st == INS_OK) {
@@ -108,7 +96,6 @@ static ins_status write_odometry(const traj *tr, const traj_vehicle *v, const ch
         }
         ins_outfile_discard(&o);
     }
-    ins_odo_truth_free(&t);
     return st;
 }
 
@@ -174,7 +161,7 @@ int mc_cmd_generate(int argc, char **argv)
         st = traj_write_csv(tr, out_path, &e);
     }
     if (st == INS_OK && ga.odometry != NULL) {
-        st = write_odometry(tr, &m.vehicle, ga.odometry, &e);
+        st = write_odometry(tr, ga.odometry, &e);
     }
     if (st == INS_OK && !co.quiet) {
         printf("%s: %zu samples at %g Hz, %g s -> %s\n", m.name, tr->n, m.fs_hz, m.duration_s,
