@@ -40,6 +40,7 @@ engine_lib = static_library('mc_engine',
   'engine/mc_limits.c',
   'engine/mc_aided.c',
   'engine/mc_aided_ekf.c',
+  'engine/mc_odo_truth.c',
   c_args : mc_args, dependencies : [scene_dep])
 engine_dep = declare_dependency(link_with : engine_lib, include_directories : engine_inc,
   dependencies : [scene_dep])

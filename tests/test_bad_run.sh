@@ -50,6 +50,27 @@ while IFS=$tab read -r file want || [ -n "$file" ]; do
 done <"$tsv"
 [ $n -ge 10 ] || not_ok "catalogue" "only $n rows in $tsv"
 
+# strapsim modes runs dead reckoning and the EKF on any scene: a free-inertial scene on a
+# trajectory without the odometry columns is refused before any iteration, nothing written;
+# predict of a dead-reckoning scene likewise (mc_load's check)
+n=$((n + 1))
+timeout 60 "$exe" modes scenarios/stress/rate_10hz.yaml -o "$tmp/out-$n" --quiet \
+    >"$tmp/out" 2>"$tmp/err" </dev/null
+rc=$?
+if [ $rc -eq 2 ] && grep -q "in_lane_stop_10hz.csv:14: navigation mode dead_reckoning needs the odometry columns" "$tmp/err" &&
+    [ ! -e "$tmp/out-$n" ]; then
+    ok "modes on a trajectory without odometry columns"
+else
+    not_ok "modes on a trajectory without odometry columns" "exit $rc: $(head -c 300 "$tmp/err")"
+fi
+timeout 60 "$exe" predict tests/bad/run_odo_columns_disagree.yaml >"$tmp/out" 2>"$tmp/err" </dev/null
+rc=$?
+if [ $rc -eq 2 ] && grep -q "odo_cols_disagree.csv:7: wheel_front_mps 0.5 disagrees" "$tmp/err"; then
+    ok "predict of a dead-reckoning scene with disagreeing odometry columns"
+else
+    not_ok "predict of a dead-reckoning scene with disagreeing odometry columns" "exit $rc: $(head -c 300 "$tmp/err")"
+fi
+
 # a scene of 1 MiB + 1 byte of comments (the reader's limit is 1 MiB)
 big=$tmp/big.yaml
 {

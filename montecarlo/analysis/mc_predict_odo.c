@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "ins_dr.h"
+#include "mc_odo_truth.h"
 
 /* Append one odometry term. */
 static size_t odo_term(mc_predict_term *terms, size_t n, size_t max, unsigned row, double value,
@@ -98,8 +99,7 @@ ins_status mc_odo_models_make(const mc_scene *scene, const traj_nav_input *nav, 
     const size_t n = nav->n;
     ins_odo_model nom;
     ins_dr_nominal_model(&scene->odo, &nom);
-    ins_status st = ins_odo_truth_make(&nom, n, nav->dt_s, tr->v_n_mps, tr->att_rad, tr->gyro_radps,
-                                       &m->truth, err);
+    ins_status st = mc_odo_truth_of(scene->nav_mode, &nom, tr, n, &m->truth, err);
     if (st != INS_OK) {
         return st;
     }

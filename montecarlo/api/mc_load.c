@@ -14,6 +14,7 @@
 
 #include "mc_check.h"
 #include "mc_limits.h"
+#include "mc_odo_truth.h"
 #include "traj_geo.h"
 
 /* Fixed at configuration (montecarlo/meson.build); these defaults only for other builds. */
@@ -69,6 +70,14 @@ static ins_status load_trajectory(const char *scene_path, const mc_scene *scene,
         traj_free(*tr);
         *tr = NULL;
         ins_err_set(err, "%s: %s", scene->path, e.msg);
+        return st;
+    }
+    /* an aided mode's truth: the odometry columns, consistent with the scene's vehicle */
+    st = mc_odo_columns_check(scene->nav_mode, &scene->odo, *tr, &e);
+    if (st != INS_OK) {
+        traj_free(*tr);
+        *tr = NULL;
+        ins_err_set(err, "%s\n  (trajectory of scene %s)", e.msg, scene_path);
     }
     return st;
 }

@@ -9,6 +9,7 @@
 
 #include "ins_dr.h"
 #include "mc_aided_ekf.h"
+#include "mc_odo_truth.h"
 #include "ins_strapdown_quat.h"
 
 /* ---- the modes ---- */
@@ -161,8 +162,8 @@ static ins_status shared_make(aided_shared *sh, const mc_run_cfg *cfg, const mc_
     }
     sh->setup = (mc_aided_setup){cfg->scene, tr, nav, NULL};
     if (sh->mode->needs & MC_AIDED_NEEDS_ODO) {
-        ins_status st = ins_odo_truth_make(&cfg->scene->odo, sh->n, tr->dt_s, tr->v_n_mps,
-                                           tr->att_rad, tr->gyro_radps, &sh->odo_truth, err);
+        ins_status st = mc_odo_truth_of(sh->mode->id, &cfg->scene->odo, tr, sh->n, &sh->odo_truth,
+                                        err); /* the columns (mc_odo_truth.h) */
         if (st != INS_OK) {
             return st;
         }
