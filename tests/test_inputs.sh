@@ -154,6 +154,23 @@ drift_of() { sed -n 's/^algorithmic error: the noise-free mechanism drifts \([^ 
 check "import --rate-hz 200: exit 0" [ $? -eq 0 ]
 check "import --rate-hz 200: 4001 rows" [ "$(grep -vc '^#' "$tmp/s200.csv")" -eq 4002 ]
 check "import --rate-hz 200: metadata" grep -q "^# import_rate_hz: 200 (the log's 1 Hz, resampled" "$tmp/s200.csv"
+# import --odometry-vehicle (trajectories/README.md "Odometry columns"): the same 19 columns as
+# without it (compared as text), and the kinematic single track's known answer for a log at
+# yaw 0 with no yaw rate: both wheels roll at v_N (to 1e-12 m/s, rounding), both angles 0 (to
+# 1e-12 rad: the fitted yaw rate is 1e-17 rad/s of rounding)
+"$exe" import "$tmp/sine_1hz.csv" --rate-hz 200 --odometry-vehicle 1.2,1.5,16 -o "$tmp/sodo.csv" \
+    >"$tmp/sodo.out" 2>&1
+check "import --odometry-vehicle: exit 0" [ $? -eq 0 ]
+check "import --odometry-vehicle: the 19 columns unchanged, the geometry in the header" \
+    sh -c "grep -v '^# odometry_' '$tmp/sodo.csv' | cut -d, -f1-19 | cmp -s - '$tmp/s200.csv' &&
+        grep -q '^# odometry_cg_to_rear_m: 1.5' '$tmp/sodo.csv'"
+check "import --odometry-vehicle: wheel speeds v_N, angles 0" \
+    awk -F, '!/^#/ && n++ == 0 { ok = $20 == "wheel_rear_mps" && $23 == "steer_wheel_rad"; next }
+        !/^#/ { d = $20 - $5; e = $21 - $5; if (d < 0) d = -d; if (e < 0) e = -e
+                if (NF != 23 || d > 1e-12 || e > 1e-12 || $22 * $22 > 1e-24 || $23 * $23 > 1e-24) ok = 0 }
+        END { exit !(ok && n == 4002) }' "$tmp/sodo.csv"
+refused "import --odometry-vehicle 1.2,1.5" "--odometry-vehicle expects" "$tmp/sodo2.csv" \
+    "$exe" import "$tmp/sine_1hz.csv" --odometry-vehicle 1.2,1.5 -o "$tmp/sodo2.csv"
 d1=$(drift_of "$tmp/s1.out")
 d200=$(drift_of "$tmp/s200.out")
 echo "# import algorithmic error: 1 Hz $d1 m, --rate-hz 200 $d200 m"

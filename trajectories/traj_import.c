@@ -786,6 +786,13 @@ ins_status traj_import_geodetic_ex(const char *path, const traj_import_opts *o, 
     if (st == INS_OK) {
         st = build(&lg, &org, &m, o, path, out, err);
     }
+    if (st == INS_OK && o->has_odo_vehicle) { /* the odometry columns of a known vehicle */
+        st = traj_odo_attach(*out, &o->odo_vehicle, err);
+        if (st != INS_OK) {
+            traj_free(*out);
+            *out = NULL;
+        }
+    }
     free(y);
     free(v0);
     free(m.q);

@@ -42,6 +42,7 @@
 
 #include "ins_status.h"
 #include "traj.h"
+#include "traj_odo.h"
 
 /* Degree of the local polynomial fits. */
 #define TRAJ_IMPORT_DEGREE 4
@@ -56,6 +57,9 @@ typedef struct traj_import_opts {
     double g_mps2;   /* gravity magnitude written into the trajectory (m/s²) */
     double rate_hz;  /* > 0: sample the smooth model at this rate (--rate-hz), from the
                         log's first time for as long as the log; 0: the log's own rate */
+    /* --odometry-vehicle A,B,IS: 1 to add the odometry columns of odo_vehicle (traj_odo.h) */
+    int has_odo_vehicle;
+    traj_odo_geometry odo_vehicle;
 } traj_import_opts;
 
 /* traj_import_opts_init - no origin override, TRAJ_IMPORT_SMOOTH_S, g 9.81,

@@ -43,10 +43,33 @@ static const char import_help[] =
     "      --gravity-mps2 G    gravity magnitude written into the file (default 9.81)\n"
     "      --rate-hz R         sample the smooth model at R Hz, 1 .. 1e5 (default: the\n"
     "                          log's rate); not with the log's own gyro/acc columns\n"
+    "      --odometry-vehicle A,B,IS\n"
+    "                          add the odometry columns (wheel_rear_mps, wheel_front_mps,\n"
+    "                          road_wheel_rad, steer_wheel_rad) of the kinematic single\n"
+    "                          track with CG to front axle A m, CG to rear axle B m and\n"
+    "                          steering ratio IS, as the aided modes need (default: none;\n"
+    "                          trajectories/README.md \"Odometry columns\")\n"
     "  -q, --quiet             do not print the summary line\n"
     "  -h, --help              this text\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
+
+/* "A,B,IS" into o's odometry vehicle; returns 1 when all three parse and are in range. */
+static int parse_odo_vehicle(const char *s, traj_import_opts *o)
+{
+    char buf[256];
+    if (snprintf(buf, sizeof buf, "%s", s) >= (int)sizeof buf) {
+        return 0;
+    }
+    char *save = NULL;
+    char *f[3] = {strtok_r(buf, ",", &save), strtok_r(NULL, ",", &save),
+                  strtok_r(NULL, ",", &save)};
+    traj_odo_geometry *g = &o->odo_vehicle;
+    return f[0] && f[1] && f[2] && strtok_r(NULL, ",", &save) == NULL &&
+           mc_cli_parse_double(f[0], 0.01, 20.0, &g->cg_to_front_m) &&
+           mc_cli_parse_double(f[1], 0.01, 20.0, &g->cg_to_rear_m) &&
+           mc_cli_parse_double(f[2], 1.0, 100.0, &g->steering_ratio) && (o->has_odo_vehicle = 1);
+}
 
 /* "LAT,LON,H" into o; returns 1 when all three parse and are in range. */
 static int parse_origin(const char *s, traj_import_opts *o)
@@ -88,6 +111,13 @@ static int import_opt(void *ctx, int c, const char *arg)
             return mc_cli_usage_error("import", "--gravity-mps2 expects 1 .. 30 m/s2");
         }
         return 0;
+    case 'V':
+        if (!parse_odo_vehicle(arg, o)) {
+            return mc_cli_usage_error("import", "--odometry-vehicle expects A,B,IS (CG to front "
+                                                "axle 0.01 .. 20 m, CG to rear axle 0.01 .. 20 "
+                                                "m, steering ratio 1 .. 100)");
+        }
+        return 0;
     default:
         return MC_CLI_NOT_MINE;
     }
@@ -98,6 +128,7 @@ static const struct option import_opts[] = {MC_CLI_OPT_OUTPUT,
                                             {"smooth-s", required_argument, NULL, 'S'},
                                             {"gravity-mps2", required_argument, NULL, 'g'},
                                             {"rate-hz", required_argument, NULL, 'r'},
+                                            {"odometry-vehicle", required_argument, NULL, 'V'},
                                             MC_CLI_OPT_QUIET,
                                             MC_CLI_OPT_HELP,
                                             MC_CLI_OPT_END};
