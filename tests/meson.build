@@ -36,6 +36,7 @@ unit_tests = {
   'cv' : [mc_dep],
   'odo' : [mc_dep],
   'ekf_mode' : [mc_dep],
+  'odo_truth' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',
