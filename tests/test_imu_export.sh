@@ -39,7 +39,8 @@ scene=$tmp/scene.yaml
 } >"$scene"
 "$exe" imu "$scene" --iteration 2 -o "$tmp/it.csv" >"$tmp/out" 2>"$tmp/err"
 check "imu exit 0" [ $? -eq 0 ]
-grep -v '^#' "$traj" >"$tmp/traj.csv"
+# the trajectory's 19 columns (the shipped file carries the 4 odometry columns after them)
+grep -v '^#' "$traj" | cut -d, -f1-19 >"$tmp/traj.csv"
 check "same number of rows as the trajectory" [ "$(wc -l <"$tmp/it.csv")" -eq "$(wc -l <"$tmp/traj.csv")" ]
 check "header: f_* for the specific force, the truth's columns" \
     [ "$(head -n 1 "$tmp/it.csv")" = "t_s,gyro_x_radps,gyro_y_radps,gyro_z_radps,f_x_mps2,f_y_mps2,f_z_mps2,true_gyro_x_radps,true_gyro_y_radps,true_gyro_z_radps,true_f_x_mps2,true_f_y_mps2,true_f_z_mps2,true_p_n_m,true_p_e_m,true_p_d_m,true_v_n_mps,true_v_e_mps,true_v_d_mps,true_roll_rad,true_pitch_rad,true_yaw_rad" ]
