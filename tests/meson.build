@@ -37,6 +37,7 @@ unit_tests = {
   'odo' : [mc_dep],
   'ekf_mode' : [mc_dep],
   'ekf_budget' : [mc_dep],
+  'odo_truth' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',
