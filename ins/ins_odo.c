@@ -142,6 +142,16 @@ void ins_odo_draw_make(const ins_odo_model *m, uint64_t seed, uint64_t iteration
     d->scale[INS_ODO_FRONT] = m->radius_sigma * z[1];
     d->steer_ratio_err = m->steer_ratio_sigma * z[2];
     d->steer_offset_rad = m->steer_offset_rad * z[3];
+    d->tick_phase[INS_ODO_REAR] = d->tick_phase[INS_ODO_FRONT] = 0.0;
+    if (m->ticks_per_rev > 0) { /* U[0, 1) as Φ(z) of a normal of the phase's own stream */
+        ins_rng_init(&rng, seed, iteration, INS_ODO_STREAM(INS_ODO_STREAM_TICK_PHASE));
+        double zp[2];
+        ins_rng_gauss_fill(&rng, zp, 2);
+        for (int ax = 0; ax < INS_ODO_N_AXLES; ++ax) {
+            const double u = 0.5 * erfc(-zp[ax] / sqrt(2.0));
+            d->tick_phase[ax] = u < 1.0 ? u : 0.0;
+        }
+    }
 }
 
 /* One axle: the measured interval speeds into out[0..n) (out[0] = 0). */
@@ -152,13 +162,13 @@ static void measure_axle(const ins_odo_model *m, const ins_odo_truth *t, double 
     const double tick_m = m->ticks_per_rev > 0
                               ? 2.0 * 3.14159265358979323846 * m->wheel_radius_m / m->ticks_per_rev
                               : 0.0;
-    double dist_m = 0.0, prev_v = 0.0;
+    double dist_m = d->tick_phase[axle] * tick_m, prev_v = 0.0; /* from the tone wheel's phase */
     double counted_m = 0.0; /* distance of the ticks counted so far */
     out[0] = 0.0;
     for (size_t k = 0; k < n; ++k) {
         double kappa[INS_ODO_N_AXLES] = {0.0, 0.0};
         if (m->slip_stiffness > 0.0) {
-            ins_odo_axle_slip(m, t->ax_mps2[k], g_mps2, (double)k * t->dt_s, kappa);
+            ins_odo_axle_slip(m, t->ax_mps2[k], g_mps2, ((double)k + 0.5) * t->dt_s, kappa);
         }
         const double v = t->wheel_mps[axle][k] * (1.0 + kappa[axle]) * (1.0 + d->scale[axle]);
         if (k > 0) {

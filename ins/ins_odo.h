@@ -16,8 +16,10 @@
  *         axle's braking/driving force (ins_odo_slip);
  *   effective radius: × (1 + s_axle), s_axle ~ N(0, radius_sigma²) per iteration;
  *   white speed noise: + N(0, speed_noise²) per sample interval;
- *   ticks: the distance S_i = Σ interval speed·dt counted in ticks of 2πR/N, the interval
- *          speed (c_i − c_{i−1})·2πR/(N·dt), so the distance error stays below one tick;
+ *   ticks: the distance S_i = Σ interval speed·dt counted in ticks of 2πR/N from a random
+ *          phase φ ~ U[0, 1) of a tick at t = 0 (the tone wheel's position: its own stream),
+ *          the interval speed (c_i − c_{i−1})·2πR/(N·dt), so the counted distance is within
+ *          [(φ − 1), φ) ticks of the true one: mean 0 and 1σ tick/√12 over the iterations;
  *   steering: δ_sw·(1 + ε) + offset, rounded to the resolution; ε, offset ~ N per iteration.
  */
 #ifndef INS_ODO_H
@@ -37,7 +39,8 @@
 enum {
     INS_ODO_STREAM_CONSTANTS = 0,
     INS_ODO_STREAM_NOISE_REAR = 1,
-    INS_ODO_STREAM_NOISE_FRONT = 2
+    INS_ODO_STREAM_NOISE_FRONT = 2,
+    INS_ODO_STREAM_TICK_PHASE = 3 /* the tone wheels' phase at t = 0 (with ticks) */
 };
 
 /* Axles. */
@@ -118,9 +121,10 @@ double ins_odo_slip(double fx_n, double fz_n, double k, double mu);
 
 /*
  * ins_odo_axle_slip - κ of each axle at longitudinal acceleration ax (m/s²) and gravity g, at
- * time t_s (the ABS cycle's phase): F_x = m·ax·share (front brake_front, rear 1 − brake_front),
- * F_z,f = m(g·b − ax·h)/L, F_z,r = m(g·a + ax·h)/L, σ the brush slip (ins_odo_slip) or, with
- * ABS engaged on a braking axle (F_x/(μF_z) <= −abs_threshold), the cycle
+ * time t_s (the ABS cycle's phase; the measurement reads it at mid-interval phase, t + dt/2,
+ * so that sampling a whole cycle averages the sawtooth to 0): F_x = m·ax·share (front brake_front,
+ * rear 1 − brake_front), F_z,f = m(g·b − ax·h)/L, F_z,r = m(g·a + ax·h)/L, σ the brush slip
+ * (ins_odo_slip) or, with ABS engaged on a braking axle (F_x/(μF_z) <= −abs_threshold), the cycle
  * σ = −σ_p·(1 + A·(2·frac(f·t) − 1)), σ_p = 3μ/k; κ = σ/(1 − σ) (the practical slip: wheel
  * speed = v·(1 + κ)).
  */
@@ -132,6 +136,8 @@ typedef struct ins_odo_draw {
     double scale[INS_ODO_N_AXLES]; /* radius errors s_r, s_f */
     double steer_ratio_err;        /* ε */
     double steer_offset_rad;
+    double tick_phase[INS_ODO_N_AXLES]; /* the tone wheel's phase at t = 0, a fraction of a tick
+                                           U[0, 1) (ticks only; 0 otherwise) */
 } ins_odo_draw;
 
 void ins_odo_draw_make(const ins_odo_model *m, uint64_t seed, uint64_t iteration, ins_odo_draw *d);

@@ -289,8 +289,8 @@ static void test_slip_curve(void **state)
  * abs_threshold 0.9 both axles cycle. The rear wheel's measured interval speed must be the
  * trapezoid of v_x·(1 + κ) with κ = σ/(1 − σ), σ = −(3μ/k)·(1 + A·(2·frac(f·t) − 1)) (the
  * documented sawtooth about the brush model's peak slip, written here from doc/odometry.md)
- * at both ends, to 1e-12 relative; the wheel's practical slip lies between κ(−2.25 %) and
- * κ(−6.57 %) (A = 0.5, the peak slip 3μ/k = 4.5 %), to 1e-9.
+ * at both ends, read at mid-interval phase (t + dt/2), to 1e-12 relative; the wheel's practical
+ * slip lies between κ(−2.34 %) and κ(−6.66 %) (A = 0.5, the peak slip 3μ/k = 4.5 %), to 1e-9.
  */
 static void test_abs_cycle(void **state)
 {
@@ -315,7 +315,7 @@ static void test_abs_cycle(void **state)
             const double fz = m.mass_kg * (G * m.cg_to_front_m + ax * m.cg_height_m) / wb;
             const double fx = m.mass_kg * ax * (1.0 - m.brake_front);
             abs_on &= fx <= -m.abs_threshold * m.mu * fz;
-            const double ft = m.abs_cycle_hz * (double)i * tr->dt_s;
+            const double ft = m.abs_cycle_hz * ((double)i + 0.5) * tr->dt_s; /* mid-interval */
             const double sigma = -3.0 * m.mu / m.slip_stiffness *
                                  (1.0 + m.abs_amplitude * (2.0 * (ft - floor(ft)) - 1.0));
             v[j] = t.vx_mps[i] * (1.0 + sigma / (1.0 - sigma));
@@ -338,9 +338,10 @@ static void test_abs_cycle(void **state)
     fprintf(stderr, "# ABS: %zu intervals cycling, rear wheel slip %.4f .. %.4f\n", checked, lo,
             hi);
     assert_true(checked > 1000); /* the stop's braking plateau, most of its 10 s */
-    /* the extremes: κ = σ/(1 − σ) at σ = −0.045·(1 + 0.5·saw), saw from −1 to 1 − 2/25 (25
-       samples per cycle at 200 Hz and 8 Hz: the sawtooth's top is not sampled) */
-    const double s_lo = -0.045 * (1.0 + 0.5 * (1.0 - 2.0 / 25.0)), s_hi = -0.045 * 0.5;
+    /* the extremes: κ = σ/(1 − σ) at σ = −0.045·(1 + 0.5·saw), saw = 2(j + 1/2)/25 − 1 for
+       j = 0 .. 24 (25 samples per cycle at 200 Hz and 8 Hz, read at mid-interval phase: ±0.96,
+       and their mean over a cycle 0) */
+    const double s_lo = -0.045 * (1.0 + 0.5 * 0.96), s_hi = -0.045 * (1.0 - 0.5 * 0.96);
     assert_true(fabs(lo - s_lo / (1.0 - s_lo)) < 1e-9 && fabs(hi - s_hi / (1.0 - s_hi)) < 1e-9);
     free(mb.buf);
     ins_odo_truth_free(&t);
@@ -366,12 +367,16 @@ static void test_ticks(void **state)
     ins_odo_model m0 = ideal_model();
     meas_alloc(&mb0, tr->n);
     ins_odo_measure(&m0, &t, G, 1, 0, &mb0.m);
+    ins_odo_draw d;
+    ins_odo_draw_make(&m, 1, 0, &d);
+    const double phase_m = d.tick_phase[INS_ODO_REAR] * tick_m;
+    assert_true(d.tick_phase[INS_ODO_REAR] >= 0.0 && d.tick_phase[INS_ODO_REAR] < 1.0);
     double counted = 0.0, exact = 0.0;
     for (size_t k = 1; k < tr->n; ++k) {
         counted += mb.m.interval_mps[INS_ODO_REAR][k] * tr->dt_s;
         exact += mb0.m.interval_mps[INS_ODO_REAR][k] * tr->dt_s;
-        const double lag = exact - counted;
-        assert_true(lag > -1e-9 && lag < tick_m + 1e-9);
+        const double lag = exact - counted; /* the phase φ's tick was not counted */
+        assert_true(lag > -phase_m - 1e-9 && lag < tick_m - phase_m + 1e-9);
         const double speed_err =
             fabs(mb.m.interval_mps[INS_ODO_REAR][k] - mb0.m.interval_mps[INS_ODO_REAR][k]);
         assert_true(speed_err * tr->dt_s < tick_m + 1e-9);
@@ -456,7 +461,7 @@ static void test_radius_prediction(void **state)
     mc_predict p;
     ins_err e;
     assert_int_equal(mc_predict_run(&sc, tr, &p, &e), INS_OK);
-    assert_int_equal(p.n_terms, 1);
+    assert_int_equal(p.n_terms, 2); /* the radius, then the fixed "slip and model" row */
     double d = 0.0;
     for (size_t k = 1; k < tr->n; ++k) {
         d += 0.5 * (tr->v_n_mps[3 * (k - 1)] + tr->v_n_mps[3 * k]) * tr->dt_s;
@@ -542,7 +547,8 @@ static void test_initial_down_not_navigated(void **state)
 }
 
 /*
- * The tyre slip as a fixed term (its mean error): on the straight stop (heading 0) the rear wheel
+ * The tyre slip in the fixed "slip and model" term (the noise-free run's error, its mean): on the
+ * straight stop (heading 0, where the kinematic model is exact: test_zero_noise_stop) the rear wheel
  * reads v_x·(1 + κ_r(a_x)) (ins_odo_axle_slip, the brush model), so the along error at T is the
  * trapezoid sum Σ (v_k−1·κ_k−1 + v_k·κ_k)/2·dt, computed here from the truth without the dead
  * reckoning. The prediction's slip row (mean, σ 0) and the Monte Carlo's mean (every other

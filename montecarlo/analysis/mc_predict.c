@@ -375,7 +375,8 @@ static ins_status predict_alloc(mc_predict *p, ins_err *err)
 }
 
 /* An odometry term's variances (NaN: quantization, no prediction) from the models odo. */
-/* The slip term: variance 0, mean the noise-free run's error (mc_odo_slip_error); ne scratch. */
+/* The slip and model term: variance 0, mean the noise-free run's error (mc_odo_slip_error); ne
+ * scratch. */
 static ins_status slip_vars(const mc_scene *scene, const mc_odo_models *odo, const traj *tr,
                             double yaw0_rad, double *ne, double *var, double *mean, ins_err *err)
 {

@@ -93,7 +93,7 @@ double mc_predict_mean(const mc_predict *p, size_t term, size_t k, int chan);
 /* mc_predict_mean_total - the sum of mc_predict_mean over the terms. */
 double mc_predict_mean_total(const mc_predict *p, size_t k, int chan);
 
-/* mc_predict_term_fixed - 1 when t is a fixed term (a fixed kind, or the tyre slip of a
+/* mc_predict_term_fixed - 1 when t is a fixed term (a fixed kind, or the slip and model row of a
  * dead-reckoning scene): it moves the mean, its σ is 0. */
 int mc_predict_term_fixed(const mc_predict_term *t);
 

@@ -51,9 +51,10 @@ size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, siz
         n = odo_term(terms, n, max, MC_ODO_TERM_STEER_RES, m->steer_resolution_rad / sqrt(12.0),
                      "steer resolution");
     }
-    /* the slip, deterministic, as a fixed row of dead reckoning (its mean); the ekf's
+    /* the noise-free run's error (the tyre slip and the kinematic model's own error, both
+       deterministic) as a fixed row of dead reckoning, always (value 1: a flag); the ekf's
        per-source budget is of σ: the slip stays in every row, as a property of the tyre */
-    return ekf ? n : odo_term(terms, n, max, MC_ODO_TERM_SLIP, m->slip_stiffness, "tyre slip");
+    return ekf ? n : odo_term(terms, n, max, MC_ODO_TERM_SLIP, 1.0, "slip and model");
 }
 
 void mc_odo_single_odo(const mc_scene *scene, const mc_predict_term *t, mc_scene *out)

@@ -19,11 +19,12 @@ enum {
     MC_ODO_TERM_SPEED_NOISE,     /* white speed noise, 1σ (m/s) */
     MC_ODO_TERM_TICKS,           /* tick quantization, value tick/√12 (m): approximate */
     MC_ODO_TERM_STEER_OFFSET,    /* steering offset, 1σ (rad) (heading_from: steering, or
-                                    speed_from: mean, where it is predicted 0: doc/odometry.md) */
+                                    speed_from: mean: doc/odometry.md) */
     MC_ODO_TERM_STEER_RATIO,     /* steering-ratio error, 1σ (fraction) (the same) */
     MC_ODO_TERM_STEER_RES,       /* steering resolution, value LSB/√12 (rad): approximate */
-    MC_ODO_TERM_SLIP,            /* the tyre's braking/driving slip: a fixed term (its mean error,
-                                    value the scene's slip_stiffness) */
+    MC_ODO_TERM_SLIP,            /* "slip and model": the noise-free run's error, a fixed term
+                                    (its mean error; value 1): the tyre's braking/driving slip and
+                                    the kinematic single track's own error (rear side slip) */
     MC_ODO_N_TERMS = MC_ODO_TERM_SLIP
 };
 
@@ -50,10 +51,11 @@ ins_status mc_odo_models_make(const mc_scene *scene, const traj_nav_input *nav, 
 void mc_odo_models_free(mc_odo_models *m);
 
 /*
- * mc_odo_slip_error - the noise-free run's position error (the slip alone: every other error
- * off, ins_dr_nominal_model), dead-reckoned from the true start with the true yaw rate: north,
- * east into ne_m[2k], ne_m[2k + 1] for every sample (the slip term's mean; exact, not
- * linearised). INS_OK or INS_ERR_NOMEM.
+ * mc_odo_slip_error - the noise-free run's position error (every sensor error off, the slip
+ * kept: ins_dr_nominal_model), dead-reckoned from the true start with the true yaw rate: the
+ * tyre slip's error and the dead reckoning's own (the kinematic model's neglected rear side slip
+ * in turns, the trapezoid rule); north, east into ne_m[2k], ne_m[2k + 1] for every sample (the
+ * "slip and model" term's mean; exact, not linearised). INS_OK or INS_ERR_NOMEM.
  */
 ins_status mc_odo_slip_error(const mc_scene *scene, const mc_odo_models *m, const traj *tr,
                              double yaw0_rad, double *ne_m, ins_err *err);

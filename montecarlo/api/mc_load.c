@@ -72,6 +72,18 @@ static ins_status load_trajectory(const char *scene_path, const mc_scene *scene,
         ins_err_set(err, "%s: %s", scene->path, e.msg);
         return st;
     }
+    /* the ABS cycle read at the samples: ten at least per cycle (ins_odo_axle_slip) */
+    const double abs_hz_max = 0.1 / (*tr)->dt_s;
+    if (scene->nav_mode != MC_NAV_FREE_INERTIAL && scene->odo.abs_threshold > 0.0 &&
+        scene->odo.abs_cycle_hz > abs_hz_max) {
+        traj_free(*tr);
+        *tr = NULL;
+        ins_err_set(err,
+                    "%s: odometry.abs_cycle_hz %g is above a tenth of the trajectory's sample "
+                    "rate %g Hz (expected at most %g Hz: ten samples per ABS cycle)",
+                    scene_path, scene->odo.abs_cycle_hz, 10.0 * abs_hz_max, abs_hz_max);
+        return INS_ERR_INPUT;
+    }
     /* an aided mode's truth: the odometry columns, consistent with the scene's vehicle */
     st = mc_odo_columns_check(scene->nav_mode, &scene->odo, *tr, &e);
     if (st != INS_OK) {
