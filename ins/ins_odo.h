@@ -19,7 +19,8 @@
  *   ticks: the distance S_i = Σ interval speed·dt counted in ticks of 2πR/N from a random
  *          phase φ ~ U[0, 1) of a tick at t = 0 (the tone wheel's position: its own stream),
  *          the interval speed (c_i − c_{i−1})·2πR/(N·dt), so the counted distance is within
- *          [(φ − 1), φ) ticks of the true one: mean 0 and 1σ tick/√12 over the iterations;
+ *          (φ − 1, φ] ticks of the true one: over the iterations −f or 1 − f ticks (f the
+ *          distance's fraction of a tick), mean 0, variance f(1 − f)·tick²;
  *   steering: δ_sw·(1 + ε) + offset, rounded to the resolution; ε, offset ~ N per iteration.
  */
 #ifndef INS_ODO_H
