@@ -155,15 +155,18 @@ static ins_status write_curves(const char *dir, const traj *tr, const modes_out 
     return mc_cli_outfile_finish(&o, e);
 }
 
-/* one budget row: NaN shares and sigmas become empty fields */
+/* one budget row: NaN shares, sigmas and means become empty fields; mean NULL: none (only a
+   fixed row of an exact budget has one) */
 static void budget_row(ins_outfile *o, const char *mode, const char *label, const double *sigma,
-                       const double *share)
+                       const double *share, const double *mean)
 {
     ins_outfile_printf(o, "%s,%s", mode, label);
     ins_outfile_optional(o, ",", "%.9g", sigma[MC_CHAN_ALONG]);
     ins_outfile_optional(o, ",", "%.9g", sigma[MC_CHAN_CROSS]);
     ins_outfile_optional(o, ",", "%.6f", share != NULL ? share[MC_CHAN_ALONG] : NAN);
     ins_outfile_optional(o, ",", "%.6f", share != NULL ? share[MC_CHAN_CROSS] : NAN);
+    ins_outfile_optional(o, ",", "%.9g", mean != NULL ? mean[MC_CHAN_ALONG] : NAN);
+    ins_outfile_optional(o, ",", "%.9g", mean != NULL ? mean[MC_CHAN_CROSS] : NAN);
     ins_outfile_printf(o, "\n");
 }
 
@@ -175,7 +178,8 @@ static ins_status write_budgets(const char *dir, const mc_scene *sc, const traj 
     if (st != INS_OK) {
         return st;
     }
-    ins_outfile_printf(&o, "mode,term,along_sigma_m,cross_sigma_m,along_share,cross_share\n");
+    ins_outfile_printf(&o, "mode,term,along_sigma_m,cross_sigma_m,along_share,cross_share,"
+                           "along_mean_m,cross_mean_m\n");
     mc_predict_row rows[MC_PREDICT_MAX_TERMS + 1]; /* names point into the predictions */
     for (int i = 0; i < 2; ++i) {
         if (!m->have_pred[i]) {
@@ -184,20 +188,20 @@ static ins_status write_budgets(const char *dir, const mc_scene *sc, const traj 
         const size_t nr = mc_predict_rows(&m->pred[i], sc, tr, tr->n - 1, rows);
         for (size_t r = 0; r < nr; ++r) {
             budget_row(&o, mc_aided_mode_of(mode_ids[i])->name, rows[r].label, rows[r].sigma_m,
-                       rows[r].share);
+                       rows[r].share, rows[r].fixed ? rows[r].mean_m : NULL);
         }
     }
     mc_predict_row erows[MC_PREDICT_MAX_TERMS + 2]; /* the EKF's: by Monte Carlo */
     const size_t ne = ekf_rows(m, tr, erows);
     for (size_t r = 0; r < ne; ++r) {
         budget_row(&o, mc_aided_mode_of(MC_NAV_EKF)->name, erows[r].label, erows[r].sigma_m,
-                   erows[r].share);
+                   erows[r].share, NULL);
     }
     for (int i = 0; i < N_MODES; ++i) { /* the Monte Carlo's totals */
         double s[MC_N_CHAN] = {0};
         s[MC_CHAN_ALONG] = mc_acc_sigma(m->res[i].acc, tr->n - 1, MC_CHAN_ALONG);
         s[MC_CHAN_CROSS] = mc_acc_sigma(m->res[i].acc, tr->n - 1, MC_CHAN_CROSS);
-        budget_row(&o, mc_aided_mode_of(mode_ids[i])->name, "all_monte_carlo", s, NULL);
+        budget_row(&o, mc_aided_mode_of(mode_ids[i])->name, "all_monte_carlo", s, NULL, NULL);
     }
     return mc_cli_outfile_finish(&o, e);
 }
@@ -268,6 +272,48 @@ static void print_ekf_budget(const modes_out *m, const traj *tr)
     }
 }
 
+/* One line per exact budget whose predicted total mean (its fixed terms: tyre slip, fixed
+   biases) exceeds its predicted 1σ on a channel at the end: the table's σ hides it. */
+static void print_mean_warnings(const traj *tr, const modes_out *m)
+{
+    const size_t k = tr->n - 1;
+    static const int chans[2] = {MC_CHAN_ALONG, MC_CHAN_CROSS};
+    for (int i = 0; i < 2; ++i) {
+        const mc_predict *p = &m->pred[i];
+        if (!m->have_pred[i] || !mc_predict_any_fixed(p)) {
+            continue;
+        }
+        char fixed[256] = "";
+        for (size_t t = 0; t < p->n_terms; ++t) {
+            if (mc_predict_term_fixed(&p->terms[t])) {
+                const size_t used = strlen(fixed);
+                snprintf(fixed + used, sizeof fixed - used, "%s%s", used > 0 ? ", " : "",
+                         p->terms[t].name);
+            }
+        }
+        int printed = 0;
+        for (int j = 0; j < 2; ++j) {
+            const double mean = mc_predict_mean_total(p, k, chans[j]);
+            const double sigma = mc_predict_sigma_total(p, k, chans[j]);
+            if (!isfinite(mean) || !isfinite(sigma) || fabs(mean) <= sigma) {
+                continue;
+            }
+            if (printed == 0) {
+                printf("%s: mean error %s %.3f m (fixed terms: %s), larger than its 1 sigma %.3f m",
+                       mc_aided_mode_of(mode_ids[i])->name, mc_chan_names[chans[j]], mean, fixed,
+                       sigma);
+            } else {
+                printf("; %s %.3f m, larger than its 1 sigma %.3f m", mc_chan_names[chans[j]], mean,
+                       sigma);
+            }
+            printed = 1;
+        }
+        if (printed) {
+            printf("\n");
+        }
+    }
+}
+
 static void print_table(const mc_scene *sc, const traj *tr, const modes_out *m)
 {
     const size_t k = tr->n - 1;
@@ -282,6 +328,7 @@ static void print_table(const mc_scene *sc, const traj *tr, const modes_out *m)
                mc_aided_mode_of(mode_ids[i])->name, a, 3 * a, c, 3 * c,
                dominant(m, i, sc, tr, MC_CHAN_ALONG), dominant(m, i, sc, tr, MC_CHAN_CROSS));
     }
+    print_mean_warnings(tr, m);
     const double nees = mc_acc_mean(m->res[2].acc, k, MC_N_CHAN + MC_EKF_X_NEES);
     char nees_text[32] = "- (not computed)"; /* NaN where the filter's P_NE was not invertible */
     if (isfinite(nees)) {
