@@ -155,7 +155,8 @@ mk trunc
 head -c 500 "$tmp/hup/budget_00.ckpt" >"$tmp/trunc/budget_00.ckpt"
 bad_resume "truncated configuration file refused" "budget_00.ckpt" "$tmp/trunc"
 mkdir -p "$tmp/empty"
-bad_resume "no checkpoint refused" "expected the output directory of a budget" "$tmp/empty"
+bad_resume "no checkpoint refused" "empty: no budget checkpoint (budget.ckpt): an aided-mode budget keeps none" \
+  "$tmp/empty"
 budget "$scene" --resume "$tmp/hup"
 check "SCENE with --resume: exit 2" [ $? -eq 2 ]
 budget --resume "$tmp/hup" --set seed=3

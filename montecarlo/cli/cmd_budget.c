@@ -10,9 +10,11 @@
  * budget"); a stop signal checkpoints and exits 128 + its number, and
  * --resume continues to the same files as a budget run straight through.
  */
+#include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "mc_budget.h"
@@ -60,8 +62,9 @@ static const char budget_help[] =
     "  budget_vs_time.csv  per term and sample: Monte-Carlo and exact linear 1 sigma (m)\n"
     "  convergence.csv     per term, after each tenth of the iterations: 1 sigma, the\n"
     "                      half-width of its 95% CI, the wall time\n"
-    "  budget.ckpt, budget_RR.ckpt  always: the checkpoints, for --resume (one per\n"
-    "                      configuration RR and their index)\n"
+    "  budget.ckpt, budget_RR.ckpt  free-inertial scenes: the checkpoints, for --resume\n"
+    "                      (one per configuration RR and their index); an aided scene's\n"
+    "                      budget keeps none\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure, 128 + signal number\n"
     "when interrupted by SIGINT, SIGTERM, SIGHUP or SIGQUIT (a checkpoint is written first)\n";
@@ -113,6 +116,17 @@ static int budget_resume_prepare(mc_cli_common *a, budget_args *ba)
                                             "DIR (expected no SCENE, no -o and no --set)");
     }
     ins_err e;
+    char index[4096];
+    struct stat sb;
+    snprintf(index, sizeof index, "%s/%s", ba->resume_dir, MC_BUDGET_CKPT_FILE);
+    if (stat(index, &sb) != 0 && errno == ENOENT) {
+        ins_err_set(&e,
+                    "%s: no budget checkpoint (%s): an aided-mode budget keeps none, and a "
+                    "free-inertial one writes it as it goes (expected the directory of an "
+                    "interrupted free-inertial budget)",
+                    ba->resume_dir, MC_BUDGET_CKPT_FILE);
+        return mc_cli_fail(INS_ERR_INPUT, &e);
+    }
     ins_status st = mc_budget_ckpt_read(ba->resume_dir, &ba->saved, &e);
     if (st != INS_OK) {
         return mc_cli_fail(st, &e);
