@@ -142,4 +142,11 @@ check "tradeoff accel: first point has no BIS, last no VRW" sh -c \
 check "tradeoff_scene.csv: the scene's IMU at both times" [ "$(wc -l <"$tmp/ta/tradeoff_scene.csv")" -eq 3 ]
 check "tradeoff prints the scene's IMU against the requirement" grep -q "scene's IMU (accel_vrw_ug_rthz 200, accel_bis_ug 50)" "$tmp/ta.err"
 
+# an aided (dead-reckoning) budget records the last tenth only: no empty "0: 0.0000" tenths
+"$exe" budget "$root/scenarios/aggressive_in_lane_stop_dr.yaml" -n 20 -q -t 2 -o "$tmp/dr" \
+  >"$tmp/dr.out" 2>"$tmp/dr.err"
+check "dead-reckoning budget exit 0" [ $? -eq 0 ]
+check "dead-reckoning convergence: the 20 iterations" grep -q ' 20: [0-9.]*+-' "$tmp/dr.out"
+check "dead-reckoning convergence: no empty tenth" sh -c "! grep -q ' 0: 0.0000+-0.0000' '$tmp/dr.out'"
+
 t_done

@@ -661,7 +661,7 @@ void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *sc, const tr
         print_num(out, a.share, 6);
         fprintf(out, "\n");
     }
-    print_convergence(out, all, tr, b->ekf);
+    print_convergence(out, all, tr, sc->nav_mode != MC_NAV_FREE_INERTIAL);
     print_means(out, b, tr);
     if (b->ekf) {
         print_ekf_ratio(out, b, tr);
