@@ -352,6 +352,12 @@ static ins_status run_lin_sigma(const mc_scene *scene, const traj *tr, double **
     if (!mc_mpi_is_root()) { /* always: the table's exact linear column, summary.csv's too */
         return INS_OK;
     }
+    if (scene->nav_mode == MC_NAV_EKF) { /* not an input's fault: the filter is not linear */
+        fprintf(stderr, "strapsim: note: ekf: no exact linear prediction (the filter is not "
+                        "linear in its inputs' errors; strapsim budget gives its per-source "
+                        "Monte Carlo)\n");
+        return INS_OK;
+    }
     mc_predict p;
     ins_err why;
     ins_status st = mc_predict_run(scene, tr, &p, &why);
