@@ -61,8 +61,8 @@ check "interrupted and resumed = straight 1000" same_csvs int ref1000
 "$S" run --resume e50 -n 60 -t 1 -q >/dev/null 2>e2.err
 # shellcheck disable=SC2086
 "$S" run "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" $short -o e60 -n 60 -t 2 -q >/dev/null 2>e3.err
-check "ekf: 50 extended to 60 = straight 60 (ekf_consistency.csv too)" \
-    sh -c 'cmp -s e50/summary.csv e60/summary.csv && cmp -s e50/ekf_consistency.csv e60/ekf_consistency.csv'
+check "ekf: 50 extended to 60 = straight 60 (error_vs_time.csv, ekf_consistency.csv too)" \
+    sh -c 'cmp -s e50/summary.csv e60/summary.csv && cmp -s e50/error_vs_time.csv e60/error_vs_time.csv && cmp -s e50/ekf_consistency.csv e60/ekf_consistency.csv'
 # a good ekf scene is not a wrong input for the exact prediction: no "expected a free_inertial"
 check "ekf run: no 'expected a free_inertial' note on stderr" sh -c '! grep -q "expected a free_inertial" e3.err'
 check "ekf run: the plain note instead" grep -q '^strapsim: note: ekf: no exact linear prediction' e3.err

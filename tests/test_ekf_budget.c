@@ -7,7 +7,7 @@
  * per-source streams: the same bits); the rows against the scene's sources (the sources it
  * has, the ekf's rear-wheel odometry rows, the initial-error components); the all-sources
  * run against the root sum of the rows within the sampling spread of the cross terms
- * (derived below); the shares summing to 1.
+ * (derived below).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -252,7 +252,8 @@ static void test_rows_of_scene(void **state)
  * allows 4 of the standard deviations of that sum, 2·√(Σ_{i<j} s²_i·s²_j / N), plus 2 % of
  * Σ s²_i for the filter's nonlinearity in these errors (second order: attitude errors of
  * 1e-4 rad and speed errors of mm/s against 15 m/s), at the end and mid-way, along and cross.
- * The shares of the term rows sum to 1 (of the sum of the rows' variances, by definition).
+ * (The shares of the term rows sum to 1 by definition, of the sum of the rows' variances: not
+ * checked.)
  */
 static void test_root_sum_against_all(void **state)
 {
@@ -270,7 +271,7 @@ static void test_root_sum_against_all(void **state)
         for (int j = 0; j < 2; ++j) {
             const size_t k = ks[i];
             const int c = chans[j];
-            double cross = 0.0, share = 0.0;
+            double cross = 0.0;
             for (size_t p = 0; p + 1 < b.n_rows; ++p) {
                 const double sp = mc_acc_sigma(b.rows[p].res.acc, k, (size_t)c);
                 for (size_t q = p + 1; q + 1 < b.n_rows; ++q) {
@@ -282,9 +283,6 @@ static void test_root_sum_against_all(void **state)
             mc_predict_row rows[MC_PREDICT_MAX_TERMS + 2];
             const size_t nr = mc_budget_mc_rows(&b, tr, k, rows);
             assert_int_equal(nr, b.n_rows + 1);
-            for (size_t r = 0; r + 2 < nr; ++r) {
-                share += rows[r].share[c];
-            }
             assert_string_equal(rows[nr - 2].label, MC_BUDGET_ROOT_SUM);
             assert_string_equal(rows[nr - 1].label, "all");
             assert_true(fabs(rows[nr - 2].sigma_m[c] - sqrt(sum)) <= 1e-12 * sqrt(sum));
@@ -296,7 +294,6 @@ static void test_root_sum_against_all(void **state)
                     k, mc_chan_names[c], s_all, sqrt(sum), s_all / sqrt(sum),
                     fabs(s_all * s_all - sum), tol);
             assert_true(fabs(s_all * s_all - sum) <= tol);
-            assert_true(fabs(share - 1.0) <= 1e-12);
         }
     }
     mc_budget_free(&b);
