@@ -21,6 +21,11 @@ scene="$root/scenarios/aggressive_in_lane_stop_ekf.yaml"
 
 "$exe" budget "$scene" -n 4 -q -t 2 -o "$tmp/b" >"$tmp/b.out" 2>"$tmp/b.err"
 check "budget of an ekf scene exit 0" [ $? -eq 0 ]
+check "an ekf budget keeps no checkpoint" [ ! -e "$tmp/b/budget.ckpt" ]
+"$exe" budget --resume "$tmp/b" -q >"$tmp/br.out" 2>"$tmp/br.err"
+check "budget --resume of an ekf budget: exit 2" [ $? -eq 2 ]
+check "budget --resume of an ekf budget: says an aided budget keeps none" \
+  grep -q 'no budget checkpoint (budget.ckpt): an aided-mode budget keeps none' "$tmp/br.err"
 csv="$tmp/b/budget.csv"
 hdr=$(head -1 "$csv")
 col() { echo "$hdr" | tr ',' '\n' | grep -n -x "$1" | cut -d: -f1; }
