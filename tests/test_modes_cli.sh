@@ -29,15 +29,15 @@ check "budget has dead reckoning's wheel radius" grep -q '^dead_reckoning,wheel_
   "$tmp/m/modes_budget.csv"
 check "modes_budget.csv header ends with the means" [ "$(head -1 "$tmp/m/modes_budget.csv")" = \
   "mode,term,along_sigma_m,cross_sigma_m,along_share,cross_share,along_mean_m,cross_mean_m" ]
-# the in-lane stop's tyre slip is a fixed term: dead reckoning's mean along error, not a sigma
-slip_mean=$(awk -F, '$1 == "dead_reckoning" && $2 == "tyre_slip" { print $7 }' \
+# the in-lane stop's slip and model row (the tyre slip) is a fixed term: dead reckoning's mean along error, not a sigma
+slip_mean=$(awk -F, '$1 == "dead_reckoning" && $2 == "slip_and_model" { print $7 }' \
   "$tmp/m/modes_budget.csv")
-check "DR tyre slip's along mean < -1 m ($slip_mean)" \
+check "DR slip and model along mean < -1 m ($slip_mean)" \
   awk -v m="$slip_mean" 'BEGIN { exit !(m != "" && m + 0 < -1) }'
 check "a random row has no mean" awk -F, '$1 == "dead_reckoning" && $2 == "wheel_radius" \
   { found = 1; if ($7 != "" || $8 != "") exit 1 } END { exit !found }' "$tmp/m/modes_budget.csv"
 check "the DR mean beyond its sigma is printed" \
-  grep -q '^dead_reckoning: mean error along -[0-9.]* m (fixed terms: tyre slip), larger than its 1 sigma' \
+  grep -q '^dead_reckoning: mean error along -[0-9.]* m (fixed terms: slip and model), larger than its 1 sigma' \
   "$tmp/m.out"
 check "no non-finite" no_nonfinite "$tmp/m"
 

@@ -272,7 +272,7 @@ static void print_ekf_budget(const modes_out *m, const traj *tr)
     }
 }
 
-/* One line per exact budget whose predicted total mean (its fixed terms: tyre slip, fixed
+/* One line per exact budget whose predicted total mean (its fixed terms: slip and model, fixed
    biases) exceeds its predicted 1σ on a channel at the end: the table's σ hides it. */
 static void print_mean_warnings(const traj *tr, const modes_out *m)
 {
