@@ -167,4 +167,14 @@ if rel_close "$v" 1.8056 1.2e-4; then
 else
     not_ok "predict: wheel radius along 1 sigma = 1 % of 180.556 m" "got '$v': $(cat p.out)"
 fi
+# the closed-form column of a DR prediction is dead reckoning's (doc/odometry.md "The
+# closed-form column"): the yaw gyro's white noise across against its exact row within 5 %
+# (the closed form takes the path straight and the slip off; measured 0.0227 against 0.0223),
+# no closed form ('-') for an x gyro (DR does not read it; it was the free-inertial 0.0606)
+"$S" predict "$root/scenarios/aggressive_in_lane_stop_dr.yaml" >pc.out 2>pc.err
+zarw=$(awk '$1 == "gyro" && $2 == "z" && $3 == "ARW" { print $8, $11 }' pc.out)
+check "predict: DR closed form of the yaw gyro's ARW within 5 % of its exact row ($zarw)" \
+    sh -c "echo '$zarw' | awk '{ exit !(\$2 > 0 && \$2 / \$1 > 0.95 && \$2 / \$1 < 1.05) }'"
+check "predict: no DR closed form for the x gyro" \
+    sh -c "awk '\$1 == \"gyro\" && \$2 == \"x\" && \$3 == \"ARW\" { print \$11 }' pc.out | grep -qx -- -"
 t_done

@@ -313,7 +313,7 @@ static row_final final_of(const mc_budget *b, const mc_budget_row *r, const mc_s
     if (!r->all) {
         mc_predict_single_scene(sc, &b->pred.terms[r->term], &single);
     }
-    mc_report_closed_form(r->all ? sc : &single, tr, k, cf);
+    mc_report_mode_closed_form(r->all ? sc : &single, tr, k, cf);
     const mc_predict_term *t = r->all ? NULL : &b->pred.terms[r->term];
     f.cf = (t == NULL || t->kind == NULL || mc_report_has_closed_form(t->kind, t->sensor, t->axis))
                ? cf[c]
@@ -667,11 +667,16 @@ void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *sc, const tr
         print_ekf_ratio(out, b, tr);
         return;
     }
+    const int dr = sc->nav_mode == MC_NAV_DEAD_RECKONING;
     fprintf(out,
             "MC: sample 1 sigma with its 95%% chi-square interval; exact: linearised "
-            "mechanism along the trajectory (ins_linear.h);\nclosed: seed eqs 2.22/2.23 "
-            "(level vehicle, gravity coupling only); share: of the exact total variance (of the\n"
-            "Monte-Carlo all-terms variance when a term has no exact prediction)\n");
+            "%s along the trajectory (ins_linear.h);\nclosed: %s; share: of the exact total "
+            "variance (of the\nMonte-Carlo all-terms variance when a term has no exact "
+            "prediction)\n",
+            dr ? "dead reckoning" : "mechanism",
+            dr ? "dead reckoning's (doc/odometry.md \"The closed-form column\": straight path, "
+                 "slip neglected)"
+               : "seed eqs 2.22/2.23 (level vehicle, gravity coupling only)");
 }
 
 void mc_budget_print_json(FILE *out, const mc_budget *b, const mc_scene *sc, const traj *tr)

@@ -630,7 +630,7 @@ size_t mc_predict_rows(const mc_predict *p, const mc_scene *sc, const traj *tr, 
         if (!all) {
             mc_predict_single_scene(sc, &p->terms[i], &single);
         }
-        mc_report_closed_form(all ? sc : &single, tr, k, r->cf_sigma_m);
+        mc_report_mode_closed_form(all ? sc : &single, tr, k, r->cf_sigma_m);
         const int has_cf =
             all || p->terms[i].kind == NULL ||
             mc_report_has_closed_form(p->terms[i].kind, p->terms[i].sensor, p->terms[i].axis);

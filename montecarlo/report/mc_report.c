@@ -165,20 +165,18 @@ static void dr_closed_form(const mc_scene *sc, const traj *tr, size_t k, double 
     acd[2] = 0.0;
 }
 
-/* The run's closed-form σ per channel at sample k: the navigation mode's (free inertial:
- * mc_report_closed_form; dead reckoning: dr_closed_form; the ekf: none, NaN). */
-static void run_closed_form(const mc_report_in *in, size_t k, double sigma_m[MC_N_CHAN])
+void mc_report_mode_closed_form(const mc_scene *sc, const traj *tr, size_t k,
+                                double sigma_m[MC_N_CHAN])
 {
-    const mc_scene *sc = in->scene;
     if (sc->nav_mode == MC_NAV_FREE_INERTIAL) {
-        mc_report_closed_form(sc, in->tr, k, sigma_m);
+        mc_report_closed_form(sc, tr, k, sigma_m);
         return;
     }
     double acd[3] = {NAN, NAN, NAN};
     if (sc->nav_mode == MC_NAV_DEAD_RECKONING) {
-        dr_closed_form(sc, in->tr, k, acd);
+        dr_closed_form(sc, tr, k, acd);
     }
-    const double yaw = in->tr->att_rad[3 * k + 2];
+    const double yaw = tr->att_rad[3 * k + 2];
     const double c2 = cos(yaw) * cos(yaw), s2 = sin(yaw) * sin(yaw);
     const double va = acd[0] * acd[0], vc = acd[1] * acd[1];
     sigma_m[MC_CHAN_NORTH] = sqrt(c2 * va + s2 * vc); /* NaN when either is: a part is missing */
@@ -186,6 +184,12 @@ static void run_closed_form(const mc_report_in *in, size_t k, double sigma_m[MC_
     sigma_m[MC_CHAN_DOWN] = acd[2];
     sigma_m[MC_CHAN_ALONG] = acd[0];
     sigma_m[MC_CHAN_CROSS] = acd[1];
+}
+
+/* The run's closed-form σ per channel at sample k (mc_report_mode_closed_form). */
+static void run_closed_form(const mc_report_in *in, size_t k, double sigma_m[MC_N_CHAN])
+{
+    mc_report_mode_closed_form(in->scene, in->tr, k, sigma_m);
 }
 
 /* ---- file contents ---- */

@@ -85,4 +85,13 @@ int mc_report_has_closed_form(const ins_noise_kind *kind, ins_sensor s, unsigned
 void mc_report_closed_form(const mc_scene *scene, const traj *tr, size_t k,
                            double sigma_m[MC_N_CHAN]);
 
+/*
+ * mc_report_mode_closed_form - the closed-form σ of the scene's navigation mode: free inertial
+ * mc_report_closed_form; dead reckoning its own (doc/odometry.md "The closed-form column": the
+ * wheel radius and white speed noise along, the yaw gyro's white noise across, down 0; NaN in a
+ * channel none of whose terms is on); the ekf none (NaN).
+ */
+void mc_report_mode_closed_form(const mc_scene *scene, const traj *tr, size_t k,
+                                double sigma_m[MC_N_CHAN]);
+
 #endif
