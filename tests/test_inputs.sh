@@ -171,6 +171,9 @@ check "import --odometry-vehicle: wheel speeds v_N, angles 0" \
         END { exit !(ok && n == 4002) }' "$tmp/sodo.csv"
 refused "import --odometry-vehicle 1.2,1.5" "--odometry-vehicle expects" "$tmp/sodo2.csv" \
     "$exe" import "$tmp/sine_1hz.csv" --odometry-vehicle 1.2,1.5 -o "$tmp/sodo2.csv"
+# a geometry no scene can take (the scene's odometry: cg_to_front_m is 0.1 .. 10 m)
+refused "import --odometry-vehicle 0.05,1.5,16" "CG to front axle 0.1 .. 10 m" "$tmp/sodo3.csv" \
+    "$exe" import "$tmp/sine_1hz.csv" --odometry-vehicle 0.05,1.5,16 -o "$tmp/sodo3.csv"
 d1=$(drift_of "$tmp/s1.out")
 d200=$(drift_of "$tmp/s200.out")
 echo "# import algorithmic error: 1 Hz $d1 m, --rate-hz 200 $d200 m"

@@ -54,35 +54,36 @@ static const char import_help[] =
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
 
-/* "A,B,IS" into o's odometry vehicle; returns 1 when all three parse and are in range. */
-static int parse_odo_vehicle(const char *s, traj_import_opts *o)
+/* The three comma-separated fields of s into f (pointers into buf); 1 when there are exactly
+ * three. */
+static int split3(const char *s, char buf[256], char *f[3])
 {
-    char buf[256];
-    if (snprintf(buf, sizeof buf, "%s", s) >= (int)sizeof buf) {
+    if (snprintf(buf, 256, "%s", s) >= 256) {
         return 0;
     }
     char *save = NULL;
-    char *f[3] = {strtok_r(buf, ",", &save), strtok_r(NULL, ",", &save),
-                  strtok_r(NULL, ",", &save)};
+    f[0] = strtok_r(buf, ",", &save);
+    f[1] = strtok_r(NULL, ",", &save);
+    f[2] = strtok_r(NULL, ",", &save);
+    return f[0] && f[1] && f[2] && strtok_r(NULL, ",", &save) == NULL;
+}
+
+/* "A,B,IS" into o's odometry vehicle; returns 1 when all three parse and are in range (the
+ * scene's odometry: bounds, scenarios/README.md, so that a scene can take the columns). */
+static int parse_odo_vehicle(const char *s, traj_import_opts *o)
+{
+    char buf[256], *f[3];
     traj_odo_geometry *g = &o->odo_vehicle;
-    return f[0] && f[1] && f[2] && strtok_r(NULL, ",", &save) == NULL &&
-           mc_cli_parse_double(f[0], 0.01, 20.0, &g->cg_to_front_m) &&
-           mc_cli_parse_double(f[1], 0.01, 20.0, &g->cg_to_rear_m) &&
+    return split3(s, buf, f) && mc_cli_parse_double(f[0], 0.1, 10.0, &g->cg_to_front_m) &&
+           mc_cli_parse_double(f[1], 0.1, 10.0, &g->cg_to_rear_m) &&
            mc_cli_parse_double(f[2], 1.0, 100.0, &g->steering_ratio) && (o->has_odo_vehicle = 1);
 }
 
 /* "LAT,LON,H" into o; returns 1 when all three parse and are in range. */
 static int parse_origin(const char *s, traj_import_opts *o)
 {
-    char buf[256];
-    if (snprintf(buf, sizeof buf, "%s", s) >= (int)sizeof buf) {
-        return 0;
-    }
-    char *save = NULL;
-    char *f[3] = {strtok_r(buf, ",", &save), strtok_r(NULL, ",", &save),
-                  strtok_r(NULL, ",", &save)};
-    return f[0] && f[1] && f[2] && strtok_r(NULL, ",", &save) == NULL &&
-           mc_cli_parse_double(f[0], -90.0, 90.0, &o->origin_lat_deg) &&
+    char buf[256], *f[3];
+    return split3(s, buf, f) && mc_cli_parse_double(f[0], -90.0, 90.0, &o->origin_lat_deg) &&
            mc_cli_parse_double(f[1], -180.0, 180.0, &o->origin_lon_deg) &&
            mc_cli_parse_double(f[2], -1000.0, 1e5, &o->origin_h_m) && (o->has_origin = 1);
 }
@@ -114,7 +115,7 @@ static int import_opt(void *ctx, int c, const char *arg)
     case 'V':
         if (!parse_odo_vehicle(arg, o)) {
             return mc_cli_usage_error("import", "--odometry-vehicle expects A,B,IS (CG to front "
-                                                "axle 0.01 .. 20 m, CG to rear axle 0.01 .. 20 "
+                                                "axle 0.1 .. 10 m, CG to rear axle 0.1 .. 10 "
                                                 "m, steering ratio 1 .. 100)");
         }
         return 0;
