@@ -304,8 +304,8 @@ static void test_abs_cycle(void **state)
     meas_buf mb;
     measure(&m, tr, 0, &t, &mb);
     const double wb = m.cg_to_front_m + m.cg_to_rear_m;
-    size_t checked = 0;
-    double lo = 0.0, hi = -1.0;
+    size_t checked = 0, n_slip = 0;
+    double lo = 0.0, hi = -1.0, slip_sum = 0.0;
     for (size_t k = 1; k < tr->n; ++k) {
         double v[2];
         int abs_on = 1;
@@ -333,8 +333,24 @@ static void test_abs_cycle(void **state)
             fail_msg("sample %zu: rear interval speed %.15g, the ABS cycle gives %.15g", k, got,
                      want);
         }
+        if (t.vx_mps[k] > 1.0) {
+            slip_sum += got / (0.5 * (t.vx_mps[k - 1] + t.vx_mps[k])) - 1.0;
+            n_slip++;
+        }
         checked++;
     }
+    /* Independently of the sampled formula: over whole cycles the sawtooth is uniform over
+       σ ∈ [−σ_p(1 + A), −σ_p(1 − A)], so the mean practical slip is the integral mean of
+       σ/(1 − σ) = −1 + 1/(1 − σ): −1 + ln((1 + σ_p(1 + A))/(1 + σ_p(1 − A)))/(2Aσ_p). Tolerance
+       3e-4: the part of a cycle at either end of the ~74 cycles (at most A·σ_p/74 = 3e-4) and
+       the trapezoid of the two ends of an interval. A sawtooth read at k·dt instead of the
+       mid-interval phase is off by A·σ_p/25 = 9e-4 (25 samples per cycle): it fails. */
+    const double sp = 3.0 * m.mu / m.slip_stiffness, amp = m.abs_amplitude;
+    const double mean_want =
+        -1.0 + log((1.0 + sp * (1.0 + amp)) / (1.0 + sp * (1.0 - amp))) / (2.0 * amp * sp);
+    const double mean_got = slip_sum / (double)n_slip;
+    fprintf(stderr, "# ABS: mean slip %.6f, over whole cycles %.6f\n", mean_got, mean_want);
+    assert_true(fabs(mean_got - mean_want) < 3e-4);
     fprintf(stderr, "# ABS: %zu intervals cycling, rear wheel slip %.4f .. %.4f\n", checked, lo,
             hi);
     assert_true(checked > 1000); /* the stop's braking plateau, most of its 10 s */
@@ -548,9 +564,9 @@ static void test_initial_down_not_navigated(void **state)
 
 /*
  * The tyre slip in the fixed "slip and model" term (the noise-free run's error, its mean): on the
- * straight stop (heading 0, where the kinematic model is exact: test_zero_noise_stop) the rear wheel
- * reads v_x·(1 + κ_r(a_x)) (ins_odo_axle_slip, the brush model), so the along error at T is the
- * trapezoid sum Σ (v_k−1·κ_k−1 + v_k·κ_k)/2·dt, computed here from the truth without the dead
+ * straight stop (heading 0, where the kinematic model is exact: test_zero_noise_stop) the rear
+ * wheel reads v_x·(1 + κ_r(a_x)) (ins_odo_axle_slip, the brush model), so the along error at T is
+ * the trapezoid sum Σ (v_k−1·κ_k−1 + v_k·κ_k)/2·dt, computed here from the truth without the dead
  * reckoning. The prediction's slip row (mean, σ 0) and the Monte Carlo's mean (every other
  * error off: the slip is deterministic) must equal it within 1e-9 relative (sums of 2000 terms).
  */
