@@ -85,14 +85,118 @@ static ins_status open_temp(ins_outfile *o, ins_err *err)
     return INS_OK;
 }
 
-/* Open the temporary of DIR/NAME, whose final path reads final in messages. */
-static ins_status open_at(ins_outfile *o, const char *dir, const char *name, const char *final,
-                          ins_err *err)
+/*
+ * Follow the symbolic links of path into out (at most 40, Linux's limit):
+ * the file a write of path replaces, so the link itself stays. A relative
+ * link is read against the directory of the link. Returns 0, or -1 with
+ * errno (ELOOP, ENAMETOOLONG, readlink's). A path that does not exist (a
+ * new file, a dangling link's target) ends the walk: it is created.
+ */
+static int follow_links(const char *path, char *out, size_t size)
+{
+    if ((size_t)snprintf(out, size, "%s", path) >= size) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    for (int hop = 0; hop < 40; ++hop) {
+        struct stat sb;
+        if (lstat(out, &sb) != 0 || !S_ISLNK(sb.st_mode)) {
+            return 0;
+        }
+        char link[INS_OUTFILE_PATH_BYTES];
+        const ssize_t n = readlink(out, link, sizeof link);
+        if (n < 0) {
+            return -1;
+        }
+        const char *slash = strrchr(out, '/');
+        const size_t keep = link[0] == '/' || slash == NULL ? 0 : (size_t)(slash - out) + 1;
+        if ((size_t)n >= sizeof link || keep + (size_t)n >= size) {
+            errno = ENAMETOOLONG;
+            return -1;
+        }
+        memcpy(out + keep, link, (size_t)n);
+        out[keep + (size_t)n] = '\0';
+    }
+    errno = ELOOP;
+    return -1;
+}
+
+/* What a file of mode m is, for a message. */
+static const char *kind_of(mode_t m)
+{
+    return S_ISDIR(m)    ? "a directory"
+           : S_ISCHR(m)  ? "a character device"
+           : S_ISBLK(m)  ? "a block device"
+           : S_ISFIFO(m) ? "a FIFO"
+           : S_ISSOCK(m) ? "a socket"
+           : S_ISLNK(m)  ? "a symbolic link"
+                         : "not a regular file";
+}
+
+/* INS_OK when target (path's, after its links) is absent or a regular file. */
+static ins_status regular_or_new(const char *path, const char *target, ins_err *err)
+{
+    struct stat sb;
+    if (lstat(target, &sb) != 0 || S_ISREG(sb.st_mode)) {
+        return INS_OK;
+    }
+    const int linked = strcmp(path, target) != 0;
+    ins_err_set(err,
+                "%s: %s%s%sis %s, not replaced (expected a regular file or a new name: an "
+                "output is written beside its path and renamed over it)",
+                path, linked ? "the target of the link, " : "", linked ? target : "",
+                linked ? ", " : "", kind_of(sb.st_mode));
+    errno = S_ISDIR(sb.st_mode) ? EISDIR : EEXIST; /* for callers that word their own message */
+    return INS_ERR_INPUT;
+}
+
+ins_status ins_outfile_target(const char *path, char *target, size_t size, ins_err *err)
+{
+    if (follow_links(path, target, size) != 0) {
+        ins_err_set(err, "%s: cannot follow the symbolic link: %s", path, strerror(errno));
+        return INS_ERR_IO;
+    }
+    return regular_or_new(path, target, err);
+}
+
+ins_status ins_outfile_check_target(const char *path, ins_err *err)
+{
+    char target[INS_OUTFILE_PATH_BYTES];
+    return ins_outfile_target(path, target, sizeof target, err);
+}
+
+ins_status ins_outfile_rename(const char *tmp, const char *path, ins_err *err)
+{
+    char target[INS_OUTFILE_PATH_BYTES];
+    ins_status st = ins_outfile_target(path, target, sizeof target, err);
+    if (st == INS_OK && rename(tmp, target) != 0) {
+        ins_err_set(err, "%s: cannot rename into place: %s", path, strerror(errno));
+        st = INS_ERR_IO;
+    }
+    return st;
+}
+
+/* Open the temporary of the final path final (messages name it), beside its link's target. */
+static ins_status open_at(ins_outfile *o, const char *final, ins_err *err)
 {
     memset(o, 0, sizeof *o);
     if ((size_t)snprintf(o->final_path, sizeof o->final_path, "%s", final) >=
-            sizeof o->final_path ||
-        (size_t)snprintf(o->tmp_path, sizeof o->tmp_path, "%s/.%s.strapsim-%ld.XXXXXX", dir, name,
+        sizeof o->final_path) {
+        o->errnum = ENAMETOOLONG;
+        ins_err_set(err, "%s: output path too long", final);
+        return INS_ERR_IO;
+    }
+    const ins_status st = ins_outfile_target(final, o->target_path, sizeof o->target_path, err);
+    if (st != INS_OK) {
+        o->errnum = errno;
+        return st;
+    }
+    const char *t = o->target_path, *slash = strrchr(t, '/');
+    const char *name = slash != NULL ? slash + 1 : t;
+    const int dir_len = slash == NULL || slash == t ? 1 : (int)(slash - t);
+    char dir[INS_OUTFILE_PATH_BYTES];
+    snprintf(dir, sizeof dir, "%.*s", dir_len, slash != NULL ? t : ".");
+    if ((size_t)snprintf(o->tmp_path, sizeof o->tmp_path, "%s/.%s.strapsim-%ld.XXXXXX", dir, name,
                          (long)getpid()) >= sizeof o->tmp_path) {
         o->errnum = ENAMETOOLONG;
         ins_err_set(err, "%s: output path too long", final);
@@ -112,23 +216,12 @@ ins_status ins_outfile_open(ins_outfile *o, const char *dir, const char *name, i
         ins_err_set(err, "%s/%s: output path too long", dir, name);
         return INS_ERR_IO;
     }
-    return open_at(o, dir, name, final, err);
+    return open_at(o, final, err);
 }
 
 ins_status ins_outfile_open_path(ins_outfile *o, const char *path, ins_err *err)
 {
-    const char *slash = strrchr(path, '/');
-    const char *name = slash != NULL ? slash + 1 : path;
-    const int dir_len = slash == NULL || slash == path ? 1 : (int)(slash - path);
-    char dir[INS_OUTFILE_PATH_BYTES];
-    if ((size_t)snprintf(dir, sizeof dir, "%.*s", dir_len, slash != NULL ? path : ".") >=
-        sizeof dir) {
-        memset(o, 0, sizeof *o);
-        o->errnum = ENAMETOOLONG;
-        ins_err_set(err, "%s: output path too long", path);
-        return INS_ERR_IO;
-    }
-    return open_at(o, dir, name, path, err);
+    return open_at(o, path, err);
 }
 
 /* Write n bytes at p; follow the line and field, keep the first line. */
@@ -426,7 +519,13 @@ ins_status ins_outfile_close(ins_outfile *o, ins_err *err)
 
 ins_status ins_outfile_commit(ins_outfile *o, ins_err *err)
 {
-    if (rename(o->tmp_path, o->final_path) != 0) {
+    /* again at the rename: the target may have been replaced since the open */
+    ins_status st = regular_or_new(o->final_path, o->target_path, err);
+    if (st != INS_OK) {
+        o->errnum = errno;
+        return st;
+    }
+    if (rename(o->tmp_path, o->target_path) != 0) {
         o->errnum = errno;
         ins_err_set(err, "%s: cannot rename into place: %s", o->final_path, strerror(errno));
         return INS_ERR_IO;

@@ -34,9 +34,10 @@
 /* One output file being written under a temporary name. */
 typedef struct ins_outfile {
     char final_path[INS_OUTFILE_PATH_BYTES];
-    char tmp_path[INS_OUTFILE_PATH_BYTES]; /* "" once renamed or removed */
-    FILE *f;                               /* NULL once closed */
-    int failed;                            /* a write failed */
+    char target_path[INS_OUTFILE_PATH_BYTES]; /* final_path after its symbolic links */
+    char tmp_path[INS_OUTFILE_PATH_BYTES];    /* "" once renamed or removed */
+    FILE *f;                                  /* NULL once closed */
+    int failed;                               /* a write failed */
     int errnum;          /* errno of the step that failed (0 while none): for callers
                           * that word their own messages */
     unsigned long line;  /* 1-based line being written */
@@ -60,6 +61,27 @@ ins_status ins_outfile_open(ins_outfile *o, const char *dir, const char *name, i
  * directory must exist; "NAME" alone is in "."), the temporary beside it.
  */
 ins_status ins_outfile_open_path(ins_outfile *o, const char *path, ins_err *err);
+
+/*
+ * What an output replaces. A symbolic link at the path is followed (to
+ * its end, relative links against their directory) and its target is
+ * written, the link staying; the temporary goes beside the target, so the
+ * rename is atomic there. A target that exists and is not a regular file
+ * (a device node such as /dev/null, a FIFO, a socket, a directory) is
+ * refused, INS_ERR_INPUT naming it: a rename would replace it, for every
+ * user of it. _open, _open_path and _commit (again, just before the
+ * rename) apply this rule; so do the helpers below.
+ *
+ * ins_outfile_target - the target of path into target (size bytes), or
+ * INS_ERR_INPUT (not a regular file) / INS_ERR_IO (a link that cannot be
+ * followed: a loop, too long) with the path in err.
+ * ins_outfile_check_target - the same check alone, for a command to run it
+ * before its work.
+ * ins_outfile_rename - rename tmp over the target of path, after the check.
+ */
+ins_status ins_outfile_target(const char *path, char *target, size_t size, ins_err *err);
+ins_status ins_outfile_check_target(const char *path, ins_err *err);
+ins_status ins_outfile_rename(const char *tmp, const char *path, ins_err *err);
 
 /*
  * ins_outfile_printf - formatted write; a failure is remembered for _close.
@@ -87,8 +109,10 @@ void ins_outfile_optional(ins_outfile *o, const char *prefix, const char *fmt, d
 ins_status ins_outfile_close(ins_outfile *o, ins_err *err);
 
 /*
- * ins_outfile_commit - rename a closed temporary to its final name.
- * Returns INS_OK or INS_ERR_IO (the temporary stays for _discard).
+ * ins_outfile_commit - rename a closed temporary to its final name (to
+ * the target of its link, if it is one). Returns INS_OK, INS_ERR_INPUT when
+ * the target is now not a regular file, or INS_ERR_IO (the temporary stays
+ * for _discard).
  */
 ins_status ins_outfile_commit(ins_outfile *o, ins_err *err);
 

@@ -130,6 +130,10 @@ test('outputs', sh,
 test('robust_files', sh,
   args : [files('test_robust_files.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 120)
+# What an output replaces: links followed, device nodes, FIFOs, directories refused.
+test('output_targets', sh,
+  args : [files('test_output_targets.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
 test('bad_run', sh,
   args : [files('test_bad_run.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 120)

@@ -297,9 +297,9 @@ ins_status mc_outdir_commit(mc_outdir *od, ins_err *err)
     for (size_t i = 0; i < N_RUN_FILES; ++i) {
         join(from, sizeof from, od->write_dir, run_files[i]);
         join(to, sizeof to, od->dir, run_files[i]);
-        if (exists(from) && rename(from, to) != 0) {
-            ins_err_set(err, "%s: cannot rename into place: %s", to, strerror(errno));
-            return INS_ERR_IO;
+        const ins_status st = exists(from) ? ins_outfile_rename(from, to, err) : INS_OK;
+        if (st != INS_OK) {
+            return st;
         }
     }
     (void)rmdir(od->write_dir);
@@ -353,6 +353,11 @@ static int same_file(const char *a, const char *b)
 
 ins_status mc_outdir_not_input(const char *out, const char *const *inputs, size_t n, ins_err *err)
 {
+    /* before the work: a device node, a FIFO or a directory at out is refused */
+    const ins_status st = ins_outfile_check_target(out, err);
+    if (st != INS_OK) {
+        return st;
+    }
     for (size_t i = 0; i < n; ++i) {
         if (inputs[i] != NULL && same_file(out, inputs[i])) {
             ins_err_set(err,

@@ -256,10 +256,8 @@ ins_status mc_export_tracks(const char *dir, const mc_run_cfg *cfg, const mc_res
     for (int s = 0; s < 2 && st == INS_OK; s++) {
         char final[INS_OUTFILE_PATH_BYTES];
         snprintf(final, sizeof final, "%s/%s", dir, track_names[s]);
-        if (rename(tmp[s], final) != 0) {
-            ins_err_set(err, "%s: cannot rename into place: %s", final, strerror(errno));
-            st = INS_ERR_IO;
-        } else {
+        st = ins_outfile_rename(tmp[s], final, err); /* a link's target, a device refused */
+        if (st == INS_OK) {
             made[s] = 0;
         }
     }

@@ -262,9 +262,8 @@ static ins_status render(const char *exe, const char *dir, const mc_plot_ctx *c,
         if (stat(tmp[i], &sb) != 0 || sb.st_size == 0) {
             ins_err_set(err, "gnuplot drew no %s for %s", exts[i], script);
             st = INS_ERR_IO;
-        } else if (rename(tmp[i], final[i]) != 0) {
-            ins_err_set(err, "%s: cannot rename into place: %s", final[i], strerror(errno));
-            st = INS_ERR_IO;
+        } else {
+            st = ins_outfile_rename(tmp[i], final[i], err); /* a link's target, a device refused */
         }
     }
     for (int i = 0; i < 2; ++i) {

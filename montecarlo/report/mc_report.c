@@ -671,13 +671,7 @@ ins_status mc_report_write(const char *dir, const mc_report_in *in, ins_err *err
         }
     }
     for (size_t i = 0; i < n_open && st == INS_OK; ++i) {
-        if (rename(outs[i].tmp_path, outs[i].final_path) != 0) {
-            ins_err_set(err, "%s: cannot rename into place: %s", outs[i].final_path,
-                        strerror(errno));
-            st = INS_ERR_IO;
-        } else {
-            outs[i].tmp_path[0] = '\0';
-        }
+        st = ins_outfile_commit(&outs[i], err); /* refuses a device node, follows a link */
     }
     for (size_t i = 0; i < n_open; ++i) {
         ins_outfile_discard(&outs[i]);
