@@ -46,6 +46,10 @@ foreach name, deps : unit_tests
   test(name, exe, env : test_env, timeout : 600)
 endforeach
 
+# The public C API given NULL pointers: refused, never dereferenced.
+test('api_null', executable('test_api_null', 'test_api_null.c',
+    dependencies : [libstrapsim_dep, cmocka_dep],
+    c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']), env : test_env)
 sh = find_program('sh')
 test('cli', sh, args : [files('test_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 600)
@@ -194,6 +198,9 @@ python_env.set('PYTHONPATH', meson.project_source_root() / 'python')
 test('python', python3, args : [files('test_python.py'), strapsim.full_path(),
     meson.project_source_root()], env : python_env,
   depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
+test('python_safety', python3, args : [files('test_python_safety.py'),
+    meson.project_source_root()], env : python_env,
+  depends : [libstrapsim.get_shared_lib()], timeout : 300)
 # meson install into a temporary DESTDIR: the files, the default scene found
 # from another directory, the C example (pkg-config) and the Python block.
 test('install', sh, args : [files('test_install.sh'), meson.project_build_root(),

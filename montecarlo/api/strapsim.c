@@ -53,6 +53,18 @@ static strapsim_status fail(strapsim_error *err, ins_status st, const ins_err *e
     return (strapsim_status)st;
 }
 
+/* STRAPSIM_OK when all_given, else STRAPSIM_ERR_INPUT naming the arguments (names) of call:
+ * the API's promise never to end the process holds for a NULL too. */
+static strapsim_status need(strapsim_error *err, const char *call, const char *names, int all_given)
+{
+    if (all_given) {
+        return STRAPSIM_OK;
+    }
+    ins_err e;
+    ins_err_set(&e, "%s: %s must not be NULL", call, names);
+    return fail(err, INS_ERR_INPUT, &e);
+}
+
 const char *strapsim_version(void)
 {
     return STRAPSIM_VERSION;
@@ -93,6 +105,11 @@ int strapsim_default_scene(char *buf, size_t size)
 
 strapsim_status strapsim_scene_open(const char *path, strapsim_scene **out, strapsim_error *err)
 {
+    const strapsim_status given =
+        need(err, "strapsim_scene_open", "the path and out", path != NULL && out != NULL);
+    if (given != STRAPSIM_OK) {
+        return given;
+    }
     ins_err e;
     strapsim_scene *s = calloc(1, sizeof *s);
     if (s == NULL) {
@@ -119,32 +136,32 @@ void strapsim_scene_free(strapsim_scene *scene)
 
 const char *strapsim_scene_name(const strapsim_scene *scene)
 {
-    return scene->scene.name;
+    return scene != NULL ? scene->scene.name : NULL;
 }
 
 const char *strapsim_scene_path(const strapsim_scene *scene)
 {
-    return scene->scene.path;
+    return scene != NULL ? scene->scene.path : NULL;
 }
 
 size_t strapsim_scene_samples(const strapsim_scene *scene)
 {
-    return scene->tr->n;
+    return scene != NULL ? scene->tr->n : 0;
 }
 
 double strapsim_scene_duration_s(const strapsim_scene *scene)
 {
-    return scene->tr->t_s[scene->tr->n - 1] - scene->tr->t_s[0];
+    return scene != NULL ? scene->tr->t_s[scene->tr->n - 1] - scene->tr->t_s[0] : NAN;
 }
 
 long strapsim_scene_iterations(const strapsim_scene *scene)
 {
-    return scene->scene.iterations;
+    return scene != NULL ? scene->scene.iterations : 0;
 }
 
 unsigned long long strapsim_scene_seed(const strapsim_scene *scene)
 {
-    return scene->scene.seed;
+    return scene != NULL ? scene->scene.seed : 0;
 }
 
 /* The run configuration of opt (NULL: defaults), checked; INS_ERR_INPUT names the option. */
@@ -251,6 +268,11 @@ static void run_result_of(const mc_run_cfg *cfg, const mc_result *res, const dou
 strapsim_status strapsim_run(const strapsim_scene *scene, const strapsim_run_options *opt,
                              strapsim_run_result *out, strapsim_error *err)
 {
+    const strapsim_status given =
+        need(err, "strapsim_run", "the scene and out", scene != NULL && out != NULL);
+    if (given != STRAPSIM_OK) {
+        return given;
+    }
     ins_err e;
     mc_run_cfg cfg;
     ins_status st = run_cfg_of(scene, opt, &cfg, &e);
@@ -319,6 +341,11 @@ static ins_status budget_of(const mc_predict *p, const mc_budget *b, const traj 
 strapsim_status strapsim_predict(const strapsim_scene *scene, strapsim_budget *out,
                                  strapsim_error *err)
 {
+    const strapsim_status given =
+        need(err, "strapsim_predict", "the scene and out", scene != NULL && out != NULL);
+    if (given != STRAPSIM_OK) {
+        return given;
+    }
     mc_predict p;
     ins_err e;
     ins_status st = mc_predict_run(&scene->scene, scene->tr, &p, &e);
@@ -336,6 +363,11 @@ strapsim_status strapsim_predict(const strapsim_scene *scene, strapsim_budget *o
 strapsim_status strapsim_budget_run(const strapsim_scene *scene, const strapsim_run_options *opt,
                                     strapsim_budget *out, strapsim_error *err)
 {
+    const strapsim_status given =
+        need(err, "strapsim_budget_run", "the scene and out", scene != NULL && out != NULL);
+    if (given != STRAPSIM_OK) {
+        return given;
+    }
     ins_err e;
     mc_run_cfg cfg;
     ins_status st = run_cfg_of(scene, opt, &cfg, &e);

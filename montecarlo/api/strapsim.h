@@ -17,9 +17,13 @@
  * Every function returns a strapsim_status and, on failure, fills the
  * caller's strapsim_error with the message strapsim's command line prints
  * ("file:line: what is wrong (expected ...)"); outputs are untouched then.
- * The library never prints and never ends the process. The functions may be
- * called from several threads at once on different scenes, or on the same
- * scene (it is only read).
+ * The library never prints and never ends the process: a NULL where a
+ * scene, a path or an out pointer is needed is STRAPSIM_ERR_INPUT ("CALL:
+ * ... must not be NULL"), err and opt may be NULL; the scene getters of a
+ * NULL scene return NULL, 0 or NaN. The functions may be called from
+ * several threads at once on different scenes, or on the same scene (it is
+ * only read); strapsim_scene_free must not run while another call on that
+ * scene does (the Python module waits for the call to end).
  *
  * Positions are in metres in the local North-East-Down frame of the
  * trajectory; along and cross are the horizontal error in the frame of the
@@ -95,12 +99,12 @@ strapsim_status strapsim_scene_open(const char *path, strapsim_scene **out, stra
 /* strapsim_scene_free - release; NULL does nothing. */
 void strapsim_scene_free(strapsim_scene *scene);
 
-/* The scene's name (its name: key, else the file stem) and file as given. */
+/* The scene's name (its name: key, else the file stem) and file as given; NULL of NULL. */
 const char *strapsim_scene_name(const strapsim_scene *scene);
 const char *strapsim_scene_path(const strapsim_scene *scene);
 
 /* The trajectory's samples, its duration (s, last minus first time), the scene's iterations
- * and seed (its iterations:, seed: keys). */
+ * and seed (its iterations:, seed: keys); 0 (duration NaN) of NULL. */
 size_t strapsim_scene_samples(const strapsim_scene *scene);
 double strapsim_scene_duration_s(const strapsim_scene *scene);
 long strapsim_scene_iterations(const strapsim_scene *scene);

@@ -19,7 +19,9 @@ import csv
 import ctypes
 import json
 import math
+import operator
 import os
+import threading
 
 __all__ = ["Scene", "StrapsimError", "AXES", "default_scene", "data_dir", "read_output",
            "version"]
@@ -136,10 +138,41 @@ def _axes(arr):
     return {a: arr[i] for i, a in enumerate(AXES)}
 
 
+def _integer(name, value, lo, hi, expected):
+    """value as a Python int in [lo, hi], else StrapsimError naming it: ctypes would wrap it
+    silently (seed=-1 would run 2**64-1, iterations=2**64+5 would run 5)."""
+    try:
+        if isinstance(value, bool):
+            raise TypeError
+        v = operator.index(value)
+    except TypeError:
+        raise StrapsimError(1, "%s: %r is not an integer (expected %s)"
+                            % (name, value, expected)) from None
+    if not lo <= v <= hi:
+        raise StrapsimError(1, "%s: %d (expected %s)" % (name, v, expected))
+    return v
+
+
+def _path_bytes(name, path):
+    """path as the bytes the C library reads, refusing an embedded NUL (C would cut it there)."""
+    b = os.fsencode(path)
+    if b"\0" in b:
+        raise StrapsimError(1, "%s: %r holds a NUL character (expected a file path)"
+                            % (name, path))
+    return b
+
+
 def _options(iterations, seed, threads, output_dir):
-    return _RunOptions(iterations=iterations or 0, use_seed=seed is not None,
-                       seed=seed or 0, threads=threads or 0,
-                       output_dir=None if output_dir is None else os.fsencode(output_dir))
+    return _RunOptions(
+        iterations=0 if iterations is None else
+        _integer("iterations", iterations, 0, 10**9,
+                 "1 to 1000000000, or 0 or None for the scene's"),
+        use_seed=seed is not None,
+        seed=0 if seed is None else
+        _integer("seed", seed, 0, 2**64 - 1, "0 to 2**64-1, or None for the scene's"),
+        threads=0 if threads is None else
+        _integer("threads", threads, 0, 256, "1 to 256, or 0 or None for one per CPU"),
+        output_dir=None if output_dir is None else _path_bytes("output_dir", output_dir))
 
 
 def _budget_dict(b):
@@ -153,36 +186,78 @@ def _budget_dict(b):
 
 
 class Scene:
-    """A scene file and its trajectory, read once (Scene() is the default scene)."""
+    """A scene file and its trajectory, read once (Scene() is the default scene).
+
+    close() (or leaving a with block) releases it; a call after that raises
+    StrapsimError. A close() from another thread while a run, predict or
+    budget is under way waits for nothing: the scene is released when the
+    last such call returns.
+    """
 
     def __init__(self, path=None):
         err = _Error()
-        self._h = ctypes.c_void_p()
+        h = ctypes.c_void_p()
+        self._h = None
+        self._busy = 0
+        self._closing = False
+        self._lock = threading.Lock()
         path = default_scene() if path is None else os.fspath(path)
-        _check(_lib.strapsim_scene_open(os.fsencode(path), ctypes.byref(self._h),
+        _check(_lib.strapsim_scene_open(_path_bytes("scene", path), ctypes.byref(h),
                                         ctypes.byref(err)), err)
-        self.name = _lib.strapsim_scene_name(self._h).decode()
-        self.path = _lib.strapsim_scene_path(self._h).decode()
-        self.samples = _lib.strapsim_scene_samples(self._h)
-        self.duration_s = _lib.strapsim_scene_duration_s(self._h)
-        self.iterations = _lib.strapsim_scene_iterations(self._h)
-        self.seed = _lib.strapsim_scene_seed(self._h)
+        self._h = h
+        self.name = _lib.strapsim_scene_name(h).decode()
+        self.path = _lib.strapsim_scene_path(h).decode()
+        self.samples = _lib.strapsim_scene_samples(h)
+        self.duration_s = _lib.strapsim_scene_duration_s(h)
+        self.iterations = _lib.strapsim_scene_iterations(h)
+        self.seed = _lib.strapsim_scene_seed(h)
+
+    def _enter(self):
+        """The handle for one call, counted so that close() does not free it under the call."""
+        with self._lock:
+            if self._h is None or self._closing:
+                raise StrapsimError(1, "scene %s: used after close()" % self.path)
+            self._busy += 1
+            return self._h
+
+    def _leave(self):
+        with self._lock:
+            self._busy -= 1
+            if self._closing and self._busy == 0:
+                self._free()
+
+    def _free(self):
+        """Release the handle; the caller holds the lock."""
+        if self._h is not None:
+            _lib.strapsim_scene_free(self._h)
+            self._h = None
 
     def close(self):
-        """Release the scene (also done when it is collected)."""
-        if self._h:
-            _lib.strapsim_scene_free(self._h)
-            self._h = ctypes.c_void_p()
+        """Release the scene (also done when it is collected): at once, or when the calls under
+        way in other threads have returned."""
+        lock = getattr(self, "_lock", None)
+        if lock is None:
+            return
+        with lock:
+            self._closing = True
+            if self._busy == 0:
+                self._free()
 
     def __del__(self):
-        if getattr(self, "_h", None) is not None:
-            self.close()
+        self.close()
 
     def __enter__(self):
         return self
 
     def __exit__(self, *exc):
         self.close()
+
+    def _call(self, fn, *args):
+        h = self._enter()
+        try:
+            return fn(h, *args)
+        finally:
+            self._leave()
 
     def run(self, iterations=None, seed=None, threads=None, output_dir=None):
         """The Monte Carlo (`strapsim run`): a dict of the final-time results per axis.
@@ -192,8 +267,8 @@ class Scene:
         """
         err, res = _Error(), _RunResult()
         opt = _options(iterations, seed, threads, output_dir)
-        _check(_lib.strapsim_run(self._h, ctypes.byref(opt), ctypes.byref(res),
-                                 ctypes.byref(err)), err)
+        _check(self._call(_lib.strapsim_run, ctypes.byref(opt), ctypes.byref(res),
+                          ctypes.byref(err)), err)
         out = {k: getattr(res, k) for k in ("iterations", "seed", "threads", "wall_s", "t_s")}
         for k in ("mean_m", "sigma_m", "sigma_ci95_lo_m", "sigma_ci95_hi_m", "cf_sigma_m",
                   "lin_sigma_m"):
@@ -203,7 +278,7 @@ class Scene:
     def predict(self):
         """The exact linear prediction (`strapsim predict`): {"terms": [...], "all": {...}}."""
         err, b = _Error(), _Budget()
-        _check(_lib.strapsim_predict(self._h, ctypes.byref(b), ctypes.byref(err)), err)
+        _check(self._call(_lib.strapsim_predict, ctypes.byref(b), ctypes.byref(err)), err)
         try:
             return _budget_dict(b)
         finally:
@@ -213,8 +288,8 @@ class Scene:
         """The error budget (`strapsim budget`): predict's dict with each term's Monte Carlo."""
         err, b = _Error(), _Budget()
         opt = _options(iterations, seed, threads, output_dir)
-        _check(_lib.strapsim_budget_run(self._h, ctypes.byref(opt), ctypes.byref(b),
-                                        ctypes.byref(err)), err)
+        _check(self._call(_lib.strapsim_budget_run, ctypes.byref(opt), ctypes.byref(b),
+                          ctypes.byref(err)), err)
         try:
             return _budget_dict(b)
         finally:
@@ -239,20 +314,44 @@ def _read_csv(path):
         return [{k: _number(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
+def _read_json(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except json.JSONDecodeError as e:
+        raise StrapsimError(1, "%s:%d: not JSON: %s (expected the run.json strapsim writes)"
+                            % (path, e.lineno, e.msg)) from None
+
+
 def read_output(directory):
     """The files of an output directory: {"summary": table, ..., "run": dict of run.json}.
 
     Each NAME.csv becomes a table under NAME: a pandas DataFrame when pandas is
     importable, else a list of dicts (numbers as floats, empty cells NaN).
+    Every failure raises StrapsimError: status 3 for a file that cannot be
+    read, 1 for one that does not parse (the file named).
     """
     out = {}
-    for name in sorted(os.listdir(directory)):
+    try:
+        names = sorted(os.listdir(directory))
+    except OSError as e:
+        raise StrapsimError(3, "%s: cannot read the output directory: %s"
+                            % (directory, e.strerror or e)) from None
+    for name in names:
         path = os.path.join(directory, name)
-        if name.endswith(".csv"):
-            out[name[:-4]] = _read_csv(path)
-        elif name == "run.json":
-            with open(path, encoding="utf-8") as f:
-                out["run"] = json.load(f)
+        try:
+            if name.endswith(".csv"):
+                out[name[:-4]] = _read_csv(path)
+            elif name == "run.json":
+                out["run"] = _read_json(path)
+        except StrapsimError:
+            raise
+        except OSError as e:
+            raise StrapsimError(3, "%s: cannot read: %s" % (path, e.strerror or e)) from None
+        except (ValueError, csv.Error) as e:  # UnicodeDecodeError, pandas' ParserError
+            raise StrapsimError(1, "%s: not a CSV table strapsim writes: %s"
+                                % (path, str(e).splitlines()[0] if str(e) else type(e).__name__)
+                                ) from None
     if not out:
         raise StrapsimError(3, "%s: no strapsim outputs (expected summary.csv, run.json, ...)"
                             % directory)
