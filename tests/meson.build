@@ -138,6 +138,10 @@ test('robust_files', sh,
 test('output_targets', sh,
   args : [files('test_output_targets.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 120)
+# Sizes refused before they are allocated or read: imu --raw, run -n 1e9, covariance files.
+test('memory_bounds', sh,
+  args : [files('test_memory_bounds.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
 test('bad_run', sh,
   args : [files('test_bad_run.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 120)

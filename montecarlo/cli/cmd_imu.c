@@ -32,6 +32,7 @@
 
 #include "mc_cli.h"
 #include "mc_outdir.h"
+#include "mc_limits.h"
 #include "mc_log.h"
 #include "ins_outfile.h"
 #include "mc_run.h"
@@ -219,6 +220,9 @@ static ins_status imu_write(const mc_cli_common *co, const imu_args *a, const mc
                       .threads = 1,
                       .nav = nav};
     ins_status st = mc_run_check(&cfg, e);
+    if (st == INS_OK) {
+        st = mc_limits_check(&cfg, e); /* run's memory check: one worker, its record */
+    }
     if (st != INS_OK) {
         return st;
     }
@@ -244,6 +248,31 @@ static ins_status imu_write(const mc_cli_common *co, const imu_args *a, const mc
     return st;
 }
 
+/*
+ * INS_OK when the --raw record of n_pre + the trajectory's samples fits in
+ * what the process may allocate (mc_limits_check_rows: the per-sample
+ * arrays of one worker), checked before it is allocated: the record is the
+ * pre-period's samples as a trajectory, which no run allocates.
+ */
+static ins_status raw_fits(const mc_cli_inputs *in, size_t n_pre, ins_err *e)
+{
+    ins_err why;
+    const double rows = (double)in->tr->n + (double)n_pre;
+    if (mc_limits_check_rows(in->scene.path, rows, 0.0, &why) == INS_OK) {
+        return INS_OK;
+    }
+    const char *need = strstr(why.msg, "needs at least");
+    const char *end = need != NULL ? strstr(need, " (") : NULL;
+    ins_err_set(e,
+                "%s: --raw with noise.pre_period_s = %g s: %.0f samples of the pre-period and "
+                "the trajectory, whose record %.*s (expected a shorter pre_period_s, or imu "
+                "without --raw); nothing written",
+                in->scene.path, in->scene.pre_period_s, rows,
+                need != NULL && end != NULL ? (int)(end - need) : 12,
+                need != NULL ? need : "is too large");
+    return INS_ERR_INPUT;
+}
+
 /* --raw: one record over the pre-period and the navigation window, nothing subtracted
  * (the record holds both: the scene reader checks pre_period_s + duration <= record_s). */
 static ins_status imu_write_raw(const mc_cli_common *co, const imu_args *a, mc_cli_inputs *in,
@@ -251,7 +280,10 @@ static ins_status imu_write_raw(const mc_cli_common *co, const imu_args *a, mc_c
 {
     const size_t n_pre = (size_t)llround(in->scene.pre_period_s / in->tr->dt_s);
     traj *x = NULL;
-    ins_status st = with_pre_period(in->tr, n_pre, &x, e);
+    ins_status st = raw_fits(in, n_pre, e);
+    if (st == INS_OK) {
+        st = with_pre_period(in->tr, n_pre, &x, e);
+    }
     traj_nav_input nav;
     if (st == INS_OK) {
         st = traj_nav_input_make(x, (traj_gravity)in->scene.gravity_on, &nav, e);

@@ -127,6 +127,7 @@ int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int n
     const int want_cv = ckpt_n_chan != 0 ? ckpt_n_chan == MC_CV_N_CHAN : !no_cv;
     o->stats.cv = want_cv && lin_moments(o, cfg);
     if (want_cv && !o->stats.cv && ckpt_n_chan == MC_CV_N_CHAN) {
+        mc_stats_opts_free(o);
         return mc_cli_usage_error("run", "the checkpoint has control-variate channels but the "
                                          "exact linear prediction failed");
     }
@@ -139,6 +140,7 @@ int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int n
     ins_err e;
     ins_status st = mc_limits_check_stats(cfg, &o->stats, &e); /* before the samples' memory */
     if (st != INS_OK) {
+        mc_stats_opts_free(o); /* a refused run's exact linear moments (n x 5 doubles, twice) */
         return mc_cli_fail(st, &e);
     }
     o->stats.percentiles = !no_pct && pct_rows(o, cfg, saved, dir);

@@ -35,7 +35,7 @@ typedef struct mc_stats_opts {
  * dir: its identity and directory (NULL: a new run). The memory of the
  * statistics is checked (mc_limits_check_stats) before the samples are
  * allocated. Returns 0, or an exit status after the message (2: a usage
- * error or a run too large for the memory).
+ * error or a run too large for the memory), *o then holding nothing.
  */
 int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int no_pct,
                        double precision, const char *report_times, size_t ckpt_n_chan,

@@ -14,6 +14,9 @@
 
 /* Longest line accepted (bytes); 9 numbers of 25 characters need 240. */
 #define COV_LINE_BYTES 1024
+/* The largest covariance file read (fstat, before reading), as the scene's and IMU's includes:
+ * 9 rows of 9 numbers are about 2 kB. */
+#define COV_MAX_BYTES (1024u * 1024u)
 #define COV_N INS_INIT_NX
 #define COV_EXPECTED                                                                               \
     "9 rows of 9 comma-separated numbers: the covariance of roll, pitch, heading (rad), "          \
@@ -137,7 +140,7 @@ static ins_status read_lines(cov_reader *r, FILE *f, unsigned long *last, ins_er
 ins_status mc_initial_read_cov(const char *path, double cov[81], ins_err *err)
 {
     FILE *f = NULL;
-    ins_status opened = ins_infile_open(path, "covariance file", 0, &f, NULL, err);
+    ins_status opened = ins_infile_open(path, "covariance file", COV_MAX_BYTES, &f, NULL, err);
     if (opened != INS_OK) {
         return opened;
     }
