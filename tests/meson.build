@@ -38,6 +38,7 @@ unit_tests = {
   'ekf_mode' : [mc_dep],
   'ekf_budget' : [mc_dep],
   'odo_truth' : [mc_dep],
+  'nees_verdict' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',
@@ -141,6 +142,10 @@ test('output_targets', sh,
 # Sizes refused before they are allocated or read: imu --raw, run -n 1e9, covariance files.
 test('memory_bounds', sh,
   args : [files('test_memory_bounds.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
+# The EKF's consistency verdict and its tuning keys' refusals.
+test('ekf_verdicts', sh,
+  args : [files('test_ekf_verdicts.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 120)
 test('bad_run', sh,
   args : [files('test_bad_run.sh'), strapsim.full_path(), meson.project_source_root()],

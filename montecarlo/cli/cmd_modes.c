@@ -20,6 +20,7 @@
 #include "mc_predict.h"
 #include "mc_report.h"
 #include "mc_scene.h"
+#include "mc_stats_opts.h"
 #include "traj.h"
 
 static const char modes_help[] =
@@ -329,12 +330,11 @@ static void print_table(const mc_scene *sc, const traj *tr, const modes_out *m)
                dominant(m, i, sc, tr, MC_CHAN_ALONG), dominant(m, i, sc, tr, MC_CHAN_CROSS));
     }
     print_mean_warnings(tr, m);
+    /* NaN where the filter's P_NE was not invertible: "- (not computed)" */
     const double nees = mc_acc_mean(m->res[2].acc, k, MC_N_CHAN + MC_EKF_X_NEES);
-    char nees_text[32] = "- (not computed)"; /* NaN where the filter's P_NE was not invertible */
-    if (isfinite(nees)) {
-        snprintf(nees_text, sizeof nees_text, "%.3f", nees);
-    }
-    printf("ekf: horizontal NEES at the end %s (consistent: about 2)\n", nees_text);
+    char verdict[256];
+    printf("ekf: horizontal NEES at the end %s\n",
+           mc_nees_verdict(nees, mc_acc_count(m->res[2].acc), verdict, sizeof verdict));
     print_ekf_budget(m, tr);
 }
 

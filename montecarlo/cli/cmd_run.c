@@ -481,12 +481,11 @@ static void ekf_print(const mc_result *res)
 {
     size_t n = 0, nc = 0;
     mc_acc_shape(res->acc, &n, &nc);
-    const double it = (double)mc_acc_count(res->acc);
-    printf("ekf: horizontal-position NEES at the end %.3f (95 %% band for %ld iterations "
-           "%.3f .. %.3f; d = 2), filter 1-sigma along %.3g m cross %.3g m "
+    char verdict[256];
+    printf("ekf: horizontal-position NEES at the end %s; filter 1-sigma along %.3g m cross %.3g m "
            "(" EKF_FILE ")\n",
-           mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_NEES), (long)it,
-           gsl_cdf_chisq_Pinv(0.025, 2.0 * it) / it, gsl_cdf_chisq_Pinv(0.975, 2.0 * it) / it,
+           mc_nees_verdict(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_NEES),
+                           mc_acc_count(res->acc), verdict, sizeof verdict),
            sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_ALONG)),
            sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_CROSS)));
 }

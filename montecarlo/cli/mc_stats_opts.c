@@ -3,6 +3,8 @@
 
 #include <math.h>
 #include <stdio.h>
+
+#include <gsl/gsl_cdf.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -146,6 +148,26 @@ int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int n
     o->stats.percentiles = !no_pct && pct_rows(o, cfg, saved, dir);
     o->stats.pct_buf = o->pct;
     return 0;
+}
+
+const char *mc_nees_verdict(double nees, long iterations, char *buf, size_t size)
+{
+    const double n = (double)iterations;
+    if (!isfinite(nees) || iterations < 1) {
+        snprintf(buf, size, "- (not computed)");
+        return buf;
+    }
+    const double lo = gsl_cdf_chisq_Pinv(0.025, 2.0 * n) / n;
+    const double hi = gsl_cdf_chisq_Pinv(0.975, 2.0 * n) / n;
+    const char *where = nees > hi   ? "INCONSISTENT: above"
+                        : nees < lo ? "INCONSISTENT: below"
+                                    : "consistent: inside";
+    const char *why = nees > hi   ? ": the filter's covariance is too small (overconfident)"
+                      : nees < lo ? ": the filter's covariance is too large (pessimistic)"
+                                  : "";
+    snprintf(buf, size, "%.3f, %s the 95 %% band %.3f .. %.3f for %ld iterations (d = 2)%s", nees,
+             where, lo, hi, iterations, why);
+    return buf;
 }
 
 void mc_stats_opts_free(mc_stats_opts *o)

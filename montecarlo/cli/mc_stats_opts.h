@@ -41,6 +41,17 @@ int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int n
                        double precision, const char *report_times, size_t ckpt_n_chan,
                        const mc_ckpt_info *saved, const char *dir);
 
+/*
+ * mc_nees_verdict - the mean horizontal NEES nees (d = 2) of an EKF run of
+ * iterations, and whether it is inside the two-sided 95 % band of a
+ * consistent filter (N·NEES̄ ~ χ²(2N), Bar-Shalom et al. 2001 §5.4), into
+ * buf: "1.927, consistent: inside the 95 % band 1.222 .. 2.967 for 20
+ * iterations (d = 2)", or "1126.404, INCONSISTENT: above the 95 % band ...:
+ * the filter's covariance is too small (overconfident)", "below ...: too
+ * large (pessimistic)"; "- (not computed)" for a NaN. Returns buf.
+ */
+const char *mc_nees_verdict(double nees, long iterations, char *buf, size_t size);
+
 /* mc_stats_opts_free - release the arrays; a zeroed struct is fine. */
 void mc_stats_opts_free(mc_stats_opts *o);
 

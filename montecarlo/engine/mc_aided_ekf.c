@@ -64,6 +64,38 @@ static double rear_slip_gain_s2pm(const ins_odo_model *o)
     return o->mass_kg * o->cg_to_front_m / (wheelbase_m * v.cr_n_per_rad);
 }
 
+/* The smallest 1-sigma of an ekf: key that enters P0 (SI): its square, 1e-300, is a normal
+ * double; below about 1.5e-154 the variance underflows to 0 and P0 is singular. */
+#define EKF_MIN_SIGMA_SI 1e-150
+
+/* INS_OK, or INS_ERR_INPUT naming the first ekf: 1-sigma key given below EKF_MIN_SIGMA_SI. */
+static ins_status sigmas_representable(const mc_scene *scene, ins_err *err)
+{
+    const mc_ekf_keys *k = &scene->ekf;
+    const struct {
+        const char *key;
+        double si, per_unit; /* the value (SI) and SI per unit of the key */
+    } keys[] = {
+        {"p0_pos_m", k->p0_pos_m, 1.0},
+        {"p0_vel_mps", k->p0_vel_mps, 1.0},
+        {"p0_att_deg", k->p0_att_rad, INS_RAD_PER_DEG},
+        {"gyro_bias_sigma_dph", k->gyro_bias_sigma_radps, INS_RAD_PER_DEG / 3600.0},
+        {"accel_bias_sigma_ug", k->accel_bias_sigma_mps2, INS_MPS2_PER_UG},
+        {"scale_sigma_pct", k->scale_sigma, 0.01},
+    };
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
+        if (keys[i].si > 0.0 && keys[i].si < EKF_MIN_SIGMA_SI) {
+            ins_err_set(err,
+                        "%s: ekf.%s = %g: its variance underflows to 0, so the filter's initial "
+                        "covariance is singular (expected at least %.3g)",
+                        scene->path, keys[i].key, keys[i].si / keys[i].per_unit,
+                        EKF_MIN_SIGMA_SI / keys[i].per_unit);
+            return INS_ERR_INPUT;
+        }
+    }
+    return INS_OK;
+}
+
 ins_status mc_aided_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
                                double p0[INS_EKF_NX * INS_EKF_NX], ins_ekf_tuning *t, ins_err *err)
 {
@@ -82,6 +114,19 @@ ins_status mc_aided_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_r
                     "at most the IMU rate)",
                     scene->path, rate_hz, 1.0 / dt_s);
         return INS_ERR_INPUT;
+    }
+    /* no trajectory holds 1e9 samples (mc_limits): a longer interval never updates, and its
+     * count would not fit a size_t */
+    if (1.0 / (rate_hz * dt_s) > 1e9) {
+        ins_err_set(err,
+                    "%s: ekf.update_rate_hz = %g: one update every %g s, the filter would never "
+                    "update (expected at least one update in the trajectory)",
+                    scene->path, rate_hz, 1.0 / rate_hz);
+        return INS_ERR_INPUT;
+    }
+    ins_status st = sigmas_representable(scene, err);
+    if (st != INS_OK) {
+        return st;
     }
     /* an even number of samples per update: the interval speed is centred on the update */
     size_t m = (size_t)floor(1.0 / (rate_hz * dt_s) + 0.5);
@@ -143,8 +188,19 @@ ins_status mc_aided_ekf_init(const mc_aided_setup *s, void **state, ins_err *err
         ins_err_set(err, "out of memory for the ekf of %zu samples", s->nav->n);
         return INS_ERR_NOMEM;
     }
-    const ins_status st =
+    ins_status st =
         mc_aided_ekf_tuning(s->scene, s->nav->dt_s, s->nav->x0.att_rad[2], e->p0, &e->tuning, err);
+    /* the first update, at sample M, averages the speeds up to M + M/2 (update_speeds) */
+    const size_t m = e->tuning.update_stride;
+    if (st == INS_OK && s->nav->n > 0 && m + m / 2 > s->nav->n - 1) {
+        const double window_s = (double)(s->nav->n - 1) * s->nav->dt_s;
+        const double rate_hz = or_default(s->scene->ekf.update_rate_hz, 10.0);
+        ins_err_set(err,
+                    "%s: ekf.update_rate_hz = %g: one update every %g s, the filter would not "
+                    "update once in the trajectory's %g s (expected update_rate_hz >= %.3g)",
+                    s->scene->path, rate_hz, (double)m * s->nav->dt_s, window_s, 1.5 / window_s);
+        st = INS_ERR_INPUT;
+    }
     if (st != INS_OK) {
         mc_aided_ekf_fini(e);
         return st;

@@ -1,0 +1,68 @@
+#!/bin/sh
+# test_ekf_verdicts.sh - end-to-end: the EKF's consistency verdict and its
+# tuning keys' refusals (doc/ekf.md). Each case failed before (the
+# behaviour then in brackets).
+#
+#   sh tests/test_ekf_verdicts.sh STRAPSIM_EXE SOURCE_ROOT
+#
+# Cases, on scenarios/aggressive_in_lane_stop_ekf.yaml (10 s at 200 Hz), 20
+# iterations:
+#   - run and modes with the default tuning: "consistent: inside the 95 %
+#     band 1.222 .. 2.967 for 20 iterations" (the χ²(40) table's 2.5 % and
+#     97.5 % points over 20; test_nees_verdict.c) [run: the band and no
+#     verdict; modes: "(consistent: about 2)" after any value];
+#   - ekf.speed_sigma_mps = nhc_sigma_mps = 1e-4 m/s, a filter far too sure
+#     of its updates: "INCONSISTENT: above the 95 % band" [the same words as
+#     a consistent one];
+#   - ekf.p0_pos_m = 1e-300: exit 2 naming ekf.p0_pos_m ["ekf tuning:
+#     p0_full is not positive definite", an internal name];
+#   - ekf.update_rate_hz = 1e-300 and 0.1 (one update every 10 s: none in
+#     the 10 s trajectory): exit 2 naming update_rate_hz [ran with no update,
+#     exit 0]; 0.16 (the first update at 6.25 + 3.125 s) runs.
+# Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
+set -u
+. "$(dirname "$0")/lib.sh"
+t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
+exe=$1
+root=$(cd "$2" && pwd) || exit 1
+t_tmpdir ekfverdict
+scene=$root/scenarios/aggressive_in_lane_stop_ekf.yaml
+band='the 95 % band 1.222 .. 2.967 for 20 iterations (d = 2)'
+
+# run_ekf NAME SET...: run -n 20 with the --set overrides; exit status in $rc
+run_ekf() {
+    name=$1
+    shift
+    "$exe" run "$scene" -n 20 -q -o "$tmp/$name" "$@" >"$tmp/$name.out" 2>"$tmp/$name.err" </dev/null
+    rc=$?
+}
+run_ekf default
+check "run, default tuning: exit 0 (got $rc)" [ $rc -eq 0 ]
+check "run, default tuning: consistent, with the band" grep -q "consistent: inside $band" \
+    "$tmp/default.out"
+run_ekf sure --set ekf.speed_sigma_mps=0.0001 --set ekf.nhc_sigma_mps=0.0001
+check "run, overconfident tuning: INCONSISTENT above the band" \
+    grep -q "INCONSISTENT: above $band: the filter's covariance is too small" "$tmp/sure.out"
+"$exe" modes "$scene" -n 20 -o "$tmp/modes" --set ekf.speed_sigma_mps=0.0001 \
+    --set ekf.nhc_sigma_mps=0.0001 >"$tmp/modes.out" 2>"$tmp/modes.err" </dev/null
+rc=$?
+check "modes, overconfident tuning: exit 0 (got $rc)" [ $rc -eq 0 ]
+check "modes, overconfident tuning: INCONSISTENT above the band" \
+    grep -q "^ekf: horizontal NEES at the end [0-9.]*, INCONSISTENT: above $band" "$tmp/modes.out"
+check "modes: no 'consistent: about 2'" sh -c '! grep -q "about 2" "$1"' - "$tmp/modes.out"
+run_ekf p0 --set ekf.p0_pos_m=1e-300
+check "ekf.p0_pos_m=1e-300: exit 2 (got $rc)" [ $rc -eq 2 ]
+check "ekf.p0_pos_m=1e-300: the key named" \
+    grep -q 'ekf.yaml: ekf.p0_pos_m = 1e-300: its variance underflows to 0' "$tmp/p0.err"
+run_ekf never --set ekf.update_rate_hz=1e-300
+check "ekf.update_rate_hz=1e-300: exit 2 (got $rc)" [ $rc -eq 2 ]
+check "ekf.update_rate_hz=1e-300: the key named" \
+    grep -q 'ekf.update_rate_hz = 1e-300: one update every 1e+300 s' "$tmp/never.err"
+run_ekf slow --set ekf.update_rate_hz=0.1
+check "ekf.update_rate_hz=0.1: exit 2 (got $rc)" [ $rc -eq 2 ]
+check "ekf.update_rate_hz=0.1: no update in the 10 s" \
+    grep -q "ekf.update_rate_hz = 0.1: one update every 10 s, the filter would not update once" \
+    "$tmp/slow.err"
+run_ekf enough --set ekf.update_rate_hz=0.16
+check "ekf.update_rate_hz=0.16: runs (exit $rc)" [ $rc -eq 0 ]
+t_done
