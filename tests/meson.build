@@ -147,6 +147,10 @@ test('memory_bounds', sh,
 test('ekf_verdicts', sh,
   args : [files('test_ekf_verdicts.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 120)
+# Outputs never replace inputs named like them: compare -o DIR.
+test('output_inputs', sh,
+  args : [files('test_output_inputs.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
 test('bad_run', sh,
   args : [files('test_bad_run.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 120)

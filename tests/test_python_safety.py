@@ -16,7 +16,9 @@ Cases (what each compares with):
   - a path with an embedded NUL ('a\\0b' where a file a exists, and output_dir)
     raises StrapsimError instead of opening a;
   - read_output of a missing directory (status 3), of a run.json that is not JSON
-    (status 1, the file and line named) and of a CSV that is not UTF-8 (status 1).
+    (status 1, the file and line named) and of a CSV that is not UTF-8 (status 1);
+  - run and budget with output_dir D of a scene whose trajectory is D/summary.csv raise
+    StrapsimError before the work, the trajectory kept byte for byte.
 """
 import os
 import subprocess
@@ -137,7 +139,32 @@ def read_outputs(tmp):
            "read_output of a CSV that is not UTF-8: StrapsimError 1")
 
 
-SECTIONS = ("after_close", "close_during_run", "integers", "nul_paths", "read_outputs")
+def output_dir_inputs(tmp):
+    """run(output_dir=D) of a scene whose trajectory is D/summary.csv: refused before the work,
+    the trajectory kept byte for byte (it was replaced by the run's summary)."""
+    out = os.path.join(tmp, "out")
+    os.mkdir(out)
+    traj = os.path.join(out, "summary.csv")
+    with open(os.path.join(ROOT, "trajectories", "aggressive_in_lane_stop_10s.csv"), "rb") as f:
+        original = f.read()
+    with open(traj, "wb") as f:
+        f.write(original)
+    scene = os.path.join(tmp, "in_out.yaml")
+    with open(scene, "w", encoding="utf-8") as f:
+        f.write("name: in out\ntrajectory: '%s'\niterations: 2\nimu: {gyro: {arw_mdps_rthz: 5}}\n"
+                "outputs: [summary]\n" % traj.replace("'", "''"))
+    s = strapsim.Scene(scene)
+    for call in ("run", "budget"):
+        raises(lambda: getattr(s, call)(iterations=2, output_dir=out), 1,
+               ["summary.csv: the output is the input file"],
+               "%s(output_dir=D), trajectory D/summary.csv: refused" % call)
+        with open(traj, "rb") as f:
+            expect(f.read() == original, "%s: the trajectory kept byte for byte" % call)
+    s.close()
+
+
+SECTIONS = ("after_close", "close_during_run", "integers", "nul_paths", "read_outputs",
+            "output_dir_inputs")
 
 
 def section(name):
@@ -147,8 +174,8 @@ def section(name):
         write_scene(scene, ROOT, 20)
         if name == "nul_paths":
             nul_paths(tmp, scene)
-        elif name == "read_outputs":
-            read_outputs(tmp)
+        elif name in ("read_outputs", "output_dir_inputs"):
+            globals()[name](tmp)
         else:
             globals()[name](scene)
     sys.exit(1 if failures else 0)

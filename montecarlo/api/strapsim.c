@@ -15,6 +15,7 @@
 #include "mc_export.h"
 #include "mc_limits.h"
 #include "mc_load.h"
+#include "mc_outnames.h"
 #include "mc_predict.h"
 #include "mc_report.h"
 #include "mc_run.h"
@@ -164,6 +165,17 @@ unsigned long long strapsim_scene_seed(const strapsim_scene *scene)
     return scene != NULL ? scene->scene.seed : 0;
 }
 
+/* INS_OK when opt's output_dir (if any) holds no file strapsim writes that is the scene's file
+ * or its trajectory: the check of every writer, before the work (mc_outnames.h). */
+static ins_status outputs_not_inputs(const strapsim_scene *s, const strapsim_run_options *opt,
+                                     ins_err *e)
+{
+    const char *inputs[] = {s->scene.path, s->scene.trajectory_path};
+    return opt == NULL || opt->output_dir == NULL
+               ? INS_OK
+               : mc_outnames_dir_not_input(opt->output_dir, inputs, 2, e);
+}
+
 /* The run configuration of opt (NULL: defaults), checked; INS_ERR_INPUT names the option. */
 static ins_status run_cfg_of(const strapsim_scene *s, const strapsim_run_options *opt,
                              mc_run_cfg *cfg, ins_err *e)
@@ -196,6 +208,7 @@ static ins_status run_cfg_of(const strapsim_scene *s, const strapsim_run_options
         .nav = &s->nav,
     };
     ins_status st = mc_run_check(cfg, e);
+    st = st == INS_OK ? outputs_not_inputs(s, opt, e) : st;
     return st == INS_OK ? mc_limits_check(cfg, e) : st;
 }
 

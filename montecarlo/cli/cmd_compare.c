@@ -21,6 +21,7 @@
 
 #include "ins_outfile.h"
 #include "mc_cli.h"
+#include "mc_outnames.h"
 #include "mc_predict.h"
 #include "mc_report.h"
 #include "mc_scene.h"
@@ -321,7 +322,9 @@ static int run_candidate(mc_cli_common *co, const compare_args *a, const candida
     snprintf(r->scene_name, sizeof r->scene_name, "%s", in.scene.name);
     ins_err e;
     size_t k[MAX_TIMES];
-    ins_status st = INS_OK;
+    const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
+    /* before the candidate's work: no output of -o DIR is its scene or trajectory */
+    ins_status st = co->out != NULL ? mc_outnames_dir_not_input(co->out, inputs, 2, &e) : INS_OK;
     const size_t n_times = a->n_times > 0 ? a->n_times : 1;
     for (size_t j = 0; j < n_times && st == INS_OK; ++j) {
         k[j] = in.tr->n - 1;

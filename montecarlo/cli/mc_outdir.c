@@ -1,6 +1,8 @@
 /* mc_outdir.c - checked, locked and staged output directories (see mc_outdir.h). */
 #include "mc_outdir.h"
 
+#include "mc_outnames.h"
+
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -8,46 +10,6 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
-/* The files a run writes into its directory (mc_report.c, mc_export.h,
- * mc_plot_figs.c's run figures, mc_checkpoint.h): what a new run replaces.
- * The checkpoint is last: mc_outdir_commit moves it in after the others. */
-static const char *const run_files[] = {
-    "error_vs_time.csv",
-    "summary.csv",
-    "samples.csv",
-    "track_1sigma_left.csv",
-    "track_5sigma_left.csv",
-    "tracks.geojson",
-    "error_vs_time.gp",
-    "error_vs_time.svg",
-    "error_vs_time.png",
-    "error_vs_time_loglog.gp",
-    "error_vs_time_loglog.svg",
-    "error_vs_time_loglog.png",
-    "birdseye.gp",
-    "birdseye.svg",
-    "birdseye.png",
-    "ekf_consistency.csv", /* navigation mode ekf (mc_aided_ekf.h) */
-    "run.json",
-    "strapsim.pct", /* the percentiles' samples of the checkpointed blocks (mc_pct_file.h) */
-    "strapsim.ckpt",
-};
-#define N_RUN_FILES (sizeof run_files / sizeof run_files[0])
-
-/* Further names strapsim writes into directories (budget, allan, tradeoff and
- * their figures): their stray temporaries are removed too. */
-static const char *const other_files[] = {
-    "budget.csv",      "budget_vs_time.csv", "convergence.csv",    "allan.csv",
-    "psd.csv",         "tradeoff.csv",       "budget.gp",          "budget.svg",
-    "budget.png",      "allan.gp",           "allan.svg",          "allan.png",
-    "tradeoff.gp",     "tradeoff.svg",       "tradeoff.png",       "convergence.gp",
-    "convergence.svg", "convergence.png",    "tradeoff_scene.csv", "prediction.csv",
-    "compare.csv",     "compare.gp",         "compare.svg",        "compare.png",
-    "budget.ckpt",     "modes.csv",          "modes_budget.csv",   "modes.gp",
-    "modes.svg",       "modes.png",
-};
-#define N_OTHER_FILES (sizeof other_files / sizeof other_files[0])
 
 /* "a/b" into buf; 0 when it does not fit. */
 static int join(char *buf, size_t size, const char *a, const char *b)
@@ -215,9 +177,9 @@ static void remove_staging(const char *dir)
     if (!join(st, sizeof st, dir, MC_OUTDIR_STAGING) || !exists(st)) {
         return;
     }
-    remove_temporaries(st, run_files, N_RUN_FILES);
-    for (size_t i = 0; i < N_RUN_FILES; ++i) {
-        if (join(path, sizeof path, st, run_files[i])) {
+    remove_temporaries(st, mc_outnames_run, mc_outnames_n_run);
+    for (size_t i = 0; i < mc_outnames_n_run; ++i) {
+        if (join(path, sizeof path, st, mc_outnames_run[i])) {
             (void)unlink(path);
         }
     }
@@ -228,8 +190,8 @@ static void remove_staging(const char *dir)
 static int holds_run(const char *dir)
 {
     char path[INS_OUTFILE_PATH_BYTES];
-    for (size_t i = 0; i < N_RUN_FILES; ++i) {
-        if (join(path, sizeof path, dir, run_files[i]) && exists(path)) {
+    for (size_t i = 0; i < mc_outnames_n_run; ++i) {
+        if (join(path, sizeof path, dir, mc_outnames_run[i]) && exists(path)) {
             return 1;
         }
     }
@@ -263,8 +225,8 @@ ins_status mc_outdir_open(mc_outdir *od, const char *dir, unsigned flags, ins_er
         mc_outdir_close(od, 0);
         return st;
     }
-    remove_temporaries(od->dir, run_files, N_RUN_FILES);
-    remove_temporaries(od->dir, other_files, N_OTHER_FILES);
+    remove_temporaries(od->dir, mc_outnames_run, mc_outnames_n_run);
+    remove_temporaries(od->dir, mc_outnames_other, mc_outnames_n_other);
     remove_staging(od->dir);
     if ((flags & MC_OUTDIR_STAGE) && holds_run(od->dir)) {
         join(od->write_dir, sizeof od->write_dir, od->dir, MC_OUTDIR_STAGING);
@@ -286,17 +248,17 @@ ins_status mc_outdir_commit(mc_outdir *od, ins_err *err)
     }
     char from[INS_OUTFILE_PATH_BYTES], to[INS_OUTFILE_PATH_BYTES];
     /* first the earlier run's files the new run does not replace, so no mix remains */
-    for (size_t i = 0; i < N_RUN_FILES; ++i) {
-        join(from, sizeof from, od->write_dir, run_files[i]);
-        join(to, sizeof to, od->dir, run_files[i]);
+    for (size_t i = 0; i < mc_outnames_n_run; ++i) {
+        join(from, sizeof from, od->write_dir, mc_outnames_run[i]);
+        join(to, sizeof to, od->dir, mc_outnames_run[i]);
         if (!exists(from) && unlink(to) != 0 && errno != ENOENT) {
             ins_err_set(err, "%s: cannot remove the earlier run's file: %s", to, strerror(errno));
             return INS_ERR_IO;
         }
     }
-    for (size_t i = 0; i < N_RUN_FILES; ++i) {
-        join(from, sizeof from, od->write_dir, run_files[i]);
-        join(to, sizeof to, od->dir, run_files[i]);
+    for (size_t i = 0; i < mc_outnames_n_run; ++i) {
+        join(from, sizeof from, od->write_dir, mc_outnames_run[i]);
+        join(to, sizeof to, od->dir, mc_outnames_run[i]);
         const ins_status st = exists(from) ? ins_outfile_rename(from, to, err) : INS_OK;
         if (st != INS_OK) {
             return st;
@@ -343,53 +305,13 @@ void mc_outdir_close(mc_outdir *od, int ok)
     od->created[0] = '\0';
 }
 
-/* 1 when a and b name the same existing file. */
-static int same_file(const char *a, const char *b)
-{
-    struct stat sa, sb;
-    return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
-           sa.st_ino == sb.st_ino;
-}
-
 ins_status mc_outdir_not_input(const char *out, const char *const *inputs, size_t n, ins_err *err)
 {
-    /* before the work: a device node, a FIFO or a directory at out is refused */
-    const ins_status st = ins_outfile_check_target(out, err);
-    if (st != INS_OK) {
-        return st;
-    }
-    for (size_t i = 0; i < n; ++i) {
-        if (inputs[i] != NULL && same_file(out, inputs[i])) {
-            ins_err_set(err,
-                        "%s: the output is the input file %s (expected an output path that is "
-                        "not an input: it would be overwritten)",
-                        out, inputs[i]);
-            return INS_ERR_INPUT;
-        }
-    }
-    return INS_OK;
-}
-
-/* mc_outdir_not_input for DIR/NAME of every name in names. */
-static ins_status names_not_input(const char *dir, const char *const *names, size_t n_names,
-                                  const char *const *inputs, size_t n, ins_err *err)
-{
-    char path[INS_OUTFILE_PATH_BYTES];
-    for (size_t k = 0; k < n_names; ++k) {
-        if (join(path, sizeof path, dir, names[k]) &&
-            mc_outdir_not_input(path, inputs, n, err) != INS_OK) {
-            return INS_ERR_INPUT;
-        }
-    }
-    return INS_OK;
+    return mc_outnames_not_input(out, inputs, n, err);
 }
 
 ins_status mc_outdir_no_input_inside(const mc_outdir *od, const char *const *inputs, size_t n,
                                      ins_err *err)
 {
-    ins_status st = names_not_input(od->dir, run_files, N_RUN_FILES, inputs, n, err);
-    if (st == INS_OK) {
-        st = names_not_input(od->dir, other_files, N_OTHER_FILES, inputs, n, err);
-    }
-    return st;
+    return mc_outnames_dir_not_input(od->dir, inputs, n, err);
 }
