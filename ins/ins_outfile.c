@@ -136,8 +136,22 @@ static const char *kind_of(mode_t m)
 /* INS_OK when target (path's, after its links) is absent or a regular file. */
 static ins_status regular_or_new(const char *path, const char *target, ins_err *err)
 {
-    struct stat sb;
-    if (lstat(target, &sb) != 0 || S_ISREG(sb.st_mode)) {
+    struct stat sb, tb;
+    /* stat(path) too: a link of /proc (/dev/stdout -> /proc/self/fd/1 -> "pipe:[N]" or
+     * "/tmp/x (deleted)") names no path, yet stat follows it to the open file */
+    const int exists = stat(path, &sb) == 0, walked = lstat(target, &tb) == 0;
+    if (exists && !walked && S_ISREG(sb.st_mode)) {
+        ins_err_set(err,
+                    "%s: a link to an open or deleted file (%s), not replaced (expected a "
+                    "regular file, a link to one, or a new name)",
+                    path, target);
+        errno = EEXIST;
+        return INS_ERR_INPUT;
+    }
+    if (exists && !walked) { /* a pipe or terminal behind a link of /proc */
+        target = path;
+        tb = sb;
+    } else if (!walked || S_ISREG(tb.st_mode)) {
         return INS_OK;
     }
     const int linked = strcmp(path, target) != 0;
@@ -145,8 +159,8 @@ static ins_status regular_or_new(const char *path, const char *target, ins_err *
                 "%s: %s%s%sis %s, not replaced (expected a regular file or a new name: an "
                 "output is written beside its path and renamed over it)",
                 path, linked ? "the target of the link, " : "", linked ? target : "",
-                linked ? ", " : "", kind_of(sb.st_mode));
-    errno = S_ISDIR(sb.st_mode) ? EISDIR : EEXIST; /* for callers that word their own message */
+                linked ? ", " : "", kind_of(tb.st_mode));
+    errno = S_ISDIR(tb.st_mode) ? EISDIR : EEXIST; /* for callers that word their own message */
     return INS_ERR_INPUT;
 }
 

@@ -14,7 +14,11 @@
 #   - a symbolic link to a file in another directory: exit 0, the link
 #     still a link, its target holds the output [the link replaced];
 #   - a symbolic link to a character device: refused, both kept [the link
-#     replaced].
+#     replaced];
+#   - a symbolic link to /proc/self/fd/3, the writer's fd 3 open on a
+#     scratch file deleted before it runs (what /dev/stdout is to strapsim,
+#     whose stdout is a held temporary file): refused [a file "NAME
+#     (deleted)" created beside it].
 # and for run -o DIR: a character device named summary.csv in DIR refused
 # up front; summary.csv a link, on a first run and on a re-run through the
 # staging directory, keeps the link and writes its target.
@@ -93,6 +97,19 @@ for w in import generate imu allan; do
         [ $rc -eq 2 ] && [ -L "$tmp/other/devlink" ] && [ -c "$tmp/d/null" ]
     check "$w -o a link to a device: message names the target" \
         grep -q "the target of the link, .*d/null, is a character device" "$tmp/err"
+    # a link of /proc to an open file that was deleted (as /dev/stdout is, to whatever
+    # strapsim's stdout is): fd 3 of the writer, on a scratch file removed before it runs
+    exec 3>"$tmp/d/gone"
+    rm "$tmp/d/gone"
+    ln -s /proc/self/fd/3 "$tmp/d/fdlink"
+    writer $w "$tmp/d/fdlink"
+    rc=$?
+    exec 3>&-
+    check "$w -o a link to a deleted open file: exit 2 (got $rc)" [ $rc -eq 2 ]
+    check "$w -o a link to a deleted open file: message" \
+        grep -q "fdlink: a link to an open or deleted file" "$tmp/err"
+    check "$w -o a link to a deleted open file: nothing created" \
+        sh -c '[ -z "$(ls -A "$1" | grep deleted)" ] && [ -L "$1/fdlink" ]' - "$tmp/d"
 done
 
 # ---- output directories ----------------------------------------------------
