@@ -11,8 +11,9 @@
  *   }
  *
  * The temporary is "DIR/.NAME.strapsim-PID.XXXXXX" (mkstemp; PID this
- * process's), in the same directory as the final file, so the rename is
- * atomic. Opening DIR/NAME first removes the temporaries of DIR/NAME that a
+ * process's), in the same directory as the final file (the target of a
+ * symbolic link at the path: "What an output replaces" below), so the
+ * rename is atomic. Opening DIR/NAME first removes the temporaries of DIR/NAME that a
  * killed strapsim left (kill -9, a power cut): those whose PID is not a live
  * process (kill(PID, 0) fails with ESRCH); a live one's stays. ins_outfile_close fsyncs the
  * temporary before the rename, so a power cut leaves the old file or the whole new one. Every

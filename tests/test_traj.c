@@ -316,11 +316,12 @@ static void test_write_failures(void **state)
     assert_int_equal(traj_write_csv(tr, path, &err), INS_ERR_IO);
     assert_non_null(strstr(err.msg, "cannot create a temporary file"));
 
-    /* the target is a directory: rename fails, the temporary is removed */
+    /* the target is a directory: refused before a temporary is made (ins_outfile.h: only a
+     * regular file is replaced), so none is left */
     snprintf(path, sizeof path, "%s/sub", dir);
     assert_int_equal(mkdir(path, 0755), 0);
     assert_int_equal(traj_write_csv(tr, path, &err), INS_ERR_IO);
-    assert_non_null(strstr(err.msg, "rename"));
+    assert_non_null(strstr(err.msg, "Is a directory"));
     assert_int_equal(count_entries(dir), 1);
 
     /* values the reader would reject are refused before any file is made */
