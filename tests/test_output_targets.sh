@@ -20,7 +20,8 @@
 #     whose stdout is a held temporary file): refused [a file "NAME
 #     (deleted)" created beside it].
 # and for run -o DIR: a character device named summary.csv in DIR refused
-# up front; summary.csv a link, on a first run and on a re-run through the
+# up front; one named .strapsim.lock refused and kept [removed when the
+# run let go of its lock]; summary.csv a link, on a first run and on a re-run through the
 # staging directory, keeps the link and writes its target.
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
 set -u
@@ -124,6 +125,12 @@ check "run -o DIR, DIR/summary.csv a device: message" \
     grep -q "summary.csv: is a character device, not replaced" "$tmp/err"
 check "run -o DIR, DIR/summary.csv a device: no checkpoint written" [ ! -e "$tmp/d/mc.ckpt" ]
 rm -f "$tmp/d/summary.csv"
+mknod "$tmp/d/.strapsim.lock" c 1 3
+"$exe" run "$scene" -o "$tmp/d" -q >/dev/null 2>"$tmp/err" </dev/null
+rc=$?
+check "run -o DIR, DIR/.strapsim.lock a device: exit 2 (got $rc)" [ $rc -eq 2 ]
+check "run -o DIR, DIR/.strapsim.lock a device: kept" [ -c "$tmp/d/.strapsim.lock" ]
+rm -f "$tmp/d/.strapsim.lock"
 ln -s ../other/summary.csv "$tmp/d/summary.csv"
 "$exe" run "$scene" -o "$tmp/d" -q >/dev/null 2>"$tmp/err" </dev/null
 rc=$?

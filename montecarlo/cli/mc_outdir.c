@@ -87,10 +87,21 @@ static ins_status check_dir(mc_outdir *od, ins_err *err)
 static ins_status take_lock(mc_outdir *od, const char *path, ins_err *err)
 {
     for (int attempt = 0; attempt < 8; ++attempt) {
-        const int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        /* strapsim's own file: not through a link, and never a node or FIFO someone put
+         * there (the holder removes it as it lets go) */
+        const int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0644);
         if (fd < 0) {
             ins_err_set(err, "%s: cannot create the lock file: %s", path, strerror(errno));
             return INS_ERR_IO;
+        }
+        struct stat own;
+        if (fstat(fd, &own) != 0 || !S_ISREG(own.st_mode)) {
+            close(fd);
+            ins_err_set(err,
+                        "%s: the lock file is not a regular file (expected strapsim's own lock "
+                        "file or none: remove it)",
+                        path);
+            return INS_ERR_INPUT;
         }
         struct flock fl = {.l_type = F_WRLCK, .l_whence = SEEK_SET};
         if (fcntl(fd, F_SETLK, &fl) != 0) {
