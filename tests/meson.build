@@ -38,6 +38,7 @@ unit_tests = {
   'ekf_mode' : [mc_dep],
   'ekf_budget' : [mc_dep],
   'odo_truth' : [mc_dep],
+  'nees_verdict' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',
@@ -46,6 +47,10 @@ foreach name, deps : unit_tests
   test(name, exe, env : test_env, timeout : 600)
 endforeach
 
+# The public C API given NULL pointers: refused, never dereferenced.
+test('api_null', executable('test_api_null', 'test_api_null.c',
+    dependencies : [libstrapsim_dep, cmocka_dep],
+    c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']), env : test_env)
 sh = find_program('sh')
 test('cli', sh, args : [files('test_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 600)
@@ -130,6 +135,22 @@ test('outputs', sh,
 test('robust_files', sh,
   args : [files('test_robust_files.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 120)
+# What an output replaces: links followed, device nodes, FIFOs, directories refused.
+test('output_targets', sh,
+  args : [files('test_output_targets.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
+# Sizes refused before they are allocated or read: imu --raw, run -n 1e9, covariance files.
+test('memory_bounds', sh,
+  args : [files('test_memory_bounds.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
+# The EKF's consistency verdict and its tuning keys' refusals.
+test('ekf_verdicts', sh,
+  args : [files('test_ekf_verdicts.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
+# Outputs never replace inputs named like them: compare -o DIR.
+test('output_inputs', sh,
+  args : [files('test_output_inputs.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
 test('bad_run', sh,
   args : [files('test_bad_run.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 120)
@@ -190,6 +211,9 @@ python_env.set('PYTHONPATH', meson.project_source_root() / 'python')
 test('python', python3, args : [files('test_python.py'), strapsim.full_path(),
     meson.project_source_root()], env : python_env,
   depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
+test('python_safety', python3, args : [files('test_python_safety.py'),
+    meson.project_source_root()], env : python_env,
+  depends : [libstrapsim.get_shared_lib()], timeout : 300)
 # meson install into a temporary DESTDIR: the files, the default scene found
 # from another directory, the C example (pkg-config) and the Python block.
 test('install', sh, args : [files('test_install.sh'), meson.project_build_root(),

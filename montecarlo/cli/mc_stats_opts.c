@@ -3,6 +3,8 @@
 
 #include <math.h>
 #include <stdio.h>
+
+#include <gsl/gsl_cdf.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -127,6 +129,7 @@ int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int n
     const int want_cv = ckpt_n_chan != 0 ? ckpt_n_chan == MC_CV_N_CHAN : !no_cv;
     o->stats.cv = want_cv && lin_moments(o, cfg);
     if (want_cv && !o->stats.cv && ckpt_n_chan == MC_CV_N_CHAN) {
+        mc_stats_opts_free(o);
         return mc_cli_usage_error("run", "the checkpoint has control-variate channels but the "
                                          "exact linear prediction failed");
     }
@@ -139,11 +142,32 @@ int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int n
     ins_err e;
     ins_status st = mc_limits_check_stats(cfg, &o->stats, &e); /* before the samples' memory */
     if (st != INS_OK) {
+        mc_stats_opts_free(o); /* a refused run's exact linear moments (n x 5 doubles, twice) */
         return mc_cli_fail(st, &e);
     }
     o->stats.percentiles = !no_pct && pct_rows(o, cfg, saved, dir);
     o->stats.pct_buf = o->pct;
     return 0;
+}
+
+const char *mc_nees_verdict(double nees, long iterations, char *buf, size_t size)
+{
+    const double n = (double)iterations;
+    if (!isfinite(nees) || iterations < 1) {
+        snprintf(buf, size, "- (not computed)");
+        return buf;
+    }
+    const double lo = gsl_cdf_chisq_Pinv(0.025, 2.0 * n) / n;
+    const double hi = gsl_cdf_chisq_Pinv(0.975, 2.0 * n) / n;
+    const char *where = nees > hi   ? "INCONSISTENT: above"
+                        : nees < lo ? "INCONSISTENT: below"
+                                    : "consistent: inside";
+    const char *why = nees > hi   ? ": the filter's covariance is too small (overconfident)"
+                      : nees < lo ? ": the filter's covariance is too large (pessimistic)"
+                                  : "";
+    snprintf(buf, size, "%.3f, %s the 95 %% band %.3f .. %.3f for %ld iterations (d = 2)%s", nees,
+             where, lo, hi, iterations, why);
+    return buf;
 }
 
 void mc_stats_opts_free(mc_stats_opts *o)

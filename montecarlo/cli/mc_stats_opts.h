@@ -35,11 +35,22 @@ typedef struct mc_stats_opts {
  * dir: its identity and directory (NULL: a new run). The memory of the
  * statistics is checked (mc_limits_check_stats) before the samples are
  * allocated. Returns 0, or an exit status after the message (2: a usage
- * error or a run too large for the memory).
+ * error or a run too large for the memory), *o then holding nothing.
  */
 int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int no_pct,
                        double precision, const char *report_times, size_t ckpt_n_chan,
                        const mc_ckpt_info *saved, const char *dir);
+
+/*
+ * mc_nees_verdict - the mean horizontal NEES nees (d = 2) of an EKF run of
+ * iterations, and whether it is inside the two-sided 95 % band of a
+ * consistent filter (N·NEES̄ ~ χ²(2N), Bar-Shalom et al. 2001 §5.4), into
+ * buf: "1.927, consistent: inside the 95 % band 1.222 .. 2.967 for 20
+ * iterations (d = 2)", or "1126.404, INCONSISTENT: above the 95 % band ...:
+ * the filter's covariance is too small (overconfident)", "below ...: too
+ * large (pessimistic)"; "- (not computed)" for a NaN. Returns buf.
+ */
+const char *mc_nees_verdict(double nees, long iterations, char *buf, size_t size);
 
 /* mc_stats_opts_free - release the arrays; a zeroed struct is fine. */
 void mc_stats_opts_free(mc_stats_opts *o);
