@@ -118,7 +118,12 @@ libstrapsim = both_libraries('strapsim',
 libstrapsim_dep = declare_dependency(link_with : libstrapsim.get_shared_lib(),
   include_directories : api_inc)
 install_headers('api/strapsim.h')
-import('pkgconfig').generate(libstrapsim,
-  name : 'strapsim',
-  description : 'strap-down inertial navigation error simulator: scenes, Monte Carlo, predictions',
-  libraries_private : ['-lstdc++']) # GeographicLib is C++ (ins/ins_geo.cpp): for static links
+# strapsim.pc: ${prefix}-relative directories where the options are relative.
+pc_dir = {}
+foreach d : ['includedir', 'libdir']
+  pc_dir += {d : get_option(d).startswith('/') ? get_option(d) : '${prefix}' / get_option(d)}
+endforeach
+configure_file(input : 'api/strapsim.pc.in', output : 'strapsim.pc',
+  configuration : {'prefix' : get_option('prefix'), 'includedir' : pc_dir['includedir'],
+    'libdir' : pc_dir['libdir'], 'version' : meson.project_version()},
+  install_dir : get_option('libdir') / 'pkgconfig')

@@ -98,6 +98,20 @@ else
     bad "examples/c against the install"
 fi
 
+# the same example linked statically (cc -static with pkg-config --static):
+# each archive comes before the libraries it needs (GeographicLib before the
+# C++ runtime and libm, which its own geographiclib.pc does not name)
+pc() { PKG_CONFIG_PATH=$lib/pkgconfig PKG_CONFIG_SYSROOT_DIR=$t/root pkg-config "$@"; }
+# shellcheck disable=SC2046 # pkg-config's flags are words
+if ${CC:-cc} -static -std=c17 $(pc --cflags strapsim) -o run_static run_scene.c \
+    $(pc --static --libs strapsim) >static.txt 2>&1 &&
+    STRAPSIM_DATA_DIR=$data ./run_static >cs.txt 2>&1 && grep -q "cross  *1 sigma" cs.txt; then
+    ok "examples/c links with cc -static and pkg-config --static, and runs"
+else
+    grep -v 'statically linked applications' static.txt cs.txt 2>/dev/null | tail -n 20
+    bad "examples/c linked with cc -static and pkg-config --static"
+fi
+
 # the Python block of the docs, against the installed module and library
 export LD_LIBRARY_PATH="$lib" PYTHONPATH="$py" STRAPSIM_DATA_DIR="$data"
 unset STRAPSIM_LIB
