@@ -71,6 +71,22 @@ def run_snippet(root):
                                                      + r.stderr[-2000:]))
 
 
+def same_value(a, b):
+    """a equals b, or both are NaN (an empty cell reads as NaN, and NaN != NaN)."""
+    if a == b:
+        return True
+    try:
+        return math.isnan(a) and math.isnan(b)
+    except TypeError:  # a string against a number, or two different strings
+        return False
+
+
+def same_rows(a, b):
+    """Two tables as lists of dicts hold the same columns and values, NaN matching NaN."""
+    return len(a) == len(b) and all(
+        x.keys() == y.keys() and all(same_value(x[k], y[k]) for k in x) for x, y in zip(a, b))
+
+
 def rel(a, b):
     return abs(a - b) / abs(b) if b != 0 else abs(a)
 
@@ -97,7 +113,7 @@ def check_against_cli(strapsim, exe, root):
         expect(r["iterations"] == n and r["seed"] == seed and worst < 1e-9,
                "run = strapsim run -n %d -s %d (summary.csv sigma_m, worst rel. %.1e)"
                % (n, seed, worst))
-        expect(lib_rows == rows, "run(output_dir=) writes the summary.csv of strapsim run -o")
+        expect(same_rows(lib_rows, rows), "run(output_dir=) writes the summary.csv of strapsim run -o")
         p = scene.predict()
         expect(all(p["all"]["lin_sigma_m"][a] == r["lin_sigma_m"][a] for a in strapsim.AXES),
                "predict's all-terms 1 sigma = the run's exact linear column (same bits)")
