@@ -190,6 +190,18 @@ python_env.set('PYTHONPATH', meson.project_source_root() / 'python')
 test('python', python3, args : [files('test_python.py'), strapsim.full_path(),
     meson.project_source_root()], env : python_env,
   depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
+# The same again as on a machine without the optional packages (the module
+# reads CSVs into pandas DataFrames when it can import pandas, else into lists):
+# tests/hide_modules/sitecustomize.py makes their imports fail, so both paths
+# run wherever pandas and numpy are installed (.ci/setup installs them).
+python_bare_env = environment()
+python_bare_env.set('STRAPSIM_LIB', libstrapsim.get_shared_lib().full_path())
+python_bare_env.set('PYTHONPATH', meson.project_source_root() / 'python',
+  meson.current_source_dir() / 'hide_modules', separator : ':')
+python_bare_env.set('STRAPSIM_HIDE_MODULES', 'pandas,numpy')
+test('python_without_optional', python3, args : [files('test_python.py'),
+    strapsim.full_path(), meson.project_source_root()], env : python_bare_env,
+  depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
 # meson install into a temporary DESTDIR: the files, the default scene found
 # from another directory, the C example (pkg-config) and the Python block.
 test('install', sh, args : [files('test_install.sh'), meson.project_build_root(),

@@ -87,6 +87,29 @@ def same_rows(a, b):
         x.keys() == y.keys() and all(same_value(x[k], y[k]) for k in x) for x, y in zip(a, b))
 
 
+def importable(name):
+    try:
+        __import__(name)
+        return True
+    except ImportError:
+        return False
+
+
+def check_hidden():
+    """The packages that tests/hide_modules hides (a second run sees a machine without
+    pandas and numpy) are really absent to this interpreter and to its children."""
+    hidden = [m for m in os.environ.get("STRAPSIM_HIDE_MODULES", "").split(",") if m]
+    if not hidden:
+        return
+    code = "import sys\nfor m in sys.argv[1:]:\n    try:\n        __import__(m)\n" \
+           "        print(m)\n    except ImportError:\n        pass\n"
+    seen = [m for m in hidden if importable(m)]
+    r = subprocess.run([sys.executable, "-c", code] + hidden, capture_output=True, text=True)
+    seen += r.stdout.split()
+    expect(not seen and r.returncode == 0, "hidden from this run and its subprocesses: %s%s"
+           % (", ".join(hidden), "" if not seen else " (yet importable: %s)" % " ".join(seen)))
+
+
 def rel(a, b):
     return abs(a - b) / abs(b) if b != 0 else abs(a)
 
@@ -101,6 +124,10 @@ def check_against_cli(strapsim, exe, root):
                    capture_output=True)
     cli = strapsim.read_output(os.path.join(out, "cli"))
     rows = cli["summary"]
+    with_pandas = importable("pandas")
+    expect(isinstance(rows, list) != with_pandas, "read_output's tables are %s (pandas %s)"
+           % ("DataFrames" if with_pandas else "lists of dicts",
+              "importable" if with_pandas else "absent"))
     if not isinstance(rows, list):  # pandas
         rows = rows.to_dict("records")
     with strapsim.Scene(scene_path) as scene:
@@ -170,6 +197,7 @@ def main():
         sys.stderr.write("usage: test_python.py STRAPSIM SOURCE_ROOT | --snippet-only ROOT\n")
         return 2
     exe, root = sys.argv[1:]
+    check_hidden()
     import strapsim
     expect(os.path.isfile(strapsim.default_scene()), "the default scene is found: "
            + strapsim.default_scene())
