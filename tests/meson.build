@@ -174,6 +174,10 @@ test('golden', sh, args : [files('test_golden.sh'), strapsim.full_path(), meson.
 # ins/NOISE.md, ...); the self-test plants missing ones in a scratch tree.
 test('cited_files', sh, args : [files('test_cited_files.sh'), meson.project_source_root()])
 test('cited_files_selftest', sh, args : [files('test_cited_files.sh'), '--self-test'])
+# .ci/setup's test of dpkg-query's installed states (triggers-pending counts as
+# installed) on sample outputs: no apt, no dpkg.
+test('ci_setup_selftest', find_program('bash'),
+  args : [meson.project_source_root() / '.ci' / 'setup', '--self-test'])
 
 # The man pages (doc/man/), generated from --help: every option in its page.
 test('man', python3, args : [files('test_man.py'), strapsim.full_path(),
