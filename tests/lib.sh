@@ -78,3 +78,18 @@ scene_copy() {
     sed "$@" -e "s#^trajectory: \(\.\./\)*trajectories/#trajectory: $root/trajectories/#" \
         "$src" >"$dst"
 }
+
+# t_tier FULL QUICK: FULL, or QUICK when STRAPSIM_TEST_TIER=quick (the
+# sanitizer run of .ci/run: fewer iterations for the slowest Monte-Carlo
+# cases; tests/test_tier.h says why). Another value of the variable ends
+# every test at once with status 2 (checked here, when lib.sh is sourced).
+case ${STRAPSIM_TEST_TIER:-full} in
+full | quick) ;;
+*)
+    echo "STRAPSIM_TEST_TIER: '$STRAPSIM_TEST_TIER' (expected quick or full)" >&2
+    exit 2
+    ;;
+esac
+t_tier() {
+    if [ "${STRAPSIM_TEST_TIER:-full}" = quick ]; then echo "$2"; else echo "$1"; fi
+}

@@ -17,7 +17,9 @@
  * the relative standard error 1/√(2(N−1)) = 1.58 % (2.24 %) for Gaussian
  * errors (the errors are linear in Gaussian noise to first order), and every
  * check is within 3 standard errors (±4.7 %, ±6.7 %), so a noise level off
- * by 10 % fails.
+ * by 10 % fails. The quick tier (tests/test_tier.h: the sanitizer run) runs
+ * N = 500 for every case (and 250 for the wide library): every tolerance
+ * follows from N, so the standard error is 3.2 % and a level off by 20 % fails.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -34,6 +36,7 @@
 #include "mc_budget.h"
 #include "mc_tradeoff.h"
 #include "mc_scene.h"
+#include "test_tier.h"
 #include "test_util.h"
 #include "traj.h"
 
@@ -220,11 +223,12 @@ static void test_terms_add_up(void **state)
 
 /*
  * Convergence report: the tenths are at ⌈i·N/10⌉ iterations (blocks of 50
- * make them exact for N = 2000), the last one is the final σ̂ bit for bit,
- * and the 95 % half-width shrinks as σ̂/√n: for the χ² interval,
+ * make them exact for N = 2000 and 500), the last one is the final σ̂ bit for
+ * bit, and the 95 % half-width shrinks as σ̂/√n: for the χ² interval,
  * half-width ≈ 1.96·σ̂/√(2(n−1)) to O(1/n), so the ratio of the first to the
- * last half-width over that of σ̂/√(n−1) is 1 within 2 % (n = 200: the
- * O(1/n) asymmetry of the χ² interval).
+ * last half-width over that of σ̂/√(n−1) is 1 within 2 % at n = 200 (the
+ * O(1/n) asymmetry of the χ² interval: exactly 0.8 % for 200 against 2000),
+ * and within 2 %·200/n at a first tenth of n (n = 50: 8 %, exactly 3.4 %).
  */
 static void test_convergence(void **state)
 {
@@ -246,7 +250,7 @@ static void test_convergence(void **state)
             const double n1 = (double)cv->iterations[0], n10 = (double)the_case.iterations;
             const double expect = (cv->sigma_m[0][c] / sqrt(n1 - 1)) / (s_end / sqrt(n10 - 1));
             assert_rel_close(cv->ci_half_m[0][c] / cv->ci_half_m[MC_BUDGET_TENTHS - 1][c], expect,
-                             0.02);
+                             0.02 * 200.0 / n1);
         }
     }
 }
@@ -300,8 +304,8 @@ static void test_tradeoff_point(void **state)
  * The wider noise library the exact prediction covers (ins_noise_terms.h):
  * gyro x angle quantization (200 µrad), gyro z turn-on bias (50 °/h) and
  * accel y velocity quantization (2 mm/s), with no pre-period (else the
- * turn-on bias is removed exactly). Each alone, 1000 iterations, within
- * 3 SE (±6.7 %) of the exact σ at half and full time on its largest
+ * turn-on bias is removed exactly). Each alone, 1000 iterations (quick
+ * tier 250: ±13 %), within 3 SE (±6.7 %) of the exact σ at half and full time on its largest
  * channel. Then, with a 30 s pre-period, the exact σ of the turn-on bias is
  * zero (known answer: the subtracted mean is the bias itself), to rounding
  * (1e-12 of the variance without the pre-period).
@@ -326,7 +330,7 @@ static void test_wide_library(void **state)
     w.imu.value[INS_SENSOR_ACCEL][INS_KIND_QUANT][1] = 2e-3;
     w.record_s = 30.0;
     w.pre_period_s = 0.0;
-    const long n_it = 1000;
+    const long n_it = test_tier_iterations(1000, 250);
     mc_run_cfg cfg = {.scene = &w,
                       .tr = f->tr,
                       .iterations = n_it,
@@ -387,7 +391,7 @@ static void test_wide_library(void **state)
  * scene's seed 1, no trade-off point; with "filter" the in-lane stop with the
  * fast 1/f generator (`pink: filter`: its bias-instability terms against the
  * exact statistics of the filter bank, ins_lin_cov_pink_filter), 2000
- * iterations, seed 1.
+ * iterations, seed 1. In the quick tier every case runs 500 iterations.
  */
 int main(int argc, char **argv)
 {
@@ -396,6 +400,7 @@ int main(int argc, char **argv)
     } else if (argc > 1 && strcmp(argv[1], "filter") == 0) {
         the_case = (case_cfg){"aggressive_in_lane_stop", 2000, SEED_IN_LANE, 1, MC_PINK_FILTER};
     }
+    the_case.iterations = test_tier_iterations(the_case.iterations, 500);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_terms_against_exact), cmocka_unit_test(test_terms_add_up),
         cmocka_unit_test(test_convergence),         cmocka_unit_test(test_tradeoff_point),

@@ -29,6 +29,7 @@
 #include "traj.h"
 
 #include "test_mc_fixture.h"
+#include "test_tier.h"
 
 static traj *short_stop(void)
 {
@@ -251,15 +252,15 @@ static void test_rows_of_scene(void **state)
  * covariances of independent sources: mean 0, standard deviation σ_i·σ_j/√N each. The test
  * allows 4 of the standard deviations of that sum, 2·√(Σ_{i<j} s²_i·s²_j / N), plus 2 % of
  * Σ s²_i for the filter's nonlinearity in these errors (second order: attitude errors of
- * 1e-4 rad and speed errors of mm/s against 15 m/s), at the end and mid-way, along and cross.
- * (The shares of the term rows sum to 1 by definition, of the sum of the rows' variances: not
- * checked.)
+ * 1e-4 rad and speed errors of mm/s against 15 m/s), at the end and mid-way, along and cross,
+ * over N = 100 iterations (50 in the quick tier, tests/test_tier.h). (The shares of the term rows
+ * sum to 1 by definition, of the sum of the rows' variances: not checked.)
  */
 static void test_root_sum_against_all(void **state)
 {
     (void)state;
     traj *tr = short_stop();
-    mc_scene sc = bis_scene(100);
+    mc_scene sc = bis_scene(test_tier_iterations(100, 50));
     sc.odo.radius_sigma = 0.0;
     sc.odo.speed_noise_mps = 0.0;
     mc_budget b;

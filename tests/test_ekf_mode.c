@@ -27,6 +27,7 @@
 #include "traj.h"
 
 #include "test_mc_fixture.h"
+#include "test_tier.h"
 
 static traj *in_lane_stop(void)
 {
@@ -98,15 +99,16 @@ static void test_zero_noise(void **state)
 /*
  * Consistency on the vehicle's own path: the seed's white noise (5 mdps/√Hz, 200 µg/√Hz), a
  * 0.5 % radius error, 0.02 m/s speed noise per interval, no ticks or slip: the mean NEES of the
- * horizontal position over 300 iterations at 5 s and 10 s lies in the two-sided 99.9 % band of
- * χ²(2·300)/300. The wheel speed is the interval speed centred on the update (second order in
- * the 0.1 s span: 3.6 m/s² · (0.1 s)² / 24 ≈ 1.5e-3 m/s bias, below the 0.02/√20 m/s noise).
+ * horizontal position over N = 300 iterations (100 in the quick tier, tests/test_tier.h) at 5 s
+ * and 10 s lies in the two-sided 99.9 % band of χ²(2N)/N. The wheel speed is the interval speed
+ * centred on the update (second order in the 0.1 s span: 3.6 m/s² · (0.1 s)² / 24 ≈ 1.5e-3 m/s
+ * bias, below the 0.02/√20 m/s noise).
  */
 static void test_nees(void **state)
 {
     (void)state;
     traj *tr = in_lane_stop();
-    const long iters = 300;
+    const long iters = test_tier_iterations(300, 100);
     mc_scene sc = ekf_scene(5.0, 200.0, iters);
     sc.odo.radius_sigma = 0.005;
     sc.odo.speed_noise_mps = 0.02;

@@ -34,14 +34,16 @@
 #include "mc_predict.h"
 #include "mc_run.h"
 #include "mc_scene.h"
+#include "test_tier.h"
 #include "test_util.h"
 #include "traj.h"
 
 #define NX INS_INIT_NX
 /* Family-wise false-alarm probability of the multi-comparison check (as tests/test_budget.c). */
 #define FAMILY_ALPHA 0.01
-/* Iterations of the Monte-Carlo checks: σ̂ has relative SE 1/√(2(N−1)) = 1.58 %. */
-#define MC_ITERATIONS 2000L
+/* Iterations of the Monte-Carlo checks: σ̂ has relative SE 1/√(2(N−1)) = 1.58 %; in the
+ * quick tier (tests/test_tier.h) 500, SE 3.2 %: every tolerance below follows from N. */
+#define MC_ITERATIONS test_tier_iterations(2000L, 500L)
 /* The seed of the Monte-Carlo checks, fixed before looking at any result. */
 #define MC_SEED 7u
 

@@ -19,7 +19,10 @@
 #   - bad resumes exit 2 and leave the checkpoint as it was: no directory,
 #     no checkpoint, truncated, a changed byte, a changed scene, fewer
 #     iterations than the checkpoint holds, another seed, SCENE with --resume.
-# The scene has white noise only (no 1/f records) to keep the runs short.
+# The scene has white noise only (no 1/f records) to keep the runs short. In
+# the quick tier (STRAPSIM_TEST_TIER=quick, tests/lib.sh: the sanitizer run)
+# the runs are halved: extended to 1500, interrupted at >= 5 and >= 20 of 40
+# blocks; byte equality needs no sample size.
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
 
 set -u
@@ -61,15 +64,16 @@ traj=$root/trajectories/aggressive_in_lane_stop_10s.csv
 run() { "$exe" run "$@" --quiet >"$tmp/last.out" 2>"$tmp/last.err" </dev/null; }
 
 # ---- extending a finished run -------------------------------------------
-run "$scene" -o "$tmp/ref3000" --iterations 3000 --threads 2
-check "straight 3000 runs" [ $? -eq 0 ]
+n_ext=$(t_tier 3000 1500)
+run "$scene" -o "$tmp/ref3000" --iterations $n_ext --threads 2
+check "straight $n_ext runs" [ $? -eq 0 ]
 run "$scene" -o "$tmp/ext1000" --threads 2
 check "1000 runs" [ $? -eq 0 ]
 check "finished run leaves a checkpoint of 20 blocks" [ "$(blocks_of "$tmp/ext1000")" -eq 20 ]
-run --resume "$tmp/ext1000" --iterations 3000 --threads 2
-check "1000 extended to 3000 exits 0" [ $? -eq 0 ]
-check "1000 extended to 3000 = straight 3000" same_csvs "$tmp/ext1000" "$tmp/ref3000"
-check "extended summary says 3000" grep -q '^north,10,3000,' "$tmp/ext1000/summary.csv"
+run --resume "$tmp/ext1000" --iterations $n_ext --threads 2
+check "1000 extended to $n_ext exits 0" [ $? -eq 0 ]
+check "1000 extended to $n_ext = straight $n_ext" same_csvs "$tmp/ext1000" "$tmp/ref3000"
+check "extended summary says $n_ext" grep -q "^north,10,$n_ext," "$tmp/ext1000/summary.csv"
 
 run "$scene" -o "$tmp/ext1010" --iterations 1010 --threads 2
 check "1010 (partial last block) runs" [ $? -eq 0 ]
@@ -77,12 +81,13 @@ check "1010: checkpoint holds the 20 whole blocks" [ "$(blocks_of "$tmp/ext1010"
 run --resume "$tmp/ext1010" --threads 1
 check "finished 1010 resumed as is exits 0" [ $? -eq 0 ]
 check "finished 1010 resumed keeps 1010" grep -q '^north,10,1010,' "$tmp/ext1010/summary.csv"
-run --resume "$tmp/ext1010" --iterations 3000 --threads 3
-check "1010 extended to 3000 exits 0" [ $? -eq 0 ]
-check "1010 extended to 3000 = straight 3000" same_csvs "$tmp/ext1010" "$tmp/ref3000"
+run --resume "$tmp/ext1010" --iterations $n_ext --threads 3
+check "1010 extended to $n_ext exits 0" [ $? -eq 0 ]
+check "1010 extended to $n_ext = straight $n_ext" same_csvs "$tmp/ext1010" "$tmp/ref3000"
 
 # ---- interrupted and resumed --------------------------------------------
-n=4000
+n=$(t_tier 4000 2000)
+nb=$((n / 50))
 run "$scene" -o "$tmp/ref" --iterations $n --threads 2
 check "straight $n runs" [ $? -eq 0 ]
 
@@ -96,26 +101,26 @@ rc=$?
 check "SIGINT: exit 130 (128 + SIGINT)" [ $rc -eq 130 ]
 check "SIGINT: message names the checkpoint" grep -q 'interrupted by signal 2' "$tmp/int1.err"
 b1=$(blocks_of "$tmp/int")
-check "SIGINT: checkpoint holds >= 5 of 80 blocks" [ "$b1" -ge 5 ] && [ "$b1" -lt 80 ]
+check "SIGINT: checkpoint holds >= 5 of $nb blocks" [ "$b1" -ge 5 ] && [ "$b1" -lt $nb ]
 check "SIGINT: no CSV written" [ ! -e "$tmp/int/summary.csv" ] && [ ! -e "$tmp/int/error_vs_time.csv" ]
 check "SIGINT: no temporary left" [ -z "$(ls -A "$tmp/int" | grep '^\.')" ]
 
 "$exe" run --resume "$tmp/int" --threads 1 --checkpoint-s 0.1 --quiet \
     >"$tmp/int2.out" 2>"$tmp/int2.err" </dev/null &
 pid=$!
-wait_blocks "$tmp/int" 40 $pid
+wait_blocks "$tmp/int" $((nb / 2)) $pid
 kill -TERM $pid 2>/dev/null
 wait $pid
 rc=$?
 check "SIGTERM on the resumed run: exit 143" [ $rc -eq 143 ]
 b2=$(blocks_of "$tmp/int")
-check "SIGTERM: checkpoint moved on ($b1 -> $b2 blocks)" [ "$b2" -gt "$b1" ] && [ "$b2" -lt 80 ]
+check "SIGTERM: checkpoint moved on ($b1 -> $b2 blocks)" [ "$b2" -gt "$b1" ] && [ "$b2" -lt $nb ]
 
 cp "$tmp/int/strapsim.ckpt" "$tmp/saved.ckpt"
 run --resume "$tmp/int" --threads 3
 check "second resume runs to the end" [ $? -eq 0 ]
 check "interrupted twice and resumed = uninterrupted" same_csvs "$tmp/int" "$tmp/ref"
-check "final checkpoint holds all 80 blocks" [ "$(blocks_of "$tmp/int")" -eq 80 ]
+check "final checkpoint holds all $nb blocks" [ "$(blocks_of "$tmp/int")" -eq $nb ]
 
 # ---- bad resumes: exit 2, checkpoint untouched ---------------------------
 bad_resume() { # NAME WANT DIR ARGS...: exit 2, stderr contains WANT
