@@ -93,3 +93,18 @@ esac
 t_tier() {
     if [ "${STRAPSIM_TEST_TIER:-full}" = quick ]; then echo "$2"; else echo "$1"; fi
 }
+
+# t_setup NAME "$@": the usual start of a test of the command line: exactly
+# the two arguments STRAPSIM_EXE SOURCE_ROOT (else usage, exit 2), $exe (and
+# $S, the shorter name some tests use) the first made absolute, $root the
+# second resolved, and a fresh $tmp (t_tmpdir NAME).
+# shellcheck disable=SC2034 # exe, S and root are for the test that sources this
+t_setup() {
+    t_setup_name=$1
+    shift
+    t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
+    exe=$(t_abs "$1")
+    S=$exe
+    root=$(cd "$2" && pwd) || exit 1
+    t_tmpdir "$t_setup_name"
+}

@@ -24,10 +24,7 @@
 
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$1
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir allan_write_scene
+t_setup allan_write_scene "$@"
 
 traj=$root/trajectories/aggressive_in_lane_stop_10s.csv
 {

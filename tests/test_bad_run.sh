@@ -14,10 +14,7 @@
 # empty. Prints "ok NAME" / "FAIL NAME: why", then "N passed, M failed".
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$(t_abs "$1")
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir badrun
+t_setup badrun "$@"
 cd "$root" || exit 1
 tab=$(printf '\t')
 cr=$(printf '\r')

@@ -9,10 +9,7 @@
 # of the exact prediction on these linear scenes; meets_limit is 3 sigma <=
 # the limit. Bad candidates: exit 2, the candidate named, nothing written.
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM ROOT" "$@"
-S=$(t_abs "$1")
-root=$(t_abs "$2")
-t_tmpdir compare
+t_setup compare "$@"
 cd "$tmp" || exit 1
 lane=$root/scenarios/aggressive_in_lane_stop.yaml
 imus="honeywell_hg9900 honeywell_hg1700 adi_adis16465 seed_automotive_mems bosch_bmi088"

@@ -22,10 +22,7 @@
 
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$1
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir imu_export
+t_setup imu_export "$@"
 
 traj=$root/trajectories/aggressive_in_lane_stop_10s.csv
 scene=$tmp/scene.yaml

@@ -36,11 +36,7 @@
 set -u
 
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-
-exe=$(t_abs "$1")
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir inputs
+t_setup inputs "$@"
 cd "$tmp" || exit 1
 
 # refused NAME WANT OUT CMD...: exit 2 within 10 s (timeout's 124 otherwise),

@@ -18,10 +18,7 @@
 
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$1
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir mpi
+t_setup mpi "$@"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
 same() { # DIR_A DIR_B FILE...: the files identical byte for byte

@@ -35,10 +35,7 @@
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$1
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir outputs
+t_setup outputs "$@"
 no_dot() { [ -z "$(ls -A "$1" | grep '^\.')" ]; } # DIR: no temporary, lock or staging
 same_files() {                                    # A B FILE...: the FILEs of A and B equal
     a=$1

@@ -7,10 +7,7 @@
 # to the total; the time left printed is elapsed × left / done, so it is
 # positive before the end and absent at 100 %.
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM ROOT" "$@"
-S=$(t_abs "$1")
-root=$(t_abs "$2")
-t_tmpdir progress
+t_setup progress "$@"
 cd "$tmp" || exit 1
 scene=$root/tests/golden/scenes/inlane.yaml
 

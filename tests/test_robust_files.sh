@@ -16,10 +16,7 @@
 #     `imu -o` and `generate -o` exit 1 with a message naming the path and
 #     write nothing.
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM SOURCE_ROOT" "$@"
-S=$(t_abs "$1")
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir robust
+t_setup robust "$@"
 cd "$tmp" || exit 1
 scene=$root/scenarios/stationary.yaml
 man=$root/trajectories/maneuvers/stationary.yaml

@@ -12,10 +12,7 @@
 # in-lane real scene (scale factors, six misalignments, g-sensitivity, range,
 # resolution, an included IMU file).
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM ROOT" "$@"
-S=$(t_abs "$1")
-root=$(t_abs "$2")
-t_tmpdir runjson
+t_setup runjson "$@"
 cd "$tmp" || exit 1
 
 "$S" run "$root/scenarios/conservative_shoulder_stop.yaml" -n 50 -q -o ex \

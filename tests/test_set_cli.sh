@@ -11,10 +11,7 @@
 # uninterrupted run. Bad overrides get the scene reader's messages with
 # "--set KEY:" in place of "file:line:", exit 2 and write nothing.
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM ROOT" "$@"
-S=$(t_abs "$1")
-root=$(t_abs "$2")
-t_tmpdir set
+t_setup set "$@"
 cd "$tmp" || exit 1
 lane=$root/scenarios/aggressive_in_lane_stop.yaml
 real=$root/scenarios/aggressive_in_lane_stop_real.yaml

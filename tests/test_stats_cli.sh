@@ -18,10 +18,7 @@
 # write nothing. Prints "ok NAME" / "FAIL NAME: why" per case.
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$1
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir stats
+t_setup stats "$@"
 scene="$tmp/x300.yaml"
 cat >"$scene" <<EOS
 name: white x300 at 10 Hz

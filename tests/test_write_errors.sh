@@ -15,10 +15,7 @@
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$1
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir werr
+t_setup werr "$@"
 no_partial() { # DIR: no CSV and no temporary (dot file) in DIR
     [ -z "$(ls -A "$1" 2>/dev/null | grep -E '^\.|\.csv$')" ]
 }
