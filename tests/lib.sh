@@ -78,3 +78,33 @@ scene_copy() {
     sed "$@" -e "s#^trajectory: \(\.\./\)*trajectories/#trajectory: $root/trajectories/#" \
         "$src" >"$dst"
 }
+
+# t_tier FULL QUICK: FULL, or QUICK when STRAPSIM_TEST_TIER=quick (the
+# sanitizer run of .ci/run: fewer iterations for the slowest Monte-Carlo
+# cases; tests/test_tier.h says why). Another value of the variable ends
+# every test at once with status 2 (checked here, when lib.sh is sourced).
+case ${STRAPSIM_TEST_TIER:-full} in
+full | quick) ;;
+*)
+    echo "STRAPSIM_TEST_TIER: '$STRAPSIM_TEST_TIER' (expected quick or full)" >&2
+    exit 2
+    ;;
+esac
+t_tier() {
+    if [ "${STRAPSIM_TEST_TIER:-full}" = quick ]; then echo "$2"; else echo "$1"; fi
+}
+
+# t_setup NAME "$@": the usual start of a test of the command line: exactly
+# the two arguments STRAPSIM_EXE SOURCE_ROOT (else usage, exit 2), $exe (and
+# $S, the shorter name some tests use) the first made absolute, $root the
+# second resolved, and a fresh $tmp (t_tmpdir NAME).
+# shellcheck disable=SC2034 # exe, S and root are for the test that sources this
+t_setup() {
+    t_setup_name=$1
+    shift
+    t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
+    exe=$(t_abs "$1")
+    S=$exe
+    root=$(cd "$2" && pwd) || exit 1
+    t_tmpdir "$t_setup_name"
+}

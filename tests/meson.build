@@ -195,6 +195,10 @@ test('golden', sh, args : [files('test_golden.sh'), strapsim.full_path(), meson.
 # ins/NOISE.md, ...); the self-test plants missing ones in a scratch tree.
 test('cited_files', sh, args : [files('test_cited_files.sh'), meson.project_source_root()])
 test('cited_files_selftest', sh, args : [files('test_cited_files.sh'), '--self-test'])
+# .ci/setup's test of dpkg-query's installed states (triggers-pending counts as
+# installed) on sample outputs: no apt, no dpkg.
+test('ci_setup_selftest', find_program('bash'),
+  args : [meson.project_source_root() / '.ci' / 'setup', '--self-test'])
 
 # The man pages (doc/man/), generated from --help: every option in its page.
 test('man', python3, args : [files('test_man.py'), strapsim.full_path(),
@@ -210,6 +214,18 @@ python_env.set('STRAPSIM_LIB', libstrapsim.get_shared_lib().full_path())
 python_env.set('PYTHONPATH', meson.project_source_root() / 'python')
 test('python', python3, args : [files('test_python.py'), strapsim.full_path(),
     meson.project_source_root()], env : python_env,
+  depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
+# The same again as on a machine without the optional packages (the module
+# reads CSVs into pandas DataFrames when it can import pandas, else into lists):
+# tests/hide_modules/sitecustomize.py makes their imports fail, so both paths
+# run wherever pandas and numpy are installed (.ci/setup installs them).
+python_bare_env = environment()
+python_bare_env.set('STRAPSIM_LIB', libstrapsim.get_shared_lib().full_path())
+python_bare_env.set('PYTHONPATH', meson.project_source_root() / 'python',
+  meson.current_source_dir() / 'hide_modules', separator : ':')
+python_bare_env.set('STRAPSIM_HIDE_MODULES', 'pandas,numpy')
+test('python_without_optional', python3, args : [files('test_python.py'),
+    strapsim.full_path(), meson.project_source_root()], env : python_bare_env,
   depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
 test('python_safety', python3, args : [files('test_python_safety.py'),
     meson.project_source_root()], env : python_env,
