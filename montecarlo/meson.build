@@ -33,15 +33,19 @@ scene_dep = declare_dependency(link_with : scene_lib, include_directories : scen
 engine_inc = include_directories('engine')
 engine_lib = static_library('mc_engine',
   'engine/mc_stats.c',
-  'engine/mc_run.c',
+  'engine/mc_driver.c',
+  'engine/mc_imu_gen.c',
+  'engine/mc_step.c',
+  'engine/mc_modes.c',
+  'engine/modes/free_inertial.c',
+  'engine/modes/dead_reckoning.c',
+  'engine/modes/ekf.c',
   'engine/mc_mpi.c',
   'engine/mc_samples.c',
   'engine/mc_checkpoint.c',
   'engine/mc_limits.c',
-  'engine/mc_aided.c',
-  'engine/mc_aided_ekf.c',
   'engine/mc_odo_truth.c',
-  c_args : mc_args, dependencies : [scene_dep])
+  c_args : mc_args, include_directories : engine_inc, dependencies : [scene_dep])
 engine_dep = declare_dependency(link_with : engine_lib, include_directories : engine_inc,
   dependencies : [scene_dep])
 

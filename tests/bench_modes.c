@@ -8,9 +8,10 @@
  * (scenarios/aggressive_in_lane_stop_ekf.yaml, conservative_shoulder_stop_ekf.yaml, the mode
  * switched): the CPU time per iteration, 1 thread, ITERATIONS (default 100, at least 50)
  * iterations, best of 2, of
- *   - free inertial through the strap-down driver (mc_run: the project's reference; the control
- *     variate off, as the aided driver has none),
- *   - free inertial through the aided driver (mc_aided_run: the same numbers, tested bit for bit),
+ *   - free inertial through mc_run (the project's reference; the control variate off, as the
+ *     aided modes have none),
+ *   - free inertial through mc_run_resumable (since the one driver the same path: the ratio
+ *     shows the timing noise),
  *   - dead reckoning (only the yaw gyro's noise is generated),
  *   - the EKF (16 states, updates at the scene's rate),
  * each with its ratio to the first, and the time of the dead-reckoning prediction (mc_predict_run,
@@ -24,15 +25,15 @@
 #include <time.h>
 
 #include "bench_clock.h"
-#include "mc_aided.h"
+#include "mc_mode.h"
 #include "mc_load.h"
 #include "mc_predict.h"
 #include "mc_run.h"
 #include "mc_scene.h"
 #include "traj.h"
 
-/* The best of two runs' CPU time per iteration (ms) of scene sc in its mode; aided: mc_aided_run.
- */
+/* The best of two runs' CPU time per iteration (ms) of scene sc in its mode; aided:
+ * mc_run_resumable (mc_run refuses an aided scene). */
 static double ms_per_iteration(const mc_scene *sc, const traj *tr, long n_it, int aided)
 {
     double best = 1e300;
@@ -41,7 +42,8 @@ static double ms_per_iteration(const mc_scene *sc, const traj *tr, long n_it, in
         mc_result res;
         ins_err e;
         const double t0 = bench_cpu_s();
-        const ins_status st = aided ? mc_aided_run(&cfg, NULL, &res, &e) : mc_run(&cfg, &res, &e);
+        const ins_status st =
+            aided ? mc_run_resumable(&cfg, NULL, &res, &e) : mc_run(&cfg, &res, &e);
         const double dt = bench_cpu_s() - t0;
         if (st != INS_OK) {
             bench_die("bench_modes", e.msg);

@@ -3,7 +3,7 @@
 # `strapsim run` on aided scenes (doc/odometry.md "The aided driver").
 #
 # Known answers: the aided driver merges blocks of 50 iterations in block order and a
-# checkpoint holds the bits of the total after whole blocks (mc_aided.h), so a run extended
+# checkpoint holds the bits of the total after whole blocks (mc_run.h), so a run extended
 # or stopped and resumed gives the same CSVs as a straight run, byte for byte (cmp, no
 # tolerance), the percentiles included (strapsim.pct); a dead-reckoning run of 120 extended to
 # 250, one stopped by SIGINT after >= 3 checkpointed blocks and resumed on another thread

@@ -2,7 +2,7 @@
  * test_ekf_budget.c - the EKF's per-source budget (mc_budget.h, b->ekf; doc/ekf.md "Budget")
  * on a short generated braking stop (traj_generate_stop: 15 m/s to standstill in 4 s).
  *
- * Expected values: a plain aided run (mc_aided_run, the scene's own tuning) of a scene written
+ * Expected values: a plain run (mc_run_resumable, the scene's own tuning) of a scene written
  * by hand with only that source on and the whole scene's tuning given as keys (same seed and
  * per-source streams: the same bits); the rows against the scene's sources (the sources it
  * has, the ekf's rear-wheel odometry rows, the initial-error components); the all-sources
@@ -21,8 +21,8 @@
 #include <cmocka.h>
 
 #include "ins_units.h"
-#include "mc_aided.h"
-#include "mc_aided_ekf.h"
+#include "mc_mode.h"
+#include "mc_ekf.h"
 #include "mc_budget.h"
 #include "mc_run.h"
 #include "mc_scene.h"
@@ -90,7 +90,7 @@ static const mc_budget_row *row_named(const mc_budget *b, const char *label)
 static void tuning_of(const mc_scene *sc, const traj *tr, double *p0, ins_ekf_tuning *t)
 {
     ins_err e;
-    assert_int_equal(mc_aided_ekf_tuning(sc, tr->dt_s, tr->att_rad[2], p0, t, &e), INS_OK);
+    assert_int_equal(mc_ekf_tuning(sc, tr->dt_s, tr->att_rad[2], p0, t, &e), INS_OK);
 }
 
 static int same_tuning(const mc_scene *a, const mc_scene *b, const traj *tr)
@@ -177,7 +177,7 @@ static void test_row_is_single_source_run(void **state)
             .scene = &one, .tr = tr, .iterations = full.iterations, .seed = 5, .threads = 2};
         mc_result res;
         ins_err e;
-        assert_int_equal(mc_aided_run(&cfg, NULL, &res, &e), INS_OK);
+        assert_int_equal(mc_run_resumable(&cfg, NULL, &res, &e), INS_OK);
         const mc_budget_row *r = row_named(&b, labels[i]);
         fprintf(stderr, "# %s: along %.4g m, cross %.4g m at the end\n", labels[i],
                 mc_acc_sigma(r->res.acc, tr->n - 1, MC_CHAN_ALONG),

@@ -1,5 +1,5 @@
 /*
- * test_ekf_mode.c - navigation mode ekf through the aided driver (mc_aided_ekf.h) on the
+ * test_ekf_mode.c - navigation mode ekf through the one driver (mc_ekf.h, mc_mode.h) on the
  * generated in-lane stop (traj_generate_stop: the single-track vehicle with roll and pitch).
  *
  * Expected values: the free-inertial run of the same noise-free IMU (the mechanism's own
@@ -20,8 +20,8 @@
 #include <gsl/gsl_cdf.h>
 
 #include "ins_units.h"
-#include "mc_aided.h"
-#include "mc_aided_ekf.h"
+#include "mc_mode.h"
+#include "mc_ekf.h"
 #include "mc_run.h"
 #include "mc_scene.h"
 #include "traj.h"
@@ -82,10 +82,10 @@ static void test_zero_noise(void **state)
     assert_non_null(a);
     assert_non_null(b);
     ins_err e;
-    assert_int_equal(mc_aided_iteration_errors(&cfg, mc_aided_mode_of(MC_NAV_EKF), 0, a, &e),
-                     INS_OK);
-    assert_int_equal(
-        mc_aided_iteration_errors(&cfg, mc_aided_mode_of(MC_NAV_FREE_INERTIAL), 0, b, &e), INS_OK);
+    cfg.mode = &mc_mode_ekf;
+    assert_int_equal(mc_iteration_errors(&cfg, 0, a, &e), INS_OK);
+    cfg.mode = &mc_mode_free_inertial;
+    assert_int_equal(mc_iteration_errors(&cfg, 0, b, &e), INS_OK);
     const double ekf = max_abs_horizontal(a, tr->n), fi = max_abs_horizontal(b, tr->n);
     fprintf(stderr, "# zero noise: max horizontal error ekf %.3g m, free inertial %.3g m\n", ekf,
             fi);
@@ -118,7 +118,7 @@ static void test_nees(void **state)
     mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = iters, .seed = 11, .threads = 2};
     mc_result res;
     ins_err e;
-    assert_int_equal(mc_aided_run(&cfg, NULL, &res, &e), INS_OK);
+    assert_int_equal(mc_run_resumable(&cfg, NULL, &res, &e), INS_OK);
     const double lo = gsl_cdf_chisq_Pinv(0.0005, 2.0 * iters) / iters;
     const double hi = gsl_cdf_chisq_Pinv(0.9995, 2.0 * iters) / iters;
     const size_t ks[2] = {(tr->n - 1) / 2, tr->n - 1};
@@ -147,9 +147,9 @@ static void test_threads(void **state)
     ins_err e;
     assert_true(110 > 2 * MC_BLOCK_ITERATIONS);
     mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 110, .seed = 3, .threads = 1};
-    assert_int_equal(mc_aided_run(&cfg, NULL, &r1, &e), INS_OK);
+    assert_int_equal(mc_run_resumable(&cfg, NULL, &r1, &e), INS_OK);
     cfg.threads = 3;
-    assert_int_equal(mc_aided_run(&cfg, NULL, &r3, &e), INS_OK);
+    assert_int_equal(mc_run_resumable(&cfg, NULL, &r3, &e), INS_OK);
     const double *m1, *s1, *m3, *s3;
     mc_acc_moments(r1.acc, &m1, &s1);
     mc_acc_moments(r3.acc, &m3, &s3);
@@ -186,7 +186,7 @@ static void test_p0_key_replaces_group(void **state)
     double p0[INS_EKF_NX * INS_EKF_NX];
     ins_ekf_tuning t;
     ins_err e;
-    assert_int_equal(mc_aided_ekf_tuning(&sc, 0.005, 0.0, p0, &t, &e), INS_OK);
+    assert_int_equal(mc_ekf_tuning(&sc, 0.005, 0.0, p0, &t, &e), INS_OK);
     for (int i = 0; i < INS_EKF_NX; ++i) {
         for (int j = 0; j < INS_EKF_NX; ++j) {
             assert_true(p0[INS_EKF_NX * i + j] == p0[INS_EKF_NX * j + i]);
@@ -208,7 +208,7 @@ static void test_p0_key_replaces_group(void **state)
     traj *tr = in_lane_stop();
     mc_result r;
     mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 2, .seed = 3, .threads = 1};
-    assert_int_equal(mc_aided_run(&cfg, NULL, &r, &e), INS_OK);
+    assert_int_equal(mc_run_resumable(&cfg, NULL, &r, &e), INS_OK);
     mc_result_free(&r);
     traj_free(tr);
 }
@@ -222,10 +222,10 @@ static void test_rate_refused(void **state)
     ins_ekf_tuning t;
     double p0[INS_EKF_NX * INS_EKF_NX];
     ins_err e = {{0}};
-    assert_int_equal(mc_aided_ekf_tuning(&sc, 1.0 / 200.0, 0.0, p0, &t, &e), INS_ERR_INPUT);
+    assert_int_equal(mc_ekf_tuning(&sc, 1.0 / 200.0, 0.0, p0, &t, &e), INS_ERR_INPUT);
     assert_non_null(strstr(e.msg, "ekf test: ekf: update_rate_hz 500"));
     sc.ekf.update_rate_hz = 0.0; /* default 10 Hz: 20 samples per update at 200 Hz */
-    assert_int_equal(mc_aided_ekf_tuning(&sc, 1.0 / 200.0, 0.0, p0, &t, &e), INS_OK);
+    assert_int_equal(mc_ekf_tuning(&sc, 1.0 / 200.0, 0.0, p0, &t, &e), INS_OK);
     assert_int_equal(t.update_stride, 20);
 }
 

@@ -12,7 +12,7 @@
 # 60 per configuration (one whole, one partial block) for budget, so that
 # with 4 ranks some ranks have no block at all. Ranks: 1, 2 and 4
 # (--oversubscribe on a small machine; allowed as root). A dead-reckoning run too
-# (the aided driver, mc_aided.h): 210 iterations with percentiles at a report time,
+# (the one driver, mc_run.h): 210 iterations with percentiles at a report time,
 # identical on 1, 2 and 4 ranks and resumed on 2 ranks from a threaded checkpoint.
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
 

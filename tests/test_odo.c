@@ -1,7 +1,7 @@
 /*
  * test_odo.c - odometry sensors (ins/ins_odo.h), dead reckoning (ins/ins_dr.h), its exact
  * linear prediction (montecarlo/analysis/mc_predict_odo.h) and the aided driver
- * (montecarlo/engine/mc_aided.h). Each expected value says where it comes from.
+ * (montecarlo/engine/mc_mode.h). Each expected value says where it comes from.
  *
  * Trajectories: the seed's in-lane stop made by the generator (traj_generate_stop: 130 km/h to
  * standstill at 10 s, straight north, 200 Hz), and a constant-speed circle built here in closed
@@ -23,7 +23,7 @@
 #include "ins_odo.h"
 #include "ins_rng.h"
 #include "ins_units.h"
-#include "mc_aided.h"
+#include "mc_mode.h"
 #include "mc_predict.h"
 #include "mc_run.h"
 #include "mc_scene.h"
@@ -444,7 +444,7 @@ static void test_heading_white(void **state)
     mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = iters, .seed = 7, .threads = 2};
     mc_result res;
     ins_err e;
-    assert_int_equal(mc_aided_run(&cfg, NULL, &res, &e), INS_OK);
+    assert_int_equal(mc_run_resumable(&cfg, NULL, &res, &e), INS_OK);
     const double sigma_mc = mc_acc_sigma(res.acc, K, MC_CHAN_CROSS);
     const double tol = 3.0 * sigma_cf / sqrt(2.0 * (double)(iters - 1)) + 2e-3 * sigma_cf;
     fprintf(stderr, "# cross sigma: MC %.6g, closed form %.6g, tol %.3g\n", sigma_mc, sigma_cf,
@@ -517,7 +517,7 @@ static void test_mean_speed_steer_offset(void **state)
     const double lin = mc_predict_sigma_total(&p, K, MC_CHAN_ALONG);
     mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = iters, .seed = 7, .threads = 2};
     mc_result res;
-    assert_int_equal(mc_aided_run(&cfg, NULL, &res, &e), INS_OK);
+    assert_int_equal(mc_run_resumable(&cfg, NULL, &res, &e), INS_OK);
     const double mc = mc_acc_sigma(res.acc, K, MC_CHAN_ALONG);
     const double tol_mc = 3.0 * lin / sqrt(2.0 * (double)(iters - 1)) + 1e-3 * lin;
     fprintf(stderr, "# mean speed, steer offset: along MC %.6g, exact %.6g, closed form %.6g\n", mc,
@@ -599,7 +599,7 @@ static void test_slip_row(void **state)
     const double lin = mc_predict_mean(&p, 0, K, MC_CHAN_ALONG);
     mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 20, .seed = 7, .threads = 1};
     mc_result res;
-    assert_int_equal(mc_aided_run(&cfg, NULL, &res, &e), INS_OK);
+    assert_int_equal(mc_run_resumable(&cfg, NULL, &res, &e), INS_OK);
     const double mc = mc_acc_mean(res.acc, K, MC_CHAN_ALONG);
     fprintf(stderr, "# slip: along mean predicted %.9g m, MC %.9g m, from the truth %.9g m\n", lin,
             mc, want);
@@ -625,9 +625,9 @@ static void test_threads(void **state)
     mc_result r1, r3;
     ins_err e;
     mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 130, .seed = 3, .threads = 1};
-    assert_int_equal(mc_aided_run(&cfg, NULL, &r1, &e), INS_OK);
+    assert_int_equal(mc_run_resumable(&cfg, NULL, &r1, &e), INS_OK);
     cfg.threads = 3;
-    assert_int_equal(mc_aided_run(&cfg, NULL, &r3, &e), INS_OK);
+    assert_int_equal(mc_run_resumable(&cfg, NULL, &r3, &e), INS_OK);
     const double *m1, *s1, *m3, *s3;
     mc_acc_moments(r1.acc, &m1, &s1);
     mc_acc_moments(r3.acc, &m3, &s3);
@@ -641,11 +641,11 @@ static void test_threads(void **state)
 }
 
 /*
- * The percentiles' samples at the report steps (mc_aided_run_stats): row k holds |along|,
- * |cross|, |down| and √(N² + E²) of iteration k at each report step, the numbers of iteration k
- * recomputed alone (mc_aided_iteration_errors), bit for bit, for 1 and 3 threads (rows are
+ * The percentiles' samples at the report steps (mc_run_resumable with statistics): row k holds
+ * |along|, |cross|, |down| and √(N² + E²) of iteration k at each report step, the numbers of
+ * iteration k recomputed alone (mc_iteration_errors), bit for bit, for 1 and 3 threads (rows are
  * indexed by iteration, so the thread count cannot move them); 60 iterations: two blocks, the
- * second partial. A control variate is refused (the aided driver has none).
+ * second partial. A control variate is refused (dead reckoning has none).
  */
 static void test_percentile_rows(void **state)
 {
@@ -663,16 +663,16 @@ static void test_percentile_rows(void **state)
     mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = iters, .seed = 5, .threads = 1};
     mc_result r1, r3;
     ins_err e;
-    assert_int_equal(mc_aided_run_stats(&cfg, NULL, &st, &r1, &e), INS_OK);
+    assert_int_equal(mc_run_resumable(&cfg, &(const mc_run_resume){.stats = &st}, &r1, &e), INS_OK);
     assert_ptr_equal(r1.pct, pct1);
     assert_int_equal(r1.stats.n_report, 2);
     st.pct_buf = NULL; /* the driver's own array */
     cfg.threads = 3;
-    assert_int_equal(mc_aided_run_stats(&cfg, NULL, &st, &r3, &e), INS_OK);
+    assert_int_equal(mc_run_resumable(&cfg, &(const mc_run_resume){.stats = &st}, &r3, &e), INS_OK);
     assert_non_null(r3.pct);
     assert_memory_equal(pct1, r3.pct, (size_t)iters * n_rep * MC_PCT_N_CHAN * sizeof(double));
     for (long k = 0; k < iters; k += 29) { /* 0, 29, 58: both blocks */
-        assert_int_equal(mc_aided_iteration_errors(&cfg, NULL, k, err_k, &e), INS_OK);
+        assert_int_equal(mc_iteration_errors(&cfg, k, err_k, &e), INS_OK);
         for (size_t r = 0; r < n_rep; ++r) {
             const double *x = err_k + MC_N_CHAN * steps[r];
             const double *p = pct1 + ((size_t)k * n_rep + r) * MC_PCT_N_CHAN;
@@ -687,15 +687,18 @@ static void test_percentile_rows(void **state)
     mc_result_free(&r1);
     mc_result_free(&r3);
     st.cv = 1;
-    assert_int_equal(mc_aided_run_stats(&cfg, NULL, &st, &r1, &e), INS_ERR_INPUT);
+    assert_int_equal(mc_run_resumable(&cfg, &(const mc_run_resume){.stats = &st}, &r1, &e),
+                     INS_ERR_INPUT);
     assert_non_null(strstr(e.msg, "control variate"));
     free(pct1);
     free(err_k);
     traj_free(tr);
 }
 
-/* The free_inertial row gives iteration k's errors of mc_run (mc_iteration_errors), bit for bit:
- * the same noisy IMU (mc_imu_gen) into the same mechanism. */
+/* A run's mode (mc_run_cfg.mode) overrides the scene's: the free_inertial row on a scene in
+ * mode dead_reckoning gives iteration k's errors of the same scene in mode free_inertial, bit
+ * for bit (the same noisy IMU of mc_imu_gen.h into the same mechanism; the odometry is not
+ * read), and they are not dead reckoning's. */
 static void test_free_inertial_row(void **state)
 {
     (void)state;
@@ -712,9 +715,17 @@ static void test_free_inertial_row(void **state)
     assert_non_null(b);
     ins_err e;
     assert_int_equal(mc_iteration_errors(&cfg, 2, a, &e), INS_OK);
-    assert_int_equal(
-        mc_aided_iteration_errors(&cfg, mc_aided_mode_of(MC_NAV_FREE_INERTIAL), 2, b, &e), INS_OK);
+    mc_scene dr = sc;
+    dr.nav_mode = mc_mode_dead_reckoning.id;
+    mc_run_cfg dr_cfg = cfg;
+    dr_cfg.scene = &dr;
+    dr_cfg.mode = &mc_mode_free_inertial;
+    assert_int_equal(mc_iteration_errors(&dr_cfg, 2, b, &e), INS_OK);
     assert_memory_equal(a, b, len * sizeof(double));
+    dr_cfg.mode = NULL; /* the scene's: dead reckoning, its height the truth's */
+    assert_int_equal(mc_iteration_errors(&dr_cfg, 2, b, &e), INS_OK);
+    assert_true(b[MC_N_CHAN * (tr->n - 1) + MC_CHAN_DOWN] == 0.0);
+    assert_true(a[MC_N_CHAN * (tr->n - 1) + MC_CHAN_DOWN] != 0.0);
     free(a);
     free(b);
     traj_free(tr);

@@ -127,7 +127,7 @@ ekf_cf() {
 }
 check "closed form: none for the ekf" ekf_cf
 
-# outputs samples and export: the sample paths are the mode's (mc_aided_iterations_errors).
+# outputs samples and export: the sample paths are the mode's (mc_iterations_errors).
 # Known answer: with 2 iterations the run's mean error at the end (summary.csv, the
 # accumulator) is the mean of the two sample paths' est - true (samples.csv, the iterations
 # recomputed alone), within 2e-7 m (positions of up to 200 m printed to 10 digits: 5e-8 each);

@@ -59,7 +59,8 @@ static void test_truth_is_the_columns(void **state)
     tr->steer_wheel_rad[k] += 0.5e-9 * fmax(1.0, fabs(tr->steer_wheel_rad[k]));
     ins_odo_truth t;
     ins_err e = {{0}};
-    assert_int_equal(mc_odo_truth_of(MC_NAV_DEAD_RECKONING, &m, tr, tr->n, &t, &e), INS_OK);
+    assert_int_equal(mc_odo_truth_of(mc_mode_of(MC_NAV_DEAD_RECKONING), &m, tr, tr->n, &t, &e),
+                     INS_OK);
     const size_t bytes = tr->n * sizeof(double);
     assert_memory_equal(t.wheel_mps[INS_ODO_REAR], tr->wheel_rear_mps, bytes);
     assert_memory_equal(t.wheel_mps[INS_ODO_FRONT], tr->wheel_front_mps, bytes);
@@ -82,20 +83,21 @@ static void test_disagreement_refused(void **state)
     const double keep = tr->wheel_front_mps[k];
     tr->wheel_front_mps[k] = keep * (1.0 + 2e-9); /* twice the tolerance (|v| > 1) */
     ins_err e = {{0}};
-    assert_int_equal(mc_odo_columns_check(MC_NAV_EKF, &m, tr, &e), INS_ERR_INPUT);
+    assert_int_equal(mc_odo_columns_check(mc_mode_of(MC_NAV_EKF), &m, tr, &e), INS_ERR_INPUT);
     char want[64];
     snprintf(want, sizeof want, "ramp.csv:%zu: wheel_front_mps ", 40 + k);
     assert_non_null(strstr(e.msg, want));
     assert_non_null(strstr(e.msg, "disagrees with the kinematics of the scene's vehicle"));
     tr->wheel_front_mps[k] = keep;
-    assert_int_equal(mc_odo_columns_check(MC_NAV_EKF, &m, tr, &e), INS_OK);
+    assert_int_equal(mc_odo_columns_check(mc_mode_of(MC_NAV_EKF), &m, tr, &e), INS_OK);
     /* a 1 % steering-ratio error: δ_sw off by 0.16·δ, far beyond 1e-9 where it turns */
     m.steering_ratio = 16.16;
-    assert_int_equal(mc_odo_columns_check(MC_NAV_DEAD_RECKONING, &m, tr, &e), INS_ERR_INPUT);
+    assert_int_equal(mc_odo_columns_check(mc_mode_of(MC_NAV_DEAD_RECKONING), &m, tr, &e),
+                     INS_ERR_INPUT);
     assert_non_null(strstr(e.msg, "steer_wheel_rad"));
     assert_non_null(strstr(e.msg, "steering_ratio 16.16"));
     /* free inertial reads no odometry: never checked */
-    assert_int_equal(mc_odo_columns_check(MC_NAV_FREE_INERTIAL, &m, tr, &e), INS_OK);
+    assert_int_equal(mc_odo_columns_check(mc_mode_of(MC_NAV_FREE_INERTIAL), &m, tr, &e), INS_OK);
     traj_free(tr);
 }
 
@@ -118,19 +120,21 @@ static void test_missing_columns(void **state)
         free(*cols[c]);
         *cols[c] = NULL;
     }
-    assert_int_equal(mc_odo_truth_of(MC_NAV_DEAD_RECKONING, &m, tr, tr->n, &t, &e), INS_OK);
+    assert_int_equal(mc_odo_truth_of(mc_mode_of(MC_NAV_DEAD_RECKONING), &m, tr, tr->n, &t, &e),
+                     INS_OK);
     assert_memory_equal(t.wheel_mps[INS_ODO_FRONT], kin.wheel_mps[INS_ODO_FRONT],
                         tr->n * sizeof(double));
     ins_odo_truth_free(&t);
     ins_odo_truth_free(&kin);
     snprintf(tr->source, sizeof tr->source, "ramp.csv");
     tr->first_row_line = 33;
-    assert_int_equal(mc_odo_columns_check(MC_NAV_DEAD_RECKONING, &m, tr, &e), INS_ERR_INPUT);
+    assert_int_equal(mc_odo_columns_check(mc_mode_of(MC_NAV_DEAD_RECKONING), &m, tr, &e),
+                     INS_ERR_INPUT);
     assert_non_null(strstr(e.msg, "ramp.csv:32: navigation mode dead_reckoning needs the "
                                   "odometry columns"));
-    assert_int_equal(mc_odo_truth_of(MC_NAV_EKF, &m, tr, tr->n, &t, &e), INS_ERR_INPUT);
+    assert_int_equal(mc_odo_truth_of(mc_mode_of(MC_NAV_EKF), &m, tr, tr->n, &t, &e), INS_ERR_INPUT);
     assert_non_null(strstr(e.msg, "navigation mode ekf needs"));
-    assert_int_equal(mc_odo_columns_check(MC_NAV_FREE_INERTIAL, &m, tr, &e), INS_OK);
+    assert_int_equal(mc_odo_columns_check(mc_mode_of(MC_NAV_FREE_INERTIAL), &m, tr, &e), INS_OK);
     traj_free(tr);
 }
 

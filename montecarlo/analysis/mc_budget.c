@@ -1,7 +1,7 @@
 /* mc_budget.c - the error budget: a Monte Carlo per term beside the prediction (see mc_budget.h).
  */
 #include "mc_budget.h"
-#include "mc_aided.h"
+#include "mc_mode.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -100,11 +100,11 @@ static ins_status run_row(const mc_run_cfg *base, const mc_scene *sc, mc_budget_
 {
     mc_run_cfg cfg = *base;
     cfg.scene = sc;
-    if (sc->nav_mode != MC_NAV_FREE_INERTIAL) {
-        /* the aided driver has no checkpoints (cmd_budget runs an aided budget without
-         * them): the convergence holds the final tenth only */
+    if (!(mc_mode_of(sc->nav_mode)->flags & MC_MODE_BUDGET_TENTHS)) {
+        /* no checkpoints (cmd_budget runs such a budget without them): the convergence
+         * holds the final tenth only */
         cc->next = MC_BUDGET_TENTHS - 1;
-        ins_status st = mc_aided_run(&cfg, NULL, &row->res, err);
+        ins_status st = mc_run_resumable(&cfg, NULL, &row->res, err);
         if (st == INS_OK) {
             conv_record(cc, row->res.acc, row->res.iterations);
         }
@@ -146,7 +146,7 @@ ins_status mc_budget_predict(const mc_run_cfg *cfg, mc_budget *b, ins_err *err)
 {
     memset(b, 0, sizeof *b);
     ins_status st = mc_run_check(cfg, err);
-    if (st == INS_OK && cfg->scene->nav_mode == MC_NAV_EKF) {
+    if (st == INS_OK && !(mc_mode_of_cfg(cfg)->flags & MC_MODE_LINEAR)) {
         b->ekf = 1; /* a filter is not linear in its inputs' errors: the terms, no prediction */
         st = mc_predict_none(cfg->scene, cfg->tr, &b->pred, err);
     } else if (st == INS_OK) {
@@ -661,7 +661,7 @@ void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *sc, const tr
         print_num(out, a.share, 6);
         fprintf(out, "\n");
     }
-    print_convergence(out, all, tr, sc->nav_mode != MC_NAV_FREE_INERTIAL);
+    print_convergence(out, all, tr, !(mc_mode_of(sc->nav_mode)->flags & MC_MODE_BUDGET_TENTHS));
     print_means(out, b, tr);
     if (b->ekf) {
         print_ekf_ratio(out, b, tr);

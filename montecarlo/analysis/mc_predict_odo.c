@@ -31,7 +31,7 @@ static size_t odo_term(mc_predict_term *terms, size_t n, size_t max, unsigned ro
 size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, size_t max)
 {
     const int ekf = scene->nav_mode == MC_NAV_EKF;
-    if (scene->nav_mode != MC_NAV_DEAD_RECKONING && !ekf) {
+    if (!(mc_mode_of(scene->nav_mode)->needs & MC_NEEDS_ODO)) {
         return n;
     }
     const ins_odo_model *m = &scene->odo;
@@ -60,7 +60,7 @@ size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, siz
 void mc_odo_single_odo(const mc_scene *scene, const mc_predict_term *t, mc_scene *out)
 {
     const ins_odo_model *m = &scene->odo;
-    if (scene->nav_mode == MC_NAV_FREE_INERTIAL) {
+    if (!(mc_mode_of(scene->nav_mode)->needs & MC_NEEDS_ODO)) {
         return; /* no odometry runs */
     }
     ins_dr_nominal_model(m, &out->odo);
@@ -105,7 +105,7 @@ ins_status mc_odo_models_make(const mc_scene *scene, const traj_nav_input *nav, 
     const size_t n = nav->n;
     ins_odo_model nom;
     ins_dr_nominal_model(&scene->odo, &nom);
-    ins_status st = mc_odo_truth_of(scene->nav_mode, &nom, tr, n, &m->truth, err);
+    ins_status st = mc_odo_truth_of(mc_mode_of(scene->nav_mode), &nom, tr, n, &m->truth, err);
     if (st != INS_OK) {
         return st;
     }

@@ -74,7 +74,8 @@ static ins_status load_trajectory(const char *scene_path, const mc_scene *scene,
     }
     /* the ABS cycle read at the samples: ten at least per cycle (ins_odo_axle_slip) */
     const double abs_hz_max = 0.1 / (*tr)->dt_s;
-    if (scene->nav_mode != MC_NAV_FREE_INERTIAL && scene->odo.abs_threshold > 0.0 &&
+    const mc_mode *mode = mc_mode_of(scene->nav_mode);
+    if ((mode->needs & MC_NEEDS_ODO) && scene->odo.abs_threshold > 0.0 &&
         scene->odo.abs_cycle_hz > abs_hz_max) {
         traj_free(*tr);
         *tr = NULL;
@@ -85,7 +86,7 @@ static ins_status load_trajectory(const char *scene_path, const mc_scene *scene,
         return INS_ERR_INPUT;
     }
     /* an aided mode's truth: the odometry columns, consistent with the scene's vehicle */
-    st = mc_odo_columns_check(scene->nav_mode, &scene->odo, *tr, &e);
+    st = mc_odo_columns_check(mode, &scene->odo, *tr, &e);
     if (st != INS_OK) {
         traj_free(*tr);
         *tr = NULL;

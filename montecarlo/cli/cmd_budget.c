@@ -20,6 +20,7 @@
 #include "mc_budget.h"
 #include "mc_mpi.h"
 #include "mc_cli.h"
+#include "mc_mode.h"
 #include "mc_outdir.h"
 #include "mc_stop.h"
 #include "mc_scene.h"
@@ -146,8 +147,8 @@ static int budget_resume_prepare(mc_cli_common *a, budget_args *ba)
 static ins_status budget_checkpointed(const mc_run_cfg *cfg, mc_budget *b, const budget_args *ba,
                                       const char *dir, int *sig, ins_err *e)
 {
-    if (cfg->scene->nav_mode != MC_NAV_FREE_INERTIAL) {
-        /* the aided driver keeps no checkpoint: a stop signal ends the budget with
+    if (!(mc_mode_of_cfg(cfg)->flags & MC_MODE_BUDGET_TENTHS)) {
+        /* the mode's budget keeps no checkpoint: a stop signal ends the budget with
          * nothing written (the output directory is staged) */
         *sig = 0;
         return mc_budget_monte_carlo(cfg, b, e);

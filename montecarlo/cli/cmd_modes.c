@@ -1,7 +1,7 @@
 /*
  * cmd_modes.c - `strapsim modes`: one scene free-inertial, dead-reckoned and EKF-aided
  * (issue 18: which sensor requirement the odometry relaxes and which it tightens;
- * doc/ekf.md, mc_aided.h).
+ * doc/ekf.md, mc_mode.h).
  *
  *   strapsim modes [SCENE] [-n N] [-s SEED] [-t T] [-q] [-o DIR] [--set KEY=VALUE ...]
  *                  [--ekf-budget-iterations N]
@@ -12,8 +12,8 @@
 #include <string.h>
 
 #include "ins_outfile.h"
-#include "mc_aided.h"
-#include "mc_aided_ekf.h"
+#include "mc_ekf.h"
+#include "mc_mode.h"
 #include "mc_budget.h"
 #include "mc_cli.h"
 #include "mc_outdir.h"
@@ -110,8 +110,9 @@ static const mc_cli_spec modes_spec = {
 };
 
 enum { N_MODES = 3 };
-static const mc_nav_mode mode_ids[N_MODES] = {MC_NAV_FREE_INERTIAL, MC_NAV_DEAD_RECKONING,
-                                              MC_NAV_EKF};
+/* the rows compared: two with an exact budget, then the filter with a Monte-Carlo one */
+static const mc_mode *const mode_rows[N_MODES] = {&mc_mode_free_inertial, &mc_mode_dead_reckoning,
+                                                  &mc_mode_ekf};
 
 typedef struct modes_out {
     mc_result res[N_MODES];
@@ -137,7 +138,7 @@ static ins_status write_curves(const char *dir, const traj *tr, const modes_out 
     }
     ins_outfile_printf(&o, "t_s");
     for (int i = 0; i < N_MODES; ++i) {
-        const char *nm = mc_aided_mode_of(mode_ids[i])->name;
+        const char *nm = mode_rows[i]->name;
         ins_outfile_printf(&o, ",%s_along_sigma_m,%s_cross_sigma_m", nm, nm);
     }
     ins_outfile_printf(&o, ",ekf_filter_along_sigma_m,ekf_filter_cross_sigma_m\n");
@@ -187,21 +188,20 @@ static ins_status write_budgets(const char *dir, const mc_scene *sc, const traj 
         }
         const size_t nr = mc_predict_rows(&m->pred[i], sc, tr, tr->n - 1, rows);
         for (size_t r = 0; r < nr; ++r) {
-            budget_row(&o, mc_aided_mode_of(mode_ids[i])->name, rows[r].label, rows[r].sigma_m,
-                       rows[r].share, rows[r].fixed ? rows[r].mean_m : NULL);
+            budget_row(&o, mode_rows[i]->name, rows[r].label, rows[r].sigma_m, rows[r].share,
+                       rows[r].fixed ? rows[r].mean_m : NULL);
         }
     }
     mc_predict_row erows[MC_PREDICT_MAX_TERMS + 2]; /* the EKF's: by Monte Carlo */
     const size_t ne = ekf_rows(m, tr, erows);
     for (size_t r = 0; r < ne; ++r) {
-        budget_row(&o, mc_aided_mode_of(MC_NAV_EKF)->name, erows[r].label, erows[r].sigma_m,
-                   erows[r].share, NULL);
+        budget_row(&o, mc_mode_ekf.name, erows[r].label, erows[r].sigma_m, erows[r].share, NULL);
     }
     for (int i = 0; i < N_MODES; ++i) { /* the Monte Carlo's totals */
         double s[MC_N_CHAN] = {0};
         s[MC_CHAN_ALONG] = mc_acc_sigma(m->res[i].acc, tr->n - 1, MC_CHAN_ALONG);
         s[MC_CHAN_CROSS] = mc_acc_sigma(m->res[i].acc, tr->n - 1, MC_CHAN_CROSS);
-        budget_row(&o, mc_aided_mode_of(mode_ids[i])->name, "all_monte_carlo", s, NULL, NULL);
+        budget_row(&o, mode_rows[i]->name, "all_monte_carlo", s, NULL, NULL);
     }
     return mc_cli_outfile_finish(&o, e);
 }
@@ -300,8 +300,7 @@ static void print_mean_warnings(const traj *tr, const modes_out *m)
             }
             if (printed == 0) {
                 printf("%s: mean error %s %.3f m (fixed terms: %s), larger than its 1 sigma %.3f m",
-                       mc_aided_mode_of(mode_ids[i])->name, mc_chan_names[chans[j]], mean, fixed,
-                       sigma);
+                       mode_rows[i]->name, mc_chan_names[chans[j]], mean, fixed, sigma);
             } else {
                 printf("; %s %.3f m, larger than its 1 sigma %.3f m", mc_chan_names[chans[j]], mean,
                        sigma);
@@ -324,9 +323,8 @@ static void print_table(const mc_scene *sc, const traj *tr, const modes_out *m)
     for (int i = 0; i < N_MODES; ++i) {
         const double a = mc_acc_sigma(m->res[i].acc, k, MC_CHAN_ALONG);
         const double c = mc_acc_sigma(m->res[i].acc, k, MC_CHAN_CROSS);
-        printf("  %-15s %9.4f %9.4f %9.4f %9.4f  %-22s %-22s\n",
-               mc_aided_mode_of(mode_ids[i])->name, a, 3 * a, c, 3 * c,
-               dominant(m, i, sc, tr, MC_CHAN_ALONG), dominant(m, i, sc, tr, MC_CHAN_CROSS));
+        printf("  %-15s %9.4f %9.4f %9.4f %9.4f  %-22s %-22s\n", mode_rows[i]->name, a, 3 * a, c,
+               3 * c, dominant(m, i, sc, tr, MC_CHAN_ALONG), dominant(m, i, sc, tr, MC_CHAN_CROSS));
     }
     print_mean_warnings(tr, m);
     const double nees = mc_acc_mean(m->res[2].acc, k, MC_N_CHAN + MC_EKF_X_NEES);
@@ -343,7 +341,7 @@ static ins_status run_ekf_budget(const mc_run_cfg *cfg, long iterations, mc_cli_
                                  modes_out *m, ins_err *e)
 {
     m->ekf_scene = in->scene;
-    m->ekf_scene.nav_mode = MC_NAV_EKF;
+    m->ekf_scene.nav_mode = mc_mode_ekf.id;
     mc_run_cfg bc = *cfg;
     bc.scene = &m->ekf_scene;
     bc.iterations = iterations;
@@ -360,14 +358,16 @@ static ins_status run_modes(const mc_run_cfg *cfg, long ekf_budget_iterations, m
 {
     ins_status st = INS_OK;
     for (int i = 0; i < N_MODES && st == INS_OK; ++i) {
-        st = mc_aided_run(cfg, mc_aided_mode_of(mode_ids[i]), &m->res[i], e);
+        mc_run_cfg mode_cfg = *cfg;
+        mode_cfg.mode = mode_rows[i];
+        st = mc_run_resumable(&mode_cfg, NULL, &m->res[i], e);
     }
     if (st == INS_OK && ekf_budget_iterations > 0) {
         st = run_ekf_budget(cfg, ekf_budget_iterations, in, m, e);
     }
     for (int i = 0; i < 2 && st == INS_OK; ++i) {
         mc_scene sc = in->scene;
-        sc.nav_mode = mode_ids[i];
+        sc.nav_mode = mode_rows[i]->id;
         st = mc_predict_run(&sc, in->tr, &m->pred[i], e);
         m->have_pred[i] = st == INS_OK;
     }

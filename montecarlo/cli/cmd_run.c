@@ -19,15 +19,12 @@
 #include <string.h>
 #include <unistd.h>
 
-#include <gsl/gsl_cdf.h>
-
-#include "mc_aided.h"
-#include "mc_aided_ekf.h"
 #include "mc_budget.h"
 #include "mc_check.h"
 #include "mc_checkpoint.h"
 #include "mc_cli.h"
 #include "mc_limits.h"
+#include "mc_mode.h"
 #include "mc_mpi.h"
 #include "mc_pct_file.h"
 #include "mc_export.h"
@@ -288,7 +285,6 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
                                    const char *dir, mc_result *res, int *interrupted_by,
                                    int *ckpt_failed, ins_err *e)
 {
-    const int aided = cfg->scene->nav_mode != MC_NAV_FREE_INERTIAL; /* mc_aided.h */
     mc_ckpt_sink sink = {.dir = dir};
     ins_status st =
         mc_ckpt_info_init(&sink.info, cfg->scene, cfg->tr, cfg->seed, cfg->iterations, e);
@@ -310,7 +306,7 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
     };
     mc_stop_guard guard;
     mc_stop_install(&guard);
-    st = aided ? mc_aided_run_resumable(cfg, NULL, &r, res, e) : mc_run_resumable(cfg, &r, res, e);
+    st = mc_run_resumable(cfg, &r, res, e);
     const int sig = mc_stop_restore(&guard);
     *interrupted_by = st == INS_OK && res->interrupted ? sig : 0;
     if (st == INS_OK && sink.status != INS_OK) {
@@ -352,10 +348,10 @@ static ins_status run_lin_sigma(const mc_scene *scene, const traj *tr, double **
     if (!mc_mpi_is_root()) { /* always: the table's exact linear column, summary.csv's too */
         return INS_OK;
     }
-    if (scene->nav_mode == MC_NAV_EKF) { /* not an input's fault: the filter is not linear */
-        fprintf(stderr, "strapsim: note: ekf: no exact linear prediction (the filter is not "
-                        "linear in its inputs' errors; strapsim budget gives its per-source "
-                        "Monte Carlo)\n");
+    const mc_mode *mode = mc_mode_of(scene->nav_mode);
+    if (!(mode->flags & MC_MODE_LINEAR)) { /* not an input's fault: the mode's own */
+        fprintf(stderr, "strapsim: note: %s: no exact linear prediction (%s)\n", mode->name,
+                mode->no_linear_why);
         return INS_OK;
     }
     mc_predict p;
@@ -474,54 +470,61 @@ static ins_status run_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_ou
     return st;
 }
 
-/* The ekf's own σ beside the spread and its NEES (ekf_consistency.csv, doc/ekf.md). */
-#define EKF_FILE "ekf_consistency.csv"
-
-static void ekf_print(const mc_result *res)
-{
-    size_t n = 0, nc = 0;
-    mc_acc_shape(res->acc, &n, &nc);
-    const double it = (double)mc_acc_count(res->acc);
-    printf("ekf: horizontal-position NEES at the end %.3f (95 %% band for %ld iterations "
-           "%.3f .. %.3f; d = 2), filter 1-sigma along %.3g m cross %.3g m "
-           "(" EKF_FILE ")\n",
-           mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_NEES), (long)it,
-           gsl_cdf_chisq_Pinv(0.025, 2.0 * it) / it, gsl_cdf_chisq_Pinv(0.975, 2.0 * it) / it,
-           sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_ALONG)),
-           sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_CROSS)));
-}
-
-/* After an aided run's table: the ekf's line and the mode's note. */
-static void aided_notes(const mc_scene *scene, const mc_result *res)
-{
-    if (scene->nav_mode == MC_NAV_EKF) {
-        ekf_print(res);
-    }
-    printf("note: navigation mode %s (aided driver: no control variate)\n",
-           mc_aided_mode_of(scene->nav_mode)->name);
-}
-
 /*
- * The files of a finished run (run_outputs) and, for an aided scene, first the mode's own
- * (the ekf's ekf_consistency.csv: before the directory's commit, listed in run.json), after
- * the table its notes.
+ * The files of a finished run (run_outputs) and first the mode's own (mode->write_extra, e.g.
+ * the ekf's ekf_consistency.csv: before the directory's commit, listed in run.json), after
+ * the table the mode's notes.
  */
 static ins_status finished_outputs(const mc_run_cfg *cfg, const mc_result *res, mc_outdir *od,
                                    const double *lin_sigma, int json, ins_err *e)
 {
-    const mc_scene *scene = cfg->scene;
-    const int ekf = scene->nav_mode == MC_NAV_EKF;
+    const mc_mode *mode = mc_mode_of_cfg(cfg);
     ins_status st = INS_OK;
-    if (ekf) {
-        st = mc_aided_ekf_write(res->acc, cfg->tr->t_s[0], cfg->tr->dt_s, od->write_dir, e);
+    if (mode->write_extra != NULL) {
+        st = mode->write_extra(res->acc, cfg->tr->t_s[0], cfg->tr->dt_s, od->write_dir, e);
     }
     if (st == INS_OK) {
-        st = run_outputs(cfg, res, od, lin_sigma, json, MC_CKPT_FILE, ekf ? EKF_FILE : NULL, e);
+        st = run_outputs(cfg, res, od, lin_sigma, json, MC_CKPT_FILE, mode->extra_file, e);
     }
-    if (st == INS_OK && !json && scene->nav_mode != MC_NAV_FREE_INERTIAL) {
-        aided_notes(scene, res);
+    if (st == INS_OK && !json && mode->notes != NULL) {
+        char notes[1024];
+        mode->notes(res, notes, sizeof notes);
+        fputs(notes, stdout);
     }
     return st;
+}
+
+/*
+ * The checks of a run before anything is written (the resumed seed, the scene against the
+ * trajectory, the run limits) into *st, and the statistics options into so (a->stats points
+ * to them; the control variate only for a mode that has one). Returns the exit status of a
+ * bad option, else 0.
+ */
+static int run_prepare(const mc_cli_common *co, cli_args *a, const resume_state *resume,
+                       const mc_cli_inputs *in, const mc_run_cfg *cfg, const char *dir,
+                       mc_stats_opts *so, ins_status *st, ins_err *e)
+{
+    const int cv_ok = (mc_mode_of_cfg(cfg)->flags & MC_MODE_CV) != 0;
+    *st = resume_seed_check(co, resume, &in->scene, dir, e);
+    if (*st == INS_OK) {
+        *st = mc_run_check(cfg, e);
+    }
+    if (*st == INS_OK) {
+        *st = mc_limits_check(cfg, e); /* before the prediction: it may be the huge part */
+    }
+    size_t ckpt_steps = 0, ckpt_chan = 0;
+    if (resume->start != NULL) {
+        mc_acc_shape(resume->start, &ckpt_steps, &ckpt_chan);
+    }
+    int rc = 0;
+    if (*st == INS_OK &&
+        (rc = mc_stats_opts_make(so, cfg, a->no_cv || !cv_ok, a->no_pct, a->precision,
+                                 a->report_times, cv_ok ? ckpt_chan : 0,
+                                 resume->start ? &resume->saved : NULL, dir)) != 0) {
+        return rc;
+    }
+    a->stats = &so->stats;
+    return 0;
 }
 
 int mc_cmd_run(int argc, char **argv)
@@ -548,28 +551,14 @@ int mc_cmd_run(int argc, char **argv)
     int interrupted_by = 0, ckpt_failed = 0;
     mc_outdir od;
     mc_outdir_none(&od, dir);
-    const int aided = in.scene.nav_mode != MC_NAV_FREE_INERTIAL; /* the aided driver */
-    ins_status st = resume_seed_check(&co, &resume, &in.scene, dir, &e);
-    if (st == INS_OK) {
-        st = mc_run_check(&cfg, &e);
-    }
-    if (st == INS_OK) {
-        st = mc_limits_check(&cfg, &e); /* before the prediction: it may be the huge part */
-    }
     double *lin_sigma = NULL; /* exact linear σ(t) for error_vs_time.csv (mc_budget.h) */
     mc_stats_opts so = {0};
-    size_t ckpt_steps = 0, ckpt_chan = 0;
-    if (resume.start != NULL) {
-        mc_acc_shape(resume.start, &ckpt_steps, &ckpt_chan);
-    }
-    if (st == INS_OK && (rc = mc_stats_opts_make(&so, &cfg, a.no_cv || aided, a.no_pct, a.precision,
-                                                 a.report_times, aided ? 0 : ckpt_chan,
-                                                 resume.start ? &resume.saved : NULL, dir)) != 0) {
+    ins_status st;
+    if ((rc = run_prepare(&co, &a, &resume, &in, &cfg, dir, &so, &st, &e)) != 0) {
         mc_acc_free(resume.start);
         mc_cli_inputs_free(&in);
         return rc;
     }
-    a.stats = &so.stats;
     if (st == INS_OK) {
         st = run_lin_sigma(&in.scene, in.tr, &lin_sigma, &e);
     }

@@ -28,7 +28,7 @@ static const char *const run_files[] = {
     "birdseye.gp",
     "birdseye.svg",
     "birdseye.png",
-    "ekf_consistency.csv", /* navigation mode ekf (mc_aided_ekf.h) */
+    "ekf_consistency.csv", /* navigation mode ekf (mc_ekf.h) */
     "run.json",
     "strapsim.pct", /* the percentiles' samples of the checkpointed blocks (mc_pct_file.h) */
     "strapsim.ckpt",

@@ -14,7 +14,8 @@
 
 #include "ins_infile.h"
 #include "ins_outfile.h"
-#include "mc_aided_ekf.h"
+#include "mc_ekf.h"
+#include "mc_mode.h"
 #include "mc_run.h"
 
 #ifndef STRAPSIM_VERSION
@@ -430,6 +431,20 @@ static ins_status check_checksum(const char *path, char *buf, size_t len, ins_er
     return INS_OK;
 }
 
+/* 1 when n_chan is the accumulator of a navigation mode's run (mc_mode_n_chan), with or
+ * without its control variate. */
+static int mode_channels(size_t n_chan)
+{
+    const mc_run_stats cv = {.cv = 1};
+    for (size_t i = 0; i < mc_n_modes; ++i) {
+        if (n_chan == mc_mode_n_chan(mc_modes[i], NULL) ||
+            ((mc_modes[i]->flags & MC_MODE_CV) && n_chan == mc_mode_n_chan(mc_modes[i], &cv))) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* The header lines into *info; *count, data shape into the out arguments. */
 static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, size_t *n_steps,
                               size_t *n_chan)
@@ -476,8 +491,7 @@ static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, s
     if (st == INS_OK) {
         char tail;
         if (sscanf(v, "%zu %zu%c", n_steps, n_chan, &tail) != 2 || *n_steps < 2 ||
-            (*n_chan != MC_N_CHAN && *n_chan != MC_CV_N_CHAN &&
-             *n_chan != MC_N_CHAN + MC_EKF_N_EXTRA)) {
+            !mode_channels(*n_chan)) {
             st = bad_at(r,
                         "data: '%.*s' (expected the number of samples, at least 2, and %d "
                         "channels, or %d with the control variate, %d of navigation mode ekf)",

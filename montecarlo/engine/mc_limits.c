@@ -87,7 +87,7 @@ static double pink_filter_doubles(double n, double fs_hz, double record_s)
  * The estimate in double precision (no overflow); *record_samples is the FFT
  * 1/f record a worker allocates (0 without 1/f noise and for `pink: filter`,
  * whose bank holds about n·(K + 2) doubles, whatever the record length
- * beyond K: mc_run.c's worker_init, pink_filter_doubles).
+ * beyond K: mc_imu_gen.c's mc_imu_scratch_init, pink_filter_doubles).
  */
 static double run_bytes(const mc_run_cfg *cfg, double *record_samples)
 {

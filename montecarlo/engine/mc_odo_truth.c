@@ -5,18 +5,10 @@
 #include <math.h>
 #include <string.h>
 
-#include "mc_aided.h"
-
-int mc_odo_needed(mc_nav_mode mode)
+/* 1 when the row reads the odometry. */
+static int odo_needed(const mc_mode *mode)
 {
-    const mc_aided_mode *row = mc_aided_mode_of(mode);
-    return row != NULL && (row->needs & MC_AIDED_NEEDS_ODO) != 0;
-}
-
-static const char *mode_name(mc_nav_mode mode)
-{
-    const mc_aided_mode *row = mc_aided_mode_of(mode);
-    return row != NULL ? row->name : "?";
+    return mode != NULL && (mode->needs & MC_NEEDS_ODO) != 0;
 }
 
 /* The file line of sample k (1 when the reader did not count it). */
@@ -25,14 +17,14 @@ static size_t row_line(const traj *tr, size_t k)
     return tr->first_row_line > 0 ? tr->first_row_line + k : 1;
 }
 
-static ins_status missing_columns(mc_nav_mode mode, const traj *tr, ins_err *err)
+static ins_status missing_columns(const mc_mode *mode, const traj *tr, ins_err *err)
 {
     ins_err_set(err,
                 "%s:%zu: navigation mode %s needs the odometry columns wheel_rear_mps, "
                 "wheel_front_mps, road_wheel_rad, steer_wheel_rad after the 19 (write them with "
                 "strapsim generate MANEUVER.yaml, or strapsim import --odometry-vehicle; see "
                 "trajectories/README.md \"Odometry columns\")",
-                tr->source, tr->first_row_line > 1 ? tr->first_row_line - 1 : 1, mode_name(mode));
+                tr->source, tr->first_row_line > 1 ? tr->first_row_line - 1 : 1, mode->name);
     return INS_ERR_INPUT;
 }
 
@@ -104,10 +96,10 @@ static ins_status truth_from_columns(const ins_odo_model *m, const traj *tr, siz
     return INS_OK;
 }
 
-ins_status mc_odo_columns_check(mc_nav_mode mode, const ins_odo_model *m, const traj *tr,
+ins_status mc_odo_columns_check(const mc_mode *mode, const ins_odo_model *m, const traj *tr,
                                 ins_err *err)
 {
-    if (!mc_odo_needed(mode) || (!traj_has_odometry(tr) && tr->source[0] == '\0')) {
+    if (!odo_needed(mode) || (!traj_has_odometry(tr) && tr->source[0] == '\0')) {
         return INS_OK;
     }
     if (!traj_has_odometry(tr)) {
@@ -121,7 +113,7 @@ ins_status mc_odo_columns_check(mc_nav_mode mode, const ins_odo_model *m, const 
     return st;
 }
 
-ins_status mc_odo_truth_of(mc_nav_mode mode, const ins_odo_model *m, const traj *tr, size_t n,
+ins_status mc_odo_truth_of(const mc_mode *mode, const ins_odo_model *m, const traj *tr, size_t n,
                            ins_odo_truth *out, ins_err *err)
 {
     if (!traj_has_odometry(tr) && tr->source[0] != '\0') {

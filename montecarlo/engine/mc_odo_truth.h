@@ -10,6 +10,7 @@
 
 #include "ins_odo.h"
 #include "ins_status.h"
+#include "mc_mode.h"
 #include "mc_scene.h"
 #include "traj.h"
 
@@ -25,19 +26,16 @@
  */
 #define MC_ODO_COLUMN_RTOL 1e-9
 
-/* mc_odo_needed - 1 when navigation mode `mode` reads the odometry (dead_reckoning, ekf). */
-int mc_odo_needed(mc_nav_mode mode);
-
 /*
- * mc_odo_columns_check - for a scene whose mode (`mode`, usually scene->nav_mode) needs the
- * odometry: tr must carry the odometry columns, each within MC_ODO_COLUMN_RTOL of the
- * kinematics of m's vehicle geometry (cg_to_front_m, cg_to_rear_m, steering_ratio). Nothing is
- * checked for a mode that does not need them (free_inertial), or for a trajectory made in
- * memory (tr->source "") without them. Returns INS_OK; INS_ERR_INPUT with
- * "trajectory.csv:LINE: ..." (the header's line for missing columns, the row's for a
- * disagreement); INS_ERR_NOMEM.
+ * mc_odo_columns_check - for a scene whose mode (the row `mode`, usually the scene's:
+ * mc_mode_of) needs the odometry (mode->needs & MC_NEEDS_ODO): tr must carry the odometry columns,
+ * each within MC_ODO_COLUMN_RTOL of the kinematics of m's vehicle geometry (cg_to_front_m,
+ * cg_to_rear_m, steering_ratio). Nothing is checked for a mode that does not need them
+ * (free_inertial), or for a trajectory made in memory (tr->source "") without them. Returns INS_OK;
+ * INS_ERR_INPUT with "trajectory.csv:LINE: ..." (the header's line for missing columns, the row's
+ * for a disagreement); INS_ERR_NOMEM.
  */
-ins_status mc_odo_columns_check(mc_nav_mode mode, const ins_odo_model *m, const traj *tr,
+ins_status mc_odo_columns_check(const mc_mode *mode, const ins_odo_model *m, const traj *tr,
                                 ins_err *err);
 
 /*
@@ -48,7 +46,7 @@ ins_status mc_odo_columns_check(mc_nav_mode mode, const ins_odo_model *m, const 
  * check's message); one made in memory without them keeps the kinematics. Returns INS_OK and
  * *out (ins_odo_truth_free), INS_ERR_INPUT, INS_ERR_NOMEM.
  */
-ins_status mc_odo_truth_of(mc_nav_mode mode, const ins_odo_model *m, const traj *tr, size_t n,
+ins_status mc_odo_truth_of(const mc_mode *mode, const ins_odo_model *m, const traj *tr, size_t n,
                            ins_odo_truth *out, ins_err *err);
 
 #endif

@@ -1,11 +1,12 @@
 /*
- * mc_run.h - the Monte-Carlo iteration driver.
+ * mc_run.h - the one Monte-Carlo driver (mc_driver.c) of every navigation mode (mc_mode.h).
  *
  * Iteration k (0-based) draws its noise from the random streams keyed by
  * (seed, k) (ins_rng.h), adds it to the trajectory's true IMU samples,
- * integrates the strap-down mechanism from the true initial state (plus,
- * with a scene's initial:, the draw of ins_init_draw, its own stream) and
- * accumulates error(t) = estimate − truth per sample in five channels:
+ * navigates in the run's mode (free inertial: the strap-down mechanism) from
+ * the true initial state (plus, with a scene's initial:, the draw of
+ * ins_init_draw, its own stream) and accumulates error(t) = estimate − truth
+ * per sample in five channels (and the mode's extra ones):
  * north, east, down, along-track, cross-track (MC_CHAN_*). Along- and
  * cross-track are the horizontal error in the frame of the true heading ψ at
  * that sample: along = δN·cosψ + δE·sinψ, cross = −δN·sinψ + δE·cosψ
@@ -50,6 +51,8 @@ enum { MC_PCT_ALONG = 0, MC_PCT_CROSS, MC_PCT_DOWN, MC_PCT_RADIAL, MC_PCT_N_CHAN
 /* Channel names as used in file headers ("north", "east", ...). */
 extern const char *const mc_chan_names[MC_N_CHAN];
 
+struct mc_mode;
+
 /* What to run: everything a run needs, already validated. */
 typedef struct mc_run_cfg {
     const mc_scene *scene; /* noise, record, gravity */
@@ -66,11 +69,13 @@ typedef struct mc_run_cfg {
     const traj_nav_input *nav;       /* the prepared input of tr (traj_nav_input_make with the
                                         scene's gravity: f_b, g, x0), or NULL: made from tr and
                                         scene->gravity_on by the run itself */
-    const mc_scene *navigator_scene; /* the aided driver: the scene the mode's navigator takes
-                                        its model and tuning from (mc_aided_setup.scene), the
-                                        sensors' errors staying scene's; NULL: scene (an EKF
-                                        budget's single-source row: the whole scene, so the
-                                        filter stays tuned for every source, mc_budget.h) */
+    const mc_scene *navigator_scene; /* the scene the mode's navigator takes its model and
+                                        tuning from (mc_mode_setup.scene), the sensors' errors
+                                        staying scene's; NULL: scene (an EKF budget's
+                                        single-source row: the whole scene, so the filter stays
+                                        tuned for every source, mc_budget.h) */
+    const struct mc_mode *mode;      /* the navigation mode's row to run (mc_mode.h); NULL: the
+                                        scene's (mc_mode_of(scene->nav_mode)) */
 } mc_run_cfg;
 
 /* What a run accumulates beyond the plain moments (doc/statistics.md); zero = off. */
@@ -163,7 +168,9 @@ ins_status mc_run_check(const mc_run_cfg *cfg, ins_err *err);
 /*
  * mc_run - run the Monte Carlo. Returns INS_OK and *res (free with
  * mc_result_free), or an error: INS_ERR_INPUT (scene and trajectory do not
- * fit, or a scene whose navigation mode is not free_inertial: mc_aided_run), INS_ERR_NOMEM,
+ * fit, or, cfg->mode NULL, a scene whose navigation mode is not free_inertial:
+ * a caller that does not name the mode never runs an aided scene as free
+ * inertial; mc_run_resumable runs the scene's mode), INS_ERR_NOMEM,
  * INS_ERR_NUMERIC (an iteration failed: the message names the iteration and time). *res untouched
  * on failure.
  */
@@ -178,7 +185,12 @@ ins_status mc_run(const mc_run_cfg *cfg, mc_result *res, ins_err *err);
  * passed since the last one; just before merging a partial last block (so
  * that a checkpoint always holds whole blocks, and a run extended to more
  * iterations recomputes that block in full); after the last block; and on
- * interruption. rs NULL is mc_run. Returns as mc_run, plus INS_ERR_INPUT when
+ * interruption. Runs the mode of cfg (mc_mode_of_cfg: cfg->mode, or the
+ * scene's); res->acc holds mc_mode_n_chan channels per sample. Under mpirun
+ * (mc_mpi_size() > 1) one worker per rank, the blocks spread over the ranks
+ * and merged on rank 0 (mc_mpi.h: the same bits for any rank count; no stop,
+ * rank 0 alone checkpoints and holds the total). rs NULL is mc_run without
+ * its refusal. Returns as mc_run, plus INS_ERR_INPUT when
  * start_acc does not fit (shape, count start_block·MC_BLOCK_ITERATIONS, more
  * than cfg->iterations); an interrupted run returns INS_OK with
  * res->interrupted = 1 and the statistics of the blocks merged so far.
@@ -230,8 +242,8 @@ ins_status mc_iteration_errors(const mc_run_cfg *cfg, long k, double *err_out, i
  * the noise generators): after each, on_errors(ctx, k, err_m) with err_m as
  * mc_iteration_errors writes it (valid during the call only). The same
  * numbers as mc_iteration_errors(cfg, k) for each k, at the cost of the
- * iterations alone. An aided scene's (navigation mode not free_inertial)
- * are its mode's: mc_aided_iterations_errors (mc_aided.h). Returns as mc_iteration_errors, stopping at the first
+ * iterations alone, in the mode of cfg (mc_mode_of_cfg). Returns as
+ * mc_iteration_errors, stopping at the first
  * failing iteration (on_errors was called for the ones before it).
  */
 typedef void (*mc_errors_fn)(void *ctx, long k, const double *err_m);
@@ -247,21 +259,5 @@ ins_status mc_iterations_errors(const mc_run_cfg *cfg, long k0, long count, mc_e
  */
 ins_status mc_iteration_imu(const mc_run_cfg *cfg, long k, double *gyro_out, double *fsp_out,
                             ins_err *err);
-
-/*
- * mc_imu_gen - mc_iteration_imu set up once for many iterations (the aided driver, mc_aided.h):
- * _new prepares the noise terms and generators of cfg (which must outlive it; not thread-safe:
- * FFTW's planner, so make one per thread from one thread), of the sensor axes whose bit
- * 3·sensor + axis is set in axes (0: all; the others keep their true signal: every stream is
- * its own, so the axes made have the same numbers either way); _make writes iteration k's noisy
- * gyro_out[3n], fsp_out[3n] (the same numbers as mc_iteration_imu) and, x0k non-NULL, its
- * initial state (the true x0, or with the scene's initial: the draw of iteration k); one
- * generator serves one thread at a time.
- */
-typedef struct mc_imu_gen mc_imu_gen;
-ins_status mc_imu_gen_new(const mc_run_cfg *cfg, unsigned axes, mc_imu_gen **out, ins_err *err);
-ins_status mc_imu_gen_make(mc_imu_gen *g, long k, double *gyro_out, double *fsp_out,
-                           ins_nav_state *x0k, ins_err *err);
-void mc_imu_gen_free(mc_imu_gen *g);
 
 #endif

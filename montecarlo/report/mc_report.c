@@ -11,7 +11,7 @@
 #include "ins_noise_kinds.h"
 #include "ins_outfile.h"
 #include "ins_versions.h"
-#include "mc_aided.h"
+#include "mc_mode.h"
 #include "mc_export.h"
 #include "mc_json.h"
 
@@ -577,7 +577,7 @@ static void write_run_json(ins_outfile *o, const mc_report_in *in, const char *f
     write_sets_json(o, sc);
     json_key_string(o, "trajectory_file", sc->trajectory_path, ",");
     json_key_string(o, "mechanism", mc_mechanism_of(sc)->description, ",");
-    json_key_string(o, "navigation", mc_aided_mode_of(sc->nav_mode)->name, ",");
+    json_key_string(o, "navigation", mc_mode_of(sc->nav_mode)->name, ",");
     ins_outfile_printf(o, "  \"euler_handovers\": %ld,\n", in->res->handovers);
     write_clipped_json(o, in);
     ins_outfile_printf(o, "  \"seed\": %llu,\n", (unsigned long long)in->seed);

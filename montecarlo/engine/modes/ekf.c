@@ -1,5 +1,7 @@
-/* mc_aided_ekf.c - navigation mode ekf (see mc_aided_ekf.h and doc/ekf.md). */
-#include "mc_aided_ekf.h"
+/* ekf.c - navigation mode ekf (see mc_ekf.h and doc/ekf.md): its row mc_mode_ekf. */
+#include "mc_ekf.h"
+
+#include <stdio.h>
 
 #include <math.h>
 #include <stdlib.h>
@@ -12,6 +14,11 @@
 #include "ins_outfile.h"
 #include "ins_units.h"
 #include "traj_maneuver.h"
+
+/* The ekf's own σ beside the spread and its NEES (doc/ekf.md). */
+#define EKF_FILE "ekf_consistency.csv"
+
+static void ekf_fini(void *state);
 
 /* given (> 0) or the default */
 static double or_default(double given, double dflt)
@@ -64,8 +71,8 @@ static double rear_slip_gain_s2pm(const ins_odo_model *o)
     return o->mass_kg * o->cg_to_front_m / (wheelbase_m * v.cr_n_per_rad);
 }
 
-ins_status mc_aided_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
-                               double p0[INS_EKF_NX * INS_EKF_NX], ins_ekf_tuning *t, ins_err *err)
+ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
+                         double p0[INS_EKF_NX * INS_EKF_NX], ins_ekf_tuning *t, ins_err *err)
 {
     const mc_ekf_keys *k = &scene->ekf;
     const ins_odo_model *o = &scene->odo;
@@ -132,28 +139,28 @@ typedef struct ekf_state {
     double *speed; /* [n] */
 } ekf_state;
 
-ins_status mc_aided_ekf_init(const mc_aided_setup *s, void **state, ins_err *err)
+static ins_status ekf_init(const mc_mode_setup *s, void **state, ins_err *err)
 {
     ekf_state *e = calloc(1, sizeof *e);
     if (e != NULL) {
         e->speed = malloc(s->nav->n * sizeof *e->speed);
     }
     if (e == NULL || e->speed == NULL) {
-        mc_aided_ekf_fini(e);
+        ekf_fini(e);
         ins_err_set(err, "out of memory for the ekf of %zu samples", s->nav->n);
         return INS_ERR_NOMEM;
     }
     const ins_status st =
-        mc_aided_ekf_tuning(s->scene, s->nav->dt_s, s->nav->x0.att_rad[2], e->p0, &e->tuning, err);
+        mc_ekf_tuning(s->scene, s->nav->dt_s, s->nav->x0.att_rad[2], e->p0, &e->tuning, err);
     if (st != INS_OK) {
-        mc_aided_ekf_fini(e);
+        ekf_fini(e);
         return st;
     }
     *state = e;
     return INS_OK;
 }
 
-void mc_aided_ekf_fini(void *state)
+static void ekf_fini(void *state)
 {
     ekf_state *e = state;
     if (e != NULL) {
@@ -189,7 +196,7 @@ static void update_speeds(const ins_odo_meas *odo, size_t n, size_t m, double *s
 }
 
 typedef struct sample_ctx {
-    const mc_aided_setup *s;
+    const mc_mode_setup *s;
     double *pos_n_m;
     double *extra;
 } sample_ctx;
@@ -210,8 +217,8 @@ static void on_sample(void *ctx, size_t k, const ins_ekf_sample *smp)
     x[MC_EKF_X_VAR_CROSS] = sy * sy * pnn - 2.0 * cy * sy * pne + cy * cy * pee;
 }
 
-ins_status mc_aided_ekf_run(void *state, const mc_aided_setup *s, const mc_aided_iter *it,
-                            double *pos_n_m, double *extra, ins_err *err)
+static ins_status ekf_run(void *state, const mc_mode_setup *s, const mc_mode_iter *it,
+                          double *pos_n_m, double *extra, ins_err *err)
 {
     ekf_state *e = state;
     const size_t n = s->nav->n;
@@ -224,8 +231,8 @@ ins_status mc_aided_ekf_run(void *state, const mc_aided_setup *s, const mc_aided
                        err);
 }
 
-ins_status mc_aided_ekf_write(const mc_acc *acc, double t0_s, double dt_s, const char *dir,
-                              ins_err *err)
+static ins_status ekf_write(const mc_acc *acc, double t0_s, double dt_s, const char *dir,
+                            ins_err *err)
 {
     size_t n = 0, nc = 0;
     mc_acc_shape(acc, &n, &nc);
@@ -237,7 +244,7 @@ ins_status mc_aided_ekf_write(const mc_acc *acc, double t0_s, double dt_s, const
     const double lo = gsl_cdf_chisq_Pinv(0.025, 2.0 * iters) / iters;
     const double hi = gsl_cdf_chisq_Pinv(0.975, 2.0 * iters) / iters;
     ins_outfile o;
-    ins_status st = ins_outfile_open(&o, dir, "ekf_consistency.csv", err);
+    ins_status st = ins_outfile_open(&o, dir, EKF_FILE, err);
     if (st != INS_OK) {
         return st;
     }
@@ -257,3 +264,37 @@ ins_status mc_aided_ekf_write(const mc_acc *acc, double t0_s, double dt_s, const
     ins_outfile_discard(&o);
     return st;
 }
+
+/* After the run's table: the NEES at the end against its band, the filter's own 1σ. */
+static void ekf_notes(const mc_result *res, char *buf, size_t len)
+{
+    size_t n = 0, nc = 0;
+    mc_acc_shape(res->acc, &n, &nc);
+    const double it = (double)mc_acc_count(res->acc);
+    (void)snprintf(buf, len,
+                   "ekf: horizontal-position NEES at the end %.3f (95 %% band for %ld iterations "
+                   "%.3f .. %.3f; d = 2), filter 1-sigma along %.3g m cross %.3g m "
+                   "(" EKF_FILE ")\n"
+                   "note: navigation mode ekf (aided driver: no control variate)\n",
+                   mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_NEES), (long)it,
+                   gsl_cdf_chisq_Pinv(0.025, 2.0 * it) / it,
+                   gsl_cdf_chisq_Pinv(0.975, 2.0 * it) / it,
+                   sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_ALONG)),
+                   sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_CROSS)));
+}
+
+const mc_mode mc_mode_ekf = {
+    .name = "ekf",
+    .id = MC_NAV_EKF,
+    .needs = MC_NEEDS_IMU | MC_NEEDS_ODO,
+    .n_extra = MC_EKF_N_EXTRA,
+    .lanes = &mc_step_lanes,
+    .init = ekf_init,
+    .run = ekf_run,
+    .fini = ekf_fini,
+    .no_linear_why = "the filter is not linear in its inputs' errors; strapsim budget gives its "
+                     "per-source Monte Carlo",
+    .extra_file = EKF_FILE,
+    .write_extra = ekf_write,
+    .notes = ekf_notes,
+};

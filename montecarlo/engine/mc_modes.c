@@ -1,0 +1,25 @@
+/* mc_modes.c - the table of navigation modes (mc_mode.h): one row per mode, each in its file. */
+#include "mc_mode.h"
+
+const mc_mode *const mc_modes[] = {&mc_mode_free_inertial, &mc_mode_dead_reckoning, &mc_mode_ekf};
+const size_t mc_n_modes = sizeof mc_modes / sizeof mc_modes[0];
+
+const mc_mode *mc_mode_of(mc_nav_mode id)
+{
+    for (size_t i = 0; i < mc_n_modes; ++i) {
+        if (mc_modes[i]->id == id) {
+            return mc_modes[i];
+        }
+    }
+    return NULL;
+}
+
+const mc_mode *mc_mode_of_cfg(const mc_run_cfg *cfg)
+{
+    return cfg->mode != NULL ? cfg->mode : mc_mode_of(cfg->scene->nav_mode);
+}
+
+size_t mc_mode_n_chan(const mc_mode *mode, const mc_run_stats *st)
+{
+    return mc_run_n_chan(st) + mode->n_extra;
+}
