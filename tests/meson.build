@@ -38,6 +38,7 @@ unit_tests = {
   'ekf_mode' : [mc_dep],
   'ekf_budget' : [mc_dep],
   'odo_truth' : [mc_dep],
+  'driver' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',
