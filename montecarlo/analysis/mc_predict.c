@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "mc_json.h"
+#include "mc_mode.h"
 #include "mc_report.h"
 #include "traj_nav.h"
 
@@ -460,13 +461,10 @@ static ins_status predict_terms(mc_predict *p, const mc_scene *scene, const traj
 
 ins_status mc_predict_run(const mc_scene *scene, const traj *tr, mc_predict *out, ins_err *err)
 {
-    if (scene->nav_mode == MC_NAV_EKF) { /* a filter is not linear in its inputs' errors */
-        ins_err_set(err,
-                    "%s: navigation mode ekf has no exact linear prediction: the filter is not "
-                    "linear in its inputs' errors (expected a free_inertial or dead_reckoning "
-                    "scene; the ekf's per-term budget, a Monte Carlo per source, is strapsim "
-                    "budget; the filter's own covariance is ekf_consistency.csv of strapsim run)",
-                    scene->path);
+    const mc_mode *mode = mc_mode_of(scene->nav_mode);
+    if (!(mode->flags & MC_MODE_LINEAR)) { /* e.g. a filter: not linear in its inputs' errors */
+        ins_err_set(err, "%s: navigation mode %s has no exact linear prediction: %s", scene->path,
+                    mode->name, mode->no_linear_refusal);
         return INS_ERR_INPUT;
     }
     const double t0 = now_s();

@@ -351,7 +351,7 @@ static ins_status run_lin_sigma(const mc_scene *scene, const traj *tr, double **
     const mc_mode *mode = mc_mode_of(scene->nav_mode);
     if (!(mode->flags & MC_MODE_LINEAR)) { /* not an input's fault: the mode's own */
         fprintf(stderr, "strapsim: note: %s: no exact linear prediction (%s)\n", mode->name,
-                mode->no_linear_why);
+                mode->no_linear_note);
         return INS_OK;
     }
     mc_predict p;

@@ -118,7 +118,8 @@ typedef struct mc_mode {
     ins_status (*run)(void *state, const mc_mode_setup *s, const mc_mode_iter *it, double *pos_n_m,
                       double *extra, ins_err *err);
     void (*fini)(void *state);
-    const char *no_linear_why; /* without MC_MODE_LINEAR: why the mode has no exact prediction */
+    const char *no_linear_note;    /* without MC_MODE_LINEAR: why, in run's note */
+    const char *no_linear_refusal; /* and in predict's refusal, with what to run instead */
     const char *extra_file;
     ins_status (*write_extra)(const mc_acc *acc, double t0_s, double dt_s, const char *dir,
                               ins_err *err);

@@ -292,8 +292,12 @@ const mc_mode mc_mode_ekf = {
     .init = ekf_init,
     .run = ekf_run,
     .fini = ekf_fini,
-    .no_linear_why = "the filter is not linear in its inputs' errors; strapsim budget gives its "
-                     "per-source Monte Carlo",
+    .no_linear_note = "the filter is not linear in its inputs' errors; strapsim budget gives its "
+                      "per-source Monte Carlo",
+    .no_linear_refusal = "the filter is not linear in its inputs' errors (expected a free_inertial "
+                         "or dead_reckoning scene; the ekf's per-term budget, a Monte Carlo per "
+                         "source, is strapsim budget; the filter's own covariance is "
+                         "ekf_consistency.csv of strapsim run)",
     .extra_file = EKF_FILE,
     .write_extra = ekf_write,
     .notes = ekf_notes,
