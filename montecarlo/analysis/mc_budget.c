@@ -535,7 +535,7 @@ static void print_convergence(FILE *out, const mc_budget_row *all, const traj *t
             tr->t_s[tr->n - 1] - tr->t_s[0]);
     for (int t = 0; t < MC_BUDGET_TENTHS; ++t) {
         if (aided && all->conv.iterations[t] == 0) {
-            continue; /* the aided driver records the last tenth only */
+            continue; /* a mode without MC_MODE_BUDGET_TENTHS records the last tenth only */
         }
         fprintf(out, " %ld: %.4f+-%.4f (%.1f s)%s", all->conv.iterations[t],
                 all->conv.sigma_m[t][MC_CHAN_CROSS], all->conv.ci_half_m[t][MC_CHAN_CROSS],
