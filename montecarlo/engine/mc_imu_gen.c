@@ -380,6 +380,8 @@ void mc_imu_scratch_free(mc_imu_scratch *s)
 {
     ins_noise_gen_free(s->nb.gen);
     ins_pink_filter_free(s->nb.pink_filter);
+    free(s->gyro);
+    free(s->fsp);
     free(s->tmp);
     free(s->tv[0]);
     free(s->tv[1]);
@@ -402,7 +404,9 @@ ins_status mc_imu_scratch_init(mc_imu_scratch *s, const mc_imu_plan *p, ins_err 
         return INS_ERR_NOMEM;
     }
     s->tmp = malloc(p->n * sizeof(double));
-    int ok = s->tmp != NULL;
+    s->gyro = malloc(3 * p->n * sizeof(double));
+    s->fsp = malloc(3 * p->n * sizeof(double));
+    int ok = s->tmp != NULL && s->gyro != NULL && s->fsp != NULL;
     for (int i = 0; i < INS_N_SENSORS && p->vibration; ++i) {
         s->tv[i] = malloc(3 * p->n * sizeof(double));
         ok &= s->tv[i] != NULL;

@@ -52,6 +52,8 @@ typedef struct mc_imu_plan {
 /* Per-thread scratch of the IMU (no allocation inside the iteration loop). */
 typedef struct mc_imu_scratch {
     ins_noise_ctx nb;           /* noise generators (the bank only for scene pink: filter) */
+    double *gyro;               /* [3n] noisy ω_b of the worker's iteration */
+    double *fsp;                /* [3n] noisy f_b of the worker's iteration */
     double *tmp;                /* [n] one axis's noise */
     double *tv[INS_N_SENSORS];  /* with vibration: truth + this iteration's vibration [3n] */
     mc_clip_count iter_clipped; /* the clipped samples of the last iteration made */

@@ -23,7 +23,7 @@ typedef struct step_worker {
     mc_imu_scratch imu;
     void *state;
     int state_made;
-    double *gyro, *fsp, *pos, *row;
+    double *pos, *row;
     double *extra;    /* [n·n_extra] the mode's extra channels, NULL without */
     double *meas_buf; /* [3n]: the odometry measurements' arrays */
     double *err;      /* [n·MC_N_CHAN]: the errors alone (step_iteration) */
@@ -63,8 +63,6 @@ static void step_worker_free(const mc_drive *d, void *vw, mc_result *res)
     if (w->state_made && d->mode->fini != NULL) {
         d->mode->fini(w->state);
     }
-    free(w->gyro);
-    free(w->fsp);
     free(w->pos);
     free(w->row);
     free(w->extra);
@@ -88,15 +86,13 @@ static ins_status step_worker_new(const mc_drive *d, void **out, ins_err *err)
         free(w);
         return st;
     }
-    w->gyro = malloc(3 * n * sizeof(double));
-    w->fsp = malloc(3 * n * sizeof(double));
     w->pos = malloc(3 * n * sizeof(double));
     w->row = malloc(d->n_chan * n * sizeof(double));
     w->meas_buf = malloc(3 * n * sizeof(double));
     w->err = malloc(MC_N_CHAN * n * sizeof(double));
     w->extra = ne > 0 ? malloc(ne * n * sizeof(double)) : NULL;
-    if ((ne > 0 && w->extra == NULL) || w->gyro == NULL || w->fsp == NULL || w->pos == NULL ||
-        w->row == NULL || w->meas_buf == NULL || w->err == NULL) {
+    if ((ne > 0 && w->extra == NULL) || w->pos == NULL || w->row == NULL || w->meas_buf == NULL ||
+        w->err == NULL) {
         step_worker_free(d, w, NULL);
         ins_err_set(err, "out of memory for the workers of %zu samples", n);
         return INS_ERR_NOMEM;
@@ -122,7 +118,7 @@ static ins_status step_run_iteration(const mc_drive *d, step_worker *w, long k, 
     const step_run *r = d->run;
     const mc_mode *mode = d->mode;
     const size_t n = d->n, nc = d->n_chan, ne = mode->n_extra;
-    ins_status st = mc_imu_make(&r->imu, &w->imu, k, w->gyro, w->fsp, NULL, err);
+    ins_status st = mc_imu_make(&r->imu, &w->imu, k, w->imu.gyro, w->imu.fsp, NULL, err);
     if (st != INS_OK) {
         return st;
     }
@@ -132,7 +128,7 @@ static ins_status step_run_iteration(const mc_drive *d, step_worker *w, long k, 
         ins_odo_measure(&d->cfg->scene->odo, &r->odo_truth, d->setup.nav->g_mps2, d->cfg->seed,
                         (uint64_t)k, &w->meas);
     }
-    const mc_mode_iter it = {k, x0k, w->gyro, w->fsp, &w->meas};
+    const mc_mode_iter it = {k, x0k, w->imu.gyro, w->imu.fsp, &w->meas};
     ins_err e;
     st = mode->run(w->state, &d->setup, &it, w->pos, w->extra, &e);
     if (st != INS_OK) {

@@ -30,8 +30,6 @@ typedef struct fi_run {
 /* Per-thread scratch; no allocation happens inside the iteration loop. */
 typedef struct fi_worker {
     mc_imu_scratch imu;
-    double *gyro;              /* [3n] noisy ω_b */
-    double *fsp;               /* [3n] noisy f_b */
     double *err;               /* [n·MC_N_CHAN] this iteration's errors */
     long handovers;            /* iterations whose Euler mechanism handed over */
     double handover_first_t_s; /* earliest hand-over time among them (s) */
@@ -147,8 +145,6 @@ static void fi_worker_free(const mc_drive *d, void *vw, mc_result *res)
         res->handovers += w->handovers;
     }
     mc_imu_scratch_free(&w->imu);
-    free(w->gyro);
-    free(w->fsp);
     free(w->err);
     for (int l = 0; l < INS_SD_LANES; ++l) {
         free(w->lane_gyro[l]);
@@ -176,10 +172,8 @@ static ins_status fi_worker_new(const mc_drive *d, void **out, ins_err *err)
         free(w);
         return st;
     }
-    w->gyro = malloc(3 * n * sizeof(double));
-    w->fsp = malloc(3 * n * sizeof(double));
     w->err = malloc(MC_N_CHAN * n * sizeof(double));
-    int ok = w->gyro != NULL && w->fsp != NULL && w->err != NULL;
+    int ok = w->err != NULL;
     if (r->lin != NULL) {
         w->du = malloc(6 * n * sizeof(double));
         w->row = malloc(MC_CV_N_CHAN * n * sizeof(double));
@@ -281,7 +275,7 @@ static ins_status run_iteration(const mc_drive *d, fi_worker *w, long k, ins_err
 {
     const fi_run *r = d->run;
     const size_t n = d->n;
-    ins_status st0 = mc_imu_make(&r->imu, &w->imu, k, w->gyro, w->fsp, w->du, err);
+    ins_status st0 = mc_imu_make(&r->imu, &w->imu, k, w->imu.gyro, w->imu.fsp, w->du, err);
     if (st0 != INS_OK) {
         return st0;
     }
@@ -293,8 +287,8 @@ static ins_status run_iteration(const mc_drive *d, fi_worker *w, long k, ins_err
     if (r->lin != NULL) {
         initial_error(r, x0k, w->dx0[0]);
     }
-    ins_status st =
-        r->mech->run(&r->sd_cfg, x0k, n, w->gyro, w->fsp, record_error, &ctx, NULL, &info, &e);
+    ins_status st = r->mech->run(&r->sd_cfg, x0k, n, w->imu.gyro, w->imu.fsp, record_error, &ctx,
+                                 NULL, &info, &e);
     if (st == INS_OK && info.handed_over) {
         if (w->handovers == 0 || info.handover_t_s < w->handover_first_t_s) {
             w->handover_first_t_s = info.handover_t_s;
