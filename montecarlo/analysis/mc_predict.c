@@ -344,7 +344,7 @@ static ins_status init_vars(const ins_linear *lin, const mc_scene *scene, const 
     mc_predict_single_scene(scene, t, &single);
     double p0[81];
     ins_init_cov_lin(&single.initial, tr->att_rad[2], p0);
-    if (scene->nav_mode == MC_NAV_DEAD_RECKONING) { /* its height is the truth's (ins_dr.h) */
+    if (mc_mode_of(scene->nav_mode)->flags & MC_MODE_HEIGHT_TRUTH) { /* e.g. ins_dr.h */
         for (int i = 0; i < 9; ++i) {
             p0[9 * i + 2] = p0[9 * 2 + i] = 0.0;
         }
@@ -487,9 +487,11 @@ ins_status mc_predict_run(const mc_scene *scene, const traj *tr, mc_predict *out
     }
     mc_odo_models odo;
     memset(&odo, 0, sizeof odo);
-    const int dr = scene->nav_mode == MC_NAV_DEAD_RECKONING;
+    /* a linear mode that reads the odometry is dead reckoning: its own recursion linearised
+       (mc_predict_odo.h); the others the strap-down mechanism */
+    const int dr = (mc_mode_of(scene->nav_mode)->needs & MC_NEEDS_ODO) != 0;
     ins_linear *lin = NULL;
-    if (dr) { /* dead reckoning: its own recursion linearised (mc_predict_odo.h) */
+    if (dr) {
         st = mc_odo_models_make(scene, &nav, &odo, err);
         lin = odo.imu;
     } else {

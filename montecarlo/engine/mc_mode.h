@@ -36,6 +36,8 @@ enum {
     /* the budget's Monte Carlos checkpoint at every tenth (convergence.csv has every tenth and
        a stopped budget resumes); without it a row records its last tenth only */
     MC_MODE_BUDGET_TENTHS = 1u << 2,
+    /* the height is held at the truth's (down error 0): no initial height error propagates */
+    MC_MODE_HEIGHT_TRUTH = 1u << 3,
 };
 
 /* The bit of one IMU axis in mc_mode.imu_axes (sensor: ins_sensor, axis 0..2). */
