@@ -14,7 +14,7 @@
 
 #include <cmocka.h>
 
-#include "mc_stats_opts.h"
+#include "mc_ekf.h"
 
 static void has(const char *text, const char *part)
 {

@@ -25,7 +25,7 @@ const char *const mc_outnames_run[] = {
     "birdseye.gp",
     "birdseye.svg",
     "birdseye.png",
-    "ekf_consistency.csv", /* navigation mode ekf (mc_aided_ekf.h) */
+    "ekf_consistency.csv", /* navigation mode ekf (mc_ekf.h) */
     "run.json",
     "strapsim.pct", /* the percentiles' samples of the checkpointed blocks (mc_pct_file.h) */
     "strapsim.ckpt",
