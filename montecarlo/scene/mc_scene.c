@@ -13,6 +13,7 @@
  * the tables (ins_problems); a YAML syntax error ends reading at once.
  */
 #include "mc_scene.h"
+#include "mc_scene_keys.h"
 #include "mc_yaml_set.h"
 
 #include <errno.h>
@@ -33,21 +34,6 @@
 
 /* Largest scene file accepted (bytes); scenes are a few hundred bytes. */
 #define SCENE_MAX_BYTES (1024u * 1024u)
-/* Most keys in any one mapping of the schema (imu.gyro: every unit of every kind). */
-#define SCENE_MAX_KEYS                                                                             \
-    (INS_N_KINDS * INS_KIND_MAX_UNITS > 24 ? INS_N_KINDS * INS_KIND_MAX_UNITS : 24)
-/* Longest key of a mapping made from the table of kinds ("turn_on_bias_mps2"). */
-#define SCENE_KEY_BYTES 40
-/* Longest dotted key path ("imu.accel.vrw_ug_rthz") kept for messages. */
-#define SCENE_KEY_PATH_BYTES 96
-/* Room for "one of: a, b, c" lists in messages. */
-#define SCENE_LIST_BYTES 512
-/* A value at its bound passes: the bound is compared in SI, where the key's unit
- * factor and the bound's own product may round apart by an ulp or two
- * ("10000 mdps/sqrt(Hz) is above the physical bound 10000"). */
-#define MC_BOUND_SLACK (1.0 + 1e-12)
-/* Characters of a file's text quoted in a message. */
-#define SCENE_QUOTE_CHARS 40
 /* Defaults (mc_scene.h). */
 #define SCENE_DEFAULT_ITERATIONS 1000L
 #define SCENE_DEFAULT_SEED 1u
@@ -55,397 +41,6 @@
 #define SCENE_DEFAULT_PRE_PERIOD_S 180.0
 /* Largest iteration count accepted. */
 #define SCENE_MAX_ITERATIONS 1000000000L
-/* Most redundant sensors averaged (imu.redundancy). */
-#define SCENE_MAX_REDUNDANCY 1000u
-
-/* What the Euler mechanism does at its singularity (euler_singularity:). */
-enum { SCENE_SINGULAR_STOP = 0, SCENE_SINGULAR_HANDOVER = 1 };
-
-/* Keys of the initial: mapping (initial_keys): the 1σ keys, then covariance_file. */
-#define SCENE_INIT_SIGMA_KEYS 19
-
-/* The scene being built; the enumerations as the name tables write them (int), set in the
- * scene's enum fields once the whole file has been read without a problem. */
-typedef struct scene_work {
-    mc_scene scene;
-    int pink;                   /* mc_pink_kind */
-    int mechanism;              /* mc_mechanism_kind */
-    int singular;               /* SCENE_SINGULAR_* */
-    int nav_mode;               /* mc_nav_mode */
-    int odo_speed, odo_heading; /* ins_odo_speed, ins_odo_heading */
-    /* imu.kalibr: the four densities of a Kalibr imu.yaml (SI), merged into
-     * scene.imu by check_imu; [0] accel noise, [1] accel random walk, [2] gyro
-     * noise, [3] gyro random walk */
-    double kalibr[4];
-    double init_sigma[SCENE_INIT_SIGMA_KEYS];  /* initial: 1σ of each key (SI), 0 when absent */
-    unsigned char set_used[MC_SCENE_SETS_MAX]; /* --set i has been applied (or refused) */
-} scene_work;
-
-/* What every handler needs: where messages point and where values go. */
-typedef struct parse_ctx {
-    const char *path;
-    yaml_document_t *doc;
-    scene_work *work;
-    ins_problems *problems;    /* where problems are recorded */
-    const char *from;          /* an included file: "scene.yaml:7", where; NULL: the scene */
-    const mc_scene_sets *sets; /* the --set overrides, or NULL */
-} parse_ctx;
-
-/* One name of an enumeration (gravity, mechanism, pink, outputs). */
-typedef struct name_value {
-    const char *name;
-    int value;
-} name_value;
-
-typedef struct key_desc key_desc;
-
-/* Parses the value of key d (dotted path key_path) into c->work. */
-typedef ins_status (*value_fn)(const parse_ctx *c, const key_desc *d, const char *key_path,
-                               yaml_node_t *value);
-
-/*
- * Cross-checks a whole mapping once its keys are parsed: lines[i] is the
- * 1-based line of d->sub[i] or 0 when the key is absent; bad[i] is 1 when
- * its value was refused (the field then holds its default).
- */
-typedef ins_status (*check_fn)(const parse_ctx *c, const key_desc *d, const char *key_path,
-                               const yaml_node_t *map, const unsigned long *lines,
-                               const unsigned char *bad);
-
-struct key_desc {
-    const char *name;
-    value_fn parse;
-    size_t offset;       /* field in scene_work (not used by maps) */
-    double factor;       /* field unit -> SI, for noise values */
-    double max;          /* noise values: largest accepted value in SI (0: no bound) */
-    const char *group;   /* keys of one quantity in several units: the quantity ("arw") */
-    const key_desc *sub; /* nested mapping: its keys */
-    size_t n_sub;
-    check_fn check;          /* nested mapping: optional cross-check */
-    const name_value *names; /* enumerations: the accepted names */
-    size_t n_names;
-    const char *expected; /* what a valid value looks like, for messages */
-    size_t n_listed;      /* nested mapping: keys named in messages (0: all of sub) */
-};
-
-/* ---- messages ---------------------------------------------------------- */
-
-/*
- * Nodes made by `--set` carry the line SET_LINE_BASE + i + 1 (1-based) for
- * override i, far above any line of a file of SCENE_MAX_BYTES; messages at
- * such a line name the override instead ("--set KEY:").
- */
-#define SET_LINE_BASE (1ul << 30)
-
-static unsigned long node_line(const yaml_node_t *node)
-{
-    return (unsigned long)node->start_mark.line + 1u;
-}
-
-/* Where a message at line points: "path:line", or "--set KEY" for an override's line. */
-static void place_text(const parse_ctx *c, unsigned long line, char *out, size_t size)
-{
-    const unsigned long i = line - SET_LINE_BASE - 1u;
-    if (line > SET_LINE_BASE && c->sets != NULL && i < c->sets->n) {
-        const char *kv = c->sets->kv[i];
-        snprintf(out, size, "--set %.*s", (int)strcspn(kv, "="), kv);
-    } else {
-        snprintf(out, size, "%s:%lu", c->path, line);
-    }
-}
-
-/* Records "path: out of memory parsing the scene file"; returns INS_ERR_NOMEM. */
-static ins_status fail_nomem(const parse_ctx *c)
-{
-    ins_err one;
-    ins_err_set(&one, "%s: out of memory parsing the scene file", c->path);
-    ins_problems_add(c->problems, INS_ERR_NOMEM, one.msg);
-    return INS_ERR_NOMEM;
-}
-
-/* Records "path:line: message" as a problem and returns INS_ERR_INPUT. */
-static ins_status fail_at(const parse_ctx *c, unsigned long line, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static ins_status fail_at(const parse_ctx *c, unsigned long line, const char *fmt, ...)
-{
-    char what[INS_ERR_MSG_BYTES];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
-    va_end(ap);
-    ins_err one;
-    char place[MC_SCENE_PATH_BYTES + 32];
-    place_text(c, line, place, sizeof place);
-    if (c->from != NULL && line <= SET_LINE_BASE) {
-        ins_err_set(&one, "%s: %s (in the file included at %s)", place, what, c->from);
-    } else {
-        ins_err_set(&one, "%s: %s", place, what);
-    }
-    ins_problems_add(c->problems, INS_ERR_INPUT, one.msg);
-    return INS_ERR_INPUT;
-}
-
-/* Appends ", name" (or "name" first) to the list in buf, bounded by size. */
-static void list_add(char *buf, size_t size, const char *name)
-{
-    size_t used = strlen(buf);
-    if (used < size) {
-        snprintf(buf + used, size - used, "%s%s", used ? ", " : "", name);
-    }
-}
-
-/* Writes "a, b, c" (the keys of a table) into buf. */
-static void list_keys(const key_desc *keys, size_t n, char *buf, size_t size)
-{
-    buf[0] = '\0';
-    for (size_t i = 0; i < n; i++) {
-        list_add(buf, size, keys[i].name);
-    }
-}
-
-/* Writes "a, b, c" (the names of an enumeration) into buf. */
-static void list_names(const name_value *names, size_t n, char *buf, size_t size)
-{
-    buf[0] = '\0';
-    for (size_t i = 0; i < n; i++) {
-        list_add(buf, size, names[i].name);
-    }
-}
-
-/*
- * For an unknown key that names a quantity of d->sub's groups ("arw" or
- * "arw_dph"): writes "; arw is given as arw_mdps_rthz, arw_dps_rthz, ..."
- * (every key of that group) into buf, else "".
- */
-static void list_group_of(const key_desc *d, const char *name, char *buf, size_t size)
-{
-    buf[0] = '\0';
-    const char *group = NULL;
-    for (size_t i = 0; i < d->n_sub && group == NULL; i++) {
-        const char *g = d->sub[i].group;
-        size_t n = g != NULL ? strlen(g) : 0;
-        if (n > 0 && strncmp(name, g, n) == 0 && (name[n] == '\0' || name[n] == '_')) {
-            group = g;
-        }
-    }
-    if (group == NULL) {
-        return;
-    }
-    char keys[SCENE_LIST_BYTES] = "";
-    for (size_t i = 0; i < d->n_sub; i++) {
-        if (d->sub[i].group != NULL && strcmp(d->sub[i].group, group) == 0) {
-            list_add(keys, sizeof keys, d->sub[i].name);
-        }
-    }
-    snprintf(buf, size, "; %s is given as one of: %s", group, keys);
-}
-
-/* "a list", "a mapping" or "text": what a node is, for type errors. */
-static const char *node_kind(const yaml_node_t *node)
-{
-    switch (node->type) {
-    case YAML_SEQUENCE_NODE:
-        return "a list";
-    case YAML_MAPPING_NODE:
-        return "a mapping";
-    case YAML_SCALAR_NODE:
-    case YAML_NO_NODE:
-        break;
-    }
-    return "text";
-}
-
-/* ---- scalars ----------------------------------------------------------- */
-
-static const char *scalar_text(const yaml_node_t *node)
-{
-    return (const char *)node->data.scalar.value;
-}
-
-/* An empty value, "~" or "null" (YAML's null), or an explicit !!null. */
-static int scalar_is_null(const yaml_node_t *node)
-{
-    const char *tag = (const char *)node->tag;
-    if (tag != NULL && strcmp(tag, YAML_NULL_TAG) == 0) {
-        return 1;
-    }
-    if (node->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) {
-        return 0;
-    }
-    const char *s = scalar_text(node);
-    return s[0] == '\0' || strcmp(s, "~") == 0 || strcmp(s, "null") == 0 ||
-           strcmp(s, "Null") == 0 || strcmp(s, "NULL") == 0;
-}
-
-/*
- * 1 when a scalar carries a node property, a tag (`!!str 60`, `!!float 60`)
- * or an anchor: its source text then starts before the value (libyaml marks
- * the node from the property), so it spans more bytes than the value. A
- * number is one line, so its plain text spans exactly its value. A tagged
- * number is refused as the quoted '60' is: !!str makes it text, and any
- * other tag would overrule the key's own type.
- */
-static int scalar_has_property(const yaml_node_t *node)
-{
-    return node->end_mark.index - node->start_mark.index != node->data.scalar.length;
-}
-
-/* Requires node to be a non-null scalar; reports key_path otherwise. */
-static ins_status need_scalar(const parse_ctx *c, const key_desc *d, const char *key_path,
-                              const yaml_node_t *node)
-{
-    if (node->type != YAML_SCALAR_NODE) {
-        return fail_at(c, node_line(node), "%s: got %s (expected %s)", key_path, node_kind(node),
-                       d->expected);
-    }
-    if (scalar_is_null(node)) {
-        return fail_at(c, node_line(node), "%s: no value (expected %s)", key_path, d->expected);
-    }
-    return INS_OK;
-}
-
-/*
- * Text of a string value: non-empty, no control characters, shorter than
- * size bytes. Returns the text in *out (owned by the document).
- */
-static ins_status get_text(const parse_ctx *c, const key_desc *d, const char *key_path,
-                           const yaml_node_t *node, size_t size, const char **out)
-{
-    ins_status st = need_scalar(c, d, key_path, node);
-    if (st != INS_OK) {
-        return st;
-    }
-    const char *s = scalar_text(node);
-    size_t len = node->data.scalar.length;
-    if (len == 0) {
-        return fail_at(c, node_line(node), "%s: empty (expected %s)", key_path, d->expected);
-    }
-    if (len >= size) {
-        return fail_at(c, node_line(node),
-                       "%s: too long, %zu bytes (expected %s of at most %zu bytes)", key_path, len,
-                       d->expected, size - 1);
-    }
-    for (size_t i = 0; i < len; i++) {
-        unsigned char ch = (unsigned char)s[i];
-        if (ch < 0x20u || ch == 0x7fu) {
-            return fail_at(c, node_line(node),
-                           "%s: contains a line break or control character (expected %s)", key_path,
-                           d->expected);
-        }
-    }
-    *out = s;
-    return INS_OK;
-}
-
-/* 1 for "nan", "inf", "infinity", YAML's ".nan", ".inf", any sign or case. */
-static int spells_nonfinite(const char *s)
-{
-    if (*s == '+' || *s == '-') {
-        s++;
-    }
-    if (*s == '.') {
-        s++;
-    }
-    static const char *const words[] = {"nan", "inf", "infinity"};
-    for (size_t i = 0; i < sizeof words / sizeof words[0]; i++) {
-        size_t k = 0;
-        while (words[i][k] != '\0' && (s[k] | 0x20) == words[i][k]) {
-            k++;
-        }
-        if (words[i][k] == '\0' && s[k] == '\0') {
-            return 1;
-        }
-    }
-    return 0;
-}
-
-/* 1 when s is a decimal number: digits, sign, point and exponent only. */
-static int decimal_chars(const char *s)
-{
-    int digit = 0;
-    for (; *s != '\0'; s++) {
-        if (*s >= '0' && *s <= '9') {
-            digit = 1;
-        } else if (strchr("+-.eE", *s) == NULL) {
-            return 0;
-        }
-    }
-    return digit;
-}
-
-/* A finite decimal number, fully consumed (strtod). */
-static ins_status get_number(const parse_ctx *c, const key_desc *d, const char *key_path,
-                             const yaml_node_t *node, double *out)
-{
-    ins_status st = need_scalar(c, d, key_path, node);
-    if (st != INS_OK) {
-        return st;
-    }
-    const char *s = scalar_text(node);
-    unsigned long line = node_line(node);
-    if (node->data.scalar.style != YAML_PLAIN_SCALAR_STYLE) {
-        return fail_at(c, line, "%s: quoted text '%.*s' (expected %s, unquoted)", key_path,
-                       SCENE_QUOTE_CHARS, s, d->expected);
-    }
-    if (scalar_has_property(node)) {
-        return fail_at(c, line, "%s: '%.*s' has a YAML tag or anchor (expected %s, untagged)",
-                       key_path, SCENE_QUOTE_CHARS, s, d->expected);
-    }
-    if (spells_nonfinite(s)) {
-        return fail_at(c, line, "%s: '%s' is not finite (expected %s)", key_path, s, d->expected);
-    }
-    char *end = NULL;
-    errno = 0;
-    double x = decimal_chars(s) ? strtod(s, &end) : 0.0;
-    if (end == NULL || end == s || *end != '\0') {
-        return fail_at(c, line, "%s: '%.*s' is not a number (expected %s)", key_path,
-                       SCENE_QUOTE_CHARS, s, d->expected);
-    }
-    if (!isfinite(x)) {
-        return fail_at(c, line, "%s: '%.*s' is out of range (expected %s)", key_path,
-                       SCENE_QUOTE_CHARS, s, d->expected);
-    }
-    *out = x == 0.0 ? 0.0 : x; /* no -0 */
-    return INS_OK;
-}
-
-/*
- * A decimal integer, fully consumed (strtoull), with its sign apart:
- * *negative is 1 for a leading '-'. Fractions and exponents are rejected.
- */
-static ins_status get_integer(const parse_ctx *c, const key_desc *d, const char *key_path,
-                              const yaml_node_t *node, uint64_t *out, int *negative)
-{
-    double as_real = 0.0;
-    ins_status st = get_number(c, d, key_path, node, &as_real);
-    if (st != INS_OK) {
-        return st;
-    }
-    const char *s = scalar_text(node);
-    unsigned long line = node_line(node);
-    int neg = s[0] == '-';
-    const char *digits = (s[0] == '-' || s[0] == '+') ? s + 1 : s;
-    if (digits[strspn(digits, "0123456789")] != '\0' || digits[0] == '\0') {
-        return fail_at(c, line, "%s: '%.*s' is not a whole number (expected %s)", key_path,
-                       SCENE_QUOTE_CHARS, s, d->expected);
-    }
-    errno = 0;
-    char *end = NULL;
-    unsigned long long v = strtoull(digits, &end, 10);
-    if (errno == ERANGE || *end != '\0') {
-        return fail_at(c, line, "%s: '%.*s' is too large (expected %s)", key_path,
-                       SCENE_QUOTE_CHARS, s, d->expected);
-    }
-    *out = (uint64_t)v;
-    *negative = neg && v != 0;
-    return INS_OK;
-}
-
-static void *field(const parse_ctx *c, const key_desc *d)
-{
-    return (char *)c->work + d->offset;
-}
 
 /* ---- value handlers ---------------------------------------------------- */
 
@@ -453,7 +48,7 @@ static ins_status parse_name(const parse_ctx *c, const key_desc *d, const char *
                              yaml_node_t *value)
 {
     const char *s = NULL;
-    ins_status st = get_text(c, d, key_path, value, MC_SCENE_NAME_BYTES, &s);
+    ins_status st = mc_sk_get_text(c, d, key_path, value, MC_SCENE_NAME_BYTES, &s);
     if (st == INS_OK) {
         memcpy(c->work->scene.name, s, strlen(s) + 1);
     }
@@ -465,7 +60,7 @@ static ins_status parse_trajectory(const parse_ctx *c, const key_desc *d, const 
                                    yaml_node_t *value)
 {
     const char *s = NULL;
-    ins_status st = get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
+    ins_status st = mc_sk_get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
     if (st != INS_OK) {
         return st;
     }
@@ -473,9 +68,9 @@ static ins_status parse_trajectory(const parse_ctx *c, const key_desc *d, const 
     size_t dir_len = (s[0] == '/' || slash == NULL) ? 0 : (size_t)(slash - c->path) + 1;
     size_t len = dir_len + strlen(s);
     if (len >= MC_SCENE_PATH_BYTES) {
-        return fail_at(c, node_line(value),
-                       "%s: resolved path too long, %zu bytes (expected at most %d)", key_path, len,
-                       MC_SCENE_PATH_BYTES - 1);
+        return mc_sk_fail_at(c, mc_sk_node_line(value),
+                             "%s: resolved path too long, %zu bytes (expected at most %d)",
+                             key_path, len, MC_SCENE_PATH_BYTES - 1);
     }
     char *out = c->work->scene.trajectory_path;
     memcpy(out, c->path, dir_len);
@@ -483,29 +78,13 @@ static ins_status parse_trajectory(const parse_ctx *c, const key_desc *d, const 
     return INS_OK;
 }
 
-/* A whole number lo .. hi (d->expected says so) into *v; a negative or larger one fails. */
-static ins_status get_count(const parse_ctx *c, const key_desc *d, const char *key_path,
-                            yaml_node_t *value, uint64_t lo, uint64_t hi, uint64_t *v)
-{
-    int negative = 0;
-    ins_status st = get_integer(c, d, key_path, value, v, &negative);
-    if (st != INS_OK) {
-        return st;
-    }
-    if (negative || *v < lo || *v > hi) {
-        return fail_at(c, node_line(value), "%s: %s%llu is out of range (expected %s)", key_path,
-                       negative ? "-" : "", (unsigned long long)*v, d->expected);
-    }
-    return INS_OK;
-}
-
 static ins_status parse_iterations(const parse_ctx *c, const key_desc *d, const char *key_path,
                                    yaml_node_t *value)
 {
     uint64_t v = 0;
-    ins_status st = get_count(c, d, key_path, value, 1u, (uint64_t)SCENE_MAX_ITERATIONS, &v);
+    ins_status st = mc_sk_get_count(c, d, key_path, value, 1u, (uint64_t)SCENE_MAX_ITERATIONS, &v);
     if (st == INS_OK) {
-        *(long *)field(c, d) = (long)v;
+        *(long *)mc_sk_field(c, d) = (long)v;
     }
     return st;
 }
@@ -515,109 +94,15 @@ static ins_status parse_seed(const parse_ctx *c, const key_desc *d, const char *
 {
     uint64_t v = 0;
     int negative = 0;
-    ins_status st = get_integer(c, d, key_path, value, &v, &negative);
+    ins_status st = mc_sk_get_integer(c, d, key_path, value, &v, &negative);
     if (st != INS_OK) {
         return st;
     }
     if (negative) {
-        return fail_at(c, node_line(value), "%s: -%llu is negative (expected %s)", key_path,
-                       (unsigned long long)v, d->expected);
+        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: -%llu is negative (expected %s)",
+                             key_path, (unsigned long long)v, d->expected);
     }
-    *(uint64_t *)field(c, d) = v;
-    return INS_OK;
-}
-
-/* One name of d->names; stores its value as an int. */
-static ins_status lookup_name(const parse_ctx *c, const key_desc *d, const char *key_path,
-                              const yaml_node_t *node, int *out)
-{
-    ins_status st = need_scalar(c, d, key_path, node);
-    if (st != INS_OK) {
-        return st;
-    }
-    const char *s = scalar_text(node);
-    for (size_t i = 0; i < d->n_names; i++) {
-        if (strcmp(s, d->names[i].name) == 0) {
-            *out = d->names[i].value;
-            return INS_OK;
-        }
-    }
-    char list[SCENE_LIST_BYTES];
-    list_names(d->names, d->n_names, list, sizeof list);
-    return fail_at(c, node_line(node), "%s: unknown value '%.*s' (expected one of: %s)", key_path,
-                   SCENE_QUOTE_CHARS, s, list);
-}
-
-static ins_status parse_enum(const parse_ctx *c, const key_desc *d, const char *key_path,
-                             yaml_node_t *value)
-{
-    return lookup_name(c, d, key_path, value, (int *)field(c, d));
-}
-
-/* A list of names, each at most once, OR-ed into an unsigned bit mask. */
-static ins_status parse_flags(const parse_ctx *c, const key_desc *d, const char *key_path,
-                              yaml_node_t *value)
-{
-    if (value->type != YAML_SEQUENCE_NODE) {
-        return fail_at(c, node_line(value), "%s: got %s (expected %s)", key_path,
-                       value->type == YAML_SCALAR_NODE && scalar_is_null(value) ? "no value"
-                                                                                : node_kind(value),
-                       d->expected);
-    }
-    unsigned mask = 0;
-    for (yaml_node_item_t *it = value->data.sequence.items.start;
-         it < value->data.sequence.items.top; it++) {
-        yaml_node_t *item = yaml_document_get_node(c->doc, *it);
-        int bit = 0;
-        ins_status st = lookup_name(c, d, key_path, item, &bit);
-        if (st != INS_OK) {
-            return st;
-        }
-        if (mask & (unsigned)bit) {
-            return fail_at(c, node_line(item), "%s: '%s' listed twice (expected each at most once)",
-                           key_path, scalar_text(item));
-        }
-        mask |= (unsigned)bit;
-    }
-    *(unsigned *)field(c, d) = mask;
-    return INS_OK;
-}
-
-/* A noise value: [x, y, z] or one number for all axes, each >= 0, to SI. */
-static ins_status parse_triplet(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                yaml_node_t *value)
-{
-    double v[3] = {0.0, 0.0, 0.0};
-    yaml_node_t *items[3] = {value, value, value};
-    if (value->type == YAML_SEQUENCE_NODE) {
-        ptrdiff_t n = value->data.sequence.items.top - value->data.sequence.items.start;
-        if (n != 3) {
-            return fail_at(c, node_line(value), "%s: list of %td values (expected %s)", key_path, n,
-                           d->expected);
-        }
-        for (int i = 0; i < 3; i++) {
-            items[i] = yaml_document_get_node(c->doc, value->data.sequence.items.start[i]);
-        }
-    }
-    for (int i = 0; i < 3; i++) {
-        ins_status st = get_number(c, d, key_path, items[i], &v[i]);
-        if (st != INS_OK) {
-            return st;
-        }
-        if (v[i] < 0.0) {
-            return fail_at(c, node_line(items[i]), "%s: %s is negative (expected %s)", key_path,
-                           scalar_text(items[i]), d->expected);
-        }
-        if (d->max > 0.0 && v[i] * d->factor > d->max * MC_BOUND_SLACK) {
-            return fail_at(c, node_line(items[i]),
-                           "%s: %s is above the physical bound %.6g (expected %s)", key_path,
-                           scalar_text(items[i]), d->max / d->factor, d->expected);
-        }
-    }
-    double *out = field(c, d);
-    for (int i = 0; i < 3; i++) {
-        out[i] = v[i] * d->factor;
-    }
+    *(uint64_t *)mc_sk_field(c, d) = v;
     return INS_OK;
 }
 
@@ -640,8 +125,8 @@ static ins_status coef_items(const parse_ctx *c, const key_desc *d, const char *
 {
     if (value->type != YAML_SEQUENCE_NODE) {
         if (!r->scalar_ok) {
-            return fail_at(c, node_line(value), "%s: one number (expected %s)", key_path,
-                           d->expected);
+            return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: one number (expected %s)",
+                                 key_path, d->expected);
         }
         for (int i = 0; i < r->n_vals; i++) {
             items[i] = value;
@@ -650,8 +135,8 @@ static ins_status coef_items(const parse_ctx *c, const key_desc *d, const char *
     }
     ptrdiff_t n = value->data.sequence.items.top - value->data.sequence.items.start;
     if (n != r->n_vals) {
-        return fail_at(c, node_line(value), "%s: list of %td values (expected %s)", key_path, n,
-                       d->expected);
+        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: list of %td values (expected %s)",
+                             key_path, n, d->expected);
     }
     for (int i = 0; i < r->n_vals; i++) {
         items[i] = yaml_document_get_node(c->doc, value->data.sequence.items.start[i]);
@@ -666,18 +151,19 @@ static ins_status parse_coefs(const parse_ctx *c, const key_desc *d, const char 
     yaml_node_t *items[6];
     ins_status st = coef_items(c, d, key_path, value, r, items);
     for (int i = 0; i < r->n_vals && st == INS_OK; i++) {
-        st = get_number(c, d, key_path, items[i], &v[i]);
+        st = mc_sk_get_number(c, d, key_path, items[i], &v[i]);
         if (st != INS_OK) {
             break;
         }
         if (v[i] < 0.0 && !r->signed_ok) {
-            return fail_at(c, node_line(items[i]), "%s: %s is negative (expected %s)", key_path,
-                           scalar_text(items[i]), d->expected);
+            return mc_sk_fail_at(c, mc_sk_node_line(items[i]), "%s: %s is negative (expected %s)",
+                                 key_path, mc_sk_scalar_text(items[i]), d->expected);
         }
         v[i] *= d->factor;
         if (r->max_si > 0.0 && !(fabs(v[i]) < r->max_si)) {
-            return fail_at(c, node_line(items[i]), "%s: %s is too large in magnitude (expected %s)",
-                           key_path, scalar_text(items[i]), d->expected);
+            return mc_sk_fail_at(c, mc_sk_node_line(items[i]),
+                                 "%s: %s is too large in magnitude (expected %s)", key_path,
+                                 mc_sk_scalar_text(items[i]), d->expected);
         }
     }
     return st;
@@ -695,7 +181,7 @@ static ins_status parse_coef3(const parse_ctx *c, const key_desc *d, const char 
     double v[3];
     ins_status st = parse_coefs(c, d, key_path, value, r, v);
     if (st == INS_OK) {
-        memcpy(field(c, d), v, sizeof v);
+        memcpy(mc_sk_field(c, d), v, sizeof v);
     }
     return st;
 }
@@ -734,7 +220,7 @@ static ins_status parse_misalign_rule(const parse_ctx *c, const key_desc *d, con
     if (st != INS_OK) {
         return st;
     }
-    double *out = field(c, d); /* [row A: x, y, z][row B: x, y, z] */
+    double *out = mc_sk_field(c, d); /* [row A: x, y, z][row B: x, y, z] */
     for (int i = 0; i < 6; i++) {
         const int a = i / 2, b = (i % 2 == 0) ? (a == 0 ? 1 : 0) : (a == 2 ? 1 : 2);
         const int shift = (b - a + 3) % 3; /* 1: row A, 2: row B */
@@ -764,27 +250,27 @@ static ins_status parse_positive_list(const parse_ctx *c, const key_desc *d, con
                                       yaml_node_t *value, int min, int max, int *count)
 {
     if (value->type != YAML_SEQUENCE_NODE) {
-        return fail_at(c, node_line(value), "%s: got %s (expected %s)", key_path, node_kind(value),
-                       d->expected);
+        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: got %s (expected %s)", key_path,
+                             mc_sk_node_kind(value), d->expected);
     }
     ptrdiff_t n = value->data.sequence.items.top - value->data.sequence.items.start;
     if (n < min || n > max) {
-        return fail_at(c, node_line(value), "%s: list of %td values (expected %s)", key_path, n,
-                       d->expected);
+        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: list of %td values (expected %s)",
+                             key_path, n, d->expected);
     }
     double v[MC_VIB_MAX_SINES > 2 ? MC_VIB_MAX_SINES : 2];
     for (ptrdiff_t i = 0; i < n; i++) {
         yaml_node_t *item = yaml_document_get_node(c->doc, value->data.sequence.items.start[i]);
-        ins_status st = get_number(c, d, key_path, item, &v[i]);
+        ins_status st = mc_sk_get_number(c, d, key_path, item, &v[i]);
         if (st != INS_OK) {
             return st;
         }
         if (!(v[i] > 0.0)) {
-            return fail_at(c, node_line(item), "%s: %s is not positive (expected %s)", key_path,
-                           scalar_text(item), d->expected);
+            return mc_sk_fail_at(c, mc_sk_node_line(item), "%s: %s is not positive (expected %s)",
+                                 key_path, mc_sk_scalar_text(item), d->expected);
         }
     }
-    memcpy(field(c, d), v, (size_t)n * sizeof v[0]);
+    memcpy(mc_sk_field(c, d), v, (size_t)n * sizeof v[0]);
     *count = (int)n;
     return INS_OK;
 }
@@ -794,10 +280,10 @@ static ins_status parse_band(const parse_ctx *c, const key_desc *d, const char *
 {
     int n = 0;
     ins_status st = parse_positive_list(c, d, key_path, value, 2, 2, &n);
-    const double *b = field(c, d);
+    const double *b = mc_sk_field(c, d);
     if (st == INS_OK && !(b[0] < b[1])) {
-        st = fail_at(c, node_line(value), "%s: %g Hz is not below %g Hz (expected %s)", key_path,
-                     b[0], b[1], d->expected);
+        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %g Hz is not below %g Hz (expected %s)",
+                           key_path, b[0], b[1], d->expected);
     }
     return st;
 }
@@ -814,19 +300,19 @@ static ins_status parse_sine_amps(const parse_ctx *c, const key_desc *d, const c
                                   yaml_node_t *value, ins_sensor s)
 {
     if (value->type != YAML_SEQUENCE_NODE) {
-        return fail_at(c, node_line(value), "%s: got %s (expected %s)", key_path, node_kind(value),
-                       d->expected);
+        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: got %s (expected %s)", key_path,
+                             mc_sk_node_kind(value), d->expected);
     }
     ptrdiff_t n = value->data.sequence.items.top - value->data.sequence.items.start;
     if (n < 1 || n > MC_VIB_MAX_SINES) {
-        return fail_at(c, node_line(value), "%s: list of %td amplitudes (expected %s)", key_path, n,
-                       d->expected);
+        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: list of %td amplitudes (expected %s)",
+                             key_path, n, d->expected);
     }
     for (ptrdiff_t i = 0; i < n; i++) {
         yaml_node_t *item = yaml_document_get_node(c->doc, value->data.sequence.items.start[i]);
         key_desc one = *d;
         one.offset += (size_t)i * sizeof(double[3]);
-        ins_status st = parse_triplet(c, &one, key_path, item);
+        ins_status st = mc_sk_parse_triplet(c, &one, key_path, item);
         if (st != INS_OK) {
             return st;
         }
@@ -851,13 +337,13 @@ static ins_status parse_record(const parse_ctx *c, const key_desc *d, const char
                                yaml_node_t *value)
 {
     double x = 0.0;
-    ins_status st = get_number(c, d, key_path, value, &x);
+    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
     if (st == INS_OK && !(x > 0.0)) {
-        st = fail_at(c, node_line(value), "%s: %s is not positive (expected %s)", key_path,
-                     scalar_text(value), d->expected);
+        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is not positive (expected %s)",
+                           key_path, mc_sk_scalar_text(value), d->expected);
     }
     if (st == INS_OK) {
-        *(double *)field(c, d) = x;
+        *(double *)mc_sk_field(c, d) = x;
     }
     return st;
 }
@@ -866,25 +352,13 @@ static ins_status parse_pre_period(const parse_ctx *c, const key_desc *d, const 
                                    yaml_node_t *value)
 {
     double x = 0.0;
-    ins_status st = get_number(c, d, key_path, value, &x);
+    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
     if (st == INS_OK && x < 0.0) {
-        st = fail_at(c, node_line(value), "%s: %s is negative (expected %s)", key_path,
-                     scalar_text(value), d->expected);
+        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is negative (expected %s)", key_path,
+                           mc_sk_scalar_text(value), d->expected);
     }
     if (st == INS_OK) {
-        *(double *)field(c, d) = x;
-    }
-    return st;
-}
-
-/* Any finite number (a signed physical value such as a temperature change). */
-static ins_status parse_real(const parse_ctx *c, const key_desc *d, const char *key_path,
-                             yaml_node_t *value)
-{
-    double x = 0.0;
-    ins_status st = get_number(c, d, key_path, value, &x);
-    if (st == INS_OK) {
-        *(double *)field(c, d) = x;
+        *(double *)mc_sk_field(c, d) = x;
     }
     return st;
 }
@@ -895,148 +369,16 @@ static ins_status parse_redundancy(const parse_ctx *c, const key_desc *d, const 
 {
     uint64_t v = 0;
     int negative = 0;
-    ins_status st = get_integer(c, d, key_path, value, &v, &negative);
+    ins_status st = mc_sk_get_integer(c, d, key_path, value, &v, &negative);
     if (st != INS_OK) {
         return st;
     }
     if (negative || v < 1u || v > SCENE_MAX_REDUNDANCY) {
-        return fail_at(c, node_line(value), "%s: %s%llu is out of range (expected %s)", key_path,
-                       negative ? "-" : "", (unsigned long long)v, d->expected);
+        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s%llu is out of range (expected %s)",
+                             key_path, negative ? "-" : "", (unsigned long long)v, d->expected);
     }
-    *(int *)field(c, d) = (int)v;
+    *(int *)mc_sk_field(c, d) = (int)v;
     return INS_OK;
-}
-
-/* ---- mappings ---------------------------------------------------------- */
-
-/* Index of key name in keys, or -1. */
-static int find_key(const key_desc *keys, size_t n, const char *name)
-{
-    for (size_t i = 0; i < n; i++) {
-        if (strcmp(keys[i].name, name) == 0) {
-            return (int)i;
-        }
-    }
-    return -1;
-}
-
-/*
- * Checks the key of one pair of a mapping walked against d->sub (in: the
- * mapping's name for messages; lines: the keys seen so far). Returns the
- * key's index in d->sub, or -1 after recording why the pair is skipped (a
- * key that is not text, unknown, or given twice).
- */
-static int pair_key(const parse_ctx *c, const key_desc *d, const char *in, const yaml_node_t *key,
-                    const unsigned long *lines)
-{
-    char list[SCENE_LIST_BYTES];
-    unsigned long line = node_line(key);
-    if (key->type != YAML_SCALAR_NODE) {
-        list_keys(d->sub, d->n_sub, list, sizeof list);
-        fail_at(c, line, "%s: a key is %s (expected one of: %s)", in, node_kind(key), list);
-        return -1;
-    }
-    const char *name = scalar_text(key);
-    int i = find_key(d->sub, d->n_sub, name);
-    if (i < 0) {
-        char units[SCENE_LIST_BYTES];
-        list_keys(d->sub, d->n_listed ? d->n_listed : d->n_sub, list, sizeof list);
-        list_group_of(d, name, units, sizeof units);
-        fail_at(c, line, "unknown key '%.*s' in %s (expected one of: %s)%s", SCENE_QUOTE_CHARS,
-                name, in, list, units);
-        return -1;
-    }
-    if (lines[i] != 0) {
-        fail_at(c, line, "duplicate key '%s' in %s (first given at line %lu)", name, in, lines[i]);
-        return -1;
-    }
-    return i;
-}
-
-/*
- * Walks a mapping against d->sub: every key must be a known scalar given at
- * most once; each value goes to its key's handler; then d->check runs.
- * key_path is the dotted path of the mapping ("" at the top). A bad key or
- * value is recorded and the walk goes on with the next pair; returns
- * INS_ERR_INPUT when anything in the mapping (or below) was wrong, or the
- * status of a failed allocation.
- */
-static ins_status walk_map(const parse_ctx *c, const key_desc *d, const char *key_path,
-                           yaml_node_t *map)
-{
-    if (map->type != YAML_MAPPING_NODE) {
-        const char *got =
-            map->type == YAML_SCALAR_NODE && scalar_is_null(map) ? "no value" : node_kind(map);
-        if (key_path[0] == '\0') {
-            return fail_at(c, node_line(map), "the scene is %s, not a mapping (expected %s)", got,
-                           d->expected);
-        }
-        return fail_at(c, node_line(map), "%s: got %s (expected %s)", key_path, got, d->expected);
-    }
-    unsigned long lines[SCENE_MAX_KEYS] = {0};
-    unsigned char bad[SCENE_MAX_KEYS] = {0};
-    ins_status result = INS_OK;
-    const char *in = key_path[0] != '\0' ? key_path : "the scene";
-    for (yaml_node_pair_t *p = map->data.mapping.pairs.start; p < map->data.mapping.pairs.top;
-         p++) {
-        yaml_node_t *key = yaml_document_get_node(c->doc, p->key);
-        yaml_node_t *value = yaml_document_get_node(c->doc, p->value);
-        int i = pair_key(c, d, in, key, lines);
-        if (i < 0) {
-            result = INS_ERR_INPUT;
-            continue;
-        }
-        lines[i] = node_line(key);
-        char sub_path[SCENE_KEY_PATH_BYTES];
-        snprintf(sub_path, sizeof sub_path, "%s%s%s", key_path, key_path[0] ? "." : "",
-                 d->sub[i].name);
-        ins_status st = d->sub[i].parse(c, &d->sub[i], sub_path, value);
-        if (st == INS_ERR_NOMEM) {
-            return st;
-        }
-        if (st != INS_OK) {
-            bad[i] = 1;
-            result = st;
-        }
-    }
-    ins_status checked = d->check != NULL ? d->check(c, d, key_path, map, lines, bad) : INS_OK;
-    return result != INS_OK ? result : checked;
-}
-
-/* Line of key name in a walked mapping (0 when absent). */
-static unsigned long line_of(const key_desc *d, const unsigned long *lines, const char *name)
-{
-    int i = find_key(d->sub, d->n_sub, name);
-    return i < 0 ? 0 : lines[i];
-}
-
-/* 1 when the value of key name in a walked mapping was refused. */
-static int bad_of(const key_desc *d, const unsigned char *bad, const char *name)
-{
-    int i = find_key(d->sub, d->n_sub, name);
-    return i >= 0 && bad[i];
-}
-
-/* 1 when a key of quantity group (any of its units) was refused. */
-static int bad_of_group(const key_desc *d, const unsigned char *bad, const char *group)
-{
-    for (size_t i = 0; i < d->n_sub && group != NULL; i++) {
-        if (bad[i] && d->sub[i].group != NULL && strcmp(d->sub[i].group, group) == 0) {
-            return 1;
-        }
-    }
-    return 0;
-}
-
-/* The index of the key of quantity group that was given (lines non-zero), or -1. */
-static int given_of_group(const key_desc *d, const unsigned long *lines, const char *group)
-{
-    for (size_t i = 0; i < d->n_sub && group != NULL; i++) {
-        if (lines[i] != 0 && d->sub[i].group != NULL && strcmp(d->sub[i].group, group) == 0) {
-            return (int)i;
-        }
-    }
-    return -1;
 }
 
 /*
@@ -1048,19 +390,20 @@ static ins_status check_noise(const parse_ctx *c, const key_desc *d, const char 
                               const unsigned char *bad)
 {
     const mc_scene *s = &c->work->scene;
-    if (bad_of(d, bad, "record_s") || bad_of(d, bad, "pre_period_s") ||
+    if (mc_sk_bad_of(d, bad, "record_s") || mc_sk_bad_of(d, bad, "pre_period_s") ||
         s->pre_period_s < s->record_s) {
         return INS_OK;
     }
-    unsigned long line = line_of(d, lines, "pre_period_s");
+    unsigned long line = mc_sk_line_of(d, lines, "pre_period_s");
     if (line == 0) {
-        line = line_of(d, lines, "record_s");
+        line = mc_sk_line_of(d, lines, "record_s");
     }
-    return fail_at(c, line != 0 ? line : node_line(map),
-                   "%s: pre_period_s %g s%s is not shorter than record_s %g s%s (expected "
-                   "0 <= pre_period_s < record_s)",
-                   key_path, s->pre_period_s, line_of(d, lines, "pre_period_s") ? "" : " (default)",
-                   s->record_s, line_of(d, lines, "record_s") ? "" : " (default)");
+    return mc_sk_fail_at(c, line != 0 ? line : mc_sk_node_line(map),
+                         "%s: pre_period_s %g s%s is not shorter than record_s %g s%s (expected "
+                         "0 <= pre_period_s < record_s)",
+                         key_path, s->pre_period_s,
+                         mc_sk_line_of(d, lines, "pre_period_s") ? "" : " (default)", s->record_s,
+                         mc_sk_line_of(d, lines, "record_s") ? "" : " (default)");
 }
 
 /*
@@ -1073,58 +416,53 @@ static ins_status check_top(const parse_ctx *c, const key_desc *d, const char *k
 {
     (void)key_path;
     ins_status st = INS_OK;
-    if (line_of(d, lines, "trajectory") == 0) {
-        st = fail_at(c, node_line(map),
-                     "missing key 'trajectory' (expected trajectory: the path of a "
-                     "trajectory CSV)");
+    if (mc_sk_line_of(d, lines, "trajectory") == 0) {
+        st = mc_sk_fail_at(c, mc_sk_node_line(map),
+                           "missing key 'trajectory' (expected trajectory: the path of a "
+                           "trajectory CSV)");
     }
-    const unsigned long sing_line = line_of(d, lines, "euler_singularity");
+    const unsigned long sing_line = mc_sk_line_of(d, lines, "euler_singularity");
     if (sing_line != 0 && c->work->mechanism != MC_MECH_EULER &&
-        !bad_of(d, bad, "euler_singularity") && !bad_of(d, bad, "mechanism")) {
-        st = fail_at(c, sing_line,
-                     "euler_singularity: applies to the euler mechanism only (expected no "
-                     "euler_singularity with mechanism: quaternion)");
+        !mc_sk_bad_of(d, bad, "euler_singularity") && !mc_sk_bad_of(d, bad, "mechanism")) {
+        st = mc_sk_fail_at(c, sing_line,
+                           "euler_singularity: applies to the euler mechanism only (expected no "
+                           "euler_singularity with mechanism: quaternion)");
     }
-    const unsigned long odo_line = line_of(d, lines, "odometry");
+    const unsigned long odo_line = mc_sk_line_of(d, lines, "odometry");
     if (odo_line != 0 && c->work->nav_mode == MC_NAV_FREE_INERTIAL &&
-        !bad_of(d, bad, "navigation")) {
-        st = fail_at(c, odo_line,
-                     "odometry: applies to an aided navigation mode only (expected navigation: "
-                     "{mode: dead_reckoning} beside it, or no odometry:)");
+        !mc_sk_bad_of(d, bad, "navigation")) {
+        st = mc_sk_fail_at(
+            c, odo_line,
+            "odometry: applies to an aided navigation mode only (expected navigation: "
+            "{mode: dead_reckoning} beside it, or no odometry:)");
     }
     const ins_odo_model *om = &c->work->scene.odo;
     if (odo_line != 0 && om->slip_stiffness > 0.0 && !(om->slip_stiffness > 3.0 * om->mu) &&
-        !bad_of(d, bad, "odometry")) {
+        !mc_sk_bad_of(d, bad, "odometry")) {
         /* the brush model's slip 3·mu/k at full force must stay below 1 (ins_odo_slip) */
-        st = fail_at(c, odo_line,
-                     "odometry: slip_stiffness %g is not above 3 x mu = %g (expected 0, no "
-                     "slip, or above 3 x mu: the brush model's largest slip 3 mu/k must stay "
-                     "below 1)",
-                     om->slip_stiffness, 3.0 * om->mu);
+        st = mc_sk_fail_at(c, odo_line,
+                           "odometry: slip_stiffness %g is not above 3 x mu = %g (expected 0, no "
+                           "slip, or above 3 x mu: the brush model's largest slip 3 mu/k must stay "
+                           "below 1)",
+                           om->slip_stiffness, 3.0 * om->mu);
     }
     const double abs_top = 3.0 * om->mu * (1.0 + om->abs_amplitude); /* k·(largest ABS slip) */
     if (odo_line != 0 && om->abs_threshold > 0.0 && !(om->slip_stiffness > abs_top) &&
-        !bad_of(d, bad, "odometry")) {
+        !mc_sk_bad_of(d, bad, "odometry")) {
         /* the ABS cycle's largest slip 3·mu·(1 + A)/k must stay below 1 (ins_odo_axle_slip) */
-        st = fail_at(c, odo_line,
-                     "odometry: abs_threshold needs slip_stiffness above 3 x mu x (1 + "
-                     "abs_amplitude) = %g (got %g; expected the ABS cycle's largest slip "
-                     "3 mu (1 + A)/k below 1)",
-                     abs_top, om->slip_stiffness);
+        st = mc_sk_fail_at(c, odo_line,
+                           "odometry: abs_threshold needs slip_stiffness above 3 x mu x (1 + "
+                           "abs_amplitude) = %g (got %g; expected the ABS cycle's largest slip "
+                           "3 mu (1 + A)/k below 1)",
+                           abs_top, om->slip_stiffness);
     }
-    const unsigned long ekf_line = line_of(d, lines, "ekf");
-    if (ekf_line != 0 && c->work->nav_mode != MC_NAV_EKF && !bad_of(d, bad, "navigation")) {
-        st = fail_at(c, ekf_line,
-                     "ekf: applies to navigation mode ekf only (expected navigation: {mode: "
-                     "ekf} beside it, or no ekf:)");
+    const unsigned long ekf_line = mc_sk_line_of(d, lines, "ekf");
+    if (ekf_line != 0 && c->work->nav_mode != MC_NAV_EKF && !mc_sk_bad_of(d, bad, "navigation")) {
+        st = mc_sk_fail_at(c, ekf_line,
+                           "ekf: applies to navigation mode ekf only (expected navigation: {mode: "
+                           "ekf} beside it, or no ekf:)");
     }
     return st;
-}
-
-static ins_status parse_map(const parse_ctx *c, const key_desc *d, const char *key_path,
-                            yaml_node_t *value)
-{
-    return walk_map(c, d, key_path, value);
 }
 
 /* ---- the schema -------------------------------------------------------- */
@@ -1203,7 +541,7 @@ static value_fn kind_parser(ins_kind k, const char *unit, double max_in_unit, ch
         return parse_gsens_fixed;
     default:
         snprintf(expected, size, NOISE_EXPECTED("%s (at most %.6g)"), unit, max_in_unit);
-        return parse_triplet;
+        return mc_sk_parse_triplet;
     }
 }
 
@@ -1242,7 +580,8 @@ static void sensor_keys_make(ins_sensor s, sensor_keys *t)
             sensor_key_add(s, k, u, t);
         }
     }
-    list_keys(t->keys, t->n_listed, list, sizeof list); /* the canonical keys, as messages do */
+    mc_sk_list_keys(t->keys, t->n_listed, list,
+                    sizeof list); /* the canonical keys, as messages do */
     snprintf(t->map_expected, sizeof t->map_expected, "a mapping of %s", list);
 }
 
@@ -1262,10 +601,11 @@ static ins_status check_one_unit(const parse_ctx *c, const key_desc *d, const ch
         for (size_t j = 0; j < d->n_sub && lines[i] != 0; j++) {
             if (j != i && lines[j] != 0 && lines[j] < lines[i] &&
                 strcmp(d->sub[i].group, d->sub[j].group) == 0) {
-                st = fail_at(c, lines[i],
-                             "%s: %s and %s (line %lu) both give %s (expected one unit per "
-                             "quantity)",
-                             key_path, d->sub[i].name, d->sub[j].name, lines[j], d->sub[i].group);
+                st = mc_sk_fail_at(c, lines[i],
+                                   "%s: %s and %s (line %lu) both give %s (expected one unit per "
+                                   "quantity)",
+                                   key_path, d->sub[i].name, d->sub[j].name, lines[j],
+                                   d->sub[i].group);
                 break;
             }
         }
@@ -1293,17 +633,17 @@ static ins_status check_sensor(const parse_ctx *c, const key_desc *d, const char
     static const char axes[3] = {'x', 'y', 'z'};
     for (int i = 0; i < 2; ++i) {
         const char *quantity = ins_noise_kinds[nl[i]].sensor[s].quantity;
-        if (bad_of_group(d, bad, quantity) || bad_of_group(d, bad, range->quantity)) {
+        if (mc_sk_bad_of_group(d, bad, quantity) || mc_sk_bad_of_group(d, bad, range->quantity)) {
             continue;
         }
         for (int a = 0; a < 3; ++a) {
             if (v[nl[i]][a] != 0.0 && !(v[INS_KIND_RANGE][a] > 0.0)) {
-                const int j = given_of_group(d, lines, quantity);
-                return fail_at(c, j >= 0 ? lines[j] : node_line(map),
-                               "%s.%s: a nonlinearity on axis %c without a range (expected "
-                               "%s.%s, the full scale, on that axis)",
-                               key_path, j >= 0 ? d->sub[j].name : quantity, axes[a], key_path,
-                               range_key);
+                const int j = mc_sk_given_of_group(d, lines, quantity);
+                return mc_sk_fail_at(c, j >= 0 ? lines[j] : mc_sk_node_line(map),
+                                     "%s.%s: a nonlinearity on axis %c without a range (expected "
+                                     "%s.%s, the full scale, on that axis)",
+                                     key_path, j >= 0 ? d->sub[j].name : quantity, axes[a],
+                                     key_path, range_key);
             }
         }
     }
@@ -1330,7 +670,7 @@ static ins_status parse_sensor(const parse_ctx *c, const key_desc *d, const char
 {
     sensor_keys *t = malloc(sizeof *t);
     if (t == NULL) {
-        return fail_nomem(c);
+        return mc_sk_fail_nomem(c);
     }
     sensor_keys_make(s, t);
     key_desc m = *d;
@@ -1339,7 +679,7 @@ static ins_status parse_sensor(const parse_ctx *c, const key_desc *d, const char
     m.n_listed = t->n_listed;
     m.check = s == INS_SENSOR_GYRO ? check_gyro : check_accel;
     m.expected = t->map_expected;
-    ins_status st = walk_map(c, &m, key_path, value);
+    ins_status st = mc_sk_walk_map(c, &m, key_path, value);
     free(t);
     return st;
 }
@@ -1377,11 +717,11 @@ static ins_status read_file(const char *path, const char *noun, unsigned char **
  * section may use it; what it may not do is include itself (no key of an
  * included section names its own section).
  */
-static ins_status parse_included(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                 yaml_node_t *value, section_fn section, const char *noun)
+static ins_status mc_sk_parse_included(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                       yaml_node_t *value, section_fn section, const char *noun)
 {
     const char *s = NULL;
-    ins_status st = get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
+    ins_status st = mc_sk_get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
     if (st != INS_OK) {
         return st;
     }
@@ -1389,24 +729,25 @@ static ins_status parse_included(const parse_ctx *c, const key_desc *d, const ch
     const char *slash = strrchr(c->path, '/');
     size_t dir_len = (s[0] == '/' || slash == NULL) ? 0 : (size_t)(slash - c->path) + 1;
     if (dir_len + strlen(s) >= sizeof path) {
-        return fail_at(c, node_line(value),
-                       "%s: resolved path too long, %zu bytes (expected at most %zu)", key_path,
-                       dir_len + strlen(s), sizeof path - 1);
+        return mc_sk_fail_at(c, mc_sk_node_line(value),
+                             "%s: resolved path too long, %zu bytes (expected at most %zu)",
+                             key_path, dir_len + strlen(s), sizeof path - 1);
     }
     memcpy(path, c->path, dir_len);
     memcpy(path + dir_len, s, strlen(s) + 1);
     char from[MC_SCENE_PATH_BYTES + 32];
-    place_text(c, node_line(value), from, sizeof from);
+    mc_sk_place_text(c, mc_sk_node_line(value), from, sizeof from);
     unsigned char *buf = NULL;
     size_t len = 0;
     ins_err err;
     st = read_file(path, noun, &buf, &len, &err);
     if (st == INS_ERR_NOMEM) {
-        return fail_nomem(c);
+        return mc_sk_fail_nomem(c);
     }
     if (st != INS_OK) {
-        return fail_at(c, node_line(value), "%s: %s (expected the path of a readable %s)", key_path,
-                       err.msg, noun);
+        return mc_sk_fail_at(c, mc_sk_node_line(value),
+                             "%s: %s (expected the path of a readable %s)", key_path, err.msg,
+                             noun);
     }
     parse_ctx ci = *c;
     ci.path = path;
@@ -1420,10 +761,10 @@ static ins_status parse_included(const parse_ctx *c, const key_desc *d, const ch
 static ins_status parse_imu(const parse_ctx *c, const key_desc *d, const char *key_path,
                             yaml_node_t *value)
 {
-    if (value->type == YAML_SCALAR_NODE && !scalar_is_null(value)) {
-        return parse_included(c, d, key_path, value, walk_map, "IMU file");
+    if (value->type == YAML_SCALAR_NODE && !mc_sk_scalar_is_null(value)) {
+        return mc_sk_parse_included(c, d, key_path, value, mc_sk_walk_map, "IMU file");
     }
-    return walk_map(c, d, key_path, value);
+    return mc_sk_walk_map(c, d, key_path, value);
 }
 
 /* ---- Kalibr's imu.yaml (imu.kalibr) ----------------------------------- */
@@ -1441,17 +782,18 @@ static ins_status parse_kalibr_value(const parse_ctx *c, const key_desc *d, cons
     const size_t i = (d->offset - offsetof(scene_work, kalibr)) / sizeof(double);
     const double max = ins_noise_kinds[kalibr_target[i][1]].sensor[kalibr_target[i][0]].max_si;
     double x = 0.0;
-    ins_status st = get_number(c, d, key_path, value, &x);
+    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
     if (st == INS_OK && x < 0.0) {
-        st = fail_at(c, node_line(value), "%s: %s is negative (expected %s)", key_path,
-                     scalar_text(value), d->expected);
+        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is negative (expected %s)", key_path,
+                           mc_sk_scalar_text(value), d->expected);
     }
     if (st == INS_OK && x > max) {
-        st = fail_at(c, node_line(value), "%s: %s is above the physical bound %.6g (expected %s)",
-                     key_path, scalar_text(value), max, d->expected);
+        st = mc_sk_fail_at(c, mc_sk_node_line(value),
+                           "%s: %s is above the physical bound %.6g (expected %s)", key_path,
+                           mc_sk_scalar_text(value), max, d->expected);
     }
     if (st == INS_OK) {
-        *(double *)field(c, d) = x;
+        *(double *)mc_sk_field(c, d) = x;
     }
     return st;
 }
@@ -1461,10 +803,10 @@ static ins_status parse_kalibr_rate(const parse_ctx *c, const key_desc *d, const
                                     yaml_node_t *value)
 {
     double x = 0.0;
-    ins_status st = get_number(c, d, key_path, value, &x);
+    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
     if (st == INS_OK && !(x > 0.0)) {
-        st = fail_at(c, node_line(value), "%s: %s is not positive (expected %s)", key_path,
-                     scalar_text(value), d->expected);
+        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is not positive (expected %s)",
+                           key_path, mc_sk_scalar_text(value), d->expected);
     }
     return st;
 }
@@ -1474,7 +816,7 @@ static ins_status parse_kalibr_topic(const parse_ctx *c, const key_desc *d, cons
                                      yaml_node_t *value)
 {
     const char *s = NULL;
-    return get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
+    return mc_sk_get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
 }
 
 /* The four densities are required. */
@@ -1486,8 +828,8 @@ static ins_status check_kalibr(const parse_ctx *c, const key_desc *d, const char
     ins_status st = INS_OK;
     for (size_t i = 0; i < 4; i++) {
         if (lines[i] == 0) {
-            st = fail_at(c, node_line(map), "%s: missing key '%s' (expected %s)", key_path,
-                         d->sub[i].name, d->sub[i].expected);
+            st = mc_sk_fail_at(c, mc_sk_node_line(map), "%s: missing key '%s' (expected %s)",
+                               key_path, d->sub[i].name, d->sub[i].expected);
         }
     }
     return st;
@@ -1526,13 +868,13 @@ static ins_status kalibr_section(const parse_ctx *c, const key_desc *d, const ch
     m.sub = kalibr_keys;
     m.n_sub = sizeof kalibr_keys / sizeof kalibr_keys[0];
     m.check = check_kalibr;
-    return walk_map(c, &m, key_path, root);
+    return mc_sk_walk_map(c, &m, key_path, root);
 }
 
 static ins_status parse_kalibr(const parse_ctx *c, const key_desc *d, const char *key_path,
                                yaml_node_t *value)
 {
-    return parse_included(c, d, key_path, value, kalibr_section, "Kalibr file");
+    return mc_sk_parse_included(c, d, key_path, value, kalibr_section, "Kalibr file");
 }
 
 /* Line of the first key of quantity q in the mapping under key `sensor` of map, or 0. */
@@ -1543,7 +885,7 @@ static unsigned long quantity_line(const parse_ctx *c, const yaml_node_t *map, c
          p++) {
         yaml_node_t *key = yaml_document_get_node(c->doc, p->key);
         yaml_node_t *v = yaml_document_get_node(c->doc, p->value);
-        if (key->type != YAML_SCALAR_NODE || strcmp(scalar_text(key), sensor) != 0 ||
+        if (key->type != YAML_SCALAR_NODE || strcmp(mc_sk_scalar_text(key), sensor) != 0 ||
             v->type != YAML_MAPPING_NODE) {
             continue;
         }
@@ -1551,9 +893,9 @@ static unsigned long quantity_line(const parse_ctx *c, const yaml_node_t *map, c
              r++) {
             yaml_node_t *k = yaml_document_get_node(c->doc, r->key);
             size_t n = strlen(q);
-            if (k->type == YAML_SCALAR_NODE && strncmp(scalar_text(k), q, n) == 0 &&
-                scalar_text(k)[n] == '_') {
-                return node_line(k);
+            if (k->type == YAML_SCALAR_NODE && strncmp(mc_sk_scalar_text(k), q, n) == 0 &&
+                mc_sk_scalar_text(k)[n] == '_') {
+                return mc_sk_node_line(k);
             }
         }
     }
@@ -1568,8 +910,8 @@ static ins_status check_imu(const parse_ctx *c, const key_desc *d, const char *k
                             const yaml_node_t *map, const unsigned long *lines,
                             const unsigned char *bad)
 {
-    const unsigned long kline = line_of(d, lines, "kalibr");
-    if (kline == 0 || bad_of(d, bad, "kalibr")) {
+    const unsigned long kline = mc_sk_line_of(d, lines, "kalibr");
+    if (kline == 0 || mc_sk_bad_of(d, bad, "kalibr")) {
         return INS_OK;
     }
     ins_status st = INS_OK;
@@ -1578,10 +920,10 @@ static ins_status check_imu(const parse_ctx *c, const key_desc *d, const char *k
         const ins_kind_sensor *ks = &ins_noise_kinds[kalibr_target[i][1]].sensor[sn];
         const unsigned long qline = quantity_line(c, map, ins_sensor_name(sn), ks->quantity);
         if (qline != 0) {
-            st = fail_at(c, qline,
-                         "%s.%s: %s is given by %s.kalibr too (line %lu) (expected each "
-                         "quantity once)",
-                         key_path, ins_sensor_name(sn), ks->quantity, key_path, kline);
+            st = mc_sk_fail_at(c, qline,
+                               "%s.%s: %s is given by %s.kalibr too (line %lu) (expected each "
+                               "quantity once)",
+                               key_path, ins_sensor_name(sn), ks->quantity, key_path, kline);
             continue;
         }
         for (int a = 0; a < 3; a++) {
@@ -1599,7 +941,7 @@ static const key_desc imu_keys[] = {
      .offset = FIELD(scene.imu.redundancy),
      .expected = "a whole number of identical sensors averaged, 1 to 1000"},
     {.name = "delta_temp_k",
-     .parse = parse_real,
+     .parse = mc_sk_parse_real,
      .offset = FIELD(scene.imu.delta_temp_k),
      .expected = "a finite number of kelvin (temperature change over the trajectory)"},
     {.name = "kalibr",
@@ -1618,7 +960,7 @@ static const key_desc noise_keys[] = {
      .offset = FIELD(scene.pre_period_s),
      .expected = "a non-negative number of seconds shorter than record_s"},
     {.name = "pink",
-     .parse = parse_enum,
+     .parse = mc_sk_parse_enum,
      .offset = FIELD(pink),
      .names = pink_names,
      .n_names = COUNT(pink_names),
@@ -1707,39 +1049,20 @@ static ins_status parse_sigma(const parse_ctx *c, const key_desc *d, const char 
                               yaml_node_t *value)
 {
     double x = 0.0;
-    ins_status st = get_number(c, d, key_path, value, &x);
+    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
     if (st == INS_OK && x < 0.0) {
-        st = fail_at(c, node_line(value), "%s: %s is negative (expected %s)", key_path,
-                     scalar_text(value), d->expected);
+        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is negative (expected %s)", key_path,
+                           mc_sk_scalar_text(value), d->expected);
     }
     if (st == INS_OK && x * d->factor > d->max * MC_BOUND_SLACK) {
-        st = fail_at(c, node_line(value), "%s: %s is above the physical bound %.6g (expected %s)",
-                     key_path, scalar_text(value), d->max / d->factor, d->expected);
+        st = mc_sk_fail_at(c, mc_sk_node_line(value),
+                           "%s: %s is above the physical bound %.6g (expected %s)", key_path,
+                           mc_sk_scalar_text(value), d->max / d->factor, d->expected);
     }
     if (st == INS_OK) {
-        *(double *)field(c, d) = x * d->factor;
+        *(double *)mc_sk_field(c, d) = x * d->factor;
     }
     return st;
-}
-
-/*
- * The path text s of a key in file c->path resolved against that file's
- * directory (absolute paths kept) into out[MC_SCENE_PATH_BYTES].
- */
-static ins_status resolve_path(const parse_ctx *c, const char *key_path, const yaml_node_t *node,
-                               const char *s, char *out)
-{
-    const char *slash = strrchr(c->path, '/');
-    size_t dir_len = (s[0] == '/' || slash == NULL) ? 0 : (size_t)(slash - c->path) + 1;
-    size_t len = dir_len + strlen(s);
-    if (len >= MC_SCENE_PATH_BYTES) {
-        return fail_at(c, node_line(node),
-                       "%s: resolved path too long, %zu bytes (expected at most %d)", key_path, len,
-                       MC_SCENE_PATH_BYTES - 1);
-    }
-    memcpy(out, c->path, dir_len);
-    memcpy(out + dir_len, s, strlen(s) + 1);
-    return INS_OK;
 }
 
 /* initial.covariance_file: read and checked at once (mc_initial.h), into scene.initial.cov. */
@@ -1748,9 +1071,9 @@ static ins_status parse_cov_file(const parse_ctx *c, const key_desc *d, const ch
 {
     const char *s = NULL;
     char path[MC_SCENE_PATH_BYTES];
-    ins_status st = get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
+    ins_status st = mc_sk_get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
     if (st == INS_OK) {
-        st = resolve_path(c, key_path, value, s, path);
+        st = mc_sk_resolve_path(c, key_path, value, s, path);
     }
     if (st != INS_OK) {
         return st;
@@ -1758,7 +1081,8 @@ static ins_status parse_cov_file(const parse_ctx *c, const key_desc *d, const ch
     ins_err e;
     st = mc_initial_read_cov(path, c->work->scene.initial.cov, &e);
     if (st == INS_ERR_IO) {
-        return fail_at(c, node_line(value), "%s: %s (expected %s)", key_path, e.msg, d->expected);
+        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s (expected %s)", key_path, e.msg,
+                             d->expected);
     }
     if (st != INS_OK) {
         ins_problems_add(c->problems, st, e.msg);
@@ -1786,9 +1110,9 @@ static ins_status init_two(const parse_ctx *c, const key_desc *d, const char *ke
                            const char *expected)
 {
     const int later = lines[j] > lines[i] ? j : i, first = later == j ? i : j;
-    return fail_at(c, lines[later], "%s.%s: %s, %s (line %lu) and %s (expected %s)", key_path,
-                   d->sub[later].name, what, d->sub[first].name, lines[first], d->sub[later].name,
-                   expected);
+    return mc_sk_fail_at(c, lines[later], "%s.%s: %s, %s (line %lu) and %s (expected %s)", key_path,
+                         d->sub[later].name, what, d->sub[first].name, lines[first],
+                         d->sub[later].name, expected);
 }
 
 /* One unit per attitude quantity; one frame per velocity and position. */
@@ -1841,10 +1165,10 @@ static ins_status check_initial(const parse_ctx *c, const key_desc *d, const cha
     ins_init_model *m = &c->work->scene.initial;
     for (int i = 0; i < SCENE_INIT_SIGMA_KEYS; ++i) {
         if (lines[i] != 0 && file_line != 0) {
-            return fail_at(c, file_line,
-                           "%s.covariance_file: given with the 1-sigma key %s (line %lu) "
-                           "(expected either 1-sigma keys or covariance_file)",
-                           key_path, d->sub[i].name, lines[i]);
+            return mc_sk_fail_at(c, file_line,
+                                 "%s.covariance_file: given with the 1-sigma key %s (line %lu) "
+                                 "(expected either 1-sigma keys or covariance_file)",
+                                 key_path, d->sub[i].name, lines[i]);
         }
         if (lines[i] == 0) {
             continue;
@@ -1864,16 +1188,16 @@ static ins_status check_initial(const parse_ctx *c, const key_desc *d, const cha
 
 /*
  * initial: a mapping of its keys, or the path of a YAML file holding that
- * mapping (parse_included: relative to this file's directory; its problems
+ * mapping (mc_sk_parse_included: relative to this file's directory; its problems
  * name that file).
  */
 static ins_status parse_initial(const parse_ctx *c, const key_desc *d, const char *key_path,
                                 yaml_node_t *value)
 {
-    if (value->type == YAML_SCALAR_NODE && !scalar_is_null(value)) {
-        return parse_included(c, d, key_path, value, walk_map, "initial-error file");
+    if (value->type == YAML_SCALAR_NODE && !mc_sk_scalar_is_null(value)) {
+        return mc_sk_parse_included(c, d, key_path, value, mc_sk_walk_map, "initial-error file");
     }
-    return walk_map(c, d, key_path, value);
+    return mc_sk_walk_map(c, d, key_path, value);
 }
 
 _Static_assert(COUNT(initial_keys) == SCENE_INIT_SIGMA_KEYS + 1, "one info row per 1-sigma key");
@@ -1892,19 +1216,21 @@ static ins_status check_vibration(const parse_ctx *c, const key_desc *d, const c
     static const char *const amp_keys[2] = {"sine_gyro_dps", "sine_accel_g"};
     for (int s = 0; s < 2; ++s) {
         const int psd_on = v->psd[s][0] > 0.0 || v->psd[s][1] > 0.0 || v->psd[s][2] > 0.0;
-        if (psd_on && line_of(d, lines, "band_hz") == 0 && !bad_of(d, bad, psd_keys[s])) {
-            const unsigned long line = line_of(d, lines, psd_keys[s]);
-            return fail_at(c, line != 0 ? line : node_line(map),
-                           "%s.%s: a random vibration without a band (expected %s.band_hz: "
-                           "[f1, f2] in Hz)",
-                           key_path, psd_keys[s], key_path);
+        if (psd_on && mc_sk_line_of(d, lines, "band_hz") == 0 &&
+            !mc_sk_bad_of(d, bad, psd_keys[s])) {
+            const unsigned long line = mc_sk_line_of(d, lines, psd_keys[s]);
+            return mc_sk_fail_at(c, line != 0 ? line : mc_sk_node_line(map),
+                                 "%s.%s: a random vibration without a band (expected %s.band_hz: "
+                                 "[f1, f2] in Hz)",
+                                 key_path, psd_keys[s], key_path);
         }
-        if (line_of(d, lines, amp_keys[s]) != 0 && !bad_of(d, bad, amp_keys[s]) &&
-            !bad_of(d, bad, "sine_hz") && v->n_amp[s] != v->n_sines) {
-            return fail_at(c, line_of(d, lines, amp_keys[s]),
-                           "%s.%s: %d amplitudes for %d frequencies (expected one [x, y, z] per "
-                           "entry of %s.sine_hz)",
-                           key_path, amp_keys[s], v->n_amp[s], v->n_sines, key_path);
+        if (mc_sk_line_of(d, lines, amp_keys[s]) != 0 && !mc_sk_bad_of(d, bad, amp_keys[s]) &&
+            !mc_sk_bad_of(d, bad, "sine_hz") && v->n_amp[s] != v->n_sines) {
+            return mc_sk_fail_at(
+                c, mc_sk_line_of(d, lines, amp_keys[s]),
+                "%s.%s: %d amplitudes for %d frequencies (expected one [x, y, z] per "
+                "entry of %s.sine_hz)",
+                key_path, amp_keys[s], v->n_amp[s], v->n_sines, key_path);
         }
     }
     return INS_OK;
@@ -1926,13 +1252,13 @@ static const key_desc vibration_keys[] = {
      .offset = FIELD(scene.vibration.band_hz),
      .expected = "[f1, f2] in Hz, 0 < f1 < f2 (the band of the random vibration)"},
     {.name = "accel_psd_g2_hz",
-     .parse = parse_triplet,
+     .parse = mc_sk_parse_triplet,
      .offset = FIELD(scene.vibration.psd[INS_SENSOR_ACCEL]),
      .factor = INS_G0_MPS2 * INS_G0_MPS2,
      .max = VIB_MAX_ACCEL_PSD,
      .expected = NOISE_EXPECTED("g^2/Hz (one-sided PSD over band_hz, at most 10)")},
     {.name = "gyro_psd_dps2_hz",
-     .parse = parse_triplet,
+     .parse = mc_sk_parse_triplet,
      .offset = FIELD(scene.vibration.psd[INS_SENSOR_GYRO]),
      .factor = INS_RAD_PER_DEG * INS_RAD_PER_DEG,
      .max = VIB_MAX_GYRO_PSD,
@@ -1971,9 +1297,9 @@ static ins_status parse_nav_mode(const parse_ctx *c, const key_desc *d, const ch
                                  yaml_node_t *value)
 {
     int mode = 0;
-    ins_status st = lookup_name(c, d, key_path, value, &mode);
+    ins_status st = mc_sk_lookup_name(c, d, key_path, value, &mode);
     if (st == INS_OK) {
-        *(int *)field(c, d) = mode;
+        *(int *)mc_sk_field(c, d) = mode;
     }
     return st;
 }
@@ -2022,7 +1348,7 @@ static ins_status parse_odo_num(const parse_ctx *c, const key_desc *d, const cha
                                 yaml_node_t *value)
 {
     double x = 0.0;
-    ins_status st = get_number(c, d, key_path, value, &x);
+    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
     if (st != INS_OK) {
         return st;
     }
@@ -2034,11 +1360,11 @@ static ins_status parse_odo_num(const parse_ctx *c, const key_desc *d, const cha
         const int low = b->lo_open ? !(x > b->lo) : !(x >= b->lo);
         const int high = b->hi_open ? !(x < b->hi) : !(x <= b->hi);
         if (low || high) {
-            return fail_at(c, node_line(value), "%s: %s is out of range (expected %s)", key_path,
-                           scalar_text(value), d->expected);
+            return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is out of range (expected %s)",
+                                 key_path, mc_sk_scalar_text(value), d->expected);
         }
     }
-    *(double *)field(c, d) = x * d->factor;
+    *(double *)mc_sk_field(c, d) = x * d->factor;
     return INS_OK;
 }
 
@@ -2047,9 +1373,9 @@ static ins_status parse_ticks(const parse_ctx *c, const key_desc *d, const char 
                               yaml_node_t *value)
 {
     uint64_t v = 0;
-    ins_status st = get_count(c, d, key_path, value, 1u, 100000u, &v);
+    ins_status st = mc_sk_get_count(c, d, key_path, value, 1u, 100000u, &v);
     if (st == INS_OK) {
-        *(unsigned *)field(c, d) = (unsigned)v;
+        *(unsigned *)mc_sk_field(c, d) = (unsigned)v;
     }
     return st;
 }
@@ -2104,13 +1430,13 @@ static const key_desc odometry_keys[] = {
     ODO_NUM("steer_ratio_error_pct", steer_ratio_sigma, 0.01,
             "a 1-sigma steering-ratio error in %, 0 <= x < 100 (per iteration)"),
     {.name = "speed_from",
-     .parse = parse_enum,
+     .parse = mc_sk_parse_enum,
      .offset = FIELD(odo_speed),
      .names = odo_speed_names,
      .n_names = COUNT(odo_speed_names),
      .expected = "rear or mean"},
     {.name = "heading_from",
-     .parse = parse_enum,
+     .parse = mc_sk_parse_enum,
      .offset = FIELD(odo_heading),
      .names = odo_heading_names,
      .n_names = COUNT(odo_heading_names),
@@ -2158,19 +1484,19 @@ static const key_desc top_keys[] = {
      .offset = FIELD(scene.seed),
      .expected = "a whole number from 0 to 18446744073709551615"},
     {.name = "gravity",
-     .parse = parse_enum,
+     .parse = mc_sk_parse_enum,
      .offset = FIELD(scene.gravity_on),
      .names = gravity_names,
      .n_names = COUNT(gravity_names),
      .expected = "on, off, true, false or wgs84"},
     {.name = "mechanism",
-     .parse = parse_enum,
+     .parse = mc_sk_parse_enum,
      .offset = FIELD(mechanism),
      .names = mechanism_names,
      .n_names = COUNT(mechanism_names),
      .expected = "euler or quaternion"},
     {.name = "euler_singularity",
-     .parse = parse_enum,
+     .parse = mc_sk_parse_enum,
      .offset = FIELD(singular),
      .names = singular_names,
      .n_names = COUNT(singular_names),
@@ -2183,20 +1509,20 @@ static const key_desc top_keys[] = {
      .expected = "a mapping of gyro, accel, redundancy, delta_temp_k, kalibr, or the name of a "
                  "file holding one"},
     {.name = "vibration",
-     .parse = parse_map,
+     .parse = mc_sk_parse_map,
      .sub = vibration_keys,
      .n_sub = COUNT(vibration_keys),
      .check = check_vibration,
      .expected = "a mapping of band_hz, accel_psd_g2_hz, gyro_psd_dps2_hz, sine_hz, sine_accel_g, "
                  "sine_gyro_dps"},
     {.name = "noise",
-     .parse = parse_map,
+     .parse = mc_sk_parse_map,
      .sub = noise_keys,
      .n_sub = COUNT(noise_keys),
      .check = check_noise,
      .expected = "a mapping of record_s, pre_period_s, pink"},
     {.name = "outputs",
-     .parse = parse_flags,
+     .parse = mc_sk_parse_flags,
      .offset = FIELD(scene.outputs),
      .names = output_names,
      .n_names = COUNT(output_names),
@@ -2210,17 +1536,17 @@ static const key_desc top_keys[] = {
      .expected = "a mapping of initial 1-sigma keys (roll_deg, heading_deg, vel_along_mps, "
                  "pos_north_m, ...) or covariance_file, or the path of a YAML file holding it"},
     {.name = "navigation",
-     .parse = parse_map,
+     .parse = mc_sk_parse_map,
      .sub = navigation_keys,
      .n_sub = COUNT(navigation_keys),
      .expected = "a mapping of mode"},
     {.name = "odometry",
-     .parse = parse_map,
+     .parse = mc_sk_parse_map,
      .sub = odometry_keys,
      .n_sub = COUNT(odometry_keys),
      .expected = "a mapping of odometry parameters (radius_error_pct, ticks_per_rev, ...)"},
     {.name = "ekf",
-     .parse = parse_map,
+     .parse = mc_sk_parse_map,
      .sub = ekf_keys,
      .n_sub = COUNT(ekf_keys),
      .expected = "a mapping of filter tuning keys (update_rate_hz, speed_sigma_mps, ...)"},
@@ -2228,7 +1554,7 @@ static const key_desc top_keys[] = {
 
 static const key_desc scene_root = {
     .name = "",
-    .parse = parse_map,
+    .parse = mc_sk_parse_map,
     .sub = top_keys,
     .n_sub = COUNT(top_keys),
     .check = check_top,
@@ -2300,23 +1626,23 @@ static ins_status yaml_failure(const parse_ctx *c, const yaml_parser_t *p, const
     const char *problem = p->problem != NULL ? p->problem : "unknown problem";
     switch (p->error) {
     case YAML_MEMORY_ERROR:
-        return fail_nomem(c);
+        return mc_sk_fail_nomem(c);
     case YAML_READER_ERROR:
-        return fail_at(c, offset_line(buf, len, p->problem_offset),
-                       "YAML syntax error at byte %zu: %s (expected UTF-8 text)", p->problem_offset,
-                       problem);
+        return mc_sk_fail_at(c, offset_line(buf, len, p->problem_offset),
+                             "YAML syntax error at byte %zu: %s (expected UTF-8 text)",
+                             p->problem_offset, problem);
     default:
         break;
     }
     if (p->context != NULL) {
-        return fail_at(c, (unsigned long)p->problem_mark.line + 1u,
-                       "YAML syntax error at column %lu: %s (%s at line %lu)",
-                       (unsigned long)p->problem_mark.column + 1u, problem, p->context,
-                       (unsigned long)p->context_mark.line + 1u);
+        return mc_sk_fail_at(c, (unsigned long)p->problem_mark.line + 1u,
+                             "YAML syntax error at column %lu: %s (%s at line %lu)",
+                             (unsigned long)p->problem_mark.column + 1u, problem, p->context,
+                             (unsigned long)p->context_mark.line + 1u);
     }
-    return fail_at(c, (unsigned long)p->problem_mark.line + 1u,
-                   "YAML syntax error at column %lu: %s",
-                   (unsigned long)p->problem_mark.column + 1u, problem);
+    return mc_sk_fail_at(c, (unsigned long)p->problem_mark.line + 1u,
+                         "YAML syntax error at column %lu: %s",
+                         (unsigned long)p->problem_mark.column + 1u, problem);
 }
 
 /* Copies the file stem of path (no directory, no last extension) into out. */
@@ -2380,10 +1706,10 @@ static ins_status apply_sets(const parse_ctx *c, yaml_document_t *doc, const cha
         const mc_yaml_set_result r =
             mc_yaml_set(doc, key, klen, eq + 1, SET_LINE_BASE + i, why, sizeof why);
         if (r == MC_YAML_SET_NOMEM) {
-            return fail_nomem(c);
+            return mc_sk_fail_nomem(c);
         }
         if (r == MC_YAML_SET_BAD) {
-            st = fail_at(c, SET_LINE_BASE + i + 1u, "%s", why);
+            st = mc_sk_fail_at(c, SET_LINE_BASE + i + 1u, "%s", why);
         }
         c->work->set_used[i] = r != MC_YAML_SET_DEFERRED;
     }
@@ -2400,20 +1726,20 @@ static ins_status parse_document(const parse_ctx *c, const unsigned char *buf, s
                                  const char *noun)
 {
     if (len == 0) {
-        return fail_at(c, 1, "empty %s (expected %s)", noun, d->expected);
+        return mc_sk_fail_at(c, 1, "empty %s (expected %s)", noun, d->expected);
     }
     unsigned long guard_line = 1;
     char guard_why[128];
     ins_status gst = traj_yaml_guard(buf, len, &guard_line, guard_why, sizeof guard_why);
     if (gst == INS_ERR_NOMEM) {
-        return fail_nomem(c);
+        return mc_sk_fail_nomem(c);
     }
     if (gst != INS_OK) {
-        return fail_at(c, guard_line, "%s", guard_why);
+        return mc_sk_fail_at(c, guard_line, "%s", guard_why);
     }
     yaml_parser_t parser;
     if (!yaml_parser_initialize(&parser)) {
-        return fail_nomem(c);
+        return mc_sk_fail_nomem(c);
     }
     yaml_parser_set_input_string(&parser, buf, len);
     yaml_document_t doc;
@@ -2430,7 +1756,7 @@ static ins_status parse_document(const parse_ctx *c, const unsigned char *buf, s
     if (st != INS_OK) {
         /* an override that cannot be applied: the document is not walked */
     } else if (root == NULL) {
-        st = fail_at(c, 1, "%s has no keys (expected %s)", noun, d->expected);
+        st = mc_sk_fail_at(c, 1, "%s has no keys (expected %s)", noun, d->expected);
     } else {
         st = section(&cd, d, key_path, root);
     }
@@ -2443,9 +1769,9 @@ static ins_status parse_document(const parse_ctx *c, const unsigned char *buf, s
         } else {
             yaml_node_t *extra = yaml_document_get_root_node(&next);
             if (extra != NULL) {
-                ins_status xst = fail_at(c, node_line(extra),
-                                         "a second YAML document (expected one %s per file)",
-                                         c->from == NULL ? "scene" : "document");
+                ins_status xst = mc_sk_fail_at(c, mc_sk_node_line(extra),
+                                               "a second YAML document (expected one %s per file)",
+                                               c->from == NULL ? "scene" : "document");
                 st = st != INS_OK ? st : xst;
             }
             yaml_document_delete(&next);
@@ -2511,9 +1837,10 @@ static void sets_unused(const parse_ctx *c)
 {
     for (size_t i = 0; c->sets != NULL && i < c->sets->n; i++) {
         if (!c->work->set_used[i]) {
-            fail_at(c, SET_LINE_BASE + i + 1u,
-                    "a key on the way holds a value, not a section (expected a key of a section "
-                    "or of an included file)");
+            mc_sk_fail_at(
+                c, SET_LINE_BASE + i + 1u,
+                "a key on the way holds a value, not a section (expected a key of a section "
+                "or of an included file)");
         }
     }
 }
@@ -2565,7 +1892,7 @@ ins_status mc_scene_read_set(const char *path, const mc_scene_sets *sets, mc_sce
     ins_problems_init(&problems, err);
     parse_ctx c = {
         .path = path, .doc = NULL, .work = w, .problems = &problems, .from = NULL, .sets = sets};
-    st = parse_document(&c, buf, len, &scene_root, "", walk_map, "scene file");
+    st = parse_document(&c, buf, len, &scene_root, "", mc_sk_walk_map, "scene file");
     if (st == INS_OK) {
         sets_unused(&c);
     }

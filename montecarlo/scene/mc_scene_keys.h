@@ -1,0 +1,185 @@
+/*
+ * mc_scene_keys.h - private to scene/: the key tables of the scene reader and
+ * the handlers every section shares (mc_scene_keys.c).
+ *
+ * The schema is a tree of const key tables (key_desc): each key names the
+ * handler that parses its value, the field it fills (an offset into a private
+ * working copy, scene_work) and, for numbers in the units of the field, the
+ * factor to SI (ins_units.h). A section (imu, initial, vibration, odometry, ...)
+ * lives in its own file, mc_scene_<section>.c, with its table and its
+ * cross-checks, and hands the top level one value handler (mc_sk_parse_<section>);
+ * mc_scene.c walks the document and holds the top-level keys.
+ */
+#ifndef MC_SCENE_KEYS_H
+#define MC_SCENE_KEYS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include <yaml.h>
+
+#include "ins_status.h"
+#include "mc_scene.h"
+
+/* Most keys in any one mapping of the schema (imu.gyro: every unit of every kind). */
+#define SCENE_MAX_KEYS                                                                             \
+    (INS_N_KINDS * INS_KIND_MAX_UNITS > 24 ? INS_N_KINDS * INS_KIND_MAX_UNITS : 24)
+/* Longest key of a mapping made from the table of kinds ("turn_on_bias_mps2"). */
+#define SCENE_KEY_BYTES 40
+/* Longest dotted key path ("imu.accel.vrw_ug_rthz") kept for messages. */
+#define SCENE_KEY_PATH_BYTES 96
+/* Room for "one of: a, b, c" lists in messages. */
+#define SCENE_LIST_BYTES 512
+/* A value at its bound passes: the bound is compared in SI, where the key's unit
+ * factor and the bound's own product may round apart by an ulp or two
+ * ("10000 mdps/sqrt(Hz) is above the physical bound 10000"). */
+#define MC_BOUND_SLACK (1.0 + 1e-12)
+/* Characters of a file's text quoted in a message. */
+#define SCENE_QUOTE_CHARS 40
+/* Most redundant sensors averaged (imu.redundancy). */
+#define SCENE_MAX_REDUNDANCY 1000u
+
+/* What the Euler mechanism does at its singularity (euler_singularity:). */
+enum { SCENE_SINGULAR_STOP = 0, SCENE_SINGULAR_HANDOVER = 1 };
+
+/* Keys of the initial: mapping (initial_keys): the 1σ keys, then covariance_file. */
+#define SCENE_INIT_SIGMA_KEYS 19
+
+/* The scene being built; the enumerations as the name tables write them (int), set in the
+ * scene's enum fields once the whole file has been read without a problem. */
+typedef struct scene_work {
+    mc_scene scene;
+    int pink;                   /* mc_pink_kind */
+    int mechanism;              /* mc_mechanism_kind */
+    int singular;               /* SCENE_SINGULAR_* */
+    int nav_mode;               /* mc_nav_mode */
+    int odo_speed, odo_heading; /* ins_odo_speed, ins_odo_heading */
+    /* imu.kalibr: the four densities of a Kalibr imu.yaml (SI), merged into
+     * scene.imu by check_imu; [0] accel noise, [1] accel random walk, [2] gyro
+     * noise, [3] gyro random walk */
+    double kalibr[4];
+    double init_sigma[SCENE_INIT_SIGMA_KEYS];  /* initial: 1σ of each key (SI), 0 when absent */
+    unsigned char set_used[MC_SCENE_SETS_MAX]; /* --set i has been applied (or refused) */
+} scene_work;
+
+/* What every handler needs: where messages point and where values go. */
+typedef struct parse_ctx {
+    const char *path;
+    yaml_document_t *doc;
+    scene_work *work;
+    ins_problems *problems;    /* where problems are recorded */
+    const char *from;          /* an included file: "scene.yaml:7", where; NULL: the scene */
+    const mc_scene_sets *sets; /* the --set overrides, or NULL */
+} parse_ctx;
+
+/* One name of an enumeration (gravity, mechanism, pink, outputs). */
+typedef struct name_value {
+    const char *name;
+    int value;
+} name_value;
+
+typedef struct key_desc key_desc;
+
+/* Parses the value of key d (dotted path key_path) into c->work. */
+typedef ins_status (*value_fn)(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               yaml_node_t *value);
+
+/*
+ * Cross-checks a whole mapping once its keys are parsed: lines[i] is the
+ * 1-based line of d->sub[i] or 0 when the key is absent; bad[i] is 1 when
+ * its value was refused (the field then holds its default).
+ */
+typedef ins_status (*check_fn)(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               const yaml_node_t *map, const unsigned long *lines,
+                               const unsigned char *bad);
+
+struct key_desc {
+    const char *name;
+    value_fn parse;
+    size_t offset;       /* field in scene_work (not used by maps) */
+    double factor;       /* field unit -> SI, for noise values */
+    double max;          /* noise values: largest accepted value in SI (0: no bound) */
+    const char *group;   /* keys of one quantity in several units: the quantity ("arw") */
+    const key_desc *sub; /* nested mapping: its keys */
+    size_t n_sub;
+    check_fn check;          /* nested mapping: optional cross-check */
+    const name_value *names; /* enumerations: the accepted names */
+    size_t n_names;
+    const char *expected; /* what a valid value looks like, for messages */
+    size_t n_listed;      /* nested mapping: keys named in messages (0: all of sub) */
+};
+
+/*
+ * Nodes made by `--set` carry the line SET_LINE_BASE + i + 1 (1-based) for
+ * override i, far above any line of a file of SCENE_MAX_BYTES; messages at
+ * such a line name the override instead ("--set KEY:").
+ */
+#define SET_LINE_BASE (1ul << 30)
+
+#define FIELD(member) offsetof(scene_work, member)
+#define COUNT(array) (sizeof(array) / sizeof((array)[0]))
+#define NOISE_EXPECTED(unit)                                                                       \
+    "[x, y, z] of non-negative numbers in " unit ", or one number for all axes"
+
+/*
+ * Messages: node_line is a node's 1-based line; place_text writes "path:line", or
+ * "--set KEY" for an override's line; fail_at records "place: message" (with "(in the
+ * file included at ...)" inside an included file) and returns INS_ERR_INPUT;
+ * fail_nomem records the lack of memory and returns INS_ERR_NOMEM.
+ */
+unsigned long mc_sk_node_line(const yaml_node_t *node);
+unsigned long mc_sk_line_of(const key_desc *d, const unsigned long *lines, const char *name);
+void mc_sk_place_text(const parse_ctx *c, unsigned long line, char *out, size_t size);
+ins_status mc_sk_fail_nomem(const parse_ctx *c);
+ins_status mc_sk_fail_at(const parse_ctx *c, unsigned long line, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+/* "a, b, c": the keys of a table, the names of an enumeration. */
+void mc_sk_list_keys(const key_desc *keys, size_t n, char *buf, size_t size);
+void mc_sk_list_names(const name_value *names, size_t n, char *buf, size_t size);
+/* Scalars: what a node is ("a list"), its text, whether it is YAML's null. */
+const char *mc_sk_node_kind(const yaml_node_t *node);
+const char *mc_sk_scalar_text(const yaml_node_t *node);
+int mc_sk_scalar_is_null(const yaml_node_t *node);
+/*
+ * Values of key d at key_path: each refuses with "key_path: what is wrong (expected
+ * d->expected)" and leaves its output untouched; field is where d's value goes in
+ * c->work; the parse_* are value handlers (value_fn) for key tables.
+ */
+ins_status mc_sk_need_scalar(const parse_ctx *c, const key_desc *d, const char *key_path,
+                             const yaml_node_t *node);
+ins_status mc_sk_get_text(const parse_ctx *c, const key_desc *d, const char *key_path,
+                          const yaml_node_t *node, size_t size, const char **out);
+ins_status mc_sk_get_number(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            const yaml_node_t *node, double *out);
+ins_status mc_sk_get_integer(const parse_ctx *c, const key_desc *d, const char *key_path,
+                             const yaml_node_t *node, uint64_t *out, int *negative);
+void *mc_sk_field(const parse_ctx *c, const key_desc *d);
+ins_status mc_sk_get_count(const parse_ctx *c, const key_desc *d, const char *key_path,
+                           yaml_node_t *value, uint64_t lo, uint64_t hi, uint64_t *v);
+ins_status mc_sk_lookup_name(const parse_ctx *c, const key_desc *d, const char *key_path,
+                             const yaml_node_t *node, int *out);
+ins_status mc_sk_parse_enum(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            yaml_node_t *value);
+ins_status mc_sk_parse_flags(const parse_ctx *c, const key_desc *d, const char *key_path,
+                             yaml_node_t *value);
+ins_status mc_sk_parse_triplet(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               yaml_node_t *value);
+ins_status mc_sk_parse_real(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            yaml_node_t *value);
+/*
+ * Mappings: walk_map walks a mapping against d->sub (every key known and given once,
+ * each value to its handler, then d->check); line_of, bad_of, bad_of_group and
+ * given_of_group read what the walk saw (for check_fn); resolve_path resolves a path
+ * text against the directory of the file being read.
+ */
+ins_status mc_sk_walk_map(const parse_ctx *c, const key_desc *d, const char *key_path,
+                          yaml_node_t *map);
+int mc_sk_bad_of(const key_desc *d, const unsigned char *bad, const char *name);
+int mc_sk_bad_of_group(const key_desc *d, const unsigned char *bad, const char *group);
+int mc_sk_given_of_group(const key_desc *d, const unsigned long *lines, const char *group);
+ins_status mc_sk_parse_map(const parse_ctx *c, const key_desc *d, const char *key_path,
+                           yaml_node_t *value);
+ins_status mc_sk_resolve_path(const parse_ctx *c, const char *key_path, const yaml_node_t *node,
+                              const char *s, char *out);
+
+#endif
