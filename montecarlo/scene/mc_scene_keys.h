@@ -36,8 +36,6 @@
 #define MC_BOUND_SLACK (1.0 + 1e-12)
 /* Characters of a file's text quoted in a message. */
 #define SCENE_QUOTE_CHARS 40
-/* Most redundant sensors averaged (imu.redundancy). */
-#define SCENE_MAX_REDUNDANCY 1000u
 
 /* What the Euler mechanism does at its singularity (euler_singularity:). */
 enum { SCENE_SINGULAR_STOP = 0, SCENE_SINGULAR_HANDOVER = 1 };
@@ -181,5 +179,18 @@ ins_status mc_sk_parse_map(const parse_ctx *c, const key_desc *d, const char *ke
                            yaml_node_t *value);
 ins_status mc_sk_resolve_path(const parse_ctx *c, const char *key_path, const yaml_node_t *node,
                               const char *s, char *out);
+
+/*
+ * A section given as the name of a file (mc_scene.c): the file is read and its root
+ * parsed by section as the value of key d, its problems naming that file.
+ */
+typedef ins_status (*section_fn)(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                 yaml_node_t *root);
+ins_status mc_sk_parse_included(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                yaml_node_t *value, section_fn section, const char *noun);
+
+/* The sections (mc_scene_<section>.c): value handlers of the top-level keys. */
+ins_status mc_sk_parse_imu(const parse_ctx *c, const key_desc *d, const char *key_path,
+                           yaml_node_t *value);
 
 #endif

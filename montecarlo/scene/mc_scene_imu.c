@@ -1,0 +1,581 @@
+/*
+ * mc_scene_imu.c - the imu: section of a scene (mc_scene_keys.h): imu.gyro
+ * and imu.accel, whose keys are made from the rows of ins_noise_kinds.h,
+ * redundancy, delta_temp_k, and a Kalibr imu.yaml (imu.kalibr); the section
+ * may be the name of a file holding it.
+ */
+#include "mc_scene_keys.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ins_noise_kinds.h"
+#include "ins_units.h"
+
+/* Most redundant sensors averaged (imu.redundancy). */
+#define SCENE_MAX_REDUNDANCY 1000u
+
+/*
+ * The values of a deterministic sensor error (ins_noise_kinds.h "deterministic
+ * sensor errors"): n_vals numbers (3 per axis, 6 for the misalignments) or,
+ * when scalar_ok, one for all; signed_ok: a fixed (one unit's) value may be
+ * negative; each of magnitude below max_si in SI (max_si 0: no limit).
+ */
+typedef struct coef_rule {
+    int n_vals;
+    int scalar_ok;
+    int signed_ok;
+    double max_si;
+} coef_rule;
+
+/* The items of a list of r->n_vals values, or of one scalar for all when allowed. */
+static ins_status coef_items(const parse_ctx *c, const key_desc *d, const char *key_path,
+                             yaml_node_t *value, const coef_rule *r, yaml_node_t **items)
+{
+    if (value->type != YAML_SEQUENCE_NODE) {
+        if (!r->scalar_ok) {
+            return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: one number (expected %s)",
+                                 key_path, d->expected);
+        }
+        for (int i = 0; i < r->n_vals; i++) {
+            items[i] = value;
+        }
+        return INS_OK;
+    }
+    ptrdiff_t n = value->data.sequence.items.top - value->data.sequence.items.start;
+    if (n != r->n_vals) {
+        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: list of %td values (expected %s)",
+                             key_path, n, d->expected);
+    }
+    for (int i = 0; i < r->n_vals; i++) {
+        items[i] = yaml_document_get_node(c->doc, value->data.sequence.items.start[i]);
+    }
+    return INS_OK;
+}
+
+/* The values of rule r into v[0..n_vals) in SI. */
+static ins_status parse_coefs(const parse_ctx *c, const key_desc *d, const char *key_path,
+                              yaml_node_t *value, const coef_rule *r, double *v)
+{
+    yaml_node_t *items[6];
+    ins_status st = coef_items(c, d, key_path, value, r, items);
+    for (int i = 0; i < r->n_vals && st == INS_OK; i++) {
+        st = mc_sk_get_number(c, d, key_path, items[i], &v[i]);
+        if (st != INS_OK) {
+            break;
+        }
+        if (v[i] < 0.0 && !r->signed_ok) {
+            return mc_sk_fail_at(c, mc_sk_node_line(items[i]), "%s: %s is negative (expected %s)",
+                                 key_path, mc_sk_scalar_text(items[i]), d->expected);
+        }
+        v[i] *= d->factor;
+        if (r->max_si > 0.0 && !(fabs(v[i]) < r->max_si)) {
+            return mc_sk_fail_at(c, mc_sk_node_line(items[i]),
+                                 "%s: %s is too large in magnitude (expected %s)", key_path,
+                                 mc_sk_scalar_text(items[i]), d->expected);
+        }
+    }
+    return st;
+}
+
+/* Scale factors: 100 % (1e6 ppm) or more would flip or null the axis. */
+#define SCENE_MAX_SF 1.0
+/* Misalignments: 90 degrees or more is another axis. */
+#define SCENE_MAX_MISALIGN_RAD (0.5 * INS_PI)
+
+/* A triplet of rule r (3 values) into the field. */
+static ins_status parse_coef3(const parse_ctx *c, const key_desc *d, const char *key_path,
+                              yaml_node_t *value, const coef_rule *r)
+{
+    double v[3];
+    ins_status st = parse_coefs(c, d, key_path, value, r, v);
+    if (st == INS_OK) {
+        memcpy(mc_sk_field(c, d), v, sizeof v);
+    }
+    return st;
+}
+
+static ins_status parse_sf(const parse_ctx *c, const key_desc *d, const char *key_path,
+                           yaml_node_t *value)
+{
+    const coef_rule r = {3, 1, 0, SCENE_MAX_SF};
+    return parse_coef3(c, d, key_path, value, &r);
+}
+
+static ins_status parse_sf_fixed(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                 yaml_node_t *value)
+{
+    const coef_rule r = {3, 1, 1, SCENE_MAX_SF};
+    return parse_coef3(c, d, key_path, value, &r);
+}
+
+static ins_status parse_gsens_fixed(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                    yaml_node_t *value)
+{
+    const coef_rule r = {3, 1, 1, d->max}; /* the row's bound (ins_noise_kinds.c MAX_GSENS) */
+    return parse_coef3(c, d, key_path, value, &r);
+}
+
+/*
+ * Six misalignments [xy, xz, yx, yz, zx, zy] (m_ab: axis a senses m_ab·x_b)
+ * into the two rows INS_KIND_MIS_A (b = a+1) and INS_KIND_MIS_B (b = a+2),
+ * which follow each other in scene.imu.value (the field is the first).
+ */
+static ins_status parse_misalign_rule(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                      yaml_node_t *value, const coef_rule *r)
+{
+    double v[6];
+    ins_status st = parse_coefs(c, d, key_path, value, r, v);
+    if (st != INS_OK) {
+        return st;
+    }
+    double *out = mc_sk_field(c, d); /* [row A: x, y, z][row B: x, y, z] */
+    for (int i = 0; i < 6; i++) {
+        const int a = i / 2, b = (i % 2 == 0) ? (a == 0 ? 1 : 0) : (a == 2 ? 1 : 2);
+        const int shift = (b - a + 3) % 3; /* 1: row A, 2: row B */
+        out[3 * (shift - 1) + a] = v[i];
+    }
+    return INS_OK;
+}
+
+static ins_status parse_misalign(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                 yaml_node_t *value)
+{
+    const coef_rule r = {6, 1, 0, SCENE_MAX_MISALIGN_RAD};
+    return parse_misalign_rule(c, d, key_path, value, &r);
+}
+
+static ins_status parse_misalign_fixed(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                       yaml_node_t *value)
+{
+    const coef_rule r = {6, 0, 1, SCENE_MAX_MISALIGN_RAD};
+    return parse_misalign_rule(c, d, key_path, value, &r);
+}
+
+/* The number of redundant sensors: a whole number 1 .. SCENE_MAX_REDUNDANCY. */
+static ins_status parse_redundancy(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                   yaml_node_t *value)
+{
+    uint64_t v = 0;
+    int negative = 0;
+    ins_status st = mc_sk_get_integer(c, d, key_path, value, &v, &negative);
+    if (st != INS_OK) {
+        return st;
+    }
+    if (negative || v < 1u || v > SCENE_MAX_REDUNDANCY) {
+        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s%llu is out of range (expected %s)",
+                             key_path, negative ? "-" : "", (unsigned long long)v, d->expected);
+    }
+    *(int *)mc_sk_field(c, d) = (int)v;
+    return INS_OK;
+}
+
+/*
+ * The keys of imu.gyro and imu.accel, made from the rows of
+ * ins_noise_kinds.h: every unit of every kind's quantity
+ * ("<quantity>_<suffix>", factor to SI and bound from ins_unit_table.h and
+ * the row), filling scene.imu.value[sensor][kind]. The first INS_N_KINDS
+ * keys are the kinds' canonical units in kind order (the keys messages
+ * list); the other units follow.
+ */
+typedef struct sensor_keys {
+    key_desc keys[SCENE_MAX_KEYS];
+    char names[SCENE_MAX_KEYS][SCENE_KEY_BYTES];
+    char expected[SCENE_MAX_KEYS][SCENE_LIST_BYTES];
+    char map_expected[SCENE_LIST_BYTES + 16]; /* "a mapping of " + the list */
+    size_t n;                                 /* keys made */
+    size_t n_listed; /* the first n_listed: each kind's canonical key (the ones messages list) */
+} sensor_keys;
+
+/*
+ * The handler and the "expected" text of kind k's key in a unit (text: the
+ * unit for messages; max_in_unit: the row's bound in that unit).
+ */
+static value_fn kind_parser(ins_kind k, const char *unit, double max_in_unit, char *expected,
+                            size_t size)
+{
+    switch (k) {
+    case INS_KIND_SF:
+        snprintf(expected, size, NOISE_EXPECTED("%s") ", each below 1e6 ppm (100 %%)", unit);
+        return parse_sf;
+    case INS_KIND_SF_FIXED:
+        snprintf(expected, size,
+                 "[x, y, z] of signed numbers in %s, or one number for all axes, each of "
+                 "magnitude below 1e6 ppm (100 %%)",
+                 unit);
+        return parse_sf_fixed;
+    case INS_KIND_MIS_A:
+        snprintf(expected, size,
+                 "[xy, xz, yx, yz, zx, zy] of non-negative numbers in %s (m_ab: axis a senses "
+                 "m_ab times axis b), or one number for all six, each below 90 deg",
+                 unit);
+        return parse_misalign;
+    case INS_KIND_MIS_A_FIXED:
+        snprintf(expected, size,
+                 "[xy, xz, yx, yz, zx, zy] of signed numbers in %s (m_ab: axis a senses m_ab "
+                 "times axis b), each of magnitude below 90 deg",
+                 unit);
+        return parse_misalign_fixed;
+    case INS_KIND_GSENS_FIXED:
+        snprintf(expected, size,
+                 "[x, y, z] of signed numbers in %s, or one number for all axes, each of "
+                 "magnitude below %.6g",
+                 unit, max_in_unit);
+        return parse_gsens_fixed;
+    default:
+        snprintf(expected, size, NOISE_EXPECTED("%s (at most %.6g)"), unit, max_in_unit);
+        return mc_sk_parse_triplet;
+    }
+}
+
+/* Appends the key of unit u of kind k on sensor s to t. */
+static void sensor_key_add(ins_sensor s, size_t k, size_t u, sensor_keys *t)
+{
+    const ins_kind_sensor *ks = &ins_noise_kinds[k].sensor[s];
+    const ins_unit *unit = ins_kind_sensor_unit(ks, u);
+    const size_t i = t->n++;
+    ins_kind_sensor_key(ks, u, t->names[i], sizeof t->names[i]);
+    const value_fn parse = kind_parser((ins_kind)k, unit->text, ks->max_si / unit->si_per_unit,
+                                       t->expected[i], sizeof t->expected[i]);
+    t->keys[i] = (key_desc){.name = t->names[i],
+                            .parse = parse,
+                            .offset = FIELD(scene.imu.value) +
+                                      ((size_t)s * INS_N_KINDS + k) * sizeof(double[3]),
+                            .factor = unit->si_per_unit,
+                            .max = ks->max_si,
+                            .group = ks->quantity,
+                            .expected = t->expected[i]};
+}
+
+static void sensor_keys_make(ins_sensor s, sensor_keys *t)
+{
+    char list[SCENE_LIST_BYTES];
+    t->n = 0;
+    for (size_t k = 0; k < INS_N_KINDS; k++) {
+        if (ins_kind_sensor_n_units(&ins_noise_kinds[k].sensor[s]) > 0) {
+            sensor_key_add(s, k, 0, t); /* no units: read with another row's key, or none here */
+        }
+    }
+    t->n_listed = t->n;
+    for (size_t k = 0; k < INS_N_KINDS; k++) {
+        const size_t n_units = ins_kind_sensor_n_units(&ins_noise_kinds[k].sensor[s]);
+        for (size_t u = 1; u < n_units; u++) {
+            sensor_key_add(s, k, u, t);
+        }
+    }
+    mc_sk_list_keys(t->keys, t->n_listed, list,
+                    sizeof list); /* the canonical keys, as messages do */
+    snprintf(t->map_expected, sizeof t->map_expected, "a mapping of %s", list);
+}
+
+/*
+ * A sensor mapping: one quantity in one unit only. Two keys of one group
+ * (arw_mdps_rthz and arw_deg_rthr) are an error at the later one's line,
+ * naming both.
+ */
+static ins_status check_one_unit(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                 const yaml_node_t *map, const unsigned long *lines,
+                                 const unsigned char *bad)
+{
+    (void)map;
+    (void)bad;
+    ins_status st = INS_OK;
+    for (size_t i = 0; i < d->n_sub; i++) {
+        for (size_t j = 0; j < d->n_sub && lines[i] != 0; j++) {
+            if (j != i && lines[j] != 0 && lines[j] < lines[i] &&
+                strcmp(d->sub[i].group, d->sub[j].group) == 0) {
+                st = mc_sk_fail_at(c, lines[i],
+                                   "%s: %s and %s (line %lu) both give %s (expected one unit per "
+                                   "quantity)",
+                                   key_path, d->sub[i].name, d->sub[j].name, lines[j],
+                                   d->sub[i].group);
+                break;
+            }
+        }
+    }
+    return st;
+}
+
+/*
+ * imu.gyro / imu.accel: a scale-factor nonlinearity (ppm of full scale) needs
+ * the range of its axis (the full scale); not judged when a value was refused.
+ */
+static ins_status check_sensor(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               const yaml_node_t *map, const unsigned long *lines,
+                               const unsigned char *bad, ins_sensor s)
+{
+    const double(*v)[3] = c->work->scene.imu.value[s];
+    ins_status st = check_one_unit(c, d, key_path, map, lines, bad);
+    if (st != INS_OK) {
+        return st;
+    }
+    const ins_kind_sensor *range = &ins_noise_kinds[INS_KIND_RANGE].sensor[s];
+    char range_key[SCENE_KEY_BYTES];
+    ins_kind_sensor_key(range, 0, range_key, sizeof range_key);
+    static const ins_kind nl[2] = {INS_KIND_NONLIN, INS_KIND_NONLIN_FIXED};
+    static const char axes[3] = {'x', 'y', 'z'};
+    for (int i = 0; i < 2; ++i) {
+        const char *quantity = ins_noise_kinds[nl[i]].sensor[s].quantity;
+        if (mc_sk_bad_of_group(d, bad, quantity) || mc_sk_bad_of_group(d, bad, range->quantity)) {
+            continue;
+        }
+        for (int a = 0; a < 3; ++a) {
+            if (v[nl[i]][a] != 0.0 && !(v[INS_KIND_RANGE][a] > 0.0)) {
+                const int j = mc_sk_given_of_group(d, lines, quantity);
+                return mc_sk_fail_at(c, j >= 0 ? lines[j] : mc_sk_node_line(map),
+                                     "%s.%s: a nonlinearity on axis %c without a range (expected "
+                                     "%s.%s, the full scale, on that axis)",
+                                     key_path, j >= 0 ? d->sub[j].name : quantity, axes[a],
+                                     key_path, range_key);
+            }
+        }
+    }
+    return INS_OK;
+}
+
+static ins_status check_gyro(const parse_ctx *c, const key_desc *d, const char *key_path,
+                             const yaml_node_t *map, const unsigned long *lines,
+                             const unsigned char *bad)
+{
+    return check_sensor(c, d, key_path, map, lines, bad, INS_SENSOR_GYRO);
+}
+
+static ins_status check_accel(const parse_ctx *c, const key_desc *d, const char *key_path,
+                              const yaml_node_t *map, const unsigned long *lines,
+                              const unsigned char *bad)
+{
+    return check_sensor(c, d, key_path, map, lines, bad, INS_SENSOR_ACCEL);
+}
+
+/* imu.gyro / imu.accel: a mapping walked against the keys of the kinds. */
+static ins_status parse_sensor(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               yaml_node_t *value, ins_sensor s)
+{
+    sensor_keys *t = malloc(sizeof *t);
+    if (t == NULL) {
+        return mc_sk_fail_nomem(c);
+    }
+    sensor_keys_make(s, t);
+    key_desc m = *d;
+    m.sub = t->keys;
+    m.n_sub = t->n;
+    m.n_listed = t->n_listed;
+    m.check = s == INS_SENSOR_GYRO ? check_gyro : check_accel;
+    m.expected = t->map_expected;
+    ins_status st = mc_sk_walk_map(c, &m, key_path, value);
+    free(t);
+    return st;
+}
+
+static ins_status parse_gyro(const parse_ctx *c, const key_desc *d, const char *key_path,
+                             yaml_node_t *value)
+{
+    return parse_sensor(c, d, key_path, value, INS_SENSOR_GYRO);
+}
+
+static ins_status parse_accel(const parse_ctx *c, const key_desc *d, const char *key_path,
+                              yaml_node_t *value)
+{
+    return parse_sensor(c, d, key_path, value, INS_SENSOR_ACCEL);
+}
+
+/* ---- Kalibr's imu.yaml (imu.kalibr) ----------------------------------- */
+
+/* Where each Kalibr density goes: sensor, kind (the same value on all three axes). */
+static const int kalibr_target[4][2] = {{INS_SENSOR_ACCEL, INS_KIND_WHITE},
+                                        {INS_SENSOR_ACCEL, INS_KIND_RRW},
+                                        {INS_SENSOR_GYRO, INS_KIND_WHITE},
+                                        {INS_SENSOR_GYRO, INS_KIND_RRW}};
+
+/* A Kalibr density: a non-negative number of SI, at most its row's bound. */
+static ins_status parse_kalibr_value(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                     yaml_node_t *value)
+{
+    const size_t i = (d->offset - offsetof(scene_work, kalibr)) / sizeof(double);
+    const double max = ins_noise_kinds[kalibr_target[i][1]].sensor[kalibr_target[i][0]].max_si;
+    double x = 0.0;
+    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
+    if (st == INS_OK && x < 0.0) {
+        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is negative (expected %s)", key_path,
+                           mc_sk_scalar_text(value), d->expected);
+    }
+    if (st == INS_OK && x > max) {
+        st = mc_sk_fail_at(c, mc_sk_node_line(value),
+                           "%s: %s is above the physical bound %.6g (expected %s)", key_path,
+                           mc_sk_scalar_text(value), max, d->expected);
+    }
+    if (st == INS_OK) {
+        *(double *)mc_sk_field(c, d) = x;
+    }
+    return st;
+}
+
+/* update_rate: read and checked (a positive number of Hz), not used. */
+static ins_status parse_kalibr_rate(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                    yaml_node_t *value)
+{
+    double x = 0.0;
+    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
+    if (st == INS_OK && !(x > 0.0)) {
+        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is not positive (expected %s)",
+                           key_path, mc_sk_scalar_text(value), d->expected);
+    }
+    return st;
+}
+
+/* rostopic: any one-line text, not used. */
+static ins_status parse_kalibr_topic(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                     yaml_node_t *value)
+{
+    const char *s = NULL;
+    return mc_sk_get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
+}
+
+/* The four densities are required. */
+static ins_status check_kalibr(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               const yaml_node_t *map, const unsigned long *lines,
+                               const unsigned char *bad)
+{
+    (void)bad;
+    ins_status st = INS_OK;
+    for (size_t i = 0; i < 4; i++) {
+        if (lines[i] == 0) {
+            st = mc_sk_fail_at(c, mc_sk_node_line(map), "%s: missing key '%s' (expected %s)",
+                               key_path, d->sub[i].name, d->sub[i].expected);
+        }
+    }
+    return st;
+}
+
+#define KALIBR_FIELD(i) (offsetof(scene_work, kalibr) + (i) * sizeof(double))
+
+/* Kalibr's keys (github.com/ethz-asl/kalibr, wiki "IMU Noise Model"), in SI. */
+static const key_desc kalibr_keys[] = {
+    {.name = "accelerometer_noise_density",
+     .parse = parse_kalibr_value,
+     .offset = KALIBR_FIELD(0),
+     .expected = "a non-negative number of m/s^2/rtHz (the VRW density)"},
+    {.name = "accelerometer_random_walk",
+     .parse = parse_kalibr_value,
+     .offset = KALIBR_FIELD(1),
+     .expected = "a non-negative number of m/s^3/rtHz (the bias random walk)"},
+    {.name = "gyroscope_noise_density",
+     .parse = parse_kalibr_value,
+     .offset = KALIBR_FIELD(2),
+     .expected = "a non-negative number of rad/s/rtHz (the ARW density)"},
+    {.name = "gyroscope_random_walk",
+     .parse = parse_kalibr_value,
+     .offset = KALIBR_FIELD(3),
+     .expected = "a non-negative number of rad/s^2/rtHz (the bias random walk)"},
+    {.name = "update_rate",
+     .parse = parse_kalibr_rate,
+     .expected = "a positive number of Hz (read, not used)"},
+    {.name = "rostopic", .parse = parse_kalibr_topic, .expected = "a one-line text (not used)"},
+};
+
+static ins_status kalibr_section(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                 yaml_node_t *root)
+{
+    key_desc m = *d;
+    m.sub = kalibr_keys;
+    m.n_sub = sizeof kalibr_keys / sizeof kalibr_keys[0];
+    m.check = check_kalibr;
+    return mc_sk_walk_map(c, &m, key_path, root);
+}
+
+static ins_status parse_kalibr(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               yaml_node_t *value)
+{
+    return mc_sk_parse_included(c, d, key_path, value, kalibr_section, "Kalibr file");
+}
+
+/* Line of the first key of quantity q in the mapping under key `sensor` of map, or 0. */
+static unsigned long quantity_line(const parse_ctx *c, const yaml_node_t *map, const char *sensor,
+                                   const char *q)
+{
+    for (yaml_node_pair_t *p = map->data.mapping.pairs.start; p < map->data.mapping.pairs.top;
+         p++) {
+        yaml_node_t *key = yaml_document_get_node(c->doc, p->key);
+        yaml_node_t *v = yaml_document_get_node(c->doc, p->value);
+        if (key->type != YAML_SCALAR_NODE || strcmp(mc_sk_scalar_text(key), sensor) != 0 ||
+            v->type != YAML_MAPPING_NODE) {
+            continue;
+        }
+        for (yaml_node_pair_t *r = v->data.mapping.pairs.start; r < v->data.mapping.pairs.top;
+             r++) {
+            yaml_node_t *k = yaml_document_get_node(c->doc, r->key);
+            size_t n = strlen(q);
+            if (k->type == YAML_SCALAR_NODE && strncmp(mc_sk_scalar_text(k), q, n) == 0 &&
+                mc_sk_scalar_text(k)[n] == '_') {
+                return mc_sk_node_line(k);
+            }
+        }
+    }
+    return 0;
+}
+
+/*
+ * imu: the Kalibr densities go to their kinds on all three axes; a kind
+ * given both by kalibr and by imu.gyro / imu.accel is an error.
+ */
+static ins_status check_imu(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            const yaml_node_t *map, const unsigned long *lines,
+                            const unsigned char *bad)
+{
+    const unsigned long kline = mc_sk_line_of(d, lines, "kalibr");
+    if (kline == 0 || mc_sk_bad_of(d, bad, "kalibr")) {
+        return INS_OK;
+    }
+    ins_status st = INS_OK;
+    for (int i = 0; i < 4; i++) {
+        const ins_sensor sn = (ins_sensor)kalibr_target[i][0];
+        const ins_kind_sensor *ks = &ins_noise_kinds[kalibr_target[i][1]].sensor[sn];
+        const unsigned long qline = quantity_line(c, map, ins_sensor_name(sn), ks->quantity);
+        if (qline != 0) {
+            st = mc_sk_fail_at(c, qline,
+                               "%s.%s: %s is given by %s.kalibr too (line %lu) (expected each "
+                               "quantity once)",
+                               key_path, ins_sensor_name(sn), ks->quantity, key_path, kline);
+            continue;
+        }
+        for (int a = 0; a < 3; a++) {
+            c->work->scene.imu.value[sn][kalibr_target[i][1]][a] = c->work->kalibr[i];
+        }
+    }
+    return st;
+}
+
+static const key_desc imu_keys[] = {
+    {.name = "gyro", .parse = parse_gyro},
+    {.name = "accel", .parse = parse_accel},
+    {.name = "redundancy",
+     .parse = parse_redundancy,
+     .offset = FIELD(scene.imu.redundancy),
+     .expected = "a whole number of identical sensors averaged, 1 to 1000"},
+    {.name = "delta_temp_k",
+     .parse = mc_sk_parse_real,
+     .offset = FIELD(scene.imu.delta_temp_k),
+     .expected = "a finite number of kelvin (temperature change over the trajectory)"},
+    {.name = "kalibr",
+     .parse = parse_kalibr,
+     .expected = "a Kalibr imu.yaml (accelerometer_noise_density, accelerometer_random_walk, "
+                 "gyroscope_noise_density, gyroscope_random_walk, update_rate, rostopic)"},
+};
+
+_Static_assert(COUNT(imu_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
+
+/* imu: a mapping of imu_keys, or the name of a file holding that mapping. */
+ins_status mc_sk_parse_imu(const parse_ctx *c, const key_desc *d, const char *key_path,
+                           yaml_node_t *value)
+{
+    key_desc m = *d;
+    m.sub = imu_keys;
+    m.n_sub = COUNT(imu_keys);
+    m.check = check_imu;
+    if (value->type == YAML_SCALAR_NODE && !mc_sk_scalar_is_null(value)) {
+        return mc_sk_parse_included(c, &m, key_path, value, mc_sk_walk_map, "IMU file");
+    }
+    return mc_sk_walk_map(c, &m, key_path, value);
+}
