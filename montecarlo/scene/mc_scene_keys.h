@@ -192,5 +192,7 @@ ins_status mc_sk_parse_included(const parse_ctx *c, const key_desc *d, const cha
 /* The sections (mc_scene_<section>.c): value handlers of the top-level keys. */
 ins_status mc_sk_parse_imu(const parse_ctx *c, const key_desc *d, const char *key_path,
                            yaml_node_t *value);
+ins_status mc_sk_parse_initial(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               yaml_node_t *value);
 
 #endif
