@@ -105,96 +105,6 @@ static ins_status parse_seed(const parse_ctx *c, const key_desc *d, const char *
     return INS_OK;
 }
 
-/* ---- vibration ---- */
-
-/* A list of 1..max positive finite numbers into the field; the count into *count. */
-static ins_status parse_positive_list(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                      yaml_node_t *value, int min, int max, int *count)
-{
-    if (value->type != YAML_SEQUENCE_NODE) {
-        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: got %s (expected %s)", key_path,
-                             mc_sk_node_kind(value), d->expected);
-    }
-    ptrdiff_t n = value->data.sequence.items.top - value->data.sequence.items.start;
-    if (n < min || n > max) {
-        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: list of %td values (expected %s)",
-                             key_path, n, d->expected);
-    }
-    double v[MC_VIB_MAX_SINES > 2 ? MC_VIB_MAX_SINES : 2];
-    for (ptrdiff_t i = 0; i < n; i++) {
-        yaml_node_t *item = yaml_document_get_node(c->doc, value->data.sequence.items.start[i]);
-        ins_status st = mc_sk_get_number(c, d, key_path, item, &v[i]);
-        if (st != INS_OK) {
-            return st;
-        }
-        if (!(v[i] > 0.0)) {
-            return mc_sk_fail_at(c, mc_sk_node_line(item), "%s: %s is not positive (expected %s)",
-                                 key_path, mc_sk_scalar_text(item), d->expected);
-        }
-    }
-    memcpy(mc_sk_field(c, d), v, (size_t)n * sizeof v[0]);
-    *count = (int)n;
-    return INS_OK;
-}
-
-static ins_status parse_band(const parse_ctx *c, const key_desc *d, const char *key_path,
-                             yaml_node_t *value)
-{
-    int n = 0;
-    ins_status st = parse_positive_list(c, d, key_path, value, 2, 2, &n);
-    const double *b = mc_sk_field(c, d);
-    if (st == INS_OK && !(b[0] < b[1])) {
-        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %g Hz is not below %g Hz (expected %s)",
-                           key_path, b[0], b[1], d->expected);
-    }
-    return st;
-}
-
-static ins_status parse_sine_hz(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                yaml_node_t *value)
-{
-    return parse_positive_list(c, d, key_path, value, 1, MC_VIB_MAX_SINES,
-                               &c->work->scene.vibration.n_sines);
-}
-
-/* A list of [x, y, z] amplitudes, one per sine, into sine_amp[sensor]. */
-static ins_status parse_sine_amps(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                  yaml_node_t *value, ins_sensor s)
-{
-    if (value->type != YAML_SEQUENCE_NODE) {
-        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: got %s (expected %s)", key_path,
-                             mc_sk_node_kind(value), d->expected);
-    }
-    ptrdiff_t n = value->data.sequence.items.top - value->data.sequence.items.start;
-    if (n < 1 || n > MC_VIB_MAX_SINES) {
-        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: list of %td amplitudes (expected %s)",
-                             key_path, n, d->expected);
-    }
-    for (ptrdiff_t i = 0; i < n; i++) {
-        yaml_node_t *item = yaml_document_get_node(c->doc, value->data.sequence.items.start[i]);
-        key_desc one = *d;
-        one.offset += (size_t)i * sizeof(double[3]);
-        ins_status st = mc_sk_parse_triplet(c, &one, key_path, item);
-        if (st != INS_OK) {
-            return st;
-        }
-    }
-    c->work->scene.vibration.n_amp[s] = (int)n;
-    return INS_OK;
-}
-
-static ins_status parse_sine_accel(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                   yaml_node_t *value)
-{
-    return parse_sine_amps(c, d, key_path, value, INS_SENSOR_ACCEL);
-}
-
-static ins_status parse_sine_gyro(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                  yaml_node_t *value)
-{
-    return parse_sine_amps(c, d, key_path, value, INS_SENSOR_GYRO);
-}
-
 static ins_status parse_record(const parse_ctx *c, const key_desc *d, const char *key_path,
                                yaml_node_t *value)
 {
@@ -398,85 +308,6 @@ static const key_desc noise_keys[] = {
      .names = pink_names,
      .n_names = COUNT(pink_names),
      .expected = "fft"},
-};
-
-/*
- * vibration: a PSD needs its band; every amplitude list has one entry per
- * sine_hz (not judged when a value was refused).
- */
-static ins_status check_vibration(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                  const yaml_node_t *map, const unsigned long *lines,
-                                  const unsigned char *bad)
-{
-    const mc_vibration *v = &c->work->scene.vibration;
-    static const char *const psd_keys[2] = {"gyro_psd_dps2_hz", "accel_psd_g2_hz"};
-    static const char *const amp_keys[2] = {"sine_gyro_dps", "sine_accel_g"};
-    for (int s = 0; s < 2; ++s) {
-        const int psd_on = v->psd[s][0] > 0.0 || v->psd[s][1] > 0.0 || v->psd[s][2] > 0.0;
-        if (psd_on && mc_sk_line_of(d, lines, "band_hz") == 0 &&
-            !mc_sk_bad_of(d, bad, psd_keys[s])) {
-            const unsigned long line = mc_sk_line_of(d, lines, psd_keys[s]);
-            return mc_sk_fail_at(c, line != 0 ? line : mc_sk_node_line(map),
-                                 "%s.%s: a random vibration without a band (expected %s.band_hz: "
-                                 "[f1, f2] in Hz)",
-                                 key_path, psd_keys[s], key_path);
-        }
-        if (mc_sk_line_of(d, lines, amp_keys[s]) != 0 && !mc_sk_bad_of(d, bad, amp_keys[s]) &&
-            !mc_sk_bad_of(d, bad, "sine_hz") && v->n_amp[s] != v->n_sines) {
-            return mc_sk_fail_at(
-                c, mc_sk_line_of(d, lines, amp_keys[s]),
-                "%s.%s: %d amplitudes for %d frequencies (expected one [x, y, z] per "
-                "entry of %s.sine_hz)",
-                key_path, amp_keys[s], v->n_amp[s], v->n_sines, key_path);
-        }
-    }
-    return INS_OK;
-}
-
-/*
- * Physical bounds of the vibration (SI): 10 g²/Hz and 100 (°/s)²/Hz, about 100 times the
- * body vibration of a car on a rough road (1e-3 ... 1e-1 g²/Hz); sine amplitudes of 50 g and
- * 1000 °/s (beyond any sensor's range, so the clipping, not the number, decides).
- */
-#define VIB_MAX_ACCEL_PSD (10.0 * INS_G0_MPS2 * INS_G0_MPS2)
-#define VIB_MAX_GYRO_PSD (100.0 * INS_RAD_PER_DEG * INS_RAD_PER_DEG)
-#define VIB_MAX_ACCEL_AMP (50.0 * INS_G0_MPS2)
-#define VIB_MAX_GYRO_AMP (1000.0 * INS_RAD_PER_DEG)
-
-static const key_desc vibration_keys[] = {
-    {.name = "band_hz",
-     .parse = parse_band,
-     .offset = FIELD(scene.vibration.band_hz),
-     .expected = "[f1, f2] in Hz, 0 < f1 < f2 (the band of the random vibration)"},
-    {.name = "accel_psd_g2_hz",
-     .parse = mc_sk_parse_triplet,
-     .offset = FIELD(scene.vibration.psd[INS_SENSOR_ACCEL]),
-     .factor = INS_G0_MPS2 * INS_G0_MPS2,
-     .max = VIB_MAX_ACCEL_PSD,
-     .expected = NOISE_EXPECTED("g^2/Hz (one-sided PSD over band_hz, at most 10)")},
-    {.name = "gyro_psd_dps2_hz",
-     .parse = mc_sk_parse_triplet,
-     .offset = FIELD(scene.vibration.psd[INS_SENSOR_GYRO]),
-     .factor = INS_RAD_PER_DEG * INS_RAD_PER_DEG,
-     .max = VIB_MAX_GYRO_PSD,
-     .expected = NOISE_EXPECTED("(deg/s)^2/Hz (one-sided PSD over band_hz, at most 100)")},
-    {.name = "sine_hz",
-     .parse = parse_sine_hz,
-     .offset = FIELD(scene.vibration.sine_hz),
-     .expected = "a list of 1 to 4 positive frequencies in Hz (engine and wheel orders)"},
-    {.name = "sine_accel_g",
-     .parse = parse_sine_accel,
-     .offset = FIELD(scene.vibration.sine_amp[INS_SENSOR_ACCEL]),
-     .factor = INS_G0_MPS2,
-     .max = VIB_MAX_ACCEL_AMP,
-     .expected = "a list of [x, y, z] amplitudes in g, one per sine_hz, non-negative, at most 50"},
-    {.name = "sine_gyro_dps",
-     .parse = parse_sine_gyro,
-     .offset = FIELD(scene.vibration.sine_amp[INS_SENSOR_GYRO]),
-     .factor = INS_RAD_PER_DEG,
-     .max = VIB_MAX_GYRO_AMP,
-     .expected = "a list of [x, y, z] amplitudes in deg/s, one per sine_hz, non-negative, at "
-                 "most 1000"},
 };
 
 /* ---- navigation: and odometry: (ins_odo.h, doc/odometry.md) ---- */
@@ -703,10 +534,7 @@ static const key_desc top_keys[] = {
      .expected = "a mapping of gyro, accel, redundancy, delta_temp_k, kalibr, or the name of a "
                  "file holding one"},
     {.name = "vibration",
-     .parse = mc_sk_parse_map,
-     .sub = vibration_keys,
-     .n_sub = COUNT(vibration_keys),
-     .check = check_vibration,
+     .parse = mc_sk_parse_vibration,
      .expected = "a mapping of band_hz, accel_psd_g2_hz, gyro_psd_dps2_hz, sine_hz, sine_accel_g, "
                  "sine_gyro_dps"},
     {.name = "noise",

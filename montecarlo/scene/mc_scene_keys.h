@@ -194,5 +194,7 @@ ins_status mc_sk_parse_imu(const parse_ctx *c, const key_desc *d, const char *ke
                            yaml_node_t *value);
 ins_status mc_sk_parse_initial(const parse_ctx *c, const key_desc *d, const char *key_path,
                                yaml_node_t *value);
+ins_status mc_sk_parse_vibration(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                 yaml_node_t *value);
 
 #endif
