@@ -196,5 +196,13 @@ ins_status mc_sk_parse_initial(const parse_ctx *c, const key_desc *d, const char
                                yaml_node_t *value);
 ins_status mc_sk_parse_vibration(const parse_ctx *c, const key_desc *d, const char *key_path,
                                  yaml_node_t *value);
+ins_status mc_sk_parse_navigation(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                  yaml_node_t *value);
+ins_status mc_sk_parse_odometry(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                yaml_node_t *value);
+ins_status mc_sk_parse_ekf(const parse_ctx *c, const key_desc *d, const char *key_path,
+                           yaml_node_t *value);
+/* The odometry model's cross-checks, reported at odo_line (the line of the odometry: key). */
+ins_status mc_sk_check_odometry(const parse_ctx *c, unsigned long odo_line);
 
 #endif
