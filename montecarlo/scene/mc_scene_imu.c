@@ -159,17 +159,11 @@ static ins_status parse_redundancy(const parse_ctx *c, const key_desc *d, const 
                                    yaml_node_t *value)
 {
     uint64_t v = 0;
-    int negative = 0;
-    ins_status st = mc_sk_get_integer(c, d, key_path, value, &v, &negative);
-    if (st != INS_OK) {
-        return st;
+    ins_status st = mc_sk_get_count(c, d, key_path, value, 1u, SCENE_MAX_REDUNDANCY, &v);
+    if (st == INS_OK) {
+        *(int *)mc_sk_field(c, d) = (int)v;
     }
-    if (negative || v < 1u || v > SCENE_MAX_REDUNDANCY) {
-        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s%llu is out of range (expected %s)",
-                             key_path, negative ? "-" : "", (unsigned long long)v, d->expected);
-    }
-    *(int *)mc_sk_field(c, d) = (int)v;
-    return INS_OK;
+    return st;
 }
 
 /*

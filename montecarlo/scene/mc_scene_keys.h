@@ -94,11 +94,13 @@ typedef ins_status (*check_fn)(const parse_ctx *c, const key_desc *d, const char
 struct key_desc {
     const char *name;
     value_fn parse;
-    size_t offset;       /* field in scene_work (not used by maps) */
-    double factor;       /* field unit -> SI, for noise values */
-    double max;          /* noise values: largest accepted value in SI (0: no bound) */
-    const char *group;   /* keys of one quantity in several units: the quantity ("arw") */
-    const key_desc *sub; /* nested mapping: its keys */
+    size_t offset;        /* field in scene_work (not used by maps) */
+    double factor;        /* field unit -> SI, for noise values */
+    double max;           /* noise values: largest accepted value in SI (0: no bound) */
+    double lo, hi;        /* bounded numbers: the accepted range in the key's unit */
+    int lo_open, hi_open; /* 1: lo < x (x < hi); 0: lo <= x (x <= hi) */
+    const char *group;    /* keys of one quantity in several units: the quantity ("arw") */
+    const key_desc *sub;  /* nested mapping: its keys */
     size_t n_sub;
     check_fn check;          /* nested mapping: optional cross-check */
     const name_value *names; /* enumerations: the accepted names */

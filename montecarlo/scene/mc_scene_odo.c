@@ -32,46 +32,8 @@ static ins_status parse_nav_mode(const parse_ctx *c, const key_desc *d, const ch
     return st;
 }
 
-/* Range of one odometry number in its file unit: lo < x (lo_open) or lo <= x; x < hi (hi_open)
- * or x <= hi. */
-typedef struct odo_bound {
-    const char *name;
-    double lo, hi;
-    int lo_open, hi_open;
-} odo_bound;
-
-static const odo_bound odo_bounds[] = {
-    {"radius_error_pct", 0.0, 100.0, 0, 1},
-    {"speed_noise_mps", 0.0, 10.0, 0, 0},
-    {"wheel_radius_m", 0.05, 2.0, 0, 0},
-    {"slip_stiffness", 0.0, 1000.0, 0, 0},
-    {"mu", 0.05, 2.0, 0, 0},
-    {"brake_front", 0.0, 1.0, 0, 0},
-    {"abs_threshold", 0.0, 1.0, 0, 0},
-    {"abs_cycle_hz", 0.5, 50.0, 0, 0},
-    {"abs_amplitude", 0.0, 1.0, 0, 1},
-    {"mass_kg", 100.0, 100000.0, 0, 0},
-    {"cg_height_m", 0.0, 5.0, 0, 0},
-    {"cg_to_front_m", 0.1, 10.0, 0, 0},
-    {"cg_to_rear_m", 0.1, 10.0, 0, 0},
-    {"steering_ratio", 1.0, 100.0, 0, 0},
-    {"steer_offset_deg", 0.0, 90.0, 0, 0},
-    {"steer_resolution_deg", 0.0, 10.0, 0, 0},
-    {"steer_ratio_error_pct", 0.0, 100.0, 0, 1},
-    /* ekf: (all > 0; 0 is the derived default, so not given) */
-    {"update_rate_hz", 0.0, 10000.0, 1, 0},
-    {"speed_sigma_mps", 0.0, 10.0, 1, 0},
-    {"nhc_sigma_mps", 0.0, 10.0, 1, 0},
-    {"gyro_bias_sigma_dph", 0.0, 1e6, 1, 0},
-    {"accel_bias_sigma_ug", 0.0, 1e6, 1, 0},
-    {"scale_sigma_pct", 0.0, 100.0, 1, 1},
-    {"scale_rw_pct_rts", 0.0, 100.0, 1, 0},
-    {"p0_pos_m", 0.0, 1e4, 1, 0},
-    {"p0_vel_mps", 0.0, 100.0, 1, 0},
-    {"p0_att_deg", 0.0, 90.0, 1, 0},
-};
-
-/* A number of d's unit inside its odo_bounds row, stored times d->factor (SI). */
+/* A number of d's unit inside d's range (d->lo, d->hi, the ends open or closed), stored times
+ * d->factor (SI). */
 static ins_status parse_odo_num(const parse_ctx *c, const key_desc *d, const char *key_path,
                                 yaml_node_t *value)
 {
@@ -80,28 +42,22 @@ static ins_status parse_odo_num(const parse_ctx *c, const key_desc *d, const cha
     if (st != INS_OK) {
         return st;
     }
-    for (size_t i = 0; i < sizeof odo_bounds / sizeof odo_bounds[0]; ++i) {
-        const odo_bound *b = &odo_bounds[i];
-        if (strcmp(b->name, d->name) != 0) {
-            continue;
-        }
-        const int low = b->lo_open ? !(x > b->lo) : !(x >= b->lo);
-        const int high = b->hi_open ? !(x < b->hi) : !(x <= b->hi);
-        if (low || high) {
-            return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is out of range (expected %s)",
-                                 key_path, mc_sk_scalar_text(value), d->expected);
-        }
+    const int low = d->lo_open ? !(x > d->lo) : !(x >= d->lo);
+    const int high = d->hi_open ? !(x < d->hi) : !(x <= d->hi);
+    if (low || high) {
+        return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is out of range (expected %s)",
+                             key_path, mc_sk_scalar_text(value), d->expected);
     }
     *(double *)mc_sk_field(c, d) = x * d->factor;
     return INS_OK;
 }
 
-/* Ticks per wheel revolution: a whole number 1 .. 100000. */
+/* Ticks per wheel revolution: a whole number d->lo .. d->hi. */
 static ins_status parse_ticks(const parse_ctx *c, const key_desc *d, const char *key_path,
                               yaml_node_t *value)
 {
     uint64_t v = 0;
-    ins_status st = mc_sk_get_count(c, d, key_path, value, 1u, 100000u, &v);
+    ins_status st = mc_sk_get_count(c, d, key_path, value, (uint64_t)d->lo, (uint64_t)d->hi, &v);
     if (st == INS_OK) {
         *(unsigned *)mc_sk_field(c, d) = (unsigned)v;
     }
@@ -117,45 +73,61 @@ static const key_desc navigation_keys[] = {
      .expected = "free_inertial, dead_reckoning or ekf"},
 };
 
-#define ODO_NUM(key, member, si, text)                                                             \
+/* The ends of a range (key_desc lo_open, hi_open): lo <= x (CLOSED) or lo < x (OPEN). */
+enum { CLOSED = 0, OPEN = 1 };
+
+/*
+ * A number key of a section: its name, where it goes (member of scene.odo or scene.ekf),
+ * its unit's factor to SI, its range in that unit (each key's bounds, declared here once)
+ * and what the message expects.
+ */
+#define BOUNDED_NUM(key, field, si, lo_, hi_, lo_end, hi_end, text)                                \
     {                                                                                              \
-        .name = key, .parse = parse_odo_num, .offset = FIELD(scene.odo.member), .factor = si,      \
-        .expected = text                                                                           \
+        .name = key, .parse = parse_odo_num, .offset = field, .factor = si, .lo = lo_, .hi = hi_,  \
+        .lo_open = lo_end, .hi_open = hi_end, .expected = text                                     \
     }
+#define ODO_NUM(key, member, ...) BOUNDED_NUM(key, FIELD(scene.odo.member), __VA_ARGS__)
 
 static const key_desc odometry_keys[] = {
-    ODO_NUM("radius_error_pct", radius_sigma, 0.01,
+    ODO_NUM("radius_error_pct", radius_sigma, 0.01, 0.0, 100.0, CLOSED, OPEN,
             "a 1-sigma effective-radius error in %, 0 <= x < 100 (per axle per iteration)"),
     {.name = "ticks_per_rev",
      .parse = parse_ticks,
      .offset = FIELD(scene.odo.ticks_per_rev),
+     .lo = 1.0,
+     .hi = 100000.0,
      .expected = "a whole number of ticks per wheel revolution, 1 to 100000"},
-    ODO_NUM("speed_noise_mps", speed_noise_mps, 1.0,
+    ODO_NUM("speed_noise_mps", speed_noise_mps, 1.0, 0.0, 10.0, CLOSED, CLOSED,
             "a white speed-noise 1-sigma per sample interval in m/s, 0 to 10"),
-    ODO_NUM("wheel_radius_m", wheel_radius_m, 1.0, "an effective rolling radius in m, 0.05 to 2"),
-    ODO_NUM("slip_stiffness", slip_stiffness, 1.0,
+    ODO_NUM("wheel_radius_m", wheel_radius_m, 1.0, 0.05, 2.0, CLOSED, CLOSED,
+            "an effective rolling radius in m, 0.05 to 2"),
+    ODO_NUM("slip_stiffness", slip_stiffness, 1.0, 0.0, 1000.0, CLOSED, CLOSED,
             "the tyre's longitudinal slip stiffness per unit load C_kappa/F_z, 0 (no slip) to "
             "1000"),
-    ODO_NUM("mu", mu, 1.0, "a friction coefficient, 0.05 to 2"),
-    ODO_NUM("brake_front", brake_front, 1.0, "the front axle's share of the braking force, 0 to 1"),
-    ODO_NUM("abs_threshold", abs_threshold, 1.0,
+    ODO_NUM("mu", mu, 1.0, 0.05, 2.0, CLOSED, CLOSED, "a friction coefficient, 0.05 to 2"),
+    ODO_NUM("brake_front", brake_front, 1.0, 0.0, 1.0, CLOSED, CLOSED,
+            "the front axle's share of the braking force, 0 to 1"),
+    ODO_NUM("abs_threshold", abs_threshold, 1.0, 0.0, 1.0, CLOSED, CLOSED,
             "the braking utilisation |F_x|/(mu F_z) at which ABS engages, 0 (no ABS) to 1"),
-    ODO_NUM("abs_cycle_hz", abs_cycle_hz, 1.0, "the ABS slip cycle's frequency in Hz, 0.5 to 50"),
-    ODO_NUM("abs_amplitude", abs_amplitude, 1.0,
+    ODO_NUM("abs_cycle_hz", abs_cycle_hz, 1.0, 0.5, 50.0, CLOSED, CLOSED,
+            "the ABS slip cycle's frequency in Hz, 0.5 to 50"),
+    ODO_NUM("abs_amplitude", abs_amplitude, 1.0, 0.0, 1.0, CLOSED, OPEN,
             "the ABS slip cycle's amplitude relative to the peak slip, 0 <= x < 1"),
-    ODO_NUM("mass_kg", mass_kg, 1.0, "the vehicle mass in kg, 100 to 100000"),
-    ODO_NUM("cg_height_m", cg_height_m, 1.0, "the centre-of-gravity height in m, 0 to 5"),
-    ODO_NUM("cg_to_front_m", cg_to_front_m, 1.0,
+    ODO_NUM("mass_kg", mass_kg, 1.0, 100.0, 100000.0, CLOSED, CLOSED,
+            "the vehicle mass in kg, 100 to 100000"),
+    ODO_NUM("cg_height_m", cg_height_m, 1.0, 0.0, 5.0, CLOSED, CLOSED,
+            "the centre-of-gravity height in m, 0 to 5"),
+    ODO_NUM("cg_to_front_m", cg_to_front_m, 1.0, 0.1, 10.0, CLOSED, CLOSED,
             "the distance centre of gravity to front axle in m, 0.1 to 10"),
-    ODO_NUM("cg_to_rear_m", cg_to_rear_m, 1.0,
+    ODO_NUM("cg_to_rear_m", cg_to_rear_m, 1.0, 0.1, 10.0, CLOSED, CLOSED,
             "the distance centre of gravity to rear axle in m, 0.1 to 10"),
-    ODO_NUM("steering_ratio", steering_ratio, 1.0,
+    ODO_NUM("steering_ratio", steering_ratio, 1.0, 1.0, 100.0, CLOSED, CLOSED,
             "the steering ratio (steering-wheel per road-wheel angle), 1 to 100"),
-    ODO_NUM("steer_offset_deg", steer_offset_rad, INS_RAD_PER_DEG,
+    ODO_NUM("steer_offset_deg", steer_offset_rad, INS_RAD_PER_DEG, 0.0, 90.0, CLOSED, CLOSED,
             "a 1-sigma steering-angle offset in degrees, 0 to 90 (per iteration)"),
-    ODO_NUM("steer_resolution_deg", steer_resolution_rad, INS_RAD_PER_DEG,
-            "a steering-angle resolution in degrees, 0 (none) to 10"),
-    ODO_NUM("steer_ratio_error_pct", steer_ratio_sigma, 0.01,
+    ODO_NUM("steer_resolution_deg", steer_resolution_rad, INS_RAD_PER_DEG, 0.0, 10.0, CLOSED,
+            CLOSED, "a steering-angle resolution in degrees, 0 (none) to 10"),
+    ODO_NUM("steer_ratio_error_pct", steer_ratio_sigma, 0.01, 0.0, 100.0, CLOSED, OPEN,
             "a 1-sigma steering-ratio error in %, 0 <= x < 100 (per iteration)"),
     {.name = "speed_from",
      .parse = mc_sk_parse_enum,
@@ -173,30 +145,29 @@ static const key_desc odometry_keys[] = {
 
 _Static_assert(COUNT(odometry_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
 
-#define EKF_NUM(key, member, si, text)                                                             \
-    {                                                                                              \
-        .name = key, .parse = parse_odo_num, .offset = FIELD(scene.ekf.member), .factor = si,      \
-        .expected = text                                                                           \
-    }
+#define EKF_NUM(key, member, ...) BOUNDED_NUM(key, FIELD(scene.ekf.member), __VA_ARGS__)
 
+/* ekf: all > 0 (0 is the derived default, so not given). */
 static const key_desc ekf_keys[] = {
-    EKF_NUM("update_rate_hz", update_rate_hz, 1.0,
+    EKF_NUM("update_rate_hz", update_rate_hz, 1.0, 0.0, 10000.0, OPEN, CLOSED,
             "wheel-speed and NHC updates per second, 0 < x <= 10000 (at most the IMU rate)"),
-    EKF_NUM("speed_sigma_mps", speed_sigma_mps, 1.0,
+    EKF_NUM("speed_sigma_mps", speed_sigma_mps, 1.0, 0.0, 10.0, OPEN, CLOSED,
             "the wheel-speed noise 1-sigma of one update in m/s, 0 < x <= 10"),
-    EKF_NUM("nhc_sigma_mps", nhc_sigma_mps, 1.0,
+    EKF_NUM("nhc_sigma_mps", nhc_sigma_mps, 1.0, 0.0, 10.0, OPEN, CLOSED,
             "the non-holonomic-constraint noise 1-sigma in m/s, 0 < x <= 10"),
-    EKF_NUM("gyro_bias_sigma_dph", gyro_bias_sigma_radps, INS_RAD_PER_DEG / 3600.0,
-            "an initial gyro-bias 1-sigma in deg/h, 0 < x <= 1e6"),
-    EKF_NUM("accel_bias_sigma_ug", accel_bias_sigma_mps2, INS_MPS2_PER_UG,
+    EKF_NUM("gyro_bias_sigma_dph", gyro_bias_sigma_radps, INS_RAD_PER_DEG / 3600.0, 0.0, 1e6, OPEN,
+            CLOSED, "an initial gyro-bias 1-sigma in deg/h, 0 < x <= 1e6"),
+    EKF_NUM("accel_bias_sigma_ug", accel_bias_sigma_mps2, INS_MPS2_PER_UG, 0.0, 1e6, OPEN, CLOSED,
             "an initial accelerometer-bias 1-sigma in ug, 0 < x <= 1e6"),
-    EKF_NUM("scale_sigma_pct", scale_sigma, 0.01,
+    EKF_NUM("scale_sigma_pct", scale_sigma, 0.01, 0.0, 100.0, OPEN, OPEN,
             "an initial wheel-speed scale-factor 1-sigma in %, 0 < x < 100"),
-    EKF_NUM("scale_rw_pct_rts", scale_rw_rts, 0.01,
+    EKF_NUM("scale_rw_pct_rts", scale_rw_rts, 0.01, 0.0, 100.0, OPEN, CLOSED,
             "a wheel-speed scale-factor random-walk density in %/sqrt(s), 0 < x <= 100"),
-    EKF_NUM("p0_pos_m", p0_pos_m, 1.0, "an initial position 1-sigma in m, 0 < x <= 1e4"),
-    EKF_NUM("p0_vel_mps", p0_vel_mps, 1.0, "an initial velocity 1-sigma in m/s, 0 < x <= 100"),
-    EKF_NUM("p0_att_deg", p0_att_rad, INS_RAD_PER_DEG,
+    EKF_NUM("p0_pos_m", p0_pos_m, 1.0, 0.0, 1e4, OPEN, CLOSED,
+            "an initial position 1-sigma in m, 0 < x <= 1e4"),
+    EKF_NUM("p0_vel_mps", p0_vel_mps, 1.0, 0.0, 100.0, OPEN, CLOSED,
+            "an initial velocity 1-sigma in m/s, 0 < x <= 100"),
+    EKF_NUM("p0_att_deg", p0_att_rad, INS_RAD_PER_DEG, 0.0, 90.0, OPEN, CLOSED,
             "an initial attitude 1-sigma in degrees, 0 < x <= 90"),
 };
 
