@@ -280,8 +280,10 @@ static double psd_quant(double qn, double f_hz, double fs_hz)
 #define MAX_ACCEL_TCO (0.1 * INS_G0_MPS2)
 /* 100 %: a scale-factor error as large as the signal (~30 × a consumer ±3 % tolerance) */
 #define MAX_SF 1.0
+#define SF_WORDS "1e6 ppm (100 %)" /* MAX_SF as the messages say it */
 /* 90°: an axis turned onto another (the readers refuse 90° itself) */
 #define MAX_MISALIGN (0.5 * INS_PI)
+#define MISALIGN_WORDS "90 deg" /* MAX_MISALIGN as the messages say it */
 /* 10 °/s/g: 100 × 0.1 °/s/g (a consumer gyro's g-sensitivity) */
 #define MAX_GSENS (10.0 * INS_RAD_PER_DEG / INS_G0_MPS2)
 /* 400 000 °/s and 1000 g: 100 × a consumer part's largest range (4000 °/s, ±16 g ... ±24 g
@@ -372,6 +374,8 @@ const ins_noise_kind ins_noise_kinds[INS_N_KINDS] = {
     [INS_KIND_SF] = {.id = INS_KIND_SF,
                      .name = "sf",
                      .source = INS_SOURCE_SCALE_FACTOR,
+                     .shape = INS_SHAPE_SCALE,
+                     .bound_text = SF_WORDS,
                      .sensor = {{"SF", "sf", U(PPM, PCT), MAX_SF, NULL, GYRO},
                                 {"SF", "sf", U(PPM, PCT), MAX_SF, NULL, ACCEL}},
                      .value_per_level = 1.0,
@@ -390,6 +394,8 @@ const ins_noise_kind ins_noise_kinds[INS_N_KINDS] = {
     [INS_KIND_SF_FIXED] = {.id = INS_KIND_SF_FIXED,
                            .name = "sf_fixed",
                            .source = INS_SOURCE_FIXED,
+                           .shape = INS_SHAPE_SCALE_SIGNED,
+                           .bound_text = SF_WORDS,
                            .sensor = {{"SF-fixed", "sf_fixed", U(PPM, PCT), MAX_SF, NULL, GYRO},
                                       {"SF-fixed", "sf_fixed", U(PPM, PCT), MAX_SF, NULL, ACCEL}},
                            .value_per_level = 1.0,
@@ -403,6 +409,8 @@ const ins_noise_kind ins_noise_kinds[INS_N_KINDS] = {
     [INS_KIND_MIS_A] = {.id = INS_KIND_MIS_A,
                         .name = "mis_a",
                         .source = INS_SOURCE_MISALIGN_A,
+                        .shape = INS_SHAPE_PAIRS,
+                        .bound_text = MISALIGN_WORDS,
                         .sensor = {{"MIS", "misalign", U(MRAD, DEG), MAX_MISALIGN, NULL, GYRO},
                                    {"MIS", "misalign", U(MRAD, DEG), MAX_MISALIGN, NULL, ACCEL}},
                         .value_per_level = 1.0,
@@ -414,6 +422,8 @@ const ins_noise_kind ins_noise_kinds[INS_N_KINDS] = {
     [INS_KIND_MIS_B] = {.id = INS_KIND_MIS_B,
                         .name = "mis_b",
                         .source = INS_SOURCE_MISALIGN_B,
+                        .shape = INS_SHAPE_PAIRS,
+                        .bound_text = MISALIGN_WORDS,
                         .sensor = {{"MIS", NULL, {INS_UNIT_NONE}, MAX_MISALIGN, NULL, GYRO},
                                    {"MIS", NULL, {INS_UNIT_NONE}, MAX_MISALIGN, NULL, ACCEL}},
                         .value_per_level = 1.0,
@@ -426,6 +436,8 @@ const ins_noise_kind ins_noise_kinds[INS_N_KINDS] = {
         {.id = INS_KIND_MIS_A_FIXED,
          .name = "mis_a_fixed",
          .source = INS_SOURCE_FIXED,
+         .shape = INS_SHAPE_PAIRS_SIGNED,
+         .bound_text = MISALIGN_WORDS,
          .sensor = {{"MIS-fixed", "misalign_fixed", U(MRAD, DEG), MAX_MISALIGN, NULL, GYRO},
                     {"MIS-fixed", "misalign_fixed", U(MRAD, DEG), MAX_MISALIGN, NULL, ACCEL}},
          .value_per_level = 1.0,
@@ -439,6 +451,8 @@ const ins_noise_kind ins_noise_kinds[INS_N_KINDS] = {
         {.id = INS_KIND_MIS_B_FIXED,
          .name = "mis_b_fixed",
          .source = INS_SOURCE_FIXED,
+         .shape = INS_SHAPE_PAIRS_SIGNED,
+         .bound_text = MISALIGN_WORDS,
          .sensor = {{"MIS-fixed", NULL, {INS_UNIT_NONE}, MAX_MISALIGN, NULL, GYRO},
                     {"MIS-fixed", NULL, {INS_UNIT_NONE}, MAX_MISALIGN, NULL, ACCEL}},
          .value_per_level = 1.0,
@@ -465,6 +479,7 @@ const ins_noise_kind ins_noise_kinds[INS_N_KINDS] = {
     [INS_KIND_GSENS_FIXED] = {.id = INS_KIND_GSENS_FIXED,
                               .name = "gsens_fixed",
                               .source = INS_SOURCE_FIXED,
+                              .shape = INS_SHAPE_SCALE_SIGNED,
                               .sensor = {{"g-sens-fixed", "gsens_fixed", U(DPH_PER_G, DPS_PER_G),
                                           MAX_GSENS, NULL, GYRO},
                                          {"g-sens-fixed", NULL, {INS_UNIT_NONE}, 0.0, NULL, ACCEL}},

@@ -131,6 +131,24 @@ typedef struct ins_kind_sensor {
     unsigned linear_input; /* ins_linear input column of axis x (INS_LIN_GYRO_X / _ACCEL_X) */
 } ins_kind_sensor;
 
+/*
+ * The shape of a kind's scene value (the scene reader's handler for it):
+ * AXES [x, y, z] of non-negative numbers or one for all, each at most max_si (the
+ * default); SCALE the same, each below max_si in magnitude (a coefficient of the
+ * signal); SCALE_SIGNED signed ones (a fixed value of one unit), each of magnitude below
+ * max_si; PAIRS six non-negative misalignments [xy, xz, yx, yz, zx, zy] or one for all
+ * six, each below max_si; PAIRS_SIGNED six signed ones, no shorthand. A PAIRS kind fills
+ * its row and the next (INS_KIND_MIS_A and INS_KIND_MIS_B).
+ */
+typedef enum ins_value_shape {
+    INS_SHAPE_AXES = 0,
+    INS_SHAPE_SCALE,
+    INS_SHAPE_SCALE_SIGNED,
+    INS_SHAPE_PAIRS,
+    INS_SHAPE_PAIRS_SIGNED,
+    INS_N_SHAPES
+} ins_value_shape;
+
 /* One row of the table. */
 typedef struct ins_noise_kind {
     ins_kind id;
@@ -139,6 +157,9 @@ typedef struct ins_noise_kind {
     int seed_group;    /* 1: the seed's four terms (white, 1/f), summed first; 0: the
                           wider library, after them (keeps the engine's sum order) */
     ins_kind_sensor sensor[INS_N_SENSORS]; /* [ins_sensor] */
+    ins_value_shape shape;  /* the shape of its scene value (default INS_SHAPE_AXES) */
+    const char *bound_text; /* max_si in words for messages ("90 deg"), NULL: the number in
+                               the key's unit */
     double value_per_level; /* value = level × this (σ_BIS/B = 0.664 for 1/f, else 1) */
     int temp_slope;         /* 1: level = value·ΔT/T_end (the ramp) */
     int uses_pink;          /* 1: needs the 1/f buffers (FFT) or the filter bank */

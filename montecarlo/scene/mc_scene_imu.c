@@ -18,21 +18,25 @@
 #define SCENE_MAX_REDUNDANCY 1000u
 
 /*
- * The values of a deterministic sensor error (ins_noise_kinds.h "deterministic
- * sensor errors"): n_vals numbers (3 per axis, 6 for the misalignments) or,
- * when scalar_ok, one for all; signed_ok: a fixed (one unit's) value may be
- * negative; each of magnitude below max_si in SI (max_si 0: no limit).
+ * The values of a kind whose shape is not AXES (ins_noise_kinds.h ins_value_shape):
+ * n_vals numbers (3 per axis, 6 for the misalignments) or, when scalar_ok, one for
+ * all; signed_ok: a fixed (one unit's) value may be negative; each of magnitude below
+ * the row's max_si (key_desc max). fmt is what messages expect, of the key's unit and
+ * the bound (the row's bound_text, or max_si in that unit).
  */
-typedef struct coef_rule {
+typedef struct value_shape {
+    value_fn parse;
     int n_vals;
     int scalar_ok;
     int signed_ok;
-    double max_si;
-} coef_rule;
+    const char *fmt;
+} value_shape;
+
+static const value_shape *shape_of(const key_desc *d);
 
 /* The items of a list of r->n_vals values, or of one scalar for all when allowed. */
 static ins_status coef_items(const parse_ctx *c, const key_desc *d, const char *key_path,
-                             yaml_node_t *value, const coef_rule *r, yaml_node_t **items)
+                             yaml_node_t *value, const value_shape *r, yaml_node_t **items)
 {
     if (value->type != YAML_SEQUENCE_NODE) {
         if (!r->scalar_ok) {
@@ -55,10 +59,11 @@ static ins_status coef_items(const parse_ctx *c, const key_desc *d, const char *
     return INS_OK;
 }
 
-/* The values of rule r into v[0..n_vals) in SI. */
+/* The values of d's shape into v[0..n_vals) in SI. */
 static ins_status parse_coefs(const parse_ctx *c, const key_desc *d, const char *key_path,
-                              yaml_node_t *value, const coef_rule *r, double *v)
+                              yaml_node_t *value, double *v)
 {
+    const value_shape *r = shape_of(d);
     yaml_node_t *items[6];
     ins_status st = coef_items(c, d, key_path, value, r, items);
     for (int i = 0; i < r->n_vals && st == INS_OK; i++) {
@@ -71,7 +76,7 @@ static ins_status parse_coefs(const parse_ctx *c, const key_desc *d, const char 
                                  key_path, mc_sk_scalar_text(items[i]), d->expected);
         }
         v[i] *= d->factor;
-        if (r->max_si > 0.0 && !(fabs(v[i]) < r->max_si)) {
+        if (d->max > 0.0 && !(fabs(v[i]) < d->max)) {
             return mc_sk_fail_at(c, mc_sk_node_line(items[i]),
                                  "%s: %s is too large in magnitude (expected %s)", key_path,
                                  mc_sk_scalar_text(items[i]), d->expected);
@@ -80,54 +85,28 @@ static ins_status parse_coefs(const parse_ctx *c, const key_desc *d, const char 
     return st;
 }
 
-/* Scale factors: 100 % (1e6 ppm) or more would flip or null the axis. */
-#define SCENE_MAX_SF 1.0
-/* Misalignments: 90 degrees or more is another axis. */
-#define SCENE_MAX_MISALIGN_RAD (0.5 * INS_PI)
-
-/* A triplet of rule r (3 values) into the field. */
+/* Three values (SCALE, SCALE_SIGNED) into the field. */
 static ins_status parse_coef3(const parse_ctx *c, const key_desc *d, const char *key_path,
-                              yaml_node_t *value, const coef_rule *r)
+                              yaml_node_t *value)
 {
     double v[3];
-    ins_status st = parse_coefs(c, d, key_path, value, r, v);
+    ins_status st = parse_coefs(c, d, key_path, value, v);
     if (st == INS_OK) {
         memcpy(mc_sk_field(c, d), v, sizeof v);
     }
     return st;
 }
 
-static ins_status parse_sf(const parse_ctx *c, const key_desc *d, const char *key_path,
-                           yaml_node_t *value)
-{
-    const coef_rule r = {3, 1, 0, SCENE_MAX_SF};
-    return parse_coef3(c, d, key_path, value, &r);
-}
-
-static ins_status parse_sf_fixed(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                 yaml_node_t *value)
-{
-    const coef_rule r = {3, 1, 1, SCENE_MAX_SF};
-    return parse_coef3(c, d, key_path, value, &r);
-}
-
-static ins_status parse_gsens_fixed(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                    yaml_node_t *value)
-{
-    const coef_rule r = {3, 1, 1, d->max}; /* the row's bound (ins_noise_kinds.c MAX_GSENS) */
-    return parse_coef3(c, d, key_path, value, &r);
-}
-
 /*
- * Six misalignments [xy, xz, yx, yz, zx, zy] (m_ab: axis a senses m_ab·x_b)
- * into the two rows INS_KIND_MIS_A (b = a+1) and INS_KIND_MIS_B (b = a+2),
+ * Six misalignments [xy, xz, yx, yz, zx, zy] (m_ab: axis a senses m_ab·x_b; PAIRS,
+ * PAIRS_SIGNED) into the two rows INS_KIND_MIS_A (b = a+1) and INS_KIND_MIS_B (b = a+2),
  * which follow each other in scene.imu.value (the field is the first).
  */
-static ins_status parse_misalign_rule(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                      yaml_node_t *value, const coef_rule *r)
+static ins_status parse_pairs(const parse_ctx *c, const key_desc *d, const char *key_path,
+                              yaml_node_t *value)
 {
     double v[6];
-    ins_status st = parse_coefs(c, d, key_path, value, r, v);
+    ins_status st = parse_coefs(c, d, key_path, value, v);
     if (st != INS_OK) {
         return st;
     }
@@ -140,18 +119,24 @@ static ins_status parse_misalign_rule(const parse_ctx *c, const key_desc *d, con
     return INS_OK;
 }
 
-static ins_status parse_misalign(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                 yaml_node_t *value)
-{
-    const coef_rule r = {6, 1, 0, SCENE_MAX_MISALIGN_RAD};
-    return parse_misalign_rule(c, d, key_path, value, &r);
-}
+/* The handler and the message of each shape; the bounds are the rows' (max_si, bound_text). */
+static const value_shape value_shapes[INS_N_SHAPES] = {
+    [INS_SHAPE_AXES] = {mc_sk_parse_triplet, 3, 1, 0, NOISE_EXPECTED("%s (at most %s)")},
+    [INS_SHAPE_SCALE] = {parse_coef3, 3, 1, 0, NOISE_EXPECTED("%s") ", each below %s"},
+    [INS_SHAPE_SCALE_SIGNED] = {parse_coef3, 3, 1, 1,
+                                "[x, y, z] of signed numbers in %s, or one number for all axes, "
+                                "each of magnitude below %s"},
+    [INS_SHAPE_PAIRS] = {parse_pairs, 6, 1, 0,
+                         "[xy, xz, yx, yz, zx, zy] of non-negative numbers in %s (m_ab: axis a "
+                         "senses m_ab times axis b), or one number for all six, each below %s"},
+    [INS_SHAPE_PAIRS_SIGNED] = {parse_pairs, 6, 0, 1,
+                                "[xy, xz, yx, yz, zx, zy] of signed numbers in %s (m_ab: axis a "
+                                "senses m_ab times axis b), each of magnitude below %s"},
+};
 
-static ins_status parse_misalign_fixed(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                       yaml_node_t *value)
+static const value_shape *shape_of(const key_desc *d)
 {
-    const coef_rule r = {6, 0, 1, SCENE_MAX_MISALIGN_RAD};
-    return parse_misalign_rule(c, d, key_path, value, &r);
+    return &value_shapes[d->shape];
 }
 
 /* The number of redundant sensors: a whole number 1 .. SCENE_MAX_REDUNDANCY. */
@@ -183,47 +168,6 @@ typedef struct sensor_keys {
     size_t n_listed; /* the first n_listed: each kind's canonical key (the ones messages list) */
 } sensor_keys;
 
-/*
- * The handler and the "expected" text of kind k's key in a unit (text: the
- * unit for messages; max_in_unit: the row's bound in that unit).
- */
-static value_fn kind_parser(ins_kind k, const char *unit, double max_in_unit, char *expected,
-                            size_t size)
-{
-    switch (k) {
-    case INS_KIND_SF:
-        snprintf(expected, size, NOISE_EXPECTED("%s") ", each below 1e6 ppm (100 %%)", unit);
-        return parse_sf;
-    case INS_KIND_SF_FIXED:
-        snprintf(expected, size,
-                 "[x, y, z] of signed numbers in %s, or one number for all axes, each of "
-                 "magnitude below 1e6 ppm (100 %%)",
-                 unit);
-        return parse_sf_fixed;
-    case INS_KIND_MIS_A:
-        snprintf(expected, size,
-                 "[xy, xz, yx, yz, zx, zy] of non-negative numbers in %s (m_ab: axis a senses "
-                 "m_ab times axis b), or one number for all six, each below 90 deg",
-                 unit);
-        return parse_misalign;
-    case INS_KIND_MIS_A_FIXED:
-        snprintf(expected, size,
-                 "[xy, xz, yx, yz, zx, zy] of signed numbers in %s (m_ab: axis a senses m_ab "
-                 "times axis b), each of magnitude below 90 deg",
-                 unit);
-        return parse_misalign_fixed;
-    case INS_KIND_GSENS_FIXED:
-        snprintf(expected, size,
-                 "[x, y, z] of signed numbers in %s, or one number for all axes, each of "
-                 "magnitude below %.6g",
-                 unit, max_in_unit);
-        return parse_gsens_fixed;
-    default:
-        snprintf(expected, size, NOISE_EXPECTED("%s (at most %.6g)"), unit, max_in_unit);
-        return mc_sk_parse_triplet;
-    }
-}
-
 /* Appends the key of unit u of kind k on sensor s to t. */
 static void sensor_key_add(ins_sensor s, size_t k, size_t u, sensor_keys *t)
 {
@@ -231,10 +175,15 @@ static void sensor_key_add(ins_sensor s, size_t k, size_t u, sensor_keys *t)
     const ins_unit *unit = ins_kind_sensor_unit(ks, u);
     const size_t i = t->n++;
     ins_kind_sensor_key(ks, u, t->names[i], sizeof t->names[i]);
-    const value_fn parse = kind_parser((ins_kind)k, unit->text, ks->max_si / unit->si_per_unit,
-                                       t->expected[i], sizeof t->expected[i]);
+    const ins_noise_kind *row = &ins_noise_kinds[k];
+    const value_shape *shape = &value_shapes[row->shape];
+    char bound[SCENE_KEY_BYTES];
+    snprintf(bound, sizeof bound, "%.6g", ks->max_si / unit->si_per_unit);
+    snprintf(t->expected[i], sizeof t->expected[i], shape->fmt, unit->text,
+             row->bound_text != NULL ? row->bound_text : bound);
     t->keys[i] = (key_desc){.name = t->names[i],
-                            .parse = parse,
+                            .parse = shape->parse,
+                            .shape = (int)row->shape,
                             .offset = FIELD(scene.imu.value) +
                                       ((size_t)s * INS_N_KINDS + k) * sizeof(double[3]),
                             .factor = unit->si_per_unit,
