@@ -277,6 +277,20 @@ ins_status mc_sk_parse_included(const parse_ctx *c, const key_desc *d, const cha
     return st;
 }
 
+ins_status mc_sk_parse_section(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               yaml_node_t *value)
+{
+    const mc_sk_section *s = d->section;
+    key_desc m = *d;
+    m.sub = s->keys;
+    m.n_sub = s->n_keys;
+    m.check = s->check;
+    if (s->file_noun != NULL && value->type == YAML_SCALAR_NODE && !mc_sk_scalar_is_null(value)) {
+        return mc_sk_parse_included(c, &m, key_path, value, mc_sk_walk_map, s->file_noun);
+    }
+    return mc_sk_walk_map(c, &m, key_path, value);
+}
+
 static const key_desc noise_keys[] = {
     {.name = "record_s",
      .parse = parse_record,
@@ -293,6 +307,8 @@ static const key_desc noise_keys[] = {
      .n_names = COUNT(pink_names),
      .expected = "fft"},
 };
+
+static const mc_sk_section noise_section = {noise_keys, COUNT(noise_keys), check_noise, NULL};
 
 static const key_desc top_keys[] = {
     {.name = "name", .parse = parse_name, .expected = "a one-line text"},
@@ -324,18 +340,18 @@ static const key_desc top_keys[] = {
      .n_names = COUNT(singular_names),
      .expected = "stop or handover"},
     {.name = "imu",
-     .parse = mc_sk_parse_imu,
+     .parse = mc_sk_parse_section,
+     .section = &mc_sk_imu,
      .expected = "a mapping of gyro, accel, redundancy, delta_temp_k, kalibr, or the name of a "
                  "file holding one"},
     {.name = "vibration",
-     .parse = mc_sk_parse_vibration,
+     .parse = mc_sk_parse_section,
+     .section = &mc_sk_vibration,
      .expected = "a mapping of band_hz, accel_psd_g2_hz, gyro_psd_dps2_hz, sine_hz, sine_accel_g, "
                  "sine_gyro_dps"},
     {.name = "noise",
-     .parse = mc_sk_parse_map,
-     .sub = noise_keys,
-     .n_sub = COUNT(noise_keys),
-     .check = check_noise,
+     .parse = mc_sk_parse_section,
+     .section = &noise_section,
      .expected = "a mapping of record_s, pre_period_s, pink"},
     {.name = "outputs",
      .parse = mc_sk_parse_flags,
@@ -345,15 +361,21 @@ static const key_desc top_keys[] = {
      .expected = "a list of error_vs_time, summary, samples, budget, budget_vs_time, "
                  "convergence, export"},
     {.name = "initial",
-     .parse = mc_sk_parse_initial,
+     .parse = mc_sk_parse_section,
+     .section = &mc_sk_initial,
      .expected = "a mapping of initial 1-sigma keys (roll_deg, heading_deg, vel_along_mps, "
                  "pos_north_m, ...) or covariance_file, or the path of a YAML file holding it"},
-    {.name = "navigation", .parse = mc_sk_parse_navigation, .expected = "a mapping of mode"},
+    {.name = "navigation",
+     .parse = mc_sk_parse_section,
+     .section = &mc_sk_navigation,
+     .expected = "a mapping of mode"},
     {.name = "odometry",
-     .parse = mc_sk_parse_odometry,
+     .parse = mc_sk_parse_section,
+     .section = &mc_sk_odometry,
      .expected = "a mapping of odometry parameters (radius_error_pct, ticks_per_rev, ...)"},
     {.name = "ekf",
-     .parse = mc_sk_parse_ekf,
+     .parse = mc_sk_parse_section,
+     .section = &mc_sk_ekf,
      .expected = "a mapping of filter tuning keys (update_rate_hz, speed_sigma_mps, ...)"},
 };
 

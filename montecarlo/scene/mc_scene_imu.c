@@ -509,16 +509,4 @@ static const key_desc imu_keys[] = {
 
 _Static_assert(COUNT(imu_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
 
-/* imu: a mapping of imu_keys, or the name of a file holding that mapping. */
-ins_status mc_sk_parse_imu(const parse_ctx *c, const key_desc *d, const char *key_path,
-                           yaml_node_t *value)
-{
-    key_desc m = *d;
-    m.sub = imu_keys;
-    m.n_sub = COUNT(imu_keys);
-    m.check = check_imu;
-    if (value->type == YAML_SCALAR_NODE && !mc_sk_scalar_is_null(value)) {
-        return mc_sk_parse_included(c, &m, key_path, value, mc_sk_walk_map, "IMU file");
-    }
-    return mc_sk_walk_map(c, &m, key_path, value);
-}
+const mc_sk_section mc_sk_imu = {imu_keys, COUNT(imu_keys), check_imu, "IMU file"};

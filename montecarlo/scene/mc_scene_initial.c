@@ -232,23 +232,8 @@ static ins_status check_initial(const parse_ctx *c, const key_desc *d, const cha
     return st;
 }
 
-/*
- * initial: a mapping of its keys, or the path of a YAML file holding that
- * mapping (mc_sk_parse_included: relative to this file's directory; its problems
- * name that file).
- */
-ins_status mc_sk_parse_initial(const parse_ctx *c, const key_desc *d, const char *key_path,
-                               yaml_node_t *value)
-{
-    key_desc m = *d;
-    m.sub = initial_keys;
-    m.n_sub = COUNT(initial_keys);
-    m.check = check_initial;
-    if (value->type == YAML_SCALAR_NODE && !mc_sk_scalar_is_null(value)) {
-        return mc_sk_parse_included(c, &m, key_path, value, mc_sk_walk_map, "initial-error file");
-    }
-    return mc_sk_walk_map(c, &m, key_path, value);
-}
+const mc_sk_section mc_sk_initial = {initial_keys, COUNT(initial_keys), check_initial,
+                                     "initial-error file"};
 
 _Static_assert(COUNT(initial_keys) == SCENE_INIT_SIGMA_KEYS + 1, "one info row per 1-sigma key");
 _Static_assert(COUNT(initial_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");

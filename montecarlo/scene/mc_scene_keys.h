@@ -77,6 +77,7 @@ typedef struct name_value {
 } name_value;
 
 typedef struct key_desc key_desc;
+typedef struct mc_sk_section mc_sk_section;
 
 /* Parses the value of key d (dotted path key_path) into c->work. */
 typedef ins_status (*value_fn)(const parse_ctx *c, const key_desc *d, const char *key_path,
@@ -94,14 +95,15 @@ typedef ins_status (*check_fn)(const parse_ctx *c, const key_desc *d, const char
 struct key_desc {
     const char *name;
     value_fn parse;
-    size_t offset;        /* field in scene_work (not used by maps) */
-    double factor;        /* field unit -> SI, for noise values */
-    double max;           /* noise values: largest accepted value in SI (0: no bound) */
-    int shape;            /* noise values: the ins_value_shape of the kind's row */
-    double lo, hi;        /* bounded numbers: the accepted range in the key's unit */
-    int lo_open, hi_open; /* 1: lo < x (x < hi); 0: lo <= x (x <= hi) */
-    const char *group;    /* keys of one quantity in several units: the quantity ("arw") */
-    const key_desc *sub;  /* nested mapping: its keys */
+    size_t offset;                /* field in scene_work (not used by maps) */
+    double factor;                /* field unit -> SI, for noise values */
+    double max;                   /* noise values: largest accepted value in SI (0: no bound) */
+    int shape;                    /* noise values: the ins_value_shape of the kind's row */
+    double lo, hi;                /* bounded numbers: the accepted range in the key's unit */
+    int lo_open, hi_open;         /* 1: lo < x (x < hi); 0: lo <= x (x <= hi) */
+    const char *group;            /* keys of one quantity in several units: the quantity ("arw") */
+    const mc_sk_section *section; /* a section (mc_sk_parse_section): its table */
+    const key_desc *sub;          /* nested mapping: its keys */
     size_t n_sub;
     check_fn check;          /* nested mapping: optional cross-check */
     const name_value *names; /* enumerations: the accepted names */
@@ -192,19 +194,23 @@ typedef ins_status (*section_fn)(const parse_ctx *c, const key_desc *d, const ch
 ins_status mc_sk_parse_included(const parse_ctx *c, const key_desc *d, const char *key_path,
                                 yaml_node_t *value, section_fn section, const char *noun);
 
-/* The sections (mc_scene_<section>.c): value handlers of the top-level keys. */
-ins_status mc_sk_parse_imu(const parse_ctx *c, const key_desc *d, const char *key_path,
-                           yaml_node_t *value);
-ins_status mc_sk_parse_initial(const parse_ctx *c, const key_desc *d, const char *key_path,
+/*
+ * A section (mc_scene_<section>.c): its key table, its cross-check (NULL: none) and,
+ * when it may be given as the name of a file holding it, what that file is called in
+ * messages ("IMU file"; NULL: a mapping only). mc_sk_parse_section is the value handler
+ * of a top-level key whose .section names one.
+ */
+struct mc_sk_section {
+    const key_desc *keys;
+    size_t n_keys;
+    check_fn check;
+    const char *file_noun;
+};
+extern const mc_sk_section mc_sk_imu, mc_sk_initial, mc_sk_vibration, mc_sk_navigation,
+    mc_sk_odometry, mc_sk_ekf;
+ins_status mc_sk_parse_section(const parse_ctx *c, const key_desc *d, const char *key_path,
                                yaml_node_t *value);
-ins_status mc_sk_parse_vibration(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                 yaml_node_t *value);
-ins_status mc_sk_parse_navigation(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                  yaml_node_t *value);
-ins_status mc_sk_parse_odometry(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                yaml_node_t *value);
-ins_status mc_sk_parse_ekf(const parse_ctx *c, const key_desc *d, const char *key_path,
-                           yaml_node_t *value);
+
 /* The odometry model's cross-checks, reported at odo_line (the line of the odometry: key). */
 ins_status mc_sk_check_odometry(const parse_ctx *c, unsigned long odo_line);
 

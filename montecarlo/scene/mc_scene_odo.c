@@ -171,35 +171,11 @@ static const key_desc ekf_keys[] = {
             "an initial attitude 1-sigma in degrees, 0 < x <= 90"),
 };
 
-/* navigation: a mapping of navigation_keys. */
-ins_status mc_sk_parse_navigation(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                  yaml_node_t *value)
-{
-    key_desc m = *d;
-    m.sub = navigation_keys;
-    m.n_sub = COUNT(navigation_keys);
-    return mc_sk_walk_map(c, &m, key_path, value);
-}
+const mc_sk_section mc_sk_navigation = {navigation_keys, COUNT(navigation_keys), NULL, NULL};
 
-/* odometry: a mapping of odometry_keys. */
-ins_status mc_sk_parse_odometry(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                yaml_node_t *value)
-{
-    key_desc m = *d;
-    m.sub = odometry_keys;
-    m.n_sub = COUNT(odometry_keys);
-    return mc_sk_walk_map(c, &m, key_path, value);
-}
+const mc_sk_section mc_sk_odometry = {odometry_keys, COUNT(odometry_keys), NULL, NULL};
 
-/* ekf: a mapping of ekf_keys. */
-ins_status mc_sk_parse_ekf(const parse_ctx *c, const key_desc *d, const char *key_path,
-                           yaml_node_t *value)
-{
-    key_desc m = *d;
-    m.sub = ekf_keys;
-    m.n_sub = COUNT(ekf_keys);
-    return mc_sk_walk_map(c, &m, key_path, value);
-}
+const mc_sk_section mc_sk_ekf = {ekf_keys, COUNT(ekf_keys), NULL, NULL};
 
 /*
  * The tyre model's slip stays below 1: the brush model's largest slip 3·mu/k

@@ -180,13 +180,5 @@ static const key_desc vibration_keys[] = {
 
 _Static_assert(COUNT(vibration_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
 
-/* vibration: a mapping of vibration_keys. */
-ins_status mc_sk_parse_vibration(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                 yaml_node_t *value)
-{
-    key_desc m = *d;
-    m.sub = vibration_keys;
-    m.n_sub = COUNT(vibration_keys);
-    m.check = check_vibration;
-    return mc_sk_walk_map(c, &m, key_path, value);
-}
+const mc_sk_section mc_sk_vibration = {vibration_keys, COUNT(vibration_keys), check_vibration,
+                                       NULL};
