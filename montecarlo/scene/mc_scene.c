@@ -58,23 +58,7 @@ static ins_status parse_name(const parse_ctx *c, const key_desc *d, const char *
 static ins_status parse_trajectory(const parse_ctx *c, const key_desc *d, const char *key_path,
                                    yaml_node_t *value)
 {
-    const char *s = NULL;
-    ins_status st = mc_sk_get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
-    if (st != INS_OK) {
-        return st;
-    }
-    const char *slash = strrchr(c->path, '/');
-    size_t dir_len = (s[0] == '/' || slash == NULL) ? 0 : (size_t)(slash - c->path) + 1;
-    size_t len = dir_len + strlen(s);
-    if (len >= MC_SCENE_PATH_BYTES) {
-        return mc_sk_fail_at(c, mc_sk_node_line(value),
-                             "%s: resolved path too long, %zu bytes (expected at most %d)",
-                             key_path, len, MC_SCENE_PATH_BYTES - 1);
-    }
-    char *out = c->work->scene.trajectory_path;
-    memcpy(out, c->path, dir_len);
-    memcpy(out + dir_len, s, strlen(s) + 1);
-    return INS_OK;
+    return mc_sk_get_path(c, d, key_path, value, c->work->scene.trajectory_path);
 }
 
 static ins_status parse_iterations(const parse_ctx *c, const key_desc *d, const char *key_path,
@@ -103,36 +87,6 @@ static ins_status parse_seed(const parse_ctx *c, const key_desc *d, const char *
     }
     *(uint64_t *)mc_sk_field(c, d) = v;
     return INS_OK;
-}
-
-static ins_status parse_record(const parse_ctx *c, const key_desc *d, const char *key_path,
-                               yaml_node_t *value)
-{
-    double x = 0.0;
-    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
-    if (st == INS_OK && !(x > 0.0)) {
-        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is not positive (expected %s)",
-                           key_path, mc_sk_scalar_text(value), d->expected);
-    }
-    if (st == INS_OK) {
-        *(double *)mc_sk_field(c, d) = x;
-    }
-    return st;
-}
-
-static ins_status parse_pre_period(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                   yaml_node_t *value)
-{
-    double x = 0.0;
-    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
-    if (st == INS_OK && x < 0.0) {
-        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is negative (expected %s)", key_path,
-                           mc_sk_scalar_text(value), d->expected);
-    }
-    if (st == INS_OK) {
-        *(double *)mc_sk_field(c, d) = x;
-    }
-    return st;
 }
 
 /*
@@ -240,21 +194,11 @@ static ins_status read_file(const char *path, const char *noun, unsigned char **
 ins_status mc_sk_parse_included(const parse_ctx *c, const key_desc *d, const char *key_path,
                                 yaml_node_t *value, section_fn section, const char *noun)
 {
-    const char *s = NULL;
-    ins_status st = mc_sk_get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
+    char path[MC_SCENE_PATH_BYTES];
+    ins_status st = mc_sk_get_path(c, d, key_path, value, path);
     if (st != INS_OK) {
         return st;
     }
-    char path[MC_SCENE_PATH_BYTES];
-    const char *slash = strrchr(c->path, '/');
-    size_t dir_len = (s[0] == '/' || slash == NULL) ? 0 : (size_t)(slash - c->path) + 1;
-    if (dir_len + strlen(s) >= sizeof path) {
-        return mc_sk_fail_at(c, mc_sk_node_line(value),
-                             "%s: resolved path too long, %zu bytes (expected at most %zu)",
-                             key_path, dir_len + strlen(s), sizeof path - 1);
-    }
-    memcpy(path, c->path, dir_len);
-    memcpy(path + dir_len, s, strlen(s) + 1);
     char from[MC_SCENE_PATH_BYTES + 32];
     mc_sk_place_text(c, mc_sk_node_line(value), from, sizeof from);
     unsigned char *buf = NULL;
@@ -293,11 +237,11 @@ ins_status mc_sk_parse_section(const parse_ctx *c, const key_desc *d, const char
 
 static const key_desc noise_keys[] = {
     {.name = "record_s",
-     .parse = parse_record,
+     .parse = mc_sk_parse_positive,
      .offset = FIELD(scene.record_s),
      .expected = "a positive finite number of seconds"},
     {.name = "pre_period_s",
-     .parse = parse_pre_period,
+     .parse = mc_sk_parse_non_negative,
      .offset = FIELD(scene.pre_period_s),
      .expected = "a non-negative number of seconds shorter than record_s"},
     {.name = "pink",

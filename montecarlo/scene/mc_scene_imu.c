@@ -245,10 +245,17 @@ static ins_status check_one_unit(const parse_ctx *c, const key_desc *d, const ch
  * imu.gyro / imu.accel: a scale-factor nonlinearity (ppm of full scale) needs
  * the range of its axis (the full scale); not judged when a value was refused.
  */
+/* The sensor of imu.gyro / imu.accel: its row's field is scene.imu.value[sensor]. */
+static ins_sensor sensor_of(const key_desc *d)
+{
+    return (ins_sensor)((d->offset - FIELD(scene.imu.value)) / sizeof(double[INS_N_KINDS][3]));
+}
+
 static ins_status check_sensor(const parse_ctx *c, const key_desc *d, const char *key_path,
                                const yaml_node_t *map, const unsigned long *lines,
-                               const unsigned char *bad, ins_sensor s)
+                               const unsigned char *bad)
 {
+    const ins_sensor s = sensor_of(d);
     const double(*v)[3] = c->work->scene.imu.value[s];
     ins_status st = check_one_unit(c, d, key_path, map, lines, bad);
     if (st != INS_OK) {
@@ -278,24 +285,11 @@ static ins_status check_sensor(const parse_ctx *c, const key_desc *d, const char
     return INS_OK;
 }
 
-static ins_status check_gyro(const parse_ctx *c, const key_desc *d, const char *key_path,
-                             const yaml_node_t *map, const unsigned long *lines,
-                             const unsigned char *bad)
-{
-    return check_sensor(c, d, key_path, map, lines, bad, INS_SENSOR_GYRO);
-}
-
-static ins_status check_accel(const parse_ctx *c, const key_desc *d, const char *key_path,
-                              const yaml_node_t *map, const unsigned long *lines,
-                              const unsigned char *bad)
-{
-    return check_sensor(c, d, key_path, map, lines, bad, INS_SENSOR_ACCEL);
-}
-
 /* imu.gyro / imu.accel: a mapping walked against the keys of the kinds. */
 static ins_status parse_sensor(const parse_ctx *c, const key_desc *d, const char *key_path,
-                               yaml_node_t *value, ins_sensor s)
+                               yaml_node_t *value)
 {
+    const ins_sensor s = sensor_of(d);
     sensor_keys *t = malloc(sizeof *t);
     if (t == NULL) {
         return mc_sk_fail_nomem(c);
@@ -305,23 +299,11 @@ static ins_status parse_sensor(const parse_ctx *c, const key_desc *d, const char
     m.sub = t->keys;
     m.n_sub = t->n;
     m.n_listed = t->n_listed;
-    m.check = s == INS_SENSOR_GYRO ? check_gyro : check_accel;
+    m.check = check_sensor;
     m.expected = t->map_expected;
     ins_status st = mc_sk_walk_map(c, &m, key_path, value);
     free(t);
     return st;
-}
-
-static ins_status parse_gyro(const parse_ctx *c, const key_desc *d, const char *key_path,
-                             yaml_node_t *value)
-{
-    return parse_sensor(c, d, key_path, value, INS_SENSOR_GYRO);
-}
-
-static ins_status parse_accel(const parse_ctx *c, const key_desc *d, const char *key_path,
-                              yaml_node_t *value)
-{
-    return parse_sensor(c, d, key_path, value, INS_SENSOR_ACCEL);
 }
 
 /* ---- Kalibr's imu.yaml (imu.kalibr) ----------------------------------- */
@@ -339,11 +321,7 @@ static ins_status parse_kalibr_value(const parse_ctx *c, const key_desc *d, cons
     const size_t i = (d->offset - offsetof(scene_work, kalibr)) / sizeof(double);
     const double max = ins_noise_kinds[kalibr_target[i][1]].sensor[kalibr_target[i][0]].max_si;
     double x = 0.0;
-    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
-    if (st == INS_OK && x < 0.0) {
-        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is negative (expected %s)", key_path,
-                           mc_sk_scalar_text(value), d->expected);
-    }
+    ins_status st = mc_sk_get_signed(c, d, key_path, value, 0, &x);
     if (st == INS_OK && x > max) {
         st = mc_sk_fail_at(c, mc_sk_node_line(value),
                            "%s: %s is above the physical bound %.6g (expected %s)", key_path,
@@ -360,12 +338,7 @@ static ins_status parse_kalibr_rate(const parse_ctx *c, const key_desc *d, const
                                     yaml_node_t *value)
 {
     double x = 0.0;
-    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
-    if (st == INS_OK && !(x > 0.0)) {
-        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is not positive (expected %s)",
-                           key_path, mc_sk_scalar_text(value), d->expected);
-    }
-    return st;
+    return mc_sk_get_signed(c, d, key_path, value, 1, &x);
 }
 
 /* rostopic: any one-line text, not used. */
@@ -491,8 +464,8 @@ static ins_status check_imu(const parse_ctx *c, const key_desc *d, const char *k
 }
 
 static const key_desc imu_keys[] = {
-    {.name = "gyro", .parse = parse_gyro},
-    {.name = "accel", .parse = parse_accel},
+    {.name = "gyro", .parse = parse_sensor, .offset = FIELD(scene.imu.value[INS_SENSOR_GYRO])},
+    {.name = "accel", .parse = parse_sensor, .offset = FIELD(scene.imu.value[INS_SENSOR_ACCEL])},
     {.name = "redundancy",
      .parse = parse_redundancy,
      .offset = FIELD(scene.imu.redundancy),

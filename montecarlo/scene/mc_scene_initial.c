@@ -33,12 +33,11 @@ typedef struct init_key_info {
 #define INIT_MAX_POS INS_INIT_MAX_POS_M
 #define INIT_SIGMA(key, unit, idx, si, max_si)                                                     \
     {                                                                                              \
-        .name = key, .parse = parse_sigma, .offset = FIELD(init_sigma) + (idx) * sizeof(double),   \
-        .factor = si, .max = max_si, .expected = "a non-negative 1-sigma in " unit                 \
+        .name = key, .parse = mc_sk_parse_non_negative,                                            \
+        .offset = FIELD(init_sigma) + (idx) * sizeof(double), .factor = si, .max = max_si,         \
+        .expected = "a non-negative 1-sigma in " unit                                              \
     }
 
-static ins_status parse_sigma(const parse_ctx *c, const key_desc *d, const char *key_path,
-                              yaml_node_t *value);
 static ins_status parse_cov_file(const parse_ctx *c, const key_desc *d, const char *key_path,
                                  yaml_node_t *value);
 
@@ -90,37 +89,12 @@ static const init_key_info init_info[SCENE_INIT_SIGMA_KEYS] = {
     {INS_INIT_POS_DOWN, 0},
 };
 
-/* A 1σ of initial: a non-negative finite number, to SI. */
-static ins_status parse_sigma(const parse_ctx *c, const key_desc *d, const char *key_path,
-                              yaml_node_t *value)
-{
-    double x = 0.0;
-    ins_status st = mc_sk_get_number(c, d, key_path, value, &x);
-    if (st == INS_OK && x < 0.0) {
-        st = mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s is negative (expected %s)", key_path,
-                           mc_sk_scalar_text(value), d->expected);
-    }
-    if (st == INS_OK && x * d->factor > d->max * MC_BOUND_SLACK) {
-        st = mc_sk_fail_at(c, mc_sk_node_line(value),
-                           "%s: %s is above the physical bound %.6g (expected %s)", key_path,
-                           mc_sk_scalar_text(value), d->max / d->factor, d->expected);
-    }
-    if (st == INS_OK) {
-        *(double *)mc_sk_field(c, d) = x * d->factor;
-    }
-    return st;
-}
-
 /* initial.covariance_file: read and checked at once (mc_initial.h), into scene.initial.cov. */
 static ins_status parse_cov_file(const parse_ctx *c, const key_desc *d, const char *key_path,
                                  yaml_node_t *value)
 {
-    const char *s = NULL;
     char path[MC_SCENE_PATH_BYTES];
-    ins_status st = mc_sk_get_text(c, d, key_path, value, MC_SCENE_PATH_BYTES, &s);
-    if (st == INS_OK) {
-        st = mc_sk_resolve_path(c, key_path, value, s, path);
-    }
+    ins_status st = mc_sk_get_path(c, d, key_path, value, path);
     if (st != INS_OK) {
         return st;
     }

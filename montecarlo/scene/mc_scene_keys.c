@@ -398,6 +398,57 @@ ins_status mc_sk_parse_flags(const parse_ctx *c, const key_desc *d, const char *
     return INS_OK;
 }
 
+/*
+ * A number of key d in its unit that is positive (positive 1) or not negative (0) and,
+ * when d->max > 0, at most d->max in SI (x·d->factor, with MC_BOUND_SLACK), into *x.
+ */
+ins_status mc_sk_get_signed(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            const yaml_node_t *node, int positive, double *x)
+{
+    ins_status st = mc_sk_get_number(c, d, key_path, node, x);
+    if (st != INS_OK) {
+        return st;
+    }
+    if (positive && !(*x > 0.0)) {
+        return mc_sk_fail_at(c, mc_sk_node_line(node), "%s: %s is not positive (expected %s)",
+                             key_path, mc_sk_scalar_text(node), d->expected);
+    }
+    if (*x < 0.0) {
+        return mc_sk_fail_at(c, mc_sk_node_line(node), "%s: %s is negative (expected %s)", key_path,
+                             mc_sk_scalar_text(node), d->expected);
+    }
+    if (d->max > 0.0 && *x * d->factor > d->max * MC_BOUND_SLACK) {
+        return mc_sk_fail_at(c, mc_sk_node_line(node),
+                             "%s: %s is above the physical bound %.6g (expected %s)", key_path,
+                             mc_sk_scalar_text(node), d->max / d->factor, d->expected);
+    }
+    return INS_OK;
+}
+
+/* A number of mc_sk_get_signed stored in SI: times d->factor (0: the key is in SI). */
+static ins_status parse_signed(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               yaml_node_t *value, int positive)
+{
+    double x = 0.0;
+    ins_status st = mc_sk_get_signed(c, d, key_path, value, positive, &x);
+    if (st == INS_OK) {
+        *(double *)mc_sk_field(c, d) = d->factor > 0.0 ? x * d->factor : x;
+    }
+    return st;
+}
+
+ins_status mc_sk_parse_positive(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                yaml_node_t *value)
+{
+    return parse_signed(c, d, key_path, value, 1);
+}
+
+ins_status mc_sk_parse_non_negative(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                    yaml_node_t *value)
+{
+    return parse_signed(c, d, key_path, value, 0);
+}
+
 /* A noise value: [x, y, z] or one number for all axes, each >= 0, to SI. */
 ins_status mc_sk_parse_triplet(const parse_ctx *c, const key_desc *d, const char *key_path,
                                yaml_node_t *value)
@@ -415,18 +466,9 @@ ins_status mc_sk_parse_triplet(const parse_ctx *c, const key_desc *d, const char
         }
     }
     for (int i = 0; i < 3; i++) {
-        ins_status st = mc_sk_get_number(c, d, key_path, items[i], &v[i]);
+        ins_status st = mc_sk_get_signed(c, d, key_path, items[i], 0, &v[i]);
         if (st != INS_OK) {
             return st;
-        }
-        if (v[i] < 0.0) {
-            return mc_sk_fail_at(c, mc_sk_node_line(items[i]), "%s: %s is negative (expected %s)",
-                                 key_path, mc_sk_scalar_text(items[i]), d->expected);
-        }
-        if (d->max > 0.0 && v[i] * d->factor > d->max * MC_BOUND_SLACK) {
-            return mc_sk_fail_at(c, mc_sk_node_line(items[i]),
-                                 "%s: %s is above the physical bound %.6g (expected %s)", key_path,
-                                 mc_sk_scalar_text(items[i]), d->max / d->factor, d->expected);
         }
     }
     double *out = mc_sk_field(c, d);
@@ -591,12 +633,17 @@ ins_status mc_sk_parse_map(const parse_ctx *c, const key_desc *d, const char *ke
 }
 
 /*
- * The path text s of a key in file c->path resolved against that file's
- * directory (absolute paths kept) into out[MC_SCENE_PATH_BYTES].
+ * A path of key d: its text (mc_sk_get_text) resolved against the directory of the
+ * file being read, c->path (absolute paths kept), into out[MC_SCENE_PATH_BYTES].
  */
-ins_status mc_sk_resolve_path(const parse_ctx *c, const char *key_path, const yaml_node_t *node,
-                              const char *s, char *out)
+ins_status mc_sk_get_path(const parse_ctx *c, const key_desc *d, const char *key_path,
+                          const yaml_node_t *node, char *out)
 {
+    const char *s = NULL;
+    ins_status st = mc_sk_get_text(c, d, key_path, node, MC_SCENE_PATH_BYTES, &s);
+    if (st != INS_OK) {
+        return st;
+    }
     const char *slash = strrchr(c->path, '/');
     size_t dir_len = (s[0] == '/' || slash == NULL) ? 0 : (size_t)(slash - c->path) + 1;
     size_t len = dir_len + strlen(s);

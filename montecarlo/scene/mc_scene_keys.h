@@ -165,6 +165,12 @@ ins_status mc_sk_parse_enum(const parse_ctx *c, const key_desc *d, const char *k
                             yaml_node_t *value);
 ins_status mc_sk_parse_flags(const parse_ctx *c, const key_desc *d, const char *key_path,
                              yaml_node_t *value);
+ins_status mc_sk_get_signed(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            const yaml_node_t *node, int positive, double *x);
+ins_status mc_sk_parse_positive(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                yaml_node_t *value);
+ins_status mc_sk_parse_non_negative(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                    yaml_node_t *value);
 ins_status mc_sk_parse_triplet(const parse_ctx *c, const key_desc *d, const char *key_path,
                                yaml_node_t *value);
 ins_status mc_sk_parse_real(const parse_ctx *c, const key_desc *d, const char *key_path,
@@ -172,8 +178,7 @@ ins_status mc_sk_parse_real(const parse_ctx *c, const key_desc *d, const char *k
 /*
  * Mappings: walk_map walks a mapping against d->sub (every key known and given once,
  * each value to its handler, then d->check); line_of, bad_of, bad_of_group and
- * given_of_group read what the walk saw (for check_fn); resolve_path resolves a path
- * text against the directory of the file being read.
+ * given_of_group read what the walk saw (for check_fn).
  */
 ins_status mc_sk_walk_map(const parse_ctx *c, const key_desc *d, const char *key_path,
                           yaml_node_t *map);
@@ -182,8 +187,8 @@ int mc_sk_bad_of_group(const key_desc *d, const unsigned char *bad, const char *
 int mc_sk_given_of_group(const key_desc *d, const unsigned long *lines, const char *group);
 ins_status mc_sk_parse_map(const parse_ctx *c, const key_desc *d, const char *key_path,
                            yaml_node_t *value);
-ins_status mc_sk_resolve_path(const parse_ctx *c, const char *key_path, const yaml_node_t *node,
-                              const char *s, char *out);
+ins_status mc_sk_get_path(const parse_ctx *c, const key_desc *d, const char *key_path,
+                          const yaml_node_t *node, char *out);
 
 /*
  * A section given as the name of a file (mc_scene.c): the file is read and its root

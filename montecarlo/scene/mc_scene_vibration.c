@@ -27,13 +27,9 @@ static ins_status parse_positive_list(const parse_ctx *c, const key_desc *d, con
     double v[MC_VIB_MAX_SINES > 2 ? MC_VIB_MAX_SINES : 2];
     for (ptrdiff_t i = 0; i < n; i++) {
         yaml_node_t *item = yaml_document_get_node(c->doc, value->data.sequence.items.start[i]);
-        ins_status st = mc_sk_get_number(c, d, key_path, item, &v[i]);
+        ins_status st = mc_sk_get_signed(c, d, key_path, item, 1, &v[i]);
         if (st != INS_OK) {
             return st;
-        }
-        if (!(v[i] > 0.0)) {
-            return mc_sk_fail_at(c, mc_sk_node_line(item), "%s: %s is not positive (expected %s)",
-                                 key_path, mc_sk_scalar_text(item), d->expected);
         }
     }
     memcpy(mc_sk_field(c, d), v, (size_t)n * sizeof v[0]);
@@ -61,10 +57,12 @@ static ins_status parse_sine_hz(const parse_ctx *c, const key_desc *d, const cha
                                &c->work->scene.vibration.n_sines);
 }
 
-/* A list of [x, y, z] amplitudes, one per sine, into sine_amp[sensor]. */
+/* A list of [x, y, z] amplitudes, one per sine, into sine_amp[sensor] (the field). */
 static ins_status parse_sine_amps(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                  yaml_node_t *value, ins_sensor s)
+                                  yaml_node_t *value)
 {
+    const size_t s =
+        (d->offset - FIELD(scene.vibration.sine_amp)) / sizeof(double[MC_VIB_MAX_SINES][3]);
     if (value->type != YAML_SEQUENCE_NODE) {
         return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: got %s (expected %s)", key_path,
                              mc_sk_node_kind(value), d->expected);
@@ -85,18 +83,6 @@ static ins_status parse_sine_amps(const parse_ctx *c, const key_desc *d, const c
     }
     c->work->scene.vibration.n_amp[s] = (int)n;
     return INS_OK;
-}
-
-static ins_status parse_sine_accel(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                   yaml_node_t *value)
-{
-    return parse_sine_amps(c, d, key_path, value, INS_SENSOR_ACCEL);
-}
-
-static ins_status parse_sine_gyro(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                  yaml_node_t *value)
-{
-    return parse_sine_amps(c, d, key_path, value, INS_SENSOR_GYRO);
 }
 
 /*
@@ -164,13 +150,13 @@ static const key_desc vibration_keys[] = {
      .offset = FIELD(scene.vibration.sine_hz),
      .expected = "a list of 1 to 4 positive frequencies in Hz (engine and wheel orders)"},
     {.name = "sine_accel_g",
-     .parse = parse_sine_accel,
+     .parse = parse_sine_amps,
      .offset = FIELD(scene.vibration.sine_amp[INS_SENSOR_ACCEL]),
      .factor = INS_G0_MPS2,
      .max = VIB_MAX_ACCEL_AMP,
      .expected = "a list of [x, y, z] amplitudes in g, one per sine_hz, non-negative, at most 50"},
     {.name = "sine_gyro_dps",
-     .parse = parse_sine_gyro,
+     .parse = parse_sine_amps,
      .offset = FIELD(scene.vibration.sine_amp[INS_SENSOR_GYRO]),
      .factor = INS_RAD_PER_DEG,
      .max = VIB_MAX_GYRO_AMP,
