@@ -28,6 +28,7 @@
 
 #include <cmocka.h>
 
+#include "ins_odo_kinds.h"
 #include "ins_units.h"
 #include "mc_scene.h"
 #include "test_msg_util.h"
@@ -518,6 +519,71 @@ static void test_io_errors(void **state)
     read_bad(longpath, INS_ERR_INPUT, "scene path too long");
 }
 
+/* Rewrites the registered scene file p with an odometry key = value (text). */
+static void odo_write(const char *p, const char *key, const char *value)
+{
+    FILE *f = fopen(p, "w");
+    assert_non_null(f);
+    fprintf(f, "trajectory: t.csv\nnavigation: {mode: dead_reckoning}\nodometry:\n  %s: %s\n", key,
+            value);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* Accepts key = x (a number of the key's unit): the model's field is x times the unit. */
+static void odo_accepts(const char *p, const ins_odo_kind_row *k, double x)
+{
+    char text[64];
+    snprintf(text, sizeof text, "%.17g", x);
+    odo_write(p, k->key, text);
+    mc_scene s;
+    read_ok(p, &s);
+    assert_true(ins_odo_kind_get(k, &s.odo) == (k->count ? x : x * ins_odo_kind_si_per_unit(k)));
+}
+
+/* Refuses key = x with "odometry.KEY: x is out of range (expected the row's text)". */
+static void odo_refuses(const char *p, const ins_odo_kind_row *k, double x)
+{
+    char text[64], want[512];
+    snprintf(text, sizeof text, "%.17g", x);
+    odo_write(p, k->key, text);
+    snprintf(want, sizeof want, "odometry.%s: %s is out of range (expected %s)", k->key, text,
+             k->expected);
+    read_bad(p, INS_ERR_INPUT, want);
+}
+
+/*
+ * Every odometry error kind is read from its row of ins_odo_kinds.h: its default is that of
+ * ins_odo_model_default, its range's ends are accepted or refused as the row says (each end
+ * open or closed), and a value past either end names the row's text.
+ */
+static void test_odo_kind_rows(void **state)
+{
+    tmp_dir *t = *state;
+    const char *p = tmp_write(t, "odo.yaml", "");
+    ins_odo_model def;
+    ins_odo_model_default(&def);
+    for (size_t i = 0; i < INS_N_ODO_KINDS; i++) {
+        const ins_odo_kind_row *k = &ins_odo_kinds[i];
+        assert_int_equal(k->id, (int)i);
+        const double si = k->count ? 1.0 : ins_odo_kind_si_per_unit(k);
+        assert_true(ins_odo_kind_get(k, &def) == k->default_value * si);
+        const double span = k->hi - k->lo;
+        if (k->lo_open) {
+            odo_refuses(p, k, k->lo);
+        } else {
+            odo_accepts(p, k, k->lo);
+        }
+        if (k->hi_open) {
+            odo_refuses(p, k, k->hi);
+        } else {
+            odo_accepts(p, k, k->hi);
+        }
+        odo_accepts(p, k, k->count ? floor(k->lo + 0.5 * span) : k->lo + 0.5 * span);
+        odo_refuses(p, k, floor(k->lo - 0.25 * span - 1.0)); /* whole: a count's message */
+        odo_refuses(p, k, floor(k->hi + 0.25 * span + 1.0));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -526,6 +592,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_scalar_and_list_forms, tmp_setup, tmp_teardown),
         cmocka_unit_test_setup_teardown(test_defaults, tmp_setup, tmp_teardown),
         cmocka_unit_test_setup_teardown(test_accepted_edges, tmp_setup, tmp_teardown),
+        cmocka_unit_test_setup_teardown(test_odo_kind_rows, tmp_setup, tmp_teardown),
         cmocka_unit_test_setup_teardown(test_name_length, tmp_setup, tmp_teardown),
         cmocka_unit_test_setup_teardown(test_relative_path, tmp_setup, tmp_teardown),
         cmocka_unit_test(test_bad_catalogue),

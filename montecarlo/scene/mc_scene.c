@@ -225,14 +225,27 @@ ins_status mc_sk_parse_section(const parse_ctx *c, const key_desc *d, const char
                                yaml_node_t *value)
 {
     const mc_sk_section *s = d->section;
+    key_desc *own = NULL;
+    if (s->fill != NULL) {
+        own = malloc(s->n_keys * sizeof *own);
+        if (own == NULL) {
+            return mc_sk_fail_nomem(c);
+        }
+        memcpy(own, s->keys, s->n_keys * sizeof *own);
+        s->fill(own, s->n_keys);
+    }
     key_desc m = *d;
-    m.sub = s->keys;
+    m.sub = own != NULL ? own : s->keys;
     m.n_sub = s->n_keys;
     m.check = s->check;
+    ins_status st;
     if (s->file_noun != NULL && value->type == YAML_SCALAR_NODE && !mc_sk_scalar_is_null(value)) {
-        return mc_sk_parse_included(c, &m, key_path, value, mc_sk_walk_map, s->file_noun);
+        st = mc_sk_parse_included(c, &m, key_path, value, mc_sk_walk_map, s->file_noun);
+    } else {
+        st = mc_sk_walk_map(c, &m, key_path, value);
     }
-    return mc_sk_walk_map(c, &m, key_path, value);
+    free(own);
+    return st;
 }
 
 static const key_desc noise_keys[] = {
@@ -252,7 +265,7 @@ static const key_desc noise_keys[] = {
      .expected = "fft"},
 };
 
-static const mc_sk_section noise_section = {noise_keys, COUNT(noise_keys), check_noise, NULL};
+static const mc_sk_section noise_section = {noise_keys, COUNT(noise_keys), check_noise, NULL, NULL};
 
 static const key_desc top_keys[] = {
     {.name = "name", .parse = parse_name, .expected = "a one-line text"},

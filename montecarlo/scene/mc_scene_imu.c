@@ -482,4 +482,4 @@ static const key_desc imu_keys[] = {
 
 _Static_assert(COUNT(imu_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
 
-const mc_sk_section mc_sk_imu = {imu_keys, COUNT(imu_keys), check_imu, "IMU file"};
+const mc_sk_section mc_sk_imu = {imu_keys, COUNT(imu_keys), check_imu, "IMU file", NULL};

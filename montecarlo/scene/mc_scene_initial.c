@@ -207,7 +207,7 @@ static ins_status check_initial(const parse_ctx *c, const key_desc *d, const cha
 }
 
 const mc_sk_section mc_sk_initial = {initial_keys, COUNT(initial_keys), check_initial,
-                                     "initial-error file"};
+                                     "initial-error file", NULL};
 
 _Static_assert(COUNT(initial_keys) == SCENE_INIT_SIGMA_KEYS + 1, "one info row per 1-sigma key");
 _Static_assert(COUNT(initial_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");

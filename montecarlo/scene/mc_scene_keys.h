@@ -202,7 +202,8 @@ ins_status mc_sk_parse_included(const parse_ctx *c, const key_desc *d, const cha
 /*
  * A section (mc_scene_<section>.c): its key table, its cross-check (NULL: none) and,
  * when it may be given as the name of a file holding it, what that file is called in
- * messages ("IMU file"; NULL: a mapping only). mc_sk_parse_section is the value handler
+ * messages ("IMU file"; NULL: a mapping only), and a hook that completes its keys
+ * from another table (odometry: ins_odo_kinds.h). mc_sk_parse_section is the value handler
  * of a top-level key whose .section names one.
  */
 struct mc_sk_section {
@@ -210,6 +211,7 @@ struct mc_sk_section {
     size_t n_keys;
     check_fn check;
     const char *file_noun;
+    void (*fill)(key_desc *keys, size_t n); /* NULL, or completes a copy of keys before the walk */
 };
 extern const mc_sk_section mc_sk_imu, mc_sk_initial, mc_sk_vibration, mc_sk_navigation,
     mc_sk_odometry, mc_sk_ekf;

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "ins_odo.h"
+#include "ins_odo_kinds.h"
 #include "ins_units.h"
 
 /* ---- navigation: and odometry: (ins_odo.h, doc/odometry.md) ---- */
@@ -87,28 +88,27 @@ enum { CLOSED = 0, OPEN = 1 };
         .lo_open = lo_end, .hi_open = hi_end, .expected = text                                     \
     }
 #define ODO_NUM(key, member, ...) BOUNDED_NUM(key, FIELD(scene.odo.member), __VA_ARGS__)
+/* An odometry error kind's key: made from its row of ins_odo_kinds.h (fill_odometry). */
+#define ODO_KIND(kind)                                                                             \
+    {                                                                                              \
+        .shape = kind                                                                              \
+    }
 
+/*
+ * odometry: the error kinds' keys (ODO_KIND) come from their rows, the vehicle's and the
+ * tyre's parameters are here; in the order messages list them.
+ */
 static const key_desc odometry_keys[] = {
-    ODO_NUM("radius_error_pct", radius_sigma, 0.01, 0.0, 100.0, CLOSED, OPEN,
-            "a 1-sigma effective-radius error in %, 0 <= x < 100 (per axle per iteration)"),
-    {.name = "ticks_per_rev",
-     .parse = parse_ticks,
-     .offset = FIELD(scene.odo.ticks_per_rev),
-     .lo = 1.0,
-     .hi = 100000.0,
-     .expected = "a whole number of ticks per wheel revolution, 1 to 100000"},
-    ODO_NUM("speed_noise_mps", speed_noise_mps, 1.0, 0.0, 10.0, CLOSED, CLOSED,
-            "a white speed-noise 1-sigma per sample interval in m/s, 0 to 10"),
+    ODO_KIND(INS_ODO_KIND_RADIUS),
+    ODO_KIND(INS_ODO_KIND_TICKS),
+    ODO_KIND(INS_ODO_KIND_SPEED_NOISE),
     ODO_NUM("wheel_radius_m", wheel_radius_m, 1.0, 0.05, 2.0, CLOSED, CLOSED,
             "an effective rolling radius in m, 0.05 to 2"),
-    ODO_NUM("slip_stiffness", slip_stiffness, 1.0, 0.0, 1000.0, CLOSED, CLOSED,
-            "the tyre's longitudinal slip stiffness per unit load C_kappa/F_z, 0 (no slip) to "
-            "1000"),
+    ODO_KIND(INS_ODO_KIND_SLIP),
     ODO_NUM("mu", mu, 1.0, 0.05, 2.0, CLOSED, CLOSED, "a friction coefficient, 0.05 to 2"),
     ODO_NUM("brake_front", brake_front, 1.0, 0.0, 1.0, CLOSED, CLOSED,
             "the front axle's share of the braking force, 0 to 1"),
-    ODO_NUM("abs_threshold", abs_threshold, 1.0, 0.0, 1.0, CLOSED, CLOSED,
-            "the braking utilisation |F_x|/(mu F_z) at which ABS engages, 0 (no ABS) to 1"),
+    ODO_KIND(INS_ODO_KIND_ABS),
     ODO_NUM("abs_cycle_hz", abs_cycle_hz, 1.0, 0.5, 50.0, CLOSED, CLOSED,
             "the ABS slip cycle's frequency in Hz, 0.5 to 50"),
     ODO_NUM("abs_amplitude", abs_amplitude, 1.0, 0.0, 1.0, CLOSED, OPEN,
@@ -123,12 +123,9 @@ static const key_desc odometry_keys[] = {
             "the distance centre of gravity to rear axle in m, 0.1 to 10"),
     ODO_NUM("steering_ratio", steering_ratio, 1.0, 1.0, 100.0, CLOSED, CLOSED,
             "the steering ratio (steering-wheel per road-wheel angle), 1 to 100"),
-    ODO_NUM("steer_offset_deg", steer_offset_rad, INS_RAD_PER_DEG, 0.0, 90.0, CLOSED, CLOSED,
-            "a 1-sigma steering-angle offset in degrees, 0 to 90 (per iteration)"),
-    ODO_NUM("steer_resolution_deg", steer_resolution_rad, INS_RAD_PER_DEG, 0.0, 10.0, CLOSED,
-            CLOSED, "a steering-angle resolution in degrees, 0 (none) to 10"),
-    ODO_NUM("steer_ratio_error_pct", steer_ratio_sigma, 0.01, 0.0, 100.0, CLOSED, OPEN,
-            "a 1-sigma steering-ratio error in %, 0 <= x < 100 (per iteration)"),
+    ODO_KIND(INS_ODO_KIND_STEER_OFFSET),
+    ODO_KIND(INS_ODO_KIND_STEER_RES),
+    ODO_KIND(INS_ODO_KIND_STEER_RATIO),
     {.name = "speed_from",
      .parse = mc_sk_parse_enum,
      .offset = FIELD(odo_speed),
@@ -171,11 +168,32 @@ static const key_desc ekf_keys[] = {
             "an initial attitude 1-sigma in degrees, 0 < x <= 90"),
 };
 
-const mc_sk_section mc_sk_navigation = {navigation_keys, COUNT(navigation_keys), NULL, NULL};
+/* The keys of the odometry error kinds (ODO_KIND, no name) from their rows. */
+static void fill_odometry(key_desc *keys, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (keys[i].name != NULL) {
+            continue;
+        }
+        const ins_odo_kind_row *k = &ins_odo_kinds[keys[i].shape];
+        keys[i] = (key_desc){.name = k->key,
+                             .parse = k->count ? parse_ticks : parse_odo_num,
+                             .offset = FIELD(scene.odo) + k->offset,
+                             .factor = ins_odo_kind_si_per_unit(k),
+                             .lo = k->lo,
+                             .hi = k->hi,
+                             .lo_open = k->lo_open,
+                             .hi_open = k->hi_open,
+                             .expected = k->expected};
+    }
+}
 
-const mc_sk_section mc_sk_odometry = {odometry_keys, COUNT(odometry_keys), NULL, NULL};
+const mc_sk_section mc_sk_navigation = {navigation_keys, COUNT(navigation_keys), NULL, NULL, NULL};
 
-const mc_sk_section mc_sk_ekf = {ekf_keys, COUNT(ekf_keys), NULL, NULL};
+const mc_sk_section mc_sk_odometry = {odometry_keys, COUNT(odometry_keys), NULL, NULL,
+                                      fill_odometry};
+
+const mc_sk_section mc_sk_ekf = {ekf_keys, COUNT(ekf_keys), NULL, NULL, NULL};
 
 /*
  * The tyre model's slip stays below 1: the brush model's largest slip 3·mu/k

@@ -166,5 +166,5 @@ static const key_desc vibration_keys[] = {
 
 _Static_assert(COUNT(vibration_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
 
-const mc_sk_section mc_sk_vibration = {vibration_keys, COUNT(vibration_keys), check_vibration,
+const mc_sk_section mc_sk_vibration = {vibration_keys, COUNT(vibration_keys), check_vibration, NULL,
                                        NULL};
