@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "ins_dr.h"
+#include "ins_odo_kinds.h"
 #include "mc_odo_truth.h"
 
 /* Append one odometry term. */
@@ -28,6 +29,17 @@ static size_t odo_term(mc_predict_term *terms, size_t n, size_t max, unsigned ro
     return n + 1;
 }
 
+/* The prediction's term of each odometry error kind (0: none of its own). */
+static const unsigned term_of_kind[INS_N_ODO_KINDS] = {
+    [INS_ODO_KIND_RADIUS] = MC_ODO_TERM_RADIUS_REAR, /* one draw per axle, one key */
+    [INS_ODO_KIND_SPEED_NOISE] = MC_ODO_TERM_SPEED_NOISE,
+    [INS_ODO_KIND_TICKS] = MC_ODO_TERM_TICKS,
+    [INS_ODO_KIND_STEER_OFFSET] = MC_ODO_TERM_STEER_OFFSET,
+    [INS_ODO_KIND_STEER_RATIO] = MC_ODO_TERM_STEER_RATIO,
+    [INS_ODO_KIND_STEER_RES] = MC_ODO_TERM_STEER_RES,
+    [INS_ODO_KIND_SLIP] = MC_ODO_TERM_SLIP,
+};
+
 size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, size_t max)
 {
     const int ekf = scene->nav_mode == MC_NAV_EKF;
@@ -35,26 +47,21 @@ size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, siz
         return n;
     }
     const ins_odo_model *m = &scene->odo;
-    /* the ekf reads the rear wheel speed only (doc/ekf.md): no steering rows */
-    const int mean = !ekf && m->speed == INS_ODO_SPEED_MEAN;
-    const int steer = !ekf && m->heading == INS_ODO_HEADING_STEERING;
-    n = odo_term(terms, n, max, MC_ODO_TERM_RADIUS_REAR, m->radius_sigma, "wheel radius");
-    n = odo_term(terms, n, max, MC_ODO_TERM_SPEED_NOISE, m->speed_noise_mps, "wheel speed noise");
-    /* quantization: the 1σ of a uniform error of one tick (one LSB), sqrt(1/12) of it */
-    const double tick_m = m->ticks_per_rev > 0
-                              ? 2.0 * 3.14159265358979323846 * m->wheel_radius_m / m->ticks_per_rev
-                              : 0.0;
-    n = odo_term(terms, n, max, MC_ODO_TERM_TICKS, tick_m / sqrt(12.0), "wheel ticks");
-    if (steer || mean) { /* the mean speed reads the steering angle too */
-        n = odo_term(terms, n, max, MC_ODO_TERM_STEER_OFFSET, m->steer_offset_rad, "steer offset");
-        n = odo_term(terms, n, max, MC_ODO_TERM_STEER_RATIO, m->steer_ratio_sigma, "steer ratio");
-        n = odo_term(terms, n, max, MC_ODO_TERM_STEER_RES, m->steer_resolution_rad / sqrt(12.0),
-                     "steer resolution");
+    /* the ekf reads the rear wheel speed only (doc/ekf.md): no steering rows; the mean speed
+       reads the steering angle too */
+    const int steer =
+        !ekf && (m->heading == INS_ODO_HEADING_STEERING || m->speed == INS_ODO_SPEED_MEAN);
+    for (size_t i = 0; i < INS_N_ODO_KINDS; ++i) {
+        const ins_odo_kind_row *k = &ins_odo_kinds[i];
+        /* a fixed row (the noise-free run's error, slip and the kinematic model's own) is
+           dead reckoning's, always; the ekf's per-source budget is of sigma: the slip stays in
+           every row, as a property of the tyre */
+        if (k->term == NULL || (k->steering && !steer) || (k->fixed && ekf)) {
+            continue;
+        }
+        n = odo_term(terms, n, max, term_of_kind[i], k->term(m), k->name);
     }
-    /* the noise-free run's error (the tyre slip and the kinematic model's own error, both
-       deterministic) as a fixed row of dead reckoning, always (value 1: a flag); the ekf's
-       per-source budget is of σ: the slip stays in every row, as a property of the tyre */
-    return ekf ? n : odo_term(terms, n, max, MC_ODO_TERM_SLIP, 1.0, "slip and model");
+    return n;
 }
 
 void mc_odo_single_odo(const mc_scene *scene, const mc_predict_term *t, mc_scene *out)
@@ -64,27 +71,12 @@ void mc_odo_single_odo(const mc_scene *scene, const mc_predict_term *t, mc_scene
         return; /* no odometry runs */
     }
     ins_dr_nominal_model(m, &out->odo);
-    switch (t != NULL ? t->odo_row : 0u) {
-    case MC_ODO_TERM_RADIUS_REAR: /* one draw per axle, one key */
-        out->odo.radius_sigma = m->radius_sigma;
-        break;
-    case MC_ODO_TERM_SPEED_NOISE:
-        out->odo.speed_noise_mps = m->speed_noise_mps;
-        break;
-    case MC_ODO_TERM_TICKS:
-        out->odo.ticks_per_rev = m->ticks_per_rev;
-        break;
-    case MC_ODO_TERM_STEER_OFFSET:
-        out->odo.steer_offset_rad = m->steer_offset_rad;
-        break;
-    case MC_ODO_TERM_STEER_RATIO:
-        out->odo.steer_ratio_sigma = m->steer_ratio_sigma;
-        break;
-    case MC_ODO_TERM_STEER_RES:
-        out->odo.steer_resolution_rad = m->steer_resolution_rad;
-        break;
-    default:
-        break;
+    for (size_t i = 0; t != NULL && i < INS_N_ODO_KINDS; ++i) {
+        const ins_odo_kind_row *k = &ins_odo_kinds[i];
+        /* the kind's term alone; the fixed row (slip and model) is the nominal model itself */
+        if (term_of_kind[i] != 0 && term_of_kind[i] == t->odo_row && !k->fixed) {
+            ins_odo_kind_set(k, &out->odo, ins_odo_kind_get(k, m));
+        }
     }
 }
 
