@@ -1,12 +1,16 @@
 /*
- * mc_scene.c - scene files (YAML), read with libyaml's document API.
+ * mc_scene.c - scene files (YAML), read with libyaml's document API: the
+ * document walk (the file, --set overrides, included files) and the top-level
+ * keys.
  *
- * The schema is a tree of const key tables (key_desc): each key names the
- * handler that parses its value, the field it fills (an offset into a private
- * working copy) and, for numbers in the units of the field, the factor to SI
- * (ins_units.h). A nested mapping is a key whose handler walks a sub-table;
- * the tables of imu.gyro and imu.accel are made from the rows of
- * ins_noise_kinds.h (sensor_keys).
+ * The schema is a tree of const key tables (key_desc, mc_scene_keys.h): each
+ * key names the handler that parses its value, the field it fills (an offset
+ * into a private working copy) and, for numbers in the units of the field, the
+ * factor to SI (ins_units.h) and its bounds. A section is a const row of its
+ * own file (mc_sk_section: imu in mc_scene_imu.c, whose imu.gyro and imu.accel
+ * keys are made from the rows of ins_noise_kinds.h; initial, vibration;
+ * navigation, odometry, whose error keys come from ins_odo_kinds.h, and ekf in
+ * mc_scene_odo.c); noise is here. The handlers they share are mc_scene_keys.c.
  * Everything is parsed into a working copy; the caller's scene is written
  * only when the whole file is valid. A bad value, an unknown or duplicate key
  * is recorded and the walk goes on, so one message lists every problem of
@@ -17,18 +21,14 @@
 #include "mc_yaml_set.h"
 
 #include <errno.h>
-#include <math.h>
-#include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include <yaml.h>
 
 #include "ins_infile.h"
-#include "ins_units.h"
 #include "traj_yaml_guard.h"
 
 /* Largest scene file accepted (bytes); scenes are a few hundred bytes. */

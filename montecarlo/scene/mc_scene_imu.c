@@ -12,7 +12,6 @@
 #include <string.h>
 
 #include "ins_noise_kinds.h"
-#include "ins_units.h"
 
 /* Most redundant sensors averaged (imu.redundancy). */
 #define SCENE_MAX_REDUNDANCY 1000u

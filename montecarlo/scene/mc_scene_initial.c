@@ -7,7 +7,6 @@
 #include "mc_scene_keys.h"
 
 #include <stdio.h>
-#include <string.h>
 
 #include "ins_initial.h"
 #include "ins_units.h"

@@ -5,8 +5,6 @@
  */
 #include "mc_scene_keys.h"
 
-#include <string.h>
-
 #include "ins_odo.h"
 #include "ins_odo_kinds.h"
 #include "ins_units.h"
