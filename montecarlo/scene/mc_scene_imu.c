@@ -365,25 +365,22 @@ static ins_status check_kalibr(const parse_ctx *c, const key_desc *d, const char
 }
 
 #define KALIBR_FIELD(i) (offsetof(scene_work, kalibr) + (i) * sizeof(double))
+/* A Kalibr density: key, its slot in scene_work.kalibr (kalibr_target), the message. */
+#define KALIBR_KEY(key, i, text)                                                                   \
+    {                                                                                              \
+        .name = key, .parse = parse_kalibr_value, .offset = KALIBR_FIELD(i), .expected = text      \
+    }
 
 /* Kalibr's keys (github.com/ethz-asl/kalibr, wiki "IMU Noise Model"), in SI. */
 static const key_desc kalibr_keys[] = {
-    {.name = "accelerometer_noise_density",
-     .parse = parse_kalibr_value,
-     .offset = KALIBR_FIELD(0),
-     .expected = "a non-negative number of m/s^2/rtHz (the VRW density)"},
-    {.name = "accelerometer_random_walk",
-     .parse = parse_kalibr_value,
-     .offset = KALIBR_FIELD(1),
-     .expected = "a non-negative number of m/s^3/rtHz (the bias random walk)"},
-    {.name = "gyroscope_noise_density",
-     .parse = parse_kalibr_value,
-     .offset = KALIBR_FIELD(2),
-     .expected = "a non-negative number of rad/s/rtHz (the ARW density)"},
-    {.name = "gyroscope_random_walk",
-     .parse = parse_kalibr_value,
-     .offset = KALIBR_FIELD(3),
-     .expected = "a non-negative number of rad/s^2/rtHz (the bias random walk)"},
+    KALIBR_KEY("accelerometer_noise_density", 0,
+               "a non-negative number of m/s^2/rtHz (the VRW density)"),
+    KALIBR_KEY("accelerometer_random_walk", 1,
+               "a non-negative number of m/s^3/rtHz (the bias random walk)"),
+    KALIBR_KEY("gyroscope_noise_density", 2,
+               "a non-negative number of rad/s/rtHz (the ARW density)"),
+    KALIBR_KEY("gyroscope_random_walk", 3,
+               "a non-negative number of rad/s^2/rtHz (the bias random walk)"),
     {.name = "update_rate",
      .parse = parse_kalibr_rate,
      .expected = "a positive number of Hz (read, not used)"},

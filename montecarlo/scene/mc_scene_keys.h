@@ -121,6 +121,16 @@ struct key_desc {
 
 #define FIELD(member) offsetof(scene_work, member)
 #define COUNT(array) (sizeof(array) / sizeof((array)[0]))
+/* Rows of a key table: a name of an enumeration (stored as an int), a section. */
+#define ENUM_KEY(key, member, table, text)                                                         \
+    {                                                                                              \
+        .name = key, .parse = mc_sk_parse_enum, .offset = FIELD(member), .names = table,           \
+        .n_names = COUNT(table), .expected = text                                                  \
+    }
+#define SECTION_KEY(key, sec, text)                                                                \
+    {                                                                                              \
+        .name = key, .parse = mc_sk_parse_section, .section = &(sec), .expected = text             \
+    }
 #define NOISE_EXPECTED(unit)                                                                       \
     "[x, y, z] of non-negative numbers in " unit ", or one number for all axes"
 

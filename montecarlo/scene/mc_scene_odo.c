@@ -19,18 +19,6 @@ static const name_value odo_speed_names[] = {{"rear", INS_ODO_SPEED_REAR},
 static const name_value odo_heading_names[] = {{"gyro", INS_ODO_HEADING_GYRO},
                                                {"steering", INS_ODO_HEADING_STEERING}};
 
-/* The navigation mode. */
-static ins_status parse_nav_mode(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                 yaml_node_t *value)
-{
-    int mode = 0;
-    ins_status st = mc_sk_lookup_name(c, d, key_path, value, &mode);
-    if (st == INS_OK) {
-        *(int *)mc_sk_field(c, d) = mode;
-    }
-    return st;
-}
-
 /* A number of d's unit inside d's range (d->lo, d->hi, the ends open or closed), stored times
  * d->factor (SI). */
 static ins_status parse_odo_num(const parse_ctx *c, const key_desc *d, const char *key_path,
@@ -64,12 +52,7 @@ static ins_status parse_ticks(const parse_ctx *c, const key_desc *d, const char 
 }
 
 static const key_desc navigation_keys[] = {
-    {.name = "mode",
-     .parse = parse_nav_mode,
-     .offset = FIELD(nav_mode),
-     .names = nav_mode_names,
-     .n_names = COUNT(nav_mode_names),
-     .expected = "free_inertial, dead_reckoning or ekf"},
+    ENUM_KEY("mode", nav_mode, nav_mode_names, "free_inertial, dead_reckoning or ekf"),
 };
 
 /* The ends of a range (key_desc lo_open, hi_open): lo <= x (CLOSED) or lo < x (OPEN). */
@@ -124,18 +107,8 @@ static const key_desc odometry_keys[] = {
     ODO_KIND(INS_ODO_KIND_STEER_OFFSET),
     ODO_KIND(INS_ODO_KIND_STEER_RES),
     ODO_KIND(INS_ODO_KIND_STEER_RATIO),
-    {.name = "speed_from",
-     .parse = mc_sk_parse_enum,
-     .offset = FIELD(odo_speed),
-     .names = odo_speed_names,
-     .n_names = COUNT(odo_speed_names),
-     .expected = "rear or mean"},
-    {.name = "heading_from",
-     .parse = mc_sk_parse_enum,
-     .offset = FIELD(odo_heading),
-     .names = odo_heading_names,
-     .n_names = COUNT(odo_heading_names),
-     .expected = "gyro or steering"},
+    ENUM_KEY("speed_from", odo_speed, odo_speed_names, "rear or mean"),
+    ENUM_KEY("heading_from", odo_heading, odo_heading_names, "gyro or steering"),
 };
 
 _Static_assert(COUNT(odometry_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
