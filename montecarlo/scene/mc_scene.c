@@ -249,14 +249,10 @@ ins_status mc_sk_parse_section(const parse_ctx *c, const key_desc *d, const char
 }
 
 static const key_desc noise_keys[] = {
-    {.name = "record_s",
-     .parse = mc_sk_parse_positive,
-     .offset = FIELD(scene.record_s),
-     .expected = "a positive finite number of seconds"},
-    {.name = "pre_period_s",
-     .parse = mc_sk_parse_non_negative,
-     .offset = FIELD(scene.pre_period_s),
-     .expected = "a non-negative number of seconds shorter than record_s"},
+    VALUE_KEY("record_s", mc_sk_parse_positive, scene.record_s,
+              "a positive finite number of seconds"),
+    VALUE_KEY("pre_period_s", mc_sk_parse_non_negative, scene.pre_period_s,
+              "a non-negative number of seconds shorter than record_s"),
     ENUM_KEY("pink", pink, pink_names, "fft"),
 };
 
@@ -265,14 +261,9 @@ static const mc_sk_section noise_section = {noise_keys, COUNT(noise_keys), check
 static const key_desc top_keys[] = {
     {.name = "name", .parse = parse_name, .expected = "a one-line text"},
     {.name = "trajectory", .parse = parse_trajectory, .expected = "the path of a trajectory CSV"},
-    {.name = "iterations",
-     .parse = parse_iterations,
-     .offset = FIELD(scene.iterations),
-     .expected = "a whole number from 1 to 1000000000"},
-    {.name = "seed",
-     .parse = parse_seed,
-     .offset = FIELD(scene.seed),
-     .expected = "a whole number from 0 to 18446744073709551615"},
+    VALUE_KEY("iterations", parse_iterations, scene.iterations,
+              "a whole number from 1 to 1000000000"),
+    VALUE_KEY("seed", parse_seed, scene.seed, "a whole number from 0 to 18446744073709551615"),
     ENUM_KEY("gravity", scene.gravity_on, gravity_names, "on, off, true, false or wgs84"),
     ENUM_KEY("mechanism", mechanism, mechanism_names, "euler or quaternion"),
     ENUM_KEY("euler_singularity", singular, singular_names, "stop or handover"),

@@ -462,14 +462,10 @@ static ins_status check_imu(const parse_ctx *c, const key_desc *d, const char *k
 static const key_desc imu_keys[] = {
     {.name = "gyro", .parse = parse_sensor, .offset = FIELD(scene.imu.value[INS_SENSOR_GYRO])},
     {.name = "accel", .parse = parse_sensor, .offset = FIELD(scene.imu.value[INS_SENSOR_ACCEL])},
-    {.name = "redundancy",
-     .parse = parse_redundancy,
-     .offset = FIELD(scene.imu.redundancy),
-     .expected = "a whole number of identical sensors averaged, 1 to 1000"},
-    {.name = "delta_temp_k",
-     .parse = mc_sk_parse_real,
-     .offset = FIELD(scene.imu.delta_temp_k),
-     .expected = "a finite number of kelvin (temperature change over the trajectory)"},
+    VALUE_KEY("redundancy", parse_redundancy, scene.imu.redundancy,
+              "a whole number of identical sensors averaged, 1 to 1000"),
+    VALUE_KEY("delta_temp_k", mc_sk_parse_real, scene.imu.delta_temp_k,
+              "a finite number of kelvin (temperature change over the trajectory)"),
     {.name = "kalibr",
      .parse = parse_kalibr,
      .expected = "a Kalibr imu.yaml (accelerometer_noise_density, accelerometer_random_walk, "

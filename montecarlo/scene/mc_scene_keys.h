@@ -121,7 +121,20 @@ struct key_desc {
 
 #define FIELD(member) offsetof(scene_work, member)
 #define COUNT(array) (sizeof(array) / sizeof((array)[0]))
-/* Rows of a key table: a name of an enumeration (stored as an int), a section. */
+/*
+ * Rows of a key table: a value of a handler into a member of scene_work; the same with
+ * the factor of its unit to SI and its bound in SI; a name of an enumeration (stored as
+ * an int); a section.
+ */
+#define VALUE_KEY(key, handler, member, text)                                                      \
+    {                                                                                              \
+        .name = key, .parse = handler, .offset = FIELD(member), .expected = text                   \
+    }
+#define SI_KEY(key, handler, member, si, max_si, text)                                             \
+    {                                                                                              \
+        .name = key, .parse = handler, .offset = FIELD(member), .factor = si, .max = max_si,       \
+        .expected = text                                                                           \
+    }
 #define ENUM_KEY(key, member, table, text)                                                         \
     {                                                                                              \
         .name = key, .parse = mc_sk_parse_enum, .offset = FIELD(member), .names = table,           \
