@@ -344,9 +344,8 @@ ins_status mc_sk_get_count(const parse_ctx *c, const key_desc *d, const char *ke
 ins_status mc_sk_lookup_name(const parse_ctx *c, const key_desc *d, const char *key_path,
                              const yaml_node_t *node, int *out)
 {
-    ins_status st = mc_sk_need_scalar(c, d, key_path, node);
-    if (st != INS_OK) {
-        return st;
+    if (mc_sk_need_scalar(c, d, key_path, node) != INS_OK) {
+        return INS_ERR_INPUT; /* the only failure of need_scalar */
     }
     const char *s = mc_sk_scalar_text(node);
     for (size_t i = 0; i < d->n_names; i++) {

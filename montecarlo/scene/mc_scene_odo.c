@@ -59,7 +59,7 @@ static const key_desc navigation_keys[] = {
 enum { CLOSED = 0, OPEN = 1 };
 
 /*
- * A number key of a section: its name, where it goes (member of scene.odo or scene.ekf),
+ * A number key of a section: its name, where it goes (a field of scene.odo or scene.ekf),
  * its unit's factor to SI, its range in that unit (each key's bounds, declared here once)
  * and what the message expects.
  */
@@ -68,7 +68,11 @@ enum { CLOSED = 0, OPEN = 1 };
         .name = key, .parse = parse_odo_num, .offset = field, .factor = si, .lo = lo_, .hi = hi_,  \
         .lo_open = lo_end, .hi_open = hi_end, .expected = text                                     \
     }
-#define ODO_NUM(key, member, ...) BOUNDED_NUM(key, FIELD(scene.odo.member), __VA_ARGS__)
+/* A vehicle or tyre parameter of odometry: (SI) lo <= x <= hi, or lo <= x < hi (BELOW). */
+#define VEH_NUM(key, member, lo, hi, text)                                                         \
+    BOUNDED_NUM(key, FIELD(scene.odo.member), 1.0, lo, hi, CLOSED, CLOSED, text)
+#define VEH_NUM_BELOW(key, member, lo, hi, text)                                                   \
+    BOUNDED_NUM(key, FIELD(scene.odo.member), 1.0, lo, hi, CLOSED, OPEN, text)
 /* An odometry error kind's key: made from its row of ins_odo_kinds.h (fill_odometry). */
 #define ODO_KIND(kind)                                                                             \
     {                                                                                              \
@@ -83,26 +87,24 @@ static const key_desc odometry_keys[] = {
     ODO_KIND(INS_ODO_KIND_RADIUS),
     ODO_KIND(INS_ODO_KIND_TICKS),
     ODO_KIND(INS_ODO_KIND_SPEED_NOISE),
-    ODO_NUM("wheel_radius_m", wheel_radius_m, 1.0, 0.05, 2.0, CLOSED, CLOSED,
+    VEH_NUM("wheel_radius_m", wheel_radius_m, 0.05, 2.0,
             "an effective rolling radius in m, 0.05 to 2"),
     ODO_KIND(INS_ODO_KIND_SLIP),
-    ODO_NUM("mu", mu, 1.0, 0.05, 2.0, CLOSED, CLOSED, "a friction coefficient, 0.05 to 2"),
-    ODO_NUM("brake_front", brake_front, 1.0, 0.0, 1.0, CLOSED, CLOSED,
+    VEH_NUM("mu", mu, 0.05, 2.0, "a friction coefficient, 0.05 to 2"),
+    VEH_NUM("brake_front", brake_front, 0.0, 1.0,
             "the front axle's share of the braking force, 0 to 1"),
     ODO_KIND(INS_ODO_KIND_ABS),
-    ODO_NUM("abs_cycle_hz", abs_cycle_hz, 1.0, 0.5, 50.0, CLOSED, CLOSED,
+    VEH_NUM("abs_cycle_hz", abs_cycle_hz, 0.5, 50.0,
             "the ABS slip cycle's frequency in Hz, 0.5 to 50"),
-    ODO_NUM("abs_amplitude", abs_amplitude, 1.0, 0.0, 1.0, CLOSED, OPEN,
-            "the ABS slip cycle's amplitude relative to the peak slip, 0 <= x < 1"),
-    ODO_NUM("mass_kg", mass_kg, 1.0, 100.0, 100000.0, CLOSED, CLOSED,
-            "the vehicle mass in kg, 100 to 100000"),
-    ODO_NUM("cg_height_m", cg_height_m, 1.0, 0.0, 5.0, CLOSED, CLOSED,
-            "the centre-of-gravity height in m, 0 to 5"),
-    ODO_NUM("cg_to_front_m", cg_to_front_m, 1.0, 0.1, 10.0, CLOSED, CLOSED,
+    VEH_NUM_BELOW("abs_amplitude", abs_amplitude, 0.0, 1.0,
+                  "the ABS slip cycle's amplitude relative to the peak slip, 0 <= x < 1"),
+    VEH_NUM("mass_kg", mass_kg, 100.0, 100000.0, "the vehicle mass in kg, 100 to 100000"),
+    VEH_NUM("cg_height_m", cg_height_m, 0.0, 5.0, "the centre-of-gravity height in m, 0 to 5"),
+    VEH_NUM("cg_to_front_m", cg_to_front_m, 0.1, 10.0,
             "the distance centre of gravity to front axle in m, 0.1 to 10"),
-    ODO_NUM("cg_to_rear_m", cg_to_rear_m, 1.0, 0.1, 10.0, CLOSED, CLOSED,
+    VEH_NUM("cg_to_rear_m", cg_to_rear_m, 0.1, 10.0,
             "the distance centre of gravity to rear axle in m, 0.1 to 10"),
-    ODO_NUM("steering_ratio", steering_ratio, 1.0, 1.0, 100.0, CLOSED, CLOSED,
+    VEH_NUM("steering_ratio", steering_ratio, 1.0, 100.0,
             "the steering ratio (steering-wheel per road-wheel angle), 1 to 100"),
     ODO_KIND(INS_ODO_KIND_STEER_OFFSET),
     ODO_KIND(INS_ODO_KIND_STEER_RES),
@@ -113,29 +115,31 @@ static const key_desc odometry_keys[] = {
 
 _Static_assert(COUNT(odometry_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
 
-#define EKF_NUM(key, member, ...) BOUNDED_NUM(key, FIELD(scene.ekf.member), __VA_ARGS__)
+/* A number of ekf: in the unit si: 0 < x <= hi (hi_end CLOSED) or 0 < x < hi (OPEN); all are
+ * above 0, as 0 is the derived default (so not given). */
+#define EKF_NUM(key, member, si, hi, hi_end, text)                                                 \
+    BOUNDED_NUM(key, FIELD(scene.ekf.member), si, 0.0, hi, OPEN, hi_end, text)
 
-/* ekf: all > 0 (0 is the derived default, so not given). */
 static const key_desc ekf_keys[] = {
-    EKF_NUM("update_rate_hz", update_rate_hz, 1.0, 0.0, 10000.0, OPEN, CLOSED,
+    EKF_NUM("update_rate_hz", update_rate_hz, 1.0, 10000.0, CLOSED,
             "wheel-speed and NHC updates per second, 0 < x <= 10000 (at most the IMU rate)"),
-    EKF_NUM("speed_sigma_mps", speed_sigma_mps, 1.0, 0.0, 10.0, OPEN, CLOSED,
+    EKF_NUM("speed_sigma_mps", speed_sigma_mps, 1.0, 10.0, CLOSED,
             "the wheel-speed noise 1-sigma of one update in m/s, 0 < x <= 10"),
-    EKF_NUM("nhc_sigma_mps", nhc_sigma_mps, 1.0, 0.0, 10.0, OPEN, CLOSED,
+    EKF_NUM("nhc_sigma_mps", nhc_sigma_mps, 1.0, 10.0, CLOSED,
             "the non-holonomic-constraint noise 1-sigma in m/s, 0 < x <= 10"),
-    EKF_NUM("gyro_bias_sigma_dph", gyro_bias_sigma_radps, INS_RAD_PER_DEG / 3600.0, 0.0, 1e6, OPEN,
-            CLOSED, "an initial gyro-bias 1-sigma in deg/h, 0 < x <= 1e6"),
-    EKF_NUM("accel_bias_sigma_ug", accel_bias_sigma_mps2, INS_MPS2_PER_UG, 0.0, 1e6, OPEN, CLOSED,
+    EKF_NUM("gyro_bias_sigma_dph", gyro_bias_sigma_radps, INS_RAD_PER_DEG / 3600.0, 1e6, CLOSED,
+            "an initial gyro-bias 1-sigma in deg/h, 0 < x <= 1e6"),
+    EKF_NUM("accel_bias_sigma_ug", accel_bias_sigma_mps2, INS_MPS2_PER_UG, 1e6, CLOSED,
             "an initial accelerometer-bias 1-sigma in ug, 0 < x <= 1e6"),
-    EKF_NUM("scale_sigma_pct", scale_sigma, 0.01, 0.0, 100.0, OPEN, OPEN,
+    EKF_NUM("scale_sigma_pct", scale_sigma, 0.01, 100.0, OPEN,
             "an initial wheel-speed scale-factor 1-sigma in %, 0 < x < 100"),
-    EKF_NUM("scale_rw_pct_rts", scale_rw_rts, 0.01, 0.0, 100.0, OPEN, CLOSED,
+    EKF_NUM("scale_rw_pct_rts", scale_rw_rts, 0.01, 100.0, CLOSED,
             "a wheel-speed scale-factor random-walk density in %/sqrt(s), 0 < x <= 100"),
-    EKF_NUM("p0_pos_m", p0_pos_m, 1.0, 0.0, 1e4, OPEN, CLOSED,
+    EKF_NUM("p0_pos_m", p0_pos_m, 1.0, 1e4, CLOSED,
             "an initial position 1-sigma in m, 0 < x <= 1e4"),
-    EKF_NUM("p0_vel_mps", p0_vel_mps, 1.0, 0.0, 100.0, OPEN, CLOSED,
+    EKF_NUM("p0_vel_mps", p0_vel_mps, 1.0, 100.0, CLOSED,
             "an initial velocity 1-sigma in m/s, 0 < x <= 100"),
-    EKF_NUM("p0_att_deg", p0_att_rad, INS_RAD_PER_DEG, 0.0, 90.0, OPEN, CLOSED,
+    EKF_NUM("p0_att_deg", p0_att_rad, INS_RAD_PER_DEG, 90.0, CLOSED,
             "an initial attitude 1-sigma in degrees, 0 < x <= 90"),
 };
 
