@@ -125,8 +125,9 @@ ins_status mc_odo_models_make(const mc_scene *scene, const traj_nav_input *nav, 
     return INS_OK;
 }
 
-/* A rank-one statistics of unit shape f(k) into cov. */
-static ins_status shape_cov(const mc_odo_models *m, int which, ins_lin_noise_cov *cov, ins_err *err)
+/* A rank-one statistics of unit shape f(k) = signal[k] (NULL: 1) into cov. */
+static ins_status shape_cov(const mc_odo_models *m, const double *signal, ins_lin_noise_cov *cov,
+                            ins_err *err)
 {
     const size_t n = m->truth.n;
     double *shape = calloc(n, sizeof(double));
@@ -134,20 +135,8 @@ static ins_status shape_cov(const mc_odo_models *m, int which, ins_lin_noise_cov
         ins_err_set(err, "dead-reckoning prediction of %zu samples: out of memory", n);
         return INS_ERR_NOMEM;
     }
-    const ins_odo_meas *nm = &m->nominal;
     for (size_t k = 0; k < n; ++k) {
-        switch (which) {
-        case MC_ODO_TERM_RADIUS_REAR:
-            shape[k] = nm->interval_mps[INS_ODO_REAR][k];
-            break;
-        case MC_ODO_TERM_STEER_OFFSET:
-        case MC_ODO_TERM_STEER_RES:
-            shape[k] = 1.0;
-            break;
-        default: /* MC_ODO_TERM_STEER_RATIO */
-            shape[k] = nm->steer_wheel_rad[k];
-            break;
-        }
+        shape[k] = signal != NULL ? signal[k] : 1.0;
     }
     memset(cov, 0, sizeof *cov);
     cov->n = n;
@@ -159,8 +148,8 @@ static ins_status shape_cov(const mc_odo_models *m, int which, ins_lin_noise_cov
 static ins_status mean_radius_cov(const ins_odo_model *om, const mc_odo_models *m, int axle,
                                   ins_lin_noise_cov *cov, ins_err *err)
 {
-    ins_status st = shape_cov(m, MC_ODO_TERM_RADIUS_REAR, cov, err);
     const ins_odo_meas *nm = &m->nominal;
+    ins_status st = shape_cov(m, nm->interval_mps[INS_ODO_REAR], cov, err);
     for (size_t k = 0; k < cov->n && st == INS_OK; ++k) {
         const double d =
             k > 0 ? 0.5 * (nm->steer_wheel_rad[k - 1] + nm->steer_wheel_rad[k]) / om->steering_ratio
@@ -171,54 +160,108 @@ static ins_status mean_radius_cov(const ins_odo_model *om, const mc_odo_models *
     return st;
 }
 
+/* The statistics of one kind's term (the mean speed's radius: axle's half) into *cov, the
+ * ins_dr input it enters by into *u. */
+typedef ins_status (*odo_cov_fn)(const mc_scene *scene, const mc_odo_models *m, int axle,
+                                 ins_lin_noise_cov *cov, unsigned *u, ins_err *err);
+
+/* The radius error scales the wheel speed: rank one along the nominal (rear, or each axle's
+ * half of the mean). */
+static ins_status cov_radius(const mc_scene *scene, const mc_odo_models *m, int axle,
+                             ins_lin_noise_cov *cov, unsigned *u, ins_err *err)
+{
+    *u = INS_DR_LIN_SPEED;
+    return scene->odo.speed == INS_ODO_SPEED_MEAN
+               ? mean_radius_cov(&scene->odo, m, axle, cov, err)
+               : shape_cov(m, m->nominal.interval_mps[INS_ODO_REAR], cov, err);
+}
+
+/* A white speed noise of unit variance (the mean speed: (n_r + n_f·cos δ̄)/2, taken as var/2,
+ * cos δ̄ ≈ 1). */
+static ins_status cov_speed_noise(const mc_scene *scene, const mc_odo_models *m, int axle,
+                                  ins_lin_noise_cov *cov, unsigned *u, ins_err *err)
+{
+    (void)axle;
+    *u = INS_DR_LIN_SPEED;
+    memset(cov, 0, sizeof *cov);
+    cov->n = m->truth.n;
+    cov->n_r = 1;
+    cov->r = malloc(sizeof(double));
+    if (cov->r == NULL) {
+        ins_err_set(err, "out of memory");
+        return INS_ERR_NOMEM;
+    }
+    cov->r[0] = scene->odo.speed == INS_ODO_SPEED_MEAN ? 0.5 : 1.0;
+    return INS_OK;
+}
+
+/* Approximate: the counted distance's error e_k uniform and white, so the interval speed's
+ * (e_k − e_k−1)/dt is MA(1) as ins_lin_cov_quant (conservative: e_0 is 0). */
+static ins_status cov_ticks(const mc_scene *scene, const mc_odo_models *m, int axle,
+                            ins_lin_noise_cov *cov, unsigned *u, ins_err *err)
+{
+    (void)axle;
+    *u = INS_DR_LIN_SPEED;
+    const double fs = 1.0 / m->truth.dt_s;
+    memset(cov, 0, sizeof *cov);
+    cov->n = m->truth.n;
+    cov->n_r = 2;
+    cov->r = malloc(2 * sizeof(double));
+    if (cov->r == NULL) {
+        ins_err_set(err, "out of memory");
+        return INS_ERR_NOMEM;
+    }
+    /* two axles' independent counts, averaged */
+    const double half = scene->odo.speed == INS_ODO_SPEED_MEAN ? 0.5 : 1.0;
+    cov->r[0] = 2.0 * fs * fs * half;
+    cov->r[1] = -fs * fs * half;
+    return INS_OK;
+}
+
+/* A steering offset, or the resolution's rounding taken as a constant (approximate: steady
+ * steering): rank one of unit shape on the steering input. */
+static ins_status cov_steer_const(const mc_scene *scene, const mc_odo_models *m, int axle,
+                                  ins_lin_noise_cov *cov, unsigned *u, ins_err *err)
+{
+    (void)scene;
+    (void)axle;
+    *u = INS_DR_LIN_STEER;
+    return shape_cov(m, NULL, cov, err);
+}
+
+/* A steering-ratio error scales the nominal steering-wheel angle. */
+static ins_status cov_steer_ratio(const mc_scene *scene, const mc_odo_models *m, int axle,
+                                  ins_lin_noise_cov *cov, unsigned *u, ins_err *err)
+{
+    (void)scene;
+    (void)axle;
+    *u = INS_DR_LIN_STEER;
+    return shape_cov(m, m->nominal.steer_wheel_rad, cov, err);
+}
+
+/* The linear statistics of each kind with a term (NULL: none, the fixed row's error is the
+ * noise-free run's, mc_odo_slip_error). */
+static const odo_cov_fn cov_of_kind[INS_N_ODO_KINDS] = {
+    [INS_ODO_KIND_RADIUS] = cov_radius,
+    [INS_ODO_KIND_SPEED_NOISE] = cov_speed_noise,
+    [INS_ODO_KIND_TICKS] = cov_ticks,
+    [INS_ODO_KIND_STEER_OFFSET] = cov_steer_const,
+    [INS_ODO_KIND_STEER_RATIO] = cov_steer_ratio,
+    [INS_ODO_KIND_STEER_RES] = cov_steer_const,
+};
+
 /* One statistics of term t (the mean speed's radius: axle's half) into *cov, its column *u. */
 static ins_status term_cov(const mc_scene *scene, const mc_odo_models *m, const mc_predict_term *t,
                            int axle, ins_lin_noise_cov *cov, unsigned *u, ins_err *err)
 {
-    const int mean = scene->odo.speed == INS_ODO_SPEED_MEAN;
     *u = INS_DR_LIN_SPEED;
-    switch (t->odo_row) {
-    case MC_ODO_TERM_RADIUS_REAR:
-        return mean ? mean_radius_cov(&scene->odo, m, axle, cov, err)
-                    : shape_cov(m, MC_ODO_TERM_RADIUS_REAR, cov, err);
-    case MC_ODO_TERM_SPEED_NOISE:
-        memset(cov, 0, sizeof *cov);
-        cov->n = m->truth.n;
-        cov->n_r = 1;
-        cov->r = malloc(sizeof(double));
-        if (cov->r == NULL) {
-            ins_err_set(err, "out of memory");
-            return INS_ERR_NOMEM;
+    for (size_t i = 0; i < INS_N_ODO_KINDS; ++i) {
+        if (term_of_kind[i] != 0 && term_of_kind[i] == t->odo_row && cov_of_kind[i] != NULL) {
+            return cov_of_kind[i](scene, m, axle, cov, u, err);
         }
-        /* the mean speed: (n_r + n_f·cos δ̄)/2, taken as var/2 (cos δ̄ ≈ 1) */
-        cov->r[0] = mean ? 0.5 : 1.0;
-        return INS_OK;
-    case MC_ODO_TERM_TICKS: {
-        /* approximate: the counted distance's error e_k uniform and white, so the interval
-         * speed's (e_k − e_k−1)/dt is MA(1) as ins_lin_cov_quant (conservative: e_0 is 0) */
-        const double fs = 1.0 / m->truth.dt_s;
-        memset(cov, 0, sizeof *cov);
-        cov->n = m->truth.n;
-        cov->n_r = 2;
-        cov->r = malloc(2 * sizeof(double));
-        if (cov->r == NULL) {
-            ins_err_set(err, "out of memory");
-            return INS_ERR_NOMEM;
-        }
-        const double half = mean ? 0.5 : 1.0; /* two axles' independent counts, averaged */
-        cov->r[0] = 2.0 * fs * fs * half;
-        cov->r[1] = -fs * fs * half;
-        return INS_OK;
     }
-    case MC_ODO_TERM_STEER_OFFSET:
-    case MC_ODO_TERM_STEER_RATIO:
-    case MC_ODO_TERM_STEER_RES: /* approximate: the rounding error a constant (steady steering) */
-        *u = INS_DR_LIN_STEER;
-        return shape_cov(m, (int)t->odo_row, cov, err);
-    default:
-        ins_err_set(err, "%s: no linear prediction", t->name);
-        return INS_ERR_INPUT;
-    }
+    ins_err_set(err, "%s: no linear prediction", t->name);
+    return INS_ERR_INPUT;
 }
 
 ins_status mc_odo_slip_error(const mc_scene *scene, const mc_odo_models *m, const traj *tr,
