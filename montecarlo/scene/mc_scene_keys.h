@@ -98,7 +98,9 @@ struct key_desc {
     size_t offset;                /* field in scene_work (not used by maps) */
     double factor;                /* field unit -> SI, for noise values */
     double max;                   /* noise values: largest accepted value in SI (0: no bound) */
-    int shape;                    /* noise values: the ins_value_shape of the kind's row */
+    int shape;                    /* noise values: the ins_value_shape of the kind's row; an
+                                     odometry key made from its row (no name, ODO_KIND in
+                                     mc_scene_odo.c): its ins_odo_kind */
     double lo, hi;                /* bounded numbers: the accepted range in the key's unit */
     int lo_open, hi_open;         /* 1: lo < x (x < hi); 0: lo <= x (x <= hi) */
     const char *group;            /* keys of one quantity in several units: the quantity ("arw") */
