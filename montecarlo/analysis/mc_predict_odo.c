@@ -29,16 +29,20 @@ static size_t odo_term(mc_predict_term *terms, size_t n, size_t max, unsigned ro
     return n + 1;
 }
 
-/* The prediction's term of each odometry error kind (0: none of its own). */
-static const unsigned term_of_kind[INS_N_ODO_KINDS] = {
-    [INS_ODO_KIND_RADIUS] = MC_ODO_TERM_RADIUS_REAR, /* one draw per axle, one key */
-    [INS_ODO_KIND_SPEED_NOISE] = MC_ODO_TERM_SPEED_NOISE,
-    [INS_ODO_KIND_TICKS] = MC_ODO_TERM_TICKS,
-    [INS_ODO_KIND_STEER_OFFSET] = MC_ODO_TERM_STEER_OFFSET,
-    [INS_ODO_KIND_STEER_RATIO] = MC_ODO_TERM_STEER_RATIO,
-    [INS_ODO_KIND_STEER_RES] = MC_ODO_TERM_STEER_RES,
-    [INS_ODO_KIND_SLIP] = MC_ODO_TERM_SLIP,
-};
+/* The statistics of one kind's term (the mean speed's radius: axle's half) into *cov, the
+ * ins_dr input it enters by into *u. */
+typedef ins_status (*odo_cov_fn)(const mc_scene *scene, const mc_odo_models *m, int axle,
+                                 ins_lin_noise_cov *cov, unsigned *u, ins_err *err);
+
+/* What the prediction does with an odometry error kind: its term (0: none of its own) and
+ * the term's linear statistics (NULL: none; the fixed row's error is the noise-free run's,
+ * mc_odo_slip_error). */
+typedef struct odo_row {
+    unsigned term; /* MC_ODO_TERM_* */
+    odo_cov_fn cov;
+} odo_row;
+
+static const odo_row odo_rows[INS_N_ODO_KINDS]; /* defined below its functions */
 
 size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, size_t max)
 {
@@ -59,7 +63,7 @@ size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, siz
         if (k->term == NULL || (k->steering && !steer) || (k->fixed && ekf)) {
             continue;
         }
-        n = odo_term(terms, n, max, term_of_kind[i], k->term(m), k->name);
+        n = odo_term(terms, n, max, odo_rows[i].term, k->term(m), k->name);
     }
     return n;
 }
@@ -74,7 +78,7 @@ void mc_odo_single_odo(const mc_scene *scene, const mc_predict_term *t, mc_scene
     for (size_t i = 0; t != NULL && i < INS_N_ODO_KINDS; ++i) {
         const ins_odo_kind_row *k = &ins_odo_kinds[i];
         /* the kind's term alone; the fixed row (slip and model) is the nominal model itself */
-        if (term_of_kind[i] != 0 && term_of_kind[i] == t->odo_row && !k->fixed) {
+        if (odo_rows[i].term != 0 && odo_rows[i].term == t->odo_row && !k->fixed) {
             ins_odo_kind_set(k, &out->odo, ins_odo_kind_get(k, m));
         }
     }
@@ -160,11 +164,6 @@ static ins_status mean_radius_cov(const ins_odo_model *om, const mc_odo_models *
     return st;
 }
 
-/* The statistics of one kind's term (the mean speed's radius: axle's half) into *cov, the
- * ins_dr input it enters by into *u. */
-typedef ins_status (*odo_cov_fn)(const mc_scene *scene, const mc_odo_models *m, int axle,
-                                 ins_lin_noise_cov *cov, unsigned *u, ins_err *err);
-
 /* The radius error scales the wheel speed: rank one along the nominal (rear, or each axle's
  * half of the mean). */
 static ins_status cov_radius(const mc_scene *scene, const mc_odo_models *m, int axle,
@@ -239,15 +238,14 @@ static ins_status cov_steer_ratio(const mc_scene *scene, const mc_odo_models *m,
     return shape_cov(m, m->nominal.steer_wheel_rad, cov, err);
 }
 
-/* The linear statistics of each kind with a term (NULL: none, the fixed row's error is the
- * noise-free run's, mc_odo_slip_error). */
-static const odo_cov_fn cov_of_kind[INS_N_ODO_KINDS] = {
-    [INS_ODO_KIND_RADIUS] = cov_radius,
-    [INS_ODO_KIND_SPEED_NOISE] = cov_speed_noise,
-    [INS_ODO_KIND_TICKS] = cov_ticks,
-    [INS_ODO_KIND_STEER_OFFSET] = cov_steer_const,
-    [INS_ODO_KIND_STEER_RATIO] = cov_steer_ratio,
-    [INS_ODO_KIND_STEER_RES] = cov_steer_const,
+static const odo_row odo_rows[INS_N_ODO_KINDS] = {
+    [INS_ODO_KIND_RADIUS] = {MC_ODO_TERM_RADIUS_REAR, cov_radius}, /* one draw per axle, one key */
+    [INS_ODO_KIND_SPEED_NOISE] = {MC_ODO_TERM_SPEED_NOISE, cov_speed_noise},
+    [INS_ODO_KIND_TICKS] = {MC_ODO_TERM_TICKS, cov_ticks},
+    [INS_ODO_KIND_STEER_OFFSET] = {MC_ODO_TERM_STEER_OFFSET, cov_steer_const},
+    [INS_ODO_KIND_STEER_RATIO] = {MC_ODO_TERM_STEER_RATIO, cov_steer_ratio},
+    [INS_ODO_KIND_STEER_RES] = {MC_ODO_TERM_STEER_RES, cov_steer_const},
+    [INS_ODO_KIND_SLIP] = {MC_ODO_TERM_SLIP, NULL},
 };
 
 /* One statistics of term t (the mean speed's radius: axle's half) into *cov, its column *u. */
@@ -256,8 +254,8 @@ static ins_status term_cov(const mc_scene *scene, const mc_odo_models *m, const 
 {
     *u = INS_DR_LIN_SPEED;
     for (size_t i = 0; i < INS_N_ODO_KINDS; ++i) {
-        if (term_of_kind[i] != 0 && term_of_kind[i] == t->odo_row && cov_of_kind[i] != NULL) {
-            return cov_of_kind[i](scene, m, axle, cov, u, err);
+        if (odo_rows[i].term != 0 && odo_rows[i].term == t->odo_row && odo_rows[i].cov != NULL) {
+            return odo_rows[i].cov(scene, m, axle, cov, u, err);
         }
     }
     ins_err_set(err, "%s: no linear prediction", t->name);
