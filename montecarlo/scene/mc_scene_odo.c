@@ -115,31 +115,32 @@ static const key_desc odometry_keys[] = {
 
 _Static_assert(COUNT(odometry_keys) <= SCENE_MAX_KEYS, "raise SCENE_MAX_KEYS");
 
-/* A number of ekf: in the unit si: 0 < x <= hi (hi_end CLOSED) or 0 < x < hi (OPEN); all are
+/* A number of ekf: in the unit si, 0 < x <= hi (SI: si 1), or 0 < x < hi (BELOW); all are
  * above 0, as 0 is the derived default (so not given). */
-#define EKF_NUM(key, member, si, hi, hi_end, text)                                                 \
-    BOUNDED_NUM(key, FIELD(scene.ekf.member), si, 0.0, hi, OPEN, hi_end, text)
+#define EKF_NUM(key, member, si, hi, text)                                                         \
+    BOUNDED_NUM(key, FIELD(scene.ekf.member), si, 0.0, hi, OPEN, CLOSED, text)
+#define EKF_SI(key, member, hi, text) EKF_NUM(key, member, 1.0, hi, text)
+#define EKF_BELOW(key, member, si, hi, text)                                                       \
+    BOUNDED_NUM(key, FIELD(scene.ekf.member), si, 0.0, hi, OPEN, OPEN, text)
 
 static const key_desc ekf_keys[] = {
-    EKF_NUM("update_rate_hz", update_rate_hz, 1.0, 10000.0, CLOSED,
-            "wheel-speed and NHC updates per second, 0 < x <= 10000 (at most the IMU rate)"),
-    EKF_NUM("speed_sigma_mps", speed_sigma_mps, 1.0, 10.0, CLOSED,
-            "the wheel-speed noise 1-sigma of one update in m/s, 0 < x <= 10"),
-    EKF_NUM("nhc_sigma_mps", nhc_sigma_mps, 1.0, 10.0, CLOSED,
-            "the non-holonomic-constraint noise 1-sigma in m/s, 0 < x <= 10"),
-    EKF_NUM("gyro_bias_sigma_dph", gyro_bias_sigma_radps, INS_RAD_PER_DEG / 3600.0, 1e6, CLOSED,
+    EKF_SI("update_rate_hz", update_rate_hz, 10000.0,
+           "wheel-speed and NHC updates per second, 0 < x <= 10000 (at most the IMU rate)"),
+    EKF_SI("speed_sigma_mps", speed_sigma_mps, 10.0,
+           "the wheel-speed noise 1-sigma of one update in m/s, 0 < x <= 10"),
+    EKF_SI("nhc_sigma_mps", nhc_sigma_mps, 10.0,
+           "the non-holonomic-constraint noise 1-sigma in m/s, 0 < x <= 10"),
+    EKF_NUM("gyro_bias_sigma_dph", gyro_bias_sigma_radps, INS_RAD_PER_DEG / 3600.0, 1e6,
             "an initial gyro-bias 1-sigma in deg/h, 0 < x <= 1e6"),
-    EKF_NUM("accel_bias_sigma_ug", accel_bias_sigma_mps2, INS_MPS2_PER_UG, 1e6, CLOSED,
+    EKF_NUM("accel_bias_sigma_ug", accel_bias_sigma_mps2, INS_MPS2_PER_UG, 1e6,
             "an initial accelerometer-bias 1-sigma in ug, 0 < x <= 1e6"),
-    EKF_NUM("scale_sigma_pct", scale_sigma, 0.01, 100.0, OPEN,
-            "an initial wheel-speed scale-factor 1-sigma in %, 0 < x < 100"),
-    EKF_NUM("scale_rw_pct_rts", scale_rw_rts, 0.01, 100.0, CLOSED,
+    EKF_BELOW("scale_sigma_pct", scale_sigma, 0.01, 100.0,
+              "an initial wheel-speed scale-factor 1-sigma in %, 0 < x < 100"),
+    EKF_NUM("scale_rw_pct_rts", scale_rw_rts, 0.01, 100.0,
             "a wheel-speed scale-factor random-walk density in %/sqrt(s), 0 < x <= 100"),
-    EKF_NUM("p0_pos_m", p0_pos_m, 1.0, 1e4, CLOSED,
-            "an initial position 1-sigma in m, 0 < x <= 1e4"),
-    EKF_NUM("p0_vel_mps", p0_vel_mps, 1.0, 100.0, CLOSED,
-            "an initial velocity 1-sigma in m/s, 0 < x <= 100"),
-    EKF_NUM("p0_att_deg", p0_att_rad, INS_RAD_PER_DEG, 90.0, CLOSED,
+    EKF_SI("p0_pos_m", p0_pos_m, 1e4, "an initial position 1-sigma in m, 0 < x <= 1e4"),
+    EKF_SI("p0_vel_mps", p0_vel_mps, 100.0, "an initial velocity 1-sigma in m/s, 0 < x <= 100"),
+    EKF_NUM("p0_att_deg", p0_att_rad, INS_RAD_PER_DEG, 90.0,
             "an initial attitude 1-sigma in degrees, 0 < x <= 90"),
 };
 
