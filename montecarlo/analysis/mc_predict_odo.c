@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "ins_dr.h"
+#include "ins_odo_kinds.h"
 #include "mc_odo_truth.h"
 
 /* Append one odometry term. */
@@ -28,6 +29,21 @@ static size_t odo_term(mc_predict_term *terms, size_t n, size_t max, unsigned ro
     return n + 1;
 }
 
+/* The statistics of one kind's term (the mean speed's radius: axle's half) into *cov, the
+ * ins_dr input it enters by into *u. */
+typedef ins_status (*odo_cov_fn)(const mc_scene *scene, const mc_odo_models *m, int axle,
+                                 ins_lin_noise_cov *cov, unsigned *u, ins_err *err);
+
+/* What the prediction does with an odometry error kind: its term (0: none of its own) and
+ * the term's linear statistics (NULL: none; the fixed row's error is the noise-free run's,
+ * mc_odo_slip_error). */
+typedef struct odo_row {
+    unsigned term; /* MC_ODO_TERM_* */
+    odo_cov_fn cov;
+} odo_row;
+
+static const odo_row odo_rows[INS_N_ODO_KINDS]; /* defined below its functions */
+
 size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, size_t max)
 {
     const int ekf = scene->nav_mode == MC_NAV_EKF;
@@ -35,26 +51,21 @@ size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, siz
         return n;
     }
     const ins_odo_model *m = &scene->odo;
-    /* the ekf reads the rear wheel speed only (doc/ekf.md): no steering rows */
-    const int mean = !ekf && m->speed == INS_ODO_SPEED_MEAN;
-    const int steer = !ekf && m->heading == INS_ODO_HEADING_STEERING;
-    n = odo_term(terms, n, max, MC_ODO_TERM_RADIUS_REAR, m->radius_sigma, "wheel radius");
-    n = odo_term(terms, n, max, MC_ODO_TERM_SPEED_NOISE, m->speed_noise_mps, "wheel speed noise");
-    /* quantization: the 1σ of a uniform error of one tick (one LSB), sqrt(1/12) of it */
-    const double tick_m = m->ticks_per_rev > 0
-                              ? 2.0 * 3.14159265358979323846 * m->wheel_radius_m / m->ticks_per_rev
-                              : 0.0;
-    n = odo_term(terms, n, max, MC_ODO_TERM_TICKS, tick_m / sqrt(12.0), "wheel ticks");
-    if (steer || mean) { /* the mean speed reads the steering angle too */
-        n = odo_term(terms, n, max, MC_ODO_TERM_STEER_OFFSET, m->steer_offset_rad, "steer offset");
-        n = odo_term(terms, n, max, MC_ODO_TERM_STEER_RATIO, m->steer_ratio_sigma, "steer ratio");
-        n = odo_term(terms, n, max, MC_ODO_TERM_STEER_RES, m->steer_resolution_rad / sqrt(12.0),
-                     "steer resolution");
+    /* the ekf reads the rear wheel speed only (doc/ekf.md): no steering rows; the mean speed
+       reads the steering angle too */
+    const int steer =
+        !ekf && (m->heading == INS_ODO_HEADING_STEERING || m->speed == INS_ODO_SPEED_MEAN);
+    for (size_t i = 0; i < INS_N_ODO_KINDS; ++i) {
+        const ins_odo_kind_row *k = &ins_odo_kinds[i];
+        /* a fixed row (the noise-free run's error, slip and the kinematic model's own) is
+           dead reckoning's, always; the ekf's per-source budget is of sigma: the slip stays in
+           every row, as a property of the tyre */
+        if (k->term == NULL || (k->steering && !steer) || (k->fixed && ekf)) {
+            continue;
+        }
+        n = odo_term(terms, n, max, odo_rows[i].term, k->term(m), k->name);
     }
-    /* the noise-free run's error (the tyre slip and the kinematic model's own error, both
-       deterministic) as a fixed row of dead reckoning, always (value 1: a flag); the ekf's
-       per-source budget is of σ: the slip stays in every row, as a property of the tyre */
-    return ekf ? n : odo_term(terms, n, max, MC_ODO_TERM_SLIP, 1.0, "slip and model");
+    return n;
 }
 
 void mc_odo_single_odo(const mc_scene *scene, const mc_predict_term *t, mc_scene *out)
@@ -64,27 +75,12 @@ void mc_odo_single_odo(const mc_scene *scene, const mc_predict_term *t, mc_scene
         return; /* no odometry runs */
     }
     ins_dr_nominal_model(m, &out->odo);
-    switch (t != NULL ? t->odo_row : 0u) {
-    case MC_ODO_TERM_RADIUS_REAR: /* one draw per axle, one key */
-        out->odo.radius_sigma = m->radius_sigma;
-        break;
-    case MC_ODO_TERM_SPEED_NOISE:
-        out->odo.speed_noise_mps = m->speed_noise_mps;
-        break;
-    case MC_ODO_TERM_TICKS:
-        out->odo.ticks_per_rev = m->ticks_per_rev;
-        break;
-    case MC_ODO_TERM_STEER_OFFSET:
-        out->odo.steer_offset_rad = m->steer_offset_rad;
-        break;
-    case MC_ODO_TERM_STEER_RATIO:
-        out->odo.steer_ratio_sigma = m->steer_ratio_sigma;
-        break;
-    case MC_ODO_TERM_STEER_RES:
-        out->odo.steer_resolution_rad = m->steer_resolution_rad;
-        break;
-    default:
-        break;
+    for (size_t i = 0; t != NULL && i < INS_N_ODO_KINDS; ++i) {
+        const ins_odo_kind_row *k = &ins_odo_kinds[i];
+        /* the kind's term alone; the fixed row (slip and model) is the nominal model itself */
+        if (odo_rows[i].term != 0 && odo_rows[i].term == t->odo_row && !k->fixed) {
+            ins_odo_kind_set(k, &out->odo, ins_odo_kind_get(k, m));
+        }
     }
 }
 
@@ -133,8 +129,9 @@ ins_status mc_odo_models_make(const mc_scene *scene, const traj_nav_input *nav, 
     return INS_OK;
 }
 
-/* A rank-one statistics of unit shape f(k) into cov. */
-static ins_status shape_cov(const mc_odo_models *m, int which, ins_lin_noise_cov *cov, ins_err *err)
+/* A rank-one statistics of unit shape f(k) = signal[k] (NULL: 1) into cov. */
+static ins_status shape_cov(const mc_odo_models *m, const double *signal, ins_lin_noise_cov *cov,
+                            ins_err *err)
 {
     const size_t n = m->truth.n;
     double *shape = calloc(n, sizeof(double));
@@ -142,20 +139,8 @@ static ins_status shape_cov(const mc_odo_models *m, int which, ins_lin_noise_cov
         ins_err_set(err, "dead-reckoning prediction of %zu samples: out of memory", n);
         return INS_ERR_NOMEM;
     }
-    const ins_odo_meas *nm = &m->nominal;
     for (size_t k = 0; k < n; ++k) {
-        switch (which) {
-        case MC_ODO_TERM_RADIUS_REAR:
-            shape[k] = nm->interval_mps[INS_ODO_REAR][k];
-            break;
-        case MC_ODO_TERM_STEER_OFFSET:
-        case MC_ODO_TERM_STEER_RES:
-            shape[k] = 1.0;
-            break;
-        default: /* MC_ODO_TERM_STEER_RATIO */
-            shape[k] = nm->steer_wheel_rad[k];
-            break;
-        }
+        shape[k] = signal != NULL ? signal[k] : 1.0;
     }
     memset(cov, 0, sizeof *cov);
     cov->n = n;
@@ -167,8 +152,8 @@ static ins_status shape_cov(const mc_odo_models *m, int which, ins_lin_noise_cov
 static ins_status mean_radius_cov(const ins_odo_model *om, const mc_odo_models *m, int axle,
                                   ins_lin_noise_cov *cov, ins_err *err)
 {
-    ins_status st = shape_cov(m, MC_ODO_TERM_RADIUS_REAR, cov, err);
     const ins_odo_meas *nm = &m->nominal;
+    ins_status st = shape_cov(m, nm->interval_mps[INS_ODO_REAR], cov, err);
     for (size_t k = 0; k < cov->n && st == INS_OK; ++k) {
         const double d =
             k > 0 ? 0.5 * (nm->steer_wheel_rad[k - 1] + nm->steer_wheel_rad[k]) / om->steering_ratio
@@ -179,54 +164,102 @@ static ins_status mean_radius_cov(const ins_odo_model *om, const mc_odo_models *
     return st;
 }
 
+/* The radius error scales the wheel speed: rank one along the nominal (rear, or each axle's
+ * half of the mean). */
+static ins_status cov_radius(const mc_scene *scene, const mc_odo_models *m, int axle,
+                             ins_lin_noise_cov *cov, unsigned *u, ins_err *err)
+{
+    *u = INS_DR_LIN_SPEED;
+    return scene->odo.speed == INS_ODO_SPEED_MEAN
+               ? mean_radius_cov(&scene->odo, m, axle, cov, err)
+               : shape_cov(m, m->nominal.interval_mps[INS_ODO_REAR], cov, err);
+}
+
+/* A white speed noise of unit variance (the mean speed: (n_r + n_f·cos δ̄)/2, taken as var/2,
+ * cos δ̄ ≈ 1). */
+static ins_status cov_speed_noise(const mc_scene *scene, const mc_odo_models *m, int axle,
+                                  ins_lin_noise_cov *cov, unsigned *u, ins_err *err)
+{
+    (void)axle;
+    *u = INS_DR_LIN_SPEED;
+    memset(cov, 0, sizeof *cov);
+    cov->n = m->truth.n;
+    cov->n_r = 1;
+    cov->r = malloc(sizeof(double));
+    if (cov->r == NULL) {
+        ins_err_set(err, "out of memory");
+        return INS_ERR_NOMEM;
+    }
+    cov->r[0] = scene->odo.speed == INS_ODO_SPEED_MEAN ? 0.5 : 1.0;
+    return INS_OK;
+}
+
+/* Approximate: the counted distance's error e_k uniform and white, so the interval speed's
+ * (e_k − e_k−1)/dt is MA(1) as ins_lin_cov_quant (conservative: e_0 is 0). */
+static ins_status cov_ticks(const mc_scene *scene, const mc_odo_models *m, int axle,
+                            ins_lin_noise_cov *cov, unsigned *u, ins_err *err)
+{
+    (void)axle;
+    *u = INS_DR_LIN_SPEED;
+    const double fs = 1.0 / m->truth.dt_s;
+    memset(cov, 0, sizeof *cov);
+    cov->n = m->truth.n;
+    cov->n_r = 2;
+    cov->r = malloc(2 * sizeof(double));
+    if (cov->r == NULL) {
+        ins_err_set(err, "out of memory");
+        return INS_ERR_NOMEM;
+    }
+    /* two axles' independent counts, averaged */
+    const double half = scene->odo.speed == INS_ODO_SPEED_MEAN ? 0.5 : 1.0;
+    cov->r[0] = 2.0 * fs * fs * half;
+    cov->r[1] = -fs * fs * half;
+    return INS_OK;
+}
+
+/* A steering offset, or the resolution's rounding taken as a constant (approximate: steady
+ * steering): rank one of unit shape on the steering input. */
+static ins_status cov_steer_const(const mc_scene *scene, const mc_odo_models *m, int axle,
+                                  ins_lin_noise_cov *cov, unsigned *u, ins_err *err)
+{
+    (void)scene;
+    (void)axle;
+    *u = INS_DR_LIN_STEER;
+    return shape_cov(m, NULL, cov, err);
+}
+
+/* A steering-ratio error scales the nominal steering-wheel angle. */
+static ins_status cov_steer_ratio(const mc_scene *scene, const mc_odo_models *m, int axle,
+                                  ins_lin_noise_cov *cov, unsigned *u, ins_err *err)
+{
+    (void)scene;
+    (void)axle;
+    *u = INS_DR_LIN_STEER;
+    return shape_cov(m, m->nominal.steer_wheel_rad, cov, err);
+}
+
+static const odo_row odo_rows[INS_N_ODO_KINDS] = {
+    [INS_ODO_KIND_RADIUS] = {MC_ODO_TERM_RADIUS_REAR, cov_radius}, /* one draw per axle, one key */
+    [INS_ODO_KIND_SPEED_NOISE] = {MC_ODO_TERM_SPEED_NOISE, cov_speed_noise},
+    [INS_ODO_KIND_TICKS] = {MC_ODO_TERM_TICKS, cov_ticks},
+    [INS_ODO_KIND_STEER_OFFSET] = {MC_ODO_TERM_STEER_OFFSET, cov_steer_const},
+    [INS_ODO_KIND_STEER_RATIO] = {MC_ODO_TERM_STEER_RATIO, cov_steer_ratio},
+    [INS_ODO_KIND_STEER_RES] = {MC_ODO_TERM_STEER_RES, cov_steer_const},
+    [INS_ODO_KIND_SLIP] = {MC_ODO_TERM_SLIP, NULL},
+};
+
 /* One statistics of term t (the mean speed's radius: axle's half) into *cov, its column *u. */
 static ins_status term_cov(const mc_scene *scene, const mc_odo_models *m, const mc_predict_term *t,
                            int axle, ins_lin_noise_cov *cov, unsigned *u, ins_err *err)
 {
-    const int mean = scene->odo.speed == INS_ODO_SPEED_MEAN;
     *u = INS_DR_LIN_SPEED;
-    switch (t->odo_row) {
-    case MC_ODO_TERM_RADIUS_REAR:
-        return mean ? mean_radius_cov(&scene->odo, m, axle, cov, err)
-                    : shape_cov(m, MC_ODO_TERM_RADIUS_REAR, cov, err);
-    case MC_ODO_TERM_SPEED_NOISE:
-        memset(cov, 0, sizeof *cov);
-        cov->n = m->truth.n;
-        cov->n_r = 1;
-        cov->r = malloc(sizeof(double));
-        if (cov->r == NULL) {
-            ins_err_set(err, "out of memory");
-            return INS_ERR_NOMEM;
+    for (size_t i = 0; i < INS_N_ODO_KINDS; ++i) {
+        if (odo_rows[i].term != 0 && odo_rows[i].term == t->odo_row && odo_rows[i].cov != NULL) {
+            return odo_rows[i].cov(scene, m, axle, cov, u, err);
         }
-        /* the mean speed: (n_r + n_f·cos δ̄)/2, taken as var/2 (cos δ̄ ≈ 1) */
-        cov->r[0] = mean ? 0.5 : 1.0;
-        return INS_OK;
-    case MC_ODO_TERM_TICKS: {
-        /* approximate: the counted distance's error e_k uniform and white, so the interval
-         * speed's (e_k − e_k−1)/dt is MA(1) as ins_lin_cov_quant (conservative: e_0 is 0) */
-        const double fs = 1.0 / m->truth.dt_s;
-        memset(cov, 0, sizeof *cov);
-        cov->n = m->truth.n;
-        cov->n_r = 2;
-        cov->r = malloc(2 * sizeof(double));
-        if (cov->r == NULL) {
-            ins_err_set(err, "out of memory");
-            return INS_ERR_NOMEM;
-        }
-        const double half = mean ? 0.5 : 1.0; /* two axles' independent counts, averaged */
-        cov->r[0] = 2.0 * fs * fs * half;
-        cov->r[1] = -fs * fs * half;
-        return INS_OK;
     }
-    case MC_ODO_TERM_STEER_OFFSET:
-    case MC_ODO_TERM_STEER_RATIO:
-    case MC_ODO_TERM_STEER_RES: /* approximate: the rounding error a constant (steady steering) */
-        *u = INS_DR_LIN_STEER;
-        return shape_cov(m, (int)t->odo_row, cov, err);
-    default:
-        ins_err_set(err, "%s: no linear prediction", t->name);
-        return INS_ERR_INPUT;
-    }
+    ins_err_set(err, "%s: no linear prediction", t->name);
+    return INS_ERR_INPUT;
 }
 
 ins_status mc_odo_slip_error(const mc_scene *scene, const mc_odo_models *m, const traj *tr,
