@@ -1,6 +1,7 @@
 # trajectories/: the trajectory type, CSV reader/writer, maneuver generator.
 traj_inc = include_directories('.')
 traj_lib = static_library('traj',
+  'traj.c',
   'traj_csv.c',
   'traj_gen.c',
   'traj_gen_core.c',

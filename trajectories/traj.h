@@ -18,12 +18,15 @@
 #define TRAJ_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "ins_status.h"
 
 #define TRAJ_N_COLUMNS 19
 #define TRAJ_N_ODO_COLUMNS 4
 #define TRAJ_MAX_COLUMNS (TRAJ_N_COLUMNS + TRAJ_N_ODO_COLUMNS)
+/* Upper bound on samples, so that 23·n doubles never overflow size_t. */
+#define TRAJ_MAX_SAMPLES (SIZE_MAX / (TRAJ_MAX_COLUMNS * sizeof(double)) / 2)
 #define TRAJ_TEXT_BYTES 256
 #define TRAJ_NOTES_BYTES 2048
 
