@@ -6,7 +6,7 @@
 #   cli/       the command line: main, option helpers, one cmd_*.c per command
 #   api/       the loader (mc_load.h) and the public C API (strapsim.h) of
 #              libstrapsim, over everything below cli/
-#   analysis/  budget, predict, tradeoff, check: analyses built on the engine
+#   analysis/  budget, predict, tradeoff, check, allan: analyses built on the engine
 #   report/    tables, CSVs, figures (gnuplot), GeoJSON/track export
 #   engine/    the Monte-Carlo driver: run, statistics, MPI, checkpoint,
 #              limits, sample paths
@@ -64,6 +64,7 @@ analysis_lib = static_library('mc_analysis',
   'analysis/mc_budget_ckpt.c',
   'analysis/mc_tradeoff.c',
   'analysis/mc_check.c',
+  'analysis/mc_allan.c',
   c_args : mc_args, dependencies : [report_dep])
 analysis_dep = declare_dependency(link_with : analysis_lib, include_directories : analysis_inc,
   dependencies : [report_dep])

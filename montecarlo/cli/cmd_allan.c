@@ -26,10 +26,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ins_allan.h"
 #include "ins_noise.h"
 #include "ins_noise_kinds.h"
 #include "ins_units.h"
+#include "mc_allan.h"
 #include "mc_cli.h"
 #include "mc_outdir.h"
 #include "mc_log.h"
@@ -38,30 +38,8 @@
 
 #define ALLAN_DEFAULT_DURATION_S 36000.0
 #define ALLAN_DEFAULT_RATE_HZ 100.0
-/* Confidence level of the Allan intervals (1σ-equivalent). */
-#define ALLAN_CI_LEVEL 0.683
-/* Least number of non-overlapping clusters at the longest τ. */
-#define ALLAN_MIN_CLUSTERS 8
-#define ALLAN_MAX_POINTS 64
-/* Welch segment: the largest power of two at most this and at most n/8. */
-#define ALLAN_PSD_SEG_MAX 65536u
-/* PSD output: bins grouped geometrically, this factor wide. */
-#define ALLAN_PSD_GROUP 1.05
-
-/*
- * The values of one sensor axis, SI, indexed by ins_kind: the kinds with an
- * Allan line (ins_noise_kinds.h: white, 1/f, rate random walk, quantization)
- * are drawn and drawn as theory; the others are 0 here.
- */
-typedef struct axis_levels {
-    double v[INS_N_KINDS];
-} axis_levels;
-
 /* The unit of a sensor's rate in the output files. */
 static const char *const si_unit_of[INS_N_SENSORS] = {"rad/s", "m/s^2"};
-
-/* The kinds the fit gives (Q, σ_BIS, K), in the order of the printed columns and fitted keys. */
-static const ins_kind fitted_kinds[3] = {INS_KIND_WHITE, INS_KIND_BIS, INS_KIND_RRW};
 
 /* Long-only options (no letter: -n and -r mean --iterations and --resume elsewhere). */
 enum { ALLAN_OPT_RATE = 0x200, ALLAN_OPT_NON_OVERLAPPING, ALLAN_OPT_TRAJECTORY };
@@ -211,99 +189,6 @@ static int parse_allan_args(int argc, char **argv, mc_cli_common *co, allan_args
 
 /* ---- one axis: curve, fit, rows ---- */
 
-/* What an axis's analysis produced. */
-typedef struct axis_result {
-    ins_allan_point pts[ALLAN_MAX_POINTS];
-    size_t n_pts;
-    ins_allan_fit_result fit;
-    int fit_ok;
-    int constant; /* the record is constant: Allan deviation 0 at every τ, no terms */
-} axis_result;
-
-/* A record to analyse: samples, rate, segments between gaps, the estimator, the fit's τ limit. */
-typedef struct axis_input {
-    const double *x;
-    size_t n;
-    double fs;
-    size_t n_seg; /* 1: one record */
-    const size_t *seg_start;
-    int overlapping;
-    double tau_min_s;
-} axis_input;
-
-/* The pooled curve of a log split by gaps: each segment's points at the octaves of the longest. */
-static ins_status pooled_curve(const axis_input *in, axis_result *r, ins_err *err)
-{
-    size_t longest = 0, m[ALLAN_MAX_POINTS];
-    for (size_t s = 0; s < in->n_seg; s++) {
-        size_t len = in->seg_start[s + 1] - in->seg_start[s];
-        longest = len > longest ? len : longest;
-    }
-    r->n_pts = ins_allan_octaves(longest, ALLAN_MIN_CLUSTERS, m, ALLAN_MAX_POINTS);
-    if (r->n_pts < 3) {
-        ins_err_set(err,
-                    "the longest segment of %zu samples is too short for an Allan curve "
-                    "(expected at least %d samples)",
-                    longest, 4 * ALLAN_MIN_CLUSTERS);
-        return INS_ERR_INPUT;
-    }
-    ins_allan_point(*seg)[ALLAN_MAX_POINTS] = calloc(in->n_seg, sizeof *seg);
-    const ins_allan_point **ptr = calloc(in->n_seg, sizeof *ptr);
-    ins_status st = seg != NULL && ptr != NULL ? INS_OK : INS_ERR_NOMEM;
-    for (size_t s = 0; st == INS_OK && s < in->n_seg; s++) {
-        size_t a = in->seg_start[s], len = in->seg_start[s + 1] - a, k = 0;
-        while (k < r->n_pts && m[k] <= len / ALLAN_MIN_CLUSTERS) {
-            k++;
-        }
-        st = ins_allan_curve(in->x + a, len, in->fs, m, k, in->overlapping, ALLAN_CI_LEVEL, seg[s],
-                             err);
-        ptr[s] = seg[s];
-    }
-    if (st == INS_OK) {
-        ins_allan_pool(ptr, in->n_seg, r->n_pts, ALLAN_CI_LEVEL, r->pts);
-    } else if (st == INS_ERR_NOMEM) {
-        ins_err_set(err, "out of memory for the segments' Allan curves");
-    }
-    free(seg);
-    free(ptr);
-    return st;
-}
-
-static ins_status analyse_axis(const axis_input *in, axis_result *r, ins_err *err)
-{
-    size_t m[ALLAN_MAX_POINTS];
-    ins_status st = INS_OK;
-    if (in->n_seg > 1) {
-        st = pooled_curve(in, r, err);
-    } else {
-        r->n_pts = ins_allan_octaves(in->n, ALLAN_MIN_CLUSTERS, m, ALLAN_MAX_POINTS);
-        if (r->n_pts < 3) {
-            ins_err_set(err, "%zu samples are too few for an Allan curve (expected at least %d)",
-                        in->n, 4 * ALLAN_MIN_CLUSTERS);
-            return INS_ERR_INPUT;
-        }
-        st = ins_allan_curve(in->x, in->n, in->fs, m, r->n_pts, in->overlapping, ALLAN_CI_LEVEL,
-                             r->pts, err);
-    }
-    if (st != INS_OK) {
-        return st;
-    }
-    r->constant = 1;
-    for (size_t i = 0; i < r->n_pts; i++) {
-        r->constant &= r->pts[i].adev == 0.0;
-    }
-    memset(&r->fit, 0, sizeof r->fit);
-    if (r->constant) {
-        r->fit_ok = 1; /* no noise: every term 0 */
-        return INS_OK;
-    }
-    const ins_allan_fit_opts o = {
-        .n = in->n_seg > 1 ? 0 : in->n, .overlapping = in->overlapping, .tau_min_s = in->tau_min_s};
-    ins_err fe;
-    r->fit_ok = ins_allan_fit(r->pts, r->n_pts, &o, &r->fit, &fe) == INS_OK;
-    return INS_OK;
-}
-
 static const char *noise_name(ins_allan_noise k)
 {
     switch (k) {
@@ -319,17 +204,8 @@ static const char *noise_name(ins_allan_noise k)
     return "?";
 }
 
-/* The fitted Q, σ_BIS, K as levels (quantization is not fitted). */
-static void fit_levels(const ins_allan_fit_result *f, axis_levels *lv)
-{
-    *lv = (axis_levels){{0}};
-    lv->v[INS_KIND_WHITE] = f->q;
-    lv->v[INS_KIND_BIS] = f->bis;
-    lv->v[INS_KIND_RRW] = f->k;
-}
-
-static void write_allan_rows(ins_outfile *o, int sensor, int axis, const axis_result *r,
-                             const axis_levels *spec)
+static void write_allan_rows(ins_outfile *o, int sensor, int axis, const mc_allan_result *r,
+                             const mc_allan_levels *spec)
 {
     const int nt = ins_noise_kinds_n_theory();
     for (size_t i = 0; i < r->n_pts; i++) {
@@ -354,133 +230,24 @@ static void write_allan_rows(ins_outfile *o, int sensor, int axis, const axis_re
     }
 }
 
-/*
- * Welch PSD of the record's segments (each segment's mean and trend removed
- * per Welch segment), averaged with weights of their Welch segment counts.
- */
-static ins_status segments_psd(const axis_input *in, size_t seg, double *psd, ins_err *err)
+static ins_status write_psd_rows(ins_outfile *o, int sensor, int axis, const mc_allan_input *in,
+                                 const mc_allan_levels *spec, ins_err *err)
 {
-    size_t n_bins = seg / 2 + 1, total = 0;
-    double *one = malloc(n_bins * sizeof *one);
-    if (one == NULL) {
-        ins_err_set(err, "out of memory for the PSD");
-        return INS_ERR_NOMEM;
-    }
-    memset(psd, 0, n_bins * sizeof *psd);
-    ins_status st = INS_OK;
-    for (size_t s = 0; st == INS_OK && s < in->n_seg; s++) {
-        size_t a = in->seg_start[s], len = in->seg_start[s + 1] - a;
-        if (len < seg) {
-            continue;
-        }
-        size_t count = (len - seg) / (seg / 2) + 1;
-        st = ins_psd_welch(in->x + a, len, in->fs, seg, 1, NULL, in->n_seg > 1 ? one : psd, err);
-        if (in->n_seg > 1) {
-            for (size_t k = 0; k < n_bins; k++) {
-                psd[k] += one[k] * (double)count;
-            }
-        }
-        total += count;
-    }
-    for (size_t k = 0; in->n_seg > 1 && k < n_bins; k++) {
-        psd[k] /= (double)total;
-    }
-    free(one);
-    return st;
-}
-
-static ins_status write_psd_rows(ins_outfile *o, int sensor, int axis, const axis_input *in,
-                                 const axis_levels *spec, ins_err *err)
-{
-    size_t longest = 0;
-    for (size_t s = 0; s < in->n_seg; s++) {
-        size_t len = in->seg_start[s + 1] - in->seg_start[s];
-        longest = len > longest ? len : longest;
-    }
-    const double fs = in->fs;
-    size_t seg = 8;
-    while (seg * 2 <= ALLAN_PSD_SEG_MAX && seg * 2 <= longest / 8) {
-        seg *= 2;
-    }
-    size_t n_bins = seg / 2 + 1;
-    double *psd = malloc(n_bins * sizeof *psd);
-    if (psd == NULL) {
-        ins_err_set(err, "out of memory for the PSD");
-        return INS_ERR_NOMEM;
-    }
+    mc_allan_psd_row *rows = NULL;
+    size_t n_rows = 0;
+    ins_status st = mc_allan_psd(in, spec, &rows, &n_rows, err);
     const int nt = ins_noise_kinds_n_theory();
-    ins_status st = segments_psd(in, seg, psd, err);
-    /* groups of bins [k0, k1), k1 ≈ 1.05·k0: averages of the estimate and of the theory */
-    for (size_t k0 = 1; st == INS_OK && k0 < n_bins - 1;) {
-        size_t k1 = (size_t)ceil((double)k0 * ALLAN_PSD_GROUP);
-        k1 = k1 <= k0 ? k0 + 1 : k1;
-        k1 = k1 > n_bins - 1 ? n_bins - 1 : k1;
-        double est = 0.0, f_mean = 0.0, th_sum[INS_N_KINDS + 1] = {0};
-        for (size_t k = k0; k < k1; k++) {
-            double f = (double)k * fs / (double)seg, th[INS_N_KINDS + 1];
-            ins_noise_kinds_psd(spec->v, f, fs, th);
-            est += 0.5 * psd[k];
-            f_mean += f;
-            for (int j = 0; j <= nt; j++) {
-                th_sum[j] += th[j];
-            }
-        }
-        double c = (double)(k1 - k0);
+    for (size_t i = 0; st == INS_OK && i < n_rows; i++) {
+        const mc_allan_psd_row *r = &rows[i];
         ins_outfile_printf(o, "%s,%c,%s,%.9g,%.9g,%zu", ins_sensor_name((ins_sensor)sensor),
-                           "xyz"[axis], si_unit_of[sensor], f_mean / c, est / c, k1 - k0);
+                           "xyz"[axis], si_unit_of[sensor], r -> f_hz, r -> psd, r -> bins);
         for (int j = 0; j <= nt; j++) {
-            ins_outfile_printf(o, ",%.9g", th_sum[j] / c);
+            ins_outfile_printf(o, ",%.9g", r->theory[j]);
         }
         ins_outfile_printf(o, "\n");
-        k0 = k1;
     }
-    free(psd);
+    free(rows);
     return st;
-}
-
-/* ---- the record of a scene axis ---- */
-
-/*
- * The specified values of one axis: those of the kinds with an Allan line;
- * N redundant sensors average to the levels /√N (seed §A.6).
- */
-static int scene_levels(const mc_scene *sc, int sensor, int axis, axis_levels *lv)
-{
-    const double red = sqrt((double)(sc->imu.redundancy >= 1 ? sc->imu.redundancy : 1));
-    int any = 0;
-    for (int k = 0; k < INS_N_KINDS; ++k) {
-        const double v = sc->imu.value[sensor][k][axis];
-        lv->v[k] = ins_noise_kinds[k].adev != NULL ? v / red : 0.0;
-        any |= lv->v[k] != 0.0;
-    }
-    return any;
-}
-
-/*
- * The axis's record into x (gen made for the whole record, no pre-period;
- * 1/f from the FFT reference): the kinds with an Allan line drawn as the
- * engine draws them (ins_noise_kind_draw, iteration 0 of the scene's seed),
- * N redundant sensors as the mean of N independent ones.
- */
-static ins_status scene_record(ins_noise_gen *gen, const mc_scene *sc, int sensor, int axis,
-                               double *x, size_t n)
-{
-    const ins_noise_ctx ctx = {.gen = gen}; /* 1/f from the FFT record, no signal */
-    const unsigned copies = sc->imu.redundancy >= 1 ? (unsigned)sc->imu.redundancy : 1u;
-    memset(x, 0, n * sizeof *x);
-    for (int k = 0; k < INS_N_KINDS; ++k) {
-        const ins_noise_kind *kind = &ins_noise_kinds[k];
-        if (kind->adev == NULL) {
-            continue;
-        }
-        const double level = ins_noise_kind_level(kind, sc->imu.value[sensor][k][axis], 0.0, 0.0);
-        ins_status st = ins_noise_kind_draw(kind, &ctx, sc->seed, 0, (ins_sensor)sensor,
-                                            (unsigned)axis, level, copies, x);
-        if (st != INS_OK) {
-            return st;
-        }
-    }
-    return INS_OK;
 }
 
 /* ---- printing ---- */
@@ -488,13 +255,13 @@ static ins_status scene_record(ins_noise_gen *gen, const mc_scene *sc, int senso
 /* The key of fitted kind i of sensor, its unit's factor to SI. */
 static double fitted_key(int sensor, int i, char *key, size_t cap)
 {
-    const ins_kind_sensor *u = &ins_noise_kinds[fitted_kinds[i]].sensor[sensor];
+    const ins_kind_sensor *u = &ins_noise_kinds[mc_allan_fitted_kinds[i]].sensor[sensor];
     ins_kind_sensor_key(u, 0, key, cap);
     return ins_kind_sensor_unit(u, 0)->si_per_unit;
 }
 
 /* The fit's details under an axis's line: τ used, goodness of fit, bounds, IEEE readings. */
-static void print_fit_details(int sensor, int axis, const axis_result *r)
+static void print_fit_details(int sensor, int axis, const mc_allan_result *r)
 {
     const ins_allan_fit_result *f = &r->fit;
     if (r->constant) {
@@ -558,14 +325,14 @@ static void print_fit_details(int sensor, int axis, const axis_result *r)
     }
 }
 
-static void print_axis(int sensor, int axis, const axis_levels *spec, const axis_result *r)
+static void print_axis(int sensor, int axis, const mc_allan_levels *spec, const mc_allan_result *r)
 {
-    axis_levels fit;
-    fit_levels(&r->fit, &fit);
+    mc_allan_levels fit;
+    mc_allan_fit_levels(&r->fit, &fit);
     const double se[3] = {r->fit.q_se, r->fit.bis_se, r->fit.k_se};
     printf("  %-5s %c", ins_sensor_name((ins_sensor)sensor), "xyz"[axis]);
     for (int i = 0; i < 3; i++) {
-        const ins_kind k = fitted_kinds[i];
+        const ins_kind k = mc_allan_fitted_kinds[i];
         char key[64];
         const double f = fitted_key(sensor, i, key, sizeof key);
         printf(i < 2 ? "  %s %9.4g -> %9.4g +- %-9.2g" : "  %s %9.4g -> %9.4g +- %.2g\n", key,
@@ -633,10 +400,10 @@ static ins_status finish_outputs(ins_outfile *oa, ins_outfile *op, ins_status st
 
 /* One analysed axis: rows into both files, a line on stdout. */
 static ins_status emit_axis(ins_outfile *oa, ins_outfile *op, int sensor, int axis,
-                            const axis_input *in, const axis_levels *spec, axis_result *r,
-                            ins_err *e)
+                            const mc_allan_input *in, const mc_allan_levels *spec,
+                            mc_allan_result *r, ins_err *e)
 {
-    ins_status st = analyse_axis(in, r, e);
+    ins_status st = mc_allan_analyse(in, r, e);
     if (st == INS_OK) {
         write_allan_rows(oa, sensor, axis, r, spec);
         st = write_psd_rows(op, sensor, axis, in, spec, e);
@@ -688,7 +455,7 @@ static ins_status run_scene(const allan_args *a, const mc_scene *sc, const char 
     }
     ins_noise_gen *gen = ins_noise_gen_new(&cfg, mc_scene_has_pink(sc), e);
     double *x = malloc(n * sizeof *x);
-    axis_result *r = malloc(sizeof *r);
+    mc_allan_result *r = malloc(sizeof *r);
     double *keep = a->save_log != NULL ? calloc(6 * n, sizeof *keep) : NULL; /* [axis][n] */
     ins_outfile oa, op;
     if (gen == NULL || x == NULL || r == NULL || (a->save_log != NULL && keep == NULL)) {
@@ -702,18 +469,18 @@ static ins_status run_scene(const allan_args *a, const mc_scene *sc, const char 
                a->duration_s, a->rate_hz, (unsigned long long)sc->seed);
         for (int s = 0; s < 2 && st == INS_OK; s++) {
             for (int ax = 0; ax < 3 && st == INS_OK; ax++) {
-                axis_levels lv;
-                if (!scene_levels(sc, s, ax, &lv)) {
+                mc_allan_levels lv;
+                if (!mc_allan_scene_levels(sc, s, ax, &lv)) {
                     continue;
                 }
-                st = scene_record(gen, sc, s, ax, x, n);
+                st = mc_allan_scene_record(gen, sc, s, ax, x, n);
                 if (st == INS_OK && keep != NULL) {
                     memcpy(keep + (size_t)(3 * s + ax) * n, x, n * sizeof *x);
                 }
                 if (st == INS_OK) {
                     const size_t one_seg[2] = {0, n};
-                    const axis_input in = {x,           n, a->rate_hz, 1, one_seg, a->overlapping,
-                                           a->tau_min_s};
+                    const mc_allan_input in = {
+                        x, n, a->rate_hz, 1, one_seg, a->overlapping, a->tau_min_s};
                     st = emit_axis(&oa, &op, s, ax, &in, &lv, r, e);
                 }
             }
@@ -728,32 +495,6 @@ static ins_status run_scene(const allan_args *a, const mc_scene *sc, const char 
     free(x);
     ins_noise_gen_free(gen);
     return st;
-}
-
-/*
- * The fitted values of sensor s in key units into v[3][3] (kind, axis);
- * 0 when a value is not finite, negative, above the kind's max_si or
- * non-zero below 1e-9 of the key's unit (a log of absurd values must not
- * write an absurd scene).
- */
-static int scene_values(const ins_allan_fit_result fits[2][3], int s, double v[3][3], char *bad_key,
-                        size_t key_cap, double *bad_v)
-{
-    for (int t = 0; t < 3; t++) {
-        const ins_kind_sensor *ks = &ins_noise_kinds[fitted_kinds[t]].sensor[s];
-        const double unit_si = ins_kind_sensor_unit(ks, 0)->si_per_unit;
-        for (int ax = 0; ax < 3; ax++) {
-            const ins_allan_fit_result *f = &fits[s][ax];
-            double si = t == 0 ? f->q : t == 1 ? f->bis : f->k;
-            if (!(si >= 0.0 && si <= ks->max_si) || (si > 0.0 && si < 1e-9 * unit_si)) {
-                ins_kind_sensor_key(ks, 0, bad_key, key_cap);
-                *bad_v = si;
-                return 0;
-            }
-            v[t][ax] = si / unit_si;
-        }
-    }
-    return 1;
 }
 
 /* A YAML single-quoted scalar of text ('' for '). */
@@ -773,7 +514,7 @@ static void write_sensor_keys(ins_outfile *o, const char *indent, int s, const d
 {
     ins_outfile_printf(o, "%s%s:\n", indent, ins_sensor_name((ins_sensor)s));
     for (int t = 0; t < 3; t++) {
-        const ins_kind_sensor *u = &ins_noise_kinds[fitted_kinds[t]].sensor[s];
+        const ins_kind_sensor *u = &ins_noise_kinds[mc_allan_fitted_kinds[t]].sensor[s];
         const double unit_si = ins_kind_sensor_unit(u, 0)->si_per_unit;
         char key[64];
         ins_outfile_printf(o, "%s  %s: [%.6g, %.6g, %.6g]", indent,
@@ -802,7 +543,7 @@ static ins_status write_scene_file(const char *path, const char *log_path, const
     for (int s = 0; s < 2; s++) {
         char bad_key[64] = "";
         double bad_v = 0.0;
-        if (have[s] && !scene_values(fits, s, v[s], bad_key, sizeof bad_key, &bad_v)) {
+        if (have[s] && !mc_allan_scene_values(fits, s, v[s], bad_key, sizeof bad_key, &bad_v)) {
             ins_err_set(e,
                         "%s: fitted %s %s = %g (SI) is not a valid scene value (expected 0 or "
                         "1e-9 to the key's bound in its unit); no scene written",
@@ -870,19 +611,13 @@ static void print_gaps(const char *path, const mc_log *log)
     }
 }
 
-/*
- * The record of a log axis into x: a copy, with its least-squares fit on the
- * temperature removed when the log has one (the coefficient printed).
- */
+/* The record of a log axis into x, the temperature fit removed (its coefficient printed). */
 static void log_record(const mc_log *log, int s, int ax, double *x)
 {
-    const double *src = s == 0 ? log->gyro[ax] : log->accel[ax];
-    memcpy(x, src, log->n * sizeof *x);
-    if (log->temp_k == NULL) {
+    double slope = 0.0;
+    if (!mc_allan_log_record(log, s, ax, x, &slope)) {
         return;
     }
-    double slope = 0.0;
-    ins_detrend(x, log->n, log->temp_k, &slope);
     char key[64];
     const ins_kind_sensor *u = &ins_noise_kinds[INS_KIND_BIS].sensor[s];
     const double f = ins_kind_sensor_unit(u, 0)->si_per_unit;
@@ -894,18 +629,14 @@ static void log_record(const mc_log *log, int s, int ax, double *x)
 
 static ins_status run_log(const allan_args *a, const mc_log *log, const char *dir, ins_err *e)
 {
-    size_t longest = 0;
-    for (size_t s = 0; s < log->n_seg; s++) {
-        size_t len = log->seg_start[s + 1] - log->seg_start[s];
-        longest = len > longest ? len : longest;
-    }
-    if (longest < 4 * ALLAN_MIN_CLUSTERS) { /* before anything is created */
+    size_t longest = mc_allan_longest(log->seg_start, log->n_seg);
+    if (longest < MC_ALLAN_MIN_SAMPLES) { /* before anything is created */
         ins_err_set(e, "%s: %zu samples%s are too few for an Allan curve (expected at least %d)",
                     a->log_path, longest, log->n_seg > 1 ? " in the longest segment" : "",
-                    4 * ALLAN_MIN_CLUSTERS);
+                    MC_ALLAN_MIN_SAMPLES);
         return INS_ERR_INPUT;
     }
-    axis_result *r = malloc(sizeof *r);
+    mc_allan_result *r = malloc(sizeof *r);
     double *x = malloc(log->n * sizeof *x);
     ins_outfile oa, op;
     ins_status st = r == NULL || x == NULL ? INS_ERR_NOMEM : open_outputs(dir, &oa, &op, e);
@@ -922,7 +653,7 @@ static ins_status run_log(const allan_args *a, const mc_log *log, const char *di
         printf("%s: %zu samples at %.6g Hz (%.1f s); fitted +- 1 SE (no specification)\n",
                a->log_path, log->n, log->fs_hz, (double)(log->n - 1) / log->fs_hz);
         print_gaps(a->log_path, log);
-        const axis_levels none = {0};
+        const mc_allan_levels none = {0};
         for (int s = 0; s < 2 && st == INS_OK; s++) {
             for (int ax = 0; ax < 3 && st == INS_OK; ax++) {
                 if ((s == 0 ? log->gyro[ax] : log->accel[ax]) == NULL) {
@@ -930,9 +661,9 @@ static ins_status run_log(const allan_args *a, const mc_log *log, const char *di
                     continue;
                 }
                 log_record(log, s, ax, x);
-                const axis_input in = {x,           log->n,         log->fs_hz,
-                                       log->n_seg,  log->seg_start, a->overlapping,
-                                       a->tau_min_s};
+                const mc_allan_input in = {x,           log->n,         log->fs_hz,
+                                           log->n_seg,  log->seg_start, a->overlapping,
+                                           a->tau_min_s};
                 st = emit_axis(&oa, &op, s, ax, &in, &none, r, e);
                 fits[s][ax] = r->fit;
             }
