@@ -59,8 +59,10 @@ report_dep = declare_dependency(link_with : report_lib, include_directories : re
 analysis_inc = include_directories('analysis')
 analysis_lib = static_library('mc_analysis',
   'analysis/mc_predict.c',
+  'analysis/mc_predict_report.c',
   'analysis/mc_predict_odo.c',
   'analysis/mc_budget.c',
+  'analysis/mc_budget_report.c',
   'analysis/mc_budget_ckpt.c',
   'analysis/mc_tradeoff.c',
   'analysis/mc_check.c',

@@ -167,27 +167,29 @@ ins_status mc_budget_run(const mc_run_cfg *cfg, mc_budget *b, ins_err *err);
 /* mc_budget_free - release; a zeroed struct is fine. */
 void mc_budget_free(mc_budget *b);
 
-/*
- * mc_budget_write - budget.csv, budget_vs_time.csv and convergence.csv into
- * dir (created if needed), each under a temporary name, renamed when all
- * are complete. When the scene's outputs name any of budget,
- * budget_vs_time, convergence only those are written, else all three.
- * Returns INS_OK or INS_ERR_IO (no file of this call left behind).
- */
-ins_status mc_budget_write(const char *dir, const mc_budget *b, const mc_scene *scene,
-                           const traj *tr, ins_err *err);
+/* The final-time figures of one row and channel (the table, budget.csv and the JSON). */
+typedef struct mc_budget_final {
+    double sigma, lo, hi; /* Monte-Carlo 1σ (m) and its 95 % χ² interval */
+    double lin, cf;       /* the exact linear and the closed-form 1σ (m; NaN: none) */
+    double share;         /* share of the variance (mc_budget_share_order) */
+} mc_budget_final;
 
-/* mc_budget_print - the final-time table, sorted by cross-track share (b->pred.note not included).
- */
-void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *scene, const traj *tr);
+/* mc_budget_row_name, mc_budget_row_label - a row's term name and label ("all" for all terms). */
+const char *mc_budget_row_name(const mc_budget *b, const mc_budget_row *r);
+const char *mc_budget_row_label(const mc_budget *b, const mc_budget_row *r);
 
-/*
- * mc_budget_print_json - the budget as one JSON object (`budget --json`):
- * {"scene", "t_s", "rows": [{"term", "name", "iterations", and per channel
- * {"sigma_m", "sigma_ci95_lo_m", "sigma_ci95_hi_m", "3sigma_m", "lin_sigma_m",
- * "cf_sigma_m", "share"}}, ...]} in the order of budget.csv ("all" last);
- * null where there is no value.
- */
-void mc_budget_print_json(FILE *out, const mc_budget *b, const mc_scene *sc, const traj *tr);
+/* mc_budget_row_lin_var - exact linear variance (m²) of a row at sample k (all: the sum over
+ * terms). */
+double mc_budget_row_lin_var(const mc_predict *p, const mc_budget_row *r, size_t k, int c);
+
+/* mc_budget_row_final - the final-time figures of row r, channel c (the closed form of the
+ * row's own scene, none for an ekf budget). */
+mc_budget_final mc_budget_row_final(const mc_budget *b, const mc_budget_row *r, const mc_scene *sc,
+                                    const traj *tr, int c);
+
+/* mc_budget_share_order - order[0 .. n_rows): the rows by share of the cross-track variance,
+ * largest first (ties by term order), "all" last: the order of the table, budget.csv and the
+ * JSON. */
+void mc_budget_share_order(const mc_budget *b, const traj *tr, size_t *order);
 
 #endif

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "mc_budget.h"
+#include "mc_budget_report.h"
 #include "mc_export.h"
 #include "mc_limits.h"
 #include "mc_load.h"

@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "mc_budget.h"
+#include "mc_budget_report.h"
 #include "mc_mpi.h"
 #include "mc_cli.h"
 #include "mc_outdir.h"

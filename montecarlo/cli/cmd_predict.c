@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "mc_predict.h"
+#include "mc_predict_report.h"
 #include "mc_cli.h"
 #include "mc_scene.h"
 #include "traj.h"
