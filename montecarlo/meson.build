@@ -48,6 +48,7 @@ engine_dep = declare_dependency(link_with : engine_lib, include_directories : en
 report_inc = include_directories('report')
 report_lib = static_library('mc_report',
   'report/mc_report.c',
+  'report/mc_closed_form.c',
   'report/mc_json.c',
   'report/mc_export.c',
   'report/mc_plot.c',

@@ -11,7 +11,7 @@
 #include "ins_units.h"
 #include "ins_outfile.h"
 #include "mc_budget_ckpt.h"
-#include "mc_report.h"
+#include "mc_closed_form.h"
 
 #define CI_LEVEL 0.95
 
@@ -306,11 +306,10 @@ mc_budget_final mc_budget_row_final(const mc_budget *b, const mc_budget_row *r, 
     if (!r->all) {
         mc_predict_single_scene(sc, &b->pred.terms[r->term], &single);
     }
-    mc_report_mode_closed_form(r->all ? sc : &single, tr, k, cf);
+    mc_closed_form_mode(r->all ? sc : &single, tr, k, cf);
     const mc_predict_term *t = r->all ? NULL : &b->pred.terms[r->term];
-    f.cf = (t == NULL || t->kind == NULL || mc_report_has_closed_form(t->kind, t->sensor, t->axis))
-               ? cf[c]
-               : NAN;
+    f.cf = (t == NULL || t->kind == NULL || mc_closed_form_has(t->kind, t->sensor, t->axis)) ? cf[c]
+                                                                                             : NAN;
     if (b->ekf) {
         f.cf = NAN; /* the closed forms are free inertial's */
     }

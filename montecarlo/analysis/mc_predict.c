@@ -8,7 +8,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "mc_report.h"
+#include "mc_closed_form.h"
 #include "traj_nav.h"
 
 /* ---- the terms: one per (sensor, kind, axis) of ins_noise_kinds.h the scene has ---- */
@@ -589,10 +589,10 @@ size_t mc_predict_rows(const mc_predict *p, const mc_scene *sc, const traj *tr, 
         if (!all) {
             mc_predict_single_scene(sc, &p->terms[i], &single);
         }
-        mc_report_mode_closed_form(all ? sc : &single, tr, k, r->cf_sigma_m);
+        mc_closed_form_mode(all ? sc : &single, tr, k, r->cf_sigma_m);
         const int has_cf =
             all || p->terms[i].kind == NULL ||
-            mc_report_has_closed_form(p->terms[i].kind, p->terms[i].sensor, p->terms[i].axis);
+            mc_closed_form_has(p->terms[i].kind, p->terms[i].sensor, p->terms[i].axis);
         for (int c = 0; c < MC_N_CHAN && !has_cf; ++c) {
             r->cf_sigma_m[c] = NAN;
         }

@@ -17,6 +17,7 @@
 #include "mc_limits.h"
 #include "mc_load.h"
 #include "mc_predict.h"
+#include "mc_closed_form.h"
 #include "mc_report.h"
 #include "mc_run.h"
 #include "mc_samples.h"
@@ -233,7 +234,7 @@ static void run_result_of(const mc_run_cfg *cfg, const mc_result *res, const dou
 {
     const size_t k = cfg->tr->n - 1;
     double cf[MC_N_CHAN];
-    mc_report_closed_form(cfg->scene, cfg->tr, k, cf);
+    mc_closed_form(cfg->scene, cfg->tr, k, cf);
     out->iterations = res->iterations;
     out->seed = cfg->seed;
     out->threads = res->threads;
