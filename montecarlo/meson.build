@@ -6,8 +6,10 @@
 #   cli/       the command line: main, option helpers, one cmd_*.c per command
 #   api/       the loader (mc_load.h) and the public C API (strapsim.h) of
 #              libstrapsim, over everything below cli/
-#   analysis/  budget, predict, tradeoff, check, allan: analyses built on the engine
-#   report/    tables, CSVs, figures (gnuplot), GeoJSON/track export
+#   report/    tables, CSVs, figures (gnuplot), GeoJSON/track export: what the
+#              analyses and the engine computed, printed and written
+#   analysis/  closed forms, budget, predict, tradeoff, check, allan: analyses
+#              built on the engine (they compute; report/ prints)
 #   engine/    the Monte-Carlo driver: run, statistics, MPI, checkpoint,
 #              limits, sample paths
 #   scene/     the input files: scene (YAML) and IMU-log readers
@@ -45,38 +47,38 @@ engine_lib = static_library('mc_engine',
 engine_dep = declare_dependency(link_with : engine_lib, include_directories : engine_inc,
   dependencies : [scene_dep])
 
-report_inc = include_directories('report')
-report_lib = static_library('mc_report',
-  'report/mc_report.c',
-  'report/mc_closed_form.c',
-  'report/mc_json.c',
-  'report/mc_export.c',
-  'report/mc_plot.c',
-  'report/mc_plot_figs.c',
-  c_args : mc_args, dependencies : [engine_dep])
-report_dep = declare_dependency(link_with : report_lib, include_directories : report_inc,
-  dependencies : [engine_dep])
-
 analysis_inc = include_directories('analysis')
 analysis_lib = static_library('mc_analysis',
+  'analysis/mc_closed_form.c',
   'analysis/mc_predict.c',
-  'analysis/mc_predict_report.c',
   'analysis/mc_predict_odo.c',
   'analysis/mc_budget.c',
-  'analysis/mc_budget_report.c',
   'analysis/mc_budget_ckpt.c',
   'analysis/mc_tradeoff.c',
   'analysis/mc_check.c',
   'analysis/mc_allan.c',
-  c_args : mc_args, dependencies : [report_dep])
+  c_args : mc_args, dependencies : [engine_dep])
 analysis_dep = declare_dependency(link_with : analysis_lib, include_directories : analysis_inc,
-  dependencies : [report_dep])
+  dependencies : [engine_dep])
+
+report_inc = include_directories('report')
+report_lib = static_library('mc_report',
+  'report/mc_report.c',
+  'report/mc_budget_report.c',
+  'report/mc_predict_report.c',
+  'report/mc_json.c',
+  'report/mc_export.c',
+  'report/mc_plot.c',
+  'report/mc_plot_figs.c',
+  c_args : mc_args, dependencies : [analysis_dep])
+report_dep = declare_dependency(link_with : report_lib, include_directories : report_inc,
+  dependencies : [analysis_dep])
 
 api_inc = include_directories('api')
 api_lib = static_library('mc_api', 'api/mc_load.c', 'api/strapsim.c',
-  c_args : mc_args, dependencies : [analysis_dep])
+  c_args : mc_args, dependencies : [report_dep])
 api_dep = declare_dependency(link_with : api_lib, include_directories : api_inc,
-  dependencies : [analysis_dep])
+  dependencies : [report_dep])
 
 cli_inc = include_directories('cli')
 cli_lib = static_library('mc_cli',
@@ -113,7 +115,7 @@ strapsim = executable('strapsim', 'cli/main.c', dependencies : [mc_dep], install
 # by default), so their objects go into the shared library whole.
 libstrapsim_map = meson.current_source_dir() / 'api' / 'libstrapsim.map'
 libstrapsim = both_libraries('strapsim',
-  link_whole : [api_lib, analysis_lib, report_lib, engine_lib, scene_lib, traj_lib, ins_lib],
+  link_whole : [api_lib, report_lib, analysis_lib, engine_lib, scene_lib, traj_lib, ins_lib],
   dependencies : [m_dep, fftw_dep, gsl_dep, geographiclib_dep] + mc_ext_deps,
   link_args : cc.get_supported_link_arguments('-Wl,--version-script=' + libstrapsim_map),
   link_depends : libstrapsim_map,
