@@ -21,14 +21,12 @@
 
 #include "ins_outfile.h"
 #include "mc_cli.h"
-#include "mc_predict.h"
-#include "mc_report.h"
+#include "mc_compare.h"
+#include "mc_compare_report.h"
 #include "mc_scene.h"
 #include "traj.h"
 
 #define MAX_CANDIDATES 32
-#define MAX_TIMES 8
-#define LABEL_BYTES 64
 
 static const char compare_help[] =
     "usage: strapsim compare [SCENE] [--imu FILE ...] [--scene FILE ...]\n"
@@ -80,15 +78,12 @@ typedef struct candidate {
 typedef struct compare_args {
     candidate cand[MAX_CANDIDATES];
     size_t n_cand;
-    double at_s[MAX_TIMES];
+    double at_s[MC_COMPARE_MAX_TIMES];
     size_t n_times;
     long mc_iterations; /* 0: no Monte Carlo */
     double limit_m;     /* 0: none */
     int axis;           /* MC_CHAN_ALONG, _CROSS or _DOWN */
 } compare_args;
-
-/* The channels compared, in column order. */
-static const int compare_chan[3] = {MC_CHAN_ALONG, MC_CHAN_CROSS, MC_CHAN_DOWN};
 
 static int add_candidate(compare_args *a, cand_kind kind, const char *arg)
 {
@@ -102,8 +97,8 @@ static int add_candidate(compare_args *a, cand_kind kind, const char *arg)
 static int parse_axis(compare_args *a, const char *arg)
 {
     for (int i = 0; i < 3; ++i) {
-        if (strcmp(arg, mc_chan_names[compare_chan[i]]) == 0) {
-            a->axis = compare_chan[i]; /* a second --axis is refused by mc_cli_parse */
+        if (strcmp(arg, mc_chan_names[mc_compare_chan[i]]) == 0) {
+            a->axis = mc_compare_chan[i]; /* a second --axis is refused by mc_cli_parse */
             return 0;
         }
     }
@@ -112,7 +107,7 @@ static int parse_axis(compare_args *a, const char *arg)
 
 static int parse_time(compare_args *a, const char *arg)
 {
-    if (a->n_times == MAX_TIMES) {
+    if (a->n_times == MC_COMPARE_MAX_TIMES) {
         return mc_cli_usage_error("compare", "--at-s given more than 8 times");
     }
     if (!mc_cli_parse_double(arg, 0.0, 1e6, &a->at_s[a->n_times])) {
@@ -195,16 +190,6 @@ static const mc_cli_spec compare_spec = {
     .repeatable = "ISVT",
 };
 
-/* The results of one candidate at each time. */
-typedef struct cand_result {
-    char label[LABEL_BYTES];
-    double t_s[MAX_TIMES];
-    double lin[MAX_TIMES][3];                                    /* 1σ (m) */
-    double mc[MAX_TIMES][3], lo[MAX_TIMES][3], hi[MAX_TIMES][3]; /* NaN without --mc */
-    long iterations;
-    char scene_name[256]; /* its scene's name: the first one's titles the figure */
-} cand_result;
-
 /* The file stem of path (no directory, no extension) into out. */
 static void stem_of(const char *path, char *out, size_t size)
 {
@@ -229,14 +214,14 @@ static const char *cand_setup(const candidate *c, const char *scene, const mc_sc
         if (sets->n < MC_SCENE_SETS_MAX) {
             sets->kv[sets->n++] = buf;
         }
-        stem_of(c->arg, label, LABEL_BYTES);
+        stem_of(c->arg, label, MC_COMPARE_LABEL_BYTES);
         return scene;
     case CAND_SCENE:
-        stem_of(c->arg, label, LABEL_BYTES);
+        stem_of(c->arg, label, MC_COMPARE_LABEL_BYTES);
         return c->arg;
     case CAND_VARIANT:
         snprintf(buf, size, "%s", c->arg);
-        snprintf(label, LABEL_BYTES, "%s", c->arg);
+        snprintf(label, MC_COMPARE_LABEL_BYTES, "%s", c->arg);
         for (char *p = buf, *semi; p != NULL && sets->n < MC_SCENE_SETS_MAX; p = semi) {
             semi = strchr(p, ';');
             if (semi != NULL) {
@@ -246,67 +231,14 @@ static const char *cand_setup(const candidate *c, const char *scene, const mc_sc
         }
         return scene;
     default:
-        stem_of(scene, label, LABEL_BYTES);
+        stem_of(scene, label, MC_COMPARE_LABEL_BYTES);
         return scene;
     }
 }
 
-/* The sample of time t_s (from the start) of tr, or an error. */
-static ins_status time_index(const traj *tr, double t_s, size_t *k, ins_err *e)
-{
-    const double span = tr->t_s[tr->n - 1] - tr->t_s[0];
-    const double kd = round(t_s / tr->dt_s);
-    if (!(kd <= (double)(tr->n - 1))) {
-        ins_err_set(e, "--at-s %g s is beyond the trajectory's %g s", t_s, span);
-        return INS_ERR_INPUT;
-    }
-    *k = (size_t)kd;
-    return INS_OK;
-}
-
-/* The prediction's 1σ at the candidate's times. */
-static ins_status cand_predict(const mc_cli_inputs *in, const size_t *k, size_t n_times,
-                               cand_result *r, ins_err *e)
-{
-    mc_predict p;
-    ins_status st = mc_predict_run(&in->scene, in->tr, &p, e);
-    if (st != INS_OK) {
-        return st;
-    }
-    for (size_t j = 0; j < n_times; ++j) {
-        for (int c = 0; c < 3; ++c) {
-            r->lin[j][c] = mc_predict_sigma_total(&p, k[j], compare_chan[c]);
-        }
-    }
-    mc_predict_free(&p);
-    return INS_OK;
-}
-
-/* The Monte Carlo's 1σ and its 95 % interval at the candidate's times. */
-static ins_status cand_mc(const mc_cli_common *co, const mc_cli_inputs *in, long iterations,
-                          const size_t *k, size_t n_times, cand_result *r, ins_err *e)
-{
-    mc_run_cfg cfg = mc_cli_run_cfg(co, in, iterations, in->scene.seed);
-    mc_result res;
-    ins_status st = mc_run(&cfg, &res, e);
-    if (st != INS_OK) {
-        return st;
-    }
-    for (size_t j = 0; j < n_times; ++j) {
-        for (int c = 0; c < 3; ++c) {
-            const double s = mc_acc_sigma(res.acc, k[j], (size_t)compare_chan[c]);
-            r->mc[j][c] = s;
-            mc_sigma_ci(s, res.iterations, 0.95, &r->lo[j][c], &r->hi[j][c]);
-        }
-    }
-    r->iterations = res.iterations;
-    mc_result_free(&res);
-    return INS_OK;
-}
-
 /* One candidate: load, predict, and the Monte Carlo when asked; 0 or an exit code. */
 static int run_candidate(mc_cli_common *co, const compare_args *a, const candidate *c,
-                         cand_result *r)
+                         mc_compare_result *r)
 {
     char buf[MC_SCENE_SETS_BYTES];
     mc_scene_sets sets;
@@ -320,22 +252,13 @@ static int run_candidate(mc_cli_common *co, const compare_args *a, const candida
     }
     snprintf(r->scene_name, sizeof r->scene_name, "%s", in.scene.name);
     ins_err e;
-    size_t k[MAX_TIMES];
-    ins_status st = INS_OK;
+    size_t k[MC_COMPARE_MAX_TIMES];
     const size_t n_times = a->n_times > 0 ? a->n_times : 1;
-    for (size_t j = 0; j < n_times && st == INS_OK; ++j) {
-        k[j] = in.tr->n - 1;
-        st = a->n_times > 0 ? time_index(in.tr, a->at_s[j], &k[j], &e) : INS_OK;
-        r->t_s[j] = in.tr->t_s[k[j]] - in.tr->t_s[0];
-    }
-    for (size_t j = 0; j < MAX_TIMES; ++j) {
-        for (int ch = 0; ch < 3; ++ch) {
-            r->mc[j][ch] = r->lo[j][ch] = r->hi[j][ch] = NAN;
-        }
-    }
-    st = st == INS_OK ? cand_predict(&in, k, n_times, r, &e) : st;
+    ins_status st = mc_compare_times(in.tr, a->at_s, a->n_times, k, r, &e);
+    st = st == INS_OK ? mc_compare_predict(&in.scene, in.tr, k, n_times, r, &e) : st;
     if (st == INS_OK && a->mc_iterations > 0) {
-        st = cand_mc(co, &in, a->mc_iterations, k, n_times, r, &e);
+        const mc_run_cfg cfg = mc_cli_run_cfg(co, &in, a->mc_iterations, in.scene.seed);
+        st = mc_compare_monte_carlo(&cfg, k, n_times, r, &e);
     }
     mc_cli_inputs_free(&in);
     if (st != INS_OK) {
@@ -343,121 +266,6 @@ static int run_candidate(mc_cli_common *co, const compare_args *a, const candida
         return st == INS_ERR_INPUT ? MC_EXIT_BAD_INPUT : MC_EXIT_FAILURE;
     }
     return 0;
-}
-
-/* "yes"/"no" against the limit, "" without one. */
-static const char *meets(const compare_args *a, const cand_result *r, size_t j)
-{
-    if (!(a->limit_m > 0.0)) {
-        return "";
-    }
-    const int c = a->axis == MC_CHAN_ALONG ? 0 : a->axis == MC_CHAN_CROSS ? 1 : 2;
-    const double s = isfinite(r->mc[j][c]) ? r->mc[j][c] : r->lin[j][c];
-    return 3.0 * s <= a->limit_m ? "yes" : "no";
-}
-
-static void print_cell(double v)
-{
-    if (isfinite(v)) {
-        printf(" %9.4f", v);
-    } else {
-        printf(" %9s", "-");
-    }
-}
-
-static void print_table(const compare_args *a, const cand_result *r, size_t n)
-{
-    const size_t n_times = a->n_times > 0 ? a->n_times : 1;
-    for (size_t j = 0; j < n_times; ++j) {
-        printf("%scomparison of %zu candidates (m), exact linear prediction%s:\n",
-               j == 0 ? "" : "\n", n, a->mc_iterations > 0 ? " and Monte Carlo" : "");
-        printf("  %-24s %8s %9s %9s %9s %9s %9s %9s", "candidate", "t (s)", "along 1s", "cross 1s",
-               "down 1s", "along 3s", "cross 3s", "down 3s");
-        if (a->mc_iterations > 0) {
-            printf(" %9s %21s", "MC cross", "95% CI of 1 sigma");
-        }
-        printf("%s\n", a->limit_m > 0.0 ? "  meets" : "");
-        for (size_t i = 0; i < n; ++i) {
-            printf("  %-24.24s %8.3f", r[i].label, r[i].t_s[j]);
-            for (int c = 0; c < 3; ++c) {
-                print_cell(r[i].lin[j][c]);
-            }
-            for (int c = 0; c < 3; ++c) {
-                print_cell(3.0 * r[i].lin[j][c]);
-            }
-            if (a->mc_iterations > 0) {
-                print_cell(r[i].mc[j][1]);
-                printf("  [%8.4f, %8.4f]", r[i].lo[j][1], r[i].hi[j][1]);
-            }
-            printf("%s%s\n", a->limit_m > 0.0 ? "  " : "", meets(a, &r[i], j));
-        }
-    }
-    if (a->limit_m > 0.0) {
-        printf("meets: 3 sigma %s <= %g m (%s)\n", mc_chan_names[a->axis], a->limit_m,
-               a->mc_iterations > 0 ? "the Monte Carlo's" : "the prediction's");
-    }
-}
-
-/* ",v" with %.10g, or "," alone for a value that is not finite. */
-static void csv_num(ins_outfile *o, double v)
-{
-    if (isfinite(v)) {
-        ins_outfile_printf(o, ",%.10g", v);
-    } else {
-        ins_outfile_printf(o, ",");
-    }
-}
-
-static void csv_row(ins_outfile *o, const compare_args *a, const cand_result *r, size_t j)
-{
-    ins_outfile_printf(o, "\""); /* the label quoted, its quotes doubled (RFC 4180) */
-    for (const char *p = r->label; *p != '\0'; ++p) {
-        ins_outfile_printf(o, *p == '"' ? "\"\"" : "%c", *p);
-    }
-    ins_outfile_printf(o, "\",%.10g", r->t_s[j]);
-    for (int c = 0; c < 3; ++c) {
-        csv_num(o, r->lin[j][c]);
-        csv_num(o, 3.0 * r->lin[j][c]);
-        csv_num(o, r->mc[j][c]);
-        csv_num(o, r->lo[j][c]);
-        csv_num(o, r->hi[j][c]);
-        csv_num(o, 3.0 * r->mc[j][c]);
-    }
-    const char *m = meets(a, r, j);
-    ins_outfile_printf(o, ",%s\n", m[0] == 'y' ? "1" : m[0] == 'n' ? "0" : "");
-}
-
-static ins_status write_csv(const char *dir, const compare_args *a, const cand_result *r, size_t n,
-                            ins_err *e)
-{
-    ins_outfile o;
-    ins_status st = ins_outfile_mkdir_p(dir, e);
-    if (st == INS_OK) {
-        st = ins_outfile_open(&o, dir, "compare.csv", e);
-    }
-    if (st != INS_OK) {
-        return st;
-    }
-    ins_outfile_printf(&o, "candidate,t_s");
-    for (int c = 0; c < 3; ++c) {
-        const char *ch = mc_chan_names[compare_chan[c]];
-        ins_outfile_printf(&o,
-                           ",%s_lin_sigma_m,%s_lin_3sigma_m,%s_mc_sigma_m,%s_mc_sigma_ci95_lo_m,"
-                           "%s_mc_sigma_ci95_hi_m,%s_mc_3sigma_m",
-                           ch, ch, ch, ch, ch, ch);
-    }
-    ins_outfile_printf(&o, ",meets_limit\n");
-    const size_t n_times = a->n_times > 0 ? a->n_times : 1;
-    for (size_t i = 0; i < n; ++i) {
-        for (size_t j = 0; j < n_times; ++j) {
-            csv_row(&o, a, &r[i], j);
-        }
-    }
-    st = mc_cli_outfile_finish(&o, e);
-    /* run.json: the first candidate's scene names the figure (mc_plot.h) */
-    static const char *const files[] = {"compare.csv", NULL};
-    const mc_report_meta m = {.command = "compare", .name = r[0].scene_name, .files = files};
-    return st == INS_OK ? mc_report_write_meta(dir, &m, e) : st;
 }
 
 int mc_cmd_compare(int argc, char **argv)
@@ -475,7 +283,7 @@ int mc_cmd_compare(int argc, char **argv)
         add_candidate(&a, CAND_SCENE_ALONE, NULL);
     }
     co.quiet = 1; /* no progress lines: one per candidate would break up the table */
-    cand_result *r = calloc(a.n_cand, sizeof *r);
+    mc_compare_result *r = calloc(a.n_cand, sizeof *r);
     if (r == NULL) {
         fprintf(stderr, "strapsim: error: out of memory\n");
         return MC_EXIT_FAILURE;
@@ -485,11 +293,15 @@ int mc_cmd_compare(int argc, char **argv)
     }
     if (rc == 0) {
         ins_err e;
-        ins_status st = co.out != NULL ? write_csv(co.out, &a, r, a.n_cand, &e) : INS_OK;
+        const mc_compare_req q = {.n_times = a.n_times > 0 ? a.n_times : 1,
+                                  .mc_iterations = a.mc_iterations,
+                                  .limit_m = a.limit_m,
+                                  .axis = a.axis};
+        ins_status st = co.out != NULL ? mc_compare_write(co.out, &q, r, a.n_cand, &e) : INS_OK;
         if (st != INS_OK) {
             rc = mc_cli_fail(st, &e);
         } else {
-            print_table(&a, r, a.n_cand);
+            mc_compare_print(stdout, &q, r, a.n_cand);
             if (co.out != NULL) {
                 printf("wrote %s/compare.csv\n", co.out);
             }

@@ -1,0 +1,86 @@
+/* mc_compare.c - candidates side by side: prediction, Monte Carlo, limit (see mc_compare.h). */
+#include "mc_compare.h"
+
+#include <math.h>
+
+#include "mc_predict.h"
+
+const int mc_compare_chan[3] = {MC_CHAN_ALONG, MC_CHAN_CROSS, MC_CHAN_DOWN};
+
+/* The sample of time t_s (from the start) of tr, or an error. */
+static ins_status time_index(const traj *tr, double t_s, size_t *k, ins_err *e)
+{
+    const double span = tr->t_s[tr->n - 1] - tr->t_s[0];
+    const double kd = round(t_s / tr->dt_s);
+    if (!(kd <= (double)(tr->n - 1))) {
+        ins_err_set(e, "--at-s %g s is beyond the trajectory's %g s", t_s, span);
+        return INS_ERR_INPUT;
+    }
+    *k = (size_t)kd;
+    return INS_OK;
+}
+
+ins_status mc_compare_times(const traj *tr, const double *at_s, size_t n_at, size_t *k,
+                            mc_compare_result *r, ins_err *e)
+{
+    ins_status st = INS_OK;
+    const size_t n_times = n_at > 0 ? n_at : 1;
+    for (size_t j = 0; j < n_times && st == INS_OK; ++j) {
+        k[j] = tr->n - 1;
+        st = n_at > 0 ? time_index(tr, at_s[j], &k[j], e) : INS_OK;
+        r->t_s[j] = tr->t_s[k[j]] - tr->t_s[0];
+    }
+    for (size_t j = 0; j < MC_COMPARE_MAX_TIMES; ++j) {
+        for (int ch = 0; ch < 3; ++ch) {
+            r->mc[j][ch] = r->lo[j][ch] = r->hi[j][ch] = NAN;
+        }
+    }
+    return st;
+}
+
+ins_status mc_compare_predict(const mc_scene *scene, const traj *tr, const size_t *k,
+                              size_t n_times, mc_compare_result *r, ins_err *e)
+{
+    mc_predict p;
+    ins_status st = mc_predict_run(scene, tr, &p, e);
+    if (st != INS_OK) {
+        return st;
+    }
+    for (size_t j = 0; j < n_times; ++j) {
+        for (int c = 0; c < 3; ++c) {
+            r->lin[j][c] = mc_predict_sigma_total(&p, k[j], mc_compare_chan[c]);
+        }
+    }
+    mc_predict_free(&p);
+    return INS_OK;
+}
+
+ins_status mc_compare_monte_carlo(const mc_run_cfg *cfg, const size_t *k, size_t n_times,
+                                  mc_compare_result *r, ins_err *e)
+{
+    mc_result res;
+    ins_status st = mc_run(cfg, &res, e);
+    if (st != INS_OK) {
+        return st;
+    }
+    for (size_t j = 0; j < n_times; ++j) {
+        for (int c = 0; c < 3; ++c) {
+            const double s = mc_acc_sigma(res.acc, k[j], (size_t)mc_compare_chan[c]);
+            r->mc[j][c] = s;
+            mc_sigma_ci(s, res.iterations, 0.95, &r->lo[j][c], &r->hi[j][c]);
+        }
+    }
+    r->iterations = res.iterations;
+    mc_result_free(&res);
+    return INS_OK;
+}
+
+int mc_compare_meets(const mc_compare_req *q, const mc_compare_result *r, size_t j)
+{
+    if (!(q->limit_m > 0.0)) {
+        return -1;
+    }
+    const int c = q->axis == MC_CHAN_ALONG ? 0 : q->axis == MC_CHAN_CROSS ? 1 : 2;
+    const double s = isfinite(r->mc[j][c]) ? r->mc[j][c] : r->lin[j][c];
+    return 3.0 * s <= q->limit_m ? 1 : 0;
+}

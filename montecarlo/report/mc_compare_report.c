@@ -1,0 +1,121 @@
+/* mc_compare_report.c - the table and compare.csv of `strapsim compare` (see mc_compare_report.h).
+ */
+#include "mc_compare_report.h"
+
+#include <math.h>
+
+#include "ins_outfile.h"
+#include "mc_report.h"
+
+/* "yes"/"no" against the limit, "" without one. */
+static const char *meets_text(const mc_compare_req *q, const mc_compare_result *r, size_t j)
+{
+    const int m = mc_compare_meets(q, r, j);
+    return m < 0 ? "" : m ? "yes" : "no";
+}
+
+static void print_cell(FILE *out, double v)
+{
+    if (isfinite(v)) {
+        fprintf(out, " %9.4f", v);
+    } else {
+        fprintf(out, " %9s", "-");
+    }
+}
+
+void mc_compare_print(FILE *out, const mc_compare_req *q, const mc_compare_result *r, size_t n)
+{
+    for (size_t j = 0; j < q->n_times; ++j) {
+        fprintf(out, "%scomparison of %zu candidates (m), exact linear prediction%s:\n",
+                j == 0 ? "" : "\n", n, q->mc_iterations > 0 ? " and Monte Carlo" : "");
+        fprintf(out, "  %-24s %8s %9s %9s %9s %9s %9s %9s", "candidate", "t (s)", "along 1s",
+                "cross 1s", "down 1s", "along 3s", "cross 3s", "down 3s");
+        if (q->mc_iterations > 0) {
+            fprintf(out, " %9s %21s", "MC cross", "95% CI of 1 sigma");
+        }
+        fprintf(out, "%s\n", q->limit_m > 0.0 ? "  meets" : "");
+        for (size_t i = 0; i < n; ++i) {
+            fprintf(out, "  %-24.24s %8.3f", r[i].label, r[i].t_s[j]);
+            for (int c = 0; c < 3; ++c) {
+                print_cell(out, r[i].lin[j][c]);
+            }
+            for (int c = 0; c < 3; ++c) {
+                print_cell(out, 3.0 * r[i].lin[j][c]);
+            }
+            if (q->mc_iterations > 0) {
+                print_cell(out, r[i].mc[j][1]);
+                fprintf(out, "  [%8.4f, %8.4f]", r[i].lo[j][1], r[i].hi[j][1]);
+            }
+            fprintf(out, "%s%s\n", q->limit_m > 0.0 ? "  " : "", meets_text(q, &r[i], j));
+        }
+    }
+    if (q->limit_m > 0.0) {
+        fprintf(out, "meets: 3 sigma %s <= %g m (%s)\n", mc_chan_names[q->axis], q->limit_m,
+                q->mc_iterations > 0 ? "the Monte Carlo's" : "the prediction's");
+    }
+}
+
+/* ",v" with %.10g, or "," alone for a value that is not finite. */
+static void csv_num(ins_outfile *o, double v)
+{
+    if (isfinite(v)) {
+        ins_outfile_printf(o, ",%.10g", v);
+    } else {
+        ins_outfile_printf(o, ",");
+    }
+}
+
+static void csv_row(ins_outfile *o, const mc_compare_req *q, const mc_compare_result *r, size_t j)
+{
+    ins_outfile_printf(o, "\""); /* the label quoted, its quotes doubled (RFC 4180) */
+    for (const char *p = r->label; *p != '\0'; ++p) {
+        ins_outfile_printf(o, *p == '"' ? "\"\"" : "%c", *p);
+    }
+    ins_outfile_printf(o, "\",%.10g", r->t_s[j]);
+    for (int c = 0; c < 3; ++c) {
+        csv_num(o, r->lin[j][c]);
+        csv_num(o, 3.0 * r->lin[j][c]);
+        csv_num(o, r->mc[j][c]);
+        csv_num(o, r->lo[j][c]);
+        csv_num(o, r->hi[j][c]);
+        csv_num(o, 3.0 * r->mc[j][c]);
+    }
+    const int m = mc_compare_meets(q, r, j);
+    ins_outfile_printf(o, ",%s\n", m > 0 ? "1" : m == 0 ? "0" : "");
+}
+
+ins_status mc_compare_write(const char *dir, const mc_compare_req *q, const mc_compare_result *r,
+                            size_t n, ins_err *e)
+{
+    ins_outfile o;
+    ins_status st = ins_outfile_mkdir_p(dir, e);
+    if (st == INS_OK) {
+        st = ins_outfile_open(&o, dir, "compare.csv", e);
+    }
+    if (st != INS_OK) {
+        return st;
+    }
+    ins_outfile_printf(&o, "candidate,t_s");
+    for (int c = 0; c < 3; ++c) {
+        const char *ch = mc_chan_names[mc_compare_chan[c]];
+        ins_outfile_printf(&o,
+                           ",%s_lin_sigma_m,%s_lin_3sigma_m,%s_mc_sigma_m,%s_mc_sigma_ci95_lo_m,"
+                           "%s_mc_sigma_ci95_hi_m,%s_mc_3sigma_m",
+                           ch, ch, ch, ch, ch, ch);
+    }
+    ins_outfile_printf(&o, ",meets_limit\n");
+    for (size_t i = 0; i < n; ++i) {
+        for (size_t j = 0; j < q->n_times; ++j) {
+            csv_row(&o, q, &r[i], j);
+        }
+    }
+    st = ins_outfile_close(&o, e);
+    if (st == INS_OK) {
+        st = ins_outfile_commit(&o, e);
+    }
+    ins_outfile_discard(&o);
+    /* run.json: the first candidate's scene names the figure (mc_plot.h) */
+    static const char *const files[] = {"compare.csv", NULL};
+    const mc_report_meta m = {.command = "compare", .name = r[0].scene_name, .files = files};
+    return st == INS_OK ? mc_report_write_meta(dir, &m, e) : st;
+}
