@@ -157,14 +157,7 @@ static const struct option allan_opts[] = {
     MC_CLI_OPT_HELP,
     MC_CLI_OPT_END};
 
-static const mc_cli_spec allan_spec = {
-    .cmd = "allan",
-    .help = allan_help,
-    .shorts = ":o:d:l:w:S:h",
-    .opts = allan_opts,
-    .own = allan_opt,
-    .positional = "scene",
-};
+static const mc_cli_spec allan_spec = MC_CLI_SPEC(allan, ":o:d:l:w:S:h", .positional = "scene");
 
 static int parse_allan_args(int argc, char **argv, mc_cli_common *co, allan_args *a)
 {

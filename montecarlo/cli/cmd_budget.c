@@ -98,15 +98,8 @@ static int budget_opt(void *ctx, int c, const char *arg)
     return 0;
 }
 
-static const mc_cli_spec budget_spec = {
-    .cmd = "budget",
-    .help = budget_help,
-    .shorts = ":o:n:s:t:qr:jh",
-    .opts = budget_opts,
-    .own = budget_opt,
-    .min_iterations = 1,
-    .positional = "scene",
-};
+static const mc_cli_spec budget_spec =
+    MC_CLI_SPEC(budget, ":o:n:s:t:qr:jh", .min_iterations = 1, .positional = "scene");
 
 /* --resume: the checkpoint's scene, --set overrides and output directory; 0 or an exit code. */
 static int budget_resume_prepare(mc_cli_common *a, budget_args *ba)

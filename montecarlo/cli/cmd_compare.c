@@ -180,15 +180,8 @@ static const struct option compare_opts[] = {{"imu", required_argument, NULL, 'I
                                              MC_CLI_OPT_HELP,
                                              MC_CLI_OPT_END};
 
-static const mc_cli_spec compare_spec = {
-    .cmd = "compare",
-    .help = compare_help,
-    .shorts = ":o:s:t:qh",
-    .opts = compare_opts,
-    .own = compare_opt,
-    .positional = "scene",
-    .repeatable = "ISVT",
-};
+static const mc_cli_spec compare_spec =
+    MC_CLI_SPEC(compare, ":o:s:t:qh", .positional = "scene", .repeatable = "ISVT");
 
 /* The file stem of path (no directory, no extension) into out. */
 static void stem_of(const char *path, char *out, size_t size)

@@ -134,15 +134,8 @@ static const struct option tradeoff_opts[] = {{"axis", required_argument, NULL, 
                                               MC_CLI_OPT_HELP,
                                               MC_CLI_OPT_END};
 
-static const mc_cli_spec tradeoff_spec = {
-    .cmd = "tradeoff",
-    .help = tradeoff_help,
-    .shorts = ":o:h",
-    .opts = tradeoff_opts,
-    .own = tradeoff_opt,
-    .positional = "scene",
-    .repeatable = "T",
-};
+static const mc_cli_spec tradeoff_spec =
+    MC_CLI_SPEC(tradeoff, ":o:h", .positional = "scene", .repeatable = "T");
 
 static int parse_tradeoff_args(int argc, char **argv, mc_cli_common *co, tradeoff_args *a)
 {

@@ -190,6 +190,18 @@ typedef struct mc_cli_spec {
                                   one is refused */
 } mc_cli_spec;
 
+/*
+ * MC_CLI_SPEC - the spec of command NAME from the names each cmd_*.c gives
+ * them: its help text NAME_help, its option table NAME_opts and its own
+ * options' handler NAME_opt; shorts is getopt's string, the rest designated
+ * fields (.positional = "scene", .repeatable, .min_iterations).
+ */
+#define MC_CLI_SPEC(name, short_opts, ...)                                                         \
+    {                                                                                              \
+        .cmd = #name, .help = name##_help, .shorts = short_opts, .opts = name##_opts,              \
+        .own = name##_opt, __VA_ARGS__                                                             \
+    }
+
 /* The values of the shared options (zero-initialise; a command may preset a default). */
 typedef struct mc_cli_common {
     const char *scene_path; /* the positional SCENE, or NULL (mc_cli_scene_path) */
