@@ -11,6 +11,7 @@
 
 #include "ins_outfile.h"
 #include "mc_json.h"
+#include "mc_fmt.h"
 #include "mc_report.h"
 
 /* The ekf budget's root sum of the rows in budget.csv: 1σ and 3σ, no CI, exact, closed form
@@ -175,15 +176,6 @@ ins_status mc_budget_write(const char *dir, const mc_budget *b, const mc_scene *
     return st;
 }
 
-static void print_num(FILE *out, double v, int width)
-{
-    if (isfinite(v)) {
-        fprintf(out, " %*.4f", width, v);
-    } else {
-        fprintf(out, " %*s", width, "-");
-    }
-}
-
 /* The all-terms run's cross-track σ after each tenth of the iterations. */
 static void print_convergence(FILE *out, const mc_budget_row *all, const traj *tr, int aided)
 {
@@ -210,9 +202,9 @@ static void print_mean_row(FILE *out, const char *name, const mc_result *res, do
     const double exact[2] = {exact_cross, exact_along};
     for (int j = 0; j < 2; ++j) {
         const size_t c = (size_t)chans[j];
-        print_num(out, mc_acc_mean(res->acc, k, c), 9);
+        mc_fmt_print_num(out, mc_acc_mean(res->acc, k, c), 9);
         fprintf(out, " +-%8.2g", mc_acc_sigma(res->acc, k, c) / rn);
-        print_num(out, exact[j], 9);
+        mc_fmt_print_num(out, exact[j], 9);
         fprintf(out, j == 0 ? " |" : "\n");
     }
 }
@@ -246,9 +238,9 @@ static void print_root_sum_row(FILE *out, const mc_budget *b, const traj *tr)
 {
     const size_t k = tr->n - 1;
     fprintf(out, "  %-16s", "root sum");
-    print_num(out, sqrt(mc_budget_row_sum_var(b, k, MC_CHAN_CROSS)), 8);
+    mc_fmt_print_num(out, sqrt(mc_budget_row_sum_var(b, k, MC_CHAN_CROSS)), 8);
     fprintf(out, " %21s %8s %8s %6s |", "", "-", "-", "-");
-    print_num(out, sqrt(mc_budget_row_sum_var(b, k, MC_CHAN_ALONG)), 8);
+    mc_fmt_print_num(out, sqrt(mc_budget_row_sum_var(b, k, MC_CHAN_ALONG)), 8);
     fprintf(out, " %8s %8s %6s\n", "-", "-", "-");
 }
 
@@ -305,16 +297,16 @@ void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *sc, const tr
         const mc_budget_final c = mc_budget_row_final(b, r, sc, tr, MC_CHAN_CROSS);
         const mc_budget_final a = mc_budget_row_final(b, r, sc, tr, MC_CHAN_ALONG);
         fprintf(out, "  %-16s", mc_budget_row_name(b, r));
-        print_num(out, c.sigma, 8);
+        mc_fmt_print_num(out, c.sigma, 8);
         fprintf(out, " [%8.4f, %8.4f]", c.lo, c.hi);
-        print_num(out, c.lin, 8);
-        print_num(out, c.cf, 8);
-        print_num(out, c.share, 6);
+        mc_fmt_print_num(out, c.lin, 8);
+        mc_fmt_print_num(out, c.cf, 8);
+        mc_fmt_print_num(out, c.share, 6);
         fprintf(out, " |");
-        print_num(out, a.sigma, 8);
-        print_num(out, a.lin, 8);
-        print_num(out, a.cf, 8);
-        print_num(out, a.share, 6);
+        mc_fmt_print_num(out, a.sigma, 8);
+        mc_fmt_print_num(out, a.lin, 8);
+        mc_fmt_print_num(out, a.cf, 8);
+        mc_fmt_print_num(out, a.share, 6);
         fprintf(out, "\n");
     }
     print_convergence(out, all, tr, sc->nav_mode != MC_NAV_FREE_INERTIAL);

@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "ins_outfile.h"
+#include "mc_fmt.h"
 #include "mc_report.h"
 
 /* "yes"/"no" against the limit, "" without one. */
@@ -12,15 +13,6 @@ static const char *meets_text(const mc_compare_req *q, const mc_compare_result *
 {
     const int m = mc_compare_meets(q, r, j);
     return m < 0 ? "" : m ? "yes" : "no";
-}
-
-static void print_cell(FILE *out, double v)
-{
-    if (isfinite(v)) {
-        fprintf(out, " %9.4f", v);
-    } else {
-        fprintf(out, " %9s", "-");
-    }
 }
 
 void mc_compare_print(FILE *out, const mc_compare_req *q, const mc_compare_result *r, size_t n)
@@ -37,13 +29,13 @@ void mc_compare_print(FILE *out, const mc_compare_req *q, const mc_compare_resul
         for (size_t i = 0; i < n; ++i) {
             fprintf(out, "  %-24.24s %8.3f", r[i].label, r[i].t_s[j]);
             for (int c = 0; c < 3; ++c) {
-                print_cell(out, r[i].lin[j][c]);
+                mc_fmt_print_num(out, r[i].lin[j][c], 9);
             }
             for (int c = 0; c < 3; ++c) {
-                print_cell(out, 3.0 * r[i].lin[j][c]);
+                mc_fmt_print_num(out, 3.0 * r[i].lin[j][c], 9);
             }
             if (q->mc_iterations > 0) {
-                print_cell(out, r[i].mc[j][1]);
+                mc_fmt_print_num(out, r[i].mc[j][1], 9);
                 fprintf(out, "  [%8.4f, %8.4f]", r[i].lo[j][1], r[i].hi[j][1]);
             }
             fprintf(out, "%s%s\n", q->limit_m > 0.0 ? "  " : "", meets_text(q, &r[i], j));
@@ -55,16 +47,6 @@ void mc_compare_print(FILE *out, const mc_compare_req *q, const mc_compare_resul
     }
 }
 
-/* ",v" with %.10g, or "," alone for a value that is not finite. */
-static void csv_num(ins_outfile *o, double v)
-{
-    if (isfinite(v)) {
-        ins_outfile_printf(o, ",%.10g", v);
-    } else {
-        ins_outfile_printf(o, ",");
-    }
-}
-
 static void csv_row(ins_outfile *o, const mc_compare_req *q, const mc_compare_result *r, size_t j)
 {
     ins_outfile_printf(o, "\""); /* the label quoted, its quotes doubled (RFC 4180) */
@@ -73,12 +55,12 @@ static void csv_row(ins_outfile *o, const mc_compare_req *q, const mc_compare_re
     }
     ins_outfile_printf(o, "\",%.10g", r->t_s[j]);
     for (int c = 0; c < 3; ++c) {
-        csv_num(o, r->lin[j][c]);
-        csv_num(o, 3.0 * r->lin[j][c]);
-        csv_num(o, r->mc[j][c]);
-        csv_num(o, r->lo[j][c]);
-        csv_num(o, r->hi[j][c]);
-        csv_num(o, 3.0 * r->mc[j][c]);
+        mc_fmt_csv_num(o, r->lin[j][c]);
+        mc_fmt_csv_num(o, 3.0 * r->lin[j][c]);
+        mc_fmt_csv_num(o, r->mc[j][c]);
+        mc_fmt_csv_num(o, r->lo[j][c]);
+        mc_fmt_csv_num(o, r->hi[j][c]);
+        mc_fmt_csv_num(o, 3.0 * r->mc[j][c]);
     }
     const int m = mc_compare_meets(q, r, j);
     ins_outfile_printf(o, ",%s\n", m > 0 ? "1" : m == 0 ? "0" : "");
@@ -88,10 +70,7 @@ ins_status mc_compare_write(const char *dir, const mc_compare_req *q, const mc_c
                             size_t n, ins_err *e)
 {
     ins_outfile o;
-    ins_status st = ins_outfile_mkdir_p(dir, e);
-    if (st == INS_OK) {
-        st = ins_outfile_open(&o, dir, "compare.csv", e);
-    }
+    ins_status st = mc_fmt_open(&o, dir, "compare.csv", e);
     if (st != INS_OK) {
         return st;
     }
@@ -109,11 +88,7 @@ ins_status mc_compare_write(const char *dir, const mc_compare_req *q, const mc_c
             csv_row(&o, q, &r[i], j);
         }
     }
-    st = ins_outfile_close(&o, e);
-    if (st == INS_OK) {
-        st = ins_outfile_commit(&o, e);
-    }
-    ins_outfile_discard(&o);
+    st = mc_fmt_finish(&o, e);
     /* run.json: the first candidate's scene names the figure (mc_plot.h) */
     static const char *const files[] = {"compare.csv", NULL};
     const mc_report_meta m = {.command = "compare", .name = r[0].scene_name, .files = files};

@@ -10,15 +10,7 @@
 
 #include "ins_outfile.h"
 #include "mc_json.h"
-
-static void print_num(FILE *out, double v, int width)
-{
-    if (isfinite(v)) {
-        fprintf(out, " %*.4f", width, v);
-    } else {
-        fprintf(out, " %*s", width, "-");
-    }
-}
+#include "mc_fmt.h"
 
 /* With a range or a resolution: they are not linear, not in the prediction. */
 static void print_output_stage(FILE *out, const mc_scene *sc)
@@ -44,7 +36,7 @@ static void print_means(FILE *out, const mc_predict *p, size_t k)
     }
     fprintf(out, "  %-16s", "all mean");
     for (int c = 0; c < MC_N_CHAN; ++c) {
-        print_num(out, mc_predict_mean_total(p, k, c), 8);
+        mc_fmt_print_num(out, mc_predict_mean_total(p, k, c), 8);
     }
     fprintf(out, "\nfixed terms (-fixed): their rows show the signed mean error (m), not a "
                  "1 sigma; 'all' is the 1 sigma of the random terms, 'all mean' the sum of the "
@@ -66,27 +58,17 @@ void mc_predict_print(FILE *out, const mc_predict *p, const mc_scene *sc, const 
         const mc_predict_row *r = &rows[j];
         fprintf(out, "  %-16s", r->name);
         for (int c = 0; c < MC_N_CHAN; ++c) {
-            print_num(out, r->fixed ? r->mean_m[c] : r->sigma_m[c], 8);
+            mc_fmt_print_num(out, r->fixed ? r->mean_m[c] : r->sigma_m[c], 8);
         }
-        print_num(out, r->fixed ? NAN : 3.0 * r->sigma_m[MC_CHAN_CROSS], 8);
-        print_num(out, r->share[MC_CHAN_CROSS], 6);
-        print_num(out, r->cf_sigma_m[MC_CHAN_CROSS], 8);
+        mc_fmt_print_num(out, r->fixed ? NAN : 3.0 * r->sigma_m[MC_CHAN_CROSS], 8);
+        mc_fmt_print_num(out, r->share[MC_CHAN_CROSS], 6);
+        mc_fmt_print_num(out, r->cf_sigma_m[MC_CHAN_CROSS], 8);
         fprintf(out, "\n");
     }
     fprintf(out, "exact: linearised mechanism along the trajectory, pre-period subtraction and "
                  "the record's spectrum included; '-': no exact prediction for that source\n");
     print_means(out, p, k);
     print_output_stage(out, sc);
-}
-
-/* ",v" with %.10g, or "," alone for a value that is not finite. */
-static void csv_num(ins_outfile *o, double v)
-{
-    if (isfinite(v)) {
-        ins_outfile_printf(o, ",%.10g", v);
-    } else {
-        ins_outfile_printf(o, ",");
-    }
 }
 
 ins_status mc_predict_write_csv(const char *dir, const mc_predict *p, const mc_scene *sc,
@@ -96,10 +78,7 @@ ins_status mc_predict_write_csv(const char *dir, const mc_predict *p, const mc_s
     mc_predict_row rows[MC_PREDICT_MAX_TERMS + 1];
     const size_t n = mc_predict_rows(p, sc, tr, k, rows);
     ins_outfile o;
-    ins_status st = ins_outfile_mkdir_p(dir, err);
-    if (st == INS_OK) {
-        st = ins_outfile_open(&o, dir, "prediction.csv", err);
-    }
+    ins_status st = mc_fmt_open(&o, dir, "prediction.csv", err);
     if (st != INS_OK) {
         return st;
     }
@@ -115,19 +94,15 @@ ins_status mc_predict_write_csv(const char *dir, const mc_predict *p, const mc_s
         const mc_predict_row *r = &rows[j];
         ins_outfile_printf(&o, "%s,%.10g,%d", r->label, tr->t_s[k] - tr->t_s[0], r->fixed);
         for (int c = 0; c < MC_N_CHAN; ++c) {
-            csv_num(&o, r->sigma_m[c]);
-            csv_num(&o, 3.0 * r->sigma_m[c]);
-            csv_num(&o, r->mean_m[c]);
-            csv_num(&o, r->cf_sigma_m[c]);
-            csv_num(&o, r->share[c]);
+            mc_fmt_csv_num(&o, r->sigma_m[c]);
+            mc_fmt_csv_num(&o, 3.0 * r->sigma_m[c]);
+            mc_fmt_csv_num(&o, r->mean_m[c]);
+            mc_fmt_csv_num(&o, r->cf_sigma_m[c]);
+            mc_fmt_csv_num(&o, r->share[c]);
         }
         ins_outfile_printf(&o, "\n");
     }
-    st = ins_outfile_close(&o, err);
-    if (st == INS_OK) {
-        st = ins_outfile_commit(&o, err);
-    }
-    ins_outfile_discard(&o);
+    st = mc_fmt_finish(&o, err);
     return st;
 }
 

@@ -14,6 +14,7 @@
 #include "mc_aided.h"
 #include "mc_closed_form.h"
 #include "mc_export.h"
+#include "mc_fmt.h"
 #include "mc_json.h"
 
 #include <yaml.h>
@@ -160,16 +161,6 @@ static int pct_at(const mc_report_in *in, size_t r, int pc, double q[N_PCT_LEVEL
     return 1;
 }
 
-/* A number of summary.csv, or nothing for a value that is not finite (an open interval end). */
-static void csv_num(ins_outfile *o, double v)
-{
-    if (isfinite(v)) {
-        ins_outfile_printf(o, ",%.10g", v);
-    } else {
-        ins_outfile_printf(o, ",");
-    }
-}
-
 /* The new columns of a summary row: the control variate, then the percentiles. */
 static void summary_tail(ins_outfile *o, const mc_report_in *in, size_t r, size_t k, int chan,
                          int pc)
@@ -179,13 +170,13 @@ static void summary_tail(ins_outfile *o, const mc_report_in *in, size_t r, size_
     const double cv[5] = {has_cv ? e.mean : NAN, has_cv ? e.sigma : NAN, has_cv ? e.lo : NAN,
                           has_cv ? e.hi : NAN, has_cv ? e.resid_sigma : NAN};
     for (int j = 0; j < 5; ++j) {
-        csv_num(o, cv[j]);
+        mc_fmt_csv_num(o, cv[j]);
     }
     double q[N_PCT_LEVELS][3];
     const int has_pct = pct_at(in, r, pc, q);
     for (int j = 0; j < N_PCT_LEVELS; ++j) {
         for (int m = 0; m < 3; ++m) {
-            csv_num(o, has_pct ? q[j][m] : NAN);
+            mc_fmt_csv_num(o, has_pct ? q[j][m] : NAN);
         }
     }
     ins_outfile_printf(o, "\n");
@@ -199,7 +190,7 @@ static void summary_rows_at(ins_outfile *o, const mc_report_in *in, size_t r, si
         ins_outfile_printf(o, "%s,%.10g,%ld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g",
                            mc_chan_names[c], in->tr->t_s[k] - in->tr->t_s[0], in->res->iterations,
                            f.mean, f.sigma, f.lo, f.hi, 3 * f.sigma, 3 * f.lo, 3 * f.hi);
-        csv_num(o, f.cf);
+        mc_fmt_csv_num(o, f.cf);
         ins_outfile_printf(o, ",");
         if (f.cf > 0.0) {
             ins_outfile_printf(o, "%.6g", f.sigma / f.cf);
@@ -234,7 +225,7 @@ static void write_summary(ins_outfile *o, const mc_report_in *in)
         ins_outfile_printf(o, "%s,%.10g,%ld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g",
                            mc_chan_names[c], f.t_s, in->res->iterations, f.mean, f.sigma, f.lo,
                            f.hi, 3 * f.sigma, 3 * f.lo, 3 * f.hi);
-        csv_num(o, f.cf);
+        mc_fmt_csv_num(o, f.cf);
         ins_outfile_printf(o, ",");
         if (f.cf > 0.0) {
             ins_outfile_printf(o, "%.6g", f.sigma / f.cf);
