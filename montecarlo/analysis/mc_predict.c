@@ -53,6 +53,16 @@ static size_t group_terms(const mc_scene *scene, int group, unsigned a, mc_predi
     return n;
 }
 
+void mc_predict_term_named(mc_predict_term *t, const char *prefix, const char *name)
+{
+    memset(t, 0, sizeof *t);
+    snprintf(t->name, sizeof t->name, "%s%s", prefix, name);
+    snprintf(t->label, sizeof t->label, "%s", t->name);
+    for (char *c = t->label; *c != '\0'; ++c) {
+        *c = *c == ' ' ? '_' : *c;
+    }
+}
+
 /* Append one initial-error term (init_row, 1σ value) named "init NAME". */
 static size_t init_term(mc_predict_term *terms, size_t n, size_t max, unsigned row, double value,
                         const char *name)
@@ -61,14 +71,9 @@ static size_t init_term(mc_predict_term *terms, size_t n, size_t max, unsigned r
         return n;
     }
     mc_predict_term *t = &terms[n];
-    memset(t, 0, sizeof *t);
+    mc_predict_term_named(t, "init ", name);
     t->init_row = row;
     t->value = value;
-    snprintf(t->name, sizeof t->name, "init %s", name);
-    snprintf(t->label, sizeof t->label, "init_%s", name);
-    for (char *c = t->label; *c != '\0'; ++c) {
-        *c = *c == ' ' ? '_' : *c;
-    }
     return n + 1;
 }
 

@@ -35,6 +35,12 @@ typedef struct mc_predict_term {
                          mc_predict_odo.h; kind NULL, value its 1σ in SI) */
 } mc_predict_term;
 
+/*
+ * mc_predict_term_named - *t zeroed, named PREFIX NAME (prefix "init " or
+ * ""), its label the name with blanks as '_' ("init_pos_n").
+ */
+void mc_predict_term_named(mc_predict_term *t, const char *prefix, const char *name);
+
 #define MC_PREDICT_INIT_COV (INS_INIT_NX + 1)
 #define MC_PREDICT_MAX_TERMS (INS_N_SENSORS * INS_N_KINDS * 3 + INS_INIT_NX + 8)
 

@@ -17,14 +17,9 @@ static size_t odo_term(mc_predict_term *terms, size_t n, size_t max, unsigned ro
         return n;
     }
     mc_predict_term *t = &terms[n];
-    memset(t, 0, sizeof *t);
+    mc_predict_term_named(t, "", name);
     t->odo_row = row;
     t->value = value;
-    snprintf(t->name, sizeof t->name, "%s", name);
-    snprintf(t->label, sizeof t->label, "%s", name);
-    for (char *c = t->label; *c != '\0'; ++c) {
-        *c = *c == ' ' ? '_' : *c;
-    }
     return n + 1;
 }
 
