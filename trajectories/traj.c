@@ -12,6 +12,50 @@
 #define TRAJ_DEFAULT_G_MPS2 9.81
 
 /*
+ * The arrays of tr: the TRAJ_N_BASE of every trajectory (t_s, then the six
+ * vector arrays of 3 values a sample), then the TRAJ_N_ODO_COLUMNS odometry
+ * columns; width[i] values a sample.
+ */
+#define TRAJ_N_BASE 7
+#define TRAJ_N_ARRAYS (TRAJ_N_BASE + TRAJ_N_ODO_COLUMNS)
+static void arrays_of(traj *tr, double **a[TRAJ_N_ARRAYS], size_t width[TRAJ_N_ARRAYS])
+{
+    double **const all[TRAJ_N_ARRAYS] = {&tr->t_s,
+                                         &tr->p_n_m,
+                                         &tr->v_n_mps,
+                                         &tr->att_rad,
+                                         &tr->gyro_radps,
+                                         &tr->acc_mps2,
+                                         &tr->grav_mps2,
+                                         &tr->wheel_rear_mps,
+                                         &tr->wheel_front_mps,
+                                         &tr->road_wheel_rad,
+                                         &tr->steer_wheel_rad};
+    for (int i = 0; i < TRAJ_N_ARRAYS; i++) {
+        a[i] = all[i];
+        width[i] = i >= 1 && i < TRAJ_N_BASE ? 3 : 1;
+    }
+}
+
+/* Zeroed arrays [first, end) of tr; 0 when memory is short (those made are freed then). */
+static int alloc_arrays(traj *tr, int first, int end)
+{
+    double **a[TRAJ_N_ARRAYS];
+    size_t width[TRAJ_N_ARRAYS];
+    arrays_of(tr, a, width);
+    int ok = 1;
+    for (int i = first; i < end; i++) {
+        *a[i] = calloc(width[i] * tr->n, sizeof(double));
+        ok &= *a[i] != NULL;
+    }
+    for (int i = first; i < end && !ok; i++) {
+        free(*a[i]);
+        *a[i] = NULL;
+    }
+    return ok;
+}
+
+/*
  * traj_alloc - a zeroed trajectory of n samples.
  * Given n (samples, >= 2). Returned: the trajectory with every array zeroed,
  * gravity_mps2 = 9.81, no origin, empty texts; NULL when n < 2, when the
@@ -28,16 +72,8 @@ traj *traj_alloc(size_t n)
     }
     tr->n = n;
     tr->gravity_mps2 = TRAJ_DEFAULT_G_MPS2;
-    tr->t_s = calloc(n, sizeof(double));
-    tr->p_n_m = calloc(3 * n, sizeof(double));
-    tr->v_n_mps = calloc(3 * n, sizeof(double));
-    tr->att_rad = calloc(3 * n, sizeof(double));
-    tr->gyro_radps = calloc(3 * n, sizeof(double));
-    tr->acc_mps2 = calloc(3 * n, sizeof(double));
-    tr->grav_mps2 = calloc(3 * n, sizeof(double));
-    if (tr->t_s == NULL || tr->p_n_m == NULL || tr->v_n_mps == NULL || tr->att_rad == NULL ||
-        tr->gyro_radps == NULL || tr->acc_mps2 == NULL || tr->grav_mps2 == NULL) {
-        traj_free(tr);
+    if (!alloc_arrays(tr, 0, TRAJ_N_BASE)) {
+        free(tr);
         return NULL;
     }
     return tr;
@@ -52,17 +88,12 @@ void traj_free(traj *tr)
     if (tr == NULL) {
         return;
     }
-    free(tr->t_s);
-    free(tr->p_n_m);
-    free(tr->v_n_mps);
-    free(tr->att_rad);
-    free(tr->gyro_radps);
-    free(tr->acc_mps2);
-    free(tr->grav_mps2);
-    free(tr->wheel_rear_mps);
-    free(tr->wheel_front_mps);
-    free(tr->road_wheel_rad);
-    free(tr->steer_wheel_rad);
+    double **a[TRAJ_N_ARRAYS];
+    size_t width[TRAJ_N_ARRAYS];
+    arrays_of(tr, a, width);
+    for (int i = 0; i < TRAJ_N_ARRAYS; i++) {
+        free(*a[i]);
+    }
     free(tr);
 }
 
@@ -71,18 +102,7 @@ ins_status traj_alloc_odometry(traj *tr, ins_err *err)
     if (traj_has_odometry(tr)) {
         return INS_OK;
     }
-    double **cols[TRAJ_N_ODO_COLUMNS] = {&tr->wheel_rear_mps, &tr->wheel_front_mps,
-                                         &tr->road_wheel_rad, &tr->steer_wheel_rad};
-    int ok = 1;
-    for (int c = 0; c < TRAJ_N_ODO_COLUMNS; c++) {
-        *cols[c] = calloc(tr->n, sizeof(double));
-        ok &= *cols[c] != NULL;
-    }
-    if (!ok) {
-        for (int c = 0; c < TRAJ_N_ODO_COLUMNS; c++) {
-            free(*cols[c]);
-            *cols[c] = NULL;
-        }
+    if (!alloc_arrays(tr, TRAJ_N_BASE, TRAJ_N_ARRAYS)) {
         ins_err_set(err, "odometry columns of %zu samples: out of memory", tr->n);
         return INS_ERR_NOMEM;
     }
