@@ -1,6 +1,7 @@
 /* mc_cli.c - helpers shared by the strapsim subcommands (see mc_cli.h). */
 #include "mc_cli.h"
 #include "ins_outfile.h"
+#include "mc_fmt.h"
 #include "mc_load.h"
 #include "mc_mpi.h"
 
@@ -352,10 +353,5 @@ int mc_cli_split_path(const char *path, char *dir, unsigned long dir_size, const
 
 ins_status mc_cli_outfile_finish(ins_outfile *o, ins_err *e)
 {
-    ins_status st = ins_outfile_close(o, e);
-    if (st == INS_OK) {
-        st = ins_outfile_commit(o, e);
-    }
-    ins_outfile_discard(o);
-    return st;
+    return mc_fmt_finish(o, e);
 }
