@@ -30,6 +30,7 @@
 #include "ins_noise_kinds.h"
 #include "ins_units.h"
 #include "mc_allan.h"
+#include "mc_allan_report.h"
 #include "mc_cli.h"
 #include "mc_outdir.h"
 #include "mc_log.h"
@@ -38,9 +39,6 @@
 
 #define ALLAN_DEFAULT_DURATION_S 36000.0
 #define ALLAN_DEFAULT_RATE_HZ 100.0
-/* The unit of a sensor's rate in the output files. */
-static const char *const si_unit_of[INS_N_SENSORS] = {"rad/s", "m/s^2"};
-
 /* Long-only options (no letter: -n and -r mean --iterations and --resume elsewhere). */
 enum { ALLAN_OPT_RATE = 0x200, ALLAN_OPT_NON_OVERLAPPING, ALLAN_OPT_TRAJECTORY };
 
@@ -182,67 +180,6 @@ static int parse_allan_args(int argc, char **argv, mc_cli_common *co, allan_args
 
 /* ---- one axis: curve, fit, rows ---- */
 
-static const char *noise_name(ins_allan_noise k)
-{
-    switch (k) {
-    case INS_ALLAN_WHITE_ANGLE:
-        return "quantization";
-    case INS_ALLAN_WHITE_RATE:
-        return "white";
-    case INS_ALLAN_FLICKER:
-        return "flicker";
-    case INS_ALLAN_RANDOM_WALK:
-        return "random_walk";
-    }
-    return "?";
-}
-
-static void write_allan_rows(ins_outfile *o, int sensor, int axis, const mc_allan_result *r,
-                             const mc_allan_levels *spec)
-{
-    const int nt = ins_noise_kinds_n_theory();
-    for (size_t i = 0; i < r->n_pts; i++) {
-        const ins_allan_point *p = &r->pts[i];
-        double th[INS_N_KINDS + 1];
-        ins_noise_kinds_adev(spec->v, p->tau_s, th);
-        ins_outfile_printf(o, "%s,%c,%s,%.9g,%.9g,%.9g,%.9g,%.4g,%s",
-                           ins_sensor_name((ins_sensor)sensor), "xyz"[axis], si_unit_of[sensor],
-                           p -> tau_s, p -> adev, p -> ci_lo, p -> ci_hi, p -> edf,
-                           noise_name(p->noise));
-        for (int j = 0; j <= nt; j++) {
-            ins_outfile_printf(o, ",%.9g", th[j]);
-        }
-        double term[INS_ALLAN_N_TERMS];
-        double total = r->fit_ok ? ins_allan_fit_model(&r->fit, p->tau_s, term) : NAN;
-        ins_outfile_printf(o, ",%.9g", total);
-        for (int t = INS_ALLAN_TERM_Q; t <= INS_ALLAN_TERM_R; t++) {
-            ins_outfile_printf(o, ",%.9g", r->fit_ok ? term[t] : NAN);
-        }
-        int used = r->fit_ok && !r->constant && i >= r->fit.first;
-        ins_outfile_printf(o, ",%d\n", used);
-    }
-}
-
-static ins_status write_psd_rows(ins_outfile *o, int sensor, int axis, const mc_allan_input *in,
-                                 const mc_allan_levels *spec, ins_err *err)
-{
-    mc_allan_psd_row *rows = NULL;
-    size_t n_rows = 0;
-    ins_status st = mc_allan_psd(in, spec, &rows, &n_rows, err);
-    const int nt = ins_noise_kinds_n_theory();
-    for (size_t i = 0; st == INS_OK && i < n_rows; i++) {
-        const mc_allan_psd_row *r = &rows[i];
-        ins_outfile_printf(o, "%s,%c,%s,%.9g,%.9g,%zu", ins_sensor_name((ins_sensor)sensor),
-                           "xyz"[axis], si_unit_of[sensor], r -> f_hz, r -> psd, r -> bins);
-        for (int j = 0; j <= nt; j++) {
-            ins_outfile_printf(o, ",%.9g", r->theory[j]);
-        }
-        ins_outfile_printf(o, "\n");
-    }
-    free(rows);
-    return st;
-}
-
 /* ---- printing ---- */
 
 /* The key of fitted kind i of sensor, its unit's factor to SI. */
@@ -336,61 +273,6 @@ static void print_axis(int sensor, int axis, const mc_allan_levels *spec, const 
 
 /* ---- the two modes ---- */
 
-/* "theory_white,theory_bis,...,theory_total": the rows with an Allan line. */
-static void theory_header(ins_outfile *o)
-{
-    for (int k = 0; k < INS_N_KINDS; ++k) {
-        if (ins_noise_kinds[k].adev != NULL) {
-            ins_outfile_printf(o, "theory_%s,", ins_noise_kinds[k].name);
-        }
-    }
-    ins_outfile_printf(o, "theory_total");
-}
-
-/* Open allan.csv and psd.csv in dir (created). */
-static ins_status open_outputs(const char *dir, ins_outfile *oa, ins_outfile *op, ins_err *e)
-{
-    ins_status st = ins_outfile_mkdir_p(dir, e);
-    if (st == INS_OK) {
-        st = ins_outfile_open(oa, dir, "allan.csv", e);
-    }
-    if (st == INS_OK) {
-        st = ins_outfile_open(op, dir, "psd.csv", e);
-        if (st != INS_OK) {
-            ins_outfile_discard(oa);
-        }
-    }
-    if (st == INS_OK) {
-        ins_outfile_printf(oa, "sensor,axis,unit,tau_s,adev,adev_ci_lo,adev_ci_hi,edf,noise,");
-        theory_header(oa);
-        ins_outfile_printf(oa, ",fit_total,fit_white,fit_bis,fit_rrw,fit_ramp,fit_used\n");
-        ins_outfile_printf(op, "sensor,axis,unit,f_hz,psd2_per_hz,bins,");
-        theory_header(op);
-        ins_outfile_printf(op, "\n");
-    }
-    return st;
-}
-
-/* Close and rename both, or discard both. */
-static ins_status finish_outputs(ins_outfile *oa, ins_outfile *op, ins_status st, ins_err *e)
-{
-    if (st == INS_OK) {
-        st = ins_outfile_close(oa, e);
-    }
-    if (st == INS_OK) {
-        st = ins_outfile_close(op, e);
-    }
-    if (st == INS_OK) {
-        st = ins_outfile_commit(oa, e);
-    }
-    if (st == INS_OK) {
-        st = ins_outfile_commit(op, e);
-    }
-    ins_outfile_discard(oa);
-    ins_outfile_discard(op);
-    return st;
-}
-
 /* One analysed axis: rows into both files, a line on stdout. */
 static ins_status emit_axis(ins_outfile *oa, ins_outfile *op, int sensor, int axis,
                             const mc_allan_input *in, const mc_allan_levels *spec,
@@ -398,8 +280,8 @@ static ins_status emit_axis(ins_outfile *oa, ins_outfile *op, int sensor, int ax
 {
     ins_status st = mc_allan_analyse(in, r, e);
     if (st == INS_OK) {
-        write_allan_rows(oa, sensor, axis, r, spec);
-        st = write_psd_rows(op, sensor, axis, in, spec, e);
+        mc_allan_write_rows(oa, sensor, axis, r, spec);
+        st = mc_allan_write_psd(op, sensor, axis, in, spec, e);
     }
     if (st == INS_OK) {
         print_axis(sensor, axis, spec, r);
@@ -407,12 +289,7 @@ static ins_status emit_axis(ins_outfile *oa, ins_outfile *op, int sensor, int ax
     return st;
 }
 
-/*
- * save_log - the six records keep[axis·n + i] (gyro x,y,z then accel x,y,z,
- * SI) as a log of mc_log.h's format, t = i/fs, 10 significant digits (a
- * relative rounding of 5e-11, far below every noise term the round trip
- * recovers). Written under a temporary name; renamed only when complete.
- */
+/* --save-log FILE: the six records keep[axis·n + i] as a log (mc_allan_save_log). */
 static ins_status save_log(const char *path, const mc_scene *sc, const double *keep, size_t n,
                            double fs, ins_err *e)
 {
@@ -422,20 +299,7 @@ static ins_status save_log(const char *path, const mc_scene *sc, const double *k
         ins_err_set(e, "%s: not a file name (expected --save-log FILE.csv)", path);
         return INS_ERR_INPUT;
     }
-    ins_outfile o;
-    ins_status st = ins_outfile_open(&o, dir, base, e);
-    if (st != INS_OK) {
-        return st;
-    }
-    ins_outfile_printf(&o, "# at-rest records of scene %s (strapsim allan --save-log), seed %llu\n",
-                       sc->path, (unsigned long long)sc->seed);
-    ins_outfile_printf(&o, "%s\n", MC_LOG_HEADER_SI);
-    for (size_t i = 0; i < n; i++) {
-        const double *k = keep + i;
-        ins_outfile_printf(&o, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", (double)i / fs, k[0],
-                           k[n], k[2 * n], k[3 * n], k[4 * n], k[5 * n]);
-    }
-    return mc_cli_outfile_finish(&o, e);
+    return mc_allan_save_log(dir, base, sc, keep, n, fs, e);
 }
 
 static ins_status run_scene(const allan_args *a, const mc_scene *sc, const char *dir, ins_err *e)
@@ -455,7 +319,7 @@ static ins_status run_scene(const allan_args *a, const mc_scene *sc, const char 
         st = INS_ERR_NOMEM;
         ins_err_set(e, "out of memory for a record of %zu samples", n);
     } else {
-        st = open_outputs(dir, &oa, &op, e);
+        st = mc_allan_open(dir, &oa, &op, e);
     }
     if (st == INS_OK) {
         printf("%s: %.0f s at %.6g Hz per axis, seed %llu; specified -> fitted +- 1 SE\n", sc->name,
@@ -481,103 +345,13 @@ static ins_status run_scene(const allan_args *a, const mc_scene *sc, const char 
         if (st == INS_OK && keep != NULL) {
             st = save_log(a->save_log, sc, keep, n, a->rate_hz, e);
         }
-        st = finish_outputs(&oa, &op, st, e);
+        st = mc_allan_finish(&oa, &op, st, e);
     }
     free(keep);
     free(r);
     free(x);
     ins_noise_gen_free(gen);
     return st;
-}
-
-/* A YAML single-quoted scalar of text ('' for '). */
-static void yaml_quoted(ins_outfile *o, const char *text)
-{
-    ins_outfile_printf(o, "'");
-    for (const char *p = text; *p != '\0'; ++p) {
-        ins_outfile_printf(o, *p == '\'' ? "''" : "%c", *p);
-    }
-    ins_outfile_printf(o, "'");
-}
-
-/* The fitted keys of sensor s (values v in key units) at indent, absent terms 0 with their
- * upper bound in a comment. */
-static void write_sensor_keys(ins_outfile *o, const char *indent, int s, const double v[3][3],
-                              const ins_allan_fit_result fits[3])
-{
-    ins_outfile_printf(o, "%s%s:\n", indent, ins_sensor_name((ins_sensor)s));
-    for (int t = 0; t < 3; t++) {
-        const ins_kind_sensor *u = &ins_noise_kinds[mc_allan_fitted_kinds[t]].sensor[s];
-        const double unit_si = ins_kind_sensor_unit(u, 0)->si_per_unit;
-        char key[64];
-        ins_outfile_printf(o, "%s  %s: [%.6g, %.6g, %.6g]", indent,
-                           ins_kind_sensor_key(u, 0, key, sizeof key), v[t][0], v[t][1], v[t][2]);
-        const char *sep = "  # absent (written as 0), upper bound (2 SE):";
-        for (int ax = 0; ax < 3; ax++) {
-            if ((fits[ax].terms & (1u << t)) == 0 && fits[ax].bound[t] > 0.0) {
-                ins_outfile_printf(o, "%s %c < %.4g", sep, "xyz"[ax], fits[ax].bound[t] / unit_si);
-                sep = ",";
-            }
-        }
-        ins_outfile_printf(o, "\n");
-    }
-}
-
-/*
- * The fits (key units, one value per axis; complete sensors only) as an IMU
- * file a scene includes (imu: FILE; top-level gyro:, accel:), or with
- * traj_abs a whole scene: name, trajectory and the imu: mapping inline.
- */
-static ins_status write_scene_file(const char *path, const char *log_path, const char *traj_abs,
-                                   const ins_allan_fit_result fits[2][3], const int have[2],
-                                   ins_err *e)
-{
-    double v[2][3][3];
-    for (int s = 0; s < 2; s++) {
-        char bad_key[64] = "";
-        double bad_v = 0.0;
-        if (have[s] && !mc_allan_scene_values(fits, s, v[s], bad_key, sizeof bad_key, &bad_v)) {
-            ins_err_set(e,
-                        "%s: fitted %s %s = %g (SI) is not a valid scene value (expected 0 or "
-                        "1e-9 to the key's bound in its unit); no scene written",
-                        log_path, ins_sensor_name((ins_sensor)s), bad_key, bad_v);
-            return INS_ERR_INPUT;
-        }
-    }
-    char dir[4096];
-    const char *base;
-    mc_cli_split_path(path, dir, sizeof dir, &base); /* no name: ins_outfile_open says so */
-    ins_outfile o;
-    ins_status st = ins_outfile_open(&o, dir, base, e);
-    if (st != INS_OK) {
-        return st;
-    }
-    ins_outfile_printf(&o, "# %s fitted by strapsim allan --log %s\n",
-                       traj_abs != NULL ? "scene" : "IMU", log_path);
-    ins_outfile_printf(&o, "# (Allan fit of Q, sigma_BIS, K; one value per body axis x, y, z)\n");
-    const char *indent = "";
-    if (traj_abs != NULL) {
-        const char *slash = strrchr(log_path, '/');
-        char name[300];
-        snprintf(name, sizeof name, "allan fit of %.256s", slash != NULL ? slash + 1 : log_path);
-        ins_outfile_printf(&o, "name: ");
-        yaml_quoted(&o, name);
-        ins_outfile_printf(&o, "\ntrajectory: ");
-        yaml_quoted(&o, traj_abs);
-        ins_outfile_printf(&o, "\nimu:\n");
-        indent = "  ";
-    } else {
-        ins_outfile_printf(&o,
-                           "# include it in a scene: imu: %s (relative to the scene's "
-                           "directory, or absolute)\n",
-                           base);
-    }
-    for (int s = 0; s < 2; s++) {
-        if (have[s]) {
-            write_sensor_keys(&o, indent, s, v[s], fits[s]);
-        }
-    }
-    return mc_cli_outfile_finish(&o, e);
 }
 
 /* --trajectory TRAJ as an absolute path into out (it must exist); INS_OK or bad input. */
@@ -632,7 +406,7 @@ static ins_status run_log(const allan_args *a, const mc_log *log, const char *di
     mc_allan_result *r = malloc(sizeof *r);
     double *x = malloc(log->n * sizeof *x);
     ins_outfile oa, op;
-    ins_status st = r == NULL || x == NULL ? INS_ERR_NOMEM : open_outputs(dir, &oa, &op, e);
+    ins_status st = r == NULL || x == NULL ? INS_ERR_NOMEM : mc_allan_open(dir, &oa, &op, e);
     if (r == NULL || x == NULL) {
         ins_err_set(e, "out of memory");
         free(r);
@@ -661,11 +435,14 @@ static ins_status run_log(const allan_args *a, const mc_log *log, const char *di
                 fits[s][ax] = r->fit;
             }
         }
-        st = finish_outputs(&oa, &op, st, e);
+        st = mc_allan_finish(&oa, &op, st, e);
     }
     if (st == INS_OK && a->write_scene != NULL) {
-        st = write_scene_file(a->write_scene, a->log_path,
-                              a->trajectory != NULL ? a->traj_abs : NULL, fits, have, e);
+        char dir[4096];
+        const char *base;
+        mc_cli_split_path(a->write_scene, dir, sizeof dir, &base); /* no name: the open says so */
+        st = mc_allan_write_scene(dir, base, a->log_path,
+                                  a->trajectory != NULL ? a->traj_abs : NULL, fits, have, e);
         if (st == INS_OK) {
             printf("%s in %s\n", a->trajectory ? "scene" : "IMU file (imu: FILE)", a->write_scene);
         }

@@ -1,0 +1,231 @@
+/*
+ * mc_allan_report.c - the files of `strapsim allan` (see mc_allan_report.h):
+ * allan.csv and psd.csv with their theory lines, the at-rest records as a
+ * log, the fitted values as an IMU file or a scene.
+ */
+#include "mc_allan_report.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mc_fmt.h"
+
+/* The unit of a sensor's rate in the output files. */
+static const char *const si_unit_of[INS_N_SENSORS] = {"rad/s", "m/s^2"};
+
+static const char *noise_name(ins_allan_noise k)
+{
+    switch (k) {
+    case INS_ALLAN_WHITE_ANGLE:
+        return "quantization";
+    case INS_ALLAN_WHITE_RATE:
+        return "white";
+    case INS_ALLAN_FLICKER:
+        return "flicker";
+    case INS_ALLAN_RANDOM_WALK:
+        return "random_walk";
+    }
+    return "?";
+}
+
+void mc_allan_write_rows(ins_outfile *o, int sensor, int axis, const mc_allan_result *r,
+                         const mc_allan_levels *spec)
+{
+    const int nt = ins_noise_kinds_n_theory();
+    for (size_t i = 0; i < r->n_pts; i++) {
+        const ins_allan_point *p = &r->pts[i];
+        double th[INS_N_KINDS + 1];
+        ins_noise_kinds_adev(spec->v, p->tau_s, th);
+        ins_outfile_printf(o, "%s,%c,%s,%.9g,%.9g,%.9g,%.9g,%.4g,%s",
+                           ins_sensor_name((ins_sensor)sensor), "xyz"[axis], si_unit_of[sensor],
+                           p -> tau_s, p -> adev, p -> ci_lo, p -> ci_hi, p -> edf,
+                           noise_name(p->noise));
+        for (int j = 0; j <= nt; j++) {
+            ins_outfile_printf(o, ",%.9g", th[j]);
+        }
+        double term[INS_ALLAN_N_TERMS];
+        double total = r->fit_ok ? ins_allan_fit_model(&r->fit, p->tau_s, term) : NAN;
+        ins_outfile_printf(o, ",%.9g", total);
+        for (int t = INS_ALLAN_TERM_Q; t <= INS_ALLAN_TERM_R; t++) {
+            ins_outfile_printf(o, ",%.9g", r->fit_ok ? term[t] : NAN);
+        }
+        int used = r->fit_ok && !r->constant && i >= r->fit.first;
+        ins_outfile_printf(o, ",%d\n", used);
+    }
+}
+
+ins_status mc_allan_write_psd(ins_outfile *o, int sensor, int axis, const mc_allan_input *in,
+                              const mc_allan_levels *spec, ins_err *err)
+{
+    mc_allan_psd_row *rows = NULL;
+    size_t n_rows = 0;
+    ins_status st = mc_allan_psd(in, spec, &rows, &n_rows, err);
+    const int nt = ins_noise_kinds_n_theory();
+    for (size_t i = 0; st == INS_OK && i < n_rows; i++) {
+        const mc_allan_psd_row *r = &rows[i];
+        ins_outfile_printf(o, "%s,%c,%s,%.9g,%.9g,%zu", ins_sensor_name((ins_sensor)sensor),
+                           "xyz"[axis], si_unit_of[sensor], r -> f_hz, r -> psd, r -> bins);
+        for (int j = 0; j <= nt; j++) {
+            ins_outfile_printf(o, ",%.9g", r->theory[j]);
+        }
+        ins_outfile_printf(o, "\n");
+    }
+    free(rows);
+    return st;
+}
+
+/* "theory_white,theory_bis,...,theory_total": the rows with an Allan line. */
+static void theory_header(ins_outfile *o)
+{
+    for (int k = 0; k < INS_N_KINDS; ++k) {
+        if (ins_noise_kinds[k].adev != NULL) {
+            ins_outfile_printf(o, "theory_%s,", ins_noise_kinds[k].name);
+        }
+    }
+    ins_outfile_printf(o, "theory_total");
+}
+
+ins_status mc_allan_open(const char *dir, ins_outfile *oa, ins_outfile *op, ins_err *e)
+{
+    ins_status st = ins_outfile_mkdir_p(dir, e);
+    if (st == INS_OK) {
+        st = ins_outfile_open(oa, dir, "allan.csv", e);
+    }
+    if (st == INS_OK) {
+        st = ins_outfile_open(op, dir, "psd.csv", e);
+        if (st != INS_OK) {
+            ins_outfile_discard(oa);
+        }
+    }
+    if (st == INS_OK) {
+        ins_outfile_printf(oa, "sensor,axis,unit,tau_s,adev,adev_ci_lo,adev_ci_hi,edf,noise,");
+        theory_header(oa);
+        ins_outfile_printf(oa, ",fit_total,fit_white,fit_bis,fit_rrw,fit_ramp,fit_used\n");
+        ins_outfile_printf(op, "sensor,axis,unit,f_hz,psd2_per_hz,bins,");
+        theory_header(op);
+        ins_outfile_printf(op, "\n");
+    }
+    return st;
+}
+
+ins_status mc_allan_finish(ins_outfile *oa, ins_outfile *op, ins_status st, ins_err *e)
+{
+    if (st == INS_OK) {
+        st = ins_outfile_close(oa, e);
+    }
+    if (st == INS_OK) {
+        st = ins_outfile_close(op, e);
+    }
+    if (st == INS_OK) {
+        st = ins_outfile_commit(oa, e);
+    }
+    if (st == INS_OK) {
+        st = ins_outfile_commit(op, e);
+    }
+    ins_outfile_discard(oa);
+    ins_outfile_discard(op);
+    return st;
+}
+
+ins_status mc_allan_save_log(const char *dir, const char *base, const mc_scene *sc,
+                             const double *keep, size_t n, double fs, ins_err *e)
+{
+    ins_outfile o;
+    ins_status st = ins_outfile_open(&o, dir, base, e);
+    if (st != INS_OK) {
+        return st;
+    }
+    ins_outfile_printf(&o, "# at-rest records of scene %s (strapsim allan --save-log), seed %llu\n",
+                       sc->path, (unsigned long long)sc->seed);
+    ins_outfile_printf(&o, "%s\n", MC_LOG_HEADER_SI);
+    for (size_t i = 0; i < n; i++) {
+        const double *k = keep + i;
+        ins_outfile_printf(&o, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", (double)i / fs, k[0],
+                           k[n], k[2 * n], k[3 * n], k[4 * n], k[5 * n]);
+    }
+    return mc_fmt_finish(&o, e);
+}
+
+/* A YAML single-quoted scalar of text ('' for '). */
+static void yaml_quoted(ins_outfile *o, const char *text)
+{
+    ins_outfile_printf(o, "'");
+    for (const char *p = text; *p != '\0'; ++p) {
+        ins_outfile_printf(o, *p == '\'' ? "''" : "%c", *p);
+    }
+    ins_outfile_printf(o, "'");
+}
+
+/* The fitted keys of sensor s (values v in key units) at indent, absent terms 0 with their
+ * upper bound in a comment. */
+static void write_sensor_keys(ins_outfile *o, const char *indent, int s, const double v[3][3],
+                              const ins_allan_fit_result fits[3])
+{
+    ins_outfile_printf(o, "%s%s:\n", indent, ins_sensor_name((ins_sensor)s));
+    for (int t = 0; t < 3; t++) {
+        const ins_kind_sensor *u = &ins_noise_kinds[mc_allan_fitted_kinds[t]].sensor[s];
+        const double unit_si = ins_kind_sensor_unit(u, 0)->si_per_unit;
+        char key[64];
+        ins_outfile_printf(o, "%s  %s: [%.6g, %.6g, %.6g]", indent,
+                           ins_kind_sensor_key(u, 0, key, sizeof key), v[t][0], v[t][1], v[t][2]);
+        const char *sep = "  # absent (written as 0), upper bound (2 SE):";
+        for (int ax = 0; ax < 3; ax++) {
+            if ((fits[ax].terms & (1u << t)) == 0 && fits[ax].bound[t] > 0.0) {
+                ins_outfile_printf(o, "%s %c < %.4g", sep, "xyz"[ax], fits[ax].bound[t] / unit_si);
+                sep = ",";
+            }
+        }
+        ins_outfile_printf(o, "\n");
+    }
+}
+
+ins_status mc_allan_write_scene(const char *dir, const char *base, const char *log_path,
+                                const char *traj_abs, const ins_allan_fit_result fits[2][3],
+                                const int have[2], ins_err *e)
+{
+    double v[2][3][3];
+    for (int s = 0; s < 2; s++) {
+        char bad_key[64] = "";
+        double bad_v = 0.0;
+        if (have[s] && !mc_allan_scene_values(fits, s, v[s], bad_key, sizeof bad_key, &bad_v)) {
+            ins_err_set(e,
+                        "%s: fitted %s %s = %g (SI) is not a valid scene value (expected 0 or "
+                        "1e-9 to the key's bound in its unit); no scene written",
+                        log_path, ins_sensor_name((ins_sensor)s), bad_key, bad_v);
+            return INS_ERR_INPUT;
+        }
+    }
+    ins_outfile o;
+    ins_status st = ins_outfile_open(&o, dir, base, e);
+    if (st != INS_OK) {
+        return st;
+    }
+    ins_outfile_printf(&o, "# %s fitted by strapsim allan --log %s\n",
+                       traj_abs != NULL ? "scene" : "IMU", log_path);
+    ins_outfile_printf(&o, "# (Allan fit of Q, sigma_BIS, K; one value per body axis x, y, z)\n");
+    const char *indent = "";
+    if (traj_abs != NULL) {
+        const char *slash = strrchr(log_path, '/');
+        char name[300];
+        snprintf(name, sizeof name, "allan fit of %.256s", slash != NULL ? slash + 1 : log_path);
+        ins_outfile_printf(&o, "name: ");
+        yaml_quoted(&o, name);
+        ins_outfile_printf(&o, "\ntrajectory: ");
+        yaml_quoted(&o, traj_abs);
+        ins_outfile_printf(&o, "\nimu:\n");
+        indent = "  ";
+    } else {
+        ins_outfile_printf(&o,
+                           "# include it in a scene: imu: %s (relative to the scene's "
+                           "directory, or absolute)\n",
+                           base);
+    }
+    for (int s = 0; s < 2; s++) {
+        if (have[s]) {
+            write_sensor_keys(&o, indent, s, v[s], fits[s]);
+        }
+    }
+    return mc_fmt_finish(&o, e);
+}
