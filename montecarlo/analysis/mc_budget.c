@@ -317,33 +317,17 @@ mc_budget_final mc_budget_row_final(const mc_budget *b, const mc_budget_row *r, 
     return f;
 }
 
-/* Row order of the table, budget.csv and the JSON: by share of the cross-track variance,
- * largest first (ties by term order), "all" last. */
-typedef struct sort_item {
-    size_t row;
-    double key;
-} sort_item;
-
-static int by_key_desc(const void *a, const void *b)
-{
-    const sort_item *x = a, *y = b;
-    if (x->key != y->key) {
-        return (x->key < y->key) - (x->key > y->key);
-    }
-    return (x->row > y->row) - (x->row < y->row);
-}
-
 void mc_budget_share_order(const mc_budget *b, const traj *tr, size_t *order)
 {
-    sort_item items[MC_PREDICT_MAX_TERMS + 1];
+    mc_predict_sort_item items[MC_PREDICT_MAX_TERMS + 1];
     const size_t n_terms = b->n_rows - 1;
     for (size_t i = 0; i < n_terms; ++i) {
-        items[i] = (sort_item){i, row_share(b, &b->rows[i], tr->n - 1, MC_CHAN_CROSS)};
+        items[i] = (mc_predict_sort_item){i, row_share(b, &b->rows[i], tr->n - 1, MC_CHAN_CROSS)};
         if (!isfinite(items[i].key)) {
             items[i].key = -1.0;
         }
     }
-    qsort(items, n_terms, sizeof items[0], by_key_desc);
+    qsort(items, n_terms, sizeof items[0], mc_predict_by_key_desc);
     for (size_t i = 0; i < n_terms; ++i) {
         order[i] = items[i].row;
     }

@@ -53,28 +53,32 @@ static size_t group_terms(const mc_scene *scene, int group, unsigned a, mc_predi
     return n;
 }
 
-void mc_predict_term_named(mc_predict_term *t, const char *prefix, const char *name)
+mc_predict_term *mc_predict_term_add(mc_predict_term *terms, size_t *n, size_t max,
+                                     const char *prefix, const char *name, double value)
 {
+    if (*n >= max) {
+        return NULL;
+    }
+    mc_predict_term *t = &terms[(*n)++];
     memset(t, 0, sizeof *t);
+    t->value = value;
     snprintf(t->name, sizeof t->name, "%s%s", prefix, name);
     snprintf(t->label, sizeof t->label, "%s", t->name);
     for (char *c = t->label; *c != '\0'; ++c) {
         *c = *c == ' ' ? '_' : *c;
     }
+    return t;
 }
 
 /* Append one initial-error term (init_row, 1σ value) named "init NAME". */
 static size_t init_term(mc_predict_term *terms, size_t n, size_t max, unsigned row, double value,
                         const char *name)
 {
-    if (n >= max) {
-        return n;
+    mc_predict_term *t = mc_predict_term_add(terms, &n, max, "init ", name, value);
+    if (t != NULL) {
+        t->init_row = row;
     }
-    mc_predict_term *t = &terms[n];
-    mc_predict_term_named(t, "init ", name);
-    t->init_row = row;
-    t->value = value;
-    return n + 1;
+    return n;
 }
 
 /* The initial-error terms of the scene after the n noise terms. */
@@ -549,16 +553,13 @@ ins_status mc_predict_none(const mc_scene *scene, const traj *tr, mc_predict *ou
 
 /* ---- report ---- */
 
-/* Row order for printing: by share of the cross-track variance, largest first. */
-typedef struct sort_item {
-    size_t row;
-    double key;
-} sort_item;
-
-static int by_key_desc(const void *a, const void *b)
+int mc_predict_by_key_desc(const void *a, const void *b)
 {
-    const double x = ((const sort_item *)a)->key, y = ((const sort_item *)b)->key;
-    return (x < y) - (x > y);
+    const mc_predict_sort_item *x = a, *y = b;
+    if (x->key != y->key) {
+        return (x->key < y->key) - (x->key > y->key);
+    }
+    return (x->row > y->row) - (x->row < y->row);
 }
 
 /* Row i (a term) or the total (all) at sample k, without its closed form. */
@@ -579,12 +580,12 @@ static void row_values(const mc_predict *p, size_t i, int all, size_t k, mc_pred
 size_t mc_predict_rows(const mc_predict *p, const mc_scene *sc, const traj *tr, size_t k,
                        mc_predict_row *rows)
 {
-    sort_item items[MC_PREDICT_MAX_TERMS];
+    mc_predict_sort_item items[MC_PREDICT_MAX_TERMS];
     for (size_t i = 0; i < p->n_terms; ++i) {
         const double v = mc_predict_var(p, i, k, MC_CHAN_CROSS);
-        items[i] = (sort_item){i, isfinite(v) ? v : -1.0};
+        items[i] = (mc_predict_sort_item){i, isfinite(v) ? v : -1.0};
     }
-    qsort(items, p->n_terms, sizeof items[0], by_key_desc);
+    qsort(items, p->n_terms, sizeof items[0], mc_predict_by_key_desc);
     for (size_t j = 0; j <= p->n_terms; ++j) {
         const int all = (j == p->n_terms);
         const size_t i = all ? 0 : items[j].row;

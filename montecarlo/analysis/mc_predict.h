@@ -36,10 +36,20 @@ typedef struct mc_predict_term {
 } mc_predict_term;
 
 /*
- * mc_predict_term_named - *t zeroed, named PREFIX NAME (prefix "init " or
- * ""), its label the name with blanks as '_' ("init_pos_n").
+ * mc_predict_term_add - terms[*n] zeroed, with value and the name PREFIX NAME
+ * (prefix "init " or ""), its label the name with blanks as '_'
+ * ("init_pos_n"); *n counted. Returns the term, or NULL when *n is max.
  */
-void mc_predict_term_named(mc_predict_term *t, const char *prefix, const char *name);
+mc_predict_term *mc_predict_term_add(mc_predict_term *terms, size_t *n, size_t max,
+                                     const char *prefix, const char *name, double value);
+
+/* A row and its sort key: mc_predict_by_key_desc (qsort) puts the largest key first, ties in
+ * row order (the order of the tables, budget.csv and the JSON). */
+typedef struct mc_predict_sort_item {
+    size_t row;
+    double key;
+} mc_predict_sort_item;
+int mc_predict_by_key_desc(const void *a, const void *b);
 
 #define MC_PREDICT_INIT_COV (INS_INIT_NX + 1)
 #define MC_PREDICT_MAX_TERMS (INS_N_SENSORS * INS_N_KINDS * 3 + INS_INIT_NX + 8)

@@ -13,14 +13,14 @@
 static size_t odo_term(mc_predict_term *terms, size_t n, size_t max, unsigned row, double value,
                        const char *name)
 {
-    if (value == 0.0 || n >= max) {
+    if (value == 0.0) {
         return n;
     }
-    mc_predict_term *t = &terms[n];
-    mc_predict_term_named(t, "", name);
-    t->odo_row = row;
-    t->value = value;
-    return n + 1;
+    mc_predict_term *t = mc_predict_term_add(terms, &n, max, "", name, value);
+    if (t != NULL) {
+        t->odo_row = row;
+    }
+    return n;
 }
 
 size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, size_t max)
