@@ -159,10 +159,8 @@ static ins_status check_stop_params(const traj_stop_params *p, size_t *n, ins_er
         ins_err_set(err, "traj_generate_stop: bad %s", what);
         return INS_ERR_INPUT;
     }
-    const double steps = p->t_stop_s * p->fs_hz;
-    const double steps_int = round(steps);
-    if (!(steps_int >= 1.0 && steps_int < GEN_MAX_SAMPLES) ||
-        fabs(steps - steps_int) > 1e-9 * steps_int) {
+    double steps;
+    if (!traj_gen_steps(p->t_stop_s, p->fs_hz, 1.0, GEN_MAX_SAMPLES, &steps)) {
         ins_err_set(err,
                     "traj_generate_stop: t_stop_s·fs_hz = %.17g (expected a whole number of "
                     "samples from 1 to %.0f)",
@@ -177,7 +175,7 @@ static ins_status check_stop_params(const traj_stop_params *p, size_t *n, ins_er
                     p->pitch_gradient_rad_per_mps2 * plateau, plateau, GEN_PITCH_MAX_RAD);
         return INS_ERR_INPUT;
     }
-    *n = (size_t)steps_int + 1;
+    *n = (size_t)steps + 1;
     return INS_OK;
 }
 

@@ -96,3 +96,14 @@ void traj_gen_sample(const gen_model_type *type, const void *model, double t0_s,
     tr->dt_s = (tr->t_s[tr->n - 1] - tr->t_s[0]) / (double)(tr->n - 1);
     tr->gravity_mps2 = g_mps2;
 }
+
+int traj_gen_steps(double duration_s, double fs_hz, double lo_steps, double hi_steps, double *steps)
+{
+    const double product = duration_s * fs_hz, whole = round(product);
+    if (!(whole >= lo_steps && whole < hi_steps) || fabs(product - whole) > 1e-9 * whole) {
+        *steps = product;
+        return 0;
+    }
+    *steps = whole;
+    return 1;
+}

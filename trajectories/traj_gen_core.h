@@ -112,4 +112,13 @@ void traj_long_profile_eval(const long_profile *lp, double t_s, long_state *st);
 void traj_gen_sample(const gen_model_type *type, const void *model, double t0_s, double fs_hz,
                      const double p0_m[3], double g_mps2, traj *tr);
 
+/*
+ * traj_gen_steps - the steps of a record of duration_s at fs_hz when
+ * duration_s·fs_hz is a whole number (within 1e-9 of itself) from lo_steps
+ * to below hi_steps: 1 and *steps = that number; else 0 and *steps =
+ * duration_s·fs_hz as computed (for the message).
+ */
+int traj_gen_steps(double duration_s, double fs_hz, double lo_steps, double hi_steps,
+                   double *steps);
+
 #endif

@@ -132,16 +132,15 @@ static ins_status stress_samples(const traj_stress_params *p, size_t *n, ins_err
                          "finite and >= 0");
         return INS_ERR_INPUT;
     }
-    const double steps = p->duration_s * p->fs_hz, steps_int = round(steps);
-    if (!(steps_int >= 1.0 && steps_int < STRESS_MAX_SAMPLES) ||
-        fabs(steps - steps_int) > 1e-9 * steps_int) {
+    double steps;
+    if (!traj_gen_steps(p->duration_s, p->fs_hz, 1.0, STRESS_MAX_SAMPLES, &steps)) {
         ins_err_set(err,
                     "traj_generate_stress: duration_s·fs_hz = %.17g (expected a whole number of "
                     "samples from 1 to %.0f)",
                     steps, STRESS_MAX_SAMPLES);
         return INS_ERR_INPUT;
     }
-    *n = (size_t)steps_int + 1;
+    *n = (size_t)steps + 1;
     return INS_OK;
 }
 

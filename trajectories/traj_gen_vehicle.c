@@ -514,16 +514,15 @@ static ins_status check_maneuver(const traj_maneuver *m, size_t *n_samples, ins_
         ins_err_set(err, "%s: bad %s", m->source[0] ? m->source : m->name, what);
         return INS_ERR_INPUT;
     }
-    const double steps = m->duration_s * m->fs_hz, steps_int = round(steps);
-    if (!(steps_int >= 2.0 && steps_int < VEH_MAX_SAMPLES) ||
-        fabs(steps - steps_int) > 1e-9 * steps_int) {
+    double steps;
+    if (!traj_gen_steps(m->duration_s, m->fs_hz, 2.0, VEH_MAX_SAMPLES, &steps)) {
         ins_err_set(err,
                     "%s: duration_s·fs_hz = %.17g (expected a whole number of samples from 2 to "
                     "%.0f)",
                     m->source[0] ? m->source : m->name, steps, VEH_MAX_SAMPLES);
         return INS_ERR_INPUT;
     }
-    *n_samples = (size_t)steps_int + 1;
+    *n_samples = (size_t)steps + 1;
     return INS_OK;
 }
 
