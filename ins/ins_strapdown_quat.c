@@ -261,24 +261,34 @@ ins_status ins_strapdown_quat_run(const ins_strapdown_cfg *cfg, const ins_nav_st
 
 /* ---- the mechanism table ---- */
 
-static ins_status run_euler(const ins_strapdown_cfg *cfg, const ins_nav_state *x0, size_t n,
-                            const double *gyro, const double *fsp, ins_step_fn on_step, void *ctx,
-                            ins_nav_state *last, ins_mech_info *info, ins_err *err)
+/* One mechanism's run with no hand-over: info zeroed, no per-sample output. */
+typedef ins_status (*plain_run_fn)(const ins_strapdown_cfg *cfg, const ins_nav_state *x0, size_t n,
+                                   const double *gyro, const double *fsp, ins_nav_state *out,
+                                   ins_nav_state *last, ins_step_fn on_step, void *ctx,
+                                   ins_err *err);
+
+static ins_status run_plain(plain_run_fn run, const ins_strapdown_cfg *cfg, const ins_nav_state *x0,
+                            size_t n, const double *gyro, const double *fsp, ins_step_fn on_step,
+                            void *ctx, ins_nav_state *last, ins_mech_info *info, ins_err *err)
 {
     if (info != NULL) {
         memset(info, 0, sizeof *info);
     }
-    return ins_strapdown_euler_run(cfg, x0, n, gyro, fsp, NULL, last, on_step, ctx, err);
+    return run(cfg, x0, n, gyro, fsp, NULL, last, on_step, ctx, err);
+}
+
+static ins_status run_euler(const ins_strapdown_cfg *cfg, const ins_nav_state *x0, size_t n,
+                            const double *gyro, const double *fsp, ins_step_fn on_step, void *ctx,
+                            ins_nav_state *last, ins_mech_info *info, ins_err *err)
+{
+    return run_plain(ins_strapdown_euler_run, cfg, x0, n, gyro, fsp, on_step, ctx, last, info, err);
 }
 
 static ins_status run_quat(const ins_strapdown_cfg *cfg, const ins_nav_state *x0, size_t n,
                            const double *gyro, const double *fsp, ins_step_fn on_step, void *ctx,
                            ins_nav_state *last, ins_mech_info *info, ins_err *err)
 {
-    if (info != NULL) {
-        memset(info, 0, sizeof *info);
-    }
-    return ins_strapdown_quat_run(cfg, x0, n, gyro, fsp, NULL, last, on_step, ctx, err);
+    return run_plain(ins_strapdown_quat_run, cfg, x0, n, gyro, fsp, on_step, ctx, last, info, err);
 }
 
 /* Remembers the last Euler state and forwards to the caller's callback;
