@@ -3,6 +3,7 @@
  * speed and non-holonomic constraints (see ins_ekf.h and doc/ekf.md).
  */
 #include "ins_ekf.h"
+#include "ins_mat.h"
 #include "ins_linear.h"
 
 #include <math.h>
@@ -286,15 +287,7 @@ static void transition(const ins_ekf_tuning *t, double dt_s, const double a[81],
 static void propagate_cov(const double *phi, const double *q, double *p)
 {
     double tmp[NX * NX];
-    for (int i = 0; i < NX; ++i) {
-        for (int j = 0; j < NX; ++j) {
-            double s = 0.0;
-            for (int k = 0; k < NX; ++k) {
-                s += phi[NX * i + k] * p[NX * k + j];
-            }
-            tmp[NX * i + j] = s;
-        }
-    }
+    ins_mat_mul(phi, p, tmp, NX, NX, NX);
     for (int i = 0; i < NX; ++i) {
         for (int j = 0; j <= i; ++j) {
             double s = q[NX * i + j];
@@ -362,13 +355,7 @@ static int scalar_update(double *p, double *e_hat, const double h[NX], double y,
 {
     double ph[NX], k[NX], mh[NX];
     double s = r;
-    for (int i = 0; i < NX; ++i) {
-        double a = 0.0;
-        for (int j = 0; j < NX; ++j) {
-            a += p[NX * i + j] * h[j];
-        }
-        ph[i] = a;
-    }
+    ins_mat_mul(p, h, ph, NX, NX, 1);
     for (int i = 0; i < NX; ++i) {
         s += h[i] * ph[i];
     }
@@ -385,13 +372,7 @@ static int scalar_update(double *p, double *e_hat, const double h[NX], double y,
             p[NX * i + j] -= k[i] * ph[j];
         }
     }
-    for (int i = 0; i < NX; ++i) {
-        double a = 0.0;
-        for (int j = 0; j < NX; ++j) {
-            a += p[NX * i + j] * h[j];
-        }
-        mh[i] = a;
-    }
+    ins_mat_mul(p, h, mh, NX, NX, 1);
     for (int i = 0; i < NX; ++i) {
         for (int j = 0; j < NX; ++j) {
             p[NX * i + j] += -mh[i] * k[j] + r * k[i] * k[j];

@@ -1,5 +1,6 @@
 /* ins_initial.c - initial state errors (see ins_initial.h). */
 #include "ins_initial.h"
+#include "ins_mat.h"
 
 #include <math.h>
 #include <string.h>
@@ -235,31 +236,17 @@ static void file_to_lin(const ins_init_model *m, double yaw0_rad, double t[81])
     }
 }
 
-/* out = a·b (9×9). */
-static void mat_mul(const double a[81], const double b[81], double out[81])
-{
-    for (unsigned i = 0; i < NX; ++i) {
-        for (unsigned j = 0; j < NX; ++j) {
-            double acc = 0.0;
-            for (unsigned k = 0; k < NX; ++k) {
-                acc += a[NX * i + k] * b[NX * k + j];
-            }
-            out[NX * i + j] = acc;
-        }
-    }
-}
-
 void ins_init_cov_lin(const ins_init_model *m, double yaw0_rad, double p_lin[81])
 {
     double t[81], tp[81], tt[81];
     file_to_lin(m, yaw0_rad, t);
-    mat_mul(t, m->cov, tp);
+    ins_mat_mul(t, m->cov, tp, 9, 9, 9);
     for (unsigned i = 0; i < NX; ++i) {
         for (unsigned j = 0; j < NX; ++j) {
             tt[NX * i + j] = t[NX * j + i];
         }
     }
-    mat_mul(tp, tt, p_lin);
+    ins_mat_mul(tp, tt, p_lin, 9, 9, 9);
 }
 
 void ins_init_cov_heading(const ins_init_model *m, double yaw0_rad, double p[81])
@@ -281,13 +268,13 @@ void ins_init_cov_heading(const ins_init_model *m, double yaw0_rad, double p[81]
             t[NX * (f + 1) + f + 1] = c;
         }
     }
-    mat_mul(t, m->cov, tp);
+    ins_mat_mul(t, m->cov, tp, 9, 9, 9);
     for (unsigned i = 0; i < NX; ++i) {
         for (unsigned j = 0; j < NX; ++j) {
             tt[NX * i + j] = t[NX * j + i];
         }
     }
-    mat_mul(tp, tt, p);
+    ins_mat_mul(tp, tt, p, 9, 9, 9);
 }
 
 ins_status ins_init_factor(const ins_init_model *m, double yaw0_rad, double f[81], ins_err *err)
@@ -298,7 +285,7 @@ ins_status ins_init_factor(const ins_init_model *m, double yaw0_rad, double f[81
         return st;
     }
     file_to_lin(m, yaw0_rad, t);
-    mat_mul(t, l, f);
+    ins_mat_mul(t, l, f, 9, 9, 9);
     return INS_OK;
 }
 

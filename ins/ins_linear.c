@@ -3,6 +3,7 @@
  * the exact linear error covariance (see ins_linear.h and ins/LINEAR.md).
  */
 #include "ins_linear.h"
+#include "ins_mat.h"
 #include "ins_pink_filter.h"
 
 #include <limits.h>
@@ -196,20 +197,6 @@ static void step_jacobian(const ins_strapdown_cfg *cfg, const double x[9], const
 
 /* ---- small dense algebra ---- */
 
-/* c[r×q] = a[r×p]·b[p×q] */
-static void matmul(const double *a, const double *b, double *c, int r, int p, int q)
-{
-    for (int i = 0; i < r; ++i) {
-        for (int j = 0; j < q; ++j) {
-            double s = 0.0;
-            for (int k = 0; k < p; ++k) {
-                s += a[p * i + k] * b[q * k + j];
-            }
-            c[q * i + j] = s;
-        }
-    }
-}
-
 /* inv = a⁻¹ (9×9) by Gauss–Jordan with partial pivoting; 0 when singular. */
 static int invert9(const double a[81], double inv[81])
 {
@@ -316,16 +303,16 @@ static int build_factors(ins_linear *lin)
     memcpy(lin->phi, psi, sizeof psi);
     for (size_t k = 0; k + 1 < lin->n; ++k) {
         const double *a = lin->a + 81 * k;
-        matmul(a, lin->phi + 81 * k, lin->phi + 81 * (k + 1), 9, 9, 9);
+        ins_mat_mul(a, lin->phi + 81 * k, lin->phi + 81 * (k + 1), 9, 9, 9);
         if (!invert9(a, ainv)) {
             return 0;
         }
-        matmul(psi, ainv, psi_next, 9, 9, 9);
+        ins_mat_mul(psi, ainv, psi_next, 9, 9, 9);
         memcpy(psi, psi_next, sizeof psi);
         /* G_k = Ψ_{k+1}B0_k adds to D_k; F_{k+1} = Ψ_{k+1}B1_k */
-        matmul(psi, lin->b0 + 54 * k, tmp, 9, 9, 6);
+        ins_mat_mul(psi, lin->b0 + 54 * k, tmp, 9, 9, 6);
         double *dk = lin->d + 54 * k, *fk1 = lin->f + 54 * (k + 1);
-        matmul(psi, lin->b1 + 54 * k, fk1, 9, 9, 6);
+        ins_mat_mul(psi, lin->b1 + 54 * k, fk1, 9, 9, 6);
         for (int i = 0; i < 54; ++i) {
             dk[i] = lin->f[54 * k + i] + tmp[i];
         }
@@ -569,8 +556,8 @@ static void congruence(const double phi[81], const double zc[81], double p[81])
             phit[9 * i + j] = phi[9 * j + i];
         }
     }
-    matmul(phi, zc, t, 9, 9, 9);
-    matmul(t, phit, p, 9, 9, 9);
+    ins_mat_mul(phi, zc, t, 9, 9, 9);
+    ins_mat_mul(t, phit, p, 9, 9, 9);
 }
 
 /* The rank-one case of ins_linear_state_cov: the error response g_K to the shape, P_K = g_K g_Kᵀ.

@@ -1,0 +1,15 @@
+/* ins_mat.c - the dense matrix product (see ins_mat.h). */
+#include "ins_mat.h"
+
+void ins_mat_mul(const double *a, const double *b, double *c, int r, int p, int q)
+{
+    for (int i = 0; i < r; ++i) {
+        for (int j = 0; j < q; ++j) {
+            double s = 0.0;
+            for (int k = 0; k < p; ++k) {
+                s += a[p * i + k] * b[q * k + j];
+            }
+            c[q * i + j] = s;
+        }
+    }
+}
