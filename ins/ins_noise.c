@@ -44,6 +44,17 @@ struct ins_noise_gen {
     fftw_plan plan;     /* c2r, M points, spec -> rec */
 };
 
+/* 1, with the message, when a span of s seconds at fs_hz (d samples) is too long. */
+static int too_many_samples(const char *what, double s, double fs_hz, double d, ins_err *err)
+{
+    if (d <= INS_NOISE_MAX_SAMPLES) {
+        return 0;
+    }
+    ins_err_set(err, "%s %g s at %g Hz is %g samples, too many (expected at most %g samples)", what,
+                s, fs_hz, d, INS_NOISE_MAX_SAMPLES);
+    return 1;
+}
+
 /*
  * ins_noise_cfg_init - fill cfg from times in seconds (see ins_noise.h).
  * record_samples = round(record_s·fs), pre_samples = round(pre_period_s·fs)
@@ -74,18 +85,8 @@ ins_status ins_noise_cfg_init(ins_noise_cfg *cfg, double fs_hz, double record_s,
     }
     double record_d = round(record_s * fs_hz);
     double pre_d = round(pre_period_s * fs_hz);
-    if (!(record_d <= INS_NOISE_MAX_SAMPLES)) {
-        ins_err_set(err,
-                    "noise record %g s at %g Hz is %g samples, too many (expected at most "
-                    "%g samples)",
-                    record_s, fs_hz, record_d, INS_NOISE_MAX_SAMPLES);
-        return INS_ERR_NOMEM;
-    }
-    if (!(pre_d <= INS_NOISE_MAX_SAMPLES)) {
-        ins_err_set(err,
-                    "pre-period %g s at %g Hz is %g samples, too many (expected at most "
-                    "%g samples)",
-                    pre_period_s, fs_hz, pre_d, INS_NOISE_MAX_SAMPLES);
+    if (too_many_samples("noise record", record_s, fs_hz, record_d, err) ||
+        too_many_samples("pre-period", pre_period_s, fs_hz, pre_d, err)) {
         return INS_ERR_NOMEM;
     }
     size_t record_n = (size_t)record_d;
