@@ -134,13 +134,7 @@ static const struct option import_opts[] = {MC_CLI_OPT_OUTPUT,
                                             MC_CLI_OPT_HELP,
                                             MC_CLI_OPT_END};
 
-static const mc_cli_spec import_spec = {
-    .cmd = "import",
-    .help = import_help,
-    .shorts = ":o:qh",
-    .opts = import_opts,
-    .own = import_opt,
-};
+static const mc_cli_spec import_spec = MC_CLI_SPEC(import, ":o:qh", .positional = NULL);
 
 /*
  * The import's algorithmic error is judged against the seed IMU (seed Table

@@ -97,14 +97,7 @@ static const struct option imu_opts[] = {{"iteration", required_argument, NULL, 
                                          MC_CLI_OPT_HELP,
                                          MC_CLI_OPT_END};
 
-static const mc_cli_spec imu_spec = {
-    .cmd = "imu",
-    .help = imu_help,
-    .shorts = ":k:o:s:h",
-    .opts = imu_opts,
-    .own = imu_opt,
-    .positional = "scene",
-};
+static const mc_cli_spec imu_spec = MC_CLI_SPEC(imu, ":k:o:s:h", .positional = "scene");
 
 /* Parse `imu` arguments; returns 0 to go on, -1 after --help, or an exit code. */
 static int parse_imu_args(int argc, char **argv, mc_cli_common *co, imu_args *a)
