@@ -160,11 +160,8 @@ static ins_status check_stop_params(const traj_stop_params *p, size_t *n, ins_er
         return INS_ERR_INPUT;
     }
     double steps;
-    if (!traj_gen_steps(p->t_stop_s, p->fs_hz, 1.0, GEN_MAX_SAMPLES, &steps)) {
-        ins_err_set(err,
-                    "traj_generate_stop: t_stop_s·fs_hz = %.17g (expected a whole number of "
-                    "samples from 1 to %.0f)",
-                    steps, GEN_MAX_SAMPLES);
+    if (!traj_gen_steps("traj_generate_stop", "t_stop_s", p->t_stop_s, p->fs_hz, 1.0,
+                        GEN_MAX_SAMPLES, &steps, err)) {
         return INS_ERR_INPUT;
     }
     const double plateau = p->v0_mps / (p->t_stop_s - 0.5 * (p->onset_s + p->release_s));

@@ -97,11 +97,14 @@ void traj_gen_sample(const gen_model_type *type, const void *model, double t0_s,
     tr->gravity_mps2 = g_mps2;
 }
 
-int traj_gen_steps(double duration_s, double fs_hz, double lo_steps, double hi_steps, double *steps)
+int traj_gen_steps(const char *who, const char *key, double duration_s, double fs_hz,
+                   double lo_steps, double hi_steps, double *steps, ins_err *err)
 {
     const double product = duration_s * fs_hz, whole = round(product);
     if (!(whole >= lo_steps && whole < hi_steps) || fabs(product - whole) > 1e-9 * whole) {
-        *steps = product;
+        ins_err_set(err,
+                    "%s: %s·fs_hz = %.17g (expected a whole number of samples from %.0f to %.0f)",
+                    who, key, product, lo_steps, hi_steps);
         return 0;
     }
     *steps = whole;

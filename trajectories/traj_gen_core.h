@@ -115,10 +115,11 @@ void traj_gen_sample(const gen_model_type *type, const void *model, double t0_s,
 /*
  * traj_gen_steps - the steps of a record of duration_s at fs_hz when
  * duration_s·fs_hz is a whole number (within 1e-9 of itself) from lo_steps
- * to below hi_steps: 1 and *steps = that number; else 0 and *steps =
- * duration_s·fs_hz as computed (for the message).
+ * to below hi_steps: 1 and *steps = that number; else 0 with the message
+ * "WHO: KEY·fs_hz = ... (expected a whole number of samples from lo to hi)"
+ * in err (KEY: the name of the duration).
  */
-int traj_gen_steps(double duration_s, double fs_hz, double lo_steps, double hi_steps,
-                   double *steps);
+int traj_gen_steps(const char *who, const char *key, double duration_s, double fs_hz,
+                   double lo_steps, double hi_steps, double *steps, ins_err *err);
 
 #endif

@@ -133,11 +133,8 @@ static ins_status stress_samples(const traj_stress_params *p, size_t *n, ins_err
         return INS_ERR_INPUT;
     }
     double steps;
-    if (!traj_gen_steps(p->duration_s, p->fs_hz, 1.0, STRESS_MAX_SAMPLES, &steps)) {
-        ins_err_set(err,
-                    "traj_generate_stress: duration_s·fs_hz = %.17g (expected a whole number of "
-                    "samples from 1 to %.0f)",
-                    steps, STRESS_MAX_SAMPLES);
+    if (!traj_gen_steps("traj_generate_stress", "duration_s", p->duration_s, p->fs_hz, 1.0,
+                        STRESS_MAX_SAMPLES, &steps, err)) {
         return INS_ERR_INPUT;
     }
     *n = (size_t)steps + 1;

@@ -515,11 +515,8 @@ static ins_status check_maneuver(const traj_maneuver *m, size_t *n_samples, ins_
         return INS_ERR_INPUT;
     }
     double steps;
-    if (!traj_gen_steps(m->duration_s, m->fs_hz, 2.0, VEH_MAX_SAMPLES, &steps)) {
-        ins_err_set(err,
-                    "%s: duration_s·fs_hz = %.17g (expected a whole number of samples from 2 to "
-                    "%.0f)",
-                    m->source[0] ? m->source : m->name, steps, VEH_MAX_SAMPLES);
+    if (!traj_gen_steps(m->source[0] ? m->source : m->name, "duration_s", m->duration_s, m->fs_hz,
+                        2.0, VEH_MAX_SAMPLES, &steps, err)) {
         return INS_ERR_INPUT;
     }
     *n_samples = (size_t)steps + 1;
