@@ -125,6 +125,16 @@ void traj_specific_force(const traj *tr, size_t k, double f_mps2[3])
     }
 }
 
+void traj_copy_frame(traj *dst, const traj *src)
+{
+    dst->dt_s = src->dt_s;
+    dst->gravity_mps2 = src->gravity_mps2;
+    dst->has_origin = src->has_origin;
+    dst->origin_lat_deg = src->origin_lat_deg;
+    dst->origin_lon_deg = src->origin_lon_deg;
+    dst->origin_h_m = src->origin_h_m;
+}
+
 ins_status traj_set_gravity(traj *tr, double g_mps2, ins_err *err)
 {
     if (!(isfinite(g_mps2) && g_mps2 > 0.0)) {

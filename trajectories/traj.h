@@ -126,6 +126,13 @@ ins_status traj_write_csv(const traj *tr, const char *path, ins_err *err);
 void traj_specific_force(const traj *tr, size_t k, double f_mps2[3]);
 
 /*
+ * traj_copy_frame - dst's sample interval dt_s, gravity magnitude and
+ * origin (has_origin, latitude, longitude, height) from src: what frames
+ * the samples, not the samples, texts or odometry.
+ */
+void traj_copy_frame(traj *dst, const traj *src);
+
+/*
  * traj_set_gravity - give tr the gravity magnitude g_mps2 (> 0): the grav
  * columns are scaled by g_mps2/tr->gravity_mps2 (they are C_n^b·[0, 0, g],
  * so this is exact) and gravity_mps2 set. Returns INS_OK, or INS_ERR_INPUT

@@ -171,12 +171,7 @@ static ins_status with_pre_period(const traj *tr, size_t n_pre, traj **out, ins_
         ins_err_set(e, "out of memory for %zu samples", tr->n + n_pre);
         return INS_ERR_NOMEM;
     }
-    x->dt_s = tr->dt_s;
-    x->gravity_mps2 = tr->gravity_mps2;
-    x->has_origin = tr->has_origin;
-    x->origin_lat_deg = tr->origin_lat_deg;
-    x->origin_lon_deg = tr->origin_lon_deg;
-    x->origin_h_m = tr->origin_h_m;
+    traj_copy_frame(x, tr);
     memcpy(x->source, tr->source, sizeof x->source);
     for (size_t i = 0; i < n_pre; ++i) {
         const double ago_s = (double)(n_pre - i) * tr->dt_s;

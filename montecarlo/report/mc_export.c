@@ -44,12 +44,7 @@ static traj *track_traj(const traj *tr, const mc_acc *acc, double n_sigma)
     for (size_t k = 0; k < tr->n; k++) {
         displaced(tr, acc, n_sigma, k, &t->p_n_m[3 * k]);
     }
-    t->dt_s = tr->dt_s;
-    t->gravity_mps2 = tr->gravity_mps2;
-    t->has_origin = tr->has_origin;
-    t->origin_lat_deg = tr->origin_lat_deg;
-    t->origin_lon_deg = tr->origin_lon_deg;
-    t->origin_h_m = tr->origin_h_m;
+    traj_copy_frame(t, tr);
     snprintf(t->generator, sizeof t->generator, "strapsim run export (%g sigma track)", n_sigma);
     snprintf(t->notes, sizeof t->notes,
              "export: the truth displaced %g cross-track sigma to the left of its heading, "
