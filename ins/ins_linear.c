@@ -671,9 +671,7 @@ void ins_lin_cov_free(ins_lin_noise_cov *cov)
     free(cov->r);
     free(cov->rho);
     free(cov->shape);
-    cov->r = NULL;
-    cov->rho = NULL;
-    cov->shape = NULL;
+    cov->r = cov->rho = cov->shape = NULL;
 }
 
 ins_status ins_lin_cov_white(const ins_noise_cfg *cfg, double q, ins_lin_noise_cov *cov,

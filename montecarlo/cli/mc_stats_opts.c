@@ -151,7 +151,5 @@ void mc_stats_opts_free(mc_stats_opts *o)
     free(o->lin_var_m2);
     free(o->lin_mean_m);
     free(o->pct);
-    o->pct = NULL;
-    o->lin_var_m2 = NULL;
-    o->lin_mean_m = NULL;
+    o->pct = o->lin_var_m2 = o->lin_mean_m = NULL;
 }
