@@ -45,16 +45,24 @@ static char *read_head(const char *dir, const char *name, int first_line)
     return buf;
 }
 
+/* Where the value of "key" begins in json, after open ("\"" for a string, "" else); NULL when
+ * the key is absent. */
+static const char *json_value_at(const char *json, const char *key, const char *open)
+{
+    char pat[128];
+    snprintf(pat, sizeof pat, "\"%s\": %s", key, open);
+    const char *p = strstr(json, pat);
+    return p != NULL ? p + strlen(pat) : NULL;
+}
+
 /* The string value of "key" in the JSON text written by mc_report.c (escapes
  * \" \\ and \u00XX undone), into out; "" when absent. */
 static void json_string_of(const char *json, const char *key, char *out, size_t size)
 {
-    char pat[128];
-    snprintf(pat, sizeof pat, "\"%s\": \"", key);
-    const char *p = strstr(json, pat);
+    const char *p = json_value_at(json, key, "\"");
     size_t n = 0;
     if (p != NULL) {
-        for (p += strlen(pat); *p != '\0' && *p != '"' && n + 1 < size; ++p) {
+        for (; *p != '\0' && *p != '"' && n + 1 < size; ++p) {
             if (p[0] == '\\' && p[1] == 'u' && strlen(p) >= 6) {
                 out[n++] = (char)strtol((char[]){p[4], p[5], '\0'}, NULL, 16);
                 p += 5;
@@ -72,14 +80,10 @@ static void json_string_of(const char *json, const char *key, char *out, size_t 
 /* The number value of "key" as text (digits only), into out; "?" when absent. */
 static void json_number_of(const char *json, const char *key, char *out, size_t size)
 {
-    char pat[128];
-    snprintf(pat, sizeof pat, "\"%s\": ", key);
-    const char *p = strstr(json, pat);
     size_t n = 0;
-    if (p != NULL) {
-        for (p += strlen(pat); *p >= '0' && *p <= '9' && n + 1 < size; ++p) {
-            out[n++] = *p;
-        }
+    for (const char *p = json_value_at(json, key, "");
+         p != NULL && *p >= '0' && *p <= '9' && n + 1 < size; ++p) {
+        out[n++] = *p;
     }
     if (n == 0 && size > 1) {
         out[n++] = '?';
