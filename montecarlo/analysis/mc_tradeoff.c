@@ -74,3 +74,57 @@ int mc_tradeoff_point(const mc_tradeoff_vars *tv, double k_sigma, double limit_m
     *s = sqrt(r / tv->v_bis) * sin(th);
     return 1;
 }
+
+ins_status mc_tradeoff_times(const mc_scene *scene, const traj *tr, const mc_tradeoff_req *q,
+                             const double *at_s, size_t n, mc_tradeoff_time *tt, ins_err *e)
+{
+    ins_status st = INS_OK;
+    for (size_t j = 0; j < n && st == INS_OK; ++j) {
+        const double k_d = round(at_s[j] / tr->dt_s);
+        if (!(k_d <= (double)(tr->n - 1))) {
+            ins_err_set(e, "--at-s %g s is beyond the trajectory's %g s", at_s[j],
+                        tr->t_s[tr->n - 1] - tr->t_s[0]);
+            return INS_ERR_INPUT;
+        }
+        tt[j].t_s = tr->t_s[(size_t)k_d] - tr->t_s[0];
+        st =
+            mc_tradeoff_split(scene, tr, (ins_sensor)q->sensor, (size_t)k_d, q->axis, &tt[j].tv, e);
+        double w, b;
+        if (st == INS_OK && !mc_tradeoff_point(&tt[j].tv, q->k_sigma, q->limit_m, 0, 2, &w, &b)) {
+            ins_err_set(e,
+                        "the requirement %g sigma %s <= %g m at %g s cannot be met by any %s: "
+                        "the other terms alone give %g sigma = %.4g m",
+                        q->k_sigma, mc_chan_names[q->axis], q->limit_m, at_s[j],
+                        q->sensor == INS_SENSOR_GYRO ? "gyro" : "accelerometer", q->k_sigma,
+                        q->k_sigma * sqrt(tt[j].tv.v_rest));
+            st = INS_ERR_NUMERIC;
+        }
+    }
+    return st;
+}
+
+void mc_tradeoff_frontier(const mc_tradeoff_req *q, const mc_tradeoff_time *tt, long i, double *w,
+                          double *b, double *e_m)
+{
+    const mc_tradeoff_vars *tv = &tt->tv;
+    *w = *b = 0.0;
+    (void)mc_tradeoff_point(tv, q->k_sigma, q->limit_m, i, q->points, w, b);
+    *e_m = q->k_sigma * sqrt(*w * *w * tv->v_arw + *b * *b * tv->v_bis + tv->v_rest);
+}
+
+double mc_tradeoff_scene(const mc_scene *sc, const mc_tradeoff_req *q, const mc_tradeoff_time *tt,
+                         double *w, double *b)
+{
+    const mc_tradeoff_units u = mc_tradeoff_units_of((ins_sensor)q->sensor);
+    double ww = 0.0, bb = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const double wi = sc->imu.value[q->sensor][INS_KIND_WHITE][i] / u.white_si;
+        const double bi = sc->imu.value[q->sensor][INS_KIND_BIS][i] / u.bis_si;
+        ww += wi * wi / 3.0;
+        bb += bi * bi / 3.0;
+    }
+    const mc_tradeoff_vars *tv = &tt->tv;
+    *w = sqrt(ww);
+    *b = sqrt(bb);
+    return q->k_sigma * sqrt(ww * tv->v_arw + bb * tv->v_bis + tv->v_rest);
+}

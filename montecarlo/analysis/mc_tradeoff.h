@@ -57,4 +57,41 @@ double mc_tradeoff_bis_dph(const mc_tradeoff_vars *tv, double k_sigma, double li
 int mc_tradeoff_point(const mc_tradeoff_vars *tv, double k_sigma, double limit_m, long i, long n,
                       double *q, double *s);
 
+#define MC_TRADEOFF_MAX_TIMES 8
+
+/* What a trade-off asks: the requirement k_sigma·σ(axis) <= limit_m for sensor, and the points
+ * on each frontier. */
+typedef struct mc_tradeoff_req {
+    int axis; /* the channel, MC_CHAN_* */
+    double k_sigma, limit_m;
+    int sensor;  /* ins_sensor */
+    long points; /* on each frontier, >= 2 */
+} mc_tradeoff_req;
+
+/* One time's frontier: the time since the start (s) and the coefficients there. */
+typedef struct mc_tradeoff_time {
+    double t_s;
+    mc_tradeoff_vars tv;
+} mc_tradeoff_time;
+
+/*
+ * mc_tradeoff_times - the coefficients at each of the n times at_s (s since
+ * the start; n <= MC_TRADEOFF_MAX_TIMES) into tt, each checked. Returns
+ * INS_OK, INS_ERR_INPUT for a time beyond the trajectory, INS_ERR_NUMERIC
+ * when the requirement cannot be met at a time even by a noise-free
+ * sensor, or the split's failure.
+ */
+ins_status mc_tradeoff_times(const mc_scene *scene, const traj *tr, const mc_tradeoff_req *q,
+                             const double *at_s, size_t n, mc_tradeoff_time *tt, ins_err *e);
+
+/* mc_tradeoff_frontier - point i of tt's frontier: white density *w, bias instability *b (the
+ * map's units) and the k-sigma error *e_m (m). */
+void mc_tradeoff_frontier(const mc_tradeoff_req *q, const mc_tradeoff_time *tt, long i, double *w,
+                          double *b, double *e_m);
+
+/* mc_tradeoff_scene - the scene's own values on the map's axes (the RMS over the three axes: what
+ * the same variance on every axis gives) into *w, *b, and its k-sigma error at tt (m). */
+double mc_tradeoff_scene(const mc_scene *sc, const mc_tradeoff_req *q, const mc_tradeoff_time *tt,
+                         double *w, double *b);
+
 #endif

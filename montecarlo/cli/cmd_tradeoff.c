@@ -23,12 +23,10 @@
 #include "ins_units.h"
 #include "mc_cli.h"
 #include "mc_outdir.h"
-#include "mc_report.h"
 #include "mc_scene.h"
 #include "mc_tradeoff.h"
+#include "mc_tradeoff_report.h"
 #include "traj.h"
-
-#define MAX_TIMES 8
 
 static const char tradeoff_help[] =
     "usage: strapsim tradeoff [SCENE] --axis AXIS --sigma K --limit-m L --at-s T [options]\n"
@@ -63,7 +61,7 @@ static const char tradeoff_help[] =
 typedef struct tradeoff_args {
     int axis;
     double k_sigma, limit_m;
-    double at_s[MAX_TIMES];
+    double at_s[MC_TRADEOFF_MAX_TIMES];
     size_t n_times;
     int sensor; /* ins_sensor */
     long points;
@@ -101,7 +99,7 @@ static int tradeoff_opt(void *ctx, int c, const char *arg)
         return tradeoff_number(arg, 1e-12, 1e12, &a->limit_m,
                                "--limit-m expects a positive number (m)");
     case 'T':
-        if (a->n_times == MAX_TIMES) {
+        if (a->n_times == MC_TRADEOFF_MAX_TIMES) {
             return mc_cli_usage_error("tradeoff", "--at-s given more than 8 times");
         }
         return tradeoff_number(arg, 0.0, 1e9, &a->at_s[a->n_times++],
@@ -152,168 +150,6 @@ static int parse_tradeoff_args(int argc, char **argv, mc_cli_common *co, tradeof
     return 0;
 }
 
-/* One time's frontier: the coefficients there. */
-typedef struct tradeoff_time {
-    double t_s;
-    mc_tradeoff_vars tv;
-} tradeoff_time;
-
-/* Point i of time j's frontier: white density q, bias instability s and the k-sigma error. */
-static void frontier_point(const tradeoff_args *a, const tradeoff_time *tt, size_t j, long i,
-                           double *q, double *s, double *e_m)
-{
-    const mc_tradeoff_vars *tv = &tt[j].tv;
-    *q = *s = 0.0;
-    (void)mc_tradeoff_point(tv, a->k_sigma, a->limit_m, i, a->points, q, s);
-    *e_m = a->k_sigma * sqrt(*q * *q * tv->v_arw + *s * *s * tv->v_bis + tv->v_rest);
-}
-
-/* The CSV header of the frontier (extra: ",meets" for the scene's rows). */
-static void frontier_header(char *buf, size_t size, const tradeoff_args *a, const char *extra)
-{
-    const mc_tradeoff_units u = mc_tradeoff_units_of((ins_sensor)a->sensor);
-    snprintf(buf, size, "%s,%s,%s_%gsigma_m,t_s%s\n", u.white_col, u.bis_col,
-             mc_chan_names[a->axis], a->k_sigma, extra);
-}
-
-static void print_frontier(FILE *f, const tradeoff_args *a, const tradeoff_time *tt)
-{
-    char head[160];
-    frontier_header(head, sizeof head, a, "");
-    fputs(head, f);
-    for (size_t j = 0; j < a->n_times; ++j) {
-        for (long i = 0; i < a->points; ++i) {
-            double q, s, e_m;
-            frontier_point(a, tt, j, i, &q, &s, &e_m);
-            fprintf(f, "%.8g,%.8g,%.8g,%.10g\n", q, s, e_m, tt[j].t_s);
-        }
-    }
-}
-
-/* The frontier into tradeoff.csv, through the writer's non-finite guard (ins_outfile.h). */
-static void write_frontier(ins_outfile *o, const tradeoff_args *a, const tradeoff_time *tt)
-{
-    char head[160];
-    frontier_header(head, sizeof head, a, "");
-    ins_outfile_printf(o, "%s", head);
-    for (size_t j = 0; j < a->n_times; ++j) {
-        for (long i = 0; i < a->points; ++i) {
-            double q, s, e_m;
-            frontier_point(a, tt, j, i, &q, &s, &e_m);
-            ins_outfile_printf(o, "%.8g,%.8g,%.8g,%.10g\n", q, s, e_m, tt[j].t_s);
-        }
-    }
-}
-
-/* The scene's own values on the map's axes: the RMS over the three axes (what the same
- * variance on every axis gives), and its k-sigma error at time j. */
-static double scene_point(const mc_scene *sc, const tradeoff_args *a, const tradeoff_time *tt,
-                          size_t j, double *q, double *s)
-{
-    const mc_tradeoff_units u = mc_tradeoff_units_of((ins_sensor)a->sensor);
-    double qq = 0.0, ss = 0.0;
-    for (int i = 0; i < 3; ++i) {
-        const double w = sc->imu.value[a->sensor][INS_KIND_WHITE][i] / u.white_si;
-        const double b = sc->imu.value[a->sensor][INS_KIND_BIS][i] / u.bis_si;
-        qq += w * w / 3.0;
-        ss += b * b / 3.0;
-    }
-    const mc_tradeoff_vars *tv = &tt[j].tv;
-    *q = sqrt(qq);
-    *s = sqrt(ss);
-    return a->k_sigma * sqrt(qq * tv->v_arw + ss * tv->v_bis + tv->v_rest);
-}
-
-/* The scene's IMU against each time's requirement, in words (stderr: stdout stays one CSV). */
-static void print_scene(FILE *f, const mc_scene *sc, const tradeoff_args *a,
-                        const tradeoff_time *tt)
-{
-    const mc_tradeoff_units u = mc_tradeoff_units_of((ins_sensor)a->sensor);
-    for (size_t j = 0; j < a->n_times; ++j) {
-        double q, s;
-        const double ks = scene_point(sc, a, tt, j, &q, &s);
-        fprintf(f, "scene's IMU (%s %.4g, %s %.4g): %g sigma %s = %.4g m at %g s: %s\n",
-                u.white_col, q, u.bis_col, s, a->k_sigma, mc_chan_names[a->axis], ks, tt[j].t_s,
-                ks <= a->limit_m ? "meets the requirement" : "does not meet it");
-    }
-}
-
-/* The same as tradeoff_scene.csv, one row per time, through the writer's guard. */
-static void write_scene(ins_outfile *o, const mc_scene *sc, const tradeoff_args *a,
-                        const tradeoff_time *tt)
-{
-    char head[160];
-    frontier_header(head, sizeof head, a, ",meets");
-    ins_outfile_printf(o, "%s", head);
-    for (size_t j = 0; j < a->n_times; ++j) {
-        double q, s;
-        const double ks = scene_point(sc, a, tt, j, &q, &s);
-        ins_outfile_printf(o, "%.8g,%.8g,%.8g,%.10g,%d\n", q, s, ks, tt[j].t_s, ks <= a->limit_m);
-    }
-}
-
-/* One CSV of the output directory, written by print (tradeoff.csv, tradeoff_scene.csv). */
-static ins_status write_one(const char *dir, const char *name, const mc_scene *sc,
-                            const tradeoff_args *a, const tradeoff_time *tt, int scene_rows,
-                            ins_err *err)
-{
-    ins_outfile o;
-    ins_status st = ins_outfile_open(&o, dir, name, err);
-    if (st != INS_OK) {
-        return st;
-    }
-    if (scene_rows) {
-        write_scene(&o, sc, a, tt);
-    } else {
-        write_frontier(&o, a, tt);
-    }
-    return mc_cli_outfile_finish(&o, err);
-}
-
-static ins_status write_csv(const char *dir, const mc_scene *scene, const tradeoff_args *a,
-                            const tradeoff_time *tt, ins_err *err)
-{
-    ins_status st = ins_outfile_mkdir_p(dir, err);
-    if (st == INS_OK) {
-        st = write_one(dir, "tradeoff.csv", scene, a, tt, 0, err);
-    }
-    if (st == INS_OK) {
-        st = write_one(dir, "tradeoff_scene.csv", scene, a, tt, 1, err);
-    }
-    static const char *const files[] = {"tradeoff.csv", "tradeoff_scene.csv", NULL};
-    const mc_report_meta m = {.command = "tradeoff", .scene = scene, .files = files};
-    return st == INS_OK ? mc_report_write_meta(dir, &m, err) : st;
-}
-
-/* The coefficients at each --at-s, each checked: INS_OK or the error. */
-static ins_status split_times(const mc_scene *scene, const traj *tr, const tradeoff_args *a,
-                              tradeoff_time *tt, ins_err *e)
-{
-    ins_status st = INS_OK;
-    for (size_t j = 0; j < a->n_times && st == INS_OK; ++j) {
-        const double k_d = round(a->at_s[j] / tr->dt_s);
-        if (!(k_d <= (double)(tr->n - 1))) {
-            ins_err_set(e, "--at-s %g s is beyond the trajectory's %g s", a->at_s[j],
-                        tr->t_s[tr->n - 1] - tr->t_s[0]);
-            return INS_ERR_INPUT;
-        }
-        tt[j].t_s = tr->t_s[(size_t)k_d] - tr->t_s[0];
-        st =
-            mc_tradeoff_split(scene, tr, (ins_sensor)a->sensor, (size_t)k_d, a->axis, &tt[j].tv, e);
-        double q, s;
-        if (st == INS_OK && !mc_tradeoff_point(&tt[j].tv, a->k_sigma, a->limit_m, 0, 2, &q, &s)) {
-            ins_err_set(e,
-                        "the requirement %g sigma %s <= %g m at %g s cannot be met by any %s: "
-                        "the other terms alone give %g sigma = %.4g m",
-                        a->k_sigma, mc_chan_names[a->axis], a->limit_m, a->at_s[j],
-                        a->sensor == INS_SENSOR_GYRO ? "gyro" : "accelerometer", a->k_sigma,
-                        a->k_sigma * sqrt(tt[j].tv.v_rest));
-            st = INS_ERR_NUMERIC;
-        }
-    }
-    return st;
-}
-
 int mc_cmd_tradeoff(int argc, char **argv)
 {
     mc_cli_common co = {0};
@@ -328,8 +164,13 @@ int mc_cmd_tradeoff(int argc, char **argv)
         return rc;
     }
     ins_err e;
-    tradeoff_time tt[MAX_TIMES];
-    ins_status st = split_times(&scene, tr, &a, tt, &e);
+    const mc_tradeoff_req q = {.axis = a.axis,
+                               .k_sigma = a.k_sigma,
+                               .limit_m = a.limit_m,
+                               .sensor = a.sensor,
+                               .points = a.points};
+    mc_tradeoff_time tt[MC_TRADEOFF_MAX_TIMES];
+    ins_status st = mc_tradeoff_times(&scene, tr, &q, a.at_s, a.n_times, tt, &e);
     mc_outdir od; /* -o DIR: checked, locked, created only now (mc_outdir.h) */
     mc_outdir_none(&od, "");
     if (st == INS_OK && co.out != NULL) {
@@ -341,11 +182,11 @@ int mc_cmd_tradeoff(int argc, char **argv)
         st = mc_outdir_open(&od, co.out, 0u, &e);
     }
     if (st == INS_OK && co.out != NULL) {
-        st = write_csv(co.out, &scene, &a, tt, &e);
+        st = mc_tradeoff_write(co.out, &scene, &q, tt, a.n_times, &e);
     }
     if (st == INS_OK) {
-        print_frontier(stdout, &a, tt);
-        print_scene(stderr, &scene, &a, tt); /* stdout stays one CSV */
+        mc_tradeoff_print_frontier(stdout, &q, tt, a.n_times);
+        mc_tradeoff_print_scene(stderr, &scene, &q, tt, a.n_times); /* stdout stays one CSV */
     }
     traj_free(tr);
     if (st != INS_OK) {
