@@ -191,6 +191,40 @@ static double tilt_3sigma_rad(const mc_scene *scene, double t_s)
     return ins_cf_tilt_3sigma_rad(gyro[INS_KIND_WHITE], gyro[INS_KIND_BIS], t_s);
 }
 
+/* 1 when an order is in the second-order band; 0 outside; -1 when n/a. */
+static int order_regime(double o)
+{
+    if (isnan(o)) {
+        return -1;
+    }
+    return o >= CHECK_ORDER_LO && o <= CHECK_ORDER_HI;
+}
+
+/* The regime and the verdict of r (see the thresholds above). */
+static void judge(mc_check_report *r)
+{
+    /* both halvings must show second order where they are defined: a
+     * vibration at fs/4 is second order from h to 2h and aliased (at the
+     * Nyquist rate) from 2h to 4h */
+    int regime = order_regime(r->order_pos[0]);
+    const int coarse = order_regime(r->order_pos[1]);
+    if (regime == 1 && coarse == 0) {
+        regime = 0;
+    }
+    r->regime = (mc_check_regime)regime;
+    r->ratio = NAN;
+    if (!r->full.ok) {
+        r->verdict = MC_CHECK_REFUSED;
+    } else if (!r->noise_ok || r->noise_sigma_3d_m <= 0.0) {
+        r->verdict = MC_CHECK_NO_NOISE;
+    } else {
+        r->ratio = r->full.pos_end_m / r->noise_sigma_3d_m;
+        r->verdict = r->ratio <= CHECK_RATIO_SUFFICIENT ? MC_CHECK_SUFFICIENT
+                     : r->ratio <= CHECK_RATIO_MARGINAL ? MC_CHECK_MARGINAL
+                                                        : MC_CHECK_INSUFFICIENT;
+    }
+}
+
 ins_status mc_check_run(const mc_scene *scene, const traj_nav_input *nav, long noise_iterations,
                         int threads, mc_check_report *rep, ins_err *err)
 {
@@ -214,125 +248,12 @@ ins_status mc_check_run(const mc_scene *scene, const traj_nav_input *nav, long n
     if (noise_iterations > 0) {
         noise_sigma(scene, nav, noise_iterations, threads, &r);
     }
+    judge(&r);
     *rep = r;
     return INS_OK;
 }
 
-/* ---- printing ---- */
-
-static void print_order(FILE *out, const char *what, const double o[2])
-{
-    fprintf(out, "  %-9s", what);
-    for (int i = 0; i < 2; ++i) {
-        if (isnan(o[i])) {
-            fprintf(out, " %8s", "n/a");
-        } else {
-            fprintf(out, " %8.3f", o[i]);
-        }
-    }
-    fprintf(out, "\n");
-}
-
-/* 1 when an order is in the second-order band; 0 outside; -1 when n/a. */
-static int order_regime(double o)
-{
-    if (isnan(o)) {
-        return -1;
-    }
-    return o >= CHECK_ORDER_LO && o <= CHECK_ORDER_HI;
-}
-
-static void print_errors(FILE *out, const mc_check_errors *e)
-{
-    fprintf(out, "  %-14s %12s %12s\n", "", "at the end", "max");
-    fprintf(out, "  %-14s %12.4g %12.4g   (max at t = %.6g s)\n", "position m", e->pos_end_m,
-            e->pos_max_m, e->t_pos_max_s);
-    fprintf(out, "  %-14s %12.4g %12.4g\n", "velocity m/s", e->vel_end_mps, e->vel_max_mps);
-    fprintf(out, "  %-14s %12.4g %12.4g\n", "attitude rad", e->att_end_rad, e->att_max_rad);
-    fprintf(out, "  position error at the end N, E, D (m): %.10g, %.10g, %.10g\n",
-            e->pos_end_vec_m[0], e->pos_end_vec_m[1], e->pos_end_vec_m[2]);
-}
-
-/* The verdict line (see the thresholds above). */
-static void print_verdict(FILE *out, const mc_check_report *r)
-{
-    if (!r->full.ok) {
-        fprintf(out, "verdict: refused: the noise-free run stopped: %s\n", r->full.fail.msg);
-        return;
-    }
-    /* both halvings must show second order where they are defined: a
-     * vibration at fs/4 is second order from h to 2h and aliased (at the
-     * Nyquist rate) from 2h to 4h */
-    int regime = order_regime(r->order_pos[0]);
-    const int coarse = order_regime(r->order_pos[1]);
-    if (regime == 1 && coarse == 0) {
-        regime = 0;
-    }
-    const char *order_note = regime == 1   ? "second-order regime"
-                             : regime == 0 ? "NOT in the second-order regime: the error does "
-                                             "not scale as h^2 (unresolved dynamics, non-smooth "
-                                             "inputs, or a truth with its own discretisation "
-                                             "error)"
-                                           : "errors at rounding level";
-    if (!r->noise_ok || r->noise_sigma_3d_m <= 0.0) {
-        fprintf(out,
-                "verdict: no noise 1 sigma to compare with; algorithmic position error %.4g m "
-                "is the whole error (%s)\n",
-                r->full.pos_end_m, order_note);
-        return;
-    }
-    const double ratio = r->full.pos_end_m / r->noise_sigma_3d_m;
-    const char *word = ratio <= CHECK_RATIO_SUFFICIENT ? "sufficient"
-                       : ratio <= CHECK_RATIO_MARGINAL ? "marginal"
-                                                       : "insufficient";
-    fprintf(out,
-            "verdict: sample rate %s: algorithmic position error is %.3g of the noise 1 sigma "
-            "(%.4g m vs %.4g m; %s)\n",
-            word, ratio, r->full.pos_end_m, r->noise_sigma_3d_m, order_note);
-}
-
-void mc_check_print(FILE *out, const mc_scene *scene, const traj *tr, const mc_check_report *r)
-{
-    const double dur = tr->t_s[tr->n - 1] - tr->t_s[0];
-    fprintf(out, "%s: check of %s\n", scene->name, scene->path);
-    fprintf(out, "trajectory: %zu samples at %.6g Hz, %.6g s; max rotation per sample %.3g rad\n",
-            tr->n, 1.0 / tr->dt_s, dur, r->rot_per_sample_max_rad);
-    fprintf(out, "mechanism: %s\n", r->mech->description);
-    fprintf(out, "algorithmic error (noise-free run against the truth, norms over N, E, D):\n");
-    if (!r->full.ok) {
-        fprintf(out, "  the run stopped: %s\n", r->full.fail.msg);
-    } else {
-        print_errors(out, &r->full);
-    }
-    if (r->full.info.handed_over) {
-        fprintf(out, "  euler mechanism handed over to quaternion at t = %.6g s (pitch %.6g deg)\n",
-                r->full.info.handover_t_s - tr->t_s[0],
-                r->full.info.handover_pitch_rad / INS_RAD_PER_DEG);
-    }
-    fprintf(out,
-            "observed order (max error over %zu shared samples; h = %.4g s):\n"
-            "  %-9s %8s %8s\n",
-            r->n_shared, tr->dt_s, "", "h/2h", "2h/4h");
-    print_order(out, "position", r->order_pos);
-    print_order(out, "velocity", r->order_vel);
-    print_order(out, "attitude", r->order_att);
-    if (r->noise_iterations > 0 && !r->noise_ok) {
-        fprintf(out, "noise 1 sigma: the Monte Carlo failed: %s\n", r->noise_fail.msg);
-    } else if (r->noise_iterations > 0) {
-        fprintf(out,
-                "noise 1 sigma at the end (%ld iterations, seed %llu): N %.4g, E %.4g, D %.4g, "
-                "3D %.4g m\n",
-                r->noise_iterations, (unsigned long long)scene->seed, r->noise_sigma_m[0],
-                r->noise_sigma_m[1], r->noise_sigma_m[2], r->noise_sigma_3d_m);
-    }
-    if (r->cf_tilt_3sigma_rad > MC_CF_TILT_3SIGMA_MAX_RAD) {
-        fprintf(out,
-                "closed forms out of their validity: 3 sigma tilt %.3g rad > %.3g rad (small "
-                "angles assumed)\n",
-                r->cf_tilt_3sigma_rad, MC_CF_TILT_3SIGMA_MAX_RAD);
-    }
-    print_verdict(out, r);
-}
+/* ---- the run's notes ---- */
 
 /* With a range (imu range_dps / range_g): the samples clipped per sensor axis. */
 static void print_clipped(FILE *out, const mc_scene *scene, const mc_result *res)

@@ -46,6 +46,23 @@ typedef struct mc_check_errors {
     double pos_end_vec_m[3];                    /* δp N, E, D at the last sample (m) */
 } mc_check_errors;
 
+/* The observed order's regime: second order, not, or errors at rounding level (no order). */
+typedef enum mc_check_regime {
+    MC_CHECK_ROUNDING = -1,
+    MC_CHECK_NOT_SECOND = 0,
+    MC_CHECK_SECOND = 1
+} mc_check_regime;
+
+/* The verdict on the sample rate: the noise-free run stopped, no noise 1σ to compare with, or
+ * the ratio algorithmic error / noise 1σ at most 1 %, 10 %, or above. */
+typedef enum mc_check_verdict {
+    MC_CHECK_REFUSED,
+    MC_CHECK_NO_NOISE,
+    MC_CHECK_SUFFICIENT,
+    MC_CHECK_MARGINAL,
+    MC_CHECK_INSUFFICIENT
+} mc_check_verdict;
+
 /* What `strapsim check` reports. */
 typedef struct mc_check_report {
     const ins_mechanism_type *mech;
@@ -60,6 +77,9 @@ typedef struct mc_check_report {
     double noise_sigma_m[3];   /* final 1σ position error N, E, D (m) */
     double noise_sigma_3d_m;   /* √(σN² + σE² + σD²) (m) */
     double cf_tilt_3sigma_rad; /* rough 3σ tilt at the end (ins_cf_tilt_3sigma_rad) */
+    mc_check_regime regime;    /* of the position orders (both halvings where defined) */
+    mc_check_verdict verdict;
+    double ratio; /* algorithmic position error at the end / noise 3D 1σ (with a noise 1σ) */
 } mc_check_report;
 
 /* Below these an error is rounding and no order is computed from it:
@@ -94,16 +114,12 @@ ins_status mc_check_noise_free_series(const mc_scene *scene, const traj_nav_inpu
  * noise_iterations > 0) a Monte Carlo of noise_iterations iterations on
  * threads threads for the noise 1σ. Returns INS_OK and *rep, or
  * INS_ERR_NOMEM / INS_ERR_INPUT; a mechanism's refusal or a failed Monte
- * Carlo is reported inside *rep, not as a status.
+ * Carlo is reported inside *rep, not as a status; rep->regime,
+ * rep->verdict and rep->ratio say what the numbers mean (thresholds in
+ * mc_check.c).
  */
 ins_status mc_check_run(const mc_scene *scene, const traj_nav_input *nav, long noise_iterations,
                         int threads, mc_check_report *rep, ins_err *err);
-
-/*
- * mc_check_print - the readable report of rep, ending with the verdict line
- * "verdict: ..." (sample rate sufficient / marginal / insufficient / refused).
- */
-void mc_check_print(FILE *out, const mc_scene *scene, const traj *tr, const mc_check_report *rep);
 
 /*
  * mc_check_print_run_notes - lines a Monte-Carlo run prints after its table:

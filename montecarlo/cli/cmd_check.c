@@ -12,6 +12,7 @@
 #include <stdio.h>
 
 #include "mc_check.h"
+#include "mc_check_report.h"
 #include "mc_cli.h"
 #include "mc_scene.h"
 #include "traj.h"

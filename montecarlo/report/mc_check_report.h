@@ -1,0 +1,18 @@
+/*
+ * mc_check_report.h - the readable report of `strapsim check` (mc_check.h
+ * computes it, the verdict included).
+ */
+#ifndef MC_CHECK_REPORT_H
+#define MC_CHECK_REPORT_H
+
+#include <stdio.h>
+
+#include "mc_check.h"
+
+/*
+ * mc_check_print - the readable report of rep, ending with the verdict line
+ * "verdict: ..." (sample rate sufficient / marginal / insufficient / refused).
+ */
+void mc_check_print(FILE *out, const mc_scene *scene, const traj *tr, const mc_check_report *rep);
+
+#endif
