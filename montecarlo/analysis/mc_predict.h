@@ -35,6 +35,22 @@ typedef struct mc_predict_term {
                          mc_predict_odo.h; kind NULL, value its 1σ in SI) */
 } mc_predict_term;
 
+/*
+ * mc_predict_term_add - terms[*n] zeroed, with value and the name PREFIX NAME
+ * (prefix "init " or ""), its label the name with blanks as '_'
+ * ("init_pos_n"); *n counted. Returns the term, or NULL when *n is max.
+ */
+mc_predict_term *mc_predict_term_add(mc_predict_term *terms, size_t *n, size_t max,
+                                     const char *prefix, const char *name, double value);
+
+/* A row and its sort key: mc_predict_by_key_desc (qsort) puts the largest key first, ties in
+ * row order (the order of the tables, budget.csv and the JSON). */
+typedef struct mc_predict_sort_item {
+    size_t row;
+    double key;
+} mc_predict_sort_item;
+int mc_predict_by_key_desc(const void *a, const void *b);
+
 #define MC_PREDICT_INIT_COV (INS_INIT_NX + 1)
 #define MC_PREDICT_MAX_TERMS (INS_N_SENSORS * INS_N_KINDS * 3 + INS_INIT_NX + 8)
 
@@ -118,10 +134,6 @@ double mc_predict_sigma_total(const mc_predict *p, size_t k, int chan);
  */
 ins_status mc_predict_none(const mc_scene *scene, const traj *tr, mc_predict *p, ins_err *err);
 
-/* mc_predict_print - the budget from the exact prediction alone, sorted by share (p->note
- * not included). */
-void mc_predict_print(FILE *out, const mc_predict *p, const mc_scene *scene, const traj *tr);
-
 /*
  * mc_predict_sigma_series - exact linear 1σ (m) of all terms at every sample
  * into sigma[k·MC_N_CHAN + chan] (for error_vs_time.csv); NaN where a term
@@ -147,24 +159,5 @@ typedef struct mc_predict_row {
  */
 size_t mc_predict_rows(const mc_predict *p, const mc_scene *sc, const traj *tr, size_t k,
                        mc_predict_row *rows);
-
-/*
- * mc_predict_write_csv - DIR/prediction.csv: one line per row of
- * mc_predict_rows at the last sample: term, t_s, fixed (0/1), then per
- * channel (north, east, down, along, cross) <c>_lin_sigma_m,
- * <c>_lin_3sigma_m, <c>_lin_mean_m, <c>_cf_sigma_m, <c>_share (the
- * column names of budget.csv; empty where there is no value). DIR is
- * created. INS_OK or INS_ERR_IO.
- */
-ins_status mc_predict_write_csv(const char *dir, const mc_predict *p, const mc_scene *sc,
-                                const traj *tr, ins_err *err);
-
-/*
- * mc_predict_print_json - the same rows as one JSON object on out:
- * {"scene", "t_s", "terms": [...], "all": {...}}, each row with "term",
- * "name", "fixed" and per channel {"sigma_m", "3sigma_m", "mean_m",
- * "cf_sigma_m", "share"} (null where there is no value).
- */
-void mc_predict_print_json(FILE *out, const mc_predict *p, const mc_scene *sc, const traj *tr);
 
 #endif

@@ -14,19 +14,14 @@
 static size_t odo_term(mc_predict_term *terms, size_t n, size_t max, unsigned row, double value,
                        const char *name)
 {
-    if (value == 0.0 || n >= max) {
+    if (value == 0.0) {
         return n;
     }
-    mc_predict_term *t = &terms[n];
-    memset(t, 0, sizeof *t);
-    t->odo_row = row;
-    t->value = value;
-    snprintf(t->name, sizeof t->name, "%s", name);
-    snprintf(t->label, sizeof t->label, "%s", name);
-    for (char *c = t->label; *c != '\0'; ++c) {
-        *c = *c == ' ' ? '_' : *c;
+    mc_predict_term *t = mc_predict_term_add(terms, &n, max, "", name, value);
+    if (t != NULL) {
+        t->odo_row = row;
     }
-    return n + 1;
+    return n;
 }
 
 /* The statistics of one kind's term (the mean speed's radius: axle's half) into *cov, the

@@ -100,7 +100,7 @@ typedef struct mc_vibration {
 
 /*
  * The `ekf:` section (navigation mode ekf, doc/ekf.md "Tuning"), SI; 0 = not given: the
- * mode derives the default from the scene's IMU and odometry (mc_aided_ekf.h).
+ * mode derives the default from the scene's IMU and odometry (mc_ekf.h).
  */
 typedef struct mc_ekf_keys {
     double update_rate_hz;        /* wheel-speed and NHC updates per second */
