@@ -9,6 +9,7 @@
 
 #include "ins_closed_form.h"
 #include "ins_initial.h"
+#include "mc_mode.h"
 
 /*
  * The lever of a heading error at sample k (ins_cf_initial_heading): the
@@ -163,15 +164,29 @@ static void dr_closed_form(const mc_scene *sc, const traj *tr, size_t k, double 
     acd[2] = 0.0;
 }
 
+/* The closed forms of the modes that have one (the row's closed_form_short says which):
+ * along, cross, down at sample k. A mode without a row here has none (NaN). */
+typedef struct mode_form {
+    const mc_mode *mode;
+    void (*acd)(const mc_scene *sc, const traj *tr, size_t k, double acd[3]);
+} mode_form;
+
+static const mode_form mode_forms[] = {
+    {&mc_mode_dead_reckoning, dr_closed_form},
+};
+
 void mc_closed_form_mode(const mc_scene *sc, const traj *tr, size_t k, double sigma_m[MC_N_CHAN])
 {
-    if (sc->nav_mode == MC_NAV_FREE_INERTIAL) {
+    const mc_mode *mode = mc_mode_of(sc->nav_mode);
+    if (mode == &mc_mode_free_inertial) { /* the seed's forms, per axis (mc_closed_form) */
         mc_closed_form(sc, tr, k, sigma_m);
         return;
     }
     double acd[3] = {NAN, NAN, NAN};
-    if (sc->nav_mode == MC_NAV_DEAD_RECKONING) {
-        dr_closed_form(sc, tr, k, acd);
+    for (size_t i = 0; i < sizeof mode_forms / sizeof mode_forms[0]; ++i) {
+        if (mode_forms[i].mode == mode) {
+            mode_forms[i].acd(sc, tr, k, acd);
+        }
     }
     project_acd(acd, tr->att_rad[3 * k + 2], sigma_m); /* NaN when a part is missing */
 }

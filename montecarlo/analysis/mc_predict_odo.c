@@ -41,21 +41,23 @@ static const odo_row odo_rows[INS_N_ODO_KINDS]; /* defined below its functions *
 
 size_t mc_odo_terms(const mc_scene *scene, mc_predict_term *terms, size_t n, size_t max)
 {
-    const int ekf = scene->nav_mode == MC_NAV_EKF;
-    if (!(mc_mode_of(scene->nav_mode)->needs & MC_NEEDS_ODO)) {
+    const mc_mode *mode = mc_mode_of(scene->nav_mode);
+    if (!(mode->needs & MC_NEEDS_ODO)) {
         return n;
     }
     const ins_odo_model *m = &scene->odo;
-    /* the ekf reads the rear wheel speed only (doc/ekf.md): no steering rows; the mean speed
-       reads the steering angle too */
-    const int steer =
-        !ekf && (m->heading == INS_ODO_HEADING_STEERING || m->speed == INS_ODO_SPEED_MEAN);
+    /* steering rows for a mode that may read the steering angle (MC_NEEDS_STEERING: the ekf
+       reads the rear wheel speed only, doc/ekf.md) when its model does; the mean speed reads
+       the steering angle too */
+    const int steer = (mode->needs & MC_NEEDS_STEERING) &&
+                      (m->heading == INS_ODO_HEADING_STEERING || m->speed == INS_ODO_SPEED_MEAN);
+    const int fixed_rows = (mode->flags & MC_MODE_LINEAR) != 0;
     for (size_t i = 0; i < INS_N_ODO_KINDS; ++i) {
         const ins_odo_kind_row *k = &ins_odo_kinds[i];
-        /* a fixed row (the noise-free run's error, slip and the kinematic model's own) is
-           dead reckoning's, always; the ekf's per-source budget is of sigma: the slip stays in
-           every row, as a property of the tyre */
-        if (k->term == NULL || (k->steering && !steer) || (k->fixed && ekf)) {
+        /* a fixed row (the noise-free run's error, slip and the kinematic model's own) is a
+           linear mode's (dead reckoning's), always; a filter's per-source budget is of sigma:
+           the slip stays in every row, as a property of the tyre */
+        if (k->term == NULL || (k->steering && !steer) || (k->fixed && !fixed_rows)) {
             continue;
         }
         n = odo_term(terms, n, max, odo_rows[i].term, k->term(m), k->name);

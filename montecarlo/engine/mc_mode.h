@@ -27,7 +27,11 @@
 #include "traj_nav.h"
 
 /* What a mode needs (mc_mode.needs). */
-enum { MC_NEEDS_IMU = 1u << 0, MC_NEEDS_ODO = 1u << 1 };
+enum {
+    MC_NEEDS_IMU = 1u << 0,
+    MC_NEEDS_ODO = 1u << 1,
+    MC_NEEDS_STEERING = 1u << 2, /* it may read the steering angle (the odometry model says) */
+};
 
 /* What a mode has (mc_mode.flags). */
 enum {
@@ -120,6 +124,9 @@ typedef struct mc_mode {
     ins_status (*run)(void *state, const mc_mode_setup *s, const mc_mode_iter *it, double *pos_n_m,
                       double *extra, ins_err *err);
     void (*fini)(void *state);
+    const char *lin_model;         /* with MC_MODE_LINEAR: what is linearised (budget's footer) */
+    const char *closed_form_note;  /* what run's closed-form column holds */
+    const char *closed_form_short; /* the same, in the budget's footer (NULL: no closed form) */
     const char *no_linear_note;    /* without MC_MODE_LINEAR: why, in run's note */
     const char *no_linear_refusal; /* and in predict's refusal, with what to run instead */
     const char *extra_file;

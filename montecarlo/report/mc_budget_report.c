@@ -316,16 +316,13 @@ void mc_budget_print(FILE *out, const mc_budget *b, const mc_scene *sc, const tr
         print_ekf_ratio(out, b, tr);
         return;
     }
-    const int dr = sc->nav_mode == MC_NAV_DEAD_RECKONING;
+    const mc_mode *mode = mc_mode_of(sc->nav_mode);
     fprintf(out,
             "MC: sample 1 sigma with its 95%% chi-square interval; exact: linearised "
             "%s along the trajectory (ins_linear.h);\nclosed: %s; share: of the exact total "
             "variance (of the\nMonte-Carlo all-terms variance when a term has no exact "
             "prediction)\n",
-            dr ? "dead reckoning" : "mechanism",
-            dr ? "dead reckoning's (doc/odometry.md \"The closed-form column\": straight path, "
-                 "slip neglected)"
-               : "seed eqs 2.22/2.23 (level vehicle, gravity coupling only)");
+            mode->lin_model, mode->closed_form_short);
 }
 
 void mc_budget_print_json(FILE *out, const mc_budget *b, const mc_scene *sc, const traj *tr)

@@ -582,22 +582,6 @@ static void print_pct(FILE *out, const mc_report_in *in, size_t r, size_t k)
     }
 }
 
-/* What the closed-form column of the navigation mode holds (run_closed_form). */
-static const char *closed_form_note(mc_nav_mode mode)
-{
-    switch (mode) {
-    case MC_NAV_DEAD_RECKONING:
-        return "1 sigma of dead reckoning's wheel radius and speed noise (along) and yaw-gyro "
-               "white noise (cross), straight path, slip neglected (doc/odometry.md); down not "
-               "navigated";
-    case MC_NAV_EKF:
-        return "none for the ekf (its own 1 sigma: ekf_consistency.csv)";
-    default:
-        return "1 sigma of seed eqs 2.22/2.23 and the accelerometer terms (level vehicle, gravity "
-               "coupling only)";
-    }
-}
-
 void mc_report_print(FILE *out, const mc_report_in *in)
 {
     const final_stats f0 = final_of(in, 0);
@@ -634,7 +618,7 @@ void mc_report_print(FILE *out, const mc_report_in *in)
                 num_or_dash(cf, sizeof cf, "%.4f", f.cf), ratio, lin, lin_ratio);
     }
     fprintf(out, "closed form: %s; exact lin.: the exact linear prediction (strapsim predict)\n",
-            closed_form_note(in->scene->nav_mode));
+            mc_mode_of(in->scene->nav_mode)->closed_form_note);
     const mc_run_stats *st = &in->res->stats;
     for (size_t r = 0; r < mc_run_n_report(st); ++r) {
         const size_t k = mc_run_report_step(st, in->tr->n, r);

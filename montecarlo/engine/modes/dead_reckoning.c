@@ -52,7 +52,13 @@ static void dr_notes(const mc_result *res, char *buf, size_t len)
 const mc_mode mc_mode_dead_reckoning = {
     .name = "dead_reckoning",
     .id = MC_NAV_DEAD_RECKONING,
-    .needs = MC_NEEDS_IMU | MC_NEEDS_ODO,
+    .needs = MC_NEEDS_IMU | MC_NEEDS_ODO | MC_NEEDS_STEERING,
+    .lin_model = "dead reckoning",
+    .closed_form_note = "1 sigma of dead reckoning's wheel radius and speed noise (along) and "
+                        "yaw-gyro white noise (cross), straight path, slip neglected "
+                        "(doc/odometry.md); down not navigated",
+    .closed_form_short = "dead reckoning's (doc/odometry.md \"The closed-form column\": straight "
+                         "path, slip neglected)",
     .flags = MC_MODE_LINEAR | MC_MODE_HEIGHT_TRUTH,
     .imu_axes = MC_MODE_AXIS(INS_SENSOR_GYRO, 2), /* the yaw gyro only */
     .lanes = &mc_step_lanes,

@@ -360,6 +360,7 @@ static void ekf_notes(const mc_result *res, char *buf, size_t len)
 const mc_mode mc_mode_ekf = {
     .name = "ekf",
     .id = MC_NAV_EKF,
+    .closed_form_note = "none for the ekf (its own 1 sigma: ekf_consistency.csv)",
     .needs = MC_NEEDS_IMU | MC_NEEDS_ODO,
     .n_extra = MC_EKF_N_EXTRA,
     .lanes = &mc_step_lanes,

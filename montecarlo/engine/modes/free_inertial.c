@@ -433,6 +433,10 @@ static const mc_mode_lanes free_inertial_lanes = {
 const mc_mode mc_mode_free_inertial = {
     .name = "free_inertial",
     .id = MC_NAV_FREE_INERTIAL,
+    .lin_model = "mechanism",
+    .closed_form_note = "1 sigma of seed eqs 2.22/2.23 and the accelerometer terms (level "
+                        "vehicle, gravity coupling only)",
+    .closed_form_short = "seed eqs 2.22/2.23 (level vehicle, gravity coupling only)",
     .needs = MC_NEEDS_IMU,
     .flags = MC_MODE_CV | MC_MODE_LINEAR | MC_MODE_BUDGET_TENTHS,
     .lanes = &free_inertial_lanes,
