@@ -189,9 +189,12 @@ subdir('fuzz')
 # build/tests/bench_scale SOURCE_ROOT 0.1
 bench_scale = executable('bench_scale', 'bench_scale.c', dependencies : [mc_dep])
 benchmark('scale', bench_scale, args : [meson.project_source_root()], timeout : 7200)
-# Golden outputs of four scenes (tests/golden/): refactors keep these numbers.
+# Golden outputs of the scenes of tests/golden/: refactors keep these numbers.
 test('golden', sh, args : [files('test_golden.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 600)
+# A term the pre-period removes (a turn-on bias) predicts 1 sigma 0, not '-'.
+test('predict_cancelled', python3, args : [files('test_predict_cancelled.py'), strapsim.full_path(),
+    meson.project_source_root()], depends : strapsim, timeout : 120)
 # Every repository file the code and the docs cite exists (doc/DESIGN.md,
 # ins/NOISE.md, ...); the self-test plants missing ones in a scratch tree.
 test('cited_files', sh, args : [files('test_cited_files.sh'), meson.project_source_root()])

@@ -216,16 +216,27 @@ static ins_linear *model_of(const traj_nav_input *nav, ins_err *err)
     return ins_linear_new(&sd, &nav->x0, nav->n, nav->tr->gyro_radps, nav->f_b_mps2, err);
 }
 
+/* The variance below which a negative channel variance is round-off (m², a 1 µm σ): a term
+ * the pre-period removes (a turn-on bias) has a covariance that is a difference of sums of its
+ * weights, 0 in exact arithmetic, and may come out as -1e-17 m²; it is 0, as its 1σ. A
+ * variance below -VAR_ROUNDOFF_M2 stays negative (its σ NaN, '-'): a defect to see. */
+#define VAR_ROUNDOFF_M2 1e-12
+
+static double var_of(double v_m2)
+{
+    return v_m2 < 0.0 && v_m2 >= -VAR_ROUNDOFF_M2 ? 0.0 : v_m2;
+}
+
 /* Channel variances from the 9×9 covariance p at sample k, scaled by s. */
 static void channel_vars(const double *p, double yaw, double s, double *v)
 {
     const double c = cos(yaw), sn = sin(yaw);
     const double pnn = p[0], pne = p[1], pee = p[10], pdd = p[20];
-    v[MC_CHAN_NORTH] = s * pnn;
-    v[MC_CHAN_EAST] = s * pee;
-    v[MC_CHAN_DOWN] = s * pdd;
-    v[MC_CHAN_ALONG] = s * (c * c * pnn + 2 * c * sn * pne + sn * sn * pee);
-    v[MC_CHAN_CROSS] = s * (sn * sn * pnn - 2 * c * sn * pne + c * c * pee);
+    v[MC_CHAN_NORTH] = var_of(s * pnn);
+    v[MC_CHAN_EAST] = var_of(s * pee);
+    v[MC_CHAN_DOWN] = var_of(s * pdd);
+    v[MC_CHAN_ALONG] = var_of(s * (c * c * pnn + 2 * c * sn * pne + sn * sn * pee));
+    v[MC_CHAN_CROSS] = var_of(s * (sn * sn * pnn - 2 * c * sn * pne + c * c * pee));
 }
 
 /* A scene on another mechanism gets the Euler mechanism's tangent (ins/LINEAR.md). */
