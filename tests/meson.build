@@ -170,6 +170,10 @@ test('allan_write_scene', sh,
 test('budget_resume', sh,
   args : [files('test_budget_resume.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+# The notes after run's table: one line where nothing clipped (test_run_notes.sh).
+test('run_notes', sh,
+  args : [files('test_run_notes.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
 test('stats_cli', sh,
   args : [files('test_stats_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

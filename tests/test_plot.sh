@@ -139,6 +139,8 @@ sed -e 's#^outputs: .*#outputs: [error_vs_time]#' "$scene" >"$tmp/nosamples.yaml
 "$exe" run "$tmp/nosamples.yaml" -o "$tmp/d" --iterations 50 --quiet --plot >"$tmp/d.out" 2>&1
 check "no samples: exit 0" [ $? -eq 0 ]
 check "no samples: bird's-eye left out" grep -q 'birdseye .*left out: no samples.csv' "$tmp/d.out"
+# ... and the other commands' figures (budget, allan, ...) are not named: nobody asked for them
+check "no samples: the one figure left out is the run's own" [ "$(grep -c 'left out' "$tmp/d.out")" -eq 1 ]
 check "no samples: error_vs_time drawn" [ -s "$tmp/d/error_vs_time.png" ]
 
 fi

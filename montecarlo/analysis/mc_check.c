@@ -255,18 +255,31 @@ ins_status mc_check_run(const mc_scene *scene, const traj_nav_input *nav, long n
 
 /* ---- the run's notes ---- */
 
-/* With a range (imu range_dps / range_g): the samples clipped per sensor axis. */
+/* With a range (imu range_dps / range_g): the samples clipped per sensor axis that clipped
+ * any, or one line saying that none of the axes with a range did. */
 static void print_clipped(FILE *out, const mc_scene *scene, const mc_result *res)
 {
     static const char axes[3] = {'x', 'y', 'z'};
+    int n_ranged = 0, n_clipping = 0;
     for (int s = 0; s < INS_N_SENSORS; ++s) {
         for (int a = 0; a < 3; ++a) {
             if (scene->imu.value[s][INS_KIND_RANGE][a] > 0.0) {
-                fprintf(out, "range: %s %c clipped %ld samples in %ld iterations\n",
-                        ins_sensor_name((ins_sensor)s), axes[a], res->clipped.n[s][a],
-                        res->iterations);
+                ++n_ranged;
+                if (res->clipped.n[s][a] > 0) {
+                    ++n_clipping;
+                    fprintf(out, "range: %s %c clipped %ld samples in %ld iterations\n",
+                            ins_sensor_name((ins_sensor)s), axes[a], res->clipped.n[s][a],
+                            res->iterations);
+                }
             }
         }
+    }
+    if (n_ranged > 0 && n_clipping == 0) {
+        fprintf(out, "range: no sample clipped on the %d axes with a range in %ld iterations\n",
+                n_ranged, res->iterations);
+    } else if (n_clipping > 0 && n_clipping < n_ranged) {
+        fprintf(out, "range: the other %d axes with a range clipped no sample\n",
+                n_ranged - n_clipping);
     }
 }
 

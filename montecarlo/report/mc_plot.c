@@ -278,6 +278,22 @@ static ins_status render(const char *exe, const char *dir, const mc_plot_ctx *c,
 
 /* ---- the driver ---- */
 
+/* 1 when dir holds the file of a figure of command (the directory is that command's). */
+static int command_drawn(const char *dir, const char *command)
+{
+    size_t n_figures;
+    const mc_plot_figure *figures = mc_plot_figure_list(&n_figures);
+    int found = 0;
+    for (size_t i = 0; i < n_figures && !found; ++i) {
+        if (strcmp(figures[i].command, command) == 0) {
+            char *h = read_header(dir, figures[i].csv);
+            found = h != NULL;
+            free(h);
+        }
+    }
+    return found;
+}
+
 /* Script (and, when exe is non-NULL, render) figure i; logs one line. */
 static ins_status plot_one(const char *dir, const char *exe, const mc_plot_figure *fig,
                            const char *title, const mc_plot_opts *opts, ins_err *err)
@@ -287,7 +303,7 @@ static ins_status plot_one(const char *dir, const char *exe, const mc_plot_figur
     snprintf(c.title, sizeof c.title, "%s", title);
     c.header = read_header(dir, c.fig->csv);
     if (c.header == NULL) {
-        if (log != NULL) {
+        if (log != NULL && command_drawn(dir, c.fig->command)) { /* others: nobody asked */
             fprintf(log, "  %-22s left out: no %s (written by %s)\n", c.fig->name, c.fig->csv,
                     c.fig->made_by);
         }

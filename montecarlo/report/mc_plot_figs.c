@@ -892,17 +892,17 @@ static void gp_modes(ins_outfile *o, const mc_plot_ctx *c)
 }
 
 static const mc_plot_figure figures[] = {
-    {"error_vs_time", "error_vs_time.csv", "a run with outputs: [error_vs_time]", 800, 960,
+    {"error_vs_time", "error_vs_time.csv", "a run with outputs: [error_vs_time]", "run", 800, 960,
      gp_error_vs_time},
-    {"error_vs_time_loglog", "error_vs_time.csv", "a run with outputs: [error_vs_time]", 800, 600,
-     gp_error_loglog},
-    {"birdseye", "samples.csv", "a run with outputs: [samples]", 800, 640, gp_birdseye},
-    {"budget", "budget.csv", "strapsim budget", 800, 1000, gp_budget},
-    {"allan", "allan.csv", "strapsim allan", 800, 760, gp_allan},
-    {"tradeoff", "tradeoff.csv", "strapsim tradeoff -o DIR", 800, 600, gp_tradeoff},
-    {"convergence", "convergence.csv", "strapsim budget", 800, 900, gp_convergence},
-    {"compare", "compare.csv", "strapsim compare -o DIR", 800, 600, gp_compare},
-    {"modes", "modes.csv", "strapsim modes", 800, 900, gp_modes},
+    {"error_vs_time_loglog", "error_vs_time.csv", "a run with outputs: [error_vs_time]", "run", 800,
+     600, gp_error_loglog},
+    {"birdseye", "samples.csv", "a run with outputs: [samples]", "run", 800, 640, gp_birdseye},
+    {"budget", "budget.csv", "strapsim budget", "budget", 800, 1000, gp_budget},
+    {"allan", "allan.csv", "strapsim allan", "allan", 800, 760, gp_allan},
+    {"tradeoff", "tradeoff.csv", "strapsim tradeoff -o DIR", "tradeoff", 800, 600, gp_tradeoff},
+    {"convergence", "convergence.csv", "strapsim budget", "budget", 800, 900, gp_convergence},
+    {"compare", "compare.csv", "strapsim compare -o DIR", "compare", 800, 600, gp_compare},
+    {"modes", "modes.csv", "strapsim modes", "modes", 800, 900, gp_modes},
 };
 #define N_FIGURES (sizeof figures / sizeof figures[0])
 

@@ -22,6 +22,8 @@ typedef struct mc_plot_figure {
     const char *name;    /* file stem: NAME.gp, NAME.svg, NAME.png */
     const char *csv;     /* the file it is drawn from */
     const char *made_by; /* what writes that file (for the message when it is absent) */
+    const char *command; /* the command whose directory holds it: an absent figure is named
+                            only where another figure of that command is drawn */
     int width_px;        /* size of the PNG and the SVG (px) */
     int height_px;
     mc_plot_body_fn body; /* writes the plot commands */
