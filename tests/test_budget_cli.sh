@@ -63,6 +63,11 @@ check "budget_vs_time rows" [ "$(wc -l <"$tmp/b/budget_vs_time.csv")" -eq $((13 
 check "convergence rows" [ "$(wc -l <"$tmp/b/convergence.csv")" -eq $((13 * 10 + 1)) ]
 check "convergence last tenth is 100 iterations" grep -q '^all,10,1.0,100,' "$tmp/b/convergence.csv"
 check "budget stdout sorted table" grep -q 'sorted by share' "$tmp/b.out"
+# 100 iterations in blocks of 50: the ten tenths fall on 50 and 100 only, and the
+# convergence line names each count once (not "50: ... 50: ... 100: ...")
+conv=$(sed -n '/^convergence of all terms/{n;p;}' "$tmp/b.out")
+check "convergence line: 50 and 100, once each ($conv)" \
+    [ "$(echo "$conv" | grep -o '[0-9]*:' | tr '\n' ' ')" = "50: 100: " ]
 # the shares of the exact variance add up to 1 (cross_share, column 48 of budget.csv)
 # (each share printed to 6 digits: the sum is 1 within 12 x 5e-7)
 sum=$(awk -F, 'NR > 1 && $1 != "all" { s += $48 } END { d = s - 1; if (d < 0) d = -d; print (d < 1e-5) }' "$tmp/b/budget.csv")

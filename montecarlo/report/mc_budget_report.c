@@ -182,13 +182,20 @@ static void print_convergence(FILE *out, const mc_budget_row *all, const traj *t
 {
     fprintf(out, "convergence of all terms, cross-track 1 sigma at t = %.3f s (m):\n ",
             tr->t_s[tr->n - 1] - tr->t_s[0]);
+    long last = -1;
+    int printed = 0;
     for (int t = 0; t < MC_BUDGET_TENTHS; ++t) {
         if (aided && all->conv.iterations[t] == 0) {
             continue; /* a mode without MC_MODE_BUDGET_TENTHS records the last tenth only */
         }
-        fprintf(out, " %ld: %.4f+-%.4f (%.1f s)%s", all->conv.iterations[t],
-                all->conv.sigma_m[t][MC_CHAN_CROSS], all->conv.ci_half_m[t][MC_CHAN_CROSS],
-                all->conv.wall_s[t], (t % 5 == 4 && t + 1 < MC_BUDGET_TENTHS) ? "\n " : "");
+        if (all->conv.iterations[t] == last) {
+            continue; /* tenths that fall in one block of iterations: the same numbers */
+        }
+        last = all->conv.iterations[t];
+        fprintf(out, "%s %ld: %.4f+-%.4f (%.1f s)", printed > 0 && printed % 5 == 0 ? "\n " : "",
+                all->conv.iterations[t], all->conv.sigma_m[t][MC_CHAN_CROSS],
+                all->conv.ci_half_m[t][MC_CHAN_CROSS], all->conv.wall_s[t]);
+        ++printed;
     }
     fprintf(out, "\n");
 }
