@@ -45,8 +45,7 @@ static void dr_notes(const mc_result *res, char *buf, size_t len)
 {
     (void)res;
     (void)snprintf(buf, len,
-                   "note: navigation mode dead_reckoning (aided driver: no control "
-                   "variate)\n");
+                   "note: navigation mode dead_reckoning (no control variate)\n");
 }
 
 const mc_mode mc_mode_dead_reckoning = {

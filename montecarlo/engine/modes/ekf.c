@@ -350,7 +350,7 @@ static void ekf_notes(const mc_result *res, char *buf, size_t len)
     (void)snprintf(buf, len,
                    "ekf: horizontal-position NEES at the end %s; filter 1-sigma along %.3g m "
                    "cross %.3g m (" EKF_FILE ")\n"
-                   "note: navigation mode ekf (aided driver: no control variate)\n",
+                   "note: navigation mode ekf (no control variate)\n",
                    mc_nees_verdict(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_NEES),
                                    mc_acc_count(res->acc), verdict, sizeof verdict),
                    sqrt(mc_acc_mean(res->acc, n - 1, MC_N_CHAN + MC_EKF_X_VAR_ALONG)),
