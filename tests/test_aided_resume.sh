@@ -1,8 +1,8 @@
 #!/bin/sh
 # tests/test_aided_resume.sh STRAPSIM SOURCE_ROOT - checkpoints, --resume and --precision of
-# `strapsim run` on aided scenes (doc/odometry.md "The aided driver").
+# `strapsim run` on aided scenes (doc/odometry.md "The driver and the mode rows").
 #
-# Known answers: the aided driver merges blocks of 50 iterations in block order and a
+# Known answers: the one driver merges blocks of 50 iterations in block order and a
 # checkpoint holds the bits of the total after whole blocks (mc_run.h), so a run extended
 # or stopped and resumed gives the same CSVs as a straight run, byte for byte (cmp, no
 # tolerance), the percentiles included (strapsim.pct); a dead-reckoning run of 120 extended to

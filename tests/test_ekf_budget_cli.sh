@@ -5,7 +5,7 @@
 #   sh tests/test_ekf_budget_cli.sh STRAPSIM_EXE SOURCE_ROOT
 #
 # Expected values: budget's "all" row is the Monte Carlo of strapsim run on the same scene,
-# seed and iterations (the same aided driver and streams), so its final 1 sigma agrees to the
+# seed and iterations (the same driver, ekf row and streams), so its final 1 sigma agrees to the
 # printed digits (relative 1e-8: %.9g against %.10g); modes' ekf "all" row is its own
 # all_monte_carlo row when the budget runs modes' iterations (the same run); the row set
 # (the scene's 12 IMU terms, wheel radius and ticks, no steering rows); root_sum_rows is the

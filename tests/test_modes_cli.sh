@@ -5,7 +5,7 @@
 #
 # Expected values: the free-inertial curve of modes is the Monte Carlo of
 # strapsim run on the free-inertial scene with the same IMU, seed and
-# iterations (the aided driver's free_inertial row draws mc_run's streams:
+# iterations (one driver runs both, the free_inertial row on the same streams:
 # tests/test_odo.c), so the final along/cross sigma agree to the printed
 # digits (relative 1e-8 for %.9g); the files and their shapes; bad input.
 set -u

@@ -65,7 +65,7 @@ check "resume on 2 ranks exits 0" [ $? -eq 0 ]
 check "resume on 2 ranks: CSVs identical" same "$tmp/ref_run" "$tmp/res" error_vs_time.csv \
     summary.csv
 
-# an aided scene (dead reckoning, doc/odometry.md): the aided driver's blocks over the ranks,
+# an aided scene (dead reckoning, doc/odometry.md): its mode row's blocks over the ranks,
 # merged on rank 0 in block order, percentiles at a report time travelling with their block:
 # the threaded run's CSVs (samples.csv too) on 1, 2 and 4 ranks, and a resume on 2 ranks
 dr=$tmp/dr.yaml

@@ -1,7 +1,7 @@
 /*
  * test_odo.c - odometry sensors (ins/ins_odo.h), dead reckoning (ins/ins_dr.h), its exact
- * linear prediction (montecarlo/analysis/mc_predict_odo.h) and the aided driver
- * (montecarlo/engine/mc_mode.h). Each expected value says where it comes from.
+ * linear prediction (montecarlo/analysis/mc_predict_odo.h) and the aided mode rows of the
+ * one driver (montecarlo/engine/mc_mode.h). Each expected value says where it comes from.
  *
  * Trajectories: the seed's in-lane stop made by the generator (traj_generate_stop: 130 km/h to
  * standstill at 10 s, straight north, 200 Hz), and a constant-speed circle built here in closed
