@@ -1,5 +1,7 @@
 #!/bin/sh
-# tests/test_compare_cli.sh STRAPSIM ROOT - `strapsim compare` (cmd_compare.c).
+# tests/test_compare_cli.sh STRAPSIM ROOT - `strapsim compare` (montecarlo/cli/cmd_compare.c;
+# the comparison in montecarlo/analysis/mc_compare.c, its table and files in
+# montecarlo/report/mc_compare_report.c).
 #
 # Known answers: each candidate's prediction columns are `strapsim predict
 # --json` of the same scene and overrides (a separate path through the
