@@ -189,7 +189,7 @@ subdir('fuzz')
 
 # Benchmarks print figures; they do not pass or fail:
 #   meson test -C build --benchmark -v
-# bench_scale: all of issue 7's figures (about 275 s of CPU); a quick run:
+# bench_scale: the speed figures (about 275 s of CPU); a quick run:
 # build/tests/bench_scale SOURCE_ROOT 0.1
 bench_scale = executable('bench_scale', 'bench_scale.c', dependencies : [mc_dep])
 benchmark('scale', bench_scale, args : [meson.project_source_root()], timeout : 7200)
@@ -246,12 +246,12 @@ test('install', sh, args : [files('test_install.sh'), meson.project_build_root()
   depends : [strapsim, libstrapsim.get_shared_lib(), libstrapsim.get_static_lib()] + man_pages,
   timeout : 300, is_parallel : false)
 endif
-# bench_cv: issue 19's figures (control variate: cost per iteration, time to a
+# bench_cv: the control variate's figures (cost per iteration, time to a
 # 0.5 % interval on 1 sigma cross, plain vs CV, both seed scenes and 1/f
 # generators); about 3 minutes of CPU: build/tests/bench_cv SOURCE_ROOT [ITERATIONS]
 bench_cv = executable('bench_cv', 'bench_cv.c', dependencies : [mc_dep])
 benchmark('cv', bench_cv, args : [meson.project_source_root()], timeout : 3600)
-# bench_modes: issue 18's figures (CPU ms per iteration of free inertial, dead reckoning and the
+# bench_modes: the navigation modes' figures (CPU ms per iteration of free inertial, dead reckoning and the
 # EKF on both shipped ekf scenes, against the strap-down driver; the DR prediction's time);
 # about 1 minute of CPU: build/tests/bench_modes SOURCE_ROOT [ITERATIONS]
 bench_modes = executable('bench_modes', 'bench_modes.c', dependencies : [mc_dep])

@@ -6,7 +6,7 @@
  * at-rest record of a scene axis drawn by the engine's generators, and the
  * fitted values in the units of the scene keys.
  *
- * The computations only: the command (cli/cmd_allan.c) prints and writes
+ * The computations only: report/mc_allan_report.c prints and writes
  * allan.csv, psd.csv and the fitted scene.
  */
 #ifndef MC_ALLAN_H

@@ -26,7 +26,7 @@
 static const char modes_help[] =
     "usage: strapsim modes [SCENE] [-n N] [-s SEED] [-t T] [-q] [-o DIR] [--plot]\n"
     "                      [--limit-m M] [--ekf-budget-iterations N] [--set KEY=VALUE ...]\n"
-    "      Runs the scene's Monte Carlo three times through the aided driver: free inertial,\n"
+    "      Runs the scene's Monte Carlo three times through the one driver: free inertial,\n"
     "      dead reckoning and the EKF (wheel speed and non-holonomic constraints), with the\n"
     "      scene's IMU, odometry: and ekf: sections (the scene's own navigation mode does not\n"
     "      matter). Prints 1 sigma and 3 sigma along and cross at the end per mode, with the\n"
