@@ -228,6 +228,13 @@ python_bare_env.set('STRAPSIM_HIDE_MODULES', 'pandas,numpy')
 test('python_without_optional', python3, args : [files('test_python.py'),
     strapsim.full_path(), meson.project_source_root()], env : python_bare_env,
   depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
+# Overrides, an IMU as a dict, sigma(t) as arrays: with numpy and hidden.
+test('python_sweep', python3, args : [files('test_python_sweep.py'),
+    meson.project_source_root()], env : python_env,
+  depends : [libstrapsim.get_shared_lib()], timeout : 300)
+test('python_sweep_without_optional', python3, args : [files('test_python_sweep.py'),
+    meson.project_source_root()], env : python_bare_env,
+  depends : [libstrapsim.get_shared_lib()], timeout : 300)
 test('python_safety', python3, args : [files('test_python_safety.py'),
     meson.project_source_root()], env : python_env,
   depends : [libstrapsim.get_shared_lib()], timeout : 300)

@@ -104,26 +104,63 @@ int strapsim_default_scene(char *buf, size_t size)
     return path_length(mc_default_scene(buf, size), size);
 }
 
-strapsim_status strapsim_scene_open(const char *path, strapsim_scene **out, strapsim_error *err)
+/* The overrides sets[0 .. n_sets) as the scene reader takes them, checked. */
+static ins_status sets_of(const char *const *sets, size_t n_sets, mc_scene_sets *out, ins_err *e)
 {
-    const strapsim_status given =
-        need(err, "strapsim_scene_open", "the path and out", path != NULL && out != NULL);
+    if (n_sets > MC_SCENE_SETS_MAX) {
+        ins_err_set(e, "strapsim_scene_open_set: %zu overrides (expected at most %d)", n_sets,
+                    MC_SCENE_SETS_MAX);
+        return INS_ERR_INPUT;
+    }
+    out->n = n_sets;
+    for (size_t i = 0; i < n_sets; ++i) {
+        if (sets == NULL || sets[i] == NULL) {
+            ins_err_set(e, "strapsim_scene_open_set: override %zu must not be NULL", i);
+            return INS_ERR_INPUT;
+        }
+        out->kv[i] = sets[i];
+    }
+    return INS_OK;
+}
+
+/* strapsim_scene_open_set, its NULLs named as the arguments of call. */
+static strapsim_status open_set(const char *call, const char *path, const char *const *sets,
+                                size_t n_sets, strapsim_scene **out, strapsim_error *err)
+{
+    const strapsim_status given = need(err, call, "the path and out", path != NULL && out != NULL);
     if (given != STRAPSIM_OK) {
         return given;
     }
+    _Static_assert(STRAPSIM_SETS_MAX == MC_SCENE_SETS_MAX, "the reader's limit");
     ins_err e;
+    mc_scene_sets ms = {0};
+    ins_status st = sets_of(sets, n_sets, &ms, &e);
+    if (st != INS_OK) {
+        return fail(err, st, &e);
+    }
     strapsim_scene *s = calloc(1, sizeof *s);
     if (s == NULL) {
         ins_err_set(&e, "scene %s: out of memory", path);
         return fail(err, INS_ERR_NOMEM, &e);
     }
-    ins_status st = mc_load_inputs(path, NULL, &s->scene, &s->tr, &s->nav, &e);
+    st = mc_load_inputs(path, n_sets > 0 ? &ms : NULL, &s->scene, &s->tr, &s->nav, &e);
     if (st != INS_OK) {
         free(s);
         return fail(err, st, &e);
     }
     *out = s;
     return STRAPSIM_OK;
+}
+
+strapsim_status strapsim_scene_open_set(const char *path, const char *const *sets, size_t n_sets,
+                                        strapsim_scene **out, strapsim_error *err)
+{
+    return open_set("strapsim_scene_open_set", path, sets, n_sets, out, err);
+}
+
+strapsim_status strapsim_scene_open(const char *path, strapsim_scene **out, strapsim_error *err)
+{
+    return open_set("strapsim_scene_open", path, NULL, 0, out, err);
 }
 
 void strapsim_scene_free(strapsim_scene *scene)
@@ -278,11 +315,40 @@ static void run_result_of(const mc_run_cfg *cfg, const mc_result *res, const dou
     }
 }
 
-strapsim_status strapsim_run(const strapsim_scene *scene, const strapsim_run_options *opt,
-                             strapsim_run_result *out, strapsim_error *err)
+/* *series from the run's statistics at every sample (lin NULL: NaN), or INS_ERR_NOMEM. */
+static ins_status series_of(const traj *tr, const mc_result *res, const double *lin,
+                            strapsim_series *series, ins_err *e)
+{
+    const size_t n = tr->n, cells = n * MC_N_CHAN;
+    strapsim_series r = {.n = n,
+                         .t_s = malloc(n * sizeof *r.t_s),
+                         .mean_m = malloc(cells * sizeof *r.mean_m),
+                         .sigma_m = malloc(cells * sizeof *r.sigma_m),
+                         .lin_sigma_m = malloc(cells * sizeof *r.lin_sigma_m)};
+    if (r.t_s == NULL || r.mean_m == NULL || r.sigma_m == NULL || r.lin_sigma_m == NULL) {
+        strapsim_series_free(&r);
+        ins_err_set(e, "run: out of memory for the series of %zu samples", n);
+        return INS_ERR_NOMEM;
+    }
+    for (size_t k = 0; k < n; ++k) {
+        r.t_s[k] = tr->t_s[k] - tr->t_s[0];
+        for (size_t c = 0; c < MC_N_CHAN; ++c) {
+            r.mean_m[k * MC_N_CHAN + c] = mc_acc_mean(res->acc, k, c);
+            r.sigma_m[k * MC_N_CHAN + c] = mc_acc_sigma(res->acc, k, c);
+            r.lin_sigma_m[k * MC_N_CHAN + c] = lin != NULL ? lin[k * MC_N_CHAN + c] : NAN;
+        }
+    }
+    *series = r;
+    return INS_OK;
+}
+
+/* strapsim_run_series (series NULL: strapsim_run), its NULLs named as the arguments of call. */
+static strapsim_status run_with(const char *call, const strapsim_scene *scene,
+                                const strapsim_run_options *opt, strapsim_run_result *out,
+                                strapsim_series *series, strapsim_error *err)
 {
     const strapsim_status given =
-        need(err, "strapsim_run", "the scene and out", scene != NULL && out != NULL);
+        need(err, call, "the scene and out", scene != NULL && out != NULL);
     if (given != STRAPSIM_OK) {
         return given;
     }
@@ -300,12 +366,45 @@ strapsim_status strapsim_run(const strapsim_scene *scene, const strapsim_run_opt
     if (opt != NULL && opt->output_dir != NULL) {
         st = write_outputs(&cfg, &res, lin, opt->output_dir, &e);
     }
+    strapsim_series r = {0};
+    if (st == INS_OK && series != NULL) {
+        st = series_of(scene->tr, &res, lin, &r, &e);
+    }
     if (st == INS_OK) {
         run_result_of(&cfg, &res, lin, out);
+        if (series != NULL) {
+            *series = r;
+        }
     }
     free(lin);
     mc_result_free(&res);
     return st == INS_OK ? STRAPSIM_OK : fail(err, st, &e);
+}
+
+strapsim_status strapsim_run_series(const strapsim_scene *scene, const strapsim_run_options *opt,
+                                    strapsim_run_result *out, strapsim_series *series,
+                                    strapsim_error *err)
+{
+    const strapsim_status given = need(err, "strapsim_run_series", "the series", series != NULL);
+    return given != STRAPSIM_OK ? given
+                                : run_with("strapsim_run_series", scene, opt, out, series, err);
+}
+
+strapsim_status strapsim_run(const strapsim_scene *scene, const strapsim_run_options *opt,
+                             strapsim_run_result *out, strapsim_error *err)
+{
+    return run_with("strapsim_run", scene, opt, out, NULL, err);
+}
+
+void strapsim_series_free(strapsim_series *series)
+{
+    if (series != NULL) {
+        free(series->t_s);
+        free(series->mean_m);
+        free(series->sigma_m);
+        free(series->lin_sigma_m);
+        *series = (strapsim_series){0};
+    }
 }
 
 /* Row t named name, label, its sigmas NaN until known. */

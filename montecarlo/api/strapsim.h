@@ -41,7 +41,7 @@ extern "C" {
 #endif
 
 /* Version of this interface: what strapsim_api_version() returns. */
-#define STRAPSIM_API_VERSION 1
+#define STRAPSIM_API_VERSION 2
 
 /* Outcome of a call; the values of the library's ins_status. */
 typedef enum strapsim_status {
@@ -96,6 +96,21 @@ typedef struct strapsim_scene strapsim_scene;
  */
 strapsim_status strapsim_scene_open(const char *path, strapsim_scene **out, strapsim_error *err);
 
+/* At most this many overrides in one strapsim_scene_open_set. */
+#define STRAPSIM_SETS_MAX 32
+
+/*
+ * strapsim_scene_open_set - strapsim_scene_open with n_sets overrides, each
+ * sets[i] a "KEY=VALUE" text as `strapsim run --set KEY=VALUE` takes it
+ * (`imu.gyro.arw_mdps_rthz=[2, 2, 4]`, `iterations=200`, `imu=FILE`): VALUE
+ * is a YAML value put at the dotted KEY as if the file held it there, then
+ * checked as the file's values are; its problems read "--set KEY: ...".
+ * n_sets 0 is strapsim_scene_open (sets may then be NULL); more than
+ * STRAPSIM_SETS_MAX, or a NULL text, is STRAPSIM_ERR_INPUT.
+ */
+strapsim_status strapsim_scene_open_set(const char *path, const char *const *sets, size_t n_sets,
+                                        strapsim_scene **out, strapsim_error *err);
+
 /* strapsim_scene_free - release; NULL does nothing. */
 void strapsim_scene_free(strapsim_scene *scene);
 
@@ -145,6 +160,28 @@ typedef struct strapsim_run_result {
  */
 strapsim_status strapsim_run(const strapsim_scene *scene, const strapsim_run_options *opt,
                              strapsim_run_result *out, strapsim_error *err);
+
+/* A run's statistics at every sample of the trajectory: arrays owned (strapsim_series_free),
+ * the per-axis ones row-major [n][STRAPSIM_N_AXES], row k at t_s[k]. */
+typedef struct strapsim_series {
+    size_t n;            /* samples */
+    double *t_s;         /* [n] time since the first sample (s) */
+    double *mean_m;      /* [n * 5] mean error (m) */
+    double *sigma_m;     /* [n * 5] 1 sigma over the iterations (n−1 divisor) */
+    double *lin_sigma_m; /* [n * 5] the exact linear 1 sigma, all NaN where none */
+} strapsim_series;
+
+/*
+ * strapsim_run_series - strapsim_run that also fills *series with the 1 sigma
+ * at every sample (error_vs_time.csv's columns); *out and *series are
+ * untouched on failure. Same numbers as strapsim_run for the same options.
+ */
+strapsim_status strapsim_run_series(const strapsim_scene *scene, const strapsim_run_options *opt,
+                                    strapsim_run_result *out, strapsim_series *series,
+                                    strapsim_error *err);
+
+/* strapsim_series_free - release what a series holds; a zeroed struct is fine. */
+void strapsim_series_free(strapsim_series *series);
 
 /* One term of a budget (a noise kind on one sensor axis, or an initial error), or all. */
 typedef struct strapsim_term {

@@ -11,12 +11,18 @@ dicts. Positions are in metres; the axes are north, east, down, along, cross.
     scene = strapsim.Scene()            # the default scene
     r = scene.run(iterations=50)
     print(r["sigma_m"]["cross"])
+    # a sweep: the scene with overrides, as `strapsim run --set KEY=VALUE`
+    for arw in (1.0, 2.0, 5.0):
+        s = strapsim.Scene(set={"imu.gyro.arw_mdps_rthz": arw})
+        print(arw, s.run(iterations=50, seed=1, series=True)["series"]["sigma_m"]["cross"][-1])
 
 The library is found as $STRAPSIM_LIB (a path) when set, else by its soname
-libstrapsim.so.0 (the system's library path, LD_LIBRARY_PATH).
+libstrapsim.so.0 (the system's library path, LD_LIBRARY_PATH), else as
+ctypes.util.find_library("strapsim") finds it.
 """
 import csv
 import ctypes
+import ctypes.util
 import json
 import math
 import operator
@@ -29,7 +35,7 @@ __all__ = ["Scene", "StrapsimError", "AXES", "default_scene", "data_dir", "read_
 AXES = ("north", "east", "down", "along", "cross")
 _N = len(AXES)
 _MESSAGE_BYTES = 4096
-_API_VERSION = 1
+_API_VERSION = 2
 
 
 class StrapsimError(Exception):
@@ -61,6 +67,13 @@ class _RunResult(ctypes.Structure):
                 ("sigma_ci95_hi_m", _Axes), ("cf_sigma_m", _Axes), ("lin_sigma_m", _Axes)]
 
 
+class _Series(ctypes.Structure):
+    _fields_ = [("n", ctypes.c_size_t), ("t_s", ctypes.POINTER(ctypes.c_double)),
+                ("mean_m", ctypes.POINTER(ctypes.c_double)),
+                ("sigma_m", ctypes.POINTER(ctypes.c_double)),
+                ("lin_sigma_m", ctypes.POINTER(ctypes.c_double))]
+
+
 class _Term(ctypes.Structure):
     _fields_ = [("name", ctypes.c_char * 32), ("label", ctypes.c_char * 32),
                 ("lin_sigma_m", _Axes), ("mc_sigma_m", _Axes)]
@@ -72,8 +85,24 @@ class _Budget(ctypes.Structure):
                 ("wall_s", ctypes.c_double), ("note", ctypes.c_char * 256)]
 
 
+def _open_library():
+    """$STRAPSIM_LIB, else the soname on the library path, else what find_library finds."""
+    given = os.environ.get("STRAPSIM_LIB")
+    if given:
+        return ctypes.CDLL(given)
+    try:
+        return ctypes.CDLL("libstrapsim.so.0")
+    except OSError:
+        found = ctypes.util.find_library("strapsim")
+        if found is None:
+            raise ImportError("libstrapsim.so.0 not found (install libstrapsim0, or set "
+                              "STRAPSIM_LIB to the library's path, or LD_LIBRARY_PATH to its "
+                              "folder)") from None
+        return ctypes.CDLL(found)
+
+
 def _load():
-    lib = ctypes.CDLL(os.environ.get("STRAPSIM_LIB") or "libstrapsim.so.0")
+    lib = _open_library()
     if lib.strapsim_api_version() != _API_VERSION:
         raise ImportError("libstrapsim has API version %d, this module needs %d"
                           % (lib.strapsim_api_version(), _API_VERSION))
@@ -84,6 +113,14 @@ def _load():
         "strapsim_default_scene": (ctypes.c_int, [ctypes.c_char_p, ctypes.c_size_t]),
         "strapsim_scene_open": (ctypes.c_int, [ctypes.c_char_p, ctypes.POINTER(P),
                                                ctypes.POINTER(_Error)]),
+        "strapsim_scene_open_set": (ctypes.c_int, [ctypes.c_char_p,
+                                                   ctypes.POINTER(ctypes.c_char_p),
+                                                   ctypes.c_size_t, ctypes.POINTER(P),
+                                                   ctypes.POINTER(_Error)]),
+        "strapsim_run_series": (ctypes.c_int, [P, ctypes.POINTER(_RunOptions),
+                                               ctypes.POINTER(_RunResult),
+                                               ctypes.POINTER(_Series), ctypes.POINTER(_Error)]),
+        "strapsim_series_free": (None, [ctypes.POINTER(_Series)]),
         "strapsim_scene_free": (None, [P]),
         "strapsim_scene_name": (ctypes.c_char_p, [P]),
         "strapsim_scene_path": (ctypes.c_char_p, [P]),
@@ -175,6 +212,80 @@ def _options(iterations, seed, threads, output_dir):
         output_dir=None if output_dir is None else _path_bytes("output_dir", output_dir))
 
 
+_SETS_MAX = 32
+
+
+def _yaml(key, value):
+    """value as the YAML flow text the scene reader takes at key (a number, a bool, a text in
+    single quotes, a list or dict of them); StrapsimError naming key for anything else."""
+    if hasattr(value, "tolist") and not isinstance(value, (str, bytes)):
+        value = value.tolist()  # a numpy array or scalar
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise StrapsimError(1, "--set %s: %r is not finite (expected a number)"
+                                % (key, value))
+        return repr(value)
+    if isinstance(value, str):
+        if "\0" in value or "\n" in value:
+            raise StrapsimError(1, "--set %s: %r holds a NUL or a newline (expected one line)"
+                                % (key, value))
+        return "'" + value.replace("'", "''") + "'"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_yaml(key, v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join("%s: %s" % (_key(key, k), _yaml("%s.%s" % (key, k), v))
+                               for k, v in value.items()) + "}"
+    raise StrapsimError(1, "--set %s: %r is a %s (expected a number, bool, text, list or dict)"
+                        % (key, value, type(value).__name__))
+
+
+def _key(where, k):
+    """k as one name of a dotted key, or StrapsimError (the reader refuses other names too, but
+    a '=' or ': ' would change what the text means before it got there)."""
+    if not isinstance(k, str) or not k or not all(c.isalnum() or c in "._" for c in k):
+        raise StrapsimError(1, "--set %s: key %r (expected names of letters, digits and '_')"
+                            % (where, k))
+    return k
+
+
+def _overrides(sets, imu):
+    """The "KEY=VALUE" texts of imu (a dict: the whole IMU, as an IMU file holds it) and then
+    set (a dict of dotted keys, applied in order)."""
+    texts = []
+    if imu is not None:  # first: set's imu.* keys then reach into it
+        if not isinstance(imu, dict):
+            raise StrapsimError(1, "imu: %r (expected a dict as an IMU file holds it)" % (imu,))
+        texts.append("imu=" + _yaml("imu", imu))
+    for k, v in (sets or {}).items():
+        texts.append("%s=%s" % (_key(k, k), _yaml(k, v)))
+    if len(texts) > _SETS_MAX:
+        raise StrapsimError(1, "set: %d overrides (expected at most %d)"
+                            % (len(texts), _SETS_MAX))
+    return [t.encode() for t in texts]
+
+
+def _array(ptr, n, stride=1, offset=0):
+    """n doubles of ptr (every stride-th from offset) as a numpy array, else a list."""
+    values = [ptr[k * stride + offset] for k in range(n)]
+    try:
+        import numpy
+    except ImportError:
+        return values
+    return numpy.array(values, dtype=float)
+
+
+def _series_dict(sr):
+    out = {"t_s": _array(sr.t_s, sr.n)}
+    for name in ("mean_m", "sigma_m", "lin_sigma_m"):
+        ptr = getattr(sr, name)
+        out[name] = {a: _array(ptr, sr.n, _N, i) for i, a in enumerate(AXES)}
+    return out
+
+
 def _budget_dict(b):
     terms = []
     for i in range(b.n_terms + 1):
@@ -194,7 +305,7 @@ class Scene:
     last such call returns.
     """
 
-    def __init__(self, path=None):
+    def __init__(self, path=None, set=None, imu=None):
         err = _Error()
         h = ctypes.c_void_p()
         self._h = None
@@ -202,15 +313,27 @@ class Scene:
         self._closing = False
         self._lock = threading.Lock()
         path = default_scene() if path is None else os.fspath(path)
-        _check(_lib.strapsim_scene_open(_path_bytes("scene", path), ctypes.byref(h),
-                                        ctypes.byref(err)), err)
+        texts = _overrides(set, imu)
+        kv = (ctypes.c_char_p * max(len(texts), 1))(*texts)
+        _check(_lib.strapsim_scene_open_set(_path_bytes("scene", path), kv, len(texts),
+                                            ctypes.byref(h), ctypes.byref(err)), err)
         self._h = h
+        self._set = dict(set or {})
+        self._imu = imu
+        self.overrides = [t.decode() for t in texts]
         self.name = _lib.strapsim_scene_name(h).decode()
         self.path = _lib.strapsim_scene_path(h).decode()
         self.samples = _lib.strapsim_scene_samples(h)
         self.duration_s = _lib.strapsim_scene_duration_s(h)
         self.iterations = _lib.strapsim_scene_iterations(h)
         self.seed = _lib.strapsim_scene_seed(h)
+
+    def with_overrides(self, set=None, imu=None):
+        """A new Scene of the same file with this one's overrides, then set's (a later value of
+        a key wins) and imu (None: this one's)."""
+        merged = dict(self._set)
+        merged.update(set or {})
+        return Scene(self.path, set=merged, imu=self._imu if imu is None else imu)
 
     def _enter(self):
         """The handle for one call, counted so that close() does not free it under the call."""
@@ -259,21 +382,34 @@ class Scene:
         finally:
             self._leave()
 
-    def run(self, iterations=None, seed=None, threads=None, output_dir=None):
+    def run(self, iterations=None, seed=None, threads=None, output_dir=None, series=False):
         """The Monte Carlo (`strapsim run`): a dict of the final-time results per axis.
 
         iterations, seed: None for the scene's; threads None: one per CPU;
-        output_dir: also write the run's files there (as `strapsim run -o DIR`).
+        output_dir: also write the run's files there (as `strapsim run -o DIR`);
+        series: also "series", the statistics at every sample ({"t_s": array,
+        "mean_m", "sigma_m", "lin_sigma_m": {axis: array}}), numpy arrays when
+        numpy is importable, else lists.
         """
-        err, res = _Error(), _RunResult()
+        err, res, sr = _Error(), _RunResult(), _Series()
         opt = _options(iterations, seed, threads, output_dir)
-        _check(self._call(_lib.strapsim_run, ctypes.byref(opt), ctypes.byref(res),
-                          ctypes.byref(err)), err)
-        out = {k: getattr(res, k) for k in ("iterations", "seed", "threads", "wall_s", "t_s")}
-        for k in ("mean_m", "sigma_m", "sigma_ci95_lo_m", "sigma_ci95_hi_m", "cf_sigma_m",
-                  "lin_sigma_m"):
-            out[k] = _axes(getattr(res, k))
-        return out
+        if series:
+            _check(self._call(_lib.strapsim_run_series, ctypes.byref(opt), ctypes.byref(res),
+                              ctypes.byref(sr), ctypes.byref(err)), err)
+        else:
+            _check(self._call(_lib.strapsim_run, ctypes.byref(opt), ctypes.byref(res),
+                              ctypes.byref(err)), err)
+        try:
+            out = {k: getattr(res, k) for k in ("iterations", "seed", "threads", "wall_s",
+                                                "t_s")}
+            for k in ("mean_m", "sigma_m", "sigma_ci95_lo_m", "sigma_ci95_hi_m", "cf_sigma_m",
+                      "lin_sigma_m"):
+                out[k] = _axes(getattr(res, k))
+            if series:
+                out["series"] = _series_dict(sr)
+            return out
+        finally:
+            _lib.strapsim_series_free(ctypes.byref(sr))
 
     def predict(self):
         """The exact linear prediction (`strapsim predict`): {"terms": [...], "all": {...}}."""
