@@ -19,6 +19,8 @@ What each check compares with, and why the tolerance:
     run writes (%.10g in the file: 1e-9 relative covers its rounding of 5e-10);
     numpy arrays when numpy imports, lists when it does not (the meson test
     runs both ways: STRAPSIM_HIDE_MODULES hides numpy);
+  - doc/python.md's sweep block runs as it stands, its exact linear 1 sigma
+    strictly growing with the ARW it sweeps;
   - what the module refuses before C sees it, and what the reader refuses,
     raise StrapsimError with status 1 naming the key; the C entry point's own
     refusals (more than 32 overrides, a NULL text) called through ctypes.
@@ -27,6 +29,7 @@ import csv
 import math
 import os
 import re
+import subprocess
 import sys
 import tempfile
 
@@ -191,7 +194,21 @@ def check_c_refusals():
     expect(st == 0, "C: 32 overrides open")
 
 
+def check_doc_block(root):
+    """doc/python.md's sweep block runs as it stands; its exact linear 1 sigma grows with the
+    ARW (the ARW term's variance grows, the others stay)."""
+    with open(os.path.join(root, "doc", "python.md"), encoding="utf-8") as f:
+        code = re.search(r"## A sweep.*?```python\n(.*?)```", f.read(), re.S).group(1)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       cwd=tempfile.gettempdir())
+    sys.stdout.write(r.stdout)
+    lin = [float(m) for m in re.findall(r"exact linear ([0-9.]+) m", r.stdout)]
+    expect(r.returncode == 0 and len(lin) == 4 and lin == sorted(set(lin)),
+           "doc/python.md's sweep runs, exact linear growing with the ARW %s" % r.stderr[-500:])
+
+
 def main():
+    check_doc_block(sys.argv[1])
     with tempfile.TemporaryDirectory() as tmp:
         check_overrides(tmp)
         check_imu_dict(tmp)
