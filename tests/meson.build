@@ -119,6 +119,10 @@ test('stress', sh,
   depends : [strapsim, traj_make_stress], timeout : 600)
 # Figures (gnuplot, xmllint); png_size reads a PNG's IHDR width and height.
 png_size = executable('png_size', 'png_size.c')
+# The units table of scenarios/README.md against the key table it documents.
+units_doc = executable('units_doc', 'units_doc.c', dependencies : [ins_dep])
+test('units_doc', python3, args : [files('test_units_doc.py'), units_doc.full_path(),
+    meson.project_source_root() / 'scenarios' / 'README.md'], depends : [units_doc])
 foreach part : ['run', 'others']
   test('plot_' + part, sh,
     args : [files('test_plot.sh'), strapsim.full_path(), png_size.full_path(),

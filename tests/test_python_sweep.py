@@ -21,6 +21,9 @@ What each check compares with, and why the tolerance:
     runs both ways: STRAPSIM_HIDE_MODULES hides numpy);
   - doc/python.md's sweep block runs as it stands, its exact linear 1 sigma
     strictly growing with the ARW it sweeps;
+  - a cross-axis sensitivity in % (misalign_pct) is the coupling P/100, the
+    same as misalign_mrad: 10 P and misalign_deg: P/100 x 180/pi (1e-13
+    relative: the factors' roundings);
   - what the module refuses before C sees it, and what the reader refuses,
     raise StrapsimError with status 1 naming the key; the C entry point's own
     refusals (more than 32 overrides, a NULL text) called through ctypes.
@@ -56,7 +59,7 @@ def raises(fn, needle, what):
 
 def scene_copy(tmp, name, edit):
     """The default scene copied into tmp with edit(text) applied, its trajectory absolute."""
-    src = strapsim.default_scene()
+    src = os.path.abspath(strapsim.default_scene())
     with open(src, encoding="utf-8") as f:
         text = f.read()
     traj = re.search(r"^trajectory: (\S+)", text, re.M).group(1)
@@ -185,6 +188,23 @@ def c_status(texts):
     return st, err.message.decode()
 
 
+def check_cross_axis():
+    """misalign_pct, a data sheet's cross-axis sensitivity: P % is the coupling m = P/100 (the
+    misalignment angle asin(P/100)), so 1 % predicts as misalign_mrad: 10 (m = 0.01 both ways,
+    up to the last bit of 1e-2 vs 10 x 1e-3: 1e-13 relative) and misalign_deg: 0.01 x 180/pi."""
+    mis = {}
+    for key, value in (("misalign_pct", 1), ("misalign_mrad", 10),
+                       ("misalign_deg", 0.01 * 180 / math.pi)):
+        b = strapsim.Scene(set={"imu.accel." + key: value}).predict()
+        mis[key] = [t["lin_sigma_m"]["cross"] for t in b["terms"] if "MIS" in t["name"]]
+    ref = mis["misalign_pct"]
+    expect(len(ref) == 6 and max(ref) > 0 and
+           all(all(math.isclose(a, b, rel_tol=1e-13) for a, b in zip(ref, v))
+               for v in mis.values()),
+           "misalign_pct: 1 = misalign_mrad: 10 = misalign_deg: 0.573: %s"
+           % ", ".join("%.6g" % v for v in ref))
+
+
 def check_c_refusals():
     st, msg = c_status([b"iterations=2"] * 33)
     expect(st == 1 and "33 overrides (expected at most 32)" in msg, "C: 33 overrides: " + msg)
@@ -215,6 +235,7 @@ def main():
         check_series(tmp)
         check_refusals()
         check_c_refusals()
+        check_cross_axis()
     if failures:
         print("%d FAILED" % len(failures))
         return 1
