@@ -52,6 +52,9 @@ endforeach
 test('api_null', executable('test_api_null', 'test_api_null.c',
     dependencies : [libstrapsim_dep, cmocka_dep],
     c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']), env : test_env)
+test('api_set', executable('test_api_set', 'test_api_set.c',
+    dependencies : [libstrapsim_dep, cmocka_dep],
+    c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']), env : test_env)
 sh = find_program('sh')
 test('cli', sh, args : [files('test_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 600)
