@@ -270,12 +270,13 @@ def _overrides(sets, imu):
 
 def _array(ptr, n, stride=1, offset=0):
     """n doubles of ptr (every stride-th from offset) as a numpy array, else a list."""
-    values = [ptr[k * stride + offset] for k in range(n)]
     try:
         import numpy
     except ImportError:
-        return values
-    return numpy.array(values, dtype=float)
+        return [ptr[k * stride + offset] for k in range(n)]
+    if n == 0:
+        return numpy.zeros(0)
+    return numpy.ctypeslib.as_array(ptr, shape=(n * stride,))[offset::stride].copy()
 
 
 def _series_dict(sr):
