@@ -52,6 +52,9 @@ endforeach
 test('api_null', executable('test_api_null', 'test_api_null.c',
     dependencies : [libstrapsim_dep, cmocka_dep],
     c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']), env : test_env)
+test('api_set', executable('test_api_set', 'test_api_set.c',
+    dependencies : [libstrapsim_dep, cmocka_dep],
+    c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']), env : test_env)
 sh = find_program('sh')
 test('cli', sh, args : [files('test_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 600)
@@ -119,6 +122,10 @@ test('stress', sh,
   depends : [strapsim, traj_make_stress], timeout : 600)
 # Figures (gnuplot, xmllint); png_size reads a PNG's IHDR width and height.
 png_size = executable('png_size', 'png_size.c')
+# The units table of scenarios/README.md against the key table it documents.
+units_doc = executable('units_doc', 'units_doc.c', dependencies : [ins_dep])
+test('units_doc', python3, args : [files('test_units_doc.py'), units_doc.full_path(),
+    meson.project_source_root() / 'scenarios' / 'README.md'], depends : [units_doc])
 foreach part : ['run', 'others']
   test('plot_' + part, sh,
     args : [files('test_plot.sh'), strapsim.full_path(), png_size.full_path(),
@@ -235,6 +242,17 @@ python_bare_env.set('STRAPSIM_HIDE_MODULES', 'pandas,numpy')
 test('python_without_optional', python3, args : [files('test_python.py'),
     strapsim.full_path(), meson.project_source_root()], env : python_bare_env,
   depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
+# Overrides, an IMU as a dict, sigma(t) as arrays: with numpy and hidden.
+test('python_sweep', python3, args : [files('test_python_sweep.py'),
+    meson.project_source_root()], env : python_env,
+  depends : [libstrapsim.get_shared_lib()], timeout : 300)
+test('python_sweep_without_optional', python3, args : [files('test_python_sweep.py'),
+    meson.project_source_root()], env : python_bare_env,
+  depends : [libstrapsim.get_shared_lib()], timeout : 300)
+# pip install ./python into venvs made in a scratch directory, offline; a sweep there.
+test('python_venv', python3, args : [files('test_python_venv.py'),
+    meson.project_source_root()], env : python_env,
+  depends : [libstrapsim.get_shared_lib()], timeout : 300)
 test('python_safety', python3, args : [files('test_python_safety.py'),
     meson.project_source_root()], env : python_env,
   depends : [libstrapsim.get_shared_lib()], timeout : 300)
