@@ -13,10 +13,7 @@
 # shares sum to 1 (1e-4: six printed digits on 14 rows); empty exact and closed-form columns.
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$(t_abs "$1")
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir ekfbudget
+t_setup ekfbudget "$@"
 scene="$root/scenarios/aggressive_in_lane_stop_ekf.yaml"
 
 "$exe" budget "$scene" -n 4 -q -t 2 -o "$tmp/b" >"$tmp/b.out" 2>"$tmp/b.err"

@@ -11,10 +11,7 @@
 # without the side-slip term, bias 1 sigma the Allan floor) gave 3.02 and 2.86 here, above
 # the band (2.50): the test fails with it.
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM SOURCE_ROOT" "$@"
-S=$(t_abs "$1")
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir ekf_tuning
+t_setup ekf_tuning "$@"
 cd "$tmp" || exit 1
 n=200
 # the 20 s trajectory's header, column line and its first 2001 rows (t = 0 .. 10 s)

@@ -22,10 +22,7 @@
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$1
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir ekfverdict
+t_setup ekfverdict "$@"
 scene=$root/scenarios/aggressive_in_lane_stop_ekf.yaml
 band='the 95 % band 1.222 .. 2.967 for 20 iterations (d = 2)'
 

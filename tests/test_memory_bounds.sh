@@ -23,10 +23,7 @@
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$1
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir membounds
+t_setup membounds "$@"
 traj=$(yaml_quote "$root/trajectories/aggressive_in_lane_stop_10s.csv")
 
 # ---- imu --raw: the pre-period's samples --------------------------------------

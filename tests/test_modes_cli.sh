@@ -10,10 +10,7 @@
 # digits (relative 1e-8 for %.9g); the files and their shapes; bad input.
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$(t_abs "$1")
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir modes
+t_setup modes "$@"
 
 "$exe" modes "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" -n 6 -q -t 2 -o "$tmp/m" \
   >"$tmp/m.out" 2>"$tmp/m.err"

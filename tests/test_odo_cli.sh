@@ -11,10 +11,7 @@
 # 1e-4, checked to 2e-4 m (the dead-reckoning distance is the trapezoid sum, within 1e-3 m of
 # the generator's, tests/test_generate_cli.sh).
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM SOURCE_ROOT" "$@"
-S=$(t_abs "$1")
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir odo_cli
+t_setup odo_cli "$@"
 cd "$tmp" || exit 1
 # a 40 s record with a 20 s pre-period instead of 540 / 180 s: the 1/f records are the cost
 scene_copy "$root/scenarios/aggressive_in_lane_stop_dr.yaml" dr.yaml \

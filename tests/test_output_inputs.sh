@@ -17,10 +17,7 @@
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$1
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir outinputs
+t_setup outinputs "$@"
 mkdir "$tmp/d"
 cp "$root/trajectories/aggressive_in_lane_stop_10s.csv" "$tmp/d/compare.csv"
 cp "$tmp/d/compare.csv" "$tmp/traj.orig"

@@ -27,10 +27,7 @@
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$1
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir targets
+t_setup targets "$@"
 
 scene=$tmp/scene.yaml
 {
