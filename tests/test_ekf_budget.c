@@ -39,10 +39,7 @@ static traj *short_stop(void)
     p.t_stop_s = 4.0;
     p.onset_s = 0.3;
     p.release_s = 0.3;
-    traj *tr = NULL;
-    ins_err e;
-    assert_int_equal(traj_generate_stop(&p, &tr, &e), INS_OK);
-    return tr;
+    return stop_of(&p);
 }
 
 /* An ekf scene: the IMU's bias instability (no white noise: the process noise the filter
@@ -50,12 +47,7 @@ static traj *short_stop(void)
  * no slip or ticks, no initial error, a 20 s record and no pre-period. */
 static mc_scene bis_scene(long iterations)
 {
-    mc_scene s = quiet_scene_named("ekf budget test", iterations, 5);
-    s.pre_period_s = 0.0;
-    s.record_s = 20.0;
-    s.nav_mode = MC_NAV_EKF;
-    ins_odo_model_default(&s.odo);
-    s.odo.slip_stiffness = 0.0;
+    mc_scene s = odo_scene_named("ekf budget test", iterations, 5, MC_NAV_EKF);
     s.odo.radius_sigma = 0.005;
     s.odo.speed_noise_mps = 0.02;
     for (int a = 0; a < 3; ++a) {

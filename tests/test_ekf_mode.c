@@ -29,25 +29,10 @@
 #include "test_mc_fixture.h"
 #include "test_tier.h"
 
-static traj *in_lane_stop(void)
-{
-    traj_stop_params p;
-    traj_stop_params_in_lane(&p);
-    traj *tr = NULL;
-    ins_err e;
-    assert_int_equal(traj_generate_stop(&p, &tr, &e), INS_OK);
-    return tr;
-}
-
 /* An ekf scene: ideal odometry (no slip, errors off), no pre-period, white IMU noise only. */
 static mc_scene ekf_scene(double arw_mdps, double vrw_ug, long iterations)
 {
-    mc_scene s = quiet_scene_named("ekf test", iterations, 11);
-    s.pre_period_s = 0.0;
-    s.record_s = 20.0;
-    s.nav_mode = MC_NAV_EKF;
-    ins_odo_model_default(&s.odo);
-    s.odo.slip_stiffness = 0.0;
+    mc_scene s = odo_scene_named("ekf test", iterations, 11, MC_NAV_EKF);
     for (int a = 0; a < 3; ++a) {
         s.imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][a] = arw_mdps * INS_RAD_RTS_PER_MDPS_RTHZ;
         s.imu.value[INS_SENSOR_ACCEL][INS_KIND_WHITE][a] = vrw_ug * INS_MPS_RTS_PER_UG_RTHZ;

@@ -1,6 +1,7 @@
 /*
- * test_mc_fixture.h - the Monte-Carlo fixtures shared by test_mc.c and
- * test_noise_terms.c. Include after <cmocka.h>.
+ * test_mc_fixture.h - the Monte-Carlo fixtures shared by test_mc.c,
+ * test_noise_terms.c and the tests of the odometry-aided modes (test_odo.c,
+ * test_ekf_mode.c, test_ekf_budget.c). Include after <cmocka.h>.
  */
 #ifndef STRAPSIM_TEST_MC_FIXTURE_H
 #define STRAPSIM_TEST_MC_FIXTURE_H
@@ -49,6 +50,40 @@ static inline mc_scene quiet_scene_named(const char *name, long iterations, uint
     s.pre_period_s = 180.0;
     s.imu.redundancy = 1;
     s.pink = MC_PINK_FFT;
+    return s;
+}
+
+/* The braking trajectory of `p` (traj_generate_stop), which must succeed. */
+static inline traj *stop_of(const traj_stop_params *p)
+{
+    traj *tr = NULL;
+    ins_err e;
+    assert_int_equal(traj_generate_stop(p, &tr, &e), INS_OK);
+    return tr;
+}
+
+/* The seed's in-lane stop (traj_stop_params_in_lane: 130 km/h to rest in 10 s at 200 Hz). */
+static inline traj *in_lane_stop(void)
+{
+    traj_stop_params p;
+    traj_stop_params_in_lane(&p);
+    return stop_of(&p);
+}
+
+/*
+ * quiet_scene_named's scene in the navigation mode `nav_mode` of the
+ * odometry tests: a 20 s record and no pre-period, the default odometry
+ * model without slip (no IMU noise yet).
+ */
+static inline mc_scene odo_scene_named(const char *name, long iterations, uint64_t seed,
+                                       mc_nav_mode nav_mode)
+{
+    mc_scene s = quiet_scene_named(name, iterations, seed);
+    s.pre_period_s = 0.0;
+    s.record_s = 20.0;
+    s.nav_mode = nav_mode;
+    ins_odo_model_default(&s.odo);
+    s.odo.slip_stiffness = 0.0;
     return s;
 }
 

@@ -31,17 +31,6 @@
 
 #include "test_mc_fixture.h"
 
-/* The generator's in-lane stop. */
-static traj *in_lane_stop(void)
-{
-    traj_stop_params p;
-    traj_stop_params_in_lane(&p);
-    traj *tr = NULL;
-    ins_err e;
-    assert_int_equal(traj_generate_stop(&p, &tr, &e), INS_OK);
-    return tr;
-}
-
 #define CIRCLE_V_MPS 20.0
 #define CIRCLE_R_RADPS 0.2
 #define CIRCLE_T_S 10.0
@@ -406,12 +395,7 @@ static void test_ticks(void **state)
 /* A dead-reckoning scene on tr with gyro z ARW q (mdps/√Hz) and no pre-period. */
 static mc_scene dr_scene(double q_mdps, long iterations)
 {
-    mc_scene s = quiet_scene_named("dr test", iterations, 7);
-    s.pre_period_s = 0.0;
-    s.record_s = 20.0;
-    s.nav_mode = MC_NAV_DEAD_RECKONING;
-    ins_odo_model_default(&s.odo);
-    s.odo.slip_stiffness = 0.0;
+    mc_scene s = odo_scene_named("dr test", iterations, 7, MC_NAV_DEAD_RECKONING);
     s.imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][2] = q_mdps * INS_RAD_RTS_PER_MDPS_RTHZ;
     return s;
 }
