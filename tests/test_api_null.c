@@ -15,6 +15,8 @@
 
 #include "strapsim.h"
 
+#include "test_main.h"
+
 #define SCENE SOURCE_ROOT "/scenarios/stationary.yaml"
 
 /* The call failed with STRAPSIM_ERR_INPUT and a message that names it. */
@@ -72,12 +74,5 @@ static void test_calls_null(void **state)
     strapsim_scene_free(s);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_open_null),
-        cmocka_unit_test(test_getters_null),
-        cmocka_unit_test(test_calls_null),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_open_null), cmocka_unit_test(test_getters_null),
+          cmocka_unit_test(test_calls_null))

@@ -15,6 +15,7 @@
 #include "ins_closed_form.h"
 #include "ins_noise_kinds.h"
 #include "ins_units.h"
+#include "test_main.h"
 #include "test_util.h"
 
 /*
@@ -182,12 +183,6 @@ static void test_braking(void **state)
     assert_close(ins_cf_braking_gsens(gs, a, g, t_end), py, 1e-5 * py);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_arw_position_discrete), cmocka_unit_test(test_vrw_position_limit),
-        cmocka_unit_test(test_definitions),           cmocka_unit_test(test_axis_mapping),
-        cmocka_unit_test(test_tilt_3sigma),           cmocka_unit_test(test_braking),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_arw_position_discrete), cmocka_unit_test(test_vrw_position_limit),
+          cmocka_unit_test(test_definitions), cmocka_unit_test(test_axis_mapping),
+          cmocka_unit_test(test_tilt_3sigma), cmocka_unit_test(test_braking))

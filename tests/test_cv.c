@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include <cmocka.h>
+
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_sf_gamma.h>
 
@@ -26,6 +27,8 @@
 #include "mc_run.h"
 #include "mc_scene.h"
 #include "traj.h"
+
+#include "test_main.h"
 
 #define TRAJ_PATH SOURCE_ROOT "/trajectories/stress/in_lane_stop_10hz.csv"
 
@@ -419,12 +422,6 @@ static void test_threads_and_precision(void **state)
     traj_free(tr);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_cv_agrees_with_plain),    cmocka_unit_test(test_cv_coverage),
-        cmocka_unit_test(test_percentiles_brute_force), cmocka_unit_test(test_percentiles_gaussian),
-        cmocka_unit_test(test_threads_and_precision),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_cv_agrees_with_plain), cmocka_unit_test(test_cv_coverage),
+          cmocka_unit_test(test_percentiles_brute_force),
+          cmocka_unit_test(test_percentiles_gaussian), cmocka_unit_test(test_threads_and_precision))

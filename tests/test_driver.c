@@ -28,6 +28,8 @@
 #include "mc_mode.h"
 #include "mc_run.h"
 
+#include "test_main.h"
+
 #define C_M 0.01     /* the row's offset per iteration (m) */
 #define FAIL_AT 1000 /* the iteration at which the row fails, when asked to */
 #define RTOL 1e-12
@@ -260,13 +262,6 @@ static void test_failures_and_refusals(void **state)
     assert_non_null(strstr(e.msg, "not free_inertial"));
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_moments),
-        cmocka_unit_test(test_threads_and_percentiles),
-        cmocka_unit_test(test_resume),
-        cmocka_unit_test(test_failures_and_refusals),
-    };
-    return cmocka_run_group_tests(tests, setup, teardown);
-}
+TEST_MAIN_WITH(setup, teardown, cmocka_unit_test(test_moments),
+               cmocka_unit_test(test_threads_and_percentiles), cmocka_unit_test(test_resume),
+               cmocka_unit_test(test_failures_and_refusals))

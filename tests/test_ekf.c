@@ -34,6 +34,7 @@
 #include "ins_rng.h"
 #include "ins_strapdown.h"
 #include "ins_units.h"
+#include "test_main.h"
 #include "test_util.h"
 
 #define G 9.81
@@ -502,12 +503,6 @@ static void test_bad_tuning(void **state)
     assert_true(pe[0] == 7.0 && pe[5] == 7.0);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_nees_known), cmocka_unit_test(test_dcm_partials),
-        cmocka_unit_test(test_step_at),    cmocka_unit_test(test_bad_tuning),
-        cmocka_unit_test(test_zero_noise), cmocka_unit_test(test_monte_carlo),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_nees_known), cmocka_unit_test(test_dcm_partials),
+          cmocka_unit_test(test_step_at), cmocka_unit_test(test_bad_tuning),
+          cmocka_unit_test(test_zero_noise), cmocka_unit_test(test_monte_carlo))

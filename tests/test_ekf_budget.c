@@ -28,6 +28,7 @@
 #include "mc_scene.h"
 #include "traj.h"
 
+#include "test_main.h"
 #include "test_mc_fixture.h"
 #include "test_tier.h"
 
@@ -293,12 +294,5 @@ static void test_root_sum_against_all(void **state)
     traj_free(tr);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_rows_of_scene),
-        cmocka_unit_test(test_row_is_single_source_run),
-        cmocka_unit_test(test_root_sum_against_all),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_rows_of_scene), cmocka_unit_test(test_row_is_single_source_run),
+          cmocka_unit_test(test_root_sum_against_all))

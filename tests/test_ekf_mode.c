@@ -26,6 +26,7 @@
 #include "mc_scene.h"
 #include "traj.h"
 
+#include "test_main.h"
 #include "test_mc_fixture.h"
 #include "test_tier.h"
 
@@ -216,12 +217,6 @@ static void test_rate_refused(void **state)
     assert_int_equal(t.update_stride, 20);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_zero_noise),   cmocka_unit_test(test_nees),
-        cmocka_unit_test(test_threads),      cmocka_unit_test(test_p0_key_replaces_group),
-        cmocka_unit_test(test_rate_refused),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_zero_noise), cmocka_unit_test(test_nees),
+          cmocka_unit_test(test_threads), cmocka_unit_test(test_p0_key_replaces_group),
+          cmocka_unit_test(test_rate_refused))

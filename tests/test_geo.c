@@ -37,6 +37,7 @@
 #include "traj.h"
 #include "traj_geo.h"
 #include "traj_nav.h"
+#include "test_main.h"
 #include "test_util.h"
 
 #ifndef SOURCE_ROOT
@@ -421,12 +422,6 @@ static void test_prepared_input(void **state)
     assert_int_equal(rmdir(dir), 0);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_normal_gravity),      cmocka_unit_test(test_to_ned_and_back),
-        cmocka_unit_test(test_scene_wgs84_gravity), cmocka_unit_test(test_export_tracks),
-        cmocka_unit_test(test_prepared_input),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_normal_gravity), cmocka_unit_test(test_to_ned_and_back),
+          cmocka_unit_test(test_scene_wgs84_gravity), cmocka_unit_test(test_export_tracks),
+          cmocka_unit_test(test_prepared_input))

@@ -35,6 +35,7 @@
 #include "mc_log.h"
 #include "mc_run.h"
 #include "mc_scene.h"
+#include "test_main.h"
 #include "test_util.h"
 #include "traj.h"
 
@@ -192,11 +193,4 @@ static void test_imu_exact_filter(void **state)
     check_scene("filter");
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_imu_exact_fft),
-        cmocka_unit_test(test_imu_exact_filter),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_imu_exact_fft), cmocka_unit_test(test_imu_exact_filter))

@@ -34,6 +34,7 @@
 #include "mc_predict.h"
 #include "mc_run.h"
 #include "mc_scene.h"
+#include "test_main.h"
 #include "test_tier.h"
 #include "test_util.h"
 #include "traj.h"
@@ -536,18 +537,8 @@ static void test_cov_bom(void **state)
     assert_memory_equal(a, b, sizeof a);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_sqrt),
-        cmocka_unit_test(test_cov_bom),
-        cmocka_unit_test(test_heading_closed_form),
-        cmocka_unit_test(test_tilt_closed_form),
-        cmocka_unit_test(test_velocity_position_closed_form),
-        cmocka_unit_test(test_file_equals_keys),
-        cmocka_unit_test(test_correlated),
-        cmocka_unit_test(test_components_monte_carlo),
-        cmocka_unit_test(test_engine_paths),
-    };
-    return cmocka_run_group_tests(tests, setup, teardown);
-}
+TEST_MAIN_WITH(setup, teardown, cmocka_unit_test(test_sqrt), cmocka_unit_test(test_cov_bom),
+               cmocka_unit_test(test_heading_closed_form), cmocka_unit_test(test_tilt_closed_form),
+               cmocka_unit_test(test_velocity_position_closed_form),
+               cmocka_unit_test(test_file_equals_keys), cmocka_unit_test(test_correlated),
+               cmocka_unit_test(test_components_monte_carlo), cmocka_unit_test(test_engine_paths))

@@ -36,6 +36,7 @@
 #include "traj.h"
 #include "traj_maneuver.h"
 #include "traj_odo.h"
+#include "test_main.h"
 #include "test_util.h"
 #include "test_traj_util.h"
 
@@ -603,21 +604,10 @@ static void test_bad_maneuvers(void **state)
     assert_true(rows >= 10);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_library_golden),
-        cmocka_unit_test(test_library_consistency),
-        cmocka_unit_test(test_shoulder_stop),
-        cmocka_unit_test(test_in_lane_stop),
-        cmocka_unit_test(test_double_lane_change),
-        cmocka_unit_test(test_steering_ramp),
-        cmocka_unit_test(test_cruise_and_stationary),
-        cmocka_unit_test(test_single_track_steady_state),
-        cmocka_unit_test(test_grade_and_bank),
-        cmocka_unit_test(test_bad_maneuvers),
-        cmocka_unit_test(test_odometry_columns),
-        cmocka_unit_test(test_odometry_round_trip),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_library_golden), cmocka_unit_test(test_library_consistency),
+          cmocka_unit_test(test_shoulder_stop), cmocka_unit_test(test_in_lane_stop),
+          cmocka_unit_test(test_double_lane_change), cmocka_unit_test(test_steering_ramp),
+          cmocka_unit_test(test_cruise_and_stationary),
+          cmocka_unit_test(test_single_track_steady_state), cmocka_unit_test(test_grade_and_bank),
+          cmocka_unit_test(test_bad_maneuvers), cmocka_unit_test(test_odometry_columns),
+          cmocka_unit_test(test_odometry_round_trip))

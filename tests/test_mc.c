@@ -24,6 +24,7 @@
 #include "ins_noise.h"
 #include "ins_units.h"
 #include "mc_run.h"
+#include "test_main.h"
 #include "test_mc_fixture.h"
 #include "test_util.h"
 
@@ -307,12 +308,6 @@ static void test_record_too_short(void **state)
     traj_free(tr);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_arw_cross_track),  cmocka_unit_test(test_vrw_axes),
-        cmocka_unit_test(test_bis_cross_track),  cmocka_unit_test(test_reproducible),
-        cmocka_unit_test(test_single_iteration), cmocka_unit_test(test_record_too_short),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_arw_cross_track), cmocka_unit_test(test_vrw_axes),
+          cmocka_unit_test(test_bis_cross_track), cmocka_unit_test(test_reproducible),
+          cmocka_unit_test(test_single_iteration), cmocka_unit_test(test_record_too_short))

@@ -16,6 +16,8 @@
 
 #include "mc_ekf.h"
 
+#include "test_main.h"
+
 static void has(const char *text, const char *part)
 {
     if (strstr(text, part) == NULL) {
@@ -57,12 +59,5 @@ static void test_not_computed(void **state)
     assert_string_equal(mc_nees_verdict(2.0, 0, buf, sizeof buf), "- (not computed)");
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_inside),
-        cmocka_unit_test(test_above_below),
-        cmocka_unit_test(test_not_computed),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_inside), cmocka_unit_test(test_above_below),
+          cmocka_unit_test(test_not_computed))

@@ -29,6 +29,7 @@
 #include "mc_scene.h"
 #include "traj.h"
 
+#include "test_main.h"
 #include "test_mc_fixture.h"
 
 #define CIRCLE_V_MPS 20.0
@@ -730,24 +731,11 @@ static void test_mc_run_refuses_aided(void **state)
     traj_free(tr);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_zero_noise_stop),
-        cmocka_unit_test(test_zero_noise_circle),
-        cmocka_unit_test(test_radius_scale),
-        cmocka_unit_test(test_slip_curve),
-        cmocka_unit_test(test_abs_cycle),
-        cmocka_unit_test(test_ticks),
-        cmocka_unit_test(test_heading_white),
-        cmocka_unit_test(test_radius_prediction),
-        cmocka_unit_test(test_mean_speed_steer_offset),
-        cmocka_unit_test(test_initial_down_not_navigated),
-        cmocka_unit_test(test_slip_row),
-        cmocka_unit_test(test_threads),
-        cmocka_unit_test(test_percentile_rows),
-        cmocka_unit_test(test_free_inertial_row),
-        cmocka_unit_test(test_mc_run_refuses_aided),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_zero_noise_stop), cmocka_unit_test(test_zero_noise_circle),
+          cmocka_unit_test(test_radius_scale), cmocka_unit_test(test_slip_curve),
+          cmocka_unit_test(test_abs_cycle), cmocka_unit_test(test_ticks),
+          cmocka_unit_test(test_heading_white), cmocka_unit_test(test_radius_prediction),
+          cmocka_unit_test(test_mean_speed_steer_offset),
+          cmocka_unit_test(test_initial_down_not_navigated), cmocka_unit_test(test_slip_row),
+          cmocka_unit_test(test_threads), cmocka_unit_test(test_percentile_rows),
+          cmocka_unit_test(test_free_inertial_row), cmocka_unit_test(test_mc_run_refuses_aided))

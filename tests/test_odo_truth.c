@@ -23,6 +23,8 @@
 #include "traj.h"
 #include "traj_maneuver.h"
 
+#include "test_main.h"
+
 static traj *steering_ramp(void)
 {
     traj_maneuver m;
@@ -138,12 +140,5 @@ static void test_missing_columns(void **state)
     traj_free(tr);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_truth_is_the_columns),
-        cmocka_unit_test(test_disagreement_refused),
-        cmocka_unit_test(test_missing_columns),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_truth_is_the_columns), cmocka_unit_test(test_disagreement_refused),
+          cmocka_unit_test(test_missing_columns))

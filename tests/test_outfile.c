@@ -27,6 +27,8 @@
 #include "mc_checkpoint.h"
 #include "mc_run.h"
 
+#include "test_main.h"
+
 /* A fresh scratch directory into buf. */
 static void scratch(char *buf, size_t size)
 {
@@ -266,13 +268,5 @@ static void test_ckpt_ranges(void **state)
     remove_all(dir);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_printf_bytes),
-        cmocka_unit_test(test_nonfinite_refused),
-        cmocka_unit_test(test_optional),
-        cmocka_unit_test(test_ckpt_ranges),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_printf_bytes), cmocka_unit_test(test_nonfinite_refused),
+          cmocka_unit_test(test_optional), cmocka_unit_test(test_ckpt_ranges))

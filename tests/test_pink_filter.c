@@ -35,6 +35,7 @@
 #include "ins_pink_filter.h"
 #include "ins_rng.h"
 #include "ins_units.h"
+#include "test_main.h"
 #include "test_util.h"
 
 #define EULER_GAMMA 0.57721566490153286061
@@ -748,18 +749,8 @@ static void test_a61_integrated_angle(void **state)
     }
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_design_matches_fft),
-        cmocka_unit_test(test_mc_angle_and_speed),
-        cmocka_unit_test(test_mc_allan_floor_and_record),
-        cmocka_unit_test(test_mc_wide_band),
-        cmocka_unit_test(test_innovations_exact),
-        cmocka_unit_test(test_mc_window_innovations),
-        cmocka_unit_test(test_bad_and_zero),
-        cmocka_unit_test(test_a37_sweep),
-        cmocka_unit_test(test_a61_integrated_angle),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_design_matches_fft), cmocka_unit_test(test_mc_angle_and_speed),
+          cmocka_unit_test(test_mc_allan_floor_and_record), cmocka_unit_test(test_mc_wide_band),
+          cmocka_unit_test(test_innovations_exact), cmocka_unit_test(test_mc_window_innovations),
+          cmocka_unit_test(test_bad_and_zero), cmocka_unit_test(test_a37_sweep),
+          cmocka_unit_test(test_a61_integrated_angle))

@@ -31,6 +31,7 @@
 #include "ins_odo_kinds.h"
 #include "ins_units.h"
 #include "mc_scene.h"
+#include "test_main.h"
 #include "test_msg_util.h"
 
 #ifndef SOURCE_ROOT
@@ -584,22 +585,14 @@ static void test_odo_kind_rows(void **state)
     }
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_shipped_scene),
-        cmocka_unit_test_setup_teardown(test_keys_from_rows, tmp_setup, tmp_teardown),
-        cmocka_unit_test_setup_teardown(test_scalar_and_list_forms, tmp_setup, tmp_teardown),
-        cmocka_unit_test_setup_teardown(test_defaults, tmp_setup, tmp_teardown),
-        cmocka_unit_test_setup_teardown(test_accepted_edges, tmp_setup, tmp_teardown),
-        cmocka_unit_test_setup_teardown(test_odo_kind_rows, tmp_setup, tmp_teardown),
-        cmocka_unit_test_setup_teardown(test_name_length, tmp_setup, tmp_teardown),
-        cmocka_unit_test_setup_teardown(test_relative_path, tmp_setup, tmp_teardown),
-        cmocka_unit_test(test_bad_catalogue),
-        cmocka_unit_test(test_io_errors),
-        cmocka_unit_test(test_multi_problems),
-        cmocka_unit_test(test_multi_bound),
-        cmocka_unit_test_setup_teardown(test_multi_no_follow_on, tmp_setup, tmp_teardown),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_shipped_scene),
+          cmocka_unit_test_setup_teardown(test_keys_from_rows, tmp_setup, tmp_teardown),
+          cmocka_unit_test_setup_teardown(test_scalar_and_list_forms, tmp_setup, tmp_teardown),
+          cmocka_unit_test_setup_teardown(test_defaults, tmp_setup, tmp_teardown),
+          cmocka_unit_test_setup_teardown(test_accepted_edges, tmp_setup, tmp_teardown),
+          cmocka_unit_test_setup_teardown(test_odo_kind_rows, tmp_setup, tmp_teardown),
+          cmocka_unit_test_setup_teardown(test_name_length, tmp_setup, tmp_teardown),
+          cmocka_unit_test_setup_teardown(test_relative_path, tmp_setup, tmp_teardown),
+          cmocka_unit_test(test_bad_catalogue), cmocka_unit_test(test_io_errors),
+          cmocka_unit_test(test_multi_problems), cmocka_unit_test(test_multi_bound),
+          cmocka_unit_test_setup_teardown(test_multi_no_follow_on, tmp_setup, tmp_teardown))

@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include "mc_stats.h"
+#include "test_main.h"
 #include "test_util.h"
 
 enum { N_IT = 1000, N_STEPS = 7, N_CHAN = 3 };
@@ -150,12 +151,6 @@ static void test_free_null(void **state)
     assert_null(mc_acc_new(SIZE_MAX / 2, 3));
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_welford_two_pass), cmocka_unit_test(test_merge),
-        cmocka_unit_test(test_sigma_ci),         cmocka_unit_test(test_sigma_ci_gsl_error_returned),
-        cmocka_unit_test(test_free_null),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_welford_two_pass), cmocka_unit_test(test_merge),
+          cmocka_unit_test(test_sigma_ci), cmocka_unit_test(test_sigma_ci_gsl_error_returned),
+          cmocka_unit_test(test_free_null))

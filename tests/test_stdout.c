@@ -24,6 +24,8 @@
 #include "mc_cli.h"
 #include "mc_stdout.h"
 
+#include "test_main.h"
+
 static const char *scan(const char *text, size_t *line, size_t *field)
 {
     return mc_stdout_nonfinite(text, strlen(text), line, field);
@@ -120,12 +122,5 @@ static void test_hold(void **state)
     unlink(path);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_printf_words),
-        cmocka_unit_test(test_separators),
-        cmocka_unit_test(test_hold),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_printf_words), cmocka_unit_test(test_separators),
+          cmocka_unit_test(test_hold))

@@ -28,6 +28,8 @@
 #include "ins_trig.h"
 #include "ins_units.h"
 
+#include "test_main.h"
+
 #define N_SAMPLES 2000 /* the default scene's length: 10 s at 200 Hz */
 #define DT_S 0.005
 #define G_MPS2 9.81
@@ -248,13 +250,5 @@ static void test_sincos_array(void **state)
     }
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bit_identical),
-        cmocka_unit_test(test_failing_lanes),
-        cmocka_unit_test(test_bad_arguments),
-        cmocka_unit_test(test_sincos_array),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_bit_identical), cmocka_unit_test(test_failing_lanes),
+          cmocka_unit_test(test_bad_arguments), cmocka_unit_test(test_sincos_array))

@@ -31,6 +31,7 @@
 #include "ins_strapdown.h"
 #include "ins_units.h"
 #include "traj.h"
+#include "test_main.h"
 #include "test_util.h"
 #include "test_traj_util.h"
 #include "test_msg_util.h"
@@ -895,25 +896,12 @@ static void test_gen_strapdown_consistency(void **state)
     traj_free(fine);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_alloc_free),
-        cmocka_unit_test(test_column_names),
-        cmocka_unit_test(test_round_trip_bit_exact),
-        cmocka_unit_test(test_write_failures),
-        cmocka_unit_test(test_read_tolerated_forms),
-        cmocka_unit_test(test_read_directory_and_missing),
-        cmocka_unit_test(test_bad_files),
-        cmocka_unit_test(test_estimate_rows),
-        cmocka_unit_test(test_multi_problems),
-        cmocka_unit_test(test_multi_bound),
-        cmocka_unit_test(test_multi_truncated),
-        cmocka_unit_test(test_gen_in_lane_values),
-        cmocka_unit_test(test_gen_trapezoid_consistency),
-        cmocka_unit_test(test_gen_asymmetric),
-        cmocka_unit_test(test_gen_bad_params),
-        cmocka_unit_test(test_gen_strapdown_consistency),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_alloc_free), cmocka_unit_test(test_column_names),
+          cmocka_unit_test(test_round_trip_bit_exact), cmocka_unit_test(test_write_failures),
+          cmocka_unit_test(test_read_tolerated_forms),
+          cmocka_unit_test(test_read_directory_and_missing), cmocka_unit_test(test_bad_files),
+          cmocka_unit_test(test_estimate_rows), cmocka_unit_test(test_multi_problems),
+          cmocka_unit_test(test_multi_bound), cmocka_unit_test(test_multi_truncated),
+          cmocka_unit_test(test_gen_in_lane_values),
+          cmocka_unit_test(test_gen_trapezoid_consistency), cmocka_unit_test(test_gen_asymmetric),
+          cmocka_unit_test(test_gen_bad_params), cmocka_unit_test(test_gen_strapdown_consistency))

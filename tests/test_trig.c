@@ -24,6 +24,8 @@
 #include "ins_trig.h"
 #include "ins_units.h"
 
+#include "test_main.h"
+
 /* Promised error against libm (ulp of the libm value): see the file comment. */
 #define TRIG_MAX_ULP 3.0
 
@@ -136,13 +138,5 @@ static void test_identities(void **state)
     }
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_uniform_ranges),
-        cmocka_unit_test(test_near_multiples_of_pio2),
-        cmocka_unit_test(test_special_values),
-        cmocka_unit_test(test_identities),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_uniform_ranges), cmocka_unit_test(test_near_multiples_of_pio2),
+          cmocka_unit_test(test_special_values), cmocka_unit_test(test_identities))

@@ -26,6 +26,7 @@
 #include "mc_checkpoint.h"
 #include "mc_report.h"
 #include "mc_run.h"
+#include "test_main.h"
 #include "test_util.h"
 
 #define N_SAMPLES 201
@@ -211,12 +212,6 @@ static void test_report_write_fails_cleanly(void **state)
     remove_all(dir);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_checkpoint_write_fails_cleanly),
-        cmocka_unit_test(test_traj_write_fails_cleanly),
-        cmocka_unit_test(test_report_write_fails_cleanly),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_checkpoint_write_fails_cleanly),
+          cmocka_unit_test(test_traj_write_fails_cleanly),
+          cmocka_unit_test(test_report_write_fails_cleanly))
