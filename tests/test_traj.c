@@ -522,19 +522,29 @@ static void test_bad_files(void **state)
     assert_int_equal(n_failed, 0);
 }
 
+/*
+ * Reads the bad trajectory file `path`, which must fail with INS_ERR_INPUT and
+ * leave the output untouched; splits its message into up to `max` lines[] (in
+ * buf, size bytes: split_msg) and returns their count.
+ */
+static size_t bad_read_lines(const char *path, char *buf, size_t size, char **lines, size_t max)
+{
+    traj *tr = sentinel;
+    ins_err err = {{0}};
+    assert_int_equal(traj_read_csv(path, &tr, &err), INS_ERR_INPUT);
+    assert_ptr_equal(tr, sentinel);
+    return split_msg(err.msg, buf, size, lines, max);
+}
+
 /* Three bad rows (lines 6, 9, 12): all three reported, in order, the first
  * exactly as a reader that stops at the first problem words it. */
 static void test_multi_problems(void **state)
 {
     (void)state;
     const char *path = BAD_DIR "/traj_multi_three.csv";
-    traj *tr = sentinel;
-    ins_err err = {{0}};
-    assert_int_equal(traj_read_csv(path, &tr, &err), INS_ERR_INPUT);
-    assert_ptr_equal(tr, sentinel);
     char buf[INS_ERR_MSG_BYTES];
     char *lines[8];
-    assert_int_equal(split_msg(err.msg, buf, sizeof buf, lines, 8), 3);
+    assert_int_equal(bad_read_lines(path, buf, sizeof buf, lines, 8), 3);
     char first[600];
     snprintf(first, sizeof first,
              "%s:6: column v_n_mps (field 5): 'nan' is not finite (expected a finite number)",
@@ -551,13 +561,9 @@ static void test_multi_bound(void **state)
 {
     (void)state;
     const char *path = BAD_DIR "/traj_multi_fifty.csv";
-    traj *tr = sentinel;
-    ins_err err = {{0}};
-    assert_int_equal(traj_read_csv(path, &tr, &err), INS_ERR_INPUT);
-    assert_ptr_equal(tr, sentinel);
     char buf[INS_ERR_MSG_BYTES];
     char *lines[16];
-    assert_int_equal(split_msg(err.msg, buf, sizeof buf, lines, 16), 11);
+    assert_int_equal(bad_read_lines(path, buf, sizeof buf, lines, 16), 11);
     for (int i = 0; i < 10; i++) {
         assert_at_line(lines[i], path, 6 + i);
     }
@@ -590,13 +596,9 @@ static void test_multi_truncated(void **state)
     fclose(in);
     assert_int_equal(fclose(out), 0);
 
-    traj *tr = sentinel;
-    ins_err err = {{0}};
-    assert_int_equal(traj_read_csv(path, &tr, &err), INS_ERR_INPUT);
-    assert_ptr_equal(tr, sentinel);
     char buf[INS_ERR_MSG_BYTES];
     char *lines[16];
-    size_t n = split_msg(err.msg, buf, sizeof buf, lines, 16);
+    size_t n = bad_read_lines(path, buf, sizeof buf, lines, 16);
     assert_true(n >= 3 && n < 11);
     for (size_t i = 0; i + 1 < n; i++) {
         assert_at_line(lines[i], path, 6 + (int)i);
