@@ -29,6 +29,7 @@
 #include "traj.h"
 
 #include "test_main.h"
+#include "test_mc_fixture.h"
 
 #define TRAJ_PATH SOURCE_ROOT "/trajectories/stress/in_lane_stop_10hz.csv"
 
@@ -43,21 +44,11 @@ static traj *the_traj(void)
 /* White noise on every axis at `scale` times the seed's ARW and VRW. */
 static mc_scene white_scene(double scale, uint64_t seed)
 {
-    mc_scene s;
-    memset(&s, 0, sizeof s);
-    snprintf(s.path, sizeof s.path, "test_cv");
+    mc_scene s = quiet_scene_named("test_cv", 1, seed);
     snprintf(s.name, sizeof s.name, "test_cv x%g", scale);
-    s.iterations = 1;
-    s.seed = seed;
-    s.gravity_on = 1;
     s.record_s = 20.0;
     s.pre_period_s = 0.0;
-    s.imu.redundancy = 1;
-    s.pink = MC_PINK_FFT;
-    for (int a = 0; a < 3; ++a) {
-        s.imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][a] = 5.0 * scale * INS_RAD_RTS_PER_MDPS_RTHZ;
-        s.imu.value[INS_SENSOR_ACCEL][INS_KIND_WHITE][a] = 200.0 * scale * INS_MPS_RTS_PER_UG_RTHZ;
-    }
+    set_white_noise(&s, 5.0 * scale, 200.0 * scale);
     return s;
 }
 

@@ -34,10 +34,7 @@
 static mc_scene ekf_scene(double arw_mdps, double vrw_ug, long iterations)
 {
     mc_scene s = odo_scene_named("ekf test", iterations, 11, MC_NAV_EKF);
-    for (int a = 0; a < 3; ++a) {
-        s.imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][a] = arw_mdps * INS_RAD_RTS_PER_MDPS_RTHZ;
-        s.imu.value[INS_SENSOR_ACCEL][INS_KIND_WHITE][a] = vrw_ug * INS_MPS_RTS_PER_UG_RTHZ;
-    }
+    set_white_noise(&s, arw_mdps, vrw_ug);
     return s;
 }
 

@@ -1,7 +1,7 @@
 /*
  * test_mc_fixture.h - the Monte-Carlo fixtures shared by test_mc.c,
- * test_noise_terms.c and the tests of the odometry-aided modes (test_odo.c,
- * test_ekf_mode.c, test_ekf_budget.c). Include after <cmocka.h>.
+ * test_noise_terms.c, test_cv.c and the tests of the odometry-aided modes
+ * (test_odo.c, test_ekf_mode.c, test_ekf_budget.c). Include after <cmocka.h>.
  */
 #ifndef STRAPSIM_TEST_MC_FIXTURE_H
 #define STRAPSIM_TEST_MC_FIXTURE_H
@@ -10,6 +10,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "ins_units.h"
 #include "mc_run.h"
 #include "mc_scene.h"
 #include "traj.h"
@@ -51,6 +52,18 @@ static inline mc_scene quiet_scene_named(const char *name, long iterations, uint
     s.imu.redundancy = 1;
     s.pink = MC_PINK_FFT;
     return s;
+}
+
+/*
+ * White noise on the three axes of both sensors: ARW arw_mdps (mdps/√Hz) on
+ * the gyros, VRW vrw_ug (µg/√Hz) on the accelerometers.
+ */
+static inline void set_white_noise(mc_scene *s, double arw_mdps, double vrw_ug)
+{
+    for (int a = 0; a < 3; ++a) {
+        s->imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][a] = arw_mdps * INS_RAD_RTS_PER_MDPS_RTHZ;
+        s->imu.value[INS_SENSOR_ACCEL][INS_KIND_WHITE][a] = vrw_ug * INS_MPS_RTS_PER_UG_RTHZ;
+    }
 }
 
 /* The braking trajectory of `p` (traj_generate_stop), which must succeed. */

@@ -689,10 +689,7 @@ static void test_free_inertial_row(void **state)
     (void)state;
     traj *tr = in_lane_stop();
     mc_scene sc = quiet_scene_named("fi", 5, 9);
-    for (int a = 0; a < 3; ++a) {
-        sc.imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][a] = 5.0 * INS_RAD_RTS_PER_MDPS_RTHZ;
-        sc.imu.value[INS_SENSOR_ACCEL][INS_KIND_WHITE][a] = 200.0 * INS_MPS_RTS_PER_UG_RTHZ;
-    }
+    set_white_noise(&sc, 5.0, 200.0);
     mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 5, .seed = 9, .threads = 1};
     const size_t len = tr->n * MC_N_CHAN;
     double *a = malloc(len * sizeof(double)), *b = malloc(len * sizeof(double));
