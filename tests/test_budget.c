@@ -133,6 +133,16 @@ static double family_z(int m)
     return gsl_cdf_ugaussian_Qinv(FAMILY_ALPHA / (2.0 * (double)m));
 }
 
+/* The largest exact variance (m²) of term i over the channels at sample k. */
+static double term_var_max(const mc_predict *pred, size_t i, size_t k)
+{
+    double vmax = 0.0;
+    for (int c = 0; c < MC_N_CHAN; ++c) {
+        vmax = fmax(vmax, mc_predict_var(pred, i, k, c));
+    }
+    return vmax;
+}
+
 /*
  * Every term, every channel, at 2.5, 5, 7.5 and 10 s: Monte-Carlo σ̂ within
  * family_z(m) SE of the exact linear σ, m the number of comparisons. Channels the exact prediction
@@ -152,10 +162,7 @@ static void test_terms_against_exact(void **state)
     for (size_t i = 0; i < b->pred.n_terms; ++i) {
         for (int t = 0; t < 4; ++t) {
             const size_t k = (size_t)llround(times_s[t] / f->tr->dt_s);
-            double vmax = 0.0;
-            for (int c = 0; c < MC_N_CHAN; ++c) {
-                vmax = fmax(vmax, mc_predict_var(&b->pred, i, k, c));
-            }
+            const double vmax = term_var_max(&b->pred, i, k);
             for (int c = 0; c < MC_N_CHAN; ++c) {
                 m += sqrt(mc_predict_var(&b->pred, i, k, c)) > 1e-3 * sqrt(vmax);
             }
@@ -168,10 +175,7 @@ static void test_terms_against_exact(void **state)
         assert_int_equal(r->res.iterations, the_case.iterations);
         for (int t = 0; t < 4; ++t) {
             const size_t k = (size_t)llround(times_s[t] / f->tr->dt_s);
-            double vmax = 0.0;
-            for (int c = 0; c < MC_N_CHAN; ++c) {
-                vmax = fmax(vmax, mc_predict_var(&b->pred, i, k, c));
-            }
+            const double vmax = term_var_max(&b->pred, i, k);
             for (int c = 0; c < MC_N_CHAN; ++c) {
                 const double lin = sqrt(mc_predict_var(&b->pred, i, k, c));
                 const double mc = mc_acc_sigma(r->res.acc, k, (size_t)c);
