@@ -16,6 +16,18 @@ t_tmpdir plot
 # <g id="gnuplot_plot_N[panel letter]">; an opaque key draws them again with
 # the same id, so distinct ids are counted.
 series() { grep -o 'id="gnuplot_plot_[0-9]*[a-z]*"' "$1" | sort -u | wc -l | tr -d ' '; }
+# figure DIR NAME W H SERIES TEXT: the three files, XML, series, PNG size, a text in the SVG.
+figure() {
+  for ext in gp svg png; do
+    check "$2.$ext written" [ -s "$1/$2.$ext" ]
+  done
+  check "$2.svg is well-formed XML" xmllint --noout "$1/$2.svg"
+  got=$(series "$1/$2.svg")
+  check "$2.svg has $5 data series (got $got)" [ "$got" -eq "$5" ]
+  size=$("$png_size" "$1/$2.png")
+  check "$2.png is ${3}x$4 (got $size)" [ "$size" = "$3 $4" ]
+  check "$2.svg shows '$6'" grep -q "$6" "$1/$2.svg"
+}
 # has_column FILE.csv NAME: the CSV's header names the column.
 has_column() { head -n 1 "$1" | tr ',' '\n' | grep -qx "$2"; }
 
@@ -93,17 +105,8 @@ n_bird=$((3 + (50 + 3 + 50)))
 for fig in "error_vs_time 800 960 $n_evt" "error_vs_time_loglog 800 600 $n_log" \
   "birdseye 800 640 $n_bird"; do
   set -- $fig
-  f=$1 w=$2 h=$3 n=$4
-  for ext in gp svg png; do
-    check "$f.$ext written" [ -s "$out/$f.$ext" ]
-  done
-  check "$f.svg is well-formed XML" xmllint --noout "$out/$f.svg"
-  got=$(series "$out/$f.svg")
-  check "$f.svg has $n data series (got $got)" [ "$got" -eq "$n" ]
-  size=$("$png_size" "$out/$f.png")
-  check "$f.png is ${w}x$h (got $size)" [ "$size" = "$w $h" ]
-  check "$f title names scene, iterations, seed" \
-    grep -q 'aggressive in-lane stop — 100 iterations, seed 7' "$out/$f.svg"
+  # the title names the scene, the iterations and the seed
+  figure "$out" "$1" "$2" "$3" "$4" 'aggressive in-lane stop — 100 iterations, seed 7'
 done
 check "axis label with unit" grep -q 'cross-track error (m)' "$out/error_vs_time.svg"
 check "bird's-eye axes with units" grep -q 'east (m)' "$out/birdseye.svg"
@@ -145,18 +148,6 @@ fi
 
 if [ "$part" = others ]; then
 # Figures of the other commands' outputs, drawn by `strapsim plot DIR`.
-# figure DIR NAME W H SERIES TEXT: the three files, XML, series, PNG size, a text in the SVG.
-figure() {
-  for ext in gp svg png; do
-    check "$2.$ext written" [ -s "$1/$2.$ext" ]
-  done
-  check "$2.svg is well-formed XML" xmllint --noout "$1/$2.svg"
-  got=$(series "$1/$2.svg")
-  check "$2.svg has $5 data series (got $got)" [ "$got" -eq "$5" ]
-  size=$("$png_size" "$1/$2.png")
-  check "$2.png is ${3}x$4 (got $size)" [ "$size" = "$3 $4" ]
-  check "$2.svg shows '$6'" grep -q "$6" "$1/$2.svg"
-}
 # Trade-off (exact prediction, no Monte Carlo): frontier area and line, and the
 # scene's IMU (tradeoff_scene.csv) = 3 series.
 "$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 10 -o "$tmp/t" >/dev/null 2>&1
