@@ -49,6 +49,11 @@ run() { # SCENE ITERATIONS -> $tmp/out/SCENE, stdout/stderr in $tmp/SCENE.run.{o
     >"$tmp/$1.run.out" 2>"$tmp/$1.run.err"
   rc=$?
 }
+run_ok() { # LABEL SCENE ITERATIONS: run, then the cases "LABEL: run exit 0" and "LABEL: finite outputs"
+  run "$2" "$3"
+  check "$1: run exit 0" [ $rc -eq 0 ]
+  check "$1: finite outputs" no_nonfinite "$tmp/out/$2"
+}
 chk() { # SCENE ITERATIONS -> $tmp/SCENE.check, rc in $rc
   "$exe" check "$tmp/sc/$1.yaml" --iterations "$2" --threads 2 >"$tmp/$1.check" 2>&1
   rc=$?
@@ -56,9 +61,7 @@ chk() { # SCENE ITERATIONS -> $tmp/SCENE.check, rc in $rc
 
 # ---- pitch up to 89.9 deg: Euler completes and equals quaternion ----
 for m in euler quaternion; do
-  run pitch_up_89p9deg_$m 20
-  check "pitch 89.9 $m: run exit 0" [ $rc -eq 0 ]
-  check "pitch 89.9 $m: finite outputs" no_nonfinite "$tmp/out/pitch_up_89p9deg_$m"
+  run_ok "pitch 89.9 $m" pitch_up_89p9deg_$m 20
   chk pitch_up_89p9deg_$m 10
   check "pitch 89.9 $m: check exit 0" [ $rc -eq 0 ]
   check "pitch 89.9 $m: algorithmic error < 0.5 mm" abs_below "$(check_value "$tmp/pitch_up_89p9deg_$m.check" position 3)" 5e-4
@@ -80,13 +83,9 @@ check "loop stop: nothing written" [ ! -e "$tmp/out/loop_euler_stop" ]
 chk loop_euler_stop 0
 check "loop stop: check exit 1" [ $rc -eq 1 ]
 check "loop stop: check verdict refused" grep -q '^verdict: refused: .*singular at t = 1.56 s' "$tmp/loop_euler_stop.check"
-run loop_euler_handover 20
-check "loop hand-over: run exit 0" [ $rc -eq 0 ]
-check "loop hand-over: finite outputs" no_nonfinite "$tmp/out/loop_euler_handover"
+run_ok "loop hand-over" loop_euler_handover 20
 check "loop hand-over: reported" grep -q '^euler mechanism handed over to quaternion in 20 of 20 iterations (first at t = 1.56 s)' "$tmp/loop_euler_handover.run.out"
-run loop_quaternion 20
-check "loop quaternion: run exit 0" [ $rc -eq 0 ]
-check "loop quaternion: finite outputs" no_nonfinite "$tmp/out/loop_quaternion"
+run_ok "loop quaternion" loop_quaternion 20
 for ax in north east down; do
   check "loop: hand-over sigma $ax = quaternion's within 1 %" rel_close \
     "$(sigma_of "$tmp/out/loop_euler_handover/summary.csv" $ax)" \
@@ -103,9 +102,7 @@ check "loop: hand-over algorithmic error = quaternion's within 1 um" abs_below "
 check "loop quaternion: second order" orders_ok "$tmp/loop_quaternion.check"
 
 # ---- 1000 deg/s roll spin: interpolation error g cos20° (Ωh)²/12 ----
-run roll_spin_1000dps 20
-check "spin: run exit 0" [ $rc -eq 0 ]
-check "spin: finite outputs" no_nonfinite "$tmp/out/roll_spin_1000dps"
+run_ok "spin" roll_spin_1000dps 20
 chk roll_spin_1000dps 10
 dv_cf=$(awk 'BEGIN { pi = atan2(0, -1); w = 1000 * pi / 180 * 0.005; print 9.81 * cos(20 * pi / 180) * w * w / 12 }')
 check "spin: velocity error = g cos20 (Omega h)^2/12 x 1 s within 2 %" rel_close "$(check_value "$tmp/roll_spin_1000dps.check" velocity 3)" "$dv_cf" 0.02
@@ -114,18 +111,14 @@ check "spin: second order" orders_ok "$tmp/roll_spin_1000dps.check"
 check "spin: verdict insufficient" grep -q '^verdict: sample rate insufficient' "$tmp/roll_spin_1000dps.check"
 
 # ---- vibration at fs/4: drift (8/π − 2)·h²·A per period ----
-run vibration_fs4_2g 20
-check "vibration: run exit 0" [ $rc -eq 0 ]
-check "vibration: finite outputs" no_nonfinite "$tmp/out/vibration_fs4_2g"
+run_ok "vibration" vibration_fs4_2g 20
 chk vibration_fs4_2g 10
 vib_cf=$(awk 'BEGIN { pi = atan2(0, -1); print (8 / pi - 2) * 0.005 * 0.005 * 2 * 9.80665 * 100 }')
 check "vibration: drift = (8/pi - 2) h^2 A x 100 periods within 1 %" rel_close "$(check_value "$tmp/vibration_fs4_2g.check" position 3)" "$vib_cf" 0.01
 check "vibration: verdict insufficient, not second order" grep -q '^verdict: sample rate insufficient.*NOT in the second-order regime' "$tmp/vibration_fs4_2g.check"
 
 # ---- one hour free-inertial ----
-run free_inertial_1h 20
-check "1 h: run exit 0" [ $rc -eq 0 ]
-check "1 h: finite outputs" no_nonfinite "$tmp/out/free_inertial_1h"
+run_ok "1 h" free_inertial_1h 20
 check "1 h: closed forms flagged" grep -q '^closed forms out of their validity' "$tmp/free_inertial_1h.run.out"
 check "1 h: error far beyond small angles (north sigma > 1 km)" awk -v s="$(sigma_of "$tmp/out/free_inertial_1h/summary.csv" north)" 'BEGIN { exit !(s > 1000) }'
 chk free_inertial_1h 0
@@ -134,9 +127,7 @@ check "1 h: check flags the closed forms" grep -q '^closed forms out of their va
 
 # ---- noise x1e-6, x1, x100: linearity over six decades ----
 for s in noise_x1 noise_x1e-6 noise_x100; do
-  run $s 20
-  check "$s: run exit 0" [ $rc -eq 0 ]
-  check "$s: finite outputs" no_nonfinite "$tmp/out/$s"
+  run_ok "$s" $s 20
 done
 for ax in north east down; do
   s1=$(sigma_of "$tmp/out/noise_x1/summary.csv" $ax)
@@ -151,9 +142,7 @@ chk noise_x1e-6 10
 check "x1e-6: verdict insufficient (algorithm above noise)" grep -q '^verdict: sample rate insufficient' "$tmp/noise_x1e-6.check"
 
 # ---- sample rates ----
-run rate_10hz 20
-check "10 Hz: run exit 0" [ $rc -eq 0 ]
-check "10 Hz: finite outputs" no_nonfinite "$tmp/out/rate_10hz"
+run_ok "10 Hz" rate_10hz 20
 chk rate_10hz 10
 check "10 Hz: algorithmic error 0.168 m within 5 %" rel_close "$(check_value "$tmp/rate_10hz.check" position 3)" 0.168 0.05
 check "10 Hz: verdict insufficient, not second order" grep -q '^verdict: sample rate insufficient.*NOT in the second-order regime' "$tmp/rate_10hz.check"
