@@ -206,6 +206,21 @@ static void predict(const mc_scene *sc, const traj *tr, mc_predict *p)
     }
 }
 
+/* The noisy gyro and specific-force outputs of iteration k of sc on tr (mc_iteration_imu, seed
+ * SEED), which must succeed, into gyro and fsp (3·tr->n each). */
+static void iteration_imu(const mc_scene *sc, const traj *tr, long k, double *gyro, double *fsp)
+{
+    mc_run_cfg cfg = {.scene = sc,
+                      .tr = tr,
+                      .iterations = 1,
+                      .seed = SEED,
+                      .threads = 1,
+                      .progress = 0,
+                      .nav = NULL};
+    ins_err e;
+    assert_int_equal(mc_iteration_imu(&cfg, k, gyro, fsp, &e), INS_OK);
+}
+
 static void run(const mc_scene *sc, const traj *tr, long iters, mc_result *res)
 {
     mc_run_cfg cfg = {.scene = sc,
@@ -404,15 +419,7 @@ static void test_saturation_count(void **state)
     mc_result_free(&res);
     double *g = malloc(3 * tr->n * sizeof *g), *fs = malloc(3 * tr->n * sizeof *fs);
     assert_true(g != NULL && fs != NULL);
-    mc_run_cfg cfg = {.scene = &sc,
-                      .tr = tr,
-                      .iterations = 1,
-                      .seed = SEED,
-                      .threads = 1,
-                      .progress = 0,
-                      .nav = NULL};
-    ins_err e;
-    assert_int_equal(mc_iteration_imu(&cfg, 0, g, fs, &e), INS_OK);
+    iteration_imu(&sc, tr, 0, g, fs);
     for (size_t k = 0; k < tr->n; ++k) {
         const double x = fsp_x(tr, k);
         assert_close(fs[3 * k], fabs(x) > r ? copysign(r, x) : x, 1e-12);
@@ -440,15 +447,7 @@ static void test_resolution(void **state)
     }
     double *out[2] = {malloc(3 * tr->n * sizeof(double)), malloc(3 * tr->n * sizeof(double))};
     assert_true(out[0] != NULL && out[1] != NULL);
-    mc_run_cfg cfg = {.scene = &sc,
-                      .tr = tr,
-                      .iterations = 1,
-                      .seed = SEED,
-                      .threads = 1,
-                      .progress = 0,
-                      .nav = NULL};
-    ins_err e;
-    assert_int_equal(mc_iteration_imu(&cfg, 3, out[0], out[1], &e), INS_OK);
+    iteration_imu(&sc, tr, 3, out[0], out[1]);
     double worst = 0.0;
     long distinct_from_zero = 0;
     for (int s = 0; s < INS_N_SENSORS; ++s) {
@@ -482,15 +481,7 @@ static void test_nonlinearity(void **state)
     }
     double *g = malloc(3 * tr->n * sizeof *g), *fs = malloc(3 * tr->n * sizeof *fs);
     assert_true(g != NULL && fs != NULL);
-    mc_run_cfg cfg = {.scene = &sc,
-                      .tr = tr,
-                      .iterations = 1,
-                      .seed = SEED,
-                      .threads = 1,
-                      .progress = 0,
-                      .nav = NULL};
-    ins_err e;
-    assert_int_equal(mc_iteration_imu(&cfg, 0, g, fs, &e), INS_OK);
+    iteration_imu(&sc, tr, 0, g, fs);
     double peak = 0.0;
     for (size_t i = 0; i < tr->n; ++i) {
         const double x = fsp_x(tr, i), want = k * x * x / fs_full;
@@ -506,17 +497,10 @@ static void test_nonlinearity(void **state)
 /* out[s] − truth of iteration k: the vibration alone (a scene without error terms). */
 static void vibration_of(const mc_scene *sc, const traj *tr, long k, double *out[2])
 {
-    mc_run_cfg cfg = {.scene = sc,
-                      .tr = tr,
-                      .iterations = 1,
-                      .seed = SEED,
-                      .threads = 1,
-                      .progress = 0,
-                      .nav = NULL};
     ins_err e;
     traj_nav_input nav;
     assert_int_equal(traj_nav_input_make(tr, (traj_gravity)sc->gravity_on, &nav, &e), INS_OK);
-    assert_int_equal(mc_iteration_imu(&cfg, k, out[0], out[1], &e), INS_OK);
+    iteration_imu(sc, tr, k, out[0], out[1]);
     for (size_t i = 0; i < 3 * tr->n; ++i) {
         out[0][i] -= tr->gyro_radps[i];
         out[1][i] -= nav.f_b_mps2[i];
