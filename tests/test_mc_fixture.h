@@ -1,6 +1,7 @@
 /*
- * test_mc_fixture.h - the Monte-Carlo fixtures shared by test_mc.c and
- * test_noise_terms.c. Include after <cmocka.h>.
+ * test_mc_fixture.h - the Monte-Carlo fixtures shared by test_mc.c,
+ * test_noise_terms.c, test_cv.c and the tests of the odometry-aided modes
+ * (test_odo.c, test_ekf_mode.c, test_ekf_budget.c). Include after <cmocka.h>.
  */
 #ifndef STRAPSIM_TEST_MC_FIXTURE_H
 #define STRAPSIM_TEST_MC_FIXTURE_H
@@ -9,6 +10,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "ins_units.h"
 #include "mc_run.h"
 #include "mc_scene.h"
 #include "traj.h"
@@ -49,6 +51,52 @@ static inline mc_scene quiet_scene_named(const char *name, long iterations, uint
     s.pre_period_s = 180.0;
     s.imu.redundancy = 1;
     s.pink = MC_PINK_FFT;
+    return s;
+}
+
+/*
+ * White noise on the three axes of both sensors: ARW arw_mdps (mdps/√Hz) on
+ * the gyros, VRW vrw_ug (µg/√Hz) on the accelerometers.
+ */
+static inline void set_white_noise(mc_scene *s, double arw_mdps, double vrw_ug)
+{
+    for (int a = 0; a < 3; ++a) {
+        s->imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][a] = arw_mdps * INS_RAD_RTS_PER_MDPS_RTHZ;
+        s->imu.value[INS_SENSOR_ACCEL][INS_KIND_WHITE][a] = vrw_ug * INS_MPS_RTS_PER_UG_RTHZ;
+    }
+}
+
+/* The braking trajectory of `p` (traj_generate_stop), which must succeed. */
+static inline traj *stop_of(const traj_stop_params *p)
+{
+    traj *tr = NULL;
+    ins_err e;
+    assert_int_equal(traj_generate_stop(p, &tr, &e), INS_OK);
+    return tr;
+}
+
+/* The seed's in-lane stop (traj_stop_params_in_lane: 130 km/h to rest in 10 s at 200 Hz). */
+static inline traj *in_lane_stop(void)
+{
+    traj_stop_params p;
+    traj_stop_params_in_lane(&p);
+    return stop_of(&p);
+}
+
+/*
+ * quiet_scene_named's scene in the navigation mode `nav_mode` of the
+ * odometry tests: a 20 s record and no pre-period, the default odometry
+ * model without slip (no IMU noise yet).
+ */
+static inline mc_scene odo_scene_named(const char *name, long iterations, uint64_t seed,
+                                       mc_nav_mode nav_mode)
+{
+    mc_scene s = quiet_scene_named(name, iterations, seed);
+    s.pre_period_s = 0.0;
+    s.record_s = 20.0;
+    s.nav_mode = nav_mode;
+    ins_odo_model_default(&s.odo);
+    s.odo.slip_stiffness = 0.0;
     return s;
 }
 

@@ -29,18 +29,8 @@
 #include "mc_scene.h"
 #include "traj.h"
 
+#include "test_main.h"
 #include "test_mc_fixture.h"
-
-/* The generator's in-lane stop. */
-static traj *in_lane_stop(void)
-{
-    traj_stop_params p;
-    traj_stop_params_in_lane(&p);
-    traj *tr = NULL;
-    ins_err e;
-    assert_int_equal(traj_generate_stop(&p, &tr, &e), INS_OK);
-    return tr;
-}
 
 #define CIRCLE_V_MPS 20.0
 #define CIRCLE_R_RADPS 0.2
@@ -406,12 +396,7 @@ static void test_ticks(void **state)
 /* A dead-reckoning scene on tr with gyro z ARW q (mdps/√Hz) and no pre-period. */
 static mc_scene dr_scene(double q_mdps, long iterations)
 {
-    mc_scene s = quiet_scene_named("dr test", iterations, 7);
-    s.pre_period_s = 0.0;
-    s.record_s = 20.0;
-    s.nav_mode = MC_NAV_DEAD_RECKONING;
-    ins_odo_model_default(&s.odo);
-    s.odo.slip_stiffness = 0.0;
+    mc_scene s = odo_scene_named("dr test", iterations, 7, MC_NAV_DEAD_RECKONING);
     s.imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][2] = q_mdps * INS_RAD_RTS_PER_MDPS_RTHZ;
     return s;
 }
@@ -704,10 +689,7 @@ static void test_free_inertial_row(void **state)
     (void)state;
     traj *tr = in_lane_stop();
     mc_scene sc = quiet_scene_named("fi", 5, 9);
-    for (int a = 0; a < 3; ++a) {
-        sc.imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][a] = 5.0 * INS_RAD_RTS_PER_MDPS_RTHZ;
-        sc.imu.value[INS_SENSOR_ACCEL][INS_KIND_WHITE][a] = 200.0 * INS_MPS_RTS_PER_UG_RTHZ;
-    }
+    set_white_noise(&sc, 5.0, 200.0);
     mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = 5, .seed = 9, .threads = 1};
     const size_t len = tr->n * MC_N_CHAN;
     double *a = malloc(len * sizeof(double)), *b = malloc(len * sizeof(double));
@@ -746,24 +728,11 @@ static void test_mc_run_refuses_aided(void **state)
     traj_free(tr);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_zero_noise_stop),
-        cmocka_unit_test(test_zero_noise_circle),
-        cmocka_unit_test(test_radius_scale),
-        cmocka_unit_test(test_slip_curve),
-        cmocka_unit_test(test_abs_cycle),
-        cmocka_unit_test(test_ticks),
-        cmocka_unit_test(test_heading_white),
-        cmocka_unit_test(test_radius_prediction),
-        cmocka_unit_test(test_mean_speed_steer_offset),
-        cmocka_unit_test(test_initial_down_not_navigated),
-        cmocka_unit_test(test_slip_row),
-        cmocka_unit_test(test_threads),
-        cmocka_unit_test(test_percentile_rows),
-        cmocka_unit_test(test_free_inertial_row),
-        cmocka_unit_test(test_mc_run_refuses_aided),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_zero_noise_stop), cmocka_unit_test(test_zero_noise_circle),
+          cmocka_unit_test(test_radius_scale), cmocka_unit_test(test_slip_curve),
+          cmocka_unit_test(test_abs_cycle), cmocka_unit_test(test_ticks),
+          cmocka_unit_test(test_heading_white), cmocka_unit_test(test_radius_prediction),
+          cmocka_unit_test(test_mean_speed_steer_offset),
+          cmocka_unit_test(test_initial_down_not_navigated), cmocka_unit_test(test_slip_row),
+          cmocka_unit_test(test_threads), cmocka_unit_test(test_percentile_rows),
+          cmocka_unit_test(test_free_inertial_row), cmocka_unit_test(test_mc_run_refuses_aided))

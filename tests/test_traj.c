@@ -31,6 +31,7 @@
 #include "ins_strapdown.h"
 #include "ins_units.h"
 #include "traj.h"
+#include "test_main.h"
 #include "test_util.h"
 #include "test_traj_util.h"
 #include "test_msg_util.h"
@@ -521,19 +522,29 @@ static void test_bad_files(void **state)
     assert_int_equal(n_failed, 0);
 }
 
+/*
+ * Reads the bad trajectory file `path`, which must fail with INS_ERR_INPUT and
+ * leave the output untouched; splits its message into up to `max` lines[] (in
+ * buf, size bytes: split_msg) and returns their count.
+ */
+static size_t bad_read_lines(const char *path, char *buf, size_t size, char **lines, size_t max)
+{
+    traj *tr = sentinel;
+    ins_err err = {{0}};
+    assert_int_equal(traj_read_csv(path, &tr, &err), INS_ERR_INPUT);
+    assert_ptr_equal(tr, sentinel);
+    return split_msg(err.msg, buf, size, lines, max);
+}
+
 /* Three bad rows (lines 6, 9, 12): all three reported, in order, the first
  * exactly as a reader that stops at the first problem words it. */
 static void test_multi_problems(void **state)
 {
     (void)state;
     const char *path = BAD_DIR "/traj_multi_three.csv";
-    traj *tr = sentinel;
-    ins_err err = {{0}};
-    assert_int_equal(traj_read_csv(path, &tr, &err), INS_ERR_INPUT);
-    assert_ptr_equal(tr, sentinel);
     char buf[INS_ERR_MSG_BYTES];
     char *lines[8];
-    assert_int_equal(split_msg(err.msg, buf, sizeof buf, lines, 8), 3);
+    assert_int_equal(bad_read_lines(path, buf, sizeof buf, lines, 8), 3);
     char first[600];
     snprintf(first, sizeof first,
              "%s:6: column v_n_mps (field 5): 'nan' is not finite (expected a finite number)",
@@ -550,13 +561,9 @@ static void test_multi_bound(void **state)
 {
     (void)state;
     const char *path = BAD_DIR "/traj_multi_fifty.csv";
-    traj *tr = sentinel;
-    ins_err err = {{0}};
-    assert_int_equal(traj_read_csv(path, &tr, &err), INS_ERR_INPUT);
-    assert_ptr_equal(tr, sentinel);
     char buf[INS_ERR_MSG_BYTES];
     char *lines[16];
-    assert_int_equal(split_msg(err.msg, buf, sizeof buf, lines, 16), 11);
+    assert_int_equal(bad_read_lines(path, buf, sizeof buf, lines, 16), 11);
     for (int i = 0; i < 10; i++) {
         assert_at_line(lines[i], path, 6 + i);
     }
@@ -589,13 +596,9 @@ static void test_multi_truncated(void **state)
     fclose(in);
     assert_int_equal(fclose(out), 0);
 
-    traj *tr = sentinel;
-    ins_err err = {{0}};
-    assert_int_equal(traj_read_csv(path, &tr, &err), INS_ERR_INPUT);
-    assert_ptr_equal(tr, sentinel);
     char buf[INS_ERR_MSG_BYTES];
     char *lines[16];
-    size_t n = split_msg(err.msg, buf, sizeof buf, lines, 16);
+    size_t n = bad_read_lines(path, buf, sizeof buf, lines, 16);
     assert_true(n >= 3 && n < 11);
     for (size_t i = 0; i + 1 < n; i++) {
         assert_at_line(lines[i], path, 6 + (int)i);
@@ -895,25 +898,12 @@ static void test_gen_strapdown_consistency(void **state)
     traj_free(fine);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_alloc_free),
-        cmocka_unit_test(test_column_names),
-        cmocka_unit_test(test_round_trip_bit_exact),
-        cmocka_unit_test(test_write_failures),
-        cmocka_unit_test(test_read_tolerated_forms),
-        cmocka_unit_test(test_read_directory_and_missing),
-        cmocka_unit_test(test_bad_files),
-        cmocka_unit_test(test_estimate_rows),
-        cmocka_unit_test(test_multi_problems),
-        cmocka_unit_test(test_multi_bound),
-        cmocka_unit_test(test_multi_truncated),
-        cmocka_unit_test(test_gen_in_lane_values),
-        cmocka_unit_test(test_gen_trapezoid_consistency),
-        cmocka_unit_test(test_gen_asymmetric),
-        cmocka_unit_test(test_gen_bad_params),
-        cmocka_unit_test(test_gen_strapdown_consistency),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_alloc_free), cmocka_unit_test(test_column_names),
+          cmocka_unit_test(test_round_trip_bit_exact), cmocka_unit_test(test_write_failures),
+          cmocka_unit_test(test_read_tolerated_forms),
+          cmocka_unit_test(test_read_directory_and_missing), cmocka_unit_test(test_bad_files),
+          cmocka_unit_test(test_estimate_rows), cmocka_unit_test(test_multi_problems),
+          cmocka_unit_test(test_multi_bound), cmocka_unit_test(test_multi_truncated),
+          cmocka_unit_test(test_gen_in_lane_values),
+          cmocka_unit_test(test_gen_trapezoid_consistency), cmocka_unit_test(test_gen_asymmetric),
+          cmocka_unit_test(test_gen_bad_params), cmocka_unit_test(test_gen_strapdown_consistency))
