@@ -541,16 +541,19 @@ static double *lag_sums_fft(const ins_linear *lin, unsigned u, const ins_lin_noi
     return c;
 }
 
-/* z covariance at K (Ψ coordinates) into zc, from the sums before K and f_K. */
+/*
+ * z covariance at K (Ψ coordinates) into zc, from the sums before K and f_K
+ * (weighted by w_K: f = w_K·F_K; fr = w_rest·F_K, the pre-period's part).
+ */
 static void z_cov(const cov_sums *s, const ins_lin_noise_cov *cov, const double c[9],
-                  const double f[9], double rho_k, double zc[81])
+                  const double f[9], const double fr[9], double rho_k, double zc[81])
 {
     double sk[9], tk[9];
     memcpy(zc, s->qd, 81 * sizeof *zc);
     add_sym(zc, 1.0, c, f);
     add_sym(zc, 0.5 * cov->r[0], f, f);
     for (int i = 0; i < 9; ++i) {
-        sk[i] = s->sd[i] + f[i];
+        sk[i] = s->sd[i] + fr[i];
         tk[i] = s->td[i] + rho_k * f[i];
     }
     if (cov->n_pre > 0) {
@@ -625,6 +628,51 @@ ins_status ins_linear_state_mean(const ins_linear *lin, unsigned u, const double
     return INS_OK;
 }
 
+/* v *= a */
+static void scale9(double v[9], double a)
+{
+    for (int i = 0; i < 9; ++i) {
+        v[i] *= a;
+    }
+}
+
+/*
+ * The weighted factors of ins_linear_state_cov: wl->d, wl->f copies of
+ * lin's with column u of step j times w[j] (the other columns unread).
+ * Returns INS_OK or INS_ERR_NOMEM (wl untouched).
+ */
+static ins_status weighted_factors(const ins_linear *lin, unsigned u, const double *w,
+                                   ins_linear *wl)
+{
+    const size_t n = lin->n;
+    double *d = malloc(n * 54 * sizeof *d), *f = malloc(n * 54 * sizeof *f);
+    if (d == NULL || f == NULL) {
+        free(d);
+        free(f);
+        return INS_ERR_NOMEM;
+    }
+    memcpy(d, lin->d, n * 54 * sizeof *d);
+    memcpy(f, lin->f, n * 54 * sizeof *f);
+    for (size_t j = 0; j < n; ++j) {
+        for (int a = 0; a < 9; ++a) {
+            d[54 * j + 6 * (size_t)a + u] *= w[j];
+            f[54 * j + 6 * (size_t)a + u] *= w[j];
+        }
+    }
+    wl->d = d;
+    wl->f = f;
+    return INS_OK;
+}
+
+/* Frees what weighted_factors made (nothing when wl shares lin's factors). */
+static void weighted_free(const ins_linear *lin, ins_linear *wl)
+{
+    if (wl->d != lin->d) {
+        free(wl->d);
+        free(wl->f);
+    }
+}
+
 ins_status ins_linear_state_cov(const ins_linear *lin, unsigned u, const ins_lin_noise_cov *cov,
                                 double *p, ins_err *err)
 {
@@ -639,10 +687,17 @@ ins_status ins_linear_state_cov(const ins_linear *lin, unsigned u, const ins_lin
                     u, cov->n, lin->n);
         return INS_ERR_INPUT;
     }
+    ins_linear wl = *lin; /* the weighted case: D_j, F_j of column u times w_j */
+    if (cov->weight != NULL && weighted_factors(lin, u, cov->weight, &wl) != INS_OK) {
+        ins_err_set(err, "linear covariance of %zu samples: out of memory", lin->n);
+        return INS_ERR_NOMEM;
+    }
+    const double w_rest = cov->weight != NULL ? cov->w_rest : 1.0;
     double *c_all = NULL;
     if (cov->n_r > LAG_FFT_MIN) {
-        c_all = lag_sums_fft(lin, u, cov);
+        c_all = lag_sums_fft(&wl, u, cov);
         if (c_all == NULL) {
+            weighted_free(lin, &wl);
             ins_err_set(err, "linear covariance of %zu samples: out of memory", lin->n);
             return INS_ERR_NOMEM;
         }
@@ -650,27 +705,31 @@ ins_status ins_linear_state_cov(const ins_linear *lin, unsigned u, const ins_lin
     cov_sums s;
     memset(&s, 0, sizeof s);
     for (size_t k = 0; k < lin->n; ++k) {
-        double c[9], f[9], d[9], zc[81];
+        double c[9], f[9], fr[9], d[9], dr[9], zc[81];
         const double rho_k = cov->rho != NULL ? cov->rho[k] : 0.0;
         if (c_all != NULL) {
             memcpy(c, c_all + 9 * k, sizeof c);
         } else {
-            lag_sum(lin, u, cov, k, c);
+            lag_sum(&wl, u, cov, k, c);
         }
-        column(lin->f + 54 * k, u, f);
-        z_cov(&s, cov, c, f, rho_k, zc);
+        column(wl.f + 54 * k, u, f);
+        column(lin->f + 54 * k, u, fr);
+        scale9(fr, w_rest);
+        z_cov(&s, cov, c, f, fr, rho_k, zc);
         congruence(lin->phi + 81 * k, zc, p + 81 * k);
         if (k + 1 < lin->n) {
-            column(lin->d + 54 * k, u, d);
+            column(wl.d + 54 * k, u, d);
+            column(lin->d + 54 * k, u, dr);
             add_sym(s.qd, 1.0, c, d);
             add_sym(s.qd, 0.5 * cov->r[0], d, d);
             for (int i = 0; i < 9; ++i) {
-                s.sd[i] += d[i];
+                s.sd[i] += w_rest * dr[i];
                 s.td[i] += rho_k * d[i];
             }
         }
     }
     free(c_all);
+    weighted_free(lin, &wl);
     return INS_OK;
 }
 
@@ -684,9 +743,31 @@ void ins_lin_cov_free(ins_lin_noise_cov *cov)
     free(cov->r);
     free(cov->rho);
     free(cov->shape);
+    free(cov->weight);
     cov->r = NULL;
     cov->rho = NULL;
     cov->shape = NULL;
+    cov->weight = NULL;
+}
+
+ins_status ins_lin_cov_weight(ins_lin_noise_cov *cov, const double *sig, size_t stride,
+                              double sig_rest, ins_err *err)
+{
+    if (cov->shape != NULL || cov->weight != NULL || cov->n_r == 0) {
+        ins_err_set(err, "weighted statistics: not a stationary record");
+        return INS_ERR_INPUT;
+    }
+    double *w = malloc(cov->n * sizeof *w);
+    if (w == NULL) {
+        ins_err_set(err, "weighted statistics of %zu samples: out of memory", cov->n);
+        return INS_ERR_NOMEM;
+    }
+    for (size_t j = 0; j < cov->n; ++j) {
+        w[j] = sig[j * stride];
+    }
+    cov->weight = w;
+    cov->w_rest = sig_rest;
+    return INS_OK;
 }
 
 ins_status ins_lin_cov_white(const ins_noise_cfg *cfg, double q, ins_lin_noise_cov *cov,
@@ -699,8 +780,15 @@ ins_status ins_lin_cov_white(const ins_noise_cfg *cfg, double q, ins_lin_noise_c
     }
     const double var = q * q * cfg->fs_hz;
     r[0] = var;
-    *cov = (ins_lin_noise_cov){
-        cfg->nav_samples, cfg->pre_samples, 1, r, NULL, (double)cfg->pre_samples * var, NULL};
+    *cov = (ins_lin_noise_cov){cfg->nav_samples,
+                               cfg->pre_samples,
+                               1,
+                               r,
+                               NULL,
+                               (double)cfg->pre_samples * var,
+                               NULL,
+                               NULL,
+                               0.0};
     return INS_OK;
 }
 
@@ -719,7 +807,7 @@ ins_status ins_lin_cov_turn_on(const ins_noise_cfg *cfg, double b, ins_lin_noise
         r[i] = b * b;
         rho[i] = (double)np * b * b;
     }
-    *cov = (ins_lin_noise_cov){n, np, n, r, rho, (double)np * (double)np * b * b, NULL};
+    *cov = (ins_lin_noise_cov){n, np, n, r, rho, (double)np * (double)np * b * b, NULL, NULL, 0.0};
     return INS_OK;
 }
 
@@ -761,7 +849,7 @@ ins_status ins_lin_cov_quant(const ins_noise_cfg *cfg, double qn, ins_lin_noise_
     if (np > 0) {
         rho[0] = -v;
     }
-    *cov = (ins_lin_noise_cov){n, np, n_r, r, rho, np > 0 ? 2.0 * v : 0.0, NULL};
+    *cov = (ins_lin_noise_cov){n, np, n_r, r, rho, np > 0 ? 2.0 * v : 0.0, NULL, NULL, 0.0};
     return INS_OK;
 }
 
@@ -830,7 +918,7 @@ static ins_status cov_from_autocov(const double *full, size_t n, size_t np, ins_
     memcpy(r, full, n * sizeof *r);
     double pi = 0.0;
     pre_sums(full, np, n, rho, &pi);
-    *cov = (ins_lin_noise_cov){n, np, n, r, rho, pi, NULL};
+    *cov = (ins_lin_noise_cov){n, np, n, r, rho, pi, NULL, NULL, 0.0};
     return INS_OK;
 }
 

@@ -59,16 +59,24 @@ enum {
  * is the rank-one case Cov(u_i, u_j) = shape[i]·shape[j]: shape non-NULL,
  * n_r = 0, r, rho NULL, pi 0. A constant bias (ins_lin_cov_turn_on) is
  * the stationary special case of a constant shape.
+ * A stationary record times a known signal (the 1/f scale-factor
+ * instability), u_j = w_j·x_{n_pre+j} − w_rest·m, is the weighted case:
+ * weight[j] = w_j non-NULL, w_rest the weight of the pre-period (the
+ * at-rest signal), so Cov(u_i, u_j) = w_i w_j r[|i−j|]
+ * − w_rest(w_i rho[i] + w_j rho[j])/n_pre + w_rest² pi/n_pre².
+ * weight NULL: w_j = w_rest = 1.
  * Owned arrays; free with ins_lin_cov_free.
  */
 typedef struct ins_lin_noise_cov {
-    size_t n;      /* navigation samples */
-    size_t n_pre;  /* pre-period samples, 0 = no subtraction */
-    size_t n_r;    /* lags stored in r */
-    double *r;     /* [n_r] (unit²) */
-    double *rho;   /* [n] or NULL (unit²) */
-    double pi;     /* (unit²) */
-    double *shape; /* [n] or NULL: the rank-one case (unit) */
+    size_t n;       /* navigation samples */
+    size_t n_pre;   /* pre-period samples, 0 = no subtraction */
+    size_t n_r;     /* lags stored in r */
+    double *r;      /* [n_r] (unit²) */
+    double *rho;    /* [n] or NULL (unit²) */
+    double pi;      /* (unit²) */
+    double *shape;  /* [n] or NULL: the rank-one case (unit) */
+    double *weight; /* [n] or NULL: the weighted case (signal per unit of the record) */
+    double w_rest;  /* the weighted case's pre-period weight */
 } ins_lin_noise_cov;
 
 /*
@@ -114,6 +122,18 @@ ins_status ins_lin_cov_pink_filter(const ins_noise_cfg *cfg, double b, ins_lin_n
  */
 ins_status ins_lin_cov_turn_on(const ins_noise_cfg *cfg, double b, ins_lin_noise_cov *cov,
                                ins_err *err);
+
+/*
+ * ins_lin_cov_weight - makes the stationary statistics *cov (a record x of
+ * ins_lin_cov_pink, say) those of the record times a true signal: u_j =
+ * sig_j·x_{n_pre+j} − sig_rest·m, sig_j = sig[j·stride] (the weighted case
+ * above; the 1/f scale-factor instability: the relative error x times the
+ * signal, the pre-period seeing the at-rest signal sig_rest). Returns INS_OK,
+ * INS_ERR_NOMEM or INS_ERR_INPUT (cov rank-one or already weighted); cov is
+ * untouched on failure.
+ */
+ins_status ins_lin_cov_weight(ins_lin_noise_cov *cov, const double *sig, size_t stride,
+                              double sig_rest, ins_err *err);
 
 /*
  * ins_lin_cov_scale_factor - a scale-factor error s·z, z ~ N(0,1), on an

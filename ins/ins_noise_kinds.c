@@ -3,6 +3,8 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "ins_closed_form.h"
 #include "ins_noise_terms.h"
@@ -95,6 +97,64 @@ static ins_status gen_nonlin_fixed(const ins_noise_ctx *ctx, ins_rng *rng, doubl
     return INS_OK;
 }
 
+/*
+ * The raw navigation window of one 1/f record of coefficient b into
+ * win[0..n) (zeroed first) and its pre-period mean *m (0 without one): the
+ * filter bank when the context carries one, else the FFT record.
+ */
+static ins_status pink_raw(const ins_noise_ctx *ctx, ins_rng *rng, double b, double *win, double *m)
+{
+    const ins_noise_cfg *cfg = ins_noise_gen_cfg(ctx->gen);
+    const size_t n = cfg->nav_samples, np = cfg->pre_samples;
+    if (ctx->pink_filter != NULL) {
+        memset(win, 0, n * sizeof *win);
+        ins_pink_filter_add_raw(ctx->pink_filter, rng, b, win, m);
+        return INS_OK;
+    }
+    double *rec = malloc(cfg->record_samples * sizeof *rec);
+    if (rec == NULL) {
+        return INS_ERR_NOMEM;
+    }
+    ins_status st = ins_noise_pink_record(ctx->gen, rng, b, rec);
+    if (st == INS_OK) {
+        double sum = 0.0;
+        for (size_t i = 0; i < np; ++i) {
+            sum += rec[i];
+        }
+        *m = np > 0 ? sum / (double)np : 0.0;
+        memcpy(win, rec + np, n * sizeof *win);
+    }
+    free(rec);
+    return st;
+}
+
+/*
+ * The 1/f scale-factor instability: one 1/f record y of coefficient b is
+ * the relative error, so the axis reads (1 + y_j)·x_j; the pre-period saw
+ * the at-rest signal, so its mean x_rest·m (m the pre-period mean of y) is
+ * taken for bias and subtracted: out_j += x_j·y_{n_pre+j} − x_rest·m.
+ */
+static ins_status gen_sf_pink(const ins_noise_ctx *ctx, ins_rng *rng, double b, double *out)
+{
+    if (ctx->signal.x == NULL) {
+        return INS_ERR_INPUT;
+    }
+    const size_t n = ins_noise_gen_cfg(ctx->gen)->nav_samples;
+    double *win = malloc(n * sizeof *win), m = 0.0;
+    if (win == NULL) {
+        return INS_ERR_NOMEM;
+    }
+    ins_status st = pink_raw(ctx, rng, b, win, &m);
+    if (st == INS_OK) {
+        const double offset = ctx->signal.rest * m;
+        for (size_t j = 0; j < n; ++j) {
+            out[j] += ctx->signal.x[j * ctx->signal.stride] * win[j] - offset;
+        }
+    }
+    free(win);
+    return st;
+}
+
 /* ---- exact statistics (ins_linear.h) ---- */
 
 static ins_status cov_white(const ins_noise_cfg *cfg, ins_pink_gen pink,
@@ -146,6 +206,29 @@ static ins_status cov_scale_factor(const ins_noise_cfg *cfg, ins_pink_gen pink,
         return INS_ERR_INPUT;
     }
     return ins_lin_cov_scale_factor(cfg, s, signal->x, signal->stride, signal->rest, cov, err);
+}
+
+/* The 1/f record's statistics (the scene's generator) weighted by the true signal. */
+static ins_status cov_sf_pink(const ins_noise_cfg *cfg, ins_pink_gen pink,
+                              const ins_axis_signal *signal, double b, ins_lin_noise_cov *cov,
+                              ins_err *err)
+{
+    if (signal == NULL || signal->x == NULL) {
+        ins_err_set(err, "scale-factor instability statistics: no true signal given");
+        return INS_ERR_INPUT;
+    }
+    ins_lin_noise_cov c = {0};
+    ins_status st = cov_pink(cfg, pink, signal, b, &c, err);
+    if (st == INS_OK) {
+        const double rest = cfg->pre_samples > 0 ? signal->rest : 0.0;
+        st = ins_lin_cov_weight(&c, signal->x, signal->stride, rest, err);
+    }
+    if (st != INS_OK) {
+        ins_lin_cov_free(&c);
+        return st;
+    }
+    *cov = c;
+    return INS_OK;
 }
 
 /* ---- closed forms (ins_closed_form.h) ---- */
@@ -511,6 +594,27 @@ const ins_noise_kind ins_noise_kinds[INS_N_KINDS] = {
          .shared = 1,
          .fixed = 1,
          .gen = gen_nonlin_fixed},
+    /*
+     * 1/f scale-factor instability (seed ch. 3, Fig. 3.14): the relative
+     * scale-factor error is a 1/f process whose Allan floor is the value
+     * (as the bias instability's: B = value/0.664), multiplying the true
+     * signal. At a constant rate Ω the output's Allan floor is
+     * √(σ_BIS² + (Ω·σ_SFI)²). No Allan line (a gyro at rest has nothing to
+     * multiply); linear in the record, so an exact prediction
+     * (ins_lin_cov_weight).
+     */
+    [INS_KIND_SF_PINK] = {.id = INS_KIND_SF_PINK,
+                          .name = "sf_pink",
+                          .source = INS_SOURCE_SFI,
+                          .shape = INS_SHAPE_SCALE,
+                          .bound_text = SF_WORDS,
+                          .sensor = {{"SFI", "sf_instability", U(PPM, PCT), MAX_SF, NULL, GYRO},
+                                     {"SFI", "sf_instability", U(PPM, PCT), MAX_SF, NULL, ACCEL}},
+                          .value_per_level = INS_BIS_FLOOR_PER_B,
+                          .uses_pink = 1,
+                          .uses_signal = 1,
+                          .gen = gen_sf_pink,
+                          .cov = cov_sf_pink},
     /* output stage (mc_run.c): clipped to ±range, counted; rounded to the LSB */
     [INS_KIND_RANGE] = {.id = INS_KIND_RANGE,
                         .name = "range",

@@ -3,8 +3,8 @@
  *
  * One const row per kind of error term (ARW/VRW white noise, 1/f bias
  * instability, rate random walk, turn-on bias, quantization, temperature
- * ramp, scale factor) says everything the simulator knows about it: its names, its scene
- * key and unit for the gyro and the accelerometer, its generator (one
+ * ramp, scale factor and its 1/f instability, ...) says everything the simulator knows about it:
+ * its names, its scene key and unit for the gyro and the accelerometer, its generator (one
  * signature for all), its noise statistics for the exact linear prediction
  * (ins_linear.h), its closed form (ins_closed_form.h), its Allan deviation
  * and PSD theory (seed eqs 2.10-2.15), and whether redundant sensors share
@@ -47,6 +47,7 @@ typedef enum ins_kind {
     INS_KIND_GSENS_FIXED,  /* its fixed form */
     INS_KIND_NONLIN,       /* scale-factor nonlinearity k·x²/FS (FS = the range), 1σ */
     INS_KIND_NONLIN_FIXED, /* its fixed form */
+    INS_KIND_SF_PINK,      /* 1/f scale-factor instability: a 1/f relative error times the signal */
     INS_KIND_RANGE,        /* output stage: the output clipped to ±range (not a term) */
     INS_KIND_RESOLUTION,   /* output stage: the output rounded to the LSB (not a term) */
     INS_N_KINDS

@@ -337,9 +337,11 @@ static void window_add(const ins_pink_filter *pf, const double *restrict z, doub
     }
 }
 
-/* ins_pink_filter_add - see ins_pink_filter.h. */
-void ins_pink_filter_add(ins_pink_filter *pf, ins_rng *rng, double b, double *out)
+/* ins_pink_filter_add_raw - see ins_pink_filter.h. */
+void ins_pink_filter_add_raw(ins_pink_filter *pf, ins_rng *rng, double b, double *out,
+                             double *pre_mean)
 {
+    *pre_mean = 0.0;
     if (b == 0.0) {
         return;
     }
@@ -355,7 +357,16 @@ void ins_pink_filter_add(ins_pink_filter *pf, ins_rng *rng, double b, double *ou
     out[0] += y0;
     window_add(pf, z + head * k, b, m, out);
     if (n_pre > 0) {
-        const double mean = sum_pre / (double)n_pre;
+        *pre_mean = sum_pre / (double)n_pre;
+    }
+}
+
+/* ins_pink_filter_add - see ins_pink_filter.h: the raw window less the pre-period mean. */
+void ins_pink_filter_add(ins_pink_filter *pf, ins_rng *rng, double b, double *out)
+{
+    double mean = 0.0;
+    ins_pink_filter_add_raw(pf, rng, b, out, &mean);
+    if (pf->cfg.pre_samples > 0 && b != 0.0) {
         for (size_t j = 0; j < pf->cfg.nav_samples; j++) {
             out[j] -= mean;
         }

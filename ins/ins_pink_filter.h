@@ -117,4 +117,13 @@ size_t ins_pink_filter_variates(const ins_pink_filter *pf);
  */
 void ins_pink_filter_add(ins_pink_filter *pf, ins_rng *rng, double b, double *out);
 
+/*
+ * ins_pink_filter_add_raw - as ins_pink_filter_add (the same draws), but the
+ * window is added without the subtraction and the pre-period mean is
+ * returned in *pre_mean (0 with n_pre = 0 or b = 0): for a kind that
+ * multiplies the record by a signal (the 1/f scale-factor instability).
+ */
+void ins_pink_filter_add_raw(ins_pink_filter *pf, ins_rng *rng, double b, double *out,
+                             double *pre_mean);
+
 #endif

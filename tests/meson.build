@@ -30,6 +30,7 @@ unit_tests = {
   'ekf' : [ins_dep],
   'budget' : [mc_dep],
   'scale_factor' : [mc_dep],
+  'sf_instability' : [mc_dep],
   'datasheet' : [mc_dep],
   'initial' : [mc_dep],
   'deterministic' : [mc_dep],
