@@ -56,6 +56,9 @@ test('api_null', executable('test_api_null', 'test_api_null.c',
 sh = find_program('sh')
 test('cli', sh, args : [files('test_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 600)
+test('metamorphic', sh,
+  args : [files('test_metamorphic.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('allan_cli', sh,
   args : [files('test_allan_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
