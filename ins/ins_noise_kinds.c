@@ -587,6 +587,8 @@ const ins_noise_kind ins_noise_kinds[INS_N_KINDS] = {
         {.id = INS_KIND_NONLIN_FIXED,
          .name = "nonlin_fixed",
          .source = INS_SOURCE_FIXED,
+         .shape = INS_SHAPE_SCALE_SIGNED, /* one unit's signed coefficient, as sf_fixed */
+         .bound_text = SF_WORDS,
          .sensor = {{"SF-nonlin-fixed", "sf_nonlin_fixed", U(PPM, PCT), MAX_SF, NULL, GYRO},
                     {"SF-nonlin-fixed", "sf_nonlin_fixed", U(PPM, PCT), MAX_SF, NULL, ACCEL}},
          .value_per_level = 1.0,

@@ -260,6 +260,30 @@ static void test_bounds(void **state)
 }
 
 /*
+ * Signed fixed values: sf_nonlin_fixed_ppm is one unit's signed coefficient
+ * (doc/DESIGN.md), so -3000 is read as -3e-3, as sf_fixed_ppm is; the
+ * bound is the magnitude's (1e6 ppm). And the 1/f scale-factor
+ * instability's two units: 0.02 % = 200 ppm = 2e-4.
+ */
+static void test_signed_fixed(void **state)
+{
+    (void)state;
+    mc_scene s;
+    read_ok(put("sg.yaml", "trajectory: t.csv\nimu:\n  gyro: {range_dps: 500, "
+                           "sf_nonlin_fixed_ppm: [-3000, -3000, -3000], sf_instability_pct: 0.02}\n"
+                           "  accel: {range_g: 16, sf_nonlin_fixed_ppm: -3000, "
+                           "sf_instability_ppm: 200}\n"),
+            &s);
+    near3(G(s, NONLIN_FIXED), -3e-3, "gyro sf_nonlin_fixed_ppm");
+    near3(A(s, NONLIN_FIXED), -3e-3, "accel sf_nonlin_fixed_ppm");
+    near3(G(s, SF_PINK), 2e-4, "sf_instability_pct");
+    near3(A(s, SF_PINK), 2e-4, "sf_instability_ppm");
+    read_bad(put("sg2.yaml", "trajectory: t.csv\nimu:\n  gyro: {range_dps: 500, "
+                             "sf_nonlin_fixed_ppm: -1e6}\n"),
+             "sg2.yaml:3: imu.gyro.sf_nonlin_fixed_ppm: -1e6 is too large in magnitude", NULL);
+}
+
+/*
  * imu: FILE.yaml, relative to the scene's directory: the same values as the
  * inline mapping; the included file is read as strictly (unknown keys,
  * duplicates, types), its problems name it and its line and the scene line
@@ -441,6 +465,7 @@ int main(void)
         cmocka_unit_test(test_include),
         cmocka_unit_test(test_kalibr),
         cmocka_unit_test(test_library),
+        cmocka_unit_test(test_signed_fixed),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
