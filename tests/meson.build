@@ -59,6 +59,9 @@ test('cli', sh, args : [files('test_cli.sh'), strapsim.full_path(), meson.projec
 test('metamorphic', sh,
   args : [files('test_metamorphic.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('report_fixes', sh,
+  args : [files('test_report_fixes.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('allan_cli', sh,
   args : [files('test_allan_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

@@ -605,9 +605,12 @@ static void row_values(const mc_predict *p, size_t i, int all, size_t k, mc_pred
     r->fixed = !all && mc_predict_term_fixed(&p->terms[i]);
     for (int c = 0; c < MC_N_CHAN; ++c) {
         const double tot = mc_predict_sigma_total(p, k, c);
-        const double s = all ? tot : r->fixed ? 0.0 : sqrt(mc_predict_var(p, i, k, c));
+        const double mean = all ? mc_predict_mean_total(p, k, c) : mc_predict_mean(p, i, k, c);
+        /* a fixed term's σ is 0 where its mean is predicted, none (NaN) where it is not */
+        const double fixed_s = isfinite(mean) ? 0.0 : NAN;
+        const double s = all ? tot : r->fixed ? fixed_s : sqrt(mc_predict_var(p, i, k, c));
         r->sigma_m[c] = s;
-        r->mean_m[c] = all ? mc_predict_mean_total(p, k, c) : mc_predict_mean(p, i, k, c);
+        r->mean_m[c] = mean;
         r->share[c] = !r->fixed && tot > 0.0 ? s * s / (tot * tot) : NAN;
     }
 }

@@ -356,6 +356,19 @@ static void summary_tail(ins_outfile *o, const mc_report_in *in, size_t r, size_
     ins_outfile_printf(o, "\n");
 }
 
+/* The exact linear σ and MC/exact columns of summary.csv (empty where there is none). */
+static void csv_lin(ins_outfile *o, const final_stats *f)
+{
+    if (isfinite(f->lin)) {
+        ins_outfile_printf(o, ",%.10g,", f->lin);
+        if (f->lin > 0.0) {
+            ins_outfile_printf(o, "%.6g", f->sigma / f->lin);
+        }
+    } else {
+        ins_outfile_printf(o, ",,");
+    }
+}
+
 /* The rows of report time r (sample k) after the final time's: every channel, then radial. */
 static void summary_rows_at(ins_outfile *o, const mc_report_in *in, size_t r, size_t k)
 {
@@ -369,7 +382,7 @@ static void summary_rows_at(ins_outfile *o, const mc_report_in *in, size_t r, si
         if (f.cf > 0.0) {
             ins_outfile_printf(o, "%.6g", f.sigma / f.cf);
         }
-        ins_outfile_printf(o, ",,"); /* the exact linear σ: the final time's only */
+        csv_lin(o, &f);
         summary_tail(o, in, r, k, c, pct_chan_of(c));
     }
     ins_outfile_printf(o, "radial,%.10g,%ld,,,,,,,,,,,", in->tr->t_s[k] - in->tr->t_s[0],
@@ -404,14 +417,7 @@ static void write_summary(ins_outfile *o, const mc_report_in *in)
         if (f.cf > 0.0) {
             ins_outfile_printf(o, "%.6g", f.sigma / f.cf);
         }
-        if (isfinite(f.lin)) {
-            ins_outfile_printf(o, ",%.10g,", f.lin);
-            if (f.lin > 0.0) {
-                ins_outfile_printf(o, "%.6g", f.sigma / f.lin);
-            }
-        } else {
-            ins_outfile_printf(o, ",,");
-        }
+        csv_lin(o, &f);
         summary_tail(o, in, r_last, last, c, pct_chan_of(c));
     }
     summary_rows_at(o, in, r_last, last);
