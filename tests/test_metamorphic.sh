@@ -20,9 +20,10 @@
 #  - scale: the seed's noise (white and 1/f, both sensors) times c = 3 gives
 #    the exact linear σ (`strapsim predict --json`, "all") times 3 within
 #    1e-9 (it is linear in the levels), and the Monte Carlo σ (the same
-#    draws times c) times 3 within 1e-4: what is left is the mechanism's
-#    nonlinearity in the error, which grows with the error (measured
-#    4e-6 to 2e-5 on the stop at 200 iterations).
+#    draws times c) times 3 within 1e-3: what is left is the mechanism's
+#    nonlinearity in the error, which grows with the error and varies
+#    with the draws (measured on the stop 4e-6 to 1e-5 at 200 iterations,
+#    7e-5 to 2.2e-4 at the quick tier's 50; a level 10 % off fails).
 . "$(dirname "$0")/lib.sh"
 t_args 2 "STRAPSIM SOURCE_ROOT" "$@"
 S=$(t_abs "$1")
@@ -155,10 +156,10 @@ sig() { awk -F, -v c="$2" '$1 == c { print $5; exit }' "$1"; }
 for c in along cross down; do
     a=$(sig os1/summary.csv $c)
     b=$(sig os3/summary.csv $c)
-    if [ -n "$a" ] && rel_close "$b" "$(awk -v x="$a" 'BEGIN { printf "%.17g", 3 * x }')" 1e-4; then
-        ok "scale: Monte Carlo $c sigma of noise x3 is x3 within 1e-4 ($a m -> $b m, $(awk -v a="$a" -v b="$b" 'BEGIN { printf "%+.1e", b / (3 * a) - 1 }'))"
+    if [ -n "$a" ] && rel_close "$b" "$(awk -v x="$a" 'BEGIN { printf "%.17g", 3 * x }')" 1e-3; then
+        ok "scale: Monte Carlo $c sigma of noise x3 is x3 within 1e-3 ($a m -> $b m, $(awk -v a="$a" -v b="$b" 'BEGIN { printf "%+.1e", b / (3 * a) - 1 }'))"
     else
-        not_ok "scale: Monte Carlo $c sigma x3 within 1e-4" "$a -> $b"
+        not_ok "scale: Monte Carlo $c sigma x3 within 1e-3" "$a -> $b"
     fi
 done
 t_done
