@@ -30,6 +30,7 @@ unit_tests = {
   'ekf' : [ins_dep],
   'budget' : [mc_dep],
   'scale_factor' : [mc_dep],
+  'sf_instability' : [mc_dep],
   'datasheet' : [mc_dep],
   'initial' : [mc_dep],
   'deterministic' : [mc_dep],
@@ -58,6 +59,12 @@ test('api_set', executable('test_api_set', 'test_api_set.c',
 sh = find_program('sh')
 test('cli', sh, args : [files('test_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 600)
+test('metamorphic', sh,
+  args : [files('test_metamorphic.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+test('report_fixes', sh,
+  args : [files('test_report_fixes.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('allan_cli', sh,
   args : [files('test_allan_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
