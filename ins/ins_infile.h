@@ -1,5 +1,5 @@
 /*
- * ins_infile.h - open an input file safely (issue 20: a FIFO blocked forever).
+ * ins_infile.h - open an input file safely (a FIFO once blocked forever).
  *
  * Every reader of strapsim opens its input through ins_infile_open: the file
  * is opened with O_RDONLY | O_NONBLOCK | O_CLOEXEC, so opening a FIFO that no

@@ -86,7 +86,7 @@ ins_status ins_outfile_rename(const char *tmp, const char *path, ins_err *err);
 
 /*
  * ins_outfile_printf - formatted write; a failure is remembered for _close.
- * The final guard of every output file (issue 20): a floating-point argument
+ * The final guard of every output file: a floating-point argument
  * (%e %f %g %a, with any flags, width, precision) that is not finite fails
  * the file, and _close names where it went ("PATH:LINE: non-finite value inf
  * in column NAME", NAME from the file's first line). The conversions of C17

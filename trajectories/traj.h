@@ -100,7 +100,7 @@ ins_status traj_read_csv(const char *path, traj **out, ins_err *err);
 
 /*
  * traj_csv_estimate_rows - the number of data rows of the trajectory file
- * path, counted before it is parsed (issue 20: a memory pre-check): its line
+ * path, counted before it is parsed (a memory pre-check): its line
  * ends after the header row (fread and memchr, about 1 GB/s from the page
  * cache, against the parse's 30 s for 10 M rows), one more for a last line
  * without its end. An upper bound of the rows (empty lines and bad rows

@@ -1,7 +1,7 @@
 /*
  * traj_yaml_guard.h - nesting-depth and size limits on a YAML text, checked
  * while driving libyaml's event parser, before the document is loaded
- * (issue 20: 100 000 nested levels took 50 s inside libyaml, whose scanner
+ * (100 000 nested levels took 50 s inside libyaml, whose scanner
  * is quadratic in the flow depth; an unclosed flow sequence of 1 MiB more
  * than 120 s). The scene reader (montecarlo/scene/mc_scene.c, with its
  * imu:/initial: files) and the maneuver reader (traj_maneuver.c) call it on

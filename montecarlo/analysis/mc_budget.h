@@ -2,7 +2,7 @@
  * mc_budget.h - the error budget: which sensor, axis and noise source costs
  * how much position error, by Monte Carlo (one run per term and one with all
  * terms) and by the exact linear prediction (ins_linear.h), beside the
- * closed forms (doc/DESIGN.md "Exact linear prediction", issue 4).
+ * closed forms (doc/DESIGN.md "Exact linear prediction").
  *
  * Terms are those of the prediction (mc_predict.h), one per row of the
  * table of noise kinds (ins_noise_kinds.h) and axis the scene has.

@@ -79,7 +79,7 @@ int mc_cmd_check(int argc, char **argv)
         return mc_cli_fail(st, &e);
     }
     if (rep.noise_iterations > 0 && !rep.noise_ok) {
-        /* its own Monte Carlo failed: the verdict lacks the noise comparison (issue 20) */
+        /* its own Monte Carlo failed: the verdict lacks the noise comparison */
         fprintf(stderr, "strapsim: error: %s: the noise Monte Carlo failed: %s\n", a.scene_path,
                 rep.noise_fail.msg);
         return MC_EXIT_FAILURE;

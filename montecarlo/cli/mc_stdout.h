@@ -1,5 +1,5 @@
 /*
- * mc_stdout.h - the non-finite guard on standard output (issue 20): the
+ * mc_stdout.h - the non-finite guard on standard output: the
  * tables of run, predict, budget, tradeoff, compare, check, allan, import and modes
  * are held until the command ends (its file descriptor 1 on an unlinked
  * temporary file) and checked as a whole; a table holding a non-finite

@@ -1,6 +1,7 @@
 /*
  * mc_limits.h - limits a run is checked against before its first iteration
- * (issue 9): sample rates no IMU has, and sizes that would exhaust memory.
+ * (bad input found by hostile tests): sample rates no IMU has, and sizes
+ * that would exhaust memory.
  */
 #ifndef MC_LIMITS_H
 #define MC_LIMITS_H
@@ -34,7 +35,7 @@
 ins_status mc_limits_check(const mc_run_cfg *cfg, ins_err *err);
 
 /*
- * mc_limits_check_rows - before a trajectory file is read (issue 20): refuse
+ * mc_limits_check_rows - before a trajectory file is read: refuse
  * one of about rows data rows (traj_csv_estimate_rows, from its size_bytes)
  * whose run with one worker would need more than the process may still
  * allocate (RLIMIT_AS, RLIMIT_DATA) or more than the physical memory: the
