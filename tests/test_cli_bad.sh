@@ -13,7 +13,8 @@
 #   - every row of tests/bad/expected_traj.tsv (same format, bad trajectory
 #     CSVs), skipped while that file does not exist: a valid scene pointing
 #     at the CSV by absolute path is run;
-#   - a missing scene, a directory as the scene, bad option values, and usage
+#   - a missing scene, a directory as the scene, bad option values (import's
+#     --origin and --odometry-vehicle with an empty or a trailing field), and usage
 #     errors (no arguments, unknown command or option, a missing value).
 #     ("run" without SCENE is not a usage error: SCENE defaults to the
 #     default scene.)
@@ -139,6 +140,17 @@ run_case "modes --ekf-budget-iterations abc" 2 "" "0 <= N <= 1e9" "$tmp/out-ekfb
 run_case "predict of an ekf scene" 2 "strapsim: error:" \
     "the filter is not linear in its inputs' errors" "$tmp/out-ekfp" \
     "$exe" predict "$ekf" -o "$tmp/out-ekfp"
+geo=tests/fuzz/corpus/geo/rest_20.csv
+# A list of three values takes exactly three non-empty fields: a trailing
+# comma is an empty fourth field, refused as an empty middle one is.
+for v in "48.7,9.1,300," "48.7,,300" ",9.1,300" "48.7,9.1"; do
+    run_case "import --origin '$v'" 2 "" "--origin expects LAT,LON,H" "$tmp/imp-origin.csv" \
+        "$exe" import "$geo" -o "$tmp/imp-origin.csv" --origin "$v"
+done
+for v in "1.2,1.5,16," "1.2,,16"; do
+    run_case "import --odometry-vehicle '$v'" 2 "" "--odometry-vehicle expects A,B,IS" \
+        "$tmp/imp-odo.csv" "$exe" import "$geo" -o "$tmp/imp-odo.csv" --odometry-vehicle "$v"
+done
 
 # ---- usage ---------------------------------------------------------------
 usage_case "no arguments" 2 "$exe"

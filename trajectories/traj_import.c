@@ -344,6 +344,18 @@ static ins_status check_times(const imp_log *lg, const char *path, ins_err *err)
             return bad(err, path, lg->first_data_line + k, "t_s", detail);
         }
     }
+    const double rate_hz = 1.0 / typical;
+    if (!(rate_hz >= TRAJ_IMPORT_MIN_RATE_HZ && rate_hz <= TRAJ_IMPORT_MAX_RATE_HZ)) {
+        char detail[200];
+        snprintf(detail, sizeof detail,
+                 ": steps of %.10g s are a rate of %.6g Hz (expected %g Hz to %g kHz, the "
+                 "rates a run takes%s)",
+                 typical, rate_hz, TRAJ_IMPORT_MIN_RATE_HZ, TRAJ_IMPORT_MAX_RATE_HZ / 1e3,
+                 rate_hz < TRAJ_IMPORT_MIN_RATE_HZ && rate_hz * 1e3 >= TRAJ_IMPORT_MIN_RATE_HZ
+                     ? "; t_s is in seconds: time stamps in milliseconds?"
+                     : "");
+        return bad(err, path, lg->first_data_line + 1, "t_s", detail);
+    }
     return INS_OK;
 }
 

@@ -22,7 +22,7 @@
  * file), which are then kept. Other columns are ignored; a known stem with
  * another unit is refused naming the accepted ones. Heights are above the WGS84 ellipsoid; roll,
  * pitch, yaw are ZYX Euler angles of the body against the local NED frame at each point; time
- * strictly increasing and uniform.
+ * strictly increasing and uniform, at TRAJ_IMPORT_MIN_RATE_HZ .. TRAJ_IMPORT_MAX_RATE_HZ.
  *
  * Method: positions by GeographicLib's LocalCartesian (ins_geo_to_ned), the
  * attitude carried into the origin's NED frame (C_b^n0 = C_n^n0·C_b^n).
@@ -48,6 +48,11 @@
 #define TRAJ_IMPORT_DEGREE 4
 /* Default half-width of the fit window (s). */
 #define TRAJ_IMPORT_SMOOTH_S 0.05
+/* Sample rates of a log that an import takes (Hz): those a run takes
+ * (MC_MIN_SAMPLE_RATE_HZ .. MC_MAX_SAMPLE_RATE_HZ, mc_limits.h), so that an
+ * import never writes a trajectory that every run refuses. */
+#define TRAJ_IMPORT_MIN_RATE_HZ 1.0
+#define TRAJ_IMPORT_MAX_RATE_HZ 1e5
 
 /* Import options. */
 typedef struct traj_import_opts {

@@ -16,6 +16,7 @@
 
 #include "mc_check.h"
 #include "mc_cli.h"
+#include "mc_limits.h"
 #include "mc_load.h"
 #include "mc_outdir.h"
 #include "mc_predict.h"
@@ -54,19 +55,10 @@ static const char import_help[] =
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failure\n";
 
-/* The three comma-separated fields of s into f (pointers into buf); 1 when there are exactly
- * three. */
-static int split3(const char *s, char buf[256], char *f[3])
-{
-    if (snprintf(buf, 256, "%s", s) >= 256) {
-        return 0;
-    }
-    char *save = NULL;
-    f[0] = strtok_r(buf, ",", &save);
-    f[1] = strtok_r(NULL, ",", &save);
-    f[2] = strtok_r(NULL, ",", &save);
-    return f[0] && f[1] && f[2] && strtok_r(NULL, ",", &save) == NULL;
-}
+/* An import takes the rates a run takes: what it writes must read back. */
+_Static_assert((long)TRAJ_IMPORT_MIN_RATE_HZ == (long)MC_MIN_SAMPLE_RATE_HZ &&
+                   (long)TRAJ_IMPORT_MAX_RATE_HZ == (long)MC_MAX_SAMPLE_RATE_HZ,
+               "the import's rates are a run's");
 
 /* "A,B,IS" into o's odometry vehicle; returns 1 when all three parse and are in range (the
  * scene's odometry: bounds, scenarios/README.md, so that a scene can take the columns). */
@@ -74,7 +66,8 @@ static int parse_odo_vehicle(const char *s, traj_import_opts *o)
 {
     char buf[256], *f[3];
     traj_odo_geometry *g = &o->odo_vehicle;
-    return split3(s, buf, f) && mc_cli_parse_double(f[0], 0.1, 10.0, &g->cg_to_front_m) &&
+    return mc_cli_split_fields(s, buf, sizeof buf, f, 3) &&
+           mc_cli_parse_double(f[0], 0.1, 10.0, &g->cg_to_front_m) &&
            mc_cli_parse_double(f[1], 0.1, 10.0, &g->cg_to_rear_m) &&
            mc_cli_parse_double(f[2], 1.0, 100.0, &g->steering_ratio) && (o->has_odo_vehicle = 1);
 }
@@ -83,7 +76,8 @@ static int parse_odo_vehicle(const char *s, traj_import_opts *o)
 static int parse_origin(const char *s, traj_import_opts *o)
 {
     char buf[256], *f[3];
-    return split3(s, buf, f) && mc_cli_parse_double(f[0], -90.0, 90.0, &o->origin_lat_deg) &&
+    return mc_cli_split_fields(s, buf, sizeof buf, f, 3) &&
+           mc_cli_parse_double(f[0], -90.0, 90.0, &o->origin_lat_deg) &&
            mc_cli_parse_double(f[1], -180.0, 180.0, &o->origin_lon_deg) &&
            mc_cli_parse_double(f[2], -1000.0, 1e5, &o->origin_h_m) && (o->has_origin = 1);
 }

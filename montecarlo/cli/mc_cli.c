@@ -107,6 +107,26 @@ int mc_cli_parse_double(const char *s, double lo, double hi, double *out)
     return 1;
 }
 
+int mc_cli_split_fields(const char *s, char *buf, size_t size, char **f, int n)
+{
+    if (n < 1 || (size_t)snprintf(buf, size, "%s", s) >= size) {
+        return 0;
+    }
+    char *p = buf;
+    for (int i = 0; i < n; ++i) {
+        f[i] = p;
+        char *comma = strchr(p, ',');
+        if (comma != NULL) {
+            *comma = '\0';
+        }
+        if (f[i][0] == '\0' || (comma == NULL) != (i == n - 1)) {
+            return 0; /* an empty field, too few or too many */
+        }
+        p = comma != NULL ? comma + 1 : p;
+    }
+    return 1;
+}
+
 const char *mc_cli_default_scene(char *buf, unsigned long size)
 {
     return mc_default_scene(buf, size); /* ./scenarios/, else the data folder (mc_load.h) */

@@ -68,6 +68,14 @@ int mc_cli_parse_u64(const char *s, unsigned long long *out);
 int mc_cli_parse_double(const char *s, double lo, double hi, double *out);
 
 /*
+ * mc_cli_split_fields - split s ("A,B,C") at every ',' into exactly n
+ * fields, copied into buf (size bytes): f[i] points into buf. Returns 1, or
+ * 0 when s does not fit buf, has another number of fields, or has an empty
+ * one (",B,C", "A,,C", and a trailing comma "A,B,C," alike).
+ */
+int mc_cli_split_fields(const char *s, char *buf, size_t size, char **f, int n);
+
+/*
  * The options several commands share, parsed with their limits and messages
  * in one place. Each returns 0 and sets *out, or prints the usage error for
  * command cmd and returns MC_EXIT_BAD_INPUT.
