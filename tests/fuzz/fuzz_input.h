@@ -22,4 +22,31 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
  */
 const char *fuzz_input_file(const uint8_t *data, size_t size);
 
+/*
+ * fuzz_scratch_dir - a private directory for the readers that take a
+ * directory or resolve relative includes: made on the first call with a tag
+ * in its name (under $TMPDIR, else /dev/shm, else /tmp), the same one
+ * returned for the same tag afterwards, removed with its contents at exit.
+ * NULL when it cannot be made (the input is then skipped).
+ */
+const char *fuzz_scratch_dir(const char *tag);
+
+/*
+ * fuzz_write - replace dir/name (name may hold one subdirectory, made when
+ * missing) with the size bytes of data, plus the line "checksum: HEX"
+ * (FNV-1a 64 of data, as strapsim's checkpoints end) when add_checksum.
+ * Returns 0, or -1 when the file cannot be written.
+ */
+int fuzz_write(const char *dir, const char *name, const uint8_t *data, size_t size,
+               int add_checksum);
+
+/*
+ * fuzz_next_part - the parts of an input that holds several files, separated
+ * by the line FUZZ_PART_SEP: from *pos, the next part's start and length;
+ * *pos moves past it. Returns 0 when no part is left.
+ */
+#define FUZZ_PART_SEP "%%\n"
+int fuzz_next_part(const uint8_t *data, size_t size, size_t *pos, const uint8_t **part,
+                   size_t *len);
+
 #endif

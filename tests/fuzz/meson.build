@@ -11,6 +11,13 @@ fuzz_targets = {
   'log' : [mc_dep],
   'maneuver' : [traj_dep],
   'geo' : [traj_dep],
+  'cov' : [mc_dep],
+  'set' : [mc_dep],
+  'incl' : [mc_dep],
+  'bckpt' : [mc_dep],
+  'pct' : [mc_dep],
+  'cli' : [mc_dep],
+  'plot' : [mc_dep],
 }
 # Shipped files that seed each target (besides corpus/NAME).
 fuzz_shipped = {
@@ -20,6 +27,13 @@ fuzz_shipped = {
   'log' : [],
   'maneuver' : [meson.project_source_root() / 'trajectories' / 'maneuvers'],
   'geo' : [],
+  'cov' : [],
+  'set' : [],
+  'incl' : [],
+  'bckpt' : [],
+  'pct' : [],
+  'cli' : [],
+  'plot' : [],
 }
 fuzz_dir = meson.current_source_dir()
 foreach name, deps : fuzz_targets

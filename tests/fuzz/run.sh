@@ -1,11 +1,17 @@
 #!/bin/sh
 # run.sh - run the libFuzzer targets of tests/fuzz for a bounded time.
 #
-#   sh tests/fuzz/run.sh [SECONDS] [TARGET...]     (default 60 s; all targets)
+#   sh tests/fuzz/run.sh [SECONDS] [TARGET...]     (default: each target's budget; all targets)
 #
 # Targets: traj (trajectory CSV reader), scene (scene YAML reader), ckpt
 # (checkpoint reader), log (IMU-log reader), maneuver (maneuver YAML reader),
-# geo (geodetic log of import). Builds them with clang/clang++ (-Dfuzz=true, ASan +
+# geo (geodetic log of import), cov (initial covariance file), set (--set and
+# --variant overrides), incl (a scene with its include files in a directory),
+# bckpt (budget.ckpt), pct (strapsim.pct), cli (command-line number and list
+# parsers), plot (what plot reads of a directory).
+# Without SECONDS each target runs for its budget: 40 s for the first six,
+# 30 s for the others, 7.5 min in all, so that CI's fuzz stage stays under 8
+# minutes; with SECONDS every target runs that long. Builds them with clang/clang++ (-Dfuzz=true, ASan +
 # UBSan, -fsanitize=fuzzer-no-link on every library) in $FUZZ_BUILD (default
 # build-fuzz; a directory configured before with another compiler must be
 # removed first), then runs each for SECONDS on a scratch corpus seeded from
@@ -21,11 +27,11 @@
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
-secs=${1:-60}
+secs=${1:-budget}
 [ $# -gt 0 ] && shift
-targets=${*:-traj scene ckpt log maneuver geo}
+targets=${*:-traj scene ckpt log maneuver geo cov set incl bckpt pct cli plot}
 build=${FUZZ_BUILD:-$root/build-fuzz}
-case $secs in '' | *[!0-9]*)
+case $secs in budget) ;; '' | *[!0-9]*)
     echo "usage: sh $0 [SECONDS] [TARGET...]" >&2
     exit 2
     ;;
@@ -71,6 +77,7 @@ seed() {
     log) cp "$root"/tests/bad/log_*.csv "$2/" ;;
     maneuver) cp "$root"/trajectories/maneuvers/*.yaml "$root"/tests/bad/maneuver_*.yaml "$2/" ;;
     geo) cp "$root"/tests/bad/geo_*.csv "$2/" ;;
+    cov) cp "$root"/tests/bad/initial_*.csv "$2/" ;;
     esac
     return 0
 }
@@ -88,12 +95,24 @@ for t in $targets; do
     fi
     mkdir -p "$work/$t" "$here/regressions/$t"
     seed "$t" "$work/$t"
+    case $t in # the targets of another reader's format share its dictionary
+    set | incl) d=scene ;;
+    bckpt | pct) d=ckpt ;;
+    *) d=$t ;;
+    esac
     dict=""
-    [ -f "$here/$t.dict" ] && dict="-dict=$here/$t.dict"
+    [ -f "$here/$d.dict" ] && dict="-dict=$here/$d.dict"
+    t_secs=$secs
+    if [ "$secs" = budget ]; then
+        case $t in
+        traj | scene | ckpt | log | maneuver | geo) t_secs=40 ;;
+        *) t_secs=30 ;;
+        esac
+    fi
     log=$work/$t.log
     # -timeout: an input taking > 10 s is a finding; -rss_limit_mb: so is > 2 GB
     # shellcheck disable=SC2086 # $dict is one option or nothing
-    "$exe" "$work/$t" $dict -max_total_time="$secs" -max_len=8192 -timeout=10 \
+    "$exe" "$work/$t" $dict -max_total_time="$t_secs" -max_len=8192 -timeout=10 \
         -rss_limit_mb=2048 -print_final_stats=1 \
         -artifact_prefix="$here/regressions/$t/" >"$log" 2>&1
     rc=$?
