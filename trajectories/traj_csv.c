@@ -8,8 +8,9 @@
  *                         optionally the 4 odometry columns after them
  *   0,0,...               one row per sample, 19 (23) finite numbers each
  *
- * Numbers are parsed with strtod (the C locale's decimal point: a program
- * that calls setlocale must keep LC_NUMERIC = "C").
+ * Numbers are plain decimals (no '+' sign, no hexadecimal), parsed with
+ * strtod (the C locale's decimal point: a program that calls setlocale must
+ * keep LC_NUMERIC = "C").
  */
 #include "traj.h"
 
@@ -212,8 +213,35 @@ static size_t split_fields(char *line, char **fields, size_t max_fields)
 }
 
 /*
- * Parse s as one finite double (strtod, the whole text must be consumed).
- * Returns 0 and *x, 1 for empty, 2 for not a number, 3 for NaN/Inf/overflow.
+ * 1 when s (after leading blanks) is a plain decimal: an optional '-',
+ * digits with an optional fraction, an optional exponent; no '+' sign and no
+ * hexadecimal ("+1", "0x10", "0x1p3" are what strtod would also take, and
+ * what doc/robustness.md "Numbers" refuses).
+ */
+static int plain_decimal(const char *s)
+{
+    s += strspn(s, " \t");
+    s += *s == '-';
+    size_t digits = strspn(s, "0123456789");
+    s += digits;
+    if (*s == '.') {
+        const size_t frac = strspn(s + 1, "0123456789");
+        digits += frac;
+        s += 1 + frac;
+    }
+    if (digits > 0 && (*s == 'e' || *s == 'E')) {
+        s += 1 + (s[1] == '-' || s[1] == '+');
+        const size_t exp = strspn(s, "0123456789");
+        s += exp;
+        digits = exp > 0 ? digits : 0;
+    }
+    return digits > 0 && *s == '\0';
+}
+
+/*
+ * Parse s as one finite double (strtod, the whole text must be consumed, and
+ * be a plain decimal). Returns 0 and *x, 1 for empty, 2 for not a number,
+ * 3 for NaN/Inf/overflow.
  */
 static int parse_finite(const char *s, double *x)
 {
@@ -224,6 +252,9 @@ static int parse_finite(const char *s, double *x)
     errno = 0;
     double v = strtod(s, &end);
     if (end == s || *end != '\0') {
+        return 2;
+    }
+    if (isfinite(v) && !plain_decimal(s)) {
         return 2;
     }
     if (!isfinite(v)) {
@@ -371,8 +402,10 @@ static ins_status meta_number(reader *rd, int key, const char *value, ins_err *e
         range = "a latitude in [-90, 90] deg";
     } else if (strcmp(name, "origin_lon_deg") == 0 && fabs(x) > 360.0) {
         range = "a longitude in [-360, 360] deg";
-    } else if (strcmp(name, "gravity_mps2") == 0 && !(x > 0.0)) {
-        range = "a gravity magnitude > 0 m/s²";
+    } else if (strcmp(name, "origin_h_m") == 0 && !(x >= -1000.0 && x <= 1e5)) {
+        range = "a height in [-1000, 1e5] m, as import's: the Dead Sea to 100 km";
+    } else if (strcmp(name, "gravity_mps2") == 0 && !(x >= 1.0 && x <= 30.0)) {
+        range = "a gravity magnitude in [1, 30] m/s², as import's --gravity-mps2";
     }
     if (range != NULL) {
         ins_err_set(err, "%s:%zu: metadata %s: %.15g is out of range (expected %s)", rd->path,
