@@ -130,11 +130,11 @@ static ins_status check_header(const char *path, char *text, const mc_ckpt_info 
         return INS_ERR_INPUT;
     }
     if (sh != info->scene_hash || th != info->traj_hash || seed != info->seed ||
-        blocks < info->blocks) {
+        blocks < info->blocks || blocks > MC_CKPT_MAX_ITERATIONS / MC_BLOCK_ITERATIONS) {
         ins_err_set(err,
                     "%s: belongs to another run or holds %ld blocks (expected the checkpoint's "
-                    "scene, trajectory and seed and at least its %ld blocks)",
-                    path, blocks, info->blocks);
+                    "scene, trajectory and seed and at least its %ld blocks, at most %ld)",
+                    path, blocks, info->blocks, MC_CKPT_MAX_ITERATIONS / MC_BLOCK_ITERATIONS);
         return INS_ERR_INPUT;
     }
     char *p = text + used;
