@@ -31,6 +31,11 @@
 #     falls by more than 100 (the mechanism is second order: h from 1 s to
 #     5 ms would give 40000; measured 0.58 m -> 2.2e-5 m); refused with the
 #     log's own gyro/acc columns (they cannot be resampled);
+#   - include files: a private file named as imu:, initial:, imu.kalibr or
+#     initial.covariance_file is quoted at most 16 escaped bytes (its lines
+#     were echoed, 40 bytes each); confine_includes: true (a scene key, or
+#     --set confine_includes=true) refuses a path that resolves outside the
+#     scene's directory ('..', absolute, a symbolic link; the trajectory too).
 # Prints "ok NAME" or "FAIL NAME: why" per case, then "N passed, M failed".
 
 set -u
@@ -246,5 +251,70 @@ fast "maneuver deep" "m_deep.yaml:1: YAML nesting deeper than 64 levels" \
 awk 'BEGIN { printf "name: ["; for (i = 0; i < 110000; i++) printf "1,"; print "" }' >"$tmp/m_items.yaml"
 fast "maneuver open_items" "m_items.yaml:1: more than 100000 YAML nodes" \
     "$exe" generate "$tmp/m_items.yaml" -o "$tmp/m.csv"
+
+# ---- includes: a private file is not echoed; confine_includes --------------
+# A private file (mode 600, in this scratch directory) named as an include is
+# quoted at most SCENE_EXCERPT_BYTES = 16 bytes (mc_scene_keys.h): its
+# secret, from byte 17 of each line on, must not appear (every line's first
+# 40 bytes were echoed, one "unknown key" per line).
+mkdir "$tmp/priv" && chmod 700 "$tmp/priv"
+secret=$tmp/priv/secret
+printf 'root:$6$abcdefghTOPSECRET-XYZZY-0123456789:19000:0:99999:7:::\n' >"$secret"
+printf 'user2:$6$abcdefgSECONDSECRET-PLUGH:19000:0:99999:7:::\n' >>"$secret"
+chmod 600 "$secret"
+printf 'abcdefghijklmnopSECRETCOV-XYZZY,2,3,4,5,6,7,8,9\n' >"$tmp/priv/cov.csv"
+printf 'trajectory: %s\niterations: 2\n' "$traj" >"$tmp/plain.yaml"
+for key in imu initial imu.kalibr initial.covariance_file; do
+    f=$secret
+    [ "$key" = initial.covariance_file ] && f=$tmp/priv/cov.csv
+    "$exe" check "$tmp/plain.yaml" --set "$key=$f" >"$tmp/stdout" 2>"$tmp/stderr"
+    rc=$?
+    if [ "$rc" -ne 2 ]; then
+        not_ok "private file as $key" "exit $rc, want 2"
+    elif grep -q -e 'XYZZY' -e 'PLUGH' -e 'SECONDSECRET' "$tmp/stderr"; then
+        not_ok "private file as $key" "stderr quotes the file: $(head -c 300 "$tmp/stderr")"
+    elif ! grep -q "secret\|cov.csv" "$tmp/stderr"; then
+        not_ok "private file as $key" "the message names no file: $(head -c 300 "$tmp/stderr")"
+    else
+        ok "private file as $key"
+    fi
+done
+# a key that is not a name: 16 bytes quoted, those outside printable ASCII
+# escaped (libyaml itself refuses control bytes), then "..."
+printf 'gyr\303\251"o-SECRET-0123456789: 1\n' >"$tmp/priv/utf.yaml"
+"$exe" check "$tmp/plain.yaml" --set "imu=$tmp/priv/utf.yaml" >"$tmp/stdout" 2>"$tmp/stderr"
+if grep -q -F "key 'gyr\\xc3\\xa9\"o-SECRET-0...' is not a name" "$tmp/stderr"; then
+    ok "bytes of an include escaped"
+else
+    not_ok "bytes of an include escaped" "$(head -c 300 "$tmp/stderr")"
+fi
+# confine_includes: a scene in its own tree names a file outside it (by
+# '..', by an absolute path, through a symbolic link): accepted without the
+# key, refused with it (in the file or by --set), a file inside accepted.
+mkdir -p "$tmp/tree/sub" "$tmp/outside"
+printf 'gyro:\n  arw_mdps_rthz: 5\n' >"$tmp/outside/imu.yaml"
+cp "$tmp/outside/imu.yaml" "$tmp/tree/sub/imu.yaml"
+cp "$traj" "$tmp/tree/traj.csv"
+ln -s "$tmp/outside/imu.yaml" "$tmp/tree/link.yaml"
+for inc in ../outside/imu.yaml "$tmp/outside/imu.yaml" link.yaml; do
+    printf 'trajectory: traj.csv\niterations: 2\nimu: %s\n' "$inc" >"$tmp/tree/s.yaml"
+    if "$exe" check "$tmp/tree/s.yaml" >/dev/null 2>&1; then
+        refused "confine_includes refuses imu: $inc" "resolves outside the scene's directory" "" \
+            "$exe" check "$tmp/tree/s.yaml" --set confine_includes=true
+    else
+        not_ok "confine_includes refuses imu: $inc" "refused without confine_includes"
+    fi
+done
+printf 'confine_includes: true\ntrajectory: ../outside/t.csv\niterations: 2\n' >"$tmp/tree/t.yaml"
+cp "$traj" "$tmp/outside/t.csv"
+refused "confine_includes in the scene refuses its trajectory" \
+    "trajectory: resolves outside the scene's directory" "" "$exe" check "$tmp/tree/t.yaml"
+printf 'trajectory: traj.csv\niterations: 2\nimu: sub/imu.yaml\nconfine_includes: true\n' \
+    >"$tmp/tree/in.yaml"
+if "$exe" check "$tmp/tree/in.yaml" >"$tmp/stdout" 2>"$tmp/stderr"; then
+    ok "confine_includes accepts a file inside"
+else
+    not_ok "confine_includes accepts a file inside" "$(head -c 300 "$tmp/stderr")"
+fi
 
 t_done

@@ -11,6 +11,7 @@
 
 #include "ins_infile.h"
 #include "ins_initial.h"
+#include "mc_scene_keys.h"
 
 /* Longest line accepted (bytes); 9 numbers of 25 characters need 240. */
 #define COV_LINE_BYTES 1024
@@ -56,18 +57,20 @@ static ins_status field_number(const cov_reader *r, unsigned long line, char *te
     errno = 0;
     const double x = s[0] != '\0' ? strtod(s, &end) : 0.0;
     const char *word = (s[0] == '+' || s[0] == '-') ? s + 1 : s;
+    char q[4 * SCENE_EXCERPT_BYTES + 8]; /* the file may be no covariance file: quoted in part */
+    mc_sk_excerpt(s, q, sizeof q);
     if (strncasecmp(word, "nan", 3) == 0 || strncasecmp(word, "inf", 3) == 0) {
-        ins_err_set(err, "%s:%lu: '%.40s' is not finite (expected %s)", r->path, line, s,
+        ins_err_set(err, "%s:%lu: '%s' is not finite (expected %s)", r->path, line, q,
                     COV_EXPECTED);
         return INS_ERR_INPUT;
     }
     if (end == NULL || end == s || *end != '\0' || strpbrk(s, "xX") != NULL) {
-        ins_err_set(err, "%s:%lu: '%.40s' is not a number (expected %s)", r->path, line, s,
+        ins_err_set(err, "%s:%lu: '%s' is not a number (expected %s)", r->path, line, q,
                     COV_EXPECTED);
         return INS_ERR_INPUT;
     }
     if (!isfinite(x)) {
-        ins_err_set(err, "%s:%lu: '%.40s' is not finite (expected %s)", r->path, line, s,
+        ins_err_set(err, "%s:%lu: '%s' is not finite (expected %s)", r->path, line, q,
                     COV_EXPECTED);
         return INS_ERR_INPUT;
     }

@@ -16,11 +16,13 @@
  * is recorded and the walk goes on, so one message lists every problem of
  * the tables (ins_problems); a YAML syntax error ends reading at once.
  */
+#define _DEFAULT_SOURCE /* realpath */
 #include "mc_scene.h"
 #include "mc_scene_keys.h"
 #include "mc_yaml_set.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -165,6 +167,7 @@ static const name_value mechanism_names[] = {{"euler", MC_MECH_EULER},
                                              {"quaternion", MC_MECH_QUATERNION}};
 static const name_value singular_names[] = {{"stop", SCENE_SINGULAR_STOP},
                                             {"handover", SCENE_SINGULAR_HANDOVER}};
+static const name_value confine_names[] = {{"true", 1}, {"false", 0}};
 static const name_value pink_names[] = {{"fft", MC_PINK_FFT}, {"filter", MC_PINK_FILTER}};
 static const name_value output_names[] = {{"error_vs_time", MC_OUT_ERROR_VS_TIME},
                                           {"summary", MC_OUT_SUMMARY},
@@ -289,6 +292,7 @@ static const key_desc top_keys[] = {
                 "a mapping of odometry parameters (radius_error_pct, ticks_per_rev, ...)"),
     SECTION_KEY("ekf", mc_sk_ekf,
                 "a mapping of filter tuning keys (update_rate_hz, speed_sigma_mps, ...)"),
+    ENUM_KEY("confine_includes", confine, confine_names, "true or false"),
 };
 
 static const key_desc scene_root = {
@@ -459,6 +463,77 @@ static ins_status apply_sets(const parse_ctx *c, yaml_document_t *doc, const cha
  * section(c, d, key_path, root); every problem is recorded in c->problems
  * (the file called noun, "scene file"); returns INS_OK when there was none.
  */
+/*
+ * An included file whose top-level keys are not names (a private file named as
+ * an include, /etc/shadow: "root:$6$...") is refused at its first such key,
+ * quoting only an escaped excerpt, instead of one "unknown key" per line.
+ */
+static ins_status check_include_keys(const parse_ctx *c, yaml_document_t *doc, yaml_node_t *root,
+                                     const key_desc *d, const char *noun)
+{
+    if (root->type != YAML_MAPPING_NODE) {
+        return INS_OK; /* the walk says what it is, quoting nothing */
+    }
+    for (yaml_node_pair_t *p = root->data.mapping.pairs.start; p < root->data.mapping.pairs.top;
+         ++p) {
+        const yaml_node_t *key = yaml_document_get_node(doc, p->key);
+        if (key == NULL || key->type != YAML_SCALAR_NODE) {
+            continue;
+        }
+        const char *name = mc_sk_scalar_text(key);
+        if (strspn(name, SCENE_NAME_CHARS) != strlen(name)) {
+            char quoted[4 * SCENE_EXCERPT_BYTES + 8];
+            mc_sk_excerpt(name, quoted, sizeof quoted);
+            return mc_sk_fail_at(c, mc_sk_node_line(key),
+                                 "a key '%s' is not a name of letters, digits and '_', so "
+                                 "this is no %s (expected %s)",
+                                 quoted, noun, d->expected);
+        }
+    }
+    return INS_OK;
+}
+
+/*
+ * The scene's confine_includes, read before any path is resolved (the walk
+ * checks its value again): with true, every path must resolve inside the
+ * real directory of the scene file (mc_sk_get_path).
+ */
+static ins_status read_confine(const parse_ctx *c, yaml_document_t *doc, yaml_node_t *root)
+{
+    if (root->type != YAML_MAPPING_NODE) {
+        return INS_OK;
+    }
+    for (yaml_node_pair_t *p = root->data.mapping.pairs.start; p < root->data.mapping.pairs.top;
+         ++p) {
+        const yaml_node_t *key = yaml_document_get_node(doc, p->key);
+        const yaml_node_t *value = yaml_document_get_node(doc, p->value);
+        if (key != NULL && value != NULL && key->type == YAML_SCALAR_NODE &&
+            value->type == YAML_SCALAR_NODE &&
+            strcmp(mc_sk_scalar_text(key), "confine_includes") == 0) {
+            c->work->confine = strcmp(mc_sk_scalar_text(value), "false") != 0;
+        }
+    }
+    if (!c->work->confine) {
+        return INS_OK;
+    }
+    char dir[MC_SCENE_PATH_BYTES];
+    const char *slash = strrchr(c->path, '/');
+    snprintf(dir, sizeof dir, "%.*s", slash != NULL ? (int)(slash - c->path) : 1,
+             slash != NULL ? c->path : ".");
+    if (slash == c->path) {
+        snprintf(dir, sizeof dir, "/");
+    }
+    char real[PATH_MAX];
+    if (realpath(dir, real) == NULL || strlen(real) >= sizeof c->work->confine_root) {
+        return mc_sk_fail_at(c, 1,
+                             "confine_includes: the scene's directory %s cannot be resolved "
+                             "(expected a directory)",
+                             dir);
+    }
+    snprintf(c->work->confine_root, sizeof c->work->confine_root, "%s", real);
+    return INS_OK;
+}
+
 static ins_status parse_document(const parse_ctx *c, const unsigned char *buf, size_t len,
                                  const key_desc *d, const char *key_path, section_fn section,
                                  const char *noun)
@@ -491,8 +566,13 @@ static ins_status parse_document(const parse_ctx *c, const unsigned char *buf, s
     cd.doc = &doc;
     st = apply_sets(&cd, &doc, key_path);
     yaml_node_t *root = yaml_document_get_root_node(&doc);
+    if (st == INS_OK && root != NULL) {
+        st = c->from != NULL ? check_include_keys(&cd, &doc, root, d, noun)
+                             : read_confine(&cd, &doc, root);
+    }
     if (st != INS_OK) {
-        /* an override that cannot be applied: the document is not walked */
+        /* an override that cannot be applied, a file that is not YAML: the document is not
+         * walked */
     } else if (root == NULL) {
         st = mc_sk_fail_at(c, 1, "%s has no keys (expected %s)", noun, d->expected);
     } else {

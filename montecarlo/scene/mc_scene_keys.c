@@ -3,9 +3,11 @@
  * (mc_scene_keys.h): messages that name file and line, scalars, numbers,
  * names, noise triplets, and the walk of a mapping against its key table.
  */
+#define _DEFAULT_SOURCE /* realpath */
 #include "mc_scene_keys.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -58,6 +60,24 @@ ins_status mc_sk_fail_at(const parse_ctx *c, unsigned long line, const char *fmt
     }
     ins_problems_add(c->problems, INS_ERR_INPUT, one.msg);
     return INS_ERR_INPUT;
+}
+
+void mc_sk_excerpt(const char *s, char *out, size_t size)
+{
+    size_t used = 0, i = 0;
+    out[0] = '\0';
+    for (; s[i] != '\0' && i < SCENE_EXCERPT_BYTES && used + 5 < size; ++i) {
+        const unsigned char b = (unsigned char)s[i];
+        if (b >= 0x20 && b < 0x7f && b != '\'' && b != '\\') {
+            out[used++] = (char)b;
+        } else {
+            used += (size_t)snprintf(out + used, size - used, "\\x%02x", b);
+        }
+    }
+    out[used] = '\0';
+    if (s[i] != '\0' && used + 4 <= size) {
+        memcpy(out + used, "...", 4);
+    }
 }
 
 /* Appends ", name" (or "name" first) to the list in buf, bounded by size. */
@@ -525,8 +545,16 @@ static int pair_key(const parse_ctx *c, const key_desc *d, const char *in, const
         char units[SCENE_LIST_BYTES];
         mc_sk_list_keys(d->sub, d->n_listed ? d->n_listed : d->n_sub, list, sizeof list);
         list_group_of(d, name, units, sizeof units);
-        mc_sk_fail_at(c, line, "unknown key '%.*s' in %s (expected one of: %s)%s",
-                      SCENE_QUOTE_CHARS, name, in, list, units);
+        /* a name is quoted as it is; other text (a file that is not YAML) only in part */
+        char quoted[4 * SCENE_EXCERPT_BYTES + 8];
+        const size_t len = strlen(name);
+        if (len <= SCENE_QUOTE_CHARS && strspn(name, SCENE_NAME_CHARS) == len) {
+            snprintf(quoted, sizeof quoted, "%s", name);
+        } else {
+            mc_sk_excerpt(name, quoted, sizeof quoted);
+        }
+        mc_sk_fail_at(c, line, "unknown key '%s' in %s (expected one of: %s)%s", quoted, in, list,
+                      units);
         return -1;
     }
     if (lines[i] != 0) {
@@ -632,6 +660,32 @@ ins_status mc_sk_parse_map(const parse_ctx *c, const key_desc *d, const char *ke
 }
 
 /*
+ * With confine_includes: path (resolved, symbolic links too) must lie inside
+ * c->work->confine_root, the real directory of the scene file, so that a
+ * scene from others can name no file outside its own tree.
+ */
+static ins_status confined(const parse_ctx *c, const yaml_node_t *node, const char *key_path,
+                           const char *path)
+{
+    char real[PATH_MAX];
+    const char *root = c->work->confine_root;
+    const size_t n = strlen(root);
+    if (realpath(path, real) == NULL) {
+        return mc_sk_fail_at(c, mc_sk_node_line(node),
+                             "%s: cannot be resolved (%s) (expected a file inside %s: "
+                             "confine_includes)",
+                             key_path, strerror(errno), root);
+    }
+    if (strncmp(real, root, n) != 0 || (real[n] != '/' && !(n == 1 && root[0] == '/'))) {
+        return mc_sk_fail_at(c, mc_sk_node_line(node),
+                             "%s: resolves outside the scene's directory %s (expected a file "
+                             "inside it: confine_includes)",
+                             key_path, root);
+    }
+    return INS_OK;
+}
+
+/*
  * A path of key d: its text (mc_sk_get_text) resolved against the directory of the
  * file being read, c->path (absolute paths kept), into out[MC_SCENE_PATH_BYTES].
  */
@@ -651,7 +705,15 @@ ins_status mc_sk_get_path(const parse_ctx *c, const key_desc *d, const char *key
                              "%s: resolved path too long, %zu bytes (expected at most %d)",
                              key_path, len, MC_SCENE_PATH_BYTES - 1);
     }
-    memcpy(out, c->path, dir_len);
-    memcpy(out + dir_len, s, strlen(s) + 1);
+    char resolved[MC_SCENE_PATH_BYTES];
+    memcpy(resolved, c->path, dir_len);
+    memcpy(resolved + dir_len, s, strlen(s) + 1);
+    if (c->work->confine) {
+        const ins_status cst = confined(c, node, key_path, resolved);
+        if (cst != INS_OK) {
+            return cst;
+        }
+    }
+    memcpy(out, resolved, len + 1);
     return INS_OK;
 }

@@ -58,6 +58,8 @@ typedef struct scene_work {
     double kalibr[4];
     double init_sigma[SCENE_INIT_SIGMA_KEYS];  /* initial: 1σ of each key (SI), 0 when absent */
     unsigned char set_used[MC_SCENE_SETS_MAX]; /* --set i has been applied (or refused) */
+    int confine;                               /* confine_includes: paths must resolve... */
+    char confine_root[MC_SCENE_PATH_BYTES];    /* ...inside this directory (the scene's, real) */
 } scene_work;
 
 /* What every handler needs: where messages point and where values go. */
@@ -161,6 +163,17 @@ void mc_sk_place_text(const parse_ctx *c, unsigned long line, char *out, size_t 
 ins_status mc_sk_fail_nomem(const parse_ctx *c);
 ins_status mc_sk_fail_at(const parse_ctx *c, unsigned long line, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
+/*
+ * mc_sk_excerpt - at most SCENE_EXCERPT_BYTES bytes of s into out (size
+ * bytes), bytes outside printable ASCII and the quote and backslash escaped
+ * as \xHH, "..." appended when s is longer: what a message may quote of a
+ * file that may not be the YAML it was meant to be (a private file named as
+ * an include must not have its lines echoed).
+ */
+#define SCENE_EXCERPT_BYTES 16
+/* The characters of a key's name (and of a mistyped one, quoted whole). */
+#define SCENE_NAME_CHARS "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-"
+void mc_sk_excerpt(const char *s, char *out, size_t size);
 /* "a, b, c": the keys of a table, the names of an enumeration. */
 void mc_sk_list_keys(const key_desc *keys, size_t n, char *buf, size_t size);
 void mc_sk_list_names(const name_value *names, size_t n, char *buf, size_t size);
