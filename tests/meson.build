@@ -158,6 +158,9 @@ test('bad_run', sh,
 test('inputs', sh,
   args : [files('test_inputs.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('roundtrip', sh,
+  args : [files('test_roundtrip.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
 test('resume', sh,
   args : [files('test_resume.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
