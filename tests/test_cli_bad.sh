@@ -144,13 +144,26 @@ geo=tests/fuzz/corpus/geo/rest_20.csv
 # A list of three values takes exactly three non-empty fields: a trailing
 # comma is an empty fourth field, refused as an empty middle one is.
 for v in "48.7,9.1,300," "48.7,,300" ",9.1,300" "48.7,9.1"; do
-    run_case "import --origin '$v'" 2 "" "--origin expects LAT,LON,H" "$tmp/imp-origin.csv" \
-        "$exe" import "$geo" -o "$tmp/imp-origin.csv" --origin "$v"
+    n=$((n + 1))
+    run_case "import --origin '$v'" 2 "" "--origin expects LAT,LON,H" "$tmp/imp-$n.csv" \
+        "$exe" import "$geo" -o "$tmp/imp-$n.csv" --origin "$v"
 done
 for v in "1.2,1.5,16," "1.2,,16"; do
+    n=$((n + 1))
     run_case "import --odometry-vehicle '$v'" 2 "" "--odometry-vehicle expects A,B,IS" \
-        "$tmp/imp-odo.csv" "$exe" import "$geo" -o "$tmp/imp-odo.csv" --odometry-vehicle "$v"
+        "$tmp/imp-$n.csv" "$exe" import "$geo" -o "$tmp/imp-$n.csv" --odometry-vehicle "$v"
 done
+run_case "plot of a missing directory" 2 "strapsim: error:" \
+    "no_such_run: No such file or directory (expected the output directory of a run)" "" \
+    "$exe" plot "$tmp/no_such_run"
+# check of an aided scene: the check without its strap-down noise Monte
+# Carlo, exit 0 (it exited 1: "the noise Monte Carlo failed")
+if "$exe" check "$ekf" >"$tmp/stdout" 2>"$tmp/stderr" &&
+    grep -q "^note: .*navigation mode is aided" "$tmp/stdout"; then
+    ok "check of an ekf scene"
+else
+    not_ok "check of an ekf scene" "$(head -c 300 "$tmp/stderr")"
+fi
 
 # ---- usage ---------------------------------------------------------------
 usage_case "no arguments" 2 "$exe"

@@ -69,7 +69,15 @@ int mc_cmd_check(int argc, char **argv)
     }
     ins_err e;
     mc_check_report rep;
-    const ins_status st = mc_check_run(&in.scene, &in.nav, a.iterations, a.threads, &rep, &e);
+    long iterations = a.iterations;
+    if (in.scene.nav_mode != MC_NAV_FREE_INERTIAL && iterations > 0) {
+        /* the noise Monte Carlo is the strap-down one: an aided scene's is strapsim run's */
+        printf("note: %s: navigation mode is aided, so the check compares the algorithmic "
+               "error without the noise Monte Carlo (strapsim run gives the aided mode's)\n",
+               a.scene_path);
+        iterations = 0;
+    }
+    const ins_status st = mc_check_run(&in.scene, &in.nav, iterations, a.threads, &rep, &e);
     if (st == INS_OK) {
         mc_check_print(stdout, &in.scene, in.tr, &rep);
     }

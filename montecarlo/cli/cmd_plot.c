@@ -3,6 +3,7 @@
  * directory, drawn with gnuplot from the CSV files there (mc_plot.h); and
  * mc_cli_plot, which `run --plot` shares.
  */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -103,17 +104,20 @@ int mc_cmd_plot(int argc, char **argv)
     if (dir == NULL) {
         return mc_cli_usage_error("plot", "no output directory given");
     }
-    /* an existing directory is locked while the figures are written (mc_outdir.h);
-     * a missing one is not created (mc_plot_dir says so) */
+    /* the directory is locked while the figures are written (mc_outdir.h); a missing one
+     * is refused here, by name, not created */
     struct stat sb;
     mc_outdir od;
     mc_outdir_none(&od, dir);
-    if (stat(dir, &sb) == 0 && S_ISDIR(sb.st_mode)) {
-        ins_err e;
-        const ins_status st = mc_outdir_open(&od, dir, 0u, &e);
-        if (st != INS_OK) {
-            return mc_cli_fail(st, &e);
-        }
+    if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        fprintf(stderr, "strapsim: error: %s: %s (expected the output directory of a run)\n", dir,
+                stat(dir, &sb) != 0 ? strerror(errno) : "not a directory");
+        return MC_EXIT_BAD_INPUT;
+    }
+    ins_err e;
+    const ins_status st = mc_outdir_open(&od, dir, 0u, &e);
+    if (st != INS_OK) {
+        return mc_cli_fail(st, &e);
     }
     const int rc = mc_cli_plot_with(dir, limit_m, lane_m);
     mc_outdir_close(&od, 1);
