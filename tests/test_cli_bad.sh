@@ -153,6 +153,15 @@ for v in "1.2,1.5,16," "1.2,,16"; do
     run_case "import --odometry-vehicle '$v'" 2 "" "--odometry-vehicle expects A,B,IS" \
         "$tmp/imp-$n.csv" "$exe" import "$geo" -o "$tmp/imp-$n.csv" --odometry-vehicle "$v"
 done
+# an earlier key given by --set is named as such, not by the line number
+# (1073741825) its node carries
+printf 'trajectory: %s/trajectories/stationary_20s.csv\n' "$root" >"$tmp/min.yaml"
+run_case "--set twice in two units" 2 "strapsim: error:" \
+    "arw_deg_rthr and arw_dps_rthz (--set imu.gyro.arw_dps_rthz) both give arw" "" \
+    "$exe" check "$tmp/min.yaml" --set imu.gyro.arw_dps_rthz=1 --set imu.gyro.arw_deg_rthr=1
+run_case "--set initial twice in two units" 2 "strapsim: error:" \
+    "roll_deg (--set initial.roll_deg) and roll_rad" "" \
+    "$exe" check "$tmp/min.yaml" --set initial.roll_deg=1 --set initial.roll_rad=1
 run_case "plot of a missing directory" 2 "strapsim: error:" \
     "no_such_run: No such file or directory (expected the output directory of a run)" "" \
     "$exe" plot "$tmp/no_such_run"

@@ -73,7 +73,8 @@ typedef enum mc_pink_kind {
 typedef enum mc_mechanism_kind { MC_MECH_EULER = 0, MC_MECH_QUATERNION } mc_mechanism_kind;
 
 /* Navigation mode of a scene (`navigation: mode:`, doc/odometry.md); free_inertial (default):
- * the strap-down run of mc_run, nothing of the odometry runs; ekf: the Kalman filter (doc/ekf.md). */
+ * the strap-down run of mc_run, nothing of the odometry runs; ekf: the Kalman filter (doc/ekf.md).
+ */
 typedef enum mc_nav_mode {
     MC_NAV_FREE_INERTIAL = 0,
     MC_NAV_DEAD_RECKONING = 1,
@@ -103,13 +104,13 @@ typedef struct mc_vibration {
  * mode derives the default from the scene's IMU and odometry (mc_aided_ekf.h).
  */
 typedef struct mc_ekf_keys {
-    double update_rate_hz;        /* wheel-speed and NHC updates per second */
-    double speed_sigma_mps;       /* wheel-speed noise of one update (m/s) */
-    double nhc_sigma_mps;         /* NHC noise (m/s) */
-    double gyro_bias_sigma_radps; /* initial gyro-bias 1σ (rad/s) */
-    double accel_bias_sigma_mps2; /* initial accel-bias 1σ (m/s²) */
-    double scale_sigma;           /* initial wheel-speed scale-factor 1σ (fraction) */
-    double scale_rw_rts;          /* scale-factor random-walk density (1/√s) */
+    double update_rate_hz;                   /* wheel-speed and NHC updates per second */
+    double speed_sigma_mps;                  /* wheel-speed noise of one update (m/s) */
+    double nhc_sigma_mps;                    /* NHC noise (m/s) */
+    double gyro_bias_sigma_radps;            /* initial gyro-bias 1σ (rad/s) */
+    double accel_bias_sigma_mps2;            /* initial accel-bias 1σ (m/s²) */
+    double scale_sigma;                      /* initial wheel-speed scale-factor 1σ (fraction) */
+    double scale_rw_rts;                     /* scale-factor random-walk density (1/√s) */
     double p0_pos_m, p0_vel_mps, p0_att_rad; /* initial navigation 1σ */
 } mc_ekf_keys;
 

@@ -228,11 +228,12 @@ static ins_status check_one_unit(const parse_ctx *c, const key_desc *d, const ch
         for (size_t j = 0; j < d->n_sub && lines[i] != 0; j++) {
             if (j != i && lines[j] != 0 && lines[j] < lines[i] &&
                 strcmp(d->sub[i].group, d->sub[j].group) == 0) {
+                char at[MC_SCENE_PATH_BYTES];
                 st = mc_sk_fail_at(c, lines[i],
-                                   "%s: %s and %s (line %lu) both give %s (expected one unit per "
+                                   "%s: %s and %s (%s) both give %s (expected one unit per "
                                    "quantity)",
-                                   key_path, d->sub[i].name, d->sub[j].name, lines[j],
-                                   d->sub[i].group);
+                                   key_path, d->sub[i].name, d->sub[j].name,
+                                   mc_sk_line_ref(c, lines[j], at, sizeof at), d->sub[i].group);
                 break;
             }
         }
@@ -446,10 +447,12 @@ static ins_status check_imu(const parse_ctx *c, const key_desc *d, const char *k
         const ins_kind_sensor *ks = &ins_noise_kinds[kalibr_target[i][1]].sensor[sn];
         const unsigned long qline = quantity_line(c, map, ins_sensor_name(sn), ks->quantity);
         if (qline != 0) {
+            char at[MC_SCENE_PATH_BYTES];
             st = mc_sk_fail_at(c, qline,
-                               "%s.%s: %s is given by %s.kalibr too (line %lu) (expected each "
+                               "%s.%s: %s is given by %s.kalibr too (%s) (expected each "
                                "quantity once)",
-                               key_path, ins_sensor_name(sn), ks->quantity, key_path, kline);
+                               key_path, ins_sensor_name(sn), ks->quantity, key_path,
+                               mc_sk_line_ref(c, kline, at, sizeof at));
             continue;
         }
         for (int a = 0; a < 3; a++) {

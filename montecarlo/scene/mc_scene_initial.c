@@ -129,9 +129,11 @@ static ins_status init_two(const parse_ctx *c, const key_desc *d, const char *ke
                            const char *expected)
 {
     const int later = lines[j] > lines[i] ? j : i, first = later == j ? i : j;
-    return mc_sk_fail_at(c, lines[later], "%s.%s: %s, %s (line %lu) and %s (expected %s)", key_path,
-                         d->sub[later].name, what, d->sub[first].name, lines[first],
-                         d->sub[later].name, expected);
+    char at[MC_SCENE_PATH_BYTES];
+    return mc_sk_fail_at(c, lines[later], "%s.%s: %s, %s (%s) and %s (expected %s)", key_path,
+                         d->sub[later].name, what, d->sub[first].name,
+                         mc_sk_line_ref(c, lines[first], at, sizeof at), d->sub[later].name,
+                         expected);
 }
 
 /* One unit per attitude quantity; one frame per velocity and position. */
@@ -184,10 +186,12 @@ static ins_status check_initial(const parse_ctx *c, const key_desc *d, const cha
     ins_init_model *m = &c->work->scene.initial;
     for (int i = 0; i < SCENE_INIT_SIGMA_KEYS; ++i) {
         if (lines[i] != 0 && file_line != 0) {
+            char at[MC_SCENE_PATH_BYTES];
             return mc_sk_fail_at(c, file_line,
-                                 "%s.covariance_file: given with the 1-sigma key %s (line %lu) "
+                                 "%s.covariance_file: given with the 1-sigma key %s (%s) "
                                  "(expected either 1-sigma keys or covariance_file)",
-                                 key_path, d->sub[i].name, lines[i]);
+                                 key_path, d->sub[i].name,
+                                 mc_sk_line_ref(c, lines[i], at, sizeof at));
         }
         if (lines[i] == 0) {
             continue;

@@ -33,6 +33,20 @@ void mc_sk_place_text(const parse_ctx *c, unsigned long line, char *out, size_t 
     }
 }
 
+const char *mc_sk_line_ref(const parse_ctx *c, unsigned long line, char *out, size_t size)
+{
+    const unsigned long i = line - SET_LINE_BASE - 1u;
+    if (line > SET_LINE_BASE && c->sets != NULL && i < c->sets->n) {
+        const char *kv = c->sets->kv[i];
+        snprintf(out, size, "--set %.*s", (int)strcspn(kv, "="), kv);
+    } else if (line > SET_LINE_BASE) {
+        snprintf(out, size, "--set"); /* an override's node without its text */
+    } else {
+        snprintf(out, size, "line %lu", line);
+    }
+    return out;
+}
+
 /* Records "path: out of memory parsing the scene file"; returns INS_ERR_NOMEM. */
 ins_status mc_sk_fail_nomem(const parse_ctx *c)
 {
@@ -558,8 +572,9 @@ static int pair_key(const parse_ctx *c, const key_desc *d, const char *in, const
         return -1;
     }
     if (lines[i] != 0) {
-        mc_sk_fail_at(c, line, "duplicate key '%s' in %s (first given at line %lu)", name, in,
-                      lines[i]);
+        char first[MC_SCENE_PATH_BYTES];
+        mc_sk_fail_at(c, line, "duplicate key '%s' in %s (first given at %s)", name, in,
+                      mc_sk_line_ref(c, lines[i], first, sizeof first));
         return -1;
     }
     return i;

@@ -160,6 +160,8 @@ struct key_desc {
 unsigned long mc_sk_node_line(const yaml_node_t *node);
 unsigned long mc_sk_line_of(const key_desc *d, const unsigned long *lines, const char *name);
 void mc_sk_place_text(const parse_ctx *c, unsigned long line, char *out, size_t size);
+/* "line N", or "--set KEY" for an override's line: where an earlier key was given. */
+const char *mc_sk_line_ref(const parse_ctx *c, unsigned long line, char *out, size_t size);
 ins_status mc_sk_fail_nomem(const parse_ctx *c);
 ins_status mc_sk_fail_at(const parse_ctx *c, unsigned long line, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
