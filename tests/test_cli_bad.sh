@@ -162,6 +162,25 @@ run_case "--set twice in two units" 2 "strapsim: error:" \
 run_case "--set initial twice in two units" 2 "strapsim: error:" \
     "roll_deg (--set initial.roll_deg) and roll_rad" "" \
     "$exe" check "$tmp/min.yaml" --set initial.roll_deg=1 --set initial.roll_rad=1
+# import names the log, not its output: a vehicle driving backwards (yaw
+# west, moving east) with --odometry-vehicle, and the algorithmic-error
+# warning of a 2 s log at 100 Hz whose longitudes are rounded to 1e-9 deg
+# (0.07 mm, whose second derivative through the fits is the error it warns of)
+awk 'BEGIN { print "t_s,lat_deg,lon_deg,h_m,roll_deg,pitch_deg,yaw_deg";
+             for (k = 0; k < 200; k++) printf "%g,48.7,%.10f,300,0,0,270\n", k * 0.01, 9.1 + k * 0.1 / 73500 }' \
+    >"$tmp/back.csv"
+run_case "import of a vehicle driving backwards" 2 "strapsim: error:" \
+    "back.csv: odometry columns: the vehicle moves backwards at t = 0 s" "$tmp/back_ned.csv" \
+    "$exe" import "$tmp/back.csv" -o "$tmp/back_ned.csv" --odometry-vehicle 1.2,1.5,16
+awk 'BEGIN { print "t_s,lat_deg,lon_deg,h_m,roll_deg,pitch_deg,yaw_deg";
+             for (k = 0; k < 200; k++) printf "%g,48.7,%.9f,300,0,0,0\n", k * 0.01, 9.1 + k * 0.1 / 73500 }' \
+    >"$tmp/fwd.csv"
+if "$exe" import "$tmp/fwd.csv" -o "$tmp/fwd_ned.csv" -q 2>"$tmp/stderr" &&
+    grep -q "^strapsim: warning: $tmp/fwd.csv: imported into $tmp/fwd_ned.csv, " "$tmp/stderr"; then
+    ok "import's warning names the log"
+else
+    not_ok "import's warning names the log" "$(head -c 300 "$tmp/stderr")"
+fi
 run_case "plot of a missing directory" 2 "strapsim: error:" \
     "no_such_run: No such file or directory (expected the output directory of a run)" "" \
     "$exe" plot "$tmp/no_such_run"

@@ -799,8 +799,10 @@ ins_status traj_import_geodetic_ex(const char *path, const traj_import_opts *o, 
         st = build(&lg, &org, &m, o, path, out, err);
     }
     if (st == INS_OK && o->has_odo_vehicle) { /* the odometry columns of a known vehicle */
-        st = traj_odo_attach(*out, &o->odo_vehicle, err);
-        if (st != INS_OK) {
+        ins_err oe;
+        st = traj_odo_attach(*out, &o->odo_vehicle, &oe);
+        if (st != INS_OK) { /* the columns of this log's motion: name the log */
+            ins_err_set(err, "%s: %s", path, oe.msg);
             traj_free(*out);
             *out = NULL;
         }

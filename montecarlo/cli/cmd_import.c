@@ -263,7 +263,8 @@ static ins_status import_drift(const traj *tr, import_drift_report *r, ins_err *
 }
 
 /* The summary lines and the warnings of the algorithmic error. */
-static void print_drift(const char *out_path, const import_drift_report *r, int quiet)
+static void print_drift(const char *log_path, const char *out_path, const import_drift_report *r,
+                        int quiet)
 {
     if (!quiet) {
         printf("algorithmic error: the noise-free mechanism drifts %.4g m from the imported "
@@ -280,18 +281,19 @@ static void print_drift(const char *out_path, const import_drift_report *r, int 
     }
     if (!(r->drift_m <= MC_LOAD_TRAJ_CONSISTENT_M)) {
         fprintf(stderr,
-                "strapsim: warning: %s: the noise-free mechanism drifts %.4g m from the "
-                "imported positions, above the %g m at which a run refuses the trajectory "
-                "(expected a log sampled fast enough for its motion, and IMU columns, if any, of "
-                "the same motion; see strapsim check)\n",
-                out_path, r->drift_m, MC_LOAD_TRAJ_CONSISTENT_M);
+                "strapsim: warning: %s: imported into %s, the noise-free mechanism drifts %.4g m "
+                "from its positions (largest at t = %.6g s of the log), above the %g m at which "
+                "a run refuses the trajectory (expected a log sampled fast enough for its "
+                "motion, and IMU columns, if any, of the same motion; see strapsim check)\n",
+                log_path, out_path, r->drift_m, r->t_s, MC_LOAD_TRAJ_CONSISTENT_M);
     } else if (r->seed_done && !(r->ratio_max <= IMPORT_SEED_FRACTION)) {
         fprintf(stderr,
-                "strapsim: warning: %s: the noise-free mechanism's error reaches %.3g of the "
-                "seed IMU's 1 sigma (%.4g m of %.4g m at t = %.6g s), above the %g at which it "
-                "is no longer negligible against sensor noise (expected a log sampled fast "
-                "enough for its motion, or import --rate-hz; see strapsim check)\n",
-                out_path, r->ratio_max, r->ratio_err_m, r->ratio_sigma_m, r->ratio_t_s,
+                "strapsim: warning: %s: imported into %s, the noise-free mechanism's error "
+                "reaches %.3g of the seed IMU's 1 sigma (%.4g m of %.4g m at t = %.6g s of the "
+                "log), above the %g at which it is no longer negligible against sensor noise "
+                "(expected a log sampled fast enough for its motion, or import --rate-hz; see "
+                "strapsim check)\n",
+                log_path, out_path, r->ratio_max, r->ratio_err_m, r->ratio_sigma_m, r->ratio_t_s,
                 IMPORT_SEED_FRACTION);
     }
 }
@@ -375,7 +377,7 @@ int mc_cmd_import(int argc, char **argv)
                tr->origin_lat_deg, tr->origin_lon_deg, tr->origin_h_m, out_path);
     }
     if (st == INS_OK) {
-        print_drift(out_path, &dr, co.quiet);
+        print_drift(log_path, out_path, &dr, co.quiet);
         print_velocity(log_path, &ir, co.quiet);
     }
     traj_free(tr);
