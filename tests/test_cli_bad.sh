@@ -181,6 +181,11 @@ if "$exe" import "$tmp/fwd.csv" -o "$tmp/fwd_ned.csv" -q 2>"$tmp/stderr" &&
 else
     not_ok "import's warning names the log" "$(head -c 300 "$tmp/stderr")"
 fi
+# a ';' inside a --variant's list splits it: the piece is quoted, with the hint
+run_case "--variant with ';' in a list" 2 "strapsim: error:" \
+    "--set '2': no '=' (expected KEY=VALUE, e.g. imu.gyro.bis_dph=10; in compare's --variant a ';'" \
+    "$tmp/cmp-variant" "$exe" compare "$good" --variant 'imu.gyro.arw_mdps_rthz=[1;2;3]' \
+    -o "$tmp/cmp-variant"
 run_case "plot of a missing directory" 2 "strapsim: error:" \
     "no_such_run: No such file or directory (expected the output directory of a run)" "" \
     "$exe" plot "$tmp/no_such_run"

@@ -82,7 +82,7 @@ bad "unknown key" "strapsim: error: --set imu.gyro.bogus: unknown key 'bogus' in
     --set imu.gyro.bogus=1
 bad "key under a value" "--set name.x: a key on the way holds a value, not a section" \
     --set name.x=1
-bad "no equals sign" "--set iterations: no '=' (expected KEY=VALUE" --set iterations
+bad "no equals sign" "--set 'iterations': no '=' (expected KEY=VALUE" --set iterations
 bad "empty --set" "--set number 2 is empty (expected KEY=VALUE)" --set seed=3 --set ''
 bad "not a key" "--set a b: not a key (expected dotted names" --set 'a b=1'
 bad "empty value" "--set iterations: no value after '='" --set iterations=

@@ -629,7 +629,8 @@ static ins_status check_sets(const mc_scene_sets *sets, ins_err *err)
             return INS_ERR_INPUT;
         }
         if (eq == NULL) {
-            why = "no '=' (expected KEY=VALUE, e.g. imu.gyro.bis_dph=10)";
+            why = "no '=' (expected KEY=VALUE, e.g. imu.gyro.bis_dph=10; in compare's "
+                  "--variant a ';' separates two overrides, so a list is written [1, 2, 3])";
         } else if (!mc_yaml_set_check_key(kv, (size_t)klen)) {
             why = "not a key (expected dotted names of letters, digits and '_', e.g. "
                   "imu.gyro.bis_dph)";
@@ -643,7 +644,11 @@ static ins_status check_sets(const mc_scene_sets *sets, ins_err *err)
             why = "the overrides are too long together (expected at most 4095 bytes)";
         }
         if (why != NULL) {
-            ins_err_set(err, "--set %.*s: %s", klen > 0 ? klen : 1, klen > 0 ? kv : "?", why);
+            if (eq == NULL) { /* no key: the whole text, quoted, is what is wrong */
+                ins_err_set(err, "--set '%.40s': %s", kv, why);
+            } else {
+                ins_err_set(err, "--set %.*s: %s", klen > 0 ? klen : 1, klen > 0 ? kv : "?", why);
+            }
             return INS_ERR_INPUT;
         }
     }
