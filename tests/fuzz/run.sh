@@ -1,7 +1,7 @@
 #!/bin/sh
 # run.sh - run the libFuzzer targets of tests/fuzz for a bounded time.
 #
-#   sh tests/fuzz/run.sh [SECONDS] [TARGET...]     (default: each target's budget; all targets)
+#   sh tests/fuzz/run.sh [SECONDS|budget] [TARGET...]   (default: budget, all targets)
 #
 # Targets: traj (trajectory CSV reader), scene (scene YAML reader), ckpt
 # (checkpoint reader), log (IMU-log reader), maneuver (maneuver YAML reader),
@@ -32,7 +32,7 @@ secs=${1:-budget}
 targets=${*:-traj scene ckpt log maneuver geo cov set incl bckpt pct cli plot}
 build=${FUZZ_BUILD:-$root/build-fuzz}
 case $secs in budget) ;; '' | *[!0-9]*)
-    echo "usage: sh $0 [SECONDS] [TARGET...]" >&2
+    echo "usage: sh $0 [SECONDS|budget] [TARGET...]" >&2
     exit 2
     ;;
 esac
