@@ -13,7 +13,8 @@
 #   - every row of tests/bad/expected_traj.tsv (same format, bad trajectory
 #     CSVs), skipped while that file does not exist: a valid scene pointing
 #     at the CSV by absolute path is run;
-#   - a missing scene, a directory as the scene, bad option values, and usage
+#   - a missing scene, a directory as the scene, bad option values (import's
+#     --origin and --odometry-vehicle with an empty or a trailing field), and usage
 #     errors (no arguments, unknown command or option, a missing value).
 #     ("run" without SCENE is not a usage error: SCENE defaults to the
 #     default scene.)
@@ -139,6 +140,63 @@ run_case "modes --ekf-budget-iterations abc" 2 "" "0 <= N <= 1e9" "$tmp/out-ekfb
 run_case "predict of an ekf scene" 2 "strapsim: error:" \
     "the filter is not linear in its inputs' errors" "$tmp/out-ekfp" \
     "$exe" predict "$ekf" -o "$tmp/out-ekfp"
+geo=tests/fuzz/corpus/geo/rest_20.csv
+# A list of three values takes exactly three non-empty fields: a trailing
+# comma is an empty fourth field, refused as an empty middle one is.
+for v in "48.7,9.1,300," "48.7,,300" ",9.1,300" "48.7,9.1"; do
+    n=$((n + 1))
+    run_case "import --origin '$v'" 2 "" "--origin expects LAT,LON,H" "$tmp/imp-$n.csv" \
+        "$exe" import "$geo" -o "$tmp/imp-$n.csv" --origin "$v"
+done
+for v in "1.2,1.5,16," "1.2,,16"; do
+    n=$((n + 1))
+    run_case "import --odometry-vehicle '$v'" 2 "" "--odometry-vehicle expects A,B,IS" \
+        "$tmp/imp-$n.csv" "$exe" import "$geo" -o "$tmp/imp-$n.csv" --odometry-vehicle "$v"
+done
+# an earlier key given by --set is named as such, not by the line number
+# (1073741825) its node carries
+printf 'trajectory: %s/trajectories/stationary_20s.csv\n' "$root" >"$tmp/min.yaml"
+run_case "--set twice in two units" 2 "strapsim: error:" \
+    "arw_deg_rthr and arw_dps_rthz (--set imu.gyro.arw_dps_rthz) both give arw" "" \
+    "$exe" check "$tmp/min.yaml" --set imu.gyro.arw_dps_rthz=1 --set imu.gyro.arw_deg_rthr=1
+run_case "--set initial twice in two units" 2 "strapsim: error:" \
+    "roll_deg (--set initial.roll_deg) and roll_rad" "" \
+    "$exe" check "$tmp/min.yaml" --set initial.roll_deg=1 --set initial.roll_rad=1
+# import names the log, not its output: a vehicle driving backwards (yaw
+# west, moving east) with --odometry-vehicle, and the algorithmic-error
+# warning of a 2 s log at 100 Hz whose longitudes are rounded to 1e-9 deg
+# (0.07 mm, whose second derivative through the fits is the error it warns of)
+awk 'BEGIN { print "t_s,lat_deg,lon_deg,h_m,roll_deg,pitch_deg,yaw_deg";
+             for (k = 0; k < 200; k++) printf "%g,48.7,%.10f,300,0,0,270\n", k * 0.01, 9.1 + k * 0.1 / 73500 }' \
+    >"$tmp/back.csv"
+run_case "import of a vehicle driving backwards" 2 "strapsim: error:" \
+    "back.csv: odometry columns: the vehicle moves backwards at t = 0 s" "$tmp/back_ned.csv" \
+    "$exe" import "$tmp/back.csv" -o "$tmp/back_ned.csv" --odometry-vehicle 1.2,1.5,16
+awk 'BEGIN { print "t_s,lat_deg,lon_deg,h_m,roll_deg,pitch_deg,yaw_deg";
+             for (k = 0; k < 200; k++) printf "%g,48.7,%.9f,300,0,0,0\n", k * 0.01, 9.1 + k * 0.1 / 73500 }' \
+    >"$tmp/fwd.csv"
+if "$exe" import "$tmp/fwd.csv" -o "$tmp/fwd_ned.csv" -q 2>"$tmp/stderr" &&
+    grep -q "^strapsim: warning: $tmp/fwd.csv: imported into $tmp/fwd_ned.csv, " "$tmp/stderr"; then
+    ok "import's warning names the log"
+else
+    not_ok "import's warning names the log" "$(head -c 300 "$tmp/stderr")"
+fi
+# a ';' inside a --variant's list splits it: the piece is quoted, with the hint
+run_case "--variant with ';' in a list" 2 "strapsim: error:" \
+    "--set '2': no '=' (expected KEY=VALUE, e.g. imu.gyro.bis_dph=10; in compare's --variant a ';'" \
+    "$tmp/cmp-variant" "$exe" compare "$good" --variant 'imu.gyro.arw_mdps_rthz=[1;2;3]' \
+    -o "$tmp/cmp-variant"
+run_case "plot of a missing directory" 2 "strapsim: error:" \
+    "no_such_run: No such file or directory (expected the output directory of a run)" "" \
+    "$exe" plot "$tmp/no_such_run"
+# check of an aided scene: the check without its strap-down noise Monte
+# Carlo, exit 0 (it exited 1: "the noise Monte Carlo failed")
+if "$exe" check "$ekf" >"$tmp/stdout" 2>"$tmp/stderr" &&
+    grep -q "^note: .*navigation mode is aided" "$tmp/stdout"; then
+    ok "check of an ekf scene"
+else
+    not_ok "check of an ekf scene" "$(head -c 300 "$tmp/stderr")"
+fi
 
 # ---- usage ---------------------------------------------------------------
 usage_case "no arguments" 2 "$exe"
