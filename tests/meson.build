@@ -170,6 +170,9 @@ test('allan_write_scene', sh,
 test('budget_resume', sh,
   args : [files('test_budget_resume.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('resume_identity', sh,
+  args : [files('test_resume_identity.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('stats_cli', sh,
   args : [files('test_stats_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

@@ -22,7 +22,8 @@
 #   - bad resumes exit 2 with a message naming what differs and leave the
 #     checkpoint as it was: a changed scene, another --iterations, another
 #     --seed, a changed byte (checksum), a truncated configuration file,
-#     no checkpoint, SCENE or --set beside --resume.
+#     no checkpoint, SCENE beside --resume, a --set that is not the
+#     checkpoint's.
 # The scene has white noise only (6 terms + all = 7 configurations of 200
 # iterations, 4 blocks each) to keep it to a few seconds.
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
@@ -161,7 +162,8 @@ budget "$scene" --resume "$tmp/hup"
 check "SCENE with --resume: exit 2" [ $? -eq 2 ]
 budget --resume "$tmp/hup" --set seed=3
 check "--set with --resume: exit 2" [ $? -eq 2 ]
-check "--set with --resume: says why" grep -q "expected no SCENE, no -o and no --set" "$tmp/last.err"
+check "--set with --resume: names both" \
+    grep -qF -- "--set seed=3 differs from the checkpoint's overrides (none)" "$tmp/last.err"
 # last: the scene itself changes (every checkpoint of it is refused from now on)
 echo "# changed" >>"$scene"
 bad_resume "changed scene refused" "has changed since the checkpoint" "$tmp/hup"

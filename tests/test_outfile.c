@@ -252,6 +252,12 @@ static void test_ckpt_ranges(void **state)
          "iterations: 5000000000 (expected at most 1000000000"},
         {"iterations: 100\n", "iterations: 99\n", "blocks: 2 (expected at most 1,"},
         {"blocks: 2\ncount: 100\n", "blocks: 3\ncount: 150\n", "blocks: 3 (expected at most 2,"},
+        /* blocks and count lowered together: the sums of 100 iterations read as 50 would
+         * give a 1σ √(99/49) = 1.42 times too large; each sample line carries its count */
+        {"blocks: 2\ncount: 100\n", "blocks: 1\ncount: 50\n",
+         "the sums' count '100' is not the header's count 50"},
+        /* a checkpoint of the first format (no configuration, model hash or counts) */
+        {"strapsim checkpoint 2\n", "strapsim checkpoint 1\n", "a checkpoint of another format"},
     };
     for (size_t i = 0; i < sizeof edits / sizeof edits[0]; ++i) {
         rewrite_ckpt(dir, text, edits[i].from, edits[i].to);

@@ -97,14 +97,6 @@ many=""
 while [ $i -lt 33 ]; do many="$many --set seed=$i"; i=$((i + 1)); done
 # shellcheck disable=SC2086 # the option list
 bad "too many" "--set given more than 32 times" $many
-if "$S" run --resume nowhere --set seed=2 >/dev/null 2>bad.err; then
-    not_ok "set with resume" "accepted"
-elif grep -qF "expected no SCENE, no -o and no --set" bad.err; then
-    ok "set with resume"
-else
-    not_ok "set with resume" "$(head -1 bad.err)"
-fi
-
 # run --set: recorded in run.json and the checkpoint; resume = uninterrupted.
 set1='imu.gyro.bis_dph=[20, 5, 5]'
 "$S" run "$lane" -q -n 100 -o part --set "$set1" --set seed=7 >/dev/null 2>&1
@@ -127,6 +119,20 @@ for f in summary.csv error_vs_time.csv; do
         not_ok "resumed --set run: $f byte-identical" "differs or missing"
     fi
 done
+# --set given again with --resume: optional, and checked against the checkpoint's
+if "$S" run --resume part -q -n 200 --set seed=8 >/dev/null 2>bad.err; then
+    not_ok "resume with another --set: refused" "accepted"
+elif grep -qF -- "--set seed=8 differs from the checkpoint's overrides $set1 seed=7" bad.err; then
+    ok "resume with another --set: refused naming both"
+else
+    not_ok "resume with another --set: refused naming both" "$(head -1 bad.err)"
+fi
+if "$S" run --resume part -q -n 200 --set "$set1" --set seed=7 >/dev/null 2>bad.err &&
+    cmp -s part/summary.csv whole/summary.csv; then
+    ok "resume with the same --set again: accepted, the same run"
+else
+    not_ok "resume with the same --set again: accepted, the same run" "$(head -1 bad.err)"
+fi
 "$S" run "$lane" -q -n 200 -o plain >/dev/null 2>&1
 if [ -s plain/summary.csv ] && [ -s whole/summary.csv ] && ! cmp -s plain/summary.csv whole/summary.csv; then
     ok "the override changes the run"

@@ -22,6 +22,12 @@ void mc_budget_ckpt_row_name(size_t row, char *name, size_t size)
     snprintf(name, size, "budget_%02zu.ckpt", row);
 }
 
+/* The configuration a row's checkpoint names (mc_ckpt_info.config): which term its sums are of. */
+static void row_config(size_t row, size_t n_rows, char *config, size_t size)
+{
+    snprintf(config, size, "budget row %zu of %zu", row, n_rows);
+}
+
 /* The index text without its checksum line: rows 0 .. cur, cur with tenths_cur tenths. */
 static char *format_index(const mc_budget_ckpt *ck, const mc_budget *b, size_t cur, int tenths_cur,
                           long iterations, size_t *len)
@@ -74,6 +80,7 @@ void mc_budget_ckpt_save(mc_budget_ckpt *ck, const mc_budget *b, size_t cur, int
     mc_budget_ckpt_row_name(cur, name, sizeof name);
     mc_ckpt_info info = ck->info;
     info.blocks = blocks;
+    row_config(cur, b->pred.n_terms + 1, info.config, sizeof info.config);
     ck->status = ins_outfile_mkdir_p(ck->dir, &ck->err);
     if (ck->status == INS_OK) {
         ck->status = mc_ckpt_write_named(ck->dir, name, &info, total, &ck->err);
@@ -94,7 +101,12 @@ ins_status mc_budget_ckpt_load_row(const mc_budget_ckpt *ck, size_t row, mc_acc 
     if (st != INS_OK) {
         return st;
     }
+    char config[sizeof info.config];
+    row_config(row, ck->saved->configurations, config, sizeof config);
     st = mc_ckpt_info_match(path, &info, &ck->info, err);
+    if (st == INS_OK) {
+        st = mc_ckpt_config_match(path, &info, config, err);
+    }
     if (st == INS_OK &&
         (info.blocks != ck->saved->rows[row].blocks || info.iterations != ck->saved->iterations)) {
         ins_err_set(err,
@@ -350,6 +362,12 @@ ins_status mc_budget_ckpt_read(const char *dir, mc_budget_saved *saved, ins_err 
         mc_budget_ckpt_row_name(0, name, sizeof name);
         st = mc_ckpt_read_named(dir, name, &w->info, &acc, err);
         mc_acc_free(acc);
+        char config[sizeof w->info.config], row0[INS_OUTFILE_PATH_BYTES];
+        row_config(0, w->configurations, config, sizeof config);
+        snprintf(row0, sizeof row0, "%s/%s", dir, name);
+        if (st == INS_OK) {
+            st = mc_ckpt_config_match(row0, &w->info, config, err);
+        }
     }
     if (st == INS_OK) {
         *saved = *w;

@@ -51,7 +51,7 @@ static const char budget_help[] =
     "  -j, --json            print the budget as one JSON object instead of the table\n"
     "  -r, --resume DIR      continue the budget whose checkpoints are in DIR (after a\n"
     "                        signal): its scene, --set overrides, iterations and seed\n"
-    "                        (a budget started with --seed S: give --seed S again);\n"
+    "                        (given again, each must be the checkpoint's);\n"
     "                        the outputs are the same bytes as an uninterrupted budget's\n"
     "  -h, --help            this text\n"
     "\n"
@@ -111,10 +111,10 @@ static const mc_cli_spec budget_spec = {
 /* --resume: the checkpoint's scene, --set overrides and output directory; 0 or an exit code. */
 static int budget_resume_prepare(mc_cli_common *a, budget_args *ba)
 {
-    if (a->scene_path != NULL || a->out != NULL || a->sets.n > 0) {
+    if (a->scene_path != NULL || a->out != NULL) {
         return mc_cli_usage_error("budget", "--resume DIR takes the scene (and its --set "
                                             "overrides) from DIR's checkpoint and writes into "
-                                            "DIR (expected no SCENE, no -o and no --set)");
+                                            "DIR (expected no SCENE and no -o)");
     }
     ins_err e;
     char index[4096];
@@ -129,12 +129,16 @@ static int budget_resume_prepare(mc_cli_common *a, budget_args *ba)
         return mc_cli_fail(INS_ERR_INPUT, &e);
     }
     ins_status st = mc_budget_ckpt_read(ba->resume_dir, &ba->saved, &e);
+    if (st == INS_OK) { /* --set given again must be the checkpoint's */
+        st = mc_ckpt_sets_match(index, &ba->saved.info, a->sets.kv, a->sets.n, &e);
+    }
     if (st != INS_OK) {
         return mc_cli_fail(st, &e);
     }
     a->scene_path = ba->saved.info.scene_path;
     a->out = ba->resume_dir;
     memcpy(ba->sets, ba->saved.info.sets, sizeof ba->sets);
+    a->sets.n = 0;
     for (char *p = ba->sets, *nl; (nl = strchr(p, '\n')) != NULL && a->sets.n < MC_SCENE_SETS_MAX;
          p = nl + 1) {
         *nl = '\0';
@@ -188,15 +192,11 @@ static ins_status budget_checkpointed(const mc_run_cfg *cfg, mc_budget *b, const
 /* A budget stopped by signal sig: where its checkpoint is; returns 128 + sig. */
 static int budget_interrupted(const mc_run_cfg *cfg, const mc_budget *b, const char *dir, int sig)
 {
-    char seed[48] = ""; /* a seed other than the scene's is named again */
-    if (cfg->seed != cfg->scene->seed) {
-        snprintf(seed, sizeof seed, " --seed %llu", (unsigned long long)cfg->seed);
-    }
     fprintf(stderr,
             "%sstrapsim: interrupted by signal %d after %zu of %zu configurations; checkpoint "
-            "in %s/%s\n  continue with: strapsim budget --resume %s%s\n",
+            "in %s/%s\n  continue with: strapsim budget --resume %s\n",
             cfg->progress ? "\n" : "", sig, b->n_rows, b->pred.n_terms + 1, dir,
-            MC_BUDGET_CKPT_FILE, dir, seed);
+            MC_BUDGET_CKPT_FILE, dir);
     return 128 + sig;
 }
 
@@ -235,6 +235,8 @@ int mc_cmd_budget(int argc, char **argv)
     }
     if (a.has_seed) {
         in.scene.seed = (uint64_t)a.seed;
+    } else if (ba.resume_dir != NULL) {
+        in.scene.seed = ba.saved.info.seed; /* the checkpoint's; --seed is checked against it */
     }
     const mc_run_cfg cfg = mc_cli_run_cfg(
         &a, &in, ba.resume_dir != NULL ? ba.saved.iterations : in.scene.iterations, in.scene.seed);

@@ -196,10 +196,10 @@ static int parse_run_args(int argc, char **argv, mc_cli_common *co, cli_args *a)
     if (rc != 0) {
         return rc;
     }
-    if (a->resume_dir != NULL && (co->scene_path != NULL || co->out != NULL || co->sets.n > 0)) {
+    if (a->resume_dir != NULL && (co->scene_path != NULL || co->out != NULL)) {
         return mc_cli_usage_error("run", "--resume DIR takes the scene (and its --set overrides) "
                                          "from DIR's checkpoint and writes into DIR (expected no "
-                                         "SCENE, no -o and no --set)");
+                                         "SCENE and no -o)");
     }
     return 0;
 }
@@ -223,38 +223,32 @@ static void resume_sets(mc_cli_common *co, resume_state *rs)
     }
 }
 
-/* --resume: read DIR's checkpoint; the scene and output directory come from it. */
+/*
+ * --resume: read DIR's checkpoint; the scene, its --set overrides, the seed
+ * and the iterations come from it, and the output directory is DIR. --set
+ * given again must be the checkpoint's (the seed: mc_ckpt_info_match).
+ */
 static int resume_prepare(mc_cli_common *co, const cli_args *a, resume_state *rs)
 {
     ins_err e;
     ins_status st = mc_ckpt_read(a->resume_dir, &rs->saved, &rs->start, &e);
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", a->resume_dir, MC_CKPT_FILE);
+    if (st == INS_OK) {
+        st = mc_ckpt_config_match(path, &rs->saved, MC_CKPT_RUN_CONFIG, &e);
+    }
+    if (st == INS_OK) {
+        st = mc_ckpt_sets_match(path, &rs->saved, co->sets.kv, co->sets.n, &e);
+    }
     if (st != INS_OK) {
+        mc_acc_free(rs->start);
+        rs->start = NULL;
         return mc_cli_fail(st, &e);
     }
     co->scene_path = rs->saved.scene_path;
     co->out = a->resume_dir;
     resume_sets(co, rs);
     return 0;
-}
-
-/*
- * A resumed run's seed is the scene's, unless --seed names the checkpoint's
- * (a run started with --seed): a checkpoint whose seed was edited to
- * another value is refused (issue 20). INS_OK for a new run.
- */
-static ins_status resume_seed_check(const mc_cli_common *co, const resume_state *rs,
-                                    const mc_scene *scene, const char *dir, ins_err *e)
-{
-    if (rs->start == NULL || co->has_seed || rs->saved.seed == scene->seed) {
-        return INS_OK;
-    }
-    ins_err_set(e,
-                "%s/%s: seed: %llu differs from the scene's %llu (expected the scene's seed; a "
-                "run started with --seed %llu resumes with --resume %s --seed %llu)",
-                dir, MC_CKPT_FILE, (unsigned long long)rs->saved.seed,
-                (unsigned long long)scene->seed, (unsigned long long)rs->saved.seed, dir,
-                (unsigned long long)rs->saved.seed);
-    return INS_ERR_INPUT;
 }
 
 /* Check that the run now may continue the checkpoint (same inputs and seed, enough iterations). */
@@ -408,15 +402,11 @@ static mc_run_cfg run_cfg_of(const mc_cli_common *co, const resume_state *rs,
 /* A run stopped by signal sig: where its checkpoint is; returns the exit code 128 + sig. */
 static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const char *dir, int sig)
 {
-    char seed[48] = ""; /* a seed other than the scene's is named again (resume_seed_check) */
-    if (cfg->seed != cfg->scene->seed) {
-        snprintf(seed, sizeof seed, " --seed %llu", (unsigned long long)cfg->seed);
-    }
     fprintf(stderr,
             "%sstrapsim: interrupted by signal %d after %ld of %ld iterations; checkpoint "
-            "in %s/%s\n  continue with: strapsim run --resume %s%s\n",
+            "in %s/%s\n  continue with: strapsim run --resume %s\n",
             cfg->progress ? "\n" : "", sig, res->iterations, cfg->iterations, dir, MC_CKPT_FILE,
-            dir, seed);
+            dir);
     return 128 + sig;
 }
 
@@ -495,20 +485,16 @@ static ins_status finished_outputs(const mc_run_cfg *cfg, const mc_result *res, 
 }
 
 /*
- * The checks of a run before anything is written (the resumed seed, the scene against the
- * trajectory, the run limits) into *st, and the statistics options into so (a->stats points
+ * The checks of a run before anything is written (the scene against the trajectory, the
+ * run limits) into *st, and the statistics options into so (a->stats points
  * to them; the control variate only for a mode that has one). Returns the exit status of a
  * bad option, else 0.
  */
-static int run_prepare(const mc_cli_common *co, cli_args *a, const resume_state *resume,
-                       const mc_cli_inputs *in, const mc_run_cfg *cfg, const char *dir,
-                       mc_stats_opts *so, ins_status *st, ins_err *e)
+static int run_prepare(cli_args *a, const resume_state *resume, const mc_run_cfg *cfg,
+                       const char *dir, mc_stats_opts *so, ins_status *st, ins_err *e)
 {
     const int cv_ok = (mc_mode_of_cfg(cfg)->flags & MC_MODE_CV) != 0;
-    *st = resume_seed_check(co, resume, &in->scene, dir, e);
-    if (*st == INS_OK) {
-        *st = mc_run_check(cfg, e);
-    }
+    *st = mc_run_check(cfg, e);
     if (*st == INS_OK) {
         *st = mc_limits_check(cfg, e); /* before the prediction: it may be the huge part */
     }
@@ -554,7 +540,7 @@ int mc_cmd_run(int argc, char **argv)
     double *lin_sigma = NULL; /* exact linear σ(t) for error_vs_time.csv (mc_budget.h) */
     mc_stats_opts so = {0};
     ins_status st;
-    if ((rc = run_prepare(&co, &a, &resume, &in, &cfg, dir, &so, &st, &e)) != 0) {
+    if ((rc = run_prepare(&a, &resume, &cfg, dir, &so, &st, &e)) != 0) {
         mc_acc_free(resume.start);
         mc_cli_inputs_free(&in);
         return rc;

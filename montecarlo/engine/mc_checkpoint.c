@@ -22,7 +22,10 @@
 #define STRAPSIM_VERSION "unknown"
 #endif
 
-#define CKPT_MAGIC "strapsim checkpoint 1"
+/* The format's version: 2 added the configuration, the model's hash and the count on every
+ * sample line; a checkpoint of an older format is refused by name (CKPT_MAGIC_OLD). */
+#define CKPT_MAGIC "strapsim checkpoint 2"
+#define CKPT_MAGIC_OLD "strapsim checkpoint "
 #define FNV1A64_PRIME 0x100000001b3ULL
 /* Largest scene file hashed (bytes), as the scene reader's limit. */
 #define CKPT_SCENE_MAX_BYTES (1024L * 1024L)
@@ -50,6 +53,72 @@ uint64_t mc_ckpt_traj_hash(const traj *tr)
         h = mc_ckpt_fnv1a64(h, vec[i], 3 * tr->n * sizeof(double));
     }
     return mc_ckpt_fnv1a64(h, &tr->gravity_mps2, sizeof tr->gravity_mps2);
+}
+
+/* Continue h over one value of any type. */
+#define HASH_VAL(h, x) mc_ckpt_fnv1a64((h), &(x), sizeof(x))
+
+/* An int-like field as a 64-bit value, so the width of an enum does not matter. */
+static uint64_t hash_int(uint64_t h, long long v)
+{
+    const int64_t x = v;
+    return HASH_VAL(h, x);
+}
+
+/* The odometry model, field by field (it has padding after ticks_per_rev). */
+static uint64_t hash_odo(uint64_t h, const ins_odo_model *o)
+{
+    const double d[] = {o->cg_to_front_m,    o->cg_to_rear_m,
+                        o->steering_ratio,   o->wheel_radius_m,
+                        o->mass_kg,          o->cg_height_m,
+                        o->radius_sigma,     o->speed_noise_mps,
+                        o->slip_stiffness,   o->mu,
+                        o->brake_front,      o->abs_threshold,
+                        o->abs_cycle_hz,     o->abs_amplitude,
+                        o->steer_offset_rad, o->steer_resolution_rad,
+                        o->steer_ratio_sigma};
+    h = mc_ckpt_fnv1a64(h, d, sizeof d);
+    h = hash_int(h, o->ticks_per_rev);
+    h = hash_int(h, o->speed);
+    return hash_int(h, o->heading);
+}
+
+uint64_t mc_ckpt_model_hash(const mc_scene *scene)
+{
+    const ins_imu_model *imu = &scene->imu;
+    uint64_t h = mc_ckpt_fnv1a64(MC_FNV1A64_OFFSET, imu->value, sizeof imu->value);
+    h = hash_int(h, imu->redundancy);
+    h = HASH_VAL(h, imu->delta_temp_k);
+    const ins_init_model *in = &scene->initial;
+    h = hash_int(hash_int(h, in->on), in->from_file);
+    h = hash_int(hash_int(h, in->vel_heading_frame), in->pos_heading_frame);
+    h = mc_ckpt_fnv1a64(h, in->cov, sizeof in->cov);
+    const mc_vibration *v = &scene->vibration;
+    h = mc_ckpt_fnv1a64(h, v->band_hz, sizeof v->band_hz);
+    h = mc_ckpt_fnv1a64(h, v->psd, sizeof v->psd);
+    h = hash_int(h, v->n_sines);
+    h = mc_ckpt_fnv1a64(h, v->sine_hz, sizeof v->sine_hz);
+    h = mc_ckpt_fnv1a64(h, v->sine_amp, sizeof v->sine_amp);
+    h = hash_int(hash_int(h, v->n_amp[0]), v->n_amp[1]);
+    h = hash_odo(h, &scene->odo);
+    _Static_assert(sizeof(mc_ekf_keys) == 10 * sizeof(double),
+                   "every key of mc_ekf_keys is in the model hash");
+    const mc_ekf_keys *k = &scene->ekf;
+    const double ekf[] = {k->update_rate_hz,
+                          k->speed_sigma_mps,
+                          k->nhc_sigma_mps,
+                          k->gyro_bias_sigma_radps,
+                          k->accel_bias_sigma_mps2,
+                          k->scale_sigma,
+                          k->scale_rw_rts,
+                          k->p0_pos_m,
+                          k->p0_vel_mps,
+                          k->p0_att_rad};
+    h = mc_ckpt_fnv1a64(h, ekf, sizeof ekf);
+    h = HASH_VAL(HASH_VAL(h, scene->record_s), scene->pre_period_s);
+    h = hash_int(hash_int(h, scene->pink), scene->mechanism);
+    h = hash_int(hash_int(h, scene->euler_handover), scene->gravity_on);
+    return hash_int(h, scene->nav_mode);
 }
 
 /* Read a whole regular file of at most max bytes into *buf (NUL-terminated). */
@@ -105,11 +174,10 @@ static ins_status check_writable(const char *scene_path, const traj *tr, ins_err
                     scene_path);
         return INS_ERR_INPUT;
     }
-    const double bytes = (double)MC_CKPT_HEADER_BYTES +
-                         (double)tr->n * 2.0 * MC_N_CHAN * (double)MC_CKPT_VALUE_BYTES;
+    const long per_sample = MC_CKPT_COUNT_BYTES + 2L * MC_N_CHAN * MC_CKPT_VALUE_BYTES;
+    const double bytes = (double)MC_CKPT_HEADER_BYTES + (double)tr->n * (double)per_sample;
     if (bytes > (double)MC_CKPT_MAX_BYTES) {
-        const long most =
-            (MC_CKPT_MAX_BYTES - MC_CKPT_HEADER_BYTES) / (2L * MC_N_CHAN * MC_CKPT_VALUE_BYTES);
+        const long most = (MC_CKPT_MAX_BYTES - MC_CKPT_HEADER_BYTES) / per_sample;
         ins_err_set(err,
                     "%s: %zu samples: the run's checkpoint could take %.3g GB, more than the %.3g "
                     "GB it can read back (expected at most %ld samples)",
@@ -147,6 +215,8 @@ ins_status mc_ckpt_info_init(mc_ckpt_info *info, const mc_scene *scene, const tr
     free(bytes);
     snprintf(w.sets, sizeof w.sets, "%s", scene->sets);
     snprintf(w.version, sizeof w.version, "%s", STRAPSIM_VERSION);
+    snprintf(w.config, sizeof w.config, "%s", MC_CKPT_RUN_CONFIG);
+    w.model_hash = mc_ckpt_model_hash(scene);
     w.traj_hash = mc_ckpt_traj_hash(tr);
     w.seed = seed;
     w.iterations = iterations;
@@ -168,6 +238,12 @@ ins_status mc_ckpt_info_match(const char *path, const mc_ckpt_info *saved, const
     } else if (strcmp(saved->sets, now->sets) != 0) {
         ins_err_set(err, "%s: the --set overrides differ from the checkpoint's (expected the same)",
                     path);
+    } else if (saved->model_hash != now->model_hash) {
+        ins_err_set(err,
+                    "%s: the model of scene %s has changed since the checkpoint: a file it "
+                    "includes (imu:, initial:, covariance_file:, kalibr:) or a --set value "
+                    "(expected the same files)",
+                    path, saved->scene_path);
     } else if (saved->traj_hash != now->traj_hash) {
         ins_err_set(err,
                     "%s: the trajectory of scene %s has changed since the checkpoint "
@@ -181,6 +257,45 @@ ins_status mc_ckpt_info_match(const char *path, const mc_ckpt_info *saved, const
     } else {
         return INS_OK;
     }
+    return INS_ERR_INPUT;
+}
+
+ins_status mc_ckpt_config_match(const char *path, const mc_ckpt_info *saved, const char *config,
+                                ins_err *err)
+{
+    if (strcmp(saved->config, config) == 0) {
+        return INS_OK;
+    }
+    ins_err_set(err,
+                "%s: configuration: '%s' is not this file's '%s' (expected the checkpoint "
+                "written for it: the file was copied or renamed)",
+                path, saved->config, config);
+    return INS_ERR_INPUT;
+}
+
+ins_status mc_ckpt_sets_match(const char *path, const mc_ckpt_info *saved, const char *const *kv,
+                              size_t n, ins_err *err)
+{
+    char given[MC_SCENE_SETS_BYTES] = "";
+    size_t at = 0;
+    for (size_t i = 0; i < n && at < sizeof given; ++i) {
+        at += (size_t)snprintf(given + at, sizeof given - at, "%s\n", kv[i]);
+    }
+    if (n == 0 || (at < sizeof given && strcmp(given, saved->sets) == 0)) {
+        return INS_OK;
+    }
+    for (char *p = given; (p = strchr(p, '\n')) != NULL;) {
+        *p = p[1] != '\0' ? ' ' : '\0'; /* one line in the message */
+    }
+    char had[MC_SCENE_SETS_BYTES];
+    snprintf(had, sizeof had, "%s", saved->sets[0] != '\0' ? saved->sets : "(none)");
+    for (char *p = had; (p = strchr(p, '\n')) != NULL;) {
+        *p = p[1] != '\0' ? ' ' : '\0';
+    }
+    ins_err_set(err,
+                "%s: --set %.200s differs from the checkpoint's overrides %.200s (expected the "
+                "same, or none: a resume takes them from the checkpoint)",
+                path, given, had);
     return INS_ERR_INPUT;
 }
 
@@ -198,20 +313,23 @@ static char *format_ckpt(const mc_ckpt_info *info, const mc_acc *acc, size_t *le
     mc_acc_shape(acc, &n_steps, &n_chan);
     const double *mean, *m2;
     mc_acc_moments(acc, &mean, &m2);
-    int bad =
-        fprintf(m, CKPT_MAGIC "\nversion: %s\nscene_file: %s\nscene_fnv1a64: %016" PRIx64 "\n",
-                info->version, info->scene_path, info->scene_hash) < 0;
+    int bad = fprintf(m,
+                      CKPT_MAGIC "\nversion: %s\nconfiguration: %s\nscene_file: %s\nscene_fnv1a64: "
+                                 "%016" PRIx64 "\n",
+                      info->version, info->config[0] != '\0' ? info->config : MC_CKPT_RUN_CONFIG,
+                      info->scene_path, info->scene_hash) < 0;
     const char *set = info->sets;
     for (const char *nl; !bad && (nl = strchr(set, '\n')) != NULL; set = nl + 1) {
         bad = fprintf(m, "scene_set: %.*s\n", (int)(nl - set), set) < 0;
     }
     bad = bad || fprintf(m,
-                         "trajectory_fnv1a64: %016" PRIx64 "\nseed: %" PRIu64
-                         "\niterations: %ld\nblock_iterations: %d\nblocks: %ld\n"
+                         "model_fnv1a64: %016" PRIx64 "\ntrajectory_fnv1a64: %016" PRIx64
+                         "\nseed: %" PRIu64 "\niterations: %ld\nblock_iterations: %d\nblocks: %ld\n"
                          "count: %ld\ndata: %zu %zu\n",
-                         info->traj_hash, info->seed, info->iterations, MC_BLOCK_ITERATIONS,
-                         info->blocks, mc_acc_count(acc), n_steps, n_chan) < 0;
+                         info->model_hash, info->traj_hash, info->seed, info->iterations,
+                         MC_BLOCK_ITERATIONS, info->blocks, mc_acc_count(acc), n_steps, n_chan) < 0;
     for (size_t k = 0; k < n_steps && !bad; ++k) {
+        bad = fprintf(m, "%ld ", mc_acc_count(acc)) < 0; /* the sums carry their own count */
         for (size_t c = 0; c < n_chan && !bad; ++c) {
             const size_t i = k * n_chan + c;
             bad = fprintf(m, "%a %a%c", mean[i], m2[i], c + 1 < n_chan ? ' ' : '\n') < 0;
@@ -372,7 +490,7 @@ static ins_status header_u64(ckpt_reader *r, const char *key, int base, uint64_t
 /* A text value of at most size-1 bytes. */
 static ins_status header_text(ckpt_reader *r, const char *key, char *out, size_t size)
 {
-    char *v;
+    char *v = NULL;
     ins_status st = header_value(r, key, &v);
     if (st == INS_OK && (v[0] == '\0' || strlen(v) >= size)) {
         st = bad_at(r, "%s: %zu bytes (expected 1 to %zu)", key, strlen(v), size - 1);
@@ -450,11 +568,21 @@ static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, s
                               size_t *n_chan)
 {
     char *s = next_line(r);
+    if (s != NULL && strcmp(s, CKPT_MAGIC) != 0 &&
+        strncmp(s, CKPT_MAGIC_OLD, sizeof CKPT_MAGIC_OLD - 1) == 0) {
+        return bad_at(r,
+                      "'%.*s': a checkpoint of another format (expected '%s': this strapsim "
+                      "cannot resume it; run the scene again)",
+                      CKPT_QUOTE_CHARS, s, CKPT_MAGIC);
+    }
     if (s == NULL || strcmp(s, CKPT_MAGIC) != 0) {
         return bad_at(r, "'%.*s' (expected '%s')", CKPT_QUOTE_CHARS, s ? s : "", CKPT_MAGIC);
     }
     long block_iter = 0;
     ins_status st = header_text(r, "version", info->version, sizeof info->version);
+    if (st == INS_OK) {
+        st = header_text(r, "configuration", info->config, sizeof info->config);
+    }
     if (st == INS_OK) {
         st = header_text(r, "scene_file", info->scene_path, sizeof info->scene_path);
     }
@@ -463,6 +591,9 @@ static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, s
     }
     if (st == INS_OK) {
         st = header_sets(r, info->sets, sizeof info->sets);
+    }
+    if (st == INS_OK) {
+        st = header_u64(r, "model_fnv1a64", 16, &info->model_hash);
     }
     if (st == INS_OK) {
         st = header_u64(r, "trajectory_fnv1a64", 16, &info->traj_hash);
@@ -501,14 +632,28 @@ static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, s
     return st;
 }
 
-/* One sample's line: n_chan pairs of mean and m2 into mean[], m2[]. */
-static ins_status read_sample(ckpt_reader *r, size_t n_chan, double *mean, double *m2)
+/*
+ * One sample's line: the count its sums hold, which must be the header's
+ * count (blocks and count edited together leave the sums' own count), then
+ * n_chan pairs of mean and m2 into mean[], m2[].
+ */
+static ins_status read_sample(ckpt_reader *r, long count, size_t n_chan, double *mean, double *m2)
 {
     r->line++;
     char *s = next_line(r);
     if (s == NULL) {
         return bad_at(r, "missing sample line (expected %zu pairs of numbers)", n_chan);
     }
+    char *end;
+    errno = 0;
+    const long n = strtol(s, &end, 10);
+    if (errno != 0 || end == s || *end != ' ' || !(s[0] >= '0' && s[0] <= '9') || n != count) {
+        return bad_at(r,
+                      "the sums' count '%.*s' is not the header's count %ld (expected the "
+                      "iterations the sums were accumulated over: the header was edited)",
+                      (int)strcspn(s, " "), s, count);
+    }
+    s = end + 1;
     for (size_t c = 0; c < 2 * n_chan; ++c) {
         char *end;
         const double x = strtod(s, &end);
@@ -576,7 +721,7 @@ static ins_status parse_ckpt(ckpt_reader *r, size_t len, mc_ckpt_info *info, mc_
     }
     double *m2 = mean + n_steps * n_chan;
     for (size_t k = 0; k < n_steps && st == INS_OK; ++k) {
-        st = read_sample(r, n_chan, mean + k * n_chan, m2 + k * n_chan);
+        st = read_sample(r, count, n_chan, mean + k * n_chan, m2 + k * n_chan);
     }
     if (st == INS_OK && *r->p != '\0') {
         r->line++;

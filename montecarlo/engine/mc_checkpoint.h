@@ -13,12 +13,17 @@
  * File DIR/strapsim.ckpt, text, written to a temporary name and renamed
  * (ins_outfile.h):
  *
- *   strapsim checkpoint 1
+ *   strapsim checkpoint 2                the format's version (an older one is refused)
  *   version: 0.1.0
+ *   configuration: run                   what the sums are of: "run", or a budget's
+ *                                        "budget row R of N" (budget_RR.ckpt)
  *   scene_file: /abs/path/scene.yaml
  *   scene_fnv1a64: 0123456789abcdef      FNV-1a 64 of the scene file's bytes
  *   scene_set: imu.gyro.bis_dph=5        one line per --set override, in order (none
  *                                        without overrides)
+ *   model_fnv1a64: 0123456789abcdef      mc_ckpt_model_hash: the model as read, so
+ *                                        also its imu:, initial:, covariance_file:
+ *                                        and kalibr: files
  *   trajectory_fnv1a64: 0123456789abcdef mc_ckpt_traj_hash
  *   seed: 1
  *   iterations: 3000                     the run's target
@@ -27,7 +32,8 @@
  *   count: 1000                          = blocks · block_iterations
  *   data: 2001 5                         samples, channels (5; 20 with the control
  *                                        variate, 8 of an ekf run); then one line per
- *   0x0p+0 0x0p+0 ...                    sample: mean, m2 per channel (C99 %a)
+ *   1000 0x0p+0 0x0p+0 ...               sample: the count the sums hold (= count),
+ *                                        mean, m2 per channel (C99 %a)
  *   checksum: 0123456789abcdef           FNV-1a 64 of every byte before this line
  *
  * Hexadecimal floating point is exact: strtod reads back the same bits.
@@ -55,25 +61,32 @@
 /*
  * Bytes a checkpoint takes at most: MC_CKPT_HEADER_BYTES for the header
  * (the scene's path is at most MC_SCENE_PATH_BYTES) and the checksum, and
- * per sample 2·MC_N_CHAN values of at most 25 characters ("%a" of a double:
- * "-0x1.fffffffffffffp-1022" and a separator). A run whose trajectory makes
- * the bound exceed MC_CKPT_MAX_BYTES is refused at start (mc_ckpt_info_init):
- * about 4.29 million samples.
+ * per sample the count (at most 10 digits, MC_CKPT_MAX_ITERATIONS, and a
+ * separator) and 2·MC_N_CHAN values of at most 25 characters ("%a" of a
+ * double: "-0x1.fffffffffffffp-1022" and a separator). A run whose
+ * trajectory makes the bound exceed MC_CKPT_MAX_BYTES is refused at start
+ * (mc_ckpt_info_init): about 4.10 million samples.
  */
 #define MC_CKPT_HEADER_BYTES (MC_SCENE_PATH_BYTES + 1024L)
 #define MC_CKPT_VALUE_BYTES 25L
+#define MC_CKPT_COUNT_BYTES 11L
 
 /* What identifies the run a checkpoint belongs to. */
 typedef struct mc_ckpt_info {
-    char version[64];                     /* strapsim version that wrote it */
+    char version[64]; /* strapsim version that wrote it */
+    char config[64];  /* "run" (MC_CKPT_RUN_CONFIG, also when "") or "budget row R of N" */
     char scene_path[MC_SCENE_PATH_BYTES]; /* absolute path of the scene file */
     uint64_t scene_hash;                  /* FNV-1a 64 of the scene file's bytes */
     char sets[MC_SCENE_SETS_BYTES];       /* the --set overrides (mc_scene.sets), "" none */
+    uint64_t model_hash;                  /* mc_ckpt_model_hash of the scene as read */
     uint64_t traj_hash;                   /* mc_ckpt_traj_hash of its trajectory */
     uint64_t seed;                        /* random seed of the run */
     long iterations;                      /* iteration target of the run */
     long blocks;                          /* merged whole blocks (set by the writer) */
 } mc_ckpt_info;
+
+/* The configuration of a run's checkpoint (mc_ckpt_info.config). */
+#define MC_CKPT_RUN_CONFIG "run"
 
 /* Where the checkpoints of a running run go: the context of mc_ckpt_callback. */
 typedef struct mc_ckpt_sink {
@@ -100,9 +113,38 @@ uint64_t mc_ckpt_fnv1a64(uint64_t h, const void *p, size_t n);
 uint64_t mc_ckpt_traj_hash(const traj *tr);
 
 /*
+ * mc_ckpt_model_hash - FNV-1a 64 of every value of the scene's model that a
+ * run draws from: the IMU's noise and its redundancy and ΔT, the initial
+ * errors (their 1σ keys or covariance file), vibration, odometry, the EKF's
+ * keys, the noise record, the 1/f generator, the mechanism, gravity and
+ * navigation mode. So a changed `imu:`, `initial:`, `covariance_file:` or
+ * `kalibr:` file is seen whatever its path (the scene's own bytes are
+ * scene_hash, the trajectory traj_hash); iterations, seed, name and outputs
+ * are not part of it. Field by field, so padding never enters.
+ */
+uint64_t mc_ckpt_model_hash(const mc_scene *scene);
+
+/*
+ * mc_ckpt_config_match - INS_OK when the checkpoint saved (read from path)
+ * holds the configuration config, else INS_ERR_INPUT naming both (a
+ * budget_01.ckpt copied from budget_00.ckpt).
+ */
+ins_status mc_ckpt_config_match(const char *path, const mc_ckpt_info *saved, const char *config,
+                                ins_err *err);
+
+/*
+ * mc_ckpt_sets_match - INS_OK when the n --set overrides kv given again with
+ * a resume are the checkpoint's saved->sets (same texts, same order), or
+ * none are given; else INS_ERR_INPUT naming both.
+ */
+ins_status mc_ckpt_sets_match(const char *path, const mc_ckpt_info *saved, const char *const *kv,
+                              size_t n, ins_err *err);
+
+/*
  * mc_ckpt_info_init - the identity of the run of scene (read from
  * scene->path) and tr with seed and iterations: version STRAPSIM_VERSION,
- * the scene's absolute path and hashes; blocks 0. Returns INS_OK, or
+ * configuration MC_CKPT_RUN_CONFIG, the scene's absolute path and hashes;
+ * blocks 0. Returns INS_OK, or
  * INS_ERR_IO when the scene file cannot be resolved or read again, or
  * INS_ERR_INPUT when the checkpoint could not be read back: a scene path
  * holding a line break, a trajectory whose checkpoint could exceed
@@ -113,8 +155,9 @@ ins_status mc_ckpt_info_init(mc_ckpt_info *info, const mc_scene *scene, const tr
 
 /*
  * mc_ckpt_info_match - check that a checkpoint (saved, read from path) can
- * be resumed by the run now: same version, scene bytes, trajectory values
- * and seed. Returns INS_OK or INS_ERR_INPUT naming what differs.
+ * be resumed by the run now: same version, scene bytes, model (the included
+ * files), trajectory values, --set overrides and seed (the configuration is
+ * mc_ckpt_config_match's). Returns INS_OK or INS_ERR_INPUT naming what differs.
  */
 ins_status mc_ckpt_info_match(const char *path, const mc_ckpt_info *saved, const mc_ckpt_info *now,
                               ins_err *err);
