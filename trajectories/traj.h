@@ -18,12 +18,15 @@
 #define TRAJ_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "ins_status.h"
 
 #define TRAJ_N_COLUMNS 19
 #define TRAJ_N_ODO_COLUMNS 4
 #define TRAJ_MAX_COLUMNS (TRAJ_N_COLUMNS + TRAJ_N_ODO_COLUMNS)
+/* Upper bound on samples, so that 23·n doubles never overflow size_t. */
+#define TRAJ_MAX_SAMPLES (SIZE_MAX / (TRAJ_MAX_COLUMNS * sizeof(double)) / 2)
 #define TRAJ_TEXT_BYTES 256
 #define TRAJ_NOTES_BYTES 2048
 
@@ -121,6 +124,13 @@ ins_status traj_write_csv(const traj *tr, const char *path, ins_err *err);
  * traj_specific_force - f_b = acc − grav for sample k into f[3].
  */
 void traj_specific_force(const traj *tr, size_t k, double f_mps2[3]);
+
+/*
+ * traj_copy_frame - dst's sample interval dt_s, gravity magnitude and
+ * origin (has_origin, latitude, longitude, height) from src: what frames
+ * the samples, not the samples, texts or odometry.
+ */
+void traj_copy_frame(traj *dst, const traj *src);
 
 /*
  * traj_set_gravity - give tr the gravity magnitude g_mps2 (> 0): the grav
