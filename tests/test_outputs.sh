@@ -158,7 +158,8 @@ check "re-run: exit 0, the earlier error_vs_time.csv removed" \
 check "re-run: run.json and checkpoint of the new run (seed 3)" \
     sh -c "grep -q '\"seed\": 3,' '$tmp/old/run.json' && grep -q '^seed: 3$' '$tmp/old/strapsim.ckpt'"
 # a re-run interrupted: only its own checkpoint remains
-"$exe" run "$scene" -o "$tmp/old" -n 3000 -t 1 --seed 4 --quiet >/dev/null 2>"$tmp/int4.err" \
+# a background job starts with SIGINT and SIGQUIT ignored (POSIX), which strapsim keeps
+env --default-signal=INT,QUIT "$exe" run "$scene" -o "$tmp/old" -n 3000 -t 1 --seed 4 --quiet >/dev/null 2>"$tmp/int4.err" \
     </dev/null &
 pid=$!
 i=0
@@ -173,11 +174,13 @@ wait $pid
 check "re-run interrupted: exit 130" [ $? -eq 130 ]
 check "re-run interrupted: only its checkpoint (seed 4) remains" \
     sh -c "grep -q '^seed: 4$' '$tmp/old/strapsim.ckpt' && [ ! -e '$tmp/old/summary.csv' ] && [ ! -e '$tmp/old/run.json' ]"
-check "re-run interrupted: the message names --seed 4" grep -q -- '--resume .* --seed 4' "$tmp/int4.err"
-"$exe" run --resume "$tmp/old" --quiet >/dev/null 2>"$tmp/seed.err" </dev/null
-check "resume without the run's --seed: exit 2" [ $? -eq 2 ]
-check "resume without the run's --seed: names the field" \
-    grep -q "seed: 4 differs from the scene's 1" "$tmp/seed.err"
+check "re-run interrupted: the message names the resume" \
+    grep -q -- "continue with: strapsim run --resume $tmp/old\$" "$tmp/int4.err"
+# the seed is the checkpoint's: given again it must be the same
+"$exe" run --resume "$tmp/old" --seed 5 --quiet >/dev/null 2>"$tmp/seed.err" </dev/null
+check "resume with another --seed: exit 2" [ $? -eq 2 ]
+check "resume with another --seed: names both" \
+    grep -q "seed 5 differs from the checkpoint's 4" "$tmp/seed.err"
 # the run's own -n: the interrupt may land after any number of blocks, and a
 # resume with fewer iterations than the checkpoint holds is refused (exit 2)
 "$exe" run --resume "$tmp/old" --seed 4 -n 3000 --quiet >/dev/null 2>&1 </dev/null
@@ -204,7 +207,7 @@ check "SIGHUP then --resume: exit 0" [ $? -eq 0 ]
 check "--resume removes a stray temporary" [ ! -e "$tmp/hup/.error_vs_time.csv.Ab12Cd" ]
 check "SIGHUP then --resume: CSVs and checkpoint of the uninterrupted run" \
     same_files "$tmp/ref" "$tmp/hup" error_vs_time.csv summary.csv strapsim.ckpt
-"$exe" run "$scene" -o "$tmp/quit" -n 3000 -t 1 --quiet >/dev/null 2>&1 </dev/null &
+env --default-signal=INT,QUIT "$exe" run "$scene" -o "$tmp/quit" -n 3000 -t 1 --quiet >/dev/null 2>&1 </dev/null &
 pid=$!
 i=0
 while [ ! -e "$tmp/quit/strapsim.ckpt" ] && kill -0 $pid 2>/dev/null && [ $i -lt 3000 ]; do
