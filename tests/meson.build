@@ -173,6 +173,9 @@ test('budget_resume', sh,
 test('resume_identity', sh,
   args : [files('test_resume_identity.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('signals', sh,
+  args : [files('test_signals.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300, is_parallel : false)
 test('stats_cli', sh,
   args : [files('test_stats_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

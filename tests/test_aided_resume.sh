@@ -37,7 +37,8 @@ check "a run of 120 checkpoints 2 whole blocks" [ "$(blocks_of ext)" -eq 2 ]
 "$S" run --resume ext -n 250 -t 2 --report-times 5 >ext2.out 2>ext2.err
 check "120 extended to 250 = straight 250 (report times, percentiles)" same_csvs ext ref
 
-"$S" run dr.yaml -o int -n 1000 -t 2 --checkpoint-s 0 -q >int1.out 2>int1.err </dev/null &
+# a background job starts with SIGINT and SIGQUIT ignored (POSIX), which strapsim keeps
+env --default-signal=INT,QUIT "$S" run dr.yaml -o int -n 1000 -t 2 --checkpoint-s 0 -q >int1.out 2>int1.err </dev/null &
 pid=$!
 i=0
 while [ "$(blocks_of int)" -lt 3 ] && kill -0 $pid 2>/dev/null && [ $i -lt 3000 ]; do

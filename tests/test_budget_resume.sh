@@ -69,7 +69,8 @@ check "straight budget runs" [ $? -eq 0 ]
 check "straight budget: 7 configurations in its checkpoint" [ "$(rows_of "$tmp/ref")" -eq 7 ]
 
 # ---- interrupted twice and resumed ----------------------------------------
-"$exe" budget "$scene" -o "$tmp/int" --threads 2 --quiet >"$tmp/i1.out" 2>"$tmp/i1.err" </dev/null &
+# a background job starts with SIGINT and SIGQUIT ignored (POSIX), which strapsim keeps
+env --default-signal=INT,QUIT "$exe" budget "$scene" -o "$tmp/int" --threads 2 --quiet >"$tmp/i1.out" 2>"$tmp/i1.err" </dev/null &
 pid=$!
 wait_rows "$tmp/int" 2 $pid
 kill -INT $pid 2>/dev/null

@@ -91,7 +91,8 @@ nb=$((n / 50))
 run "$scene" -o "$tmp/ref" --iterations $n --threads 2
 check "straight $n runs" [ $? -eq 0 ]
 
-"$exe" run "$scene" -o "$tmp/int" --iterations $n --threads 2 --checkpoint-s 0.1 --quiet \
+# a background job starts with SIGINT and SIGQUIT ignored (POSIX), which strapsim keeps
+env --default-signal=INT,QUIT "$exe" run "$scene" -o "$tmp/int" --iterations $n --threads 2 --checkpoint-s 0.1 --quiet \
     >"$tmp/int1.out" 2>"$tmp/int1.err" </dev/null &
 pid=$!
 wait_blocks "$tmp/int" 5 $pid

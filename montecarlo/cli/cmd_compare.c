@@ -21,6 +21,7 @@
 
 #include "ins_outfile.h"
 #include "mc_cli.h"
+#include "mc_stop.h"
 #include "mc_outnames.h"
 #include "mc_compare.h"
 #include "mc_compare_report.h"
@@ -285,8 +286,17 @@ int mc_cmd_compare(int argc, char **argv)
         fprintf(stderr, "strapsim: error: out of memory\n");
         return MC_EXIT_FAILURE;
     }
-    for (size_t i = 0; i < a.n_cand && rc == 0; ++i) {
-        rc = run_candidate(&co, &a, &a.cand[i], &r[i]);
+    mc_stop_guard guard; /* a stop signal ends compare after the candidate under way */
+    mc_stop_install(&guard);
+    size_t done = 0;
+    for (; done < a.n_cand && rc == 0 && !mc_stop_requested(NULL); ++done) {
+        rc = run_candidate(&co, &a, &a.cand[done], &r[done]);
+    }
+    const int sig = mc_stop_restore(&guard);
+    if (rc == 0 && sig != 0) {
+        char what[160];
+        snprintf(what, sizeof what, "after %zu of %zu candidates; nothing written", done, a.n_cand);
+        rc = mc_stop_report(sig, what);
     }
     if (rc == 0) {
         ins_err e;

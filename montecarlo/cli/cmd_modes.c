@@ -21,6 +21,7 @@
 #include "mc_report.h"
 #include "mc_scene.h"
 #include "mc_stats_opts.h"
+#include "mc_stop.h"
 #include "traj.h"
 
 static const char modes_help[] =
@@ -353,19 +354,28 @@ static ins_status run_ekf_budget(const mc_run_cfg *cfg, long iterations, mc_cli_
     return st;
 }
 
+/*
+ * The modes' Monte Carlos, the EKF's budget and the predictions into m; *done
+ * the modes run to their end. A stop signal (mc_stop.h) ends a mode's Monte
+ * Carlo after its blocks under way and skips what follows; the EKF's budget
+ * and the predictions, which cannot stop, finish first.
+ */
 static ins_status run_modes(const mc_run_cfg *cfg, long ekf_budget_iterations, mc_cli_inputs *in,
-                            modes_out *m, ins_err *e)
+                            modes_out *m, int *done, ins_err *e)
 {
     ins_status st = INS_OK;
-    for (int i = 0; i < N_MODES && st == INS_OK; ++i) {
+    const mc_run_resume stop = {.should_stop = mc_stop_requested};
+    *done = 0;
+    for (int i = 0; i < N_MODES && st == INS_OK && !mc_stop_requested(NULL); ++i) {
         mc_run_cfg mode_cfg = *cfg;
         mode_cfg.mode = mode_rows[i];
-        st = mc_run_resumable(&mode_cfg, NULL, &m->res[i], e);
+        st = mc_run_resumable(&mode_cfg, &stop, &m->res[i], e);
+        *done += st == INS_OK && !m->res[i].interrupted;
     }
-    if (st == INS_OK && ekf_budget_iterations > 0) {
+    if (st == INS_OK && ekf_budget_iterations > 0 && !mc_stop_requested(NULL)) {
         st = run_ekf_budget(cfg, ekf_budget_iterations, in, m, e);
     }
-    for (int i = 0; i < 2 && st == INS_OK; ++i) {
+    for (int i = 0; i < 2 && st == INS_OK && !mc_stop_requested(NULL); ++i) {
         mc_scene sc = in->scene;
         sc.nav_mode = mode_rows[i]->id;
         st = mc_predict_run(&sc, in->tr, &m->pred[i], e);
@@ -403,6 +413,7 @@ int mc_cmd_modes(int argc, char **argv)
     ins_err e;
     mc_outdir od;
     mc_outdir_none(&od, dir);
+    int sig = 0, done = 0; /* the stop signal that came, and the modes finished before it */
     const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
     ins_status st = mc_outdir_no_input_inside(&od, inputs, 2, &e);
     if (st == INS_OK) {
@@ -413,7 +424,13 @@ int mc_cmd_modes(int argc, char **argv)
                         : cfg.iterations < MODES_EKF_BUDGET_ITERATIONS
                             ? cfg.iterations
                             : MODES_EKF_BUDGET_ITERATIONS;
-        st = run_modes(&cfg, nb, &in, &m, &e);
+        mc_stop_guard guard;
+        mc_stop_install(&guard);
+        st = run_modes(&cfg, nb, &in, &m, &done, &e);
+        sig = mc_stop_restore(&guard);
+        if (st == INS_OK && sig != 0) {
+            st = INS_ERR_INPUT; /* not an error: nothing is written, the directory stays */
+        }
     }
     if (st == INS_OK) {
         st = write_curves(od.write_dir, in.tr, &m, &e);
@@ -423,6 +440,9 @@ int mc_cmd_modes(int argc, char **argv)
     }
     if (st == INS_OK) {
         st = write_meta(od.write_dir, &cfg, &e);
+    }
+    if (st == INS_OK) {
+        st = mc_outdir_commit(&od, &e); /* over an earlier run: the swap (mc_outdir.h) */
     }
     if (st == INS_OK) {
         print_table(&in.scene, in.tr, &m);
@@ -441,6 +461,12 @@ int mc_cmd_modes(int argc, char **argv)
     }
     mc_cli_inputs_free(&in);
     mc_outdir_close(&od, st == INS_OK);
+    if (sig != 0) {
+        char what[4200];
+        snprintf(what, sizeof what, "after %d of %d modes; nothing written (%s as it was)", done,
+                 N_MODES, dir);
+        return mc_stop_report(sig, what);
+    }
     if (st != INS_OK) {
         return mc_cli_fail(st, &e);
     }

@@ -267,6 +267,16 @@ ins_status mc_outdir_commit(mc_outdir *od, ins_err *err)
             return INS_ERR_IO;
         }
     }
+    /* the other commands' files the staged command wrote (modes.csv, compare.csv, ...),
+     * then the run's, the checkpoint last */
+    for (size_t i = 0; i < mc_outnames_n_other; ++i) {
+        join(from, sizeof from, od->write_dir, mc_outnames_other[i]);
+        join(to, sizeof to, od->dir, mc_outnames_other[i]);
+        const ins_status st = exists(from) ? ins_outfile_rename(from, to, err) : INS_OK;
+        if (st != INS_OK) {
+            return st;
+        }
+    }
     for (size_t i = 0; i < mc_outnames_n_run; ++i) {
         join(from, sizeof from, od->write_dir, mc_outnames_run[i]);
         join(to, sizeof to, od->dir, mc_outnames_run[i]);
