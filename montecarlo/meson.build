@@ -87,7 +87,7 @@ report_dep = declare_dependency(link_with : report_lib, include_directories : re
   dependencies : [analysis_dep])
 
 api_inc = include_directories('api')
-api_lib = static_library('mc_api', 'api/mc_load.c', 'api/strapsim.c',
+api_lib = static_library('mc_api', 'api/mc_load.c', 'api/mc_outdir.c', 'api/strapsim.c',
   c_args : mc_args, dependencies : [report_dep])
 api_dep = declare_dependency(link_with : api_lib, include_directories : api_inc,
   dependencies : [report_dep])
@@ -96,7 +96,6 @@ cli_inc = include_directories('cli')
 cli_lib = static_library('mc_cli',
   'cli/mc_cli.c',
   'cli/mc_inputs.c',
-  'cli/mc_outdir.c',
   'cli/mc_stop.c',
   'cli/mc_stdout.c',
   'cli/cmd_run.c',

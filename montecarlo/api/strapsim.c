@@ -16,6 +16,7 @@
 #include "mc_export.h"
 #include "mc_limits.h"
 #include "mc_load.h"
+#include "mc_outdir.h"
 #include "mc_outnames.h"
 #include "mc_predict.h"
 #include "mc_closed_form.h"
@@ -258,6 +259,16 @@ static ins_status write_outputs(const mc_run_cfg *cfg, const mc_result *res, con
     return st;
 }
 
+/* opt's output_dir checked, locked and (flags) staged before the work, as the command line's
+ * (mc_outdir.h); without one an od that writes nowhere. */
+static ins_status open_out(const strapsim_run_options *opt, unsigned flags, mc_outdir *od,
+                           ins_err *e)
+{
+    mc_outdir_none(od, ".");
+    return opt != NULL && opt->output_dir != NULL ? mc_outdir_open(od, opt->output_dir, flags, e)
+                                                  : INS_OK;
+}
+
 /* *out from the run's statistics at the last sample. */
 static void run_result_of(const mc_run_cfg *cfg, const mc_result *res, const double *lin,
                           strapsim_run_result *out)
@@ -294,14 +305,19 @@ strapsim_status strapsim_run(const strapsim_scene *scene, const strapsim_run_opt
     if (st != INS_OK) {
         return fail(err, st, &e);
     }
+    mc_outdir od; /* a run over an earlier one's files replaces them as one unit */
     mc_result res = {0};
-    if ((st = mc_run(&cfg, &res, &e)) != INS_OK) {
+    if ((st = open_out(opt, MC_OUTDIR_STAGE, &od, &e)) != INS_OK ||
+        (st = mc_run(&cfg, &res, &e)) != INS_OK) {
+        mc_outdir_close(&od, 0);
         return fail(err, st, &e);
     }
     double *lin = lin_sigma_series(&scene->scene, scene->tr);
     if (opt != NULL && opt->output_dir != NULL) {
-        st = write_outputs(&cfg, &res, lin, opt->output_dir, &e);
+        st = write_outputs(&cfg, &res, lin, od.write_dir, &e);
+        st = st == INS_OK ? mc_outdir_commit(&od, &e) : st;
     }
+    mc_outdir_close(&od, st == INS_OK);
     if (st == INS_OK) {
         run_result_of(&cfg, &res, lin, out);
     }
@@ -391,9 +407,15 @@ strapsim_status strapsim_budget_run(const strapsim_scene *scene, const strapsim_
         ins_err_set(&e, "budget: out of memory");
         st = INS_ERR_NOMEM;
     }
+    mc_outdir od; /* locked as the command line's budget */
+    mc_outdir_none(&od, ".");
+    if (st == INS_OK && (st = open_out(opt, 0u, &od, &e)) != INS_OK) {
+        free(b);
+        return fail(err, st, &e);
+    }
     if (st == INS_OK && (st = mc_budget_run(&cfg, b, &e)) == INS_OK) { /* else *b freed */
         if (opt != NULL && opt->output_dir != NULL) {
-            st = mc_budget_write(opt->output_dir, b, &scene->scene, scene->tr, &e);
+            st = mc_budget_write(od.write_dir, b, &scene->scene, scene->tr, &e);
         }
         if (st == INS_OK) {
             st = budget_of(&b->pred, b, scene->tr, out, &e);
@@ -407,6 +429,7 @@ strapsim_status strapsim_budget_run(const strapsim_scene *scene, const strapsim_
         }
         mc_budget_free(b);
     }
+    mc_outdir_close(&od, st == INS_OK);
     free(b);
     return st == INS_OK ? STRAPSIM_OK : fail(err, st, &e);
 }

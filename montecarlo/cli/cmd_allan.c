@@ -479,6 +479,9 @@ int mc_cmd_allan(int argc, char **argv)
         if (st == INS_OK && a.write_scene != NULL) {
             st = mc_outdir_not_input(a.write_scene, inputs, 1, &e);
         }
+        if (st == INS_OK && a.write_scene != NULL) { /* nor one of DIR's outputs */
+            st = mc_outdir_not_output(dir, a.write_scene, &e);
+        }
         if (st == INS_OK) {
             st = trajectory_abs(a.trajectory, a.traj_abs, &e);
         }

@@ -21,6 +21,7 @@
 
 #include "ins_outfile.h"
 #include "mc_cli.h"
+#include "mc_outdir.h"
 #include "mc_stop.h"
 #include "mc_outnames.h"
 #include "mc_compare.h"
@@ -286,6 +287,16 @@ int mc_cmd_compare(int argc, char **argv)
         fprintf(stderr, "strapsim: error: out of memory\n");
         return MC_EXIT_FAILURE;
     }
+    mc_outdir od; /* -o DIR: checked, locked and staged as run's before the first candidate */
+    mc_outdir_none(&od, co.out != NULL ? co.out : ".");
+    if (co.out != NULL) {
+        ins_err e;
+        const ins_status st = mc_outdir_open(&od, co.out, MC_OUTDIR_STAGE, &e);
+        if (st != INS_OK) {
+            free(r);
+            return mc_cli_fail(st, &e);
+        }
+    }
     mc_stop_guard guard; /* a stop signal ends compare after the candidate under way */
     mc_stop_install(&guard);
     size_t done = 0;
@@ -304,7 +315,9 @@ int mc_cmd_compare(int argc, char **argv)
                                   .mc_iterations = a.mc_iterations,
                                   .limit_m = a.limit_m,
                                   .axis = a.axis};
-        ins_status st = co.out != NULL ? mc_compare_write(co.out, &q, r, a.n_cand, &e) : INS_OK;
+        ins_status st =
+            co.out != NULL ? mc_compare_write(od.write_dir, &q, r, a.n_cand, &e) : INS_OK;
+        st = st == INS_OK ? mc_outdir_commit(&od, &e) : st;
         if (st != INS_OK) {
             rc = mc_cli_fail(st, &e);
         } else {
@@ -316,8 +329,9 @@ int mc_cmd_compare(int argc, char **argv)
     }
     if (rc == 0 && co.plot && co.out != NULL) {
         fflush(stdout);
-        rc = mc_cli_plot_with(co.out, a.limit_m, 0.0);
+        rc = mc_cli_plot_with(co.out, a.limit_m, 0.0); /* under the lock */
     }
+    mc_outdir_close(&od, rc == 0);
     free(r);
     return rc;
 }

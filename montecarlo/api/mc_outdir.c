@@ -336,3 +336,53 @@ ins_status mc_outdir_no_input_inside(const mc_outdir *od, const char *const *inp
 {
     return mc_outnames_dir_not_input(od->dir, inputs, n, err);
 }
+
+/* 1 when name is one of the files strapsim writes into an output directory (or its own). */
+static int is_output_name(const char *name)
+{
+    for (size_t i = 0; i < mc_outnames_n_run; ++i) {
+        if (strcmp(name, mc_outnames_run[i]) == 0) {
+            return 1;
+        }
+    }
+    for (size_t i = 0; i < mc_outnames_n_other; ++i) {
+        if (strcmp(name, mc_outnames_other[i]) == 0) {
+            return 1;
+        }
+    }
+    return strcmp(name, MC_OUTDIR_LOCK) == 0 || strcmp(name, MC_OUTDIR_STAGING) == 0;
+}
+
+/* 1 when the directories a and b are the same: by device and inode when both exist, else by
+ * their text (neither exists yet: the same path is the same directory to be). */
+static int same_dir(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    const int ha = stat(a, &sa) == 0, hb = stat(b, &sb) == 0;
+    if (ha && hb) {
+        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    }
+    return !ha && !hb && strcmp(a, b) == 0;
+}
+
+ins_status mc_outdir_not_output(const char *dir, const char *path, ins_err *err)
+{
+    char parent[MC_OUTDIR_PATH_BYTES];
+    const char *slash = strrchr(path, '/');
+    const char *base = slash != NULL ? slash + 1 : path;
+    if (slash == NULL) {
+        snprintf(parent, sizeof parent, ".");
+    } else if ((size_t)(slash - path) >= sizeof parent) {
+        return INS_OK; /* too long to be an output directory: the open says so */
+    } else {
+        snprintf(parent, sizeof parent, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+    }
+    if (!is_output_name(base) || !same_dir(parent, dir)) {
+        return INS_OK;
+    }
+    ins_err_set(err,
+                "%s: is %s/%s, a file this command also writes there (expected another name or "
+                "directory: one of the two would be replaced by the other)",
+                path, dir, base);
+    return INS_ERR_INPUT;
+}

@@ -1,8 +1,9 @@
 /*
- * mc_outdir.h - private to montecarlo/cli: the output directory of a command
- * that writes one (run, budget, tradeoff -o, allan, plot), checked, locked
- * and, for a new run over an earlier one, staged (doc/robustness.md,
- * "Outputs").
+ * mc_outdir.h - private to libstrapsim's api and the command line: the
+ * output directory of a command that writes one (run, budget, modes,
+ * compare -o, tradeoff -o, allan, plot, and the library's output_dir),
+ * checked, locked and, for a new run over an earlier one, staged
+ * (doc/robustness.md, "Outputs").
  *
  *   mc_outdir od;
  *   st = mc_outdir_open(&od, dir, MC_OUTDIR_STAGE, &e);  before the first iteration
@@ -82,5 +83,14 @@ ins_status mc_outdir_not_input(const char *out, const char *const *inputs, size_
  */
 ins_status mc_outdir_no_input_inside(const mc_outdir *od, const char *const *inputs, size_t n,
                                      ins_err *err);
+
+/*
+ * mc_outdir_not_output - refuse a file path that a command writes besides
+ * its output directory dir (allan --write-scene FILE) when it is one of the
+ * files strapsim writes into dir (DIR/allan.csv with -o DIR): the same
+ * directory (by device and inode, or the same text when neither exists
+ * yet) and one of those names. Returns INS_OK or INS_ERR_INPUT naming both.
+ */
+ins_status mc_outdir_not_output(const char *dir, const char *path, ins_err *err);
 
 #endif
