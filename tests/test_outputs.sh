@@ -157,7 +157,7 @@ check "re-run: exit 0, the earlier error_vs_time.csv removed" \
     sh -c "[ -s '$tmp/old/summary.csv' ] && [ ! -e '$tmp/old/error_vs_time.csv' ]"
 check "re-run: run.json and checkpoint of the new run (seed 3)" \
     sh -c "grep -q '\"seed\": 3,' '$tmp/old/run.json' && grep -q '^seed: 3$' '$tmp/old/strapsim.ckpt'"
-# a re-run interrupted: only its own checkpoint remains
+# a re-run interrupted: the earlier run stays, the new checkpoint waits in the staging dir
 # a background job starts with SIGINT and SIGQUIT ignored (POSIX), which strapsim keeps
 env --default-signal=INT,QUIT "$exe" run "$scene" -o "$tmp/old" -n 3000 -t 1 --seed 4 --quiet >/dev/null 2>"$tmp/int4.err" \
     </dev/null &
@@ -172,19 +172,30 @@ check "re-run staged: the earlier run's files still in place meanwhile" \
 kill -INT $pid 2>/dev/null
 wait $pid
 check "re-run interrupted: exit 130" [ $? -eq 130 ]
-check "re-run interrupted: only its checkpoint (seed 4) remains" \
-    sh -c "grep -q '^seed: 4$' '$tmp/old/strapsim.ckpt' && [ ! -e '$tmp/old/summary.csv' ] && [ ! -e '$tmp/old/run.json' ]"
-check "re-run interrupted: the message names the resume" \
-    grep -q -- "continue with: strapsim run --resume $tmp/old\$" "$tmp/int4.err"
+check "re-run interrupted: the earlier run (seed 3) stays whole" \
+    sh -c "grep -q '^seed: 3$' '$tmp/old/strapsim.ckpt' && grep -q '\"seed\": 3,' '$tmp/old/run.json' && [ -s '$tmp/old/summary.csv' ]"
+check "re-run interrupted: its checkpoint (seed 4) waits in the staging directory" \
+    grep -q '^seed: 4$' "$tmp/old/.strapsim.new/strapsim.ckpt"
+check "re-run interrupted: the message names the staged checkpoint and the resume" \
+    sh -c "grep -q 'checkpoint in $tmp/old/.strapsim.new/strapsim.ckpt' '$tmp/int4.err' && grep -q -- 'continue with: strapsim run --resume $tmp/old\$' '$tmp/int4.err'"
+# another command into the directory leaves the waiting checkpoint alone
+"$exe" plot "$tmp/old" >/dev/null 2>&1 </dev/null
+check "re-run interrupted: plot DIR keeps the staged checkpoint" \
+    [ -s "$tmp/old/.strapsim.new/strapsim.ckpt" ]
 # the seed is the checkpoint's: given again it must be the same
 "$exe" run --resume "$tmp/old" --seed 5 --quiet >/dev/null 2>"$tmp/seed.err" </dev/null
 check "resume with another --seed: exit 2" [ $? -eq 2 ]
+check "resume with another --seed: the staged checkpoint kept" \
+    grep -q '^seed: 4$' "$tmp/old/.strapsim.new/strapsim.ckpt"
 check "resume with another --seed: names both" \
     grep -q "seed 5 differs from the checkpoint's 4" "$tmp/seed.err"
 # the run's own -n: the interrupt may land after any number of blocks, and a
 # resume with fewer iterations than the checkpoint holds is refused (exit 2)
-"$exe" run --resume "$tmp/old" --seed 4 -n 3000 --quiet >/dev/null 2>&1 </dev/null
-check "resume with --seed 4: exit 0" [ $? -eq 0 ]
+"$exe" run --resume "$tmp/old" --seed 4 -n 3000 --quiet >/dev/null 2>"$tmp/res4.err" </dev/null
+rc=$?
+check "resume with --seed 4: exit 0 ($(head -c 300 "$tmp/res4.err"))" [ $rc -eq 0 ]
+check "resumed re-run complete: it replaces the earlier run as one unit" \
+    sh -c "grep -q '^seed: 4$' '$tmp/old/strapsim.ckpt' && grep -q '\"seed\": 4,' '$tmp/old/run.json' && [ ! -e '$tmp/old/.strapsim.new' ]"
 
 # ---- signals ------------------------------------------------------------------
 "$exe" run "$scene" -o "$tmp/ref" -n 3000 -t 2 --quiet >/dev/null 2>&1 </dev/null

@@ -189,12 +189,27 @@ static void remove_staging(const char *dir)
         return;
     }
     remove_temporaries(st, mc_outnames_run, mc_outnames_n_run);
+    remove_temporaries(st, mc_outnames_other, mc_outnames_n_other);
     for (size_t i = 0; i < mc_outnames_n_run; ++i) {
         if (join(path, sizeof path, st, mc_outnames_run[i])) {
             (void)unlink(path);
         }
     }
+    for (size_t i = 0; i < mc_outnames_n_other; ++i) {
+        if (join(path, sizeof path, st, mc_outnames_other[i])) {
+            (void)unlink(path);
+        }
+    }
     (void)rmdir(st);
+}
+
+int mc_outdir_pending(const char *dir, char *staging, size_t size)
+{
+    char path[INS_OUTFILE_PATH_BYTES];
+    if (!join(path, sizeof path, dir, MC_OUTDIR_STAGING "/strapsim.ckpt") || !exists(path)) {
+        return 0;
+    }
+    return join(staging, size, dir, MC_OUTDIR_STAGING);
 }
 
 /* 1 when dir holds a file of a run. */
@@ -238,7 +253,17 @@ ins_status mc_outdir_open(mc_outdir *od, const char *dir, unsigned flags, ins_er
     }
     remove_temporaries(od->dir, mc_outnames_run, mc_outnames_n_run);
     remove_temporaries(od->dir, mc_outnames_other, mc_outnames_n_other);
-    remove_staging(od->dir);
+    char pending[sizeof od->write_dir];
+    const int has_pending = mc_outdir_pending(od->dir, pending, sizeof pending);
+    if (has_pending && (flags & MC_OUTDIR_RESUME)) { /* continue the interrupted re-run there */
+        snprintf(od->write_dir, sizeof od->write_dir, "%s", pending);
+        od->staging = 1;
+        od->pending = 1;
+        return INS_OK;
+    }
+    if (!has_pending || (flags & MC_OUTDIR_STAGE)) { /* a new run replaces a pending one */
+        remove_staging(od->dir);
+    }
     if ((flags & MC_OUTDIR_STAGE) && holds_run(od->dir)) {
         join(od->write_dir, sizeof od->write_dir, od->dir, MC_OUTDIR_STAGING);
         if (mkdir(od->write_dir, 0777) != 0) {
@@ -308,7 +333,7 @@ static void remove_created(const mc_outdir *od)
 
 void mc_outdir_close(mc_outdir *od, int ok)
 {
-    if (!ok && od->staging) {
+    if (!ok && od->staging && !od->pending) {
         remove_staging(od->dir);
         od->staging = 0;
     }

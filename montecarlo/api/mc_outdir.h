@@ -27,6 +27,11 @@
  * last. A failed run leaves the earlier run as it was; the checkpoint and
  * the CSVs in dir always belong to the same run.
  *
+ * An interrupted re-run is not committed: its checkpoint stays in
+ * dir/.strapsim.new and the earlier run in dir as it was; `run --resume`
+ * continues it there (MC_OUTDIR_RESUME) and swaps at its end, a new staged
+ * run removes it, other commands leave it.
+ *
  * close: a failure removes the staging directory, and the directories open
  * created (when empty); the lock file is removed and the lock released.
  */
@@ -38,8 +43,11 @@
 
 #include "ins_status.h"
 
-/* mc_outdir_open flags. */
+/* mc_outdir_open flags. MC_OUTDIR_RESUME (run --resume): when dir holds the
+ * staged checkpoint of an interrupted re-run (mc_outdir_pending), write there
+ * and swap at the commit. */
 #define MC_OUTDIR_STAGE 1u
+#define MC_OUTDIR_RESUME 2u
 
 /* The lock file and the staging directory inside an output directory. */
 #define MC_OUTDIR_LOCK ".strapsim.lock"
@@ -56,6 +64,7 @@ typedef struct mc_outdir {
     char created[MC_OUTDIR_PATH_BYTES];        /* top-most directory open created, or "" */
     int lock_fd;                               /* -1: not locked */
     int staging;                               /* files go to dir/.strapsim.new */
+    int pending; /* staging holds an interrupted re-run's checkpoint: kept on failure */
 } mc_outdir;
 
 ins_status mc_outdir_open(mc_outdir *od, const char *dir, unsigned flags, ins_err *err);
@@ -83,6 +92,13 @@ ins_status mc_outdir_not_input(const char *out, const char *const *inputs, size_
  */
 ins_status mc_outdir_no_input_inside(const mc_outdir *od, const char *const *inputs, size_t n,
                                      ins_err *err);
+
+/*
+ * mc_outdir_pending - 1 when dir holds the staged checkpoint of an
+ * interrupted re-run (dir/.strapsim.new/strapsim.ckpt), with that staging
+ * directory's path in staging; else 0.
+ */
+int mc_outdir_pending(const char *dir, char *staging, size_t size);
 
 /*
  * mc_outdir_not_output - refuse a file path that a command writes besides

@@ -208,7 +208,9 @@ static int parse_run_args(int argc, char **argv, mc_cli_common *co, cli_args *a)
 typedef struct resume_state {
     mc_acc *start;
     mc_ckpt_info saved;
-    char sets[MC_SCENE_SETS_BYTES]; /* saved.sets cut into the texts of co->sets */
+    char ckpt_dir[MC_OUTDIR_PATH_BYTES + 32]; /* where it is: DIR, or the staging directory of
+                                                 an interrupted re-run (mc_outdir_pending) */
+    char sets[MC_SCENE_SETS_BYTES];           /* saved.sets cut into the texts of co->sets */
 } resume_state;
 
 /* The checkpoint's --set overrides as the options now (pointers into rs->sets). */
@@ -231,9 +233,12 @@ static void resume_sets(mc_cli_common *co, resume_state *rs)
 static int resume_prepare(mc_cli_common *co, const cli_args *a, resume_state *rs)
 {
     ins_err e;
-    ins_status st = mc_ckpt_read(a->resume_dir, &rs->saved, &rs->start, &e);
+    if (!mc_outdir_pending(a->resume_dir, rs->ckpt_dir, sizeof rs->ckpt_dir)) {
+        snprintf(rs->ckpt_dir, sizeof rs->ckpt_dir, "%s", a->resume_dir);
+    }
+    ins_status st = mc_ckpt_read(rs->ckpt_dir, &rs->saved, &rs->start, &e);
     char path[4200];
-    snprintf(path, sizeof path, "%s/%s", a->resume_dir, MC_CKPT_FILE);
+    snprintf(path, sizeof path, "%s/%s", rs->ckpt_dir, MC_CKPT_FILE);
     if (st == INS_OK) {
         st = mc_ckpt_config_match(path, &rs->saved, MC_CKPT_RUN_CONFIG, &e);
     }
@@ -399,14 +404,17 @@ static mc_run_cfg run_cfg_of(const mc_cli_common *co, const resume_state *rs,
     return mc_cli_run_cfg(co, in, scene_iterations, scene_seed);
 }
 
-/* A run stopped by signal sig: where its checkpoint is; returns the exit code 128 + sig. */
-static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const char *dir, int sig)
+/* A run stopped by signal sig with its checkpoint in od->write_dir: the earlier run in od->dir
+ * stays as it was when that is the staging directory. Returns the exit code 128 + sig. */
+static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const mc_outdir *od,
+                            int sig)
 {
     fprintf(stderr,
             "%sstrapsim: interrupted by signal %d after %ld of %ld iterations; checkpoint "
-            "in %s/%s\n  continue with: strapsim run --resume %s\n",
-            cfg->progress ? "\n" : "", sig, res->iterations, cfg->iterations, dir, MC_CKPT_FILE,
-            dir);
+            "in %s/%s%s\n  continue with: strapsim run --resume %s\n",
+            cfg->progress ? "\n" : "", sig, res->iterations, cfg->iterations, od->write_dir,
+            MC_CKPT_FILE, od->staging ? " (the earlier run's files stay until it completes)" : "",
+            od->dir);
     return 128 + sig;
 }
 
@@ -503,10 +511,10 @@ static int run_prepare(cli_args *a, const resume_state *resume, const mc_run_cfg
         mc_acc_shape(resume->start, &ckpt_steps, &ckpt_chan);
     }
     int rc = 0;
-    if (*st == INS_OK &&
-        (rc = mc_stats_opts_make(so, cfg, a->no_cv || !cv_ok, a->no_pct, a->precision,
-                                 a->report_times, cv_ok ? ckpt_chan : 0,
-                                 resume->start ? &resume->saved : NULL, dir)) != 0) {
+    if (*st == INS_OK && (rc = mc_stats_opts_make(
+                              so, cfg, a->no_cv || !cv_ok, a->no_pct, a->precision, a->report_times,
+                              cv_ok ? ckpt_chan : 0, resume->start ? &resume->saved : NULL,
+                              resume->start ? resume->ckpt_dir : dir)) != 0) {
         return rc;
     }
     a->stats = &so->stats;
@@ -555,7 +563,8 @@ int mc_cmd_run(int argc, char **argv)
     if (st == INS_OK && mc_mpi_is_root()) {
         /* checked and locked before the first iteration; a new run over an earlier one
          * is staged (mc_outdir.h) */
-        st = mc_outdir_open(&od, dir, a.resume_dir != NULL ? 0u : MC_OUTDIR_STAGE, &e);
+        st =
+            mc_outdir_open(&od, dir, a.resume_dir != NULL ? MC_OUTDIR_RESUME : MC_OUTDIR_STAGE, &e);
     }
     if (st == INS_OK) {
         st = run_checkpointed(&cfg, &a, &resume, od.write_dir, &res, &interrupted_by, &ckpt_failed,
@@ -564,10 +573,9 @@ int mc_cmd_run(int argc, char **argv)
     mc_acc_free(resume.start);
     /* mpirun: the statistics, outputs and checkpoints are rank 0's */
     if (st == INS_OK && interrupted_by != 0 && mc_mpi_is_root()) {
-        st = mc_outdir_commit(&od, &e); /* the interrupted new run replaces the earlier one */
-        if (st == INS_OK) {
-            rc = interrupted_exit(&cfg, &res, dir, interrupted_by);
-        }
+        /* not committed: a staged re-run's checkpoint waits in the staging directory for
+         * --resume, the earlier run stays as it was */
+        rc = interrupted_exit(&cfg, &res, &od, interrupted_by);
     } else if (st == INS_OK && mc_mpi_is_root()) {
         st = finished_outputs(&cfg, &res, &od, lin_sigma, co.json, &e);
     }
