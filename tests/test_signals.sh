@@ -18,7 +18,7 @@
 #     went to the staging directory and were lost);
 #   - compare --mc on SIGINT, SIGTERM, SIGHUP: the interrupted line, no
 #     table (it exited 130 silently on SIGINT, died on SIGTERM/HUP);
-#   - SIGINT that comes ignored stays ignored: run and modes started with
+#   - SIGINT that comes ignored stays ignored: run, modes and budget started with
 #     SIGINT ignored (explicitly, `trap '' INT`) go on after it and then
 #     stop on SIGTERM (run stopped on it).
 # Prints "ok NAME" / "FAIL NAME: why" per case, then "N passed, M failed".
@@ -113,7 +113,7 @@ for s in INT TERM HUP; do
 done
 
 # ---- SIGINT that comes ignored stays ignored ------------------------------
-for cmd in run modes; do
+for cmd in run modes budget; do
     d=$tmp/ign_$cmd
     extra=""
     [ $cmd = modes ] && extra="--ekf-budget-iterations 0"

@@ -384,6 +384,36 @@ static ins_status run_modes(const mc_run_cfg *cfg, long ekf_budget_iterations, m
     return st;
 }
 
+/* The files of the modes into od, then the swap over an earlier run (mc_outdir.h). */
+static ins_status modes_write(mc_outdir *od, const mc_run_cfg *cfg, const mc_cli_inputs *in,
+                              const modes_out *m, ins_err *e)
+{
+    ins_status st = write_curves(od->write_dir, in->tr, m, e);
+    if (st == INS_OK) {
+        st = write_budgets(od->write_dir, &in->scene, in->tr, m, e);
+    }
+    if (st == INS_OK) {
+        st = write_meta(od->write_dir, cfg, e);
+    }
+    return st == INS_OK ? mc_outdir_commit(od, e) : st;
+}
+
+/* What run_modes allocated in m. */
+static void modes_out_free(modes_out *m)
+{
+    for (int i = 0; i < N_MODES; ++i) {
+        mc_result_free(&m->res[i]);
+    }
+    for (int i = 0; i < 2; ++i) {
+        if (m->have_pred[i]) {
+            mc_predict_free(&m->pred[i]);
+        }
+    }
+    if (m->have_ekf_budget) {
+        mc_budget_free(&m->ekf_budget);
+    }
+}
+
 int mc_cmd_modes(int argc, char **argv)
 {
     mc_cli_common co = {0};
@@ -433,32 +463,13 @@ int mc_cmd_modes(int argc, char **argv)
         }
     }
     if (st == INS_OK) {
-        st = write_curves(od.write_dir, in.tr, &m, &e);
-    }
-    if (st == INS_OK) {
-        st = write_budgets(od.write_dir, &in.scene, in.tr, &m, &e);
-    }
-    if (st == INS_OK) {
-        st = write_meta(od.write_dir, &cfg, &e);
-    }
-    if (st == INS_OK) {
-        st = mc_outdir_commit(&od, &e); /* over an earlier run: the swap (mc_outdir.h) */
+        st = modes_write(&od, &cfg, &in, &m, &e);
     }
     if (st == INS_OK) {
         print_table(&in.scene, in.tr, &m);
         printf("outputs in %s/ (modes.csv, modes_budget.csv, run.json)\n", dir);
     }
-    for (int i = 0; i < N_MODES; ++i) {
-        mc_result_free(&m.res[i]);
-    }
-    for (int i = 0; i < 2; ++i) {
-        if (m.have_pred[i]) {
-            mc_predict_free(&m.pred[i]);
-        }
-    }
-    if (m.have_ekf_budget) {
-        mc_budget_free(&m.ekf_budget);
-    }
+    modes_out_free(&m);
     mc_cli_inputs_free(&in);
     mc_outdir_close(&od, st == INS_OK);
     if (sig != 0) {
