@@ -176,9 +176,10 @@ test('resume_identity', sh,
 test('signals', sh,
   args : [files('test_signals.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300, is_parallel : false)
+# the library's part through Python: not in a sanitizer build (see the python tests below)
 test('mixed_dirs', sh,
   args : [files('test_mixed_dirs.sh'), strapsim.full_path(), meson.project_source_root(),
-    libstrapsim.get_shared_lib().full_path()],
+    get_option('b_sanitize') == 'none' ? libstrapsim.get_shared_lib().full_path() : ''],
   depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
 test('stats_cli', sh,
   args : [files('test_stats_cli.sh'), strapsim.full_path(), meson.project_source_root()],

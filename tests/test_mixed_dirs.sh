@@ -5,6 +5,8 @@
 #
 #   sh tests/test_mixed_dirs.sh STRAPSIM_EXE SOURCE_ROOT LIBSTRAPSIM
 #
+# LIBSTRAPSIM empty skips the library's cases (a sanitizer build: python3
+# cannot load an ASan library without preloading its runtime).
 # Cases (each failed before: compare and the library took no lock and no
 # staging, allan wrote its scene over its own allan.csv):
 #   - compare -o DIR while a run writes into DIR: refused at once (exit 1,
@@ -75,7 +77,7 @@ check "compare -o over a run: no staging, no lock left" \
     [ ! -e "$tmp/done/.strapsim.new" ] && [ ! -e "$tmp/done/.strapsim.lock" ]
 
 # ---- the library's output_dir -------------------------------------------------
-if command -v python3 >/dev/null 2>&1; then
+if [ -n "$lib" ] && command -v python3 >/dev/null 2>&1; then
     py() { STRAPSIM_LIB=$lib PYTHONPATH=$root/python python3 - "$@"; }
     start_writer "$tmp/busy2"
     py "$scene" "$tmp/busy2" >"$tmp/p.out" 2>&1 <<'PY'
@@ -105,7 +107,7 @@ PY
         [ ! -e "$tmp/lib/strapsim.ckpt" ]
     check "output_dir over a finished run: no staging left" [ ! -e "$tmp/lib/.strapsim.new" ]
 else
-    echo "skip: no python3 for the library's output_dir"
+    echo "skip: the library's output_dir (no python3, or a sanitizer build: LIBSTRAPSIM empty)"
 fi
 
 # ---- allan --write-scene into its own output directory ----------------------
