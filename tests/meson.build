@@ -30,6 +30,7 @@ unit_tests = {
   'ekf' : [ins_dep],
   'budget' : [mc_dep],
   'scale_factor' : [mc_dep],
+  'sf_instability' : [mc_dep],
   'datasheet' : [mc_dep],
   'initial' : [mc_dep],
   'deterministic' : [mc_dep],
@@ -52,9 +53,18 @@ endforeach
 test('api_null', executable('test_api_null', 'test_api_null.c',
     dependencies : [libstrapsim_dep, cmocka_dep],
     c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']), env : test_env)
+test('api_set', executable('test_api_set', 'test_api_set.c',
+    dependencies : [libstrapsim_dep, cmocka_dep],
+    c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']), env : test_env)
 sh = find_program('sh')
 test('cli', sh, args : [files('test_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 600)
+test('metamorphic', sh,
+  args : [files('test_metamorphic.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+test('report_fixes', sh,
+  args : [files('test_report_fixes.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('allan_cli', sh,
   args : [files('test_allan_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
@@ -119,6 +129,10 @@ test('stress', sh,
   depends : [strapsim, traj_make_stress], timeout : 600)
 # Figures (gnuplot, xmllint); png_size reads a PNG's IHDR width and height.
 png_size = executable('png_size', 'png_size.c')
+# The units table of scenarios/README.md against the key table it documents.
+units_doc = executable('units_doc', 'units_doc.c', dependencies : [ins_dep])
+test('units_doc', python3, args : [files('test_units_doc.py'), units_doc.full_path(),
+    meson.project_source_root() / 'scenarios' / 'README.md'], depends : [units_doc])
 foreach part : ['run', 'others']
   test('plot_' + part, sh,
     args : [files('test_plot.sh'), strapsim.full_path(), png_size.full_path(),
@@ -181,6 +195,10 @@ test('mixed_dirs', sh,
   args : [files('test_mixed_dirs.sh'), strapsim.full_path(), meson.project_source_root(),
     get_option('b_sanitize') == 'none' ? libstrapsim.get_shared_lib().full_path() : ''],
   depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
+# The notes after run's table: one line where nothing clipped (test_run_notes.sh).
+test('run_notes', sh,
+  args : [files('test_run_notes.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 120)
 test('stats_cli', sh,
   args : [files('test_stats_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
@@ -196,13 +214,16 @@ subdir('fuzz')
 
 # Benchmarks print figures; they do not pass or fail:
 #   meson test -C build --benchmark -v
-# bench_scale: all of issue 7's figures (about 275 s of CPU); a quick run:
+# bench_scale: the speed figures (about 275 s of CPU); a quick run:
 # build/tests/bench_scale SOURCE_ROOT 0.1
 bench_scale = executable('bench_scale', 'bench_scale.c', dependencies : [mc_dep])
 benchmark('scale', bench_scale, args : [meson.project_source_root()], timeout : 7200)
-# Golden outputs of four scenes (tests/golden/): refactors keep these numbers.
+# Golden outputs of the scenes of tests/golden/: refactors keep these numbers.
 test('golden', sh, args : [files('test_golden.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 600)
+# A term the pre-period removes (a turn-on bias) predicts 1 sigma 0, not '-'.
+test('predict_cancelled', python3, args : [files('test_predict_cancelled.py'), strapsim.full_path(),
+    meson.project_source_root()], depends : strapsim, timeout : 120)
 # Every repository file the code and the docs cite exists (doc/DESIGN.md,
 # ins/NOISE.md, ...); the self-test plants missing ones in a scratch tree.
 test('cited_files', sh, args : [files('test_cited_files.sh'), meson.project_source_root()])
@@ -239,6 +260,17 @@ python_bare_env.set('STRAPSIM_HIDE_MODULES', 'pandas,numpy')
 test('python_without_optional', python3, args : [files('test_python.py'),
     strapsim.full_path(), meson.project_source_root()], env : python_bare_env,
   depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
+# Overrides, an IMU as a dict, sigma(t) as arrays: with numpy and hidden.
+test('python_sweep', python3, args : [files('test_python_sweep.py'),
+    meson.project_source_root()], env : python_env,
+  depends : [libstrapsim.get_shared_lib()], timeout : 300)
+test('python_sweep_without_optional', python3, args : [files('test_python_sweep.py'),
+    meson.project_source_root()], env : python_bare_env,
+  depends : [libstrapsim.get_shared_lib()], timeout : 300)
+# pip install ./python into venvs made in a scratch directory, offline; a sweep there.
+test('python_venv', python3, args : [files('test_python_venv.py'),
+    meson.project_source_root()], env : python_env,
+  depends : [libstrapsim.get_shared_lib()], timeout : 300)
 test('python_safety', python3, args : [files('test_python_safety.py'),
     meson.project_source_root()], env : python_env,
   depends : [libstrapsim.get_shared_lib()], timeout : 300)
@@ -250,12 +282,12 @@ test('install', sh, args : [files('test_install.sh'), meson.project_build_root()
   depends : [strapsim, libstrapsim.get_shared_lib(), libstrapsim.get_static_lib()] + man_pages,
   timeout : 300, is_parallel : false)
 endif
-# bench_cv: issue 19's figures (control variate: cost per iteration, time to a
+# bench_cv: the control variate's figures (cost per iteration, time to a
 # 0.5 % interval on 1 sigma cross, plain vs CV, both seed scenes and 1/f
 # generators); about 3 minutes of CPU: build/tests/bench_cv SOURCE_ROOT [ITERATIONS]
 bench_cv = executable('bench_cv', 'bench_cv.c', dependencies : [mc_dep])
 benchmark('cv', bench_cv, args : [meson.project_source_root()], timeout : 3600)
-# bench_modes: issue 18's figures (CPU ms per iteration of free inertial, dead reckoning and the
+# bench_modes: the navigation modes' figures (CPU ms per iteration of free inertial, dead reckoning and the
 # EKF on both shipped ekf scenes, against the strap-down driver; the DR prediction's time);
 # about 1 minute of CPU: build/tests/bench_modes SOURCE_ROOT [ITERATIONS]
 bench_modes = executable('bench_modes', 'bench_modes.c', dependencies : [mc_dep])

@@ -5,7 +5,7 @@
 #   sh tests/test_ekf_budget_cli.sh STRAPSIM_EXE SOURCE_ROOT
 #
 # Expected values: budget's "all" row is the Monte Carlo of strapsim run on the same scene,
-# seed and iterations (the same aided driver and streams), so its final 1 sigma agrees to the
+# seed and iterations (the same driver, ekf row and streams), so its final 1 sigma agrees to the
 # printed digits (relative 1e-8: %.9g against %.10g); modes' ekf "all" row is its own
 # all_monte_carlo row when the budget runs modes' iterations (the same run); the row set
 # (the scene's 12 IMU terms, wheel radius and ticks, no steering rows); root_sum_rows is the
@@ -13,10 +13,7 @@
 # shares sum to 1 (1e-4: six printed digits on 14 rows); empty exact and closed-form columns.
 set -u
 . "$(dirname "$0")/lib.sh"
-t_args 2 "STRAPSIM_EXE SOURCE_ROOT" "$@"
-exe=$(t_abs "$1")
-root=$(cd "$2" && pwd) || exit 1
-t_tmpdir ekfbudget
+t_setup ekfbudget "$@"
 scene="$root/scenarios/aggressive_in_lane_stop_ekf.yaml"
 
 "$exe" budget "$scene" -n 4 -q -t 2 -o "$tmp/b" >"$tmp/b.out" 2>"$tmp/b.err"

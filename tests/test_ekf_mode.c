@@ -26,32 +26,15 @@
 #include "mc_scene.h"
 #include "traj.h"
 
+#include "test_main.h"
 #include "test_mc_fixture.h"
 #include "test_tier.h"
-
-static traj *in_lane_stop(void)
-{
-    traj_stop_params p;
-    traj_stop_params_in_lane(&p);
-    traj *tr = NULL;
-    ins_err e;
-    assert_int_equal(traj_generate_stop(&p, &tr, &e), INS_OK);
-    return tr;
-}
 
 /* An ekf scene: ideal odometry (no slip, errors off), no pre-period, white IMU noise only. */
 static mc_scene ekf_scene(double arw_mdps, double vrw_ug, long iterations)
 {
-    mc_scene s = quiet_scene_named("ekf test", iterations, 11);
-    s.pre_period_s = 0.0;
-    s.record_s = 20.0;
-    s.nav_mode = MC_NAV_EKF;
-    ins_odo_model_default(&s.odo);
-    s.odo.slip_stiffness = 0.0;
-    for (int a = 0; a < 3; ++a) {
-        s.imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][a] = arw_mdps * INS_RAD_RTS_PER_MDPS_RTHZ;
-        s.imu.value[INS_SENSOR_ACCEL][INS_KIND_WHITE][a] = vrw_ug * INS_MPS_RTS_PER_UG_RTHZ;
-    }
+    mc_scene s = odo_scene_named("ekf test", iterations, 11, MC_NAV_EKF);
+    set_white_noise(&s, arw_mdps, vrw_ug);
     return s;
 }
 
@@ -231,12 +214,6 @@ static void test_rate_refused(void **state)
     assert_int_equal(t.update_stride, 20);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_zero_noise),   cmocka_unit_test(test_nees),
-        cmocka_unit_test(test_threads),      cmocka_unit_test(test_p0_key_replaces_group),
-        cmocka_unit_test(test_rate_refused),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_zero_noise), cmocka_unit_test(test_nees),
+          cmocka_unit_test(test_threads), cmocka_unit_test(test_p0_key_replaces_group),
+          cmocka_unit_test(test_rate_refused))
