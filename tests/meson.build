@@ -187,6 +187,17 @@ test('allan_write_scene', sh,
 test('budget_resume', sh,
   args : [files('test_budget_resume.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+test('resume_identity', sh,
+  args : [files('test_resume_identity.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+test('signals', sh,
+  args : [files('test_signals.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300, is_parallel : false)
+# the library's part through Python: not in a sanitizer build (see the python tests below)
+test('mixed_dirs', sh,
+  args : [files('test_mixed_dirs.sh'), strapsim.full_path(), meson.project_source_root(),
+    get_option('b_sanitize') == 'none' ? libstrapsim.get_shared_lib().full_path() : ''],
+  depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
 # The notes after run's table: one line where nothing clipped (test_run_notes.sh).
 test('run_notes', sh,
   args : [files('test_run_notes.sh'), strapsim.full_path(), meson.project_source_root()],

@@ -21,6 +21,8 @@
 
 #include "ins_outfile.h"
 #include "mc_cli.h"
+#include "mc_outdir.h"
+#include "mc_stop.h"
 #include "mc_outnames.h"
 #include "mc_compare.h"
 #include "mc_compare_report.h"
@@ -285,8 +287,27 @@ int mc_cmd_compare(int argc, char **argv)
         fprintf(stderr, "strapsim: error: out of memory\n");
         return MC_EXIT_FAILURE;
     }
-    for (size_t i = 0; i < a.n_cand && rc == 0; ++i) {
-        rc = run_candidate(&co, &a, &a.cand[i], &r[i]);
+    mc_outdir od; /* -o DIR: checked, locked and staged as run's before the first candidate */
+    mc_outdir_none(&od, co.out != NULL ? co.out : ".");
+    if (co.out != NULL) {
+        ins_err e;
+        const ins_status st = mc_outdir_open(&od, co.out, MC_OUTDIR_STAGE, &e);
+        if (st != INS_OK) {
+            free(r);
+            return mc_cli_fail(st, &e);
+        }
+    }
+    mc_stop_guard guard; /* a stop signal ends compare after the candidate under way */
+    mc_stop_install(&guard);
+    size_t done = 0;
+    for (; done < a.n_cand && rc == 0 && !mc_stop_requested(NULL); ++done) {
+        rc = run_candidate(&co, &a, &a.cand[done], &r[done]);
+    }
+    const int sig = mc_stop_restore(&guard);
+    if (rc == 0 && sig != 0) {
+        char what[160];
+        snprintf(what, sizeof what, "after %zu of %zu candidates; nothing written", done, a.n_cand);
+        rc = mc_stop_report(sig, what);
     }
     if (rc == 0) {
         ins_err e;
@@ -294,7 +315,9 @@ int mc_cmd_compare(int argc, char **argv)
                                   .mc_iterations = a.mc_iterations,
                                   .limit_m = a.limit_m,
                                   .axis = a.axis};
-        ins_status st = co.out != NULL ? mc_compare_write(co.out, &q, r, a.n_cand, &e) : INS_OK;
+        ins_status st =
+            co.out != NULL ? mc_compare_write(od.write_dir, &q, r, a.n_cand, &e) : INS_OK;
+        st = st == INS_OK ? mc_outdir_commit(&od, &e) : st;
         if (st != INS_OK) {
             rc = mc_cli_fail(st, &e);
         } else {
@@ -306,8 +329,9 @@ int mc_cmd_compare(int argc, char **argv)
     }
     if (rc == 0 && co.plot && co.out != NULL) {
         fflush(stdout);
-        rc = mc_cli_plot_with(co.out, a.limit_m, 0.0);
+        rc = mc_cli_plot_with(co.out, a.limit_m, 0.0); /* under the lock */
     }
+    mc_outdir_close(&od, rc == 0);
     free(r);
     return rc;
 }

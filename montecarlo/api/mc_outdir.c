@@ -189,12 +189,27 @@ static void remove_staging(const char *dir)
         return;
     }
     remove_temporaries(st, mc_outnames_run, mc_outnames_n_run);
+    remove_temporaries(st, mc_outnames_other, mc_outnames_n_other);
     for (size_t i = 0; i < mc_outnames_n_run; ++i) {
         if (join(path, sizeof path, st, mc_outnames_run[i])) {
             (void)unlink(path);
         }
     }
+    for (size_t i = 0; i < mc_outnames_n_other; ++i) {
+        if (join(path, sizeof path, st, mc_outnames_other[i])) {
+            (void)unlink(path);
+        }
+    }
     (void)rmdir(st);
+}
+
+int mc_outdir_pending(const char *dir, char *staging, size_t size)
+{
+    char path[INS_OUTFILE_PATH_BYTES];
+    if (!join(path, sizeof path, dir, MC_OUTDIR_STAGING "/strapsim.ckpt") || !exists(path)) {
+        return 0;
+    }
+    return join(staging, size, dir, MC_OUTDIR_STAGING);
 }
 
 /* 1 when dir holds a file of a run. */
@@ -238,7 +253,17 @@ ins_status mc_outdir_open(mc_outdir *od, const char *dir, unsigned flags, ins_er
     }
     remove_temporaries(od->dir, mc_outnames_run, mc_outnames_n_run);
     remove_temporaries(od->dir, mc_outnames_other, mc_outnames_n_other);
-    remove_staging(od->dir);
+    char pending[sizeof od->write_dir];
+    const int has_pending = mc_outdir_pending(od->dir, pending, sizeof pending);
+    if (has_pending && (flags & MC_OUTDIR_RESUME)) { /* continue the interrupted re-run there */
+        snprintf(od->write_dir, sizeof od->write_dir, "%s", pending);
+        od->staging = 1;
+        od->pending = 1;
+        return INS_OK;
+    }
+    if (!has_pending || (flags & MC_OUTDIR_STAGE)) { /* a new run replaces a pending one */
+        remove_staging(od->dir);
+    }
     if ((flags & MC_OUTDIR_STAGE) && holds_run(od->dir)) {
         join(od->write_dir, sizeof od->write_dir, od->dir, MC_OUTDIR_STAGING);
         if (mkdir(od->write_dir, 0777) != 0) {
@@ -265,6 +290,16 @@ ins_status mc_outdir_commit(mc_outdir *od, ins_err *err)
         if (!exists(from) && unlink(to) != 0 && errno != ENOENT) {
             ins_err_set(err, "%s: cannot remove the earlier run's file: %s", to, strerror(errno));
             return INS_ERR_IO;
+        }
+    }
+    /* the other commands' files the staged command wrote (modes.csv, compare.csv, ...),
+     * then the run's, the checkpoint last */
+    for (size_t i = 0; i < mc_outnames_n_other; ++i) {
+        join(from, sizeof from, od->write_dir, mc_outnames_other[i]);
+        join(to, sizeof to, od->dir, mc_outnames_other[i]);
+        const ins_status st = exists(from) ? ins_outfile_rename(from, to, err) : INS_OK;
+        if (st != INS_OK) {
+            return st;
         }
     }
     for (size_t i = 0; i < mc_outnames_n_run; ++i) {
@@ -298,7 +333,7 @@ static void remove_created(const mc_outdir *od)
 
 void mc_outdir_close(mc_outdir *od, int ok)
 {
-    if (!ok && od->staging) {
+    if (!ok && od->staging && !od->pending) {
         remove_staging(od->dir);
         od->staging = 0;
     }
@@ -325,4 +360,54 @@ ins_status mc_outdir_no_input_inside(const mc_outdir *od, const char *const *inp
                                      ins_err *err)
 {
     return mc_outnames_dir_not_input(od->dir, inputs, n, err);
+}
+
+/* 1 when name is one of the files strapsim writes into an output directory (or its own). */
+static int is_output_name(const char *name)
+{
+    for (size_t i = 0; i < mc_outnames_n_run; ++i) {
+        if (strcmp(name, mc_outnames_run[i]) == 0) {
+            return 1;
+        }
+    }
+    for (size_t i = 0; i < mc_outnames_n_other; ++i) {
+        if (strcmp(name, mc_outnames_other[i]) == 0) {
+            return 1;
+        }
+    }
+    return strcmp(name, MC_OUTDIR_LOCK) == 0 || strcmp(name, MC_OUTDIR_STAGING) == 0;
+}
+
+/* 1 when the directories a and b are the same: by device and inode when both exist, else by
+ * their text (neither exists yet: the same path is the same directory to be). */
+static int same_dir(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    const int ha = stat(a, &sa) == 0, hb = stat(b, &sb) == 0;
+    if (ha && hb) {
+        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    }
+    return !ha && !hb && strcmp(a, b) == 0;
+}
+
+ins_status mc_outdir_not_output(const char *dir, const char *path, ins_err *err)
+{
+    char parent[MC_OUTDIR_PATH_BYTES];
+    const char *slash = strrchr(path, '/');
+    const char *base = slash != NULL ? slash + 1 : path;
+    if (slash == NULL) {
+        snprintf(parent, sizeof parent, ".");
+    } else if ((size_t)(slash - path) >= sizeof parent) {
+        return INS_OK; /* too long to be an output directory: the open says so */
+    } else {
+        snprintf(parent, sizeof parent, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+    }
+    if (!is_output_name(base) || !same_dir(parent, dir)) {
+        return INS_OK;
+    }
+    ins_err_set(err,
+                "%s: is %s/%s, a file this command also writes there (expected another name or "
+                "directory: one of the two would be replaced by the other)",
+                path, dir, base);
+    return INS_ERR_INPUT;
 }
