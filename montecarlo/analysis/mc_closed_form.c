@@ -9,6 +9,7 @@
 
 #include "ins_closed_form.h"
 #include "ins_initial.h"
+#include "ins_odo_kinds.h"
 #include "mc_mode.h"
 
 /*
@@ -141,11 +142,12 @@ static void dr_closed_form(const mc_scene *sc, const traj *tr, size_t k, double 
     const double t = tr->t_s[k] - tr->t_s[0];
     const double h = o->speed == INS_ODO_SPEED_MEAN ? 0.5 : 1.0;
     const double d_t = distance_to(tr, k);
-    const double sa = o->radius_sigma * d_t;
-    const int along_on = o->radius_sigma > 0.0 || o->speed_noise_mps > 0.0;
-    acd[0] = along_on
-                 ? sqrt(h * sa * sa + h * o->speed_noise_mps * o->speed_noise_mps * tr->dt_s * t)
-                 : NAN;
+    /* the kinds' 1σ (ins_odo_kinds.h): the radius error and the white speed noise */
+    const double radius = ins_odo_kinds[INS_ODO_KIND_RADIUS].term(o);
+    const double noise_mps = ins_odo_kinds[INS_ODO_KIND_SPEED_NOISE].term(o);
+    const double sa = radius * d_t;
+    const int along_on = radius > 0.0 || noise_mps > 0.0;
+    acd[0] = along_on ? sqrt(h * sa * sa + h * noise_mps * noise_mps * tr->dt_s * t) : NAN;
     const double q = sc->imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][2];
     acd[1] = NAN;
     if (o->heading == INS_ODO_HEADING_GYRO && q > 0.0) {

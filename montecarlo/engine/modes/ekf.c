@@ -11,6 +11,7 @@
 
 #include "ins_initial.h"
 #include "ins_noise_kinds.h"
+#include "ins_odo_kinds.h"
 #include "ins_outfile.h"
 #include "ins_units.h"
 #include "traj_maneuver.h"
@@ -142,12 +143,13 @@ ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
     }
     t->update_stride = m < 1 ? 1 : m;
     const double span_s = (double)t->update_stride * dt_s;
-    const double tick_m =
-        o->ticks_per_rev > 0 ? 2.0 * INS_PI * o->wheel_radius_m / o->ticks_per_rev : 0.0;
-    /* white per-interval noise averaged over the span, distance quantization of two counts
-     * (uniform, variance tick²/12 each) over the span, a 0.01 m/s floor */
-    const double sp2 = o->speed_noise_mps * o->speed_noise_mps / (double)t->update_stride +
-                       tick_m * tick_m / 6.0 / (span_s * span_s) + 1e-4;
+    /* the odometry kinds' 1σ (ins_odo_kinds.h): white per-interval noise averaged over the
+     * span, distance quantization of two counts (uniform, tick/√12 each) over the span, a
+     * 0.01 m/s floor */
+    const double noise_mps = ins_odo_kinds[INS_ODO_KIND_SPEED_NOISE].term(o);
+    const double tick_q_m = ins_odo_kinds[INS_ODO_KIND_TICKS].term(o);
+    const double sp2 = noise_mps * noise_mps / (double)t->update_stride +
+                       2.0 * tick_q_m * tick_q_m / (span_s * span_s) + 1e-4;
     t->speed_sigma_mps = or_default(k->speed_sigma_mps, sqrt(sp2));
     /* the kinematic NHC is exact for the heading-frame model but for the rear side slip (its
      * own term, rear_slip_gain_s2pm) and the white gyro noise through the lever arm: 2 cm/s */
@@ -162,7 +164,8 @@ ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
         k->accel_bias_sigma_mps2,
         fmax(max_axis(scene, INS_SENSOR_ACCEL, INS_KIND_BIS) / INS_BIS_FLOOR_PER_B, 1e-6));
     /* radius error and an allowance of 2 % for the braking slip the state absorbs */
-    const double sf = or_default(k->scale_sigma, sqrt(o->radius_sigma * o->radius_sigma + 4e-4));
+    const double radius = ins_odo_kinds[INS_ODO_KIND_RADIUS].term(o);
+    const double sf = or_default(k->scale_sigma, sqrt(radius * radius + 4e-4));
     t->sf_rw_rts = or_default(k->scale_rw_rts, 0.01); /* the slip follows the braking: 1 %/√s */
     const double keys[3] = {k->p0_pos_m, k->p0_vel_mps, k->p0_att_rad};
     const double sensors[7] = {bg, bg, bg, ba, ba, ba, sf};
