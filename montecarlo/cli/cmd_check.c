@@ -14,6 +14,7 @@
 #include "mc_check.h"
 #include "mc_check_report.h"
 #include "mc_cli.h"
+#include "mc_mode.h"
 #include "mc_scene.h"
 #include "traj.h"
 #include "traj_nav.h"
@@ -71,11 +72,11 @@ int mc_cmd_check(int argc, char **argv)
     ins_err e;
     mc_check_report rep;
     long iterations = a.iterations;
-    if (in.scene.nav_mode != MC_NAV_FREE_INERTIAL && iterations > 0) {
+    if ((mc_mode_of(in.scene.nav_mode)->needs & MC_NEEDS_ODO) && iterations > 0) {
         /* the noise Monte Carlo is the strap-down one: an aided scene's is strapsim run's */
         printf("note: %s: navigation mode is aided, so the check compares the algorithmic "
                "error without the noise Monte Carlo (strapsim run gives the aided mode's)\n",
-               a.scene_path);
+               in.scene.path);
         iterations = 0;
     }
     const ins_status st = mc_check_run(&in.scene, &in.nav, iterations, a.threads, &rep, &e);
