@@ -155,6 +155,38 @@ static ins_status gen_sf_pink(const ins_noise_ctx *ctx, ins_rng *rng, double b, 
     return st;
 }
 
+/*
+ * First-order Gauss–Markov bias of 1σ sigma and correlation time τ =
+ * signal.param, as gnss-ins-sim (gyro_b_stability, gyro_b_corr) and MATLAB's
+ * imuSensor (BiasInstability) state it: the exact discrete AR(1)
+ * b[i+1] = φ·b[i] + σ·√(1−φ²)·w[i], φ = e^{−dt/τ}, started stationary
+ * (b[0] ~ N(0, σ²)) at the start of the pre-period, so that every sample has
+ * variance σ² and lag-ℓ covariance σ²φ^ℓ; the pre-period mean is taken for
+ * bias and subtracted as for the other kinds. One stream: b[0], then w.
+ */
+static ins_status gen_gm(const ins_noise_ctx *ctx, ins_rng *rng, double sigma, double *out)
+{
+    const double tau_s = ctx->signal.param;
+    if (!(tau_s > 0.0)) {
+        return INS_ERR_INPUT;
+    }
+    const ins_noise_cfg *cfg = ins_noise_gen_cfg(ctx->gen);
+    const size_t n = cfg->nav_samples, np = cfg->pre_samples;
+    const double x = 1.0 / (cfg->fs_hz * tau_s);
+    const double phi = exp(-x), drive = sigma * sqrt(-expm1(-2.0 * x)); /* σ√(1−φ²), no cancel */
+    double b = sigma * ins_rng_gauss(rng), sum = 0.0;
+    for (size_t i = 0; i < np; ++i) {
+        sum += b;
+        b = phi * b + drive * ins_rng_gauss(rng);
+    }
+    const double m = np > 0 ? sum / (double)np : 0.0;
+    for (size_t j = 0; j < n; ++j) {
+        out[j] += b - m;
+        b = phi * b + drive * ins_rng_gauss(rng);
+    }
+    return INS_OK;
+}
+
 /* ---- exact statistics (ins_linear.h) ---- */
 
 static ins_status cov_white(const ins_noise_cfg *cfg, ins_pink_gen pink,
@@ -228,6 +260,47 @@ static ins_status cov_sf_pink(const ins_noise_cfg *cfg, ins_pink_gen pink,
         return st;
     }
     *cov = c;
+    return INS_OK;
+}
+
+/*
+ * The Gauss–Markov record's statistics from its closed-form autocovariance
+ * r[ℓ] = σ²e^{−ℓ·dt/τ} (exact for the AR(1) of gen_gm):
+ * rho_j = Σ_{i<n_pre} r[n_pre + j − i] = Σ_{ℓ=j+1}^{j+n_pre} r[ℓ] (each term
+ * by its own exp, no recurrence error), pi = n_pre·r[0] + 2Σ_{ℓ=1}^{n_pre−1}(n_pre−ℓ)·r[ℓ].
+ * rho_j = e^{−j·dt/τ}·rho_0 would be one multiply, but j·dt/τ in one exp
+ * keeps every entry to an ulp.
+ */
+static ins_status cov_gm(const ins_noise_cfg *cfg, ins_pink_gen pink, const ins_axis_signal *signal,
+                         double sigma, ins_lin_noise_cov *cov, ins_err *err)
+{
+    (void)pink;
+    const double tau_s = signal != NULL ? signal->param : 0.0;
+    if (!(tau_s > 0.0)) {
+        ins_err_set(err, "Gauss-Markov bias statistics: no correlation time (gm_tau_s) given");
+        return INS_ERR_INPUT;
+    }
+    const size_t n = cfg->nav_samples, np = cfg->pre_samples;
+    const double x = 1.0 / (cfg->fs_hz * tau_s), var = sigma * sigma;
+    double *r = malloc(n * sizeof *r), *rho = malloc(n * sizeof *rho);
+    if (r == NULL || rho == NULL) {
+        free(r);
+        free(rho);
+        ins_err_set(err, "Gauss-Markov bias statistics: out of memory");
+        return INS_ERR_NOMEM;
+    }
+    for (size_t l = 0; l < n; ++l) {
+        r[l] = var * exp(-(double)l * x);
+    }
+    double rho0 = 0.0, pi = (double)np * var;
+    for (size_t l = 1; l <= np; ++l) {
+        rho0 += var * exp(-(double)l * x);
+        pi += l < np ? 2.0 * (double)(np - l) * var * exp(-(double)l * x) : 0.0;
+    }
+    for (size_t j = 0; j < n; ++j) {
+        rho[j] = rho0 * exp(-(double)j * x);
+    }
+    *cov = (ins_lin_noise_cov){n, np, n, r, rho, pi, NULL, NULL, 0.0};
     return INS_OK;
 }
 
@@ -376,6 +449,12 @@ static double psd_quant(double qn, double f_hz, double fs_hz)
 /* 100 °/s and 10 g: an LSB coarser than any range a real part offers at that resolution */
 #define MAX_GYRO_RESOLUTION (100.0 * INS_RAD_PER_DEG)
 #define MAX_ACCEL_RESOLUTION (10.0 * INS_G0_MPS2)
+/* The Gauss–Markov bias's 1σ: the bias instability's bounds (it is the peers' form of it) */
+#define MAX_GYRO_GM MAX_GYRO_BIS
+#define MAX_ACCEL_GM MAX_ACCEL_BIS
+/* its τ: 1e6 s (11.6 days), far beyond any record (a longer τ is a turn-on bias over it, which
+ * the pre-period removes); data sheets and peers state 10 s to 1e4 s */
+#define MAX_GM_TAU 1e6
 
 const ins_noise_kind ins_noise_kinds[INS_N_KINDS] = {
     [INS_KIND_WHITE] = {.id = INS_KIND_WHITE,
@@ -618,6 +697,27 @@ const ins_noise_kind ins_noise_kinds[INS_N_KINDS] = {
                           .uses_signal = 1,
                           .gen = gen_sf_pink,
                           .cov = cov_sf_pink},
+    /*
+     * First-order Gauss–Markov bias (gen_gm): σ per axis here, τ per axis in
+     * the next row (its param_kind). Stationary, linear: an exact prediction
+     * (cov_gm). No Allan line yet (its adev needs τ).
+     */
+    [INS_KIND_GM] = {.id = INS_KIND_GM,
+                     .name = "gm",
+                     .source = INS_SOURCE_GM,
+                     .sensor = {{"GM", "gm_bias", U(DPH, DPS, MDPS, RADPS), MAX_GYRO_GM, NULL,
+                                 GYRO},
+                                {"GM", "gm_bias", U(UG, MG, MPS2), MAX_ACCEL_GM, NULL, ACCEL}},
+                     .value_per_level = 1.0,
+                     .param_kind = INS_KIND_GM_TAU,
+                     .gen = gen_gm,
+                     .cov = cov_gm},
+    [INS_KIND_GM_TAU] = {.id = INS_KIND_GM_TAU,
+                         .name = "gm_tau",
+                         .source = INS_SOURCE_GM,
+                         .sensor = {{"GM-tau", "gm_tau", U(S), MAX_GM_TAU, NULL, GYRO},
+                                    {"GM-tau", "gm_tau", U(S), MAX_GM_TAU, NULL, ACCEL}},
+                         .value_per_level = 1.0},
     /* output stage (mc_run.c): clipped to ±range, counted; rounded to the LSB */
     [INS_KIND_RANGE] = {.id = INS_KIND_RANGE,
                         .name = "range",
@@ -694,7 +794,7 @@ ins_axis_signal ins_noise_kind_signal(const ins_noise_kind *kind, ins_sensor s, 
 {
     const int from = kind->signal_accel ? INS_SENSOR_ACCEL : (int)s;
     const unsigned b = (a + kind->signal_shift) % 3u;
-    return (ins_axis_signal){truth[from] + b, 3, rest[from][b], 0.0};
+    return (ins_axis_signal){truth[from] + b, 3, rest[from][b], 0.0, 0.0};
 }
 
 void ins_imu_rest(const double att0_rad[3], const double grav_n_mps2[3], double gyro_rest[3],

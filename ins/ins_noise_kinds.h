@@ -48,8 +48,10 @@ typedef enum ins_kind {
     INS_KIND_NONLIN,       /* scale-factor nonlinearity k·x²/FS (FS = the range), 1σ */
     INS_KIND_NONLIN_FIXED, /* its fixed form */
     INS_KIND_SF_PINK,      /* 1/f scale-factor instability: a 1/f relative error times the signal */
-    INS_KIND_RANGE,        /* output stage: the output clipped to ±range (not a term) */
-    INS_KIND_RESOLUTION,   /* output stage: the output rounded to the LSB (not a term) */
+    INS_KIND_GM,         /* first-order Gauss–Markov bias of 1σ value, correlation time below */
+    INS_KIND_GM_TAU,     /* its correlation time τ (s): a parameter of INS_KIND_GM, not a term */
+    INS_KIND_RANGE,      /* output stage: the output clipped to ±range (not a term) */
+    INS_KIND_RESOLUTION, /* output stage: the output rounded to the LSB (not a term) */
     INS_N_KINDS
 } ins_kind;
 
@@ -80,6 +82,7 @@ typedef struct ins_axis_signal {
     size_t stride;
     double rest;
     double full_scale; /* the axis's range (the nonlinearity's FS), 0: none */
+    double param;      /* the value (SI) of the row's param_kind on this axis, 0: none */
 } ins_axis_signal;
 
 /*
@@ -174,6 +177,9 @@ typedef struct ins_noise_kind {
                                the report to a braking trajectory's mean deceleration */
     int output_stage;       /* 1: a property of the output (range, resolution) applied after
                                the terms (mc_run.c), not a term: gen and cov NULL */
+    ins_kind param_kind;    /* a second value per axis (the Gauss–Markov τ): the row holding it,
+                               handed to gen and cov as signal.param; 0 (the white row, never a
+                               parameter): none. A parameter row has gen NULL: not a term */
     ins_kind_gen_fn gen;
     ins_kind_cov_fn cov;   /* NULL: no exact linear prediction (non-stationary, deterministic) */
     ins_kind_adev_fn adev; /* NULL: no Allan line (a constant, deterministic) */

@@ -89,6 +89,7 @@ const ins_unit ins_unit_table[INS_N_UNITS] = {
     [INS_UNIT_G] = {"g", "g", INS_G0_MPS2},
     /* km/h: 1000 m / 3600 s */
     [INS_UNIT_KMH] = {"kmh", "km/h", 1000.0 / 3600.0},
+    [INS_UNIT_S] = {"s", "s", 1.0},
 };
 
 double ins_unit_factor(const char *suffix, const ins_unit_id *ids)

@@ -74,6 +74,8 @@ typedef enum ins_unit_id {
     /* accelerometer range */
     INS_UNIT_G,   /* g (standard gravity) */
     INS_UNIT_KMH, /* km/h (velocity columns of an imported log) */
+    /* a correlation time */
+    INS_UNIT_S, /* s */
     INS_N_UNITS
 } ins_unit_id;
 

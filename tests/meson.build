@@ -31,6 +31,7 @@ unit_tests = {
   'budget' : [mc_dep],
   'scale_factor' : [mc_dep],
   'sf_instability' : [mc_dep],
+  'gauss_markov' : [mc_dep],
   'datasheet' : [mc_dep],
   'initial' : [mc_dep],
   'deterministic' : [mc_dep],

@@ -226,7 +226,7 @@ static void test_unknown_unit(void **state)
              "unk.yaml:4: unknown key 'vrw_g_rthz' in imu.accel (expected one of: vrw_ug_rthz, "
              "bis_ug, rrw_ug_rth, turn_on_bias_ug, qnt_mmps, tco_ug_per_k, sf_ppm, sf_fixed_ppm, "
              "misalign_mrad, misalign_fixed_mrad, sf_nonlin_ppm, sf_nonlin_fixed_ppm, "
-             "sf_instability_ppm, range_g, "
+             "sf_instability_ppm, gm_bias_ug, gm_tau_s, range_g, "
              "resolution_ug); vrw is given as one of: vrw_ug_rthz, vrw_mg_rthz, vrw_mps2_rthz, "
              "vrw_mps_rthr, vrw_fps_rthr",
              NULL);

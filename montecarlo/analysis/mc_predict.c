@@ -31,7 +31,7 @@ static size_t group_terms(const mc_scene *scene, int group, unsigned a, mc_predi
         for (int k = 0; k < INS_N_KINDS; ++k) {
             const ins_noise_kind *kind = &ins_noise_kinds[k];
             const double v = scene->imu.value[s][k][a];
-            if (kind->seed_group != group || v == 0.0 || kind->output_stage || n >= max) {
+            if (kind->seed_group != group || v == 0.0 || kind->gen == NULL || n >= max) {
                 continue; /* fixed values are signed: any non-zero one is a term */
             }
             const char *sn = ins_sensor_name((ins_sensor)s), *lb = kind->sensor[s].label;
@@ -266,7 +266,7 @@ static ins_status unit_cov(const ins_noise_cfg *nc, const mc_predict_term *t, mc
 {
     const size_t ki = (size_t)t->kind->id;
     /* the 1/f statistics are those of the scene's generator (FFT record or filter bank) */
-    if (t->kind->uses_signal) {
+    if (t->kind->uses_signal || t->kind->param_kind) { /* per axis: its signal or parameter */
         *cov = own;
         return t->kind->cov(nc, (ins_pink_gen)pink, sig, 1.0, own, err);
     }
@@ -465,7 +465,10 @@ static ins_status predict_terms(mc_predict *p, const mc_scene *scene, const traj
             st = odo_vars(scene, odo, tr, t, pc, var, err);
             continue;
         }
-        const ins_axis_signal sig = ins_noise_kind_signal(t->kind, t->sensor, t->axis, truth, rest);
+        ins_axis_signal sig = ins_noise_kind_signal(t->kind, t->sensor, t->axis, truth, rest);
+        if (t->kind->param_kind) {
+            sig.param = scene->imu.value[t->sensor][t->kind->param_kind][t->axis];
+        }
         st = term_vars(lin, nc, tr, t, scene->pink, copies, &sig, &cc, pc, var,
                        p->mean_m != NULL ? p->mean_m + i * n * MC_N_CHAN : NULL, err);
     }
