@@ -384,6 +384,29 @@ static double psd_quant(double qn, double f_hz, double fs_hz)
     return 4.0 * qn * qn * fs_hz * s * s;
 }
 
+/*
+ * The bracket x − 3/2 + 2e^{−x} − e^{−2x}/2 of ins_gm_adev at x = τ/τ_c
+ * loses every digit as x → 0 (it is x³/3 + O(x⁴)): below x = 1 its series
+ * Σ_{n>=3} (−1)^n (2 − 2^{n−1}) x^n/n!, whose terms fall below 1e-17 of the
+ * sum by n = 30; above, the closed form (at most a digit lost at x = 1).
+ */
+double ins_gm_adev(double sigma, double tau_c_s, double tau_s)
+{
+    const double x = tau_s / tau_c_s;
+    double br = 0.0;
+    if (x < 1.0) {
+        double term = x * x / 2.0; /* x^n/n! at n = 2 */
+        for (int n = 3; n <= 30; ++n) {
+            term *= x / (double)n;
+            const double c = 2.0 - ldexp(1.0, n - 1);
+            br += (n % 2 == 0 ? c : -c) * term;
+        }
+    } else {
+        br = x - 1.5 + 2.0 * exp(-x) - 0.5 * exp(-2.0 * x);
+    }
+    return sigma * sqrt(2.0 * br) / x;
+}
+
 /* ---- the table ---- */
 
 #define GYRO INS_LIN_GYRO_X

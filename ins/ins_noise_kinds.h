@@ -269,6 +269,16 @@ void ins_imu_model_cf_position(const ins_imu_model *m, double g_mps2, double t_s
  * two-sided PSDs (unit²/Hz) and their sum likewise.
  */
 int ins_noise_kinds_n_theory(void);
+
+/*
+ * ins_gm_adev - Allan deviation at averaging time tau_s of a first-order
+ * Gauss–Markov bias of 1σ sigma and correlation time tau_c_s (> 0):
+ *   σ_A² = 2σ²(τ_c/τ)²·(τ/τ_c − 3/2 + 2e^{−τ/τ_c} − e^{−2τ/τ_c}/2),
+ * → σ²·2τ/(3τ_c) (a rate random walk) for τ ≪ τ_c and 2σ²τ_c/τ (white
+ * noise of two-sided PSD 2σ²τ_c) for τ ≫ τ_c. The Gauss–Markov row has no
+ * Allan line yet (the row's hook has no τ_c); this is its theory.
+ */
+double ins_gm_adev(double sigma, double tau_c_s, double tau_s);
 void ins_noise_kinds_adev(const double value[INS_N_KINDS], double tau_s, double *out);
 void ins_noise_kinds_psd(const double value[INS_N_KINDS], double f_hz, double fs_hz, double *out);
 

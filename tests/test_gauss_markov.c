@@ -16,6 +16,10 @@
  *    Gaussian record, so (N−1)σ̂²/σ² is χ²(N−1); the check is its
  *    two-sided 99.9 % interval (quick tier N = 400: ±17 %, full N = 2000:
  *    ±7.5 %), at two times;
+ *  - the Allan theory ins_gm_adev: its limits τ ≪ τ_c (a rate random walk)
+ *    and τ ≫ τ_c (white noise of PSD 2σ²τ_c), its series and closed-form
+ *    branches agreeing at τ = τ_c, and a generated record's overlapping
+ *    Allan deviation at τ = τ_c within 5 % (about 5 of its SE);
  *  - limits of the prediction: τ → ∞ (1e6 s) with σ fixed is the turn-on
  *    bias without a pre-period (relative difference O(T/τ) = 1e-5: checked
  *    at 1e-4), and with the pre-period it goes to the turn-on bias's 0 as
@@ -32,6 +36,7 @@
 #include <cmocka.h>
 #include <gsl/gsl_cdf.h>
 
+#include "ins_allan.h"
 #include "ins_noise_kinds.h"
 #include "ins_units.h"
 #include "mc_predict.h"
@@ -99,6 +104,42 @@ static void test_no_tau(void **state)
     assert_int_equal(k->gen(&ctx, &rng, 1.0, out), INS_ERR_INPUT);
     ins_lin_noise_cov cov = {0};
     assert_int_equal(k->cov(&cfg, INS_PINK_FFT, &ctx.signal, 1.0, &cov, &e), INS_ERR_INPUT);
+    ins_noise_gen_free(gen);
+}
+
+/* The Allan theory: its two limits, its two branches meeting at x = 1, and a record's. */
+static void test_allan(void **state)
+{
+    (void)state;
+    const double sigma = 3.0, tc = 2.0;
+    /* τ ≪ τ_c: σ√(2x/3)·(1 − 3x/8), the bracket's next term −x⁴/4; relative O(x²) */
+    const double lo = ins_gm_adev(sigma, tc, 1e-4 * tc);
+    assert_rel_close(lo, sigma * sqrt(2e-4 / 3.0) * (1.0 - 3e-4 / 8.0), 1e-7);
+    /* τ ≫ τ_c: √(2σ²τ_c/τ·(1 − 3/(2x))), e^{−x} terms below 1e-300 */
+    const double hi = ins_gm_adev(sigma, tc, 1e3 * tc);
+    assert_rel_close(hi, sqrt(2.0 * sigma * sigma / 1e3 * (1.0 - 1.5e-3)), 1e-12);
+    /* the series just below x = 1 and the closed form at it: continuous to ~1e-12 */
+    assert_rel_close(ins_gm_adev(sigma, tc, tc * (1.0 - 1e-12)), ins_gm_adev(sigma, tc, tc), 1e-10);
+    /* a record's overlapping Allan deviation at τ = τ_c: n/m = 1e4 clusters, the estimate's
+     * relative SE about 1 % (edf of thousands); checked at 5 % */
+    enum { N = 1000000 };
+    const double fs_hz = 100.0;
+    ins_noise_cfg cfg;
+    ins_err e;
+    assert_int_equal(ins_noise_cfg_init(&cfg, fs_hz, N / fs_hz + 1.0, 0.0, N, &e), INS_OK);
+    ins_noise_gen *gen = ins_noise_gen_new(&cfg, 0, &e);
+    assert_non_null(gen);
+    ins_noise_ctx ctx = {gen, NULL, {NULL, 0, 0.0, 0.0, tc}};
+    double *out = calloc(N, sizeof *out);
+    assert_non_null(out);
+    ins_rng rng;
+    ins_rng_init(&rng, SEED, 1, ins_rng_stream_id(INS_SENSOR_ACCEL, 2, INS_SOURCE_GM));
+    assert_int_equal(ins_noise_kinds[INS_KIND_GM].gen(&ctx, &rng, sigma, out), INS_OK);
+    const double got = ins_allan_overlapping(out, N, fs_hz, (size_t)(tc * fs_hz));
+    const double want = ins_gm_adev(sigma, tc, tc);
+    print_message("Allan deviation at τ = τ_c: record %.5f, theory %.5f\n", got, want);
+    assert_rel_close(got, want, 0.05);
+    free(out);
     ins_noise_gen_free(gen);
 }
 
@@ -251,6 +292,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_autocovariance),
         cmocka_unit_test(test_no_tau),
+        cmocka_unit_test(test_allan),
         cmocka_unit_test_setup_teardown(test_monte_carlo, setup, teardown),
         cmocka_unit_test_setup_teardown(test_long_tau, setup, teardown),
         cmocka_unit_test_setup_teardown(test_short_tau, setup, teardown),
