@@ -20,6 +20,7 @@
  *    and τ ≫ τ_c (white noise of PSD 2σ²τ_c), its series and closed-form
  *    branches agreeing at τ = τ_c, and a generated record's overlapping
  *    Allan deviation at τ = τ_c within 5 % (about 5 of its SE);
+ *  - the budget's one-term scene carries the term's τ;
  *  - limits of the prediction: τ → ∞ (1e6 s) with σ fixed is the turn-on
  *    bias without a pre-period (relative difference O(T/τ) = 1e-5: checked
  *    at 1e-4), and with the pre-period it goes to the turn-on bias's 0 as
@@ -234,6 +235,19 @@ static void test_monte_carlo(void **state)
     mc_result_free(&res);
 }
 
+/* The budget's one-term scene keeps the term's τ (else its Monte Carlo cannot draw it). */
+static void test_single_scene(void **state)
+{
+    fixture *f = *state;
+    set_gm(&f->scene, INS_SENSOR_ACCEL, 2, ACCEL_GM_UG * 1e-6 * INS_G0_MPS2, ACCEL_TAU_S);
+    mc_predict_term terms[4];
+    assert_int_equal(mc_predict_terms(&f->scene, terms, 4), 1);
+    mc_scene one;
+    mc_predict_single_scene(&f->scene, &terms[0], &one);
+    assert_true(one.imu.value[INS_SENSOR_ACCEL][INS_KIND_GM][2] > 0.0);
+    assert_true(one.imu.value[INS_SENSOR_ACCEL][INS_KIND_GM_TAU][2] == ACCEL_TAU_S);
+}
+
 /* τ → ∞: the turn-on bias (no pre-period), and 0 as 1/√τ with the pre-period. */
 static void test_long_tau(void **state)
 {
@@ -294,6 +308,7 @@ int main(void)
         cmocka_unit_test(test_no_tau),
         cmocka_unit_test(test_allan),
         cmocka_unit_test_setup_teardown(test_monte_carlo, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_single_scene, setup, teardown),
         cmocka_unit_test_setup_teardown(test_long_tau, setup, teardown),
         cmocka_unit_test_setup_teardown(test_short_tau, setup, teardown),
     };

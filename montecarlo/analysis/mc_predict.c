@@ -121,6 +121,10 @@ void mc_predict_single_scene(const mc_scene *scene, const mc_predict_term *t, mc
     } else if (t->init_row == 0) {
         memset(&out->initial, 0, sizeof out->initial);
         out->imu.value[t->sensor][t->kind->id][t->axis] = t->value;
+        if (t->kind->param_kind) { /* its second value (the Gauss-Markov τ) goes with it */
+            const ins_kind pk = t->kind->param_kind;
+            out->imu.value[t->sensor][pk][t->axis] = scene->imu.value[t->sensor][pk][t->axis];
+        }
     } else if (t->init_row <= INS_INIT_NX) {
         const unsigned i = t->init_row - 1;
         memset(out->initial.cov, 0, sizeof out->initial.cov);
