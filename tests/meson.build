@@ -236,6 +236,12 @@ test('cited_files_selftest', sh, args : [files('test_cited_files.sh'), '--self-t
 # installed) on sample outputs: no apt, no dpkg.
 test('ci_setup_selftest', find_program('bash'),
   args : [meson.project_source_root() / '.ci' / 'setup', '--self-test'])
+# The CI scripts parse (bash -n): a quoting slip in .ci/run stops CI at its
+# last stages, after half an hour, and nothing lands.
+test('ci_scripts_parse', find_program('bash'), args : ['-c',
+    'for f in "$@"; do bash -n "$f" || exit 1; done', 'bash',
+    meson.project_source_root() / '.ci' / 'run', meson.project_source_root() / '.ci' / 'setup',
+    meson.project_source_root() / '.ci' / 'deb', meson.project_source_root() / 'tests' / 'fuzz' / 'run.sh'])
 
 # The man pages (doc/man/), generated from --help: every option in its page.
 test('man', python3, args : [files('test_man.py'), strapsim.full_path(),
