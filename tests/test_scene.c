@@ -247,6 +247,31 @@ static int triplet_key(int k, int sn)
            ins_noise_kinds[k].signal_shift == 0;
 }
 
+/* A kind with a second value per axis (param_kind, the Gauss–Markov τ) is refused without
+ * it: where the keys of unit u gave the kind but its parameter row has no unit u, the
+ * parameter is added in its first unit (and expected), so the scene stays valid. */
+static int add_missing_params(int sn, size_t u, char *text, size_t size, int len,
+                              double want[INS_N_KINDS][3])
+{
+    for (int k = 0; k < INS_N_KINDS; k++) {
+        const ins_kind p = ins_noise_kinds[k].param_kind;
+        const ins_kind_sensor *pk = &ins_noise_kinds[p].sensor[sn];
+        if (p == 0 || u >= ins_kind_sensor_n_units(&ins_noise_kinds[k].sensor[sn]) ||
+            !triplet_key(k, sn) || u < ins_kind_sensor_n_units(pk)) {
+            continue;
+        }
+        const ins_unit *unit = ins_kind_sensor_unit(pk, 0);
+        char key[64], num[32];
+        snprintf(num, sizeof num, "%.17g", 0.5 * pk->max_si / unit->si_per_unit);
+        for (int a = 0; a < 3; a++) {
+            want[p][a] = strtod(num, NULL) * unit->si_per_unit;
+        }
+        len += snprintf(text + len, size - (size_t)len, "\n    %s: %s",
+                        ins_kind_sensor_key(pk, 0, key, sizeof key), num);
+    }
+    return len;
+}
+
 /*
  * The imu.gyro / imu.accel keys made from the rows of ins_noise_kinds.h:
  * for every sensor and every unit index u, each row's key in its unit u
@@ -282,6 +307,7 @@ static void test_keys_from_rows(void **state)
             if (text[len - 1] == ':') {
                 continue; /* no row has a unit u on this sensor */
             }
+            len = add_missing_params(sn, u, text, sizeof text, len, want);
             mc_scene s;
             read_ok(tmp_write(t, "keys.yaml", text), &s);
             for (int s2 = 0; s2 < INS_N_SENSORS; s2++) {

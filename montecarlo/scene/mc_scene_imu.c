@@ -251,6 +251,37 @@ static ins_sensor sensor_of(const key_desc *d)
     return (ins_sensor)((d->offset - FIELD(scene.imu.value)) / sizeof(double[INS_N_KINDS][3]));
 }
 
+/* A kind with a second value per axis (its row's param_kind, the Gauss–Markov τ) needs that
+ * value wherever the kind is on: the generator cannot draw without it. */
+static ins_status check_params(const parse_ctx *c, const key_desc *d, const char *key_path,
+                               const yaml_node_t *map, const unsigned long *lines,
+                               const unsigned char *bad)
+{
+    const ins_sensor s = sensor_of(d);
+    const double(*v)[3] = c->work->scene.imu.value[s];
+    static const char axes[3] = {'x', 'y', 'z'};
+    for (size_t k = 0; k < INS_N_KINDS; ++k) {
+        const ins_kind p = ins_noise_kinds[k].param_kind;
+        const char *quantity = ins_noise_kinds[k].sensor[s].quantity;
+        if (p == 0 || quantity == NULL || mc_sk_bad_of_group(d, bad, quantity)) {
+            continue;
+        }
+        char param_key[SCENE_KEY_BYTES];
+        ins_kind_sensor_key(&ins_noise_kinds[p].sensor[s], 0, param_key, sizeof param_key);
+        for (int a = 0; a < 3; ++a) {
+            if (v[k][a] != 0.0 && !(v[p][a] > 0.0)) {
+                const int j = mc_sk_given_of_group(d, lines, quantity);
+                return mc_sk_fail_at(c, j >= 0 ? lines[j] : mc_sk_node_line(map),
+                                     "%s.%s: on axis %c without its %s.%s (expected a positive "
+                                     "%s on that axis)",
+                                     key_path, j >= 0 ? d->sub[j].name : quantity, axes[a],
+                                     key_path, param_key, param_key);
+            }
+        }
+    }
+    return INS_OK;
+}
+
 static ins_status check_sensor(const parse_ctx *c, const key_desc *d, const char *key_path,
                                const yaml_node_t *map, const unsigned long *lines,
                                const unsigned char *bad)
@@ -258,6 +289,7 @@ static ins_status check_sensor(const parse_ctx *c, const key_desc *d, const char
     const ins_sensor s = sensor_of(d);
     const double(*v)[3] = c->work->scene.imu.value[s];
     ins_status st = check_one_unit(c, d, key_path, map, lines, bad);
+    st = st == INS_OK ? check_params(c, d, key_path, map, lines, bad) : st;
     if (st != INS_OK) {
         return st;
     }
