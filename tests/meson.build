@@ -198,6 +198,11 @@ test('mixed_dirs', sh,
   args : [files('test_mixed_dirs.sh'), strapsim.full_path(), meson.project_source_root(),
     get_option('b_sanitize') == 'none' ? libstrapsim.get_shared_lib().full_path() : ''],
   depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 300)
+# no writer replaces a file the scene includes; the library's part through Python, as above
+test('include_outputs', sh,
+  args : [files('test_include_outputs.sh'), strapsim.full_path(), meson.project_source_root(),
+    get_option('b_sanitize') == 'none' ? libstrapsim.get_shared_lib().full_path() : ''],
+  depends : [strapsim, libstrapsim.get_shared_lib()], timeout : 120)
 # The notes after run's table: one line where nothing clipped (test_run_notes.sh).
 test('run_notes', sh,
   args : [files('test_run_notes.sh'), strapsim.full_path(), meson.project_source_root()],

@@ -210,10 +210,11 @@ unsigned long long strapsim_scene_seed(const strapsim_scene *scene)
 static ins_status outputs_not_inputs(const strapsim_scene *s, const strapsim_run_options *opt,
                                      ins_err *e)
 {
-    const char *inputs[] = {s->scene.path, s->scene.trajectory_path};
+    const char *inputs[MC_SCENE_MAX_INPUTS];
+    const size_t n = mc_scene_inputs(&s->scene, inputs);
     return opt == NULL || opt->output_dir == NULL
                ? INS_OK
-               : mc_outnames_dir_not_input(opt->output_dir, inputs, 2, e);
+               : mc_outnames_dir_not_input(opt->output_dir, inputs, n, e);
 }
 
 /* The run configuration of opt (NULL: defaults), checked; INS_ERR_INPUT names the option. */

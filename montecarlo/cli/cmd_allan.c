@@ -498,8 +498,9 @@ int mc_cmd_allan(int argc, char **argv)
         if (st != INS_OK) {
             return mc_cli_fail(st == INS_ERR_NOMEM ? st : INS_ERR_INPUT, &e);
         }
-        const char *inputs[] = {scene.path};
-        st = mc_outdir_no_input_inside(&od, inputs, 1, &e); /* inputs are never outputs */
+        const char *inputs[MC_SCENE_MAX_INPUTS];
+        const size_t n_inputs = mc_scene_inputs(&scene, inputs);
+        st = mc_outdir_no_input_inside(&od, inputs, n_inputs, &e); /* inputs are never outputs */
         if (st == INS_OK) {
             st = mc_outdir_open(&od, dir, 0u, &e);
         }

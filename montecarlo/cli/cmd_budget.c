@@ -239,8 +239,10 @@ int mc_cmd_budget(int argc, char **argv)
     mc_outdir od; /* checked and locked before the first iteration (mc_outdir.h) */
     const char *dir = mc_cli_out_dir(&a, a.scene_path);
     mc_outdir_none(&od, dir);
-    const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
-    ins_status st = mc_outdir_no_input_inside(&od, inputs, 2, &e); /* inputs are never outputs */
+    const char *inputs[MC_SCENE_MAX_INPUTS];
+    const size_t n_inputs = mc_scene_inputs(&in.scene, inputs);
+    ins_status st =
+        mc_outdir_no_input_inside(&od, inputs, n_inputs, &e); /* inputs are never outputs */
     if (st == INS_OK && mc_mpi_is_root()) {
         st = mc_outdir_open(&od, dir, 0u, &e);
     }

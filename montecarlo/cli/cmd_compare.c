@@ -249,9 +249,11 @@ static int run_candidate(mc_cli_common *co, const compare_args *a, const candida
     snprintf(r->scene_name, sizeof r->scene_name, "%s", in.scene.name);
     ins_err e;
     size_t k[MC_COMPARE_MAX_TIMES];
-    const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
+    const char *inputs[MC_SCENE_MAX_INPUTS];
+    const size_t n_inputs = mc_scene_inputs(&in.scene, inputs);
     /* before the candidate's work: no output of -o DIR is its scene or trajectory */
-    ins_status st = co->out != NULL ? mc_outnames_dir_not_input(co->out, inputs, 2, &e) : INS_OK;
+    ins_status st =
+        co->out != NULL ? mc_outnames_dir_not_input(co->out, inputs, n_inputs, &e) : INS_OK;
     const size_t n_times = a->n_times > 0 ? a->n_times : 1;
     st = st == INS_OK ? mc_compare_times(in.tr, a->at_s, a->n_times, k, r, &e) : st;
     st = st == INS_OK ? mc_compare_predict(&in.scene, in.tr, k, n_times, r, &e) : st;

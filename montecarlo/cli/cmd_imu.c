@@ -299,8 +299,10 @@ int mc_cmd_imu(int argc, char **argv)
         return rc;
     }
     ins_err e;
-    const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
-    ins_status st = mc_outdir_not_input(co.out, inputs, 2, &e); /* inputs are never outputs */
+    const char *inputs[MC_SCENE_MAX_INPUTS];
+    const size_t n_inputs = mc_scene_inputs(&in.scene, inputs);
+    ins_status st =
+        mc_outdir_not_input(co.out, inputs, n_inputs, &e); /* inputs are never outputs */
     if (st == INS_OK && a.raw) {
         st = imu_write_raw(&co, &a, &in, &e);
     } else if (st == INS_OK) {

@@ -444,8 +444,9 @@ int mc_cmd_modes(int argc, char **argv)
     mc_outdir od;
     mc_outdir_none(&od, dir);
     int sig = 0, done = 0; /* the stop signal that came, and the modes finished before it */
-    const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
-    ins_status st = mc_outdir_no_input_inside(&od, inputs, 2, &e);
+    const char *inputs[MC_SCENE_MAX_INPUTS];
+    const size_t n_inputs = mc_scene_inputs(&in.scene, inputs);
+    ins_status st = mc_outdir_no_input_inside(&od, inputs, n_inputs, &e);
     if (st == INS_OK) {
         st = mc_outdir_open(&od, dir, MC_OUTDIR_STAGE, &e);
     }

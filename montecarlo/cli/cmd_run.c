@@ -556,9 +556,10 @@ int mc_cmd_run(int argc, char **argv)
     if (st == INS_OK) {
         st = run_lin_sigma(&in.scene, in.tr, &lin_sigma, &e);
     }
-    const char *inputs[] = {in.scene.path, in.scene.trajectory_path};
+    const char *inputs[MC_SCENE_MAX_INPUTS];
+    const size_t n_inputs = mc_scene_inputs(&in.scene, inputs);
     if (st == INS_OK) {
-        st = mc_outdir_no_input_inside(&od, inputs, 2, &e); /* inputs are never outputs */
+        st = mc_outdir_no_input_inside(&od, inputs, n_inputs, &e); /* inputs are never outputs */
     }
     if (st == INS_OK && mc_mpi_is_root()) {
         /* checked and locked before the first iteration; a new run over an earlier one

@@ -175,8 +175,9 @@ int mc_cmd_tradeoff(int argc, char **argv)
     mc_outdir_none(&od, "");
     if (st == INS_OK && co.out != NULL) {
         mc_outdir_none(&od, co.out);
-        const char *inputs[] = {scene.path, scene.trajectory_path};
-        st = mc_outdir_no_input_inside(&od, inputs, 2, &e); /* inputs are never outputs */
+        const char *inputs[MC_SCENE_MAX_INPUTS];
+        const size_t n_inputs = mc_scene_inputs(&scene, inputs);
+        st = mc_outdir_no_input_inside(&od, inputs, n_inputs, &e); /* inputs are never outputs */
     }
     if (st == INS_OK && co.out != NULL) {
         st = mc_outdir_open(&od, co.out, 0u, &e);

@@ -216,10 +216,11 @@ ins_status mc_sk_parse_included(const parse_ctx *c, const key_desc *d, const cha
                              "%s: %s (expected the path of a readable %s)", key_path, err.msg,
                              noun);
     }
+    st = mc_sk_note_included(c, value, path);
     parse_ctx ci = *c;
     ci.path = path;
     ci.from = from;
-    st = parse_document(&ci, buf, len, d, key_path, section, noun);
+    st = st == INS_OK ? parse_document(&ci, buf, len, d, key_path, section, noun) : st;
     free(buf);
     return st;
 }
@@ -734,6 +735,17 @@ ins_status mc_scene_read_set(const char *path, const mc_scene_sets *sets, mc_sce
     free(w);
     free(buf);
     return st;
+}
+
+size_t mc_scene_inputs(const mc_scene *scene, const char **inputs)
+{
+    size_t n = 0;
+    inputs[n++] = scene->path;
+    inputs[n++] = scene->trajectory_path;
+    for (size_t i = 0; i < scene->n_included && i < MC_SCENE_MAX_INCLUDES; ++i) {
+        inputs[n++] = scene->included[i];
+    }
+    return n;
 }
 
 int mc_scene_has_pink(const mc_scene *scene)

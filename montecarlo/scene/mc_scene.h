@@ -32,6 +32,11 @@
 
 #define MC_SCENE_PATH_BYTES 4096
 #define MC_SCENE_NAME_BYTES 256
+/* Most files a scene includes: imu and initial as files, the IMU's kalibr and the initial
+ * state's covariance_file make four; the rest is room. */
+#define MC_SCENE_MAX_INCLUDES 8
+/* The scene file, its trajectory and every included file (mc_scene_inputs). */
+#define MC_SCENE_MAX_INPUTS (2 + MC_SCENE_MAX_INCLUDES)
 
 /*
  * `--set KEY=VALUE` overrides (mc_scene_read_set): at most MC_SCENE_SETS_MAX
@@ -139,6 +144,11 @@ typedef struct mc_scene {
     mc_ekf_keys ekf;        /* `ekf:` (SI), all 0 (derived defaults) unless given */
     char sets[MC_SCENE_SETS_BYTES]; /* the --set overrides applied, "KEY=VALUE\n" each, in
                                        order; "" when none (mc_scene_read_set) */
+    /* every file the reader opened besides the scene (`imu:`, `initial:`, `kalibr:`,
+     * `covariance_file:`, nested too), resolved as opened, in reading order: the inputs no
+     * writer may overwrite (kept in the struct, so that a copy shares no memory) */
+    size_t n_included;
+    char included[MC_SCENE_MAX_INCLUDES][MC_SCENE_PATH_BYTES];
 } mc_scene;
 
 /*
@@ -172,6 +182,14 @@ ins_status mc_scene_read(const char *path, mc_scene *scene, ins_err *err);
  */
 ins_status mc_scene_read_set(const char *path, const mc_scene_sets *sets, mc_scene *scene,
                              ins_err *err);
+
+/*
+ * mc_scene_inputs - the files a run of scene reads: the scene file, its
+ * trajectory and every included file, into inputs[MC_SCENE_MAX_INPUTS]
+ * (pointers into scene); returns their count. What every writer checks its
+ * outputs against (mc_outnames.h).
+ */
+size_t mc_scene_inputs(const mc_scene *scene, const char **inputs);
 
 /* mc_scene_has_pink - 1 when any axis has a bias-instability term. */
 int mc_scene_has_pink(const mc_scene *scene);

@@ -99,6 +99,9 @@ static ins_status parse_cov_file(const parse_ctx *c, const key_desc *d, const ch
     }
     ins_err e;
     st = mc_initial_read_cov(path, c->work->scene.initial.cov, &e);
+    if (st == INS_OK) {
+        st = mc_sk_note_included(c, value, path);
+    }
     if (st == INS_ERR_IO) {
         return mc_sk_fail_at(c, mc_sk_node_line(value), "%s: %s (expected %s)", key_path, e.msg,
                              d->expected);

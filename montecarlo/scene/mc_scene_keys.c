@@ -732,3 +732,15 @@ ins_status mc_sk_get_path(const parse_ctx *c, const key_desc *d, const char *key
     memcpy(out, resolved, len + 1);
     return INS_OK;
 }
+
+ins_status mc_sk_note_included(const parse_ctx *c, const yaml_node_t *node, const char *path)
+{
+    mc_scene *s = &c->work->scene;
+    if (s->n_included == MC_SCENE_MAX_INCLUDES) {
+        return mc_sk_fail_at(c, mc_sk_node_line(node),
+                             "more than %d included files (expected at most %d)",
+                             MC_SCENE_MAX_INCLUDES, MC_SCENE_MAX_INCLUDES);
+    }
+    snprintf(s->included[s->n_included++], MC_SCENE_PATH_BYTES, "%s", path);
+    return INS_OK;
+}

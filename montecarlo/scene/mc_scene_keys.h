@@ -215,6 +215,10 @@ ins_status mc_sk_parse_triplet(const parse_ctx *c, const key_desc *d, const char
                                yaml_node_t *value);
 ins_status mc_sk_parse_real(const parse_ctx *c, const key_desc *d, const char *key_path,
                             yaml_node_t *value);
+/* Records path, a file the reader has opened, in c->work->scene.included (every
+ * writer's inputs); INS_ERR_INPUT at node when the list is full. */
+ins_status mc_sk_note_included(const parse_ctx *c, const yaml_node_t *node, const char *path);
+
 /*
  * Mappings: walk_map walks a mapping against d->sub (every key known and given once,
  * each value to its handler, then d->check); line_of, bad_of, bad_of_group and
