@@ -14,7 +14,9 @@
 #   - run -o D where D/summary.csv is a hard link to the scene's imu: file
 #     (the link is kept: one file, not two);
 #   - run -o D, compare -o D and budget -o D of a scene whose imu: file is
-#     D/summary.csv;
+#     D/summary.csv; imu -o D/summary.csv of that scene;
+#   - import -o FILE where FILE is the imu: file of the default scene (its
+#     drift report reads that scene);
 #   - run -o D of a scene whose initial: covariance_file: is D/error_vs_time.csv;
 #   - run -o D of a scene whose initial: file names D/run.json as its
 #     covariance_file: (an include of an include);
@@ -27,7 +29,7 @@ set -u
 t_args 3 "STRAPSIM_EXE SOURCE_ROOT LIBSTRAPSIM" "$@"
 exe=$(t_abs "$1")
 root=$(cd "$2" && pwd) || exit 1
-lib=$3
+lib=${3:+$(t_abs "$3")}
 t_tmpdir include_outputs
 traj=$root/trajectories/aggressive_in_lane_stop_10s.csv
 
@@ -72,6 +74,9 @@ refused "compare -o D, imu: D/summary.csv" "$tmp/d1/summary.csv" "$tmp/imu.orig"
 cp "$tmp/imu.orig" "$tmp/d1/summary.csv" # each case alone, whatever the last did
 refused "budget -o D, imu: D/summary.csv" "$tmp/d1/summary.csv" "$tmp/imu.orig" \
     "$exe" budget "$tmp/imu_scene.yaml" -o "$tmp/d1" -q
+cp "$tmp/imu.orig" "$tmp/d1/summary.csv"
+refused "imu -o FILE, FILE the imu: file" "$tmp/d1/summary.csv" "$tmp/imu.orig" \
+    "$exe" imu "$tmp/imu_scene.yaml" --iteration 1 -o "$tmp/d1/summary.csv"
 
 cov_file >"$tmp/d2/error_vs_time.csv"
 cov_file >"$tmp/cov.orig"
@@ -99,6 +104,23 @@ for s in link_scene imu_scene cov_scene nested_scene; do
     check "run $s -o a fresh DIR: exit 0 (got $rc: $(head -c 200 "$tmp/err" | tr '\n' ' '))" \
         [ $rc -eq 0 ]
 done
+
+# import reads the default scene (scenarios/ of the working directory first) for its drift
+# report: its imu: file is an input too
+seed_imu=scenarios/imu/$(echo seed).yaml # a scratch file, no repository file
+mkdir -p "$tmp/w/scenarios/imu"
+cp "$tmp/imu.orig" "$tmp/w/$seed_imu"
+{ scene_head; echo "imu: imu/seed.yaml"; } >"$tmp/w/scenarios/aggressive_in_lane_stop.yaml"
+awk 'BEGIN { print "t_s,lat_deg,lon_deg,h_m,roll_deg,pitch_deg,yaw_deg";
+             for (k = 0; k < 200; k++) printf "%g,48.7,%.10f,300,0,0,90\n", k * 0.01, 9.1 + k * 0.1 / 73500 }' \
+    >"$tmp/w/log.csv"
+cd "$tmp/w" || exit 1
+refused "import -o FILE, FILE the default scene's imu: file" "$seed_imu" \
+    "$tmp/imu.orig" "$exe" import log.csv -o "$seed_imu" -q
+"$exe" import log.csv -o imp.csv -q >/dev/null 2>"$tmp/err" </dev/null
+rc=$?
+cd "$tmp" || exit 1
+check "import -o a new file: exit 0 (got $rc: $(head -c 200 "$tmp/err" | tr '\n' ' '))" [ $rc -eq 0 ]
 
 if [ -n "$lib" ] && command -v python3 >/dev/null 2>&1; then
     cp "$tmp/imu.orig" "$tmp/d1/summary.csv"

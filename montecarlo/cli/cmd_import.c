@@ -330,6 +330,21 @@ static int parse_import_args(int argc, char **argv, mc_cli_common *co, traj_impo
     return 0;
 }
 
+/* INS_OK when out is neither the geodetic log nor a file of the seed scene the drift report
+ * reads (seed_sigma); a seed scene that cannot be read is reported there, not here. */
+static ins_status out_not_input(const char *out, const char *log_path, ins_err *e)
+{
+    char path[4096];
+    mc_scene seed;
+    ins_err seed_err;
+    const char *inputs[1 + MC_SCENE_MAX_INPUTS] = {log_path};
+    size_t n = 1;
+    if (mc_scene_read(mc_default_scene(path, sizeof path), &seed, &seed_err) == INS_OK) {
+        n += mc_scene_inputs(&seed, inputs + 1);
+    }
+    return mc_outdir_not_input(out, inputs, n, e);
+}
+
 int mc_cmd_import(int argc, char **argv)
 {
     traj_import_opts o;
@@ -352,7 +367,7 @@ int mc_cmd_import(int argc, char **argv)
     }
     traj *tr = NULL;
     ins_err e;
-    ins_status st = mc_outdir_not_input(out_path, &log_path, 1, &e); /* never the input */
+    ins_status st = out_not_input(out_path, log_path, &e); /* never an input */
     if (st != INS_OK) {
         return mc_cli_fail(st, &e);
     }
