@@ -205,8 +205,9 @@ unsigned long long strapsim_scene_seed(const strapsim_scene *scene)
     return scene != NULL ? scene->scene.seed : 0;
 }
 
-/* INS_OK when opt's output_dir (if any) holds no file strapsim writes that is the scene's file
- * or its trajectory: the check of every writer, before the work (mc_outnames.h). */
+/* INS_OK when opt's output_dir (if any) holds no file strapsim writes that is the scene's file,
+ * its trajectory or a file it includes: the check of every writer, before the work
+ * (mc_outnames.h). */
 static ins_status outputs_not_inputs(const strapsim_scene *s, const strapsim_run_options *opt,
                                      ins_err *e)
 {

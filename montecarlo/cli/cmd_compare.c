@@ -251,7 +251,7 @@ static int run_candidate(mc_cli_common *co, const compare_args *a, const candida
     size_t k[MC_COMPARE_MAX_TIMES];
     const char *inputs[MC_SCENE_MAX_INPUTS];
     const size_t n_inputs = mc_scene_inputs(&in.scene, inputs);
-    /* before the candidate's work: no output of -o DIR is its scene or trajectory */
+    /* before the candidate's work: no output of -o DIR is a file of its scene */
     ins_status st =
         co->out != NULL ? mc_outnames_dir_not_input(co->out, inputs, n_inputs, &e) : INS_OK;
     const size_t n_times = a->n_times > 0 ? a->n_times : 1;
