@@ -130,17 +130,26 @@ static void test_sigma_ci(void **state)
     assert_true(lo == 0.0 && isinf(hi));
 }
 
-/* 1e9 iterations (the CLI's limit) put GSL's χ² quantile beyond what its
- * incomplete gamma can do ("error in large x asymptotic", "inverse failed
- * to converge"): GSL's default handler would print and abort this test
- * process (no main.c here switches it off); the library switches it off
- * itself (ins_gsl.h), so the call returns GSL's error value, NaN. */
-static void test_sigma_ci_gsl_error_returned(void **state)
+/* Beyond GSL's χ² inversion (it returns NaN at 99999 and at 1e9 degrees of
+ * freedom: "inverse failed to converge") the interval stays finite, from
+ * the Wilson–Hilferty approximation. Known values, computed independently
+ * by root-finding the regularised incomplete gamma in mpmath (30 digits):
+ * χ²_0.025(99999) = 99124.3776832787, χ²_0.975(99999) = 100877.410923034;
+ * the approximation is within 2e-9 relative of both (tolerance on σ's
+ * bound: 1e-9 relative). At 1e9 + 1 iterations it must still be finite and
+ * straddle σ by the normal half-width h = 1.96/√(2·1e9) (to 1e-3 h: the
+ * next term is O(1/n)). */
+static void test_sigma_ci_large_n(void **state)
 {
     (void)state;
     double lo = 0.0, hi = 0.0;
+    mc_sigma_ci(1.0, 100000, 0.95, &lo, &hi);
+    assert_close(lo, sqrt(99999.0 / 100877.410923034), 1e-9);
+    assert_close(hi, sqrt(99999.0 / 99124.3776832787), 1e-9);
     mc_sigma_ci(1.0, 1000000001, 0.95, &lo, &hi);
-    assert_true(isnan(lo) && isnan(hi));
+    const double h = 1.959964 / sqrt(2e9);
+    assert_close(lo, 1.0 - h, 1e-3 * h);
+    assert_close(hi, 1.0 + h, 1e-3 * h);
 }
 
 static void test_free_null(void **state)
@@ -152,5 +161,5 @@ static void test_free_null(void **state)
 }
 
 TEST_MAIN(cmocka_unit_test(test_welford_two_pass), cmocka_unit_test(test_merge),
-          cmocka_unit_test(test_sigma_ci), cmocka_unit_test(test_sigma_ci_gsl_error_returned),
+          cmocka_unit_test(test_sigma_ci), cmocka_unit_test(test_sigma_ci_large_n),
           cmocka_unit_test(test_free_null))
