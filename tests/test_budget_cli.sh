@@ -78,6 +78,11 @@ check "budget bad scene exit 2" [ $? -eq 2 ]
 check "budget bad scene writes nothing" [ ! -e "$tmp/bb" ]
 "$exe" budget --iterations 0 >"$tmp/bu.out" 2>&1
 check "budget bad option exit 2" [ $? -eq 2 ]
+# one iteration has no sample standard deviation: refused before anything runs
+"$exe" budget "$scene" -n 1 -o "$tmp/b1" -q >/dev/null 2>"$tmp/b1.err"
+check "budget -n 1 exit 2" [ $? -eq 2 ]
+check "budget -n 1 names the range" grep -qF -- "--iterations expects an integer from 2 to 1000000000" "$tmp/b1.err"
+check "budget -n 1 writes nothing" [ ! -e "$tmp/b1" ]
 
 # a scene the Euler tangent cannot follow (a loop through 90 deg on the quaternion
 # mechanism): the budget runs without the exact column and says why

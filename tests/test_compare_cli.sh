@@ -99,4 +99,5 @@ bad "empty variant piece" "--variant 'imu.gyro.bis_dph=2;': piece 2 is empty" \
 bad "empty variant piece in the middle" "--variant 'a=1;;b=2': piece 2 is empty" --variant 'a=1;;b=2'
 bad "bad axis" "--axis expects along, cross or down" --axis up --limit-m 1
 bad "repeated axis" "--axis given more than once" --axis along --axis cross --limit-m 1
+bad "--mc 1 names --mc and its range" "--mc expects an integer from 2 to 1000000000" --mc 1
 t_done

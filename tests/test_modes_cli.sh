@@ -54,4 +54,9 @@ check "free-inertial cross = run's ($c_m, $c_r)" rel_close "$c_m" "$c_r" 1e-8
 check "bad scene exit 2" [ $? -eq 2 ]
 check "bad scene names the line" grep -q 'scene_ekf_nhc_zero.yaml:5:' "$tmp/b.err"
 check "bad scene writes nothing" [ ! -e "$tmp/bad" ]
+# one iteration has no sample standard deviation: refused before anything runs
+"$exe" modes "$root/tests/bad/scene_ekf_nhc_zero.yaml" -n 1 -o "$tmp/bad" >/dev/null 2>"$tmp/b.err"
+check "-n 1 exit 2" [ $? -eq 2 ]
+check "-n 1 names the range" grep -qF -- "--iterations expects an integer from 2 to 1000000000" "$tmp/b.err"
+check "-n 1 writes nothing" [ ! -e "$tmp/bad" ]
 t_done

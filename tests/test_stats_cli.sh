@@ -91,6 +91,7 @@ bad() { # NAME WANT ARGS...: exit 2, stderr has WANT, no output directory
         ok "$name"
     fi
 }
+bad "-n 1 (no sample standard deviation)" "--iterations expects an integer from 2 to 1000000000" -n 1
 bad "--precision 0" "--precision expects a percentage from 0.01% to 50%" --precision 0
 bad "--precision 60%" "--precision expects a percentage from 0.01% to 50%" --precision 60%
 bad "--precision abc" "--precision expects a percentage from 0.01% to 50%" --precision abc

@@ -40,7 +40,7 @@ static const char budget_help[] =
     "\n"
     "options:\n"
     "  -o, --output DIR      output directory (default: out/<scene file stem>)\n"
-    "  -n, --iterations N    iterations per Monte Carlo (overrides the scene), 1 .. 1e9\n"
+    "  -n, --iterations N    iterations per Monte Carlo (overrides the scene), 2 .. 1e9\n"
     "  -s, --seed S          random seed (overrides the scene), 0 .. 2^64-1\n"
     "  -t, --threads T       worker threads (default: online cores), 1 .. 256\n"
     "  -q, --quiet           no progress on stderr (iterations, elapsed time, time left)\n"
@@ -100,7 +100,7 @@ static int budget_opt(void *ctx, int c, const char *arg)
 }
 
 static const mc_cli_spec budget_spec =
-    MC_CLI_SPEC(budget, ":o:n:s:t:qr:jh", .min_iterations = 1, .positional = "scene");
+    MC_CLI_SPEC(budget, ":o:n:s:t:qr:jh", .min_iterations = 2, .positional = "scene");
 
 /* --resume: the checkpoint's scene, --set overrides and output directory; 0 or an exit code. */
 static int budget_resume_prepare(mc_cli_common *a, budget_args *ba)

@@ -155,7 +155,7 @@ static int compare_opt(void *ctx, int c, const char *arg)
     case 'T':
         return parse_time(a, arg);
     case 'm':
-        return mc_cli_opt_iterations("compare", arg, 2, &a->mc_iterations);
+        return mc_cli_opt_iterations("compare", "--mc", arg, 2, &a->mc_iterations);
     case 'l':
         return mc_cli_parse_double(arg, 1e-9, 1e9, &a->limit_m)
                    ? 0

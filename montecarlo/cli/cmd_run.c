@@ -54,7 +54,7 @@ static const char run_help[] =
     "\n"
     "options:\n"
     "  -o, --output DIR      output directory (default: out/<scene file stem>)\n"
-    "  -n, --iterations N    iterations (overrides the scene), 1 .. 1e9\n"
+    "  -n, --iterations N    iterations (overrides the scene), 2 .. 1e9\n"
     "  -s, --seed S          random seed (overrides the scene), 0 .. 2^64-1\n"
     "  -t, --threads T       worker threads (default: online cores), 1 .. 256\n"
     "  -q, --quiet           no progress on stderr (iterations, elapsed time, time left)\n"
@@ -184,7 +184,7 @@ static const mc_cli_spec run_spec = {
     .shorts = ":o:n:s:t:qr:jh",
     .opts = run_opts,
     .own = run_opt,
-    .min_iterations = 1,
+    .min_iterations = 2,
     .positional = "scene",
 };
 

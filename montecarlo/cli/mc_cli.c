@@ -151,11 +151,12 @@ int mc_cli_threads_default(void)
 /* Largest --iterations any command accepts. */
 #define MAX_ITERATIONS 1000000000L
 
-int mc_cli_opt_iterations(const char *cmd, const char *arg, long min_iterations, long *out)
+int mc_cli_opt_iterations(const char *cmd, const char *opt, const char *arg, long min_iterations,
+                          long *out)
 {
     if (!mc_cli_parse_long(arg, min_iterations, MAX_ITERATIONS, out)) {
-        char msg[96];
-        snprintf(msg, sizeof msg, "--iterations expects an integer from %ld to %ld", min_iterations,
+        char msg[128];
+        snprintf(msg, sizeof msg, "%s expects an integer from %ld to %ld", opt, min_iterations,
                  MAX_ITERATIONS);
         return mc_cli_usage_error(cmd, msg);
     }
@@ -219,7 +220,8 @@ static int common_opt(const mc_cli_spec *spec, mc_cli_common *co, int c, const c
         co->out = arg;
         return 0;
     case 'n':
-        return mc_cli_opt_iterations(spec->cmd, arg, spec->min_iterations, &co->iterations);
+        return mc_cli_opt_iterations(spec->cmd, "--iterations", arg, spec->min_iterations,
+                                     &co->iterations);
     case 's':
         co->has_seed = 1;
         return mc_cli_opt_seed(spec->cmd, arg, &co->seed);

@@ -79,11 +79,13 @@ int mc_cli_split_fields(const char *s, char *buf, size_t size, char **f, int n);
  * The options several commands share, parsed with their limits and messages
  * in one place. Each returns 0 and sets *out, or prints the usage error for
  * command cmd and returns MC_EXIT_BAD_INPUT.
- *   mc_cli_opt_iterations: --iterations, an integer in [min_iterations, 1e9]
+ *   mc_cli_opt_iterations: option opt (--iterations, --mc), an integer in
+ *                          [min_iterations, 1e9]
  *   mc_cli_opt_seed:       --seed, an integer in [0, 2^64)
  *   mc_cli_opt_threads:    --threads, an integer in [1, 256]
  */
-int mc_cli_opt_iterations(const char *cmd, const char *arg, long min_iterations, long *out);
+int mc_cli_opt_iterations(const char *cmd, const char *opt, const char *arg, long min_iterations,
+                          long *out);
 int mc_cli_opt_seed(const char *cmd, const char *arg, unsigned long long *out);
 int mc_cli_opt_threads(const char *cmd, const char *arg, int *out);
 
