@@ -91,6 +91,20 @@ bad() { # NAME WANT ARGS...: exit 2, stderr has WANT, no output directory
         ok "$name"
     fi
 }
+# --precision is tested after each block of 50 from 200 iterations on, before the last:
+# -n 100 never tests it, and says so up front (stderr) and in the table (stdout)
+run "$scene" -o "$tmp/pn" --precision 5 --iterations 100
+check "--precision 5 -n 100: exit 0" [ $? -eq 0 ]
+check "--precision 5 -n 100: a note up front" \
+    grep -qF "note: --precision 5 %: the goal is tested after each block of 50 iterations from 200 on, before the last; 100 iterations never test it" "$tmp/last.err"
+check "--precision 5 -n 100: the table says never checked" \
+    grep -qF "precision: the 5 % goal was never checked" "$tmp/last.out"
+# a goal tested and missed (no control variate: the chi-square half-width at 300 is ~8 %)
+run "$scene" -o "$tmp/pm" --precision 0.01 --iterations 300 --no-cv
+check "--precision 0.01 -n 300 --no-cv: exit 0" [ $? -eq 0 ]
+check "--precision 0.01 -n 300 --no-cv: not reached, said" \
+    grep -qF "precision: the 0.01 % goal was not reached in 300 iterations" "$tmp/last.out"
+
 bad "-n 1 (no sample standard deviation)" "--iterations expects an integer from 2 to 1000000000" -n 1
 bad "--precision 0" "--precision expects a percentage from 0.01% to 50%" --precision 0
 bad "--precision 60%" "--precision expects a percentage from 0.01% to 50%" --precision 60%

@@ -518,6 +518,13 @@ static int run_prepare(cli_args *a, const resume_state *resume, const mc_run_cfg
         return rc;
     }
     a->stats = &so->stats;
+    if (*st == INS_OK && a->precision > 0.0 && cfg->iterations <= MC_PRECISION_MIN_ITERATIONS) {
+        fprintf(stderr,
+                "strapsim: note: --precision %.3g %%: the goal is tested after each block of %d "
+                "iterations from %d on, before the last; %ld iterations never test it\n",
+                100.0 * a->precision, MC_BLOCK_ITERATIONS, MC_PRECISION_MIN_ITERATIONS,
+                cfg->iterations);
+    }
     return 0;
 }
 

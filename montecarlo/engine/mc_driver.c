@@ -157,9 +157,6 @@ static void checkpoint_locked(mc_ctrl *c, int force)
     }
 }
 
-/* Least iterations before st.precision is tested: the intervals need a few hundred. */
-#define MC_PRECISION_MIN_ITERATIONS (4 * MC_BLOCK_ITERATIONS)
-
 /*
  * 1 when every 95 % half-width of 1σ along, cross and down at the report
  * steps is at most st.precision·σ: the control-variate interval with

@@ -35,6 +35,14 @@ enum { MC_CHAN_NORTH = 0, MC_CHAN_EAST, MC_CHAN_DOWN, MC_CHAN_ALONG, MC_CHAN_CRO
 #define MC_BLOCK_ITERATIONS 50
 
 /*
+ * Least iterations before a precision goal (mc_run_stats.precision) is
+ * tested: the intervals need a few hundred. The test follows each whole
+ * block from there on except the last, so a run of at most this many
+ * iterations never tests it.
+ */
+#define MC_PRECISION_MIN_ITERATIONS (4 * MC_BLOCK_ITERATIONS)
+
+/*
  * Control variate (mc_run_stats.cv, doc/statistics.md): beside the errors e, the
  * accumulator holds per sample and channel c, at c + MC_CV_D, MC_CV_R,
  * MC_CV_DR: d = e² − l², r = e − l and d·r, l the tangent-linear error of

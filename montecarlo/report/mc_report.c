@@ -636,6 +636,15 @@ void mc_report_print(FILE *out, const mc_report_in *in)
                 "precision: every 95%% half-width of 1 sigma along, cross, down at the report "
                 "times is within %.3g %% after %ld iterations\n",
                 100.0 * st->precision, in->res->iterations);
+    } else if (st->precision > 0.0 && in->res->iterations <= MC_PRECISION_MIN_ITERATIONS) {
+        fprintf(out,
+                "precision: the %.3g %% goal was never checked: it is tested after each block of "
+                "%d iterations from %d on, before the last, and this run has %ld\n",
+                100.0 * st->precision, MC_BLOCK_ITERATIONS, MC_PRECISION_MIN_ITERATIONS,
+                in->res->iterations);
+    } else if (st->precision > 0.0) {
+        fprintf(out, "precision: the %.3g %% goal was not reached in %ld iterations\n",
+                100.0 * st->precision, in->res->iterations);
     }
 }
 
