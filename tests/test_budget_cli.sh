@@ -121,6 +121,19 @@ check "tradeoff bad axis exit 2" [ $? -eq 2 ]
 "$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 99 -o "$tmp/tl" >/dev/null 2>&1
 check "tradeoff time beyond the trajectory exit 2" [ $? -eq 2 ]
 check "tradeoff bad input writes nothing" [ ! -e "$tmp/tl" ]
+# a time past the end rounds onto the last sample, and at the start the sensor's errors are
+# 0 by construction: both refused, the value and the range named
+"$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 10.0001 -o "$tmp/tl" \
+  >/dev/null 2>"$tmp/tl.err"
+check "tradeoff 10.0001 s on a 10 s trajectory exit 2" [ $? -eq 2 ]
+check "tradeoff 10.0001 s names the value and the range" \
+  grep -qF -- "--at-s 10.0001 s is beyond the trajectory's 10 s (expected a time after the start, up to 10 s)" "$tmp/tl.err"
+"$exe" tradeoff "$scene" --axis cross --sigma 3 --limit-m 0.3 --at-s 0 -o "$tmp/tl" \
+  >/dev/null 2>"$tmp/tl.err"
+check "tradeoff --at-s 0 exit 2" [ $? -eq 2 ]
+check "tradeoff --at-s 0 says the sensor's errors are 0 there" \
+  grep -qF -- "--at-s 0 s is the trajectory's start (nearest sample t = 0), where the sensor's noise has not acted yet: its errors are 0 there by construction" "$tmp/tl.err"
+check "tradeoff refused times write nothing" [ ! -e "$tmp/tl" ]
 
 # tradeoff --sensor accel at two times, 3 sigma cross <= 0.5 m (the gyro alone gives 0.30 m
 # at 10 s): each frontier point, put into the scene with

@@ -100,4 +100,16 @@ bad "empty variant piece in the middle" "--variant 'a=1;;b=2': piece 2 is empty"
 bad "bad axis" "--axis expects along, cross or down" --axis up --limit-m 1
 bad "repeated axis" "--axis given more than once" --axis along --axis cross --limit-m 1
 bad "--mc 1 names --mc and its range" "--mc expects an integer from 2 to 1000000000" --mc 1
+bad "time just past the trajectory's end" \
+    "--at-s 10.0001 s is beyond the trajectory's 10 s (expected 0 to 10 s)" --at-s 10.0001
+# -o naming an existing regular file: bad input, the file named, left as it was
+echo keep >file.out
+"$S" compare "$lane" -o file.out >/dev/null 2>bad.err
+rc=$?
+if [ $rc -eq 2 ] && grep -qF "file.out: exists and is not a directory (expected a directory" bad.err &&
+    [ "$(cat file.out)" = keep ]; then
+    ok "-o an existing file"
+else
+    not_ok "-o an existing file" "exit $rc: $(cat bad.err)"
+fi
 t_done

@@ -7,16 +7,21 @@
 
 const int mc_compare_chan[3] = {MC_CHAN_ALONG, MC_CHAN_CROSS, MC_CHAN_DOWN};
 
-/* The sample of time t_s (from the start) of tr, or an error. */
+/*
+ * The sample nearest to time t_s (from the start) of tr, or an error for a
+ * time outside [0, span]: one past the end would round back onto the last
+ * sample and be reported as a time it is not (as `run --report-times`).
+ */
 static ins_status time_index(const traj *tr, double t_s, size_t *k, ins_err *e)
 {
     const double span = tr->t_s[tr->n - 1] - tr->t_s[0];
     const double kd = round(t_s / tr->dt_s);
-    if (!(kd <= (double)(tr->n - 1))) {
-        ins_err_set(e, "--at-s %g s is beyond the trajectory's %g s", t_s, span);
+    if (!(t_s >= 0.0 && t_s <= span)) {
+        ins_err_set(e, "--at-s %.10g s is beyond the trajectory's %g s (expected 0 to %g s)", t_s,
+                    span, span);
         return INS_ERR_INPUT;
     }
-    *k = (size_t)kd;
+    *k = kd < (double)(tr->n - 1) ? (size_t)kd : tr->n - 1;
     return INS_OK;
 }
 

@@ -75,16 +75,47 @@ int mc_tradeoff_point(const mc_tradeoff_vars *tv, double k_sigma, double limit_m
     return 1;
 }
 
+/*
+ * The sample nearest to time t_s of tr, or an error: a time past the end
+ * (it would round onto the last sample), or one whose nearest sample is the
+ * start, where the sensor's white noise and bias instability have not acted
+ * yet (their errors are 0 by construction) and no requirement says anything
+ * about the sensor.
+ */
+static ins_status tradeoff_index(const traj *tr, double t_s, double *k_d, ins_err *e)
+{
+    const double span = tr->t_s[tr->n - 1] - tr->t_s[0];
+    *k_d = round(t_s / tr->dt_s);
+    if (!(t_s <= span)) {
+        ins_err_set(e,
+                    "--at-s %.10g s is beyond the trajectory's %g s (expected a time after the "
+                    "start, up to %g s)",
+                    t_s, span, span);
+        return INS_ERR_INPUT;
+    }
+    if (!(*k_d >= 1.0)) {
+        ins_err_set(e,
+                    "--at-s %.10g s is the trajectory's start (nearest sample t = 0), where the "
+                    "sensor's noise has not acted yet: its errors are 0 there by construction "
+                    "(expected a time after the start, up to %g s)",
+                    t_s, span);
+        return INS_ERR_INPUT;
+    }
+    if (*k_d > (double)(tr->n - 1)) {
+        *k_d = (double)(tr->n - 1);
+    }
+    return INS_OK;
+}
+
 ins_status mc_tradeoff_times(const mc_scene *scene, const traj *tr, const mc_tradeoff_req *q,
                              const double *at_s, size_t n, mc_tradeoff_time *tt, ins_err *e)
 {
     ins_status st = INS_OK;
     for (size_t j = 0; j < n && st == INS_OK; ++j) {
-        const double k_d = round(at_s[j] / tr->dt_s);
-        if (!(k_d <= (double)(tr->n - 1))) {
-            ins_err_set(e, "--at-s %g s is beyond the trajectory's %g s", at_s[j],
-                        tr->t_s[tr->n - 1] - tr->t_s[0]);
-            return INS_ERR_INPUT;
+        double k_d = 0.0;
+        st = tradeoff_index(tr, at_s[j], &k_d, e);
+        if (st != INS_OK) {
+            return st;
         }
         tt[j].t_s = tr->t_s[(size_t)k_d] - tr->t_s[0];
         st =
