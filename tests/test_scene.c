@@ -325,11 +325,11 @@ static void test_accepted_edges(void **state)
     tmp_dir *t = *state;
     mc_scene s;
     read_ok(tmp_write(t, "a.yaml",
-                      "trajectory: t.csv\ngravity: off\niterations: 1\nseed: 0\n"
+                      "trajectory: t.csv\ngravity: off\niterations: 2\nseed: 0\n"
                       "noise: {record_s: 0.001, pre_period_s: 0}\noutputs: []\n"),
             &s);
     assert_int_equal(s.gravity_on, 0);
-    assert_int_equal(s.iterations, 1);
+    assert_int_equal(s.iterations, 2);
     assert_true(s.seed == 0u);
     assert_true(s.record_s == 0.001);
     assert_true(s.pre_period_s == 0.0);

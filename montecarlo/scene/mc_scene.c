@@ -63,11 +63,12 @@ static ins_status parse_trajectory(const parse_ctx *c, const key_desc *d, const 
     return mc_sk_get_path(c, d, key_path, value, c->work->scene.trajectory_path);
 }
 
+/* A whole number from 2: one iteration has no sample standard deviation, so no 1 sigma. */
 static ins_status parse_iterations(const parse_ctx *c, const key_desc *d, const char *key_path,
                                    yaml_node_t *value)
 {
     uint64_t v = 0;
-    ins_status st = mc_sk_get_count(c, d, key_path, value, 1u, (uint64_t)SCENE_MAX_ITERATIONS, &v);
+    ins_status st = mc_sk_get_count(c, d, key_path, value, 2u, (uint64_t)SCENE_MAX_ITERATIONS, &v);
     if (st == INS_OK) {
         *(long *)mc_sk_field(c, d) = (long)v;
     }
@@ -265,7 +266,7 @@ static const key_desc top_keys[] = {
     {.name = "name", .parse = parse_name, .expected = "a one-line text"},
     {.name = "trajectory", .parse = parse_trajectory, .expected = "the path of a trajectory CSV"},
     VALUE_KEY("iterations", parse_iterations, scene.iterations,
-              "a whole number from 1 to 1000000000"),
+              "a whole number from 2 to 1000000000"),
     VALUE_KEY("seed", parse_seed, scene.seed, "a whole number from 0 to 18446744073709551615"),
     ENUM_KEY("gravity", scene.gravity_on, gravity_names, "on, off, true, false or wgs84"),
     ENUM_KEY("mechanism", mechanism, mechanism_names, "euler or quaternion"),

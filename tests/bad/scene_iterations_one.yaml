@@ -1,0 +1,2 @@
+trajectory: t.csv
+iterations: 1
