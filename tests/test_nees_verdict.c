@@ -59,5 +59,19 @@ static void test_not_computed(void **state)
     assert_string_equal(mc_nees_verdict(2.0, 0, buf, sizeof buf), "- (not computed)");
 }
 
+/* 25 000 iterations (2n = 50 000 degrees of freedom): GSL's χ² inversion
+ * fails at the upper end (NaN), the band comes from the Wilson–Hilferty
+ * approximation: 2.0249 (independently: 50000·(1 − a + 1.959964·√a)³/25000,
+ * a = 2/(9·50000)), and a NEES above it is a verdict, not "nan". */
+static void test_many_iterations(void **state)
+{
+    (void)state;
+    char buf[256];
+    mc_nees_verdict(2.0, 25000, buf, sizeof buf);
+    has(buf, "2.000, consistent: inside the 95 % band 1.975 .. 2.025 for 25000 iterations");
+    mc_nees_verdict(2.03, 25000, buf, sizeof buf);
+    has(buf, "INCONSISTENT: above the 95 % band 1.975 .. 2.025");
+}
+
 TEST_MAIN(cmocka_unit_test(test_inside), cmocka_unit_test(test_above_below),
-          cmocka_unit_test(test_not_computed))
+          cmocka_unit_test(test_not_computed), cmocka_unit_test(test_many_iterations))

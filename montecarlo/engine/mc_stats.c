@@ -132,18 +132,10 @@ double mc_acc_sigma(const mc_acc *acc, size_t step, size_t chan)
     return sqrt(acc->m2[step * acc->n_chan + chan] / (double)(acc->count - 1));
 }
 
-/*
- * The p quantile of χ² with dof degrees of freedom: GSL's where it has one;
- * where its inversion fails (from a few 1e4 degrees of freedom on, erratically:
- * 49999 fails, 199999 does not) the Wilson–Hilferty approximation
- * dof·(1 − 2/(9 dof) + z_p·√(2/(9 dof)))³. Its relative error against the
- * exact quantile is 1.4e-9 at 99999 and 4e-14 at 999999 degrees of freedom
- * for p = 0.025 and 0.975 (mpmath, 30 digits), falling fast with dof, so a
- * bound of 1σ moves by less than 1e-9 relative; every quantile GSL returns
- * is unchanged.
- */
-static double chisq_quantile(double p, double dof)
+/* GSL first; Wilson–Hilferty where GSL fails (accuracy in mc_stats.h). */
+double mc_chisq_quantile(double p, double dof)
 {
+    ins_gsl_errors_returned(); /* a failing inversion is NaN, not an abort */
     const double q = gsl_cdf_chisq_Pinv(p, dof);
     if (isfinite(q)) {
         return q;
@@ -163,8 +155,8 @@ void mc_sigma_ci(double sigma, long n, double level, double *lo, double *hi)
     ins_gsl_errors_returned(); /* a failing quantile is NaN, not an abort */
     const double dof = (double)(n - 1);
     const double alpha = 1.0 - level;
-    *lo = sigma * sqrt(dof / chisq_quantile(1.0 - alpha / 2.0, dof));
-    *hi = sigma * sqrt(dof / chisq_quantile(alpha / 2.0, dof));
+    *lo = sigma * sqrt(dof / mc_chisq_quantile(1.0 - alpha / 2.0, dof));
+    *hi = sigma * sqrt(dof / mc_chisq_quantile(alpha / 2.0, dof));
 }
 
 void mc_cv_estimate(const mc_acc *acc, size_t step, size_t ch_d, size_t ch_r, size_t ch_dr,

@@ -67,6 +67,17 @@ double mc_acc_mean(const mc_acc *acc, size_t step, size_t chan);
 double mc_acc_sigma(const mc_acc *acc, size_t step, size_t chan);
 
 /*
+ * mc_chisq_quantile - the p quantile of χ² with dof degrees of freedom:
+ * GSL's where it has one; where its inversion fails (from a few 1e4
+ * degrees of freedom on, erratically: 49999 fails, 199999 does not) the
+ * Wilson–Hilferty approximation dof·(1 − 2/(9 dof) + z_p·√(2/(9 dof)))³.
+ * Its relative error against the exact quantile is 1.4e-9 at 99999 and
+ * 4e-14 at 999999 degrees of freedom for p = 0.025 and 0.975 (mpmath, 30
+ * digits), falling fast with dof; every quantile GSL returns is unchanged.
+ */
+double mc_chisq_quantile(double p, double dof);
+
+/*
  * mc_sigma_ci - two-sided confidence interval of a Gaussian standard
  * deviation estimated as sigma from n samples (n−1 degrees of freedom):
  *   [σ̂·√((n−1)/χ²_{1−α/2}), σ̂·√((n−1)/χ²_{α/2})],  α = 1 − level

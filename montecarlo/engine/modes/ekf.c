@@ -7,13 +7,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gsl/gsl_cdf.h>
-
 #include "ins_initial.h"
 #include "ins_noise_kinds.h"
 #include "ins_odo_kinds.h"
 #include "ins_outfile.h"
 #include "ins_units.h"
+#include "mc_stats.h"
 #include "traj_maneuver.h"
 
 /* The ekf's own σ beside the spread and its NEES (doc/ekf.md). */
@@ -300,8 +299,8 @@ static ins_status ekf_write(const mc_acc *acc, double t0_s, double dt_s, const c
         return INS_ERR_INPUT;
     }
     const double iters = (double)mc_acc_count(acc);
-    const double lo = gsl_cdf_chisq_Pinv(0.025, 2.0 * iters) / iters;
-    const double hi = gsl_cdf_chisq_Pinv(0.975, 2.0 * iters) / iters;
+    const double lo = mc_chisq_quantile(0.025, 2.0 * iters) / iters;
+    const double hi = mc_chisq_quantile(0.975, 2.0 * iters) / iters;
     ins_outfile o;
     ins_status st = ins_outfile_open(&o, dir, EKF_FILE, err);
     if (st != INS_OK) {
@@ -331,8 +330,8 @@ const char *mc_nees_verdict(double nees, long iterations, char *buf, size_t size
         snprintf(buf, size, "- (not computed)");
         return buf;
     }
-    const double lo = gsl_cdf_chisq_Pinv(0.025, 2.0 * n) / n;
-    const double hi = gsl_cdf_chisq_Pinv(0.975, 2.0 * n) / n;
+    const double lo = mc_chisq_quantile(0.025, 2.0 * n) / n;
+    const double hi = mc_chisq_quantile(0.975, 2.0 * n) / n;
     const char *where = nees > hi   ? "INCONSISTENT: above"
                         : nees < lo ? "INCONSISTENT: below"
                                     : "consistent: inside";
