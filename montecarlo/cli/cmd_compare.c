@@ -45,9 +45,10 @@ static const char compare_help[] =
     "      --scene FILE      a candidate scene (repeatable)\n"
     "      --variant SETS    a candidate: SCENE with the overrides KEY=VALUE separated\n"
     "                        by ';' (repeatable), e.g. 'imu.gyro.bis_dph=2;seed=3'\n"
-    "      --at-s T          a report time (s from the trajectory's start; repeatable,\n"
-    "                        at most 8; default its end)\n"
-    "      --mc N            also run N Monte-Carlo iterations per candidate\n"
+    "      --at-s T          a report time (s from the trajectory's start, 0 to its\n"
+    "                        end; the nearest sample; repeatable, at most 8; default\n"
+    "                        its end)\n"
+    "      --mc N            also run N Monte-Carlo iterations per candidate, 2 .. 1e9\n"
     "      --limit-m M       a requirement: 3 sigma of --axis at most M metres; the\n"
     "                        table and CSV say which candidates meet it\n"
     "      --axis AXIS       the axis of --limit-m: along, cross (default) or down\n"
@@ -155,7 +156,7 @@ static int compare_opt(void *ctx, int c, const char *arg)
     case 'T':
         return parse_time(a, arg);
     case 'm':
-        return mc_cli_opt_iterations("compare", arg, 2, &a->mc_iterations);
+        return mc_cli_opt_iterations("compare", "--mc", arg, 2, &a->mc_iterations);
     case 'l':
         return mc_cli_parse_double(arg, 1e-9, 1e9, &a->limit_m)
                    ? 0

@@ -132,6 +132,19 @@ double mc_acc_sigma(const mc_acc *acc, size_t step, size_t chan)
     return sqrt(acc->m2[step * acc->n_chan + chan] / (double)(acc->count - 1));
 }
 
+/* GSL first; Wilson–Hilferty where GSL fails (accuracy in mc_stats.h). */
+double mc_chisq_quantile(double p, double dof)
+{
+    ins_gsl_errors_returned(); /* a failing inversion is NaN, not an abort */
+    const double q = gsl_cdf_chisq_Pinv(p, dof);
+    if (isfinite(q)) {
+        return q;
+    }
+    const double a = 2.0 / (9.0 * dof);
+    const double c = 1.0 - a + gsl_cdf_ugaussian_Pinv(p) * sqrt(a);
+    return dof * c * c * c;
+}
+
 void mc_sigma_ci(double sigma, long n, double level, double *lo, double *hi)
 {
     if (n < 2) {
@@ -142,8 +155,8 @@ void mc_sigma_ci(double sigma, long n, double level, double *lo, double *hi)
     ins_gsl_errors_returned(); /* a failing quantile is NaN, not an abort */
     const double dof = (double)(n - 1);
     const double alpha = 1.0 - level;
-    *lo = sigma * sqrt(dof / gsl_cdf_chisq_Pinv(1.0 - alpha / 2.0, dof));
-    *hi = sigma * sqrt(dof / gsl_cdf_chisq_Pinv(alpha / 2.0, dof));
+    *lo = sigma * sqrt(dof / mc_chisq_quantile(1.0 - alpha / 2.0, dof));
+    *hi = sigma * sqrt(dof / mc_chisq_quantile(alpha / 2.0, dof));
 }
 
 void mc_cv_estimate(const mc_acc *acc, size_t step, size_t ch_d, size_t ch_r, size_t ch_dr,
