@@ -14,8 +14,9 @@
 #   - ekf.speed_sigma_mps = nhc_sigma_mps = 1e-4 m/s, a filter far too sure
 #     of its updates: "INCONSISTENT: above the 95 % band" [the same words as
 #     a consistent one];
-#   - ekf.p0_pos_m = 1e-300: exit 2 naming ekf.p0_pos_m ["ekf tuning:
-#     p0_full is not positive definite", an internal name];
+#   - ekf.p0_pos_m = 1e-300: exit 2 naming ekf.p0_pos_m and its --set, and
+#     in a scene file the key's line ["ekf tuning: p0_full is not positive
+#     definite", an internal name, no key, no line];
 #   - ekf.update_rate_hz = 1e-300 and 0.1 (one update every 10 s: none in
 #     the 10 s trajectory): exit 2 naming update_rate_hz [ran with no update,
 #     exit 0]; 0.16 (the first update at 6.25 + 3.125 s) runs.
@@ -49,8 +50,18 @@ check "modes, overconfident tuning: INCONSISTENT above the band" \
 check "modes: no 'consistent: about 2'" sh -c '! grep -q "about 2" "$1"' - "$tmp/modes.out"
 run_ekf p0 --set ekf.p0_pos_m=1e-300
 check "ekf.p0_pos_m=1e-300: exit 2 (got $rc)" [ $rc -eq 2 ]
-check "ekf.p0_pos_m=1e-300: the key named" \
-    grep -q 'ekf.yaml: ekf.p0_pos_m = 1e-300: its variance underflows to 0' "$tmp/p0.err"
+check "ekf.p0_pos_m=1e-300: the key and its --set named" \
+    grep -q -- '--set ekf.p0_pos_m: ekf.p0_pos_m = 1e-300: its variance underflows to 0' "$tmp/p0.err"
+check "ekf.p0_pos_m=1e-300: nothing written" [ ! -e "$tmp/p0" ]
+# the same value in a scene file is named at its line (the scene reader checks it)
+sed -e "s#^trajectory: \([^/]\)#trajectory: $root/scenarios/\1#" "$scene" >"$tmp/tiny.yaml"
+printf 'ekf:\n  p0_vel_mps: 1e-200\n' >>"$tmp/tiny.yaml"
+tiny_line=$(grep -n 'p0_vel_mps: 1e-200' "$tmp/tiny.yaml" | cut -d: -f1)
+"$exe" run "$tmp/tiny.yaml" -n 20 -q -o "$tmp/tiny" >"$tmp/tiny.out" 2>"$tmp/tiny.err" </dev/null
+rc=$?
+check "ekf.p0_vel_mps: 1e-200 in the file: exit 2 (got $rc)" [ $rc -eq 2 ]
+check "ekf.p0_vel_mps: 1e-200 in the file: named at its line $tiny_line" \
+    grep -q "tiny.yaml:$tiny_line: ekf.p0_vel_mps = 1e-200: its variance underflows to 0" "$tmp/tiny.err"
 run_ekf never --set ekf.update_rate_hz=1e-300
 check "ekf.update_rate_hz=1e-300: exit 2 (got $rc)" [ $rc -eq 2 ]
 check "ekf.update_rate_hz=1e-300: the key named" \

@@ -169,7 +169,43 @@ const mc_sk_section mc_sk_navigation = {navigation_keys, COUNT(navigation_keys),
 const mc_sk_section mc_sk_odometry = {odometry_keys, COUNT(odometry_keys), NULL, NULL,
                                       fill_odometry};
 
-const mc_sk_section mc_sk_ekf = {ekf_keys, COUNT(ekf_keys), NULL, NULL, NULL};
+/* The smallest 1-sigma of an ekf: key that enters the filter's P0 (SI): its square, 1e-300,
+ * is a normal double; below about 1.5e-154 the variance underflows to 0 and P0 is singular
+ * (modes/ekf.c checks a scene made in memory the same way). */
+#define EKF_MIN_SIGMA_SI 1e-150
+
+/* ekf: every 1-sigma key of P0 representable as a variance, refused at its line if not. */
+static ins_status check_ekf(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            const yaml_node_t *map, const unsigned long *lines,
+                            const unsigned char *bad)
+{
+    (void)map;
+    (void)bad;
+    const mc_ekf_keys *k = &c->work->scene.ekf;
+    const struct {
+        const char *key;
+        double si, per_unit; /* the value (SI) and SI per unit of the key */
+    } keys[] = {
+        {"p0_pos_m", k->p0_pos_m, 1.0},
+        {"p0_vel_mps", k->p0_vel_mps, 1.0},
+        {"p0_att_deg", k->p0_att_rad, INS_RAD_PER_DEG},
+        {"gyro_bias_sigma_dph", k->gyro_bias_sigma_radps, INS_RAD_PER_DEG / 3600.0},
+        {"accel_bias_sigma_ug", k->accel_bias_sigma_mps2, INS_MPS2_PER_UG},
+        {"scale_sigma_pct", k->scale_sigma, 0.01},
+    };
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
+        if (keys[i].si > 0.0 && keys[i].si < EKF_MIN_SIGMA_SI) {
+            return mc_sk_fail_at(c, mc_sk_line_of(d, lines, keys[i].key),
+                                 "%s.%s = %g: its variance underflows to 0, so the filter's "
+                                 "initial covariance is singular (expected at least %.3g)",
+                                 key_path, keys[i].key, keys[i].si / keys[i].per_unit,
+                                 EKF_MIN_SIGMA_SI / keys[i].per_unit);
+        }
+    }
+    return INS_OK;
+}
+
+const mc_sk_section mc_sk_ekf = {ekf_keys, COUNT(ekf_keys), check_ekf, NULL, NULL};
 
 /*
  * The tyre model's slip stays below 1: the brush model's largest slip 3·mu/k
