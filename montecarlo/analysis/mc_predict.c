@@ -36,6 +36,7 @@ static size_t group_terms(const mc_scene *scene, int group, unsigned a, mc_predi
             }
             const char *sn = ins_sensor_name((ins_sensor)s), *lb = kind->sensor[s].label;
             mc_predict_term *t = &terms[n++];
+            *t = (mc_predict_term){0}; /* not an initial-error or odometry row */
             t->kind = kind;
             t->sensor = (ins_sensor)s;
             t->axis = a;
