@@ -119,6 +119,14 @@ typedef struct mc_ekf_keys {
     double p0_pos_m, p0_vel_mps, p0_att_rad; /* initial navigation 1σ */
 } mc_ekf_keys;
 
+/*
+ * mc_ekf_sigma_underflow - the first 1-sigma key of the filter's P0 in k (p0_pos_m, p0_vel_mps,
+ * p0_att_deg, the two bias sigmas, scale_sigma_pct) whose variance underflows to 0: given
+ * (> 0) but below 1e-150 SI, where its square is no longer a normal double. Returns 1 and sets
+ * *key, *value and *least (the value and the least one in the key's unit), or 0 if none.
+ */
+int mc_ekf_sigma_underflow(const mc_ekf_keys *k, const char **key, double *value, double *least);
+
 typedef struct mc_scene {
     char path[MC_SCENE_PATH_BYTES];            /* the scene file as given */
     char name[MC_SCENE_NAME_BYTES];            /* "name:", default: file stem */

@@ -170,18 +170,11 @@ const mc_sk_section mc_sk_odometry = {odometry_keys, COUNT(odometry_keys), NULL,
                                       fill_odometry};
 
 /* The smallest 1-sigma of an ekf: key that enters the filter's P0 (SI): its square, 1e-300,
- * is a normal double; below about 1.5e-154 the variance underflows to 0 and P0 is singular
- * (modes/ekf.c checks a scene made in memory the same way). */
+ * is a normal double; below about 1.5e-154 the variance underflows to 0 and P0 is singular. */
 #define EKF_MIN_SIGMA_SI 1e-150
 
-/* ekf: every 1-sigma key of P0 representable as a variance, refused at its line if not. */
-static ins_status check_ekf(const parse_ctx *c, const key_desc *d, const char *key_path,
-                            const yaml_node_t *map, const unsigned long *lines,
-                            const unsigned char *bad)
+int mc_ekf_sigma_underflow(const mc_ekf_keys *k, const char **key, double *value, double *least)
 {
-    (void)map;
-    (void)bad;
-    const mc_ekf_keys *k = &c->work->scene.ekf;
     const struct {
         const char *key;
         double si, per_unit; /* the value (SI) and SI per unit of the key */
@@ -195,14 +188,31 @@ static ins_status check_ekf(const parse_ctx *c, const key_desc *d, const char *k
     };
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
         if (keys[i].si > 0.0 && keys[i].si < EKF_MIN_SIGMA_SI) {
-            return mc_sk_fail_at(c, mc_sk_line_of(d, lines, keys[i].key),
-                                 "%s.%s = %g: its variance underflows to 0, so the filter's "
-                                 "initial covariance is singular (expected at least %.3g)",
-                                 key_path, keys[i].key, keys[i].si / keys[i].per_unit,
-                                 EKF_MIN_SIGMA_SI / keys[i].per_unit);
+            *key = keys[i].key;
+            *value = keys[i].si / keys[i].per_unit;
+            *least = EKF_MIN_SIGMA_SI / keys[i].per_unit;
+            return 1;
         }
     }
-    return INS_OK;
+    return 0;
+}
+
+/* ekf: every 1-sigma key of P0 representable as a variance, refused at its line if not. */
+static ins_status check_ekf(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            const yaml_node_t *map, const unsigned long *lines,
+                            const unsigned char *bad)
+{
+    (void)map;
+    (void)bad;
+    const char *key = NULL;
+    double value = 0.0, least = 0.0;
+    if (!mc_ekf_sigma_underflow(&c->work->scene.ekf, &key, &value, &least)) {
+        return INS_OK;
+    }
+    return mc_sk_fail_at(c, mc_sk_line_of(d, lines, key),
+                         "%s.%s = %g: its variance underflows to 0, so the filter's initial "
+                         "covariance is singular (expected at least %.3g)",
+                         key_path, key, value, least);
 }
 
 const mc_sk_section mc_sk_ekf = {ekf_keys, COUNT(ekf_keys), check_ekf, NULL, NULL};

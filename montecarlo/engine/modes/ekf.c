@@ -71,36 +71,20 @@ static double rear_slip_gain_s2pm(const ins_odo_model *o)
     return o->mass_kg * o->cg_to_front_m / (wheelbase_m * v.cr_n_per_rad);
 }
 
-/* The smallest 1-sigma of an ekf: key that enters P0 (SI): its square, 1e-300, is a normal
- * double; below about 1.5e-154 the variance underflows to 0 and P0 is singular. */
-#define EKF_MIN_SIGMA_SI 1e-150
-
-/* INS_OK, or INS_ERR_INPUT naming the first ekf: 1-sigma key given below EKF_MIN_SIGMA_SI. */
+/* INS_OK, or INS_ERR_INPUT naming the first ekf: 1-sigma key whose variance underflows (the
+ * scene reader refuses it at its line; a scene made in memory comes here). */
 static ins_status sigmas_representable(const mc_scene *scene, ins_err *err)
 {
-    const mc_ekf_keys *k = &scene->ekf;
-    const struct {
-        const char *key;
-        double si, per_unit; /* the value (SI) and SI per unit of the key */
-    } keys[] = {
-        {"p0_pos_m", k->p0_pos_m, 1.0},
-        {"p0_vel_mps", k->p0_vel_mps, 1.0},
-        {"p0_att_deg", k->p0_att_rad, INS_RAD_PER_DEG},
-        {"gyro_bias_sigma_dph", k->gyro_bias_sigma_radps, INS_RAD_PER_DEG / 3600.0},
-        {"accel_bias_sigma_ug", k->accel_bias_sigma_mps2, INS_MPS2_PER_UG},
-        {"scale_sigma_pct", k->scale_sigma, 0.01},
-    };
-    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
-        if (keys[i].si > 0.0 && keys[i].si < EKF_MIN_SIGMA_SI) {
-            ins_err_set(err,
-                        "%s: ekf.%s = %g: its variance underflows to 0, so the filter's initial "
-                        "covariance is singular (expected at least %.3g)",
-                        scene->path, keys[i].key, keys[i].si / keys[i].per_unit,
-                        EKF_MIN_SIGMA_SI / keys[i].per_unit);
-            return INS_ERR_INPUT;
-        }
+    const char *key = NULL;
+    double value = 0.0, least = 0.0;
+    if (!mc_ekf_sigma_underflow(&scene->ekf, &key, &value, &least)) {
+        return INS_OK;
     }
-    return INS_OK;
+    ins_err_set(err,
+                "%s: ekf.%s = %g: its variance underflows to 0, so the filter's initial "
+                "covariance is singular (expected at least %.3g)",
+                scene->path, key, value, least);
+    return INS_ERR_INPUT;
 }
 
 ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
