@@ -103,6 +103,14 @@ if ! as_nobody "$S" --help >/dev/null 2>&1 || as_nobody sh -c "touch '$tmp/ro/x'
     t_done
     exit 77
 fi
+# the cases read the source tree's scenes as that user: a clone under a 0700 directory
+# (mktemp -d) hides them, and every case would fail at its scene instead of its output
+if ! as_nobody cat "$root/scenarios/stationary.yaml" "$root/trajectories/maneuvers/stationary.yaml" \
+    >/dev/null 2>&1; then
+    echo "skip: the unprivileged user cannot read the source tree ($root)"
+    t_done
+    exit 77
+fi
 ro_case() { # NAME WANT ARGS...: exit 1, WANT in the message, ro/ still empty
     name=$1
     want=$2
