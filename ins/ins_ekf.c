@@ -7,12 +7,15 @@
 #include "ins_linear.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define NX INS_EKF_NX
 #define NGM INS_EKF_NGM
-#define NXA INS_EKF_NX_GNSS /* the most states: the 16 and the receiver's three */
+#define NXA INS_EKF_NX_MAX /* the most states: the 16, the receiver's three, the tick rounding */
+#define NEXT (NXA - NX)    /* the states after the 16 */
+#define TICK INS_EKF_TICK
 
 void ins_ekf_tuning_init(ins_ekf_tuning *t)
 {
@@ -184,6 +187,7 @@ ins_status ins_ekf_tuning_check(const ins_ekf_tuning *t, ins_err *err)
                    check_positive("accel_bias_tau_s", t->accel_bias_tau_s, 1, err) &&
                    check_nonneg("sf_rw_rts", &t->sf_rw_rts, 1, err) &&
                    check_positive("speed_sigma_mps", t->speed_sigma_mps, 0, err) &&
+                   check_nonneg("tick_m", &t->tick_m, 1, err) &&
                    check_positive("nhc_sigma_mps", t->nhc_sigma_mps, 0, err) &&
                    check_nonneg("nhc_slip_gain_s2pm", &t->nhc_slip_gain_s2pm, 1, err) &&
                    check_finite("lever_rear_axle_b_m", t->lever_rear_axle_b_m, 3, err) &&
@@ -217,10 +221,11 @@ ins_status ins_ekf_tuning_check(const ins_ekf_tuning *t, ins_err *err)
 /* ---- the filter ---- */
 
 /*
- * The filter's state: the nominal state and P of the 16 error states, and while a GNSS run
- * carries them (n_gm 3, else 0) the receiver's Gauss–Markov states: their estimate, their
- * covariance with the 16 (p_xg, 16×3) and among themselves (p_gg, 3×3), kept apart so that the
- * propagation of the 16 is that of mode ekf.
+ * The filter's state: the nominal state and P of the 16 error states, and the states after them
+ * (ins_ekf.h): while a GNSS run carries them (n_gm 3, else 0) the receiver's Gauss–Markov
+ * states, and with a tick-counted speed (tick 1) the rounding ρ; their covariance with the 16
+ * (p_xg, 16×4) and among themselves (p_gg, 4×4), kept apart so that the propagation of the 16
+ * is that of mode ekf. The receiver's entries are 0 while they are not carried.
  */
 typedef struct ekf_state {
     ins_nav_state x;
@@ -228,9 +233,13 @@ typedef struct ekf_state {
     double p[NX * NX];
     int n_gm;
     double gm_m[NGM]; /* the estimated Gauss–Markov position error N, E, D (m) */
-    double p_xg[NX * NGM], p_gg[NGM * NGM];
+    double p_xg[NX * NEXT], p_gg[NEXT * NEXT];
     double gm_var_m2[NGM]; /* its stationary variance σ² per axis (m²) */
     double gm_tau_s;       /* its correlation time τ (s) */
+    int tick;              /* the tick rounding is a state (tuning tick_m > 0) */
+    double rho_m;          /* its estimate: the rounding at the speed window's start (m) */
+    size_t last_speed_k;   /* the sample of the last speed update (SIZE_MAX: none yet) */
+    double win_s;          /* the speed window T = update_stride·dt (s) */
 } ekf_state;
 
 /* the n×n matrix p (leading dimension n) made symmetric: the mean of its two triangles */
@@ -460,7 +469,7 @@ static void axle_velocity(const ekf_state *s, const double w_radps[3], const dou
  * r K Kᵀ; the gain K into k. Returns 0 when the innovation variance is not positive and finite.
  */
 static int scalar_update(double *p, int n, double *e_hat, const double *h, double y, double r,
-                         double *k)
+                         double *k, double *s_out)
 {
     double ph[NXA], mh[NXA];
     double s = r;
@@ -471,6 +480,7 @@ static int scalar_update(double *p, int n, double *e_hat, const double *h, doubl
     if (!(s > 0.0) || !isfinite(s)) {
         return 0;
     }
+    *s_out = s;
     for (int i = 0; i < n; ++i) {
         k[i] = ph[i] / s;
         e_hat[i] += k[i] * y;
@@ -491,62 +501,109 @@ static int scalar_update(double *p, int n, double *e_hat, const double *h, doubl
     return 1;
 }
 
-/* The full 19×19 covariance of the 16 states and the receiver's three, from their blocks. */
-static void gm_join(const ekf_state *s, double *pa)
+/* The states of the updates now: the 16, the receiver's three while carried, all 20 with the
+ * tick rounding (the receiver's entries then 0 when not carried). */
+static int n_states(const ekf_state *s)
 {
+    return s->tick ? NXA : NX + s->n_gm;
+}
+
+/* The full nx×nx covariance (leading dimension nx) of the 16 and the first nx − 16 states after
+ * them, from their blocks. */
+static void ext_join(const ekf_state *s, int nx, double *pa)
+{
+    const int ne = nx - NX;
     for (int i = 0; i < NX; ++i) {
-        memcpy(pa + NXA * i, s->p + NX * i, NX * sizeof *pa);
-        memcpy(pa + NXA * i + NX, s->p_xg + NGM * i, NGM * sizeof *pa);
+        memcpy(pa + nx * i, s->p + NX * i, NX * sizeof *pa);
+        memcpy(pa + nx * i + NX, s->p_xg + NEXT * i, (size_t)ne * sizeof *pa);
     }
-    for (int i = 0; i < NGM; ++i) {
+    for (int i = 0; i < ne; ++i) {
         for (int j = 0; j < NX; ++j) {
-            pa[NXA * (NX + i) + j] = s->p_xg[NGM * j + i];
+            pa[nx * (NX + i) + j] = s->p_xg[NEXT * j + i];
         }
-        memcpy(pa + NXA * (NX + i) + NX, s->p_gg + NGM * i, NGM * sizeof *pa);
+        memcpy(pa + nx * (NX + i) + NX, s->p_gg + NEXT * i, (size_t)ne * sizeof *pa);
     }
 }
 
-/* The blocks back from the (symmetric) 19×19 covariance pa. */
-static void gm_split(ekf_state *s, const double *pa)
+/* The blocks back from the (symmetric) nx×nx covariance pa. */
+static void ext_split(ekf_state *s, int nx, const double *pa)
 {
+    const int ne = nx - NX;
     for (int i = 0; i < NX; ++i) {
-        memcpy(s->p + NX * i, pa + NXA * i, NX * sizeof *pa);
-        memcpy(s->p_xg + NGM * i, pa + NXA * i + NX, NGM * sizeof *pa);
+        memcpy(s->p + NX * i, pa + nx * i, NX * sizeof *pa);
+        memcpy(s->p_xg + NEXT * i, pa + nx * i + NX, (size_t)ne * sizeof *pa);
     }
+    for (int i = 0; i < ne; ++i) {
+        memcpy(s->p_gg + NEXT * i, pa + nx * (NX + i) + NX, (size_t)ne * sizeof *pa);
+    }
+}
+
+/* The tick rounding ρ from its prior (ins_ekf.h): estimate tick/2, variance tick²/12,
+ * uncorrelated with the others. */
+static void tick_reset(ekf_state *s, double tick_m)
+{
+    const int r = TICK - NX;
+    s->rho_m = 0.5 * tick_m;
+    for (int i = 0; i < NX; ++i) {
+        s->p_xg[NEXT * i + r] = 0.0;
+    }
+    for (int i = 0; i < NEXT; ++i) {
+        s->p_gg[NEXT * i + r] = s->p_gg[NEXT * r + i] = 0.0;
+    }
+    s->p_gg[NEXT * r + r] = tick_m * tick_m / 12.0;
+}
+
+/* The receiver's states dropped after the last fix (ins_ekf.h): their entries 0, so that an
+ * update of the 20 with the tick rounding leaves them out exactly. */
+static void gm_drop(ekf_state *s)
+{
+    s->n_gm = 0;
     for (int i = 0; i < NGM; ++i) {
-        memcpy(s->p_gg + NGM * i, pa + NXA * (NX + i) + NX, NGM * sizeof *pa);
+        s->gm_m[i] = 0.0;
+        for (int j = 0; j < NX; ++j) {
+            s->p_xg[NEXT * j + i] = 0.0;
+        }
+        for (int j = 0; j < NEXT; ++j) {
+            s->p_gg[NEXT * i + j] = s->p_gg[NEXT * j + i] = 0.0;
+        }
     }
 }
 
 /*
- * The receiver's Gauss–Markov states over one interval of span_s whose transition of the 16 is
- * phi: no row of the 16 reaches them and theirs reach none, so ĝ ← φ·ĝ, P_xg ← Φ·P_xg·φ,
- * P_gg ← φ·P_gg·φ + q with φ = e^(−T/τ) and q = σ²·(1 − φ²) over the interval's T (φ diagonal),
- * exact for any T. Nothing when the run has none.
+ * The states after the 16 over one interval of span_s whose transition of the 16 is phi: no row
+ * of the 16 reaches them and theirs reach none. The receiver's Gauss–Markov states: ĝ ← φ·ĝ,
+ * P_xg ← Φ·P_xg·φ, P_gg ← φ·P_gg·φ + q with φ = e^(−T/τ) and q = σ²·(1 − φ²) over the
+ * interval's T (φ diagonal), exact for any T; the tick rounding is constant (φ = 1, no noise).
+ * Nothing when the run has none.
  */
-static void gm_propagate(ekf_state *s, const double *phi, double span_s)
+static void ext_propagate(ekf_state *s, const double *phi, double span_s)
 {
-    if (s->n_gm == 0) {
+    if (s->n_gm == 0 && !s->tick) {
         return;
     }
-    const double f = exp(-span_s / s->gm_tau_s);
-    const double q = -expm1(-2.0 * span_s / s->gm_tau_s);
-    double t[NX * NGM];
+    const double f = s->n_gm > 0 ? exp(-span_s / s->gm_tau_s) : 1.0;
+    const double q = s->n_gm > 0 ? -expm1(-2.0 * span_s / s->gm_tau_s) : 0.0;
+    double fe[NEXT], t[NX * NEXT];
+    for (int j = 0; j < NEXT; ++j) {
+        fe[j] = j < NGM ? f : 1.0;
+    }
     for (int i = 0; i < NX; ++i) {
-        for (int j = 0; j < NGM; ++j) {
+        for (int j = 0; j < NEXT; ++j) {
             double sum = 0.0;
             for (int m = 0; m < NX; ++m) {
-                sum += phi[NX * i + m] * s->p_xg[NGM * m + j];
+                sum += phi[NX * i + m] * s->p_xg[NEXT * m + j];
             }
-            t[NGM * i + j] = sum * f;
+            t[NEXT * i + j] = sum * fe[j];
         }
     }
     memcpy(s->p_xg, t, sizeof t);
-    for (int i = 0; i < NGM; ++i) {
-        for (int j = 0; j < NGM; ++j) {
-            s->p_gg[NGM * i + j] *= f * f;
+    for (int i = 0; i < NEXT; ++i) {
+        for (int j = 0; j < NEXT; ++j) {
+            s->p_gg[NEXT * i + j] *= fe[i] * fe[j];
         }
-        s->p_gg[NGM * i + i] += s->gm_var_m2[i] * q;
+    }
+    for (int i = 0; i < s->n_gm; ++i) {
+        s->p_gg[NEXT * i + i] += s->gm_var_m2[i] * q;
         s->gm_m[i] *= f;
     }
 }
@@ -564,16 +621,44 @@ static void inject(ekf_state *s, const double *e_hat)
         s->ba[i] += e_hat[INS_EKF_BA + i];
     }
     s->sf += e_hat[INS_EKF_SF];
+    if (s->tick) {
+        s->rho_m += e_hat[TICK];
+    }
 }
 
-/* The scalar measurements of one update: row (16 entries, 19 with the receiver's states; the
- * rest 0), measured z, predicted ẑ, noise variance r and the kind (INS_EKF_MEAS_*) of each of
- * the first m. */
+/* The scalar measurements of one update: row (16 entries, 19 with the receiver's states, 20
+ * with the tick rounding; the rest 0), measured z, predicted ẑ, noise variance r and the kind
+ * (INS_EKF_MEAS_*) of each of the first m; swap the one whose window's end rounding replaces ρ
+ * (−1: none), of a tick of tick_m (m) over a window of win_s (s). */
 typedef struct meas_set {
     int m;
     int meas[6];
     double rows[6][NXA], z[6], zhat[6], r[6];
+    int swap;
+    double tick_m, win_s;
 } meas_set;
+
+/*
+ * After the tick-counted speed update of gain k, innovation y and its variance sv (the rounding
+ * at the window's end r_b, prior mean tick/2 and variance V, in it as −r_b/T): ρ becomes r_b.
+ * Its posterior (the joint Gaussian update of the states and r_b): estimate tick/2 + g·y with
+ * g = −V/(T·sv), covariance K·V/T with each other state and V − V²/(T²·sv) itself. In p (nx×nx,
+ * nx = 20) and ê, whose ρ entry is then the new ρ's error estimate about the nominal tick/2;
+ * k[TICK] becomes g (what the covariance analysis reads, ins_ekf.h).
+ */
+static void tick_swap(ekf_state *s, const meas_set *ms, double *p, int nx, double *e_hat, double *k,
+                      double y, double sv)
+{
+    const double v = ms->tick_m * ms->tick_m / 12.0, t = ms->win_s;
+    const double g = -v / (t * sv);
+    for (int j = 0; j < nx; ++j) {
+        p[nx * TICK + j] = p[nx * j + TICK] = k[j] * v / t;
+    }
+    p[nx * TICK + TICK] = v - v * v / (t * t * sv);
+    s->rho_m = 0.5 * ms->tick_m;
+    e_hat[TICK] = g * y;
+    k[TICK] = g;
+}
 
 /*
  * The m updates of ms one after the other, each on its innovation net of the ê so far, then ê
@@ -584,28 +669,31 @@ typedef struct meas_set {
 static int apply_meas(ekf_state *s, const meas_set *ms, size_t k, double time_s, const char *who,
                       const ins_ekf_out *out, ins_err *err)
 {
-    const int nx = NX + s->n_gm;
+    const int nx = n_states(s);
     double e_hat[NXA] = {0}, gain[NXA], pa[NXA * NXA], *p = s->p;
-    if (s->n_gm > 0) {
-        gm_join(s, pa);
+    if (nx > NX) {
+        ext_join(s, nx, pa);
         p = pa;
     }
     for (int i = 0; i < ms->m; ++i) {
-        double y = ms->z[i] - ms->zhat[i];
+        double y = ms->z[i] - ms->zhat[i], sv = 0.0;
         for (int j = 0; j < nx; ++j) {
             y -= ms->rows[i][j] * e_hat[j];
         }
-        if (!scalar_update(p, nx, e_hat, ms->rows[i], y, ms->r[i], gain)) {
+        if (!scalar_update(p, nx, e_hat, ms->rows[i], y, ms->r[i], gain, &sv)) {
             ins_err_set(err, "%s innovation variance not positive and finite at t = %.6g s", who,
                         time_s);
             return -1;
+        }
+        if (i == ms->swap) {
+            tick_swap(s, ms, p, nx, e_hat, gain, y, sv);
         }
         if (out != NULL && out->on_gain != NULL) {
             out->on_gain(out->ctx, k, ms->meas[i], gain, ms->rows[i]);
         }
     }
-    if (s->n_gm > 0) {
-        gm_split(s, pa);
+    if (nx > NX) {
+        ext_split(s, nx, pa);
     }
     inject(s, e_hat);
     return 0;
@@ -620,6 +708,26 @@ static int apply_meas(ekf_state *s, const meas_set *ms, size_t k, double time_s,
 static double rear_side_slip_mps(const ins_ekf_tuning *t, double vx_mps, double wz_radps)
 {
     return t->nhc_slip_gain_s2pm * vx_mps * vx_mps * fabs(wz_radps);
+}
+
+/*
+ * The tick rounding in the speed update i of ms at sample k (ins_ekf.h, INS_EKF_TICK): ρ from its
+ * prior unless the last speed update was one window before; the prediction's (ρ̂ − tick/2)/T,
+ * the row's 1/T, the end rounding's variance tick²/(12·T²) in the noise, and the swap after it.
+ */
+static void tick_speed(const ins_ekf_tuning *t, ekf_state *s, size_t k, meas_set *ms, int i)
+{
+    const double win_s = s->win_s;
+    if (s->last_speed_k == SIZE_MAX || s->last_speed_k + t->update_stride != k) {
+        tick_reset(s, t->tick_m);
+    }
+    s->last_speed_k = k;
+    ms->rows[i][TICK] = 1.0 / win_s;
+    ms->zhat[i] += (s->rho_m - 0.5 * t->tick_m) / win_s;
+    ms->r[i] += t->tick_m * t->tick_m / (12.0 * win_s * win_s);
+    ms->swap = i;
+    ms->tick_m = t->tick_m;
+    ms->win_s = win_s;
 }
 
 /* the measurement update at sample k; returns 1 when one was made, −1 on failure */
@@ -640,7 +748,7 @@ static int update(const ins_ekf_tuning *t, ekf_state *s, const double *gyro, siz
     } else {
         axle_velocity(s, w, t->lever_rear_axle_b_m, v_p, h);
     }
-    meas_set ms = {.m = 0}; /* the receiver's columns 0 */
+    meas_set ms = {.m = 0, .swap = -1}; /* the receiver's columns 0 */
     int m = 0;
     if (have_speed) {
         ms.meas[m] = INS_EKF_MEAS_SPEED;
@@ -650,7 +758,11 @@ static int update(const ins_ekf_tuning *t, ekf_state *s, const double *gyro, siz
         ms.rows[m][INS_EKF_SF] = v_p[0];
         ms.z[m] = speed[k];
         ms.zhat[m] = (1.0 + s->sf) * v_p[0];
-        ms.r[m++] = t->speed_sigma_mps * t->speed_sigma_mps;
+        ms.r[m] = t->speed_sigma_mps * t->speed_sigma_mps;
+        if (s->tick) {
+            tick_speed(t, s, k, &ms, m);
+        }
+        ++m;
     }
     if (t->use_nhc) {
         const double slip_mps = rear_side_slip_mps(t, v_p[0], w[2]);
@@ -768,7 +880,7 @@ static void propagate_interval(const ins_ekf_tuning *t, const ins_strapdown_cfg 
     transition(t, int_cfg.dt_s, a, b0, b1, phi, q);
     add_input_error_noise(t, int_cfg.dt_s, span_s, um, b0, b1, q);
     propagate_cov(phi, q, s->p);
-    gm_propagate(s, phi, int_cfg.dt_s);
+    ext_propagate(s, phi, int_cfg.dt_s);
     if (out != NULL && out->on_step != NULL) {
         out->on_step(out->ctx, iv->k0, phi, b0, b1);
     }
@@ -885,7 +997,7 @@ static int gnss_update(ekf_state *s, const ins_ekf_gnss *g, const ins_gnss_fix *
                        double dt_s, double time_s, const ins_ekf_out *out, ins_err *err)
 {
     double w[3];
-    meas_set ms = {.m = 6};
+    meas_set ms = {.m = 6, .swap = -1};
     for (int i = 0; i < 3; ++i) {
         w[i] = gyro[3 * k + i] - s->bg[i];
     }
@@ -992,7 +1104,7 @@ static void gm_init(ekf_state *s, const ins_ekf_gnss *g)
         s->gm_m[i] = 0.0;
         s->gm_var_m2[i] = var;
         for (int j = 0; j < NGM; ++j) {
-            s->p_gg[NGM * i + j] = i == j ? var : 0.0;
+            s->p_gg[NEXT * i + j] = i == j ? var : 0.0;
         }
     }
     memset(s->p_xg, 0, sizeof s->p_xg);
@@ -1026,6 +1138,12 @@ ins_status ins_ekf_run_gnss(const ins_ekf_tuning *t, const ins_strapdown_cfg *cf
     init_p(t, s.p);
     if (use_gnss && gnss_has_gm(gnss)) {
         gm_init(&s, gnss);
+    }
+    s.last_speed_k = SIZE_MAX;
+    s.win_s = (double)t->update_stride * cfg->dt_s;
+    if (t->tick_m > 0.0) {
+        s.tick = 1;
+        tick_reset(&s, t->tick_m);
     }
     const double span_s =
         t->input_err_span_s > 0.0 ? t->input_err_span_s : (double)(n - 1) * cfg->dt_s;
@@ -1064,7 +1182,7 @@ ins_status ins_ekf_run_gnss(const ins_ekf_tuning *t, const ins_strapdown_cfg *cf
                                   out, err);
             upd = g < 0 ? -1 : (upd || g);
             if (next_fix == gnss->n_fix) {
-                s.n_gm = 0; /* the last fix made: the receiver's states are dropped (ins_ekf.h) */
+                gm_drop(&s); /* the last fix made: the receiver's states are dropped (ins_ekf.h) */
             }
         }
         if (upd < 0) {

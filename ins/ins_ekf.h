@@ -23,6 +23,8 @@
  * arm l_b from the IMU): v_P,b = C_n^b v_n + ω_b × l_b, and
  *   wheel speed:  z = (1 + s)·v_P,b,x + noise   (speed_meas_mps[k], NaN = none),
  *   NHC:          0 = v_P,b,y + noise,  0 = v_P,b,z + noise.
+ * A tick-counted speed (tuning tick_m > 0) adds the rounding of the count at its window's
+ * start as a state, so that the rounding telescopes as it does in the count (INS_EKF_TICK).
  * Joseph-form update (sequential scalar updates, R diagonal), P kept
  * symmetric; the error estimate is injected additively and reset to 0.
  */
@@ -46,6 +48,23 @@ enum { INS_EKF_NX = 16 };
  */
 enum { INS_EKF_NGM = 3, INS_EKF_GM = 16, INS_EKF_NX_GNSS = 19 };
 
+/*
+ * The tick rounding of a tick-counted wheel speed (ins_ekf_tuning.tick_m > 0): one more error
+ * state, INS_EKF_TICK, after the receiver's three (whose entries are 0 when they are not
+ * carried), ρ (m), the counted distance's rounding at the start of the current speed window.
+ * The speed of a window of T = update_stride·dt is the count difference over T, so its error is
+ * (ρ − r_b)/T with r_b the rounding at the window's end, fresh, uniform over a tick (mean
+ * tick/2, variance tick²/12): z = (1 + s)·v_P,x + (ρ − tick/2)/T + noise predicted, the
+ * innovation variance holding tick²/(12·T²). After the update ρ becomes r_b (its estimate and
+ * its covariance with the others from the same update), so consecutive windows share their
+ * common end and the counted distance stays within a tick of the truth, as it does in the
+ * measurement (ins_odo.h). ρ is constant between updates. A speed update whose window does not
+ * start where the last one ended (the first, or after a sample without speed) starts ρ from its
+ * prior, mean tick/2 and variance tick²/12, uncorrelated. The covariance the callbacks and
+ * outputs see stays that of the 16.
+ */
+enum { INS_EKF_TICK = 19, INS_EKF_NX_MAX = 20 };
+
 /* Indices of the error state. */
 enum {
     INS_EKF_POS = 0, /* δp_n N, E, D (m) */
@@ -67,7 +86,13 @@ typedef struct ins_ekf_tuning {
     double accel_bias_tau_s;          /* likewise */
     double sf_rw_rts;                 /* scale-factor random walk density (1/√s), >= 0 */
     /* measurements */
-    double speed_sigma_mps;        /* wheel-speed noise 1σ (m/s), > 0 */
+    double speed_sigma_mps;        /* wheel-speed noise 1σ (m/s), > 0 (white: with tick_m, the
+                                      rounding is not in it) */
+    double tick_m;                 /* distance per tick of a tick-counted speed (m), >= 0: the
+                                      speed at update k is the mean over the update_stride
+                                      intervals of its window, consecutive updates' windows
+                                      contiguous, and its rounding the state INS_EKF_TICK
+                                      (above); 0: none (the filter of 16 states) */
     double nhc_sigma_mps;          /* NHC noise 1σ (m/s) of lateral and vertical, > 0 */
     double nhc_slip_gain_s2pm;     /* rear side-slip gain c = m·a/(L·C_r) (s²/m), >= 0: the
                                       lateral NHC σ² is nhc_sigma² + (c·v̂_x²·ω̂_z)² (0: off) */
@@ -145,6 +170,11 @@ enum { INS_EKF_MEAS_GNSS = 3 };
  * valid in the call. While a GNSS run carries the receiver's Gauss–Markov states (INS_EKF_GM),
  * gain and row have 19 entries (the first 16 as above) and the three states' own transition is
  * the diagonal e^(−T/τ) over the step's T, outside phi (on_step makes every step one sample).
+ * With the tick state (tick_m > 0) they have 20 (the receiver's entries 0 when not carried), ρ
+ * constant between updates; on the wheel-speed update row[INS_EKF_TICK] = 1/T and
+ * gain[INS_EKF_TICK] is the gain onto the window's end rounding that replaces ρ (the estimate
+ * becomes tick/2 + gain·innovation), and a window that does not continue the last one (the
+ * previous speed update not update_stride samples before) starts ρ from its prior first.
  */
 typedef void (*ins_ekf_step_fn)(void *ctx, size_t k, const double *phi, const double *b0,
                                 const double *b1);
