@@ -7,7 +7,8 @@
 #include <string.h>
 
 #define NX INS_EKF_NX
-#define NXA INS_EKF_NX_GNSS /* with the receiver's Gauss–Markov estimates */
+#define NXA INS_EKF_NX_MAX /* with the receiver's Gauss–Markov estimates and the tick rounding */
+#define TICK INS_EKF_TICK
 #define NGM INS_EKF_NGM
 #define NU INS_LIN_NU
 #define MAX_UPD 3 /* scalar updates per sample: speed and two NHC rows */
@@ -28,7 +29,7 @@ struct ins_ekf_tangent {
     double *b0, *b1;      /* [(n−1)·54] */
     unsigned char *n_upd; /* [n] scalar updates at k */
     unsigned char *meas;  /* [MAX_UPD·n] their INS_EKF_MEAS_* */
-    double *gain, *row;   /* [MAX_UPD·n·19], the Gauss–Markov entries 0 while not carried */
+    double *gain, *row;   /* [MAX_UPD·n·20], the entries of states not carried 0 */
     int overflow;         /* more than MAX_UPD updates at one sample (never, by ins_ekf.c) */
     tan_fix *fix;         /* [n_fix] in order of arrival */
     size_t n_fix, cap_fix;
@@ -38,6 +39,11 @@ struct ins_ekf_tangent {
     int gm;
     size_t gm_n_fix; /* the fixes of the run: after the last one's six updates they drop */
     double gm_phi;
+    /* the tick rounding ρ (ins_ekf.h, INS_EKF_TICK): carried (tick 1) with tick_m > 0, constant
+     * between updates, replaced at each speed update, from its prior (perturbation 0) at a
+     * speed update whose window does not continue the one of stride samples before */
+    int tick;
+    size_t stride;
 };
 
 /* What the filter's hooks write into. */
@@ -92,11 +98,11 @@ static int gm_active(const ins_ekf_tangent *m)
     return m->gm && !(m->n_fix == m->gm_n_fix && m->n_fix > 0 && m->fix[m->n_fix - 1].n_got == 6);
 }
 
-/* A gain or row of the filter into dst[19]: its 19 entries while the Gauss–Markov states are
- * carried, else its 16 and three 0. */
+/* A gain or row of the filter into dst[20]: its 20 entries with the tick rounding, else its 19
+ * while the Gauss–Markov states are carried, else its 16, the rest 0. */
 static void copy_row(const ins_ekf_tangent *m, const double *src, double *dst)
 {
-    const int n = gm_active(m) ? NXA : NX;
+    const int n = m->tick ? NXA : gm_active(m) ? INS_EKF_NX_GNSS : NX;
     memcpy(dst, src, (size_t)n * sizeof *dst);
     memset(dst + n, 0, (size_t)(NXA - n) * sizeof *dst);
 }
@@ -205,6 +211,8 @@ ins_ekf_tangent *ins_ekf_tangent_new_gnss(const ins_ekf_tuning *t, const ins_str
     }
     rec_ctx ctx = {m, pos_n_m};
     m->ring = 1;
+    m->tick = t->tick_m > 0.0;
+    m->stride = t->update_stride;
     if (gnss != NULL && gnss->n_fix > 0 &&
         (gnss->gm_sigma_m[0] > 0.0 || gnss->gm_sigma_m[1] > 0.0 || gnss->gm_sigma_m[2] > 0.0)) {
         m->gm = 1;
@@ -236,10 +244,38 @@ ins_ekf_tangent *ins_ekf_tangent_new_gnss(const ins_ekf_tuning *t, const ins_str
     return m;
 }
 
-/* The scalar updates at sample k on D (forward): s = δz (speed) + h_bg·δω; D += g·(s − h·D). */
+/* Whether sample k has a wheel-speed update. */
+static int has_speed(const ins_ekf_tangent *m, size_t k)
+{
+    for (unsigned i = 0; i < m->n_upd[k]; ++i) {
+        if (m->meas[MAX_UPD * k + i] == INS_EKF_MEAS_SPEED) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Whether the filter starts ρ from its prior at sample k (ins_ekf.h): a speed update there whose
+ * window does not continue the last one, the previous speed update not stride samples before. */
+static int tick_restart(const ins_ekf_tangent *m, size_t k)
+{
+    return m->tick && has_speed(m, k) && !(k >= m->stride && has_speed(m, k - m->stride));
+}
+
+/* Whether update i at sample k replaces ρ by the window's end rounding (its gain entry). */
+static int tick_swaps(const ins_ekf_tangent *m, size_t k, unsigned i)
+{
+    return m->tick && m->meas[MAX_UPD * k + i] == INS_EKF_MEAS_SPEED;
+}
+
+/* The scalar updates at sample k on D (forward): s = δz (speed) + h_bg·δω; D += g·(s − h·D),
+ * but D_ρ = g_ρ·(s − h·D) where the update replaces ρ (and D_ρ = 0 first where ρ restarts). */
 static void forward_updates(const ins_ekf_tangent *m, size_t k, const double *du, const double *dz,
                             double d[NXA])
 {
+    if (tick_restart(m, k)) {
+        d[TICK] = 0.0;
+    }
     for (unsigned i = 0; i < m->n_upd[k]; ++i) {
         const double *g = m->gain + NXA * (MAX_UPD * k + i), *h = m->row + NXA * (MAX_UPD * k + i);
         double y = m->meas[MAX_UPD * k + i] == INS_EKF_MEAS_SPEED && dz != NULL ? dz[k] : 0.0;
@@ -248,6 +284,9 @@ static void forward_updates(const ins_ekf_tangent *m, size_t k, const double *du
         }
         for (int j = 0; j < NXA; ++j) {
             y -= h[j] * d[j];
+        }
+        if (tick_swaps(m, k, i)) {
+            d[TICK] = 0.0;
         }
         for (int j = 0; j < NXA; ++j) {
             d[j] += g[j] * y;
@@ -368,7 +407,8 @@ ins_status ins_ekf_tangent_forward_gnss(const ins_ekf_tangent *m, const double d
     return INS_OK;
 }
 
-/* The scalar updates at sample k backwards: the weights on their inputs, λ ← (I − g hᵀ)ᵀ λ. */
+/* The scalar updates at sample k backwards: the weights on their inputs, λ ← (I − g hᵀ)ᵀ λ
+ * (with λ_ρ 0 first where the update replaces ρ, and last where ρ restarts). */
 static void adjoint_updates(const ins_ekf_tangent *m, size_t k, double lam[NXA], double *w_u,
                             double *w_z)
 {
@@ -385,9 +425,15 @@ static void adjoint_updates(const ins_ekf_tangent *m, size_t k, double lam[NXA],
         for (int j = 0; j < 3 && w_u != NULL; ++j) {
             w_u[NU * k + INS_LIN_GYRO_X + j] += a * h[INS_EKF_BG + j];
         }
+        if (tick_swaps(m, k, i)) {
+            lam[TICK] = 0.0;
+        }
         for (int j = 0; j < NXA; ++j) {
             lam[j] -= a * h[j];
         }
+    }
+    if (tick_restart(m, k)) {
+        lam[TICK] = 0.0;
     }
 }
 

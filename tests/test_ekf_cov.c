@@ -67,7 +67,9 @@ typedef struct fixture {
     double *speed; /* [n] */
 } fixture;
 
-static void fixture_make(fixture *f, int updates)
+/* tick_m > 0: the filter carries the tick rounding of a speed counted in ticks of tick_m
+ * (ins_ekf.h, INS_EKF_TICK) */
+static void fixture_make_ticks(fixture *f, int updates, double tick_m)
 {
     f->tr = ekf_short_stop();
     ins_err e;
@@ -76,6 +78,7 @@ static void fixture_make(fixture *f, int updates)
     assert_int_equal(mc_ekf_tuning(&sc, f->tr->dt_s, f->tr->att_rad[2], f->p0, &f->t, &e), INS_OK);
     f->t.use_speed = updates;
     f->t.use_nhc = updates;
+    f->t.tick_m = tick_m;
     traj_nav_strapdown_cfg(&f->nav, 1, &f->cfg);
     const size_t n = f->tr->n;
     f->speed = malloc(n * sizeof *f->speed);
@@ -84,6 +87,11 @@ static void fixture_make(fixture *f, int updates)
         const double *v = f->tr->v_n_mps + 3 * k;
         f->speed[k] = k % f->t.update_stride == 0 ? hypot(v[0], v[1]) : NAN;
     }
+}
+
+static void fixture_make(fixture *f, int updates)
+{
+    fixture_make_ticks(f, updates, 0.0);
 }
 
 static void fixture_free(fixture *f)
@@ -162,12 +170,11 @@ static void linearisation_error(const fixture *f, const ins_ekf_tangent *m, cons
     free(du), free(dz), free(gyro), free(fsp), free(speed), free(pos), free(d);
 }
 
-/* The model against the filter: first order, the residual falls as eps². */
-static void test_tangent_against_filter(void **state)
+/* The model against the filter of tick_m (0: none): first order, the residual falls as eps². */
+static void tangent_against_filter(double tick_m)
 {
-    (void)state;
     fixture f;
-    fixture_make(&f, 1);
+    fixture_make_ticks(&f, 1, tick_m);
     const size_t n = f.tr->n;
     double *pos0 = malloc(3 * n * sizeof *pos0);
     assert_non_null(pos0);
@@ -192,12 +199,26 @@ static void test_tangent_against_filter(void **state)
     fixture_free(&f);
 }
 
-/* The adjoint's weights give the forward pass's output. */
-static void test_adjoint_is_transpose(void **state)
+static void test_tangent_against_filter(void **state)
 {
     (void)state;
+    tangent_against_filter(0.0);
+}
+
+/* The same with the tick rounding a state (a 2 cm tick, 96 per revolution of a 0.31 m wheel):
+ * its estimate and its replacement at every speed update in the model (a model that leaves ρ out
+ * has a residual of 8 % of the response at eps, falling only as eps: it fails) */
+static void test_tangent_against_filter_ticks(void **state)
+{
+    (void)state;
+    tangent_against_filter(2.0 * INS_PI * 0.31 / 96.0);
+}
+
+/* The adjoint's weights give the forward pass's output (filter of tick_m, 0: none). */
+static void adjoint_is_transpose(double tick_m)
+{
     fixture f;
-    fixture_make(&f, 1);
+    fixture_make_ticks(&f, 1, tick_m);
     const size_t n = f.tr->n, k_out = n / 2;
     ins_err e;
     ins_ekf_tangent *m = ins_ekf_tangent_new(&f.t, &f.cfg, &f.nav.x0, n, f.tr->gyro_radps,
@@ -232,6 +253,18 @@ static void test_adjoint_is_transpose(void **state)
     free(du), free(dz), free(d), free(wu), free(wz);
     ins_ekf_tangent_free(m);
     fixture_free(&f);
+}
+
+static void test_adjoint_is_transpose(void **state)
+{
+    (void)state;
+    adjoint_is_transpose(0.0);
+}
+
+static void test_adjoint_is_transpose_ticks(void **state)
+{
+    (void)state;
+    adjoint_is_transpose(2.0 * INS_PI * 0.31 / 96.0);
 }
 
 /* Position covariance at k_out from the adjoint weights of a term of statistics cov on u. */
@@ -460,7 +493,9 @@ static void test_control_variate(void **state)
 }
 
 TEST_MAIN(cmocka_unit_test(test_tangent_against_filter),
+          cmocka_unit_test(test_tangent_against_filter_ticks),
           cmocka_unit_test(test_adjoint_is_transpose),
+          cmocka_unit_test(test_adjoint_is_transpose_ticks),
           cmocka_unit_test(test_no_update_is_free_inertial),
           cmocka_unit_test(test_scalar_steady_state),
           cmocka_unit_test(test_budget_rows_against_exact), cmocka_unit_test(test_control_variate))
