@@ -35,6 +35,7 @@
 #include "ins_strapdown.h"
 #include "ins_units.h"
 #include "test_main.h"
+#include "test_tier.h"
 #include "test_util.h"
 
 #define G 9.81
@@ -284,6 +285,138 @@ static void run_iteration(const scenario *sc, const ins_ekf_tuning *t, ins_noise
     ins_err err;
     assert_int_equal(
         ins_ekf_run_nhc(t, &sc->cfg, &x0, N_SAMPLES, gyro, fsp, speed, nhc, &out, &err), INS_OK);
+}
+
+/*
+ * The tick rounding as a state (ins_ekf.h, INS_EKF_TICK): a straight level drive north at a
+ * constant speed v_i = 10 m/s + 0.5 m/s·z_i (per iteration, so that the windows' fractions of a
+ * tick, and so their roundings, are spread over the iterations), the seed's accelerometer white
+ * noise (VRW 200 µg/√Hz, the filter's own), a clean gyro, and the rear wheel's distance counted
+ * in ticks of 2π·0.31 m/96 from a random phase of the tone wheel (uniform over a tick, as
+ * ins_odo.h); the speed at the update j (10 Hz) is the count difference over the window
+ * (j − 5, j + 5] over T = 0.1 s, as mode ekf gives it. Nothing else errs. The count holds the
+ * distance from the first window's start within the two roundings at its ends, each tick/√12, so
+ * the along error stays about tick/√6 = 8.3 mm whatever t (a white rounding per update instead,
+ * tick²/(6T²), makes the filter's position a random walk, √2 from 10 s to 20 s).
+ */
+#define TICK_M (2.0 * INS_PI * 0.31 / 96.0)
+#define TICK_STRIDE 10
+#define TICK_FLOOR_MPS 1e-4 /* the white speed noise the filter is told (the truth has none) */
+
+typedef struct tick_acc {
+    double v_mps;       /* this iteration's true speed */
+    double p_along[2];  /* the filter's along variance at check_k (summed over iterations) */
+    double e2_along[2]; /* the squared along error at check_k (summed) */
+    long n;             /* iterations */
+} tick_acc;
+
+static void tick_on_sample(void *ctx, size_t k, const ins_ekf_sample *s)
+{
+    tick_acc *a = ctx;
+    const int c = (k == check_k[0]) ? 0 : (k == check_k[1]) ? 1 : -1;
+    if (c >= 0) {
+        const double e = s->x.p_n_m[0] - a->v_mps * (double)k / FS_HZ; /* north = along */
+        a->p_along[c] += s->p[0];
+        a->e2_along[c] += e * e;
+    }
+}
+
+/* The tick count's speed at the update samples (NaN elsewhere) of a drive at v from phase φ. */
+static void tick_speeds(double v_mps, double phase, double *speed)
+{
+    const size_t h = TICK_STRIDE / 2;
+    for (size_t k = 0; k < N_SAMPLES; ++k) {
+        speed[k] = NAN;
+        if (k % TICK_STRIDE == 0 && k >= h && k + h < N_SAMPLES) {
+            const double c0 = floor(phase + v_mps * (double)(k - h) / FS_HZ / TICK_M);
+            const double c1 = floor(phase + v_mps * (double)(k + h) / FS_HZ / TICK_M);
+            speed[k] = (c1 - c0) * TICK_M / ((double)TICK_STRIDE / FS_HZ);
+        }
+    }
+}
+
+/* n iterations of the filter of tick_m (0: the rounding as white noise in its speed σ). */
+static void tick_monte_carlo(double tick_m, long n, tick_acc *a)
+{
+    ins_ekf_tuning t;
+    ins_ekf_tuning_init(&t);
+    for (int i = 0; i < 3; ++i) {
+        t.accel_vrw_mps_rts[i] = VRW_MPS_RTS;
+        t.p0_sigma[INS_EKF_POS + i] = 1e-3;
+        t.p0_sigma[INS_EKF_VEL + i] = 1e-3;
+        t.p0_sigma[INS_EKF_ATT + i] = 1e-5;
+        t.p0_sigma[INS_EKF_BG + i] = 1e-9;
+        t.p0_sigma[INS_EKF_BA + i] = 1e-9;
+    }
+    t.p0_sigma[INS_EKF_SF] = 1e-9;
+    t.update_stride = TICK_STRIDE;
+    t.tick_m = tick_m;
+    const double win_s = (double)TICK_STRIDE / FS_HZ;
+    t.speed_sigma_mps = sqrt(TICK_FLOOR_MPS * TICK_FLOOR_MPS +
+                             (tick_m > 0.0 ? 0.0 : TICK_M * TICK_M / (6.0 * win_s * win_s)));
+    t.nhc_sigma_mps = NHC_SIGMA_MPS;
+    double *fsp = malloc(3 * N_SAMPLES * sizeof *fsp), *gyro = calloc(3 * N_SAMPLES, sizeof *gyro);
+    double *speed = malloc(N_SAMPLES * sizeof *speed);
+    assert_true(fsp && gyro && speed);
+    ins_strapdown_cfg cfg;
+    ins_strapdown_cfg_init(&cfg, 1.0 / FS_HZ, G);
+    memset(a, 0, sizeof *a);
+    a->n = n;
+    for (uint64_t it = 0; it < (uint64_t)n; ++it) {
+        ins_rng rng;
+        ins_rng_init(&rng, SEED, it, STREAM_TEST + 1);
+        a->v_mps = 10.0 + 0.5 * ins_rng_gauss(&rng);
+        const double u = 0.5 * erfc(-ins_rng_gauss(&rng) / sqrt(2.0));
+        tick_speeds(a->v_mps, u < 1.0 ? u : 0.0, speed);
+        const double q = VRW_MPS_RTS * sqrt(FS_HZ); /* per-sample 1σ, the filter's q²·fs */
+        for (size_t k = 0; k < N_SAMPLES; ++k) {
+            fsp[3 * k] = q * ins_rng_gauss(&rng);
+            fsp[3 * k + 1] = q * ins_rng_gauss(&rng);
+            fsp[3 * k + 2] = -G + q * ins_rng_gauss(&rng);
+        }
+        ins_nav_state x0 = {{0, 0, 0}, {a->v_mps, 0, 0}, {0, 0, 0}};
+        for (int i = 0; i < 3; ++i) { /* initial error drawn from P0 */
+            x0.p_n_m[i] += t.p0_sigma[INS_EKF_POS + i] * ins_rng_gauss(&rng);
+            x0.v_n_mps[i] += t.p0_sigma[INS_EKF_VEL + i] * ins_rng_gauss(&rng);
+        }
+        const ins_ekf_out out = {.on_sample = tick_on_sample, .ctx = a};
+        ins_err err;
+        assert_int_equal(ins_ekf_run(&t, &cfg, &x0, N_SAMPLES, gyro, fsp, speed, &out, &err),
+                         INS_OK);
+    }
+    free(fsp), free(gyro), free(speed);
+}
+
+/*
+ * Expected: with the rounding a state, the filter's along 1σ at 10 s and 20 s below the count's
+ * own tick/√6 (the inertial information joins many windows' counts, so it is smaller: 2.9 and
+ * 3.0 mm measured) and within 10 % of each other (a random walk grows by √2 = 1.41); the Monte
+ * Carlo's along σ̂ over 800 iterations (200 in the quick tier) within 3 standard errors of the
+ * filter's (σ̂'s relative SE 1/√(2N), 2.5 %: a filter 10 % off fails). The white model, run the
+ * same way, grows by more than 1.3 from 10 s to 20 s (2.2 measured): the check tells them apart.
+ */
+static void test_tick_rounding_state(void **state)
+{
+    (void)state;
+    tick_acc a;
+    tick_monte_carlo(TICK_M, test_tier_iterations(800, 200), &a);
+    const double ref = TICK_M / sqrt(6.0), se = 1.0 / sqrt(2.0 * (double)a.n);
+    double ekf[2], mc[2];
+    for (int c = 0; c < 2; ++c) {
+        ekf[c] = sqrt(a.p_along[c] / (double)a.n);
+        mc[c] = sqrt(a.e2_along[c] / (double)a.n);
+        print_message("tick state, t = %zu s: along 1 sigma filter %.5f m, Monte Carlo %.5f m "
+                      "(tick/sqrt(6) %.4f m)\n",
+                      check_k[c] / (size_t)FS_HZ, ekf[c], mc[c], ref);
+        assert_true(ekf[c] < ref);
+        assert_true(fabs(mc[c] / ekf[c] - 1.0) < 3.0 * se);
+    }
+    assert_true(fabs(ekf[1] / ekf[0] - 1.0) < 0.1);
+    tick_monte_carlo(0.0, 20, &a); /* the filter's P: the same in every iteration */
+    const double w10 = sqrt(a.p_along[0] / (double)a.n), w20 = sqrt(a.p_along[1] / (double)a.n);
+    print_message("white rounding: along 1 sigma filter %.4f m at 10 s, %.4f m at 20 s\n", w10,
+                  w20);
+    assert_true(w20 / w10 > 1.3);
 }
 
 /* two-sided 99.9 % band of χ²(dof)/N, the mean NEES of N iterations */
@@ -590,4 +723,4 @@ static void test_bad_tuning(void **state)
 TEST_MAIN(cmocka_unit_test(test_nees_known), cmocka_unit_test(test_dcm_partials),
           cmocka_unit_test(test_step_at), cmocka_unit_test(test_propagate_stride),
           cmocka_unit_test(test_bad_tuning), cmocka_unit_test(test_zero_noise),
-          cmocka_unit_test(test_monte_carlo))
+          cmocka_unit_test(test_monte_carlo), cmocka_unit_test(test_tick_rounding_state))
