@@ -107,9 +107,11 @@ static void test_exact_against_monte_carlo(void **state)
  * braking, in-lane 4 .. 8 s and shoulder 6 .. 17 s, the shoulder's report time 10 s among them
  * (the earlier bias 1σ of σ_BIS/0.664 gave 2.21 there and fails); what is known to be outside,
  * as characterised: the first seconds conservative (in-lane 1 .. 3 s, shoulder 1 .. 2 s, the P0
- * velocity floor), the ends conservative (in-lane 9 .. 10 s, shoulder 18 .. 20 s, the white
- * tick-rounding model), each above 1.2, and the shoulder's lane change (3 .. 5 s, the side
- * slip's mean) overconfident but below 3.
+ * velocity floor), the braking's last seconds conservative (in-lane 9 .. 10 s: the NHC's and the
+ * speed's white floors; shoulder 18 .. 19 s), each above 1.2, the shoulder's standstill at 20 s
+ * overconfident but below 2.6 (the accelerometer's 1/f bias as the filter's random constant,
+ * which the white tick-rounding model covered: 1.60 with it, 2.33 with the tick state), and the
+ * shoulder's lane change (3 .. 5 s, the side slip's mean) overconfident but below 3.
  */
 static void test_default_tuning_band(void **state)
 {
@@ -130,11 +132,14 @@ static void test_default_tuning_band(void **state)
         for (size_t i = 0; i < n[s]; ++i) {
             const size_t t_s = i + 1;
             const int early = s == 0 ? t_s <= 3 : t_s <= 2;
-            const int ends = s == 0 ? t_s >= 9 : t_s >= 18;
+            const int ends = s == 0 ? t_s >= 9 : t_s >= 18 && t_s <= 19;
+            const int standstill = s == 1 && t_s == 20;
             const int lane_change = s == 1 && t_s >= 3 && t_s <= 5;
             const double x = r[s][i].nees;
             if (early || ends) {
                 assert_true(x > 1.2 && x < lo);
+            } else if (standstill) {
+                assert_true(x > hi && x < 2.6);
             } else if (lane_change) {
                 assert_true(x > hi && x < 3.0);
             } else {
