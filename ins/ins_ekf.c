@@ -1110,6 +1110,26 @@ static void gm_init(ekf_state *s, const ins_ekf_gnss *g)
     memset(s->p_xg, 0, sizeof s->p_xg);
 }
 
+/* The filter's state at the start: the estimate x0 and sf0, P0, the receiver's states when gm
+ * is not NULL (its fixes carry them), the tick rounding from its prior when tick_m > 0. */
+static void state_init(const ins_ekf_tuning *t, double dt_s, const ins_nav_state *x0,
+                       const ins_ekf_gnss *gm, ekf_state *s)
+{
+    memset(s, 0, sizeof *s);
+    s->x = *x0;
+    s->sf = t->sf0;
+    init_p(t, s->p);
+    if (gm != NULL) {
+        gm_init(s, gm);
+    }
+    s->last_speed_k = SIZE_MAX;
+    s->win_s = (double)t->update_stride * dt_s;
+    if (t->tick_m > 0.0) {
+        s->tick = 1;
+        tick_reset(s, t->tick_m);
+    }
+}
+
 ins_status ins_ekf_run_gnss(const ins_ekf_tuning *t, const ins_strapdown_cfg *cfg,
                             const ins_nav_state *x0_est, size_t n, const double *gyro_radps,
                             const double *fsp_mps2, const double *speed_meas_mps,
@@ -1134,17 +1154,8 @@ ins_status ins_ekf_run_gnss(const ins_ekf_tuning *t, const ins_strapdown_cfg *cf
         ins_err_set(err, "ekf: out of memory for the GNSS history of %zu samples", ring);
         return INS_ERR_NOMEM;
     }
-    ekf_state s = {.x = *x0_est, .sf = t->sf0};
-    init_p(t, s.p);
-    if (use_gnss && gnss_has_gm(gnss)) {
-        gm_init(&s, gnss);
-    }
-    s.last_speed_k = SIZE_MAX;
-    s.win_s = (double)t->update_stride * cfg->dt_s;
-    if (t->tick_m > 0.0) {
-        s.tick = 1;
-        tick_reset(&s, t->tick_m);
-    }
+    ekf_state s;
+    state_init(t, cfg->dt_s, x0_est, use_gnss && gnss_has_gm(gnss) ? gnss : NULL, &s);
     const double span_s =
         t->input_err_span_s > 0.0 ? t->input_err_span_s : (double)(n - 1) * cfg->dt_s;
     size_t next_fix = 0;

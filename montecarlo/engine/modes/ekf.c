@@ -193,6 +193,27 @@ static ins_status propagate_stride(const mc_scene *scene, double dt_s, ins_ekf_t
     return INS_OK;
 }
 
+/*
+ * The wheel speed's default variance per update (m²/s²) from the odometry kinds' 1σ
+ * (ins_odo_kinds.h), and the tick (t->tick_m) whose rounding the filter carries: the white
+ * per-interval noise averaged over the update span and a 0.01 m/s floor; the ticks' rounding
+ * (uniform, tick/√12 at each count) is the filter's state in mode ekf (ins_ekf.h, INS_EKF_TICK:
+ * it telescopes over the windows), in ekf_gnss the difference of two counts over the span, as
+ * white noise. t->update_stride set.
+ */
+static double speed_variance(const mc_scene *scene, double dt_s, ins_ekf_tuning *t)
+{
+    const ins_odo_model *o = &scene->odo;
+    const double span_s = (double)t->update_stride * dt_s;
+    const double noise_mps = ins_odo_kinds[INS_ODO_KIND_SPEED_NOISE].term(o);
+    const double tick_q_m = ins_odo_kinds[INS_ODO_KIND_TICKS].term(o);
+    const double tick_m =
+        o->ticks_per_rev > 0 ? 2.0 * INS_PI * o->wheel_radius_m / o->ticks_per_rev : 0.0;
+    t->tick_m = scene->nav_mode == MC_NAV_EKF ? tick_m : 0.0;
+    return noise_mps * noise_mps / (double)t->update_stride +
+           (t->tick_m > 0.0 ? 0.0 : 2.0 * tick_q_m * tick_q_m / (span_s * span_s)) + 1e-4;
+}
+
 ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
                          double p0[INS_EKF_NX * INS_EKF_NX], ins_ekf_tuning *t, ins_err *err)
 {
@@ -235,19 +256,7 @@ ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
     if (st != INS_OK) {
         return st;
     }
-    const double span_s = (double)t->update_stride * dt_s;
-    /* the odometry kinds' 1σ (ins_odo_kinds.h): white per-interval noise averaged over the
-     * span and a 0.01 m/s floor; the ticks' rounding (uniform, tick/√12 at each count) is the
-     * filter's state in mode ekf (ins_ekf.h, INS_EKF_TICK: it telescopes over the windows), in
-     * ekf_gnss the difference of two counts over the span, as white noise */
-    const double noise_mps = ins_odo_kinds[INS_ODO_KIND_SPEED_NOISE].term(o);
-    const double tick_q_m = ins_odo_kinds[INS_ODO_KIND_TICKS].term(o);
-    const double tick_m =
-        o->ticks_per_rev > 0 ? 2.0 * INS_PI * o->wheel_radius_m / o->ticks_per_rev : 0.0;
-    t->tick_m = scene->nav_mode == MC_NAV_EKF ? tick_m : 0.0;
-    const double sp2 = noise_mps * noise_mps / (double)t->update_stride +
-                       (t->tick_m > 0.0 ? 0.0 : 2.0 * tick_q_m * tick_q_m / (span_s * span_s)) +
-                       1e-4;
+    const double sp2 = speed_variance(scene, dt_s, t);
     t->speed_sigma_mps = or_default(k->speed_sigma_mps, sqrt(sp2));
     /* the kinematic NHC is exact for the heading-frame model but for the rear side slip (its
      * own term, rear_slip_gain_s2pm) and the white gyro noise through the lever arm: 2 cm/s */
