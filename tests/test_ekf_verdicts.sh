@@ -11,8 +11,10 @@
 #     band 1.222 .. 2.967 for 20 iterations" (the χ²(40) table's 2.5 % and
 #     97.5 % points over 20; test_nees_verdict.c) [run: the band and no
 #     verdict; modes: "(consistent: about 2)" after any value];
-#   - ekf.speed_sigma_mps = nhc_sigma_mps = 1e-4 m/s, a filter far too sure
-#     of its updates: "INCONSISTENT: above the 95 % band" [the same words as
+#   - ekf.speed_sigma_mps = nhc_sigma_mps = 1e-4 m/s and a scale factor of
+#     1e-5 frozen (1e-5/√s), a filter far too sure of its updates and of its
+#     wheel (the tick rounding is a state: small σ alone leave the end
+#     inside): "INCONSISTENT: above the 95 % band" [the same words as
 #     a consistent one], in run and modes also at the worst point of the
 #     stop (its highest and lowest NEES), beside the end [the end only];
 #   - ekf.p0_pos_m = 1e-300: exit 2 naming ekf.p0_pos_m and its --set, and
@@ -41,11 +43,14 @@ run_ekf default
 check "run, default tuning: exit 0 (got $rc)" [ $rc -eq 0 ]
 check "run, default tuning: consistent, with the band" grep -q "consistent: inside $band" \
     "$tmp/default.out"
-run_ekf sure --set ekf.speed_sigma_mps=0.0001 --set ekf.nhc_sigma_mps=0.0001
+sure="--set ekf.speed_sigma_mps=0.0001 --set ekf.nhc_sigma_mps=0.0001 --set ekf.scale_sigma_pct=0.001 \
+--set ekf.scale_rw_pct_rts=0.001"
+# shellcheck disable=SC2086 # the --set words are split on purpose
+run_ekf sure $sure
 check "run, overconfident tuning: INCONSISTENT above the band" \
     grep -q "INCONSISTENT: above $band: the filter's covariance is too small" "$tmp/sure.out"
-"$exe" modes "$scene" -n 20 -o "$tmp/modes" --set ekf.speed_sigma_mps=0.0001 \
-    --set ekf.nhc_sigma_mps=0.0001 >"$tmp/modes.out" 2>"$tmp/modes.err" </dev/null
+# shellcheck disable=SC2086
+"$exe" modes "$scene" -n 20 -o "$tmp/modes" $sure >"$tmp/modes.out" 2>"$tmp/modes.err" </dev/null
 rc=$?
 check "modes, overconfident tuning: exit 0 (got $rc)" [ $rc -eq 0 ]
 check "modes, overconfident tuning: INCONSISTENT above the band" \
