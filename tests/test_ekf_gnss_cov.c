@@ -318,6 +318,41 @@ static void test_tangent_against_filter(void **state)
     filter_case_free(&c);
 }
 
+/* The same with the receiver's Gauss–Markov states and the tick rounding a state (2 cm ticks):
+ * the filter's 20 states at once, which no mode runs (ekf_gnss keeps the white tick model), as
+ * the library allows them. */
+static void test_tangent_gm_and_ticks(void **state)
+{
+    filter_case c;
+    filter_case_make(*state, &c);
+    c.t.tick_m = 0.02;
+    for (int a = 0; a < 3; ++a) {
+        c.g.gm_sigma_m[a] = 0.05;
+    }
+    c.g.gm_tau_s = 60.0;
+    const size_t n = c.tr->n;
+    double *pos0 = malloc(3 * n * sizeof *pos0);
+    assert_non_null(pos0);
+    ins_err e;
+    ins_ekf_tangent *m = ins_ekf_tangent_new_gnss(&c.t, &c.cfg, &c.nav.x0, n, c.tr->gyro_radps,
+                                                  c.nav.f_b_mps2, c.speed, &c.g, pos0, &e);
+    assert_non_null(m);
+    double r1, s1, r2, s2;
+    linearisation_error(&c, m, pos0, 1.0, &r1, &s1);
+    linearisation_error(&c, m, pos0, 0.1, &r2, &s2);
+    fprintf(stderr,
+            "# tangent with fixes, GM and ticks: |D| %.3g m, residual %.3g m; at eps/10: %.3g m, "
+            "%.3g m\n",
+            s1, r1, s2, r2);
+    /* as test_tangent_against_filter: second order */
+    assert_true(s1 > 1e-2);
+    assert_true(r1 < 3e-2 * s1);
+    assert_true(r2 < r1 / 30.0);
+    ins_ekf_tangent_free(m);
+    free(pos0);
+    filter_case_free(&c);
+}
+
 /* The adjoint's weights (receiver errors included) give the forward pass's output. */
 static void test_adjoint_is_transpose(void **state)
 {
@@ -513,6 +548,7 @@ static void test_control_variate(void **state)
 }
 
 TEST_MAIN_WITH(setup, teardown, cmocka_unit_test(test_tangent_against_filter),
+               cmocka_unit_test(test_tangent_gm_and_ticks),
                cmocka_unit_test(test_adjoint_is_transpose),
                cmocka_unit_test(test_no_fix_is_mode_ekf), cmocka_unit_test(test_gm_row_double_sum),
                cmocka_unit_test(test_budget_rows_against_exact),
