@@ -24,6 +24,12 @@
  * last fix's updates) D has three more components, the perturbation δĝ of their estimate: 0 at
  * the start, δĝ ← φ·δĝ per sample (φ = e^(−dt/τ)), updated by the gains' three further entries,
  * and read by a fix's position rows (ẑ_p holds ĝ). The outputs stay the 16 above.
+ *
+ * With the tick rounding a state (ins_ekf_tuning.tick_m > 0, ins_ekf.h INS_EKF_TICK) D has the
+ * perturbation δρ̂ of its estimate too: constant between updates, read by the speed rows (1/T),
+ * replaced at each speed update by g_ρ·(δz + h_bg·δω − h·D) (the gain onto the window's end
+ * rounding) and 0 where the filter starts ρ from its prior (a speed update whose window does not
+ * follow the one of update_stride samples before).
  */
 #ifndef INS_EKF_COV_H
 #define INS_EKF_COV_H
