@@ -98,7 +98,8 @@ report_dep = declare_dependency(link_with : report_lib, include_directories : re
   dependencies : [analysis_dep])
 
 api_inc = include_directories('api')
-api_lib = static_library('mc_api', 'api/mc_load.c', 'api/mc_outdir.c', 'api/strapsim.c',
+api_lib = static_library('mc_api', 'api/mc_load.c', 'api/mc_outdir.c', 'api/mc_run_gnss.c',
+  'api/strapsim.c',
   c_args : mc_args, dependencies : [report_dep])
 api_dep = declare_dependency(link_with : api_lib, include_directories : api_inc,
   dependencies : [report_dep])
@@ -110,7 +111,6 @@ cli_lib = static_library('mc_cli',
   'cli/mc_stop.c',
   'cli/mc_stdout.c',
   'cli/cmd_run.c',
-  'cli/mc_run_gnss.c',
   'cli/mc_stats_opts.c',
   'cli/mc_pct_file.c',
   'cli/cmd_check.c',

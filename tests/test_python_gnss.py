@@ -11,6 +11,11 @@ What each check compares with, and why the tolerance:
     text character for character (no tolerance: the same streams, merged in block order,
     so the same bits on 1 thread as on 2); run(output_dir=) writes the command's
     error_vs_time.csv byte for byte (its summary.csv lacks the command's percentiles);
+  - the mode's files of run(output_dir=) with an outage start sweep (gnss.sweep_s, 3
+    starts, 20 iterations): gnss_handover.csv, gnss_handover_corr.csv and sweep.csv are
+    the command's `run -o DIR` byte for byte (the same writers on the same numbers);
+    run.json lists them as the command's does (less its checkpoint files) and holds the
+    command's bridging and sweep keys, equal as parsed;
   - Scene(path) (the scene's own mode) gives the same numbers as mode="ekf_gnss";
   - refused with StrapsimError status 1 and a message naming the mode: a scene without
     gnss: opened in mode ekf_gnss (its trajectory was cut at outage_s and it has no
@@ -88,6 +93,35 @@ def differences(got, want):
     return bad, shared
 
 
+MODE_FILES = ("gnss_handover.csv", "gnss_handover_corr.csv", "sweep.csv")
+
+
+def check_mode_files(strapsim, exe, tmp, scene):
+    """The ekf_gnss files of run(output_dir=) against `strapsim run -o DIR` (see the top)."""
+    sweep = {"gnss.sweep_s": [4, 10, 3]}
+    cli, lib = os.path.join(tmp, "files_cli"), os.path.join(tmp, "files_lib")
+    subprocess.run([exe, "run", scene, "-n", "20", "-s", "3", "-t", "2", "-q", "--set",
+                    "gnss.sweep_s=[4, 10, 3]", "-o", cli], check=True, capture_output=True)
+    with strapsim.Scene(scene, set=sweep) as s:
+        s.run(iterations=20, seed=3, threads=1, output_dir=lib)
+    for name in MODE_FILES:
+        paths = [os.path.join(d, name) for d in (lib, cli)]
+        same = all(os.path.exists(p) for p in paths)
+        if same:
+            with open(paths[0], "rb") as a, open(paths[1], "rb") as b:
+                same = a.read() == b.read()
+        expect(same, "run(output_dir=) writes the command's %s byte for byte" % name)
+    meta = []
+    for d in (lib, cli):
+        with open(os.path.join(d, "run.json"), encoding="utf-8") as f:
+            meta.append(json.load(f))
+    want = [f for f in meta[1]["files"] if not f.startswith("strapsim.")]
+    expect(meta[0]["files"] == want and all(f in want for f in MODE_FILES),
+           "run.json lists the mode's files as the command's does: %s" % meta[0]["files"])
+    same = [k for k in ("bridging", "sweep") if k in meta[1] and meta[0].get(k) == meta[1][k]]
+    expect(same == ["bridging", "sweep"], "run.json's bridging and sweep = the command's")
+
+
 def main():
     exe, root = os.path.abspath(sys.argv[1]), sys.argv[2]
     import strapsim
@@ -124,6 +158,8 @@ def main():
         texts = [{a: {k: text_of(v) for k, v in r["channels"][a].items()} for a in strapsim.AXES}
                  for r in (own, got)]
         expect(texts[0] == texts[1], "Scene(path) runs as mode='ekf_gnss'")
+
+        check_mode_files(strapsim, exe, tmp, scene)
 
         ekf = os.path.join(root, "tests", "golden", "scenes", "ekf.yaml")
         raises(strapsim, lambda: strapsim.Scene(ekf, mode="ekf_gnss"),

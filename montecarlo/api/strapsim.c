@@ -24,6 +24,7 @@
 #include "mc_outdir.h"
 #include "mc_outnames.h"
 #include "mc_predict.h"
+#include "mc_run_gnss.h"
 #include "mc_closed_form.h"
 #include "mc_report.h"
 #include "mc_run.h"
@@ -325,14 +326,19 @@ static double *lin_sigma_series(const mc_scene *scene, const traj *tr)
     return sigma;
 }
 
-/* The files of `strapsim run -o dir` (cmd_run.c's run_outputs without its printing). */
+/* The files of `strapsim run -o dir` (cmd_run.c's finished_outputs without its printing and
+ * its checkpoint): the mode's own first (mc_run_gnss.h), then the report. */
 static ins_status write_outputs(const mc_run_cfg *cfg, const mc_result *res, const double *lin,
                                 const mc_departure_in *dep, const char *dir, ins_err *e)
 {
     const mc_scene *scene = cfg->scene;
     mc_samples samples = {0};
+    mc_run_gnss_out g = {0};
     const int want_samples = (scene->outputs & MC_OUT_SAMPLES) != 0;
-    ins_status st = want_samples ? mc_samples_compute(cfg, &samples, e) : INS_OK;
+    ins_status st = mc_run_mode_outputs(cfg, res, dir, &g, e);
+    if (st == INS_OK && want_samples) {
+        st = mc_samples_compute(cfg, &samples, e);
+    }
     if (st == INS_OK) {
         const int lin_cols = (scene->outputs & MC_OUT_ERROR_VS_TIME) != 0;
         mc_report_in in = {scene,
@@ -342,15 +348,16 @@ static ins_status write_outputs(const mc_run_cfg *cfg, const mc_result *res, con
                            STRAPSIM_VERSION,
                            want_samples ? &samples : NULL,
                            lin_cols ? lin : NULL,
-                           NULL,
+                           g.files,
                            dep,
-                           NULL};
+                           g.on ? g.json : NULL};
         st = mc_report_write(dir, &in, e);
         if (st == INS_OK && (scene->outputs & MC_OUT_EXPORT)) {
             st = mc_export_tracks(dir, cfg, res, e);
         }
     }
     mc_samples_free(&samples);
+    mc_run_gnss_free(&g);
     return st;
 }
 

@@ -550,18 +550,11 @@ static ins_status finished_outputs(const mc_run_cfg *cfg, const mc_result *res, 
                                    const double *lin_sigma, int json, ins_err *e)
 {
     const mc_mode *mode = mc_mode_of_cfg(cfg);
-    ins_status st = INS_OK;
-    if (mode->write_extra != NULL) {
-        st = mode->write_extra(res->acc, cfg->tr->t_s[0], cfg->tr->dt_s, od->write_dir, e);
-    }
-    mc_run_gnss_out g = {0}; /* ekf_gnss: its bridging time and sweep */
+    mc_run_gnss_out g = {0}; /* the mode's files; ekf_gnss: its bridging time and sweep */
+    ins_status st = mc_run_mode_outputs(cfg, res, od->write_dir, &g, e);
     if (st == INS_OK) {
-        st = mc_run_gnss_outputs(cfg, res, od->write_dir, &g, e);
-    }
-    if (st == INS_OK) {
-        const char *const files[4] = {mode->extra_file, g.files[0], g.files[1], NULL};
-        st = run_outputs(cfg, res, od, lin_sigma, json, MC_CKPT_FILE,
-                         files + (mode->extra_file == NULL), g.on ? g.json : NULL, e);
+        st = run_outputs(cfg, res, od, lin_sigma, json, MC_CKPT_FILE, g.files, g.on ? g.json : NULL,
+                         e);
     }
     if (st == INS_OK && !json && mode->notes != NULL) {
         char notes[4096];

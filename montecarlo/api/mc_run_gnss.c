@@ -1,6 +1,6 @@
 /*
- * mc_run_gnss.c - the bridging time and the outage start sweep of an ekf_gnss run
- * (mc_run_gnss.h).
+ * mc_run_gnss.c - a run's files of its mode: the mode's own, and the bridging time and the
+ * outage start sweep of an ekf_gnss run (mc_run_gnss.h).
  */
 #include "mc_run_gnss.h"
 
@@ -42,14 +42,13 @@ static ins_status run_sweep(const mc_run_cfg *cfg, const char *dir, mc_run_gnss_
     return st;
 }
 
-ins_status mc_run_gnss_outputs(const mc_run_cfg *cfg, const mc_result *res, const char *dir,
-                               mc_run_gnss_out *out, ins_err *err)
+/* The bridging time of an ekf_gnss run, its sweep (sweep.csv into dir) and its run.json keys;
+ * files: where out->files goes on. */
+static ins_status gnss_outputs(const mc_run_cfg *cfg, const mc_result *res, const char *dir,
+                               mc_run_gnss_out *out, size_t files, ins_err *err)
 {
-    if (mc_mode_of_cfg(cfg)->id != MC_NAV_EKF_GNSS) {
-        return INS_OK;
-    }
     out->on = 1;
-    out->files[0] = "gnss_handover_corr.csv"; /* written by the mode's write_extra */
+    out->files[files++] = "gnss_handover_corr.csv"; /* written by the mode's write_extra */
     const double margin = mc_gnss_margin_m(cfg->scene, &out->margin_src);
     ins_status st =
         mc_gnss_bridging(res->acc, cfg->tr->t_s[0], cfg->tr->dt_s, margin, &out->bridge, err);
@@ -57,13 +56,30 @@ ins_status mc_run_gnss_outputs(const mc_run_cfg *cfg, const mc_result *res, cons
         st = run_sweep(cfg, dir, out, err);
     }
     if (st == INS_OK && out->n_rows > 0) {
-        out->files[1] = MC_GNSS_SWEEP_FILE;
+        out->files[files] = MC_GNSS_SWEEP_FILE;
     }
     if (st == INS_OK) {
         mc_gnss_report_json(out->json, sizeof out->json, &out->bridge, out->margin_src, out->rows,
                             out->n_rows);
     }
     return st;
+}
+
+ins_status mc_run_mode_outputs(const mc_run_cfg *cfg, const mc_result *res, const char *dir,
+                               mc_run_gnss_out *out, ins_err *err)
+{
+    const mc_mode *mode = mc_mode_of_cfg(cfg);
+    size_t files = 0;
+    if (mode->write_extra != NULL) {
+        ins_status st = mode->write_extra(res->acc, cfg->tr->t_s[0], cfg->tr->dt_s, dir, err);
+        if (st != INS_OK) {
+            return st;
+        }
+        if (mode->extra_file != NULL) {
+            out->files[files++] = mode->extra_file;
+        }
+    }
+    return mode->id == MC_NAV_EKF_GNSS ? gnss_outputs(cfg, res, dir, out, files, err) : INS_OK;
 }
 
 void mc_run_gnss_print(FILE *fp, const mc_run_cfg *cfg, const mc_run_gnss_out *out)
