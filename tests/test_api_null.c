@@ -2,7 +2,8 @@
  * test_api_null.c - the public C API (strapsim.h) given NULL where it needs a
  * pointer: each call returns STRAPSIM_ERR_INPUT with a message naming the
  * call, never dereferences it (the header's promise never to end the
- * process), the JSON calls of API version 3 included. The expected values
+ * process), the JSON calls of API version 3 and the worst-stop run of
+ * version 5 included. The expected values
  * are the header's: the status, the message
  * "CALL: ... must not be NULL", the getters' NULL / 0 / NaN.
  */
@@ -75,6 +76,13 @@ static void test_calls_null(void **state)
     refused(strapsim_budget_run(NULL, &opt, &b, &err), &err, "strapsim_budget_run");
     refused(strapsim_budget_run(s, &opt, NULL, &err), &err, "strapsim_budget_run");
     assert_int_equal(strapsim_run(NULL, NULL, NULL, NULL), STRAPSIM_ERR_INPUT);
+    strapsim_worst_stop w;
+    refused(strapsim_run_worst_stop(s, &opt, &r, NULL, NULL, NULL, &err), &err,
+            "strapsim_run_worst_stop");
+    refused(strapsim_run_worst_stop(NULL, &opt, &r, NULL, NULL, &w, &err), &err,
+            "strapsim_run_worst_stop");
+    refused(strapsim_run_worst_stop(s, &opt, NULL, NULL, NULL, &w, &err), &err,
+            "strapsim_run_worst_stop");
     char *json = NULL;
     const strapsim_scene *one[1] = {s}, *none[1] = {NULL};
     const double at_s[1] = {1.0};

@@ -7,7 +7,7 @@
                                                                an installed module)
 
 What each check compares with, and why the tolerance:
-  - the library's run against `strapsim run` of the same scene, iterations and
+  - the library's run against `strapsim run --no-cv` of the same scene, iterations and
     seed (the command line is the reference): summary.csv holds %.10g, so a
     relative 1e-9 covers its rounding (5e-10) and nothing else; the library
     runs 1 thread, the command 2 (the result does not depend on threads);
@@ -17,6 +17,11 @@ What each check compares with, and why the tolerance:
   - the Monte-Carlo 1 sigma against the exact linear one (an independent
     prediction, ins/ins_linear.h): within 3 standard errors, the relative
     standard error of a sample 1 sigma from N Gaussian errors being 1/sqrt(2N);
+  - run()'s worst_stop_ keys (each percentile's worst over the stop, per axis and
+    "radial") against the cells of summary.csv of `strapsim run --no-cv` of the same
+    scene, iterations and seed, as texts: %.10g of the library's number is the
+    command's cell (the same order statistics of the same errors), empty for north
+    and east; the library's summary.csv is the command's, percentiles included;
   - the departure answers and worst points of run() (strapsim_run_safety) against
     `strapsim run --json` of the in-lane stop with a 0.3 m lane margin and overrun
     allowance, same iterations and seed: the same numbers, so each printed with
@@ -34,6 +39,7 @@ What each check compares with, and why the tolerance:
     scene: between 0.05 and 0.5 m holds it, exact linear 0.115 m, for any
     seed: 3 standard errors at N = 100 are 21 %).
 """
+import csv
 import json
 import math
 import os
@@ -128,9 +134,9 @@ def check_against_cli(strapsim, exe, root):
     scene_path = os.path.join(root, "scenarios", "stationary.yaml")
     n, seed = 50, 7
     out = tempfile.mkdtemp()
-    # the library's run has neither the control variate nor the percentiles (doc/api.md)
+    # the library's run has no control variate (doc/api.md); it has the percentiles
     subprocess.run([exe, "run", scene_path, "-n", str(n), "-s", str(seed), "-t", "2", "-q",
-                    "--no-cv", "--no-percentiles", "-o", os.path.join(out, "cli")], check=True,
+                    "--no-cv", "-o", os.path.join(out, "cli")], check=True,
                    capture_output=True)
     cli = strapsim.read_output(os.path.join(out, "cli"))
     rows = cli["summary"]
@@ -151,6 +157,7 @@ def check_against_cli(strapsim, exe, root):
                "run = strapsim run -n %d -s %d (summary.csv sigma_m, worst rel. %.1e)"
                % (n, seed, worst))
         expect(same_rows(lib_rows, rows), "run(output_dir=) writes the summary.csv of strapsim run -o")
+        check_worst_stop(r, os.path.join(out, "cli", "summary.csv"), "stationary")
         p = scene.predict()
         expect(all(p["all"]["channels"][a]["lin_sigma_m"] == r["channels"][a]["lin_sigma_m"]
                    for a in strapsim.AXES),
@@ -171,6 +178,32 @@ def check_against_cli(strapsim, exe, root):
         except strapsim.StrapsimError as e:
             expect(e.status == 1 and "iterations: -1" in e.message,
                    "iterations=-1 is refused: " + e.message)
+
+
+WORST_STOP = ["worst_stop_%s%s" % (p, end) for p in ("p50", "p95", "p99", "p99.73")
+              for end in ("_m", "_t_s")]
+
+
+def check_worst_stop(r, summary_csv, what):
+    """run()'s worst_stop_ keys (r: per axis and "radial") against summary.csv's cells of the
+    command's run of the same scene, iterations and seed, as texts: %.10g of the library's
+    double is the command's cell character for character (the same order statistics of the
+    same errors), an empty cell NaN (north, east)."""
+    with open(summary_csv, newline="", encoding="utf-8") as f:
+        cells = {row["axis"]: row for row in csv.DictReader(f)}
+    bad = []
+    for axis in ("north", "east", "down", "along", "cross", "radial"):
+        got = r["radial"] if axis == "radial" else r["channels"][axis]
+        for k in WORST_STOP:
+            g = text_of(got[k]) or ""
+            if g != cells[axis][k]:
+                bad.append("%s %s: %s, summary.csv %r" % (axis, k, g, cells[axis][k]))
+    for b in bad:
+        print("  " + b)
+    filled = sum(cells[a][k] != "" for a in ("along", "cross", "down", "radial") for k in WORST_STOP)
+    expect(not bad and filled == 4 * len(WORST_STOP),
+           "%s: run()'s worst_stop_ keys = summary.csv's %d cells (north, east NaN)"
+           % (what, filled))
 
 
 def text_of(v):
@@ -207,6 +240,7 @@ def check_departure(strapsim, exe, root, scene_name, exact, n=200, more=None):
             if text_of(r["channels"][a][k]) != cli["channels"][a][k]:
                 bad.append("%s %s: %r, the command %s" % (a, k, r["channels"][a][k],
                                                           cli["channels"][a][k]))
+    check_worst_stop(r, os.path.join(out, "cli", "summary.csv"), scene_name)
     for b in bad:
         print("  " + b)
     expect(not bad and set(r["departure"]) == {"left", "right", "overrun"},

@@ -10,7 +10,9 @@ What each check compares with, and why the tolerance:
     number the two share, printed with %.10g as the command prints it, is the command's
     text character for character (no tolerance: the same streams, merged in block order,
     so the same bits on 1 thread as on 2); run(output_dir=) writes the command's
-    error_vs_time.csv byte for byte (its summary.csv lacks the command's percentiles);
+    error_vs_time.csv byte for byte; among the shared numbers each percentile's worst
+    over the stop (worst_stop_*, per axis and "radial"), at least one of them before the
+    stop's end (the grid of the stop, not only its last sample);
   - the mode's files of run(output_dir=) with an outage start sweep (gnss.sweep_s, 3
     starts, 20 iterations): gnss_handover.csv, gnss_handover_corr.csv and sweep.csv are
     the command's `run -o DIR` byte for byte (the same writers on the same numbers);
@@ -143,8 +145,15 @@ def main():
         bad, shared = differences(got, want)
         for b in bad:
             print("  " + b)
-        expect(not bad and shared >= 5 * 9,
+        expect(not bad and shared >= 5 * 17,
                "Scene(mode='ekf_gnss').run() = strapsim run --json (%d numbers)" % shared)
+        worst = {k: v for k, v in want["radial"].items() if k.startswith("worst_stop_")}
+        bad = [k for k, v in worst.items() if text_of(got["radial"].get(k)) != v]
+        expect(len(worst) == 8 and not bad, "run()'s radial worst_stop_ keys = the command's %s"
+               % (bad or ""))
+        inside = [k for a in ("along", "cross", "down") for k, v in got["channels"][a].items()
+                  if k.startswith("worst_stop_") and k.endswith("_t_s") and v < got["t_s"]]
+        expect(inside, "a worst_stop_ point inside the stop, before its end (%d)" % len(inside))
         for name in ("error_vs_time.csv",):
             with open(os.path.join(tmp, "lib", name), "rb") as a, \
                     open(os.path.join(tmp, "cli", name), "rb") as b:

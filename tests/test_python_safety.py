@@ -92,7 +92,8 @@ def close_during_run(scene):
     t.join()
     expect(alive[0], "the run was under way when close() was called")
     want = ref.run(iterations=10000, seed=9, threads=1)
-    expect(out.get("channels") == want["channels"],
+    # repr: the same doubles print the same, and a NaN (north's worst_stop_ keys) equals itself
+    expect(repr(out.get("channels")) == repr(want["channels"]),
            "close() during a run: the run's numbers are those of the same run elsewhere")
     raises(lambda: s.predict(), 1, ["after close"], "predict after that close(): StrapsimError")
     ref.close()

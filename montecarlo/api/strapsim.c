@@ -480,24 +480,58 @@ static void safety_of(const traj *tr, const mc_result *res, const run_departure 
     }
 }
 
-/* The Monte Carlo of cfg: with a lane keeping each iteration's extremes (the departure's). */
+/* *out from the run's percentiles over the stop (mc_report_worst_stop). */
+static void worst_stop_of(const strapsim_scene *s, const mc_result *res, strapsim_worst_stop *out)
+{
+    _Static_assert(STRAPSIM_N_PCT == MC_REPORT_N_PCT, "summary.csv's levels");
+    static const double levels[STRAPSIM_N_PCT] = {0.50, 0.95, 0.99, 0.9973};
+    static const int axis_of[MC_PCT_N_CHAN] = {[MC_PCT_ALONG] = STRAPSIM_ALONG,
+                                               [MC_PCT_CROSS] = STRAPSIM_CROSS,
+                                               [MC_PCT_DOWN] = STRAPSIM_DOWN,
+                                               [MC_PCT_RADIAL] = STRAPSIM_RADIAL};
+    const mc_report_in in = {.scene = &s->scene, .tr = s->tr, .res = res};
+    double v_m[MC_PCT_N_CHAN][MC_REPORT_N_PCT], t_s[MC_PCT_N_CHAN][MC_REPORT_N_PCT];
+    memset(out, 0, sizeof *out);
+    out->kept = mc_report_worst_stop(&in, v_m, t_s);
+    for (int j = 0; j < STRAPSIM_N_PCT; ++j) {
+        out->level[j] = levels[j];
+        for (int a = 0; a < STRAPSIM_N_PCT_AXES; ++a) {
+            out->worst_m[a][j] = out->worst_t_s[a][j] = NAN;
+        }
+        for (int c = 0; c < MC_PCT_N_CHAN; ++c) {
+            out->worst_m[axis_of[c]][j] = v_m[c][j];
+            out->worst_t_s[axis_of[c]][j] = t_s[c][j];
+        }
+    }
+}
+
+/* The Monte Carlo of cfg: keeping each iteration's |error| at the last sample and on the grid
+ * of the stop (the percentiles, as `strapsim run`; without them when the run would not fit
+ * the memory with them) and with a lane its extremes (the departure's). */
 static ins_status run_mc(const mc_run_cfg *cfg, mc_result *res, ins_err *e)
 {
-    if (!cfg->scene->lane.on) {
-        return mc_run(cfg, res, e);
-    }
-    const mc_run_stats stats = {.extremes = 1};
-    const mc_run_resume rs = {.stats = &stats};
+    mc_run_stats stats = {.extremes = cfg->scene->lane.on, .percentiles = 1};
     ins_status st = mc_limits_check_stats(cfg, &stats, e);
+    if (st == INS_ERR_INPUT) { /* too large with the percentiles: the moments (and extremes) */
+        stats.percentiles = 0;
+        st = mc_limits_check_stats(cfg, &stats, e);
+    }
+    const mc_run_resume rs = {.stats = &stats};
     return st == INS_OK ? mc_run_resumable(cfg, &rs, res, e) : st;
 }
 
-/* The outputs of a finished run: its files in od (with opt's output_dir), then *series (when
- * not NULL), *safety (when not NULL) and *out; none of them touched on failure. */
+/* What a caller of run_with asks for beside *out (NULL: not asked). */
+typedef struct run_asked {
+    strapsim_series *series;
+    strapsim_safety *safety;
+    strapsim_worst_stop *worst;
+} run_asked;
+
+/* The outputs of a finished run: its files in od (with opt's output_dir), then what ask asks
+ * for and *out; none of them touched on failure. */
 static ins_status run_answers(const strapsim_scene *scene, const strapsim_run_options *opt,
                               const mc_run_cfg *cfg, const mc_result *res, mc_outdir *od,
-                              strapsim_run_result *out, strapsim_series *series,
-                              strapsim_safety *safety, ins_err *e)
+                              strapsim_run_result *out, const run_asked *ask, ins_err *e)
 {
     ins_status st = INS_OK;
     double *lin = lin_sigma_series(&scene->scene, scene->tr);
@@ -514,16 +548,19 @@ static ins_status run_answers(const strapsim_scene *scene, const strapsim_run_op
     }
     mc_outdir_close(od, st == INS_OK);
     strapsim_series r = {0};
-    if (st == INS_OK && series != NULL) {
+    if (st == INS_OK && ask->series != NULL) {
         st = series_of(scene->tr, res, lin, &r, e);
     }
     if (st == INS_OK) {
         run_result_of(cfg, res, lin, out);
-        if (series != NULL) {
-            *series = r;
+        if (ask->series != NULL) {
+            *ask->series = r;
         }
-        if (safety != NULL) {
-            safety_of(scene->tr, res, dep, safety);
+        if (ask->safety != NULL) {
+            safety_of(scene->tr, res, dep, ask->safety);
+        }
+        if (ask->worst != NULL) {
+            worst_stop_of(scene, res, ask->worst);
         }
     }
     free(dep);
@@ -531,12 +568,11 @@ static ins_status run_answers(const strapsim_scene *scene, const strapsim_run_op
     return st;
 }
 
-/* strapsim_run_safety (series, safety NULL: not asked), its NULLs named as the arguments of
- * call. */
+/* strapsim_run_worst_stop (what ask leaves NULL: not asked), its NULLs named as the arguments
+ * of call. */
 static strapsim_status run_with(const char *call, const strapsim_scene *scene,
                                 const strapsim_run_options *opt, strapsim_run_result *out,
-                                strapsim_series *series, strapsim_safety *safety,
-                                strapsim_error *err)
+                                const run_asked *ask, strapsim_error *err)
 {
     const strapsim_status given =
         need(err, call, "the scene and out", scene != NULL && out != NULL);
@@ -556,7 +592,7 @@ static strapsim_status run_with(const char *call, const strapsim_scene *scene,
         mc_outdir_close(&od, 0);
         return fail(err, st, &e);
     }
-    st = run_answers(scene, opt, &cfg, &res, &od, out, series, safety, &e);
+    st = run_answers(scene, opt, &cfg, &res, &od, out, ask, &e);
     mc_result_free(&res);
     return st == INS_OK ? STRAPSIM_OK : fail(err, st, &e);
 }
@@ -566,15 +602,16 @@ strapsim_status strapsim_run_series(const strapsim_scene *scene, const strapsim_
                                     strapsim_error *err)
 {
     const strapsim_status given = need(err, "strapsim_run_series", "the series", series != NULL);
-    return given != STRAPSIM_OK
-               ? given
-               : run_with("strapsim_run_series", scene, opt, out, series, NULL, err);
+    const run_asked ask = {.series = series};
+    return given != STRAPSIM_OK ? given
+                                : run_with("strapsim_run_series", scene, opt, out, &ask, err);
 }
 
 strapsim_status strapsim_run(const strapsim_scene *scene, const strapsim_run_options *opt,
                              strapsim_run_result *out, strapsim_error *err)
 {
-    return run_with("strapsim_run", scene, opt, out, NULL, NULL, err);
+    const run_asked ask = {0};
+    return run_with("strapsim_run", scene, opt, out, &ask, err);
 }
 
 strapsim_status strapsim_run_safety(const strapsim_scene *scene, const strapsim_run_options *opt,
@@ -582,9 +619,20 @@ strapsim_status strapsim_run_safety(const strapsim_scene *scene, const strapsim_
                                     strapsim_safety *safety, strapsim_error *err)
 {
     const strapsim_status given = need(err, "strapsim_run_safety", "safety", safety != NULL);
-    return given != STRAPSIM_OK
-               ? given
-               : run_with("strapsim_run_safety", scene, opt, out, series, safety, err);
+    const run_asked ask = {.series = series, .safety = safety};
+    return given != STRAPSIM_OK ? given
+                                : run_with("strapsim_run_safety", scene, opt, out, &ask, err);
+}
+
+strapsim_status strapsim_run_worst_stop(const strapsim_scene *scene,
+                                        const strapsim_run_options *opt, strapsim_run_result *out,
+                                        strapsim_series *series, strapsim_safety *safety,
+                                        strapsim_worst_stop *worst, strapsim_error *err)
+{
+    const strapsim_status given = need(err, "strapsim_run_worst_stop", "worst", worst != NULL);
+    const run_asked ask = {.series = series, .safety = safety, .worst = worst};
+    return given != STRAPSIM_OK ? given
+                                : run_with("strapsim_run_worst_stop", scene, opt, out, &ask, err);
 }
 
 void strapsim_series_free(strapsim_series *series)

@@ -41,7 +41,7 @@ extern "C" {
 #endif
 
 /* Version of this interface: what strapsim_api_version() returns. */
-#define STRAPSIM_API_VERSION 4
+#define STRAPSIM_API_VERSION 5
 
 /* Outcome of a call; the values of the library's ins_status. */
 typedef enum strapsim_status {
@@ -343,6 +343,46 @@ typedef struct strapsim_safety {
 strapsim_status strapsim_run_safety(const strapsim_scene *scene, const strapsim_run_options *opt,
                                     strapsim_run_result *out, strapsim_series *series,
                                     strapsim_safety *safety, strapsim_error *err);
+
+/* ---- since API version 5: each percentile's worst point over the stop ---- */
+
+/* The percentile levels of |error|: 50, 95, 99 and 99.73 % (the index of worst_m's rows). */
+enum { STRAPSIM_P50 = 0, STRAPSIM_P95, STRAPSIM_P99, STRAPSIM_P99_73 };
+#define STRAPSIM_N_PCT 4
+
+/* The radial (horizontal) error, the row after the five axes of strapsim_worst_stop. */
+#define STRAPSIM_RADIAL 5
+#define STRAPSIM_N_PCT_AXES 6
+
+/* summary.csv's worst_stop_* columns (and run --json's keys) of a run. */
+typedef struct strapsim_worst_stop {
+    int kept;                     /* 1: the run kept the grid of the stop; 0: every value NaN
+                                     (a run of more than 10^6 iterations times grid samples) */
+    double level[STRAPSIM_N_PCT]; /* 0.50, 0.95, 0.99, 0.9973 */
+    double worst_m[STRAPSIM_N_PCT_AXES][STRAPSIM_N_PCT];   /* [axis][level]: the largest
+                                      percentile of |error| of that axis (STRAPSIM_ALONG,
+                                      _CROSS, _DOWN; STRAPSIM_RADIAL: sqrt(north^2 + east^2))
+                                      over the grid of the stop (at most 100 samples, every
+                                      ceil((n-1)/100)-th counted back from the last) and the
+                                      last sample (m); NaN for north and east */
+    double worst_t_s[STRAPSIM_N_PCT_AXES][STRAPSIM_N_PCT]; /* its time since the first sample
+                                      (s), the earliest on a tie */
+} strapsim_worst_stop;
+
+/*
+ * strapsim_run_worst_stop - strapsim_run_safety (safety and series may be NULL) that also
+ * fills *worst with each percentile's worst point over the stop: the values of summary.csv's
+ * worst_stop_p50_m ... worst_stop_p99.73_t_s columns and of `strapsim run --json` for the
+ * same scene, iterations and seed (the percentiles are order statistics of the iterations'
+ * |error|, doc/statistics.md; their worst over the stop: doc/departure.md). Every run of the
+ * library keeps the iterations' |error| at the last sample and on the grid (32 bytes per
+ * iteration and sample); one too large for the machine's memory with them runs without
+ * (kept 0). Returns as strapsim_run; nothing is touched on failure. Since API version 5.
+ */
+strapsim_status strapsim_run_worst_stop(const strapsim_scene *scene,
+                                        const strapsim_run_options *opt, strapsim_run_result *out,
+                                        strapsim_series *series, strapsim_safety *safety,
+                                        strapsim_worst_stop *worst, strapsim_error *err);
 
 #ifdef __cplusplus
 }

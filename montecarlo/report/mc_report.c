@@ -971,3 +971,14 @@ ins_status mc_report_write_meta(const char *dir, const mc_report_meta *m, ins_er
     write_meta_json(&o, m);
     return mc_fmt_finish(&o, err);
 }
+
+int mc_report_worst_stop(const mc_report_in *in, double v_m[MC_PCT_N_CHAN][MC_REPORT_N_PCT],
+                         double t_s[MC_PCT_N_CHAN][MC_REPORT_N_PCT])
+{
+    _Static_assert(MC_REPORT_N_PCT == N_PCT_LEVELS, "summary.csv's levels");
+    stop_worst w;
+    stop_worst_of(in, &w);
+    memcpy(v_m, w.v_m, sizeof w.v_m);
+    memcpy(t_s, w.t_s, sizeof w.t_s);
+    return w.has;
+}

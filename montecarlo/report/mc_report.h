@@ -83,4 +83,19 @@ void mc_report_print(FILE *out, const mc_report_in *in);
  */
 void mc_report_print_json(FILE *out, const mc_report_in *in, const char *dir);
 
+/* The percentile levels of summary.csv: 50, 95, 99 and 99.73 %. */
+#define MC_REPORT_N_PCT 4
+
+/*
+ * mc_report_worst_stop - each percentile's worst point over the stop of in's run (in->tr,
+ * in->res): summary.csv's and run --json's worst_stop_* values, the largest percentile j of
+ * percentile channel c (MC_PCT_*: |along|, |cross|, |down|, radial) over the grid of the stop
+ * and the report times into v_m[c][j] (m) and its time since the first sample into t_s[c][j]
+ * (s; ties: the earliest). Returns 1, or 0 when the run kept no grid (a run without
+ * percentiles, above MC_GRID_MAX_ROWS iteration-samples, resumed from an older checkpoint) or
+ * memory is short: every value NaN then.
+ */
+int mc_report_worst_stop(const mc_report_in *in, double v_m[MC_PCT_N_CHAN][MC_REPORT_N_PCT],
+                         double t_s[MC_PCT_N_CHAN][MC_REPORT_N_PCT]);
+
 #endif

@@ -41,8 +41,10 @@ AXES = ("north", "east", "down", "along", "cross")
 MODES = ("free_inertial", "dead_reckoning", "ekf", "ekf_gnss")
 _N = len(AXES)
 _MESSAGE_BYTES = 4096
-_API_VERSION = 4
+_API_VERSION = 5
 _DEPARTURES = ("left", "right", "overrun")
+# The percentile levels of summary.csv's worst_stop_ columns, as they name them.
+_PCT_NAMES = ("p50", "p95", "p99", "p99.73")
 
 
 class StrapsimError(Exception):
@@ -92,6 +94,12 @@ class _Safety(ctypes.Structure):
     _fields_ = [("worst_3sigma_m", _Axes), ("worst_3sigma_t_s", _Axes), ("lane", ctypes.c_int),
                 ("departure", _Departure * len(_DEPARTURES)), ("exact_n_times", ctypes.c_size_t),
                 ("exact_grid_dt_s", ctypes.c_double), ("exact_note", ctypes.c_char * 256)]
+
+
+class _WorstStop(ctypes.Structure):
+    _fields_ = [("kept", ctypes.c_int), ("level", ctypes.c_double * len(_PCT_NAMES)),
+                ("worst_m", (ctypes.c_double * len(_PCT_NAMES)) * (_N + 1)),
+                ("worst_t_s", (ctypes.c_double * len(_PCT_NAMES)) * (_N + 1))]
 
 
 class _Term(ctypes.Structure):
@@ -161,6 +169,12 @@ def _load():
                                                ctypes.POINTER(_RunResult),
                                                ctypes.POINTER(_Series), ctypes.POINTER(_Safety),
                                                ctypes.POINTER(_Error)]),
+        "strapsim_run_worst_stop": (ctypes.c_int, [P, ctypes.POINTER(_RunOptions),
+                                                   ctypes.POINTER(_RunResult),
+                                                   ctypes.POINTER(_Series),
+                                                   ctypes.POINTER(_Safety),
+                                                   ctypes.POINTER(_WorstStop),
+                                                   ctypes.POINTER(_Error)]),
         "strapsim_series_free": (None, [ctypes.POINTER(_Series)]),
         "strapsim_scene_free": (None, [P]),
         "strapsim_scene_name": (ctypes.c_char_p, [P]),
@@ -220,6 +234,16 @@ def data_dir():
 def default_scene():
     """The scene `strapsim run` runs when given none."""
     return _path_of(_lib.strapsim_default_scene)
+
+
+def _worst_stop_keys(ws, row):
+    """Row row of ws (an axis, or the radial error after them) as run --json's worst_stop_
+    keys: {"worst_stop_p50_m": ..., "worst_stop_p50_t_s": ..., ...}."""
+    out = {}
+    for j, name in enumerate(_PCT_NAMES):
+        out["worst_stop_%s_m" % name] = ws.worst_m[row][j]
+        out["worst_stop_%s_t_s" % name] = ws.worst_t_s[row][j]
+    return out
 
 
 def _channels(values):
@@ -561,13 +585,17 @@ class Scene:
         ({"left"|"right"|"overrun": {"margin_m", "p_mc", "p_mc_ci95_lo",
         "p_mc_ci95_hi", "p_exact", "p_exact_err3", "n_times", "mc_count"}}, the
         asked ones, as `run --json`; doc/departure.md) and, where the exact
-        answer is missing, "departure_note" saying why.
+        answer is missing, "departure_note" saying why. Each axis and "radial" (the
+        horizontal error) have each percentile's worst point over the stop
+        ("worst_stop_p50_m", "worst_stop_p50_t_s", ... "worst_stop_p99.73_t_s":
+        summary.csv's columns; NaN for north and east, and for every axis of a run
+        too large to keep the grid of the stop).
         """
-        err, res, sr, sf = _Error(), _RunResult(), _Series(), _Safety()
+        err, res, sr, sf, ws = _Error(), _RunResult(), _Series(), _Safety(), _WorstStop()
         opt = _options(iterations, seed, threads, output_dir)
-        _check(self._call(_lib.strapsim_run_safety, ctypes.byref(opt), ctypes.byref(res),
+        _check(self._call(_lib.strapsim_run_worst_stop, ctypes.byref(opt), ctypes.byref(res),
                           ctypes.byref(sr) if series else None, ctypes.byref(sf),
-                          ctypes.byref(err)), err)
+                          ctypes.byref(ws), ctypes.byref(err)), err)
         try:
             out = {"scene": self.name}
             out.update({k: getattr(res, k) for k in ("iterations", "seed", "threads", "wall_s",
@@ -580,6 +608,9 @@ class Scene:
             values["worst_3sigma_m"] = sf.worst_3sigma_m
             values["worst_3sigma_t_s"] = sf.worst_3sigma_t_s
             out["channels"] = _channels(values)
+            for i, a in enumerate(AXES):
+                out["channels"][a].update(_worst_stop_keys(ws, i))
+            out["radial"] = _worst_stop_keys(ws, _N)
             if sf.lane:
                 out["departure"] = _departure_dict(sf)
                 note = sf.exact_note.decode("utf-8", "replace")
