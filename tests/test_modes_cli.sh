@@ -8,6 +8,18 @@
 # iterations (one driver runs both, the free_inertial row on the same streams:
 # tests/test_odo.c), so the final along/cross sigma agree to the printed
 # digits (relative 1e-8 for %.9g); the files and their shapes; bad input.
+#
+# A scene with a gnss: receiver (navigation mode ekf_gnss: a drive of 10 s,
+# then a 4 s stop, doc/gnss.md) adds the row ekf_gnss. Its 1 sigma along and
+# cross at the end, absolute and since the outage, are those of strapsim run
+# of the same scene, iterations and seed (summary.csv, %.10g; its
+# gnss_handover.csv, %.9g): relative 1e-8, as above. The other rows run the
+# stop alone: the free-inertial row is strapsim run of the same scene without
+# gnss: in mode free_inertial (the loader cuts its trajectory at outage_s),
+# its pre-period 0 s as the ekf_gnss scene's: the same streams, 1e-8. With
+# gnss.stop: dead_reckoning the row has no exact budget, and says so; a scene
+# without gnss: has no such row, and a line (and --json's ekf_gnss_omitted)
+# says why.
 set -u
 . "$(dirname "$0")/lib.sh"
 t_setup modes "$@"
@@ -37,6 +49,9 @@ check "the DR mean beyond its sigma is printed" \
   grep -q '^dead_reckoning: mean error along -[0-9.]* m (fixed terms: slip and model), larger than its 1 sigma' \
   "$tmp/m.out"
 check "no non-finite" no_nonfinite "$tmp/m"
+check "no ekf_gnss row without gnss:, and why" \
+  grep -q '^ekf_gnss: no row: the scene has no gnss: section' "$tmp/m.out"
+check "no ekf_gnss row in the table" sh -c "! grep -q '^  ekf_gnss ' '$tmp/m.out'"
 
 "$exe" run "$root/scenarios/aggressive_in_lane_stop.yaml" -n 6 -q -t 2 --no-cv \
   --no-percentiles -o "$tmp/r" >"$tmp/r.out" 2>"$tmp/r.err"
@@ -49,6 +64,89 @@ a_r=$(tail -1 "$tmp/r/error_vs_time.csv" | cut -d, -f"$(col along_sigma_m)")
 c_r=$(tail -1 "$tmp/r/error_vs_time.csv" | cut -d, -f"$(col cross_sigma_m)")
 check "free-inertial along = run's ($a_m, $a_r)" rel_close "$a_m" "$a_r" 1e-8
 check "free-inertial cross = run's ($c_m, $c_r)" rel_close "$c_m" "$c_r" 1e-8
+
+# the fused filter's row: a GNSS-aided drive of 10 s, then a 4 s stop at 100 Hz
+cat >"$tmp/drive.yaml" <<'EOF2'
+name: short drive, then a stop
+fs_hz: 100
+duration_s: 14
+road: {heading_deg: 0}
+speed:
+  v0_kmh: 100
+  stop: {start_s: 10, onset_s: 0.5, release_s: 0.5, at_s: 14}
+lateral:
+  path:
+    - {start_m: 50, length_m: 120, offset_m: 3.5}
+EOF2
+(cd "$tmp" && "$exe" generate drive.yaml -o drive.csv -q)
+check "the drive generated" [ -s "$tmp/drive.csv" ]
+cat >"$tmp/fi.yaml" <<'EOF2'
+trajectory: drive.csv
+imu:
+  gyro: {arw_mdps_rthz: 5, bis_dph: 5}
+  accel: {vrw_ug_rthz: 200, bis_ug: 50}
+outage_s: 10
+outputs: [error_vs_time, summary]
+EOF2
+cp "$tmp/fi.yaml" "$tmp/g.yaml"
+printf 'navigation: {mode: ekf_gnss}\ngnss: {preset: dgnss, lever_arm_m: [1.0, 0.0, -1.2]}\n' \
+  >>"$tmp/g.yaml"
+printf 'noise: {pre_period_s: 0}\n' >>"$tmp/fi.yaml"
+"$exe" modes "$tmp/g.yaml" -n 8 -s 3 -q -t 2 --ekf-budget-iterations 0 -o "$tmp/mg" \
+  >"$tmp/mg.out" 2>"$tmp/mg.err"
+check "modes of an ekf_gnss scene exit 0" [ $? -eq 0 ]
+check "the ekf_gnss row printed" grep -q '^  ekf_gnss ' "$tmp/mg.out"
+check "what the ekf_gnss row is" grep -q '^ekf_gnss: the filter GNSS-aided over the drive (10.000 s' \
+  "$tmp/mg.out"
+check "the table at the stop's end (4 s after the outage)" \
+  grep -q 'position error at t = 4.000 s' "$tmp/mg.out"
+check "thirteen columns" awk -F, 'NR == 1 && NF != 13 { exit 1 }' "$tmp/mg/modes.csv"
+check "rows = the stop's samples + header" [ "$(wc -l <"$tmp/mg/modes.csv")" -eq 402 ]
+check "ekf_gnss's exact budget" grep -q '^ekf_gnss,gnss_pos_GM,' "$tmp/mg/modes_budget.csv"
+"$exe" run "$tmp/g.yaml" -n 8 -s 3 -q -t 2 --no-cv --no-percentiles -o "$tmp/rg" >/dev/null 2>&1
+check "run of the ekf_gnss scene exit 0" [ $? -eq 0 ]
+"$exe" run "$tmp/fi.yaml" -n 8 -s 3 -q -t 2 --no-cv --no-percentiles -o "$tmp/rf" >/dev/null 2>&1
+check "run of its free-inertial stop exit 0" [ $? -eq 0 ]
+mcol() { head -1 "$tmp/mg/modes.csv" | tr ',' '\n' | grep -n -x "$1" | cut -d: -f1; }
+mlast() { tail -1 "$tmp/mg/modes.csv" | cut -d, -f"$(mcol "$1")"; }
+srow() { awk -F, -v a="$2" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i } $1 == a { print $c["sigma_m"] }' "$1/summary.csv"; }
+hcol() { head -1 "$tmp/rg/gnss_handover.csv" | tr ',' '\n' | grep -n -x "$1" | cut -d: -f1; }
+hlast() { tail -1 "$tmp/rg/gnss_handover.csv" | cut -d, -f"$(hcol "$1")"; }
+for ax in along cross; do
+  a=$(mlast "ekf_gnss_${ax}_sigma_m")
+  b=$(srow "$tmp/rg" "$ax")
+  check "ekf_gnss $ax = run's ($a, $b)" rel_close "$a" "$b" 1e-8
+  a=$(mlast "ekf_gnss_since_outage_${ax}_sigma_m")
+  b=$(hlast "since_outage_${ax}_sigma_m")
+  check "ekf_gnss since the outage $ax = run's gnss_handover.csv ($a, $b)" rel_close "$a" "$b" 1e-8
+  a=$(mlast "free_inertial_${ax}_sigma_m")
+  b=$(srow "$tmp/rf" "$ax")
+  check "free inertial $ax = run's of the stop alone ($a, $b)" rel_close "$a" "$b" 1e-8
+done
+"$exe" modes "$tmp/g.yaml" -n 4 -s 3 -q -t 2 --ekf-budget-iterations 0 -o "$tmp/mj" --json \
+  >"$tmp/mj.json" 2>/dev/null
+check "--json: four modes, ekf_gnss_omitted null" python3 -c "
+import json, sys
+o = json.load(open(sys.argv[1]))
+m = [x['mode'] for x in o['modes']]
+g = o['modes'][3]['channels']['cross']
+sys.exit(not (m == ['free_inertial', 'dead_reckoning', 'ekf', 'ekf_gnss']
+              and o['ekf_gnss_omitted'] is None and g['since_outage_sigma_m'] > 0
+              and o['modes'][3]['budget'] == 'exact'))" "$tmp/mj.json"
+"$exe" modes "$tmp/g.yaml" -n 4 -s 3 -q -t 2 --ekf-budget-iterations 0 -o "$tmp/md" \
+  --set gnss.stop=dead_reckoning >"$tmp/md.out" 2>&1
+check "gnss.stop: dead_reckoning exit 0" [ $? -eq 0 ]
+check "gnss.stop: dead_reckoning: no exact budget, and why" \
+  grep -q '^ekf_gnss: no exact budget: gnss.stop: dead_reckoning' "$tmp/md.out"
+check "gnss.stop: dead_reckoning: the row's dominant is (no budget)" \
+  grep -q '^  ekf_gnss .*(no budget)' "$tmp/md.out"
+"$exe" modes "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" -n 4 -q -t 2 \
+  --ekf-budget-iterations 0 -o "$tmp/mn" --json >"$tmp/mn.json" 2>/dev/null
+check "--json without gnss: the reason" python3 -c "
+import json, sys
+o = json.load(open(sys.argv[1]))
+sys.exit(not (len(o['modes']) == 3 and 'no gnss: section' in o['ekf_gnss_omitted']))" \
+  "$tmp/mn.json"
 
 "$exe" modes "$root/tests/bad/scene_ekf_nhc_zero.yaml" -o "$tmp/bad" >/dev/null 2>"$tmp/b.err"
 check "bad scene exit 2" [ $? -eq 2 ]

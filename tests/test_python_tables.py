@@ -20,7 +20,9 @@ their own code in montecarlo/cli/. Each check compares the two paths:
     `modes --json --ekf-budget-iterations 0` with the same iterations and
     seed: the Monte Carlo's 1 sigma along and cross of the three modes to
     1e-9 relative (the command prints %.10g, the module has the doubles),
-    the dominant terms of the two exact budgets equal;
+    the dominant terms of the two exact budgets equal; its ekf_gnss_omitted the
+    command's text (a scene without gnss: has no ekf_gnss row); modes() of an
+    ekf_gnss scene refused (its rows are the command's alone);
   - the module's dicts hold the keys of doc/output.md (the json module
     parses them; numpy or pandas are not needed: the test runs with them
     hidden too);
@@ -127,6 +129,14 @@ with tempfile.TemporaryDirectory(prefix="strapsim-python-tables.") as tmp:
            "modes: the dominant terms of the exact budgets = the command's")
     expect([m["budget"] for m in got["modes"]] == ["exact", "exact", None],
            "modes: exact budgets for free inertial and dead reckoning, none for the EKF here")
+    expect(got["ekf_gnss_omitted"] == want["ekf_gnss_omitted"] and
+           all(m["channels"][a]["since_outage_sigma_m"] is None for m in got["modes"]
+               for a in ("along", "cross")),
+           "modes: no ekf_gnss row without gnss:, and the command's reason")
+    fused = strapsim.Scene(ekf, set={"navigation.mode": "ekf_gnss", "gnss.preset": "spp",
+                                     "outage_s": 2, "noise.pre_period_s": 0})
+    raises(lambda: fused.modes(iterations=2), ["Scene.modes", "ekf_gnss", "strapsim modes"],
+           "modes of an ekf_gnss scene: the command's alone")
     raises(lambda: strapsim.Scene(ekf, mode="kalman"), ["mode", "kalman"],
            "Scene(mode='kalman')")
     fi = strapsim.Scene(ekf, mode="free_inertial")

@@ -34,6 +34,13 @@
 _Static_assert(MC_GRAVITY_WGS84 == TRAJ_GRAVITY_WGS84, "gravity: wgs84 is one value");
 _Static_assert(TRAJ_GRAVITY_ON == 1 && TRAJ_GRAVITY_OFF == 0, "gravity: on | off are 1 | 0");
 
+/* The sample of t nearest to scene->outage_s (0 when it is before the first), where the stop
+ * starts. */
+static size_t outage_sample(const mc_scene *scene, const traj *t)
+{
+    return (size_t)llround(fmax((scene->outage_s - t->t_s[0]) / t->dt_s, 0.0));
+}
+
 /*
  * A drive before the outage (scene outage_s, mc_scene.h): *tr replaced by its samples from
  * the one nearest to outage_s on, its time since then; refused, at the key's place, when
@@ -72,7 +79,7 @@ static ins_status cut_at_outage(const char *scene_path, const mc_scene *scene, t
         }
         return INS_OK;
     }
-    const size_t k0 = (size_t)llround(fmax(k, 0.0));
+    const size_t k0 = outage_sample(scene, t);
     if (k0 == 0) {
         return INS_OK;
     }
@@ -261,4 +268,23 @@ const char *mc_default_scene(char *buf, size_t size)
         snprintf(buf, size, "%s/scenarios/%s", mc_data_dir(dir, sizeof dir), MC_DEFAULT_SCENE);
     }
     return buf;
+}
+
+ins_status mc_load_stop(const mc_scene *scene, const traj *drive, traj **stop, traj_nav_input *nav,
+                        ins_err *err)
+{
+    /* as cut_at_outage for a scene of another mode, after the gravity: it scales every
+       sample by one factor, so cutting before or after gives the same samples */
+    traj *t = traj_from_sample(drive, outage_sample(scene, drive));
+    if (t == NULL) {
+        ins_err_set(err, "%s: the stop after outage_s: out of memory", scene->path);
+        return INS_ERR_NOMEM;
+    }
+    ins_status st = traj_nav_input_make(t, (traj_gravity)scene->gravity_on, nav, err);
+    if (st != INS_OK) {
+        traj_free(t);
+        return st;
+    }
+    *stop = t;
+    return INS_OK;
 }

@@ -48,6 +48,17 @@ ins_status mc_load_inputs_ex(const char *scene_path, const mc_scene_sets *sets, 
                              traj **tr, traj_nav_input *nav, int consistency, ins_err *err);
 
 /*
+ * mc_load_stop - the stop of a drive before the outage (a scene in navigation mode ekf_gnss,
+ * whose trajectory drive the loader kept whole): a new trajectory of drive's samples from the
+ * one nearest to scene->outage_s on, its time since then, as the loader cuts the trajectory of
+ * a scene in any other mode, and its prepared input (traj_nav.h) with the scene's gravity.
+ * Returns INS_OK with *stop (traj_free) and *nav (traj_nav_input_free), or INS_ERR_NOMEM
+ * (nothing to free then). The scene of `strapsim modes`' other rows (cli/cmd_modes.c).
+ */
+ins_status mc_load_stop(const mc_scene *scene, const traj *drive, traj **stop, traj_nav_input *nav,
+                        ins_err *err);
+
+/*
  * mc_data_dir - the folder that holds the shipped scenarios/ and
  * trajectories/, into buf (size bytes): $STRAPSIM_DATA_DIR when set and not
  * empty; else, for the executable of the build tree, the source tree; else

@@ -43,6 +43,10 @@ _N = len(AXES)
 _MESSAGE_BYTES = 4096
 _API_VERSION = 5
 _DEPARTURES = ("left", "right", "overrun")
+# Why `strapsim modes` has no ekf_gnss row for a scene without a receiver (its --json's
+# ekf_gnss_omitted, cli/cmd_modes.c).
+_GNSS_OMITTED = ("the scene has no gnss: section (a receiver and outage_s: the fused filter's "
+                 "drive before the stop, doc/gnss.md)")
 # The percentile levels of summary.csv's worst_stop_ columns, as they name them.
 _PCT_NAMES = ("p50", "p95", "p99", "p99.73")
 
@@ -659,11 +663,23 @@ class Scene:
         `modes --json` (doc/output.md) for what these runs give: each mode's 1 sigma
         and 3 sigma along and cross at the end, and for free inertial and dead reckoning the
         exact budget (predict()) with its dominant terms. The EKF's per-source budget and
-        NEES are the command's alone (`strapsim modes`): here its budget is None.
+        NEES are the command's alone (`strapsim modes`): here its budget is None. A scene
+        in navigation mode ekf_gnss (a gnss: receiver) is refused: its rows (the stop cut from
+        the drive, and the fused filter's) are the command's alone; "ekf_gnss_omitted" says
+        why the others have no ekf_gnss row, as `modes --json`.
         """
-        out = {"scene": self.name, "iterations": None, "seed": None, "t_s": None, "modes": []}
+        out = {"scene": self.name, "iterations": None, "seed": None, "t_s": None, "modes": [],
+               "ekf_gnss_omitted": _GNSS_OMITTED}
         for mode in MODES[:3]:
-            s = Scene(self.path, set=self._set, imu=self._imu, mode=mode)
+            try:
+                s = Scene(self.path, set=self._set, imu=self._imu, mode=mode)
+            except StrapsimError as e:
+                if "is in navigation mode ekf_gnss" not in e.message:
+                    raise
+                raise StrapsimError(1, "Scene.modes: %s is a scene in navigation mode ekf_gnss: "
+                                    "its rows are strapsim modes' alone (expected a scene "
+                                    "without gnss:, or `strapsim modes SCENE`)"
+                                    % self.path) from None
             try:
                 r = s.run(iterations=iterations, seed=seed, threads=threads)
                 p = s.predict() if mode != "ekf" else None
@@ -701,7 +717,8 @@ def _mode_dict(mode, r, p):
         if p is not None:
             best = max(p["terms"], key=lambda t: _share(p, t, a) or -1.0, default=None)
             dominant = best["name"] if best is not None and _share(p, best, a) else None
-        channels[a] = {"sigma_m": s, "3sigma_m": 3.0 * s, "dominant": dominant}
+        channels[a] = {"sigma_m": s, "3sigma_m": 3.0 * s, "since_outage_sigma_m": None,
+                       "dominant": dominant}
     return {"mode": mode, "iterations": r["iterations"], "channels": channels,
             "budget": "exact" if p is not None else None, "nees_h_mean": None,
             "terms": [row(t) for t in p["terms"]] if p is not None else [],
