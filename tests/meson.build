@@ -83,6 +83,10 @@ test('api_mode_gnss', executable('test_api_mode_gnss', 'test_api_mode_gnss.c',
 test('api_json', executable('test_api_json', 'test_api_json.c',
     dependencies : [libstrapsim_dep, cmocka_dep],
     c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']), env : test_env)
+# Each percentile's worst over the stop (API version 5) against the summary.csv it writes.
+test('api_worst_stop', executable('test_api_worst_stop', 'test_api_worst_stop.c',
+    dependencies : [libstrapsim_dep, cmocka_dep],
+    c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']), env : test_env)
 # Exact departures on several threads at once: the sequential answers (FFTW's planner lock).
 test('api_threads', executable('test_api_threads', 'test_api_threads.c',
     dependencies : [libstrapsim_dep, cmocka_dep, threads_dep],
