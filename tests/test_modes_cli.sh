@@ -19,7 +19,7 @@
 # its pre-period 0 s as the ekf_gnss scene's: the same streams, 1e-8. With
 # gnss.stop: dead_reckoning the row has no exact budget, and says so; a scene
 # without gnss: has no such row, and a line (and --json's ekf_gnss_omitted)
-# says why.
+# says why. With gnuplot, --plot draws the row's two curves.
 set -u
 . "$(dirname "$0")/lib.sh"
 t_setup modes "$@"
@@ -140,6 +140,13 @@ check "gnss.stop: dead_reckoning: no exact budget, and why" \
   grep -q '^ekf_gnss: no exact budget: gnss.stop: dead_reckoning' "$tmp/md.out"
 check "gnss.stop: dead_reckoning: the row's dominant is (no budget)" \
   grep -q '^  ekf_gnss .*(no budget)' "$tmp/md.out"
+if command -v gnuplot >/dev/null 2>&1; then
+  "$exe" modes "$tmp/g.yaml" -n 4 -s 3 -q -t 2 --ekf-budget-iterations 0 -o "$tmp/mp" --plot \
+    >/dev/null 2>&1
+  check "--plot draws ekf_gnss, absolute and since the outage" sh -c "
+    grep -q 'ekf_gnss_cross_sigma_m' '$tmp/mp/modes.gp' &&
+    grep -q 'ekf_gnss_since_outage_cross_sigma_m' '$tmp/mp/modes.gp' && [ -s '$tmp/mp/modes.svg' ]"
+fi
 "$exe" modes "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" -n 4 -q -t 2 \
   --ekf-budget-iterations 0 -o "$tmp/mn" --json >"$tmp/mn.json" 2>/dev/null
 check "--json without gnss: the reason" python3 -c "

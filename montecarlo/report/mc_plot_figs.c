@@ -1114,7 +1114,9 @@ static void gp_compare(ins_outfile *o, const mc_plot_ctx *c)
 /*
  * Figure 8: `strapsim modes`: 3σ along (top) and cross (bottom) against time
  * of the three navigation modes, the EKF's own 3σ (its covariance) dashed
- * beside its Monte Carlo, and the requirement line (modes --limit-m).
+ * beside its Monte Carlo, the fused filter's (ekf_gnss, when modes.csv has
+ * it: absolute, and since the outage dashed), and the requirement line
+ * (modes --limit-m).
  */
 static void gp_modes_panel(ins_outfile *o, const mc_plot_ctx *c, const char *chan, int bottom)
 {
@@ -1135,6 +1137,15 @@ static void gp_modes_panel(ins_outfile *o, const mc_plot_ctx *c, const char *cha
                        ", \\\n     \"%s\" using 1:(3*column(\"ekf_filter_%s_sigma_m\")) with "
                        "lines lw 2 dt 2 lc \"#2ca02c\" title \"EKF (its own covariance)\"",
                        c->fig->csv, chan);
+    if (has_column(c, "ekf_gnss_along_sigma_m")) { /* a scene with a gnss: receiver */
+        ins_outfile_printf(o,
+                           ", \\\n     \"%s\" using 1:(3*column(\"ekf_gnss_%s_sigma_m\")) with "
+                           "lines lw 2.5 lc \"#9467bd\" title \"GNSS-aided drive, then the stop "
+                           "(absolute)\", \\\n     \"%s\" using "
+                           "1:(3*column(\"ekf_gnss_since_outage_%s_sigma_m\")) with lines lw 2 "
+                           "dt 2 lc \"#9467bd\" title \"the same, since the outage\"",
+                           c->fig->csv, chan, c->fig->csv, chan);
+    }
     gp_limit_line(o, c);
 }
 
