@@ -59,6 +59,7 @@ unit_tests = {
   'nees_verdict' : [mc_dep],
   'driver' : [mc_dep],
   'departure' : [mc_dep],
+  'stop_worst' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',

@@ -49,12 +49,13 @@ static void normal_free(dep_normal *d)
     INS_FREE_EACH(d->k, d->h, d->w, d->g, d->c, d->mean);
 }
 
-/* The grid and output rows of tr into d; INS_ERR_NOMEM. */
-static ins_status normal_alloc(const traj *tr, dep_normal *d, ins_err *err)
+/* The grid of the stop (from sample k0, mc_mode_stop_first) and output rows of tr into d;
+ * INS_ERR_NOMEM. */
+static ins_status normal_alloc(const traj *tr, size_t k0, dep_normal *d, ins_err *err)
 {
     memset(d, 0, sizeof *d);
     d->n = tr->n;
-    d->m = mc_run_grid_n(tr->n); /* the grid of the stop, as the run's percentiles */
+    d->m = mc_run_grid_n(tr->n - k0); /* the grid of the stop, as the run's percentiles */
     const size_t q = 2 * d->m;
     d->k = malloc(q * sizeof *d->k);
     d->h = calloc(q * 9, sizeof *d->h);
@@ -69,7 +70,7 @@ static ins_status normal_alloc(const traj *tr, dep_normal *d, ins_err *err)
     }
     for (size_t r = 0; r < d->m; ++r) {
         /* the last grid sample is the trajectory's last */
-        d->k[r] = d->k[d->m + r] = mc_run_grid_step(tr->n, r);
+        d->k[r] = d->k[d->m + r] = k0 + mc_run_grid_step(tr->n - k0, r);
         const double yaw = tr->att_rad[3 * d->k[r] + 2], c = cos(yaw), s = sin(yaw);
         double *hc = d->h + 9 * r, *ha = d->h + 9 * (d->m + r);
         hc[0] = -s, hc[1] = c; /* cross = −δN·sinψ + δE·cosψ (mc_run.h) */
@@ -390,7 +391,10 @@ static ins_status normal_of(const mc_scene *scene, const traj *tr, dep_normal *d
     ins_linear *own = NULL;
     mc_odo_models odo;
     st = model_of(scene, &nav, &md, &own, &odo, err);
-    const int made = st == INS_OK && (st = normal_alloc(tr, d, err)) == INS_OK;
+    const int made =
+        st == INS_OK &&
+        (st = normal_alloc(tr, mc_mode_stop_first(mc_mode_of(scene->nav_mode), scene, tr), d,
+                           err)) == INS_OK;
     if (st == INS_OK && md.lin == NULL) {
         st = ekf_weights(scene, &nav, &md, d, err);
     } else if (st == INS_OK && md.odo != NULL) {

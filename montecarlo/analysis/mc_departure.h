@@ -53,8 +53,9 @@ typedef struct mc_departure_exact {
 } mc_departure_exact;
 
 /*
- * mc_departure_exact_run - the exact answers for scene->lane on tr: the grid is every
- * ⌈(n−1)/MC_DEP_MAX_TIMES⌉-th sample after the first (the last included; mc_run_grid_n,
+ * mc_departure_exact_run - the exact answers for scene->lane on tr: the grid is the stop's
+ * (mc_run.h: of its m = n − k0 samples, k0 = mc_mode_stop_first of the scene's mode, every
+ * ⌈(m−1)/MC_DEP_MAX_TIMES⌉-th sample after k0, the last included; mc_run_grid_n,
  * mc_run_grid_step), the mean and
  * covariance of the along- and cross-track error there from every term of the scene
  * (noise terms by ins_linear_output_cov with mc_predict_term_stats, initial errors by

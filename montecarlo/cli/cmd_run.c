@@ -297,7 +297,8 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
         return st;
     }
     /* percentile rows, then the checkpoint */
-    mc_pct_sink psink = {&sink, a->stats, mc_run_grid_n(cfg->tr->n)};
+    const size_t grid_first = mc_run_stop_first(cfg);
+    mc_pct_sink psink = {&sink, a->stats, mc_run_grid_n(cfg->tr->n - grid_first), grid_first};
     mc_run_resume r = {
         .start_acc = rs->start,
         .start_block = rs->start != NULL ? rs->saved.blocks : 0,

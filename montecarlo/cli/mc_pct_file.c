@@ -14,7 +14,7 @@
 
 /* The file's text without its checksum line, in a memory stream; NULL when out of memory. */
 static char *format_pct(const mc_ckpt_info *info, long blocks, const mc_run_stats *st,
-                        size_t grid_m, size_t *len)
+                        size_t grid_m, size_t grid_first, size_t *len)
 {
     char *buf = NULL;
     FILE *m = open_memstream(&buf, len);
@@ -35,10 +35,15 @@ static char *format_pct(const mc_ckpt_info *info, long blocks, const mc_run_stat
         bad = fprintf(m, "%a%c", st->pct_buf[i], (i + 1) % per_row ? ' ' : '\n') < 0;
     }
     /* the grid of the stop's rows (each percentile's worst over the stop), when kept: an
-       older reader stops before them (the checksum covers them all the same) */
+       older reader stops before them (the checksum covers them all the same); a stop that
+       begins after the first sample (ekf_gnss) names its first sample, in a section that an
+       older reader does not look for (its grid was the whole drive's) */
     const size_t per_grid = grid_m * MC_PCT_N_CHAN;
-    bad = bad ||
-          (st->grid_buf != NULL && fprintf(m, "grid: %zu %zu %zu\n", grid_m, rows, per_grid) < 0);
+    if (st->grid_buf != NULL && !bad) {
+        bad = (grid_first > 0
+                   ? fprintf(m, "grid_from: %zu %zu %zu %zu\n", grid_first, grid_m, rows, per_grid)
+                   : fprintf(m, "grid: %zu %zu %zu\n", grid_m, rows, per_grid)) < 0;
+    }
     for (size_t i = 0; st->grid_buf != NULL && i < rows * per_grid && !bad; ++i) {
         bad = fprintf(m, "%a%c", st->grid_buf[i], (i + 1) % per_grid ? ' ' : '\n') < 0;
     }
@@ -50,10 +55,10 @@ static char *format_pct(const mc_ckpt_info *info, long blocks, const mc_run_stat
 }
 
 static ins_status pct_write(const char *dir, const mc_ckpt_info *info, long blocks,
-                            const mc_run_stats *st, size_t grid_m, ins_err *err)
+                            const mc_run_stats *st, size_t grid_m, size_t grid_first, ins_err *err)
 {
     size_t len = 0;
-    char *text = format_pct(info, blocks, st, grid_m, &len);
+    char *text = format_pct(info, blocks, st, grid_m, grid_first, &len);
     if (text == NULL) {
         ins_err_set(err, "%s/%s: out of memory formatting the percentile samples", dir,
                     MC_PCT_FILE);
@@ -73,7 +78,8 @@ ins_status mc_pct_checkpoint(void *ctx, const mc_acc *total, long blocks, ins_er
     if (st != NULL && st->percentiles && st->pct_buf != NULL) {
         s = ins_outfile_mkdir_p(ps->ckpt->dir, &e);
         if (s == INS_OK) {
-            s = pct_write(ps->ckpt->dir, &ps->ckpt->info, blocks, st, ps->grid_m, &e);
+            s = pct_write(ps->ckpt->dir, &ps->ckpt->info, blocks, st, ps->grid_m, ps->grid_first,
+                          &e);
         }
     }
     ins_status r = mc_ckpt_callback(ps->ckpt, total, blocks, err);
@@ -176,14 +182,19 @@ static int checksum_ok(char *text, size_t len)
 }
 
 /* The grid section after the values at p: its rows into grid (1), or 0 when the file has
- * none or another grid (an older strapsim's file, another trajectory length). */
-static int read_grid(const char *p, const mc_ckpt_info *info, size_t grid_m, double *grid)
+ * none or another grid (an older strapsim's file, another trajectory length, another first
+ * sample). */
+static int read_grid(const char *p, const mc_ckpt_info *info, size_t grid_m, size_t grid_first,
+                     double *grid)
 {
-    size_t m = 0, rows = 0, per = 0;
+    size_t m = 0, rows = 0, per = 0, first = 0;
     int used = 0;
-    if (grid == NULL || sscanf(p, " grid: %zu %zu %zu\n%n", &m, &rows, &per, &used) != 3 ||
-        m != grid_m || per != grid_m * MC_PCT_N_CHAN ||
-        rows < (size_t)info->blocks * MC_BLOCK_ITERATIONS) {
+    const int got =
+        grid_first > 0
+            ? sscanf(p, " grid_from: %zu %zu %zu %zu\n%n", &first, &m, &rows, &per, &used) - 1
+            : sscanf(p, " grid: %zu %zu %zu\n%n", &m, &rows, &per, &used);
+    if (grid == NULL || got != 3 || first != grid_first || m != grid_m ||
+        per != grid_m * MC_PCT_N_CHAN || rows < (size_t)info->blocks * MC_BLOCK_ITERATIONS) {
         return 0;
     }
     p += used;
@@ -201,7 +212,8 @@ static int read_grid(const char *p, const mc_ckpt_info *info, size_t grid_m, dou
 }
 
 ins_status mc_pct_read(const char *dir, const mc_ckpt_info *info, const size_t *steps, size_t n_rep,
-                       double *pct, size_t grid_m, double *grid, int *grid_ok, ins_err *err)
+                       double *pct, size_t grid_m, size_t grid_first, double *grid, int *grid_ok,
+                       ins_err *err)
 {
     *grid_ok = 0;
     char path[4200];
@@ -233,8 +245,8 @@ ins_status mc_pct_read(const char *dir, const mc_ckpt_info *info, const size_t *
         p = end;
     }
     /* after all the file's report-time rows (it may hold more blocks than the checkpoint) */
-    const char *g = s == INS_OK ? strstr(p, "\ngrid: ") : NULL;
-    *grid_ok = g != NULL && read_grid(g, info, grid_m, grid);
+    const char *g = s == INS_OK ? strstr(p, grid_first > 0 ? "\ngrid_from: " : "\ngrid: ") : NULL;
+    *grid_ok = g != NULL && read_grid(g, info, grid_m, grid_first, grid);
     free(text);
     return s;
 }

@@ -12,7 +12,9 @@
  *   data: 1000 8                      rows, values per row (steps · 4 channels)
  *   0x1.2p-3 ...                      one line per iteration (C99 %a: exact)
  *   grid: 100 1000 400                the grid of the stop (mc_run_grid_n samples), rows,
- *   0x1.2p-3 ...                      values per row (samples · 4), one line per iteration
+ *   0x1.2p-3 ...                      values per row (samples · 4), one line per iteration;
+ *                                     a stop from sample K > 0 (mc_run_stop_first, mode
+ *                                     ekf_gnss): grid_from: K 100 1000 400
  *   checksum: 0123456789abcdef        FNV-1a 64 of every byte before this line
  *
  * The grid section (each percentile's worst over the stop) is absent from the
@@ -35,6 +37,7 @@ typedef struct mc_pct_sink {
     const mc_run_stats *stats; /* percentiles with pct_buf: the rows written */
     size_t grid_m;             /* with stats->grid_buf: the grid of the stop's samples
                                   (mc_run_grid_n), whose rows follow the report times' */
+    size_t grid_first;         /* the stop's first sample (mc_run_stop_first) */
 } mc_pct_sink;
 
 /*
@@ -51,12 +54,13 @@ ins_status mc_pct_checkpoint(void *ctx, const mc_acc *total, long blocks, ins_er
  * info (same identity, at least info->blocks blocks) with the report steps
  * steps[0..n_rep): rows [0, info->blocks·50) into pct (iterations rows of
  * n_rep·MC_PCT_N_CHAN); and, when grid is not NULL and the file has a grid
- * section of grid_m samples, its rows [0, info->blocks·50) into grid (*grid_ok
+ * section of grid_m samples from sample grid_first (mc_run_stop_first), its rows [0, info->blocks·50) into grid (*grid_ok
  * = 1; else 0: a file of an older strapsim, the worst over the stop then not
  * available). Returns INS_OK, or INS_ERR_INPUT with why it cannot be used
  * ("path:line: ... (expected ...)"), pct then unchanged in part.
  */
 ins_status mc_pct_read(const char *dir, const mc_ckpt_info *info, const size_t *steps, size_t n_rep,
-                       double *pct, size_t grid_m, double *grid, int *grid_ok, ins_err *err);
+                       double *pct, size_t grid_m, size_t grid_first, double *grid, int *grid_ok,
+                       ins_err *err);
 
 #endif

@@ -107,13 +107,15 @@ static int pct_rows(mc_stats_opts *o, const mc_run_cfg *cfg, const mc_ckpt_info 
                      iterations than the checkpoint holds); the buffer holds no more */
     }
     /* the grid of the stop's rows: each percentile's worst over the stop (mc_result.grid) */
-    const size_t grid_m = mc_run_grid_n(cfg->tr->n);
-    o->grid = mc_run_grid_kept(cfg->iterations, cfg->tr->n)
+    const size_t grid_first = mc_run_stop_first(cfg), n_stop = cfg->tr->n - grid_first;
+    const size_t grid_m = mc_run_grid_n(n_stop);
+    o->grid = mc_run_grid_kept(cfg->iterations, n_stop)
                   ? calloc((size_t)cfg->iterations * grid_m * MC_PCT_N_CHAN, sizeof(double))
                   : NULL;
     int grid_ok = 1;
     if (saved != NULL && saved->blocks > 0 &&
-        mc_pct_read(dir, saved, o->steps, n_rep, o->pct, grid_m, o->grid, &grid_ok, &e) != INS_OK) {
+        mc_pct_read(dir, saved, o->steps, n_rep, o->pct, grid_m, grid_first, o->grid, &grid_ok,
+                    &e) != INS_OK) {
         fprintf(stderr, "strapsim: note: no percentiles for this resumed run: %s\n", e.msg);
         free(o->pct);
         free(o->grid);

@@ -27,13 +27,13 @@ void mc_drive_errors(const mc_drive *d, size_t i, const double p_n_m[3], double 
     e[MC_CHAN_CROSS] = -dn * sy + de * cy;
 }
 
-/* Iteration k's extremes of cross- and along-track error over its n samples into d->ext. */
+/* Iteration k's extremes of cross- and along-track error over the stop's samples into d->ext. */
 static void store_ext(const mc_drive *d, long k, const double *err_m, size_t stride)
 {
     double *x = d->ext + (size_t)k * MC_EXT_N;
     x[MC_EXT_CROSS_MAX] = x[MC_EXT_ALONG_MAX] = -INFINITY;
     x[MC_EXT_CROSS_MIN] = x[MC_EXT_ALONG_MIN] = INFINITY;
-    for (size_t i = 0; i < d->n; ++i) {
+    for (size_t i = d->stop_first; i < d->n; ++i) {
         const double c = err_m[stride * i + MC_CHAN_CROSS], a = err_m[stride * i + MC_CHAN_ALONG];
         x[MC_EXT_CROSS_MAX] = fmax(x[MC_EXT_CROSS_MAX], c);
         x[MC_EXT_CROSS_MIN] = fmin(x[MC_EXT_CROSS_MIN], c);
@@ -62,7 +62,7 @@ void mc_drive_store_pct(const mc_drive *d, long k, const double *err_m, size_t s
                 d->pct + ((size_t)k * d->n_rep + r) * MC_PCT_N_CHAN);
     }
     for (size_t g = 0; g < d->n_grid && d->grid != NULL; ++g) {
-        pct_row(err_m + stride * mc_run_grid_step(d->n, g),
+        pct_row(err_m + stride * (d->stop_first + mc_run_grid_step(d->n - d->stop_first, g)),
                 d->grid + ((size_t)k * d->n_grid + g) * MC_PCT_N_CHAN);
     }
 }
@@ -516,10 +516,12 @@ static ins_status drive_stats(mc_drive *d, const mc_run_stats *stats, long start
             return INS_ERR_NOMEM;
         }
     }
-    d->n_grid = mc_run_grid_n(d->n);
+    d->stop_first = mc_run_stop_first(d->cfg);
+    d->n_grid = mc_run_grid_n(d->n - d->stop_first);
     if (d->st.percentiles && d->st.grid_buf != NULL) {
         d->grid = d->st.grid_buf;
-    } else if (d->st.percentiles && start == 0 && mc_run_grid_kept(d->cfg->iterations, d->n)) {
+    } else if (d->st.percentiles && start == 0 &&
+               mc_run_grid_kept(d->cfg->iterations, d->n - d->stop_first)) {
         d->grid = calloc((size_t)d->cfg->iterations * d->n_grid * MC_PCT_N_CHAN, sizeof(double));
         own->grid_owned = 1;
         if (d->grid == NULL) {
@@ -627,6 +629,7 @@ static void result_of(const mc_drive *d, const mc_ctrl *c, int n_threads, const 
     out->grid_owned = own->grid_owned;
     out->ext = d->ext;
     out->grid = d->grid;
+    out->stop_first = d->stop_first;
     out->stats = d->st;
     out->precision_met = c->precision_met;
     out->iterations = mc_acc_count(c->total);
@@ -749,6 +752,12 @@ static size_t grid_stride(size_t n)
 {
     const size_t s = (n - 1 + MC_GRID_MAX_TIMES - 1) / MC_GRID_MAX_TIMES;
     return s > 0 ? s : 1;
+}
+
+size_t mc_run_stop_first(const mc_run_cfg *cfg)
+{
+    const mc_scene *navigator = cfg->navigator_scene != NULL ? cfg->navigator_scene : cfg->scene;
+    return mc_mode_stop_first(mc_mode_of_cfg(cfg), navigator, cfg->tr);
 }
 
 size_t mc_run_grid_n(size_t n)

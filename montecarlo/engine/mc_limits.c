@@ -185,10 +185,11 @@ ins_status mc_limits_check_stats(const mc_run_cfg *cfg, const mc_run_stats *st, 
                              : 0.0;
     /* a lane's extremes (mc_run_stats.extremes): MC_EXT_N doubles per iteration; the
        percentiles' samples on the grid of the stop (mc_result.grid) */
+    const size_t n_stop = cfg->tr->n - mc_run_stop_first(cfg);
     const double ext =
         (st->extremes ? (double)cfg->iterations * MC_EXT_N * 8.0 : 0.0) +
-        (st->percentiles && mc_run_grid_kept(cfg->iterations, cfg->tr->n)
-             ? (double)cfg->iterations * (double)mc_run_grid_n(cfg->tr->n) * MC_PCT_N_CHAN * 8.0
+        (st->percentiles && mc_run_grid_kept(cfg->iterations, n_stop)
+             ? (double)cfg->iterations * (double)mc_run_grid_n(n_stop) * MC_PCT_N_CHAN * 8.0
              : 0.0);
     double m;
     const double need = run_bytes(cfg, &m) + pct + cv + ext;

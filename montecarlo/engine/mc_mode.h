@@ -45,6 +45,9 @@ enum {
     /* an exact linear prediction by the covariance analysis of its closed loop (a filter,
        mc_predict_ekf.h): strapsim predict and the budget's exact column, at the last sample */
     MC_MODE_COVARIANCE = 1u << 4,
+    /* it navigates the drive before outage_s too (the loader keeps the trajectory from its
+       start): the stop begins at the outage sample (mc_mode_stop_first), not at sample 0 */
+    MC_MODE_DRIVE = 1u << 5,
 };
 
 /* The bit of one IMU axis in mc_mode.imu_axes (sensor: ins_sensor, axis 0..2). */
@@ -83,6 +86,8 @@ typedef struct mc_drive {
     double *ext;                /* st.extremes: mc_result.ext's rows, or NULL */
     double *grid;               /* st.percentiles from the start: mc_result.grid's rows, or NULL */
     size_t n_grid;              /* the grid of the stop's samples (mc_run_grid_n) */
+    size_t stop_first;          /* the stop's first sample (mc_run_stop_first): the grid and
+                                   the extremes cover stop_first .. n−1 */
     void *run;                  /* the lanes' per-run data (mc_mode_lanes.run_new) */
     const double *cv_nominal_m; /* st.cv: [n·MC_N_CHAN] the noise-free errors (else NULL) */
 } mc_drive;
@@ -173,6 +178,14 @@ const mc_mode *mc_mode_of(mc_nav_mode id);
 /* mc_mode_of_cfg - the row of cfg->mode, or of the scene's navigation mode (never NULL for a
  * scene the reader accepted). */
 const mc_mode *mc_mode_of_cfg(const mc_run_cfg *cfg);
+
+/*
+ * mc_mode_stop_first - the first sample of the stop of a run of mode on scene's trajectory tr:
+ * for a mode with MC_MODE_DRIVE the sample nearest outage_s (round((outage_s − t0)/dt), held
+ * inside the trajectory: the outage sample of modes/ekf_gnss.c); 0 for every other mode, whose
+ * trajectory the loader cut at outage_s, so that all of it is the stop.
+ */
+size_t mc_mode_stop_first(const mc_mode *mode, const mc_scene *scene, const traj *tr);
 
 /* mc_mode_n_chan - the accumulator channels of mode with statistics st (NULL: the moments):
  * MC_N_CHAN (four times with the control variate) plus its extra channels. */

@@ -1,6 +1,8 @@
 /* mc_modes.c - the table of navigation modes (mc_mode.h): one row per mode, each in its file. */
 #include "mc_mode.h"
 
+#include <math.h>
+
 /* The GNSS-aided drive before the outage (modes/ekf_gnss.c). */
 extern const mc_mode mc_mode_ekf_gnss;
 
@@ -26,6 +28,15 @@ unsigned mc_mode_flags(const mc_mode *mode, const mc_scene *scene)
 const mc_mode *mc_mode_of_cfg(const mc_run_cfg *cfg)
 {
     return cfg->mode != NULL ? cfg->mode : mc_mode_of(cfg->scene->nav_mode);
+}
+
+size_t mc_mode_stop_first(const mc_mode *mode, const mc_scene *scene, const traj *tr)
+{
+    if (mode == NULL || !(mode->flags & MC_MODE_DRIVE) || tr->n < 1) {
+        return 0;
+    }
+    const double k = (scene->outage_s - tr->t_s[0]) / tr->dt_s;
+    return (size_t)llround(fmax(0.0, fmin(k, (double)(tr->n - 1))));
 }
 
 size_t mc_mode_n_chan(const mc_mode *mode, const mc_run_stats *st)

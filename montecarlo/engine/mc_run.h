@@ -57,18 +57,21 @@ enum { MC_CV_D = MC_N_CHAN, MC_CV_R = 2 * MC_N_CHAN, MC_CV_DR = 3 * MC_N_CHAN };
 enum { MC_PCT_ALONG = 0, MC_PCT_CROSS, MC_PCT_DOWN, MC_PCT_RADIAL, MC_PCT_N_CHAN };
 
 /*
- * Per-iteration extremes over the whole record (mc_run_stats.extremes, mc_result.ext): the
- * largest and least cross-track and along-track error of the iteration's path, for the
- * departure probability (mc_departure.h).
+ * Per-iteration extremes over the stop (mc_run_stats.extremes, mc_result.ext): the largest and
+ * least cross-track and along-track error of the iteration's path from the stop's first sample
+ * (mc_run_stop_first: the whole record but in mode ekf_gnss, whose stop begins at the outage),
+ * for the departure probability (mc_departure.h).
  */
 enum { MC_EXT_CROSS_MAX = 0, MC_EXT_CROSS_MIN, MC_EXT_ALONG_MAX, MC_EXT_ALONG_MIN, MC_EXT_N };
 
 /*
- * The grid of the stop: at most MC_GRID_MAX_TIMES samples, every ⌈(n−1)/MC_GRID_MAX_TIMES⌉-th
- * counted back from the last (the last included, the first not): the samples of the exact
- * departure probability (mc_departure.h) and those at which a run with percentiles keeps each
- * iteration's |along|, |cross|, |down| and radial error (mc_result.grid), so that the worst
- * point of each percentile covers the whole stop (doc/departure.md).
+ * The grid of the stop: of the stop's m = n − k0 samples k0 .. n−1 (k0 = mc_run_stop_first: 0
+ * but in mode ekf_gnss, whose trajectory holds the drive before the outage too), at most
+ * MC_GRID_MAX_TIMES samples, every ⌈(m−1)/MC_GRID_MAX_TIMES⌉-th counted back from the last (the
+ * last included, k0 not): the samples of the exact departure probability (mc_departure.h) and
+ * those at which a run with percentiles keeps each iteration's |along|, |cross|, |down| and
+ * radial error (mc_result.grid), so that the worst point of each percentile covers the whole
+ * stop (doc/departure.md). Grid sample g is sample k0 + mc_run_grid_step(m, g).
  */
 #define MC_GRID_MAX_TIMES 100
 
@@ -135,7 +138,7 @@ typedef struct mc_run_stats {
                                    filled (a resumed run), or NULL: the driver allocates it, for
                                    a run from the start only */
     double *grid_buf;           /* percentiles: the caller's array of cfg->iterations rows of
-                                   mc_run_grid_n(n)·MC_PCT_N_CHAN (mc_result.grid layout) with
+                                   mc_run_grid_n(m)·MC_PCT_N_CHAN (mc_result.grid layout; m the stop's samples) with
                                    the rows of the resumed blocks filled, or NULL: the driver
                                    allocates it, for a run from the start only */
 } mc_run_stats;
@@ -171,10 +174,12 @@ typedef struct mc_result {
     double *ext;               /* stats.extremes: [iteration·MC_EXT_N + MC_EXT_*], owned; NULL
                                   otherwise (a resumed run); under MPI rank 0's is complete */
     double *grid; /* stats.percentiles: |along|, |cross|, |down|, radial at the grid of the
-                     stop, [(iteration · mc_run_grid_n(n) + g) · MC_PCT_N_CHAN + channel]:
+                     stop, [(iteration · mc_run_grid_n(m) + g) · MC_PCT_N_CHAN + channel], m = n − stop_first:
                      stats.grid_buf, or the driver's own for a run from the start
                      (grid_owned); NULL otherwise (a resumed run without grid_buf); under MPI
                      rank 0's is complete */
+    size_t stop_first; /* the stop's first sample (mc_run_stop_first): ext and grid cover
+                          samples stop_first .. n−1, and so do the report's worst points */
 } mc_result;
 
 /*
@@ -256,11 +261,19 @@ size_t mc_run_n_report(const mc_run_stats *st);
 /* mc_run_report_step - the sample index of report time r < mc_run_n_report(st) of n samples. */
 size_t mc_run_report_step(const mc_run_stats *st, size_t n, size_t r);
 
+/*
+ * mc_run_stop_first - the first sample of the stop of cfg's run (mc_mode_stop_first of its mode,
+ * mc_mode_of_cfg, on the navigator's scene): the outage sample in mode ekf_gnss, 0 in every
+ * other mode. The outputs about the stop (its grid, the extremes, the worst points) cover
+ * samples mc_run_stop_first .. n−1; the per-sample ones (the accumulator) the whole record.
+ */
+size_t mc_run_stop_first(const mc_run_cfg *cfg);
+
 /* mc_run_grid_n - the samples of the grid of the stop (MC_GRID_MAX_TIMES) of n >= 1 samples:
  * (n−1)/⌈(n−1)/MC_GRID_MAX_TIMES⌉, at least 1. */
 size_t mc_run_grid_n(size_t n);
 
-/* mc_run_grid_kept - 1 when a run of iterations on n samples keeps the grid of the stop
+/* mc_run_grid_kept - 1 when a run of iterations on a stop of n samples keeps its grid
  * (iterations · mc_run_grid_n(n) <= MC_GRID_MAX_ROWS), else 0. */
 int mc_run_grid_kept(long iterations, size_t n);
 

@@ -162,11 +162,12 @@ static int pct_at(const mc_report_in *in, size_t r, int pc, double q[N_PCT_LEVEL
     return 1;
 }
 
-/* The worst point of a channel: max over the stop of 3σ and its time (s from the start). */
+/* The worst point of a channel: max over the stop (its samples from mc_result.stop_first) of 3σ
+ * and its time (s from the trajectory's start). */
 static void worst_3sigma(const mc_report_in *in, int chan, double *v_m, double *t_s)
 {
     *v_m = *t_s = NAN;
-    for (size_t k = 0; chan >= 0 && k < in->tr->n; ++k) {
+    for (size_t k = in->res->stop_first; chan >= 0 && k < in->tr->n; ++k) {
         const double v = 3.0 * mc_acc_sigma(in->res->acc, k, (size_t)chan);
         if (!(v <= *v_m)) { /* the first sample sets it; ties keep the earliest */
             *v_m = v;
@@ -207,8 +208,9 @@ static int worst_pct(const mc_report_in *in, int pc, double v_m[N_PCT_LEVELS],
 /*
  * The worst point over the stop of each percentile level of each percentile channel: the
  * largest percentile over the grid of the stop (mc_result.grid, MC_GRID_MAX_TIMES samples)
- * and the report times, with its time (ties keep the earliest). has = 0 (all NaN) when the
- * run kept no grid: no percentiles, or a resumed run.
+ * and the report times in the stop (from mc_result.stop_first), with its time (s from the
+ * trajectory's start; ties keep the earliest). has = 0 (all NaN) when the run kept no grid:
+ * no percentiles, or a resumed run.
  */
 typedef struct stop_worst {
     int has;
@@ -255,18 +257,18 @@ static void stop_worst_of(const mc_report_in *in, stop_worst *w)
     if (x == NULL) {
         return;
     }
-    const size_t n = in->tr->n, m = mc_run_grid_n(n);
+    const size_t n = in->tr->n, k0 = res->stop_first, m = mc_run_grid_n(n - k0);
     const double *t = in->tr->t_s;
     for (int pc = 0; pc < MC_PCT_N_CHAN; ++pc) {
         double q[N_PCT_LEVELS][3];
         for (size_t g = 0; g < m; ++g) {
             pct_grid_at(res, m, g, pc, x, q);
-            worst_merge(q, t[mc_run_grid_step(n, g)] - t[0], w->v_m[pc], w->t_s[pc]);
+            worst_merge(q, t[k0 + mc_run_grid_step(n - k0, g)] - t[0], w->v_m[pc], w->t_s[pc]);
         }
         for (size_t r = 0; r < mc_run_n_report(&res->stats); ++r) {
-            if (pct_at(in, r, pc, q)) {
-                worst_merge(q, t[mc_run_report_step(&res->stats, n, r)] - t[0], w->v_m[pc],
-                            w->t_s[pc]);
+            const size_t k = mc_run_report_step(&res->stats, n, r);
+            if (k >= k0 && pct_at(in, r, pc, q)) {
+                worst_merge(q, t[k] - t[0], w->v_m[pc], w->t_s[pc]);
             }
         }
     }
@@ -741,27 +743,45 @@ static void print_pct(FILE *out, const mc_report_in *in, size_t r, size_t k)
     }
 }
 
+/*
+ * Where the stop begins when it is not the trajectory's start (mode ekf_gnss: at the outage,
+ * mc_result.stop_first) into buf: " from the outage t = 120.000 s"; "" for a run whose
+ * trajectory is the stop. Returns buf.
+ */
+static const char *stop_from(const mc_report_in *in, char *buf, size_t size)
+{
+    const size_t k0 = in->res->stop_first;
+    buf[0] = '\0';
+    if (k0 > 0 && k0 < in->tr->n) {
+        snprintf(buf, size, " from the outage t = %.3f s", in->tr->t_s[k0] - in->tr->t_s[0]);
+    }
+    return buf;
+}
+
 /* The worst percentiles over the stop (stop_worst_of), or why a resumed run has none. */
 static void print_stop_worst(FILE *out, const mc_report_in *in,
                              const char *const names[MC_PCT_N_CHAN])
 {
     stop_worst w;
     stop_worst_of(in, &w);
+    const size_t n = in->tr->n, k0 = in->res->stop_first, m = mc_run_grid_n(n - k0);
+    char from[96];
+    stop_from(in, from, sizeof from);
     if (!w.has) {
         fprintf(out,
-                "worst percentiles over the stop: none (kept for at most %ld iteration-samples, "
+                "worst percentiles over the stop%s: none (kept for at most %ld iteration-samples, "
                 "this run has %ld x %zu; or resumed from an older strapsim's checkpoint)\n",
-                MC_GRID_MAX_ROWS, in->res->iterations, mc_run_grid_n(in->tr->n));
+                from, MC_GRID_MAX_ROWS, in->res->iterations, m);
         return;
     }
-    const size_t n = in->tr->n, m = mc_run_grid_n(n);
+    const double *t = in->tr->t_s;
     const double dt =
-        m > 1 ? in->tr->t_s[mc_run_grid_step(n, 1)] - in->tr->t_s[mc_run_grid_step(n, 0)]
-              : in->tr->t_s[n - 1] - in->tr->t_s[0];
+        m > 1 ? t[k0 + mc_run_grid_step(n - k0, 1)] - t[k0 + mc_run_grid_step(n - k0, 0)]
+              : t[n - 1] - t[k0];
     fprintf(out,
-            "worst percentiles of |error| over the stop (%zu samples every %.3f s and the report "
-            "times; m, at t s):\n",
-            m, dt);
+            "worst percentiles of |error| over the stop%s (%zu samples every %.3f s and the "
+            "report times%s; m, at t s%s):\n",
+            from, m, dt, k0 > 0 ? " in it" : "", k0 > 0 ? " from the trajectory's start" : "");
     for (int pc = 0; pc < MC_PCT_N_CHAN; ++pc) {
         fprintf(out, "  %-6s", names[pc]);
         for (int j = 0; j < N_PCT_LEVELS; ++j) {
@@ -775,7 +795,10 @@ static void print_stop_worst(FILE *out, const mc_report_in *in,
 static void print_worst(FILE *out, const mc_report_in *in)
 {
     static const int chans[3] = {MC_CHAN_ALONG, MC_CHAN_CROSS, MC_CHAN_DOWN};
-    fprintf(out, "worst point over the stop (max of 3 sigma, m, at t s):");
+    char from[96];
+    fprintf(out, "worst point over the stop%s (max of 3 sigma, m, at t s%s):",
+            stop_from(in, from, sizeof from),
+            in->res->stop_first > 0 ? " from the trajectory's start" : "");
     for (int j = 0; j < 3; ++j) {
         double v, t;
         worst_3sigma(in, chans[j], &v, &t);

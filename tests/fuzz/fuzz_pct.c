@@ -43,7 +43,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     ins_err e;
     int grid_ok = -1;
-    if (mc_pct_read(d, &info, steps, N_REP, pct, GRID_M, grid, &grid_ok, &e) != INS_OK) {
+    if (mc_pct_read(d, &info, steps, N_REP, pct, GRID_M, 0, grid, &grid_ok, &e) != INS_OK) {
         fuzz_require_message(&e);
     }
     fuzz_require(grid_ok == 0 || grid_ok == 1, "the grid is read or not");

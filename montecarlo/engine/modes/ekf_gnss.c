@@ -25,6 +25,9 @@
 #define GNSS_FILE "gnss_handover.csv"
 #define CORR_FILE "gnss_handover_corr.csv"
 
+/* The row (at the end of this file): its outage sample is the stop's first (mc_mode.h). */
+extern const mc_mode mc_mode_ekf_gnss;
+
 typedef struct gnss_state {
     mc_ekf_core c;
     ins_gnss_fix *fix;  /* room for ins_gnss_max_fixes */
@@ -121,8 +124,7 @@ static ins_status gnss_setup(const mc_mode_setup *s, gnss_state *e, ins_err *err
         e->g.vel_sigma_mps[a] = gn->model.vel_white_mps[a];
     }
     e->g.gm_tau_s = gn->model.gm_tau_s;
-    const double k = (s->scene->outage_s - s->tr->t_s[0]) / s->nav->dt_s;
-    e->k_out = (size_t)llround(fmax(0.0, fmin(k, (double)(s->nav->n - 1))));
+    e->k_out = mc_mode_stop_first(&mc_mode_ekf_gnss, s->scene, s->tr);
     /* free inertial and dead reckoning hand over the state the mechanism predicted at the
        outage: the same hand-over for both */
     e->g.odo_end = gn->stop != MC_GNSS_STOP_EKF ? e->k_out : 0;
@@ -644,7 +646,7 @@ const mc_mode mc_mode_ekf_gnss = {
     .id = MC_NAV_EKF_GNSS,
     .closed_form_note = "none for the ekf_gnss (the hand-over: " GNSS_FILE ")",
     .needs = MC_NEEDS_IMU | MC_NEEDS_ODO,
-    .flags = MC_MODE_CV | MC_MODE_COVARIANCE,
+    .flags = MC_MODE_CV | MC_MODE_COVARIANCE | MC_MODE_DRIVE,
     .n_extra = MC_GNSS_N_EXTRA,
     .lanes = &mc_step_lanes,
     .init = gnss_init,
