@@ -58,6 +58,7 @@ analysis_inc = include_directories('analysis')
 analysis_lib = static_library('mc_analysis',
   'analysis/mc_closed_form.c',
   'analysis/mc_predict.c',
+  'analysis/mc_predict_async.c',
   'analysis/mc_departure.c',
   'analysis/mc_predict_odo.c',
   'analysis/mc_predict_ekf.c',

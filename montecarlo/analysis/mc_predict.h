@@ -102,7 +102,9 @@ typedef struct mc_predict {
  * The statistics of a term are its row's cov (ins_noise_kinds.h; NULL: NaN).
  * Returns INS_OK (free with mc_predict_free), INS_ERR_INPUT (scene and
  * trajectory do not fit), INS_ERR_NUMERIC (the nominal run fails: Euler
- * singularity), INS_ERR_NOMEM. Not thread-safe (FFTW planner).
+ * singularity), INS_ERR_NOMEM. Thread-safe: it reads scene and tr only and makes its FFTW
+ * plans under FFTW's planner lock (ins_fft_planner_safe), so it may run beside a Monte Carlo
+ * (mc_predict_async.h).
  */
 ins_status mc_predict_run(const mc_scene *scene, const traj *tr, mc_predict *p, ins_err *err);
 

@@ -29,6 +29,7 @@
 #include "mc_mpi.h"
 #include "mc_departure.h"
 #include "mc_pct_file.h"
+#include "mc_predict_async.h"
 #include "mc_export.h"
 #include "mc_outdir.h"
 #include "mc_stop.h"
@@ -340,16 +341,17 @@ static ins_status export_check(const mc_scene *scene, const traj *tr, ins_err *e
 }
 
 /*
- * The exact linear 1σ of all terms at every sample (mc_budget.h), for the
- * error_vs_time.csv columns, into *sigma, before the first iteration; NULL
- * (with a note on stderr) when the scene has none, and the run goes on
- * without them. Memory running out is a failure (INS_ERR_NOMEM), not a
- * note: the CSV's bytes never depend on the memory limit.
+ * The exact linear 1σ of all terms at every sample (mc_budget.h), for the error_vs_time.csv
+ * columns, the table's exact column and summary.csv's: started before the first iteration
+ * (run_lin_sigma_start) on a thread of its own, so that it runs beside the Monte Carlo
+ * (mc_predict_async.h: the same numbers), and collected after it (run_lin_sigma_finish). *job
+ * stays NULL (with a note on stderr) when the scene's mode has none, or on a rank that does
+ * not write.
  */
-static ins_status run_lin_sigma(const mc_scene *scene, const traj *tr, const size_t *steps,
-                                size_t n_steps, double **sigma, ins_err *e)
+static ins_status run_lin_sigma_start(const mc_scene *scene, const traj *tr, const size_t *steps,
+                                      size_t n_steps, mc_predict_async **job, ins_err *e)
 {
-    *sigma = NULL;
+    *job = NULL;
     if (!mc_mpi_is_root()) { /* always: the table's exact linear column, summary.csv's too */
         return INS_OK;
     }
@@ -361,9 +363,31 @@ static ins_status run_lin_sigma(const mc_scene *scene, const traj *tr, const siz
                 mode->no_linear_note);
         return INS_OK;
     }
+    return mc_predict_async_start(scene, tr, steps, n_steps, job, e);
+}
+
+/*
+ * The prediction of run_lin_sigma_start (job NULL: none) as *sigma; NULL (with a note on
+ * stderr) when it has none, and the run goes on without them. Memory running out is a failure
+ * (INS_ERR_NOMEM), not a note: the CSV's bytes never depend on the memory limit. The job is
+ * joined whatever st_run, the Monte Carlo's status: when that failed, its error stays in e.
+ */
+static ins_status run_lin_sigma_finish(mc_predict_async *job, const mc_scene *scene, const traj *tr,
+                                       ins_status st_run, double **sigma, ins_err *e)
+{
+    *sigma = NULL;
+    if (job == NULL) {
+        return st_run;
+    }
     mc_predict p;
     ins_err why;
-    ins_status st = mc_predict_run_at(scene, tr, steps, n_steps, &p, &why);
+    ins_status st = mc_predict_async_join(job, &p, &why);
+    if (st_run != INS_OK) {
+        if (st == INS_OK) {
+            mc_predict_free(&p);
+        }
+        return st_run;
+    }
     if (st == INS_ERR_NOMEM) {
         ins_err_set(e, "%s: out of memory for the exact linear prediction: %s", scene->path,
                     why.msg);
@@ -659,9 +683,10 @@ int mc_cmd_run(int argc, char **argv)
         mc_cli_inputs_free(&in);
         return rc;
     }
+    mc_predict_async *lin_job = NULL; /* the exact column, beside the Monte Carlo */
     if (st == INS_OK) {
-        st = run_lin_sigma(&in.scene, in.tr, so.stats.report_steps, so.stats.n_report, &lin_sigma,
-                           &e);
+        st = run_lin_sigma_start(&in.scene, in.tr, so.stats.report_steps, so.stats.n_report,
+                                 &lin_job, &e);
     }
     const char *inputs[MC_SCENE_MAX_INPUTS];
     const size_t n_inputs = mc_scene_inputs(&in.scene, inputs);
@@ -678,6 +703,7 @@ int mc_cmd_run(int argc, char **argv)
         st = run_checkpointed(&cfg, &a, &resume, od.write_dir, &res, &interrupted_by, &ckpt_failed,
                               &e);
     }
+    st = run_lin_sigma_finish(lin_job, &in.scene, in.tr, st, &lin_sigma, &e);
     mc_acc_free(resume.start);
     /* mpirun: the statistics, outputs and checkpoints are rank 0's */
     if (st == INS_OK && interrupted_by != 0 && mc_mpi_is_root()) {
