@@ -298,6 +298,10 @@ test('run_rate_note', sh,
 test('departure_cli', sh,
   args : [files('test_departure_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+# ekf_gnss: the worst point over the stop from the outage, in every output (tests/test_stop_outputs.sh).
+test('stop_outputs', sh,
+  args : [files('test_stop_outputs.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('stats_cli', sh,
   args : [files('test_stats_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

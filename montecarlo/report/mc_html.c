@@ -376,12 +376,18 @@ static void write_key_numbers(ins_outfile *o, const csv_table *s)
                           "summary.csv names them.</p>\n");
 }
 
-/* The worst point over the stop: the largest 3σ along and cross of error_vs_time.csv. */
-static void write_worst(ins_outfile *o, const csv_table *e)
+/* The worst point over the stop: the largest 3σ along and cross of error_vs_time.csv, over the
+ * rows from from_s on ("": every row; ekf_gnss: the outage, run.json's stop_from_s). */
+static void write_worst(ins_outfile *o, const csv_table *e, const char *from_s)
 {
     static const char *const axes[] = {"along", "cross", "down"};
     const int it = csv_col(e, "t_s");
-    ins_outfile_printf(o, "<div><h2>Worst point over the stop (error_vs_time.csv)</h2>\n"
+    const double from = from_s[0] != '\0' ? strtod(from_s, NULL) : -INFINITY;
+    ins_outfile_printf(o, "<div><h2>Worst point over the stop");
+    if (from_s[0] != '\0') {
+        ins_outfile_printf(o, " from the outage t = %s s", from_s);
+    }
+    ins_outfile_printf(o, " (error_vs_time.csv)</h2>\n"
                           "<table id=\"worst\">\n<tr><th>axis</th><th>largest 3σ (m)</th>"
                           "<th>at t (s)</th><th>3σ at the end (m)</th></tr>\n");
     for (size_t a = 0; a < sizeof axes / sizeof axes[0]; ++a) {
@@ -390,6 +396,9 @@ static void write_worst(ins_outfile *o, const csv_table *e)
         const int ic = csv_col(e, col);
         size_t best = 0;
         for (size_t r = 1; ic >= 0 && r < e->n_rows; ++r) {
+            if (it >= 0 && !(strtod(csv_at(e, r, it), NULL) >= from)) {
+                continue; /* the drive before the outage */
+            }
             const double x = strtod(csv_at(e, r, ic), NULL);
             best = best == 0 || x > strtod(csv_at(e, best, ic), NULL) ? r : best;
         }
@@ -586,7 +595,7 @@ ins_status mc_html_write(const char *dir, ins_err *err)
         }
         ins_outfile_printf(&o, "<div class=\"row\">\n");
         if (has_evt) {
-            write_worst(&o, &evt);
+            write_worst(&o, &evt, ri.stop_from_s);
         }
         if (has_bud) {
             write_dominant(&o, &bud);

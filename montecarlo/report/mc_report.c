@@ -605,6 +605,10 @@ static void write_run_json(ins_outfile *o, const mc_report_in *in, const char *f
     ins_outfile_printf(o, "  \"sample_rate_hz\": %.10g,\n", 1.0 / in->tr->dt_s);
     ins_outfile_printf(o, "  \"duration_s\": %.10g,\n",
                        in->tr->t_s[in->tr->n - 1] - in->tr->t_s[0]);
+    if (in->res->stop_first > 0 && in->res->stop_first < in->tr->n) { /* ekf_gnss: the outage */
+        ins_outfile_printf(o, "  \"stop_from_s\": %.10g,\n",
+                           in->tr->t_s[in->res->stop_first] - in->tr->t_s[0]);
+    }
     ins_outfile_printf(o, "  \"gravity\": %s,\n", sc->gravity_on ? "true" : "false");
     ins_outfile_printf(o, "  \"gravity_mps2\": %.10g,\n",
                        sc->gravity_on ? in->tr->gravity_mps2 : 0.0);

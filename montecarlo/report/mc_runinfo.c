@@ -275,6 +275,7 @@ void mc_runinfo_read(const char *dir, mc_runinfo *ri)
     number_of(json, "iterations", ri->iterations, sizeof ri->iterations);
     number_of(json, "seed", ri->seed, sizeof ri->seed);
     number_of(json, "wall_time_s", ri->wall_time_s, sizeof ri->wall_time_s);
+    number_of(json, "stop_from_s", ri->stop_from_s, sizeof ri->stop_from_s);
     const char *set = value_at(json, "set");
     string_list(set != NULL ? set : value_at(json, "overrides"), "; ", ri->overrides,
                 sizeof ri->overrides);

@@ -31,6 +31,8 @@ typedef struct mc_runinfo {
                                               "inline in the scene", or "none" (the true state) */
     char versions[MC_RUNINFO_TEXT_BYTES];  /* "strapsim 0.1.0, libyaml 0.2.5, ..." */
     char wall_time_s[32];                  /* as written */
+    char stop_from_s[32]; /* where the stop begins when not at the start (ekf_gnss: the outage,
+                             s from the trajectory's start), as written; "" otherwise */
 } mc_runinfo;
 
 /*
