@@ -65,9 +65,10 @@ static double ms_per_iteration(const char *path, long n_it)
 }
 
 /* The wall time (s) of scene path's exact column and Monte Carlo on 2 threads, one after the
- * other (side 0) or side by side (side 1); their exact 1σ series into sigma, the accumulator
- * (the caller frees it) into *res. */
-static double run_parts_s(const char *path, long n_it, int side, double *sigma, mc_result *res)
+ * other (side 0) or side by side (side 1), and their CPU time into *cpu_s; their exact 1σ
+ * series into sigma, the accumulator (the caller frees it) into *res. */
+static double run_parts_s(const char *path, long n_it, int side, double *sigma, mc_result *res,
+                          double *cpu_s)
 {
     mc_scene sc;
     traj *tr = NULL;
@@ -80,7 +81,7 @@ static double run_parts_s(const char *path, long n_it, int side, double *sigma, 
     const mc_run_resume rs = {.stats = &st};
     mc_predict p;
     mc_predict_async *job = NULL;
-    const double t0 = bench_now_s();
+    const double t0 = bench_now_s(), c0 = bench_cpu_s();
     ins_status s = side ? mc_predict_async_start(&sc, tr, NULL, 0, &job, &e)
                         : mc_predict_run_at(&sc, tr, NULL, 0, &p, &e);
     if (s == INS_OK) {
@@ -91,6 +92,7 @@ static double run_parts_s(const char *path, long n_it, int side, double *sigma, 
         s = s == INS_OK ? sj : s;
     }
     const double wall_s = bench_now_s() - t0;
+    *cpu_s = bench_cpu_s() - c0;
     if (s != INS_OK) {
         bench_die("bench_gnss", e.msg);
     }
@@ -116,7 +118,7 @@ static int same_acc(const mc_acc *a, const mc_acc *b)
 /* The RUN run_* case: sequential against side by side, best of two each, and the bits. */
 static void run_wall(const char *path, const char *label, long n_it, size_t n)
 {
-    double best[2] = {1e300, 1e300};
+    double best[2] = {1e300, 1e300}, cpu[2] = {0.0, 0.0};
     double *sigma[2] = {malloc(n * MC_N_CHAN * sizeof(double)),
                         malloc(n * MC_N_CHAN * sizeof(double))};
     int same = sigma[0] != NULL && sigma[1] != NULL;
@@ -126,7 +128,9 @@ static void run_wall(const char *path, const char *label, long n_it, size_t n)
     mc_result res[2];
     for (int rep = 0; rep < 2; ++rep) {
         for (int side = 0; side < 2; ++side) {
-            const double w = run_parts_s(path, n_it, side, sigma[side], &res[side]);
+            double c;
+            const double w = run_parts_s(path, n_it, side, sigma[side], &res[side], &c);
+            cpu[side] = w < best[side] ? c : cpu[side];
             best[side] = w < best[side] ? w : best[side];
         }
         same = same && memcmp(sigma[0], sigma[1], n * MC_N_CHAN * sizeof(double)) == 0 &&
@@ -134,9 +138,9 @@ static void run_wall(const char *path, const char *label, long n_it, size_t n)
         mc_result_free(&res[0]);
         mc_result_free(&res[1]);
     }
-    printf("%-17s exact column + %ld iterations, 2 threads, wall: one after the other %6.1f s, "
-           "side by side %6.1f s (%.2fx); the same bits: %s\n",
-           label, n_it, best[0], best[1], best[0] / best[1], same ? "yes" : "NO");
+    printf("%-17s exact column + %ld iterations, 2 threads, wall (CPU): one after the other "
+           "%6.1f s (%.1f s), side by side %6.1f s (%.1f s): %.2fx; the same bits: %s\n",
+           label, n_it, best[0], cpu[0], best[1], cpu[1], best[0] / best[1], same ? "yes" : "NO");
     free(sigma[0]);
     free(sigma[1]);
 }
