@@ -448,7 +448,9 @@ static void safety_of(const traj *tr, const mc_result *res, const run_departure 
     memset(out, 0, sizeof *out);
     for (size_t c = 0; c < MC_N_CHAN; ++c) {
         out->worst_3sigma_m[c] = out->worst_3sigma_t_s[c] = NAN;
-        for (size_t k = 0; k < tr->n; ++k) { /* as summary.csv's worst_3sigma_m (mc_report.c) */
+        /* as summary.csv's worst_3sigma_m (mc_report.c): over the stop, from the outage in
+           mode ekf_gnss (mc_result.stop_first) */
+        for (size_t k = res->stop_first; k < tr->n; ++k) {
             const double v = 3.0 * mc_acc_sigma(res->acc, k, c);
             if (!(v <= out->worst_3sigma_m[c])) {
                 out->worst_3sigma_m[c] = v;

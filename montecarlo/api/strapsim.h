@@ -319,7 +319,8 @@ typedef struct strapsim_departure {
 
 /* What a run says beyond the end values, as `strapsim run --json` and summary.csv do. */
 typedef struct strapsim_safety {
-    double worst_3sigma_m[STRAPSIM_N_AXES];              /* max over every sample of 3 sigma (m) */
+    double worst_3sigma_m[STRAPSIM_N_AXES];              /* max of 3 sigma (m) over every sample of
+                                                            the stop (ekf_gnss: from the outage) */
     double worst_3sigma_t_s[STRAPSIM_N_AXES];            /* its time since the first sample (s), the
                                                             earliest on a tie */
     int lane;                                            /* 1: the scene has a lane: section */
