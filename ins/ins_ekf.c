@@ -186,6 +186,7 @@ ins_status ins_ekf_tuning_check(const ins_ekf_tuning *t, ins_err *err)
                    check_positive("speed_sigma_mps", t->speed_sigma_mps, 0, err) &&
                    check_positive("nhc_sigma_mps", t->nhc_sigma_mps, 0, err) &&
                    check_nonneg("nhc_slip_gain_s2pm", &t->nhc_slip_gain_s2pm, 1, err) &&
+                   check_nonneg("nhc_slip_floor_radps", &t->nhc_slip_floor_radps, 1, err) &&
                    check_finite("lever_rear_axle_b_m", t->lever_rear_axle_b_m, 3, err) &&
                    check_nonneg("input_rel_sigma", t->input_rel_sigma[0], 36, err) &&
                    check_finite("input_ref", t->input_ref, 6, err) &&
@@ -622,6 +623,34 @@ static double rear_side_slip_mps(const ins_ekf_tuning *t, double vx_mps, double 
     return t->nhc_slip_gain_s2pm * vx_mps * vx_mps * fabs(wz_radps);
 }
 
+/*
+ * The yaw rate of the slip term at update sample k: the sample's own w_z (nhc_slip_lag_samples
+ * 0), or the largest |mean of gyro z − b̂_gz| over the update intervals (j − M, j] ending at
+ * j = k, k − M, ... ≥ k − lag (M the update stride), less nhc_slip_floor_radps: the
+ * truth's slip follows the yaw rate about 0.1 s late, and the interval mean and the floor keep
+ * the white gyro noise out of the σ (a σ that follows the noise makes the gain depend on it).
+ */
+static double slip_yaw_rate_radps(const ins_ekf_tuning *t, const double *gyro, size_t k,
+                                  double bg_z_radps, double wz_radps)
+{
+    const size_t lag = t->nhc_slip_lag_samples, m = t->update_stride;
+    if (lag == 0) {
+        return wz_radps;
+    }
+    double worst = 0.0;
+    for (size_t back = 0; back <= lag && back <= k; back += m) {
+        const size_t j = k - back, first = j + 1 > m ? j + 1 - m : 0, len = j + 1 - first;
+        double sum = 0.0;
+        for (size_t i = first; i <= j; ++i) {
+            sum += gyro[3 * i + 2];
+        }
+        /* an interval cut by the run's start has fewer samples: its noise floor is larger */
+        const double floor_radps = t->nhc_slip_floor_radps * sqrt((double)m / (double)len);
+        worst = fmax(worst, fabs(sum / (double)len - bg_z_radps) - floor_radps);
+    }
+    return worst;
+}
+
 /* the measurement update at sample k; returns 1 when one was made, −1 on failure */
 static int update(const ins_ekf_tuning *t, ekf_state *s, const double *gyro, size_t k,
                   const double *speed, const double *nhc, double time_s, const ins_ekf_out *out,
@@ -653,7 +682,8 @@ static int update(const ins_ekf_tuning *t, ekf_state *s, const double *gyro, siz
         ms.r[m++] = t->speed_sigma_mps * t->speed_sigma_mps;
     }
     if (t->use_nhc) {
-        const double slip_mps = rear_side_slip_mps(t, v_p[0], w[2]);
+        const double slip_mps =
+            rear_side_slip_mps(t, v_p[0], slip_yaw_rate_radps(t, gyro, k, s->bg[2], w[2]));
         for (int c = 1; c <= 2; ++c) {
             ms.meas[m] = c == 1 ? INS_EKF_MEAS_NHC_LAT : INS_EKF_MEAS_NHC_VERT;
             memcpy(ms.rows[m], h[c], sizeof h[c]);

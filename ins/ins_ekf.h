@@ -71,6 +71,13 @@ typedef struct ins_ekf_tuning {
     double nhc_sigma_mps;          /* NHC noise 1σ (m/s) of lateral and vertical, > 0 */
     double nhc_slip_gain_s2pm;     /* rear side-slip gain c = m·a/(L·C_r) (s²/m), >= 0: the
                                       lateral NHC σ² is nhc_sigma² + (c·v̂_x²·ω̂_z)² (0: off) */
+    size_t nhc_slip_lag_samples;   /* 0: ω̂_z of the slip term is the update sample's; else the
+                                      largest |mean of ω̂_z| over the update intervals ending in
+                                      the last nhc_slip_lag_samples samples, less
+                                      nhc_slip_floor_radps (the side slip lags the steady-state
+                                      formula; doc/ekf.md "Why these defaults" 2) */
+    double nhc_slip_floor_radps;   /* >= 0: the white gyro noise of an interval mean, which the
+                                      slip's σ should not follow */
     int use_speed;                 /* 1: update with speed_meas_mps, 0: ignore it */
     int use_nhc;                   /* 1: apply the NHC, 0: not */
     size_t update_stride;          /* update at samples k with k % stride == 0 (>= 1) */

@@ -375,6 +375,7 @@ static void test_no_fix_is_mode_ekf(void **state)
     mc_scene sc;
     traj *tr = NULL;
     load_scene(*state, WHITE_IMU, ", gaps_s: [0, 30]", 10, &sc, &tr);
+    sc.ekf.nhc_sigma_mps = 0.02; /* the two modes' default NHC σ differ (mc_ekf_tuning) */
     mc_predict pg, pe;
     ins_err e;
     assert_int_equal(mc_predict_run(&sc, tr, &pg, &e), INS_OK);

@@ -103,13 +103,12 @@ static void test_exact_against_monte_carlo(void **state)
 
 /*
  * The default tuning on the shipped stops (doc/ekf.md "Measured"): the exact NEES inside the
- * 95 % band of a 1000-iteration Monte Carlo (1.878 .. 2.126) at every second of the straight
- * braking, in-lane 4 .. 8 s and shoulder 6 .. 17 s, the shoulder's report time 10 s among them
- * (the earlier bias 1σ of σ_BIS/0.664 gave 2.21 there and fails); what is known to be outside,
- * as characterised: the first seconds conservative (in-lane 1 .. 3 s, shoulder 1 .. 2 s, the P0
- * velocity floor), the ends conservative (in-lane 9 .. 10 s, shoulder 18 .. 20 s, the white
- * tick-rounding model), each above 1.2, and the shoulder's lane change (3 .. 5 s, the side
- * slip's mean) overconfident but below 3.
+ * 95 % band of a 1000-iteration Monte Carlo (1.878 .. 2.126) at every second of in-lane 3 .. 10 s
+ * and shoulder 3 .. 17 s, the shoulder's lane change among them (with the slip term's yaw rate of
+ * the update sample alone, not its window, 5 s was at 5.1, overconfident: the slip lags the
+ * formula), and the report times in-lane 10 s and shoulder 10 s; what is known to be outside,
+ * as characterised: the first two seconds conservative (the P0 velocity floor), the shoulder's
+ * end conservative (18 .. 20 s, the white tick-rounding model), each above 1.2.
  */
 static void test_default_tuning_band(void **state)
 {
@@ -129,14 +128,11 @@ static void test_default_tuning_band(void **state)
     for (int s = 0; s < 2; ++s) {
         for (size_t i = 0; i < n[s]; ++i) {
             const size_t t_s = i + 1;
-            const int early = s == 0 ? t_s <= 3 : t_s <= 2;
-            const int ends = s == 0 ? t_s >= 9 : t_s >= 18;
-            const int lane_change = s == 1 && t_s >= 3 && t_s <= 5;
+            const int early = t_s <= 2;
+            const int ends = s == 1 && t_s >= 18;
             const double x = r[s][i].nees;
             if (early || ends) {
                 assert_true(x > 1.2 && x < lo);
-            } else if (lane_change) {
-                assert_true(x > hi && x < 3.0);
             } else {
                 assert_true(x > lo && x < hi);
             }

@@ -25,11 +25,27 @@ static void ekf_fini(void *state);
  * generator leaves after the pre-period mean (doc/ekf.md "Why these defaults", 1): above the
  * seed's constant equivalent 1/0.664 = 1.51 (seed eqs 2.21, A.42), the value whose exact NEES
  * (the covariance analysis, tests/test_ekf_nees_exact.c) lies inside the band over the
- * straight braking of both stops: 1.51 left the shoulder stop's 8 .. 16 s at 2.2
- * (overconfident), 1.7 the in-lane stop's 4 .. 9 s at 1.8 (conservative). The window mean's
- * exact factor, 1.71 for 10 s and 1.59 for 20 s after 180 s, goes the other way.
+ * straight braking of both stops with the NHC noise of nhc_tuning: 1.6 left the in-lane stop's
+ * 4 .. 9 s and the shoulder's 6 .. 16 s at 2.16 .. 2.27 (overconfident), 1.75 the shoulder's
+ * 6 s at 2.126 (the band's edge), 2.0 both straights at 1.84 .. 1.86 (conservative). The window
+ * mean's exact factor, 1.71 for 10 s and 1.59 for 20 s after 180 s, goes the other way.
  */
-#define EKF_BIAS_PER_BIS 1.6
+#define EKF_BIAS_PER_BIS 1.8
+
+/* The least NHC 1σ (m/s): R stays positive for an IMU without white gyro noise (the HG9900 of
+ * the library has 12 µm/s through the lever arm at 200 Hz). */
+#define EKF_NHC_MIN_MPS 1e-4
+
+/* The NHC 1σ of mode ekf_gnss (m/s), the floor before the derivation of nhc_tuning: with that
+ * one the drive's 9-state NEES at 120 s fell from 7.43 to 7.21 with the DGNSS preset, below its
+ * band (tests/test_gnss_mode.c, 60 iterations), so the drive keeps it. */
+#define EKF_GNSS_NHC_MPS 0.02
+
+/* The window of the slip term's yaw rate (s): the shipped car's rear side slip follows the
+ * steady-state formula about 0.1 s late (its zero crossings 0.10 .. 0.13 s after the yaw
+ * rate's in the shoulder stop's lane change); over 0.2 s the largest interval mean bounds the
+ * truth's slip at every sample (doc/ekf.md "Why these defaults" 2). */
+#define EKF_SLIP_LAG_S 0.2
 
 /* given (> 0) or the default */
 static double or_default(double given, double dflt)
@@ -112,6 +128,30 @@ static double rear_slip_gain_s2pm(const ins_odo_model *o)
     traj_vehicle_mid_size(&v);
     const double wheelbase_m = o->cg_to_front_m + o->cg_to_rear_m;
     return o->mass_kg * o->cg_to_front_m / (wheelbase_m * v.cr_n_per_rad);
+}
+
+/*
+ * The NHC's noise from the scene (doc/ekf.md "Why these defaults" 3). On the generated road the
+ * heading-frame constraints are exact in the truth but for the rear side slip; what the filter's
+ * lateral prediction v_y + ω̂_z·l_x carries is the white gyro noise of the update's sample through
+ * the lever arm, |l_x|·ARW_z·√fs (1.85 mm/s for the seed IMU at 200 Hz), at least
+ * EKF_NHC_MIN_MPS. The slip is its own term, c·v̂_x²·|ω̂_z| in quadrature, with ω̂_z the largest
+ * interval mean of the last EKF_SLIP_LAG_S (the truth's slip follows the yaw rate late).
+ */
+static void nhc_tuning(const mc_scene *scene, double dt_s, double redundancy_sqrt,
+                       ins_ekf_tuning *t)
+{
+    const ins_odo_model *o = &scene->odo;
+    const double arw_z_rad_rts =
+        scene->imu.value[INS_SENSOR_GYRO][INS_KIND_WHITE][2] / redundancy_sqrt;
+    const double white_mps = o->cg_to_rear_m * arw_z_rad_rts / sqrt(dt_s);
+    const double derived_mps =
+        scene->nav_mode == MC_NAV_EKF_GNSS ? EKF_GNSS_NHC_MPS : fmax(white_mps, EKF_NHC_MIN_MPS);
+    t->nhc_sigma_mps = or_default(scene->ekf.nhc_sigma_mps, derived_mps);
+    t->nhc_slip_gain_s2pm = rear_slip_gain_s2pm(o);
+    t->nhc_slip_lag_samples = (size_t)floor(EKF_SLIP_LAG_S / dt_s + 0.5);
+    /* three 1σ of the white gyro noise's mean over one update interval */
+    t->nhc_slip_floor_radps = 3.0 * arw_z_rad_rts / sqrt((double)t->update_stride * dt_s);
 }
 
 /*
@@ -244,9 +284,6 @@ ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
     const double sp2 = noise_mps * noise_mps / (double)t->update_stride +
                        2.0 * tick_q_m * tick_q_m / (span_s * span_s) + 1e-4;
     t->speed_sigma_mps = or_default(k->speed_sigma_mps, sqrt(sp2));
-    /* the kinematic NHC is exact for the heading-frame model but for the rear side slip (its
-     * own term, rear_slip_gain_s2pm) and the white gyro noise through the lever arm: 2 cm/s */
-    t->nhc_sigma_mps = or_default(k->nhc_sigma_mps, 0.02);
     /* 1/f bias instability over the window: a random constant of EKF_BIAS_PER_BIS·σ_BIS, 1e-7
      * of a unit floor when the scene has none (P0 must be positive definite) */
     const double bg =
@@ -267,7 +304,7 @@ ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
         t->p0_sigma[i] = sqrt(p0[INS_EKF_NX * i + i]);
     }
     input_errors(scene, t);
-    t->nhc_slip_gain_s2pm = rear_slip_gain_s2pm(o);
+    nhc_tuning(scene, dt_s, red, t);
     t->frame = INS_EKF_FRAME_HEADING;
     t->lever_rear_axle_b_m[0] = -o->cg_to_rear_m;
     t->lever_rear_axle_b_m[2] = o->cg_height_m - o->wheel_radius_m;
