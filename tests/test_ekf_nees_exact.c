@@ -104,13 +104,12 @@ static void test_exact_against_monte_carlo(void **state)
 /*
  * The default tuning on the shipped stops (doc/ekf.md "Measured"): the exact NEES inside the
  * 95 % band of a 1000-iteration Monte Carlo (1.878 .. 2.126) at every second of in-lane 3 .. 10 s
- * and shoulder 3 .. 16 s, the shoulder's lane change among them (with the slip term's yaw rate of
- * the update sample alone, not its window, 5 s was at 5.1, overconfident: the slip lags the
- * formula), and the report times in-lane 10 s and shoulder 10 s; what is known to be outside,
- * as characterised: the first two seconds conservative (the P0 velocity floor), the shoulder's
- * last braking seconds conservative (17 .. 19 s, 17 s at the edge), each above 1.2, and its
- * standstill at 20 s overconfident but below 2.6 (the 1/f biases as the filter's random
- * constants, which the white tick-rounding model covered: 1.60 with it, 2.29 with the tick state).
+ * and shoulder 2 .. 16 s and 20 s, the shoulder's lane change among them (with the slip term's
+ * yaw rate of the update sample alone, not its window, 5 s was at 5.1, overconfident: the slip
+ * lags the formula) and its standstill (2.29, overconfident along, with a constant gyro bias);
+ * what is known to be outside, as characterised: the first seconds conservative (in-lane
+ * 1 .. 2 s, shoulder 1 s, the P0 velocity floor), the shoulder's last braking seconds
+ * conservative (17 .. 19 s, the gyro bias's random walk), each above 1.2.
  */
 static void test_default_tuning_band(void **state)
 {
@@ -130,14 +129,11 @@ static void test_default_tuning_band(void **state)
     for (int s = 0; s < 2; ++s) {
         for (size_t i = 0; i < n[s]; ++i) {
             const size_t t_s = i + 1;
-            const int early = t_s <= 2;
+            const int early = s == 0 ? t_s <= 2 : t_s <= 1;
             const int ends = s == 1 && t_s >= 17 && t_s <= 19;
-            const int standstill = s == 1 && t_s == 20;
             const double x = r[s][i].nees;
             if (early || ends) {
                 assert_true(x > 1.2 && x < lo);
-            } else if (standstill) {
-                assert_true(x > hi && x < 2.6);
             } else {
                 assert_true(x > lo && x < hi);
             }
@@ -145,5 +141,54 @@ static void test_default_tuning_band(void **state)
     }
 }
 
-TEST_MAIN(cmocka_unit_test(test_default_tuning_band),
+/*
+ * The report times of issue 28 (doc/ekf.md "Measured"): in-lane 10 s, shoulder 10 s and 20 s.
+ * The exact NEES of the default tuning inside the 95 % band of a 1000-iteration Monte Carlo
+ * (1.878 .. 2.126), and the Monte Carlo's mean NEES there (seed 1; 1000 iterations, 200 in the
+ * quick tier) within 3 of its standard errors (the iterations' sample σ over √N, about 0.06 at
+ * 1000) of the exact. The tuning before (NHC 0.02 m/s, bias 1.6·σ_BIS constant) fails: exact
+ * 1.64 at the in-lane 10 s and 2.33 at the shoulder's 20 s, with the tick state (Monte Carlo
+ * 1.58 and 2.34).
+ */
+static void test_report_times(void **state)
+{
+    (void)state;
+    double lo = 0.0, hi = 0.0;
+    band(1000, &lo, &hi);
+    static const char *const scenes[2] = {"scenarios/aggressive_in_lane_stop_ekf.yaml",
+                                          "scenarios/conservative_shoulder_stop_ekf.yaml"};
+    static const double times_s[2][2] = {{10.0, 0.0}, {10.0, 20.0}};
+    const long iters = test_tier_iterations(1000, 200);
+    int outside = 0;
+    for (int s = 0; s < 2; ++s) {
+        mc_scene sc;
+        traj *tr = shipped(scenes[s], &sc);
+        size_t ks[2];
+        const size_t nk = s == 0 ? 1 : 2;
+        for (size_t i = 0; i < nk; ++i) {
+            ks[i] = (size_t)lround(times_s[s][i] / tr->dt_s);
+        }
+        nees_exact_at r[2];
+        nees_exact(&sc, tr, ks, nk, r);
+        mc_run_cfg cfg = test_mc_cfg(&sc, tr, iters, 1, 2);
+        mc_result res;
+        test_mc_result(&cfg, 1, &res);
+        size_t n = 0, nc = 0;
+        mc_acc_shape(res.acc, &n, &nc);
+        const size_t ch = nc - MC_EKF_N_EXTRA + MC_EKF_X_NEES;
+        for (size_t i = 0; i < nk; ++i) {
+            const double mc = mc_acc_mean(res.acc, ks[i], ch);
+            const double se = mc_acc_sigma(res.acc, ks[i], ch) / sqrt((double)iters);
+            print_message("# %s, t = %.1f s: NEES exact %.3f (band %.3f .. %.3f), Monte Carlo "
+                          "%.3f +- %.3f (1 SE, %ld iterations)\n",
+                          scenes[s], times_s[s][i], r[i].nees, lo, hi, mc, se, iters);
+            outside += !(r[i].nees > lo && r[i].nees < hi) || !(fabs(mc - r[i].nees) < 3.0 * se);
+        }
+        mc_result_free(&res);
+        traj_free(tr);
+    }
+    assert_int_equal(outside, 0); /* all three printed before */
+}
+
+TEST_MAIN(cmocka_unit_test(test_default_tuning_band), cmocka_unit_test(test_report_times),
           cmocka_unit_test(test_exact_against_monte_carlo))

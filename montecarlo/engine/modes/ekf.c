@@ -25,12 +25,24 @@ static void ekf_fini(void *state);
  * generator leaves after the pre-period mean (doc/ekf.md "Why these defaults", 1): above the
  * seed's constant equivalent 1/0.664 = 1.51 (seed eqs 2.21, A.42), the value whose exact NEES
  * (the covariance analysis, tests/test_ekf_nees_exact.c) lies inside the band over the
- * straight braking of both stops with the NHC noise of nhc_tuning: 1.6 left the in-lane stop's
- * 4 .. 9 s and the shoulder's 6 .. 16 s at 2.16 .. 2.27 (overconfident), 1.75 the shoulder's
- * 6 s at 2.126 (the band's edge), 2.0 both straights at 1.84 .. 1.86 (conservative). The window
- * mean's exact factor, 1.71 for 10 s and 1.59 for 20 s after 180 s, goes the other way.
+ * straight braking of both stops with the NHC noise of nhc_tuning, the tick state and the gyro
+ * bias's walk below: 1.6 left the in-lane stop's 4 .. 9 s at 2.13 .. 2.18 (overconfident), 1.8
+ * its end at 1.83 (conservative); without the walk 1.8 was the value (1.6: the straights at
+ * 2.16 .. 2.27). The window mean's exact factor, 1.71 for 10 s and 1.59 for 20 s after 180 s,
+ * goes the other way.
  */
-#define EKF_BIAS_PER_BIS 1.8
+#define EKF_BIAS_PER_BIS 1.7
+
+/*
+ * The gyro bias's random walk per Allan floor σ_BIS (1/√s): the 1/f bias wanders within the
+ * stop (two consecutive τ-means of a flat Allan deviation differ by √2·σ_BIS/0.664 = 2.1·σ_BIS
+ * at any τ; 0.5·σ_BIS/√s makes 1.3·σ_BIS at τ = 10 s), and a filter whose bias is a constant
+ * over the stop learns it at the standstill for the whole of it: without the walk the
+ * shoulder's 20 s was at 2.29 (exact, overconfident along, 1.12 × the filter's 1σ), with 0.3 at
+ * 2.25, 0.5 1.97, 0.7 1.79 (with EKF_BIAS_PER_BIS 1.7). The accelerometer's walk moved it less
+ * (0.5: 2.21) and is not carried.
+ */
+#define EKF_GYRO_BIAS_RW_PER_BIS 0.5
 
 /* The least NHC 1σ (m/s): R stays positive for an IMU without white gyro noise (the HG9900 of
  * the library has 12 µm/s through the lever arm at 200 Hz). */
@@ -128,6 +140,25 @@ static double rear_slip_gain_s2pm(const ins_odo_model *o)
     traj_vehicle_mid_size(&v);
     const double wheelbase_m = o->cg_to_front_m + o->cg_to_rear_m;
     return o->mass_kg * o->cg_to_front_m / (wheelbase_m * v.cr_n_per_rad);
+}
+
+/*
+ * The bias model: the 1/f bias instability over the window as a random constant of
+ * EKF_BIAS_PER_BIS·σ_BIS (the ekf: keys where given; 1e-7 rad/s, 1e-6 m/s² when the scene has
+ * none: P0 must be positive definite) into *bg_radps, *ba_mps2, and the gyro's random walk
+ * (EKF_GYRO_BIAS_RW_PER_BIS·σ_BIS per √s when derived).
+ */
+static void bias_model(const mc_scene *scene, ins_ekf_tuning *t, double *bg_radps, double *ba_mps2)
+{
+    const double bis_g = max_axis(scene, INS_SENSOR_GYRO, INS_KIND_BIS);
+    const double bis_a = max_axis(scene, INS_SENSOR_ACCEL, INS_KIND_BIS);
+    *bg_radps = or_default(scene->ekf.gyro_bias_sigma_radps, fmax(bis_g * EKF_BIAS_PER_BIS, 1e-7));
+    *ba_mps2 = or_default(scene->ekf.accel_bias_sigma_mps2, fmax(bis_a * EKF_BIAS_PER_BIS, 1e-6));
+    /* the walk scales with the bias 1σ, so that the ekf: key carries it (a budget row's scene
+     * with the whole scene's tuning as keys is the same filter, tests/test_ekf_budget.c) */
+    for (int a = 0; a < 3; ++a) {
+        t->gyro_bias_rw_radps_rts[a] = EKF_GYRO_BIAS_RW_PER_BIS / EKF_BIAS_PER_BIS * *bg_radps;
+    }
 }
 
 /*
@@ -289,14 +320,8 @@ ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
                        (t->tick_m > 0.0 ? 0.0 : 2.0 * tick_q_m * tick_q_m / (span_s * span_s)) +
                        1e-4;
     t->speed_sigma_mps = or_default(k->speed_sigma_mps, sqrt(sp2));
-    /* 1/f bias instability over the window: a random constant of EKF_BIAS_PER_BIS·σ_BIS, 1e-7
-     * of a unit floor when the scene has none (P0 must be positive definite) */
-    const double bg =
-        or_default(k->gyro_bias_sigma_radps,
-                   fmax(max_axis(scene, INS_SENSOR_GYRO, INS_KIND_BIS) * EKF_BIAS_PER_BIS, 1e-7));
-    const double ba =
-        or_default(k->accel_bias_sigma_mps2,
-                   fmax(max_axis(scene, INS_SENSOR_ACCEL, INS_KIND_BIS) * EKF_BIAS_PER_BIS, 1e-6));
+    double bg = 0.0, ba = 0.0;
+    bias_model(scene, t, &bg, &ba);
     /* radius error and an allowance of 2 % for the braking slip the state absorbs */
     const double radius = ins_odo_kinds[INS_ODO_KIND_RADIUS].term(o);
     const double sf = or_default(k->scale_sigma, sqrt(radius * radius + 4e-4));
