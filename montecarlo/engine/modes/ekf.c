@@ -155,9 +155,12 @@ static void bias_model(const mc_scene *scene, ins_ekf_tuning *t, double *bg_radp
     *bg_radps = or_default(scene->ekf.gyro_bias_sigma_radps, fmax(bis_g * EKF_BIAS_PER_BIS, 1e-7));
     *ba_mps2 = or_default(scene->ekf.accel_bias_sigma_mps2, fmax(bis_a * EKF_BIAS_PER_BIS, 1e-6));
     /* the walk scales with the bias 1σ, so that the ekf: key carries it (a budget row's scene
-     * with the whole scene's tuning as keys is the same filter, tests/test_ekf_budget.c) */
+     * with the whole scene's tuning as keys is the same filter, tests/test_ekf_budget.c); none
+     * on the floor of a scene without bias instability */
+    const int walks = scene->ekf.gyro_bias_sigma_radps > 0.0 || bis_g > 0.0;
     for (int a = 0; a < 3; ++a) {
-        t->gyro_bias_rw_radps_rts[a] = EKF_GYRO_BIAS_RW_PER_BIS / EKF_BIAS_PER_BIS * *bg_radps;
+        t->gyro_bias_rw_radps_rts[a] =
+            walks ? EKF_GYRO_BIAS_RW_PER_BIS / EKF_BIAS_PER_BIS * *bg_radps : 0.0;
     }
 }
 
