@@ -25,68 +25,28 @@
 #include "mc_run.h"
 #include "mc_scene.h"
 #include "mc_stats.h"
+#include "test_drive.h"
 #include "test_main.h"
-#include "test_scratch.h"
 #include "test_tier.h"
-#include "test_traj_util.h"
 #include "test_util.h"
 #include "traj.h"
-#include "traj_maneuver.h"
 #include "traj_nav.h"
-
-typedef struct fixture {
-    char dir[64];
-    char drive_csv[128];
-} fixture;
 
 static int setup(void **state)
 {
-    fixture *f = calloc(1, sizeof *f);
-    if (f == NULL) {
-        return -1;
-    }
-    if (test_scratch_make(f->dir, sizeof f->dir, "gnss") != 0) {
-        free(f);
-        return -1;
-    }
-    snprintf(f->drive_csv, sizeof f->drive_csv, "%s/drive.csv", f->dir);
-    if (test_write_drive_csv(f->drive_csv) != 0) {
-        free(f);
-        return -1;
-    }
-    *state = f;
-    return 0;
-}
-
-static int teardown(void **state)
-{
-    fixture *f = *state;
-    test_scratch_remove(f->dir);
-    free(f);
-    return 0;
+    return test_drive_setup(state, "gnss", TEST_DRIVE_SHIPPED, NULL, 0, "drive.csv");
 }
 
 /* A scene in the fixture's directory: the drive, the seed's MEMS, then body (YAML lines). */
-static void write_scene(const fixture *f, const char *body, char *path, size_t size)
+static void write_scene(const test_drive *f, const char *body, char *path, size_t size)
 {
-    snprintf(path, size, "%s/scene.yaml", f->dir);
-    FILE *fp = fopen(path, "w");
-    assert_non_null(fp);
-    fprintf(fp,
-            "trajectory: %s\nimu:\n  gyro: {arw_mdps_rthz: 5, bis_dph: 5}\n"
-            "  accel: {vrw_ug_rthz: 200, bis_ug: 50}\n%s",
-            f->drive_csv, body);
-    assert_int_equal(fclose(fp), 0);
+    test_drive_scene(f, "scene.yaml", path, size, TEST_DRIVE_SEED_IMU "%s", body);
 }
 
 /* A scene with body only (its own imu:). */
-static void write_scene_imu(const fixture *f, const char *body, char *path, size_t size)
+static void write_scene_imu(const test_drive *f, const char *body, char *path, size_t size)
 {
-    snprintf(path, size, "%s/scene.yaml", f->dir);
-    FILE *fp = fopen(path, "w");
-    assert_non_null(fp);
-    fprintf(fp, "trajectory: %s\n%s", f->drive_csv, body);
-    assert_int_equal(fclose(fp), 0);
+    test_drive_scene(f, "scene.yaml", path, size, "%s", body);
 }
 
 /* The scene file path and its inputs (nav NULL: none); fails the test on an error. */
@@ -146,7 +106,7 @@ static double max_h_error(const traj *tr, const double *p_est)
  */
 static void test_zero_noise_truth(void **state)
 {
-    fixture *f = *state;
+    test_drive *f = *state;
     char path[256];
     write_scene(f, FUSED "gnss: {preset: rtk, lever_arm_m: [1.0, 0.0, -1.2]}\n", path, sizeof path);
     mc_scene sc;
@@ -253,7 +213,7 @@ static double mechanism_gap(const ins_strapdown_cfg *cfg, const ins_nav_state *x
  */
 static void test_stop_from_handover(void **state)
 {
-    fixture *f = *state;
+    test_drive *f = *state;
     char path[256];
     write_scene(f, FUSED "gnss: {preset: rtk, stop: free_inertial}\n", path, sizeof path);
     mc_scene sc;
@@ -341,7 +301,7 @@ static void mode_iteration(const mc_scene *sc, const traj *tr, const traj_nav_in
  */
 static void test_stop_dead_reckoned(void **state)
 {
-    fixture *f = *state;
+    test_drive *f = *state;
     char path[256];
     write_scene(f, FUSED "gnss: {preset: rtk, stop: dead_reckoning}\n", path, sizeof path);
     mc_scene sc;
@@ -406,7 +366,7 @@ static void test_stop_dead_reckoned(void **state)
  * that rounds to sample 0 is refused by the row's set-up, naming the gnss: section's place. */
 static void test_stop_dead_reckoned_refused(void **state)
 {
-    fixture *f = *state;
+    test_drive *f = *state;
     char path[256], want[320];
     write_scene(f, "navigation: {mode: ekf_gnss}\noutage_s: 0.001\ngnss: {stop: dead_reckoning}\n",
                 path, sizeof path);
@@ -440,7 +400,7 @@ static void test_stop_dead_reckoned_refused(void **state)
  * into 0.068 m over the drive against 0.01 to 0.02 m actual), which pulls the 9-state NEES
  * towards 8.
  */
-static void assert_nees_inside(const fixture *f, const char *gnss, int all9)
+static void assert_nees_inside(const test_drive *f, const char *gnss, int all9)
 {
     char path[256], body[512];
     snprintf(body, sizeof body, FUSED "gnss: %s\n", gnss);
@@ -541,7 +501,7 @@ static ins_status run_first(const mc_scene *sc, const traj *tr, const traj_nav_i
  */
 static void test_gm_refused(void **state)
 {
-    fixture *f = *state;
+    test_drive *f = *state;
     char path[256], msg[512];
     write_scene(f, FUSED "gnss: {preset: rtk}\n", path, sizeof path);
     mc_scene sc;
@@ -605,7 +565,7 @@ static double last_sigma(const char *path, long iters, int gnss_rel, size_t ch)
  */
 static void test_turn_on_far_below(void **state)
 {
-    fixture *f = *state;
+    test_drive *f = *state;
     char path[256];
     static const char *const ton = "imu:\n  gyro: {arw_mdps_rthz: 5, bis_dph: 5, turn_on_bias_dps: "
                                    "0.5}\n  accel: {vrw_ug_rthz: 200, bis_ug: 50, turn_on_bias_mg: "
@@ -626,7 +586,7 @@ static void test_turn_on_far_below(void **state)
 
 /* One refused scene: INS_ERR_INPUT, no trajectory, the message holding want (a "%s" in it is
  * the scene's path). */
-static void expect_refused(const fixture *f, const char *body, const char *want)
+static void expect_refused(const test_drive *f, const char *body, const char *want)
 {
     char path[256], msg[512];
     write_scene(f, body, path, sizeof path);
@@ -646,7 +606,7 @@ static void expect_refused(const fixture *f, const char *body, const char *want)
  * standstill pre-period, gnss: without the mode, the mode without outage_s. */
 static void test_refused(void **state)
 {
-    fixture *f = *state;
+    test_drive *f = *state;
     expect_refused(
         f, FUSED "gnss:\n  preset: spp\n  rate_hz: 3\n",
         "%s:9: gnss: rate_hz 3 does not divide the IMU rate 200 Hz (expected a fix every "
@@ -664,7 +624,7 @@ static void test_refused(void **state)
                    "%s:5: navigation mode ekf_gnss needs a gnss: section and outage_s > 0");
 }
 
-TEST_MAIN_WITH(setup, teardown, cmocka_unit_test(test_zero_noise_truth),
+TEST_MAIN_WITH(setup, test_drive_teardown, cmocka_unit_test(test_zero_noise_truth),
                cmocka_unit_test(test_stop_from_handover), cmocka_unit_test(test_stop_dead_reckoned),
                cmocka_unit_test(test_stop_dead_reckoned_refused),
                cmocka_unit_test(test_nees_white_receiver), cmocka_unit_test(test_nees_presets),

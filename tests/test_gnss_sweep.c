@@ -26,11 +26,10 @@
 #include "mc_run.h"
 #include "mc_scene.h"
 #include "mc_stats.h"
+#include "test_drive.h"
 #include "test_main.h"
-#include "test_scratch.h"
 #include "test_util.h"
 #include "traj.h"
-#include "traj_maneuver.h"
 
 enum { NS = MC_GNSS_N_STATES };
 
@@ -38,64 +37,22 @@ enum { NS = MC_GNSS_N_STATES };
 #define N_CHAN (MC_N_CHAN + MC_GNSS_N_EXTRA)
 #define X0 MC_N_CHAN
 
-typedef struct fixture {
-    char dir[64];
-    char drive_csv[128];
-} fixture;
-
 /* The first 40 s of the shipped drive (8001 samples at 200 Hz: cruise and lane changes). */
 static int setup(void **state)
 {
-    fixture *f = calloc(1, sizeof *f);
-    if (f == NULL || test_scratch_make(f->dir, sizeof f->dir, "gnss_sweep") != 0) {
-        free(f);
-        return -1;
-    }
-    snprintf(f->drive_csv, sizeof f->drive_csv, "%s/drive40.csv", f->dir);
-    traj_maneuver m;
-    traj *tr = NULL;
-    ins_err e;
-    int rc = 0;
-    if (traj_maneuver_read(SOURCE_ROOT "/trajectories/drives/highway_drive_then_in_lane_stop.yaml",
-                           &m, &e) != INS_OK ||
-        traj_generate_maneuver(&m, &tr, &e) != INS_OK) {
-        print_error("%s\n", e.msg);
-        rc = -1;
-    } else {
-        traj head = *tr; /* a view of the first samples */
-        head.n = 8001;
-        if (traj_write_csv(&head, f->drive_csv, &e) != INS_OK) {
-            print_error("%s\n", e.msg);
-            rc = -1;
-        }
-    }
-    traj_free(tr);
-    *state = f;
-    return rc;
-}
-
-static int teardown(void **state)
-{
-    fixture *f = *state;
-    test_scratch_remove(f->dir);
-    free(f);
-    return 0;
+    return test_drive_setup(state, "gnss_sweep", TEST_DRIVE_SHIPPED, NULL, 8001, "drive40.csv");
 }
 
 /* A scene of the fixture's drive, the seed's MEMS, an RTK receiver, gnss: extra keys, then
  * body. */
-static void write_scene(const fixture *f, const char *gnss_extra, const char *body, char *path,
+static void write_scene(const test_drive *f, const char *gnss_extra, const char *body, char *path,
                         size_t size)
 {
-    snprintf(path, size, "%s/scene.yaml", f->dir);
-    FILE *fp = fopen(path, "w");
-    assert_non_null(fp);
-    fprintf(fp,
-            "trajectory: %s\nimu:\n  gyro: {arw_mdps_rthz: 5, bis_dph: 5}\n"
-            "  accel: {vrw_ug_rthz: 200, bis_ug: 50}\nnavigation: {mode: ekf_gnss}\n"
-            "gnss: {preset: rtk, lever_arm_m: [1.0, 0.0, -1.2]%s}\noutage_s: 30\n%s",
-            f->drive_csv, gnss_extra, body);
-    assert_int_equal(fclose(fp), 0);
+    test_drive_scene(f, "scene.yaml", path, size,
+                     TEST_DRIVE_SEED_IMU "navigation: {mode: ekf_gnss}\n"
+                                         "gnss: {preset: rtk, lever_arm_m: [1.0, 0.0, -1.2]%s}\n"
+                                         "outage_s: 30\n%s",
+                     gnss_extra, body);
 }
 
 /* The two-pass sample covariance (n − 1) of a[0..n) and b[0..n). */
@@ -234,7 +191,7 @@ static void run_scene(const char *path, long iters, mc_scene *sc, traj **tr, mc_
  */
 static void test_corr_run(void **state)
 {
-    fixture *f = *state;
+    test_drive *f = *state;
     char path[256];
     write_scene(f, "", "", path, sizeof path);
     enum { N_IT = 8 };
@@ -294,33 +251,21 @@ static void test_corr_run(void **state)
  */
 static void test_tilt_bias_sign(void **state)
 {
-    fixture *f = *state;
-    char yaml[128], csv[128], path[256];
-    snprintf(yaml, sizeof yaml, "%s/straight.yaml", f->dir);
-    snprintf(csv, sizeof csv, "%s/straight.csv", f->dir);
-    FILE *fp = fopen(yaml, "w");
-    assert_non_null(fp);
-    fprintf(fp, "name: straight\nfs_hz: 200\nduration_s: 60\nroad: {heading_deg: 0}\n"
-                "speed: {v0_kmh: 130}\n");
-    assert_int_equal(fclose(fp), 0);
-    traj_maneuver m;
+    test_drive *f = *state;
+    test_drive straight = *f; /* the same directory, another drive */
+    char path[256];
+    snprintf(straight.drive_csv, sizeof straight.drive_csv, "%s/straight.csv", f->dir);
+    assert_int_equal(test_drive_generate_text(f->dir, "straight.yaml",
+                                              "name: straight\nfs_hz: 200\nduration_s: 60\n"
+                                              "road: {heading_deg: 0}\nspeed: {v0_kmh: 130}\n",
+                                              0, straight.drive_csv),
+                     0);
+    test_drive_scene(&straight, "straight_scene.yaml", path, sizeof path,
+                     "imu:\n  gyro: {arw_mdps_rthz: 5, bis_dph: 5}\n"
+                     "  accel: {vrw_ug_rthz: 200, bis_ug: 50, turn_on_bias_mg: 1}\n"
+                     "navigation: {mode: ekf_gnss}\n"
+                     "gnss: {preset: rtk, gm_sigma_h_m: 1e-6, gm_sigma_v_m: 1e-6}\noutage_s: 50\n");
     traj *tr = NULL;
-    ins_err e;
-    if (traj_maneuver_read(yaml, &m, &e) != INS_OK ||
-        traj_generate_maneuver(&m, &tr, &e) != INS_OK || traj_write_csv(tr, csv, &e) != INS_OK) {
-        fail_msg("%s", e.msg);
-    }
-    traj_free(tr);
-    snprintf(path, sizeof path, "%s/straight_scene.yaml", f->dir);
-    fp = fopen(path, "w");
-    assert_non_null(fp);
-    fprintf(fp,
-            "trajectory: %s\nimu:\n  gyro: {arw_mdps_rthz: 5, bis_dph: 5}\n"
-            "  accel: {vrw_ug_rthz: 200, bis_ug: 50, turn_on_bias_mg: 1}\n"
-            "navigation: {mode: ekf_gnss}\n"
-            "gnss: {preset: rtk, gm_sigma_h_m: 1e-6, gm_sigma_v_m: 1e-6}\noutage_s: 50\n",
-            csv);
-    assert_int_equal(fclose(fp), 0);
     mc_scene sc;
     mc_result res;
     run_scene(path, 4, &sc, &tr, &res);
@@ -423,7 +368,7 @@ static void test_margin_source(void **state)
  */
 static void test_sweep_run(void **state)
 {
-    fixture *f = *state;
+    test_drive *f = *state;
     char path[256];
     write_scene(f, ", sweep_s: [10, 30, 10]", "", path, sizeof path);
     mc_scene sc;
@@ -460,7 +405,7 @@ static void test_sweep_run(void **state)
 }
 
 /* A refused sweep: the loader's message holds want. */
-static void expect_refused(const fixture *f, const char *gnss_extra, const char *want)
+static void expect_refused(const test_drive *f, const char *gnss_extra, const char *want)
 {
     char path[256];
     write_scene(f, gnss_extra, "", path, sizeof path);
@@ -476,7 +421,7 @@ static void expect_refused(const fixture *f, const char *gnss_extra, const char 
 /* Bad sweeps and margins, at their line (6: the gnss: section). */
 static void test_sweep_refused(void **state)
 {
-    fixture *f = *state;
+    test_drive *f = *state;
     expect_refused(f, ", sweep_s: [10, 40, 10]",
                    "scene.yaml:6: gnss.sweep_s: the last start 40 s and its window of 10 s");
     expect_refused(f, ", sweep_s: [30, 10, 5]", "scene.yaml:6: gnss.sweep_s: [30, 10, 5]");
@@ -485,7 +430,7 @@ static void test_sweep_refused(void **state)
     expect_refused(f, ", bridging_margin_m: 0", "scene.yaml:6: gnss.bridging_margin_m: 0");
 }
 
-TEST_MAIN_WITH(setup, teardown, cmocka_unit_test(test_corr_slots), cmocka_unit_test(test_corr_run),
-               cmocka_unit_test(test_tilt_bias_sign), cmocka_unit_test(test_bridging_known),
-               cmocka_unit_test(test_margin_source), cmocka_unit_test(test_sweep_run),
-               cmocka_unit_test(test_sweep_refused))
+TEST_MAIN_WITH(setup, test_drive_teardown, cmocka_unit_test(test_corr_slots),
+               cmocka_unit_test(test_corr_run), cmocka_unit_test(test_tilt_bias_sign),
+               cmocka_unit_test(test_bridging_known), cmocka_unit_test(test_margin_source),
+               cmocka_unit_test(test_sweep_run), cmocka_unit_test(test_sweep_refused))

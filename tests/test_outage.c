@@ -21,67 +21,31 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include <cmocka.h>
 
 #include "mc_load.h"
 #include "mc_predict.h"
 #include "mc_scene.h"
+#include "test_drive.h"
 #include "test_main.h"
-#include "test_traj_util.h"
 #include "test_util.h"
 #include "traj.h"
-#include "traj_maneuver.h"
 
-typedef struct fixture {
-    char dir[64];
-    char drive_csv[128]; /* the generated drive, written once */
-} fixture;
-
+/* The shipped drive, generated once into the fixture's directory. */
 static int setup(void **state)
 {
-    fixture *f = calloc(1, sizeof *f);
-    if (f == NULL) {
-        return -1;
-    }
-    snprintf(f->dir, sizeof f->dir, "/tmp/strapsim-outage.XXXXXX");
-    if (mkdtemp(f->dir) == NULL) {
-        free(f);
-        return -1;
-    }
-    snprintf(f->drive_csv, sizeof f->drive_csv, "%s/drive.csv", f->dir);
-    if (test_write_drive_csv(f->drive_csv) != 0) {
-        free(f);
-        return -1;
-    }
-    *state = f;
-    return 0;
-}
-
-static int teardown(void **state)
-{
-    fixture *f = *state;
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", f->dir);
-    if (system(cmd) != 0) {
-        print_error("could not remove %s\n", f->dir);
-    }
-    free(f);
-    return 0;
+    return test_drive_setup(state, "outage", TEST_DRIVE_SHIPPED, NULL, 0, "drive.csv");
 }
 
 /* A scene file in the fixture's directory: the seed's default scene on traj with extra. */
-static void write_scene(const fixture *f, const char *name, const char *traj_path,
+static void write_scene(const test_drive *f, const char *name, const char *traj_path,
                         const char *extra, char *path, size_t size)
 {
     snprintf(path, size, "%s/%s", f->dir, name);
     FILE *fp = fopen(path, "w");
     assert_non_null(fp);
-    fprintf(fp,
-            "trajectory: %s\nimu:\n  gyro: {arw_mdps_rthz: 5, bis_dph: 5}\n"
-            "  accel: {vrw_ug_rthz: 200, bis_ug: 50}\n%s",
-            traj_path, extra);
+    fprintf(fp, "trajectory: %s\n" TEST_DRIVE_SEED_IMU "%s", traj_path, extra);
     assert_int_equal(fclose(fp), 0);
 }
 
@@ -107,7 +71,7 @@ static double max_diff(const double *a, const double *b, size_t n3)
  */
 static void test_drive_then_stop(void **state)
 {
-    fixture *f = *state;
+    test_drive *f = *state;
     char path[256], stop_path[256];
     write_scene(f, "drive.yaml", f->drive_csv, "outage_s: 120\n", path, sizeof path);
     write_scene(f, "stop.yaml", SOURCE_ROOT "/trajectories/aggressive_in_lane_stop_10s.csv", "",
@@ -156,7 +120,7 @@ static void test_drive_then_stop(void **state)
  */
 static void test_outage_outside(void **state)
 {
-    fixture *f = *state;
+    test_drive *f = *state;
     static const char *const bad[2] = {"outage_s: 130\n", "outage_s: 131\n"};
     for (int i = 0; i < 2; ++i) {
         char path[256];
@@ -174,5 +138,5 @@ static void test_outage_outside(void **state)
     }
 }
 
-TEST_MAIN_WITH(setup, teardown, cmocka_unit_test(test_drive_then_stop),
+TEST_MAIN_WITH(setup, test_drive_teardown, cmocka_unit_test(test_drive_then_stop),
                cmocka_unit_test(test_outage_outside))

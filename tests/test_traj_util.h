@@ -1,8 +1,7 @@
 /*
  * test_traj_util.h - the noise-free strap-down of a trajectory and the
  * catalogue of bad files, shared by the trajectory tests (test_traj.c,
- * test_maneuver.c, test_import.c), and the shipped drive before an outage
- * (test_outage.c, test_gnss_mode.c).
+ * test_maneuver.c, test_import.c).
  * Include after <cmocka.h>.
  */
 #ifndef STRAPSIM_TEST_TRAJ_UTIL_H
@@ -15,7 +14,6 @@
 
 #include "ins_strapdown.h"
 #include "traj.h"
-#include "traj_maneuver.h"
 
 /* *max = |a − b| when that is larger (or NaN: a NaN error stays NaN and fails any bound). */
 static inline void test_max_abs_diff(double *max, double a, double b)
@@ -92,28 +90,6 @@ static inline int test_bad_catalogue(const char *tsv, const char *dir,
     }
     fclose(fp);
     return rows;
-}
-
-/*
- * test_write_drive_csv - generate the shipped highway drive followed by the in-lane stop
- * (trajectories/drives/highway_drive_then_in_lane_stop.yaml) and write it to csv_path.
- * Returns 0, or -1 with the error printed.
- */
-static inline int test_write_drive_csv(const char *csv_path)
-{
-    traj_maneuver m;
-    traj *tr = NULL;
-    ins_err e;
-    int rc = 0;
-    if (traj_maneuver_read(SOURCE_ROOT "/trajectories/drives/highway_drive_then_in_lane_stop.yaml",
-                           &m, &e) != INS_OK ||
-        traj_generate_maneuver(&m, &tr, &e) != INS_OK ||
-        traj_write_csv(tr, csv_path, &e) != INS_OK) {
-        print_error("%s\n", e.msg);
-        rc = -1;
-    }
-    traj_free(tr);
-    return rc;
 }
 
 #endif
