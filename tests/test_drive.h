@@ -1,9 +1,9 @@
 /*
  * test_drive.h - the fixture of the tests that navigate a generated drive (mode ekf_gnss and
- * the outage: test_gnss_mode.c, test_gnss_sweep.c, test_outage.c): a scratch directory
- * (test_scratch.h) holding the trajectory CSV that the maneuver generator of `strapsim
- * generate` makes from a maneuver file or text, and the scene files written beside it.
- * Include after <cmocka.h>.
+ * the outage: test_gnss_mode.c, test_gnss_sweep.c, test_ekf_gnss_cov.c, test_outage.c): a
+ * scratch directory (test_scratch.h) holding the trajectory CSV that the maneuver generator of
+ * `strapsim generate` makes from a maneuver file or text, and the scene files written beside
+ * it. Include after <cmocka.h>.
  */
 #ifndef STRAPSIM_TEST_DRIVE_H
 #define STRAPSIM_TEST_DRIVE_H

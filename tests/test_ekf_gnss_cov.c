@@ -47,12 +47,11 @@
 #include "mc_run.h"
 #include "mc_scene.h"
 #include "mc_stats.h"
+#include "test_drive.h"
 #include "test_main.h"
 #include "test_mc_fixture.h"
-#include "test_scratch.h"
 #include "test_tier.h"
 #include "traj.h"
-#include "traj_maneuver.h"
 #include "traj_nav.h"
 
 #define DRIVE_YAML                                                                                 \
@@ -68,54 +67,15 @@
     "gnss: {preset: rtk, lever_arm_m: [1.0, 0.3, -1.2], latency_s: 0.1, gm_sigma_h_m: 0.05, "      \
     "gm_tau_s: 20, vel_sigma_h_mps: 0.05%s}\n"
 
-typedef struct fixture {
-    char dir[64];
-    char drive_csv[128];
-} fixture;
-
 static int setup(void **state)
 {
-    fixture *f = calloc(1, sizeof *f);
-    if (f == NULL || test_scratch_make(f->dir, sizeof f->dir, "gnsscov") != 0) {
-        free(f);
-        return -1;
-    }
-    char yaml[128];
-    snprintf(yaml, sizeof yaml, "%s/drive.yaml", f->dir);
-    snprintf(f->drive_csv, sizeof f->drive_csv, "%s/drive.csv", f->dir);
-    FILE *fp = fopen(yaml, "w");
-    traj_maneuver m;
-    traj *tr = NULL;
-    ins_err e;
-    int rc = fp != NULL && fputs(DRIVE_YAML, fp) >= 0 ? 0 : -1;
-    rc = (fp != NULL && fclose(fp) == 0) ? rc : -1;
-    if (rc != 0 || traj_maneuver_read(yaml, &m, &e) != INS_OK ||
-        traj_generate_maneuver(&m, &tr, &e) != INS_OK ||
-        traj_write_csv(tr, f->drive_csv, &e) != INS_OK) {
-        rc = -1;
-    }
-    traj_free(tr);
-    if (rc != 0) {
-        test_scratch_remove(f->dir);
-        free(f);
-        return -1;
-    }
-    *state = f;
-    return 0;
-}
-
-static int teardown(void **state)
-{
-    fixture *f = *state;
-    test_scratch_remove(f->dir);
-    free(f);
-    return 0;
+    return test_drive_setup(state, "gnsscov", NULL, DRIVE_YAML, 0, "drive.csv");
 }
 
 /* Load the scene of imu (YAML lines), mode ekf_gnss, the receiver with extra keys gnss_extra,
  * and iterations; fails the test on an error. */
-static void load_scene(const fixture *f, const char *imu, const char *gnss_extra, long iterations,
-                       mc_scene *sc, traj **tr)
+static void load_scene(const test_drive *f, const char *imu, const char *gnss_extra,
+                       long iterations, mc_scene *sc, traj **tr)
 {
     char path[160], receiver[256];
     snprintf(path, sizeof path, "%s/scene.yaml", f->dir);
@@ -151,7 +111,7 @@ typedef struct filter_case {
     ins_ekf_gnss g;
 } filter_case;
 
-static void filter_case_make(const fixture *f, filter_case *c)
+static void filter_case_make(const test_drive *f, filter_case *c)
 {
     mc_scene sc;
     load_scene(f, SEED_IMU, "", 10, &sc, &c->tr);
@@ -512,7 +472,7 @@ static void test_control_variate(void **state)
     traj_free(tr);
 }
 
-TEST_MAIN_WITH(setup, teardown, cmocka_unit_test(test_tangent_against_filter),
+TEST_MAIN_WITH(setup, test_drive_teardown, cmocka_unit_test(test_tangent_against_filter),
                cmocka_unit_test(test_adjoint_is_transpose),
                cmocka_unit_test(test_no_fix_is_mode_ekf), cmocka_unit_test(test_gm_row_double_sum),
                cmocka_unit_test(test_budget_rows_against_exact),
