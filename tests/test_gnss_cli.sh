@@ -7,19 +7,8 @@
 # loader keeps the drive for this mode) after its header of 3 + 2·15 + 2 columns; its aided
 # column is 1 up to t = 119.995 s and 0 from the outage sample t = 120 s on.
 . "$(dirname "$0")/lib.sh"
-t_setup gnss_cli "$@"
-cd "$tmp" || exit 1
-"$S" generate "$root/trajectories/drives/highway_drive_then_in_lane_stop.yaml" -o drive.csv -q
-cat >ok.yaml <<'YAML'
-trajectory: drive.csv
-iterations: 3
-imu:
-  gyro: {arw_mdps_rthz: 5, bis_dph: 5}
-  accel: {vrw_ug_rthz: 200, bis_ug: 50}
-navigation: {mode: ekf_gnss}
-gnss: {preset: dgnss, lever_arm_m: [1.0, 0.0, -1.2], gaps_s: [30, 40]}
-outage_s: 120
-YAML
+. "$(dirname "$0")/lib_gnss.sh"
+gnss_drive_setup gnss_cli "preset: dgnss, lever_arm_m: [1.0, 0.0, -1.2], gaps_s: [30, 40]" "$@"
 "$S" run ok.yaml -o a -t 2 >a.out 2>a.err
 rc=$?
 check "run exit 0" [ $rc -eq 0 ]
@@ -33,22 +22,14 @@ check "run: aided before the outage, not from it on" \
 check "run: no non-finite value" no_nonfinite a
 
 # bad input: refused at its line, exit 2, no output folder
-bad() { # NAME EXPECTED-TEXT SED-EXPRESSION
-    sed "$3" ok.yaml >"$1.yaml"
-    "$S" run "$1.yaml" -o "out_$1" >"$1.out" 2>"$1.err"
-    rc=$?
-    check "$1: exit 2" [ $rc -eq 2 ]
-    check "$1: the message" grep -qF "$2" "$1.err"
-    check "$1: nothing written" [ ! -e "out_$1" ]
-}
-bad rate "rate.yaml:7: gnss: rate_hz 3 does not divide the IMU rate 200 Hz" \
+bad_scene rate "rate.yaml:7: gnss: rate_hz 3 does not divide the IMU rate 200 Hz" \
     's/preset: dgnss,/preset: dgnss, rate_hz: 3,/'
-bad preset "preset.yaml:7: gnss.preset:" 's/preset: dgnss/preset: ppp/'
-bad tau "tau.yaml:7: gnss.gm_tau_s: 0 is out of range" 's/preset: dgnss,/gm_tau_s: 0,/'
-bad sigma "sigma.yaml:7: gnss.vel_sigma_h_mps: -0.1 is out of range" \
+bad_scene preset "preset.yaml:7: gnss.preset:" 's/preset: dgnss/preset: ppp/'
+bad_scene tau "tau.yaml:7: gnss.gm_tau_s: 0 is out of range" 's/preset: dgnss,/gm_tau_s: 0,/'
+bad_scene sigma "sigma.yaml:7: gnss.vel_sigma_h_mps: -0.1 is out of range" \
     's/preset: dgnss,/vel_sigma_h_mps: -0.1,/'
-bad gaps "gaps.yaml:7: gnss.gaps_s: gap 1 from 40 s to 30 s" 's/\[30, 40\]/[40, 30]/'
-bad outage "outage.yaml:8: outage_s 131 s is outside the trajectory" 's/outage_s: 120/outage_s: 131/'
+bad_scene gaps "gaps.yaml:7: gnss.gaps_s: gap 1 from 40 s to 30 s" 's/\[30, 40\]/[40, 30]/'
+bad_scene outage "outage.yaml:8: outage_s 131 s is outside the trajectory" 's/outage_s: 120/outage_s: 131/'
 
 # A dead-reckoned stop is another navigator than the filter the covariance analysis follows:
 # run gives no exact column and no control variate (with the filter's tangent its MC/exact was

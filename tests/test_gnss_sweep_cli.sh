@@ -10,19 +10,8 @@
 # navigation states; sweep_s [110, 120, 10] is 2 starts, each window 10 s long
 # (the stop's duration after outage_s 120 on the 130 s drive), one of them the worst.
 . "$(dirname "$0")/lib.sh"
-t_setup gnss_sweep_cli "$@"
-cd "$tmp" || exit 1
-"$S" generate "$root/trajectories/drives/highway_drive_then_in_lane_stop.yaml" -o drive.csv -q
-cat >ok.yaml <<'YAML'
-trajectory: drive.csv
-iterations: 3
-imu:
-  gyro: {arw_mdps_rthz: 5, bis_dph: 5}
-  accel: {vrw_ug_rthz: 200, bis_ug: 50}
-navigation: {mode: ekf_gnss}
-gnss: {preset: rtk, sweep_s: [110, 120, 10], bridging_margin_m: 0.3}
-outage_s: 120
-YAML
+. "$(dirname "$0")/lib_gnss.sh"
+gnss_drive_setup gnss_sweep_cli "preset: rtk, sweep_s: [110, 120, 10], bridging_margin_m: 0.3" "$@"
 "$S" run ok.yaml -o a -t 2 >a.out 2>a.err
 rc=$?
 check "run exit 0" [ $rc -eq 0 ]
@@ -43,15 +32,7 @@ check "run.json: the files listed" \
 check "run: no non-finite value" no_nonfinite a
 
 # bad input: refused at its line, exit 2, no output folder
-bad() { # NAME EXPECTED-TEXT SED-EXPRESSION
-    sed "$3" ok.yaml >"$1.yaml"
-    "$S" run "$1.yaml" -o "out_$1" >"$1.out" 2>"$1.err"
-    rc=$?
-    check "$1: exit 2" [ $rc -eq 2 ]
-    check "$1: the message" grep -qF "$2" "$1.err"
-    check "$1: nothing written" [ ! -e "out_$1" ]
-}
-bad late "late.yaml:7: gnss.sweep_s: the last start 130 s and its window of 10 s" \
+bad_scene late "late.yaml:7: gnss.sweep_s: the last start 130 s and its window of 10 s" \
     's/\[110, 120, 10\]/[110, 130, 10]/'
-bad order "order.yaml:7: gnss.sweep_s: [120, 110, 10]" 's/\[110, 120, 10\]/[120, 110, 10]/'
+bad_scene order "order.yaml:7: gnss.sweep_s: [120, 110, 10]" 's/\[110, 120, 10\]/[120, 110, 10]/'
 t_done
