@@ -181,6 +181,15 @@ size_t mc_mode_n_chan(const mc_mode *mode, const mc_run_stats *st);
 /* The driver's per-iteration step over a row's init/run/fini (mc_step.c). */
 extern const mc_mode_lanes mc_step_lanes;
 
+/*
+ * mc_cv_channels - the control variate's channels of one sample (mc_run.h's MC_CV_*,
+ * doc/statistics.md): beside the errors e in row[0..MC_N_CHAN), with l[MC_N_CHAN] the
+ * tangent-linear error of the same sample, d = e² − l² (computed as r·(e + l)), r = e − l and
+ * d·r into row[MC_CV_D + c], row[MC_CV_R + c], row[MC_CV_DR + c]. The one formula of the step
+ * modes (mc_step.c) and of free_inertial's own lanes.
+ */
+void mc_cv_channels(double *row, const double *l);
+
 /* mc_drive_store_pct - iteration k's |along|, |cross|, |down| and radial error at the report
  * steps into d->pct (when it is there), and its extremes into d->ext (when it is there), from
  * its errors err_m with stride channels per sample. */

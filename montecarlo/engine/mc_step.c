@@ -134,9 +134,7 @@ static ins_status step_worker_new(const mc_drive *d, void **out, ins_err *err)
     return INS_OK;
 }
 
-/* The control variate's channels of one sample (as free_inertial.c's): beside the errors e in
- * row[0..MC_N_CHAN), d = e² − l² (as r·(e + l)), r = e − l and d·r of the tangent-linear l. */
-static void cv_channels(double *row, const double *l)
+void mc_cv_channels(double *row, const double *l)
 {
     for (int c = 0; c < MC_N_CHAN; ++c) {
         const double e = row[c], r = e - l[c], dd = r * (e + l[c]);
@@ -183,7 +181,7 @@ static ins_status step_run_iteration(const mc_drive *d, step_worker *w, long k, 
         double *row = w->row + nc * i;
         mc_drive_errors(d, i, w->pos + 3 * i, row);
         if (r->cv != NULL) {
-            cv_channels(row, w->lin + MC_N_CHAN * i);
+            mc_cv_channels(row, w->lin + MC_N_CHAN * i);
         }
         for (size_t j = 0; j < ne; ++j) {
             row[nc - ne + j] = w->extra[ne * i + j];

@@ -212,8 +212,8 @@ static void initial_error(const fi_run *r, const ins_nav_state *x0k, double dx0[
 /*
  * The tangent-linear error l of one iteration (δx_{k+1} = A_k δx_k +
  * B0_k δu_k + B1_k δu_{k+1} from δx0, ins_linear.h) beside its errors
- * w->err, into the accumulated row w->row: e, d = e² − l² (as r·(e + l)),
- * r = e − l, d·r per channel (MC_CV_*).
+ * w->err, into the accumulated row w->row: e, then its control variate's
+ * channels (mc_cv_channels).
  */
 static void cv_row(const mc_drive *d, fi_worker *w, const double *du, const double dx0[9])
 {
@@ -244,13 +244,8 @@ static void cv_row(const mc_drive *d, fi_worker *w, const double *du, const doub
                                      nom[4] - x[0] * sy + x[1] * cy};
         const double *e = w->err + MC_N_CHAN * k;
         double *row = w->row + MC_CV_N_CHAN * k;
-        for (int c = 0; c < MC_N_CHAN; ++c) {
-            const double r = e[c] - l[c], d = r * (e[c] + l[c]);
-            row[c] = e[c];
-            row[MC_CV_D + c] = d;
-            row[MC_CV_R + c] = r;
-            row[MC_CV_DR + c] = d * r;
-        }
+        memcpy(row, e, MC_N_CHAN * sizeof *row);
+        mc_cv_channels(row, l);
     }
 }
 
