@@ -413,14 +413,16 @@ static const int kalibr_target[4][2] = {{INS_SENSOR_ACCEL, INS_KIND_WHITE},
                                         {INS_SENSOR_GYRO, INS_KIND_WHITE},
                                         {INS_SENSOR_GYRO, INS_KIND_RRW}};
 
-/* A Kalibr density: a non-negative number of SI, at most its row's bound. */
-static ins_status parse_kalibr_value(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                     yaml_node_t *value)
+/*
+ * A value of an imported file (Kalibr, imu_utils) in SI: a number of mc_sk_get_signed, positive
+ * (positive 1) or not negative (0), at most max (the bound of the noise kind it goes to, as the
+ * key itself has no d->max), into d's field.
+ */
+static ins_status parse_si_at_most(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                   yaml_node_t *value, int positive, double max)
 {
-    const size_t i = (d->offset - offsetof(scene_work, kalibr)) / sizeof(double);
-    const double max = ins_noise_kinds[kalibr_target[i][1]].sensor[kalibr_target[i][0]].max_si;
     double x = 0.0;
-    ins_status st = mc_sk_get_signed(c, d, key_path, value, 0, &x);
+    ins_status st = mc_sk_get_signed(c, d, key_path, value, positive, &x);
     if (st == INS_OK && x > max) {
         st = mc_sk_fail_at(c, mc_sk_node_line(value),
                            "%s: %s is above the physical bound %.6g (expected %s)", key_path,
@@ -430,6 +432,15 @@ static ins_status parse_kalibr_value(const parse_ctx *c, const key_desc *d, cons
         *(double *)mc_sk_field(c, d) = x;
     }
     return st;
+}
+
+/* A Kalibr density: a non-negative number of SI, at most its row's bound. */
+static ins_status parse_kalibr_value(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                     yaml_node_t *value)
+{
+    const size_t i = (d->offset - offsetof(scene_work, kalibr)) / sizeof(double);
+    const double max = ins_noise_kinds[kalibr_target[i][1]].sensor[kalibr_target[i][0]].max_si;
+    return parse_si_at_most(c, d, key_path, value, 0, max);
 }
 
 /* update_rate: read and checked (a positive number of Hz), not used. */
@@ -524,18 +535,8 @@ static ins_status parse_iu_value(const parse_ctx *c, const key_desc *d, const ch
     const size_t i = (d->offset - IU_FIELD(0, 0, 0)) / sizeof(double);
     const int q = (int)(i % 2);
     const ins_sensor s = (ins_sensor)(i / 8);
-    double x = 0.0;
-    ins_status st = mc_sk_get_signed(c, d, key_path, value, q == 0, &x);
     const double max = ins_noise_kinds[INS_KIND_BIS].sensor[s].max_si;
-    if (st == INS_OK && q == 1 && x > max) {
-        st = mc_sk_fail_at(c, mc_sk_node_line(value),
-                           "%s: %s is above the physical bound %.6g (expected %s)", key_path,
-                           mc_sk_scalar_text(value), max, d->expected);
-    }
-    if (st == INS_OK) {
-        *(double *)mc_sk_field(c, d) = x;
-    }
-    return st;
+    return parse_si_at_most(c, d, key_path, value, q == 0, q == 1 ? max : INFINITY);
 }
 
 /* Both values of an axis are required. */
