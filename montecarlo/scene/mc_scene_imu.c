@@ -405,6 +405,18 @@ static ins_status parse_sensor(const parse_ctx *c, const key_desc *d, const char
     return st;
 }
 
+/* The mapping node of key d walked against the keys sub[0..n_sub) (an imported file's or an
+ * import key's own), then check. */
+static ins_status walk_keys(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            yaml_node_t *node, const key_desc *sub, size_t n_sub, check_fn check)
+{
+    key_desc m = *d;
+    m.sub = sub;
+    m.n_sub = n_sub;
+    m.check = check;
+    return mc_sk_walk_map(c, &m, key_path, node);
+}
+
 /* ---- Kalibr's imu.yaml (imu.kalibr) ----------------------------------- */
 
 /* Where each Kalibr density goes: sensor, kind (the same value on all three axes). */
@@ -509,11 +521,7 @@ static const key_desc kalibr_keys[] = {
 static ins_status kalibr_section(const parse_ctx *c, const key_desc *d, const char *key_path,
                                  yaml_node_t *root)
 {
-    key_desc m = *d;
-    m.sub = kalibr_keys;
-    m.n_sub = sizeof kalibr_keys / sizeof kalibr_keys[0];
-    m.check = check_kalibr;
-    return mc_sk_walk_map(c, &m, key_path, root);
+    return walk_keys(c, d, key_path, root, kalibr_keys, COUNT(kalibr_keys), check_kalibr);
 }
 
 static ins_status parse_kalibr(const parse_ctx *c, const key_desc *d, const char *key_path,
@@ -696,11 +704,7 @@ static const key_desc iu_file_keys[] = {
 static ins_status iu_file_section(const parse_ctx *c, const key_desc *d, const char *key_path,
                                   yaml_node_t *root)
 {
-    key_desc m = *d;
-    m.sub = iu_file_keys;
-    m.n_sub = COUNT(iu_file_keys);
-    m.check = check_iu_file;
-    return mc_sk_walk_map(c, &m, key_path, root);
+    return walk_keys(c, d, key_path, root, iu_file_keys, COUNT(iu_file_keys), check_iu_file);
 }
 
 static ins_status parse_iu_file(const parse_ctx *c, const key_desc *d, const char *key_path,
@@ -731,11 +735,7 @@ static const key_desc iu_keys[] = {
 static ins_status imu_utils_section(const parse_ctx *c, const key_desc *d, const char *key_path,
                                     yaml_node_t *value)
 {
-    key_desc m = *d;
-    m.sub = iu_keys;
-    m.n_sub = COUNT(iu_keys);
-    m.check = check_iu;
-    return mc_sk_walk_map(c, &m, key_path, value);
+    return walk_keys(c, d, key_path, value, iu_keys, COUNT(iu_keys), check_iu);
 }
 
 /* Line of the first key of quantity q in the mapping under key `sensor` of map, or 0. */
