@@ -124,6 +124,33 @@ bad_resume "edited index refused (checksum)" "budget.ckpt: checksum missing or w
 mk trunc
 head -c 500 "$tmp/hup/budget_00.ckpt" >"$tmp/trunc/budget_00.ckpt"
 bad_resume "truncated configuration file refused" "budget_00.ckpt" "$tmp/trunc"
+# resum DIR FILE SED-EXPRESSION: DIR/FILE edited by sed, its last line "checksum: HEX" made
+# anew (FNV-1a 64 of the bytes before it, as mc_ckpt_fnv1a64), so that the reader gets past the
+# checksum and judges the edited line itself
+resum() {
+    sed -i "$3" "$1/$2" && python3 - "$1/$2" <<'PY'
+import sys
+path = sys.argv[1]
+text = open(path, "rb").read()
+body = text[: text.rstrip(b"\n").rfind(b"\n") + 1]
+h = 0xCBF29CE484222325
+for c in body:
+    h = ((h ^ c) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+open(path, "wb").write(body + b"checksum: %016x\n" % h)
+PY
+}
+mk conf
+resum "$tmp/conf" budget.ckpt 's/^configurations: 7$/configurations: 0/'
+bad_resume "index: configurations out of range, at its line" \
+    "budget.ckpt:2: expected 'configurations: N' with N from 1 to 201" "$tmp/conf"
+mk row
+resum "$tmp/row" budget.ckpt 's/^row: 0 [0-9]* /row: 0 99 /'
+bad_resume "index: a row's blocks out of range, at its line" \
+    "budget.ckpt:4: expected 'row: 0 BLOCKS TENTHS' (blocks 0 .. 4, tenths 0 .. 10)" "$tmp/row"
+mk header
+resum "$tmp/header" budget_00.ckpt 's/^seed: 7$/seed: x7/'
+bad_resume "configuration file: a bad header value, at its line" \
+    "budget_00.ckpt:8: seed: 'x7' (expected a non-negative whole number)" "$tmp/header"
 mkdir -p "$tmp/empty"
 bad_resume "no checkpoint refused" "empty: no budget checkpoint (budget.ckpt): an aided-mode budget keeps none" \
   "$tmp/empty"
