@@ -124,39 +124,10 @@ ins_status mc_budget_ckpt_load_row(const mc_budget_ckpt *ck, size_t row, mc_acc 
 
 /* ---- reader ---- */
 
-typedef struct index_reader {
-    const char *path;
-    char *p;            /* next unread character */
-    unsigned long line; /* 1-based line of p */
-    ins_err *err;
-} index_reader;
-
-static ins_status bad_at(const index_reader *r, const char *what)
-{
-    ins_err_set(r->err, "%s:%lu: %s", r->path, r->line, what);
-    return INS_ERR_INPUT;
-}
-
-/* The next line (NUL-terminated in place), or NULL at the end. */
-static char *next_line(index_reader *r)
-{
-    if (*r->p == '\0') {
-        return NULL;
-    }
-    char *line = r->p, *nl = strchr(line, '\n');
-    if (nl == NULL) {
-        r->p = line + strlen(line);
-    } else {
-        *nl = '\0';
-        r->p = nl + 1;
-    }
-    return line;
-}
-
 /* "KEY: N" with lo <= N <= hi. */
-static ins_status read_long(index_reader *r, const char *key, long lo, long hi, long *out)
+static ins_status read_long(mc_ckpt_text *r, const char *key, long lo, long hi, long *out)
 {
-    char *line = next_line(r);
+    char *line = mc_ckpt_text_line(r);
     ++r->line;
     const size_t k = strlen(key);
     char *end = NULL;
@@ -165,9 +136,7 @@ static ins_status read_long(index_reader *r, const char *key, long lo, long hi, 
                        ? strtol(line + k + 2, &end, 10)
                        : 0;
     if (end == NULL || end == line + k + 2 || *end != '\0' || errno != 0 || v < lo || v > hi) {
-        char what[160];
-        snprintf(what, sizeof what, "expected '%s: N' with N from %ld to %ld", key, lo, hi);
-        return bad_at(r, what);
+        return mc_ckpt_text_bad(r, "expected '%s: N' with N from %ld to %ld", key, lo, hi);
     }
     *out = v;
     return INS_OK;
@@ -189,9 +158,9 @@ static int parse_doubles(char *p, double *v, int n)
 }
 
 /* "tenth: ITERATIONS WALL S0 H0 .. S4 H4" into entry t of cv. */
-static ins_status read_tenth(index_reader *r, long iterations, mc_convergence *cv, int t)
+static ins_status read_tenth(mc_ckpt_text *r, long iterations, mc_convergence *cv, int t)
 {
-    char *line = next_line(r);
+    char *line = mc_ckpt_text_line(r);
     ++r->line;
     char *end = NULL;
     long it = -1;
@@ -202,8 +171,9 @@ static ins_status read_tenth(index_reader *r, long iterations, mc_convergence *c
     double v[1 + 2 * MC_N_CHAN];
     if (end == NULL || errno != 0 || it < 1 || it > iterations ||
         !parse_doubles(end, v, 1 + 2 * MC_N_CHAN) || v[0] < 0.0) {
-        return bad_at(r, "expected 'tenth: ITERATIONS WALL_S' and 1 sigma, half-width per "
-                         "channel (iterations 1 .. the budget's, finite values, wall_s >= 0)");
+        return mc_ckpt_text_bad(
+            r, "expected 'tenth: ITERATIONS WALL_S' and 1 sigma, half-width per "
+               "channel (iterations 1 .. the budget's, finite values, wall_s >= 0)");
     }
     cv->iterations[t] = it;
     cv->wall_s[t] = v[0];
@@ -211,16 +181,16 @@ static ins_status read_tenth(index_reader *r, long iterations, mc_convergence *c
         cv->sigma_m[t][c] = v[1 + 2 * c];
         cv->ci_half_m[t][c] = v[2 + 2 * c];
         if (!(v[1 + 2 * c] >= 0.0 && v[2 + 2 * c] >= 0.0)) {
-            return bad_at(r, "negative 1 sigma or half-width (expected >= 0)");
+            return mc_ckpt_text_bad(r, "negative 1 sigma or half-width (expected >= 0)");
         }
     }
     return INS_OK;
 }
 
 /* "row: I BLOCKS TENTHS" for row i and its tenths. */
-static ins_status read_row(index_reader *r, size_t i, long iterations, mc_budget_saved_row *row)
+static ins_status read_row(mc_ckpt_text *r, size_t i, long iterations, mc_budget_saved_row *row)
 {
-    char *line = next_line(r);
+    char *line = mc_ckpt_text_line(r);
     ++r->line;
     size_t idx = 0;
     long blocks = -1;
@@ -228,11 +198,9 @@ static ins_status read_row(index_reader *r, size_t i, long iterations, mc_budget
     if (line == NULL || sscanf(line, "row: %zu %ld %d%n", &idx, &blocks, &tenths, &used) != 3 ||
         line[used] != '\0' || idx != i || blocks < 0 || blocks > iterations / MC_BLOCK_ITERATIONS ||
         tenths < 0 || tenths > MC_BUDGET_TENTHS) {
-        char what[200];
-        snprintf(what, sizeof what,
-                 "expected 'row: %zu BLOCKS TENTHS' (blocks 0 .. %ld, tenths 0 .. %d)", i,
-                 iterations / MC_BLOCK_ITERATIONS, MC_BUDGET_TENTHS);
-        return bad_at(r, what);
+        return mc_ckpt_text_bad(
+            r, "expected 'row: %zu BLOCKS TENTHS' (blocks 0 .. %ld, tenths 0 .. %d)", i,
+            iterations / MC_BLOCK_ITERATIONS, MC_BUDGET_TENTHS);
     }
     row->blocks = blocks;
     row->tenths = tenths;
@@ -271,12 +239,12 @@ static ins_status check_checksum(const char *path, char *buf, size_t len, ins_er
     return INS_OK;
 }
 
-static ins_status parse_index(index_reader *r, mc_budget_saved *s)
+static ins_status parse_index(mc_ckpt_text *r, mc_budget_saved *s)
 {
-    char *magic = next_line(r);
+    char *magic = mc_ckpt_text_line(r);
     r->line = 1;
     if (magic == NULL || strcmp(magic, INDEX_MAGIC) != 0) {
-        return bad_at(r, "expected '" INDEX_MAGIC "'");
+        return mc_ckpt_text_bad(r, "expected '" INDEX_MAGIC "'");
     }
     long conf = 0, it = 0;
     ins_status st = read_long(r, "configurations", 1, MC_PREDICT_MAX_TERMS + 1, &conf);
@@ -292,8 +260,9 @@ static ins_status parse_index(index_reader *r, mc_budget_saved *s)
     }
     if (st == INS_OK && (s->n_rows == 0 || *r->p != '\0')) {
         ++r->line;
-        st = bad_at(r, s->n_rows == 0 ? "no 'row:' line (expected at least row 0)"
-                                      : "more rows than configurations (expected the end)");
+        st = mc_ckpt_text_bad(r, s->n_rows == 0
+                                     ? "no 'row:' line (expected at least row 0)"
+                                     : "more rows than configurations (expected the end)");
     }
     return st;
 }
@@ -353,7 +322,7 @@ ins_status mc_budget_ckpt_read(const char *dir, mc_budget_saved *saved, ins_err 
         st = INS_ERR_NOMEM;
     }
     if (st == INS_OK) {
-        index_reader r = {path, buf, 0, err};
+        mc_ckpt_text r = {path, buf, 0, err};
         st = parse_index(&r, w);
     }
     mc_acc *acc = NULL;

@@ -432,62 +432,51 @@ ins_status mc_ckpt_callback(void *ctx, const mc_acc *total, long blocks, ins_err
 
 /* ---- reader ---- */
 
-/* A cursor over the checkpoint text. */
-typedef struct ckpt_reader {
-    const char *path;
-    char *p;            /* next unread character */
-    unsigned long line; /* 1-based line of p */
-    ins_err *err;
-} ckpt_reader;
-
-static ins_status bad_at(const ckpt_reader *r, const char *fmt, ...)
-    __attribute__((format(printf, 2, 3)));
-
-static ins_status bad_at(const ckpt_reader *r, const char *fmt, ...)
+ins_status mc_ckpt_text_bad(const mc_ckpt_text *t, const char *fmt, ...)
 {
     char what[INS_ERR_MSG_BYTES];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(what, sizeof what, fmt, ap);
     va_end(ap);
-    ins_err_set(r->err, "%s:%lu: %s", r->path, r->line, what);
+    ins_err_set(t->err, "%s:%lu: %s", t->path, t->line, what);
     return INS_ERR_INPUT;
 }
 
-/* The next line (without '\n'), or NULL at the end of the text. */
-static char *next_line(ckpt_reader *r)
+char *mc_ckpt_text_line(mc_ckpt_text *t)
 {
-    if (*r->p == '\0') {
+    if (*t->p == '\0') {
         return NULL;
     }
-    char *s = r->p;
+    char *s = t->p;
     char *nl = strchr(s, '\n');
     if (nl != NULL) {
         *nl = '\0';
-        r->p = nl + 1;
+        t->p = nl + 1;
     } else {
-        r->p = s + strlen(s);
+        t->p = s + strlen(s);
     }
     return s;
 }
 
 /* The value of the next line, which must be "key: value". */
-static ins_status header_value(ckpt_reader *r, const char *key, char **value)
+static ins_status header_value(mc_ckpt_text *r, const char *key, char **value)
 {
     r->line++;
-    char *s = next_line(r);
+    char *s = mc_ckpt_text_line(r);
     const size_t klen = strlen(key);
     if (s == NULL || strncmp(s, key, klen) != 0 || s[klen] != ':' || s[klen + 1] != ' ') {
-        return bad_at(r, "'%.*s' (expected '%s: ...')", CKPT_QUOTE_CHARS, s ? s : "", key);
+        return mc_ckpt_text_bad(r, "'%.*s' (expected '%s: ...')", CKPT_QUOTE_CHARS, s ? s : "",
+                                key);
     }
     *value = s + klen + 2;
     return INS_OK;
 }
 
 /* A whole decimal number of the line's value, within lo..hi. */
-static ins_status header_long(ckpt_reader *r, const char *key, long lo, long hi, long *out)
+static ins_status header_long(mc_ckpt_text *r, const char *key, long lo, long hi, long *out)
 {
-    char *v, *end;
+    char *v = NULL, *end;
     ins_status st = header_value(r, key, &v);
     if (st != INS_OK) {
         return st;
@@ -495,17 +484,17 @@ static ins_status header_long(ckpt_reader *r, const char *key, long lo, long hi,
     errno = 0;
     long x = strtol(v, &end, 10);
     if (errno != 0 || end == v || *end != '\0' || x < lo || x > hi) {
-        return bad_at(r, "%s: '%.*s' (expected a whole number from %ld to %ld)", key,
-                      CKPT_QUOTE_CHARS, v, lo, hi);
+        return mc_ckpt_text_bad(r, "%s: '%.*s' (expected a whole number from %ld to %ld)", key,
+                                CKPT_QUOTE_CHARS, v, lo, hi);
     }
     *out = x;
     return INS_OK;
 }
 
 /* A number of the line's value in the given base (10 or 16 with exactly 16 digits). */
-static ins_status header_u64(ckpt_reader *r, const char *key, int base, uint64_t *out)
+static ins_status header_u64(mc_ckpt_text *r, const char *key, int base, uint64_t *out)
 {
-    char *v, *end;
+    char *v = NULL, *end;
     ins_status st = header_value(r, key, &v);
     if (st != INS_OK) {
         return st;
@@ -514,20 +503,21 @@ static ins_status header_u64(ckpt_reader *r, const char *key, int base, uint64_t
     unsigned long long x = strtoull(v, &end, base);
     if (errno != 0 || end == v || *end != '\0' || v[0] == '-' || v[0] == '+' ||
         (base == 16 && strlen(v) != 16)) {
-        return bad_at(r, "%s: '%.*s' (expected %s)", key, CKPT_QUOTE_CHARS, v,
-                      base == 16 ? "16 hexadecimal digits" : "a non-negative whole number");
+        return mc_ckpt_text_bad(r, "%s: '%.*s' (expected %s)", key, CKPT_QUOTE_CHARS, v,
+                                base == 16 ? "16 hexadecimal digits"
+                                           : "a non-negative whole number");
     }
     *out = x;
     return INS_OK;
 }
 
 /* A text value of at most size-1 bytes. */
-static ins_status header_text(ckpt_reader *r, const char *key, char *out, size_t size)
+static ins_status header_text(mc_ckpt_text *r, const char *key, char *out, size_t size)
 {
     char *v = NULL;
     ins_status st = header_value(r, key, &v);
     if (st == INS_OK && (v[0] == '\0' || strlen(v) >= size)) {
-        st = bad_at(r, "%s: %zu bytes (expected 1 to %zu)", key, strlen(v), size - 1);
+        st = mc_ckpt_text_bad(r, "%s: %zu bytes (expected 1 to %zu)", key, strlen(v), size - 1);
     }
     if (st == INS_OK) {
         strcpy(out, v);
@@ -536,17 +526,18 @@ static ins_status header_text(ckpt_reader *r, const char *key, char *out, size_t
 }
 
 /* Zero or more "scene_set: KEY=VALUE" lines into sets, one "KEY=VALUE\n" each. */
-static ins_status header_sets(ckpt_reader *r, char *sets, size_t size)
+static ins_status header_sets(mc_ckpt_text *r, char *sets, size_t size)
 {
     static const char key[] = "scene_set: ";
     size_t at = 0;
     sets[0] = '\0';
     while (strncmp(r->p, key, sizeof key - 1) == 0) {
         r->line++;
-        const char *v = next_line(r) + sizeof key - 1;
+        const char *v = mc_ckpt_text_line(r) + sizeof key - 1;
         if (v[0] == '\0' || strchr(v, '=') == NULL || at + strlen(v) + 2 > size) {
-            return bad_at(r, "scene_set: '%.*s' (expected KEY=VALUE, at most %zu bytes in all)",
-                          CKPT_QUOTE_CHARS, v, size - 1);
+            return mc_ckpt_text_bad(
+                r, "scene_set: '%.*s' (expected KEY=VALUE, at most %zu bytes in all)",
+                CKPT_QUOTE_CHARS, v, size - 1);
         }
         at += (size_t)snprintf(sets + at, size - at, "%s\n", v);
     }
@@ -598,19 +589,21 @@ static int mode_channels(size_t n_chan)
 }
 
 /* The header lines into *info; *count, data shape into the out arguments. */
-static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, size_t *n_steps,
+static ins_status read_header(mc_ckpt_text *r, mc_ckpt_info *info, long *count, size_t *n_steps,
                               size_t *n_chan)
 {
-    char *s = next_line(r);
+    char *s = mc_ckpt_text_line(r);
     if (s != NULL && strcmp(s, CKPT_MAGIC) != 0 &&
         strncmp(s, CKPT_MAGIC_OLD, sizeof CKPT_MAGIC_OLD - 1) == 0) {
-        return bad_at(r,
-                      "'%.*s': a checkpoint of another format (expected '%s': this strapsim "
-                      "cannot resume it; run the scene again)",
-                      CKPT_QUOTE_CHARS, s, CKPT_MAGIC);
+        return mc_ckpt_text_bad(
+            r,
+            "'%.*s': a checkpoint of another format (expected '%s': this strapsim "
+            "cannot resume it; run the scene again)",
+            CKPT_QUOTE_CHARS, s, CKPT_MAGIC);
     }
     if (s == NULL || strcmp(s, CKPT_MAGIC) != 0) {
-        return bad_at(r, "'%.*s' (expected '%s')", CKPT_QUOTE_CHARS, s ? s : "", CKPT_MAGIC);
+        return mc_ckpt_text_bad(r, "'%.*s' (expected '%s')", CKPT_QUOTE_CHARS, s ? s : "",
+                                CKPT_MAGIC);
     }
     long block_iter = 0;
     ins_status st = header_text(r, "version", info->version, sizeof info->version);
@@ -649,7 +642,7 @@ static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, s
         st = header_long(r, "count", info->blocks * MC_BLOCK_ITERATIONS,
                          info->blocks * MC_BLOCK_ITERATIONS, count);
     }
-    char *v;
+    char *v = NULL;
     if (st == INS_OK) {
         st = header_value(r, "data", &v);
     }
@@ -657,10 +650,11 @@ static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, s
         char tail;
         if (sscanf(v, "%zu %zu%c", n_steps, n_chan, &tail) != 2 || *n_steps < 2 ||
             !mode_channels(*n_chan)) {
-            st = bad_at(r,
-                        "data: '%.*s' (expected the number of samples, at least 2, and %d "
-                        "channels, or %d with the control variate, %d of navigation mode ekf)",
-                        CKPT_QUOTE_CHARS, v, MC_N_CHAN, MC_CV_N_CHAN, MC_N_CHAN + MC_EKF_N_EXTRA);
+            st = mc_ckpt_text_bad(
+                r,
+                "data: '%.*s' (expected the number of samples, at least 2, and %d "
+                "channels, or %d with the control variate, %d of navigation mode ekf)",
+                CKPT_QUOTE_CHARS, v, MC_N_CHAN, MC_CV_N_CHAN, MC_N_CHAN + MC_EKF_N_EXTRA);
         }
     }
     return st;
@@ -671,21 +665,22 @@ static ins_status read_header(ckpt_reader *r, mc_ckpt_info *info, long *count, s
  * count (blocks and count edited together leave the sums' own count), then
  * n_chan pairs of mean and m2 into mean[], m2[].
  */
-static ins_status read_sample(ckpt_reader *r, long count, size_t n_chan, double *mean, double *m2)
+static ins_status read_sample(mc_ckpt_text *r, long count, size_t n_chan, double *mean, double *m2)
 {
     r->line++;
-    char *s = next_line(r);
+    char *s = mc_ckpt_text_line(r);
     if (s == NULL) {
-        return bad_at(r, "missing sample line (expected %zu pairs of numbers)", n_chan);
+        return mc_ckpt_text_bad(r, "missing sample line (expected %zu pairs of numbers)", n_chan);
     }
     char *end;
     errno = 0;
     const long n = strtol(s, &end, 10);
     if (errno != 0 || end == s || *end != ' ' || !(s[0] >= '0' && s[0] <= '9') || n != count) {
-        return bad_at(r,
-                      "the sums' count '%.*s' is not the header's count %ld (expected the "
-                      "iterations the sums were accumulated over: the header was edited)",
-                      (int)strcspn(s, " "), s, count);
+        return mc_ckpt_text_bad(
+            r,
+            "the sums' count '%.*s' is not the header's count %ld (expected the "
+            "iterations the sums were accumulated over: the header was edited)",
+            (int)strcspn(s, " "), s, count);
     }
     s = end + 1;
     for (size_t c = 0; c < 2 * n_chan; ++c) {
@@ -693,10 +688,11 @@ static ins_status read_sample(ckpt_reader *r, long count, size_t n_chan, double 
         const double x = strtod(s, &end);
         if (end == s || !isfinite(x) || (c % 2 == 1 && x < 0.0) || (*end != ' ' && *end != '\0') ||
             (*end == '\0' && c + 1 < 2 * n_chan) || (*end == ' ' && c + 1 == 2 * n_chan)) {
-            return bad_at(r,
-                          "value %zu: '%.*s' (expected %zu finite numbers, every second one "
-                          "non-negative)",
-                          c + 1, CKPT_QUOTE_CHARS, s, 2 * n_chan);
+            return mc_ckpt_text_bad(
+                r,
+                "value %zu: '%.*s' (expected %zu finite numbers, every second one "
+                "non-negative)",
+                c + 1, CKPT_QUOTE_CHARS, s, 2 * n_chan);
         }
         (c % 2 == 0 ? mean : m2)[c / 2] = x;
         s = end + (*end == ' ');
@@ -710,7 +706,7 @@ static ins_status read_sample(ckpt_reader *r, long count, size_t n_chan, double 
  * blocks at most the ⌊iterations / block_iterations⌋ whole blocks of the
  * run (a checkpoint holds whole blocks only, count ≤ iterations).
  */
-static ins_status check_ranges(const ckpt_reader *r, const mc_ckpt_info *info)
+static ins_status check_ranges(const mc_ckpt_text *r, const mc_ckpt_info *info)
 {
     if (info->iterations > MC_CKPT_MAX_ITERATIONS) {
         ins_err_set(r->err, "%s: iterations: %ld (expected at most %ld, the --iterations limit)",
@@ -729,7 +725,7 @@ static ins_status check_ranges(const ckpt_reader *r, const mc_ckpt_info *info)
 }
 
 /* Parse the checked text into *info and a new accumulator. */
-static ins_status parse_ckpt(ckpt_reader *r, size_t len, mc_ckpt_info *info, mc_acc **out)
+static ins_status parse_ckpt(mc_ckpt_text *r, size_t len, mc_ckpt_info *info, mc_acc **out)
 {
     long count = 0;
     size_t n_steps = 0, n_chan = 0;
@@ -742,8 +738,9 @@ static ins_status parse_ckpt(ckpt_reader *r, size_t len, mc_ckpt_info *info, mc_
     }
     /* every value takes at least 2 characters ("0 "): refuse shapes the file cannot hold */
     if (n_steps > len / (4 * n_chan)) {
-        return bad_at(r, "data: %zu samples do not fit in %zu bytes (expected the file's shape)",
-                      n_steps, len);
+        return mc_ckpt_text_bad(
+            r, "data: %zu samples do not fit in %zu bytes (expected the file's shape)", n_steps,
+            len);
     }
     mc_acc *acc = mc_acc_new(n_steps, n_chan);
     double *mean = malloc(2 * n_steps * n_chan * sizeof(double));
@@ -759,7 +756,7 @@ static ins_status parse_ckpt(ckpt_reader *r, size_t len, mc_ckpt_info *info, mc_
     }
     if (st == INS_OK && *r->p != '\0') {
         r->line++;
-        st = bad_at(r, "text after the last sample (expected the checksum line)");
+        st = mc_ckpt_text_bad(r, "text after the last sample (expected the checksum line)");
     }
     if (st == INS_OK) {
         (void)mc_acc_restore(acc, count, mean, m2);
@@ -801,7 +798,7 @@ ins_status mc_ckpt_read_named(const char *dir, const char *name, mc_ckpt_info *i
     mc_ckpt_info w;
     memset(&w, 0, sizeof w);
     if (st == INS_OK) {
-        ckpt_reader r = {path, buf, 1, err};
+        mc_ckpt_text r = {path, buf, 1, err};
         st = parse_ckpt(&r, len, &w, acc);
     }
     if (st == INS_OK) {

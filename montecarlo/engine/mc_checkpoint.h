@@ -106,6 +106,28 @@ typedef struct mc_ckpt_sink {
 uint64_t mc_ckpt_fnv1a64(uint64_t h, const void *p, size_t n);
 
 /*
+ * mc_ckpt_text - a cursor over the text of a checkpoint file read into memory and
+ * NUL-terminated (a run's, and a budget's index, mc_budget_ckpt.h): path for the messages, p the
+ * next unread character, line the 1-based line of p as its reader counts it, err where a
+ * refusal goes.
+ */
+typedef struct mc_ckpt_text {
+    const char *path;
+    char *p;
+    unsigned long line;
+    ins_err *err;
+} mc_ckpt_text;
+
+/* mc_ckpt_text_line - the next line of t (its '\n' replaced by NUL in place), or NULL at the
+ * end of the text. t->line is not changed: the reader counts the lines it means. */
+char *mc_ckpt_text_line(mc_ckpt_text *t);
+
+/* mc_ckpt_text_bad - the refusal "PATH:LINE: " and what printf makes of fmt into t->err;
+ * returns INS_ERR_INPUT. */
+ins_status mc_ckpt_text_bad(const mc_ckpt_text *t, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
+/*
  * mc_ckpt_traj_hash - FNV-1a 64 of a trajectory's sample count and the bits
  * of every value the run uses (times, positions, velocities, attitudes, body
  * rates, accelerations, gravity vectors and magnitude).
