@@ -405,6 +405,18 @@ static ins_status parse_sensor(const parse_ctx *c, const key_desc *d, const char
     return st;
 }
 
+/* The mapping node of key d walked against the keys sub[0..n_sub) (an imported file's or an
+ * import key's own), then check. */
+static ins_status walk_keys(const parse_ctx *c, const key_desc *d, const char *key_path,
+                            yaml_node_t *node, const key_desc *sub, size_t n_sub, check_fn check)
+{
+    key_desc m = *d;
+    m.sub = sub;
+    m.n_sub = n_sub;
+    m.check = check;
+    return mc_sk_walk_map(c, &m, key_path, node);
+}
+
 /* ---- Kalibr's imu.yaml (imu.kalibr) ----------------------------------- */
 
 /* Where each Kalibr density goes: sensor, kind (the same value on all three axes). */
@@ -413,14 +425,16 @@ static const int kalibr_target[4][2] = {{INS_SENSOR_ACCEL, INS_KIND_WHITE},
                                         {INS_SENSOR_GYRO, INS_KIND_WHITE},
                                         {INS_SENSOR_GYRO, INS_KIND_RRW}};
 
-/* A Kalibr density: a non-negative number of SI, at most its row's bound. */
-static ins_status parse_kalibr_value(const parse_ctx *c, const key_desc *d, const char *key_path,
-                                     yaml_node_t *value)
+/*
+ * A value of an imported file (Kalibr, imu_utils) in SI: a number of mc_sk_get_signed, positive
+ * (positive 1) or not negative (0), at most max (the bound of the noise kind it goes to, as the
+ * key itself has no d->max), into d's field.
+ */
+static ins_status parse_si_at_most(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                   yaml_node_t *value, int positive, double max)
 {
-    const size_t i = (d->offset - offsetof(scene_work, kalibr)) / sizeof(double);
-    const double max = ins_noise_kinds[kalibr_target[i][1]].sensor[kalibr_target[i][0]].max_si;
     double x = 0.0;
-    ins_status st = mc_sk_get_signed(c, d, key_path, value, 0, &x);
+    ins_status st = mc_sk_get_signed(c, d, key_path, value, positive, &x);
     if (st == INS_OK && x > max) {
         st = mc_sk_fail_at(c, mc_sk_node_line(value),
                            "%s: %s is above the physical bound %.6g (expected %s)", key_path,
@@ -430,6 +444,15 @@ static ins_status parse_kalibr_value(const parse_ctx *c, const key_desc *d, cons
         *(double *)mc_sk_field(c, d) = x;
     }
     return st;
+}
+
+/* A Kalibr density: a non-negative number of SI, at most its row's bound. */
+static ins_status parse_kalibr_value(const parse_ctx *c, const key_desc *d, const char *key_path,
+                                     yaml_node_t *value)
+{
+    const size_t i = (d->offset - offsetof(scene_work, kalibr)) / sizeof(double);
+    const double max = ins_noise_kinds[kalibr_target[i][1]].sensor[kalibr_target[i][0]].max_si;
+    return parse_si_at_most(c, d, key_path, value, 0, max);
 }
 
 /* update_rate: read and checked (a positive number of Hz), not used. */
@@ -498,11 +521,7 @@ static const key_desc kalibr_keys[] = {
 static ins_status kalibr_section(const parse_ctx *c, const key_desc *d, const char *key_path,
                                  yaml_node_t *root)
 {
-    key_desc m = *d;
-    m.sub = kalibr_keys;
-    m.n_sub = sizeof kalibr_keys / sizeof kalibr_keys[0];
-    m.check = check_kalibr;
-    return mc_sk_walk_map(c, &m, key_path, root);
+    return walk_keys(c, d, key_path, root, kalibr_keys, COUNT(kalibr_keys), check_kalibr);
 }
 
 static ins_status parse_kalibr(const parse_ctx *c, const key_desc *d, const char *key_path,
@@ -524,18 +543,8 @@ static ins_status parse_iu_value(const parse_ctx *c, const key_desc *d, const ch
     const size_t i = (d->offset - IU_FIELD(0, 0, 0)) / sizeof(double);
     const int q = (int)(i % 2);
     const ins_sensor s = (ins_sensor)(i / 8);
-    double x = 0.0;
-    ins_status st = mc_sk_get_signed(c, d, key_path, value, q == 0, &x);
     const double max = ins_noise_kinds[INS_KIND_BIS].sensor[s].max_si;
-    if (st == INS_OK && q == 1 && x > max) {
-        st = mc_sk_fail_at(c, mc_sk_node_line(value),
-                           "%s: %s is above the physical bound %.6g (expected %s)", key_path,
-                           mc_sk_scalar_text(value), max, d->expected);
-    }
-    if (st == INS_OK) {
-        *(double *)mc_sk_field(c, d) = x;
-    }
-    return st;
+    return parse_si_at_most(c, d, key_path, value, q == 0, q == 1 ? max : INFINITY);
 }
 
 /* Both values of an axis are required. */
@@ -695,11 +704,7 @@ static const key_desc iu_file_keys[] = {
 static ins_status iu_file_section(const parse_ctx *c, const key_desc *d, const char *key_path,
                                   yaml_node_t *root)
 {
-    key_desc m = *d;
-    m.sub = iu_file_keys;
-    m.n_sub = COUNT(iu_file_keys);
-    m.check = check_iu_file;
-    return mc_sk_walk_map(c, &m, key_path, root);
+    return walk_keys(c, d, key_path, root, iu_file_keys, COUNT(iu_file_keys), check_iu_file);
 }
 
 static ins_status parse_iu_file(const parse_ctx *c, const key_desc *d, const char *key_path,
@@ -730,11 +735,7 @@ static const key_desc iu_keys[] = {
 static ins_status imu_utils_section(const parse_ctx *c, const key_desc *d, const char *key_path,
                                     yaml_node_t *value)
 {
-    key_desc m = *d;
-    m.sub = iu_keys;
-    m.n_sub = COUNT(iu_keys);
-    m.check = check_iu;
-    return mc_sk_walk_map(c, &m, key_path, value);
+    return walk_keys(c, d, key_path, value, iu_keys, COUNT(iu_keys), check_iu);
 }
 
 /* Line of the first key of quantity q in the mapping under key `sensor` of map, or 0. */
