@@ -43,4 +43,9 @@ check "dr stop: no exact column" sh -c "grep '^  along ' dr.out | grep -q ' -   
 "$S" predict dr.yaml >drp.out 2>drp.err
 check "dr stop: predict exit 2" [ $? -eq 2 ]
 check "dr stop: predict names the stop" grep -qF 'gnss: stop: dead_reckoning) has no covariance analysis' drp.err
+# compare takes stop scenes: a fused drive's times and worst points would mix drive and stop
+"$S" compare ok.yaml --mc 2 -o cmp >cmp.out 2>cmp.err
+check "compare of the drive: exit 2" [ $? -eq 2 ]
+check "compare of the drive: says why, names handover" grep -qF 'navigation mode ekf_gnss: compare takes a stop scene' cmp.err
+check "compare of the drive: no output folder" sh -c "[ ! -e cmp ]"
 t_done

@@ -26,6 +26,7 @@
 #include "mc_outnames.h"
 #include "mc_compare.h"
 #include "mc_compare_report.h"
+#include "mc_mode.h"
 #include "mc_scene.h"
 #include "traj.h"
 
@@ -264,11 +265,22 @@ static int run_candidate(mc_cli_common *co, const compare_args *a, const candida
     /* before the candidate's work: no output of -o DIR is a file of its scene */
     ins_status st =
         co->out != NULL ? mc_outnames_dir_not_input(co->out, inputs, n_inputs, &e) : INS_OK;
+    if (st == INS_OK && in.scene.nav_mode == MC_NAV_EKF_GNSS) {
+        /* its times and worst points would mix the drive with the stop */
+        ins_err_set(&e,
+                    "%s: navigation mode ekf_gnss: compare takes a stop scene (free_inertial, "
+                    "dead_reckoning or ekf); for the fused drive's hand-over per IMU use "
+                    "strapsim handover (expected a stop scene)",
+                    in.scene.path);
+        st = INS_ERR_INPUT;
+    }
     const size_t n_times = a->n_times > 0 ? a->n_times : 1;
     st = st == INS_OK ? mc_compare_times(in.tr, a->at_s, a->n_times, k, r, &e) : st;
     st = st == INS_OK ? mc_compare_predict(&in.scene, in.tr, k, n_times, r, &e) : st;
     if (st == INS_OK && a->mc_iterations > 0) {
-        const mc_run_cfg cfg = mc_cli_run_cfg(co, &in, a->mc_iterations, in.scene.seed);
+        /* each candidate navigates as `strapsim run` of its scene does */
+        mc_run_cfg cfg = mc_cli_run_cfg(co, &in, a->mc_iterations, in.scene.seed);
+        cfg.mode = mc_mode_of(in.scene.nav_mode);
         st = mc_compare_monte_carlo(&cfg, k, n_times, r, &e);
     }
     mc_cli_inputs_free(&in);
