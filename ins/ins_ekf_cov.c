@@ -593,6 +593,17 @@ static double lag_sum(const ins_lin_noise_cov *cov, const double *a, const doubl
 double ins_ekf_cov_bilinear(const ins_lin_noise_cov *cov, const double *a, const double *b,
                             size_t stride, size_t len)
 {
+    if (cov->walk_step > 0.0) {
+        /* the walk (ins_lin_cov_rrw): C(i, j) = walk_start + walk_step·(min(i, j) + 1), so the
+         * sum is walk_start·(Σ a)(Σ b) + walk_step·Σ_m (Σ_{i≥m} a_i)(Σ_{j≥m} b_j) */
+        double sa = 0.0, sb = 0.0, tails = 0.0;
+        for (size_t j = len; j-- > 0;) {
+            sa += a[j * stride];
+            sb += b[j * stride];
+            tails += sa * sb;
+        }
+        return cov->walk_start * sa * sb + cov->walk_step * tails;
+    }
     if (cov->shape != NULL) { /* rank one: (Σ a·shape)(Σ b·shape) */
         double sa = 0.0, sb = 0.0;
         for (size_t j = 0; j < len; ++j) {

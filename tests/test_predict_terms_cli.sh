@@ -96,6 +96,29 @@ PY
 else
     not_ok "compare: Kalibr and nonlinearity candidates" "exit $rc $(cat cmp.err)"
 fi
+# --- the same through the EKF: compare runs each candidate in the scene's own mode, and the
+# covariance analysis carries the rate random walk (its rows were 0 before, MC/exact 3.5 cross)
+ekf=$root/scenarios/aggressive_in_lane_stop_ekf.yaml
+"$S" compare "$ekf" --imu "$tmp/kalibr_imu.yaml" --imu "$tmp/nonlin_imu.yaml" --mc $n -t 2 \
+    -o cmp_ekf >cmp_ekf.txt 2>cmp_ekf.err
+rc=$?
+if [ $rc -eq 0 ] && python3 - cmp_ekf/compare.csv $n <<'PY'; then
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+n = int(sys.argv[2])
+assert [r["candidate"] for r in rows] == ["kalibr_imu", "nonlin_imu"], rows
+se = 1 / math.sqrt(2 * n)
+for r in rows:
+    for ch in ("along", "cross"):
+        lin, mc = float(r[ch + "_lin_sigma_m"]), float(r[ch + "_mc_sigma_m"])
+        print("ekf %s %s: exact %.6g m, MC %.6g m, MC/exact %.4f" % (r["candidate"], ch, lin, mc,
+                                                                     mc / lin))
+        assert abs(mc / lin - 1) < 4 * se, (r["candidate"], ch, mc, lin)
+PY
+    ok "compare, EKF scene: Kalibr and nonlinearity candidates, MC within 4 SE of the exact"
+else
+    not_ok "compare, EKF scene: Kalibr and nonlinearity candidates" "exit $rc $(cat cmp_ekf.err)"
+fi
 if grep -q '^  kalibr_imu ' cmp.txt && ! grep '^  kalibr_imu ' cmp.txt | grep -q ' - '; then
     ok "compare: the Kalibr row prints numbers, not '-'"
 else
