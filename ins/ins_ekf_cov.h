@@ -127,9 +127,10 @@ ins_status ins_ekf_tangent_adjoint_gnss(const ins_ekf_tangent *m, size_t k_out, 
 
 /*
  * ins_ekf_cov_bilinear - Cov(Σ_j a_j u_j, Σ_j b_j u_j) for a noise sequence u of statistics cov
- * (every case of ins_lin_noise_cov: stationary with the pre-period mean, rank one, weighted)
- * and weights a[j·stride], b[j·stride], j = 0..len−1 (len <= cov->n). a = b: the variance of
- * the weighted sum. Cost O(len·n_r) (the lag sum done directly).
+ * (every case of ins_lin_noise_cov: stationary with the pre-period mean, rank one, weighted,
+ * the walk of ins_lin_cov_rrw) and weights a[j·stride], b[j·stride], j = 0..len−1 (len <=
+ * cov->n). a = b: the variance of the weighted sum. Cost O(len·n_r) (the lag sum done
+ * directly); O(len) for rank one and the walk.
  */
 double ins_ekf_cov_bilinear(const ins_lin_noise_cov *cov, const double *a, const double *b,
                             size_t stride, size_t len);

@@ -368,12 +368,14 @@ static ins_status run_lin_sigma_start(const mc_scene *scene, const traj *tr, con
 
 /*
  * The prediction of run_lin_sigma_start (job NULL: none) as *sigma; NULL (with a note on
- * stderr) when it has none, and the run goes on without them. Memory running out is a failure
+ * stderr) when it has none, and the run goes on without them. Memory running out beside the
+ * Monte Carlo is tried again alone (steps, n_steps: the job's); then it is a failure
  * (INS_ERR_NOMEM), not a note: the CSV's bytes never depend on the memory limit. The job is
  * joined whatever st_run, the Monte Carlo's status: when that failed, its error stays in e.
  */
 static ins_status run_lin_sigma_finish(mc_predict_async *job, const mc_scene *scene, const traj *tr,
-                                       ins_status st_run, double **sigma, ins_err *e)
+                                       const size_t *steps, size_t n_steps, ins_status st_run,
+                                       double **sigma, ins_err *e)
 {
     *sigma = NULL;
     if (job == NULL) {
@@ -387,6 +389,9 @@ static ins_status run_lin_sigma_finish(mc_predict_async *job, const mc_scene *sc
             mc_predict_free(&p);
         }
         return st_run;
+    }
+    if (st == INS_ERR_NOMEM) { /* beside the Monte Carlo's workers: again, now they are gone */
+        st = mc_predict_run_at(scene, tr, steps, n_steps, &p, &why);
     }
     if (st == INS_ERR_NOMEM) {
         ins_err_set(e, "%s: out of memory for the exact linear prediction: %s", scene->path,
@@ -696,7 +701,8 @@ int mc_cmd_run(int argc, char **argv)
         st = run_checkpointed(&cfg, &a, &resume, od.write_dir, &res, &interrupted_by, &ckpt_failed,
                               &e);
     }
-    st = run_lin_sigma_finish(lin_job, &in.scene, in.tr, st, &lin_sigma, &e);
+    st = run_lin_sigma_finish(lin_job, &in.scene, in.tr, so.stats.report_steps, so.stats.n_report,
+                              st, &lin_sigma, &e);
     mc_acc_free(resume.start);
     /* mpirun: the statistics, outputs and checkpoints are rank 0's */
     if (st == INS_OK && interrupted_by != 0 && mc_mpi_is_root()) {
