@@ -13,23 +13,10 @@
 # (data-worst, data-worst-t: the fields of error_vs_time.csv). The unrestricted maximum is
 # checked to lie in the drive, so a window over the whole run fails.
 . "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/lib_gnss.sh"
 t_setup stop_outputs "$@"
 cd "$tmp" || exit 1
-cat >drive.yaml <<'YAML'
-name: short drive, then a stop
-fs_hz: 100
-duration_s: 14
-origin: {lat_deg: 48.7, lon_deg: 9.1, h_m: 300}
-road: {heading_deg: 0}
-speed:
-  v0_kmh: 100
-  stop: {start_s: 10, onset_s: 0.5, release_s: 0.5, at_s: 14}
-lateral:
-  path:
-    - {start_m: 50, length_m: 120, offset_m: 3.5}
-YAML
-"$S" generate drive.yaml -o drive.csv -q >gen.out 2>gen.err
-check "the drive generated ($(head -c 200 gen.err))" [ -s drive.csv ]
+short_drive
 cat >g.yaml <<'YAML'
 trajectory: drive.csv
 iterations: 40
