@@ -54,6 +54,7 @@ unit_tests = {
   'ekf_budget' : [mc_dep],
   'ekf_cov' : [mc_dep],
   'ekf_nees_exact' : [mc_dep],
+  'ekf_library_exact' : [mc_dep],
   'ekf_gnss_cov' : [mc_dep],
   'odo_truth' : [mc_dep],
   'nees_verdict' : [mc_dep],
