@@ -84,6 +84,10 @@ test('api_mode_gnss', executable('test_api_mode_gnss', 'test_api_mode_gnss.c',
 test('api_json', executable('test_api_json', 'test_api_json.c',
     dependencies : [libstrapsim_dep, cmocka_dep],
     c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']), env : test_env)
+# strapsim_modes_json (API version 6): the rows of an ekf_gnss scene and a plain one, the files.
+test('api_modes', executable('test_api_modes', 'test_api_modes.c',
+    dependencies : [libstrapsim_dep, cmocka_dep],
+    c_args : ['-DSOURCE_ROOT="' + meson.project_source_root() + '"']), env : test_env)
 # Each percentile's worst over the stop (API version 5) against the summary.csv it writes.
 test('api_worst_stop', executable('test_api_worst_stop', 'test_api_worst_stop.c',
     dependencies : [libstrapsim_dep, cmocka_dep],

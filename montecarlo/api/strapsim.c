@@ -1,7 +1,7 @@
 /*
  * strapsim.c - the public API (strapsim.h) over the loader (mc_load.h), the
- * engine (mc_run.h), the report (mc_report.h) and the analyses (mc_predict.h,
- * mc_budget.h): what the commands run, without their printing.
+ * engine (mc_run.h), the report (mc_report.h), the analyses (mc_predict.h,
+ * mc_budget.h) and the modes (mc_modes.h): what the commands run, without their printing.
  */
 #include "strapsim.h"
 
@@ -21,6 +21,7 @@
 #include "mc_limits.h"
 #include "mc_load.h"
 #include "mc_mode.h"
+#include "mc_modes.h"
 #include "mc_outdir.h"
 #include "mc_outnames.h"
 #include "mc_predict.h"
@@ -973,4 +974,86 @@ strapsim_status strapsim_tradeoff_json(const strapsim_scene *scene,
 void strapsim_json_free(char *json)
 {
     free(json);
+}
+
+/* ---- modes: its --json text ---- */
+
+/* What modes' printer needs. */
+typedef struct modes_print {
+    const mc_run_cfg *cfg;
+    const mc_modes_out *m;
+    const char *dir;
+} modes_print;
+
+static void print_modes(FILE *f, const void *ctx)
+{
+    const modes_print *p = ctx;
+    mc_modes_print_json(f, p->cfg, p->m, p->dir);
+}
+
+/* The run of modes (opt checked by run_cfg_of, then as `strapsim modes` checks its -n and
+ * --ekf-budget-iterations) into *cfg and *nb; INS_ERR_INPUT names the option. */
+static ins_status modes_cfg_of(const strapsim_scene *s, const strapsim_run_options *opt,
+                               long ekf_budget_iterations, mc_run_cfg *cfg, long *nb, ins_err *e)
+{
+    if (opt != NULL && opt->iterations == 1) {
+        ins_err_set(e,
+                    "iterations: 1 (expected 0 for the scene's, or 2 to %ld: a 1 sigma "
+                    "needs two)",
+                    MAX_ITERATIONS);
+        return INS_ERR_INPUT;
+    }
+    if (ekf_budget_iterations < STRAPSIM_EKF_BUDGET_DEFAULT ||
+        ekf_budget_iterations > MAX_ITERATIONS) {
+        ins_err_set(e,
+                    "ekf_budget_iterations: %ld (expected -1 for the default, 0 for no EKF "
+                    "budget, or 1 to %ld)",
+                    ekf_budget_iterations, MAX_ITERATIONS);
+        return INS_ERR_INPUT;
+    }
+    ins_status st = run_cfg_of(s, opt, cfg, e);
+    *nb = ekf_budget_iterations >= 0 ? ekf_budget_iterations
+                                     : mc_modes_ekf_budget_iterations(cfg->iterations);
+    return st;
+}
+
+strapsim_status strapsim_modes_json(const strapsim_scene *scene, const strapsim_run_options *opt,
+                                    long ekf_budget_iterations, char **json, strapsim_error *err)
+{
+    const strapsim_status given =
+        need(err, "strapsim_modes_json", "the scene and json", scene != NULL && json != NULL);
+    if (given != STRAPSIM_OK) {
+        return given;
+    }
+    ins_err e;
+    mc_run_cfg cfg;
+    long nb = 0;
+    ins_status st = modes_cfg_of(scene, opt, ekf_budget_iterations, &cfg, &nb, &e);
+    mc_outdir od; /* as the command's: staged, the files replace an earlier run's as one */
+    if (st != INS_OK || (st = open_out(opt, MC_OUTDIR_STAGE, &od, &e)) != INS_OK) {
+        return fail(err, st, &e);
+    }
+    mc_modes_out *m = calloc(1, sizeof *m);
+    int done = 0;
+    if (m == NULL) {
+        ins_err_set(&e, "strapsim_modes_json: out of memory");
+        st = INS_ERR_NOMEM;
+    }
+    st = st == INS_OK ? mc_modes_prepare(cfg.scene, cfg.tr, m, &e) : st;
+    st = st == INS_OK ? mc_modes_run(&cfg, nb, NULL, m, &done, &e) : st;
+    const char *dir = opt != NULL ? opt->output_dir : NULL;
+    if (st == INS_OK && dir != NULL) {
+        st = mc_modes_write(od.write_dir, &cfg, m, &e);
+        st = st == INS_OK ? mc_outdir_commit(&od, &e) : st;
+    }
+    mc_outdir_close(&od, st == INS_OK);
+    if (st == INS_OK) {
+        const modes_print p = {&cfg, m, dir};
+        st = json_text(print_modes, &p, json, &e);
+    }
+    if (m != NULL) {
+        mc_modes_free(m);
+    }
+    free(m);
+    return st == INS_OK ? STRAPSIM_OK : fail(err, st, &e);
 }

@@ -41,7 +41,7 @@ extern "C" {
 #endif
 
 /* Version of this interface: what strapsim_api_version() returns. */
-#define STRAPSIM_API_VERSION 5
+#define STRAPSIM_API_VERSION 6
 
 /* Outcome of a call; the values of the library's ins_status. */
 typedef enum strapsim_status {
@@ -384,6 +384,35 @@ strapsim_status strapsim_run_worst_stop(const strapsim_scene *scene,
                                         const strapsim_run_options *opt, strapsim_run_result *out,
                                         strapsim_series *series, strapsim_safety *safety,
                                         strapsim_worst_stop *worst, strapsim_error *err);
+
+/* ---- since API version 6: the navigation modes of a scene, as `strapsim modes --json` ---- */
+
+/* strapsim_modes_json's ekf_budget_iterations for the command's default. */
+#define STRAPSIM_EKF_BUDGET_DEFAULT (-1L)
+
+/*
+ * strapsim_modes_json - `strapsim modes`: the scene free inertial, dead
+ * reckoned and EKF-aided (its odometry: and ekf: sections; its own mode does
+ * not matter), each a Monte Carlo of opt's iterations, seed and threads,
+ * with the exact budget of the first two and the EKF's per-source Monte-Carlo
+ * budget (ekf_budget_iterations per source, as --ekf-budget-iterations:
+ * STRAPSIM_EKF_BUDGET_DEFAULT for the command's default, 200 or the
+ * iterations if fewer; 0 for none; else 1 .. 1e9) and NEES. A scene in
+ * navigation mode ekf_gnss (a gnss: receiver and outage_s; doc/gnss.md) runs
+ * those three over its stop alone, cut from the drive at outage_s, and adds
+ * the row ekf_gnss: the fused filter over the drive, then the stop from its
+ * own hand-over, its error absolute and since the outage. With
+ * opt->output_dir, the files of `strapsim modes -o DIR` there (modes.csv,
+ * modes_budget.csv, run.json). Returns STRAPSIM_OK and *json, the object
+ * `strapsim modes --json` prints for the same scene, iterations, seed and
+ * ekf_budget_iterations, byte for byte (doc/output.md; its output_dir
+ * opt's, null without one; release with strapsim_json_free), or
+ * STRAPSIM_ERR_INPUT for an option out of range (iterations 1, as the
+ * command's -n 1: a 1 sigma needs two), or an error of a run (*json
+ * untouched). Since API version 6.
+ */
+strapsim_status strapsim_modes_json(const strapsim_scene *scene, const strapsim_run_options *opt,
+                                    long ekf_budget_iterations, char **json, strapsim_error *err);
 
 #ifdef __cplusplus
 }
