@@ -37,16 +37,13 @@ __all__ = ["Scene", "StrapsimError", "AXES", "MODES", "compare", "default_scene"
 
 AXES = ("north", "east", "down", "along", "cross")
 # The navigation modes of Scene(mode=...); the first three are the rows of `strapsim modes`
-# (Scene.modes), ekf_gnss is the mode of a scene with a gnss: section only (doc/gnss.md).
+# (Scene.modes), ekf_gnss is the mode of a scene with a gnss: section only (doc/gnss.md) and
+# the fourth row of such a scene's modes.
 MODES = ("free_inertial", "dead_reckoning", "ekf", "ekf_gnss")
 _N = len(AXES)
 _MESSAGE_BYTES = 4096
-_API_VERSION = 5
+_API_VERSION = 6
 _DEPARTURES = ("left", "right", "overrun")
-# Why `strapsim modes` has no ekf_gnss row for a scene without a receiver (its --json's
-# ekf_gnss_omitted, cli/cmd_modes.c).
-_GNSS_OMITTED = ("the scene has no gnss: section (a receiver and outage_s: the fused filter's "
-                 "drive before the stop, doc/gnss.md)")
 # The percentile levels of summary.csv's worst_stop_ columns, as they name them.
 _PCT_NAMES = ("p50", "p95", "p99", "p99.73")
 
@@ -202,6 +199,9 @@ def _load():
         "strapsim_tradeoff_json": (ctypes.c_int, [P, ctypes.POINTER(_TradeoffOptions),
                                                   ctypes.POINTER(ctypes.c_void_p),
                                                   ctypes.POINTER(_Error)]),
+        "strapsim_modes_json": (ctypes.c_int, [P, ctypes.POINTER(_RunOptions), ctypes.c_long,
+                                               ctypes.POINTER(ctypes.c_void_p),
+                                               ctypes.POINTER(_Error)]),
         "strapsim_json_free": (None, [ctypes.c_void_p]),
     }
     for name, (res, args) in sigs.items():
@@ -657,37 +657,35 @@ class Scene:
                                points=_integer("points", points, 2, 10000, "2 to 10000"))
         return self._call(lambda h: _json_of(_lib.strapsim_tradeoff_json, h, ctypes.byref(opt)))
 
-    def modes(self, iterations=None, seed=None, threads=None):
-        """The scene free inertial, dead reckoning and EKF-aided (`strapsim modes`), each
-        through run() with navigation.mode set and the same noise: a dict with the keys of
-        `modes --json` (doc/output.md) for what these runs give: each mode's 1 sigma
-        and 3 sigma along and cross at the end, and for free inertial and dead reckoning the
-        exact budget (predict()) with its dominant terms. The EKF's per-source budget and
-        NEES are the command's alone (`strapsim modes`): here its budget is None. A scene
-        in navigation mode ekf_gnss (a gnss: receiver) is refused: its rows (the stop cut from
-        the drive, and the fused filter's) are the command's alone; "ekf_gnss_omitted" says
-        why the others have no ekf_gnss row, as `modes --json`.
+    def modes(self, iterations=None, seed=None, threads=None, ekf_budget_iterations=None,
+              output_dir=None):
+        """The scene free inertial, dead reckoning and EKF-aided (`strapsim modes`): a dict with
+        the keys and values of `modes --json` for the same iterations, seed and
+        ekf_budget_iterations (doc/output.md), the command's own code run by the library
+        (strapsim_modes_json).
+
+        Per mode ("modes": a list of dicts) its 1 sigma and 3 sigma along and cross at
+        the end, the exact budget of free inertial and dead reckoning with its dominant
+        terms, the EKF's per-source Monte-Carlo budget and its NEES. A scene in navigation
+        mode ekf_gnss (a gnss: receiver and outage_s, doc/gnss.md) runs those three over
+        its stop alone, cut from the drive at outage_s, from the truth there, and adds the
+        row "ekf_gnss": the filter GNSS-aided over the drive, then the stop from its own
+        hand-over, its 1 sigma absolute and since the outage ("since_outage_sigma_m");
+        "t_s" is then the stop's duration. A scene without gnss: has three rows, and
+        "ekf_gnss_omitted" says why.
+
+        iterations, seed: None for the scene's (iterations 1 is refused, as the command's
+        -n 1); threads None: one per CPU (the numbers do not depend on it);
+        ekf_budget_iterations: iterations of each Monte Carlo of the EKF's budget, None
+        for the command's default (200, or iterations if fewer), 0 for none;
+        output_dir: also write the command's files there (modes.csv, modes_budget.csv,
+        run.json), its path then under "output_dir" (else None).
         """
-        out = {"scene": self.name, "iterations": None, "seed": None, "t_s": None, "modes": [],
-               "ekf_gnss_omitted": _GNSS_OMITTED}
-        for mode in MODES[:3]:
-            try:
-                s = Scene(self.path, set=self._set, imu=self._imu, mode=mode)
-            except StrapsimError as e:
-                if "is in navigation mode ekf_gnss" not in e.message:
-                    raise
-                raise StrapsimError(1, "Scene.modes: %s is a scene in navigation mode ekf_gnss: "
-                                    "its rows are strapsim modes' alone (expected a scene "
-                                    "without gnss:, or `strapsim modes SCENE`)"
-                                    % self.path) from None
-            try:
-                r = s.run(iterations=iterations, seed=seed, threads=threads)
-                p = s.predict() if mode != "ekf" else None
-            finally:
-                s.close()
-            out.update(iterations=r["iterations"], seed=r["seed"], t_s=r["t_s"])
-            out["modes"].append(_mode_dict(mode, r, p))
-        return out
+        opt = _options(iterations, seed, threads, output_dir)
+        nb = -1 if ekf_budget_iterations is None else _integer(
+            "ekf_budget_iterations", ekf_budget_iterations, 0, 10**9,
+            "0 for no EKF budget, 1 to 1000000000, or None for the default")
+        return self._call(lambda h: _json_of(_lib.strapsim_modes_json, h, ctypes.byref(opt), nb))
 
     def budget(self, iterations=None, seed=None, threads=None, output_dir=None):
         """The error budget (`strapsim budget`): predict's dict, each term's "sigma_m" the 1 sigma
@@ -700,39 +698,6 @@ class Scene:
             return _budget_dict(b, self.name)
         finally:
             _lib.strapsim_budget_free(ctypes.byref(b))
-
-
-def _mode_dict(mode, r, p):
-    """One mode of Scene.modes: its run r and its prediction p (None: no exact budget)."""
-    def row(t):
-        return {"term": t["term"], "name": t["name"],
-                "channels": {a: {"lin_sigma_m": _finite(t["channels"][a]["lin_sigma_m"]),
-                                 "sigma_m": None, "share": _share(p, t, a), "lin_mean_m": None}
-                             for a in ("along", "cross")}}
-
-    channels = {}
-    for a in ("along", "cross"):
-        s = r["channels"][a]["sigma_m"]
-        dominant = None
-        if p is not None:
-            best = max(p["terms"], key=lambda t: _share(p, t, a) or -1.0, default=None)
-            dominant = best["name"] if best is not None and _share(p, best, a) else None
-        channels[a] = {"sigma_m": s, "3sigma_m": 3.0 * s, "since_outage_sigma_m": None,
-                       "dominant": dominant}
-    return {"mode": mode, "iterations": r["iterations"], "channels": channels,
-            "budget": "exact" if p is not None else None, "nees_h_mean": None,
-            "terms": [row(t) for t in p["terms"]] if p is not None else [],
-            "all": row(p["all"]) if p is not None else None}
-
-
-def _finite(v):
-    return v if isinstance(v, float) and math.isfinite(v) else None
-
-
-def _share(p, t, a):
-    """t's share of the exact variance of axis a (None where t has no exact 1 sigma)."""
-    v, total = _finite(t["channels"][a]["lin_sigma_m"]), _finite(p["all"]["channels"][a]["lin_sigma_m"])
-    return None if v is None or not total else v * v / (total * total)
 
 
 def _number(s):
