@@ -99,7 +99,7 @@ report_dep = declare_dependency(link_with : report_lib, include_directories : re
   dependencies : [analysis_dep])
 
 api_inc = include_directories('api')
-api_lib = static_library('mc_api', 'api/mc_load.c', 'api/mc_modes.c', 'api/mc_outdir.c', 'api/mc_run_gnss.c',
+api_lib = static_library('mc_api', 'api/mc_load.c', 'api/mc_modes_run.c', 'api/mc_outdir.c', 'api/mc_run_gnss.c',
   'api/strapsim.c',
   c_args : mc_args, dependencies : [report_dep])
 api_dep = declare_dependency(link_with : api_lib, include_directories : api_inc,

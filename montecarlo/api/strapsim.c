@@ -1,7 +1,7 @@
 /*
  * strapsim.c - the public API (strapsim.h) over the loader (mc_load.h), the
  * engine (mc_run.h), the report (mc_report.h), the analyses (mc_predict.h,
- * mc_budget.h) and the modes (mc_modes.h): what the commands run, without their printing.
+ * mc_budget.h) and the modes (mc_modes_run.h): what the commands run, without their printing.
  */
 #include "strapsim.h"
 
@@ -21,7 +21,7 @@
 #include "mc_limits.h"
 #include "mc_load.h"
 #include "mc_mode.h"
-#include "mc_modes.h"
+#include "mc_modes_run.h"
 #include "mc_outdir.h"
 #include "mc_outnames.h"
 #include "mc_predict.h"

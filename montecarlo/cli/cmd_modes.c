@@ -8,7 +8,7 @@
  *                  [--ekf-budget-iterations N]
  *
  * The options, the output directory and the stop signals are the command's; the rows, their
- * files, the table and the JSON are mc_modes.h's (api/), which the library's
+ * files, the table and the JSON are mc_modes_run.h's (api/), which the library's
  * strapsim_modes_json runs as well.
  */
 #include <getopt.h>
@@ -16,7 +16,7 @@
 #include <string.h>
 
 #include "mc_cli.h"
-#include "mc_modes.h"
+#include "mc_modes_run.h"
 #include "mc_outdir.h"
 #include "mc_scene.h"
 #include "mc_stop.h"

@@ -2,8 +2,8 @@
 
 A thin ctypes layer over libstrapsim (the C API of strapsim.h): open a scene,
 run its Monte Carlo, predict it exactly, make its error budget, compare
-candidates, draw a trade-off, run the three navigation modes, and read an
-output directory. Results are dicts with the keys of the command line's
+candidates, draw a trade-off, run the navigation modes side by side, and read
+an output directory. Results are dicts with the keys of the command line's
 --json (doc/output.md): per axis under "channels". Errors raise StrapsimError with the library's message
 ("file:line: what is wrong (expected ...)"). Needs only the standard library;
 read_output gives pandas DataFrames when pandas is importable, else lists of

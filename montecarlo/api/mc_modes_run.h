@@ -1,5 +1,5 @@
 /*
- * mc_modes.h - private to montecarlo/: `strapsim modes` without its options and its signal
+ * mc_modes_run.h - private to montecarlo/: `strapsim modes` without its options and its signal
  * handlers, the same for the command (cli/cmd_modes.c) and for the library
  * (strapsim_modes_json, strapsim.c): one scene free inertial, dead reckoned and EKF-aided, and
  * for a scene in navigation mode ekf_gnss (a gnss: receiver and outage_s) the fused filter
@@ -13,8 +13,8 @@
  *   if (st == INS_OK) mc_modes_print_json(stdout, &cfg, &m, dir);
  *   mc_modes_free(&m);
  */
-#ifndef MC_MODES_H
-#define MC_MODES_H
+#ifndef MC_MODES_RUN_H
+#define MC_MODES_RUN_H
 
 #include <stdio.h>
 

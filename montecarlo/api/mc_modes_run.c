@@ -1,8 +1,8 @@
 /*
- * mc_modes.c - `strapsim modes` (mc_modes.h): the rows' Monte Carlos, the EKF's budget and the
- * exact predictions of one scene, their files, table and JSON, for the command and the library.
+ * mc_modes_run.c - `strapsim modes` (mc_modes_run.h): the rows' Monte Carlos, the EKF's budget and
+ * the exact predictions of one scene, their files, table and JSON, for the command and the library.
  */
-#include "mc_modes.h"
+#include "mc_modes_run.h"
 
 #include <math.h>
 #include <string.h>
