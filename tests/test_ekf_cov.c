@@ -29,9 +29,7 @@
 
 #include "ins_ekf_cov.h"
 #include "ins_linear.h"
-#include "ins_rng.h"
 #include "ins_units.h"
-#include "mc_budget.h"
 #include "mc_ekf.h"
 #include "mc_mode.h"
 #include "mc_predict.h"
@@ -41,6 +39,7 @@
 #include "traj.h"
 #include "traj_nav.h"
 
+#include "test_ekf_tangent.h"
 #include "test_main.h"
 #include "test_mc_fixture.h"
 #include "test_tier.h"
@@ -57,146 +56,33 @@ static mc_scene noisy_scene(long iterations)
     return s;
 }
 
-/* The filter's inputs on a trajectory: tuning, mechanism, the true speed at each update. */
-typedef struct fixture {
-    traj *tr;
-    traj_nav_input nav;
-    ins_ekf_tuning t;
-    double p0[INS_EKF_NX * INS_EKF_NX];
-    ins_strapdown_cfg cfg;
-    double *speed; /* [n] */
-} fixture;
-
 /* tick_m > 0: the filter carries the tick rounding of a speed counted in ticks of tick_m
- * (ins_ekf.h, INS_EKF_TICK) */
-static void fixture_make_ticks(fixture *f, int updates, double tick_m)
+ * (ins_ekf.h, INS_EKF_TICK); updates 0: no wheel-speed or NHC update */
+static void fixture_make_ticks(test_ekf_case *f, int updates, double tick_m)
 {
-    f->tr = ekf_short_stop();
-    ins_err e;
-    assert_int_equal(traj_nav_input_make(f->tr, TRAJ_GRAVITY_ON, &f->nav, &e), INS_OK);
     const mc_scene sc = noisy_scene(10);
-    assert_int_equal(mc_ekf_tuning(&sc, f->tr->dt_s, f->tr->att_rad[2], f->p0, &f->t, &e), INS_OK);
+    test_ekf_case_make(ekf_short_stop(), &sc, f);
     f->t.use_speed = updates;
     f->t.use_nhc = updates;
     f->t.tick_m = tick_m;
-    traj_nav_strapdown_cfg(&f->nav, 1, &f->cfg);
-    const size_t n = f->tr->n;
-    f->speed = malloc(n * sizeof *f->speed);
-    assert_non_null(f->speed);
-    for (size_t k = 0; k < n; ++k) {
-        const double *v = f->tr->v_n_mps + 3 * k;
-        f->speed[k] = k % f->t.update_stride == 0 ? hypot(v[0], v[1]) : NAN;
-    }
 }
 
-static void fixture_make(fixture *f, int updates)
+static void fixture_make(test_ekf_case *f, int updates)
 {
     fixture_make_ticks(f, updates, 0.0);
 }
 
-static void fixture_free(fixture *f)
-{
-    traj_nav_input_free(&f->nav);
-    traj_free(f->tr);
-    free(f->speed);
-}
-
-/* Normal deviates of 1σ scale into x[len] (a fixed Philox stream). */
-static void normals(uint64_t key, double scale, double *x, size_t len)
-{
-    ins_rng rng;
-    ins_rng_init(&rng, 20261224u, 0, key);
-    ins_rng_gauss_fill(&rng, x, len);
-    for (size_t i = 0; i < len; ++i) {
-        x[i] *= scale;
-    }
-}
-
-/* The errors of one perturbation of size eps: δu (gyro 1e-4 rad/s, accel 1e-3 m/s² per eps),
- * δz (0.01 m/s), δx0 (0.1 m, 0.01 m/s, 1 mrad). */
-static void perturbation(size_t n, double eps, double *du, double *dz, double dx0[9])
-{
-    double *g = malloc(6 * n * sizeof *g);
-    assert_non_null(g);
-    normals(1, 1.0, g, 6 * n);
-    for (size_t k = 0; k < n; ++k) {
-        for (int j = 0; j < 6; ++j) {
-            du[6 * k + j] = eps * g[6 * k + j] * (j < 3 ? 1e-4 : 1e-3);
-        }
-    }
-    normals(2, 0.01 * eps, dz, n);
-    normals(3, eps, dx0, 9);
-    for (int i = 0; i < 9; ++i) {
-        dx0[i] *= i < 3 ? 0.1 : i < 6 ? 0.01 : 1e-3;
-    }
-    free(g);
-}
-
-/* max over k of |filter(perturbed) − filter(nominal) − D_pos| and of |D_pos| (m). */
-static void linearisation_error(const fixture *f, const ins_ekf_tangent *m, const double *pos0,
-                                double eps, double *res_m, double *size_m)
-{
-    const size_t n = f->tr->n;
-    double *du = malloc(6 * n * sizeof *du), *dz = malloc(n * sizeof *dz);
-    double *gyro = malloc(3 * n * sizeof *gyro), *fsp = malloc(3 * n * sizeof *fsp);
-    double *speed = malloc(n * sizeof *speed), *pos = malloc(3 * n * sizeof *pos);
-    double *d = malloc(16 * n * sizeof *d), dx0[9];
-    assert_true(du && dz && gyro && fsp && speed && pos && d);
-    perturbation(n, eps, du, dz, dx0);
-    for (size_t k = 0; k < n; ++k) {
-        for (int j = 0; j < 3; ++j) {
-            gyro[3 * k + j] = f->tr->gyro_radps[3 * k + j] + du[6 * k + j];
-            fsp[3 * k + j] = f->nav.f_b_mps2[3 * k + j] + du[6 * k + 3 + j];
-        }
-        speed[k] = f->speed[k] + dz[k];
-    }
-    ins_nav_state x0 = f->nav.x0;
-    for (int i = 0; i < 3; ++i) {
-        x0.p_n_m[i] += dx0[i];
-        x0.v_n_mps[i] += dx0[3 + i];
-        x0.att_rad[i] += dx0[6 + i];
-    }
-    const ins_ekf_out out = {.p_est_m = pos};
-    ins_err e;
-    assert_int_equal(ins_ekf_run(&f->t, &f->cfg, &x0, n, gyro, fsp, speed, &out, &e), INS_OK);
-    ins_ekf_tangent_forward(m, dx0, du, dz, d);
-    *res_m = *size_m = 0.0;
-    for (size_t k = 0; k < n; ++k) {
-        for (int i = 0; i < 3; ++i) {
-            *res_m = fmax(*res_m, fabs(pos[3 * k + i] - pos0[3 * k + i] - d[16 * k + i]));
-            *size_m = fmax(*size_m, fabs(d[16 * k + i]));
-        }
-    }
-    free(du), free(dz), free(gyro), free(fsp), free(speed), free(pos), free(d);
-}
-
-/* The model against the filter of tick_m (0: none): first order, the residual falls as eps². */
+/* The model against the filter of tick_m (0: none): first order, the residual falls as eps²
+ * (test_ekf_tangent_first_order); the response is decimetres, and at a tenth of eps the
+ * residual is also under 0.3 % of it. */
 static void tangent_against_filter(double tick_m)
 {
-    fixture f;
+    test_ekf_case f;
     fixture_make_ticks(&f, 1, tick_m);
-    const size_t n = f.tr->n;
-    double *pos0 = malloc(3 * n * sizeof *pos0);
-    assert_non_null(pos0);
-    ins_err e;
-    ins_ekf_tangent *m = ins_ekf_tangent_new(&f.t, &f.cfg, &f.nav.x0, n, f.tr->gyro_radps,
-                                             f.nav.f_b_mps2, f.speed, pos0, &e);
-    assert_non_null(m);
     double r1, s1, r2, s2;
-    linearisation_error(&f, m, pos0, 1.0, &r1, &s1);
-    linearisation_error(&f, m, pos0, 0.1, &r2, &s2);
-    fprintf(stderr, "# tangent: |D| %.3g m, residual %.3g m; at eps/10: %.3g m, %.3g m\n", s1, r1,
-            s2, r2);
-    /* the response is decimetres, the residual second order: a few per cent of it at eps
-       (attitude errors of mrad), and a tenth of eps leaves a hundredth of the residual (a
-       factor 30 allows the rounding of the difference of two runs) */
-    assert_true(s1 > 1e-2);
-    assert_true(r1 < 3e-2 * s1);
+    test_ekf_tangent_first_order(&f, "tangent", &r1, &s1, &r2, &s2);
     assert_true(r2 < 3e-3 * s2);
-    assert_true(r2 < r1 / 30.0);
-    ins_ekf_tangent_free(m);
-    free(pos0);
-    fixture_free(&f);
+    test_ekf_case_free(&f);
 }
 
 static void test_tangent_against_filter(void **state)
@@ -214,45 +100,14 @@ static void test_tangent_against_filter_ticks(void **state)
     tangent_against_filter(2.0 * INS_PI * 0.31 / 96.0);
 }
 
-/* The adjoint's weights give the forward pass's output (filter of tick_m, 0: none). */
+/* The adjoint's weights give the forward pass's output at mid-way (filter of tick_m, 0: none). */
 static void adjoint_is_transpose(double tick_m)
 {
-    fixture f;
+    test_ekf_case f;
     fixture_make_ticks(&f, 1, tick_m);
-    const size_t n = f.tr->n, k_out = n / 2;
-    ins_err e;
-    ins_ekf_tangent *m = ins_ekf_tangent_new(&f.t, &f.cfg, &f.nav.x0, n, f.tr->gyro_radps,
-                                             f.nav.f_b_mps2, f.speed, NULL, &e);
-    assert_non_null(m);
-    double *du = malloc(6 * n * sizeof *du), *dz = malloc(n * sizeof *dz);
-    double *d = malloc(16 * n * sizeof *d), *wu = malloc(6 * n * sizeof *wu);
-    double *wz = malloc(n * sizeof *wz), dx0[9], wx[9];
-    assert_true(du && dz && d && wu && wz);
-    perturbation(n, 1.0, du, dz, dx0);
-    ins_ekf_tangent_forward(m, dx0, du, dz, d);
-    for (int c = 0; c < 16; ++c) {
-        double sel[16] = {0};
-        sel[c] = 1.0;
-        ins_ekf_tangent_adjoint(m, k_out, sel, wu, wz, wx);
-        double y = 0.0, mag = 0.0;
-        for (size_t j = 0; j <= k_out; ++j) {
-            for (int u = 0; u < 6; ++u) {
-                y += wu[6 * j + u] * du[6 * j + u];
-                mag += fabs(wu[6 * j + u] * du[6 * j + u]);
-            }
-            y += wz[j] * dz[j];
-            mag += fabs(wz[j] * dz[j]);
-        }
-        for (int i = 0; i < 9; ++i) {
-            y += wx[i] * dx0[i];
-            mag += fabs(wx[i] * dx0[i]);
-        }
-        /* two orders of summation of the same products: rounding of the largest terms */
-        assert_true(fabs(y - d[16 * k_out + c]) <= 1e-12 * mag + 1e-300);
-    }
-    free(du), free(dz), free(d), free(wu), free(wz);
-    ins_ekf_tangent_free(m);
-    fixture_free(&f);
+    const size_t k_out = f.tr->n / 2;
+    test_ekf_adjoint_is_transpose(&f, &k_out, 1);
+    test_ekf_case_free(&f);
 }
 
 static void test_adjoint_is_transpose(void **state)
@@ -310,7 +165,7 @@ static void assert_block_close(const double v[3][3], const double *p81, double t
 static void test_no_update_is_free_inertial(void **state)
 {
     (void)state;
-    fixture f;
+    test_ekf_case f;
     fixture_make(&f, 0);
     const size_t n = f.tr->n;
     ins_err e;
@@ -360,7 +215,7 @@ static void test_no_update_is_free_inertial(void **state)
     ins_lin_cov_free(&pink);
     ins_linear_free(lin);
     ins_ekf_tangent_free(m);
-    fixture_free(&f);
+    test_ekf_case_free(&f);
 }
 
 /*
@@ -434,43 +289,17 @@ static void test_scalar_steady_state(void **state)
 }
 
 /* Every row of the per-source budget (its Monte Carlo, the filter tuned for all) against the
- * exact 1σ of the covariance analysis, within 3 SE where the term matters. */
+ * exact 1σ of the covariance analysis, within 3 SE where the term matters; mode ekf has no
+ * receiver rows. */
 static void test_budget_rows_against_exact(void **state)
 {
     (void)state;
     const long iters = test_tier_iterations(400, 100);
     traj *tr = ekf_short_stop();
     const mc_scene sc = noisy_scene(iters);
-    const mc_run_cfg cfg = {
-        .scene = &sc, .tr = tr, .iterations = iters, .seed = sc.seed, .threads = 2};
-    mc_budget b;
-    ins_err e;
-    assert_int_equal(mc_budget_predict(&cfg, &b, &e), INS_OK);
-    assert_int_equal(mc_budget_monte_carlo(&cfg, &b, &e), INS_OK);
-    const size_t k = tr->n - 1;
-    const int chans[3] = {MC_CHAN_ALONG, MC_CHAN_CROSS, MC_CHAN_DOWN};
-    const double se = 1.0 / sqrt(2.0 * (double)iters);
-    size_t checked = 0;
-    for (size_t i = 0; i < b.n_rows; ++i) {
-        const mc_budget_row *r = &b.rows[i];
-        for (int j = 0; j < 3; ++j) {
-            const double lin = sqrt(mc_budget_row_lin_var(&b.pred, r, k, chans[j]));
-            const double mc = mc_acc_sigma(r->res.acc, k, (size_t)chans[j]);
-            const double total =
-                sqrt(mc_budget_row_lin_var(&b.pred, &b.rows[b.n_rows - 1], k, chans[j]));
-            assert_true(isfinite(lin));
-            if (lin < 0.05 * total) {
-                continue; /* a negligible term: its σ̂ is the second-order rest */
-            }
-            fprintf(stderr, "# %-16s chan %d: MC %.5g exact %.5g (%+.2f SE)\n",
-                    r->all ? "all" : b.pred.terms[r->term].label, chans[j], mc, lin,
-                    (mc / lin - 1.0) / se);
-            assert_true(fabs(mc / lin - 1.0) <= 3.0 * se);
-            ++checked;
-        }
-    }
-    assert_true(checked >= 6);
-    mc_budget_free(&b);
+    size_t receiver = 0;
+    test_ekf_budget_rows_against_exact(&sc, tr, iters, &receiver);
+    assert_int_equal(receiver, 0);
     traj_free(tr);
 }
 

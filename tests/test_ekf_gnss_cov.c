@@ -38,8 +38,6 @@
 
 #include "ins_ekf_cov.h"
 #include "ins_gnss.h"
-#include "ins_rng.h"
-#include "mc_budget.h"
 #include "mc_ekf.h"
 #include "mc_load.h"
 #include "mc_predict.h"
@@ -48,6 +46,7 @@
 #include "mc_scene.h"
 #include "mc_stats.h"
 #include "test_drive.h"
+#include "test_ekf_tangent.h"
 #include "test_main.h"
 #include "test_mc_fixture.h"
 #include "test_tier.h"
@@ -94,45 +93,24 @@ static void load_scene(const test_drive *f, const char *imu, const char *gnss_ex
     }
 }
 
-#define SEED_IMU                                                                                   \
-    "imu:\n  gyro: {arw_mdps_rthz: 5, bis_dph: 5}\n  accel: {vrw_ug_rthz: 200, bis_ug: 50}\n"
 #define WHITE_IMU "imu:\n  gyro: {arw_mdps_rthz: 5}\n  accel: {vrw_ug_rthz: 200}\n"
 
-/* The filter's inputs at the ins level: mode ekf's tuning of the scene, the true speed at each
- * update, the fixes of the truth without their errors up to the outage (2000). */
-typedef struct filter_case {
-    traj *tr;
-    traj_nav_input nav;
-    ins_ekf_tuning t;
-    double p0[INS_EKF_NX * INS_EKF_NX];
-    ins_strapdown_cfg cfg;
-    double *speed; /* [n] */
-    ins_gnss_fix *fix;
-    ins_ekf_gnss g;
-} filter_case;
-
-static void filter_case_make(const test_drive *f, filter_case *c)
+/* The filter's inputs at the ins level (test_ekf_tangent.h): mode ekf's tuning of the scene,
+ * the true speed at each update, the fixes of the truth without their errors up to the outage
+ * (2000). */
+static void filter_case_make(const test_drive *f, test_ekf_case *c)
 {
     mc_scene sc;
-    load_scene(f, SEED_IMU, "", 10, &sc, &c->tr);
-    const traj *tr = c->tr;
-    ins_err e;
-    assert_int_equal(traj_nav_input_make(tr, TRAJ_GRAVITY_ON, &c->nav, &e), INS_OK);
-    assert_int_equal(mc_ekf_tuning(&sc, tr->dt_s, tr->att_rad[2], c->p0, &c->t, &e), INS_OK);
-    traj_nav_strapdown_cfg(&c->nav, 1, &c->cfg);
+    traj *tr = NULL;
+    load_scene(f, TEST_DRIVE_SEED_IMU, "", 10, &sc, &tr);
+    test_ekf_case_make(tr, &sc, c);
     const size_t n = tr->n;
-    c->speed = malloc(n * sizeof *c->speed);
-    assert_non_null(c->speed);
-    for (size_t k = 0; k < n; ++k) {
-        const double *v = tr->v_n_mps + 3 * k;
-        c->speed[k] = k % c->t.update_stride == 0 ? hypot(v[0], v[1]) : NAN;
-    }
     ins_gnss_model m = sc.gnss.model;
     memset(m.pos_white_m, 0, sizeof m.pos_white_m);
     memset(m.pos_gm_m, 0, sizeof m.pos_gm_m);
     memset(m.vel_white_mps, 0, sizeof m.vel_white_mps);
     size_t stride = 0;
-    memset(&c->g, 0, sizeof c->g);
+    ins_err e;
     assert_int_equal(ins_gnss_timing(&m, tr->dt_s, &stride, &c->g.latency_samples, &e), INS_OK);
     assert_int_equal(c->g.latency_samples, 10);
     c->fix = malloc(ins_gnss_max_fixes(n, stride) * sizeof *c->fix);
@@ -149,133 +127,15 @@ static void filter_case_make(const test_drive *f, filter_case *c)
     }
 }
 
-static void filter_case_free(filter_case *c)
-{
-    traj_nav_input_free(&c->nav);
-    traj_free(c->tr);
-    free(c->speed);
-    free(c->fix);
-}
-
-/* Normal deviates of 1σ scale into x[len] (a fixed Philox stream). */
-static void normals(uint64_t key, double scale, double *x, size_t len)
-{
-    ins_rng rng;
-    ins_rng_init(&rng, 20261224u, 0, key);
-    ins_rng_gauss_fill(&rng, x, len);
-    for (size_t i = 0; i < len; ++i) {
-        x[i] *= scale;
-    }
-}
-
-/* One perturbation of size eps: δu (gyro 1e-4 rad/s, accel 1e-3 m/s²), δz (0.01 m/s), δx0
- * (0.1 m, 0.01 m/s, 1 mrad), δg (0.05 m, 0.05 m/s per fix and axis). */
-typedef struct perturbation {
-    double *du, *dz, *dg, dx0[9];
-} perturbation;
-
-static void perturbation_make(size_t n, size_t n_fix, double eps, perturbation *p)
-{
-    p->du = malloc(6 * n * sizeof *p->du);
-    p->dz = malloc(n * sizeof *p->dz);
-    p->dg = malloc(6 * n_fix * sizeof *p->dg);
-    assert_true(p->du && p->dz && p->dg);
-    normals(1, eps, p->du, 6 * n);
-    for (size_t k = 0; k < n; ++k) {
-        for (int j = 0; j < 6; ++j) {
-            p->du[6 * k + j] *= j < 3 ? 1e-4 : 1e-3;
-        }
-    }
-    normals(2, 0.01 * eps, p->dz, n);
-    normals(3, 0.05 * eps, p->dg, 6 * n_fix);
-    normals(4, eps, p->dx0, 9);
-    for (int i = 0; i < 9; ++i) {
-        p->dx0[i] *= i < 3 ? 0.1 : i < 6 ? 0.01 : 1e-3;
-    }
-}
-
-static void perturbation_free(perturbation *p)
-{
-    free(p->du), free(p->dz), free(p->dg);
-}
-
-/* max over k of |filter(perturbed) − filter(nominal) − D_pos| and of |D_pos| (m). */
-static void linearisation_error(const filter_case *c, const ins_ekf_tangent *m, const double *pos0,
-                                double eps, double *res_m, double *size_m)
-{
-    const size_t n = c->tr->n, nf = c->g.n_fix;
-    perturbation p;
-    perturbation_make(n, nf, eps, &p);
-    double *gyro = malloc(3 * n * sizeof *gyro), *fsp = malloc(3 * n * sizeof *fsp);
-    double *speed = malloc(n * sizeof *speed), *pos = malloc(3 * n * sizeof *pos);
-    double *d = malloc(16 * n * sizeof *d);
-    ins_gnss_fix *fix = malloc(nf * sizeof *fix);
-    assert_true(gyro && fsp && speed && pos && d && fix);
-    for (size_t k = 0; k < n; ++k) {
-        for (int j = 0; j < 3; ++j) {
-            gyro[3 * k + j] = c->tr->gyro_radps[3 * k + j] + p.du[6 * k + j];
-            fsp[3 * k + j] = c->nav.f_b_mps2[3 * k + j] + p.du[6 * k + 3 + j];
-        }
-        speed[k] = c->speed[k] + p.dz[k];
-    }
-    for (size_t j = 0; j < nf; ++j) {
-        fix[j] = c->fix[j];
-        for (int a = 0; a < 3; ++a) {
-            fix[j].p_n_m[a] += p.dg[6 * j + a];
-            fix[j].v_n_mps[a] += p.dg[6 * j + 3 + a];
-        }
-    }
-    ins_nav_state x0 = c->nav.x0;
-    for (int i = 0; i < 3; ++i) {
-        x0.p_n_m[i] += p.dx0[i];
-        x0.v_n_mps[i] += p.dx0[3 + i];
-        x0.att_rad[i] += p.dx0[6 + i];
-    }
-    ins_ekf_gnss g = c->g;
-    g.fix = fix;
-    const ins_ekf_out out = {.p_est_m = pos};
-    ins_err e;
-    assert_int_equal(ins_ekf_run_gnss(&c->t, &c->cfg, &x0, n, gyro, fsp, speed, NULL, &g, &out, &e),
-                     INS_OK);
-    assert_int_equal(ins_ekf_tangent_forward_gnss(m, p.dx0, p.du, p.dz, p.dg, d, &e), INS_OK);
-    *res_m = *size_m = 0.0;
-    for (size_t k = 0; k < n; ++k) {
-        for (int i = 0; i < 3; ++i) {
-            *res_m = fmax(*res_m, fabs(pos[3 * k + i] - pos0[3 * k + i] - d[16 * k + i]));
-            *size_m = fmax(*size_m, fabs(d[16 * k + i]));
-        }
-    }
-    perturbation_free(&p);
-    free(gyro), free(fsp), free(speed), free(pos), free(d), free(fix);
-}
-
-/* The model against the filter with fixes: first order, the residual falls as eps². */
+/* The model against the filter with fixes: first order, the residual falls as eps²
+ * (test_ekf_tangent_first_order; the response is centimetres). */
 static void test_tangent_against_filter(void **state)
 {
-    filter_case c;
+    test_ekf_case c;
     filter_case_make(*state, &c);
-    const size_t n = c.tr->n;
-    double *pos0 = malloc(3 * n * sizeof *pos0);
-    assert_non_null(pos0);
-    ins_err e;
-    ins_ekf_tangent *m = ins_ekf_tangent_new_gnss(&c.t, &c.cfg, &c.nav.x0, n, c.tr->gyro_radps,
-                                                  c.nav.f_b_mps2, c.speed, &c.g, pos0, &e);
-    assert_non_null(m);
-    assert_int_equal(ins_ekf_tangent_n_fix(m), c.g.n_fix);
     double r1, s1, r2, s2;
-    linearisation_error(&c, m, pos0, 1.0, &r1, &s1);
-    linearisation_error(&c, m, pos0, 0.1, &r2, &s2);
-    fprintf(stderr,
-            "# tangent with fixes: |D| %.3g m, residual %.3g m; at eps/10: %.3g m, %.3g m\n", s1,
-            r1, s2, r2);
-    /* the response is centimetres; second order: a tenth of eps leaves a hundredth of the
-       residual (a factor 30 allows the rounding of the difference of two runs) */
-    assert_true(s1 > 1e-2);
-    assert_true(r1 < 3e-2 * s1);
-    assert_true(r2 < r1 / 30.0);
-    ins_ekf_tangent_free(m);
-    free(pos0);
-    filter_case_free(&c);
+    test_ekf_tangent_first_order(&c, "tangent with fixes", &r1, &s1, &r2, &s2);
+    test_ekf_case_free(&c);
 }
 
 /* The same with the receiver's Gauss–Markov states and the tick rounding a state (2 cm ticks):
@@ -283,85 +143,27 @@ static void test_tangent_against_filter(void **state)
  * the library allows them. */
 static void test_tangent_gm_and_ticks(void **state)
 {
-    filter_case c;
+    test_ekf_case c;
     filter_case_make(*state, &c);
     c.t.tick_m = 0.02;
     for (int a = 0; a < 3; ++a) {
         c.g.gm_sigma_m[a] = 0.05;
     }
     c.g.gm_tau_s = 60.0;
-    const size_t n = c.tr->n;
-    double *pos0 = malloc(3 * n * sizeof *pos0);
-    assert_non_null(pos0);
-    ins_err e;
-    ins_ekf_tangent *m = ins_ekf_tangent_new_gnss(&c.t, &c.cfg, &c.nav.x0, n, c.tr->gyro_radps,
-                                                  c.nav.f_b_mps2, c.speed, &c.g, pos0, &e);
-    assert_non_null(m);
     double r1, s1, r2, s2;
-    linearisation_error(&c, m, pos0, 1.0, &r1, &s1);
-    linearisation_error(&c, m, pos0, 0.1, &r2, &s2);
-    fprintf(stderr,
-            "# tangent with fixes, GM and ticks: |D| %.3g m, residual %.3g m; at eps/10: %.3g m, "
-            "%.3g m\n",
-            s1, r1, s2, r2);
-    /* as test_tangent_against_filter: second order */
-    assert_true(s1 > 1e-2);
-    assert_true(r1 < 3e-2 * s1);
-    assert_true(r2 < r1 / 30.0);
-    ins_ekf_tangent_free(m);
-    free(pos0);
-    filter_case_free(&c);
+    test_ekf_tangent_first_order(&c, "tangent with fixes, GM and ticks", &r1, &s1, &r2, &s2);
+    test_ekf_case_free(&c);
 }
 
-/* The adjoint's weights (receiver errors included) give the forward pass's output. */
+/* The adjoint's weights (receiver errors included) give the forward pass's output, with fixes
+ * still to arrive (1500) and after the outage (the end). */
 static void test_adjoint_is_transpose(void **state)
 {
-    filter_case c;
+    test_ekf_case c;
     filter_case_make(*state, &c);
-    const size_t n = c.tr->n, nf = c.g.n_fix;
-    ins_err e;
-    ins_ekf_tangent *m = ins_ekf_tangent_new_gnss(&c.t, &c.cfg, &c.nav.x0, n, c.tr->gyro_radps,
-                                                  c.nav.f_b_mps2, c.speed, &c.g, NULL, &e);
-    assert_non_null(m);
-    perturbation p;
-    perturbation_make(n, nf, 1.0, &p);
-    double *d = malloc(16 * n * sizeof *d), *wu = malloc(6 * n * sizeof *wu);
-    double *wz = malloc(n * sizeof *wz), *wg = malloc(6 * nf * sizeof *wg), wx[9];
-    assert_true(d && wu && wz && wg);
-    assert_int_equal(ins_ekf_tangent_forward_gnss(m, p.dx0, p.du, p.dz, p.dg, d, &e), INS_OK);
-    const size_t outs[2] = {1500, n - 1}; /* with fixes still to arrive, and after the outage */
-    for (int o = 0; o < 2; ++o) {
-        const size_t k_out = outs[o];
-        for (int comp = 0; comp < 16; ++comp) {
-            double sel[16] = {0};
-            sel[comp] = 1.0;
-            assert_int_equal(ins_ekf_tangent_adjoint_gnss(m, k_out, sel, wu, wz, wg, wx, &e),
-                             INS_OK);
-            double y = 0.0, mag = 0.0;
-            for (size_t j = 0; j <= k_out; ++j) {
-                for (int u = 0; u < 6; ++u) {
-                    y += wu[6 * j + u] * p.du[6 * j + u];
-                    mag += fabs(wu[6 * j + u] * p.du[6 * j + u]);
-                }
-                y += wz[j] * p.dz[j];
-                mag += fabs(wz[j] * p.dz[j]);
-            }
-            for (size_t j = 0; j < 6 * nf; ++j) {
-                y += wg[j] * p.dg[j];
-                mag += fabs(wg[j] * p.dg[j]);
-            }
-            for (int i = 0; i < 9; ++i) {
-                y += wx[i] * p.dx0[i];
-                mag += fabs(wx[i] * p.dx0[i]);
-            }
-            /* two orders of summation of the same products: rounding of the largest terms */
-            assert_true(fabs(y - d[16 * k_out + comp]) <= 1e-12 * mag + 1e-300);
-        }
-    }
-    perturbation_free(&p);
-    free(d), free(wu), free(wz), free(wg);
-    ins_ekf_tangent_free(m);
-    filter_case_free(&c);
+    const size_t outs[2] = {1500, c.tr->n - 1};
+    test_ekf_adjoint_is_transpose(&c, outs, 2);
+    test_ekf_case_free(&c);
 }
 
 /* Without a fix (a gap over the whole drive) ekf_gnss's analysis is mode ekf's, term by term. */
@@ -407,7 +209,7 @@ static void test_gm_row_double_sum(void **state)
 {
     mc_scene sc;
     traj *tr = NULL;
-    load_scene(*state, SEED_IMU, "", 10, &sc, &tr);
+    load_scene(*state, TEST_DRIVE_SEED_IMU, "", 10, &sc, &tr);
     traj_nav_input nav;
     ins_err e;
     assert_int_equal(traj_nav_input_make(tr, (traj_gravity)sc.gravity_on, &nav, &e), INS_OK);
@@ -459,39 +261,10 @@ static void test_budget_rows_against_exact(void **state)
     const long iters = test_tier_iterations(200, 60);
     mc_scene sc;
     traj *tr = NULL;
-    load_scene(*state, SEED_IMU, "", iters, &sc, &tr);
-    const mc_run_cfg cfg = {
-        .scene = &sc, .tr = tr, .iterations = iters, .seed = sc.seed, .threads = 2};
-    mc_budget b;
-    ins_err e;
-    assert_int_equal(mc_budget_predict(&cfg, &b, &e), INS_OK);
-    assert_int_equal(mc_budget_monte_carlo(&cfg, &b, &e), INS_OK);
-    const size_t k = tr->n - 1;
-    const int chans[3] = {MC_CHAN_ALONG, MC_CHAN_CROSS, MC_CHAN_DOWN};
-    const double se = 1.0 / sqrt(2.0 * (double)iters);
-    size_t checked = 0, receiver = 0;
-    for (size_t i = 0; i < b.n_rows; ++i) {
-        const mc_budget_row *r = &b.rows[i];
-        for (int j = 0; j < 3; ++j) {
-            const double lin = sqrt(mc_budget_row_lin_var(&b.pred, r, k, chans[j]));
-            const double mc = mc_acc_sigma(r->res.acc, k, (size_t)chans[j]);
-            const double total =
-                sqrt(mc_budget_row_lin_var(&b.pred, &b.rows[b.n_rows - 1], k, chans[j]));
-            assert_true(isfinite(lin));
-            if (lin < 0.05 * total) {
-                continue; /* a negligible term: its σ̂ is the second-order rest */
-            }
-            fprintf(stderr, "# %-16s chan %d: MC %.5g exact %.5g (%+.2f SE)\n",
-                    r->all ? "all" : b.pred.terms[r->term].label, chans[j], mc, lin,
-                    (mc / lin - 1.0) / se);
-            assert_true(fabs(mc / lin - 1.0) <= 3.0 * se);
-            ++checked;
-            receiver += !r->all && b.pred.terms[r->term].gnss_row != 0;
-        }
-    }
-    assert_true(checked >= 6);
+    load_scene(*state, TEST_DRIVE_SEED_IMU, "", iters, &sc, &tr);
+    size_t receiver = 0;
+    test_ekf_budget_rows_against_exact(&sc, tr, iters, &receiver);
     assert_true(receiver >= 2); /* the Gauss–Markov and the velocity rows matter here */
-    mc_budget_free(&b);
     traj_free(tr);
 }
 
@@ -502,7 +275,7 @@ static void test_control_variate(void **state)
     const long iters = test_tier_iterations(100, 40);
     mc_scene sc;
     traj *tr = NULL;
-    load_scene(*state, SEED_IMU, "", iters, &sc, &tr);
+    load_scene(*state, TEST_DRIVE_SEED_IMU, "", iters, &sc, &tr);
     const size_t steps[2] = {2000, tr->n - 1};
     check_control_variate(&sc, tr, steps, 2, 2e-2, 0.2);
     traj_free(tr);
