@@ -42,6 +42,10 @@ static traj *shipped(const char *rel, mc_scene *sc)
     return tr;
 }
 
+/* The shipped ekf stops: in-lane, shoulder. */
+static const char *const scenes[2] = {"scenarios/aggressive_in_lane_stop_ekf.yaml",
+                                      "scenarios/conservative_shoulder_stop_ekf.yaml"};
+
 /* The 95 % band of the mean NEES of n iterations, d = 2: χ²(2n)/n (Bar-Shalom et al. §5.4). */
 static void band(long n, double *lo, double *hi)
 {
@@ -68,6 +72,25 @@ static void exact_seconds(const char *rel, mc_scene *sc, traj **tr, nees_exact_a
     }
 }
 
+/* The Monte Carlo of iters iterations of scene sc on tr (seed 1, 2 threads): its mean NEES at
+ * ks[nk] into mean[nk] and the standard error of that mean (the iterations' sample σ of the
+ * NEES over √N) into se[nk]. */
+static void mc_nees(const mc_scene *sc, const traj *tr, long iters, const size_t *ks, size_t nk,
+                    double *mean, double *se)
+{
+    mc_run_cfg cfg = test_mc_cfg(sc, tr, iters, 1, 2);
+    mc_result res;
+    test_mc_result(&cfg, 1, &res);
+    size_t n = 0, nc = 0;
+    mc_acc_shape(res.acc, &n, &nc);
+    const size_t ch = nc - MC_EKF_N_EXTRA + MC_EKF_X_NEES;
+    for (size_t i = 0; i < nk; ++i) {
+        mean[i] = mc_acc_mean(res.acc, ks[i], ch);
+        se[i] = mc_acc_sigma(res.acc, ks[i], ch) / sqrt((double)iters);
+    }
+    mc_result_free(&res);
+}
+
 /*
  * The analysis's NEES against the Monte Carlo's on the shipped in-lane ekf stop: 400 iterations
  * (100 in the quick tier), seed 1, at 1, 3, 5, 8 and 10 s, within 3 standard errors of the mean
@@ -79,25 +102,18 @@ static void test_exact_against_monte_carlo(void **state)
 {
     (void)state;
     mc_scene sc;
-    traj *tr = shipped("scenarios/aggressive_in_lane_stop_ekf.yaml", &sc);
+    traj *tr = shipped(scenes[0], &sc);
     const long iters = test_tier_iterations(400, 100);
     const size_t ks[5] = {200, 600, 1000, 1600, tr->n - 1};
     nees_exact_at r[5];
     nees_exact(&sc, tr, ks, 5, r);
-    mc_run_cfg cfg = test_mc_cfg(&sc, tr, iters, 1, 2);
-    mc_result res;
-    test_mc_result(&cfg, 1, &res);
-    size_t n = 0, nc = 0;
-    mc_acc_shape(res.acc, &n, &nc);
-    const size_t ch = nc - MC_EKF_N_EXTRA + MC_EKF_X_NEES;
+    double mc[5], se[5];
+    mc_nees(&sc, tr, iters, ks, 5, mc, se);
     for (int i = 0; i < 5; ++i) {
-        const double mc = mc_acc_mean(res.acc, ks[i], ch);
-        const double se = mc_acc_sigma(res.acc, ks[i], ch) / sqrt((double)iters);
         print_message("# t = %.1f s: NEES exact %.3f, Monte Carlo %.3f +- %.3f (1 SE)\n",
-                      (double)ks[i] * tr->dt_s, r[i].nees, mc, se);
-        assert_true(fabs(mc - r[i].nees) < 3.0 * se);
+                      (double)ks[i] * tr->dt_s, r[i].nees, mc[i], se[i]);
+        assert_true(fabs(mc[i] - r[i].nees) < 3.0 * se[i]);
     }
-    mc_result_free(&res);
     traj_free(tr);
 }
 
@@ -116,8 +132,6 @@ static void test_default_tuning_band(void **state)
     (void)state;
     double lo = 0.0, hi = 0.0;
     band(1000, &lo, &hi);
-    static const char *const scenes[2] = {"scenarios/aggressive_in_lane_stop_ekf.yaml",
-                                          "scenarios/conservative_shoulder_stop_ekf.yaml"};
     nees_exact_at r[2][64];
     size_t n[2] = {0, 0};
     for (int s = 0; s < 2; ++s) { /* both printed before a check fails */
@@ -142,7 +156,7 @@ static void test_default_tuning_band(void **state)
 }
 
 /*
- * The report times of issue 28 (doc/ekf.md "Measured"): in-lane 10 s, shoulder 10 s and 20 s.
+ * The report times (doc/ekf.md "Measured"): in-lane 10 s, shoulder 10 s and 20 s.
  * The exact NEES of the default tuning inside the 95 % band of a 1000-iteration Monte Carlo
  * (1.878 .. 2.126), and the Monte Carlo's mean NEES there (seed 1; 1000 iterations, 200 in the
  * quick tier) within 3 of its standard errors (the iterations' sample σ over √N, about 0.06 at
@@ -155,8 +169,6 @@ static void test_report_times(void **state)
     (void)state;
     double lo = 0.0, hi = 0.0;
     band(1000, &lo, &hi);
-    static const char *const scenes[2] = {"scenarios/aggressive_in_lane_stop_ekf.yaml",
-                                          "scenarios/conservative_shoulder_stop_ekf.yaml"};
     static const double times_s[2][2] = {{10.0, 0.0}, {10.0, 20.0}};
     const long iters = test_tier_iterations(1000, 200);
     int outside = 0;
@@ -170,21 +182,15 @@ static void test_report_times(void **state)
         }
         nees_exact_at r[2];
         nees_exact(&sc, tr, ks, nk, r);
-        mc_run_cfg cfg = test_mc_cfg(&sc, tr, iters, 1, 2);
-        mc_result res;
-        test_mc_result(&cfg, 1, &res);
-        size_t n = 0, nc = 0;
-        mc_acc_shape(res.acc, &n, &nc);
-        const size_t ch = nc - MC_EKF_N_EXTRA + MC_EKF_X_NEES;
+        double mc[2], se[2];
+        mc_nees(&sc, tr, iters, ks, nk, mc, se);
         for (size_t i = 0; i < nk; ++i) {
-            const double mc = mc_acc_mean(res.acc, ks[i], ch);
-            const double se = mc_acc_sigma(res.acc, ks[i], ch) / sqrt((double)iters);
             print_message("# %s, t = %.1f s: NEES exact %.3f (band %.3f .. %.3f), Monte Carlo "
                           "%.3f +- %.3f (1 SE, %ld iterations)\n",
-                          scenes[s], times_s[s][i], r[i].nees, lo, hi, mc, se, iters);
-            outside += !(r[i].nees > lo && r[i].nees < hi) || !(fabs(mc - r[i].nees) < 3.0 * se);
+                          scenes[s], times_s[s][i], r[i].nees, lo, hi, mc[i], se[i], iters);
+            outside +=
+                !(r[i].nees > lo && r[i].nees < hi) || !(fabs(mc[i] - r[i].nees) < 3.0 * se[i]);
         }
-        mc_result_free(&res);
         traj_free(tr);
     }
     assert_int_equal(outside, 0); /* all three printed before */
