@@ -1,6 +1,6 @@
 # tests/lib_gnss.sh - the set-up shared by the end-to-end tests of navigation mode ekf_gnss on
 # the shipped drive (test_gnss_cli.sh, test_gnss_sweep_cli.sh) and on a short one
-# (test_gnss_resume.sh, test_stop_outputs.sh), POSIX sh. Source it after
+# (test_gnss_resume.sh, test_stop_outputs.sh, test_modes_cli.sh), POSIX sh. Source it after
 # lib.sh, then start with gnss_drive_setup:
 #   . "$(dirname "$0")/lib.sh"
 #   . "$(dirname "$0")/lib_gnss.sh"

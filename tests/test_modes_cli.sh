@@ -22,6 +22,7 @@
 # says why. With gnuplot, --plot draws the row's two curves.
 set -u
 . "$(dirname "$0")/lib.sh"
+. "$(dirname "$0")/lib_gnss.sh"
 t_setup modes "$@"
 
 "$exe" modes "$root/scenarios/aggressive_in_lane_stop_ekf.yaml" -n 6 -q -t 2 -o "$tmp/m" \
@@ -65,21 +66,10 @@ c_r=$(tail -1 "$tmp/r/error_vs_time.csv" | cut -d, -f"$(col cross_sigma_m)")
 check "free-inertial along = run's ($a_m, $a_r)" rel_close "$a_m" "$a_r" 1e-8
 check "free-inertial cross = run's ($c_m, $c_r)" rel_close "$c_m" "$c_r" 1e-8
 
-# the fused filter's row: a GNSS-aided drive of 10 s, then a 4 s stop at 100 Hz
-cat >"$tmp/drive.yaml" <<'EOF2'
-name: short drive, then a stop
-fs_hz: 100
-duration_s: 14
-road: {heading_deg: 0}
-speed:
-  v0_kmh: 100
-  stop: {start_s: 10, onset_s: 0.5, release_s: 0.5, at_s: 14}
-lateral:
-  path:
-    - {start_m: 50, length_m: 120, offset_m: 3.5}
-EOF2
-(cd "$tmp" && "$exe" generate drive.yaml -o drive.csv -q)
-check "the drive generated" [ -s "$tmp/drive.csv" ]
+# the fused filter's row: a GNSS-aided drive of 10 s, then a 4 s stop at 100 Hz (lib_gnss.sh;
+# its origin only names where the drive is: the samples are those of the drive without it)
+cd "$tmp" || exit 1
+short_drive
 cat >"$tmp/fi.yaml" <<'EOF2'
 trajectory: drive.csv
 imu:
