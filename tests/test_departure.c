@@ -43,9 +43,10 @@ static double margin_of(const mc_scene *sc, const traj *tr, int chan, double sig
     return margin_m;
 }
 
-/* The scene's Monte Carlo with the extremes kept (threads given), its answers into *mc. */
-static void run_mc(const mc_scene *sc, const traj *tr, long iterations, int threads,
-                   mc_departure_mc *mc, double **ext_out)
+/* The scene's Monte Carlo with the extremes kept (threads given), its answers into *mc; returns
+ * the run's stop_first (where its extremes begin: the exact answers' grid starts there too). */
+static size_t run_mc(const mc_scene *sc, const traj *tr, long iterations, int threads,
+                     mc_departure_mc *mc, double **ext_out)
 {
     mc_run_stats st = {.extremes = 1};
     mc_run_resume rs = {.stats = &st};
@@ -61,7 +62,9 @@ static void run_mc(const mc_scene *sc, const traj *tr, long iterations, int thre
         *ext_out = res.ext;
         res.ext = NULL;
     }
+    const size_t stop_first = res.stop_first;
     mc_result_free(&res);
+    return stop_first;
 }
 
 /*
@@ -84,10 +87,10 @@ static void check_scene(const char *path)
     sc.lane.margin_right_m = margin_of(&sc, tr, MC_CHAN_CROSS, -1.0);
     sc.lane.overrun_m = margin_of(&sc, tr, MC_CHAN_ALONG, -1.0);
     sc.lane.on = 1;
-    mc_departure_exact ex;
-    assert_int_equal(mc_departure_exact_run(&sc, tr, &ex, &e), INS_OK);
     mc_departure_mc mc;
-    run_mc(&sc, tr, 1000, 2, &mc, NULL);
+    const size_t stop_first = run_mc(&sc, tr, 1000, 2, &mc, NULL);
+    mc_departure_exact ex;
+    assert_int_equal(mc_departure_exact_run(&sc, tr, stop_first, &ex, &e), INS_OK);
     for (int i = 0; i < MC_DEP_N; ++i) {
         print_message("%s %s: margin %.4f m, exact %.4f ± %.1e (%zu samples), MC %.4f [%.4f, "
                       "%.4f]\n",
@@ -212,7 +215,8 @@ static void test_covariance(void **state)
     double *c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *c);
     double mean[2 * MC_DEP_MAX_TIMES];
     assert_non_null(c);
-    assert_int_equal(mc_departure_cov(&sc, tr, &m, k, c, mean, &e), INS_OK);
+    /* a stop scene: its run's stop is the whole record (stop_first 0) */
+    assert_int_equal(mc_departure_cov(&sc, tr, 0, &m, k, c, mean, &e), INS_OK);
     assert_int_equal(k[m - 1], tr->n - 1);
     mc_predict p;
     assert_int_equal(mc_predict_run(&sc, tr, &p, &e), INS_OK);
@@ -240,6 +244,59 @@ static void test_covariance(void **state)
 }
 
 /*
+ * The grid starts where the run's stop does (its mc_result.stop_first, given), not where the
+ * scene's mode would put it: the in-lane stop (free inertial, whose mode puts the stop at 0)
+ * from sample k0 = n/2, as a run whose stop began there would say. Expected: the grid of that
+ * stop by mc_run.h's definition (m = mc_run_grid_n(n − k0) samples, sample g at
+ * k0 + mc_run_grid_step(n − k0, g), k0 itself not, the last the trajectory's), which the run's
+ * extremes and percentiles use; there, the variances of cross and along against the exact
+ * prediction (another computation, relative 1e-9 as test_covariance); the exact answers' grid
+ * of as many samples, spaced ⌈(n − 1 − k0)/MC_DEP_MAX_TIMES⌉ = 10 samples (the whole record's
+ * would be 20); a first sample past the trajectory refused, naming the scene.
+ */
+static void test_grid_from_stop_first(void **state)
+{
+    (void)state;
+    mc_scene sc;
+    traj *tr = NULL;
+    ins_err e;
+    assert_int_equal(mc_load_inputs(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", NULL,
+                                    &sc, &tr, NULL, &e),
+                     INS_OK);
+    const size_t n = tr->n, k0 = n / 2;
+    assert_int_equal(n, 2001);
+    assert_int_equal(mc_mode_stop_first(mc_mode_of(sc.nav_mode), &sc, tr), 0);
+    size_t m = 0, k[MC_DEP_MAX_TIMES];
+    double *c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *c);
+    double mean[2 * MC_DEP_MAX_TIMES];
+    assert_non_null(c);
+    assert_int_equal(mc_departure_cov(&sc, tr, k0, &m, k, c, mean, &e), INS_OK);
+    assert_int_equal(m, mc_run_grid_n(n - k0));
+    mc_predict p;
+    assert_int_equal(mc_predict_run(&sc, tr, &p, &e), INS_OK);
+    for (size_t r = 0; r < m; ++r) {
+        assert_int_equal(k[r], k0 + mc_run_grid_step(n - k0, r));
+        const double sc_x = mc_predict_sigma_total(&p, k[r], MC_CHAN_CROSS);
+        const double sa_x = mc_predict_sigma_total(&p, k[r], MC_CHAN_ALONG);
+        assert_rel_close(c[r * 2 * m + r], sc_x * sc_x, 1e-9);
+        assert_rel_close(c[(m + r) * 2 * m + m + r], sa_x * sa_x, 1e-9);
+    }
+    assert_true(k[0] > k0);
+    assert_int_equal(k[m - 1], n - 1);
+    mc_predict_free(&p);
+    sc.lane = (mc_lane){.on = 1, .margin_left_m = 0.1, .margin_right_m = 0.1};
+    mc_departure_exact ex;
+    assert_int_equal(mc_departure_exact_run(&sc, tr, k0, &ex, &e), INS_OK);
+    assert_int_equal(ex.n_times, m);
+    assert_close(ex.grid_dt_s, 10.0 * tr->dt_s, 1e-12);
+    assert_true(ex.p[MC_DEP_LEFT] > 0.0 && ex.p[MC_DEP_LEFT] < 1.0);
+    assert_int_equal(mc_departure_exact_run(&sc, tr, n, &ex, &e), INS_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "aggressive_in_lane_stop.yaml: the stop's first sample 2001"));
+    free(c);
+    traj_free(tr);
+}
+
+/*
  * The joint normal of the scene at path against its exact prediction, at every grid sample
  * (every_row) or at mid-stop and the end (where an EKF's covariance analysis is made,
  * mc_predict_run_at): the variances of cross and along within relative 1e-9 (rounding of sums
@@ -256,7 +313,8 @@ static double check_against_prediction(const char *path, int every_row, double m
     double *c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *c);
     double mean[2 * MC_DEP_MAX_TIMES];
     assert_non_null(c);
-    assert_int_equal(mc_departure_cov(&sc, tr, &m, k, c, mean, &e), INS_OK);
+    /* a stop scene: its run's stop is the whole record (stop_first 0) */
+    assert_int_equal(mc_departure_cov(&sc, tr, 0, &m, k, c, mean, &e), INS_OK);
     mc_predict p;
     assert_int_equal(mc_predict_run_at(&sc, tr, &k[m / 2], 1, &p, &e), INS_OK);
     for (size_t r = 0; r < m; ++r) {
@@ -343,9 +401,9 @@ static void test_sides(void **state)
                       .mode = mc_mode_of(sc.nav_mode)};
     assert_int_equal(mc_iterations_errors(&cfg, 0, 200, side_add, &a, &e), INS_OK);
     mc_departure_mc mc;
-    run_mc(&sc, tr, 200, 2, &mc, NULL);
+    const size_t stop_first = run_mc(&sc, tr, 200, 2, &mc, NULL);
     mc_departure_exact ex;
-    assert_int_equal(mc_departure_exact_run(&sc, tr, &ex, &e), INS_OK);
+    assert_int_equal(mc_departure_exact_run(&sc, tr, stop_first, &ex, &e), INS_OK);
     print_message("dead reckoning, 200 iterations: left %ld, right %ld, overrun %ld (exact %.4f, "
                   "%.4f, %.4f)\n",
                   a.left, a.right, a.overrun, ex.p[0], ex.p[1], ex.p[2]);
@@ -374,6 +432,6 @@ static void test_ekf_covariance(void **state)
 
 TEST_MAIN(cmocka_unit_test(test_interval), cmocka_unit_test(test_sides),
           cmocka_unit_test(test_ekf_covariance), cmocka_unit_test(test_threads),
-          cmocka_unit_test(test_covariance), cmocka_unit_test(test_dr_covariance),
-          cmocka_unit_test(test_in_lane_stop), cmocka_unit_test(test_shoulder_stop),
-          cmocka_unit_test(test_dr_stops))
+          cmocka_unit_test(test_covariance), cmocka_unit_test(test_grid_from_stop_first),
+          cmocka_unit_test(test_dr_covariance), cmocka_unit_test(test_in_lane_stop),
+          cmocka_unit_test(test_shoulder_stop), cmocka_unit_test(test_dr_stops))

@@ -99,7 +99,11 @@ ins_status mc_compare_predict(const mc_scene *scene, const traj *tr, const size_
         r->dep_exact.p[i] = r->dep_exact.err3[i] = NAN;
     }
     ins_err why;
-    if (scene->lane.on && mc_departure_exact_run(scene, tr, &r->dep_exact, &why) != INS_OK) {
+    /* before the Monte Carlo: on the stop its run will have (each candidate in its scene's
+       mode), where that run's extremes begin */
+    const mc_run_cfg run = {.scene = scene, .tr = tr};
+    if (scene->lane.on &&
+        mc_departure_exact_run(scene, tr, mc_run_stop_first(&run), &r->dep_exact, &why) != INS_OK) {
         for (int i = 0; i < MC_DEP_N; ++i) {
             r->dep_exact.p[i] = r->dep_exact.err3[i] = NAN; /* a mode without the model */
         }

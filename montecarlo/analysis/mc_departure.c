@@ -38,10 +38,10 @@ static double now_s(void)
 
 /* The joint normal of the outputs: 2m of them, cross-track at the grid then along-track. */
 typedef struct dep_normal {
-    size_t n, m, *k;  /* samples, grid size, grid samples [m] */
-    double *h;        /* [2m·9] output rows */
-    double *w, *g;    /* weights [2m·n·6], initial-state weights [2m·9] */
-    double *c, *mean; /* [2m·2m], [2m] */
+    size_t n, k0, m, *k; /* samples, the stop's first, grid size, grid samples [m] */
+    double *h;           /* [2m·9] output rows */
+    double *w, *g;       /* weights [2m·n·6], initial-state weights [2m·9] */
+    double *c, *mean;    /* [2m·2m], [2m] */
 } dep_normal;
 
 static void normal_free(dep_normal *d)
@@ -49,12 +49,13 @@ static void normal_free(dep_normal *d)
     INS_FREE_EACH(d->k, d->h, d->w, d->g, d->c, d->mean);
 }
 
-/* The grid of the stop (from sample k0, mc_mode_stop_first) and output rows of tr into d;
- * INS_ERR_NOMEM. */
+/* The grid of the stop (from sample k0 < n, the run's mc_result.stop_first) and output rows
+ * of tr into d; INS_ERR_NOMEM. */
 static ins_status normal_alloc(const traj *tr, size_t k0, dep_normal *d, ins_err *err)
 {
     memset(d, 0, sizeof *d);
     d->n = tr->n;
+    d->k0 = k0;
     d->m = mc_run_grid_n(tr->n - k0); /* the grid of the stop, as the run's percentiles */
     const size_t q = 2 * d->m;
     d->k = malloc(q * sizeof *d->k);
@@ -348,7 +349,7 @@ static ins_status model_of(const mc_scene *scene, const traj_nav_input *nav, dep
 
 /* The check of normal_of (every departure covariance): a mode whose error is linear in its inputs
  * (free inertial, dead reckoning). */
-static ins_status check_mode(const mc_scene *scene, const traj *tr, ins_err *err)
+static ins_status check_mode(const mc_scene *scene, const traj *tr, size_t stop_first, ins_err *err)
 {
     const mc_mode *mode = mc_mode_of(scene->nav_mode);
     if (!(mc_mode_flags(mode, scene) & (MC_MODE_LINEAR | MC_MODE_COVARIANCE))) {
@@ -364,14 +365,21 @@ static ins_status check_mode(const mc_scene *scene, const traj *tr, ins_err *err
                     tr->n);
         return INS_ERR_INPUT;
     }
+    if (stop_first >= tr->n) {
+        ins_err_set(err,
+                    "%s: the stop's first sample %zu is past the trajectory's last (%zu samples)",
+                    scene->path, stop_first, tr->n);
+        return INS_ERR_INPUT;
+    }
     return INS_OK;
 }
 
-/* The normal of the scene's stop into d: the model, the weights and every term (after
- * check_mode). */
-static ins_status normal_of(const mc_scene *scene, const traj *tr, dep_normal *d, ins_err *err)
+/* The normal of the scene's stop from sample stop_first into d: the model, the weights and
+ * every term (after check_mode). */
+static ins_status normal_of(const mc_scene *scene, const traj *tr, size_t stop_first, dep_normal *d,
+                            ins_err *err)
 {
-    ins_status st = check_mode(scene, tr, err);
+    ins_status st = check_mode(scene, tr, stop_first, err);
     if (st != INS_OK) {
         return st;
     }
@@ -391,10 +399,7 @@ static ins_status normal_of(const mc_scene *scene, const traj *tr, dep_normal *d
     ins_linear *own = NULL;
     mc_odo_models odo;
     st = model_of(scene, &nav, &md, &own, &odo, err);
-    const int made =
-        st == INS_OK &&
-        (st = normal_alloc(tr, mc_mode_stop_first(mc_mode_of(scene->nav_mode), scene, tr), d,
-                           err)) == INS_OK;
+    const int made = st == INS_OK && (st = normal_alloc(tr, stop_first, d, err)) == INS_OK;
     if (st == INS_OK && md.lin == NULL) {
         st = ekf_weights(scene, &nav, &md, d, err);
     } else if (st == INS_OK && md.odo != NULL) {
@@ -416,11 +421,11 @@ static ins_status normal_of(const mc_scene *scene, const traj *tr, dep_normal *d
     return st;
 }
 
-ins_status mc_departure_cov(const mc_scene *scene, const traj *tr, size_t *m, size_t *k, double *c,
-                            double *mean, ins_err *err)
+ins_status mc_departure_cov(const mc_scene *scene, const traj *tr, size_t stop_first, size_t *m,
+                            size_t *k, double *c, double *mean, ins_err *err)
 {
     dep_normal d;
-    ins_status st = normal_of(scene, tr, &d, err);
+    ins_status st = normal_of(scene, tr, stop_first, &d, err);
     if (st != INS_OK) {
         return st;
     }
@@ -432,18 +437,18 @@ ins_status mc_departure_cov(const mc_scene *scene, const traj *tr, size_t *m, si
     return INS_OK;
 }
 
-ins_status mc_departure_exact_run(const mc_scene *scene, const traj *tr, mc_departure_exact *out,
-                                  ins_err *err)
+ins_status mc_departure_exact_run(const mc_scene *scene, const traj *tr, size_t stop_first,
+                                  mc_departure_exact *out, ins_err *err)
 {
     const double t0 = now_s();
     dep_normal d;
-    ins_status st = normal_of(scene, tr, &d, err);
+    ins_status st = normal_of(scene, tr, stop_first, &d, err);
     if (st != INS_OK) {
         return st;
     }
     mc_departure_exact r;
     r.n_times = d.m;
-    r.grid_dt_s = d.m > 1 ? tr->t_s[d.k[1]] - tr->t_s[d.k[0]] : tr->t_s[d.k[0]] - tr->t_s[0];
+    r.grid_dt_s = d.m > 1 ? tr->t_s[d.k[1]] - tr->t_s[d.k[0]] : tr->t_s[d.k[0]] - tr->t_s[d.k0];
     for (int i = 0; i < MC_DEP_N && st == INS_OK; ++i) {
         const double margin = mc_dep_margin_m(&scene->lane, i);
         r.p[i] = r.err3[i] = NAN;

@@ -54,9 +54,8 @@ typedef struct mc_departure_exact {
 
 /*
  * mc_departure_exact_run - the exact answers for scene->lane on tr: the grid is the stop's
- * (mc_run.h: of its m = n − k0 samples, k0 = mc_mode_stop_first of the scene's mode, every
- * ⌈(m−1)/MC_DEP_MAX_TIMES⌉-th sample after k0, the last included; mc_run_grid_n,
- * mc_run_grid_step), the mean and
+ * (mc_run.h: of its m = n − k0 samples, k0 = stop_first, every ⌈(m−1)/MC_DEP_MAX_TIMES⌉-th
+ * sample after k0, the last included; mc_run_grid_n, mc_run_grid_step), the mean and
  * covariance of the along- and cross-track error there from every term of the scene
  * (noise terms by ins_linear_output_cov with mc_predict_term_stats, initial errors by
  * Φ_K·P0·Φ_Lᵀ, fixed terms as the mean), then ins_mvn_rect per asked answer. The model is the
@@ -64,23 +63,26 @@ typedef struct mc_departure_exact {
  * odometry models (mc_predict_odo.h: odometry terms by mc_odo_term_cov, the slip and model
  * row's noise-free error as the mean); the EKF the tangent of its closed loop (ins_ekf_cov.h,
  * mc_ekf_nominal: adjoint weights per output on the IMU columns, the rear interval speeds and
- * the initial error; the noise-free run's error as the mean). Returns INS_OK, INS_ERR_INPUT (a
- * mode with neither; a term without statistics: the message says which), INS_ERR_NUMERIC (the
- * nominal run), INS_ERR_NOMEM. Thread-safe: its FFTW plans are made under FFTW's planner lock
- * (ins_fft_planner_safe).
+ * the initial error; the noise-free run's error as the mean). stop_first is the run's own
+ * (mc_result.stop_first, which its extremes for mc_departure_mc_of and its grid start from), so
+ * that both answers are of the same stop; without a run, the stop the run would have
+ * (mc_run_stop_first of its configuration). Returns INS_OK, INS_ERR_INPUT (a mode with neither;
+ * a term without statistics: the message says which; stop_first not below tr->n),
+ * INS_ERR_NUMERIC (the nominal run), INS_ERR_NOMEM. Thread-safe: its FFTW plans are made under
+ * FFTW's planner lock (ins_fft_planner_safe).
  */
-ins_status mc_departure_exact_run(const mc_scene *scene, const traj *tr, mc_departure_exact *out,
-                                  ins_err *err);
+ins_status mc_departure_exact_run(const mc_scene *scene, const traj *tr, size_t stop_first,
+                                  mc_departure_exact *out, ins_err *err);
 
 /*
- * mc_departure_cov - the joint normal mc_departure_exact_run integrates: the grid samples
- * k[0..*m), then c[2m × 2m] (row-major; outputs 0..m−1 the cross-track error at the grid,
- * m..2m−1 the along-track error) and mean[2m]. k, c and mean are the caller's arrays of
- * MC_DEP_MAX_TIMES, (2·MC_DEP_MAX_TIMES)² and 2·MC_DEP_MAX_TIMES values. Returns as
- * mc_departure_exact_run. For tests and for a caller that wants the process itself.
+ * mc_departure_cov - the joint normal mc_departure_exact_run integrates on the stop from
+ * sample stop_first: the grid samples k[0..*m), then c[2m × 2m] (row-major; outputs 0..m−1 the
+ * cross-track error at the grid, m..2m−1 the along-track error) and mean[2m]. k, c and mean are the
+ * caller's arrays of MC_DEP_MAX_TIMES, (2·MC_DEP_MAX_TIMES)² and 2·MC_DEP_MAX_TIMES values. Returns
+ * as mc_departure_exact_run. For tests and for a caller that wants the process itself.
  */
-ins_status mc_departure_cov(const mc_scene *scene, const traj *tr, size_t *m, size_t *k, double *c,
-                            double *mean, ins_err *err);
+ins_status mc_departure_cov(const mc_scene *scene, const traj *tr, size_t stop_first, size_t *m,
+                            size_t *k, double *c, double *mean, ins_err *err);
 
 /* The Monte Carlo's answer. */
 typedef struct mc_departure_mc {

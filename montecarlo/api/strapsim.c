@@ -441,7 +441,7 @@ static void departure_of(const strapsim_scene *s, const mc_result *res, run_depa
         d->in.mc = &d->mc;
     }
     ins_err why;
-    if (mc_departure_exact_run(&s->scene, s->tr, &d->exact, &why) == INS_OK) {
+    if (mc_departure_exact_run(&s->scene, s->tr, res->stop_first, &d->exact, &why) == INS_OK) {
         d->in.exact = &d->exact;
     } else {
         snprintf(d->note, sizeof d->note, "%.255s", why.msg);

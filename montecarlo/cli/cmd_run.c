@@ -495,7 +495,7 @@ static mc_departure_in run_departure(const mc_scene *scene, const traj *tr, cons
                         "resumed one)\n");
     }
     ins_err why;
-    if (mc_departure_exact_run(scene, tr, exact, &why) == INS_OK) {
+    if (mc_departure_exact_run(scene, tr, res->stop_first, exact, &why) == INS_OK) {
         d.exact = exact;
     } else {
         fprintf(stderr, "strapsim: note: lane: no exact departure probability: %s\n", why.msg);
