@@ -238,6 +238,21 @@ static ins_status sigmas_representable(const mc_scene *scene, ins_err *err)
     return INS_ERR_INPUT;
 }
 
+/* INS_ERR_INPUT when a rate hz (Hz) of the scene, named by key in the message, is above the
+ * trajectory's 1/dt_s (1e-9 relative allows the rounding of a rate given as the IMU's). */
+static ins_status rate_at_most_imu(const mc_scene *scene, const char *key, double hz, double dt_s,
+                                   ins_err *err)
+{
+    if (hz * dt_s > 1.0 + 1e-9) {
+        ins_err_set(err,
+                    "%s: %s %g is above the trajectory's rate %g Hz (expected at most the IMU "
+                    "rate)",
+                    scene->path, key, hz, 1.0 / dt_s);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
 /*
  * The samples per covariance propagation (ins_ekf.h, propagate_stride) of ekf.propagate_hz;
  * not given: every sample, but MC_EKF_GNSS_PROPAGATE_HZ in mode ekf_gnss (doc/gnss.md "Cost").
@@ -248,11 +263,7 @@ static ins_status propagate_stride(const mc_scene *scene, double dt_s, ins_ekf_t
                                    ins_err *err)
 {
     const double given = scene->ekf.propagate_hz;
-    if (given * dt_s > 1.0 + 1e-9) {
-        ins_err_set(err,
-                    "%s: ekf.propagate_hz = %g is above the trajectory's rate %g Hz (expected "
-                    "at most the IMU rate)",
-                    scene->path, given, 1.0 / dt_s);
+    if (rate_at_most_imu(scene, "ekf.propagate_hz =", given, dt_s, err) != INS_OK) {
         return INS_ERR_INPUT;
     }
     const double hz = given > 0.0                          ? given
@@ -300,11 +311,7 @@ ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
         t->accel_vrw_mps_rts[a] = scene->imu.value[INS_SENSOR_ACCEL][INS_KIND_WHITE][a] / red;
     }
     const double rate_hz = or_default(k->update_rate_hz, 10.0);
-    if (rate_hz * dt_s > 1.0 + 1e-9) {
-        ins_err_set(err,
-                    "%s: ekf: update_rate_hz %g is above the trajectory's rate %g Hz (expected "
-                    "at most the IMU rate)",
-                    scene->path, rate_hz, 1.0 / dt_s);
+    if (rate_at_most_imu(scene, "ekf: update_rate_hz", rate_hz, dt_s, err) != INS_OK) {
         return INS_ERR_INPUT;
     }
     /* no trajectory holds 1e9 samples (mc_limits): a longer interval never updates, and its
