@@ -26,6 +26,17 @@
 #include "test_main.h"
 #include "test_util.h"
 
+/* The scene at path and its trajectory; fails the test on an error. */
+static traj *load_ok(const char *path, mc_scene *sc)
+{
+    traj *tr = NULL;
+    ins_err e;
+    if (mc_load_inputs(path, NULL, sc, &tr, NULL, &e) != INS_OK) {
+        fail_msg("%s", e.msg);
+    }
+    return tr;
+}
+
 /* The largest sign·mean + 1.5σ (m) over the samples of the stop of channel chan by the exact
  * linear prediction (0 when none is positive): the margin whose worst-sample marginal is
  * 1 − Φ(1.5) = 0.067 on the side sign looks at. */
@@ -79,9 +90,8 @@ static size_t run_mc(const mc_scene *sc, const traj *tr, long iterations, int th
 static void check_scene(const char *path)
 {
     mc_scene sc;
-    traj *tr = NULL;
+    traj *tr = load_ok(path, &sc);
     ins_err e;
-    assert_int_equal(mc_load_inputs(path, NULL, &sc, &tr, NULL, &e), INS_OK);
     /* left: the largest cross-track error above margin; right, overrun: the least below −it */
     sc.lane.margin_left_m = margin_of(&sc, tr, MC_CHAN_CROSS, 1.0);
     sc.lane.margin_right_m = margin_of(&sc, tr, MC_CHAN_CROSS, -1.0);
@@ -132,11 +142,7 @@ static void test_threads(void **state)
 {
     (void)state;
     mc_scene sc;
-    traj *tr = NULL;
-    ins_err e;
-    assert_int_equal(mc_load_inputs(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", NULL,
-                                    &sc, &tr, NULL, &e),
-                     INS_OK);
+    traj *tr = load_ok(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", &sc);
     sc.lane.on = 1;
     sc.lane.margin_left_m = sc.lane.margin_right_m = 0.1;
     mc_departure_mc a, b;
@@ -202,24 +208,14 @@ static void corr_add(void *ctx, long k, const double *err_m)
     a->n++;
 }
 
-static void test_covariance(void **state)
+/* The joint normal c of m grid samples k: its variances of cross and along against the
+ * prediction's at every grid sample, relative 1e-9 (as test_covariance says). */
+static void check_diagonal(const mc_scene *sc, const traj *tr, size_t m, const size_t *k,
+                           const double *c)
 {
-    (void)state;
-    mc_scene sc;
-    traj *tr = NULL;
-    ins_err e;
-    assert_int_equal(mc_load_inputs(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", NULL,
-                                    &sc, &tr, NULL, &e),
-                     INS_OK);
-    size_t m = 0, k[MC_DEP_MAX_TIMES];
-    double *c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *c);
-    double mean[2 * MC_DEP_MAX_TIMES];
-    assert_non_null(c);
-    /* a stop scene: its run's stop is the whole record (stop_first 0) */
-    assert_int_equal(mc_departure_cov(&sc, tr, 0, &m, k, c, mean, &e), INS_OK);
-    assert_int_equal(k[m - 1], tr->n - 1);
     mc_predict p;
-    assert_int_equal(mc_predict_run(&sc, tr, &p, &e), INS_OK);
+    ins_err e;
+    assert_int_equal(mc_predict_run(sc, tr, &p, &e), INS_OK);
     for (size_t r = 0; r < m; ++r) {
         const double sc_x = mc_predict_sigma_total(&p, k[r], MC_CHAN_CROSS);
         const double sa_x = mc_predict_sigma_total(&p, k[r], MC_CHAN_ALONG);
@@ -227,6 +223,22 @@ static void test_covariance(void **state)
         assert_rel_close(c[(m + r) * 2 * m + m + r], sa_x * sa_x, 1e-9);
     }
     mc_predict_free(&p);
+}
+
+static void test_covariance(void **state)
+{
+    (void)state;
+    mc_scene sc;
+    traj *tr = load_ok(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", &sc);
+    ins_err e;
+    size_t m = 0, k[MC_DEP_MAX_TIMES];
+    double *c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *c);
+    double mean[2 * MC_DEP_MAX_TIMES];
+    assert_non_null(c);
+    /* a stop scene: its run's stop is the whole record (stop_first 0) */
+    assert_int_equal(mc_departure_cov(&sc, tr, 0, &m, k, c, mean, &e), INS_OK);
+    assert_int_equal(k[m - 1], tr->n - 1);
+    check_diagonal(&sc, tr, m, k, c);
     const size_t r1 = m / 2 - 1, r2 = m - 1;
     const double rho = c[r1 * 2 * m + r2] / sqrt(c[r1 * 2 * m + r1] * c[r2 * 2 * m + r2]);
     corr_acc a = {.k1 = k[r1], .k2 = k[r2]};
@@ -258,11 +270,8 @@ static void test_grid_from_stop_first(void **state)
 {
     (void)state;
     mc_scene sc;
-    traj *tr = NULL;
+    traj *tr = load_ok(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", &sc);
     ins_err e;
-    assert_int_equal(mc_load_inputs(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", NULL,
-                                    &sc, &tr, NULL, &e),
-                     INS_OK);
     const size_t n = tr->n, k0 = n / 2;
     assert_int_equal(n, 2001);
     assert_int_equal(mc_mode_stop_first(mc_mode_of(sc.nav_mode), &sc, tr), 0);
@@ -272,18 +281,12 @@ static void test_grid_from_stop_first(void **state)
     assert_non_null(c);
     assert_int_equal(mc_departure_cov(&sc, tr, k0, &m, k, c, mean, &e), INS_OK);
     assert_int_equal(m, mc_run_grid_n(n - k0));
-    mc_predict p;
-    assert_int_equal(mc_predict_run(&sc, tr, &p, &e), INS_OK);
     for (size_t r = 0; r < m; ++r) {
         assert_int_equal(k[r], k0 + mc_run_grid_step(n - k0, r));
-        const double sc_x = mc_predict_sigma_total(&p, k[r], MC_CHAN_CROSS);
-        const double sa_x = mc_predict_sigma_total(&p, k[r], MC_CHAN_ALONG);
-        assert_rel_close(c[r * 2 * m + r], sc_x * sc_x, 1e-9);
-        assert_rel_close(c[(m + r) * 2 * m + m + r], sa_x * sa_x, 1e-9);
     }
     assert_true(k[0] > k0);
     assert_int_equal(k[m - 1], n - 1);
-    mc_predict_free(&p);
+    check_diagonal(&sc, tr, m, k, c);
     sc.lane = (mc_lane){.on = 1, .margin_left_m = 0.1, .margin_right_m = 0.1};
     mc_departure_exact ex;
     assert_int_equal(mc_departure_exact_run(&sc, tr, k0, &ex, &e), INS_OK);
@@ -306,9 +309,8 @@ static void test_grid_from_stop_first(void **state)
 static double check_against_prediction(const char *path, int every_row, double mean_tol)
 {
     mc_scene sc;
-    traj *tr = NULL;
+    traj *tr = load_ok(path, &sc);
     ins_err e;
-    assert_int_equal(mc_load_inputs(path, NULL, &sc, &tr, NULL, &e), INS_OK);
     size_t m = 0, k[MC_DEP_MAX_TIMES];
     double *c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *c);
     double mean[2 * MC_DEP_MAX_TIMES];
@@ -386,11 +388,8 @@ static void test_sides(void **state)
 {
     (void)state;
     mc_scene sc;
-    traj *tr = NULL;
+    traj *tr = load_ok(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop_dr.yaml", &sc);
     ins_err e;
-    assert_int_equal(mc_load_inputs(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop_dr.yaml", NULL,
-                                    &sc, &tr, NULL, &e),
-                     INS_OK);
     sc.lane = (mc_lane){.on = 1, .margin_left_m = 0.05, .margin_right_m = 0.05, .overrun_m = 1.0};
     side_count a = {.margin_m = 0.05, .overrun_m = 1.0, .n_samples = tr->n};
     mc_run_cfg cfg = {.scene = &sc,
