@@ -79,9 +79,8 @@ static void tangent_against_filter(double tick_m)
 {
     test_ekf_case f;
     fixture_make_ticks(&f, 1, tick_m);
-    double r1, s1, r2, s2;
-    test_ekf_tangent_first_order(&f, "tangent", &r1, &s1, &r2, &s2);
-    assert_true(r2 < 3e-3 * s2);
+    const test_ekf_residuals r = test_ekf_tangent_first_order(&f, "tangent");
+    assert_true(r.r2 < 3e-3 * r.s2);
     test_ekf_case_free(&f);
 }
 

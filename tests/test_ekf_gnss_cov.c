@@ -133,8 +133,7 @@ static void test_tangent_against_filter(void **state)
 {
     test_ekf_case c;
     filter_case_make(*state, &c);
-    double r1, s1, r2, s2;
-    test_ekf_tangent_first_order(&c, "tangent with fixes", &r1, &s1, &r2, &s2);
+    (void)test_ekf_tangent_first_order(&c, "tangent with fixes");
     test_ekf_case_free(&c);
 }
 
@@ -150,8 +149,7 @@ static void test_tangent_gm_and_ticks(void **state)
         c.g.gm_sigma_m[a] = 0.05;
     }
     c.g.gm_tau_s = 60.0;
-    double r1, s1, r2, s2;
-    test_ekf_tangent_first_order(&c, "tangent with fixes, GM and ticks", &r1, &s1, &r2, &s2);
+    (void)test_ekf_tangent_first_order(&c, "tangent with fixes, GM and ticks");
     test_ekf_case_free(&c);
 }
 

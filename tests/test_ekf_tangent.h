@@ -212,29 +212,36 @@ static inline void test_ekf_linearisation_error(const test_ekf_case *c, const in
     free(pos), free(d);
 }
 
+/* The largest response |D_pos| (m) and residual (m) at the perturbation eps (s1, r1) and at
+ * eps/10 (s2, r2). */
+typedef struct test_ekf_residuals {
+    double r1, s1, r2, s2;
+} test_ekf_residuals;
+
 /*
  * test_ekf_tangent_first_order - the model of case c against the filter, labelled label in the
  * printed line: the response at the perturbation (attitude errors of mrad) is over 1 cm, the
  * residual second order: under 3 % of the response at eps, and a tenth of eps leaves a
- * hundredth of it (a factor 30 allows the rounding of the difference of two runs). The maximum
- * response and residual at eps (s1, r1) and at eps/10 (s2, r2) are returned for the caller's
- * own checks.
+ * hundredth of it (a factor 30 allows the rounding of the difference of two runs). Returns the
+ * responses and residuals, for the caller's own checks.
  */
-static inline void test_ekf_tangent_first_order(const test_ekf_case *c, const char *label,
-                                                double *r1, double *s1, double *r2, double *s2)
+static inline test_ekf_residuals test_ekf_tangent_first_order(const test_ekf_case *c,
+                                                              const char *label)
 {
     double *pos0 = malloc(3 * c->tr->n * sizeof *pos0);
     assert_non_null(pos0);
     ins_ekf_tangent *m = test_ekf_tangent(c, pos0);
-    test_ekf_linearisation_error(c, m, pos0, 1.0, r1, s1);
-    test_ekf_linearisation_error(c, m, pos0, 0.1, r2, s2);
-    fprintf(stderr, "# %s: |D| %.3g m, residual %.3g m; at eps/10: %.3g m, %.3g m\n", label, *s1,
-            *r1, *s2, *r2);
-    assert_true(*s1 > 1e-2);
-    assert_true(*r1 < 3e-2 * *s1);
-    assert_true(*r2 < *r1 / 30.0);
+    test_ekf_residuals r;
+    test_ekf_linearisation_error(c, m, pos0, 1.0, &r.r1, &r.s1);
+    test_ekf_linearisation_error(c, m, pos0, 0.1, &r.r2, &r.s2);
+    fprintf(stderr, "# %s: |D| %.3g m, residual %.3g m; at eps/10: %.3g m, %.3g m\n", label, r.s1,
+            r.r1, r.s2, r.r2);
+    assert_true(r.s1 > 1e-2);
+    assert_true(r.r1 < 3e-2 * r.s1);
+    assert_true(r.r2 < r.r1 / 30.0);
     ins_ekf_tangent_free(m);
     free(pos0);
+    return r;
 }
 
 /* Σ w·δ over len products added to *y in order, and Σ |w·δ| to *mag. */
