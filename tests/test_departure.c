@@ -208,6 +208,24 @@ static void corr_add(void *ctx, long k, const double *err_m)
     a->n++;
 }
 
+/* The joint normal of mc_departure_cov: m grid samples k, c[2m × 2m] (its own), mean[2m]. */
+typedef struct joint {
+    size_t m, k[MC_DEP_MAX_TIMES];
+    double *c, mean[2 * MC_DEP_MAX_TIMES];
+} joint;
+
+/* mc_departure_cov of sc on tr from sample stop_first into j (free j->c); fails the test on an
+ * error. */
+static void joint_of(const mc_scene *sc, const traj *tr, size_t stop_first, joint *j)
+{
+    j->c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *j->c);
+    assert_non_null(j->c);
+    ins_err e;
+    if (mc_departure_cov(sc, tr, stop_first, &j->m, j->k, j->c, j->mean, &e) != INS_OK) {
+        fail_msg("%s", e.msg);
+    }
+}
+
 /* The joint normal c of m grid samples k: its variances of cross and along against the
  * prediction's at every grid sample, relative 1e-9 (as test_covariance says). */
 static void check_diagonal(const mc_scene *sc, const traj *tr, size_t m, const size_t *k,
@@ -231,12 +249,10 @@ static void test_covariance(void **state)
     mc_scene sc;
     traj *tr = load_ok(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", &sc);
     ins_err e;
-    size_t m = 0, k[MC_DEP_MAX_TIMES];
-    double *c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *c);
-    double mean[2 * MC_DEP_MAX_TIMES];
-    assert_non_null(c);
-    /* a stop scene: its run's stop is the whole record (stop_first 0) */
-    assert_int_equal(mc_departure_cov(&sc, tr, 0, &m, k, c, mean, &e), INS_OK);
+    joint j;
+    joint_of(&sc, tr, 0, &j); /* a stop scene: its run's stop is the whole record */
+    const size_t m = j.m, *k = j.k;
+    const double *c = j.c;
     assert_int_equal(k[m - 1], tr->n - 1);
     check_diagonal(&sc, tr, m, k, c);
     const size_t r1 = m / 2 - 1, r2 = m - 1;
@@ -251,7 +267,7 @@ static void test_covariance(void **state)
                   tr->t_s[k[r1]], tr->t_s[k[r2]], rho, rho_mc);
     assert_true(rho > 0.0 && rho < 0.999); /* a real cross-time structure, not rank one */
     assert_close(rho_mc, rho, 4.0 * (1.0 - rho * rho) / sqrt(n));
-    free(c);
+    free(j.c);
     traj_free(tr);
 }
 
@@ -275,11 +291,10 @@ static void test_grid_from_stop_first(void **state)
     const size_t n = tr->n, k0 = n / 2;
     assert_int_equal(n, 2001);
     assert_int_equal(mc_mode_stop_first(mc_mode_of(sc.nav_mode), &sc, tr), 0);
-    size_t m = 0, k[MC_DEP_MAX_TIMES];
-    double *c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *c);
-    double mean[2 * MC_DEP_MAX_TIMES];
-    assert_non_null(c);
-    assert_int_equal(mc_departure_cov(&sc, tr, k0, &m, k, c, mean, &e), INS_OK);
+    joint j;
+    joint_of(&sc, tr, k0, &j);
+    const size_t m = j.m, *k = j.k;
+    const double *c = j.c;
     assert_int_equal(m, mc_run_grid_n(n - k0));
     for (size_t r = 0; r < m; ++r) {
         assert_int_equal(k[r], k0 + mc_run_grid_step(n - k0, r));
@@ -295,7 +310,7 @@ static void test_grid_from_stop_first(void **state)
     assert_true(ex.p[MC_DEP_LEFT] > 0.0 && ex.p[MC_DEP_LEFT] < 1.0);
     assert_int_equal(mc_departure_exact_run(&sc, tr, n, &ex, &e), INS_ERR_INPUT);
     assert_non_null(strstr(e.msg, "aggressive_in_lane_stop.yaml: the stop's first sample 2001"));
-    free(c);
+    free(j.c);
     traj_free(tr);
 }
 
@@ -311,12 +326,10 @@ static double check_against_prediction(const char *path, int every_row, double m
     mc_scene sc;
     traj *tr = load_ok(path, &sc);
     ins_err e;
-    size_t m = 0, k[MC_DEP_MAX_TIMES];
-    double *c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *c);
-    double mean[2 * MC_DEP_MAX_TIMES];
-    assert_non_null(c);
-    /* a stop scene: its run's stop is the whole record (stop_first 0) */
-    assert_int_equal(mc_departure_cov(&sc, tr, 0, &m, k, c, mean, &e), INS_OK);
+    joint j;
+    joint_of(&sc, tr, 0, &j); /* a stop scene: its run's stop is the whole record */
+    const size_t m = j.m, *k = j.k;
+    const double *c = j.c, *mean = j.mean;
     mc_predict p;
     assert_int_equal(mc_predict_run_at(&sc, tr, &k[m / 2], 1, &p, &e), INS_OK);
     for (size_t r = 0; r < m; ++r) {
@@ -335,7 +348,7 @@ static double check_against_prediction(const char *path, int every_row, double m
                   along_mean_m, sqrt(c[(2 * m - 1) * 2 * m + 2 * m - 1]),
                   sqrt(c[(m - 1) * 2 * m + m - 1]));
     mc_predict_free(&p);
-    free(c);
+    free(j.c);
     traj_free(tr);
     return along_mean_m;
 }
