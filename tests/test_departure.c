@@ -26,6 +26,17 @@
 #include "test_main.h"
 #include "test_util.h"
 
+/* The scene at path and its trajectory; fails the test on an error. */
+static traj *load_ok(const char *path, mc_scene *sc)
+{
+    traj *tr = NULL;
+    ins_err e;
+    if (mc_load_inputs(path, NULL, sc, &tr, NULL, &e) != INS_OK) {
+        fail_msg("%s", e.msg);
+    }
+    return tr;
+}
+
 /* The largest sign·mean + 1.5σ (m) over the samples of the stop of channel chan by the exact
  * linear prediction (0 when none is positive): the margin whose worst-sample marginal is
  * 1 − Φ(1.5) = 0.067 on the side sign looks at. */
@@ -43,9 +54,10 @@ static double margin_of(const mc_scene *sc, const traj *tr, int chan, double sig
     return margin_m;
 }
 
-/* The scene's Monte Carlo with the extremes kept (threads given), its answers into *mc. */
-static void run_mc(const mc_scene *sc, const traj *tr, long iterations, int threads,
-                   mc_departure_mc *mc, double **ext_out)
+/* The scene's Monte Carlo with the extremes kept (threads given), its answers into *mc; returns
+ * the run's stop_first (where its extremes begin: the exact answers' grid starts there too). */
+static size_t run_mc(const mc_scene *sc, const traj *tr, long iterations, int threads,
+                     mc_departure_mc *mc, double **ext_out)
 {
     mc_run_stats st = {.extremes = 1};
     mc_run_resume rs = {.stats = &st};
@@ -61,7 +73,9 @@ static void run_mc(const mc_scene *sc, const traj *tr, long iterations, int thre
         *ext_out = res.ext;
         res.ext = NULL;
     }
+    const size_t stop_first = res.stop_first;
     mc_result_free(&res);
+    return stop_first;
 }
 
 /*
@@ -76,18 +90,17 @@ static void run_mc(const mc_scene *sc, const traj *tr, long iterations, int thre
 static void check_scene(const char *path)
 {
     mc_scene sc;
-    traj *tr = NULL;
+    traj *tr = load_ok(path, &sc);
     ins_err e;
-    assert_int_equal(mc_load_inputs(path, NULL, &sc, &tr, NULL, &e), INS_OK);
     /* left: the largest cross-track error above margin; right, overrun: the least below −it */
     sc.lane.margin_left_m = margin_of(&sc, tr, MC_CHAN_CROSS, 1.0);
     sc.lane.margin_right_m = margin_of(&sc, tr, MC_CHAN_CROSS, -1.0);
     sc.lane.overrun_m = margin_of(&sc, tr, MC_CHAN_ALONG, -1.0);
     sc.lane.on = 1;
-    mc_departure_exact ex;
-    assert_int_equal(mc_departure_exact_run(&sc, tr, &ex, &e), INS_OK);
     mc_departure_mc mc;
-    run_mc(&sc, tr, 1000, 2, &mc, NULL);
+    const size_t stop_first = run_mc(&sc, tr, 1000, 2, &mc, NULL);
+    mc_departure_exact ex;
+    assert_int_equal(mc_departure_exact_run(&sc, tr, stop_first, &ex, &e), INS_OK);
     for (int i = 0; i < MC_DEP_N; ++i) {
         print_message("%s %s: margin %.4f m, exact %.4f ± %.1e (%zu samples), MC %.4f [%.4f, "
                       "%.4f]\n",
@@ -129,11 +142,7 @@ static void test_threads(void **state)
 {
     (void)state;
     mc_scene sc;
-    traj *tr = NULL;
-    ins_err e;
-    assert_int_equal(mc_load_inputs(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", NULL,
-                                    &sc, &tr, NULL, &e),
-                     INS_OK);
+    traj *tr = load_ok(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", &sc);
     sc.lane.on = 1;
     sc.lane.margin_left_m = sc.lane.margin_right_m = 0.1;
     mc_departure_mc a, b;
@@ -199,23 +208,32 @@ static void corr_add(void *ctx, long k, const double *err_m)
     a->n++;
 }
 
-static void test_covariance(void **state)
+/* The joint normal of mc_departure_cov: m grid samples k, c[2m × 2m] (its own), mean[2m]. */
+typedef struct joint {
+    size_t m, k[MC_DEP_MAX_TIMES];
+    double *c, mean[2 * MC_DEP_MAX_TIMES];
+} joint;
+
+/* mc_departure_cov of sc on tr from sample stop_first into j (free j->c); fails the test on an
+ * error. */
+static void joint_of(const mc_scene *sc, const traj *tr, size_t stop_first, joint *j)
 {
-    (void)state;
-    mc_scene sc;
-    traj *tr = NULL;
+    j->c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *j->c);
+    assert_non_null(j->c);
     ins_err e;
-    assert_int_equal(mc_load_inputs(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", NULL,
-                                    &sc, &tr, NULL, &e),
-                     INS_OK);
-    size_t m = 0, k[MC_DEP_MAX_TIMES];
-    double *c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *c);
-    double mean[2 * MC_DEP_MAX_TIMES];
-    assert_non_null(c);
-    assert_int_equal(mc_departure_cov(&sc, tr, &m, k, c, mean, &e), INS_OK);
-    assert_int_equal(k[m - 1], tr->n - 1);
+    if (mc_departure_cov(sc, tr, stop_first, &j->m, j->k, j->c, j->mean, &e) != INS_OK) {
+        fail_msg("%s", e.msg);
+    }
+}
+
+/* The joint normal c of m grid samples k: its variances of cross and along against the
+ * prediction's at every grid sample, relative 1e-9 (as test_covariance says). */
+static void check_diagonal(const mc_scene *sc, const traj *tr, size_t m, const size_t *k,
+                           const double *c)
+{
     mc_predict p;
-    assert_int_equal(mc_predict_run(&sc, tr, &p, &e), INS_OK);
+    ins_err e;
+    assert_int_equal(mc_predict_run(sc, tr, &p, &e), INS_OK);
     for (size_t r = 0; r < m; ++r) {
         const double sc_x = mc_predict_sigma_total(&p, k[r], MC_CHAN_CROSS);
         const double sa_x = mc_predict_sigma_total(&p, k[r], MC_CHAN_ALONG);
@@ -223,6 +241,20 @@ static void test_covariance(void **state)
         assert_rel_close(c[(m + r) * 2 * m + m + r], sa_x * sa_x, 1e-9);
     }
     mc_predict_free(&p);
+}
+
+static void test_covariance(void **state)
+{
+    (void)state;
+    mc_scene sc;
+    traj *tr = load_ok(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", &sc);
+    ins_err e;
+    joint j;
+    joint_of(&sc, tr, 0, &j); /* a stop scene: its run's stop is the whole record */
+    const size_t m = j.m, *k = j.k;
+    const double *c = j.c;
+    assert_int_equal(k[m - 1], tr->n - 1);
+    check_diagonal(&sc, tr, m, k, c);
     const size_t r1 = m / 2 - 1, r2 = m - 1;
     const double rho = c[r1 * 2 * m + r2] / sqrt(c[r1 * 2 * m + r1] * c[r2 * 2 * m + r2]);
     corr_acc a = {.k1 = k[r1], .k2 = k[r2]};
@@ -235,7 +267,50 @@ static void test_covariance(void **state)
                   tr->t_s[k[r1]], tr->t_s[k[r2]], rho, rho_mc);
     assert_true(rho > 0.0 && rho < 0.999); /* a real cross-time structure, not rank one */
     assert_close(rho_mc, rho, 4.0 * (1.0 - rho * rho) / sqrt(n));
-    free(c);
+    free(j.c);
+    traj_free(tr);
+}
+
+/*
+ * The grid starts where the run's stop does (its mc_result.stop_first, given), not where the
+ * scene's mode would put it: the in-lane stop (free inertial, whose mode puts the stop at 0)
+ * from sample k0 = n/2, as a run whose stop began there would say. Expected: the grid of that
+ * stop by mc_run.h's definition (m = mc_run_grid_n(n − k0) samples, sample g at
+ * k0 + mc_run_grid_step(n − k0, g), k0 itself not, the last the trajectory's), which the run's
+ * extremes and percentiles use; there, the variances of cross and along against the exact
+ * prediction (another computation, relative 1e-9 as test_covariance); the exact answers' grid
+ * of as many samples, spaced ⌈(n − 1 − k0)/MC_DEP_MAX_TIMES⌉ = 10 samples (the whole record's
+ * would be 20); a first sample past the trajectory refused, naming the scene.
+ */
+static void test_grid_from_stop_first(void **state)
+{
+    (void)state;
+    mc_scene sc;
+    traj *tr = load_ok(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop.yaml", &sc);
+    ins_err e;
+    const size_t n = tr->n, k0 = n / 2;
+    assert_int_equal(n, 2001);
+    assert_int_equal(mc_mode_stop_first(mc_mode_of(sc.nav_mode), &sc, tr), 0);
+    joint j;
+    joint_of(&sc, tr, k0, &j);
+    const size_t m = j.m, *k = j.k;
+    const double *c = j.c;
+    assert_int_equal(m, mc_run_grid_n(n - k0));
+    for (size_t r = 0; r < m; ++r) {
+        assert_int_equal(k[r], k0 + mc_run_grid_step(n - k0, r));
+    }
+    assert_true(k[0] > k0);
+    assert_int_equal(k[m - 1], n - 1);
+    check_diagonal(&sc, tr, m, k, c);
+    sc.lane = (mc_lane){.on = 1, .margin_left_m = 0.1, .margin_right_m = 0.1};
+    mc_departure_exact ex;
+    assert_int_equal(mc_departure_exact_run(&sc, tr, k0, &ex, &e), INS_OK);
+    assert_int_equal(ex.n_times, m);
+    assert_close(ex.grid_dt_s, 10.0 * tr->dt_s, 1e-12);
+    assert_true(ex.p[MC_DEP_LEFT] > 0.0 && ex.p[MC_DEP_LEFT] < 1.0);
+    assert_int_equal(mc_departure_exact_run(&sc, tr, n, &ex, &e), INS_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "aggressive_in_lane_stop.yaml: the stop's first sample 2001"));
+    free(j.c);
     traj_free(tr);
 }
 
@@ -249,14 +324,12 @@ static void test_covariance(void **state)
 static double check_against_prediction(const char *path, int every_row, double mean_tol)
 {
     mc_scene sc;
-    traj *tr = NULL;
+    traj *tr = load_ok(path, &sc);
     ins_err e;
-    assert_int_equal(mc_load_inputs(path, NULL, &sc, &tr, NULL, &e), INS_OK);
-    size_t m = 0, k[MC_DEP_MAX_TIMES];
-    double *c = malloc(4 * MC_DEP_MAX_TIMES * MC_DEP_MAX_TIMES * sizeof *c);
-    double mean[2 * MC_DEP_MAX_TIMES];
-    assert_non_null(c);
-    assert_int_equal(mc_departure_cov(&sc, tr, &m, k, c, mean, &e), INS_OK);
+    joint j;
+    joint_of(&sc, tr, 0, &j); /* a stop scene: its run's stop is the whole record */
+    const size_t m = j.m, *k = j.k;
+    const double *c = j.c, *mean = j.mean;
     mc_predict p;
     assert_int_equal(mc_predict_run_at(&sc, tr, &k[m / 2], 1, &p, &e), INS_OK);
     for (size_t r = 0; r < m; ++r) {
@@ -275,7 +348,7 @@ static double check_against_prediction(const char *path, int every_row, double m
                   along_mean_m, sqrt(c[(2 * m - 1) * 2 * m + 2 * m - 1]),
                   sqrt(c[(m - 1) * 2 * m + m - 1]));
     mc_predict_free(&p);
-    free(c);
+    free(j.c);
     traj_free(tr);
     return along_mean_m;
 }
@@ -328,11 +401,8 @@ static void test_sides(void **state)
 {
     (void)state;
     mc_scene sc;
-    traj *tr = NULL;
+    traj *tr = load_ok(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop_dr.yaml", &sc);
     ins_err e;
-    assert_int_equal(mc_load_inputs(SOURCE_ROOT "/scenarios/aggressive_in_lane_stop_dr.yaml", NULL,
-                                    &sc, &tr, NULL, &e),
-                     INS_OK);
     sc.lane = (mc_lane){.on = 1, .margin_left_m = 0.05, .margin_right_m = 0.05, .overrun_m = 1.0};
     side_count a = {.margin_m = 0.05, .overrun_m = 1.0, .n_samples = tr->n};
     mc_run_cfg cfg = {.scene = &sc,
@@ -343,9 +413,9 @@ static void test_sides(void **state)
                       .mode = mc_mode_of(sc.nav_mode)};
     assert_int_equal(mc_iterations_errors(&cfg, 0, 200, side_add, &a, &e), INS_OK);
     mc_departure_mc mc;
-    run_mc(&sc, tr, 200, 2, &mc, NULL);
+    const size_t stop_first = run_mc(&sc, tr, 200, 2, &mc, NULL);
     mc_departure_exact ex;
-    assert_int_equal(mc_departure_exact_run(&sc, tr, &ex, &e), INS_OK);
+    assert_int_equal(mc_departure_exact_run(&sc, tr, stop_first, &ex, &e), INS_OK);
     print_message("dead reckoning, 200 iterations: left %ld, right %ld, overrun %ld (exact %.4f, "
                   "%.4f, %.4f)\n",
                   a.left, a.right, a.overrun, ex.p[0], ex.p[1], ex.p[2]);
@@ -374,6 +444,6 @@ static void test_ekf_covariance(void **state)
 
 TEST_MAIN(cmocka_unit_test(test_interval), cmocka_unit_test(test_sides),
           cmocka_unit_test(test_ekf_covariance), cmocka_unit_test(test_threads),
-          cmocka_unit_test(test_covariance), cmocka_unit_test(test_dr_covariance),
-          cmocka_unit_test(test_in_lane_stop), cmocka_unit_test(test_shoulder_stop),
-          cmocka_unit_test(test_dr_stops))
+          cmocka_unit_test(test_covariance), cmocka_unit_test(test_grid_from_stop_first),
+          cmocka_unit_test(test_dr_covariance), cmocka_unit_test(test_in_lane_stop),
+          cmocka_unit_test(test_shoulder_stop), cmocka_unit_test(test_dr_stops))
