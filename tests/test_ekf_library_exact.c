@@ -64,28 +64,31 @@ static void scene_with_imu(const char *dir, const char *stop, const char *imu, c
     snprintf(src, sizeof src, "%s/scenarios/%s", SOURCE_ROOT, stop);
     FILE *in = fopen(src, "r");
     assert_non_null(in);
-    static char text[65536];
+    enum { TEXT_BYTES = 65536 };
+    char *text = malloc(TEXT_BYTES);
+    assert_non_null(text);
     size_t used = 0;
     int skip = 0;
     while (fgets(line, sizeof line, in) != NULL) {
         if (strncmp(line, "imu:", 4) == 0) {
-            used += (size_t)snprintf(text + used, sizeof text - used, "imu: %s/scenarios/imu/%s\n",
+            used += (size_t)snprintf(text + used, TEXT_BYTES - used, "imu: %s/scenarios/imu/%s\n",
                                      SOURCE_ROOT, imu);
             skip = 1;
         } else if (skip && strncmp(line, "  ", 2) == 0) {
             continue;
         } else if (strncmp(line, "trajectory: ../trajectories/", 28) == 0) {
             skip = 0;
-            used += (size_t)snprintf(text + used, sizeof text - used, "trajectory: %s/%s",
+            used += (size_t)snprintf(text + used, TEXT_BYTES - used, "trajectory: %s/%s",
                                      SOURCE_ROOT, line + 15);
         } else {
             skip = 0;
-            used += (size_t)snprintf(text + used, sizeof text - used, "%s", line);
+            used += (size_t)snprintf(text + used, TEXT_BYTES - used, "%s", line);
         }
-        assert_true(used < sizeof text);
+        assert_true(used < TEXT_BYTES);
     }
     fclose(in);
     test_scratch_write(dir, "scene.yaml", text, path, size);
+    free(text);
 }
 
 /* The largest ratio of the analysis's 1σ over the filter's on stop with imu, along (ra) and
