@@ -31,6 +31,8 @@ const char *ins_status_name(ins_status status)
         return "i/o error";
     case INS_ERR_NUMERIC:
         return "numerical failure";
+    case INS_CANCELLED:
+        return "cancelled";
     }
     return "unknown status";
 }

@@ -13,11 +13,13 @@
 #include <stddef.h>
 
 typedef enum ins_status {
-    INS_OK = 0,         /* success */
-    INS_ERR_INPUT = 1,  /* bad input: file contents, scene values, arguments */
-    INS_ERR_NOMEM = 2,  /* allocation failed or a size would overflow */
-    INS_ERR_IO = 3,     /* a file could not be opened, read or written */
-    INS_ERR_NUMERIC = 4 /* numerical failure: singularity, non-finite result */
+    INS_OK = 0,          /* success */
+    INS_ERR_INPUT = 1,   /* bad input: file contents, scene values, arguments */
+    INS_ERR_NOMEM = 2,   /* allocation failed or a size would overflow */
+    INS_ERR_IO = 3,      /* a file could not be opened, read or written */
+    INS_ERR_NUMERIC = 4, /* numerical failure: singularity, non-finite result */
+    INS_CANCELLED = 5    /* stopped on its caller's request before its end: no result, and no
+                            fault of the input (a prediction's stop poll, mc_predict.h) */
 } ins_status;
 
 /* Capacity of an error message in bytes (including the terminating NUL);

@@ -82,7 +82,7 @@ static double run_parts_s(const char *path, long n_it, int side, double *sigma, 
     mc_predict p;
     mc_predict_async *job = NULL;
     const double t0 = bench_now_s(), c0 = bench_cpu_s();
-    ins_status s = side ? mc_predict_async_start(&sc, tr, NULL, 0, &job, &e)
+    ins_status s = side ? mc_predict_async_start(&sc, tr, NULL, 0, NULL, &job, &e)
                         : mc_predict_run_at(&sc, tr, NULL, 0, &p, &e);
     if (s == INS_OK) {
         s = mc_run_resumable(&cfg, &rs, res, &e);

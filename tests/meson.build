@@ -60,6 +60,7 @@ unit_tests = {
   'driver' : [mc_dep],
   'departure' : [mc_dep],
   'stop_worst' : [mc_dep],
+  'predict_stop' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',

@@ -512,7 +512,7 @@ static ins_axis_signal term_signal(const mc_scene *scene, const mc_predict_term 
 static ins_status predict_terms(mc_predict *p, const mc_scene *scene, const traj *tr,
                                 const traj_nav_input *nav, const ins_linear *lin,
                                 const mc_odo_models *odo, const mc_ekf_model *ekf,
-                                const ins_noise_cfg *nc, ins_err *err)
+                                const ins_noise_cfg *nc, const mc_predict_stop *stop, ins_err *err)
 {
     /* the true signals and what the pre-period sees at rest (signal kinds, ins_noise_kinds.h) */
     const double grav_n_mps2[3] = {0.0, 0.0, nav->g_mps2};
@@ -532,6 +532,10 @@ static ins_status predict_terms(mc_predict *p, const mc_scene *scene, const traj
     for (size_t i = 0; i < p->n_terms && st == INS_OK; ++i) {
         const mc_predict_term *t = &p->terms[i];
         double *var = p->var_m2 + i * n * MC_N_CHAN;
+        if (mc_predict_stop_asked(stop)) {
+            st = INS_CANCELLED;
+            break;
+        }
         if (t->init_row != 0) {
             st = init_vars(lin, ekf, scene, tr, t, pc, var, err);
             continue;
@@ -611,11 +615,36 @@ ins_status mc_predict_run(const mc_scene *scene, const traj *tr, mc_predict *out
 ins_status mc_predict_run_at(const mc_scene *scene, const traj *tr, const size_t *steps,
                              size_t n_steps, mc_predict *out, ins_err *err)
 {
+    return mc_predict_run_until(scene, tr, steps, n_steps, NULL, out, err);
+}
+
+int mc_predict_stop_asked(const mc_predict_stop *stop)
+{
+    return stop != NULL && stop->should_stop != NULL && stop->should_stop(stop->ctx) != 0;
+}
+
+/* The status of a prediction that ends with st (INS_CANCELLED: its message). */
+static ins_status predict_end(const mc_scene *scene, ins_status st, ins_err *err)
+{
+    if (st == INS_CANCELLED) {
+        ins_err_set(err, "%s: the exact linear prediction stopped before its end (on request)",
+                    scene->path);
+    }
+    return st;
+}
+
+ins_status mc_predict_run_until(const mc_scene *scene, const traj *tr, const size_t *steps,
+                                size_t n_steps, const mc_predict_stop *stop, mc_predict *out,
+                                ins_err *err)
+{
     const mc_mode *mode = mc_mode_of(scene->nav_mode);
     if (!(mc_mode_flags(mode, scene) & (MC_MODE_LINEAR | MC_MODE_COVARIANCE))) { /* not linear */
         ins_err_set(err, "%s: navigation mode %s has no exact linear prediction: %s", scene->path,
                     mode->name, mode->no_linear_refusal);
         return INS_ERR_INPUT;
+    }
+    if (mc_predict_stop_asked(stop)) {
+        return predict_end(scene, INS_CANCELLED, err);
     }
     const double t0 = now_s();
     ins_noise_cfg nc;
@@ -656,10 +685,11 @@ ins_status mc_predict_run_at(const mc_scene *scene, const traj *tr, const size_t
     if (!cl) {
         st = lin == NULL ? (st != INS_OK ? st : INS_ERR_NUMERIC) : INS_OK;
     }
+    ekf.stop = stop; /* the closed loop's weighted sums poll it too */
     st = st == INS_OK ? predict_alloc(&p, err) : st;
     if (st == INS_OK) {
         st = predict_terms(&p, scene, tr, &nav, lin, cl ? &ekf.odo : &odo, cl ? &ekf : NULL, &nc,
-                           err);
+                           stop, err);
     }
     traj_nav_input_free(&nav);
     mc_ekf_model_free(&ekf);
@@ -670,7 +700,7 @@ ins_status mc_predict_run_at(const mc_scene *scene, const traj *tr, const size_t
     }
     if (st != INS_OK) {
         mc_predict_free(&p);
-        return st;
+        return predict_end(scene, st, err);
     }
     p.wall_s = now_s() - t0;
     predict_note(scene, cl, dr, p.note, sizeof p.note);

@@ -117,6 +117,31 @@ ins_status mc_predict_run_at(const mc_scene *scene, const traj *tr, const size_t
                              size_t n_steps, mc_predict *p, ins_err *err);
 
 /*
+ * A poll that stops a prediction under way: should_stop(ctx) non-zero asks it to stop (NULL:
+ * never). It is called from the thread that runs the prediction, between its steps: before
+ * the model, once per term, and in the covariance analysis of a closed loop once per weighted
+ * sum of a term at an output sample (each of them a fraction of a second on the shipped GNSS
+ * drive). Polling reads no number of the prediction, so its result has the same bits.
+ */
+typedef struct mc_predict_stop {
+    int (*should_stop)(void *ctx);
+    void *ctx;
+} mc_predict_stop;
+
+/* mc_predict_stop_asked - 1 when stop (NULL: never) asks the prediction to stop. */
+int mc_predict_stop_asked(const mc_predict_stop *stop);
+
+/*
+ * mc_predict_run_until - mc_predict_run_at that polls stop (NULL: never, then it is
+ * mc_predict_run_at) and ends at the first poll that asks: INS_CANCELLED, with *p untouched
+ * and nothing left allocated (err says so). Otherwise returns as mc_predict_run_at, the same
+ * bits.
+ */
+ins_status mc_predict_run_until(const mc_scene *scene, const traj *tr, const size_t *steps,
+                                size_t n_steps, const mc_predict_stop *stop, mc_predict *p,
+                                ins_err *err);
+
+/*
  * mc_predict_mean - the mean error (m) of term i at sample k, channel chan:
  * a fixed term's exact linear response (ins_linear_state_mean of its
  * unit-value shape times its signed value), 0 for the random terms, NaN

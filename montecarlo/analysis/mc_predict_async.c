@@ -2,6 +2,7 @@
 #include "mc_predict_async.h"
 
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -9,6 +10,8 @@ struct mc_predict_async {
     const mc_scene *scene;
     const traj *tr;
     size_t *steps, n_steps;
+    mc_predict_stop caller; /* the caller's poll (should_stop NULL: none) */
+    atomic_int cancel;      /* 1: mc_predict_async_cancel came */
     pthread_t tid;
     int threaded; /* 1: tid runs it; 0: it ran in mc_predict_async_start */
     ins_status st;
@@ -16,15 +19,24 @@ struct mc_predict_async {
     ins_err err;
 };
 
+/* The prediction's poll: a cancel of the job, or the caller's own poll. */
+static int job_should_stop(void *ctx)
+{
+    mc_predict_async *j = ctx;
+    return atomic_load(&j->cancel) != 0 || mc_predict_stop_asked(&j->caller);
+}
+
 static void *predict_main(void *arg)
 {
     mc_predict_async *j = arg;
-    j->st = mc_predict_run_at(j->scene, j->tr, j->steps, j->n_steps, &j->p, &j->err);
+    const mc_predict_stop stop = {job_should_stop, j};
+    j->st = mc_predict_run_until(j->scene, j->tr, j->steps, j->n_steps, &stop, &j->p, &j->err);
     return NULL;
 }
 
 ins_status mc_predict_async_start(const mc_scene *scene, const traj *tr, const size_t *steps,
-                                  size_t n_steps, mc_predict_async **job, ins_err *err)
+                                  size_t n_steps, const mc_predict_stop *stop,
+                                  mc_predict_async **job, ins_err *err)
 {
     *job = NULL;
     mc_predict_async *j = calloc(1, sizeof *j);
@@ -42,12 +54,23 @@ ins_status mc_predict_async_start(const mc_scene *scene, const traj *tr, const s
     j->scene = scene;
     j->tr = tr;
     j->n_steps = n_steps;
+    if (stop != NULL) {
+        j->caller = *stop;
+    }
+    atomic_init(&j->cancel, 0);
     j->threaded = pthread_create(&j->tid, NULL, predict_main, j) == 0;
     if (!j->threaded) {
         (void)predict_main(j); /* no thread: the same answer, without the overlap */
     }
     *job = j;
     return INS_OK;
+}
+
+void mc_predict_async_cancel(mc_predict_async *job)
+{
+    if (job != NULL) {
+        atomic_store(&job->cancel, 1);
+    }
 }
 
 ins_status mc_predict_async_join(mc_predict_async *job, mc_predict *p, ins_err *err)

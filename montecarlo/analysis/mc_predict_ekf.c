@@ -138,9 +138,11 @@ static void put_block(const mc_ekf_model *m, size_t s, double v[3][3], double *p
 /*
  * The position blocks (81 per output sample, NaN elsewhere) of a noise of statistics cov seen
  * through the weights of IMU column u (u >= 0: w_u, 6 columns per sample up to k_out) or,
- * u < 0, of the rear interval speeds (w_iv, one per sample of the record), into p.
+ * u < 0, of the rear interval speeds (w_iv, one per sample of the record), into p. m->stop is
+ * polled before each weighted sum (the O(n·lags) part of the analysis): INS_CANCELLED.
  */
-static void noise_blocks(const mc_ekf_model *m, const ins_lin_noise_cov *cov, int u, double *p)
+static ins_status noise_blocks(const mc_ekf_model *m, const ins_lin_noise_cov *cov, int u,
+                               double *p)
 {
     nan_fill(m, p, 81);
     for (size_t s = 0; s < m->n_out; ++s) {
@@ -149,6 +151,9 @@ static void noise_blocks(const mc_ekf_model *m, const ins_lin_noise_cov *cov, in
         double v[3][3];
         for (int i = 0; i < 3; ++i) {
             for (int j = 0; j <= i; ++j) {
+                if (mc_predict_stop_asked(m->stop)) {
+                    return INS_CANCELLED;
+                }
                 const double *a = u >= 0 ? w->w_u[i] + u : w->w_iv[i];
                 const double *b = u >= 0 ? w->w_u[j] + u : w->w_iv[j];
                 v[i][j] = v[j][i] = ins_ekf_cov_bilinear(cov, a, b, stride, n);
@@ -156,6 +161,7 @@ static void noise_blocks(const mc_ekf_model *m, const ins_lin_noise_cov *cov, in
         }
         put_block(m, s, v, p);
     }
+    return INS_OK;
 }
 
 ins_status mc_ekf_imu_state_cov(const mc_ekf_model *m, unsigned u, const ins_lin_noise_cov *cov,
@@ -168,8 +174,7 @@ ins_status mc_ekf_imu_state_cov(const mc_ekf_model *m, unsigned u, const ins_lin
                     u, cov->n, m->n);
         return INS_ERR_INPUT;
     }
-    noise_blocks(m, cov, (int)u, p);
-    return INS_OK;
+    return noise_blocks(m, cov, (int)u, p);
 }
 
 ins_status mc_ekf_imu_state_mean(const mc_ekf_model *m, unsigned u, const double *shape, double *x,
@@ -224,9 +229,9 @@ ins_status mc_ekf_odo_state_cov(const mc_scene *scene, const mc_ekf_model *m,
     if (st != INS_OK) {
         return st;
     }
-    noise_blocks(m, &cov, -1, p);
+    st = noise_blocks(m, &cov, -1, p);
     ins_lin_cov_free(&cov);
-    return INS_OK;
+    return st;
 }
 
 /* ---- the GNSS receiver's terms (mode ekf_gnss) ---- */

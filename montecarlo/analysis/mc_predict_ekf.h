@@ -39,6 +39,10 @@ typedef struct mc_ekf_model {
     size_t n_fix;  /* the GNSS fixes of the model (mode ekf_gnss; 0 without) */
     size_t *k_fix; /* [n_fix] the sample each was measured at */
     double dt_s;   /* the sample interval (s) */
+    /* polled once per weighted sum of a noise term (mc_ekf_imu_state_cov,
+       mc_ekf_odo_state_cov: INS_CANCELLED when it asks); NULL, as mc_ekf_model_make leaves
+       it: never */
+    const mc_predict_stop *stop;
 } mc_ekf_model;
 
 /*
@@ -57,7 +61,8 @@ void mc_ekf_model_free(mc_ekf_model *m);
  * mc_ekf_imu_state_cov - the covariance p[K·81 + 9i + j] (as ins_linear_state_cov) of the
  * closed loop's position error for one noise sequence of statistics cov on IMU column u: the
  * 3×3 position block at the model's samples, NaN everywhere else (no prediction there).
- * Returns INS_OK, or INS_ERR_INPUT when cov->n differs from the model's n or u is out of range.
+ * Returns INS_OK, INS_ERR_INPUT when cov->n differs from the model's n or u is out of range,
+ * or INS_CANCELLED when m->stop asks (p partly written, no message).
  */
 ins_status mc_ekf_imu_state_cov(const mc_ekf_model *m, unsigned u, const ins_lin_noise_cov *cov,
                                 double *p, ins_err *err);
@@ -74,7 +79,7 @@ ins_status mc_ekf_initial_cov(const mc_ekf_model *m, const double p0[81], double
 /*
  * mc_ekf_odo_state_cov - the same layout for odometry term t at unit value (the rear wheel's
  * interval-speed statistics, mc_odo_term_cov_rear). Returns INS_OK, INS_ERR_INPUT for a term
- * without a prediction, INS_ERR_NOMEM.
+ * without a prediction, INS_ERR_NOMEM, or INS_CANCELLED as mc_ekf_imu_state_cov.
  */
 ins_status mc_ekf_odo_state_cov(const mc_scene *scene, const mc_ekf_model *m,
                                 const mc_predict_term *t, double *p, ins_err *err);

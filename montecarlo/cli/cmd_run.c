@@ -363,7 +363,7 @@ static ins_status run_lin_sigma_start(const mc_scene *scene, const traj *tr, con
                 mode->no_linear_note);
         return INS_OK;
     }
-    return mc_predict_async_start(scene, tr, steps, n_steps, job, e);
+    return mc_predict_async_start(scene, tr, steps, n_steps, NULL, job, e);
 }
 
 /*
