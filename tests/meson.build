@@ -307,6 +307,10 @@ test('departure_cli', sh,
 test('stop_outputs', sh,
   args : [files('test_stop_outputs.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
+# ekf_gnss: SIGINT while run waits for its exact column stops it (tests/test_run_stop_exact.sh).
+test('run_stop_exact', sh,
+  args : [files('test_run_stop_exact.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 900)
 test('stats_cli', sh,
   args : [files('test_stats_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

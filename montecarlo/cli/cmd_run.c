@@ -279,14 +279,13 @@ static ins_status resume_check(const resume_state *rs, const mc_ckpt_info *now, 
 }
 
 /*
- * Run with checkpoints into dir, stopping on a stop signal. Returns the
- * driver's status; *interrupted_by the signal that stopped it, or 0. A
- * checkpoint that could not be written fails an interrupted run (its work
- * is lost) and only sets *ckpt_failed, with a warning, for a complete one.
+ * Run with checkpoints into dir, stopping on a stop signal (the caller's mc_stop guard).
+ * Returns the driver's status; res->interrupted when a signal stopped it. A checkpoint that
+ * could not be written fails an interrupted run (its work is lost) and only sets *ckpt_failed,
+ * with a warning, for a complete one.
  */
 static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, const resume_state *rs,
-                                   const char *dir, mc_result *res, int *interrupted_by,
-                                   int *ckpt_failed, ins_err *e)
+                                   const char *dir, mc_result *res, int *ckpt_failed, ins_err *e)
 {
     mc_ckpt_sink sink = {.dir = dir};
     ins_status st =
@@ -309,11 +308,7 @@ static ins_status run_checkpointed(const mc_run_cfg *cfg, const cli_args *a, con
         .checkpoint_interval_s = a->checkpoint_s,
         .stats = a->stats,
     };
-    mc_stop_guard guard;
-    mc_stop_install(&guard);
     st = mc_run_resumable(cfg, &r, res, e);
-    const int sig = mc_stop_restore(&guard);
-    *interrupted_by = st == INS_OK && res->interrupted ? sig : 0;
     if (st == INS_OK && sink.status != INS_OK) {
         if (res->interrupted) {
             *e = sink.err;
@@ -346,7 +341,9 @@ static ins_status export_check(const mc_scene *scene, const traj *tr, ins_err *e
  * (run_lin_sigma_start) on a thread of its own, so that it runs beside the Monte Carlo
  * (mc_predict_async.h: the same numbers), and collected after it (run_lin_sigma_finish). *job
  * stays NULL (with a note on stderr) when the scene's mode has none, or on a rank that does
- * not write.
+ * not write. A stop signal stops it too (mc_stop_requested, polled once per term and per
+ * weighted sum of a closed loop's analysis): an interrupted run writes no exact column, so it
+ * does not wait for one.
  */
 static ins_status run_lin_sigma_start(const mc_scene *scene, const traj *tr, const size_t *steps,
                                       size_t n_steps, mc_predict_async **job, ins_err *e)
@@ -363,7 +360,25 @@ static ins_status run_lin_sigma_start(const mc_scene *scene, const traj *tr, con
                 mode->no_linear_note);
         return INS_OK;
     }
-    return mc_predict_async_start(scene, tr, steps, n_steps, NULL, job, e);
+    const mc_predict_stop stop = {mc_stop_requested, NULL};
+    return mc_predict_async_start(scene, tr, steps, n_steps, &stop, job, e);
+}
+
+/*
+ * Wait for job and try a prediction out of memory beside the Monte Carlo again alone (steps,
+ * n_steps: the job's), both stopped by a stop signal (INS_CANCELLED). Returns as
+ * mc_predict_run_until.
+ */
+static ins_status run_lin_join(mc_predict_async *job, const mc_scene *scene, const traj *tr,
+                               const size_t *steps, size_t n_steps, mc_predict *p, ins_err *why)
+{
+    const ins_status st = mc_predict_async_join(job, p, why);
+    if (st != INS_ERR_NOMEM) {
+        return st;
+    }
+    /* beside the Monte Carlo's workers: again, now they are gone */
+    const mc_predict_stop stop = {mc_stop_requested, NULL};
+    return mc_predict_run_until(scene, tr, steps, n_steps, &stop, p, why);
 }
 
 /*
@@ -371,10 +386,13 @@ static ins_status run_lin_sigma_start(const mc_scene *scene, const traj *tr, con
  * stderr) when it has none, and the run goes on without them. Memory running out beside the
  * Monte Carlo is tried again alone (steps, n_steps: the job's); then it is a failure
  * (INS_ERR_NOMEM), not a note: the CSV's bytes never depend on the memory limit. The job is
- * joined whatever st_run, the Monte Carlo's status: when that failed, its error stays in e.
+ * joined whatever st_run, the Monte Carlo's status: when that failed, its error stays in e,
+ * and when it failed or was interrupted (interrupted), the job is cancelled first, its column
+ * not wanted. Called with the stop signals caught (the caller's mc_stop guard): a signal
+ * while it is waited for stops it, and the run is interrupted (INS_OK, no sigma).
  */
 static ins_status run_lin_sigma_finish(mc_predict_async *job, const mc_scene *scene, const traj *tr,
-                                       const size_t *steps, size_t n_steps, ins_status st_run,
+                                       const mc_stats_opts *so, ins_status st_run, int interrupted,
                                        double **sigma, ins_err *e)
 {
     *sigma = NULL;
@@ -383,15 +401,18 @@ static ins_status run_lin_sigma_finish(mc_predict_async *job, const mc_scene *sc
     }
     mc_predict p;
     ins_err why;
-    ins_status st = mc_predict_async_join(job, &p, &why);
-    if (st_run != INS_OK) {
-        if (st == INS_OK) {
+    const int wanted = st_run == INS_OK && !interrupted;
+    if (!wanted) {
+        mc_predict_async_cancel(job);
+    }
+    ins_status st =
+        wanted ? run_lin_join(job, scene, tr, so->stats.report_steps, so->stats.n_report, &p, &why)
+               : mc_predict_async_join(job, &p, &why);
+    if (!wanted || mc_stop_requested(NULL)) { /* the run is interrupted: no exact column */
+        if (st == INS_OK) {                   /* it had ended */
             mc_predict_free(&p);
         }
         return st_run;
-    }
-    if (st == INS_ERR_NOMEM) { /* beside the Monte Carlo's workers: again, now they are gone */
-        st = mc_predict_run_at(scene, tr, steps, n_steps, &p, &why);
     }
     if (st == INS_ERR_NOMEM) {
         ins_err_set(e, "%s: out of memory for the exact linear prediction: %s", scene->path,
@@ -442,16 +463,19 @@ static mc_run_cfg run_cfg_of(const mc_cli_common *co, const resume_state *rs,
 }
 
 /* A run stopped by signal sig with its checkpoint in od->write_dir: the earlier run in od->dir
- * stays as it was when that is the staging directory. Returns the exit code 128 + sig. */
+ * stays as it was when that is the staging directory. A Monte Carlo that had completed (the
+ * signal came while the exact column was waited for) says so: its --resume runs no iteration,
+ * makes the exact column and writes the outputs. Returns the exit code 128 + sig. */
 static int interrupted_exit(const mc_run_cfg *cfg, const mc_result *res, const mc_outdir *od,
                             int sig)
 {
     fprintf(stderr,
-            "%sstrapsim: interrupted by signal %d after %ld of %ld iterations; checkpoint "
+            "%sstrapsim: interrupted by signal %d after %ld of %ld iterations%s; checkpoint "
             "in %s/%s%s\n  continue with: strapsim run --resume %s\n",
-            cfg->progress ? "\n" : "", sig, res->iterations, cfg->iterations, od->write_dir,
-            MC_CKPT_FILE, od->staging ? " (the earlier run's files stay until it completes)" : "",
-            od->dir);
+            cfg->progress ? "\n" : "", sig, res->iterations, cfg->iterations,
+            res->interrupted ? "" : " (the Monte Carlo complete, its outputs not written)",
+            od->write_dir, MC_CKPT_FILE,
+            od->staging ? " (the earlier run's files stay until it completes)" : "", od->dir);
     return 128 + sig;
 }
 
@@ -670,7 +694,7 @@ int mc_cmd_run(int argc, char **argv)
     const char *dir = mc_cli_out_dir(&co, co.scene_path);
     ins_err e;
     mc_result res = {0};
-    int interrupted_by = 0, ckpt_failed = 0;
+    int ckpt_failed = 0;
     mc_outdir od;
     mc_outdir_none(&od, dir);
     double *lin_sigma = NULL; /* exact linear σ(t) for error_vs_time.csv (mc_budget.h) */
@@ -697,12 +721,14 @@ int mc_cmd_run(int argc, char **argv)
         st =
             mc_outdir_open(&od, dir, a.resume_dir != NULL ? MC_OUTDIR_RESUME : MC_OUTDIR_STAGE, &e);
     }
+    mc_stop_guard guard; /* a stop signal in the Monte Carlo or the exact column's wait */
+    mc_stop_install(&guard);
     if (st == INS_OK) {
-        st = run_checkpointed(&cfg, &a, &resume, od.write_dir, &res, &interrupted_by, &ckpt_failed,
-                              &e);
+        st = run_checkpointed(&cfg, &a, &resume, od.write_dir, &res, &ckpt_failed, &e);
     }
-    st = run_lin_sigma_finish(lin_job, &in.scene, in.tr, so.stats.report_steps, so.stats.n_report,
-                              st, &lin_sigma, &e);
+    st = run_lin_sigma_finish(lin_job, &in.scene, in.tr, &so, st, st == INS_OK && res.interrupted,
+                              &lin_sigma, &e);
+    const int interrupted_by = mc_stop_restore(&guard); /* it interrupts the run */
     mc_acc_free(resume.start);
     /* mpirun: the statistics, outputs and checkpoints are rank 0's */
     if (st == INS_OK && interrupted_by != 0 && mc_mpi_is_root()) {
