@@ -311,6 +311,10 @@ test('stop_outputs', sh,
 test('run_stop_exact', sh,
   args : [files('test_run_stop_exact.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 900)
+# run's exact column from the control variate's prediction: the same bits as its own.
+test('run_exact_shared', sh,
+  args : [files('test_run_exact_shared.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
 test('stats_cli', sh,
   args : [files('test_stats_cli.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)

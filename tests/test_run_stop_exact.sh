@@ -5,9 +5,11 @@
 # doc/robustness.md "Signals and file-size limits".
 #
 # The case: the shipped GNSS drive (lib_gnss.sh: 26001 samples, mode ekf_gnss, RTK), 3
-# iterations. Its Monte Carlo ends long before its exact column (the analysis' weighted sums
-# over the whole drive, the part `run` waits for), and its last checkpoint (strapsim.ckpt,
-# renamed into place whole) marks that end; SIGINT then. Expected, as for a run interrupted in
+# iterations, --no-cv (with the control variate its prediction, made before the first
+# iteration, is the exact column too: nothing to wait for after the Monte Carlo). Its Monte
+# Carlo ends long before its exact column (the analysis' weighted sums over the whole drive,
+# the part `run` waits for), and its last checkpoint (strapsim.ckpt, renamed into place whole)
+# marks that end; SIGINT then. Expected, as for a run interrupted in
 # its Monte Carlo (the table of doc/robustness.md): exit 130 (128 + SIGINT), the line
 # "interrupted by signal 2 after 3 of 3 iterations" saying the Monte Carlo was complete, the
 # checkpoint and the --resume command, no output file, no temporary, no .strapsim.lock; then
@@ -20,7 +22,7 @@
 gnss_drive_setup run_stop_exact "preset: rtk" "$@"
 echo "outputs: [error_vs_time, summary]" >>ok.yaml
 
-env --default-signal=INT "$S" run ok.yaml -o out -q >run.out 2>run.err </dev/null &
+env --default-signal=INT "$S" run ok.yaml -o out -q --no-cv >run.out 2>run.err </dev/null &
 pid=$!
 t_wait_file $pid 600 out/strapsim.ckpt
 if kill -0 $pid 2>/dev/null; then

@@ -343,10 +343,11 @@ static ins_status export_check(const mc_scene *scene, const traj *tr, ins_err *e
  * stays NULL (with a note on stderr) when the scene's mode has none, or on a rank that does
  * not write. A stop signal stops it too (mc_stop_requested, polled once per term and per
  * weighted sum of a closed loop's analysis): an interrupted run writes no exact column, so it
- * does not wait for one.
+ * does not wait for one. With the control variate on, its prediction (made before, at the
+ * same report steps so->steps: the same bits) gave the column (so->lin_sigma_m): no job then.
  */
-static ins_status run_lin_sigma_start(const mc_scene *scene, const traj *tr, const size_t *steps,
-                                      size_t n_steps, mc_predict_async **job, ins_err *e)
+static ins_status run_lin_sigma_start(const mc_scene *scene, const traj *tr,
+                                      const mc_stats_opts *so, mc_predict_async **job, ins_err *e)
 {
     *job = NULL;
     if (!mc_mpi_is_root()) { /* always: the table's exact linear column, summary.csv's too */
@@ -360,8 +361,12 @@ static ins_status run_lin_sigma_start(const mc_scene *scene, const traj *tr, con
                 mode->no_linear_note);
         return INS_OK;
     }
+    if (so->lin_sigma_m != NULL) { /* the control variate's prediction: made once for both */
+        return INS_OK;
+    }
     const mc_predict_stop stop = {mc_stop_requested, NULL};
-    return mc_predict_async_start(scene, tr, steps, n_steps, &stop, job, e);
+    return mc_predict_async_start(scene, tr, so->stats.report_steps, so->stats.n_report, &stop, job,
+                                  e);
 }
 
 /*
@@ -697,7 +702,7 @@ int mc_cmd_run(int argc, char **argv)
     int ckpt_failed = 0;
     mc_outdir od;
     mc_outdir_none(&od, dir);
-    double *lin_sigma = NULL; /* exact linear σ(t) for error_vs_time.csv (mc_budget.h) */
+    double *lin_sigma = NULL; /* exact linear σ(t) (mc_budget.h), unless so.lin_sigma_m */
     mc_stats_opts so = {0};
     ins_status st;
     if ((rc = run_prepare(&a, &resume, &cfg, dir, &so, &st, &e)) != 0) {
@@ -707,8 +712,7 @@ int mc_cmd_run(int argc, char **argv)
     }
     mc_predict_async *lin_job = NULL; /* the exact column, beside the Monte Carlo */
     if (st == INS_OK) {
-        st = run_lin_sigma_start(&in.scene, in.tr, so.stats.report_steps, so.stats.n_report,
-                                 &lin_job, &e);
+        st = run_lin_sigma_start(&in.scene, in.tr, &so, &lin_job, &e);
     }
     const char *inputs[MC_SCENE_MAX_INPUTS];
     const size_t n_inputs = mc_scene_inputs(&in.scene, inputs);
@@ -736,7 +740,8 @@ int mc_cmd_run(int argc, char **argv)
          * --resume, the earlier run stays as it was */
         rc = interrupted_exit(&cfg, &res, &od, interrupted_by);
     } else if (st == INS_OK && mc_mpi_is_root()) {
-        st = finished_outputs(&cfg, &res, &od, lin_sigma, co.json, &e);
+        st = finished_outputs(&cfg, &res, &od, lin_sigma != NULL ? lin_sigma : so.lin_sigma_m,
+                              co.json, &e);
     }
     free(lin_sigma);
     mc_result_free(&res);

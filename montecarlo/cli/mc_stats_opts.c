@@ -82,6 +82,12 @@ static int lin_moments(mc_stats_opts *o, const mc_run_cfg *cfg, size_t n_steps)
             }
         }
     }
+    /* the exact column of the same prediction, the bits run would compute again beside the
+       Monte Carlo (no memory for it: run computes it so) */
+    o->lin_sigma_m = malloc(len * sizeof(double));
+    if (o->lin_sigma_m != NULL) {
+        mc_predict_sigma_series(&p, o->lin_sigma_m);
+    }
     mc_predict_free(&p);
     if (o->lin_var_m2 == NULL || o->lin_mean_m == NULL) {
         fprintf(stderr, "strapsim: note: no control variate (out of memory)\n");
@@ -158,7 +164,8 @@ int mc_stats_opts_make(mc_stats_opts *o, const mc_run_cfg *cfg, int no_cv, int n
     ins_err e;
     ins_status st = mc_limits_check_stats(cfg, &o->stats, &e); /* before the samples' memory */
     if (st != INS_OK) {
-        mc_stats_opts_free(o); /* a refused run's exact linear moments (n x 5 doubles, twice) */
+        /* a refused run's exact linear moments and 1σ (n x 5 doubles, three times) */
+        mc_stats_opts_free(o);
         return mc_cli_fail(st, &e);
     }
     o->stats.percentiles = !no_pct && pct_rows(o, cfg, saved, dir);
@@ -171,7 +178,8 @@ void mc_stats_opts_free(mc_stats_opts *o)
 {
     free(o->lin_var_m2);
     free(o->lin_mean_m);
+    free(o->lin_sigma_m);
     free(o->pct);
     free(o->grid);
-    o->pct = o->grid = o->lin_var_m2 = o->lin_mean_m = NULL;
+    o->pct = o->grid = o->lin_var_m2 = o->lin_mean_m = o->lin_sigma_m = NULL;
 }

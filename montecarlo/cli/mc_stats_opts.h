@@ -22,6 +22,10 @@ typedef struct mc_stats_opts {
     double *pct;        /* percentiles: [iterations · steps · MC_PCT_N_CHAN] (stats.pct_buf) */
     double *grid;       /* percentiles: [iterations · mc_run_grid_n · MC_PCT_N_CHAN]
                            (stats.grid_buf), NULL when a resumed run's file has none */
+    /* [n·MC_N_CHAN] the exact linear 1σ of all terms of the control variate's prediction
+       (mc_predict_sigma_series): run's exact column, made once for both; NULL: none (no
+       control variate, or no memory for it) */
+    double *lin_sigma_m;
 } mc_stats_opts;
 
 /*
@@ -30,12 +34,11 @@ typedef struct mc_stats_opts {
  * report steps (each time rounded to the nearest sample, the last sample
  * appended when absent), the exact linear moments of the covered terms
  * (mc_predict_run; without a prediction the control variate is off, with a
- * note on stderr), the percentile rows (a resumed run: those of the
- * checkpointed blocks from DIR/strapsim.pct, mc_pct_file.h; without them
- * no percentiles, with a note). ckpt_n_chan: the channels of a resumed
- * checkpoint (0: a new run), which decide the control variate; saved and
- * dir: its identity and directory (NULL: a new run). The memory of the
- * statistics is checked (mc_limits_check_stats) before the samples are
+ * note on stderr) and its exact 1σ (lin_sigma_m), the percentile rows
+ * (a resumed run: those of the checkpointed blocks from DIR/strapsim.pct, mc_pct_file.h; without
+ * them no percentiles, with a note). ckpt_n_chan: the channels of a resumed checkpoint (0: a new
+ * run), which decide the control variate; saved and dir: its identity and directory (NULL: a new
+ * run). The memory of the statistics is checked (mc_limits_check_stats) before the samples are
  * allocated. Returns 0, or an exit status after the message (2: a usage
  * error or a run too large for the memory), *o then holding nothing.
  */
