@@ -61,6 +61,7 @@ unit_tests = {
   'driver' : [mc_dep],
   'departure' : [mc_dep],
   'stop_worst' : [mc_dep],
+  'predict_stop' : [mc_dep],
 }
 foreach name, deps : unit_tests
   exe = executable('test_' + name, 'test_' + name + '.c',
@@ -310,6 +311,14 @@ test('departure_cli', sh,
 # ekf_gnss: the worst point over the stop from the outage, in every output (tests/test_stop_outputs.sh).
 test('stop_outputs', sh,
   args : [files('test_stop_outputs.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 300)
+# ekf_gnss: SIGINT while run waits for its exact column stops it (tests/test_run_stop_exact.sh).
+test('run_stop_exact', sh,
+  args : [files('test_run_stop_exact.sh'), strapsim.full_path(), meson.project_source_root()],
+  depends : strapsim, timeout : 900)
+# run's exact column from the control variate's prediction: the same bits as its own.
+test('run_exact_shared', sh,
+  args : [files('test_run_exact_shared.sh'), strapsim.full_path(), meson.project_source_root()],
   depends : strapsim, timeout : 300)
 test('stats_cli', sh,
   args : [files('test_stats_cli.sh'), strapsim.full_path(), meson.project_source_root()],
