@@ -1012,8 +1012,10 @@ static ins_status modes_cfg_of(const strapsim_scene *s, const strapsim_run_optio
         return INS_ERR_INPUT;
     }
     ins_status st = run_cfg_of(s, opt, cfg, e);
-    *nb = ekf_budget_iterations >= 0 ? ekf_budget_iterations
-                                     : mc_modes_ekf_budget_iterations(cfg->iterations);
+    if (st == INS_OK) {
+        *nb = ekf_budget_iterations >= 0 ? ekf_budget_iterations
+                                         : mc_modes_ekf_budget_iterations(cfg->iterations);
+    }
     return st;
 }
 
@@ -1042,18 +1044,24 @@ strapsim_status strapsim_modes_json(const strapsim_scene *scene, const strapsim_
     st = st == INS_OK ? mc_modes_prepare(cfg.scene, cfg.tr, m, &e) : st;
     st = st == INS_OK ? mc_modes_run(&cfg, nb, NULL, m, &done, &e) : st;
     const char *dir = opt != NULL ? opt->output_dir : NULL;
+    char *text = NULL; /* rendered before the files replace an earlier run's: no error after */
+    if (st == INS_OK) {
+        const modes_print p = {&cfg, m, dir};
+        st = json_text(print_modes, &p, &text, &e);
+    }
     if (st == INS_OK && dir != NULL) {
         st = mc_modes_write(od.write_dir, &cfg, m, &e);
         st = st == INS_OK ? mc_outdir_commit(&od, &e) : st;
     }
     mc_outdir_close(&od, st == INS_OK);
-    if (st == INS_OK) {
-        const modes_print p = {&cfg, m, dir};
-        st = json_text(print_modes, &p, json, &e);
-    }
     if (m != NULL) {
         mc_modes_free(m);
     }
     free(m);
-    return st == INS_OK ? STRAPSIM_OK : fail(err, st, &e);
+    if (st != INS_OK) {
+        free(text);
+        return fail(err, st, &e);
+    }
+    *json = text;
+    return STRAPSIM_OK;
 }
