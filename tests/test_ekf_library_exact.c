@@ -91,10 +91,13 @@ static void scene_with_imu(const char *dir, const char *stop, const char *imu, c
     free(text);
 }
 
-/* The largest ratio of the analysis's 1σ over the filter's on stop with imu, along (ra) and
- * cross (rc), and their times; printed. */
-static void worst_ratio(const char *dir, const char *stop, const char *imu, double step_s,
-                        double ra[2], double rc[2])
+/* The largest ratio of the analysis's 1σ over the filter's on stop with imu, along and cross,
+ * and the times they are at; printed. A ratio that is not finite fails the test. */
+typedef struct worst_at {
+    double along, along_t_s, cross, cross_t_s;
+} worst_at;
+
+static worst_at worst_ratio(const char *dir, const char *stop, const char *imu, double step_s)
 {
     char path[512];
     scene_with_imu(dir, stop, imu, path, sizeof path);
@@ -113,22 +116,24 @@ static void worst_ratio(const char *dir, const char *stop, const char *imu, doub
     }
     nees_exact_at r[MAX_STEPS];
     nees_exact(&sc, tr, steps, n, r);
-    ra[0] = rc[0] = 0.0;
+    worst_at w = {0.0, 0.0, 0.0, 0.0};
     for (size_t i = 0; i < n; ++i) {
         const double a = r[i].sigma_along_m / r[i].ekf_along_m;
         const double c = r[i].sigma_cross_m / r[i].ekf_cross_m;
-        if (a > ra[0]) {
-            ra[0] = a;
-            ra[1] = (double)steps[i] * tr->dt_s;
+        assert_true(isfinite(a) && isfinite(c));
+        if (a > w.along) {
+            w.along = a;
+            w.along_t_s = (double)steps[i] * tr->dt_s;
         }
-        if (c > rc[0]) {
-            rc[0] = c;
-            rc[1] = (double)steps[i] * tr->dt_s;
+        if (c > w.cross) {
+            w.cross = c;
+            w.cross_t_s = (double)steps[i] * tr->dt_s;
         }
     }
-    print_message("# %-36s %-32s along %.3f at %5.2f s, cross %.3f at %5.2f s\n", stop, imu, ra[0],
-                  ra[1], rc[0], rc[1]);
+    print_message("# %-36s %-32s along %.3f at %5.2f s, cross %.3f at %5.2f s\n", stop, imu,
+                  w.along, w.along_t_s, w.cross, w.cross_t_s);
     traj_free(tr);
+    return w;
 }
 
 static void test_library_within_ten_percent(void **state)
@@ -144,13 +149,13 @@ static void test_library_within_ten_percent(void **state)
     double worst = 0.0;
     for (size_t s = 0; s < 2; ++s) {
         for (size_t i = 0; i < n_imu; ++i) {
-            double ra[2], rc[2];
-            worst_ratio(dir, stops[s], names[i], step_s, ra, rc);
-            worst = fmax(worst, fmax(ra[0], rc[0]));
+            const worst_at w = worst_ratio(dir, stops[s], names[i], step_s);
+            worst = fmax(worst, fmax(w.along, w.cross));
         }
     }
     test_scratch_remove(dir);
     print_message("# worst ratio %.3f (at most 1.10)\n", worst);
+    /* above 0.5 as a floor of sanity: the seed IMU's ratio is about 1 (test_ekf_nees_exact.c) */
     assert_true(worst > 0.5 && worst <= 1.10);
 }
 
