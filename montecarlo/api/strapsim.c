@@ -432,21 +432,10 @@ typedef struct run_departure {
 
 static void departure_of(const strapsim_scene *s, const mc_result *res, run_departure *d)
 {
-    d->in = (mc_departure_in){&s->scene.lane, NULL, NULL};
-    d->note[0] = '\0';
-    if (!s->scene.lane.on) {
-        return;
-    }
-    if (res->ext != NULL) {
-        mc_departure_mc_of(&s->scene.lane, res->ext, res->iterations, 0.95, &d->mc);
-        d->in.mc = &d->mc;
-    }
+    int ext_kept;
     ins_err why;
-    if (mc_departure_exact_run(&s->scene, s->tr, res->stop_first, &d->exact, &why) == INS_OK) {
-        d->in.exact = &d->exact;
-    } else {
-        snprintf(d->note, sizeof d->note, "%.255s", why.msg);
-    }
+    d->in = mc_departure_of_run(&s->scene, s->tr, res, &d->mc, &d->exact, &ext_kept, &why);
+    snprintf(d->note, sizeof d->note, "%.255s", why.msg);
 }
 
 /* *out from the run's worst points and departure answers d. */

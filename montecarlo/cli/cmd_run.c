@@ -511,22 +511,15 @@ static ins_status print_rate_note(const mc_run_cfg *cfg, const mc_result *res, i
 static mc_departure_in run_departure(const mc_scene *scene, const traj *tr, const mc_result *res,
                                      mc_departure_mc *mc, mc_departure_exact *exact)
 {
-    mc_departure_in d = {&scene->lane, NULL, NULL};
-    if (!scene->lane.on) {
-        return d;
-    }
-    if (res->ext != NULL) {
-        mc_departure_mc_of(&scene->lane, res->ext, res->iterations, 0.95, mc);
-        d.mc = mc;
-    } else {
+    int ext_kept;
+    ins_err why;
+    const mc_departure_in d = mc_departure_of_run(scene, tr, res, mc, exact, &ext_kept, &why);
+    if (!ext_kept) {
         fprintf(stderr, "strapsim: note: lane: no Monte-Carlo departure probability (the "
                         "iterations' extremes are kept by a run from the start, not by a "
                         "resumed one)\n");
     }
-    ins_err why;
-    if (mc_departure_exact_run(scene, tr, res->stop_first, exact, &why) == INS_OK) {
-        d.exact = exact;
-    } else {
+    if (scene->lane.on && d.exact == NULL) {
         fprintf(stderr, "strapsim: note: lane: no exact departure probability: %s\n", why.msg);
     }
     return d;

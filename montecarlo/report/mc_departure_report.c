@@ -99,3 +99,28 @@ void mc_departure_json(FILE *out, const mc_departure_in *d)
         fprintf(out, "}");
     }
 }
+
+mc_departure_in mc_departure_of_run(const mc_scene *scene, const traj *tr, const mc_result *res,
+                                    mc_departure_mc *mc, mc_departure_exact *exact, int *ext_kept,
+                                    ins_err *why)
+{
+    mc_departure_in d = {&scene->lane, NULL, NULL};
+    why->msg[0] = '\0';
+    *ext_kept = 1;
+    if (!scene->lane.on) {
+        return d;
+    }
+    if (res->ext != NULL) {
+        mc_departure_mc_of(&scene->lane, res->ext, res->iterations, 0.95, mc);
+        d.mc = mc;
+    } else {
+        *ext_kept = 0;
+    }
+    ins_err e;
+    if (mc_departure_exact_run(scene, tr, res->stop_first, exact, &e) == INS_OK) {
+        d.exact = exact;
+    } else {
+        *why = e;
+    }
+    return d;
+}

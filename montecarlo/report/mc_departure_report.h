@@ -17,6 +17,18 @@ typedef struct mc_departure_in {
     const mc_departure_exact *exact; /* the exact linear Gaussian ones, or NULL */
 } mc_departure_in;
 
+/*
+ * mc_departure_of_run - the answers of the finished run res of scene on tr for its report: the
+ * Monte Carlo's into *mc from the iterations' extremes (left out when res->ext is NULL: a
+ * resumed run keeps none), the exact ones into *exact on the run's own stop (res->stop_first,
+ * mc_departure_exact_run). Returned: the lane and what is there (nothing with the lane off);
+ * *ext_kept 0 when the Monte Carlo's are left out, why the reason when the exact ones are
+ * (why->msg "" otherwise).
+ */
+mc_departure_in mc_departure_of_run(const mc_scene *scene, const traj *tr, const mc_result *res,
+                                    mc_departure_mc *mc, mc_departure_exact *exact, int *ext_kept,
+                                    ins_err *why);
+
 /* The number of summary.csv columns mc_departure_csv_cells writes (each led by a comma). */
 #define MC_DEPARTURE_CSV_COLS 6
 
