@@ -42,23 +42,10 @@ bad_scene() {
     check "$1: nothing written" [ ! -e "out_$1" ]
 }
 
-# short_drive: in the current directory (after t_setup and cd "$tmp") drive.yaml and drive.csv,
-# a 10 s drive at 100 km/h with a lane change, then a 4 s stop, at 100 Hz (1401 samples); a
-# check that it was generated.
+# short_drive: in the current directory (after t_setup and cd "$tmp") drive.csv generated from
+# tests/data/short_drive.yaml, a 10 s drive at 100 km/h with a lane change, then a 4 s stop, at
+# 100 Hz (1401 samples); a check that it was generated.
 short_drive() {
-    cat >drive.yaml <<'YAML'
-name: short drive, then a stop
-fs_hz: 100
-duration_s: 14
-origin: {lat_deg: 48.7, lon_deg: 9.1, h_m: 300}
-road: {heading_deg: 0}
-speed:
-  v0_kmh: 100
-  stop: {start_s: 10, onset_s: 0.5, release_s: 0.5, at_s: 14}
-lateral:
-  path:
-    - {start_m: 50, length_m: 120, offset_m: 3.5}
-YAML
-    "$S" generate drive.yaml -o drive.csv -q >gen.out 2>gen.err
+    "$S" generate "$root/tests/data/short_drive.yaml" -o drive.csv -q >gen.out 2>gen.err
     check "the drive generated ($(head -c 200 gen.err))" [ -s drive.csv ]
 }

@@ -24,7 +24,8 @@ What each check compares with, and why the tolerance:
     receiver) and the ekf_gnss scene opened in another mode (its trajectory holds the
     drive before outage_s, which the other modes do not navigate); a mode that is no
     text names ekf_gnss among the modes; strapsim.MODES lists it.
-The drive: 10 s at 100 km/h with a lane change, then a 4 s stop, at 100 Hz.
+The drive: tests/data/short_drive.yaml, 10 s at 100 km/h with a lane change, then a 4 s
+stop, at 100 Hz.
 """
 import json
 import math
@@ -55,19 +56,6 @@ def text_of(v):
     return "%.10g" % v if isinstance(v, float) and math.isfinite(v) else (
         str(v) if isinstance(v, int) else None)
 
-
-DRIVE = """name: short drive, then a stop
-fs_hz: 100
-duration_s: 14
-origin: {lat_deg: 48.7, lon_deg: 9.1, h_m: 300}
-road: {heading_deg: 0}
-speed:
-  v0_kmh: 100
-  stop: {start_s: 10, onset_s: 0.5, release_s: 0.5, at_s: 14}
-lateral:
-  path:
-    - {start_m: 50, length_m: 120, offset_m: 3.5}
-"""
 
 SCENE = """trajectory: drive.csv
 iterations: 50
@@ -126,15 +114,13 @@ def check_mode_files(strapsim, exe, tmp, scene):
 
 def main():
     exe, root = os.path.abspath(sys.argv[1]), sys.argv[2]
+    drive = os.path.join(os.path.abspath(root), "tests", "data", "short_drive.yaml")
     import strapsim
     expect("ekf_gnss" in strapsim.MODES, "strapsim.MODES lists ekf_gnss")
     with tempfile.TemporaryDirectory(prefix="strapsim-python-gnss.") as tmp:
-        with open(os.path.join(tmp, "drive.yaml"), "w", encoding="utf-8") as f:
-            f.write(DRIVE)
         with open(os.path.join(tmp, "g.yaml"), "w", encoding="utf-8") as f:
             f.write(SCENE)
-        subprocess.run([exe, "generate", "drive.yaml", "-o", "drive.csv", "-q"], cwd=tmp,
-                       check=True)
+        subprocess.run([exe, "generate", drive, "-o", "drive.csv", "-q"], cwd=tmp, check=True)
         scene = os.path.join(tmp, "g.yaml")
         p = subprocess.run([exe, "run", scene, "-n", "50", "-s", "3", "-t", "2", "-q", "--json",
                             "-o", os.path.join(tmp, "cli")], check=True, capture_output=True,

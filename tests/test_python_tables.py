@@ -103,21 +103,10 @@ def count_leaves(v):
     return 1
 
 
-# tests/lib_gnss.sh's short_drive: a 10 s drive at 100 km/h with a lane change, then a 4 s stop,
-# at 100 Hz; and a scene on it in navigation mode ekf_gnss, the outage at the stop's start
-# (GNSS_SCENE % gnss.stop).
-SHORT_DRIVE = """name: short drive, then a stop
-fs_hz: 100
-duration_s: 14
-origin: {lat_deg: 48.7, lon_deg: 9.1, h_m: 300}
-road: {heading_deg: 0}
-speed:
-  v0_kmh: 100
-  stop: {start_s: 10, onset_s: 0.5, release_s: 0.5, at_s: 14}
-lateral:
-  path:
-    - {start_m: 50, length_m: 120, offset_m: 3.5}
-"""
+# The short GNSS drive of tests/data/short_drive.yaml (tests/lib_gnss.sh's short_drive): 10 s at
+# 100 km/h with a lane change, then a 4 s stop, at 100 Hz; and a scene on it in navigation mode
+# ekf_gnss, the outage at the stop's start (GNSS_SCENE % gnss.stop).
+SHORT_DRIVE = os.path.join(root, "tests", "data", "short_drive.yaml")
 GNSS_SCENE = """trajectory: drive.csv
 iterations: 3
 imu:
@@ -195,10 +184,7 @@ with tempfile.TemporaryDirectory(prefix="strapsim-python-tables.") as tmp:
     want = cli_json(["modes", ekf, "-n", "4", "-s", "2", "-q", "-o", "modes", "--json"], tmp)
     modes_same(got, want, "modes with the command's default EKF budget")
 
-    drive = os.path.join(tmp, "drive.yaml")  # tests/lib_gnss.sh's short_drive
-    with open(drive, "w", encoding="utf-8") as f:
-        f.write(SHORT_DRIVE)
-    cli_run(["generate", drive, "-o", "drive.csv", "-q"], tmp)
+    cli_run(["generate", SHORT_DRIVE, "-o", "drive.csv", "-q"], tmp)
     for stop_mode in ("ekf", "dead_reckoning"):
         fused = os.path.join(tmp, "g_%s.yaml" % stop_mode)  # one path for both: run.json's
         with open(fused, "w", encoding="utf-8") as f:
