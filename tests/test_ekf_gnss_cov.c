@@ -9,11 +9,11 @@
  * Expected values and why:
  * - the tangent model against the filter itself, with fixes, receiver errors and the latency:
  *   a run on perturbed inputs minus the noise-free run is the forward response to first order
- *   (the residual shrinks as the perturbation squared). Measured: 4.8e-4 m at the perturbation,
- *   1.4e-5 m at a tenth of it; with the filter's own row for the latency instead (about k, −L·δv)
- *   the tenth leaves 5.0e-5 m and the check fails. That the fall is 34 rather than 100 is the
- *   gains held where the noise-free innovation is not 0 (the rear axle's speed and side slip in
- *   the lane changes): the same fall, 39, without latency and lever arm;
+ *   (the residual shrinks as the perturbation squared). Measured: 4.67e-4 m at the perturbation,
+ *   7.13e-6 m at a tenth of it; with the filter's own row for the latency instead (about k,
+ *   −L·δv) the tenth leaves 4.4e-5 m and the check fails. That the fall is 65 rather than 100 is
+ *   in part the gains held where the noise-free innovation is not 0 (the rear axle's speed and
+ *   side slip in the lane changes): without latency and lever arm it is 85;
  * - the adjoint is the transpose of the forward pass (the same scalar from both), receiver
  *   weights included;
  * - without a fix (a gap over the whole drive) the analysis of ekf_gnss is mode ekf's (the
