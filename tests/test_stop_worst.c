@@ -55,17 +55,8 @@
 #define OUTAGE_S 10.0
 #define MARGIN_M 0.04
 
-static const char drive_yaml[] = "name: short drive, then a stop\n"
-                                 "fs_hz: 100\n"
-                                 "duration_s: 14\n"
-                                 "origin: {lat_deg: 48.7, lon_deg: 9.1, h_m: 300}\n"
-                                 "road: {heading_deg: 0}\n"
-                                 "speed:\n"
-                                 "  v0_kmh: 100\n"
-                                 "  stop: {start_s: 10, onset_s: 0.5, release_s: 0.5, at_s: 14}\n"
-                                 "lateral:\n"
-                                 "  path:\n"
-                                 "    - {start_m: 50, length_m: 120, offset_m: 3.5}\n";
+/* The drive of the case (above), shared with the ekf_gnss tests of the command line. */
+#define DRIVE_YAML SOURCE_ROOT "/tests/data/short_drive.yaml"
 
 static const char scene_yaml[] =
     "trajectory: drive.csv\n"
@@ -100,13 +91,12 @@ static int setup(void **state)
     fixture *f = calloc(1, sizeof *f);
     assert_non_null(f);
     assert_int_equal(test_scratch_make(f->dir, sizeof f->dir, "stop-worst"), 0);
-    char path[256], csv[256], scene[256];
-    test_scratch_write(f->dir, "drive.yaml", drive_yaml, path, sizeof path);
+    char csv[256], scene[256];
     snprintf(csv, sizeof csv, "%s/drive.csv", f->dir);
     traj_maneuver m;
     traj *gen = NULL;
     ins_err e;
-    assert_int_equal(traj_maneuver_read(path, &m, &e), INS_OK);
+    assert_int_equal(traj_maneuver_read(DRIVE_YAML, &m, &e), INS_OK);
     assert_int_equal(traj_generate_maneuver(&m, &gen, &e), INS_OK);
     assert_int_equal(traj_write_csv(gen, csv, &e), INS_OK);
     traj_free(gen);
