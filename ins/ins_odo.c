@@ -127,6 +127,26 @@ void ins_odo_axle_slip(const ins_odo_model *m, double ax_mps2, double g_mps2, do
     }
 }
 
+double ins_odo_rear_slip(const ins_odo_model *m, double ax_mps2, double g_mps2, double *dkappa_dax)
+{
+    const double wb = m->cg_to_front_m + m->cg_to_rear_m, share = 1.0 - m->brake_front;
+    /* the loads and forces as ins_odo_axle_slip computes them, so that κ is the measurement's */
+    const double fz = m->mass_kg * (g_mps2 * m->cg_to_front_m + ax_mps2 * m->cg_height_m) / wb;
+    const double fx = m->mass_kg * ax_mps2 * share, load_mps2 = fz / m->mass_kg;
+    const double sigma = ins_odo_slip(fx, fz, m->slip_stiffness, m->mu);
+    if (dkappa_dax != NULL) {
+        *dkappa_dax = 0.0;
+        const double rho = m->mu > 0.0 && fz > 0.0 ? fx / (m->mu * fz) : 1.0;
+        if (m->slip_stiffness > 0.0 && fabs(rho) < 1.0) {
+            const double drho =
+                share * g_mps2 * m->cg_to_front_m / (m->mu * wb * load_mps2 * load_mps2);
+            const double dsigma = m->mu * pow(1.0 - fabs(rho), -2.0 / 3.0) / m->slip_stiffness;
+            *dkappa_dax = dsigma * drho / ((1.0 - sigma) * (1.0 - sigma));
+        }
+    }
+    return sigma / (1.0 - sigma);
+}
+
 void ins_odo_draw_make(const ins_odo_model *m, uint64_t seed, uint64_t iteration, ins_odo_draw *d)
 {
     ins_rng rng;

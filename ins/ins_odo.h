@@ -132,6 +132,16 @@ double ins_odo_slip(double fx_n, double fz_n, double k, double mu);
 void ins_odo_axle_slip(const ins_odo_model *m, double ax_mps2, double g_mps2, double t_s,
                        double kappa[INS_ODO_N_AXLES]);
 
+/*
+ * ins_odo_rear_slip - the rear axle's practical slip κ of the brush model (ins_odo_axle_slip
+ * without the ABS cycle) at longitudinal acceleration ax (m/s²) and gravity g, and its derivative
+ * dκ/dax (s²/m) into *dkappa_dax (NULL: not wanted): with ρ = F_x/(μF_z), F_x = m·ax·(1 −
+ * brake_front), F_z = m(g·a + ax·h)/L, dρ/dax = (1 − brake_front)·L·g·a/(μ(g·a + ax·h)²),
+ * dσ/dρ = μ(1 − |ρ|)^{−2/3}/k and dκ/dσ = 1/(1 − σ)²; 0 where ρ is clipped (|ρ| >= 1), F_z <= 0
+ * or the model has no slip (k <= 0).
+ */
+double ins_odo_rear_slip(const ins_odo_model *m, double ax_mps2, double g_mps2, double *dkappa_dax);
+
 /* The per-iteration constants of iteration k (one stream, four normals in this order). */
 typedef struct ins_odo_draw {
     double scale[INS_ODO_N_AXLES]; /* radius errors s_r, s_f */

@@ -274,6 +274,45 @@ static void test_slip_curve(void **state)
 }
 
 /*
+ * The rear axle's slip the EKF predicts (ins_odo_rear_slip): the value is the measurement's own
+ * (ins_odo_axle_slip's rear κ without ABS) to the bit, and the derivative dκ/da_x the central
+ * difference of that κ (step 1e-5 m/s²: truncation ~h²·κ‴ ~ 1e-12, rounding ~1e-16·κ/h ~
+ * 1e-13, against κ' ~ 1e-3 .. 1e-2 s²/m: 1e-6 relative) from a_x = −8 to 3 m/s², where the
+ * rear's utilisation |ρ| = |F_x|/(μF_z) stays below 0.97 (0.88 at −8 m/s²) (computed here from the
+ * axle loads); where ρ is clipped (a_x = −9.5: |ρ| > 1) the derivative is 0, and a tyre without
+ * slip (k = 0) has none.
+ */
+static void test_rear_slip(void **state)
+{
+    (void)state;
+    ins_odo_model m;
+    ins_odo_model_default(&m);
+    const double wb = m.cg_to_front_m + m.cg_to_rear_m, h = 1e-5;
+    size_t checked = 0;
+    for (int i = 0; i <= 44; ++i) {
+        const double ax = -8.0 + 0.25 * i;
+        double kappa[INS_ODO_N_AXLES], lo[INS_ODO_N_AXLES], hi[INS_ODO_N_AXLES], d = NAN;
+        ins_odo_axle_slip(&m, ax, G, 0.0, kappa);
+        assert_true(ins_odo_rear_slip(&m, ax, G, &d) == kappa[INS_ODO_REAR]);
+        const double fz = m.mass_kg * (G * m.cg_to_front_m + ax * m.cg_height_m) / wb;
+        const double rho = m.mass_kg * ax * (1.0 - m.brake_front) / (m.mu * fz);
+        assert_true(fabs(rho) < 0.97);
+        ins_odo_axle_slip(&m, ax - h, G, 0.0, lo);
+        ins_odo_axle_slip(&m, ax + h, G, 0.0, hi);
+        const double fd = (hi[INS_ODO_REAR] - lo[INS_ODO_REAR]) / (2.0 * h);
+        assert_true(fabs(d - fd) <= 1e-6 * fabs(fd));
+        assert_true(fabs(fd) > 1e-4);
+        checked++;
+    }
+    assert_true(checked == 45);
+    double d = NAN;
+    const double clipped = ins_odo_rear_slip(&m, -9.5, G, &d);
+    assert_true(clipped < -0.1 && d == 0.0);
+    m.slip_stiffness = 0.0;
+    assert_true(ins_odo_rear_slip(&m, -5.0, G, &d) == 0.0 && d == 0.0);
+}
+
+/*
  * ABS: on a slippery road (μ = 0.3) the stop's deceleration (3.6 m/s²) asks more than the
  * tyres give (utilisation |F_x|/(μF_z) of the rear axle about 1.0, of the front 1.4), so with
  * abs_threshold 0.9 both axles cycle. The rear wheel's measured interval speed must be the
@@ -760,9 +799,9 @@ static void test_mc_run_refuses_aided(void **state)
 
 TEST_MAIN(cmocka_unit_test(test_zero_noise_stop), cmocka_unit_test(test_zero_noise_circle),
           cmocka_unit_test(test_radius_scale), cmocka_unit_test(test_slip_curve),
-          cmocka_unit_test(test_abs_cycle), cmocka_unit_test(test_ticks),
-          cmocka_unit_test(test_heading_white), cmocka_unit_test(test_radius_prediction),
-          cmocka_unit_test(test_mean_speed_steer_offset),
+          cmocka_unit_test(test_rear_slip), cmocka_unit_test(test_abs_cycle),
+          cmocka_unit_test(test_ticks), cmocka_unit_test(test_heading_white),
+          cmocka_unit_test(test_radius_prediction), cmocka_unit_test(test_mean_speed_steer_offset),
           cmocka_unit_test(test_initial_down_not_navigated), cmocka_unit_test(test_slip_row),
           cmocka_unit_test(test_threads), cmocka_unit_test(test_percentile_rows),
           cmocka_unit_test(test_control_variate), cmocka_unit_test(test_free_inertial_row),
