@@ -5,6 +5,7 @@
 #include "ins_ekf.h"
 #include "ins_mat.h"
 #include "ins_linear.h"
+#include "ins_odo.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -241,6 +242,7 @@ typedef struct ekf_state {
     double rho_m;          /* its estimate: the rounding at the speed window's start (m) */
     size_t last_speed_k;   /* the sample of the last speed update (SIZE_MAX: none yet) */
     double win_s;          /* the speed window T = update_stride·dt (s) */
+    double dt_s;           /* the sample interval (s) */
 } ekf_state;
 
 /* the n×n matrix p (leading dimension n) made symmetric: the mean of its two triangles */
@@ -759,10 +761,47 @@ static void tick_speed(const ins_ekf_tuning *t, ekf_state *s, size_t k, meas_set
     ms->win_s = win_s;
 }
 
+/*
+ * The braking slip in the speed row i of ms at sample k (ins_ekf_tuning.slip_model): â_x = a·f̂,
+ * a = [cθ, sθ·sφ, sθ·cφ] the first row of Ry(θ)·Rx(φ) (the heading frame's forward direction in
+ * b), f̂ = f − b̂_a; the prediction times (1 + κ(â_x)); the row: the rest times (1 + κ), on the
+ * accelerometer bias −c·a and on roll and pitch c·∂a/∂(φ, θ)·f̂, c = (1 + ŝ)·v_P,x·κ'(â_x); the
+ * variance c²·Σ_j a_j²·q_j²/dt of the accelerometer's white noise in â_x.
+ */
+static void slip_speed(const ins_ekf_tuning *t, const ekf_state *s, const double *fsp, size_t k,
+                       double vx_mps, meas_set *ms, int i)
+{
+    const double phi = s->x.att_rad[0], theta = s->x.att_rad[1];
+    const double cp = cos(phi), sp = sin(phi), ct = cos(theta), st = sin(theta);
+    const double a[3] = {ct, st * sp, st * cp};
+    const double da_dphi[3] = {0.0, st * cp, -st * sp}, da_dtheta[3] = {-st, ct * sp, ct * cp};
+    double ax = 0.0, dphi = 0.0, dtheta = 0.0, noise = 0.0;
+    for (int j = 0; j < 3; ++j) {
+        const double f = fsp[3 * k + j] - s->ba[j];
+        ax += a[j] * f;
+        dphi += da_dphi[j] * f;
+        dtheta += da_dtheta[j] * f;
+        noise += a[j] * a[j] * t->accel_vrw_mps_rts[j] * t->accel_vrw_mps_rts[j];
+    }
+    double dkappa = 0.0;
+    const double kappa = ins_odo_rear_slip(t->slip_model, ax, t->slip_g_mps2, &dkappa);
+    const double c = (1.0 + s->sf) * vx_mps * dkappa;
+    for (int j = 0; j < NX; ++j) {
+        ms->rows[i][j] *= 1.0 + kappa;
+    }
+    for (int j = 0; j < 3; ++j) {
+        ms->rows[i][INS_EKF_BA + j] = -c * a[j];
+    }
+    ms->rows[i][INS_EKF_ATT] += c * dphi;
+    ms->rows[i][INS_EKF_ATT + 1] += c * dtheta;
+    ms->zhat[i] *= 1.0 + kappa;
+    ms->r[i] += c * c * noise / s->dt_s;
+}
+
 /* the measurement update at sample k; returns 1 when one was made, −1 on failure */
-static int update(const ins_ekf_tuning *t, ekf_state *s, const double *gyro, size_t k,
-                  const double *speed, const double *nhc, double time_s, const ins_ekf_out *out,
-                  ins_err *err)
+static int update(const ins_ekf_tuning *t, ekf_state *s, const double *gyro, const double *fsp,
+                  size_t k, const double *speed, const double *nhc, double time_s,
+                  const ins_ekf_out *out, ins_err *err)
 {
     const int have_speed = t->use_speed && speed != NULL && !isnan(speed[k]);
     if (!have_speed && !t->use_nhc) {
@@ -788,6 +827,9 @@ static int update(const ins_ekf_tuning *t, ekf_state *s, const double *gyro, siz
         ms.z[m] = speed[k];
         ms.zhat[m] = (1.0 + s->sf) * v_p[0];
         ms.r[m] = t->speed_sigma_mps * t->speed_sigma_mps;
+        if (t->slip_model != NULL) {
+            slip_speed(t, s, fsp, k, v_p[0], &ms, m);
+        }
         if (s->tick) {
             tick_speed(t, s, k, &ms, m);
         }
@@ -1154,6 +1196,7 @@ static void state_init(const ins_ekf_tuning *t, double dt_s, const ins_nav_state
     }
     s->last_speed_k = SIZE_MAX;
     s->win_s = (double)t->update_stride * dt_s;
+    s->dt_s = dt_s;
     if (t->tick_m > 0.0) {
         s->tick = 1;
         tick_reset(s, t->tick_m);
@@ -1214,7 +1257,8 @@ ins_status ins_ekf_run_gnss(const ins_ekf_tuning *t, const ins_strapdown_cfg *cf
         int upd = 0;
         if (k % t->update_stride == 0 &&
             (gnss == NULL || gnss->odo_end == 0 || k < gnss->odo_end)) {
-            upd = update(t, &s, gyro_radps, k, speed_meas_mps, nhc_meas_mps, time_s, out, err);
+            upd = update(t, &s, gyro_radps, fsp_mps2, k, speed_meas_mps, nhc_meas_mps, time_s, out,
+                         err);
         }
         if (upd >= 0 && use_gnss) {
             gnss_record(&s, gyro_radps, k, gnss->lever_b_m, k > 0 ? &hist[(k - 1) % ring] : NULL,

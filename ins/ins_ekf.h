@@ -111,6 +111,14 @@ typedef struct ins_ekf_tuning {
                                       ins_ekf_out.on_step forces 1; doc/ekf.md "Sub-rate
                                       propagation") */
     double lever_rear_axle_b_m[3]; /* IMU → rear-axle point in b (m) */
+    /* the braking slip of the rear wheel (NULL: none): the wheel speed is predicted as
+       (1 + s)·(1 + κ(â_x))·v_P,x, κ the brush model's practical slip of slip_model's rear axle
+       (ins_odo_rear_slip) at the filter's own longitudinal acceleration â_x, the heading frame's
+       forward component of the corrected specific force at the update sample; the
+       accelerometer's white noise through it in the speed's variance (doc/ekf.md "The braking
+       slip") */
+    const struct ins_odo_model *slip_model;
+    double slip_g_mps2; /* gravity of the slip model's axle loads (m/s²) */
     /* input errors proportional to the sensed signal (scale factor, misalignment, g-sensitivity),
        random constants the filter does not estimate: carried as a white input noise whose
        density² over input i is span·Σ_j (input_rel_sigma[i][j]·(u_j − input_ref[j]))², so that its

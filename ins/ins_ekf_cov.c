@@ -15,6 +15,10 @@
 #define NPV 6     /* the position and velocity states, 0..5 */
 #define NAB 6     /* the attitude and gyro-bias states a fix's prediction reads at k_meas */
 
+/* An update's row on the biases reads the input errors of its sample, gyro then accelerometer. */
+_Static_assert(INS_EKF_BA == INS_EKF_BG + 3 && INS_LIN_ACCEL_X == INS_LIN_GYRO_X + 3,
+               "the bias states and the input columns in the same order");
+
 /* One GNSS fix's updates: arriving at k, measured at k_meas; its six gains and rows, and the
  * prediction's dependence on the estimate recorded at k_meas (ins_ekf_gnss_fn). */
 typedef struct tan_fix {
@@ -268,8 +272,9 @@ static int tick_swaps(const ins_ekf_tangent *m, size_t k, unsigned i)
     return m->tick && m->meas[MAX_UPD * k + i] == INS_EKF_MEAS_SPEED;
 }
 
-/* The scalar updates at sample k on D (forward): s = δz (speed) + h_bg·δω; D += g·(s − h·D),
- * but D_ρ = g_ρ·(s − h·D) where the update replaces ρ (and D_ρ = 0 first where ρ restarts). */
+/* The scalar updates at sample k on D (forward): s = δz (speed) + h_b·δu (gyro, accelerometer); D
+ * += g·(s − h·D), but D_ρ = g_ρ·(s − h·D) where the update replaces ρ (and D_ρ = 0 first where ρ
+ * restarts). */
 static void forward_updates(const ins_ekf_tangent *m, size_t k, const double *du, const double *dz,
                             double d[NXA])
 {
@@ -279,7 +284,7 @@ static void forward_updates(const ins_ekf_tangent *m, size_t k, const double *du
     for (unsigned i = 0; i < m->n_upd[k]; ++i) {
         const double *g = m->gain + NXA * (MAX_UPD * k + i), *h = m->row + NXA * (MAX_UPD * k + i);
         double y = m->meas[MAX_UPD * k + i] == INS_EKF_MEAS_SPEED && dz != NULL ? dz[k] : 0.0;
-        for (int j = 0; j < 3 && du != NULL; ++j) {
+        for (int j = 0; j < 6 && du != NULL; ++j) { /* the gyro's and accelerometer's */
             y += h[INS_EKF_BG + j] * du[NU * k + INS_LIN_GYRO_X + j];
         }
         for (int j = 0; j < NXA; ++j) {
@@ -422,7 +427,7 @@ static void adjoint_updates(const ins_ekf_tangent *m, size_t k, double lam[NXA],
         if (m->meas[MAX_UPD * k + i] == INS_EKF_MEAS_SPEED && w_z != NULL) {
             w_z[k] += a;
         }
-        for (int j = 0; j < 3 && w_u != NULL; ++j) {
+        for (int j = 0; j < 6 && w_u != NULL; ++j) {
             w_u[NU * k + INS_LIN_GYRO_X + j] += a * h[INS_EKF_BG + j];
         }
         if (tick_swaps(m, k, i)) {

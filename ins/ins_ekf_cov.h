@@ -10,14 +10,16 @@
  *
  *   propagation k → k+1:  D⁻ = Φ_k D + [B0_k δu_k + B1_k δu_{k+1}; 0]
  *   each scalar update at k (gain g, row h, in the filter's order):
- *                         D ← D + g·(δz_k [speed only] + h_bg·δω_k − h·D)
+ *                         D ← D + g·(δz_k [speed only] + h_b·δu_k − h·D)
  *
  * with Φ_k, B0_k, B1_k, g and h those the filter computed on that run (its own transition,
  * Jacobians and Joseph-form gains, ins_ekf_out.on_step / on_gain): the gains are held fixed
  * (their change with the noise is of second order where the noise-free innovation is 0), the
  * bias and scale-factor rows of Φ are the identity (the filter holds its estimates constant
- * between updates; its Gauss–Markov φ models the truth), and h_bg δω is the measurement
- * prediction's dependence on the gyro sample through ω̂ × l. D_0 = [δx0; 0] before the update at
+ * between updates; its Gauss–Markov φ models the truth), and h_b·δu, h_b the row's entries on
+ * the gyro and accelerometer biases, is the measurement prediction's dependence on the sample's
+ * inputs: on the gyro through ω̂ × l, on the accelerometer through the braking slip's
+ * acceleration (ins_ekf_tuning.slip_model). D_0 = [δx0; 0] before the update at
  * sample 0. The error of the filter's position is its noise-free error plus D's position part.
  *
  * While a GNSS run carries the receiver's Gauss–Markov states (ins_ekf_gnss.gm_sigma_m, until its
@@ -27,7 +29,7 @@
  *
  * With the tick rounding a state (ins_ekf_tuning.tick_m > 0, ins_ekf.h INS_EKF_TICK) D has the
  * perturbation δρ̂ of its estimate too: constant between updates, read by the speed rows (1/T),
- * replaced at each speed update by g_ρ·(δz + h_bg·δω − h·D) (the gain onto the window's end
+ * replaced at each speed update by g_ρ·(δz + h_b·δu − h·D) (the gain onto the window's end
  * rounding) and 0 where the filter starts ρ from its prior (a speed update whose window does not
  * follow the one of update_stride samples before).
  */

@@ -29,6 +29,7 @@
 
 #include "ins_ekf_cov.h"
 #include "ins_linear.h"
+#include "ins_odo.h"
 #include "ins_units.h"
 #include "mc_ekf.h"
 #include "mc_mode.h"
@@ -119,6 +120,54 @@ static void test_adjoint_is_transpose_ticks(void **state)
 {
     (void)state;
     adjoint_is_transpose(2.0 * INS_PI * 0.31 / 96.0);
+}
+
+/* The fixture with the braking slip predicted (ins_ekf_tuning.slip_model: the shipped brush tyre,
+ * its model odo kept by the caller) and the noise-free speed slipping as that tyre does, at the
+ * trajectory's deceleration (central differences of its speed). */
+static void fixture_make_slip(test_ekf_case *f, ins_odo_model *odo)
+{
+    const mc_scene sc = noisy_scene(10);
+    *odo = sc.odo;
+    ins_odo_model tyre;
+    ins_odo_model_default(&tyre);
+    odo->slip_stiffness = tyre.slip_stiffness; /* the shipped tyre's: 4 % at the stop's 3.75 m/s² */
+    test_ekf_case_make(ekf_short_stop(), &sc, f);
+    f->t.slip_model = odo;
+    f->t.slip_g_mps2 = f->nav.g_mps2;
+    const size_t n = f->tr->n;
+    for (size_t k = 0; k < n; ++k) {
+        const size_t k0 = k > 0 ? k - 1 : 0, k1 = k + 1 < n ? k + 1 : n - 1;
+        const double *v0 = f->tr->v_n_mps + 3 * k0, *v1 = f->tr->v_n_mps + 3 * k1;
+        const double ax = (hypot(v1[0], v1[1]) - hypot(v0[0], v0[1])) / ((k1 - k0) * f->tr->dt_s);
+        f->speed[k] *= 1.0 + ins_odo_rear_slip(odo, ax, f->nav.g_mps2, NULL);
+    }
+}
+
+/* The model against the filter that predicts the braking slip from its own acceleration: the
+ * prediction reads the update sample's accelerometer, so the model carries that input error
+ * through the speed row's accelerometer-bias entries (a model without it has a residual that
+ * falls only as eps: it fails); first order as tangent_against_filter. */
+static void test_tangent_against_filter_slip(void **state)
+{
+    (void)state;
+    test_ekf_case f;
+    ins_odo_model odo;
+    fixture_make_slip(&f, &odo);
+    const test_ekf_residuals r = test_ekf_tangent_first_order(&f, "tangent, slip");
+    assert_true(r.r2 < 3e-3 * r.s2);
+    test_ekf_case_free(&f);
+}
+
+static void test_adjoint_is_transpose_slip(void **state)
+{
+    (void)state;
+    test_ekf_case f;
+    ins_odo_model odo;
+    fixture_make_slip(&f, &odo);
+    const size_t k_out = f.tr->n / 2;
+    test_ekf_adjoint_is_transpose(&f, &k_out, 1);
+    test_ekf_case_free(&f);
 }
 
 /* Position covariance at k_out from the adjoint weights of a term of statistics cov on u. */
@@ -324,6 +373,8 @@ TEST_MAIN(cmocka_unit_test(test_tangent_against_filter),
           cmocka_unit_test(test_tangent_against_filter_ticks),
           cmocka_unit_test(test_adjoint_is_transpose),
           cmocka_unit_test(test_adjoint_is_transpose_ticks),
+          cmocka_unit_test(test_tangent_against_filter_slip),
+          cmocka_unit_test(test_adjoint_is_transpose_slip),
           cmocka_unit_test(test_no_update_is_free_inertial),
           cmocka_unit_test(test_scalar_steady_state),
           cmocka_unit_test(test_budget_rows_against_exact), cmocka_unit_test(test_control_variate))
