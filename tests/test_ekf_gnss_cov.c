@@ -170,7 +170,15 @@ static void test_no_fix_is_mode_ekf(void **state)
     mc_scene sc;
     traj *tr = NULL;
     load_scene(*state, WHITE_IMU, ", gaps_s: [0, 30]", 10, &sc, &tr);
-    sc.ekf.nhc_sigma_mps = 0.02; /* the two modes' default NHC σ differ (mc_ekf_tuning) */
+    /* the two modes' defaults differ (mc_ekf_tuning): the NHC σ, and mode ekf predicts the
+       braking slip where ekf_gnss's scale factor absorbs it (its prior, walk, speed floor and
+       velocity floor); both filters given ekf_gnss's, on a tyre without slip */
+    sc.ekf.nhc_sigma_mps = 0.02;
+    sc.ekf.speed_sigma_mps = 0.01;
+    sc.ekf.scale_sigma = 0.02;
+    sc.ekf.scale_rw_rts = 0.01;
+    sc.ekf.p0_vel_mps = 1e-3;
+    sc.odo.slip_stiffness = 0.0;
     mc_predict pg, pe;
     ins_err e;
     assert_int_equal(mc_predict_run(&sc, tr, &pg, &e), INS_OK);

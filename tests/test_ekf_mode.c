@@ -100,6 +100,11 @@ static void test_nees(void **state)
     sc.ekf.scale_sigma = 0.005;
     sc.ekf.scale_rw_rts = 1e-9;
     sc.ekf.nhc_sigma_mps = 0.01;
+    /* and the initial velocity's 1 mm/s: this drive's noise-free run has a mean along error of
+       5.4 mm at 5 s against a 1σ of 6.4 mm (doc/ekf.md "Measured"), which that prior covers; the
+       default floor of 0.2 mm/s, made for the stops whose slip the filter predicts, leaves
+       this scene at 2.63 at 5 s (300 iterations, above its band) */
+    sc.ekf.p0_vel_mps = 1e-3;
     mc_run_cfg cfg = {.scene = &sc, .tr = tr, .iterations = iters, .seed = 11, .threads = 2};
     mc_result res;
     ins_err e;

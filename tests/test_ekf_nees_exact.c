@@ -118,14 +118,12 @@ static void test_exact_against_monte_carlo(void **state)
 }
 
 /*
- * The default tuning on the shipped stops (doc/ekf.md "Measured"): the exact NEES inside the
- * 95 % band of a 1000-iteration Monte Carlo (1.878 .. 2.126) at every second of in-lane 3 .. 10 s
- * and shoulder 2 .. 16 s and 20 s, the shoulder's lane change among them (with the slip term's
- * yaw rate of the update sample alone, not its window, 5 s was at 5.1, overconfident: the slip
- * lags the formula) and its standstill (2.29, overconfident along, with a constant gyro bias);
- * what is known to be outside, as characterised: the first seconds conservative (in-lane
- * 1 .. 2 s, shoulder 1 s, the P0 velocity floor), the shoulder's last braking seconds
- * conservative (17 .. 19 s, the gyro bias's random walk), each above 1.2.
+ * The default tuning on the shipped stops (doc/ekf.md "The braking slip"): the exact NEES inside
+ * the 95 % band of a 1000-iteration Monte Carlo (1.878 .. 2.126) at every second of both, from
+ * 1 s, the shoulder's lane change (5 s: 1.91) and both standstills among them. The filter that
+ * let its scale factor absorb the braking slip (a walk of 1 %/√s, the build before) fails: its
+ * first seconds conservative (in-lane 1.52 and 1.87 at 1 and 2 s, the P0 velocity floor its
+ * along error needed) and the shoulder's 17 .. 19 s (1.59 .. 1.78).
  */
 static void test_default_tuning_band(void **state)
 {
@@ -140,37 +138,39 @@ static void test_default_tuning_band(void **state)
         exact_seconds(scenes[s], &sc, &tr, r[s], &n[s]);
         traj_free(tr);
     }
+    int outside = 0;
     for (int s = 0; s < 2; ++s) {
         for (size_t i = 0; i < n[s]; ++i) {
-            const size_t t_s = i + 1;
-            const int early = s == 0 ? t_s <= 2 : t_s <= 1;
-            const int ends = s == 1 && t_s >= 17 && t_s <= 19;
-            const double x = r[s][i].nees;
-            if (early || ends) {
-                assert_true(x > 1.2 && x < lo);
-            } else {
-                assert_true(x > lo && x < hi);
-            }
+            outside += !(r[s][i].nees > lo && r[s][i].nees < hi);
         }
     }
+    assert_int_equal(n[0], 10);
+    assert_int_equal(n[1], 20);
+    assert_int_equal(outside, 0);
 }
 
 /*
  * The report times (doc/ekf.md "Measured"): in-lane 10 s, shoulder 10 s and 20 s.
  * The exact NEES of the default tuning inside the 95 % band of a 1000-iteration Monte Carlo
  * (1.878 .. 2.126), and the Monte Carlo's mean NEES there (seed 1; 1000 iterations, 200 in the
- * quick tier) within 3 of its standard errors (the iterations' sample σ over √N, about 0.06 at
- * 1000) of the exact. The tuning before (NHC 0.02 m/s, bias 1.6·σ_BIS constant) fails: exact
- * 1.64 at the in-lane 10 s and 2.33 at the shoulder's 20 s, with the tick state (Monte Carlo
- * 1.58 and 2.34).
+ * quick tier) inside the band of its own iterations and within 3 of its standard errors (the
+ * iterations' sample σ over √N, about 0.06 at 1000) of the exact. (The Monte Carlo of seed 1
+ * lies below the exact at these times: by 0.11 .. 0.17 at 1000 iterations, 2 .. 2.9 standard
+ * errors, and by 0.05 .. 0.07 at 3000, 1.2 .. 1.9: this seed's first thousand and a bias of
+ * about 0.05 from the gains the analysis holds fixed; doc/ekf.md "The braking slip".) The
+ * filter whose scale factor absorbed the slip fails: in-lane 10 s Monte Carlo 1.81, below the
+ * band. The tuning of two builds before
+ * (NHC 0.02 m/s, bias 1.6·σ_BIS constant) fails: exact 1.64 at the in-lane 10 s and 2.33 at the
+ * shoulder's 20 s, with the tick state (Monte Carlo 1.58 and 2.34).
  */
 static void test_report_times(void **state)
 {
     (void)state;
-    double lo = 0.0, hi = 0.0;
+    double lo = 0.0, hi = 0.0, mc_lo = 0.0, mc_hi = 0.0;
     band(1000, &lo, &hi);
     static const double times_s[2][2] = {{10.0, 0.0}, {10.0, 20.0}};
     const long iters = test_tier_iterations(1000, 200);
+    band(iters, &mc_lo, &mc_hi);
     int outside = 0;
     for (int s = 0; s < 2; ++s) {
         mc_scene sc;
@@ -188,8 +188,9 @@ static void test_report_times(void **state)
             print_message("# %s, t = %.1f s: NEES exact %.3f (band %.3f .. %.3f), Monte Carlo "
                           "%.3f +- %.3f (1 SE, %ld iterations)\n",
                           scenes[s], times_s[s][i], r[i].nees, lo, hi, mc[i], se[i], iters);
-            outside +=
-                !(r[i].nees > lo && r[i].nees < hi) || !(fabs(mc[i] - r[i].nees) < 3.0 * se[i]);
+            outside += !(r[i].nees > lo && r[i].nees < hi) ||
+                       !(fabs(mc[i] - r[i].nees) < 3.0 * se[i]) ||
+                       !(mc[i] > mc_lo && mc[i] < mc_hi);
         }
         traj_free(tr);
     }

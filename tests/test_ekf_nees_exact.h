@@ -59,9 +59,7 @@ static inline void nees_exact_filter_p(const mc_scene *sc, const traj_nav_input 
     double p0[INS_EKF_NX * INS_EKF_NX];
     ins_ekf_tuning t;
     ins_err e;
-    assert_int_equal(mc_ekf_tuning(sc, nav->dt_s, nav->x0.att_rad[2], p0, &t, &e), INS_OK);
-    const double grav_n_mps2[3] = {0.0, 0.0, nav->g_mps2};
-    ins_imu_rest(nav->x0.att_rad, grav_n_mps2, t.input_ref, t.input_ref + 3);
+    assert_int_equal(mc_ekf_nav_tuning(sc, nav, p0, &t, &e), INS_OK);
     double *buf = malloc(4 * n * sizeof *buf);
     assert_non_null(buf);
     ins_odo_model nom;

@@ -30,12 +30,14 @@ enum { MC_EKF_X_NEES = 0, MC_EKF_X_VAR_ALONG, MC_EKF_X_VAR_CROSS, MC_EKF_N_EXTRA
  * mc_ekf_tuning - the filter's tuning of scene for a trajectory of sample interval
  * dt_s: every `ekf:` key given, the others derived (doc/ekf.md): ARW, VRW from the IMU's
  * white noise (÷√redundancy), bias 1σ from its bias instability, scale-factor 1σ from the
- * radius error and a slip allowance, the speed noise of one update from the wheel-speed
- * noise and the tick quantization averaged over the update interval, the lever arm to the
- * rear axle from the odometry's geometry; the wheel speed and NHC in the heading frame
- * (ins_odo.h's vehicle frame). P0: the scene's `initial:` covariance (ins_init_cov_lin at
- * the true initial heading yaw0_rad) plus a floor of 1 mm, 1 mm/s, 1e-5 rad, or the p0_* keys
- * where given, written into p0 (t->p0_full points to it). Returns INS_OK, or INS_ERR_INPUT naming
+ * radius error (and a slip allowance where the scale factor absorbs the braking slip: mode
+ * ekf_gnss, an ABS cycle), the speed noise of one update from the wheel-speed noise and the
+ * tick quantization averaged over the update interval, the lever arm to the rear axle from the
+ * odometry's geometry; the wheel speed and NHC in the heading frame (ins_odo.h's vehicle
+ * frame). P0: the scene's `initial:` covariance (ins_init_cov_lin at the true initial heading
+ * yaw0_rad) plus a floor of 0.2 mm, 0.2 mm/s (1 mm/s where the slip is absorbed), 1e-5 rad, or
+ * the p0_* keys where given, written into p0 (t->p0_full points to it). The slip's model needs
+ * the trajectory's gravity: mc_ekf_nav_tuning. Returns INS_OK, or INS_ERR_INPUT naming
  * the scene when the update rate exceeds the IMU rate.
  */
 ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
@@ -44,8 +46,10 @@ ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
 /*
  * mc_ekf_nav_tuning - mc_ekf_tuning for the trajectory nav, with the input reference of the
  * calibration at rest in nav's initial attitude (ins_imu_rest: the signal-proportional errors
- * act on the signal less what the pre-period saw). Every filter of a scene, the Monte Carlo's
- * and the covariance analysis's, is tuned by it, so both model the same filter.
+ * act on the signal less what the pre-period saw) and, in mode ekf without an ABS cycle, the
+ * braking slip's model (ins_ekf_tuning.slip_model: the scene's tyre at nav's gravity, the
+ * axle loads of the measurement). Every filter of a scene, the Monte Carlo's and the
+ * covariance analysis's, is tuned by it, so both model the same filter.
  */
 ins_status mc_ekf_nav_tuning(const mc_scene *scene, const traj_nav_input *nav,
                              double p0[INS_EKF_NX * INS_EKF_NX], ins_ekf_tuning *t, ins_err *err);

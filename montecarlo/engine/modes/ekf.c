@@ -44,6 +44,39 @@ static void ekf_fini(void *state);
  */
 #define EKF_GYRO_BIAS_RW_PER_BIS 0.5
 
+/*
+ * The defaults of the filter's error models, by how it treats the braking slip of the rear
+ * wheel: it predicts it from its own longitudinal acceleration (mode ekf without an ABS cycle,
+ * ins_ekf_tuning.slip_model; doc/ekf.md "The braking slip"), or the scale factor absorbs it
+ * (mode ekf_gnss, and a scene whose ABS cycle the filter has no model of). The values of the
+ * second are those measured above and in doc/ekf.md "Why these defaults"; those of the first
+ * from the exact NEES of both shipped stops ("The braking slip").
+ */
+typedef struct ekf_defaults {
+    double bias_per_bis;    /* the bias 1σ per Allan floor σ_BIS (1) */
+    double gyro_rw_per_bis; /* the gyro bias's walk per σ_BIS (1/√s) */
+    double speed_floor_mps; /* the wheel speed's white floor (m/s) */
+    double slip_allow;      /* the scale factor's prior beside the radius error (1) */
+    double sf_rw_rts;       /* the scale factor's walk (1/√s) */
+    double vel_floor_mps;   /* the initial velocity's floor (m/s) */
+} ekf_defaults;
+
+static const ekf_defaults ekf_slip_absorbed = {
+    EKF_BIAS_PER_BIS, EKF_GYRO_BIAS_RW_PER_BIS, 0.01, 0.02, 0.01, 1e-3};
+
+/* with the slip predicted: neither the 1 %/√s walk nor its 2 % prior (0.1 % keeps P0 positive
+ * definite without a radius error), a floor of 5 mm/s for what the prediction leaves (the
+ * speed window's mean against one sample's acceleration, the heading frame's ψ̇·v_y), and the
+ * bias model that the walk's conservatism had balanced */
+static const ekf_defaults ekf_slip_modelled = {1.8, 0.2, 0.005, 1e-3, 0.0, 2e-4};
+
+/* The defaults of the scene's filter (ekf_defaults). */
+static const ekf_defaults *defaults_of(const mc_scene *scene)
+{
+    const int models = scene->nav_mode == MC_NAV_EKF && !(scene->odo.abs_threshold > 0.0);
+    return models ? &ekf_slip_modelled : &ekf_slip_absorbed;
+}
+
 /* The least NHC 1σ (m/s): R stays positive for an IMU without white gyro noise (the HG9900 of
  * the library has 12 µm/s through the lever arm at 200 Hz). */
 #define EKF_NHC_MIN_MPS 1e-4
@@ -101,6 +134,7 @@ static void add_residual_bias(const mc_scene *scene, double yaw0_rad, const doub
 static void initial_cov(const mc_scene *scene, double yaw0_rad, const double key[3],
                         const double sensors[7], double *p0)
 {
+    const double floor_sigma[3] = {2e-4, defaults_of(scene)->vel_floor_mps, 1e-5};
     double pin[81] = {0};
     if (scene->initial.on) {
         ins_init_cov_lin(&scene->initial, yaw0_rad, pin);
@@ -109,7 +143,6 @@ static void initial_cov(const mc_scene *scene, double yaw0_rad, const double key
      * initial error: 1 mm of position made the first second conservative (NEES 0.89 at 1 s); a
      * velocity floor below 1 mm/s makes tests/test_ekf_mode.c's matched scene overconfident
      * (doc/ekf.md "Measured") */
-    static const double floor_sigma[3] = {2e-4, 1e-3, 1e-5};
     memset(p0, 0, INS_EKF_NX * INS_EKF_NX * sizeof *p0);
     for (int i = 0; i < 9; ++i) {
         const int g = i / 3;
@@ -144,23 +177,24 @@ static double rear_slip_gain_s2pm(const ins_odo_model *o)
 
 /*
  * The bias model: the 1/f bias instability over the window as a random constant of
- * EKF_BIAS_PER_BIS·σ_BIS (the ekf: keys where given; 1e-7 rad/s, 1e-6 m/s² when the scene has
- * none: P0 must be positive definite) into *bg_radps, *ba_mps2, and the gyro's random walk
- * (EKF_GYRO_BIAS_RW_PER_BIS·σ_BIS per √s when derived).
+ * bias_per_bis·σ_BIS (ekf_defaults; the ekf: keys where given; 1e-7 rad/s, 1e-6 m/s² when the
+ * scene has none: P0 must be positive definite) into *bg_radps, *ba_mps2, and the gyro's random
+ * walk (gyro_rw_per_bis·σ_BIS per √s when derived).
  */
 static void bias_model(const mc_scene *scene, ins_ekf_tuning *t, double *bg_radps, double *ba_mps2)
 {
     const double bis_g = max_axis(scene, INS_SENSOR_GYRO, INS_KIND_BIS);
     const double bis_a = max_axis(scene, INS_SENSOR_ACCEL, INS_KIND_BIS);
-    *bg_radps = or_default(scene->ekf.gyro_bias_sigma_radps, fmax(bis_g * EKF_BIAS_PER_BIS, 1e-7));
-    *ba_mps2 = or_default(scene->ekf.accel_bias_sigma_mps2, fmax(bis_a * EKF_BIAS_PER_BIS, 1e-6));
+    const ekf_defaults *d = defaults_of(scene);
+    *bg_radps = or_default(scene->ekf.gyro_bias_sigma_radps, fmax(bis_g * d->bias_per_bis, 1e-7));
+    *ba_mps2 = or_default(scene->ekf.accel_bias_sigma_mps2, fmax(bis_a * d->bias_per_bis, 1e-6));
     /* the walk scales with the bias 1σ, so that the ekf: key carries it (a budget row's scene
      * with the whole scene's tuning as keys is the same filter, tests/test_ekf_budget.c); none
      * on the floor of a scene without bias instability */
     const int walks = scene->ekf.gyro_bias_sigma_radps > 0.0 || bis_g > 0.0;
     for (int a = 0; a < 3; ++a) {
         t->gyro_bias_rw_radps_rts[a] =
-            walks ? EKF_GYRO_BIAS_RW_PER_BIS / EKF_BIAS_PER_BIS * *bg_radps : 0.0;
+            walks ? d->gyro_rw_per_bis / d->bias_per_bis * *bg_radps : 0.0;
     }
 }
 
@@ -281,22 +315,24 @@ static ins_status propagate_stride(const mc_scene *scene, double dt_s, ins_ekf_t
 /*
  * The wheel speed's default variance per update (m²/s²) from the odometry kinds' 1σ
  * (ins_odo_kinds.h), and the tick (t->tick_m) whose rounding the filter carries: the white
- * per-interval noise averaged over the update span and a 0.01 m/s floor; the ticks' rounding
- * (uniform, tick/√12 at each count) is the filter's state in mode ekf (ins_ekf.h, INS_EKF_TICK:
- * it telescopes over the windows), in ekf_gnss the difference of two counts over the span, as
- * white noise. t->update_stride set.
+ * per-interval noise averaged over the update span and the white floor of ekf_defaults; the ticks'
+ * rounding (uniform, tick/√12 at each count) is the filter's state in mode ekf (ins_ekf.h,
+ * INS_EKF_TICK: it telescopes over the windows), in ekf_gnss the difference of two counts over the
+ * span, as white noise. t->update_stride set.
  */
 static double speed_variance(const mc_scene *scene, double dt_s, ins_ekf_tuning *t)
 {
     const ins_odo_model *o = &scene->odo;
     const double span_s = (double)t->update_stride * dt_s;
+    const double floor_mps = defaults_of(scene)->speed_floor_mps;
     const double noise_mps = ins_odo_kinds[INS_ODO_KIND_SPEED_NOISE].term(o);
     const double tick_q_m = ins_odo_kinds[INS_ODO_KIND_TICKS].term(o);
     const double tick_m =
         o->ticks_per_rev > 0 ? 2.0 * INS_PI * o->wheel_radius_m / o->ticks_per_rev : 0.0;
     t->tick_m = scene->nav_mode == MC_NAV_EKF ? tick_m : 0.0;
     return noise_mps * noise_mps / (double)t->update_stride +
-           (t->tick_m > 0.0 ? 0.0 : 2.0 * tick_q_m * tick_q_m / (span_s * span_s)) + 1e-4;
+           (t->tick_m > 0.0 ? 0.0 : 2.0 * tick_q_m * tick_q_m / (span_s * span_s)) +
+           floor_mps * floor_mps;
 }
 
 ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
@@ -341,10 +377,12 @@ ins_status mc_ekf_tuning(const mc_scene *scene, double dt_s, double yaw0_rad,
     t->speed_sigma_mps = or_default(k->speed_sigma_mps, sqrt(sp2));
     double bg = 0.0, ba = 0.0;
     bias_model(scene, t, &bg, &ba);
-    /* radius error and an allowance of 2 % for the braking slip the state absorbs */
+    /* the radius error and, where the state absorbs the braking slip, an allowance of 2 % for
+       it and a walk of 1 %/√s (the slip follows the braking) */
+    const ekf_defaults *d = defaults_of(scene);
     const double radius = ins_odo_kinds[INS_ODO_KIND_RADIUS].term(o);
-    const double sf = or_default(k->scale_sigma, sqrt(radius * radius + 4e-4));
-    t->sf_rw_rts = or_default(k->scale_rw_rts, 0.01); /* the slip follows the braking: 1 %/√s */
+    const double sf = or_default(k->scale_sigma, hypot(radius, d->slip_allow));
+    t->sf_rw_rts = or_default(k->scale_rw_rts, d->sf_rw_rts);
     const double keys[3] = {k->p0_pos_m, k->p0_vel_mps, k->p0_att_rad};
     const double sensors[7] = {bg, bg, bg, ba, ba, ba, sf};
     initial_cov(scene, yaw0_rad, keys, sensors, p0);
@@ -371,6 +409,10 @@ ins_status mc_ekf_nav_tuning(const mc_scene *scene, const traj_nav_input *nav,
     if (st == INS_OK) {
         const double grav_n_mps2[3] = {0.0, 0.0, nav->g_mps2};
         ins_imu_rest(nav->x0.att_rad, grav_n_mps2, t->input_ref, t->input_ref + 3);
+        if (defaults_of(scene) == &ekf_slip_modelled && scene->odo.slip_stiffness > 0.0) {
+            t->slip_model = &scene->odo;
+            t->slip_g_mps2 = nav->g_mps2;
+        }
     }
     return st;
 }
