@@ -178,6 +178,30 @@ static int check_p0(const ins_ekf_tuning *t, ins_err *err)
     return 1;
 }
 
+/* The braking slip's model, where one is given: its gravity finite and >= 0, and a car of
+ * positive mass and wheelbase, whose axle loads the slip divides by. */
+static ins_status check_slip(const ins_ekf_tuning *t, ins_err *err)
+{
+    const struct ins_odo_model *m = t->slip_model;
+    if (m == NULL) {
+        return INS_OK;
+    }
+    if (!(t->slip_g_mps2 >= 0.0) || !isfinite(t->slip_g_mps2)) {
+        ins_err_set(err, "ekf tuning: slip_g_mps2 = %g (expected a finite value >= 0)",
+                    t->slip_g_mps2);
+        return INS_ERR_INPUT;
+    }
+    const double wheelbase_m = m->cg_to_front_m + m->cg_to_rear_m;
+    if (!(m->mass_kg > 0.0) || !(wheelbase_m > 0.0) || !isfinite(m->mass_kg * wheelbase_m)) {
+        ins_err_set(err,
+                    "ekf tuning: slip_model with mass %g kg and wheelbase %g m (expected both "
+                    "finite and > 0)",
+                    m->mass_kg, wheelbase_m);
+        return INS_ERR_INPUT;
+    }
+    return INS_OK;
+}
+
 ins_status ins_ekf_tuning_check(const ins_ekf_tuning *t, ins_err *err)
 {
     const int ok = check_nonneg("gyro_arw_rad_rts", t->gyro_arw_rad_rts, 3, err) &&
@@ -217,7 +241,7 @@ ins_status ins_ekf_tuning_check(const ins_ekf_tuning *t, ins_err *err)
         ins_err_set(err, "ekf tuning: sf0 = %g (expected a finite value > -1)", t->sf0);
         return INS_ERR_INPUT;
     }
-    return INS_OK;
+    return check_slip(t, err);
 }
 
 /* ---- the filter ---- */

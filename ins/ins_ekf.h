@@ -21,7 +21,8 @@
  *
  * Measurements (vehicle frame = body frame b; rear-axle point P at lever
  * arm l_b from the IMU): v_P,b = C_n^b v_n + ω_b × l_b, and
- *   wheel speed:  z = (1 + s)·v_P,b,x + noise   (speed_meas_mps[k], NaN = none),
+ *   wheel speed:  z = (1 + s)·v_P,b,x + noise   (speed_meas_mps[k], NaN = none; times
+ *                 (1 + κ) of the braking slip with a slip_model, below),
  *   NHC:          0 = v_P,b,y + noise,  0 = v_P,b,z + noise.
  * A tick-counted speed (tuning tick_m > 0) adds the rounding of the count at its window's
  * start as a state, so that the rounding telescopes as it does in the count (INS_EKF_TICK).
@@ -117,8 +118,8 @@ typedef struct ins_ekf_tuning {
        forward component of the corrected specific force at the update sample; the
        accelerometer's white noise through it in the speed's variance (doc/ekf.md "The braking
        slip") */
-    const struct ins_odo_model *slip_model;
-    double slip_g_mps2; /* gravity of the slip model's axle loads (m/s²) */
+    const struct ins_odo_model *slip_model; /* read during the run: it must outlive it */
+    double slip_g_mps2; /* gravity of the slip model's axle loads (m/s²), finite, >= 0 */
     /* input errors proportional to the sensed signal (scale factor, misalignment, g-sensitivity),
        random constants the filter does not estimate: carried as a white input noise whose
        density² over input i is span·Σ_j (input_rel_sigma[i][j]·(u_j − input_ref[j]))², so that its

@@ -28,6 +28,7 @@
 #include <gsl/gsl_cdf.h>
 
 #include "ins_ekf.h"
+#include "ins_odo.h"
 #include "ins_linear.h"
 #include "ins_noise.h"
 #include "ins_noise_terms.h"
@@ -694,6 +695,20 @@ static void test_bad_tuning(void **state)
     tuning_for_test(&t);
     t.lever_rear_axle_b_m[0] = INFINITY;
     expect_refused(&t, "lever_rear_axle_b_m[0]");
+    /* the braking slip's model: its gravity and the car its axle loads divide by */
+    ins_odo_model tyre;
+    ins_odo_model_default(&tyre);
+    tuning_for_test(&t);
+    t.slip_model = &tyre;
+    t.slip_g_mps2 = G;
+    assert_int_equal(ins_ekf_tuning_check(&t, &err), INS_OK);
+    t.slip_g_mps2 = NAN;
+    expect_refused(&t, "slip_g_mps2");
+    t.slip_g_mps2 = -1.0;
+    expect_refused(&t, "slip_g_mps2");
+    t.slip_g_mps2 = G;
+    tyre.mass_kg = 0.0;
+    expect_refused(&t, "slip_model with mass 0 kg");
     /* a full P0 with the block [[1, 2], [2, 1]] (eigenvalues 3, −1): not PD */
     double p0[INS_EKF_NX * INS_EKF_NX] = {0};
     for (int i = 0; i < INS_EKF_NX; ++i) {
