@@ -131,7 +131,7 @@ static void fixture_make_slip(test_ekf_case *f, ins_odo_model *odo)
     *odo = sc.odo;
     ins_odo_model tyre;
     ins_odo_model_default(&tyre);
-    odo->slip_stiffness = tyre.slip_stiffness; /* the shipped tyre's: 4 % at the stop's 3.75 m/s² */
+    odo->slip_stiffness = tyre.slip_stiffness; /* the shipped tyre's: 1.7 % at 3.75 m/s² */
     test_ekf_case_make(ekf_short_stop(), &sc, f);
     f->t.slip_model = odo;
     f->t.slip_g_mps2 = f->nav.g_mps2;

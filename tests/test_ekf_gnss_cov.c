@@ -172,7 +172,8 @@ static void test_no_fix_is_mode_ekf(void **state)
     load_scene(*state, WHITE_IMU, ", gaps_s: [0, 30]", 10, &sc, &tr);
     /* the two modes' defaults differ (mc_ekf_tuning): the NHC σ, and mode ekf predicts the
        braking slip where ekf_gnss's scale factor absorbs it (its prior, walk, speed floor and
-       velocity floor); both filters given ekf_gnss's, on a tyre without slip */
+       velocity floor, and the bias model's factor and walk, which this IMU without bias
+       instability does not use); both filters given ekf_gnss's, on a tyre without slip */
     sc.ekf.nhc_sigma_mps = 0.02;
     sc.ekf.speed_sigma_mps = 0.01;
     sc.ekf.scale_sigma = 0.02;

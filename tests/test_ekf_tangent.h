@@ -44,7 +44,8 @@ typedef struct test_ekf_case {
 
 /*
  * test_ekf_case_make - the case of trajectory tr (taken: test_ekf_case_free frees it) and the
- * tuning mc_ekf_tuning makes of scene sc, gravity on, no fix. Fails the test on an error.
+ * tuning the engine gives scene sc (mc_ekf_nav_tuning: the input reference at rest and, in mode
+ * ekf on a tyre with slip, its model), gravity on, no fix. Fails the test on an error.
  */
 static inline void test_ekf_case_make(traj *tr, const mc_scene *sc, test_ekf_case *c)
 {
@@ -52,7 +53,7 @@ static inline void test_ekf_case_make(traj *tr, const mc_scene *sc, test_ekf_cas
     c->tr = tr;
     ins_err e;
     assert_int_equal(traj_nav_input_make(tr, TRAJ_GRAVITY_ON, &c->nav, &e), INS_OK);
-    assert_int_equal(mc_ekf_tuning(sc, tr->dt_s, tr->att_rad[2], c->p0, &c->t, &e), INS_OK);
+    assert_int_equal(mc_ekf_nav_tuning(sc, &c->nav, c->p0, &c->t, &e), INS_OK);
     traj_nav_strapdown_cfg(&c->nav, 1, &c->cfg);
     const size_t n = tr->n;
     c->speed = malloc(n * sizeof *c->speed);

@@ -277,34 +277,46 @@ static void test_slip_curve(void **state)
  * The rear axle's slip the EKF predicts (ins_odo_rear_slip): the value is the measurement's own
  * (ins_odo_axle_slip's rear κ without ABS) to the bit, and the derivative dκ/da_x the central
  * difference of that κ (step 1e-5 m/s²: truncation ~h²·κ‴ ~ 1e-12, rounding ~1e-16·κ/h ~
- * 1e-13, against κ' ~ 1e-3 .. 1e-2 s²/m: 1e-6 relative) from a_x = −8 to 3 m/s², where the
- * rear's utilisation |ρ| = |F_x|/(μF_z) stays below 0.97 (0.88 at −8 m/s²) (computed here from the
- * axle loads); where ρ is clipped (a_x = −9.5: |ρ| > 1) the derivative is 0, and a tyre without
- * slip (k = 0) has none.
+ * 1e-13, against κ' ~ 1e-3 .. 1e-2 s²/m: 1e-6 relative) from a_x = −8 to 3 m/s² for the
+ * shipped tyre and from −3 to 3 m/s² for a wet one, where the rear's utilisation |ρ| =
+ * |F_x|/(μF_z) stays below 0.97 (0.88 and 0.74 at the lower ends; computed here from the axle
+ * loads); where ρ is clipped (a_x = −9.5: |ρ| > 1) the derivative is 0, and a tyre without slip
+ * (k = 0) has none.
  */
+/* ins_odo_rear_slip of tyre m at gravity g against the measurement's κ and its central
+ * difference at a_x = ax0, ax0 + 0.25, ... (count values), each with |ρ| < 0.97. */
+static void check_rear_slip(const ins_odo_model *m, double g, double ax0, int count)
+{
+    const double wb = m->cg_to_front_m + m->cg_to_rear_m, h = 1e-5;
+    for (int i = 0; i < count; ++i) {
+        const double ax = ax0 + 0.25 * i;
+        double kappa[INS_ODO_N_AXLES], lo[INS_ODO_N_AXLES], hi[INS_ODO_N_AXLES], d = NAN;
+        ins_odo_axle_slip(m, ax, g, 0.0, kappa);
+        assert_true(ins_odo_rear_slip(m, ax, g, &d) == kappa[INS_ODO_REAR]);
+        const double fz = m->mass_kg * (g * m->cg_to_front_m + ax * m->cg_height_m) / wb;
+        const double rho = m->mass_kg * ax * (1.0 - m->brake_front) / (m->mu * fz);
+        assert_true(fabs(rho) < 0.97);
+        ins_odo_axle_slip(m, ax - h, g, 0.0, lo);
+        ins_odo_axle_slip(m, ax + h, g, 0.0, hi);
+        const double fd = (hi[INS_ODO_REAR] - lo[INS_ODO_REAR]) / (2.0 * h);
+        assert_true(fabs(d - fd) <= 1e-6 * fabs(fd));
+        assert_true(fabs(fd) > 1e-4);
+    }
+}
+
 static void test_rear_slip(void **state)
 {
     (void)state;
     ins_odo_model m;
     ins_odo_model_default(&m);
-    const double wb = m.cg_to_front_m + m.cg_to_rear_m, h = 1e-5;
-    size_t checked = 0;
-    for (int i = 0; i <= 44; ++i) {
-        const double ax = -8.0 + 0.25 * i;
-        double kappa[INS_ODO_N_AXLES], lo[INS_ODO_N_AXLES], hi[INS_ODO_N_AXLES], d = NAN;
-        ins_odo_axle_slip(&m, ax, G, 0.0, kappa);
-        assert_true(ins_odo_rear_slip(&m, ax, G, &d) == kappa[INS_ODO_REAR]);
-        const double fz = m.mass_kg * (G * m.cg_to_front_m + ax * m.cg_height_m) / wb;
-        const double rho = m.mass_kg * ax * (1.0 - m.brake_front) / (m.mu * fz);
-        assert_true(fabs(rho) < 0.97);
-        ins_odo_axle_slip(&m, ax - h, G, 0.0, lo);
-        ins_odo_axle_slip(&m, ax + h, G, 0.0, hi);
-        const double fd = (hi[INS_ODO_REAR] - lo[INS_ODO_REAR]) / (2.0 * h);
-        assert_true(fabs(d - fd) <= 1e-6 * fabs(fd));
-        assert_true(fabs(fd) > 1e-4);
-        checked++;
-    }
-    assert_true(checked == 45);
+    check_rear_slip(&m, G, -8.0, 45); /* to 3 m/s² */
+    /* a tyre of less grip and stiffness, an even brake balance, another gravity: each of μ,
+       k, the brake share and g enters the derivative apart (|ρ| 0.74 at −3 m/s²) */
+    ins_odo_model wet = m;
+    wet.mu = 0.6;
+    wet.slip_stiffness = 15.0;
+    wet.brake_front = 0.5;
+    check_rear_slip(&wet, 9.0, -3.0, 25);
     double d = NAN;
     const double clipped = ins_odo_rear_slip(&m, -9.5, G, &d);
     assert_true(clipped < -0.1 && d == 0.0);
