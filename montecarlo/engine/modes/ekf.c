@@ -139,10 +139,12 @@ static void initial_cov(const mc_scene *scene, double yaw0_rad, const double key
     if (scene->initial.on) {
         ins_init_cov_lin(&scene->initial, yaw0_rad, pin);
     }
-    /* the floor (0.2 mm, 1 mm/s, 1e-5 rad) keeps P0 positive definite for a scene without an
-     * initial error: 1 mm of position made the first second conservative (NEES 0.89 at 1 s); a
-     * velocity floor below 1 mm/s makes tests/test_ekf_mode.c's matched scene overconfident
-     * (doc/ekf.md "Measured") */
+    /* the floor (0.2 mm, the velocity's of ekf_defaults, 1e-5 rad) keeps P0 positive definite
+     * for a scene without an initial error: 1 mm of position made the first second conservative
+     * (NEES 0.89 at 1 s); with the slip predicted, 1 mm/s of velocity left the stops' along
+     * error 6 % conservative throughout, so 0.2 mm/s (doc/ekf.md "The braking slip"; the
+     * matched scene of tests/test_ekf_mode.c, whose drive has a systematic along error, keeps
+     * 1 mm/s as a key) */
     memset(p0, 0, INS_EKF_NX * INS_EKF_NX * sizeof *p0);
     for (int i = 0; i < 9; ++i) {
         const int g = i / 3;
